@@ -1,0 +1,1 @@
+# synthesis benchmarks: filled in with the synth work

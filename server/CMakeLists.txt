@@ -1,0 +1,15 @@
+# Each folder is its own library with its dependencies stated; no cycles:
+#   text   (std, bzip2)            pinyin + Hanzi front end, phoneme inventory
+#   synth  (std, Eigen)            sensors, dominance, blending, timing, trajectories
+#   speech (text, synth, espeak)   espeak-ng audio + phoneme events, WAV io, event alignment
+#   store  (synth, text, sqlite)   database, migrations, speakers and targets
+#   cli    (all of the above)      the subcommands
+# The executable compiles main.cpp alone and links the libraries.
+add_subdirectory(text)
+add_subdirectory(synth)
+add_subdirectory(speech)
+add_subdirectory(store)
+add_subdirectory(cli)
+
+add_executable(fayin main.cpp)
+target_link_libraries(fayin PRIVATE fayin_cli)

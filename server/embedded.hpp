@@ -1,0 +1,17 @@
+#pragma once
+// Files compiled into the binary by cmake/embed.cmake (schema migrations, the default speaker's table).
+#include <span>
+#include <string_view>
+
+namespace fayin {
+
+struct EmbeddedFile {
+  std::string_view name;  // file name without directory, e.g. "001_speakers.sql"
+  std::string_view bytes;
+};
+
+// Each returns its files sorted by the order given to fayin_embed().
+std::span<const EmbeddedFile> schema_migrations();
+std::span<const EmbeddedFile> default_speaker_files();
+
+}  // namespace fayin

@@ -1,0 +1,1 @@
+add_library(fayin_speech INTERFACE)

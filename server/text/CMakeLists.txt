@@ -1,0 +1,4 @@
+add_library(fayin_text STATIC
+  phoneme.cpp)
+target_include_directories(fayin_text PUBLIC "${PROJECT_SOURCE_DIR}/server")
+target_link_libraries(fayin_text PRIVATE BZip2::BZip2)

@@ -1,0 +1,1 @@
+# owned by the speech work; filled in by it

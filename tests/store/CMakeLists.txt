@@ -1,0 +1,1 @@
+# owned by the store work; filled in by it

@@ -1,0 +1,1 @@
+# owned by the synth work; filled in by it

@@ -1,0 +1,1 @@
+# owned by the text work; filled in by it
