@@ -11,6 +11,10 @@ option(FAYIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FAYIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# GCC 12 at -O2 reports -Wrestrict on ordinary std::string concatenation (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(FAYIN_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -1,1 +1,14 @@
-add_library(fayin_store INTERFACE)
+# The SQLite store: connection, migrations (schema/*.sql compiled in), speakers and their targets.
+add_library(fayin_store STATIC
+  database.cpp
+  migrations.cpp
+  speakers.cpp
+  default_speaker.cpp)
+target_include_directories(fayin_store PUBLIC "${PROJECT_SOURCE_DIR}/server")
+target_link_libraries(fayin_store PUBLIC fayin_synth fayin_text SQLite::SQLite3)
+file(GLOB FAYIN_MIGRATIONS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/schema/[0-9][0-9][0-9]_*.sql")
+list(SORT FAYIN_MIGRATIONS)
+fayin_embed(fayin_store schema_migrations FILES ${FAYIN_MIGRATIONS})
+fayin_embed(fayin_store default_speaker_files FILES
+  "${PROJECT_SOURCE_DIR}/data/default_speaker/targets.tsv"
+  "${PROJECT_SOURCE_DIR}/data/default_speaker/SOURCES.md")

@@ -1,1 +1,1 @@
-# owned by the store work; filled in by it
+fayin_add_test(store_tests SOURCES store_test.cpp LIBS fayin_store SQLite::SQLite3)

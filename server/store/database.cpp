@@ -1,0 +1,94 @@
+#include "store/database.hpp"
+
+#include <sqlite3.h>
+
+namespace fayin::store {
+
+Statement::Statement(Statement&& other) noexcept : db_(other.db_), stmt_(other.stmt_) { other.stmt_ = nullptr; }
+
+Statement::~Statement() { sqlite3_finalize(stmt_); }
+
+Statement& Statement::bind(int index, std::string_view text) {
+  sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
+  return *this;
+}
+
+Statement& Statement::bind(int index, double value) {
+  sqlite3_bind_double(stmt_, index, value);
+  return *this;
+}
+
+Statement& Statement::bind(int index, std::int64_t value) {
+  sqlite3_bind_int64(stmt_, index, value);
+  return *this;
+}
+
+std::expected<bool, StoreError> Statement::step() {
+  const int rc = sqlite3_step(stmt_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  return std::unexpected(StoreError{std::string("store: ") + sqlite3_errmsg(db_)});
+}
+
+std::expected<void, StoreError> Statement::run() {
+  while (true) {
+    auto row = step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) return {};
+  }
+}
+
+void Statement::reset() {
+  sqlite3_reset(stmt_);
+  sqlite3_clear_bindings(stmt_);
+}
+
+std::string Statement::text(int column) const {
+  const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, column));
+  return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column))) : std::string();
+}
+
+double Statement::real(int column) const { return sqlite3_column_double(stmt_, column); }
+
+std::int64_t Statement::integer(int column) const { return sqlite3_column_int64(stmt_, column); }
+
+void Database::Closer::operator()(sqlite3* db) const { sqlite3_close_v2(db); }
+
+StoreError Database::error(std::string_view what) const {
+  return StoreError{"store: " + name_ + ": " + std::string(what) + ": " + sqlite3_errmsg(db_.get())};
+}
+
+std::expected<Database, StoreError> Database::open(const std::filesystem::path& path) {
+  sqlite3* raw = nullptr;
+  const std::string name = path.string();
+  const int rc = sqlite3_open_v2(name.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
+                                 nullptr);
+  Database db(raw, name);
+  if (rc != SQLITE_OK) return std::unexpected(db.error("cannot open"));
+  sqlite3_busy_timeout(raw, kBusyTimeout_ms);
+  sqlite3_extended_result_codes(raw, 1);
+  // Therapy records must survive a power cut: WAL with synchronous=FULL, and referential integrity.
+  if (auto ok = db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;"); !ok)
+    return std::unexpected(ok.error());
+  return db;
+}
+
+std::expected<void, StoreError> Database::exec(std::string_view sql) {
+  const std::string copy(sql);
+  char* message = nullptr;
+  if (sqlite3_exec(db_.get(), copy.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+    StoreError e{"store: " + name_ + ": " + (message ? message : "error")};
+    sqlite3_free(message);
+    return std::unexpected(e);
+  }
+  return {};
+}
+
+std::expected<Statement, StoreError> Database::prepare(std::string_view sql) {
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(db_.get(), sql.data(), static_cast<int>(sql.size()), &stmt, nullptr) != SQLITE_OK)
+    return std::unexpected(error("prepare"));
+  return Statement(db_.get(), stmt);
+}
+
+}  // namespace fayin::store

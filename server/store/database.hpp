@@ -1,0 +1,95 @@
+#pragma once
+// A SQLite connection configured as DESIGN.md §5 asks (WAL, foreign keys, busy timeout, synchronous=FULL)
+// and a prepared statement with parameter binding. Errors travel as values.
+#include <cstdint>
+#include <expected>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace fayin::store {
+
+struct StoreError {
+  std::string message;  // "store: fayin.db: unable to open database file"
+};
+
+// How long a connection waits for another writer before failing.
+inline constexpr int kBusyTimeout_ms = 5000;
+
+class Statement {
+ public:
+  Statement(sqlite3* db, sqlite3_stmt* stmt) : db_(db), stmt_(stmt) {}
+  Statement(Statement&& other) noexcept;
+  Statement& operator=(Statement&&) = delete;
+  Statement(const Statement&) = delete;
+  ~Statement();
+
+  // Parameters are 1-based, as in SQLite.
+  Statement& bind(int index, std::string_view text);
+  Statement& bind(int index, double value);
+  Statement& bind(int index, std::int64_t value);
+  Statement& bind(int index, int value) { return bind(index, static_cast<std::int64_t>(value)); }
+
+  // Advances: true when a row is available, false when done; an error otherwise.
+  std::expected<bool, StoreError> step();
+  // Steps until done; for statements without results.
+  std::expected<void, StoreError> run();
+  void reset();
+
+  std::string text(int column) const;
+  double real(int column) const;
+  std::int64_t integer(int column) const;
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_;
+};
+
+class Database {
+ public:
+  // Opens (creating when absent) and configures the database. ":memory:" opens a private in-memory one.
+  static std::expected<Database, StoreError> open(const std::filesystem::path& path);
+
+  Database(Database&&) noexcept = default;
+  Database& operator=(Database&&) noexcept = default;
+
+  // Runs one or more statements without parameters (schema scripts, pragmas).
+  std::expected<void, StoreError> exec(std::string_view sql);
+  std::expected<Statement, StoreError> prepare(std::string_view sql);
+
+  // Runs fn inside BEGIN IMMEDIATE ... COMMIT, rolling back when fn returns an error.
+  template <typename Fn>
+  std::expected<void, StoreError> transaction(Fn&& fn) {
+    if (auto ok = exec("BEGIN IMMEDIATE"); !ok) return ok;
+    std::expected<void, StoreError> result = fn();
+    if (!result) {
+      (void)exec("ROLLBACK");
+      return result;
+    }
+    if (auto ok = exec("COMMIT"); !ok) {
+      (void)exec("ROLLBACK");
+      return ok;
+    }
+    return {};
+  }
+
+  const std::string& name() const { return name_; }
+  sqlite3* handle() const { return db_.get(); }
+
+ private:
+  struct Closer {
+    void operator()(sqlite3* db) const;
+  };
+  Database(sqlite3* db, std::string name) : db_(db), name_(std::move(name)) {}
+  StoreError error(std::string_view what) const;
+
+  std::unique_ptr<sqlite3, Closer> db_;
+  std::string name_;
+};
+
+}  // namespace fayin::store

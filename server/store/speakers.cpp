@@ -1,0 +1,167 @@
+#include "store/speakers.hpp"
+
+#include "text/phoneme.hpp"
+
+namespace fayin::store {
+namespace {
+
+std::string_view manner_name(text::Manner m) {
+  switch (m) {
+    case text::Manner::stop: return "stop";
+    case text::Manner::affricate: return "affricate";
+    case text::Manner::fricative: return "fricative";
+    case text::Manner::nasal: return "nasal";
+    case text::Manner::lateral: return "lateral";
+    case text::Manner::approximant: return "approximant";
+    case text::Manner::vowel: return "vowel";
+  }
+  return "vowel";
+}
+
+synth::Provenance provenance_from(std::string_view s) {
+  return s == "recording" ? synth::Provenance::recording : synth::Provenance::estimate;
+}
+
+std::expected<void, StoreError> insert_sensors(Database& db, std::span<const synth::SensorInfo> sensors,
+                                               std::string_view kind) {
+  auto stmt = db.prepare("INSERT OR IGNORE INTO sensors (role, label, kind, ordinal) VALUES (?1, ?2, ?3, ?4)");
+  if (!stmt) return std::unexpected(stmt.error());
+  for (std::size_t i = 0; i < sensors.size(); ++i) {
+    stmt->reset();
+    if (auto ok = stmt->bind(1, sensors[i].role).bind(2, sensors[i].label).bind(3, kind).bind(4, static_cast<int>(i)).run();
+        !ok)
+      return ok;
+  }
+  return {};
+}
+
+std::expected<void, StoreError> insert_targets(Database& db, const synth::Speaker& speaker) {
+  auto rest = db.prepare("INSERT INTO rest_positions (speaker_id, sensor, x_mm, y_mm, z_mm) VALUES (?1, ?2, ?3, ?4, ?5)");
+  if (!rest) return std::unexpected(rest.error());
+  const auto sensors = synth::articulatory_sensors();
+  for (int s = 0; s < synth::kSensorCount; ++s) {
+    rest->reset();
+    rest->bind(1, speaker.id).bind(2, sensors[s].role);
+    for (int a = 0; a < synth::kAxisCount; ++a) rest->bind(3 + a, speaker.rest_mm(s, a));
+    if (auto ok = rest->run(); !ok) return ok;
+  }
+  auto target = db.prepare(
+      "INSERT INTO phoneme_targets (speaker_id, phoneme, sensor, dx_mm, dy_mm, dz_mm, dominance,"
+      " sx_mm, sy_mm, sz_mm, tokens, provenance) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+  if (!target) return std::unexpected(target.error());
+  for (const auto& [phoneme, t] : speaker.targets) {
+    for (int s = 0; s < synth::kSensorCount; ++s) {
+      target->reset();
+      target->bind(1, speaker.id).bind(2, phoneme).bind(3, sensors[s].role);
+      for (int a = 0; a < synth::kAxisCount; ++a) {
+        target->bind(4 + a, t.displacement_mm(s, a));
+        target->bind(8 + a, t.spread_mm(s, a));
+      }
+      target->bind(7, t.dominance(s)).bind(11, t.tokens).bind(12, synth::to_string(t.provenance));
+      if (auto ok = target->run(); !ok)
+        return std::unexpected(StoreError{ok.error().message + " (speaker " + speaker.id + ", phoneme " + phoneme + ")"});
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+std::expected<void, StoreError> seed_reference_data(Database& db) {
+  return db.transaction([&]() -> std::expected<void, StoreError> {
+    if (auto ok = insert_sensors(db, synth::articulatory_sensors(), "articulatory"); !ok) return ok;
+    if (auto ok = insert_sensors(db, synth::reference_sensors(), "reference"); !ok) return ok;
+    auto stmt = db.prepare("INSERT OR IGNORE INTO phonemes (id, ipa, manner, aspirated, ordinal) VALUES (?1, ?2, ?3, ?4, ?5)");
+    if (!stmt) return std::unexpected(stmt.error());
+    const auto inventory = text::phoneme_inventory();
+    for (std::size_t i = 0; i < inventory.size(); ++i) {
+      const text::Phoneme& p = inventory[i];
+      stmt->reset();
+      if (auto ok = stmt->bind(1, p.id).bind(2, p.ipa).bind(3, manner_name(p.manner)).bind(4, p.aspirated ? 1 : 0)
+                        .bind(5, static_cast<int>(i)).run();
+          !ok)
+        return ok;
+    }
+    return {};
+  });
+}
+
+std::expected<void, StoreError> save_speaker(Database& db, const synth::Speaker& speaker) {
+  return db.transaction([&]() -> std::expected<void, StoreError> {
+    auto del = db.prepare("DELETE FROM speakers WHERE id = ?1");
+    if (!del) return std::unexpected(del.error());
+    if (auto ok = del->bind(1, speaker.id).run(); !ok) return ok;
+    auto ins = db.prepare("INSERT INTO speakers (id, name, provenance, sources) VALUES (?1, ?2, ?3, ?4)");
+    if (!ins) return std::unexpected(ins.error());
+    if (auto ok = ins->bind(1, speaker.id).bind(2, speaker.name).bind(3, synth::to_string(speaker.provenance))
+                      .bind(4, speaker.sources).run();
+        !ok)
+      return ok;
+    return insert_targets(db, speaker);
+  });
+}
+
+std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string_view id) {
+  auto head = db.prepare("SELECT id, name, provenance, sources FROM speakers WHERE id = ?1");
+  if (!head) return std::unexpected(head.error());
+  head->bind(1, id);
+  auto found = head->step();
+  if (!found) return std::unexpected(found.error());
+  if (!*found) return std::unexpected(StoreError{"speaker '" + std::string(id) + "' not found"});
+  synth::Speaker speaker;
+  speaker.id = head->text(0);
+  speaker.name = head->text(1);
+  speaker.provenance = provenance_from(head->text(2));
+  speaker.sources = head->text(3);
+
+  auto rest = db.prepare(
+      "SELECT s.ordinal, r.x_mm, r.y_mm, r.z_mm FROM rest_positions r JOIN sensors s ON s.role = r.sensor"
+      " WHERE r.speaker_id = ?1 AND s.kind = 'articulatory'");
+  if (!rest) return std::unexpected(rest.error());
+  rest->bind(1, id);
+  while (true) {
+    auto row = rest->step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) break;
+    const auto s = static_cast<int>(rest->integer(0));
+    for (int a = 0; a < synth::kAxisCount; ++a) speaker.rest_mm(s, a) = rest->real(1 + a);
+  }
+
+  auto targets = db.prepare(
+      "SELECT t.phoneme, s.ordinal, t.dx_mm, t.dy_mm, t.dz_mm, t.dominance, t.sx_mm, t.sy_mm, t.sz_mm, t.tokens,"
+      " t.provenance FROM phoneme_targets t JOIN sensors s ON s.role = t.sensor WHERE t.speaker_id = ?1"
+      " AND s.kind = 'articulatory'");
+  if (!targets) return std::unexpected(targets.error());
+  targets->bind(1, id);
+  while (true) {
+    auto row = targets->step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) break;
+    synth::PhonemeTarget& t = speaker.targets[targets->text(0)];
+    const auto s = static_cast<int>(targets->integer(1));
+    for (int a = 0; a < synth::kAxisCount; ++a) {
+      t.displacement_mm(s, a) = targets->real(2 + a);
+      t.spread_mm(s, a) = targets->real(6 + a);
+    }
+    t.dominance(s) = targets->real(5);
+    t.tokens = static_cast<int>(targets->integer(9));
+    t.provenance = provenance_from(targets->text(10));
+  }
+  return speaker;
+}
+
+std::expected<std::vector<SpeakerSummary>, StoreError> list_speakers(Database& db) {
+  auto stmt = db.prepare(
+      "SELECT sp.id, sp.name, sp.provenance, (SELECT count(DISTINCT phoneme) FROM phoneme_targets t"
+      " WHERE t.speaker_id = sp.id) FROM speakers sp ORDER BY sp.id");
+  if (!stmt) return std::unexpected(stmt.error());
+  std::vector<SpeakerSummary> out;
+  while (true) {
+    auto row = stmt->step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) return out;
+    out.push_back({stmt->text(0), stmt->text(1), provenance_from(stmt->text(2)), static_cast<int>(stmt->integer(3))});
+  }
+}
+
+}  // namespace fayin::store

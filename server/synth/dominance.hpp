@@ -1,0 +1,48 @@
+#pragma once
+// Cohen–Massaro dominance functions as the paper's §3.2 prints them (eqs. 1–3).
+//
+// How the paper's text was read (see docs/synthesis.md):
+// - eq. 2 with tau = t_pk - t: tau <= 0 is at and after the key time (uses theta_d), tau > 0 before it
+//   (uses theta_g).
+// - eq. 3 is printed without the exponent c and with theta_d on both lines; fayin solves
+//   alpha * exp(-theta * |dt|^c) = epsilon with the same c as eq. 2 (so that the dominance really is
+//   epsilon at the segment's start and end), theta_d from the end t_pe and theta_g from the start t_ps.
+// - when alpha <= epsilon eq. 3 has no non-negative solution; theta is then clamped to the rate a unit
+//   amplitude would have (ln(1/epsilon)/|dt|^c), so the dominance still decays and is alpha*epsilon at
+//   the segment's boundary.
+#include <span>
+#include <vector>
+
+namespace fayin::synth {
+
+struct CoarticulationParams {
+  double c = 2.0;          // eq. 2's exponent; the paper uses 2
+  double epsilon = 0.22;   // eq. 3's overlap level at a segment's start and end; the paper uses 0.22
+};
+
+// One phoneme's dominance over time (eq. 2).
+struct DominanceShape {
+  double alpha = 1.0;        // amplitude: the dominance at the key time
+  double key_s = 0.0;        // t_pk
+  double theta_before = 0.0; // theta_g, used for t < t_pk (tau > 0)
+  double theta_after = 0.0;  // theta_d, used for t >= t_pk (tau <= 0)
+  double c = 2.0;
+};
+
+// Eq. 3: the rate theta for which alpha * exp(-theta * |dt_s|^c) = epsilon, clamped as described above.
+// A zero-length dt_s gives an infinitely sharp (but finite) rate.
+double solve_theta(double alpha, double epsilon, double dt_s, double c);
+
+// Eqs. 2–3: the dominance of a segment [start_s, end_s] peaking at key_s with amplitude alpha.
+DominanceShape make_dominance(double alpha, double start_s, double key_s, double end_s,
+                              const CoarticulationParams& params);
+
+// Eq. 2: D_p(tau), tau = t_pk - t.
+double dominance_at(const DominanceShape& d, double t_s);
+
+// Eq. 1: the paper's amplitudes from the displacement norms |R_p| of a text's phonemes:
+// (max|R| - |R_p|) / max|R|, and 1.0 for the phoneme(s) whose norm is the maximum (and for all when every
+// norm is zero). Output has one amplitude per input norm.
+std::vector<double> paper_amplitudes(std::span<const double> norms_mm);
+
+}  // namespace fayin::synth

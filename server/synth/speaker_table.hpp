@@ -1,0 +1,20 @@
+#pragma once
+// Reads a speaker's target table (data/default_speaker/targets.tsv's format): tab-separated, '#' comments,
+// a header row naming `phoneme ipa <role>.<axis> ... critical`, one `rest` row of absolute positions and
+// one row per phoneme of displacements, all in mm.
+#include <expected>
+#include <string>
+#include <string_view>
+
+#include "synth/speaker.hpp"
+
+namespace fayin::synth {
+
+// The cm dominance of a sensor that is not critical for a phoneme.
+inline constexpr double kNonCriticalDominance = 0.35;
+
+// Parses the table into speaker.rest_mm and speaker.targets (provenance estimate). Errors name the line and
+// what was expected: "targets.tsv: line 12: expected 24 fields, found 23".
+std::expected<Speaker, std::string> parse_speaker_table(std::string_view tsv, std::string_view file_name);
+
+}  // namespace fayin::synth

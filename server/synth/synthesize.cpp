@@ -1,0 +1,139 @@
+#include "synth/synthesize.hpp"
+
+#include <cmath>
+
+namespace fayin::synth {
+namespace {
+
+// One segment of the blend: its target and its dominance per sensor.
+struct Gesture {
+  Pose target_mm = Pose::Zero();
+  std::array<DominanceShape, kSensorCount> dominance{};
+};
+
+// Below this summed dominance the cm blend holds the rest pose instead of dividing by ~0; it only matters
+// far (seconds) from every key time, where nothing is being articulated.
+constexpr double kMinDominanceSum = 1e-12;
+
+std::expected<void, SynthesisError> check(const Timeline& timeline, const SynthesisOptions& options) {
+  if (!(options.fps > 0.0) || options.fps > kMaxFps)
+    return std::unexpected(SynthesisError{"fps " + std::to_string(options.fps) + " outside (0, 1000]"});
+  if (!(options.params.epsilon > 0.0 && options.params.epsilon < 1.0))
+    return std::unexpected(SynthesisError{"epsilon must be in (0, 1)"});
+  if (!(options.params.c > 0.0)) return std::unexpected(SynthesisError{"c must be positive"});
+  if (!(timeline.duration_s > 0.0) || timeline.duration_s > kMaxDuration_s)
+    return std::unexpected(SynthesisError{"clip duration outside (0, 120] s"});
+  double previous_end = 0.0;
+  for (const TimedPhoneme& p : timeline.phonemes) {
+    const bool ordered = p.start_s >= previous_end - 1e-9 && p.start_s < p.end_s && p.key_s >= p.start_s &&
+                         p.key_s <= p.end_s && p.end_s <= timeline.duration_s + 1e-9;
+    if (!ordered)
+      return std::unexpected(SynthesisError{"timeline segment '" + p.phoneme + "' is out of order or empty"});
+    previous_end = p.end_s;
+  }
+  return {};
+}
+
+std::vector<Gesture> paper_gestures(const Timeline& timeline, const std::vector<const PhonemeTarget*>& targets,
+                                    const CoarticulationParams& params) {
+  std::vector<double> norms;
+  for (const PhonemeTarget* t : targets) norms.push_back(t->displacement_mm.norm());
+  const std::vector<double> alpha = paper_amplitudes(norms);  // eq. 1
+  std::vector<Gesture> gestures;
+  for (std::size_t p = 0; p < targets.size(); ++p) {
+    const TimedPhoneme& seg = timeline.phonemes[p];
+    Gesture g;
+    g.target_mm = targets[p]->displacement_mm;
+    g.dominance.fill(make_dominance(alpha[p], seg.start_s, seg.key_s, seg.end_s, params));  // eqs. 2–3
+    gestures.push_back(g);
+  }
+  return gestures;
+}
+
+Gesture rest_gesture(double start_s, double end_s, const CoarticulationParams& params) {
+  Gesture g;
+  g.dominance.fill(make_dominance(1.0, start_s, 0.5 * (start_s + end_s), end_s, params));
+  return g;
+}
+
+std::vector<Gesture> cm_gestures(const Timeline& timeline, const std::vector<const PhonemeTarget*>& targets,
+                                 const CoarticulationParams& params) {
+  std::vector<Gesture> gestures;
+  const double first_start = timeline.phonemes.empty() ? timeline.duration_s : timeline.phonemes.front().start_s;
+  const double last_end = timeline.phonemes.empty() ? 0.0 : timeline.phonemes.back().end_s;
+  if (first_start > 0.0) gestures.push_back(rest_gesture(0.0, first_start, params));
+  for (std::size_t p = 0; p < targets.size(); ++p) {
+    const TimedPhoneme& seg = timeline.phonemes[p];
+    Gesture g;
+    g.target_mm = targets[p]->displacement_mm;
+    for (int s = 0; s < kSensorCount; ++s)
+      g.dominance[s] = make_dominance(targets[p]->dominance(s), seg.start_s, seg.key_s, seg.end_s, params);
+    gestures.push_back(g);
+  }
+  if (last_end < timeline.duration_s) gestures.push_back(rest_gesture(last_end, timeline.duration_s, params));
+  return gestures;
+}
+
+Pose blend_paper(const std::vector<Gesture>& gestures, double t_s) {
+  Pose f = Pose::Zero();
+  for (const Gesture& g : gestures) f += g.target_mm * dominance_at(g.dominance[0], t_s);  // eq. 4
+  return f;
+}
+
+Pose blend_cm(const std::vector<Gesture>& gestures, double t_s) {
+  Pose numerator = Pose::Zero();
+  PerSensor denominator = PerSensor::Zero();
+  for (const Gesture& g : gestures) {
+    for (int s = 0; s < kSensorCount; ++s) {
+      const double d = dominance_at(g.dominance[s], t_s);
+      numerator.row(s) += d * g.target_mm.row(s);
+      denominator(s) += d;
+    }
+  }
+  for (int s = 0; s < kSensorCount; ++s) {
+    if (denominator(s) > kMinDominanceSum) numerator.row(s) /= denominator(s);  // eq. 4, normalized
+    else numerator.row(s).setZero();
+  }
+  return numerator;
+}
+
+}  // namespace
+
+std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline, const Speaker& speaker,
+                                                       const SynthesisOptions& options) {
+  if (auto ok = check(timeline, options); !ok) return std::unexpected(ok.error());
+  std::vector<const PhonemeTarget*> targets;
+  for (const TimedPhoneme& seg : timeline.phonemes) {
+    auto it = speaker.targets.find(seg.phoneme);
+    if (it == speaker.targets.end())
+      return std::unexpected(SynthesisError{"speaker " + speaker.id + " has no target for '" + seg.phoneme + "'"});
+    targets.push_back(&it->second);
+  }
+  const bool paper = options.model == Model::paper;
+  const std::vector<Gesture> gestures = paper ? paper_gestures(timeline, targets, options.params)
+                                              : cm_gestures(timeline, targets, options.params);
+  Trajectories out;
+  out.fps = options.fps;
+  out.rest_mm = speaker.rest_mm;
+  const auto frames = static_cast<std::size_t>(std::floor(timeline.duration_s * options.fps + 1e-9)) + 1;
+  out.time_s.reserve(frames);
+  out.displacement_mm.reserve(frames);
+  for (std::size_t i = 0; i < frames; ++i) {
+    const double t = static_cast<double>(i) / options.fps;
+    out.time_s.push_back(t);
+    out.displacement_mm.push_back(paper ? blend_paper(gestures, t) : blend_cm(gestures, t));
+  }
+  return out;
+}
+
+std::string_view to_string(Model m) { return m == Model::paper ? "paper" : "cm"; }
+
+std::expected<Model, std::string> parse_model(std::string_view name) {
+  if (name == "paper") return Model::paper;
+  if (name == "cm") return Model::cm;
+  return std::unexpected("model '" + std::string(name) + "' is not one of paper, cm");
+}
+
+std::string_view to_string(Provenance p) { return p == Provenance::estimate ? "estimate" : "recording"; }
+
+}  // namespace fayin::synth

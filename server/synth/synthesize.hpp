@@ -1,0 +1,55 @@
+#pragma once
+// Sensor trajectories of an utterance from a speaker's phoneme targets and a phoneme timeline
+// (the paper's §3.2, eq. 4).
+//
+// Models:
+// - paper: exactly as printed. Amplitudes from eq. 1 over the text's phonemes, one dominance per phoneme
+//   for all sensors (eqs. 2–3), and eq. 4's unnormalized sum F(t) = sum_p R_p D_p(t).
+// - cm: the original Cohen–Massaro blend, normalized by the summed dominance, with a dominance per
+//   phoneme and sensor (the speaker's PhonemeTarget::dominance) so that, for instance, a bilabial dominates
+//   the lips while the tongue anticipates the next vowel. The silences before the first and after the last
+//   segment are segments too, with target zero (rest) and full dominance.
+#include <expected>
+#include <string>
+#include <vector>
+
+#include "synth/dominance.hpp"
+#include "synth/speaker.hpp"
+#include "synth/timeline.hpp"
+
+namespace fayin::synth {
+
+enum class Model { paper, cm };
+
+struct SynthesisOptions {
+  Model model = Model::cm;
+  double fps = 100.0;  // frames per second of the output, > 0
+  CoarticulationParams params;
+};
+
+struct Trajectories {
+  double fps = 0;
+  std::vector<double> time_s;        // frame times, i / fps
+  std::vector<Pose> displacement_mm; // synthesized F(t) per frame, relative to rest
+  Pose rest_mm = Pose::Zero();       // the speaker's static frame
+
+  std::size_t frame_count() const { return time_s.size(); }
+  Pose position_mm(std::size_t frame) const { return rest_mm + displacement_mm[frame]; }
+};
+
+struct SynthesisError {
+  std::string message;  // lower-case, names what is wrong ("speaker default has no target for 'ng'")
+};
+
+// Limits that keep one request bounded.
+inline constexpr double kMaxFps = 1000.0;
+inline constexpr double kMaxDuration_s = 120.0;
+
+std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline, const Speaker& speaker,
+                                                       const SynthesisOptions& options);
+
+// The model's name ("paper", "cm") and back; nullopt-like failure as an empty expected.
+std::string_view to_string(Model m);
+std::expected<Model, std::string> parse_model(std::string_view name);
+
+}  // namespace fayin::synth

@@ -1,0 +1,9 @@
+#include "text/text_error.hpp"
+
+namespace fayin::text {
+
+std::string to_string(const TextError& error) {
+  return "text: \"" + error.token + "\" at column " + std::to_string(error.column) + ": " + error.message;
+}
+
+}  // namespace fayin::text

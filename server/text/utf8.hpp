@@ -1,0 +1,27 @@
+#pragma once
+// UTF-8 decoding and encoding for the text front end. Input text is UTF-8; the columns the front end
+// reports count code points, except for invalid UTF-8, which can only be located by byte.
+#include <cstddef>
+#include <expected>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fayin::text {
+
+struct CodePoint {
+  char32_t value = 0;
+  std::size_t byte_offset = 0;  // 0-based offset of its first byte in the decoded string
+  std::size_t byte_length = 0;  // 1-4
+};
+
+// The code points of `utf8` in order, or the 0-based byte offset of the first byte that does not
+// begin a valid sequence. Overlong forms, surrogates (U+D800-DFFF) and values above U+10FFFF are invalid.
+std::expected<std::vector<CodePoint>, std::size_t> decode_utf8(std::string_view utf8);
+
+// Appends the UTF-8 encoding of a valid code point to `out`.
+void append_utf8(char32_t code_point, std::string& out);
+
+std::string to_utf8(char32_t code_point);
+
+}  // namespace fayin::text

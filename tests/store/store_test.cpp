@@ -1,0 +1,139 @@
+// The store: migrations are applied once and recorded, the default speaker is seeded once and read back
+// exactly, connections are configured as DESIGN.md §5 says, and failures lose nothing already stored.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sqlite3.h>
+
+#include "store/default_speaker.hpp"
+#include "store/migrations.hpp"
+#include "store/speakers.hpp"
+#include "text/phoneme.hpp"
+
+namespace fayin::store {
+namespace {
+
+class StoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("fayin_store_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path path() const { return dir_ / "fayin.db"; }
+
+  std::filesystem::path dir_;
+};
+
+std::int64_t scalar(Database& db, const char* sql) {
+  auto stmt = db.prepare(sql);
+  EXPECT_TRUE(stmt.has_value());
+  EXPECT_TRUE(*stmt->step());
+  return stmt->integer(0);
+}
+
+std::string scalar_text(Database& db, const char* sql) {
+  auto stmt = db.prepare(sql);
+  EXPECT_TRUE(*stmt->step());
+  return stmt->text(0);
+}
+
+TEST_F(StoreTest, NewStoreIsMigratedAndSeededWithTheEstimatedDefaultSpeaker) {
+  auto db = open_store(path());
+  ASSERT_TRUE(db.has_value()) << db.error().message;
+  EXPECT_TRUE(std::filesystem::exists(path()));
+  EXPECT_EQ(*schema_version(*db), static_cast<int>(schema_migrations().size()));
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM sensors"), 10);
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM sensors WHERE label = 'T1' AND role = 'tongue_tip'"), 1);
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM phonemes"), static_cast<std::int64_t>(text::phoneme_inventory().size()));
+  EXPECT_EQ(scalar_text(*db, "SELECT provenance FROM speakers WHERE id = 'default'"), "estimate");
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM phoneme_targets WHERE speaker_id = 'default'"), 34 * 7);
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM phoneme_targets WHERE provenance != 'estimate'"), 0);
+}
+
+TEST_F(StoreTest, ReopeningIsIdempotent) {
+  { ASSERT_TRUE(open_store(path()).has_value()); }
+  auto db = open_store(path());
+  ASSERT_TRUE(db.has_value());
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM schema_migrations"), static_cast<std::int64_t>(schema_migrations().size()));
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM speakers"), 1);
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM phoneme_targets"), 34 * 7);
+}
+
+TEST_F(StoreTest, ConnectionUsesWalFullSyncAndForeignKeys) {
+  auto db = open_store(path());
+  ASSERT_TRUE(db.has_value());
+  EXPECT_EQ(scalar_text(*db, "PRAGMA journal_mode"), "wal");
+  EXPECT_EQ(scalar(*db, "PRAGMA synchronous"), 2);  // FULL
+  EXPECT_EQ(scalar(*db, "PRAGMA foreign_keys"), 1);
+  EXPECT_EQ(scalar(*db, "PRAGMA busy_timeout"), kBusyTimeout_ms);
+  auto bad = db->exec("INSERT INTO rest_positions VALUES ('nobody', 'tongue_tip', 0, 0, 0)");
+  EXPECT_FALSE(bad.has_value()) << "a row for an unknown speaker must be refused";
+}
+
+TEST_F(StoreTest, DefaultSpeakerRoundTripsExactly) {
+  auto db = open_store(path());
+  ASSERT_TRUE(db.has_value());
+  auto loaded = load_speaker(*db, kDefaultSpeakerId);
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  const synth::Speaker expected = *default_speaker();
+  EXPECT_EQ(loaded->provenance, synth::Provenance::estimate);
+  EXPECT_EQ(loaded->rest_mm, expected.rest_mm);
+  ASSERT_EQ(loaded->targets.size(), expected.targets.size());
+  for (const auto& [id, t] : expected.targets) {
+    const synth::PhonemeTarget& got = loaded->targets.at(id);
+    EXPECT_EQ(got.displacement_mm, t.displacement_mm) << id;
+    EXPECT_EQ(got.dominance, t.dominance) << id;
+  }
+  EXPECT_NE(loaded->sources.find("engineering estimates"), std::string::npos);
+  auto listed = list_speakers(*db);
+  ASSERT_TRUE(listed.has_value());
+  ASSERT_EQ(listed->size(), 1u);
+  EXPECT_EQ((*listed)[0].phoneme_count, 34);
+}
+
+TEST_F(StoreTest, UnknownSpeakerIsAnErrorNamingIt) {
+  auto db = open_store(path());
+  auto missing = load_speaker(*db, "clinic-7");
+  ASSERT_FALSE(missing.has_value());
+  EXPECT_EQ(missing.error().message, "speaker 'clinic-7' not found");
+}
+
+TEST_F(StoreTest, FailedSaveLosesNothingAlreadyStored) {
+  auto db = open_store(path());
+  synth::Speaker broken = *default_speaker();
+  broken.targets["not-a-phoneme"] = synth::PhonemeTarget{};
+  auto saved = save_speaker(*db, broken);
+  ASSERT_FALSE(saved.has_value());
+  EXPECT_NE(saved.error().message.find("not-a-phoneme"), std::string::npos) << saved.error().message;
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM phoneme_targets WHERE speaker_id = 'default'"), 34 * 7);
+}
+
+TEST_F(StoreTest, FailingMigrationRollsBackAndNewerSchemaIsRefused) {
+  auto db = Database::open(path());
+  ASSERT_TRUE(db.has_value());
+  const EmbeddedFile bad[] = {{"001_ok.sql", "CREATE TABLE a (x INTEGER);"},
+                              {"002_bad.sql", "CREATE TABLE b (x INTEGER); INSERT INTO nowhere VALUES (1);"}};
+  auto applied = migrate(*db, bad);
+  ASSERT_FALSE(applied.has_value());
+  EXPECT_NE(applied.error().message.find("002_bad.sql"), std::string::npos);
+  EXPECT_EQ(*schema_version(*db), 1);
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM sqlite_master WHERE name = 'b'"), 0);
+
+  // A binary that knows no migration meets a database at version 1.
+  auto refused = migrate(*db, std::span<const EmbeddedFile>{});
+  ASSERT_FALSE(refused.has_value());
+  EXPECT_NE(refused.error().message.find("newer"), std::string::npos);
+}
+
+TEST_F(StoreTest, UnwritablePathIsAnErrorNamingIt) {
+  auto db = open_store(dir_ / "missing-dir" / "x.db");
+  ASSERT_FALSE(db.has_value());
+  EXPECT_NE(db.error().message.find("missing-dir"), std::string::npos) << db.error().message;
+}
+
+}  // namespace
+}  // namespace fayin::store

@@ -1,0 +1,142 @@
+// Properties of the blend (eq. 4) on the default speaker: trajectories are finite and continuous; an
+// isolated phoneme under cm reaches its target at its key time; a bilabial keeps the lips while the
+// tongue anticipates the vowel; the paper's texts all synthesize.
+#include "synth/synthesize.hpp"
+
+#include <gtest/gtest.h>
+
+#include "store/default_speaker.hpp"
+#include "synth/default_timing.hpp"
+#include "text/front_end.hpp"
+
+namespace fayin::synth {
+namespace {
+
+const Speaker& speaker() {
+  static const Speaker s = *store::default_speaker();
+  return s;
+}
+
+Timeline timeline_of(std::string_view text) {
+  auto syllables = text::parse_text(text, nullptr);
+  EXPECT_TRUE(syllables.has_value()) << text;
+  return default_timeline(*syllables);
+}
+
+// The paper's Table 1 texts.
+const char* const kPaperTexts[] = {"gē", "nē", "lē", "rī", "dē", "qī", "zī", "zhī", "hē", "xī", "cī", "chī", "sī", "shī"};
+
+TEST(Synthesize, DefaultSpeakerHasATargetForEveryPhoneme) {
+  for (const text::Phoneme& p : text::phoneme_inventory())
+    EXPECT_TRUE(speaker().targets.contains(p.id)) << p.id;
+}
+
+TEST(Synthesize, PaperTextsSynthesizeUnderBothModels) {
+  for (Model model : {Model::paper, Model::cm}) {
+    for (const char* text : kPaperTexts) {
+      auto traj = synthesize(timeline_of(text), speaker(), {model, 100.0, {}});
+      ASSERT_TRUE(traj.has_value()) << text << ": " << traj.error().message;
+      EXPECT_GT(traj->frame_count(), 30u) << text;
+    }
+  }
+}
+
+TEST(Synthesize, TrajectoriesAreFiniteAndContinuous) {
+  // At 1 kHz no sensor may move more than 0.25 mm between frames (1 ms): the blend has no jumps.
+  for (Model model : {Model::paper, Model::cm}) {
+    auto traj = synthesize(timeline_of("zhī chī shī rī bā pó mǎ fù"), speaker(), {model, 1000.0, {}});
+    ASSERT_TRUE(traj.has_value());
+    for (std::size_t i = 0; i < traj->frame_count(); ++i) {
+      ASSERT_TRUE(traj->displacement_mm[i].allFinite()) << "frame " << i;
+      if (i > 0) {
+        const double step = (traj->displacement_mm[i] - traj->displacement_mm[i - 1]).cwiseAbs().maxCoeff();
+        ASSERT_LT(step, 0.25) << to_string(model) << " frame " << i;
+      }
+    }
+  }
+}
+
+TEST(Synthesize, IsolatedPhonemeUnderCmReachesItsTargetAtItsKeyTime) {
+  for (const text::Phoneme& p : text::phoneme_inventory()) {
+    Timeline t;
+    t.phonemes.push_back({std::string(p.id), 0.3, 0.6, 0.45, 0});
+    t.duration_s = 0.9;
+    auto traj = synthesize(t, speaker(), {Model::cm, 100.0, {}});
+    ASSERT_TRUE(traj.has_value());
+    const Pose& at_key = traj->displacement_mm[45];
+    const Pose& target = speaker().targets.at(std::string(p.id)).displacement_mm;
+    EXPECT_LT((at_key - target).cwiseAbs().maxCoeff(), 0.01) << p.id;  // within 0.01 mm
+    EXPECT_LT(traj->displacement_mm[0].cwiseAbs().maxCoeff(), 0.01) << p.id << " starts at rest";
+  }
+}
+
+TEST(Synthesize, PaperModelReachesTheLargestTargetAtItsKeyTime) {
+  Timeline t;
+  t.phonemes.push_back({"a", 0.3, 0.6, 0.45, 0});
+  t.duration_s = 0.9;
+  auto traj = synthesize(t, speaker(), {Model::paper, 100.0, {}});
+  ASSERT_TRUE(traj.has_value());
+  EXPECT_LT((traj->displacement_mm[45] - speaker().targets.at("a").displacement_mm).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(Synthesize, BilabialKeepsTheLipsWhileTheTongueAnticipatesTheVowel) {
+  const auto body_z = static_cast<int>(Sensor::tongue_body);
+  const auto lower_lip_z = static_cast<int>(Sensor::lower_lip);
+  auto at_b_key = [](std::string_view text) {
+    const Timeline t = timeline_of(text);
+    auto traj = synthesize(t, speaker(), {Model::cm, 1000.0, {}});
+    EXPECT_TRUE(traj.has_value());
+    return traj->displacement_mm[static_cast<std::size_t>(t.phonemes[0].key_s * 1000.0 + 0.5)];
+  };
+  const Pose bi = at_b_key("bi1");
+  const Pose ba = at_b_key("ba1");
+  // Tongue body: high for i (+7 mm), low for a (-10 mm); during b it must already differ by > 3 mm.
+  EXPECT_GT(bi(body_z, 2) - ba(body_z, 2), 3.0);
+  // Lower lip: b's closure (+2 mm) dominates both; the vowels differ by 9 mm but b keeps them within 2.5 mm.
+  EXPECT_LT(std::abs(bi(lower_lip_z, 2) - ba(lower_lip_z, 2)), 2.5);
+}
+
+TEST(Synthesize, ZhiRaisesAndRetractsTheTongueTipThenSpreadsTheLips) {
+  const Timeline t = timeline_of("zhī");
+  auto traj = synthesize(t, speaker(), {Model::cm, 1000.0, {}});
+  ASSERT_TRUE(traj.has_value());
+  const auto tip = static_cast<int>(Sensor::tongue_tip);
+  const auto corner = static_cast<int>(Sensor::left_lip_corner);
+  const Pose zh = traj->displacement_mm[static_cast<std::size_t>(t.phonemes[0].key_s * 1000.0 + 0.5)];
+  const Pose i = traj->displacement_mm[static_cast<std::size_t>(t.phonemes[1].key_s * 1000.0 + 0.5)];
+  EXPECT_GT(zh(tip, 2), 4.0);   // raised
+  EXPECT_LT(zh(tip, 0), 0.0);   // retracted
+  EXPECT_LT(i(corner, 0), zh(corner, 0));  // corners draw back from zh's protrusion for the vowel
+}
+
+TEST(Synthesize, UnknownPhonemeIsAnErrorNamingIt) {
+  Timeline t;
+  t.phonemes.push_back({"xx", 0.1, 0.2, 0.15, 0});
+  t.duration_s = 0.3;
+  auto traj = synthesize(t, speaker(), {});
+  ASSERT_FALSE(traj.has_value());
+  EXPECT_NE(traj.error().message.find("'xx'"), std::string::npos);
+}
+
+TEST(Synthesize, RejectsBadFpsAndDisorderedTimeline) {
+  Timeline t;
+  t.phonemes.push_back({"a", 0.1, 0.2, 0.15, 0});
+  t.duration_s = 0.3;
+  EXPECT_FALSE(synthesize(t, speaker(), {Model::cm, 0.0, {}}).has_value());
+  EXPECT_FALSE(synthesize(t, speaker(), {Model::cm, 5000.0, {}}).has_value());
+  t.phonemes.push_back({"i", 0.15, 0.25, 0.2, 0});  // overlaps the first
+  EXPECT_FALSE(synthesize(t, speaker(), {}).has_value());
+}
+
+TEST(Synthesize, FrameCountCoversTheClipInclusive) {
+  Timeline t;
+  t.phonemes.push_back({"a", 0.1, 0.2, 0.15, 0});
+  t.duration_s = 0.5;
+  auto traj = synthesize(t, speaker(), {Model::cm, 60.0, {}});
+  ASSERT_TRUE(traj.has_value());
+  EXPECT_EQ(traj->frame_count(), 31u);
+  EXPECT_DOUBLE_EQ(traj->time_s.back(), 0.5);
+}
+
+}  // namespace
+}  // namespace fayin::synth
