@@ -3,13 +3,17 @@
 #   synth  (std, Eigen)            sensors, dominance, blending, timing, trajectories
 #   speech (text, synth, espeak)   espeak-ng audio + phoneme events, WAV io, event alignment
 #   store  (synth, text, sqlite)   database, migrations, speakers and targets
+#   pipeline (text, synth, speech) text -> timeline -> trajectories, the one path every caller takes
 #   cli    (all of the above)      the subcommands
 # The executable compiles main.cpp alone and links the libraries.
 add_subdirectory(text)
 add_subdirectory(synth)
 add_subdirectory(speech)
 add_subdirectory(store)
+add_subdirectory(pipeline)
 add_subdirectory(cli)
 
 add_executable(fayin main.cpp)
 target_link_libraries(fayin PRIVATE fayin_cli)
+# build/<preset>/fayin, the path the README and deploy/ scripts use.
+set_target_properties(fayin PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

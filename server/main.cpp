@@ -1,1 +1,5 @@
-int main() { return 0; }
+#include <iostream>
+
+#include "cli/app.hpp"
+
+int main(int argc, char** argv) { return fayin::cli::run(argc, argv, std::cout, std::cerr); }

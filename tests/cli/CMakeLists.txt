@@ -1,1 +1,3 @@
-# owned by the cli work; filled in by it
+fayin_add_test(cli_tests
+  SOURCES cli_test.cpp ../support/run_command.cpp
+  LIBS fayin_speech fayin_synth nlohmann_json::nlohmann_json)

@@ -1,0 +1,42 @@
+#include "cli/app.hpp"
+
+#include <CLI/CLI.hpp>
+#include <ostream>
+
+#include "cli/command.hpp"
+
+namespace fayin::cli {
+
+int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{"fayin: Mandarin articulatory animation for hearing-impaired children (tele-rehabilitation)", "fayin"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "fayin 0.1.0");
+  Action action;
+  add_synth_command(app, action);
+  add_say_command(app, action);
+  add_parse_command(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    // The help of the subcommand that was asked (fayin synth --help), else the overview.
+    const auto chosen = app.get_subcommands();
+    out << (chosen.empty() ? app.help() : chosen.back()->help());
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    out << app.help("", CLI::AppFormatMode::All);
+    return 0;
+  } catch (const CLI::CallForVersion& v) {
+    out << v.what() << '\n';
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    err << "fayin: " << e.what() << " (see fayin --help)\n";
+    return kExitBadInput;
+  }
+  if (!action) return kExitBadInput;
+  const CommandResult result = action(out, err);
+  if (result) return 0;
+  err << "fayin: " << result.error().message << '\n';
+  return result.error().exit_code;
+}
+
+}  // namespace fayin::cli

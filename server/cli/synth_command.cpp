@@ -1,0 +1,94 @@
+// fayin synth TEXT: sensor trajectories of a text as CSV, JSON or an SVG plot.
+#include <CLI/CLI.hpp>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "cli/command.hpp"
+#include "cli/trajectory_format.hpp"
+#include "pipeline/utterance.hpp"
+#include "store/default_speaker.hpp"
+#include "store/speakers.hpp"
+
+namespace fayin::cli {
+namespace {
+
+struct SynthArgs {
+  std::string text;
+  std::string speaker = std::string(store::kDefaultSpeakerId);
+  std::string model = "cm";
+  double fps = 100.0;
+  std::string format = "csv";
+  std::string out_path;
+  std::string timing = "espeak";
+  double rate = 1.0;
+  double epsilon = 0.22;
+  double c = 2.0;
+  std::string db = kDefaultDbPath;
+};
+
+CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err) {
+  auto model = synth::parse_model(a.model);
+  if (!model) return std::unexpected(CommandError{kExitBadInput, "--model: " + model.error()});
+  auto format = parse_trajectory_format(a.format);
+  if (!format) return std::unexpected(CommandError{kExitBadInput, "--format: " + format.error()});
+  if (a.timing != "espeak" && a.timing != "table")
+    return std::unexpected(CommandError{kExitBadInput, "--timing: '" + a.timing + "' is not one of espeak, table"});
+
+  auto db = store::open_store(a.db);
+  if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
+  auto speaker = store::load_speaker(*db, a.speaker);
+  if (!speaker) return std::unexpected(CommandError{kExitBadInput, "--speaker: " + speaker.error().message});
+
+  pipeline::UtteranceRequest request;
+  request.text = a.text;
+  request.timing = a.timing == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
+  request.rate = a.rate;
+  request.synthesis = {*model, a.fps, {a.c, a.epsilon}};
+  auto utterance = pipeline::synthesize_utterance(request, *speaker);
+  if (!utterance)
+    return std::unexpected(CommandError{utterance.error().bad_input ? kExitBadInput : kExitFailure, utterance.error().message});
+  for (const std::string& w : utterance->warnings) err << "fayin: warning: " << w << '\n';
+
+  std::ofstream file;
+  if (!a.out_path.empty()) {
+    file.open(a.out_path, std::ios::binary | std::ios::trunc);
+    if (!file) return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_path + ": cannot write"});
+  }
+  std::ostream& sink = a.out_path.empty() ? out : file;
+  const TrajectoryReport report{*utterance, *speaker, a.text, *model};
+  switch (*format) {
+    case TrajectoryFormat::csv: write_csv(sink, report); break;
+    case TrajectoryFormat::json: write_json(sink, report); break;
+    case TrajectoryFormat::svg: write_svg(sink, report); break;
+  }
+  sink.flush();
+  if (!sink) return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_path + ": write failed"});
+  return {};
+}
+
+}  // namespace
+
+void add_synth_command(CLI::App& app, Action& action) {
+  auto args = std::make_shared<SynthArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "synth", "Synthesize the sensor trajectories of a text (pinyin with tone marks or numbers, or Hanzi)");
+  cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
+  cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
+  cmd->add_option("--model", args->model, "Coarticulation model: paper (eqs. 1-4 as printed) or cm (normalized, per-sensor dominance)")
+      ->capture_default_str();
+  cmd->add_option("--fps", args->fps, "Frames per second, (0, 1000]")->capture_default_str();
+  cmd->add_option("--format", args->format, "Output: csv, json, or svg (a plot)")->capture_default_str();
+  cmd->add_option("--out", args->out_path, "Write to this file instead of standard output");
+  cmd->add_option("--timing", args->timing,
+                  "Phoneme times: espeak (espeak-ng's phoneme events, as `fayin say` speaks them) or table (default durations)")
+      ->capture_default_str();
+  cmd->add_option("--rate", args->rate, "Speaking-rate factor, [0.25, 4]; 1 = espeak's 175 words per minute")
+      ->capture_default_str();
+  cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), (0, 1)")->capture_default_str();
+  cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), > 0")->capture_default_str();
+  cmd->add_option("--db", args->db, "SQLite store; created and migrated when new")->capture_default_str();
+  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_synth(*args, out, err); }; });
+}
+
+}  // namespace fayin::cli

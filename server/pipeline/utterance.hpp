@@ -1,0 +1,55 @@
+#pragma once
+// From a text to everything that describes its articulation: syllables, a phoneme timeline, the audio when
+// espeak-ng timed it, and the synthesized sensor trajectories. The one path the CLI (and later the
+// server) takes, so that `fayin synth` and `fayin say` give the same times for the same text.
+#include <expected>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "speech/wav.hpp"
+#include "synth/speaker.hpp"
+#include "synth/synthesize.hpp"
+#include "synth/timeline.hpp"
+#include "text/syllable.hpp"
+
+namespace fayin::pipeline {
+
+enum class TimingSource { espeak, table };
+
+struct UtteranceRequest {
+  std::string text;
+  TimingSource timing = TimingSource::espeak;
+  double rate = 1.0;  // speaking-rate factor (1 = espeak's 175 words per minute); [0.25, 4]
+  synth::SynthesisOptions synthesis;
+};
+
+struct Utterance {
+  std::vector<text::Syllable> syllables;
+  synth::Timeline timeline;
+  TimingSource timing = TimingSource::table;  // what actually timed it
+  std::optional<speech::Audio> audio;          // set when espeak timed it
+  synth::Trajectories trajectories;
+  std::vector<std::string> warnings;           // e.g. espeak could not be aligned: default durations used
+};
+
+struct PipelineError {
+  bool bad_input = true;  // the request was wrong (exit 2 / HTTP 4xx); else the machine failed (1 / 5xx)
+  std::string message;
+};
+
+inline constexpr double kMinRate = 0.25;
+inline constexpr double kMaxRate = 4.0;
+inline constexpr std::size_t kMaxTextBytes = 4096;
+
+// Parses the text, times it (espeak-ng, falling back to the duration table with a warning when espeak
+// cannot be aligned) and synthesizes it for the speaker.
+std::expected<Utterance, PipelineError> synthesize_utterance(const UtteranceRequest& request,
+                                                             const synth::Speaker& speaker);
+
+// Only the front end and espeak-ng: syllables, the aligned timeline and the audio.
+std::expected<Utterance, PipelineError> speak_utterance(const UtteranceRequest& request);
+
+std::string_view to_string(TimingSource t);
+
+}  // namespace fayin::pipeline
