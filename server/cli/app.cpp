@@ -29,6 +29,10 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     out << v.what() << '\n';
     return 0;
   } catch (const CLI::ParseError& e) {
+    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
+      err << "fayin: unknown subcommand '" << argv[1] << "' (see fayin --help)\n";
+      return kExitBadInput;
+    }
     err << "fayin: " << e.what() << " (see fayin --help)\n";
     return kExitBadInput;
   }

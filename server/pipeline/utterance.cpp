@@ -50,7 +50,7 @@ std::expected<void, PipelineError> time_with_espeak(const UtteranceRequest& requ
                                                    std::to_string(speech::kMinRateWpm) + "-" +
                                                    std::to_string(speech::kMaxRateWpm) + " words per minute)"});
   auto speech = speech::speak(text::to_tone_numbered(u.syllables), options);
-  if (!speech) return std::unexpected(PipelineError{false, "espeak-ng: " + speech.error()});
+  if (!speech) return std::unexpected(PipelineError{false, speech.error()});
   auto timeline = speech::align_events(u.syllables, speech->events, speech::duration_s(speech->audio));
   u.audio = std::move(speech->audio);
   if (!timeline) {
@@ -70,7 +70,7 @@ std::expected<Utterance, PipelineError> speak_utterance(const UtteranceRequest& 
   if (!u) return u;
   if (auto ok = time_with_espeak(request, *u); !ok) return std::unexpected(ok.error());
   if (u->timing != TimingSource::espeak)
-    return std::unexpected(PipelineError{false, "espeak-ng: " + u->warnings.back()});
+    return std::unexpected(PipelineError{false, u->warnings.back()});
   return u;
 }
 

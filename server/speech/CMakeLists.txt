@@ -1,1 +1,11 @@
-add_library(fayin_speech INTERFACE)
+# speech: espeak-ng audio and phoneme events, WAV io, alignment of the events to the text's phonemes.
+# Only this library sees libespeak-ng.
+add_library(fayin_speech STATIC
+  align.cpp
+  espeak.cpp
+  espeak_mnemonics.cpp
+  wav.cpp)
+target_include_directories(fayin_speech PUBLIC "${PROJECT_SOURCE_DIR}/server")
+target_link_libraries(fayin_speech
+  PUBLIC fayin_synth fayin_text
+  PRIVATE PkgConfig::ESPEAK_NG)

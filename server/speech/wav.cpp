@@ -1,10 +1,11 @@
 #include "speech/wav.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <iterator>
+#include <optional>
 #include <utility>
 
 namespace fayin::speech {
@@ -14,9 +15,9 @@ constexpr std::uint16_t kPcmFormat = 1;
 constexpr std::uint16_t kChannels = 1;
 constexpr std::uint16_t kBitsPerSample = 16;
 constexpr std::uint16_t kBlockAlignBytes = kChannels * kBitsPerSample / 8;
-constexpr std::size_t kRiffHeaderBytes = 12;   // "RIFF" size "WAVE"
-constexpr std::size_t kChunkHeaderBytes = 8;   // id, size
-constexpr std::uint32_t kPcmFmtBytes = 16;     // the fmt chunk of plain PCM
+constexpr std::size_t kRiffHeaderBytes = 12;        // "RIFF" size "WAVE"
+constexpr std::size_t kChunkHeaderBytes = 8;        // id, size
+constexpr std::uint32_t kPcmFmtBytes = 16;          // the fmt chunk of plain PCM
 constexpr std::uint32_t kPcmFmtExtendedBytes = 18;  // the same with an empty cbSize field
 
 void put_u16(std::string& out, std::uint16_t v) {
@@ -29,8 +30,7 @@ void put_u32(std::string& out, std::uint32_t v) {
 }
 
 std::uint16_t get_u16(std::string_view b, std::size_t at) {
-  return static_cast<std::uint16_t>(static_cast<unsigned char>(b[at]) |
-                                    static_cast<unsigned char>(b[at + 1]) << 8);
+  return static_cast<std::uint16_t>(static_cast<unsigned char>(b[at]) | static_cast<unsigned char>(b[at + 1]) << 8);
 }
 
 std::uint32_t get_u32(std::string_view b, std::size_t at) {
@@ -116,10 +116,9 @@ std::string encode_wav(const Audio& audio) {
 
 std::expected<Audio, std::string> decode_wav(std::string_view b, std::string_view name) {
   if (b.size() > kMaxWavBytes)
-    return fail(name, 0, "expected at most " + std::to_string(kMaxWavBytes) + " bytes, found " +
-                             std::to_string(b.size()));
-  if (b.size() < kRiffHeaderBytes)
-    return fail(name, b.size(), "file ends inside the 12-byte RIFF header");
+    return fail(name, 0,
+                "expected at most " + std::to_string(kMaxWavBytes) + " bytes, found " + std::to_string(b.size()));
+  if (b.size() < kRiffHeaderBytes) return fail(name, b.size(), "file ends inside the 12-byte RIFF header");
   if (b.substr(0, 4) != "RIFF") return fail(name, 0, "expected \"RIFF\", found " + quoted_id(b, 0));
   if (b.substr(8, 4) != "WAVE") return fail(name, 8, "expected \"WAVE\", found " + quoted_id(b, 8));
 
@@ -132,8 +131,9 @@ std::expected<Audio, std::string> decode_wav(std::string_view b, std::string_vie
     const std::size_t body = at + kChunkHeaderBytes;
     const std::size_t available = b.size() - body;
     if (size > available)
-      return fail(name, body, quoted_id(b, at) + " chunk needs " + std::to_string(size) +
-                                  " bytes, file ends after " + std::to_string(available));
+      return fail(name, body,
+                  quoted_id(b, at) + " chunk needs " + std::to_string(size) + " bytes, file ends after " +
+                      std::to_string(available));
     const std::string_view id = b.substr(at, 4);
     if (id == "fmt ") {
       if (rate) return fail(name, at, "expected one fmt chunk, found a second");
@@ -147,10 +147,9 @@ std::expected<Audio, std::string> decode_wav(std::string_view b, std::string_vie
       // The RIFF size must account for exactly what the file holds: a mismatch means truncation
       // happened at a chunk boundary or junk was appended.
       const std::uint32_t riff_size = get_u32(b, 4);
-      const std::size_t data_end = body + size + (size & 1);
-      if (riff_size + std::size_t{8} < data_end || riff_size + std::size_t{8} != b.size())
-        return fail(name, 4, expected_found("RIFF size (file size - 8)", static_cast<long long>(b.size() - 8),
-                                            riff_size));
+      if (riff_size + std::size_t{8} != b.size())
+        return fail(name, 4,
+                    expected_found("RIFF size (file size - 8)", static_cast<long long>(b.size() - 8), riff_size));
       Audio audio;
       audio.sample_rate_hz = *rate;
       audio.samples.resize(size / kBlockAlignBytes);
@@ -167,11 +166,11 @@ std::expected<Audio, std::string> decode_wav(std::string_view b, std::string_vie
 
 std::expected<void, std::string> write_wav(const std::string& path, const Audio& audio) {
   if (audio.sample_rate_hz < kMinWavSampleRateHz || audio.sample_rate_hz > kMaxWavSampleRateHz)
-    return std::unexpected("wav: " + path + ": cannot write a sample rate of " +
-                           std::to_string(audio.sample_rate_hz) + " Hz");
+    return std::unexpected("wav: " + path + ": cannot write a sample rate of " + std::to_string(audio.sample_rate_hz) +
+                           " Hz");
   if (kWavHeaderBytes + audio.samples.size() * kBlockAlignBytes > kMaxWavBytes)
-    return std::unexpected("wav: " + path + ": " + std::to_string(audio.samples.size()) +
-                           " samples exceed the " + std::to_string(kMaxWavBytes) + "-byte limit");
+    return std::unexpected("wav: " + path + ": " + std::to_string(audio.samples.size()) + " samples exceed the " +
+                           std::to_string(kMaxWavBytes) + "-byte limit");
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) return std::unexpected("wav: " + path + ": cannot open for writing: " + std::strerror(errno));
   const std::string bytes = encode_wav(audio);
@@ -184,9 +183,12 @@ std::expected<void, std::string> write_wav(const std::string& path, const Audio&
 std::expected<Audio, std::string> read_wav(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::unexpected("wav: " + path + ": cannot open: " + std::strerror(errno));
-  std::string bytes;
+  in.seekg(0, std::ios::end);
+  const std::streamoff file_bytes = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (file_bytes < 0) return std::unexpected("wav: " + path + ": cannot determine the file size");
   // Read at most one byte past the limit so decode_wav can report an oversized file.
-  bytes.resize(kMaxWavBytes + 1);
+  std::string bytes(std::min(static_cast<std::size_t>(file_bytes), kMaxWavBytes + 1), '\0');
   in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   if (in.bad()) return std::unexpected("wav: " + path + ": read failed: " + std::strerror(errno));
   bytes.resize(static_cast<std::size_t>(in.gcount()));

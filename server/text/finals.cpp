@@ -10,49 +10,51 @@ constexpr std::array<std::string_view, 21> kInitials = {
     "b", "p", "m", "f", "d", "t", "n", "l", "g", "k", "h",
     "j", "q", "x", "zh", "ch", "sh", "r", "z", "c", "s"};
 
-// name, phonemes, spelled after an initial, spelled alone. Phonemes are the third column of
-// ../shared/reference/mandarin_finals.tsv; the apical vowels are spelled "i" after their initials, which
-// decompose() handles before this table is consulted.
+// name, phonemes, spelled after an initial, spelled alone, the initials it takes. Phonemes are the
+// third column of ../shared/reference/mandarin_finals.tsv. The initials are the Mandarin syllables
+// that Unihan's kMandarin readings attest (rare ones included: fiao 覅, biang, lo 囖, cei, kei), plus the
+// standard dia (嗲), dei (得 děi) and zhei (这 zhèi), which Unihan does not list. The apical vowels are spelled "i" after their initials, which decompose() handles before
+// this table is consulted.
 constexpr std::array<Final, 39> kFinals = {{
-    {"a", "a", "a", "a"},
-    {"o", "o", "o", "o"},
-    {"e", "e", "e", "e"},
-    {"ê", "E", "", "eh"},
-    {"i", "i", "i", "yi"},
-    {"u", "u", "u", "wu"},
-    {"ü", "v", "v", "yu"},
-    {"-i[ɿ]", "ii", "", ""},
-    {"-i[ʅ]", "iii", "", ""},
-    {"er", "er", "", "er"},
-    {"ai", "a i", "ai", "ai"},
-    {"ei", "e i", "ei", "ei"},
-    {"ao", "A u", "ao", "ao"},
-    {"ou", "o u", "ou", "ou"},
-    {"ia", "i a", "ia", "ya"},
-    {"ie", "i E", "ie", "ye"},
-    {"ua", "u a", "ua", "wa"},
-    {"uo", "u o", "uo", "wo"},
-    {"üe", "v E", "ve", "yue"},
-    {"iao", "i A u", "iao", "yao"},
-    {"iou", "i o u", "iu", "you"},
-    {"uai", "u a i", "uai", "wai"},
-    {"uei", "u e i", "ui", "wei"},
-    {"an", "a n", "an", "an"},
-    {"ian", "i E n", "ian", "yan"},
-    {"uan", "u a n", "uan", "wan"},
-    {"üan", "v E n", "van", "yuan"},
-    {"en", "@ n", "en", "en"},
-    {"in", "i n", "in", "yin"},
-    {"uen", "u @ n", "un", "wen"},
-    {"ün", "v n", "vn", "yun"},
-    {"ang", "A ng", "ang", "ang"},
-    {"iang", "i A ng", "iang", "yang"},
-    {"uang", "u A ng", "uang", "wang"},
-    {"eng", "e ng", "eng", "eng"},
-    {"ing", "i ng", "ing", "ying"},
-    {"ueng", "u e ng", "", "weng"},
-    {"ong", "u ng", "ong", ""},  // never written without an initial; alone it stays "ong"
-    {"iong", "i u ng", "iong", "yong"},
+    {"a",     "a",      "a",    "a",    "b p m f d t n l g k h zh ch sh z c s"},
+    {"o",     "o",      "o",    "o",    "b p m f l"},
+    {"e",     "e",      "e",    "e",    "m d t n l g k h zh ch sh r z c s"},
+    {"ê",     "E",      "",     "eh",   ""},
+    {"i",     "i",      "i",    "yi",   "b p m d t n l j q x"},
+    {"u",     "u",      "u",    "wu",   "b p m f d t n l g k h zh ch sh r z c s"},
+    {"ü",     "v",      "v",    "yu",   "n l j q x"},
+    {"-i[ɿ]", "ii",     "",     "",     "z c s"},
+    {"-i[ʅ]", "iii",    "",     "",     "zh ch sh r"},
+    {"er",    "er",     "",     "er",   ""},
+    {"ai",    "a i",    "ai",   "ai",   "b p m d t n l g k h zh ch sh z c s"},
+    {"ei",    "e i",    "ei",   "ei",   "b p m f d n l g k h zh sh z c"},
+    {"ao",    "A u",    "ao",   "ao",   "b p m d t n l g k h zh ch sh r z c s"},
+    {"ou",    "o u",    "ou",   "ou",   "p m f d t n l g k h zh ch sh r z c s"},
+    {"ia",    "i a",    "ia",   "ya",   "d l j q x"},
+    {"ie",    "i E",    "ie",   "ye",   "b p m d t n l j q x"},
+    {"ua",    "u a",    "ua",   "wa",   "g k h zh ch sh r"},
+    {"uo",    "u o",    "uo",   "wo",   "d t n l g k h zh ch sh r z c s"},
+    {"üe",    "v E",    "ve",   "yue",  "n l j q x"},
+    {"iao",   "i A u",  "iao",  "yao",  "b p m f d t n l j q x"},
+    {"iou",   "i o u",  "iu",   "you",  "m d n l j q x"},
+    {"uai",   "u a i",  "uai",  "wai",  "g k h zh ch sh"},
+    {"uei",   "u e i",  "ui",   "wei",  "d t g k h zh ch sh r z c s"},
+    {"an",    "a n",    "an",   "an",   "b p m f d t n l g k h zh ch sh r z c s"},
+    {"ian",   "i E n",  "ian",  "yan",  "b p m d t n l j q x"},
+    {"uan",   "u a n",  "uan",  "wan",  "d t n l g k h zh ch sh r z c s"},
+    {"üan",   "v E n",  "van",  "yuan", "j q x"},
+    {"en",    "@ n",    "en",   "en",   "b p m f d n g k h zh ch sh r z c s"},
+    {"in",    "i n",    "in",   "yin",  "b p m d n l j q x"},
+    {"uen",   "u @ n",  "un",   "wen",  "d t n l g k h zh ch sh r z c s"},
+    {"ün",    "v n",    "vn",   "yun",  "j q x"},
+    {"ang",   "A ng",   "ang",  "ang",  "b p m f d t n l g k h zh ch sh r z c s"},
+    {"iang",  "i A ng", "iang", "yang", "b n l j q x"},
+    {"uang",  "u A ng", "uang", "wang", "g k h zh ch sh"},
+    {"eng",   "e ng",   "eng",  "eng",  "b p m f d t n l g k h zh ch sh r z c s"},
+    {"ing",   "i ng",   "ing",  "ying", "b p m d t n l j q x"},
+    {"ueng",  "u e ng", "",     "weng", ""},
+    {"ong",   "u ng",   "ong",  "",     "d t n l g k h zh ch r z c s"},  // alone, it stays "ong"
+    {"iong",  "i u ng", "iong", "yong", "j q x"},
 }};
 
 constexpr std::string_view kNotASyllable = "not a Mandarin syllable";
@@ -74,18 +76,15 @@ bool is_retroflex(std::string_view initial) {
   return initial == "zh" || initial == "ch" || initial == "sh" || initial == "r";
 }
 
-bool is_labial(std::string_view initial) {
-  return initial == "b" || initial == "p" || initial == "m" || initial == "f";
-}
-
-// Finals by their medial: the apical vowels start with "-" and belong to neither series.
-bool has_i_medial(const Final& f) { return f.name.starts_with('i'); }
-bool has_u_umlaut_medial(const Final& f) { return f.name.starts_with("ü"); }
-
+// The name with v for ü ("üan" -> "van"), as the letters of a normalized syllable spell it.
 std::string ascii_name(const Final& f) {
-  std::string out(f.name);
-  const std::string_view umlaut = "ü";
-  if (const auto at = out.find(umlaut); at != std::string::npos) out.replace(at, umlaut.size(), "v");
+  constexpr std::string_view kUmlaut = "ü";
+  std::string out;
+  for (std::string_view rest = f.name; !rest.empty();) {
+    const bool umlaut = rest.starts_with(kUmlaut);
+    out.push_back(umlaut ? 'v' : rest.front());
+    rest.remove_prefix(umlaut ? kUmlaut.size() : 1);
+  }
   return out;
 }
 
@@ -106,25 +105,14 @@ std::string spell_after(std::string_view initial, const Final& f) {
   return std::string(initial) + spelled;
 }
 
-// Which finals an initial takes, by the broad gaps of the Mandarin syllable table (Duanmu 2007,
-// table 2.4); checked against every kMandarin reading in Unihan by the tests.
-std::expected<void, std::string> check_combination(std::string_view initial, const Final& f) {
-  const auto refuse = [&] {
-    return std::unexpected(std::string(kNotASyllable) + ": " + std::string(initial) +
-                           " does not take the final " + std::string(f.name));
-  };
-  if (is_jqx(initial) && !has_i_medial(f) && !has_u_umlaut_medial(f)) return refuse();
-  if (has_u_umlaut_medial(f)) {
-    const bool lateral_or_nasal = (initial == "n" || initial == "l") && (f.name == "ü" || f.name == "üe");
-    if (!is_jqx(initial) && !lateral_or_nasal) return refuse();
+// Whether the final follows this initial in some Mandarin syllable (Final::initials).
+bool takes_initial(const Final& f, std::string_view initial) {
+  for (std::string_view rest = f.initials; !rest.empty();) {
+    const auto space = rest.find(' ');
+    if (rest.substr(0, space) == initial) return true;
+    rest = space == std::string_view::npos ? std::string_view{} : rest.substr(space + 1);
   }
-  if (has_i_medial(f) && (is_dental_sibilant(initial) || is_retroflex(initial) || initial == "g" ||
-                          initial == "k" || initial == "h")) {
-    return refuse();
-  }
-  if (f.name == "o" && !is_labial(initial) && initial != "l") return refuse();  // lo: 囖
-  if (f.name == "uo" && is_labial(initial)) return refuse();                    // written bo, po, mo, fo
-  return {};
+  return false;
 }
 
 std::expected<Decomposition, std::string> decompose_zero_initial(std::string_view letters) {
@@ -155,7 +143,10 @@ std::expected<Decomposition, std::string> decompose_with_initial(std::string_vie
   }
   const auto found = std::ranges::find(kFinals, std::string_view(rest), &Final::spelled);
   if (found == kFinals.end()) return std::unexpected(std::string(kNotASyllable));
-  if (auto ok = check_combination(initial, *found); !ok) return std::unexpected(ok.error());
+  if (!takes_initial(*found, initial)) {
+    return std::unexpected(std::string(kNotASyllable) + ": " + std::string(initial) + " does not take the final " +
+                           std::string(found->name));
+  }
   return Decomposition{initial, &*found, spell_after(initial, *found)};
 }
 

@@ -15,7 +15,7 @@ struct Precomposed {
   int tone;       // 0 = no tone mark (ü, ê)
 };
 
-constexpr std::array<Precomposed, 74> kPrecomposed = {{
+constexpr std::array<Precomposed, 64> kPrecomposed = {{
     {U'ā', U'a', 1}, {U'á', U'a', 2}, {U'ǎ', U'a', 3}, {U'à', U'a', 4},
     {U'ē', U'e', 1}, {U'é', U'e', 2}, {U'ě', U'e', 3}, {U'è', U'e', 4},
     {U'ī', U'i', 1}, {U'í', U'i', 2}, {U'ǐ', U'i', 3}, {U'ì', U'i', 4},
@@ -24,7 +24,6 @@ constexpr std::array<Precomposed, 74> kPrecomposed = {{
     {U'ǖ', U'ü', 1}, {U'ǘ', U'ü', 2}, {U'ǚ', U'ü', 3}, {U'ǜ', U'ü', 4}, {U'ü', U'ü', 0},
     {U'ê', U'ê', 0}, {U'ế', U'ê', 2}, {U'ề', U'ê', 4},
     {U'ḿ', U'm', 2}, {U'ń', U'n', 2}, {U'ň', U'n', 3}, {U'ǹ', U'n', 4},
-    {U'ň', U'n', 3},
     {U'Ā', U'a', 1}, {U'Á', U'a', 2}, {U'Ǎ', U'a', 3}, {U'À', U'a', 4},
     {U'Ē', U'e', 1}, {U'É', U'e', 2}, {U'Ě', U'e', 3}, {U'È', U'e', 4},
     {U'Ī', U'i', 1}, {U'Í', U'i', 2}, {U'Ǐ', U'i', 3}, {U'Ì', U'i', 4},
@@ -33,9 +32,6 @@ constexpr std::array<Precomposed, 74> kPrecomposed = {{
     {U'Ǖ', U'ü', 1}, {U'Ǘ', U'ü', 2}, {U'Ǚ', U'ü', 3}, {U'Ǜ', U'ü', 4}, {U'Ü', U'ü', 0},
     {U'Ê', U'ê', 0}, {U'Ế', U'ê', 2}, {U'Ề', U'ê', 4},
     {U'Ḿ', U'm', 2}, {U'Ń', U'n', 2}, {U'Ň', U'n', 3}, {U'Ǹ', U'n', 4},
-    {U'ǹ', U'n', 4}, {U'ḿ', U'm', 2}, {U'ń', U'n', 2},
-    {U'Ǹ', U'n', 4}, {U'Ḿ', U'm', 2}, {U'Ń', U'n', 2}, {U'Ň', U'n', 3},
-    {U'Ü', U'ü', 0}, {U'ü', U'ü', 0},
 }};
 
 constexpr char32_t kMacron = 0x0304;     // tone 1

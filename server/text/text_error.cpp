@@ -2,7 +2,7 @@
 
 namespace fayin::text {
 
-std::string to_string(const TextError& error) {
+std::string format_error(const TextError& error) {
   return "text: \"" + error.token + "\" at column " + std::to_string(error.column) + ": " + error.message;
 }
 

@@ -12,6 +12,6 @@ struct TextError {
 };
 
 // One line for a log or stderr: text: "zhx1" at column 5: not a Mandarin syllable
-std::string to_string(const TextError& error);
+std::string format_error(const TextError& error);
 
 }  // namespace fayin::text

@@ -1,1 +1,3 @@
-# owned by the speech work; filled in by it
+fayin_add_test(speech_tests
+  SOURCES align_test.cpp espeak_test.cpp wav_test.cpp
+  LIBS fayin_speech)

@@ -51,7 +51,7 @@ TEST(SpeakerTable, ErrorsNameTheLineAndTheProblem) {
   EXPECT_NE(short_row.error().find("t.tsv: line 7: expected 24 fields, found 4"), std::string::npos) << short_row.error();
 
   std::string bad = read(kTable);
-  bad.replace(bad.find("\nb\tp\t0"), 7, "\nb\tp\tX");
+  bad.replace(bad.find("\nb\tp\t0"), 6, "\nb\tp\tX");
   auto not_number = parse_speaker_table(bad, "t.tsv");
   ASSERT_FALSE(not_number.has_value());
   EXPECT_NE(not_number.error().find("'X' is not a number"), std::string::npos) << not_number.error();

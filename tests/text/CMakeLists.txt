@@ -1,1 +1,3 @@
-# owned by the text work; filled in by it
+fayin_add_test(text_tests
+  SOURCES finals_test.cpp pinyin_test.cpp hanzi_test.cpp front_end_test.cpp
+  LIBS fayin_text BZip2::BZip2)
