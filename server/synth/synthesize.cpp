@@ -1,6 +1,9 @@
 #include "synth/synthesize.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 namespace fayin::synth {
 namespace {
@@ -14,6 +17,9 @@ struct Gesture {
 // Below this summed dominance the cm blend holds the rest pose instead of dividing by ~0; it only matters
 // far (seconds) from every key time, where nothing is being articulated.
 constexpr double kMinDominanceSum = 1e-12;
+// A dominance below this is left out of the blend: its weight next to any other (>= epsilon at a
+// segment boundary) is below 1e-8, far under a micrometre.
+constexpr double kNegligibleDominance = 1e-9;
 
 std::expected<void, SynthesisError> check(const Timeline& timeline, const SynthesisOptions& options) {
   if (!(options.fps > 0.0) || options.fps > kMaxFps)
@@ -74,25 +80,53 @@ std::vector<Gesture> cm_gestures(const Timeline& timeline, const std::vector<con
   return gestures;
 }
 
-Pose blend_paper(const std::vector<Gesture>& gestures, double t_s) {
-  Pose f = Pose::Zero();
-  for (const Gesture& g : gestures) f += g.target_mm * dominance_at(g.dominance[0], t_s);  // eq. 4
-  return f;
+// The time after (before) the key beyond which a dominance is below kNegligibleDominance.
+double support_s(double alpha, double theta, double c) {
+  if (alpha <= kNegligibleDominance) return 0.0;
+  return std::pow(std::log(alpha / kNegligibleDominance) / theta, 1.0 / c);
 }
 
-Pose blend_cm(const std::vector<Gesture>& gestures, double t_s) {
-  Pose numerator = Pose::Zero();
-  PerSensor denominator = PerSensor::Zero();
+// Frames [first, last] where any of the gesture's dominances is above kNegligibleDominance; empty when
+// first > last.
+std::pair<std::size_t, std::size_t> support_frames(const Gesture& g, double fps, std::size_t frames) {
+  double begin_s = std::numeric_limits<double>::infinity();
+  double end_s = -begin_s;
+  for (const DominanceShape& d : g.dominance) {
+    begin_s = std::min(begin_s, d.key_s - support_s(d.alpha, d.theta_before, d.c));
+    end_s = std::max(end_s, d.key_s + support_s(d.alpha, d.theta_after, d.c));
+  }
+  const double first = std::max(0.0, std::ceil(begin_s * fps));
+  const double last = std::min(static_cast<double>(frames) - 1.0, std::floor(end_s * fps));
+  if (last < first) return {1, 0};
+  return {static_cast<std::size_t>(first), static_cast<std::size_t>(last)};
+}
+
+// Eq. 4 accumulated gesture by gesture over each gesture's support, so the cost grows with the clip's
+// length rather than with its length times its number of phonemes.
+std::vector<Pose> blend(const std::vector<Gesture>& gestures, Model model, double fps, std::size_t frames) {
+  std::vector<Pose> numerator(frames, Pose::Zero());
+  std::vector<PerSensor> denominator(model == Model::cm ? frames : 0, PerSensor::Zero());
   for (const Gesture& g : gestures) {
-    for (int s = 0; s < kSensorCount; ++s) {
-      const double d = dominance_at(g.dominance[s], t_s);
-      numerator.row(s) += d * g.target_mm.row(s);
-      denominator(s) += d;
+    const auto [first, last] = support_frames(g, fps, frames);
+    for (std::size_t i = first; i <= last && first <= last; ++i) {
+      const double t = static_cast<double>(i) / fps;
+      if (model == Model::paper) {
+        numerator[i] += g.target_mm * dominance_at(g.dominance[0], t);  // eq. 4
+        continue;
+      }
+      for (int s = 0; s < kSensorCount; ++s) {
+        const double d = dominance_at(g.dominance[s], t);
+        numerator[i].row(s) += d * g.target_mm.row(s);
+        denominator[i](s) += d;
+      }
     }
   }
-  for (int s = 0; s < kSensorCount; ++s) {
-    if (denominator(s) > kMinDominanceSum) numerator.row(s) /= denominator(s);  // eq. 4, normalized
-    else numerator.row(s).setZero();
+  if (model == Model::paper) return numerator;
+  for (std::size_t i = 0; i < frames; ++i) {
+    for (int s = 0; s < kSensorCount; ++s) {
+      if (denominator[i](s) > kMinDominanceSum) numerator[i].row(s) /= denominator[i](s);  // eq. 4, normalized
+      else numerator[i].row(s).setZero();
+    }
   }
   return numerator;
 }
@@ -117,12 +151,8 @@ std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline,
   out.rest_mm = speaker.rest_mm;
   const auto frames = static_cast<std::size_t>(std::floor(timeline.duration_s * options.fps + 1e-9)) + 1;
   out.time_s.reserve(frames);
-  out.displacement_mm.reserve(frames);
-  for (std::size_t i = 0; i < frames; ++i) {
-    const double t = static_cast<double>(i) / options.fps;
-    out.time_s.push_back(t);
-    out.displacement_mm.push_back(paper ? blend_paper(gestures, t) : blend_cm(gestures, t));
-  }
+  for (std::size_t i = 0; i < frames; ++i) out.time_s.push_back(static_cast<double>(i) / options.fps);
+  out.displacement_mm = blend(gestures, options.model, options.fps, frames);
   return out;
 }
 
