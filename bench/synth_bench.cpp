@@ -7,6 +7,7 @@
 #include "synth/default_timing.hpp"
 #include "synth/synthesize.hpp"
 #include "text/front_end.hpp"
+#include "text/hanzi.hpp"
 
 namespace {
 
@@ -45,6 +46,16 @@ void BM_ParsePinyin(benchmark::State& state) {
       benchmark::Counter(64, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ParsePinyin)->Unit(benchmark::kMicrosecond);
+
+// Reading Unihan's kMandarin (41,419 characters) from Debian's bzip2 file: paid once, on the first Hanzi.
+void BM_LoadUnihan(benchmark::State& state) {
+  for (auto _ : state) {
+    auto dict = text::HanziDictionary::load_unihan();
+    if (!dict) state.SkipWithError(dict.error().c_str());
+    benchmark::DoNotOptimize(dict);
+  }
+}
+BENCHMARK(BM_LoadUnihan)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 // The whole path `fayin synth` takes: parse, espeak-ng speech + alignment, cm synthesis.
 void BM_UtteranceWithEspeak(benchmark::State& state) {
