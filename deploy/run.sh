@@ -20,5 +20,6 @@ for i in "${!texts[@]}"; do
   echo "  $t: demo/$name.csv demo/$name.svg demo/$name.wav"
 done
 "$fayin" synth "zhī chī" --db fayin.db --format svg --out demo/zhi-chi.svg
-echo "demo: fayin synth \"zhī chī\" --format csv (first frames):"
-"$fayin" synth "zhī chī" --db fayin.db --format csv | head -n 12
+"$fayin" synth "zhī chī" --db fayin.db --format csv --out demo/zhi-chi.csv
+echo "demo: fayin synth \"zhī chī\" --format csv (first frames of demo/zhi-chi.csv; plot demo/zhi-chi.svg):"
+head -n 12 demo/zhi-chi.csv
