@@ -1,4 +1,5 @@
-# A first version: builds fayin on Debian 12 with the project's own install step and runs the CLI demo.
+# A first version: builds fayin on Debian 12 with the project's own install step; the image runs `fayin` (default: --help;
+# e.g. `docker run IMAGE synth "zhī chī"`).
 FROM debian:12
 WORKDIR /opt/fayin
 COPY . .

@@ -66,6 +66,7 @@ void BM_UtteranceWithEspeak(benchmark::State& state) {
   for (auto _ : state) {
     auto u = pipeline::synthesize_utterance(request, speaker);
     if (!u) state.SkipWithError(u.error().message.c_str());
+    else if (u->timing != pipeline::TimingSource::espeak) state.SkipWithError("espeak timing fell back to the table");
     benchmark::DoNotOptimize(u);
   }
   state.counters["per_syllable"] =

@@ -1,5 +1,7 @@
 // fayin synth TEXT: sensor trajectories of a text as CSV, JSON or an SVG plot.
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -35,17 +37,22 @@ CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err
   if (a.timing != "espeak" && a.timing != "table")
     return std::unexpected(CommandError{kExitBadInput, "--timing: '" + a.timing + "' is not one of espeak, table"});
 
-  auto db = store::open_store(a.db);
-  if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
-  auto speaker = store::load_speaker(*db, a.speaker);
-  if (!speaker) return std::unexpected(CommandError{kExitBadInput, "--speaker: " + speaker.error().message});
-
   pipeline::UtteranceRequest request;
   request.text = a.text;
   request.timing = a.timing == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
   request.rate = a.rate;
   request.synthesis = {*model, a.fps, {a.c, a.epsilon}};
-  auto utterance = pipeline::synthesize_utterance(request, *speaker);
+  // The text is checked before the store is touched: a typo creates no database.
+  auto parsed = pipeline::parse_utterance(request);
+  if (!parsed) return std::unexpected(CommandError{kExitBadInput, parsed.error().message});
+
+  auto db = store::open_store(a.db);
+  if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
+  auto speaker = store::load_speaker(*db, a.speaker);
+  if (!speaker)
+    return std::unexpected(CommandError{speaker.error().not_found ? kExitBadInput : kExitFailure,
+                                        "--speaker: " + speaker.error().message});
+  auto utterance = pipeline::synthesize_utterance(request, std::move(*parsed), *speaker);
   if (!utterance)
     return std::unexpected(CommandError{utterance.error().bad_input ? kExitBadInput : kExitFailure, utterance.error().message});
   for (const std::string& w : utterance->warnings) err << "fayin: warning: " << w << '\n';
@@ -53,7 +60,8 @@ CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err
   std::ofstream file;
   if (!a.out_path.empty()) {
     file.open(a.out_path, std::ios::binary | std::ios::trunc);
-    if (!file) return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_path + ": cannot write"});
+    if (!file)
+      return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_path + ": " + std::strerror(errno)});
   }
   std::ostream& sink = a.out_path.empty() ? out : file;
   const TrajectoryReport report{*utterance, *speaker, a.text, *model};
@@ -63,7 +71,9 @@ CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err
     case TrajectoryFormat::svg: write_svg(sink, report); break;
   }
   sink.flush();
-  if (!sink) return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_path + ": write failed"});
+  if (!sink)
+    return std::unexpected(
+        CommandError{kExitFailure, (a.out_path.empty() ? std::string("standard output") : "--out: " + a.out_path) + ": write failed"});
   return {};
 }
 
@@ -83,10 +93,11 @@ void add_synth_command(CLI::App& app, Action& action) {
   cmd->add_option("--timing", args->timing,
                   "Phoneme times: espeak (espeak-ng's phoneme events, as `fayin say` speaks them) or table (default durations)")
       ->capture_default_str();
-  cmd->add_option("--rate", args->rate, "Speaking-rate factor, [0.25, 4]; 1 = espeak's 175 words per minute")
+  cmd->add_option("--rate", args->rate,
+                  "Speaking-rate factor, 1 = espeak's 175 words per minute: [0.46, 2.57] with espeak timing, [0.25, 4] with table")
       ->capture_default_str();
-  cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), (0, 1)")->capture_default_str();
-  cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), > 0")->capture_default_str();
+  cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), [0.01, 0.9]")->capture_default_str();
+  cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), [0.5, 8]")->capture_default_str();
   cmd->add_option("--db", args->db, "SQLite store; created and migrated when new")->capture_default_str();
   cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_synth(*args, out, err); }; });
 }

@@ -5,20 +5,36 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "text/front_end.hpp"
+
 namespace fayin::cli {
 namespace {
 
-double micrometres(double mm) { return std::round(mm * 1000.0) / 1000.0; }
+// Rounds to 3 decimals: 1 µm for positions in mm, 1 ms for times in s.
+double thousandths(double v) { return std::round(v * 1000.0) / 1000.0; }
 
-std::string_view phoneme_label(const synth::Timeline& timeline, double t_s) {
-  const synth::TimedPhoneme* p = synth::segment_at(timeline, t_s);
-  return p ? std::string_view(p->phoneme) : std::string_view("sil");
+// The phoneme sounding at each frame ("sil" in silence), walking the timeline once.
+std::vector<std::string_view> frame_labels(const synth::Timeline& timeline, const std::vector<double>& times_s) {
+  std::vector<std::string_view> labels;
+  labels.reserve(times_s.size());
+  std::size_t k = 0;
+  for (double t : times_s) {
+    while (k < timeline.phonemes.size() && timeline.phonemes[k].end_s <= t) ++k;
+    const bool inside = k < timeline.phonemes.size() && timeline.phonemes[k].start_s <= t;
+    labels.push_back(inside ? std::string_view(timeline.phonemes[k].phoneme) : std::string_view("sil"));
+  }
+  return labels;
 }
 
-std::string pinyin_of(const pipeline::Utterance& u) {
-  std::string s;
-  for (const text::Syllable& syl : u.syllables) s += (s.empty() ? "" : " ") + syl.pinyin;
-  return s;
+std::string pinyin_of(const pipeline::Utterance& u) { return text::to_tone_numbered(u.syllables); }
+
+// The text as one line: control characters (a newline would end a CSV comment) become spaces.
+std::string one_line(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  }
+  return out;
 }
 
 std::string xml_escape(std::string_view s) {
@@ -62,7 +78,7 @@ std::string provenance_note(const synth::Speaker& speaker) {
 void write_csv(std::ostream& out, const TrajectoryReport& r) {
   const pipeline::Utterance& u = r.utterance;
   const synth::Trajectories& traj = u.trajectories;
-  out << "# fayin synth: " << r.text << " (" << pinyin_of(u) << ")\n";
+  out << "# fayin synth: " << one_line(r.text) << " (" << pinyin_of(u) << ")\n";
   out << "# " << provenance_note(r.speaker) << "\n";
   out << "# model " << synth::to_string(r.model) << ", " << traj.fps << " fps, timing "
       << pipeline::to_string(u.timing) << ", duration " << fmt::format("{:.3f}", u.timeline.duration_s)
@@ -75,9 +91,10 @@ void write_csv(std::ostream& out, const TrajectoryReport& r) {
     for (std::string_view axis : synth::kAxisNames) out << ',' << s.role << '.' << axis;
   }
   out << '\n';
+  const std::vector<std::string_view> labels = frame_labels(u.timeline, traj.time_s);
   for (std::size_t i = 0; i < traj.frame_count(); ++i) {
     const synth::Pose pos = traj.position_mm(i);
-    out << fmt::format("{:.4f},{}", traj.time_s[i], phoneme_label(u.timeline, traj.time_s[i]));
+    out << fmt::format("{:.4f},{}", traj.time_s[i], labels[i]);
     for (int s = 0; s < synth::kSensorCount; ++s) {
       for (int a = 0; a < synth::kAxisCount; ++a) out << fmt::format(",{:.3f}", pos(s, a));
     }
@@ -99,7 +116,7 @@ void write_json(std::ostream& out, const TrajectoryReport& r) {
   doc["model"] = synth::to_string(r.model);
   doc["fps"] = traj.fps;
   doc["timing"] = pipeline::to_string(u.timing);
-  doc["duration_s"] = micrometres(u.timeline.duration_s);
+  doc["duration_s"] = thousandths(u.timeline.duration_s);
   doc["units"] = "mm, head frame: x anterior, y left, z up";
   json syllables = json::array();
   for (const text::Syllable& s : u.syllables)
@@ -108,25 +125,27 @@ void write_json(std::ostream& out, const TrajectoryReport& r) {
   doc["syllables"] = std::move(syllables);
   json timeline = json::array();
   for (const synth::TimedPhoneme& p : u.timeline.phonemes)
-    timeline.push_back({{"phoneme", p.phoneme}, {"start_s", micrometres(p.start_s)}, {"end_s", micrometres(p.end_s)},
-                        {"key_s", micrometres(p.key_s)}, {"syllable", p.syllable}});
+    timeline.push_back({{"phoneme", p.phoneme}, {"start_s", thousandths(p.start_s)}, {"end_s", thousandths(p.end_s)},
+                        {"key_s", thousandths(p.key_s)}, {"syllable", p.syllable}});
   doc["timeline"] = std::move(timeline);
   json sensors = json::array();
   for (const synth::SensorInfo& s : synth::articulatory_sensors()) sensors.push_back({{"role", s.role}, {"label", s.label}});
   doc["sensors"] = std::move(sensors);
-  json frames = json::array();
+  doc["warnings"] = u.warnings;
+  // Frames are streamed after the header fields, so a long clip is never held as one JSON tree.
+  std::string head = doc.dump();
+  head.pop_back();  // the closing brace
+  out << head << ",\"frames\":[";
+  const std::vector<std::string_view> labels = frame_labels(u.timeline, traj.time_s);
   for (std::size_t i = 0; i < traj.frame_count(); ++i) {
     const synth::Pose pos = traj.position_mm(i);
-    json positions = json::array();
+    out << (i ? "," : "") << fmt::format(R"({{"t":{},"phoneme":{},"positions_mm":[)", thousandths(traj.time_s[i]),
+                                         json(labels[i]).dump());
     for (int s = 0; s < synth::kSensorCount; ++s)
-      positions.push_back({micrometres(pos(s, 0)), micrometres(pos(s, 1)), micrometres(pos(s, 2))});
-    frames.push_back({{"t", micrometres(traj.time_s[i])},
-                      {"phoneme", phoneme_label(u.timeline, traj.time_s[i])},
-                      {"positions_mm", std::move(positions)}});
+      out << (s ? "," : "") << fmt::format("[{},{},{}]", thousandths(pos(s, 0)), thousandths(pos(s, 1)), thousandths(pos(s, 2)));
+    out << "]}";
   }
-  doc["frames"] = std::move(frames);
-  doc["warnings"] = u.warnings;
-  out << doc.dump() << '\n';
+  out << "]}\n";
 }
 
 void write_svg(std::ostream& out, const TrajectoryReport& r) {
@@ -146,7 +165,7 @@ void write_svg(std::ostream& out, const TrajectoryReport& r) {
       << '\n';
   out << R"(<rect width="100%" height="100%" fill="white"/>)" << '\n';
   out << fmt::format(R"(<text x="{}" y="20" font-size="15">{} ({}) — model {}, timing {}</text>)", kMarginLeft,
-                     xml_escape(r.text), xml_escape(pinyin_of(u)), synth::to_string(r.model),
+                     xml_escape(one_line(r.text)), xml_escape(pinyin_of(u)), synth::to_string(r.model),
                      pipeline::to_string(u.timing))
       << '\n';
   out << fmt::format(R"(<text x="{}" y="38" fill="#a00">{}</text>)", kMarginLeft, xml_escape(provenance_note(r.speaker)))

@@ -20,7 +20,9 @@ enum class TimingSource { espeak, table };
 struct UtteranceRequest {
   std::string text;
   TimingSource timing = TimingSource::espeak;
-  double rate = 1.0;  // speaking-rate factor (1 = espeak's 175 words per minute); [0.25, 4]
+  // Speaking-rate factor: 1 = espeak's 175 words per minute. espeak timing takes [kMinEspeakRate,
+  // kMaxEspeakRate]; the duration table takes [synth::kMinRate, synth::kMaxRate].
+  double rate = 1.0;
   synth::SynthesisOptions synthesis;
 };
 
@@ -38,12 +40,23 @@ struct PipelineError {
   std::string message;
 };
 
-inline constexpr double kMinRate = 0.25;
-inline constexpr double kMaxRate = 4.0;
+// Limits of one request, checked before any work is done.
 inline constexpr std::size_t kMaxTextBytes = 4096;
+inline constexpr std::size_t kMaxSyllables = 240;  // about 100 s of speech at the normal rate
+// espeak-ng's own range, 80-450 words per minute, as factors of its normal 175.
+inline constexpr double kMinEspeakRate = 80.0 / 175.0;
+inline constexpr double kMaxEspeakRate = 450.0 / 175.0;
+// espeak-ng drops the end of a clause beyond ~130 syllables; long texts are spoken in chunks of this many.
+inline constexpr std::size_t kEspeakChunkSyllables = 30;
 
-// Parses the text, times it (espeak-ng, falling back to the duration table with a warning when espeak
+// The request's text as syllables, with every limit checked: the first step of the functions below.
+std::expected<Utterance, PipelineError> parse_utterance(const UtteranceRequest& request);
+
+// Times a parsed utterance (espeak-ng, falling back to the duration table with a warning when espeak
 // cannot be aligned) and synthesizes it for the speaker.
+std::expected<Utterance, PipelineError> synthesize_utterance(const UtteranceRequest& request, Utterance parsed,
+                                                             const synth::Speaker& speaker);
+// parse_utterance, then the above.
 std::expected<Utterance, PipelineError> synthesize_utterance(const UtteranceRequest& request,
                                                              const synth::Speaker& speaker);
 

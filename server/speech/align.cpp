@@ -3,6 +3,8 @@
 // with many-to-one substitutions), followed by fixed-proportion splitting and a clamping pass.
 #include "speech/align.hpp"
 
+#include "text/front_end.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -290,15 +292,6 @@ std::string seconds(double s) {
   return buf;
 }
 
-std::string text_of(const std::vector<text::Syllable>& syllables) {
-  std::string out;
-  for (const text::Syllable& s : syllables) {
-    if (!out.empty()) out += ' ';
-    out += s.pinyin.empty() ? s.source : s.pinyin;
-  }
-  return out;
-}
-
 }  // namespace
 
 std::expected<synth::Timeline, std::string> align_events(const std::vector<text::Syllable>& syllables,
@@ -311,7 +304,7 @@ std::expected<synth::Timeline, std::string> align_events(const std::vector<text:
 std::expected<synth::Timeline, std::string> align_events(const std::vector<text::Syllable>& syllables,
                                                          const std::vector<PhonemeEvent>& events,
                                                          double audio_duration_s, AlignReport& report) {
-  const std::string prefix = "align: \"" + text_of(syllables) + "\": ";
+  const std::string prefix = "align: \"" + text::to_tone_numbered(syllables) + "\": ";
   auto fail = [&](const std::string& what) { return std::unexpected(prefix + what); };
   if (syllables.empty()) return std::unexpected(std::string("align: no syllables to time"));
   if (!std::isfinite(audio_duration_s) || audio_duration_s <= 0)

@@ -27,7 +27,8 @@ inline constexpr std::string_view kPinyinVoice = "cmn-latn-pinyin";
 inline constexpr int kDefaultRateWpm = 175;
 inline constexpr int kMinRateWpm = 80;
 inline constexpr int kMaxRateWpm = 450;
-// Longest text accepted, in bytes (some 600 tone-numbered syllables).
+// Longest text accepted, in bytes. espeak-ng stops speaking a clause after about 130 syllables (measured:
+// 133 of 140), so callers speak long texts in chunks (pipeline/utterance.cpp uses 30 syllables).
 inline constexpr std::size_t kMaxSpeakTextBytes = 4096;
 // Synthesis stops with an error beyond this much audio.
 inline constexpr double kMaxSpeechSeconds = 300;

@@ -15,7 +15,8 @@ struct sqlite3_stmt;
 namespace fayin::store {
 
 struct StoreError {
-  std::string message;  // "store: fayin.db: unable to open database file"
+  std::string message;     // "store: fayin.db: unable to open database file"
+  bool not_found = false;  // the record asked for does not exist (bad input, not a failure)
 };
 
 // How long a connection waits for another writer before failing.

@@ -27,15 +27,29 @@ std::expected<synth::Speaker, StoreError> default_speaker() {
   return *std::move(speaker);
 }
 
+namespace {
+
+bool same_model(const synth::Speaker& a, const synth::Speaker& b) {
+  if (a.rest_mm != b.rest_mm || a.sources != b.sources || a.targets.size() != b.targets.size()) return false;
+  for (const auto& [id, t] : a.targets) {
+    auto it = b.targets.find(id);
+    if (it == b.targets.end() || it->second.displacement_mm != t.displacement_mm || it->second.dominance != t.dominance)
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 std::expected<void, StoreError> seed_default_speaker(Database& db) {
-  auto existing = db.prepare("SELECT 1 FROM speakers WHERE id = ?1");
-  if (!existing) return std::unexpected(existing.error());
-  auto found = existing->bind(1, kDefaultSpeakerId).step();
-  if (!found) return std::unexpected(found.error());
-  if (*found) return {};
-  auto speaker = default_speaker();
-  if (!speaker) return std::unexpected(speaker.error());
-  return save_speaker(db, *speaker);
+  auto embedded_speaker = default_speaker();
+  if (!embedded_speaker) return std::unexpected(embedded_speaker.error());
+  auto stored = load_speaker(db, kDefaultSpeakerId);
+  if (!stored && !stored.error().not_found) return std::unexpected(stored.error());
+  // The default speaker is the binary's estimate: a store written by an older fayin gets this one's table.
+  if (stored && stored->provenance == synth::Provenance::estimate && same_model(*stored, *embedded_speaker)) return {};
+  if (stored && stored->provenance != synth::Provenance::estimate) return {};
+  return save_speaker(db, *embedded_speaker);
 }
 
 std::expected<Database, StoreError> open_store(const std::filesystem::path& path) {

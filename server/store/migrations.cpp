@@ -39,16 +39,20 @@ std::expected<int, StoreError> migrate(Database& db, std::span<const EmbeddedFil
       return std::unexpected(StoreError{"store: migration " + std::string(file.name) + " is out of order"});
     newest = number;
     if (number <= *current) continue;
+    bool ran = false;
     auto ok = db.transaction([&]() -> std::expected<void, StoreError> {
+      // Another process may have applied it between our read and our write lock: read again under the lock.
+      auto locked = schema_version(db);
+      if (!locked) return std::unexpected(locked.error());
+      if (number <= *locked) return {};
       if (auto done = db.exec(file.bytes); !done) return done;
+      ran = true;
       auto record = db.prepare("INSERT INTO schema_migrations (version, name) VALUES (?1, ?2)");
       if (!record) return std::unexpected(record.error());
       return record->bind(1, number).bind(2, file.name).run();
     });
-    if (!ok)
-      return std::unexpected(StoreError{"store: " + db.name() + ": migration " + std::string(file.name) +
-                                        " failed: " + ok.error().message});
-    ++applied;
+    if (!ok) return std::unexpected(StoreError{ok.error().message + " (migration " + std::string(file.name) + ")"});
+    applied += ran ? 1 : 0;
   }
   if (*current > newest)
     return std::unexpected(StoreError{"store: " + db.name() + ": schema version " + std::to_string(*current) +

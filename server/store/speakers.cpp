@@ -1,5 +1,8 @@
 #include "store/speakers.hpp"
 
+#include <bitset>
+#include <map>
+
 #include "text/phoneme.hpp"
 
 namespace fayin::store {
@@ -16,6 +19,14 @@ std::string_view manner_name(text::Manner m) {
     case text::Manner::vowel: return "vowel";
   }
   return "vowel";
+}
+
+bool valid_ordinal(std::int64_t ordinal) { return ordinal >= 0 && ordinal < synth::kSensorCount; }
+
+// A store whose rows contradict the schema's invariants (edited by hand, or damaged).
+StoreError damaged(const Database& db, std::string_view speaker, std::string_view what) {
+  return StoreError{"store: " + db.name() + ": speaker " + std::string(speaker) + ": " + std::string(what) +
+                    " (damaged store?)"};
 }
 
 synth::Provenance provenance_from(std::string_view s) {
@@ -86,19 +97,22 @@ std::expected<void, StoreError> seed_reference_data(Database& db) {
   });
 }
 
+std::expected<void, StoreError> replace_speaker_rows(Database& db, const synth::Speaker& speaker,
+                                                     std::string_view phone_set) {
+  auto del = db.prepare("DELETE FROM speakers WHERE id = ?1");  // cascades to targets, rest, recordings
+  if (!del) return std::unexpected(del.error());
+  if (auto ok = del->bind(1, speaker.id).run(); !ok) return ok;
+  auto ins = db.prepare("INSERT INTO speakers (id, name, provenance, sources, phone_set) VALUES (?1, ?2, ?3, ?4, ?5)");
+  if (!ins) return std::unexpected(ins.error());
+  if (auto ok = ins->bind(1, speaker.id).bind(2, speaker.name).bind(3, synth::to_string(speaker.provenance))
+                    .bind(4, speaker.sources).bind(5, phone_set).run();
+      !ok)
+    return ok;
+  return insert_targets(db, speaker);
+}
+
 std::expected<void, StoreError> save_speaker(Database& db, const synth::Speaker& speaker) {
-  return db.transaction([&]() -> std::expected<void, StoreError> {
-    auto del = db.prepare("DELETE FROM speakers WHERE id = ?1");
-    if (!del) return std::unexpected(del.error());
-    if (auto ok = del->bind(1, speaker.id).run(); !ok) return ok;
-    auto ins = db.prepare("INSERT INTO speakers (id, name, provenance, sources) VALUES (?1, ?2, ?3, ?4)");
-    if (!ins) return std::unexpected(ins.error());
-    if (auto ok = ins->bind(1, speaker.id).bind(2, speaker.name).bind(3, synth::to_string(speaker.provenance))
-                      .bind(4, speaker.sources).run();
-        !ok)
-      return ok;
-    return insert_targets(db, speaker);
-  });
+  return db.transaction([&] { return replace_speaker_rows(db, speaker, kMandarinPhoneSet); });
 }
 
 std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string_view id) {
@@ -107,7 +121,7 @@ std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string
   head->bind(1, id);
   auto found = head->step();
   if (!found) return std::unexpected(found.error());
-  if (!*found) return std::unexpected(StoreError{"speaker '" + std::string(id) + "' not found"});
+  if (!*found) return std::unexpected(StoreError{"speaker '" + std::string(id) + "' not found", true});
   synth::Speaker speaker;
   speaker.id = head->text(0);
   speaker.name = head->text(1);
@@ -119,13 +133,17 @@ std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string
       " WHERE r.speaker_id = ?1 AND s.kind = 'articulatory'");
   if (!rest) return std::unexpected(rest.error());
   rest->bind(1, id);
+  std::bitset<synth::kSensorCount> rest_seen;
   while (true) {
     auto row = rest->step();
     if (!row) return std::unexpected(row.error());
     if (!*row) break;
-    const auto s = static_cast<int>(rest->integer(0));
-    for (int a = 0; a < synth::kAxisCount; ++a) speaker.rest_mm(s, a) = rest->real(1 + a);
+    const std::int64_t s = rest->integer(0);
+    if (!valid_ordinal(s)) return std::unexpected(damaged(db, speaker.id, "sensor ordinal " + std::to_string(s)));
+    for (int a = 0; a < synth::kAxisCount; ++a) speaker.rest_mm(static_cast<int>(s), a) = rest->real(1 + a);
+    rest_seen.set(static_cast<std::size_t>(s));
   }
+  if (!rest_seen.all()) return std::unexpected(damaged(db, speaker.id, "rest positions incomplete"));
 
   auto targets = db.prepare(
       "SELECT t.phoneme, s.ordinal, t.dx_mm, t.dy_mm, t.dz_mm, t.dominance, t.sx_mm, t.sy_mm, t.sz_mm, t.tokens,"
@@ -133,12 +151,18 @@ std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string
       " AND s.kind = 'articulatory'");
   if (!targets) return std::unexpected(targets.error());
   targets->bind(1, id);
+  std::map<std::string, std::bitset<synth::kSensorCount>, std::less<>> target_seen;
   while (true) {
     auto row = targets->step();
     if (!row) return std::unexpected(row.error());
     if (!*row) break;
-    synth::PhonemeTarget& t = speaker.targets[targets->text(0)];
-    const auto s = static_cast<int>(targets->integer(1));
+    const std::string phoneme = targets->text(0);
+    const std::int64_t ordinal = targets->integer(1);
+    if (!valid_ordinal(ordinal))
+      return std::unexpected(damaged(db, speaker.id, "phoneme " + phoneme + ": sensor ordinal " + std::to_string(ordinal)));
+    target_seen[phoneme].set(static_cast<std::size_t>(ordinal));
+    synth::PhonemeTarget& t = speaker.targets[phoneme];
+    const auto s = static_cast<int>(ordinal);
     for (int a = 0; a < synth::kAxisCount; ++a) {
       t.displacement_mm(s, a) = targets->real(2 + a);
       t.spread_mm(s, a) = targets->real(6 + a);
@@ -146,6 +170,9 @@ std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string
     t.dominance(s) = targets->real(5);
     t.tokens = static_cast<int>(targets->integer(9));
     t.provenance = provenance_from(targets->text(10));
+  }
+  for (const auto& [phoneme, seen] : target_seen) {
+    if (!seen.all()) return std::unexpected(damaged(db, speaker.id, "phoneme " + phoneme + ": sensors missing"));
   }
   return speaker;
 }

@@ -51,7 +51,7 @@ double initial_duration_s(std::string_view phoneme_id) {
 }
 
 Timeline default_timeline(const std::vector<text::Syllable>& syllables, const TimingOptions& options) {
-  const double scale = 1.0 / std::clamp(options.rate, 0.25, 4.0);
+  const double scale = 1.0 / std::clamp(options.rate, kMinRate, kMaxRate);
   Timeline timeline;
   double t = options.lead_silence_s * scale;
   for (std::size_t si = 0; si < syllables.size(); ++si) {

@@ -12,8 +12,12 @@
 
 namespace fayin::synth {
 
+// Speaking-rate factors the table accepts; default_timeline clamps to them.
+inline constexpr double kMinRate = 0.25;
+inline constexpr double kMaxRate = 4.0;
+
 struct TimingOptions {
-  double rate = 1.0;           // speaking-rate factor: 2.0 halves every duration; (0, 4]
+  double rate = 1.0;           // speaking-rate factor: 2.0 halves every duration; [kMinRate, kMaxRate]
   double lead_silence_s = 0.2; // rest before the first segment
   double tail_silence_s = 0.2; // rest after the last segment
 };

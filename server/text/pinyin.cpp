@@ -60,9 +60,9 @@ bool is_ascii_letter(char32_t c) { return (c >= U'a' && c <= U'z') || (c >= U'A'
 
 bool is_digit(char32_t c) { return c >= U'0' && c <= U'9'; }
 
-// The letters that can carry a tone mark: vowels, and m n for the interjections ḿ, ň.
+// The letters that can carry a combining tone mark: the vowels (the interjections ḿ ň are not animated).
 bool can_carry_tone(char32_t base) {
-  return std::u32string_view(U"aeiouüêmn").find(base) != std::u32string_view::npos;
+  return std::u32string_view(U"aeiouüê").find(base) != std::u32string_view::npos;
 }
 
 // Appends one base letter in the normalized spelling: v for ü, lower case.

@@ -91,9 +91,13 @@ TEST_F(CliTest, SynthZhiChiCsvShowsRaisedRetractedTongueTipAndSpreadLips) {
   const double rest_tip_x = std::stod(csv.rows[0][csv.column("tongue_tip.x")]);
   EXPECT_GT(mean_while(csv, "zh", "tongue_tip.z") - rest_tip_z, 3.0);
   EXPECT_LT(mean_while(csv, "zh", "tongue_tip.x"), rest_tip_x);
-  // Lips: the corners draw back (spread) for the vowel relative to the retroflex.
+  // Lips spread for the vowel: the corners draw back and apart from rest (measured: 1.1 mm back, 0.9 mm
+  // out on average over the vowel), and back from the retroflex's protrusion.
+  const double rest_corner_x = std::stod(csv.rows[0][csv.column("left_lip_corner.x")]);
+  const double rest_corner_y = std::stod(csv.rows[0][csv.column("left_lip_corner.y")]);
+  EXPECT_LT(mean_while(csv, "iii", "left_lip_corner.x"), rest_corner_x - 0.8);
+  EXPECT_GT(mean_while(csv, "iii", "left_lip_corner.y"), rest_corner_y + 0.6);
   EXPECT_LT(mean_while(csv, "iii", "left_lip_corner.x"), mean_while(csv, "zh", "left_lip_corner.x"));
-  EXPECT_GT(mean_while(csv, "iii", "left_lip_corner.y"), mean_while(csv, "zh", "left_lip_corner.y"));
   // The timeline is listed: zh iii ch iii.
   int timeline_rows = 0;
   for (const std::string& c : csv.comments) timeline_rows += c.rfind("# zh\t", 0) == 0 || c.rfind("# ch\t", 0) == 0 ||
@@ -169,6 +173,8 @@ TEST_F(CliTest, BadInputExitsTwoWithOneLineNamingIt) {
       {{"synth", "zhi1", "--speaker", "clinic-7", "--db", db()}, "clinic-7"},
       {{"synth", "zhi1", "--timing", "magic", "--db", db()}, "magic"},
       {{"synth", "zhi1", "--rate", "9", "--db", db()}, "rate"},
+      {{"synth", "zha\u0304n1", "--db", db()}, "zha"},
+      {{"synth", "zhan\u0304", "--db", db()}, "zhan"},
       {{"say", "zhi1"}, "--out"},
       {{"frobnicate"}, "frobnicate"},
   };
@@ -179,6 +185,62 @@ TEST_F(CliTest, BadInputExitsTwoWithOneLineNamingIt) {
     EXPECT_NE(r.err.find(c.mention), std::string::npos) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
+}
+
+TEST_F(CliTest, ControlCharactersInTheInputAreEscapedInTheMessage) {
+  const auto r = fayin({"synth", "zhi1\x1b[31mred", "--db", db()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("U+001B"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, ATypoCreatesNoStore) {
+  EXPECT_EQ(fayin({"synth", "zhx1", "--db", db()}).exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(db()));
+}
+
+TEST_F(CliTest, OutOfRangeConstantsAreBadInputNeverNaN) {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"--c", "inf"}, {"--c", "0"}, {"--epsilon", "1"}, {"--epsilon", "nan"}, {"--fps", "1e308"}, {"--rate", "nan"}}) {
+    std::vector<std::string> full = {"synth", "zhi1", "--model", "paper", "--db", db()};
+    full.insert(full.end(), args.begin(), args.end());
+    const auto r = fayin(full);
+    EXPECT_EQ(r.exit_code, 2) << args[0] << " " << args[1] << ": " << r.err;
+    EXPECT_EQ(r.out.find("nan"), std::string::npos);
+    EXPECT_LT(r.err.size(), 200u) << r.err;
+  }
+}
+
+TEST_F(CliTest, LongTextIsSpokenWhole) {
+  // espeak-ng drops the end of a clause after ~130 syllables; fayin speaks in chunks.
+  std::string text;
+  for (int i = 0; i < 150; ++i) text += i % 2 ? "chi1 " : "zhi1 ";
+  const auto r = fayin({"synth", text, "--format", "json", "--fps", "10", "--db", db()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["timing"], "espeak");
+  ASSERT_EQ(doc["timeline"].size(), 300u);
+  EXPECT_EQ(doc["timeline"].back()["syllable"], 149);
+  EXPECT_LE(doc["timeline"].back()["end_s"].get<double>(), doc["duration_s"].get<double>());
+}
+
+TEST_F(CliTest, TooManySyllablesIsBadInputNamingTheLimit) {
+  std::string text;
+  for (int i = 0; i < 300; ++i) text += "a1 ";
+  const auto r = fayin({"synth", text, "--db", db()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("300 syllables"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, OutputThatCannotBeWrittenIsAFailure) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "needs /dev/full";
+  const auto r = testing::run_command("/bin/sh", {"-c", std::string("exec '") + FAYIN_BINARY + "' parse zhi1 > /dev/full"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("standard output"), std::string::npos) << r.err;
+  const auto missing = fayin({"synth", "zhi1", "--out", (dir_ / "no" / "x.csv").string(), "--db", db()});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("No such file"), std::string::npos) << missing.err;
 }
 
 TEST_F(CliTest, UnknownTokenErrorGivesItsColumn) {
@@ -207,6 +269,15 @@ TEST_F(CliTest, SayWritesAudibleMandarinAndItsTimeline) {
   EXPECT_GT(rms, 500.0) << "audible speech, not silence";
   EXPECT_NE(r.out.find("zh\t"), std::string::npos);
   EXPECT_NE(r.out.find("ch\t"), std::string::npos);
+}
+
+TEST_F(CliTest, EveryFinalOfTheInventoryIsSpokenAndAligned) {
+  // One syllable per final, including ê and er, all spoken by espeak-ng and aligned phoneme by phoneme.
+  const auto r = fayin({"say", "a1 o1 e1 ê1 yi1 wu1 yu1 zi1 zhi1 er2 ai1 ei1 ao1 ou1 ya1 ye1 wa1 wo1 yue1 yao1 you1 wai1 "
+                        "wei1 an1 yan1 wan1 yuan1 en1 yin1 wen1 yun1 ang1 yang1 wang1 eng1 ying1 weng1 tong1 yong1",
+                        "--out", (dir_ / "finals.wav").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("E\t"), std::string::npos) << "ê is spoken as [ɛ]";
 }
 
 TEST_F(CliTest, HanziAndMixedInputSynthesize) {

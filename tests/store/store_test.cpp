@@ -2,6 +2,9 @@
 // exactly, connections are configured as DESIGN.md §5 says, and failures lose nothing already stored.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <sqlite3.h>
 
@@ -105,10 +108,10 @@ TEST_F(StoreTest, UnknownSpeakerIsAnErrorNamingIt) {
 TEST_F(StoreTest, FailedSaveLosesNothingAlreadyStored) {
   auto db = open_store(path());
   synth::Speaker broken = *default_speaker();
-  broken.targets["not-a-phoneme"] = synth::PhonemeTarget{};
+  broken.targets["zh"].dominance(0) = 0.0;  // violates the schema's CHECK (dominance > 0)
   auto saved = save_speaker(*db, broken);
   ASSERT_FALSE(saved.has_value());
-  EXPECT_NE(saved.error().message.find("not-a-phoneme"), std::string::npos) << saved.error().message;
+  EXPECT_NE(saved.error().message.find("phoneme zh"), std::string::npos) << saved.error().message;
   EXPECT_EQ(scalar(*db, "SELECT count(*) FROM phoneme_targets WHERE speaker_id = 'default'"), 34 * 7);
 }
 
@@ -127,6 +130,52 @@ TEST_F(StoreTest, FailingMigrationRollsBackAndNewerSchemaIsRefused) {
   auto refused = migrate(*db, std::span<const EmbeddedFile>{});
   ASSERT_FALSE(refused.has_value());
   EXPECT_NE(refused.error().message.find("newer"), std::string::npos);
+}
+
+TEST_F(StoreTest, ConcurrentFirstOpensMigrateOnce) {
+  // Several processes starting on a new store at once: each must see it migrated exactly once.
+  std::vector<pid_t> children;
+  for (int i = 0; i < 6; ++i) {
+    const pid_t pid = ::fork();
+    if (pid == 0) ::_exit(open_store(path()).has_value() ? 0 : 1);
+    children.push_back(pid);
+  }
+  for (pid_t pid : children) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  auto db = open_store(path());
+  ASSERT_TRUE(db.has_value());
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM schema_migrations"), static_cast<std::int64_t>(schema_migrations().size()));
+}
+
+TEST_F(StoreTest, DamagedSensorRowsAreAnErrorNotACrash) {
+  {
+    auto db = open_store(path());
+    ASSERT_TRUE(db->exec("UPDATE sensors SET ordinal = 40 WHERE role = 'upper_lip'").has_value());
+  }
+  auto db = Database::open(path());
+  auto loaded = load_speaker(*db, kDefaultSpeakerId);
+  ASSERT_FALSE(loaded.has_value());
+  EXPECT_NE(loaded.error().message.find("sensor ordinal 40"), std::string::npos) << loaded.error().message;
+
+  ASSERT_TRUE(db->exec("UPDATE sensors SET ordinal = 3 WHERE role = 'upper_lip';"
+                       "DELETE FROM rest_positions WHERE sensor = 'tongue_tip'").has_value());
+  auto incomplete = load_speaker(*db, kDefaultSpeakerId);
+  ASSERT_FALSE(incomplete.has_value());
+  EXPECT_NE(incomplete.error().message.find("rest positions incomplete"), std::string::npos);
+}
+
+TEST_F(StoreTest, ChangedEmbeddedEstimateReplacesTheStoredDefaultSpeaker) {
+  {
+    auto db = open_store(path());
+    ASSERT_TRUE(db->exec("UPDATE phoneme_targets SET dz_mm = 99 WHERE phoneme = 'zh' AND sensor = 'tongue_tip'").has_value());
+  }
+  auto db = open_store(path());
+  auto loaded = load_speaker(*db, kDefaultSpeakerId);
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_EQ(loaded->targets.at("zh").displacement_mm, default_speaker()->targets.at("zh").displacement_mm);
 }
 
 TEST_F(StoreTest, UnwritablePathIsAnErrorNamingIt) {

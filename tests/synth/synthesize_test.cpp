@@ -93,6 +93,38 @@ TEST(Synthesize, CmBlendIsNormalized) {
     EXPECT_LT((p - speaker().targets.at("u").displacement_mm).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+// Eq. 4 evaluated by hand from eqs. 2–3 for two phonemes between two silences, at a few times.
+TEST(Synthesize, TwoPhonemeBlendsMatchTheEquationsEvaluatedByHand) {
+  Timeline t;
+  t.phonemes.push_back({"b", 0.2, 0.3, 0.25, 0});
+  t.phonemes.push_back({"a", 0.3, 0.6, 0.45, 0});
+  t.duration_s = 0.8;
+  const CoarticulationParams params;
+  const PhonemeTarget& b = speaker().targets.at("b");
+  const PhonemeTarget& a = speaker().targets.at("a");
+  const auto tip = static_cast<int>(Sensor::tongue_tip);
+  const auto lip = static_cast<int>(Sensor::lower_lip);
+  auto cm = synthesize(t, speaker(), {Model::cm, 100.0, params});
+  auto paper = synthesize(t, speaker(), {Model::paper, 100.0, params});
+  ASSERT_TRUE(cm.has_value() && paper.has_value());
+  const std::vector<double> alpha = paper_amplitudes(std::vector<double>{b.displacement_mm.norm(), a.displacement_mm.norm()});
+  for (std::size_t frame : {22u, 30u, 38u, 52u}) {
+    const double time = static_cast<double>(frame) / 100.0;
+    for (int s : {tip, lip}) {
+      const double db = dominance_at(make_dominance(b.dominance(s), 0.2, 0.25, 0.3, params), time);
+      const double da = dominance_at(make_dominance(a.dominance(s), 0.3, 0.45, 0.6, params), time);
+      const double d_lead = dominance_at(make_dominance(1.0, 0.0, 0.1, 0.2, params), time);
+      const double d_tail = dominance_at(make_dominance(1.0, 0.6, 0.7, 0.8, params), time);
+      const double expected_z = (b.displacement_mm(s, 2) * db + a.displacement_mm(s, 2) * da) / (db + da + d_lead + d_tail);
+      EXPECT_NEAR(cm->displacement_mm[frame](s, 2), expected_z, 1e-6) << "cm frame " << frame << " sensor " << s;
+      const double pb = dominance_at(make_dominance(alpha[0], 0.2, 0.25, 0.3, params), time);
+      const double pa = dominance_at(make_dominance(alpha[1], 0.3, 0.45, 0.6, params), time);
+      EXPECT_NEAR(paper->displacement_mm[frame](s, 2), b.displacement_mm(s, 2) * pb + a.displacement_mm(s, 2) * pa, 1e-6)
+          << "paper frame " << frame << " sensor " << s;
+    }
+  }
+}
+
 TEST(Synthesize, PaperModelReachesTheLargestTargetAtItsKeyTime) {
   Timeline t;
   t.phonemes.push_back({"a", 0.3, 0.6, 0.45, 0});
@@ -130,6 +162,8 @@ TEST(Synthesize, ZhiRaisesAndRetractsTheTongueTipThenSpreadsTheLips) {
   EXPECT_GT(zh(tip, 2), 4.0);   // raised
   EXPECT_LT(zh(tip, 0), 0.0);   // retracted
   EXPECT_LT(i(corner, 0), zh(corner, 0));  // corners draw back from zh's protrusion for the vowel
+  EXPECT_LT(i(corner, 0), -1.0);           // and spread: more than 1 mm back from rest
+  EXPECT_GT(i(corner, 1), 0.8);            // and out (the left corner moves to +y)
 }
 
 TEST(Synthesize, UnknownPhonemeIsAnErrorNamingIt) {

@@ -1,6 +1,7 @@
 #pragma once
-// Tests that read Debian's Unihan file derive their fixture from WithUnihan; they skip, saying why,
-// when the file is absent. The dictionary is the front end's default one, loaded once per test binary.
+// Tests that read Debian's Unihan file derive their fixture from WithUnihan. The file comes with
+// unicode-data, which deploy/install.sh installs, so its absence is a broken install: they fail, saying why.
+// The dictionary is the front end's default one, loaded once per test binary.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,9 +13,8 @@ namespace fayin::text {
 class WithUnihan : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kUnihanReadingsPath)) {
-      GTEST_SKIP() << "needs " << kUnihanReadingsPath << " (Debian package unicode-data)";
-    }
+    ASSERT_TRUE(std::filesystem::exists(kUnihanReadingsPath))
+        << "needs " << kUnihanReadingsPath << " (Debian package unicode-data; run deploy/install.sh)";
     const auto loaded = default_hanzi_dictionary();
     ASSERT_TRUE(loaded) << loaded.error();
     unihan_ = *loaded;
