@@ -1,0 +1,296 @@
+// fayin eval --speaker NAME: RMS (eq. 5) of synthesis against the speaker's stored recordings, laid out like
+// the paper's Table 1, and optionally the paper's Fig. 3 as an SVG.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli/command.hpp"
+#include "ema/evaluate.hpp"
+#include "store/default_speaker.hpp"
+#include "store/recordings.hpp"
+#include "store/speakers.hpp"
+
+namespace fayin::cli {
+namespace {
+
+struct EvalArgs {
+  std::string speaker;
+  std::string model = "cm";
+  std::string format = "text";
+  std::string plot;
+  std::string utterance;
+  std::string sensor;
+  std::string axis = "z";
+  double epsilon = 0.22;
+  double c = 2.0;
+  std::string db = kDefaultDbPath;
+};
+
+constexpr std::string_view kComparability =
+    "these recordings are English (phone set {}); the figures are not comparable with the paper's Mandarin Table 1 "
+    "(0.27-2.70 mm, mean 1.25 mm)";
+
+std::string comparability(const std::string& phone_set) {
+  if (phone_set == "mandarin") return "Mandarin recordings; the paper's Table 1 reports 0.27-2.70 mm, mean 1.25 mm";
+  return fmt::format(fmt::runtime(kComparability), phone_set);
+}
+
+// Columns: every present sensor x every present axis, x and z first as in the paper.
+std::vector<std::pair<int, int>> columns_of(const ema::Evaluation& ev) {
+  std::vector<std::pair<int, int>> cols;
+  for (int s = 0; s < synth::kSensorCount; ++s) {
+    bool present = false;
+    std::array<bool, 3> axes{};
+    for (const ema::UtteranceRms& u : ev.utterances) {
+      present = present || u.present[static_cast<std::size_t>(s)];
+      for (int a = 0; a < 3; ++a) axes[static_cast<std::size_t>(a)] = axes[static_cast<std::size_t>(a)] || u.axis_present[static_cast<std::size_t>(a)];
+    }
+    if (!present) continue;
+    for (int a : {0, 2, 1})
+      if (axes[static_cast<std::size_t>(a)]) cols.emplace_back(s, a);
+  }
+  return cols;
+}
+
+std::string column_name(std::pair<int, int> c) {
+  const synth::SensorInfo& info = synth::articulatory_sensors()[static_cast<std::size_t>(c.first)];
+  return fmt::format("{}.{}", info.label, synth::kAxisNames[c.second]);
+}
+
+void write_text(std::ostream& out, const ema::Evaluation& ev, const synth::Speaker& speaker, const std::string& phone_set) {
+  out << fmt::format("fayin eval: speaker {} ({}), model {}, RMS (eq. 5) in mm over every frame of each recording\n",
+                     speaker.id, synth::to_string(speaker.provenance), synth::to_string(ev.model));
+  out << "held out: " << ev.split << '\n';
+  out << "note: " << comparability(phone_set) << '\n';
+  const auto cols = columns_of(ev);
+  std::string missing;
+  for (int s = 0; s < synth::kSensorCount; ++s) {
+    const bool used = std::ranges::any_of(cols, [&](auto c) { return c.first == s; });
+    if (!used) missing += std::string(missing.empty() ? "" : ", ") + std::string(synth::articulatory_sensors()[static_cast<std::size_t>(s)].role);
+  }
+  if (!missing.empty()) out << "not recorded (excluded): " << missing << '\n';
+  out << "sensors: T1 tongue tip, T2 tongue body, T3 tongue root, L2 upper lip, L3 lower lip, L1 right corner, L4 left corner\n";
+  out << fmt::format("{:<16}{:>8}", "utterance", "RMS");
+  for (auto c : cols) out << fmt::format("{:>8}", column_name(c));
+  out << '\n';
+  for (const ema::UtteranceRms& u : ev.utterances) {
+    out << fmt::format("{:<16}{:>8.2f}", u.name, u.pooled_mm);
+    for (auto c : cols) out << fmt::format("{:>8.2f}", u.rms_mm(c.first, c.second));
+    out << '\n';
+  }
+  out << fmt::format("mean {:.2f} mm, range {:.2f}-{:.2f} mm over utterances (RMS pooled over x and z of the recorded sensors);"
+                     " cells range {:.2f}-{:.2f} mm\n",
+                     ev.mean_mm, ev.min_mm, ev.max_mm, ev.cell_min_mm, ev.cell_max_mm);
+}
+
+void write_csv(std::ostream& out, const ema::Evaluation& ev) {
+  out << "utterance,model,sensor,label,axis,rms_mm,frames\n";
+  for (const ema::UtteranceRms& u : ev.utterances) {
+    for (auto c : columns_of(ev)) {
+      const synth::SensorInfo& info = synth::articulatory_sensors()[static_cast<std::size_t>(c.first)];
+      out << fmt::format("{},{},{},{},{},{:.4f},{}\n", u.name, synth::to_string(ev.model), info.role, info.label,
+                         synth::kAxisNames[c.second], u.rms_mm(c.first, c.second), u.frames);
+    }
+    out << fmt::format("{},{},all,all,xz,{:.4f},{}\n", u.name, synth::to_string(ev.model), u.pooled_mm, u.frames);
+  }
+}
+
+void write_json(std::ostream& out, const ema::Evaluation& ev, const synth::Speaker& speaker, const std::string& phone_set) {
+  nlohmann::json doc;
+  doc["speaker"] = speaker.id;
+  doc["phone_set"] = phone_set;
+  doc["model"] = synth::to_string(ev.model);
+  doc["held_out"] = ev.split;
+  doc["note"] = comparability(phone_set);
+  doc["units"] = "mm";
+  nlohmann::json rows = nlohmann::json::array();
+  for (const ema::UtteranceRms& u : ev.utterances) {
+    nlohmann::json cells = nlohmann::json::object();
+    for (auto c : columns_of(ev)) cells[column_name(c)] = std::round(u.rms_mm(c.first, c.second) * 1e4) / 1e4;
+    rows.push_back({{"utterance", u.name}, {"frames", u.frames}, {"rms_mm", std::round(u.pooled_mm * 1e4) / 1e4}, {"cells", cells}});
+  }
+  doc["utterances"] = rows;
+  doc["mean_mm"] = ev.mean_mm;
+  doc["range_mm"] = {ev.min_mm, ev.max_mm};
+  doc["cell_range_mm"] = {ev.cell_min_mm, ev.cell_max_mm};
+  out << doc.dump(2) << '\n';
+}
+
+// Plot layout, px (the style of cli/trajectory_format.cpp).
+constexpr double kPlotWidth = 960;
+constexpr double kMarginLeft = 80;
+constexpr double kMarginRight = 20;
+constexpr double kTop = 70;
+constexpr double kDominanceHeight = 180;
+constexpr double kTrajectoryHeight = 260;
+constexpr double kGap = 40;
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '<') out += "&lt;";
+    else if (ch == '>') out += "&gt;";
+    else if (ch == '&') out += "&amp;";
+    else if (ch == '"') out += "&quot;";
+    else out += ch;
+  }
+  return out;
+}
+
+// The paper's Fig. 3: the dominance functions of the utterance's segments for one sensor (top), and the
+// synthetic (dashed) against the recorded (solid) trajectory of one axis (bottom).
+void write_plot(std::ostream& out, const ema::Recording& r, const std::vector<synth::Pose>& predicted,
+                const std::vector<std::vector<double>>& dominance, int sensor, int axis, const ema::Evaluation& ev,
+                const std::string& note) {
+  const std::vector<synth::Pose> recorded = ema::recorded_displacement(r);
+  const synth::Timeline timeline = ema::timeline_of(r);
+  const double t0 = r.time_s(0), t1 = r.time_s(r.frame_count() - 1);
+  const double plot_w = kPlotWidth - kMarginLeft - kMarginRight;
+  auto x_of = [&](double t) { return kMarginLeft + plot_w * (t - t0) / std::max(t1 - t0, 1e-3); };
+  const double height = kTop + kDominanceHeight + kGap + kTrajectoryHeight + 50;
+  const synth::SensorInfo& info = synth::articulatory_sensors()[static_cast<std::size_t>(sensor)];
+  double dmax = 1e-9;
+  for (const auto& curve : dominance)
+    for (double d : curve) dmax = std::max(dmax, d);
+  double lo = 0, hi = 0;
+  for (std::size_t f = 0; f < r.frame_count(); ++f) {
+    lo = std::min({lo, recorded[f](sensor, axis), predicted[f](sensor, axis)});
+    hi = std::max({hi, recorded[f](sensor, axis), predicted[f](sensor, axis)});
+  }
+  if (hi - lo < 1.0) hi = lo + 1.0;
+  const double dtop = kTop, ttop = kTop + kDominanceHeight + kGap;
+  auto y_dom = [&](double d) { return dtop + kDominanceHeight - (kDominanceHeight - 6) * d / dmax; };
+  auto y_traj = [&](double v) { return ttop + kTrajectoryHeight - 4 - (kTrajectoryHeight - 8) * (v - lo) / (hi - lo); };
+  double rms = 0;
+  for (const ema::UtteranceRms& u : ev.utterances)
+    if (u.name == r.name) rms = u.rms_mm(sensor, axis);
+
+  out << fmt::format(R"(<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{}" font-family="sans-serif" font-size="12">)",
+                     kPlotWidth, height)
+      << '\n';
+  out << R"(<rect width="100%" height="100%" fill="white"/>)" << '\n';
+  out << fmt::format(R"(<text x="{}" y="20" font-size="15">{} — {} ({}) {} axis, model {}: RMS {:.2f} mm</text>)", kMarginLeft,
+                     xml_escape(r.name), info.role, info.label, synth::kAxisNames[axis], synth::to_string(ev.model), rms)
+      << '\n';
+  out << fmt::format(R"(<text x="{}" y="38" fill="#a00">{}</text>)", kMarginLeft, xml_escape(note)) << '\n';
+  out << fmt::format(R"(<text x="{}" y="56">top: dominance D_p(t) of each segment for {} (eq. 2); bottom: displacement from the static frame, mm — recorded solid, synthetic dashed</text>)",
+                     kMarginLeft, info.label)
+      << '\n';
+  for (double top : {dtop, ttop}) {
+    const double h = top == dtop ? kDominanceHeight : kTrajectoryHeight;
+    out << fmt::format(R"(<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#888"/>)", kMarginLeft, top, plot_w, h) << '\n';
+  }
+  for (const synth::TimedPhoneme& p : timeline.phonemes) {
+    out << fmt::format(R"(<line x1="{0:.1f}" y1="{1}" x2="{0:.1f}" y2="{2}" stroke="#ddd"/>)", x_of(p.start_s), dtop,
+                       ttop + kTrajectoryHeight)
+        << '\n';
+    out << fmt::format(R"(<text x="{:.1f}" y="{}" text-anchor="middle">{}</text>)", x_of(p.key_s), dtop - 4, xml_escape(p.phoneme)) << '\n';
+  }
+  static constexpr const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+  for (std::size_t p = 0; p < dominance.size(); ++p) {
+    out << fmt::format(R"(<polyline fill="none" stroke="{}" stroke-width="1.2" points=")", kColours[p % 8]);
+    for (std::size_t f = 0; f < r.frame_count(); ++f) out << fmt::format("{:.1f},{:.1f} ", x_of(r.time_s(f)), y_dom(dominance[p][f]));
+    out << "\"/>\n";
+  }
+  out << fmt::format(R"(<text x="8" y="{:.0f}">D (max {:.2f})</text>)", dtop + 14, dmax) << '\n';
+  for (int series = 0; series < 2; ++series) {
+    out << fmt::format(R"(<polyline fill="none" stroke="{}" stroke-width="1.6"{} points=")", series == 0 ? "#000" : "#d62728",
+                       series == 0 ? "" : R"( stroke-dasharray="6,4")");
+    for (std::size_t f = 0; f < r.frame_count(); ++f) {
+      const double v = series == 0 ? recorded[f](sensor, axis) : predicted[f](sensor, axis);
+      out << fmt::format("{:.1f},{:.1f} ", x_of(r.time_s(f)), y_traj(v));
+    }
+    out << "\"/>\n";
+  }
+  out << fmt::format(R"(<text x="8" y="{:.0f}">{:.1f} mm</text><text x="8" y="{:.0f}">{:.1f} mm</text>)", ttop + 12, hi,
+                     ttop + kTrajectoryHeight, lo)
+      << '\n';
+  out << fmt::format(R"(<text x="{}" y="{:.0f}">{:.3f} s</text><text x="{}" y="{:.0f}" text-anchor="end">{:.3f} s</text>)",
+                     kMarginLeft, ttop + kTrajectoryHeight + 18, t0, kMarginLeft + plot_w, ttop + kTrajectoryHeight + 18, t1)
+      << "\n</svg>\n";
+}
+
+CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) {
+  auto model = synth::parse_model(a.model);
+  if (!model) return std::unexpected(CommandError{kExitBadInput, "--model: " + model.error()});
+  if (a.format != "text" && a.format != "json" && a.format != "csv")
+    return std::unexpected(CommandError{kExitBadInput, "--format: '" + a.format + "' is not one of text, json, csv"});
+  if (a.axis != "x" && a.axis != "y" && a.axis != "z")
+    return std::unexpected(CommandError{kExitBadInput, "--axis: '" + a.axis + "' is not one of x, y, z"});
+  if (!(a.epsilon > 0 && a.epsilon < 1)) return std::unexpected(CommandError{kExitBadInput, "--epsilon: expected a value in (0, 1)"});
+  if (!(a.c > 0)) return std::unexpected(CommandError{kExitBadInput, "--c: expected a positive exponent"});
+  auto db = store::open_store(a.db);
+  if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
+  auto speaker = store::load_speaker(*db, a.speaker);
+  if (!speaker) return std::unexpected(CommandError{kExitBadInput, "--speaker: " + speaker.error().message});
+  auto recordings = store::load_recordings(*db, a.speaker);
+  if (!recordings) return std::unexpected(CommandError{kExitFailure, recordings.error().message});
+  if (recordings->empty())
+    return std::unexpected(CommandError{kExitBadInput, "--speaker: speaker '" + a.speaker + "' has no recordings (fayin import first)"});
+  auto phone_set = store::speaker_phone_set(*db, a.speaker);
+  if (!phone_set) return std::unexpected(CommandError{kExitFailure, phone_set.error().message});
+  if (*model == synth::Model::fitted) err << "eval: fitting dominance parameters by least squares ...\n";
+  const synth::CoarticulationParams params{a.c, a.epsilon};
+  auto ev = ema::evaluate(*recordings, *speaker, *model, params);
+  if (!ev) return std::unexpected(CommandError{kExitBadInput, "speaker " + a.speaker + ": " + ev.error().message});
+
+  if (a.format == "text") write_text(out, *ev, *speaker, *phone_set);
+  else if (a.format == "csv") write_csv(out, *ev);
+  else write_json(out, *ev, *speaker, *phone_set);
+
+  if (a.plot.empty()) return {};
+  std::size_t index = 0;
+  if (!a.utterance.empty()) {
+    auto it = std::ranges::find_if(*recordings, [&](const ema::Recording& r) { return r.name == a.utterance; });
+    if (it == recordings->end()) return std::unexpected(CommandError{kExitBadInput, "--utterance: no recording named '" + a.utterance + "'"});
+    index = static_cast<std::size_t>(it - recordings->begin());
+  }
+  const ema::Recording& r = (*recordings)[index];
+  int sensor = -1;
+  if (!a.sensor.empty()) {
+    auto s = synth::find_sensor(a.sensor);
+    if (!s) return std::unexpected(CommandError{kExitBadInput, "--sensor: '" + a.sensor + "' is not a sensor role or label"});
+    sensor = static_cast<int>(*s);
+    if (!r.present[static_cast<std::size_t>(sensor)])
+      return std::unexpected(CommandError{kExitBadInput, "--sensor: recording " + r.name + " has no " + a.sensor});
+  } else {
+    // The paper's Fig. 3 shows the lower lip; else the first recorded sensor.
+    sensor = r.present[static_cast<std::size_t>(synth::Sensor::lower_lip)] ? static_cast<int>(synth::Sensor::lower_lip) : 0;
+    while (sensor < synth::kSensorCount - 1 && !r.present[static_cast<std::size_t>(sensor)]) ++sensor;
+  }
+  const int axis = a.axis[0] - 'x';
+  const synth::FittedDominance* fitted = ev->fitted.empty() ? nullptr : &ev->fitted.front();
+  const auto dominance = ema::dominance_curves(r, *speaker, *model, fitted, params, sensor);
+  std::ofstream file(a.plot, std::ios::binary | std::ios::trunc);
+  if (!file) return std::unexpected(CommandError{kExitFailure, "--plot: " + a.plot + ": cannot write"});
+  write_plot(file, r, ev->predicted_mm[index], dominance, sensor, axis, *ev,
+             comparability(*phone_set) + (fitted ? "; dominance of fold 1 shown" : ""));
+  file.flush();
+  if (!file) return std::unexpected(CommandError{kExitFailure, "--plot: " + a.plot + ": write failed"});
+  return {};
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app, Action& action) {
+  auto args = std::make_shared<EvalArgs>();
+  CLI::App* cmd = app.add_subcommand("eval", "RMS (eq. 5) of synthesis against a speaker's imported recordings (Table 1 layout)");
+  cmd->add_option("--speaker", args->speaker, "Speaker id with imported recordings")->required();
+  cmd->add_option("--model", args->model, "paper, cm, or fitted (learned dominance, scored on held-out frames)")->capture_default_str();
+  cmd->add_option("--format", args->format, "Output: text, json or csv")->capture_default_str();
+  cmd->add_option("--plot", args->plot, "Write the paper's Fig. 3 (dominance functions, synthetic vs recorded) as SVG");
+  cmd->add_option("--utterance", args->utterance, "Recording to plot (default: the first)");
+  cmd->add_option("--sensor", args->sensor, "Sensor to plot, role or label (default: lower_lip, as in the paper)");
+  cmd->add_option("--axis", args->axis, "Axis to plot: x, y or z")->capture_default_str();
+  cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), (0, 1)")->capture_default_str();
+  cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), > 0")->capture_default_str();
+  cmd->add_option("--db", args->db, "SQLite store; created and migrated when new")->capture_default_str();
+  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_eval(*args, out, err); }; });
+}
+
+}  // namespace fayin::cli

@@ -1,0 +1,168 @@
+#include "store/recordings.hpp"
+
+#include "store/speakers.hpp"
+
+#include <cmath>
+
+namespace fayin::store {
+namespace {
+
+using Result = std::expected<void, StoreError>;
+
+Result insert_labels(Statement& stmt, std::int64_t id, std::string_view tier, const std::vector<ema::Segment>& segments) {
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const ema::Segment& s = segments[i];
+    stmt.reset();
+    stmt.bind(1, id).bind(2, tier).bind(3, static_cast<std::int64_t>(i)).bind(4, s.label).bind(5, s.start_s).bind(6, s.end_s);
+    if (!std::isnan(s.key_s)) stmt.bind(7, s.key_s);  // else NULL (cleared bindings)
+    if (auto ok = stmt.run(); !ok) return ok;
+  }
+  return {};
+}
+
+Result insert_recording(Database& db, const std::string& speaker_id, const ema::Recording& r, std::string_view manifest) {
+  auto ins = db.prepare(
+      "INSERT INTO recordings (speaker_id, name, source, manifest, sample_rate_hz, t0_s, frame_count, static_start_s,"
+      " static_end_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9) RETURNING id");
+  if (!ins) return std::unexpected(ins.error());
+  ins->bind(1, speaker_id).bind(2, r.name).bind(3, r.source).bind(4, manifest).bind(5, r.sample_rate_hz).bind(6, r.t0_s)
+      .bind(7, static_cast<std::int64_t>(r.frame_count())).bind(8, r.static_interval_s[0]).bind(9, r.static_interval_s[1]);
+  auto row = ins->step();
+  if (!row) return std::unexpected(row.error());
+  const std::int64_t id = ins->integer(0);
+  if (auto ok = ins->run(); !ok) return ok;
+  auto sensor = db.prepare(
+      "INSERT INTO recording_sensors (recording_id, sensor, static_x_mm, static_y_mm, static_z_mm) VALUES (?1, ?2, ?3, ?4, ?5)");
+  auto frame = db.prepare(
+      "INSERT INTO recording_frames (recording_id, frame, sensor, x_mm, y_mm, z_mm) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  auto label = db.prepare(
+      "INSERT INTO recording_labels (recording_id, tier, ordinal, label, start_s, end_s, key_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+  if (!sensor) return std::unexpected(sensor.error());
+  if (!frame) return std::unexpected(frame.error());
+  if (!label) return std::unexpected(label.error());
+  const auto sensors = synth::articulatory_sensors();
+  for (int s = 0; s < synth::kSensorCount; ++s) {
+    if (!r.present[static_cast<std::size_t>(s)]) continue;
+    const std::string_view role = sensors[static_cast<std::size_t>(s)].role;
+    sensor->reset();
+    sensor->bind(1, id).bind(2, role);
+    for (int a = 0; a < synth::kAxisCount; ++a) sensor->bind(3 + a, r.static_mm(s, a));
+    if (auto ok = sensor->run(); !ok) return ok;
+    for (std::size_t f = 0; f < r.frame_count(); ++f) {
+      frame->reset();
+      frame->bind(1, id).bind(2, static_cast<std::int64_t>(f)).bind(3, role);
+      for (int a = 0; a < synth::kAxisCount; ++a) frame->bind(4 + a, r.position_mm[f](s, a));
+      if (auto ok = frame->run(); !ok) return ok;
+    }
+  }
+  if (auto ok = insert_labels(*label, id, "phones", r.phones); !ok) return ok;
+  return insert_labels(*label, id, "words", r.words);
+}
+
+template <typename Fn>
+Result each_row(Statement& stmt, Fn&& fn) {
+  while (true) {
+    auto row = stmt.step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) return {};
+    fn();
+  }
+}
+
+}  // namespace
+
+std::expected<void, StoreError> save_imported_speaker(Database& db, const synth::Speaker& speaker, std::string_view phone_set,
+                                                      const std::vector<ema::Recording>& recordings,
+                                                      std::string_view manifest_description) {
+  return db.transaction([&]() -> Result {
+    if (auto ok = replace_speaker_rows(db, speaker, phone_set); !ok) return ok;
+    for (const ema::Recording& r : recordings) {
+      if (auto ok = insert_recording(db, speaker.id, r, manifest_description); !ok)
+        return std::unexpected(StoreError{ok.error().message + " (recording " + r.name + ")"});
+    }
+    return {};
+  });
+}
+
+std::expected<std::vector<ema::Recording>, StoreError> load_recordings(Database& db, std::string_view speaker_id) {
+  auto head = db.prepare(
+      "SELECT id, name, source, sample_rate_hz, t0_s, frame_count, static_start_s, static_end_s FROM recordings"
+      " WHERE speaker_id = ?1 ORDER BY name");
+  if (!head) return std::unexpected(head.error());
+  head->bind(1, speaker_id);
+  std::vector<std::int64_t> ids;
+  std::vector<ema::Recording> out;
+  if (auto ok = each_row(*head, [&] {
+        ema::Recording r;
+        ids.push_back(head->integer(0));
+        r.name = head->text(1);
+        r.source = head->text(2);
+        r.sample_rate_hz = head->real(3);
+        r.t0_s = head->real(4);
+        r.position_mm.assign(static_cast<std::size_t>(head->integer(5)), synth::Pose::Zero());
+        r.static_interval_s = {head->real(6), head->real(7)};
+        out.push_back(std::move(r));
+      });
+      !ok)
+    return std::unexpected(ok.error());
+  auto sensors = db.prepare(
+      "SELECT s.ordinal, r.static_x_mm, r.static_y_mm, r.static_z_mm FROM recording_sensors r JOIN sensors s ON s.role = r.sensor"
+      " WHERE r.recording_id = ?1 AND s.kind = 'articulatory'");
+  auto frames = db.prepare(
+      "SELECT s.ordinal, f.frame, f.x_mm, f.y_mm, f.z_mm FROM recording_frames f JOIN sensors s ON s.role = f.sensor"
+      " WHERE f.recording_id = ?1");
+  auto labels = db.prepare(
+      "SELECT tier, label, start_s, end_s, key_s, key_s IS NULL FROM recording_labels WHERE recording_id = ?1 ORDER BY tier, ordinal");
+  if (!sensors) return std::unexpected(sensors.error());
+  if (!frames) return std::unexpected(frames.error());
+  if (!labels) return std::unexpected(labels.error());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    ema::Recording& r = out[i];
+    sensors->reset();
+    sensors->bind(1, ids[i]);
+    if (auto ok = each_row(*sensors, [&] {
+          const auto s = static_cast<int>(sensors->integer(0));
+          r.present[static_cast<std::size_t>(s)] = true;
+          for (int a = 0; a < synth::kAxisCount; ++a) r.static_mm(s, a) = sensors->real(1 + a);
+        });
+        !ok)
+      return std::unexpected(ok.error());
+    frames->reset();
+    frames->bind(1, ids[i]);
+    bool bad_frame = false;
+    if (auto ok = each_row(*frames, [&] {
+          const auto s = static_cast<int>(frames->integer(0));
+          const auto f = static_cast<std::size_t>(frames->integer(1));
+          if (f >= r.position_mm.size()) {
+            bad_frame = true;
+            return;
+          }
+          for (int a = 0; a < synth::kAxisCount; ++a) r.position_mm[f](s, a) = frames->real(2 + a);
+        });
+        !ok)
+      return std::unexpected(ok.error());
+    if (bad_frame) return std::unexpected(StoreError{"store: recording " + r.name + ": frame index beyond frame_count"});
+    labels->reset();
+    labels->bind(1, ids[i]);
+    if (auto ok = each_row(*labels, [&] {
+          ema::Segment s{labels->text(1), labels->real(2), labels->real(3)};
+          if (labels->integer(5) == 0) s.key_s = labels->real(4);
+          (labels->text(0) == "phones" ? r.phones : r.words).push_back(std::move(s));
+        });
+        !ok)
+      return std::unexpected(ok.error());
+  }
+  return out;
+}
+
+std::expected<std::string, StoreError> speaker_phone_set(Database& db, std::string_view speaker_id) {
+  auto stmt = db.prepare("SELECT phone_set FROM speakers WHERE id = ?1");
+  if (!stmt) return std::unexpected(stmt.error());
+  stmt->bind(1, speaker_id);
+  auto row = stmt->step();
+  if (!row) return std::unexpected(row.error());
+  if (!*row) return std::unexpected(StoreError{"speaker '" + std::string(speaker_id) + "' not found"});
+  return stmt->text(0);
+}
+
+}  // namespace fayin::store

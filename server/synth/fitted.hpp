@@ -1,0 +1,58 @@
+#pragma once
+// The `fitted` model: the cm blend (normalized eq. 4, per-phoneme-per-sensor dominance, rest segments
+// before and after) whose dominance parameters are learned from recordings by least squares instead of
+// being set by eq. 3 alone:
+// - per sensor s, rate factors k_before(s), k_after(s) that scale eq. 3's theta_g and theta_d
+//   (D = alpha * exp(-k * theta * |tau|^c)): how far a sensor's gestures spread into their neighbours;
+// - per phone p and sensor s, the amplitude alpha(p, s) in (0, 1): how strongly p holds that sensor.
+// Fitting is Levenberg–Marquardt on the squared position error of the training frames, with a numeric
+// Jacobian and a small ridge pull towards the cm defaults (k = 1, alpha = 0.95) so that parameters the
+// training frames do not constrain stay at the defaults.
+// It must only be scored on frames it was not fitted on: callers split recordings or time spans.
+#include <expected>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "synth/synthesize.hpp"
+
+namespace fayin::synth {
+
+struct FittedDominance {
+  PerSensor log_rate_before = PerSensor::Zero();  // ln k_before per sensor
+  PerSensor log_rate_after = PerSensor::Zero();   // ln k_after per sensor
+  std::map<std::string, PerSensor, std::less<>> alpha;  // per phone; phones absent here use the speaker's dominance
+};
+
+// Displacements F(t) at the given times (seconds) under the fitted model.
+std::expected<std::vector<Pose>, SynthesisError> synthesize_fitted_at(const Timeline& timeline, const Speaker& speaker,
+                                                                      const FittedDominance& fitted,
+                                                                      const CoarticulationParams& params,
+                                                                      std::span<const double> times_s);
+
+// One recording to learn from: its timeline, the recorded displacement from rest at times_s, which frames
+// are training frames (weight 1) and which sensors were recorded.
+struct FitExample {
+  Timeline timeline;
+  std::vector<double> time_s;
+  std::vector<Pose> displacement_mm;
+  std::vector<double> weight;  // 0 or 1 per frame
+  std::array<bool, kSensorCount> present{};
+};
+
+struct FitSummary {
+  FittedDominance fitted;
+  double training_rms_before_mm = 0;  // cm defaults, training frames
+  double training_rms_after_mm = 0;
+  int iterations = 0;
+  int parameters = 0;
+};
+
+inline constexpr int kMaxFitIterations = 25;
+inline constexpr double kFitRidge = 0.05;  // weight of the pull towards the defaults, mm per unit parameter
+
+std::expected<FitSummary, SynthesisError> fit_dominance(std::span<const FitExample> examples, const Speaker& speaker,
+                                                        const CoarticulationParams& params);
+
+}  // namespace fayin::synth

@@ -1,0 +1,29 @@
+#pragma once
+// Paths into ../shared/ema and the skip every test that needs it takes when it is absent.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fayin::testing {
+
+inline std::filesystem::path shared_ema() { return std::filesystem::path(FAYIN_SHARED_DIR) / "ema"; }
+
+inline bool have_shared_ema() { return std::filesystem::exists(shared_ema() / "artk-format-fixtures" / "ag500.pos"); }
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace fayin::testing
+
+#define FAYIN_REQUIRE_SHARED_EMA()                                                                    \
+  do {                                                                                                \
+    if (!::fayin::testing::have_shared_ema())                                                         \
+      GTEST_SKIP() << "needs ../shared/ema (FAYIN_SHARED_DIR=" FAYIN_SHARED_DIR "), which is absent"; \
+  } while (0)

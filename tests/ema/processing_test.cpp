@@ -1,0 +1,233 @@
+// Manifests, head correction, static and key frames, targets, and the RMS evaluation.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "ema/evaluate.hpp"
+#include "ema/head_correction.hpp"
+#include "ema/manifest.hpp"
+#include "ema/recording.hpp"
+#include "ema_fixture.hpp"
+
+namespace fayin::ema {
+namespace {
+
+using synth::Pose;
+using synth::Sensor;
+
+std::string manifest_path(const std::string& name) { return std::string(FAYIN_SOURCE_DIR) + "/data/manifests/" + name; }
+
+Manifest project_manifest(const std::string& name) {
+  auto m = parse_manifest(testing::slurp(manifest_path(name)), name);
+  EXPECT_TRUE(m) << (m ? "" : m.error().message);
+  return m ? *m : Manifest{};
+}
+
+TEST(Manifest, ProjectManifestsParse) {
+  for (const char* name : {"mocha-fsew0.json", "haskins-f01.json", "ag501-greek.json"}) {
+    auto m = parse_manifest(testing::slurp(manifest_path(name)), name);
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_TRUE(m->head_corrected) << name;
+  }
+  const Manifest mocha = project_manifest("mocha-fsew0.json");
+  EXPECT_EQ(mocha.articulatory_channel[static_cast<std::size_t>(Sensor::tongue_tip)], "tt");
+  EXPECT_TRUE(mocha.articulatory_channel[static_cast<std::size_t>(Sensor::left_lip_corner)].empty());
+  EXPECT_DOUBLE_EQ(mocha.scale_to_mm, 0.01);
+  EXPECT_EQ(mocha.axes[0].sign, -1.0);  // MOCHA x grows posteriorly
+}
+
+TEST(Manifest, DefaultIsThePapersAg500Layout) {
+  const Manifest m = default_manifest();
+  EXPECT_EQ(m.format, FileFormat::ag500_pos);
+  EXPECT_EQ(m.sample_rate_hz, 200.0);
+  EXPECT_FALSE(m.head_corrected);
+  EXPECT_EQ(m.reference_channel, (std::array<std::string, 3>{"1", "2", "3"}));
+  int mapped = 0;
+  for (const std::string& c : m.articulatory_channel) mapped += c.empty() ? 0 : 1;
+  EXPECT_EQ(mapped, 7);
+}
+
+TEST(Manifest, ErrorsNameTheProblem) {
+  auto unknown = parse_manifest(R"({"format":"mocha-ascii","columns":["a_x"],"channels":{"a":"nose"}})", "m.json");
+  ASSERT_FALSE(unknown);
+  EXPECT_EQ(unknown.error().message, "ema: m.json: channels: \"a\": \"nose\" is not a sensor role or paper label");
+  auto refs = parse_manifest(R"({"format":"ag500-pos","channels":{"8":"T1"}})", "r.json");
+  ASSERT_FALSE(refs);
+  EXPECT_NE(refs.error().message.find("all three references"), std::string::npos);
+  auto syntax = parse_manifest("{\"format\": ", "s.json");
+  ASSERT_FALSE(syntax);
+  EXPECT_NE(syntax.error().message.find("ema: s.json: byte "), std::string::npos);
+  auto deep = parse_manifest(std::string(100, '[') + std::string(100, ']'), "d.json");
+  ASSERT_FALSE(deep);
+  EXPECT_NE(deep.error().message.find("nested deeper"), std::string::npos);
+}
+
+// A random rotation (any axis, up to 20 degrees) and translation (up to 15 mm).
+RigidMotion random_motion(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+  RigidMotion m;
+  m.rotation = Eigen::AngleAxisd(u(rng) * 20.0 * M_PI / 180.0, axis).toRotationMatrix();
+  m.translation = 15.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  return m;
+}
+
+TEST(HeadCorrection, RecoversKnownRandomRigidMotionsOfRealData) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  // The AG501 sweep is already head-corrected; its two head sensors HL, HR plus a point rigidly attached to
+  // the head frame (60 mm anterior of their midpoint) are the three references.
+  Manifest m = project_manifest("ag501-greek.json");
+  auto raw = read_raw(m, (testing::shared_ema() / "ag501-greek" / "0021.pos").string());
+  ASSERT_TRUE(raw) << raw.error().message;
+  auto mapped = map_channels(m, *raw, "0021.pos");
+  ASSERT_TRUE(mapped) << mapped.error().message;
+  const std::size_t frames = mapped->articulatory.size();
+  std::vector<ReferencePose> refs(frames);
+  const RawChannel* hl = raw->find("1");
+  const RawChannel* hr = raw->find("2");
+  for (std::size_t f = 0; f < frames; ++f) {
+    refs[f].row(0) = hl->xyz.row(static_cast<Eigen::Index>(f));
+    refs[f].row(1) = hr->xyz.row(static_cast<Eigen::Index>(f));
+    refs[f].row(2) = 0.5 * (refs[f].row(0) + refs[f].row(1)) + Eigen::RowVector3d(60.0, 0.0, 0.0);
+  }
+  // Static stretch: the first 500 frames (2 s of silence before the first tag at 2.182 s), unmoved.
+  constexpr std::size_t kStatic = 500;
+  ReferencePose static_refs = ReferencePose::Zero();
+  for (std::size_t f = 0; f < kStatic; ++f) static_refs += refs[f];
+  static_refs /= static_cast<double>(kStatic);
+
+  std::vector<Pose> original = mapped->articulatory;
+  std::vector<ReferencePose> original_refs = refs;
+  ASSERT_TRUE(head_correct(original, original_refs, static_refs, "original"));
+
+  std::mt19937 rng(20240613);
+  std::vector<Pose> moved = mapped->articulatory;
+  std::vector<ReferencePose> moved_refs = refs;
+  double largest_motion_mm = 0;
+  for (std::size_t f = kStatic; f < frames; ++f) {
+    const RigidMotion motion = random_motion(rng);
+    const Pose before = moved[f];
+    moved[f] = apply(motion, moved[f]);
+    moved_refs[f] = apply(motion, moved_refs[f]);
+    largest_motion_mm = std::max(largest_motion_mm, (moved[f] - before).cwiseAbs().maxCoeff());
+  }
+  ASSERT_GT(largest_motion_mm, 10.0);  // the motions are large enough to matter
+  ASSERT_TRUE(head_correct(moved, moved_refs, static_refs, "moved"));
+  double worst_mm = 0;
+  for (std::size_t f = 0; f < frames; ++f) worst_mm = std::max(worst_mm, (moved[f] - original[f]).cwiseAbs().maxCoeff());
+  EXPECT_LT(worst_mm, 0.01);
+}
+
+TEST(HeadCorrection, RejectsCollinearReferences) {
+  std::vector<Pose> poses(1, Pose::Zero());
+  ReferencePose line;
+  line << 0, 0, 0, 1, 0, 0, 2, 0, 0;
+  std::vector<ReferencePose> refs{line};
+  auto ok = head_correct(poses, refs, line, "line.pos");
+  ASSERT_FALSE(ok);
+  EXPECT_NE(ok.error().message.find("ema: line.pos: frame 0: reference sensors are (nearly) collinear"), std::string::npos);
+}
+
+TEST(KeyFrames, KeyFrameIsFarthestFromStaticOverPresentSensors) {
+  std::vector<Pose> frames(5, Pose::Zero());
+  frames[1](0, 0) = 2.0;
+  frames[3](0, 2) = -3.0;                       // farthest among present sensors
+  frames[2](static_cast<int>(Sensor::left_lip_corner), 0) = 50.0;  // absent sensor: ignored
+  SensorMask present{};
+  present[0] = true;
+  EXPECT_EQ(key_frame(frames, present, Pose::Zero(), 0, 5), 3u);
+  EXPECT_EQ(key_frame(frames, present, Pose::Zero(), 0, 3), 1u);
+}
+
+TEST(KeyFrames, TokensAveragedWithSpread) {
+  Manifest m;
+  Recording r;
+  r.name = "u";
+  r.sample_rate_hz = 100;
+  r.present.fill(true);
+  r.position_mm.assign(30, Pose::Zero());
+  r.position_mm[5](0, 0) = 2.0;
+  r.position_mm[15](0, 0) = 4.0;
+  r.phones = {{"sil", 0.0, 0.03}, {"a", 0.03, 0.1}, {"b", 0.1, 0.12}, {"a", 0.12, 0.2}};
+  r.phones[1].key_s = 0.05;
+  r.phones[2].key_s = 0.11;
+  r.phones[3].key_s = 0.15;
+  const synth::Speaker s = build_speaker("x", "x", {r}, m, "");
+  ASSERT_EQ(s.targets.count("a"), 1u);
+  EXPECT_EQ(s.targets.at("a").tokens, 2);
+  EXPECT_DOUBLE_EQ(s.targets.at("a").displacement_mm(0, 0), 3.0);
+  EXPECT_DOUBLE_EQ(s.targets.at("a").spread_mm(0, 0), 1.0);
+  EXPECT_EQ(s.targets.at("b").tokens, 1);
+  EXPECT_EQ(s.targets.count("sil"), 0u);
+}
+
+TEST(Import, MochaRecordingInHeadFrame) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const Manifest m = project_manifest("mocha-fsew0.json");
+  auto r = load_recording(m, (testing::shared_ema() / "mocha-timit-fsew0" / "fsew0_001.ema").string());
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->frame_count(), 966u);
+  EXPECT_DOUBLE_EQ(r->sample_rate_hz, 500.0);
+  EXPECT_FALSE(r->present[static_cast<std::size_t>(Sensor::right_lip_corner)]);
+  EXPECT_TRUE(r->present[static_cast<std::size_t>(Sensor::tongue_tip)]);
+  // Static interval = the leading 0-0.25 s silence; upper lip in front of the incisor (x anterior > 0).
+  EXPECT_DOUBLE_EQ(r->static_interval_s[1], 0.25);
+  EXPECT_GT(r->static_mm(static_cast<int>(Sensor::upper_lip), 0), 5.0);
+  EXPECT_LT(r->static_mm(static_cast<int>(Sensor::tongue_root), 0), -30.0);  // td behind the incisor
+  EXPECT_EQ(r->static_mm(static_cast<int>(Sensor::tongue_tip), 1), 0.0);     // 2-D: no lateral axis
+  int keyed = 0;
+  for (const Segment& s : r->phones) {
+    if (std::isnan(s.key_s)) continue;
+    ++keyed;
+    EXPECT_GE(s.key_s, s.start_s - 1e-9);
+    EXPECT_LE(s.key_s, s.end_s + 1e-9);
+  }
+  EXPECT_EQ(keyed, 14);  // 18 labels minus sil, breath, sil, sil
+}
+
+TEST(Import, MissingLabelFileNamesIt) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  Manifest m = project_manifest("mocha-fsew0.json");
+  m.label_suffix = ".nolab";
+  auto r = load_recording(m, (testing::shared_ema() / "mocha-timit-fsew0" / "fsew0_001.ema").string());
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("fsew0_001.nolab: cannot open (the label file of fsew0_001.ema)"), std::string::npos)
+      << r.error().message;
+}
+
+TEST(Evaluate, RecordingThatIsItsOwnSynthesisHasZeroRms) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const Manifest m = project_manifest("haskins-f01.json");
+  auto r = load_recording(m, (testing::shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat").string());
+  ASSERT_TRUE(r) << r.error().message;
+  const synth::Speaker speaker = build_speaker("f01", "f01", {*r}, m, "");
+  for (synth::Model model : {synth::Model::paper, synth::Model::cm}) {
+    auto ev = evaluate({*r}, speaker, model, {});
+    ASSERT_TRUE(ev) << ev.error().message;
+    EXPECT_GT(ev->mean_mm, 0.3);  // real movement is not the model
+    Recording synthetic = *r;
+    for (std::size_t f = 0; f < synthetic.frame_count(); ++f) synthetic.position_mm[f] = r->static_mm + ev->predicted_mm[0][f];
+    auto self = evaluate({synthetic}, speaker, model, {});
+    ASSERT_TRUE(self);
+    EXPECT_LT(self->mean_mm, 1e-9);
+    EXPECT_LT(self->cell_max_mm, 1e-9);
+  }
+}
+
+TEST(Evaluate, FittedIsScoredOnHeldOutSegmentsAndSaysSo) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const Manifest m = project_manifest("haskins-f01.json");
+  auto r = load_recording(m, (testing::shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat").string());
+  ASSERT_TRUE(r);
+  const synth::Speaker speaker = build_speaker("f01", "f01", {*r}, m, "");
+  auto ev = evaluate({*r}, speaker, synth::Model::fitted, {});
+  ASSERT_TRUE(ev) << ev.error().message;
+  EXPECT_NE(ev->split.find("2-fold over alternate label segments"), std::string::npos);
+  EXPECT_EQ(ev->fitted.size(), 2u);  // one parameter set per fold
+  EXPECT_GT(ev->mean_mm, 0.0);
+  EXPECT_LT(ev->mean_mm, 10.0);
+}
+
+}  // namespace
+}  // namespace fayin::ema
