@@ -1,3 +1,20 @@
 # Benchmarks print figures; tests never time anything.
 add_executable(fayin_bench synth_bench.cpp)
 target_link_libraries(fayin_bench PRIVATE fayin_pipeline fayin_store benchmark::benchmark)
+
+# EMA import throughput on the long AG501 sweep in ../shared (skips with a message when it is absent).
+if(NOT DEFINED FAYIN_SHARED_DIR)
+  set(FAYIN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
+endif()
+add_executable(fayin_ema_bench ema_bench.cpp)
+target_link_libraries(fayin_ema_bench PRIVATE fayin_ema benchmark::benchmark)
+target_compile_definitions(fayin_ema_bench PRIVATE FAYIN_SHARED_DIR="${FAYIN_SHARED_DIR}" FAYIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Deformation: bind time (default head, MakeHuman set from ../shared when present), frames/s and GB/s
+# beside a STREAM-style triad measured in the same run.
+add_executable(fayin_deform_bench deform_bench.cpp)
+target_link_libraries(fayin_deform_bench PRIVATE fayin_deform fayin_mesh fayin_pipeline fayin_store benchmark::benchmark)
+target_compile_definitions(fayin_deform_bench PRIVATE FAYIN_SHARED_DIR="${FAYIN_SHARED_DIR}" FAYIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Head generation time, printed once (no Google Benchmark needed).
+add_executable(mesh_bench mesh_bench.cpp)
+target_link_libraries(mesh_bench PRIVATE fayin_mesh fayin_store)

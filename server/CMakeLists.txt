@@ -1,15 +1,21 @@
 # Each folder is its own library with its dependencies stated; no cycles:
 #   text   (std, bzip2)            pinyin + Hanzi front end, phoneme inventory
 #   synth  (std, Eigen)            sensors, dominance, blending, timing, trajectories
+#   ema    (synth, Eigen, matio)   EMA readers, manifests, head correction, key frames, RMS evaluation
 #   speech (text, synth, espeak)   espeak-ng audio + phoneme events, WAV io, event alignment
+#   mesh   (synth, Eigen, json)    head parts, procedural default head, OBJ/glTF io, manifests
 #   store  (synth, text, sqlite)   database, migrations, speakers and targets
+#   deform (mesh, synth, store, CGAL in one .cpp)  Sibson weights, DFFD frames, jaw, velum, weights cache
 #   pipeline (text, synth, speech) text -> timeline -> trajectories, the one path every caller takes
 #   cli    (all of the above)      the subcommands
 # The executable compiles main.cpp alone and links the libraries.
 add_subdirectory(text)
 add_subdirectory(synth)
+add_subdirectory(ema)
+add_subdirectory(mesh)
 add_subdirectory(speech)
 add_subdirectory(store)
+add_subdirectory(deform)
 add_subdirectory(pipeline)
 add_subdirectory(cli)
 

@@ -13,5 +13,6 @@ struct EmbeddedFile {
 // Each returns its files sorted by the order given to fayin_embed().
 std::span<const EmbeddedFile> schema_migrations();
 std::span<const EmbeddedFile> default_speaker_files();
+std::span<const EmbeddedFile> head_manifests();  // data/heads/*.json
 
 }  // namespace fayin

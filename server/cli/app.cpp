@@ -1,7 +1,9 @@
 #include "cli/app.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <ostream>
+#include <string>
 
 #include "cli/command.hpp"
 
@@ -15,6 +17,10 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   add_synth_command(app, action);
   add_say_command(app, action);
   add_parse_command(app, action);
+  add_head_command(app, action);
+  add_import_command(app, action);
+  add_eval_command(app, action);
+  add_deform_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -33,11 +39,16 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       err << "fayin: unknown subcommand '" << argv[1] << "' (see fayin --help)\n";
       return kExitBadInput;
     }
-    err << "fayin: " << e.what() << " (see fayin --help)\n";
+    std::string message = e.what();
+    if (!message.empty()) message[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(message[0])));
+    err << "fayin: " << message << " (see fayin --help)\n";
     return kExitBadInput;
   }
   if (!action) return kExitBadInput;
-  const CommandResult result = action(out, err);
+  CommandResult result = action(out, err);
+  // Output that did not reach its reader (a full disk, a closed pipe) is a failure, never a silent success.
+  if (result && !out.flush())
+    result = std::unexpected(CommandError{kExitFailure, "standard output: write failed"});
   if (result) return 0;
   err << "fayin: " << result.error().message << '\n';
   return result.error().exit_code;

@@ -29,5 +29,9 @@ inline constexpr const char* kDefaultDbPath = "fayin.db";
 void add_synth_command(CLI::App& app, Action& action);
 void add_say_command(CLI::App& app, Action& action);
 void add_parse_command(CLI::App& app, Action& action);
+void add_head_command(CLI::App& app, Action& action);
+void add_import_command(CLI::App& app, Action& action);
+void add_eval_command(CLI::App& app, Action& action);
+void add_deform_command(CLI::App& app, Action& action);
 
 }  // namespace fayin::cli

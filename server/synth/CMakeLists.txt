@@ -5,6 +5,7 @@ add_library(fayin_synth STATIC
   dominance.cpp
   synthesize.cpp
   speaker_table.cpp
-  default_timing.cpp)
+  default_timing.cpp
+  fitted.cpp)
 target_include_directories(fayin_synth PUBLIC "${PROJECT_SOURCE_DIR}/server")
 target_link_libraries(fayin_synth PUBLIC Eigen3::Eigen fayin_text)

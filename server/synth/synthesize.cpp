@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <utility>
 
 namespace fayin::synth {
@@ -21,14 +22,24 @@ constexpr double kMinDominanceSum = 1e-12;
 // segment boundary) is below 1e-8, far under a micrometre.
 constexpr double kNegligibleDominance = 1e-9;
 
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 std::expected<void, SynthesisError> check(const Timeline& timeline, const SynthesisOptions& options) {
   if (!(options.fps > 0.0) || options.fps > kMaxFps)
-    return std::unexpected(SynthesisError{"fps " + std::to_string(options.fps) + " outside (0, 1000]"});
-  if (!(options.params.epsilon > 0.0 && options.params.epsilon < 1.0))
-    return std::unexpected(SynthesisError{"epsilon must be in (0, 1)"});
-  if (!(options.params.c > 0.0)) return std::unexpected(SynthesisError{"c must be positive"});
+    return std::unexpected(SynthesisError{"fps " + number(options.fps) + " outside (0, " + number(kMaxFps) + "]"});
+  if (!(options.params.epsilon >= kMinEpsilon && options.params.epsilon <= kMaxEpsilon))
+    return std::unexpected(SynthesisError{"epsilon " + number(options.params.epsilon) + " outside [" +
+                                          number(kMinEpsilon) + ", " + number(kMaxEpsilon) + "]"});
+  if (!(options.params.c >= kMinC && options.params.c <= kMaxC))
+    return std::unexpected(
+        SynthesisError{"c " + number(options.params.c) + " outside [" + number(kMinC) + ", " + number(kMaxC) + "]"});
   if (!(timeline.duration_s > 0.0) || timeline.duration_s > kMaxDuration_s)
-    return std::unexpected(SynthesisError{"clip duration outside (0, 120] s"});
+    return std::unexpected(SynthesisError{"clip of " + number(timeline.duration_s) + " s outside (0, " +
+                                          number(kMaxDuration_s) + "] s: shorten the text or speak it faster"});
   double previous_end = 0.0;
   for (const TimedPhoneme& p : timeline.phonemes) {
     const bool ordered = p.start_s >= previous_end - 1e-9 && p.start_s < p.end_s && p.key_s >= p.start_s &&
@@ -136,6 +147,8 @@ std::vector<Pose> blend(const std::vector<Gesture>& gestures, Model model, doubl
 std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline, const Speaker& speaker,
                                                        const SynthesisOptions& options) {
   if (auto ok = check(timeline, options); !ok) return std::unexpected(ok.error());
+  if (options.model == Model::fitted)
+    return std::unexpected(SynthesisError{"model fitted needs parameters learned from recordings (fayin eval --model fitted)"});
   std::vector<const PhonemeTarget*> targets;
   for (const TimedPhoneme& seg : timeline.phonemes) {
     auto it = speaker.targets.find(seg.phoneme);
@@ -153,15 +166,27 @@ std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline,
   out.time_s.reserve(frames);
   for (std::size_t i = 0; i < frames; ++i) out.time_s.push_back(static_cast<double>(i) / options.fps);
   out.displacement_mm = blend(gestures, options.model, options.fps, frames);
+  for (std::size_t i = 0; i < frames; ++i) {
+    if (!out.displacement_mm[i].allFinite())
+      return std::unexpected(SynthesisError{"synthesis produced a non-finite position at " + number(out.time_s[i]) + " s"});
+  }
   return out;
 }
 
-std::string_view to_string(Model m) { return m == Model::paper ? "paper" : "cm"; }
+std::string_view to_string(Model m) {
+  switch (m) {
+    case Model::paper: return "paper";
+    case Model::cm: return "cm";
+    case Model::fitted: return "fitted";
+  }
+  return "cm";
+}
 
 std::expected<Model, std::string> parse_model(std::string_view name) {
   if (name == "paper") return Model::paper;
   if (name == "cm") return Model::cm;
-  return std::unexpected("model '" + std::string(name) + "' is not one of paper, cm");
+  if (name == "fitted") return Model::fitted;
+  return std::unexpected("model '" + std::string(name) + "' is not one of paper, cm, fitted");
 }
 
 std::string_view to_string(Provenance p) { return p == Provenance::estimate ? "estimate" : "recording"; }

@@ -19,7 +19,8 @@
 
 namespace fayin::synth {
 
-enum class Model { paper, cm };
+// fitted: learned from recordings (synth/fitted.hpp); synthesize() refuses it, as it needs the learned parameters.
+enum class Model { paper, cm, fitted };
 
 struct SynthesisOptions {
   Model model = Model::cm;
@@ -44,11 +45,16 @@ struct SynthesisError {
 // Limits that keep one request bounded.
 inline constexpr double kMaxFps = 1000.0;
 inline constexpr double kMaxDuration_s = 120.0;
+// Ranges of eqs. 2-3's constants that keep every dominance finite and meaningful.
+inline constexpr double kMinEpsilon = 0.01;
+inline constexpr double kMaxEpsilon = 0.9;
+inline constexpr double kMinC = 0.5;
+inline constexpr double kMaxC = 8.0;
 
 std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline, const Speaker& speaker,
                                                        const SynthesisOptions& options);
 
-// The model's name ("paper", "cm") and back; nullopt-like failure as an empty expected.
+// The model's name ("paper", "cm", "fitted") and back; nullopt-like failure as an empty expected.
 std::string_view to_string(Model m);
 std::expected<Model, std::string> parse_model(std::string_view name);
 

@@ -1,0 +1,145 @@
+// fayin deform TEXT --out DIR: the frames of a text's clip on the talking head, as OBJ files (one per frame,
+// every part an object) or binary glTF files (one per frame, the rest-pose writer of server/mesh).
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "cli/command.hpp"
+#include "deform/head_binding.hpp"
+#include "deform/head_frame.hpp"
+#include "deform/weights_cache.hpp"
+#include "mesh/default_head.hpp"
+#include "mesh/gltf.hpp"
+#include "pipeline/utterance.hpp"
+#include "store/default_speaker.hpp"
+#include "store/speakers.hpp"
+
+namespace fayin::cli {
+namespace {
+
+// A clip's frames are files: keep their number bounded (120 s at 120 fps at most).
+constexpr double kMaxDeformFps = 120.0;
+
+struct DeformArgs {
+  std::string text;
+  std::string out_dir;
+  std::string format = "obj";
+  double fps = 30.0;
+  std::string speaker = std::string(store::kDefaultSpeakerId);
+  std::string model = "cm";
+  std::string timing = "espeak";
+  std::string db = kDefaultDbPath;
+};
+
+// All parts of one frame as one OBJ file, one object per part (vertex indices offset across objects).
+void write_frame_obj(std::ostream& out, const mesh::Head& head, const deform::HeadFrame& frame) {
+  out << "# fayin deform frame: mm, EMA head frame (x anterior, y left, z up)\n";
+  std::size_t base = 1;
+  for (std::size_t i = 0; i < head.parts.size(); ++i) {
+    out << "o " << deform::part_name(head.parts[i].part) << '\n';
+    const deform::Points& v = frame.parts[i];
+    for (Eigen::Index r = 0; r < v.rows(); ++r) out << fmt::format("v {:.4f} {:.4f} {:.4f}\n", v(r, 0), v(r, 1), v(r, 2));
+    const mesh::Triangles& t = head.parts[i].triangles;
+    for (Eigen::Index r = 0; r < t.rows(); ++r)
+      out << fmt::format("f {} {} {}\n", base + static_cast<std::size_t>(t(r, 0)), base + static_cast<std::size_t>(t(r, 1)),
+                         base + static_cast<std::size_t>(t(r, 2)));
+    base += static_cast<std::size_t>(v.rows());
+  }
+}
+
+CommandResult run_deform(const DeformArgs& a, std::ostream& out, std::ostream& err) {
+  auto model = synth::parse_model(a.model);
+  if (!model) return std::unexpected(CommandError{kExitBadInput, "--model: " + model.error()});
+  if (a.format != "obj" && a.format != "glb")
+    return std::unexpected(CommandError{kExitBadInput, "--format: '" + a.format + "' is not one of obj, glb"});
+  if (!(a.fps > 0 && a.fps <= kMaxDeformFps))
+    return std::unexpected(CommandError{kExitBadInput, fmt::format("--fps: {} is not in (0, {}]", a.fps, kMaxDeformFps)});
+  if (a.timing != "espeak" && a.timing != "table")
+    return std::unexpected(CommandError{kExitBadInput, "--timing: '" + a.timing + "' is not one of espeak, table"});
+
+  pipeline::UtteranceRequest request;
+  request.text = a.text;
+  request.timing = a.timing == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
+  request.synthesis.model = *model;
+  request.synthesis.fps = a.fps;
+  // The text is checked before the store is touched: a typo creates no database.
+  auto parsed = pipeline::parse_utterance(request);
+  if (!parsed) return std::unexpected(CommandError{kExitBadInput, parsed.error().message});
+
+  auto db = store::open_store(a.db);
+  if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
+  auto speaker = store::load_speaker(*db, a.speaker);
+  if (!speaker)
+    return std::unexpected(CommandError{speaker.error().not_found ? kExitBadInput : kExitFailure,
+                                        "--speaker: " + speaker.error().message});
+  auto utterance = pipeline::synthesize_utterance(request, std::move(*parsed), *speaker);
+  if (!utterance)
+    return std::unexpected(CommandError{utterance.error().bad_input ? kExitBadInput : kExitFailure, utterance.error().message});
+  for (const std::string& w : utterance->warnings) err << "fayin: warning: " << w << '\n';
+
+  const mesh::Head head = mesh::default_head(speaker->rest_mm);
+  deform::WeightsCache cache(*db);
+  deform::BindOptions options;
+  options.cache = &cache;
+  options.progress = [&err](std::string_view part, std::size_t done, std::size_t total) {
+    err << fmt::format("\rfayin: binding {} weights: {}/{} vertices", part, done, total) << (done == total ? "\n" : "") << std::flush;
+  };
+  auto binding = deform::bind_head(head, options);
+  if (!binding) return std::unexpected(CommandError{kExitFailure, binding.error().message});
+
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  if (ec) return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_dir + ": " + ec.message()});
+
+  const std::vector<deform::FrameInput> inputs = deform::frame_inputs(utterance->trajectories, utterance->timeline);
+  deform::HeadFrame frame;
+  mesh::Head posed = head;  // the glb writer takes a head: the frame's vertices, the rest pose's normals
+  std::size_t clamped_frames = 0;
+  for (std::size_t f = 0; f < inputs.size(); ++f) {
+    deform::deform_head(head, *binding, inputs[f], frame);
+    clamped_frames += frame.clamped_vertices > 0 ? 1 : 0;
+    const std::filesystem::path path = std::filesystem::path(a.out_dir) / fmt::format("frame_{:05}.{}", f, a.format);
+    std::ofstream file(path, std::ios::binary | std::ios::trunc);
+    if (!file) return std::unexpected(CommandError{kExitFailure, "--out: " + path.string() + ": cannot write"});
+    if (a.format == "obj") {
+      write_frame_obj(file, head, frame);
+    } else {
+      for (std::size_t i = 0; i < head.parts.size(); ++i) posed.parts[i].vertices_mm = frame.parts[i];
+      file << mesh::write_glb(posed);
+    }
+    file.flush();
+    if (!file) return std::unexpected(CommandError{kExitFailure, "--out: " + path.string() + ": write failed"});
+  }
+  std::size_t dffd_parts = 0;
+  for (const deform::PartBinding& p : binding->parts) dffd_parts += p.motion == deform::Motion::dffd ? 1 : 0;
+  out << fmt::format("{}: {} frames at {} fps ({}), head '{}' {} vertices; weights of {} of {} deformed parts from the "
+                     "cache, {} vertices with fallback coordinates; tongue clamped below the roof in {} frames\n",
+                     a.out_dir, inputs.size(), a.fps, a.format, head.name, head.vertex_count(), binding->cache_hits(),
+                     dffd_parts, binding->failed_coordinates(), clamped_frames);
+  if (speaker->provenance == synth::Provenance::estimate)
+    out << "note: speaker '" << speaker->id << "' has estimated targets, not measurements\n";
+  return {};
+}
+
+}  // namespace
+
+void add_deform_command(CLI::App& app, Action& action) {
+  auto args = std::make_shared<DeformArgs>();
+  CLI::App* cmd = app.add_subcommand("deform", "Deform the talking head with a text's synthesized movements and write its frames");
+  cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
+  cmd->add_option("--out", args->out_dir, "Directory for the frames (frame_00000.obj ...); created when absent")->required();
+  cmd->add_option("--format", args->format, "obj (one file per frame, a group per part) or glb (one binary glTF per frame)")
+      ->capture_default_str();
+  cmd->add_option("--fps", args->fps, "Frames per second, (0, 120]")->capture_default_str();
+  cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
+  cmd->add_option("--model", args->model, "Coarticulation model: paper or cm")->capture_default_str();
+  cmd->add_option("--timing", args->timing, "Phoneme times: espeak or table (default durations)")->capture_default_str();
+  cmd->add_option("--db", args->db, "SQLite store (speakers, cached head weights); created and migrated when new")
+      ->capture_default_str();
+  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_deform(*args, out, err); }; });
+}
+
+}  // namespace fayin::cli

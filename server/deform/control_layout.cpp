@@ -1,0 +1,209 @@
+#include "deform/control_layout.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <set>
+
+namespace fayin::deform {
+namespace {
+
+using mesh::Part;
+using synth::Sensor;
+
+constexpr std::array kTongueSensors = {Sensor::tongue_tip, Sensor::tongue_body, Sensor::tongue_root};
+constexpr std::array kUpperLipSensors = {Sensor::upper_lip, Sensor::right_lip_corner, Sensor::left_lip_corner};
+constexpr std::array kLowerLipSensors = {Sensor::lower_lip, Sensor::right_lip_corner, Sensor::left_lip_corner};
+constexpr std::array kFaceSensors = {Sensor::upper_lip, Sensor::lower_lip, Sensor::right_lip_corner,
+                                     Sensor::left_lip_corner};
+
+// The tongue carries its sensors on the midline only; copies of each sensor this far to either side (as a
+// fraction of the tongue's half width) move with it, so that the whole blade rises rather than a midline
+// ridge between anchored sides.
+constexpr double kTongueLateralFraction = 0.55;
+constexpr double kMinLateralOffset_mm = 2.0;
+
+// The ring of anchors on the face skin around the mouth that keeps the rest of the face still: an ellipse
+// around the lips' centre, this much wider than the corners and this far above and below the lips.
+constexpr int kMouthRingPoints = 16;
+constexpr double kMouthRingWidthFactor = 1.7;
+constexpr double kMouthRingAbove_mm = 14.0;
+constexpr double kMouthRingBelow_mm = 20.0;
+// Beyond the ring the face must stay still, but in 3D the lips are natural neighbours of most of a closed
+// face shell: so face vertices farther than this from the mouth's centre become anchors themselves, one per
+// cell of this size (the first vertex of each cell, in vertex order, so the layout is deterministic).
+constexpr double kStillFaceRadius_mm = 45.0;
+constexpr double kStillFaceSpacing_mm = 12.0;
+constexpr double kChinDepth_mm = 50.0;
+
+struct Builder {
+  PartControls controls;
+  std::vector<Eigen::Vector3d> points;
+
+  bool far_from_all(const Eigen::Vector3d& p) const {
+    return std::ranges::all_of(points, [&](const Eigen::Vector3d& q) { return (p - q).norm() >= kMinControlSpacing_mm; });
+  }
+  void add(const Eigen::Vector3d& p, Rig rig, int sensor) {
+    points.push_back(p);
+    controls.rig.push_back(rig);
+    controls.sensor.push_back(sensor);
+  }
+  void add_anchor(const Eigen::Vector3d& p, Rig rig) {
+    if (far_from_all(p)) add(p, rig, -1);
+  }
+  PartControls finish() {
+    controls.rest_mm.resize(static_cast<Eigen::Index>(points.size()), 3);
+    for (std::size_t i = 0; i < points.size(); ++i) controls.rest_mm.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+    return std::move(controls);
+  }
+};
+
+// The 3x3x3 grid of a box without its centre (corners, edge midpoints, face centres).
+void add_box_grid(Builder& b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Rig rig) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) {
+        if (i == 1 && j == 1 && k == 1) continue;
+        const Eigen::Vector3d t(0.5 * i, 0.5 * j, 0.5 * k);
+        b.add_anchor(lo + t.cwiseProduct(hi - lo), rig);
+      }
+}
+
+void add_box_corners(Builder& b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Rig rig) {
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d p((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(), (i & 4) ? hi.z() : lo.z());
+    b.add_anchor(p, rig);
+  }
+}
+
+Eigen::Vector3d margin(const Eigen::Vector3d& extent, double fraction) {
+  return (extent * fraction).cwiseMax(Eigen::Vector3d::Constant(kMinMargin_mm));
+}
+
+Eigen::Vector3d nearest_vertex(const mesh::PartMesh& part, const Eigen::Vector3d& target) {
+  Eigen::Index best = 0;
+  (part.vertices_mm.rowwise() - target.transpose()).rowwise().squaredNorm().minCoeff(&best);
+  return part.vertices_mm.row(best).transpose();
+}
+
+}  // namespace
+
+std::string_view part_name(Part part) {
+  static constexpr std::array<std::string_view, mesh::kPartCount> kNames = {
+      "face", "upper_lip", "lower_lip", "upper_teeth", "lower_teeth", "jaw", "tongue", "hard_palate", "velum"};
+  return kNames[static_cast<std::size_t>(part)];
+}
+
+Motion part_motion(Part part) {
+  switch (part) {
+    case Part::face:
+    case Part::upper_lip:
+    case Part::lower_lip:
+    case Part::tongue: return Motion::dffd;
+    case Part::upper_teeth:
+    case Part::hard_palate: return Motion::fixed;
+    case Part::lower_teeth:
+    case Part::jaw: return Motion::jaw;
+    case Part::velum: return Motion::velum;
+  }
+  return Motion::fixed;
+}
+
+std::span<const Sensor> driving_sensors(Part part) {
+  switch (part) {
+    case Part::tongue: return kTongueSensors;
+    case Part::upper_lip: return kUpperLipSensors;
+    case Part::lower_lip: return kLowerLipSensors;
+    case Part::face: return kFaceSensors;
+    default: return {};
+  }
+}
+
+const mesh::PartMesh* find_part_mesh(const mesh::Head& head, Part part) {
+  for (const mesh::PartMesh& p : head.parts)
+    if (p.part == part) return &p;
+  return nullptr;
+}
+
+std::expected<Eigen::Vector3d, LayoutError> landmark_position(const mesh::Head& head, Sensor sensor) {
+  const std::string_view role = synth::articulatory_sensors()[static_cast<std::size_t>(sensor)].role;
+  for (const mesh::Landmark& l : head.landmarks) {
+    if (l.sensor != sensor) continue;
+    const mesh::PartMesh* part = find_part_mesh(head, l.part);
+    if (part == nullptr || l.vertex < 0 || l.vertex >= part->vertices_mm.rows())
+      return std::unexpected(LayoutError{"deform: landmark of " + std::string(role) + " names no vertex of the head"});
+    return part->vertices_mm.row(l.vertex).transpose();
+  }
+  return std::unexpected(LayoutError{"deform: head has no landmark for " + std::string(role)});
+}
+
+std::expected<PartControls, LayoutError> part_controls(const mesh::Head& head, const mesh::PartMesh& part) {
+  if (part_motion(part.part) != Motion::dffd)
+    return std::unexpected(LayoutError{"deform: part is not deformed by DFFD"});
+  if (part.vertices_mm.rows() == 0) return std::unexpected(LayoutError{"deform: part has no vertices"});
+  Builder b;
+  b.controls.part = part.part;
+
+  Eigen::Vector3d lo = part.vertices_mm.colwise().minCoeff().transpose();
+  Eigen::Vector3d hi = part.vertices_mm.colwise().maxCoeff().transpose();
+  for (Sensor s : driving_sensors(part.part)) {
+    auto p = landmark_position(head, s);
+    if (!p) return std::unexpected(p.error());
+    if (!b.far_from_all(*p))
+      return std::unexpected(LayoutError{"deform: two landmarks of the " + std::string(part_name(part.part)) + " coincide"});
+    b.add(*p, Rig::sensor, static_cast<int>(s));
+    lo = lo.cwiseMin(*p);
+    hi = hi.cwiseMax(*p);
+  }
+  if (part.part == Part::tongue) {
+    const double offset = kTongueLateralFraction * 0.5 * (hi.y() - lo.y());
+    if (offset >= kMinLateralOffset_mm) {
+      for (std::size_t i = 0, n = b.points.size(); i < n; ++i)
+        for (double side : {-1.0, 1.0}) {
+          const Eigen::Vector3d p = b.points[i] + Eigen::Vector3d(0, side * offset, 0);
+          if (b.far_from_all(p)) b.add(p, Rig::sensor, b.controls.sensor[i]);
+        }
+    }
+  }
+  b.controls.sensor_controls = b.points.size();
+
+  // The lower lip rides on the jaw: its anchors move with the jaw, its sensors add the lip's own motion.
+  const Rig box_rig = part.part == Part::lower_lip ? Rig::jaw : Rig::fixed;
+  if (part.part == Part::face) {
+    auto upper = landmark_position(head, Sensor::upper_lip);
+    auto lower = landmark_position(head, Sensor::lower_lip);
+    auto right = landmark_position(head, Sensor::right_lip_corner);
+    auto left = landmark_position(head, Sensor::left_lip_corner);
+    const Eigen::Vector3d centre = 0.25 * (*upper + *lower + *right + *left);
+    const double half_width = kMouthRingWidthFactor * 0.5 * (*left - *right).norm();
+    const double above = upper->z() - centre.z() + kMouthRingAbove_mm;
+    const double below = centre.z() - lower->z() + kMouthRingBelow_mm;
+    for (int i = 0; i < kMouthRingPoints; ++i) {
+      const double phi = 2.0 * std::numbers::pi * i / kMouthRingPoints;
+      const double dz = std::sin(phi) * (std::sin(phi) > 0 ? above : below);
+      const Eigen::Vector3d target = centre + Eigen::Vector3d(0, half_width * std::cos(phi), dz);
+      const Eigen::Vector3d on_skin = nearest_vertex(part, target);
+      // The chin below the lower lip follows the jaw, the rest of the ring stays.
+      b.add_anchor(on_skin, on_skin.z() < lower->z() ? Rig::jaw : Rig::fixed);
+    }
+    std::set<std::array<long, 3>> taken;
+    for (Eigen::Index v = 0; v < part.vertices_mm.rows(); ++v) {
+      const Eigen::Vector3d p = part.vertices_mm.row(v).transpose();
+      if ((p - centre).norm() < kStillFaceRadius_mm) continue;
+      const std::array<long, 3> cell = {std::lround(std::floor(p.x() / kStillFaceSpacing_mm)),
+                                        std::lround(std::floor(p.y() / kStillFaceSpacing_mm)),
+                                        std::lround(std::floor(p.z() / kStillFaceSpacing_mm))};
+      if (!taken.insert(cell).second) continue;
+      // The chin's skin rides on the jaw; the neck, cheeks and the rest of the head stay.
+      const bool chin = p.z() < lower->z() && p.z() > lower->z() - kChinDepth_mm && p.x() > centre.x() - kChinDepth_mm;
+      b.add_anchor(p, chin ? Rig::jaw : Rig::fixed);
+    }
+  }
+  const Eigen::Vector3d extent = hi - lo;
+  add_box_grid(b, lo - margin(extent, kInnerMargin), hi + margin(extent, kInnerMargin), box_rig);
+  add_box_corners(b, lo - margin(extent, kOuterMargin), hi + margin(extent, kOuterMargin), box_rig);
+  return b.finish();
+}
+
+}  // namespace fayin::deform

@@ -1,0 +1,69 @@
+#pragma once
+// Which sensors drive which part of the head, and where each part's DFFD control points sit in the rest
+// pose (DESIGN §3): the part's sensors at their landmark vertices, plus anchors in a box 15 % outside the
+// part's bounding box and a second box farther out, so that every vertex lies well inside the control hull.
+#include <expected>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "deform/sibson_weights.hpp"
+#include "mesh/mesh.hpp"
+#include "synth/sensors.hpp"
+
+namespace fayin::deform {
+
+// How a part moves.
+enum class Motion {
+  dffd,   // X = X0 + W·ΔP over its control points (face, lips, tongue)
+  fixed,  // never moves (upper teeth, hard palate)
+  jaw,    // rotates rigidly about the jaw hinge (jaw, lower teeth)
+  velum,  // bends up for oral and down for nasal phonemes (velum; no sensor drives it)
+};
+Motion part_motion(mesh::Part part);
+
+// The part's name as in mesh::part_infos() ("upper_lip"), without needing the mesh library.
+std::string_view part_name(mesh::Part part);
+
+// The sensors whose displacement moves a DFFD part: tongue <- tip, body, root; upper lip <- upper lip and
+// corners; lower lip <- lower lip and corners; face <- both lips and corners. Empty for other parts.
+std::span<const synth::Sensor> driving_sensors(mesh::Part part);
+
+// How one control point moves in a frame.
+enum class Rig {
+  sensor,  // by its sensor's displacement
+  fixed,   // not at all (an anchor)
+  jaw,     // rigidly with the jaw (the lower lip's anchors and the face's anchors below the mouth)
+};
+
+struct PartControls {
+  mesh::Part part = mesh::Part::face;
+  Points rest_mm;                  // #C by 3
+  std::vector<Rig> rig;            // per control
+  std::vector<int> sensor;         // per control: the synth::Sensor index when rig == sensor, else -1
+  std::size_t sensor_controls = 0; // how many controls follow a sensor (they come first)
+};
+
+// Anchor boxes, as fractions of the part's bounding-box extent on each side (at least kMinMargin_mm).
+inline constexpr double kInnerMargin = 0.15;
+inline constexpr double kOuterMargin = 0.60;
+inline constexpr double kMinMargin_mm = 3.0;
+// Anchors closer than this to another control are dropped (Delaunay needs distinct points).
+inline constexpr double kMinControlSpacing_mm = 0.5;
+// Bumped whenever the layout below changes, so that cached weights of an older layout are not reused.
+inline constexpr int kLayoutVersion = 2;
+
+struct LayoutError {
+  std::string message;  // "deform: head has no landmark for tongue_tip"
+};
+
+// The rest position of a sensor's landmark vertex, or an error when the head has none (or it is invalid).
+std::expected<Eigen::Vector3d, LayoutError> landmark_position(const mesh::Head& head, synth::Sensor sensor);
+
+// The part mesh of a head, or nullptr (does not need mesh.cpp).
+const mesh::PartMesh* find_part_mesh(const mesh::Head& head, mesh::Part part);
+
+// The control points of a DFFD part of head.
+std::expected<PartControls, LayoutError> part_controls(const mesh::Head& head, const mesh::PartMesh& part);
+
+}  // namespace fayin::deform

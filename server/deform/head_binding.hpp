@@ -1,0 +1,60 @@
+#pragma once
+// Binding a head for deformation: per DFFD part its control points and Sibson weight matrix W (from the
+// cache when present), plus the jaw and velum rigs and the roof field that keeps the tongue below the
+// palate. Done once per head; every frame then only multiplies (head_frame.hpp).
+#include <cstddef>
+#include <expected>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "deform/control_layout.hpp"
+#include "deform/dffd.hpp"
+#include "deform/jaw.hpp"
+#include "deform/roof.hpp"
+#include "deform/sibson_weights.hpp"
+#include "deform/velum.hpp"
+#include "mesh/mesh.hpp"
+
+namespace fayin::deform {
+
+class WeightsCache;
+
+struct PartBinding {
+  mesh::Part part = mesh::Part::face;
+  Motion motion = Motion::fixed;
+  PartControls controls;   // DFFD parts only
+  SibsonWeights weights;   // DFFD parts only: #V by #controls
+  std::string cache_key;   // DFFD parts only
+  // What a frame multiplies: W without the columns of fixed anchors (their ΔP is always zero) and without
+  // the rows that only they weigh (vertices that never move): #moving rows by #moving controls.
+  DriveWeights drive;
+  bool from_cache = false;
+};
+
+struct HeadBinding {
+  std::vector<PartBinding> parts;  // one per head.parts entry, same order
+  JawRig jaw;
+  VelumRig velum;
+  RoofField roof;
+  std::vector<double> tongue_allowance_mm;  // per tongue vertex (roof.hpp)
+  std::size_t tongue_rest_overlaps = 0;     // tongue vertices above the roof limit already at rest
+
+  std::size_t failed_coordinates() const;   // vertices that fell back from Sibson coordinates
+  std::size_t cache_hits() const;
+};
+
+struct BindError {
+  std::string message;
+};
+
+struct BindOptions {
+  WeightsCache* cache = nullptr;  // read and written when set
+  // Progress of computing weights (not called on a cache hit): (part name, vertices done, in total).
+  std::function<void(std::string_view part, std::size_t done, std::size_t total)> progress;
+};
+
+std::expected<HeadBinding, BindError> bind_head(const mesh::Head& head, const BindOptions& options = {});
+
+}  // namespace fayin::deform

@@ -1,0 +1,52 @@
+#include "deform/head_frame.hpp"
+
+#include "deform/dffd.hpp"
+
+namespace fayin::deform {
+
+void deform_head(const mesh::Head& head, const HeadBinding& binding, const FrameInput& input, HeadFrame& out) {
+  const bool fresh = out.parts.size() != head.parts.size();
+  if (fresh) {
+    out.parts.clear();
+    for (const mesh::PartMesh& p : head.parts) out.parts.push_back(p.vertices_mm);
+  }
+  const auto lower_lip = static_cast<Eigen::Index>(synth::Sensor::lower_lip);
+  out.jaw_angle_rad = jaw_angle_rad(binding.jaw, input.displacement_mm(lower_lip, 2));
+  const Eigen::Matrix3d jaw = axis_rotation(binding.jaw.axis, out.jaw_angle_rad);
+  out.clamped_vertices = 0;
+
+  thread_local Points control_dp;
+  for (std::size_t i = 0; i < head.parts.size(); ++i) {
+    const mesh::PartMesh& part = head.parts[i];
+    const PartBinding& pb = binding.parts[i];
+    Points& x = out.parts[i];
+    switch (pb.motion) {
+      case Motion::dffd:
+        control_displacements(pb.controls, input.displacement_mm, jaw, binding.jaw.hinge_mm, control_dp);
+        apply_drive(pb.drive, part.vertices_mm, control_dp, x);
+        break;
+      case Motion::fixed:
+        if (fresh) x = part.vertices_mm;
+        break;
+      case Motion::jaw:
+        x = part.vertices_mm;
+        add_rotation(jaw, binding.jaw.hinge_mm, part.vertices_mm, x);
+        break;
+      case Motion::velum: bend_velum(binding.velum, part.vertices_mm, input.velum_elevation, x); break;
+    }
+    // Only moved vertices can cross the roof (at rest none does beyond its allowance).
+    if (part.part == mesh::Part::tongue && pb.motion == Motion::dffd)
+      out.clamped_vertices = clamp_below_roof(binding.roof, binding.tongue_allowance_mm, pb.drive.rows, x);
+  }
+}
+
+std::vector<FrameInput> frame_inputs(const synth::Trajectories& trajectories, const synth::Timeline& timeline) {
+  std::vector<FrameInput> inputs(trajectories.frame_count());
+  for (std::size_t f = 0; f < inputs.size(); ++f) {
+    inputs[f].displacement_mm = trajectories.displacement_mm[f];
+    inputs[f].velum_elevation = velum_elevation(timeline, trajectories.time_s[f]);
+  }
+  return inputs;
+}
+
+}  // namespace fayin::deform

@@ -1,0 +1,32 @@
+#pragma once
+// One frame of the talking head: every part's vertices for one pose of the sensors and one velum elevation.
+#include <cstddef>
+#include <vector>
+
+#include "deform/head_binding.hpp"
+#include "synth/sensors.hpp"
+#include "synth/synthesize.hpp"
+#include "synth/timeline.hpp"
+
+namespace fayin::deform {
+
+struct FrameInput {
+  synth::Pose displacement_mm = synth::Pose::Zero();  // sensor displacements from rest (Trajectories)
+  double velum_elevation = 0.0;                       // [0, 1] (velum.hpp)
+};
+
+struct HeadFrame {
+  std::vector<Points> parts;       // one per head.parts entry: #V by 3, mm
+  double jaw_angle_rad = 0.0;
+  std::size_t clamped_vertices = 0;  // tongue vertices projected below the roof in this frame
+};
+
+// Writes the frame into out, reusing its buffers (a first call sizes them; fixed parts are copied then only).
+// Order: jaw angle from the lower lip; DFFD parts X0 + W·ΔP; jaw and lower teeth rotated; velum bent;
+// tongue clamped below the roof.
+void deform_head(const mesh::Head& head, const HeadBinding& binding, const FrameInput& input, HeadFrame& out);
+
+// The inputs of every frame of a clip: its trajectories' displacements and the velum rule over its timeline.
+std::vector<FrameInput> frame_inputs(const synth::Trajectories& trajectories, const synth::Timeline& timeline);
+
+}  // namespace fayin::deform

@@ -1,0 +1,496 @@
+#include "mesh/default_head.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "mesh/geometry.hpp"
+#include "mesh/landmarks.hpp"
+#include "mesh/tube.hpp"
+
+namespace fayin::mesh {
+namespace {
+
+using Eigen::Vector3d;
+using synth::Sensor;
+constexpr double kPi = std::numbers::pi;
+
+Vector3d rest(const synth::Pose& p, Sensor s) { return p.row(static_cast<int>(s)).transpose(); }
+
+// sign(c) |c|^e: e < 1 squares a circle off into a superellipse.
+double super(double c, double e) { return std::copysign(std::pow(std::abs(c), e), c); }
+
+double smoothstep(double a, double b, double x) {
+  const double t = std::clamp((x - a) / (b - a), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+// The mouth as the rest pose places it.
+struct Mouth {
+  double half_width = 25.0;  // corner to midline, mm
+  double centre_y = 0.0;
+  double corner_x = 0.0;
+  double line_z = -2.0;      // where the lips meet
+  Vector3d upper, lower;     // the lip sensors
+};
+
+Mouth mouth_of(const synth::Pose& p) {
+  Mouth m;
+  const Vector3d r = rest(p, Sensor::right_lip_corner), l = rest(p, Sensor::left_lip_corner);
+  m.half_width = std::max(10.0, 0.5 * (l.y() - r.y()));
+  m.centre_y = 0.5 * (l.y() + r.y());
+  m.corner_x = 0.5 * (l.x() + r.x());
+  m.line_z = 0.5 * (l.z() + r.z());
+  m.upper = rest(p, Sensor::upper_lip);
+  m.lower = rest(p, Sensor::lower_lip);
+  return m;
+}
+
+// Half the lip gap at rest: the lips nearly touch (the test requires < 2 mm) but do not intersect.
+constexpr double kLipHalfGapMm = 0.4;
+
+// A lip: a loft from corner to corner around the teeth. Its cross-section (sagittal at the midline) is a
+// rounded box tapering to a point at each corner.
+struct LipShape {
+  double front_x = 12.0;    // anterior-most point at the midline
+  double half_thick = 4.8;  // x
+  double half_height = 8.0; // z
+  double edge_z = -1.6;     // the vermilion edge facing the other lip
+  double sign = 1.0;        // +1 upper lip (extends up from edge_z), -1 lower lip
+};
+
+struct LipFrame {
+  Vector3d centre, out, up;
+  double t, h;
+};
+
+LipFrame lip_frame(const Mouth& m, const LipShape& s, double u) {
+  const double taper = std::sqrt(std::max(0.0, 1.0 - u * u));
+  const double centre_mid = s.front_x - s.half_thick;
+  LipFrame f;
+  f.t = s.half_thick * taper;
+  f.h = s.half_height * taper;
+  const double y = m.centre_y + m.half_width * u;
+  const double x = m.corner_x + (centre_mid - m.corner_x) * (1.0 - u * u);
+  f.centre = Vector3d(x, y, s.edge_z + s.sign * f.h);
+  // Horizontal outward normal of the arc x(y).
+  const double dxdy = -2.0 * (centre_mid - m.corner_x) * u / m.half_width;
+  f.out = Vector3d(1.0, -dxdy, 0.0).normalized();
+  f.up = Vector3d::UnitZ();
+  return f;
+}
+
+Vector3d lip_point(const LipFrame& f, double angle, double scale = 1.0) {
+  return f.centre + scale * (f.t * super(std::cos(angle), 0.8) * f.out + f.h * super(std::sin(angle), 0.8) * f.up);
+}
+
+PartMesh lip(Part part, const Mouth& m, const LipShape& s) {
+  constexpr int kStations = 100, kAround = 48;
+  std::vector<Ring> rings;
+  for (int k = 1; k < kStations; ++k) {
+    const double u = -std::cos(kPi * k / kStations);
+    const LipFrame f = lip_frame(m, s, u);
+    Ring r;
+    for (int i = 0; i < kAround; ++i) r.push_back(lip_point(f, 2.0 * kPi * i / kAround));
+    rings.push_back(std::move(r));
+  }
+  const Vector3d right(m.corner_x, m.centre_y - m.half_width, s.edge_z);
+  const Vector3d left(m.corner_x, m.centre_y + m.half_width, s.edge_z);
+  return tube(part, rings, right, left);
+}
+
+LipShape upper_lip_shape(const Mouth& m) {
+  LipShape s;
+  s.edge_z = m.line_z + kLipHalfGapMm;
+  s.sign = 1.0;
+  s.front_x = m.upper.x();
+  s.half_thick = 4.8;
+  // The sensor sits a little below the lip's widest point, on the vermilion.
+  s.half_height = std::max(4.0, 0.8 * (m.upper.z() - s.edge_z));
+  return s;
+}
+
+LipShape lower_lip_shape(const Mouth& m) {
+  LipShape s;
+  s.edge_z = m.line_z - kLipHalfGapMm;
+  s.sign = -1.0;
+  s.front_x = m.lower.x();
+  s.half_thick = 5.0;
+  s.half_height = std::max(4.0, 0.85 * (s.edge_z - m.lower.z()));
+  return s;
+}
+
+// --- teeth ------------------------------------------------------------------------------------------
+
+struct ToothSize {
+  double width, thick, height;  // mesio-distal, labio-lingual, crown + visible root (mm)
+  bool bladed;                  // incisors and canines thin towards the edge
+};
+
+// Central incisor to second molar (adult, after Wheeler's dental anatomy tables, rounded).
+constexpr std::array<ToothSize, 7> kUpperTeeth = {{
+    {8.5, 7.0, 12.0, true}, {6.5, 6.0, 11.0, true}, {7.5, 8.0, 12.5, true}, {7.0, 9.0, 10.0, false},
+    {6.5, 9.0, 9.5, false}, {10.0, 11.0, 9.0, false}, {9.0, 10.5, 8.5, false}}};
+constexpr std::array<ToothSize, 7> kLowerTeeth = {{
+    {5.5, 5.5, 10.5, true}, {6.0, 6.0, 10.5, true}, {7.0, 7.5, 12.0, true}, {7.0, 7.5, 10.0, false},
+    {7.0, 8.0, 9.5, false}, {11.0, 10.5, 9.0, false}, {10.5, 10.0, 8.5, false}}};
+
+// A dental arch: the labial/buccal line x = x0 - depth (y / half_width)^2, incisal/occlusal edge rising
+// from edge_front_z to edge_back_z.
+struct Arch {
+  double x0, depth, half_width, edge_front_z, edge_back_z;
+  double sign;  // +1 upper (crowns extend up from the edge), -1 lower
+};
+
+constexpr Arch kUpperArch{0.0, 45.0, 25.0, 0.0, 2.5, 1.0};
+// Lower incisors just behind and below the upper ones; teeth slightly apart at rest (freeway space).
+constexpr Arch kLowerArch{-3.5, 41.0, 23.0, -1.0, 1.0, -1.0};
+
+double arch_x(const Arch& a, double y) { return a.x0 - a.depth * (y / a.half_width) * (y / a.half_width); }
+
+// y on the arch at arc length s from the midline (numerically).
+double arch_y_at_length(const Arch& a, double s) {
+  constexpr int kSteps = 2000;
+  double len = 0.0;
+  const double dy = a.half_width * 1.2 / kSteps;
+  for (int i = 0; i < kSteps; ++i) {
+    const double y0 = i * dy, y1 = y0 + dy;
+    const double seg = std::hypot(arch_x(a, y1) - arch_x(a, y0), dy);
+    if (len + seg >= s) return y0 + dy * (s - len) / seg;
+    len += seg;
+  }
+  return a.half_width * 1.2;
+}
+
+double arch_length(const Arch& a, double y_end) {
+  constexpr int kSteps = 2000;
+  double len = 0.0;
+  const double dy = y_end / kSteps;
+  for (int i = 0; i < kSteps; ++i) len += std::hypot(arch_x(a, (i + 1) * dy) - arch_x(a, i * dy), dy);
+  return len;
+}
+
+// A superellipsoid tooth between edge (incisal/occlusal) and the gum, md = mesio-distal axis,
+// out = labial/buccal axis.
+PartMesh tooth(Part part, const Vector3d& centre, const Vector3d& md, const Vector3d& out, const ToothSize& t,
+               double vertical_sign) {
+  constexpr int kLat = 12, kLon = 16;
+  std::vector<Ring> rings;
+  for (int j = 1; j < kLat; ++j) {
+    const double beta = -kPi / 2 + kPi * j / kLat;
+    const double v = super(std::sin(beta), 0.7);  // -1 at the edge, +1 at the gum
+    const double radial = super(std::cos(beta), 0.7);
+    const double blade = t.bladed ? 0.45 + 0.55 * smoothstep(-1.0, 0.2, v) : 1.0;
+    Ring r;
+    for (int i = 0; i < kLon; ++i) {
+      const double lam = 2.0 * kPi * i / kLon;
+      r.push_back(centre + radial * (0.5 * t.width * super(std::cos(lam), 0.6) * md +
+                                     0.5 * t.thick * blade * super(std::sin(lam), 0.6) * out) +
+                  vertical_sign * 0.5 * t.height * v * Vector3d::UnitZ());
+    }
+    rings.push_back(std::move(r));
+  }
+  const Vector3d edge = centre - vertical_sign * 0.5 * t.height * Vector3d::UnitZ();
+  const Vector3d gum = centre + vertical_sign * 0.5 * t.height * Vector3d::UnitZ();
+  return tube(part, rings, edge, gum);
+}
+
+PartMesh dentition(Part part, const Arch& a, const std::array<ToothSize, 7>& sizes) {
+  double total = 0.0;
+  for (const ToothSize& t : sizes) total += t.width;
+  const double length = arch_length(a, a.half_width);
+  const double scale = length / total;
+  PartMesh m;
+  m.part = part;
+  for (double side : {-1.0, 1.0}) {
+    double s = 0.0;
+    for (const ToothSize& size : sizes) {
+      ToothSize t = size;
+      t.width *= scale * 0.97;  // small contact gaps between neighbours
+      const double sc = s + 0.5 * size.width * scale;
+      s += size.width * scale;
+      const double y = arch_y_at_length(a, sc);
+      const double dxdy = -2.0 * a.depth * y / (a.half_width * a.half_width);
+      const Vector3d md = Vector3d(side * dxdy, 1.0, 0.0).normalized() * side;  // along the arch, away from midline
+      Vector3d out(1.0, -dxdy, 0.0);
+      out.y() *= side;
+      out.normalize();
+      const double edge_z = a.edge_front_z + (a.edge_back_z - a.edge_front_z) * std::pow(sc / length, 1.5);
+      const Vector3d labial(arch_x(a, y), side * y, edge_z);
+      const Vector3d centre = labial - 0.5 * t.thick * out + a.sign * 0.5 * t.height * Vector3d::UnitZ();
+      append(m, tooth(part, centre, md, out, t, a.sign));
+    }
+  }
+  return m;
+}
+
+// --- jaw ----------------------------------------------------------------------------------------------
+
+// The mandible's condyles; the jaw hinge is the midpoint of their axis.
+constexpr double kCondyleX = -75.0, kCondyleY = 50.0, kCondyleZ = 25.0;
+
+// A loft of superelliptic sections along a spline; a(u), b(u) half-axes along frame axes e1(u), e2(u).
+template <class Section>
+PartMesh loft(Part part, const Spline& path, int stations, int around, Section section, bool round_ends) {
+  std::vector<Ring> rings;
+  for (int k = 0; k < stations; ++k) {
+    const double u = round_ends ? 0.5 - 0.5 * std::cos(kPi * (k + 1) / (stations + 1)) : static_cast<double>(k) / (stations - 1);
+    const Vector3d c = path.at(u);
+    const Vector3d t = path.tangent(u);
+    const auto [e1, a, e2, b] = section(u, t);
+    Ring r;
+    for (int i = 0; i < around; ++i) {
+      const double ang = 2.0 * kPi * i / around;
+      r.push_back(c + a * super(std::cos(ang), 0.8) * e1 + b * super(std::sin(ang), 0.8) * e2);
+    }
+    rings.push_back(std::move(r));
+  }
+  return tube(part, rings, path.at(0.0), path.at(1.0));
+}
+
+PartMesh jaw() {
+  PartMesh m;
+  m.part = Part::jaw;
+  // Body: gonial angle to gonial angle through the chin, under the lower teeth.
+  std::vector<Vector3d> body;
+  const std::array<std::array<double, 3>, 6> half = {{
+      {-71, 45, -31}, {-60, 34, -25}, {-44, 23.5, -21}, {-27, 19, -20}, {-12, 12, -22}, {-5.5, 0, -24}}};
+  for (const auto& p : half) body.emplace_back(p[0], -p[1], p[2]);
+  for (int i = static_cast<int>(half.size()) - 2; i >= 0; --i)
+    body.emplace_back(half[static_cast<std::size_t>(i)][0], half[static_cast<std::size_t>(i)][1], half[static_cast<std::size_t>(i)][2]);
+  const Spline body_path(body);
+  append(m, loft(Part::jaw, body_path, 110, 32,
+                 [](double u, const Vector3d& t) {
+                   const double c = std::abs(2.0 * u - 1.0);  // 0 at the chin, 1 at the angles
+                   const Vector3d up = Vector3d::UnitZ();
+                   const Vector3d out = t.cross(up).normalized();
+                   const double h = 15.0 - 6.0 * c;  // tall symphysis, lower body towards the angle
+                   const double w = 6.5 - 1.5 * c;
+                   return std::tuple{out, w, up, h};
+                 },
+                 true));
+  // Rami up to the condyles, and the condylar heads.
+  for (double side : {-1.0, 1.0}) {
+    const Spline ramus({Vector3d(-70, side * 44.5, -33), Vector3d(-71, side * 46.5, -12), Vector3d(-73, side * 48.5, 6),
+                        Vector3d(kCondyleX, side * kCondyleY, kCondyleZ - 2.0)});
+    append(m, loft(Part::jaw, ramus, 40, 28,
+                   [](double u, const Vector3d& t) {
+                     const Vector3d a = (Vector3d::UnitX() - Vector3d::UnitX().dot(t) * t).normalized();
+                     const Vector3d b = t.cross(a).normalized();
+                     return std::tuple{a, 15.0 - 7.0 * u * u, b, 4.5 - 1.0 * u};
+                   },
+                   true));
+    std::vector<Ring> rings;
+    constexpr int kLat = 12, kLon = 20;
+    const Vector3d c(kCondyleX, side * kCondyleY, kCondyleZ);
+    for (int j = 1; j < kLat; ++j) {
+      const double beta = -kPi / 2 + kPi * j / kLat;
+      Ring r;
+      for (int i = 0; i < kLon; ++i) {
+        const double lam = 2.0 * kPi * i / kLon;
+        r.push_back(c + Vector3d(5.5 * std::cos(beta) * std::cos(lam), 10.0 * std::cos(beta) * std::sin(lam), 4.5 * std::sin(beta)));
+      }
+      rings.push_back(std::move(r));
+    }
+    append(m, tube(Part::jaw, rings, c - Vector3d(0, 0, 4.5), c + Vector3d(0, 0, 4.5)));
+  }
+  return m;
+}
+
+// --- palate and velum ---------------------------------------------------------------------------------
+
+constexpr double kPalateFrontX = -7.0, kPalateBackX = -47.0;
+
+double palate_half_width(double x) {
+  const double y_arch = kUpperArch.half_width * std::sqrt(std::max(0.0, (kUpperArch.x0 - x) / kUpperArch.depth));
+  return 0.62 * y_arch + 1.0;
+}
+double palate_mid_z(double x) { return interpolate({-47, -30, -20, -12, -7}, {18.0, 19.5, 18.0, 14.0, 10.5}, x); }
+constexpr double kPalateEdgeZ = 9.5;
+
+PartMesh hard_palate() {
+  constexpr int kStations = 44, kAcross = 24;
+  std::vector<Ring> rings;
+  for (int k = 0; k < kStations; ++k) {
+    const double x = kPalateFrontX + (kPalateBackX - kPalateFrontX) * k / (kStations - 1);
+    const double half = palate_half_width(x), mid = palate_mid_z(x);
+    Ring r;
+    for (int j = 0; j <= kAcross; ++j) {  // oral surface, right to left
+      const double y = -half * std::cos(kPi * j / kAcross);
+      const double q = std::max(0.0, 1.0 - (y / half) * (y / half));
+      r.emplace_back(x, y, kPalateEdgeZ + (mid - kPalateEdgeZ) * std::pow(q, 0.7));
+    }
+    for (int j = kAcross; j >= 0; --j) {  // nasal surface, left to right
+      const double y = -half * std::cos(kPi * j / kAcross);
+      const double q = std::max(0.0, 1.0 - (y / half) * (y / half));
+      r.emplace_back(x, y, kPalateEdgeZ + (mid - kPalateEdgeZ) * std::pow(q, 0.7) + 1.0 + 3.0 * std::sqrt(q));
+    }
+    rings.push_back(std::move(r));
+  }
+  auto centroid = [](const Ring& r) {
+    Vector3d c = Vector3d::Zero();
+    for (const Vector3d& p : r) c += p;
+    return Vector3d(c / static_cast<double>(r.size()));
+  };
+  return tube(Part::hard_palate, rings, centroid(rings.front()) + Vector3d(1.5, 0, 0), centroid(rings.back()) - Vector3d(1.5, 0, 0));
+}
+
+PartMesh velum() {
+  const Spline path({Vector3d(kPalateBackX + 0.5, 0, 17.5), Vector3d(-53, 0, 14.5), Vector3d(-59, 0, 9), Vector3d(-63, 0, 2.5),
+                     Vector3d(-65, 0, -3.5), Vector3d(-65.5, 0, -8.5)});
+  return loft(Part::velum, path, 60, 32,
+              [](double u, const Vector3d& t) {
+                const Vector3d w = Vector3d::UnitY();
+                const Vector3d n = w.cross(t).normalized();
+                const double half_w = interpolate({0.0, 0.35, 0.6, 0.72, 0.85, 1.0}, {16.0, 13.5, 8.0, 4.5, 3.8, 3.0}, u);
+                const double half_t = interpolate({0.0, 0.5, 0.72, 1.0}, {4.5, 4.0, 3.6, 3.2}, u);
+                // The uvula ends in a round tip.
+                const double q = std::clamp((u - 0.88) / 0.12, 0.0, 1.0);
+                const double tip = std::sqrt(std::max(0.0, 1.0 - q * q));
+                return std::tuple{w, half_w * tip, n, half_t * tip};
+              },
+              true);
+}
+
+// --- tongue -------------------------------------------------------------------------------------------
+
+// The midsagittal outline through the three tongue sensors, swept laterally: each lateral angle phi
+// shrinks the outline towards its centre by cos(phi)^0.35 (a full, flat-sided tongue) and sets
+// y = W(x) sin(phi). The midline ring (phi = 0) is the outline itself, so the sensors lie on it.
+PartMesh tongue(const synth::Pose& p) {
+  const Vector3d t1 = rest(p, Sensor::tongue_tip), t2 = rest(p, Sensor::tongue_body), t3 = rest(p, Sensor::tongue_root);
+  auto xz = [](double x, double z) { return Vector3d(x, 0.0, z); };
+  const Spline outline(
+      {xz(t1.x() + 1.8, t1.z() - 2.2), xz(t1.x(), t1.z()), xz(0.5 * (t1.x() + t2.x()), std::max(t1.z(), t2.z()) + 0.3),
+       xz(t2.x(), t2.z()), xz(0.5 * (t2.x() + t3.x()), 0.5 * (t2.z() + t3.z()) + 2.5), xz(t3.x(), t3.z()),
+       xz(t3.x() - 6.0, t3.z() - 9.0), xz(t3.x() - 8.5, t3.z() - 19.0), xz(-54, -31), xz(-40, -32), xz(-24, -28),
+       xz(-13, -18), xz(-9.5, -9.5)},
+      true);
+  constexpr int kAround = 128, kLateral = 61;  // odd: the midline is a ring
+  const std::vector<Vector3d> o = outline.resample(kAround);
+  Vector3d c = Vector3d::Zero();
+  for (const Vector3d& q : o) c += q;
+  c /= static_cast<double>(o.size());
+  auto half_width = [](double x) { return interpolate({-60, -45, -30, -18, -10, -6}, {15.0, 17.5, 18.0, 15.0, 10.0, 7.0}, x); };
+  std::vector<Ring> rings;
+  for (int j = 0; j < kLateral; ++j) {
+    const double phi = -kPi / 2 + kPi * (j + 1) / (kLateral + 1);
+    const double k = std::pow(std::cos(phi), 0.35);
+    Ring r;
+    for (const Vector3d& q : o) {
+      Vector3d v = c + k * (q - c);
+      v.y() = half_width(q.x()) * std::sin(phi);
+      r.push_back(v);
+    }
+    rings.push_back(std::move(r));
+  }
+  return tube(Part::tongue, rings, Vector3d(c.x(), -half_width(c.x()), c.z()), Vector3d(c.x(), half_width(c.x()), c.z()));
+}
+
+// --- face ---------------------------------------------------------------------------------------------
+
+// The head as a star-shaped implicit surface around kHeadCentre: at height z its section is a
+// superellipse spanning x in [back(z), front(z)] and y in [-half_width(z), half_width(z)].
+const Vector3d kHeadCentre(-75.0, 0.0, 55.0);
+const std::vector<double> kProfileZ = {-58, -52, -45, -35, -20, -5, 10, 20, 40, 60, 75, 100, 130, 155, 170, 178, 181};
+const std::vector<double> kFrontX = {-30, 0, 9, 12, 10, 11, 13, 14, 10, 3, 12, 10, -5, -30, -55, -75, -88};
+const std::vector<double> kBackX = {-60, -75, -100, -125, -145, -158, -166, -171, -176, -178, -178, -175, -165, -145, -120, -100, -88};
+const std::vector<double> kHalfWidth = {2, 24, 40, 52, 58, 62, 65, 68, 72, 74, 75, 75, 72, 62, 45, 22, 0};
+
+double head_field(const Vector3d& p) {
+  if (p.z() <= kProfileZ.front() || p.z() >= kProfileZ.back()) return 2.0;
+  const double f = interpolate(kProfileZ, kFrontX, p.z()), b = interpolate(kProfileZ, kBackX, p.z());
+  const double w = std::max(0.1, interpolate(kProfileZ, kHalfWidth, p.z()));
+  const double xc = 0.5 * (f + b), a = std::max(0.1, 0.5 * (f - b));
+  const double dx = (p.x() - xc) / a;
+  const double ex = dx > 0 ? 2.6 : 2.0;  // a flatter face than back of the head
+  return std::pow(std::abs(dx), ex) + std::pow(std::abs(p.y()) / w, 2.2);
+}
+
+// Distance from kHeadCentre to the skin along unit direction d: march, then bisect.
+double head_radius(const Vector3d& d) {
+  double lo = 0.0, hi = 0.0;
+  for (double t = 2.0; t < 400.0; t += 2.0)
+    if (head_field(kHeadCentre + t * d) >= 1.0) {
+      lo = t - 2.0;
+      hi = t;
+      break;
+    }
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (head_field(kHeadCentre + mid * d) >= 1.0 ? hi : lo) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Nose, eye sockets: displacements of the front of the face along x.
+double face_relief_x(const Vector3d& p) {
+  const double nose_amp = interpolate({10, 14, 18, 23, 40, 55, 62}, {0, 6, 19, 20, 9, 4, 0}, p.z());
+  const double nose_w = interpolate({12, 16, 24, 40, 60}, {15, 13, 9, 7, 6}, p.z());
+  const double nose = nose_amp * std::exp(-(p.y() / nose_w) * (p.y() / nose_w));
+  const double eye = -7.0 * std::exp(-std::pow((std::abs(p.y()) - 32.0) / 13.0, 2) - std::pow((p.z() - 60.0) / 9.0, 2));
+  return nose + eye;
+}
+
+PartMesh face(const Mouth& m) {
+  const LipShape ul = upper_lip_shape(m), ll = lower_lip_shape(m);
+  // The opening: a ring tucked just inside the lips' outer surfaces, so no gap shows.
+  constexpr int kAround = 160, kRings = 96;
+  std::vector<Vector3d> opening;
+  for (int i = 0; i < kAround; ++i) {
+    const double a = 2.0 * kPi * i / kAround;  // 0 at the left corner, pi/2 at the upper lip
+    const double u = std::clamp(std::cos(a), -0.985, 0.985);
+    const bool upper = std::sin(a) >= 0.0;
+    const LipFrame f = lip_frame(m, upper ? ul : ll, u);
+    // Where the lip's front turns to its root (about 55 degrees up or down from the front), inside it.
+    opening.push_back(lip_point(f, upper ? 0.35 * kPi : -0.35 * kPi, 0.85) - 1.0 * f.out);
+  }
+  const Vector3d mouth_centre(m.corner_x + 4.0, m.centre_y, m.line_z);
+  const Vector3d back = (kHeadCentre - mouth_centre).normalized();
+  std::vector<Ring> rings;
+  for (int r = 0; r < kRings; ++r) {
+    const double v = std::pow(static_cast<double>(r) / kRings, 1.15);
+    Ring ring;
+    for (int i = 0; i < kAround; ++i) {
+      const Vector3d d0 = (opening[static_cast<std::size_t>(i)] - kHeadCentre).normalized();
+      // Great circle from the opening's direction towards the back pole, angle proportional to v.
+      const double full = std::acos(std::clamp(d0.dot(back), -1.0, 1.0));
+      const Vector3d axis_dir = (back - d0.dot(back) * d0).normalized();
+      const double ang = full * v;
+      const Vector3d d = std::cos(ang) * d0 + std::sin(ang) * axis_dir;
+      Vector3d s = kHeadCentre + head_radius(d) * d;
+      s.x() += face_relief_x(s) * smoothstep(-40.0, -10.0, s.x());
+      const double blend = smoothstep(0.0, 0.07, v);
+      ring.push_back((1.0 - blend) * opening[static_cast<std::size_t>(i)] + blend * s);
+    }
+    rings.push_back(std::move(ring));
+  }
+  const Vector3d pole = kHeadCentre + head_radius(back) * back;
+  return tube(Part::face, rings, std::nullopt, pole, kHeadCentre);
+}
+
+}  // namespace
+
+Head default_head(const synth::Pose& rest_mm) {
+  const Mouth m = mouth_of(rest_mm);
+  Head h;
+  h.name = "default";
+  h.parts.push_back(face(m));
+  h.parts.push_back(lip(Part::upper_lip, m, upper_lip_shape(m)));
+  h.parts.push_back(lip(Part::lower_lip, m, lower_lip_shape(m)));
+  h.parts.push_back(dentition(Part::upper_teeth, kUpperArch, kUpperTeeth));
+  h.parts.push_back(dentition(Part::lower_teeth, kLowerArch, kLowerTeeth));
+  h.parts.push_back(jaw());
+  h.parts.push_back(tongue(rest_mm));
+  h.parts.push_back(hard_palate());
+  h.parts.push_back(velum());
+  h.landmarks = place_landmarks(h, rest_mm, kLandmarkPinRadiusMm);
+  h.jaw_hinge_mm = Vector3d(kCondyleX, 0.0, kCondyleZ);
+  h.jaw_axis = Vector3d::UnitY();
+  return h;
+}
+
+}  // namespace fayin::mesh

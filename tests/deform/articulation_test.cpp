@@ -1,0 +1,220 @@
+// The synthesized clips of the paper's Table 1 texts on every test head: the tongue never crosses the roof
+// of the mouth (checked against the palate's and upper teeth's triangles, not against the clamp's own
+// grid), zh's tongue tip is retracted and raised against z's at their key frames, the jaw and velum rules.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "deform/head_fixture.hpp"
+#include "deform/head_frame.hpp"
+#include "pipeline/utterance.hpp"
+
+namespace fayin::deform {
+namespace {
+
+using mesh::Part;
+using testing::bound_heads;
+
+// The paper's Table 1 texts.
+constexpr const char* kTable1[] = {"gē", "nē", "lē", "rī", "dē", "qī", "zī", "zhī", "hē", "xī", "cī", "chī", "sī", "shī"};
+// How far below a roof triangle a tongue vertex must stay (the clamp keeps kTongueClearance_mm; the roof
+// field is conservative, so anything at or below the true surface passes).
+constexpr double kRoofTolerance_mm = 1e-9;
+
+pipeline::Utterance utter(const std::string& text, synth::Model model, double fps) {
+  pipeline::UtteranceRequest request;
+  request.text = text;
+  request.timing = pipeline::TimingSource::table;  // deterministic, no espeak-ng
+  request.synthesis.model = model;
+  request.synthesis.fps = fps;
+  auto u = pipeline::synthesize_utterance(request, testing::test_speaker());
+  EXPECT_TRUE(u) << text << ": " << (u ? "" : u.error().message);
+  return u ? *u : pipeline::Utterance{};
+}
+
+// The roof surface's z above (x, y): the lowest palate or upper-teeth triangle whose projection contains it,
+// found exactly (barycentric in the xy projection); triangles are bucketed in a coarse grid for speed only.
+class Roof {
+ public:
+  explicit Roof(const mesh::Head& head) {
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = Eigen::Vector2d::Constant(-1e9);
+    for (Part p : {Part::hard_palate, Part::upper_teeth}) {
+      const mesh::PartMesh* m = find_part_mesh(head, p);
+      if (m == nullptr) continue;
+      for (Eigen::Index t = 0; t < m->triangles.rows(); ++t) {
+        Tri tri{m->vertices_mm.row(m->triangles(t, 0)), m->vertices_mm.row(m->triangles(t, 1)),
+                m->vertices_mm.row(m->triangles(t, 2)), {}, {}};
+        tri.lo = tri.a.head<2>().cwiseMin(tri.b.head<2>()).cwiseMin(tri.c.head<2>());
+        tri.hi = tri.a.head<2>().cwiseMax(tri.b.head<2>()).cwiseMax(tri.c.head<2>());
+        lo = lo.cwiseMin(tri.lo);
+        hi = hi.cwiseMax(tri.hi);
+        tris_.push_back(tri);
+      }
+    }
+    origin_ = lo;
+    n_ = ((hi - lo) / kBucket_mm).array().floor().cast<int>() + 1;
+    buckets_.resize(static_cast<std::size_t>(n_.x() * n_.y()));
+    for (std::size_t i = 0; i < tris_.size(); ++i) {
+      const Eigen::Vector2i a = cell(tris_[i].lo), b = cell(tris_[i].hi);
+      for (int x = a.x(); x <= b.x(); ++x)
+        for (int y = a.y(); y <= b.y(); ++y) buckets_[static_cast<std::size_t>(x * n_.y() + y)].push_back(i);
+    }
+  }
+  double above(const Eigen::Vector3d& q) const {
+    double z = std::numeric_limits<double>::infinity();
+    const Eigen::Vector2d d = (q.head<2>() - origin_) / kBucket_mm;
+    if ((d.array() < 0).any() || d.x() >= n_.x() || d.y() >= n_.y()) return z;
+    const Eigen::Vector2i c = cell(q.head<2>());
+    for (std::size_t i : buckets_[static_cast<std::size_t>(c.x() * n_.y() + c.y())]) {
+      const Tri& t = tris_[i];
+      if ((q.head<2>().array() < t.lo.array()).any() || (q.head<2>().array() > t.hi.array()).any()) continue;
+      const Eigen::Vector2d e1 = (t.b - t.a).head<2>(), e2 = (t.c - t.a).head<2>(), r = (q - t.a).head<2>();
+      const double det = e1.x() * e2.y() - e1.y() * e2.x();
+      if (std::abs(det) < 1e-12) continue;
+      const double u = (r.x() * e2.y() - r.y() * e2.x()) / det, v = (e1.x() * r.y() - e1.y() * r.x()) / det;
+      if (u < 0 || v < 0 || u + v > 1) continue;
+      z = std::min(z, t.a.z() + u * (t.b.z() - t.a.z()) + v * (t.c.z() - t.a.z()));
+    }
+    return z;
+  }
+
+ private:
+  static constexpr double kBucket_mm = 2.0;
+  struct Tri {
+    Eigen::Vector3d a, b, c;
+    Eigen::Vector2d lo, hi;
+  };
+  Eigen::Vector2i cell(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2i c = ((p - origin_) / kBucket_mm).array().floor().cast<int>();
+    return c.cwiseMax(0).cwiseMin(n_ - Eigen::Vector2i::Ones());
+  }
+  std::vector<Tri> tris_;
+  Eigen::Vector2d origin_;
+  Eigen::Vector2i n_;
+  std::vector<std::vector<std::size_t>> buckets_;
+};
+
+TEST(Articulation, TheTongueNeverCrossesThePalateOrUpperTeethInTable1Texts) {
+  for (const auto& h : bound_heads()) {
+    const Roof roof(h.head);
+    const auto tongue = static_cast<std::size_t>(std::find_if(h.head.parts.begin(), h.head.parts.end(),
+                                                             [](const auto& p) { return p.part == Part::tongue; }) -
+                                                h.head.parts.begin());
+    const Points& rest = h.head.parts[tongue].vertices_mm;
+    std::size_t clamped = 0, checked = 0;
+    for (synth::Model model : {synth::Model::cm, synth::Model::paper}) {
+      for (const char* text : kTable1) {
+        const pipeline::Utterance u = utter(text, model, 25.0);
+        HeadFrame frame;
+        for (const FrameInput& in : frame_inputs(u.trajectories, u.timeline)) {
+          deform_head(h.head, h.binding, in, frame);
+          clamped += frame.clamped_vertices;
+          const Points& x = frame.parts[tongue];
+          for (Eigen::Index i = 0; i < x.rows(); ++i) {
+            // Rest overlaps of the head's own model are allowed to stay, never to grow.
+            const double allowance = h.binding.tongue_allowance_mm[static_cast<std::size_t>(i)];
+            if (allowance > 0) continue;
+            ++checked;
+            ASSERT_LE(x(i, 2), roof.above(x.row(i).transpose()) + kRoofTolerance_mm)
+                << h.name << " " << text << " vertex " << i << " rest z " << rest(i, 2);
+          }
+        }
+      }
+    }
+    std::cout << "[ info ] " << h.name << ": " << checked << " tongue vertex positions checked, " << clamped
+              << " clamped, " << h.binding.tongue_rest_overlaps << " rest overlaps\n";
+    EXPECT_GT(checked, 0u);
+  }
+}
+
+struct TipShape {
+  double front_x = -1e9;  // the tip region's most anterior x (side view)
+  double top_z = -1e9;    // its highest z (side and front view)
+};
+
+// The tongue's tip region (vertices within 12 mm of the tip landmark at rest) at the key frame of the
+// utterance's first consonant: the frame in the segment farthest from rest over the sensors.
+TipShape tip_at_key_frame(const testing::BoundHead& h, const char* text) {
+  const pipeline::Utterance u = utter(text, synth::Model::cm, 100.0);
+  const synth::TimedPhoneme& consonant = u.timeline.phonemes.front();
+  std::size_t key = 0;
+  double farthest = -1;
+  for (std::size_t f = 0; f < u.trajectories.frame_count(); ++f) {
+    const double t = u.trajectories.time_s[f];
+    if (t < consonant.start_s || t >= consonant.end_s) continue;
+    const double d = u.trajectories.displacement_mm[f].norm();
+    if (d > farthest) farthest = d, key = f;
+  }
+  HeadFrame frame;
+  deform_head(h.head, h.binding, frame_inputs(u.trajectories, u.timeline)[key], frame);
+  const mesh::Landmark* tip = nullptr;
+  for (const auto& l : h.head.landmarks)
+    if (l.sensor == synth::Sensor::tongue_tip) tip = &l;
+  const std::size_t index = static_cast<std::size_t>(std::find_if(h.head.parts.begin(), h.head.parts.end(),
+                                                                  [](const auto& p) { return p.part == Part::tongue; }) -
+                                                     h.head.parts.begin());
+  const Points& rest = h.head.parts[index].vertices_mm;
+  TipShape s;
+  for (Eigen::Index i = 0; i < rest.rows(); ++i) {
+    if ((rest.row(i) - rest.row(tip->vertex)).norm() > 12.0) continue;
+    s.front_x = std::max(s.front_x, frame.parts[index](i, 0));
+    s.top_z = std::max(s.top_z, frame.parts[index](i, 2));
+  }
+  return s;
+}
+
+TEST(Articulation, ZhRaisesAndRetractsTheTongueTipAgainstZ) {
+  // Paper §4 / Fig. 7: for zhi the tip curls up towards the hard palate behind the alveolar ridge (retroflex);
+  // for zi it stays forward behind the upper teeth. The default speaker's estimates put zh's tip 5 mm
+  // behind and 1 mm above z's: the side silhouette's tip must be at least 2 mm farther back and not lower
+  // (0.5 mm: the roof clamp may cap both).
+  for (const auto& h : bound_heads()) {
+    const TipShape zi = tip_at_key_frame(h, "zī");
+    const TipShape zhi = tip_at_key_frame(h, "zhī");
+    std::cout << "[ info ] " << h.name << ": tip front x zi " << zi.front_x << " zhi " << zhi.front_x << ", top z zi "
+              << zi.top_z << " zhi " << zhi.top_z << "\n";
+    EXPECT_LT(zhi.front_x, zi.front_x - 2.0) << h.name;
+    EXPECT_GT(zhi.top_z, zi.top_z - 0.5) << h.name;
+  }
+}
+
+TEST(Articulation, JawTurnsSoTheIncisorMovesByItsShareOfTheLowerLip) {
+  for (const auto& h : bound_heads()) {
+    const JawRig& rig = h.binding.jaw;
+    EXPECT_EQ(jaw_angle_rad(rig, 0.0), 0.0);
+    for (double dz : {-8.0, -3.0, 1.0}) {
+      const double angle = jaw_angle_rad(rig, dz);
+      const Eigen::Vector3d moved = rig.hinge_mm + axis_rotation(rig.axis, angle) * (rig.incisor_mm - rig.hinge_mm);
+      EXPECT_NEAR(moved.z() - rig.incisor_mm.z(), kJawShare * dz, 1e-9) << h.name << " dz " << dz;
+    }
+    // Closing is limited to kMaxJawRise_mm at the incisor.
+    const double closed = jaw_angle_rad(rig, 10.0);
+    const Eigen::Vector3d moved = rig.hinge_mm + axis_rotation(rig.axis, closed) * (rig.incisor_mm - rig.hinge_mm);
+    EXPECT_NEAR(moved.z() - rig.incisor_mm.z(), kMaxJawRise_mm, 1e-9);
+  }
+}
+
+TEST(Articulation, VelumLowersForNasalsAndRisesForOralPhonemes) {
+  const pipeline::Utterance u = utter("mā nǐ", synth::Model::cm, 100.0);
+  ASSERT_GE(u.timeline.phonemes.size(), 4u);
+  for (const synth::TimedPhoneme& p : u.timeline.phonemes) {
+    const double e = velum_elevation(u.timeline, p.key_s);
+    if (is_nasal(p.phoneme))
+      EXPECT_LT(e, 0.5) << p.phoneme;
+    else
+      EXPECT_GT(e, 0.5) << p.phoneme;
+  }
+  EXPECT_LT(velum_elevation(u.timeline, 0.0), 0.25);  // breathing before speech
+  for (const auto& h : bound_heads()) {
+    const mesh::PartMesh& velum = testing::part_of(h.head, Part::velum);
+    Points raised(velum.vertices_mm.rows(), 3);
+    bend_velum(h.binding.velum, velum.vertices_mm, 1.0, raised);
+    Eigen::Index far = 0;
+    (velum.vertices_mm.rowwise() - h.binding.velum.hinge_mm.transpose()).rowwise().squaredNorm().maxCoeff(&far);
+    EXPECT_GT(raised(far, 2), velum.vertices_mm(far, 2) + 1.0) << h.name << ": the uvula rises";
+  }
+}
+
+}  // namespace
+}  // namespace fayin::deform
