@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # README's run command. Until the server lands (issue 5) it runs the CLI demo: it installs and builds
 # fayin, creates (or reuses) the store fayin.db with the embedded default speaker, synthesizes the paper's
-# Table 1 texts into demo/ (CSV trajectories and an SVG plot each) and speaks them into WAV files.
+# Table 1 texts into demo/ (CSV trajectories and an SVG plot each), speaks them into WAV files, exports the
+# default head as glTF and deforms it for "zhī chī" (one OBJ per frame).
 # Idempotent: a second run reuses the build and the store and rewrites demo/.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -20,6 +21,8 @@ for i in "${!texts[@]}"; do
   echo "  $t: demo/$name.csv demo/$name.svg demo/$name.wav"
 done
 "$fayin" synth "zhī chī" --db fayin.db --format svg --out demo/zhi-chi.svg
+"$fayin" head export --out demo/head.glb
+"$fayin" deform "zhī chī" --db fayin.db --out demo/zhi-chi-frames --format obj --fps 25
 "$fayin" synth "zhī chī" --db fayin.db --format csv --out demo/zhi-chi.csv
 echo "demo: fayin synth \"zhī chī\" --format csv (first frames of demo/zhi-chi.csv; plot demo/zhi-chi.svg):"
 head -n 12 demo/zhi-chi.csv
