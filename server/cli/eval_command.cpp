@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/svg.hpp"
 #include "ema/evaluate.hpp"
 #include "store/default_speaker.hpp"
 #include "store/recordings.hpp"
@@ -129,18 +130,6 @@ constexpr double kTop = 70;
 constexpr double kDominanceHeight = 180;
 constexpr double kTrajectoryHeight = 260;
 constexpr double kGap = 40;
-
-std::string xml_escape(std::string_view s) {
-  std::string out;
-  for (char ch : s) {
-    if (ch == '<') out += "&lt;";
-    else if (ch == '>') out += "&gt;";
-    else if (ch == '&') out += "&amp;";
-    else if (ch == '"') out += "&quot;";
-    else out += ch;
-  }
-  return out;
-}
 
 // The paper's Fig. 3: the dominance functions of the utterance's segments for one sensor (top), and the
 // synthetic (dashed) against the recorded (solid) trajectory of one axis (bottom).

@@ -7,10 +7,10 @@
 #include <memory>
 
 #include "cli/command.hpp"
+#include "cli/synthesized_text.hpp"
 #include "cli/trajectory_format.hpp"
 #include "pipeline/utterance.hpp"
 #include "store/default_speaker.hpp"
-#include "store/speakers.hpp"
 
 namespace fayin::cli {
 namespace {
@@ -42,20 +42,8 @@ CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err
   request.timing = a.timing == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
   request.rate = a.rate;
   request.synthesis = {*model, a.fps, {a.c, a.epsilon}};
-  // The text is checked before the store is touched: a typo creates no database.
-  auto parsed = pipeline::parse_utterance(request);
-  if (!parsed) return std::unexpected(CommandError{kExitBadInput, parsed.error().message});
-
-  auto db = store::open_store(a.db);
-  if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
-  auto speaker = store::load_speaker(*db, a.speaker);
-  if (!speaker)
-    return std::unexpected(CommandError{speaker.error().not_found ? kExitBadInput : kExitFailure,
-                                        "--speaker: " + speaker.error().message});
-  auto utterance = pipeline::synthesize_utterance(request, std::move(*parsed), *speaker);
-  if (!utterance)
-    return std::unexpected(CommandError{utterance.error().bad_input ? kExitBadInput : kExitFailure, utterance.error().message});
-  for (const std::string& w : utterance->warnings) err << "fayin: warning: " << w << '\n';
+  auto synthesized = synthesize_text(request, a.db, a.speaker, err);
+  if (!synthesized) return std::unexpected(synthesized.error());
 
   std::ofstream file;
   if (!a.out_path.empty()) {
@@ -64,7 +52,7 @@ CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err
       return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_path + ": " + std::strerror(errno)});
   }
   std::ostream& sink = a.out_path.empty() ? out : file;
-  const TrajectoryReport report{*utterance, *speaker, a.text, *model};
+  const TrajectoryReport report{synthesized->utterance, synthesized->speaker, a.text, *model};
   switch (*format) {
     case TrajectoryFormat::csv: write_csv(sink, report); break;
     case TrajectoryFormat::json: write_json(sink, report); break;

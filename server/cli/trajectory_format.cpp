@@ -1,4 +1,5 @@
 #include "cli/trajectory_format.hpp"
+#include "cli/svg.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -33,20 +34,6 @@ std::string one_line(std::string_view s) {
   std::string out(s);
   for (char& c : out) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
-  }
-  return out;
-}
-
-std::string xml_escape(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
   }
   return out;
 }
