@@ -1,5 +1,6 @@
 // fayin deform TEXT --out DIR: the frames of a text's clip on the talking head, as OBJ files (one per frame,
-// every part an object) or binary glTF files (one per frame, the rest-pose writer of server/mesh).
+// every part an object) or one animated binary glTF (clip.glb: a morph target per frame and an animation that
+// steps through them at the clip's fps, server/mesh/gltf.hpp), which glTF viewers play.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include <memory>
 
 #include "cli/command.hpp"
+#include "cli/synthesized_text.hpp"
 #include "deform/head_binding.hpp"
 #include "deform/head_frame.hpp"
 #include "deform/weights_cache.hpp"
@@ -65,23 +67,19 @@ CommandResult run_deform(const DeformArgs& a, std::ostream& out, std::ostream& e
   request.timing = a.timing == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
   request.synthesis.model = *model;
   request.synthesis.fps = a.fps;
-  // The text is checked before the store is touched: a typo creates no database.
-  auto parsed = pipeline::parse_utterance(request);
-  if (!parsed) return std::unexpected(CommandError{kExitBadInput, parsed.error().message});
+  // A --out that is a file fails before any store is opened or any weights are bound.
+  std::error_code ec;
+  if (std::filesystem::exists(a.out_dir, ec) && !std::filesystem::is_directory(a.out_dir, ec))
+    return std::unexpected(CommandError{kExitBadInput, "--out: " + a.out_dir + " is not a directory"});
+  auto synthesized = synthesize_text(request, a.db, a.speaker, err);
+  if (!synthesized) return std::unexpected(synthesized.error());
+  std::filesystem::create_directories(a.out_dir, ec);
+  if (ec) return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_dir + ": " + ec.message()});
+  const synth::Speaker& speaker = synthesized->speaker;
+  const pipeline::Utterance& utterance = synthesized->utterance;
 
-  auto db = store::open_store(a.db);
-  if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
-  auto speaker = store::load_speaker(*db, a.speaker);
-  if (!speaker)
-    return std::unexpected(CommandError{speaker.error().not_found ? kExitBadInput : kExitFailure,
-                                        "--speaker: " + speaker.error().message});
-  auto utterance = pipeline::synthesize_utterance(request, std::move(*parsed), *speaker);
-  if (!utterance)
-    return std::unexpected(CommandError{utterance.error().bad_input ? kExitBadInput : kExitFailure, utterance.error().message});
-  for (const std::string& w : utterance->warnings) err << "fayin: warning: " << w << '\n';
-
-  const mesh::Head head = mesh::default_head(speaker->rest_mm);
-  deform::WeightsCache cache(*db);
+  const mesh::Head head = mesh::default_head(speaker.rest_mm);
+  deform::WeightsCache cache(synthesized->db);
   deform::BindOptions options;
   options.cache = &cache;
   options.progress = [&err](std::string_view part, std::size_t done, std::size_t total) {
@@ -90,26 +88,37 @@ CommandResult run_deform(const DeformArgs& a, std::ostream& out, std::ostream& e
   auto binding = deform::bind_head(head, options);
   if (!binding) return std::unexpected(CommandError{kExitFailure, binding.error().message});
 
-  std::error_code ec;
-  std::filesystem::create_directories(a.out_dir, ec);
-  if (ec) return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_dir + ": " + ec.message()});
-
-  const std::vector<deform::FrameInput> inputs = deform::frame_inputs(utterance->trajectories, utterance->timeline);
+  const std::vector<deform::FrameInput> inputs = deform::frame_inputs(utterance.trajectories, utterance.timeline);
   deform::HeadFrame frame;
-  mesh::Head posed = head;  // the glb writer takes a head: the frame's vertices, the rest pose's normals
   std::size_t clamped_frames = 0;
-  for (std::size_t f = 0; f < inputs.size(); ++f) {
+  if (a.format == "glb") {
+    if (inputs.size() > mesh::kMaxAnimatedFrames)
+      return std::unexpected(CommandError{kExitBadInput, fmt::format("--format glb: {} frames, at most {} (lower --fps)",
+                                                                     inputs.size(), mesh::kMaxAnimatedFrames)});
+    mesh::ClipFrames clip;
+    clip.fps = a.fps;
+    for (const deform::FrameInput& input : inputs) {
+      deform::deform_head(head, *binding, input, frame);
+      clamped_frames += frame.clamped_vertices > 0 ? 1 : 0;
+      std::vector<mesh::Vertices>& positions = clip.positions.emplace_back(head.parts.size());
+      for (std::size_t i = 0; i < head.parts.size(); ++i)
+        if (binding->parts[i].motion != deform::Motion::fixed) positions[i] = frame.parts[i];
+    }
+    auto bytes = mesh::write_animated_glb(head, clip);
+    if (!bytes) return std::unexpected(CommandError{kExitFailure, bytes.error().message});
+    const std::filesystem::path path = std::filesystem::path(a.out_dir) / "clip.glb";
+    std::ofstream file(path, std::ios::binary | std::ios::trunc);
+    file << *bytes;
+    file.flush();
+    if (!file) return std::unexpected(CommandError{kExitFailure, "--out: " + path.string() + ": write failed"});
+  }
+  for (std::size_t f = 0; f < inputs.size() && a.format == "obj"; ++f) {
     deform::deform_head(head, *binding, inputs[f], frame);
     clamped_frames += frame.clamped_vertices > 0 ? 1 : 0;
-    const std::filesystem::path path = std::filesystem::path(a.out_dir) / fmt::format("frame_{:05}.{}", f, a.format);
+    const std::filesystem::path path = std::filesystem::path(a.out_dir) / fmt::format("frame_{:05}.obj", f);
     std::ofstream file(path, std::ios::binary | std::ios::trunc);
     if (!file) return std::unexpected(CommandError{kExitFailure, "--out: " + path.string() + ": cannot write"});
-    if (a.format == "obj") {
-      write_frame_obj(file, head, frame);
-    } else {
-      for (std::size_t i = 0; i < head.parts.size(); ++i) posed.parts[i].vertices_mm = frame.parts[i];
-      file << mesh::write_glb(posed);
-    }
+    write_frame_obj(file, head, frame);
     file.flush();
     if (!file) return std::unexpected(CommandError{kExitFailure, "--out: " + path.string() + ": write failed"});
   }
@@ -119,8 +128,8 @@ CommandResult run_deform(const DeformArgs& a, std::ostream& out, std::ostream& e
                      "cache, {} vertices with fallback coordinates; tongue clamped below the roof in {} frames\n",
                      a.out_dir, inputs.size(), a.fps, a.format, head.name, head.vertex_count(), binding->cache_hits(),
                      dffd_parts, binding->failed_coordinates(), clamped_frames);
-  if (speaker->provenance == synth::Provenance::estimate)
-    out << "note: speaker '" << speaker->id << "' has estimated targets, not measurements\n";
+  if (speaker.provenance == synth::Provenance::estimate)
+    out << "note: speaker '" << speaker.id << "' has estimated targets, not measurements\n";
   return {};
 }
 
@@ -130,8 +139,8 @@ void add_deform_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<DeformArgs>();
   CLI::App* cmd = app.add_subcommand("deform", "Deform the talking head with a text's synthesized movements and write its frames");
   cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
-  cmd->add_option("--out", args->out_dir, "Directory for the frames (frame_00000.obj ...); created when absent")->required();
-  cmd->add_option("--format", args->format, "obj (one file per frame, a group per part) or glb (one binary glTF per frame)")
+  cmd->add_option("--out", args->out_dir, "Directory for the frames (frame_00000.obj ... or clip.glb); created when absent")->required();
+  cmd->add_option("--format", args->format, "obj (one file per frame, an object per part) or glb (one animated binary glTF, clip.glb)")
       ->capture_default_str();
   cmd->add_option("--fps", args->fps, "Frames per second, (0, 120]")->capture_default_str();
   cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();

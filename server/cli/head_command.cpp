@@ -1,8 +1,10 @@
 // fayin head export --out head.glb: the rest pose of a head as binary glTF, one mesh per part.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <ostream>
 
 #include "cli/command.hpp"
@@ -20,7 +22,18 @@ struct HeadExportArgs {
   std::string head = "default";
   std::string manifest;                                // a manifest file instead of a built-in head
   std::string assets = "../shared/assets/makehuman";   // where a manifest's part files are
+  bool head_given = false;                             // --head on the command line
 };
+
+// --out must name a file in an existing directory; checked before any work so a typo costs nothing.
+std::optional<std::string> out_path_problem(const std::string& out) {
+  const std::filesystem::path p(out);
+  std::error_code ec;
+  if (std::filesystem::is_directory(p, ec)) return "--out: " + out + ": is a directory";
+  const std::filesystem::path dir = p.parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) return "--out: " + out + ": directory " + dir.string() + " does not exist";
+  return std::nullopt;
+}
 
 // The manifests compiled into the binary (data/heads/NAME.json).
 const EmbeddedFile* builtin_manifest(std::string_view name) {
@@ -30,6 +43,15 @@ const EmbeddedFile* builtin_manifest(std::string_view name) {
 }
 
 CommandResult run_head_export(const HeadExportArgs& a, std::ostream& out) {
+  if (auto problem = out_path_problem(a.out_path)) return std::unexpected(CommandError{kExitBadInput, *problem});
+  if (!a.manifest.empty() && a.head_given && a.head != "default")
+    return std::unexpected(CommandError{kExitBadInput, "--manifest and --head " + a.head + " both name a head; give one"});
+  if (a.manifest.empty() && a.head != "default" && a.head != "makehuman")
+    return std::unexpected(CommandError{kExitBadInput, "--head: '" + a.head + "' is not one of default, makehuman"});
+  const bool needs_assets = !a.manifest.empty() || a.head != "default";
+  std::error_code ec;
+  if (needs_assets && !std::filesystem::is_directory(a.assets, ec))
+    return std::unexpected(CommandError{kExitBadInput, "--assets: " + a.assets + ": no such directory (the head's part files are looked up there)"});
   auto speaker = store::default_speaker();
   if (!speaker) return std::unexpected(CommandError{kExitFailure, speaker.error().message});
   mesh::Head head;
@@ -69,10 +91,13 @@ void add_head_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<HeadExportArgs>();
   CLI::App* cmd = head->add_subcommand("export", "Write a head's rest pose as binary glTF (.glb), one mesh per part");
   cmd->add_option("--out", args->out_path, "The .glb file to write")->required();
-  cmd->add_option("--head", args->head, "default (procedural) or makehuman (CC0 meshes, see --assets)")->capture_default_str();
+  CLI::Option* head_option = cmd->add_option("--head", args->head, "default (procedural) or makehuman (CC0 meshes, see --assets)")->capture_default_str();
   cmd->add_option("--manifest", args->manifest, "A head manifest (JSON, docs/head.md) instead of --head");
   cmd->add_option("--assets", args->assets, "Directory the manifest's part files are in")->capture_default_str();
-  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream&) { return run_head_export(*args, out); }; });
+  cmd->callback([args, head_option, &action] {
+    args->head_given = head_option->count() > 0;
+    action = [args](std::ostream& out, std::ostream&) { return run_head_export(*args, out); };
+  });
 }
 
 }  // namespace fayin::cli

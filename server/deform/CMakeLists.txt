@@ -1,5 +1,5 @@
 # Deformation of the talking head (DESIGN §3): Sibson weights (the only file that includes CGAL), the
-# per-part control layout, DFFD frames, the jaw and velum rules, the roof clamp of the tongue, the cache of
+# per-part control layout, DFFD frames, the jaw and velum rules, the roof clamp and lower-teeth lift of the tongue, the cache of
 # weights in the store.
 find_package(CGAL REQUIRED)
 add_library(fayin_deform STATIC
@@ -8,7 +8,9 @@ add_library(fayin_deform STATIC
   dffd.cpp
   jaw.cpp
   velum.cpp
+  surface_field.cpp
   roof.cpp
+  lower_teeth.cpp
   weights_cache.cpp
   head_binding.cpp
   head_frame.cpp)

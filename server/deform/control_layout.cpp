@@ -1,8 +1,11 @@
 #include "deform/control_layout.hpp"
 
+#include "mesh/geometry.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 
@@ -59,21 +62,29 @@ struct Builder {
   }
 };
 
+// How an anchor of a part's boxes moves: the lower lip's all ride on the jaw, the tongue's below its floor.
+struct BoxRig {
+  Rig rig = Rig::fixed;
+  double jaw_below_z_mm = -std::numeric_limits<double>::infinity();  // anchors lower than this ride on the jaw
+  Rig operator()(const Eigen::Vector3d& p) const { return p.z() < jaw_below_z_mm ? Rig::jaw : rig; }
+};
+
 // The 3x3x3 grid of a box without its centre (corners, edge midpoints, face centres).
-void add_box_grid(Builder& b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Rig rig) {
+void add_box_grid(Builder& b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const BoxRig& rig) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 3; ++k) {
         if (i == 1 && j == 1 && k == 1) continue;
         const Eigen::Vector3d t(0.5 * i, 0.5 * j, 0.5 * k);
-        b.add_anchor(lo + t.cwiseProduct(hi - lo), rig);
+        const Eigen::Vector3d p = lo + t.cwiseProduct(hi - lo);
+        b.add_anchor(p, rig(p));
       }
 }
 
-void add_box_corners(Builder& b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Rig rig) {
+void add_box_corners(Builder& b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const BoxRig& rig) {
   for (int i = 0; i < 8; ++i) {
     const Eigen::Vector3d p((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(), (i & 4) ? hi.z() : lo.z());
-    b.add_anchor(p, rig);
+    b.add_anchor(p, rig(p));
   }
 }
 
@@ -81,19 +92,9 @@ Eigen::Vector3d margin(const Eigen::Vector3d& extent, double fraction) {
   return (extent * fraction).cwiseMax(Eigen::Vector3d::Constant(kMinMargin_mm));
 }
 
-Eigen::Vector3d nearest_vertex(const mesh::PartMesh& part, const Eigen::Vector3d& target) {
-  Eigen::Index best = 0;
-  (part.vertices_mm.rowwise() - target.transpose()).rowwise().squaredNorm().minCoeff(&best);
-  return part.vertices_mm.row(best).transpose();
-}
-
 }  // namespace
 
-std::string_view part_name(Part part) {
-  static constexpr std::array<std::string_view, mesh::kPartCount> kNames = {
-      "face", "upper_lip", "lower_lip", "upper_teeth", "lower_teeth", "jaw", "tongue", "hard_palate", "velum"};
-  return kNames[static_cast<std::size_t>(part)];
-}
+std::string_view part_name(Part part) { return mesh::part_infos()[static_cast<std::size_t>(part)].name; }
 
 Motion part_motion(Part part) {
   switch (part) {
@@ -120,17 +121,11 @@ std::span<const Sensor> driving_sensors(Part part) {
   }
 }
 
-const mesh::PartMesh* find_part_mesh(const mesh::Head& head, Part part) {
-  for (const mesh::PartMesh& p : head.parts)
-    if (p.part == part) return &p;
-  return nullptr;
-}
-
 std::expected<Eigen::Vector3d, LayoutError> landmark_position(const mesh::Head& head, Sensor sensor) {
   const std::string_view role = synth::articulatory_sensors()[static_cast<std::size_t>(sensor)].role;
   for (const mesh::Landmark& l : head.landmarks) {
     if (l.sensor != sensor) continue;
-    const mesh::PartMesh* part = find_part_mesh(head, l.part);
+    const mesh::PartMesh* part = head.find(l.part);
     if (part == nullptr || l.vertex < 0 || l.vertex >= part->vertices_mm.rows())
       return std::unexpected(LayoutError{"deform: landmark of " + std::string(role) + " names no vertex of the head"});
     return part->vertices_mm.row(l.vertex).transpose();
@@ -169,7 +164,11 @@ std::expected<PartControls, LayoutError> part_controls(const mesh::Head& head, c
   b.controls.sensor_controls = b.points.size();
 
   // The lower lip rides on the jaw: its anchors move with the jaw, its sensors add the lip's own motion.
-  const Rig box_rig = part.part == Part::lower_lip ? Rig::jaw : Rig::fixed;
+  // The tongue's floor (the anchors below its lowest vertex) rides on the jaw too, so that opening the jaw
+  // carries the tongue's underside with the lower teeth instead of sweeping the teeth into it.
+  BoxRig box_rig;
+  box_rig.rig = part.part == Part::lower_lip ? Rig::jaw : Rig::fixed;
+  if (part.part == Part::tongue) box_rig.jaw_below_z_mm = part.vertices_mm.col(2).minCoeff();
   if (part.part == Part::face) {
     auto upper = landmark_position(head, Sensor::upper_lip);
     auto lower = landmark_position(head, Sensor::lower_lip);
@@ -183,7 +182,7 @@ std::expected<PartControls, LayoutError> part_controls(const mesh::Head& head, c
       const double phi = 2.0 * std::numbers::pi * i / kMouthRingPoints;
       const double dz = std::sin(phi) * (std::sin(phi) > 0 ? above : below);
       const Eigen::Vector3d target = centre + Eigen::Vector3d(0, half_width * std::cos(phi), dz);
-      const Eigen::Vector3d on_skin = nearest_vertex(part, target);
+      const Eigen::Vector3d on_skin = part.vertices_mm.row(mesh::nearest_vertex(part.vertices_mm, target)).transpose();
       // The chin below the lower lip follows the jaw, the rest of the ring stays.
       b.add_anchor(on_skin, on_skin.z() < lower->z() ? Rig::jaw : Rig::fixed);
     }

@@ -22,7 +22,7 @@ enum class Motion {
 };
 Motion part_motion(mesh::Part part);
 
-// The part's name as in mesh::part_infos() ("upper_lip"), without needing the mesh library.
+// The part's name, mesh::part_infos()[part].name ("upper_lip").
 std::string_view part_name(mesh::Part part);
 
 // The sensors whose displacement moves a DFFD part: tongue <- tip, body, root; upper lip <- upper lip and
@@ -33,7 +33,8 @@ std::span<const synth::Sensor> driving_sensors(mesh::Part part);
 enum class Rig {
   sensor,  // by its sensor's displacement
   fixed,   // not at all (an anchor)
-  jaw,     // rigidly with the jaw (the lower lip's anchors and the face's anchors below the mouth)
+  jaw,     // rigidly with the jaw (the lower lip's anchors, the face's anchors below the mouth and the
+           // tongue's floor anchors: the tongue's root sits on the jaw, so opening it carries the tongue along)
 };
 
 struct PartControls {
@@ -51,7 +52,7 @@ inline constexpr double kMinMargin_mm = 3.0;
 // Anchors closer than this to another control are dropped (Delaunay needs distinct points).
 inline constexpr double kMinControlSpacing_mm = 0.5;
 // Bumped whenever the layout below changes, so that cached weights of an older layout are not reused.
-inline constexpr int kLayoutVersion = 2;
+inline constexpr int kLayoutVersion = 3;
 
 struct LayoutError {
   std::string message;  // "deform: head has no landmark for tongue_tip"
@@ -59,9 +60,6 @@ struct LayoutError {
 
 // The rest position of a sensor's landmark vertex, or an error when the head has none (or it is invalid).
 std::expected<Eigen::Vector3d, LayoutError> landmark_position(const mesh::Head& head, synth::Sensor sensor);
-
-// The part mesh of a head, or nullptr (does not need mesh.cpp).
-const mesh::PartMesh* find_part_mesh(const mesh::Head& head, mesh::Part part);
 
 // The control points of a DFFD part of head.
 std::expected<PartControls, LayoutError> part_controls(const mesh::Head& head, const mesh::PartMesh& part);

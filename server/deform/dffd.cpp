@@ -1,6 +1,28 @@
 #include "deform/dffd.hpp"
 
+#include "deform/jaw.hpp"
+
 namespace fayin::deform {
+namespace {
+
+// out = rest + row r of W · ΔP for the rows of a compressed row-major W (entries [outer[r], outer[r + 1])),
+// dp the #C by 3 displacements row-major: the one kernel of apply_dffd and apply_drive.
+inline void add_weighted_row(const int* outer, const int* inner, const double* value, const double* dp, std::size_t r,
+                             const double* rest, double* out) {
+  double x = 0, y = 0, z = 0;
+  for (int k = outer[r]; k < outer[r + 1]; ++k) {
+    const double w = value[k];
+    const double* d = dp + 3 * inner[k];
+    x += w * d[0];
+    y += w * d[1];
+    z += w * d[2];
+  }
+  out[0] = rest[0] + x;
+  out[1] = rest[1] + y;
+  out[2] = rest[2] + z;
+}
+
+}  // namespace
 
 void apply_dffd(const Weights& weights, const Points& rest_mm, const Points& control_displacement_mm, Points& out_mm) {
   const auto rows = static_cast<Eigen::Index>(weights.rows());
@@ -12,19 +34,8 @@ void apply_dffd(const Weights& weights, const Points& rest_mm, const Points& con
   const double* dp = control_displacement_mm.data();
   double* out = out_mm.data();
   // Compressed storage (makeCompressed) is assumed: row r's entries are [outer[r], outer[r + 1]).
-  for (Eigen::Index r = 0; r < rows; ++r) {
-    double x = 0, y = 0, z = 0;
-    for (int k = outer[r]; k < outer[r + 1]; ++k) {
-      const double w = value[k];
-      const double* d = dp + 3 * inner[k];
-      x += w * d[0];
-      y += w * d[1];
-      z += w * d[2];
-    }
-    out[3 * r] = rest[3 * r] + x;
-    out[3 * r + 1] = rest[3 * r + 1] + y;
-    out[3 * r + 2] = rest[3 * r + 2] + z;
-  }
+  for (Eigen::Index r = 0; r < rows; ++r)
+    add_weighted_row(outer, inner, value, dp, static_cast<std::size_t>(r), rest + 3 * r, out + 3 * r);
 }
 
 DriveWeights drive_weights(const Weights& weights, const PartControls& controls) {
@@ -64,18 +75,8 @@ void apply_drive(const DriveWeights& drive, const Points& rest_mm, const Points&
   double* out = out_mm.data();
   const std::size_t n = drive.rows.size();
   for (std::size_t k = 0; k < n; ++k) {
-    double x = 0, y = 0, z = 0;
-    for (int j = outer[k]; j < outer[k + 1]; ++j) {
-      const double w = value[j];
-      const double* d = dp.data() + 3 * inner[j];
-      x += w * d[0];
-      y += w * d[1];
-      z += w * d[2];
-    }
     const std::size_t r = 3 * static_cast<std::size_t>(drive.rows[k]);
-    out[r] = rest[r] + x;
-    out[r + 1] = rest[r + 1] + y;
-    out[r + 2] = rest[r + 2] + z;
+    add_weighted_row(outer, inner, value, dp.data(), k, rest + r, out + r);
   }
 }
 
@@ -84,12 +85,13 @@ void control_displacements(const PartControls& controls, const synth::Pose& sens
   const Eigen::Index n = controls.rest_mm.rows();
   out_mm.setZero(n, 3);
   const Eigen::Matrix3d delta = jaw_rotation - Eigen::Matrix3d::Identity();
+  const Eigen::RowVector3d hinge = jaw_hinge_mm.transpose();
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     switch (controls.rig[k]) {
       case Rig::sensor: out_mm.row(i) = sensor_displacement_mm.row(controls.sensor[k]); break;
       case Rig::fixed: break;
-      case Rig::jaw: out_mm.row(i) = (delta * (controls.rest_mm.row(i).transpose() - jaw_hinge_mm)).transpose(); break;
+      case Rig::jaw: out_mm.row(i) = rotation_displacement(delta, hinge, controls.rest_mm.row(i)); break;
     }
   }
 }

@@ -1,5 +1,7 @@
 #include "deform/head_binding.hpp"
 
+#include <cmath>
+
 #include "deform/weights_cache.hpp"
 
 namespace fayin::deform {
@@ -19,8 +21,9 @@ std::size_t HeadBinding::cache_hits() const {
 std::expected<HeadBinding, BindError> bind_head(const mesh::Head& head, const BindOptions& options) {
   HeadBinding binding;
   binding.jaw = jaw_rig(head);
-  if (const mesh::PartMesh* velum = find_part_mesh(head, mesh::Part::velum)) binding.velum = velum_rig(*velum);
+  if (const mesh::PartMesh* velum = head.find(mesh::Part::velum)) binding.velum = velum_rig(*velum);
   binding.roof = roof_field(head);
+  binding.lower_teeth = lower_teeth_floor(head);
 
   for (const mesh::PartMesh& part : head.parts) {
     PartBinding pb;
@@ -57,8 +60,10 @@ std::expected<HeadBinding, BindError> bind_head(const mesh::Head& head, const Bi
     }
     if (pb.motion == Motion::dffd) pb.drive = drive_weights(pb.weights.weights, pb.controls);
     if (part.part == mesh::Part::tongue) {
-      binding.tongue_allowance_mm = roof_allowance(binding.roof, part.vertices_mm);
-      for (double a : binding.tongue_allowance_mm) binding.tongue_rest_overlaps += a > 0 ? 1 : 0;
+      binding.tongue_roof_rest_limit_mm = roof_rest_limits(binding.roof, part.vertices_mm);
+      for (double a : binding.tongue_roof_rest_limit_mm) binding.tongue_rest_overlaps += std::isfinite(a) ? 1 : 0;
+      binding.tongue_lower_teeth_cap_mm = lower_teeth_lift_caps(binding.lower_teeth, part.vertices_mm);
+      for (double c : binding.tongue_lower_teeth_cap_mm) binding.tongue_lower_teeth_rest_overlaps += std::isinf(c) && c < 0 ? 1 : 0;
     }
     binding.parts.push_back(std::move(pb));
   }

@@ -1,7 +1,7 @@
 #pragma once
 // Binding a head for deformation: per DFFD part its control points and Sibson weight matrix W (from the
-// cache when present), plus the jaw and velum rigs and the roof field that keeps the tongue below the
-// palate. Done once per head; every frame then only multiplies (head_frame.hpp).
+// cache when present), plus the jaw and velum rigs, the roof that keeps the tongue below the palate and
+// upper teeth and the floor that keeps it above the lower teeth. Done once per head; every frame then only multiplies (head_frame.hpp).
 #include <cstddef>
 #include <expected>
 #include <functional>
@@ -12,6 +12,7 @@
 #include "deform/control_layout.hpp"
 #include "deform/dffd.hpp"
 #include "deform/jaw.hpp"
+#include "deform/lower_teeth.hpp"
 #include "deform/roof.hpp"
 #include "deform/sibson_weights.hpp"
 #include "deform/velum.hpp"
@@ -38,8 +39,11 @@ struct HeadBinding {
   JawRig jaw;
   VelumRig velum;
   RoofField roof;
-  std::vector<double> tongue_allowance_mm;  // per tongue vertex (roof.hpp)
-  std::size_t tongue_rest_overlaps = 0;     // tongue vertices above the roof limit already at rest
+  LowerTeethFloor lower_teeth;
+  std::vector<double> tongue_roof_rest_limit_mm;  // per tongue vertex (roof.hpp)
+  std::vector<double> tongue_lower_teeth_cap_mm;  // per tongue vertex (lower_teeth.hpp)
+  std::size_t tongue_rest_overlaps = 0;           // tongue vertices above the roof limit already at rest
+  std::size_t tongue_lower_teeth_rest_overlaps = 0;  // tongue vertices within the lower teeth at rest
 
   std::size_t failed_coordinates() const;   // vertices that fell back from Sibson coordinates
   std::size_t cache_hits() const;

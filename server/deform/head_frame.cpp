@@ -5,15 +5,18 @@
 namespace fayin::deform {
 
 void deform_head(const mesh::Head& head, const HeadBinding& binding, const FrameInput& input, HeadFrame& out) {
-  const bool fresh = out.parts.size() != head.parts.size();
+  const bool fresh = out.head != &head || out.head_vertices != head.vertex_count() || out.parts.size() != head.parts.size();
   if (fresh) {
     out.parts.clear();
     for (const mesh::PartMesh& p : head.parts) out.parts.push_back(p.vertices_mm);
+    out.head = &head;
+    out.head_vertices = head.vertex_count();
   }
   const auto lower_lip = static_cast<Eigen::Index>(synth::Sensor::lower_lip);
   out.jaw_angle_rad = jaw_angle_rad(binding.jaw, input.displacement_mm(lower_lip, 2));
   const Eigen::Matrix3d jaw = axis_rotation(binding.jaw.axis, out.jaw_angle_rad);
   out.clamped_vertices = 0;
+  out.lifted_vertices = 0;
 
   thread_local Points control_dp;
   for (std::size_t i = 0; i < head.parts.size(); ++i) {
@@ -34,9 +37,12 @@ void deform_head(const mesh::Head& head, const HeadBinding& binding, const Frame
         break;
       case Motion::velum: bend_velum(binding.velum, part.vertices_mm, input.velum_elevation, x); break;
     }
-    // Only moved vertices can cross the roof (at rest none does beyond its allowance).
-    if (part.part == mesh::Part::tongue && pb.motion == Motion::dffd)
-      out.clamped_vertices = clamp_below_roof(binding.roof, binding.tongue_allowance_mm, pb.drive.rows, x);
+    // Only moved vertices can enter the teeth or cross the roof (at rest none does beyond its rest overlap).
+    if (part.part == mesh::Part::tongue && pb.motion == Motion::dffd) {
+      out.lifted_vertices = lift_above_lower_teeth(binding.lower_teeth, binding.tongue_lower_teeth_cap_mm, pb.drive.rows, jaw,
+                                                   binding.jaw.hinge_mm, x);
+      out.clamped_vertices = clamp_below_roof(binding.roof, binding.tongue_roof_rest_limit_mm, pb.drive.rows, x);
+    }
   }
 }
 

@@ -13,8 +13,8 @@ JawRig jaw_rig(const mesh::Head& head) {
   JawRig rig;
   rig.hinge_mm = head.jaw_hinge_mm;
   rig.axis = head.jaw_axis.norm() > 0 ? head.jaw_axis.normalized() : Eigen::Vector3d::UnitY();
-  const mesh::PartMesh* part = find_part_mesh(head, mesh::Part::lower_teeth);
-  if (part == nullptr || part->vertices_mm.rows() == 0) part = find_part_mesh(head, mesh::Part::jaw);
+  const mesh::PartMesh* part = head.find(mesh::Part::lower_teeth);
+  if (part == nullptr || part->vertices_mm.rows() == 0) part = head.find(mesh::Part::jaw);
   if (part != nullptr && part->vertices_mm.rows() > 0) {
     Eigen::Index front = 0;
     part->vertices_mm.col(0).maxCoeff(&front);
@@ -53,7 +53,7 @@ void add_rotation(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& hinge_
   if (delta.isZero(0.0)) return;
   const Eigen::RowVector3d h = hinge_mm.transpose();
   for (Eigen::Index i = 0; i < rest_mm.rows(); ++i)
-    inout_mm.row(i) += (rest_mm.row(i) - h) * delta.transpose();
+    inout_mm.row(i) += rotation_displacement(delta, h, rest_mm.row(i));
 }
 
 }  // namespace fayin::deform

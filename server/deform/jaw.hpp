@@ -35,6 +35,13 @@ double jaw_angle_rad(const JawRig& rig, double lower_lip_dz_mm);
 // The rotation by angle_rad about the unit axis.
 Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& axis, double angle_rad);
 
+// The displacement (R - I)(p - hinge) of a point p (a row) under the rotation R, given delta = R - I: the one
+// jaw displacement of rigid parts and of the controls that ride on the jaw.
+inline Eigen::RowVector3d rotation_displacement(const Eigen::Matrix3d& delta, const Eigen::RowVector3d& hinge_mm,
+                                                const Eigen::RowVector3d& p_mm) {
+  return (p_mm - hinge_mm) * delta.transpose();
+}
+
 // Adds to every row of inout (#V by 3) the displacement (R - I)(rest - hinge) of the rotation R, so that a
 // zero angle leaves the rows bit for bit unchanged.
 void add_rotation(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& hinge_mm,

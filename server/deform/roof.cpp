@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "deform/control_layout.hpp"
 
 namespace fayin::deform {
 namespace {
@@ -13,7 +12,9 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
-double RoofField::ceiling_at(double x_mm, double y_mm) const {
+double RoofField::ceiling_at(double x_mm, double y_mm) const { return surface.span_at(x_mm, y_mm).lowest_mm; }
+
+double RoofField::cell_floor_at(double x_mm, double y_mm) const {
   if (empty()) return kInfinity;
   const double fx = std::floor((x_mm - origin_mm.x()) / cell_mm);
   const double fy = std::floor((y_mm - origin_mm.y()) / cell_mm);
@@ -24,10 +25,11 @@ double RoofField::ceiling_at(double x_mm, double y_mm) const {
 RoofField roof_field(const mesh::Head& head) {
   std::vector<const mesh::PartMesh*> parts;
   for (mesh::Part p : {mesh::Part::hard_palate, mesh::Part::upper_teeth})
-    if (const mesh::PartMesh* m = find_part_mesh(head, p); m != nullptr && m->vertices_mm.rows() > 0 && m->triangles.rows() > 0)
+    if (const mesh::PartMesh* m = head.find(p); m != nullptr && m->vertices_mm.rows() > 0 && m->triangles.rows() > 0)
       parts.push_back(m);
   RoofField field;
   if (parts.empty()) return field;
+  field.surface = SurfaceField(parts);
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(kInfinity), hi = Eigen::Vector2d::Constant(-kInfinity);
   for (const mesh::PartMesh* m : parts) {
     lo = lo.cwiseMin(m->vertices_mm.leftCols<2>().colwise().minCoeff().transpose());
@@ -61,38 +63,42 @@ RoofField roof_field(const mesh::Head& head) {
   return field;
 }
 
-std::vector<double> roof_allowance(const RoofField& roof, const Eigen::Ref<const Points>& tongue_rest_mm) {
-  std::vector<double> allowance(static_cast<std::size_t>(tongue_rest_mm.rows()), 0.0);
+std::vector<double> roof_rest_limits(const RoofField& roof, const Eigen::Ref<const Points>& tongue_rest_mm) {
+  std::vector<double> limits(static_cast<std::size_t>(tongue_rest_mm.rows()), -kInfinity);
   for (Eigen::Index i = 0; i < tongue_rest_mm.rows(); ++i) {
     const double limit = roof.ceiling_at(tongue_rest_mm(i, 0), tongue_rest_mm(i, 1)) - kTongueClearance_mm;
-    allowance[static_cast<std::size_t>(i)] = std::max(0.0, tongue_rest_mm(i, 2) - limit);
+    if (tongue_rest_mm(i, 2) > limit) limits[static_cast<std::size_t>(i)] = tongue_rest_mm(i, 2);
   }
-  return allowance;
+  return limits;
 }
 
 namespace {
 
-bool clamp_row(const RoofField& roof, const std::vector<double>& allowance_mm, Eigen::Index i, Eigen::Ref<Points>& inout_mm) {
-  const double limit = roof.ceiling_at(inout_mm(i, 0), inout_mm(i, 1)) - kTongueClearance_mm + allowance_mm[static_cast<std::size_t>(i)];
-  if (!(inout_mm(i, 2) > limit)) return false;
+bool clamp_row(const RoofField& roof, const std::vector<double>& rest_limit_mm, Eigen::Index i, Eigen::Ref<Points>& inout_mm) {
+  const double x = inout_mm(i, 0), y = inout_mm(i, 1), z = inout_mm(i, 2);
+  const double rest_limit = rest_limit_mm[static_cast<std::size_t>(i)];
+  // The grid's lower bound decides most vertices without touching a triangle.
+  if (!(z > roof.cell_floor_at(x, y) - kTongueClearance_mm) || !(z > rest_limit)) return false;
+  const double limit = std::max(rest_limit, roof.ceiling_at(x, y) - kTongueClearance_mm);
+  if (!(z > limit)) return false;
   inout_mm(i, 2) = limit;
   return true;
 }
 
 }  // namespace
 
-std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& allowance_mm, Eigen::Ref<Points> inout_mm) {
+std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& rest_limit_mm, Eigen::Ref<Points> inout_mm) {
   if (roof.empty()) return 0;
   std::size_t moved = 0;
-  for (Eigen::Index i = 0; i < inout_mm.rows(); ++i) moved += clamp_row(roof, allowance_mm, i, inout_mm) ? 1 : 0;
+  for (Eigen::Index i = 0; i < inout_mm.rows(); ++i) moved += clamp_row(roof, rest_limit_mm, i, inout_mm) ? 1 : 0;
   return moved;
 }
 
-std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& allowance_mm, const std::vector<int>& rows,
+std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& rest_limit_mm, const std::vector<int>& rows,
                              Eigen::Ref<Points> inout_mm) {
   if (roof.empty()) return 0;
   std::size_t moved = 0;
-  for (int i : rows) moved += clamp_row(roof, allowance_mm, i, inout_mm) ? 1 : 0;
+  for (int i : rows) moved += clamp_row(roof, rest_limit_mm, i, inout_mm) ? 1 : 0;
   return moved;
 }
 

@@ -1,15 +1,18 @@
 #pragma once
 // Keeps the tongue below the roof of the mouth. The roof is the lower surface of the hard palate and the
-// upper teeth seen from below: a height field over (x, y) whose value in a cell is the lowest z of any of
-// their triangles that overlap the cell (conservative: never above the true surface). A tongue vertex
-// that a frame would lift above ceiling - kTongueClearance_mm is projected straight down onto it.
-// A tongue vertex that is already above that limit in the rest pose (the head's modelling overlaps) keeps
-// its rest overlap as an allowance, so that a zero displacement still leaves every vertex where it was.
+// upper teeth seen from below: the ceiling at (x, y) is the lowest z at which any of their triangles crosses
+// the vertical through it (exact, surface_field.hpp). A tongue vertex that a frame would lift above
+// ceiling - kTongueClearance_mm at its current (x, y) is projected straight down onto that limit. A coarse
+// grid of per-cell minima (conservative: never above the true surface) rejects most vertices cheaply.
+// A tongue vertex that is already above the limit in the rest pose (a true overlap of the head's model) may
+// stay at its rest height but no higher: its limit is max(rest z, ceiling - clearance) wherever it moves,
+// so that a zero displacement still leaves every vertex where it was and no frame lifts it further in.
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
 
 #include "deform/sibson_weights.hpp"
+#include "deform/surface_field.hpp"
 #include "mesh/mesh.hpp"
 
 namespace fayin::deform {
@@ -23,23 +26,28 @@ struct RoofField {
   Eigen::Vector2d origin_mm = Eigen::Vector2d::Zero();  // (x, y) of cell (0, 0)'s corner
   double cell_mm = kRoofCell_mm;
   int nx = 0, ny = 0;
-  std::vector<double> ceiling_mm;  // nx * ny, row ix * ny + iy; +infinity where no roof lies above
+  std::vector<double> ceiling_mm;  // nx * ny, row ix * ny + iy: a lower bound of the ceiling in the cell
+  SurfaceField surface;            // the exact surfaces of palate and upper teeth
 
   bool empty() const { return ceiling_mm.empty(); }
-  // The ceiling above (x, y), +infinity outside the field.
+  // The exact ceiling above (x, y): +infinity where no roof lies above.
   double ceiling_at(double x_mm, double y_mm) const;
+  // A lower bound of ceiling_at over (x, y)'s grid cell (cheap): +infinity outside the field.
+  double cell_floor_at(double x_mm, double y_mm) const;
 };
 
 // The roof of a head: its hard palate and upper teeth (empty when it has neither).
 RoofField roof_field(const mesh::Head& head);
 
-// Per tongue vertex, how far its rest position already reaches above ceiling - clearance (0 for most).
-std::vector<double> roof_allowance(const RoofField& roof, const Eigen::Ref<const Points>& tongue_rest_mm);
+// Per tongue vertex, the height it may keep whatever the ceiling: its rest z when the rest position is
+// already above the exact ceiling - clearance (a rest overlap), -infinity for every other vertex.
+std::vector<double> roof_rest_limits(const RoofField& roof, const Eigen::Ref<const Points>& tongue_rest_mm);
 
-// Projects every row of inout_mm that lies above its limit down onto it; returns how many were moved.
-std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& allowance_mm, Eigen::Ref<Points> inout_mm);
+// Projects every row of inout_mm that lies above max(rest limit, ceiling - clearance) at its current (x, y)
+// down onto it; returns how many were moved.
+std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& rest_limit_mm, Eigen::Ref<Points> inout_mm);
 // The same for the listed rows only (the ones a frame moved).
-std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& allowance_mm, const std::vector<int>& rows,
+std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& rest_limit_mm, const std::vector<int>& rows,
                              Eigen::Ref<Points> inout_mm);
 
 }  // namespace fayin::deform

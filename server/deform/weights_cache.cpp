@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fmt/format.h>
 #include <memory>
@@ -11,6 +12,9 @@
 
 namespace fayin::deform {
 namespace {
+
+// How far a cached row's weights may sum from 1 (they are stored as computed, in double).
+constexpr double kRowSumTolerance = 1e-9;
 
 static_assert(std::endian::native == std::endian::little, "the weights blob is written little-endian");
 
@@ -75,12 +79,12 @@ std::expected<std::optional<SibsonWeights>, store::StoreError> WeightsCache::loa
   const auto* blob = static_cast<const unsigned char*>(sqlite3_column_blob(s, 5));
   const auto size = static_cast<std::size_t>(sqlite3_column_bytes(s, 5));
   std::int32_t header[3] = {};
-  if (size < sizeof header || blob == nullptr) return std::unexpected(store::StoreError{"store: head_weights " + key + ": weights blob truncated"});
+  if (size < sizeof header || blob == nullptr) return std::nullopt;
   std::memcpy(header, blob, sizeof header);
   const auto nnz = static_cast<std::size_t>(header[2]);
   const std::size_t expected = sizeof header + (static_cast<std::size_t>(rows) + 1 + nnz) * sizeof(std::int32_t) + nnz * sizeof(double);
   if (header[0] != rows || header[1] != cols || header[2] < 0 || size != expected)
-    return std::unexpected(store::StoreError{"store: head_weights " + key + ": weights blob malformed"});
+    return std::nullopt;
 
   SibsonWeights w;
   w.weights.resize(rows, cols);
@@ -95,11 +99,21 @@ std::expected<std::optional<SibsonWeights>, store::StoreError> WeightsCache::loa
   const int* outer = w.weights.outerIndexPtr();
   const int* inner = w.weights.innerIndexPtr();
   for (int r = 0; r < rows; ++r)
-    if (outer[r] > outer[r + 1]) return std::unexpected(store::StoreError{"store: head_weights " + key + ": row starts not sorted"});
+    if (outer[r] > outer[r + 1]) return std::nullopt;
   if (outer[0] != 0 || static_cast<std::size_t>(outer[rows]) != nnz)
-    return std::unexpected(store::StoreError{"store: head_weights " + key + ": row starts inconsistent"});
+    return std::nullopt;
   for (std::size_t k = 0; k < nnz; ++k)
-    if (inner[k] < 0 || inner[k] >= cols) return std::unexpected(store::StoreError{"store: head_weights " + key + ": column out of range"});
+    if (inner[k] < 0 || inner[k] >= cols) return std::nullopt;
+  // And its values: a row of W is a partition of unity (sibson_weights.hpp); anything else is not ours.
+  const double* value = w.weights.valuePtr();
+  for (int r = 0; r < rows; ++r) {
+    double sum = 0;
+    for (int k = outer[r]; k < outer[r + 1]; ++k) {
+      if (!std::isfinite(value[k]) || value[k] < 0) return std::nullopt;
+      sum += value[k];
+    }
+    if (!(std::abs(sum - 1.0) <= kRowSumTolerance)) return std::nullopt;
+  }
   w.sibson_count = static_cast<std::size_t>(sqlite3_column_int64(s, 2));
   w.barycentric_count = static_cast<std::size_t>(sqlite3_column_int64(s, 3));
   w.nearest_count = static_cast<std::size_t>(sqlite3_column_int64(s, 4));

@@ -1,6 +1,8 @@
 #pragma once
 // The cache of DFFD weights in the SQLite store (table head_weights, schema/003_head_weights.sql): binding a
-// 30k-vertex head takes seconds, so W is computed once per head and reused across restarts.
+// 30k-vertex head takes seconds, so W is computed once per head and reused across restarts. Only whole-part
+// weights of bind_head are cached; weights of other point sets (sibson_weights on arbitrary points, e.g. the
+// tests' probes) are not.
 #include <cstdint>
 #include <expected>
 #include <optional>
@@ -20,7 +22,9 @@ class WeightsCache {
  public:
   explicit WeightsCache(store::Database& db) : db_(&db) {}
 
-  // The cached weights for key, nullopt on a miss; an error when the store fails or the row is malformed.
+  // The cached weights for key, nullopt on a miss; a row of other dimensions, a malformed blob or values that
+  // are not weights (not finite, negative, a row not summing to 1 within 1e-9) are misses too, so the part is
+  // bound again and the row replaced. An error only when the store fails.
   std::expected<std::optional<SibsonWeights>, store::StoreError> load(const std::string& key, int rows, int cols);
   std::expected<void, store::StoreError> save(const std::string& key, mesh::Part part, const SibsonWeights& w);
 

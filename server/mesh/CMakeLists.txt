@@ -7,6 +7,7 @@ add_library(fayin_mesh STATIC
   landmarks.cpp
   default_head.cpp
   obj.cpp
+  json_parse.cpp
   gltf.cpp
   manifest.cpp)
 target_include_directories(fayin_mesh PUBLIC "${PROJECT_SOURCE_DIR}/server")

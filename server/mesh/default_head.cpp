@@ -360,14 +360,48 @@ PartMesh velum() {
 // The midsagittal outline through the three tongue sensors, swept laterally: each lateral angle phi
 // shrinks the outline towards its centre by cos(phi)^0.35 (a full, flat-sided tongue) and sets
 // y = W(x) sin(phi). The midline ring (phi = 0) is the outline itself, so the sensors lie on it.
-PartMesh tongue(const synth::Pose& p) {
+// How far from the midline the tongue may reach at (x, z): the smallest |y| of the lower teeth's and the
+// jaw's vertices within kWallReachMm in x and z, less kWallMarginMm, so that the tongue lies lingual to the
+// dental arch and medial to the mandible. Unbounded where neither is near.
+class LingualWall {
+ public:
+  LingualWall(std::initializer_list<const PartMesh*> obstacles) : cells_(static_cast<std::size_t>(kNx * kNz), kOpen) {
+    for (const PartMesh* m : obstacles)
+      for (Eigen::Index i = 0; i < m->vertices_mm.rows(); ++i) {
+        const int cx = cell_x(m->vertices_mm(i, 0)), cz = cell_z(m->vertices_mm(i, 2));
+        for (int dx = -kReach; dx <= kReach; ++dx)
+          for (int dz = -kReach; dz <= kReach; ++dz) {
+            if (cx + dx < 0 || cx + dx >= kNx || cz + dz < 0 || cz + dz >= kNz) continue;
+            double& c = cells_[static_cast<std::size_t>((cx + dx) * kNz + cz + dz)];
+            c = std::min(c, std::abs(m->vertices_mm(i, 1)));
+          }
+      }
+  }
+  double limit_mm(double x, double z) const {
+    const int cx = cell_x(x), cz = cell_z(z);
+    if (cx < 0 || cx >= kNx || cz < 0 || cz >= kNz) return kOpen;
+    return std::max(0.5, cells_[static_cast<std::size_t>(cx * kNz + cz)] - kWallMarginMm);
+  }
+
+ private:
+  static constexpr double kX0 = -100.0, kZ0 = -60.0, kOpen = 1e9, kWallMarginMm = 2.5;
+  static constexpr int kNx = 120, kNz = 100, kReach = 4;  // 1 mm cells; kWallReachMm = 4
+  static int cell_x(double x) { return static_cast<int>(std::floor(x - kX0)); }
+  static int cell_z(double z) { return static_cast<int>(std::floor(z - kZ0)); }
+  std::vector<double> cells_;
+};
+
+// |y| = w below the wall, saturating smoothly (and monotonically in w) to the wall's limit.
+double within_wall(double w, double limit) { return limit >= 1e8 ? w : limit * std::tanh(w / limit); }
+
+PartMesh tongue(const synth::Pose& p, const LingualWall& wall) {
   const Vector3d t1 = rest(p, Sensor::tongue_tip), t2 = rest(p, Sensor::tongue_body), t3 = rest(p, Sensor::tongue_root);
   auto xz = [](double x, double z) { return Vector3d(x, 0.0, z); };
   const Spline outline(
-      {xz(t1.x() + 1.8, t1.z() - 2.2), xz(t1.x(), t1.z()), xz(0.5 * (t1.x() + t2.x()), std::max(t1.z(), t2.z()) + 0.3),
+      {xz(t1.x() + 0.3, t1.z() - 2.2), xz(t1.x(), t1.z()), xz(0.5 * (t1.x() + t2.x()), std::max(t1.z(), t2.z()) + 0.3),
        xz(t2.x(), t2.z()), xz(0.5 * (t2.x() + t3.x()), 0.5 * (t2.z() + t3.z()) + 2.5), xz(t3.x(), t3.z()),
        xz(t3.x() - 6.0, t3.z() - 9.0), xz(t3.x() - 8.5, t3.z() - 19.0), xz(-54, -31), xz(-40, -32), xz(-24, -28),
-       xz(-13, -18), xz(-9.5, -9.5)},
+       xz(-15, -18), xz(-12, -9.5)},
       true);
   constexpr int kAround = 128, kLateral = 61;  // odd: the midline is a ring
   const std::vector<Vector3d> o = outline.resample(kAround);
@@ -382,12 +416,14 @@ PartMesh tongue(const synth::Pose& p) {
     Ring r;
     for (const Vector3d& q : o) {
       Vector3d v = c + k * (q - c);
-      v.y() = half_width(q.x()) * std::sin(phi);
+      const double w = half_width(q.x()) * std::sin(phi);
+      v.y() = std::copysign(within_wall(std::abs(w), wall.limit_mm(v.x(), v.z())), w);
       r.push_back(v);
     }
     rings.push_back(std::move(r));
   }
-  return tube(Part::tongue, rings, Vector3d(c.x(), -half_width(c.x()), c.z()), Vector3d(c.x(), half_width(c.x()), c.z()));
+  const double cap = within_wall(half_width(c.x()), wall.limit_mm(c.x(), c.z()));
+  return tube(Part::tongue, rings, Vector3d(c.x(), -cap, c.z()), Vector3d(c.x(), cap, c.z()));
 }
 
 // --- face ---------------------------------------------------------------------------------------------
@@ -484,7 +520,7 @@ Head default_head(const synth::Pose& rest_mm) {
   h.parts.push_back(dentition(Part::upper_teeth, kUpperArch, kUpperTeeth));
   h.parts.push_back(dentition(Part::lower_teeth, kLowerArch, kLowerTeeth));
   h.parts.push_back(jaw());
-  h.parts.push_back(tongue(rest_mm));
+  h.parts.push_back(tongue(rest_mm, LingualWall{&h.parts[static_cast<std::size_t>(Part::lower_teeth)], &h.parts[static_cast<std::size_t>(Part::jaw)]}));
   h.parts.push_back(hard_palate());
   h.parts.push_back(velum());
   h.landmarks = place_landmarks(h, rest_mm, kLandmarkPinRadiusMm);

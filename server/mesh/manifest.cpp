@@ -1,6 +1,9 @@
 #include "mesh/manifest.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -9,6 +12,7 @@
 #include "mesh/default_head.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/gltf.hpp"
+#include "mesh/json_parse.hpp"
 #include "mesh/landmarks.hpp"
 #include "mesh/obj.hpp"
 
@@ -19,6 +23,15 @@ using nlohmann::json;
 
 // A manifest is a page of JSON; refusing larger ones bounds what a hostile file can make us parse.
 constexpr std::uintmax_t kMaxManifestBytes = 1 << 20;
+// Points whose second singular value (of the centred cloud) is below this fraction of the first lie on a
+// line (or a point); a similarity fitted to them leaves the rotation about that line undetermined.
+constexpr double kMinPlanarity = 1e-6;
+
+bool spans_a_plane(const Eigen::Matrix3Xd& p) {
+  const Eigen::Matrix3Xd c = p.colwise() - p.rowwise().mean();
+  const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::Matrix3Xd>(c).singularValues();
+  return s[0] > 0.0 && s[1] > kMinPlanarity * s[0];
+}
 
 }  // namespace
 
@@ -41,12 +54,9 @@ std::expected<LoadedHead, MeshError> load_head_manifest_text(std::string_view te
   const std::string src(source);
   auto fail = [&](const std::string& what) { return std::unexpected(MeshError{"mesh: " + src + ": " + what}); };
   if (text.size() > kMaxManifestBytes) return fail("larger than 1 MiB");
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    return fail(std::string("not JSON: ") + e.what());
-  }
+  auto parsed = parse_json_bounded(text);
+  if (!parsed) return fail("not JSON: " + parsed.error());
+  const json doc = std::move(*parsed);
   LoadedHead out;
   Head& head = out.head;
   std::vector<Part> omit;
@@ -61,6 +71,10 @@ std::expected<LoadedHead, MeshError> load_head_manifest_text(std::string_view te
       if (head.find(*part) != nullptr) return fail("part '" + name + "' given twice");
       const std::filesystem::path file = asset_dir / p.at("file").get<std::string>();
       if (file.extension() == ".glb") {
+        std::error_code size_ec;
+        const auto glb_size = std::filesystem::file_size(file, size_ec);
+        if (size_ec) return fail(file.string() + ": cannot open");
+        if (glb_size > kMaxGlbBytes) return fail(file.string() + ": larger than 1 GiB");
         std::ifstream g(file, std::ios::binary);
         if (!g) return fail(file.string() + ": cannot open");
         std::stringstream ss;
@@ -100,8 +114,11 @@ std::expected<LoadedHead, MeshError> load_head_manifest_text(std::string_view te
       if (m == nullptr) return "references part '" + name + "', which the manifest does not load";
       part = m->part;
       if (j.contains("vertex")) {
-        vertex = j.at("vertex").get<int>();
-        if (vertex < 0 || vertex >= m->vertices_mm.rows()) return "vertex " + std::to_string(vertex) + " out of range for '" + name + "'";
+        const json& jv = j.at("vertex");
+        if (!jv.is_number_integer()) return "vertex of '" + name + "' is not an integer";
+        const auto v = jv.get<std::int64_t>();
+        if (v < 0 || v >= m->vertices_mm.rows()) return "vertex " + std::to_string(v) + " out of range for '" + name + "'";
+        vertex = static_cast<int>(v);
         return std::nullopt;
       }
       const auto near = j.at("near").get<std::vector<double>>();
@@ -144,9 +161,14 @@ std::expected<LoadedHead, MeshError> load_head_manifest_text(std::string_view te
       a.col(static_cast<Eigen::Index>(i)) = from[i];
       b.col(static_cast<Eigen::Index>(i)) = to[i];
     }
+    if (!a.allFinite() || !b.allFinite()) return fail("registration: a pair is not finite");
+    if (!spans_a_plane(a)) return fail("registration: the pairs' source points are coincident or collinear");
+    if (!spans_a_plane(b)) return fail("registration: the pairs' targets are coincident or collinear");
     const Eigen::Matrix4d t = Eigen::umeyama(a, b, true);
     const Eigen::Matrix3d sr = t.topLeftCorner<3, 3>();
     const double scale = std::cbrt(sr.determinant());
+    if (!std::isfinite(scale) || !(scale > 0.0) || !t.allFinite())
+      return fail("registration: the fitted scale is not finite and > 0 (" + std::to_string(scale) + ")");
     const Eigen::Matrix3d rot = sr / scale;
     const Eigen::Vector3d shift = t.topRightCorner<3, 1>();
     double sum2 = 0.0;
@@ -177,6 +199,8 @@ std::expected<LoadedHead, MeshError> load_head_manifest_text(std::string_view te
     head.landmarks = landmarks;
   } catch (const json::exception& e) {
     return fail(std::string("manifest structure: ") + e.what());
+  } catch (const std::exception& e) {
+    return fail(std::string("manifest: ") + e.what());
   }
   // The rest from the procedural head.
   const Head procedural = default_head(rest_mm);

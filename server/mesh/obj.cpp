@@ -1,6 +1,7 @@
 #include "mesh/obj.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <istream>
 #include <ostream>
@@ -37,6 +38,28 @@ bool parse_double(std::string_view s, double& v) {
   return ec == std::errc() && p == s.data() + s.size();
 }
 
+// One line (without its '\n') of at most max bytes, so that a hostile line is refused before it is held
+// in memory; false at the end of the input. too_long is set when the line had more than max bytes.
+bool read_line(std::istream& in, std::string& line, std::size_t max, bool& too_long) {
+  line.clear();
+  too_long = false;
+  std::streambuf* sb = in.rdbuf();
+  if (sb == nullptr) return false;
+  for (;;) {
+    const int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      return !line.empty();
+    }
+    if (c == '\n') return true;
+    if (line.size() == max) {
+      too_long = true;
+      return true;
+    }
+    line.push_back(static_cast<char>(c));
+  }
+}
+
 bool parse_int(std::string_view s, long& v) {
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   return ec == std::errc() && p == s.data() + s.size();
@@ -57,9 +80,10 @@ std::expected<ObjMesh, MeshError> read_obj(std::istream& in, std::string_view so
   auto fail = [&](const std::string& what) {
     return std::unexpected(MeshError{"mesh: " + std::string(source) + ":" + std::to_string(line_no) + ": " + what});
   };
-  while (std::getline(in, line)) {
+  bool too_long = false;
+  while (read_line(in, line, kMaxLineBytes, too_long)) {
     ++line_no;
-    if (line.size() > kMaxLineBytes) return fail("line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+    if (too_long) return fail("line longer than " + std::to_string(kMaxLineBytes) + " bytes");
     const std::string_view s = trim(line);
     if (s.empty() || s.front() == '#') continue;
     const std::vector<std::string_view> f = fields(s);
@@ -70,6 +94,8 @@ std::expected<ObjMesh, MeshError> read_obj(std::istream& in, std::string_view so
       for (int k = 0; k < 3; ++k)
         if (!parse_double(f[static_cast<std::size_t>(k) + 1], p[k]))
           return fail("bad number '" + std::string(f[static_cast<std::size_t>(k) + 1]) + "'");
+      // from_chars accepts "nan" and "inf", which no coordinate or normal may be.
+      if (!p.allFinite()) return fail("non-finite coordinate in '" + std::string(s) + "'");
       (key == "v" ? v : vn).push_back(p);
     } else if (key == "f") {
       if (f.size() < 4) return fail("a face needs at least 3 corners");

@@ -1,13 +1,16 @@
 // The synthesized clips of the paper's Table 1 texts on every test head: the tongue never crosses the roof
-// of the mouth (checked against the palate's and upper teeth's triangles, not against the clamp's own
-// grid), zh's tongue tip is retracted and raised against z's at their key frames, the jaw and velum rules.
+// of the mouth (checked against the palate's and upper teeth's triangles, by height and winding number) nor
+// enters the lower teeth more than at rest, zh's tongue tip is retracted and raised against z's at their key frames, the jaw and velum rules.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <limits>
 
 #include "deform/head_fixture.hpp"
 #include "deform/head_frame.hpp"
+#include "mesh/geometry.hpp"
 #include "pipeline/utterance.hpp"
 
 namespace fayin::deform {
@@ -40,7 +43,7 @@ class Roof {
   explicit Roof(const mesh::Head& head) {
     Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = Eigen::Vector2d::Constant(-1e9);
     for (Part p : {Part::hard_palate, Part::upper_teeth}) {
-      const mesh::PartMesh* m = find_part_mesh(head, p);
+      const mesh::PartMesh* m = head.find(p);
       if (m == nullptr) continue;
       for (Eigen::Index t = 0; t < m->triangles.rows(); ++t) {
         Tri tri{m->vertices_mm.row(m->triangles(t, 0)), m->vertices_mm.row(m->triangles(t, 1)),
@@ -95,14 +98,66 @@ class Roof {
   std::vector<std::vector<std::size_t>> buckets_;
 };
 
+// The closed shells of a part (one per tooth, or the palate's one), each with its bounding box: whether a
+// point is inside one is decided by its generalised winding number (> 0.5, mesh/geometry.hpp), computed only
+// for the shells whose box holds the point. Open components (a test head's sheet palate) have no inside and
+// are left to the height check.
+class Shells {
+ public:
+  Shells(const Points& vertices_mm, const mesh::Triangles& triangles) : vertices_(vertices_mm) {
+    for (mesh::Triangles& t : mesh::components(triangles, vertices_mm.rows())) {
+      if (mesh::boundary_edge_count(t) != 0) continue;
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
+      for (Eigen::Index f = 0; f < t.rows(); ++f)
+        for (int k = 0; k < 3; ++k) {
+          lo = lo.cwiseMin(vertices_mm.row(t(f, k)).transpose());
+          hi = hi.cwiseMax(vertices_mm.row(t(f, k)).transpose());
+        }
+      shells_.push_back({std::move(t), lo, hi});
+    }
+  }
+  bool inside(const Eigen::Vector3d& p) const {
+    return std::ranges::any_of(shells_, [&](const Shell& s) {
+      return (p.array() >= s.lo.array()).all() && (p.array() <= s.hi.array()).all() &&
+             mesh::winding_number(vertices_, s.triangles, p) > kInsideWinding;
+    });
+  }
+
+ private:
+  static constexpr double kInsideWinding = 0.5;
+  struct Shell {
+    mesh::Triangles triangles;
+    Eigen::Vector3d lo, hi;
+  };
+  const Points& vertices_;
+  std::vector<Shell> shells_;
+};
+
+std::size_t part_index(const mesh::Head& head, Part part) {
+  return static_cast<std::size_t>(std::find_if(head.parts.begin(), head.parts.end(), [&](const auto& p) { return p.part == part; }) -
+                                  head.parts.begin());
+}
+
+// Tongue vertices inside the (posed) lower teeth.
+std::size_t inside_count(const Points& tongue_mm, const Shells& shells) {
+  std::size_t n = 0;
+  for (Eigen::Index i = 0; i < tongue_mm.rows(); ++i) n += shells.inside(tongue_mm.row(i).transpose()) ? 1 : 0;
+  return n;
+}
+
 TEST(Articulation, TheTongueNeverCrossesThePalateOrUpperTeethInTable1Texts) {
+  // Every tongue vertex of every frame (25 fps, both models): at or below the lowest palate / upper-teeth
+  // surface above it within kRoofTolerance_mm (a vertex that overlapped the roof at rest: no higher than
+  // its rest height there), and inside none of their closed shells by winding number.
   for (const auto& h : bound_heads()) {
     const Roof roof(h.head);
-    const auto tongue = static_cast<std::size_t>(std::find_if(h.head.parts.begin(), h.head.parts.end(),
-                                                             [](const auto& p) { return p.part == Part::tongue; }) -
-                                                h.head.parts.begin());
+    const std::size_t tongue = part_index(h.head, Part::tongue);
+    const mesh::PartMesh& upper_teeth = testing::part_of(h.head, Part::upper_teeth);
+    const mesh::PartMesh& palate = testing::part_of(h.head, Part::hard_palate);
+    const Shells upper(upper_teeth.vertices_mm, upper_teeth.triangles);
+    const Shells roof_shell(palate.vertices_mm, palate.triangles);
     const Points& rest = h.head.parts[tongue].vertices_mm;
-    std::size_t clamped = 0, checked = 0;
+    std::size_t clamped = 0, checked = 0, inside = 0;
     for (synth::Model model : {synth::Model::cm, synth::Model::paper}) {
       for (const char* text : kTable1) {
         const pipeline::Utterance u = utter(text, model, 25.0);
@@ -112,19 +167,50 @@ TEST(Articulation, TheTongueNeverCrossesThePalateOrUpperTeethInTable1Texts) {
           clamped += frame.clamped_vertices;
           const Points& x = frame.parts[tongue];
           for (Eigen::Index i = 0; i < x.rows(); ++i) {
-            // Rest overlaps of the head's own model are allowed to stay, never to grow.
-            const double allowance = h.binding.tongue_allowance_mm[static_cast<std::size_t>(i)];
-            if (allowance > 0) continue;
+            const Eigen::Vector3d p = x.row(i).transpose();
+            const double rest_limit = h.binding.tongue_roof_rest_limit_mm[static_cast<std::size_t>(i)];
             ++checked;
-            ASSERT_LE(x(i, 2), roof.above(x.row(i).transpose()) + kRoofTolerance_mm)
+            ASSERT_LE(p.z(), std::max(rest_limit, roof.above(p)) + kRoofTolerance_mm)
                 << h.name << " " << text << " vertex " << i << " rest z " << rest(i, 2);
+            const bool hit = upper.inside(p) || roof_shell.inside(p);
+            inside += hit ? 1 : 0;
+            EXPECT_FALSE(hit) << h.name << " " << text << " vertex " << i << " inside the upper teeth or palate";
           }
         }
       }
     }
-    std::cout << "[ info ] " << h.name << ": " << checked << " tongue vertex positions checked, " << clamped
-              << " clamped, " << h.binding.tongue_rest_overlaps << " rest overlaps\n";
+    std::cout << "[ info ] " << h.name << ": " << checked << " tongue vertex positions checked, " << clamped << " clamped, "
+              << h.binding.tongue_rest_overlaps << " rest overlaps of the roof, " << inside << " inside upper teeth or palate\n";
     EXPECT_GT(checked, 0u);
+  }
+}
+
+TEST(Articulation, TheTongueEntersTheLowerTeethNoMoreThanAtRestInTable1Texts) {
+  // Per frame (25 fps, both models) the tongue vertices inside the posed lower teeth (winding number > 0.5)
+  // number no more than at rest: the jaw carries the tongue's floor and the floor lifts what it would sweep.
+  for (const auto& h : bound_heads()) {
+    const std::size_t tongue = part_index(h.head, Part::tongue);
+    const std::size_t lower = part_index(h.head, Part::lower_teeth);
+    const mesh::Triangles& teeth = h.head.parts[lower].triangles;
+    const std::size_t at_rest = inside_count(h.head.parts[tongue].vertices_mm, Shells(h.head.parts[lower].vertices_mm, teeth));
+    std::size_t most = 0, lifted = 0, frames = 0;
+    for (synth::Model model : {synth::Model::cm, synth::Model::paper}) {
+      for (const char* text : kTable1) {
+        const pipeline::Utterance u = utter(text, model, 25.0);
+        HeadFrame frame;
+        for (const FrameInput& in : frame_inputs(u.trajectories, u.timeline)) {
+          deform_head(h.head, h.binding, in, frame);
+          ++frames;
+          lifted += frame.lifted_vertices;
+          const std::size_t n = inside_count(frame.parts[tongue], Shells(frame.parts[lower], teeth));
+          most = std::max(most, n);
+          EXPECT_LE(n, at_rest) << h.name << " " << text << " jaw " << frame.jaw_angle_rad << " rad";
+        }
+      }
+    }
+    std::cout << "[ info ] " << h.name << ": tongue vertices inside the lower teeth at rest " << at_rest << ", at most "
+              << most << " over " << frames << " frames; " << lifted << " lifts\n";
+    EXPECT_GT(frames, 0u);
   }
 }
 
@@ -167,15 +253,17 @@ TipShape tip_at_key_frame(const testing::BoundHead& h, const char* text) {
 TEST(Articulation, ZhRaisesAndRetractsTheTongueTipAgainstZ) {
   // Paper §4 / Fig. 7: for zhi the tip curls up towards the hard palate behind the alveolar ridge (retroflex);
   // for zi it stays forward behind the upper teeth. The default speaker's estimates put zh's tip 5 mm
-  // behind and 1 mm above z's: the side silhouette's tip must be at least 2 mm farther back and not lower
-  // (0.5 mm: the roof clamp may cap both).
+  // behind and 1 mm above z's: the side silhouette's tip must be at least 2 mm farther back and at least
+  // 0.5 mm higher (measured on the default head: 4.2 mm back, 1.0 mm up; tip z 6.60 vs 5.61 mm).
+  constexpr double kMinRetraction_mm = 2.0;
+  constexpr double kMinRaise_mm = 0.5;
   for (const auto& h : bound_heads()) {
     const TipShape zi = tip_at_key_frame(h, "zī");
     const TipShape zhi = tip_at_key_frame(h, "zhī");
     std::cout << "[ info ] " << h.name << ": tip front x zi " << zi.front_x << " zhi " << zhi.front_x << ", top z zi "
               << zi.top_z << " zhi " << zhi.top_z << "\n";
-    EXPECT_LT(zhi.front_x, zi.front_x - 2.0) << h.name;
-    EXPECT_GT(zhi.top_z, zi.top_z - 0.5) << h.name;
+    EXPECT_LT(zhi.front_x, zi.front_x - kMinRetraction_mm) << h.name;
+    EXPECT_GT(zhi.top_z, zi.top_z + kMinRaise_mm) << h.name;
   }
 }
 

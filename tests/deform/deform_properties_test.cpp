@@ -41,7 +41,7 @@ TEST(DeformProperties, WeightsOfEveryVertexSumToOneAndAreNonNegative) {
     for (const PartBinding& pb : h.binding.parts) {
       if (pb.motion != Motion::dffd) continue;
       const Weights& w = pb.weights.weights;
-      ASSERT_EQ(w.rows(), find_part_mesh(h.head, pb.part)->vertices_mm.rows());
+      ASSERT_EQ(w.rows(), h.head.find(pb.part)->vertices_mm.rows());
       double worst = 0, most_negative = 0;
       for (int r = 0; r < w.rows(); ++r) {
         double sum = 0;
@@ -115,7 +115,9 @@ std::set<Part> driven_by(Sensor s) {
   for (int p = 0; p < mesh::kPartCount; ++p)
     for (Sensor d : driving_sensors(static_cast<Part>(p)))
       if (d == s) parts.insert(static_cast<Part>(p));
-  if (s == Sensor::lower_lip) parts.insert({Part::jaw, Part::lower_teeth, Part::lower_lip, Part::face});
+  // The lower lip turns the jaw, which carries the lower teeth, the lower lip's anchors, the chin and the
+  // tongue's floor anchors.
+  if (s == Sensor::lower_lip) parts.insert({Part::jaw, Part::lower_teeth, Part::lower_lip, Part::face, Part::tongue});
   return parts;
 }
 

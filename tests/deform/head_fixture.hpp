@@ -41,7 +41,7 @@ inline const std::vector<BoundHead>& bound_heads() {
 }
 
 inline const mesh::PartMesh& part_of(const mesh::Head& head, mesh::Part p) {
-  const mesh::PartMesh* m = find_part_mesh(head, p);
+  const mesh::PartMesh* m = head.find(p);
   EXPECT_NE(m, nullptr);
   return *m;
 }

@@ -1,10 +1,12 @@
 // The weights cache: a second bind of the same head is a cache hit with bit-identical weights and frames; a
-// changed mesh misses.
+// changed mesh misses, and so does a blob whose values are not weights.
 #include "deform/weights_cache.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <tuple>
 
 #include "deform/head_fixture.hpp"
 #include "deform/head_frame.hpp"
@@ -58,6 +60,35 @@ TEST(WeightsCache, ASecondBindAfterARestartIsACacheHitWithIdenticalResults) {
     auto third = bind_head(changed, {&cache, {}});
     ASSERT_TRUE(third);
     EXPECT_EQ(third->cache_hits(), 3u);
+  }
+  std::filesystem::remove(path);
+  std::filesystem::remove(path.string() + "-wal");
+  std::filesystem::remove(path.string() + "-shm");
+}
+
+TEST(WeightsCache, ABlobWhoseValuesAreNotWeightsIsAMiss) {
+  const auto path = std::filesystem::temp_directory_path() / ("fayin_weights_bad_" + std::to_string(::getpid()) + ".db");
+  std::filesystem::remove(path);
+  {
+    auto db = store::open_store(path);
+    ASSERT_TRUE(db) << db.error().message;
+    WeightsCache cache(*db);
+    // Row 0 sums to 1 in every case; row 1 is broken in each way the loader must refuse.
+    for (const auto& [name, a, b] : {std::tuple{"good", 0.25, 0.75}, std::tuple{"negative", -0.25, 1.25},
+                                     std::tuple{"not a partition", 0.5, 0.75}, std::tuple{"nan", std::nan(""), 0.5}}) {
+      SibsonWeights w;
+      w.weights.resize(2, 2);
+      w.weights.insert(0, 0) = 1.0;
+      w.weights.insert(1, 0) = a;
+      w.weights.insert(1, 1) = b;
+      w.weights.makeCompressed();
+      const std::string key(16, name[0]);  // keys are 16 characters; the cases' first letters differ
+      auto saved = cache.save(key, mesh::Part::tongue, w);
+      ASSERT_TRUE(saved) << saved.error().message;
+      auto loaded = cache.load(key, 2, 2);
+      ASSERT_TRUE(loaded) << name;
+      EXPECT_EQ(loaded->has_value(), std::string(name) == "good") << name;
+    }
   }
   std::filesystem::remove(path);
   std::filesystem::remove(path.string() + "-wal");

@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
+#include <map>
+#include <set>
 
 #include "mesh/default_head.hpp"
 #include "mesh/geometry.hpp"
@@ -65,8 +68,29 @@ TEST(DefaultHead, NormalsAreUnitAndPointOutward) {
 
 TEST(DefaultHead, FaceSkinOpensOnlyAtTheLipsAndFacesOutward) {
   const PartMesh& face = *head().find(Part::face);
-  // The one boundary loop is the mouth opening: every boundary vertex lies within the lips' region.
+  // The one boundary loop is the mouth opening: every boundary vertex lies near the lips (the opening ring
+  // is tucked 1 mm inside the lips' outer surfaces; 3 mm allowed).
   EXPECT_GT(boundary_edge_count(face.triangles), 50);
+  std::map<std::pair<int, int>, int> edge_uses;
+  for (Eigen::Index f = 0; f < face.triangles.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = face.triangles(f, k), b = face.triangles(f, (k + 1) % 3);
+      ++edge_uses[{std::min(a, b), std::max(a, b)}];
+    }
+  std::set<int> boundary;
+  for (const auto& [e, n] : edge_uses)
+    if (n == 1) boundary.insert({e.first, e.second});
+  ASSERT_GT(boundary.size(), 50u);
+  double farthest = 0.0;
+  for (const int v : boundary) {
+    double nearest = 1e9;
+    for (Part lip : {Part::upper_lip, Part::lower_lip}) {
+      const Vertices& l = head().find(lip)->vertices_mm;
+      nearest = std::min(nearest, (l.rowwise() - face.vertices_mm.row(v)).rowwise().norm().minCoeff());
+    }
+    farthest = std::max(farthest, nearest);
+  }
+  EXPECT_LT(farthest, 3.0) << "a boundary vertex of the face is far from the lips";
   const Eigen::Vector3d centre(-75, 0, 55);
   double facing = 0.0;
   for (Eigen::Index i = 0; i < face.vertices_mm.rows(); ++i)
@@ -140,20 +164,70 @@ TEST(DefaultHead, DentalArchHasAdultProportions) {
 }
 
 TEST(DefaultHead, JawHingeNearTheCondyles) {
-  EXPECT_LT((head().jaw_hinge_mm - Eigen::Vector3d(-75, 0, 25)).norm(), 5.0);
+  // The condylar heads are the jaw's two highest shells; the hinge is within 10 mm of their midpoint and
+  // the axis runs through both (within 5 degrees).
+  const PartMesh& jaw = *head().find(Part::jaw);
+  std::vector<Eigen::Vector3d> centroids;
+  for (const Triangles& shell : components(jaw.triangles, jaw.vertices_mm.rows())) {
+    std::set<int> vs(shell.data(), shell.data() + shell.size());
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const int v : vs) c += jaw.vertices_mm.row(v).transpose();
+    centroids.push_back(c / static_cast<double>(vs.size()));
+  }
+  ASSERT_GE(centroids.size(), 3u);
+  std::sort(centroids.begin(), centroids.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.z() > b.z(); });
+  const Eigen::Vector3d left = centroids[0], right = centroids[1];
+  EXPECT_GT(std::abs(left.y() - right.y()), 60.0) << "the two highest shells are the two condyles";
+  EXPECT_LT((head().jaw_hinge_mm - 0.5 * (left + right)).norm(), 10.0);
   EXPECT_NEAR(head().jaw_axis.norm(), 1.0, 1e-12);
+  EXPECT_GT(std::abs(head().jaw_axis.dot((left - right).normalized())), std::cos(5.0 * 3.14159265358979 / 180.0));
+}
+
+// At rest the tongue lies lingual to the lower teeth and above the mandible: no tongue vertex is inside a
+// lower tooth or a jaw shell (winding number > 0.5) deeper than 0.5 mm (depth taken as the distance to the
+// shell's nearest vertex, an over-estimate on coarse shells). Measured: none inside either.
+TEST(DefaultHead, TongueClearOfLowerTeethAndJawAtRest) {
+  const PartMesh& tongue = *head().find(Part::tongue);
+  for (Part obstacle : {Part::lower_teeth, Part::jaw}) {
+    const PartMesh& o = *head().find(obstacle);
+    const std::vector<Triangles> shells = components(o.triangles, o.vertices_mm.rows());
+    int inside = 0, deep = 0;
+    double deepest = 0.0;
+    for (Eigen::Index j = 0; j < tongue.vertices_mm.rows(); ++j) {
+      const Eigen::Vector3d p = tongue.vertices_mm.row(j).transpose();
+      bool in = false;
+      for (const Triangles& shell : shells) in = in || winding_number(o.vertices_mm, shell, p) > 0.5;
+      if (!in) continue;
+      ++inside;
+      const double depth = (o.vertices_mm.rowwise() - p.transpose()).rowwise().norm().minCoeff();
+      deepest = std::max(deepest, depth);
+      if (depth > 0.5) ++deep;
+    }
+    std::cout << part_infos()[static_cast<std::size_t>(obstacle)].name << ": " << inside << " of " << tongue.vertices_mm.rows()
+              << " tongue vertices inside, " << deep << " deeper than 0.5 mm, deepest " << deepest << " mm\n";
+    EXPECT_EQ(deep, 0) << part_infos()[static_cast<std::size_t>(obstacle)].name;
+  }
 }
 
 // The side view through the semi-transparent skin shows the tongue: a property of the whole picture.
 TEST(DefaultHead, SideViewShowsTongueThroughSkin) {
+  // Rendered with and without the tongue: the pixels that change are the tongue seen through the skin, and
+  // they are redder with it (the tongue's colour is the reddest part's). Teeth, jaw and ramus hide most of
+  // it from the side; at least 300 such pixels (75 mm^2 at 0.5 mm per pixel) show (490 measured).
   const testing::Image img = testing::render(head(), Eigen::Vector3d::UnitY(), Eigen::Vector3d(-40, 0, 50), 0.5, 480, 560);
-  int reddish = 0;
+  std::vector<Part> others;
+  for (const PartMesh& m : head().parts)
+    if (m.part != Part::tongue) others.push_back(m.part);
+  const testing::Image without = testing::render(head(), Eigen::Vector3d::UnitY(), Eigen::Vector3d(-40, 0, 50), 0.5, 480, 560, others);
+  ASSERT_EQ(img.rgb.size(), without.rgb.size());
+  int tongue_pixels = 0;
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
-      const auto c = img.at(x, y);
-      if (c[0] > c[1] + 40 && c[0] > c[2] + 40) ++reddish;
+      const auto c = img.at(x, y), w = without.at(x, y);
+      const int redness = c[0] - (c[1] + c[2]) / 2, redness_without = w[0] - (w[1] + w[2]) / 2;
+      if (c != w && redness > redness_without + 10) ++tongue_pixels;
     }
-  EXPECT_GT(reddish, 500);
+  EXPECT_GT(tongue_pixels, 300);
   if (const char* dir = std::getenv("FAYIN_MESH_PREVIEW_DIR")) testing::write_png(img, std::filesystem::path(dir) / "side.png");
 }
 

@@ -1,9 +1,12 @@
 // fayin head export as a user runs it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "mesh/glb_validator.hpp"
 #include "support/run_command.hpp"
@@ -39,6 +42,31 @@ TEST(HeadExport, WritesAValidGlbTwiceTheSame) {
     EXPECT_NE(mh.out.find("residual"), std::string::npos);
     EXPECT_TRUE(testing::validate_glb(slurp(dir / "mh.glb")).problems.empty());
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(HeadExport, RejectsBadArgumentsBeforeAnyWork) {
+  const auto dir = std::filesystem::temp_directory_path() / ("fayin_head_export_args_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  struct Case {
+    std::vector<std::string> args;
+    std::string expected;  // a fragment of the one-line message
+  };
+  const std::vector<Case> cases = {
+      {{"--out", dir.string()}, "--out: " + dir.string() + ": is a directory"},
+      {{"--out", (dir / "missing" / "a.glb").string()}, "does not exist"},
+      {{"--out", (dir / "a.glb").string(), "--manifest", (dir / "m.json").string(), "--head", "makehuman"}, "--manifest and --head"},
+      {{"--out", (dir / "a.glb").string(), "--head", "makehuman", "--assets", (dir / "no_assets").string()}, "--assets: "},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"head", "export"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const auto r = testing::run_command(FAYIN_BINARY, args);
+    EXPECT_EQ(r.exit_code, 2) << c.expected;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "a.glb"));
   std::filesystem::remove_all(dir);
 }
 

@@ -105,5 +105,55 @@ TEST_F(ManifestFiles, ErrorsNameTheManifestAndTheProblem) {
   EXPECT_NE(r.error().message.find("at least 4 pairs"), std::string::npos);
 }
 
+// A manifest over t.obj with the given registration pairs (JSON array text).
+std::string with_pairs(const std::string& pairs) {
+  return R"({"parts":[{"part":"tongue","file":"t.obj"}],"landmarks":[{"sensor":"tongue_tip","part":"tongue","vertex":3}],
+    "registration":{"pairs":)" + pairs + R"(},"pin_radius_mm":0})";
+}
+
+std::string pair(int vertex, const std::string& target) {
+  return R"({"part":"tongue","vertex":)" + std::to_string(vertex) + R"(,"target_mm":)" + target + "}";
+}
+
+TEST_F(ManifestFiles, RejectsDegenerateRegistrations) {
+  struct Case {
+    std::string pairs, expected;
+  };
+  const std::vector<Case> cases = {
+      // All targets at one point: the fitted scale is 0.
+      {"[" + pair(0, "[1,2,3]") + "," + pair(1, "[1,2,3]") + "," + pair(2, "[1,2,3]") + "," + pair(3, "[1,2,3]") + "]", "coincident or collinear"},
+      // Targets on a line: the rotation about it is undetermined.
+      {"[" + pair(0, "[0,0,0]") + "," + pair(1, "[10,0,0]") + "," + pair(2, "[20,0,0]") + "," + pair(3, "[30,0,0]") + "]", "coincident or collinear"},
+      // The same source vertex four times.
+      {"[" + pair(1, "[0,0,0]") + "," + pair(1, "[10,0,0]") + "," + pair(1, "[0,10,0]") + "," + pair(1, "[0,0,10]") + "]", "coincident or collinear"},
+  };
+  for (const Case& c : cases) {
+    auto r = load_head_manifest(write(with_pairs(c.pairs)), dir_, rest_pose());
+    ASSERT_FALSE(r.has_value()) << c.pairs;
+    EXPECT_NE(r.error().message.find("m.json"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find(c.expected), std::string::npos) << r.error().message;
+  }
+}
+
+TEST_F(ManifestFiles, VertexIndicesMustBeIntegersInRange) {
+  const std::string ok = "[" + pair(0, "[0,0,0]") + "," + pair(1, "[10,0,0]") + "," + pair(2, "[0,10,0]") + ",";
+  for (const std::string& bad : {std::string(R"({"part":"tongue","vertex":1.5,"target_mm":[0,0,10]})"),
+                                 std::string(R"({"part":"tongue","vertex":1e300,"target_mm":[0,0,10]})"),
+                                 std::string(R"({"part":"tongue","vertex":-1,"target_mm":[0,0,10]})"),
+                                 std::string(R"({"part":"tongue","vertex":4294967299,"target_mm":[0,0,10]})")}) {
+    auto r = load_head_manifest(write(with_pairs(ok + bad + "]")), dir_, rest_pose());
+    ASSERT_FALSE(r.has_value()) << bad;
+    EXPECT_NE(r.error().message.find("m.json"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("vertex"), std::string::npos) << r.error().message;
+  }
+}
+
+TEST_F(ManifestFiles, RejectsDeeplyNestedJson) {
+  const std::size_t depth = 100000;
+  auto r = load_head_manifest(write(std::string(depth, '[') + std::string(depth, ']')), dir_, rest_pose());
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find("nested deeper than 64 levels"), std::string::npos) << r.error().message;
+}
+
 }  // namespace
 }  // namespace fayin::mesh

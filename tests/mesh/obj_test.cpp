@@ -77,7 +77,26 @@ INSTANTIATE_TEST_SUITE_P(
                       Malformed{"v 0 0 0\nv 1 0 0\nf 1 2\n", "bad.obj:3: a face needs at least 3 corners"},
                       Malformed{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2 3\n", "bad.obj:4: normal index 1 out of range (0 normals)"},
                       Malformed{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "bad.obj:4: bad face corner '0'"},
-                      Malformed{"\n\nbogus 1 2\n", "bad.obj:3: unknown statement 'bogus'"}));
+                      Malformed{"\n\nbogus 1 2\n", "bad.obj:3: unknown statement 'bogus'"},
+                      Malformed{"v 0 0 0\nv 1 nan 0\n", "bad.obj:2: non-finite coordinate"},
+                      Malformed{"v inf 0 0\n", "bad.obj:1: non-finite coordinate"},
+                      Malformed{"v 0 0 0\nvn 0 -inf 0\n", "bad.obj:2: non-finite coordinate"}));
+
+TEST(Obj, RejectsAnOverlongLineWithoutHoldingIt) {
+  // 1 MiB without a newline: refused at the 64 KiB limit, naming the line.
+  std::istringstream in("v 0 0 0\nv " + std::string(std::size_t{1} << 20, '1'));
+  auto obj = read_obj(in, "long.obj");
+  ASSERT_FALSE(obj.has_value());
+  EXPECT_NE(obj.error().message.find("long.obj:2: line longer than 65536 bytes"), std::string::npos) << obj.error().message;
+}
+
+TEST(Obj, ReadsTheLastLineWithoutANewline) {
+  std::istringstream in("v 0 0 0\r\nv 1 0 0\nv 0 1 0\nf 1 2 3");
+  auto obj = read_obj(in, "t.obj");
+  ASSERT_TRUE(obj.has_value()) << obj.error().message;
+  EXPECT_EQ(obj->positions.rows(), 3);
+  EXPECT_EQ(obj->triangles.rows(), 1);
+}
 
 TEST(Obj, WriteThenReadKeepsTheMesh) {
   std::istringstream in(kCube);
