@@ -7,7 +7,7 @@ if(NOT DEFINED FAYIN_SHARED_DIR)
   set(FAYIN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
 endif()
 add_executable(fayin_ema_bench ema_bench.cpp)
-target_link_libraries(fayin_ema_bench PRIVATE fayin_ema benchmark::benchmark)
+target_link_libraries(fayin_ema_bench PRIVATE fayin_ema fayin_store benchmark::benchmark)
 target_compile_definitions(fayin_ema_bench PRIVATE FAYIN_SHARED_DIR="${FAYIN_SHARED_DIR}" FAYIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Deformation: bind time (default head, MakeHuman set from ../shared when present), frames/s and GB/s

@@ -1,6 +1,7 @@
 // EMA import throughput on the long AG501 sweep (../shared/ema/ag501-greek/0021.pos, 5,021 frames x 16
-// channels): the .pos reader alone, reader + manifest mapping, and the whole import path of one file
-// (read, labels, static and key frames) plus head correction of every frame with three references.
+// channels): the .pos reader alone; loading one file (read, map, labels, static and key frames, no store);
+// the whole import path of `fayin import` (load, build the speaker, the SQLite transaction into an
+// in-memory store); and head correction of every frame with three references.
 // Run: build/release/bench/fayin_ema_bench
 #include <benchmark/benchmark.h>
 
@@ -10,6 +11,8 @@
 #include "ema/head_correction.hpp"
 #include "ema/manifest.hpp"
 #include "ema/recording.hpp"
+#include "store/default_speaker.hpp"
+#include "store/recordings.hpp"
 
 namespace {
 
@@ -48,13 +51,46 @@ void BM_ImportAg501File(benchmark::State& state) {
   std::size_t frames = 0;
   for (auto _ : state) {
     auto rec = ema::load_recording(m, kSweep);  // read from disk, map, labels, static + key frames
-    if (!rec) state.SkipWithError(rec.error().message.c_str());
+    if (!rec) {
+      state.SkipWithError(rec.error().message.c_str());
+      break;
+    }
     frames = rec->frame_count();
     benchmark::DoNotOptimize(rec);
   }
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_ImportAg501File)->Unit(benchmark::kMillisecond);
+
+// What `fayin import` does per file, the SQLite write included (an in-memory store, so no fsync).
+void BM_ImportAg501IntoStore(benchmark::State& state) {
+  if (!have_sweep(state)) return;
+  const ema::Manifest m = manifest();
+  auto db = fayin::store::open_store(":memory:");
+  if (!db) {
+    state.SkipWithError(db.error().message.c_str());
+    return;
+  }
+  std::size_t frames = 0;
+  for (auto _ : state) {
+    auto rec = ema::load_recording(m, kSweep);
+    if (!rec) {
+      state.SkipWithError(rec.error().message.c_str());
+      break;
+    }
+    frames = rec->frame_count();
+    std::vector<ema::Recording> recordings;
+    recordings.push_back(std::move(*rec));
+    const synth::Speaker speaker = ema::build_speaker("bench", "bench", recordings, m, "bench");
+    auto ok = fayin::store::save_imported_speaker(*db, speaker, m.phone_set, recordings, m.description);
+    if (!ok) {
+      state.SkipWithError(ok.error().message.c_str());
+      break;
+    }
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_ImportAg501IntoStore)->Unit(benchmark::kMillisecond);
 
 void BM_HeadCorrectAg501(benchmark::State& state) {
   if (!have_sweep(state)) return;

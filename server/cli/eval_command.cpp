@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
@@ -33,8 +34,9 @@ struct EvalArgs {
 };
 
 constexpr std::string_view kComparability =
-    "these recordings are English (phone set {}); the figures are not comparable with the paper's Mandarin Table 1 "
+    "these recordings are not Mandarin (phone set {}); the figures are not comparable with the paper's Mandarin Table 1 "
     "(0.27-2.70 mm, mean 1.25 mm)";
+constexpr std::size_t kMinUtteranceColumn = 16;  // "utterance" plus room; widened to the longest name
 
 std::string comparability(const std::string& phone_set) {
   if (phone_set == "mandarin") return "Mandarin recordings; the paper's Table 1 reports 0.27-2.70 mm, mean 1.25 mm";
@@ -76,11 +78,13 @@ void write_text(std::ostream& out, const ema::Evaluation& ev, const synth::Speak
   }
   if (!missing.empty()) out << "not recorded (excluded): " << missing << '\n';
   out << "sensors: T1 tongue tip, T2 tongue body, T3 tongue root, L2 upper lip, L3 lower lip, L1 right corner, L4 left corner\n";
-  out << fmt::format("{:<16}{:>8}", "utterance", "RMS");
+  std::size_t name_width = kMinUtteranceColumn;
+  for (const ema::UtteranceRms& u : ev.utterances) name_width = std::max(name_width, u.name.size() + 2);
+  out << fmt::format("{:<{}}{:>8}", "utterance", name_width, "RMS");
   for (auto c : cols) out << fmt::format("{:>8}", column_name(c));
   out << '\n';
   for (const ema::UtteranceRms& u : ev.utterances) {
-    out << fmt::format("{:<16}{:>8.2f}", u.name, u.pooled_mm);
+    out << fmt::format("{:<{}}{:>8.2f}", u.name, name_width, u.pooled_mm);
     for (auto c : cols) out << fmt::format("{:>8.2f}", u.rms_mm(c.first, c.second));
     out << '\n';
   }
@@ -204,6 +208,20 @@ void write_plot(std::ostream& out, const ema::Recording& r, const std::vector<sy
       << "\n</svg>\n";
 }
 
+// The plot is checked before the (possibly minutes-long) fit: an SVG path whose directory exists.
+CommandResult check_plot_path(const std::string& plot) {
+  const std::filesystem::path p(plot);
+  if (p.extension() != ".svg")
+    return std::unexpected(CommandError{kExitBadInput, "--plot: only .svg is written (got '" + plot + "')"});
+  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    return std::unexpected(CommandError{kExitBadInput, "--plot: directory " + dir.string() + " does not exist"});
+  if (std::filesystem::is_directory(p, ec))
+    return std::unexpected(CommandError{kExitBadInput, "--plot: " + plot + " is a directory"});
+  return {};
+}
+
 CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) {
   auto model = synth::parse_model(a.model);
   if (!model) return std::unexpected(CommandError{kExitBadInput, "--model: " + model.error()});
@@ -213,6 +231,9 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
     return std::unexpected(CommandError{kExitBadInput, "--axis: '" + a.axis + "' is not one of x, y, z"});
   if (!(a.epsilon > 0 && a.epsilon < 1)) return std::unexpected(CommandError{kExitBadInput, "--epsilon: expected a value in (0, 1)"});
   if (!(a.c > 0)) return std::unexpected(CommandError{kExitBadInput, "--c: expected a positive exponent"});
+  if (!a.plot.empty()) {
+    if (auto ok = check_plot_path(a.plot); !ok) return std::unexpected(ok.error());
+  }
   auto db = store::open_store(a.db);
   if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
   auto speaker = store::load_speaker(*db, a.speaker);
@@ -253,12 +274,16 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
     while (sensor < synth::kSensorCount - 1 && !r.present[static_cast<std::size_t>(sensor)]) ++sensor;
   }
   const int axis = a.axis[0] - 'x';
-  const synth::FittedDominance* fitted = ev->fitted.empty() ? nullptr : &ev->fitted.front();
+  // Leave-one-recording-out fits one fold per recording: show the fold that predicted this one. The
+  // 2-fold segment split predicts every recording from both folds; fold 1 is shown.
+  const bool fold_per_recording = ev->fitted.size() == recordings->size() && recordings->size() > 1;
+  const std::size_t shown_fold = fold_per_recording ? index : 0;
+  const synth::FittedDominance* fitted = ev->fitted.empty() ? nullptr : &ev->fitted[shown_fold];
   const auto dominance = ema::dominance_curves(r, *speaker, *model, fitted, params, sensor);
   std::ofstream file(a.plot, std::ios::binary | std::ios::trunc);
   if (!file) return std::unexpected(CommandError{kExitFailure, "--plot: " + a.plot + ": cannot write"});
   write_plot(file, r, ev->predicted_mm[index], dominance, sensor, axis, *ev,
-             comparability(*phone_set) + (fitted ? "; dominance of fold 1 shown" : ""));
+             comparability(*phone_set) + (fitted ? fmt::format("; dominance of fold {} shown", shown_fold + 1) : ""));
   file.flush();
   if (!file) return std::unexpected(CommandError{kExitFailure, "--plot: " + a.plot + ": write failed"});
   return {};

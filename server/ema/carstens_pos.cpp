@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cstring>
 #include <fmt/format.h>
+#include <filesystem>
 #include <fstream>
 
 namespace fayin::ema {
@@ -46,13 +47,19 @@ std::string_view trim(std::string_view s) {
 }  // namespace
 
 std::expected<std::vector<std::byte>, EmaError> read_file_bytes(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) return std::unexpected(EmaError{"ema: " + path + ": cannot open"});
+  if (!std::filesystem::is_regular_file(status))
+    return std::unexpected(EmaError{"ema: " + path + ": not a regular file (expected a file, got a directory or device)"});
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return std::unexpected(EmaError{"ema: " + path + ": cannot open"});
+  if (size > kMaxEmaFileBytes)
+    return std::unexpected(EmaError{fmt::format("ema: {}: {} bytes, over the {} byte limit", path, size, kMaxEmaFileBytes)});
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::unexpected(EmaError{"ema: " + path + ": cannot open"});
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0);
   std::vector<std::byte> bytes(static_cast<std::size_t>(size));
-  in.read(reinterpret_cast<char*>(bytes.data()), size);
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
   if (!in) return std::unexpected(EmaError{"ema: " + path + ": read failed"});
   return bytes;
 }
@@ -112,6 +119,7 @@ std::expected<PosData, EmaError> read_ag501_pos(std::span<const std::byte> bytes
   auto values = read_frames(bytes, header_bytes, data.channels, name);
   if (!values) return std::unexpected(values.error());
   data.values = std::move(*values);
+  data.data_offset_bytes = header_bytes;
   return data;
 }
 

@@ -24,12 +24,15 @@ inline constexpr double kAg500SampleRate_hz = 200.0;
 // A header longer than this is taken for a corrupt length field.
 inline constexpr std::size_t kMaxPosHeaderBytes = 1 << 20;
 inline constexpr int kMaxPosChannels = 64;
+// Any input file (recording, labels, manifest) larger than this is refused before it is read.
+inline constexpr std::uintmax_t kMaxEmaFileBytes = std::uintmax_t{1} << 30;
 
 struct PosData {
   int channels = 0;
   double sample_rate_hz = 0;
   std::vector<std::pair<std::string, std::string>> header;  // key=value lines of an AG50x header, in order
   std::vector<float> values;  // frames x channels x 7, as stored
+  std::size_t data_offset_bytes = 0;  // where frame 0 starts in the file (the header length; 0 for AG500)
 
   std::size_t frame_count() const {
     return channels > 0 ? values.size() / (static_cast<std::size_t>(channels) * kPosValuesPerChannel) : 0;
@@ -49,7 +52,7 @@ std::expected<PosData, EmaError> read_ag501_pos(std::span<const std::byte> bytes
 // names, then one line per frame, every value with two decimals.
 std::string pos_text_export(const PosData& data);
 
-// The whole file, or an error naming it.
+// The whole file, or an error naming it (also for a directory, a device, or a file over kMaxEmaFileBytes).
 std::expected<std::vector<std::byte>, EmaError> read_file_bytes(const std::string& path);
 
 }  // namespace fayin::ema

@@ -65,6 +65,7 @@ std::expected<void, EmaError> parse_rows(std::string_view text, int first_line, 
                                                              line_no, cols[0], cols[1]))});
     track.times_s.push_back(t);
     track.breaks.push_back(b);
+    track.frame_where.push_back(static_cast<std::size_t>(line_no));
     for (std::size_t c = 0; c < channels; ++c) {
       float v = 0;
       if (!parse_float(cols[c + 2], v))
@@ -171,7 +172,10 @@ std::expected<EstTrack, EmaError> read_est_track(std::span<const std::byte> byte
   track.times_s.reserve(nframes);
   track.values.reserve(nframes * nchannels);
   const std::byte* p = bytes.data() + pos;
+  track.where_is_line = false;
+  track.value_offset_bytes = (breaks_present ? 2 : 1) * 4;
   for (std::size_t f = 0; f < nframes; ++f) {
+    track.frame_where.push_back(pos + f * per_frame * 4);
     track.times_s.push_back(float_at(p, big));
     p += 4;
     track.breaks.push_back(breaks_present ? float_at(p, big) : 1.0f);

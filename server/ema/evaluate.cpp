@@ -125,8 +125,11 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
     }
   } else {
     const bool by_recording = recordings.size() >= 2;
-    ev.split = by_recording ? "leave-one-recording-out (dominance fitted on the other recordings)"
-                            : "2-fold over alternate label segments (fitted on even-numbered segments, scored on odd, and back)";
+    // Only the dominance parameters are fitted per fold; the targets R_p and the key times were taken at
+    // import from every segment, the held-out ones included, and the split says so.
+    ev.split = std::string(by_recording ? "leave-one-recording-out (dominance fitted on the other recordings)"
+                                        : "2-fold over alternate label segments (fitted on even-numbered segments, scored on odd, and back)") +
+               "; dominance parameters held out; targets and key times from all segments";
     std::vector<std::vector<int>> folds;
     for (std::size_t i = 0; i < recordings.size(); ++i)
       folds.push_back(by_recording ? std::vector<int>(recordings[i].frame_count(), static_cast<int>(i))

@@ -47,8 +47,9 @@ std::vector<std::string_view> lines_of(std::string_view text) {
   return out;
 }
 
-std::expected<void, EmaError> check_segment(const Segment& s, const std::vector<Segment>& so_far, std::string_view name,
+std::expected<void, EmaError> check_segment(Segment& s, const std::vector<Segment>& so_far, std::string_view name,
                                             int line) {
+  s.line = line;
   if (!(s.end_s >= s.start_s) || s.start_s < 0)
     return std::unexpected(EmaError{fail(name, line, fmt::format("expected start <= end, got {} {}", s.start_s, s.end_s))});
   if (!so_far.empty() && s.start_s < so_far.back().end_s - 1e-6)

@@ -22,6 +22,7 @@ struct Segment {
   double start_s = 0;
   double end_s = 0;
   double key_s = std::numeric_limits<double>::quiet_NaN();  // the key frame's time, once computed
+  int line = 0;  // the label file's line it came from (0 for labels stored inside a recording)
 };
 
 enum class LabelFormat { mocha_lab, xlabel, htk, textgrid, carstens_tags };

@@ -3,11 +3,17 @@
 #include <fmt/format.h>
 #include <matio.h>
 
+#include <bit>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 
+#include "ema/carstens_pos.hpp"
+
 namespace fayin::ema {
 namespace {
+
+constexpr std::string_view kMviewAudioName = "AUDIO";
 
 struct MatCloser {
   void operator()(mat_t* m) const { Mat_Close(m); }
@@ -71,9 +77,55 @@ std::expected<std::vector<Segment>, EmaError> read_segments(matvar_t* records, c
   return out;
 }
 
+// MAT v5 layout (MathWorks, "MAT-File Format", ch. 1): a 128-byte header, then data elements, each an
+// 8-byte tag (uint32 type, uint32 byte count) and a payload padded to 8 bytes, except miCOMPRESSED (15),
+// which is not padded. v7.3 files are HDF5 and are left to matio.
+constexpr std::size_t kMatHeaderBytes = 128;
+constexpr std::size_t kMatTagBytes = 8;
+constexpr std::uint32_t kMiCompressed = 15;
+constexpr std::uint16_t kMatV5 = 0x0100;
+
+std::uint32_t u32_at(const std::byte* p, bool swap) {
+  std::uint32_t u = 0;
+  std::memcpy(&u, p, 4);
+  return swap ? std::byteswap(u) : u;
+}
+
+// Checks that every top-level element of a v5 file fits inside the file; matio reads truncated
+// variables without complaint.
+std::expected<void, EmaError> check_mat_elements(std::span<const std::byte> bytes, const std::string& path) {
+  if (bytes.size() < kMatHeaderBytes)
+    return std::unexpected(EmaError{fail(path, fmt::format("byte 0: truncated header (expected {} bytes, file has {})",
+                                                           kMatHeaderBytes, bytes.size()))});
+  const char endian[2] = {static_cast<char>(bytes[126]), static_cast<char>(bytes[127])};
+  const bool swap = (endian[0] == 'M' && endian[1] == 'I') == (std::endian::native == std::endian::little);
+  std::uint16_t version = 0;
+  std::memcpy(&version, bytes.data() + 124, 2);
+  if (swap) version = std::byteswap(version);
+  if (version != kMatV5) return {};
+  std::size_t at = kMatHeaderBytes;
+  while (at < bytes.size()) {
+    if (bytes.size() - at < kMatTagBytes)
+      return std::unexpected(EmaError{fail(path, fmt::format("byte {}: truncated element (expected {} bytes, file has {})", at,
+                                                             at + kMatTagBytes, bytes.size()))});
+    const std::uint32_t type = u32_at(bytes.data() + at, swap);
+    const std::uint64_t count = u32_at(bytes.data() + at + 4, swap);
+    const std::uint64_t end = at + kMatTagBytes + count;
+    if (end > bytes.size())
+      return std::unexpected(EmaError{fail(path, fmt::format("byte {}: truncated element (expected {} bytes, file has {})", at,
+                                                             end, bytes.size()))});
+    const std::uint64_t padded = type == kMiCompressed ? end : (end + 7) / 8 * 8;
+    at = static_cast<std::size_t>(std::min<std::uint64_t>(padded, bytes.size()));
+  }
+  return {};
+}
+
 }  // namespace
 
 std::expected<RawRecording, EmaError> read_mview(const std::string& path) {
+  auto bytes = read_file_bytes(path);
+  if (!bytes) return std::unexpected(bytes.error());
+  if (auto ok = check_mat_elements(*bytes, path); !ok) return std::unexpected(ok.error());
   std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) return std::unexpected(EmaError{fail(path, "byte 0: expected a MATLAB 5 / 7.3 MAT-file")});
   std::unique_ptr<matvar_t, VarFreer> records(Mat_VarReadNext(mat.get()));
@@ -85,9 +137,11 @@ std::expected<RawRecording, EmaError> read_mview(const std::string& path) {
   }
   RawRecording raw;
   raw.source = path;
+  raw.locate = [](std::size_t f, std::size_t record) { return fmt::format("record {} SIGNAL row {}", record + 1, f + 1); };
   const std::size_t n = element_count(records.get());
-  for (std::size_t r = 1; r < n; ++r) {
+  for (std::size_t r = 0; r < n; ++r) {
     const std::string name = char_string(Mat_VarGetStructFieldByName(records.get(), "NAME", r));
+    if (name == kMviewAudioName) continue;  // the audio record, wherever it sits
     const matvar_t* rate = Mat_VarGetStructFieldByName(records.get(), "SRATE", r);
     const matvar_t* signal = Mat_VarGetStructFieldByName(records.get(), "SIGNAL", r);
     if (!is_real_matrix(rate) || !is_real_matrix(signal) || signal->rank != 2)
@@ -99,7 +153,7 @@ std::expected<RawRecording, EmaError> read_mview(const std::string& path) {
     if (rate_hz != raw.sample_rate_hz || (!raw.channels.empty() && frames != raw.channels.front().xyz.rows()))
       return std::unexpected(EmaError{fail(path, fmt::format("record {} ({}): expected {} frames at {} Hz like the first sensor, got {} at {} Hz",
                                                              r + 1, name, raw.frame_count(), raw.sample_rate_hz, frames, rate_hz))});
-    RawChannel c{name, Eigen::Matrix<double, Eigen::Dynamic, 3>(frames, 3)};
+    RawChannel c{name, Eigen::Matrix<double, Eigen::Dynamic, 3>(frames, 3), {r, r, r}};
     for (Eigen::Index f = 0; f < frames; ++f)
       for (Eigen::Index a = 0; a < 3; ++a) c.xyz(f, a) = real_at(signal, static_cast<std::size_t>(a * frames + f));  // column-major
     raw.channels.push_back(std::move(c));

@@ -1,6 +1,7 @@
 #include "ema/raw_recording.hpp"
 
 #include <cctype>
+#include <fmt/format.h>
 
 namespace fayin::ema {
 
@@ -8,9 +9,14 @@ RawRecording raw_from_pos(const PosData& pos, std::string source) {
   RawRecording raw;
   raw.source = std::move(source);
   raw.sample_rate_hz = pos.sample_rate_hz;
+  const std::size_t frame_bytes = static_cast<std::size_t>(pos.channels) * kPosValuesPerChannel * 4;
+  raw.locate = [offset = pos.data_offset_bytes, frame_bytes](std::size_t f, std::size_t column) {
+    return fmt::format("byte {}", offset + f * frame_bytes + column * 4);
+  };
   const auto frames = static_cast<Eigen::Index>(pos.frame_count());
   for (int ch = 0; ch < pos.channels; ++ch) {
-    RawChannel c{std::to_string(ch + 1), Eigen::Matrix<double, Eigen::Dynamic, 3>(frames, 3)};
+    RawChannel c{std::to_string(ch + 1), Eigen::Matrix<double, Eigen::Dynamic, 3>(frames, 3), {}};
+    for (std::size_t a = 0; a < 3; ++a) c.column[a] = static_cast<std::size_t>(ch) * kPosValuesPerChannel + a;
     for (Eigen::Index f = 0; f < frames; ++f)
       for (int a = 0; a < 3; ++a) c.xyz(f, a) = pos.value(static_cast<std::size_t>(f), ch, a);
     raw.channels.push_back(std::move(c));
@@ -22,6 +28,12 @@ RawRecording raw_from_est(const EstTrack& track, std::string source) {
   RawRecording raw;
   raw.source = std::move(source);
   raw.time_s.assign(track.times_s.begin(), track.times_s.end());
+  if (track.where_is_line)
+    raw.locate = [lines = track.frame_where](std::size_t f, std::size_t) { return fmt::format("line {}", lines[f]); };
+  else
+    raw.locate = [offsets = track.frame_where, skip = track.value_offset_bytes](std::size_t f, std::size_t column) {
+      return fmt::format("byte {}", offsets[f] + skip + column * 4);
+    };
   const auto frames = static_cast<Eigen::Index>(track.frame_count());
   for (std::size_t c = 0; c < track.channel_count(); ++c) {
     const std::string& full = track.channel_names[c];
@@ -36,9 +48,10 @@ RawRecording raw_from_est(const EstTrack& track, std::string source) {
     for (RawChannel& existing : raw.channels)
       if (existing.name == name) channel = &existing;
     if (!channel) {
-      raw.channels.push_back({name, Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(frames, 3)});
+      raw.channels.push_back({name, Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(frames, 3), {}});
       channel = &raw.channels.back();
     }
+    channel->column[static_cast<std::size_t>(axis)] = c;
     for (Eigen::Index f = 0; f < frames; ++f) channel->xyz(f, axis) = track.value(static_cast<std::size_t>(f), c);
   }
   return raw;

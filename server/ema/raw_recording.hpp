@@ -2,6 +2,8 @@
 // A recording as a reader delivers it, before the manifest is applied: named channels of (x, y, z) in the
 // file's own units and axes, a sample rate, optional per-frame times and any labels stored inside the file.
 #include <Eigen/Core>
+#include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,7 @@ namespace fayin::ema {
 struct RawChannel {
   std::string name;                                   // "3" (AG50x socket), "tt" (EST), "TT" (MVIEW)
   Eigen::Matrix<double, Eigen::Dynamic, 3> xyz;       // #frames by 3, file units and axes; absent axes are 0
+  std::array<std::size_t, 3> column{};                // per axis, the value's index in the reader's frame layout
 };
 
 struct RawRecording {
@@ -23,6 +26,8 @@ struct RawRecording {
   std::vector<RawChannel> channels;
   std::vector<Segment> phones;       // labels inside the file (MVIEW PHONES), else empty
   std::vector<Segment> words;        // MVIEW WORDS
+  // Where frame f's value `column` sits in the file ("byte 412", "line 7"), for error messages.
+  std::function<std::string(std::size_t frame, std::size_t column)> locate;
 
   std::size_t frame_count() const { return channels.empty() ? 0 : static_cast<std::size_t>(channels.front().xyz.rows()); }
   const RawChannel* find(std::string_view name) const {

@@ -14,6 +14,9 @@ namespace {
 // Frame times of a time column may jitter by float rounding; more than this fraction of a frame is an
 // irregular (unsupported) sampling.
 constexpr double kMaxTimeJitter_frames = 0.05;
+// A speech label may end up to one frame period plus this past the last frame (its end marks the end of the
+// last frame's interval, written with rounding); later, the data were cut short.
+constexpr double kLabelPastData_s = 0.002;
 
 std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
@@ -26,6 +29,24 @@ std::expected<std::string, EmaError> read_text(const std::string& path) {
 std::string label_path(const std::string& data_path, const std::string& suffix) {
   std::filesystem::path p(data_path);
   return (p.parent_path() / p.stem()).string() + suffix;
+}
+
+// A recording cut short (at a frame or line boundary, so the reader cannot tell) leaves speech labels past
+// its end: one that starts after the last frame, or ends more than a frame period past it. Trailing silence
+// may run on (MOCHA's fsew0_001.lab ends 0.27 s after the data).
+std::expected<void, EmaError> check_labels_within_data(const Manifest& manifest, const Recording& rec, std::string_view label_name) {
+  const double last_s = rec.time_s(rec.frame_count() - 1);
+  const double end_limit_s = last_s + 1.0 / rec.sample_rate_hz + kLabelPastData_s;
+  for (std::size_t i = 0; i < rec.phones.size(); ++i) {
+    const Segment& seg = rec.phones[i];
+    if (manifest.is_silence(seg.label)) continue;
+    if (seg.start_s <= last_s && seg.end_s <= end_limit_s) continue;
+    const std::string where = seg.line > 0 ? fmt::format("line {}", seg.line) : fmt::format("PHONES({})", i + 1);
+    return std::unexpected(EmaError{fmt::format("ema: {}: {}: speech segment \"{}\" [{}, {}] s runs past the data, which end at "
+                                                "{} s ({} frames; the recording is cut short)",
+                                                label_name, where, seg.label, seg.start_s, seg.end_s, last_s, rec.frame_count())});
+  }
+  return {};
 }
 
 }  // namespace
@@ -66,6 +87,22 @@ std::expected<MappedFrames, EmaError> map_channels(const Manifest& manifest, con
   auto fail = [&](std::string_view what) { return std::unexpected(EmaError{fmt::format("ema: {}: {}", name, what)}); };
   const std::size_t frames = raw.frame_count();
   if (frames == 0) return fail("no frames");
+  // The first used value that is NaN or infinite, as an error naming where it sits in the file.
+  auto check_finite = [&](const RawChannel& c) -> std::expected<void, EmaError> {
+    for (std::size_t a = 0; a < 3; ++a) {
+      const AxisSource& s = manifest.axes[a];
+      if (s.sign == 0.0) continue;
+      for (Eigen::Index f = 0; f < c.xyz.rows(); ++f) {
+        if (std::isfinite(c.xyz(f, s.axis))) continue;
+        const auto frame = static_cast<std::size_t>(f);
+        const std::string where =
+            raw.locate ? raw.locate(frame, c.column[static_cast<std::size_t>(s.axis)]) : fmt::format("frame {}", frame);
+        return std::unexpected(EmaError{fmt::format("ema: {}: {}: frame {} channel {}: expected a finite number", name, where,
+                                                    frame, c.name)});
+      }
+    }
+    return {};
+  };
   auto convert = [&](const RawChannel& c, Eigen::Index f) {
     Eigen::RowVector3d v;
     for (std::size_t a = 0; a < 3; ++a) {
@@ -83,6 +120,7 @@ std::expected<MappedFrames, EmaError> map_channels(const Manifest& manifest, con
     const RawChannel* c = raw.find(channel);
     if (!c)
       return fail(fmt::format("the manifest maps channel \"{}\" to {}, but the file has no such channel", channel, sensors[s].role));
+    if (auto ok = check_finite(*c); !ok) return std::unexpected(ok.error());
     out.present[s] = true;
     for (std::size_t f = 0; f < frames; ++f)
       out.articulatory[f].row(static_cast<Eigen::Index>(s)) = convert(*c, static_cast<Eigen::Index>(f));
@@ -95,6 +133,7 @@ std::expected<MappedFrames, EmaError> map_channels(const Manifest& manifest, con
       if (!c)
         return fail(fmt::format("the manifest maps channel \"{}\" to {}, but the file has no such channel",
                                 manifest.reference_channel[r], synth::reference_sensors()[r].role));
+      if (auto ok = check_finite(*c); !ok) return std::unexpected(ok.error());
       for (std::size_t f = 0; f < frames; ++f)
         out.references[f].row(static_cast<Eigen::Index>(r)) = convert(*c, static_cast<Eigen::Index>(f));
     }
@@ -106,6 +145,9 @@ std::expected<MappedFrames, EmaError> map_channels(const Manifest& manifest, con
   if (rate <= 0) rate = manifest.sample_rate_hz;
   if (manifest.frame_time == FrameTime::column) {
     if (raw.time_s.size() != frames) return fail("frame_time is \"column\" but the file has no time column");
+    for (std::size_t f = 0; f < frames; ++f)
+      if (!std::isfinite(raw.time_s[f]))
+        return fail(fmt::format("{}: frame {} time: expected a finite number", raw.locate ? raw.locate(f, 0) : "", f));
     if (rate <= 0 && frames > 1) rate = (static_cast<double>(frames) - 1) / (raw.time_s.back() - raw.time_s.front());
     if (!(rate > 0)) return fail("no sample rate (give sample_rate_hz in the manifest)");
     for (std::size_t f = 0; f < frames; ++f) {
@@ -216,6 +258,9 @@ std::expected<Recording, EmaError> load_recording(const Manifest& manifest, cons
     rec.phones = std::move(*labels);
   }
   rec.position_mm = std::move(mapped->articulatory);
+  if (auto ok = check_labels_within_data(manifest, rec, manifest.embedded_labels ? name : file_name(label_path(path, manifest.label_suffix)));
+      !ok)
+    return std::unexpected(ok.error());
 
   auto interval = find_static_interval(manifest, rec.phones, rec.t0_s, name);
   if (!interval) return std::unexpected(interval.error());
@@ -237,7 +282,7 @@ std::expected<Recording, EmaError> load_recording(const Manifest& manifest, cons
     if (manifest.is_silence(seg.label)) continue;
     std::size_t b = frame_at(rec, seg.start_s);
     std::size_t e = frame_at(rec, seg.end_s);
-    if (b >= rec.frame_count()) continue;  // after the data end: no key frame
+    if (b >= rec.frame_count()) continue;  // unreachable after check_labels_within_data; kept as a guard
     if (e <= b) e = b + 1;                 // shorter than a frame: the frame at its start
     seg.key_s = rec.time_s(key_frame(rec.position_mm, rec.present, rec.static_mm, b, e));
   }

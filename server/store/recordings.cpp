@@ -2,7 +2,9 @@
 
 #include "store/speakers.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 
 namespace fayin::store {
 namespace {
@@ -130,7 +132,9 @@ std::expected<std::vector<ema::Recording>, StoreError> load_recordings(Database&
     frames->reset();
     frames->bind(1, ids[i]);
     bool bad_frame = false;
+    std::size_t rows = 0;
     if (auto ok = each_row(*frames, [&] {
+          ++rows;
           const auto s = static_cast<int>(frames->integer(0));
           const auto f = static_cast<std::size_t>(frames->integer(1));
           if (f >= r.position_mm.size()) {
@@ -142,6 +146,11 @@ std::expected<std::vector<ema::Recording>, StoreError> load_recordings(Database&
         !ok)
       return std::unexpected(ok.error());
     if (bad_frame) return std::unexpected(StoreError{"store: recording " + r.name + ": frame index beyond frame_count"});
+    // (frame, sensor) is the key, so a complete recording has exactly frame_count rows per recorded sensor.
+    const auto present = static_cast<std::size_t>(std::ranges::count(r.present, true));
+    if (rows != r.position_mm.size() * present)
+      return std::unexpected(StoreError{fmt::format("store: recording {}: {} frame rows, expected {} ({} frames x {} sensors)",
+                                                    r.name, rows, r.position_mm.size() * present, r.position_mm.size(), present)});
     labels->reset();
     labels->bind(1, ids[i]);
     if (auto ok = each_row(*labels, [&] {

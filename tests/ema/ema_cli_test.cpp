@@ -1,7 +1,11 @@
 // fayin import and fayin eval on the real data sets: exit codes, one-line errors, Table-1 output, plots.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <limits>
 
 #include "ema_fixture.hpp"
 #include "support/run_command.hpp"
@@ -83,7 +87,187 @@ TEST(EmaCli, HaskinsFittedReportsItsSplit) {
   auto eval = run_command(FAYIN_BINARY, {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--format", "json"});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_NE(eval.out.find("\"held_out\": \"2-fold over alternate label segments"), std::string::npos) << eval.out;
+  EXPECT_NE(eval.out.find("dominance parameters held out; targets and key times from all segments"), std::string::npos);
   EXPECT_NE(eval.out.find("\"L4.x\""), std::string::npos);  // Haskins ML = left corner
+}
+
+TEST(EmaCli, EvalChecksThePlotPathBeforeEvaluatingAndNamesThePhoneSet) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const std::string db = scratch("plot.db").string();
+  std::filesystem::remove(db);
+  auto imported = run_command(FAYIN_BINARY, {"import", "--db", db, "--speaker", "gr", "--manifest", manifest("ag501-greek.json"),
+                                             (shared_ema() / "ag501-greek" / "0021.pos").string()});
+  ASSERT_EQ(imported.exit_code, 0) << imported.err;
+  auto png = run_command(FAYIN_BINARY, {"eval", "--db", db, "--speaker", "gr", "--plot", scratch("fig.png").string()});
+  EXPECT_EQ(png.exit_code, 2);
+  EXPECT_EQ(png.err, "fayin: --plot: only .svg is written (got '" + scratch("fig.png").string() + "')\n");
+  EXPECT_TRUE(png.out.empty()) << png.out;  // refused before evaluating
+  const std::string missing_dir = scratch("no_such_dir").string();
+  auto missing = run_command(FAYIN_BINARY, {"eval", "--db", db, "--speaker", "gr", "--plot", missing_dir + "/fig.svg"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(missing.err, "fayin: --plot: directory " + missing_dir + " does not exist\n");
+  EXPECT_TRUE(missing.out.empty()) << missing.out;
+  auto text = run_command(FAYIN_BINARY, {"eval", "--db", db, "--speaker", "gr"});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("these recordings are not Mandarin (phone set greek-words)"), std::string::npos) << text.out;
+  EXPECT_EQ(text.out.find("English"), std::string::npos) << text.out;
+}
+
+TEST(EmaCli, EvalTableWidensToTheLongestUtteranceName) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const std::string db = scratch("wide.db").string();
+  std::filesystem::remove(db);
+  const std::filesystem::path dir = scratch("wide");
+  std::filesystem::create_directories(dir);
+  const std::string stem = "an_utterance_name_longer_than_sixteen";
+  std::ofstream(dir / (stem + ".pos"), std::ios::binary) << slurp(shared_ema() / "ag501-greek" / "0021.pos");
+  std::ofstream(dir / (stem + "-tags.txt"), std::ios::binary) << slurp(shared_ema() / "ag501-greek" / "0021-tags.txt");
+  auto imported = run_command(FAYIN_BINARY, {"import", "--db", db, "--speaker", "w", "--manifest", manifest("ag501-greek.json"),
+                                             (dir / (stem + ".pos")).string()});
+  ASSERT_EQ(imported.exit_code, 0) << imported.err;
+  auto text = run_command(FAYIN_BINARY, {"eval", "--db", db, "--speaker", "w"});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  // The name and its RMS are separated by at least one space, as in every other row.
+  EXPECT_NE(text.out.find(stem + "   "), std::string::npos) << text.out;
+  const std::size_t header = text.out.find("utterance");
+  const std::size_t row = text.out.find(stem);
+  ASSERT_NE(header, std::string::npos);
+  const std::size_t header_rms = text.out.find("RMS", header) - header;
+  const std::size_t row_end = text.out.find_first_not_of(' ', row + stem.size());
+  const std::size_t row_number_end = text.out.find(' ', row_end);
+  EXPECT_EQ(row_number_end - row, header_rms + 3);  // right-aligned under "RMS"
+}
+
+TEST(EmaCli, FittedPlotShowsTheFoldThatPredictedTheRecording) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const std::string db = scratch("folds.db").string();
+  std::filesystem::remove(db);
+  const std::filesystem::path dir = scratch("folds");
+  std::filesystem::create_directories(dir);
+  const std::string mat = slurp(shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat");
+  std::ofstream(dir / "a.mat", std::ios::binary) << mat;
+  std::ofstream(dir / "b.mat", std::ios::binary) << mat;
+  auto imported = run_command(FAYIN_BINARY, {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"),
+                                             (dir / "a.mat").string(), (dir / "b.mat").string()});
+  ASSERT_EQ(imported.exit_code, 0) << imported.err;
+  const std::string plot = (dir / "b.svg").string();
+  auto eval = run_command(FAYIN_BINARY, {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--utterance", "b", "--plot", plot});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_NE(eval.out.find("leave-one-recording-out"), std::string::npos) << eval.out;
+  const std::string svg = slurp(plot);
+  EXPECT_NE(svg.find("dominance of fold 2 shown"), std::string::npos);  // b is recording 2, predicted by fold 2
+}
+
+// Writes text into the scratch directory and returns its path.
+std::string write_scratch(const std::string& name, const std::string& bytes) {
+  const std::string path = scratch(name).string();
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+std::string first_lines(const std::string& text, std::size_t lines) {
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < lines && at != std::string::npos; ++i) at = text.find('\n', at) + 1;
+  return text.substr(0, at);
+}
+
+// fayin import must either store every file or nothing: after a failure the speaker has no recordings.
+void expect_nothing_imported(const std::string& db, const std::string& speaker) {
+  auto none = run_command(FAYIN_BINARY, {"eval", "--db", db, "--speaker", speaker});
+  EXPECT_EQ(none.exit_code, 2) << none.out;
+}
+
+TEST(EmaCli, RecordingCutAtLineBoundaryExitsTwoNamingTheLabelLine) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const auto dir = shared_ema() / "mocha-timit-fsew0";
+  const std::string db = scratch("cut_mocha.db").string();
+  std::filesystem::remove(db);
+  const std::filesystem::path cut_dir = scratch("cut_mocha");
+  std::filesystem::create_directories(cut_dir);
+  const std::string ema = (cut_dir / "fsew0_001.ema").string();
+  std::ofstream(ema, std::ios::binary) << first_lines(slurp(dir / "fsew0_001.ema"), 400);  // `head -n 400`
+  std::ofstream(cut_dir / "fsew0_001.lab", std::ios::binary) << slurp(dir / "fsew0_001.lab");
+  auto cut = run_command(FAYIN_BINARY, {"import", "--db", db, "--speaker", "cut", "--manifest", manifest("mocha-fsew0.json"), ema});
+  EXPECT_EQ(cut.exit_code, 2);
+  // 400 frames at 500 Hz end at 0.798 s; line 10 "0.75 0.92 ii" is the first speech label past them.
+  EXPECT_EQ(cut.err, "fayin: ema: fsew0_001.lab: line 10: speech segment \"ii\" [0.75, 0.92] s runs past the data, which end at "
+                     "0.798 s (400 frames; the recording is cut short)\n");
+  expect_nothing_imported(db, "cut");
+  // The whole file (labels' trailing silence runs 0.27 s past the data) still imports.
+  std::ofstream(ema, std::ios::binary) << slurp(dir / "fsew0_001.ema");
+  auto whole = run_command(FAYIN_BINARY, {"import", "--db", db, "--speaker", "cut", "--manifest", manifest("mocha-fsew0.json"), ema});
+  EXPECT_EQ(whole.exit_code, 0) << whole.err;
+}
+
+TEST(EmaCli, NonFiniteCoordinateExitsTwoNamingLineOrByte) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const std::string db = scratch("nan.db").string();
+  std::filesystem::remove(db);
+  {  // MOCHA ascii: tt_x is column 5 of 20 (token 7 of the row); line 10 = frame 9.
+    const auto dir = shared_ema() / "mocha-timit-fsew0";
+    const std::filesystem::path nan_dir = scratch("nan_mocha");
+    std::filesystem::create_directories(nan_dir);
+    std::string text = slurp(dir / "fsew0_001.ema");
+    std::size_t at = 0;
+    for (int i = 0; i < 9; ++i) at = text.find('\n', at) + 1;
+    std::size_t token = at;
+    for (int t = 0; t < 6; ++t) token = text.find_first_not_of(" \t", text.find_first_of(" \t", token));
+    const std::size_t token_end = text.find_first_of(" \t\n", token);
+    text.replace(token, token_end - token, "nan");
+    std::ofstream(nan_dir / "fsew0_001.ema", std::ios::binary) << text;
+    std::ofstream(nan_dir / "fsew0_001.lab", std::ios::binary) << slurp(dir / "fsew0_001.lab");
+    auto r = run_command(FAYIN_BINARY, {"import", "--db", db, "--speaker", "nan", "--manifest", manifest("mocha-fsew0.json"),
+                                        (nan_dir / "fsew0_001.ema").string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "fayin: ema: fsew0_001.ema: line 10: frame 9 channel tt: expected a finite number\n");
+  }
+  {  // AG501 binary: socket 5 (tongue_tip) x of frame 7 sits at 402 + 7 * 448 + 4 * 28 = byte 3650.
+    const auto dir = shared_ema() / "ag501-greek";
+    const std::filesystem::path inf_dir = scratch("inf_ag501");
+    std::filesystem::create_directories(inf_dir);
+    std::string bytes = slurp(dir / "0021.pos");
+    const auto inf = std::bit_cast<std::uint32_t>(std::numeric_limits<float>::infinity());
+    std::memcpy(bytes.data() + 3650, &inf, 4);  // little-endian host, as the file
+    std::ofstream(inf_dir / "0021.pos", std::ios::binary) << bytes;
+    std::ofstream(inf_dir / "0021-tags.txt", std::ios::binary) << slurp(dir / "0021-tags.txt");
+    auto r = run_command(FAYIN_BINARY, {"import", "--db", db, "--speaker", "nan", "--manifest", manifest("ag501-greek.json"),
+                                        (inf_dir / "0021.pos").string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "fayin: ema: 0021.pos: byte 3650: frame 7 channel 5: expected a finite number\n");
+  }
+  expect_nothing_imported(db, "nan");
+}
+
+TEST(EmaCli, DirectoryAsInputOrManifestExitsTwo) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const std::string db = scratch("dir.db").string();
+  const std::string dir = scratch("a_directory").string();
+  std::filesystem::create_directories(dir);
+  auto as_file = run_command(FAYIN_BINARY, {"import", "--db", db, "--speaker", "x", dir});
+  EXPECT_EQ(as_file.exit_code, 2);
+  EXPECT_EQ(as_file.err, "fayin: ema: " + dir + ": not a regular file (expected a file, got a directory or device)\n");
+  auto as_manifest = run_command(FAYIN_BINARY, {"import", "--db", db, "--speaker", "x", "--manifest", dir,
+                                                (shared_ema() / "artk-format-fixtures" / "ag500.pos").string()});
+  EXPECT_EQ(as_manifest.exit_code, 2);
+  EXPECT_EQ(as_manifest.err, "fayin: --manifest: ema: " + dir + ": not a regular file (expected a file, got a directory or device)\n");
+}
+
+TEST(EmaCli, TruncatedMatFileExitsTwoNamingTheElement) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const std::string db = scratch("cut_mat.db").string();
+  std::filesystem::remove(db);
+  const std::string whole = slurp(shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat");
+  ASSERT_EQ(whole.size(), 296445u);
+  // One miCOMPRESSED element at byte 128 of 8 + 296309 bytes.
+  const std::string cut = write_scratch("cut.mat", whole.substr(0, 200000));
+  auto r = run_command(FAYIN_BINARY, {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"), cut});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "fayin: ema: cut.mat: byte 128: truncated element (expected 296445 bytes, file has 200000)\n");
+  const std::string header_only = write_scratch("header.mat", whole.substr(0, 100));
+  auto h = run_command(FAYIN_BINARY, {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"), header_only});
+  EXPECT_EQ(h.exit_code, 2);
+  EXPECT_EQ(h.err, "fayin: ema: header.mat: byte 0: truncated header (expected 128 bytes, file has 100)\n");
+  expect_nothing_imported(db, "f01");
 }
 
 }  // namespace

@@ -229,5 +229,45 @@ TEST(Evaluate, FittedIsScoredOnHeldOutSegmentsAndSaysSo) {
   EXPECT_LT(ev->mean_mm, 10.0);
 }
 
+TEST(Evaluate, FittedFoldIgnoresTheRecordedDataOfItsHeldOutFrames) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const Manifest m = project_manifest("haskins-f01.json");
+  auto r = load_recording(m, (testing::shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat").string());
+  ASSERT_TRUE(r);
+  const synth::Speaker speaker = build_speaker("f01", "f01", {*r}, m, "");
+  Recording other = *r;
+  other.name = "copy";
+  // Two recordings: leave-one-recording-out; fold 0 holds out recording 0 entirely.
+  auto ev = evaluate({*r, other}, speaker, synth::Model::fitted, {});
+  ASSERT_TRUE(ev) << ev.error().message;
+  Recording perturbed = *r;
+  for (Pose& p : perturbed.position_mm) p.array() += 7.5;  // every frame of fold 0, mm
+  auto moved = evaluate({perturbed, other}, speaker, synth::Model::fitted, {});
+  ASSERT_TRUE(moved) << moved.error().message;
+  ASSERT_EQ(ev->fitted.size(), 2u);
+  ASSERT_EQ(moved->fitted.size(), 2u);
+  EXPECT_TRUE(ev->fitted[0].log_rate_before.isApprox(moved->fitted[0].log_rate_before, 1e-12));
+  EXPECT_TRUE(ev->fitted[0].log_rate_after.isApprox(moved->fitted[0].log_rate_after, 1e-12));
+  ASSERT_EQ(ev->fitted[0].alpha.size(), moved->fitted[0].alpha.size());
+  for (const auto& [phone, alpha] : ev->fitted[0].alpha) EXPECT_TRUE(alpha.isApprox(moved->fitted[0].alpha.at(phone), 1e-12)) << phone;
+  // Fold 1 trains on recording 0, so it sees the perturbation (the test could fail).
+  EXPECT_FALSE(ev->fitted[1].log_rate_before.isApprox(moved->fitted[1].log_rate_before, 1e-12) &&
+               ev->fitted[1].log_rate_after.isApprox(moved->fitted[1].log_rate_after, 1e-12));
+  EXPECT_NE(ev->split.find("dominance parameters held out; targets and key times from all segments"), std::string::npos);
+}
+
+TEST(Import, Ag501TongueCoilsMappedFrontToBack) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const Manifest m = project_manifest("ag501-greek.json");
+  auto r = load_recording(m, (testing::shared_ema() / "ag501-greek" / "0021.pos").string());
+  ASSERT_TRUE(r) << r.error().message;
+  // x is anterior: tip in front of body in front of root at rest.
+  const double tip = r->static_mm(static_cast<int>(Sensor::tongue_tip), 0);
+  const double body = r->static_mm(static_cast<int>(Sensor::tongue_body), 0);
+  const double root = r->static_mm(static_cast<int>(Sensor::tongue_root), 0);
+  EXPECT_GT(tip, body);
+  EXPECT_GT(body, root);
+}
+
 }  // namespace
 }  // namespace fayin::ema

@@ -119,5 +119,20 @@ TEST(RecordingsStore, FailedImportLeavesPreviousState) {
   EXPECT_EQ(loaded->front().name, "u1");
 }
 
+TEST(RecordingsStore, LoadRejectsAMissingFrameRow) {
+  auto db = open_store(":memory:");
+  ASSERT_TRUE(db);
+  ASSERT_TRUE(save_imported_speaker(*db, english_speaker(), "arpabet", {small_recording("u1")}, "test"));
+  ASSERT_TRUE(load_recordings(*db, "f01"));
+  const int rows = count(*db, "recording_frames");
+  // Drop one (frame, sensor) row: the frame would silently read as the origin.
+  ASSERT_TRUE(db->exec("DELETE FROM recording_frames WHERE frame = 1 AND sensor = (SELECT min(sensor) FROM recording_frames)"));
+  ASSERT_EQ(count(*db, "recording_frames"), rows - 1);
+  auto loaded = load_recordings(*db, "f01");
+  ASSERT_FALSE(loaded);
+  EXPECT_NE(loaded.error().message.find("store: recording u1: "), std::string::npos) << loaded.error().message;
+  EXPECT_NE(loaded.error().message.find("frame rows, expected"), std::string::npos) << loaded.error().message;
+}
+
 }  // namespace
 }  // namespace fayin::store
