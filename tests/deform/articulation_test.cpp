@@ -1,6 +1,7 @@
 // The synthesized clips of the paper's Table 1 texts on every test head: the tongue never crosses the roof
 // of the mouth (checked against the palate's and upper teeth's triangles, by height and winding number) nor
-// enters the lower teeth more than at rest, zh's tongue tip is retracted and raised against z's at their key frames, the jaw and velum rules.
+// enters the lower teeth more than at rest, zh's tongue tip is retracted and raised against z's at their key frames
+// (tip vertices and rendered side and front silhouettes), the jaw and velum rules.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include "deform/head_fixture.hpp"
 #include "deform/head_frame.hpp"
 #include "mesh/geometry.hpp"
+#include "mesh/render.hpp"
 #include "pipeline/utterance.hpp"
 
 namespace fayin::deform {
@@ -219,9 +221,9 @@ struct TipShape {
   double top_z = -1e9;    // its highest z (side and front view)
 };
 
-// The tongue's tip region (vertices within 12 mm of the tip landmark at rest) at the key frame of the
-// utterance's first consonant: the frame in the segment farthest from rest over the sensors.
-TipShape tip_at_key_frame(const testing::BoundHead& h, const char* text) {
+// The deformed head at the key frame of the utterance's first consonant: the frame in the segment farthest
+// from rest over the sensors.
+HeadFrame key_frame(const testing::BoundHead& h, const char* text) {
   const pipeline::Utterance u = utter(text, synth::Model::cm, 100.0);
   const synth::TimedPhoneme& consonant = u.timeline.phonemes.front();
   std::size_t key = 0;
@@ -234,12 +236,16 @@ TipShape tip_at_key_frame(const testing::BoundHead& h, const char* text) {
   }
   HeadFrame frame;
   deform_head(h.head, h.binding, frame_inputs(u.trajectories, u.timeline)[key], frame);
+  return frame;
+}
+
+// The tongue's tip region (vertices within 12 mm of the tip landmark at rest) at the key frame.
+TipShape tip_at_key_frame(const testing::BoundHead& h, const char* text) {
+  const HeadFrame frame = key_frame(h, text);
   const mesh::Landmark* tip = nullptr;
   for (const auto& l : h.head.landmarks)
     if (l.sensor == synth::Sensor::tongue_tip) tip = &l;
-  const std::size_t index = static_cast<std::size_t>(std::find_if(h.head.parts.begin(), h.head.parts.end(),
-                                                                  [](const auto& p) { return p.part == Part::tongue; }) -
-                                                     h.head.parts.begin());
+  const std::size_t index = part_index(h.head, Part::tongue);
   const Points& rest = h.head.parts[index].vertices_mm;
   TipShape s;
   for (Eigen::Index i = 0; i < rest.rows(); ++i) {
@@ -248,6 +254,66 @@ TipShape tip_at_key_frame(const testing::BoundHead& h, const char* text) {
     s.top_z = std::max(s.top_z, frame.parts[index](i, 2));
   }
   return s;
+}
+
+// The tongue's silhouette in one view, as a mask of the rendered pixels (0.25 mm per pixel, centred on the
+// mouth), from the software rasterizer the mesh tests use.
+struct Silhouette {
+  int width = 0, height = 0;
+  std::vector<bool> covered;
+  int count() const { return static_cast<int>(std::count(covered.begin(), covered.end(), true)); }
+};
+
+Silhouette tongue_silhouette(const mesh::Head& rest, const HeadFrame& frame, const Eigen::Vector3d& view_dir) {
+  mesh::Head posed = rest;
+  for (std::size_t p = 0; p < posed.parts.size(); ++p) posed.parts[p].vertices_mm = frame.parts[p];
+  constexpr int kSize = 320;
+  const fayin::testing::Image image =
+      fayin::testing::render(posed, view_dir, Eigen::Vector3d(-20, 0, 0), 0.25, kSize, kSize, {Part::tongue});
+  const auto background = image.at(0, 0);
+  Silhouette s{kSize, kSize, std::vector<bool>(static_cast<std::size_t>(kSize * kSize))};
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) s.covered[static_cast<std::size_t>(y * kSize + x)] = image.at(x, y) != background;
+  return s;
+}
+
+int differing_pixels(const Silhouette& a, const Silhouette& b) {
+  int n = 0;
+  for (std::size_t i = 0; i < a.covered.size(); ++i) n += a.covered[i] != b.covered[i];
+  return n;
+}
+
+// The silhouette's most anterior column and highest row (side view: image x grows with head x, rows with -z).
+std::pair<int, int> front_and_top(const Silhouette& s) {
+  int front = -1, top = s.height;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x)
+      if (s.covered[static_cast<std::size_t>(y * s.width + x)]) front = std::max(front, x), top = std::min(top, y);
+  return {front, top};
+}
+
+TEST(Articulation, ZiAndZhiSilhouettesDifferWhereThePaperSays) {
+  // Side view (looking along +y) and front view (along -x) of the tongue alone at the key frames of zi and zhi.
+  // The side silhouettes must differ by at least 8 mm^2 (128 pixels) and zhi's must reach at least 2 mm
+  // (8 pixels) less far forward; the front views must differ too (the retroflex tip is higher and curled).
+  for (const auto& h : bound_heads()) {
+    const HeadFrame zi = key_frame(h, "zī");
+    const HeadFrame zhi = key_frame(h, "zhī");
+    const Silhouette zi_side = tongue_silhouette(h.head, zi, Eigen::Vector3d(0, 1, 0));
+    const Silhouette zhi_side = tongue_silhouette(h.head, zhi, Eigen::Vector3d(0, 1, 0));
+    const Silhouette zi_front = tongue_silhouette(h.head, zi, Eigen::Vector3d(-1, 0, 0));
+    const Silhouette zhi_front = tongue_silhouette(h.head, zhi, Eigen::Vector3d(-1, 0, 0));
+    ASSERT_GT(zi_side.count(), 1000) << h.name << ": the tongue is in view";
+    const auto [zi_front_x, zi_top] = front_and_top(zi_side);
+    const auto [zhi_front_x, zhi_top] = front_and_top(zhi_side);
+    std::cout << "[ info ] " << h.name << ": side silhouettes differ in " << differing_pixels(zi_side, zhi_side)
+              << " px, front in " << differing_pixels(zi_front, zhi_front) << " px; front column zi " << zi_front_x
+              << " zhi " << zhi_front_x << ", top row zi " << zi_top << " zhi " << zhi_top << "\n";
+    EXPECT_GE(differing_pixels(zi_side, zhi_side), 128) << h.name;
+    EXPECT_LE(zhi_front_x, zi_front_x - 8) << h.name << ": zh's tip is retracted";
+    EXPECT_LE(zhi_top, zi_top) << h.name << ": zh's tip is at least as high";
+    EXPECT_GE(differing_pixels(zi_front, zhi_front), 64) << h.name;
+  }
 }
 
 TEST(Articulation, ZhRaisesAndRetractsTheTongueTipAgainstZ) {
