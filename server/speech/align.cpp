@@ -151,17 +151,12 @@ std::vector<Op> cheapest_path(const std::vector<Phone>& phones, const std::vecto
   return ops;
 }
 
-bool is_vowel(std::string_view id) {
-  const text::Phoneme* p = text::find_phoneme(id);
-  return p != nullptr && p->manner == text::Manner::vowel;
-}
-
 // Nucleus-weighted shares of an interval (see align.hpp).
 std::vector<double> weights(const std::vector<Phone>& phones, std::size_t first, std::size_t count) {
-  auto is_high = [&](std::size_t k) { return phones[k].id == "i" || phones[k].id == "u" || phones[k].id == "v"; };
+  auto is_high = [&](std::size_t k) { return text::is_high_vowel(phones[k].id); };
   std::optional<std::size_t> nucleus;
   for (std::size_t k = first; k < first + count && !nucleus; ++k) {
-    if (is_vowel(phones[k].id) && !is_high(k)) nucleus = k;
+    if (text::is_vowel(phones[k].id) && !is_high(k)) nucleus = k;
   }
   for (std::size_t k = first + count; k-- > first && !nucleus;) {
     if (is_high(k)) nucleus = k;
@@ -220,7 +215,7 @@ std::expected<std::vector<Unit>, std::size_t> merge_skipped(std::vector<Unit> sl
     const std::size_t count = end - at;
     const bool before = !units.empty() && phones[units.back().first].syllable == syllable;
     const bool after = end < slots.size() && slots[end].timed && phones[slots[end].first].syllable == syllable;
-    const bool vowel_pair = after && is_vowel(phones[first].id) && is_vowel(phones[slots[end].first].id);
+    const bool vowel_pair = after && text::is_vowel(phones[first].id) && text::is_vowel(phones[slots[end].first].id);
     if (after && (vowel_pair || !before)) {
       slots[end].first = first;
       slots[end].count += count;

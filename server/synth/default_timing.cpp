@@ -15,19 +15,12 @@ constexpr double kCodaWeight = 0.7;
 // The final keeps at least this share of its syllable however long the initial is.
 constexpr double kMinFinalShare = 0.45;
 
-bool is_vowel(std::string_view id) {
-  const text::Phoneme* p = text::find_phoneme(id);
-  return p != nullptr && p->manner == text::Manner::vowel;
-}
-
-bool is_high_vowel(std::string_view id) { return id == "i" || id == "u" || id == "v"; }
-
 // Weight of each segment of a final (the phonemes after the initial).
 std::vector<double> final_weights(const std::vector<std::string>& final_phonemes) {
   const std::size_t n = final_phonemes.size();
   std::vector<double> w(n, kNucleusWeight);
   if (n < 2) return w;
-  const bool glide_first = is_high_vowel(final_phonemes[0]) && is_vowel(final_phonemes[1]);
+  const bool glide_first = text::is_high_vowel(final_phonemes[0]) && text::is_vowel(final_phonemes[1]);
   if (glide_first) w[0] = kGlideWeight;
   if (!glide_first || n == 3) w[n - 1] = kCodaWeight;  // ai ao an ang ... and the third of iao uai ian ...
   return w;

@@ -22,15 +22,3 @@ struct Timeline {
 };
 
 }  // namespace fayin::synth
-
-namespace fayin::synth {
-
-// The segment sounding at time t_s (start inclusive, end exclusive), or nullptr in silence.
-inline const TimedPhoneme* segment_at(const Timeline& timeline, double t_s) {
-  for (const TimedPhoneme& p : timeline.phonemes) {
-    if (t_s >= p.start_s && t_s < p.end_s) return &p;
-  }
-  return nullptr;
-}
-
-}  // namespace fayin::synth

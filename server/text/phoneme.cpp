@@ -58,4 +58,11 @@ const Phoneme* find_phoneme(std::string_view id) {
   return nullptr;
 }
 
+bool is_vowel(std::string_view id) {
+  const Phoneme* p = find_phoneme(id);
+  return p != nullptr && p->manner == Manner::vowel;
+}
+
+bool is_high_vowel(std::string_view id) { return id == "i" || id == "u" || id == "v"; }
+
 }  // namespace fayin::text

@@ -23,4 +23,9 @@ std::span<const Phoneme> phoneme_inventory();
 // The phoneme with this id, or nullptr.
 const Phoneme* find_phoneme(std::string_view id);
 
+// Whether the id names a vowel of the inventory.
+bool is_vowel(std::string_view id);
+// i u v (ü): the vowels that also serve as medial glides and off-glides.
+bool is_high_vowel(std::string_view id);
+
 }  // namespace fayin::text
