@@ -37,10 +37,11 @@ const mesh::Head& default_head() {
   return h;
 }
 
-void BM_BindDefaultHead(benchmark::State& state) {
+// Binds the head once per iteration and reports how many vertices DFFD covers and how many fell back.
+void bind_repeatedly(benchmark::State& state, const mesh::Head& head) {
   std::size_t vertices = 0, failed = 0;
   for (auto _ : state) {
-    auto b = deform::bind_head(default_head());
+    auto b = deform::bind_head(head);
     if (!b) {
       state.SkipWithError(b.error().message.c_str());
       return;
@@ -52,6 +53,8 @@ void BM_BindDefaultHead(benchmark::State& state) {
   state.counters["dffd_vertices"] = static_cast<double>(vertices);
   state.counters["failed_coords"] = static_cast<double>(failed);
 }
+
+void BM_BindDefaultHead(benchmark::State& state) { bind_repeatedly(state, default_head()); }
 BENCHMARK(BM_BindDefaultHead)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_BindMakeHuman(benchmark::State& state) {
@@ -62,19 +65,7 @@ void BM_BindMakeHuman(benchmark::State& state) {
     state.SkipWithError(("makehuman not loadable: " + loaded.error().message).c_str());
     return;
   }
-  std::size_t vertices = 0, failed = 0;
-  for (auto _ : state) {
-    auto b = deform::bind_head(loaded->head);
-    if (!b) {
-      state.SkipWithError(b.error().message.c_str());
-      return;
-    }
-    vertices = 0;
-    for (const auto& p : b->parts) vertices += static_cast<std::size_t>(p.weights.weights.rows());
-    failed = b->failed_coordinates();
-  }
-  state.counters["dffd_vertices"] = static_cast<double>(vertices);
-  state.counters["failed_coords"] = static_cast<double>(failed);
+  bind_repeatedly(state, loaded->head);
 }
 BENCHMARK(BM_BindMakeHuman)->Unit(benchmark::kMillisecond)->Iterations(3);
 
