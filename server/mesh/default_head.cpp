@@ -88,7 +88,7 @@ Vector3d lip_point(const LipFrame& f, double angle, double scale = 1.0) {
 }
 
 PartMesh lip(Part part, const Mouth& m, const LipShape& s) {
-  constexpr int kStations = 100, kAround = 48;
+  constexpr int kStations = 60, kAround = 32;
   std::vector<Ring> rings;
   for (int k = 1; k < kStations; ++k) {
     const double u = -std::cos(kPi * k / kStations);
@@ -341,7 +341,7 @@ PartMesh hard_palate() {
 PartMesh velum() {
   const Spline path({Vector3d(kPalateBackX + 0.5, 0, 17.5), Vector3d(-53, 0, 14.5), Vector3d(-59, 0, 9), Vector3d(-63, 0, 2.5),
                      Vector3d(-65, 0, -3.5), Vector3d(-65.5, 0, -8.5)});
-  return loft(Part::velum, path, 60, 32,
+  return loft(Part::velum, path, 40, 24,
               [](double u, const Vector3d& t) {
                 const Vector3d w = Vector3d::UnitY();
                 const Vector3d n = w.cross(t).normalized();
@@ -403,7 +403,7 @@ PartMesh tongue(const synth::Pose& p, const LingualWall& wall) {
        xz(t3.x() - 6.0, t3.z() - 9.0), xz(t3.x() - 8.5, t3.z() - 19.0), xz(-54, -31), xz(-40, -32), xz(-24, -28),
        xz(-15, -18), xz(-12, -9.5)},
       true);
-  constexpr int kAround = 128, kLateral = 61;  // odd: the midline is a ring
+  constexpr int kAround = 72, kLateral = 31;  // odd: the midline is a ring
   const std::vector<Vector3d> o = outline.resample(kAround);
   Vector3d c = Vector3d::Zero();
   for (const Vector3d& q : o) c += q;
@@ -474,7 +474,7 @@ double face_relief_x(const Vector3d& p) {
 PartMesh face(const Mouth& m) {
   const LipShape ul = upper_lip_shape(m), ll = lower_lip_shape(m);
   // The opening: a ring tucked just inside the lips' outer surfaces, so no gap shows.
-  constexpr int kAround = 160, kRings = 96;
+  constexpr int kAround = 96, kRings = 56;
   std::vector<Vector3d> opening;
   for (int i = 0; i < kAround; ++i) {
     const double a = 2.0 * kPi * i / kAround;  // 0 at the left corner, pi/2 at the upper lip

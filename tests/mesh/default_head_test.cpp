@@ -32,9 +32,14 @@ TEST(DefaultHead, GenerationIsDeterministic) {
   EXPECT_EQ(write_glb(head()), write_glb(again));
 }
 
+// Smooth enough to show the tongue's shape, small enough to stream: the parts whose vertices every frame carries
+// (face, lips, tongue, velum; the jaw and lower teeth travel as one angle, docs/streaming.md) stay within the
+// vertex budget that keeps a 60 fps delta frame near 8 KB.
 TEST(DefaultHead, VertexCountWithinBudget) {
-  EXPECT_GE(head().vertex_count(), 20000u);
-  EXPECT_LE(head().vertex_count(), 60000u);
+  EXPECT_GE(head().vertex_count(), 10000u);
+  std::size_t streamed = 0;
+  for (Part p : {Part::face, Part::upper_lip, Part::lower_lip, Part::tongue, Part::velum}) streamed += head().find(p)->vertices_mm.rows();
+  EXPECT_LE(streamed, 13000u);
 }
 
 TEST(DefaultHead, EveryPartPresentInOrder) {
