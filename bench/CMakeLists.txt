@@ -18,3 +18,14 @@ target_compile_definitions(fayin_deform_bench PRIVATE FAYIN_SHARED_DIR="${FAYIN_
 # Head generation time, printed once (no Google Benchmark needed).
 add_executable(mesh_bench mesh_bench.cpp)
 target_link_libraries(mesh_bench PRIVATE fayin_mesh fayin_store)
+
+# Streaming load: spawns `fayin serve` on loopback, first-frame latency of uncached clips, then N WebSocket
+# viewers of one cached clip (frames/s, lateness, bytes, server CPU/RSS, drops). Standalone; prints figures.
+if(NOT TARGET Boost::headers)
+  find_package(Boost 1.74 REQUIRED)
+endif()
+find_package(Threads REQUIRED)
+add_executable(fayin_stream_bench stream_bench.cpp)
+target_link_libraries(fayin_stream_bench PRIVATE Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(fayin_stream_bench PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>")
+add_dependencies(fayin_stream_bench fayin)

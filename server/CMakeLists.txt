@@ -7,6 +7,11 @@
 #   store  (synth, text, sqlite)   database, migrations, speakers and targets
 #   deform (mesh, synth, store, CGAL in one .cpp)  Sibson weights, DFFD frames, jaw, velum, weights cache
 #   pipeline (text, synth, speech) text -> timeline -> trajectories, the one path every caller takes
+#   report (pipeline)             trajectories as CSV, JSON, SVG for the CLI and the API
+#   stream (mesh, deform, pipeline, meshoptimizer)  clips: synthesized, deformed, quantized, encoded once; their cache
+#   http   (Beast; core without)  listener, sessions, limits, static files, router, metrics
+#   ws     (http, stream)         WebSocket viewers: playback control, pacing, backpressure
+#   api    (http core, stream, store)  the JSON resources under /api/v1 and the OpenAPI document
 #   cli    (all of the above)      the subcommands
 # The executable compiles main.cpp alone and links the libraries.
 add_subdirectory(text)
@@ -17,6 +22,11 @@ add_subdirectory(speech)
 add_subdirectory(store)
 add_subdirectory(deform)
 add_subdirectory(pipeline)
+add_subdirectory(report)
+add_subdirectory(stream)
+add_subdirectory(http)
+add_subdirectory(ws)
+add_subdirectory(api)
 add_subdirectory(cli)
 
 add_executable(fayin main.cpp)

@@ -14,5 +14,6 @@ struct EmbeddedFile {
 std::span<const EmbeddedFile> schema_migrations();
 std::span<const EmbeddedFile> default_speaker_files();
 std::span<const EmbeddedFile> head_manifests();  // data/heads/*.json
+std::span<const EmbeddedFile> api_documents();   // server/api/openapi.json
 
 }  // namespace fayin

@@ -11,13 +11,14 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
-#include "cli/svg.hpp"
+#include "report/svg.hpp"
 #include "ema/evaluate.hpp"
 #include "store/default_speaker.hpp"
 #include "store/recordings.hpp"
 #include "store/speakers.hpp"
 
 namespace fayin::cli {
+using report::xml_escape;
 namespace {
 
 struct EvalArgs {

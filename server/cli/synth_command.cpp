@@ -8,11 +8,12 @@
 
 #include "cli/command.hpp"
 #include "cli/synthesized_text.hpp"
-#include "cli/trajectory_format.hpp"
+#include "report/trajectory_format.hpp"
 #include "pipeline/utterance.hpp"
 #include "store/default_speaker.hpp"
 
 namespace fayin::cli {
+using namespace report;
 namespace {
 
 struct SynthArgs {

@@ -1,5 +1,5 @@
-#include "cli/trajectory_format.hpp"
-#include "cli/svg.hpp"
+#include "report/trajectory_format.hpp"
+#include "report/svg.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "text/front_end.hpp"
 
-namespace fayin::cli {
+namespace fayin::report {
 namespace {
 
 // Rounds to 3 decimals: 1 µm for positions in mm, 1 ms for times in s.
@@ -194,4 +194,4 @@ void write_svg(std::ostream& out, const TrajectoryReport& r) {
       << "\n</svg>\n";
 }
 
-}  // namespace fayin::cli
+}  // namespace fayin::report

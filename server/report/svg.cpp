@@ -1,6 +1,6 @@
-#include "cli/svg.hpp"
+#include "report/svg.hpp"
 
-namespace fayin::cli {
+namespace fayin::report {
 
 std::string xml_escape(std::string_view s) {
   std::string out;
@@ -17,4 +17,4 @@ std::string xml_escape(std::string_view s) {
   return out;
 }
 
-}  // namespace fayin::cli
+}  // namespace fayin::report

@@ -9,7 +9,7 @@
 #include "pipeline/utterance.hpp"
 #include "synth/speaker.hpp"
 
-namespace fayin::cli {
+namespace fayin::report {
 
 enum class TrajectoryFormat { csv, json, svg };
 
@@ -31,4 +31,4 @@ void write_svg(std::ostream& out, const TrajectoryReport& report);
 // measurements".
 std::string provenance_note(const synth::Speaker& speaker);
 
-}  // namespace fayin::cli
+}  // namespace fayin::report

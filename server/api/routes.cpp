@@ -1,0 +1,359 @@
+#include "api/routes.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+#include "deform/control_layout.hpp"
+#include "embedded.hpp"
+#include "http/json_body.hpp"
+#include "pipeline/utterance.hpp"
+#include "report/trajectory_format.hpp"
+#include "store/speakers.hpp"
+#include "synth/sensors.hpp"
+#include "text/phoneme.hpp"
+
+namespace fayin::api {
+namespace {
+
+using http::ApiRequest;
+using http::ApiResponse;
+using http::Respond;
+using nlohmann::json;
+
+ApiResponse json_response(int status, const json& body) {
+  ApiResponse r;
+  r.status = status;
+  r.body = body.dump();
+  return r;
+}
+
+ApiResponse bytes_response(std::string content_type, std::string body, std::string cache_control) {
+  ApiResponse r;
+  r.content_type = std::move(content_type);
+  r.body = std::move(body);
+  r.headers.emplace_back("Cache-Control", std::move(cache_control));
+  return r;
+}
+
+ApiResponse clip_error(const stream::ClipError& e) {
+  switch (e.kind) {
+    case stream::ClipError::Kind::bad_request: return http::error_response(422, "invalid_clip_request", e.message);
+    case stream::ClipError::Kind::not_found: return http::error_response(404, "not_found", e.message);
+    case stream::ClipError::Kind::failure: break;
+  }
+  return http::error_response(500, "synthesis_failed", e.message);
+}
+
+std::string_view manner_name(text::Manner m) {
+  switch (m) {
+    case text::Manner::stop: return "stop";
+    case text::Manner::affricate: return "affricate";
+    case text::Manner::fricative: return "fricative";
+    case text::Manner::nasal: return "nasal";
+    case text::Manner::lateral: return "lateral";
+    case text::Manner::approximant: return "approximant";
+    case text::Manner::vowel: return "vowel";
+  }
+  return "vowel";
+}
+
+json pose_json(const synth::Pose& p) {
+  json sensors = json::object();
+  for (int s = 0; s < synth::kSensorCount; ++s)
+    sensors[std::string(synth::articulatory_sensors()[static_cast<std::size_t>(s)].role)] = {p(s, 0), p(s, 1), p(s, 2)};
+  return sensors;
+}
+
+json syllables_json(const std::vector<text::Syllable>& syllables) {
+  json out = json::array();
+  for (const text::Syllable& s : syllables)
+    out.push_back({{"source", s.source}, {"column", s.column}, {"pinyin", s.pinyin}, {"initial", s.initial},
+                   {"final", s.final_name}, {"tone", s.tone}, {"phonemes", s.phonemes}});
+  return out;
+}
+
+json layout_json(const stream::HeadModel& h) {
+  json parts = json::array();
+  for (const stream::StreamPart& p : h.layout.parts)
+    parts.push_back({{"part", deform::part_name(p.part)}, {"first_vertex", p.first_vertex}, {"vertex_count", p.vertex_count}});
+  json rigid = json::array();
+  for (mesh::Part p : h.layout.rigid_parts) rigid.push_back(deform::part_name(p));
+  const stream::QuantizationBox& b = h.layout.box;
+  return {{"vertex_count", h.layout.vertex_count},
+          {"parts", std::move(parts)},
+          {"rigid_parts", std::move(rigid)},
+          {"jaw_hinge_mm", {h.head.jaw_hinge_mm.x(), h.head.jaw_hinge_mm.y(), h.head.jaw_hinge_mm.z()}},
+          {"jaw_axis", {h.head.jaw_axis.x(), h.head.jaw_axis.y(), h.head.jaw_axis.z()}},
+          {"box", {{"min_mm", {b.min_mm.x(), b.min_mm.y(), b.min_mm.z()}}, {"step_mm", {b.step_mm.x(), b.step_mm.y(), b.step_mm.z()}}}}};
+}
+
+json head_json(const stream::HeadModel& h) {
+  return {{"id", h.id}, {"speaker", h.id}, {"name", h.head.name}, {"vertices", h.head.vertex_count()},
+          {"glb", "/api/v1/heads/" + h.id + ".glb"}, {"stream_layout", layout_json(h)}};
+}
+
+json clip_json(const stream::Clip& c) {
+  json phonemes = json::array();
+  for (const synth::TimedPhoneme& p : c.timeline.phonemes)
+    phonemes.push_back({{"phoneme", p.phoneme}, {"syllable", p.syllable}, {"start_ms", p.start_s * 1000.0},
+                        {"end_ms", p.end_s * 1000.0}, {"key_ms", p.key_s * 1000.0}});
+  std::size_t frame_bytes = 0;
+  for (const auto& f : c.frames) frame_bytes += f->size();
+  const std::string base = "/api/v1/clips/" + c.id;
+  json links = {{"self", base}, {"trajectories", base + "/trajectories"}, {"head", "/api/v1/heads/" + c.head->id + ".glb"},
+                {"stream", "/api/v1/stream"}};
+  if (!c.wav.empty()) links["audio"] = base + "/audio.wav";
+  return {{"id", c.id},
+          {"text", c.request.text},
+          {"speaker", {{"id", c.request.speaker},
+                       {"provenance", synth::to_string(c.speaker_provenance)},
+                       {"estimated", c.speaker_provenance == synth::Provenance::estimate},
+                       {"note", c.speaker_note}}},
+          {"model", synth::to_string(c.request.model)},
+          {"rate", c.request.rate},
+          {"fps", c.request.fps},
+          {"timing", pipeline::to_string(c.timing)},
+          {"duration_ms", c.timeline.duration_s * 1000.0},
+          {"frame_count", c.frame_count},
+          {"keyframe_interval", c.keyframe_interval},
+          {"frame_bytes", frame_bytes},
+          {"has_audio", !c.wav.empty()},
+          {"syllables", syllables_json(c.syllables)},
+          {"phonemes", std::move(phonemes)},
+          {"head", c.head->id},
+          {"layout", layout_json(*c.head)},
+          {"warnings", c.warnings},
+          {"make_ms", c.make_ms},
+          {"links", std::move(links)}};
+}
+
+// The fields of a clip request; every error names the field.
+std::expected<stream::ClipRequest, ApiResponse> clip_request(const json& body) {
+  auto bad = [](std::string detail) { return std::unexpected(http::error_response(422, "invalid_clip_request", detail)); };
+  if (!body.is_object()) return bad("body: a JSON object {text, speaker?, model?, rate?, fps?, timing?} is expected");
+  for (const auto& [key, value] : body.items())
+    if (key != "text" && key != "speaker" && key != "model" && key != "rate" && key != "fps" && key != "timing")
+      return bad("body: unknown field '" + key.substr(0, 40) + "'");
+  stream::ClipRequest r;
+  if (!body.contains("text") || !body["text"].is_string()) return bad("text: a string is required");
+  r.text = body["text"].get<std::string>();
+  if (body.contains("speaker")) {
+    if (!body["speaker"].is_string()) return bad("speaker: a string (a speaker id) is expected");
+    r.speaker = body["speaker"].get<std::string>();
+  }
+  if (body.contains("model")) {
+    if (!body["model"].is_string()) return bad("model: 'paper' or 'cm' is expected");
+    auto m = synth::parse_model(body["model"].get<std::string>());
+    if (!m) return bad("model: " + m.error());
+    r.model = *m;
+  }
+  if (body.contains("rate")) {
+    if (!body["rate"].is_number()) return bad("rate: a number is expected");
+    r.rate = body["rate"].get<double>();
+  }
+  if (body.contains("fps")) {
+    if (!body["fps"].is_number()) return bad("fps: a number is expected");
+    r.fps = body["fps"].get<double>();
+  }
+  if (body.contains("timing")) {
+    const std::string t = body["timing"].is_string() ? body["timing"].get<std::string>() : "";
+    if (t != "espeak" && t != "table") return bad("timing: 'espeak' or 'table' is expected");
+    r.timing = t == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
+  }
+  return r;
+}
+
+class Handlers {
+ public:
+  explicit Handlers(Services s) : s_(s) {}
+
+  void speakers(const ApiRequest&, Respond respond) {
+    std::lock_guard lock(s_.db_mutex);
+    auto list = store::list_speakers(s_.db);
+    if (!list) return respond(http::error_response(500, "store_failed", list.error().message));
+    json out = json::array();
+    for (const store::SpeakerSummary& sp : *list)
+      out.push_back({{"id", sp.id}, {"name", sp.name}, {"provenance", synth::to_string(sp.provenance)},
+                     {"estimated", sp.provenance == synth::Provenance::estimate}, {"phonemes", sp.phoneme_count}});
+    respond(json_response(200, {{"speakers", std::move(out)}}));
+  }
+
+  std::expected<synth::Speaker, ApiResponse> speaker(const std::string& id) {
+    std::lock_guard lock(s_.db_mutex);
+    auto sp = store::load_speaker(s_.db, id);
+    if (sp) return *sp;
+    if (sp.error().not_found) return std::unexpected(http::error_response(404, "not_found", "speaker '" + id.substr(0, 64) + "' not found"));
+    return std::unexpected(http::error_response(500, "store_failed", sp.error().message));
+  }
+
+  void speaker_detail(const ApiRequest& req, Respond respond) {
+    auto sp = speaker(req.params.at("id"));
+    if (!sp) return respond(sp.error());
+    respond(json_response(200, {{"id", sp->id}, {"name", sp->name}, {"provenance", synth::to_string(sp->provenance)},
+                                {"estimated", sp->provenance == synth::Provenance::estimate},
+                                {"note", report::provenance_note(*sp)}, {"sources", sp->sources},
+                                {"rest_mm", pose_json(sp->rest_mm)}, {"phonemes", sp->targets.size()},
+                                {"links", {{"targets", "/api/v1/speakers/" + sp->id + "/targets"}, {"head", "/api/v1/heads/" + sp->id + ".glb"}}}}));
+  }
+
+  void speaker_targets(const ApiRequest& req, Respond respond) {
+    auto sp = speaker(req.params.at("id"));
+    if (!sp) return respond(sp.error());
+    json targets = json::object();
+    for (const auto& [id, t] : sp->targets) {
+      json dominance = json::object();
+      for (int s = 0; s < synth::kSensorCount; ++s)
+        dominance[std::string(synth::articulatory_sensors()[static_cast<std::size_t>(s)].role)] = t.dominance(s);
+      targets[id] = {{"displacement_mm", pose_json(t.displacement_mm)}, {"dominance", std::move(dominance)},
+                     {"tokens", t.tokens}, {"provenance", synth::to_string(t.provenance)}};
+    }
+    respond(json_response(200, {{"speaker", sp->id}, {"estimated", sp->provenance == synth::Provenance::estimate},
+                                {"note", report::provenance_note(*sp)},
+                                {"units", "mm, head frame: x anterior, y left, z up; displacement = key - static"},
+                                {"targets", std::move(targets)}}));
+  }
+
+  void phonemes(const ApiRequest&, Respond respond) {
+    json out = json::array();
+    for (const text::Phoneme& p : text::phoneme_inventory())
+      out.push_back({{"id", p.id}, {"ipa", p.ipa}, {"manner", manner_name(p.manner)}, {"aspirated", p.aspirated},
+                     {"vowel", p.manner == text::Manner::vowel}});
+    json sensors = json::array();
+    for (const synth::SensorInfo& s : synth::articulatory_sensors()) sensors.push_back({{"role", s.role}, {"label", s.label}});
+    respond(json_response(200, {{"phonemes", std::move(out)}, {"sensors", std::move(sensors)}}));
+  }
+
+  void texts(const ApiRequest& req, Respond respond) {
+    auto body = http::parse_json_body(req);
+    if (!body) return respond(body.error());
+    if (!body->is_object() || !body->contains("text") || !(*body)["text"].is_string())
+      return respond(http::error_response(422, "invalid_text_request", "text: a string is required"));
+    pipeline::UtteranceRequest u;
+    u.text = (*body)["text"].get<std::string>();
+    auto parsed = pipeline::parse_utterance(u);
+    if (!parsed) return respond(http::error_response(422, "invalid_text", parsed.error().message));
+    std::vector<std::string> phonemes;
+    for (const text::Syllable& s : parsed->syllables) phonemes.insert(phonemes.end(), s.phonemes.begin(), s.phonemes.end());
+    respond(json_response(200, {{"text", u.text}, {"syllables", syllables_json(parsed->syllables)}, {"phonemes", phonemes}}));
+  }
+
+  void create_clip(const ApiRequest& req, Respond respond) {
+    auto body = http::parse_json_body(req);
+    if (!body) return respond(body.error());
+    auto request = clip_request(*body);
+    if (!request) return respond(request.error());
+    // Checking and the cache lookup are quick; making a clip is not, so it goes to the work queue.
+    const bool taken = s_.work.post([this, r = *request, respond] {
+      auto identity = s_.maker.identify(r);
+      if (!identity) return respond(clip_error(identity.error()));
+      stream::ClipCache::Lookup found = s_.cache.get_or_make(*identity, [this, &r] { return s_.maker.make(r); });
+      if (!found.clip) return respond(clip_error(found.clip.error()));
+      (found.hit ? s_.metrics.clip_cache_hits : s_.metrics.clip_cache_misses).fetch_add(1, std::memory_order_relaxed);
+      if (!found.hit) s_.metrics.clips_synthesized.fetch_add(1, std::memory_order_relaxed);
+      update_cache_gauges();
+      ApiResponse res = json_response(found.hit ? 200 : 201, clip_json(**found.clip));
+      res.headers.emplace_back("Location", "/api/v1/clips/" + (*found.clip)->id);
+      respond(std::move(res));
+    });
+    if (!taken) respond(http::error_response(503, "busy", fmt::format("clips: {} requests are already waiting; try again shortly", kMaxPendingJobs)));
+  }
+
+  std::expected<std::shared_ptr<const stream::Clip>, ApiResponse> cached_clip(const ApiRequest& req) {
+    const std::string& id = req.params.at("id");
+    if (auto clip = s_.cache.find(id)) return clip;
+    return std::unexpected(http::error_response(404, "not_found", "clip '" + id.substr(0, 64) +
+                                                                      "' is not in the cache (never made, or evicted): POST /api/v1/clips again"));
+  }
+
+  void clip(const ApiRequest& req, Respond respond) {
+    auto c = cached_clip(req);
+    if (!c) return respond(c.error());
+    respond(json_response(200, clip_json(**c)));
+  }
+
+  void clip_audio(const ApiRequest& req, Respond respond) {
+    auto c = cached_clip(req);
+    if (!c) return respond(c.error());
+    if ((*c)->wav.empty())
+      return respond(http::error_response(404, "no_audio", "clip '" + (*c)->id + "' was timed by the duration table and has no audio (timing 'espeak' has)"));
+    respond(bytes_response("audio/wav", (*c)->wav, "public, max-age=86400, immutable"));
+  }
+
+  void clip_trajectories(const ApiRequest& req, Respond respond) {
+    auto c = cached_clip(req);
+    if (!c) return respond(c.error());
+    respond(bytes_response("application/json", (*c)->trajectories_json, "public, max-age=86400, immutable"));
+  }
+
+  void heads(const ApiRequest&, Respond respond) {
+    std::vector<store::SpeakerSummary> list;
+    {
+      std::lock_guard lock(s_.db_mutex);
+      auto l = store::list_speakers(s_.db);
+      if (!l) return respond(http::error_response(500, "store_failed", l.error().message));
+      list = std::move(*l);
+    }
+    json out = json::array();
+    for (const store::SpeakerSummary& sp : list)
+      out.push_back({{"id", sp.id}, {"speaker", sp.id}, {"name", "default"}, {"glb", "/api/v1/heads/" + sp.id + ".glb"}});
+    respond(json_response(200, {{"heads", std::move(out)},
+                                {"note", "one head per speaker: the procedural default head placed on the speaker's rest pose"}}));
+  }
+
+  // Binding a speaker's head the first time takes a while (weights): off the network threads.
+  void head(const ApiRequest& req, Respond respond, bool glb) {
+    const bool taken = s_.work.post([this, id = req.params.at("id"), respond, glb] {
+      auto h = s_.maker.head(id);
+      if (!h) return respond(clip_error(h.error()));
+      if (glb) return respond(bytes_response("model/gltf-binary", *(*h)->glb, "public, max-age=3600"));
+      respond(json_response(200, head_json(**h)));
+    });
+    if (!taken) respond(http::error_response(503, "busy", "heads: the work queue is full; try again shortly"));
+  }
+
+  void openapi(const ApiRequest&, Respond respond) { respond(bytes_response("application/json", std::string(openapi_document()), "no-cache")); }
+
+ private:
+  void update_cache_gauges() {
+    const stream::ClipCache::Stats st = s_.cache.stats();
+    s_.metrics.clip_cache_bytes.store(static_cast<std::int64_t>(st.bytes), std::memory_order_relaxed);
+    s_.metrics.clip_cache_evictions.store(st.evictions, std::memory_order_relaxed);
+  }
+
+  Services s_;
+};
+
+}  // namespace
+
+std::string_view openapi_document() {
+  for (const EmbeddedFile& f : api_documents())
+    if (f.name == "openapi.json") return f.bytes;
+  return "{}";
+}
+
+void add_routes(http::Router& router, Services services) {
+  auto h = std::make_shared<Handlers>(services);
+  using namespace std::placeholders;
+  auto bind = [h](void (Handlers::*fn)(const ApiRequest&, Respond)) {
+    return [h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, std::move(respond)); };
+  };
+  router.add("GET", "/api/v1/openapi.json", "This document", bind(&Handlers::openapi));
+  router.add("GET", "/api/v1/speakers", "List speakers", bind(&Handlers::speakers));
+  router.add("GET", "/api/v1/speakers/{id}", "One speaker: provenance and rest pose", bind(&Handlers::speaker_detail));
+  router.add("GET", "/api/v1/speakers/{id}/targets", "A speaker's phoneme targets", bind(&Handlers::speaker_targets));
+  router.add("GET", "/api/v1/phonemes", "The phoneme inventory and the sensors", bind(&Handlers::phonemes));
+  router.add("POST", "/api/v1/texts", "Text to syllables and phonemes", bind(&Handlers::texts));
+  router.add("POST", "/api/v1/clips", "Synthesize a clip (or find it in the cache)", bind(&Handlers::create_clip));
+  router.add("GET", "/api/v1/clips/{id}", "A cached clip's description", bind(&Handlers::clip));
+  router.add("GET", "/api/v1/clips/{id}/audio.wav", "A clip's audio", bind(&Handlers::clip_audio));
+  router.add("GET", "/api/v1/clips/{id}/trajectories", "A clip's sensor trajectories", bind(&Handlers::clip_trajectories));
+  router.add("GET", "/api/v1/heads", "List heads", bind(&Handlers::heads));
+  router.add("GET", "/api/v1/heads/{id}.glb", "A head's rest mesh as binary glTF",
+             [h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), true); });
+  router.add("GET", "/api/v1/heads/{id}", "A head's parts and stream layout",
+             [h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), false); });
+}
+
+}  // namespace fayin::api

@@ -1,0 +1,31 @@
+#pragma once
+// The JSON resources under /api/v1 (speakers, phonemes, texts, clips, heads) and the OpenAPI document that
+// describes them (server/api/openapi.json, compiled in; a test checks that it names exactly these routes).
+#include <filesystem>
+#include <memory>
+#include <mutex>
+
+#include "api/work_queue.hpp"
+#include "http/metrics.hpp"
+#include "http/router.hpp"
+#include "store/database.hpp"
+#include "stream/clip_cache.hpp"
+#include "stream/clip_maker.hpp"
+
+namespace fayin::api {
+
+struct Services {
+  stream::ClipMaker& maker;
+  stream::ClipCache& cache;
+  http::Metrics& metrics;
+  WorkQueue& work;
+  store::Database& db;  // reads of speakers; guarded by db_mutex
+  std::mutex& db_mutex;
+};
+
+void add_routes(http::Router& router, Services services);
+
+// The OpenAPI 3 document served at /api/v1/openapi.json.
+std::string_view openapi_document();
+
+}  // namespace fayin::api

@@ -1,0 +1,38 @@
+#pragma once
+// Threads that make clips, so that synthesis (espeak-ng, deformation, encoding: tens of ms) never runs on a
+// network thread and a burst of requests queues instead of spawning threads. Bounded: a full queue is
+// refused (the API answers 503) rather than growing without limit.
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace fayin::api {
+
+inline constexpr std::size_t kMaxPendingJobs = 64;
+
+class WorkQueue {
+ public:
+  explicit WorkQueue(std::size_t threads, std::size_t max_pending = kMaxPendingJobs);
+  ~WorkQueue();  // finishes the queued jobs, then joins
+  WorkQueue(const WorkQueue&) = delete;
+  WorkQueue& operator=(const WorkQueue&) = delete;
+
+  // False when the queue is full or shutting down: the job was not taken.
+  bool post(std::function<void()> job);
+
+ private:
+  void work();
+
+  const std::size_t max_pending_;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<std::function<void()>> jobs_;
+  bool stopping_ = false;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace fayin::api

@@ -1,0 +1,131 @@
+// fayin serve: the therapy server (docs/server.md). Opens the store, binds the default speaker's head, and
+// serves the API, the web client and the frame stream until SIGINT or SIGTERM.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <charconv>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "api/routes.hpp"
+#include "api/work_queue.hpp"
+#include "cli/command.hpp"
+#include "http/metrics.hpp"
+#include "http/router.hpp"
+#include "http/server.hpp"
+#include "store/default_speaker.hpp"
+#include "stream/clip_cache.hpp"
+#include "stream/clip_maker.hpp"
+#include "ws/viewer_session.hpp"
+
+namespace fayin::cli {
+namespace {
+
+struct ServeArgs {
+  std::string listen = "127.0.0.1:8080";
+  std::string db = kDefaultDbPath;
+  std::string web = "web";
+  int threads = 2;
+  int workers = 1;
+  std::string tls_cert, tls_key;
+  std::size_t clip_cache_mb = stream::kDefaultClipCacheBytes >> 20;
+  http::Limits limits;
+  ws::ViewerLimits viewer;
+  long request_timeout_ms = 15000, idle_timeout_ms = 60000, handshake_timeout_ms = 10000, max_lag_ms = 3000;
+};
+
+std::expected<std::pair<std::string, unsigned short>, std::string> parse_listen(const std::string& s) {
+  const auto colon = s.rfind(':');
+  if (colon == std::string::npos || colon == 0) return std::unexpected("--listen: '" + s + "' is not HOST:PORT");
+  unsigned port = 0;
+  const char* first = s.data() + colon + 1;
+  const char* last = s.data() + s.size();
+  auto [end, ec] = std::from_chars(first, last, port);
+  if (ec != std::errc{} || end != last || port > 65535) return std::unexpected("--listen: port in '" + s + "' is not 0-65535");
+  std::string host = s.substr(0, colon);
+  if (host.size() > 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+  return std::pair{host, static_cast<unsigned short>(port)};
+}
+
+CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
+  auto listen = parse_listen(a.listen);
+  if (!listen) return std::unexpected(CommandError{kExitBadInput, listen.error()});
+  if (a.threads < 1 || a.threads > 64) return std::unexpected(CommandError{kExitBadInput, "--threads: must be 1-64"});
+  if (a.workers < 1 || a.workers > 64) return std::unexpected(CommandError{kExitBadInput, "--workers: must be 1-64"});
+  if (a.tls_cert.empty() != a.tls_key.empty())
+    return std::unexpected(CommandError{kExitBadInput, "--tls-cert and --tls-key: give both or neither"});
+
+  auto maker = stream::ClipMaker::open(a.db, [&err](std::string_view part, std::size_t done, std::size_t total) {
+    err << fmt::format("\rfayin: binding {} weights: {}/{} vertices", part, done, total) << (done == total ? "\n" : "") << std::flush;
+  });
+  if (!maker) return std::unexpected(CommandError{kExitFailure, maker.error()});
+  // The default speaker's head is bound before the first viewer arrives, so no request waits for it.
+  if (auto head = (*maker)->head(store::kDefaultSpeakerId); !head)
+    return std::unexpected(CommandError{kExitFailure, head.error().message});
+  auto db = store::open_store(a.db);
+  if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
+
+  http::Metrics metrics;
+  stream::ClipCache cache(a.clip_cache_mb << 20);
+  // Destroyed (its jobs finished) before the server: a job's response then goes to a stopped io_context.
+  auto work = std::make_unique<api::WorkQueue>(static_cast<std::size_t>(a.workers));
+  std::mutex db_mutex;
+  http::Router router;
+  api::add_routes(router, api::Services{**maker, cache, metrics, *work, *db, db_mutex});
+
+  a.viewer.message_bytes = a.limits.ws_message_bytes;
+  a.viewer.max_lag = std::chrono::milliseconds(a.max_lag_ms);
+  a.viewer.idle_timeout = std::chrono::seconds(std::max(1L, a.idle_timeout_ms / 1000));
+  a.viewer.handshake_timeout = std::chrono::seconds(std::max(1L, a.handshake_timeout_ms / 1000));
+  auto hub = std::make_shared<ws::StreamHub>(cache, metrics, a.viewer);
+
+  http::ServerOptions options;
+  options.host = listen->first;
+  options.port = listen->second;
+  options.threads = a.threads;
+  options.web_dir = a.web;
+  options.limits = a.limits;
+  options.limits.request_timeout = std::chrono::milliseconds(a.request_timeout_ms);
+  options.limits.idle_timeout = std::chrono::milliseconds(a.idle_timeout_ms);
+  options.limits.handshake_timeout = std::chrono::milliseconds(a.handshake_timeout_ms);
+  if (!a.tls_cert.empty()) options.tls = http::TlsFiles{a.tls_cert, a.tls_key};
+  options.handle_signals = true;
+  http::Server server(options, router, metrics, ws::websocket_handlers(hub));
+  server.on_shutdown([hub] { hub->close_all(); });
+  if (auto ok = server.start(); !ok) return std::unexpected(CommandError{kExitFailure, ok.error()});
+  const std::string host = listen->first.find(':') != std::string::npos ? "[" + listen->first + "]" : listen->first;
+  out << fmt::format("fayin: listening on {}://{}:{}", options.tls ? "https" : "http", host, server.port()) << std::endl;
+  server.run();
+  work.reset();
+  out << "fayin: stopped" << std::endl;
+  return {};
+}
+
+}  // namespace
+
+void add_serve_command(CLI::App& app, Action& action) {
+  auto args = std::make_shared<ServeArgs>();
+  CLI::App* cmd = app.add_subcommand("serve", "Run the therapy server: JSON API under /api/v1, the web client, the frame stream");
+  cmd->add_option("--listen", args->listen, "HOST:PORT to listen on (port 0: any free port, printed at start)")->capture_default_str();
+  cmd->add_option("--db", args->db, "SQLite store; created and migrated when new")->capture_default_str();
+  cmd->add_option("--web", args->web, "Directory of the web client's static files (missing: API only)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Network threads")->capture_default_str();
+  cmd->add_option("--workers", args->workers, "Threads that synthesize clips")->capture_default_str();
+  cmd->add_option("--tls-cert", args->tls_cert, "PEM certificate chain: serve HTTPS and wss:// only");
+  cmd->add_option("--tls-key", args->tls_key, "PEM private key of --tls-cert");
+  cmd->add_option("--clip-cache-mb", args->clip_cache_mb, "Memory bound of the clip cache, MiB")->capture_default_str();
+  cmd->add_option("--max-connections", args->limits.max_connections, "Connections open at once (HTTP + WebSocket); more get 503")->capture_default_str();
+  cmd->add_option("--max-header-bytes", args->limits.header_bytes, "Request line + headers; more get 431")->capture_default_str();
+  cmd->add_option("--max-body-bytes", args->limits.body_bytes, "Request body; more get 413")->capture_default_str();
+  cmd->add_option("--ws-max-message-bytes", args->limits.ws_message_bytes, "Largest WebSocket message a viewer may send")->capture_default_str();
+  cmd->add_option("--handshake-timeout-ms", args->handshake_timeout_ms, "Accept to first request byte (and TLS/WebSocket handshakes)")->capture_default_str();
+  cmd->add_option("--request-timeout-ms", args->request_timeout_ms, "First to last byte of a request (slowloris bound)")->capture_default_str();
+  cmd->add_option("--idle-timeout-ms", args->idle_timeout_ms, "Keep-alive and WebSocket idle time")->capture_default_str();
+  cmd->add_option("--max-queued-frames", args->viewer.max_queued_frames, "Frames queued per viewer before deltas are dropped")->capture_default_str();
+  cmd->add_option("--max-lag-ms", args->max_lag_ms, "A viewer whose frame write is pending this long is closed")->capture_default_str();
+  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_serve(*args, out, err); }; });
+}
+
+}  // namespace fayin::cli

@@ -1,0 +1,35 @@
+#pragma once
+// The hand-over of a WebSocket upgrade request from the HTTP session to the WebSocket layer. Includes Beast:
+// only ws/ and the server's own sources include it.
+//
+// When a GET to `path` is a WebSocket upgrade, the session stops its timers and calls `plain` (http://) or
+// `tls` (https://, the TLS handshake already done) with the connection's stream (bound to the connection's
+// strand) and the whole request; the WebSocket layer then accepts the handshake (websocket::stream::
+// async_accept(request)), sets its own timeouts and its message limit (Limits::ws_message_bytes), and owns
+// the connection from then on. An empty handler answers 404, as does an upgrade to any other path; a GET to
+// `path` without an upgrade is 426.
+//
+// Counting: the HTTP layer stops counting the connection in Metrics::connections_open at the hand-over. The
+// WebSocket layer counts its viewers in Metrics::viewers_open (stop() waits up to 1 s for it to reach 0 after
+// the shutdown hooks) and, to make viewers count towards Limits::max_connections, increments
+// connections_open on accept and decrements it when the socket closes. It must release every stream by the
+// time Server::run() returns (the streams belong to the server's io_context).
+#include <functional>
+#include <string>
+
+#include <boost/beast/core/tcp_stream.hpp>
+#include <boost/beast/http/message.hpp>
+#include <boost/beast/http/string_body.hpp>
+#include <boost/beast/ssl/ssl_stream.hpp>
+
+namespace fayin::http {
+
+using HttpRequest = boost::beast::http::request<boost::beast::http::string_body>;
+
+struct WebSocketHandlers {
+  std::string path = "/api/v1/stream";
+  std::function<void(boost::beast::tcp_stream&&, HttpRequest&&)> plain;
+  std::function<void(boost::beast::ssl_stream<boost::beast::tcp_stream>&&, HttpRequest&&)> tls;
+};
+
+}  // namespace fayin::http

@@ -1,0 +1,61 @@
+#pragma once
+// A clip: one text synthesized for one speaker (audio, phoneme timeline, sensor trajectories), its frames
+// deformed on the speaker's head and encoded once as wire messages (wire.hpp) that every viewer shares.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pipeline/utterance.hpp"
+#include "stream/head_model.hpp"
+#include "synth/speaker.hpp"
+#include "synth/synthesize.hpp"
+#include "synth/timeline.hpp"
+#include "text/syllable.hpp"
+
+namespace fayin::stream {
+
+// Everything that determines a clip (with the speaker's targets, which the key hashes).
+struct ClipRequest {
+  std::string text;
+  std::string speaker = "default";
+  synth::Model model = synth::Model::cm;
+  double rate = 1.0;   // speaking-rate factor (pipeline::UtteranceRequest::rate)
+  double fps = 60.0;   // frames per second of the clip, (0, kMaxClipFps]
+  pipeline::TimingSource timing = pipeline::TimingSource::espeak;
+};
+
+inline constexpr double kMaxClipFps = 120.0;
+// A keyframe every this much clip time: a viewer that lost a frame waits at most this long (divided by its
+// playback speed) for the next one; deltas between keyframes are a fraction of a keyframe's size.
+inline constexpr double kKeyframeInterval_s = 0.5;
+
+struct Clip {
+  std::string id;             // 16 hex digits of the key's hash
+  std::uint64_t key_hash = 0;  // the same, as the frames' clip key
+  std::string key;            // the canonical description it was made from
+  ClipRequest request;
+  synth::Provenance speaker_provenance = synth::Provenance::estimate;
+  std::string speaker_note;   // report::provenance_note
+  std::shared_ptr<const HeadModel> head;
+  std::vector<text::Syllable> syllables;
+  synth::Timeline timeline;
+  pipeline::TimingSource timing = pipeline::TimingSource::espeak;  // what actually timed it
+  std::vector<std::string> warnings;
+  std::size_t frame_count = 0;
+  std::size_t keyframe_interval = 1;   // frames; frame i is a keyframe when i % keyframe_interval == 0
+  std::vector<std::shared_ptr<const std::string>> frames;  // wire messages, one per frame
+  std::vector<float> jaw_angle_rad;    // per frame (also in each message)
+  std::string wav;                     // the audio when espeak timed it, else empty
+  std::string trajectories_json;       // report::write_json
+  double make_ms = 0.0;                // synthesis + deformation + encoding, measured
+
+  bool is_keyframe(std::size_t frame) const { return frame % keyframe_interval == 0; }
+  // The keyframe at or before a frame.
+  std::size_t keyframe_before(std::size_t frame) const { return frame - frame % keyframe_interval; }
+  std::uint32_t time_us(std::size_t frame) const;
+  std::size_t bytes() const;  // memory held, for the cache's bound
+};
+
+}  // namespace fayin::stream

@@ -1,0 +1,220 @@
+#include "stream/clip_maker.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <thread>
+
+#include "deform/weights_cache.hpp"
+#include "mesh/default_head.hpp"
+#include "mesh/gltf.hpp"
+#include "report/trajectory_format.hpp"
+#include "store/default_speaker.hpp"
+#include "store/speakers.hpp"
+#include "stream/frame_codec.hpp"
+#include "stream/wire.hpp"
+
+namespace fayin::stream {
+namespace {
+
+// Bumped whenever what a clip's bytes are made of changes (head, layout, codec), so old ids are not reused.
+constexpr int kClipFormatVersion = 1;
+// Threads that deform and encode one clip's keyframe groups; this machine has 2 cores.
+constexpr std::size_t kMakeThreads = 2;
+
+struct Fnv1a {
+  std::uint64_t h = 1469598103934665603ull;
+  void bytes(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  }
+  void text(std::string_view s) {
+    bytes(s.data(), s.size());
+    bytes("\x1f", 1);
+  }
+  void pose(const synth::Pose& p) { bytes(p.data(), sizeof(double) * static_cast<std::size_t>(p.size())); }
+};
+
+std::uint64_t speaker_hash(const synth::Speaker& s) {
+  Fnv1a f;
+  f.text(s.id);
+  f.pose(s.rest_mm);
+  for (const auto& [id, t] : s.targets) {
+    f.text(id);
+    f.pose(t.displacement_mm);
+    f.bytes(t.dominance.data(), sizeof(double) * static_cast<std::size_t>(t.dominance.size()));
+  }
+  return f.h;
+}
+
+std::uint64_t rest_hash(const synth::Speaker& s) {
+  Fnv1a f;
+  f.pose(s.rest_mm);
+  return f.h;
+}
+
+ClipError bad(std::string message) { return {ClipError::Kind::bad_request, std::move(message)}; }
+
+std::expected<void, ClipError> check(const ClipRequest& r) {
+  if (r.text.empty()) return std::unexpected(bad("text: empty"));
+  if (!(r.fps > 0.0 && r.fps <= kMaxClipFps)) return std::unexpected(bad(fmt::format("fps: {} is not in (0, {}]", r.fps, kMaxClipFps)));
+  if (!std::isfinite(r.rate)) return std::unexpected(bad("rate: not a finite number"));
+  if (r.model == synth::Model::fitted)
+    return std::unexpected(bad("model: 'fitted' needs learned parameters and is only evaluated offline (fayin eval); use paper or cm"));
+  return {};
+}
+
+pipeline::UtteranceRequest utterance_request(const ClipRequest& r) {
+  pipeline::UtteranceRequest u;
+  u.text = r.text;
+  u.timing = r.timing;
+  u.rate = r.rate;
+  u.synthesis.model = r.model;
+  u.synthesis.fps = r.fps;
+  return u;
+}
+
+ClipError from_pipeline(const pipeline::PipelineError& e) {
+  return {e.bad_input ? ClipError::Kind::bad_request : ClipError::Kind::failure, e.message};
+}
+
+}  // namespace
+
+std::expected<std::unique_ptr<ClipMaker>, std::string> ClipMaker::open(const std::filesystem::path& db_path,
+                                                                      BindProgress progress) {
+  auto db = store::open_store(db_path);
+  if (!db) return std::unexpected(db.error().message);
+  return std::unique_ptr<ClipMaker>(new ClipMaker(std::move(*db), std::move(progress)));
+}
+
+std::expected<synth::Speaker, ClipError> ClipMaker::load_speaker(std::string_view id) {
+  std::lock_guard lock(db_mutex_);
+  auto s = store::load_speaker(db_, id);
+  if (!s) return std::unexpected(ClipError{s.error().not_found ? ClipError::Kind::not_found : ClipError::Kind::failure,
+                                           s.error().not_found ? "speaker: '" + std::string(id) + "' not found" : s.error().message});
+  return *s;
+}
+
+std::expected<ClipMaker::Identity, ClipError> ClipMaker::identify(const ClipRequest& r) {
+  if (auto ok = check(r); !ok) return std::unexpected(ok.error());
+  auto speaker = load_speaker(r.speaker);
+  if (!speaker) return std::unexpected(speaker.error());
+  Identity id;
+  id.key = fmt::format("v{}\x1f{}\x1f{}\x1f{:016x}\x1f{}\x1f{:.17g}\x1f{:.17g}\x1f{}", kClipFormatVersion, r.text, r.speaker,
+                       speaker_hash(*speaker), synth::to_string(r.model), r.rate, r.fps, pipeline::to_string(r.timing));
+  Fnv1a f;
+  f.bytes(id.key.data(), id.key.size());
+  id.hash = f.h;
+  id.id = fmt::format("{:016x}", id.hash);
+  return id;
+}
+
+std::expected<std::shared_ptr<const HeadModel>, ClipError> ClipMaker::head(std::string_view speaker_id) {
+  auto speaker = load_speaker(speaker_id);
+  if (!speaker) return std::unexpected(speaker.error());
+  return head_for(*speaker);
+}
+
+std::expected<std::shared_ptr<const HeadModel>, ClipError> ClipMaker::head_for(const synth::Speaker& speaker) {
+  std::lock_guard lock(heads_mutex_);
+  const std::uint64_t hash = rest_hash(speaker);
+  if (auto it = heads_.find(speaker.id); it != heads_.end() && it->second->rest_hash == hash) return it->second;
+  auto model = std::make_shared<HeadModel>();
+  model->id = speaker.id;
+  model->rest_hash = hash;
+  model->head = mesh::default_head(speaker.rest_mm);
+  std::expected<deform::HeadBinding, deform::BindError> binding;
+  {
+    std::lock_guard db_lock(db_mutex_);
+    deform::WeightsCache cache(db_);
+    deform::BindOptions options;
+    options.cache = &cache;
+    options.progress = progress_;
+    binding = deform::bind_head(model->head, options);
+  }
+  if (!binding) return std::unexpected(ClipError{ClipError::Kind::failure, "head '" + speaker.id + "': " + binding.error().message});
+  model->binding = std::move(*binding);
+  model->layout = stream_layout(model->head, model->binding);
+  model->glb = std::make_shared<const std::string>(mesh::write_glb(model->head));
+  heads_[speaker.id] = model;
+  return std::shared_ptr<const HeadModel>(model);
+}
+
+std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make(const ClipRequest& r) {
+  const auto start = std::chrono::steady_clock::now();
+  auto identity = identify(r);
+  if (!identity) return std::unexpected(identity.error());
+  const pipeline::UtteranceRequest request = utterance_request(r);
+  auto parsed = pipeline::parse_utterance(request);
+  if (!parsed) return std::unexpected(from_pipeline(parsed.error()));
+  auto speaker = load_speaker(r.speaker);
+  if (!speaker) return std::unexpected(speaker.error());
+  auto head = head_for(*speaker);
+  if (!head) return std::unexpected(head.error());
+  auto utterance = pipeline::synthesize_utterance(request, std::move(*parsed), *speaker);
+  if (!utterance) return std::unexpected(from_pipeline(utterance.error()));
+
+  auto clip = std::make_shared<Clip>();
+  clip->id = identity->id;
+  clip->key_hash = identity->hash;
+  clip->key = identity->key;
+  clip->request = r;
+  clip->speaker_provenance = speaker->provenance;
+  clip->speaker_note = report::provenance_note(*speaker);
+  clip->head = *head;
+  clip->syllables = utterance->syllables;
+  clip->timeline = utterance->timeline;
+  clip->timing = utterance->timing;
+  clip->warnings = utterance->warnings;
+  clip->keyframe_interval = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(kKeyframeInterval_s * r.fps)));
+  if (utterance->audio) clip->wav = speech::encode_wav(*utterance->audio);
+  {
+    std::ostringstream json;
+    report::write_json(json, report::TrajectoryReport{*utterance, *speaker, r.text, r.model});
+    clip->trajectories_json = std::move(json).str();
+  }
+
+  const HeadModel& model = **head;
+  const std::vector<deform::FrameInput> inputs = deform::frame_inputs(utterance->trajectories, utterance->timeline);
+  clip->frame_count = inputs.size();
+  clip->frames.resize(inputs.size());
+  clip->jaw_angle_rad.resize(inputs.size());
+  // Each keyframe and the deltas after it depend on nothing before the keyframe, so keyframe groups are
+  // deformed and encoded on separate threads: the first frame of a new clip is ready sooner.
+  const std::size_t groups = (inputs.size() + clip->keyframe_interval - 1) / clip->keyframe_interval;
+  auto encode_groups = [&](std::size_t first_group, std::size_t stride) {
+    deform::HeadFrame frame;
+    std::vector<std::uint16_t> codes, previous;
+    for (std::size_t g = first_group; g < groups; g += stride) {
+      const std::size_t begin = g * clip->keyframe_interval;
+      const std::size_t end = std::min(inputs.size(), begin + clip->keyframe_interval);
+      for (std::size_t i = begin; i < end; ++i) {
+        deform::deform_head(model.head, model.binding, inputs[i], frame);
+        quantize_frame(frame, model.layout, codes);
+        FrameHeader header;
+        header.flags = static_cast<std::uint8_t>((i == begin ? kFlagKeyframe : 0) | (i + 1 == inputs.size() ? kFlagLastFrame : 0));
+        header.clip_key = clip->key_hash;
+        header.frame_index = static_cast<std::uint32_t>(i);
+        header.time_us = clip->time_us(i);
+        header.jaw_angle_rad = static_cast<float>(frame.jaw_angle_rad);
+        header.vertex_count = model.layout.vertex_count;
+        const std::string payload = i == begin ? encode_keyframe(codes) : encode_delta(codes, previous);
+        clip->frames[i] = std::make_shared<const std::string>(frame_message(header, payload));
+        clip->jaw_angle_rad[i] = header.jaw_angle_rad;
+        std::swap(codes, previous);
+      }
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(groups, kMakeThreads);
+  std::vector<std::thread> helpers;
+  for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(encode_groups, t, threads);
+  encode_groups(0, std::max<std::size_t>(threads, 1));
+  for (std::thread& h : helpers) h.join();
+  clip->make_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return std::shared_ptr<const Clip>(std::move(clip));
+}
+
+}  // namespace fayin::stream

@@ -1,0 +1,61 @@
+#pragma once
+// Makes clips: text -> syllables -> timing -> trajectories (pipeline) -> a deformed head per frame (deform)
+// -> quantized, meshopt-encoded wire messages (this library). Holds its own connection to the store for the
+// speakers and the cached head weights, and one bound HeadModel per speaker. Thread-safe: make() may run on
+// several threads at once (espeak-ng itself is serialized by the speech library).
+#include <cstdint>
+#include <expected>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <string_view>
+
+#include "store/database.hpp"
+#include "stream/clip.hpp"
+
+namespace fayin::stream {
+
+struct ClipError {
+  enum class Kind { bad_request, not_found, failure };
+  Kind kind = Kind::bad_request;
+  std::string message;  // names the field and the problem: "text: 'zhx' at column 1 is not pinyin"
+};
+
+// The progress of binding a head's weights (the first request for a speaker): part, vertices done, total.
+using BindProgress = std::function<void(std::string_view part, std::size_t done, std::size_t total)>;
+
+class ClipMaker {
+ public:
+  // Opens (creating and migrating) the store at db_path.
+  static std::expected<std::unique_ptr<ClipMaker>, std::string> open(const std::filesystem::path& db_path,
+                                                                   BindProgress progress = {});
+
+  // The canonical key and id of the clip a request would make, after checking every field (limits, speaker
+  // exists); the cache looks these up before making anything.
+  struct Identity {
+    std::string key;
+    std::string id;
+    std::uint64_t hash = 0;
+  };
+  std::expected<Identity, ClipError> identify(const ClipRequest& request);
+
+  std::expected<std::shared_ptr<const Clip>, ClipError> make(const ClipRequest& request);
+
+  // The head of a speaker, bound on first use.
+  std::expected<std::shared_ptr<const HeadModel>, ClipError> head(std::string_view speaker_id);
+
+ private:
+  explicit ClipMaker(store::Database db, BindProgress progress) : db_(std::move(db)), progress_(std::move(progress)) {}
+  std::expected<synth::Speaker, ClipError> load_speaker(std::string_view id);
+  std::expected<std::shared_ptr<const HeadModel>, ClipError> head_for(const synth::Speaker& speaker);
+
+  std::mutex db_mutex_;  // one connection; speaker loads are short
+  store::Database db_;
+  BindProgress progress_;
+  std::mutex heads_mutex_;  // held while binding: two first requests for a speaker bind once
+  std::map<std::string, std::shared_ptr<const HeadModel>, std::less<>> heads_;
+};
+
+}  // namespace fayin::stream

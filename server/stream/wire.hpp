@@ -1,0 +1,53 @@
+#pragma once
+// The binary WebSocket message of one frame (docs/streaming.md specifies it byte by byte). Everything in it
+// belongs to the clip, nothing to a viewer, so one encoded message is shared by every viewer of the clip.
+//
+//   offset size  field
+//   0      4     magic "FYFR"
+//   4      1     version (kWireVersion)
+//   5      1     flags: bit 0 keyframe, bit 1 last frame of the clip
+//   6      2     header size in bytes (kFrameHeaderBytes); a reader skips to it
+//   8      8     clip key: the clip id's 16 hex digits as a number
+//   16     4     frame index
+//   20     4     clip time of the frame in µs (index / fps); the audio position it belongs to
+//   24     4     jaw angle, radians (float32): the jaw and lower teeth turn about the hinge by it
+//   28     4     vertex count of the payload
+//   32     ...   payload: meshopt vertex buffer (codec version 0) of vertex count x 8 bytes (frame_codec.hpp)
+// All integers little-endian.
+#include <cstddef>
+#include <cstdint>
+#include <expected>
+#include <string>
+#include <string_view>
+
+namespace fayin::stream {
+
+inline constexpr char kFrameMagic[4] = {'F', 'Y', 'F', 'R'};
+inline constexpr std::uint8_t kWireVersion = 1;
+inline constexpr std::size_t kFrameHeaderBytes = 32;
+inline constexpr std::uint8_t kFlagKeyframe = 1;
+inline constexpr std::uint8_t kFlagLastFrame = 2;
+
+struct FrameHeader {
+  std::uint8_t flags = 0;
+  std::uint64_t clip_key = 0;
+  std::uint32_t frame_index = 0;
+  std::uint32_t time_us = 0;
+  float jaw_angle_rad = 0.0f;
+  std::uint32_t vertex_count = 0;
+
+  bool keyframe() const { return (flags & kFlagKeyframe) != 0; }
+};
+
+// Header and payload as one message.
+std::string frame_message(const FrameHeader& header, std::string_view payload);
+
+struct ParsedFrame {
+  FrameHeader header;
+  std::string_view payload;  // into the message
+};
+
+// Errors name what is wrong: "frame: 12 bytes, shorter than its 32-byte header", "frame: bad magic", ...
+std::expected<ParsedFrame, std::string> parse_frame_message(std::string_view message);
+
+}  // namespace fayin::stream

@@ -1,0 +1,126 @@
+#include "ws/playback.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fayin::ws {
+
+void Playback::play(std::shared_ptr<const stream::Clip> clip, double speed, bool loop, std::size_t from,
+                    Clock::time_point now) {
+  clip_ = std::move(clip);
+  speed_ = std::clamp(speed, kMinSpeed, kMaxSpeed);
+  loop_ = loop;
+  paused_ = false;
+  ended_ = false;
+  last_sent_.reset();
+  flush_to_.reset();
+  seek(from, now);
+}
+
+void Playback::seek(std::size_t frame, Clock::time_point now) {
+  if (!clip_) return;
+  frame = std::min(frame, clip_->frame_count - 1);
+  ended_ = false;
+  // The viewer needs the keyframe at or before the target and every delta after it: all due now.
+  next_ = clip_->keyframe_before(frame);
+  last_sent_.reset();
+  anchor(frame, now);
+  // A paused viewer that seeks still sees the frame it asked for, and stays paused after it.
+  if (paused_) flush_to_ = frame;
+}
+
+void Playback::anchor(std::size_t frame, Clock::time_point now) {
+  anchor_frame_ = frame;
+  anchor_time_ = now;
+}
+
+Playback::Clock::time_point Playback::time_of(std::size_t frame) const {
+  if (frame <= anchor_frame_) return anchor_time_;
+  const double seconds = static_cast<double>(frame - anchor_frame_) / (clip_->request.fps * speed_);
+  return anchor_time_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+}
+
+void Playback::pause(Clock::time_point) {
+  if (clip_) paused_ = true;
+}
+
+void Playback::resume(Clock::time_point now) {
+  if (!clip_ || !paused_) return;
+  paused_ = false;
+  anchor(next_, now);
+}
+
+void Playback::set_speed(double speed, Clock::time_point now) {
+  speed_ = std::clamp(speed, kMinSpeed, kMaxSpeed);
+  if (clip_) anchor(next_, now);
+}
+
+void Playback::stop() {
+  clip_.reset();
+  flush_to_.reset();
+  paused_ = false;
+  ended_ = false;
+  last_sent_.reset();
+}
+
+void Playback::offer(std::size_t frame, std::size_t& room, Due& due) {
+  const bool key = clip_->is_keyframe(frame);
+  const bool chained = last_sent_ && *last_sent_ + 1 == frame;
+  if (key || (chained && room > 0)) {
+    due.frames.push_back(clip_->frames[frame]);
+    if (room > 0) --room;
+    last_sent_ = frame;
+    return;
+  }
+  ++due.dropped;
+}
+
+Playback::Due Playback::advance(Clock::time_point now, std::size_t room) {
+  Due due;
+  if (clip_ && paused_ && flush_to_) {
+    for (; next_ <= *flush_to_; ++next_) offer(next_, room, due);
+    flush_to_.reset();
+    return due;
+  }
+  if (!playing()) return due;
+  const std::size_t n = clip_->frame_count;
+  // A viewer whose timer fired far too late (a stalled machine) skips to now rather than bursting.
+  const double behind_s = std::chrono::duration<double>(now - time_of(next_)).count();
+  if (behind_s > kMaxCatchUp_s) {
+    const auto skip = static_cast<std::size_t>(behind_s * clip_->request.fps * speed_);
+    due.dropped += skip;
+    std::size_t target = next_ + skip;
+    if (target >= n && !loop_) {
+      ended_ = due.ended = true;
+      return due;
+    }
+    due.looped = target >= n;
+    next_ = target % n;
+    last_sent_.reset();
+    anchor(next_, now);
+  }
+  while (time_of(next_) <= now) {
+    offer(next_, room, due);
+    ++next_;
+    if (next_ < n) continue;
+    if (!loop_) {
+      ended_ = due.ended = true;
+      break;
+    }
+    // Frame 0 follows the last frame one frame interval later.
+    const Clock::time_point wrap = time_of(n);
+    next_ = 0;
+    last_sent_.reset();
+    anchor(0, wrap);
+    due.looped = true;
+  }
+  return due;
+}
+
+std::optional<Playback::Clock::time_point> Playback::next_time() const {
+  if (clip_ && paused_ && flush_to_) return anchor_time_;
+  if (!playing()) return std::nullopt;
+  return time_of(next_);
+}
+
+}  // namespace fayin::ws

@@ -1,0 +1,306 @@
+// One WebSocket viewer (Beast's chat-multi websocket_session): a read loop for control messages, a write
+// queue of shared frame messages, and a timer that asks the Playback what is due. Everything runs on the
+// connection's strand; the hub only ever calls shut_down(), which posts onto it.
+#include "ws/viewer_session.hpp"
+
+#include <boost/asio/steady_timer.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/ssl.hpp>
+#include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <deque>
+#include <string>
+
+#include "http/json_body.hpp"
+#include "ws/playback.hpp"
+
+namespace fayin::ws {
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+using nlohmann::json;
+
+namespace {
+
+// Control messages nest at most this deep (they are flat objects); deeper text is refused before parsing.
+constexpr std::size_t kMaxControlDepth = 4;
+// The kernel's send buffer of a viewer's socket. Left to autotuning it grows to megabytes, seconds of frames
+// that a stalled viewer would appear to take; bounded, the send queue (and its drop rule) sees the stall.
+// Linux doubles the value; 128 KiB is about 25 frames of the default head.
+constexpr int kViewerSendBufferBytes = 128 * 1024;
+
+std::shared_ptr<const std::string> text_message(const json& j) { return std::make_shared<const std::string>(j.dump()); }
+
+json error_message(std::string_view error, std::string_view detail) {
+  return {{"type", "error"}, {"error", error}, {"detail", detail}};
+}
+
+template <class Stream>
+class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerSession<Stream>> {
+ public:
+  ViewerSession(std::shared_ptr<StreamHub> hub, Stream&& stream)
+      : hub_(std::move(hub)), ws_(std::move(stream)), timer_(ws_.get_executor()) {}
+
+  ~ViewerSession() override {
+    hub_->leave(this);
+    if (!joined_) return;
+    hub_->metrics().viewers_open.fetch_sub(1, std::memory_order_relaxed);
+    hub_->metrics().connections_open.fetch_sub(1, std::memory_order_relaxed);
+  }
+
+  void run(http::HttpRequest request) {
+    const ViewerLimits& limits = hub_->limits();
+    beast::get_lowest_layer(ws_).expires_never();  // the websocket stream keeps its own timeouts
+    websocket::stream_base::timeout timeouts{};
+    timeouts.handshake_timeout = limits.handshake_timeout;
+    timeouts.idle_timeout = limits.idle_timeout;
+    timeouts.keep_alive_pings = true;
+    ws_.set_option(timeouts);
+    ws_.read_message_max(limits.message_bytes);
+    // One frame, one WebSocket frame, one write: no fragmenting into 4 KiB pieces.
+    ws_.auto_fragment(false);
+    auto& socket = beast::get_lowest_layer(ws_).socket();
+    beast::error_code ec;
+    socket.set_option(net::ip::tcp::no_delay(true), ec);  // a frame waits for no ACK (Nagle) before it leaves
+    socket.set_option(net::socket_base::send_buffer_size(kViewerSendBufferBytes), ec);
+    ws_.set_option(websocket::stream_base::decorator(
+        [](websocket::response_type& res) { res.set(beast::http::field::server, "fayin"); }));
+    ws_.async_accept(request, beast::bind_front_handler(&ViewerSession::on_accept, this->shared_from_this()));
+  }
+
+  void shut_down() override {
+    net::post(ws_.get_executor(), [self = this->shared_from_this()] { self->close(websocket::close_code::going_away, "server shutting down"); });
+  }
+
+ private:
+  void fail(beast::error_code ec, const char* what) {
+    if (ec == net::error::operation_aborted || ec == websocket::error::closed) return;
+    spdlog::debug("viewer: {}: {}", what, ec.message());
+  }
+
+  void on_accept(beast::error_code ec) {
+    if (ec) return fail(ec, "accept");
+    if (hub_->closing()) return close(websocket::close_code::going_away, "server shutting down");
+    hub_->join(this, this->weak_from_this());
+    hub_->metrics().viewers_open.fetch_add(1, std::memory_order_relaxed);
+    hub_->metrics().connections_open.fetch_add(1, std::memory_order_relaxed);
+    joined_ = true;
+    do_read();
+  }
+
+  void do_read() {
+    ws_.async_read(buffer_, beast::bind_front_handler(&ViewerSession::on_read, this->shared_from_this()));
+  }
+
+  void on_read(beast::error_code ec, std::size_t) {
+    if (ec) {
+      timer_.cancel();
+      return fail(ec, "read");
+    }
+    const std::string text = beast::buffers_to_string(buffer_.data());
+    buffer_.consume(buffer_.size());
+    if (!ws_.got_text()) enqueue_text(error_message("bad_message", "control messages are JSON text; binary messages are not accepted"));
+    else handle(text);
+    if (!closing_) do_read();
+  }
+
+  void handle(const std::string& text) {
+    if (http::find_nesting_over(text, kMaxControlDepth))
+      return enqueue_text(error_message("bad_message", "control message nested deeper than " + std::to_string(kMaxControlDepth)));
+    json m = json::parse(text, nullptr, false);
+    if (m.is_discarded() || !m.is_object() || !m.contains("type") || !m["type"].is_string())
+      return enqueue_text(error_message("bad_message", "a control message is a JSON object with a string 'type'"));
+    const std::string type = m["type"];
+    const auto now = Playback::Clock::now();
+    auto number = [&m](const char* key, double fallback) -> std::optional<double> {
+      if (!m.contains(key)) return fallback;
+      if (!m[key].is_number()) return std::nullopt;
+      return m[key].get<double>();
+    };
+    if (type == "play") {
+      if (!m.contains("clip") || !m["clip"].is_string()) return enqueue_text(error_message("bad_message", "play: 'clip' (a clip id) is required"));
+      const std::string id = m["clip"];
+      auto clip = hub_->cache().find(id);
+      if (clip && clip->frame_count == 0) return enqueue_text(error_message("empty_clip", "play: clip '" + id + "' has no frames"));
+      if (!clip) return enqueue_text(error_message("clip_not_found", "play: clip '" + id.substr(0, 64) + "' is not in the cache; POST /api/v1/clips first"));
+      const auto speed = number("speed", 1.0);
+      const auto from = number("frame", 0.0);
+      if (!speed || !(*speed >= kMinSpeed && *speed <= kMaxSpeed))
+        return enqueue_text(error_message("bad_message", "play: 'speed' must be a number in [0.05, 4]"));
+      if (!from || !(*from >= 0)) return enqueue_text(error_message("bad_message", "play: 'frame' must be a number >= 0"));
+      if (m.contains("loop") && !m["loop"].is_boolean()) return enqueue_text(error_message("bad_message", "play: 'loop' must be true or false"));
+      drop_queued_frames();
+      last_on_time_ = now;
+      playback_.play(clip, *speed, m.value("loop", false), static_cast<std::size_t>(*from), now);
+      enqueue_text({{"type", "playing"}, {"clip", clip->id}, {"frames", clip->frame_count}, {"fps", clip->request.fps},
+                    {"speed", playback_.speed()}, {"loop", playback_.loop()}, {"frame", std::min<std::size_t>(static_cast<std::size_t>(*from), clip->frame_count - 1)},
+                    {"keyframe_interval", clip->keyframe_interval}, {"vertex_count", clip->head->layout.vertex_count},
+                    {"duration_ms", clip->timeline.duration_s * 1000.0}});
+    } else if (type == "pause") {
+      playback_.pause(now);
+      enqueue_text({{"type", "paused"}, {"frame", playback_.next_frame()}});
+    } else if (type == "resume") {
+      last_on_time_ = now;
+      playback_.resume(now);
+      enqueue_text({{"type", "resumed"}, {"frame", playback_.next_frame()}});
+    } else if (type == "seek") {
+      const auto frame = number("frame", -1.0);
+      if (!playback_.clip()) return enqueue_text(error_message("not_playing", "seek: no clip is playing"));
+      if (!frame || !(*frame >= 0)) return enqueue_text(error_message("bad_message", "seek: 'frame' must be a number >= 0"));
+      drop_queued_frames();
+      playback_.seek(static_cast<std::size_t>(*frame), now);
+      enqueue_text({{"type", "seeked"}, {"frame", std::min<std::size_t>(static_cast<std::size_t>(*frame), playback_.clip()->frame_count - 1)}});
+    } else if (type == "speed") {
+      const auto speed = number("speed", -1.0);
+      if (!speed || !(*speed >= kMinSpeed && *speed <= kMaxSpeed))
+        return enqueue_text(error_message("bad_message", "speed: 'speed' must be a number in [0.05, 4]"));
+      playback_.set_speed(*speed, now);
+      enqueue_text({{"type", "speed"}, {"speed", playback_.speed()}});
+    } else if (type == "loop") {
+      if (!m.contains("on") || !m["on"].is_boolean()) return enqueue_text(error_message("bad_message", "loop: 'on' must be true or false"));
+      playback_.set_loop(m["on"].get<bool>());
+      enqueue_text({{"type", "loop"}, {"on", playback_.loop()}});
+    } else if (type == "stop") {
+      drop_queued_frames();
+      playback_.stop();
+      enqueue_text({{"type", "stopped"}});
+    } else {
+      return enqueue_text(error_message("bad_message", "unknown control message type '" + type.substr(0, 32) + "'"));
+    }
+    schedule();
+  }
+
+  // Frames not yet written belong to what played before this command; the viewer no longer wants them.
+  void drop_queued_frames() {
+    // The front message is being written when writing_: it stays.
+    const auto first = queue_.begin() + (writing_ && !queue_.empty() ? 1 : 0);
+    queue_.erase(std::remove_if(first, queue_.end(), [](const Outgoing& o) { return o.binary; }), queue_.end());
+    queued_frames_ = 0;
+    for (const Outgoing& o : queue_) queued_frames_ += o.binary ? 1 : 0;
+  }
+
+  void schedule() {
+    timer_.cancel();
+    const auto next = playback_.next_time();
+    if (!next) return;
+    timer_.expires_at(*next);
+    timer_.async_wait(beast::bind_front_handler(&ViewerSession::on_timer, this->shared_from_this()));
+  }
+
+  void on_timer(beast::error_code ec) {
+    if (ec) return fail(ec, "timer");
+    if (closing_) return;
+    const auto now = Playback::Clock::now();
+    if (writing_ && now - write_started_ > hub_->limits().max_lag) return drop_lagging();
+    const std::size_t limit = hub_->limits().max_queued_frames;
+    Playback::Due due = playback_.advance(now, queued_frames_ < limit ? limit - queued_frames_ : 0);
+    hub_->metrics().frames_dropped.fetch_add(due.dropped, std::memory_order_relaxed);
+    // A viewer that has lost every delta for max_lag cannot keep up: close it rather than feed it keyframes.
+    if (due.dropped == 0) last_on_time_ = now;
+    else if (now - last_on_time_ > hub_->limits().max_lag) return drop_lagging();
+    for (auto& f : due.frames) enqueue({std::move(f), true});
+    if (due.ended) enqueue_text({{"type", "ended"}, {"clip", playback_.clip()->id}});
+    schedule();
+  }
+
+  // A viewer whose write has been pending for max_lag cannot take even a close frame: cut the connection.
+  void drop_lagging() {
+    hub_->metrics().viewers_closed_lagging.fetch_add(1, std::memory_order_relaxed);
+    spdlog::info("event=viewer_closed reason=lagging max_lag_ms={}", hub_->limits().max_lag.count());
+    closing_ = true;
+    timer_.cancel();
+    beast::get_lowest_layer(ws_).socket().close();
+  }
+
+  struct Outgoing {
+    std::shared_ptr<const std::string> message;
+    bool binary = false;
+  };
+
+  void enqueue_text(const json& j) { enqueue({text_message(j), false}); }
+
+  void enqueue(Outgoing o) {
+    if (closing_) return;
+    queued_frames_ += o.binary ? 1 : 0;
+    queue_.push_back(std::move(o));
+    if (!writing_) do_write();
+  }
+
+  void do_write() {
+    writing_ = true;
+    write_started_ = Playback::Clock::now();
+    const Outgoing& o = queue_.front();
+    ws_.binary(o.binary);
+    ws_.async_write(net::buffer(*o.message), beast::bind_front_handler(&ViewerSession::on_write, this->shared_from_this()));
+  }
+
+  void on_write(beast::error_code ec, std::size_t bytes) {
+    writing_ = false;
+    if (ec) {
+      timer_.cancel();
+      return fail(ec, "write");
+    }
+    if (queue_.front().binary) {
+      --queued_frames_;
+      hub_->metrics().frames_sent.fetch_add(1, std::memory_order_relaxed);
+      hub_->metrics().bytes_sent.fetch_add(bytes, std::memory_order_relaxed);
+    }
+    queue_.pop_front();
+    if (closing_) return do_close();
+    if (!queue_.empty()) do_write();
+  }
+
+  void close(websocket::close_code code, const char* reason) {
+    if (closing_) return;
+    closing_ = true;
+    close_reason_ = websocket::close_reason(code, reason);
+    timer_.cancel();
+    if (!writing_) do_close();
+  }
+
+  void do_close() {
+    if (close_sent_ || !ws_.is_open()) return;
+    close_sent_ = true;
+    ws_.async_close(close_reason_, [self = this->shared_from_this()](beast::error_code ec) {
+      if (ec) self->fail(ec, "close");
+    });
+  }
+
+  std::shared_ptr<StreamHub> hub_;
+  websocket::stream<Stream> ws_;
+  net::steady_timer timer_;
+  beast::flat_buffer buffer_;
+  Playback playback_;
+  std::deque<Outgoing> queue_;
+  std::size_t queued_frames_ = 0;
+  bool writing_ = false;
+  Playback::Clock::time_point write_started_;
+  Playback::Clock::time_point last_on_time_;  // the last tick at which nothing was dropped
+  bool closing_ = false;
+  bool close_sent_ = false;
+  bool joined_ = false;
+  websocket::close_reason close_reason_;
+};
+
+}  // namespace
+
+void start_viewer(std::shared_ptr<StreamHub> hub, beast::tcp_stream&& stream, http::HttpRequest&& request) {
+  std::make_shared<ViewerSession<beast::tcp_stream>>(std::move(hub), std::move(stream))->run(std::move(request));
+}
+
+void start_viewer(std::shared_ptr<StreamHub> hub, beast::ssl_stream<beast::tcp_stream>&& stream, http::HttpRequest&& request) {
+  std::make_shared<ViewerSession<beast::ssl_stream<beast::tcp_stream>>>(std::move(hub), std::move(stream))->run(std::move(request));
+}
+
+http::WebSocketHandlers websocket_handlers(std::shared_ptr<StreamHub> hub) {
+  http::WebSocketHandlers h;
+  h.plain = [hub](beast::tcp_stream&& s, http::HttpRequest&& r) { start_viewer(hub, std::move(s), std::move(r)); };
+  h.tls = [hub](beast::ssl_stream<beast::tcp_stream>&& s, http::HttpRequest&& r) { start_viewer(hub, std::move(s), std::move(r)); };
+  return h;
+}
+
+}  // namespace fayin::ws

@@ -1,0 +1,4 @@
+# A real `fayin serve` on 127.0.0.1 with real HTTP and WebSocket clients.
+find_package(Boost 1.74 REQUIRED)
+fayin_add_test(server_test SOURCES server_test.cpp server_process.cpp ../support/run_command.cpp
+  LIBS fayin_stream Boost::headers nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,0 +1,136 @@
+#include "server_process.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <chrono>
+#include <random>
+#include <stdexcept>
+
+namespace fayin::testing {
+namespace beast = boost::beast;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+ServerProcess::ServerProcess(std::vector<std::string> extra_args) {
+  std::random_device rd;
+  dir_ = std::filesystem::temp_directory_path() / ("fayin_server_" + std::to_string(rd()));
+  std::filesystem::create_directories(dir_);
+  db_ = dir_ / "fayin.db";
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) throw std::runtime_error("pipe");
+  std::vector<std::string> args = {FAYIN_BINARY, "serve", "--listen", "127.0.0.1:0", "--db", db_.string(), "--web",
+                                   std::string(FAYIN_SOURCE_DIR) + "/web"};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  pid_ = fork();
+  if (pid_ == 0) {
+    dup2(pipe_fds[1], STDOUT_FILENO);
+    const int log = open((dir_ / "server.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(log, STDERR_FILENO);
+    close(pipe_fds[0]);
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  close(pipe_fds[1]);
+  out_fd_ = pipe_fds[0];
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline && port_ == 0) {
+    pollfd p{out_fd_, POLLIN, 0};
+    if (poll(&p, 1, 200) <= 0) continue;
+    char buf[512];
+    const ssize_t n = read(out_fd_, buf, sizeof buf);
+    if (n <= 0) break;
+    output_.append(buf, static_cast<std::size_t>(n));
+    const auto at = output_.find("listening on http://127.0.0.1:");
+    if (at != std::string::npos && output_.find('\n', at) != std::string::npos)
+      port_ = static_cast<unsigned short>(std::stoi(output_.substr(at + 30)));
+  }
+}
+
+int ServerProcess::stop() {
+  if (pid_ <= 0) return -1;
+  kill(pid_, SIGTERM);
+  int status = 0;
+  waitpid(pid_, &status, 0);
+  pid_ = -1;
+  char buf[512];
+  ssize_t n;
+  while ((n = read(out_fd_, buf, sizeof buf)) > 0) output_.append(buf, static_cast<std::size_t>(n));
+  close(out_fd_);
+  out_fd_ = -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+ServerProcess::~ServerProcess() {
+  if (pid_ > 0) stop();
+  std::error_code ec;
+  std::filesystem::remove_all(dir_, ec);
+}
+
+std::string HttpResult::header(const std::string& name) const {
+  for (const auto& [k, v] : headers)
+    if (beast::iequals(k, name)) return v;
+  return "";
+}
+
+HttpResult http_request(unsigned short port, const std::string& method, const std::string& target, const std::string& body,
+                        const std::string& content_type) {
+  net::io_context io;
+  beast::tcp_stream stream(io);
+  stream.expires_after(std::chrono::seconds(60));
+  stream.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+  beast::http::request<beast::http::string_body> req{beast::http::string_to_verb(method), target, 11};
+  req.set(beast::http::field::host, "127.0.0.1");
+  if (!body.empty()) {
+    req.set(beast::http::field::content_type, content_type);
+    req.body() = body;
+  }
+  req.prepare_payload();
+  beast::http::write(stream, req);
+  beast::flat_buffer buffer;
+  beast::http::response_parser<beast::http::string_body> parser;
+  parser.body_limit(64 << 20);
+  beast::http::read(stream, buffer, parser);
+  auto res = parser.release();
+  HttpResult out;
+  out.status = static_cast<int>(res.result_int());
+  out.content_type = std::string(res[beast::http::field::content_type]);
+  out.body = std::move(res.body());
+  for (const auto& f : res) out.headers.emplace_back(std::string(f.name_string()), std::string(f.value()));
+  beast::error_code ec;
+  stream.socket().shutdown(tcp::socket::shutdown_both, ec);
+  return out;
+}
+
+std::string raw_exchange(unsigned short port, const std::string& bytes, int timeout_ms) {
+  net::io_context io;
+  tcp::socket s(io);
+  s.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+  net::write(s, net::buffer(bytes));
+  std::string got;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  s.non_blocking(true);
+  while (std::chrono::steady_clock::now() < deadline) {
+    pollfd p{s.native_handle(), POLLIN, 0};
+    if (poll(&p, 1, 50) <= 0) continue;
+    char buf[4096];
+    beast::error_code ec;
+    const std::size_t n = s.read_some(net::buffer(buf), ec);
+    if (ec == net::error::would_block) continue;
+    if (ec) break;
+    got.append(buf, n);
+  }
+  return got;
+}
+
+}  // namespace fayin::testing

@@ -1,0 +1,50 @@
+#pragma once
+// A real `fayin serve` started by a test on 127.0.0.1 (port chosen by the kernel) and stopped by it, with
+// small clients for HTTP and the frame stream. The server's store lives in a fresh temporary directory.
+#include <sys/types.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace fayin::testing {
+
+class ServerProcess {
+ public:
+  // Starts FAYIN_BINARY serve --listen 127.0.0.1:0 --db <tmp>/fayin.db plus extra_args and waits for its
+  // "listening on" line (the first start binds the head: a few seconds at most).
+  explicit ServerProcess(std::vector<std::string> extra_args = {});
+  ~ServerProcess();  // SIGTERM, wait, remove the directory
+
+  unsigned short port() const { return port_; }
+  const std::filesystem::path& dir() const { return dir_; }
+  const std::filesystem::path& db() const { return db_; }
+  bool started() const { return port_ != 0; }
+  // SIGTERM and wait: the exit status (128 + signal when killed) and what it printed.
+  int stop();
+  const std::string& output() const { return output_; }
+
+ private:
+  std::filesystem::path dir_, db_;
+  pid_t pid_ = -1;
+  int out_fd_ = -1;
+  unsigned short port_ = 0;
+  std::string output_;
+};
+
+struct HttpResult {
+  int status = 0;
+  std::string content_type;
+  std::string body;
+  std::string header(const std::string&) const;
+  std::vector<std::pair<std::string, std::string>> headers;
+};
+
+// One request on a new connection; body sent with Content-Type application/json when not empty.
+HttpResult http_request(unsigned short port, const std::string& method, const std::string& target,
+                        const std::string& body = "", const std::string& content_type = "application/json");
+
+// Raw bytes to the port, then whatever comes back until the server closes or timeout_ms passes.
+std::string raw_exchange(unsigned short port, const std::string& bytes, int timeout_ms);
+
+}  // namespace fayin::testing

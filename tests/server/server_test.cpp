@@ -1,0 +1,378 @@
+// The therapy server as a browser meets it: a real `fayin serve` on 127.0.0.1, real HTTP and WebSocket
+// clients. Frames are decoded and compared with `fayin deform` output of the same text.
+#include <gtest/gtest.h>
+#include <sys/socket.h>
+
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "server_process.hpp"
+#include "stream/frame_codec.hpp"
+#include "stream/wire.hpp"
+#include "support/run_command.hpp"
+
+namespace fayin::testing {
+namespace {
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+using nlohmann::json;
+
+ServerProcess& server() {
+  static ServerProcess* s = new ServerProcess({"--max-lag-ms", "600"});
+  return *s;
+}
+
+json post_clip(const json& body, int expect_status_a = 201, int expect_status_b = 200) {
+  HttpResult r = http_request(server().port(), "POST", "/api/v1/clips", body.dump());
+  EXPECT_TRUE(r.status == expect_status_a || r.status == expect_status_b) << r.status << " " << r.body;
+  return json::parse(r.body);
+}
+
+// A WebSocket viewer with a receive timeout, so that a test never hangs.
+class Viewer {
+ public:
+  explicit Viewer(unsigned short port, int receive_buffer = 0) : ws_(io_) {
+    tcp::socket& s = ws_.next_layer();
+    s.open(tcp::v4());
+    if (receive_buffer > 0) setsockopt(s.native_handle(), SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
+    s.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+    ws_.handshake("127.0.0.1", "/api/v1/stream");
+  }
+  void send(const json& j) {
+    ws_.text(true);
+    ws_.write(net::buffer(j.dump()));
+  }
+  // The next message; binary tells which kind it was. Empty with ec set on error (close, or
+  // net::error::timed_out after timeout: a test never hangs).
+  std::string read(bool& binary, beast::error_code& ec, std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
+    beast::flat_buffer b;
+    bool done = false;
+    ws_.async_read(b, [&](beast::error_code e, std::size_t) {
+      ec = e;
+      done = true;
+    });
+    io_.restart();
+    io_.run_for(timeout);
+    if (!done) {
+      ws_.next_layer().cancel();
+      io_.restart();
+      io_.run();
+      ec = net::error::timed_out;
+      return {};
+    }
+    binary = ws_.got_binary();
+    return beast::buffers_to_string(b.data());
+  }
+  json read_text() {
+    for (;;) {
+      bool binary = false;
+      beast::error_code ec;
+      std::string m = read(binary, ec);
+      if (ec) return {{"type", "read_error"}, {"detail", ec.message()}};
+      if (!binary) return json::parse(m);
+    }
+  }
+  websocket::stream<tcp::socket>& ws() { return ws_; }
+
+ private:
+  net::io_context io_;
+  websocket::stream<tcp::socket> ws_;
+};
+
+// Every binary message of one play until "ended".
+std::vector<std::string> play_all(Viewer& v, const std::string& clip, double speed) {
+  v.send({{"type", "play"}, {"clip", clip}, {"speed", speed}});
+  std::vector<std::string> frames;
+  for (;;) {
+    bool binary = false;
+    beast::error_code ec;
+    std::string m = v.read(binary, ec);
+    if (ec) {
+      ADD_FAILURE() << "stream read: " << ec.message();
+      break;
+    }
+    if (binary) {
+      frames.push_back(std::move(m));
+      continue;
+    }
+    const json j = json::parse(m);
+    if (j["type"] == "ended") break;
+    EXPECT_NE(j["type"], "error") << m;
+  }
+  return frames;
+}
+
+// Per streamed part: #V x 3 positions, mm, from an OBJ frame of `fayin deform` (objects named by part).
+std::map<std::string, std::vector<std::array<double, 3>>> read_obj(const std::filesystem::path& path) {
+  std::map<std::string, std::vector<std::array<double, 3>>> parts;
+  std::ifstream in(path);
+  std::string line, current;
+  while (std::getline(in, line)) {
+    if (line.rfind("o ", 0) == 0) current = line.substr(2);
+    if (line.rfind("v ", 0) != 0) continue;
+    std::istringstream s(line.substr(2));
+    std::array<double, 3> v{};
+    s >> v[0] >> v[1] >> v[2];
+    parts[current].push_back(v);
+  }
+  return parts;
+}
+
+class ServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_TRUE(server().started()) << "fayin serve did not start: " << server().output(); }
+};
+
+TEST_F(ServerTest, HealthAndMetricsAnswer) {
+  HttpResult h = http_request(server().port(), "GET", "/healthz");
+  EXPECT_EQ(h.status, 200);
+  HttpResult m = http_request(server().port(), "GET", "/metrics");
+  EXPECT_EQ(m.status, 200);
+  for (const char* name : {"fayin_connections_open", "fayin_clips_synthesized_total", "fayin_clip_cache_hits_total",
+                           "fayin_frames_sent_total", "fayin_bytes_sent_total", "fayin_frames_dropped_total",
+                           "fayin_request_duration_seconds_bucket"})
+    EXPECT_NE(m.body.find(name), std::string::npos) << name;
+}
+
+TEST_F(ServerTest, SpeakersPhonemesAndTexts) {
+  json speakers = json::parse(http_request(server().port(), "GET", "/api/v1/speakers").body);
+  ASSERT_FALSE(speakers["speakers"].empty());
+  EXPECT_EQ(speakers["speakers"][0]["id"], "default");
+  EXPECT_TRUE(speakers["speakers"][0]["estimated"].get<bool>());
+  json targets = json::parse(http_request(server().port(), "GET", "/api/v1/speakers/default/targets").body);
+  EXPECT_TRUE(targets["targets"].contains("zh"));
+  EXPECT_NE(targets["note"].get<std::string>().find("ESTIMATES"), std::string::npos);
+  json phonemes = json::parse(http_request(server().port(), "GET", "/api/v1/phonemes").body);
+  EXPECT_GT(phonemes["phonemes"].size(), 30u);
+  HttpResult t = http_request(server().port(), "POST", "/api/v1/texts", R"({"text":"知 zi1"})");
+  ASSERT_EQ(t.status, 200) << t.body;
+  EXPECT_EQ(json::parse(t.body)["phonemes"], json({"zh", "iii", "z", "ii"}));
+  EXPECT_EQ(http_request(server().port(), "GET", "/api/v1/speakers/nobody").status, 404);
+}
+
+TEST_F(ServerTest, ClipRoundTripAndCache) {
+  json first = post_clip({{"text", "zhi1 zi1"}, {"fps", 30}}, 201, 200);
+  const std::string id = first["id"];
+  EXPECT_EQ(id.size(), 16u);
+  EXPECT_GT(first["frame_count"].get<int>(), 10);
+  EXPECT_TRUE(first["speaker"]["estimated"].get<bool>());
+  ASSERT_FALSE(first["phonemes"].empty());
+  EXPECT_EQ(first["phonemes"][0]["phoneme"], "zh");
+  HttpResult again = http_request(server().port(), "POST", "/api/v1/clips", json({{"text", "zhi1 zi1"}, {"fps", 30}}).dump());
+  EXPECT_EQ(again.status, 200);
+  EXPECT_EQ(json::parse(again.body)["id"], id);
+  EXPECT_NE(json::parse(http_request(server().port(), "POST", "/api/v1/clips", json({{"text", "zhi1 zi1"}, {"fps", 60}}).dump()).body)["id"], id);
+
+  HttpResult wav = http_request(server().port(), "GET", "/api/v1/clips/" + id + "/audio.wav");
+  EXPECT_EQ(wav.status, 200);
+  EXPECT_EQ(wav.content_type, "audio/wav");
+  EXPECT_EQ(wav.body.substr(0, 4), "RIFF");
+  HttpResult traj = http_request(server().port(), "GET", "/api/v1/clips/" + id + "/trajectories");
+  ASSERT_EQ(traj.status, 200);
+  EXPECT_EQ(json::parse(traj.body)["frames"].size(), first["frame_count"].get<std::size_t>());
+  HttpResult glb = http_request(server().port(), "GET", "/api/v1/heads/default.glb");
+  EXPECT_EQ(glb.status, 200);
+  EXPECT_EQ(glb.body.substr(0, 4), "glTF");
+  json head = json::parse(http_request(server().port(), "GET", "/api/v1/heads/default").body);
+  EXPECT_EQ(head["stream_layout"]["vertex_count"], first["layout"]["vertex_count"]);
+  json metrics_text = http_request(server().port(), "GET", "/metrics").body;
+  EXPECT_NE(metrics_text.get<std::string>().find("fayin_clip_cache_hits_total"), std::string::npos);
+}
+
+TEST_F(ServerTest, BadRequestsGetJsonErrorsNamingTheInput) {
+  struct Case {
+    std::string body;
+    int status;
+    std::string names;
+  };
+  for (const Case& c : std::vector<Case>{{R"({"text":"zhx1"})", 422, "zhx1"},
+                                         {R"({"text":"zhi1","fps":0})", 422, "fps"},
+                                         {R"({"text":"zhi1","model":"fitted"})", 422, "model"},
+                                         {R"({"text":"zhi1","speaker":"nobody"})", 404, "nobody"},
+                                         {R"({"text":"zhi1","colour":"red"})", 422, "colour"},
+                                         {R"({"text":1})", 422, "text"},
+                                         {R"({"text":"zhi1")", 400, ""}}) {
+    HttpResult r = http_request(server().port(), "POST", "/api/v1/clips", c.body);
+    EXPECT_EQ(r.status, c.status) << c.body << " -> " << r.body;
+    json j = json::parse(r.body, nullptr, false);
+    ASSERT_TRUE(j.is_object()) << r.body;
+    EXPECT_TRUE(j.contains("error") && j.contains("detail")) << r.body;
+    EXPECT_NE(j["detail"].get<std::string>().find(c.names), std::string::npos) << r.body;
+  }
+  EXPECT_EQ(http_request(server().port(), "POST", "/api/v1/clips", "text=zhi1", "text/plain").status, 415);
+  EXPECT_EQ(http_request(server().port(), "GET", "/api/v1/clips/0123456789abcdef").status, 404);
+  EXPECT_EQ(http_request(server().port(), "DELETE", "/api/v1/speakers").status, 405);
+  EXPECT_EQ(http_request(server().port(), "GET", "/api/v1/nothing").status, 404);
+  EXPECT_EQ(http_request(server().port(), "GET", "/healthz").status, 200);  // and it is still up
+}
+
+TEST_F(ServerTest, OpenApiDocumentedRoutesAnswerAsDocumented) {
+  json clip = post_clip({{"text", "shi4"}, {"fps", 30}});
+  json doc = json::parse(http_request(server().port(), "GET", "/api/v1/openapi.json").body);
+  ASSERT_EQ(doc["openapi"].get<std::string>().substr(0, 2), "3.");
+  std::size_t walked = 0;
+  for (const auto& [path, methods] : doc["paths"].items())
+    for (const auto& [method, op] : methods.items()) {
+      std::string target = path;
+      const bool head_route = path.find("/heads/") != std::string::npos || path.find("/speakers/") != std::string::npos;
+      if (auto at = target.find("{id}"); at != std::string::npos) target.replace(at, 4, head_route ? "default" : clip["id"].get<std::string>());
+      std::string upper = method;
+      for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      const std::string body = upper == "POST" ? R"({"text":"si4"})" : "";
+      HttpResult r = http_request(server().port(), upper, target, body);
+      EXPECT_TRUE(op["responses"].contains(std::to_string(r.status))) << upper << " " << target << " answered " << r.status << " " << r.body.substr(0, 200);
+      ++walked;
+    }
+  EXPECT_GE(walked, 13u);
+}
+
+TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
+  const std::string text = "zhi1 si4";
+  json clip = post_clip({{"text", text}, {"fps", 60}});
+  Viewer v(server().port());
+  const std::vector<std::string> frames = play_all(v, clip["id"], 4.0);
+  ASSERT_EQ(frames.size(), clip["frame_count"].get<std::size_t>());
+
+  const std::filesystem::path out = server().dir() / "deform";
+  CommandOutput d = run_command(FAYIN_BINARY, {"deform", text, "--out", out.string(), "--fps", "60", "--db", server().db().string()});
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+
+  const json& layout = clip["layout"];
+  const std::uint32_t n = layout["vertex_count"];
+  std::array<double, 3> lo{}, step{};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = layout["box"]["min_mm"][a];
+    step[a] = layout["box"]["step_mm"][a];
+  }
+  std::vector<std::uint16_t> codes(n * 4);
+  double worst = 0.0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    auto parsed = stream::parse_frame_message(frames[f]);
+    ASSERT_TRUE(parsed) << parsed.error();
+    ASSERT_EQ(parsed->header.frame_index, f);
+    ASSERT_EQ(parsed->header.vertex_count, n);
+    EXPECT_EQ(parsed->header.keyframe(), f % clip["keyframe_interval"].get<std::size_t>() == 0);
+    auto ok = parsed->header.keyframe() ? stream::decode_keyframe(parsed->payload, codes) : stream::apply_delta(parsed->payload, codes);
+    ASSERT_TRUE(ok) << ok.error();
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05zu.obj", f);
+    const auto obj = read_obj(out / name);
+    for (const json& part : layout["parts"]) {
+      const auto& expected = obj.at(part["part"].get<std::string>());
+      ASSERT_EQ(expected.size(), part["vertex_count"].get<std::size_t>());
+      for (std::size_t i = 0; i < expected.size(); ++i)
+        for (int a = 0; a < 3; ++a) {
+          const std::size_t k = (part["first_vertex"].get<std::size_t>() + i) * 4 + static_cast<std::size_t>(a);
+          const double got = lo[a] + step[a] * codes[k];
+          // Within one quantization step (rounding to the grid is half a step; the OBJ's 4 decimals add 0.05 µm).
+          const double error = std::abs(got - expected[i][static_cast<std::size_t>(a)]);
+          worst = std::max(worst, error / step[a]);
+          ASSERT_LE(error, step[a]) << "frame " << f << " part " << part["part"] << " vertex " << i;
+        }
+    }
+  }
+  std::cout << "worst error over " << frames.size() << " frames: " << worst << " quantization steps\n";
+}
+
+TEST_F(ServerTest, TwoViewersGetIdenticalFrames) {
+  json clip = post_clip({{"text", "a1 o1"}, {"fps", 30}});
+  Viewer a(server().port()), b(server().port());
+  const auto fa = play_all(a, clip["id"], 4.0);
+  const auto fb = play_all(b, clip["id"], 4.0);
+  ASSERT_EQ(fa.size(), clip["frame_count"].get<std::size_t>());
+  EXPECT_EQ(fa, fb);
+}
+
+TEST_F(ServerTest, AStalledViewerIsCutOffAndDoesNotSlowAnother) {
+  json clip = post_clip({{"text", "zhi1 chi1 shi1 ri4 zi1 ci1 si1"}, {"fps", 120}});
+  Viewer stalled(server().port(), 4096);
+  stalled.send({{"type", "play"}, {"clip", clip["id"]}, {"speed", 4.0}, {"loop", true}});
+  // The stalled viewer never reads again. Another one plays the whole clip meanwhile, without a gap.
+  Viewer healthy(server().port());
+  const auto frames = play_all(healthy, clip["id"], 1.0);
+  ASSERT_EQ(frames.size(), clip["frame_count"].get<std::size_t>());
+  for (std::size_t f = 0; f < frames.size(); ++f) ASSERT_EQ(stream::parse_frame_message(frames[f])->header.frame_index, f);
+  // The stalled one has lost frames or been closed for lagging (its write pending over --max-lag-ms 600).
+  const std::string metrics = http_request(server().port(), "GET", "/metrics").body;
+  auto value = [&metrics](const std::string& name) {
+    const auto at = metrics.find("\n" + name + " ");
+    return at == std::string::npos ? -1.0 : std::stod(metrics.substr(at + name.size() + 2));
+  };
+  EXPECT_GT(value("fayin_frames_dropped_total") + value("fayin_viewers_closed_lagging_total"), 0.0) << metrics;
+}
+
+TEST_F(ServerTest, ControlMessagesPauseSeekAndRejectNonsense) {
+  json clip = post_clip({{"text", "ma1 ma1"}, {"fps", 30}});
+  Viewer v(server().port());
+  v.send({{"type", "play"}, {"clip", "ffffffffffffffff"}});
+  EXPECT_EQ(v.read_text()["error"], "clip_not_found");
+  v.send({{"type", "dance"}});
+  EXPECT_EQ(v.read_text()["error"], "bad_message");
+  v.ws().text(true);
+  v.ws().write(net::buffer(std::string("{\"type\":")));
+  EXPECT_EQ(v.read_text()["error"], "bad_message");
+  v.ws().write(net::buffer(std::string(20, '[') + std::string(20, ']')));
+  EXPECT_EQ(v.read_text()["error"], "bad_message");
+  v.ws().binary(true);
+  v.ws().write(net::buffer(std::string("FYFR")));
+  EXPECT_EQ(v.read_text()["error"], "bad_message");
+  // Seek lands exactly: the keyframe before the target, then deltas up to it.
+  v.send({{"type", "play"}, {"clip", clip["id"]}, {"speed", 0.05}});
+  EXPECT_EQ(v.read_text()["type"], "playing");
+  v.send({{"type", "pause"}});
+  v.send({{"type", "seek"}, {"frame", 20}});
+  std::vector<std::uint32_t> indices;
+  for (int i = 0; i < 40 && (indices.empty() || indices.back() != 20); ++i) {
+    bool binary = false;
+    beast::error_code ec;
+    std::string m = v.read(binary, ec);
+    ASSERT_FALSE(ec) << ec.message();
+    if (binary) indices.push_back(stream::parse_frame_message(m)->header.frame_index);
+  }
+  ASSERT_FALSE(indices.empty());
+  EXPECT_EQ(indices.back(), 20u);
+  const auto from = std::find(indices.begin(), indices.end(), clip["keyframe_interval"].get<std::uint32_t>() * (20 / clip["keyframe_interval"].get<std::uint32_t>()));
+  ASSERT_NE(from, indices.end());
+  for (auto it = from; it + 1 != indices.end(); ++it) EXPECT_EQ(*(it + 1), *it + 1);
+}
+
+TEST_F(ServerTest, OversizedWebSocketMessageClosesTheViewerAndServerLives) {
+  Viewer v(server().port());
+  v.send({{"type", "stop"}});
+  EXPECT_EQ(v.read_text()["type"], "stopped");
+  v.ws().text(true);
+  beast::error_code ec;
+  v.ws().write(net::buffer(std::string(200 * 1024, ' ')), ec);
+  bool binary = false;
+  v.read(binary, ec);
+  EXPECT_TRUE(ec) << "the server should close a viewer that sends a message over the limit";
+  EXPECT_EQ(http_request(server().port(), "GET", "/healthz").status, 200);
+}
+
+TEST(ServerShutdown, SigtermClosesViewersWithACloseFrameAndExitsCleanly) {
+  ServerProcess s;
+  ASSERT_TRUE(s.started()) << s.output();
+  Viewer v(s.port());
+  v.send({{"type", "stop"}});
+  EXPECT_EQ(v.read_text()["type"], "stopped");
+  std::thread stopper([&s] { EXPECT_EQ(s.stop(), 0); });
+  bool binary = false;
+  beast::error_code ec;
+  v.read(binary, ec);
+  stopper.join();
+  EXPECT_EQ(ec, websocket::error::closed) << ec.message();
+  EXPECT_EQ(v.ws().reason().code, websocket::close_code::going_away);
+  EXPECT_NE(s.output().find("fayin: stopped"), std::string::npos) << s.output();
+}
+
+}  // namespace
+}  // namespace fayin::testing

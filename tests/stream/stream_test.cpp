@@ -1,0 +1,227 @@
+// Quantization, the frame codec, wire messages, the clip cache and a viewer's playback rules.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <random>
+#include <thread>
+
+#include "stream/clip_cache.hpp"
+#include "stream/frame_codec.hpp"
+#include "stream/quantize.hpp"
+#include "stream/wire.hpp"
+#include "ws/playback.hpp"
+
+namespace fayin::stream {
+namespace {
+
+TEST(Quantize, RoundTripsWithinHalfAStepAndClampsOutsideTheBox) {
+  QuantizationBox box;
+  box.min_mm = Eigen::Vector3d(-100, -80, -120);
+  box.step_mm = Eigen::Vector3d(200, 160, 240) / 65535.0;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-100, 100);
+  for (int i = 0; i < 1000; ++i) {
+    const double x = u(rng);
+    EXPECT_LE(std::abs(dequantize(quantize(x, box, 0), box, 0) - x), 0.5 * box.step_mm[0] + 1e-12);
+  }
+  EXPECT_EQ(quantize(-1e9, box, 1), 0);
+  EXPECT_EQ(quantize(1e9, box, 1), 65535);
+  EXPECT_EQ(quantize(std::nan(""), box, 2), 0);
+}
+
+std::vector<std::uint16_t> random_codes(std::size_t vertices, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<std::uint16_t> c(vertices * kCodesPerVertex);
+  for (std::size_t i = 0; i < c.size(); ++i) c[i] = i % 4 == 3 ? 0 : static_cast<std::uint16_t>(rng());
+  return c;
+}
+
+TEST(FrameCodec, KeyframeAndDeltaChainReproduceEveryFrameExactly) {
+  std::vector<std::vector<std::uint16_t>> frames = {random_codes(1000, 1)};
+  for (unsigned f = 1; f < 5; ++f) {  // small moves plus wrap-around at 0 and 65535
+    auto next = frames.back();
+    for (std::size_t i = 0; i < next.size(); i += 4) next[i] = static_cast<std::uint16_t>(next[i] + (i % 7) - 3);
+    frames.push_back(next);
+  }
+  std::vector<std::uint16_t> decoded(frames[0].size());
+  ASSERT_TRUE(decode_keyframe(encode_keyframe(frames[0]), decoded));
+  EXPECT_EQ(decoded, frames[0]);
+  for (std::size_t f = 1; f < frames.size(); ++f) {
+    ASSERT_TRUE(apply_delta(encode_delta(frames[f], frames[f - 1]), decoded));
+    EXPECT_EQ(decoded, frames[f]) << "frame " << f;
+  }
+}
+
+TEST(FrameCodec, DecodeRejectsMalformedPayload) {
+  std::vector<std::uint16_t> codes(400);
+  EXPECT_FALSE(decode_keyframe("", codes));
+  EXPECT_FALSE(decode_keyframe(std::string(40, '\x7f'), codes));
+  const std::string other = encode_keyframe(random_codes(50, 3));
+  EXPECT_FALSE(decode_keyframe(other, codes)) << "a payload of 50 vertices is not one of 100";
+}
+
+TEST(Wire, HeaderRoundTripsAndMalformedMessagesAreRejected) {
+  FrameHeader h;
+  h.flags = kFlagKeyframe | kFlagLastFrame;
+  h.clip_key = 0x0123456789abcdefULL;
+  h.frame_index = 42;
+  h.time_us = 700000;
+  h.jaw_angle_rad = -0.125f;
+  h.vertex_count = 11353;
+  const std::string m = frame_message(h, "payload");
+  ASSERT_EQ(m.size(), kFrameHeaderBytes + 7);
+  EXPECT_EQ(m.substr(0, 4), "FYFR");
+  auto p = parse_frame_message(m);
+  ASSERT_TRUE(p) << p.error();
+  EXPECT_EQ(p->header.clip_key, h.clip_key);
+  EXPECT_EQ(p->header.frame_index, 42u);
+  EXPECT_EQ(p->header.time_us, 700000u);
+  EXPECT_EQ(p->header.jaw_angle_rad, -0.125f);
+  EXPECT_EQ(p->header.vertex_count, 11353u);
+  EXPECT_TRUE(p->header.keyframe());
+  EXPECT_EQ(p->payload, "payload");
+  EXPECT_FALSE(parse_frame_message(m.substr(0, 31)));
+  std::string bad = m;
+  bad[0] = 'X';
+  EXPECT_FALSE(parse_frame_message(bad));
+  bad = m;
+  bad[4] = 9;
+  EXPECT_FALSE(parse_frame_message(bad));
+  bad = m;
+  bad[6] = 100;  // header size beyond the message
+  EXPECT_FALSE(parse_frame_message(bad));
+}
+
+// A clip of n frames with recognizable messages "f<i>", as a Playback sees it.
+std::shared_ptr<const Clip> fake_clip(std::size_t n, std::size_t keyframe_interval, double fps, std::string id = "c") {
+  auto c = std::make_shared<Clip>();
+  c->id = id;
+  c->key = id;
+  c->request.fps = fps;
+  c->frame_count = n;
+  c->keyframe_interval = keyframe_interval;
+  for (std::size_t i = 0; i < n; ++i) c->frames.push_back(std::make_shared<const std::string>("f" + std::to_string(i)));
+  return c;
+}
+
+std::vector<std::string> names(const ws::Playback::Due& d) {
+  std::vector<std::string> out;
+  for (const auto& f : d.frames) out.push_back(*f);
+  return out;
+}
+
+using Clock = ws::Playback::Clock;
+using std::chrono::milliseconds;
+
+TEST(Playback, PacesFramesAtTheClipRateTimesTheSpeed) {
+  ws::Playback p;
+  const Clock::time_point t0{};
+  p.play(fake_clip(10, 5, 10.0), 0.5, false, 0, t0);  // 10 fps at half speed: a frame every 200 ms
+  EXPECT_EQ(names(p.advance(t0, 8)), std::vector<std::string>{"f0"});
+  EXPECT_TRUE(names(p.advance(t0 + milliseconds(199), 8)).empty());
+  EXPECT_FALSE(p.advance(t0 + milliseconds(199), 8).ended);
+  EXPECT_EQ(*p.next_time(), t0 + milliseconds(200));
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(200), 8)), std::vector<std::string>{"f1"});
+  EXPECT_EQ(p.advance(t0 + milliseconds(1000), 8).frames.size(), 4u);  // f2 ... f5, late but within the catch-up bound
+  const auto last = p.advance(t0 + milliseconds(1800), 8);
+  EXPECT_EQ(names(last), (std::vector<std::string>{"f6", "f7", "f8", "f9"}));
+  EXPECT_TRUE(last.ended);
+  EXPECT_FALSE(p.next_time());
+}
+
+TEST(Playback, ASlowViewerLosesDeltasUntilTheNextKeyframeButNeverAKeyframe) {
+  ws::Playback p;
+  const Clock::time_point t0{};
+  p.play(fake_clip(12, 4, 100.0), 1.0, false, 0, t0);
+  EXPECT_EQ(names(p.advance(t0, 0)), std::vector<std::string>{"f0"});  // a keyframe goes even with no room
+  auto d = p.advance(t0 + milliseconds(10), 0);                         // f1 dropped: no room
+  EXPECT_TRUE(d.frames.empty());
+  EXPECT_EQ(d.dropped, 1u);
+  d = p.advance(t0 + milliseconds(30), 8);  // f2, f3 follow a lost delta: useless; dropped
+  EXPECT_TRUE(d.frames.empty());
+  EXPECT_EQ(d.dropped, 2u);
+  d = p.advance(t0 + milliseconds(50), 8);  // f4 is a keyframe, f5 chains on it
+  EXPECT_EQ(names(d), (std::vector<std::string>{"f4", "f5"}));
+}
+
+TEST(Playback, SeekSendsTheKeyframeBeforeAndTheDeltasUpToTheTarget) {
+  ws::Playback p;
+  const Clock::time_point t0{};
+  p.play(fake_clip(20, 5, 10.0), 1.0, false, 0, t0);
+  (void)p.advance(t0, 8);
+  p.seek(13, t0 + milliseconds(50));
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(50), 8)), (std::vector<std::string>{"f10", "f11", "f12", "f13"}));
+  EXPECT_EQ(*p.next_time(), t0 + milliseconds(150));
+}
+
+TEST(Playback, LoopWrapsToFrameZeroAndPauseHoldsTheFrame) {
+  ws::Playback p;
+  const Clock::time_point t0{};
+  p.play(fake_clip(3, 2, 10.0), 1.0, true, 0, t0);
+  auto d = p.advance(t0 + milliseconds(350), 8);
+  EXPECT_EQ(names(d), (std::vector<std::string>{"f0", "f1", "f2", "f0"}));
+  EXPECT_TRUE(d.looped);
+  p.pause(t0 + milliseconds(350));
+  EXPECT_TRUE(p.advance(t0 + milliseconds(5000), 8).frames.empty());
+  p.resume(t0 + milliseconds(5000));
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(5000), 8)), std::vector<std::string>{"f1"});
+}
+
+TEST(Playback, SeekingWhilePausedShowsTheTargetAndStaysPaused) {
+  ws::Playback p;
+  const Clock::time_point t0{};
+  p.play(fake_clip(20, 5, 10.0), 1.0, false, 0, t0);
+  (void)p.advance(t0, 8);
+  p.pause(t0);
+  p.seek(7, t0 + milliseconds(10));
+  EXPECT_EQ(p.next_time(), t0 + milliseconds(10));
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(10), 8)), (std::vector<std::string>{"f5", "f6", "f7"}));
+  EXPECT_FALSE(p.next_time());
+  EXPECT_TRUE(p.advance(t0 + milliseconds(3000), 8).frames.empty());
+  p.resume(t0 + milliseconds(3000));
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(3000), 8)), std::vector<std::string>{"f8"});
+}
+
+TEST(Playback, ATimerFarTooLateSkipsAheadInsteadOfBursting) {
+  ws::Playback p;
+  const Clock::time_point t0{};
+  p.play(fake_clip(1000, 10, 100.0), 1.0, false, 0, t0);
+  (void)p.advance(t0, 8);
+  const auto d = p.advance(t0 + milliseconds(5000), 8);
+  EXPECT_GE(d.dropped, 400u);
+  EXPECT_LE(d.frames.size(), 2u);
+}
+
+TEST(ClipCache, EvictsLeastRecentlyUsedWithinItsByteBound) {
+  const std::size_t one = fake_clip(100, 10, 60, "a")->bytes();
+  ClipCache cache(2 * one + one / 2);
+  auto id = [](std::string s) { return ClipMaker::Identity{s, s, 0}; };
+  for (std::string name : {"a", "b"}) cache.get_or_make(id(name), [&] { return ClipCache::Made(fake_clip(100, 10, 60, name)); });
+  ASSERT_TRUE(cache.find("a"));  // a is now the most recent
+  cache.get_or_make(id("c"), [&] { return ClipCache::Made(fake_clip(100, 10, 60, "c")); });
+  EXPECT_TRUE(cache.find("a"));
+  EXPECT_FALSE(cache.find("b"));
+  EXPECT_TRUE(cache.find("c"));
+  EXPECT_LE(cache.stats().bytes, cache.max_bytes());
+  EXPECT_EQ(cache.stats().evictions, 1u);
+}
+
+TEST(ClipCache, ConcurrentRequestsForOneClipMakeItOnce) {
+  ClipCache cache;
+  std::atomic<int> made{0};
+  auto make = [&] {
+    ++made;
+    std::this_thread::sleep_for(milliseconds(100));
+    return ClipCache::Made(fake_clip(10, 5, 60, "x"));
+  };
+  std::vector<std::thread> threads;
+  std::atomic<int> hits{0};
+  for (int i = 0; i < 4; ++i)
+    threads.emplace_back([&] { hits += cache.get_or_make(ClipMaker::Identity{"x", "x", 0}, make).hit ? 1 : 0; });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(made.load(), 1);
+  EXPECT_EQ(hits.load(), 3);
+}
+
+}  // namespace
+}  // namespace fayin::stream
