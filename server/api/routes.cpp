@@ -250,6 +250,11 @@ class Handlers {
       if (!identity) return respond(clip_error(identity.error()));
       stream::ClipCache::Lookup found = s_.cache.get_or_make(*identity, [this, &r] { return s_.maker.make(r); });
       if (!found.clip) return respond(clip_error(found.clip.error()));
+      // Only a cached clip can be played or fetched again: one larger than the whole cache is refused.
+      if ((*found.clip)->bytes() > s_.cache.max_bytes())
+        return respond(http::error_response(413, "clip_too_large",
+                                            fmt::format("text: the clip needs {} bytes, more than the clip cache's {} (--clip-cache-mb); "
+                                                        "shorten the text or lower fps", (*found.clip)->bytes(), s_.cache.max_bytes())));
       (found.hit ? s_.metrics.clip_cache_hits : s_.metrics.clip_cache_misses).fetch_add(1, std::memory_order_relaxed);
       if (!found.hit) s_.metrics.clips_synthesized.fetch_add(1, std::memory_order_relaxed);
       update_cache_gauges();
@@ -306,7 +311,8 @@ class Handlers {
   void head(const ApiRequest& req, Respond respond, bool glb) {
     const bool taken = s_.work.post([this, id = req.params.at("id"), respond, glb] {
       auto h = s_.maker.head(id);
-      if (!h) return respond(clip_error(h.error()));
+      if (!h && h.error().kind == stream::ClipError::Kind::not_found) return respond(http::error_response(404, "not_found", h.error().message));
+      if (!h) return respond(http::error_response(500, "head_failed", h.error().message));
       if (glb) return respond(bytes_response("model/gltf-binary", *(*h)->glb, "public, max-age=3600"));
       respond(json_response(200, head_json(**h)));
     });

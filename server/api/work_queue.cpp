@@ -29,6 +29,16 @@ bool WorkQueue::post(std::function<void()> job) {
   return true;
 }
 
+void WorkQueue::drop_pending() {
+  std::deque<std::function<void()>> dropped;
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+    dropped.swap(jobs_);
+  }
+  ready_.notify_all();
+}
+
 void WorkQueue::work() {
   for (;;) {
     std::function<void()> job;

@@ -23,6 +23,9 @@ class WorkQueue {
 
   // False when the queue is full or shutting down: the job was not taken.
   bool post(std::function<void()> job);
+  // Discards the jobs not yet started and takes no more (the server is stopping; their requests are
+  // answered 500 by the HTTP layer when their Respond is dropped). Running jobs finish.
+  void drop_pending();
 
  private:
   void work();

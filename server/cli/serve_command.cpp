@@ -93,7 +93,10 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   if (!a.tls_cert.empty()) options.tls = http::TlsFiles{a.tls_cert, a.tls_key};
   options.handle_signals = true;
   http::Server server(options, router, metrics, ws::websocket_handlers(hub));
-  server.on_shutdown([hub] { hub->close_all(); });
+  server.on_shutdown([hub, queue = work.get()] {
+    queue->drop_pending();
+    hub->close_all();
+  });
   if (auto ok = server.start(); !ok) return std::unexpected(CommandError{kExitFailure, ok.error()});
   const std::string host = listen->first.find(':') != std::string::npos ? "[" + listen->first + "]" : listen->first;
   out << fmt::format("fayin: listening on {}://{}:{}", options.tls ? "https" : "http", host, server.port()) << std::endl;

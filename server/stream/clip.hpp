@@ -22,10 +22,13 @@ struct ClipRequest {
   std::string speaker = "default";
   synth::Model model = synth::Model::cm;
   double rate = 1.0;   // speaking-rate factor (pipeline::UtteranceRequest::rate)
-  double fps = 60.0;   // frames per second of the clip, (0, kMaxClipFps]
+  double fps = 60.0;   // frames per second of the clip, [kMinClipFps, kMaxClipFps]
   pipeline::TimingSource timing = pipeline::TimingSource::espeak;
 };
 
+// Frames per second of a clip. At least 1, so that a frame interval (at the slowest playback speed, 20 s) stays
+// a sane duration.
+inline constexpr double kMinClipFps = 1.0;
 inline constexpr double kMaxClipFps = 120.0;
 // A keyframe every this much clip time: a viewer that lost a frame waits at most this long (divided by its
 // playback speed) for the next one; deltas between keyframes are a fraction of a keyframe's size.

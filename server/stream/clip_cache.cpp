@@ -25,7 +25,13 @@ ClipCache::Lookup ClipCache::get_or_make(const ClipMaker::Identity& identity, co
     }
     pending_.emplace(identity.id, promise.get_future().share());
   }
-  Made made = make();
+  // Whatever make() does, the pending entry is resolved: a throw must not leave waiters (and the id) stuck.
+  Made made = std::unexpected(ClipError{ClipError::Kind::failure, "clip " + identity.id + ": making it failed"});
+  try {
+    made = make();
+  } catch (const std::exception& e) {
+    made = std::unexpected(ClipError{ClipError::Kind::failure, "clip " + identity.id + ": " + e.what()});
+  }
   std::lock_guard lock(mutex_);
   if (made) insert_locked(*made);
   pending_.erase(identity.id);

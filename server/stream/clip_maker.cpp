@@ -60,7 +60,8 @@ ClipError bad(std::string message) { return {ClipError::Kind::bad_request, std::
 
 std::expected<void, ClipError> check(const ClipRequest& r) {
   if (r.text.empty()) return std::unexpected(bad("text: empty"));
-  if (!(r.fps > 0.0 && r.fps <= kMaxClipFps)) return std::unexpected(bad(fmt::format("fps: {} is not in (0, {}]", r.fps, kMaxClipFps)));
+  if (!(r.fps >= kMinClipFps && r.fps <= kMaxClipFps))
+    return std::unexpected(bad(fmt::format("fps: {} is not in [{}, {}]", r.fps, kMinClipFps, kMaxClipFps)));
   if (!std::isfinite(r.rate)) return std::unexpected(bad("rate: not a finite number"));
   if (r.model == synth::Model::fitted)
     return std::unexpected(bad("model: 'fitted' needs learned parameters and is only evaluated offline (fayin eval); use paper or cm"));

@@ -14,6 +14,7 @@ void Playback::play(std::shared_ptr<const stream::Clip> clip, double speed, bool
   ended_ = false;
   last_sent_.reset();
   flush_to_.reset();
+  burst_to_.reset();
   seek(from, now);
 }
 
@@ -25,6 +26,8 @@ void Playback::seek(std::size_t frame, Clock::time_point now) {
   next_ = clip_->keyframe_before(frame);
   last_sent_.reset();
   anchor(frame, now);
+  // The frames up to the target go at once, whatever room the queue has (at most a keyframe interval).
+  burst_to_ = frame;
   // A paused viewer that seeks still sees the frame it asked for, and stays paused after it.
   if (paused_) flush_to_ = frame;
 }
@@ -41,12 +44,21 @@ Playback::Clock::time_point Playback::time_of(std::size_t frame) const {
 }
 
 void Playback::pause(Clock::time_point) {
-  if (clip_) paused_ = true;
+  if (!clip_) return;
+  paused_ = true;
+  // A seek's frames not yet sent still go out, so the paused viewer shows the frame it asked for.
+  if (burst_to_ && next_ <= *burst_to_) flush_to_ = *burst_to_;
 }
 
 void Playback::resume(Clock::time_point now) {
   if (!clip_ || !paused_) return;
   paused_ = false;
+  flush_to_.reset();
+  if (next_ >= clip_->frame_count) {  // paused on the last frame (a seek there): the clip has ended
+    ended_ = !loop_;
+    next_ = 0;
+    last_sent_.reset();
+  }
   anchor(next_, now);
 }
 
@@ -58,6 +70,7 @@ void Playback::set_speed(double speed, Clock::time_point now) {
 void Playback::stop() {
   clip_.reset();
   flush_to_.reset();
+  burst_to_.reset();
   paused_ = false;
   ended_ = false;
   last_sent_.reset();
@@ -66,8 +79,10 @@ void Playback::stop() {
 void Playback::offer(std::size_t frame, std::size_t& room, Due& due) {
   const bool key = clip_->is_keyframe(frame);
   const bool chained = last_sent_ && *last_sent_ + 1 == frame;
-  if (key || (chained && room > 0)) {
+  const bool burst = burst_to_ && frame <= *burst_to_;
+  if (key || (chained && (room > 0 || burst))) {
     due.frames.push_back(clip_->frames[frame]);
+    if (burst && frame == *burst_to_) burst_to_.reset();
     if (room > 0) --room;
     last_sent_ = frame;
     return;
@@ -78,12 +93,16 @@ void Playback::offer(std::size_t frame, std::size_t& room, Due& due) {
 Playback::Due Playback::advance(Clock::time_point now, std::size_t room) {
   Due due;
   if (clip_ && paused_ && flush_to_) {
-    for (; next_ <= *flush_to_; ++next_) offer(next_, room, due);
+    for (; next_ <= *flush_to_ && next_ < clip_->frame_count; ++next_) offer(next_, room, due);
     flush_to_.reset();
     return due;
   }
   if (!playing()) return due;
   const std::size_t n = clip_->frame_count;
+  if (next_ >= n) {  // cannot happen after the checks below; kept so no index ever passes the end
+    ended_ = due.ended = true;
+    return due;
+  }
   // A viewer whose timer fired far too late (a stalled machine) skips to now rather than bursting.
   const double behind_s = std::chrono::duration<double>(now - time_of(next_)).count();
   if (behind_s > kMaxCatchUp_s) {
@@ -97,9 +116,10 @@ Playback::Due Playback::advance(Clock::time_point now, std::size_t room) {
     due.looped = target >= n;
     next_ = target % n;
     last_sent_.reset();
+    burst_to_.reset();
     anchor(next_, now);
   }
-  while (time_of(next_) <= now) {
+  while (next_ < n && time_of(next_) <= now) {
     offer(next_, room, due);
     ++next_;
     if (next_ < n) continue;
@@ -111,6 +131,7 @@ Playback::Due Playback::advance(Clock::time_point now, std::size_t room) {
     const Clock::time_point wrap = time_of(n);
     next_ = 0;
     last_sent_.reset();
+    burst_to_.reset();
     anchor(0, wrap);
     due.looped = true;
   }

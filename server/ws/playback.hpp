@@ -70,6 +70,7 @@ class Playback {
   std::size_t next_ = 0;           // next frame to consider
   std::optional<std::size_t> last_sent_;  // the frame the viewer's decoder holds (for the chain rule)
   std::optional<std::size_t> flush_to_;   // paused and seeking: frames up to this one are due at once
+  std::optional<std::size_t> burst_to_;   // the last seek's target: frames up to it ignore the queue's room
 };
 
 }  // namespace fayin::ws

@@ -4,9 +4,11 @@
 
 namespace fayin::ws {
 
-void StreamHub::join(Viewer* viewer, std::weak_ptr<Viewer> handle) {
+bool StreamHub::join(Viewer* viewer, std::weak_ptr<Viewer> handle) {
   std::lock_guard lock(mutex_);
+  if (closing_) return false;
   viewers_[viewer] = std::move(handle);
+  return true;
 }
 
 void StreamHub::leave(Viewer* viewer) {

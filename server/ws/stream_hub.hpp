@@ -38,7 +38,8 @@ class StreamHub {
   http::Metrics& metrics() { return metrics_; }
   const ViewerLimits& limits() const { return limits_; }
 
-  void join(Viewer* viewer, std::weak_ptr<Viewer> handle);
+  // False once close_all() has begun (checked under the same lock): the viewer must close.
+  bool join(Viewer* viewer, std::weak_ptr<Viewer> handle);
   void leave(Viewer* viewer);
   // Every open viewer closes with a close frame; new ones are refused from now on.
   void close_all();

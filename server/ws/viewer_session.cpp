@@ -33,7 +33,20 @@ constexpr std::size_t kMaxControlDepth = 4;
 // Linux doubles the value; 128 KiB is about 25 frames of the default head.
 constexpr int kViewerSendBufferBytes = 128 * 1024;
 
-std::shared_ptr<const std::string> text_message(const json& j) { return std::make_shared<const std::string>(j.dump()); }
+// Replies quote what the viewer sent, which may be cut mid-character: invalid UTF-8 is replaced, not thrown.
+std::shared_ptr<const std::string> text_message(const json& j) {
+  return std::make_shared<const std::string>(j.dump(-1, ' ', false, json::error_handler_t::replace));
+}
+
+// Messages (replies and frames) waiting to be written; a viewer that sends faster than it reads is closed.
+constexpr std::size_t kMaxQueuedMessages = 64;
+// A close that waits this long for a pending write (a viewer that stopped reading) cuts the connection.
+constexpr auto kCloseWait = std::chrono::milliseconds(500);
+
+// A client's number as a frame index, clamped before the cast (a double beyond size_t is undefined).
+std::size_t frame_index(double value, std::size_t frame_count) {
+  return static_cast<std::size_t>(std::clamp(value, 0.0, static_cast<double>(frame_count - 1)));
+}
 
 json error_message(std::string_view error, std::string_view detail) {
   return {{"type", "error"}, {"error", error}, {"detail", detail}};
@@ -84,8 +97,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
 
   void on_accept(beast::error_code ec) {
     if (ec) return fail(ec, "accept");
-    if (hub_->closing()) return close(websocket::close_code::going_away, "server shutting down");
-    hub_->join(this, this->weak_from_this());
+    if (!hub_->join(this, this->weak_from_this())) return close(websocket::close_code::going_away, "server shutting down");
     hub_->metrics().viewers_open.fetch_add(1, std::memory_order_relaxed);
     hub_->metrics().connections_open.fetch_add(1, std::memory_order_relaxed);
     joined_ = true;
@@ -135,9 +147,10 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
       if (m.contains("loop") && !m["loop"].is_boolean()) return enqueue_text(error_message("bad_message", "play: 'loop' must be true or false"));
       drop_queued_frames();
       last_on_time_ = now;
-      playback_.play(clip, *speed, m.value("loop", false), static_cast<std::size_t>(*from), now);
+      const std::size_t frame = frame_index(*from, clip->frame_count);
+      playback_.play(clip, *speed, m.value("loop", false), frame, now);
       enqueue_text({{"type", "playing"}, {"clip", clip->id}, {"frames", clip->frame_count}, {"fps", clip->request.fps},
-                    {"speed", playback_.speed()}, {"loop", playback_.loop()}, {"frame", std::min<std::size_t>(static_cast<std::size_t>(*from), clip->frame_count - 1)},
+                    {"speed", playback_.speed()}, {"loop", playback_.loop()}, {"frame", frame},
                     {"keyframe_interval", clip->keyframe_interval}, {"vertex_count", clip->head->layout.vertex_count},
                     {"duration_ms", clip->timeline.duration_s * 1000.0}});
     } else if (type == "pause") {
@@ -152,8 +165,10 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
       if (!playback_.clip()) return enqueue_text(error_message("not_playing", "seek: no clip is playing"));
       if (!frame || !(*frame >= 0)) return enqueue_text(error_message("bad_message", "seek: 'frame' must be a number >= 0"));
       drop_queued_frames();
-      playback_.seek(static_cast<std::size_t>(*frame), now);
-      enqueue_text({{"type", "seeked"}, {"frame", std::min<std::size_t>(static_cast<std::size_t>(*frame), playback_.clip()->frame_count - 1)}});
+      last_on_time_ = now;
+      const std::size_t target = frame_index(*frame, playback_.clip()->frame_count);
+      playback_.seek(target, now);
+      enqueue_text({{"type", "seeked"}, {"frame", target}});
     } else if (type == "speed") {
       const auto speed = number("speed", -1.0);
       if (!speed || !(*speed >= kMinSpeed && *speed <= kMaxSpeed))
@@ -193,7 +208,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
 
   void on_timer(beast::error_code ec) {
     if (ec) return fail(ec, "timer");
-    if (closing_) return;
+    if (closing_) return;  // the close-wait timer has its own handler
     const auto now = Playback::Clock::now();
     if (writing_ && now - write_started_ > hub_->limits().max_lag) return drop_lagging();
     const std::size_t limit = hub_->limits().max_queued_frames;
@@ -225,6 +240,10 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
 
   void enqueue(Outgoing o) {
     if (closing_) return;
+    if (queue_.size() >= kMaxQueuedMessages) {
+      hub_->metrics().viewers_closed_lagging.fetch_add(1, std::memory_order_relaxed);
+      return close(websocket::close_code::policy_error, "too many unread messages");
+    }
     queued_frames_ += o.binary ? 1 : 0;
     queue_.push_back(std::move(o));
     if (!writing_) do_write();
@@ -259,7 +278,12 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
     closing_ = true;
     close_reason_ = websocket::close_reason(code, reason);
     timer_.cancel();
-    if (!writing_) do_close();
+    if (!writing_) return do_close();
+    // The pending write may never finish (a viewer that stopped reading): give it a moment, then cut.
+    timer_.expires_after(kCloseWait);
+    timer_.async_wait([self = this->shared_from_this()](beast::error_code ec) {
+      if (!ec && self->writing_) beast::get_lowest_layer(self->ws_).socket().close();
+    });
   }
 
   void do_close() {

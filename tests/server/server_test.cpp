@@ -4,6 +4,7 @@
 #include <sys/socket.h>
 
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/read_until.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 #include <cmath>
@@ -355,6 +356,54 @@ TEST_F(ServerTest, OversizedWebSocketMessageClosesTheViewerAndServerLives) {
   bool binary = false;
   v.read(binary, ec);
   EXPECT_TRUE(ec) << "the server should close a viewer that sends a message over the limit";
+  EXPECT_EQ(http_request(server().port(), "GET", "/healthz").status, 200);
+}
+
+// After a real handshake (101 read), raw bytes as the next WebSocket frame; what comes back until the server
+// closes (or 5 s pass).
+std::string after_handshake(unsigned short port, const std::string& frame) {
+  net::io_context io;
+  tcp::socket s(io);
+  s.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+  net::write(s, net::buffer(std::string("GET /api/v1/stream HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n"
+                                        "Connection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+                                        "Sec-WebSocket-Version: 13\r\n\r\n")));
+  std::string head;
+  net::read_until(s, net::dynamic_buffer(head), "\r\n\r\n");
+  EXPECT_EQ(head.substr(0, 12), "HTTP/1.1 101") << head;
+  head.erase(0, head.find("\r\n\r\n") + 4);
+  net::write(s, net::buffer(frame));
+  std::string got = head;
+  beast::error_code ec;
+  for (;;) {
+    char buf[256];
+    std::size_t n = 0;
+    bool done = false;
+    s.async_read_some(net::buffer(buf), [&](beast::error_code e, std::size_t k) { ec = e; n = k; done = true; });
+    io.restart();
+    io.run_for(std::chrono::seconds(5));
+    if (!done) {
+      ADD_FAILURE() << "the server did not close the connection within 5 s";
+      return got;
+    }
+    if (ec) return got;
+    got.append(buf, n);
+  }
+}
+
+TEST_F(ServerTest, MalformedWebSocketFramesCloseTheViewerAndServerLives) {
+  // An unmasked client frame and a reserved opcode (1002 protocol error), a 64-bit length far over the
+  // message limit (1009 too big).
+  const std::vector<std::pair<std::string, int>> cases = {
+      {std::string("\x81\x05hello", 7), 1002},
+      {std::string("\x83\x80\0\0\0\0", 6), 1002},
+      {std::string("\x82\xff\x7f\xff\xff\xff\xff\xff\xff\xff\0\0\0\0", 14), 1009}};
+  for (const auto& [frame, code] : cases) {
+    const std::string got = after_handshake(server().port(), frame);
+    ASSERT_GE(got.size(), 4u) << "no close frame";
+    EXPECT_EQ(static_cast<unsigned char>(got[0]), 0x88) << "the server answers with a close frame";
+    EXPECT_EQ((static_cast<unsigned char>(got[2]) << 8) | static_cast<unsigned char>(got[3]), code);
+  }
   EXPECT_EQ(http_request(server().port(), "GET", "/healthz").status, 200);
 }
 

@@ -182,6 +182,32 @@ TEST(Playback, SeekingWhilePausedShowsTheTargetAndStaysPaused) {
   EXPECT_EQ(names(p.advance(t0 + milliseconds(3000), 8)), std::vector<std::string>{"f8"});
 }
 
+TEST(Playback, ResumingAfterAPausedSeekToTheLastFrameEndsWithoutPassingTheEnd) {
+  ws::Playback p;
+  const Clock::time_point t0{};
+  p.play(fake_clip(6, 3, 10.0), 1.0, false, 0, t0);
+  (void)p.advance(t0, 8);
+  p.pause(t0);
+  p.seek(1000, t0);  // clamped to the last frame, 5
+  EXPECT_EQ(names(p.advance(t0, 8)), (std::vector<std::string>{"f3", "f4", "f5"}));
+  p.resume(t0 + milliseconds(10));
+  const auto d = p.advance(t0 + milliseconds(5000), 8);
+  EXPECT_TRUE(d.frames.empty());
+  EXPECT_FALSE(p.next_time());
+}
+
+TEST(Playback, ASeekBurstReachesItsTargetWhateverTheQueueRoom) {
+  ws::Playback p;
+  const Clock::time_point t0{};
+  p.play(fake_clip(40, 30, 60.0), 1.0, false, 28, t0);  // keyframe 0, then 28 deltas at once
+  const auto d = p.advance(t0, 2);
+  ASSERT_EQ(d.frames.size(), 29u);
+  EXPECT_EQ(*d.frames.back(), "f28");
+  EXPECT_EQ(d.dropped, 0u);
+  // After the burst the room counts again.
+  EXPECT_TRUE(p.advance(t0 + milliseconds(17), 0).frames.empty());
+}
+
 TEST(Playback, ATimerFarTooLateSkipsAheadInsteadOfBursting) {
   ws::Playback p;
   const Clock::time_point t0{};
