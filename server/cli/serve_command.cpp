@@ -64,6 +64,10 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   // The default speaker's head is bound before the first viewer arrives, so no request waits for it.
   if (auto head = (*maker)->head(store::kDefaultSpeakerId); !head)
     return std::unexpected(CommandError{kExitFailure, head.error().message});
+  // espeak-ng loads its voice on the first synthesis (~20 ms): pay that now, not on a child's first request.
+  stream::ClipRequest warm_up;
+  warm_up.text = "a1";
+  (void)(*maker)->make(warm_up);
   auto db = store::open_store(a.db);
   if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
 

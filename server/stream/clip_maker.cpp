@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <sstream>
 #include <thread>
 
@@ -22,7 +23,7 @@ namespace {
 
 // Bumped whenever what a clip's bytes are made of changes (head, layout, codec), so old ids are not reused.
 constexpr int kClipFormatVersion = 1;
-// Threads that deform and encode one clip's keyframe groups; this machine has 2 cores.
+// Threads that deform and encode one clip's frames; this machine has 2 cores.
 constexpr std::size_t kMakeThreads = 2;
 
 struct Fnv1a {
@@ -93,9 +94,19 @@ std::expected<std::unique_ptr<ClipMaker>, std::string> ClipMaker::open(const std
 
 std::expected<synth::Speaker, ClipError> ClipMaker::load_speaker(std::string_view id) {
   std::lock_guard lock(db_mutex_);
+  // PRAGMA data_version changes when another connection (an import) commits: until then the speakers read
+  // before are still what the store holds, and every request need not read its targets again.
+  std::int64_t version = -1;
+  if (auto st = db_.prepare("PRAGMA data_version"); st && st->step().value_or(false)) version = st->integer(0);
+  if (version != speakers_version_) {
+    speakers_.clear();
+    speakers_version_ = version;
+  }
+  if (auto it = speakers_.find(id); it != speakers_.end() && version >= 0) return it->second;
   auto s = store::load_speaker(db_, id);
   if (!s) return std::unexpected(ClipError{s.error().not_found ? ClipError::Kind::not_found : ClipError::Kind::failure,
                                            s.error().not_found ? "speaker: '" + std::string(id) + "' not found" : s.error().message});
+  speakers_.emplace(std::string(id), *s);
   return *s;
 }
 
@@ -183,37 +194,39 @@ std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make(const Clip
   clip->frame_count = inputs.size();
   clip->frames.resize(inputs.size());
   clip->jaw_angle_rad.resize(inputs.size());
-  // Each keyframe and the deltas after it depend on nothing before the keyframe, so keyframe groups are
-  // deformed and encoded on separate threads: the first frame of a new clip is ready sooner.
-  const std::size_t groups = (inputs.size() + clip->keyframe_interval - 1) / clip->keyframe_interval;
-  auto encode_groups = [&](std::size_t first_group, std::size_t stride) {
-    deform::HeadFrame frame;
-    std::vector<std::uint16_t> codes, previous;
-    for (std::size_t g = first_group; g < groups; g += stride) {
-      const std::size_t begin = g * clip->keyframe_interval;
-      const std::size_t end = std::min(inputs.size(), begin + clip->keyframe_interval);
-      for (std::size_t i = begin; i < end; ++i) {
-        deform::deform_head(model.head, model.binding, inputs[i], frame);
-        quantize_frame(frame, model.layout, codes);
-        FrameHeader header;
-        header.flags = static_cast<std::uint8_t>((i == begin ? kFlagKeyframe : 0) | (i + 1 == inputs.size() ? kFlagLastFrame : 0));
-        header.clip_key = clip->key_hash;
-        header.frame_index = static_cast<std::uint32_t>(i);
-        header.time_us = clip->time_us(i);
-        header.jaw_angle_rad = static_cast<float>(frame.jaw_angle_rad);
-        header.vertex_count = model.layout.vertex_count;
-        const std::string payload = i == begin ? encode_keyframe(codes) : encode_delta(codes, previous);
-        clip->frames[i] = std::make_shared<const std::string>(frame_message(header, payload));
-        clip->jaw_angle_rad[i] = header.jaw_angle_rad;
-        std::swap(codes, previous);
-      }
-    }
+  // Two passes over the frames, each split across kMakeThreads threads (interleaved, so they stay balanced):
+  // deform and quantize every frame, then encode each as a keyframe or as a delta from the codes before it.
+  const std::size_t count = inputs.size();
+  std::vector<std::vector<std::uint16_t>> codes(count);
+  // step(frame, thread): thread indexes per-thread scratch.
+  auto in_parallel = [count](const std::function<void(std::size_t, std::size_t)>& step) {
+    const std::size_t threads = std::min<std::size_t>(kMakeThreads, std::max<std::size_t>(count, 1));
+    auto run = [&step, count, threads](std::size_t first) {
+      for (std::size_t i = first; i < count; i += threads) step(i, first);
+    };
+    std::vector<std::thread> helpers;
+    for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(run, t);
+    run(0);
+    for (std::thread& h : helpers) h.join();
   };
-  const std::size_t threads = std::min<std::size_t>(groups, kMakeThreads);
-  std::vector<std::thread> helpers;
-  for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(encode_groups, t, threads);
-  encode_groups(0, std::max<std::size_t>(threads, 1));
-  for (std::thread& h : helpers) h.join();
+  std::vector<deform::HeadFrame> scratch(kMakeThreads);
+  in_parallel([&](std::size_t i, std::size_t thread) {
+    deform::HeadFrame& frame = scratch[thread];
+    deform::deform_head(model.head, model.binding, inputs[i], frame);
+    quantize_frame(frame, model.layout, codes[i]);
+    clip->jaw_angle_rad[i] = static_cast<float>(frame.jaw_angle_rad);
+  });
+  in_parallel([&](std::size_t i, std::size_t) {
+    FrameHeader header;
+    header.flags = static_cast<std::uint8_t>((clip->is_keyframe(i) ? kFlagKeyframe : 0) | (i + 1 == count ? kFlagLastFrame : 0));
+    header.clip_key = clip->key_hash;
+    header.frame_index = static_cast<std::uint32_t>(i);
+    header.time_us = clip->time_us(i);
+    header.jaw_angle_rad = clip->jaw_angle_rad[i];
+    header.vertex_count = model.layout.vertex_count;
+    const std::string payload = clip->is_keyframe(i) ? encode_keyframe(codes[i]) : encode_delta(codes[i], codes[i - 1]);
+    clip->frames[i] = std::make_shared<const std::string>(frame_message(header, payload));
+  });
   clip->make_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return std::shared_ptr<const Clip>(std::move(clip));
 }

@@ -53,6 +53,8 @@ class ClipMaker {
 
   std::mutex db_mutex_;  // one connection; speaker loads are short
   store::Database db_;
+  std::map<std::string, synth::Speaker, std::less<>> speakers_;  // read at speakers_version_ (PRAGMA data_version)
+  std::int64_t speakers_version_ = -1;
   BindProgress progress_;
   std::mutex heads_mutex_;  // held while binding: two first requests for a speaker bind once
   std::map<std::string, std::shared_ptr<const HeadModel>, std::less<>> heads_;
