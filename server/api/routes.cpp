@@ -46,19 +46,6 @@ ApiResponse clip_error(const stream::ClipError& e) {
   return http::error_response(500, "synthesis_failed", e.message);
 }
 
-std::string_view manner_name(text::Manner m) {
-  switch (m) {
-    case text::Manner::stop: return "stop";
-    case text::Manner::affricate: return "affricate";
-    case text::Manner::fricative: return "fricative";
-    case text::Manner::nasal: return "nasal";
-    case text::Manner::lateral: return "lateral";
-    case text::Manner::approximant: return "approximant";
-    case text::Manner::vowel: return "vowel";
-  }
-  return "vowel";
-}
-
 json pose_json(const synth::Pose& p) {
   json sensors = json::object();
   for (int s = 0; s < synth::kSensorCount; ++s)
@@ -218,7 +205,7 @@ class Handlers {
   void phonemes(const ApiRequest&, Respond respond) {
     json out = json::array();
     for (const text::Phoneme& p : text::phoneme_inventory())
-      out.push_back({{"id", p.id}, {"ipa", p.ipa}, {"manner", manner_name(p.manner)}, {"aspirated", p.aspirated},
+      out.push_back({{"id", p.id}, {"ipa", p.ipa}, {"manner", text::to_string(p.manner)}, {"aspirated", p.aspirated},
                      {"vowel", p.manner == text::Manner::vowel}});
     json sensors = json::array();
     for (const synth::SensorInfo& s : synth::articulatory_sensors()) sensors.push_back({{"role", s.role}, {"label", s.label}});

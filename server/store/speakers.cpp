@@ -8,19 +8,6 @@
 namespace fayin::store {
 namespace {
 
-std::string_view manner_name(text::Manner m) {
-  switch (m) {
-    case text::Manner::stop: return "stop";
-    case text::Manner::affricate: return "affricate";
-    case text::Manner::fricative: return "fricative";
-    case text::Manner::nasal: return "nasal";
-    case text::Manner::lateral: return "lateral";
-    case text::Manner::approximant: return "approximant";
-    case text::Manner::vowel: return "vowel";
-  }
-  return "vowel";
-}
-
 bool valid_ordinal(std::int64_t ordinal) { return ordinal >= 0 && ordinal < synth::kSensorCount; }
 
 // A store whose rows contradict the schema's invariants (edited by hand, or damaged).
@@ -88,7 +75,7 @@ std::expected<void, StoreError> seed_reference_data(Database& db) {
     for (std::size_t i = 0; i < inventory.size(); ++i) {
       const text::Phoneme& p = inventory[i];
       stmt->reset();
-      if (auto ok = stmt->bind(1, p.id).bind(2, p.ipa).bind(3, manner_name(p.manner)).bind(4, p.aspirated ? 1 : 0)
+      if (auto ok = stmt->bind(1, p.id).bind(2, p.ipa).bind(3, text::to_string(p.manner)).bind(4, p.aspirated ? 1 : 0)
                         .bind(5, static_cast<int>(i)).run();
           !ok)
         return ok;

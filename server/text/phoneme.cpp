@@ -58,6 +58,19 @@ const Phoneme* find_phoneme(std::string_view id) {
   return nullptr;
 }
 
+std::string_view to_string(Manner m) {
+  switch (m) {
+    case Manner::stop: return "stop";
+    case Manner::affricate: return "affricate";
+    case Manner::fricative: return "fricative";
+    case Manner::nasal: return "nasal";
+    case Manner::lateral: return "lateral";
+    case Manner::approximant: return "approximant";
+    case Manner::vowel: return "vowel";
+  }
+  return "vowel";
+}
+
 bool is_vowel(std::string_view id) {
   const Phoneme* p = find_phoneme(id);
   return p != nullptr && p->manner == Manner::vowel;

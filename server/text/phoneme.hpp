@@ -23,6 +23,9 @@ std::span<const Phoneme> phoneme_inventory();
 // The phoneme with this id, or nullptr.
 const Phoneme* find_phoneme(std::string_view id);
 
+// The manner's name as the store and the API spell it: "stop", "affricate", ... "vowel".
+std::string_view to_string(Manner m);
+
 // Whether the id names a vowel of the inventory.
 bool is_vowel(std::string_view id);
 // i u v (ü): the vowels that also serve as medial glides and off-glides.
