@@ -27,9 +27,10 @@ namespace net = boost::asio;
 using tcp = net::ip::tcp;
 using nlohmann::json;
 
+// One server for the tests of a process, stopped (SIGTERM, wait) when the process exits.
 ServerProcess& server() {
-  static ServerProcess* s = new ServerProcess({"--max-lag-ms", "600"});
-  return *s;
+  static ServerProcess s({"--max-lag-ms", "600"});
+  return s;
 }
 
 json post_clip(const json& body, int expect_status_a = 201, int expect_status_b = 200) {
