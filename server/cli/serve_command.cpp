@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -56,6 +57,18 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   if (a.workers < 1 || a.workers > 64) return std::unexpected(CommandError{kExitBadInput, "--workers: must be 1-64"});
   if (a.tls_cert.empty() != a.tls_key.empty())
     return std::unexpected(CommandError{kExitBadInput, "--tls-cert and --tls-key: give both or neither"});
+  for (const auto& [flag, path] : {std::pair{"--tls-cert", &a.tls_cert}, std::pair{"--tls-key", &a.tls_key}}) {
+    std::error_code ec;
+    if (!path->empty() && !std::filesystem::is_regular_file(*path, ec))
+      return std::unexpected(CommandError{kExitBadInput, std::string(flag) + ": " + *path + " is not a readable file"});
+  }
+  for (const auto& [flag, value] : {std::pair{"--handshake-timeout-ms", a.handshake_timeout_ms}, std::pair{"--request-timeout-ms", a.request_timeout_ms},
+                                    std::pair{"--idle-timeout-ms", a.idle_timeout_ms}, std::pair{"--max-lag-ms", a.max_lag_ms}})
+    if (value < 1 || value > 3'600'000) return std::unexpected(CommandError{kExitBadInput, std::string(flag) + ": must be 1-3600000"});
+  if (a.clip_cache_mb < 1) return std::unexpected(CommandError{kExitBadInput, "--clip-cache-mb: must be at least 1"});
+  if (a.viewer.max_queued_frames < 1) return std::unexpected(CommandError{kExitBadInput, "--max-queued-frames: must be at least 1"});
+  if (a.limits.max_connections < 1 || a.limits.header_bytes < 1024 || a.limits.body_bytes < 1024 || a.limits.ws_message_bytes < 1024)
+    return std::unexpected(CommandError{kExitBadInput, "--max-connections must be at least 1; --max-header-bytes, --max-body-bytes and --ws-max-message-bytes at least 1024"});
 
   auto maker = stream::ClipMaker::open(a.db, [&err](std::string_view part, std::size_t done, std::size_t total) {
     err << fmt::format("\rfayin: binding {} weights: {}/{} vertices", part, done, total) << (done == total ? "\n" : "") << std::flush;
@@ -131,7 +144,7 @@ void add_serve_command(CLI::App& app, Action& action) {
   cmd->add_option("--request-timeout-ms", args->request_timeout_ms, "First to last byte of a request (slowloris bound)")->capture_default_str();
   cmd->add_option("--idle-timeout-ms", args->idle_timeout_ms, "Keep-alive and WebSocket idle time")->capture_default_str();
   cmd->add_option("--max-queued-frames", args->viewer.max_queued_frames, "Frames queued per viewer before deltas are dropped")->capture_default_str();
-  cmd->add_option("--max-lag-ms", args->max_lag_ms, "A viewer whose frame write is pending this long is closed")->capture_default_str();
+  cmd->add_option("--max-lag-ms", args->max_lag_ms, "A viewer that lost every delta (or had a write pending) this long is closed")->capture_default_str();
   cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_serve(*args, out, err); }; });
 }
 

@@ -38,8 +38,9 @@ std::shared_ptr<const std::string> text_message(const json& j) {
   return std::make_shared<const std::string>(j.dump(-1, ' ', false, json::error_handler_t::replace));
 }
 
-// Messages (replies and frames) waiting to be written; a viewer that sends faster than it reads is closed.
-constexpr std::size_t kMaxQueuedMessages = 64;
+// Replies waiting to be written; a viewer that sends faster than it reads is closed. (Frames are bounded by
+// the drop rule, seek bursts by the keyframe interval, keyframes of a stalled viewer by the lag cut-off.)
+constexpr std::size_t kMaxQueuedReplies = 64;
 // A close that waits this long for a pending write (a viewer that stopped reading) cuts the connection.
 constexpr auto kCloseWait = std::chrono::milliseconds(500);
 
@@ -115,8 +116,14 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
     }
     const std::string text = beast::buffers_to_string(buffer_.data());
     buffer_.consume(buffer_.size());
-    if (!ws_.got_text()) enqueue_text(error_message("bad_message", "control messages are JSON text; binary messages are not accepted"));
-    else handle(text);
+    // Nothing escapes an Asio handler: a control message that throws is answered, not fatal.
+    try {
+      if (!ws_.got_text()) enqueue_text(error_message("bad_message", "control messages are JSON text; binary messages are not accepted"));
+      else handle(text);
+    } catch (const std::exception& e) {
+      spdlog::error("event=viewer_message_failed error=\"{}\"", e.what());
+      enqueue_text(error_message("internal_error", "the server failed on this control message"));
+    }
     if (!closing_) do_read();
   }
 
@@ -240,7 +247,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
 
   void enqueue(Outgoing o) {
     if (closing_) return;
-    if (queue_.size() >= kMaxQueuedMessages) {
+    if (!o.binary && queue_.size() - queued_frames_ >= kMaxQueuedReplies) {
       hub_->metrics().viewers_closed_lagging.fetch_add(1, std::memory_order_relaxed);
       return close(websocket::close_code::policy_error, "too many unread messages");
     }

@@ -408,6 +408,20 @@ TEST_F(ServerTest, MalformedWebSocketFramesCloseTheViewerAndServerLives) {
   EXPECT_EQ(http_request(server().port(), "GET", "/healthz").status, 200);
 }
 
+TEST(ServeCommand, BadArgumentsExitWithStatus2AndOneLineNamingTheOption) {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"--listen", "nonsense"}, {"--listen", "127.0.0.1:99999"}, {"--threads", "0"}, {"--tls-cert", "/nonexistent.pem"},
+           {"--tls-cert", "/nonexistent.pem", "--tls-key", "/nonexistent.key"}, {"--request-timeout-ms", "-5"},
+           {"--clip-cache-mb", "0"}, {"--max-queued-frames", "0"}}) {
+    std::vector<std::string> full = {"serve", "--db", "/nonexistent-dir/never.db"};
+    full.insert(full.end(), args.begin(), args.end());
+    const CommandOutput r = run_command(FAYIN_BINARY, full);
+    EXPECT_EQ(r.exit_code, 2) << args[0] << " " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(args[0]), std::string::npos) << r.err;
+  }
+}
+
 TEST(ServerShutdown, SigtermClosesViewersWithACloseFrameAndExitsCleanly) {
   ServerProcess s;
   ASSERT_TRUE(s.started()) << s.output();
