@@ -231,7 +231,8 @@ class Handlers {
     if (!body) return respond(body.error());
     auto request = clip_request(*body);
     if (!request) return respond(request.error());
-    // Checking and the cache lookup are quick; making a clip is not, so it goes to the work queue.
+    // Identifying a clip reads the store and making one takes milliseconds: both run on the work queue,
+    // never on a network thread (a cache hit waits behind the jobs queued before it).
     const bool taken = s_.work.post([this, r = *request, respond] {
       auto identity = s_.maker.identify(r);
       if (!identity) return respond(clip_error(identity.error()));
