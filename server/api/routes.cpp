@@ -156,10 +156,16 @@ class Handlers {
  public:
   explicit Handlers(Services s) : s_(s) {}
 
-  void speakers(const ApiRequest&, Respond respond) {
+  std::expected<std::vector<store::SpeakerSummary>, ApiResponse> speaker_list() {
     std::lock_guard lock(s_.db_mutex);
     auto list = store::list_speakers(s_.db);
-    if (!list) return respond(http::error_response(500, "store_failed", list.error().message));
+    if (!list) return std::unexpected(http::error_response(500, "store_failed", list.error().message));
+    return std::move(*list);
+  }
+
+  void speakers(const ApiRequest&, Respond respond) {
+    auto list = speaker_list();
+    if (!list) return respond(list.error());
     json out = json::array();
     for (const store::SpeakerSummary& sp : *list)
       out.push_back({{"id", sp.id}, {"name", sp.name}, {"provenance", synth::to_string(sp.provenance)},
@@ -281,15 +287,10 @@ class Handlers {
   }
 
   void heads(const ApiRequest&, Respond respond) {
-    std::vector<store::SpeakerSummary> list;
-    {
-      std::lock_guard lock(s_.db_mutex);
-      auto l = store::list_speakers(s_.db);
-      if (!l) return respond(http::error_response(500, "store_failed", l.error().message));
-      list = std::move(*l);
-    }
+    auto list = speaker_list();
+    if (!list) return respond(list.error());
     json out = json::array();
-    for (const store::SpeakerSummary& sp : list)
+    for (const store::SpeakerSummary& sp : *list)
       out.push_back({{"id", sp.id}, {"speaker", sp.id}, {"name", "default"}, {"glb", "/api/v1/heads/" + sp.id + ".glb"}});
     respond(json_response(200, {{"heads", std::move(out)},
                                 {"note", "one head per speaker: the procedural default head placed on the speaker's rest pose"}}));

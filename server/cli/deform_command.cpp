@@ -8,6 +8,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/bind_progress.hpp"
 #include "cli/command.hpp"
 #include "cli/synthesized_text.hpp"
 #include "deform/head_binding.hpp"
@@ -82,9 +83,7 @@ CommandResult run_deform(const DeformArgs& a, std::ostream& out, std::ostream& e
   deform::WeightsCache cache(synthesized->db);
   deform::BindOptions options;
   options.cache = &cache;
-  options.progress = [&err](std::string_view part, std::size_t done, std::size_t total) {
-    err << fmt::format("\rfayin: binding {} weights: {}/{} vertices", part, done, total) << (done == total ? "\n" : "") << std::flush;
-  };
+  options.progress = bind_progress(err);
   auto binding = deform::bind_head(head, options);
   if (!binding) return std::unexpected(CommandError{kExitFailure, binding.error().message});
 

@@ -12,6 +12,7 @@
 
 #include "api/routes.hpp"
 #include "api/work_queue.hpp"
+#include "cli/bind_progress.hpp"
 #include "cli/command.hpp"
 #include "http/metrics.hpp"
 #include "http/router.hpp"
@@ -70,9 +71,7 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   if (a.limits.max_connections < 1 || a.limits.header_bytes < 1024 || a.limits.body_bytes < 1024 || a.limits.ws_message_bytes < 1024)
     return std::unexpected(CommandError{kExitBadInput, "--max-connections must be at least 1; --max-header-bytes, --max-body-bytes and --ws-max-message-bytes at least 1024"});
 
-  auto maker = stream::ClipMaker::open(a.db, [&err](std::string_view part, std::size_t done, std::size_t total) {
-    err << fmt::format("\rfayin: binding {} weights: {}/{} vertices", part, done, total) << (done == total ? "\n" : "") << std::flush;
-  });
+  auto maker = stream::ClipMaker::open(a.db, bind_progress(err));
   if (!maker) return std::unexpected(CommandError{kExitFailure, maker.error()});
   // The default speaker's head is bound before the first viewer arrives, so no request waits for it.
   if (auto head = (*maker)->head(store::kDefaultSpeakerId); !head)

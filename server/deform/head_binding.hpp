@@ -53,10 +53,12 @@ struct BindError {
   std::string message;
 };
 
+// Progress of computing weights: (part name, vertices done, in total).
+using BindProgress = std::function<void(std::string_view part, std::size_t done, std::size_t total)>;
+
 struct BindOptions {
   WeightsCache* cache = nullptr;  // read and written when set
-  // Progress of computing weights (not called on a cache hit): (part name, vertices done, in total).
-  std::function<void(std::string_view part, std::size_t done, std::size_t total)> progress;
+  BindProgress progress;  // not called on a cache hit
 };
 
 std::expected<HeadBinding, BindError> bind_head(const mesh::Head& head, const BindOptions& options = {});

@@ -49,7 +49,6 @@ struct Clip {
   std::size_t frame_count = 0;
   std::size_t keyframe_interval = 1;   // frames; frame i is a keyframe when i % keyframe_interval == 0
   std::vector<std::shared_ptr<const std::string>> frames;  // wire messages, one per frame
-  std::vector<float> jaw_angle_rad;    // per frame (also in each message)
   std::string wav;                     // the audio when espeak timed it, else empty
   std::string trajectories_json;       // report::write_json
   double make_ms = 0.0;                // synthesis + deformation + encoding, measured

@@ -110,18 +110,27 @@ std::expected<synth::Speaker, ClipError> ClipMaker::load_speaker(std::string_vie
   return *s;
 }
 
-std::expected<ClipMaker::Identity, ClipError> ClipMaker::identify(const ClipRequest& r) {
-  if (auto ok = check(r); !ok) return std::unexpected(ok.error());
-  auto speaker = load_speaker(r.speaker);
-  if (!speaker) return std::unexpected(speaker.error());
-  Identity id;
+namespace {
+
+// The canonical key of a request for this speaker (its rest pose and targets hashed) and the id it gives.
+ClipMaker::Identity identity_of(const ClipRequest& r, const synth::Speaker& speaker) {
+  ClipMaker::Identity id;
   id.key = fmt::format("v{}\x1f{}\x1f{}\x1f{:016x}\x1f{}\x1f{:.17g}\x1f{:.17g}\x1f{}", kClipFormatVersion, r.text, r.speaker,
-                       speaker_hash(*speaker), synth::to_string(r.model), r.rate, r.fps, pipeline::to_string(r.timing));
+                       speaker_hash(speaker), synth::to_string(r.model), r.rate, r.fps, pipeline::to_string(r.timing));
   Fnv1a f;
   f.bytes(id.key.data(), id.key.size());
   id.hash = f.h;
   id.id = fmt::format("{:016x}", id.hash);
   return id;
+}
+
+}  // namespace
+
+std::expected<ClipMaker::Identity, ClipError> ClipMaker::identify(const ClipRequest& r) {
+  if (auto ok = check(r); !ok) return std::unexpected(ok.error());
+  auto speaker = load_speaker(r.speaker);
+  if (!speaker) return std::unexpected(speaker.error());
+  return identity_of(r, *speaker);
 }
 
 std::expected<std::shared_ptr<const HeadModel>, ClipError> ClipMaker::head(std::string_view speaker_id) {
@@ -157,22 +166,22 @@ std::expected<std::shared_ptr<const HeadModel>, ClipError> ClipMaker::head_for(c
 
 std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make(const ClipRequest& r) {
   const auto start = std::chrono::steady_clock::now();
-  auto identity = identify(r);
-  if (!identity) return std::unexpected(identity.error());
+  if (auto ok = check(r); !ok) return std::unexpected(ok.error());
+  auto speaker = load_speaker(r.speaker);
+  if (!speaker) return std::unexpected(speaker.error());
+  const Identity identity = identity_of(r, *speaker);
   const pipeline::UtteranceRequest request = utterance_request(r);
   auto parsed = pipeline::parse_utterance(request);
   if (!parsed) return std::unexpected(from_pipeline(parsed.error()));
-  auto speaker = load_speaker(r.speaker);
-  if (!speaker) return std::unexpected(speaker.error());
   auto head = head_for(*speaker);
   if (!head) return std::unexpected(head.error());
   auto utterance = pipeline::synthesize_utterance(request, std::move(*parsed), *speaker);
   if (!utterance) return std::unexpected(from_pipeline(utterance.error()));
 
   auto clip = std::make_shared<Clip>();
-  clip->id = identity->id;
-  clip->key_hash = identity->hash;
-  clip->key = identity->key;
+  clip->id = identity.id;
+  clip->key_hash = identity.hash;
+  clip->key = identity.key;
   clip->request = r;
   clip->speaker_provenance = speaker->provenance;
   clip->speaker_note = report::provenance_note(*speaker);
@@ -193,7 +202,7 @@ std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make(const Clip
   const std::vector<deform::FrameInput> inputs = deform::frame_inputs(utterance->trajectories, utterance->timeline);
   clip->frame_count = inputs.size();
   clip->frames.resize(inputs.size());
-  clip->jaw_angle_rad.resize(inputs.size());
+  std::vector<float> jaw_angle_rad(inputs.size());  // from the deform pass to the encode pass
   // Two passes over the frames, each split across kMakeThreads threads (interleaved, so they stay balanced):
   // deform and quantize every frame, then encode each as a keyframe or as a delta from the codes before it.
   const std::size_t count = inputs.size();
@@ -214,7 +223,7 @@ std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make(const Clip
     deform::HeadFrame& frame = scratch[thread];
     deform::deform_head(model.head, model.binding, inputs[i], frame);
     quantize_frame(frame, model.layout, codes[i]);
-    clip->jaw_angle_rad[i] = static_cast<float>(frame.jaw_angle_rad);
+    jaw_angle_rad[i] = static_cast<float>(frame.jaw_angle_rad);
   });
   in_parallel([&](std::size_t i, std::size_t) {
     FrameHeader header;
@@ -222,7 +231,7 @@ std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make(const Clip
     header.clip_key = clip->key_hash;
     header.frame_index = static_cast<std::uint32_t>(i);
     header.time_us = clip->time_us(i);
-    header.jaw_angle_rad = clip->jaw_angle_rad[i];
+    header.jaw_angle_rad = jaw_angle_rad[i];
     header.vertex_count = model.layout.vertex_count;
     const std::string payload = clip->is_keyframe(i) ? encode_keyframe(codes[i]) : encode_delta(codes[i], codes[i - 1]);
     clip->frames[i] = std::make_shared<const std::string>(frame_message(header, payload));

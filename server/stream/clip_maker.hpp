@@ -23,8 +23,7 @@ struct ClipError {
   std::string message;  // names the field and the problem: "text: 'zhx' at column 1 is not pinyin"
 };
 
-// The progress of binding a head's weights (the first request for a speaker): part, vertices done, total.
-using BindProgress = std::function<void(std::string_view part, std::size_t done, std::size_t total)>;
+using deform::BindProgress;  // binding a head's weights (the first request for a speaker)
 
 class ClipMaker {
  public:
