@@ -12,6 +12,7 @@
 #include "report/trajectory_format.hpp"
 #include "store/speakers.hpp"
 #include "synth/sensors.hpp"
+#include "text/library.hpp"
 #include "text/phoneme.hpp"
 
 namespace fayin::api {
@@ -218,6 +219,18 @@ class Handlers {
     respond(json_response(200, {{"phonemes", std::move(out)}, {"sensors", std::move(sensors)}}));
   }
 
+  void library(const ApiRequest&, Respond respond) {
+    json pairs = json::array();
+    for (const text::ConfusablePair& p : text::confusable_pairs())
+      pairs.push_back({{"id", p.id}, {"a", p.a}, {"b", p.b}, {"contrast", p.contrast},
+                       {"paper_discrimination", p.paper_discrimination}});
+    json groups = json::array();
+    for (const text::TextGroup& g : text::fallible_text_groups())
+      groups.push_back({{"id", g.id}, {"name_en", g.name_en}, {"name_zh", g.name_zh},
+                        {"texts", std::vector<std::string_view>(g.texts.begin(), g.texts.end())}});
+    respond(json_response(200, {{"pairs", std::move(pairs)}, {"groups", std::move(groups)}}));
+  }
+
   void texts(const ApiRequest& req, Respond respond) {
     auto body = http::parse_json_body(req);
     if (!body) return respond(body.error());
@@ -339,6 +352,7 @@ void add_routes(http::Router& router, Services services) {
   router.add("GET", "/api/v1/speakers/{id}", "One speaker: provenance and rest pose", bind(&Handlers::speaker_detail));
   router.add("GET", "/api/v1/speakers/{id}/targets", "A speaker's phoneme targets", bind(&Handlers::speaker_targets));
   router.add("GET", "/api/v1/phonemes", "The phoneme inventory and the sensors", bind(&Handlers::phonemes));
+  router.add("GET", "/api/v1/library", "The paper's fallible texts and confusable pairs", bind(&Handlers::library));
   router.add("POST", "/api/v1/texts", "Text to syllables and phonemes", bind(&Handlers::texts));
   router.add("POST", "/api/v1/clips", "Synthesize a clip (or find it in the cache)", bind(&Handlers::create_clip));
   router.add("GET", "/api/v1/clips/{id}", "A cached clip's description", bind(&Handlers::clip));

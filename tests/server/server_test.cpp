@@ -155,6 +155,12 @@ TEST_F(ServerTest, SpeakersPhonemesAndTexts) {
   EXPECT_NE(targets["note"].get<std::string>().find("ESTIMATES"), std::string::npos);
   json phonemes = json::parse(http_request(server().port(), "GET", "/api/v1/phonemes").body);
   EXPECT_GT(phonemes["phonemes"].size(), 30u);
+  json library = json::parse(http_request(server().port(), "GET", "/api/v1/library").body);
+  ASSERT_EQ(library["pairs"].size(), 10u);
+  EXPECT_EQ(library["pairs"][7], json({{"id", "zi-zhi"}, {"a", "zī"}, {"b", "zhī"}, {"contrast", "flat vs retroflex affricate"},
+                                       {"paper_discrimination", 1.0}}));
+  ASSERT_EQ(library["groups"].size(), 3u);
+  EXPECT_EQ(library["groups"][2]["texts"], json({"zī", "cī", "sī", "rī", "zhī", "chī", "shī"}));
   HttpResult t = http_request(server().port(), "POST", "/api/v1/texts", R"({"text":"知 zi1"})");
   ASSERT_EQ(t.status, 200) << t.body;
   EXPECT_EQ(json::parse(t.body)["phonemes"], json({"zh", "iii", "z", "ii"}));
