@@ -1,21 +1,52 @@
 #!/usr/bin/env bash
-# Installs every Debian package in deploy/debian-packages.txt. Idempotent: apt-get skips what is present,
-# and the package index is refreshed only when something on the list is missing.
+# Installs every Debian package in deploy/debian-packages.txt, Node.js and npm when the machine has none, and
+# the npm packages of web/ (the browser client) and tests/web/ (playwright-core) from their lock files.
+# Idempotent: apt-get skips what is present, the package index is refreshed only when something is missing,
+# and `npm ci` runs only when a node_modules does not hold exactly what its lock file names.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(cd "$here/.." && pwd)
 mapfile -t packages < <(grep -v '^\s*#' "$here/debian-packages.txt" | sed '/^\s*$/d')
 
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
 done
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install: all ${#packages[@]} Debian packages present"
-  exit 0
-fi
+# Debian 12's nodejs (18) needs its separate npm package; a machine with Node.js from elsewhere (npm bundled)
+# must not get Debian's npm, which would conflict with it.
+command -v npm >/dev/null || missing+=(nodejs npm)
+
 sudo=""
 [ "$(id -u)" -eq 0 ] || sudo="sudo"
-echo "install: installing ${#missing[@]} Debian packages: ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -q
-$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install: all ${#packages[@]} Debian packages present"
+else
+  echo "install: installing ${#missing[@]} Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -q
+  $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# npm records what it installed in node_modules/.package-lock.json; the same packages at the same versions as
+# the lock file means there is nothing to do.
+npm_current() {
+  node -e '
+    const fs = require("fs");
+    const read = f => { try { return JSON.parse(fs.readFileSync(f)).packages || {}; } catch { return null; } };
+    const want = read(process.argv[1]), have = read(process.argv[2]);
+    if (!want || !have) process.exit(1);
+    const names = Object.keys(want).filter(k => k !== "");
+    const same = names.length === Object.keys(have).length &&
+                 names.every(k => have[k] && have[k].version === want[k].version);
+    process.exit(same ? 0 : 1);
+  ' "$1/package-lock.json" "$1/node_modules/.package-lock.json"
+}
+# --ignore-scripts: nothing runs at install; playwright-core downloads no browser (the tests use /usr/bin/chromium).
+for dir in web tests/web; do
+  if npm_current "$root/$dir"; then
+    echo "install: npm packages of $dir present"
+  else
+    echo "install: npm ci in $dir"
+    (cd "$root/$dir" && npm ci --no-audit --no-fund --ignore-scripts)
+  fi
+done

@@ -1,0 +1,106 @@
+// Decodes fayin's binary frame messages (docs/streaming.md, "Binary frame message") into the quantization
+// codes of every streamed vertex, and turns codes into positions in mm on demand.
+//
+// Every frame must be decoded in order because deltas chain; converting codes to float positions costs more
+// than decoding, so it happens only for the frame that is actually drawn.
+
+import { MeshoptDecoder } from '/node_modules/meshoptimizer/meshopt_decoder.mjs';
+
+const kMagic = 0x52465946; // "FYFR" read as a little-endian uint32
+const kVersion = 1;
+const kMinHeaderBytes = 32;
+const kFlagKeyframe = 1;
+const kFlagLast = 2;
+const kBytesPerVertex = 8; // uint16 x, y, z, 0
+
+// Resolves once the meshopt WebAssembly module is compiled; decodeVertexBuffer is unusable before.
+export function decoderReady() {
+  return MeshoptDecoder.ready;
+}
+
+// Reads the 32-byte header of a frame message. Throws an Error naming the field when the message is not a
+// frame fayin version 1 writes.
+export function parseFrameHeader(buffer) {
+  if (buffer.byteLength < kMinHeaderBytes) throw new Error(`frame: ${buffer.byteLength} bytes, shorter than a header`);
+  const view = new DataView(buffer);
+  if (view.getUint32(0, true) !== kMagic) throw new Error('frame: bad magic (expected FYFR)');
+  const version = view.getUint8(4);
+  if (version !== kVersion) throw new Error(`frame: version ${version}, this viewer reads ${kVersion}`);
+  const headerBytes = view.getUint16(6, true);
+  if (headerBytes < kMinHeaderBytes || headerBytes > buffer.byteLength) {
+    throw new Error(`frame: header size ${headerBytes} out of range`);
+  }
+  const flags = view.getUint8(5);
+  return {
+    keyframe: (flags & kFlagKeyframe) !== 0,
+    last: (flags & kFlagLast) !== 0,
+    clipKey: view.getBigUint64(8, true),
+    index: view.getUint32(16, true),
+    timeUs: view.getUint32(20, true),
+    jawRad: view.getFloat32(24, true),
+    vertexCount: view.getUint32(28, true),
+    payload: new Uint8Array(buffer, headerBytes),
+  };
+}
+
+// The clip id's 16 hex digits as the uint64 a frame header carries, so stale frames of another clip can be told
+// apart.
+export function clipKeyOf(clipId) {
+  return BigInt('0x' + clipId);
+}
+
+export class FrameDecoder {
+  // layout: the clip's stream layout (vertex_count, parts, box).
+  constructor(layout) {
+    this.layout = layout;
+    this.vertexCount = layout.vertex_count;
+    this.codes = new Uint16Array(4 * this.vertexCount);
+    this.scratch = new Uint16Array(4 * this.vertexCount);
+    this.reset();
+  }
+
+  // Forget the chain: the next delta is ignored until a keyframe arrives.
+  reset() {
+    this.index = -1;
+    this.timeUs = 0;
+    this.jawRad = 0;
+    this.keyframe = false;
+    this.last = false;
+  }
+
+  // Applies one frame. Returns false for a delta that does not follow the frame decoded before (the chain rule:
+  // a viewer that missed frame i − 1 must wait for the next keyframe). Throws when the payload is malformed.
+  accept(header) {
+    if (header.vertexCount !== this.vertexCount) {
+      throw new Error(`frame ${header.index}: ${header.vertexCount} vertices, the clip's layout has ${this.vertexCount}`);
+    }
+    if (!header.keyframe && (this.index < 0 || header.index !== this.index + 1)) return false;
+    const target = header.keyframe ? this.codes : this.scratch;
+    const bytes = new Uint8Array(target.buffer, target.byteOffset, target.byteLength);
+    MeshoptDecoder.decodeVertexBuffer(bytes, this.vertexCount, kBytesPerVertex, header.payload);
+    if (!header.keyframe) addModulo16(this.codes, this.scratch);
+    this.index = header.index;
+    this.timeUs = header.timeUs;
+    this.jawRad = header.jawRad;
+    this.keyframe = header.keyframe;
+    this.last = header.last;
+    return true;
+  }
+
+  // Writes the positions in mm of the streamed vertices first … first + count − 1 into out (#count by 3).
+  positionsInto(first, count, out) {
+    const { min_mm: min, step_mm: step } = this.layout.box;
+    const codes = this.codes;
+    for (let v = 0; v < count; v++) {
+      const c = 4 * (first + v);
+      out[3 * v] = min[0] + step[0] * codes[c];
+      out[3 * v + 1] = min[1] + step[1] * codes[c + 1];
+      out[3 * v + 2] = min[2] + step[2] * codes[c + 2];
+    }
+  }
+}
+
+// codes += delta, element-wise modulo 2^16 (Uint16Array stores wrap by themselves).
+function addModulo16(codes, delta) {
+  for (let i = 0; i < codes.length; i++) codes[i] += delta[i];
+}

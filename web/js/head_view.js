@@ -1,0 +1,366 @@
+// The talking head drawn from several cameras: one three.js scene holding the head's glTF (docs/head.md), one
+// <canvas> + WebGLRenderer + OrbitControls per view. Part geometry is shared by all views, so a streamed frame
+// written once shows everywhere. Rendering is on demand: a view is drawn when its camera moved or a part
+// changed, not on every animation frame.
+//
+// Coordinates: the glTF's root node `head` scales mm to m and rotates the EMA frame (x anterior, y to the
+// speaker's left, z up, origin at the upper incisor edge) into glTF's y-up; the part meshes are its children,
+// so node-local space is the EMA frame in mm. Camera placements below are written in that frame.
+
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+
+const kFovDeg = 30;
+const kBackground = 0xbfc9d4; // mid blue-grey: light enough for the 70 % see-through skin, dark enough to outline it
+// Where each view looks from and at, in EMA mm. The front view frames nose to chin; the side view looks
+// through the speaker's left cheek at the tongue, palate and velum (the face is translucent).
+const kViewSpecs = {
+  front: { target: [0, 0, 5], eye: [340, 0, 5], up: [0, 0, 1] },
+  side: { target: [-28, 0, 2], eye: [-28, 290, 2], up: [0, 0, 1] },
+};
+// Opacity factors a view applies on top of the parts panel's. Seen from the side the crowns cover exactly the
+// height where the tongue tip tells zh from z (a few mm above the incisal edge), so they are see-through there.
+const kViewOpacityFactor = {
+  side: { upper_teeth: 0.35, lower_teeth: 0.35 },
+};
+// Translucent parts are drawn after the opaque ones, in this order: jaw, ghost, then the face over everything.
+const kJawRenderOrder = 7;
+const kGhostRenderOrder = 8;
+const kFaceRenderOrder = 10;
+// The mandible hides the tongue from the side; see-through by default, opaque again from the parts panel.
+const kDefaultOpacity = { jaw: 0.3 };
+// The glb's tongue and palate pinks are too close to tell apart where they touch; the tongue, the part to
+// watch, is drawn a deeper red (linear RGB).
+const kColorOverrides = { tongue: [0.62, 0.1, 0.14] };
+const kGhostColor = 0x2f7de1; // blue: no part of the head is blue, so the other pronunciation stands out
+const kGhostOpacity = 0.45;
+
+export class HeadView {
+  // Loads the head glb and builds one canvas per view name (see kViewSpecs) inside container.
+  static async load(url, container, viewNames) {
+    const gltf = await new GLTFLoader().loadAsync(url);
+    return new HeadView(gltf, container, viewNames);
+  }
+
+  constructor(gltf, container, viewNames) {
+    this.scene = new THREE.Scene();
+    this.scene.background = new THREE.Color(kBackground);
+    this.root = gltf.scene.getObjectByName('head');
+    if (!this.root) throw new Error("head: the glb has no node named 'head'");
+    this.scene.add(gltf.scene);
+    this.meshes = collectParts(this.root);
+    this.parts = [...this.meshes.keys()];
+    this.ghosts = new Map();
+    this.views = [];
+    this.renderPending = false;
+    this.prepareMaterials();
+    this.addLights();
+    this.scene.updateMatrixWorld(true);
+    this.views = viewNames.map((name) => this.createView(container, name));
+  }
+
+  prepareMaterials() {
+    for (const [name, mesh] of this.meshes) {
+      // Streamed frames move vertices outside the rest pose's bounding sphere; culling against it would hide
+      // parts that are still on screen.
+      mesh.frustumCulled = false;
+      const m = mesh.material;
+      if (name === 'face') {
+        m.transparent = true;
+        m.depthWrite = false; // so the parts behind it are never hidden by its own depth
+        // Only the near skin: the far side's inner surface would add a second haze over the inner parts (and
+        // double the cost of the largest translucent surface).
+        m.side = THREE.FrontSide;
+        mesh.renderOrder = kFaceRenderOrder;
+      }
+      if (name === 'jaw') mesh.renderOrder = kJawRenderOrder;
+      if (kColorOverrides[name]) m.color.setRGB(...kColorOverrides[name]);
+    }
+    for (const [part, alpha] of Object.entries(kDefaultOpacity)) {
+      if (this.meshes.has(part)) this.setPartOpacity(part, alpha);
+    }
+  }
+
+  addLights() {
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8d7f78, 1.1));
+    // A light at the camera of the view being drawn (moved before each render): every view is lit from the
+    // front of what it looks at, however the user orbits.
+    this.headlight = new THREE.DirectionalLight(0xffffff, 1.4);
+    this.scene.add(this.headlight, this.headlight.target);
+  }
+
+  createView(container, name) {
+    const spec = kViewSpecs[name];
+    if (!spec) throw new Error(`head: unknown view '${name}' (expected ${Object.keys(kViewSpecs).join(', ')})`);
+    const canvas = document.createElement('canvas');
+    canvas.dataset.view = name;
+    canvas.setAttribute('role', 'img');
+    canvas.setAttribute('aria-label', `${name} view of the talking head`);
+    canvas.tabIndex = 0; // focusable, so the orbit controls' keys work and the focus outline shows
+    container.appendChild(canvas);
+    const renderer = new THREE.WebGLRenderer({ canvas, antialias: !softwareRendering() });
+    renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    const camera = new THREE.PerspectiveCamera(kFovDeg, 1, 0.01, 5);
+    const controls = new OrbitControls(camera, canvas);
+    controls.enableDamping = false; // damping needs a render loop running all the time
+    const view = { name, spec, canvas, renderer, camera, controls, dirty: true };
+    controls.addEventListener('change', () => this.invalidate(view));
+    this.placeCamera(view);
+    view.resizeObserver = new ResizeObserver(() => this.resize(view));
+    view.resizeObserver.observe(canvas);
+    this.resize(view);
+    return view;
+  }
+
+  placeCamera(view) {
+    const { camera, controls, spec } = view;
+    camera.position.copy(this.toWorld(spec.eye));
+    camera.up.copy(this.toWorldDirection(spec.up));
+    controls.target.copy(this.toWorld(spec.target));
+    camera.lookAt(controls.target);
+    controls.update();
+  }
+
+  resize(view) {
+    const w = Math.max(1, view.canvas.clientWidth);
+    const h = Math.max(1, view.canvas.clientHeight);
+    view.renderer.setSize(w, h, false);
+    view.camera.aspect = w / h;
+    view.camera.updateProjectionMatrix();
+    this.invalidate(view);
+  }
+
+  toWorld(pointMm) {
+    return new THREE.Vector3(...pointMm).applyMatrix4(this.root.matrixWorld);
+  }
+
+  toWorldDirection(dir) {
+    return new THREE.Vector3(...dir).transformDirection(this.root.matrixWorld);
+  }
+
+  view(name) {
+    const view = this.views.find((v) => v.name === name);
+    if (!view) throw new Error(`head: no view '${name}'`);
+    return view;
+  }
+
+  mesh(part) {
+    const mesh = this.meshes.get(part);
+    if (!mesh) throw new Error(`head: no part '${part}' (parts: ${this.parts.join(', ')})`);
+    return mesh;
+  }
+
+  // The part's position array (#V by 3, mm, node-local = EMA frame) for the caller to write into; call
+  // partChanged(part) afterwards.
+  positionArray(part) {
+    return this.mesh(part).geometry.attributes.position.array;
+  }
+
+  partChanged(part) {
+    const geometry = this.mesh(part).geometry;
+    geometry.attributes.position.needsUpdate = true;
+    // Area-weighted vertex normals from the shared index: a few ms for all streamed parts, once per drawn frame.
+    geometry.computeVertexNormals();
+    this.invalidateAll();
+  }
+
+  // Rotates the rigid parts (jaw, lower teeth) by angleRad, right-handed about axis through hingeMm.
+  setJawAngle(rigidParts, hingeMm, axis, angleRad) {
+    const h = new THREE.Vector3(...hingeMm);
+    const m = new THREE.Matrix4().makeTranslation(h.x, h.y, h.z)
+      .multiply(new THREE.Matrix4().makeRotationAxis(new THREE.Vector3(...axis).normalize(), angleRad))
+      .multiply(new THREE.Matrix4().makeTranslation(-h.x, -h.y, -h.z));
+    for (const part of rigidParts) {
+      const mesh = this.meshes.get(part);
+      if (!mesh) continue;
+      mesh.matrixAutoUpdate = false;
+      mesh.matrix.copy(m);
+      mesh.matrixWorldNeedsUpdate = true;
+    }
+    this.invalidateAll();
+  }
+
+  // Current positions of a part in mm (EMA frame), rigid motion included; a new array.
+  positionsOf(part) {
+    const mesh = this.mesh(part);
+    const out = Float32Array.from(mesh.geometry.attributes.position.array);
+    if (mesh.matrixAutoUpdate) return out;
+    const v = new THREE.Vector3();
+    for (let i = 0; i < out.length; i += 3) {
+      v.set(out[i], out[i + 1], out[i + 2]).applyMatrix4(mesh.matrix);
+      out[i] = v.x; out[i + 1] = v.y; out[i + 2] = v.z;
+    }
+    return out;
+  }
+
+  setPartVisible(part, on) {
+    this.mesh(part).visible = Boolean(on);
+    this.invalidateAll();
+  }
+
+  setPartOpacity(part, alpha) {
+    const mesh = this.mesh(part);
+    const m = mesh.material;
+    const a = Math.min(1, Math.max(0, Number(alpha)));
+    const transparent = a < 1 || part === 'face';
+    if (m.transparent !== transparent) m.needsUpdate = true; // switches the shader variant and render list
+    m.transparent = transparent;
+    m.opacity = a;
+    // An opaque part writes depth; a see-through one must not, or it hides what it should let show through.
+    m.depthWrite = !transparent;
+    this.invalidateAll();
+  }
+
+  opacityOf(part) {
+    return this.mesh(part).material.opacity;
+  }
+
+  // Draws a translucent blue copy of part with the given positions (#V by 3, mm), or removes it for null.
+  setGhost(part, positions) {
+    let ghost = this.ghosts.get(part);
+    if (positions === null || positions === undefined) {
+      if (ghost) ghost.visible = false;
+      this.invalidateAll();
+      return;
+    }
+    if (!ghost) ghost = this.createGhost(part);
+    const attribute = ghost.geometry.attributes.position;
+    if (positions.length !== attribute.array.length) {
+      throw new Error(`head: ghost of ${part} needs ${attribute.array.length / 3} vertices, got ${positions.length / 3}`);
+    }
+    attribute.array.set(positions);
+    attribute.needsUpdate = true;
+    ghost.geometry.computeVertexNormals();
+    ghost.visible = true;
+    this.invalidateAll();
+  }
+
+  createGhost(part) {
+    const source = this.mesh(part);
+    const geometry = new THREE.BufferGeometry();
+    geometry.setIndex(source.geometry.index);
+    geometry.setAttribute('position', source.geometry.attributes.position.clone());
+    const material = new THREE.MeshStandardMaterial({
+      color: kGhostColor, transparent: true, opacity: kGhostOpacity, depthWrite: false, roughness: 0.6,
+      // Where the two tongues coincide (at rest) the ghost tints the tongue evenly instead of z-fighting with it.
+      polygonOffset: true, polygonOffsetFactor: -1, polygonOffsetUnits: -1,
+    });
+    const ghost = new THREE.Mesh(geometry, material);
+    ghost.name = `${part}_ghost`;
+    ghost.renderOrder = kGhostRenderOrder;
+    ghost.frustumCulled = false;
+    source.parent.add(ghost);
+    this.ghosts.set(part, ghost);
+    return ghost;
+  }
+
+  resetView() {
+    for (const view of this.views) {
+      this.placeCamera(view);
+      this.invalidate(view);
+    }
+  }
+
+  // An EMA-frame point in mm → CSS pixels from the top-left of that view's canvas.
+  project(viewName, pointMm) {
+    const view = this.view(viewName);
+    this.root.updateMatrixWorld(true);
+    view.camera.updateMatrixWorld(true);
+    const p = this.toWorld(pointMm).project(view.camera);
+    return {
+      x: ((p.x + 1) / 2) * view.canvas.clientWidth,
+      y: ((1 - p.y) / 2) * view.canvas.clientHeight,
+    };
+  }
+
+  invalidate(view) {
+    view.dirty = true;
+    this.requestRender();
+  }
+
+  invalidateAll() {
+    for (const view of this.views) view.dirty = true;
+    this.requestRender();
+  }
+
+  requestRender() {
+    if (this.renderPending) return;
+    this.renderPending = true;
+    requestAnimationFrame(() => {
+      this.renderPending = false;
+      this.render();
+    });
+  }
+
+  // Draws every view whose camera or content changed since it was last drawn.
+  render() {
+    for (const view of this.views) {
+      if (!view.dirty) continue;
+      view.dirty = false;
+      this.headlight.position.copy(view.camera.position);
+      this.headlight.target.position.copy(view.controls.target);
+      this.headlight.target.updateMatrixWorld();
+      const saved = this.applyViewOpacity(view.name);
+      view.renderer.render(this.scene, view.camera);
+      restoreMaterials(saved);
+    }
+  }
+
+  // Each renderer always sees the same override, so its compiled shader variants stay valid.
+  applyViewOpacity(viewName) {
+    const saved = [];
+    for (const [part, factor] of Object.entries(kViewOpacityFactor[viewName] || {})) {
+      const m = this.meshes.get(part)?.material;
+      if (!m) continue;
+      saved.push({ m, opacity: m.opacity, transparent: m.transparent, depthWrite: m.depthWrite });
+      m.opacity *= factor;
+      m.transparent = true;
+      m.depthWrite = false;
+    }
+    return saved;
+  }
+
+  dispose() {
+    for (const view of this.views) {
+      view.resizeObserver.disconnect();
+      view.controls.dispose();
+      view.renderer.dispose();
+      view.renderer.forceContextLoss();
+      view.canvas.remove();
+    }
+    this.views = [];
+    this.scene.traverse((o) => {
+      if (o.geometry) o.geometry.dispose();
+      if (o.material) o.material.dispose();
+    });
+  }
+}
+
+// True when WebGL runs on a CPU rasterizer (SwiftShader, llvmpipe: headless browsers, machines without a GPU
+// driver). Multisampling there costs more than the rest of the frame, so those get no antialiasing.
+let software = null;
+function softwareRendering() {
+  if (software !== null) return software;
+  const gl = document.createElement('canvas').getContext('webgl2');
+  const info = gl?.getExtension('WEBGL_debug_renderer_info');
+  const name = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
+  software = /swiftshader|llvmpipe|softpipe|software/i.test(name);
+  gl?.getExtension('WEBGL_lose_context')?.loseContext();
+  return software;
+}
+
+function restoreMaterials(saved) {
+  for (const { m, opacity, transparent, depthWrite } of saved) Object.assign(m, { opacity, transparent, depthWrite });
+}
+
+// The part meshes under the root node, by name. The glTF nodes each hold one single-primitive mesh, which
+// GLTFLoader returns as a Mesh carrying the node's name, with the accessor's vertex order and index untouched
+// (streamed frames address vertices by that order).
+function collectParts(root) {
+  const parts = new Map();
+  for (const child of root.children) {
+    if (child.isMesh) parts.set(child.name, child);
+  }
+  return parts;
+}

@@ -1,0 +1,346 @@
+// Player: one talking head that loads a clip, streams its frames over the WebSocket and plays its audio in
+// step. The main page, the child page and the browser tests all drive it through this class (its contract is
+// written out in web/README.md).
+//
+// Frames are decoded as they arrive, in order (deltas chain); on each animation frame only the newest decoded
+// frame is turned into positions and drawn. The server's replies, not our requests, move `state`, so the state
+// always says what the stream is doing; the sound follows what we asked for at once (a pause silences now,
+// even while frames already sent are still arriving).
+
+import { HeadView } from './head_view.js';
+import { Stream, streamUrl } from './stream.js';
+import { FrameDecoder, clipKeyOf, decoderReady, parseFrameHeader } from './frame_decoder.js';
+import { AudioSync } from './audio_sync.js';
+
+const kStates = ['idle', 'loading', 'ready', 'playing', 'paused', 'ended'];
+const kLiveStates = new Set(['playing', 'paused']);
+
+export class Player extends EventTarget {
+  // container: the element the view canvases go into. Resolves once the head is loaded and drawn at rest.
+  static async create(container, { speaker = 'default', views = ['front', 'side'], fps = 60 } = {}) {
+    await decoderReady();
+    const view = await HeadView.load(`/api/v1/heads/${encodeURIComponent(speaker)}.glb`, container, views);
+    const player = new Player(view, { speaker, fps });
+    window.fayin = window.fayin || { players: [] };
+    window.fayin.players.push(player);
+    return player;
+  }
+
+  constructor(view, { speaker, fps }) {
+    super();
+    this.view = view;
+    this.speaker = speaker;
+    this.fps = fps;
+    this.clip = null;
+    this.frameIndex = -1;
+    this.speed = 1;
+    this.loop = false;
+    this.stats = { framesReceived: 0, framesDecoded: 0, framesDrawn: 0, resyncs: 0, stalls: 0, audio: 'none' };
+    this.stateValue = 'idle';
+    this.decoder = null;
+    this.clipKey = null;
+    this.wantSound = false; // true between a play/resume we sent and a pause/seek/stop/end
+    this.endPending = false;
+    this.holding = false; // a play + pause pair is under way (seek() without a live play)
+    this.liveGeneration = -1; // the stream connection the server's play state lives on
+    this.drawPending = false;
+    this.audio = new AudioSync(this.stats);
+    this.stream = new Stream(streamUrl());
+    this.stream.addEventListener('message', (e) => this.onReply(e.detail));
+    this.stream.addEventListener('frame', (e) => this.onFrame(e.detail));
+    this.stream.addEventListener('close', (e) => this.onStreamClosed(e.detail));
+    this.rafId = requestAnimationFrame((now) => this.tick(now));
+  }
+
+  get state() {
+    return this.stateValue;
+  }
+
+  setState(state) {
+    if (!kStates.includes(state)) throw new Error(`player: unknown state '${state}'`);
+    if (state === this.stateValue) return;
+    this.stateValue = state;
+    this.dispatchEvent(new CustomEvent('state', { detail: { state } }));
+  }
+
+  get muted() {
+    return this.audio.muted;
+  }
+
+  set muted(on) {
+    this.audio.muted = on;
+  }
+
+  // Makes (or finds) the clip of text, fetches its audio, resolves with the clip JSON. opts are further fields
+  // of POST /api/v1/clips (model, rate, timing, fps, speaker). Throws an Error with the server's detail.
+  async load(text, opts = {}) {
+    if (kLiveStates.has(this.state)) this.stop();
+    const before = this.clip ? 'ready' : 'idle';
+    this.setState('loading');
+    let clip;
+    try {
+      clip = await postJson('/api/v1/clips', { text, speaker: this.speaker, fps: this.fps, ...opts });
+    } catch (err) {
+      this.setState(before);
+      this.fail(err.code || 'clip_request_failed', err.message);
+      throw err;
+    }
+    this.useClip(clip);
+    try {
+      await this.audio.load(clip.links.audio);
+    } catch (err) {
+      // The head still speaks without sound; say why the sound is missing.
+      this.fail('audio_failed', err.message);
+    }
+    this.setState('ready');
+    this.dispatchEvent(new CustomEvent('clip', { detail: clip }));
+    return clip;
+  }
+
+  useClip(clip) {
+    this.clip = clip;
+    this.clipKey = clipKeyOf(clip.id);
+    this.decoder = new FrameDecoder(clip.layout);
+    this.frameIndex = -1;
+    this.endPending = false;
+    this.wantSound = false;
+  }
+
+  play({ speed = this.speed, loop = this.loop, frame = 0 } = {}) {
+    this.requireClip('play');
+    this.speed = speed;
+    this.loop = loop;
+    this.audio.setSpeed(speed);
+    this.audio.unlock();
+    this.audio.pause();
+    this.wantSound = true;
+    this.holding = false;
+    this.endPending = false;
+    this.decoder.reset();
+    this.send({ type: 'play', clip: this.clip.id, speed, loop, frame: this.clampFrame(frame) });
+    this.liveGeneration = this.stream.generation;
+  }
+
+  pause() {
+    this.wantSound = false;
+    this.audio.pause();
+    if (this.isLive()) this.send({ type: 'pause' });
+  }
+
+  resume() {
+    this.requireClip('resume');
+    if (this.state === 'playing') return;
+    if (!this.isLive()) {
+      // After the end, or when the connection was lost, the server holds no play: start one where we are.
+      const next = this.state === 'ended' || this.frameIndex < 0 ? 0 : this.frameIndex + 1;
+      this.play({ frame: next >= this.clip.frame_count ? 0 : next });
+      return;
+    }
+    this.audio.unlock();
+    this.wantSound = true;
+    this.send({ type: 'resume' });
+  }
+
+  // Shows frame (clamped); playing goes on from there, anything else holds there.
+  seek(frame) {
+    this.requireClip('seek');
+    const target = this.clampFrame(frame);
+    this.audio.pause();
+    this.endPending = false;
+    if (this.isLive()) {
+      this.send({ type: 'seek', frame: target });
+      return;
+    }
+    // No play to move (ready, ended, or a new connection): play from the frame and hold it at once.
+    this.wantSound = false;
+    this.holding = true;
+    this.decoder.reset();
+    this.send({ type: 'play', clip: this.clip.id, speed: this.speed, loop: this.loop, frame: target });
+    this.send({ type: 'pause' });
+    this.liveGeneration = this.stream.generation;
+  }
+
+  setSpeed(speed) {
+    this.speed = speed;
+    this.audio.setSpeed(speed);
+    if (this.isLive()) this.send({ type: 'speed', speed });
+  }
+
+  setLoop(on) {
+    this.loop = Boolean(on);
+    if (this.isLive()) this.send({ type: 'loop', on: this.loop });
+  }
+
+  stop() {
+    this.wantSound = false;
+    this.holding = false;
+    this.endPending = false;
+    this.audio.pause();
+    if (this.isLive()) this.send({ type: 'stop' });
+    this.liveGeneration = -1;
+    if (this.clip) this.setState('ready');
+  }
+
+  // An EMA-frame point in mm → {x, y} CSS pixels from the top-left of that view's canvas.
+  projectMm(viewName, pointMm) {
+    return this.view.project(viewName, pointMm);
+  }
+
+  // The part's current positions in mm (#V by 3, EMA frame); a new array.
+  positionsOf(part) {
+    return this.view.positionsOf(part);
+  }
+
+  dispose() {
+    cancelAnimationFrame(this.rafId);
+    this.rafId = 0;
+    this.stream.close();
+    this.audio.dispose();
+    this.view.dispose();
+    const players = window.fayin?.players;
+    if (players && players.includes(this)) players.splice(players.indexOf(this), 1);
+  }
+
+  // --- internals ---
+
+  isLive() {
+    return kLiveStates.has(this.state) && this.stream.generation === this.liveGeneration && this.stream.open;
+  }
+
+  requireClip(what) {
+    if (!this.clip) throw new Error(`player: ${what} before a clip was loaded`);
+  }
+
+  clampFrame(frame) {
+    const last = this.clip.frame_count - 1;
+    return Math.min(last, Math.max(0, Math.round(Number(frame) || 0)));
+  }
+
+  send(message) {
+    this.stream.send(message);
+  }
+
+  fail(error, detail) {
+    this.dispatchEvent(new CustomEvent('error', { detail: { error, detail } }));
+  }
+
+  onReply(reply) {
+    switch (reply.type) {
+      case 'playing':
+      case 'resumed':
+        // The play of a hold (seek from rest, see seek()) is followed by its pause: no sound in between.
+        if (!this.holding) this.wantSound = true;
+        this.setState('playing');
+        this.dispatchEvent(new CustomEvent('playing', { detail: reply }));
+        break;
+      case 'paused':
+        // Also when another tab of code paused the stream: what the server does, the sound does.
+        this.wantSound = false;
+        this.holding = false;
+        this.audio.pause();
+        this.setState('paused');
+        this.dispatchEvent(new CustomEvent('paused', { detail: reply }));
+        break;
+      case 'stopped':
+        if (this.clip && this.state !== 'loading') this.setState('ready');
+        break;
+      case 'ended':
+        // The last frame was sent; it may not be drawn yet. End when it is.
+        this.endPending = true;
+        if (this.decoder && this.frameIndex === this.decoder.index && this.decoder.last) this.finishEnded();
+        break;
+      case 'error':
+        this.fail(reply.error || 'stream_error', reply.detail || '');
+        break;
+      default:
+        break; // seeked, speed, loop: nothing to change here
+    }
+  }
+
+  onFrame(buffer) {
+    if (!this.decoder) return;
+    let header;
+    try {
+      header = parseFrameHeader(buffer);
+    } catch (err) {
+      this.fail('bad_frame', err.message);
+      return;
+    }
+    if (header.clipKey !== this.clipKey) return; // a frame of the clip played before this one
+    this.stats.framesReceived++;
+    try {
+      if (!this.decoder.accept(header)) return;
+    } catch (err) {
+      this.fail('bad_frame', err.message);
+      return;
+    }
+    this.stats.framesDecoded++;
+    this.drawPending = true;
+    if (this.wantSound) this.audio.frameArrived(performance.now());
+  }
+
+  onStreamClosed({ code, opened }) {
+    if (!opened) {
+      this.wantSound = false;
+      this.fail('stream_unreachable', `the frame stream cannot be opened (code ${code})`);
+      return;
+    }
+    if (!kLiveStates.has(this.state)) return;
+    this.wantSound = false;
+    this.audio.pause();
+    this.setState('paused');
+    this.fail('stream_closed', `the stream connection closed (code ${code}); press play to go on`);
+  }
+
+  tick(now) {
+    this.rafId = requestAnimationFrame((t) => this.tick(t));
+    if (this.drawPending) this.draw();
+    if (this.state === 'playing' && this.wantSound) this.audio.checkStall(now, this.clip.fps);
+  }
+
+  // Writes the newest decoded frame into the head and draws it.
+  draw() {
+    this.drawPending = false;
+    const { decoder, clip, view } = this;
+    for (const { part, first_vertex: first, vertex_count: count } of clip.layout.parts) {
+      decoder.positionsInto(first, count, view.positionArray(part));
+      view.partChanged(part);
+    }
+    const { rigid_parts: rigid = [], jaw_hinge_mm: hinge, jaw_axis: axis } = clip.layout;
+    view.setJawAngle(rigid, hinge, axis, decoder.jawRad);
+    view.render();
+    this.frameIndex = decoder.index;
+    this.stats.framesDrawn++;
+    const timeMs = decoder.timeUs / 1000;
+    if (this.state === 'playing' && this.wantSound) this.audio.frameDrawn(timeMs / 1000);
+    this.dispatchEvent(new CustomEvent('frame', { detail: { index: decoder.index, timeMs, keyframe: decoder.keyframe } }));
+    if (this.endPending && decoder.last) this.finishEnded();
+  }
+
+  finishEnded() {
+    this.endPending = false;
+    this.wantSound = false;
+    this.audio.pause();
+    this.setState('ended');
+    this.dispatchEvent(new CustomEvent('ended', { detail: { clip: this.clip.id } }));
+  }
+}
+
+// POSTs body as JSON; resolves with the JSON answer, throws an Error carrying the server's detail (and its
+// error code as err.code) for an error status.
+async function postJson(url, body) {
+  let response;
+  try {
+    response = await fetch(url, {
+      method: 'POST',
+      headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify(body),
+    });
+  } catch (err) {
+    throw Object.assign(new Error(`the server cannot be reached (${err.message})`), { code: 'network_error' });
+  }
+  const answer = await response.json().catch(() => null);
+  if (response.ok && answer) return answer;
+  const detail = answer?.detail || `${url}: HTTP ${response.status}`;
+  throw Object.assign(new Error(detail), { code: answer?.error || `http_${response.status}` });
+}
