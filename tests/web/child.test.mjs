@@ -1,0 +1,78 @@
+// Child mode on a tablet (768×1024, touch) in Debian's headless Chromium against a real server: nothing to
+// type, big targets, one drill item at a time; Next moves on and plays the next text, Repeat plays it again.
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+
+import { decodePng, foregroundPixels, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
+
+const env = serverAndBrowser();
+
+// Resolves with the player's frames-drawn count once it has drawn `more` frames beyond `since`.
+function framesDrawnBeyond(page, since, more = 2) {
+  return page.waitForFunction(({ since, more }) => {
+    const p = window.fayin?.players?.[0];
+    return p && p.stats.framesDrawn >= since + more ? p.stats.framesDrawn : false;
+  }, { since, more }, { timeout: 60000 }).then(h => h.jsonValue());
+}
+
+test('at 768×1024 the start screen offers the groups and the pairs with big targets and no sideways scroll', async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/child.html`, { width: 768, height: 1024, touch: true });
+  await page.waitForFunction(() => document.querySelectorAll('#choices button').length > 0, null, { timeout: 30000 });
+  const layout = await page.evaluate(() => ({
+    choices: [...document.querySelectorAll('#choices button')].map(b => b.textContent.trim()),
+    scrollWidth: document.scrollingElement.scrollWidth, innerWidth: window.innerWidth,
+    smallest: Math.min(...[...document.querySelectorAll('button')].filter(b => b.offsetParent)
+      .map(b => Math.min(b.getBoundingClientRect().width, b.getBoundingClientRect().height))),
+  }));
+  console.log(JSON.stringify(layout));
+  assert.equal(layout.choices.length, 4, 'three groups of Table 3 and the pairs of Table 2');
+  assert.ok(layout.scrollWidth <= layout.innerWidth, `page is ${layout.scrollWidth} px wide in a ${layout.innerWidth} px screen`);
+  assert.ok(layout.smallest >= 64, `a button is only ${layout.smallest} px`);
+  saveArtifact('child_start.png', await page.screenshot());
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('a child taps through the retroflex drill: each item plays on the head, Next and Repeat work', async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/child.html?group=retroflex`,
+                                                     { width: 768, height: 1024, touch: true });
+  await page.waitForFunction(() => !document.getElementById('drill').hidden, null, { timeout: 30000 });
+  const drawn1 = await framesDrawnBeyond(page, 0);
+  const first = await page.evaluate(() => ({ word: document.getElementById('word').textContent,
+                                             progress: document.getElementById('progress').textContent }));
+  console.log(`first item: ${JSON.stringify(first)}, ${drawn1} frames drawn`);
+  assert.match(first.progress, /^1 \/ 7$/);
+  assert.match(first.word, /zī/);
+
+  await page.tap('#next');
+  await page.waitForFunction(() => document.getElementById('progress').textContent.startsWith('2 '), null, { timeout: 30000 });
+  // The frames counted from here on are the new clip's: the player holds it once its load is done.
+  const since = await page.waitForFunction(() => {
+    const p = window.fayin.players[0];
+    return p.clip?.text === 'cī' ? p.stats.framesDrawn : false;
+  }, null, { timeout: 30000 }).then(h => h.jsonValue());
+  const drawn2 = await framesDrawnBeyond(page, since);
+  const second = await page.evaluate(() => document.getElementById('word').textContent);
+  console.log(`second item: ${second}, ${drawn2} frames drawn in all`);
+  assert.match(second, /cī/);
+
+  await page.tap('#repeat');
+  const drawn3 = await framesDrawnBeyond(page, drawn2);
+  console.log(`after Repeat: ${drawn3} frames drawn in all`);
+
+  const layout = await page.evaluate(() => ({
+    scrollWidth: document.scrollingElement.scrollWidth, innerWidth: window.innerWidth,
+    canvases: [...document.querySelectorAll('#views canvas')].map(c => c.dataset.view),
+    smallest: Math.min(...[...document.querySelectorAll('button')].filter(b => b.offsetParent)
+      .map(b => Math.min(b.getBoundingClientRect().width, b.getBoundingClientRect().height))),
+  }));
+  assert.deepEqual(layout.canvases, ['front', 'side']);
+  assert.ok(layout.scrollWidth <= layout.innerWidth, `page is ${layout.scrollWidth} px wide`);
+  assert.ok(layout.smallest >= 64, `a button is only ${layout.smallest} px`);
+  const png = await page.screenshot();
+  saveArtifact('child_drill.png', png);
+  const side = await decodePng(env.browser, await page.locator('#views canvas[data-view="side"]').screenshot());
+  assert.ok(foregroundPixels(side) > 0.05 * side.width * side.height, 'the side view shows the head');
+  assert.deepEqual(problems, []);
+  await context.close();
+});

@@ -1,0 +1,173 @@
+// What every browser test needs: a real `fayin serve` on 127.0.0.1 with a fresh store, Debian's Chromium
+// driven headless by playwright-core (never a downloaded browser), pages whose console errors are collected,
+// and screenshots decoded to pixels. Environment (set by tests/web/CMakeLists.txt): FAYIN_BINARY, the fayin
+// executable; FAYIN_SOURCE_DIR, the project root (its web/ is served); FAYIN_ARTIFACTS, where screenshots go.
+import { spawn } from 'node:child_process';
+import { existsSync, mkdtempSync, rmSync, writeFileSync, mkdirSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { after, before } from 'node:test';
+
+export const CHROMIUM = '/usr/bin/chromium';
+// Exit status ctest reads as "skipped" (SKIP_RETURN_CODE in tests/web/CMakeLists.txt).
+const SKIP = 77;
+
+// DESIGN.md §6: the flags with which Debian's headless Chromium draws WebGL2 on this machine, and keeps
+// off the network; autoplay so that a test needs no click before the audio may start.
+const CHROMIUM_ARGS = [
+  '--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking',
+  '--disable-component-update', '--no-first-run', '--disable-sync', '--disable-quic',
+  '--autoplay-policy=no-user-gesture-required',
+];
+
+function skip(reason) {
+  console.log(`SKIP: ${reason}`);
+  process.exit(SKIP);
+}
+
+function environment(name) {
+  const value = process.env[name];
+  if (!value) skip(`${name} is not set (run through ctest)`);
+  return value;
+}
+
+const sourceDir = environment('FAYIN_SOURCE_DIR');
+const require = createRequire(join(sourceDir, 'tests/web/package.json'));
+
+function playwright() {
+  if (!existsSync(CHROMIUM)) skip(`${CHROMIUM} is not installed (deploy/install.sh installs Debian's chromium)`);
+  if (!existsSync(join(sourceDir, 'web/node_modules/three')))
+    skip('web/node_modules is missing (deploy/install.sh runs npm ci in web/)');
+  try {
+    return require('playwright-core');
+  } catch {
+    skip('playwright-core is missing (deploy/install.sh runs npm ci in tests/web/)');
+  }
+}
+const { chromium } = playwright();
+
+// Starts `fayin serve --listen 127.0.0.1:0` on a new store; resolves when it prints its address.
+export async function startServer() {
+  const dir = mkdtempSync(join(tmpdir(), 'fayin-web-'));
+  // setpriv --pdeathsig: the server dies with this process even when ctest kills it at a timeout.
+  const child = spawn('/usr/bin/setpriv',
+                      ['--pdeathsig', 'SIGTERM', environment('FAYIN_BINARY'), 'serve', '--listen', '127.0.0.1:0', '--db', join(dir, 'fayin.db'), '--web', join(sourceDir, 'web')],
+                      { stdio: ['ignore', 'pipe', 'pipe'] });
+  let log = '';
+  child.stderr.on('data', d => { log = (log + d).slice(-20000); });
+  const stop = () => {
+    if (child.exitCode === null) child.kill('SIGTERM');
+    rmSync(dir, { recursive: true, force: true });
+  };
+  process.on('exit', stop);
+  const url = await new Promise((resolve, reject) => {
+    let out = '';
+    child.stdout.on('data', d => {
+      out += d;
+      const m = out.match(/listening on (http:\/\/127\.0\.0\.1:\d+)/);
+      if (m) resolve(m[1]);
+    });
+    child.on('exit', code => reject(new Error(`fayin serve exited with ${code} before listening:\n${log}`)));
+  });
+  return { url, stop, log: () => log };
+}
+
+export async function launchBrowser() {
+  return chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS });
+}
+
+// One server and one browser for a test file: started before its first test, stopped after its last. The
+// returned object's `server` and `browser` are set once the tests run.
+export function serverAndBrowser() {
+  const env = { server: null, browser: null };
+  before(async () => {
+    env.server = await startServer();
+    env.browser = await launchBrowser();
+  });
+  after(async () => {
+    await env.browser?.close();
+    env.server?.stop();
+  });
+  return env;
+}
+
+// A page on a new context with the given viewport; `problems` collects console errors, page errors and
+// failed requests (favicon aside), which a test expects to stay empty.
+export async function openPage(browser, url, { width = 1280, height = 900, touch = false } = {}) {
+  const context = await browser.newContext({ viewport: { width, height }, hasTouch: touch, isMobile: touch });
+  const page = await context.newPage();
+  const problems = [];
+  page.on('console', m => { if (m.type() === 'error' && !/favicon/.test(m.location().url)) problems.push(`console: ${m.text()}`); });
+  page.on('pageerror', e => problems.push(`page error: ${e.message}`));
+  page.on('requestfailed', r => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+  page.on('response', r => { if (r.status() >= 400 && !r.url().endsWith('/favicon.ico')) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
+  await page.goto(url);
+  return { page, context, problems };
+}
+
+// Saves a screenshot next to the test's build files, for people to look at.
+export function saveArtifact(name, png) {
+  const dir = process.env.FAYIN_ARTIFACTS || tmpdir();
+  mkdirSync(dir, { recursive: true });
+  const path = join(dir, name);
+  writeFileSync(path, png);
+  return path;
+}
+
+// Decodes a PNG to RGBA pixels in a blank page of the same browser (node has no PNG decoder of its own).
+export async function decodePng(browser, png) {
+  const page = await browser.newPage();
+  try {
+    const { width, height, data } = await page.evaluate(async b64 => {
+      const img = new Image();
+      img.src = `data:image/png;base64,${b64}`;
+      await img.decode();
+      const c = new OffscreenCanvas(img.width, img.height);
+      const g = c.getContext('2d');
+      g.drawImage(img, 0, 0);
+      return { width: img.width, height: img.height, data: Array.from(g.getImageData(0, 0, img.width, img.height).data) };
+    }, png.toString('base64'));
+    return { width, height, data: Uint8Array.from(data) };
+  } finally {
+    await page.close();
+  }
+}
+
+// The most frequent colour of an image: the clear colour of a view (the corners may be the page's, where the
+// canvas has rounded corners).
+function backgroundColour({ data }) {
+  const counts = new Map();
+  for (let i = 0; i < data.length; i += 4) {
+    const key = (data[i] << 16) | (data[i + 1] << 8) | data[i + 2];
+    counts.set(key, (counts.get(key) || 0) + 1);
+  }
+  let best = 0, bestCount = -1;
+  for (const [key, n] of counts) if (n > bestCount) [best, bestCount] = [key, n];
+  return [best >> 16, (best >> 8) & 255, best & 255];
+}
+
+// Pixels that differ from the background colour by more than `tolerance` in any channel.
+export function foregroundPixels(image, tolerance = 24) {
+  const { data } = image;
+  const bg = backgroundColour(image);
+  let count = 0;
+  for (let i = 0; i < data.length; i += 4)
+    if (Math.abs(data[i] - bg[0]) > tolerance || Math.abs(data[i + 1] - bg[1]) > tolerance ||
+        Math.abs(data[i + 2] - bg[2]) > tolerance) count++;
+  return count;
+}
+
+// Pixels inside rect {x, y, width, height} whose colour differs between two same-sized images by > tolerance.
+export function differingPixels(a, b, rect, tolerance = 24) {
+  let count = 0;
+  const x0 = Math.max(0, Math.floor(rect.x)), y0 = Math.max(0, Math.floor(rect.y));
+  const x1 = Math.min(a.width, Math.ceil(rect.x + rect.width)), y1 = Math.min(a.height, Math.ceil(rect.y + rect.height));
+  for (let y = y0; y < y1; y++)
+    for (let x = x0; x < x1; x++) {
+      const i = (y * a.width + x) * 4;
+      if (Math.abs(a.data[i] - b.data[i]) > tolerance || Math.abs(a.data[i + 1] - b.data[i + 1]) > tolerance ||
+          Math.abs(a.data[i + 2] - b.data[i + 2]) > tolerance) count++;
+    }
+  return count;
+}

@@ -1,0 +1,79 @@
+// Pair mode in Debian's headless Chromium against a real server: /?pair=zi-zhi shows two heads, loads zī and
+// zhī, plays them together, and draws on each head the other's tongue as a ghost.
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+
+import { decodePng, differingPixels, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
+
+const env = serverAndBrowser();
+
+test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other tongue as a ghost', async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/?pair=zi-zhi`);
+  await page.waitForFunction(() => window.fayin?.players?.length >= 2 &&
+                                   window.fayin.players.slice(0, 2).every(p => p.clip), null, { timeout: 60000 });
+  const loaded = await page.evaluate(() => ({
+    texts: window.fayin.players.slice(0, 2).map(p => p.clip.text),
+    headB: !document.getElementById('head-b').hidden,
+    canvases: document.querySelectorAll('canvas[data-view]').length,
+    options: document.querySelectorAll('#pair-select option').length,
+  }));
+  console.log(JSON.stringify(loaded));
+  assert.deepEqual(loaded.texts, ['zī', 'zhī']);
+  assert.equal(loaded.headB, true);
+  assert.equal(loaded.canvases, 4, 'front and side of each head');
+  assert.ok(loaded.options >= 10, 'the ten pairs of Table 2 to choose from');
+
+  // At the key frame of each clip's consonant the tongues differ (at rest they coincide); without the ghost,
+  // then with it: the other tongue changes the side view of the left head.
+  await page.evaluate(async () => {
+    await Promise.all(window.fayin.players.slice(0, 2).map(p => {
+      const key = Math.round(p.clip.phonemes[0].key_ms * p.clip.fps / 1000);
+      p.seek(key);
+      return new Promise(resolve => {
+        const on = e => { if (e.detail.index === key) { p.removeEventListener('frame', on); resolve(); } };
+        p.addEventListener('frame', on);
+      });
+    }));
+  });
+  // A seek of a player that never played is a play and a pause: wait until both hold still (no frame drawn
+  // for 300 ms), or a late frame would put the ghost back between the two screenshots.
+  await page.waitForFunction(() => {
+    const ps = window.fayin.players.slice(0, 2);
+    const drawn = ps.map(p => p.stats.framesDrawn).join();
+    const still = window.__pairDrawn === drawn && performance.now() - window.__pairSince > 300;
+    if (window.__pairDrawn !== drawn) [window.__pairDrawn, window.__pairSince] = [drawn, performance.now()];
+    return still && ps.every(p => p.state !== 'playing');
+  }, null, { timeout: 20000, polling: 50 }).catch(async e => {
+    throw new Error(`${e.message}; states ${await page.evaluate(() => window.fayin.players.map(p => p.state).join())}`);
+  });
+  const side = () => page.locator('canvas[data-view="side"]').first();
+  await page.evaluate(async () => {
+    window.fayin.players[0].view.setGhost('tongue', null);
+    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+  });
+  const plain = await decodePng(env.browser, await side().screenshot());
+  await page.evaluate(async () => {
+    const [a, b] = window.fayin.players;
+    a.view.setGhost('tongue', b.positionsOf('tongue'));
+    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+  });
+  const ghosted = await side().screenshot();
+  saveArtifact('pair_left_side_ghost.png', ghosted);
+  const differ = differingPixels(plain, await decodePng(env.browser, ghosted), { x: 0, y: 0, width: plain.width, height: plain.height });
+  console.log(`ghost of zhī's tongue on the zī head: ${differ} pixels differ`);
+  assert.ok(differ > 100, `the ghost changed only ${differ} pixels`);
+
+  const before = await page.evaluate(() => window.fayin.players.slice(0, 2).map(p => p.stats.framesDrawn));
+  await page.click('#play');
+  await page.waitForFunction(() => window.fayin.players.slice(0, 2).every(p => p.state === 'ended' || p.state === 'paused'),
+                             null, { timeout: 60000, polling: 200 }).catch(() => {});
+  await page.waitForFunction(b => window.fayin.players.slice(0, 2).every((p, i) => p.stats.framesDrawn >= b[i] + 2),
+                             before, { timeout: 60000 });
+  const played = await page.evaluate(() => window.fayin.players.slice(0, 2).map(p => ({ ...p.stats, muted: p.muted })));
+  console.log(JSON.stringify(played));
+  assert.ok(played.every(s => s.framesReceived >= 2), 'both heads received frames');
+  assert.deepEqual(played.map(s => s.muted), [false, true], 'sound from the left head by default');
+  saveArtifact('pair.png', await page.screenshot());
+  assert.deepEqual(problems, []);
+  await context.close();
+});

@@ -1,0 +1,176 @@
+// The main page in Debian's headless Chromium against a real server: it loads without errors, a clip of zhī
+// plays with its frames decoded and drawn and its audio set up, and at the key frame of zh the head fills
+// both views and its side view differs from zī's at the mouth.
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+
+import { decodePng, differingPixels, foregroundPixels, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
+
+const env = serverAndBrowser();
+
+// The first player on the page, once the page has made it.
+async function firstPlayer(page) {
+  await page.waitForFunction(() => window.fayin?.players?.length > 0, null, { timeout: 30000 });
+}
+
+// Loads `text` in player `index` and shows the key frame of its first phoneme, paused; returns the frame.
+async function showKeyFrame(page, text, index = 0) {
+  return page.evaluate(async ({ text, index }) => {
+    const p = window.fayin.players[index];
+    const clip = await p.load(text);
+    const key = Math.round(clip.phonemes.find(ph => ph.phoneme !== 'sil').key_ms * clip.fps / 1000);
+    const drawn = frame => new Promise(resolve => {
+      if (p.frameIndex === frame) return resolve();
+      const on = e => { if (e.detail.index === frame) { p.removeEventListener('frame', on); resolve(); } };
+      p.addEventListener('frame', on);
+    });
+    p.play({ speed: 0.05, frame: key });
+    await drawn(key);
+    p.pause();
+    p.seek(key);  // a frame after the key one may have been drawn before the pause reached the server
+    await new Promise(r => setTimeout(r, 400));
+    await drawn(key);
+    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+    return key;
+  }, { text, index });
+}
+
+// Screenshots of a player's two canvases, decoded; saved as artifacts under `name`.
+async function shootViews(page, name, index = 0) {
+  const views = {};
+  for (const view of ['front', 'side']) {
+    const canvas = page.locator(`canvas[data-view="${view}"]`).nth(index);
+    const png = await canvas.screenshot();
+    saveArtifact(`${name}_${view}.png`, png);
+    views[view] = await decodePng(env.browser, png);
+  }
+  return views;
+}
+
+test('the page loads without errors and a clip of zhī plays: frames decoded and drawn, audio set up', async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`);
+  await firstPlayer(page);
+  const result = await page.evaluate(async () => {
+    const p = window.fayin.players[0];
+    const clip = await p.load('zhī');
+    const audio = p.audio.element;
+    const ended = new Promise(resolve => p.addEventListener('ended', resolve, { once: true }));
+    let framesDuringPlay = 0;
+    p.addEventListener('frame', () => framesDuringPlay++);
+    p.play({ speed: 0.5 });
+    await ended;
+    return {
+      frames: clip.frame_count, duration: clip.duration_ms / 1000, estimated: clip.speaker.estimated, state: p.state,
+      stats: { ...p.stats }, frameIndex: p.frameIndex, framesDuringPlay,
+      audio: audio && { src: audio.currentSrc, readyState: audio.readyState, duration: audio.duration,
+                        preservesPitch: audio.preservesPitch, playbackRate: audio.playbackRate },
+    };
+  });
+  console.log(JSON.stringify(result));
+  assert.equal(result.state, 'ended');
+  assert.equal(result.estimated, true);
+  // Deltas may be dropped under load (chain rule), never keyframes: at least frame 0 and the one at 0.5 s.
+  assert.ok(result.stats.framesReceived >= 2, `frames received: ${result.stats.framesReceived}`);
+  assert.ok(result.stats.framesReceived <= result.frames);
+  assert.equal(result.stats.framesDecoded, result.stats.framesReceived);
+  assert.ok(result.stats.framesDrawn >= 2 && result.framesDuringPlay >= 2, JSON.stringify(result.stats));
+  assert.ok(result.frameIndex > 0);
+  assert.ok(result.audio, 'an audio element carries the clip audio');
+  assert.match(result.audio.src, /^blob:/, 'the clip audio, fetched into a blob');
+  assert.ok(result.audio.readyState >= 1, `audio readyState ${result.audio.readyState}`);
+  assert.ok(Math.abs(result.audio.duration - result.duration) < 0.1, `audio ${result.audio.duration} s, clip ${result.duration} s`);
+  assert.equal(result.audio.preservesPitch, true);
+  assert.equal(result.audio.playbackRate, 0.5);
+  assert.ok(['ready', 'playing'].includes(result.stats.audio), result.stats.audio);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('at the key frame of zh the head shows in both views and the side view differs from zī at the mouth', async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`);
+  await firstPlayer(page);
+  const shots = {};
+  for (const [name, text] of [['zhi', 'zhī'], ['zi', 'zī']]) {
+    const key = await showKeyFrame(page, text);
+    console.log(`${text}: key frame ${key}`);
+    shots[name] = await shootViews(page, `key_${name}`);
+  }
+  for (const view of ['front', 'side']) {
+    const img = shots.zhi[view];
+    const fraction = foregroundPixels(img) / (img.width * img.height);
+    console.log(`zhī ${view}: ${img.width}x${img.height}, ${(100 * fraction).toFixed(1)} % non-background`);
+    assert.ok(fraction > 0.05, `${view} view: only ${(100 * fraction).toFixed(2)} % of the pixels show the head`);
+  }
+  // The mouth region of the side view: the box from behind the tongue's body to in front of the lips, from below
+  // the chin's inside to above the palate (EMA mm, origin at the upper incisor edge), projected by the page.
+  const rect = await page.evaluate(() => {
+    const p = window.fayin.players[0];
+    const pts = [];
+    for (const x of [-45, 25]) for (const z of [-35, 20]) pts.push(p.projectMm('side', [x, 0, z]));
+    const xs = pts.map(q => q.x), ys = pts.map(q => q.y);
+    return { x: Math.min(...xs), y: Math.min(...ys), width: Math.max(...xs) - Math.min(...xs), height: Math.max(...ys) - Math.min(...ys) };
+  });
+  const differ = differingPixels(shots.zhi.side, shots.zi.side, rect);
+  const area = rect.width * rect.height;
+  console.log(`side view mouth region ${JSON.stringify(rect)}: ${differ} of ${Math.round(area)} pixels differ between zhī and zī`);
+  assert.ok(rect.width > 20 && rect.height > 20, `mouth region too small: ${JSON.stringify(rect)}`);
+  assert.ok(differ > 0.01 * area, `zhī and zī look the same in the side view's mouth region (${differ} pixels differ)`);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('the controls: typed text shows its decomposition and timeline, speed, Space, language, a bad text', async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`);
+  await firstPlayer(page);
+  await page.fill('#text-input', 'zhī 知');
+  await page.press('#text-input', 'Enter');
+  await page.waitForFunction(() => window.fayin.players[0].clip?.text === 'zhī 知' &&
+                                   document.querySelector('#decomposition-a table') &&
+                                   document.querySelector('#timeline-a button') &&
+                                   document.querySelector('#trajectories .uplot'), null, { timeout: 30000 });
+  const shown = await page.evaluate(() => ({
+    decomposition: document.getElementById('decomposition-a').innerText,
+    segments: document.querySelectorAll('#timeline-a button').length,
+    phonemes: window.fayin.players[0].clip.phonemes.length,
+    charts: document.querySelectorAll('#trajectories .uplot').length,
+  }));
+  console.log(JSON.stringify(shown));
+  assert.equal((shown.decomposition.match(/zh/g) || []).length >= 2, true, shown.decomposition);
+  assert.match(shown.decomposition, /阴平|high level/);
+  assert.ok(shown.segments >= shown.phonemes, `${shown.segments} timeline segments for ${shown.phonemes} phonemes`);
+  assert.ok(shown.charts >= 1, 'the trajectories panel draws its charts');
+
+  await page.click('.speeds [data-speed="0.25"]');
+  assert.equal(await page.getAttribute('.speeds [data-speed="0.25"]', 'aria-pressed'), 'true');
+  await page.locator('#play').focus();
+  await page.keyboard.press('Space');
+  await page.waitForFunction(() => window.fayin.players[0].state === 'playing', null, { timeout: 10000 });
+  const speed = await page.evaluate(() => [window.fayin.players[0].speed, window.fayin.players[0].audio.element.playbackRate]);
+  assert.deepEqual(speed, [0.25, 0.25]);
+  await page.waitForFunction(() => window.fayin.players[0].frameIndex > 3, null, { timeout: 30000 });
+  await page.keyboard.press('Space');
+  await page.waitForFunction(() => window.fayin.players[0].state === 'paused', null, { timeout: 10000 });
+  const held = await page.evaluate(() => window.fayin.players[0].frameIndex);
+  await page.waitForTimeout(500);
+  assert.equal(await page.evaluate(() => window.fayin.players[0].frameIndex), held, 'paused means no new frame drawn');
+  // The timeline highlights the phoneme of the frame shown.
+  const current = await page.evaluate(() => document.querySelector('#timeline-a [aria-current="true"]')?.textContent);
+  assert.ok(current, 'a timeline segment is marked current');
+
+  await page.click('[data-lang="en"]');
+  assert.equal((await page.textContent('#show')).trim(), 'Show');
+  await page.click('[data-lang="zh"]');
+  assert.notEqual((await page.textContent('#show')).trim(), 'Show');
+  assert.equal(await page.getAttribute('html', 'lang'), 'zh-CN');
+
+  await page.fill('#text-input', 'zhx1');
+  await page.press('#text-input', 'Enter');
+  await page.waitForSelector('#message:not([hidden])', { timeout: 10000 });
+  const message = await page.textContent('#message');
+  console.log(`bad text: ${message}`);
+  assert.match(message, /zhx1/);
+  // The browser logs the 422 answer itself; nothing else may have gone wrong.
+  assert.deepEqual(problems.filter(p => !/422|status of 422/.test(p)), []);
+  assert.ok(problems.length > 0 && problems.every(p => /422/.test(p)), JSON.stringify(problems));
+  await context.close();
+});
