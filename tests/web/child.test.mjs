@@ -56,8 +56,15 @@ test('a child taps through the retroflex drill: each item plays on the head, Nex
   console.log(`second item: ${second}, ${drawn2} frames drawn in all`);
   assert.match(second, /cī/);
 
+  // Repeat starts the clip again: a new play, answered by the server, frames drawn after it.
+  await page.evaluate(() => {
+    window.__plays = 0;
+    window.fayin.players[0].addEventListener('playing', () => window.__plays++);
+  });
   await page.tap('#repeat');
-  const drawn3 = await framesDrawnBeyond(page, drawn2);
+  await page.waitForFunction(() => window.__plays > 0, null, { timeout: 30000 });
+  const afterRepeat = await page.evaluate(() => window.fayin.players[0].stats.framesDrawn);
+  const drawn3 = await framesDrawnBeyond(page, afterRepeat);
   console.log(`after Repeat: ${drawn3} frames drawn in all`);
 
   const layout = await page.evaluate(() => ({

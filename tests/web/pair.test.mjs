@@ -46,32 +46,28 @@ test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other 
   }, null, { timeout: 20000, polling: 50 }).catch(async e => {
     throw new Error(`${e.message}; states ${await page.evaluate(() => window.fayin.players.map(p => p.state).join())}`);
   });
+  // The ghost Pair put on the left head, as drawn; then the same view without it.
   const side = () => page.locator('canvas[data-view="side"]').first();
+  const ghosted = await side().screenshot();
+  saveArtifact('pair_left_side_ghost.png', ghosted);
   await page.evaluate(async () => {
     window.fayin.players[0].view.setGhost('tongue', null);
     await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
   });
   const plain = await decodePng(env.browser, await side().screenshot());
-  await page.evaluate(async () => {
-    const [a, b] = window.fayin.players;
-    a.view.setGhost('tongue', b.positionsOf('tongue'));
-    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
-  });
-  const ghosted = await side().screenshot();
-  saveArtifact('pair_left_side_ghost.png', ghosted);
   const differ = differingPixels(plain, await decodePng(env.browser, ghosted), { x: 0, y: 0, width: plain.width, height: plain.height });
   console.log(`ghost of zhī's tongue on the zī head: ${differ} pixels differ`);
   assert.ok(differ > 100, `the ghost changed only ${differ} pixels`);
 
   const before = await page.evaluate(() => window.fayin.players.slice(0, 2).map(p => p.stats.framesDrawn));
   await page.click('#play');
-  await page.waitForFunction(() => window.fayin.players.slice(0, 2).every(p => p.state === 'ended' || p.state === 'paused'),
-                             null, { timeout: 60000, polling: 200 }).catch(() => {});
-  await page.waitForFunction(b => window.fayin.players.slice(0, 2).every((p, i) => p.stats.framesDrawn >= b[i] + 2),
-                             before, { timeout: 60000 });
+  // Both heads play to their ends (the two clips differ in length by a frame or two).
+  await page.waitForFunction(() => window.fayin.players.slice(0, 2).every(p => p.state === 'ended'), null,
+                             { timeout: 60000, polling: 200 });
   const played = await page.evaluate(() => window.fayin.players.slice(0, 2).map(p => ({ ...p.stats, muted: p.muted })));
   console.log(JSON.stringify(played));
   assert.ok(played.every(s => s.framesReceived >= 2), 'both heads received frames');
+  assert.ok(played.every((s, i) => s.framesDrawn >= before[i] + 2), 'both heads drew frames while playing');
   assert.deepEqual(played.map(s => s.muted), [false, true], 'sound from the left head by default');
   saveArtifact('pair.png', await page.screenshot());
   assert.deepEqual(problems, []);

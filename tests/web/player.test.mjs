@@ -54,7 +54,11 @@ test('the page loads without errors and a clip of zhī plays: frames decoded and
     const p = window.fayin.players[0];
     const clip = await p.load('zhī');
     const audio = p.audio.element;
-    const ended = new Promise(resolve => p.addEventListener('ended', resolve, { once: true }));
+    // Generous: the clip lasts 1.4 s at 0.5×; a player that never ends fails here, not at ctest's timeout.
+    const ended = new Promise((resolve, reject) => {
+      p.addEventListener('ended', resolve, { once: true });
+      setTimeout(() => reject(new Error(`no 'ended' within 60 s; state ${p.state}`)), 60000);
+    });
     let framesDuringPlay = 0;
     p.addEventListener('frame', () => framesDuringPlay++);
     p.play({ speed: 0.5 });
@@ -150,8 +154,10 @@ test('the controls: typed text shows its decomposition and timeline, speed, Spac
   await page.waitForFunction(() => window.fayin.players[0].frameIndex > 3, null, { timeout: 30000 });
   await page.keyboard.press('Space');
   await page.waitForFunction(() => window.fayin.players[0].state === 'paused', null, { timeout: 10000 });
-  const held = await page.evaluate(() => window.fayin.players[0].frameIndex);
+  // Frames sent before the pause reached the server may still be drawn: read the frame once they are.
   await page.waitForTimeout(500);
+  const held = await page.evaluate(() => window.fayin.players[0].frameIndex);
+  await page.waitForTimeout(1000);
   assert.equal(await page.evaluate(() => window.fayin.players[0].frameIndex), held, 'paused means no new frame drawn');
   // The timeline highlights the phoneme of the frame shown.
   const current = await page.evaluate(() => document.querySelector('#timeline-a [aria-current="true"]')?.textContent);
@@ -172,5 +178,29 @@ test('the controls: typed text shows its decomposition and timeline, speed, Spac
   // The browser logs the 422 answer itself; nothing else may have gone wrong.
   assert.deepEqual(problems.filter(p => !/422|status of 422/.test(p)), []);
   assert.ok(problems.length > 0 && problems.every(p => /422/.test(p)), JSON.stringify(problems));
+  await context.close();
+});
+
+test('a pause sent right after play holds, and of two loads in flight the newer wins', async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`);
+  await firstPlayer(page);
+  const result = await page.evaluate(async () => {
+    const p = window.fayin.players[0];
+    await p.load('zhī');
+    p.play({ speed: 0.25 });
+    p.pause();  // before the server has answered the play
+    await new Promise(r => setTimeout(r, 1500));
+    const paused = { state: p.state, frame: p.frameIndex };
+    const older = p.load('shī').then(() => 'loaded', e => e.name);
+    const newer = p.load('sī').then(() => 'loaded', e => e.name);
+    return { paused, older: await older, newer: await newer, text: p.clip.text, state: p.state };
+  });
+  console.log(JSON.stringify(result));
+  assert.equal(result.paused.state, 'paused');
+  assert.equal(result.older, 'AbortError');
+  assert.equal(result.newer, 'loaded');
+  assert.equal(result.text, 'sī');
+  assert.equal(result.state, 'ready');
+  assert.deepEqual(problems, []);
   await context.close();
 });

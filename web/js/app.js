@@ -149,6 +149,7 @@ const app = {
   trajectories: null,
   library: null,
   partSettings: new Map(), // part → {visible, opacity}, applied to every player
+  rightReady: null, // the promise of the pair's right-hand player, made once
 };
 
 init().catch((err) => showMessage(t('app.headFailed', { detail: err.message })));
@@ -255,6 +256,8 @@ function onKey(e) {
   const el = e.target;
   // Typing and the widgets' own arrow keys come first: a text field, a select, a slider, the timeline.
   if (el.matches?.('input[type=text], textarea, select, [contenteditable]')) return;
+  // Space on a focused control presses that control, as the focus ring promises.
+  if (e.key === ' ' && el.closest?.('button, a, input, summary, [role=button]')) return;
   const ownsArrows = el.matches?.('input[type=range]') || el.closest?.('.fy-timeline');
   const action = keyAction(e.key, ownsArrows);
   if (!action) return;
@@ -424,7 +427,7 @@ function togglePlay() {
   }
   const player = app.heads[0]?.player;
   if (!player?.clip) return;
-  if (player.state === 'playing') player.pause();
+  if (player.state === 'playing' || player.starting) player.pause();
   else if (player.state === 'paused') player.resume();
   else player.play({ frame: 0 });
 }
@@ -587,9 +590,11 @@ async function setPairMode(on, pairId = null) {
   try {
     await ensureRightPlayer();
   } catch (err) {
+    app.rightReady = null;
     showMessage(t('app.headFailed', { detail: err.message }));
     return;
   }
+  if (!app.pairMode) return; // toggled off again while the right head was being made
   app.pair.start();
   app.pair.setSound(ui.pairSound.value);
   updateScrubber();
@@ -597,8 +602,13 @@ async function setPairMode(on, pairId = null) {
   if (pairId) await choosePair(pairId);
 }
 
-async function ensureRightPlayer() {
-  if (app.pair) return;
+// One right-hand player however often pair mode is toggled while it is being made.
+function ensureRightPlayer() {
+  app.rightReady ??= makeRightPlayer();
+  return app.rightReady;
+}
+
+async function makeRightPlayer() {
   const right = await Player.create(document.getElementById('views-b'));
   app.heads.push(headOf(right, 'b'));
   watchPlayer(1);

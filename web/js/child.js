@@ -133,7 +133,14 @@ function onKey(event) {
 
 // ---- language ----
 
+// The view canvases' names for screen readers (the player names them in English).
+function labelViews() {
+  for (const canvas of document.querySelectorAll('#views canvas[data-view]'))
+    canvas.setAttribute('aria-label', t(`child.${canvas.dataset.view}`));
+}
+
 function renderLanguage() {
+  labelViews();
   const other = getLang() === 'zh' ? { lang: 'en', name: 'English' } : { lang: 'zh-CN', name: '中文' };
   $('lang').textContent = other.name;
   $('lang').lang = other.lang;
@@ -434,6 +441,7 @@ async function ensurePlayer() {
       .then((player) => {
         player.addEventListener('error', (e) => setStatus('status', e.detail.detail || e.detail.error));
         setStatus('status', '');
+        labelViews();
         return player;
       })
       .catch((error) => {

@@ -57,7 +57,7 @@ export class Pair {
   }
 
   get playing() {
-    return this.players.some((p) => p.state === 'playing');
+    return this.players.some((p) => p.state === 'playing' || p.starting);
   }
 
   play({ speed, loop, frame = 0 } = {}) {

@@ -43,6 +43,10 @@ export class Player extends EventTarget {
     this.endPending = false;
     this.holding = false; // a play + pause pair is under way (seek() without a live play)
     this.liveGeneration = -1; // the stream connection the server's play state lives on
+    // A play was sent and the server has not answered it yet: pause, speed and loop sent now follow it on the
+    // same socket, so they are sent, not dropped.
+    this.playRequested = false;
+    this.loadToken = 0; // the newest load(); an older one still in flight gives way to it
     this.drawPending = false;
     this.audio = new AudioSync(this.stats);
     this.stream = new Stream(streamUrl());
@@ -73,25 +77,32 @@ export class Player extends EventTarget {
 
   // Makes (or finds) the clip of text, fetches its audio, resolves with the clip JSON. opts are further fields
   // of POST /api/v1/clips (model, rate, timing, fps, speaker). Throws an Error with the server's detail.
+  // A load overtaken by a newer one rejects with an Error named 'AbortError' and changes nothing.
   async load(text, opts = {}) {
-    if (kLiveStates.has(this.state)) this.stop();
+    const token = ++this.loadToken;
+    const superseded = () => Object.assign(new Error(`player: the load of '${text}' was replaced by a newer one`),
+                                           { name: 'AbortError' });
+    if (kLiveStates.has(this.state) || this.playRequested) this.stop();
     const before = this.clip ? 'ready' : 'idle';
     this.setState('loading');
     let clip;
     try {
       clip = await postJson('/api/v1/clips', { text, speaker: this.speaker, fps: this.fps, ...opts });
     } catch (err) {
+      if (token !== this.loadToken) throw superseded();
       this.setState(before);
       this.fail(err.code || 'clip_request_failed', err.message);
       throw err;
     }
+    if (token !== this.loadToken) throw superseded();
     this.useClip(clip);
     try {
       await this.audio.load(clip.links.audio);
     } catch (err) {
       // The head still speaks without sound; say why the sound is missing.
-      this.fail('audio_failed', err.message);
+      if (token === this.loadToken) this.fail('audio_failed', err.message);
     }
+    if (token !== this.loadToken) throw superseded();
     this.setState('ready');
     this.dispatchEvent(new CustomEvent('clip', { detail: clip }));
     return clip;
@@ -119,11 +130,19 @@ export class Player extends EventTarget {
     this.decoder.reset();
     this.send({ type: 'play', clip: this.clip.id, speed, loop, frame: this.clampFrame(frame) });
     this.liveGeneration = this.stream.generation;
+    this.playRequested = true;
+  }
+
+  // A play sent and not yet answered counts as playing for a toggle: the pause will follow it.
+  get starting() {
+    return this.playRequested && !this.holding;
   }
 
   pause() {
     this.wantSound = false;
     this.audio.pause();
+    // A play not yet answered: its 'playing' reply must not turn the sound on before the pause lands.
+    if (this.playRequested) this.holding = true;
     if (this.isLive()) this.send({ type: 'pause' });
   }
 
@@ -158,6 +177,7 @@ export class Player extends EventTarget {
     this.send({ type: 'play', clip: this.clip.id, speed: this.speed, loop: this.loop, frame: target });
     this.send({ type: 'pause' });
     this.liveGeneration = this.stream.generation;
+    this.playRequested = true;
   }
 
   setSpeed(speed) {
@@ -178,6 +198,7 @@ export class Player extends EventTarget {
     this.audio.pause();
     if (this.isLive()) this.send({ type: 'stop' });
     this.liveGeneration = -1;
+    this.playRequested = false;
     if (this.clip) this.setState('ready');
   }
 
@@ -204,7 +225,8 @@ export class Player extends EventTarget {
   // --- internals ---
 
   isLive() {
-    return kLiveStates.has(this.state) && this.stream.generation === this.liveGeneration && this.stream.open;
+    return (kLiveStates.has(this.state) || this.playRequested) && this.stream.generation === this.liveGeneration &&
+           this.stream.alive;
   }
 
   requireClip(what) {
@@ -225,6 +247,7 @@ export class Player extends EventTarget {
   }
 
   onReply(reply) {
+    if (reply.type !== 'seeked' && reply.type !== 'speed' && reply.type !== 'loop') this.playRequested = false;
     switch (reply.type) {
       case 'playing':
       case 'resumed':
@@ -245,9 +268,10 @@ export class Player extends EventTarget {
         if (this.clip && this.state !== 'loading') this.setState('ready');
         break;
       case 'ended':
-        // The last frame was sent; it may not be drawn yet. End when it is.
+        // Every frame the server sent came before this reply and is decoded; the newest may not be drawn yet:
+        // end when it is. (The last frame itself may have been dropped under backpressure.)
         this.endPending = true;
-        if (this.decoder && this.frameIndex === this.decoder.index && this.decoder.last) this.finishEnded();
+        if (!this.drawPending) this.finishEnded();
         break;
       case 'error':
         this.fail(reply.error || 'stream_error', reply.detail || '');
@@ -280,6 +304,7 @@ export class Player extends EventTarget {
   }
 
   onStreamClosed({ code, opened }) {
+    this.playRequested = false;
     if (!opened) {
       this.wantSound = false;
       this.fail('stream_unreachable', `the frame stream cannot be opened (code ${code})`);
@@ -314,7 +339,7 @@ export class Player extends EventTarget {
     const timeMs = decoder.timeUs / 1000;
     if (this.state === 'playing' && this.wantSound) this.audio.frameDrawn(timeMs / 1000);
     this.dispatchEvent(new CustomEvent('frame', { detail: { index: decoder.index, timeMs, keyframe: decoder.keyframe } }));
-    if (this.endPending && decoder.last) this.finishEnded();
+    if (this.endPending) this.finishEnded();
   }
 
   finishEnded() {

@@ -25,6 +25,11 @@ export class Stream extends EventTarget {
     return this.socket !== null && this.socket.readyState === WebSocket.OPEN;
   }
 
+  // Open or opening: what is sent now arrives on this connection, after what was sent before.
+  get alive() {
+    return this.socket !== null && this.socket.readyState <= WebSocket.OPEN;
+  }
+
   // Sends a control message (an object), connecting first if needed.
   send(message) {
     const text = JSON.stringify(message);
