@@ -242,7 +242,8 @@ function wireControls() {
   ui.play.addEventListener('click', togglePlay);
   ui.scrubber.addEventListener('pointerdown', () => { app.scrubbing = true; });
   ui.scrubber.addEventListener('input', () => scrubTo(Number(ui.scrubber.value)));
-  ui.scrubber.addEventListener('change', () => { app.scrubbing = false; });
+  // A press that changes nothing fires no 'change': the pointer's release ends the drag too.
+  for (const end of ['change', 'pointerup', 'pointercancel']) ui.scrubber.addEventListener(end, () => { app.scrubbing = false; });
   for (const b of document.querySelectorAll('[data-speed]')) {
     b.addEventListener('click', () => setSpeed(Number(b.dataset.speed)));
   }

@@ -368,7 +368,10 @@ async function playText(player, text, index, generation) {
   try {
     clip = await loadInOrder(player, text);
   } catch (error) {
-    if (generation === state.generation) setStatus('status', t('child.playFailed', { text, detail: error.message }));
+    if (generation === state.generation) {
+      highlight(-1);
+      setStatus('status', t('child.playFailed', { text, detail: error.message }));
+    }
     return false;
   }
   if (generation !== state.generation) return false;

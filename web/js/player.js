@@ -47,6 +47,9 @@ export class Player extends EventTarget {
     // same socket, so they are sent, not dropped.
     this.playRequested = false;
     this.loadToken = 0; // the newest load(); an older one still in flight gives way to it
+    // Plays and seeks sent whose reply has not come: the server answers each before its frames, so a frame
+    // arriving before the answer was already on its way from what played before (perhaps the same clip).
+    this.repliesAwaited = 0;
     this.drawPending = false;
     this.audio = new AudioSync(this.stats);
     this.stream = new Stream(streamUrl());
@@ -129,6 +132,7 @@ export class Player extends EventTarget {
     this.endPending = false;
     this.decoder.reset();
     this.send({ type: 'play', clip: this.clip.id, speed, loop, frame: this.clampFrame(frame) });
+    this.repliesAwaited++;
     this.liveGeneration = this.stream.generation;
     this.playRequested = true;
   }
@@ -168,6 +172,7 @@ export class Player extends EventTarget {
     this.endPending = false;
     if (this.isLive()) {
       this.send({ type: 'seek', frame: target });
+      this.repliesAwaited++;
       return;
     }
     // No play to move (ready, ended, or a new connection): play from the frame and hold it at once.
@@ -175,6 +180,7 @@ export class Player extends EventTarget {
     this.holding = true;
     this.decoder.reset();
     this.send({ type: 'play', clip: this.clip.id, speed: this.speed, loop: this.loop, frame: target });
+    this.repliesAwaited++;
     this.send({ type: 'pause' });
     this.liveGeneration = this.stream.generation;
     this.playRequested = true;
@@ -248,6 +254,7 @@ export class Player extends EventTarget {
 
   onReply(reply) {
     if (reply.type !== 'seeked' && reply.type !== 'speed' && reply.type !== 'loop') this.playRequested = false;
+    if (['playing', 'seeked', 'error'].includes(reply.type)) this.repliesAwaited = Math.max(0, this.repliesAwaited - 1);
     switch (reply.type) {
       case 'playing':
       case 'resumed':
@@ -291,6 +298,7 @@ export class Player extends EventTarget {
       return;
     }
     if (header.clipKey !== this.clipKey) return; // a frame of the clip played before this one
+    if (this.repliesAwaited > 0) return; // a frame of the play before the one just asked for
     this.stats.framesReceived++;
     try {
       if (!this.decoder.accept(header)) return;
@@ -305,6 +313,7 @@ export class Player extends EventTarget {
 
   onStreamClosed({ code, opened }) {
     this.playRequested = false;
+    this.repliesAwaited = 0;
     if (!opened) {
       this.wantSound = false;
       this.fail('stream_unreachable', `the frame stream cannot be opened (code ${code})`);
