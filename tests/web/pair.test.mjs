@@ -10,7 +10,8 @@ const env = serverAndBrowser();
 test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other tongue as a ghost', async () => {
   const { page, context, problems } = await openPage(env.browser, `${env.server.url}/?pair=zi-zhi`);
   await page.waitForFunction(() => window.fayin?.players?.length >= 2 &&
-                                   window.fayin.players.slice(0, 2).every(p => p.clip), null, { timeout: 60000 });
+                                   window.fayin.players.slice(0, 2).every(p => p.clip && p.state === 'ready'), null,
+                             { timeout: 60000 });
   const loaded = await page.evaluate(() => ({
     texts: window.fayin.players.slice(0, 2).map(p => p.clip.text),
     headB: !document.getElementById('head-b').hidden,
@@ -25,16 +26,17 @@ test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other 
 
   // At the key frame of each clip's consonant the tongues differ (at rest they coincide); without the ghost,
   // then with it: the other tongue changes the side view of the left head.
-  await page.evaluate(async () => {
-    await Promise.all(window.fayin.players.slice(0, 2).map(p => {
-      const key = Math.round(p.clip.phonemes[0].key_ms * p.clip.fps / 1000);
-      p.seek(key);
-      return new Promise(resolve => {
-        const on = e => { if (e.detail.index === key) { p.removeEventListener('frame', on); resolve(); } };
-        p.addEventListener('frame', on);
-      });
-    }));
-  });
+  const keys = await page.evaluate(() => window.fayin.players.slice(0, 2).map(p => {
+    const key = Math.round(p.clip.phonemes[0].key_ms * p.clip.fps / 1000);
+    p.seek(key);
+    return key;
+  }));
+  // From rest a seek is a play and a pause; once both are paused a second seek lands exactly. Waits are on
+  // the frame shown, not on a 'frame' event: a slow renderer draws only the newest frame.
+  await page.waitForFunction(() => window.fayin.players.slice(0, 2).every(p => p.state === 'paused'), null, { timeout: 60000 });
+  await page.evaluate(k => window.fayin.players.slice(0, 2).forEach((p, i) => p.seek(k[i])), keys);
+  await page.waitForFunction(k => window.fayin.players.slice(0, 2).every((p, i) => p.frameIndex === k[i]), keys,
+                             { timeout: 60000 });
   // A seek of a player that never played is a play and a pause: wait until both hold still (no frame drawn
   // for 300 ms), or a late frame would put the ghost back between the two screenshots.
   await page.waitForFunction(() => {

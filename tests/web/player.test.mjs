@@ -14,25 +14,22 @@ async function firstPlayer(page) {
 }
 
 // Loads `text` in player `index` and shows the key frame of its first phoneme, paused; returns the frame.
+// Only waits on states, never on one particular frame being drawn: a slow renderer draws only the newest frame.
 async function showKeyFrame(page, text, index = 0) {
-  return page.evaluate(async ({ text, index }) => {
+  const key = await page.evaluate(async ({ text, index }) => {
     const p = window.fayin.players[index];
     const clip = await p.load(text);
     const key = Math.round(clip.phonemes.find(ph => ph.phoneme !== 'sil').key_ms * clip.fps / 1000);
-    const drawn = frame => new Promise(resolve => {
-      if (p.frameIndex === frame) return resolve();
-      const on = e => { if (e.detail.index === frame) { p.removeEventListener('frame', on); resolve(); } };
-      p.addEventListener('frame', on);
-    });
-    p.play({ speed: 0.05, frame: key });
-    await drawn(key);
-    p.pause();
-    p.seek(key);  // a frame after the key one may have been drawn before the pause reached the server
-    await new Promise(r => setTimeout(r, 400));
-    await drawn(key);
-    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+    p.seek(key);  // from rest: a play and a pause, holding about there
     return key;
   }, { text, index });
+  await page.waitForFunction(i => window.fayin.players[i].state === 'paused', index, { timeout: 60000 });
+  // Paused now: a seek sends exactly the keyframe and the deltas up to the frame, and nothing after it.
+  await page.evaluate(({ index, key }) => window.fayin.players[index].seek(key), { index, key });
+  await page.waitForFunction(({ index, key }) => window.fayin.players[index].frameIndex === key, { index, key },
+                             { timeout: 60000 });
+  await page.evaluate(() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r))));
+  return key;
 }
 
 // Screenshots of a player's two canvases, decoded; saved as artifacts under `name`.
@@ -189,7 +186,10 @@ test('a pause sent right after play holds, and of two loads in flight the newer 
     await p.load('zhī');
     p.play({ speed: 0.25 });
     p.pause();  // before the server has answered the play
-    await new Promise(r => setTimeout(r, 1500));
+    // A dropped pause lets the clip (2.8 s at 0.25×) play to its end; a kept one holds within moments.
+    const settled = Date.now() + 30000;
+    while (p.state !== 'paused' && p.state !== 'ended' && Date.now() < settled) await new Promise(r => setTimeout(r, 50));
+    await new Promise(r => setTimeout(r, 3000));
     const paused = { state: p.state, frame: p.frameIndex };
     const older = p.load('shī').then(() => 'loaded', e => e.name);
     const newer = p.load('sī').then(() => 'loaded', e => e.name);

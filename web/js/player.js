@@ -106,7 +106,8 @@ export class Player extends EventTarget {
       if (token === this.loadToken) this.fail('audio_failed', err.message);
     }
     if (token !== this.loadToken) throw superseded();
-    this.setState('ready');
+    // A play or seek made while the audio was still loading has moved the state on: leave it there.
+    if (this.state === 'loading') this.setState('ready');
     this.dispatchEvent(new CustomEvent('clip', { detail: clip }));
     return clip;
   }
