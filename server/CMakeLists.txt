@@ -5,6 +5,7 @@
 #   speech (text, synth, espeak)   espeak-ng audio + phoneme events, WAV io, event alignment
 #   mesh   (synth, Eigen, json)    head parts, procedural default head, OBJ/glTF io, manifests
 #   store  (synth, text, sqlite)   database, migrations, speakers and targets
+#   auth   (store, text, sodium)   users, roles, argon2id passwords, sessions, child codes, rate limits, audit log
 #   deform (mesh, synth, store, CGAL in one .cpp)  Sibson weights, DFFD frames, jaw, velum, weights cache
 #   pipeline (text, synth, speech) text -> timeline -> trajectories, the one path every caller takes
 #   report (pipeline)             trajectories as CSV, JSON, SVG for the CLI and the API
@@ -20,6 +21,7 @@ add_subdirectory(ema)
 add_subdirectory(mesh)
 add_subdirectory(speech)
 add_subdirectory(store)
+add_subdirectory(auth)
 add_subdirectory(deform)
 add_subdirectory(pipeline)
 add_subdirectory(report)

@@ -22,6 +22,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   add_eval_command(app, action);
   add_deform_command(app, action);
   add_serve_command(app, action);
+  add_user_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -34,5 +34,6 @@ void add_import_command(CLI::App& app, Action& action);
 void add_eval_command(CLI::App& app, Action& action);
 void add_deform_command(CLI::App& app, Action& action);
 void add_serve_command(CLI::App& app, Action& action);
+void add_user_command(CLI::App& app, Action& action);
 
 }  // namespace fayin::cli

@@ -23,6 +23,11 @@ Statement& Statement::bind(int index, std::int64_t value) {
   return *this;
 }
 
+Statement& Statement::bind_null(int index) {
+  sqlite3_bind_null(stmt_, index);
+  return *this;
+}
+
 std::expected<bool, StoreError> Statement::step() {
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;
@@ -51,6 +56,8 @@ std::string Statement::text(int column) const {
 double Statement::real(int column) const { return sqlite3_column_double(stmt_, column); }
 
 std::int64_t Statement::integer(int column) const { return sqlite3_column_int64(stmt_, column); }
+
+bool Statement::is_null(int column) const { return sqlite3_column_type(stmt_, column) == SQLITE_NULL; }
 
 void Database::Closer::operator()(sqlite3* db) const { sqlite3_close_v2(db); }
 
@@ -83,6 +90,8 @@ std::expected<void, StoreError> Database::exec(std::string_view sql) {
   }
   return {};
 }
+
+std::int64_t Database::changes() const { return sqlite3_changes64(db_.get()); }
 
 std::expected<Statement, StoreError> Database::prepare(std::string_view sql) {
   sqlite3_stmt* stmt = nullptr;

@@ -35,6 +35,7 @@ class Statement {
   Statement& bind(int index, double value);
   Statement& bind(int index, std::int64_t value);
   Statement& bind(int index, int value) { return bind(index, static_cast<std::int64_t>(value)); }
+  Statement& bind_null(int index);
 
   // Advances: true when a row is available, false when done; an error otherwise.
   std::expected<bool, StoreError> step();
@@ -45,6 +46,7 @@ class Statement {
   std::string text(int column) const;
   double real(int column) const;
   std::int64_t integer(int column) const;
+  bool is_null(int column) const;
 
  private:
   sqlite3* db_;
@@ -62,6 +64,8 @@ class Database {
   // Runs one or more statements without parameters (schema scripts, pragmas).
   std::expected<void, StoreError> exec(std::string_view sql);
   std::expected<Statement, StoreError> prepare(std::string_view sql);
+  // Rows inserted, changed or deleted by the most recent statement that finished.
+  std::int64_t changes() const;
 
   // Runs fn inside BEGIN IMMEDIATE ... COMMIT, rolling back when fn returns an error.
   template <typename Fn>

@@ -1,0 +1,61 @@
+#include "auth/audit.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "auth/accounts_internal.hpp"
+
+namespace fayin::auth {
+namespace {
+
+constexpr std::size_t kMaxWordLength = 32;
+
+bool is_word(std::string_view s) {
+  return !s.empty() && s.size() <= kMaxWordLength &&
+         std::all_of(s.begin(), s.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '_'; });
+}
+
+}  // namespace
+
+std::expected<std::int64_t, AuthError> AuditLog::append(const AuditEvent& event, std::int64_t now_s) {
+  for (const auto& [field, value] : {std::pair{"action", event.action}, std::pair{"object kind", event.object_kind}})
+    if (!is_word(value))
+      return std::unexpected(AuthError{AuthError::Kind::bad_input, std::string("audit: ") + field + " " +
+                                                                       detail::quote_name(value) +
+                                                                       ": use 1-32 characters a-z and '_'"});
+  if (event.actor_user_id < 0)
+    return std::unexpected(AuthError{AuthError::Kind::bad_input,
+                                     "audit: actor " + std::to_string(event.actor_user_id) + ": must be 0 or a user id"});
+  auto insert = db_.prepare(
+      "INSERT INTO audit_log (at_s, actor_user_id, action, object_kind, object_id, address)"
+      " VALUES (?1, ?2, ?3, ?4, ?5, ?6) RETURNING id");
+  if (!insert) return std::unexpected(detail::store_failure(insert.error()));
+  insert->bind(1, now_s).bind(2, event.actor_user_id).bind(3, event.action).bind(4, event.object_kind);
+  insert->bind(5, event.object_id).bind(6, detail::clip_address(event.address));
+  auto row = insert->step();
+  if (!row) return std::unexpected(detail::store_failure(row.error()));
+  const std::int64_t id = insert->integer(0);
+  if (auto ok = insert->run(); !ok) return std::unexpected(detail::store_failure(ok.error()));
+  return id;
+}
+
+std::expected<std::vector<AuditEntry>, AuthError> AuditLog::list(int limit, std::int64_t before_id) {
+  if (limit < 1 || limit > kMaxAuditPage)
+    return std::unexpected(AuthError{AuthError::Kind::bad_input, "audit: limit " + std::to_string(limit) + ": must be 1-" +
+                                                                     std::to_string(kMaxAuditPage)});
+  auto stmt = db_.prepare(
+      "SELECT id, at_s, actor_user_id, action, object_kind, object_id, address FROM audit_log"
+      " WHERE id < ?1 ORDER BY id DESC LIMIT ?2");
+  if (!stmt) return std::unexpected(detail::store_failure(stmt.error()));
+  stmt->bind(1, before_id > 0 ? before_id : std::numeric_limits<std::int64_t>::max()).bind(2, limit);
+  std::vector<AuditEntry> entries;
+  while (true) {
+    auto row = stmt->step();
+    if (!row) return std::unexpected(detail::store_failure(row.error()));
+    if (!*row) return entries;
+    entries.push_back(AuditEntry{stmt->integer(0), stmt->integer(1), stmt->integer(2), stmt->text(3), stmt->text(4),
+                                 stmt->integer(5), stmt->text(6)});
+  }
+}
+
+}  // namespace fayin::auth

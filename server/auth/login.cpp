@@ -1,0 +1,204 @@
+// Sign-in: passwords and child codes, the rate limits over login_failures, and opening a session.
+#include <algorithm>
+#include <mutex>
+
+#include "auth/accounts.hpp"
+#include "auth/accounts_internal.hpp"
+#include "auth/child_code.hpp"
+#include "auth/password.hpp"
+#include "auth/token.hpp"
+
+namespace fayin::auth {
+namespace {
+
+using detail::quote_name;
+using detail::store_failure;
+
+constexpr std::string_view kWrongPassword = "login: wrong user name or password";
+constexpr std::string_view kWrongChildCode = "child code: wrong, expired or revoked";
+
+// A hash of a random password with the current parameters: a name without a password is verified against
+// it, so that a sign-in costs the same argon2 time whether or not the name exists.
+const std::string& dummy_hash() {
+  static std::once_flag once;
+  static std::string hash;
+  std::call_once(once, [] {
+    auto made = hash_password(random_password());
+    if (made) hash = std::move(*made);
+  });
+  return hash;
+}
+
+// The name as a login_failures account: ASCII letters folded to lower case (a tablet's keyboard capitalizes
+// the first letter), nullopt when no user can have it.
+std::optional<std::string> account_name(std::string_view typed) {
+  std::string name(typed);
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; });
+  if (!check_user_name(name)) return std::nullopt;
+  return name;
+}
+
+void bind_optional(store::Statement& stmt, int index, const std::optional<std::string>& value) {
+  if (value) stmt.bind(index, std::string_view(*value));
+  else stmt.bind_null(index);
+}
+
+// Seconds until fewer than limit failures of the query's key remain in the window; 0 when already fewer.
+std::expected<std::int64_t, AuthError> retry_after(store::Database& db, std::string_view column, std::string_view key,
+                                                   int limit, std::int64_t now_s) {
+  // The limit-th most recent failure in the window: once it leaves the window, one more attempt is allowed.
+  auto stmt = db.prepare("SELECT at_s FROM login_failures WHERE " + std::string(column) +
+                         " = ?1 AND at_s > ?2 ORDER BY at_s DESC LIMIT 1 OFFSET ?3");
+  if (!stmt) return std::unexpected(store_failure(stmt.error()));
+  stmt->bind(1, key).bind(2, now_s - kFailureWindow_s).bind(3, limit - 1);
+  auto row = stmt->step();
+  if (!row) return std::unexpected(store_failure(row.error()));
+  if (!*row) return 0;
+  return std::max<std::int64_t>(1, stmt->integer(0) + kFailureWindow_s - now_s);
+}
+
+AuthError rate_limited(std::string_view what, std::string_view from, std::int64_t retry_s) {
+  return AuthError{AuthError::Kind::rate_limited,
+                   std::string(what) + ": too many failed sign-ins " + std::string(from) + "; try again in " +
+                       std::to_string(retry_s) + " s",
+                   static_cast<int>(std::min<std::int64_t>(retry_s, kFailureWindow_s))};
+}
+
+}  // namespace
+
+std::expected<void, AuthError> Accounts::check_rate(std::string_view what, const std::optional<std::string>& account,
+                                                    std::string_view address, std::int64_t now_s) {
+  if (account) {
+    auto wait = retry_after(db_, "account", *account, kMaxFailuresPerAccount, now_s);
+    if (!wait) return std::unexpected(wait.error());
+    if (*wait > 0) return std::unexpected(rate_limited(what, "for user " + quote_name(*account), *wait));
+  }
+  auto wait = retry_after(db_, "address", address, kMaxFailuresPerAddress, now_s);
+  if (!wait) return std::unexpected(wait.error());
+  if (*wait > 0) return std::unexpected(rate_limited(what, "from this address", *wait));
+  return {};
+}
+
+std::expected<void, AuthError> Accounts::record_failure(std::string_view kind, const std::optional<std::string>& account,
+                                                        std::string_view address, std::int64_t now_s) {
+  return detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
+    // Rows that no longer count are dropped here, so the table stays small without a purge.
+    auto old = db_.prepare("DELETE FROM login_failures WHERE at_s <= ?1");
+    if (!old) return std::unexpected(store_failure(old.error()));
+    if (auto ok = old->bind(1, now_s - kFailureWindow_s).run(); !ok) return std::unexpected(store_failure(ok.error()));
+    auto insert = db_.prepare("INSERT INTO login_failures (kind, account, address, at_s) VALUES (?1, ?2, ?3, ?4)");
+    if (!insert) return std::unexpected(store_failure(insert.error()));
+    insert->bind(1, kind);
+    bind_optional(*insert, 2, account);
+    return detail::as_auth(insert->bind(3, address).bind(4, now_s).run());
+  });
+}
+
+std::expected<NewSession, AuthError> Accounts::open_session(const User& user, std::string_view address,
+                                                            std::int64_t now_s) {
+  const bool child = user.role == Role::child;
+  NewSession fresh;
+  fresh.token = new_token();
+  Session& s = fresh.session;
+  s.user = user;
+  s.created_s = s.last_seen_s = now_s;
+  s.absolute_expires_s = now_s + (child ? kChildAbsolute_s : kStaffAbsolute_s);
+  s.idle_expires_s = std::min(now_s + (child ? kChildIdle_s : kStaffIdle_s), s.absolute_expires_s);
+  auto insert = db_.prepare(
+      "INSERT INTO sessions (token_hash, user_id, created_s, last_seen_s, idle_expires_s, absolute_expires_s, address) "
+      "VALUES (?1, ?2, ?3, ?3, ?4, ?5, ?6) RETURNING id");
+  if (!insert) return std::unexpected(store_failure(insert.error()));
+  insert->bind(1, token_hash(fresh.token)).bind(2, user.id).bind(3, now_s).bind(4, s.idle_expires_s);
+  insert->bind(5, s.absolute_expires_s).bind(6, address);
+  auto row = insert->step();
+  if (!row) return std::unexpected(store_failure(row.error()));
+  if (!*row) return std::unexpected(AuthError{AuthError::Kind::failure, "store: session insert returned no id"});
+  s.id = insert->integer(0);
+  if (auto ok = insert->run(); !ok) return std::unexpected(store_failure(ok.error()));
+  return fresh;
+}
+
+std::expected<NewSession, AuthError> Accounts::login(std::string_view name, std::string_view password,
+                                                     std::string_view address, std::int64_t now_s) {
+  const std::string from = detail::clip_address(address);
+  const std::optional<std::string> account = account_name(name);
+  // The refusal comes before any argon2, so that an attacker over the limit costs the server nothing.
+  if (auto ok = check_rate("login", account, from, now_s); !ok)
+    return std::unexpected(ok.error());
+
+  std::optional<User> found;
+  std::string hash;
+  if (account) {
+    auto stmt = db_.prepare("SELECT " + std::string(detail::kUserColumns) + ", u.password_hash FROM users u WHERE u.name = ?1");
+    if (!stmt) return std::unexpected(store_failure(stmt.error()));
+    auto row = stmt->bind(1, std::string_view(*account)).step();
+    if (!row) return std::unexpected(store_failure(row.error()));
+    if (*row && !stmt->is_null(detail::kUserColumnCount)) {
+      auto user = detail::read_user(*stmt, 0);
+      if (!user) return std::unexpected(user.error());
+      found = std::move(*user);
+      hash = stmt->text(detail::kUserColumnCount);
+    }
+  }
+  // Unknown names and children (no password) pay the same argon2 as a wrong password: names cannot be probed.
+  const bool matches = password.size() <= kMaxPasswordBytes && verify_password(found ? hash : dummy_hash(), password);
+  if (!found || !matches) {
+    if (auto ok = record_failure("password", account, from, now_s); !ok) return std::unexpected(ok.error());
+    return std::unexpected(AuthError{AuthError::Kind::bad_credentials, std::string(kWrongPassword)});
+  }
+  if (found->disabled)
+    return std::unexpected(AuthError{AuthError::Kind::bad_credentials, "login: user " + quote_name(found->name) + " is disabled"});
+
+  std::optional<std::string> rehashed;
+  if (needs_rehash(hash)) {
+    auto fresh = hash_password(password);
+    if (fresh) rehashed = std::move(*fresh);  // a failed rehash keeps the old hash; the sign-in still succeeds
+  }
+  NewSession opened;
+  auto done = detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
+    auto clear = db_.prepare("DELETE FROM login_failures WHERE kind = 'password' AND account = ?1");
+    if (!clear) return std::unexpected(store_failure(clear.error()));
+    if (auto ok = clear->bind(1, std::string_view(*account)).run(); !ok) return std::unexpected(store_failure(ok.error()));
+    if (rehashed) {
+      auto update = db_.prepare("UPDATE users SET password_hash = ?1 WHERE id = ?2");
+      if (!update) return std::unexpected(store_failure(update.error()));
+      if (auto ok = update->bind(1, std::string_view(*rehashed)).bind(2, found->id).run(); !ok)
+        return std::unexpected(store_failure(ok.error()));
+    }
+    auto session = open_session(*found, from, now_s);
+    if (!session) return std::unexpected(session.error());
+    opened = std::move(*session);
+    return {};
+  });
+  if (!done) return std::unexpected(done.error());
+  return opened;
+}
+
+std::expected<NewSession, AuthError> Accounts::redeem_child_code(std::string_view code, std::string_view address,
+                                                                 std::int64_t now_s) {
+  const std::string from = detail::clip_address(address);
+  if (auto ok = check_rate("child code", std::nullopt, from, now_s); !ok) return std::unexpected(ok.error());
+  const std::optional<std::string> normalized = normalize_child_code(code);
+  std::optional<User> child;
+  if (normalized) {
+    auto stmt = db_.prepare("SELECT " + std::string(detail::kUserColumns) +
+                            " FROM child_codes c JOIN users u ON u.id = c.child_user_id"
+                            " WHERE c.code_hash = ?1 AND c.expires_s > ?2 AND u.disabled = 0 AND u.role = 'child'");
+    if (!stmt) return std::unexpected(store_failure(stmt.error()));
+    auto row = stmt->bind(1, token_hash(*normalized)).bind(2, now_s).step();
+    if (!row) return std::unexpected(store_failure(row.error()));
+    if (*row) {
+      auto user = detail::read_user(*stmt, 0);
+      if (!user) return std::unexpected(user.error());
+      child = std::move(*user);
+    }
+  }
+  if (!child) {
+    if (auto ok = record_failure("child_code", std::nullopt, from, now_s); !ok) return std::unexpected(ok.error());
+    return std::unexpected(AuthError{AuthError::Kind::bad_credentials, std::string(kWrongChildCode)});
+  }
+  return open_session(*child, from, now_s);
+}
+
+}  // namespace fayin::auth
