@@ -1,5 +1,8 @@
 #include "api/routes.hpp"
 
+#include "api/auth_routes.hpp"
+#include "api/json_response.hpp"
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -22,13 +25,6 @@ using http::ApiRequest;
 using http::ApiResponse;
 using http::Respond;
 using nlohmann::json;
-
-ApiResponse json_response(int status, const json& body) {
-  ApiResponse r;
-  r.status = status;
-  r.body = body.dump();
-  return r;
-}
 
 ApiResponse bytes_response(std::string content_type, std::string body, std::string cache_control) {
   ApiResponse r;
@@ -342,6 +338,7 @@ std::string_view openapi_document() {
 }
 
 void add_routes(http::Router& router, Services services) {
+  add_auth_routes(router, AuthServices{services.db, services.db_mutex, services.slow_db, services.slow_mutex, services.work});
   auto h = std::make_shared<Handlers>(services);
   using namespace std::placeholders;
   auto bind = [h](void (Handlers::*fn)(const ApiRequest&, Respond)) {

@@ -1,5 +1,6 @@
 #pragma once
-// The JSON resources under /api/v1 (speakers, phonemes, texts, clips, heads) and the OpenAPI document that
+// The JSON resources under /api/v1 (speakers, phonemes, texts, clips, heads; sign-in, users and the audit log of
+// api/auth_routes.hpp) and the OpenAPI document that
 // describes them (server/api/openapi.json, compiled in; a test checks that it names exactly these routes).
 #include <filesystem>
 #include <memory>
@@ -19,8 +20,10 @@ struct Services {
   stream::ClipCache& cache;
   http::Metrics& metrics;
   WorkQueue& work;
-  store::Database& db;  // reads of speakers; guarded by db_mutex
+  store::Database& db;  // reads of speakers, sessions, users, the audit log; guarded by db_mutex
   std::mutex& db_mutex;
+  store::Database& slow_db;  // sign-in's argon2 work (api/auth_routes.hpp); guarded by slow_mutex
+  std::mutex& slow_mutex;
 };
 
 void add_routes(http::Router& router, Services services);

@@ -82,14 +82,17 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   (void)(*maker)->make(warm_up);
   auto db = store::open_store(a.db);
   if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
+  auto slow_db = store::open_store(a.db);  // sign-in's argon2 work, so it never holds db_mutex
+  if (!slow_db) return std::unexpected(CommandError{kExitFailure, slow_db.error().message});
 
   http::Metrics metrics;
   stream::ClipCache cache(a.clip_cache_mb << 20);
   // Destroyed (its jobs finished) before the server: a job's response then goes to a stopped io_context.
   auto work = std::make_unique<api::WorkQueue>(static_cast<std::size_t>(a.workers));
   std::mutex db_mutex;
+  std::mutex slow_mutex;
   http::Router router;
-  api::add_routes(router, api::Services{**maker, cache, metrics, *work, *db, db_mutex});
+  api::add_routes(router, api::Services{**maker, cache, metrics, *work, *db, db_mutex, *slow_db, slow_mutex});
 
   a.viewer.message_bytes = a.limits.ws_message_bytes;
   a.viewer.max_lag = std::chrono::milliseconds(a.max_lag_ms);

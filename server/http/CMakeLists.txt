@@ -7,7 +7,7 @@ find_package(OpenSSL REQUIRED GLOBAL)
 find_package(Threads REQUIRED GLOBAL)
 find_package(spdlog REQUIRED GLOBAL)
 
-add_library(fayin_http_core STATIC api.cpp router.cpp json_body.cpp metrics.cpp)
+add_library(fayin_http_core STATIC api.cpp router.cpp json_body.cpp metrics.cpp origin.cpp)
 target_include_directories(fayin_http_core PUBLIC "${PROJECT_SOURCE_DIR}/server")
 target_link_libraries(fayin_http_core PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
 

@@ -19,6 +19,7 @@
 #include <type_traits>
 
 #include "http/log.hpp"
+#include "http/origin.hpp"
 #include "http/session.hpp"
 #include "http/shared_state.hpp"
 #include "http/static_files.hpp"
@@ -250,7 +251,15 @@ class HttpSession final : public SessionBase {
     }
 
     const WebSocketHandlers& websocket = state_->websocket;
-    if (beast::websocket::is_upgrade(request)) {
+    const bool upgrade = beast::websocket::is_upgrade(request);
+    const OriginRequest origin{.method = method_,
+                               .origin = to_std(request[bhttp::field::origin]),
+                               .host = to_std(request[bhttp::field::host]),
+                               .has_cookie = request.count(bhttp::field::cookie) > 0,
+                               .tls = kIsTls<Stream>,
+                               .websocket = upgrade};
+    if (auto refusal = origin_refusal(origin)) return do_write(error_response(403, "bad_origin", *refusal));
+    if (upgrade) {
       const bool has_handler = kIsTls<Stream> ? bool(websocket.tls) : bool(websocket.plain);
       if (path == websocket.path && has_handler) return hand_over(std::move(request));
       return do_write(error_response(404, "not_found", fmt::format("no WebSocket endpoint at {}", path)));
@@ -309,7 +318,12 @@ class HttpSession final : public SessionBase {
                          .params = params,
                          .content_type = std::string(to_std(request[bhttp::field::content_type])),
                          .body = std::move(request.body()),
-                         .request_id = request_id_};
+                         .request_id = request_id_,
+                         .cookie = std::string(to_std(request[bhttp::field::cookie])),
+                         .origin = std::string(to_std(request[bhttp::field::origin])),
+                         .host = std::string(to_std(request[bhttp::field::host])),
+                         .remote_address = remote_address(),
+                         .tls = kIsTls<Stream>};
     ++generation_;
     awaiting_handler_ = true;
     auto responder = std::make_shared<Responder>(self(), stream_executor_, generation_);
@@ -324,6 +338,12 @@ class HttpSession final : public SessionBase {
       responder->deliver(error_response(500, "internal_error",
                                         fmt::format("the server failed on request {}", request_id_)));
     }
+  }
+
+  std::string remote_address() {
+    boost::system::error_code ec;
+    const auto endpoint = lowest().socket().remote_endpoint(ec);
+    return ec ? std::string() : endpoint.address().to_string();
   }
 
   void hand_over(HttpRequest request) {

@@ -17,10 +17,12 @@ TEST(OpenApi, DocumentAndRouterNameTheSameRoutes) {
   ASSERT_TRUE(db) << db.error().message;
   stream::ClipCache cache;
   http::Metrics metrics;
+  auto slow_db = store::open_store(":memory:");
+  ASSERT_TRUE(slow_db) << slow_db.error().message;
   WorkQueue work(1);
-  std::mutex db_mutex;
+  std::mutex db_mutex, slow_mutex;
   http::Router router;
-  add_routes(router, Services{**maker, cache, metrics, work, *db, db_mutex});
+  add_routes(router, Services{**maker, cache, metrics, work, *db, db_mutex, *slow_db, slow_mutex});
 
   std::set<std::pair<std::string, std::string>> routed, documented;
   for (const http::Route& r : router.routes()) routed.emplace(r.method, r.pattern);

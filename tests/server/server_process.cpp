@@ -86,13 +86,14 @@ std::string HttpResult::header(const std::string& name) const {
 }
 
 HttpResult http_request(unsigned short port, const std::string& method, const std::string& target, const std::string& body,
-                        const std::string& content_type) {
+                        const std::string& content_type, const Headers& headers) {
   net::io_context io;
   beast::tcp_stream stream(io);
   stream.expires_after(std::chrono::seconds(60));
   stream.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
   beast::http::request<beast::http::string_body> req{beast::http::string_to_verb(method), target, 11};
   req.set(beast::http::field::host, "127.0.0.1");
+  for (const auto& [name, value] : headers) req.set(name, value);
   if (!body.empty()) {
     req.set(beast::http::field::content_type, content_type);
     req.body() = body;

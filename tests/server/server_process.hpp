@@ -40,9 +40,13 @@ struct HttpResult {
   std::vector<std::pair<std::string, std::string>> headers;
 };
 
-// One request on a new connection; body sent with Content-Type application/json when not empty.
+using Headers = std::vector<std::pair<std::string, std::string>>;
+
+// One request on a new connection; body sent with Content-Type application/json when not empty; extra
+// headers (Cookie, Origin) as given.
 HttpResult http_request(unsigned short port, const std::string& method, const std::string& target,
-                        const std::string& body = "", const std::string& content_type = "application/json");
+                        const std::string& body = "", const std::string& content_type = "application/json",
+                        const Headers& headers = {});
 
 // Raw bytes to the port, then whatever comes back until the server closes or timeout_ms passes.
 std::string raw_exchange(unsigned short port, const std::string& bytes, int timeout_ms);

@@ -134,6 +134,28 @@ class ServerTest : public ::testing::Test {
   void SetUp() override { ASSERT_TRUE(server().started()) << "fayin serve did not start: " << server().output(); }
 };
 
+// CSRF (server/http/origin.hpp): a state change or a WebSocket handshake from another site's page is refused
+// with 403 before any handler runs; the server's own origin, or no Origin and no cookie (curl), passes.
+TEST_F(ServerTest, ForeignOriginsAreRefused) {
+  const unsigned short port = server().port();
+  const std::string body = R"({"text":"zhi1"})";
+  const auto post = [&](const std::string& headers) {
+    return raw_exchange(port, "POST /api/v1/texts HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                                  "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+                                  "\r\nConnection: close\r\n" + headers + "\r\n" + body, 5000);
+  };
+  const std::string foreign = post("Origin: http://evil.example\r\n");
+  EXPECT_TRUE(foreign.starts_with("HTTP/1.1 403")) << foreign;
+  EXPECT_NE(foreign.find("bad_origin"), std::string::npos) << foreign;
+  EXPECT_TRUE(post("Origin: http://127.0.0.1:" + std::to_string(port) + "\r\n").starts_with("HTTP/1.1 200"));
+  EXPECT_TRUE(post("").starts_with("HTTP/1.1 200"));
+  EXPECT_TRUE(post("Cookie: __Host-fayin_session=x\r\n").starts_with("HTTP/1.1 403"));
+  const std::string ws = raw_exchange(port, "GET /api/v1/stream HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                                                "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
+                                                "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nOrigin: http://evil.example\r\n\r\n", 5000);
+  EXPECT_TRUE(ws.starts_with("HTTP/1.1 403")) << ws;
+}
+
 TEST_F(ServerTest, HealthAndMetricsAnswer) {
   HttpResult h = http_request(server().port(), "GET", "/healthz");
   EXPECT_EQ(h.status, 200);

@@ -1,0 +1,322 @@
+#include "api/auth_routes.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <memory>
+#include <set>
+
+#include "api/json_response.hpp"
+#include "auth/audit.hpp"
+#include "http/json_body.hpp"
+
+namespace fayin::api {
+namespace {
+
+using http::ApiRequest;
+using http::ApiResponse;
+using http::Respond;
+using nlohmann::json;
+
+std::int64_t now_s() {
+  return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Answers about sessions and users are never cached, by the browser or anything between.
+ApiResponse private_json(int status, const json& body) {
+  ApiResponse r = json_response(status, body);
+  r.headers.emplace_back("Cache-Control", "no-store");
+  return r;
+}
+
+// One place maps an accounts failure to HTTP (auth/auth_error.hpp).
+ApiResponse auth_error(const auth::AuthError& e) {
+  using Kind = auth::AuthError::Kind;
+  switch (e.kind) {
+    case Kind::bad_input: return http::error_response(422, "invalid_request", e.message);
+    case Kind::not_found: return http::error_response(404, "not_found", e.message);
+    case Kind::conflict: return http::error_response(409, "conflict", e.message);
+    case Kind::bad_credentials: return http::error_response(401, "bad_credentials", e.message);
+    case Kind::rate_limited: {
+      ApiResponse r = http::error_response(429, "rate_limited", e.message);
+      r.headers.emplace_back("Retry-After", std::to_string(e.retry_after_s));
+      return r;
+    }
+    case Kind::failure: break;
+  }
+  return http::error_response(500, "store_failed", e.message);
+}
+
+json user_json(const auth::User& u) {
+  return {{"id", u.id}, {"name", u.name}, {"role", auth::to_string(u.role)}, {"disabled", u.disabled},
+          {"created_s", u.created_s}, {"must_change_password", u.must_change_password}};
+}
+
+json session_json(const auth::Session& s) {
+  return {{"user", user_json(s.user)},
+          {"session", {{"created_s", s.created_s}, {"idle_expires_s", s.idle_expires_s}, {"absolute_expires_s", s.absolute_expires_s}}}};
+}
+
+std::string session_cookie(std::string_view token, std::int64_t max_age_s) {
+  return fmt::format("{}={}; Path=/; Max-Age={}; HttpOnly; Secure; SameSite=Strict", kSessionCookie, token, max_age_s);
+}
+
+// The body as an object with string fields, exactly the required ones and none else.
+std::expected<json, ApiResponse> string_fields(const ApiRequest& req, std::initializer_list<std::string_view> required,
+                                               std::initializer_list<std::string_view> optional = {}) {
+  auto body = http::parse_json_body(req);
+  if (!body) return std::unexpected(body.error());
+  if (!body->is_object()) return std::unexpected(http::error_response(422, "invalid_request", "body: a JSON object is required"));
+  std::set<std::string_view> known(required);
+  known.insert(optional.begin(), optional.end());
+  for (const auto& [key, value] : body->items())
+    if (!known.contains(key))
+      return std::unexpected(http::error_response(422, "invalid_request", fmt::format("body: unknown field '{}'", key.substr(0, 64))));
+  for (std::string_view key : required) {
+    const auto it = body->find(key);
+    if (it == body->end() || !it->is_string())
+      return std::unexpected(http::error_response(422, "invalid_request", fmt::format("{}: a string is required", key)));
+  }
+  return std::move(*body);
+}
+
+void audit(const AuthServices& s, std::int64_t actor, std::string_view action, std::string_view kind, std::int64_t id,
+           std::string_view address) {
+  // Called with db_mutex held. An audit entry that cannot be written is a failure of the store; the change
+  // it records has already happened, so it is logged rather than undone.
+  (void)auth::AuditLog(s.db).append({actor, action, kind, id, address}, now_s());
+}
+
+class AuthHandlers {
+ public:
+  explicit AuthHandlers(AuthServices s) : s_(s) {}
+
+  // POST /session {name, password}: argon2 on the work queue; the cookie carries the token.
+  void login(const ApiRequest& req, Respond respond) {
+    auto body = string_fields(req, {"name", "password"});
+    if (!body) return respond(body.error());
+    run_slow(std::move(respond), [this, name = (*body)["name"].get<std::string>(),
+                                  password = (*body)["password"].get<std::string>(), address = req.remote_address]() {
+      std::expected<auth::NewSession, auth::AuthError> opened = [&] {
+        std::lock_guard lock(s_.slow_mutex);
+        return auth::Accounts(s_.slow_db).login(name, password, address, now_s());
+      }();
+      return signed_in(std::move(opened), address);
+    });
+  }
+
+  // POST /session/child {code}: a child's device, with the code its teacher gave.
+  void child_login(const ApiRequest& req, Respond respond) {
+    auto body = string_fields(req, {"code"});
+    if (!body) return respond(body.error());
+    std::expected<auth::NewSession, auth::AuthError> opened = [&] {
+      std::lock_guard lock(s_.db_mutex);
+      return auth::Accounts(s_.db).redeem_child_code((*body)["code"].get<std::string>(), req.remote_address, now_s());
+    }();
+    respond(signed_in(std::move(opened), req.remote_address));
+  }
+
+  void current(const ApiRequest& req, Respond respond) {
+    auto session = authorize(s_, req, {auth::Role::admin, auth::Role::teacher, auth::Role::rater, auth::Role::child},
+                             PendingPassword::allowed);
+    if (!session) return respond(session.error());
+    respond(private_json(200, session_json(*session)));
+  }
+
+  // DELETE /session: revokes the session on the server and clears the cookie; 204 even without one.
+  void logout(const ApiRequest& req, Respond respond) {
+    const std::string token = session_token(req);
+    if (!token.empty()) {
+      std::lock_guard lock(s_.db_mutex);
+      auth::Accounts accounts(s_.db);
+      if (auto session = accounts.session(token, now_s()); session && *session) {
+        audit(s_, (*session)->user.id, "logout", "session", (*session)->id, req.remote_address);
+        (void)accounts.revoke(token);
+      }
+    }
+    ApiResponse r{.status = 204, .content_type = "application/json", .body = "", .headers = {}};
+    r.headers.emplace_back("Set-Cookie", session_cookie("", 0));
+    r.headers.emplace_back("Cache-Control", "no-store");
+    respond(std::move(r));
+  }
+
+  // PUT /session/password {password, new_password}: the current password again (argon2), then the new one;
+  // every other session of the user is revoked.
+  void change_password(const ApiRequest& req, Respond respond) {
+    auto session = authorize(s_, req, {auth::Role::admin, auth::Role::teacher, auth::Role::rater}, PendingPassword::allowed);
+    if (!session) return respond(session.error());
+    auto body = string_fields(req, {"password", "new_password"});
+    if (!body) return respond(body.error());
+    run_slow(std::move(respond), [this, user = session->user, keep = session->id, address = req.remote_address,
+                                  password = (*body)["password"].get<std::string>(),
+                                  fresh = (*body)["new_password"].get<std::string>()]() -> ApiResponse {
+      std::lock_guard lock(s_.slow_mutex);
+      auth::Accounts accounts(s_.slow_db);
+      // login() checks the password with the same rate limits as signing in; its session is not wanted.
+      auto check = accounts.login(user.name, password, address, now_s());
+      if (!check) return auth_error(check.error());
+      (void)accounts.revoke(check->token);
+      if (auto changed = accounts.set_password(user.id, fresh, keep); !changed) return auth_error(changed.error());
+      auto updated = accounts.user(user.id);
+      if (!updated) return auth_error(updated.error());
+      std::lock_guard db_lock(s_.db_mutex);
+      audit(s_, user.id, "update", "user", user.id, address);
+      return private_json(200, {{"user", user_json(*updated)}});
+    });
+  }
+
+  void list_users(const ApiRequest& req, Respond respond) {
+    auto session = authorize(s_, req, {auth::Role::admin});
+    if (!session) return respond(session.error());
+    std::lock_guard lock(s_.db_mutex);
+    auto users = auth::Accounts(s_.db).list_users();
+    if (!users) return respond(auth_error(users.error()));
+    json out = json::array();
+    for (const auth::User& u : *users) out.push_back(user_json(u));
+    respond(private_json(200, {{"users", std::move(out)}}));
+  }
+
+  // POST /users {name, role}: a staff user with a one-time password, shown in this answer only.
+  void add_user(const ApiRequest& req, Respond respond) {
+    auto session = authorize(s_, req, {auth::Role::admin});
+    if (!session) return respond(session.error());
+    auto body = string_fields(req, {"name", "role"});
+    if (!body) return respond(body.error());
+    const auto role = auth::parse_role((*body)["role"].get<std::string>());
+    if (!role || *role == auth::Role::child)
+      return respond(http::error_response(422, "invalid_request", "role: one of admin, teacher, rater is required"));
+    std::lock_guard lock(s_.db_mutex);
+    auto made = auth::Accounts(s_.db).add_user_with_one_time_password((*body)["name"].get<std::string>(), *role, now_s());
+    if (!made) return respond(auth_error(made.error()));
+    audit(s_, session->user.id, "create", "user", made->first.id, req.remote_address);
+    respond(private_json(201, {{"user", user_json(made->first)}, {"one_time_password", made->second}}));
+  }
+
+  // PATCH /users/{id} {disabled}: disabling signs the user out everywhere.
+  void update_user(const ApiRequest& req, Respond respond) {
+    auto session = authorize(s_, req, {auth::Role::admin});
+    if (!session) return respond(session.error());
+    auto id = user_id(req);
+    if (!id) return respond(id.error());
+    auto body = http::parse_json_body(req);
+    if (!body) return respond(body.error());
+    if (!body->is_object() || body->size() != 1 || !body->contains("disabled") || !(*body)["disabled"].is_boolean())
+      return respond(http::error_response(422, "invalid_request", "body: exactly {\"disabled\": true|false} is expected"));
+    std::lock_guard lock(s_.db_mutex);
+    auth::Accounts accounts(s_.db);
+    if (auto done = accounts.set_disabled(*id, (*body)["disabled"].get<bool>()); !done) return respond(auth_error(done.error()));
+    audit(s_, session->user.id, "update", "user", *id, req.remote_address);
+    auto updated = accounts.user(*id);
+    if (!updated) return respond(auth_error(updated.error()));
+    respond(private_json(200, {{"user", user_json(*updated)}}));
+  }
+
+  // GET /audit?limit=&before=: newest first, ids only.
+  void audit_log(const ApiRequest& req, Respond respond) {
+    auto session = authorize(s_, req, {auth::Role::admin});
+    if (!session) return respond(session.error());
+    int limit = 100;
+    std::int64_t before = 0;
+    try {
+      if (auto it = req.query.find("limit"); it != req.query.end()) limit = std::stoi(it->second);
+      if (auto it = req.query.find("before"); it != req.query.end()) before = std::stoll(it->second);
+    } catch (const std::exception&) {
+      return respond(http::error_response(400, "bad_query", "limit and before: integers are expected"));
+    }
+    if (limit < 1 || limit > auth::kMaxAuditPage || before < 0)
+      return respond(http::error_response(400, "bad_query", fmt::format("limit: 1-{}; before: an entry id >= 0", auth::kMaxAuditPage)));
+    std::lock_guard lock(s_.db_mutex);
+    auto entries = auth::AuditLog(s_.db).list(limit, before);
+    if (!entries) return respond(auth_error(entries.error()));
+    json out = json::array();
+    for (const auth::AuditEntry& e : *entries)
+      out.push_back({{"id", e.id}, {"at_s", e.at_s}, {"actor_user_id", e.actor_user_id}, {"action", e.action},
+                     {"object_kind", e.object_kind}, {"object_id", e.object_id}, {"address", e.address}});
+    respond(private_json(200, {{"entries", std::move(out)}}));
+  }
+
+ private:
+  // A sign-in's answer: the user and the cookie, or the refusal; both audited (ids only).
+  ApiResponse signed_in(std::expected<auth::NewSession, auth::AuthError> opened, const std::string& address) {
+    std::lock_guard lock(s_.db_mutex);
+    if (!opened) {
+      if (opened.error().kind == auth::AuthError::Kind::bad_credentials) audit(s_, 0, "login_failed", "session", 0, address);
+      return auth_error(opened.error());
+    }
+    const auth::Session& session = opened->session;
+    audit(s_, session.user.id, "login", "session", session.id, address);
+    ApiResponse r = private_json(201, session_json(session));
+    r.headers.emplace_back("Set-Cookie", session_cookie(opened->token, session.absolute_expires_s - now_s()));
+    return r;
+  }
+
+  template <typename Job>
+  void run_slow(Respond respond, Job job) {
+    auto shared = std::make_shared<Respond>(std::move(respond));
+    const bool taken = s_.work.post([shared, job = std::move(job)]() mutable { (*shared)(job()); });
+    if (!taken) (*shared)(http::error_response(503, "busy", "sign-in: the work queue is full; try again shortly"));
+  }
+
+  static std::expected<std::int64_t, ApiResponse> user_id(const ApiRequest& req) {
+    const std::string& text = req.params.at("id");
+    std::int64_t id = 0;
+    for (char c : text) {
+      if (c < '0' || c > '9' || id > 1'000'000'000'000) return std::unexpected(http::error_response(404, "not_found", "user: no such id"));
+      id = id * 10 + (c - '0');
+    }
+    return id;
+  }
+
+  AuthServices s_;
+};
+
+}  // namespace
+
+std::string session_token(const ApiRequest& request) {
+  // Cookie: a=1; __Host-fayin_session=TOKEN; b=2
+  std::string_view rest = request.cookie;
+  while (!rest.empty()) {
+    const auto semi = rest.find(';');
+    std::string_view pair = rest.substr(0, semi);
+    rest = semi == std::string_view::npos ? std::string_view{} : rest.substr(semi + 1);
+    while (!pair.empty() && pair.front() == ' ') pair.remove_prefix(1);
+    if (pair.starts_with(kSessionCookie) && pair.size() > kSessionCookie.size() && pair[kSessionCookie.size()] == '=')
+      return std::string(pair.substr(kSessionCookie.size() + 1));
+  }
+  return {};
+}
+
+std::expected<auth::Session, ApiResponse> authorize(const AuthServices& services, const ApiRequest& request,
+                                                    std::initializer_list<auth::Role> roles, PendingPassword pending) {
+  const std::string token = session_token(request);
+  if (token.empty()) return std::unexpected(http::error_response(401, "not_signed_in", "sign in first: no session cookie"));
+  std::lock_guard lock(services.db_mutex);
+  auto session = auth::Accounts(services.db).session(token, now_s());
+  if (!session) return std::unexpected(auth_error(session.error()));
+  if (!*session) return std::unexpected(http::error_response(401, "not_signed_in", "the session has ended; sign in again"));
+  if ((*session)->user.must_change_password && pending == PendingPassword::refused)
+    return std::unexpected(http::error_response(403, "password_change_required",
+                                                "choose a new password first: PUT /api/v1/session/password"));
+  for (auth::Role role : roles)
+    if ((*session)->user.role == role) return std::move(**session);
+  return std::unexpected(http::error_response(403, "forbidden", fmt::format("{}s may not do this", auth::to_string((*session)->user.role))));
+}
+
+void add_auth_routes(http::Router& router, AuthServices services) {
+  auto h = std::make_shared<AuthHandlers>(services);
+  const auto bind = [h](void (AuthHandlers::*fn)(const ApiRequest&, Respond)) {
+    return [h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, std::move(respond)); };
+  };
+  router.add("POST", "/api/v1/session", "Sign in with name and password", bind(&AuthHandlers::login));
+  router.add("GET", "/api/v1/session", "The signed-in user and session", bind(&AuthHandlers::current));
+  router.add("DELETE", "/api/v1/session", "Sign out", bind(&AuthHandlers::logout));
+  router.add("POST", "/api/v1/session/child", "A child's device signs in with a code", bind(&AuthHandlers::child_login));
+  router.add("PUT", "/api/v1/session/password", "Change the signed-in user's password", bind(&AuthHandlers::change_password));
+  router.add("GET", "/api/v1/users", "List users (admin)", bind(&AuthHandlers::list_users));
+  router.add("POST", "/api/v1/users", "Add a staff user with a one-time password (admin)", bind(&AuthHandlers::add_user));
+  router.add("PATCH", "/api/v1/users/{id}", "Disable or enable a user (admin)", bind(&AuthHandlers::update_user));
+  router.add("GET", "/api/v1/audit", "The audit log, newest first (admin)", bind(&AuthHandlers::audit_log));
+}
+
+}  // namespace fayin::api

@@ -1,0 +1,50 @@
+#pragma once
+// Sign-in, sessions, users and the audit log under /api/v1 (docs/accounts.md), and the check every other
+// protected route uses: authorize(). No Beast, no libsodium here.
+//
+// The session travels in the cookie kSessionCookie: HttpOnly, Secure, SameSite=Strict, Path=/ (the
+// __Host- prefix makes browsers refuse it from any other host or path). Browsers keep Secure cookies over plain
+// HTTP only on loopback, so a clinic's server speaks TLS (--tls-cert, or a TLS proxy in front).
+#include <expected>
+#include <initializer_list>
+#include <mutex>
+#include <string>
+
+#include "api/work_queue.hpp"
+#include "auth/accounts.hpp"
+#include "http/api.hpp"
+#include "http/router.hpp"
+#include "store/database.hpp"
+
+namespace fayin::api {
+
+inline constexpr std::string_view kSessionCookie = "__Host-fayin_session";
+
+struct AuthServices {
+  // Session checks, users, the audit log: quick statements, under db_mutex.
+  store::Database& db;
+  std::mutex& db_mutex;
+  // Sign-in and password changes run argon2 (~0.1 s) on the work queue, on their own connection, so the
+  // hash never holds db_mutex.
+  store::Database& slow_db;
+  std::mutex& slow_mutex;
+  WorkQueue& work;
+};
+
+void add_auth_routes(http::Router& router, AuthServices services);
+
+// The session token of the request's cookie, empty when there is none.
+std::string session_token(const http::ApiRequest& request);
+
+// Whether a user who signed in with a one-time password may use the route before choosing a new password
+// (only the session's own routes may).
+enum class PendingPassword { refused, allowed };
+
+// The request's live session when its user has one of the roles; else the response to send: 401 without a
+// live session, 403 for another role, and 403 password_change_required for a user still on a one-time
+// password.
+std::expected<auth::Session, http::ApiResponse> authorize(const AuthServices& services, const http::ApiRequest& request,
+                                                          std::initializer_list<auth::Role> roles,
+                                                          PendingPassword pending = PendingPassword::refused);
+
+}  // namespace fayin::api

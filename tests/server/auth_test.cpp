@@ -1,0 +1,180 @@
+// Sign-in, sessions, users and the audit log on a real `fayin serve` (api/auth_routes.cpp, docs/accounts.md):
+// the cookie's attributes, server-side sign-out, rate limits, roles, one-time passwords and the audit trail.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "../support/run_command.hpp"
+#include "server_process.hpp"
+
+namespace fayin::testing {
+namespace {
+
+using nlohmann::json;
+
+ServerProcess& server() {
+  static ServerProcess s;
+  return s;
+}
+
+// `fayin user add` on the server's store: the one-time password it prints.
+std::string add_user(const std::string& role, const std::string& name) {
+  CommandOutput r = run_command(FAYIN_BINARY, {"user", "add", "--role", role, name, "--db", server().db().string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::smatch m;
+  EXPECT_TRUE(std::regex_search(r.out, m, std::regex("one-time password: (\\S+)"))) << r.out;
+  return m.size() > 1 ? m[1].str() : "";
+}
+
+HttpResult call(const std::string& method, const std::string& target, const std::string& body = "", const std::string& cookie = "") {
+  Headers headers;
+  if (!cookie.empty()) {
+    headers.emplace_back("Cookie", cookie);
+    headers.emplace_back("Origin", "http://127.0.0.1");  // what a browser on this server's page sends
+  }
+  return http_request(server().port(), method, target, body, "application/json", headers);
+}
+
+// Signs in; the "name=value" of the session cookie.
+std::string sign_in(const std::string& name, const std::string& password) {
+  HttpResult r = call("POST", "/api/v1/session", json{{"name", name}, {"password", password}}.dump());
+  EXPECT_EQ(r.status, 201) << r.body;
+  const std::string set = r.header("Set-Cookie");
+  return set.substr(0, set.find(';'));
+}
+
+// Signs in with a one-time password and replaces it, as the first sign-in must; the cookie.
+std::string sign_in_ready(const std::string& name, const std::string& one_time) {
+  const std::string cookie = sign_in(name, one_time);
+  HttpResult r = call("PUT", "/api/v1/session/password",
+                      json{{"password", one_time}, {"new_password", "correct horse battery staple"}}.dump(), cookie);
+  EXPECT_EQ(r.status, 200) << r.body;
+  return cookie;
+}
+
+class AuthTest : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_TRUE(server().started()) << server().output(); }
+};
+
+TEST_F(AuthTest, SignInSetsAStrictCookieAndSignOutRevokesItOnTheServer) {
+  const std::string password = add_user("admin", "lead.admin");
+  HttpResult r = call("POST", "/api/v1/session", json{{"name", "lead.admin"}, {"password", password}}.dump());
+  ASSERT_EQ(r.status, 201) << r.body;
+  const std::string set = r.header("Set-Cookie");
+  EXPECT_TRUE(set.starts_with("__Host-fayin_session=")) << set;
+  for (const char* attribute : {"; Path=/", "; HttpOnly", "; Secure", "; SameSite=Strict"})
+    EXPECT_NE(set.find(attribute), std::string::npos) << attribute << " missing: " << set;
+  EXPECT_EQ(r.header("Cache-Control"), "no-store");
+  const json me = json::parse(r.body);
+  EXPECT_EQ(me["user"]["role"], "admin");
+  EXPECT_TRUE(me["user"]["must_change_password"].get<bool>());
+  const std::string cookie = set.substr(0, set.find(';'));
+  const std::string token = cookie.substr(cookie.find('=') + 1);
+  EXPECT_EQ(token.size(), 43u);
+
+  EXPECT_EQ(call("GET", "/api/v1/session", "", cookie).status, 200);
+  EXPECT_EQ(call("GET", "/api/v1/session").status, 401);
+  EXPECT_EQ(call("GET", "/api/v1/session", "", "__Host-fayin_session=" + std::string(43, 'A')).status, 401);
+  HttpResult out = call("DELETE", "/api/v1/session", "", cookie);
+  EXPECT_EQ(out.status, 204);
+  EXPECT_NE(out.header("Set-Cookie").find("Max-Age=0"), std::string::npos);
+  // The old cookie no longer opens anything, though a client kept it.
+  EXPECT_EQ(call("GET", "/api/v1/session", "", cookie).status, 401);
+}
+
+TEST_F(AuthTest, WrongPasswordsAreRefusedAlikeThenRateLimited) {
+  const std::string password = add_user("teacher", "ms.wang");
+  const auto attempt = [&](const std::string& name, const std::string& pw) {
+    return call("POST", "/api/v1/session", json{{"name", name}, {"password", pw}}.dump());
+  };
+  HttpResult wrong = attempt("ms.wang", "not the password at all");
+  HttpResult nobody = attempt("no.such.user", "not the password at all");
+  EXPECT_EQ(wrong.status, 401);
+  EXPECT_EQ(nobody.status, 401);
+  EXPECT_EQ(json::parse(wrong.body)["detail"], json::parse(nobody.body)["detail"]) << "the answer must not tell which was wrong";
+  for (int i = 1; i < 5; ++i) EXPECT_EQ(attempt("ms.wang", "still not the password").status, 401);
+  HttpResult limited = attempt("ms.wang", password);  // the right one, but after 5 failures
+  EXPECT_EQ(limited.status, 429) << limited.body;
+  EXPECT_GT(std::stoi(limited.header("Retry-After")), 0);
+}
+
+TEST_F(AuthTest, RolesAreCheckedOnTheServerAndUsersGetOneTimePasswords) {
+  const std::string boss = add_user("admin", "boss");
+  const std::string pending = sign_in("boss", boss);
+  HttpResult early = call("GET", "/api/v1/users", "", pending);
+  EXPECT_EQ(early.status, 403);
+  EXPECT_NE(early.body.find("password_change_required"), std::string::npos) << early.body;
+  const std::string admin = sign_in_ready("boss", boss);
+  const std::string teacher = sign_in_ready("mr.li", add_user("teacher", "mr.li"));
+  EXPECT_EQ(call("GET", "/api/v1/users", "", teacher).status, 403);
+  EXPECT_EQ(call("GET", "/api/v1/audit", "", teacher).status, 403);
+  EXPECT_EQ(call("POST", "/api/v1/users", R"({"name":"x.y","role":"teacher"})", teacher).status, 403);
+  EXPECT_EQ(call("GET", "/api/v1/users").status, 401);
+  HttpResult users = call("GET", "/api/v1/users", "", admin);
+  ASSERT_EQ(users.status, 200) << users.body;
+
+  HttpResult made = call("POST", "/api/v1/users", R"({"name":"rater.one","role":"rater"})", admin);
+  ASSERT_EQ(made.status, 201) << made.body;
+  const json rater = json::parse(made.body);
+  const std::string one_time = rater["one_time_password"];
+  EXPECT_GE(one_time.size(), 20u);
+  EXPECT_EQ(call("POST", "/api/v1/users", R"({"name":"rater.one","role":"rater"})", admin).status, 409);
+  HttpResult bad = call("POST", "/api/v1/users", R"({"name":"Bad Name","role":"rater"})", admin);
+  EXPECT_EQ(bad.status, 422);
+  EXPECT_NE(json::parse(bad.body)["detail"].get<std::string>().find("Bad Name"), std::string::npos) << bad.body;
+  EXPECT_EQ(call("POST", "/api/v1/users", R"({"name":"c.d","role":"child"})", admin).status, 422);
+  HttpResult unknown = call("POST", "/api/v1/users", R"({"name":"c.d","role":"rater","colour":"red"})", admin);
+  EXPECT_EQ(unknown.status, 422);
+  EXPECT_NE(unknown.body.find("colour"), std::string::npos);
+
+  // The new rater signs in with the one-time password and must change it; the change revokes its others.
+  const std::string first = sign_in("rater.one", one_time);
+  const std::string second = sign_in("rater.one", one_time);
+  EXPECT_EQ(call("PUT", "/api/v1/session/password", json{{"password", "wrong"}, {"new_password", "a long new password"}}.dump(), first).status, 401);
+  EXPECT_EQ(call("PUT", "/api/v1/session/password", json{{"password", one_time}, {"new_password", "short"}}.dump(), first).status, 422);
+  HttpResult changed = call("PUT", "/api/v1/session/password", json{{"password", one_time}, {"new_password", "a long new password"}}.dump(), first);
+  ASSERT_EQ(changed.status, 200) << changed.body;
+  EXPECT_FALSE(json::parse(changed.body)["user"]["must_change_password"].get<bool>());
+  EXPECT_EQ(call("GET", "/api/v1/session", "", first).status, 200);
+  EXPECT_EQ(call("GET", "/api/v1/session", "", second).status, 401);
+
+  // Disabling signs the user out; the last admin cannot be disabled... while another admin exists, one can.
+  const std::string id = std::to_string(rater["user"]["id"].get<long>());
+  EXPECT_EQ(call("PATCH", "/api/v1/users/" + id, R"({"disabled":true})", admin).status, 200);
+  EXPECT_EQ(call("GET", "/api/v1/session", "", first).status, 401);
+  EXPECT_EQ(call("PATCH", "/api/v1/users/999999", R"({"disabled":true})", admin).status, 404);
+  EXPECT_EQ(call("PATCH", "/api/v1/users/" + id, R"({"disabled":"yes"})", admin).status, 422);
+}
+
+TEST_F(AuthTest, TheAuditLogRecordsIdsNeverNames) {
+  const std::string admin = sign_in_ready("auditor", add_user("admin", "auditor"));
+  call("POST", "/api/v1/session", R"({"name":"auditor","password":"wrong password here"})");
+  HttpResult log = call("GET", "/api/v1/audit?limit=50", "", admin);
+  ASSERT_EQ(log.status, 200) << log.body;
+  const json entries = json::parse(log.body)["entries"];
+  ASSERT_FALSE(entries.empty());
+  bool login = false, failed = false;
+  for (const json& e : entries) {
+    login |= e["action"] == "login";
+    failed |= e["action"] == "login_failed";
+  }
+  EXPECT_TRUE(login && failed) << log.body;
+  EXPECT_EQ(log.body.find("auditor"), std::string::npos) << "names stay out of the audit log";
+  EXPECT_EQ(call("GET", "/api/v1/audit?limit=0", "", admin).status, 400);
+  EXPECT_EQ(call("GET", "/api/v1/audit?limit=x", "", admin).status, 400);
+}
+
+TEST_F(AuthTest, ASessionCookieFromAnotherSiteIsRefused) {
+  const std::string admin = sign_in_ready("csrf.target", add_user("admin", "csrf.target"));
+  HttpResult r = http_request(server().port(), "POST", "/api/v1/users", R"({"name":"evil.one","role":"admin"})",
+                              "application/json", {{"Cookie", admin}, {"Origin", "http://evil.example"}});
+  EXPECT_EQ(r.status, 403) << r.body;
+  HttpResult none = http_request(server().port(), "POST", "/api/v1/users", R"({"name":"evil.two","role":"admin"})",
+                                 "application/json", {{"Cookie", admin}});
+  EXPECT_EQ(none.status, 403) << none.body;
+}
+
+}  // namespace
+}  // namespace fayin::testing
