@@ -83,3 +83,10 @@ CREATE TRIGGER audit_log_no_delete BEFORE DELETE ON audit_log
 BEGIN
   SELECT RAISE(ABORT, 'audit_log is append-only: rows cannot be deleted');
 END;
+-- INSERT OR REPLACE deletes the row it replaces without firing the delete trigger (recursive_triggers is off):
+-- an insert may not reuse an existing id.
+CREATE TRIGGER audit_log_no_replace BEFORE INSERT ON audit_log
+WHEN EXISTS (SELECT 1 FROM audit_log WHERE id = NEW.id)
+BEGIN
+  SELECT RAISE(ABORT, 'audit_log is append-only: rows cannot be replaced');
+END;

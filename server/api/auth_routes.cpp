@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <chrono>
 #include <memory>
 #include <set>
@@ -10,6 +11,8 @@
 #include "api/json_response.hpp"
 #include "auth/audit.hpp"
 #include "http/json_body.hpp"
+
+#include <spdlog/spdlog.h>
 
 namespace fayin::api {
 namespace {
@@ -84,8 +87,10 @@ std::expected<json, ApiResponse> string_fields(const ApiRequest& req, std::initi
 void audit(const AuthServices& s, std::int64_t actor, std::string_view action, std::string_view kind, std::int64_t id,
            std::string_view address) {
   // Called with db_mutex held. An audit entry that cannot be written is a failure of the store; the change
-  // it records has already happened, so it is logged rather than undone.
-  (void)auth::AuditLog(s.db).append({actor, action, kind, id, address}, now_s());
+  // it records has already happened, so it is logged (ids only, like the entry) rather than undone.
+  if (auto appended = auth::AuditLog(s.db).append({actor, action, kind, id, address}, now_s()); !appended)
+    spdlog::error("event=audit_failed action={} object_kind={} object_id={} actor={} error=\"{}\"", action, kind, id, actor,
+                  appended.error().message);
 }
 
 class AuthHandlers {
@@ -153,15 +158,24 @@ class AuthHandlers {
                                   fresh = (*body)["new_password"].get<std::string>()]() -> ApiResponse {
       std::lock_guard lock(s_.slow_mutex);
       auth::Accounts accounts(s_.slow_db);
+      // A one-time password (or any) replaced by itself would stay known to whoever saw it.
+      if (fresh == password)
+        return http::error_response(422, "invalid_request", "new_password: must differ from the current password");
       // login() checks the password with the same rate limits as signing in; its session is not wanted.
       auto check = accounts.login(user.name, password, address, now_s());
-      if (!check) return auth_error(check.error());
+      if (!check) {
+        if (check.error().kind != auth::AuthError::Kind::bad_credentials) return auth_error(check.error());
+        std::lock_guard db_lock(s_.db_mutex);
+        audit(s_, user.id, "login_failed", "user", user.id, address);
+        // 403, not 401: the session is fine, the password typed is not.
+        return http::error_response(403, "wrong_password", "password: the current password is wrong");
+      }
       (void)accounts.revoke(check->token);
       if (auto changed = accounts.set_password(user.id, fresh, keep); !changed) return auth_error(changed.error());
       auto updated = accounts.user(user.id);
       if (!updated) return auth_error(updated.error());
       std::lock_guard db_lock(s_.db_mutex);
-      audit(s_, user.id, "update", "user", user.id, address);
+      audit(s_, user.id, "change_password", "user", user.id, address);
       return private_json(200, {{"user", user_json(*updated)}});
     });
   }
@@ -205,8 +219,9 @@ class AuthHandlers {
       return respond(http::error_response(422, "invalid_request", "body: exactly {\"disabled\": true|false} is expected"));
     std::lock_guard lock(s_.db_mutex);
     auth::Accounts accounts(s_.db);
-    if (auto done = accounts.set_disabled(*id, (*body)["disabled"].get<bool>()); !done) return respond(auth_error(done.error()));
-    audit(s_, session->user.id, "update", "user", *id, req.remote_address);
+    const bool disabled = (*body)["disabled"].get<bool>();
+    if (auto done = accounts.set_disabled(*id, disabled); !done) return respond(auth_error(done.error()));
+    audit(s_, session->user.id, disabled ? "disable" : "enable", "user", *id, req.remote_address);
     auto updated = accounts.user(*id);
     if (!updated) return respond(auth_error(updated.error()));
     respond(private_json(200, {{"user", user_json(*updated)}}));
@@ -218,12 +233,15 @@ class AuthHandlers {
     if (!session) return respond(session.error());
     int limit = 100;
     std::int64_t before = 0;
-    try {
-      if (auto it = req.query.find("limit"); it != req.query.end()) limit = std::stoi(it->second);
-      if (auto it = req.query.find("before"); it != req.query.end()) before = std::stoll(it->second);
-    } catch (const std::exception&) {
+    const auto integer = [&](const char* key, auto& value) {
+      const auto it = req.query.find(key);
+      if (it == req.query.end()) return true;
+      const char* end = it->second.data() + it->second.size();
+      const auto [ptr, ec] = std::from_chars(it->second.data(), end, value);
+      return ec == std::errc() && ptr == end;
+    };
+    if (!integer("limit", limit) || !integer("before", before))
       return respond(http::error_response(400, "bad_query", "limit and before: integers are expected"));
-    }
     if (limit < 1 || limit > auth::kMaxAuditPage || before < 0)
       return respond(http::error_response(400, "bad_query", fmt::format("limit: 1-{}; before: an entry id >= 0", auth::kMaxAuditPage)));
     std::lock_guard lock(s_.db_mutex);

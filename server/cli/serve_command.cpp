@@ -32,6 +32,7 @@ struct ServeArgs {
   int threads = 2;
   int workers = 1;
   std::string tls_cert, tls_key;
+  std::vector<std::string> public_hosts;
   std::size_t clip_cache_mb = stream::kDefaultClipCacheBytes >> 20;
   http::Limits limits;
   ws::ViewerLimits viewer;
@@ -66,6 +67,9 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   for (const auto& [flag, value] : {std::pair{"--handshake-timeout-ms", a.handshake_timeout_ms}, std::pair{"--request-timeout-ms", a.request_timeout_ms},
                                     std::pair{"--idle-timeout-ms", a.idle_timeout_ms}, std::pair{"--max-lag-ms", a.max_lag_ms}})
     if (value < 1 || value > 3'600'000) return std::unexpected(CommandError{kExitBadInput, std::string(flag) + ": must be 1-3600000"});
+  for (const std::string& name : a.public_hosts)
+    if (name.empty() || name.size() > 253 || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-") != std::string::npos)
+      return std::unexpected(CommandError{kExitBadInput, "--public-host: '" + name.substr(0, 64) + "' is not a DNS name"});
   if (a.clip_cache_mb < 1) return std::unexpected(CommandError{kExitBadInput, "--clip-cache-mb: must be at least 1"});
   if (a.viewer.max_queued_frames < 1) return std::unexpected(CommandError{kExitBadInput, "--max-queued-frames: must be at least 1"});
   if (a.limits.max_connections < 1 || a.limits.header_bytes < 1024 || a.limits.body_bytes < 1024 || a.limits.ws_message_bytes < 1024)
@@ -111,6 +115,7 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   options.limits.handshake_timeout = std::chrono::milliseconds(a.handshake_timeout_ms);
   if (!a.tls_cert.empty()) options.tls = http::TlsFiles{a.tls_cert, a.tls_key};
   options.handle_signals = true;
+  options.public_hosts = a.public_hosts;
   http::Server server(options, router, metrics, ws::websocket_handlers(hub));
   server.on_shutdown([hub, queue = work.get()] {
     queue->drop_pending();
@@ -137,6 +142,9 @@ void add_serve_command(CLI::App& app, Action& action) {
   cmd->add_option("--workers", args->workers, "Threads that synthesize clips")->capture_default_str();
   cmd->add_option("--tls-cert", args->tls_cert, "PEM certificate chain: serve HTTPS and wss:// only");
   cmd->add_option("--tls-key", args->tls_key, "PEM private key of --tls-cert");
+  cmd->add_option("--public-host", args->public_hosts,
+                  "A DNS name browsers reach this server by (repeatable); IP addresses and localhost always work, other "
+                  "Host headers get 421 (DNS rebinding)");
   cmd->add_option("--clip-cache-mb", args->clip_cache_mb, "Memory bound of the clip cache, MiB")->capture_default_str();
   cmd->add_option("--max-connections", args->limits.max_connections, "Connections open at once (HTTP + WebSocket); more get 503")->capture_default_str();
   cmd->add_option("--max-header-bytes", args->limits.header_bytes, "Request line + headers; more get 431")->capture_default_str();

@@ -250,6 +250,8 @@ class HttpSession final : public SessionBase {
                                   .headers = {{"Cache-Control", "no-store"}}});
     }
 
+    if (auto refusal = host_refusal(to_std(request[bhttp::field::host]), state_->options.public_hosts))
+      return do_write(error_response(421, "misdirected_request", *refusal));
     const WebSocketHandlers& websocket = state_->websocket;
     const bool upgrade = beast::websocket::is_upgrade(request);
     const OriginRequest origin{.method = method_,

@@ -28,7 +28,40 @@ std::optional<std::string_view> origin_authority(std::string_view origin, bool t
   return std::nullopt;
 }
 
+// "name:port" → "name"; "[::1]:8080" → "[::1]".
+std::string_view host_name(std::string_view host) {
+  if (host.starts_with('[')) return host.substr(0, host.find(']') + 1);
+  return host.substr(0, host.rfind(':') == std::string_view::npos ? host.size() : host.rfind(':'));
+}
+
+bool ipv4_literal(std::string_view name) {
+  int dots = 0, digits = 0;
+  for (char c : name) {
+    if (c == '.') {
+      if (digits == 0) return false;
+      ++dots;
+      digits = 0;
+    } else if (c >= '0' && c <= '9') {
+      if (++digits > 3) return false;
+    } else {
+      return false;
+    }
+  }
+  return dots == 3 && digits > 0;
+}
+
 }  // namespace
+
+std::optional<std::string> host_refusal(std::string_view host, std::span<const std::string> public_hosts) {
+  const std::string_view name = host_name(host);
+  if (ipv4_literal(name) || (name.size() > 2 && name.front() == '[' && name.back() == ']') || iequals(name, "localhost"))
+    return std::nullopt;
+  for (const std::string& allowed : public_hosts)
+    if (iequals(name, allowed)) return std::nullopt;
+  if (host.empty()) return std::string("Host: the header is required");
+  return fmt::format("Host: '{}' is not a name of this server (an IP address, localhost, or a --public-host name is expected)",
+                     host.substr(0, 200));
+}
 
 std::optional<std::string> origin_refusal(const OriginRequest& r) {
   if (!r.websocket && !changes_state(r.method)) return std::nullopt;

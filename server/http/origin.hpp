@@ -7,6 +7,7 @@
 //     with the session cookie and no Origin it is refused, since no browser we serve sends that.
 // Session cookies are also SameSite=Strict; this check is the second wall.
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -23,5 +24,11 @@ struct OriginRequest {
 
 // nullopt when allowed, else the sentence for a 403's detail.
 std::optional<std::string> origin_refusal(const OriginRequest& request);
+
+// DNS rebinding: a page of evil.example whose name is re-pointed at this server sends Host: evil.example and
+// a matching Origin, which origin_refusal cannot tell from our own pages. So the Host of every request must
+// name this server: an IP address literal (a rebound page always carries its own DNS name), "localhost", or
+// one of the names given with --public-host. nullopt when allowed, else the detail of a 421.
+std::optional<std::string> host_refusal(std::string_view host, std::span<const std::string> public_hosts);
 
 }  // namespace fayin::http

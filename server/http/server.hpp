@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace boost::asio {
 class io_context;
@@ -57,6 +58,8 @@ struct ServerOptions {
   Limits limits;
   std::optional<TlsFiles> tls;    // set: HTTPS only (and wss:// for the stream)
   bool handle_signals = false;    // SIGINT and SIGTERM call stop()
+  // DNS names this server answers to besides IP addresses and localhost (http/origin.hpp, host_refusal).
+  std::vector<std::string> public_hosts;
 };
 
 // Dispatch, in order: GET/HEAD /healthz ({"status":"ok"}) and /metrics (Prometheus text) are answered by the

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 namespace fayin::http {
 namespace {
 
@@ -54,6 +57,24 @@ TEST(Origin, WebSocketHandshakeIsCheckedThoughItIsAGet) {
   EXPECT_TRUE(origin_refusal(r));
   r.origin = "http://127.0.0.1:8080";
   EXPECT_FALSE(origin_refusal(r));
+}
+
+TEST(Host, IpLiteralsLocalhostAndPublicNamesPassOtherNamesAreRefused) {
+  const std::vector<std::string> none;
+  EXPECT_FALSE(host_refusal("127.0.0.1:8080", none));
+  EXPECT_FALSE(host_refusal("10.0.0.7", none));
+  EXPECT_FALSE(host_refusal("[::1]:8080", none));
+  EXPECT_FALSE(host_refusal("LocalHost:8080", none));
+  const auto rebound = host_refusal("evil.example:8080", none);
+  ASSERT_TRUE(rebound);
+  EXPECT_NE(rebound->find("'evil.example:8080'"), std::string::npos) << *rebound;
+  EXPECT_TRUE(host_refusal("", none));
+  EXPECT_TRUE(host_refusal("1.2.3.4.evil.example", none));
+  EXPECT_TRUE(host_refusal("127.0.0.1.", none));
+  const std::vector<std::string> clinic = {"fayin.clinic.example"};
+  EXPECT_FALSE(host_refusal("Fayin.Clinic.Example", clinic));
+  EXPECT_FALSE(host_refusal("fayin.clinic.example:443", clinic));
+  EXPECT_TRUE(host_refusal("clinic.example", clinic));
 }
 
 }  // namespace

@@ -96,14 +96,14 @@ TEST(HttpServer, InvalidPercentEncodingIs400) {
 TEST(HttpServer, MalformedRequestLineIs400) {
   TestServer server;
   RawClient client(server.port());
-  ASSERT_TRUE(client.send("GET /\x01 HTTP/1.1\r\nHost: x\r\n\r\n"));
+  ASSERT_TRUE(client.send("GET /\x01 HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"));
   expect_json_error(client.read_response(), 400, "bad_request");
 }
 
 TEST(HttpServer, OversizedHeaderIs431Json) {
   TestServer server;
   RawClient client(server.port());
-  ASSERT_TRUE(client.send(fmt::format("GET /api/v1/hello HTTP/1.1\r\nHost: x\r\nX-Pad: {}\r\n\r\n",
+  ASSERT_TRUE(client.send(fmt::format("GET /api/v1/hello HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Pad: {}\r\n\r\n",
                                       std::string(Limits{}.header_bytes + 1000, 'a'))));
   expect_json_error(client.read_response(), 431, "header_too_large");
 }
@@ -113,7 +113,7 @@ TEST(HttpServer, OversizedBodyIs413Json) {
   RawClient client(server.port());
   // The declared length is over the limit; the server answers without waiting for the body.
   ASSERT_TRUE(client.send(fmt::format(
-      "POST /api/v1/echo HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n[1,",
+      "POST /api/v1/echo HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n[1,",
       Limits{}.body_bytes + 1)));
   expect_json_error(client.read_response(), 413, "body_too_large");
 }
@@ -154,7 +154,7 @@ TEST(HttpServer, WrongContentTypeIs415) {
 TEST(HttpServer, ChunkedBodyWithSplitLastChunkIsRefusedAndServerStaysUp) {
   TestServer server;
   RawClient client(server.port());
-  ASSERT_TRUE(client.send("POST /api/v1/echo HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+  ASSERT_TRUE(client.send("POST /api/v1/echo HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
                           "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r"));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   client.send("\n\r\n");  // may fail: the server can already have answered and closed
@@ -168,7 +168,7 @@ TEST(HttpServer, ChunkedBodyWithSplitLastChunkIsRefusedAndServerStaysUp) {
 TEST(HttpServer, SlowlorisIsCutOffWhileOthersAreServed) {
   TestServer server(short_limits());  // request timeout 1 s
   RawClient slow(server.port());
-  const std::string header = "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Slow: " + std::string(100, 'a');
+  const std::string header = "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: " + std::string(100, 'a');
   const auto start = Clock::now();
   bool closed = false;
   for (std::size_t i = 0; i < header.size() && !closed; ++i) {

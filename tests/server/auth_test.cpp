@@ -132,7 +132,8 @@ TEST_F(AuthTest, RolesAreCheckedOnTheServerAndUsersGetOneTimePasswords) {
   // The new rater signs in with the one-time password and must change it; the change revokes its others.
   const std::string first = sign_in("rater.one", one_time);
   const std::string second = sign_in("rater.one", one_time);
-  EXPECT_EQ(call("PUT", "/api/v1/session/password", json{{"password", "wrong"}, {"new_password", "a long new password"}}.dump(), first).status, 401);
+  EXPECT_EQ(call("PUT", "/api/v1/session/password", json{{"password", "wrong"}, {"new_password", "a long new password"}}.dump(), first).status, 403);
+  EXPECT_EQ(call("PUT", "/api/v1/session/password", json{{"password", one_time}, {"new_password", one_time}}.dump(), first).status, 422);
   EXPECT_EQ(call("PUT", "/api/v1/session/password", json{{"password", one_time}, {"new_password", "short"}}.dump(), first).status, 422);
   HttpResult changed = call("PUT", "/api/v1/session/password", json{{"password", one_time}, {"new_password", "a long new password"}}.dump(), first);
   ASSERT_EQ(changed.status, 200) << changed.body;
@@ -164,6 +165,7 @@ TEST_F(AuthTest, TheAuditLogRecordsIdsNeverNames) {
   EXPECT_EQ(log.body.find("auditor"), std::string::npos) << "names stay out of the audit log";
   EXPECT_EQ(call("GET", "/api/v1/audit?limit=0", "", admin).status, 400);
   EXPECT_EQ(call("GET", "/api/v1/audit?limit=x", "", admin).status, 400);
+  EXPECT_EQ(call("GET", "/api/v1/audit?limit=5abc", "", admin).status, 400);
 }
 
 TEST_F(AuthTest, ASessionCookieFromAnotherSiteIsRefused) {

@@ -154,6 +154,12 @@ TEST_F(ServerTest, ForeignOriginsAreRefused) {
                                                 "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
                                                 "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nOrigin: http://evil.example\r\n\r\n", 5000);
   EXPECT_TRUE(ws.starts_with("HTTP/1.1 403")) << ws;
+  // DNS rebinding: the attacker's name with a matching Origin passes the Origin rule; the Host rule stops it.
+  const std::string rebound = raw_exchange(port, "POST /api/v1/texts HTTP/1.1\r\nHost: evil.example\r\nOrigin: http://evil.example\r\n"
+                                                 "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+                                                 "\r\nConnection: close\r\n\r\n" + body, 5000);
+  EXPECT_TRUE(rebound.starts_with("HTTP/1.1 421")) << rebound;
+  EXPECT_NE(rebound.find("misdirected_request"), std::string::npos) << rebound;
 }
 
 TEST_F(ServerTest, HealthAndMetricsAnswer) {
@@ -440,7 +446,7 @@ TEST(ServeCommand, BadArgumentsExitWithStatus2AndOneLineNamingTheOption) {
   for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
            {"--listen", "nonsense"}, {"--listen", "127.0.0.1:99999"}, {"--threads", "0"}, {"--tls-cert", "/nonexistent.pem"},
            {"--tls-cert", "/nonexistent.pem", "--tls-key", "/nonexistent.key"}, {"--request-timeout-ms", "-5"},
-           {"--clip-cache-mb", "0"}, {"--max-queued-frames", "0"}}) {
+           {"--clip-cache-mb", "0"}, {"--max-queued-frames", "0"}, {"--public-host", "evil example"}}) {
     std::vector<std::string> full = {"serve", "--db", "/nonexistent-dir/never.db"};
     full.insert(full.end(), args.begin(), args.end());
     const CommandOutput r = run_command(FAYIN_BINARY, full);
