@@ -2,7 +2,7 @@
 // driven headless by playwright-core (never a downloaded browser), pages whose console errors are collected,
 // and screenshots decoded to pixels. Environment (set by tests/web/CMakeLists.txt): FAYIN_BINARY, the fayin
 // executable; FAYIN_SOURCE_DIR, the project root (its web/ is served); FAYIN_ARTIFACTS, where screenshots go.
-import { spawn } from 'node:child_process';
+import { execFile, spawn } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync, writeFileSync, mkdirSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
@@ -50,9 +50,10 @@ const { chromium } = playwright();
 // Starts `fayin serve --listen 127.0.0.1:0` on a new store; resolves when it prints its address.
 export async function startServer() {
   const dir = mkdtempSync(join(tmpdir(), 'fayin-web-'));
+  const db = join(dir, 'fayin.db');
   // setpriv --pdeathsig: the server dies with this process even when ctest kills it at a timeout.
   const child = spawn('/usr/bin/setpriv',
-                      ['--pdeathsig', 'SIGTERM', environment('FAYIN_BINARY'), 'serve', '--listen', '127.0.0.1:0', '--db', join(dir, 'fayin.db'), '--web', join(sourceDir, 'web')],
+                      ['--pdeathsig', 'SIGTERM', environment('FAYIN_BINARY'), 'serve', '--listen', '127.0.0.1:0', '--db', db, '--web', join(sourceDir, 'web')],
                       { stdio: ['ignore', 'pipe', 'pipe'] });
   let log = '';
   child.stderr.on('data', d => { log = (log + d).slice(-20000); });
@@ -70,7 +71,7 @@ export async function startServer() {
     });
     child.on('exit', code => reject(new Error(`fayin serve exited with ${code} before listening:\n${log}`)));
   });
-  return { url, stop, log: () => log };
+  return { url, db, stop, log: () => log };
 }
 
 export async function launchBrowser() {
@@ -170,4 +171,18 @@ export function differingPixels(a, b, rect, tolerance = 24) {
           Math.abs(a.data[i + 2] - b.data[i + 2]) > tolerance) count++;
     }
   return count;
+}
+
+// Adds a staff user to a running server's store with `fayin user add`; resolves with the one-time password
+// the command prints ("user NAME (ROLE) created; one-time password: X").
+export async function addUser(server, role, name) {
+  const stdout = await new Promise((resolve, reject) => {
+    execFile(environment('FAYIN_BINARY'), ['user', 'add', '--role', role, name, '--db', server.db], (error, out, err) => {
+      if (error) reject(new Error(`fayin user add ${name}: ${err || error.message}`));
+      else resolve(out);
+    });
+  });
+  const m = stdout.match(/one-time password: (\S+)/);
+  if (!m) throw new Error(`fayin user add ${name}: no one-time password in: ${stdout}`);
+  return m[1];
 }

@@ -5,7 +5,7 @@
 
 import { Player } from './player.js';
 import { Pair, fillPairSelect } from './pair.js';
-import { t, registerStrings, applyI18n, setLang, getLang, onLangChange } from './ui/i18n.js';
+import { t, registerStrings, applyI18n, onLangChange, wireLanguageToggle } from './ui/i18n.js';
 import { renderDecomposition, toneMarked } from './ui/decomposition.js';
 import { createTimeline } from './ui/timeline.js';
 import { createTrajectoriesPanel } from './ui/trajectories.js';
@@ -198,12 +198,7 @@ async function openFromUrl() {
 // ---- language ----
 
 function wireLanguage() {
-  const buttons = [...document.querySelectorAll('.lang-toggle button')];
-  const mark = () => buttons.forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.lang === getLang())));
-  for (const b of buttons) b.addEventListener('click', () => setLang(b.dataset.lang));
-  mark();
-  onLangChange(() => {
-    mark();
+  wireLanguageToggle(() => {
     refreshDynamicText();
   });
 }

@@ -79,3 +79,16 @@ function browserLang() {
   const preferred = (navigator.languages && navigator.languages[0]) || navigator.language || '';
   return preferred.toLowerCase().startsWith('en') ? 'en' : 'zh';
 }
+
+// Wires the page's language buttons (`.lang-toggle button[data-lang]`): a click switches the language, the
+// pressed state follows it, and onChange runs after every switch for text the page renders itself.
+export function wireLanguageToggle(onChange = () => {}, root = document) {
+  const buttons = [...root.querySelectorAll('.lang-toggle button[data-lang]')];
+  const mark = () => buttons.forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.lang === getLang())));
+  for (const b of buttons) b.addEventListener('click', () => setLang(b.dataset.lang));
+  mark();
+  onLangChange(() => {
+    mark();
+    onChange();
+  });
+}

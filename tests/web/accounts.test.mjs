@@ -1,0 +1,312 @@
+// The account pages in Debian's headless Chromium against a real server: an administrator made on the
+// command line is sent from /admin.html to sign in, must replace the one-time password (a short one is
+// refused with the server's 12-character message), reaches /admin.html, adds a teacher whose one-time
+// password is shown once, disables and enables it, reads the login, create, change_password, disable and
+// enable entries of the audit log page by page, signs out and is sent to sign in again; a wrong password is
+// refused; the teacher, whose wrong current password is refused too, is then told /admin.html is for
+// administrators only, and a ?next= that is not a path on this server is not followed.
+// No page logs an error except the refusals the steps ask for, each named by status and route.
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+
+import { addUser, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
+
+const env = serverAndBrowser();
+const kTimeout = 20000;
+const kAdmin = 'boss';
+const kAdminPassword = 'correct horse battery';  // 21 characters
+const kTeacher = 'ms.li';
+const kTeacherPassword = '老师的新密码一二三四五六';  // 12 code points, 36 bytes
+const shared = { admin: null, teacherOtp: null };
+
+// The problems openPage collected, less the refusals a step provoked on purpose: each `[status, route]`
+// (route a path under /api/v1, method-blind) drops its "HTTP status: url" lines and as many of the console's
+// "Failed to load resource … status of N" lines, which Chromium logs for every 4xx a fetch receives.
+function unexpected(problems, allowed) {
+  const consoleAllowance = new Map();
+  const left = problems.filter((p) => {
+    const m = p.match(/^HTTP (\d+): https?:\/\/[^/]+(\/[^?]*)/);
+    if (!m) return true;
+    const ok = allowed.some(([status, route]) => String(status) === m[1] && route === m[2]);
+    if (ok) consoleAllowance.set(m[1], (consoleAllowance.get(m[1]) || 0) + 1);
+    return !ok;
+  });
+  return left.filter((p) => {
+    const m = p.match(/^console: Failed to load resource: the server responded with a status of (\d+)/);
+    if (!m || !consoleAllowance.get(m[1])) return true;
+    consoleAllowance.set(m[1], consoleAllowance.get(m[1]) - 1);
+    return false;
+  });
+}
+
+async function english(page) {
+  await page.locator('.lang-toggle button[data-lang="en"]').click();
+}
+
+// Types into the sign-in form and presses Enter in the password field.
+async function signIn(page, name, password) {
+  await page.locator('#signin-step').waitFor({ state: 'visible', timeout: kTimeout });
+  await page.fill('#name', name);
+  await page.fill('#password', password);
+  await page.press('#password', 'Enter');
+}
+
+async function adminReady(page) {
+  await page.waitForURL(/\/admin\.html/, { timeout: kTimeout });
+  await page.waitForSelector('body[data-ready="true"]', { timeout: kTimeout });
+}
+
+function row(page, name) {
+  return page.locator(`#users-table tr[data-user-name="${name}"]`);
+}
+
+test('an administrator from the command line signs in, replaces the one-time password and reaches /admin.html', async () => {
+  const otp = await addUser(env.server, 'admin', kAdmin);
+  assert.match(otp, /^[2-9A-HJ-NP-Za-km-z]{20}$/);
+  const start = Date.now();
+  const opened = await openPage(env.browser, `${env.server.url}/admin.html`, { width: 1280, height: 800 });
+  shared.admin = opened;
+  const { page } = opened;
+
+  await page.waitForURL(/\/signin\.html/, { timeout: kTimeout });
+  assert.equal(new URL(page.url()).searchParams.get('next'), '/admin.html');
+  page.setDefaultTimeout(kTimeout);
+  await page.locator('#signin-step').waitFor({ state: 'visible' });
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'name', 'the name field has the focus');
+  await english(page);
+  assert.equal(await page.getAttribute('#name', 'autocomplete'), 'username');
+  assert.equal(await page.getAttribute('#password', 'autocomplete'), 'current-password');
+  saveArtifact('accounts_signin_1280.png', await page.screenshot());
+
+  await signIn(page, kAdmin, otp);
+  await page.locator('#password-step').waitFor({ state: 'visible', timeout: kTimeout });
+  assert.equal(await page.inputValue('#current-password'), otp, 'the one-time password just typed is prefilled');
+  assert.equal(await page.getAttribute('#new-password', 'autocomplete'), 'new-password');
+  assert.equal(await page.getAttribute('#repeat-password', 'autocomplete'), 'new-password');
+  assert.match(await page.textContent('#password-rule'), /12 characters/);
+
+  await page.fill('#new-password', otp);
+  await page.fill('#repeat-password', otp);
+  await page.press('#repeat-password', 'Enter');
+  await page.waitForFunction(() => /must differ/.test(document.querySelector('#password-message').textContent));
+
+  await page.fill('#new-password', 'too short');
+  await page.fill('#repeat-password', 'too short');
+  await page.press('#repeat-password', 'Enter');
+  const short = page.locator('#password-message');
+  await short.waitFor({ state: 'visible', timeout: kTimeout });
+  assert.match(await short.textContent(), /9 characters, at least 12 are required/, 'the server says why');
+  assert.match(page.url(), /\/signin\.html/);
+
+  await page.fill('#new-password', kAdminPassword);
+  await page.fill('#repeat-password', 'not the same one');
+  await page.press('#repeat-password', 'Enter');
+  await page.waitForFunction(() => /not the same/.test(document.querySelector('#password-message').textContent));
+
+  await page.fill('#repeat-password', kAdminPassword);
+  await page.press('#repeat-password', 'Enter');
+  await adminReady(page);
+  assert.match(await page.textContent('#session-bar'), /Signed in as boss \(administrator\)/);
+  assert.ok(await row(page, kAdmin).isVisible(), 'the users table lists the administrator');
+  console.log(`signed in and on /admin.html after ${Date.now() - start} ms`);
+});
+
+test('the admin adds a teacher, sees its one-time password once, disables and enables it', async () => {
+  const { page, context } = shared.admin;
+  await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: env.server.url });
+
+  await page.fill('#new-user-name', kTeacher);
+  await page.selectOption('#new-user-role', 'teacher');
+  await page.press('#new-user-name', 'Enter');
+  const panel = page.locator('#otp-panel');
+  await panel.waitFor({ state: 'visible', timeout: kTimeout });
+  const otp = (await page.textContent('#otp-value')).trim();
+  assert.match(otp, /^[2-9A-HJ-NP-Za-km-z]{20}$/);
+  shared.teacherOtp = otp;
+  assert.match(await panel.textContent(), /shown only now/);
+  assert.match(await panel.textContent(), /must be changed at the first sign-in/);
+  assert.match(await page.textContent('#otp-title'), /ms\.li/);
+  await row(page, kTeacher).waitFor({ timeout: kTimeout });
+  assert.match(await row(page, kTeacher).textContent(), /teacher/);
+  assert.equal(await row(page, kTeacher).locator('[data-state]').getAttribute('data-state'), 'enabled');
+
+  await page.click('#otp-copy');
+  await page.waitForFunction(() => document.querySelector('#otp-copied').textContent !== '');
+  assert.equal(await page.textContent('#otp-copied'), 'Copied.');
+  assert.equal(await page.evaluate(() => navigator.clipboard.readText()), otp, 'the copy button copies the password');
+  saveArtifact('accounts_admin_otp_1280.png', await page.screenshot({ fullPage: true }));
+
+  await page.click('#otp-done');
+  assert.ok(await panel.isHidden());
+  assert.equal(await page.textContent('#otp-value'), '', 'the page forgets the one-time password');
+
+  // Refusals show the server's sentence: a bad name (422) and a name taken (409).
+  await page.fill('#new-user-name', 'Ms Li');
+  await page.click('#add-user-submit');
+  await page.waitForFunction(() => /lower-case/.test(document.querySelector('#add-user-message').textContent));
+  await page.fill('#new-user-name', kTeacher);
+  await page.click('#add-user-submit');
+  await page.waitForFunction(() => /ms\.li/.test(document.querySelector('#add-user-message').textContent) &&
+                                   !document.querySelector('#add-user-message').hidden);
+  assert.ok(await panel.isHidden(), 'a refused add shows no password');
+
+  await row(page, kTeacher).getByRole('button', { name: 'Disable ms.li' }).click();
+  await page.waitForSelector(`#users-table tr[data-user-name="${kTeacher}"] [data-state="disabled"]`, { timeout: kTimeout });
+  assert.match(await row(page, kTeacher).textContent(), /disabled/);
+  assert.equal(await page.evaluate(() => document.activeElement.closest('tr')?.dataset.userName), kTeacher,
+               'the focus stays on the row');
+
+  // The last enabled administrator cannot be disabled: the server's 409 detail is shown.
+  const before = await row(page, kAdmin).elementHandle();
+  await row(page, kAdmin).getByRole('button', { name: 'Disable boss' }).click();
+  // Once the table is redrawn (the old row gone, the focus on the new row's button), the refusal is on screen.
+  await page.waitForFunction((old) => !old.isConnected, before);
+  await page.waitForFunction(() => document.activeElement.closest('tr')?.dataset.userName === 'boss');
+  assert.match(await page.textContent('#users-message'), /user 'boss' is the last enabled admin/);
+  assert.ok(await page.locator('#users-message').isVisible());
+  assert.equal(await row(page, kAdmin).locator('[data-state]').getAttribute('data-state'), 'enabled');
+  saveArtifact('accounts_admin_disabled_1280.png', await page.screenshot({ fullPage: true }));
+
+  await row(page, kTeacher).getByRole('button', { name: 'Enable ms.li' }).click();
+  await page.waitForSelector(`#users-table tr[data-user-name="${kTeacher}"] [data-state="enabled"]`, { timeout: kTimeout });
+});
+
+test('the audit log lists the sign-in and the creations with names, newest first, page by page', async () => {
+  const { page, context } = shared.admin;
+  await page.click('#audit-refresh');
+  // Every request in flight (the last enable's reload, this refresh) answered, and the table shows the log.
+  const total = await page.evaluate(async () => (await (await fetch('/api/v1/audit?limit=100')).json()).entries.length);
+  await page.waitForFunction((n) => document.querySelector('#audit').getAttribute('aria-busy') === 'false' &&
+                                    document.querySelectorAll('#audit-table tbody tr').length === n, total);
+  const entries = await page.$$eval('#audit-table tbody tr', (rows) => rows.map((r) => ({
+    id: Number(r.dataset.entryId), action: r.dataset.action, kind: r.dataset.objectKind,
+    cells: [...r.cells].map((c) => c.textContent),
+  })));
+  const ids = entries.map((e) => e.id);
+  assert.deepEqual(ids, [...ids].sort((a, b) => b - a), 'newest first');
+  const login = entries.find((e) => e.action === 'login');
+  assert.ok(login, JSON.stringify(entries));
+  assert.equal(login.cells[1], kAdmin, 'the actor id is shown as its name');
+  assert.match(login.cells[0], /^\d{4}-\d\d-\d\d \d\d:\d\d:\d\d$/, 'local date and time');
+  assert.equal(login.cells[4], '127.0.0.1');
+  const creates = entries.filter((e) => e.action === 'create' && e.kind === 'user');
+  assert.equal(creates.length, 2, 'the command line made the admin, the admin made the teacher');
+  assert.match(creates[0].cells[3], /user \d+ \(ms\.li\)/);
+  assert.equal(creates[0].cells[1], kAdmin);
+  assert.equal(creates[1].cells[1], 'system / command line');
+  for (const action of ['change_password', 'disable', 'enable'])
+    assert.ok(entries.some((e) => e.action === action && e.kind === 'user'), `${action} is audited`);
+  assert.ok(await page.locator('#audit-older').isHidden(), 'everything fits on one page of 100');
+
+  // Pages of two: "older" appends the next page until the log ends; the union is the whole log.
+  const small = await context.newPage();
+  await small.goto(`${env.server.url}/admin.html?limit=2`);
+  await small.waitForSelector('body[data-ready="true"]', { timeout: kTimeout });
+  let shown = 2;
+  assert.equal(await small.locator('#audit-table tbody tr').count(), 2);
+  while (await small.locator('#audit-older').isVisible()) {
+    await small.click('#audit-older');
+    await small.waitForFunction((n) => document.querySelectorAll('#audit-table tbody tr').length > n ||
+                                       !document.querySelector('#audit-end').hidden, shown);
+    shown = await small.locator('#audit-table tbody tr').count();
+  }
+  const paged = await small.$$eval('#audit-table tbody tr', (rows) => rows.map((r) => Number(r.dataset.entryId)));
+  assert.deepEqual(paged, ids, 'paging with before= gives the same entries in the same order');
+  assert.ok(await small.locator('#audit-end').isVisible());
+  await small.close();
+});
+
+test('the admin page reads at 768×1024 and in Chinese', async () => {
+  const { page } = shared.admin;
+  await page.setViewportSize({ width: 768, height: 1024 });
+  const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+  assert.ok(overflow <= 0, `no sideways scrolling at 768 px (${overflow} px too wide)`);
+  saveArtifact('accounts_admin_768.png', await page.screenshot({ fullPage: true }));
+  await page.locator('.lang-toggle button[data-lang="zh"]').click();
+  assert.equal(await page.textContent('#users-title'), '用户');
+  assert.match(await page.textContent('#session-bar'), /已登录：boss（管理员）/);
+  assert.match(await page.textContent('#audit-table tbody'), /登录 login/);
+  saveArtifact('accounts_admin_768_zh.png', await page.screenshot({ fullPage: true }));
+  await english(page);
+  await page.setViewportSize({ width: 1280, height: 800 });
+});
+
+test('signing out sends /admin.html to sign-in again, and a wrong password is refused', async () => {
+  const { page, problems } = shared.admin;
+  await page.click('#session-bar button');
+  await page.waitForURL(/\/signin\.html\?reason=signed_out/, { timeout: kTimeout });
+  await page.waitForFunction(() => /signed out/.test(document.querySelector('#signin-status').textContent));
+  // The page has asked who is signed in (nobody) before the test leaves it, so no request is cut short.
+  await page.locator('#signin-step').waitFor({ state: 'visible' });
+  await page.goto(`${env.server.url}/admin.html`);
+  await page.waitForURL(/\/signin\.html\?next=%2Fadmin\.html/, { timeout: kTimeout });
+
+  await signIn(page, kAdmin, 'not the password');
+  const message = page.locator('#signin-message');
+  await message.waitFor({ state: 'visible', timeout: kTimeout });
+  assert.match(await message.textContent(), /Wrong user name or password/);
+  assert.match(page.url(), /\/signin\.html/);
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'password', 'the password is ready to retype');
+  saveArtifact('accounts_signin_wrong_1280.png', await page.screenshot());
+
+  // Signing in again (capitals folded, as a tablet's keyboard types them) goes straight to next.
+  await signIn(page, 'Boss', kAdminPassword);
+  await adminReady(page);
+
+  const left = unexpected(problems, [
+    [401, '/api/v1/session'],           // GET: nobody signed in (three times); POST: the wrong password
+    [422, '/api/v1/session/password'],  // the short new password
+    [422, '/api/v1/users'],             // 'Ms Li'
+    [409, '/api/v1/users'],             // ms.li again
+    [409, `/api/v1/users/1`],           // the last admin
+  ]);
+  assert.deepEqual(left, [], problems.join('\n'));
+  await shared.admin.context.close();
+});
+
+test('a teacher signs in with the one-time password and is told /admin.html is for administrators only', async () => {
+  // An absolute next is not followed: a teacher lands on the player.
+  const { page, context, problems } = await openPage(env.browser,
+    `${env.server.url}/signin.html?next=${encodeURIComponent('https://example.org/admin.html')}`, { width: 768, height: 1024 });
+  page.setDefaultTimeout(kTimeout);
+  await english(page);
+  await signIn(page, kTeacher, shared.teacherOtp);
+  await page.locator('#password-step').waitFor({ state: 'visible', timeout: kTimeout });
+  // A wrong current password is refused (403 wrong_password) and the current-password field takes the focus.
+  await page.fill('#current-password', 'not the one-time password');
+  await page.fill('#new-password', kTeacherPassword);
+  await page.fill('#repeat-password', kTeacherPassword);
+  await page.press('#repeat-password', 'Enter');
+  await page.waitForFunction(() => /current password is wrong/.test(document.querySelector('#password-message').textContent));
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'current-password');
+  await page.fill('#current-password', shared.teacherOtp);
+  assert.match(await page.textContent('#password-count'), /12 of at least 12/, 'code points are counted');
+  saveArtifact('accounts_password_768.png', await page.screenshot());
+  await page.press('#repeat-password', 'Enter');
+  await page.waitForURL(`${env.server.url}/`, { timeout: kTimeout });
+  // Leave the player only once it has its head: navigating away mid-download would abort the request.
+  await page.waitForFunction(() => window.fayin?.players?.length > 0, null, { timeout: 60000 });
+  await page.waitForLoadState('networkidle');
+
+  const safe = await page.evaluate(async () => {
+    const { safeNext } = await import('/js/ui/session.js');
+    return ['//example.org/x', 'https://example.org/', '/\\example.org', 'admin.html', '/signin.html?next=/x',
+            '/admin.html?x=1#y'].map(safeNext);
+  });
+  assert.deepEqual(safe, [null, null, null, null, null, '/admin.html?x=1#y']);
+
+  await page.goto(`${env.server.url}/admin.html`);
+  const forbidden = page.locator('#forbidden');
+  await forbidden.waitFor({ state: 'visible', timeout: kTimeout });
+  assert.match(await forbidden.textContent(), /administrators only/);
+  assert.ok(await page.locator('#admin-content').isHidden());
+  assert.match(await page.textContent('#session-bar'), /ms\.li \(teacher\)/);
+  await page.locator('.lang-toggle button[data-lang="zh"]').click();
+  assert.equal(await page.textContent('#forbidden-title'), '仅限管理员');
+  saveArtifact('accounts_forbidden_768_zh.png', await page.screenshot());
+
+  // Nothing failed but the first GET /session (nobody signed in yet) and the wrong current password.
+  assert.deepEqual(unexpected(problems, [[401, '/api/v1/session'], [403, '/api/v1/session/password']]), [],
+                   problems.join('\n'));
+  await context.close();
+});
