@@ -33,6 +33,14 @@ ApiResponse private_json(int status, const json& body) {
   return r;
 }
 
+// The whole of text as a decimal integer (std::from_chars: no spaces, no trailing characters).
+template <typename T>
+bool parse_integer(std::string_view text, T& value) {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  return ec == std::errc() && ptr == end;
+}
+
 // One place maps an accounts failure to HTTP (auth/auth_error.hpp).
 ApiResponse auth_error(const auth::AuthError& e) {
   using Kind = auth::AuthError::Kind;
@@ -235,10 +243,7 @@ class AuthHandlers {
     std::int64_t before = 0;
     const auto integer = [&](const char* key, auto& value) {
       const auto it = req.query.find(key);
-      if (it == req.query.end()) return true;
-      const char* end = it->second.data() + it->second.size();
-      const auto [ptr, ec] = std::from_chars(it->second.data(), end, value);
-      return ec == std::errc() && ptr == end;
+      return it == req.query.end() || parse_integer(it->second, value);
     };
     if (!integer("limit", limit) || !integer("before", before))
       return respond(http::error_response(400, "bad_query", "limit and before: integers are expected"));
@@ -277,12 +282,9 @@ class AuthHandlers {
   }
 
   static std::expected<std::int64_t, ApiResponse> user_id(const ApiRequest& req) {
-    const std::string& text = req.params.at("id");
     std::int64_t id = 0;
-    for (char c : text) {
-      if (c < '0' || c > '9' || id > 1'000'000'000'000) return std::unexpected(http::error_response(404, "not_found", "user: no such id"));
-      id = id * 10 + (c - '0');
-    }
+    if (!parse_integer(req.params.at("id"), id) || id < 0)
+      return std::unexpected(http::error_response(404, "not_found", "user: no such id"));
     return id;
   }
 

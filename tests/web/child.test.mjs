@@ -15,19 +15,25 @@ function framesDrawnBeyond(page, since, more = 2) {
   }, { since, more }, { timeout: 60000 }).then(h => h.jsonValue());
 }
 
-test('at 768×1024 the start screen offers the groups and the pairs with big targets and no sideways scroll', async () => {
-  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/child.html`, { width: 768, height: 1024, touch: true });
-  await page.waitForFunction(() => document.querySelectorAll('#choices button').length > 0, null, { timeout: 30000 });
+// A tablet layout: no sideways scrolling and every visible button at least 64 px both ways.
+async function expectTabletLayout(page) {
   const layout = await page.evaluate(() => ({
-    choices: [...document.querySelectorAll('#choices button')].map(b => b.textContent.trim()),
     scrollWidth: document.scrollingElement.scrollWidth, innerWidth: window.innerWidth,
     smallest: Math.min(...[...document.querySelectorAll('button')].filter(b => b.offsetParent)
       .map(b => Math.min(b.getBoundingClientRect().width, b.getBoundingClientRect().height))),
   }));
   console.log(JSON.stringify(layout));
-  assert.equal(layout.choices.length, 4, 'three groups of Table 3 and the pairs of Table 2');
   assert.ok(layout.scrollWidth <= layout.innerWidth, `page is ${layout.scrollWidth} px wide in a ${layout.innerWidth} px screen`);
   assert.ok(layout.smallest >= 64, `a button is only ${layout.smallest} px`);
+}
+
+test('at 768×1024 the start screen offers the groups and the pairs with big targets and no sideways scroll', async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/child.html`, { width: 768, height: 1024, touch: true });
+  await page.waitForFunction(() => document.querySelectorAll('#choices button').length > 0, null, { timeout: 30000 });
+  const choices = await page.evaluate(() => [...document.querySelectorAll('#choices button')].map(b => b.textContent.trim()));
+  console.log(JSON.stringify(choices));
+  assert.equal(choices.length, 4, 'three groups of Table 3 and the pairs of Table 2');
+  await expectTabletLayout(page);
   saveArtifact('child_start.png', await page.screenshot());
   assert.deepEqual(problems, []);
   await context.close();
@@ -67,15 +73,9 @@ test('a child taps through the retroflex drill: each item plays on the head, Nex
   const drawn3 = await framesDrawnBeyond(page, afterRepeat);
   console.log(`after Repeat: ${drawn3} frames drawn in all`);
 
-  const layout = await page.evaluate(() => ({
-    scrollWidth: document.scrollingElement.scrollWidth, innerWidth: window.innerWidth,
-    canvases: [...document.querySelectorAll('#views canvas')].map(c => c.dataset.view),
-    smallest: Math.min(...[...document.querySelectorAll('button')].filter(b => b.offsetParent)
-      .map(b => Math.min(b.getBoundingClientRect().width, b.getBoundingClientRect().height))),
-  }));
-  assert.deepEqual(layout.canvases, ['front', 'side']);
-  assert.ok(layout.scrollWidth <= layout.innerWidth, `page is ${layout.scrollWidth} px wide`);
-  assert.ok(layout.smallest >= 64, `a button is only ${layout.smallest} px`);
+  const canvases = await page.evaluate(() => [...document.querySelectorAll('#views canvas')].map(c => c.dataset.view));
+  assert.deepEqual(canvases, ['front', 'side']);
+  await expectTabletLayout(page);
   const png = await page.screenshot();
   saveArtifact('child_drill.png', png);
   const side = await decodePng(env.browser, await page.locator('#views canvas[data-view="side"]').screenshot());
