@@ -6,6 +6,7 @@
 #   mesh   (synth, Eigen, json)    head parts, procedural default head, OBJ/glTF io, manifests
 #   store  (synth, text, sqlite)   database, migrations, speakers and targets
 #   auth   (store, text, sodium)   users, roles, argon2id passwords, sessions, child codes, rate limits, audit log
+#   records (store, auth, text)    children, error records, drills, assignments, plays; the §2 analysis
 #   deform (mesh, synth, store, CGAL in one .cpp)  Sibson weights, DFFD frames, jaw, velum, weights cache
 #   pipeline (text, synth, speech) text -> timeline -> trajectories, the one path every caller takes
 #   report (pipeline)             trajectories as CSV, JSON, SVG for the CLI and the API
@@ -22,6 +23,7 @@ add_subdirectory(mesh)
 add_subdirectory(speech)
 add_subdirectory(store)
 add_subdirectory(auth)
+add_subdirectory(records)
 add_subdirectory(deform)
 add_subdirectory(pipeline)
 add_subdirectory(report)

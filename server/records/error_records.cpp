@@ -1,0 +1,192 @@
+// Error records of a child (target and produced through the text front end, kinds derived by analysis.hpp's
+// error_kinds) and the attempt's audio: stored after check_wav, read back, purged by retention.
+#include <sqlite3.h>
+
+#include <memory>
+
+#include "records/analysis.hpp"
+#include "records/records.hpp"
+#include "records/records_internal.hpp"
+
+namespace fayin::records {
+namespace {
+
+using detail::bad_input;
+using detail::not_found;
+
+constexpr detail::TextRule kNoteRule{0, kMaxNoteLength, true};
+
+constexpr std::string_view kRecordSelect =
+    "SELECT r.id, r.child_id, r.target, r.produced, r.kinds, r.date, r.note, r.recorded_by, r.created_s,"
+    " coalesce(a.bytes, 0), coalesce(a.stored_s, 0)"
+    " FROM error_records r LEFT JOIN record_audio a ON a.record_id = r.id ";
+
+std::vector<std::string> split_kinds(std::string_view list) {
+  std::vector<std::string> kinds;
+  while (!list.empty()) {
+    const std::size_t comma = list.find(',');
+    kinds.emplace_back(list.substr(0, comma));
+    if (comma == std::string_view::npos) break;
+    list.remove_prefix(comma + 1);
+  }
+  return kinds;
+}
+
+std::string join_kinds(const std::vector<std::string>& kinds) {
+  std::string list;
+  for (const std::string& k : kinds) list += (list.empty() ? "" : ",") + k;
+  return list;
+}
+
+Result<ErrorRecord> read_record(const store::Statement& row) {
+  ErrorRecord r;
+  r.id = row.integer(0);
+  r.child_id = row.integer(1);
+  r.target = row.text(2);
+  r.produced = row.text(3);
+  r.kinds = split_kinds(row.text(4));
+  r.date = row.text(5);
+  r.note = row.text(6);
+  r.recorded_by = row.integer(7);
+  r.created_s = row.integer(8);
+  r.audio_bytes = row.integer(9);
+  r.audio_s = row.integer(10);
+  return r;
+}
+
+// store::Statement binds and reads text only; audio is a BLOB (a STRICT BLOB column refuses TEXT), so its two
+// statements use SQLite directly.
+struct Finalizer {
+  void operator()(sqlite3_stmt* stmt) const { sqlite3_finalize(stmt); }
+};
+using RawStatement = std::unique_ptr<sqlite3_stmt, Finalizer>;
+
+RecordsError sqlite_failure(store::Database& db) {
+  return RecordsError{RecordsError::Kind::failure, "store: " + db.name() + ": " + sqlite3_errmsg(db.handle())};
+}
+
+Result<RawStatement> prepare_raw(store::Database& db, std::string_view sql) {
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(db.handle(), sql.data(), static_cast<int>(sql.size()), &stmt, nullptr) != SQLITE_OK)
+    return std::unexpected(sqlite_failure(db));
+  return RawStatement(stmt);
+}
+
+}  // namespace
+
+namespace detail {
+
+Result<std::vector<ErrorRecord>> query_records(store::Database& db, std::string_view where_order, std::int64_t id) {
+  auto stmt = prepare(db, std::string(kRecordSelect) + std::string(where_order));
+  if (!stmt) return std::unexpected(stmt.error());
+  stmt->bind(1, id);
+  return rows<ErrorRecord>(*stmt, read_record);
+}
+
+}  // namespace detail
+
+namespace {
+
+Result<ErrorRecord> record_of(store::Database& db, std::int64_t child_id, std::int64_t record_id) {
+  auto stmt = detail::prepare(db, std::string(kRecordSelect) + "WHERE r.id = ?1 AND r.child_id = ?2");
+  if (!stmt) return std::unexpected(stmt.error());
+  auto found = detail::rows<ErrorRecord>(stmt->bind(1, record_id).bind(2, child_id), read_record);
+  if (!found) return std::unexpected(found.error());
+  if (found->empty())
+    return std::unexpected(
+        not_found("record " + std::to_string(record_id) + " of child " + std::to_string(child_id) + " not found"));
+  return std::move(found->front());
+}
+
+}  // namespace
+
+Result<ErrorRecord> Records::add_record(std::int64_t child_id, const NewRecord& record, std::int64_t actor_user_id,
+                                        std::int64_t now_s) {
+  auto target = detail::parse_field("target", record.target);
+  if (!target) return std::unexpected(target.error());
+  auto produced = detail::parse_field("produced", record.produced);
+  if (!produced) return std::unexpected(produced.error());
+  if (produced->syllables != target->syllables)
+    return std::unexpected(bad_input("produced: " + std::to_string(produced->syllables) + " syllables, the target has " +
+                                     std::to_string(target->syllables)));
+  const std::string date = record.date.empty() ? detail::utc_date(now_s) : record.date;
+  if (auto ok = detail::check_date("date", date, now_s, true); !ok) return std::unexpected(ok.error());
+  if (auto ok = detail::check_text("note", record.note, kNoteRule); !ok) return std::unexpected(ok.error());
+  if (actor_user_id < 0) return std::unexpected(bad_input("actor: " + std::to_string(actor_user_id) + " is not a user id"));
+  auto kinds = error_kinds(target->tone_numbered, produced->tone_numbered);
+  if (!kinds) return std::unexpected(bad_input(kinds.error()));
+  if (auto found = child(child_id); !found) return std::unexpected(found.error());
+
+  auto insert = detail::prepare(db_,
+                                "INSERT INTO error_records (child_id, target, produced, kinds, date, note, recorded_by,"
+                                " created_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8) RETURNING id");
+  if (!insert) return std::unexpected(insert.error());
+  const std::string kind_list = join_kinds(*kinds);
+  insert->bind(1, child_id).bind(2, std::string_view(target->tone_numbered)).bind(3, std::string_view(produced->tone_numbered));
+  insert->bind(4, std::string_view(kind_list)).bind(5, std::string_view(date)).bind(6, std::string_view(record.note));
+  insert->bind(7, actor_user_id).bind(8, now_s);
+  auto row = detail::step(*insert);
+  if (!row) return std::unexpected(row.error());
+  const std::int64_t id = insert->integer(0);
+  if (auto ok = detail::run(*insert); !ok) return std::unexpected(ok.error());
+  return record_of(db_, child_id, id);
+}
+
+Result<std::vector<ErrorRecord>> Records::list_records(std::int64_t child_id) {
+  if (auto found = child(child_id); !found) return std::unexpected(found.error());
+  return detail::query_records(db_, "WHERE r.child_id = ?1 ORDER BY r.date, r.id", child_id);
+}
+
+Result<void> Records::delete_record(std::int64_t child_id, std::int64_t record_id) {
+  if (auto found = record_of(db_, child_id, record_id); !found) return std::unexpected(found.error());
+  if (auto ok = detail::secure_delete(db_); !ok) return ok;
+  auto erase = detail::prepare(db_, "DELETE FROM error_records WHERE id = ?1 AND child_id = ?2");
+  if (!erase) return std::unexpected(erase.error());
+  return detail::run(erase->bind(1, record_id).bind(2, child_id));
+}
+
+Result<ErrorRecord> Records::set_audio(std::int64_t child_id, std::int64_t record_id, std::string_view wav,
+                                       std::int64_t now_s) {
+  if (auto ok = check_wav(wav); !ok) return std::unexpected(ok.error());
+  if (auto found = record_of(db_, child_id, record_id); !found) return std::unexpected(found.error());
+  // Replacing audio frees the old one's pages: zeroed, not left readable.
+  if (auto ok = detail::secure_delete(db_); !ok) return std::unexpected(ok.error());
+  auto stmt = prepare_raw(db_,
+                          "INSERT INTO record_audio (record_id, wav, bytes, stored_s) VALUES (?1, ?2, ?3, ?4)"
+                          " ON CONFLICT (record_id) DO UPDATE SET wav = excluded.wav, bytes = excluded.bytes,"
+                          " stored_s = excluded.stored_s");
+  if (!stmt) return std::unexpected(stmt.error());
+  sqlite3_bind_int64(stmt->get(), 1, record_id);
+  sqlite3_bind_blob64(stmt->get(), 2, wav.data(), wav.size(), SQLITE_STATIC);
+  sqlite3_bind_int64(stmt->get(), 3, static_cast<sqlite3_int64>(wav.size()));
+  sqlite3_bind_int64(stmt->get(), 4, now_s);
+  if (sqlite3_step(stmt->get()) != SQLITE_DONE) return std::unexpected(sqlite_failure(db_));
+  return record_of(db_, child_id, record_id);
+}
+
+Result<std::string> Records::audio(std::int64_t child_id, std::int64_t record_id) {
+  if (auto found = record_of(db_, child_id, record_id); !found) return std::unexpected(found.error());
+  auto stmt = prepare_raw(db_, "SELECT wav FROM record_audio WHERE record_id = ?1");
+  if (!stmt) return std::unexpected(stmt.error());
+  sqlite3_bind_int64(stmt->get(), 1, record_id);
+  const int rc = sqlite3_step(stmt->get());
+  if (rc == SQLITE_DONE) return std::unexpected(not_found("record " + std::to_string(record_id) + " has no audio"));
+  if (rc != SQLITE_ROW) return std::unexpected(sqlite_failure(db_));
+  const auto* data = static_cast<const char*>(sqlite3_column_blob(stmt->get(), 0));
+  const int size = sqlite3_column_bytes(stmt->get(), 0);
+  return std::string(data ? data : "", static_cast<std::size_t>(size));
+}
+
+Result<int> Records::purge_audio_before(std::int64_t cutoff_s) {
+  if (auto ok = detail::secure_delete(db_); !ok) return std::unexpected(ok.error());
+  auto purge = detail::prepare(db_, "DELETE FROM record_audio WHERE stored_s < ?1");
+  if (!purge) return std::unexpected(purge.error());
+  if (auto ok = detail::run(purge->bind(1, cutoff_s)); !ok) return std::unexpected(ok.error());
+  const int purged = static_cast<int>(db_.changes());
+  // The WAL still holds the audio's pages as they were before: empty it once something went.
+  if (purged > 0)
+    if (auto ok = detail::truncate_wal(db_); !ok) return std::unexpected(ok.error());
+  return purged;
+}
+
+}  // namespace fayin::records

@@ -1,0 +1,104 @@
+#pragma once
+// What records.cpp, error_records.cpp and drills.cpp share: errors as values, a transaction whose body fails
+// with a RecordsError, field checks (UTF-8 text, calendar dates, texts through the front end) and the
+// statement helpers. Internal to fayin_records.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "records/records.hpp"
+#include "store/database.hpp"
+
+namespace fayin::records::detail {
+
+inline RecordsError bad_input(std::string message) { return {RecordsError::Kind::bad_input, std::move(message)}; }
+inline RecordsError not_found(std::string message) { return {RecordsError::Kind::not_found, std::move(message)}; }
+inline RecordsError conflict(std::string message) { return {RecordsError::Kind::conflict, std::move(message)}; }
+inline RecordsError store_failure(const store::StoreError& e) { return {RecordsError::Kind::failure, e.message}; }
+
+inline Result<void> as_records(const std::expected<void, store::StoreError>& done) {
+  if (done) return {};
+  return std::unexpected(store_failure(done.error()));
+}
+
+Result<store::Statement> prepare(store::Database& db, std::string_view sql);
+// Steps a statement that yields no rows (or whose rows are not needed) to its end.
+Result<void> run(store::Statement& stmt);
+// Steps once: true when a row is available.
+Result<bool> step(store::Statement& stmt);
+
+// Every row of stmt, each made by read(stmt) (which returns Result<T>).
+template <typename T, typename Read>
+Result<std::vector<T>> rows(store::Statement& stmt, Read&& read) {
+  std::vector<T> out;
+  while (true) {
+    auto row = step(stmt);
+    if (!row) return std::unexpected(row.error());
+    if (!*row) return out;
+    Result<T> item = read(stmt);
+    if (!item) return std::unexpected(item.error());
+    out.push_back(std::move(*item));
+  }
+}
+
+// Runs body in BEGIN IMMEDIATE ... COMMIT; rolls back when body (or the store) fails, so a refused call
+// leaves nothing behind.
+template <typename Body>
+Result<void> in_transaction(store::Database& db, Body&& body) {
+  std::optional<RecordsError> refused;
+  auto done = db.transaction([&]() -> std::expected<void, store::StoreError> {
+    Result<void> result = body();
+    if (result) return {};
+    refused = std::move(result.error());
+    return std::unexpected(store::StoreError{"refused"});
+  });
+  if (refused) return std::unexpected(std::move(*refused));
+  if (!done) return std::unexpected(store_failure(done.error()));
+  return {};
+}
+
+// Turns on PRAGMA secure_delete for the connection (it stays on): content that is deleted or overwritten is
+// zeroed in its page instead of lingering in free space, so an erased child's bytes leave the file.
+Result<void> secure_delete(store::Database& db);
+// PRAGMA wal_checkpoint(TRUNCATE): copies the WAL into the database and empties it, so that no older copy of
+// a page stays in the -wal file. failure when a reader kept it from completing.
+Result<void> truncate_wal(store::Database& db);
+
+// How a text field may look.
+struct TextRule {
+  std::size_t min_code_points = 0;
+  std::size_t max_code_points = 0;
+  bool multi_line = false;  // newline and tab allowed (notes); other control characters never are
+};
+
+// Valid UTF-8 without control characters, within the rule's length in code points; the message names field:
+// "pseudonym: 1-64 characters are required", "notes: 4100 characters, at most 4000 are allowed".
+Result<void> check_text(std::string_view field, std::string_view value, const TextRule& rule);
+
+// "YYYY-MM-DD" of a real day (2024-02-29 yes, 2023-02-29 no).
+bool is_calendar_date(std::string_view date);
+// The UTC calendar date of a Unix time.
+std::string utc_date(std::int64_t now_s);
+// A calendar date no later than today (UTC of now_s) when not_after_today, no earlier otherwise.
+Result<void> check_date(std::string_view field, std::string_view date, std::int64_t now_s, bool not_after_today);
+
+// A text through the front end (pinyin with marks or numbers, or Hanzi), tone-numbered: "zhi1 shi4". At most
+// kMaxTextLength bytes as given and as tone-numbered, at least one syllable. The message names field and
+// carries the front end's ("target: text: \"zhx1\" at column 1: not a Mandarin syllable").
+struct ParsedText {
+  std::string tone_numbered;
+  std::size_t syllables = 0;
+};
+Result<ParsedText> parse_field(std::string_view field, std::string_view text);
+
+// Readers shared by the files (error_records.cpp, drills.cpp) and child_data (records.cpp). where_order is the
+// statement's tail with ?1 for id: "WHERE a.child_id = ?1 ORDER BY a.id".
+Result<std::vector<ErrorRecord>> query_records(store::Database& db, std::string_view where_order, std::int64_t id);
+Result<std::vector<Assignment>> query_assignments(store::Database& db, std::string_view where_order, std::int64_t id);
+Result<std::vector<Drill>> query_drills(store::Database& db, std::string_view where_order, std::int64_t id);
+// The plays of every assignment of the child, by id.
+Result<std::vector<Play>> query_plays(store::Database& db, std::int64_t child_id);
+
+}  // namespace fayin::records::detail
