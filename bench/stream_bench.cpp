@@ -36,6 +36,7 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <expected>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -234,10 +235,11 @@ class TempDir {
 
 class ServerProcess {
  public:
-  ServerProcess(const Options& o, const std::filesystem::path& dir) : log_path_(dir / "server.log") {
+  ServerProcess(const Options& o, const std::filesystem::path& dir)
+      : log_path_(dir / "server.log"), db_((dir / "bench.db").string()) {
     int fds[2];
     if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(fmt::format("pipe: {}", std::strerror(errno)));
-    const std::string db = (dir / "bench.db").string();
+    const std::string& db = db_;
     const std::string threads = std::to_string(o.server_threads);
     std::vector<std::string> args = {o.fayin, "serve", "--listen", "127.0.0.1:0", "--db", db, "--threads", threads};
     std::vector<char*> argv;
@@ -270,6 +272,7 @@ class ServerProcess {
 
   pid_t pid() const { return pid_; }
   const std::filesystem::path& log_path() const { return log_path_; }
+  const std::string& db() const { return db_; }
 
   // The port of "fayin: listening on http://127.0.0.1:PORT", or nullopt if the server exited or timed out.
   std::optional<unsigned short> wait_listening(std::chrono::seconds timeout) {
@@ -350,6 +353,7 @@ class ServerProcess {
   }
 
   std::filesystem::path log_path_;
+  std::string db_;
   pid_t pid_ = -1;
   int read_fd_ = -1;
   std::promise<int> port_promise_;
@@ -372,8 +376,22 @@ struct HttpResult {
   std::string error;  // empty: a response arrived
   unsigned status = 0;
   std::string body;
+  std::string set_cookie;  // the Set-Cookie header, when there was one
   double ms = 0;  // request start to response read
 };
+
+// The bench's session ("name=value" of the session cookie), set once by sign_in() before any load: every
+// request and every viewer's handshake carries it with this server's Origin, as a signed-in browser does.
+std::string& session_cookie() {
+  static std::string cookie;
+  return cookie;
+}
+
+void add_session(auto& request, unsigned short port) {
+  if (session_cookie().empty()) return;
+  request.set(bhttp::field::cookie, session_cookie());
+  request.set(bhttp::field::origin, fmt::format("http://127.0.0.1:{}", port));
+}
 
 class HttpCall : public std::enable_shared_from_this<HttpCall> {
  public:
@@ -385,6 +403,7 @@ class HttpCall : public std::enable_shared_from_this<HttpCall> {
     req_.version(11);
     req_.set(bhttp::field::host, fmt::format("127.0.0.1:{}", ep.port()));
     req_.set(bhttp::field::user_agent, "fayin_stream_bench");
+    add_session(req_, ep.port());
     req_.keep_alive(false);
     if (!body.empty()) {
       req_.set(bhttp::field::content_type, "application/json");
@@ -421,6 +440,7 @@ class HttpCall : public std::enable_shared_from_this<HttpCall> {
     } else {
       r.status = res_.result_int();
       r.body = std::move(res_.body());
+      r.set_cookie = std::string(res_[bhttp::field::set_cookie]);
     }
     beast::error_code ignored;
     stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
@@ -619,7 +639,10 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
     beast::get_lowest_layer(ws_).expires_never();
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
     ws_.set_option(websocket::stream_base::decorator(
-        [](websocket::request_type& req) { req.set(bhttp::field::user_agent, "fayin_stream_bench"); }));
+        [port = ep_.port()](websocket::request_type& req) {
+          req.set(bhttp::field::user_agent, "fayin_stream_bench");
+          add_session(req, port);
+        }));
     ws_.async_handshake(fmt::format("127.0.0.1:{}", ep_.port()), "/api/v1/stream",
                         beast::bind_front_handler(&Viewer::on_handshake, shared_from_this()));
   }
@@ -1092,6 +1115,22 @@ void raise_nofile(std::size_t need) {
     fmt::print(stderr, "warning: {} descriptors may not be enough for {} viewers\n", rl.rlim_cur, need);
 }
 
+// The server asks for a session (docs/accounts.md): a teacher "bench" is added to its store with
+// `fayin user add --password-stdin` and signed in; session_cookie() holds the result.
+std::expected<void, std::string> sign_in(net::io_context& ioc, tcp::endpoint ep, const Options& o, const std::string& db) {
+  constexpr std::string_view kPassword = "fayin stream bench password";
+  const std::string command = fmt::format("'{}' user add --role teacher bench --password-stdin --db '{}' >/dev/null", o.fayin, db);
+  FILE* add = popen(command.c_str(), "w");
+  if (!add) return std::unexpected(fmt::format("fayin user add: {}", std::strerror(errno)));
+  fmt::print(add, "{}\n", kPassword);
+  if (const int status = pclose(add); status != 0) return std::unexpected(fmt::format("fayin user add bench: exit status {}", status));
+  const HttpResult r = http_call(ioc, ep, bhttp::verb::post, "/api/v1/session",
+                                 nlohmann::json{{"name", "bench"}, {"password", kPassword}}.dump());
+  if (r.status != 201 || r.set_cookie.empty()) return std::unexpected(fmt::format("sign-in as bench failed: {}", describe(r)));
+  session_cookie() = r.set_cookie.substr(0, r.set_cookie.find(';'));
+  return {};
+}
+
 int run(const Options& o) {
   std::signal(SIGPIPE, SIG_IGN);
   const std::size_t max_n = *std::max_element(o.viewers.begin(), o.viewers.end());
@@ -1123,6 +1162,13 @@ int run(const Options& o) {
   auto guard = net::make_work_guard(ioc);
   std::vector<std::thread> threads;
   for (int i = 0; i < o.threads; ++i) threads.emplace_back([&ioc] { ioc.run(); });
+  if (auto signed_in = sign_in(ioc, ep, o, server.db()); !signed_in) {
+    fmt::print("{}\n", signed_in.error());
+    guard.reset();
+    for (auto& t : threads) t.join();
+    fmt::print("server {}\n", server.stop());
+    return 1;
+  }
 
   int rc = 0;
   try {

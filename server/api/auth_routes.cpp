@@ -3,16 +3,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <charconv>
-#include <chrono>
 #include <memory>
-#include <set>
 
-#include "api/json_response.hpp"
+#include "api/route_helpers.hpp"
 #include "auth/audit.hpp"
 #include "http/json_body.hpp"
-
-#include <spdlog/spdlog.h>
 
 namespace fayin::api {
 namespace {
@@ -21,43 +16,6 @@ using http::ApiRequest;
 using http::ApiResponse;
 using http::Respond;
 using nlohmann::json;
-
-std::int64_t now_s() {
-  return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-// Answers about sessions and users are never cached, by the browser or anything between.
-ApiResponse private_json(int status, const json& body) {
-  ApiResponse r = json_response(status, body);
-  r.headers.emplace_back("Cache-Control", "no-store");
-  return r;
-}
-
-// The whole of text as a decimal integer (std::from_chars: no spaces, no trailing characters).
-template <typename T>
-bool parse_integer(std::string_view text, T& value) {
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  return ec == std::errc() && ptr == end;
-}
-
-// One place maps an accounts failure to HTTP (auth/auth_error.hpp).
-ApiResponse auth_error(const auth::AuthError& e) {
-  using Kind = auth::AuthError::Kind;
-  switch (e.kind) {
-    case Kind::bad_input: return http::error_response(422, "invalid_request", e.message);
-    case Kind::not_found: return http::error_response(404, "not_found", e.message);
-    case Kind::conflict: return http::error_response(409, "conflict", e.message);
-    case Kind::bad_credentials: return http::error_response(401, "bad_credentials", e.message);
-    case Kind::rate_limited: {
-      ApiResponse r = http::error_response(429, "rate_limited", e.message);
-      r.headers.emplace_back("Retry-After", std::to_string(e.retry_after_s));
-      return r;
-    }
-    case Kind::failure: break;
-  }
-  return http::error_response(500, "store_failed", e.message);
-}
 
 json user_json(const auth::User& u) {
   return {{"id", u.id}, {"name", u.name}, {"role", auth::to_string(u.role)}, {"disabled", u.disabled},
@@ -71,34 +29,6 @@ json session_json(const auth::Session& s) {
 
 std::string session_cookie(std::string_view token, std::int64_t max_age_s) {
   return fmt::format("{}={}; Path=/; Max-Age={}; HttpOnly; Secure; SameSite=Strict", kSessionCookie, token, max_age_s);
-}
-
-// The body as an object with string fields, exactly the required ones and none else.
-std::expected<json, ApiResponse> string_fields(const ApiRequest& req, std::initializer_list<std::string_view> required,
-                                               std::initializer_list<std::string_view> optional = {}) {
-  auto body = http::parse_json_body(req);
-  if (!body) return std::unexpected(body.error());
-  if (!body->is_object()) return std::unexpected(http::error_response(422, "invalid_request", "body: a JSON object is required"));
-  std::set<std::string_view> known(required);
-  known.insert(optional.begin(), optional.end());
-  for (const auto& [key, value] : body->items())
-    if (!known.contains(key))
-      return std::unexpected(http::error_response(422, "invalid_request", fmt::format("body: unknown field '{}'", key.substr(0, 64))));
-  for (std::string_view key : required) {
-    const auto it = body->find(key);
-    if (it == body->end() || !it->is_string())
-      return std::unexpected(http::error_response(422, "invalid_request", fmt::format("{}: a string is required", key)));
-  }
-  return std::move(*body);
-}
-
-void audit(const AuthServices& s, std::int64_t actor, std::string_view action, std::string_view kind, std::int64_t id,
-           std::string_view address) {
-  // Called with db_mutex held. An audit entry that cannot be written is a failure of the store; the change
-  // it records has already happened, so it is logged (ids only, like the entry) rather than undone.
-  if (auto appended = auth::AuditLog(s.db).append({actor, action, kind, id, address}, now_s()); !appended)
-    spdlog::error("event=audit_failed action={} object_kind={} object_id={} actor={} error=\"{}\"", action, kind, id, actor,
-                  appended.error().message);
 }
 
 class AuthHandlers {
@@ -144,7 +74,7 @@ class AuthHandlers {
       std::lock_guard lock(s_.db_mutex);
       auth::Accounts accounts(s_.db);
       if (auto session = accounts.session(token, now_s()); session && *session) {
-        audit(s_, (*session)->user.id, "logout", "session", (*session)->id, req.remote_address);
+        audit(s_.db, (*session)->user.id, "logout", "session", (*session)->id, req.remote_address);
         (void)accounts.revoke(token);
       }
     }
@@ -174,7 +104,7 @@ class AuthHandlers {
       if (!check) {
         if (check.error().kind != auth::AuthError::Kind::bad_credentials) return auth_error(check.error());
         std::lock_guard db_lock(s_.db_mutex);
-        audit(s_, user.id, "login_failed", "user", user.id, address);
+        audit(s_.db, user.id, "login_failed", "user", user.id, address);
         // 403, not 401: the session is fine, the password typed is not.
         return http::error_response(403, "wrong_password", "password: the current password is wrong");
       }
@@ -183,7 +113,7 @@ class AuthHandlers {
       auto updated = accounts.user(user.id);
       if (!updated) return auth_error(updated.error());
       std::lock_guard db_lock(s_.db_mutex);
-      audit(s_, user.id, "change_password", "user", user.id, address);
+      audit(s_.db, user.id, "change_password", "user", user.id, address);
       return private_json(200, {{"user", user_json(*updated)}});
     });
   }
@@ -211,7 +141,7 @@ class AuthHandlers {
     std::lock_guard lock(s_.db_mutex);
     auto made = auth::Accounts(s_.db).add_user_with_one_time_password((*body)["name"].get<std::string>(), *role, now_s());
     if (!made) return respond(auth_error(made.error()));
-    audit(s_, session->user.id, "create", "user", made->first.id, req.remote_address);
+    audit(s_.db, session->user.id, "create", "user", made->first.id, req.remote_address);
     respond(private_json(201, {{"user", user_json(made->first)}, {"one_time_password", made->second}}));
   }
 
@@ -229,7 +159,7 @@ class AuthHandlers {
     auth::Accounts accounts(s_.db);
     const bool disabled = (*body)["disabled"].get<bool>();
     if (auto done = accounts.set_disabled(*id, disabled); !done) return respond(auth_error(done.error()));
-    audit(s_, session->user.id, disabled ? "disable" : "enable", "user", *id, req.remote_address);
+    audit(s_.db, session->user.id, disabled ? "disable" : "enable", "user", *id, req.remote_address);
     auto updated = accounts.user(*id);
     if (!updated) return respond(auth_error(updated.error()));
     respond(private_json(200, {{"user", user_json(*updated)}}));
@@ -264,11 +194,11 @@ class AuthHandlers {
   ApiResponse signed_in(std::expected<auth::NewSession, auth::AuthError> opened, const std::string& address) {
     std::lock_guard lock(s_.db_mutex);
     if (!opened) {
-      if (opened.error().kind == auth::AuthError::Kind::bad_credentials) audit(s_, 0, "login_failed", "session", 0, address);
+      if (opened.error().kind == auth::AuthError::Kind::bad_credentials) audit(s_.db, 0, "login_failed", "session", 0, address);
       return auth_error(opened.error());
     }
     const auth::Session& session = opened->session;
-    audit(s_, session.user.id, "login", "session", session.id, address);
+    audit(s_.db, session.user.id, "login", "session", session.id, address);
     ApiResponse r = private_json(201, session_json(session));
     r.headers.emplace_back("Set-Cookie", session_cookie(opened->token, session.absolute_expires_s - now_s()));
     return r;

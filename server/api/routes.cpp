@@ -1,6 +1,7 @@
 #include "api/routes.hpp"
 
 #include "api/auth_routes.hpp"
+#include "api/records_routes.hpp"
 #include "api/json_response.hpp"
 
 #include <fmt/format.h>
@@ -329,6 +330,11 @@ class Handlers {
   Services s_;
 };
 
+AuthServices auth_services(const Services& s) { return AuthServices{s.db, s.db_mutex, s.slow_db, s.slow_mutex, s.work}; }
+
+constexpr std::initializer_list<auth::Role> kEveryRole = {auth::Role::admin, auth::Role::teacher, auth::Role::rater,
+                                                          auth::Role::child};
+
 }  // namespace
 
 std::string_view openapi_document() {
@@ -338,13 +344,23 @@ std::string_view openapi_document() {
 }
 
 void add_routes(http::Router& router, Services services) {
-  add_auth_routes(router, AuthServices{services.db, services.db_mutex, services.slow_db, services.slow_mutex, services.work});
+  const AuthServices auth = auth_services(services);
+  add_auth_routes(router, auth);
+  add_records_routes(router, RecordsServices{auth});
   auto h = std::make_shared<Handlers>(services);
-  using namespace std::placeholders;
-  auto bind = [h](void (Handlers::*fn)(const ApiRequest&, Respond)) {
-    return [h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, std::move(respond)); };
+  // Every resource but the API document is for signed-in users of any role (a child's player synthesizes
+  // too); the handler runs only once authorize() has found the session.
+  const auto signed_in = [auth](auto handler) {
+    return [auth, handler](const ApiRequest& r, Respond respond) {
+      if (auto session = authorize(auth, r, kEveryRole); !session) return respond(std::move(session.error()));
+      handler(r, std::move(respond));
+    };
   };
-  router.add("GET", "/api/v1/openapi.json", "This document", bind(&Handlers::openapi));
+  auto bind = [h, signed_in](void (Handlers::*fn)(const ApiRequest&, Respond)) {
+    return signed_in([h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, std::move(respond)); });
+  };
+  router.add("GET", "/api/v1/openapi.json", "This document",
+             [h](const ApiRequest& r, Respond respond) { h->openapi(r, std::move(respond)); });
   router.add("GET", "/api/v1/speakers", "List speakers", bind(&Handlers::speakers));
   router.add("GET", "/api/v1/speakers/{id}", "One speaker: provenance and rest pose", bind(&Handlers::speaker_detail));
   router.add("GET", "/api/v1/speakers/{id}/targets", "A speaker's phoneme targets", bind(&Handlers::speaker_targets));
@@ -357,9 +373,15 @@ void add_routes(http::Router& router, Services services) {
   router.add("GET", "/api/v1/clips/{id}/trajectories", "A clip's sensor trajectories", bind(&Handlers::clip_trajectories));
   router.add("GET", "/api/v1/heads", "List heads", bind(&Handlers::heads));
   router.add("GET", "/api/v1/heads/{id}.glb", "A head's rest mesh as binary glTF",
-             [h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), true); });
+             signed_in([h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), true); }));
   router.add("GET", "/api/v1/heads/{id}", "A head's parts and stream layout",
-             [h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), false); });
+             signed_in([h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), false); }));
+}
+
+std::optional<http::ApiResponse> admit_viewer(const Services& services, const http::ApiRequest& handshake) {
+  auto session = authorize(auth_services(services), handshake, kEveryRole);
+  if (!session) return std::move(session.error());
+  return std::nullopt;
 }
 
 }  // namespace fayin::api

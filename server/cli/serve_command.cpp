@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include "api/retention.hpp"
 #include "api/routes.hpp"
 #include "api/work_queue.hpp"
 #include "cli/bind_progress.hpp"
@@ -34,6 +35,7 @@ struct ServeArgs {
   std::string tls_cert, tls_key;
   std::vector<std::string> public_hosts;
   std::size_t clip_cache_mb = stream::kDefaultClipCacheBytes >> 20;
+  int audio_retention_days = api::kDefaultAudioRetentionDays;
   http::Limits limits;
   ws::ViewerLimits viewer;
   long request_timeout_ms = 15000, idle_timeout_ms = 60000, handshake_timeout_ms = 10000, max_lag_ms = 3000;
@@ -70,6 +72,9 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   for (const std::string& name : a.public_hosts)
     if (name.empty() || name.size() > 253 || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-") != std::string::npos)
       return std::unexpected(CommandError{kExitBadInput, "--public-host: '" + name.substr(0, 64) + "' is not a DNS name"});
+  if (a.audio_retention_days < 0 || a.audio_retention_days > api::kMaxAudioRetentionDays)
+    return std::unexpected(CommandError{kExitBadInput, fmt::format("--audio-retention-days: must be 0-{} (0 keeps audio forever)",
+                                                                   api::kMaxAudioRetentionDays)});
   if (a.clip_cache_mb < 1) return std::unexpected(CommandError{kExitBadInput, "--clip-cache-mb: must be at least 1"});
   if (a.viewer.max_queued_frames < 1) return std::unexpected(CommandError{kExitBadInput, "--max-queued-frames: must be at least 1"});
   if (a.limits.max_connections < 1 || a.limits.header_bytes < 1024 || a.limits.body_bytes < 1024 || a.limits.ws_message_bytes < 1024)
@@ -96,7 +101,10 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   std::mutex db_mutex;
   std::mutex slow_mutex;
   http::Router router;
-  api::add_routes(router, api::Services{**maker, cache, metrics, *work, *db, db_mutex, *slow_db, slow_mutex});
+  const api::Services services{**maker, cache, metrics, *work, *db, db_mutex, *slow_db, slow_mutex};
+  api::add_routes(router, services);
+  // Purges old audio and expired sign-ins now, before the first request, then hourly until shutdown.
+  api::RetentionTimer retention(*db, db_mutex, a.audio_retention_days);
 
   a.viewer.message_bytes = a.limits.ws_message_bytes;
   a.viewer.max_lag = std::chrono::milliseconds(a.max_lag_ms);
@@ -116,11 +124,19 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   if (!a.tls_cert.empty()) options.tls = http::TlsFiles{a.tls_cert, a.tls_key};
   options.handle_signals = true;
   options.public_hosts = a.public_hosts;
-  http::Server server(options, router, metrics, ws::websocket_handlers(hub));
+  http::WebSocketHandlers websocket = ws::websocket_handlers(hub);
+  // The frame stream is for signed-in users, like the clips it plays: the handshake's cookie is checked.
+  websocket.admit = [services](const http::HttpRequest& handshake) {
+    http::ApiRequest request;
+    request.cookie = std::string(handshake[boost::beast::http::field::cookie]);
+    return api::admit_viewer(services, request);
+  };
+  http::Server server(options, router, metrics, std::move(websocket));
   server.on_shutdown([hub, queue = work.get()] {
     queue->drop_pending();
     hub->close_all();
   });
+  server.on_shutdown([&retention] { retention.stop(); });
   if (auto ok = server.start(); !ok) return std::unexpected(CommandError{kExitFailure, ok.error()});
   const std::string host = listen->first.find(':') != std::string::npos ? "[" + listen->first + "]" : listen->first;
   out << fmt::format("fayin: listening on {}://{}:{}", options.tls ? "https" : "http", host, server.port()) << std::endl;
@@ -146,6 +162,9 @@ void add_serve_command(CLI::App& app, Action& action) {
                   "A DNS name browsers reach this server by (repeatable); IP addresses and localhost always work, other "
                   "Host headers get 421 (DNS rebinding)");
   cmd->add_option("--clip-cache-mb", args->clip_cache_mb, "Memory bound of the clip cache, MiB")->capture_default_str();
+  cmd->add_option("--audio-retention-days", args->audio_retention_days,
+                  "Attempt audio stored longer ago is deleted, at start and hourly (records stay); 0-36500, 0 keeps it forever")
+      ->capture_default_str();
   cmd->add_option("--max-connections", args->limits.max_connections, "Connections open at once (HTTP + WebSocket); more get 503")->capture_default_str();
   cmd->add_option("--max-header-bytes", args->limits.header_bytes, "Request line + headers; more get 431")->capture_default_str();
   cmd->add_option("--max-body-bytes", args->limits.body_bytes, "Request body; more get 413")->capture_default_str();

@@ -263,7 +263,11 @@ class HttpSession final : public SessionBase {
     if (auto refusal = origin_refusal(origin)) return do_write(error_response(403, "bad_origin", *refusal));
     if (upgrade) {
       const bool has_handler = kIsTls<Stream> ? bool(websocket.tls) : bool(websocket.plain);
-      if (path == websocket.path && has_handler) return hand_over(std::move(request));
+      if (path == websocket.path && has_handler) {
+        if (websocket.admit)
+          if (std::optional<ApiResponse> refusal = websocket.admit(request)) return do_write(std::move(*refusal));
+        return hand_over(std::move(request));
+      }
       return do_write(error_response(404, "not_found", fmt::format("no WebSocket endpoint at {}", path)));
     }
     if (path == websocket.path) {

@@ -63,7 +63,8 @@ struct ServerOptions {
 };
 
 // Dispatch, in order: GET/HEAD /healthz ({"status":"ok"}) and /metrics (Prometheus text) are answered by the
-// server itself, before the router; a WebSocket upgrade to WebSocketHandlers::path is handed over (other
+// server itself, before the router; a WebSocket upgrade to WebSocketHandlers::path is handed over once
+// WebSocketHandlers::admit (when set) lets it through, else answered with admit's refusal (other
 // upgrades 404; a plain GET there 426); then the router (HEAD served by GET routes; a path matched under
 // other methods 405 with Allow); then, for GET/HEAD outside /api/, a static file; else 404. Every error is
 // JSON {"error","detail"}; every response carries Server: fayin and X-Request-Id.

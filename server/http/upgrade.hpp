@@ -15,12 +15,15 @@
 // connections_open on accept and decrements it when the socket closes. It must release every stream by the
 // time Server::run() returns (the streams belong to the server's io_context).
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <boost/beast/core/tcp_stream.hpp>
 #include <boost/beast/http/message.hpp>
 #include <boost/beast/http/string_body.hpp>
 #include <boost/beast/ssl/ssl_stream.hpp>
+
+#include "http/api.hpp"
 
 namespace fayin::http {
 
@@ -30,6 +33,10 @@ struct WebSocketHandlers {
   std::string path = "/api/v1/stream";
   std::function<void(boost::beast::tcp_stream&&, HttpRequest&&)> plain;
   std::function<void(boost::beast::ssl_stream<boost::beast::tcp_stream>&&, HttpRequest&&)> tls;
+  // Asked before the hand-over, after the Origin check: nullopt admits the viewer, a response refuses it
+  // (written as a plain HTTP answer, e.g. 401 without a live session). Empty: every viewer is admitted.
+  // Runs on the connection's strand; it must be quick.
+  std::function<std::optional<ApiResponse>(const HttpRequest&)> admit;
 };
 
 }  // namespace fayin::http

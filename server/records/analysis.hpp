@@ -21,7 +21,9 @@ struct Attempt {
 };
 
 // The error kinds of one attempt, as ErrorRecord::kinds documents them (records.hpp), in that order:
-// "retroflex", "initial", "final", "tone". Empty when produced == target. An error when either text does
+// "retroflex", "initial", "final", "tone". Between i, -i[ɿ] and -i[ʅ] the final counts as heard right (the
+// initial decides which vowel is heard: zhi heard as zi is the initial's error only). Empty when produced ==
+// target. An error when either text does
 // not parse or their syllable counts differ; the message names which.
 std::expected<std::vector<std::string>, std::string> error_kinds(std::string_view target, std::string_view produced);
 

@@ -4,3 +4,5 @@ fayin_add_test(server_test SOURCES server_test.cpp server_process.cpp ../support
   LIBS fayin_stream Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 fayin_add_test(auth_server_test SOURCES auth_test.cpp server_process.cpp ../support/run_command.cpp
   LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+fayin_add_test(records_api_test SOURCES records_api_test.cpp server_process.cpp ../support/run_command.cpp
+  LIBS fayin_store Boost::headers nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,5 +1,7 @@
 #include "server_process.hpp"
 
+#include <gtest/gtest.h>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -12,8 +14,12 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <chrono>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <regex>
 #include <stdexcept>
+
+#include "support/run_command.hpp"
 
 namespace fayin::testing {
 namespace beast = boost::beast;
@@ -113,6 +119,34 @@ HttpResult http_request(unsigned short port, const std::string& method, const st
   beast::error_code ec;
   stream.socket().shutdown(tcp::socket::shutdown_both, ec);
   return out;
+}
+
+Headers session_headers(const std::string& cookie) { return {{"Cookie", cookie}, {"Origin", "http://127.0.0.1"}}; }
+
+std::string sign_in_staff(const ServerProcess& server, const std::string& role, const std::string& name) {
+  const CommandOutput added = run_command(FAYIN_BINARY, {"user", "add", "--role", role, name, "--db", server.db().string()});
+  std::smatch m;
+  if (added.exit_code != 0 || !std::regex_search(added.out, m, std::regex("one-time password: (\\S+)"))) {
+    ADD_FAILURE() << "fayin user add " << name << ": " << added.out << added.err;
+    return "";
+  }
+  const HttpResult in = http_request(server.port(), "POST", "/api/v1/session",
+                                     nlohmann::json{{"name", name}, {"password", m[1].str()}}.dump());
+  const std::string set = in.header("Set-Cookie");
+  if (in.status != 201 || set.empty()) {
+    ADD_FAILURE() << "sign-in of " << name << ": " << in.status << " " << in.body;
+    return "";
+  }
+  const std::string cookie = set.substr(0, set.find(';'));
+  const HttpResult changed =
+      http_request(server.port(), "PUT", "/api/v1/session/password",
+                   nlohmann::json{{"password", m[1].str()}, {"new_password", kTestPassword}}.dump(), "application/json",
+                   session_headers(cookie));
+  if (changed.status != 200) {
+    ADD_FAILURE() << "password change of " << name << ": " << changed.status << " " << changed.body;
+    return "";
+  }
+  return cookie;
 }
 
 std::string raw_exchange(unsigned short port, const std::string& bytes, int timeout_ms) {

@@ -48,6 +48,15 @@ HttpResult http_request(unsigned short port, const std::string& method, const st
                         const std::string& body = "", const std::string& content_type = "application/json",
                         const Headers& headers = {});
 
+// A staff user of role added to the server's store with `fayin user add`, signed in, its one-time password
+// replaced (kTestPassword) as the first sign-in must: the "name=value" of its session cookie. Empty (and a
+// test failure recorded) when a step fails.
+inline constexpr const char* kTestPassword = "correct horse battery staple";
+std::string sign_in_staff(const ServerProcess& server, const std::string& role, const std::string& name);
+
+// The headers a browser on this server's page sends with the session: Cookie and Origin.
+Headers session_headers(const std::string& cookie);
+
 // Raw bytes to the port, then whatever comes back until the server closes or timeout_ms passes.
 std::string raw_exchange(unsigned short port, const std::string& bytes, int timeout_ms);
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/read_until.hpp>
 #include <boost/beast/core.hpp>
@@ -33,8 +34,20 @@ ServerProcess& server() {
   return s;
 }
 
+// Every resource but the API document asks for a session: one teacher's, signed in once.
+const std::string& cookie() {
+  static const std::string c = sign_in_staff(server(), "teacher", "ms.li");
+  return c;
+}
+
+// A request as the signed-in teacher's browser sends it (Cookie and Origin).
+HttpResult api(const std::string& method, const std::string& target, const std::string& body = "",
+               const std::string& content_type = "application/json") {
+  return http_request(server().port(), method, target, body, content_type, session_headers(cookie()));
+}
+
 json post_clip(const json& body, int expect_status_a = 201, int expect_status_b = 200) {
-  HttpResult r = http_request(server().port(), "POST", "/api/v1/clips", body.dump());
+  HttpResult r = api("POST", "/api/v1/clips", body.dump());
   EXPECT_TRUE(r.status == expect_status_a || r.status == expect_status_b) << r.status << " " << r.body;
   return json::parse(r.body);
 }
@@ -42,11 +55,15 @@ json post_clip(const json& body, int expect_status_a = 201, int expect_status_b 
 // A WebSocket viewer with a receive timeout, so that a test never hangs.
 class Viewer {
  public:
-  explicit Viewer(unsigned short port, int receive_buffer = 0) : ws_(io_) {
+  // The handshake carries session's Cookie and this server's Origin, as a signed-in browser's does.
+  explicit Viewer(unsigned short port, const std::string& session, int receive_buffer = 0) : ws_(io_) {
     tcp::socket& s = ws_.next_layer();
     s.open(tcp::v4());
     if (receive_buffer > 0) setsockopt(s.native_handle(), SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
     s.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+    ws_.set_option(websocket::stream_base::decorator([session](websocket::request_type& req) {
+      for (const auto& [name, value] : session_headers(session)) req.set(name, value);
+    }));
     ws_.handshake("127.0.0.1", "/api/v1/stream");
   }
   void send(const json& j) {
@@ -147,9 +164,10 @@ TEST_F(ServerTest, ForeignOriginsAreRefused) {
   const std::string foreign = post("Origin: http://evil.example\r\n");
   EXPECT_TRUE(foreign.starts_with("HTTP/1.1 403")) << foreign;
   EXPECT_NE(foreign.find("bad_origin"), std::string::npos) << foreign;
-  EXPECT_TRUE(post("Origin: http://127.0.0.1:" + std::to_string(port) + "\r\n").starts_with("HTTP/1.1 200"));
-  EXPECT_TRUE(post("").starts_with("HTTP/1.1 200"));
-  EXPECT_TRUE(post("Cookie: __Host-fayin_session=x\r\n").starts_with("HTTP/1.1 403"));
+  EXPECT_TRUE(post("Origin: http://127.0.0.1:" + std::to_string(port) + "\r\nCookie: " + cookie() + "\r\n").starts_with("HTTP/1.1 200"));
+  // No Origin and no cookie passes the Origin rule; the route then asks for a session.
+  EXPECT_TRUE(post("").starts_with("HTTP/1.1 401"));
+  EXPECT_TRUE(post("Cookie: " + cookie() + "\r\n").starts_with("HTTP/1.1 403"));
   const std::string ws = raw_exchange(port, "GET /api/v1/stream HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
                                                 "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
                                                 "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nOrigin: http://evil.example\r\n\r\n", 5000);
@@ -162,10 +180,33 @@ TEST_F(ServerTest, ForeignOriginsAreRefused) {
   EXPECT_NE(rebound.find("misdirected_request"), std::string::npos) << rebound;
 }
 
+// Accounts (docs/accounts.md): every resource but the API document, and the frame stream's handshake, are
+// for signed-in users; without a session the answer is 401 and nothing is synthesized or streamed.
+TEST_F(ServerTest, ResourcesAndTheStreamAskForASession) {
+  const unsigned short port = server().port();
+  for (const auto& [method, target] : std::vector<std::pair<std::string, std::string>>{
+           {"GET", "/api/v1/speakers"}, {"GET", "/api/v1/library"}, {"GET", "/api/v1/heads/default.glb"},
+           {"POST", "/api/v1/clips"}, {"POST", "/api/v1/texts"}}) {
+    const HttpResult r = http_request(port, method, target, method == "POST" ? R"({"text":"zhi1"})" : "");
+    EXPECT_EQ(r.status, 401) << method << " " << target << ": " << r.body;
+    EXPECT_NE(r.body.find("not_signed_in"), std::string::npos) << r.body;
+  }
+  const Headers ended = session_headers("__Host-fayin_session=AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA");
+  EXPECT_EQ(http_request(port, "GET", "/api/v1/speakers", "", "application/json", ended).status, 401);
+  EXPECT_EQ(http_request(port, "GET", "/api/v1/openapi.json").status, 200);
+  const std::string handshake = "GET /api/v1/stream HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                                "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
+                                "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nOrigin: http://127.0.0.1:" + std::to_string(port) + "\r\n";
+  const std::string refused = raw_exchange(port, handshake + "\r\n", 5000);
+  EXPECT_TRUE(refused.starts_with("HTTP/1.1 401")) << refused;
+  const std::string admitted = raw_exchange(port, handshake + "Cookie: " + cookie() + "\r\n\r\n", 2000);
+  EXPECT_TRUE(admitted.starts_with("HTTP/1.1 101")) << admitted;
+}
+
 TEST_F(ServerTest, HealthAndMetricsAnswer) {
-  HttpResult h = http_request(server().port(), "GET", "/healthz");
+  HttpResult h = api("GET", "/healthz");
   EXPECT_EQ(h.status, 200);
-  HttpResult m = http_request(server().port(), "GET", "/metrics");
+  HttpResult m = api("GET", "/metrics");
   EXPECT_EQ(m.status, 200);
   for (const char* name : {"fayin_connections_open", "fayin_clips_synthesized_total", "fayin_clip_cache_hits_total",
                            "fayin_frames_sent_total", "fayin_bytes_sent_total", "fayin_frames_dropped_total",
@@ -174,25 +215,25 @@ TEST_F(ServerTest, HealthAndMetricsAnswer) {
 }
 
 TEST_F(ServerTest, SpeakersPhonemesAndTexts) {
-  json speakers = json::parse(http_request(server().port(), "GET", "/api/v1/speakers").body);
+  json speakers = json::parse(api("GET", "/api/v1/speakers").body);
   ASSERT_FALSE(speakers["speakers"].empty());
   EXPECT_EQ(speakers["speakers"][0]["id"], "default");
   EXPECT_TRUE(speakers["speakers"][0]["estimated"].get<bool>());
-  json targets = json::parse(http_request(server().port(), "GET", "/api/v1/speakers/default/targets").body);
+  json targets = json::parse(api("GET", "/api/v1/speakers/default/targets").body);
   EXPECT_TRUE(targets["targets"].contains("zh"));
   EXPECT_NE(targets["note"].get<std::string>().find("ESTIMATES"), std::string::npos);
-  json phonemes = json::parse(http_request(server().port(), "GET", "/api/v1/phonemes").body);
+  json phonemes = json::parse(api("GET", "/api/v1/phonemes").body);
   EXPECT_GT(phonemes["phonemes"].size(), 30u);
-  json library = json::parse(http_request(server().port(), "GET", "/api/v1/library").body);
+  json library = json::parse(api("GET", "/api/v1/library").body);
   ASSERT_EQ(library["pairs"].size(), 10u);
   EXPECT_EQ(library["pairs"][7], json({{"id", "zi-zhi"}, {"a", "zī"}, {"b", "zhī"}, {"contrast", "flat vs retroflex affricate"},
                                        {"paper_discrimination", 1.0}}));
   ASSERT_EQ(library["groups"].size(), 3u);
   EXPECT_EQ(library["groups"][2]["texts"], json({"zī", "cī", "sī", "rī", "zhī", "chī", "shī"}));
-  HttpResult t = http_request(server().port(), "POST", "/api/v1/texts", R"({"text":"知 zi1"})");
+  HttpResult t = api("POST", "/api/v1/texts", R"({"text":"知 zi1"})");
   ASSERT_EQ(t.status, 200) << t.body;
   EXPECT_EQ(json::parse(t.body)["phonemes"], json({"zh", "iii", "z", "ii"}));
-  EXPECT_EQ(http_request(server().port(), "GET", "/api/v1/speakers/nobody").status, 404);
+  EXPECT_EQ(api("GET", "/api/v1/speakers/nobody").status, 404);
 }
 
 TEST_F(ServerTest, ClipRoundTripAndCache) {
@@ -203,24 +244,24 @@ TEST_F(ServerTest, ClipRoundTripAndCache) {
   EXPECT_TRUE(first["speaker"]["estimated"].get<bool>());
   ASSERT_FALSE(first["phonemes"].empty());
   EXPECT_EQ(first["phonemes"][0]["phoneme"], "zh");
-  HttpResult again = http_request(server().port(), "POST", "/api/v1/clips", json({{"text", "zhi1 zi1"}, {"fps", 30}}).dump());
+  HttpResult again = api("POST", "/api/v1/clips", json({{"text", "zhi1 zi1"}, {"fps", 30}}).dump());
   EXPECT_EQ(again.status, 200);
   EXPECT_EQ(json::parse(again.body)["id"], id);
-  EXPECT_NE(json::parse(http_request(server().port(), "POST", "/api/v1/clips", json({{"text", "zhi1 zi1"}, {"fps", 60}}).dump()).body)["id"], id);
+  EXPECT_NE(json::parse(api("POST", "/api/v1/clips", json({{"text", "zhi1 zi1"}, {"fps", 60}}).dump()).body)["id"], id);
 
-  HttpResult wav = http_request(server().port(), "GET", "/api/v1/clips/" + id + "/audio.wav");
+  HttpResult wav = api("GET", "/api/v1/clips/" + id + "/audio.wav");
   EXPECT_EQ(wav.status, 200);
   EXPECT_EQ(wav.content_type, "audio/wav");
   EXPECT_EQ(wav.body.substr(0, 4), "RIFF");
-  HttpResult traj = http_request(server().port(), "GET", "/api/v1/clips/" + id + "/trajectories");
+  HttpResult traj = api("GET", "/api/v1/clips/" + id + "/trajectories");
   ASSERT_EQ(traj.status, 200);
   EXPECT_EQ(json::parse(traj.body)["frames"].size(), first["frame_count"].get<std::size_t>());
-  HttpResult glb = http_request(server().port(), "GET", "/api/v1/heads/default.glb");
+  HttpResult glb = api("GET", "/api/v1/heads/default.glb");
   EXPECT_EQ(glb.status, 200);
   EXPECT_EQ(glb.body.substr(0, 4), "glTF");
-  json head = json::parse(http_request(server().port(), "GET", "/api/v1/heads/default").body);
+  json head = json::parse(api("GET", "/api/v1/heads/default").body);
   EXPECT_EQ(head["stream_layout"]["vertex_count"], first["layout"]["vertex_count"]);
-  json metrics_text = http_request(server().port(), "GET", "/metrics").body;
+  json metrics_text = api("GET", "/metrics").body;
   EXPECT_NE(metrics_text.get<std::string>().find("fayin_clip_cache_hits_total"), std::string::npos);
 }
 
@@ -237,44 +278,60 @@ TEST_F(ServerTest, BadRequestsGetJsonErrorsNamingTheInput) {
                                          {R"({"text":"zhi1","colour":"red"})", 422, "colour"},
                                          {R"({"text":1})", 422, "text"},
                                          {R"({"text":"zhi1")", 400, ""}}) {
-    HttpResult r = http_request(server().port(), "POST", "/api/v1/clips", c.body);
+    HttpResult r = api("POST", "/api/v1/clips", c.body);
     EXPECT_EQ(r.status, c.status) << c.body << " -> " << r.body;
     json j = json::parse(r.body, nullptr, false);
     ASSERT_TRUE(j.is_object()) << r.body;
     EXPECT_TRUE(j.contains("error") && j.contains("detail")) << r.body;
     EXPECT_NE(j["detail"].get<std::string>().find(c.names), std::string::npos) << r.body;
   }
-  EXPECT_EQ(http_request(server().port(), "POST", "/api/v1/clips", "text=zhi1", "text/plain").status, 415);
-  EXPECT_EQ(http_request(server().port(), "GET", "/api/v1/clips/0123456789abcdef").status, 404);
-  EXPECT_EQ(http_request(server().port(), "DELETE", "/api/v1/speakers").status, 405);
-  EXPECT_EQ(http_request(server().port(), "GET", "/api/v1/nothing").status, 404);
-  EXPECT_EQ(http_request(server().port(), "GET", "/healthz").status, 200);  // and it is still up
+  EXPECT_EQ(api("POST", "/api/v1/clips", "text=zhi1", "text/plain").status, 415);
+  EXPECT_EQ(api("GET", "/api/v1/clips/0123456789abcdef").status, 404);
+  EXPECT_EQ(api("DELETE", "/api/v1/speakers").status, 405);
+  EXPECT_EQ(api("GET", "/api/v1/nothing").status, 404);
+  EXPECT_EQ(api("GET", "/healthz").status, 200);  // and it is still up
 }
 
+// Each documented path and method, signed out and then signed in (as an admin of its own, whose session the
+// walk's DELETE /session ends, so that one goes last), answers only statuses the document lists for it.
 TEST_F(ServerTest, OpenApiDocumentedRoutesAnswerAsDocumented) {
   json clip = post_clip({{"text", "shi4"}, {"fps", 30}});
-  json doc = json::parse(http_request(server().port(), "GET", "/api/v1/openapi.json").body);
+  json doc = json::parse(api("GET", "/api/v1/openapi.json").body);
   ASSERT_EQ(doc["openapi"].get<std::string>().substr(0, 2), "3.");
-  std::size_t walked = 0;
+  const std::string walker = sign_in_staff(server(), "admin", "walker");
+  struct Call {
+    std::string method, target;
+    json responses;
+  };
+  std::vector<Call> calls;
   for (const auto& [path, methods] : doc["paths"].items())
     for (const auto& [method, op] : methods.items()) {
       std::string target = path;
       const bool head_route = path.find("/heads/") != std::string::npos || path.find("/speakers/") != std::string::npos;
       if (auto at = target.find("{id}"); at != std::string::npos) target.replace(at, 4, head_route ? "default" : clip["id"].get<std::string>());
+      for (auto open = target.find('{'); open != std::string::npos; open = target.find('{'))
+        target.replace(open, target.find('}', open) - open + 1, "1");
       std::string upper = method;
       for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-      const std::string body = upper == "POST" ? R"({"text":"si4"})" : "";
-      HttpResult r = http_request(server().port(), upper, target, body);
-      EXPECT_TRUE(op["responses"].contains(std::to_string(r.status))) << upper << " " << target << " answered " << r.status << " " << r.body.substr(0, 200);
-      ++walked;
+      calls.push_back({upper, target, op["responses"]});
     }
-  EXPECT_GE(walked, 13u);
+  std::stable_partition(calls.begin(), calls.end(), [](const Call& c) { return !(c.method == "DELETE" && c.target == "/api/v1/session"); });
+  for (const bool signed_in : {false, true})
+    for (const Call& c : calls) {
+      const std::string body = c.method == "POST" ? R"({"text":"si4"})" : "";
+      const Headers headers = signed_in ? session_headers(walker) : Headers{};
+      HttpResult r = http_request(server().port(), c.method, c.target, body, "application/json", headers);
+      EXPECT_TRUE(c.responses.contains(std::to_string(r.status)))
+          << c.method << " " << c.target << (signed_in ? " signed in" : " signed out") << " answered " << r.status << " "
+          << r.body.substr(0, 200);
+    }
+  EXPECT_GE(calls.size(), 13u);
 }
 
 TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
   const std::string text = "zhi1 si4";
   json clip = post_clip({{"text", text}, {"fps", 60}});
-  Viewer v(server().port());
+  Viewer v(server().port(), cookie());
   const std::vector<std::string> frames = play_all(v, clip["id"], 4.0);
   ASSERT_EQ(frames.size(), clip["frame_count"].get<std::size_t>());
 
@@ -321,7 +378,7 @@ TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
 
 TEST_F(ServerTest, TwoViewersGetIdenticalFrames) {
   json clip = post_clip({{"text", "a1 o1"}, {"fps", 30}});
-  Viewer a(server().port()), b(server().port());
+  Viewer a(server().port(), cookie()), b(server().port(), cookie());
   const auto fa = play_all(a, clip["id"], 4.0);
   const auto fb = play_all(b, clip["id"], 4.0);
   ASSERT_EQ(fa.size(), clip["frame_count"].get<std::size_t>());
@@ -330,15 +387,15 @@ TEST_F(ServerTest, TwoViewersGetIdenticalFrames) {
 
 TEST_F(ServerTest, AStalledViewerIsCutOffAndDoesNotSlowAnother) {
   json clip = post_clip({{"text", "zhi1 chi1 shi1 ri4 zi1 ci1 si1"}, {"fps", 120}});
-  Viewer stalled(server().port(), 4096);
+  Viewer stalled(server().port(), cookie(), 4096);
   stalled.send({{"type", "play"}, {"clip", clip["id"]}, {"speed", 4.0}, {"loop", true}});
   // The stalled viewer never reads again. Another one plays the whole clip meanwhile, without a gap.
-  Viewer healthy(server().port());
+  Viewer healthy(server().port(), cookie());
   const auto frames = play_all(healthy, clip["id"], 1.0);
   ASSERT_EQ(frames.size(), clip["frame_count"].get<std::size_t>());
   for (std::size_t f = 0; f < frames.size(); ++f) ASSERT_EQ(stream::parse_frame_message(frames[f])->header.frame_index, f);
   // The stalled one has lost frames or been closed for lagging (its write pending over --max-lag-ms 600).
-  const std::string metrics = http_request(server().port(), "GET", "/metrics").body;
+  const std::string metrics = api("GET", "/metrics").body;
   auto value = [&metrics](const std::string& name) {
     const auto at = metrics.find("\n" + name + " ");
     return at == std::string::npos ? -1.0 : std::stod(metrics.substr(at + name.size() + 2));
@@ -348,7 +405,7 @@ TEST_F(ServerTest, AStalledViewerIsCutOffAndDoesNotSlowAnother) {
 
 TEST_F(ServerTest, ControlMessagesPauseSeekAndRejectNonsense) {
   json clip = post_clip({{"text", "ma1 ma1"}, {"fps", 30}});
-  Viewer v(server().port());
+  Viewer v(server().port(), cookie());
   v.send({{"type", "play"}, {"clip", "ffffffffffffffff"}});
   EXPECT_EQ(v.read_text()["error"], "clip_not_found");
   v.send({{"type", "dance"}});
@@ -382,7 +439,7 @@ TEST_F(ServerTest, ControlMessagesPauseSeekAndRejectNonsense) {
 }
 
 TEST_F(ServerTest, OversizedWebSocketMessageClosesTheViewerAndServerLives) {
-  Viewer v(server().port());
+  Viewer v(server().port(), cookie());
   v.send({{"type", "stop"}});
   EXPECT_EQ(v.read_text()["type"], "stopped");
   v.ws().text(true);
@@ -391,7 +448,7 @@ TEST_F(ServerTest, OversizedWebSocketMessageClosesTheViewerAndServerLives) {
   bool binary = false;
   v.read(binary, ec);
   EXPECT_TRUE(ec) << "the server should close a viewer that sends a message over the limit";
-  EXPECT_EQ(http_request(server().port(), "GET", "/healthz").status, 200);
+  EXPECT_EQ(api("GET", "/healthz").status, 200);
 }
 
 // After a real handshake (101 read), raw bytes as the next WebSocket frame; what comes back until the server
@@ -402,7 +459,8 @@ std::string after_handshake(unsigned short port, const std::string& frame) {
   s.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
   net::write(s, net::buffer(std::string("GET /api/v1/stream HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n"
                                         "Connection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
-                                        "Sec-WebSocket-Version: 13\r\n\r\n")));
+                                        "Sec-WebSocket-Version: 13\r\nOrigin: http://127.0.0.1\r\nCookie: ") +
+                            cookie() + "\r\n\r\n"));
   std::string head;
   net::read_until(s, net::dynamic_buffer(head), "\r\n\r\n");
   EXPECT_EQ(head.substr(0, 12), "HTTP/1.1 101") << head;
@@ -439,7 +497,7 @@ TEST_F(ServerTest, MalformedWebSocketFramesCloseTheViewerAndServerLives) {
     EXPECT_EQ(static_cast<unsigned char>(got[0]), 0x88) << "the server answers with a close frame";
     EXPECT_EQ((static_cast<unsigned char>(got[2]) << 8) | static_cast<unsigned char>(got[3]), code);
   }
-  EXPECT_EQ(http_request(server().port(), "GET", "/healthz").status, 200);
+  EXPECT_EQ(api("GET", "/healthz").status, 200);
 }
 
 TEST(ServeCommand, BadArgumentsExitWithStatus2AndOneLineNamingTheOption) {
@@ -459,7 +517,7 @@ TEST(ServeCommand, BadArgumentsExitWithStatus2AndOneLineNamingTheOption) {
 TEST(ServerShutdown, SigtermClosesViewersWithACloseFrameAndExitsCleanly) {
   ServerProcess s;
   ASSERT_TRUE(s.started()) << s.output();
-  Viewer v(s.port());
+  Viewer v(s.port(), sign_in_staff(s, "rater", "rater.one"));
   v.send({{"type", "stop"}});
   EXPECT_EQ(v.read_text()["type"], "stopped");
   std::thread stopper([&s] { EXPECT_EQ(s.stop(), 0); });

@@ -1,0 +1,93 @@
+#pragma once
+// What the protected routes share (auth_routes.cpp, records_routes.cpp): the clock, private answers, whole-
+// text integers, a body of string fields and the audit entry each change or read appends. No Beast.
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+#include <chrono>
+#include <cstdint>
+#include <expected>
+#include <initializer_list>
+#include <set>
+#include <string>
+#include <string_view>
+
+#include "api/json_response.hpp"
+#include "auth/audit.hpp"
+#include "auth/auth_error.hpp"
+#include "http/api.hpp"
+#include "http/json_body.hpp"
+#include "store/database.hpp"
+
+namespace fayin::api {
+
+inline std::int64_t now_s() {
+  return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Answers about sessions, users and children are never cached, by the browser or anything between.
+inline http::ApiResponse private_json(int status, const nlohmann::json& body) {
+  http::ApiResponse r = json_response(status, body);
+  r.headers.emplace_back("Cache-Control", "no-store");
+  return r;
+}
+
+// The whole of text as a decimal integer (std::from_chars: no spaces, no trailing characters).
+template <typename T>
+bool parse_integer(std::string_view text, T& value) {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  return ec == std::errc() && ptr == end;
+}
+
+// The body as an object with string fields, exactly the required ones and none else.
+inline std::expected<nlohmann::json, http::ApiResponse> string_fields(const http::ApiRequest& req,
+                                                                      std::initializer_list<std::string_view> required,
+                                                                      std::initializer_list<std::string_view> optional = {}) {
+  auto body = http::parse_json_body(req);
+  if (!body) return std::unexpected(body.error());
+  if (!body->is_object()) return std::unexpected(http::error_response(422, "invalid_request", "body: a JSON object is required"));
+  std::set<std::string_view> known(required);
+  known.insert(optional.begin(), optional.end());
+  for (const auto& [key, value] : body->items())
+    if (!known.contains(key))
+      return std::unexpected(http::error_response(422, "invalid_request", fmt::format("body: unknown field '{}'", key.substr(0, 64))));
+  for (std::string_view key : required) {
+    const auto it = body->find(key);
+    if (it == body->end() || !it->is_string())
+      return std::unexpected(http::error_response(422, "invalid_request", fmt::format("{}: a string is required", key)));
+  }
+  return std::move(*body);
+}
+
+// One place maps an accounts failure to HTTP (auth/auth_error.hpp).
+inline http::ApiResponse auth_error(const auth::AuthError& e) {
+  using Kind = auth::AuthError::Kind;
+  switch (e.kind) {
+    case Kind::bad_input: return http::error_response(422, "invalid_request", e.message);
+    case Kind::not_found: return http::error_response(404, "not_found", e.message);
+    case Kind::conflict: return http::error_response(409, "conflict", e.message);
+    case Kind::bad_credentials: return http::error_response(401, "bad_credentials", e.message);
+    case Kind::rate_limited: {
+      http::ApiResponse r = http::error_response(429, "rate_limited", e.message);
+      r.headers.emplace_back("Retry-After", std::to_string(e.retry_after_s));
+      return r;
+    }
+    case Kind::failure: break;
+  }
+  return http::error_response(500, "store_failed", e.message);
+}
+
+// Appends one audit entry (ids only). Called with the mutex of db held. An entry that cannot be written is a
+// failure of the store; the change it records has already happened, so it is logged (ids only, like the
+// entry) rather than undone.
+inline void audit(store::Database& db, std::int64_t actor, std::string_view action, std::string_view kind, std::int64_t id,
+                  std::string_view address) {
+  if (auto appended = auth::AuditLog(db).append({actor, action, kind, id, address}, now_s()); !appended)
+    spdlog::error("event=audit_failed action={} object_kind={} object_id={} actor={} error=\"{}\"", action, kind, id, actor,
+                  appended.error().message);
+}
+
+}  // namespace fayin::api

@@ -1,0 +1,878 @@
+// Children, error records, audio, analysis, drills and assignments on a real `fayin serve`
+// (api/records_routes.cpp, docs/records.md): every route for every kind of caller, every bad body refused with
+// nothing stored, the audit trail (ids, never content), complete erasure, the §2 analysis of hand-made records,
+// the proposed drill, a child playing its assignment, and the retention purge of old audio.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <ctime>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "server_process.hpp"
+#include "store/database.hpp"
+#include "support/run_command.hpp"
+
+namespace fayin::testing {
+namespace {
+
+using nlohmann::json;
+
+ServerProcess& server() {
+  static ServerProcess s;
+  return s;
+}
+
+HttpResult call(const std::string& method, const std::string& target, const std::string& body = "", const std::string& cookie = "",
+                const std::string& content_type = "application/json") {
+  return http_request(server().port(), method, target, body, content_type, cookie.empty() ? Headers{} : session_headers(cookie));
+}
+
+json body_of(const HttpResult& r) { return json::parse(r.body, nullptr, false); }
+
+// A 16-bit mono PCM WAV of 16 kHz with samples samples (a quiet ramp), padded by extra bytes after the data chunk
+// when asked, so that a test can reach an exact size.
+std::string wav(std::size_t samples) {
+  const auto le = [](std::string& s, std::uint32_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i) s += static_cast<char>(v >> (8 * i) & 0xff);
+  };
+  std::string w = "RIFF";
+  le(w, static_cast<std::uint32_t>(36 + samples * 2), 4);
+  w += "WAVEfmt ";
+  le(w, 16, 4);
+  le(w, 1, 2);      // PCM
+  le(w, 1, 2);      // mono
+  le(w, 16000, 4);  // Hz
+  le(w, 32000, 4);  // bytes per second
+  le(w, 2, 2);      // block align
+  le(w, 16, 2);     // bits
+  w += "data";
+  le(w, static_cast<std::uint32_t>(samples * 2), 4);
+  for (std::size_t i = 0; i < samples; ++i) le(w, static_cast<std::uint32_t>(i % 200), 2);
+  return w;
+}
+
+std::string base64_decode(const std::string& text) {
+  static const std::string kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::uint32_t acc = 0;
+  int bits = 0;
+  for (char c : text) {
+    if (c == '=') break;
+    const auto at = kAlphabet.find(c);
+    if (at == std::string::npos) return "<bad base64>";
+    acc = acc << 6 | static_cast<std::uint32_t>(at);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out += static_cast<char>(acc >> bits & 0xff);
+    }
+  }
+  return out;
+}
+
+std::string today_utc(int offset_days = 0) {
+  const std::time_t t = std::time(nullptr) + offset_days * 86400;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
+  return buf;
+}
+
+std::int64_t id_of(const HttpResult& r, const char* key) {
+  const json j = body_of(r);
+  if (!j.is_object() || !j.contains(key) || !(*j.find(key)).contains("id")) {
+    ADD_FAILURE() << key << ": " << r.status << " " << r.body.substr(0, 300);
+    return 0;
+  }
+  return j[key]["id"].get<std::int64_t>();
+}
+
+// The staff of the clinic and one child signed in on its device; made once for the process.
+struct Clinic {
+  std::string admin, teacher, other_teacher, rater;
+  std::int64_t teacher_id = 0, other_teacher_id = 0, rater_id = 0;
+};
+
+std::int64_t user_id(const std::string& cookie) {
+  return body_of(call("GET", "/api/v1/session", "", cookie))["user"]["id"].get<std::int64_t>();
+}
+
+const Clinic& clinic() {
+  static const Clinic c = [] {
+    Clinic made;
+    made.admin = sign_in_staff(server(), "admin", "rec.admin");
+    made.teacher = sign_in_staff(server(), "teacher", "rec.teacher");
+    made.other_teacher = sign_in_staff(server(), "teacher", "rec.other");
+    made.rater = sign_in_staff(server(), "rater", "rec.rater");
+    made.teacher_id = user_id(made.teacher);
+    made.other_teacher_id = user_id(made.other_teacher);
+    made.rater_id = user_id(made.rater);
+    return made;
+  }();
+  return c;
+}
+
+json new_child_body(const std::string& pseudonym = "小明") {
+  return {{"pseudonym", pseudonym}, {"birth_year", 2018}, {"hearing", "cochlear_implant"}, {"notes", "right ear CI since 2020"},
+          {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}};
+}
+
+// One child of a teacher with a record (and its audio), an assigned drill and a drill not assigned.
+struct World {
+  std::int64_t child = 0, record = 0, drill = 0, free_drill = 0, assignment = 0;
+  std::string base() const { return "/api/v1/children/" + std::to_string(child); }
+};
+
+World make_world(const std::string& teacher, const std::string& pseudonym = "小明") {
+  World w;
+  w.child = id_of(call("POST", "/api/v1/children", new_child_body(pseudonym).dump(), teacher), "child");
+  w.record = id_of(call("POST", w.base() + "/records", R"({"target":"zhi1","produced":"zi1","date":"2024-03-04"})", teacher), "record");
+  EXPECT_EQ(call("PUT", w.base() + "/records/" + std::to_string(w.record) + "/audio", wav(800), teacher, "audio/wav").status, 200);
+  const std::string drill = R"({"name":"zh and z","items":[{"text":"zhi1","pair_with":"zi1","repetitions":3},{"text":"shi4"}]})";
+  w.drill = id_of(call("POST", "/api/v1/drills", drill, teacher), "drill");
+  w.free_drill = id_of(call("POST", "/api/v1/drills", drill, teacher), "drill");
+  w.assignment = id_of(call("POST", w.base() + "/assignments", json{{"drill_id", w.drill}, {"due_date", "2099-12-31"}}.dump(), teacher),
+                       "assignment");
+  return w;
+}
+
+// A child code from the codes route, redeemed on the child's "device": the session cookie.
+std::string child_signs_in(const World& w, const std::string& teacher) {
+  const HttpResult code = call("POST", w.base() + "/codes", "", teacher);
+  EXPECT_EQ(code.status, 201) << code.body;
+  const HttpResult in = call("POST", "/api/v1/session/child", json{{"code", body_of(code)["code"]}}.dump());
+  EXPECT_EQ(in.status, 201) << in.body;
+  const std::string set = in.header("Set-Cookie");
+  return set.substr(0, set.find(';'));
+}
+
+std::string export_of(const World& w) {
+  const HttpResult r = call("GET", w.base() + "/export", "", clinic().admin);
+  EXPECT_EQ(r.status, 200) << r.body;
+  return r.body;
+}
+
+class RecordsApiTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(server().started()) << server().output();
+    ASSERT_FALSE(clinic().rater.empty());
+  }
+};
+
+// Every route x every caller ---------------------------------------------------------------------------------
+
+enum Caller { kAdmin, kOwnTeacher, kOtherTeacher, kRater, kChild, kSignedOut, kCallers };
+constexpr std::array<const char*, kCallers> kCallerNames = {"admin", "own teacher", "other teacher", "rater", "child", "signed out"};
+
+struct RouteCase {
+  std::string method;
+  std::string path;  // {child} {record} {assignment} {drill} {free_drill} are replaced from the world
+  std::string body;
+  std::string content_type;
+  std::array<int, kCallers> expect;
+  bool fresh;  // changes the world for good: a new world for each caller
+};
+
+std::string fill(std::string path, const World& w) {
+  const std::map<std::string, std::int64_t> values = {{"{child}", w.child},   {"{record}", w.record},         {"{drill}", w.drill},
+                                                      {"{free_drill}", w.free_drill}, {"{assignment}", w.assignment}};
+  for (const auto& [key, value] : values)
+    for (auto at = path.find(key); at != std::string::npos; at = path.find(key)) path.replace(at, key.size(), std::to_string(value));
+  return path;
+}
+
+TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
+  const Clinic& c = clinic();
+  const World base = make_world(c.teacher);
+  const std::string child = child_signs_in(base, c.teacher);
+  ASSERT_FALSE(child.empty());
+  const std::array<std::string, kCallers> cookies = {c.admin, c.teacher, c.other_teacher, c.rater, child, ""};
+  const std::string json_type = "application/json";
+  const std::string new_child = new_child_body().dump();
+  const std::string drill = R"({"name":"d","items":[{"text":"zhi1"}]})";
+  const std::string assignment = R"({"drill_id":{drill},"due_date":"2099-12-31"})";
+  // admin, own teacher, other teacher, rater, child, signed out
+  constexpr std::array<int, kCallers> kChildRead = {200, 200, 404, 403, 403, 401};
+  const std::vector<RouteCase> cases = {
+      {"GET", "/api/v1/children", "", json_type, {200, 200, 200, 403, 403, 401}, false},
+      {"POST", "/api/v1/children", new_child, json_type, {201, 201, 201, 403, 403, 401}, false},
+      {"GET", "/api/v1/children/{child}", "", json_type, kChildRead, false},
+      {"PATCH", "/api/v1/children/{child}", R"({"notes":"changed"})", json_type, kChildRead, false},
+      {"DELETE", "/api/v1/children/{child}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
+      {"GET", "/api/v1/children/{child}/export", "", json_type, kChildRead, false},
+      {"POST", "/api/v1/children/{child}/codes", "", json_type, {201, 201, 404, 403, 403, 401}, false},
+      {"DELETE", "/api/v1/children/{child}/codes", "", json_type, kChildRead, true},
+      {"GET", "/api/v1/children/{child}/records", "", json_type, kChildRead, false},
+      {"POST", "/api/v1/children/{child}/records", R"({"target":"chi1","produced":"ci1"})", json_type, {201, 201, 404, 403, 403, 401}, false},
+      {"DELETE", "/api/v1/children/{child}/records/{record}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
+      {"PUT", "/api/v1/children/{child}/records/{record}/audio", wav(400), "audio/wav", kChildRead, false},
+      {"GET", "/api/v1/children/{child}/records/{record}/audio", "", json_type, kChildRead, false},
+      {"GET", "/api/v1/children/{child}/analysis", "", json_type, kChildRead, false},
+      {"GET", "/api/v1/analysis", "", json_type, {200, 200, 200, 403, 403, 401}, false},
+      {"GET", "/api/v1/analysis?children={child}", "", json_type, kChildRead, false},
+      {"GET", "/api/v1/children/{child}/proposed-drill", "", json_type, kChildRead, false},
+      {"GET", "/api/v1/children/{child}/assignments", "", json_type, kChildRead, false},
+      {"POST", "/api/v1/children/{child}/assignments", assignment, json_type, {201, 201, 404, 403, 403, 401}, false},
+      {"DELETE", "/api/v1/children/{child}/assignments/{assignment}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
+      {"GET", "/api/v1/children/{child}/progress", "", json_type, kChildRead, false},
+      {"GET", "/api/v1/drills", "", json_type, {200, 200, 200, 403, 403, 401}, false},
+      {"POST", "/api/v1/drills", drill, json_type, {201, 201, 201, 403, 403, 401}, false},
+      {"GET", "/api/v1/drills/{drill}", "", json_type, kChildRead, false},
+      {"PUT", "/api/v1/drills/{drill}", drill, json_type, kChildRead, false},
+      {"DELETE", "/api/v1/drills/{free_drill}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
+      {"GET", "/api/v1/me/assignments", "", json_type, {403, 403, 403, 403, 200, 401}, false},
+      {"POST", "/api/v1/me/assignments/{assignment}/plays", R"({"event":"play","item":0})", json_type, {403, 403, 403, 403, 201, 401}, false},
+  };
+  std::set<std::pair<std::string, std::string>> covered;
+  for (const RouteCase& route : cases) {
+    covered.emplace(route.method, route.path.substr(0, route.path.find('?')));
+    for (int caller = 0; caller < kCallers; ++caller) {
+      const World w = route.fresh ? make_world(c.teacher) : base;
+      const HttpResult r = call(route.method, fill(route.path, w), fill(route.body, w), cookies[caller], route.content_type);
+      EXPECT_EQ(r.status, route.expect[caller]) << route.method << " " << route.path << " by " << kCallerNames[caller] << ": " << r.body.substr(0, 300);
+      EXPECT_EQ(r.header("Cache-Control"), "no-store") << route.method << " " << route.path << " by " << kCallerNames[caller];
+    }
+  }
+  // Every records route of the OpenAPI document is in the table.
+  const json doc = body_of(call("GET", "/api/v1/openapi.json"));
+  for (const auto& [path, methods] : doc["paths"].items()) {
+    if (!path.starts_with("/api/v1/children") && !path.starts_with("/api/v1/drills") && !path.starts_with("/api/v1/me") &&
+        path != "/api/v1/analysis")
+      continue;
+    for (const auto& [method, op] : methods.items()) {
+      std::string upper = method;
+      for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      std::string pattern = path;
+      for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+               {"{id}/records/{record}", "{child}/records/{record}"}, {"{id}/assignments/{assignment}", "{child}/assignments/{assignment}"}})
+        if (auto at = pattern.find(from); at != std::string::npos) pattern.replace(at, from.size(), to);
+      if (pattern.starts_with("/api/v1/children/{id}")) pattern.replace(17, 4, "{child}");
+      if (pattern == "/api/v1/drills/{id}") pattern = upper == "DELETE" ? "/api/v1/drills/{free_drill}" : "/api/v1/drills/{drill}";
+      if (pattern == "/api/v1/me/assignments/{id}/plays") pattern = "/api/v1/me/assignments/{assignment}/plays";
+      EXPECT_TRUE(covered.contains({upper, pattern})) << upper << " " << path << " is documented but not in the table";
+    }
+  }
+}
+
+TEST_F(RecordsApiTest, IdsThatAreNotIntegersOrNameNothingAnswer404) {
+  const Clinic& c = clinic();
+  const World w = make_world(c.teacher);
+  for (const char* path : {"/api/v1/children/abc", "/api/v1/children/0", "/api/v1/children/-3", "/api/v1/children/99999999",
+                                  "/api/v1/children/1e3/records", "/api/v1/drills/x"})
+    EXPECT_EQ(call("GET", path, "", c.admin).status, 404) << path;
+  EXPECT_EQ(call("DELETE", w.base() + "/records/99999999", "", c.teacher).status, 404);
+  EXPECT_EQ(call("GET", w.base() + "/records/nope/audio", "", c.teacher).status, 404);
+  EXPECT_EQ(call("DELETE", w.base() + "/assignments/99999999", "", c.teacher).status, 404);
+  // Another teacher's child and a missing one get the very same answer.
+  const HttpResult other = call("GET", "/api/v1/children/" + std::to_string(w.child), "", c.other_teacher);
+  const HttpResult missing = call("GET", "/api/v1/children/99999999", "", c.other_teacher);
+  EXPECT_EQ(other.status, 404);
+  EXPECT_EQ(body_of(other)["error"], body_of(missing)["error"]);
+  // A record of one child reached through another child's path is not found either.
+  const World v = make_world(c.teacher);
+  EXPECT_EQ(call("GET", v.base() + "/records/" + std::to_string(w.record) + "/audio", "", c.teacher).status, 404);
+  EXPECT_EQ(call("DELETE", v.base() + "/assignments/" + std::to_string(w.assignment), "", c.teacher).status, 404);
+}
+
+// Bad bodies -------------------------------------------------------------------------------------------------
+
+struct BadBody {
+  std::string body;
+  int status;
+  std::string names;  // in the detail
+  std::string content_type = "application/json";
+};
+
+// Each bad body answers status naming the field, and the state read before and after is the same.
+void expect_refused(const std::string& method, const std::string& path, const std::string& cookie, const std::vector<BadBody>& cases,
+                    const std::function<std::string()>& state) {
+  for (const BadBody& b : cases) {
+    const std::string before = state();
+    const HttpResult r = call(method, path, b.body, cookie, b.content_type);
+    EXPECT_EQ(r.status, b.status) << method << " " << path << " " << b.body.substr(0, 200) << " -> " << r.body;
+    const json j = body_of(r);
+    EXPECT_TRUE(j.is_object() && j.contains("error") && j.contains("detail")) << r.body;
+    if (j.is_object() && j.contains("detail")) {
+      EXPECT_NE(j["detail"].get<std::string>().find(b.names), std::string::npos)
+          << method << " " << path << " " << b.body.substr(0, 200) << ": the detail should name '" << b.names << "': " << r.body;
+    }
+    EXPECT_EQ(state(), before) << method << " " << path << " " << b.body.substr(0, 200) << " changed what is stored";
+  }
+}
+
+TEST_F(RecordsApiTest, BadChildBodiesAreRefusedNamingTheFieldAndStoreNothing) {
+  const Clinic& c = clinic();
+  const World w = make_world(c.teacher);
+  const auto children = [&] { return call("GET", "/api/v1/children", "", c.admin).body; };
+  const auto with = [](const std::function<void(json&)>& change) {
+    json b = new_child_body();
+    change(b);
+    return b.dump();
+  };
+  expect_refused("POST", "/api/v1/children", c.admin,
+                 {{"[]", 422, "body"},
+                  {"{\"pseudonym\":", 400, ""},
+                  {new_child_body().dump(), 415, "application/json", "text/plain"},
+                  {with([](json& b) { b["pseudonym"] = 5; }), 422, "pseudonym"},
+                  {with([](json& b) { b["pseudonym"] = ""; }), 422, "pseudonym"},
+                  {with([](json& b) { b["pseudonym"] = std::string(65, 'x'); }), 422, "pseudonym"},
+                  {with([](json& b) { b.erase("birth_year"); }), 422, "birth_year"},
+                  {with([](json& b) { b["birth_year"] = "2018"; }), 422, "birth_year"},
+                  {with([](json& b) { b["birth_year"] = 2018.5; }), 422, "birth_year"},
+                  {with([](json& b) { b["birth_year"] = 1890; }), 422, "birth_year"},
+                  {with([](json& b) { b["birth_year"] = true; }), 422, "birth_year"},
+                  {with([](json& b) { b["hearing"] = "deaf"; }), 422, "hearing"},
+                  {with([](json& b) { b["notes"] = 7; }), 422, "notes"},
+                  {with([](json& b) { b.erase("consent"); }), 422, "consent"},
+                  {with([](json& b) { b["consent"] = "yes"; }), 422, "consent"},
+                  {with([](json& b) { b["consent"]["given_by"] = "uncle"; }), 422, "consent.given_by"},
+                  {with([](json& b) { b["consent"]["date"] = "2024-13-01"; }), 422, "consent.date"},
+                  {with([](json& b) { b["consent"]["date"] = "2999-01-01"; }), 422, "consent.date"},
+                  {with([](json& b) { b["consent"]["witness"] = "x"; }), 422, "witness"},
+                  {with([](json& b) { b["legal_name"] = "Wang Xiaoming"; }), 422, "legal_name"},
+                  {with([](json& b) { b["teacher_ids"] = {"x"}; }), 422, "teacher_ids[0]"},
+                  {with([&](json& b) { b["teacher_ids"] = {c.rater_id}; }), 422, "teacher_ids"}},
+                 children);
+  // Only an admin names a child's teachers.
+  expect_refused("POST", "/api/v1/children", c.teacher,
+                 {{with([&](json& b) { b["teacher_ids"] = {c.other_teacher_id}; }), 403, "teacher_ids"}}, children);
+
+  const auto stored = [&] { return export_of(w); };
+  expect_refused("PATCH", w.base(), c.teacher,
+                 {{"{}", 422, "body"},
+                  {"[1]", 422, "body"},
+                  {R"({"notes":"x")", 400, ""},
+                  {R"({"notes":"x"})", 415, "application/json", "text/plain"},
+                  {R"({"birth_year":"x"})", 422, "birth_year"},
+                  {R"({"birth_year":2101})", 422, "birth_year"},
+                  {R"({"hearing":"loud"})", 422, "hearing"},
+                  {R"({"pseudonym":""})", 422, "pseudonym"},
+                  {R"({"pseudonym":null})", 422, "pseudonym"},
+                  {R"({"notes":"fine","colour":"red"})", 422, "colour"},
+                  {json{{"teacher_ids", {c.other_teacher_id}}}.dump(), 403, "teacher_ids"}},
+                 stored);
+  expect_refused("PATCH", w.base(), c.admin,
+                 {{R"({"teacher_ids":[0]})", 422, "teacher_ids[0]"},
+                  {R"({"teacher_ids":"1"})", 422, "teacher_ids"},
+                  {json{{"teacher_ids", {c.teacher_id, c.teacher_id}}}.dump(), 422, "teacher_ids[1]"},
+                  {json{{"teacher_ids", {c.rater_id}}}.dump(), 422, "teacher_ids"}},
+                 stored);
+  // And a good patch does change it: an admin sets the teachers.
+  const HttpResult set = call("PATCH", w.base(), json{{"teacher_ids", {c.teacher_id, c.other_teacher_id}}}.dump(), c.admin);
+  ASSERT_EQ(set.status, 200) << set.body;
+  EXPECT_EQ(body_of(set)["child"]["teacher_ids"], json({c.teacher_id, c.other_teacher_id}));
+  EXPECT_EQ(call("GET", w.base(), "", c.other_teacher).status, 200);
+}
+
+TEST_F(RecordsApiTest, BadRecordBodiesAndAudioAreRefusedAndStoreNothing) {
+  const Clinic& c = clinic();
+  const World w = make_world(c.teacher);
+  const auto stored = [&] { return export_of(w); };
+  expect_refused("POST", w.base() + "/records", c.teacher,
+                 {{"[1]", 422, "body"},
+                  {R"({"target":"zhi1")", 400, ""},
+                  {R"({"target":"zhi1","produced":"zi1"})", 415, "application/json", "text/plain"},
+                  {R"({"target":"zhi1"})", 422, "produced"},
+                  {R"({"produced":"zi1"})", 422, "target"},
+                  {R"({"target":1,"produced":"zi1"})", 422, "target"},
+                  {R"({"target":"zhi1","produced":["zi1"]})", 422, "produced"},
+                  {R"({"target":"zhx1","produced":"zi1"})", 422, "target"},
+                  {R"({"target":"zhi1","produced":"qqq9"})", 422, "produced"},
+                  {R"({"target":"zhi1 shi4","produced":"zi1"})", 422, "produced"},
+                  {R"({"target":"zhi1","produced":"zi1","date":"2024-02-30"})", 422, "date"},
+                  {R"({"target":"zhi1","produced":"zi1","date":"4 March"})", 422, "date"},
+                  {R"({"target":"zhi1","produced":"zi1","date":")" + today_utc(3) + "\"}", 422, "date"},
+                  {R"({"target":"zhi1","produced":"zi1","date":20240304})", 422, "date"},
+                  {R"({"target":"zhi1","produced":"zi1","note":7})", 422, "note"},
+                  {R"({"target":"zhi1","produced":"zi1","note":")" + std::string(501, 'n') + "\"}", 422, "note"},
+                  {R"({"target":"zhi1","produced":"zi1","kinds":["tone"]})", 422, "kinds"}},
+                 stored);
+  const std::string audio = w.base() + "/records/" + std::to_string(w.record) + "/audio";
+  std::string big = wav((1'000'001 - 44) / 2);
+  big.resize(1'000'001, '\0');
+  std::string bad_rate = wav(100);  // 96000 Hz: the rate's little-endian bytes 00 77 01 00
+  bad_rate[24] = '\x00';
+  bad_rate[25] = '\x77';
+  bad_rate[26] = '\x01';
+  expect_refused("PUT", audio, c.teacher,
+                 {{wav(100), 415, "audio/wav", "application/octet-stream"},
+                  {wav(100), 415, "audio/wav", "application/json"},
+                  {wav(100), 415, "audio/wav", ""},
+                  {big, 413, "1000000", "audio/wav"},
+                  {"this is not a wav file at all, just text", 422, "audio", "audio/wav"},
+                  {bad_rate, 422, "audio", "audio/wav"},
+                  {"RIFF", 422, "audio", "audio/x-wav"}},
+                 stored);
+  // The other spellings of the type are taken, and the bytes come back as they went.
+  const std::string fresh = wav(1234);
+  for (const char* type : {"audio/x-wav", "audio/wave", "Audio/WAV; codecs=1"}) {
+    const HttpResult put = call("PUT", audio, fresh, c.teacher, type);
+    ASSERT_EQ(put.status, 200) << type << " " << put.body;
+    EXPECT_EQ(body_of(put)["record"]["audio_bytes"], fresh.size());
+    EXPECT_TRUE(body_of(put)["record"]["has_audio"].get<bool>());
+  }
+  const HttpResult got = call("GET", audio, "", c.teacher);
+  EXPECT_EQ(got.status, 200);
+  EXPECT_EQ(got.content_type, "audio/wav");
+  EXPECT_EQ(got.body, fresh);
+  EXPECT_EQ(got.header("Cache-Control"), "no-store");
+  // The export carries it as base64.
+  const json exported = json::parse(export_of(w));
+  ASSERT_EQ(exported["records"].size(), 1u);
+  EXPECT_EQ(base64_decode(exported["records"][0]["audio"]), fresh);
+}
+
+TEST_F(RecordsApiTest, BadDrillAssignmentAndPlayBodiesAreRefusedAndStoreNothing) {
+  const Clinic& c = clinic();
+  const World w = make_world(c.teacher);
+  const auto drills = [&] { return call("GET", "/api/v1/drills", "", c.teacher).body; };
+  const auto item = [](const std::string& fields) { return R"({"name":"d","items":[{"text":"zhi1")" + fields + "}]}"; };
+  json many = {{"name", "long"}, {"items", json::array()}};
+  for (int i = 0; i < 101; ++i) many["items"].push_back({{"text", "zhi1"}});
+  const std::vector<BadBody> bad_drills = {
+      {"[]", 422, "body"},
+      {R"({"name":"d","items":[{"text":"zhi1"}])", 400, ""},
+      {R"({"name":"d","items":[{"text":"zhi1"}]})", 415, "application/json", "text/plain"},
+      {R"({"items":[{"text":"zhi1"}]})", 422, "name"},
+      {R"({"name":"","items":[{"text":"zhi1"}]})", 422, "name"},
+      {R"({"name":"d"})", 422, "items"},
+      {R"({"name":"d","items":[]})", 422, "items"},
+      {R"({"name":"d","items":{"text":"zhi1"}})", 422, "items"},
+      {R"({"name":"d","items":["zhi1"]})", 422, "items[0]"},
+      {many.dump(), 422, "items"},
+      {item(R"(,"repetitions":0)"), 422, "items[0].repetitions"},
+      {item(R"(,"repetitions":21)"), 422, "items[0].repetitions"},
+      {item(R"(,"repetitions":"3")"), 422, "items[0].repetitions"},
+      {item(R"(,"repetitions":2.5)"), 422, "items[0].repetitions"},
+      {item(R"(,"pair_with":5)"), 422, "items[0].pair_with"},
+      {item(R"(,"pair_with":"zzx9")"), 422, "items[0].pair_with"},
+      {item(R"(,"colour":"red")"), 422, "colour"},
+      {R"({"name":"d","items":[{"text":"zhx1"}]})", 422, "items[0].text"},
+      {R"({"name":"d","source":"magic","items":[{"text":"zhi1"}]})", 422, "source"},
+      {R"({"name":"d","owner":3,"items":[{"text":"zhi1"}]})", 422, "owner"}};
+  expect_refused("POST", "/api/v1/drills", c.teacher, bad_drills, drills);
+  expect_refused("PUT", "/api/v1/drills/" + std::to_string(w.drill), c.teacher, bad_drills, drills);
+  // An assigned drill is not deleted.
+  const HttpResult assigned = call("DELETE", "/api/v1/drills/" + std::to_string(w.drill), "", c.teacher);
+  EXPECT_EQ(assigned.status, 409) << assigned.body;
+
+  const std::int64_t others = id_of(call("POST", "/api/v1/drills", R"({"name":"theirs","items":[{"text":"si4"}]})", c.other_teacher), "drill");
+  const auto stored = [&] { return export_of(w); };
+  const auto assignment = [](const json& drill_id, const json& due) { return json{{"drill_id", drill_id}, {"due_date", due}}.dump(); };
+  expect_refused("POST", w.base() + "/assignments", c.teacher,
+                 {{"[]", 422, "body"},
+                  {assignment(w.drill, "2099-12-31"), 415, "application/json", "text/plain"},
+                  {assignment(std::to_string(w.drill), "2099-12-31"), 422, "drill_id"},
+                  {assignment(0, "2099-12-31"), 422, "drill_id"},
+                  {assignment(99999999, "2099-12-31"), 422, "drill_id"},
+                  {assignment(others, "2099-12-31"), 422, "drill_id"},
+                  {assignment(w.drill, "2000-01-01"), 422, "due_date"},
+                  {assignment(w.drill, "soon"), 422, "due_date"},
+                  {assignment(w.drill, 20991231), 422, "due_date"},
+                  {json{{"drill_id", w.drill}}.dump(), 422, "due_date"},
+                  {json{{"drill_id", w.drill}, {"due_date", "2099-12-31"}, {"priority", 1}}.dump(), 422, "priority"}},
+                 stored);
+
+  const std::string child = child_signs_in(w, c.teacher);
+  const std::string plays = "/api/v1/me/assignments/" + std::to_string(w.assignment) + "/plays";
+  expect_refused("POST", plays, child,
+                 {{"{}", 422, "event"},
+                  {R"({"event":"play","item":0})", 415, "application/json", "text/plain"},
+                  {R"({"event":"jump"})", 422, "event"},
+                  {R"({"event":"play"})", 422, "item"},
+                  {R"({"event":"play","item":2})", 422, "item"},
+                  {R"({"event":"play","item":-1})", 422, "item"},
+                  {R"({"event":"play","item":"0"})", 422, "item"},
+                  {R"({"event":"complete","item":0})", 422, "item"},
+                  {R"({"event":"play","item":0,"at_s":5})", 422, "at_s"}},
+                 stored);
+  EXPECT_EQ(call("POST", "/api/v1/me/assignments/99999999/plays", R"({"event":"play","item":0})", child).status, 404);
+
+  for (const char* query : {"children=x", "children=", "children=1,,2", "children=-1", "children=1;2"})
+    EXPECT_EQ(call("GET", std::string("/api/v1/analysis?") + query, "", c.teacher).status, 400) << query;
+}
+
+// Audit, erasure ---------------------------------------------------------------------------------------------
+
+TEST_F(RecordsApiTest, ReadsAndChangesAreAuditedWithIdsNeverContent) {
+  const Clinic& c = clinic();
+  const std::string pseudonym = "审计测试小红";
+  const World w = make_world(c.teacher, pseudonym);
+  const std::string record = std::to_string(w.record);
+  ASSERT_EQ(call("GET", w.base(), "", c.teacher).status, 200);
+  ASSERT_EQ(call("PATCH", w.base(), R"({"notes":"private note about hearing"})", c.teacher).status, 200);
+  ASSERT_EQ(call("GET", w.base() + "/records", "", c.teacher).status, 200);
+  ASSERT_EQ(call("GET", w.base() + "/records/" + record + "/audio", "", c.teacher).status, 200);
+  ASSERT_EQ(call("GET", w.base() + "/analysis", "", c.teacher).status, 200);
+  ASSERT_EQ(call("GET", w.base() + "/export", "", c.admin).status, 200);
+  ASSERT_EQ(call("GET", w.base() + "/assignments", "", c.teacher).status, 200);
+  const std::string child = child_signs_in(w, c.teacher);
+  ASSERT_EQ(call("GET", "/api/v1/me/assignments", "", child).status, 200);
+  const std::string plays = "/api/v1/me/assignments/" + std::to_string(w.assignment) + "/plays";
+  ASSERT_EQ(call("POST", plays, R"({"event":"play","item":0})", child).status, 201);
+  ASSERT_EQ(call("POST", plays, R"({"event":"complete"})", child).status, 201);
+  ASSERT_EQ(call("DELETE", w.base() + "/records/" + record, "", c.teacher).status, 204);
+  ASSERT_EQ(call("DELETE", w.base() + "/assignments/" + std::to_string(w.assignment), "", c.teacher).status, 204);
+  ASSERT_EQ(call("DELETE", "/api/v1/drills/" + std::to_string(w.free_drill), "", c.teacher).status, 204);
+  ASSERT_EQ(call("DELETE", w.base() + "/codes", "", c.teacher).status, 200);
+  ASSERT_EQ(call("DELETE", w.base(), "", c.teacher).status, 204);
+
+  // The whole log, page by page (newest first).
+  std::string log;
+  std::set<std::tuple<std::string, std::string, std::int64_t, std::int64_t>> seen;  // action, kind, id, actor
+  for (std::int64_t before = 0;;) {
+    const HttpResult page = call("GET", "/api/v1/audit?limit=1000&before=" + std::to_string(before), "", c.admin);
+    ASSERT_EQ(page.status, 200) << page.body;
+    log += page.body;
+    const json entries = body_of(page)["entries"];
+    for (const json& e : entries)
+      seen.emplace(e["action"], e["object_kind"], e["object_id"].get<std::int64_t>(), e["actor_user_id"].get<std::int64_t>());
+    if (entries.size() < 1000) break;
+    before = entries.back()["id"].get<std::int64_t>();
+  }
+  const std::int64_t t = c.teacher_id;
+  const std::int64_t admin = user_id(c.admin);
+  const std::vector<std::tuple<std::string, std::string, std::int64_t, std::int64_t>> expected = {
+      {"create", "child", w.child, t},          {"create", "record", w.record, t},        {"update", "audio", w.record, t},
+      {"create", "drill", w.drill, t},          {"create", "assignment", w.assignment, t}, {"read", "child", w.child, t},
+      {"update", "child", w.child, t},          {"read", "record", w.record, t},           {"read", "audio", w.record, t},
+      {"read", "analysis", w.child, t},         {"export", "child", w.child, admin},       {"read", "assignment", w.assignment, t},
+      {"issue_code", "child_code", w.child, t}, {"read", "assignment", w.assignment, w.child},
+      {"play", "assignment", w.assignment, w.child}, {"complete", "assignment", w.assignment, w.child},
+      {"delete", "record", w.record, t},        {"delete", "assignment", w.assignment, t}, {"delete", "drill", w.free_drill, t},
+      {"revoke_codes", "child_code", w.child, t}, {"erase", "child", w.child, t}};
+  for (const auto& e : expected)
+    EXPECT_TRUE(seen.contains(e)) << "no audit entry (" << std::get<0>(e) << ", " << std::get<1>(e) << ", " << std::get<2>(e)
+                                  << ") by user " << std::get<3>(e);
+  for (const std::string& content : {pseudonym, std::string("private note"), std::string("zhi1"), std::string("cochlear")})
+    EXPECT_EQ(log.find(content), std::string::npos) << "the audit log holds content: " << content;
+}
+
+TEST_F(RecordsApiTest, EraseRemovesEverythingAndTheCodeNoLongerSignsIn) {
+  const Clinic& c = clinic();
+  const World w = make_world(c.teacher);
+  const HttpResult code = call("POST", w.base() + "/codes", "", c.teacher);
+  ASSERT_EQ(code.status, 201);
+  const std::string typed = body_of(code)["code"];
+  const HttpResult in = call("POST", "/api/v1/session/child", json{{"code", typed}}.dump());
+  ASSERT_EQ(in.status, 201);
+  const std::string device = in.header("Set-Cookie").substr(0, in.header("Set-Cookie").find(';'));
+  ASSERT_EQ(call("GET", "/api/v1/me/assignments", "", device).status, 200);
+  const json before = json::parse(export_of(w));
+  EXPECT_EQ(before["records"].size(), 1u);
+  EXPECT_EQ(before["assignments"].size(), 1u);
+  EXPECT_EQ(before["drills"].size(), 1u);
+  EXPECT_EQ(before["child_codes"].size(), 1u);
+  EXPECT_EQ(before["child"]["pseudonym"], "小明");
+
+  ASSERT_EQ(call("DELETE", w.base(), "", c.teacher).status, 204);
+  EXPECT_EQ(call("GET", w.base() + "/export", "", c.admin).status, 404);
+  EXPECT_EQ(call("GET", w.base(), "", c.admin).status, 404);
+  EXPECT_EQ(call("GET", w.base() + "/records", "", c.admin).status, 404);
+  EXPECT_EQ(call("GET", w.base() + "/records/" + std::to_string(w.record) + "/audio", "", c.admin).status, 404);
+  EXPECT_EQ(call("DELETE", w.base(), "", c.admin).status, 404);
+  EXPECT_EQ(call("GET", "/api/v1/me/assignments", "", device).status, 401) << "the child's device is signed out";
+  EXPECT_EQ(call("POST", "/api/v1/session/child", json{{"code", typed}}.dump()).status, 401) << "the code no longer signs in";
+  const json list = body_of(call("GET", "/api/v1/children", "", c.admin));
+  for (const json& child : list["children"]) EXPECT_NE(child["id"], w.child);
+  // The drill it was assigned is the teacher's and stays; now unassigned, it can go.
+  EXPECT_EQ(call("DELETE", "/api/v1/drills/" + std::to_string(w.drill), "", c.teacher).status, 204);
+}
+
+TEST_F(RecordsApiTest, RevokingCodesSignsTheDevicesOut) {
+  const Clinic& c = clinic();
+  const World w = make_world(c.teacher);
+  const std::string device = child_signs_in(w, c.teacher);
+  ASSERT_EQ(call("GET", "/api/v1/me/assignments", "", device).status, 200);
+  const HttpResult revoked = call("DELETE", w.base() + "/codes", "", c.teacher);
+  ASSERT_EQ(revoked.status, 200);
+  EXPECT_EQ(body_of(revoked)["revoked"], 1);
+  EXPECT_EQ(call("GET", "/api/v1/me/assignments", "", device).status, 401);
+}
+
+// Analysis, proposed drill, assignment played ----------------------------------------------------------------
+
+int cell(const json& confusion, const std::string& row, const std::string& column) {
+  const std::vector<std::string> labels = confusion["labels"];
+  const auto r = std::find(labels.begin(), labels.end(), row), c = std::find(labels.begin(), labels.end(), column);
+  if (r == labels.end() || c == labels.end()) return -1;
+  return confusion["counts"][r - labels.begin()][c - labels.begin()];
+}
+
+std::int64_t child_with_records(const std::string& teacher, const std::vector<std::array<std::string, 3>>& records) {
+  const std::int64_t child = id_of(call("POST", "/api/v1/children", new_child_body().dump(), teacher), "child");
+  for (const auto& [target, produced, date] : records) {
+    const HttpResult r = call("POST", "/api/v1/children/" + std::to_string(child) + "/records",
+                              json{{"target", target}, {"produced", produced}, {"date", date}}.dump(), teacher);
+    EXPECT_EQ(r.status, 201) << target << " " << produced << ": " << r.body;
+  }
+  return child;
+}
+
+TEST_F(RecordsApiTest, AnalysisCountsHandMadeRecords) {
+  const Clinic& c = clinic();
+  // 2024-03-04 is a Monday of ISO week 10, 2024-03-11 of week 11.
+  const std::int64_t child = child_with_records(c.teacher, {{"zhi1", "zi1", "2024-03-04"},
+                                                            {"zhi1", "zi1", "2024-03-04"},
+                                                            {"zhi1", "zhi1", "2024-03-11"},
+                                                            {"zi1", "zhi1", "2024-03-11"},
+                                                            {"shi4", "shi4", "2024-03-11"},
+                                                            {"ma1", "ma3", "2024-03-11"}});
+  const std::string base = "/api/v1/children/" + std::to_string(child);
+  const json records = body_of(call("GET", base + "/records", "", c.teacher))["records"];
+  ASSERT_EQ(records.size(), 6u);
+  EXPECT_EQ(records[0]["kinds"], json({"retroflex"}));
+  EXPECT_EQ(records[2]["kinds"], json::array()) << "a correct attempt has no kinds";
+  EXPECT_EQ(records[5]["kinds"], json({"tone"}));
+
+  const HttpResult r = call("GET", base + "/analysis", "", c.teacher);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json a = body_of(r);
+  EXPECT_EQ(a["attempts"], 6);
+  EXPECT_EQ(a["errors"], 4);
+  // By rate, then errors, then text: ma1 1/1, zi1 1/1, zhi1 2/3.
+  ASSERT_EQ(a["fallible_texts"].size(), 3u) << a["fallible_texts"];
+  EXPECT_EQ(a["fallible_texts"][0]["text"], "ma1");
+  EXPECT_EQ(a["fallible_texts"][1]["text"], "zi1");
+  EXPECT_EQ(a["fallible_texts"][2]["text"], "zhi1");
+  EXPECT_EQ(a["fallible_texts"][2]["attempts"], 3);
+  EXPECT_EQ(a["fallible_texts"][2]["errors"], 2);
+  EXPECT_NEAR(a["fallible_texts"][2]["rate"].get<double>(), 2.0 / 3.0, 1e-9);
+  ASSERT_EQ(a["confusable_pairs"].size(), 2u) << a["confusable_pairs"];
+  EXPECT_EQ(a["confusable_pairs"][0], json({{"a", "zhi1"}, {"b", "zi1"}, {"a_heard_as_b", 2}, {"b_heard_as_a", 1}, {"count", 3}}));
+  EXPECT_EQ(a["confusable_pairs"][1], json({{"a", "ma1"}, {"b", "ma3"}, {"a_heard_as_b", 1}, {"b_heard_as_a", 0}, {"count", 1}}));
+  // Syllables: target zh heard as z twice, z as zh once; tone 1 as tone 3 once.
+  EXPECT_EQ(cell(a["confusion"]["initials"], "zh", "z"), 2);
+  EXPECT_EQ(cell(a["confusion"]["initials"], "z", "zh"), 1);
+  EXPECT_EQ(cell(a["confusion"]["initials"], "zh", "zh"), 1);
+  EXPECT_EQ(cell(a["confusion"]["initials"], "sh", "sh"), 1);
+  EXPECT_EQ(cell(a["confusion"]["tones"], "1", "3"), 1);
+  EXPECT_EQ(cell(a["confusion"]["tones"], "1", "1"), 4);
+  ASSERT_EQ(a["weeks"].size(), 2u) << a["weeks"];
+  EXPECT_EQ(a["weeks"][0], json({{"week", "2024-W10"}, {"attempts", 2}, {"errors", 2}, {"by_kind", {{"retroflex", 2}}}}));
+  EXPECT_EQ(a["weeks"][1], json({{"week", "2024-W11"}, {"attempts", 4}, {"errors", 2}, {"by_kind", {{"retroflex", 1}, {"tone", 1}}}}));
+  EXPECT_FALSE(a["units"].empty());
+
+  // A group adds the children's attempts; progress shows the same weeks.
+  const std::int64_t second = child_with_records(c.teacher, {{"si4", "shi4", "2024-03-11"}});
+  const HttpResult group = call("GET", "/api/v1/analysis?children=" + std::to_string(child) + "," + std::to_string(second), "", c.teacher);
+  ASSERT_EQ(group.status, 200) << group.body;
+  EXPECT_EQ(body_of(group)["attempts"], 7);
+  EXPECT_EQ(body_of(group)["errors"], 5);
+  EXPECT_EQ(body_of(group)["children"], json({child, second}));
+  EXPECT_EQ(call("GET", "/api/v1/analysis?children=" + std::to_string(child), "", c.other_teacher).status, 404);
+  const json all = body_of(call("GET", "/api/v1/analysis", "", c.teacher));
+  EXPECT_GE(all["attempts"].get<int>(), 7);
+  const json progress = body_of(call("GET", base + "/progress", "", c.teacher));
+  EXPECT_EQ(progress["weeks"], a["weeks"]);
+  EXPECT_EQ(progress["units"], a["units"]);
+}
+
+TEST_F(RecordsApiTest, ProposedDrillTakesTheTopPairsThenTheTextsInNoPair) {
+  const Clinic& c = clinic();
+  const std::string d = "2024-03-04";
+  const std::int64_t child = child_with_records(c.teacher, {{"zhi1", "zi1", d}, {"zhi1", "zi1", d}, {"zhi1", "zi1", d},
+                                                            {"chi1", "ci1", d}, {"chi1", "ci1", d}, {"shi1", "si1", d},
+                                                            {"shi1", "si1", d}, {"ri4", "li4", d}, {"ma1", "ma3", d},
+                                                            {"ba1", "pa1", d}});
+  const HttpResult r = call("GET", "/api/v1/children/" + std::to_string(child) + "/proposed-drill", "", c.teacher);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json drill = body_of(r)["drill"];
+  EXPECT_EQ(drill["source"], "proposed");
+  // Pairs by count, then a, then b: the sixth (ma1/ma3) is left out, so its text ma1 comes as a single.
+  const json expected = json::array({{{"text", "zhi1"}, {"pair_with", "zi1"}, {"repetitions", 3}},
+                                     {{"text", "chi1"}, {"pair_with", "ci1"}, {"repetitions", 3}},
+                                     {{"text", "shi1"}, {"pair_with", "si1"}, {"repetitions", 3}},
+                                     {{"text", "ba1"}, {"pair_with", "pa1"}, {"repetitions", 3}},
+                                     {{"text", "li4"}, {"pair_with", "ri4"}, {"repetitions", 3}},
+                                     {{"text", "ma1"}, {"pair_with", ""}, {"repetitions", 2}}});
+  EXPECT_EQ(drill["items"], expected);
+  // It is not stored, and it can be: POST it as it came.
+  const HttpResult saved = call("POST", "/api/v1/drills", drill.dump(), c.teacher);
+  ASSERT_EQ(saved.status, 201) << saved.body;
+  EXPECT_EQ(body_of(saved)["drill"]["items"], expected);
+
+  const std::int64_t correct = child_with_records(c.teacher, {{"zhi1", "zhi1", d}});
+  const HttpResult none = call("GET", "/api/v1/children/" + std::to_string(correct) + "/proposed-drill", "", c.teacher);
+  EXPECT_EQ(none.status, 422);
+  EXPECT_EQ(body_of(none)["error"], "no_errors") << none.body;
+  const std::int64_t empty = child_with_records(c.teacher, {});
+  EXPECT_EQ(call("GET", "/api/v1/children/" + std::to_string(empty) + "/proposed-drill", "", c.teacher).status, 422);
+}
+
+TEST_F(RecordsApiTest, AChildPlaysItsAssignmentAndTheTeacherSeesTheProgress) {
+  const Clinic& c = clinic();
+  World w = make_world(c.teacher);
+  // A second assignment, due later, which the child leaves alone.
+  const std::int64_t later = id_of(call("POST", w.base() + "/assignments", json{{"drill_id", w.free_drill}, {"due_date", "2099-12-31"}}.dump(), c.teacher),
+                                   "assignment");
+  const std::string child = child_signs_in(w, c.teacher);
+  const HttpResult mine = call("GET", "/api/v1/me/assignments", "", child);
+  ASSERT_EQ(mine.status, 200) << mine.body;
+  const json list = body_of(mine)["assignments"];
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0]["id"], w.assignment);
+  ASSERT_EQ(list[0]["drill"]["items"].size(), 2u);
+  EXPECT_EQ(list[0]["drill"]["items"][0]["pair_with"], "zi1");
+
+  const std::string plays = "/api/v1/me/assignments/" + std::to_string(w.assignment) + "/plays";
+  for (int item : {0, 1, 1}) {
+    const HttpResult p = call("POST", plays, json{{"event", "play"}, {"item", item}}.dump(), child);
+    ASSERT_EQ(p.status, 201) << p.body;
+    EXPECT_EQ(body_of(p)["play"]["item"], item);
+    EXPECT_EQ(body_of(p)["assignment"]["completed_s"], 0);
+  }
+  const HttpResult done = call("POST", plays, R"({"event":"complete"})", child);
+  ASSERT_EQ(done.status, 201) << done.body;
+  EXPECT_EQ(body_of(done)["play"]["event"], "complete");
+  EXPECT_GT(body_of(done)["assignment"]["completed_s"].get<std::int64_t>(), 0);
+
+  // Not completed first.
+  const json after = body_of(call("GET", "/api/v1/me/assignments", "", child))["assignments"];
+  ASSERT_EQ(after.size(), 2u);
+  EXPECT_EQ(after[0]["id"], later);
+  EXPECT_EQ(after[1]["id"], w.assignment);
+
+  const HttpResult progress = call("GET", w.base() + "/progress", "", c.teacher);
+  ASSERT_EQ(progress.status, 200) << progress.body;
+  bool found = false;
+  const json seen = body_of(progress);
+  for (const json& a : seen["assignments"]) {
+    if (a["id"] != w.assignment) continue;
+    found = true;
+    EXPECT_GT(a["completed_s"].get<std::int64_t>(), 0);
+    EXPECT_EQ(a["plays"], 3);
+    EXPECT_EQ(a["items_played"], 2);
+    EXPECT_EQ(a["item_count"], 2);
+  }
+  EXPECT_TRUE(found) << progress.body;
+  // The child sees only its own: another child's assignment is not found.
+  const World other = make_world(c.teacher);
+  EXPECT_EQ(call("POST", "/api/v1/me/assignments/" + std::to_string(other.assignment) + "/plays", R"({"event":"play","item":0})", child).status, 404);
+}
+
+// Retention --------------------------------------------------------------------------------------------------
+
+// A second `fayin serve` on the store of the first (SQLite in WAL mode takes both), with extra arguments: what
+// it printed up to its "listening on" line, then its exit status on SIGTERM.
+class SecondServer {
+ public:
+  explicit SecondServer(const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {FAYIN_BINARY, "serve", "--listen", "127.0.0.1:0", "--db", server().db().string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      dup2(fds[1], STDOUT_FILENO);
+      const int log = open((server().dir() / "second.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(log, STDERR_FILENO);
+      close(fds[0]);
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    close(fds[1]);
+    fd_ = fds[0];
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+    while (std::chrono::steady_clock::now() < deadline && output_.find("listening on") == std::string::npos) {
+      pollfd p{fd_, POLLIN, 0};
+      if (poll(&p, 1, 200) <= 0) continue;
+      char buf[512];
+      const ssize_t n = read(fd_, buf, sizeof buf);
+      if (n <= 0) break;
+      output_.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  ~SecondServer() { stop(); }
+  bool listening() const { return output_.find("listening on") != std::string::npos; }
+  const std::string& output() const { return output_; }
+  int stop() {
+    if (pid_ <= 0) return -1;
+    kill(pid_, SIGTERM);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    char buf[512];
+    ssize_t n;
+    while ((n = read(fd_, buf, sizeof buf)) > 0) output_.append(buf, static_cast<std::size_t>(n));
+    close(fd_);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int fd_ = -1;
+  std::string output_;
+};
+
+TEST_F(RecordsApiTest, RetentionPurgesOldAudioAtStartAndKeepsTheRecords) {
+  const Clinic& c = clinic();
+  const World w = make_world(c.teacher);
+  const std::int64_t recent = id_of(call("POST", w.base() + "/records", R"({"target":"shi4","produced":"si4"})", c.teacher), "record");
+  ASSERT_EQ(call("PUT", w.base() + "/records/" + std::to_string(recent) + "/audio", wav(300), c.teacher, "audio/wav").status, 200);
+  {
+    // The first record's audio was stored three days ago.
+    auto db = store::Database::open(server().db());
+    ASSERT_TRUE(db) << db.error().message;
+    auto age = db->prepare("UPDATE record_audio SET stored_s = stored_s - 3 * 86400 WHERE record_id = ?1");
+    ASSERT_TRUE(age) << age.error().message;
+    age->bind(1, w.record);
+    ASSERT_TRUE(age->run());
+    ASSERT_EQ(db->changes(), 1);
+  }
+  SecondServer purger({"--audio-retention-days", "1"});
+  ASSERT_TRUE(purger.listening()) << purger.output();
+  EXPECT_NE(purger.output().find("event=retention_purge what=audio deleted=1 retention_days=1"), std::string::npos) << purger.output();
+  EXPECT_NE(purger.output().find("event=retention_purge what=sessions_codes_failures deleted="), std::string::npos) << purger.output();
+  EXPECT_EQ(purger.stop(), 0) << "SIGTERM stops the server and its retention thread promptly";
+
+  const std::string audio = w.base() + "/records/" + std::to_string(w.record) + "/audio";
+  EXPECT_EQ(call("GET", audio, "", c.teacher).status, 404) << "the old audio is gone";
+  EXPECT_EQ(call("GET", w.base() + "/records/" + std::to_string(recent) + "/audio", "", c.teacher).status, 200) << "the recent stays";
+  bool kept = false;
+  const json records = body_of(call("GET", w.base() + "/records", "", c.teacher));
+  for (const json& r : records["records"])
+    if (r["id"] == w.record) {
+      kept = true;
+      EXPECT_FALSE(r["has_audio"].get<bool>());
+      EXPECT_EQ(r["audio_bytes"], 0);
+    }
+  EXPECT_TRUE(kept) << "the record itself stays";
+}
+
+TEST_F(RecordsApiTest, RetentionDaysAreValidated) {
+  for (const char* bad : {"-1", "36501", "abc", "1.5"}) {
+    const CommandOutput r = run_command(FAYIN_BINARY, {"serve", "--listen", "127.0.0.1:0", "--db", (server().dir() / "unused.db").string(),
+                                                       "--audio-retention-days", bad});
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--audio-retention-days"), std::string::npos) << bad << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad << ": one line: " << r.err;
+  }
+  const CommandOutput help = run_command(FAYIN_BINARY, {"serve", "--help"});
+  EXPECT_NE(help.out.find("--audio-retention-days"), std::string::npos) << help.out;
+}
+
+}  // namespace
+}  // namespace fayin::testing
