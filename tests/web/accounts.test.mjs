@@ -265,7 +265,7 @@ test('signing out sends /admin.html to sign-in again, and a wrong password is re
 });
 
 test('a teacher signs in with the one-time password and is told /admin.html is for administrators only', async () => {
-  // An absolute next is not followed: a teacher lands on the player.
+  // An absolute next is not followed: a teacher lands on the children list (/teacher.html).
   const { page, context, problems } = await openPage(env.browser,
     `${env.server.url}/signin.html?next=${encodeURIComponent('https://example.org/admin.html')}`, { width: 768, height: 1024 });
   page.setDefaultTimeout(kTimeout);
@@ -283,10 +283,8 @@ test('a teacher signs in with the one-time password and is told /admin.html is f
   assert.match(await page.textContent('#password-count'), /12 of at least 12/, 'code points are counted');
   saveArtifact('accounts_password_768.png', await page.screenshot());
   await page.press('#repeat-password', 'Enter');
-  await page.waitForURL(`${env.server.url}/`, { timeout: kTimeout });
-  // Leave the player only once it has its head: navigating away mid-download would abort the request.
-  await page.waitForFunction(() => window.fayin?.players?.length > 0, null, { timeout: 60000 });
-  await page.waitForLoadState('networkidle');
+  await page.waitForURL(`${env.server.url}/teacher.html`, { timeout: kTimeout });
+  await page.waitForSelector('body[data-ready="true"]', { timeout: kTimeout });
 
   const safe = await page.evaluate(async () => {
     const { safeNext } = await import('/js/ui/session.js');

@@ -6,6 +6,8 @@ import { test } from 'node:test';
 import { decodePng, foregroundPixels, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
 
 const env = serverAndBrowser();
+// Free practice is for a signed-in device; a teacher's here (a child's device signs in with a code: records.test.mjs).
+const teacher = () => ({ server: env.server, role: 'teacher', name: 'ms.li' });
 
 // Resolves with the player's frames-drawn count once it has drawn `more` frames beyond `since`.
 function framesDrawnBeyond(page, since, more = 2) {
@@ -28,7 +30,7 @@ async function expectTabletLayout(page) {
 }
 
 test('at 768×1024 the start screen offers the groups and the pairs with big targets and no sideways scroll', async () => {
-  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/child.html`, { width: 768, height: 1024, touch: true });
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/child.html`, { width: 768, height: 1024, touch: true, signIn: teacher() });
   await page.waitForFunction(() => document.querySelectorAll('#choices button').length > 0, null, { timeout: 30000 });
   const choices = await page.evaluate(() => [...document.querySelectorAll('#choices button')].map(b => b.textContent.trim()));
   console.log(JSON.stringify(choices));
@@ -41,7 +43,7 @@ test('at 768×1024 the start screen offers the groups and the pairs with big tar
 
 test('a child taps through the retroflex drill: each item plays on the head, Next and Repeat work', async () => {
   const { page, context, problems } = await openPage(env.browser, `${env.server.url}/child.html?group=retroflex`,
-                                                     { width: 768, height: 1024, touch: true });
+                                                     { width: 768, height: 1024, touch: true, signIn: teacher() });
   await page.waitForFunction(() => !document.getElementById('drill').hidden, null, { timeout: 30000 });
   const drawn1 = await framesDrawnBeyond(page, 0);
   const first = await page.evaluate(() => ({ word: document.getElementById('word').textContent,

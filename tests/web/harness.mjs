@@ -95,9 +95,23 @@ export function serverAndBrowser() {
 
 // A page on a new context with the given viewport; `problems` collects console errors, page errors and
 // failed requests (favicon aside), which a test expects to stay empty.
-export async function openPage(browser, url, { width = 1280, height = 900, touch = false } = {}) {
+//
+// signIn: {server, role, name} signs the context in first as that staff user (created with staffUser), through
+// the page's own fetch of POST /api/v1/session, so that the browser stores the session cookie as it would.
+export async function openPage(browser, url, { width = 1280, height = 900, touch = false, signIn = null } = {}) {
   const context = await browser.newContext({ viewport: { width, height }, hasTouch: touch, isMobile: touch });
   const page = await context.newPage();
+  if (signIn) {
+    const password = await staffUser(signIn.server, signIn.role, signIn.name);
+    await page.goto(`${signIn.server.url}/api/v1/openapi.json`);
+    const status = await page.evaluate(async ({ name, password }) => {
+      const r = await fetch('/api/v1/session', { method: 'POST', headers: { 'Content-Type': 'application/json' },
+                                                 body: JSON.stringify({ name, password }) });
+      await r.text();  // the whole answer: a body still loading at the next navigation is an aborted request
+      return r.status;
+    }, { name: signIn.name, password });
+    if (status !== 201) throw new Error(`sign-in of ${signIn.name}: HTTP ${status}`);
+  }
   const problems = [];
   page.on('console', m => { if (m.type() === 'error' && !/favicon/.test(m.location().url)) problems.push(`console: ${m.text()}`); });
   page.on('pageerror', e => problems.push(`page error: ${e.message}`));
@@ -175,6 +189,24 @@ export function differingPixels(a, b, rect, tolerance = 24) {
 
 // Adds a staff user to a running server's store with `fayin user add`; resolves with the one-time password
 // the command prints ("user NAME (ROLE) created; one-time password: X").
+// A staff user with a password of its own (`fayin user add --password-stdin`, no change required), made once
+// per server and name; resolves to the password.
+export async function staffUser(server, role, name) {
+  server.staff ??= new Map();
+  if (!server.staff.has(name)) {
+    const password = `${name} test password`;
+    server.staff.set(name, new Promise((resolve, reject) => {
+      const child = execFile(environment('FAYIN_BINARY'), ['user', 'add', '--role', role, name, '--db', server.db, '--password-stdin'],
+                             (error, out, err) => {
+                               if (error) reject(new Error(`fayin user add ${name}: ${err || error.message}`));
+                               else resolve(password);
+                             });
+      child.stdin.end(`${password}\n`);
+    }));
+  }
+  return server.staff.get(name);
+}
+
 export async function addUser(server, role, name) {
   const stdout = await new Promise((resolve, reject) => {
     execFile(environment('FAYIN_BINARY'), ['user', 'add', '--role', role, name, '--db', server.db], (error, out, err) => {

@@ -6,9 +6,11 @@ import { test } from 'node:test';
 import { decodePng, differingPixels, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
 
 const env = serverAndBrowser();
+// The player asks for a session (docs/accounts.md): a teacher's.
+const teacher = () => ({ server: env.server, role: 'teacher', name: 'ms.li' });
 
 test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other tongue as a ghost', async () => {
-  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/?pair=zi-zhi`);
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/?pair=zi-zhi`, { signIn: teacher() });
   await page.waitForFunction(() => window.fayin?.players?.length >= 2 &&
                                    window.fayin.players.slice(0, 2).every(p => p.clip && p.state === 'ready'), null,
                              { timeout: 60000 });

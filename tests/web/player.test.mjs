@@ -7,6 +7,8 @@ import { test } from 'node:test';
 import { decodePng, differingPixels, foregroundPixels, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
 
 const env = serverAndBrowser();
+// The player asks for a session (docs/accounts.md): a teacher's.
+const teacher = () => ({ server: env.server, role: 'teacher', name: 'ms.li' });
 
 // The first player on the page, once the page has made it.
 async function firstPlayer(page) {
@@ -45,7 +47,7 @@ async function shootViews(page, name, index = 0) {
 }
 
 test('the page loads without errors and a clip of zhī plays: frames decoded and drawn, audio set up', async () => {
-  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`);
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`, { signIn: teacher() });
   await firstPlayer(page);
   const result = await page.evaluate(async () => {
     const p = window.fayin.players[0];
@@ -88,7 +90,7 @@ test('the page loads without errors and a clip of zhī plays: frames decoded and
 });
 
 test('at the key frame of zh the head shows in both views and the side view differs from zī at the mouth', async () => {
-  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`);
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`, { signIn: teacher() });
   await firstPlayer(page);
   const shots = {};
   for (const [name, text] of [['zhi', 'zhī'], ['zi', 'zī']]) {
@@ -121,7 +123,7 @@ test('at the key frame of zh the head shows in both views and the side view diff
 });
 
 test('the controls: typed text shows its decomposition and timeline, speed, Space, language, a bad text', async () => {
-  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`);
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`, { signIn: teacher() });
   await firstPlayer(page);
   await page.fill('#text-input', 'zhī 知');
   await page.press('#text-input', 'Enter');
@@ -179,7 +181,7 @@ test('the controls: typed text shows its decomposition and timeline, speed, Spac
 });
 
 test('a pause sent right after play holds, and of two loads in flight the newer wins', async () => {
-  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`);
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`, { signIn: teacher() });
   await firstPlayer(page);
   const result = await page.evaluate(async () => {
     const p = window.fayin.players[0];

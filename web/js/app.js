@@ -10,12 +10,14 @@ import { renderDecomposition, toneMarked } from './ui/decomposition.js';
 import { createTimeline } from './ui/timeline.js';
 import { createTrajectoriesPanel } from './ui/trajectories.js';
 import { fetchLibrary } from './ui/library.js';
+import { renderSessionBar, requireSession } from './ui/session.js';
 
 registerStrings({
   en: {
     'app.tagline': 'See how Mandarin sounds are made',
     'app.language': 'Language',
     'app.childMode': 'Child mode',
+    'app.children': 'Children',
     'app.textLabel': 'Pinyin (tone marks or numbers) or Hanzi',
     'app.textPlaceholder': 'zhī, zhi1 or 知',
     'app.show': 'Show',
@@ -75,6 +77,7 @@ registerStrings({
     'app.tagline': '看清普通话的发音动作',
     'app.language': '语言',
     'app.childMode': '儿童模式',
+    'app.children': '儿童',
     'app.textLabel': '拼音（声调符号或数字）或汉字',
     'app.textPlaceholder': 'zhī、zhi1 或 知',
     'app.show': '显示',
@@ -162,6 +165,12 @@ async function init() {
   }
   applyI18n(document);
   wireLanguage();
+  // Synthesis and the frame stream are for signed-in users: without a session the browser goes to sign in
+  // and comes back here.
+  const session = await requireSession();
+  if (!session) return;
+  renderSessionBar(document.getElementById('session-bar'), session);
+  document.getElementById('children-link').hidden = !['admin', 'teacher'].includes(session.user.role);
   wireControls();
   const left = await Player.create(document.getElementById('views-a'));
   app.heads.push(headOf(left, 'a'));

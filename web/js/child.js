@@ -2,10 +2,18 @@
 // talking head, slowed down, front and side by side. Nothing to type: pick a drill, then Repeat and Next.
 // A pair item plays both texts one after the other, the one playing highlighted, so the child sees the
 // difference between zī and zhī on the same face.
+//
+// Who is at the device decides the first screen: nobody signed in → the child code an adult types once
+// (POST /api/v1/session/child; the device then stays signed in for days); a child → the drills its teacher
+// assigned (GET /api/v1/me/assignments, not completed first), each played item by item × its repetitions, every
+// item that played to its end logged (POST /api/v1/me/assignments/{id}/plays {event: "play", item}) and the end
+// of the drill too ({event: "complete"}); a teacher or anyone else signed in → free practice from the library.
 
 import { Player } from './player.js';
 import { fetchLibrary, pairLabel, groupName } from './ui/library.js';
 import { registerStrings, t, getLang, setLang, applyI18n, onLangChange } from './ui/i18n.js';
+import { toneMarked } from './ui/decomposition.js';
+import { ApiError, apiRequest, currentSession } from './ui/session.js';
 
 registerStrings({
   en: {
@@ -34,6 +42,26 @@ registerStrings({
     'child.again': 'Once more',
     'child.chooseOther': 'Choose another',
     'child.playOne': 'play {text}',
+    'child.codeTitle': 'Type the code from the teacher',
+    'child.codeLabel': 'Code (8 letters and digits)',
+    'child.codeHint': '8 letters and digits; dashes and spaces do not matter.',
+    'child.codeGo': 'Start',
+    'child.codeShort': 'The code has 8 letters and digits, like K7QM-X2PD; this one has {n}.',
+    'child.codeBad': 'Only the letters A–Z (no I, L, O) and the digits 2–9 are in a code.',
+    'child.codeWrong': 'This code does not work: it is wrong, expired or revoked. Ask the teacher for a new one.',
+    'child.codeLimited': 'Too many tries. Wait {minutes} minutes, then try again.',
+    'child.codeBusy': 'Checking…',
+    'child.staffSignIn': 'Teachers: sign in for free practice',
+    'child.mine': 'My practice',
+    'child.mineEmpty': 'Nothing to practise today.',
+    'child.mineFailed': 'Could not load the practice: {detail}',
+    'child.more': 'More practice',
+    'child.moreHint': 'all the sounds',
+    'child.assignmentDone': 'done',
+    'child.assignmentProgress': '{played} of {count} played',
+    'child.backToMine': 'Back to my practice',
+    'child.logFailed': 'The teacher could not be told about this: {detail}',
+    'child.signedOut': 'This tablet is no longer signed in. Type a new code.',
   },
   zh: {
     'child.title': '看口型',
@@ -61,6 +89,26 @@ registerStrings({
     'child.again': '再来一次',
     'child.chooseOther': '选别的',
     'child.playOne': '播放 {text}',
+    'child.codeTitle': '输入老师给的登录码',
+    'child.codeLabel': '登录码（8 位字母和数字）',
+    'child.codeHint': '8 个字母和数字，短横线和空格可以不输。',
+    'child.codeGo': '开始',
+    'child.codeShort': '登录码有 8 位，例如 K7QM-X2PD；这里输入了 {n} 位。',
+    'child.codeBad': '登录码只包含字母 A–Z（没有 I、L、O）和数字 2–9。',
+    'child.codeWrong': '这个登录码不能用：输错了、已过期或已撤销。请向老师要一个新的。',
+    'child.codeLimited': '尝试次数太多，请 {minutes} 分钟后再试。',
+    'child.codeBusy': '正在检查…',
+    'child.staffSignIn': '老师：登录后自由练习',
+    'child.mine': '我的练习',
+    'child.mineEmpty': '今天没有要练习的。',
+    'child.mineFailed': '练习加载失败：{detail}',
+    'child.more': '更多练习',
+    'child.moreHint': '所有的音',
+    'child.assignmentDone': '完成了',
+    'child.assignmentProgress': '已练 {played} 个，共 {count} 个',
+    'child.backToMine': '回到我的练习',
+    'child.logFailed': '没能告诉老师：{detail}',
+    'child.signedOut': '这台平板电脑已退出登录，请输入新的登录码。',
   },
 });
 
@@ -77,6 +125,9 @@ const kSpeedKey = 'fayin.child.speed';
 const kPairGapMs = 700; // a pause between the two texts of a pair so they read as two, not one word
 const kEndSlackMs = 4000; // if 'ended' never arrives (a lost connection), stop waiting after duration + this
 const kPairsId = 'pairs';
+// The code alphabet (docs/accounts.md): no 0 O 1 I L; typing ignores case, spaces and dashes.
+const kCodeAlphabet = /^[2-9A-HJKMNP-Z]{8}$/;
+const kCodeLength = 8;
 
 const $ = (id) => document.getElementById(id);
 
@@ -89,29 +140,213 @@ const state = {
   generation: 0, // bumped to cancel the playing sequence when the child presses Repeat or Next
   cancelWait: null,
   loadChain: Promise.resolve(),
+  session: null, // GET /api/v1/session's answer, null when nobody is signed in
+  assignments: null, // the child's, from /me/assignments
+  assignment: null, // the one being played; null in free practice
 };
 
 init();
 
-function init() {
+async function init() {
   applyI18n();
   wireControls();
   onLangChange(renderLanguage);
   renderLanguage();
+  try {
+    state.session = await currentSession();
+  } catch (error) {
+    setStatus('boot-status', t('child.libraryFailed', { detail: error.message }));
+    return;
+  }
+  setStatus('boot-status', '');
+  if (!state.session) return showCodeEntry();
+  if (state.session.user.role === 'child') return loadAssignments();
   loadLibrary();
+}
+
+// ---- the child code ----
+
+function showCodeEntry(reasonKey = null) {
+  cancelPlaying();
+  showScreen('code-entry');
+  if (reasonKey) showCodeMessage(t(reasonKey));
+  $('code-input').focus();
+}
+
+function showCodeMessage(text) {
+  $('code-message').textContent = text;
+  $('code-message').hidden = !text;
+  $('code-input').setAttribute('aria-invalid', String(Boolean(text)));
+}
+
+async function submitCode(event) {
+  event.preventDefault();
+  const code = $('code-input').value.replace(/[\s-]/g, '').toUpperCase();
+  if (code.length !== kCodeLength) return showCodeMessage(t('child.codeShort', { n: code.length }));
+  if (!kCodeAlphabet.test(code)) return showCodeMessage(t('child.codeBad'));
+  showCodeMessage('');
+  const button = $('code-submit');
+  button.disabled = true;
+  setStatus('boot-status', t('child.codeBusy'));
+  try {
+    state.session = await apiRequest('/api/v1/session/child', { method: 'POST', body: { code } });
+  } catch (error) {
+    setStatus('boot-status', '');
+    if (error instanceof ApiError && error.status === 429) {
+      showCodeMessage(t('child.codeLimited', { minutes: Math.max(1, Math.ceil((error.retryAfter_s || 60) / 60)) }));
+    } else if (error instanceof ApiError && error.status === 401) {
+      showCodeMessage(t('child.codeWrong'));
+    } else {
+      showCodeMessage(error.detail || error.message);
+    }
+    $('code-input').select();
+    $('code-input').focus();
+    return;
+  } finally {
+    button.disabled = false;
+  }
+  setStatus('boot-status', '');
+  $('code-input').value = '';
+  if (state.session.user.role === 'child') loadAssignments();
+  else loadLibrary();
+}
+
+// ---- the child's assignments ----
+
+async function loadAssignments() {
+  showScreen('mine');
+  setStatus('mine-status', t('child.loadingLibrary'));
+  try {
+    state.assignments = (await apiRequest('/api/v1/me/assignments')).assignments;
+  } catch (error) {
+    if (error instanceof ApiError && error.status === 401) {
+      state.session = null;
+      return showCodeEntry('child.signedOut');
+    }
+    setStatus('mine-status', t('child.mineFailed', { detail: error.detail || error.message }));
+    return;
+  }
+  setStatus('mine-status', state.assignments.length ? '' : t('child.mineEmpty'));
+  renderAssignments();
+  $('mine-list').querySelector('button')?.focus();
+}
+
+function showMine() {
+  cancelPlaying();
+  state.assignment = null;
+  loadAssignments();
+}
+
+// Not completed first (the server's order); a completed one keeps its star and can be played again.
+function renderAssignments() {
+  if (!state.assignments) return;
+  const cards = state.assignments.map((a) => {
+    const button = document.createElement('button');
+    button.type = 'button';
+    button.className = 'child-btn child-choice child-assignment';
+    button.dataset.assignmentId = String(a.id);
+    button.dataset.completed = String(Boolean(a.completed_s));
+    button.append(span('child-choice-name', a.drill_name, 'zh-CN'));
+    const preview = (a.drill?.items || []).slice(0, 4).map((x) => (x.pair_with ? `${marked(x.text)} / ${marked(x.pair_with)}` : marked(x.text)));
+    button.append(span('child-choice-texts', preview.join(' · '), 'zh-Latn-pinyin'));
+    const lang = getLang() === 'zh' ? 'zh-CN' : 'en';
+    if (a.completed_s) {
+      button.append(span('child-choice-hint child-assignment-done', `★ ${t('child.assignmentDone')}`, lang));
+    } else {
+      // One star per item, filled once played: a child who cannot read numbers yet sees how far it got.
+      const stars = span('child-choice-hint child-assignment-stars', starsOf(a.items_played, a.item_count), lang);
+      stars.setAttribute('aria-label', t('child.assignmentProgress', { played: a.items_played, count: a.item_count }));
+      stars.setAttribute('role', 'img');
+      stars.dataset.progress = `${a.items_played}/${a.item_count}`;
+      button.append(stars);
+    }
+    button.addEventListener('click', () => startAssignment(a));
+    return button;
+  });
+  cards.push(choiceButton(t('child.more'), t('child.moreHint'), () => loadLibrary()));
+  $('mine-list').replaceChildren(...cards);
+}
+
+const kMaxStars = 10;
+
+function starsOf(played, count) {
+  if (count > kMaxStars) return `${'★'.repeat(Math.round((played / count) * kMaxStars))}${'☆'.repeat(kMaxStars - Math.round((played / count) * kMaxStars))}`;
+  return `${'★'.repeat(played)}${'☆'.repeat(Math.max(0, count - played))}`;
+}
+
+function choiceButton(name, hint, onClick) {
+  const button = document.createElement('button');
+  button.type = 'button';
+  button.className = 'child-btn child-choice';
+  button.append(span('child-choice-name', name, getLang() === 'zh' ? 'zh-CN' : 'en'));
+  button.append(span('child-choice-hint', hint, getLang() === 'zh' ? 'zh-CN' : 'en'));
+  button.addEventListener('click', onClick);
+  return button;
+}
+
+// "zhi1 shi4" → "zhī shì": drills are stored tone-numbered; the child sees tone marks.
+function marked(text) {
+  return String(text).split(/\s+/).map(toneMarked).join(' ');
+}
+
+// An assignment's drill as the steps the child goes through: every item as often as its repetitions, in order.
+function assignmentDrill(assignment) {
+  const items = [];
+  (assignment.drill?.items || []).forEach((item, index) => {
+    for (let r = 0; r < Math.max(1, item.repetitions || 1); r++) {
+      items.push(item.pair_with
+        ? { kind: 'pair', a: marked(item.text), b: marked(item.pair_with), id: `item-${index}`, item: index }
+        : { kind: 'single', text: marked(item.text), item: index });
+    }
+  });
+  return { id: null, items };
+}
+
+function startAssignment(assignment) {
+  const drill = assignmentDrill(assignment);
+  if (!drill.items.length) return;
+  state.assignment = assignment;
+  setStatus('done-status', '');
+  startDrill(drill, 0);
+}
+
+// Tells the teacher's page what the child did; a failure is shown small and does not stop the child.
+async function logPlay(body) {
+  const assignment = state.assignment;
+  if (!assignment) return;
+  try {
+    const answer = await apiRequest(`/api/v1/me/assignments/${assignment.id}/plays`, { method: 'POST', body });
+    if (answer?.assignment) Object.assign(assignment, answer.assignment);
+  } catch (error) {
+    if (error instanceof ApiError && error.status === 401) {
+      state.session = null;
+      return showCodeEntry('child.signedOut');
+    }
+    setStatus($('done').hidden ? 'status' : 'done-status', t('child.logFailed', { detail: error.detail || error.message }));
+  }
 }
 
 function wireControls() {
   $('lang').addEventListener('click', () => setLang(getLang() === 'zh' ? 'en' : 'zh'));
-  $('back').addEventListener('click', showStart);
+  $('back').addEventListener('click', goBack);
   $('repeat').addEventListener('click', () => playItem());
   $('next').addEventListener('click', next);
   $('again').addEventListener('click', () => startDrill(state.drill, 0));
   $('choose').addEventListener('click', showStart);
+  $('done-mine').addEventListener('click', showMine);
+  $('code-form').addEventListener('submit', submitCode);
+  $('code-input').addEventListener('input', () => showCodeMessage(''));
   for (const button of document.querySelectorAll('.child-speed')) {
     button.addEventListener('click', () => chooseSpeed(Number(button.dataset.speed)));
   }
   document.addEventListener('keydown', onKey);
+}
+
+// Back from a drill: to the child's own list, or to the free practice's choices; from those choices, a child
+// goes back to its own list.
+function goBack() {
+  if (state.assignment || !$('start').hidden) return showMine();
+  showStart();
 }
 
 // Space and Enter repeat, → goes on, ← goes back. On a focused button Space and Enter keep their own meaning
@@ -149,6 +384,7 @@ function renderLanguage() {
     button.setAttribute('aria-label', t('child.speedLabel', { speed: button.dataset.speed }));
   }
   if (state.library && !$('start').hidden) renderChoices();
+  if (state.assignments && !$('mine').hidden) renderAssignments();
   if (state.drill) renderProgress();
   if (state.drill && !$('drill').hidden) renderWordLabels();
 }
@@ -156,6 +392,8 @@ function renderLanguage() {
 // ---- start screen ----
 
 async function loadLibrary() {
+  state.assignment = null;
+  showScreen('start');
   setStatus('start-status', t('child.loadingLibrary'));
   try {
     state.library = await fetchLibrary();
@@ -211,6 +449,7 @@ function drillOf(id) {
 
 function showStart() {
   cancelPlaying();
+  if (state.assignment) return showMine();
   showScreen('start');
   setUrl(null);
   if (state.library) renderChoices();
@@ -262,6 +501,10 @@ function next() {
   cancelPlaying();
   showScreen('done');
   $('again').focus();
+  if (state.assignment) {
+    $('done-mine').focus();
+    logPlay({ event: 'complete' });
+  }
 }
 
 function showItem(at) {
@@ -354,14 +597,20 @@ async function playItem(which) {
   const generation = cancelPlaying();
   const player = await ensurePlayer();
   if (!player || generation !== state.generation) return;
+  let allEnded = true;
   for (const [step, i] of order.entries()) {
     if (step > 0 && !(await wait(kPairGapMs, generation))) return;
-    if (!(await playText(player, texts[i], i, generation))) return;
+    const end = await playText(player, texts[i], i, generation);
+    if (!end) return;
+    allEnded &&= end === 'ended';
   }
   highlight(-1);
+  // A play counts for the teacher when every text of the item played to its end (a tap on one card of a pair
+  // replays that card only and does not count).
+  if (state.assignment && allEnded && order.length === texts.length) logPlay({ event: 'play', item: item.item });
 }
 
-// Resolves true when text played to its end, false when cancelled or failed.
+// Resolves 'ended' when text played to its end, 'timeout' when the end never came, false when cancelled or failed.
 async function playText(player, text, index, generation) {
   highlight(index);
   let clip;
@@ -392,14 +641,14 @@ function loadInOrder(player, text) {
 function waitEnded(player, clip, generation) {
   const limitMs = clip.duration_ms / state.speed + kEndSlackMs;
   return new Promise((resolve) => {
-    const finish = (ok) => {
+    const finish = (how) => {
       player.removeEventListener('ended', onEnded);
       clearTimeout(timer);
       state.cancelWait = null;
-      resolve(ok && generation === state.generation);
+      resolve(how && generation === state.generation ? how : false);
     };
-    const onEnded = () => finish(true);
-    const timer = setTimeout(() => finish(true), limitMs);
+    const onEnded = () => finish('ended');
+    const timer = setTimeout(() => finish('timeout'), limitMs);
     player.addEventListener('ended', onEnded);
     state.cancelWait = () => finish(false);
   });
@@ -459,14 +708,20 @@ async function ensurePlayer() {
 // ---- page ----
 
 function showScreen(name) {
-  for (const id of ['start', 'drill', 'done']) $(id).hidden = id !== name;
-  $('back').hidden = name === 'start';
+  for (const id of ['code-entry', 'mine', 'start', 'drill', 'done']) $(id).hidden = id !== name;
+  const child = state.session?.user.role === 'child';
+  $('back').hidden = name === 'code-entry' || name === 'mine' || (name === 'start' && !child) ||
+    (name === 'done' && Boolean(state.assignment));  // the done screen has its own way back
+  // Assigned drills end with the way back to the child's list; free practice with "again" and "choose".
+  $('done-mine').hidden = !state.assignment;
+  $('choose').hidden = Boolean(state.assignment);
   $('progress').hidden = name !== 'drill';
   renderSpeed();
 }
 
 // Keeps the drill in the address so a reload (or a bookmark on the tablet) comes back to it.
 function setUrl(drillId) {
+  if (state.assignment) return;
   const url = new URL(location.href);
   url.searchParams.delete('group');
   url.searchParams.delete('pair');

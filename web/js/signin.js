@@ -1,7 +1,8 @@
 // The sign-in page (signin.html): name and password, then, for a user whose password was a one-time one, a
 // new password; then ?next= when it is a path on this server, else the user's home (/admin.html for
-// administrators, the player for everyone else). ?step=password opens at the password step (a page sent the
-// user here because the one-time password is still to be changed); ?reason=signed_out says so.
+// administrators, /teacher.html for teachers, the player for everyone else). ?step=password opens at the
+// password step (a page sent the user here because the one-time password is still to be changed);
+// ?reason=signed_out says so.
 
 import { t, registerStrings, applyI18n, wireLanguageToggle } from './ui/i18n.js';
 import { ApiError, apiRequest, currentSession, describeError, roleName, safeNext, signOut } from './ui/session.js';
@@ -97,9 +98,12 @@ const ui = {
 const query = new URLSearchParams(location.search);
 const page = { user: null, status: null, messages: new Map() };
 
+// Each role's home page: administrators manage users, teachers their children, raters start at the player.
+const kHome = { admin: '/admin.html', teacher: '/teacher.html' };
+
 // Where to go once signed in: a safe ?next=, else the role's home.
 function destination(user) {
-  return safeNext(query.get('next')) ?? (user.role === 'admin' ? '/admin.html' : '/');
+  return safeNext(query.get('next')) ?? kHome[user.role] ?? '/';
 }
 
 // ---- messages (kept as functions so they follow the language) ----

@@ -1,0 +1,384 @@
+// The teacher's pages and a child's assigned drill in Debian's headless Chromium against a real server: a
+// teacher signs in and lands on /teacher.html, adds a child (consent required), records zhi1 heard as zi1 with a
+// WAV (a file that is no WAV is refused before upload), sees the record, plays its audio and finds the heatmap
+// cell zh → z filled; makes a drill from the library with a pair, previews it on the head, assigns it with a due
+// date and issues a child code. A separate context (a child's tablet, 768×1024, touch) types the code, sees the
+// assignment, plays it through to the done screen; the teacher reloads the child's page and finds it completed
+// with its plays counted, cannot delete the drill while it is assigned, exports the child and erases it.
+// Every wait is on a state (DOM text, player.state, a response) with a bound, never on a frame being drawn.
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { test } from 'node:test';
+
+import { openPage, saveArtifact, serverAndBrowser, staffUser } from './harness.mjs';
+
+const env = serverAndBrowser();
+const kTimeout = 30000;
+const kPlayTimeout = 90000;   // a clip synthesized and streamed on a loaded two-core machine
+const kTeacher = 'ms.wang';
+const kChild = '小明';
+const shared = { teacher: null, childId: null, drillId: null, code: null };
+
+// The problems openPage collected, less the refusals a step provoked on purpose: each `[status, route]` drops its
+// "HTTP status: url" lines and as many of the console's "Failed to load resource … status of N" lines.
+function unexpected(problems, allowed) {
+  const consoleAllowance = new Map();
+  const left = problems.filter((p) => {
+    const m = p.match(/^HTTP (\d+): https?:\/\/[^/]+(\/[^?]*)/);
+    if (!m) return true;
+    const ok = allowed.some(([status, route]) => String(status) === m[1] && (route instanceof RegExp ? route.test(m[2]) : route === m[2]));
+    if (ok) consoleAllowance.set(m[1], (consoleAllowance.get(m[1]) || 0) + 1);
+    return !ok;
+  });
+  return left.filter((p) => {
+    const m = p.match(/^console: Failed to load resource: the server responded with a status of (\d+)/);
+    if (!m || !consoleAllowance.get(m[1])) return true;
+    consoleAllowance.set(m[1], consoleAllowance.get(m[1]) - 1);
+    return false;
+  });
+}
+
+// A 16 kHz mono 16-bit PCM WAV of a quiet 440 Hz tone.
+function wav(seconds = 0.25, rate = 16000) {
+  const n = Math.round(seconds * rate);
+  const b = Buffer.alloc(44 + 2 * n);
+  b.write('RIFF', 0, 'ascii');
+  b.writeUInt32LE(36 + 2 * n, 4);
+  b.write('WAVE', 8, 'ascii');
+  b.write('fmt ', 12, 'ascii');
+  b.writeUInt32LE(16, 16);
+  b.writeUInt16LE(1, 20);
+  b.writeUInt16LE(1, 22);
+  b.writeUInt32LE(rate, 24);
+  b.writeUInt32LE(2 * rate, 28);
+  b.writeUInt16LE(2, 32);
+  b.writeUInt16LE(16, 34);
+  b.write('data', 36, 'ascii');
+  b.writeUInt32LE(2 * n, 40);
+  for (let i = 0; i < n; i++) b.writeInt16LE(Math.round(4000 * Math.sin((2 * Math.PI * 440 * i) / rate)), 44 + 2 * i);
+  return b;
+}
+
+function localDate(days = 0) {
+  const d = new Date();
+  d.setDate(d.getDate() + days);
+  return `${d.getFullYear()}-${String(d.getMonth() + 1).padStart(2, '0')}-${String(d.getDate()).padStart(2, '0')}`;
+}
+
+async function english(page) {
+  await page.locator('.lang-toggle button[data-lang="en"]').click();
+}
+
+async function noSidewaysScroll(page) {
+  // Charts follow their column's width a frame after it changes (ResizeObserver): wait for that, boundedly.
+  await page.waitForFunction(() => [...document.querySelectorAll('.uplot')]
+    .every((u) => u.getBoundingClientRect().right <= document.documentElement.clientWidth), null, { timeout: 10000 });
+  const { overflow, widest } = await page.evaluate(() => {
+    const width = document.documentElement.clientWidth;
+    const wide = [...document.querySelectorAll('body *')].filter((el) => el.getBoundingClientRect().right > width + 1);
+    const name = (el) => `${el.tagName.toLowerCase()}${el.id ? `#${el.id}` : ''}${el.className && typeof el.className === 'string' ? `.${el.className.split(' ').join('.')}` : ''}`;
+    return { overflow: document.documentElement.scrollWidth - width, widest: wide.slice(0, 5).map(name) };
+  });
+  assert.ok(overflow <= 0, `no sideways scrolling (${overflow} px too wide: ${widest.join(', ')})`);
+}
+
+test('a teacher signs in, lands on /teacher.html and adds a child; consent is required', async () => {
+  const password = await staffUser(env.server, 'teacher', kTeacher);
+  const opened = await openPage(env.browser, `${env.server.url}/teacher.html`, { width: 1280, height: 900 });
+  shared.teacher = opened;
+  const { page } = opened;
+  page.setDefaultTimeout(kTimeout);
+  await page.waitForURL(/\/signin\.html\?next=%2Fteacher\.html/);
+  await page.locator('#signin-step').waitFor({ state: 'visible' });
+  await page.fill('#name', kTeacher);
+  await page.fill('#password', password);
+  await page.press('#password', 'Enter');
+  await page.waitForURL(/\/teacher\.html$/);
+  await page.waitForSelector('body[data-ready="true"]');
+  await english(page);
+  assert.match(await page.textContent('#children-table tbody'), /No children yet/);
+  assert.match(await page.textContent('#session-bar'), /ms\.wang \(teacher\)/);
+
+  // Without consent the form says what is missing and sends nothing.
+  await page.fill('#child-pseudonym', kChild);
+  await page.fill('#child-birth-year', '2019');
+  await page.click('#add-child-submit');
+  await page.waitForFunction(() => /Consent given by.*Date consent was given/.test(document.querySelector('#add-child-message').textContent));
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'consent-given-by');
+
+  await page.selectOption('#child-hearing', 'cochlear_implant');
+  await page.fill('#child-notes', 'prefers the side view');
+  await page.selectOption('#consent-given-by', 'parent');
+  await page.fill('#consent-date', localDate());
+  await page.click('#add-child-submit');
+  const link = page.locator('#added-child-link');
+  await link.waitFor({ state: 'visible' });
+  const row = page.locator('#children-table tbody tr[data-child-id]');
+  await row.first().waitFor();
+  assert.match(await row.first().textContent(), /小明.*2019.*cochlear implant/);
+  assert.equal(await page.getAttribute('#children-table', 'data-summaries'), 'loaded');
+  assert.equal(await row.first().locator('[data-open]').getAttribute('data-open'), '0');
+  shared.childId = Number(await row.first().getAttribute('data-child-id'));
+  saveArtifact('records_teacher_1280.png', await page.screenshot({ fullPage: true }));
+  await link.click();
+  await page.waitForURL(new RegExp(`/record\\.html\\?child=${shared.childId}$`));
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.match(await page.textContent('#view-consent'), new RegExp(`Given by the parent on ${localDate()}; recorded by you`));
+  assert.equal(await page.textContent('#view-hearing'), 'cochlear implant');
+});
+
+test('the teacher records zhi1 heard as zi1 with a WAV: the record, its audio and the heatmap cell zh → z', async () => {
+  const { page } = shared.teacher;
+  // Refused before any upload: not a WAV, and a WAV over 1,000,000 bytes.
+  await page.setInputFiles('#record-audio', { name: 'attempt.mp3', mimeType: 'audio/mpeg', buffer: Buffer.from('ID3 not a wav') });
+  await page.waitForFunction(() => /attempt\.mp3 is not a WAV file/.test(document.querySelector('#record-message').textContent));
+  await page.setInputFiles('#record-audio', { name: 'long.wav', mimeType: 'audio/wav', buffer: wav(32) });
+  await page.waitForFunction(() => /long\.wav is 1,024,044 bytes: at most 1,000,000/.test(document.querySelector('#record-message').textContent));
+
+  const audio = wav(0.25);
+  await page.setInputFiles('#record-audio', { name: 'attempt.wav', mimeType: 'audio/wav', buffer: audio });
+  await page.waitForFunction(() => /attempt\.wav: 8,044 bytes, WAV/.test(document.querySelector('#record-audio-check').textContent));
+  await page.fill('#record-target', 'zhi1');
+  await page.fill('#record-produced', 'zi1');
+  await page.fill('#record-note', 'tongue tip forward');
+  await page.click('#record-submit');
+  await page.waitForFunction(() => /Saved: zhī heard as zī/.test(document.querySelector('#record-status').textContent));
+  const row = page.locator('#records-table tbody tr[data-record-id]');
+  await row.first().waitFor();
+  assert.equal(await row.count(), 1);
+  assert.equal(await row.first().getAttribute('data-kinds'), 'retroflex');
+  assert.match(await row.first().textContent(), /zhī.*zī.*retroflex.*tongue tip forward/);
+  assert.match(await row.first().textContent(), /8044 bytes/);
+
+  // A correct attempt counts for the rates.
+  await page.fill('#record-target', 'shi4');
+  await page.fill('#record-produced', 'shì');
+  await page.click('#record-submit');
+  await page.waitForFunction(() => /Saved: shì, heard right/.test(document.querySelector('#record-status').textContent));
+  await page.waitForFunction(() => document.querySelectorAll('#records-table tbody tr[data-record-id]').length === 2);
+
+  // The recording plays back from the server.
+  await page.locator('#records-table tr[data-kinds="retroflex"] button.rec-play').click();
+  await page.waitForFunction(() => {
+    const a = document.querySelector('#records-table audio');
+    return a && a.readyState >= 1 && a.duration > 0.2 && a.duration < 0.3;
+  }, null, { timeout: kTimeout });
+
+  // The analysis: zh heard as z in the initials, the fallible text and the pair; the trends plot the week.
+  const cell = '#child-analysis td[data-target="zh"][data-produced="z"]';
+  await page.waitForFunction((sel) => Number(document.querySelector(sel)?.dataset.count) === 1, cell);
+  assert.equal((await page.textContent(cell)).trim(), '1');
+  assert.match(await page.getAttribute(cell, 'title'), /zh heard as z: 1/);
+  const background = await page.$eval(cell, (td) => getComputedStyle(td).backgroundColor);
+  assert.notEqual(background, 'rgba(0, 0, 0, 0)', 'the confusion is coloured');
+  assert.match(await page.textContent('#child-analysis .fy-analysis-summary'), /2 attempts, 1 with errors \(50 %\)/);
+  assert.match(await page.textContent('#child-analysis .fy-fallible'), /zhī\s*1\s*1\s*100 %/);
+  assert.match(await page.textContent('#child-analysis .fy-pairs'), /zhī \/ zī|zī \/ zhī/);
+  await page.click('#child-analysis [role="tab"][data-tab="tones"]');
+  await page.waitForSelector('#child-analysis td[data-target="1"][data-produced="1"][data-count="1"]');
+  await page.keyboard.press('ArrowLeft');
+  await page.waitForSelector('#child-analysis [role="tab"][data-tab="finals"][aria-selected="true"]');
+  assert.equal(await page.evaluate(() => document.activeElement.dataset.tab), 'finals', 'arrow keys move between the tabs');
+  await page.waitForSelector('#child-trends .fy-trend[data-chart="overall"] canvas');
+  const weekRow = await page.textContent('#child-trends .fy-trend[data-chart="overall"] .fy-trend-table tbody tr');
+  assert.match(weekRow, /^\d{4}-W\d\d.*50 % \(1 of 2\)/);
+  saveArtifact('records_child_1280.png', await page.screenshot({ fullPage: true }));
+});
+
+test('the teacher makes a drill from the library with a pair, previews it on the head and assigns it', async () => {
+  const { page } = shared.teacher;
+  // The group analysis on the children's page has the child's confusion too, and the list its last record.
+  await page.goto(`${env.server.url}/teacher.html`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForSelector('#group-analysis td[data-target="zh"][data-produced="z"][data-count="1"]');
+  await page.waitForSelector('#children-table[data-summaries="loaded"]');
+  assert.match(await page.textContent(`#children-table tr[data-child-id="${shared.childId}"]`), new RegExp(localDate()));
+
+  await page.goto(`${env.server.url}/drills.html?child=${shared.childId}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.match(await page.textContent('#editor-origin'), /A new drill for 小明/);
+  await page.fill('#drill-name', 'zh or z');
+  const pair = page.locator('#library-groups button[data-pair="zi-zhi"]');
+  await pair.waitFor();
+  await pair.click();
+  await page.locator('#library-groups [data-group="retroflex"] button[data-text="zhī"]').click();
+  const items = page.locator('#drill-items li.drill-item');
+  assert.equal(await items.count(), 2);
+  assert.equal(await items.nth(0).getAttribute('data-kind'), 'pair');
+  await items.nth(1).locator('input.drill-reps').fill('2');
+  await page.setViewportSize({ width: 768, height: 1024 });
+  await noSidewaysScroll(page);
+  await page.setViewportSize({ width: 1280, height: 900 });
+  // Reorder with the keyboard-reachable buttons and back.
+  await page.getByRole('button', { name: 'Move item 2 up' }).click();
+  assert.equal(await items.nth(0).getAttribute('data-kind'), 'text');
+  assert.equal(await page.evaluate(() => document.activeElement.getAttribute('aria-label')), 'Move item 1 down');
+  await page.keyboard.press('Enter');
+  assert.equal(await items.nth(0).getAttribute('data-kind'), 'pair');
+
+  await page.getByRole('button', { name: 'Preview item 1' }).click();
+  await page.waitForFunction(() => ['playing', 'ended'].includes(window.fayin?.players?.[0]?.state), null,
+                             { timeout: kPlayTimeout });
+  saveArtifact('records_drill_editor_1280.png', await page.screenshot({ fullPage: true }));
+  // Both texts of the pair, one after the other; then the preview is over (and nothing is left loading).
+  await page.waitForSelector('#preview-stop:disabled', { timeout: kPlayTimeout });
+  assert.equal(await page.textContent('#preview-label'), 'Played zī / zhī.');
+  assert.equal(await page.evaluate(() => window.fayin.players[0].state), 'ended');
+
+  await page.click('#drill-save');
+  const assign = page.locator('#assign-link');
+  await assign.waitFor({ state: 'visible' });
+  const drillRow = page.locator('#drills-table tbody tr[data-drill-id]');
+  await drillRow.first().waitFor();
+  shared.drillId = Number(await drillRow.first().getAttribute('data-drill-id'));
+  assert.match(await drillRow.first().textContent(), /zh or z\s*2\s*from the library/);
+  await assign.click();
+
+  await page.waitForURL(/\/record\.html\?child=\d+&drill=\d+#assignments$/);
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.equal(await page.inputValue('#assign-drill'), String(shared.drillId), 'the drill just saved is chosen');
+  await page.fill('#assign-due', localDate(3));
+  await page.click('#assign-submit');
+  const assignment = page.locator('#assignments-table tbody tr[data-assignment-id]');
+  await assignment.first().waitFor();
+  assert.match(await assignment.first().textContent(), new RegExp(`zh or z\\s*${localDate(3)}\\s*0\\s*0 / 2\\s*not yet`));
+});
+
+test('the teacher issues a child code, shown once in two groups', async () => {
+  const { page } = shared.teacher;
+  await page.click('#issue-code');
+  await page.locator('#code-panel').waitFor({ state: 'visible' });
+  const code = (await page.textContent('#code-value')).trim();
+  assert.match(code, /^[2-9A-HJKMNP-Z]{4}-[2-9A-HJKMNP-Z]{4}$/);
+  assert.match(await page.textContent('#code-expires'), /Valid until \d{4}-\d\d-\d\d/);
+  shared.code = code;
+  saveArtifact('records_code_1280.png', await page.locator('#codes').screenshot());
+  await page.click('#code-done');
+  assert.equal(await page.textContent('#code-value'), '', 'the page forgets the code');
+  // At a tablet's width the page reads without sideways scrolling.
+  await page.setViewportSize({ width: 768, height: 1024 });
+  await noSidewaysScroll(page);
+  saveArtifact('records_child_768.png', await page.screenshot({ fullPage: true }));
+  await page.locator('.lang-toggle button[data-lang="zh"]').click();
+  assert.equal(await page.textContent('#records-title'), '错误记录');
+  assert.match(await page.textContent('#records-table tbody'), /翘舌/);
+  assert.match(await page.textContent('#child-analysis'), /目标 ↓ \/ 听成 →/);
+  saveArtifact('records_child_768_zh.png', await page.screenshot({ fullPage: true }));
+  await english(page);
+  await page.setViewportSize({ width: 1280, height: 900 });
+});
+
+test('on the child’s tablet the code signs in, the assignment plays through to the done screen', async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/child.html`,
+                                                     { width: 768, height: 1024, touch: true });
+  page.setDefaultTimeout(kTimeout);
+  await page.locator('#code-entry').waitFor({ state: 'visible' });
+  assert.equal(await page.getAttribute('#staff-signin', 'href'), '/signin.html?next=%2Fchild.html');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'code-input');
+  // The page follows the browser's language; the test reads English.
+  if (await page.evaluate(() => document.documentElement.lang) !== 'en') await page.locator('#lang').tap();
+  await page.waitForFunction(() => document.querySelector('#code-title').textContent === 'Type the code from the teacher');
+  await page.fill('#code-input', 'K7QM');
+  await page.locator('#code-submit').tap();
+  await page.waitForFunction(() => /has 8 letters and digits.*this one has 4/.test(document.querySelector('#code-message').textContent));
+  // Typed as an adult might read it out: lower case, a space for the dash.
+  await page.fill('#code-input', shared.code.toLowerCase().replace('-', ' '));
+  await page.locator('#code-submit').tap();
+  const card = page.locator('#mine-list button[data-assignment-id]');
+  await card.first().waitFor({ state: 'visible' });
+  assert.equal(await card.count(), 1);
+  assert.match(await card.first().textContent(), /zh or z.*zī \/ zhī · zhī/);
+  assert.equal(await card.first().locator('[data-progress]').getAttribute('aria-label'), '0 of 2 played');
+  const layout = await page.evaluate(() => ({
+    overflow: document.scrollingElement.scrollWidth - window.innerWidth,
+    smallest: Math.min(...[...document.querySelectorAll('button')].filter((b) => b.offsetParent)
+      .map((b) => Math.min(b.getBoundingClientRect().width, b.getBoundingClientRect().height))),
+  }));
+  assert.ok(layout.overflow <= 0 && layout.smallest >= 64, JSON.stringify(layout));
+  saveArtifact('records_tablet_mine_768.png', await page.screenshot());
+
+  // Steps: the pair once, zhī twice. Each step plays by itself; its play is logged when its clip(s) ended.
+  const played = [];
+  const logged = () => page.waitForResponse((r) => /\/api\/v1\/me\/assignments\/\d+\/plays$/.test(r.url()) &&
+                                                   r.request().method() === 'POST', { timeout: kPlayTimeout });
+  let next = logged();
+  await card.first().tap();
+  await page.locator('#drill').waitFor({ state: 'visible' });
+  for (let step = 1; step <= 3; step++) {
+    await page.waitForFunction((n) => document.getElementById('progress').textContent === `${n} / 3`, step);
+    const response = await next;
+    assert.equal(response.status(), 201);
+    played.push(response.request().postDataJSON());
+    if (step === 1) saveArtifact('records_tablet_pair_768.png', await page.screenshot());
+    next = logged();
+    await page.locator('#next').tap();
+  }
+  const complete = await next;
+  assert.equal(complete.status(), 201);
+  assert.deepEqual(complete.request().postDataJSON(), { event: 'complete' });
+  assert.deepEqual(played, [{ event: 'play', item: 0 }, { event: 'play', item: 1 }, { event: 'play', item: 1 }]);
+  await page.locator('#done').waitFor({ state: 'visible' });
+  assert.equal(await page.textContent('#done h2'), 'Well done!');
+  assert.ok(await page.locator('#done-mine').isVisible());
+  saveArtifact('records_tablet_done_768.png', await page.screenshot());
+
+  await page.locator('#done-mine').tap();
+  await page.waitForSelector('#mine-list button[data-assignment-id][data-completed="true"]');
+  assert.match(await page.textContent('#mine-list'), /★ done/);
+  assert.deepEqual(unexpected(problems, [[401, '/api/v1/session']]), [], problems.join('\n'));
+  await context.close();
+});
+
+test('the teacher sees the assignment completed with its plays, cannot delete the assigned drill, exports and erases', async () => {
+  const { page, problems, context } = shared.teacher;
+  await page.goto(`${env.server.url}/record.html?child=${shared.childId}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  const row = page.locator(`#assignments-table tbody tr[data-assignment-id]`).first();
+  await row.waitFor();
+  assert.equal(await row.getAttribute('data-completed'), 'true');
+  assert.equal(await row.locator('[data-plays]').getAttribute('data-plays'), '3');
+  assert.match(await row.locator('[data-items-played]').textContent(), /2 \/ 2/);
+  assert.match(await row.textContent(), /✓ \d{4}-\d\d-\d\d/);
+
+  // Export: one JSON document with the records and the audio.
+  const [download] = await Promise.all([page.waitForEvent('download', { timeout: kTimeout }), page.click('#export')]);
+  assert.match(download.suggestedFilename(), new RegExp(`^fayin-child-${shared.childId}-\\d{4}-\\d\\d-\\d\\d\\.json$`));
+  const exported = JSON.parse(readFileSync(await download.path(), 'utf8'));
+  assert.match(JSON.stringify(exported), /zhi1/);
+
+  // The drill is still assigned: the server's 409 is said plainly.
+  await page.goto(`${env.server.url}/drills.html`);
+  await page.waitForSelector('body[data-ready="true"]');
+  const remove = page.locator(`#drills-table tr[data-drill-id="${shared.drillId}"] button.rec-delete`);
+  await remove.click();
+  await remove.click();
+  await page.waitForFunction(() => /still assigned to a child/.test(document.querySelector('#drills-message').textContent));
+
+  // Proposed from the child's errors: the editor opens with the confused pair, nothing stored yet.
+  await page.goto(`${env.server.url}/record.html?child=${shared.childId}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.click('#propose');
+  await page.waitForURL(new RegExp(`/drills\\.html\\?proposed=${shared.childId}$`));
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.match(await page.textContent('#editor-origin'), /Proposed from the errors of 小明/);
+  const proposed = page.locator('#drill-items li.drill-item').first();
+  assert.equal(await proposed.getAttribute('data-kind'), 'pair');
+  const texts = await proposed.locator('input.drill-text').evaluateAll((inputs) => inputs.map((x) => x.value).sort());
+  assert.deepEqual(texts, ['zhi1', 'zi1']);
+  assert.equal(await page.locator('#drills-table tbody tr[data-drill-id]').count(), 1, 'a proposal is not stored');
+
+  // Erasing needs the pseudonym typed; then the child is gone.
+  await page.goto(`${env.server.url}/record.html?child=${shared.childId}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.ok(await page.locator('#erase-submit').isDisabled());
+  await page.fill('#erase-confirm', '小');
+  assert.ok(await page.locator('#erase-submit').isDisabled());
+  await page.fill('#erase-confirm', kChild);
+  await page.click('#erase-submit');
+  await page.waitForURL(/\/teacher\.html$/);
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.match(await page.textContent('#children-table tbody'), /No children yet/);
+
+  assert.deepEqual(unexpected(problems, [[401, '/api/v1/session'], [409, /^\/api\/v1\/drills\/\d+$/]]), [], problems.join('\n'));
+  await context.close();
+});

@@ -1,0 +1,689 @@
+// The drills page (drills.html): the teacher's drills, and the drill editor: a name and an ordered list of items
+// (a text, or a pair of texts to compare), each repeated; items come from the library (GET /api/v1/library) or
+// are typed; they move up and down or go; the drill is saved (POST, or PUT when editing) or deleted (409 while
+// assigned). Preview plays an item on one talking head on this page; a pair plays its two texts one after the
+// other on that head, the one playing named, as child mode shows pairs.
+//
+// Where the editor starts: ?drill=ID that drill; ?proposed=CHILD the drill proposed from that child's errors
+// (GET /api/v1/children/{id}/proposed-drill, not stored until saved); ?child=CHILD a new drill for that child;
+// otherwise the draft of this tab (sessionStorage), so that a reload loses nothing. After saving a drill made
+// for a child, a link assigns it to that child.
+
+import { Player } from './player.js';
+import { fetchLibrary, groupName } from './ui/library.js';
+import { t, registerStrings, applyI18n, getLang, wireLanguageToggle } from './ui/i18n.js';
+import { ApiError, apiRequest, describeError, renderSessionBar, requireSession } from './ui/session.js';
+import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, renderStaffNav, showMessage } from './ui/staff.js';
+import { markedText } from './ui/analysis.js';
+
+registerStrings({
+  en: {
+    'drills.title': 'Drills',
+    'drills.mine': 'My drills',
+    'drills.all': 'All drills',
+    'drills.colName': 'Name',
+    'drills.colItems': 'Items',
+    'drills.colSource': 'Made',
+    'drills.colUpdated': 'Changed',
+    'drills.colActions': 'Actions',
+    'drills.none': 'No drills yet: make one below.',
+    'drills.edit': 'Edit',
+    'drills.editLabel': 'Edit {name}',
+    'drills.delete': 'Delete',
+    'drills.deleteArmed': 'Delete? Press again',
+    'drills.stillAssigned': '“{name}” is still assigned to a child, so it cannot be deleted. Delete its assignments on the child’s page first.',
+    'drills.deleted': '“{name}” was deleted.',
+    'drills.new': 'New drill',
+    'drills.newTitle': 'New drill',
+    'drills.editTitle': 'Edit “{name}”',
+    'drills.proposedFor': 'Proposed from the errors of {name}: the pairs the child confuses most, then the texts the child gets wrong most often. Change anything, then save.',
+    'drills.forChild': 'A new drill for {name}.',
+    'drills.draftBack': 'Your unsaved draft is back.',
+    'drills.proposedEmpty': '{name} has no errors recorded yet, so nothing can be proposed.',
+    'drills.name': 'Name',
+    'drills.items': 'Items, in order',
+    'drills.itemsHint': 'A text, or a pair of texts to compare; each repeated 1–20 times. Preview plays it on the head.',
+    'drills.noItems': 'No items yet: add texts or pairs from the library, or type one.',
+    'drills.text': 'Text',
+    'drills.textN': 'Text of item {n}',
+    'drills.pairWith': 'compared with',
+    'drills.pairWithN': 'Second text of item {n}',
+    'drills.reps': 'times',
+    'drills.repsN': 'Repetitions of item {n}',
+    'drills.up': '↑',
+    'drills.down': '↓',
+    'drills.upN': 'Move item {n} up',
+    'drills.downN': 'Move item {n} down',
+    'drills.remove': 'Remove',
+    'drills.removeN': 'Remove item {n}',
+    'drills.previewItem': 'Preview',
+    'drills.previewN': 'Preview item {n}',
+    'drills.addItem': 'Add a text',
+    'drills.addPair': 'Add a pair',
+    'drills.save': 'Save the drill',
+    'drills.saving': 'Saving…',
+    'drills.saved': '“{name}” was saved.',
+    'drills.assignTo': 'Assign it to {name}',
+    'drills.discard': 'Start over',
+    'drills.needName': 'Give the drill a name.',
+    'drills.needItems': 'Add at least one item.',
+    'drills.needText': 'Item {n} has no text.',
+    'drills.preview': 'Preview',
+    'drills.previewHint': 'Press Preview on an item to see it on the head.',
+    'drills.previewLoading': 'Getting the head ready…',
+    'drills.previewPlaying': 'Playing {text}',
+    'drills.previewDone': 'Played {text}.',
+    'drills.previewFailed': 'Could not play “{text}”:',
+    'drills.headFailed': 'The talking head cannot be shown here:',
+    'drills.stop': 'Stop',
+    'drills.library': 'Add from the library',
+    'drills.pairs': 'Minimal pairs (Table 2)',
+    'drills.addAll': 'Add all',
+    'drills.addAllOf': 'Add all of {group}',
+    'drills.addText': 'Add {text}',
+    'drills.addPairOf': 'Add the pair {a} / {b}',
+    'drills.libraryFailed': 'The library cannot be loaded:',
+    'drills.full': 'A drill holds at most 100 items.',
+  },
+  zh: {
+    'drills.title': '练习',
+    'drills.mine': '我的练习',
+    'drills.all': '全部练习',
+    'drills.colName': '名称',
+    'drills.colItems': '项目数',
+    'drills.colSource': '来源',
+    'drills.colUpdated': '修改时间',
+    'drills.colActions': '操作',
+    'drills.none': '还没有练习，请在下面新建。',
+    'drills.edit': '编辑',
+    'drills.editLabel': '编辑 {name}',
+    'drills.delete': '删除',
+    'drills.deleteArmed': '确定删除？再按一次',
+    'drills.stillAssigned': '“{name}”仍布置给某个儿童，无法删除。请先在该儿童的页面删除相关练习。',
+    'drills.deleted': '已删除“{name}”。',
+    'drills.new': '新建练习',
+    'drills.newTitle': '新建练习',
+    'drills.editTitle': '编辑“{name}”',
+    'drills.proposedFor': '根据 {name} 的错误建议：先是最常混淆的对，然后是最常出错的文本。可以随意修改，然后保存。',
+    'drills.forChild': '为 {name} 新建练习。',
+    'drills.draftBack': '已恢复您未保存的草稿。',
+    'drills.proposedEmpty': '{name} 还没有错误记录，无法建议练习。',
+    'drills.name': '名称',
+    'drills.items': '项目（按顺序）',
+    'drills.itemsHint': '一个文本，或两个文本的对比；每项重复 1–20 次。按“预览”在头像上播放。',
+    'drills.noItems': '还没有项目：从练习库添加文本或对比，或者直接输入。',
+    'drills.text': '文本',
+    'drills.textN': '第 {n} 项的文本',
+    'drills.pairWith': '对比',
+    'drills.pairWithN': '第 {n} 项的第二个文本',
+    'drills.reps': '次',
+    'drills.repsN': '第 {n} 项的重复次数',
+    'drills.up': '↑',
+    'drills.down': '↓',
+    'drills.upN': '第 {n} 项上移',
+    'drills.downN': '第 {n} 项下移',
+    'drills.remove': '移除',
+    'drills.removeN': '移除第 {n} 项',
+    'drills.previewItem': '预览',
+    'drills.previewN': '预览第 {n} 项',
+    'drills.addItem': '添加文本',
+    'drills.addPair': '添加对比',
+    'drills.save': '保存练习',
+    'drills.saving': '正在保存…',
+    'drills.saved': '已保存“{name}”。',
+    'drills.assignTo': '布置给 {name}',
+    'drills.discard': '重新开始',
+    'drills.needName': '请为练习命名。',
+    'drills.needItems': '请至少添加一个项目。',
+    'drills.needText': '第 {n} 项没有文本。',
+    'drills.preview': '预览',
+    'drills.previewHint': '按某一项的“预览”即可在头像上观看。',
+    'drills.previewLoading': '正在准备头像…',
+    'drills.previewPlaying': '正在播放 {text}',
+    'drills.previewDone': '已播放 {text}。',
+    'drills.previewFailed': '“{text}”无法播放：',
+    'drills.headFailed': '这里无法显示说话的头像：',
+    'drills.stop': '停止',
+    'drills.library': '从练习库添加',
+    'drills.pairs': '最小对立对（表 2）',
+    'drills.addAll': '全部添加',
+    'drills.addAllOf': '添加 {group} 的全部',
+    'drills.addText': '添加 {text}',
+    'drills.addPairOf': '添加对比 {a} / {b}',
+    'drills.libraryFailed': '无法加载练习库：',
+    'drills.full': '一个练习最多 100 项。',
+  },
+});
+
+// The server's limits (docs/records.md): the inputs stop there, the server decides.
+const kMaxItems = 100;
+const kMaxRepetitions = 20;
+const kDraftKey = 'fayin.drillDraft';
+const kPreviewSpeed = 0.5;
+const kPairGapMs = 700;      // as child mode: the two texts of a pair read as two, not one word
+const kEndSlackMs = 4000;    // stop waiting for 'ended' after the clip's duration + this (a lost connection)
+
+const $ = (id) => document.getElementById(id);
+const ui = {
+  status: $('page-status'), message: $('page-message'), forbidden: $('forbidden'), content: $('content'),
+  sessionBar: $('session-bar'), nav: $('staff-nav'),
+  drillsTitle: $('drills-title'), drillsBody: document.querySelector('#drills-table tbody'), drillsMessage: $('drills-message'),
+  newDrill: $('new-drill'), editorTitle: $('editor-title'), origin: $('editor-origin'),
+  form: $('drill-form'), name: $('drill-name'), items: $('drill-items'), addItem: $('add-item'), addPair: $('add-pair'),
+  drillMessage: $('drill-message'), drillStatus: $('drill-status'), save: $('drill-save'), discard: $('drill-discard'),
+  previewLabel: $('preview-label'), previewViews: $('preview-views'), previewStop: $('preview-stop'),
+  previewMessage: $('preview-message'), libraryGroups: $('library-groups'), libraryMessage: $('library-message'),
+};
+
+const query = new URLSearchParams(location.search);
+const state = {
+  session: null, drills: [], library: null,
+  // The draft: id null for a drill not saved yet; items as editable() makes them.
+  draft: emptyDraft(),
+  child: null,         // {id, pseudonym} when the drill is made for a child
+  origin: null,        // () => words under the editor's title
+  preview: { player: null, ready: null, generation: 0, cancel: null, at: -1, text: '' },
+};
+
+function emptyDraft() {
+  return { id: null, name: '', source: 'hand', items: [] };
+}
+
+// A drill item as the editor holds it: `pair` says whether it has a second text (which may still be empty).
+function editable(item, fromLibrary) {
+  return { text: item.text, pair_with: item.pair_with || '', pair: Boolean(item.pair_with), repetitions: item.repetitions || 1,
+           fromLibrary };
+}
+
+// ---- list ----
+
+async function loadDrills() {
+  try {
+    state.drills = (await apiRequest('/api/v1/drills')).drills;
+  } catch (e) {
+    showMessage(ui.drillsMessage, () => errorText(e));
+  }
+  renderDrills();
+}
+
+function renderDrills() {
+  ui.drillsTitle.textContent = t(state.session.user.role === 'admin' ? 'drills.all' : 'drills.mine');
+  if (!state.drills.length) {
+    ui.drillsBody.replaceChildren(h('tr', {}, h('td', { colSpan: 5, className: 'account-empty' }, t('drills.none'))));
+    return;
+  }
+  ui.drillsBody.replaceChildren(...state.drills.map((d) => {
+    const edit = h('button', { type: 'button', 'aria-label': t('drills.editLabel', { name: d.name }),
+                               on: { click: () => openDrill(d) } }, t('drills.edit'));
+    const remove = h('button', { type: 'button', className: 'rec-delete' });
+    confirmingButton(remove, { key: 'drills.delete', armedKey: 'drills.deleteArmed', action: () => deleteDrill(d) });
+    return h('tr', { dataset: { drillId: String(d.id) }, className: d.id === state.draft.id ? 'is-current' : '' },
+      h('td', { className: 'account-name' }, d.name), h('td', {}, String(d.items.length)),
+      h('td', {}, t(`source.${d.source}`)), h('td', { className: 'account-time' }, localDateTime(d.updated_s)),
+      h('td', { className: 'rec-row-actions' }, edit, ' ', remove));
+  }));
+}
+
+async function deleteDrill(d) {
+  try {
+    await apiRequest(`/api/v1/drills/${d.id}`, { method: 'DELETE' });
+    state.drills = state.drills.filter((x) => x.id !== d.id);
+    if (state.draft.id === d.id) state.draft.id = null;
+    ui.drillsMessage.classList.replace('account-message', 'account-status');
+    showMessage(ui.drillsMessage, () => t('drills.deleted', { name: d.name }));
+    renderDrills();
+    renderEditorTitle();
+    saveDraft();
+  } catch (e) {
+    ui.drillsMessage.classList.replace('account-status', 'account-message');
+    if (e instanceof ApiError && e.status === 409) showMessage(ui.drillsMessage, () => errorText(e, 'drills.stillAssigned', { name: d.name }));
+    else showMessage(ui.drillsMessage, () => errorText(e));
+  }
+}
+
+// ---- editor ----
+
+function openDrill(d) {
+  setDraft({ id: d.id, name: d.name, source: d.source, items: d.items.map((x) => editable(x, false)) }, null);
+  ui.name.focus();
+  ui.editorTitle.scrollIntoView({ block: 'start' });
+}
+
+function setDraft(draft, origin) {
+  state.draft = draft;
+  state.origin = origin;
+  clearMessage(ui.drillMessage);
+  clearMessage(ui.drillStatus);
+  ui.name.value = draft.name;
+  renderEditorTitle();
+  renderItems();
+  renderDrills();
+  saveDraft();
+}
+
+function renderEditorTitle() {
+  ui.editorTitle.textContent = state.draft.id ? t('drills.editTitle', { name: state.draft.name || '…' }) : t('drills.newTitle');
+  ui.origin.hidden = !state.origin;
+  ui.origin.textContent = state.origin ? state.origin() : '';
+}
+
+function renderItems() {
+  const items = state.draft.items;
+  if (!items.length) {
+    ui.items.replaceChildren(h('li', { className: 'account-empty drill-empty' }, t('drills.noItems')));
+  } else {
+    ui.items.replaceChildren(...items.map(itemRow));
+  }
+  const full = items.length >= kMaxItems;
+  ui.addItem.disabled = full;
+  ui.addPair.disabled = full;
+}
+
+function itemRow(item, i) {
+  const n = i + 1;
+  const id = `item-${i}`;
+  const text = h('input', { type: 'text', id: `${id}-text`, value: item.text, autocomplete: 'off', spellcheck: false,
+                            className: 'drill-text', 'aria-label': t('drills.textN', { n }), lang: 'zh-Latn-pinyin' });
+  text.addEventListener('input', () => { item.text = text.value; item.fromLibrary = false; saveDraft(); });
+  const row = h('li', { className: 'drill-item', dataset: { index: String(i), kind: item.pair ? 'pair' : 'text' } },
+                h('span', { className: 'drill-n', 'aria-hidden': 'true' }, `${n}.`), text);
+  if (item.pair) {
+    const other = h('input', { type: 'text', id: `${id}-pair`, value: item.pair_with, autocomplete: 'off', spellcheck: false,
+                               className: 'drill-text', 'aria-label': t('drills.pairWithN', { n }), lang: 'zh-Latn-pinyin' });
+    other.addEventListener('input', () => { item.pair_with = other.value; item.fromLibrary = false; saveDraft(); });
+    row.append(h('span', { className: 'drill-vs' }, t('drills.pairWith')), other);
+  }
+  const reps = h('input', { type: 'number', min: 1, max: kMaxRepetitions, value: String(item.repetitions), inputMode: 'numeric',
+                            className: 'drill-reps', 'aria-label': t('drills.repsN', { n }) });
+  reps.addEventListener('input', () => { item.repetitions = Number(reps.value); saveDraft(); });
+  row.append(h('span', { className: 'drill-reps-wrap' }, '×', reps, h('span', { 'aria-hidden': 'true' }, ` ${t('drills.reps')}`)));
+  const last = state.draft.items.length - 1;
+  row.append(h('span', { className: 'drill-item-actions' },
+    h('button', { type: 'button', className: 'drill-preview-button', 'aria-label': t('drills.previewN', { n }),
+                  on: { click: () => preview(i) } }, t('drills.previewItem')),
+    h('button', { type: 'button', 'aria-label': t('drills.upN', { n }), disabled: i === 0,
+                  on: { click: () => move(i, -1, 'up') } }, t('drills.up')),
+    h('button', { type: 'button', 'aria-label': t('drills.downN', { n }), disabled: i === last,
+                  on: { click: () => move(i, 1, 'down') } }, t('drills.down')),
+    h('button', { type: 'button', 'aria-label': t('drills.removeN', { n }), on: { click: () => removeItem(i) } },
+      t('drills.remove'))));
+  if (i === state.preview.at) row.setAttribute('aria-current', 'true');
+  return row;
+}
+
+// Moves item i by delta and keeps the focus on the same button of the item where it went, so that a keyboard
+// user can press it again.
+function move(i, delta, which) {
+  const items = state.draft.items;
+  const to = i + delta;
+  if (to < 0 || to >= items.length) return;
+  [items[i], items[to]] = [items[to], items[i]];
+  renderItems();
+  saveDraft();
+  const buttons = ui.items.children[to]?.querySelectorAll('.drill-item-actions button');
+  if (!buttons) return;
+  const [same, other] = which === 'up' ? [buttons[1], buttons[2]] : [buttons[2], buttons[1]];
+  (!same.disabled ? same : !other.disabled ? other : buttons[0]).focus();
+}
+
+function removeItem(i) {
+  state.draft.items.splice(i, 1);
+  renderItems();
+  saveDraft();
+  const rows = ui.items.querySelectorAll('.drill-item');
+  (rows[Math.min(i, rows.length - 1)]?.querySelector('input') || ui.addItem).focus();
+}
+
+function addItems(newItems, { focus = true } = {}) {
+  const room = kMaxItems - state.draft.items.length;
+  if (room <= 0) {
+    showMessage(ui.drillMessage, () => t('drills.full'));
+    return;
+  }
+  if (newItems.length > room) showMessage(ui.drillMessage, () => t('drills.full'));
+  state.draft.items.push(...newItems.slice(0, room));
+  renderItems();
+  saveDraft();
+  if (focus && !newItems[0].fromLibrary) ui.items.lastElementChild?.querySelector('input')?.focus();
+}
+
+// Whether every item came from the library untouched: the drill's source then says "library".
+function sourceOf(draft) {
+  if (draft.source === 'proposed') return 'proposed';
+  return draft.items.length && draft.items.every((x) => x.fromLibrary) ? 'library' : 'hand';
+}
+
+function saveDraft() {
+  state.draft.name = ui.name.value;
+  try {
+    sessionStorage.setItem(kDraftKey, JSON.stringify({ draft: state.draft, child: state.child }));
+  } catch {
+    // No storage (private mode): the draft lasts as long as the page.
+  }
+}
+
+function forgetDraft() {
+  try {
+    sessionStorage.removeItem(kDraftKey);
+  } catch {
+    // nothing stored
+  }
+}
+
+function restoreDraft() {
+  try {
+    const saved = JSON.parse(sessionStorage.getItem(kDraftKey) || 'null');
+    if (!saved?.draft || !Array.isArray(saved.draft.items)) return false;
+    if (!saved.draft.items.length && !saved.draft.name) return false;
+    state.child = saved.child || null;
+    setDraft(saved.draft, () => t('drills.draftBack'));
+    return true;
+  } catch {
+    return false;
+  }
+}
+
+async function submit(e) {
+  e.preventDefault();
+  const draft = state.draft;
+  draft.name = ui.name.value.trim();
+  if (!draft.name) {
+    showMessage(ui.drillMessage, () => t('drills.needName'));
+    ui.name.focus();
+    return;
+  }
+  if (!draft.items.length) {
+    showMessage(ui.drillMessage, () => t('drills.needItems'));
+    ui.addItem.focus();
+    return;
+  }
+  const empty = draft.items.findIndex((x) => !x.text.trim() || (x.pair && !x.pair_with.trim()));
+  if (empty >= 0) {
+    showMessage(ui.drillMessage, () => t('drills.needText', { n: empty + 1 }));
+    const inputs = ui.items.children[empty].querySelectorAll('input.drill-text');
+    ([...inputs].find((x) => !x.value.trim()) || inputs[0]).focus();
+    return;
+  }
+  const body = {
+    name: draft.name, source: sourceOf(draft),
+    items: draft.items.map((x) => ({ text: x.text.trim(), pair_with: x.pair ? x.pair_with.trim() : '', repetitions: x.repetitions })),
+  };
+  clearMessage(ui.drillMessage);
+  clearMessage(ui.drillStatus);
+  ui.save.disabled = true;
+  ui.save.textContent = t('drills.saving');
+  try {
+    const { drill } = draft.id
+      ? await apiRequest(`/api/v1/drills/${draft.id}`, { method: 'PUT', body })
+      : await apiRequest('/api/v1/drills', { method: 'POST', body });
+    const others = state.drills.filter((d) => d.id !== drill.id);
+    state.drills = [...others, drill].sort((a, b) => a.id - b.id);
+    const child = state.child;
+    // What the server stored (texts tone-numbered) is what the editor shows from now on.
+    setDraft({ id: drill.id, name: drill.name, source: drill.source,
+               items: drill.items.map((x) => editable(x, drill.source === 'library')) }, null);
+    state.child = child;
+    forgetDraft();
+    showMessage(ui.drillStatus, () => [t('drills.saved', { name: drill.name }),
+      child ? ' ' : null,
+      child ? h('a', { id: 'assign-link', href: `/record.html?child=${child.id}&drill=${drill.id}#assignments` },
+                t('drills.assignTo', { name: child.pseudonym })) : null].filter(Boolean));
+    (document.getElementById('assign-link') || ui.name).focus();
+  } catch (err) {
+    showMessage(ui.drillMessage, () => errorText(err));
+  } finally {
+    ui.save.disabled = false;
+    ui.save.textContent = t('drills.save');
+  }
+}
+
+// ---- library ----
+
+async function loadLibrary() {
+  try {
+    state.library = await fetchLibrary();
+    clearMessage(ui.libraryMessage);
+  } catch (e) {
+    showMessage(ui.libraryMessage, () => [t('drills.libraryFailed'), ' ', h('span', { lang: 'en' }, e.message)]);
+    return;
+  }
+  renderLibrary();
+}
+
+function renderLibrary() {
+  if (!state.library) return;
+  const { groups, pairs } = state.library;
+  const sections = groups.map((g) => {
+    const name = groupName(g, getLang());
+    const add = (text) => ({ text, pair_with: '', pair: false, repetitions: 1, fromLibrary: true });
+    return h('section', { className: 'drill-group', dataset: { group: g.id } },
+      h('h4', {}, name, ' ',
+        h('button', { type: 'button', className: 'drill-add-all', 'aria-label': t('drills.addAllOf', { group: name }),
+                      on: { click: () => addItems(g.texts.map(add)) } }, t('drills.addAll'))),
+      h('div', { className: 'drill-chips' }, g.texts.map((text) => h('button', {
+        type: 'button', className: 'drill-chip', lang: 'zh-Latn-pinyin', 'aria-label': t('drills.addText', { text }),
+        dataset: { text }, on: { click: () => addItems([add(text)]) },
+      }, `+ ${text}`))));
+  });
+  sections.push(h('section', { className: 'drill-group', dataset: { group: 'pairs' } }, h('h4', {}, t('drills.pairs')),
+    h('div', { className: 'drill-chips' }, pairs.map((p) => h('button', {
+      type: 'button', className: 'drill-chip', lang: 'zh-Latn-pinyin', dataset: { pair: p.id },
+      'aria-label': t('drills.addPairOf', { a: p.a, b: p.b }), title: p.contrast || '',
+      on: { click: () => addItems([{ text: p.a, pair_with: p.b, pair: true, repetitions: 1, fromLibrary: true }]) },
+    }, `+ ${p.a} / ${p.b}`)))));
+  ui.libraryGroups.replaceChildren(...sections);
+}
+
+// ---- preview ----
+
+// The head is made on the first preview: the list and the editor need no WebGL.
+async function ensurePlayer() {
+  const p = state.preview;
+  if (!p.ready) {
+    showPreviewLabel(() => t('drills.previewLoading'));
+    p.ready = Player.create(ui.previewViews, { speaker: 'default', views: ['front', 'side'] })
+      .then((player) => {
+        p.player = player;
+        clearMessage(ui.previewMessage);
+        return player;
+      })
+      .catch((error) => {
+        showMessage(ui.previewMessage, () => [t('drills.headFailed'), ' ', h('span', { lang: 'en' }, error.message)]);
+        p.ready = null;  // the next Preview tries again
+        return null;
+      });
+  }
+  return p.ready;
+}
+
+function showPreviewLabel(render) {
+  state.preview.label = render;
+  ui.previewLabel.textContent = render();
+}
+
+function cancelPreview() {
+  const p = state.preview;
+  p.generation++;
+  p.cancel?.();
+  p.cancel = null;
+  return p.generation;
+}
+
+function markPreviewing(at) {
+  state.preview.at = at;
+  ui.items.querySelectorAll('.drill-item').forEach((row, i) => {
+    if (i === at) row.setAttribute('aria-current', 'true');
+    else row.removeAttribute('aria-current');
+  });
+}
+
+// Plays item i: its text, or the two texts of a pair one after the other.
+async function preview(i) {
+  const item = state.draft.items[i];
+  const texts = [item.text, item.pair_with].map((x) => x.trim()).filter(Boolean);
+  if (!texts.length) return;
+  const generation = cancelPreview();
+  markPreviewing(i);
+  ui.previewStop.disabled = false;
+  // In one column (a tablet) the head is below the editor: bring it into view.
+  const box = ui.previewViews.getBoundingClientRect();
+  if (box.top > innerHeight || box.bottom < 0) ui.previewViews.scrollIntoView({ block: 'nearest' });
+  const player = await ensurePlayer();
+  if (!player || generation !== state.preview.generation) return;
+  for (const [step, text] of texts.entries()) {
+    if (step > 0 && !(await pause(kPairGapMs, generation))) return;
+    const label = markedText(text);
+    showPreviewLabel(() => t('drills.previewPlaying', { text: label }));
+    let clip;
+    try {
+      clip = await player.load(text);
+    } catch (error) {
+      if (error.name === 'AbortError' || generation !== state.preview.generation) return;
+      showMessage(ui.previewMessage, () => [t('drills.previewFailed', { text: label }), ' ', h('span', { lang: 'en' }, error.message)]);
+      showPreviewLabel(() => t('drills.previewHint'));
+      return endPreview(generation);
+    }
+    if (generation !== state.preview.generation) return;
+    clearMessage(ui.previewMessage);
+    player.play({ speed: kPreviewSpeed, loop: false, frame: 0 });
+    if (!(await ended(player, clip, generation))) return;
+  }
+  const all = texts.map(markedText).join(' / ');
+  showPreviewLabel(() => t('drills.previewDone', { text: all }));
+  endPreview(generation);
+}
+
+function endPreview(generation) {
+  if (generation !== state.preview.generation) return;
+  markPreviewing(-1);
+  ui.previewStop.disabled = true;
+}
+
+function stopPreview() {
+  const generation = cancelPreview();
+  state.preview.player?.pause();
+  showPreviewLabel(() => t('drills.previewHint'));
+  endPreview(generation);
+}
+
+function ended(player, clip, generation) {
+  const limit = clip.duration_ms / kPreviewSpeed + kEndSlackMs;
+  return new Promise((resolve) => {
+    const finish = (ok) => {
+      player.removeEventListener('ended', onEnded);
+      clearTimeout(timer);
+      state.preview.cancel = null;
+      resolve(ok && generation === state.preview.generation);
+    };
+    const onEnded = () => finish(true);
+    const timer = setTimeout(() => finish(true), limit);
+    player.addEventListener('ended', onEnded);
+    state.preview.cancel = () => finish(false);
+  });
+}
+
+function pause(ms, generation) {
+  return new Promise((resolve) => {
+    const timer = setTimeout(() => {
+      state.preview.cancel = null;
+      resolve(generation === state.preview.generation);
+    }, ms);
+    state.preview.cancel = () => {
+      clearTimeout(timer);
+      resolve(false);
+    };
+  });
+}
+
+// ---- where the editor starts ----
+
+async function childOf(id) {
+  const { child } = await apiRequest(`/api/v1/children/${id}`);
+  return { id: child.id, pseudonym: child.pseudonym };
+}
+
+async function openStart() {
+  const drillId = query.get('drill');
+  const proposed = query.get('proposed');
+  const forChild = query.get('child');
+  try {
+    if (/^\d+$/.test(drillId || '')) {
+      const { drill } = await apiRequest(`/api/v1/drills/${drillId}`);
+      state.child = null;
+      return openDrill(drill);
+    }
+    if (/^\d+$/.test(proposed || '')) {
+      const [child, { drill }] = await Promise.all([childOf(proposed), apiRequest(`/api/v1/children/${proposed}/proposed-drill`)]);
+      state.child = child;
+      if (!drill.items.length) {
+        setDraft({ ...emptyDraft(), name: drill.name || '' }, () => t('drills.proposedEmpty', { name: child.pseudonym }));
+        return;
+      }
+      setDraft({ id: null, name: drill.name, source: 'proposed',
+                 items: drill.items.map((x) => editable(x, false)) },
+               () => t('drills.proposedFor', { name: child.pseudonym }));
+      return;
+    }
+    if (/^\d+$/.test(forChild || '')) {
+      state.child = await childOf(forChild);
+      const child = state.child;
+      setDraft(emptyDraft(), () => t('drills.forChild', { name: child.pseudonym }));
+      return;
+    }
+  } catch (e) {
+    showMessage(ui.drillMessage, () => errorText(e));
+  }
+  if (!restoreDraft()) setDraft(emptyDraft(), null);
+}
+
+// ---- page ----
+
+async function init() {
+  applyI18n(document);
+  let session;
+  try {
+    session = await requireSession({ roles: kStaffRoles });
+  } catch (e) {
+    ui.status.hidden = true;
+    showMessage(ui.message, () => describeError(e));
+    return;
+  }
+  if (!session) return;
+  state.session = session;
+  renderSessionBar(ui.sessionBar, session);
+  renderStaffNav(ui.nav, session, '/drills.html');
+  wireLanguageToggle(() => {
+    renderDrills();
+    renderEditorTitle();
+    renderItems();
+    renderLibrary();
+    if (state.preview.label) ui.previewLabel.textContent = state.preview.label();
+  });
+  ui.status.hidden = true;
+  if (!session.allowed) {
+    ui.forbidden.hidden = false;
+    return;
+  }
+  ui.form.addEventListener('submit', submit);
+  ui.name.addEventListener('input', () => { saveDraft(); renderEditorTitle(); });
+  ui.addItem.addEventListener('click', () => addItems([{ text: '', pair_with: '', pair: false, repetitions: 1, fromLibrary: false }]));
+  ui.addPair.addEventListener('click', () => addItems([{ text: '', pair_with: '', pair: true, repetitions: 1, fromLibrary: false }]));
+  ui.discard.addEventListener('click', () => {
+    state.child = null;
+    forgetDraft();
+    setDraft(emptyDraft(), null);
+    history.replaceState(null, '', '/drills.html');
+    ui.name.focus();
+  });
+  ui.newDrill.addEventListener('click', () => {
+    const child = state.child;
+    setDraft(emptyDraft(), child ? () => t('drills.forChild', { name: child.pseudonym }) : null);
+    ui.name.focus();
+  });
+  ui.previewStop.addEventListener('click', stopPreview);
+  ui.content.hidden = false;
+  await Promise.all([loadDrills(), loadLibrary(), openStart()]);
+  document.body.dataset.ready = 'true';
+}
+
+init();

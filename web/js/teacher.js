@@ -1,0 +1,280 @@
+// The teacher's page (teacher.html): the caller's children (an administrator sees all) with each one's open
+// assignments and the date of its last error record, a form to add a child (consent required), and the
+// analysis of the whole group. Not signed in: to sign-in and back; a rater or a child is told the page is not
+// for them.
+
+import { t, registerStrings, applyI18n, wireLanguageToggle } from './ui/i18n.js';
+import { apiRequest, describeError, renderSessionBar, requireSession } from './ui/session.js';
+import { clearMessage, errorText, h, hearingName, kHearings, kStaffRoles, localDate, renderStaffNav, showMessage } from './ui/staff.js';
+import { createAnalysisPanel } from './ui/analysis.js';
+
+registerStrings({
+  en: {
+    'teacher.title': 'Children',
+    'teacher.children': 'My children',
+    'teacher.allChildren': 'All children',
+    'teacher.colPseudonym': 'Pseudonym',
+    'teacher.colBirthYear': 'Born',
+    'teacher.colHearing': 'Hearing',
+    'teacher.colOpen': 'Open assignments',
+    'teacher.colLastRecord': 'Last record',
+    'teacher.childrenNote': 'Pseudonyms only: never a child’s legal name.',
+    'teacher.noChildren': 'No children yet: add one below.',
+    'teacher.noRecord': 'none yet',
+    'teacher.disabled': '(signed-in devices disabled)',
+    'teacher.addTitle': 'Add a child',
+    'teacher.pseudonym': 'Pseudonym (not the legal name)',
+    'teacher.pseudonymHint': '1–64 characters, any script, e.g. 小明 or Bear.',
+    'teacher.birthYear': 'Birth year',
+    'teacher.hearing': 'Hearing',
+    'teacher.notes': 'Notes (optional)',
+    'teacher.consent': 'Consent of a parent or guardian',
+    'teacher.required': 'required',
+    'teacher.consentWhy': 'These are health records of a minor: record who gave consent and when before adding the child.',
+    'teacher.consentBy': 'Consent given by',
+    'teacher.consentDate': 'Date consent was given',
+    'teacher.choose': 'choose…',
+    'teacher.teachers': 'Teachers (administrators only)',
+    'teacher.add': 'Add the child',
+    'teacher.adding': 'Adding…',
+    'teacher.missing': 'Fill in: {fields}.',
+    'teacher.added': '{name} was added.',
+    'teacher.open': 'Open {name}’s page',
+    'teacher.group': 'Analysis of all my children',
+    'teacher.groupAll': 'Analysis of all children',
+    'teacher.groupNote': 'All error records of the children above together: which sounds the group confuses, as in the paper’s §2.',
+  },
+  zh: {
+    'teacher.title': '儿童',
+    'teacher.children': '我的儿童',
+    'teacher.allChildren': '全部儿童',
+    'teacher.colPseudonym': '化名',
+    'teacher.colBirthYear': '出生年份',
+    'teacher.colHearing': '听力',
+    'teacher.colOpen': '未完成的练习',
+    'teacher.colLastRecord': '最近记录',
+    'teacher.childrenNote': '只用化名，切勿填写儿童的真实姓名。',
+    'teacher.noChildren': '还没有儿童，请在下面添加。',
+    'teacher.noRecord': '尚无',
+    'teacher.disabled': '（设备登录已停用）',
+    'teacher.addTitle': '添加儿童',
+    'teacher.pseudonym': '化名（不是真实姓名）',
+    'teacher.pseudonymHint': '1–64 个字符，任何文字，例如 小明 或 Bear。',
+    'teacher.birthYear': '出生年份',
+    'teacher.hearing': '听力',
+    'teacher.notes': '备注（可选）',
+    'teacher.consent': '父母或监护人的同意',
+    'teacher.required': '必填',
+    'teacher.consentWhy': '这些是未成年人的健康记录：添加儿童之前，请记录由谁、在哪一天表示同意。',
+    'teacher.consentBy': '同意人',
+    'teacher.consentDate': '同意日期',
+    'teacher.choose': '请选择…',
+    'teacher.teachers': '教师（仅管理员）',
+    'teacher.add': '添加儿童',
+    'teacher.adding': '正在添加…',
+    'teacher.missing': '请填写：{fields}。',
+    'teacher.added': '已添加 {name}。',
+    'teacher.open': '打开 {name} 的页面',
+    'teacher.group': '我的全部儿童的分析',
+    'teacher.groupAll': '全部儿童的分析',
+    'teacher.groupNote': '上面所有儿童的错误记录合在一起：这一组儿童混淆哪些音（论文第 2 节）。',
+  },
+});
+
+// Per-child summaries are two requests each; a few at a time keep a big class from flooding the server.
+const kSummaryConcurrency = 4;
+
+const $ = (id) => document.getElementById(id);
+const ui = {
+  status: $('page-status'), message: $('page-message'), forbidden: $('forbidden'), content: $('content'),
+  sessionBar: $('session-bar'), nav: $('staff-nav'),
+  childrenTitle: $('children-title'), childrenBody: document.querySelector('#children-table tbody'),
+  childrenStatus: $('children-status'), childrenMessage: $('children-message'),
+  form: $('add-child-form'), pseudonym: $('child-pseudonym'), birthYear: $('child-birth-year'),
+  hearing: $('child-hearing'), notes: $('child-notes'), givenBy: $('consent-given-by'), consentDate: $('consent-date'),
+  teachers: $('child-teachers'), teachersList: $('child-teachers-list'),
+  addMessage: $('add-child-message'), addSubmit: $('add-child-submit'),
+  groupTitle: $('group-title'), groupMessage: $('group-message'), group: $('group-analysis'),
+};
+
+const state = { session: null, children: [], summaries: new Map(), teacherUsers: [], analysis: null };
+
+// ---- children ----
+
+async function loadChildren() {
+  try {
+    const { children } = await apiRequest('/api/v1/children');
+    state.children = children;
+    clearMessage(ui.childrenMessage);
+  } catch (e) {
+    showMessage(ui.childrenMessage, () => errorText(e));
+    return;
+  }
+  renderChildren();
+  await loadSummaries();
+}
+
+// Open assignments and the last record's date of every child, a few children at a time.
+async function loadSummaries() {
+  const table = ui.childrenBody.closest('table');
+  table.dataset.summaries = 'loading';
+  const queue = [...state.children];
+  const worker = async () => {
+    for (let child = queue.shift(); child; child = queue.shift()) {
+      try {
+        const [{ assignments }, { records }] = await Promise.all([
+          apiRequest(`/api/v1/children/${child.id}/assignments`),
+          apiRequest(`/api/v1/children/${child.id}/records`),
+        ]);
+        state.summaries.set(child.id, {
+          open: assignments.filter((a) => !a.completed_s).length,
+          last: records.reduce((last, r) => (r.date > last ? r.date : last), ''),
+        });
+      } catch (e) {
+        state.summaries.set(child.id, { error: describeError(e) });
+      }
+      renderChildren();
+    }
+  };
+  await Promise.all(Array.from({ length: kSummaryConcurrency }, worker));
+  table.dataset.summaries = 'loaded';
+}
+
+function renderChildren() {
+  ui.childrenTitle.textContent = t(state.session.user.role === 'admin' ? 'teacher.allChildren' : 'teacher.children');
+  if (!state.children.length) {
+    ui.childrenBody.replaceChildren(h('tr', {}, h('td', { colSpan: 5, className: 'account-empty' }, t('teacher.noChildren'))));
+    return;
+  }
+  ui.childrenBody.replaceChildren(...state.children.map((child) => {
+    const summary = state.summaries.get(child.id);
+    const pending = () => h('span', { className: 'account-empty' }, '…');
+    const open = !summary ? pending() : summary.error ? summary.error : String(summary.open);
+    const last = !summary ? pending() : summary.error ? '–' : summary.last || t('teacher.noRecord');
+    return h('tr', { dataset: { childId: String(child.id) } },
+      h('td', { className: 'account-name' },
+        h('a', { href: `/record.html?child=${child.id}`, 'aria-label': t('teacher.open', { name: child.pseudonym }) },
+          child.pseudonym),
+        child.disabled ? h('span', { className: 'account-hint' }, ' ', t('teacher.disabled')) : null),
+      h('td', {}, String(child.birth_year)), h('td', {}, hearingName(child.hearing)),
+      h('td', { dataset: { open: summary && !summary.error ? String(summary.open) : '' } }, open),
+      h('td', { className: 'account-time' }, last));
+  }));
+}
+
+// ---- add a child ----
+
+function fillHearing() {
+  const value = ui.hearing.value || 'none';
+  ui.hearing.replaceChildren(...kHearings.map((x) => new Option(hearingName(x), x, false, x === value)));
+}
+
+async function loadTeacherUsers() {
+  if (state.session.user.role !== 'admin') return;
+  try {
+    const { users } = await apiRequest('/api/v1/users');
+    state.teacherUsers = users.filter((u) => u.role === 'teacher' && !u.disabled);
+  } catch (e) {
+    showMessage(ui.addMessage, () => errorText(e));
+    return;
+  }
+  ui.teachersList.replaceChildren(...state.teacherUsers.map((u) => h('label', { className: 'rec-check' },
+    h('input', { type: 'checkbox', value: String(u.id), name: 'teacher' }), ' ', u.name)));
+  ui.teachers.hidden = !state.teacherUsers.length;
+}
+
+async function addChild(e) {
+  e.preventDefault();
+  const missing = [];
+  const pseudonym = ui.pseudonym.value.trim();
+  if (!pseudonym) missing.push([ui.pseudonym, 'teacher.pseudonym']);
+  if (!ui.birthYear.value) missing.push([ui.birthYear, 'teacher.birthYear']);
+  if (!ui.givenBy.value) missing.push([ui.givenBy, 'teacher.consentBy']);
+  if (!ui.consentDate.value) missing.push([ui.consentDate, 'teacher.consentDate']);
+  for (const el of [ui.pseudonym, ui.birthYear, ui.givenBy, ui.consentDate])
+    el.setAttribute('aria-invalid', String(missing.some(([m]) => m === el)));
+  if (missing.length) {
+    showMessage(ui.addMessage, () => t('teacher.missing', { fields: missing.map(([, key]) => t(key)).join(', ') }));
+    missing[0][0].focus();
+    return;
+  }
+  const body = {
+    pseudonym, birth_year: Number(ui.birthYear.value), hearing: ui.hearing.value, notes: ui.notes.value,
+    consent: { given_by: ui.givenBy.value, date: ui.consentDate.value },
+  };
+  if (state.session.user.role === 'admin' && state.teacherUsers.length) {
+    body.teacher_ids = [...ui.teachersList.querySelectorAll('input:checked')].map((c) => Number(c.value));
+  }
+  clearMessage(ui.addMessage);
+  ui.addSubmit.disabled = true;
+  ui.addSubmit.textContent = t('teacher.adding');
+  try {
+    const { child } = await apiRequest('/api/v1/children', { method: 'POST', body });
+    ui.form.reset();
+    fillHearing();
+    ui.consentDate.max = localDate();
+    state.children.push(child);
+    renderChildren();
+    await Promise.all([loadSummaries(), loadGroup()]);
+    showMessage(ui.childrenStatus, () => [t('teacher.added', { name: child.pseudonym }), ' ',
+      h('a', { href: `/record.html?child=${child.id}`, id: 'added-child-link' }, t('teacher.open', { name: child.pseudonym }))]);
+    $('added-child-link').focus();
+  } catch (err) {
+    showMessage(ui.addMessage, () => errorText(err));
+    ui.pseudonym.focus();
+  } finally {
+    ui.addSubmit.disabled = false;
+    ui.addSubmit.textContent = t('teacher.add');
+  }
+}
+
+// ---- group analysis ----
+
+let panel = null;
+
+async function loadGroup() {
+  panel ??= createAnalysisPanel(ui.group);
+  try {
+    panel.update(await apiRequest('/api/v1/analysis'));
+    clearMessage(ui.groupMessage);
+  } catch (e) {
+    showMessage(ui.groupMessage, () => errorText(e));
+  }
+  ui.groupTitle.textContent = t(state.session.user.role === 'admin' ? 'teacher.groupAll' : 'teacher.group');
+}
+
+// ---- page ----
+
+async function init() {
+  applyI18n(document);
+  let session;
+  try {
+    session = await requireSession({ roles: kStaffRoles });
+  } catch (e) {
+    ui.status.hidden = true;
+    showMessage(ui.message, () => describeError(e));
+    return;
+  }
+  if (!session) return;  // on the way to sign-in
+  state.session = session;
+  renderSessionBar(ui.sessionBar, session);
+  renderStaffNav(ui.nav, session, '/teacher.html');
+  wireLanguageToggle(() => {
+    renderChildren();
+    fillHearing();
+    ui.groupTitle.textContent = t(session.user.role === 'admin' ? 'teacher.groupAll' : 'teacher.group');
+  });
+  ui.status.hidden = true;
+  if (!session.allowed) {
+    ui.forbidden.hidden = false;
+    return;
+  }
+  fillHearing();
+  ui.consentDate.max = localDate();
+  ui.form.addEventListener('submit', addChild);
+  ui.content.hidden = false;
+  await Promise.all([loadChildren(), loadTeacherUsers(), loadGroup()]);
+  document.body.dataset.ready = 'true';
+}
+
+init();

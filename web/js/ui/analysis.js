@@ -1,0 +1,161 @@
+// The paper's §2 analysis as the teacher reads it (GET /api/v1/children/{id}/analysis, GET /api/v1/analysis):
+// totals, the confusion matrix of initials, finals or tones as a heatmap (three tabs), the fallible texts
+// ranked by error rate and the confusable pairs ranked by count. Re-renders itself when the language changes.
+
+import { t, registerStrings, onLangChange } from './i18n.js';
+import { toneMarked } from './decomposition.js';
+import { renderHeatmap } from './heatmap.js';
+import { h, percent } from './staff.js';
+
+registerStrings({
+  en: {
+    'analysis.summary': '{attempts} attempts, {errors} with errors ({rate})',
+    'analysis.none': 'No attempts recorded yet: the analysis appears with the first error record.',
+    'analysis.tabs': 'Confusion matrix',
+    'analysis.initials': 'Initials',
+    'analysis.finals': 'Finals',
+    'analysis.tones': 'Tones',
+    'analysis.caption': 'Confusion of {what}: target against what was heard',
+    'analysis.fallible': 'Fallible texts',
+    'analysis.pairs': 'Confusable pairs',
+    'analysis.text': 'Text',
+    'analysis.attempts': 'Attempts',
+    'analysis.errors': 'Errors',
+    'analysis.rate': 'Error rate',
+    'analysis.pair': 'Pair',
+    'analysis.aAsB': 'a heard as b',
+    'analysis.bAsA': 'b heard as a',
+    'analysis.count': 'In all',
+    'analysis.noFallible': 'No text was heard wrong.',
+    'analysis.noPairs': 'No two texts were confused.',
+  },
+  zh: {
+    'analysis.summary': '共 {attempts} 次尝试，其中 {errors} 次有错误（{rate}）',
+    'analysis.none': '还没有记录：记录第一条错误后即显示分析。',
+    'analysis.tabs': '混淆矩阵',
+    'analysis.initials': '声母',
+    'analysis.finals': '韵母',
+    'analysis.tones': '声调',
+    'analysis.caption': '{what}混淆：目标与实际听到的',
+    'analysis.fallible': '易错音节',
+    'analysis.pairs': '易混淆的对',
+    'analysis.text': '文本',
+    'analysis.attempts': '尝试',
+    'analysis.errors': '错误',
+    'analysis.rate': '错误率',
+    'analysis.pair': '对',
+    'analysis.aAsB': 'a 听成 b',
+    'analysis.bAsA': 'b 听成 a',
+    'analysis.count': '合计',
+    'analysis.noFallible': '没有听错的文本。',
+    'analysis.noPairs': '没有互相混淆的文本。',
+  },
+});
+
+const kTabs = ['initials', 'finals', 'tones'];
+let panelCount = 0;
+
+// "zhi1 shi4" → "zhī shì".
+export function markedText(text) {
+  return String(text).split(/\s+/).map(toneMarked).join(' ');
+}
+
+// Builds the panel into el; returns {update(analysis)}. The tab chosen stays across updates and languages.
+export function createAnalysisPanel(el) {
+  const id = `fy-analysis-${++panelCount}`;
+  let data = null;
+  let tab = 'initials';
+  const root = h('div', { className: 'fy-analysis' });
+  el.replaceChildren(root);
+
+  function render() {
+    if (!data) return;
+    if (!data.attempts) {
+      root.replaceChildren(h('p', { className: 'account-empty fy-analysis-summary' }, t('analysis.none')));
+      return;
+    }
+    const summary = h('p', { className: 'fy-analysis-summary' }, t('analysis.summary', {
+      attempts: data.attempts, errors: data.errors, rate: percent(data.errors / data.attempts),
+    }));
+    const panel = h('div', { role: 'tabpanel', id: `${id}-panel`, className: 'fy-analysis-heat', tabIndex: 0,
+                             'aria-labelledby': `${id}-tab-${tab}` });
+    renderHeatmap(panel, data.confusion?.[tab], t('analysis.caption', { what: t(`analysis.${tab}`) }));
+    root.replaceChildren(summary, tabs(), panel,
+                         h('div', { className: 'fy-analysis-lists' }, fallible(data.fallible_texts || []),
+                           pairs(data.confusable_pairs || [])));
+  }
+
+  function tabs() {
+    const list = h('div', { role: 'tablist', className: 'fy-tabs', 'aria-label': t('analysis.tabs') });
+    for (const name of kTabs) {
+      const selected = name === tab;
+      list.append(h('button', {
+        type: 'button', role: 'tab', id: `${id}-tab-${name}`, 'aria-selected': String(selected),
+        'aria-controls': `${id}-panel`, tabIndex: selected ? 0 : -1, dataset: { tab: name },
+        on: { click: () => choose(name), keydown: onTabKey },
+      }, t(`analysis.${name}`)));
+    }
+    return list;
+  }
+
+  // Arrow keys move between the tabs (the ARIA tabs pattern); Tab goes on to the panel.
+  function onTabKey(e) {
+    const at = kTabs.indexOf(tab);
+    let to = null;
+    if (e.key === 'ArrowRight') to = kTabs[(at + 1) % kTabs.length];
+    else if (e.key === 'ArrowLeft') to = kTabs[(at + kTabs.length - 1) % kTabs.length];
+    else if (e.key === 'Home') to = kTabs[0];
+    else if (e.key === 'End') to = kTabs.at(-1);
+    if (!to) return;
+    e.preventDefault();
+    choose(to);
+  }
+
+  // Re-rendering replaces the tab buttons: the focus goes to the new selected tab when a tab had it.
+  function choose(name) {
+    const focused = document.activeElement?.getAttribute('role') === 'tab' && root.contains(document.activeElement);
+    tab = name;
+    render();
+    if (focused) root.querySelector(`[data-tab="${name}"]`)?.focus();
+  }
+
+  onLangChange(render);
+  return {
+    update(analysis) {
+      data = analysis;
+      render();
+    },
+  };
+}
+
+function fallible(texts) {
+  const section = h('section', { className: 'fy-analysis-list' }, h('h3', {}, t('analysis.fallible')));
+  if (!texts.length) {
+    section.append(h('p', { className: 'account-empty' }, t('analysis.noFallible')));
+    return section;
+  }
+  const rows = texts.map((x) => h('tr', { dataset: { text: x.text } },
+    h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin' }, markedText(x.text)),
+    h('td', {}, String(x.attempts)), h('td', {}, String(x.errors)), h('td', {}, percent(x.rate))));
+  section.append(h('div', { className: 'account-table-wrap' }, h('table', { className: 'account-table fy-fallible' },
+    h('thead', {}, h('tr', {}, ['analysis.text', 'analysis.attempts', 'analysis.errors', 'analysis.rate']
+      .map((k) => h('th', { scope: 'col' }, t(k))))),
+    h('tbody', {}, rows))));
+  return section;
+}
+
+function pairs(list) {
+  const section = h('section', { className: 'fy-analysis-list' }, h('h3', {}, t('analysis.pairs')));
+  if (!list.length) {
+    section.append(h('p', { className: 'account-empty' }, t('analysis.noPairs')));
+    return section;
+  }
+  const rows = list.map((p) => h('tr', { dataset: { a: p.a, b: p.b } },
+    h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin' }, `${markedText(p.a)} / ${markedText(p.b)}`),
+    h('td', {}, String(p.a_heard_as_b)), h('td', {}, String(p.b_heard_as_a)), h('td', {}, String(p.count))));
+  section.append(h('div', { className: 'account-table-wrap' }, h('table', { className: 'account-table fy-pairs' },
+    h('thead', {}, h('tr', {}, ['analysis.pair', 'analysis.aAsB', 'analysis.bAsA', 'analysis.count']
+      .map((k) => h('th', { scope: 'col' }, t(k))))),
+    h('tbody', {}, rows))));
+  return section;
+}

@@ -1,0 +1,192 @@
+// What the teacher's pages (teacher.html, record.html, drills.html) share: a small element builder, message
+// boxes whose text follows the language, the words of the records (hearing, consent, error kinds), dates in the
+// clinic's local calendar, and the page header's links (Children, Drills, Administration for admins).
+
+import { t, registerStrings, onLangChange } from './i18n.js';
+import { ApiError, describeError } from './session.js';
+
+registerStrings({
+  en: {
+    'staff.language': 'Language',
+    'staff.player': 'Player',
+    'staff.children': 'Children',
+    'staff.drills': 'Drills',
+    'staff.admin': 'Administration',
+    'staff.childMode': 'Child mode',
+    'staff.loading': 'Loading…',
+    'staff.forbiddenTitle': 'For teachers and administrators',
+    'staff.forbidden': 'These pages are for teachers and administrators. Sign in with a teacher’s account.',
+    'staff.backToPlayer': 'Back to the player',
+    'staff.none': '–',
+    'staff.user': 'user {id}',
+    'staff.you': 'you',
+    'hearing.none': 'no hearing device',
+    'hearing.hearing_aid': 'hearing aid',
+    'hearing.cochlear_implant': 'cochlear implant',
+    'hearing.bimodal': 'bimodal (aid + implant)',
+    'consent.parent': 'parent',
+    'consent.guardian': 'guardian',
+    'kind.retroflex': 'retroflex',
+    'kind.initial': 'initial',
+    'kind.final': 'final',
+    'kind.tone': 'tone',
+    'source.hand': 'by hand',
+    'source.library': 'from the library',
+    'source.proposed': 'proposed',
+  },
+  zh: {
+    'staff.language': '语言',
+    'staff.player': '发音演示',
+    'staff.children': '儿童',
+    'staff.drills': '练习',
+    'staff.admin': '管理',
+    'staff.childMode': '儿童模式',
+    'staff.loading': '正在加载…',
+    'staff.forbiddenTitle': '仅供教师和管理员',
+    'staff.forbidden': '这些页面供教师和管理员使用。请用教师账户登录。',
+    'staff.backToPlayer': '返回发音演示',
+    'staff.none': '–',
+    'staff.user': '用户 {id}',
+    'staff.you': '您',
+    'hearing.none': '无助听设备',
+    'hearing.hearing_aid': '助听器',
+    'hearing.cochlear_implant': '人工耳蜗',
+    'hearing.bimodal': '双模式（助听器 + 人工耳蜗）',
+    'consent.parent': '父母',
+    'consent.guardian': '监护人',
+    'kind.retroflex': '翘舌',
+    'kind.initial': '声母',
+    'kind.final': '韵母',
+    'kind.tone': '声调',
+    'source.hand': '手动',
+    'source.library': '来自练习库',
+    'source.proposed': '系统建议',
+  },
+});
+
+export const kHearings = ['none', 'hearing_aid', 'cochlear_implant', 'bimodal'];
+export const kConsentGivers = ['parent', 'guardian'];
+export const kKinds = ['retroflex', 'initial', 'final', 'tone'];
+export const kStaffRoles = ['admin', 'teacher'];
+
+// h('td', {className: 'x', dataset: {id: 1}}, 'text', childNode): an element with properties and children.
+// Properties that are not DOM properties (aria-*, for) go through setAttribute.
+export function h(tag, props = {}, ...children) {
+  const el = document.createElement(tag);
+  for (const [key, value] of Object.entries(props || {})) {
+    if (value === undefined || value === null || value === false) continue;
+    if (key === 'dataset') Object.assign(el.dataset, value);
+    else if (key === 'on') for (const [name, fn] of Object.entries(value)) el.addEventListener(name, fn);
+    else if (key.startsWith('aria-') || key === 'for' || key === 'role' || key === 'lang') el.setAttribute(key, value);
+    else el[key] = value;
+  }
+  for (const child of children.flat()) {
+    if (child === null || child === undefined || child === false) continue;
+    el.append(child instanceof Node ? child : String(child));
+  }
+  return el;
+}
+
+// A message box (role=alert or status) whose words are re-rendered when the language changes: show(el, fn)
+// with fn returning a string or nodes. The server's `detail` is shown as it came, in English.
+const shown = new Map();
+onLangChange(() => {
+  for (const [el, render] of shown) fill(el, render);
+});
+
+export function showMessage(el, render) {
+  shown.set(el, render);
+  fill(el, render);
+  el.hidden = false;
+}
+
+export function clearMessage(el) {
+  shown.delete(el);
+  el.hidden = true;
+  el.replaceChildren();
+}
+
+function fill(el, render) {
+  const content = render();
+  el.replaceChildren(...(Array.isArray(content) ? content : [content]));
+}
+
+// The words for a refused request: a localized sentence (when given) and the server's detail verbatim.
+export function errorText(e, key = null, vars = null) {
+  const detail = e instanceof ApiError ? (e.detail || `HTTP ${e.status} ${e.error}`.trim()) : describeError(e);
+  if (!key) return detail;
+  return [t(key, vars), ' ', h('span', { className: 'account-detail', lang: 'en' }, detail)];
+}
+
+export function hearingName(hearing) {
+  return t(`hearing.${hearing}`);
+}
+
+// A user id as words: "you" for the caller, the name when names (id → name, from GET /api/v1/users, which only
+// admins may read) has it, else "user 7".
+export function userName(id, session, names = null) {
+  if (!id) return t('staff.none');
+  if (session && id === session.user.id) return t('staff.you');
+  return names?.get(id) ?? t('staff.user', { id });
+}
+
+// "YYYY-MM-DD" of today, or of today + days, in the local calendar (the clinic's day, as the server's dates).
+export function localDate(days = 0) {
+  const d = new Date();
+  d.setDate(d.getDate() + days);
+  return `${d.getFullYear()}-${String(d.getMonth() + 1).padStart(2, '0')}-${String(d.getDate()).padStart(2, '0')}`;
+}
+
+export function localDateTime(seconds) {
+  if (!seconds) return t('staff.none');
+  const d = new Date(seconds * 1000);
+  const p = (n) => String(n).padStart(2, '0');
+  return `${d.getFullYear()}-${p(d.getMonth() + 1)}-${p(d.getDate())} ${p(d.getHours())}:${p(d.getMinutes())}`;
+}
+
+// The page header's links, after the language toggle: the current page marked with aria-current, the
+// administration page only for admins.
+export function renderStaffNav(el, session, current) {
+  const links = [
+    ['/teacher.html', 'staff.children'],
+    ['/drills.html', 'staff.drills'],
+    ['/', 'staff.player'],
+    ['/child.html', 'staff.childMode'],
+  ];
+  if (session?.user.role === 'admin') links.push(['/admin.html', 'staff.admin']);
+  el.replaceChildren(...links.map(([href, key]) =>
+    h('a', { href, 'aria-current': href === current ? 'page' : null, dataset: { i18n: key } }, t(key))));
+}
+
+// Formats a number as a percentage with no decimals ("33 %").
+export function percent(rate) {
+  return `${Math.round(rate * 100)} %`;
+}
+
+// A button that acts only on a second press: the first one changes its words to the confirmation (armedKey)
+// for kConfirmWindow_ms, so a stray tap deletes nothing, without a modal dialog. Returns a function that disarms.
+// The words do not follow a language change: the pages re-render their tables then.
+const kConfirmWindow_ms = 5000;
+
+export function confirmingButton(button, { key, armedKey, vars = null, action }) {
+  let timer = null;
+  const label = () => { button.textContent = t(timer ? armedKey : key, vars); };
+  const disarm = () => {
+    clearTimeout(timer);
+    timer = null;
+    button.classList.remove('is-armed');
+    label();
+  };
+  button.addEventListener('click', async () => {
+    if (!timer) {
+      timer = setTimeout(disarm, kConfirmWindow_ms);
+      button.classList.add('is-armed');
+      label();
+      return;
+    }
+    disarm();
+    await action();
+  });
+  label();
+  return disarm;
+}
