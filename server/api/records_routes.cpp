@@ -444,7 +444,7 @@ class RecordsHandlers {
       out.push_back(child_json(c));
       ids.push_back(c.id);
     }
-    audit_each(*session, req, "read", "child", ids);
+    if (!audit_each(*session, req, "read", "child", ids)) return respond(audit_refused());
     respond(private_json(200, {{"children", std::move(out)}}));
   }
 
@@ -475,7 +475,7 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto child = reachable_child(*session, req);
     if (!child) return respond(child.error());
-    audit(db(), session->user.id, "read", "child", child->id, req.remote_address);
+    if (!audit(db(), session->user.id, "read", "child", child->id, req.remote_address)) return respond(audit_refused());
     respond(private_json(200, {{"child", child_json(*child)}}));
   }
 
@@ -541,7 +541,7 @@ class RecordsHandlers {
     json code_list = json::array();
     for (const auth::ChildCode& c : *codes)
       code_list.push_back({{"id", c.id}, {"issued_by", c.issued_by_user_id}, {"created_s", c.created_s}, {"expires_s", c.expires_s}});
-    audit(db(), session->user.id, "export", "child", child->id, req.remote_address);
+    if (!audit(db(), session->user.id, "export", "child", child->id, req.remote_address)) return respond(audit_refused());
     respond(private_json(200, {{"child", child_json(data->child)}, {"records", std::move(list)},
                                {"assignments", std::move(assignments)}, {"drills", std::move(drills)},
                                {"plays", std::move(plays)}, {"child_codes", std::move(code_list)}}));
@@ -587,7 +587,10 @@ class RecordsHandlers {
       out.push_back(record_json(r));
       ids.push_back(r.id);
     }
-    audit_each(*session, req, "read", "record", ids);
+    // An empty list is a look at the child too.
+    const bool audited = ids.empty() ? audit(db(), session->user.id, "read", "child", child->id, req.remote_address)
+                                     : audit_each(*session, req, "read", "record", ids);
+    if (!audited) return respond(audit_refused());
     respond(private_json(200, {{"records", std::move(out)}}));
   }
 
@@ -654,7 +657,7 @@ class RecordsHandlers {
     if (!id) return respond(id.error());
     auto wav = records::Records(db()).audio(child->id, *id);
     if (!wav) return respond(not_found_as(wav.error(), "audio of record", *id));
-    audit(db(), session->user.id, "read", "audio", *id, req.remote_address);
+    if (!audit(db(), session->user.id, "read", "audio", *id, req.remote_address)) return respond(audit_refused());
     respond(ApiResponse{.status = 200, .content_type = "audio/wav", .body = std::move(*wav), .headers = {}});
   }
 
@@ -693,7 +696,7 @@ class RecordsHandlers {
         if (!list) return respond(records_error(list.error()));
         for (records::Attempt& a : attempts_of(*list)) attempts.push_back(std::move(a));
       }
-      audit_each(*session, req, "read", "analysis", ids);
+      if (!audit_each(*session, req, "read", "analysis", ids)) return respond(audit_refused());
     }
     json out = analysis_json(records::analyse(attempts));
     out["children"] = ids;
@@ -769,6 +772,8 @@ class RecordsHandlers {
     json assignments;
     {
       std::lock_guard lock(mutex());
+      // Asked again under this lock: the teacher may have been taken off the child since the first.
+      if (auto child = reachable_child(*session, req); !child) return respond(child.error());
       auto list = assignments_json(*session, req, attempts->first.id, false);
       if (!list) return respond(list.error());
       assignments = std::move(*list);
@@ -948,7 +953,7 @@ class RecordsHandlers {
     if (!child) return std::unexpected(child.error());
     auto list = records::Records(db()).list_records(child->id);
     if (!list) return std::unexpected(records_error(list.error()));
-    audit(db(), session.user.id, "read", "analysis", child->id, req.remote_address);
+    if (!audit(db(), session.user.id, "read", "analysis", child->id, req.remote_address)) return std::unexpected(audit_refused());
     return std::pair{std::move(*child), attempts_of(*list)};
   }
 
@@ -973,23 +978,31 @@ class RecordsHandlers {
       out.push_back(std::move(j));
       ids.push_back(a.id);
     }
-    audit_each(session, req, "read", "assignment", ids);
+    const bool audited = ids.empty() ? audit(db(), session.user.id, "read", "child", child_id, req.remote_address)
+                                     : audit_each(session, req, "read", "assignment", ids);
+    if (!audited) return std::unexpected(audit_refused());
     return out;
   }
 
   // With the lock held: one entry per id, in one transaction (one sync of the log, not one per entry).
-  void audit_each(const auth::Session& session, const ApiRequest& req, std::string_view action, std::string_view kind,
+  // Whether every entry was written (none: true).
+  bool audit_each(const auth::Session& session, const ApiRequest& req, std::string_view action, std::string_view kind,
                   const std::vector<std::int64_t>& ids) {
-    if (ids.empty()) return;
+    bool all = true;
     const auto append_all = [&] {
-      for (std::int64_t id : ids) audit(db(), session.user.id, action, kind, id, req.remote_address);
+      for (std::int64_t id : ids) all = audit(db(), session.user.id, action, kind, id, req.remote_address) && all;
     };
-    if (ids.size() == 1) return append_all();
+    if (ids.size() <= 1) {
+      append_all();
+      return all;
+    }
     auto done = db().transaction([&]() -> std::expected<void, store::StoreError> {
       append_all();
+      if (!all) return std::unexpected(store::StoreError{"an audit entry could not be written"});
       return {};
     });
     if (!done) spdlog::error("event=audit_failed action={} object_kind={} count={} error=\"{}\"", action, kind, ids.size(), done.error().message);
+    return done.has_value();
   }
 
   RecordsServices s_;

@@ -20,6 +20,9 @@ void purge_retained(store::Database& db, std::mutex& db_mutex, int audio_retenti
     else
       spdlog::error("event=retention_failed what=audio error=\"{}\"", deleted.error().message);
   }
+  // An erase or a purge whose WAL truncation met a reader left old pages in the WAL: empty it now.
+  if (auto emptied = records::Records(db).truncate_wal(); !emptied)
+    spdlog::warn("event=retention_failed what=wal_truncate error=\"{}\"", emptied.error().message);
   if (auto deleted = auth::Accounts(db).purge_expired(now_s); deleted)
     spdlog::info("event=retention_purge what=sessions_codes_failures deleted={}", *deleted);
   else

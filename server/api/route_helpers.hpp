@@ -80,14 +80,21 @@ inline http::ApiResponse auth_error(const auth::AuthError& e) {
   return http::error_response(500, "store_failed", e.message);
 }
 
-// Appends one audit entry (ids only). Called with the mutex of db held. An entry that cannot be written is a
-// failure of the store; the change it records has already happened, so it is logged (ids only, like the
-// entry) rather than undone.
-inline void audit(store::Database& db, std::int64_t actor, std::string_view action, std::string_view kind, std::int64_t id,
+// Appends one audit entry (ids only); whether it was written. Called with the mutex of db held. An entry that
+// cannot be written is a failure of the store: after a change (which has happened) it is logged, ids only,
+// rather than undone; before showing a child's data, the caller refuses to show it (audit_refused()).
+inline bool audit(store::Database& db, std::int64_t actor, std::string_view action, std::string_view kind, std::int64_t id,
                   std::string_view address) {
-  if (auto appended = auth::AuditLog(db).append({actor, action, kind, id, address}, now_s()); !appended)
+  auto appended = auth::AuditLog(db).append({actor, action, kind, id, address}, now_s());
+  if (!appended)
     spdlog::error("event=audit_failed action={} object_kind={} object_id={} actor={} error=\"{}\"", action, kind, id, actor,
                   appended.error().message);
+  return appended.has_value();
+}
+
+// A read of a child's data whose audit entry could not be written is not answered (fail closed).
+inline http::ApiResponse audit_refused() {
+  return http::error_response(500, "audit_failed", "the audit log could not be written, so the data is not shown");
 }
 
 }  // namespace fayin::api

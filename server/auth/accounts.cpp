@@ -83,8 +83,13 @@ std::expected<User, AuthError> Accounts::insert_user(std::string_view name, Role
     if (!existing) return std::unexpected(existing.error());
     if (*existing) return std::unexpected(AuthError{AuthError::Kind::conflict, "user " + quote_name(name) + " already exists"});
     auto insert = db_.prepare(
-        "INSERT INTO users (name, role, password_hash, must_change_password, created_s) VALUES (?1, ?2, ?3, ?4, ?5) "
-        "RETURNING id");
+        // users has no AUTOINCREMENT: the id lies above every user id the audit log names, so that an erased
+        // child's (or deleted user's) id is never given again and its entries never seem to be the new user's.
+        "INSERT INTO users (id, name, role, password_hash, must_change_password, created_s) VALUES ("
+        " (SELECT max(coalesce((SELECT max(id) FROM users), 0),"
+        "   coalesce((SELECT max(object_id) FROM audit_log WHERE object_kind IN ('user', 'child')), 0),"
+        "   coalesce((SELECT max(actor_user_id) FROM audit_log), 0)) + 1),"
+        " ?1, ?2, ?3, ?4, ?5) RETURNING id");
     if (!insert) return std::unexpected(store_failure(insert.error()));
     insert->bind(1, name).bind(2, to_string(role)).bind(4, must_change_password ? 1 : 0).bind(5, now_s);
     if (password_hash) insert->bind(3, std::string_view(*password_hash));

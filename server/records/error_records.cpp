@@ -142,8 +142,12 @@ Result<void> Records::delete_record(std::int64_t child_id, std::int64_t record_i
   if (auto ok = detail::secure_delete(db_); !ok) return ok;
   auto erase = detail::prepare(db_, "DELETE FROM error_records WHERE id = ?1 AND child_id = ?2");
   if (!erase) return std::unexpected(erase.error());
-  return detail::run(erase->bind(1, record_id).bind(2, child_id));
+  if (auto ok = detail::run(erase->bind(1, record_id).bind(2, child_id)); !ok) return ok;
+  (void)detail::truncate_wal(db_);  // the record's audio, as it was, leaves the WAL too (best effort)
+  return {};
 }
+
+Result<void> Records::truncate_wal() { return detail::truncate_wal(db_); }
 
 Result<ErrorRecord> Records::set_audio(std::int64_t child_id, std::int64_t record_id, std::string_view wav,
                                        std::int64_t now_s) {
@@ -183,9 +187,9 @@ Result<int> Records::purge_audio_before(std::int64_t cutoff_s) {
   if (!purge) return std::unexpected(purge.error());
   if (auto ok = detail::run(purge->bind(1, cutoff_s)); !ok) return std::unexpected(ok.error());
   const int purged = static_cast<int>(db_.changes());
-  // The WAL still holds the audio's pages as they were before: empty it once something went.
-  if (purged > 0)
-    if (auto ok = detail::truncate_wal(db_); !ok) return std::unexpected(ok.error());
+  // The WAL still holds the audio's pages as they were before: empty it once something went (best effort, as in
+  // erase_child: the deletion stands either way).
+  if (purged > 0) (void)detail::truncate_wal(db_);
   return purged;
 }
 

@@ -251,7 +251,10 @@ Result<void> Records::erase_child(std::int64_t child_id) {
     return detail::run(erase->bind(1, child_id));
   });
   if (!done) return done;
-  return detail::truncate_wal(db_);
+  // The erase has happened: a WAL still held by a reader (past the busy timeout) is emptied by a later
+  // truncate_wal() (the server's hourly retention pass), so it is not this call's failure.
+  (void)detail::truncate_wal(db_);
+  return {};
 }
 
 Result<ChildData> Records::child_data(std::int64_t child_id) {

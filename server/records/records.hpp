@@ -217,6 +217,10 @@ class Records {
   Result<std::string> audio(std::int64_t child_id, std::int64_t record_id);  // not_found without audio
   // Deletes attempt audio stored before cutoff_s (secure_delete on); how many.
   Result<int> purge_audio_before(std::int64_t cutoff_s);
+  // PRAGMA wal_checkpoint(TRUNCATE): empties the WAL, so that no copy of a deleted page stays in it. Erasing,
+  // deleting a record and purging do it themselves, best effort; failure when a reader kept it from completing
+  // for the busy timeout (the server retries hourly).
+  Result<void> truncate_wal();
 
   // Drills: created_by's own (list_drills(0): all).
   Result<Drill> add_drill(const NewDrill& drill, std::int64_t actor_user_id, std::int64_t now_s);

@@ -75,7 +75,7 @@ std::expected<Database, StoreError> Database::open(const std::filesystem::path& 
   sqlite3_busy_timeout(raw, kBusyTimeout_ms);
   sqlite3_extended_result_codes(raw, 1);
   // Therapy records must survive a power cut: WAL with synchronous=FULL, and referential integrity.
-  if (auto ok = db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;"); !ok)
+  if (auto ok = db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON; PRAGMA secure_delete=ON;"); !ok)
     return std::unexpected(ok.error());
   return db;
 }

@@ -1,5 +1,6 @@
 #pragma once
-// A SQLite connection configured as DESIGN.md §5 asks (WAL, foreign keys, busy timeout, synchronous=FULL)
+// A SQLite connection configured as DESIGN.md §5 asks (WAL, foreign keys, busy timeout, synchronous=FULL, and
+// secure_delete, so that deleted therapy records leave zeroed pages, not readable ones)
 // and a prepared statement with parameter binding. Errors travel as values.
 #include <cstdint>
 #include <expected>

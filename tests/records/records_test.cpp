@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "auth/accounts.hpp"
 #include "records/records.hpp"
 #include "records_fixture.hpp"
 #include "store/migrations.hpp"
@@ -726,6 +727,17 @@ TEST_F(RecordsTest, EraseChildLeavesNoRowOfItAndKeepsTheAuditLog) {
     if (sql.find("NOT IN") == std::string::npos) {
       EXPECT_GT(count(sql), 0) << "kept: " << sql;
     }
+}
+
+// users has no AUTOINCREMENT: a staff user added after the erasure of the newest child must not get its id,
+// or the child's audit entries (its plays, its sign-ins) would seem to be the new user's.
+TEST_F(RecordsTest, AStaffUserAddedAfterAnErasureNeverGetsTheErasedChildsId) {
+  const Child c = add_child(new_child({staff("ms.li")}));
+  ASSERT_TRUE(audit().append({c.id, "play", "assignment", 1, ""}, kT0).has_value());
+  ASSERT_TRUE(records().erase_child(c.id).has_value());
+  auto added = auth::Accounts(db()).add_user("ms.wang", auth::Role::teacher, "a long enough password", kT0);
+  ASSERT_TRUE(added.has_value()) << added.error().message;
+  EXPECT_GT(added->id, c.id);
 }
 
 TEST_F(RecordsTest, EraseChildLeavesNoByteOfItInTheDatabaseFiles) {

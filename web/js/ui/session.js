@@ -82,8 +82,10 @@ export async function currentSession() {
   }
 }
 
-// Ends the session on the server (the server also clears the cookie); 204 whether or not there was one.
+// Ends the session on the server (the server also clears the cookie); 204 whether or not there was one. What
+// this tab kept for the user (the drill editor's draft, which can name a child) goes too.
 export async function signOut() {
+  sessionStorage.clear();
   await apiRequest('/api/v1/session', { method: 'DELETE' });
 }
 
