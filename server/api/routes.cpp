@@ -225,7 +225,11 @@ class Handlers {
     for (const text::TextGroup& g : text::fallible_text_groups())
       groups.push_back({{"id", g.id}, {"name_en", g.name_en}, {"name_zh", g.name_zh},
                         {"texts", std::vector<std::string_view>(g.texts.begin(), g.texts.end())}});
-    respond(json_response(200, {{"pairs", std::move(pairs)}, {"groups", std::move(groups)}}));
+    json words = json::array();
+    for (const text::CommonWord& w : text::common_words())
+      words.push_back({{"text", w.text}, {"hanzi", w.hanzi}, {"english", w.english},
+                       {"contains", std::vector<std::string_view>(w.contains.begin(), w.contains.end())}});
+    respond(json_response(200, {{"pairs", std::move(pairs)}, {"groups", std::move(groups)}, {"words", std::move(words)}}));
   }
 
   void texts(const ApiRequest& req, Respond respond) {

@@ -204,6 +204,10 @@ test('the teacher makes a drill from the library with a pair, previews it on the
   await page.locator('#library-groups [data-group="retroflex"] button[data-text="zhī"]').click();
   const items = page.locator('#drill-items li.drill-item');
   assert.equal(await items.count(), 2);
+  // The library's common words that hold the fallible texts are offered too (知道 holds zhī).
+  const words = page.locator('#library-groups [data-group="words"] button.drill-chip');
+  assert.ok(await words.count() >= 20, 'the common words of the library');
+  assert.match(await page.locator('#library-groups [data-group="words"] button[data-text="zhī dào"]').textContent(), /知道/);
   assert.equal(await items.nth(0).getAttribute('data-kind'), 'pair');
   await items.nth(1).locator('input.drill-reps').fill('2');
   await page.setViewportSize({ width: 768, height: 1024 });

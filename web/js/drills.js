@@ -78,6 +78,7 @@ registerStrings({
     'drills.stop': 'Stop',
     'drills.library': 'Add from the library',
     'drills.pairs': 'Minimal pairs (Table 2)',
+    'drills.words': 'Common words that hold them',
     'drills.addAll': 'Add all',
     'drills.addAllOf': 'Add all of {group}',
     'drills.addText': 'Add {text}',
@@ -146,6 +147,7 @@ registerStrings({
     'drills.stop': '停止',
     'drills.library': '从练习库添加',
     'drills.pairs': '最小对立对（表 2）',
+    'drills.words': '含这些音的常用词',
     'drills.addAll': '全部添加',
     'drills.addAllOf': '添加 {group} 的全部',
     'drills.addText': '添加 {text}',
@@ -471,6 +473,16 @@ function renderLibrary() {
       'aria-label': t('drills.addPairOf', { a: p.a, b: p.b }), title: p.contrast || '',
       on: { click: () => addItems([{ text: p.a, pair_with: p.b, pair: true, repetitions: 1, fromLibrary: true }]) },
     }, `+ ${p.a} / ${p.b}`)))));
+  // Common words (the pinyin is what is synthesized; the Hanzi is shown beside it).
+  const words = state.library.words || [];
+  if (words.length) {
+    sections.push(h('section', { className: 'drill-group', dataset: { group: 'words' } }, h('h4', {}, t('drills.words')),
+      h('div', { className: 'drill-chips' }, words.map((w) => h('button', {
+        type: 'button', className: 'drill-chip', dataset: { text: w.text }, title: `${w.english} (${w.contains.join(', ')})`,
+        'aria-label': t('drills.addText', { text: `${w.hanzi} ${w.text}` }),
+        on: { click: () => addItems([{ text: w.text, pair_with: '', pair: false, repetitions: 1, fromLibrary: true }]) },
+      }, '+ ', h('span', { lang: 'zh-CN' }, w.hanzi), ' ', h('span', { lang: 'zh-Latn-pinyin' }, w.text))))));
+  }
   ui.libraryGroups.replaceChildren(...sections);
 }
 
