@@ -54,7 +54,12 @@ export async function apiRequest(path, { method = 'GET', body } = {}) {
     init.body = JSON.stringify(body);
   }
   const response = await fetch(path, init);
-  if (response.status === 204) return null;
+  if (response.status === 204) {
+    // Read to the end all the same: a response still open when the page navigates away (sign-out does, at
+    // once) counts as an aborted request.
+    await response.text().catch(() => {});
+    return null;
+  }
   let data = null;
   try {
     data = await response.json();
