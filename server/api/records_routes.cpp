@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -512,22 +513,36 @@ class RecordsHandlers {
   void export_child(const ApiRequest& req, Respond respond) {
     auto session = staff(req);
     if (!session) return respond(session.error());
-    std::lock_guard lock(mutex());
-    auto child = reachable_child(*session, req);
-    if (!child) return respond(child.error());
-    records::Records store(db());
-    auto data = store.child_data(child->id);
-    if (!data) return respond(records_error(data.error()));
+    // Read (and audit) under the lock; encode (base64 of every WAV, the dump) after it, so that a large export
+    // does not hold up every other request's session check.
+    std::optional<records::ChildData> data;
+    std::map<std::int64_t, std::string> wavs;  // record id -> WAV
+    std::vector<auth::ChildCode> codes;
+    {
+      std::lock_guard lock(mutex());
+      auto child = reachable_child(*session, req);
+      if (!child) return respond(child.error());
+      records::Records store(db());
+      auto read = store.child_data(child->id);
+      if (!read) return respond(records_error(read.error()));
+      for (const records::ErrorRecord& r : read->records) {
+        if (r.audio_bytes == 0) continue;
+        auto wav = store.audio(child->id, r.id);
+        if (!wav) return respond(records_error(wav.error()));
+        wavs.emplace(r.id, std::move(*wav));
+      }
+      auto listed = auth::Accounts(db()).list_child_codes(child->id);
+      if (!listed) return respond(auth_error(listed.error()));
+      codes = std::move(*listed);
+      if (!audit(db(), session->user.id, "export", "child", child->id, req.remote_address)) return respond(audit_refused());
+      data = std::move(*read);
+    }
     json list = json::array();
     for (const records::ErrorRecord& r : data->records) {
       json j = record_json(r);
       j["audio_s"] = r.audio_s;
-      j["audio"] = nullptr;
-      if (r.audio_bytes > 0) {
-        auto wav = store.audio(child->id, r.id);
-        if (!wav) return respond(records_error(wav.error()));
-        j["audio"] = base64(*wav);
-      }
+      const auto wav = wavs.find(r.id);
+      j["audio"] = wav == wavs.end() ? json(nullptr) : json(base64(wav->second));
       list.push_back(std::move(j));
     }
     json assignments = json::array();
@@ -536,12 +551,9 @@ class RecordsHandlers {
     for (const records::Drill& d : data->drills) drills.push_back(drill_json(d));
     json plays = json::array();
     for (const records::Play& p : data->plays) plays.push_back(play_json(p));
-    auto codes = auth::Accounts(db()).list_child_codes(child->id);
-    if (!codes) return respond(auth_error(codes.error()));
     json code_list = json::array();
-    for (const auth::ChildCode& c : *codes)
+    for (const auth::ChildCode& c : codes)
       code_list.push_back({{"id", c.id}, {"issued_by", c.issued_by_user_id}, {"created_s", c.created_s}, {"expires_s", c.expires_s}});
-    if (!audit(db(), session->user.id, "export", "child", child->id, req.remote_address)) return respond(audit_refused());
     respond(private_json(200, {{"child", child_json(data->child)}, {"records", std::move(list)},
                                {"assignments", std::move(assignments)}, {"drills", std::move(drills)},
                                {"plays", std::move(plays)}, {"child_codes", std::move(code_list)}}));
