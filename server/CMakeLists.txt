@@ -7,6 +7,7 @@
 #   store  (synth, text, sqlite)   database, migrations, speakers and targets
 #   auth   (store, text, sodium)   users, roles, argon2id passwords, sessions, child codes, rate limits, audit log
 #   records (store, auth, text)    children, error records, drills, assignments, plays; the §2 analysis
+#   perception (std)               the §5 perception tests' statistics and seeded trial order
 #   deform (mesh, synth, store, CGAL in one .cpp)  Sibson weights, DFFD frames, jaw, velum, weights cache
 #   pipeline (text, synth, speech) text -> timeline -> trajectories, the one path every caller takes
 #   report (pipeline)             trajectories as CSV, JSON, SVG for the CLI and the API
@@ -24,6 +25,7 @@ add_subdirectory(speech)
 add_subdirectory(store)
 add_subdirectory(auth)
 add_subdirectory(records)
+add_subdirectory(perception)
 add_subdirectory(deform)
 add_subdirectory(pipeline)
 add_subdirectory(report)
