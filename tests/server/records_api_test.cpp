@@ -4,16 +4,8 @@
 // the proposed drill, a child playing its assignment, and the retention purge of old audio.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cstdint>
 #include <ctime>
 #include <functional>
@@ -771,62 +763,6 @@ TEST_F(RecordsApiTest, AChildPlaysItsAssignmentAndTheTeacherSeesTheProgress) {
 
 // Retention --------------------------------------------------------------------------------------------------
 
-// A second `fayin serve` on the store of the first (SQLite in WAL mode takes both), with extra arguments: what
-// it printed up to its "listening on" line, then its exit status on SIGTERM.
-class SecondServer {
- public:
-  explicit SecondServer(const std::vector<std::string>& extra) {
-    std::vector<std::string> args = {FAYIN_BINARY, "serve", "--listen", "127.0.0.1:0", "--db", server().db().string()};
-    args.insert(args.end(), extra.begin(), extra.end());
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGTERM);
-      dup2(fds[1], STDOUT_FILENO);
-      const int log = open((server().dir() / "second.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(log, STDERR_FILENO);
-      close(fds[0]);
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    close(fds[1]);
-    fd_ = fds[0];
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
-    while (std::chrono::steady_clock::now() < deadline && output_.find("listening on") == std::string::npos) {
-      pollfd p{fd_, POLLIN, 0};
-      if (poll(&p, 1, 200) <= 0) continue;
-      char buf[512];
-      const ssize_t n = read(fd_, buf, sizeof buf);
-      if (n <= 0) break;
-      output_.append(buf, static_cast<std::size_t>(n));
-    }
-  }
-  ~SecondServer() { stop(); }
-  bool listening() const { return output_.find("listening on") != std::string::npos; }
-  const std::string& output() const { return output_; }
-  int stop() {
-    if (pid_ <= 0) return -1;
-    kill(pid_, SIGTERM);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    char buf[512];
-    ssize_t n;
-    while ((n = read(fd_, buf, sizeof buf)) > 0) output_.append(buf, static_cast<std::size_t>(n));
-    close(fd_);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-
- private:
-  pid_t pid_ = -1;
-  int fd_ = -1;
-  std::string output_;
-};
-
 TEST_F(RecordsApiTest, RetentionPurgesOldAudioAtStartAndKeepsTheRecords) {
   const Clinic& c = clinic();
   const World w = make_world(c.teacher);
@@ -842,8 +778,9 @@ TEST_F(RecordsApiTest, RetentionPurgesOldAudioAtStartAndKeepsTheRecords) {
     ASSERT_TRUE(age->run());
     ASSERT_EQ(db->changes(), 1);
   }
-  SecondServer purger({"--audio-retention-days", "1"});
-  ASSERT_TRUE(purger.listening()) << purger.output();
+  // A second `fayin serve` on the store of the first.
+  ServerProcess purger({"--audio-retention-days", "1"}, server().db());
+  ASSERT_TRUE(purger.started()) << purger.output();
   EXPECT_NE(purger.output().find("event=retention_purge what=audio deleted=1 retention_days=1"), std::string::npos) << purger.output();
   EXPECT_NE(purger.output().find("event=retention_purge what=sessions_codes_failures deleted="), std::string::npos) << purger.output();
   EXPECT_EQ(purger.stop(), 0) << "SIGTERM stops the server and its retention thread promptly";

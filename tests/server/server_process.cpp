@@ -26,11 +26,11 @@ namespace beast = boost::beast;
 namespace net = boost::asio;
 using tcp = net::ip::tcp;
 
-ServerProcess::ServerProcess(std::vector<std::string> extra_args) {
+ServerProcess::ServerProcess(std::vector<std::string> extra_args, std::filesystem::path store) {
   std::random_device rd;
   dir_ = std::filesystem::temp_directory_path() / ("fayin_server_" + std::to_string(rd()));
   std::filesystem::create_directories(dir_);
-  db_ = dir_ / "fayin.db";
+  db_ = store.empty() ? dir_ / "fayin.db" : std::move(store);
   int pipe_fds[2];
   if (pipe(pipe_fds) != 0) throw std::runtime_error("pipe");
   std::vector<std::string> args = {FAYIN_BINARY, "serve", "--listen", "127.0.0.1:0", "--db", db_.string(), "--web",

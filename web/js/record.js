@@ -667,15 +667,8 @@ async function erase(e) {
   if (ui.eraseSubmit.disabled) return;
   ui.eraseSubmit.disabled = true;
   try {
-    // Not apiRequest: its 204 leaves the (empty) body unread, and leaving the page then reports the request as
-    // cut short. Here the body is read to its end before the page goes.
-    const response = await fetch(base, { method: 'DELETE', credentials: 'same-origin', headers: { Accept: 'application/json' } });
-    const text = await response.text();
-    if (!response.ok) {
-      let data = null;
-      try { data = JSON.parse(text); } catch { /* not JSON: the status has to do */ }
-      throw new ApiError(response.status, data?.error, data?.detail);
-    }
+    // apiRequest reads the 204 to its end, so leaving the page at once does not cut the request short.
+    await apiRequest(base, { method: 'DELETE' });
     location.assign('/teacher.html');
   } catch (err) {
     showMessage(ui.eraseMessage, () => errorText(err));
