@@ -29,3 +29,10 @@ add_executable(fayin_stream_bench stream_bench.cpp)
 target_link_libraries(fayin_stream_bench PRIVATE Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(fayin_stream_bench PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>")
 add_dependencies(fayin_stream_bench fayin)
+
+# Tele-rehab rooms: spawns `fayin serve`, R rooms x V viewers that each hold the room's live channel and a frame
+# stream and follow the owner's state (sync spread, state propagation, frames/s, server CPU/RSS). Prints figures.
+add_executable(fayin_room_bench room_bench.cpp)
+target_link_libraries(fayin_room_bench PRIVATE fayin_rooms Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(fayin_room_bench PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>")
+add_dependencies(fayin_room_bench fayin)

@@ -7,13 +7,14 @@
 #   store  (synth, text, sqlite)   database, migrations, speakers and targets
 #   auth   (store, text, sodium)   users, roles, argon2id passwords, sessions, child codes, rate limits, audit log
 #   records (store, auth, text)    children, error records, drills, assignments, plays; the §2 analysis
-#   perception (std)               the §5 perception tests' statistics and seeded trial order
+#   perception (store, text)       the §5 perception tests: statistics, seeded trial order, tests, answers, results
 #   deform (mesh, synth, store, CGAL in one .cpp)  Sibson weights, DFFD frames, jaw, velum, weights cache
 #   pipeline (text, synth, speech) text -> timeline -> trajectories, the one path every caller takes
 #   report (pipeline)             trajectories as CSV, JSON, SVG for the CLI and the API
 #   stream (mesh, deform, pipeline, meshoptimizer)  clips: synthesized, deformed, quantized, encoded once; their cache
 #   http   (Beast; core without)  listener, sessions, limits, static files, router, metrics
 #   ws     (http, stream)         WebSocket viewers: playback control, pacing, backpressure
+#   rooms  (auth, http)           tele-rehab rooms: the hub (no Beast) and the live channel's session
 #   api    (http core, stream, store)  the JSON resources under /api/v1 and the OpenAPI document
 #   cli    (all of the above)      the subcommands
 # The executable compiles main.cpp alone and links the libraries.
@@ -32,6 +33,7 @@ add_subdirectory(report)
 add_subdirectory(stream)
 add_subdirectory(http)
 add_subdirectory(ws)
+add_subdirectory(rooms)
 add_subdirectory(api)
 add_subdirectory(cli)
 

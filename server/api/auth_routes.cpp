@@ -27,9 +27,13 @@ json session_json(const auth::Session& s) {
           {"session", {{"created_s", s.created_s}, {"idle_expires_s", s.idle_expires_s}, {"absolute_expires_s", s.absolute_expires_s}}}};
 }
 
+}  // namespace
+
 std::string session_cookie(std::string_view token, std::int64_t max_age_s) {
   return fmt::format("{}={}; Path=/; Max-Age={}; HttpOnly; Secure; SameSite=Strict", kSessionCookie, token, max_age_s);
 }
+
+namespace {
 
 class AuthHandlers {
  public:
@@ -62,7 +66,7 @@ class AuthHandlers {
 
   void current(const ApiRequest& req, Respond respond) {
     auto session = authorize(s_, req, {auth::Role::admin, auth::Role::teacher, auth::Role::rater, auth::Role::child},
-                             PendingPassword::allowed);
+                             PendingPassword::allowed, RoomScope::allowed);
     if (!session) return respond(session.error());
     respond(private_json(200, session_json(*session)));
   }
@@ -238,7 +242,8 @@ std::string session_token(const ApiRequest& request) {
 }
 
 std::expected<auth::Session, ApiResponse> authorize(const AuthServices& services, const ApiRequest& request,
-                                                    std::initializer_list<auth::Role> roles, PendingPassword pending) {
+                                                    std::initializer_list<auth::Role> roles, PendingPassword pending,
+                                                    RoomScope room) {
   const std::string token = session_token(request);
   if (token.empty()) return std::unexpected(http::error_response(401, "not_signed_in", "sign in first: no session cookie"));
   std::lock_guard lock(services.db_mutex);
@@ -248,6 +253,9 @@ std::expected<auth::Session, ApiResponse> authorize(const AuthServices& services
   if ((*session)->user.must_change_password && pending == PendingPassword::refused)
     return std::unexpected(http::error_response(403, "password_change_required",
                                                 "choose a new password first: PUT /api/v1/session/password"));
+  if ((*session)->room_only && room == RoomScope::refused)
+    return std::unexpected(http::error_response(403, "room_session_only",
+                                                "this session was opened by a room's invite link and may only follow the room"));
   for (auth::Role role : roles)
     if ((*session)->user.role == role) return std::move(**session);
   return std::unexpected(http::error_response(403, "forbidden", fmt::format("{}s may not do this", auth::to_string((*session)->user.role))));

@@ -36,15 +36,24 @@ void add_auth_routes(http::Router& router, AuthServices services);
 // The session token of the request's cookie, empty when there is none.
 std::string session_token(const http::ApiRequest& request);
 
+// The Set-Cookie value that gives the client token for max_age_s (empty token, 0: clears it); sign-in and a
+// room's join set it alike.
+std::string session_cookie(std::string_view token, std::int64_t max_age_s);
+
 // Whether a user who signed in with a one-time password may use the route before choosing a new password
 // (only the session's own routes may).
 enum class PendingPassword { refused, allowed };
 
+// Whether a room-scoped session (one a room's invite opened, docs/rooms.md) may use the route: only the room
+// page's routes allow it.
+enum class RoomScope { refused, allowed };
+
 // The request's live session when its user has one of the roles; else the response to send: 401 without a
-// live session, 403 for another role, and 403 password_change_required for a user still on a one-time
-// password.
+// live session, 403 for another role, 403 password_change_required for a user still on a one-time
+// password, and 403 room_session_only for a room-scoped session on a route that does not allow it.
 std::expected<auth::Session, http::ApiResponse> authorize(const AuthServices& services, const http::ApiRequest& request,
                                                           std::initializer_list<auth::Role> roles,
-                                                          PendingPassword pending = PendingPassword::refused);
+                                                          PendingPassword pending = PendingPassword::refused,
+                                                          RoomScope room = RoomScope::refused);
 
 }  // namespace fayin::api

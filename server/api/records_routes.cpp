@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "api/json_fields.hpp"
 #include "api/route_helpers.hpp"
 #include "auth/accounts.hpp"
 #include "http/json_body.hpp"
@@ -31,13 +32,6 @@ using http::ApiRequest;
 using http::ApiResponse;
 using http::Respond;
 using nlohmann::json;
-
-ApiResponse invalid(std::string_view detail) { return http::error_response(422, "invalid_request", detail); }
-
-// The same answer for an id that does not exist and for one the caller may not reach.
-ApiResponse no_such(std::string_view what, std::int64_t id) {
-  return http::error_response(404, "not_found", fmt::format("{} {}: no such id", what, id));
-}
 
 // One place maps a records failure to HTTP (records/records.hpp).
 ApiResponse records_error(const records::RecordsError& e) {
@@ -193,56 +187,10 @@ json new_drill_json(const records::NewDrill& d) {
 
 // Bodies ----------------------------------------------------------------------------------------------------
 
-// The fields of one JSON object, read one by one. The first problem is kept and names its field
-// ("consent.date: a string is required"), so a reader takes every field and then checks ok() once; the
-// optionals of required fields are set whenever ok().
-class Fields {
+// A body's fields (api/json_fields.hpp) and a child's hearing among them.
+class Fields : public JsonFields {
  public:
-  Fields(const json& object, std::string prefix, std::initializer_list<std::string_view> known)
-      : object_(object), prefix_(std::move(prefix)) {
-    if (!object.is_object()) {
-      fail("", "a JSON object is required");
-      return;
-    }
-    for (const auto& [key, value] : object.items())
-      if (std::find(known.begin(), known.end(), key) == known.end()) {
-        fail("", fmt::format("unknown field '{}'", key.substr(0, 64)));
-        return;
-      }
-  }
-
-  bool has(std::string_view key) const { return ok() && object_.contains(key); }
-  bool ok() const { return !error_; }
-  ApiResponse error() const { return invalid(error_.value_or("")); }
-
-  std::nullopt_t failed(std::string_view key, std::string_view what) {
-    fail(key, what);
-    return std::nullopt;
-  }
-
-  void fail(std::string_view key, std::string_view what) {
-    if (error_) return;
-    std::string name = prefix_;
-    if (!key.empty()) name += name.empty() ? std::string(key) : "." + std::string(key);
-    error_ = fmt::format("{}: {}", name.empty() ? "body" : name, what);
-  }
-
-  std::optional<std::string> text(std::string_view key, bool required = true) {
-    const json* v = find(key, required, "a string is required");
-    if (!v) return std::nullopt;
-    if (!v->is_string()) return failed(key, "a string is required");
-    return v->get<std::string>();
-  }
-
-  std::optional<std::int64_t> integer(std::string_view key, std::int64_t min, std::int64_t max, bool required = true) {
-    const json* v = find(key, required, "an integer is required");
-    if (!v) return std::nullopt;
-    if (!v->is_number_integer()) return failed(key, "an integer is required");
-    const bool too_big = v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(max);
-    if (too_big || v->get<std::int64_t>() < min || v->get<std::int64_t>() > max)
-      return failed(key, fmt::format("{} is not {}-{}", v->dump(), min, max));
-    return v->get<std::int64_t>();
-  }
+  using JsonFields::JsonFields;
 
   std::optional<records::Hearing> hearing(std::string_view key, bool required = true) {
     const auto name = text(key, required);
@@ -251,50 +199,6 @@ class Fields {
     if (!h) fail(key, "one of none, hearing_aid, cochlear_implant, bimodal is required");
     return h;
   }
-
-  // Positive integer ids, each at most once.
-  std::optional<std::vector<std::int64_t>> ids(std::string_view key, bool required = true) {
-    const json* v = find(key, required, "an array of user ids is required");
-    if (!v) return std::nullopt;
-    if (!v->is_array()) return failed(key, "an array of user ids is required");
-    std::vector<std::int64_t> out;
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      const json& id = (*v)[i];
-      const bool fits = id.is_number_integer() && !(id.is_number_unsigned() && id.get<std::uint64_t>() > std::numeric_limits<std::int64_t>::max());
-      if (!fits || id.get<std::int64_t>() < 1) return failed(fmt::format("{}[{}]", key, i), "a user id (an integer >= 1) is required");
-      if (std::find(out.begin(), out.end(), id.get<std::int64_t>()) != out.end())
-        return failed(fmt::format("{}[{}]", key, i), fmt::format("{} is given twice", id.get<std::int64_t>()));
-      out.push_back(id.get<std::int64_t>());
-    }
-    return out;
-  }
-
-  const json* object(std::string_view key) {
-    const json* v = find(key, true, "an object is required");
-    if (!v || v->is_object()) return v;
-    fail(key, "an object is required");
-    return nullptr;
-  }
-
-  const json* array(std::string_view key) {
-    const json* v = find(key, true, "an array is required");
-    if (!v || v->is_array()) return v;
-    fail(key, "an array is required");
-    return nullptr;
-  }
-
- private:
-  const json* find(std::string_view key, bool required, std::string_view missing) {
-    if (!ok()) return nullptr;
-    const auto it = object_.find(key);
-    if (it != object_.end()) return &*it;
-    if (required) fail(key, missing);
-    return nullptr;
-  }
-
-  const json& object_;
-  std::string prefix_;
-  std::optional<std::string> error_;
 };
 
 constexpr std::int64_t kMaxId = std::numeric_limits<std::int64_t>::max();
@@ -910,16 +814,7 @@ class RecordsHandlers {
 
   // A not_found of the store as the same 404 an unreachable id gets; other failures as they are.
   static ApiResponse not_found_as(const records::RecordsError& e, std::string_view what, std::int64_t id) {
-    return e.kind == records::RecordsError::Kind::not_found ? no_such(what, id) : records_error(e);
-  }
-
-  // The path's {key} as an id; 404 for anything else (such a path names nothing).
-  static std::expected<std::int64_t, ApiResponse> path_id(const ApiRequest& req, const char* key, std::string_view what) {
-    std::int64_t id = 0;
-    const std::string& text = req.params.at(key);
-    if (!parse_integer(text, id) || id < 1)
-      return std::unexpected(http::error_response(404, "not_found", fmt::format("{} '{}': no such id", what, text.substr(0, 32))));
-    return id;
+    return api::not_found_as(e, what, id, records_error);
   }
 
   // With the lock held: the child when the session may reach it (an admin: any; a teacher: their own), else

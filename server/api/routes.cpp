@@ -1,7 +1,9 @@
 #include "api/routes.hpp"
 
 #include "api/auth_routes.hpp"
+#include "api/perception_routes.hpp"
 #include "api/records_routes.hpp"
+#include "api/room_routes.hpp"
 #include "api/json_response.hpp"
 
 #include <fmt/format.h>
@@ -90,16 +92,19 @@ json clip_json(const stream::Clip& c) {
   json links = {{"self", base}, {"trajectories", base + "/trajectories"}, {"head", "/api/v1/heads/" + c.head->id + ".glb"},
                 {"stream", "/api/v1/stream"}};
   if (!c.wav.empty()) links["audio"] = base + "/audio.wav";
+  // A recording's clip was not synthesized: no model, rate or timing made it (its labels time it).
+  const bool recorded = !c.request.recording.empty();
   return {{"id", c.id},
-          {"text", c.request.text},
+          {"text", c.text},
+          {"source", recorded ? json{{"kind", "recording"}, {"name", c.request.recording}} : json{{"kind", "synthesis"}}},
           {"speaker", {{"id", c.request.speaker},
                        {"provenance", synth::to_string(c.speaker_provenance)},
                        {"estimated", c.speaker_provenance == synth::Provenance::estimate},
                        {"note", c.speaker_note}}},
-          {"model", synth::to_string(c.request.model)},
-          {"rate", c.request.rate},
+          {"model", recorded ? json(nullptr) : json(synth::to_string(c.request.model))},
+          {"rate", recorded ? json(nullptr) : json(c.request.rate)},
           {"fps", c.request.fps},
-          {"timing", pipeline::to_string(c.timing)},
+          {"timing", recorded ? std::string("recording") : std::string(pipeline::to_string(c.timing))},
           {"duration_ms", c.timeline.duration_s * 1000.0},
           {"frame_count", c.frame_count},
           {"keyframe_interval", c.keyframe_interval},
@@ -114,16 +119,32 @@ json clip_json(const stream::Clip& c) {
           {"links", std::move(links)}};
 }
 
-// The fields of a clip request; every error names the field.
+// The fields of a clip request; every error names the field. A clip synthesizes a text or replays one of the
+// speaker's imported recordings: exactly one of text and recording.
 std::expected<stream::ClipRequest, ApiResponse> clip_request(const json& body) {
   auto bad = [](std::string detail) { return std::unexpected(http::error_response(422, "invalid_clip_request", detail)); };
-  if (!body.is_object()) return bad("body: a JSON object {text, speaker?, model?, rate?, fps?, timing?} is expected");
+  if (!body.is_object())
+    return bad("body: a JSON object {text, speaker?, model?, rate?, fps?, timing?} or {recording, speaker?, fps?} is expected");
   for (const auto& [key, value] : body.items())
-    if (key != "text" && key != "speaker" && key != "model" && key != "rate" && key != "fps" && key != "timing")
+    if (key != "text" && key != "recording" && key != "speaker" && key != "model" && key != "rate" && key != "fps" && key != "timing")
       return bad("body: unknown field '" + key.substr(0, 40) + "'");
   stream::ClipRequest r;
-  if (!body.contains("text") || !body["text"].is_string()) return bad("text: a string is required");
-  r.text = body["text"].get<std::string>();
+  const bool text = body.contains("text");
+  const bool recording = body.contains("recording");
+  if (text == recording)
+    return bad(text ? "text, recording: give one of them, not both (a text is synthesized, a recording replayed)"
+                    : "text, recording: one of them is required (a text to synthesize or an imported recording's name)");
+  if (recording) {
+    if (!body["recording"].is_string() || body["recording"].get<std::string>().empty())
+      return bad("recording: a recording's name (a string, e.g. 'fsew0_001') is expected");
+    for (const char* field : {"model", "rate", "timing"})
+      if (body.contains(field))
+        return bad(std::string(field) + ": not allowed with recording (a recording clip replays the recorded movement at its own times)");
+    r.recording = body["recording"].get<std::string>();
+  } else {
+    if (!body["text"].is_string()) return bad("text: a string is required");
+    r.text = body["text"].get<std::string>();
+  }
   if (body.contains("speaker")) {
     if (!body["speaker"].is_string()) return bad("speaker: a string (a speaker id) is expected");
     r.speaker = body["speaker"].get<std::string>();
@@ -289,6 +310,9 @@ class Handlers {
   void clip_audio(const ApiRequest& req, Respond respond) {
     auto c = cached_clip(req);
     if (!c) return respond(c.error());
+    if ((*c)->wav.empty() && !(*c)->request.recording.empty())
+      return respond(http::error_response(404, "no_audio", "clip '" + (*c)->id + "' is a recording clip and has no audio (recording '" +
+                                                               (*c)->request.recording.substr(0, 256) + "': the imported EMA has none stored)"));
     if ((*c)->wav.empty())
       return respond(http::error_response(404, "no_audio", "clip '" + (*c)->id + "' was timed by the duration table and has no audio (timing 'espeak' has)"));
     respond(bytes_response("audio/wav", (*c)->wav, "public, max-age=86400, immutable"));
@@ -351,17 +375,24 @@ void add_routes(http::Router& router, Services services) {
   const AuthServices auth = auth_services(services);
   add_auth_routes(router, auth);
   add_records_routes(router, RecordsServices{auth});
+  add_perception_routes(router, PerceptionServices{auth});
+  add_room_routes(router, RoomServices{auth, services.rooms});
   auto h = std::make_shared<Handlers>(services);
   // Every resource but the API document is for signed-in users of any role (a child's player synthesizes
   // too); the handler runs only once authorize() has found the session.
-  const auto signed_in = [auth](auto handler) {
-    return [auth, handler](const ApiRequest& r, Respond respond) {
-      if (auto session = authorize(auth, r, kEveryRole); !session) return respond(std::move(session.error()));
+  // A room's invite session (docs/rooms.md) may use only what the room page needs: room_page routes.
+  const auto signed_in = [auth](auto handler, RoomScope scope = RoomScope::refused) {
+    return [auth, handler, scope](const ApiRequest& r, Respond respond) {
+      if (auto session = authorize(auth, r, kEveryRole, PendingPassword::refused, scope); !session)
+        return respond(std::move(session.error()));
       handler(r, std::move(respond));
     };
   };
   auto bind = [h, signed_in](void (Handlers::*fn)(const ApiRequest&, Respond)) {
     return signed_in([h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, std::move(respond)); });
+  };
+  auto room_page = [h, signed_in](void (Handlers::*fn)(const ApiRequest&, Respond)) {
+    return signed_in([h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, std::move(respond)); }, RoomScope::allowed);
   };
   router.add("GET", "/api/v1/openapi.json", "This document",
              [h](const ApiRequest& r, Respond respond) { h->openapi(r, std::move(respond)); });
@@ -369,21 +400,21 @@ void add_routes(http::Router& router, Services services) {
   router.add("GET", "/api/v1/speakers/{id}", "One speaker: provenance and rest pose", bind(&Handlers::speaker_detail));
   router.add("GET", "/api/v1/speakers/{id}/targets", "A speaker's phoneme targets", bind(&Handlers::speaker_targets));
   router.add("GET", "/api/v1/phonemes", "The phoneme inventory and the sensors", bind(&Handlers::phonemes));
-  router.add("GET", "/api/v1/library", "The paper's fallible texts and confusable pairs", bind(&Handlers::library));
+  router.add("GET", "/api/v1/library", "The paper's fallible texts and confusable pairs", room_page(&Handlers::library));
   router.add("POST", "/api/v1/texts", "Text to syllables and phonemes", bind(&Handlers::texts));
-  router.add("POST", "/api/v1/clips", "Synthesize a clip (or find it in the cache)", bind(&Handlers::create_clip));
-  router.add("GET", "/api/v1/clips/{id}", "A cached clip's description", bind(&Handlers::clip));
-  router.add("GET", "/api/v1/clips/{id}/audio.wav", "A clip's audio", bind(&Handlers::clip_audio));
-  router.add("GET", "/api/v1/clips/{id}/trajectories", "A clip's sensor trajectories", bind(&Handlers::clip_trajectories));
-  router.add("GET", "/api/v1/heads", "List heads", bind(&Handlers::heads));
+  router.add("POST", "/api/v1/clips", "Synthesize a clip (or find it in the cache)", room_page(&Handlers::create_clip));
+  router.add("GET", "/api/v1/clips/{id}", "A cached clip's description", room_page(&Handlers::clip));
+  router.add("GET", "/api/v1/clips/{id}/audio.wav", "A clip's audio", room_page(&Handlers::clip_audio));
+  router.add("GET", "/api/v1/clips/{id}/trajectories", "A clip's sensor trajectories", room_page(&Handlers::clip_trajectories));
+  router.add("GET", "/api/v1/heads", "List heads", room_page(&Handlers::heads));
   router.add("GET", "/api/v1/heads/{id}.glb", "A head's rest mesh as binary glTF",
-             signed_in([h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), true); }));
+             signed_in([h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), true); }, RoomScope::allowed));
   router.add("GET", "/api/v1/heads/{id}", "A head's parts and stream layout",
-             signed_in([h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), false); }));
+             signed_in([h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), false); }, RoomScope::allowed));
 }
 
 std::optional<http::ApiResponse> admit_viewer(const Services& services, const http::ApiRequest& handshake) {
-  auto session = authorize(auth_services(services), handshake, kEveryRole);
+  auto session = authorize(auth_services(services), handshake, kEveryRole, PendingPassword::refused, RoomScope::allowed);
   if (!session) return std::move(session.error());
   return std::nullopt;
 }

@@ -11,6 +11,7 @@
 #include "http/api.hpp"
 #include "http/metrics.hpp"
 #include "http/router.hpp"
+#include "rooms/room_hub.hpp"
 #include "store/database.hpp"
 #include "stream/clip_cache.hpp"
 #include "stream/clip_maker.hpp"
@@ -26,6 +27,7 @@ struct Services {
   std::mutex& db_mutex;
   store::Database& slow_db;  // sign-in's argon2 work (api/auth_routes.hpp); guarded by slow_mutex
   std::mutex& slow_mutex;
+  std::shared_ptr<rooms::RoomHub> rooms = nullptr;  // tele-rehab rooms (api/room_routes.hpp); null: they answer 503
 };
 
 void add_routes(http::Router& router, Services services);

@@ -50,6 +50,10 @@ inline constexpr std::int64_t kTouchInterval_s = 60;
 
 // A child code can be redeemed (on any number of devices) for this long after it was issued.
 inline constexpr std::int64_t kChildCodeLifetime_s = 14 * 24 * 60 * 60;
+// A session opened by a room's invite (docs/rooms.md) lives at most this long, idle or not: a page in a room
+// talks over its WebSocket, not in requests that would refresh it. Closing the room, or revoking the invite,
+// ends it sooner.
+inline constexpr std::int64_t kInvitedSession_s = 12 * 60 * 60;
 
 struct User {
   std::int64_t id = 0;
@@ -67,6 +71,7 @@ struct Session {
   std::int64_t last_seen_s = 0;
   std::int64_t idle_expires_s = 0;      // never later than absolute_expires_s
   std::int64_t absolute_expires_s = 0;
+  bool room_only = false;  // opened by a room's invite: only the room page's routes (docs/rooms.md)
 };
 
 struct NewSession {
@@ -151,10 +156,31 @@ class Accounts {
   // The child's stored codes, newest first (never the codes themselves).
   std::expected<std::vector<ChildCode>, AuthError> list_child_codes(std::int64_t child_user_id);
 
+  // Room invites (docs/rooms.md) ---------------------------------------------------------------------------
+  // A session of child_user_id (role child, enabled) for a valid invite, kInvitedSession_s long. Which invite
+  // is valid is the rooms' knowledge (in memory), not the store's: the caller checks it first.
+  std::expected<NewSession, AuthError> open_invited_session(std::int64_t child_user_id, std::string_view address,
+                                                            std::int64_t now_s);
+  // rate_limited when address is over its limit of failed sign-ins (passwords, codes and invites together).
+  std::expected<void, AuthError> check_invite_rate(std::string_view address, std::int64_t now_s);
+  // Records a join with an unknown, revoked or closed invite against address, as a wrong child code is (kind
+  // child_code: an invite is a child's way in, like a code).
+  std::expected<void, AuthError> record_invite_failure(std::string_view address, std::int64_t now_s);
+  // Deletes the sessions with these token hashes (those an invite opened: a hash, unlike an id, is never
+  // reused by a later session); how many there were.
+  std::expected<int, AuthError> revoke_sessions(const std::vector<std::string>& token_hashes);
+  // The live session whose token has this hash (session() without the token: a live channel's periodic check).
+  // touch: refresh its idle expiry as a request would (at most once a minute).
+  std::expected<std::optional<Session>, AuthError> session_by_hash(std::string_view token_hash, std::int64_t now_s,
+                                                                   bool touch);
+
  private:
   std::expected<User, AuthError> insert_user(std::string_view name, Role role, const std::string* password_hash,
                                              bool must_change_password, std::int64_t now_s);
-  std::expected<NewSession, AuthError> open_session(const User& user, std::string_view address, std::int64_t now_s);
+  // lifetime_s: both expiries that far from now_s instead of the role's.
+  std::expected<NewSession, AuthError> open_session(const User& user, std::string_view address, std::int64_t now_s,
+                                                    std::optional<std::int64_t> lifetime_s = std::nullopt,
+                                                    bool room_only = false);
   // rate_limited (the message starting with what) when account or address is over its limit.
   std::expected<void, AuthError> check_rate(std::string_view what, const std::optional<std::string>& account,
                                             std::string_view address, std::int64_t now_s);

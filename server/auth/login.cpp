@@ -96,21 +96,23 @@ std::expected<void, AuthError> Accounts::record_failure(std::string_view kind, c
 }
 
 std::expected<NewSession, AuthError> Accounts::open_session(const User& user, std::string_view address,
-                                                            std::int64_t now_s) {
+                                                            std::int64_t now_s, std::optional<std::int64_t> lifetime_s,
+                                                            bool room_only) {
   const bool child = user.role == Role::child;
   NewSession fresh;
   fresh.token = new_token();
   Session& s = fresh.session;
   s.user = user;
   s.created_s = s.last_seen_s = now_s;
-  s.absolute_expires_s = now_s + (child ? kChildAbsolute_s : kStaffAbsolute_s);
-  s.idle_expires_s = std::min(now_s + (child ? kChildIdle_s : kStaffIdle_s), s.absolute_expires_s);
+  s.absolute_expires_s = now_s + lifetime_s.value_or(child ? kChildAbsolute_s : kStaffAbsolute_s);
+  s.idle_expires_s = std::min(now_s + lifetime_s.value_or(child ? kChildIdle_s : kStaffIdle_s), s.absolute_expires_s);
   auto insert = db_.prepare(
-      "INSERT INTO sessions (token_hash, user_id, created_s, last_seen_s, idle_expires_s, absolute_expires_s, address) "
-      "VALUES (?1, ?2, ?3, ?3, ?4, ?5, ?6) RETURNING id");
+      "INSERT INTO sessions (token_hash, user_id, created_s, last_seen_s, idle_expires_s, absolute_expires_s, address, room_only) "
+      "VALUES (?1, ?2, ?3, ?3, ?4, ?5, ?6, ?7) RETURNING id");
   if (!insert) return std::unexpected(store_failure(insert.error()));
   insert->bind(1, token_hash(fresh.token)).bind(2, user.id).bind(3, now_s).bind(4, s.idle_expires_s);
-  insert->bind(5, s.absolute_expires_s).bind(6, address);
+  insert->bind(5, s.absolute_expires_s).bind(6, address).bind(7, std::int64_t{room_only ? 1 : 0});
+  s.room_only = room_only;
   auto row = insert->step();
   if (!row) return std::unexpected(store_failure(row.error()));
   if (!*row) return std::unexpected(AuthError{AuthError::Kind::failure, "store: session insert returned no id"});
@@ -199,6 +201,25 @@ std::expected<NewSession, AuthError> Accounts::redeem_child_code(std::string_vie
     return std::unexpected(AuthError{AuthError::Kind::bad_credentials, std::string(kWrongChildCode)});
   }
   return open_session(*child, from, now_s);
+}
+
+std::expected<void, AuthError> Accounts::check_invite_rate(std::string_view address, std::int64_t now_s) {
+  return check_rate("room invite", std::nullopt, detail::clip_address(address), now_s);
+}
+
+std::expected<void, AuthError> Accounts::record_invite_failure(std::string_view address, std::int64_t now_s) {
+  return record_failure("child_code", std::nullopt, detail::clip_address(address), now_s);
+}
+
+std::expected<NewSession, AuthError> Accounts::open_invited_session(std::int64_t child_user_id, std::string_view address,
+                                                                    std::int64_t now_s) {
+  auto child = user(child_user_id);
+  if (!child) return std::unexpected(child.error());
+  if (child->role != Role::child)
+    return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is not a child"});
+  if (child->disabled)
+    return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is disabled"});
+  return open_session(*child, detail::clip_address(address), now_s, kInvitedSession_s, /*room_only=*/true);
 }
 
 }  // namespace fayin::auth

@@ -15,7 +15,8 @@ using detail::store_failure;
 // Draws of a fresh code before giving up on finding one not in use (a collision needs ~1e6 live codes).
 constexpr int kIssueAttempts = 4;
 
-std::expected<int, AuthError> delete_where(store::Database& db, std::string_view sql, std::int64_t value) {
+template <class Value>
+std::expected<int, AuthError> delete_where(store::Database& db, std::string_view sql, const Value& value) {
   auto stmt = db.prepare(sql);
   if (!stmt) return std::unexpected(store_failure(stmt.error()));
   if (auto ok = stmt->bind(1, value).run(); !ok) return std::unexpected(store_failure(ok.error()));
@@ -26,11 +27,16 @@ std::expected<int, AuthError> delete_where(store::Database& db, std::string_view
 
 std::expected<std::optional<Session>, AuthError> Accounts::session(std::string_view token, std::int64_t now_s) {
   if (token.size() != kTokenLength) return std::optional<Session>();
+  return session_by_hash(token_hash(token), now_s, true);
+}
+
+std::expected<std::optional<Session>, AuthError> Accounts::session_by_hash(std::string_view hash, std::int64_t now_s,
+                                                                           bool touch) {
   auto stmt = db_.prepare("SELECT " + std::string(detail::kUserColumns) +
-                          ", s.id, s.created_s, s.last_seen_s, s.idle_expires_s, s.absolute_expires_s"
+                          ", s.id, s.created_s, s.last_seen_s, s.idle_expires_s, s.absolute_expires_s, s.room_only"
                           " FROM sessions s JOIN users u ON u.id = s.user_id WHERE s.token_hash = ?1");
   if (!stmt) return std::unexpected(store_failure(stmt.error()));
-  auto row = stmt->bind(1, token_hash(token)).step();
+  auto row = stmt->bind(1, hash).step();
   if (!row) return std::unexpected(store_failure(row.error()));
   if (!*row) return std::optional<Session>();
   auto user = detail::read_user(*stmt, 0);
@@ -38,6 +44,7 @@ std::expected<std::optional<Session>, AuthError> Accounts::session(std::string_v
   constexpr int c = detail::kUserColumnCount;
   Session s{stmt->integer(c), std::move(*user), stmt->integer(c + 1), stmt->integer(c + 2), stmt->integer(c + 3),
             stmt->integer(c + 4)};
+  s.room_only = stmt->integer(c + 5) != 0;
   stmt->reset();
 
   const bool expired = now_s >= s.idle_expires_s || now_s >= s.absolute_expires_s;
@@ -46,13 +53,13 @@ std::expected<std::optional<Session>, AuthError> Accounts::session(std::string_v
     return std::optional<Session>();
   }
   // Every request reads the session; only one a minute writes it (a write per request would serialize them).
-  if (now_s - s.last_seen_s >= kTouchInterval_s) {
+  if (touch && now_s - s.last_seen_s >= kTouchInterval_s) {
     const std::int64_t idle = s.user.role == Role::child ? kChildIdle_s : kStaffIdle_s;
     s.last_seen_s = now_s;
     s.idle_expires_s = std::min(now_s + idle, s.absolute_expires_s);
-    auto touch = db_.prepare("UPDATE sessions SET last_seen_s = ?1, idle_expires_s = ?2 WHERE id = ?3");
-    if (!touch) return std::unexpected(store_failure(touch.error()));
-    if (auto ok = touch->bind(1, s.last_seen_s).bind(2, s.idle_expires_s).bind(3, s.id).run(); !ok)
+    auto update = db_.prepare("UPDATE sessions SET last_seen_s = ?1, idle_expires_s = ?2 WHERE id = ?3");
+    if (!update) return std::unexpected(store_failure(update.error()));
+    if (auto ok = update->bind(1, s.last_seen_s).bind(2, s.idle_expires_s).bind(3, s.id).run(); !ok)
       return std::unexpected(store_failure(ok.error()));
   }
   return std::optional<Session>(std::move(s));
@@ -67,6 +74,20 @@ std::expected<bool, AuthError> Accounts::revoke(std::string_view token) {
 
 std::expected<int, AuthError> Accounts::revoke_all(std::int64_t user_id) {
   return delete_where(db_, "DELETE FROM sessions WHERE user_id = ?1", user_id);
+}
+
+std::expected<int, AuthError> Accounts::revoke_sessions(const std::vector<std::string>& token_hashes) {
+  int revoked = 0;
+  auto done = detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
+    for (const std::string& hash : token_hashes) {
+      auto n = delete_where(db_, "DELETE FROM sessions WHERE token_hash = ?1", std::string_view(hash));
+      if (!n) return std::unexpected(n.error());
+      revoked += *n;
+    }
+    return {};
+  });
+  if (!done) return std::unexpected(done.error());
+  return revoked;
 }
 
 std::expected<int, AuthError> Accounts::purge_expired(std::int64_t now_s) {

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "api/retention.hpp"
+#include "api/room_routes.hpp"
 #include "api/routes.hpp"
 #include "api/work_queue.hpp"
 #include "cli/bind_progress.hpp"
@@ -18,6 +19,9 @@
 #include "http/metrics.hpp"
 #include "http/router.hpp"
 #include "http/server.hpp"
+#include "rooms/room_hub.hpp"
+#include "rooms/room_session.hpp"
+#include "rooms/room_ticker.hpp"
 #include "store/default_speaker.hpp"
 #include "stream/clip_cache.hpp"
 #include "stream/clip_maker.hpp"
@@ -39,6 +43,12 @@ struct ServeArgs {
   http::Limits limits;
   ws::ViewerLimits viewer;
   long request_timeout_ms = 15000, idle_timeout_ms = 60000, handshake_timeout_ms = 10000, max_lag_ms = 3000;
+  // Rooms (docs/rooms.md): closed after this long without a control or chat; the seconds options (hidden,
+  // for tests) override the minutes and the owner's 20 s grace.
+  long room_idle_minutes = rooms::kDefaultIdle_ms / 60'000;
+  long room_idle_seconds = 0;
+  long room_owner_grace_seconds = rooms::kDefaultOwnerGrace_ms / 1000;
+  long room_session_check_seconds = rooms::kDefaultSessionCheck_ms / 1000;  // live channels' sessions re-checked
 };
 
 std::expected<std::pair<std::string, unsigned short>, std::string> parse_listen(const std::string& s) {
@@ -75,6 +85,14 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   if (a.audio_retention_days < 0 || a.audio_retention_days > api::kMaxAudioRetentionDays)
     return std::unexpected(CommandError{kExitBadInput, fmt::format("--audio-retention-days: must be 0-{} (0 keeps audio forever)",
                                                                    api::kMaxAudioRetentionDays)});
+  if (a.room_idle_minutes < 1 || a.room_idle_minutes > 1440)
+    return std::unexpected(CommandError{kExitBadInput, "--room-idle-minutes: must be 1-1440"});
+  if (a.room_idle_seconds < 0 || a.room_idle_seconds > 86400)
+    return std::unexpected(CommandError{kExitBadInput, "--room-idle-seconds: must be 0-86400 (0: use --room-idle-minutes)"});
+  if (a.room_owner_grace_seconds < 1 || a.room_owner_grace_seconds > 3600)
+    return std::unexpected(CommandError{kExitBadInput, "--room-owner-grace-seconds: must be 1-3600"});
+  if (a.room_session_check_seconds < 1 || a.room_session_check_seconds > 3600)
+    return std::unexpected(CommandError{kExitBadInput, "--room-session-check-seconds: must be 1-3600"});
   if (a.clip_cache_mb < 1) return std::unexpected(CommandError{kExitBadInput, "--clip-cache-mb: must be at least 1"});
   if (a.viewer.max_queued_frames < 1) return std::unexpected(CommandError{kExitBadInput, "--max-queued-frames: must be at least 1"});
   if (a.limits.max_connections < 1 || a.limits.header_bytes < 1024 || a.limits.body_bytes < 1024 || a.limits.ws_message_bytes < 1024)
@@ -101,7 +119,20 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   std::mutex db_mutex;
   std::mutex slow_mutex;
   http::Router router;
-  const api::Services services{**maker, cache, metrics, *work, *db, db_mutex, *slow_db, slow_mutex};
+  // Rooms live in memory, on the server's clock (Unix ms: the anchor of every room's state).
+  const rooms::HubOptions room_options{
+      .idle_ms = (a.room_idle_seconds > 0 ? a.room_idle_seconds : a.room_idle_minutes * 60) * 1000,
+      .owner_grace_ms = a.room_owner_grace_seconds * 1000,
+      .session_check_ms = a.room_session_check_seconds * 1000};
+  auto room_hub = std::make_shared<rooms::RoomHub>(room_options, [] {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  }, &metrics);
+  const api::AuthServices room_auth{*db, db_mutex, *slow_db, slow_mutex, *work};
+  room_hub->on_ended([room_auth](const rooms::Ended& ended) { api::end_room_sessions(room_auth, ended); });
+  // A channel outlives no session: one signed out (or expired) elsewhere closes with 4403 within the check.
+  room_hub->on_session_check([room_auth](const rooms::LiveSession& live) { return api::room_session_alive(room_auth, live); });
+  rooms::RoomTicker room_ticker(*room_hub);
+  const api::Services services{**maker, cache, metrics, *work, *db, db_mutex, *slow_db, slow_mutex, room_hub};
   api::add_routes(router, services);
   // Purges old audio and expired sign-ins now, before the first request, then hourly until shutdown.
   api::RetentionTimer retention(*db, db_mutex, a.audio_retention_days);
@@ -131,10 +162,28 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
     request.cookie = std::string(handshake[boost::beast::http::field::cookie]);
     return api::admit_viewer(services, request);
   };
-  http::Server server(options, router, metrics, std::move(websocket));
+  rooms::ChannelLimits channel;
+  channel.idle_timeout = a.viewer.idle_timeout;
+  channel.handshake_timeout = a.viewer.handshake_timeout;
+  // The identity's lookup is the cookie check too (one lookup): 401 without a live session, before the upgrade.
+  http::WebSocketHandlers room_channel = rooms::room_websocket_handlers(
+      room_hub, metrics, channel, [room_auth](const http::HttpRequest& handshake) {
+        http::ApiRequest request;
+        request.cookie = std::string(handshake[boost::beast::http::field::cookie]);
+        return api::room_identity(room_auth, request);
+      });
+  std::vector<http::WebSocketHandlers> endpoints;
+  endpoints.push_back(std::move(websocket));
+  endpoints.push_back(std::move(room_channel));
+  http::Server server(options, router, metrics, std::move(endpoints));
   server.on_shutdown([hub, queue = work.get()] {
     queue->drop_pending();
     hub->close_all();
+  });
+  // Every room's members are told `closed` (shutdown) and get close 1001; the invites' sessions are revoked.
+  server.on_shutdown([room_hub, &room_ticker] {
+    room_ticker.stop();
+    room_hub->close_all();
   });
   server.on_shutdown([&retention] { retention.stop(); });
   if (auto ok = server.start(); !ok) return std::unexpected(CommandError{kExitFailure, ok.error()});
@@ -174,6 +223,12 @@ void add_serve_command(CLI::App& app, Action& action) {
   cmd->add_option("--idle-timeout-ms", args->idle_timeout_ms, "Keep-alive and WebSocket idle time")->capture_default_str();
   cmd->add_option("--max-queued-frames", args->viewer.max_queued_frames, "Frames queued per viewer before deltas are dropped")->capture_default_str();
   cmd->add_option("--max-lag-ms", args->max_lag_ms, "A viewer that lost every delta (or had a write pending) this long is closed")->capture_default_str();
+  cmd->add_option("--room-idle-minutes", args->room_idle_minutes, "A tele-rehab room without a control or chat message this long closes (1-1440)")
+      ->capture_default_str();
+  // For tests: the idle time, the owner's grace and the session check in seconds (docs/rooms.md); not in --help.
+  cmd->add_option("--room-idle-seconds", args->room_idle_seconds, "")->group("");
+  cmd->add_option("--room-owner-grace-seconds", args->room_owner_grace_seconds, "")->group("");
+  cmd->add_option("--room-session-check-seconds", args->room_session_check_seconds, "")->group("");
   cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_serve(*args, out, err); }; });
 }
 

@@ -252,7 +252,7 @@ class HttpSession final : public SessionBase {
 
     if (auto refusal = host_refusal(to_std(request[bhttp::field::host]), state_->options.public_hosts))
       return do_write(error_response(421, "misdirected_request", *refusal));
-    const WebSocketHandlers& websocket = state_->websocket;
+    const WebSocketHandlers* websocket = state_->websocket_at(path);
     const bool upgrade = beast::websocket::is_upgrade(request);
     const OriginRequest origin{.method = method_,
                                .origin = to_std(request[bhttp::field::origin]),
@@ -262,15 +262,22 @@ class HttpSession final : public SessionBase {
                                .websocket = upgrade};
     if (auto refusal = origin_refusal(origin)) return do_write(error_response(403, "bad_origin", *refusal));
     if (upgrade) {
-      const bool has_handler = kIsTls<Stream> ? bool(websocket.tls) : bool(websocket.plain);
-      if (path == websocket.path && has_handler) {
-        if (websocket.admit)
-          if (std::optional<ApiResponse> refusal = websocket.admit(request)) return do_write(std::move(*refusal));
-        return hand_over(std::move(request));
+      const bool has_handler = websocket && (kIsTls<Stream> ? bool(websocket->tls) || bool(websocket->tls_admitted)
+                                                            : bool(websocket->plain) || bool(websocket->plain_admitted));
+      if (has_handler) {
+        std::any admitted;
+        if (websocket->admit_with) {
+          auto found = websocket->admit_with(request);
+          if (!found) return do_write(std::move(found.error()));
+          admitted = std::move(*found);
+        } else if (websocket->admit) {
+          if (std::optional<ApiResponse> refusal = websocket->admit(request)) return do_write(std::move(*refusal));
+        }
+        return hand_over(std::move(request), *websocket, std::move(admitted));
       }
       return do_write(error_response(404, "not_found", fmt::format("no WebSocket endpoint at {}", path)));
     }
-    if (path == websocket.path) {
+    if (websocket) {
       if (!get_or_head) return do_write(method_not_allowed(method_, path, "GET"));
       ApiResponse response =
           error_response(426, "upgrade_required", fmt::format("{} is a WebSocket endpoint", path));
@@ -352,17 +359,20 @@ class HttpSession final : public SessionBase {
     return ec ? std::string() : endpoint.address().to_string();
   }
 
-  void hand_over(HttpRequest request) {
+  void hand_over(HttpRequest request, const WebSocketHandlers& websocket, std::any admitted) {
     lowest().expires_never();
     handed_over_ = true;
     busy_ = false;
     count_response(state_->metrics, 101, started_);
     log_request({request_id_, method_, route_, 101, elapsed_ms(), 0});
     try {
-      if constexpr (kIsTls<Stream>)
-        state_->websocket.tls(std::move(stream_), std::move(request));
-      else
-        state_->websocket.plain(std::move(stream_), std::move(request));
+      if constexpr (kIsTls<Stream>) {
+        if (websocket.tls_admitted) websocket.tls_admitted(std::move(stream_), std::move(request), std::move(admitted));
+        else websocket.tls(std::move(stream_), std::move(request));
+      } else {
+        if (websocket.plain_admitted) websocket.plain_admitted(std::move(stream_), std::move(request), std::move(admitted));
+        else websocket.plain(std::move(stream_), std::move(request));
+      }
     } catch (const std::exception& e) {
       http_log()->error("request id={} event=websocket_handler_threw error=\"{}\"", request_id_, e.what());
     }

@@ -38,6 +38,8 @@ std::string Metrics::prometheus_text() const {
   metric("frames_dropped_total", "counter", "Frames not sent to a viewer that could not keep up.", frames_dropped);
   metric("viewers_closed_lagging_total", "counter", "Viewers closed because they lagged too far behind.",
          viewers_closed_lagging);
+  metric("rooms_open", "gauge", "Tele-rehab rooms open now.", rooms_open);
+  metric("room_members", "gauge", "Room members with a live channel open now.", room_members);
 
   out += "# HELP fayin_request_duration_seconds HTTP request latency, first byte read to response written.\n"
          "# TYPE fayin_request_duration_seconds histogram\n";

@@ -30,6 +30,8 @@ class Metrics {
   std::atomic<std::uint64_t> bytes_sent{0};           // WebSocket frame payload bytes
   std::atomic<std::uint64_t> frames_dropped{0};       // frames a slow viewer did not get
   std::atomic<std::uint64_t> viewers_closed_lagging{0};
+  std::atomic<std::int64_t> rooms_open{0};            // tele-rehab rooms open now (gauge)
+  std::atomic<std::int64_t> room_members{0};          // room members with a live channel now (gauge)
 
   // Records one request's latency (from its first byte read to its response written).
   void observe_request_seconds(double seconds);

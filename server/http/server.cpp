@@ -71,8 +71,8 @@ std::expected<void, std::string> load_tls(net::ssl::context& context, const TlsF
 }  // namespace
 
 struct Server::Impl {
-  Impl(ServerOptions options, const Router& router, Metrics& metrics, WebSocketHandlers websocket)
-      : state(std::make_shared<SharedState>(std::move(options), router, metrics, std::move(websocket))),
+  Impl(ServerOptions options, const Router& router, Metrics& metrics, std::vector<WebSocketHandlers> websockets)
+      : state(std::make_shared<SharedState>(std::move(options), router, metrics, std::move(websockets))),
         ioc(std::max(1, state->options.threads)),
         work(net::make_work_guard(ioc)),
         stop_strand(net::make_strand(ioc)),
@@ -161,7 +161,10 @@ struct Server::Impl {
 };
 
 Server::Server(ServerOptions options, const Router& router, Metrics& metrics, WebSocketHandlers websocket)
-    : impl_(std::make_unique<Impl>(std::move(options), router, metrics, std::move(websocket))) {}
+    : Server(std::move(options), router, metrics, std::vector<WebSocketHandlers>{std::move(websocket)}) {}
+
+Server::Server(ServerOptions options, const Router& router, Metrics& metrics, std::vector<WebSocketHandlers> websockets)
+    : impl_(std::make_unique<Impl>(std::move(options), router, metrics, std::move(websockets))) {}
 
 Server::~Server() { impl_->ioc.stop(); }
 

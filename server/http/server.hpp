@@ -63,7 +63,7 @@ struct ServerOptions {
 };
 
 // Dispatch, in order: GET/HEAD /healthz ({"status":"ok"}) and /metrics (Prometheus text) are answered by the
-// server itself, before the router; a WebSocket upgrade to WebSocketHandlers::path is handed over once
+// server itself, before the router; a WebSocket upgrade to an endpoint's WebSocketHandlers::path is handed over once
 // WebSocketHandlers::admit (when set) lets it through, else answered with admit's refusal (other
 // upgrades 404; a plain GET there 426); then the router (HEAD served by GET routes; a path matched under
 // other methods 405 with Allow); then, for GET/HEAD outside /api/, a static file; else 404. Every error is
@@ -78,6 +78,8 @@ class Server {
   // router and metrics must outlive the server. The router is read by several threads and must not change
   // once start() has been called.
   Server(ServerOptions options, const Router& router, Metrics& metrics, WebSocketHandlers websocket);
+  // Several WebSocket endpoints, each at its own path (the first one whose path matches takes the upgrade).
+  Server(ServerOptions options, const Router& router, Metrics& metrics, std::vector<WebSocketHandlers> websockets);
   ~Server();
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;

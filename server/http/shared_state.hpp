@@ -7,6 +7,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -35,13 +36,20 @@ class SessionBase : public std::enable_shared_from_this<SessionBase> {
 };
 
 struct SharedState {
-  SharedState(ServerOptions options_in, const Router& router_in, Metrics& metrics_in, WebSocketHandlers ws_in)
-      : options(std::move(options_in)), router(router_in), metrics(metrics_in), websocket(std::move(ws_in)) {}
+  SharedState(ServerOptions options_in, const Router& router_in, Metrics& metrics_in, std::vector<WebSocketHandlers> ws_in)
+      : options(std::move(options_in)), router(router_in), metrics(metrics_in), websockets(std::move(ws_in)) {}
 
   const ServerOptions options;
   const Router& router;
   Metrics& metrics;
-  const WebSocketHandlers websocket;
+  const std::vector<WebSocketHandlers> websockets;  // matched by exact path
+
+  // The endpoint at path, or null.
+  const WebSocketHandlers* websocket_at(std::string_view path) const {
+    for (const WebSocketHandlers& endpoint : websockets)
+      if (endpoint.path == path) return &endpoint;
+    return nullptr;
+  }
   std::filesystem::path web_root;                       // canonical web_dir; empty: API only
   std::optional<boost::asio::ssl::context> tls;         // set by start() when options.tls
   std::atomic<bool> stopping{false};

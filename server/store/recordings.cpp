@@ -1,8 +1,12 @@
 #include "store/recordings.hpp"
 
 #include "store/speakers.hpp"
+#include "text/front_end.hpp"
+#include "text/hanzi.hpp"
+#include "text/utf8.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -86,12 +90,16 @@ std::expected<void, StoreError> save_imported_speaker(Database& db, const synth:
   });
 }
 
-std::expected<std::vector<ema::Recording>, StoreError> load_recordings(Database& db, std::string_view speaker_id) {
+// The speaker's recordings in name order, or only the one called *name when name is not null (a clip of one
+// recording need not read every recording's frames).
+static std::expected<std::vector<ema::Recording>, StoreError> load_matching(Database& db, std::string_view speaker_id,
+                                                                          const std::string_view* name) {
   auto head = db.prepare(
       "SELECT id, name, source, sample_rate_hz, t0_s, frame_count, static_start_s, static_end_s FROM recordings"
-      " WHERE speaker_id = ?1 ORDER BY name");
+      " WHERE speaker_id = ?1 AND (?2 IS NULL OR name = ?2) ORDER BY name");
   if (!head) return std::unexpected(head.error());
   head->bind(1, speaker_id);
+  if (name) head->bind(2, *name);
   std::vector<std::int64_t> ids;
   std::vector<ema::Recording> out;
   if (auto ok = each_row(*head, [&] {
@@ -164,6 +172,10 @@ std::expected<std::vector<ema::Recording>, StoreError> load_recordings(Database&
   return out;
 }
 
+std::expected<std::vector<ema::Recording>, StoreError> load_recordings(Database& db, std::string_view speaker_id) {
+  return load_matching(db, speaker_id, nullptr);
+}
+
 std::expected<std::string, StoreError> speaker_phone_set(Database& db, std::string_view speaker_id) {
   auto stmt = db.prepare("SELECT phone_set FROM speakers WHERE id = ?1");
   if (!stmt) return std::unexpected(stmt.error());
@@ -172,6 +184,111 @@ std::expected<std::string, StoreError> speaker_phone_set(Database& db, std::stri
   if (!row) return std::unexpected(row.error());
   if (!*row) return std::unexpected(StoreError{"speaker '" + std::string(speaker_id) + "' not found"});
   return stmt->text(0);
+}
+
+std::expected<ema::Recording, StoreError> load_recording(Database& db, std::string_view speaker_id, std::string_view name) {
+  auto found = load_matching(db, speaker_id, &name);
+  if (!found) return std::unexpected(found.error());
+  if (found->empty())
+    return std::unexpected(StoreError{"recording '" + std::string(name.substr(0, 256)) + "' of speaker '" +
+                                          std::string(speaker_id.substr(0, 64)) + "' not found", true});
+  return std::move(found->front());
+}
+
+namespace {
+
+// Word labels that mark a pause rather than say anything; every other label is part of what the recording says.
+bool is_pause_mark(std::string_view label) {
+  while (!label.empty() && (label.front() == ' ' || label.front() == '\t')) label.remove_prefix(1);
+  while (!label.empty() && (label.back() == ' ' || label.back() == '\t')) label.remove_suffix(1);
+  std::string lower(label);
+  std::ranges::transform(lower, lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return lower.empty() || lower == "sil" || lower == "sp" || lower == "#" || lower == "pau";
+}
+
+// Whether the code point at the end (or the start) of a label is a Hanzi: two labels that meet on Hanzi are
+// one run of characters (银 + 行 is the word 银行, yin2 hang2, not 行 xing2 alone).
+bool ends_in_hanzi(std::string_view label) {
+  const auto cps = text::decode_utf8(label);
+  return cps && !cps->empty() && text::is_hanzi(cps->back().value);
+}
+bool starts_with_hanzi(std::string_view label) {
+  const auto cps = text::decode_utf8(label);
+  return cps && !cps->empty() && text::is_hanzi(cps->front().value);
+}
+
+// The tone-numbered reading of a recording's word labels (in ordinal order) read as one text: pause marks left
+// out, labels joined (without a space between Hanzi, with one otherwise) and the whole read by the front end.
+// Empty when a label other than a pause mark cannot be read (the labels then say something the front end does
+// not know, so they are not the text), or when only pause marks are left.
+std::string reading_of_labels(const std::vector<std::string>& labels) {
+  std::string joined;
+  for (const std::string& label : labels) {
+    if (is_pause_mark(label)) continue;
+    auto alone = text::parse_text(label);
+    if (!alone || alone->empty()) return "";
+    if (!joined.empty() && !(ends_in_hanzi(joined) && starts_with_hanzi(label))) joined += ' ';
+    joined += label;
+  }
+  if (joined.empty()) return "";
+  auto read = text::parse_text(joined);
+  if (!read) return "";
+  return text::to_tone_numbered(*read);
+}
+
+std::string reading_of_name(std::string name) {
+  std::ranges::replace(name, '_', ' ');
+  auto read = text::parse_text(name);
+  if (!read) return "";
+  return text::to_tone_numbered(*read);
+}
+
+}  // namespace
+
+std::expected<std::map<std::string, std::string>, StoreError> recordings_by_text(Database& db, std::string_view speaker_id) {
+  // One row per word label (or one with a NULL label for a recording without any), in name then ordinal order;
+  // the labels are joined here, not by group_concat, whose order SQLite does not promise.
+  auto stmt = db.prepare(
+      "SELECT r.name, l.label FROM recordings r LEFT JOIN recording_labels l ON l.recording_id = r.id AND l.tier = 'words'"
+      " WHERE r.speaker_id = ?1 ORDER BY r.name, l.ordinal");
+  if (!stmt) return std::unexpected(stmt.error());
+  stmt->bind(1, speaker_id);
+  std::map<std::string, std::string> out;
+  std::string name;
+  std::vector<std::string> labels;
+  bool any = false;
+  // Recordings come in name order and emplace keeps what is there: the first recording in name order whose
+  // labels or name read as a text is that text's.
+  const auto finish = [&] {
+    if (!any) return;
+    if (std::string reading = reading_of_labels(labels); !reading.empty()) out.emplace(std::move(reading), name);
+    if (std::string reading = reading_of_name(name); !reading.empty()) out.emplace(std::move(reading), name);
+  };
+  while (true) {
+    auto row = stmt->step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) break;
+    std::string row_name = stmt->text(0);
+    if (!any || row_name != name) {
+      finish();
+      name = std::move(row_name);
+      labels.clear();
+      any = true;
+    }
+    if (!stmt->is_null(1)) labels.push_back(stmt->text(1));
+  }
+  finish();
+  return out;
+}
+
+std::expected<std::optional<std::string>, StoreError> recording_of_text(Database& db, std::string_view speaker_id,
+                                                                        std::string_view canonical_text) {
+  if (canonical_text.empty()) return std::nullopt;
+  auto by_text = recordings_by_text(db, speaker_id);
+  if (!by_text) return std::unexpected(by_text.error());
+  const auto it = by_text->find(std::string(canonical_text));
+  if (it == by_text->end()) return std::nullopt;
+  return it->second;
 }
 
 }  // namespace fayin::store

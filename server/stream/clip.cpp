@@ -9,7 +9,7 @@ std::uint32_t Clip::time_us(std::size_t frame) const {
 }
 
 std::size_t Clip::bytes() const {
-  std::size_t n = sizeof(Clip) + key.size() + wav.size() + trajectories_json.size();
+  std::size_t n = sizeof(Clip) + key.size() + text.size() + wav.size() + trajectories_json.size();
   for (const auto& f : frames) n += f->size() + sizeof(std::string) + 2 * sizeof(void*);
   for (const auto& s : syllables) n += sizeof s + s.source.size() + s.pinyin.size() + 16 * s.phonemes.size();
   n += timeline.phonemes.size() * sizeof(synth::TimedPhoneme);

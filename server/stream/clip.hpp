@@ -1,6 +1,7 @@
 #pragma once
-// A clip: one text synthesized for one speaker (audio, phoneme timeline, sensor trajectories), its frames
-// deformed on the speaker's head and encoded once as wire messages (wire.hpp) that every viewer shares.
+// A clip: one text synthesized for one speaker (audio, phoneme timeline, sensor trajectories), or one of the
+// speaker's imported EMA recordings replayed (its recorded movement, no audio), its frames deformed on the
+// speaker's head and encoded once as wire messages (wire.hpp) that every viewer shares.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -16,9 +17,11 @@
 
 namespace fayin::stream {
 
-// Everything that determines a clip (with the speaker's targets, which the key hashes).
+// Everything that determines a clip (with the speaker's targets, or the recording's data, which the key hashes).
+// Exactly one of text and recording is set; a recording clip uses only speaker and fps of the rest.
 struct ClipRequest {
   std::string text;
+  std::string recording;  // the name of one of the speaker's imported recordings ("fsew0_001")
   std::string speaker = "default";
   synth::Model model = synth::Model::cm;
   double rate = 1.0;   // speaking-rate factor (pipeline::UtteranceRequest::rate)
@@ -39,6 +42,7 @@ struct Clip {
   std::uint64_t key_hash = 0;  // the same, as the frames' clip key
   std::string key;            // the canonical description it was made from
   ClipRequest request;
+  std::string text;           // what is said: the request's text, or the recording's word labels ("" without)
   synth::Provenance speaker_provenance = synth::Provenance::estimate;
   std::string speaker_note;   // report::provenance_note
   std::shared_ptr<const HeadModel> head;
@@ -49,7 +53,7 @@ struct Clip {
   std::size_t frame_count = 0;
   std::size_t keyframe_interval = 1;   // frames; frame i is a keyframe when i % keyframe_interval == 0
   std::vector<std::shared_ptr<const std::string>> frames;  // wire messages, one per frame
-  std::string wav;                     // the audio when espeak timed it, else empty
+  std::string wav;                     // the audio when espeak timed it, else empty (always for a recording)
   std::string trajectories_json;       // report::write_json
   double make_ms = 0.0;                // synthesis + deformation + encoding, measured
 

@@ -1,7 +1,8 @@
 #pragma once
-// Makes clips: text -> syllables -> timing -> trajectories (pipeline) -> a deformed head per frame (deform)
-// -> quantized, meshopt-encoded wire messages (this library). Holds its own connection to the store for the
-// speakers and the cached head weights, and one bound HeadModel per speaker. Thread-safe: make() may run on
+// Makes clips: text -> syllables -> timing -> trajectories (pipeline), or an imported recording's sensor
+// positions resampled to the clip's fps -> a deformed head per frame (deform) -> quantized, meshopt-encoded
+// wire messages (this library). Holds its own connection to the store for the speakers, their recordings and
+// the cached head weights, and one bound HeadModel per speaker. Thread-safe: make() may run on
 // several threads at once (espeak-ng itself is serialized by the speech library).
 #include <cstdint>
 #include <expected>
@@ -12,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "ema/recording.hpp"
 #include "store/database.hpp"
 #include "stream/clip.hpp"
 
@@ -46,13 +48,27 @@ class ClipMaker {
   std::expected<std::shared_ptr<const HeadModel>, ClipError> head(std::string_view speaker_id);
 
  private:
-  explicit ClipMaker(store::Database db, BindProgress progress) : db_(std::move(db)), progress_(std::move(progress)) {}
-  std::expected<synth::Speaker, ClipError> load_speaker(std::string_view id);
-  std::expected<std::shared_ptr<const HeadModel>, ClipError> head_for(const synth::Speaker& speaker);
+  // A stored recording and the hash of everything in it that a clip of it depends on.
+  struct StoredRecording {
+    ema::Recording recording;
+    std::uint64_t hash = 0;
+  };
 
-  std::mutex db_mutex_;  // one connection; speaker loads are short
+  explicit ClipMaker(store::Database db, BindProgress progress) : db_(std::move(db)), progress_(std::move(progress)) {}
+  // Forgets the speakers and recordings read before when the store changed since; db_mutex_ held. Returns
+  // PRAGMA data_version, or -1 when it could not be read (then nothing read is kept).
+  std::int64_t refresh_locked();
+  std::expected<synth::Speaker, ClipError> load_speaker(std::string_view id);
+  std::expected<std::shared_ptr<const StoredRecording>, ClipError> load_recording(std::string_view speaker_id,
+                                                                                 std::string_view name);
+  std::expected<std::shared_ptr<const HeadModel>, ClipError> head_for(const synth::Speaker& speaker);
+  std::expected<std::shared_ptr<const Clip>, ClipError> make_recorded(const ClipRequest& request);
+
+  std::mutex db_mutex_;  // one connection; speaker and recording loads are short
   store::Database db_;
   std::map<std::string, synth::Speaker, std::less<>> speakers_;  // read at speakers_version_ (PRAGMA data_version)
+  // By "speaker\x1fname", read at speakers_version_; a few at most (identify and make read the same one).
+  std::map<std::string, std::shared_ptr<const StoredRecording>, std::less<>> recordings_;
   std::int64_t speakers_version_ = -1;
   BindProgress progress_;
   std::mutex heads_mutex_;  // held while binding: two first requests for a speaker bind once

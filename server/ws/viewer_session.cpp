@@ -16,6 +16,7 @@
 #include <string>
 
 #include "http/json_body.hpp"
+#include "ws/messages.hpp"
 #include "ws/playback.hpp"
 
 namespace fayin::ws {
@@ -33,11 +34,6 @@ constexpr std::size_t kMaxControlDepth = 4;
 // Linux doubles the value; 128 KiB is about 25 frames of the default head.
 constexpr int kViewerSendBufferBytes = 128 * 1024;
 
-// Replies quote what the viewer sent, which may be cut mid-character: invalid UTF-8 is replaced, not thrown.
-std::shared_ptr<const std::string> text_message(const json& j) {
-  return std::make_shared<const std::string>(j.dump(-1, ' ', false, json::error_handler_t::replace));
-}
-
 // Replies waiting to be written; a viewer that sends faster than it reads is closed. (Frames are bounded by
 // the drop rule, seek bursts by the keyframe interval, keyframes of a stalled viewer by the lag cut-off.)
 constexpr std::size_t kMaxQueuedReplies = 64;
@@ -47,10 +43,6 @@ constexpr auto kCloseWait = std::chrono::milliseconds(500);
 // A client's number as a frame index, clamped before the cast (a double beyond size_t is undefined).
 std::size_t frame_index(double value, std::size_t frame_count) {
   return static_cast<std::size_t>(std::clamp(value, 0.0, static_cast<double>(frame_count - 1)));
-}
-
-json error_message(std::string_view error, std::string_view detail) {
-  return {{"type", "error"}, {"error", error}, {"detail", detail}};
 }
 
 template <class Stream>
@@ -243,7 +235,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
     bool binary = false;
   };
 
-  void enqueue_text(const json& j) { enqueue({text_message(j), false}); }
+  void enqueue_text(const json& j) { enqueue({ws::text_of(j), false}); }
 
   void enqueue(Outgoing o) {
     if (closing_) return;

@@ -6,3 +6,9 @@ fayin_add_test(auth_server_test SOURCES auth_test.cpp server_process.cpp ../supp
   LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 fayin_add_test(records_api_test SOURCES records_api_test.cpp server_process.cpp ../support/run_command.cpp
   LIBS fayin_store Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+fayin_add_test(recording_clip_test SOURCES recording_clip_test.cpp server_process.cpp ../support/run_command.cpp
+  LIBS fayin_stream fayin_ema Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+fayin_add_test(rooms_api_test SOURCES rooms_api_test.cpp server_process.cpp ../support/run_command.cpp
+  LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+fayin_add_test(perception_api_test SOURCES perception_api_test.cpp server_process.cpp ../support/run_command.cpp
+  LIBS fayin_store Boost::headers nlohmann_json::nlohmann_json Threads::Threads)

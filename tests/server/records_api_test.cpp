@@ -246,8 +246,8 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
   // Every records route of the OpenAPI document is in the table.
   const json doc = body_of(call("GET", "/api/v1/openapi.json"));
   for (const auto& [path, methods] : doc["paths"].items()) {
-    if (!path.starts_with("/api/v1/children") && !path.starts_with("/api/v1/drills") && !path.starts_with("/api/v1/me") &&
-        path != "/api/v1/analysis")
+    if (!path.starts_with("/api/v1/children") && !path.starts_with("/api/v1/drills") &&
+        !path.starts_with("/api/v1/me/assignments") && path != "/api/v1/analysis")
       continue;
     for (const auto& [method, op] : methods.items()) {
       std::string upper = method;

@@ -19,6 +19,7 @@
 #include "stream/frame_codec.hpp"
 #include "stream/wire.hpp"
 #include "support/run_command.hpp"
+#include "ws_viewer.hpp"
 
 namespace fayin::testing {
 namespace {
@@ -50,84 +51,6 @@ json post_clip(const json& body, int expect_status_a = 201, int expect_status_b 
   HttpResult r = api("POST", "/api/v1/clips", body.dump());
   EXPECT_TRUE(r.status == expect_status_a || r.status == expect_status_b) << r.status << " " << r.body;
   return json::parse(r.body);
-}
-
-// A WebSocket viewer with a receive timeout, so that a test never hangs.
-class Viewer {
- public:
-  // The handshake carries session's Cookie and this server's Origin, as a signed-in browser's does.
-  explicit Viewer(unsigned short port, const std::string& session, int receive_buffer = 0) : ws_(io_) {
-    tcp::socket& s = ws_.next_layer();
-    s.open(tcp::v4());
-    if (receive_buffer > 0) setsockopt(s.native_handle(), SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
-    s.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
-    ws_.set_option(websocket::stream_base::decorator([session](websocket::request_type& req) {
-      for (const auto& [name, value] : session_headers(session)) req.set(name, value);
-    }));
-    ws_.handshake("127.0.0.1", "/api/v1/stream");
-  }
-  void send(const json& j) {
-    ws_.text(true);
-    ws_.write(net::buffer(j.dump()));
-  }
-  // The next message; binary tells which kind it was. Empty with ec set on error (close, or
-  // net::error::timed_out after timeout: a test never hangs).
-  std::string read(bool& binary, beast::error_code& ec, std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
-    beast::flat_buffer b;
-    bool done = false;
-    ws_.async_read(b, [&](beast::error_code e, std::size_t) {
-      ec = e;
-      done = true;
-    });
-    io_.restart();
-    io_.run_for(timeout);
-    if (!done) {
-      ws_.next_layer().cancel();
-      io_.restart();
-      io_.run();
-      ec = net::error::timed_out;
-      return {};
-    }
-    binary = ws_.got_binary();
-    return beast::buffers_to_string(b.data());
-  }
-  json read_text() {
-    for (;;) {
-      bool binary = false;
-      beast::error_code ec;
-      std::string m = read(binary, ec);
-      if (ec) return {{"type", "read_error"}, {"detail", ec.message()}};
-      if (!binary) return json::parse(m);
-    }
-  }
-  websocket::stream<tcp::socket>& ws() { return ws_; }
-
- private:
-  net::io_context io_;
-  websocket::stream<tcp::socket> ws_;
-};
-
-// Every binary message of one play until "ended".
-std::vector<std::string> play_all(Viewer& v, const std::string& clip, double speed) {
-  v.send({{"type", "play"}, {"clip", clip}, {"speed", speed}});
-  std::vector<std::string> frames;
-  for (;;) {
-    bool binary = false;
-    beast::error_code ec;
-    std::string m = v.read(binary, ec);
-    if (ec) {
-      ADD_FAILURE() << "stream read: " << ec.message();
-      break;
-    }
-    if (binary) {
-      frames.push_back(std::move(m));
-      continue;
-    }
-    const json j = json::parse(m);
-    if (j["type"] == "ended") break;
-    EXPECT_NE(j["type"], "error") << m;
-  }
-  return frames;
 }
 
 // Per streamed part: #V x 3 positions, mm, from an OBJ frame of `fayin deform` (objects named by part).

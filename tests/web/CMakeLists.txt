@@ -1,18 +1,19 @@
 # Browser tests: Debian's Chromium, headless, driven by npm playwright-core (tests/web/package.json), against a
 # `fayin serve` each test file starts on 127.0.0.1 (harness.mjs). deploy/install.sh installs chromium and runs
-# npm ci; without them a test prints SKIP and exits 77. One browser test at a time (RESOURCE_LOCK): each
-# renders WebGL in software on the same two cores.
+# npm ci; without them a test prints SKIP and exits 77. Each browser test runs alone (RUN_SERIAL): it renders
+# WebGL in software on the same two cores, and the room test's three screens, starved by a test running beside
+# it, once drew 2 frames a second and timed out.
 find_program(FAYIN_NODE node)
 if(NOT FAYIN_NODE)
   message(WARNING "node not found: the browser tests are not registered (deploy/install.sh installs Node.js)")
   return()
 endif()
 
-foreach(name player pair child accounts records)
+foreach(name player pair child accounts records room perception)
   add_test(NAME browser_${name} COMMAND "${FAYIN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/${name}.test.mjs")
   set_tests_properties(browser_${name} PROPERTIES
     ENVIRONMENT "FAYIN_BINARY=$<TARGET_FILE:fayin>;FAYIN_SOURCE_DIR=${PROJECT_SOURCE_DIR};FAYIN_ARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}"
     SKIP_RETURN_CODE 77
-    RESOURCE_LOCK browser
+    RUN_SERIAL TRUE
     TIMEOUT 300)
 endforeach()

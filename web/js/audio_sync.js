@@ -37,6 +37,7 @@ export class AudioSync {
     this.lastFrameMs = 0;
     this.graph = null;
     this.loadToken = 0;
+    this.abandonWait = null; // ends a pending canPlay() wait (clear())
     this.element.addEventListener('playing', () => { this.stats.audio = 'playing'; });
     this.element.addEventListener('pause', () => { if (this.stats.audio === 'playing') this.stats.audio = 'ready'; });
   }
@@ -60,6 +61,19 @@ export class AudioSync {
     }
   }
 
+  // A clip without audio (a recorded clip, or one timed by the duration table): the previous clip's sound must
+  // not play under its frames. frameDrawn() does nothing while stats.audio is 'none'.
+  clear() {
+    this.loadToken++;
+    this.abandonWait?.();
+    this.pause();
+    this.element.removeAttribute('src');
+    this.element.load();
+    if (this.objectUrl) URL.revokeObjectURL(this.objectUrl);
+    this.objectUrl = null;
+    this.stats.audio = 'none';
+  }
+
   setSource(objectUrl) {
     if (this.objectUrl) URL.revokeObjectURL(this.objectUrl);
     this.objectUrl = objectUrl;
@@ -75,10 +89,18 @@ export class AudioSync {
     const el = this.element;
     if (el.readyState >= HTMLMediaElement.HAVE_ENOUGH_DATA) return Promise.resolve();
     return new Promise((resolve, reject) => {
-      const done = () => { el.removeEventListener('error', fail); resolve(); };
-      const fail = () => { el.removeEventListener('canplaythrough', done); reject(new Error('audio: the browser cannot play the clip audio')); };
+      const off = () => {
+        el.removeEventListener('canplaythrough', done);
+        el.removeEventListener('error', fail);
+        this.abandonWait = null;
+      };
+      const done = () => { off(); resolve(); };
+      const fail = () => { off(); reject(new Error('audio: the browser cannot play the clip audio')); };
       el.addEventListener('canplaythrough', done, { once: true });
       el.addEventListener('error', fail, { once: true });
+      // clear() empties the element, after which neither event comes: it ends this wait (load() then sees that
+      // its token is stale).
+      this.abandonWait = done;
     });
   }
 

@@ -11,9 +11,9 @@
 
 import { Player } from './player.js';
 import { fetchLibrary, groupName } from './ui/library.js';
-import { t, registerStrings, applyI18n, getLang, wireLanguageToggle } from './ui/i18n.js';
-import { ApiError, apiRequest, describeError, renderSessionBar, requireSession } from './ui/session.js';
-import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, renderStaffNav, showMessage } from './ui/staff.js';
+import { getLang, registerStrings, t, wireLanguageToggle } from './ui/i18n.js';
+import { ApiError, apiRequest } from './ui/session.js';
+import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, showMessage, startStaffPage } from './ui/staff.js';
 import { markedText } from './ui/analysis.js';
 
 registerStrings({
@@ -651,19 +651,9 @@ async function openStart() {
 // ---- page ----
 
 async function init() {
-  applyI18n(document);
-  let session;
-  try {
-    session = await requireSession({ roles: kStaffRoles });
-  } catch (e) {
-    ui.status.hidden = true;
-    showMessage(ui.message, () => describeError(e));
-    return;
-  }
+  const session = await startStaffPage(ui, { roles: kStaffRoles, current: '/drills.html' });
   if (!session) return;
   state.session = session;
-  renderSessionBar(ui.sessionBar, session);
-  renderStaffNav(ui.nav, session, '/drills.html');
   wireLanguageToggle(() => {
     renderDrills();
     renderEditorTitle();

@@ -100,7 +100,8 @@ export class Player extends EventTarget {
     if (token !== this.loadToken) throw superseded();
     this.useClip(clip);
     try {
-      await this.audio.load(clip.links.audio);
+      if (clip.links.audio) await this.audio.load(clip.links.audio);
+      else this.audio.clear();
     } catch (err) {
       // The head still speaks without sound; say why the sound is missing.
       if (token === this.loadToken) this.fail('audio_failed', err.message);

@@ -101,6 +101,10 @@ registerStrings({
     'record.eraseNote': 'Deletes the child and every record, recording, assignment and code for good. This cannot be undone.',
     'record.eraseLabel': 'Type the pseudonym “{name}” to confirm',
     'record.erase': 'Erase for good',
+    'record.room': 'Live room',
+    'record.roomNote': 'Show the head to the child (and a parent) at home, in step with your screen.',
+    'record.openRoom': 'Open a room',
+    'record.enterRoom': 'Enter the open room ({at})',
   },
   zh: {
     'record.title': '儿童',
@@ -189,6 +193,10 @@ registerStrings({
     'record.eraseNote': '永久删除这个儿童及其所有记录、录音、练习和登录码。无法恢复。',
     'record.eraseLabel': '请输入化名“{name}”以确认',
     'record.erase': '永久删除',
+    'record.room': '在线课堂',
+    'record.roomNote': '让在家的儿童（和家长）与您的屏幕同步看到发音头像。',
+    'record.openRoom': '开课堂',
+    'record.enterRoom': '进入开放中的课堂（{at}）',
   },
 });
 
@@ -217,6 +225,7 @@ const ui = {
   exportButton: $('export'), exportMessage: $('export-message'),
   eraseForm: $('erase-form'), eraseLabel: $('erase-label'), eraseConfirm: $('erase-confirm'),
   eraseMessage: $('erase-message'), eraseSubmit: $('erase-submit'),
+  openRoom: $('open-room'), openRooms: $('open-rooms'), roomMessage: $('room-message'),
 };
 
 const query = new URLSearchParams(location.search);
@@ -224,7 +233,7 @@ const childId = /^\d+$/.test(query.get('child') || '') ? Number(query.get('child
 const base = `/api/v1/children/${childId}`;
 const state = {
   session: null, child: null, records: [], assignments: [], drills: [], names: null,
-  code: null, analysis: null, trends: null,
+  code: null, analysis: null, trends: null, rooms: [],
 };
 
 // ---- details ----
@@ -676,6 +685,37 @@ async function erase(e) {
   }
 }
 
+// ---- live room ----
+
+// POST /api/v1/rooms, then the room's page, where the teacher makes the invite links.
+async function openRoom() {
+  ui.openRoom.disabled = true;
+  try {
+    const { room } = await apiRequest('/api/v1/rooms', { method: 'POST', body: { child: childId } });
+    location.assign(`/room.html?room=${encodeURIComponent(room.id)}`);
+  } catch (e) {
+    showMessage(ui.roomMessage, () => errorText(e));
+    ui.openRoom.disabled = false;
+  }
+}
+
+// This child's rooms that are still open, to go back into one instead of opening another.
+async function loadRooms() {
+  try {
+    const { rooms } = await apiRequest('/api/v1/rooms');
+    state.rooms = rooms.filter((r) => r.child?.id === childId);
+  } catch {
+    state.rooms = []; // the button still opens a new room
+  }
+  renderRooms();
+}
+
+function renderRooms() {
+  ui.openRooms.replaceChildren(...(state.rooms || []).map((r) =>
+    h('a', { className: 'account-button', href: `/room.html?room=${encodeURIComponent(r.id)}`, dataset: { roomId: String(r.id) } },
+      t('record.enterRoom', { at: localDateTime(r.opened_s) }))));
+}
+
 // ---- page ----
 
 function showFatal(render) {
@@ -695,6 +735,7 @@ function wire() {
   ui.codeDone.addEventListener('click', hideCode);
   confirmingButton(ui.revoke, { key: 'record.revoke', armedKey: 'record.revokeArmed', action: revokeCodes });
   ui.exportButton.addEventListener('click', exportData);
+  ui.openRoom.addEventListener('click', openRoom);
   ui.eraseConfirm.addEventListener('input', updateErase);
   ui.eraseForm.addEventListener('submit', erase);
   ui.propose.href = `/drills.html?proposed=${childId}`;
@@ -723,6 +764,7 @@ async function init() {
     renderAssignments();
     renderDrillChoices();
     renderCode();
+    renderRooms();
   });
   if (!session.allowed) {
     ui.status.hidden = true;
@@ -741,7 +783,7 @@ async function init() {
   renderDetails();
   ui.status.hidden = true;
   ui.content.hidden = false;
-  await Promise.all([loadRecords(), loadDrills(), loadAnalysis()]);
+  await Promise.all([loadRecords(), loadDrills(), loadAnalysis(), loadRooms()]);
   document.body.dataset.ready = 'true';
   if (location.hash) document.querySelector(location.hash)?.scrollIntoView();
 }

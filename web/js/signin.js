@@ -1,6 +1,6 @@
 // The sign-in page (signin.html): name and password, then, for a user whose password was a one-time one, a
 // new password; then ?next= when it is a path on this server, else the user's home (/admin.html for
-// administrators, /teacher.html for teachers, the player for everyone else). ?step=password opens at the
+// administrators, /teacher.html for teachers, /rate.html for raters). ?step=password opens at the
 // password step (a page sent the user here because the one-time password is still to be changed);
 // ?reason=signed_out says so.
 
@@ -98,8 +98,9 @@ const ui = {
 const query = new URLSearchParams(location.search);
 const page = { user: null, status: null, messages: new Map() };
 
-// Each role's home page: administrators manage users, teachers their children, raters start at the player.
-const kHome = { admin: '/admin.html', teacher: '/teacher.html' };
+// Each role's home page: administrators manage users, teachers their children, raters take their perception
+// tests.
+const kHome = { admin: '/admin.html', teacher: '/teacher.html', rater: '/rate.html' };
 
 // Where to go once signed in: a safe ?next=, else the role's home.
 function destination(user) {

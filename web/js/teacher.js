@@ -3,9 +3,9 @@
 // analysis of the whole group. Not signed in: to sign-in and back; a rater or a child is told the page is not
 // for them.
 
-import { t, registerStrings, applyI18n, wireLanguageToggle } from './ui/i18n.js';
-import { apiRequest, describeError, renderSessionBar, requireSession } from './ui/session.js';
-import { clearMessage, errorText, h, hearingName, kHearings, kStaffRoles, localDate, renderStaffNav, showMessage } from './ui/staff.js';
+import { registerStrings, t, wireLanguageToggle } from './ui/i18n.js';
+import { apiRequest, describeError } from './ui/session.js';
+import { clearMessage, errorText, h, hearingName, kHearings, kStaffRoles, localDate, showMessage, startStaffPage } from './ui/staff.js';
 import { createAnalysisPanel } from './ui/analysis.js';
 
 registerStrings({
@@ -246,19 +246,9 @@ async function loadGroup() {
 // ---- page ----
 
 async function init() {
-  applyI18n(document);
-  let session;
-  try {
-    session = await requireSession({ roles: kStaffRoles });
-  } catch (e) {
-    ui.status.hidden = true;
-    showMessage(ui.message, () => describeError(e));
-    return;
-  }
-  if (!session) return;  // on the way to sign-in
+  const session = await startStaffPage(ui, { roles: kStaffRoles, current: '/teacher.html' });
+  if (!session) return;
   state.session = session;
-  renderSessionBar(ui.sessionBar, session);
-  renderStaffNav(ui.nav, session, '/teacher.html');
   wireLanguageToggle(() => {
     renderChildren();
     fillHearing();

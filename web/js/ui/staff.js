@@ -1,9 +1,10 @@
 // What the teacher's pages (teacher.html, record.html, drills.html) share: a small element builder, message
 // boxes whose text follows the language, the words of the records (hearing, consent, error kinds), dates in the
-// clinic's local calendar, and the page header's links (Children, Drills, Administration for admins).
+// clinic's local calendar, the page header's links (Children, Drills, Perception tests, Rate, Administration
+// for admins), and how each staff page starts (startStaffPage).
 
-import { t, registerStrings, onLangChange } from './i18n.js';
-import { ApiError, describeError } from './session.js';
+import { t, registerStrings, onLangChange, applyI18n } from './i18n.js';
+import { ApiError, describeError, renderSessionBar, requireSession } from './session.js';
 
 registerStrings({
   en: {
@@ -12,6 +13,8 @@ registerStrings({
     'staff.children': 'Children',
     'staff.drills': 'Drills',
     'staff.admin': 'Administration',
+    'staff.perception': 'Perception tests',
+    'staff.rate': 'Rate',
     'staff.childMode': 'Child mode',
     'staff.loading': 'Loading…',
     'staff.forbiddenTitle': 'For teachers and administrators',
@@ -40,6 +43,8 @@ registerStrings({
     'staff.children': '儿童',
     'staff.drills': '练习',
     'staff.admin': '管理',
+    'staff.perception': '感知测试',
+    'staff.rate': '评分',
     'staff.childMode': '儿童模式',
     'staff.loading': '正在加载…',
     'staff.forbiddenTitle': '仅供教师和管理员',
@@ -150,12 +155,33 @@ export function renderStaffNav(el, session, current) {
   const links = [
     ['/teacher.html', 'staff.children'],
     ['/drills.html', 'staff.drills'],
+    ['/perception.html', 'staff.perception'],
+    ['/rate.html', 'staff.rate'],
     ['/', 'staff.player'],
     ['/child.html', 'staff.childMode'],
   ];
   if (session?.user.role === 'admin') links.push(['/admin.html', 'staff.admin']);
   el.replaceChildren(...links.map(([href, key]) =>
     h('a', { href, 'aria-current': href === current ? 'page' : null, dataset: { i18n: key } }, t(key))));
+}
+
+// How every staff page starts: its words, the session (null on the way to sign-in), the session bar and, when
+// current is given, the header's links. A failed session check hides ui.status, says why in ui.message and also
+// resolves null. ui: {status, message, sessionBar, nav}.
+export async function startStaffPage(ui, { roles, current = null }) {
+  applyI18n(document);
+  let session;
+  try {
+    session = await requireSession({ roles });
+  } catch (e) {
+    ui.status.hidden = true;
+    showMessage(ui.message, () => describeError(e));
+    return null;
+  }
+  if (!session) return null;
+  renderSessionBar(ui.sessionBar, session);
+  if (current !== null) renderStaffNav(ui.nav, session, current);
+  return session;
 }
 
 // Formats a number as a percentage with no decimals ("33 %").

@@ -1,0 +1,603 @@
+// The perception tests page (perception.html): the caller's tests (an administrator's: all) with their raters'
+// progress, a link to each one's results and Delete (press twice: the test goes with every answer), and the
+// form that configures a new test (docs/perception.md): a discrimination test of confusable pairs (Table 2) or
+// a rating test of texts (Table 3), from the library (GET /api/v1/library) or typed; its views and models
+// (every view × model is a condition of its own), speaker, speed, repetitions and raters.
+//
+// Raters: teachers and administrators alike pick them by name, grouped by role, from GET
+// /api/v1/perception-raters (the enabled raters, teachers and administrators, the caller among them), so a
+// teacher, who cannot list users, never needs a user id; the server checks every id when the test is created.
+
+import { fetchLibrary, groupName } from './ui/library.js';
+import { getLang, registerStrings, t, wireLanguageToggle } from './ui/i18n.js';
+import { apiRequest, describeError } from './ui/session.js';
+import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, showMessage, startStaffPage } from './ui/staff.js';
+import {
+  conditionName, kindName, kKinds, kMaxItems, kMaxRaters, kMaxTrialsPerRater, kModels, kRepetitionRange,
+  kSpeedRange, kViews, modelName, viewName,
+} from './perception-words.js';
+
+registerStrings({
+  en: {
+    'pt.title': 'Perception tests',
+    'pt.forbidden': 'Perception tests are configured by teachers and administrators. To take the tests you rate, open the rating page.',
+    'pt.toRate': 'My tests to rate',
+    'pt.mine': 'My perception tests',
+    'pt.all': 'All perception tests',
+    'pt.colName': 'Name',
+    'pt.colKind': 'Kind',
+    'pt.colItems': 'Items',
+    'pt.colConditions': 'Conditions',
+    'pt.colRaters': 'Raters',
+    'pt.colProgress': 'Answered',
+    'pt.colCreated': 'Created',
+    'pt.colActions': 'Actions',
+    'pt.none': 'No perception tests yet: configure one below.',
+    'pt.results': 'Results',
+    'pt.resultsOf': 'Results of {name}',
+    'pt.delete': 'Delete',
+    'pt.deleteArmed': 'Delete with its answers? Press again',
+    'pt.deleted': '“{name}” and its answers were deleted.',
+    'pt.progressLabel': '{answered} of {total} trials answered',
+    'pt.raterProgress': '{name} {answered}/{total}',
+    'pt.create': 'New perception test',
+    'pt.createNote': 'As in the paper’s §5: raters tell which of two confusable texts played first (Table 2), or rate a text’s synthesized movement after its reference from 1 (较差, poor) to 5 (很好, very good) (Table 3). Every rater gets the trials in an order of their own; every view × model is a condition of its own in the results.',
+    'pt.name': 'Name',
+    'pt.kind': 'Kind of test',
+    'pt.pairs': 'Pairs (each trial plays both, in an order the rater does not know)',
+    'pt.pairsHint': 'Two different texts each, pinyin or Hanzi; 1–50 pairs.',
+    'pt.texts': 'Texts (each trial plays the reference, then the synthesized movement)',
+    'pt.textsHint': 'Pinyin or Hanzi; 1–50 texts. The reference is the speaker’s recorded movement of the text when there is one, else the text’s audio alone.',
+    'pt.addPair': 'Add a pair',
+    'pt.addText': 'Add a text',
+    'pt.pairA': 'First text of pair {n}',
+    'pt.pairB': 'Second text of pair {n}',
+    'pt.textN': 'Text {n}',
+    'pt.vs': 'vs.',
+    'pt.remove': 'Remove',
+    'pt.removeN': 'Remove item {n}',
+    'pt.noPairs': 'No pairs yet: add the library’s pairs or type one.',
+    'pt.noTexts': 'No texts yet: add texts from the library or type one.',
+    'pt.views': 'Views',
+    'pt.models': 'Models',
+    'pt.speaker': 'Speaker',
+    'pt.speakerEstimated': '{name} (estimated targets)',
+    'pt.speed': 'Playback speed',
+    'pt.speedHint': '0.05–4; 0.5 plays at half speed.',
+    'pt.repetitions': 'Repetitions',
+    'pt.repetitionsHint': 'Of every item in every condition, 1–10.',
+    'pt.raters': 'Raters',
+    'pt.ratersHint': 'Enabled raters, teachers and administrators, yourself among them.',
+    'pt.ratersOf.rater': 'Raters',
+    'pt.ratersOf.teacher': 'Teachers',
+    'pt.ratersOf.admin': 'Administrators',
+    'pt.raterYou': '{name} (you)',
+    'pt.noRaters': 'No users to choose from.',
+    'pt.size': '{items} × {conditions} condition(s) × {reps} = {trials} trials for each rater.',
+    'pt.tooMany': 'At most {max} trials per rater: fewer items, conditions or repetitions.',
+    'pt.submit': 'Create the test',
+    'pt.creating': 'Creating…',
+    'pt.created': '“{name}” was created: its raters find it on their rating page.',
+    'pt.needName': 'Give the test a name.',
+    'pt.needItems': 'Add at least one item.',
+    'pt.needText': 'Item {n} has no text.',
+    'pt.samePair': 'Pair {n} has the same text twice.',
+    'pt.needViews': 'Choose at least one view.',
+    'pt.needModels': 'Choose at least one model.',
+    'pt.needRaters': 'Choose at least one rater.',
+    'pt.badSpeed': 'The speed is a number from 0.05 to 4.',
+    'pt.badReps': 'Repetitions are a whole number from 1 to 10.',
+    'pt.fullItems': 'A test holds at most 50 items.',
+    'pt.fullRaters': 'A test has at most 100 raters.',
+    'pt.library': 'Add from the library',
+    'pt.libraryPairs': 'Minimal pairs (Table 2)',
+    'pt.libraryWords': 'Common words that hold them',
+    'pt.libraryAllPairs': 'Add all pairs',
+    'pt.addAll': 'Add all',
+    'pt.addAllOf': 'Add all of {group}',
+    'pt.addTextOf': 'Add {text}',
+    'pt.addPairOf': 'Add the pair {a} / {b}',
+    'pt.libraryFailed': 'The library cannot be loaded:',
+  },
+  zh: {
+    'pt.title': '感知测试',
+    'pt.forbidden': '感知测试由教师和管理员设置。要参加您负责评分的测试，请打开评分页面。',
+    'pt.toRate': '我要评分的测试',
+    'pt.mine': '我的感知测试',
+    'pt.all': '全部感知测试',
+    'pt.colName': '名称',
+    'pt.colKind': '类型',
+    'pt.colItems': '项目数',
+    'pt.colConditions': '条件',
+    'pt.colRaters': '评分员',
+    'pt.colProgress': '已回答',
+    'pt.colCreated': '创建时间',
+    'pt.colActions': '操作',
+    'pt.none': '还没有感知测试，请在下面设置。',
+    'pt.results': '结果',
+    'pt.resultsOf': '{name} 的结果',
+    'pt.delete': '删除',
+    'pt.deleteArmed': '连同回答一起删除？再按一次',
+    'pt.deleted': '已删除“{name}”及其全部回答。',
+    'pt.progressLabel': '{total} 次试验中已回答 {answered} 次',
+    'pt.raterProgress': '{name} {answered}/{total}',
+    'pt.create': '新建感知测试',
+    'pt.createNote': '同论文第 5 节：评分员判断两个易混淆文本中哪一个先播放（表 2），或者在参照之后为文本合成的动作打分，从 1（较差）到 5（很好）（表 3）。每位评分员的试验顺序各不相同；结果中每个视角 × 模型都是一个单独的条件。',
+    'pt.name': '名称',
+    'pt.kind': '测试类型',
+    'pt.pairs': '文本对（每次试验播放两个，顺序不告诉评分员）',
+    'pt.pairsHint': '每对两个不同的文本，拼音或汉字；1–50 对。',
+    'pt.texts': '文本（每次试验先播放参照，再播放合成的动作）',
+    'pt.textsHint': '拼音或汉字；1–50 个文本。有该发音人录制的动作时以其为参照，否则只播放文本的音频。',
+    'pt.addPair': '添加文本对',
+    'pt.addText': '添加文本',
+    'pt.pairA': '第 {n} 对的第一个文本',
+    'pt.pairB': '第 {n} 对的第二个文本',
+    'pt.textN': '第 {n} 个文本',
+    'pt.vs': 'vs.',
+    'pt.remove': '移除',
+    'pt.removeN': '移除第 {n} 项',
+    'pt.noPairs': '还没有文本对：从练习库添加，或者直接输入。',
+    'pt.noTexts': '还没有文本：从练习库添加，或者直接输入。',
+    'pt.views': '视角',
+    'pt.models': '模型',
+    'pt.speaker': '发音人',
+    'pt.speakerEstimated': '{name}（估计的目标）',
+    'pt.speed': '播放速度',
+    'pt.speedHint': '0.05–4；0.5 为半速。',
+    'pt.repetitions': '重复次数',
+    'pt.repetitionsHint': '每个项目在每个条件下重复 1–10 次。',
+    'pt.raters': '评分员',
+    'pt.ratersHint': '已启用的评分员、教师和管理员，包括您自己。',
+    'pt.ratersOf.rater': '评分员',
+    'pt.ratersOf.teacher': '教师',
+    'pt.ratersOf.admin': '管理员',
+    'pt.raterYou': '{name}（您）',
+    'pt.noRaters': '没有可选的用户。',
+    'pt.size': '{items} 项 × {conditions} 个条件 × {reps} 次 = 每位评分员 {trials} 次试验。',
+    'pt.tooMany': '每位评分员最多 {max} 次试验：请减少项目、条件或重复次数。',
+    'pt.submit': '创建测试',
+    'pt.creating': '正在创建…',
+    'pt.created': '已创建“{name}”：评分员可在评分页面找到它。',
+    'pt.needName': '请为测试命名。',
+    'pt.needItems': '请至少添加一项。',
+    'pt.needText': '第 {n} 项没有文本。',
+    'pt.samePair': '第 {n} 对的两个文本相同。',
+    'pt.needViews': '请至少选择一个视角。',
+    'pt.needModels': '请至少选择一个模型。',
+    'pt.needRaters': '请至少选择一位评分员。',
+    'pt.badSpeed': '速度是 0.05 到 4 之间的数。',
+    'pt.badReps': '重复次数是 1 到 10 之间的整数。',
+    'pt.fullItems': '一个测试最多 50 项。',
+    'pt.fullRaters': '一个测试最多 100 位评分员。',
+    'pt.library': '从练习库添加',
+    'pt.libraryPairs': '最小对立对（表 2）',
+    'pt.libraryWords': '含这些音的常用词',
+    'pt.libraryAllPairs': '添加全部文本对',
+    'pt.addAll': '全部添加',
+    'pt.addAllOf': '添加 {group} 的全部',
+    'pt.addTextOf': '添加 {text}',
+    'pt.addPairOf': '添加文本对 {a} / {b}',
+    'pt.libraryFailed': '无法加载练习库：',
+  },
+});
+
+const kRaterRoles = ['rater', 'teacher', 'admin'];
+
+const $ = (id) => document.getElementById(id);
+const ui = {
+  status: $('page-status'), message: $('page-message'), forbidden: $('forbidden'), content: $('content'),
+  sessionBar: $('session-bar'), nav: $('staff-nav'),
+  testsTitle: $('tests-title'), testsBody: document.querySelector('#tests-table tbody'), testsMessage: $('tests-message'),
+  form: $('test-form'), name: $('test-name'), kinds: $('test-kinds'), itemsTitle: $('items-title'),
+  itemsHint: $('items-hint'), items: $('test-items'), addItem: $('add-item'), views: $('test-views'),
+  models: $('test-models'), speaker: $('test-speaker'), speed: $('test-speed'), reps: $('test-reps'),
+  ratersHint: $('raters-hint'), raters: $('test-raters'), size: $('test-size'), testMessage: $('test-message'),
+  testStatus: $('test-status'),
+  submit: $('test-submit'), libraryGroups: $('library-groups'), libraryMessage: $('library-message'),
+};
+
+const state = {
+  session: null,
+  tests: [],        // GET /api/v1/perception-tests' summaries
+  details: new Map(),  // test id → GET /api/v1/perception-tests/{id}'s test (its raters with names and progress)
+  library: null,
+  speakers: [],
+  // The form: both kinds' items are kept, so switching the kind back loses nothing.
+  kind: 'discrimination',
+  pairs: [],        // [{a, b}]
+  texts: [],        // [{text}]
+  views: new Set(['front']),
+  models: new Set(['cm']),
+  candidates: [],         // GET /api/v1/perception-raters' [{id, name, role}], by name: the raters one may tick
+  chosen: new Set(),      // user ids ticked
+};
+
+const isAdmin = () => state.session.user.role === 'admin';
+
+// ---- the tests ----
+
+async function loadTests() {
+  try {
+    state.tests = (await apiRequest('/api/v1/perception-tests')).tests;
+    clearMessage(ui.testsMessage);
+  } catch (e) {
+    showMessage(ui.testsMessage, () => errorText(e));
+  }
+  renderTests();
+  await loadDetails();
+}
+
+// Each test's raters with their names and progress.
+async function loadDetails() {
+  await Promise.all(state.tests.map(async (summary) => {
+    try {
+      const { test } = await apiRequest(`/api/v1/perception-tests/${summary.id}`);
+      state.details.set(summary.id, test);
+    } catch (e) {
+      state.details.set(summary.id, { error: describeError(e) });
+    }
+  }));
+  renderTests();
+}
+
+// A test's progress over all its raters: answered of raters × trials per rater. A test just created comes
+// with its raters, not with the summary's totals.
+function progressOf(test) {
+  if (test.expected !== undefined) return { answered: test.answered, total: test.expected };
+  const raters = test.raters || [];
+  return { answered: raters.reduce((n, r) => n + r.answered, 0), total: raters.reduce((n, r) => n + r.total, 0) };
+}
+
+function renderTests() {
+  ui.testsTitle.textContent = t(isAdmin() ? 'pt.all' : 'pt.mine');
+  if (!state.tests.length) {
+    ui.testsBody.replaceChildren(h('tr', {}, h('td', { colSpan: 8, className: 'account-empty' }, t('pt.none'))));
+    return;
+  }
+  ui.testsBody.replaceChildren(...state.tests.map((summary) => {
+    const detail = state.details.get(summary.id);
+    const test = summary;
+    const { answered, total } = progressOf(summary);
+    const conditions = test.views.flatMap((view) => test.models.map((model) => conditionName({ view, model })));
+    const raters = !detail ? h('span', { className: 'account-empty' }, '…') : detail.error ? detail.error
+      : detail.raters.map((r) => t('pt.raterProgress', { name: r.name, answered: r.answered, total: r.total })).join(', ');
+    const remove = h('button', { type: 'button', className: 'rec-delete' });
+    confirmingButton(remove, { key: 'pt.delete', armedKey: 'pt.deleteArmed', action: () => deleteTest(summary) });
+    const resultsUrl = `/perception-results.html?id=${summary.id}`;
+    return h('tr', { dataset: { testId: String(summary.id), kind: test.kind, answered: String(answered), total: String(total) } },
+      h('td', { className: 'account-name' }, h('a', { href: resultsUrl }, test.name)),
+      h('td', {}, kindName(test.kind)),
+      h('td', {}, String(test.item_count ?? test.items.length)),
+      h('td', {}, conditions.join(', ')),
+      h('td', { className: 'pt-raters-cell' }, raters),
+      h('td', { className: 'pt-progress-cell' },
+        h('progress', { max: Math.max(total, 1), value: answered, 'aria-label': t('pt.progressLabel', { answered, total }) }),
+        ' ', t('pw.progress', { answered, total })),
+      h('td', { className: 'account-time' }, localDateTime(test.created_s)),
+      h('td', { className: 'rec-row-actions' },
+        h('a', { href: resultsUrl, className: 'account-button', 'aria-label': t('pt.resultsOf', { name: test.name }) }, t('pt.results')),
+        ' ', remove));
+  }));
+}
+
+async function deleteTest(summary) {
+  try {
+    await apiRequest(`/api/v1/perception-tests/${summary.id}`, { method: 'DELETE' });
+    state.tests = state.tests.filter((x) => x.id !== summary.id);
+    state.details.delete(summary.id);
+    ui.testsMessage.classList.replace('account-message', 'account-status');
+    showMessage(ui.testsMessage, () => t('pt.deleted', { name: summary.name }));
+    renderTests();
+  } catch (e) {
+    ui.testsMessage.classList.replace('account-status', 'account-message');
+    showMessage(ui.testsMessage, () => errorText(e));
+  }
+}
+
+// ---- the form: kind and items ----
+
+function renderKinds() {
+  ui.kinds.replaceChildren(...kKinds.map((kind) => h('label', { className: 'rec-check' },
+    h('input', { type: 'radio', name: 'kind', value: kind, checked: kind === state.kind,
+                 on: { change: () => { state.kind = kind; renderItems(); renderLibrary(); renderSize(); } } }),
+    ' ', kindName(kind))));
+}
+
+function itemsOfKind() {
+  return state.kind === 'discrimination' ? state.pairs : state.texts;
+}
+
+function textInput(value, label, onInput) {
+  const input = h('input', { type: 'text', value, autocomplete: 'off', spellcheck: false, className: 'drill-text',
+                             'aria-label': label, lang: 'zh-Latn-pinyin', maxLength: 200 });
+  input.addEventListener('input', () => onInput(input.value));
+  return input;
+}
+
+function renderItems() {
+  const pairs = state.kind === 'discrimination';
+  ui.itemsTitle.textContent = t(pairs ? 'pt.pairs' : 'pt.texts');
+  ui.itemsHint.textContent = t(pairs ? 'pt.pairsHint' : 'pt.textsHint');
+  ui.addItem.textContent = t(pairs ? 'pt.addPair' : 'pt.addText');
+  const items = itemsOfKind();
+  ui.addItem.disabled = items.length >= kMaxItems;
+  if (!items.length) {
+    ui.items.replaceChildren(h('li', { className: 'account-empty drill-empty' }, t(pairs ? 'pt.noPairs' : 'pt.noTexts')));
+    return;
+  }
+  ui.items.replaceChildren(...items.map((item, i) => {
+    const n = i + 1;
+    const row = h('li', { className: 'drill-item', dataset: { index: String(i) } },
+                  h('span', { className: 'drill-n', 'aria-hidden': 'true' }, `${n}.`));
+    if (pairs) {
+      row.append(textInput(item.a, t('pt.pairA', { n }), (v) => { item.a = v; }),
+                 h('span', { className: 'drill-vs' }, t('pt.vs')),
+                 textInput(item.b, t('pt.pairB', { n }), (v) => { item.b = v; }));
+    } else {
+      row.append(textInput(item.text, t('pt.textN', { n }), (v) => { item.text = v; }));
+    }
+    row.append(h('span', { className: 'drill-item-actions' },
+      h('button', { type: 'button', 'aria-label': t('pt.removeN', { n }), on: { click: () => removeItem(i) } }, t('pt.remove'))));
+    return row;
+  }));
+}
+
+function addItems(newItems, { focus = false } = {}) {
+  const items = itemsOfKind();
+  const room = kMaxItems - items.length;
+  if (newItems.length > room) showMessage(ui.testMessage, () => t('pt.fullItems'));
+  if (room <= 0) return;
+  items.push(...newItems.slice(0, room));
+  renderItems();
+  renderSize();
+  if (focus) ui.items.lastElementChild?.querySelector('input')?.focus();
+}
+
+function removeItem(i) {
+  itemsOfKind().splice(i, 1);
+  renderItems();
+  renderSize();
+  const rows = ui.items.querySelectorAll('.drill-item');
+  (rows[Math.min(i, rows.length - 1)]?.querySelector('input') || ui.addItem).focus();
+}
+
+// ---- the library ----
+
+async function loadLibrary() {
+  try {
+    state.library = await fetchLibrary();
+    clearMessage(ui.libraryMessage);
+  } catch (e) {
+    showMessage(ui.libraryMessage, () => [t('pt.libraryFailed'), ' ', h('span', { lang: 'en' }, e.message)]);
+    return;
+  }
+  renderLibrary();
+}
+
+// Discrimination offers the library's pairs; rating its groups of fallible texts and the common words.
+function renderLibrary() {
+  if (!state.library) return;
+  const { groups, pairs, words = [] } = state.library;
+  if (state.kind === 'discrimination') {
+    const all = pairs.map((p) => ({ a: p.a, b: p.b }));
+    ui.libraryGroups.replaceChildren(h('section', { className: 'drill-group', dataset: { group: 'pairs' } },
+      h('h4', {}, t('pt.libraryPairs'), ' ',
+        h('button', { type: 'button', className: 'drill-add-all', on: { click: () => addItems(all.map((p) => ({ ...p }))) } },
+          t('pt.libraryAllPairs'))),
+      h('div', { className: 'drill-chips' }, pairs.map((p) => h('button', {
+        type: 'button', className: 'drill-chip', lang: 'zh-Latn-pinyin', dataset: { pair: p.id },
+        'aria-label': t('pt.addPairOf', { a: p.a, b: p.b }), title: p.contrast || '',
+        on: { click: () => addItems([{ a: p.a, b: p.b }]) },
+      }, `+ ${p.a} / ${p.b}`)))));
+    return;
+  }
+  const sections = groups.map((g) => {
+    const name = groupName(g, getLang());
+    return h('section', { className: 'drill-group', dataset: { group: g.id } },
+      h('h4', {}, name, ' ',
+        h('button', { type: 'button', className: 'drill-add-all', 'aria-label': t('pt.addAllOf', { group: name }),
+                      on: { click: () => addItems(g.texts.map((text) => ({ text }))) } }, t('pt.addAll'))),
+      h('div', { className: 'drill-chips' }, g.texts.map((text) => h('button', {
+        type: 'button', className: 'drill-chip', lang: 'zh-Latn-pinyin', 'aria-label': t('pt.addTextOf', { text }),
+        dataset: { text }, on: { click: () => addItems([{ text }]) },
+      }, `+ ${text}`))));
+  });
+  if (words.length) {
+    sections.push(h('section', { className: 'drill-group', dataset: { group: 'words' } }, h('h4', {}, t('pt.libraryWords')),
+      h('div', { className: 'drill-chips' }, words.map((w) => h('button', {
+        type: 'button', className: 'drill-chip', dataset: { text: w.text }, title: `${w.english} (${w.contains.join(', ')})`,
+        'aria-label': t('pt.addTextOf', { text: `${w.hanzi} ${w.text}` }), on: { click: () => addItems([{ text: w.text }]) },
+      }, '+ ', h('span', { lang: 'zh-CN' }, w.hanzi), ' ', h('span', { lang: 'zh-Latn-pinyin' }, w.text))))));
+  }
+  ui.libraryGroups.replaceChildren(...sections);
+}
+
+// ---- the form: conditions, speaker, raters ----
+
+function renderConditions() {
+  const boxes = (el, names, chosen, label) => el.replaceChildren(...names.map((name) => h('label', { className: 'rec-check' },
+    h('input', { type: 'checkbox', name: el === ui.views ? 'view' : 'model', value: name, checked: chosen.has(name),
+                 on: { change: (e) => { if (e.target.checked) chosen.add(name); else chosen.delete(name); renderSize(); } } }),
+    ' ', label(name))));
+  boxes(ui.views, kViews, state.views, viewName);
+  boxes(ui.models, kModels, state.models, modelName);
+}
+
+async function loadSpeakers() {
+  try {
+    state.speakers = (await apiRequest('/api/v1/speakers')).speakers;
+  } catch (e) {
+    showMessage(ui.testMessage, () => errorText(e));
+    state.speakers = [{ id: 'default', name: 'default', estimated: true }];
+  }
+  renderSpeakers();
+}
+
+function renderSpeakers() {
+  const value = ui.speaker.value || 'default';
+  ui.speaker.replaceChildren(...state.speakers.map((sp) => new Option(
+    sp.estimated ? t('pt.speakerEstimated', { name: sp.name || sp.id }) : (sp.name || sp.id), sp.id, false, sp.id === value)));
+}
+
+async function loadCandidates() {
+  try {
+    state.candidates = (await apiRequest('/api/v1/perception-raters')).raters;
+  } catch (e) {
+    showMessage(ui.testMessage, () => errorText(e));
+  }
+  renderRaters();
+}
+
+// One group of boxes per role, in the server's order (by name) within it; the caller is marked.
+function renderRaters() {
+  ui.ratersHint.textContent = t('pt.ratersHint');
+  if (!state.candidates.length) {
+    ui.raters.replaceChildren(h('span', { className: 'account-empty' }, t('pt.noRaters')));
+    return;
+  }
+  const me = state.session.user.id;
+  ui.raters.replaceChildren(...kRaterRoles.flatMap((role) => {
+    const users = state.candidates.filter((u) => u.role === role);
+    if (!users.length) return [];
+    const title = `raters-of-${role}`;
+    return [h('div', { className: 'pt-rater-group', dataset: { role } },
+      h('p', { id: title, className: 'account-hint' }, t(`pt.ratersOf.${role}`)),
+      h('div', { className: 'rec-checks', role: 'group', 'aria-labelledby': title }, users.map((u) => h('label', { className: 'rec-check' },
+        h('input', { type: 'checkbox', name: 'rater', value: String(u.id), checked: state.chosen.has(u.id), dataset: { name: u.name },
+                     on: { change: (e) => { if (e.target.checked) state.chosen.add(u.id); else state.chosen.delete(u.id); } } }),
+        ' ', u.id === me ? t('pt.raterYou', { name: u.name }) : u.name))))];
+  }));
+}
+
+// ---- the form: size and submit ----
+
+function numbers() {
+  return { speed: Number(ui.speed.value), repetitions: Number(ui.reps.value) };
+}
+
+function trialsPerRater() {
+  const { repetitions } = numbers();
+  return itemsOfKind().length * state.views.size * state.models.size * (Number.isInteger(repetitions) ? repetitions : 0);
+}
+
+function renderSize() {
+  const { repetitions } = numbers();
+  const trials = trialsPerRater();
+  ui.size.textContent = trials > kMaxTrialsPerRater ? t('pt.tooMany', { max: kMaxTrialsPerRater })
+    : t('pt.size', { items: itemsOfKind().length, conditions: state.views.size * state.models.size, reps: repetitions || 0, trials });
+  ui.size.classList.toggle('pt-too-many', trials > kMaxTrialsPerRater);
+}
+
+// The first problem the form can see before anything is sent, as [element to focus, words], or null.
+function problem() {
+  const name = ui.name.value.trim();
+  if (!name) return [ui.name, () => t('pt.needName')];
+  const items = itemsOfKind();
+  if (!items.length) return [ui.addItem, () => t('pt.needItems')];
+  const rows = ui.items.querySelectorAll('.drill-item');
+  for (const [i, item] of items.entries()) {
+    const inputs = [...rows[i].querySelectorAll('input')];
+    const texts = state.kind === 'discrimination' ? [item.a, item.b] : [item.text];
+    const empty = texts.findIndex((x) => !x.trim());
+    if (empty >= 0) return [inputs[empty], () => t('pt.needText', { n: i + 1 })];
+    if (state.kind === 'discrimination' && item.a.trim() === item.b.trim()) return [inputs[1], () => t('pt.samePair', { n: i + 1 })];
+  }
+  if (!state.views.size) return [ui.views.querySelector('input'), () => t('pt.needViews')];
+  if (!state.models.size) return [ui.models.querySelector('input'), () => t('pt.needModels')];
+  const { speed, repetitions } = numbers();
+  if (!(speed >= kSpeedRange[0] && speed <= kSpeedRange[1])) return [ui.speed, () => t('pt.badSpeed')];
+  if (!Number.isInteger(repetitions) || repetitions < kRepetitionRange[0] || repetitions > kRepetitionRange[1])
+    return [ui.reps, () => t('pt.badReps')];
+  if (trialsPerRater() > kMaxTrialsPerRater) return [ui.reps, () => t('pt.tooMany', { max: kMaxTrialsPerRater })];
+  if (!state.chosen.size) return [ui.raters.querySelector('input'), () => t('pt.needRaters')];
+  if (state.chosen.size > kMaxRaters) return [ui.raters.querySelector('input'), () => t('pt.fullRaters')];
+  return null;
+}
+
+async function submit(e) {
+  e.preventDefault();
+  clearMessage(ui.testStatus);
+  const found = problem();
+  if (found) {
+    showMessage(ui.testMessage, found[1]);
+    found[0]?.focus();
+    return;
+  }
+  const { speed, repetitions } = numbers();
+  const body = {
+    name: ui.name.value.trim(),
+    kind: state.kind,
+    items: state.kind === 'discrimination'
+      ? state.pairs.map((p) => ({ a: p.a.trim(), b: p.b.trim() }))
+      : state.texts.map((x) => ({ text: x.text.trim() })),
+    // The order configured is the order of the results' conditions: keep the page's order.
+    views: kViews.filter((v) => state.views.has(v)),
+    models: kModels.filter((m) => state.models.has(m)),
+    speaker: ui.speaker.value || 'default',
+    speed,
+    repetitions,
+    raters: [...state.chosen].sort((x, y) => x - y),
+  };
+  clearMessage(ui.testMessage);
+  ui.submit.disabled = true;
+  ui.submit.textContent = t('pt.creating');
+  try {
+    const { test } = await apiRequest('/api/v1/perception-tests', { method: 'POST', body });
+    // The list holds summaries: the new test's, from the test itself.
+    const summary = { ...test, item_count: test.items.length, rater_count: test.raters.length,
+                      answered: 0, expected: test.raters.length * test.trials_per_rater };
+    state.tests = [...state.tests.filter((x) => x.id !== test.id), summary].sort((x, y) => x.id - y.id);
+    state.details.set(test.id, test);
+    renderTests();
+    const name = test.name;
+    showMessage(ui.testStatus, () => [t('pt.created', { name }), ' ',
+      h('a', { id: 'created-results', href: `/perception-results.html?id=${test.id}` }, t('pt.resultsOf', { name }))]);
+    ui.name.value = '';
+    if (state.kind === 'discrimination') state.pairs = []; else state.texts = [];
+    renderItems();
+    renderSize();
+    $('created-results').focus();
+  } catch (err) {
+    showMessage(ui.testMessage, () => errorText(err));
+  } finally {
+    ui.submit.disabled = false;
+    ui.submit.textContent = t('pt.submit');
+  }
+}
+
+// ---- page ----
+
+async function init() {
+  const session = await startStaffPage(ui, { roles: kStaffRoles, current: '/perception.html' });
+  if (!session) return;
+  state.session = session;
+  wireLanguageToggle(() => {
+    renderTests();
+    renderKinds();
+    renderItems();
+    renderConditions();
+    renderSpeakers();
+    renderRaters();
+    renderLibrary();
+    renderSize();
+  });
+  ui.status.hidden = true;
+  if (!session.allowed) {
+    ui.forbidden.hidden = false;
+    return;
+  }
+  renderKinds();
+  renderItems();
+  renderConditions();
+  renderSize();
+  ui.form.addEventListener('submit', submit);
+  ui.addItem.addEventListener('click', () => addItems([state.kind === 'discrimination' ? { a: '', b: '' } : { text: '' }], { focus: true }));
+  ui.speed.addEventListener('input', renderSize);
+  ui.reps.addEventListener('input', renderSize);
+  ui.content.hidden = false;
+  await Promise.all([loadTests(), loadLibrary(), loadSpeakers(), loadCandidates()]);
+  document.body.dataset.ready = 'true';
+}
+
+init();
