@@ -287,9 +287,11 @@ test('the child’s socket drops while the teacher plays on; back online it resy
   const tp = shared.teacher.page;
   const { page: cp, context } = shared.child;
   const before = await cp.evaluate(() => ({ welcomes: window.fayin.room.welcomes, seq: window.fayin.room.seq }));
-  // Offline first, so the reconnections fail until it is back (an open socket survives setOffline: close it).
-  await context.setOffline(true);
+  // An open socket survives setOffline, so the page closes it; then offline at once, before the first
+  // reconnection (at least 400 ms later), so that every reconnection fails until it is back. Closed while
+  // offline instead, the close handshake sometimes did not finish within 30 s on a loaded machine.
   await cp.evaluate(() => window.fayin.room.channel.socket.close());
+  await context.setOffline(true);
   await cp.waitForFunction(() => window.fayin.room.status === 'reconnecting');
   await cp.waitForSelector('#connection[data-status="reconnecting"]');
   const seq = await teacherDoes((p) => p.click('#play'));

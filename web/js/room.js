@@ -127,6 +127,8 @@ registerStrings({
     'room.ended.revoked': 'Your link to this room was revoked: the room has ended for you.',
     'room.ended.shutdown': 'The server was restarted: the room is closed.',
     'room.ended.forbidden': 'This room is not open to you.',
+    'room.ended.session_ended': 'Your session has ended (signed out, or it expired). Sign in again to come back to the room.',
+    'room.signInAgain': 'Sign in again',
     'room.ended.not_found': 'This room is not open any more.',
     'room.ended.signed_out': 'You are signed out of this room. Ask the teacher for a new link.',
     'room.ended.left': 'You left the room.',
@@ -251,6 +253,8 @@ registerStrings({
     'room.ended.revoked': '您进入这个课堂的链接已被撤销：课堂对您已结束。',
     'room.ended.shutdown': '服务器已重启：课堂已关闭。',
     'room.ended.forbidden': '这个课堂不对您开放。',
+    'room.ended.session_ended': '您的登录已结束（已退出或已过期）。请重新登录后回到课堂。',
+    'room.signInAgain': '重新登录',
     'room.ended.not_found': '这个课堂已经不开放了。',
     'room.ended.signed_out': '您已退出这个课堂。请向老师要一个新的链接。',
     'room.ended.left': '您已离开课堂。',
@@ -673,6 +677,10 @@ function showEnded(reason) {
   const key = `room.ended.${reason}`;
   ui.endedReason.textContent = t(key) === key ? `${t('room.status.ended')} (${reason})` : t(key);
   const links = [];
+  if (reason === 'session_ended' && room.owner) {
+    const back = `${location.pathname}${location.search}`;
+    links.push(h('a', { className: 'account-button', href: `/signin.html?next=${encodeURIComponent(back)}` }, t('room.signInAgain')));
+  }
   if (room.owner && room.info?.child?.id !== undefined) {
     links.push(h('a', { className: 'account-button', href: `/record.html?child=${encodeURIComponent(room.info.child.id)}` }, t('room.backToChild')));
   }
@@ -695,6 +703,8 @@ function control(action, fields = {}) {
   return true;
 }
 
+const kScrubKeys = new Set(['ArrowLeft', 'ArrowRight', 'ArrowUp', 'ArrowDown', 'Home', 'End', 'PageUp', 'PageDown']);
+
 function wireControls() {
   ui.loadModel.replaceChildren(...kModels.map(([value, key]) => new Option(t(key), value)));
   for (const radio of [ui.modeText, ui.modePair]) radio.addEventListener('change', renderMode);
@@ -711,7 +721,9 @@ function wireControls() {
     control(playingNow(state) ? 'pause' : 'play');
   });
   ui.scrubber.addEventListener('pointerdown', startScrub);
-  ui.scrubber.addEventListener('keydown', startScrub);
+  // Only keys that move the slider scrub (Tab past it must not pause the room).
+  ui.scrubber.addEventListener('keydown', (e) => { if (kScrubKeys.has(e.key)) startScrub(); });
+  ui.scrubber.addEventListener('blur', endScrub);
   ui.scrubber.addEventListener('input', () => scrubTo(Number(ui.scrubber.value)));
   for (const end of ['change', 'pointerup', 'pointercancel']) ui.scrubber.addEventListener(end, endScrub);
   for (const b of document.querySelectorAll('[data-speed]')) {

@@ -133,7 +133,8 @@ export class RoomChannel extends EventTarget {
     this.socket = null;
     this.stopPings();
     if (this.status === 'ended') return;
-    if (e.code === kCloseForbidden) return this.end('forbidden');
+    // The periodic session check closes with 4403 and says so in the reason (server/rooms/room_hub.cpp).
+    if (e.code === kCloseForbidden) return this.end(/session has ended/.test(e.reason || '') ? 'session_ended' : 'forbidden');
     if (e.code === kCloseNotFound) return this.end('not_found');
     if (!socket.opened) {
       // The handshake was refused or the server is unreachable: which of the two decides whether to go on.

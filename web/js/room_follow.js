@@ -107,11 +107,17 @@ function wrapFrame(frame, frames, loop) {
 }
 
 // The frame of a clip of toFrames frames at the same fraction of its length as frame is of fromFrames
-// (web/js/pair.js: the second clip of a pair).
-export function sameFraction(frame, fromFrames, toFrames) {
+// (web/js/pair.js: the second clip of a pair). Played once, a clip runs from frame 0 to its last (frames − 1
+// steps); looping, its period is `frames` frames (frame 0 follows the last), so the ratio is of the periods.
+export function sameFraction(frame, fromFrames, toFrames, loop = false) {
   if (fromFrames === toFrames) return frame;
+  if (loop) return Math.round((frame * toFrames) / fromFrames) % toFrames;
   return Math.round((frame / Math.max(1, fromFrames - 1)) * (toFrames - 1));
 }
+
+// The stream's playback speeds (docs/streaming.md).
+const kMinStreamSpeed = 0.05;
+const kMaxStreamSpeed = 4;
 
 // a − b in frames; on a looping clip of `frames` frames the shorter way round (frame 0 follows the last).
 export function frameDifference(a, b, frames, loop) {
@@ -163,6 +169,8 @@ export class Follower extends EventTarget {
     this.rerun = false;
     this.startTimer = 0;
     this.driftSeen = 0;
+    this.stoppedRetries = 0; // plays retried in a row because the stream was not playing
+    this.lastStoppedRetryAt = 0;
     this.resyncs = 0; // re-seeks the check made (shown to tests, and in presence as a sign of a slow screen)
     this.lastError = null;
     this.checkTimer = setInterval(() => this.check(), kCheckIntervalMs);
@@ -311,15 +319,19 @@ export class Follower extends EventTarget {
   frameFor(i, f) {
     const state = this.state;
     if (i === 0) return f;
-    return sameFraction(f, state.clips[0].frames, state.clips[i].frames);
+    return sameFraction(f, state.clips[0].frames, state.clips[i].frames, state.loop);
   }
 
   // The speed player i plays at: the second clip of a pair runs at its length's ratio to the first's, so it
   // stays at the same fraction of itself all the way through instead of ending a frame or two apart.
   speedFor(i, state = this.state) {
     if (i === 0) return state.speed;
-    const ratio = Math.max(1, state.clips[i].frames - 1) / Math.max(1, state.clips[0].frames - 1);
-    return state.speed * ratio;
+    const ratio = state.loop
+      ? state.clips[i].frames / state.clips[0].frames
+      : Math.max(1, state.clips[i].frames - 1) / Math.max(1, state.clips[0].frames - 1);
+    // Beyond the stream's range the second head cannot keep the fraction; it plays at the nearest speed and the
+    // follow check re-seeks it.
+    return Math.min(kMaxStreamSpeed, Math.max(kMinStreamSpeed, state.speed * ratio));
   }
 
   // Where each active player should be now (frames of its own clip).
@@ -411,9 +423,18 @@ export class Follower extends EventTarget {
     const stopped = state.playing && !atEnd && this.active.some((p) => p.state !== 'playing');
     if (!drifting && !stopped) {
       this.driftSeen = 0;
+      this.stoppedRetries = 0;
       return;
     }
     if (!stopped && ++this.driftSeen < kDriftChecks) return;
+    // A play the stream keeps refusing (its error is shown) is tried again at once, then every kLoadRetryMs,
+    // not twice a second for as long as the room lasts.
+    if (stopped) {
+      const now = performance.now();
+      if (this.stoppedRetries > 0 && now - this.lastStoppedRetryAt < kLoadRetryMs) return;
+      this.stoppedRetries++;
+      this.lastStoppedRetryAt = now;
+    }
     this.driftSeen = 0;
     this.resyncs++;
     this.applyTiming(state);
