@@ -922,11 +922,7 @@ void add_records_routes(http::Router& router, RecordsServices services) {
   // Every answer about children, errors included, is kept out of caches.
   const auto bind = [h](void (RecordsHandlers::*fn)(const ApiRequest&, Respond)) {
     return [h, fn](const ApiRequest& r, Respond respond) {
-      ((*h).*fn)(r, [respond = std::move(respond)](ApiResponse answer) {
-        const bool has = std::any_of(answer.headers.begin(), answer.headers.end(), [](const auto& kv) { return kv.first == "Cache-Control"; });
-        if (!has) answer.headers.emplace_back("Cache-Control", "no-store");
-        respond(std::move(answer));
-      });
+      ((*h).*fn)(r, no_store(std::move(respond)));
     };
   };
   using H = RecordsHandlers;

@@ -212,11 +212,7 @@ void add_room_routes(http::Router& router, RoomServices services) {
   const auto bind = [h, enabled](void (RoomHandlers::*fn)(const ApiRequest&, Respond)) {
     return [h, fn, enabled](const ApiRequest& r, Respond respond) {
       // Every answer, errors included, is no-store: a room's answers name its child and its links.
-      Respond private_respond = [respond = std::move(respond)](ApiResponse answer) {
-        const bool has = std::any_of(answer.headers.begin(), answer.headers.end(), [](const auto& header) { return header.first == "Cache-Control"; });
-        if (!has) answer.headers.emplace_back("Cache-Control", "no-store");
-        respond(std::move(answer));
-      };
+      Respond private_respond = no_store(std::move(respond));
       if (!enabled) return private_respond(http::error_response(503, "rooms_unavailable", "rooms: this server runs without a room hub"));
       ((*h).*fn)(r, std::move(private_respond));
     };

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cstdint>
@@ -32,6 +33,16 @@ inline http::ApiResponse private_json(int status, const nlohmann::json& body) {
   http::ApiResponse r = json_response(status, body);
   r.headers.emplace_back("Cache-Control", "no-store");
   return r;
+}
+
+// respond, with Cache-Control: no-store added to every answer that does not set its own (errors included): for
+// route groups whose answers all name people (children, raters, rooms).
+inline http::Respond no_store(http::Respond respond) {
+  return [respond = std::move(respond)](http::ApiResponse answer) {
+    const bool has = std::any_of(answer.headers.begin(), answer.headers.end(), [](const auto& kv) { return kv.first == "Cache-Control"; });
+    if (!has) answer.headers.emplace_back("Cache-Control", "no-store");
+    respond(std::move(answer));
+  };
 }
 
 // The whole of text as a decimal integer (std::from_chars: no spaces, no trailing characters).

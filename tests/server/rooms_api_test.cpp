@@ -148,6 +148,10 @@ TEST_F(RoomsApiTest, ATeacherOpensRoomsForTheirOwnChildrenOnly) {
     EXPECT_EQ(r.status, 422) << bad << " " << r.body;
   }
   const std::int64_t room = open_room(staff().teacher, child);
+  // The owner's page stays connected, or the fixture's 2 s owner grace would close the room before this test's
+  // last steps on a slow run.
+  Member teacher(staff().teacher, room);
+  EXPECT_EQ(teacher.next("welcome")["type"], "welcome");
   const json mine = body_of(call("GET", room_path(room), "", staff().teacher))["room"];
   EXPECT_EQ(mine["child"]["id"], child);
   EXPECT_EQ(mine["child"]["pseudonym"], "小明");
