@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FAYIN_WERROR "Treat compiler warnings as errors" OFF)
 option(FAYIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FAYIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FAYIN_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; the fuzz preset) and only what they need" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # GCC 12 at -O2 reports -Wrestrict on ordinary std::string concatenation (GCC bug 105329).
@@ -17,6 +18,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(FAYIN_WERROR)
   add_compile_options(-Werror)
+endif()
+# libstdc++ 12 offers <expected> only when __cpp_concepts >= 202002L, the value that promises conditionally
+# trivial special members (P0848). Clang implements P0848 from 16 on but still reports 201907L, so it is told;
+# clang 14 and 15 cannot compile libstdc++'s std::expected at all.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  if(CMAKE_CXX_COMPILER_VERSION VERSION_LESS 16)
+    message(FATAL_ERROR "clang ${CMAKE_CXX_COMPILER_VERSION} cannot compile libstdc++'s std::expected; use clang 16 or later")
+  endif()
+  add_compile_options(-U__cpp_concepts -D__cpp_concepts=202002L)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -30,7 +40,13 @@ pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 
 include(cmake/embed.cmake)
 
-add_subdirectory(server)
+if(FAYIN_FUZZ)
+  # Only the libraries the harnesses link are built.
+  add_subdirectory(server EXCLUDE_FROM_ALL)
+  add_subdirectory(fuzz)
+else()
+  add_subdirectory(server)
+endif()
 
 if(FAYIN_BUILD_TESTS)
   enable_testing()

@@ -15,6 +15,9 @@ target_compile_definitions(fayin_ema_bench PRIVATE FAYIN_SHARED_DIR="${FAYIN_SHA
 add_executable(fayin_deform_bench deform_bench.cpp)
 target_link_libraries(fayin_deform_bench PRIVATE fayin_deform fayin_mesh fayin_pipeline fayin_store benchmark::benchmark)
 target_compile_definitions(fayin_deform_bench PRIVATE FAYIN_SHARED_DIR="${FAYIN_SHARED_DIR}" FAYIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Server-side rendering on headless EGL: renders/s at 640x480 per view, PNG encode alone, a contact sheet.
+add_executable(fayin_render_bench render_bench.cpp)
+target_link_libraries(fayin_render_bench PRIVATE fayin_render fayin_stream benchmark::benchmark)
 # Head generation time, printed once (no Google Benchmark needed).
 add_executable(mesh_bench mesh_bench.cpp)
 target_link_libraries(mesh_bench PRIVATE fayin_mesh fayin_store)
@@ -36,3 +39,16 @@ add_executable(fayin_room_bench room_bench.cpp)
 target_link_libraries(fayin_room_bench PRIVATE fayin_rooms Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(fayin_room_bench PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>")
 add_dependencies(fayin_room_bench fayin)
+
+# Soak (docs/reliability.md): spawns `fayin serve`, runs viewers, sign-ins and record writes together for --seconds,
+# samples the server's RSS and descriptors every second; a table, a verdict (growth after warm-up, errors), a CSV and
+# an SVG plot. The room and soak programs share bench_client.hpp (server, HTTP, WebSocket, /proc).
+add_executable(fayin_soak soak.cpp)
+target_link_libraries(fayin_soak PRIVATE Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(fayin_soak PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>")
+target_include_directories(fayin_soak PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # support/test_bytes.hpp
+add_dependencies(fayin_soak fayin)
+# A 30 s run in ctest (label soak): judges only errors (0) and descriptor growth, never timing or RSS.
+add_test(NAME soak_short COMMAND fayin_soak --seconds 30 --viewers 10 --ignore-rss
+  --csv "${CMAKE_CURRENT_BINARY_DIR}/soak_short.csv" --svg "${CMAKE_CURRENT_BINARY_DIR}/soak_short.svg")
+set_tests_properties(soak_short PROPERTIES LABELS soak TIMEOUT 180)

@@ -52,19 +52,13 @@
 #include <thread>
 #include <vector>
 
+#include "bench_client.hpp"
 #include "rooms/room_state.hpp"
-
-extern char** environ;
 
 namespace {
 
-namespace net = boost::asio;
-namespace beast = boost::beast;
-namespace bhttp = boost::beast::http;
-namespace websocket = boost::beast::websocket;
-using tcp = boost::asio::ip::tcp;
+using namespace fayin::bench;  // Server, http, Socket, sample_process (bench_client.hpp)
 using Clock = std::chrono::steady_clock;
-using json = nlohmann::json;
 
 #ifndef FAYIN_BINARY
 #define FAYIN_BINARY "fayin"
@@ -139,238 +133,6 @@ Options parse_options(int argc, char** argv) {
   }
   return o;
 }
-
-// ---------------------------------------------------------------------------------------------- /proc
-
-struct ProcSample {
-  double cpu_s = 0;
-  double rss_mb = 0;
-  double hwm_mb = 0;
-};
-
-ProcSample sample_process(pid_t pid) {
-  ProcSample s;
-  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
-  std::string line;
-  std::getline(stat, line);
-  if (const auto paren = line.rfind(')'); paren != std::string::npos) {
-    std::istringstream fields(line.substr(paren + 2));
-    std::vector<std::string> f;
-    std::string tok;
-    while (fields >> tok && f.size() < 13) f.push_back(tok);
-    if (f.size() == 13) s.cpu_s = (std::stod(f[11]) + std::stod(f[12])) / static_cast<double>(sysconf(_SC_CLK_TCK));
-  }
-  std::ifstream status(fmt::format("/proc/{}/status", pid));
-  while (std::getline(status, line)) {
-    if (line.starts_with("VmRSS:")) s.rss_mb = std::stod(line.substr(6)) / 1024.0;
-    if (line.starts_with("VmHWM:")) s.hwm_mb = std::stod(line.substr(6)) / 1024.0;
-  }
-  return s;
-}
-
-double self_cpu_s() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  const auto secs = [](const timeval& tv) { return static_cast<double>(tv.tv_sec) + static_cast<double>(tv.tv_usec) / 1e6; };
-  return secs(ru.ru_utime) + secs(ru.ru_stime);
-}
-
-// ---------------------------------------------------------------------------------------------- the server
-
-class Server {
- public:
-  explicit Server(const Options& o) {
-    std::string dir = (std::filesystem::temp_directory_path() / "fayin_room_bench.XXXXXX").string();
-    if (!mkdtemp(dir.data())) throw std::runtime_error(fmt::format("mkdtemp: {}", std::strerror(errno)));
-    dir_ = dir;
-    db_ = (dir_ / "bench.db").string();
-    int fds[2];
-    if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe");
-    std::vector<std::string> args = {o.fayin, "serve", "--listen", "127.0.0.1:0", "--db", db_, "--threads", std::to_string(o.server_threads)};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
-    const std::string log = (dir_ / "server.log").string();
-    posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int rc = posix_spawn(&pid_, o.fayin.c_str(), &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    close(fds[1]);
-    if (rc != 0) throw std::runtime_error(fmt::format("spawning {}: {}", o.fayin, std::strerror(rc)));
-    out_ = fds[0];
-    std::string got;
-    char buf[512];
-    for (;;) {
-      const ssize_t n = read(out_, buf, sizeof buf);
-      if (n <= 0) throw std::runtime_error("the server exited before listening; see " + log);
-      got.append(buf, static_cast<std::size_t>(n));
-      constexpr std::string_view kPrefix = "listening on http://127.0.0.1:";
-      if (const auto at = got.find(kPrefix); at != std::string::npos && got.find('\n', at) != std::string::npos) {
-        port_ = static_cast<unsigned short>(std::stoi(got.substr(at + kPrefix.size())));
-        break;
-      }
-    }
-  }
-  ~Server() {
-    stop();
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-  // SIGTERM and wait; the exit status.
-  int stop() {
-    if (pid_ <= 0) return status_;
-    kill(pid_, SIGTERM);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    close(out_);
-    status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    return status_;
-  }
-  pid_t pid() const { return pid_; }
-  unsigned short port() const { return port_; }
-  const std::string& db() const { return db_; }
-
- private:
-  std::filesystem::path dir_;
-  std::string db_;
-  pid_t pid_ = -1;
-  int out_ = -1;
-  unsigned short port_ = 0;
-  int status_ = -1;
-};
-
-// ---------------------------------------------------------------------------------------------- HTTP (setup only)
-
-struct Answer {
-  unsigned status = 0;
-  json body;
-  std::string cookie;  // "name=value" of a Set-Cookie
-};
-
-// from: the local address to connect from ("": any).
-Answer http(unsigned short port, bhttp::verb verb, const std::string& target, const json& body, const std::string& cookie,
-            const std::string& from = "") {
-  net::io_context io;
-  beast::tcp_stream stream(io);
-  stream.expires_after(std::chrono::seconds(60));
-  if (!from.empty()) {
-    stream.socket().open(tcp::v4());
-    stream.socket().bind(tcp::endpoint(net::ip::make_address(from), 0));
-  }
-  stream.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
-  bhttp::request<bhttp::string_body> req{verb, target, 11};
-  req.set(bhttp::field::host, "127.0.0.1");
-  if (!cookie.empty()) {
-    req.set(bhttp::field::cookie, cookie);
-    req.set(bhttp::field::origin, "http://127.0.0.1");
-  }
-  if (!body.is_null()) {
-    req.set(bhttp::field::content_type, "application/json");
-    req.body() = body.dump();
-  }
-  req.prepare_payload();
-  bhttp::write(stream, req);
-  beast::flat_buffer buffer;
-  bhttp::response<bhttp::string_body> res;
-  bhttp::read(stream, buffer, res);
-  Answer a;
-  a.status = res.result_int();
-  a.body = json::parse(res.body(), nullptr, false);
-  const std::string set(res[bhttp::field::set_cookie]);
-  a.cookie = set.substr(0, set.find(';'));
-  return a;
-}
-
-Answer expect(Answer a, unsigned status, const std::string& what) {
-  if (a.status != status) throw std::runtime_error(fmt::format("{}: {} {}", what, a.status, a.body.dump()));
-  return a;
-}
-
-// ---------------------------------------------------------------------------------------------- WebSocket client
-
-// One WebSocket on its own strand: connect, handshake with a cookie, read every message into on_message, and a
-// write queue. on_message runs on the strand.
-class Socket : public std::enable_shared_from_this<Socket> {
- public:
-  using OnMessage = std::function<void(bool binary, const std::string& data)>;
-  Socket(net::io_context& ioc, OnMessage on_message) : ws_(net::make_strand(ioc)), on_message_(std::move(on_message)) {}
-
-  void start(tcp::endpoint ep, std::string target, std::string cookie, std::function<void(bool)> on_open) {
-    target_ = std::move(target);
-    cookie_ = std::move(cookie);
-    on_open_ = std::move(on_open);
-    beast::get_lowest_layer(ws_).expires_after(std::chrono::seconds(60));
-    beast::get_lowest_layer(ws_).async_connect(ep, [self = shared_from_this()](beast::error_code ec) { self->on_connect(ec); });
-  }
-  void send(std::string text) {
-    net::post(ws_.get_executor(), [self = shared_from_this(), text = std::move(text)]() mutable {
-      self->queue_.push_back(std::move(text));
-      if (!self->writing_) self->write();
-    });
-  }
-  void close() {
-    net::post(ws_.get_executor(), [self = shared_from_this()] {
-      if (self->closing_ || !self->ws_.is_open()) return;
-      self->closing_ = true;
-      self->ws_.async_close(websocket::close_code::normal, [self](beast::error_code) {});
-    });
-  }
-  bool open() const { return open_.load(); }
-
- private:
-  void on_connect(beast::error_code ec) {
-    if (ec) return on_open_(false);
-    beast::error_code ignored;
-    beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ignored);
-    beast::get_lowest_layer(ws_).expires_never();
-    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
-    ws_.set_option(websocket::stream_base::decorator([cookie = cookie_](websocket::request_type& req) {
-      req.set(bhttp::field::cookie, cookie);
-      req.set(bhttp::field::origin, "http://127.0.0.1");
-    }));
-    ws_.async_handshake("127.0.0.1", target_, [self = shared_from_this()](beast::error_code hec) {
-      self->open_ = !hec;
-      self->on_open_(!hec);
-      if (!hec) self->read();
-    });
-  }
-  void read() {
-    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      if (ec) {
-        self->open_ = false;
-        return;
-      }
-      const std::string data = beast::buffers_to_string(self->buffer_.data());
-      self->buffer_.consume(self->buffer_.size());
-      self->on_message_(self->ws_.got_binary(), data);
-      self->read();
-    });
-  }
-  void write() {
-    writing_ = true;
-    ws_.text(true);
-    ws_.async_write(net::buffer(queue_.front()), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      self->writing_ = false;
-      if (ec) return;
-      self->queue_.pop_front();
-      if (!self->queue_.empty()) self->write();
-    });
-  }
-
-  websocket::stream<beast::tcp_stream> ws_;
-  OnMessage on_message_;
-  std::function<void(bool)> on_open_;
-  std::string target_, cookie_;
-  beast::flat_buffer buffer_;
-  std::deque<std::string> queue_;
-  bool writing_ = false;
-  bool closing_ = false;
-  std::atomic<bool> open_{false};
-};
 
 // ---------------------------------------------------------------------------------------------- rooms
 
@@ -469,24 +231,17 @@ bool wait_for(const std::function<bool()>& done, std::chrono::seconds timeout) {
 
 int run(const Options& o) {
   std::signal(SIGPIPE, SIG_IGN);
-  rlimit rl{};
-  if (getrlimit(RLIMIT_NOFILE, &rl) == 0) {
-    rl.rlim_cur = rl.rlim_max;
-    setrlimit(RLIMIT_NOFILE, &rl);
-  }
+  raise_nofile();
   fmt::print("fayin_room_bench: {} rooms x {} viewers, {} s, clip \"{}\" at speed {}; client threads {}, server threads {}; {} cores\n",
              o.rooms, o.viewers, o.seconds, o.text, kSpeed, o.threads, o.server_threads, sysconf(_SC_NPROCESSORS_ONLN));
   std::fflush(stdout);
-  Server server(o);
+  Server server(o.fayin, "fayin_room_bench", {"--threads", std::to_string(o.server_threads)});
   const unsigned short port = server.port();
   const tcp::endpoint ep(net::ip::make_address_v4("127.0.0.1"), port);
 
   // A teacher, R children, R rooms, V invites and joins each (a member and a child session per viewer).
   constexpr std::string_view kPassword = "fayin room bench password";
-  FILE* add = popen(fmt::format("'{}' user add --role teacher bench --password-stdin --db '{}' >/dev/null", o.fayin, server.db()).c_str(), "w");
-  if (!add) throw std::runtime_error("popen fayin user add");
-  fmt::print(add, "{}\n", kPassword);
-  if (pclose(add) != 0) throw std::runtime_error("fayin user add bench failed");
+  add_user(o.fayin, server.db(), "teacher", "bench", kPassword);
   const std::string teacher = expect(http(port, bhttp::verb::post, "/api/v1/session", {{"name", "bench"}, {"password", kPassword}}, ""), 201, "sign-in").cookie;
   const json clip_json = http(port, bhttp::verb::post, "/api/v1/clips", {{"text", o.text}, {"fps", 60}}, teacher).body;
   const Clip clip{clip_json["id"].get<std::string>(), clip_json["frame_count"].get<std::int64_t>(), clip_json["fps"].get<double>()};

@@ -52,9 +52,14 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "bench_client.hpp"
 
 namespace {
+
+// The server's CPU and RSS from /proc, as the other load programs read them (bench_client.hpp).
+using fayin::bench::ProcSample;
+using fayin::bench::sample_process;
+using fayin::bench::self_cpu_s;
 
 namespace net = boost::asio;
 namespace beast = boost::beast;
@@ -163,53 +168,6 @@ Options parse_options(int argc, char** argv) {
     }
   }
   return o;
-}
-
-// ---------------------------------------------------------------------------------------------- /proc
-
-struct ProcSample {
-  double cpu_s = 0;      // utime + stime
-  double rss_mb = 0;     // VmRSS
-  double hwm_mb = 0;     // VmHWM
-};
-
-ProcSample sample_process(pid_t pid) {
-  ProcSample s;
-  {
-    std::ifstream in(fmt::format("/proc/{}/stat", pid));
-    std::string line;
-    std::getline(in, line);
-    const auto paren = line.rfind(')');
-    if (paren != std::string::npos) {
-      // Fields after "(comm)": state(3) ... utime(14) stime(15).
-      std::istringstream fields(line.substr(paren + 2));
-      std::vector<std::string> f;
-      std::string tok;
-      while (fields >> tok && f.size() < 13) f.push_back(tok);
-      if (f.size() == 13) {
-        const double ticks = static_cast<double>(sysconf(_SC_CLK_TCK));
-        s.cpu_s = (std::stod(f[11]) + std::stod(f[12])) / ticks;
-      }
-    }
-  }
-  std::ifstream status(fmt::format("/proc/{}/status", pid));
-  std::string line;
-  while (std::getline(status, line)) {
-    auto kb = [&line](std::string_view key) -> std::optional<double> {
-      if (!line.starts_with(key)) return std::nullopt;
-      return std::stod(line.substr(key.size())) / 1024.0;
-    };
-    if (auto v = kb("VmRSS:")) s.rss_mb = *v;
-    if (auto v = kb("VmHWM:")) s.hwm_mb = *v;
-  }
-  return s;
-}
-
-double self_cpu_s() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  auto secs = [](const timeval& tv) { return static_cast<double>(tv.tv_sec) + static_cast<double>(tv.tv_usec) / 1e6; };
-  return secs(ru.ru_utime) + secs(ru.ru_stime);
 }
 
 // ---------------------------------------------------------------------------------------------- server process

@@ -12,6 +12,7 @@
 #   pipeline (text, synth, speech) text -> timeline -> trajectories, the one path every caller takes
 #   report (pipeline)             trajectories as CSV, JSON, SVG for the CLI and the API
 #   stream (mesh, deform, pipeline, meshoptimizer)  clips: synthesized, deformed, quantized, encoded once; their cache
+#   render (stream, mesh, EGL, GLESv2, PNG)  headless EGL snapshots and contact sheets of clips; the render thread
 #   http   (Beast; core without)  listener, sessions, limits, static files, router, metrics
 #   ws     (http, stream)         WebSocket viewers: playback control, pacing, backpressure
 #   rooms  (auth, http)           tele-rehab rooms: the hub (no Beast) and the live channel's session
@@ -31,6 +32,7 @@ add_subdirectory(deform)
 add_subdirectory(pipeline)
 add_subdirectory(report)
 add_subdirectory(stream)
+add_subdirectory(render)
 add_subdirectory(http)
 add_subdirectory(ws)
 add_subdirectory(rooms)

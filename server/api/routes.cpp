@@ -1,8 +1,11 @@
 #include "api/routes.hpp"
 
 #include "api/auth_routes.hpp"
+#include "api/clip_lookup.hpp"
 #include "api/perception_routes.hpp"
 #include "api/records_routes.hpp"
+#include "api/render_routes.hpp"
+#include "api/report_routes.hpp"
 #include "api/room_routes.hpp"
 #include "api/json_response.hpp"
 
@@ -284,9 +287,7 @@ class Handlers {
         return respond(http::error_response(413, "clip_too_large",
                                             fmt::format("text: the clip needs {} bytes, more than the clip cache's {} (--clip-cache-mb); "
                                                         "shorten the text or lower fps", (*found.clip)->bytes(), s_.cache.max_bytes())));
-      (found.hit ? s_.metrics.clip_cache_hits : s_.metrics.clip_cache_misses).fetch_add(1, std::memory_order_relaxed);
-      if (!found.hit) s_.metrics.clips_synthesized.fetch_add(1, std::memory_order_relaxed);
-      update_cache_gauges();
+      count_clip_lookup(s_.metrics, s_.cache, found.hit);
       ApiResponse res = json_response(found.hit ? 200 : 201, clip_json(**found.clip));
       res.headers.emplace_back("Location", "/api/v1/clips/" + (*found.clip)->id);
       respond(std::move(res));
@@ -294,12 +295,7 @@ class Handlers {
     if (!taken) respond(http::error_response(503, "busy", fmt::format("clips: {} requests are already waiting; try again shortly", kMaxPendingJobs)));
   }
 
-  std::expected<std::shared_ptr<const stream::Clip>, ApiResponse> cached_clip(const ApiRequest& req) {
-    const std::string& id = req.params.at("id");
-    if (auto clip = s_.cache.find(id)) return clip;
-    return std::unexpected(http::error_response(404, "not_found", "clip '" + id.substr(0, 64) +
-                                                                      "' is not in the cache (never made, or evicted): POST /api/v1/clips again"));
-  }
+  std::expected<std::shared_ptr<const stream::Clip>, ApiResponse> cached_clip(const ApiRequest& req) { return api::cached_clip(s_.cache, req); }
 
   void clip(const ApiRequest& req, Respond respond) {
     auto c = cached_clip(req);
@@ -349,12 +345,6 @@ class Handlers {
   void openapi(const ApiRequest&, Respond respond) { respond(bytes_response("application/json", std::string(openapi_document()), "no-cache")); }
 
  private:
-  void update_cache_gauges() {
-    const stream::ClipCache::Stats st = s_.cache.stats();
-    s_.metrics.clip_cache_bytes.store(static_cast<std::int64_t>(st.bytes), std::memory_order_relaxed);
-    s_.metrics.clip_cache_evictions.store(st.evictions, std::memory_order_relaxed);
-  }
-
   Services s_;
 };
 
@@ -377,6 +367,9 @@ void add_routes(http::Router& router, Services services) {
   add_records_routes(router, RecordsServices{auth});
   add_perception_routes(router, PerceptionServices{auth});
   add_room_routes(router, RoomServices{auth, services.rooms});
+  const RenderServices render{auth, services.maker, services.cache, services.metrics, services.render};
+  add_render_routes(router, render);
+  add_report_routes(router, render);
   auto h = std::make_shared<Handlers>(services);
   // Every resource but the API document is for signed-in users of any role (a child's player synthesizes
   // too); the handler runs only once authorize() has found the session.

@@ -16,6 +16,10 @@
 #include "stream/clip_cache.hpp"
 #include "stream/clip_maker.hpp"
 
+namespace fayin::render {
+class RenderService;
+}
+
 namespace fayin::api {
 
 struct Services {
@@ -28,6 +32,8 @@ struct Services {
   store::Database& slow_db;  // sign-in's argon2 work (api/auth_routes.hpp); guarded by slow_mutex
   std::mutex& slow_mutex;
   std::shared_ptr<rooms::RoomHub> rooms = nullptr;  // tele-rehab rooms (api/room_routes.hpp); null: they answer 503
+  // PNGs of clips and the reports' contact sheets (api/render_routes.hpp); null: 503 rendering_unavailable
+  render::RenderService* render = nullptr;
 };
 
 void add_routes(http::Router& router, Services services);

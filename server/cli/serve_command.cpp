@@ -2,6 +2,7 @@
 // serves the API, the web client and the frame stream until SIGINT or SIGTERM.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <charconv>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "http/metrics.hpp"
 #include "http/router.hpp"
 #include "http/server.hpp"
+#include "render/render_service.hpp"
 #include "rooms/room_hub.hpp"
 #include "rooms/room_session.hpp"
 #include "rooms/room_ticker.hpp"
@@ -30,6 +32,9 @@
 namespace fayin::cli {
 namespace {
 
+// --render-queue: a few hundred waiting pictures are minutes of drawing (docs/render.md), longer than any client waits.
+constexpr std::size_t kMaxRenderQueue = 256;
+
 struct ServeArgs {
   std::string listen = "127.0.0.1:8080";
   std::string db = kDefaultDbPath;
@@ -40,6 +45,8 @@ struct ServeArgs {
   std::vector<std::string> public_hosts;
   std::size_t clip_cache_mb = stream::kDefaultClipCacheBytes >> 20;
   int audio_retention_days = api::kDefaultAudioRetentionDays;
+  bool no_render = false;  // pictures off without trying EGL (docs/render.md; FAYIN_RENDER=off does the same)
+  std::size_t render_queue = render::kMaxPendingRenders;
   http::Limits limits;
   ws::ViewerLimits viewer;
   long request_timeout_ms = 15000, idle_timeout_ms = 60000, handshake_timeout_ms = 10000, max_lag_ms = 3000;
@@ -93,6 +100,8 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
     return std::unexpected(CommandError{kExitBadInput, "--room-owner-grace-seconds: must be 1-3600"});
   if (a.room_session_check_seconds < 1 || a.room_session_check_seconds > 3600)
     return std::unexpected(CommandError{kExitBadInput, "--room-session-check-seconds: must be 1-3600"});
+  if (a.render_queue > kMaxRenderQueue)
+    return std::unexpected(CommandError{kExitBadInput, fmt::format("--render-queue: must be 0-{}", kMaxRenderQueue)});
   if (a.clip_cache_mb < 1) return std::unexpected(CommandError{kExitBadInput, "--clip-cache-mb: must be at least 1"});
   if (a.viewer.max_queued_frames < 1) return std::unexpected(CommandError{kExitBadInput, "--max-queued-frames: must be at least 1"});
   if (a.limits.max_connections < 1 || a.limits.header_bytes < 1024 || a.limits.body_bytes < 1024 || a.limits.ws_message_bytes < 1024)
@@ -132,7 +141,17 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   // A channel outlives no session: one signed out (or expired) elsewhere closes with 4403 within the check.
   room_hub->on_session_check([room_auth](const rooms::LiveSession& live) { return api::room_session_alive(room_auth, live); });
   rooms::RoomTicker room_ticker(*room_hub);
-  const api::Services services{**maker, cache, metrics, *work, *db, db_mutex, *slow_db, slow_mutex, room_hub};
+  // Server-side pictures (docs/render.md) on a thread and EGL context of their own. A machine without EGL
+  // still serves everything else: the picture routes answer 503 and reports say their pictures are off.
+  // --no-render makes no service at all (the routes say so).
+  std::unique_ptr<render::RenderService> renderer;
+  if (a.no_render) {
+    spdlog::warn("rendering off: --no-render");
+  } else {
+    renderer = std::make_unique<render::RenderService>(render::RenderService::Options{.max_pending = a.render_queue});
+    if (!renderer->available()) spdlog::warn("{}", renderer->unavailable_reason());
+  }
+  const api::Services services{**maker, cache, metrics, *work, *db, db_mutex, *slow_db, slow_mutex, room_hub, renderer.get()};
   api::add_routes(router, services);
   // Purges old audio and expired sign-ins now, before the first request, then hourly until shutdown.
   api::RetentionTimer retention(*db, db_mutex, a.audio_retention_days);
@@ -186,11 +205,15 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
     room_hub->close_all();
   });
   server.on_shutdown([&retention] { retention.stop(); });
+  // Renders still queued at shutdown are answered unavailable rather than drawn for connections that are closing.
+  if (renderer) server.on_shutdown([service = renderer.get()] { service->stop(); });
   if (auto ok = server.start(); !ok) return std::unexpected(CommandError{kExitFailure, ok.error()});
   const std::string host = listen->first.find(':') != std::string::npos ? "[" + listen->first + "]" : listen->first;
   out << fmt::format("fayin: listening on {}://{}:{}", options.tls ? "https" : "http", host, server.port()) << std::endl;
   server.run();
   work.reset();
+  // After the work queue (its jobs ask for pictures); its queued jobs are answered unavailable.
+  renderer.reset();
   out << "fayin: stopped" << std::endl;
   return {};
 }
@@ -213,6 +236,10 @@ void add_serve_command(CLI::App& app, Action& action) {
   cmd->add_option("--clip-cache-mb", args->clip_cache_mb, "Memory bound of the clip cache, MiB")->capture_default_str();
   cmd->add_option("--audio-retention-days", args->audio_retention_days,
                   "Attempt audio stored longer ago is deleted, at start and hourly (records stay); 0-36500, 0 keeps it forever")
+      ->capture_default_str();
+  cmd->add_flag("--no-render", args->no_render, "Serve without server-side pictures (PNG routes answer 503; reports have none)");
+  cmd->add_option("--render-queue", args->render_queue,
+                  fmt::format("Pictures waiting for the render thread; more answer 503 render_busy (0-{}; 0 refuses every one)", kMaxRenderQueue))
       ->capture_default_str();
   cmd->add_option("--max-connections", args->limits.max_connections, "Connections open at once (HTTP + WebSocket); more get 503")->capture_default_str();
   cmd->add_option("--max-header-bytes", args->limits.header_bytes, "Request line + headers; more get 431")->capture_default_str();

@@ -197,6 +197,18 @@ std::expected<EstTrack, EmaError> read_est_columns(std::string_view text, std::s
   return track;
 }
 
+namespace {
+
+// A frame's break flag as EST prints it, an integer (1 = value present). A binary track may hold any float there;
+// one outside int's range (or NaN) is printed as read, since converting it to int is undefined (found by
+// fuzz/est_fuzz.cpp).
+std::string break_flag(float flag) {
+  if (flag > -2147483648.0f && flag < 2147483648.0f) return std::to_string(static_cast<int>(flag));
+  return fmt::format("{}", flag);
+}
+
+}  // namespace
+
 std::string est_ascii(const EstTrack& track) {
   std::string out = "EST_File Track\nDataType ascii\n";
   out += fmt::format("NumFrames {}\nNumChannels {}\nNumAuxChannels 0\nEqualSpace {}\nBreaksPresent true\n",
@@ -205,7 +217,7 @@ std::string est_ascii(const EstTrack& track) {
   for (const auto& [k, v] : track.features) out += fmt::format("{} {}\n", k, v);
   out += "EST_Header_End\n";
   for (std::size_t f = 0; f < track.frame_count(); ++f) {
-    out += fmt::format("{:f}\t{} \t", track.times_s[f], static_cast<int>(track.breaks[f]));
+    out += fmt::format("{:f}\t{} \t", track.times_s[f], break_flag(track.breaks[f]));
     for (std::size_t c = 0; c < track.channel_count(); ++c) out += fmt::format("{:f} ", track.value(f, c));
     out += '\n';
   }

@@ -1,12 +1,15 @@
 #include "ema/labels.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <fmt/format.h>
 
 namespace fayin::ema {
 namespace {
 
 constexpr double kHtkUnits_per_s = 1e7;  // HTK label times are in 100 ns units
+// More tiers or intervals than a TextGrid of one recording has; a larger count is taken for a corrupt file.
+constexpr double kMaxTextGridCount = 10'000'000;
 
 std::string fail(std::string_view name, int line, std::string_view what) {
   return fmt::format("ema: {}: line {}: {}", name, line, what);
@@ -181,6 +184,16 @@ std::expected<std::vector<Segment>, EmaError> read_textgrid(std::string_view tex
     ++i;
     return d;
   };
+  // A tier or interval count becomes a loop bound: NaN, fractions and values past int would be undefined
+  // conversions (found by fuzz/labels_fuzz.cpp), so only whole numbers up to kMaxTextGridCount are counts.
+  auto expect_count = [&](std::string_view what) -> std::expected<int, EmaError> {
+    const int at = line_at();
+    auto d = expect_number(what);
+    if (!d) return std::unexpected(d.error());
+    if (!(*d >= 0 && *d <= kMaxTextGridCount && *d == std::floor(*d)))
+      return std::unexpected(EmaError{fail(name, at, fmt::format("expected {} (a whole number 0-{}), got {}", what, kMaxTextGridCount, *d))});
+    return static_cast<int>(*d);
+  };
   auto file_type = expect_string("File type = \"ooTextFile\"");
   if (!file_type || *file_type != "ooTextFile")
     return std::unexpected(EmaError{fail(name, 1, "expected File type = \"ooTextFile\"")});
@@ -190,21 +203,21 @@ std::expected<std::vector<Segment>, EmaError> read_textgrid(std::string_view tex
   if (auto v = expect_number("xmax"); !v) return std::unexpected(v.error());
   if (i < values.size() && values[i].text == "<exists>") ++i;
   else if (i < values.size() && values[i].text == "<absent>") return std::unexpected(EmaError{fail(name, line_at(), "expected tiers, the TextGrid has none")});
-  auto tiers = expect_number("the tier count");
+  auto tiers = expect_count("the tier count");
   if (!tiers) return std::unexpected(tiers.error());
-  for (int t = 0; t < static_cast<int>(*tiers); ++t) {
+  for (int t = 0; t < *tiers; ++t) {
     auto cls = expect_string("a tier class");
     if (!cls) return std::unexpected(cls.error());
     auto tier_name = expect_string("a tier name");
     if (!tier_name) return std::unexpected(tier_name.error());
     if (auto v = expect_number("tier xmin"); !v) return std::unexpected(v.error());
     if (auto v = expect_number("tier xmax"); !v) return std::unexpected(v.error());
-    auto count = expect_number("an interval count");
+    auto count = expect_count("an interval count");
     if (!count) return std::unexpected(count.error());
     const bool intervals = *cls == "IntervalTier";
     const bool chosen = intervals && (wanted_tier.empty() || *tier_name == wanted_tier);
     std::vector<Segment> out;
-    for (int k = 0; k < static_cast<int>(*count); ++k) {
+    for (int k = 0; k < *count; ++k) {
       Segment s;
       const int line = line_at();
       auto a = expect_number(intervals ? "interval xmin" : "point time");

@@ -76,6 +76,8 @@ std::expected<Manifest, EmaError> parse_manifest(std::string_view text, std::str
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
     return fail(fmt::format("byte {}: expected JSON ({})", e.byte, e.what()));
+  } catch (const json::out_of_range& e) {  // a number past double's range ("1e400"), found by fuzz/ema_manifest_fuzz.cpp
+    return fail(fmt::format("expected JSON ({})", e.what()));
   }
   if (!doc.is_object()) return fail("expected a JSON object");
   Manifest m;

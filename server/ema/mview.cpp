@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <matio.h>
 
+#include <algorithm>
 #include <bit>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -26,13 +28,22 @@ std::string fail(const std::string& path, std::string_view what) {
   return fmt::format("ema: {}: {}", std::filesystem::path(path).filename().string(), what);
 }
 
-// A MATLAB char array as a string (MVIEW labels are ASCII).
+// The product of the dims, or SIZE_MAX when it overflows.
+std::size_t element_count(const matvar_t* v) {
+  std::size_t n = 1;
+  for (int d = 0; d < v->rank; ++d)
+    if (__builtin_mul_overflow(n, v->dims[d], &n)) return SIZE_MAX;
+  return n;
+}
+
+// A MATLAB char array as a string (MVIEW labels are ASCII). matio's data hold nbytes, which need not be what the
+// dims say in a corrupt file (a heap overflow found by fuzz/mview_fuzz.cpp): no more is read.
 std::string char_string(const matvar_t* v) {
   if (!v || v->class_type != MAT_C_CHAR || !v->data) return {};
-  std::size_t n = 1;
-  for (int d = 0; d < v->rank; ++d) n *= v->dims[d];
+  const bool wide = v->data_type == MAT_T_UINT16 || v->data_type == MAT_T_UTF16;
+  const std::size_t n = std::min(element_count(v), v->nbytes / (wide ? 2 : 1));
   std::string out;
-  if (v->data_type == MAT_T_UINT16 || v->data_type == MAT_T_UTF16) {
+  if (wide) {
     const auto* p = static_cast<const std::uint16_t*>(v->data);
     for (std::size_t i = 0; i < n; ++i) out += static_cast<char>(p[i] < 128 ? p[i] : '?');
   } else {
@@ -42,15 +53,13 @@ std::string char_string(const matvar_t* v) {
   return out;
 }
 
-std::size_t element_count(const matvar_t* v) {
-  std::size_t n = 1;
-  for (int d = 0; d < v->rank; ++d) n *= v->dims[d];
-  return n;
-}
-
-// MVIEW stores SIGNAL as single and SRATE / OFFS as double; both are accepted everywhere.
+// MVIEW stores SIGNAL as single and SRATE / OFFS as double; both are accepted everywhere. Only when the data
+// matio read cover every element the dims promise, and there is at least one (real_at trusts both).
 bool is_real_matrix(const matvar_t* v) {
-  return v && (v->class_type == MAT_C_DOUBLE || v->class_type == MAT_C_SINGLE) && v->data && !v->isComplex;
+  if (!v || (v->class_type != MAT_C_DOUBLE && v->class_type != MAT_C_SINGLE) || !v->data || v->isComplex) return false;
+  const std::size_t width = v->class_type == MAT_C_SINGLE ? sizeof(float) : sizeof(double);
+  const std::size_t n = element_count(v);
+  return n >= 1 && n != SIZE_MAX && v->nbytes / width >= n;
 }
 
 double real_at(const matvar_t* v, std::size_t i) {

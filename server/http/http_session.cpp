@@ -20,6 +20,7 @@
 
 #include "http/log.hpp"
 #include "http/origin.hpp"
+#include "http/request_parser.hpp"
 #include "http/session.hpp"
 #include "http/shared_state.hpp"
 #include "http/static_files.hpp"
@@ -185,8 +186,7 @@ class HttpSession final : public SessionBase {
     head_ = false;
     keep_alive_ = false;
     parser_.emplace();
-    parser_->header_limit(static_cast<std::uint32_t>(limits().header_bytes));
-    parser_->body_limit(static_cast<std::uint64_t>(limits().body_bytes));
+    configure_request_parser(*parser_, limits());
     lowest().expires_after(limits().request_timeout);
     bhttp::async_read_header(stream_, buffer_, *parser_, [self = self()](beast::error_code ec, std::size_t) {
       self->on_read_header(ec);
@@ -197,7 +197,7 @@ class HttpSession final : public SessionBase {
     if (ec) return on_read_error(ec, "read header");
     busy_ = true;
     method_ = std::string(to_std(parser_->get().method_string()));
-    if (parser_->get().count(bhttp::field::transfer_encoding) > 0)
+    if (refuses_transfer_encoding(*parser_))
       return reply_and_close(error_response(
           411, "chunked_body_refused",
           "request bodies must be sent with Content-Length; Transfer-Encoding is not accepted"));
@@ -450,7 +450,7 @@ class HttpSession final : public SessionBase {
   std::shared_ptr<SharedState> state_;
   net::any_io_executor stream_executor_;  // kept apart from stream_, which is moved out at a hand-over
   beast::flat_buffer buffer_;
-  std::optional<bhttp::request_parser<bhttp::string_body>> parser_;
+  std::optional<RequestParser> parser_;
   bhttp::response<bhttp::string_body> response_;
 
   // The request in progress; touched only on the strand.

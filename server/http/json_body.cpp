@@ -65,6 +65,11 @@ std::expected<nlohmann::json, ApiResponse> parse_json_body(const ApiRequest& req
   } catch (const nlohmann::json::parse_error& e) {
     return std::unexpected(
         error_response(400, "malformed_json", fmt::format("the JSON body is malformed at byte {}", e.byte)));
+  } catch (const nlohmann::json::out_of_range&) {
+    // nlohmann reports a number past double's range ("1e400") as out_of_range 406, not as a parse_error; it
+    // escaped to the session as a 500 (found by fuzz/json_body_fuzz.cpp).
+    return std::unexpected(
+        error_response(400, "malformed_json", "the JSON body holds a number outside the range of a double"));
   }
 }
 

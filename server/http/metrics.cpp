@@ -40,6 +40,8 @@ std::string Metrics::prometheus_text() const {
          viewers_closed_lagging);
   metric("rooms_open", "gauge", "Tele-rehab rooms open now.", rooms_open);
   metric("room_members", "gauge", "Room members with a live channel open now.", room_members);
+  metric("renders_total", "counter", "PNG images drawn on the server (frames and contact sheets).", renders);
+  metric("render_queue_busy_total", "counter", "Render requests refused because the render queue was full.", render_queue_busy);
 
   out += "# HELP fayin_request_duration_seconds HTTP request latency, first byte read to response written.\n"
          "# TYPE fayin_request_duration_seconds histogram\n";

@@ -32,6 +32,8 @@ class Metrics {
   std::atomic<std::uint64_t> viewers_closed_lagging{0};
   std::atomic<std::int64_t> rooms_open{0};            // tele-rehab rooms open now (gauge)
   std::atomic<std::int64_t> room_members{0};          // room members with a live channel now (gauge)
+  std::atomic<std::uint64_t> renders{0};              // PNGs drawn on the server (frames, contact sheets)
+  std::atomic<std::uint64_t> render_queue_busy{0};    // render requests refused because the queue was full
 
   // Records one request's latency (from its first byte read to its response written).
   void observe_request_seconds(double seconds);

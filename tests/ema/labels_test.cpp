@@ -1,6 +1,10 @@
 // Every label format gives the same segments for the same content; errors name the line.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <string_view>
+#include <utility>
+
 #include "ema/labels.hpp"
 #include "ema_fixture.hpp"
 
@@ -114,6 +118,22 @@ TEST(Labels, ErrorsNameTheLine) {
   auto no_hash = read_labels("signal a\n 0.3 121 sil\n", "x.xlab", LabelFormat::xlabel);
   ASSERT_FALSE(no_hash);
   EXPECT_NE(no_hash.error().message.find("expected a header ended by a line \"#\""), std::string::npos);
+}
+
+// fuzz/corpus/labels/regression-textgrid-count-nan: a NaN interval count was converted to int (undefined).
+TEST(Labels, TextGridCountsMustBeWholeNumbers) {
+  const auto grid = [](std::string_view tiers, std::string_view intervals) {
+    return "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\n0\n0.4\n<exists>\n" + std::string(tiers) +
+           "\n\"IntervalTier\"\n\"words\"\n0\n0.4\n" + std::string(intervals) + "\n0\n0.4\n\"a\"\n";
+  };
+  ASSERT_TRUE(read_labels(grid("1", "1"), "ok.TextGrid", LabelFormat::textgrid));
+  const std::pair<const char*, const char*> cases[] = {{"1", "nan"}, {"1", "1e30"}, {"1", "2.5"}, {"1", "-1"}, {"nan", "1"}, {"3e9", "1"}};
+  for (const auto& [tiers, intervals] : cases) {
+    auto bad = read_labels(grid(tiers, intervals), "bad.TextGrid", LabelFormat::textgrid);
+    ASSERT_FALSE(bad) << tiers << " " << intervals;
+    EXPECT_NE(bad.error().message.find("(a whole number 0-10000000)"), std::string::npos) << bad.error().message;
+    EXPECT_NE(bad.error().message.find("ema: bad.TextGrid: line "), std::string::npos) << bad.error().message;
+  }
 }
 
 }  // namespace

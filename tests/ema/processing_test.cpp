@@ -55,6 +55,10 @@ TEST(Manifest, ErrorsNameTheProblem) {
   auto refs = parse_manifest(R"({"format":"ag500-pos","channels":{"8":"T1"}})", "r.json");
   ASSERT_FALSE(refs);
   EXPECT_NE(refs.error().message.find("all three references"), std::string::npos);
+  // fuzz/corpus/ema_manifest/regression-number-1e400: nlohmann throws out_of_range, not parse_error, for it.
+  auto overflow = parse_manifest(R"({"format": 1e400})", "o.json");
+  ASSERT_FALSE(overflow);
+  EXPECT_NE(overflow.error().message.find("ema: o.json: expected JSON ("), std::string::npos) << overflow.error().message;
   auto syntax = parse_manifest("{\"format\": ", "s.json");
   ASSERT_FALSE(syntax);
   EXPECT_NE(syntax.error().message.find("ema: s.json: byte "), std::string::npos);

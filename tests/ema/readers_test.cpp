@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <cstring>
+#include <limits>
 
 #include "ema/carstens_pos.hpp"
 #include "ema/est_track.hpp"
@@ -120,6 +121,24 @@ TEST(EstReader, TruncatedBinaryNamesByte) {
   EXPECT_NE(t.error().message.find("expected 3440 bytes of data"), std::string::npos) << t.error().message;
 }
 
+// fuzz/corpus/est/regression-break-flag-2.6e20: a binary frame's break flag past int's range was converted to int
+// (undefined) when the track was printed as ascii; it is printed as read.
+TEST(EstReader, AsciiExportPrintsAnyBreakFlag) {
+  std::string s = "EST_File Track\nDataType binary\nByteOrder 01\nNumFrames 3\nNumChannels 1\nBreaksPresent true\n"
+                  "Channel_0 tt_x\nEST_Header_End\n";
+  for (float v : {0.0f, 1.0f, 1.5f, 0.01f, 2.6e20f, 2.0f, 0.02f, std::numeric_limits<float>::quiet_NaN(), 3.0f}) {
+    char b[4];
+    std::memcpy(b, &v, 4);
+    s.append(b, 4);
+  }
+  auto t = read_est_track(bytes_of(s), "breaks.bin");
+  ASSERT_TRUE(t) << t.error().message;
+  const std::string ascii = est_ascii(*t);
+  EXPECT_NE(ascii.find("\n0.000000\t1 \t1.500000 \n"), std::string::npos) << ascii;
+  EXPECT_NE(ascii.find("\n0.010000\t2.6e+20 \t2.000000 \n"), std::string::npos) << ascii;
+  EXPECT_NE(ascii.find("\n0.020000\tnan \t3.000000 \n"), std::string::npos) << ascii;
+}
+
 TEST(EstReader, AsciiBadValueNamesLine) {
   auto t = read_est_track(bytes_of("EST_File Track\nDataType ascii\nNumFrames 2\nNumChannels 1\nEST_Header_End\n"
                                    "0.0\t1 \t1.0 \n0.01\t1 \tabc \n"),
@@ -160,6 +179,17 @@ TEST(MviewReader, ReadsHaskinsSensorsAndLabels) {
   EXPECT_EQ(raw->phones[2].label, "AH0");
   EXPECT_FALSE(raw->words.empty());
   EXPECT_GT(raw->phones.back().end_s, raw->phones.front().start_s);
+}
+
+// tests/ema/data/mview-char-overflow.mat (fuzz/corpus/mview/regression-char-array-overflow.mat, found by
+// fuzz/mview_fuzz.cpp): a PHONES label whose char array's dims promise more characters than matio read. The label
+// was copied for the dims, past the end of the data (a heap overflow); it is cut to the data read.
+TEST(MviewReader, CharArrayShorterThanItsDims) {
+  auto raw = read_mview(FAYIN_SOURCE_DIR "/tests/ema/data/mview-char-overflow.mat");
+  ASSERT_TRUE(raw) << raw.error().message;
+  ASSERT_EQ(raw->phones.size(), 2u);
+  EXPECT_EQ(raw->phones[0].label.size(), 3u);  // the 3 bytes matio read, not the dims' count
+  EXPECT_EQ(raw->phones[1].label, "a");
 }
 
 TEST(MviewReader, RejectsNonMatFile) {

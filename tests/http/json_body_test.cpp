@@ -61,5 +61,16 @@ TEST(JsonBody, MalformedJsonNamesTheBytePosition) {
   EXPECT_NE(body.at("detail").get<std::string>().find("byte 10"), std::string::npos) << body.dump();
 }
 
+// Found by fuzz/json_body_fuzz.cpp: nlohmann reports "1e400" as out_of_range 406, which escaped parse_json_body
+// (it caught parse_error only) and became a 500.
+TEST(JsonBody, NumberBeyondDoubleIs400) {
+  const auto parsed = parse_json_body(json_request(R"({"speed": [1, -1e400]})"));
+  ASSERT_FALSE(parsed.has_value());
+  EXPECT_EQ(parsed.error().status, 400);
+  const auto body = nlohmann::json::parse(parsed.error().body);
+  EXPECT_EQ(body.at("error"), "malformed_json");
+  EXPECT_NE(body.at("detail").get<std::string>().find("outside the range of a double"), std::string::npos) << body.dump();
+}
+
 }  // namespace
 }  // namespace fayin::http

@@ -12,3 +12,5 @@ fayin_add_test(rooms_api_test SOURCES rooms_api_test.cpp server_process.cpp ../s
   LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 fayin_add_test(perception_api_test SOURCES perception_api_test.cpp server_process.cpp ../support/run_command.cpp
   LIBS fayin_store Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+fayin_add_test(render_api_test SOURCES render_api_test.cpp server_process.cpp ../support/run_command.cpp
+  LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)

@@ -19,6 +19,7 @@
 #include "server_process.hpp"
 #include "store/database.hpp"
 #include "support/run_command.hpp"
+#include "support/test_bytes.hpp"
 
 namespace fayin::testing {
 namespace {
@@ -36,47 +37,6 @@ HttpResult call(const std::string& method, const std::string& target, const std:
 }
 
 json body_of(const HttpResult& r) { return json::parse(r.body, nullptr, false); }
-
-// A 16-bit mono PCM WAV of 16 kHz with samples samples (a quiet ramp), padded by extra bytes after the data chunk
-// when asked, so that a test can reach an exact size.
-std::string wav(std::size_t samples) {
-  const auto le = [](std::string& s, std::uint32_t v, int bytes) {
-    for (int i = 0; i < bytes; ++i) s += static_cast<char>(v >> (8 * i) & 0xff);
-  };
-  std::string w = "RIFF";
-  le(w, static_cast<std::uint32_t>(36 + samples * 2), 4);
-  w += "WAVEfmt ";
-  le(w, 16, 4);
-  le(w, 1, 2);      // PCM
-  le(w, 1, 2);      // mono
-  le(w, 16000, 4);  // Hz
-  le(w, 32000, 4);  // bytes per second
-  le(w, 2, 2);      // block align
-  le(w, 16, 2);     // bits
-  w += "data";
-  le(w, static_cast<std::uint32_t>(samples * 2), 4);
-  for (std::size_t i = 0; i < samples; ++i) le(w, static_cast<std::uint32_t>(i % 200), 2);
-  return w;
-}
-
-std::string base64_decode(const std::string& text) {
-  static const std::string kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  std::uint32_t acc = 0;
-  int bits = 0;
-  for (char c : text) {
-    if (c == '=') break;
-    const auto at = kAlphabet.find(c);
-    if (at == std::string::npos) return "<bad base64>";
-    acc = acc << 6 | static_cast<std::uint32_t>(at);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out += static_cast<char>(acc >> bits & 0xff);
-    }
-  }
-  return out;
-}
 
 std::string today_utc(int offset_days = 0) {
   const std::time_t t = std::time(nullptr) + offset_days * 86400;
@@ -136,7 +96,7 @@ World make_world(const std::string& teacher, const std::string& pseudonym = "小
   World w;
   w.child = id_of(call("POST", "/api/v1/children", new_child_body(pseudonym).dump(), teacher), "child");
   w.record = id_of(call("POST", w.base() + "/records", R"({"target":"zhi1","produced":"zi1","date":"2024-03-04"})", teacher), "record");
-  EXPECT_EQ(call("PUT", w.base() + "/records/" + std::to_string(w.record) + "/audio", wav(800), teacher, "audio/wav").status, 200);
+  EXPECT_EQ(call("PUT", w.base() + "/records/" + std::to_string(w.record) + "/audio", pcm16_wav(800), teacher, "audio/wav").status, 200);
   const std::string drill = R"({"name":"zh and z","items":[{"text":"zhi1","pair_with":"zi1","repetitions":3},{"text":"shi4"}]})";
   w.drill = id_of(call("POST", "/api/v1/drills", drill, teacher), "drill");
   w.free_drill = id_of(call("POST", "/api/v1/drills", drill, teacher), "drill");
@@ -215,7 +175,7 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
       {"GET", "/api/v1/children/{child}/records", "", json_type, kChildRead, false},
       {"POST", "/api/v1/children/{child}/records", R"({"target":"chi1","produced":"ci1"})", json_type, {201, 201, 404, 403, 403, 401}, false},
       {"DELETE", "/api/v1/children/{child}/records/{record}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
-      {"PUT", "/api/v1/children/{child}/records/{record}/audio", wav(400), "audio/wav", kChildRead, false},
+      {"PUT", "/api/v1/children/{child}/records/{record}/audio", pcm16_wav(400), "audio/wav", kChildRead, false},
       {"GET", "/api/v1/children/{child}/records/{record}/audio", "", json_type, kChildRead, false},
       {"GET", "/api/v1/children/{child}/analysis", "", json_type, kChildRead, false},
       {"GET", "/api/v1/analysis", "", json_type, {200, 200, 200, 403, 403, 401}, false},
@@ -225,6 +185,7 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
       {"POST", "/api/v1/children/{child}/assignments", assignment, json_type, {201, 201, 404, 403, 403, 401}, false},
       {"DELETE", "/api/v1/children/{child}/assignments/{assignment}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
       {"GET", "/api/v1/children/{child}/progress", "", json_type, kChildRead, false},
+      {"GET", "/api/v1/children/{child}/report.html", "", json_type, kChildRead, false},
       {"GET", "/api/v1/drills", "", json_type, {200, 200, 200, 403, 403, 401}, false},
       {"POST", "/api/v1/drills", drill, json_type, {201, 201, 201, 403, 403, 401}, false},
       {"GET", "/api/v1/drills/{drill}", "", json_type, kChildRead, false},
@@ -398,23 +359,23 @@ TEST_F(RecordsApiTest, BadRecordBodiesAndAudioAreRefusedAndStoreNothing) {
                   {R"({"target":"zhi1","produced":"zi1","kinds":["tone"]})", 422, "kinds"}},
                  stored);
   const std::string audio = w.base() + "/records/" + std::to_string(w.record) + "/audio";
-  std::string big = wav((1'000'001 - 44) / 2);
+  std::string big = pcm16_wav((1'000'001 - 44) / 2);
   big.resize(1'000'001, '\0');
-  std::string bad_rate = wav(100);  // 96000 Hz: the rate's little-endian bytes 00 77 01 00
+  std::string bad_rate = pcm16_wav(100);  // 96000 Hz: the rate's little-endian bytes 00 77 01 00
   bad_rate[24] = '\x00';
   bad_rate[25] = '\x77';
   bad_rate[26] = '\x01';
   expect_refused("PUT", audio, c.teacher,
-                 {{wav(100), 415, "audio/wav", "application/octet-stream"},
-                  {wav(100), 415, "audio/wav", "application/json"},
-                  {wav(100), 415, "audio/wav", ""},
+                 {{pcm16_wav(100), 415, "audio/wav", "application/octet-stream"},
+                  {pcm16_wav(100), 415, "audio/wav", "application/json"},
+                  {pcm16_wav(100), 415, "audio/wav", ""},
                   {big, 413, "1000000", "audio/wav"},
                   {"this is not a wav file at all, just text", 422, "audio", "audio/wav"},
                   {bad_rate, 422, "audio", "audio/wav"},
                   {"RIFF", 422, "audio", "audio/x-wav"}},
                  stored);
   // The other spellings of the type are taken, and the bytes come back as they went.
-  const std::string fresh = wav(1234);
+  const std::string fresh = pcm16_wav(1234);
   for (const char* type : {"audio/x-wav", "audio/wave", "Audio/WAV; codecs=1"}) {
     const HttpResult put = call("PUT", audio, fresh, c.teacher, type);
     ASSERT_EQ(put.status, 200) << type << " " << put.body;
@@ -429,7 +390,7 @@ TEST_F(RecordsApiTest, BadRecordBodiesAndAudioAreRefusedAndStoreNothing) {
   // The export carries it as base64.
   const json exported = json::parse(export_of(w));
   ASSERT_EQ(exported["records"].size(), 1u);
-  EXPECT_EQ(base64_decode(exported["records"][0]["audio"]), fresh);
+  EXPECT_EQ(base64_decode(exported["records"][0]["audio"].get<std::string>()), fresh);
 }
 
 TEST_F(RecordsApiTest, BadDrillAssignmentAndPlayBodiesAreRefusedAndStoreNothing) {
@@ -767,7 +728,7 @@ TEST_F(RecordsApiTest, RetentionPurgesOldAudioAtStartAndKeepsTheRecords) {
   const Clinic& c = clinic();
   const World w = make_world(c.teacher);
   const std::int64_t recent = id_of(call("POST", w.base() + "/records", R"({"target":"shi4","produced":"si4"})", c.teacher), "record");
-  ASSERT_EQ(call("PUT", w.base() + "/records/" + std::to_string(recent) + "/audio", wav(300), c.teacher, "audio/wav").status, 200);
+  ASSERT_EQ(call("PUT", w.base() + "/records/" + std::to_string(recent) + "/audio", pcm16_wav(300), c.teacher, "audio/wav").status, 200);
   {
     // The first record's audio was stored three days ago.
     auto db = store::Database::open(server().db());

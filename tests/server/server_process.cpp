@@ -65,9 +65,13 @@ ServerProcess::ServerProcess(std::vector<std::string> extra_args, std::filesyste
   }
 }
 
-int ServerProcess::stop() {
+int ServerProcess::stop() { return end_with(SIGTERM); }
+
+int ServerProcess::crash() { return end_with(SIGKILL); }
+
+int ServerProcess::end_with(int signal) {
   if (pid_ <= 0) return -1;
-  kill(pid_, SIGTERM);
+  kill(pid_, signal);
   int status = 0;
   waitpid(pid_, &status, 0);
   pid_ = -1;

@@ -23,9 +23,14 @@ class ServerProcess {
   bool started() const { return port_ != 0; }
   // SIGTERM and wait: the exit status (128 + signal when killed) and what it printed.
   int stop();
+  // SIGKILL and wait, as a power cut or the OOM killer ends it (no shutdown, no checkpoint): the exit status
+  // (128 + 9) and what it printed.
+  int crash();
   const std::string& output() const { return output_; }
 
  private:
+  int end_with(int signal);
+
   std::filesystem::path dir_, db_;
   pid_t pid_ = -1;
   int out_fd_ = -1;

@@ -236,6 +236,10 @@ test('the teacher makes a drill from the library with a pair, previews it on the
   await drillRow.first().waitFor();
   shared.drillId = Number(await drillRow.first().getAttribute('data-drill-id'));
   assert.match(await drillRow.first().textContent(), /zh or z\s*2\s*from the library/);
+  // The drill's contact sheet, drawn on the server, shows under its name once it has loaded.
+  const thumb = drillRow.first().locator('img.drill-sheet');
+  await thumb.waitFor({ state: 'visible', timeout: kPlayTimeout });
+  assert.ok(await thumb.evaluate((img) => img.complete && img.naturalWidth > 0), 'the thumbnail is a picture');
   await assign.click();
 
   await page.waitForURL(/\/record\.html\?child=\d+&drill=\d+#assignments$/);
@@ -246,6 +250,13 @@ test('the teacher makes a drill from the library with a pair, previews it on the
   const assignment = page.locator('#assignments-table tbody tr[data-assignment-id]');
   await assignment.first().waitFor();
   assert.match(await assignment.first().textContent(), new RegExp(`zh or z\\s*${localDate(3)}\\s*0\\s*0 / 2\\s*not yet`));
+  // The printable report opens in a tab of its own: the child's pseudonym and the drill's contact sheet.
+  const [report] = await Promise.all([page.context().waitForEvent('page'), page.click('#report-link')]);
+  await report.waitForLoadState();
+  assert.match(await report.textContent('h1'), /Progress report · 小明/);
+  await report.waitForFunction(() => document.querySelector('img.sheet')?.naturalWidth > 0, null, { timeout: kPlayTimeout });
+  saveArtifact('records_report_1280.png', await report.screenshot({ fullPage: true }));
+  await report.close();
 });
 
 test('the teacher issues a child code, shown once in two groups', async () => {

@@ -164,6 +164,7 @@ const kDraftKey = 'fayin.drillDraft';
 const kPreviewSpeed = 0.5;
 const kPairGapMs = 700;      // as child mode: the two texts of a pair read as two, not one word
 const kEndSlackMs = 4000;    // stop waiting for 'ended' after the clip's duration + this (a lost connection)
+const kSheetTexts = 4;       // texts in a drill's thumbnail, as the printed report (server/api/report_html.hpp)
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -210,6 +211,7 @@ async function loadDrills() {
 
 function renderDrills() {
   ui.drillsTitle.textContent = t(state.session.user.role === 'admin' ? 'drills.all' : 'drills.mine');
+  sheetObserver.disconnect();  // the rows it watched are being replaced
   if (!state.drills.length) {
     ui.drillsBody.replaceChildren(h('tr', {}, h('td', { colSpan: 5, className: 'account-empty' }, t('drills.none'))));
     return;
@@ -219,11 +221,61 @@ function renderDrills() {
                                on: { click: () => openDrill(d) } }, t('drills.edit'));
     const remove = h('button', { type: 'button', className: 'rec-delete' });
     confirmingButton(remove, { key: 'drills.delete', armedKey: 'drills.deleteArmed', action: () => deleteDrill(d) });
-    return h('tr', { dataset: { drillId: String(d.id) }, className: d.id === state.draft.id ? 'is-current' : '' },
-      h('td', { className: 'account-name' }, d.name), h('td', {}, String(d.items.length)),
+    const row = h('tr', { dataset: { drillId: String(d.id) }, className: d.id === state.draft.id ? 'is-current' : '' },
+      h('td', { className: 'account-name' }, d.name, sheetThumbnail(d)), h('td', {}, String(d.items.length)),
       h('td', {}, t(`source.${d.source}`)), h('td', { className: 'account-time' }, localDateTime(d.updated_s)),
       h('td', { className: 'rec-row-actions' }, edit, ' ', remove));
+    // The cell is watched, not the image: a hidden image has no box to come into view.
+    if (row.querySelector('img.drill-sheet')) sheetObserver.observe(row.firstChild);
+    return row;
   }));
+}
+
+// ---- thumbnails: each drill's contact sheet (GET /api/v1/clips/{id}/sheet.png), drawn on the server ----
+
+// The drill's first kSheetTexts distinct texts (an item's text, then its pair's), as server/api/report_html.cpp's
+// drill_sheet_text joins them, so that this list and the printed report share one clip in the server's cache.
+function sheetText(d) {
+  const texts = [];
+  for (const item of d.items)
+    for (const text of [item.text, item.pair_with])
+      if (text && texts.length < kSheetTexts && !texts.includes(text)) texts.push(text);
+  return texts.join(' ');
+}
+
+// Clip ids by text, kept across re-renders of the list so that each text is POSTed once per page.
+const sheetClips = new Map();
+// The clip is made only when its row comes into view; the image is shown once it has loaded, and goes when the
+// server cannot draw (503) or the clip cannot be made.
+const sheetObserver = new IntersectionObserver((entries) => {
+  for (const entry of entries) {
+    if (!entry.isIntersecting) continue;
+    sheetObserver.unobserve(entry.target);
+    loadSheet(entry.target);
+  }
+});
+
+function sheetThumbnail(d) {
+  const text = sheetText(d);
+  if (!text) return null;
+  // Invisible until loaded (records.css), not hidden: a lazy image without a box would never load.
+  const img = h('img', { className: 'drill-sheet', alt: '', loading: 'lazy', decoding: 'async', dataset: { text } });
+  img.addEventListener('load', () => img.classList.add('is-loaded'));
+  img.addEventListener('error', () => img.remove());
+  return img;
+}
+
+async function loadSheet(cell) {
+  const img = cell.querySelector('img.drill-sheet');
+  if (!img) return;
+  const text = img.dataset.text;
+  if (!sheetClips.has(text)) sheetClips.set(text, apiRequest('/api/v1/clips', { method: 'POST', body: { text } }).then((c) => c.id));
+  try {
+    img.src = `/api/v1/clips/${encodeURIComponent(await sheetClips.get(text))}/sheet.png`;
+  } catch {
+    sheetClips.delete(text);
+    img.remove();
+  }
 }
 
 async function deleteDrill(d) {

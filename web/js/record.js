@@ -94,6 +94,8 @@ registerStrings({
     'record.codeOnce': 'Shown only now: write it down or type it on the child’s tablet. It cannot be read again later.',
     'record.codeExpires': 'Valid until {at}, on as many devices as needed.',
     'record.codeDone': 'Done',
+    'record.reportNote': 'A progress report to print or keep as PDF: the analysis, the weekly trend, the assignments and each drill’s pictures.',
+    'record.report': 'Printable report',
     'record.exportNote': 'Everything stored about the child as one JSON file (recordings included), e.g. for the parents.',
     'record.export': 'Download all data (JSON)',
     'record.exported': 'Downloaded {file}.',
@@ -186,6 +188,8 @@ registerStrings({
     'record.codeOnce': '只在此刻显示：请记下来，或直接在儿童的平板电脑上输入。之后无法再次查看。',
     'record.codeExpires': '有效期至 {at}，可在多台设备上使用。',
     'record.codeDone': '完成',
+    'record.reportNote': '可打印或存为 PDF 的进步报告：分析、每周趋势、布置的练习及每个练习的图片。',
+    'record.report': '可打印的报告',
     'record.exportNote': '把这个儿童的全部数据（包括录音）导出为一个 JSON 文件，例如交给家长。',
     'record.export': '下载全部数据（JSON）',
     'record.exported': '已下载 {file}。',
@@ -222,7 +226,7 @@ const ui = {
   propose: $('propose'), newDrill: $('new-drill'),
   codesMessage: $('codes-message'), codesStatus: $('codes-status'), issue: $('issue-code'), revoke: $('revoke-codes'),
   codePanel: $('code-panel'), codeValue: $('code-value'), codeExpires: $('code-expires'), codeDone: $('code-done'),
-  exportButton: $('export'), exportMessage: $('export-message'),
+  exportButton: $('export'), exportMessage: $('export-message'), reportLink: $('report-link'),
   eraseForm: $('erase-form'), eraseLabel: $('erase-label'), eraseConfirm: $('erase-confirm'),
   eraseMessage: $('erase-message'), eraseSubmit: $('erase-submit'),
   openRoom: $('open-room'), openRooms: $('open-rooms'), roomMessage: $('room-message'),
@@ -739,6 +743,7 @@ function wire() {
   ui.eraseConfirm.addEventListener('input', updateErase);
   ui.eraseForm.addEventListener('submit', erase);
   ui.propose.href = `/drills.html?proposed=${childId}`;
+  ui.reportLink.href = `${base}/report.html`;  // server-made HTML, printable on its own (docs/records.md)
   ui.newDrill.href = `/drills.html?child=${childId}`;
   ui.date.value = localDate();
   ui.date.max = localDate();

@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Builds the fuzz preset (clang, libFuzzer, ASan + UBSan) when needed and runs every harness for a bounded time
+# over a copy of its seed corpus (fuzz/corpus/<name>; the committed corpus never grows here):
+#   fuzz/run.sh [SECONDS_PER_HARNESS [HARNESS...]]      (default 20 s, every harness but mview)
+# Prints per harness the executions, exec/s, coverage (cov: edges, ft: features) and the result; exits non-zero
+# when any harness found a crash, leak, timeout or out-of-memory, whose input is left in
+# build/fuzz/crashes/<name>/ (replay: build/fuzz/fuzz/<name>_fuzz <that file>).
+set -euo pipefail
+
+seconds=${1:-20}
+shift || true
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=$root/build/fuzz
+cd "$root"
+
+# mview runs only when named: libmatio allocates and zero-fills whatever size a .mat declares before fayin sees the
+# variable, so within a minute the fuzzer makes a 2 KB file that takes seconds and gigabytes (fuzz/open/, and
+# docs/reliability.md, Fuzzing). It still finds real bugs in fayin's own MVIEW code when run by hand.
+all=(pos est labels ema_manifest obj glb head_manifest text json_body http_request room_message frame)
+harnesses=("${@:-${all[@]}}")
+declare -A dict=([pos]=pos [est]=est [labels]=labels [ema_manifest]=json [obj]=obj [glb]=glb [head_manifest]=json
+                 [text]=text [json_body]=json [http_request]=http [room_message]=json [frame]=frame)
+
+[[ -f $build/build.ninja ]] || nice -n 5 cmake --preset fuzz >/dev/null
+nice -n 5 cmake --build --preset fuzz
+
+run_dir=$build/run
+rm -rf "$run_dir"
+mkdir -p "$run_dir" "$build/crashes"
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# Symbolized stacks: the sanitizers look for llvm-symbolizer, which Debian installs as llvm-symbolizer-NN.
+for symbolizer in llvm-symbolizer-16 llvm-symbolizer llvm-symbolizer-14; do
+  if command -v "$symbolizer" >/dev/null; then
+    export ASAN_SYMBOLIZER_PATH=${ASAN_SYMBOLIZER_PATH:-$(command -v "$symbolizer")}
+    break
+  fi
+done
+
+failed=()
+printf '%-14s %10s %8s %7s %7s  %s\n' harness execs exec/s cov ft result
+for name in "${harnesses[@]}"; do
+  bin=$build/fuzz/${name}_fuzz
+  work=$run_dir/$name
+  crashes=$build/crashes/$name
+  mkdir -p "$work/corpus" "$crashes"
+  cp -r "fuzz/corpus/$name/." "$work/corpus/" 2>/dev/null || true
+  options=(-max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10
+           -print_final_stats=1 -artifact_prefix="$crashes/")
+  if [[ -n ${dict[$name]:-} ]]; then options+=(-dict="fuzz/dict/${dict[$name]}.dict"); fi
+  # libmatio allocates what a .mat declares before reading it (see above): allow the allocation, keep the RSS limit.
+  if [[ $name == mview ]]; then options+=(-malloc_limit_mb=16384); fi
+  status=0
+  nice -n 5 "$bin" "${options[@]}" "$work/corpus" >"$work/log" 2>&1 || status=$?
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log" | tail -1)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$work/log" | tail -1)
+  cov=$( (grep -o 'cov: [0-9]*' "$work/log" || true) | tail -1 | cut -d' ' -f2)
+  ft=$( (grep -o 'ft: [0-9]*' "$work/log" || true) | tail -1 | cut -d' ' -f2)
+  if ((status == 0)); then
+    result=ok
+  else
+    artifact=$(sed -n 's/.*Test unit written to //p' "$work/log" | tail -1)
+    result="FAILED (exit $status): ${artifact:-no input written}; log $work/log"
+    failed+=("$name")
+  fi
+  printf '%-14s %10s %8s %7s %7s  %s\n' "$name" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "$result"
+done
+
+if ((${#failed[@]} > 0)); then
+  echo "fuzz: ${#failed[@]} harness(es) failed: ${failed[*]}" >&2
+  for name in "${failed[@]}"; do
+    echo "---- $name ($run_dir/$name/log, last lines)" >&2
+    tail -40 "$run_dir/$name/log" >&2
+  done
+  exit 1
+fi
+echo "fuzz: ${#harnesses[@]} harnesses ran ${seconds} s each without a finding"

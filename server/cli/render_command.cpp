@@ -1,0 +1,142 @@
+// fayin render TEXT --t SECONDS --view front|side|both --out F.png: one frame of a text's clip drawn as the
+// browser draws it, on this machine's headless EGL (docs/render.md); --sheet writes the clip's contact sheet
+// (every phoneme segment's key frame, front above side) instead. No EGL is a failure of the machine (exit 1).
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "cli/bind_progress.hpp"
+#include "cli/command.hpp"
+#include "render/posed_head.hpp"
+#include "render/renderer.hpp"
+#include "render/sheet.hpp"
+#include "store/default_speaker.hpp"
+#include "stream/clip_maker.hpp"
+
+namespace fayin::cli {
+namespace {
+
+struct RenderArgs {
+  std::string text;
+  std::optional<double> t_s;
+  std::string view = "both";
+  std::string out;
+  int width = 640;
+  int height = 480;
+  bool sheet = false;
+  std::string speaker = std::string(store::kDefaultSpeakerId);
+  std::string model = "cm";
+  std::string timing = "espeak";
+  std::string db = kDefaultDbPath;
+};
+
+CommandError bad(std::string message) { return {kExitBadInput, std::move(message)}; }
+
+// --out must name a file in an existing directory; checked before anything is synthesized or drawn.
+std::optional<CommandError> check_out(const std::string& out) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path path(out);
+  if (fs::is_directory(path, ec)) return bad("--out: " + out + " is a directory");
+  const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec)) return bad("--out: " + out + ": directory " + parent.string() + " does not exist");
+  return std::nullopt;
+}
+
+CommandResult run_render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
+  const std::optional<render::View> view = render::parse_view(a.view);
+  if (!view) return std::unexpected(bad("--view: '" + a.view + "' is not one of front, side, both"));
+  auto model = synth::parse_model(a.model);
+  if (!model) return std::unexpected(bad("--model: " + model.error()));
+  if (a.timing != "espeak" && a.timing != "table")
+    return std::unexpected(bad("--timing: '" + a.timing + "' is not one of espeak, table"));
+  if (!a.sheet && !a.t_s) return std::unexpected(bad("--t: required (the clip time in seconds) unless --sheet"));
+  // Checked before the clip is made; whether t is inside the clip is known only once it is.
+  if (a.t_s && !(std::isfinite(*a.t_s) && *a.t_s >= 0.0))
+    return std::unexpected(bad(fmt::format("--t: {} is not a time in seconds (a number >= 0)", *a.t_s)));
+  for (const auto& [field, side] : {std::pair{"--width", a.width}, std::pair{"--height", a.height}})
+    if (side < render::kMinImageSide || side > render::kMaxImageSide)
+      return std::unexpected(bad(fmt::format("{}: {} pixels is not in [{}, {}]", field, side, render::kMinImageSide,
+                                             render::kMaxImageSide)));
+  if (auto bad_out = check_out(a.out)) return std::unexpected(*bad_out);
+
+  // EGL before synthesis: a machine that cannot draw says so at once.
+  auto renderer = render::Renderer::create();
+  if (!renderer) return std::unexpected(CommandError{kExitFailure, "render: rendering off: " + renderer.error()});
+
+  auto maker = stream::ClipMaker::open(a.db, bind_progress(err));
+  if (!maker) return std::unexpected(CommandError{kExitFailure, "--db: " + a.db + ": " + maker.error()});
+  stream::ClipRequest request;
+  request.text = a.text;
+  request.speaker = a.speaker;
+  request.model = *model;
+  request.timing = a.timing == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
+  auto clip = (*maker)->make(request);
+  if (!clip)
+    return std::unexpected(CommandError{clip.error().kind == stream::ClipError::Kind::failure ? kExitFailure : kExitBadInput,
+                                        clip.error().message});
+  for (const std::string& warning : (*clip)->warnings) err << "fayin: warning: " << warning << '\n';
+
+  render::RenderResult png = a.sheet ? (*renderer)->sheet_png(**clip)
+                                     : (*renderer)->frame_png(**clip, *a.t_s, *view, a.width, a.height);
+  if (!png) {
+    const render::RenderError& e = png.error();
+    // A t outside the clip is the caller's; anything else that fails on a fine request is the machine's.
+    const int code = e.kind == render::RenderError::Kind::bad_request ? kExitBadInput : kExitFailure;
+    return std::unexpected(CommandError{code, (e.kind == render::RenderError::Kind::bad_request && !a.sheet ? "--" : "") + e.message});
+  }
+  std::ofstream file(a.out, std::ios::binary | std::ios::trunc);
+  if (!file) return std::unexpected(bad("--out: " + a.out + ": cannot write"));
+  file << *png;
+  file.close();
+  if (!file) {
+    // A truncated PNG left behind would pass for a picture in a directory listing.
+    std::error_code ignored;
+    std::filesystem::remove(a.out, ignored);
+    return std::unexpected(CommandError{kExitFailure, "--out: " + a.out + ": write failed (disk full?)"});
+  }
+
+  const stream::Clip& c = **clip;
+  if (a.sheet) {
+    const render::SheetLayout layout = render::sheet_layout(c);
+    out << fmt::format("{}: contact sheet of '{}', {} phoneme segments at their key times, {}x{} ({}x{} per view)\n", a.out,
+                       c.text, layout.cells.size(), layout.width, layout.height, render::kSheetCellWidth,
+                       render::kSheetCellHeight);
+  } else {
+    out << fmt::format("{}: {} view of '{}' at t = {} s (frame {} of {}), {}x{}\n", a.out, a.view, c.text, *a.t_s,
+                       render::frame_at(c, *a.t_s), c.frame_count, a.width, a.height);
+  }
+  if (c.speaker_provenance == synth::Provenance::estimate)
+    out << "note: speaker '" << c.request.speaker << "' has estimated targets, not measurements\n";
+  return {};
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, Action& action) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand("render", "Draw a frame of a text's clip (or its contact sheet) as PNG, headless (EGL)");
+  cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
+  cmd->add_option("--out", args->out, "The PNG file to write")->required();
+  cmd->add_option("--t", args->t_s, "Clip time in seconds, [0, the clip's duration]; the nearest frame is drawn (required unless --sheet)");
+  cmd->add_option("--view", args->view, "front, side, or both (side by side, front left)")->capture_default_str();
+  cmd->add_option("--width", args->width, "Image width in pixels, [16, 2048]")->capture_default_str();
+  cmd->add_option("--height", args->height, "Image height in pixels, [16, 2048]")->capture_default_str();
+  cmd->add_flag("--sheet", args->sheet,
+                "Write the contact sheet instead: a column per phoneme segment at its key time, front above side, "
+                "240x180 per view (--t, --view, --width, --height unused)");
+  cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
+  cmd->add_option("--model", args->model, "Coarticulation model: paper or cm")->capture_default_str();
+  cmd->add_option("--timing", args->timing, "Phoneme times: espeak or table (default durations)")->capture_default_str();
+  cmd->add_option("--db", args->db, "SQLite store (speakers, cached head weights); created and migrated when new")
+      ->capture_default_str();
+  cmd->footer("FAYIN_RENDER=off in the environment switches rendering off (exit 1, as on a machine without EGL).");
+  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_render(*args, out, err); }; });
+}
+
+}  // namespace fayin::cli
