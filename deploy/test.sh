@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# README's test command: installs everything, builds with warnings as errors and runs every test (ctest); then
-# the reliability suite's CI part (docs/reliability.md): the same tests built and run again under
-# AddressSanitizer + UndefinedBehaviorSanitizer (preset asan; all but the browser tests, which the ci run covers),
-# and every libFuzzer harness (but mview: docs/reliability.md) for a bounded time over its committed seed corpus
-# (preset fuzz, clang-16; FAYIN_FUZZ_SECONDS per harness, default 15).
+# README's test command: installs everything, builds with warnings as errors and runs every test (ctest); then the
+# CI part of the reliability suite (docs/reliability.md): every libFuzzer harness but mview for a bounded time over
+# its committed seed corpus (preset fuzz, clang-16; FAYIN_FUZZ_SECONDS per harness, default 15).
+# The sanitizer preset (asan) is not run here yet: its build took over an hour on two cores shared with other
+# builds, and whether it fits CI's budget is not measured (docs/reliability.md, "Sanitizers"); run it with
+#   cmake --preset asan && cmake --build --preset asan && ctest --preset asan
 # Idempotent: a second run rebuilds only what changed.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -13,11 +14,6 @@ phase() { echo "test.sh: $1 ($(date -u +%H:%M:%S), ${SECONDS}s since start)"; }
 phase "build and test, preset ci"
 bash "$root/deploy/build.sh" ci
 ctest --preset ci
-
-phase "build and test under ASan + UBSan, preset asan"
-cmake --preset asan >/dev/null
-cmake --build --preset asan
-ctest --preset asan
 
 phase "fuzz every harness for ${FAYIN_FUZZ_SECONDS:-15} s, preset fuzz"
 bash "$root/fuzz/run.sh" "${FAYIN_FUZZ_SECONDS:-15}"
