@@ -143,9 +143,11 @@ class AuthHandlers {
     if (!role || *role == auth::Role::child)
       return respond(http::error_response(422, "invalid_request", "role: one of admin, teacher, rater is required"));
     std::lock_guard lock(s_.db_mutex);
-    auto made = auth::Accounts(s_.db).add_user_with_one_time_password((*body)["name"].get<std::string>(), *role, now_s());
-    if (!made) return respond(auth_error(made.error()));
-    audit(s_.db, session->user.id, "create", "user", made->first.id, req.remote_address);
+    auto made = audited(
+        s_.db, {session->user.id, "create", "user", req.remote_address}, [](const auto& user_and_password) { return user_and_password.first.id; },
+        [&] { return auth::Accounts(s_.db).add_user_with_one_time_password((*body)["name"].get<std::string>(), *role, now_s()); },
+        auth_error);
+    if (!made) return respond(made.error());
     respond(private_json(201, {{"user", user_json(made->first)}, {"one_time_password", made->second}}));
   }
 
@@ -162,8 +164,9 @@ class AuthHandlers {
     std::lock_guard lock(s_.db_mutex);
     auth::Accounts accounts(s_.db);
     const bool disabled = (*body)["disabled"].get<bool>();
-    if (auto done = accounts.set_disabled(*id, disabled); !done) return respond(auth_error(done.error()));
-    audit(s_.db, session->user.id, disabled ? "disable" : "enable", "user", *id, req.remote_address);
+    auto done = audited(s_.db, {session->user.id, disabled ? "disable" : "enable", "user", req.remote_address}, *id,
+                        [&] { return accounts.set_disabled(*id, disabled); }, auth_error);
+    if (!done) return respond(done.error());
     auto updated = accounts.user(*id);
     if (!updated) return respond(auth_error(updated.error()));
     respond(private_json(200, {{"user", user_json(*updated)}}));

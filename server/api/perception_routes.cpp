@@ -314,10 +314,10 @@ class PerceptionHandlers {
     if (!test) return respond(test.error());
     std::lock_guard lock(mutex());
     pt::PerceptionTests tests(db());
-    auto id = tests.add(*test, session->user.id, now_s());
-    if (!id) return respond(perception_error(id.error()));
-    // Audited as soon as it exists: a read-back that fails afterwards does not leave the test unaudited.
-    audit(db(), session->user.id, "create", "perception_test", *id, req.remote_address);
+    auto id = audited(
+        db(), {session->user.id, "create", "perception_test", req.remote_address}, [](std::int64_t made) { return made; },
+        [&] { return tests.add(*test, session->user.id, now_s()); }, perception_error);
+    if (!id) return respond(id.error());
     auto made = tests.test(*id);
     if (!made) return respond(perception_error(made.error()));
     ApiResponse r = private_json(201, {{"test", test_json(*made)}});
@@ -340,8 +340,9 @@ class PerceptionHandlers {
     std::lock_guard lock(mutex());
     auto test = reachable_test(*session, req);
     if (!test) return respond(test.error());
-    if (auto removed = pt::PerceptionTests(db()).remove(test->id); !removed) return respond(perception_error(removed.error()));
-    audit(db(), session->user.id, "delete", "perception_test", test->id, req.remote_address);
+    auto removed = audited(db(), {session->user.id, "delete", "perception_test", req.remote_address}, test->id,
+                           [&] { return pt::PerceptionTests(db()).remove(test->id); }, perception_error);
+    if (!removed) return respond(removed.error());
     respond(ApiResponse{.status = 204, .content_type = "application/json", .body = "", .headers = {}});
   }
 
@@ -400,9 +401,11 @@ class PerceptionHandlers {
     auto test = rated_test(*session, req);
     if (!test) return respond(test.error());
     pt::PerceptionTests tests(db());
-    auto stored = tests.answer(*test, session->user.id, *given, now_s());
-    if (!stored) return respond(not_found_as(stored.error(), test->id));
-    audit(db(), session->user.id, "answer", "perception_answer", stored->id, req.remote_address);
+    auto stored = audited(
+        db(), {session->user.id, "answer", "perception_answer", req.remote_address}, [](const pt::Answer& a) { return a.id; },
+        [&] { return tests.answer(*test, session->user.id, *given, now_s()); },
+        [&](const pt::PerceptionError& e) { return not_found_as(e, test->id); });
+    if (!stored) return respond(stored.error());
     auto progress = tests.progress(*test, session->user.id);
     if (!progress) return respond(perception_error(progress.error()));
     respond(private_json(201, {{"answer", answer_json(*test, *stored)}, {"answered", progress->answered}, {"total", progress->total}}));

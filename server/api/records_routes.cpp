@@ -351,9 +351,10 @@ class RecordsHandlers {
       child->teacher_ids = {session->user.id};
     }
     std::lock_guard lock(mutex());
-    auto made = records::Records(db()).add_child(*child, session->user.id, now_s());
-    if (!made) return respond(records_error(made.error()));
-    audit(db(), session->user.id, "create", "child", made->id, req.remote_address);
+    auto made = audited(
+        db(), {session->user.id, "create", "child", req.remote_address}, [](const records::Child& c) { return c.id; },
+        [&] { return records::Records(db()).add_child(*child, session->user.id, now_s()); }, records_error);
+    if (!made) return respond(made.error());
     ApiResponse r = private_json(201, {{"child", child_json(*made)}});
     r.headers.emplace_back("Location", fmt::format("/api/v1/children/{}", made->id));
     respond(std::move(r));
@@ -380,9 +381,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto child = reachable_child(*session, req);
     if (!child) return respond(child.error());
-    auto updated = records::Records(db()).update_child(child->id, *patch);
-    if (!updated) return respond(records_error(updated.error()));
-    audit(db(), session->user.id, "update", "child", child->id, req.remote_address);
+    auto updated = audited(db(), {session->user.id, "update", "child", req.remote_address}, child->id,
+                           [&] { return records::Records(db()).update_child(child->id, *patch); }, records_error);
+    if (!updated) return respond(updated.error());
     respond(private_json(200, {{"child", child_json(*updated)}}));
   }
 
@@ -393,8 +394,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto child = reachable_child(*session, req);
     if (!child) return respond(child.error());
-    if (auto erased = records::Records(db()).erase_child(child->id); !erased) return respond(records_error(erased.error()));
-    audit(db(), session->user.id, "erase", "child", child->id, req.remote_address);
+    auto erased = audited(db(), {session->user.id, "erase", "child", req.remote_address}, child->id,
+                          [&] { return records::Records(db()).erase_child(child->id); }, records_error);
+    if (!erased) return respond(erased.error());
     respond(no_content());
   }
 
@@ -455,9 +457,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto child = reachable_child(*session, req);
     if (!child) return respond(child.error());
-    auto code = auth::Accounts(db()).issue_child_code(child->id, session->user.id, now_s());
-    if (!code) return respond(auth_error(code.error()));
-    audit(db(), session->user.id, "issue_code", "child_code", child->id, req.remote_address);
+    auto code = audited(db(), {session->user.id, "issue_code", "child_code", req.remote_address}, child->id,
+                        [&] { return auth::Accounts(db()).issue_child_code(child->id, session->user.id, now_s()); }, auth_error);
+    if (!code) return respond(code.error());
     respond(private_json(201, {{"code", code->code}, {"expires_s", code->info.expires_s}}));
   }
 
@@ -468,9 +470,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto child = reachable_child(*session, req);
     if (!child) return respond(child.error());
-    auto revoked = auth::Accounts(db()).revoke_child_codes(child->id);
-    if (!revoked) return respond(auth_error(revoked.error()));
-    audit(db(), session->user.id, "revoke_codes", "child_code", child->id, req.remote_address);
+    auto revoked = audited(db(), {session->user.id, "revoke_codes", "child_code", req.remote_address}, child->id,
+                           [&] { return auth::Accounts(db()).revoke_child_codes(child->id); }, auth_error);
+    if (!revoked) return respond(revoked.error());
     respond(private_json(200, {{"revoked", *revoked}}));
   }
 
@@ -505,9 +507,10 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto child = reachable_child(*session, req);
     if (!child) return respond(child.error());
-    auto made = records::Records(db()).add_record(child->id, *record, session->user.id, now_s());
-    if (!made) return respond(records_error(made.error()));
-    audit(db(), session->user.id, "create", "record", made->id, req.remote_address);
+    auto made = audited(
+        db(), {session->user.id, "create", "record", req.remote_address}, [](const records::ErrorRecord& r) { return r.id; },
+        [&] { return records::Records(db()).add_record(child->id, *record, session->user.id, now_s()); }, records_error);
+    if (!made) return respond(made.error());
     respond(private_json(201, {{"record", record_json(*made)}}));
   }
 
@@ -519,8 +522,10 @@ class RecordsHandlers {
     if (!child) return respond(child.error());
     auto id = path_id(req, "record", "record");
     if (!id) return respond(id.error());
-    if (auto done = records::Records(db()).delete_record(child->id, *id); !done) return respond(not_found_as(done.error(), "record", *id));
-    audit(db(), session->user.id, "delete", "record", *id, req.remote_address);
+    auto done = audited(db(), {session->user.id, "delete", "record", req.remote_address}, *id,
+                        [&] { return records::Records(db()).delete_record(child->id, *id); },
+                        [&](const records::RecordsError& e) { return not_found_as(e, "record", *id); });
+    if (!done) return respond(done.error());
     respond(no_content());
   }
 
@@ -542,9 +547,10 @@ class RecordsHandlers {
       return respond(http::error_response(413, "audio_too_large", fmt::format("audio: {} bytes; at most {} are kept",
                                                                               req.body.size(), records::kMaxAudioBytes)));
     if (auto wav = records::check_wav(req.body); !wav) return respond(records_error(wav.error()));
-    auto updated = records::Records(db()).set_audio(child->id, *id, req.body, now_s());
-    if (!updated) return respond(not_found_as(updated.error(), "record", *id));
-    audit(db(), session->user.id, "update", "audio", *id, req.remote_address);
+    auto updated = audited(db(), {session->user.id, "update", "audio", req.remote_address}, *id,
+                           [&] { return records::Records(db()).set_audio(child->id, *id, req.body, now_s()); },
+                           [&](const records::RecordsError& e) { return not_found_as(e, "record", *id); });
+    if (!updated) return respond(updated.error());
     respond(private_json(200, {{"record", record_json(*updated)}}));
   }
 
@@ -644,9 +650,11 @@ class RecordsHandlers {
       if (drill.error().status != 404) return respond(drill.error());
       return respond(invalid(fmt::format("drill_id: no drill {}{}", wanted->drill_id, is_teacher(*session) ? " of yours" : "")));
     }
-    auto made = records::Records(db()).assign(child->id, wanted->drill_id, wanted->due_date, session->user.id, now_s());
-    if (!made) return respond(records_error(made.error()));
-    audit(db(), session->user.id, "create", "assignment", made->id, req.remote_address);
+    auto made = audited(
+        db(), {session->user.id, "create", "assignment", req.remote_address}, [](const records::Assignment& a) { return a.id; },
+        [&] { return records::Records(db()).assign(child->id, wanted->drill_id, wanted->due_date, session->user.id, now_s()); },
+        records_error);
+    if (!made) return respond(made.error());
     respond(private_json(201, {{"assignment", assignment_json(*made)}}));
   }
 
@@ -658,9 +666,10 @@ class RecordsHandlers {
     if (!child) return respond(child.error());
     auto id = path_id(req, "assignment", "assignment");
     if (!id) return respond(id.error());
-    if (auto done = records::Records(db()).delete_assignment(child->id, *id); !done)
-      return respond(not_found_as(done.error(), "assignment", *id));
-    audit(db(), session->user.id, "delete", "assignment", *id, req.remote_address);
+    auto done = audited(db(), {session->user.id, "delete", "assignment", req.remote_address}, *id,
+                        [&] { return records::Records(db()).delete_assignment(child->id, *id); },
+                        [&](const records::RecordsError& e) { return not_found_as(e, "assignment", *id); });
+    if (!done) return respond(done.error());
     respond(no_content());
   }
 
@@ -703,9 +712,10 @@ class RecordsHandlers {
     auto drill = new_drill(*body);
     if (!drill) return respond(drill.error());
     std::lock_guard lock(mutex());
-    auto made = records::Records(db()).add_drill(*drill, session->user.id, now_s());
-    if (!made) return respond(records_error(made.error()));
-    audit(db(), session->user.id, "create", "drill", made->id, req.remote_address);
+    auto made = audited(
+        db(), {session->user.id, "create", "drill", req.remote_address}, [](const records::Drill& d) { return d.id; },
+        [&] { return records::Records(db()).add_drill(*drill, session->user.id, now_s()); }, records_error);
+    if (!made) return respond(made.error());
     ApiResponse r = private_json(201, {{"drill", drill_json(*made)}});
     r.headers.emplace_back("Location", fmt::format("/api/v1/drills/{}", made->id));
     respond(std::move(r));
@@ -730,9 +740,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto drill = reachable_drill(*session, req);
     if (!drill) return respond(drill.error());
-    auto updated = records::Records(db()).replace_drill(drill->id, *replacement, now_s());
-    if (!updated) return respond(records_error(updated.error()));
-    audit(db(), session->user.id, "update", "drill", drill->id, req.remote_address);
+    auto updated = audited(db(), {session->user.id, "update", "drill", req.remote_address}, drill->id,
+                           [&] { return records::Records(db()).replace_drill(drill->id, *replacement, now_s()); }, records_error);
+    if (!updated) return respond(updated.error());
     respond(private_json(200, {{"drill", drill_json(*updated)}}));
   }
 
@@ -743,8 +753,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto drill = reachable_drill(*session, req);
     if (!drill) return respond(drill.error());
-    if (auto done = records::Records(db()).delete_drill(drill->id); !done) return respond(records_error(done.error()));
-    audit(db(), session->user.id, "delete", "drill", drill->id, req.remote_address);
+    auto done = audited(db(), {session->user.id, "delete", "drill", req.remote_address}, drill->id,
+                        [&] { return records::Records(db()).delete_drill(drill->id); }, records_error);
+    if (!done) return respond(done.error());
     respond(no_content());
   }
 
@@ -775,11 +786,11 @@ class RecordsHandlers {
     if (!before) return respond(not_found_as(before.error(), "assignment", *id));
     if (play->event == records::PlayEvent::play && play->item >= before->item_count)
       return respond(invalid(fmt::format("item: {} is not 0-{} (the drill's items)", play->item, before->item_count - 1)));
-    auto logged = store.log_play(child_id, *id, play->event, play->item, now_s());
-    if (!logged) return respond(records_error(logged.error()));
+    auto logged = audited(db(), {child_id, play->event == records::PlayEvent::play ? "play" : "complete", "assignment", req.remote_address},
+                          *id, [&] { return store.log_play(child_id, *id, play->event, play->item, now_s()); }, records_error);
+    if (!logged) return respond(logged.error());
     auto after = store.assignment(child_id, *id);
     if (!after) return respond(records_error(after.error()));
-    audit(db(), child_id, play->event == records::PlayEvent::play ? "play" : "complete", "assignment", *id, req.remote_address);
     respond(private_json(201, {{"play", play_json(*logged)}, {"assignment", assignment_json(*after)}}));
   }
 

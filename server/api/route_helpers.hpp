@@ -11,9 +11,12 @@
 #include <cstdint>
 #include <expected>
 #include <initializer_list>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 
 #include "api/json_response.hpp"
 #include "auth/audit.hpp"
@@ -91,9 +94,10 @@ inline http::ApiResponse auth_error(const auth::AuthError& e) {
   return http::error_response(500, "store_failed", e.message);
 }
 
-// Appends one audit entry (ids only); whether it was written. Called with the mutex of db held. An entry that
-// cannot be written is a failure of the store: after a change (which has happened) it is logged, ids only,
-// rather than undone; before showing a child's data, the caller refuses to show it (audit_refused()).
+// Appends one audit entry (ids only) in a transaction of its own; whether it was written. Called with the mutex
+// of db held. For reads and events that change nothing the entry must name (a refused sign-in); a change is
+// audited with audited(), in the change's transaction. An entry that cannot be written is logged, ids only;
+// before showing a child's data, the caller refuses to show it (audit_refused()).
 inline bool audit(store::Database& db, std::int64_t actor, std::string_view action, std::string_view kind, std::int64_t id,
                   std::string_view address) {
   auto appended = auth::AuditLog(db).append({actor, action, kind, id, address}, now_s());
@@ -101,6 +105,53 @@ inline bool audit(store::Database& db, std::int64_t actor, std::string_view acti
     spdlog::error("event=audit_failed action={} object_kind={} object_id={} actor={} error=\"{}\"", action, kind, id, actor,
                   appended.error().message);
   return appended.has_value();
+}
+
+// Who does what to which kind of object, for audited().
+struct AuditAs {
+  std::int64_t actor = 0;
+  std::string_view action;
+  std::string_view kind;
+  std::string_view address;
+};
+
+// Runs change (a store call returning std::expected<T, E>) and appends its audit entry in one transaction, so a
+// change is stored with its entry or not at all: with two commits, a kill between them kept records that had no
+// entry (docs/reliability.md, "Crash safety"). object is the entry's object id, or for an object the change
+// creates a callable that takes the change's value and returns its id. A refused change answers as_answer(its
+// error) and leaves nothing; an entry or a commit that cannot be written undoes the change and answers 500.
+// Called with the mutex of db held.
+template <typename Object, typename Change, typename AsAnswer>
+auto audited(store::Database& db, const AuditAs& as, Object object, Change&& change, AsAnswer&& as_answer)
+    -> std::expected<typename std::invoke_result_t<Change&>::value_type, http::ApiResponse> {
+  using Changed = std::invoke_result_t<Change&>;
+  std::optional<Changed> changed;
+  bool entry_failed = false;
+  auto done = db.transaction([&]() -> std::expected<void, store::StoreError> {
+    changed.emplace(change());
+    if (!*changed) return std::unexpected(store::StoreError{"the change was refused"});
+    std::int64_t id = 0;
+    if constexpr (std::is_integral_v<Object>)
+      id = object;
+    else
+      id = object(**changed);
+    auto appended = auth::AuditLog(db).append({as.actor, as.action, as.kind, id, as.address}, now_s());
+    if (appended) return {};
+    entry_failed = true;
+    return std::unexpected(store::StoreError{appended.error().message});
+  });
+  if (changed && !*changed) return std::unexpected(as_answer(changed->error()));
+  if (!done) {
+    spdlog::error("event={} action={} object_kind={} actor={} error=\"{}\"", entry_failed ? "audit_failed" : "store_failed",
+                  as.action, as.kind, as.actor, done.error().message);
+    return std::unexpected(entry_failed ? http::error_response(500, "audit_failed",
+                                                               "the audit log could not be written, so the change was not made")
+                                        : http::error_response(500, "store_failed", done.error().message));
+  }
+  if constexpr (std::is_void_v<typename Changed::value_type>)
+    return {};
+  else
+    return std::move(**changed);
 }
 
 // A read of a child's data whose audit entry could not be written is not answered (fail closed).

@@ -68,17 +68,29 @@ class Database {
   // Rows inserted, changed or deleted by the most recent statement that finished.
   std::int64_t changes() const;
 
-  // Runs fn inside BEGIN IMMEDIATE ... COMMIT, rolling back when fn returns an error.
+  // Runs fn inside BEGIN IMMEDIATE ... COMMIT, rolling back when fn returns an error (or throws). Called inside
+  // another transaction's fn, it is a savepoint of that one: its rollback undoes only its own part, and its
+  // changes are kept only if the outer transaction commits (api/route_helpers.hpp audited() wraps a change and its
+  // audit entry this way).
   template <typename Fn>
   std::expected<void, StoreError> transaction(Fn&& fn) {
-    if (auto ok = exec("BEGIN IMMEDIATE"); !ok) return ok;
-    std::expected<void, StoreError> result = fn();
+    const bool outer = depth_ == 0;
+    if (auto ok = exec(outer ? "BEGIN IMMEDIATE" : "SAVEPOINT nested"); !ok) return ok;
+    std::expected<void, StoreError> result = [&]() -> std::expected<void, StoreError> {
+      Depth inside(depth_);
+      try {
+        return fn();
+      } catch (...) {
+        (void)exec(outer ? "ROLLBACK" : "ROLLBACK TO nested; RELEASE nested");
+        throw;
+      }
+    }();
     if (!result) {
-      (void)exec("ROLLBACK");
+      (void)exec(outer ? "ROLLBACK" : "ROLLBACK TO nested; RELEASE nested");
       return result;
     }
-    if (auto ok = exec("COMMIT"); !ok) {
-      (void)exec("ROLLBACK");
+    if (auto ok = exec(outer ? "COMMIT" : "RELEASE nested"); !ok) {
+      (void)exec(outer ? "ROLLBACK" : "ROLLBACK TO nested; RELEASE nested");
       return ok;
     }
     return {};
@@ -91,11 +103,20 @@ class Database {
   struct Closer {
     void operator()(sqlite3* db) const;
   };
+  // How many transaction() calls are running on this connection, for as long as one is.
+  struct Depth {
+    explicit Depth(int& count) : count_(count) { ++count_; }
+    ~Depth() { --count_; }
+    Depth(const Depth&) = delete;
+    Depth& operator=(const Depth&) = delete;
+    int& count_;
+  };
   Database(sqlite3* db, std::string name) : db_(db), name_(std::move(name)) {}
   StoreError error(std::string_view what) const;
 
   std::unique_ptr<sqlite3, Closer> db_;
   std::string name_;
+  int depth_ = 0;
 };
 
 }  // namespace fayin::store

@@ -4,7 +4,8 @@
 // the store must pass SQLite's integrity and foreign key checks. Every fifth round the kill falls while a child
 // with large recordings is being erased (one transaction that deletes and, with secure_delete, overwrites
 // megabytes, then a WAL checkpoint): afterwards the child is there with all of its records or gone with all of
-// them, and gone if the erase was acknowledged.
+// them, and gone if the erase was acknowledged. Every record in the store, answered or not, has its audit entry
+// (a change and its entry are one transaction).
 //
 // A write that was sent but not answered may or may not have landed: both are fine, and counted. The kill comes
 // after a delay drawn from a seeded generator; the seed is printed and FAYIN_CRASH_SEED repeats it.
@@ -376,10 +377,13 @@ TEST(CrashSafetyTest, EveryAcknowledgedWriteSurvivesSigkillAndTheStoreStaysConsi
       }
     }
     lost += round_lost;
-    // A record that landed without an answer: was its audit entry (written after it, in a transaction of its own) there too?
+    // A record that landed without an answer has its audit entry too: the two are one transaction.
     int round_landed_unaudited = 0;
     for (const auto& [id, r] : listed_by_id)
-      if (!acked.records.contains(id) && !audited.contains(id)) ++round_landed_unaudited;
+      if (!acked.records.contains(id) && !audited.contains(id)) {
+        ++round_landed_unaudited;
+        ADD_FAILURE() << "round " << round << ": record " << id << " landed (unanswered) without its audit entry";
+      }
     landed_unaudited += round_landed_unaudited;
     const std::int64_t plays_landed = store.count("SELECT count(*) FROM plays WHERE assignment_id = " + std::to_string(assignment_id));
     int round_plays = 0;

@@ -760,6 +760,48 @@ TEST_F(RecordsApiTest, RetentionPurgesOldAudioAtStartAndKeepsTheRecords) {
   EXPECT_TRUE(kept) << "the record itself stays";
 }
 
+// A change and its audit entry are one transaction: when the entry cannot be written (here a trigger put on the
+// store from outside refuses every insert into the log) the change is not stored and the answer is 500
+// audit_failed; once the log takes entries again, the same change is stored with its entry.
+TEST_F(RecordsApiTest, AChangeWhoseAuditEntryCannotBeWrittenIsNotStored) {
+  const Clinic& c = clinic();
+  const World w = make_world(c.teacher, "小审");
+  auto db = store::Database::open(server().db());
+  ASSERT_TRUE(db) << db.error().message;
+  const auto count = [&](const std::string& sql) {
+    auto stmt = db->prepare(sql);
+    EXPECT_TRUE(stmt) << sql;
+    if (!stmt) return std::int64_t{-1};
+    auto row = stmt->step();
+    EXPECT_TRUE(row && *row) << sql;
+    return stmt->integer(0);
+  };
+  const std::string child = std::to_string(w.child);
+  const std::int64_t records_before = count("SELECT count(*) FROM error_records WHERE child_id = " + child);
+  const std::int64_t entries_before = count("SELECT count(*) FROM audit_log");
+
+  ASSERT_TRUE(db->exec("CREATE TRIGGER test_refuse_audit BEFORE INSERT ON audit_log BEGIN SELECT RAISE(ABORT, 'refused by the test'); END"));
+  const HttpResult made = call("POST", w.base() + "/records", R"({"target":"si4","produced":"shi4"})", c.teacher);
+  EXPECT_EQ(made.status, 500) << made.body;
+  EXPECT_EQ(body_of(made)["error"], "audit_failed") << made.body;
+  const HttpResult erased = call("DELETE", w.base(), "", c.teacher);
+  EXPECT_EQ(erased.status, 500) << erased.body;
+  const HttpResult drill = call("DELETE", "/api/v1/drills/" + std::to_string(w.free_drill), "", c.teacher);
+  EXPECT_EQ(drill.status, 500) << drill.body;
+  EXPECT_EQ(count("SELECT count(*) FROM error_records WHERE child_id = " + child), records_before) << "no record without its entry";
+  EXPECT_EQ(count("SELECT count(*) FROM children WHERE user_id = " + child), 1) << "the erase was undone, all of it";
+  EXPECT_EQ(count("SELECT count(*) FROM record_audio WHERE record_id = " + std::to_string(w.record)), 1);
+  EXPECT_EQ(count("SELECT count(*) FROM drills WHERE id = " + std::to_string(w.free_drill)), 1);
+  EXPECT_EQ(count("SELECT count(*) FROM audit_log"), entries_before);
+
+  ASSERT_TRUE(db->exec("DROP TRIGGER test_refuse_audit"));
+  const HttpResult again = call("POST", w.base() + "/records", R"({"target":"si4","produced":"shi4"})", c.teacher);
+  ASSERT_EQ(again.status, 201) << again.body;
+  const std::int64_t id = body_of(again)["record"]["id"].get<std::int64_t>();
+  EXPECT_EQ(count("SELECT count(*) FROM audit_log WHERE action = 'create' AND object_kind = 'record' AND object_id = " + std::to_string(id)), 1);
+  EXPECT_EQ(count("SELECT count(*) FROM error_records WHERE child_id = " + child), records_before + 1);
+}
+
 TEST_F(RecordsApiTest, RetentionDaysAreValidated) {
   for (const char* bad : {"-1", "36501", "abc", "1.5"}) {
     const CommandOutput r = run_command(FAYIN_BINARY, {"serve", "--listen", "127.0.0.1:0", "--db", (server().dir() / "unused.db").string(),

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <stdexcept>
 #include <sqlite3.h>
 
 #include "store/default_speaker.hpp"
@@ -176,6 +177,46 @@ TEST_F(StoreTest, ChangedEmbeddedEstimateReplacesTheStoredDefaultSpeaker) {
   auto loaded = load_speaker(*db, kDefaultSpeakerId);
   ASSERT_TRUE(loaded.has_value());
   EXPECT_EQ(loaded->targets.at("zh").displacement_mm, default_speaker()->targets.at("zh").displacement_mm);
+}
+
+// A transaction inside another is a savepoint of it: its rollback undoes only its part, an outer rollback
+// undoes everything, and a throw rolls back as far as it goes.
+TEST_F(StoreTest, NestedTransactionsAreSavepointsOfTheOuterOne) {
+  auto db = Database::open(path());
+  ASSERT_TRUE(db) << db.error().message;
+  ASSERT_TRUE(db->exec("CREATE TABLE t(v INTEGER)"));
+  const auto insert = [&](int v) { return db->exec("INSERT INTO t VALUES (" + std::to_string(v) + ")"); };
+  const auto refuse = [] { return std::expected<void, StoreError>(std::unexpected(StoreError{"refused"})); };
+
+  auto kept = db->transaction([&]() -> std::expected<void, StoreError> {
+    if (auto ok = insert(1); !ok) return ok;
+    EXPECT_FALSE(db->transaction([&]() -> std::expected<void, StoreError> {
+      if (auto ok = insert(2); !ok) return ok;
+      return refuse();
+    }));
+    return db->transaction([&] { return insert(3); });
+  });
+  ASSERT_TRUE(kept) << kept.error().message;
+  EXPECT_EQ(scalar(*db, "SELECT group_concat(v) = '1,3' FROM t"), 1) << "the refused inner part alone was undone";
+
+  EXPECT_FALSE(db->transaction([&]() -> std::expected<void, StoreError> {
+    EXPECT_TRUE(db->transaction([&] { return insert(4); }));
+    return refuse();
+  }));
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM t"), 2) << "an inner part that succeeded goes with the outer rollback";
+
+  EXPECT_THROW((void)db->transaction([&]() -> std::expected<void, StoreError> {
+                 if (auto ok = insert(5); !ok) return ok;
+                 return db->transaction([&]() -> std::expected<void, StoreError> {
+                   (void)insert(6);
+                   throw std::runtime_error("thrown inside");
+                 });
+               }),
+               std::runtime_error);
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM t"), 2);
+  EXPECT_EQ(sqlite3_get_autocommit(db->handle()), 1) << "no transaction is left open";
+  EXPECT_TRUE(db->transaction([&] { return insert(7); })) << "and the next one is an outer transaction again";
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM t"), 3);
 }
 
 TEST_F(StoreTest, UnwritablePathIsAnErrorNamingIt) {
