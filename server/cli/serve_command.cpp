@@ -17,6 +17,7 @@
 #include "api/work_queue.hpp"
 #include "cli/bind_progress.hpp"
 #include "cli/command.hpp"
+#include "http/forwarded.hpp"
 #include "http/metrics.hpp"
 #include "http/router.hpp"
 #include "http/server.hpp"
@@ -43,6 +44,7 @@ struct ServeArgs {
   int workers = 1;
   std::string tls_cert, tls_key;
   std::vector<std::string> public_hosts;
+  std::vector<std::string> trusted_proxies;
   std::size_t clip_cache_mb = stream::kDefaultClipCacheBytes >> 20;
   int audio_retention_days = api::kDefaultAudioRetentionDays;
   bool no_render = false;  // pictures off without trying EGL (docs/render.md; FAYIN_RENDER=off does the same)
@@ -89,6 +91,13 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   for (const std::string& name : a.public_hosts)
     if (name.empty() || name.size() > 253 || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-") != std::string::npos)
       return std::unexpected(CommandError{kExitBadInput, "--public-host: '" + name.substr(0, 64) + "' is not a DNS name"});
+  std::vector<std::string> trusted_proxies;
+  for (const std::string& proxy : a.trusted_proxies) {
+    auto address = http::canonical_address(proxy);
+    if (!address)
+      return std::unexpected(CommandError{kExitBadInput, "--trusted-proxy: '" + proxy.substr(0, 64) + "' is not an IPv4 or IPv6 address"});
+    trusted_proxies.push_back(std::move(*address));
+  }
   if (a.audio_retention_days < 0 || a.audio_retention_days > api::kMaxAudioRetentionDays)
     return std::unexpected(CommandError{kExitBadInput, fmt::format("--audio-retention-days: must be 0-{} (0 keeps audio forever)",
                                                                    api::kMaxAudioRetentionDays)});
@@ -174,6 +183,7 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   if (!a.tls_cert.empty()) options.tls = http::TlsFiles{a.tls_cert, a.tls_key};
   options.handle_signals = true;
   options.public_hosts = a.public_hosts;
+  options.trusted_proxies = std::move(trusted_proxies);
   http::WebSocketHandlers websocket = ws::websocket_handlers(hub);
   // The frame stream is for signed-in users, like the clips it plays: the handshake's cookie is checked.
   websocket.admit = [services](const http::HttpRequest& handshake) {
@@ -233,6 +243,9 @@ void add_serve_command(CLI::App& app, Action& action) {
   cmd->add_option("--public-host", args->public_hosts,
                   "A DNS name browsers reach this server by (repeatable); IP addresses and localhost always work, other "
                   "Host headers get 421 (DNS rebinding)");
+  cmd->add_option("--trusted-proxy", args->trusted_proxies,
+                  "IP address of a reverse proxy in front (repeatable): a request from it is from the last address of its "
+                  "X-Forwarded-For (sign-in limits, audit log); other peers' X-Forwarded-For is ignored");
   cmd->add_option("--clip-cache-mb", args->clip_cache_mb, "Memory bound of the clip cache, MiB")->capture_default_str();
   cmd->add_option("--audio-retention-days", args->audio_retention_days,
                   "Attempt audio stored longer ago is deleted, at start and hourly (records stay); 0-36500, 0 keeps it forever")

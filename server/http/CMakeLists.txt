@@ -1,5 +1,5 @@
 # HTTP transport. Two libraries so resource handlers (api/) compile without Beast:
-#   fayin_http_core  request/response values, router, JSON bodies, metrics   (nlohmann-json, fmt)
+#   fayin_http_core  request/response values, router, JSON bodies, metrics, origin and client-address rules   (nlohmann-json, fmt)
 #   fayin_http       the Beast/Asio server: listener, sessions, TLS, static files, logs
 # GLOBAL: ws/, api/ and tests/ link these imported targets from sibling directories.
 find_package(Boost 1.74 REQUIRED GLOBAL)
@@ -7,7 +7,7 @@ find_package(OpenSSL REQUIRED GLOBAL)
 find_package(Threads REQUIRED GLOBAL)
 find_package(spdlog REQUIRED GLOBAL)
 
-add_library(fayin_http_core STATIC api.cpp router.cpp json_body.cpp metrics.cpp origin.cpp)
+add_library(fayin_http_core STATIC api.cpp router.cpp json_body.cpp metrics.cpp origin.cpp forwarded.cpp)
 target_include_directories(fayin_http_core PUBLIC "${PROJECT_SOURCE_DIR}/server")
 target_link_libraries(fayin_http_core PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
 

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <type_traits>
 
+#include "http/forwarded.hpp"
 #include "http/log.hpp"
 #include "http/origin.hpp"
 #include "http/request_parser.hpp"
@@ -335,7 +336,7 @@ class HttpSession final : public SessionBase {
                          .cookie = std::string(to_std(request[bhttp::field::cookie])),
                          .origin = std::string(to_std(request[bhttp::field::origin])),
                          .host = std::string(to_std(request[bhttp::field::host])),
-                         .remote_address = remote_address(),
+                         .remote_address = remote_address(request),
                          .tls = kIsTls<Stream>};
     ++generation_;
     awaiting_handler_ = true;
@@ -353,10 +354,16 @@ class HttpSession final : public SessionBase {
     }
   }
 
-  std::string remote_address() {
+  // The client's address: the peer's (an IPv4 client of an IPv6 socket as IPv4), or, when the peer is a
+  // trusted proxy, the address it forwarded (http/forwarded.hpp).
+  std::string remote_address(const HttpRequest& request) {
     boost::system::error_code ec;
     const auto endpoint = lowest().socket().remote_endpoint(ec);
-    return ec ? std::string() : endpoint.address().to_string();
+    if (ec) return {};
+    auto address = endpoint.address();
+    if (address.is_v6() && address.to_v6().is_v4_mapped())
+      address = boost::asio::ip::make_address_v4(boost::asio::ip::v4_mapped, address.to_v6());
+    return client_address(address.to_string(), to_std(request["X-Forwarded-For"]), state_->options.trusted_proxies);
   }
 
   void hand_over(HttpRequest request, const WebSocketHandlers& websocket, std::any admitted) {

@@ -60,6 +60,9 @@ struct ServerOptions {
   bool handle_signals = false;    // SIGINT and SIGTERM call stop()
   // DNS names this server answers to besides IP addresses and localhost (http/origin.hpp, host_refusal).
   std::vector<std::string> public_hosts;
+  // Reverse proxies believed about the client's address (http/forwarded.hpp), as canonical IP addresses; a
+  // request from one of them is from the last address of its X-Forwarded-For.
+  std::vector<std::string> trusted_proxies;
 };
 
 // Dispatch, in order: GET/HEAD /healthz ({"status":"ok"}) and /metrics (Prometheus text) are answered by the

@@ -57,11 +57,12 @@ def render(conf, tmp, tls_port, http_port, fayin_port):
 class TlsConnection(http.client.HTTPSConnection):
     """HTTPS to 127.0.0.1 that verifies the certificate for NAME (as a browser resolving NAME would)."""
 
-    def __init__(self, port, context):
+    def __init__(self, port, context, source="127.0.0.1"):
         super().__init__(NAME, port, context=context, timeout=60)
+        self.source = source  # the client's address: any of 127.0.0.0/8 reaches a listener on 127.0.0.1
 
     def connect(self):
-        sock = socket.create_connection(("127.0.0.1", self.port), self.timeout)
+        sock = socket.create_connection(("127.0.0.1", self.port), self.timeout, source_address=(self.source, 0))
         self.sock = self._context.wrap_socket(sock, server_hostname=self.host)
 
 
@@ -131,7 +132,7 @@ def test(fayin, source):
         code, out, err = run(fayin, "user", "first-admin", "--db", db)
         check(code == 0, f"fayin user first-admin: {code} {err}")
         admin_password = one_time_password(out)
-        server = Server(fayin, db, ["--public-host", NAME, "--web", os.path.join(source, "web")])
+        server = Server(fayin, db, ["--public-host", NAME, "--web", os.path.join(source, "web"), "--trusted-proxy", "127.0.0.1"])
 
         tls_port, http_port = free_port(), free_port()
         with open(os.path.join(source, "deploy", "nginx", "fayin.conf")) as f:
@@ -207,6 +208,18 @@ http {{
         check("Secure" in set_cookie and "HttpOnly" in set_cookie, f"session cookie: {set_cookie}")
         status, body, _ = browser.call("GET", "/api/v1/session")
         check(status == 200 and body["user"]["name"] == "admin", f"GET /api/v1/session: {status} {body}")
+        # The client's address reaches fayin through X-Forwarded-For (--trusted-proxy 127.0.0.1): a client on
+        # 127.0.0.2 that sends its own X-Forwarded-For is audited as 127.0.0.2, the address nginx appended.
+        other = Client(tls_port, host=NAME, origin=f"https://{NAME}:{tls_port}",
+                       connect=lambda: TlsConnection(tls_port, context, source="127.0.0.2"))
+        status, body, _ = other.call("POST", "/api/v1/session", {"name": "admin", "password": "not the password"},
+                                     headers={"X-Forwarded-For": "203.0.113.9"})
+        check(status == 401, f"wrong password from 127.0.0.2: {status} {body}")
+        status, body, _ = browser.call("GET", "/api/v1/audit?limit=5")
+        failed = [e for e in body.get("entries", []) if e["action"] == "login_failed"]
+        check(status == 200 and failed and failed[0]["address"] == "127.0.0.2",
+              f"audit of the failed sign-in from 127.0.0.2: {status} {failed[:1]} (its address expected, not 203.0.113.9 or 127.0.0.1)")
+        print("client address through the proxy:", failed[0]["address"])
         status, body, _ = browser.call("POST", "/api/v1/texts", {"text": "zhi1"}, headers={"Origin": "https://evil.example"})
         check(status == 403 and body.get("error") == "bad_origin", f"foreign Origin: {status} {body}")
         status, body, _ = browser.call("POST", "/api/v1/texts", {"text": "zhi1"})

@@ -3,7 +3,7 @@ find_package(Boost 1.74 REQUIRED)
 fayin_add_test(server_test SOURCES server_test.cpp server_process.cpp ../support/run_command.cpp
   LIBS fayin_stream Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 fayin_add_test(auth_server_test SOURCES auth_test.cpp server_process.cpp ../support/run_command.cpp
-  LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+  LIBS fayin_auth Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 fayin_add_test(records_api_test SOURCES records_api_test.cpp server_process.cpp ../support/run_command.cpp
   LIBS fayin_store Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 fayin_add_test(recording_clip_test SOURCES recording_clip_test.cpp server_process.cpp ../support/run_command.cpp

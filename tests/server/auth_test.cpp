@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+
+#include <map>
 #include <regex>
 
 #include "../support/run_command.hpp"
+#include "auth/accounts.hpp"
 #include "server_process.hpp"
 
 namespace fayin::testing {
@@ -166,6 +169,50 @@ TEST_F(AuthTest, TheAuditLogRecordsIdsNeverNames) {
   EXPECT_EQ(call("GET", "/api/v1/audit?limit=0", "", admin).status, 400);
   EXPECT_EQ(call("GET", "/api/v1/audit?limit=x", "", admin).status, 400);
   EXPECT_EQ(call("GET", "/api/v1/audit?limit=5abc", "", admin).status, 400);
+}
+
+// Behind the proxy every connection comes from 127.0.0.1. With --trusted-proxy 127.0.0.1 the client's address is
+// the last entry of X-Forwarded-For: one client's wrong codes lock out that client, not the clinic, and the audit
+// log names the client. Without the option (the shared server) the header is ignored.
+TEST_F(AuthTest, BehindATrustedProxyTheForwardedAddressIsTheClients) {
+  ServerProcess proxied({"--trusted-proxy", "127.0.0.1"});
+  ASSERT_TRUE(proxied.started()) << proxied.output();
+  const auto wrong_code = [&](unsigned short port, const std::string& forwarded_for) {
+    return http_request(port, "POST", "/api/v1/session/child", R"({"code":"NOTACODE1"})", "application/json",
+                        {{"X-Forwarded-For", forwarded_for}});
+  };
+  // The attacker sends its own X-Forwarded-For first; the proxy appends the address it saw.
+  for (int i = 0; i < auth::kMaxFailuresPerAddress; ++i) EXPECT_EQ(wrong_code(proxied.port(), "10.1.1.1, 198.51.100.66").status, 401);
+  EXPECT_EQ(wrong_code(proxied.port(), "198.51.100.66").status, 429) << "the attacker's address is limited";
+  EXPECT_EQ(wrong_code(proxied.port(), "10.1.1.1, 198.51.100.7").status, 401) << "another client is not";
+
+  CommandOutput added = run_command(FAYIN_BINARY, {"user", "add", "--role", "admin", "proxied.admin", "--db", proxied.db().string()});
+  ASSERT_EQ(added.exit_code, 0) << added.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(added.out, m, std::regex("one-time password: (\\S+)"))) << added.out;
+  HttpResult in = http_request(proxied.port(), "POST", "/api/v1/session", json{{"name", "proxied.admin"}, {"password", m[1].str()}}.dump(),
+                               "application/json", {{"X-Forwarded-For", "2001:DB8::5"}});
+  ASSERT_EQ(in.status, 201) << in.body;
+  const std::string cookie = in.header("Set-Cookie").substr(0, in.header("Set-Cookie").find(';'));
+  Headers forwarded = session_headers(cookie);
+  forwarded.emplace_back("X-Forwarded-For", "198.51.100.8");
+  HttpResult changed = http_request(proxied.port(), "PUT", "/api/v1/session/password",
+                                    json{{"password", m[1].str()}, {"new_password", "correct horse battery staple"}}.dump(), "application/json", forwarded);
+  ASSERT_EQ(changed.status, 200) << changed.body;
+  HttpResult log = http_request(proxied.port(), "GET", "/api/v1/audit?limit=5", "", "application/json", session_headers(cookie));
+  ASSERT_EQ(log.status, 200) << log.body;
+  std::map<std::string, std::string> address_of;
+  const json entries = json::parse(log.body)["entries"];
+  for (const json& e : entries) address_of.emplace(e["action"].get<std::string>(), e["address"].get<std::string>());
+  EXPECT_EQ(address_of["login"], "2001:db8::5") << log.body;
+  EXPECT_EQ(address_of["change_password"], "198.51.100.8") << log.body;
+
+  // A server that trusts no proxy ignores the header: every one of them counts against 127.0.0.1. (Not the shared
+  // server, whose later tests sign in from 127.0.0.1.)
+  ServerProcess direct;
+  ASSERT_TRUE(direct.started()) << direct.output();
+  for (int i = 0; i < auth::kMaxFailuresPerAddress; ++i) EXPECT_EQ(wrong_code(direct.port(), "198.51.100." + std::to_string(i)).status, 401);
+  EXPECT_EQ(wrong_code(direct.port(), "198.51.100.200").status, 429);
 }
 
 TEST_F(AuthTest, ASessionCookieFromAnotherSiteIsRefused) {
