@@ -427,7 +427,8 @@ TEST(ServeCommand, BadArgumentsExitWithStatus2AndOneLineNamingTheOption) {
   for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
            {"--listen", "nonsense"}, {"--listen", "127.0.0.1:99999"}, {"--threads", "0"}, {"--tls-cert", "/nonexistent.pem"},
            {"--tls-cert", "/nonexistent.pem", "--tls-key", "/nonexistent.key"}, {"--request-timeout-ms", "-5"},
-           {"--clip-cache-mb", "0"}, {"--max-queued-frames", "0"}, {"--public-host", "evil example"}}) {
+           {"--clip-cache-mb", "0"}, {"--max-queued-frames", "0"}, {"--public-host", "evil example"},
+           {"--trusted-proxy", "nonsense"}, {"--trusted-proxy", "10.0.0.1:80"}}) {
     std::vector<std::string> full = {"serve", "--db", "/nonexistent-dir/never.db"};
     full.insert(full.end(), args.begin(), args.end());
     const CommandOutput r = run_command(FAYIN_BINARY, full);
