@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # README's test command: installs everything, builds with warnings as errors and runs every test (ctest); then the
 # CI part of the reliability suite (docs/reliability.md): every libFuzzer harness but mview for a bounded time over
-# its committed seed corpus (preset fuzz, clang-16; FAYIN_FUZZ_SECONDS per harness, default 15).
-# The sanitizer preset (asan) is not run here yet: its build took over an hour on two cores shared with other
-# builds, and whether it fits CI's budget is not measured (docs/reliability.md, "Sanitizers"); run it with
-#   cmake --preset asan && cmake --build --preset asan && ctest --preset asan
+# its committed seed corpus (preset fuzz, clang-16; FAYIN_FUZZ_SECONDS per harness, default 15), and the test
+# suite built with AddressSanitizer + UndefinedBehaviorSanitizer (preset asan: all tests but the browser, deploy
+# and fitted-evaluation ones, with LeakSanitizer on). Each phase prints its start time.
 # Idempotent: a second run rebuilds only what changed.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -17,4 +16,9 @@ ctest --preset ci
 
 phase "fuzz every harness for ${FAYIN_FUZZ_SECONDS:-15} s, preset fuzz"
 bash "$root/fuzz/run.sh" "${FAYIN_FUZZ_SECONDS:-15}"
+
+phase "build and test, preset asan (ASan + UBSan + LSan)"
+cmake --preset asan >/dev/null
+cmake --build --preset asan
+ctest --preset asan
 phase "all passed"

@@ -2,9 +2,9 @@
 # FAYIN_SHARED_DIR; tests that need it skip with a message when it is absent.
 set(FAYIN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder beside the project")
 
-# fayin_add_test(NAME SOURCES a.cpp ... LIBS lib ...)
+# fayin_add_test(NAME SOURCES a.cpp ... LIBS lib ... [ENVIRONMENT VAR=value ...])
 function(fayin_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;ENVIRONMENT" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests")
@@ -13,7 +13,11 @@ function(fayin_add_test name)
     FAYIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FAYIN_BINARY="$<TARGET_FILE:fayin>")
   add_dependencies(${name} fayin)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(T_ENVIRONMENT)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT "${T_ENVIRONMENT}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()
 
 add_subdirectory(text)
