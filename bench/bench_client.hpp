@@ -53,8 +53,11 @@ using json = nlohmann::json;
 
 struct ProcSample {
   double cpu_s = 0;   // utime + stime
-  double rss_mb = 0;  // VmRSS
+  double rss_mb = 0;  // VmRSS = anon_mb + file_mb + shmem_mb
   double hwm_mb = 0;  // VmHWM
+  double anon_mb = 0;   // RssAnon: the heap and thread stacks
+  double file_mb = 0;   // RssFile: mapped files (the binary, libraries, Mesa's drivers)
+  double shmem_mb = 0;  // RssShmem: shared memory (SQLite's -shm index of the WAL)
 };
 
 inline ProcSample sample_process(pid_t pid) {
@@ -74,6 +77,9 @@ inline ProcSample sample_process(pid_t pid) {
   while (std::getline(status, line)) {
     if (line.starts_with("VmRSS:")) s.rss_mb = std::stod(line.substr(6)) / 1024.0;
     if (line.starts_with("VmHWM:")) s.hwm_mb = std::stod(line.substr(6)) / 1024.0;
+    if (line.starts_with("RssAnon:")) s.anon_mb = std::stod(line.substr(8)) / 1024.0;
+    if (line.starts_with("RssFile:")) s.file_mb = std::stod(line.substr(8)) / 1024.0;
+    if (line.starts_with("RssShmem:")) s.shmem_mb = std::stod(line.substr(9)) / 1024.0;
   }
   return s;
 }

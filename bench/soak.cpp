@@ -2,7 +2,8 @@
 // runs at once V WebSocket viewers looping clips (each hangs up after 5-30 s and comes back, so sessions open and
 // close all along), L staff signing in and out, and W teachers writing error records (audio on every fifth,
 // deleting one of every ten again, listing the child's records every 25th). Every second it samples the server's
-// RSS (VmRSS), open descriptors (/proc/PID/fd) and CPU; every 10 s it prints a row; at the end a verdict:
+// RSS (VmRSS, and its parts RssAnon, RssFile, RssShmem), open descriptors (/proc/PID/fd) and CPU; every 10 s it
+// prints a row; at the end a verdict:
 //
 //   - growth after warm-up: the first third of the run is warm-up; the median of the last third against the
 //     median of the second third, within kRssGrowthTolerance (RSS) and kFdGrowthTolerance (descriptors). Medians,
@@ -247,7 +248,7 @@ void open_viewer(Viewer& v, net::io_context& ioc, const tcp::endpoint& ep, const
 // ---------------------------------------------------------------------------------------------- samples
 
 struct Sample {
-  double t_s = 0, rss_mb = 0, cpu_pct = 0;
+  double t_s = 0, rss_mb = 0, anon_mb = 0, file_mb = 0, shmem_mb = 0, cpu_pct = 0;
   int fds = 0, threads = 0, viewers_open = 0;
   std::uint64_t frames = 0, writes = 0, logins = 0, errors = 0;
 };
@@ -298,10 +299,10 @@ std::string metrics_text(unsigned short port) {
 
 void write_csv(const std::string& path, const std::vector<Sample>& samples) {
   std::ofstream out(path);
-  out << "t_s,rss_mb,fds,threads,cpu_pct,viewers_open,frames,writes,logins,errors\n";
+  out << "t_s,rss_mb,rss_anon_mb,rss_file_mb,rss_shmem_mb,fds,threads,cpu_pct,viewers_open,frames,writes,logins,errors\n";
   for (const Sample& s : samples)
-    out << fmt::format("{:.1f},{:.2f},{},{},{:.1f},{},{},{},{},{}\n", s.t_s, s.rss_mb, s.fds, s.threads, s.cpu_pct, s.viewers_open, s.frames, s.writes,
-                       s.logins, s.errors);
+    out << fmt::format("{:.1f},{:.2f},{:.2f},{:.2f},{:.2f},{},{},{:.1f},{},{},{},{},{}\n", s.t_s, s.rss_mb, s.anon_mb, s.file_mb, s.shmem_mb, s.fds,
+                       s.threads, s.cpu_pct, s.viewers_open, s.frames, s.writes, s.logins, s.errors);
 }
 
 // Two panels, RSS (MB) above descriptors, against time; the thirds of the run marked.
@@ -406,8 +407,8 @@ int run(const Options& o) {
     }
   });
 
-  fmt::print("{:>6} {:>9} {:>8} {:>5} {:>7} {:>8} {:>9} {:>8} {:>8} {:>7} {:>7} {:>6}\n", "t s", "RSS MB", "HWM MB", "fds", "threads", "CPU %",
-             "viewers", "frames/s", "writes", "logins", "errors", "conns");
+  fmt::print("{:>6} {:>9} {:>8} {:>8} {:>8} {:>5} {:>7} {:>8} {:>9} {:>8} {:>8} {:>7} {:>7} {:>6}\n", "t s", "RSS MB", "anon MB", "shm MB", "HWM MB",
+             "fds", "threads", "CPU %", "viewers", "frames/s", "writes", "logins", "errors", "conns");
   std::vector<Sample> samples;
   const auto t0 = Clock::now();
   ProcSample last = sample_process(server.pid());
@@ -425,6 +426,9 @@ int run(const Options& o) {
     Sample s;
     s.t_s = std::chrono::duration<double>(now - t0).count();
     s.rss_mb = p.rss_mb;
+    s.anon_mb = p.anon_mb;
+    s.file_mb = p.file_mb;
+    s.shmem_mb = p.shmem_mb;
     s.cpu_pct = 100 * (p.cpu_s - last.cpu_s) / std::chrono::duration<double>(now - last_t).count();
     s.fds = open_fds(server.pid());
     s.threads = threads_of(server.pid());
@@ -439,8 +443,8 @@ int run(const Options& o) {
     if (samples.size() % kRowEvery == 0) {
       const double conns = metric(metrics_text(port), "fayin_connections_open");
       const double fps = static_cast<double>(s.frames - frames_at_row) / std::chrono::duration<double>(now - row_t).count();
-      fmt::print("{:>6.0f} {:>9.1f} {:>8.1f} {:>5} {:>7} {:>8.1f} {:>9} {:>8.0f} {:>8} {:>7} {:>7} {:>6.0f}\n", s.t_s, s.rss_mb, p.hwm_mb, s.fds, s.threads,
-                 s.cpu_pct, s.viewers_open, fps, s.writes, s.logins, s.errors, conns);
+      fmt::print("{:>6.0f} {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>5} {:>7} {:>8.1f} {:>9} {:>8.0f} {:>8} {:>7} {:>7} {:>6.0f}\n", s.t_s, s.rss_mb,
+                 s.anon_mb, s.shmem_mb, p.hwm_mb, s.fds, s.threads, s.cpu_pct, s.viewers_open, fps, s.writes, s.logins, s.errors, conns);
       std::fflush(stdout);
       frames_at_row = s.frames;
       row_t = now;
@@ -468,10 +472,14 @@ int run(const Options& o) {
 
   // The verdict.
   const std::size_t n = samples.size();
-  std::vector<double> rss2, rss3, fd2, fd3;
+  std::vector<double> rss2, rss3, fd2, fd3, anon2, anon3, file2, file3, shm2, shm3;
   for (std::size_t i = n / 3; i < n; ++i) {
-    (i < 2 * n / 3 ? rss2 : rss3).push_back(samples[i].rss_mb);
-    (i < 2 * n / 3 ? fd2 : fd3).push_back(samples[i].fds);
+    const bool second = i < 2 * n / 3;
+    (second ? rss2 : rss3).push_back(samples[i].rss_mb);
+    (second ? fd2 : fd3).push_back(samples[i].fds);
+    (second ? anon2 : anon3).push_back(samples[i].anon_mb);
+    (second ? file2 : file3).push_back(samples[i].file_mb);
+    (second ? shm2 : shm3).push_back(samples[i].shmem_mb);
   }
   const double rss_growth = median(rss2) > 0 ? (median(rss3) - median(rss2)) / median(rss2) : 0;
   const double fd_growth = median(fd3) - median(fd2);
@@ -497,6 +505,8 @@ int run(const Options& o) {
              "               slope of the 10 s peaks after warm-up {:+.2f} MB/min (not judged)\n",
              median(rss2), mean(rss2), median(rss3), mean(rss3), 100 * rss_growth, 100 * kRssGrowthTolerance, o.judge_rss ? "" : ", not judged",
              end.hwm_mb, rss_slope);
+  fmt::print("               of which, second third -> last third medians: anon {:.1f} -> {:.1f}, file {:.1f} -> {:.1f}, shmem {:.1f} -> {:.1f}\n",
+             median(anon2), median(anon3), median(file2), median(file3), median(shm2), median(shm3));
   fmt::print("  descriptors  second third median {:.1f} (mean {:.1f}), last third median {:.1f} (mean {:.1f}): {:+.1f} (tolerance {:.0f})\n", median(fd2),
              mean(fd2), median(fd3), mean(fd3), fd_growth, kFdGrowthTolerance);
   fmt::print("  errors: non-2xx {}, failed requests {}, WebSocket refused {}, viewers dropped {}, stream error messages {}; viewers not closed at the end {}\n",
