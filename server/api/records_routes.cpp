@@ -397,6 +397,9 @@ class RecordsHandlers {
     auto erased = audited(db(), {session->user.id, "erase", "child", req.remote_address}, child->id,
                           [&] { return records::Records(db()).erase_child(child->id); }, records_error);
     if (!erased) return respond(erased.error());
+    // erase_child's own checkpoint ran inside audited()'s transaction, before the commit: the WAL is emptied
+    // now, so that no copy of the erased pages stays in it (best effort, as there; retention retries hourly).
+    (void)records::Records(db()).truncate_wal();
     respond(no_content());
   }
 
@@ -526,6 +529,7 @@ class RecordsHandlers {
                         [&] { return records::Records(db()).delete_record(child->id, *id); },
                         [&](const records::RecordsError& e) { return not_found_as(e, "record", *id); });
     if (!done) return respond(done.error());
+    (void)records::Records(db()).truncate_wal();  // after the commit, as for an erase
     respond(no_content());
   }
 

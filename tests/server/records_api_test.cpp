@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <ctime>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -537,6 +538,8 @@ TEST_F(RecordsApiTest, EraseRemovesEverythingAndTheCodeNoLongerSignsIn) {
   EXPECT_EQ(before["child"]["pseudonym"], "小明");
 
   ASSERT_EQ(call("DELETE", w.base(), "", c.teacher).status, 204);
+  // The erase's pages left the WAL too, after the commit (no copy of the audio stays in it).
+  EXPECT_EQ(std::filesystem::file_size(server().db().string() + "-wal"), 0u) << "the WAL was truncated after the erase";
   EXPECT_EQ(call("GET", w.base() + "/export", "", c.admin).status, 404);
   EXPECT_EQ(call("GET", w.base(), "", c.admin).status, 404);
   EXPECT_EQ(call("GET", w.base() + "/records", "", c.admin).status, 404);
