@@ -39,6 +39,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 
 include(cmake/embed.cmake)
+include(cmake/ccache.cmake)
 
 if(FAYIN_FUZZ)
   # Only the libraries the harnesses link are built.
@@ -55,7 +56,8 @@ if(FAYIN_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-if(FAYIN_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
+# bench/ holds the Google Benchmark programs (FAYIN_BUILD_BENCH: the release preset) and the load tools the
+# tests use too (the soak, whose short run is a test).
+if(FAYIN_BUILD_BENCH OR FAYIN_BUILD_TESTS)
   add_subdirectory(bench)
 endif()

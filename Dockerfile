@@ -14,16 +14,15 @@
 
 FROM debian:12 AS build
 WORKDIR /opt/fayin
-COPY deploy/debian-packages.txt deploy/debian-packages.txt
-# deploy/install.sh's list without what only the tests, benchmarks, fuzzing and browser tests need; plus
+COPY deploy/debian-packages.txt deploy/packages.sh deploy/
+# deploy/debian-packages.txt's build and run sections (not the test section: tests, fuzzing, browser tests); plus
 # Node.js and npm for the web client's modules (three.js, meshoptimizer's decoder, uPlot).
 RUN apt-get update -q \
- && grep -v '^\s*#' deploy/debian-packages.txt | sed '/^\s*$/d' \
-    | grep -vxE 'googletest|libgtest-dev|libgmock-dev|libbenchmark-dev|clang-16|libclang-rt-16-dev|llvm-16|nginx-light|python3|systemd|chromium|fonts-wqy-microhei' \
+ && bash deploy/packages.sh build run \
     | xargs env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends nodejs npm \
  && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN cmake --preset release -DFAYIN_BUILD_TESTS=OFF -DFAYIN_BUILD_BENCH=OFF \
+RUN cmake --preset release -DFAYIN_BUILD_BENCH=OFF -DFAYIN_CCACHE=OFF \
  && cmake --build --preset release --target fayin \
  && strip build/release/fayin \
  && (cd web && npm ci --no-audit --no-fund --ignore-scripts --omit=dev)

@@ -1,7 +1,7 @@
 // Deformation: binding time (Sibson weights) of the default head and of the MakeHuman set when ../shared is
 // present, frame throughput in frames/s and in GB/s of memory traffic, and a STREAM-style triad measured in
 // the same run, with the ratio of the two printed at the end.
-// Run: build/ci/bench/fayin_deform_bench  (the MakeHuman set is read from FAYIN_SHARED_DIR, ../shared)
+// Run: build/release/bench/fayin_deform_bench  (the MakeHuman set is read from FAYIN_SHARED_DIR, ../shared)
 #include <benchmark/benchmark.h>
 
 #include <cstdio>

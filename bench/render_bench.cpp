@@ -3,7 +3,7 @@
 // contact sheet. The clip ("zhi1 zi1", table timing) is made once on an in-memory store (binding the head's
 // weights first, about 1.5 s). Skips with the reason when the machine has no EGL. Times are wall-clock
 // (UseRealTime): llvmpipe draws on its own threads, so the calling thread's CPU time says little.
-// Run: build/ci/bench/fayin_render_bench
+// Run: build/release/bench/fayin_render_bench
 #include <benchmark/benchmark.h>
 
 #include <cstdio>

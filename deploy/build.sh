@@ -1,10 +1,16 @@
 #!/usr/bin/env bash
-# Installs the Debian packages (deploy/install.sh) and builds fayin with a CMake preset (default: release).
-# Idempotent: a second run rebuilds only what changed.
+# build.sh [PRESET [cmake --build options...]]: installs the Debian packages that preset needs (deploy/install.sh;
+# release: build and run, every other preset: all three sections) and builds it (default: release), e.g.
+# `build.sh release --target fayin` builds the server alone. Idempotent: a second run rebuilds only what changed.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 preset=${1:-release}
-bash "$root/deploy/install.sh"
+shift || true
+if [ "$preset" = release ]; then
+  bash "$root/deploy/install.sh" build run
+else
+  bash "$root/deploy/install.sh"
+fi
 cd "$root"
 cmake --preset "$preset" >/dev/null
-cmake --build --preset "$preset"
+cmake --build --preset "$preset" "$@"

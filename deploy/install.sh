@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
-# Installs every Debian package in deploy/debian-packages.txt, Node.js and npm when the machine has none, and
-# the npm packages of web/ (the browser client) and tests/web/ (playwright-core) from their lock files.
+# install.sh [SECTION...]: installs the Debian packages of those sections of deploy/debian-packages.txt (build,
+# run, test; none means all three), Node.js and npm when the machine has none, the npm packages of web/ (the
+# browser client) from its lock file, and with the test section those of tests/web/ (playwright-core).
 # Idempotent: apt-get skips what is present, the package index is refreshed only when something is missing,
 # and `npm ci` runs only when a node_modules does not hold exactly what its lock file names.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/.." && pwd)
-mapfile -t packages < <(grep -v '^\s*#' "$here/debian-packages.txt" | sed '/^\s*$/d')
+[ $# -gt 0 ] || set -- build run test
+sections=("$@")
+mapfile -t packages < <(bash "$here/packages.sh" "${sections[@]}")
 
 missing=()
 for p in "${packages[@]}"; do
@@ -19,7 +22,7 @@ command -v npm >/dev/null || missing+=(nodejs npm)
 sudo=""
 [ "$(id -u)" -eq 0 ] || sudo="sudo"
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "install: all ${#packages[@]} Debian packages present"
+  echo "install: all ${#packages[@]} Debian packages of ${sections[*]} present"
 else
   echo "install: installing ${#missing[@]} Debian packages: ${missing[*]}"
   export DEBIAN_FRONTEND=noninteractive
@@ -42,7 +45,9 @@ npm_current() {
   ' "$1/package-lock.json" "$1/node_modules/.package-lock.json"
 }
 # --ignore-scripts: nothing runs at install; playwright-core downloads no browser (the tests use /usr/bin/chromium).
-for dir in web tests/web; do
+npm_dirs=(web)
+[[ " ${sections[*]} " == *" test "* ]] && npm_dirs+=(tests/web)
+for dir in "${npm_dirs[@]}"; do
   if npm_current "$root/$dir"; then
     echo "install: npm packages of $dir present"
   else

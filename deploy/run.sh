@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# README's run command: installs the Debian packages, builds fayin (release: NDEBUG, as clients face it) and
+# README's run command: installs the Debian packages the server needs (deploy/debian-packages.txt's build and run
+# sections), builds the fayin target alone (release: NDEBUG, as clients face it; no tests, no benchmarks) and
 # runs the therapy server on the embedded default: the store fayin.db in the project root (created and
 # migrated with the default speaker when new, reused when present), the default speaker's head bound and
 # cached there, the web client from web/. A store without an admin gets the user 'admin' with a one-time
@@ -8,7 +9,7 @@
 # docs/accounts.md); Ctrl-C or SIGTERM stops it gracefully. Idempotent: a second run reuses the build and the store.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-bash "$root/deploy/build.sh" release
+bash "$root/deploy/build.sh" release --target fayin
 cd "$root"
 echo "fayin: the default speaker's targets are ENGINEERING ESTIMATES, not measurements (docs/synthesis.md)"
 build/release/fayin user first-admin --db fayin.db

@@ -2,6 +2,7 @@
 # Builds the fuzz preset (clang, libFuzzer, ASan + UBSan) when needed and runs every harness for a bounded time
 # over a copy of its seed corpus (fuzz/corpus/<name>; the committed corpus never grows here):
 #   fuzz/run.sh [SECONDS_PER_HARNESS [HARNESS...]]      (default 20 s, every harness but mview)
+# FAYIN_FUZZ_JOBS harnesses run at once (default: one per core).
 # Prints per harness the executions, exec/s, coverage (cov: edges, ft: features) and the result; exits non-zero
 # when any harness found a crash, leak, timeout or out-of-memory, whose input is left in
 # build/fuzz/crashes/<name>/ (replay: build/fuzz/fuzz/<name>_fuzz <that file>).
@@ -37,21 +38,20 @@ for symbolizer in llvm-symbolizer-16 llvm-symbolizer llvm-symbolizer-14; do
   fi
 done
 
-failed=()
-printf '%-14s %10s %8s %7s %7s  %s\n' harness execs exec/s cov ft result
-for name in "${harnesses[@]}"; do
-  bin=$build/fuzz/${name}_fuzz
-  work=$run_dir/$name
-  crashes=$build/crashes/$name
+# One harness: runs it, then writes its table row to $run_dir/<name>/row and its status to $run_dir/<name>/status.
+run_one() {
+  local name=$1
+  local bin=$build/fuzz/${name}_fuzz work=$run_dir/$name crashes=$build/crashes/$name
   mkdir -p "$work/corpus" "$crashes"
   cp -r "fuzz/corpus/$name/." "$work/corpus/" 2>/dev/null || true
-  options=(-max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10
-           -print_final_stats=1 -artifact_prefix="$crashes/")
+  local options=(-max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10
+                 -print_final_stats=1 -artifact_prefix="$crashes/")
   if [[ -n ${dict[$name]:-} ]]; then options+=(-dict="fuzz/dict/${dict[$name]}.dict"); fi
   # libmatio allocates what a .mat declares before reading it (see above): allow the allocation, keep the RSS limit.
   if [[ $name == mview ]]; then options+=(-malloc_limit_mb=16384); fi
-  status=0
+  local status=0
   nice -n 5 "$bin" "${options[@]}" "$work/corpus" >"$work/log" 2>&1 || status=$?
+  local execs rate cov ft result
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$work/log" | tail -1)
   cov=$( (grep -o 'cov: [0-9]*' "$work/log" || true) | tail -1 | cut -d' ' -f2)
@@ -59,11 +59,32 @@ for name in "${harnesses[@]}"; do
   if ((status == 0)); then
     result=ok
   else
+    local artifact
     artifact=$(sed -n 's/.*Test unit written to //p' "$work/log" | tail -1)
     result="FAILED (exit $status): ${artifact:-no input written}; log $work/log"
-    failed+=("$name")
   fi
-  printf '%-14s %10s %8s %7s %7s  %s\n' "$name" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "$result"
+  printf '%-14s %10s %8s %7s %7s  %s\n' "$name" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "$result" >"$work/row"
+  echo "$status" >"$work/status"
+}
+
+# The harnesses run FAYIN_FUZZ_JOBS at a time (default: one per core); each is single-threaded.
+jobs=${FAYIN_FUZZ_JOBS:-$(nproc)}
+running=0
+for name in "${harnesses[@]}"; do
+  if ((running >= jobs)); then
+    wait -n || true
+    running=$((running - 1))
+  fi
+  run_one "$name" &
+  running=$((running + 1))
+done
+wait
+
+failed=()
+printf '%-14s %10s %8s %7s %7s  %s\n' harness execs exec/s cov ft result
+for name in "${harnesses[@]}"; do
+  cat "$run_dir/$name/row" 2>/dev/null || echo "$name: no result"
+  [[ $(cat "$run_dir/$name/status" 2>/dev/null) == 0 ]] || failed+=("$name")
 done
 
 if ((${#failed[@]} > 0)); then

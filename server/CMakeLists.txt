@@ -1,23 +1,26 @@
-# Each folder is its own library with its dependencies stated; no cycles:
-#   text   (std, bzip2)            pinyin + Hanzi front end, phoneme inventory
-#   synth  (std, Eigen)            sensors, dominance, blending, timing, trajectories
-#   ema    (synth, Eigen, matio)   EMA readers, manifests, head correction, key frames, RMS evaluation
-#   speech (text, synth, espeak)   espeak-ng audio + phoneme events, WAV io, event alignment
-#   mesh   (synth, Eigen, json)    head parts, procedural default head, OBJ/glTF io, manifests
-#   store  (synth, text, sqlite)   database, migrations, speakers and targets
-#   auth   (store, text, sodium)   users, roles, argon2id passwords, sessions, child codes, rate limits, audit log
-#   records (store, auth, text)    children, error records, drills, assignments, plays; the §2 analysis
-#   perception (store, text)       the §5 perception tests: statistics, seeded trial order, tests, answers, results
-#   deform (mesh, synth, store, CGAL in one .cpp)  Sibson weights, DFFD frames, jaw, velum, weights cache
-#   pipeline (text, synth, speech) text -> timeline -> trajectories, the one path every caller takes
-#   report (pipeline)             trajectories as CSV, JSON, SVG for the CLI and the API
-#   stream (mesh, deform, pipeline, meshoptimizer)  clips: synthesized, deformed, quantized, encoded once; their cache
+# Each folder is its own library with its dependencies stated (as linked in its CMakeLists.txt); no cycles:
+#   text   (bzip2)                  pinyin + Hanzi front end, phoneme inventory
+#   synth  (text, Eigen)            sensors, dominance, blending, timing, trajectories
+#   ema    (synth, Eigen, matio, json)  EMA readers, manifests, head correction, key frames, RMS evaluation
+#   speech (synth, text, espeak)    espeak-ng audio + phoneme events, WAV io, event alignment
+#   mesh   (synth, Eigen, json)     head parts, procedural default head, OBJ/glTF io, manifests
+#   store  (synth, text, ema, sqlite)  database, migrations, speakers, targets and recordings
+#   auth   (store, text, sodium)    users, roles, argon2id passwords, sessions, child codes, rate limits, audit log
+#   records (store, auth, text)     children, error records, drills, assignments, plays; the §2 analysis
+#   perception (store, text)        the §5 perception tests: statistics, seeded trial order, tests, answers, results
+#   deform (mesh, synth, store, sqlite; CGAL in one .cpp)  Sibson weights, DFFD frames, jaw, velum, weights cache
+#   pipeline (text, synth, speech)  text -> timeline -> trajectories, the one path every caller takes
+#   report (pipeline, synth, json)  trajectories as CSV, JSON, SVG for the CLI and the API
+#   stream (mesh, deform, pipeline, store, report, meshoptimizer)  clips: synthesized, deformed, quantized, encoded
+#                                   once; their cache
 #   render (stream, mesh, EGL, GLESv2, PNG)  headless EGL snapshots and contact sheets of clips; the render thread
-#   http   (Beast; core without)  listener, sessions, limits, static files, router, metrics
-#   ws     (http, stream)         WebSocket viewers: playback control, pacing, backpressure
-#   rooms  (auth, http)           tele-rehab rooms: the hub (no Beast) and the live channel's session
-#   api    (http core, stream, store)  the JSON resources under /api/v1 and the OpenAPI document
-#   cli    (all of the above)      the subcommands
+#   http_core (json)                router, targets, JSON bodies, static files, MIME, origin rules (no Beast)
+#   http   (http_core, Beast, OpenSSL)  listener, sessions, limits, metrics
+#   ws     (stream, http)           WebSocket viewers: playback control, pacing, backpressure
+#   rooms  (auth, http_core)        tele-rehab rooms: the hub (no Beast); rooms_ws (rooms, http) the live channel
+#   api    (http_core, stream, store, auth, records, perception, rooms, render, report)  the JSON resources under
+#                                   /api/v1 and the OpenAPI document
+#   cli    (all of the above)       the subcommands
 # The executable compiles main.cpp alone and links the libraries.
 add_subdirectory(text)
 add_subdirectory(synth)

@@ -2,16 +2,23 @@
 # FAYIN_SHARED_DIR; tests that need it skip with a message when it is absent.
 set(FAYIN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder beside the project")
 
+# The support every test may use, compiled once: paths (the only source that knows the clone's folder, so
+# that the test objects are the same in every clone), run_command, and a real `fayin serve` to talk to.
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+add_library(fayin_test_support STATIC support/paths.cpp support/run_command.cpp server/server_process.cpp)
+target_include_directories(fayin_test_support PUBLIC "${PROJECT_SOURCE_DIR}/tests")
+target_compile_definitions(fayin_test_support PRIVATE
+  FAYIN_TEST_SHARED_DIR="${FAYIN_SHARED_DIR}"
+  FAYIN_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FAYIN_TEST_BINARY="$<TARGET_FILE:fayin>")
+target_link_libraries(fayin_test_support PUBLIC GTest::gtest Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+
 # fayin_add_test(NAME SOURCES a.cpp ... LIBS lib ... [ENVIRONMENT VAR=value ...])
 function(fayin_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;ENVIRONMENT" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
-  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests")
-  target_compile_definitions(${name} PRIVATE
-    FAYIN_SHARED_DIR="${FAYIN_SHARED_DIR}"
-    FAYIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FAYIN_BINARY="$<TARGET_FILE:fayin>")
+  target_link_libraries(${name} PRIVATE ${T_LIBS} fayin_test_support GTest::gtest_main GTest::gmock)
   add_dependencies(${name} fayin)
   if(T_ENVIRONMENT)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT "${T_ENVIRONMENT}")

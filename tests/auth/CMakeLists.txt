@@ -1,4 +1,4 @@
 fayin_add_test(auth_tests
   SOURCES password_test.cpp token_test.cpp accounts_test.cpp login_test.cpp session_test.cpp child_code_test.cpp
-          audit_test.cpp migration_test.cpp user_cli_test.cpp ../support/run_command.cpp
+          audit_test.cpp migration_test.cpp user_cli_test.cpp
   LIBS fayin_auth fayin_store SQLite::SQLite3 PkgConfig::SODIUM)

@@ -1,6 +1,7 @@
 // `fayin user` as an operator runs it: real processes on a real store; exit 0, 2 for bad input, 1 for a
 // failure of the machine; errors are one line on stderr.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,10 +29,10 @@ class UserCliTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
-  CommandOutput fayin(std::vector<std::string> args) { return run_command(FAYIN_BINARY, args, dir_.string()); }
+  CommandOutput fayin(std::vector<std::string> args) { return run_command(::fayin::testing::fayin_binary(), args, dir_.string()); }
   // Runs fayin with stdin_line on its standard input (through sh, since run_command gives /dev/null).
   CommandOutput fayin_with_stdin(const std::string& stdin_line, const std::string& args) {
-    return run_command("/bin/sh", {"-c", "printf '%s\\n' '" + stdin_line + "' | '" + std::string(FAYIN_BINARY) + "' " + args},
+    return run_command("/bin/sh", {"-c", "printf '%s\\n' '" + stdin_line + "' | '" + std::string(::fayin::testing::fayin_binary()) + "' " + args},
                        dir_.string());
   }
   std::string db() const { return (dir_ / "test.db").string(); }

@@ -1,5 +1,6 @@
 // The fayin executable as a user runs it: real processes, real files, exit statuses and messages.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -26,7 +27,7 @@ class CliTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
-  testing::CommandOutput fayin(std::vector<std::string> args) { return run_command(FAYIN_BINARY, args, dir_.string()); }
+  testing::CommandOutput fayin(std::vector<std::string> args) { return run_command(::fayin::testing::fayin_binary(), args, dir_.string()); }
   std::string db() const { return (dir_ / "test.db").string(); }
 
   std::filesystem::path dir_;
@@ -235,7 +236,7 @@ TEST_F(CliTest, TooManySyllablesIsBadInputNamingTheLimit) {
 
 TEST_F(CliTest, OutputThatCannotBeWrittenIsAFailure) {
   if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "needs /dev/full";
-  const auto r = testing::run_command("/bin/sh", {"-c", std::string("exec '") + FAYIN_BINARY + "' parse zhi1 > /dev/full"});
+  const auto r = testing::run_command("/bin/sh", {"-c", std::string("exec '") + ::fayin::testing::fayin_binary() + "' parse zhi1 > /dev/full"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("standard output"), std::string::npos) << r.err;
   const auto missing = fayin({"synth", "zhi1", "--out", (dir_ / "no" / "x.csv").string(), "--db", db()});

@@ -7,8 +7,9 @@
    its package added to the runtime stage fails here.
 2. The files fayin reads or loads at run time but ldd does not show (espeak-ng's voices, Unihan's readings, and
    when it links EGL, Mesa's EGL vendor library and software rasterizer) are covered the same way.
-3. Every name in the runtime list is a Debian 12 package (apt-cache show), and every name the build stage
-   leaves out of deploy/debian-packages.txt is in that list (a stale exclusion would install, say, Chromium).
+3. Every name in the runtime list is a Debian 12 package (apt-cache show), and the build stage installs the build
+   and run sections of deploy/debian-packages.txt (deploy/packages.sh), none of which is in its test section
+   (which would install, say, Chromium into the image).
 4. The HEALTHCHECK command, run against a real fayin serve (its port put in place of 8080), succeeds, and fails
    against a port where nothing listens.
 
@@ -141,13 +142,16 @@ def test(fayin, source):
         shown = subprocess.run(["apt-cache", "show", "--no-all-versions", name], capture_output=True, text=True)
         check(shown.returncode == 0 and f"Package: {name}" in shown.stdout, f"runtime package '{name}' is not a Debian 12 package")
 
-    with open(os.path.join(source, "deploy", "debian-packages.txt")) as f:
-        known = {l.strip() for l in f if l.strip() and not l.lstrip().startswith("#")}
     build = " ".join(parts[images[0]])
-    m = re.search(r"grep -vxE '([^']+)'", build)
-    check(m is not None, "the build stage's exclusions from deploy/debian-packages.txt were not found")
-    for name in m.group(1).split("|"):
-        check(name in known, f"the build stage leaves out '{name}', which deploy/debian-packages.txt does not list")
+    check(re.search(r"bash deploy/packages.sh build run\s*\\?\s*\|\s*xargs", build) is not None,
+          "the build stage does not install deploy/packages.sh build run")
+    sections = {}
+    for section in ("build", "run", "test"):
+        out = subprocess.run(["bash", os.path.join(source, "deploy", "packages.sh"), section], capture_output=True, text=True)
+        check(out.returncode == 0 and out.stdout.split(), f"deploy/packages.sh {section}: {out.stderr or 'no packages'}")
+        sections[section] = set(out.stdout.split())
+    both = (sections["build"] | sections["run"]) & sections["test"]
+    check(not both, f"packages in the test section and in build or run: {sorted(both)}")
 
     packages, provided = dpkg_database()
     essential = [name for name, (_, is_essential) in packages.items() if is_essential]

@@ -1,4 +1,3 @@
 fayin_add_test(ema_tests
   SOURCES readers_test.cpp labels_test.cpp processing_test.cpp recordings_store_test.cpp ema_cli_test.cpp
-          ../support/run_command.cpp
   LIBS fayin_ema fayin_store fayin_synth)

@@ -1,6 +1,7 @@
 #pragma once
 // Paths into ../shared/ema and the skip every test that needs it takes when it is absent.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -9,7 +10,7 @@
 
 namespace fayin::testing {
 
-inline std::filesystem::path shared_ema() { return std::filesystem::path(FAYIN_SHARED_DIR) / "ema"; }
+inline std::filesystem::path shared_ema() { return std::filesystem::path(::fayin::testing::shared_dir()) / "ema"; }
 
 inline bool have_shared_ema() { return std::filesystem::exists(shared_ema() / "artk-format-fixtures" / "ag500.pos"); }
 
@@ -25,5 +26,5 @@ inline std::string slurp(const std::filesystem::path& p) {
 #define FAYIN_REQUIRE_SHARED_EMA()                                                                    \
   do {                                                                                                \
     if (!::fayin::testing::have_shared_ema())                                                         \
-      GTEST_SKIP() << "needs ../shared/ema (FAYIN_SHARED_DIR=" FAYIN_SHARED_DIR "), which is absent"; \
+      GTEST_SKIP() << "needs ../shared/ema (" << ::fayin::testing::shared_dir() << "), which is absent"; \
   } while (0)

@@ -1,5 +1,6 @@
 // Manifests, head correction, static and key frames, targets, and the RMS evaluation.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 
 #include <Eigen/Geometry>
 #include <random>
@@ -16,7 +17,7 @@ namespace {
 using synth::Pose;
 using synth::Sensor;
 
-std::string manifest_path(const std::string& name) { return std::string(FAYIN_SOURCE_DIR) + "/data/manifests/" + name; }
+std::string manifest_path(const std::string& name) { return std::string(::fayin::testing::source_dir()) + "/data/manifests/" + name; }
 
 Manifest project_manifest(const std::string& name) {
   auto m = parse_manifest(testing::slurp(manifest_path(name)), name);

@@ -1,6 +1,7 @@
 // Readers reproduce artk's text exports byte for byte, read the real files with their verified facts, and
 // name the file, offset or line when an input is truncated or corrupt.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 
 #include <bit>
 #include <cstring>
@@ -185,7 +186,7 @@ TEST(MviewReader, ReadsHaskinsSensorsAndLabels) {
 // fuzz/mview_fuzz.cpp): a PHONES label whose char array's dims promise more characters than matio read. The label
 // was copied for the dims, past the end of the data (a heap overflow); it is cut to the data read.
 TEST(MviewReader, CharArrayShorterThanItsDims) {
-  auto raw = read_mview(FAYIN_SOURCE_DIR "/tests/ema/data/mview-char-overflow.mat");
+  auto raw = read_mview(::fayin::testing::source_dir() + "/tests/ema/data/mview-char-overflow.mat");
   ASSERT_TRUE(raw) << raw.error().message;
   ASSERT_EQ(raw->phones.size(), 2u);
   EXPECT_EQ(raw->phones[0].label.size(), 3u);  // the 3 bytes matio read, not the dims' count

@@ -8,7 +8,7 @@ fayin_add_test(mesh_tests
   SOURCES default_head_test.cpp obj_test.cpp gltf_test.cpp manifest_test.cpp
   LIBS fayin_mesh fayin_mesh_testing fayin_store)
 fayin_add_test(head_export_tests
-  SOURCES head_export_test.cpp ../support/run_command.cpp
+  SOURCES head_export_test.cpp
   LIBS fayin_mesh_testing)
 
 # Looking at the head: mesh_preview DIR writes front, side and inner views as PNG (not a test).

@@ -1,5 +1,6 @@
 // Heads from files: the MakeHuman manifest (when ../shared is present) and a small hand-made manifest.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -15,8 +16,8 @@
 namespace fayin::mesh {
 namespace {
 
-const std::filesystem::path kAssets = std::filesystem::path(FAYIN_SHARED_DIR) / "assets" / "makehuman";
-const std::filesystem::path kManifest = std::filesystem::path(FAYIN_SOURCE_DIR) / "data" / "heads" / "makehuman.json";
+const std::filesystem::path kAssets = std::filesystem::path(::fayin::testing::shared_dir()) / "assets" / "makehuman";
+const std::filesystem::path kManifest = std::filesystem::path(::fayin::testing::source_dir()) / "data" / "heads" / "makehuman.json";
 
 synth::Pose rest_pose() { return store::default_speaker().value().rest_mm; }
 

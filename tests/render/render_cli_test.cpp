@@ -1,6 +1,7 @@
 // fayin render: writes a PNG that libpng reads back, exits 2 with one line for bad input and 1 when rendering
 // is off (FAYIN_RENDER=off), as DESIGN §8 says.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -31,7 +32,7 @@ CommandOutput fayin(std::vector<std::string> args) {
   args.push_back(render::testing::test_db_path());
   args.push_back("--timing");
   args.push_back("table");
-  return run_command(FAYIN_BINARY, args);
+  return run_command(::fayin::testing::fayin_binary(), args);
 }
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
@@ -107,10 +108,10 @@ TEST_F(RenderCli, RenderingSwitchedOffExitsOne) {
 }
 
 TEST(RenderHelp, TheHelpNamesTheRenderCommandAndItsOptions) {
-  const CommandOutput top = run_command(FAYIN_BINARY, {"--help"});
+  const CommandOutput top = run_command(::fayin::testing::fayin_binary(), {"--help"});
   EXPECT_EQ(top.exit_code, 0);
   EXPECT_NE(top.out.find("render"), std::string::npos);
-  const CommandOutput help = run_command(FAYIN_BINARY, {"render", "--help"});
+  const CommandOutput help = run_command(::fayin::testing::fayin_binary(), {"render", "--help"});
   EXPECT_EQ(help.exit_code, 0);
   for (const char* option : {"--t", "--view", "--out", "--width", "--height", "--sheet", "--speaker", "--model", "--db", "FAYIN_RENDER=off"})
     EXPECT_NE(help.out.find(option), std::string::npos) << option;

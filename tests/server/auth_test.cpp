@@ -1,6 +1,7 @@
 // Sign-in, sessions, users and the audit log on a real `fayin serve` (api/auth_routes.cpp, docs/accounts.md):
 // the cookie's attributes, server-side sign-out, rate limits, roles, one-time passwords and the audit trail.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -23,7 +24,7 @@ ServerProcess& server() {
 
 // `fayin user add` on the server's store: the one-time password it prints.
 std::string add_user(const std::string& role, const std::string& name) {
-  CommandOutput r = run_command(FAYIN_BINARY, {"user", "add", "--role", role, name, "--db", server().db().string()});
+  CommandOutput r = run_command(::fayin::testing::fayin_binary(), {"user", "add", "--role", role, name, "--db", server().db().string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   std::smatch m;
   EXPECT_TRUE(std::regex_search(r.out, m, std::regex("one-time password: (\\S+)"))) << r.out;
@@ -186,7 +187,7 @@ TEST_F(AuthTest, BehindATrustedProxyTheForwardedAddressIsTheClients) {
   EXPECT_EQ(wrong_code(proxied.port(), "198.51.100.66").status, 429) << "the attacker's address is limited";
   EXPECT_EQ(wrong_code(proxied.port(), "10.1.1.1, 198.51.100.7").status, 401) << "another client is not";
 
-  CommandOutput added = run_command(FAYIN_BINARY, {"user", "add", "--role", "admin", "proxied.admin", "--db", proxied.db().string()});
+  CommandOutput added = run_command(::fayin::testing::fayin_binary(), {"user", "add", "--role", "admin", "proxied.admin", "--db", proxied.db().string()});
   ASSERT_EQ(added.exit_code, 0) << added.err;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(added.out, m, std::regex("one-time password: (\\S+)"))) << added.out;

@@ -2,6 +2,7 @@
 // imported into a real server's store with `fayin import`, its clip is streamed over the WebSocket, and the
 // decoded tongue follows the recording's tongue tip, read here from the file on its own.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 
 #include <algorithm>
 #include <array>
@@ -39,12 +40,12 @@ HttpResult api(const std::string& method, const std::string& target, const std::
   return http_request(server().port(), method, target, body, "application/json", session_headers(cookie()));
 }
 
-std::string manifest_path() { return std::string(FAYIN_SOURCE_DIR) + "/data/manifests/mocha-fsew0.json"; }
+std::string manifest_path() { return std::string(::fayin::testing::source_dir()) + "/data/manifests/mocha-fsew0.json"; }
 std::string mocha_file() { return (shared_ema() / "mocha-timit-fsew0" / "fsew0_001.ema").string(); }
 
 // fayin import of fsew0_001 into the running server's store as speaker.
 void import_mocha(const std::string& speaker, const std::string& manifest = manifest_path()) {
-  const CommandOutput out = run_command(FAYIN_BINARY, {"import", "--db", server().db().string(), "--speaker", speaker,
+  const CommandOutput out = run_command(::fayin::testing::fayin_binary(), {"import", "--db", server().db().string(), "--speaker", speaker,
                                                        "--manifest", manifest, mocha_file()});
   ASSERT_EQ(out.exit_code, 0) << out.out << out.err;
 }
@@ -253,7 +254,7 @@ TEST(RecordingClip, BadRequestsNameTheField) {
     import_mocha("fsew0_errors");
     cases.push_back({{{"recording", "fsew0_999"}, {"speaker", "fsew0_errors"}}, 404, "fsew0_999"});
   } else {
-    std::cout << "needs ../shared/ema (FAYIN_SHARED_DIR=" FAYIN_SHARED_DIR ") for the unknown recording of an imported speaker\n";
+    std::cout << "needs ../shared/ema (" << ::fayin::testing::shared_dir() << ") for the unknown recording of an imported speaker\n";
   }
   for (const Case& c : cases) {
     HttpResult r = api("POST", "/api/v1/clips", c.body.dump());

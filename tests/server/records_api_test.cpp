@@ -3,6 +3,7 @@
 // nothing stored, the audit trail (ids, never content), complete erasure, the §2 analysis of hand-made records,
 // the proposed drill, a child playing its assignment, and the retention purge of old audio.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 
 #include <algorithm>
 #include <array>
@@ -807,13 +808,13 @@ TEST_F(RecordsApiTest, AChangeWhoseAuditEntryCannotBeWrittenIsNotStored) {
 
 TEST_F(RecordsApiTest, RetentionDaysAreValidated) {
   for (const char* bad : {"-1", "36501", "abc", "1.5"}) {
-    const CommandOutput r = run_command(FAYIN_BINARY, {"serve", "--listen", "127.0.0.1:0", "--db", (server().dir() / "unused.db").string(),
+    const CommandOutput r = run_command(::fayin::testing::fayin_binary(), {"serve", "--listen", "127.0.0.1:0", "--db", (server().dir() / "unused.db").string(),
                                                        "--audio-retention-days", bad});
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
     EXPECT_NE(r.err.find("--audio-retention-days"), std::string::npos) << bad << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad << ": one line: " << r.err;
   }
-  const CommandOutput help = run_command(FAYIN_BINARY, {"serve", "--help"});
+  const CommandOutput help = run_command(::fayin::testing::fayin_binary(), {"serve", "--help"});
   EXPECT_NE(help.out.find("--audio-retention-days"), std::string::npos) << help.out;
 }
 

@@ -3,6 +3,7 @@
 // welcome, the teacher's control reaching every follower with the same seq and anchor, a follower's control
 // refused, chat and presence, revocation, the teacher leaving or dropping, the idle close, shutdown and the audit.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 
 #include <chrono>
 #include <functional>
@@ -423,11 +424,11 @@ TEST(RoomsServeOptions, BadRoomTimesExitWithStatus2NamingTheOption) {
            {"--room-idle-minutes", "0"}, {"--room-idle-minutes", "1441"}, {"--room-idle-seconds", "-1"}, {"--room-owner-grace-seconds", "0"}}) {
     std::vector<std::string> full = {"serve", "--db", "/nonexistent-dir/never.db"};
     full.insert(full.end(), args.begin(), args.end());
-    const CommandOutput r = run_command(FAYIN_BINARY, full);
+    const CommandOutput r = run_command(::fayin::testing::fayin_binary(), full);
     EXPECT_EQ(r.exit_code, 2) << args[0] << " " << r.err;
     EXPECT_NE(r.err.find(args[0]), std::string::npos) << r.err;
   }
-  const CommandOutput help = run_command(FAYIN_BINARY, {"serve", "--help"});
+  const CommandOutput help = run_command(::fayin::testing::fayin_binary(), {"serve", "--help"});
   EXPECT_NE(help.out.find("--room-idle-minutes"), std::string::npos);
   EXPECT_EQ(help.out.find("--room-idle-seconds"), std::string::npos);  // a test's option
 }

@@ -1,4 +1,5 @@
 #include "server_process.hpp"
+#include "support/paths.hpp"
 
 #include <gtest/gtest.h>
 
@@ -33,8 +34,8 @@ ServerProcess::ServerProcess(std::vector<std::string> extra_args, std::filesyste
   db_ = store.empty() ? dir_ / "fayin.db" : std::move(store);
   int pipe_fds[2];
   if (pipe(pipe_fds) != 0) throw std::runtime_error("pipe");
-  std::vector<std::string> args = {FAYIN_BINARY, "serve", "--listen", "127.0.0.1:0", "--db", db_.string(), "--web",
-                                   std::string(FAYIN_SOURCE_DIR) + "/web"};
+  std::vector<std::string> args = {::fayin::testing::fayin_binary(), "serve", "--listen", "127.0.0.1:0", "--db", db_.string(), "--web",
+                                   std::string(::fayin::testing::source_dir()) + "/web"};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   pid_ = fork();
   if (pid_ == 0) {
@@ -128,7 +129,7 @@ HttpResult http_request(unsigned short port, const std::string& method, const st
 Headers session_headers(const std::string& cookie) { return {{"Cookie", cookie}, {"Origin", "http://127.0.0.1"}}; }
 
 std::string sign_in_staff(const ServerProcess& server, const std::string& role, const std::string& name) {
-  const CommandOutput added = run_command(FAYIN_BINARY, {"user", "add", "--role", role, name, "--db", server.db().string()});
+  const CommandOutput added = run_command(::fayin::testing::fayin_binary(), {"user", "add", "--role", role, name, "--db", server.db().string()});
   std::smatch m;
   if (added.exit_code != 0 || !std::regex_search(added.out, m, std::regex("one-time password: (\\S+)"))) {
     ADD_FAILURE() << "fayin user add " << name << ": " << added.out << added.err;

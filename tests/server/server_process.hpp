@@ -11,7 +11,7 @@ namespace fayin::testing {
 
 class ServerProcess {
  public:
-  // Starts FAYIN_BINARY serve --listen 127.0.0.1:0 --db <tmp>/fayin.db plus extra_args and waits for its
+  // Starts fayin_binary() serve --listen 127.0.0.1:0 --db <tmp>/fayin.db plus extra_args and waits for its
   // "listening on" line (the first start binds the head: a few seconds at most).
   // store: serve that store instead (another server's, say; SQLite in WAL mode takes both); it is not removed.
   explicit ServerProcess(std::vector<std::string> extra_args = {}, std::filesystem::path store = {});

@@ -1,6 +1,7 @@
 // The therapy server as a browser meets it: a real `fayin serve` on 127.0.0.1, real HTTP and WebSocket
 // clients. Frames are decoded and compared with `fayin deform` output of the same text.
 #include <gtest/gtest.h>
+#include "support/paths.hpp"
 #include <sys/socket.h>
 
 #include <algorithm>
@@ -259,7 +260,7 @@ TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
   ASSERT_EQ(frames.size(), clip["frame_count"].get<std::size_t>());
 
   const std::filesystem::path out = server().dir() / "deform";
-  CommandOutput d = run_command(FAYIN_BINARY, {"deform", text, "--out", out.string(), "--fps", "60", "--db", server().db().string()});
+  CommandOutput d = run_command(::fayin::testing::fayin_binary(), {"deform", text, "--out", out.string(), "--fps", "60", "--db", server().db().string()});
   ASSERT_EQ(d.exit_code, 0) << d.err;
 
   const json& layout = clip["layout"];
@@ -431,7 +432,7 @@ TEST(ServeCommand, BadArgumentsExitWithStatus2AndOneLineNamingTheOption) {
            {"--trusted-proxy", "nonsense"}, {"--trusted-proxy", "10.0.0.1:80"}}) {
     std::vector<std::string> full = {"serve", "--db", "/nonexistent-dir/never.db"};
     full.insert(full.end(), args.begin(), args.end());
-    const CommandOutput r = run_command(FAYIN_BINARY, full);
+    const CommandOutput r = run_command(::fayin::testing::fayin_binary(), full);
     EXPECT_EQ(r.exit_code, 2) << args[0] << " " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find(args[0]), std::string::npos) << r.err;

@@ -1,4 +1,5 @@
 #include "synth/speaker_table.hpp"
+#include "support/paths.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +16,7 @@ std::string read(const std::string& path) {
   return s.str();
 }
 
-const std::string kTable = FAYIN_SOURCE_DIR "/data/default_speaker/targets.tsv";
+const std::string kTable = ::fayin::testing::source_dir() + "/data/default_speaker/targets.tsv";
 
 TEST(SpeakerTable, ProjectTableParsesWithRestAndDominance) {
   auto speaker = parse_speaker_table(read(kTable), "targets.tsv");

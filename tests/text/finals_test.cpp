@@ -1,4 +1,5 @@
 #include "text/finals.hpp"
+#include "support/paths.hpp"
 
 #include <gtest/gtest.h>
 
@@ -63,7 +64,7 @@ TEST(Finals, EverySegmentIsAPhonemeOfTheInventory) {
 }
 
 TEST(Finals, PhonemesMatchTheReferenceTable) {
-  const std::filesystem::path tsv = std::filesystem::path(FAYIN_SHARED_DIR) / "reference/mandarin_finals.tsv";
+  const std::filesystem::path tsv = std::filesystem::path(::fayin::testing::shared_dir()) / "reference/mandarin_finals.tsv";
   if (!std::filesystem::exists(tsv)) GTEST_SKIP() << "needs " << tsv.string();
   std::ifstream in(tsv);
   int rows = 0;
