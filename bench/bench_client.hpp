@@ -3,6 +3,7 @@
 // added with `fayin user add --password-stdin`, a blocking HTTP request, a WebSocket on its own strand, and the
 // server's CPU, RSS and open descriptors from /proc. stream_bench takes the /proc part (its server launcher and
 // its HTTP calls are asynchronous, for the first-frame timings, so they stay its own).
+#include <fmt/format.h>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -11,7 +12,6 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
@@ -52,9 +52,9 @@ using json = nlohmann::json;
 // ---------------------------------------------------------------------------------------------- /proc
 
 struct ProcSample {
-  double cpu_s = 0;   // utime + stime
-  double rss_mb = 0;  // VmRSS = anon_mb + file_mb + shmem_mb
-  double hwm_mb = 0;  // VmHWM
+  double cpu_s = 0;     // utime + stime
+  double rss_mb = 0;    // VmRSS = anon_mb + file_mb + shmem_mb
+  double hwm_mb = 0;    // VmHWM
   double anon_mb = 0;   // RssAnon: the heap and thread stacks
   double file_mb = 0;   // RssFile: mapped files (the binary, libraries, Mesa's drivers)
   double shmem_mb = 0;  // RssShmem: shared memory (SQLite's -shm index of the WAL)

@@ -165,8 +165,8 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   if (g_triad_bytes_per_s > 0 && g_frame_bytes_per_s > 0)
-    std::printf("deform: %.0f frames/s, %.2f GB/s of frame traffic (%.2f MB per frame); triad %.2f GB/s; ratio %.0f %%\n",
-                g_frames_per_s, g_frame_bytes_per_s / 1e9, static_cast<double>(g_frame_bytes) / 1e6,
-                g_triad_bytes_per_s / 1e9, 100.0 * g_frame_bytes_per_s / g_triad_bytes_per_s);
+    std::printf("deform: %.0f frames/s, %.2f GB/s of frame traffic (%.2f MB per frame); triad %.2f GB/s; ratio %.0f %%\n", g_frames_per_s,
+                g_frame_bytes_per_s / 1e9, static_cast<double>(g_frame_bytes) / 1e6, g_triad_bytes_per_s / 1e9,
+                100.0 * g_frame_bytes_per_s / g_triad_bytes_per_s);
   return 0;
 }

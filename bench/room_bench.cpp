@@ -1,5 +1,6 @@
 // Tele-rehab room load benchmark (docs/rooms.md): spawns `fayin serve` on loopback, opens R rooms of one teacher,
-// and gives each V viewers that join with an invite of their own (a member holds at most 4 connections) and hold the room's live channel and a frame stream
+// and gives each V viewers that join with an invite of their own (a member holds at most 4 connections) and hold the room's live channel
+// and a frame stream
 // (/api/v1/stream). Every viewer follows the room state as docs/rooms.md says a page does: it estimates the
 // server's clock from pongs (the offset of the round trip with the smallest delay) and, on each state, plays its
 // stream from the frame the state gives at the estimated server time (then pauses when the state is paused).
@@ -11,6 +12,7 @@
 // (% of one core) and RSS; the client's own CPU. Client and server share the machine. Standalone; prints figures.
 //
 //   fayin_room_bench [--fayin PATH] [--rooms 100] [--viewers 5] [--seconds 20] [--threads 2] [--server-threads 2]
+#include <fmt/format.h>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
@@ -20,7 +22,6 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
@@ -68,14 +69,12 @@ constexpr std::size_t kMaxRooms = 500;
 constexpr std::size_t kMaxViewers = 20;
 constexpr double kMaxSeconds = 120;
 constexpr auto kSampleInterval = std::chrono::milliseconds(50);
-constexpr int kPings = 8;                  // per viewer, before it follows: the clock offset's estimate
+constexpr int kPings = 8;  // per viewer, before it follows: the clock offset's estimate
 constexpr double kSpeed = 0.25;
 constexpr std::size_t kMaxConnectsInFlight = 64;
 
 double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
-double unix_ms_exact() {
-  return std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
+double unix_ms_exact() { return std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count(); }
 
 struct Options {
   std::string fayin = FAYIN_BINARY;
@@ -101,9 +100,7 @@ double number(const std::string& s, const char* what) {
     const double v = std::stod(s, &used);
     if (used != s.size()) throw std::invalid_argument(s);
     return v;
-  } catch (const std::exception&) {
-    usage(fmt::format("{}: '{}' is not a number", what, s));
-  }
+  } catch (const std::exception&) { usage(fmt::format("{}: '{}' is not a number", what, s)); }
 }
 
 Options parse_options(int argc, char** argv) {
@@ -118,18 +115,25 @@ Options parse_options(int argc, char** argv) {
     const std::string value = argv[++i];
     const auto whole = [&](std::size_t lo, std::size_t hi) {
       const double v = number(value, arg.c_str());
-      if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi)) usage(fmt::format("{}: must be {}-{}", arg, lo, hi));
+      if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
+        usage(fmt::format("{}: must be {}-{}", arg, lo, hi));
       return static_cast<std::size_t>(v);
     };
-    if (arg == "--fayin") o.fayin = value;
-    else if (arg == "--rooms") o.rooms = whole(1, kMaxRooms);
-    else if (arg == "--viewers") o.viewers = whole(1, kMaxViewers);
-    else if (arg == "--threads") o.threads = static_cast<int>(whole(1, 64));
-    else if (arg == "--server-threads") o.server_threads = static_cast<int>(whole(1, 64));
+    if (arg == "--fayin")
+      o.fayin = value;
+    else if (arg == "--rooms")
+      o.rooms = whole(1, kMaxRooms);
+    else if (arg == "--viewers")
+      o.viewers = whole(1, kMaxViewers);
+    else if (arg == "--threads")
+      o.threads = static_cast<int>(whole(1, 64));
+    else if (arg == "--server-threads")
+      o.server_threads = static_cast<int>(whole(1, 64));
     else if (arg == "--seconds") {
       o.seconds = number(value, "--seconds");
       if (!(o.seconds >= 5 && o.seconds <= kMaxSeconds)) usage(fmt::format("--seconds must be in [5, {}]", kMaxSeconds));
-    } else usage("unknown option " + arg);
+    } else
+      usage("unknown option " + arg);
   }
   return o;
 }
@@ -151,7 +155,8 @@ std::int64_t frame_at(const json& s, double t_ms) {
   state.anchor_ms = s["anchor_ms"].get<std::int64_t>();
   state.speed = s["speed"].get<double>();
   state.loop = s["loop"].get<bool>();
-  for (const json& c : s["clips"]) state.clips.push_back({c["id"].get<std::string>(), "", c["frames"].get<std::int64_t>(), c["fps"].get<double>()});
+  for (const json& c : s["clips"])
+    state.clips.push_back({c["id"].get<std::string>(), "", c["frames"].get<std::int64_t>(), c["fps"].get<double>()});
   return fayin::rooms::frame_at(state, static_cast<std::int64_t>(std::floor(t_ms)));
 }
 
@@ -242,7 +247,8 @@ int run(const Options& o) {
   // A teacher, R children, R rooms, V invites and joins each (a member and a child session per viewer).
   constexpr std::string_view kPassword = "fayin room bench password";
   add_user(o.fayin, server.db(), "teacher", "bench", kPassword);
-  const std::string teacher = expect(http(port, bhttp::verb::post, "/api/v1/session", {{"name", "bench"}, {"password", kPassword}}, ""), 201, "sign-in").cookie;
+  const std::string teacher =
+      expect(http(port, bhttp::verb::post, "/api/v1/session", {{"name", "bench"}, {"password", kPassword}}, ""), 201, "sign-in").cookie;
   const json clip_json = http(port, bhttp::verb::post, "/api/v1/clips", {{"text", o.text}, {"fps", 60}}, teacher).body;
   const Clip clip{clip_json["id"].get<std::string>(), clip_json["frame_count"].get<std::int64_t>(), clip_json["fps"].get<double>()};
   fmt::print("clip {}: {} frames at {} fps ({:.1f} s at speed {})\n", clip.id, clip.frames, clip.fps,
@@ -256,20 +262,29 @@ int run(const Options& o) {
   std::vector<std::vector<std::string>> cookies(o.rooms);
   for (std::size_t r = 0; r < o.rooms; ++r) {
     const json child = expect(http(port, bhttp::verb::post, "/api/v1/children",
-                                   {{"pseudonym", fmt::format("bench-{}", r)}, {"birth_year", 2018}, {"hearing", "none"},
-                                    {"consent", {{"given_by", "parent"}, {"date", "2024-01-01"}}}}, teacher), 201, "child").body;
+                                   {{"pseudonym", fmt::format("bench-{}", r)},
+                                    {"birth_year", 2018},
+                                    {"hearing", "none"},
+                                    {"consent", {{"given_by", "parent"}, {"date", "2024-01-01"}}}},
+                                   teacher),
+                              201, "child")
+                           .body;
     auto room = std::make_unique<Room>();
     room->id = expect(http(port, bhttp::verb::post, "/api/v1/rooms", {{"child", child["child"]["id"]}}, teacher), 201, "room")
-                   .body["room"]["id"].get<std::int64_t>();
+                   .body["room"]["id"]
+                   .get<std::int64_t>();
     const auto new_token = [&] {
-      return expect(http(port, bhttp::verb::post, fmt::format("/api/v1/rooms/{}/invites", room->id), {{"as", "parent"}}, teacher), 201, "invite")
-          .body["token"].get<std::string>();
+      return expect(http(port, bhttp::verb::post, fmt::format("/api/v1/rooms/{}/invites", room->id), {{"as", "parent"}}, teacher), 201,
+                    "invite")
+          .body["token"]
+          .get<std::string>();
     };
     // Every join counts against its address (docs/rooms.md): each room's family joins from a loopback address
     // of its own, as families do from their own homes.
     const std::string from = fmt::format("127.1.{}.{}", r / 250, r % 250 + 1);
     for (std::size_t v = 0; v < o.viewers; ++v)
-      cookies[r].push_back(expect(http(port, bhttp::verb::post, "/api/v1/rooms/join", {{"token", new_token()}}, "", from), 200, "join").cookie);
+      cookies[r].push_back(
+          expect(http(port, bhttp::verb::post, "/api/v1/rooms/join", {{"token", new_token()}}, "", from), 200, "join").cookie);
     rooms.push_back(std::move(room));
   }
 
@@ -329,11 +344,14 @@ int run(const Options& o) {
             vp->offset_ms = m["server_ms"].get<double>() - (m["t"].get<double>() + now) / 2;
           }
           if (vp->pings_answered + 1 < kPings) vp->live->send(json{{"type", "ping"}, {"t", unix_ms_exact()}}.dump());
-          if (++vp->pings_answered == kPings && vp->pending_state && !(*vp->pending_state)["clips"].empty()) follow(*vp, *vp->pending_state, clip);
+          if (++vp->pings_answered == kPings && vp->pending_state && !(*vp->pending_state)["clips"].empty())
+            follow(*vp, *vp->pending_state, clip);
         } else if (m["type"] == "state") {
           vp->receipts.push_back({m["state"]["seq"].get<std::uint64_t>(), Clock::now()});
-          if (vp->pings_answered < kPings) vp->pending_state = m["state"];
-          else follow(*vp, m["state"], clip);
+          if (vp->pings_answered < kPings)
+            vp->pending_state = m["state"];
+          else
+            follow(*vp, m["state"], clip);
         }
       });
       throttle(started++);
@@ -374,9 +392,12 @@ int run(const Options& o) {
     const auto now = Clock::now();
     if (now >= next_change) {
       for (auto& room : rooms) {
-        if (phase == 0) control(*room, {{"action", "pause"}});
-        else if (phase == 1) control(*room, {{"action", "seek"}, {"frame", static_cast<std::int64_t>((cycle * 13 + 7) % clip.frames)}});
-        else control(*room, {{"action", "play"}});
+        if (phase == 0)
+          control(*room, {{"action", "pause"}});
+        else if (phase == 1)
+          control(*room, {{"action", "seek"}, {"frame", static_cast<std::int64_t>((cycle * 13 + 7) % clip.frames)}});
+        else
+          control(*room, {{"action", "play"}});
       }
       phase = (phase + 1) % 3;
       if (phase == 0) ++cycle;
@@ -392,7 +413,8 @@ int run(const Options& o) {
       }
       if (!playing) continue;
       std::vector<std::int64_t> frames;
-      for (std::size_t i = 0; i < o.viewers; ++i) frames.push_back(viewers[r * o.viewers + i]->latest_frame.load(std::memory_order_relaxed));
+      for (std::size_t i = 0; i < o.viewers; ++i)
+        frames.push_back(viewers[r * o.viewers + i]->latest_frame.load(std::memory_order_relaxed));
       if (std::any_of(frames.begin(), frames.end(), [](std::int64_t f) { return f < 0; })) continue;
       const auto spread = static_cast<double>(circular_spread(frames, clip.frames));
       spread_playing.push_back(spread);
@@ -433,7 +455,8 @@ int run(const Options& o) {
   }
   const Summary s = summarize(spread_playing), st = summarize(spread_steady), l = summarize(latency);
   const auto pct = [](std::size_t a, std::size_t n) { return n ? 100.0 * static_cast<double>(a) / static_cast<double>(n) : 0.0; };
-  fmt::print("\nR = {} rooms x V = {} viewers, {:.1f} s window, speed {}, owner: pause/seek/play every 4 s\n", o.rooms, o.viewers, window_s, kSpeed);
+  fmt::print("\nR = {} rooms x V = {} viewers, {:.1f} s window, speed {}, owner: pause/seek/play every 4 s\n", o.rooms, o.viewers, window_s,
+             kSpeed);
   fmt::print("  sync spread, frames (max - min across a room's viewers, 50 ms samples while playing)\n");
   fmt::print("    all samples        p50 {:.0f}  p99 {:.0f}  max {:.0f}   within 1 frame {:.2f}%   (n={})\n", s.p50, s.p99, s.max,
              pct(within_one, s.n), s.n);
@@ -445,9 +468,10 @@ int run(const Options& o) {
   fmt::print("  state propagation ms (control sent -> state received)  p50 {:.2f}  p99 {:.2f}  max {:.2f}   (n={}, not received {})\n",
              l.p50, l.p99, l.max, l.n, missing);
   fmt::print("  frames delivered /s (all viewers)   {:.0f}   ({:.1f} per viewer; the clip at speed {} is {:.0f} fps)\n",
-             static_cast<double>(frames1 - frames0) / window_s, static_cast<double>(frames1 - frames0) / window_s / static_cast<double>(viewers.size()),
-             kSpeed, clip.fps * kSpeed);
-  fmt::print("  server CPU (% of one core)  {:.1f}    RSS MB now / peak  {:.1f} / {:.1f}\n", 100.0 * (p1.cpu_s - p0.cpu_s) / window_s, p1.rss_mb, p1.hwm_mb);
+             static_cast<double>(frames1 - frames0) / window_s,
+             static_cast<double>(frames1 - frames0) / window_s / static_cast<double>(viewers.size()), kSpeed, clip.fps * kSpeed);
+  fmt::print("  server CPU (% of one core)  {:.1f}    RSS MB now / peak  {:.1f} / {:.1f}\n", 100.0 * (p1.cpu_s - p0.cpu_s) / window_s,
+             p1.rss_mb, p1.hwm_mb);
   fmt::print("  bench client CPU (% of one core)  {:.1f}\n", 100.0 * (c1 - c0) / window_s);
   const int status = server.stop();
   fmt::print("server exited with status {}\n", status);

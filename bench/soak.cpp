@@ -17,8 +17,8 @@
 //
 //   fayin_soak [--fayin PATH] [--seconds 300] [--viewers 50] [--logins 2] [--writers 2] [--threads 2]
 //              [--server-threads 2] [--csv fayin_soak.csv] [--svg fayin_soak.svg] [--ignore-rss]
-#include <boost/asio/executor_work_guard.hpp>
 #include <fmt/format.h>
+#include <boost/asio/executor_work_guard.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -51,8 +51,8 @@ using Clock = std::chrono::steady_clock;
 constexpr double kMaxSeconds = 24 * 3600;
 constexpr std::size_t kMaxViewers = 1000;
 constexpr std::size_t kMaxWorkers = 32;
-constexpr double kRssGrowthTolerance = 0.10;  // the last third's median RSS at most 10 % over the second third's
-constexpr double kFdGrowthTolerance = 5;      // and its median descriptor count at most 5 over it
+constexpr double kRssGrowthTolerance = 0.10;    // the last third's median RSS at most 10 % over the second third's
+constexpr double kFdGrowthTolerance = 5;        // and its median descriptor count at most 5 over it
 constexpr int kHoldMin_s = 5, kHoldMax_s = 30;  // a viewer's connection, before it hangs up and comes back
 constexpr auto kWritePause = std::chrono::milliseconds(50);
 constexpr auto kLoginPause = std::chrono::milliseconds(250);
@@ -85,9 +85,7 @@ double number(const std::string& s, const std::string& what) {
     const double v = std::stod(s, &used);
     if (used != s.size()) throw std::invalid_argument(s);
     return v;
-  } catch (const std::exception&) {
-    usage(fmt::format("{}: '{}' is not a number", what, s));
-  }
+  } catch (const std::exception&) { usage(fmt::format("{}: '{}' is not a number", what, s)); }
 }
 
 Options parse_options(int argc, char** argv) {
@@ -103,21 +101,31 @@ Options parse_options(int argc, char** argv) {
     const std::string value = argv[++i];
     const auto whole = [&](std::size_t lo, std::size_t hi) {
       const double v = number(value, arg);
-      if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi)) usage(fmt::format("{}: must be {}-{}", arg, lo, hi));
+      if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
+        usage(fmt::format("{}: must be {}-{}", arg, lo, hi));
       return static_cast<std::size_t>(v);
     };
-    if (arg == "--fayin") o.fayin = value;
+    if (arg == "--fayin")
+      o.fayin = value;
     else if (arg == "--seconds") {
       o.seconds = number(value, arg);
       if (!(o.seconds >= 10 && o.seconds <= kMaxSeconds)) usage(fmt::format("--seconds must be in [10, {}]", kMaxSeconds));
-    } else if (arg == "--viewers") o.viewers = whole(0, kMaxViewers);
-    else if (arg == "--logins") o.logins = whole(0, kMaxWorkers);
-    else if (arg == "--writers") o.writers = whole(0, kMaxWorkers);
-    else if (arg == "--threads") o.threads = static_cast<int>(whole(1, 64));
-    else if (arg == "--server-threads") o.server_threads = static_cast<int>(whole(1, 64));
-    else if (arg == "--csv") o.csv = value;
-    else if (arg == "--svg") o.svg = value;
-    else usage("unknown option " + arg);
+    } else if (arg == "--viewers")
+      o.viewers = whole(0, kMaxViewers);
+    else if (arg == "--logins")
+      o.logins = whole(0, kMaxWorkers);
+    else if (arg == "--writers")
+      o.writers = whole(0, kMaxWorkers);
+    else if (arg == "--threads")
+      o.threads = static_cast<int>(whole(1, 64));
+    else if (arg == "--server-threads")
+      o.server_threads = static_cast<int>(whole(1, 64));
+    else if (arg == "--csv")
+      o.csv = value;
+    else if (arg == "--svg")
+      o.svg = value;
+    else
+      usage("unknown option " + arg);
   }
   return o;
 }
@@ -145,7 +153,8 @@ std::optional<Answer> call(Counters& c, unsigned short port, bhttp::verb verb, c
   try {
     Answer a = http(port, verb, target, body, cookie, "", raw, type);
     if (a.status != status) {
-      c.error(c.non_2xx, fmt::format("{} {}: {} (expected {}) {}", std::string(bhttp::to_string(verb)), target, a.status, status, a.body.dump().substr(0, 200)));
+      c.error(c.non_2xx, fmt::format("{} {}: {} (expected {}) {}", std::string(bhttp::to_string(verb)), target, a.status, status,
+                                     a.body.dump().substr(0, 200)));
       return std::nullopt;
     }
     return a;
@@ -163,15 +172,17 @@ void writer(unsigned short port, const std::string& cookie, std::int64_t child, 
   const std::string audio = fayin::testing::pcm16_wav(4000);  // 8 kB
   std::vector<std::int64_t> made;
   for (std::uint64_t i = 0; !stop.load(); ++i) {
-    const auto r = call(c, port, bhttp::verb::post, base, {{"target", "zhi1"}, {"produced", i % 3 ? "zi1" : "zhi1"}, {"date", "2024-03-04"}, {"note", "soak"}},
-                        cookie, 201);
+    const auto r = call(c, port, bhttp::verb::post, base,
+                        {{"target", "zhi1"}, {"produced", i % 3 ? "zi1" : "zhi1"}, {"date", "2024-03-04"}, {"note", "soak"}}, cookie, 201);
     if (r && r->body.contains("record")) {
       made.push_back(r->body["record"]["id"].get<std::int64_t>());
       c.writes.fetch_add(1);
-      if (i % 5 == 4 && call(c, port, bhttp::verb::put, fmt::format("{}/{}/audio", base, made.back()), nullptr, cookie, 200, audio, "audio/wav"))
+      if (i % 5 == 4 &&
+          call(c, port, bhttp::verb::put, fmt::format("{}/{}/audio", base, made.back()), nullptr, cookie, 200, audio, "audio/wav"))
         c.writes.fetch_add(1);
     }
-    if (i % 10 == 9 && made.size() > 10 && call(c, port, bhttp::verb::delete_, fmt::format("{}/{}", base, made[made.size() - 10]), nullptr, cookie, 204)) {
+    if (i % 10 == 9 && made.size() > 10 &&
+        call(c, port, bhttp::verb::delete_, fmt::format("{}/{}", base, made[made.size() - 10]), nullptr, cookie, 204)) {
       made.erase(made.end() - 10);
       c.writes.fetch_add(1);
     }
@@ -219,7 +230,8 @@ void open_viewer(Viewer& v, net::io_context& ioc, const tcp::endpoint& ep, const
           return;
         }
         const json m = json::parse(data, nullptr, false);
-        if (m.is_object() && m.value("type", "") == "error") cp->error(cp->ws_error_messages, "stream error message: " + data.substr(0, 200));
+        if (m.is_object() && m.value("type", "") == "error")
+          cp->error(cp->ws_error_messages, "stream error message: " + data.substr(0, 200));
       },
       [vp, cp](beast::error_code ec) {
         cp->viewers_open.fetch_sub(1);
@@ -227,8 +239,9 @@ void open_viewer(Viewer& v, net::io_context& ioc, const tcp::endpoint& ep, const
         // `closed`, or `operation_aborted` when the close handshake completed first).
         const bool asked = vp->socket->closing() && (ec == websocket::error::closed || ec == net::error::operation_aborted);
         if (!asked)
-          cp->error(cp->ws_dropped, fmt::format("viewer dropped: {} (close code {}, '{}')", ec.message(), static_cast<int>(vp->socket->reason().code),
-                                                std::string(vp->socket->reason().reason.data(), vp->socket->reason().reason.size())));
+          cp->error(cp->ws_dropped,
+                    fmt::format("viewer dropped: {} (close code {}, '{}')", ec.message(), static_cast<int>(vp->socket->reason().code),
+                                std::string(vp->socket->reason().reason.data(), vp->socket->reason().reason.size())));
         vp->done = true;
       });
   v.socket = socket;
@@ -266,7 +279,9 @@ double median(std::vector<double> v) {
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
-double mean(const std::vector<double>& v) { return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); }
+double mean(const std::vector<double>& v) {
+  return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
 
 // The sum of a Prometheus metric's samples in /metrics text; -1 when absent.
 double metric(const std::string& text, const std::string& name) {
@@ -292,17 +307,15 @@ std::string metrics_text(unsigned short port) {
     bhttp::response<bhttp::string_body> res;
     bhttp::read(stream, buffer, res);
     return res.body();
-  } catch (const std::exception&) {
-    return "";
-  }
+  } catch (const std::exception&) { return ""; }
 }
 
 void write_csv(const std::string& path, const std::vector<Sample>& samples) {
   std::ofstream out(path);
   out << "t_s,rss_mb,rss_anon_mb,rss_file_mb,rss_shmem_mb,fds,threads,cpu_pct,viewers_open,frames,writes,logins,errors\n";
   for (const Sample& s : samples)
-    out << fmt::format("{:.1f},{:.2f},{:.2f},{:.2f},{:.2f},{},{},{:.1f},{},{},{},{},{}\n", s.t_s, s.rss_mb, s.anon_mb, s.file_mb, s.shmem_mb, s.fds,
-                       s.threads, s.cpu_pct, s.viewers_open, s.frames, s.writes, s.logins, s.errors);
+    out << fmt::format("{:.1f},{:.2f},{:.2f},{:.2f},{:.2f},{},{},{:.1f},{},{},{},{},{}\n", s.t_s, s.rss_mb, s.anon_mb, s.file_mb,
+                       s.shmem_mb, s.fds, s.threads, s.cpu_pct, s.viewers_open, s.frames, s.writes, s.logins, s.errors);
 }
 
 // Two panels, RSS (MB) above descriptors, against time; the thirds of the run marked.
@@ -310,9 +323,10 @@ void write_svg(const std::string& path, const std::vector<Sample>& samples, cons
   constexpr double kW = 900, kPanelH = 220, kLeft = 70, kRight = 20, kTop = 40, kGap = 50;
   std::ofstream out(path);
   const double t_max = samples.empty() ? 1 : std::max(1.0, samples.back().t_s);
-  out << fmt::format(R"(<svg xmlns="http://www.w3.org/2000/svg" width="{0}" height="{1}" viewBox="0 0 {0} {1}" font-family="sans-serif" font-size="12">)"
-                     "\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{2}\" y=\"22\" font-size=\"14\">{3}</text>\n",
-                     kW, kTop + 2 * kPanelH + kGap + 40, kLeft, title);
+  out << fmt::format(
+      R"(<svg xmlns="http://www.w3.org/2000/svg" width="{0}" height="{1}" viewBox="0 0 {0} {1}" font-family="sans-serif" font-size="12">)"
+      "\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{2}\" y=\"22\" font-size=\"14\">{3}</text>\n",
+      kW, kTop + 2 * kPanelH + kGap + 40, kLeft, title);
   const auto panel = [&](double top, const char* label, const char* colour, auto value) {
     double lo = 1e300, hi = -1e300;
     for (const Sample& s : samples) {
@@ -332,14 +346,15 @@ void write_svg(const std::string& path, const std::vector<Sample>& samples, cons
       out << fmt::format("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:.1f}</text>\n", kLeft - 6, y(v) + 4, v);
     }
     for (int k = 1; k <= 2; ++k)
-      out << fmt::format("<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#ccc\" stroke-dasharray=\"4 4\"/>\n", x(t_max * k / 3), top,
-                         top + kPanelH);
-    out << fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"", kLeft + 6, top + 16, label,
-                       colour);
+      out << fmt::format("<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#ccc\" stroke-dasharray=\"4 4\"/>\n",
+                         x(t_max * k / 3), top, top + kPanelH);
+    out << fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"", kLeft + 6,
+                       top + 16, label, colour);
     for (const Sample& s : samples) out << fmt::format("{:.1f},{:.1f} ", x(s.t_s), y(value(s)));
     out << "\"/>\n";
     for (int k = 0; k <= 5; ++k)
-      out << fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:.0f} s</text>\n", x(t_max * k / 5), top + kPanelH + 16, t_max * k / 5);
+      out << fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:.0f} s</text>\n", x(t_max * k / 5), top + kPanelH + 16,
+                         t_max * k / 5);
   };
   panel(kTop, "server RSS (MB)", "#c0392b", [](const Sample& s) { return s.rss_mb; });
   panel(kTop + kPanelH + kGap, "server open file descriptors", "#2471a3", [](const Sample& s) { return static_cast<double>(s.fds); });
@@ -351,9 +366,10 @@ void write_svg(const std::string& path, const std::vector<Sample>& samples, cons
 int run(const Options& o) {
   std::signal(SIGPIPE, SIG_IGN);
   raise_nofile();
-  fmt::print("fayin_soak: {} s; {} viewers (each hangs up after {}-{} s and comes back), {} sign-in loops, {} record writers; "
-             "client threads {}, server threads {}; {} cores\n",
-             o.seconds, o.viewers, kHoldMin_s, kHoldMax_s, o.logins, o.writers, o.threads, o.server_threads, sysconf(_SC_NPROCESSORS_ONLN));
+  fmt::print(
+      "fayin_soak: {} s; {} viewers (each hangs up after {}-{} s and comes back), {} sign-in loops, {} record writers; "
+      "client threads {}, server threads {}; {} cores\n",
+      o.seconds, o.viewers, kHoldMin_s, kHoldMax_s, o.logins, o.writers, o.threads, o.server_threads, sysconf(_SC_NPROCESSORS_ONLN));
   std::fflush(stdout);
   Server server(o.fayin, "fayin_soak", {"--threads", std::to_string(o.server_threads)});
   const unsigned short port = server.port();
@@ -362,19 +378,24 @@ int run(const Options& o) {
   constexpr std::string_view kPassword = "fayin soak password";
   add_user(o.fayin, server.db(), "teacher", "soak", kPassword);
   for (std::size_t i = 0; i < o.logins; ++i) add_user(o.fayin, server.db(), "rater", fmt::format("soak.login{}", i), kPassword);
-  const std::string teacher = expect(http(port, bhttp::verb::post, "/api/v1/session", {{"name", "soak"}, {"password", kPassword}}, ""), 201, "sign-in").cookie;
+  const std::string teacher =
+      expect(http(port, bhttp::verb::post, "/api/v1/session", {{"name", "soak"}, {"password", kPassword}}, ""), 201, "sign-in").cookie;
   std::vector<Clip> clips;
-  for (const std::string& text : kTexts)
-  {
+  for (const std::string& text : kTexts) {
     const Answer made = http(port, bhttp::verb::post, "/api/v1/clips", {{"text", text}, {"fps", 60}}, teacher);
-    if (made.status != 200 && made.status != 201) throw std::runtime_error(fmt::format("clip {}: {} {}", text, made.status, made.body.dump()));
+    if (made.status != 200 && made.status != 201)
+      throw std::runtime_error(fmt::format("clip {}: {} {}", text, made.status, made.body.dump()));
     clips.push_back({made.body["id"].get<std::string>()});
   }
   std::vector<std::int64_t> children;
   for (std::size_t i = 0; i < o.writers; ++i)
     children.push_back(expect(http(port, bhttp::verb::post, "/api/v1/children",
-                                   {{"pseudonym", fmt::format("soak-{}", i)}, {"birth_year", 2018}, {"hearing", "none"},
-                                    {"consent", {{"given_by", "parent"}, {"date", "2024-01-01"}}}}, teacher), 201, "child")
+                                   {{"pseudonym", fmt::format("soak-{}", i)},
+                                    {"birth_year", 2018},
+                                    {"hearing", "none"},
+                                    {"consent", {{"given_by", "parent"}, {"date", "2024-01-01"}}}},
+                                   teacher),
+                              201, "child")
                            .body["child"]["id"]
                            .get<std::int64_t>());
 
@@ -407,8 +428,8 @@ int run(const Options& o) {
     }
   });
 
-  fmt::print("{:>6} {:>9} {:>8} {:>8} {:>8} {:>5} {:>7} {:>8} {:>9} {:>8} {:>8} {:>7} {:>7} {:>6}\n", "t s", "RSS MB", "anon MB", "shm MB", "HWM MB",
-             "fds", "threads", "CPU %", "viewers", "frames/s", "writes", "logins", "errors", "conns");
+  fmt::print("{:>6} {:>9} {:>8} {:>8} {:>8} {:>5} {:>7} {:>8} {:>9} {:>8} {:>8} {:>7} {:>7} {:>6}\n", "t s", "RSS MB", "anon MB", "shm MB",
+             "HWM MB", "fds", "threads", "CPU %", "viewers", "frames/s", "writes", "logins", "errors", "conns");
   std::vector<Sample> samples;
   const auto t0 = Clock::now();
   ProcSample last = sample_process(server.pid());
@@ -443,8 +464,9 @@ int run(const Options& o) {
     if (samples.size() % kRowEvery == 0) {
       const double conns = metric(metrics_text(port), "fayin_connections_open");
       const double fps = static_cast<double>(s.frames - frames_at_row) / std::chrono::duration<double>(now - row_t).count();
-      fmt::print("{:>6.0f} {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>5} {:>7} {:>8.1f} {:>9} {:>8.0f} {:>8} {:>7} {:>7} {:>6.0f}\n", s.t_s, s.rss_mb,
-                 s.anon_mb, s.shmem_mb, p.hwm_mb, s.fds, s.threads, s.cpu_pct, s.viewers_open, fps, s.writes, s.logins, s.errors, conns);
+      fmt::print("{:>6.0f} {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>5} {:>7} {:>8.1f} {:>9} {:>8.0f} {:>8} {:>7} {:>7} {:>6.0f}\n", s.t_s,
+                 s.rss_mb, s.anon_mb, s.shmem_mb, p.hwm_mb, s.fds, s.threads, s.cpu_pct, s.viewers_open, fps, s.writes, s.logins, s.errors,
+                 conns);
       std::fflush(stdout);
       frames_at_row = s.frames;
       row_t = now;
@@ -498,32 +520,40 @@ int run(const Options& o) {
   }
   const double rss_slope = m > 1 && m * sxx - sx * sx > 0 ? 60 * (m * sxy - sx * sy) / (m * sxx - sx * sx) : 0;
   const double window_s = n ? samples.back().t_s : 0;
-  fmt::print("\nsoak of {:.0f} s ({} samples): {} viewer sessions opened, {} frames ({:.0f}/s), {} writes, {} sign-in/out cycles\n", window_s, n,
-             counters.viewer_sessions.load(), counters.frames.load(), n ? static_cast<double>(counters.frames.load()) / window_s : 0.0,
-             counters.writes.load(), counters.logins.load());
-  fmt::print("  RSS MB       second third median {:.1f} (mean {:.1f}), last third median {:.1f} (mean {:.1f}): {:+.1f} % (tolerance {:.0f} %{}); peak {:.1f};\n"
-             "               slope of the 10 s peaks after warm-up {:+.2f} MB/min (not judged)\n",
-             median(rss2), mean(rss2), median(rss3), mean(rss3), 100 * rss_growth, 100 * kRssGrowthTolerance, o.judge_rss ? "" : ", not judged",
-             end.hwm_mb, rss_slope);
-  fmt::print("               of which, second third -> last third medians: anon {:.1f} -> {:.1f}, file {:.1f} -> {:.1f}, shmem {:.1f} -> {:.1f}\n",
-             median(anon2), median(anon3), median(file2), median(file3), median(shm2), median(shm3));
-  fmt::print("  descriptors  second third median {:.1f} (mean {:.1f}), last third median {:.1f} (mean {:.1f}): {:+.1f} (tolerance {:.0f})\n", median(fd2),
-             mean(fd2), median(fd3), mean(fd3), fd_growth, kFdGrowthTolerance);
-  fmt::print("  errors: non-2xx {}, failed requests {}, WebSocket refused {}, viewers dropped {}, stream error messages {}; viewers not closed at the end {}\n",
-             counters.non_2xx.load(), counters.http_failed.load(), counters.ws_refused.load(), counters.ws_dropped.load(), counters.ws_error_messages.load(),
-             not_closed);
+  fmt::print("\nsoak of {:.0f} s ({} samples): {} viewer sessions opened, {} frames ({:.0f}/s), {} writes, {} sign-in/out cycles\n",
+             window_s, n, counters.viewer_sessions.load(), counters.frames.load(),
+             n ? static_cast<double>(counters.frames.load()) / window_s : 0.0, counters.writes.load(), counters.logins.load());
+  fmt::print(
+      "  RSS MB       second third median {:.1f} (mean {:.1f}), last third median {:.1f} (mean {:.1f}): {:+.1f} % (tolerance {:.0f} %{}); "
+      "peak {:.1f};\n"
+      "               slope of the 10 s peaks after warm-up {:+.2f} MB/min (not judged)\n",
+      median(rss2), mean(rss2), median(rss3), mean(rss3), 100 * rss_growth, 100 * kRssGrowthTolerance, o.judge_rss ? "" : ", not judged",
+      end.hwm_mb, rss_slope);
+  fmt::print(
+      "               of which, second third -> last third medians: anon {:.1f} -> {:.1f}, file {:.1f} -> {:.1f}, shmem {:.1f} -> {:.1f}\n",
+      median(anon2), median(anon3), median(file2), median(file3), median(shm2), median(shm3));
+  fmt::print(
+      "  descriptors  second third median {:.1f} (mean {:.1f}), last third median {:.1f} (mean {:.1f}): {:+.1f} (tolerance {:.0f})\n",
+      median(fd2), mean(fd2), median(fd3), mean(fd3), fd_growth, kFdGrowthTolerance);
+  fmt::print(
+      "  errors: non-2xx {}, failed requests {}, WebSocket refused {}, viewers dropped {}, stream error messages {}; viewers not closed at "
+      "the end {}\n",
+      counters.non_2xx.load(), counters.http_failed.load(), counters.ws_refused.load(), counters.ws_dropped.load(),
+      counters.ws_error_messages.load(), not_closed);
   fmt::print("  server counters: frames dropped {:.0f}, viewers closed lagging {:.0f}, 5xx {:.0f}; exit status on SIGTERM {}\n",
              metric(final_metrics, "fayin_frames_dropped_total"), metric(final_metrics, "fayin_viewers_closed_lagging_total"),
              metric(final_metrics, "fayin_responses_5xx_total"), status);
   for (const std::string& e : counters.first_errors) fmt::print("  error: {}\n", e);
   write_csv(o.csv, samples);
   write_svg(o.svg, samples,
-            fmt::format("fayin soak: {} viewers, {} sign-in loops, {} writers, {:.0f} s (dashed: thirds)", o.viewers, o.logins, o.writers, window_s));
+            fmt::format("fayin soak: {} viewers, {} sign-in loops, {} writers, {:.0f} s (dashed: thirds)", o.viewers, o.logins, o.writers,
+                        window_s));
   fmt::print("  samples: {}   plot: {}\n", o.csv, o.svg);
   const bool grew = (o.judge_rss && rss_growth > kRssGrowthTolerance) || fd_growth > kFdGrowthTolerance;
   const bool ok = !grew && counters.errors() == 0 && not_closed == 0 && status == 0 && n >= 3;
-  fmt::print("verdict: {}\n", ok ? "PASS" : fmt::format("FAIL ({}{}{}{})", grew ? "growth " : "", counters.errors() ? "errors " : "",
-                                                              not_closed ? "viewers not closed " : "", status ? "server exit status" : ""));
+  fmt::print("verdict: {}\n", ok ? "PASS"
+                                 : fmt::format("FAIL ({}{}{}{})", grew ? "growth " : "", counters.errors() ? "errors " : "",
+                                               not_closed ? "viewers not closed " : "", status ? "server exit status" : ""));
   return ok ? 0 : 1;
 }
 

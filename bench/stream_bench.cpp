@@ -6,6 +6,8 @@
 //
 //   fayin_stream_bench [--fayin PATH] [--viewers 100,1000] [--seconds 10] [--text "zhi1 shi4"] [--fps 60]
 //                      [--threads 2] [--server-threads 2]
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
@@ -15,8 +17,6 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
@@ -107,9 +107,7 @@ long parse_long(const std::string& s, const char* what) {
     const long v = std::stol(s, &used);
     if (used != s.size()) throw std::invalid_argument(s);
     return v;
-  } catch (const std::exception&) {
-    usage(fmt::format("{}: '{}' is not an integer", what, s));
-  }
+  } catch (const std::exception&) { usage(fmt::format("{}: '{}' is not an integer", what, s)); }
 }
 
 double parse_double(const std::string& s, const char* what) {
@@ -118,9 +116,7 @@ double parse_double(const std::string& s, const char* what) {
     const double v = std::stod(s, &used);
     if (used != s.size()) throw std::invalid_argument(s);
     return v;
-  } catch (const std::exception&) {
-    usage(fmt::format("{}: '{}' is not a number", what, s));
-  }
+  } catch (const std::exception&) { usage(fmt::format("{}: '{}' is not a number", what, s)); }
 }
 
 Options parse_options(int argc, char** argv) {
@@ -128,11 +124,12 @@ Options parse_options(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "-h" || arg == "--help") {
-      fmt::print("usage: fayin_stream_bench [--fayin PATH] [--viewers N[,N...]] [--seconds T] [--text TEXT] [--fps F]\n"
-                 "                          [--threads N] [--server-threads N]\n"
-                 "defaults: --fayin {} --viewers 100,1000 --seconds 10 --text \"zhi1 shi4\" --fps 60 --threads 2 "
-                 "--server-threads 2\n",
-                 FAYIN_BINARY);
+      fmt::print(
+          "usage: fayin_stream_bench [--fayin PATH] [--viewers N[,N...]] [--seconds T] [--text TEXT] [--fps F]\n"
+          "                          [--threads N] [--server-threads N]\n"
+          "defaults: --fayin {} --viewers 100,1000 --seconds 10 --text \"zhi1 shi4\" --fps 60 --threads 2 "
+          "--server-threads 2\n",
+          FAYIN_BINARY);
       std::exit(0);
     }
     if (i + 1 >= argc) usage(arg + " needs a value");
@@ -193,8 +190,7 @@ class TempDir {
 
 class ServerProcess {
  public:
-  ServerProcess(const Options& o, const std::filesystem::path& dir)
-      : log_path_(dir / "server.log"), db_((dir / "bench.db").string()) {
+  ServerProcess(const Options& o, const std::filesystem::path& dir) : log_path_(dir / "server.log"), db_((dir / "bench.db").string()) {
     int fds[2];
     if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(fmt::format("pipe: {}", std::strerror(errno)));
     const std::string& db = db_;
@@ -262,9 +258,12 @@ class ServerProcess {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     const double ms = ms_between(t0, Clock::now());
-    if (WIFEXITED(status)) status_ = fmt::format("exited with status {} {:.0f} ms after SIGTERM", WEXITSTATUS(status), ms);
-    else if (WIFSIGNALED(status)) status_ = fmt::format("killed by signal {}{} {:.0f} ms after SIGTERM", WTERMSIG(status), killed ? " (SIGKILL after 20 s)" : "", ms);
-    else status_ = fmt::format("wait status {:#x}", status);
+    if (WIFEXITED(status))
+      status_ = fmt::format("exited with status {} {:.0f} ms after SIGTERM", WEXITSTATUS(status), ms);
+    else if (WIFSIGNALED(status))
+      status_ = fmt::format("killed by signal {}{} {:.0f} ms after SIGTERM", WTERMSIG(status), killed ? " (SIGKILL after 20 s)" : "", ms);
+    else
+      status_ = fmt::format("wait status {:#x}", status);
     return status_;
   }
 
@@ -335,7 +334,7 @@ struct HttpResult {
   unsigned status = 0;
   std::string body;
   std::string set_cookie;  // the Set-Cookie header, when there was one
-  double ms = 0;  // request start to response read
+  double ms = 0;           // request start to response read
 };
 
 // The bench's session ("name=value" of the session cookie), set once by sign_in() before any load: every
@@ -353,8 +352,7 @@ void add_session(auto& request, unsigned short port) {
 
 class HttpCall : public std::enable_shared_from_this<HttpCall> {
  public:
-  HttpCall(net::io_context& ioc, tcp::endpoint ep, bhttp::verb verb, std::string target, std::string body,
-           std::chrono::seconds timeout)
+  HttpCall(net::io_context& ioc, tcp::endpoint ep, bhttp::verb verb, std::string target, std::string body, std::chrono::seconds timeout)
       : stream_(net::make_strand(ioc)), ep_(ep), timeout_(timeout) {
     req_.method(verb);
     req_.target(target);
@@ -433,8 +431,7 @@ std::optional<double> prometheus_value(const std::string& text, std::string_view
     if (space == std::string::npos) continue;
     try {
       sum = sum.value_or(0.0) + std::stod(line.substr(space + 1));
-    } catch (const std::exception&) {
-    }
+    } catch (const std::exception&) {}
   }
   return sum;
 }
@@ -492,9 +489,7 @@ std::optional<std::uint64_t> clip_key_of(const std::string& id) {
     const unsigned long long v = std::stoull(id, &used, 16);
     if (used != 16) return std::nullopt;
     return static_cast<std::uint64_t>(v);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
+  } catch (const std::exception&) { return std::nullopt; }
 }
 
 // ---------------------------------------------------------------------------------------------- viewers
@@ -502,18 +497,18 @@ std::optional<std::uint64_t> clip_key_of(const std::string& id) {
 // State shared by the viewers of one load step; the main thread flips `measuring` to open and close the window.
 struct Step {
   std::atomic<bool> measuring{false};
-  std::atomic<std::size_t> handshaken{0};   // handshake done (or failed)
-  std::atomic<std::size_t> playing{0};      // "playing" received
-  std::atomic<std::size_t> failed{0};       // connect/handshake/play failed before playing
-  std::atomic<std::size_t> finished{0};     // read loop ended (any reason)
+  std::atomic<std::size_t> handshaken{0};  // handshake done (or failed)
+  std::atomic<std::size_t> playing{0};     // "playing" received
+  std::atomic<std::size_t> failed{0};      // connect/handshake/play failed before playing
+  std::atomic<std::size_t> finished{0};    // read loop ended (any reason)
   std::atomic<std::size_t> closed_by_server{0};
 };
 
 struct ViewerStats {
-  std::uint64_t frames = 0;   // in the window
-  std::uint64_t bytes = 0;    // in the window (WebSocket message payload bytes)
+  std::uint64_t frames = 0;  // in the window
+  std::uint64_t bytes = 0;   // in the window (WebSocket message payload bytes)
   std::uint64_t frames_total = 0;
-  std::uint64_t index_gaps = 0;  // frames missing between consecutive received indices (drops seen here)
+  std::uint64_t index_gaps = 0;    // frames missing between consecutive received indices (drops seen here)
   std::vector<float> lateness_ms;  // in the window
   bool playing = false;
   bool closed_by_server = false;
@@ -596,11 +591,10 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
     beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ignored);
     beast::get_lowest_layer(ws_).expires_never();
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
-    ws_.set_option(websocket::stream_base::decorator(
-        [port = ep_.port()](websocket::request_type& req) {
-          req.set(bhttp::field::user_agent, "fayin_stream_bench");
-          add_session(req, port);
-        }));
+    ws_.set_option(websocket::stream_base::decorator([port = ep_.port()](websocket::request_type& req) {
+      req.set(bhttp::field::user_agent, "fayin_stream_bench");
+      add_session(req, port);
+    }));
     ws_.async_handshake(fmt::format("127.0.0.1:{}", ep_.port()), "/api/v1/stream",
                         beast::bind_front_handler(&Viewer::on_handshake, shared_from_this()));
   }
@@ -760,7 +754,8 @@ Summary summarize(std::vector<float>& v) {
   s.count = v.size();
   if (v.empty()) return s;
   auto at = [&v](double q) {
-    const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size()))));
+    const auto k =
+        static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size()))));
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
     return static_cast<double>(v[k]);
   };
@@ -875,8 +870,8 @@ bool latency_phase(net::io_context& ioc, tcp::endpoint ep, const Options& o) {
     post_ms.push_back(ms_between(t0, t1));
     play_ms.push_back(ms_between(t1, t2));
     total_ms.push_back(ms_between(t0, t2));
-    fmt::print("  {:<6} {:>7} {:>7} {:>10.1f} {:>11.2f} {:>11.1f}{}\n", text, r.status, clip->frames, post_ms.back(),
-               play_ms.back(), total_ms.back(), r.status == 201 ? "" : "  (not 201: was it cached?)");
+    fmt::print("  {:<6} {:>7} {:>7} {:>10.1f} {:>11.2f} {:>11.1f}{}\n", text, r.status, clip->frames, post_ms.back(), play_ms.back(),
+               total_ms.back(), r.status == 201 ? "" : "  (not 201: was it cached?)");
     viewer->send(R"({"type":"stop"})");
   }
   auto max_of = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
@@ -969,7 +964,8 @@ StepResult load_step(net::io_context& ioc, tcp::endpoint ep, const Options& o, c
   step.measuring.store(true, std::memory_order_release);
   const auto window = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.seconds));
   while (Clock::now() - w0 < window) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(std::min<long>(1000, std::max<long>(1, static_cast<long>(std::chrono::duration<double, std::milli>(window - (Clock::now() - w0)).count())))));
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::min<long>(
+        1000, std::max<long>(1, static_cast<long>(std::chrono::duration<double, std::milli>(window - (Clock::now() - w0)).count())))));
     const double elapsed = ms_between(w0, Clock::now()) / 1000.0;
     if (elapsed < o.seconds) fmt::print(stderr, "  {:.0f}/{:.0f} s\n", elapsed, o.seconds);
   }
@@ -1051,13 +1047,12 @@ void print_step(const StepResult& r, const Options& o) {
 }
 
 void print_table(const std::vector<StepResult>& results) {
-  fmt::print("{:>6} {:>6} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>10} {:>7} {:>7} {:>7} {:>8} {:>7}\n", "N", "conn",
-             "frames/s", "expected", "p50 ms", "p99 ms", "max ms", "B/frame", "B/s/viewer", "srvCPU%", "RSS MB",
-             "cliCPU%", "dropped", "closed");
+  fmt::print("{:>6} {:>6} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>10} {:>7} {:>7} {:>7} {:>8} {:>7}\n", "N", "conn", "frames/s",
+             "expected", "p50 ms", "p99 ms", "max ms", "B/frame", "B/s/viewer", "srvCPU%", "RSS MB", "cliCPU%", "dropped", "closed");
   for (const auto& r : results)
     fmt::print("{:>6} {:>6} {:>10.1f} {:>10.1f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.0f} {:>10.0f} {:>7.1f} {:>7.1f} {:>7.1f} {:>8} {:>7}\n",
-               r.viewers, r.connected, r.frames_per_s, r.expected_per_s, r.lateness.p50, r.lateness.p99, r.lateness.max,
-               r.bytes_per_frame, r.bytes_per_s_per_viewer, r.server_cpu_pct, r.rss_mb, r.client_cpu_pct,
+               r.viewers, r.connected, r.frames_per_s, r.expected_per_s, r.lateness.p50, r.lateness.p99, r.lateness.max, r.bytes_per_frame,
+               r.bytes_per_s_per_viewer, r.server_cpu_pct, r.rss_mb, r.client_cpu_pct,
                r.dropped < 0 ? std::string("n/a") : fmt::format("{:.0f}", r.dropped), r.closed_by_server);
 }
 
@@ -1082,8 +1077,8 @@ std::expected<void, std::string> sign_in(net::io_context& ioc, tcp::endpoint ep,
   if (!add) return std::unexpected(fmt::format("fayin user add: {}", std::strerror(errno)));
   fmt::print(add, "{}\n", kPassword);
   if (const int status = pclose(add); status != 0) return std::unexpected(fmt::format("fayin user add bench: exit status {}", status));
-  const HttpResult r = http_call(ioc, ep, bhttp::verb::post, "/api/v1/session",
-                                 nlohmann::json{{"name", "bench"}, {"password", kPassword}}.dump());
+  const HttpResult r =
+      http_call(ioc, ep, bhttp::verb::post, "/api/v1/session", nlohmann::json{{"name", "bench"}, {"password", kPassword}}.dump());
   if (r.status != 201 || r.set_cookie.empty()) return std::unexpected(fmt::format("sign-in as bench failed: {}", describe(r)));
   session_cookie() = r.set_cookie.substr(0, r.set_cookie.find(';'));
   return {};
@@ -1096,10 +1091,10 @@ int run(const Options& o) {
 
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) != 3) load[0] = load[1] = load[2] = -1;
-  fmt::print("fayin_stream_bench: server {}; viewers {}; {} s each; text \"{}\" at {} fps; client threads {}, server threads {}\n",
-             o.fayin, fmt::join(o.viewers, ","), o.seconds, o.text, o.fps, o.threads, o.server_threads);
-  fmt::print("machine: {} cores online, load average at start {:.2f} {:.2f} {:.2f}\n\n", sysconf(_SC_NPROCESSORS_ONLN),
-             load[0], load[1], load[2]);
+  fmt::print("fayin_stream_bench: server {}; viewers {}; {} s each; text \"{}\" at {} fps; client threads {}, server threads {}\n", o.fayin,
+             fmt::join(o.viewers, ","), o.seconds, o.text, o.fps, o.threads, o.server_threads);
+  fmt::print("machine: {} cores online, load average at start {:.2f} {:.2f} {:.2f}\n\n", sysconf(_SC_NPROCESSORS_ONLN), load[0], load[1],
+             load[2]);
   std::fflush(stdout);
 
   TempDir dir;
@@ -1139,8 +1134,8 @@ int run(const Options& o) {
       fmt::print("POST /api/v1/clips for \"{}\" failed: {}\n", o.text, describe(r));
       rc = 1;
     } else {
-      fmt::print("load clip \"{}\": id {}, {} frames ({:.0f} ms), keyframe interval {}, {} vertices; POST {} in {:.1f} ms\n\n",
-                 o.text, clip->id, clip->frames, clip->duration_ms, clip->keyframe_interval, clip->vertex_count, r.status,
+      fmt::print("load clip \"{}\": id {}, {} frames ({:.0f} ms), keyframe interval {}, {} vertices; POST {} in {:.1f} ms\n\n", o.text,
+                 clip->id, clip->frames, clip->duration_ms, clip->keyframe_interval, clip->vertex_count, r.status,
                  ms_between(t0, Clock::now()));
       std::fflush(stdout);
       std::vector<StepResult> results;

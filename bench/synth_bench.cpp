@@ -15,8 +15,7 @@ using namespace fayin;
 
 // N syllables cycling through the paper's Table 1 texts.
 std::string paper_text(int n) {
-  static const char* const kTexts[] = {"ge1", "ne1", "le1", "ri1", "de1", "qi1", "zi1",
-                                       "zhi1", "he1", "xi1", "ci1", "chi1", "si1", "shi1"};
+  static const char* const kTexts[] = {"ge1", "ne1", "le1", "ri1", "de1", "qi1", "zi1", "zhi1", "he1", "xi1", "ci1", "chi1", "si1", "shi1"};
   std::string s;
   for (int i = 0; i < n; ++i) s += std::string(i ? " " : "") + kTexts[i % 14];
   return s;
@@ -42,8 +41,7 @@ BENCHMARK_CAPTURE(BM_Synthesize, paper, synth::Model::paper)->Arg(1)->Arg(4)->Ar
 void BM_ParsePinyin(benchmark::State& state) {
   const std::string text = paper_text(64);
   for (auto _ : state) benchmark::DoNotOptimize(text::parse_text(text));
-  state.counters["per_syllable"] =
-      benchmark::Counter(64, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_syllable"] = benchmark::Counter(64, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ParsePinyin)->Unit(benchmark::kMicrosecond);
 
@@ -65,8 +63,10 @@ void BM_UtteranceWithEspeak(benchmark::State& state) {
   request.text = paper_text(syllables);
   for (auto _ : state) {
     auto u = pipeline::synthesize_utterance(request, speaker);
-    if (!u) state.SkipWithError(u.error().message.c_str());
-    else if (u->timing != pipeline::TimingSource::espeak) state.SkipWithError("espeak timing fell back to the table");
+    if (!u)
+      state.SkipWithError(u.error().message.c_str());
+    else if (u->timing != pipeline::TimingSource::espeak)
+      state.SkipWithError("espeak timing fell back to the table");
     benchmark::DoNotOptimize(u);
   }
   state.counters["per_syllable"] =

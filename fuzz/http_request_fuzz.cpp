@@ -91,7 +91,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   PieceStream stream(std::string_view(reinterpret_cast<const char*>(data) + 1 + pieces, size - 1 - pieces), sizes);
 
   static const fayin::http::Limits limits;  // the server's defaults: 8 KiB header, 1 MiB body
-  beast::flat_buffer buffer;                 // one per connection, kept across its requests
+  beast::flat_buffer buffer;                // one per connection, kept across its requests
   for (int request = 0; request < 16; ++request) {
     fayin::http::RequestParser parser;
     fayin::http::configure_request_parser(parser, limits);

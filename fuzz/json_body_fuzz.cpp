@@ -109,8 +109,8 @@ void perception(const json& body) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  static constexpr const char* kContentTypes[] = {"application/json", "Application/JSON; charset=utf-8", " application/json ",
-                                                  "text/plain", ""};
+  static constexpr const char* kContentTypes[] = {"application/json", "Application/JSON; charset=utf-8", " application/json ", "text/plain",
+                                                  ""};
   fayin::http::ApiRequest request;
   request.method = "POST";
   request.content_type = kContentTypes[data[0] % 5];

@@ -11,8 +11,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using fayin::ema::LabelFormat;
   if (size < 1) return 0;
-  static constexpr LabelFormat kFormats[] = {LabelFormat::mocha_lab, LabelFormat::xlabel, LabelFormat::htk,
-                                             LabelFormat::textgrid, LabelFormat::carstens_tags};
+  static constexpr LabelFormat kFormats[] = {LabelFormat::mocha_lab, LabelFormat::xlabel, LabelFormat::htk, LabelFormat::textgrid,
+                                             LabelFormat::carstens_tags};
   const LabelFormat format = kFormats[data[0] % 5];
   const std::string_view tier = (data[0] & 0x80) != 0 ? "phones" : "";
   static const std::vector<std::string> pair_names = {"a", "zhi"};

@@ -58,8 +58,9 @@ std::string ag501(std::string_view version, std::string_view terminator) {
 std::string est_binary(bool big_endian) {
   std::string out = "EST_File Track\nDataType binary\nByteOrder ";
   out += big_endian ? "10" : "01";
-  out += "\nNumFrames 2\nNumChannels 3\nNumAuxChannels 0\nEqualSpace 1\nBreaksPresent true\nCommentChar ;\n"
-         "Channel_0 tt_x\nChannel_1 tt_y\nChannel_2 tt_z\nfile_type 13\nEST_Header_End\n";
+  out +=
+      "\nNumFrames 2\nNumChannels 3\nNumAuxChannels 0\nEqualSpace 1\nBreaksPresent true\nCommentChar ;\n"
+      "Channel_0 tt_x\nChannel_1 tt_y\nChannel_2 tt_z\nfile_type 13\nEST_Header_End\n";
   for (int f = 0; f < 2; ++f)
     for (float v : {0.005f * static_cast<float>(f), 1.0f, 1.5f, -2.25f, 30.0f}) {
       std::uint32_t u = 0;
@@ -177,8 +178,12 @@ int main(int argc, char** argv) {
   moved = codes;
   moved[0] += 3;
   moved[5] -= 2;
-  fayin::stream::FrameHeader h{.flags = fayin::stream::kFlagKeyframe, .clip_key = 0x0123456789abcdefULL, .frame_index = 0,
-                               .time_us = 0, .jaw_angle_rad = 0.01f, .vertex_count = 6};
+  fayin::stream::FrameHeader h{.flags = fayin::stream::kFlagKeyframe,
+                               .clip_key = 0x0123456789abcdefULL,
+                               .frame_index = 0,
+                               .time_us = 0,
+                               .jaw_angle_rad = 0.01f,
+                               .vertex_count = 6};
   put(corpus / "frame" / "keyframe", fayin::stream::frame_message(h, fayin::stream::encode_keyframe(codes)));
   h.flags = fayin::stream::kFlagLastFrame;
   h.frame_index = 1;

@@ -18,8 +18,12 @@ using http::Respond;
 using nlohmann::json;
 
 json user_json(const auth::User& u) {
-  return {{"id", u.id}, {"name", u.name}, {"role", auth::to_string(u.role)}, {"disabled", u.disabled},
-          {"created_s", u.created_s}, {"must_change_password", u.must_change_password}};
+  return {{"id", u.id},
+          {"name", u.name},
+          {"role", auth::to_string(u.role)},
+          {"disabled", u.disabled},
+          {"created_s", u.created_s},
+          {"must_change_password", u.must_change_password}};
 }
 
 json session_json(const auth::Session& s) {
@@ -43,8 +47,8 @@ class AuthHandlers {
   void login(const ApiRequest& req, Respond respond) {
     auto body = string_fields(req, {"name", "password"});
     if (!body) return respond(body.error());
-    run_slow(std::move(respond), [this, name = (*body)["name"].get<std::string>(),
-                                  password = (*body)["password"].get<std::string>(), address = req.remote_address]() {
+    run_slow(std::move(respond), [this, name = (*body)["name"].get<std::string>(), password = (*body)["password"].get<std::string>(),
+                                  address = req.remote_address]() {
       std::expected<auth::NewSession, auth::AuthError> opened = [&] {
         std::lock_guard lock(s_.slow_mutex);
         return auth::Accounts(s_.slow_db).login(name, password, address, now_s());
@@ -95,31 +99,31 @@ class AuthHandlers {
     if (!session) return respond(session.error());
     auto body = string_fields(req, {"password", "new_password"});
     if (!body) return respond(body.error());
-    run_slow(std::move(respond), [this, user = session->user, keep = session->id, address = req.remote_address,
-                                  password = (*body)["password"].get<std::string>(),
-                                  fresh = (*body)["new_password"].get<std::string>()]() -> ApiResponse {
-      std::lock_guard lock(s_.slow_mutex);
-      auth::Accounts accounts(s_.slow_db);
-      // A one-time password (or any) replaced by itself would stay known to whoever saw it.
-      if (fresh == password)
-        return http::error_response(422, "invalid_request", "new_password: must differ from the current password");
-      // login() checks the password with the same rate limits as signing in; its session is not wanted.
-      auto check = accounts.login(user.name, password, address, now_s());
-      if (!check) {
-        if (check.error().kind != auth::AuthError::Kind::bad_credentials) return auth_error(check.error());
-        std::lock_guard db_lock(s_.db_mutex);
-        audit(s_.db, user.id, "login_failed", "user", user.id, address);
-        // 403, not 401: the session is fine, the password typed is not.
-        return http::error_response(403, "wrong_password", "password: the current password is wrong");
-      }
-      (void)accounts.revoke(check->token);
-      if (auto changed = accounts.set_password(user.id, fresh, keep); !changed) return auth_error(changed.error());
-      auto updated = accounts.user(user.id);
-      if (!updated) return auth_error(updated.error());
-      std::lock_guard db_lock(s_.db_mutex);
-      audit(s_.db, user.id, "change_password", "user", user.id, address);
-      return private_json(200, {{"user", user_json(*updated)}});
-    });
+    run_slow(std::move(respond),
+             [this, user = session->user, keep = session->id, address = req.remote_address,
+              password = (*body)["password"].get<std::string>(), fresh = (*body)["new_password"].get<std::string>()]() -> ApiResponse {
+               std::lock_guard lock(s_.slow_mutex);
+               auth::Accounts accounts(s_.slow_db);
+               // A one-time password (or any) replaced by itself would stay known to whoever saw it.
+               if (fresh == password)
+                 return http::error_response(422, "invalid_request", "new_password: must differ from the current password");
+               // login() checks the password with the same rate limits as signing in; its session is not wanted.
+               auto check = accounts.login(user.name, password, address, now_s());
+               if (!check) {
+                 if (check.error().kind != auth::AuthError::Kind::bad_credentials) return auth_error(check.error());
+                 std::lock_guard db_lock(s_.db_mutex);
+                 audit(s_.db, user.id, "login_failed", "user", user.id, address);
+                 // 403, not 401: the session is fine, the password typed is not.
+                 return http::error_response(403, "wrong_password", "password: the current password is wrong");
+               }
+               (void)accounts.revoke(check->token);
+               if (auto changed = accounts.set_password(user.id, fresh, keep); !changed) return auth_error(changed.error());
+               auto updated = accounts.user(user.id);
+               if (!updated) return auth_error(updated.error());
+               std::lock_guard db_lock(s_.db_mutex);
+               audit(s_.db, user.id, "change_password", "user", user.id, address);
+               return private_json(200, {{"user", user_json(*updated)}});
+             });
   }
 
   void list_users(const ApiRequest& req, Respond respond) {
@@ -144,7 +148,8 @@ class AuthHandlers {
       return respond(http::error_response(422, "invalid_request", "role: one of admin, teacher, rater is required"));
     std::lock_guard lock(s_.db_mutex);
     auto made = audited(
-        s_.db, {session->user.id, "create", "user", req.remote_address}, [](const auto& user_and_password) { return user_and_password.first.id; },
+        s_.db, {session->user.id, "create", "user", req.remote_address},
+        [](const auto& user_and_password) { return user_and_password.first.id; },
         [&] { return auth::Accounts(s_.db).add_user_with_one_time_password((*body)["name"].get<std::string>(), *role, now_s()); },
         auth_error);
     if (!made) return respond(made.error());
@@ -164,8 +169,9 @@ class AuthHandlers {
     std::lock_guard lock(s_.db_mutex);
     auth::Accounts accounts(s_.db);
     const bool disabled = (*body)["disabled"].get<bool>();
-    auto done = audited(s_.db, {session->user.id, disabled ? "disable" : "enable", "user", req.remote_address}, *id,
-                        [&] { return accounts.set_disabled(*id, disabled); }, auth_error);
+    auto done = audited(
+        s_.db, {session->user.id, disabled ? "disable" : "enable", "user", req.remote_address}, *id,
+        [&] { return accounts.set_disabled(*id, disabled); }, auth_error);
     if (!done) return respond(done.error());
     auto updated = accounts.user(*id);
     if (!updated) return respond(auth_error(updated.error()));
@@ -191,8 +197,13 @@ class AuthHandlers {
     if (!entries) return respond(auth_error(entries.error()));
     json out = json::array();
     for (const auth::AuditEntry& e : *entries)
-      out.push_back({{"id", e.id}, {"at_s", e.at_s}, {"actor_user_id", e.actor_user_id}, {"action", e.action},
-                     {"object_kind", e.object_kind}, {"object_id", e.object_id}, {"address", e.address}});
+      out.push_back({{"id", e.id},
+                     {"at_s", e.at_s},
+                     {"actor_user_id", e.actor_user_id},
+                     {"action", e.action},
+                     {"object_kind", e.object_kind},
+                     {"object_id", e.object_id},
+                     {"address", e.address}});
     respond(private_json(200, {{"entries", std::move(out)}}));
   }
 
@@ -245,8 +256,7 @@ std::string session_token(const ApiRequest& request) {
 }
 
 std::expected<auth::Session, ApiResponse> authorize(const AuthServices& services, const ApiRequest& request,
-                                                    std::initializer_list<auth::Role> roles, PendingPassword pending,
-                                                    RoomScope room) {
+                                                    std::initializer_list<auth::Role> roles, PendingPassword pending, RoomScope room) {
   const std::string token = session_token(request);
   if (token.empty()) return std::unexpected(http::error_response(401, "not_signed_in", "sign in first: no session cookie"));
   std::lock_guard lock(services.db_mutex);
@@ -254,14 +264,15 @@ std::expected<auth::Session, ApiResponse> authorize(const AuthServices& services
   if (!session) return std::unexpected(auth_error(session.error()));
   if (!*session) return std::unexpected(http::error_response(401, "not_signed_in", "the session has ended; sign in again"));
   if ((*session)->user.must_change_password && pending == PendingPassword::refused)
-    return std::unexpected(http::error_response(403, "password_change_required",
-                                                "choose a new password first: PUT /api/v1/session/password"));
+    return std::unexpected(
+        http::error_response(403, "password_change_required", "choose a new password first: PUT /api/v1/session/password"));
   if ((*session)->room_only && room == RoomScope::refused)
-    return std::unexpected(http::error_response(403, "room_session_only",
-                                                "this session was opened by a room's invite link and may only follow the room"));
+    return std::unexpected(
+        http::error_response(403, "room_session_only", "this session was opened by a room's invite link and may only follow the room"));
   for (auth::Role role : roles)
     if ((*session)->user.role == role) return std::move(**session);
-  return std::unexpected(http::error_response(403, "forbidden", fmt::format("{}s may not do this", auth::to_string((*session)->user.role))));
+  return std::unexpected(
+      http::error_response(403, "forbidden", fmt::format("{}s may not do this", auth::to_string((*session)->user.role))));
 }
 
 void add_auth_routes(http::Router& router, AuthServices services) {

@@ -5,8 +5,8 @@ namespace fayin::api {
 std::expected<std::shared_ptr<const stream::Clip>, http::ApiResponse> cached_clip(stream::ClipCache& cache, const http::ApiRequest& req) {
   const std::string& id = req.params.at("id");
   if (auto clip = cache.find(id)) return clip;
-  return std::unexpected(http::error_response(404, "not_found", "clip '" + id.substr(0, 64) +
-                                                                    "' is not in the cache (never made, or evicted): POST /api/v1/clips again"));
+  return std::unexpected(http::error_response(
+      404, "not_found", "clip '" + id.substr(0, 64) + "' is not in the cache (never made, or evicted): POST /api/v1/clips again"));
 }
 
 void count_clip_lookup(http::Metrics& metrics, const stream::ClipCache& cache, bool hit) {

@@ -133,7 +133,8 @@ class JsonFields {
     std::vector<std::int64_t> out;
     for (std::size_t i = 0; i < v->size(); ++i) {
       const nlohmann::json& id = (*v)[i];
-      const bool fits = id.is_number_integer() && !(id.is_number_unsigned() && id.get<std::uint64_t>() > std::numeric_limits<std::int64_t>::max());
+      const bool fits =
+          id.is_number_integer() && !(id.is_number_unsigned() && id.get<std::uint64_t>() > std::numeric_limits<std::int64_t>::max());
       if (!fits || id.get<std::int64_t>() < 1) return failed(fmt::format("{}[{}]", key, i), "a user id (an integer >= 1) is required");
       if (std::find(out.begin(), out.end(), id.get<std::int64_t>()) != out.end())
         return failed(fmt::format("{}[{}]", key, i), fmt::format("{} is given twice", id.get<std::int64_t>()));

@@ -58,8 +58,10 @@ json reference_json(const pt::Item& item) {
 json items_json(const pt::Test& t) {
   json out = json::array();
   for (const pt::Item& i : t.items) {
-    if (t.kind == pt::TestKind::discrimination) out.push_back({{"id", i.id}, {"a", i.a}, {"b", i.b}});
-    else out.push_back({{"id", i.id}, {"text", i.text()}, {"reference", reference_json(i)}});
+    if (t.kind == pt::TestKind::discrimination)
+      out.push_back({{"id", i.id}, {"a", i.a}, {"b", i.b}});
+    else
+      out.push_back({{"id", i.id}, {"text", i.text()}, {"reference", reference_json(i)}});
   }
   return out;
 }
@@ -139,8 +141,10 @@ json answer_json(const pt::Test& t, const pt::Answer& a) {
             {"model", pt::to_string(a.condition.model)},
             {"response_ms", a.response_ms},
             {"answered_s", a.answered_s}};
-  if (t.kind == pt::TestKind::discrimination) j["first"] = a.first;
-  else j["score"] = a.score;
+  if (t.kind == pt::TestKind::discrimination)
+    j["first"] = a.first;
+  else
+    j["score"] = a.score;
   return j;
 }
 
@@ -148,13 +152,16 @@ json answer_json(const pt::Test& t, const pt::Answer& a) {
 json cell_json(pt::TestKind kind, const pt::Cell& c) {
   if (kind == pt::TestKind::discrimination) {
     if (c.empty()) return {{"trials", 0}, {"empty", true}};
-    return {{"trials", c.answers}, {"correct", c.rate.successes}, {"rate", c.rate.rate}, {"low", c.rate.low}, {"high", c.rate.high},
-            {"mean_response_ms", c.mean_response_ms}};
+    return {{"trials", c.answers}, {"correct", c.rate.successes}, {"rate", c.rate.rate},
+            {"low", c.rate.low},   {"high", c.rate.high},         {"mean_response_ms", c.mean_response_ms}};
   }
   if (c.empty()) return {{"count", 0}, {"empty", true}};
   // One score has no spread: null, not 0.
-  return {{"count", c.ratings.count}, {"mean", c.ratings.mean}, {"sd", c.ratings.count >= 2 ? json(c.ratings.sd) : json(nullptr)},
-          {"histogram", c.ratings.histogram}, {"mean_response_ms", c.mean_response_ms}};
+  return {{"count", c.ratings.count},
+          {"mean", c.ratings.mean},
+          {"sd", c.ratings.count >= 2 ? json(c.ratings.sd) : json(nullptr)},
+          {"histogram", c.ratings.histogram},
+          {"mean_response_ms", c.mean_response_ms}};
 }
 
 json results_json(const pt::Test& t, const pt::Results& r) {
@@ -181,14 +188,14 @@ json results_json(const pt::Test& t, const pt::Results& r) {
     items.push_back(std::move(j));
   }
   json out = {{"test", test_json(t)},
-          {"answered", r.answered},
-          {"expected", r.expected},
-          {"empty", r.empty()},
-          {"estimated_targets", t.speaker_estimated},
-          {"conditions", std::move(conditions)},
-          {t.kind == pt::TestKind::discrimination ? "pairs" : "texts", std::move(items)},
-          {"overall", cell_json(t.kind, r.overall)},
-          {"by_condition", cells(r.by_condition)}};
+              {"answered", r.answered},
+              {"expected", r.expected},
+              {"empty", r.empty()},
+              {"estimated_targets", t.speaker_estimated},
+              {"conditions", std::move(conditions)},
+              {t.kind == pt::TestKind::discrimination ? "pairs" : "texts", std::move(items)},
+              {"overall", cell_json(t.kind, r.overall)},
+              {"by_condition", cells(r.by_condition)}};
   // Each rater's rate over the whole test, so that the spread between raters (which the pooled intervals do
   // not show) can be seen.
   if (t.kind == pt::TestKind::discrimination) {
@@ -230,8 +237,9 @@ std::expected<pt::NewTest, ApiResponse> new_test(const json& body) {
   // A rater's page makes each trial's clip with POST /api/v1/clips, which cannot make `fitted` clips: that model's
   // dominance is learned offline by `fayin eval` and not stored. A test of it could be created but never taken.
   if (std::ranges::find(*models, pt::Model::fitted) != models->end())
-    return std::unexpected(invalid("models: 'fitted' clips cannot be made by the server (its dominance is learned offline "
-                                   "by fayin eval and not stored); use paper or cm"));
+    return std::unexpected(
+        invalid("models: 'fitted' clips cannot be made by the server (its dominance is learned offline "
+                "by fayin eval and not stored); use paper or cm"));
   if (items->empty() || items->size() > pt::kMaxItems)
     return std::unexpected(invalid(fmt::format("items: 1-{} items are required, not {}", pt::kMaxItems, items->size())));
   pt::NewTest t;
@@ -340,8 +348,9 @@ class PerceptionHandlers {
     std::lock_guard lock(mutex());
     auto test = reachable_test(*session, req);
     if (!test) return respond(test.error());
-    auto removed = audited(db(), {session->user.id, "delete", "perception_test", req.remote_address}, test->id,
-                           [&] { return pt::PerceptionTests(db()).remove(test->id); }, perception_error);
+    auto removed = audited(
+        db(), {session->user.id, "delete", "perception_test", req.remote_address}, test->id,
+        [&] { return pt::PerceptionTests(db()).remove(test->id); }, perception_error);
     if (!removed) return respond(removed.error());
     respond(ApiResponse{.status = 204, .content_type = "application/json", .body = "", .headers = {}});
   }
@@ -369,7 +378,10 @@ class PerceptionHandlers {
     json out = json::array();
     for (const pt::Test& t : *list) {
       const pt::Rater* me = t.rater(session->user.id);
-      out.push_back({{"id", t.id}, {"name", t.name}, {"kind", pt::to_string(t.kind)}, {"answered", me ? me->answered : 0},
+      out.push_back({{"id", t.id},
+                     {"name", t.name},
+                     {"kind", pt::to_string(t.kind)},
+                     {"answered", me ? me->answered : 0},
                      {"total", t.trials_per_rater()}});
     }
     respond(private_json(200, {{"tests", std::move(out)}}));
@@ -447,7 +459,9 @@ class PerceptionHandlers {
   static bool is_teacher(const auth::Session& s) { return s.user.role == auth::Role::teacher; }
 
   // A not_found of the store as the same 404 an unreachable test gets; other failures as they are.
-  static ApiResponse not_found_as(const pt::PerceptionError& e, std::int64_t id) { return api::not_found_as(e, kWhat, id, perception_error); }
+  static ApiResponse not_found_as(const pt::PerceptionError& e, std::int64_t id) {
+    return api::not_found_as(e, kWhat, id, perception_error);
+  }
 
   static std::expected<std::int64_t, ApiResponse> path_id(const ApiRequest& req) { return api::path_id(req, "id", kWhat); }
 
@@ -494,9 +508,7 @@ void add_perception_routes(http::Router& router, PerceptionServices services) {
   auto h = std::make_shared<PerceptionHandlers>(services);
   // Answers name raters and their answers: kept out of caches, errors included.
   const auto bind = [h](void (PerceptionHandlers::*fn)(const ApiRequest&, Respond)) {
-    return [h, fn](const ApiRequest& r, Respond respond) {
-      ((*h).*fn)(r, no_store(std::move(respond)));
-    };
+    return [h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, no_store(std::move(respond))); };
   };
   using H = PerceptionHandlers;
   router.add("GET", "/api/v1/perception-tests", "List perception tests (an admin's: all; a teacher's: their own)", bind(&H::list_tests));

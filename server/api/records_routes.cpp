@@ -72,35 +72,63 @@ json child_json(const records::Child& c) {
           {"birth_year", c.birth_year},
           {"hearing", records::to_string(c.hearing)},
           {"notes", c.notes},
-          {"consent", {{"given_by", c.consent.given_by}, {"date", c.consent.date}, {"recorded_by", c.consent.recorded_by},
-                       {"recorded_s", c.consent.recorded_s}}},
+          {"consent",
+           {{"given_by", c.consent.given_by},
+            {"date", c.consent.date},
+            {"recorded_by", c.consent.recorded_by},
+            {"recorded_s", c.consent.recorded_s}}},
           {"teacher_ids", c.teacher_ids},
           {"disabled", c.disabled},
           {"created_s", c.created_s}};
 }
 
 json record_json(const records::ErrorRecord& r) {
-  return {{"id", r.id}, {"child_id", r.child_id}, {"target", r.target}, {"produced", r.produced}, {"kinds", r.kinds},
-          {"date", r.date}, {"note", r.note}, {"recorded_by", r.recorded_by}, {"created_s", r.created_s},
-          {"has_audio", r.audio_bytes > 0}, {"audio_bytes", r.audio_bytes}};
+  return {{"id", r.id},
+          {"child_id", r.child_id},
+          {"target", r.target},
+          {"produced", r.produced},
+          {"kinds", r.kinds},
+          {"date", r.date},
+          {"note", r.note},
+          {"recorded_by", r.recorded_by},
+          {"created_s", r.created_s},
+          {"has_audio", r.audio_bytes > 0},
+          {"audio_bytes", r.audio_bytes}};
 }
 
 json drill_json(const records::Drill& d) {
   json items = json::array();
-  for (const records::DrillItem& i : d.items) items.push_back({{"text", i.text}, {"pair_with", i.pair_with}, {"repetitions", i.repetitions}});
-  return {{"id", d.id}, {"name", d.name}, {"source", d.source}, {"created_by", d.created_by}, {"created_s", d.created_s},
-          {"updated_s", d.updated_s}, {"items", std::move(items)}};
+  for (const records::DrillItem& i : d.items)
+    items.push_back({{"text", i.text}, {"pair_with", i.pair_with}, {"repetitions", i.repetitions}});
+  return {{"id", d.id},
+          {"name", d.name},
+          {"source", d.source},
+          {"created_by", d.created_by},
+          {"created_s", d.created_s},
+          {"updated_s", d.updated_s},
+          {"items", std::move(items)}};
 }
 
 json assignment_json(const records::Assignment& a) {
-  return {{"id", a.id}, {"child_id", a.child_id}, {"drill_id", a.drill_id}, {"drill_name", a.drill_name},
-          {"due_date", a.due_date}, {"assigned_by", a.assigned_by}, {"assigned_s", a.assigned_s},
-          {"completed_s", a.completed_s}, {"plays", a.plays}, {"items_played", a.items_played}, {"item_count", a.item_count}};
+  return {{"id", a.id},
+          {"child_id", a.child_id},
+          {"drill_id", a.drill_id},
+          {"drill_name", a.drill_name},
+          {"due_date", a.due_date},
+          {"assigned_by", a.assigned_by},
+          {"assigned_s", a.assigned_s},
+          {"completed_s", a.completed_s},
+          {"plays", a.plays},
+          {"items_played", a.items_played},
+          {"item_count", a.item_count}};
 }
 
 json play_json(const records::Play& p) {
-  return {{"id", p.id}, {"assignment_id", p.assignment_id}, {"item", p.item},
-          {"event", p.event == records::PlayEvent::play ? "play" : "complete"}, {"at_s", p.at_s}};
+  return {{"id", p.id},
+          {"assignment_id", p.assignment_id},
+          {"item", p.item},
+          {"event", p.event == records::PlayEvent::play ? "play" : "complete"},
+          {"at_s", p.at_s}};
 }
 
 json weeks_json(const std::vector<records::Week>& weeks) {
@@ -125,13 +153,14 @@ json analysis_json(const records::Analysis& a) {
   json pairs = json::array();
   for (const records::PairCount& p : a.confusable_pairs)
     pairs.push_back({{"a", p.a}, {"b", p.b}, {"a_heard_as_b", p.a_heard_as_b}, {"b_heard_as_a", p.b_heard_as_a}, {"count", p.count}});
-  return {{"attempts", a.attempts},
-          {"errors", a.errors},
-          {"confusion", {{"initials", confusion_json(a.initials)}, {"finals", confusion_json(a.finals)}, {"tones", confusion_json(a.tones)}}},
-          {"fallible_texts", std::move(texts)},
-          {"confusable_pairs", std::move(pairs)},
-          {"weeks", weeks_json(a.weeks)},
-          {"units", units_json(a.units)}};
+  return {
+      {"attempts", a.attempts},
+      {"errors", a.errors},
+      {"confusion", {{"initials", confusion_json(a.initials)}, {"finals", confusion_json(a.finals)}, {"tones", confusion_json(a.tones)}}},
+      {"fallible_texts", std::move(texts)},
+      {"confusable_pairs", std::move(pairs)},
+      {"weeks", weeks_json(a.weeks)},
+      {"units", units_json(a.units)}};
 }
 
 std::vector<records::Attempt> attempts_of(const std::vector<records::ErrorRecord>& list) {
@@ -166,7 +195,8 @@ records::NewDrill proposed_drill(const records::Analysis& a, std::string_view ch
 
 json new_drill_json(const records::NewDrill& d) {
   json items = json::array();
-  for (const records::DrillItem& i : d.items) items.push_back({{"text", i.text}, {"pair_with", i.pair_with}, {"repetitions", i.repetitions}});
+  for (const records::DrillItem& i : d.items)
+    items.push_back({{"text", i.text}, {"pair_with", i.pair_with}, {"repetitions", i.repetitions}});
   return {{"name", d.name}, {"source", d.source}, {"items", std::move(items)}};
 }
 
@@ -203,7 +233,8 @@ std::expected<records::NewChild, ApiResponse> new_child(const json& body) {
   const auto given_by = cf.text("given_by");
   const auto date = cf.text("date");
   if (!cf.ok()) return std::unexpected(cf.error());
-  if (*given_by != "parent" && *given_by != "guardian") return std::unexpected(invalid("consent.given_by: 'parent' or 'guardian' is required"));
+  if (*given_by != "parent" && *given_by != "guardian")
+    return std::unexpected(invalid("consent.given_by: 'parent' or 'guardian' is required"));
   c.pseudonym = *pseudonym;
   c.birth_year = static_cast<int>(*birth_year);
   c.hearing = *hearing;
@@ -218,7 +249,8 @@ std::expected<records::ChildPatch, ApiResponse> child_patch(const json& body) {
   Fields f(body, "", {"pseudonym", "birth_year", "hearing", "notes", "teacher_ids"});
   records::ChildPatch p;
   p.pseudonym = f.text("pseudonym", false);
-  if (const auto year = f.integer("birth_year", records::kMinBirthYear, records::kMaxBirthYear, false)) p.birth_year = static_cast<int>(*year);
+  if (const auto year = f.integer("birth_year", records::kMinBirthYear, records::kMaxBirthYear, false))
+    p.birth_year = static_cast<int>(*year);
   p.hearing = f.hearing("hearing", false);
   p.notes = f.text("notes", false);
   p.teacher_ids = f.ids("teacher_ids", false);
@@ -298,8 +330,8 @@ std::expected<std::optional<std::vector<std::int64_t>>, ApiResponse> children_qu
   const auto it = req.query.find("children");
   if (it == req.query.end()) return std::nullopt;
   const auto bad = [] {
-    return std::unexpected(http::error_response(400, "bad_query",
-                                                fmt::format("children: 1-{} child ids (integers) separated by commas are expected", kMaxAnalysisChildren)));
+    return std::unexpected(http::error_response(
+        400, "bad_query", fmt::format("children: 1-{} child ids (integers) separated by commas are expected", kMaxAnalysisChildren)));
   };
   std::vector<std::int64_t> ids;
   std::string_view rest = it->second;
@@ -381,8 +413,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto child = reachable_child(*session, req);
     if (!child) return respond(child.error());
-    auto updated = audited(db(), {session->user.id, "update", "child", req.remote_address}, child->id,
-                           [&] { return records::Records(db()).update_child(child->id, *patch); }, records_error);
+    auto updated = audited(
+        db(), {session->user.id, "update", "child", req.remote_address}, child->id,
+        [&] { return records::Records(db()).update_child(child->id, *patch); }, records_error);
     if (!updated) return respond(updated.error());
     respond(private_json(200, {{"child", child_json(*updated)}}));
   }
@@ -394,8 +427,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto child = reachable_child(*session, req);
     if (!child) return respond(child.error());
-    auto erased = audited(db(), {session->user.id, "erase", "child", req.remote_address}, child->id,
-                          [&] { return records::Records(db()).erase_child(child->id); }, records_error);
+    auto erased = audited(
+        db(), {session->user.id, "erase", "child", req.remote_address}, child->id,
+        [&] { return records::Records(db()).erase_child(child->id); }, records_error);
     if (!erased) return respond(erased.error());
     // erase_child's own checkpoint ran inside audited()'s transaction, before the commit: the WAL is emptied
     // now, so that no copy of the erased pages stays in it (best effort, as there; retention retries hourly).
@@ -448,9 +482,12 @@ class RecordsHandlers {
     json code_list = json::array();
     for (const auth::ChildCode& c : codes)
       code_list.push_back({{"id", c.id}, {"issued_by", c.issued_by_user_id}, {"created_s", c.created_s}, {"expires_s", c.expires_s}});
-    respond(private_json(200, {{"child", child_json(data->child)}, {"records", std::move(list)},
-                               {"assignments", std::move(assignments)}, {"drills", std::move(drills)},
-                               {"plays", std::move(plays)}, {"child_codes", std::move(code_list)}}));
+    respond(private_json(200, {{"child", child_json(data->child)},
+                               {"records", std::move(list)},
+                               {"assignments", std::move(assignments)},
+                               {"drills", std::move(drills)},
+                               {"plays", std::move(plays)},
+                               {"child_codes", std::move(code_list)}}));
   }
 
   // POST /children/{id}/codes: a code for the child's devices, shown in this answer only.
@@ -460,8 +497,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto child = reachable_child(*session, req);
     if (!child) return respond(child.error());
-    auto code = audited(db(), {session->user.id, "issue_code", "child_code", req.remote_address}, child->id,
-                        [&] { return auth::Accounts(db()).issue_child_code(child->id, session->user.id, now_s()); }, auth_error);
+    auto code = audited(
+        db(), {session->user.id, "issue_code", "child_code", req.remote_address}, child->id,
+        [&] { return auth::Accounts(db()).issue_child_code(child->id, session->user.id, now_s()); }, auth_error);
     if (!code) return respond(code.error());
     respond(private_json(201, {{"code", code->code}, {"expires_s", code->info.expires_s}}));
   }
@@ -473,8 +511,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto child = reachable_child(*session, req);
     if (!child) return respond(child.error());
-    auto revoked = audited(db(), {session->user.id, "revoke_codes", "child_code", req.remote_address}, child->id,
-                           [&] { return auth::Accounts(db()).revoke_child_codes(child->id); }, auth_error);
+    auto revoked = audited(
+        db(), {session->user.id, "revoke_codes", "child_code", req.remote_address}, child->id,
+        [&] { return auth::Accounts(db()).revoke_child_codes(child->id); }, auth_error);
     if (!revoked) return respond(revoked.error());
     respond(private_json(200, {{"revoked", *revoked}}));
   }
@@ -525,9 +564,10 @@ class RecordsHandlers {
     if (!child) return respond(child.error());
     auto id = path_id(req, "record", "record");
     if (!id) return respond(id.error());
-    auto done = audited(db(), {session->user.id, "delete", "record", req.remote_address}, *id,
-                        [&] { return records::Records(db()).delete_record(child->id, *id); },
-                        [&](const records::RecordsError& e) { return not_found_as(e, "record", *id); });
+    auto done = audited(
+        db(), {session->user.id, "delete", "record", req.remote_address}, *id,
+        [&] { return records::Records(db()).delete_record(child->id, *id); },
+        [&](const records::RecordsError& e) { return not_found_as(e, "record", *id); });
     if (!done) return respond(done.error());
     (void)records::Records(db()).truncate_wal();  // after the commit, as for an erase
     respond(no_content());
@@ -544,16 +584,17 @@ class RecordsHandlers {
     auto id = path_id(req, "record", "record");
     if (!id) return respond(id.error());
     if (!is_wav_type(req.content_type))
-      return respond(http::error_response(415, "unsupported_media_type",
-                                          fmt::format("audio: send the WAV as Content-Type audio/wav, not '{}'",
-                                                      std::string_view(req.content_type).substr(0, 64))));
+      return respond(http::error_response(
+          415, "unsupported_media_type",
+          fmt::format("audio: send the WAV as Content-Type audio/wav, not '{}'", std::string_view(req.content_type).substr(0, 64))));
     if (req.body.size() > records::kMaxAudioBytes)
-      return respond(http::error_response(413, "audio_too_large", fmt::format("audio: {} bytes; at most {} are kept",
-                                                                              req.body.size(), records::kMaxAudioBytes)));
+      return respond(http::error_response(413, "audio_too_large",
+                                          fmt::format("audio: {} bytes; at most {} are kept", req.body.size(), records::kMaxAudioBytes)));
     if (auto wav = records::check_wav(req.body); !wav) return respond(records_error(wav.error()));
-    auto updated = audited(db(), {session->user.id, "update", "audio", req.remote_address}, *id,
-                           [&] { return records::Records(db()).set_audio(child->id, *id, req.body, now_s()); },
-                           [&](const records::RecordsError& e) { return not_found_as(e, "record", *id); });
+    auto updated = audited(
+        db(), {session->user.id, "update", "audio", req.remote_address}, *id,
+        [&] { return records::Records(db()).set_audio(child->id, *id, req.body, now_s()); },
+        [&](const records::RecordsError& e) { return not_found_as(e, "record", *id); });
     if (!updated) return respond(updated.error());
     respond(private_json(200, {{"record", record_json(*updated)}}));
   }
@@ -623,8 +664,9 @@ class RecordsHandlers {
     if (!attempts) return respond(attempts.error());
     const records::Analysis analysis = records::analyse(attempts->second);
     if (analysis.errors == 0)
-      return respond(http::error_response(422, "no_errors", fmt::format("child {}: no error recorded in {} attempts; nothing to propose",
-                                                                        attempts->first.id, analysis.attempts)));
+      return respond(http::error_response(
+          422, "no_errors",
+          fmt::format("child {}: no error recorded in {} attempts; nothing to propose", attempts->first.id, analysis.attempts)));
     respond(private_json(200, {{"drill", new_drill_json(proposed_drill(analysis, attempts->first.login_name))}}));
   }
 
@@ -670,9 +712,10 @@ class RecordsHandlers {
     if (!child) return respond(child.error());
     auto id = path_id(req, "assignment", "assignment");
     if (!id) return respond(id.error());
-    auto done = audited(db(), {session->user.id, "delete", "assignment", req.remote_address}, *id,
-                        [&] { return records::Records(db()).delete_assignment(child->id, *id); },
-                        [&](const records::RecordsError& e) { return not_found_as(e, "assignment", *id); });
+    auto done = audited(
+        db(), {session->user.id, "delete", "assignment", req.remote_address}, *id,
+        [&] { return records::Records(db()).delete_assignment(child->id, *id); },
+        [&](const records::RecordsError& e) { return not_found_as(e, "assignment", *id); });
     if (!done) return respond(done.error());
     respond(no_content());
   }
@@ -693,8 +736,8 @@ class RecordsHandlers {
       assignments = std::move(*list);
     }
     const records::Analysis analysis = records::analyse(attempts->second);
-    respond(private_json(200, {{"assignments", std::move(assignments)}, {"weeks", weeks_json(analysis.weeks)},
-                               {"units", units_json(analysis.units)}}));
+    respond(private_json(
+        200, {{"assignments", std::move(assignments)}, {"weeks", weeks_json(analysis.weeks)}, {"units", units_json(analysis.units)}}));
   }
 
   void list_drills(const ApiRequest& req, Respond respond) {
@@ -744,8 +787,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto drill = reachable_drill(*session, req);
     if (!drill) return respond(drill.error());
-    auto updated = audited(db(), {session->user.id, "update", "drill", req.remote_address}, drill->id,
-                           [&] { return records::Records(db()).replace_drill(drill->id, *replacement, now_s()); }, records_error);
+    auto updated = audited(
+        db(), {session->user.id, "update", "drill", req.remote_address}, drill->id,
+        [&] { return records::Records(db()).replace_drill(drill->id, *replacement, now_s()); }, records_error);
     if (!updated) return respond(updated.error());
     respond(private_json(200, {{"drill", drill_json(*updated)}}));
   }
@@ -757,8 +801,9 @@ class RecordsHandlers {
     std::lock_guard lock(mutex());
     auto drill = reachable_drill(*session, req);
     if (!drill) return respond(drill.error());
-    auto done = audited(db(), {session->user.id, "delete", "drill", req.remote_address}, drill->id,
-                        [&] { return records::Records(db()).delete_drill(drill->id); }, records_error);
+    auto done = audited(
+        db(), {session->user.id, "delete", "drill", req.remote_address}, drill->id,
+        [&] { return records::Records(db()).delete_drill(drill->id); }, records_error);
     if (!done) return respond(done.error());
     respond(no_content());
   }
@@ -790,8 +835,9 @@ class RecordsHandlers {
     if (!before) return respond(not_found_as(before.error(), "assignment", *id));
     if (play->event == records::PlayEvent::play && play->item >= before->item_count)
       return respond(invalid(fmt::format("item: {} is not 0-{} (the drill's items)", play->item, before->item_count - 1)));
-    auto logged = audited(db(), {child_id, play->event == records::PlayEvent::play ? "play" : "complete", "assignment", req.remote_address},
-                          *id, [&] { return store.log_play(child_id, *id, play->event, play->item, now_s()); }, records_error);
+    auto logged = audited(
+        db(), {child_id, play->event == records::PlayEvent::play ? "play" : "complete", "assignment", req.remote_address}, *id,
+        [&] { return store.log_play(child_id, *id, play->event, play->item, now_s()); }, records_error);
     if (!logged) return respond(logged.error());
     auto after = store.assignment(child_id, *id);
     if (!after) return respond(records_error(after.error()));
@@ -854,7 +900,7 @@ class RecordsHandlers {
   // The reachable child of the path and its attempts, the analysis read audited; the lock is released on
   // return so that the analysis runs without it.
   std::expected<std::pair<records::Child, std::vector<records::Attempt>>, ApiResponse> child_attempts(const auth::Session& session,
-                                                                                                     const ApiRequest& req) {
+                                                                                                      const ApiRequest& req) {
     std::lock_guard lock(mutex());
     auto child = reachable_child(session, req);
     if (!child) return std::unexpected(child.error());
@@ -871,8 +917,7 @@ class RecordsHandlers {
     records::Records store(db());
     auto list = store.list_assignments(child_id);
     if (!list) return std::unexpected(records_error(list.error()));
-    if (with_drill)
-      std::stable_partition(list->begin(), list->end(), [](const records::Assignment& a) { return a.completed_s == 0; });
+    if (with_drill) std::stable_partition(list->begin(), list->end(), [](const records::Assignment& a) { return a.completed_s == 0; });
     json out = json::array();
     std::vector<std::int64_t> ids;
     for (const records::Assignment& a : *list) {
@@ -908,7 +953,8 @@ class RecordsHandlers {
       if (!all) return std::unexpected(store::StoreError{"an audit entry could not be written"});
       return {};
     });
-    if (!done) spdlog::error("event=audit_failed action={} object_kind={} count={} error=\"{}\"", action, kind, ids.size(), done.error().message);
+    if (!done)
+      spdlog::error("event=audit_failed action={} object_kind={} count={} error=\"{}\"", action, kind, ids.size(), done.error().message);
     return done.has_value();
   }
 
@@ -921,15 +967,14 @@ void add_records_routes(http::Router& router, RecordsServices services) {
   auto h = std::make_shared<RecordsHandlers>(services);
   // Every answer about children, errors included, is kept out of caches.
   const auto bind = [h](void (RecordsHandlers::*fn)(const ApiRequest&, Respond)) {
-    return [h, fn](const ApiRequest& r, Respond respond) {
-      ((*h).*fn)(r, no_store(std::move(respond)));
-    };
+    return [h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, no_store(std::move(respond))); };
   };
   using H = RecordsHandlers;
   router.add("GET", "/api/v1/children", "List the caller's children", bind(&H::list_children));
   router.add("POST", "/api/v1/children", "Add a child (with consent)", bind(&H::create_child));
   router.add("GET", "/api/v1/children/{id}", "One child", bind(&H::child));
-  router.add("PATCH", "/api/v1/children/{id}", "Change a child's pseudonym, birth year, hearing, notes or teachers", bind(&H::update_child));
+  router.add("PATCH", "/api/v1/children/{id}", "Change a child's pseudonym, birth year, hearing, notes or teachers",
+             bind(&H::update_child));
   router.add("DELETE", "/api/v1/children/{id}", "Erase a child and everything stored about it", bind(&H::erase_child));
   router.add("GET", "/api/v1/children/{id}/export", "Everything stored about a child, as one JSON document", bind(&H::export_child));
   router.add("POST", "/api/v1/children/{id}/codes", "Issue a child code for the child's devices", bind(&H::issue_code));

@@ -44,8 +44,8 @@ std::expected<int, ApiResponse> image_side(const ApiRequest& req, const char* ke
   if (it == req.query.end()) return fallback;
   int side = 0;
   if (!parse_integer(it->second, side) || side < render::kMinImageSide || side > render::kMaxImageSide)
-    return std::unexpected(bad_query(fmt::format("{}: '{}' is not an integer {}-{}", key, it->second.substr(0, 32), render::kMinImageSide,
-                                                 render::kMaxImageSide)));
+    return std::unexpected(bad_query(
+        fmt::format("{}: '{}' is not an integer {}-{}", key, it->second.substr(0, 32), render::kMinImageSide, render::kMaxImageSide)));
   return side;
 }
 
@@ -83,13 +83,15 @@ class RenderHandlers {
     if (!query) return respond(query.error());
     auto clip = cached_clip(s_.cache, req);
     if (!clip) return respond(clip.error());
-    if (auto wrong = render::check_frame_request(**clip, query->t_s, query->width, query->height)) return respond(bad_query(wrong->message));
+    if (auto wrong = render::check_frame_request(**clip, query->t_s, query->width, query->height))
+      return respond(bad_query(wrong->message));
     if (!rendering_on(s_)) return respond(rendering_unavailable(s_));
     s_.render->frame_png(std::move(*clip), query->t_s, query->view, query->width, query->height, done(std::move(respond)));
   }
 
   void sheet(const ApiRequest& req, Respond respond) {
-    if (!req.query.empty()) return respond(bad_query(fmt::format("query: unknown parameter '{}' (a sheet takes none)", req.query.begin()->first.substr(0, 32))));
+    if (!req.query.empty())
+      return respond(bad_query(fmt::format("query: unknown parameter '{}' (a sheet takes none)", req.query.begin()->first.substr(0, 32))));
     auto clip = cached_clip(s_.cache, req);
     if (!clip) return respond(clip.error());
     if (!rendering_on(s_)) return respond(rendering_unavailable(s_));

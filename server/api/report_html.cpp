@@ -152,10 +152,9 @@ std::string unit_table(std::string_view zh, std::string_view en, const records::
 
 std::string details_section(const records::ChildData& d, const std::string& printed_date) {
   const records::Child& c = d.child;
-  const std::string period =
-      d.records.empty() ? bi("还没有记录", "no records yet")
-                        : fmt::format("{} – {} ({} {})", esc(d.records.front().date), esc(d.records.back().date), d.records.size(),
-                                      bi("条记录", "records"));
+  const std::string period = d.records.empty() ? bi("还没有记录", "no records yet")
+                                               : fmt::format("{} – {} ({} {})", esc(d.records.front().date), esc(d.records.back().date),
+                                                             d.records.size(), bi("条记录", "records"));
   std::string out = R"(<section class="details"><dl>)";
   out += fmt::format("<dt>{}</dt><dd class=\"pseudonym\">{}</dd>", bi("化名", "Pseudonym"), esc(c.pseudonym));
   out += fmt::format("<dt>{}</dt><dd>{}</dd>", bi("出生年份", "Birth year"), c.birth_year);
@@ -172,7 +171,8 @@ std::string analysis_section(const records::Analysis& a) {
   std::string out = fmt::format(R"(<section class="analysis"><h2>{}</h2>)", bi("错误分析", "Analysis of the errors"));
   if (a.attempts == 0)
     return out + fmt::format(R"(<p class="note">{}</p></section>)",
-                             bi("还没有记录：第一条错误记录之后才有分析。", "No attempts recorded yet: the analysis appears with the first error record."));
+                             bi("还没有记录：第一条错误记录之后才有分析。",
+                                "No attempts recorded yet: the analysis appears with the first error record."));
   out += fmt::format(R"(<p class="summary">{}: {} · {}: {} ({})</p>)", bi("尝试", "Attempts"), a.attempts, bi("有错误", "with errors"),
                      a.errors, percent(static_cast<double>(a.errors) / a.attempts));
 
@@ -204,7 +204,8 @@ std::string analysis_section(const records::Analysis& a) {
     out += "</tbody></table>";
   }
 
-  out += fmt::format(R"(<h3>{}</h3><div class="units">)", bi("按声母、韵母、声调听错的音节", "Syllables heard wrong by initial, final and tone"));
+  out += fmt::format(R"(<h3>{}</h3><div class="units">)",
+                     bi("按声母、韵母、声调听错的音节", "Syllables heard wrong by initial, final and tone"));
   out += unit_table("声母", "Initial", a.initials);
   out += unit_table("韵母", "Final", a.finals);
   out += unit_table("声调", "Tone", a.tones);
@@ -256,8 +257,8 @@ std::string drills_section(const ProgressReport& r) {
     out += fmt::format(R"(<p class="note pictures-off">{} ({})</p>)",
                        bi("图片不可用：服务器不能绘图。", "Pictures unavailable: this server cannot draw them."), esc(r.pictures_off));
   else
-    out += fmt::format(R"(<p class="note">{}</p>)",
-                       bi("每张图：每个音素的关键帧，上为正面、下为侧面。", "Each picture: the key frame of every phoneme, front view above side view."));
+    out += fmt::format(R"(<p class="note">{}</p>)", bi("每张图：每个音素的关键帧，上为正面、下为侧面。",
+                                                       "Each picture: the key frame of every phoneme, front view above side view."));
   for (const records::Drill& drill : d.drills) {
     out += fmt::format(R"(<article class="drill"><h3>{}</h3><p class="note">{} · {} {}</p><ol class="items">)", esc(drill.name),
                        source_label(drill.source), drill.items.size(), bi("项", "items"));
@@ -352,18 +353,22 @@ std::string weekly_trend_svg(const std::vector<records::Week>& weeks) {
       kWidth, kHeight, weeks.size());
   for (int g = 0; g <= 4; ++g) {
     const double gy = y(g / 4.0);
-    out += fmt::format(R"(<line x1="{}" y1="{:.1f}" x2="{}" y2="{:.1f}" stroke="#ccc" stroke-width="0.6"/>)", kLeft, gy, kLeft + kPlotW, gy);
-    out += fmt::format(R"(<text x="{}" y="{:.1f}" text-anchor="end" dominant-baseline="middle" fill="#444">{} %</text>)", kLeft - 5, gy, g * 25);
+    out +=
+        fmt::format(R"(<line x1="{}" y1="{:.1f}" x2="{}" y2="{:.1f}" stroke="#ccc" stroke-width="0.6"/>)", kLeft, gy, kLeft + kPlotW, gy);
+    out += fmt::format(R"(<text x="{}" y="{:.1f}" text-anchor="end" dominant-baseline="middle" fill="#444">{} %</text>)", kLeft - 5, gy,
+                       g * 25);
   }
   out += fmt::format(R"(<line x1="{0}" y1="{1}" x2="{0}" y2="{2}" stroke="#444" stroke-width="0.8"/>)", kLeft, kTop, kTop + kPlotH);
-  out += fmt::format(R"(<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="#444" stroke-width="0.8"/>)", kLeft, kTop + kPlotH, kLeft + kPlotW);
+  out +=
+      fmt::format(R"(<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="#444" stroke-width="0.8"/>)", kLeft, kTop + kPlotH, kLeft + kPlotW);
   // At most 8 week labels, the last always.
   const std::size_t step = (weeks.size() + 7) / 8;
   for (std::size_t i = 0; i < weeks.size(); ++i) {
     if (i % step != 0 && i + 1 != weeks.size()) continue;
     out += fmt::format(R"(<line x1="{0:.1f}" y1="{1}" x2="{0:.1f}" y2="{2}" stroke="#444" stroke-width="0.8"/>)", x(i), kTop + kPlotH,
                        kTop + kPlotH + 4);
-    out += fmt::format(R"(<text x="{:.1f}" y="{}" text-anchor="middle" fill="#444">{}</text>)", x(i), kTop + kPlotH + 16, esc(weeks[i].week));
+    out +=
+        fmt::format(R"(<text x="{:.1f}" y="{}" text-anchor="middle" fill="#444">{}</text>)", x(i), kTop + kPlotH + 16, esc(weeks[i].week));
   }
   out += fmt::format(R"(<text x="{}" y="{}" text-anchor="middle" fill="#444">周 Week</text>)", kLeft + kPlotW / 2, kHeight - 6);
 
@@ -393,8 +398,8 @@ std::string weekly_trend_svg(const std::vector<records::Week>& weeks) {
         out += fmt::format(R"(<circle cx="{:.1f}" cy="{:.1f}" r="3" fill="{}"><title>{}: {} / {}</title></circle>)", x(i), y(rates[i]),
                            s.colour, esc(weeks[i].week), weeks[i].errors, weeks[i].attempts);
     const double lx = kLeft + kPlotW + 12;
-    out += fmt::format(R"(<line x1="{}" y1="{:.1f}" x2="{}" y2="{:.1f}" stroke="{}" stroke-width="{}"{}/>)", lx, legend_y, lx + 22, legend_y,
-                       s.colour, width, s.dash.empty() ? "" : fmt::format(R"( stroke-dasharray="{}")", s.dash));
+    out += fmt::format(R"(<line x1="{}" y1="{:.1f}" x2="{}" y2="{:.1f}" stroke="{}" stroke-width="{}"{}/>)", lx, legend_y, lx + 22,
+                       legend_y, s.colour, width, s.dash.empty() ? "" : fmt::format(R"( stroke-dasharray="{}")", s.dash));
     out += fmt::format(R"(<text x="{}" y="{:.1f}" dominant-baseline="middle">{} {}</text>)", lx + 27, legend_y, s.zh, s.en);
     legend_y += 17;
   }
@@ -408,7 +413,8 @@ std::string progress_report_html(const ProgressReport& r) {
   out += fmt::format("<title>进步报告 Progress report · {}</title>\n", esc(c.pseudonym));
   out += "<link rel=\"icon\" href=\"data:,\">\n<style>" + std::string(kStyle) + "</style>\n</head>\n<body>\n";
   out += fmt::format("<h1>{} · <span class=\"pseudonym\">{}</span></h1>\n", bi("进步报告", "Progress report"), esc(c.pseudonym));
-  out += fmt::format(R"(<p class="print-hint">{}</p>)", bi("用浏览器的打印功能（Ctrl+P）打印本页或存为 PDF。", "Print this page, or save it as PDF, with the browser's Print (Ctrl+P)."));
+  out += fmt::format(R"(<p class="print-hint">{}</p>)", bi("用浏览器的打印功能（Ctrl+P）打印本页或存为 PDF。",
+                                                           "Print this page, or save it as PDF, with the browser's Print (Ctrl+P)."));
   out += "\n" + details_section(r.data, r.printed_date) + "\n" + analysis_section(r.analysis) + "\n" + trend_section(r.analysis) + "\n" +
          assignments_section(r.data) + "\n" + drills_section(r) + "\n</body>\n</html>\n";
   return out;

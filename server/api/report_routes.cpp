@@ -44,7 +44,7 @@ ApiResponse store_error(const records::RecordsError& e, std::int64_t child_id) {
 struct ReportJob {
   ProgressReport report;
   Respond respond;
-  std::mutex mutex;                 // report.sheets, written from several threads
+  std::mutex mutex;  // report.sheets, written from several threads
   std::atomic<std::size_t> waiting{0};
 
   void finish() {
@@ -117,7 +117,8 @@ class ReportHandlers : public std::enable_shared_from_this<ReportHandlers> {
       if (!all) return std::unexpected(store::StoreError{"an audit entry could not be written"});
       return {};
     });
-    if (!done) spdlog::error("event=audit_failed action=read object_kind=report child={} error=\"{}\"", data.child.id, done.error().message);
+    if (!done)
+      spdlog::error("event=audit_failed action=read object_kind=report child={} error=\"{}\"", data.child.id, done.error().message);
     return done.has_value();
   }
 

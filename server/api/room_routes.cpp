@@ -1,8 +1,8 @@
 #include "api/room_routes.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdint>
@@ -67,7 +67,8 @@ class RoomHandlers {
     if (!body) return respond(body.error());
     if (!body->is_object()) return respond(http::error_response(422, "invalid_request", "body: a JSON object {child} is required"));
     for (const auto& [key, value] : body->items())
-      if (key != "child") return respond(http::error_response(422, "invalid_request", fmt::format("body: unknown field '{}'", key.substr(0, 64))));
+      if (key != "child")
+        return respond(http::error_response(422, "invalid_request", fmt::format("body: unknown field '{}'", key.substr(0, 64))));
     const auto it = body->find("child");
     if (it == body->end() || !it->is_number_integer() || it->get<std::int64_t>() < 1 ||
         (it->is_number_unsigned() && it->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())))
@@ -145,8 +146,9 @@ class RoomHandlers {
     const auto id = room_id(req);
     const auto invite = api::path_id(req, "invite", "invite");
     if (!id || !invite || !s_.hub->revoke(*id, *invite, identity_of(*session, req)))
-      return respond(http::error_response(404, "not_found", fmt::format("invite '{}' of room '{}': no such invite",
-                                                                        req.params.at("invite").substr(0, 32), req.params.at("id").substr(0, 32))));
+      return respond(http::error_response(404, "not_found",
+                                          fmt::format("invite '{}' of room '{}': no such invite", req.params.at("invite").substr(0, 32),
+                                                      req.params.at("id").substr(0, 32))));
     std::lock_guard lock(s_.auth.db_mutex);
     audit(s_.auth.db, session->user.id, "revoke", "room_invite", *invite, req.remote_address);
     respond(no_content());
@@ -184,8 +186,7 @@ class RoomHandlers {
       // Only a failed join counts against the address (as a wrong child code does): successful ones are bounded
       // by the devices an invite admits, and counting them would lock a clinic's shared address out of child
       // sign-in after a few rooms.
-      if (auto recorded = accounts.record_invite_failure(req.remote_address, now); !recorded)
-        return respond(auth_error(recorded.error()));
+      if (auto recorded = accounts.record_invite_failure(req.remote_address, now); !recorded) return respond(auth_error(recorded.error()));
       audit(s_.auth.db, 0, "login_failed", "room", target ? target->room_id : 0, req.remote_address);
       return respond(http::error_response(404, "invite_not_found", "invite: unknown, revoked, or its room has closed"));
     }

@@ -2,8 +2,8 @@
 // What the protected routes share (auth_routes.cpp, records_routes.cpp): the clock, private answers, whole-
 // text integers, a body of string fields and the audit entry each change or read appends. No Beast.
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <charconv>
@@ -142,11 +142,11 @@ auto audited(store::Database& db, const AuditAs& as, Object object, Change&& cha
   });
   if (changed && !*changed) return std::unexpected(as_answer(changed->error()));
   if (!done) {
-    spdlog::error("event={} action={} object_kind={} actor={} error=\"{}\"", entry_failed ? "audit_failed" : "store_failed",
-                  as.action, as.kind, as.actor, done.error().message);
-    return std::unexpected(entry_failed ? http::error_response(500, "audit_failed",
-                                                               "the audit log could not be written, so the change was not made")
-                                        : http::error_response(500, "store_failed", done.error().message));
+    spdlog::error("event={} action={} object_kind={} actor={} error=\"{}\"", entry_failed ? "audit_failed" : "store_failed", as.action,
+                  as.kind, as.actor, done.error().message);
+    return std::unexpected(entry_failed
+                               ? http::error_response(500, "audit_failed", "the audit log could not be written, so the change was not made")
+                               : http::error_response(500, "store_failed", done.error().message));
   }
   if constexpr (std::is_void_v<typename Changed::value_type>)
     return {};

@@ -2,12 +2,12 @@
 
 #include "api/auth_routes.hpp"
 #include "api/clip_lookup.hpp"
+#include "api/json_response.hpp"
 #include "api/perception_routes.hpp"
 #include "api/records_routes.hpp"
 #include "api/render_routes.hpp"
 #include "api/report_routes.hpp"
 #include "api/room_routes.hpp"
-#include "api/json_response.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -59,8 +59,13 @@ json pose_json(const synth::Pose& p) {
 json syllables_json(const std::vector<text::Syllable>& syllables) {
   json out = json::array();
   for (const text::Syllable& s : syllables)
-    out.push_back({{"source", s.source}, {"column", s.column}, {"pinyin", s.pinyin}, {"initial", s.initial},
-                   {"final", s.final_name}, {"tone", s.tone}, {"phonemes", s.phonemes}});
+    out.push_back({{"source", s.source},
+                   {"column", s.column},
+                   {"pinyin", s.pinyin},
+                   {"initial", s.initial},
+                   {"final", s.final_name},
+                   {"tone", s.tone},
+                   {"phonemes", s.phonemes}});
   return out;
 }
 
@@ -80,19 +85,28 @@ json layout_json(const stream::HeadModel& h) {
 }
 
 json head_json(const stream::HeadModel& h) {
-  return {{"id", h.id}, {"speaker", h.id}, {"name", h.head.name}, {"vertices", h.head.vertex_count()},
-          {"glb", "/api/v1/heads/" + h.id + ".glb"}, {"stream_layout", layout_json(h)}};
+  return {{"id", h.id},
+          {"speaker", h.id},
+          {"name", h.head.name},
+          {"vertices", h.head.vertex_count()},
+          {"glb", "/api/v1/heads/" + h.id + ".glb"},
+          {"stream_layout", layout_json(h)}};
 }
 
 json clip_json(const stream::Clip& c) {
   json phonemes = json::array();
   for (const synth::TimedPhoneme& p : c.timeline.phonemes)
-    phonemes.push_back({{"phoneme", p.phoneme}, {"syllable", p.syllable}, {"start_ms", p.start_s * 1000.0},
-                        {"end_ms", p.end_s * 1000.0}, {"key_ms", p.key_s * 1000.0}});
+    phonemes.push_back({{"phoneme", p.phoneme},
+                        {"syllable", p.syllable},
+                        {"start_ms", p.start_s * 1000.0},
+                        {"end_ms", p.end_s * 1000.0},
+                        {"key_ms", p.key_s * 1000.0}});
   std::size_t frame_bytes = 0;
   for (const auto& f : c.frames) frame_bytes += f->size();
   const std::string base = "/api/v1/clips/" + c.id;
-  json links = {{"self", base}, {"trajectories", base + "/trajectories"}, {"head", "/api/v1/heads/" + c.head->id + ".glb"},
+  json links = {{"self", base},
+                {"trajectories", base + "/trajectories"},
+                {"head", "/api/v1/heads/" + c.head->id + ".glb"},
                 {"stream", "/api/v1/stream"}};
   if (!c.wav.empty()) links["audio"] = base + "/audio.wav";
   // A recording's clip was not synthesized: no model, rate or timing made it (its labels time it).
@@ -100,10 +114,11 @@ json clip_json(const stream::Clip& c) {
   return {{"id", c.id},
           {"text", c.text},
           {"source", recorded ? json{{"kind", "recording"}, {"name", c.request.recording}} : json{{"kind", "synthesis"}}},
-          {"speaker", {{"id", c.request.speaker},
-                       {"provenance", synth::to_string(c.speaker_provenance)},
-                       {"estimated", c.speaker_provenance == synth::Provenance::estimate},
-                       {"note", c.speaker_note}}},
+          {"speaker",
+           {{"id", c.request.speaker},
+            {"provenance", synth::to_string(c.speaker_provenance)},
+            {"estimated", c.speaker_provenance == synth::Provenance::estimate},
+            {"note", c.speaker_note}}},
           {"model", recorded ? json(nullptr) : json(synth::to_string(c.request.model))},
           {"rate", recorded ? json(nullptr) : json(c.request.rate)},
           {"fps", c.request.fps},
@@ -190,8 +205,11 @@ class Handlers {
     if (!list) return respond(list.error());
     json out = json::array();
     for (const store::SpeakerSummary& sp : *list)
-      out.push_back({{"id", sp.id}, {"name", sp.name}, {"provenance", synth::to_string(sp.provenance)},
-                     {"estimated", sp.provenance == synth::Provenance::estimate}, {"phonemes", sp.phoneme_count}});
+      out.push_back({{"id", sp.id},
+                     {"name", sp.name},
+                     {"provenance", synth::to_string(sp.provenance)},
+                     {"estimated", sp.provenance == synth::Provenance::estimate},
+                     {"phonemes", sp.phoneme_count}});
     respond(json_response(200, {{"speakers", std::move(out)}}));
   }
 
@@ -199,18 +217,24 @@ class Handlers {
     std::lock_guard lock(s_.db_mutex);
     auto sp = store::load_speaker(s_.db, id);
     if (sp) return *sp;
-    if (sp.error().not_found) return std::unexpected(http::error_response(404, "not_found", "speaker '" + id.substr(0, 64) + "' not found"));
+    if (sp.error().not_found)
+      return std::unexpected(http::error_response(404, "not_found", "speaker '" + id.substr(0, 64) + "' not found"));
     return std::unexpected(http::error_response(500, "store_failed", sp.error().message));
   }
 
   void speaker_detail(const ApiRequest& req, Respond respond) {
     auto sp = speaker(req.params.at("id"));
     if (!sp) return respond(sp.error());
-    respond(json_response(200, {{"id", sp->id}, {"name", sp->name}, {"provenance", synth::to_string(sp->provenance)},
-                                {"estimated", sp->provenance == synth::Provenance::estimate},
-                                {"note", report::provenance_note(*sp)}, {"sources", sp->sources},
-                                {"rest_mm", pose_json(sp->rest_mm)}, {"phonemes", sp->targets.size()},
-                                {"links", {{"targets", "/api/v1/speakers/" + sp->id + "/targets"}, {"head", "/api/v1/heads/" + sp->id + ".glb"}}}}));
+    respond(json_response(
+        200, {{"id", sp->id},
+              {"name", sp->name},
+              {"provenance", synth::to_string(sp->provenance)},
+              {"estimated", sp->provenance == synth::Provenance::estimate},
+              {"note", report::provenance_note(*sp)},
+              {"sources", sp->sources},
+              {"rest_mm", pose_json(sp->rest_mm)},
+              {"phonemes", sp->targets.size()},
+              {"links", {{"targets", "/api/v1/speakers/" + sp->id + "/targets"}, {"head", "/api/v1/heads/" + sp->id + ".glb"}}}}));
   }
 
   void speaker_targets(const ApiRequest& req, Respond respond) {
@@ -221,10 +245,13 @@ class Handlers {
       json dominance = json::object();
       for (int s = 0; s < synth::kSensorCount; ++s)
         dominance[std::string(synth::articulatory_sensors()[static_cast<std::size_t>(s)].role)] = t.dominance(s);
-      targets[id] = {{"displacement_mm", pose_json(t.displacement_mm)}, {"dominance", std::move(dominance)},
-                     {"tokens", t.tokens}, {"provenance", synth::to_string(t.provenance)}};
+      targets[id] = {{"displacement_mm", pose_json(t.displacement_mm)},
+                     {"dominance", std::move(dominance)},
+                     {"tokens", t.tokens},
+                     {"provenance", synth::to_string(t.provenance)}};
     }
-    respond(json_response(200, {{"speaker", sp->id}, {"estimated", sp->provenance == synth::Provenance::estimate},
+    respond(json_response(200, {{"speaker", sp->id},
+                                {"estimated", sp->provenance == synth::Provenance::estimate},
                                 {"note", report::provenance_note(*sp)},
                                 {"units", "mm, head frame: x anterior, y left, z up; displacement = key - static"},
                                 {"targets", std::move(targets)}}));
@@ -233,7 +260,10 @@ class Handlers {
   void phonemes(const ApiRequest&, Respond respond) {
     json out = json::array();
     for (const text::Phoneme& p : text::phoneme_inventory())
-      out.push_back({{"id", p.id}, {"ipa", p.ipa}, {"manner", text::to_string(p.manner)}, {"aspirated", p.aspirated},
+      out.push_back({{"id", p.id},
+                     {"ipa", p.ipa},
+                     {"manner", text::to_string(p.manner)},
+                     {"aspirated", p.aspirated},
                      {"vowel", p.manner == text::Manner::vowel}});
     json sensors = json::array();
     for (const synth::SensorInfo& s : synth::articulatory_sensors()) sensors.push_back({{"role", s.role}, {"label", s.label}});
@@ -243,15 +273,18 @@ class Handlers {
   void library(const ApiRequest&, Respond respond) {
     json pairs = json::array();
     for (const text::ConfusablePair& p : text::confusable_pairs())
-      pairs.push_back({{"id", p.id}, {"a", p.a}, {"b", p.b}, {"contrast", p.contrast},
-                       {"paper_discrimination", p.paper_discrimination}});
+      pairs.push_back({{"id", p.id}, {"a", p.a}, {"b", p.b}, {"contrast", p.contrast}, {"paper_discrimination", p.paper_discrimination}});
     json groups = json::array();
     for (const text::TextGroup& g : text::fallible_text_groups())
-      groups.push_back({{"id", g.id}, {"name_en", g.name_en}, {"name_zh", g.name_zh},
+      groups.push_back({{"id", g.id},
+                        {"name_en", g.name_en},
+                        {"name_zh", g.name_zh},
                         {"texts", std::vector<std::string_view>(g.texts.begin(), g.texts.end())}});
     json words = json::array();
     for (const text::CommonWord& w : text::common_words())
-      words.push_back({{"text", w.text}, {"hanzi", w.hanzi}, {"english", w.english},
+      words.push_back({{"text", w.text},
+                       {"hanzi", w.hanzi},
+                       {"english", w.english},
                        {"contains", std::vector<std::string_view>(w.contains.begin(), w.contains.end())}});
     respond(json_response(200, {{"pairs", std::move(pairs)}, {"groups", std::move(groups)}, {"words", std::move(words)}}));
   }
@@ -286,16 +319,20 @@ class Handlers {
       if ((*found.clip)->bytes() > s_.cache.max_bytes())
         return respond(http::error_response(413, "clip_too_large",
                                             fmt::format("text: the clip needs {} bytes, more than the clip cache's {} (--clip-cache-mb); "
-                                                        "shorten the text or lower fps", (*found.clip)->bytes(), s_.cache.max_bytes())));
+                                                        "shorten the text or lower fps",
+                                                        (*found.clip)->bytes(), s_.cache.max_bytes())));
       count_clip_lookup(s_.metrics, s_.cache, found.hit);
       ApiResponse res = json_response(found.hit ? 200 : 201, clip_json(**found.clip));
       res.headers.emplace_back("Location", "/api/v1/clips/" + (*found.clip)->id);
       respond(std::move(res));
     });
-    if (!taken) respond(http::error_response(503, "busy", fmt::format("clips: {} requests are already waiting; try again shortly", kMaxPendingJobs)));
+    if (!taken)
+      respond(http::error_response(503, "busy", fmt::format("clips: {} requests are already waiting; try again shortly", kMaxPendingJobs)));
   }
 
-  std::expected<std::shared_ptr<const stream::Clip>, ApiResponse> cached_clip(const ApiRequest& req) { return api::cached_clip(s_.cache, req); }
+  std::expected<std::shared_ptr<const stream::Clip>, ApiResponse> cached_clip(const ApiRequest& req) {
+    return api::cached_clip(s_.cache, req);
+  }
 
   void clip(const ApiRequest& req, Respond respond) {
     auto c = cached_clip(req);
@@ -307,10 +344,12 @@ class Handlers {
     auto c = cached_clip(req);
     if (!c) return respond(c.error());
     if ((*c)->wav.empty() && !(*c)->request.recording.empty())
-      return respond(http::error_response(404, "no_audio", "clip '" + (*c)->id + "' is a recording clip and has no audio (recording '" +
-                                                               (*c)->request.recording.substr(0, 256) + "': the imported EMA has none stored)"));
+      return respond(http::error_response(404, "no_audio",
+                                          "clip '" + (*c)->id + "' is a recording clip and has no audio (recording '" +
+                                              (*c)->request.recording.substr(0, 256) + "': the imported EMA has none stored)"));
     if ((*c)->wav.empty())
-      return respond(http::error_response(404, "no_audio", "clip '" + (*c)->id + "' was timed by the duration table and has no audio (timing 'espeak' has)"));
+      return respond(http::error_response(
+          404, "no_audio", "clip '" + (*c)->id + "' was timed by the duration table and has no audio (timing 'espeak' has)"));
     respond(bytes_response("audio/wav", (*c)->wav, "public, max-age=86400, immutable"));
   }
 
@@ -326,15 +365,16 @@ class Handlers {
     json out = json::array();
     for (const store::SpeakerSummary& sp : *list)
       out.push_back({{"id", sp.id}, {"speaker", sp.id}, {"name", "default"}, {"glb", "/api/v1/heads/" + sp.id + ".glb"}});
-    respond(json_response(200, {{"heads", std::move(out)},
-                                {"note", "one head per speaker: the procedural default head placed on the speaker's rest pose"}}));
+    respond(json_response(
+        200, {{"heads", std::move(out)}, {"note", "one head per speaker: the procedural default head placed on the speaker's rest pose"}}));
   }
 
   // Binding a speaker's head the first time takes a while (weights): off the network threads.
   void head(const ApiRequest& req, Respond respond, bool glb) {
     const bool taken = s_.work.post([this, id = req.params.at("id"), respond, glb] {
       auto h = s_.maker.head(id);
-      if (!h && h.error().kind == stream::ClipError::Kind::not_found) return respond(http::error_response(404, "not_found", h.error().message));
+      if (!h && h.error().kind == stream::ClipError::Kind::not_found)
+        return respond(http::error_response(404, "not_found", h.error().message));
       if (!h) return respond(http::error_response(500, "head_failed", h.error().message));
       if (glb) return respond(bytes_response("model/gltf-binary", *(*h)->glb, "public, max-age=3600"));
       respond(json_response(200, head_json(**h)));
@@ -342,7 +382,9 @@ class Handlers {
     if (!taken) respond(http::error_response(503, "busy", "heads: the work queue is full; try again shortly"));
   }
 
-  void openapi(const ApiRequest&, Respond respond) { respond(bytes_response("application/json", std::string(openapi_document()), "no-cache")); }
+  void openapi(const ApiRequest&, Respond respond) {
+    respond(bytes_response("application/json", std::string(openapi_document()), "no-cache"));
+  }
 
  private:
   Services s_;
@@ -350,8 +392,7 @@ class Handlers {
 
 AuthServices auth_services(const Services& s) { return AuthServices{s.db, s.db_mutex, s.slow_db, s.slow_mutex, s.work}; }
 
-constexpr std::initializer_list<auth::Role> kEveryRole = {auth::Role::admin, auth::Role::teacher, auth::Role::rater,
-                                                          auth::Role::child};
+constexpr std::initializer_list<auth::Role> kEveryRole = {auth::Role::admin, auth::Role::teacher, auth::Role::rater, auth::Role::child};
 
 }  // namespace
 

@@ -51,9 +51,7 @@ void WorkQueue::work() {
     }
     try {
       job();
-    } catch (const std::exception& e) {
-      spdlog::error("work queue: job threw: {}", e.what());
-    }
+    } catch (const std::exception& e) { spdlog::error("work queue: job threw: {}", e.what()); }
   }
 }
 

@@ -18,8 +18,8 @@ std::expected<User, AuthError> read_user(const store::Statement& row, int first)
   const std::string role = row.text(first + 2);
   const auto parsed = parse_role(role);
   if (!parsed)
-    return std::unexpected(AuthError{AuthError::Kind::failure, "store: user " + std::to_string(user.id) +
-                                                                   " has an unknown role '" + role + "'"});
+    return std::unexpected(
+        AuthError{AuthError::Kind::failure, "store: user " + std::to_string(user.id) + " has an unknown role '" + role + "'"});
   user.role = *parsed;
   user.disabled = row.integer(first + 3) != 0;
   user.created_s = row.integer(first + 4);
@@ -27,9 +27,7 @@ std::expected<User, AuthError> read_user(const store::Statement& row, int first)
   return user;
 }
 
-std::string clip_address(std::string_view address) {
-  return std::string(address.substr(0, std::min(address.size(), kMaxAddressLength)));
-}
+std::string clip_address(std::string_view address) { return std::string(address.substr(0, std::min(address.size(), kMaxAddressLength))); }
 
 std::string quote_name(std::string_view name) {
   if (name.size() <= kMaxNameLength) return "'" + std::string(name) + "'";
@@ -92,8 +90,10 @@ std::expected<User, AuthError> Accounts::insert_user(std::string_view name, Role
         " ?1, ?2, ?3, ?4, ?5) RETURNING id");
     if (!insert) return std::unexpected(store_failure(insert.error()));
     insert->bind(1, name).bind(2, to_string(role)).bind(4, must_change_password ? 1 : 0).bind(5, now_s);
-    if (password_hash) insert->bind(3, std::string_view(*password_hash));
-    else insert->bind_null(3);
+    if (password_hash)
+      insert->bind(3, std::string_view(*password_hash));
+    else
+      insert->bind_null(3);
     auto row = insert->step();
     if (!row) return std::unexpected(store_failure(row.error()));
     user = User{insert->integer(0), std::string(name), role, false, now_s, must_change_password};
@@ -103,8 +103,7 @@ std::expected<User, AuthError> Accounts::insert_user(std::string_view name, Role
   return user;
 }
 
-std::expected<User, AuthError> Accounts::add_user(std::string_view name, Role role, std::string_view password,
-                                                  std::int64_t now_s) {
+std::expected<User, AuthError> Accounts::add_user(std::string_view name, Role role, std::string_view password, std::int64_t now_s) {
   if (auto ok = check_user_name(name); !ok) return std::unexpected(ok.error());
   if (auto ok = check_staff_role(name, role); !ok) return std::unexpected(ok.error());
   if (auto ok = check_password(password); !ok) return std::unexpected(ok.error());
@@ -113,9 +112,8 @@ std::expected<User, AuthError> Accounts::add_user(std::string_view name, Role ro
   return insert_user(name, role, &*hash, false, now_s);
 }
 
-std::expected<std::pair<User, std::string>, AuthError> Accounts::add_user_with_one_time_password(std::string_view name,
-                                                                                                  Role role,
-                                                                                                  std::int64_t now_s) {
+std::expected<std::pair<User, std::string>, AuthError> Accounts::add_user_with_one_time_password(std::string_view name, Role role,
+                                                                                                 std::int64_t now_s) {
   if (auto ok = check_user_name(name); !ok) return std::unexpected(ok.error());
   if (auto ok = check_staff_role(name, role); !ok) return std::unexpected(ok.error());
   std::string password = random_password();
@@ -142,8 +140,8 @@ std::expected<std::optional<std::pair<User, std::string>>, AuthError> Accounts::
   if (created.error().kind == AuthError::Kind::conflict) {
     auto again = query_user(db_, "u.role = 'admin' LIMIT 1", [](store::Statement&) {});
     if (again && *again) return Created();
-    return std::unexpected(AuthError{AuthError::Kind::conflict, "first admin: user " + quote_name(kFirstAdminName) +
-                                                                    " exists and is not an admin"});
+    return std::unexpected(
+        AuthError{AuthError::Kind::conflict, "first admin: user " + quote_name(kFirstAdminName) + " exists and is not an admin"});
   }
   return std::unexpected(created.error());
 }
@@ -159,8 +157,7 @@ std::expected<User, AuthError> Accounts::find_user(std::string_view name) {
 std::expected<User, AuthError> Accounts::user(std::int64_t user_id) {
   auto found = query_user(db_, "u.id = ?1", [&](store::Statement& s) { s.bind(1, user_id); });
   if (!found) return std::unexpected(found.error());
-  if (!*found)
-    return std::unexpected(AuthError{AuthError::Kind::not_found, "user id " + std::to_string(user_id) + " not found"});
+  if (!*found) return std::unexpected(AuthError{AuthError::Kind::not_found, "user id " + std::to_string(user_id) + " not found"});
   return std::move(**found);
 }
 
@@ -178,8 +175,7 @@ std::expected<std::vector<User>, AuthError> Accounts::list_users() {
   }
 }
 
-std::expected<void, AuthError> Accounts::set_password(std::int64_t user_id, std::string_view new_password,
-                                                      std::int64_t keep_session_id) {
+std::expected<void, AuthError> Accounts::set_password(std::int64_t user_id, std::string_view new_password, std::int64_t keep_session_id) {
   auto target = user(user_id);
   if (!target) return std::unexpected(target.error());
   if (auto ok = check_staff_role(target->name, target->role); !ok) return std::unexpected(ok.error());
@@ -189,8 +185,7 @@ std::expected<void, AuthError> Accounts::set_password(std::int64_t user_id, std:
   return detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
     auto update = db_.prepare("UPDATE users SET password_hash = ?1, must_change_password = 0 WHERE id = ?2");
     if (!update) return std::unexpected(store_failure(update.error()));
-    if (auto ok = update->bind(1, std::string_view(*hash)).bind(2, user_id).run(); !ok)
-      return std::unexpected(store_failure(ok.error()));
+    if (auto ok = update->bind(1, std::string_view(*hash)).bind(2, user_id).run(); !ok) return std::unexpected(store_failure(ok.error()));
     // Whoever knew the old password may hold a session: every other one ends with it.
     auto revoke = db_.prepare("DELETE FROM sessions WHERE user_id = ?1 AND id != ?2");
     if (!revoke) return std::unexpected(store_failure(revoke.error()));
@@ -208,13 +203,11 @@ std::expected<void, AuthError> Accounts::set_disabled(std::int64_t user_id, bool
       auto row = others->bind(1, user_id).step();
       if (!row) return std::unexpected(store_failure(row.error()));
       if (others->integer(0) == 0)
-        return std::unexpected(AuthError{AuthError::Kind::conflict,
-                                         "user " + quote_name(target->name) + " is the last enabled admin"});
+        return std::unexpected(AuthError{AuthError::Kind::conflict, "user " + quote_name(target->name) + " is the last enabled admin"});
     }
     auto update = db_.prepare("UPDATE users SET disabled = ?1 WHERE id = ?2");
     if (!update) return std::unexpected(store_failure(update.error()));
-    if (auto ok = update->bind(1, disabled ? 1 : 0).bind(2, user_id).run(); !ok)
-      return std::unexpected(store_failure(ok.error()));
+    if (auto ok = update->bind(1, disabled ? 1 : 0).bind(2, user_id).run(); !ok) return std::unexpected(store_failure(ok.error()));
     if (!disabled) return {};
     auto revoke = db_.prepare("DELETE FROM sessions WHERE user_id = ?1");
     if (!revoke) return std::unexpected(store_failure(revoke.error()));

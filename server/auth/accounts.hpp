@@ -69,7 +69,7 @@ struct Session {
   User user;
   std::int64_t created_s = 0;
   std::int64_t last_seen_s = 0;
-  std::int64_t idle_expires_s = 0;      // never later than absolute_expires_s
+  std::int64_t idle_expires_s = 0;  // never later than absolute_expires_s
   std::int64_t absolute_expires_s = 0;
   bool room_only = false;  // opened by a room's invite: only the room page's routes (docs/rooms.md)
 };
@@ -105,7 +105,7 @@ class Accounts {
   std::expected<User, AuthError> add_user(std::string_view name, Role role, std::string_view password, std::int64_t now_s);
   // A staff user with a random_password() that must be changed at the first sign-in; returns it once.
   std::expected<std::pair<User, std::string>, AuthError> add_user_with_one_time_password(std::string_view name, Role role,
-                                                                                          std::int64_t now_s);
+                                                                                         std::int64_t now_s);
   // A child: no password, signs in with issue_child_code()'s codes.
   std::expected<User, AuthError> add_child_user(std::string_view name, std::int64_t now_s);
   // When no user of role admin exists (enabled or not), creates kFirstAdminName with a one-time password and
@@ -114,12 +114,11 @@ class Accounts {
 
   std::expected<User, AuthError> find_user(std::string_view name);  // not_found when absent
   std::expected<User, AuthError> user(std::int64_t user_id);        // not_found when absent
-  std::expected<std::vector<User>, AuthError> list_users();          // by id
+  std::expected<std::vector<User>, AuthError> list_users();         // by id
 
   // Replaces a staff user's password (check_password applies), clears must_change_password and revokes the
   // user's sessions except keep_session_id (the one that changed it; 0 revokes all).
-  std::expected<void, AuthError> set_password(std::int64_t user_id, std::string_view new_password,
-                                              std::int64_t keep_session_id = 0);
+  std::expected<void, AuthError> set_password(std::int64_t user_id, std::string_view new_password, std::int64_t keep_session_id = 0);
   // Disabling revokes the user's sessions (a disabled child's codes stop working until it is enabled again);
   // conflict for the last enabled admin.
   std::expected<void, AuthError> set_disabled(std::int64_t user_id, bool disabled);
@@ -145,12 +144,10 @@ class Accounts {
   // Child codes --------------------------------------------------------------------------------------------
   // A code for child_user_id (role child, enabled), valid kChildCodeLifetime_s; issued_by_user_id 0 is the
   // system. Who may issue for which child is the caller's rule (a teacher: their own children).
-  std::expected<NewChildCode, AuthError> issue_child_code(std::int64_t child_user_id, std::int64_t issued_by_user_id,
-                                                          std::int64_t now_s);
+  std::expected<NewChildCode, AuthError> issue_child_code(std::int64_t child_user_id, std::int64_t issued_by_user_id, std::int64_t now_s);
   // A child session for a valid code (case, spaces and dashes ignored). bad_credentials for a wrong, expired
   // or revoked code, counted against address like a wrong password; rate_limited over the address's limit.
-  std::expected<NewSession, AuthError> redeem_child_code(std::string_view code, std::string_view address,
-                                                         std::int64_t now_s);
+  std::expected<NewSession, AuthError> redeem_child_code(std::string_view code, std::string_view address, std::int64_t now_s);
   // Deletes the child's codes and its sessions (every device signs out); how many codes.
   std::expected<int, AuthError> revoke_child_codes(std::int64_t child_user_id);
   // The child's stored codes, newest first (never the codes themselves).
@@ -159,8 +156,7 @@ class Accounts {
   // Room invites (docs/rooms.md) ---------------------------------------------------------------------------
   // A session of child_user_id (role child, enabled) for a valid invite, kInvitedSession_s long. Which invite
   // is valid is the rooms' knowledge (in memory), not the store's: the caller checks it first.
-  std::expected<NewSession, AuthError> open_invited_session(std::int64_t child_user_id, std::string_view address,
-                                                            std::int64_t now_s);
+  std::expected<NewSession, AuthError> open_invited_session(std::int64_t child_user_id, std::string_view address, std::int64_t now_s);
   // rate_limited when address is over its limit of failed sign-ins (passwords, codes and invites together).
   std::expected<void, AuthError> check_invite_rate(std::string_view address, std::int64_t now_s);
   // Records a join with an unknown, revoked or closed invite against address, as a wrong child code is (kind
@@ -171,21 +167,19 @@ class Accounts {
   std::expected<int, AuthError> revoke_sessions(const std::vector<std::string>& token_hashes);
   // The live session whose token has this hash (session() without the token: a live channel's periodic check).
   // touch: refresh its idle expiry as a request would (at most once a minute).
-  std::expected<std::optional<Session>, AuthError> session_by_hash(std::string_view token_hash, std::int64_t now_s,
-                                                                   bool touch);
+  std::expected<std::optional<Session>, AuthError> session_by_hash(std::string_view token_hash, std::int64_t now_s, bool touch);
 
  private:
-  std::expected<User, AuthError> insert_user(std::string_view name, Role role, const std::string* password_hash,
-                                             bool must_change_password, std::int64_t now_s);
+  std::expected<User, AuthError> insert_user(std::string_view name, Role role, const std::string* password_hash, bool must_change_password,
+                                             std::int64_t now_s);
   // lifetime_s: both expiries that far from now_s instead of the role's.
   std::expected<NewSession, AuthError> open_session(const User& user, std::string_view address, std::int64_t now_s,
-                                                    std::optional<std::int64_t> lifetime_s = std::nullopt,
-                                                    bool room_only = false);
+                                                    std::optional<std::int64_t> lifetime_s = std::nullopt, bool room_only = false);
   // rate_limited (the message starting with what) when account or address is over its limit.
-  std::expected<void, AuthError> check_rate(std::string_view what, const std::optional<std::string>& account,
-                                            std::string_view address, std::int64_t now_s);
-  std::expected<void, AuthError> record_failure(std::string_view kind, const std::optional<std::string>& account,
-                                                std::string_view address, std::int64_t now_s);
+  std::expected<void, AuthError> check_rate(std::string_view what, const std::optional<std::string>& account, std::string_view address,
+                                            std::int64_t now_s);
+  std::expected<void, AuthError> record_failure(std::string_view kind, const std::optional<std::string>& account, std::string_view address,
+                                                std::int64_t now_s);
 
   store::Database& db_;
 };

@@ -20,12 +20,11 @@ bool is_word(std::string_view s) {
 std::expected<std::int64_t, AuthError> AuditLog::append(const AuditEvent& event, std::int64_t now_s) {
   for (const auto& [field, value] : {std::pair{"action", event.action}, std::pair{"object kind", event.object_kind}})
     if (!is_word(value))
-      return std::unexpected(AuthError{AuthError::Kind::bad_input, std::string("audit: ") + field + " " +
-                                                                       detail::quote_name(value) +
+      return std::unexpected(AuthError{AuthError::Kind::bad_input, std::string("audit: ") + field + " " + detail::quote_name(value) +
                                                                        ": use 1-32 characters a-z and '_'"});
   if (event.actor_user_id < 0)
-    return std::unexpected(AuthError{AuthError::Kind::bad_input,
-                                     "audit: actor " + std::to_string(event.actor_user_id) + ": must be 0 or a user id"});
+    return std::unexpected(
+        AuthError{AuthError::Kind::bad_input, "audit: actor " + std::to_string(event.actor_user_id) + ": must be 0 or a user id"});
   auto insert = db_.prepare(
       "INSERT INTO audit_log (at_s, actor_user_id, action, object_kind, object_id, address)"
       " VALUES (?1, ?2, ?3, ?4, ?5, ?6) RETURNING id");
@@ -41,8 +40,8 @@ std::expected<std::int64_t, AuthError> AuditLog::append(const AuditEvent& event,
 
 std::expected<std::vector<AuditEntry>, AuthError> AuditLog::list(int limit, std::int64_t before_id) {
   if (limit < 1 || limit > kMaxAuditPage)
-    return std::unexpected(AuthError{AuthError::Kind::bad_input, "audit: limit " + std::to_string(limit) + ": must be 1-" +
-                                                                     std::to_string(kMaxAuditPage)});
+    return std::unexpected(
+        AuthError{AuthError::Kind::bad_input, "audit: limit " + std::to_string(limit) + ": must be 1-" + std::to_string(kMaxAuditPage)});
   auto stmt = db_.prepare(
       "SELECT id, at_s, actor_user_id, action, object_kind, object_id, address FROM audit_log"
       " WHERE id < ?1 ORDER BY id DESC LIMIT ?2");
@@ -53,8 +52,8 @@ std::expected<std::vector<AuditEntry>, AuthError> AuditLog::list(int limit, std:
     auto row = stmt->step();
     if (!row) return std::unexpected(detail::store_failure(row.error()));
     if (!*row) return entries;
-    entries.push_back(AuditEntry{stmt->integer(0), stmt->integer(1), stmt->integer(2), stmt->text(3), stmt->text(4),
-                                 stmt->integer(5), stmt->text(6)});
+    entries.push_back(
+        AuditEntry{stmt->integer(0), stmt->integer(1), stmt->integer(2), stmt->text(3), stmt->text(4), stmt->integer(5), stmt->text(6)});
   }
 }
 

@@ -9,7 +9,7 @@
 namespace fayin::auth {
 
 inline constexpr std::string_view kChildCodeAlphabet = "23456789ABCDEFGHJKMNPQRSTUVWXYZ";  // 31 characters
-inline constexpr std::size_t kChildCodeLength = 8;  // 31^8 ~ 8.5e11 (39.6 bits)
+inline constexpr std::size_t kChildCodeLength = 8;                                         // 31^8 ~ 8.5e11 (39.6 bits)
 
 // A random code in its display form "XXXX-XXXX".
 std::string new_child_code();

@@ -40,13 +40,15 @@ std::optional<std::string> account_name(std::string_view typed) {
 }
 
 void bind_optional(store::Statement& stmt, int index, const std::optional<std::string>& value) {
-  if (value) stmt.bind(index, std::string_view(*value));
-  else stmt.bind_null(index);
+  if (value)
+    stmt.bind(index, std::string_view(*value));
+  else
+    stmt.bind_null(index);
 }
 
 // Seconds until fewer than limit failures of the query's key remain in the window; 0 when already fewer.
-std::expected<std::int64_t, AuthError> retry_after(store::Database& db, std::string_view column, std::string_view key,
-                                                   int limit, std::int64_t now_s) {
+std::expected<std::int64_t, AuthError> retry_after(store::Database& db, std::string_view column, std::string_view key, int limit,
+                                                   std::int64_t now_s) {
   // The limit-th most recent failure in the window: once it leaves the window, one more attempt is allowed.
   auto stmt = db.prepare("SELECT at_s FROM login_failures WHERE " + std::string(column) +
                          " = ?1 AND at_s > ?2 ORDER BY at_s DESC LIMIT 1 OFFSET ?3");
@@ -59,10 +61,10 @@ std::expected<std::int64_t, AuthError> retry_after(store::Database& db, std::str
 }
 
 AuthError rate_limited(std::string_view what, std::string_view from, std::int64_t retry_s) {
-  return AuthError{AuthError::Kind::rate_limited,
-                   std::string(what) + ": too many failed sign-ins " + std::string(from) + "; try again in " +
-                       std::to_string(retry_s) + " s",
-                   static_cast<int>(std::min<std::int64_t>(retry_s, kFailureWindow_s))};
+  return AuthError{
+      AuthError::Kind::rate_limited,
+      std::string(what) + ": too many failed sign-ins " + std::string(from) + "; try again in " + std::to_string(retry_s) + " s",
+      static_cast<int>(std::min<std::int64_t>(retry_s, kFailureWindow_s))};
 }
 
 }  // namespace
@@ -95,9 +97,8 @@ std::expected<void, AuthError> Accounts::record_failure(std::string_view kind, c
   });
 }
 
-std::expected<NewSession, AuthError> Accounts::open_session(const User& user, std::string_view address,
-                                                            std::int64_t now_s, std::optional<std::int64_t> lifetime_s,
-                                                            bool room_only) {
+std::expected<NewSession, AuthError> Accounts::open_session(const User& user, std::string_view address, std::int64_t now_s,
+                                                            std::optional<std::int64_t> lifetime_s, bool room_only) {
   const bool child = user.role == Role::child;
   NewSession fresh;
   fresh.token = new_token();
@@ -121,13 +122,12 @@ std::expected<NewSession, AuthError> Accounts::open_session(const User& user, st
   return fresh;
 }
 
-std::expected<NewSession, AuthError> Accounts::login(std::string_view name, std::string_view password,
-                                                     std::string_view address, std::int64_t now_s) {
+std::expected<NewSession, AuthError> Accounts::login(std::string_view name, std::string_view password, std::string_view address,
+                                                     std::int64_t now_s) {
   const std::string from = detail::clip_address(address);
   const std::optional<std::string> account = account_name(name);
   // The refusal comes before any argon2, so that an attacker over the limit costs the server nothing.
-  if (auto ok = check_rate("login", account, from, now_s); !ok)
-    return std::unexpected(ok.error());
+  if (auto ok = check_rate("login", account, from, now_s); !ok) return std::unexpected(ok.error());
 
   std::optional<User> found;
   std::string hash;
@@ -177,8 +177,7 @@ std::expected<NewSession, AuthError> Accounts::login(std::string_view name, std:
   return opened;
 }
 
-std::expected<NewSession, AuthError> Accounts::redeem_child_code(std::string_view code, std::string_view address,
-                                                                 std::int64_t now_s) {
+std::expected<NewSession, AuthError> Accounts::redeem_child_code(std::string_view code, std::string_view address, std::int64_t now_s) {
   const std::string from = detail::clip_address(address);
   if (auto ok = check_rate("child code", std::nullopt, from, now_s); !ok) return std::unexpected(ok.error());
   const std::optional<std::string> normalized = normalize_child_code(code);
@@ -217,8 +216,7 @@ std::expected<NewSession, AuthError> Accounts::open_invited_session(std::int64_t
   if (!child) return std::unexpected(child.error());
   if (child->role != Role::child)
     return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is not a child"});
-  if (child->disabled)
-    return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is disabled"});
+  if (child->disabled) return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is disabled"});
   return open_session(*child, detail::clip_address(address), now_s, kInvitedSession_s, /*room_only=*/true);
 }
 

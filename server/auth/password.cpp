@@ -19,18 +19,17 @@ constexpr std::size_t kMemLimit = crypto_pwhash_MEMLIMIT_INTERACTIVE;
 
 std::expected<void, AuthError> check_password(std::string_view password) {
   if (password.size() > kMaxPasswordBytes)
-    return std::unexpected(AuthError{AuthError::Kind::bad_input, "password: " + std::to_string(password.size()) +
-                                                                     " bytes, at most " +
+    return std::unexpected(AuthError{AuthError::Kind::bad_input, "password: " + std::to_string(password.size()) + " bytes, at most " +
                                                                      std::to_string(kMaxPasswordBytes) + " are allowed"});
   auto code_points = text::decode_utf8(password);
   if (!code_points)
-    return std::unexpected(AuthError{AuthError::Kind::bad_input,
-                                     "password: not valid UTF-8 at byte " + std::to_string(code_points.error())});
+    return std::unexpected(
+        AuthError{AuthError::Kind::bad_input, "password: not valid UTF-8 at byte " + std::to_string(code_points.error())});
   const std::size_t length = code_points->size();
   if (length < kMinPasswordLength)
-    return std::unexpected(AuthError{AuthError::Kind::bad_input,
-                                     "password: " + std::to_string(length) + (length == 1 ? " character" : " characters") +
-                                         ", at least " + std::to_string(kMinPasswordLength) + " are required"});
+    return std::unexpected(AuthError{AuthError::Kind::bad_input, "password: " + std::to_string(length) +
+                                                                     (length == 1 ? " character" : " characters") + ", at least " +
+                                                                     std::to_string(kMinPasswordLength) + " are required"});
   return {};
 }
 

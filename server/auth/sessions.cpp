@@ -30,8 +30,7 @@ std::expected<std::optional<Session>, AuthError> Accounts::session(std::string_v
   return session_by_hash(token_hash(token), now_s, true);
 }
 
-std::expected<std::optional<Session>, AuthError> Accounts::session_by_hash(std::string_view hash, std::int64_t now_s,
-                                                                           bool touch) {
+std::expected<std::optional<Session>, AuthError> Accounts::session_by_hash(std::string_view hash, std::int64_t now_s, bool touch) {
   auto stmt = db_.prepare("SELECT " + std::string(detail::kUserColumns) +
                           ", s.id, s.created_s, s.last_seen_s, s.idle_expires_s, s.absolute_expires_s, s.room_only"
                           " FROM sessions s JOIN users u ON u.id = s.user_id WHERE s.token_hash = ?1");
@@ -42,8 +41,7 @@ std::expected<std::optional<Session>, AuthError> Accounts::session_by_hash(std::
   auto user = detail::read_user(*stmt, 0);
   if (!user) return std::unexpected(user.error());
   constexpr int c = detail::kUserColumnCount;
-  Session s{stmt->integer(c), std::move(*user), stmt->integer(c + 1), stmt->integer(c + 2), stmt->integer(c + 3),
-            stmt->integer(c + 4)};
+  Session s{stmt->integer(c), std::move(*user), stmt->integer(c + 1), stmt->integer(c + 2), stmt->integer(c + 3), stmt->integer(c + 4)};
   s.room_only = stmt->integer(c + 5) != 0;
   stmt->reset();
 
@@ -109,20 +107,18 @@ std::expected<int, AuthError> Accounts::purge_expired(std::int64_t now_s) {
   return purged;
 }
 
-std::expected<NewChildCode, AuthError> Accounts::issue_child_code(std::int64_t child_user_id,
-                                                                  std::int64_t issued_by_user_id, std::int64_t now_s) {
+std::expected<NewChildCode, AuthError> Accounts::issue_child_code(std::int64_t child_user_id, std::int64_t issued_by_user_id,
+                                                                  std::int64_t now_s) {
   auto child = user(child_user_id);
   if (!child) return std::unexpected(child.error());
   if (child->role != Role::child)
     return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is not a child"});
-  if (child->disabled)
-    return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is disabled"});
+  if (child->disabled) return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is disabled"});
   if (issued_by_user_id != 0) {
     auto issuer = user(issued_by_user_id);
     if (!issuer) return std::unexpected(issuer.error());
     if (issuer->role == Role::child || issuer->disabled)
-      return std::unexpected(AuthError{AuthError::Kind::bad_input,
-                                       "user " + quote_name(issuer->name) + " cannot issue child codes"});
+      return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(issuer->name) + " cannot issue child codes"});
   }
   for (int attempt = 0; attempt < kIssueAttempts; ++attempt) {
     NewChildCode issued;
@@ -139,8 +135,10 @@ std::expected<NewChildCode, AuthError> Accounts::issue_child_code(std::int64_t c
         " VALUES (?1, ?2, ?3, ?4, ?5) RETURNING id");
     if (!insert) return std::unexpected(store_failure(insert.error()));
     insert->bind(1, hash).bind(2, child_user_id).bind(4, now_s).bind(5, issued.info.expires_s);
-    if (issued_by_user_id != 0) insert->bind(3, issued_by_user_id);
-    else insert->bind_null(3);
+    if (issued_by_user_id != 0)
+      insert->bind(3, issued_by_user_id);
+    else
+      insert->bind_null(3);
     auto inserted = insert->step();
     if (!inserted) return std::unexpected(store_failure(inserted.error()));
     issued.info.id = insert->integer(0);

@@ -52,8 +52,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   if (!action) return kExitBadInput;
   CommandResult result = action(out, err);
   // Output that did not reach its reader (a full disk, a closed pipe) is a failure, never a silent success.
-  if (result && !out.flush())
-    result = std::unexpected(CommandError{kExitFailure, "standard output: write failed"});
+  if (result && !out.flush()) result = std::unexpected(CommandError{kExitFailure, "standard output: write failed"});
   if (result) return 0;
   err << "fayin: " << result.error().message << '\n';
   return result.error().exit_code;

@@ -4,8 +4,8 @@
 // so FILE either does not exist or is a whole, checked backup.
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <filesystem>
 #include <memory>
@@ -37,7 +37,8 @@ CommandResult run_backup(const BackupArgs& a, std::ostream& out) {
   if (fs::symlink_status(target, ec).type() != fs::file_type::not_found)
     return std::unexpected(CommandError{kExitBadInput, "--out " + a.out + ": exists; a backup never overwrites a file"});
   if (!fs::is_directory(directory_of(target), ec))
-    return std::unexpected(CommandError{kExitBadInput, "--out " + a.out + ": directory " + directory_of(target).string() + " does not exist"});
+    return std::unexpected(
+        CommandError{kExitBadInput, "--out " + a.out + ": directory " + directory_of(target).string() + " does not exist"});
   if (!fs::is_regular_file(db, ec)) return std::unexpected(CommandError{kExitBadInput, "--db " + a.db + ": no such store"});
   if (auto version = store_schema_version(db); !version) return std::unexpected(version.error());
 
@@ -87,9 +88,7 @@ void add_backup_command(CLI::App& app, Action& action) {
   cmd->footer(
       "Prints the file's size, schema version, integrity_check and the row counts of the main tables.\n"
       "Exit 2: --out exists, --db missing or not a fayin store; 1: the copy could not be written or failed its check.");
-  cmd->callback([args, &action] {
-    action = [args](std::ostream& out, std::ostream&) { return run_backup(*args, out); };
-  });
+  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream&) { return run_backup(*args, out); }; });
 }
 
 }  // namespace fayin::cli

@@ -1,9 +1,9 @@
 // fayin deform TEXT --out DIR: the frames of a text's clip on the talking head, as OBJ files (one per frame,
 // every part an object) or one animated binary glTF (clip.glb: a morph target per frame and an animation that
 // steps through them at the clip's fps, server/mesh/gltf.hpp), which glTF viewers play.
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -92,8 +92,8 @@ CommandResult run_deform(const DeformArgs& a, std::ostream& out, std::ostream& e
   std::size_t clamped_frames = 0;
   if (a.format == "glb") {
     if (inputs.size() > mesh::kMaxAnimatedFrames)
-      return std::unexpected(CommandError{kExitBadInput, fmt::format("--format glb: {} frames, at most {} (lower --fps)",
-                                                                     inputs.size(), mesh::kMaxAnimatedFrames)});
+      return std::unexpected(CommandError{
+          kExitBadInput, fmt::format("--format glb: {} frames, at most {} (lower --fps)", inputs.size(), mesh::kMaxAnimatedFrames)});
     mesh::ClipFrames clip;
     clip.fps = a.fps;
     for (const deform::FrameInput& input : inputs) {
@@ -123,10 +123,11 @@ CommandResult run_deform(const DeformArgs& a, std::ostream& out, std::ostream& e
   }
   std::size_t dffd_parts = 0;
   for (const deform::PartBinding& p : binding->parts) dffd_parts += p.motion == deform::Motion::dffd ? 1 : 0;
-  out << fmt::format("{}: {} frames at {} fps ({}), head '{}' {} vertices; weights of {} of {} deformed parts from the "
-                     "cache, {} vertices with fallback coordinates; tongue clamped below the roof in {} frames\n",
-                     a.out_dir, inputs.size(), a.fps, a.format, head.name, head.vertex_count(), binding->cache_hits(),
-                     dffd_parts, binding->failed_coordinates(), clamped_frames);
+  out << fmt::format(
+      "{}: {} frames at {} fps ({}), head '{}' {} vertices; weights of {} of {} deformed parts from the "
+      "cache, {} vertices with fallback coordinates; tongue clamped below the roof in {} frames\n",
+      a.out_dir, inputs.size(), a.fps, a.format, head.name, head.vertex_count(), binding->cache_hits(), dffd_parts,
+      binding->failed_coordinates(), clamped_frames);
   if (speaker.provenance == synth::Provenance::estimate)
     out << "note: speaker '" << speaker.id << "' has estimated targets, not measurements\n";
   return {};
@@ -145,8 +146,7 @@ void add_deform_command(CLI::App& app, Action& action) {
   cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
   cmd->add_option("--model", args->model, "Coarticulation model: paper or cm")->capture_default_str();
   cmd->add_option("--timing", args->timing, "Phoneme times: espeak or table (default durations)")->capture_default_str();
-  cmd->add_option("--db", args->db, "SQLite store (speakers, cached head weights); created and migrated when new")
-      ->capture_default_str();
+  cmd->add_option("--db", args->db, "SQLite store (speakers, cached head weights); created and migrated when new")->capture_default_str();
   cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_deform(*args, out, err); }; });
 }
 

@@ -1,18 +1,18 @@
 // fayin eval --speaker NAME: RMS (eq. 5) of synthesis against the speaker's stored recordings, laid out like
 // the paper's Table 1, and optionally the paper's Fig. 3 as an SVG.
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
-#include "report/svg.hpp"
 #include "ema/evaluate.hpp"
+#include "report/svg.hpp"
 #include "store/default_speaker.hpp"
 #include "store/recordings.hpp"
 #include "store/speakers.hpp"
@@ -52,7 +52,8 @@ std::vector<std::pair<int, int>> columns_of(const ema::Evaluation& ev) {
     std::array<bool, 3> axes{};
     for (const ema::UtteranceRms& u : ev.utterances) {
       present = present || u.present[static_cast<std::size_t>(s)];
-      for (int a = 0; a < 3; ++a) axes[static_cast<std::size_t>(a)] = axes[static_cast<std::size_t>(a)] || u.axis_present[static_cast<std::size_t>(a)];
+      for (int a = 0; a < 3; ++a)
+        axes[static_cast<std::size_t>(a)] = axes[static_cast<std::size_t>(a)] || u.axis_present[static_cast<std::size_t>(a)];
     }
     if (!present) continue;
     for (int a : {0, 2, 1})
@@ -67,15 +68,16 @@ std::string column_name(std::pair<int, int> c) {
 }
 
 void write_text(std::ostream& out, const ema::Evaluation& ev, const synth::Speaker& speaker, const std::string& phone_set) {
-  out << fmt::format("fayin eval: speaker {} ({}), model {}, RMS (eq. 5) in mm over every frame of each recording\n",
-                     speaker.id, synth::to_string(speaker.provenance), synth::to_string(ev.model));
+  out << fmt::format("fayin eval: speaker {} ({}), model {}, RMS (eq. 5) in mm over every frame of each recording\n", speaker.id,
+                     synth::to_string(speaker.provenance), synth::to_string(ev.model));
   out << "held out: " << ev.split << '\n';
   out << "note: " << comparability(phone_set) << '\n';
   const auto cols = columns_of(ev);
   std::string missing;
   for (int s = 0; s < synth::kSensorCount; ++s) {
     const bool used = std::ranges::any_of(cols, [&](auto c) { return c.first == s; });
-    if (!used) missing += std::string(missing.empty() ? "" : ", ") + std::string(synth::articulatory_sensors()[static_cast<std::size_t>(s)].role);
+    if (!used)
+      missing += std::string(missing.empty() ? "" : ", ") + std::string(synth::articulatory_sensors()[static_cast<std::size_t>(s)].role);
   }
   if (!missing.empty()) out << "not recorded (excluded): " << missing << '\n';
   out << "sensors: T1 tongue tip, T2 tongue body, T3 tongue root, L2 upper lip, L3 lower lip, L1 right corner, L4 left corner\n";
@@ -89,9 +91,10 @@ void write_text(std::ostream& out, const ema::Evaluation& ev, const synth::Speak
     for (auto c : cols) out << fmt::format("{:>8.2f}", u.rms_mm(c.first, c.second));
     out << '\n';
   }
-  out << fmt::format("mean {:.2f} mm, range {:.2f}-{:.2f} mm over utterances (RMS pooled over x and z of the recorded sensors);"
-                     " cells range {:.2f}-{:.2f} mm\n",
-                     ev.mean_mm, ev.min_mm, ev.max_mm, ev.cell_min_mm, ev.cell_max_mm);
+  out << fmt::format(
+      "mean {:.2f} mm, range {:.2f}-{:.2f} mm over utterances (RMS pooled over x and z of the recorded sensors);"
+      " cells range {:.2f}-{:.2f} mm\n",
+      ev.mean_mm, ev.min_mm, ev.max_mm, ev.cell_min_mm, ev.cell_max_mm);
 }
 
 void write_csv(std::ostream& out, const ema::Evaluation& ev) {
@@ -172,8 +175,9 @@ void write_plot(std::ostream& out, const ema::Recording& r, const std::vector<sy
                      xml_escape(r.name), info.role, info.label, synth::kAxisNames[axis], synth::to_string(ev.model), rms)
       << '\n';
   out << fmt::format(R"(<text x="{}" y="38" fill="#a00">{}</text>)", kMarginLeft, xml_escape(note)) << '\n';
-  out << fmt::format(R"(<text x="{}" y="56">top: dominance D_p(t) of each segment for {} (eq. 2); bottom: displacement from the static frame, mm — recorded solid, synthetic dashed</text>)",
-                     kMarginLeft, info.label)
+  out << fmt::format(
+             R"(<text x="{}" y="56">top: dominance D_p(t) of each segment for {} (eq. 2); bottom: displacement from the static frame, mm — recorded solid, synthetic dashed</text>)",
+             kMarginLeft, info.label)
       << '\n';
   for (double top : {dtop, ttop}) {
     const double h = top == dtop ? kDominanceHeight : kTrajectoryHeight;
@@ -204,22 +208,20 @@ void write_plot(std::ostream& out, const ema::Recording& r, const std::vector<sy
   out << fmt::format(R"(<text x="8" y="{:.0f}">{:.1f} mm</text><text x="8" y="{:.0f}">{:.1f} mm</text>)", ttop + 12, hi,
                      ttop + kTrajectoryHeight, lo)
       << '\n';
-  out << fmt::format(R"(<text x="{}" y="{:.0f}">{:.3f} s</text><text x="{}" y="{:.0f}" text-anchor="end">{:.3f} s</text>)",
-                     kMarginLeft, ttop + kTrajectoryHeight + 18, t0, kMarginLeft + plot_w, ttop + kTrajectoryHeight + 18, t1)
+  out << fmt::format(R"(<text x="{}" y="{:.0f}">{:.3f} s</text><text x="{}" y="{:.0f}" text-anchor="end">{:.3f} s</text>)", kMarginLeft,
+                     ttop + kTrajectoryHeight + 18, t0, kMarginLeft + plot_w, ttop + kTrajectoryHeight + 18, t1)
       << "\n</svg>\n";
 }
 
 // The plot is checked before the (possibly minutes-long) fit: an SVG path whose directory exists.
 CommandResult check_plot_path(const std::string& plot) {
   const std::filesystem::path p(plot);
-  if (p.extension() != ".svg")
-    return std::unexpected(CommandError{kExitBadInput, "--plot: only .svg is written (got '" + plot + "')"});
+  if (p.extension() != ".svg") return std::unexpected(CommandError{kExitBadInput, "--plot: only .svg is written (got '" + plot + "')"});
   const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec))
     return std::unexpected(CommandError{kExitBadInput, "--plot: directory " + dir.string() + " does not exist"});
-  if (std::filesystem::is_directory(p, ec))
-    return std::unexpected(CommandError{kExitBadInput, "--plot: " + plot + " is a directory"});
+  if (std::filesystem::is_directory(p, ec)) return std::unexpected(CommandError{kExitBadInput, "--plot: " + plot + " is a directory"});
   return {};
 }
 
@@ -250,15 +252,19 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
   auto ev = ema::evaluate(*recordings, *speaker, *model, params);
   if (!ev) return std::unexpected(CommandError{kExitBadInput, "speaker " + a.speaker + ": " + ev.error().message});
 
-  if (a.format == "text") write_text(out, *ev, *speaker, *phone_set);
-  else if (a.format == "csv") write_csv(out, *ev);
-  else write_json(out, *ev, *speaker, *phone_set);
+  if (a.format == "text")
+    write_text(out, *ev, *speaker, *phone_set);
+  else if (a.format == "csv")
+    write_csv(out, *ev);
+  else
+    write_json(out, *ev, *speaker, *phone_set);
 
   if (a.plot.empty()) return {};
   std::size_t index = 0;
   if (!a.utterance.empty()) {
     auto it = std::ranges::find_if(*recordings, [&](const ema::Recording& r) { return r.name == a.utterance; });
-    if (it == recordings->end()) return std::unexpected(CommandError{kExitBadInput, "--utterance: no recording named '" + a.utterance + "'"});
+    if (it == recordings->end())
+      return std::unexpected(CommandError{kExitBadInput, "--utterance: no recording named '" + a.utterance + "'"});
     index = static_cast<std::size_t>(it - recordings->begin());
   }
   const ema::Recording& r = (*recordings)[index];

@@ -1,6 +1,6 @@
 // fayin head export --out head.glb: the rest pose of a head as binary glTF, one mesh per part.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -20,9 +20,9 @@ namespace {
 struct HeadExportArgs {
   std::string out_path;
   std::string head = "default";
-  std::string manifest;                                // a manifest file instead of a built-in head
-  std::string assets = "../shared/assets/makehuman";   // where a manifest's part files are
-  bool head_given = false;                             // --head on the command line
+  std::string manifest;                               // a manifest file instead of a built-in head
+  std::string assets = "../shared/assets/makehuman";  // where a manifest's part files are
+  bool head_given = false;                            // --head on the command line
 };
 
 // --out must name a file in an existing directory; checked before any work so a typo costs nothing.
@@ -51,7 +51,8 @@ CommandResult run_head_export(const HeadExportArgs& a, std::ostream& out) {
   const bool needs_assets = !a.manifest.empty() || a.head != "default";
   std::error_code ec;
   if (needs_assets && !std::filesystem::is_directory(a.assets, ec))
-    return std::unexpected(CommandError{kExitBadInput, "--assets: " + a.assets + ": no such directory (the head's part files are looked up there)"});
+    return std::unexpected(
+        CommandError{kExitBadInput, "--assets: " + a.assets + ": no such directory (the head's part files are looked up there)"});
   auto speaker = store::default_speaker();
   if (!speaker) return std::unexpected(CommandError{kExitFailure, speaker.error().message});
   mesh::Head head;
@@ -67,9 +68,8 @@ CommandResult run_head_export(const HeadExportArgs& a, std::ostream& out) {
       loaded = mesh::load_head_manifest_text(f->bytes, f->name, a.assets, speaker->rest_mm);
     }
     if (!loaded) return std::unexpected(CommandError{kExitBadInput, loaded.error().message});
-    out << fmt::format("registration: {} pairs, scale {:.2f} mm/unit, residual rms {:.2f} mm, max {:.2f} mm\n",
-                       loaded->registration_pairs, loaded->registration_scale, loaded->registration_rms_mm,
-                       loaded->registration_max_mm);
+    out << fmt::format("registration: {} pairs, scale {:.2f} mm/unit, residual rms {:.2f} mm, max {:.2f} mm\n", loaded->registration_pairs,
+                       loaded->registration_scale, loaded->registration_rms_mm, loaded->registration_max_mm);
     head = std::move(loaded->head);
   }
   const std::string bytes = mesh::write_glb(head);
@@ -78,8 +78,8 @@ CommandResult run_head_export(const HeadExportArgs& a, std::ostream& out) {
   file.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   file.flush();
   if (!file) return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_path + ": write failed"});
-  out << fmt::format("{}: head '{}', {} parts, {} vertices, {} bytes\n", a.out_path, head.name, head.parts.size(),
-                     head.vertex_count(), bytes.size());
+  out << fmt::format("{}: head '{}', {} parts, {} vertices, {} bytes\n", a.out_path, head.name, head.parts.size(), head.vertex_count(),
+                     bytes.size());
   return {};
 }
 
@@ -91,7 +91,8 @@ void add_head_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<HeadExportArgs>();
   CLI::App* cmd = head->add_subcommand("export", "Write a head's rest pose as binary glTF (.glb), one mesh per part");
   cmd->add_option("--out", args->out_path, "The .glb file to write")->required();
-  CLI::Option* head_option = cmd->add_option("--head", args->head, "default (procedural) or makehuman (CC0 meshes, see --assets)")->capture_default_str();
+  CLI::Option* head_option =
+      cmd->add_option("--head", args->head, "default (procedural) or makehuman (CC0 meshes, see --assets)")->capture_default_str();
   cmd->add_option("--manifest", args->manifest, "A head manifest (JSON, docs/head.md) instead of --head");
   cmd->add_option("--assets", args->assets, "Directory the manifest's part files are in")->capture_default_str();
   cmd->callback([args, head_option, &action] {

@@ -1,8 +1,8 @@
 // fayin import --speaker NAME [--manifest M.json] FILES...: EMA recordings -> a speaker's rest pose,
 // phoneme targets and stored recordings, in one transaction.
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <filesystem>
-#include <fmt/format.h>
 #include <iostream>
 #include <memory>
 
@@ -46,7 +46,8 @@ CommandResult run_import(const ImportArgs& a, std::ostream& out, std::ostream& e
     manifest = std::move(*parsed);
   }
   std::vector<ema::Recording> recordings;
-  std::string sources = "imported from EMA recordings (" + (manifest.description.empty() ? std::string(ema::to_string(manifest.format)) : manifest.description) + "):";
+  std::string sources = "imported from EMA recordings (" +
+                        (manifest.description.empty() ? std::string(ema::to_string(manifest.format)) : manifest.description) + "):";
   for (std::size_t i = 0; i < a.files.size(); ++i) {
     auto rec = ema::load_recording(manifest, a.files[i]);
     if (!rec) return std::unexpected(CommandError{kExitBadInput, rec.error().message});
@@ -60,8 +61,7 @@ CommandResult run_import(const ImportArgs& a, std::ostream& out, std::ostream& e
     sources += " " + rec->source;
     recordings.push_back(std::move(*rec));
   }
-  const synth::Speaker speaker =
-      ema::build_speaker(a.speaker, a.name.empty() ? a.speaker : a.name, recordings, manifest, sources);
+  const synth::Speaker speaker = ema::build_speaker(a.speaker, a.name.empty() ? a.speaker : a.name, recordings, manifest, sources);
   auto db = store::open_store(a.db);
   if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
   if (auto ok = store::save_imported_speaker(*db, speaker, manifest.phone_set, recordings, manifest.description); !ok)

@@ -1,6 +1,6 @@
 // fayin parse TEXT: how the front end reads a text (syllables, initials, finals, tones, phonemes).
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <memory>
 #include <ostream>
 
@@ -18,8 +18,7 @@ CommandResult run_parse(const std::string& input, std::ostream& out) {
   for (const text::Syllable& s : *syllables) {
     std::string phonemes;
     for (const std::string& p : s.phonemes) phonemes += (phonemes.empty() ? "" : " ") + p;
-    out << fmt::format("{}\t{}\t{}\t{}\t{}\t{}\n", s.source, s.pinyin, s.initial.empty() ? "-" : s.initial, s.final_name,
-                       s.tone, phonemes);
+    out << fmt::format("{}\t{}\t{}\t{}\t{}\t{}\n", s.source, s.pinyin, s.initial.empty() ? "-" : s.initial, s.final_name, s.tone, phonemes);
   }
   return {};
 }

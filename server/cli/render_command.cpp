@@ -1,10 +1,10 @@
 // fayin render TEXT --t SECONDS --view front|side|both --out F.png: one frame of a text's clip drawn as the
 // browser draws it, on this machine's headless EGL (docs/render.md); --sheet writes the clip's contact sheet
 // (every phoneme segment's key frame, front above side) instead. No EGL is a failure of the machine (exit 1).
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -53,16 +53,15 @@ CommandResult run_render(const RenderArgs& a, std::ostream& out, std::ostream& e
   if (!view) return std::unexpected(bad("--view: '" + a.view + "' is not one of front, side, both"));
   auto model = synth::parse_model(a.model);
   if (!model) return std::unexpected(bad("--model: " + model.error()));
-  if (a.timing != "espeak" && a.timing != "table")
-    return std::unexpected(bad("--timing: '" + a.timing + "' is not one of espeak, table"));
+  if (a.timing != "espeak" && a.timing != "table") return std::unexpected(bad("--timing: '" + a.timing + "' is not one of espeak, table"));
   if (!a.sheet && !a.t_s) return std::unexpected(bad("--t: required (the clip time in seconds) unless --sheet"));
   // Checked before the clip is made; whether t is inside the clip is known only once it is.
   if (a.t_s && !(std::isfinite(*a.t_s) && *a.t_s >= 0.0))
     return std::unexpected(bad(fmt::format("--t: {} is not a time in seconds (a number >= 0)", *a.t_s)));
   for (const auto& [field, side] : {std::pair{"--width", a.width}, std::pair{"--height", a.height}})
     if (side < render::kMinImageSide || side > render::kMaxImageSide)
-      return std::unexpected(bad(fmt::format("{}: {} pixels is not in [{}, {}]", field, side, render::kMinImageSide,
-                                             render::kMaxImageSide)));
+      return std::unexpected(
+          bad(fmt::format("{}: {} pixels is not in [{}, {}]", field, side, render::kMinImageSide, render::kMaxImageSide)));
   if (auto bad_out = check_out(a.out)) return std::unexpected(*bad_out);
 
   // EGL before synthesis: a machine that cannot draw says so at once.
@@ -78,12 +77,11 @@ CommandResult run_render(const RenderArgs& a, std::ostream& out, std::ostream& e
   request.timing = a.timing == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
   auto clip = (*maker)->make(request);
   if (!clip)
-    return std::unexpected(CommandError{clip.error().kind == stream::ClipError::Kind::failure ? kExitFailure : kExitBadInput,
-                                        clip.error().message});
+    return std::unexpected(
+        CommandError{clip.error().kind == stream::ClipError::Kind::failure ? kExitFailure : kExitBadInput, clip.error().message});
   for (const std::string& warning : (*clip)->warnings) err << "fayin: warning: " << warning << '\n';
 
-  render::RenderResult png = a.sheet ? (*renderer)->sheet_png(**clip)
-                                     : (*renderer)->frame_png(**clip, *a.t_s, *view, a.width, a.height);
+  render::RenderResult png = a.sheet ? (*renderer)->sheet_png(**clip) : (*renderer)->frame_png(**clip, *a.t_s, *view, a.width, a.height);
   if (!png) {
     const render::RenderError& e = png.error();
     // A t outside the clip is the caller's; anything else that fails on a fine request is the machine's.
@@ -104,9 +102,8 @@ CommandResult run_render(const RenderArgs& a, std::ostream& out, std::ostream& e
   const stream::Clip& c = **clip;
   if (a.sheet) {
     const render::SheetLayout layout = render::sheet_layout(c);
-    out << fmt::format("{}: contact sheet of '{}', {} phoneme segments at their key times, {}x{} ({}x{} per view)\n", a.out,
-                       c.text, layout.cells.size(), layout.width, layout.height, render::kSheetCellWidth,
-                       render::kSheetCellHeight);
+    out << fmt::format("{}: contact sheet of '{}', {} phoneme segments at their key times, {}x{} ({}x{} per view)\n", a.out, c.text,
+                       layout.cells.size(), layout.width, layout.height, render::kSheetCellWidth, render::kSheetCellHeight);
   } else {
     out << fmt::format("{}: {} view of '{}' at t = {} s (frame {} of {}), {}x{}\n", a.out, a.view, c.text, *a.t_s,
                        render::frame_at(c, *a.t_s), c.frame_count, a.width, a.height);
@@ -133,8 +130,7 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
   cmd->add_option("--model", args->model, "Coarticulation model: paper or cm")->capture_default_str();
   cmd->add_option("--timing", args->timing, "Phoneme times: espeak or table (default durations)")->capture_default_str();
-  cmd->add_option("--db", args->db, "SQLite store (speakers, cached head weights); created and migrated when new")
-      ->capture_default_str();
+  cmd->add_option("--db", args->db, "SQLite store (speakers, cached head weights); created and migrated when new")->capture_default_str();
   cmd->footer("FAYIN_RENDER=off in the environment switches rendering off (exit 1, as on a machine without EGL).");
   cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_render(*args, out, err); }; });
 }

@@ -5,8 +5,8 @@
 // changes until every check has passed.
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <filesystem>
 #include <memory>
@@ -135,7 +135,8 @@ CommandResult run_restore(const RestoreArgs& a, std::ostream& out) {
   }
   if (auto ok = rename_no_replace(partial, db); !ok) {
     discard();
-    return std::unexpected(CommandError{ok.error().exit_code, "--db " + ok.error().message + (replacing ? "; the old store is " + aside.string() : "")});
+    return std::unexpected(
+        CommandError{ok.error().exit_code, "--db " + ok.error().message + (replacing ? "; the old store is " + aside.string() : "")});
   }
   if (auto ok = sync_path(directory_of(db)); !ok) return ok;
 
@@ -163,7 +164,8 @@ CommandResult run_restore(const RestoreArgs& a, std::ostream& out) {
 
 void add_restore_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<RestoreArgs>();
-  CLI::App* cmd = app.add_subcommand("restore", "Replace the store by a backup (checked), keeping the old store beside it; the server must be stopped");
+  CLI::App* cmd =
+      app.add_subcommand("restore", "Replace the store by a backup (checked), keeping the old store beside it; the server must be stopped");
   cmd->add_option("--from", args->from, "Backup file written by fayin backup (it is copied, never changed)")->required();
   cmd->add_option("--db", args->db, "The store to replace (or create)")->capture_default_str();
   cmd->add_flag("--force", args->force,
@@ -172,9 +174,7 @@ void add_restore_command(CLI::App& app, Action& action) {
       "Refused (exit 2, nothing changed): --from missing, not SQLite, damaged (integrity_check), not a fayin store, or of a\n"
       "schema version newer than this fayin; --db open in another process (a running server). The replaced store is kept\n"
       "as PATH.before-restore-<UTC time>; the restored one is migrated forward to this fayin's schema.");
-  cmd->callback([args, &action] {
-    action = [args](std::ostream& out, std::ostream&) { return run_restore(*args, out); };
-  });
+  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream&) { return run_restore(*args, out); }; });
 }
 
 }  // namespace fayin::cli

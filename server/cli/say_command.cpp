@@ -1,7 +1,7 @@
 // fayin say TEXT --out clip.wav: Mandarin speech from espeak-ng, and the phoneme timeline that drives the
 // animation of the same text.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <memory>
 #include <ostream>
 
@@ -27,8 +27,8 @@ CommandResult run_say(const SayArgs& a, std::ostream& out, std::ostream&) {
     return std::unexpected(CommandError{utterance.error().bad_input ? kExitBadInput : kExitFailure, utterance.error().message});
   if (auto ok = speech::write_wav(a.out_path, *utterance->audio); !ok)
     return std::unexpected(CommandError{kExitFailure, "--out: " + ok.error()});
-  out << fmt::format("# {}: {:.3f} s, {} Hz; phoneme timeline (espeak-ng events): phoneme start_s end_s syllable pinyin\n",
-                     a.out_path, speech::duration_s(*utterance->audio), utterance->audio->sample_rate_hz);
+  out << fmt::format("# {}: {:.3f} s, {} Hz; phoneme timeline (espeak-ng events): phoneme start_s end_s syllable pinyin\n", a.out_path,
+                     speech::duration_s(*utterance->audio), utterance->audio->sample_rate_hz);
   for (const synth::TimedPhoneme& p : utterance->timeline.phonemes)
     out << fmt::format("{}\t{:.3f}\t{:.3f}\t{}\t{}\n", p.phoneme, p.start_s, p.end_s, p.syllable,
                        utterance->syllables[static_cast<std::size_t>(p.syllable)].pinyin);
@@ -39,7 +39,8 @@ CommandResult run_say(const SayArgs& a, std::ostream& out, std::ostream&) {
 
 void add_say_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<SayArgs>();
-  CLI::App* cmd = app.add_subcommand("say", "Speak a text with espeak-ng (voice cmn-latn-pinyin) into a WAV file and print its phoneme timeline");
+  CLI::App* cmd =
+      app.add_subcommand("say", "Speak a text with espeak-ng (voice cmn-latn-pinyin) into a WAV file and print its phoneme timeline");
   cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
   cmd->add_option("--out", args->out_path, "WAV file to write (16-bit mono)")->required();
   cmd->add_option("--rate", args->rate, "Speaking-rate factor, [0.46, 2.57]; 1 = 175 words per minute")->capture_default_str();

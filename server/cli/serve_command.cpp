@@ -1,8 +1,8 @@
 // fayin serve: the therapy server (docs/server.md). Opens the store, binds the default speaker's head, and
 // serves the API, the web client and the frame stream until SIGINT or SIGTERM.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <charconv>
 #include <filesystem>
@@ -85,11 +85,13 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
     if (!path->empty() && !std::filesystem::is_regular_file(*path, ec))
       return std::unexpected(CommandError{kExitBadInput, std::string(flag) + ": " + *path + " is not a readable file"});
   }
-  for (const auto& [flag, value] : {std::pair{"--handshake-timeout-ms", a.handshake_timeout_ms}, std::pair{"--request-timeout-ms", a.request_timeout_ms},
-                                    std::pair{"--idle-timeout-ms", a.idle_timeout_ms}, std::pair{"--max-lag-ms", a.max_lag_ms}})
+  for (const auto& [flag, value] :
+       {std::pair{"--handshake-timeout-ms", a.handshake_timeout_ms}, std::pair{"--request-timeout-ms", a.request_timeout_ms},
+        std::pair{"--idle-timeout-ms", a.idle_timeout_ms}, std::pair{"--max-lag-ms", a.max_lag_ms}})
     if (value < 1 || value > 3'600'000) return std::unexpected(CommandError{kExitBadInput, std::string(flag) + ": must be 1-3600000"});
   for (const std::string& name : a.public_hosts)
-    if (name.empty() || name.size() > 253 || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-") != std::string::npos)
+    if (name.empty() || name.size() > 253 ||
+        name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-") != std::string::npos)
       return std::unexpected(CommandError{kExitBadInput, "--public-host: '" + name.substr(0, 64) + "' is not a DNS name"});
   std::vector<std::string> trusted_proxies;
   for (const std::string& proxy : a.trusted_proxies) {
@@ -99,8 +101,8 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
     trusted_proxies.push_back(std::move(*address));
   }
   if (a.audio_retention_days < 0 || a.audio_retention_days > api::kMaxAudioRetentionDays)
-    return std::unexpected(CommandError{kExitBadInput, fmt::format("--audio-retention-days: must be 0-{} (0 keeps audio forever)",
-                                                                   api::kMaxAudioRetentionDays)});
+    return std::unexpected(CommandError{
+        kExitBadInput, fmt::format("--audio-retention-days: must be 0-{} (0 keeps audio forever)", api::kMaxAudioRetentionDays)});
   if (a.room_idle_minutes < 1 || a.room_idle_minutes > 1440)
     return std::unexpected(CommandError{kExitBadInput, "--room-idle-minutes: must be 1-1440"});
   if (a.room_idle_seconds < 0 || a.room_idle_seconds > 86400)
@@ -114,13 +116,14 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   if (a.clip_cache_mb < 1) return std::unexpected(CommandError{kExitBadInput, "--clip-cache-mb: must be at least 1"});
   if (a.viewer.max_queued_frames < 1) return std::unexpected(CommandError{kExitBadInput, "--max-queued-frames: must be at least 1"});
   if (a.limits.max_connections < 1 || a.limits.header_bytes < 1024 || a.limits.body_bytes < 1024 || a.limits.ws_message_bytes < 1024)
-    return std::unexpected(CommandError{kExitBadInput, "--max-connections must be at least 1; --max-header-bytes, --max-body-bytes and --ws-max-message-bytes at least 1024"});
+    return std::unexpected(CommandError{
+        kExitBadInput,
+        "--max-connections must be at least 1; --max-header-bytes, --max-body-bytes and --ws-max-message-bytes at least 1024"});
 
   auto maker = stream::ClipMaker::open(a.db, bind_progress(err));
   if (!maker) return std::unexpected(CommandError{kExitFailure, maker.error()});
   // The default speaker's head is bound before the first viewer arrives, so no request waits for it.
-  if (auto head = (*maker)->head(store::kDefaultSpeakerId); !head)
-    return std::unexpected(CommandError{kExitFailure, head.error().message});
+  if (auto head = (*maker)->head(store::kDefaultSpeakerId); !head) return std::unexpected(CommandError{kExitFailure, head.error().message});
   // espeak-ng loads its voice on the first synthesis (~20 ms): pay that now, not on a child's first request.
   stream::ClipRequest warm_up;
   warm_up.text = "a1";
@@ -138,13 +141,13 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   std::mutex slow_mutex;
   http::Router router;
   // Rooms live in memory, on the server's clock (Unix ms: the anchor of every room's state).
-  const rooms::HubOptions room_options{
-      .idle_ms = (a.room_idle_seconds > 0 ? a.room_idle_seconds : a.room_idle_minutes * 60) * 1000,
-      .owner_grace_ms = a.room_owner_grace_seconds * 1000,
-      .session_check_ms = a.room_session_check_seconds * 1000};
-  auto room_hub = std::make_shared<rooms::RoomHub>(room_options, [] {
-    return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  }, &metrics);
+  const rooms::HubOptions room_options{.idle_ms = (a.room_idle_seconds > 0 ? a.room_idle_seconds : a.room_idle_minutes * 60) * 1000,
+                                       .owner_grace_ms = a.room_owner_grace_seconds * 1000,
+                                       .session_check_ms = a.room_session_check_seconds * 1000};
+  auto room_hub = std::make_shared<rooms::RoomHub>(
+      room_options,
+      [] { return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count(); },
+      &metrics);
   const api::AuthServices room_auth{*db, db_mutex, *slow_db, slow_mutex, *work};
   room_hub->on_ended([room_auth](const rooms::Ended& ended) { api::end_room_sessions(room_auth, ended); });
   // A channel outlives no session: one signed out (or expired) elsewhere closes with 4403 within the check.
@@ -195,8 +198,8 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   channel.idle_timeout = a.viewer.idle_timeout;
   channel.handshake_timeout = a.viewer.handshake_timeout;
   // The identity's lookup is the cookie check too (one lookup): 401 without a live session, before the upgrade.
-  http::WebSocketHandlers room_channel = rooms::room_websocket_handlers(
-      room_hub, metrics, channel, [room_auth](const http::HttpRequest& handshake) {
+  http::WebSocketHandlers room_channel =
+      rooms::room_websocket_handlers(room_hub, metrics, channel, [room_auth](const http::HttpRequest& handshake) {
         http::ApiRequest request;
         request.cookie = std::string(handshake[boost::beast::http::field::cookie]);
         return api::room_identity(room_auth, request);
@@ -251,19 +254,27 @@ void add_serve_command(CLI::App& app, Action& action) {
                   "Attempt audio stored longer ago is deleted, at start and hourly (records stay); 0-36500, 0 keeps it forever")
       ->capture_default_str();
   cmd->add_flag("--no-render", args->no_render, "Serve without server-side pictures (PNG routes answer 503; reports have none)");
-  cmd->add_option("--render-queue", args->render_queue,
-                  fmt::format("Pictures waiting for the render thread; more answer 503 render_busy (0-{}; 0 refuses every one)", kMaxRenderQueue))
+  cmd->add_option(
+         "--render-queue", args->render_queue,
+         fmt::format("Pictures waiting for the render thread; more answer 503 render_busy (0-{}; 0 refuses every one)", kMaxRenderQueue))
       ->capture_default_str();
-  cmd->add_option("--max-connections", args->limits.max_connections, "Connections open at once (HTTP + WebSocket); more get 503")->capture_default_str();
+  cmd->add_option("--max-connections", args->limits.max_connections, "Connections open at once (HTTP + WebSocket); more get 503")
+      ->capture_default_str();
   cmd->add_option("--max-header-bytes", args->limits.header_bytes, "Request line + headers; more get 431")->capture_default_str();
   cmd->add_option("--max-body-bytes", args->limits.body_bytes, "Request body; more get 413")->capture_default_str();
-  cmd->add_option("--ws-max-message-bytes", args->limits.ws_message_bytes, "Largest WebSocket message a viewer may send")->capture_default_str();
-  cmd->add_option("--handshake-timeout-ms", args->handshake_timeout_ms, "Accept to first request byte (and TLS/WebSocket handshakes)")->capture_default_str();
-  cmd->add_option("--request-timeout-ms", args->request_timeout_ms, "First to last byte of a request (slowloris bound)")->capture_default_str();
+  cmd->add_option("--ws-max-message-bytes", args->limits.ws_message_bytes, "Largest WebSocket message a viewer may send")
+      ->capture_default_str();
+  cmd->add_option("--handshake-timeout-ms", args->handshake_timeout_ms, "Accept to first request byte (and TLS/WebSocket handshakes)")
+      ->capture_default_str();
+  cmd->add_option("--request-timeout-ms", args->request_timeout_ms, "First to last byte of a request (slowloris bound)")
+      ->capture_default_str();
   cmd->add_option("--idle-timeout-ms", args->idle_timeout_ms, "Keep-alive and WebSocket idle time")->capture_default_str();
-  cmd->add_option("--max-queued-frames", args->viewer.max_queued_frames, "Frames queued per viewer before deltas are dropped")->capture_default_str();
-  cmd->add_option("--max-lag-ms", args->max_lag_ms, "A viewer that lost every delta (or had a write pending) this long is closed")->capture_default_str();
-  cmd->add_option("--room-idle-minutes", args->room_idle_minutes, "A tele-rehab room without a control or chat message this long closes (1-1440)")
+  cmd->add_option("--max-queued-frames", args->viewer.max_queued_frames, "Frames queued per viewer before deltas are dropped")
+      ->capture_default_str();
+  cmd->add_option("--max-lag-ms", args->max_lag_ms, "A viewer that lost every delta (or had a write pending) this long is closed")
+      ->capture_default_str();
+  cmd->add_option("--room-idle-minutes", args->room_idle_minutes,
+                  "A tele-rehab room without a control or chat message this long closes (1-1440)")
       ->capture_default_str();
   // For tests: the idle time, the owner's grace and the session check in seconds (docs/rooms.md); not in --help.
   cmd->add_option("--room-idle-seconds", args->room_idle_seconds, "")->group("");

@@ -5,9 +5,9 @@
 #include <stdio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
-#include <algorithm>
 #include <cstring>
 #include <ctime>
 #include <memory>
@@ -20,9 +20,8 @@ namespace fayin::cli {
 namespace {
 
 // The tables whose row counts a backup and a restore report: what an operator checks a copy by.
-constexpr const char* kMainTables[] = {"users",        "children", "error_records",    "record_audio",       "drills",
-                                       "assignments",  "plays",    "perception_tests", "perception_answers", "recordings",
-                                       "audit_log"};
+constexpr const char* kMainTables[] = {"users", "children",         "error_records",      "record_audio", "drills",   "assignments",
+                                       "plays", "perception_tests", "perception_answers", "recordings",   "audit_log"};
 
 struct Closer {
   void operator()(sqlite3* db) const { sqlite3_close_v2(db); }

@@ -8,8 +8,8 @@
 
 #include "cli/command.hpp"
 #include "cli/synthesized_text.hpp"
-#include "report/trajectory_format.hpp"
 #include "pipeline/utterance.hpp"
+#include "report/trajectory_format.hpp"
 #include "store/default_speaker.hpp"
 
 namespace fayin::cli {
@@ -49,8 +49,7 @@ CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err
   std::ofstream file;
   if (!a.out_path.empty()) {
     file.open(a.out_path, std::ios::binary | std::ios::trunc);
-    if (!file)
-      return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_path + ": " + std::strerror(errno)});
+    if (!file) return std::unexpected(CommandError{kExitFailure, "--out: " + a.out_path + ": " + std::strerror(errno)});
   }
   std::ostream& sink = a.out_path.empty() ? out : file;
   const TrajectoryReport report{synthesized->utterance, synthesized->speaker, a.text, *model};
@@ -70,8 +69,7 @@ CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err
 
 void add_synth_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<SynthArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "synth", "Synthesize the sensor trajectories of a text (pinyin with tone marks or numbers, or Hanzi)");
+  CLI::App* cmd = app.add_subcommand("synth", "Synthesize the sensor trajectories of a text (pinyin with tone marks or numbers, or Hanzi)");
   cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
   cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
   cmd->add_option("--model", args->model, "Coarticulation model: paper (eqs. 1-4 as printed) or cm (normalized, per-sensor dominance)")

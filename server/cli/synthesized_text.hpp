@@ -19,8 +19,7 @@ struct SynthesizedText {
 };
 
 // The text is checked before the store is touched, so a typo creates no database.
-std::expected<SynthesizedText, CommandError> synthesize_text(const pipeline::UtteranceRequest& request,
-                                                             const std::string& db_path, const std::string& speaker_id,
-                                                             std::ostream& err);
+std::expected<SynthesizedText, CommandError> synthesize_text(const pipeline::UtteranceRequest& request, const std::string& db_path,
+                                                             const std::string& speaker_id, std::ostream& err);
 
 }  // namespace fayin::cli

@@ -121,24 +121,19 @@ void add_user_command(CLI::App& app, Action& action) {
   add->add_flag("--password-stdin", add_args->password_stdin,
                 "Read the password (at least " + std::to_string(auth::kMinPasswordLength) +
                     " characters) as one line from standard input instead of printing a one-time password");
-  add->callback([add_args, &action] {
-    action = [add_args](std::ostream& out, std::ostream&) { return run_add(*add_args, out); };
-  });
+  add->callback([add_args, &action] { action = [add_args](std::ostream& out, std::ostream&) { return run_add(*add_args, out); }; });
 
   auto list_args = std::make_shared<UserArgs>();
   CLI::App* list = user->add_subcommand("list", "Print every user: id, name, role, disabled (tab-separated)");
   list->add_option("--db", list_args->db, "SQLite store; created and migrated when new")->capture_default_str();
-  list->callback([list_args, &action] {
-    action = [list_args](std::ostream& out, std::ostream&) { return run_list(*list_args, out); };
-  });
+  list->callback([list_args, &action] { action = [list_args](std::ostream& out, std::ostream&) { return run_list(*list_args, out); }; });
 
   auto first_args = std::make_shared<UserArgs>();
-  CLI::App* first = user->add_subcommand(
-      "first-admin", "Create the user 'admin' with a one-time password when no admin exists (else print nothing)");
+  CLI::App* first =
+      user->add_subcommand("first-admin", "Create the user 'admin' with a one-time password when no admin exists (else print nothing)");
   first->add_option("--db", first_args->db, "SQLite store; created and migrated when new")->capture_default_str();
-  first->callback([first_args, &action] {
-    action = [first_args](std::ostream& out, std::ostream&) { return run_first_admin(*first_args, out); };
-  });
+  first->callback(
+      [first_args, &action] { action = [first_args](std::ostream& out, std::ostream&) { return run_first_admin(*first_args, out); }; });
 }
 
 }  // namespace fayin::cli

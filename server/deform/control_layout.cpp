@@ -18,8 +18,7 @@ using synth::Sensor;
 constexpr std::array kTongueSensors = {Sensor::tongue_tip, Sensor::tongue_body, Sensor::tongue_root};
 constexpr std::array kUpperLipSensors = {Sensor::upper_lip, Sensor::right_lip_corner, Sensor::left_lip_corner};
 constexpr std::array kLowerLipSensors = {Sensor::lower_lip, Sensor::right_lip_corner, Sensor::left_lip_corner};
-constexpr std::array kFaceSensors = {Sensor::upper_lip, Sensor::lower_lip, Sensor::right_lip_corner,
-                                     Sensor::left_lip_corner};
+constexpr std::array kFaceSensors = {Sensor::upper_lip, Sensor::lower_lip, Sensor::right_lip_corner, Sensor::left_lip_corner};
 
 // The tongue carries its sensors on the midline only; copies of each sensor this far to either side (as a
 // fraction of the tongue's half width) move with it, so that the whole blade rises rather than a midline
@@ -134,8 +133,7 @@ std::expected<Eigen::Vector3d, LayoutError> landmark_position(const mesh::Head& 
 }
 
 std::expected<PartControls, LayoutError> part_controls(const mesh::Head& head, const mesh::PartMesh& part) {
-  if (part_motion(part.part) != Motion::dffd)
-    return std::unexpected(LayoutError{"deform: part is not deformed by DFFD"});
+  if (part_motion(part.part) != Motion::dffd) return std::unexpected(LayoutError{"deform: part is not deformed by DFFD"});
   if (part.vertices_mm.rows() == 0) return std::unexpected(LayoutError{"deform: part has no vertices"});
   Builder b;
   b.controls.part = part.part;

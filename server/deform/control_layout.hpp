@@ -39,10 +39,10 @@ enum class Rig {
 
 struct PartControls {
   mesh::Part part = mesh::Part::face;
-  Points rest_mm;                  // #C by 3
-  std::vector<Rig> rig;            // per control
-  std::vector<int> sensor;         // per control: the synth::Sensor index when rig == sensor, else -1
-  std::size_t sensor_controls = 0; // how many controls follow a sensor (they come first)
+  Points rest_mm;                   // #C by 3
+  std::vector<Rig> rig;             // per control
+  std::vector<int> sensor;          // per control: the synth::Sensor index when rig == sensor, else -1
+  std::size_t sensor_controls = 0;  // how many controls follow a sensor (they come first)
 };
 
 // Anchor boxes, as fractions of the part's bounding-box extent on each side (at least kMinMargin_mm).

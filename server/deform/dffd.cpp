@@ -7,8 +7,8 @@ namespace {
 
 // out = rest + row r of W · ΔP for the rows of a compressed row-major W (entries [outer[r], outer[r + 1])),
 // dp the #C by 3 displacements row-major: the one kernel of apply_dffd and apply_drive.
-inline void add_weighted_row(const int* outer, const int* inner, const double* value, const double* dp, std::size_t r,
-                             const double* rest, double* out) {
+inline void add_weighted_row(const int* outer, const int* inner, const double* value, const double* dp, std::size_t r, const double* rest,
+                             double* out) {
   double x = 0, y = 0, z = 0;
   for (int k = outer[r]; k < outer[r + 1]; ++k) {
     const double w = value[k];
@@ -34,8 +34,7 @@ void apply_dffd(const Weights& weights, const Points& rest_mm, const Points& con
   const double* dp = control_displacement_mm.data();
   double* out = out_mm.data();
   // Compressed storage (makeCompressed) is assumed: row r's entries are [outer[r], outer[r + 1]).
-  for (Eigen::Index r = 0; r < rows; ++r)
-    add_weighted_row(outer, inner, value, dp, static_cast<std::size_t>(r), rest + 3 * r, out + 3 * r);
+  for (Eigen::Index r = 0; r < rows; ++r) add_weighted_row(outer, inner, value, dp, static_cast<std::size_t>(r), rest + 3 * r, out + 3 * r);
 }
 
 DriveWeights drive_weights(const Weights& weights, const PartControls& controls) {
@@ -80,8 +79,8 @@ void apply_drive(const DriveWeights& drive, const Points& rest_mm, const Points&
   }
 }
 
-void control_displacements(const PartControls& controls, const synth::Pose& sensor_displacement_mm,
-                           const Eigen::Matrix3d& jaw_rotation, const Eigen::Vector3d& jaw_hinge_mm, Points& out_mm) {
+void control_displacements(const PartControls& controls, const synth::Pose& sensor_displacement_mm, const Eigen::Matrix3d& jaw_rotation,
+                           const Eigen::Vector3d& jaw_hinge_mm, Points& out_mm) {
   const Eigen::Index n = controls.rest_mm.rows();
   out_mm.setZero(n, 3);
   const Eigen::Matrix3d delta = jaw_rotation - Eigen::Matrix3d::Identity();

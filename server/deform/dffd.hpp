@@ -30,8 +30,7 @@ void apply_drive(const DriveWeights& drive, const Points& rest_mm, const Points&
 
 // ΔP of a part's controls in one frame: a sensor control moves by its sensor's displacement (a row of
 // sensor_displacement_mm), a fixed anchor not at all, a jaw anchor by the jaw's rotation about the hinge.
-void control_displacements(const PartControls& controls, const synth::Pose& sensor_displacement_mm,
-                           const Eigen::Matrix3d& jaw_rotation, const Eigen::Vector3d& jaw_hinge_mm,
-                           Points& out_mm);
+void control_displacements(const PartControls& controls, const synth::Pose& sensor_displacement_mm, const Eigen::Matrix3d& jaw_rotation,
+                           const Eigen::Vector3d& jaw_hinge_mm, Points& out_mm);
 
 }  // namespace fayin::deform

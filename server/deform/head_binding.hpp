@@ -25,9 +25,9 @@ class WeightsCache;
 struct PartBinding {
   mesh::Part part = mesh::Part::face;
   Motion motion = Motion::fixed;
-  PartControls controls;   // DFFD parts only
-  SibsonWeights weights;   // DFFD parts only: #V by #controls
-  std::string cache_key;   // DFFD parts only
+  PartControls controls;  // DFFD parts only
+  SibsonWeights weights;  // DFFD parts only: #V by #controls
+  std::string cache_key;  // DFFD parts only
   // What a frame multiplies: W without the columns of fixed anchors (their ΔP is always zero) and without
   // the rows that only they weigh (vertices that never move): #moving rows by #moving controls.
   DriveWeights drive;
@@ -40,12 +40,12 @@ struct HeadBinding {
   VelumRig velum;
   RoofField roof;
   LowerTeethFloor lower_teeth;
-  std::vector<double> tongue_roof_rest_limit_mm;  // per tongue vertex (roof.hpp)
-  std::vector<double> tongue_lower_teeth_cap_mm;  // per tongue vertex (lower_teeth.hpp)
-  std::size_t tongue_rest_overlaps = 0;           // tongue vertices above the roof limit already at rest
+  std::vector<double> tongue_roof_rest_limit_mm;     // per tongue vertex (roof.hpp)
+  std::vector<double> tongue_lower_teeth_cap_mm;     // per tongue vertex (lower_teeth.hpp)
+  std::size_t tongue_rest_overlaps = 0;              // tongue vertices above the roof limit already at rest
   std::size_t tongue_lower_teeth_rest_overlaps = 0;  // tongue vertices within the lower teeth at rest
 
-  std::size_t failed_coordinates() const;   // vertices that fell back from Sibson coordinates
+  std::size_t failed_coordinates() const;  // vertices that fell back from Sibson coordinates
   std::size_t cache_hits() const;
 };
 
@@ -58,7 +58,7 @@ using BindProgress = std::function<void(std::string_view part, std::size_t done,
 
 struct BindOptions {
   WeightsCache* cache = nullptr;  // read and written when set
-  BindProgress progress;  // not called on a cache hit
+  BindProgress progress;          // not called on a cache hit
 };
 
 std::expected<HeadBinding, BindError> bind_head(const mesh::Head& head, const BindOptions& options = {});

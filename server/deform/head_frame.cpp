@@ -39,8 +39,8 @@ void deform_head(const mesh::Head& head, const HeadBinding& binding, const Frame
     }
     // Only moved vertices can enter the teeth or cross the roof (at rest none does beyond its rest overlap).
     if (part.part == mesh::Part::tongue && pb.motion == Motion::dffd) {
-      out.lifted_vertices = lift_above_lower_teeth(binding.lower_teeth, binding.tongue_lower_teeth_cap_mm, pb.drive.rows, jaw,
-                                                   binding.jaw.hinge_mm, x);
+      out.lifted_vertices =
+          lift_above_lower_teeth(binding.lower_teeth, binding.tongue_lower_teeth_cap_mm, pb.drive.rows, jaw, binding.jaw.hinge_mm, x);
       out.clamped_vertices = clamp_below_roof(binding.roof, binding.tongue_roof_rest_limit_mm, pb.drive.rows, x);
     }
   }

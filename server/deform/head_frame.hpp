@@ -16,7 +16,7 @@ struct FrameInput {
 };
 
 struct HeadFrame {
-  std::vector<Points> parts;       // one per head.parts entry: #V by 3, mm
+  std::vector<Points> parts;  // one per head.parts entry: #V by 3, mm
   double jaw_angle_rad = 0.0;
   const mesh::Head* head = nullptr;  // the head the buffers were sized for, and its vertex count
   std::size_t head_vertices = 0;

@@ -47,13 +47,12 @@ Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& axis, double angle_rad) {
   return Eigen::AngleAxisd(angle_rad, axis).toRotationMatrix();
 }
 
-void add_rotation(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& hinge_mm,
-                  const Eigen::Ref<const Points>& rest_mm, Eigen::Ref<Points> inout_mm) {
+void add_rotation(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& hinge_mm, const Eigen::Ref<const Points>& rest_mm,
+                  Eigen::Ref<Points> inout_mm) {
   const Eigen::Matrix3d delta = rotation - Eigen::Matrix3d::Identity();
   if (delta.isZero(0.0)) return;
   const Eigen::RowVector3d h = hinge_mm.transpose();
-  for (Eigen::Index i = 0; i < rest_mm.rows(); ++i)
-    inout_mm.row(i) += rotation_displacement(delta, h, rest_mm.row(i));
+  for (Eigen::Index i = 0; i < rest_mm.rows(); ++i) inout_mm.row(i) += rotation_displacement(delta, h, rest_mm.row(i));
 }
 
 }  // namespace fayin::deform

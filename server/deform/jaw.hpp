@@ -21,7 +21,7 @@ inline constexpr double kMaxJawRise_mm = 1.0;
 
 struct JawRig {
   Eigen::Vector3d hinge_mm = Eigen::Vector3d::Zero();
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitY();  // unit
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitY();       // unit
   Eigen::Vector3d incisor_mm = Eigen::Vector3d::Zero();  // the lower incisor point (rest)
 };
 
@@ -44,7 +44,7 @@ inline Eigen::RowVector3d rotation_displacement(const Eigen::Matrix3d& delta, co
 
 // Adds to every row of inout (#V by 3) the displacement (R - I)(rest - hinge) of the rotation R, so that a
 // zero angle leaves the rows bit for bit unchanged.
-void add_rotation(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& hinge_mm,
-                  const Eigen::Ref<const Points>& rest_mm, Eigen::Ref<Points> inout_mm);
+void add_rotation(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& hinge_mm, const Eigen::Ref<const Points>& rest_mm,
+                  Eigen::Ref<Points> inout_mm);
 
 }  // namespace fayin::deform

@@ -25,8 +25,7 @@ bool in_band(const SurfaceField& surface, const Eigen::Vector3d& q, double& top_
 
 LowerTeethFloor lower_teeth_floor(const mesh::Head& head) {
   LowerTeethFloor floor;
-  if (const mesh::PartMesh* m = head.find(mesh::Part::lower_teeth); m != nullptr && m->triangles.rows() > 0)
-  {
+  if (const mesh::PartMesh* m = head.find(mesh::Part::lower_teeth); m != nullptr && m->triangles.rows() > 0) {
     floor.surface = SurfaceField({m});
     floor.teeth = m;
   }

@@ -19,7 +19,7 @@ namespace fayin::deform {
 inline constexpr double kLowerTeethClearance_mm = 0.3;
 
 struct LowerTeethFloor {
-  SurfaceField surface;  // the lower teeth at rest (jaw angle 0)
+  SurfaceField surface;                   // the lower teeth at rest (jaw angle 0)
   const mesh::PartMesh* teeth = nullptr;  // the head's lower teeth (for the rest-pose containment test)
   bool empty() const { return surface.empty(); }
 };

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-
 namespace fayin::deform {
 namespace {
 
@@ -25,8 +24,7 @@ double RoofField::cell_floor_at(double x_mm, double y_mm) const {
 RoofField roof_field(const mesh::Head& head) {
   std::vector<const mesh::PartMesh*> parts;
   for (mesh::Part p : {mesh::Part::hard_palate, mesh::Part::upper_teeth})
-    if (const mesh::PartMesh* m = head.find(p); m != nullptr && m->vertices_mm.rows() > 0 && m->triangles.rows() > 0)
-      parts.push_back(m);
+    if (const mesh::PartMesh* m = head.find(p); m != nullptr && m->vertices_mm.rows() > 0 && m->triangles.rows() > 0) parts.push_back(m);
   RoofField field;
   if (parts.empty()) return field;
   field.surface = SurfaceField(parts);

@@ -16,7 +16,7 @@
 namespace fayin::deform {
 namespace {
 
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;  // Epick
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;           // Epick
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<int, Kernel>;  // info = control index
 using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
@@ -76,10 +76,8 @@ bool barycentric_row(const Delaunay::Cell_handle c, const Eigen::Vector3d& q, Ro
   const double det = m.determinant();
   if (!(std::abs(det) > 1e-12)) return false;
   const Eigen::Vector3d l = m.inverse() * (q - p[0]);
-  row = {{c->vertex(0)->info(), 1.0 - l.sum()},
-         {c->vertex(1)->info(), l.x()},
-         {c->vertex(2)->info(), l.y()},
-         {c->vertex(3)->info(), l.z()}};
+  row = {
+      {c->vertex(0)->info(), 1.0 - l.sum()}, {c->vertex(1)->info(), l.x()}, {c->vertex(2)->info(), l.y()}, {c->vertex(3)->info(), l.z()}};
   for (auto& [i, w] : row) w = std::max(w, 0.0);  // q is inside c up to round-off
   return normalize(row);
 }
@@ -92,8 +90,7 @@ int nearest_control(const Points& controls_mm, const Eigen::Vector3d& q) {
 
 }  // namespace
 
-std::expected<SibsonWeights, WeightsError> sibson_weights(const Points& controls_mm, const Points& points_mm,
-                                                          const Progress& progress) {
+std::expected<SibsonWeights, WeightsError> sibson_weights(const Points& controls_mm, const Points& points_mm, const Progress& progress) {
   const auto n_controls = static_cast<int>(controls_mm.rows());
   if (n_controls < 4) return std::unexpected(WeightsError{"deform: fewer than 4 control points"});
   if (!controls_mm.allFinite() || !points_mm.allFinite())

@@ -25,8 +25,8 @@ using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 enum class CoordinateSource { sibson, barycentric, nearest };
 
 struct SibsonWeights {
-  Weights weights;                        // #points by #controls, every row sums to 1, entries >= 0
-  std::vector<CoordinateSource> source;   // per point
+  Weights weights;                       // #points by #controls, every row sums to 1, entries >= 0
+  std::vector<CoordinateSource> source;  // per point
   std::size_t sibson_count = 0;
   std::size_t barycentric_count = 0;
   std::size_t nearest_count = 0;

@@ -18,8 +18,11 @@ SurfaceField::SurfaceField(const std::vector<const mesh::PartMesh*>& parts) {
   for (const mesh::PartMesh* m : parts) {
     if (m == nullptr) continue;
     for (Eigen::Index t = 0; t < m->triangles.rows(); ++t) {
-      Triangle tri{m->vertices_mm.row(m->triangles(t, 0)).transpose(), m->vertices_mm.row(m->triangles(t, 1)).transpose(),
-                   m->vertices_mm.row(m->triangles(t, 2)).transpose(), {}, {}};
+      Triangle tri{m->vertices_mm.row(m->triangles(t, 0)).transpose(),
+                   m->vertices_mm.row(m->triangles(t, 1)).transpose(),
+                   m->vertices_mm.row(m->triangles(t, 2)).transpose(),
+                   {},
+                   {}};
       tri.lo = tri.a.head<2>().cwiseMin(tri.b.head<2>()).cwiseMin(tri.c.head<2>());
       tri.hi = tri.a.head<2>().cwiseMax(tri.b.head<2>()).cwiseMax(tri.c.head<2>());
       lo = lo.cwiseMin(tri.lo);
@@ -38,7 +41,8 @@ SurfaceField::SurfaceField(const std::vector<const mesh::PartMesh*>& parts) {
     const Eigen::Vector2i a = bucket(triangles_[i].lo.x(), triangles_[i].lo.y());
     const Eigen::Vector2i b = bucket(triangles_[i].hi.x(), triangles_[i].hi.y());
     for (int x = a.x(); x <= b.x(); ++x)
-      for (int y = a.y(); y <= b.y(); ++y) buckets_[static_cast<std::size_t>(x) * static_cast<std::size_t>(n_.y()) + static_cast<std::size_t>(y)].push_back(i);
+      for (int y = a.y(); y <= b.y(); ++y)
+        buckets_[static_cast<std::size_t>(x) * static_cast<std::size_t>(n_.y()) + static_cast<std::size_t>(y)].push_back(i);
   }
   bucket_bounds_.assign(buckets_.size(), SurfaceSpan{kInfinity, -kInfinity});
   for (std::size_t k = 0; k < buckets_.size(); ++k)

@@ -48,7 +48,7 @@ class SurfaceField {
   double bucket_mm_ = kSurfaceBucket_mm;
   Eigen::Vector2i n_ = Eigen::Vector2i::Zero();
   std::vector<std::vector<std::size_t>> buckets_;  // n_.x() * n_.y(), row ix * n_.y() + iy
-  std::vector<SurfaceSpan> bucket_bounds_;          // per bucket
+  std::vector<SurfaceSpan> bucket_bounds_;         // per bucket
 };
 
 }  // namespace fayin::deform

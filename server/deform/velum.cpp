@@ -16,7 +16,8 @@ VelumRig velum_rig(const mesh::PartMesh& velum) {
   velum.vertices_mm.col(0).maxCoeff(&front);
   rig.hinge_mm = velum.vertices_mm.row(front).transpose();
   Eigen::Index far = 0;
-  rig.length_mm = std::max(1e-6, std::sqrt((velum.vertices_mm.rowwise() - rig.hinge_mm.transpose()).rowwise().squaredNorm().maxCoeff(&far)));
+  rig.length_mm =
+      std::max(1e-6, std::sqrt((velum.vertices_mm.rowwise() - rig.hinge_mm.transpose()).rowwise().squaredNorm().maxCoeff(&far)));
   // Pick the sense of the lateral axis that lifts the farthest vertex (the uvula).
   const Eigen::Vector3d tip = velum.vertices_mm.row(far).transpose() - rig.hinge_mm;
   const Eigen::Vector3d lifted = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()) * tip;

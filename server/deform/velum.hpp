@@ -36,7 +36,6 @@ bool is_nasal(std::string_view phoneme);
 double velum_elevation(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params = {});
 
 // out = the velum's rest vertices bent by elevation (0 leaves them bit for bit as they were).
-void bend_velum(const VelumRig& rig, const Eigen::Ref<const Points>& rest_mm, double elevation,
-                Eigen::Ref<Points> out_mm);
+void bend_velum(const VelumRig& rig, const Eigen::Ref<const Points>& rest_mm, double elevation, Eigen::Ref<Points> out_mm);
 
 }  // namespace fayin::deform

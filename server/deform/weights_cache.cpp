@@ -2,10 +2,10 @@
 
 #include <sqlite3.h>
 
+#include <fmt/format.h>
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
 #include <memory>
 #include <span>
 #include <vector>
@@ -28,7 +28,9 @@ struct Fnv1a {
     }
   }
   template <typename T>
-  void value(const T& v) { bytes(&v, sizeof v); }
+  void value(const T& v) {
+    bytes(&v, sizeof v);
+  }
 };
 
 struct StmtCloser {
@@ -83,8 +85,7 @@ std::expected<std::optional<SibsonWeights>, store::StoreError> WeightsCache::loa
   std::memcpy(header, blob, sizeof header);
   const auto nnz = static_cast<std::size_t>(header[2]);
   const std::size_t expected = sizeof header + (static_cast<std::size_t>(rows) + 1 + nnz) * sizeof(std::int32_t) + nnz * sizeof(double);
-  if (header[0] != rows || header[1] != cols || header[2] < 0 || size != expected)
-    return std::nullopt;
+  if (header[0] != rows || header[1] != cols || header[2] < 0 || size != expected) return std::nullopt;
 
   SibsonWeights w;
   w.weights.resize(rows, cols);
@@ -100,8 +101,7 @@ std::expected<std::optional<SibsonWeights>, store::StoreError> WeightsCache::loa
   const int* inner = w.weights.innerIndexPtr();
   for (int r = 0; r < rows; ++r)
     if (outer[r] > outer[r + 1]) return std::nullopt;
-  if (outer[0] != 0 || static_cast<std::size_t>(outer[rows]) != nnz)
-    return std::nullopt;
+  if (outer[0] != 0 || static_cast<std::size_t>(outer[rows]) != nnz) return std::nullopt;
   for (std::size_t k = 0; k < nnz; ++k)
     if (inner[k] < 0 || inner[k] >= cols) return std::nullopt;
   // And its values: a row of W is a partition of unity (sibson_weights.hpp); anything else is not ours.

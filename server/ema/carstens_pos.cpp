@@ -1,9 +1,9 @@
 #include "ema/carstens_pos.hpp"
 
+#include <fmt/format.h>
 #include <bit>
 #include <charconv>
 #include <cstring>
-#include <fmt/format.h>
 #include <filesystem>
 #include <fstream>
 
@@ -22,16 +22,16 @@ float float_le(const std::byte* p) {
 }
 
 // Reads frames of channels x 7 float32 LE starting at offset; the data must be whole frames.
-std::expected<std::vector<float>, EmaError> read_frames(std::span<const std::byte> bytes, std::size_t offset,
-                                                       int channels, std::string_view name) {
+std::expected<std::vector<float>, EmaError> read_frames(std::span<const std::byte> bytes, std::size_t offset, int channels,
+                                                        std::string_view name) {
   const std::size_t frame_bytes = static_cast<std::size_t>(channels) * kPosValuesPerChannel * kFloatBytes;
   const std::size_t data = bytes.size() - offset;
   if (data % frame_bytes != 0) {
     const std::size_t whole = data / frame_bytes;
-    return std::unexpected(EmaError{fail(name, fmt::format("byte {}: truncated frame {} (expected {} bytes of {} "
-                                                           "channels x 7 float32, {} left)",
-                                                           offset + whole * frame_bytes, whole, frame_bytes, channels,
-                                                           data - whole * frame_bytes))});
+    return std::unexpected(
+        EmaError{fail(name, fmt::format("byte {}: truncated frame {} (expected {} bytes of {} "
+                                        "channels x 7 float32, {} left)",
+                                        offset + whole * frame_bytes, whole, frame_bytes, channels, data - whole * frame_bytes))});
   }
   std::vector<float> values(data / kFloatBytes);
   for (std::size_t i = 0; i < values.size(); ++i) values[i] = float_le(bytes.data() + offset + i * kFloatBytes);
@@ -86,11 +86,11 @@ std::expected<PosData, EmaError> read_ag501_pos(std::span<const std::byte> bytes
   std::size_t header_bytes = 0;
   const auto [ptr, ec] = std::from_chars(length_field.data(), length_field.data() + length_field.size(), header_bytes);
   if (length_field.empty() || ec != std::errc() || ptr != length_field.data() + length_field.size())
-    return std::unexpected(EmaError{fail(name, fmt::format("line 2 (byte {}): expected the header length in bytes, got \"{}\"",
-                                                           first_end + 1, length_field))});
+    return std::unexpected(EmaError{
+        fail(name, fmt::format("line 2 (byte {}): expected the header length in bytes, got \"{}\"", first_end + 1, length_field))});
   if (header_bytes > bytes.size() || header_bytes > kMaxPosHeaderBytes || header_bytes <= second_end)
-    return std::unexpected(EmaError{fail(name, fmt::format("line 2: header length {} outside the file ({} bytes)",
-                                                           header_bytes, bytes.size()))});
+    return std::unexpected(
+        EmaError{fail(name, fmt::format("line 2: header length {} outside the file ({} bytes)", header_bytes, bytes.size()))});
   PosData data;
   // key=value lines between line 2 and the header's end.
   std::string_view rest = text.substr(second_end + 1, header_bytes - second_end - 1);
@@ -108,9 +108,10 @@ std::expected<PosData, EmaError> read_ag501_pos(std::span<const std::byte> bytes
   };
   const std::string_view channels = field("NumberOfChannels");
   const auto [channels_end, cec] = std::from_chars(channels.data(), channels.data() + channels.size(), data.channels);
-  if (channels.empty() || cec != std::errc() || channels_end != channels.data() + channels.size() || data.channels < 1 || data.channels > kMaxPosChannels)
-    return std::unexpected(EmaError{fail(name, fmt::format("header: expected NumberOfChannels=1..{}, got \"{}\"",
-                                                           kMaxPosChannels, channels))});
+  if (channels.empty() || cec != std::errc() || channels_end != channels.data() + channels.size() || data.channels < 1 ||
+      data.channels > kMaxPosChannels)
+    return std::unexpected(
+        EmaError{fail(name, fmt::format("header: expected NumberOfChannels=1..{}, got \"{}\"", kMaxPosChannels, channels))});
   const std::string rate(field("SamplingFrequencyHz"));
   char* rate_end = nullptr;
   data.sample_rate_hz = rate.empty() ? 0.0 : std::strtod(rate.c_str(), &rate_end);
@@ -127,14 +128,12 @@ std::string pos_text_export(const PosData& data) {
   static constexpr const char* kColumns[kPosValuesPerChannel] = {"X", "Y", "Z", "phi", "theta", "RMS", "Extra"};
   std::string out;
   for (int ch = 0; ch < data.channels; ++ch) {
-    for (int v = 0; v < kPosValuesPerChannel; ++v)
-      out += fmt::format("{}Ch{}_{}", ch + v == 0 ? "" : "\t", ch + 1, kColumns[v]);
+    for (int v = 0; v < kPosValuesPerChannel; ++v) out += fmt::format("{}Ch{}_{}", ch + v == 0 ? "" : "\t", ch + 1, kColumns[v]);
   }
   out += '\n';
   for (std::size_t f = 0; f < data.frame_count(); ++f) {
     for (int ch = 0; ch < data.channels; ++ch) {
-      for (int v = 0; v < kPosValuesPerChannel; ++v)
-        out += fmt::format("{}{:.2f}", ch + v == 0 ? "" : "\t", data.value(f, ch, v));
+      for (int v = 0; v < kPosValuesPerChannel; ++v) out += fmt::format("{}{:.2f}", ch + v == 0 ? "" : "\t", data.value(f, ch, v));
     }
     out += '\n';
   }

@@ -31,12 +31,10 @@ struct PosData {
   int channels = 0;
   double sample_rate_hz = 0;
   std::vector<std::pair<std::string, std::string>> header;  // key=value lines of an AG50x header, in order
-  std::vector<float> values;  // frames x channels x 7, as stored
-  std::size_t data_offset_bytes = 0;  // where frame 0 starts in the file (the header length; 0 for AG500)
+  std::vector<float> values;                                // frames x channels x 7, as stored
+  std::size_t data_offset_bytes = 0;                        // where frame 0 starts in the file (the header length; 0 for AG500)
 
-  std::size_t frame_count() const {
-    return channels > 0 ? values.size() / (static_cast<std::size_t>(channels) * kPosValuesPerChannel) : 0;
-  }
+  std::size_t frame_count() const { return channels > 0 ? values.size() / (static_cast<std::size_t>(channels) * kPosValuesPerChannel) : 0; }
   // Value v (0..6) of channel ch (0-based) in frame f.
   float value(std::size_t f, int ch, int v) const {
     return values[(f * static_cast<std::size_t>(channels) + static_cast<std::size_t>(ch)) * kPosValuesPerChannel +

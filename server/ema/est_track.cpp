@@ -1,10 +1,10 @@
 #include "ema/est_track.hpp"
 
+#include <fmt/format.h>
 #include <bit>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
-#include <fmt/format.h>
 
 namespace fayin::ema {
 namespace {
@@ -44,8 +44,8 @@ std::vector<std::string_view> tokens(std::string_view line) {
 }
 
 // Parses ascii frame rows "time break v1 .. vN" from text (whose first row is line first_line) into track.
-std::expected<void, EmaError> parse_rows(std::string_view text, int first_line, std::size_t channels,
-                                         std::string_view name, EstTrack& track) {
+std::expected<void, EmaError> parse_rows(std::string_view text, int first_line, std::size_t channels, std::string_view name,
+                                         EstTrack& track) {
   int line_no = first_line;
   while (!text.empty()) {
     const std::size_t end = text.find('\n');
@@ -57,20 +57,20 @@ std::expected<void, EmaError> parse_rows(std::string_view text, int first_line, 
       continue;
     }
     if (cols.size() != channels + 2)
-      return std::unexpected(EmaError{fail(name, fmt::format("line {}: expected {} columns (time, break, {} channels), got {}",
-                                                             line_no, channels + 2, channels, cols.size()))});
+      return std::unexpected(EmaError{fail(name, fmt::format("line {}: expected {} columns (time, break, {} channels), got {}", line_no,
+                                                             channels + 2, channels, cols.size()))});
     float t = 0, b = 0;
     if (!parse_float(cols[0], t) || !parse_float(cols[1], b))
-      return std::unexpected(EmaError{fail(name, fmt::format("line {}: expected a time and a break flag, got \"{}\" \"{}\"",
-                                                             line_no, cols[0], cols[1]))});
+      return std::unexpected(
+          EmaError{fail(name, fmt::format("line {}: expected a time and a break flag, got \"{}\" \"{}\"", line_no, cols[0], cols[1]))});
     track.times_s.push_back(t);
     track.breaks.push_back(b);
     track.frame_where.push_back(static_cast<std::size_t>(line_no));
     for (std::size_t c = 0; c < channels; ++c) {
       float v = 0;
       if (!parse_float(cols[c + 2], v))
-        return std::unexpected(EmaError{fail(name, fmt::format("line {}: column {}: expected a number, got \"{}\"", line_no,
-                                                               c + 3, cols[c + 2]))});
+        return std::unexpected(
+            EmaError{fail(name, fmt::format("line {}: column {}: expected a number, got \"{}\"", line_no, c + 3, cols[c + 2]))});
       track.values.push_back(v);
     }
     ++line_no;
@@ -89,8 +89,7 @@ float float_at(const std::byte* p, bool big_endian) {
 
 std::expected<EstTrack, EmaError> read_est_track(std::span<const std::byte> bytes, std::string_view name) {
   const std::string_view all(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  if (!all.starts_with("EST_File Track"))
-    return std::unexpected(EmaError{fail(name, "line 1: expected \"EST_File Track\"")});
+  if (!all.starts_with("EST_File Track")) return std::unexpected(EmaError{fail(name, "line 1: expected \"EST_File Track\"")});
   EstTrack track;
   std::string data_type, byte_order = "01";
   long frames = -1;
@@ -142,12 +141,10 @@ std::expected<EstTrack, EmaError> read_est_track(std::span<const std::byte> byte
     }
   }
   if (!ended) return std::unexpected(EmaError{fail(name, fmt::format("line {}: expected \"EST_Header_End\"", line_no))});
-  if (frames < 0 || channels < 0)
-    return std::unexpected(EmaError{fail(name, "header: expected NumFrames and NumChannels")});
+  if (frames < 0 || channels < 0) return std::unexpected(EmaError{fail(name, "header: expected NumFrames and NumChannels")});
   track.channel_names.assign(static_cast<std::size_t>(channels), "");
   for (auto& [i, n] : named) {
-    if (i >= channels)
-      return std::unexpected(EmaError{fail(name, fmt::format("header: Channel_{} beyond NumChannels {}", i, channels))});
+    if (i >= channels) return std::unexpected(EmaError{fail(name, fmt::format("header: Channel_{} beyond NumChannels {}", i, channels))});
     track.channel_names[static_cast<std::size_t>(i)] = std::move(n);
   }
   const auto nchannels = static_cast<std::size_t>(channels);
@@ -156,8 +153,8 @@ std::expected<EstTrack, EmaError> read_est_track(std::span<const std::byte> byte
     auto ok = parse_rows(all.substr(pos), line_no + 1, nchannels, name, track);
     if (!ok) return std::unexpected(ok.error());
     if (track.frame_count() != nframes)
-      return std::unexpected(EmaError{fail(name, fmt::format("line {}: expected {} frames (NumFrames), found {}", line_no + 1,
-                                                             nframes, track.frame_count()))});
+      return std::unexpected(EmaError{
+          fail(name, fmt::format("line {}: expected {} frames (NumFrames), found {}", line_no + 1, nframes, track.frame_count()))});
     return track;
   }
   if (data_type != "binary") return std::unexpected(EmaError{fail(name, "header: expected DataType ascii or binary")});
@@ -211,8 +208,8 @@ std::string break_flag(float flag) {
 
 std::string est_ascii(const EstTrack& track) {
   std::string out = "EST_File Track\nDataType ascii\n";
-  out += fmt::format("NumFrames {}\nNumChannels {}\nNumAuxChannels 0\nEqualSpace {}\nBreaksPresent true\n",
-                     track.frame_count(), track.channel_count(), track.equal_space ? 1 : 0);
+  out += fmt::format("NumFrames {}\nNumChannels {}\nNumAuxChannels 0\nEqualSpace {}\nBreaksPresent true\n", track.frame_count(),
+                     track.channel_count(), track.equal_space ? 1 : 0);
   for (std::size_t c = 0; c < track.channel_count(); ++c) out += fmt::format("Channel_{} {}\n", c, track.channel_names[c]);
   for (const auto& [k, v] : track.features) out += fmt::format("{} {}\n", k, v);
   out += "EST_Header_End\n";

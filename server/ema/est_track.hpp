@@ -25,14 +25,14 @@ inline constexpr std::string_view kUnusedCoil = "****";
 
 struct EstTrack {
   std::vector<std::string> channel_names;
-  std::vector<float> times_s;       // one per frame
-  std::vector<float> breaks;        // one per frame (1 = value present)
-  std::vector<float> values;        // frames x channels
+  std::vector<float> times_s;  // one per frame
+  std::vector<float> breaks;   // one per frame (1 = value present)
+  std::vector<float> values;   // frames x channels
   bool equal_space = true;
   // Where each frame sits in the file, for error messages: its line (ascii) or its byte offset (binary).
   std::vector<std::size_t> frame_where;
   bool where_is_line = true;
-  std::size_t value_offset_bytes = 0;  // binary: bytes before channel 0 within a frame (time, break)
+  std::size_t value_offset_bytes = 0;                         // binary: bytes before channel 0 within a frame (time, break)
   std::vector<std::pair<std::string, std::string>> features;  // header lines fayin does not interpret, in order
 
   std::size_t frame_count() const { return times_s.size(); }

@@ -16,10 +16,8 @@ std::vector<double> frame_times(const Recording& r) {
 
 // paper or cm at the recording's frame times: synthesize on a grid at the recording's rate starting at 0,
 // then interpolate linearly (exact when frames sit at i / fs).
-std::expected<std::vector<synth::Pose>, synth::SynthesisError> predict_closed_form(const Recording& r,
-                                                                                   const synth::Timeline& timeline,
-                                                                                   const synth::Speaker& speaker,
-                                                                                   synth::Model model,
+std::expected<std::vector<synth::Pose>, synth::SynthesisError> predict_closed_form(const Recording& r, const synth::Timeline& timeline,
+                                                                                   const synth::Speaker& speaker, synth::Model model,
                                                                                    const synth::CoarticulationParams& params) {
   const double fps = std::min(r.sample_rate_hz, synth::kMaxFps);
   auto traj = synth::synthesize(timeline, speaker, {model, fps, params});
@@ -105,9 +103,8 @@ std::vector<synth::Pose> recorded_displacement(const Recording& r) {
   return out;
 }
 
-std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Recording>& recordings,
-                                                          const synth::Speaker& speaker, synth::Model model,
-                                                          const synth::CoarticulationParams& params) {
+std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Recording>& recordings, const synth::Speaker& speaker,
+                                                          synth::Model model, const synth::CoarticulationParams& params) {
   Evaluation ev;
   ev.model = model;
   std::vector<synth::Timeline> timelines;
@@ -127,16 +124,16 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
     const bool by_recording = recordings.size() >= 2;
     // Only the dominance parameters are fitted per fold; the targets R_p and the key times were taken at
     // import from every segment, the held-out ones included, and the split says so.
-    ev.split = std::string(by_recording ? "leave-one-recording-out (dominance fitted on the other recordings)"
-                                        : "2-fold over alternate label segments (fitted on even-numbered segments, scored on odd, and back)") +
-               "; dominance parameters held out; targets and key times from all segments";
+    ev.split =
+        std::string(by_recording ? "leave-one-recording-out (dominance fitted on the other recordings)"
+                                 : "2-fold over alternate label segments (fitted on even-numbered segments, scored on odd, and back)") +
+        "; dominance parameters held out; targets and key times from all segments";
     std::vector<std::vector<int>> folds;
     for (std::size_t i = 0; i < recordings.size(); ++i)
       folds.push_back(by_recording ? std::vector<int>(recordings[i].frame_count(), static_cast<int>(i))
                                    : segment_folds(recordings[i], timelines[i]));
     const int fold_count = by_recording ? static_cast<int>(recordings.size()) : 2;
-    for (std::size_t i = 0; i < recordings.size(); ++i)
-      ev.predicted_mm.emplace_back(recordings[i].frame_count(), synth::Pose::Zero());
+    for (std::size_t i = 0; i < recordings.size(); ++i) ev.predicted_mm.emplace_back(recordings[i].frame_count(), synth::Pose::Zero());
     for (int k = 0; k < fold_count; ++k) {
       std::vector<synth::FitExample> examples;
       for (std::size_t i = 0; i < recordings.size(); ++i) {

@@ -25,7 +25,7 @@ struct UtteranceRms {
   synth::Pose rms_mm = synth::Pose::Zero();  // per sensor and axis; meaningful where present and axis_present
   SensorMask present{};
   std::array<bool, synth::kAxisCount> axis_present{};
-  double pooled_mm = 0;   // RMS over the present sensors' x and z (the paper's axes)
+  double pooled_mm = 0;  // RMS over the present sensors' x and z (the paper's axes)
   std::size_t frames = 0;
 };
 
@@ -34,17 +34,16 @@ struct Evaluation {
   std::string split;  // how fitted was held out; "none (targets and times from the same recordings)" otherwise
   std::vector<UtteranceRms> utterances;
   std::vector<std::vector<synth::Pose>> predicted_mm;  // per recording, per frame (displacement)
-  std::vector<synth::FittedDominance> fitted;           // per fold (fitted only)
-  double mean_mm = 0, min_mm = 0, max_mm = 0;           // over utterances' pooled RMS
-  double cell_min_mm = 0, cell_max_mm = 0;              // over every sensor x axis cell
+  std::vector<synth::FittedDominance> fitted;          // per fold (fitted only)
+  double mean_mm = 0, min_mm = 0, max_mm = 0;          // over utterances' pooled RMS
+  double cell_min_mm = 0, cell_max_mm = 0;             // over every sensor x axis cell
 };
 
 // Recorded displacement (position - static) per frame.
 std::vector<synth::Pose> recorded_displacement(const Recording& r);
 
-std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Recording>& recordings,
-                                                          const synth::Speaker& speaker, synth::Model model,
-                                                          const synth::CoarticulationParams& params);
+std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Recording>& recordings, const synth::Speaker& speaker,
+                                                          synth::Model model, const synth::CoarticulationParams& params);
 
 // Dominance functions of every speech segment of r for one sensor at the recording's frame times (for the
 // paper's Fig. 3): one vector per segment, under the given model.

@@ -1,8 +1,8 @@
 #include "ema/head_correction.hpp"
 
+#include <fmt/format.h>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <fmt/format.h>
 
 namespace fayin::ema {
 
@@ -29,9 +29,10 @@ std::expected<void, EmaError> head_correct(std::vector<synth::Pose>& articulator
     const ReferencePose centred = references[f].rowwise() - references[f].colwise().mean();
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(centred);
     if (svd.singularValues()(1) < kMinReferenceSpread_mm)
-      return std::unexpected(EmaError{fmt::format("ema: {}: frame {}: reference sensors are (nearly) collinear or coincide "
-                                                  "(expected three distinct, non-collinear references)",
-                                                  name, f)});
+      return std::unexpected(
+          EmaError{fmt::format("ema: {}: frame {}: reference sensors are (nearly) collinear or coincide "
+                               "(expected three distinct, non-collinear references)",
+                               name, f)});
     const RigidMotion m = rigid_fit(references[f], static_references);
     articulatory[f] = apply(m, articulatory[f]);
     references[f] = apply(m, references[f]);

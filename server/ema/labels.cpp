@@ -1,8 +1,8 @@
 #include "ema/labels.hpp"
 
+#include <fmt/format.h>
 #include <charconv>
 #include <cmath>
-#include <fmt/format.h>
 
 namespace fayin::ema {
 namespace {
@@ -11,9 +11,7 @@ constexpr double kHtkUnits_per_s = 1e7;  // HTK label times are in 100 ns units
 // More tiers or intervals than a TextGrid of one recording has; a larger count is taken for a corrupt file.
 constexpr double kMaxTextGridCount = 10'000'000;
 
-std::string fail(std::string_view name, int line, std::string_view what) {
-  return fmt::format("ema: {}: line {}: {}", name, line, what);
-}
+std::string fail(std::string_view name, int line, std::string_view what) { return fmt::format("ema: {}: line {}: {}", name, line, what); }
 
 bool parse_double(std::string_view s, double& out) {
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
@@ -50,20 +48,18 @@ std::vector<std::string_view> lines_of(std::string_view text) {
   return out;
 }
 
-std::expected<void, EmaError> check_segment(Segment& s, const std::vector<Segment>& so_far, std::string_view name,
-                                            int line) {
+std::expected<void, EmaError> check_segment(Segment& s, const std::vector<Segment>& so_far, std::string_view name, int line) {
   s.line = line;
   if (!(s.end_s >= s.start_s) || s.start_s < 0)
     return std::unexpected(EmaError{fail(name, line, fmt::format("expected start <= end, got {} {}", s.start_s, s.end_s))});
   if (!so_far.empty() && s.start_s < so_far.back().end_s - 1e-6)
-    return std::unexpected(EmaError{fail(name, line, fmt::format("segment starts at {} s, before the previous one ends ({} s)",
-                                                                 s.start_s, so_far.back().end_s))});
+    return std::unexpected(EmaError{
+        fail(name, line, fmt::format("segment starts at {} s, before the previous one ends ({} s)", s.start_s, so_far.back().end_s))});
   return {};
 }
 
 // "start end label" with times divided by units_per_s (MOCHA .lab: 1, HTK: 1e7).
-std::expected<std::vector<Segment>, EmaError> read_start_end(std::string_view text, std::string_view name,
-                                                            double units_per_s) {
+std::expected<std::vector<Segment>, EmaError> read_start_end(std::string_view text, std::string_view name, double units_per_s) {
   std::vector<Segment> out;
   int line_no = 0;
   for (std::string_view line : lines_of(text)) {
@@ -163,8 +159,7 @@ std::vector<GridToken> grid_tokens(std::string_view text) {
 
 // Both text forms reduce to the same sequence of values once keys (xmin, intervals, size, item ...) are
 // dropped: numbers and strings in a fixed order.
-std::expected<std::vector<Segment>, EmaError> read_textgrid(std::string_view text, std::string_view name,
-                                                           std::string_view wanted_tier) {
+std::expected<std::vector<Segment>, EmaError> read_textgrid(std::string_view text, std::string_view name, std::string_view wanted_tier) {
   std::vector<GridToken> values;
   for (GridToken& t : grid_tokens(text)) {
     double d = 0;
@@ -191,18 +186,20 @@ std::expected<std::vector<Segment>, EmaError> read_textgrid(std::string_view tex
     auto d = expect_number(what);
     if (!d) return std::unexpected(d.error());
     if (!(*d >= 0 && *d <= kMaxTextGridCount && *d == std::floor(*d)))
-      return std::unexpected(EmaError{fail(name, at, fmt::format("expected {} (a whole number 0-{}), got {}", what, kMaxTextGridCount, *d))});
+      return std::unexpected(
+          EmaError{fail(name, at, fmt::format("expected {} (a whole number 0-{}), got {}", what, kMaxTextGridCount, *d))});
     return static_cast<int>(*d);
   };
   auto file_type = expect_string("File type = \"ooTextFile\"");
-  if (!file_type || *file_type != "ooTextFile")
-    return std::unexpected(EmaError{fail(name, 1, "expected File type = \"ooTextFile\"")});
+  if (!file_type || *file_type != "ooTextFile") return std::unexpected(EmaError{fail(name, 1, "expected File type = \"ooTextFile\"")});
   auto object = expect_string("Object class = \"TextGrid\"");
   if (!object || *object != "TextGrid") return std::unexpected(EmaError{fail(name, 2, "expected Object class = \"TextGrid\"")});
   if (auto v = expect_number("xmin"); !v) return std::unexpected(v.error());
   if (auto v = expect_number("xmax"); !v) return std::unexpected(v.error());
-  if (i < values.size() && values[i].text == "<exists>") ++i;
-  else if (i < values.size() && values[i].text == "<absent>") return std::unexpected(EmaError{fail(name, line_at(), "expected tiers, the TextGrid has none")});
+  if (i < values.size() && values[i].text == "<exists>")
+    ++i;
+  else if (i < values.size() && values[i].text == "<absent>")
+    return std::unexpected(EmaError{fail(name, line_at(), "expected tiers, the TextGrid has none")});
   auto tiers = expect_count("the tier count");
   if (!tiers) return std::unexpected(tiers.error());
   for (int t = 0; t < *tiers; ++t) {
@@ -238,12 +235,13 @@ std::expected<std::vector<Segment>, EmaError> read_textgrid(std::string_view tex
     }
     if (chosen) return out;
   }
-  return std::unexpected(EmaError{fail(name, line_at(), wanted_tier.empty() ? std::string("expected an IntervalTier")
-                                                                           : fmt::format("no IntervalTier named \"{}\"", wanted_tier))});
+  return std::unexpected(EmaError{
+      fail(name, line_at(),
+           wanted_tier.empty() ? std::string("expected an IntervalTier") : fmt::format("no IntervalTier named \"{}\"", wanted_tier))});
 }
 
 std::expected<std::vector<Segment>, EmaError> read_tags(std::string_view text, std::string_view name,
-                                                       const std::vector<std::string>& pair_names) {
+                                                        const std::vector<std::string>& pair_names) {
   std::vector<std::pair<double, std::string>> tags;
   int line_no = 0;
   for (std::string_view line : lines_of(text)) {
@@ -251,8 +249,7 @@ std::expected<std::vector<Segment>, EmaError> read_tags(std::string_view text, s
     const auto f = split_ws(line, 0);
     if (f.empty()) continue;
     double t = 0;
-    if (f.size() < 3 || !parse_double(f[0], t))
-      return std::unexpected(EmaError{fail(name, line_no, "expected \"time<TAB>wav<TAB>TagN\"")});
+    if (f.size() < 3 || !parse_double(f[0], t)) return std::unexpected(EmaError{fail(name, line_no, "expected \"time<TAB>wav<TAB>TagN\"")});
     tags.emplace_back(t, std::string(f[2]));
   }
   if (tags.empty() || tags.size() % 2 != 0)

@@ -22,7 +22,7 @@ struct Segment {
   double start_s = 0;
   double end_s = 0;
   double key_s = std::numeric_limits<double>::quiet_NaN();  // the key frame's time, once computed
-  int line = 0;  // the label file's line it came from (0 for labels stored inside a recording)
+  int line = 0;                                             // the label file's line it came from (0 for labels stored inside a recording)
 };
 
 enum class LabelFormat { mocha_lab, xlabel, htk, textgrid, carstens_tags };
@@ -32,7 +32,6 @@ std::expected<LabelFormat, std::string> parse_label_format(std::string_view name
 // text is the file's content; name names it in errors; tier picks a TextGrid tier ("" = the first interval
 // tier); pair_names names the segments of a tag file in order (missing ones are "tagA-tagB").
 std::expected<std::vector<Segment>, EmaError> read_labels(std::string_view text, std::string_view name, LabelFormat format,
-                                                          std::string_view tier = "",
-                                                          const std::vector<std::string>& pair_names = {});
+                                                          std::string_view tier = "", const std::vector<std::string>& pair_names = {});
 
 }  // namespace fayin::ema

@@ -1,7 +1,7 @@
 #include "ema/manifest.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 namespace fayin::ema {
@@ -16,8 +16,10 @@ bool nesting_within(std::string_view text, int max_depth) {
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
     } else if (c == '{' || c == '[') {
@@ -33,15 +35,14 @@ std::expected<AxisSource, std::string> parse_axis(std::string_view s) {
   if (s == "0") return AxisSource{0, 0.0};
   const bool negative = s.starts_with('-');
   if (negative) s.remove_prefix(1);
-  if (s.size() != 1 || s[0] < 'x' || s[0] > 'z') return std::unexpected("expected x, -x, y, -y, z, -z or 0, got \"" + std::string(s) + "\"");
+  if (s.size() != 1 || s[0] < 'x' || s[0] > 'z')
+    return std::unexpected("expected x, -x, y, -y, z, -z or 0, got \"" + std::string(s) + "\"");
   return AxisSource{s[0] - 'x', negative ? -1.0 : 1.0};
 }
 
 }  // namespace
 
-bool Manifest::is_silence(std::string_view label) const {
-  return std::ranges::find(silence, label) != silence.end();
-}
+bool Manifest::is_silence(std::string_view label) const { return std::ranges::find(silence, label) != silence.end(); }
 
 std::string_view to_string(FileFormat f) {
   switch (f) {
@@ -85,27 +86,41 @@ std::expected<Manifest, EmaError> parse_manifest(std::string_view text, std::str
   m.reference_channel = {};
   try {
     const std::string format = doc.value("format", "ag500-pos");
-    if (format == "ag500-pos") m.format = FileFormat::ag500_pos;
-    else if (format == "ag501-pos") m.format = FileFormat::ag501_pos;
-    else if (format == "est") m.format = FileFormat::est;
-    else if (format == "mocha-ascii") m.format = FileFormat::mocha_ascii;
-    else if (format == "mview-mat") m.format = FileFormat::mview_mat;
-    else return fail("format: expected ag500-pos, ag501-pos, est, mocha-ascii or mview-mat, got \"" + format + "\"");
+    if (format == "ag500-pos")
+      m.format = FileFormat::ag500_pos;
+    else if (format == "ag501-pos")
+      m.format = FileFormat::ag501_pos;
+    else if (format == "est")
+      m.format = FileFormat::est;
+    else if (format == "mocha-ascii")
+      m.format = FileFormat::mocha_ascii;
+    else if (format == "mview-mat")
+      m.format = FileFormat::mview_mat;
+    else
+      return fail("format: expected ag500-pos, ag501-pos, est, mocha-ascii or mview-mat, got \"" + format + "\"");
     m.description = doc.value("description", "");
     m.phone_set = doc.value("phone_set", "mandarin");
     if (m.phone_set.empty() || m.phone_set.size() > 64) return fail("phone_set: expected 1 to 64 characters");
     m.sample_rate_hz = doc.value("sample_rate_hz", m.format == FileFormat::ag500_pos ? 200.0 : 0.0);
     if (m.sample_rate_hz < 0) return fail("sample_rate_hz: expected a positive rate");
     const std::string units = doc.value("units", "mm");
-    if (units == "mm") m.scale_to_mm = 1.0;
-    else if (units == "cm") m.scale_to_mm = 10.0;
-    else if (units == "0.01mm") m.scale_to_mm = 0.01;
-    else return fail("units: expected mm, cm or 0.01mm, got \"" + units + "\"");
+    if (units == "mm")
+      m.scale_to_mm = 1.0;
+    else if (units == "cm")
+      m.scale_to_mm = 10.0;
+    else if (units == "0.01mm")
+      m.scale_to_mm = 0.01;
+    else
+      return fail("units: expected mm, cm or 0.01mm, got \"" + units + "\"");
     const std::string frame_time = doc.value("frame_time", "start");
-    if (frame_time == "start") m.frame_time = FrameTime::start;
-    else if (frame_time == "center") m.frame_time = FrameTime::center;
-    else if (frame_time == "column") m.frame_time = FrameTime::column;
-    else return fail("frame_time: expected start, center or column, got \"" + frame_time + "\"");
+    if (frame_time == "start")
+      m.frame_time = FrameTime::start;
+    else if (frame_time == "center")
+      m.frame_time = FrameTime::center;
+    else if (frame_time == "column")
+      m.frame_time = FrameTime::column;
+    else
+      return fail("frame_time: expected start, center or column, got \"" + frame_time + "\"");
     m.head_corrected = doc.value("head_corrected", false);
     if (doc.contains("axes")) {
       const auto axes = doc.at("axes").get<std::vector<std::string>>();
@@ -158,14 +173,11 @@ std::expected<Manifest, EmaError> parse_manifest(std::string_view text, std::str
       if (v.size() != 2 || !(v[0] >= 0 && v[1] > v[0])) return fail("static_interval_s: expected [start, end] seconds, start < end");
       m.static_interval_s = std::array<double, 2>{v[0], v[1]};
     }
-  } catch (const json::exception& e) {
-    return fail(std::string("expected ") + e.what());
-  }
+  } catch (const json::exception& e) { return fail(std::string("expected ") + e.what()); }
   const bool any = std::ranges::any_of(m.articulatory_channel, [](const std::string& c) { return !c.empty(); });
   if (!any) return fail("channels: no articulatory sensor mapped");
   const bool refs = std::ranges::all_of(m.reference_channel, [](const std::string& c) { return !c.empty(); });
-  if (!m.head_corrected && !refs)
-    return fail("channels: head_corrected is false, so all three references (H1, H2, H3) must be mapped");
+  if (!m.head_corrected && !refs) return fail("channels: head_corrected is false, so all three references (H1, H2, H3) must be mapped");
   return m;
 }
 

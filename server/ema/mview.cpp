@@ -79,8 +79,8 @@ std::expected<std::vector<Segment>, EmaError> read_segments(matvar_t* records, c
       return std::unexpected(EmaError{fail(path, fmt::format("record 1: {}({}).OFFS: expected [start end] in seconds", field, i + 1))});
     Segment s{char_string(label), real_at(offs, 0), real_at(offs, 1)};
     if (!(s.end_s >= s.start_s) || (!out.empty() && s.start_s < out.back().end_s - 1e-6))
-      return std::unexpected(EmaError{fail(path, fmt::format("record 1: {}({}): segment [{}, {}] out of order", field, i + 1,
-                                                             s.start_s, s.end_s))});
+      return std::unexpected(
+          EmaError{fail(path, fmt::format("record 1: {}({}): segment [{}, {}] out of order", field, i + 1, s.start_s, s.end_s))});
     out.push_back(std::move(s));
   }
   return out;
@@ -104,8 +104,8 @@ std::uint32_t u32_at(const std::byte* p, bool swap) {
 // variables without complaint.
 std::expected<void, EmaError> check_mat_elements(std::span<const std::byte> bytes, const std::string& path) {
   if (bytes.size() < kMatHeaderBytes)
-    return std::unexpected(EmaError{fail(path, fmt::format("byte 0: truncated header (expected {} bytes, file has {})",
-                                                           kMatHeaderBytes, bytes.size()))});
+    return std::unexpected(
+        EmaError{fail(path, fmt::format("byte 0: truncated header (expected {} bytes, file has {})", kMatHeaderBytes, bytes.size()))});
   const char endian[2] = {static_cast<char>(bytes[126]), static_cast<char>(bytes[127])};
   const bool swap = (endian[0] == 'M' && endian[1] == 'I') == (std::endian::native == std::endian::little);
   std::uint16_t version = 0;
@@ -115,14 +115,14 @@ std::expected<void, EmaError> check_mat_elements(std::span<const std::byte> byte
   std::size_t at = kMatHeaderBytes;
   while (at < bytes.size()) {
     if (bytes.size() - at < kMatTagBytes)
-      return std::unexpected(EmaError{fail(path, fmt::format("byte {}: truncated element (expected {} bytes, file has {})", at,
-                                                             at + kMatTagBytes, bytes.size()))});
+      return std::unexpected(EmaError{
+          fail(path, fmt::format("byte {}: truncated element (expected {} bytes, file has {})", at, at + kMatTagBytes, bytes.size()))});
     const std::uint32_t type = u32_at(bytes.data() + at, swap);
     const std::uint64_t count = u32_at(bytes.data() + at + 4, swap);
     const std::uint64_t end = at + kMatTagBytes + count;
     if (end > bytes.size())
-      return std::unexpected(EmaError{fail(path, fmt::format("byte {}: truncated element (expected {} bytes, file has {})", at,
-                                                             end, bytes.size()))});
+      return std::unexpected(
+          EmaError{fail(path, fmt::format("byte {}: truncated element (expected {} bytes, file has {})", at, end, bytes.size()))});
     const std::uint64_t padded = type == kMiCompressed ? end : (end + 7) / 8 * 8;
     at = static_cast<std::size_t>(std::min<std::uint64_t>(padded, bytes.size()));
   }
@@ -142,7 +142,8 @@ std::expected<RawRecording, EmaError> read_mview(const std::string& path) {
     return std::unexpected(EmaError{fail(path, "expected one variable holding an MVIEW struct array")});
   for (const char* field : {"NAME", "SRATE", "SIGNAL"}) {
     if (!Mat_VarGetStructFieldByName(records.get(), field, 0))
-      return std::unexpected(EmaError{fail(path, fmt::format("variable {}: expected field {}", records->name ? records->name : "?", field))});
+      return std::unexpected(
+          EmaError{fail(path, fmt::format("variable {}: expected field {}", records->name ? records->name : "?", field))});
   }
   RawRecording raw;
   raw.source = path;
@@ -160,8 +161,9 @@ std::expected<RawRecording, EmaError> read_mview(const std::string& path) {
     const auto frames = static_cast<Eigen::Index>(signal->dims[0]);
     if (raw.channels.empty()) raw.sample_rate_hz = rate_hz;
     if (rate_hz != raw.sample_rate_hz || (!raw.channels.empty() && frames != raw.channels.front().xyz.rows()))
-      return std::unexpected(EmaError{fail(path, fmt::format("record {} ({}): expected {} frames at {} Hz like the first sensor, got {} at {} Hz",
-                                                             r + 1, name, raw.frame_count(), raw.sample_rate_hz, frames, rate_hz))});
+      return std::unexpected(
+          EmaError{fail(path, fmt::format("record {} ({}): expected {} frames at {} Hz like the first sensor, got {} at {} Hz", r + 1, name,
+                                          raw.frame_count(), raw.sample_rate_hz, frames, rate_hz))});
     RawChannel c{name, Eigen::Matrix<double, Eigen::Dynamic, 3>(frames, 3), {r, r, r}};
     for (Eigen::Index f = 0; f < frames; ++f)
       for (Eigen::Index a = 0; a < 3; ++a) c.xyz(f, a) = real_at(signal, static_cast<std::size_t>(a * frames + f));  // column-major

@@ -1,7 +1,7 @@
 #include "ema/raw_recording.hpp"
 
-#include <cctype>
 #include <fmt/format.h>
+#include <cctype>
 
 namespace fayin::ema {
 

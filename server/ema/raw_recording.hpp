@@ -14,18 +14,18 @@
 namespace fayin::ema {
 
 struct RawChannel {
-  std::string name;                                   // "3" (AG50x socket), "tt" (EST), "TT" (MVIEW)
-  Eigen::Matrix<double, Eigen::Dynamic, 3> xyz;       // #frames by 3, file units and axes; absent axes are 0
-  std::array<std::size_t, 3> column{};                // per axis, the value's index in the reader's frame layout
+  std::string name;                              // "3" (AG50x socket), "tt" (EST), "TT" (MVIEW)
+  Eigen::Matrix<double, Eigen::Dynamic, 3> xyz;  // #frames by 3, file units and axes; absent axes are 0
+  std::array<std::size_t, 3> column{};           // per axis, the value's index in the reader's frame layout
 };
 
 struct RawRecording {
-  std::string source;                // the file it came from
-  double sample_rate_hz = 0;         // 0 when the file does not say (then the manifest must)
-  std::vector<double> time_s;        // per frame when the file has a time column, else empty
+  std::string source;          // the file it came from
+  double sample_rate_hz = 0;   // 0 when the file does not say (then the manifest must)
+  std::vector<double> time_s;  // per frame when the file has a time column, else empty
   std::vector<RawChannel> channels;
-  std::vector<Segment> phones;       // labels inside the file (MVIEW PHONES), else empty
-  std::vector<Segment> words;        // MVIEW WORDS
+  std::vector<Segment> phones;  // labels inside the file (MVIEW PHONES), else empty
+  std::vector<Segment> words;   // MVIEW WORDS
   // Where frame f's value `column` sits in the file ("byte 412", "line 7"), for error messages.
   std::function<std::string(std::size_t frame, std::size_t column)> locate;
 

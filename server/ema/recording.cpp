@@ -1,9 +1,9 @@
 #include "ema/recording.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 
 #include "ema/head_correction.hpp"
 #include "ema/mview.hpp"
@@ -42,9 +42,10 @@ std::expected<void, EmaError> check_labels_within_data(const Manifest& manifest,
     if (manifest.is_silence(seg.label)) continue;
     if (seg.start_s <= last_s && seg.end_s <= end_limit_s) continue;
     const std::string where = seg.line > 0 ? fmt::format("line {}", seg.line) : fmt::format("PHONES({})", i + 1);
-    return std::unexpected(EmaError{fmt::format("ema: {}: {}: speech segment \"{}\" [{}, {}] s runs past the data, which end at "
-                                                "{} s ({} frames; the recording is cut short)",
-                                                label_name, where, seg.label, seg.start_s, seg.end_s, last_s, rec.frame_count())});
+    return std::unexpected(
+        EmaError{fmt::format("ema: {}: {}: speech segment \"{}\" [{}, {}] s runs past the data, which end at "
+                             "{} s ({} frames; the recording is cut short)",
+                             label_name, where, seg.label, seg.start_s, seg.end_s, last_s, rec.frame_count())});
   }
   return {};
 }
@@ -97,8 +98,8 @@ std::expected<MappedFrames, EmaError> map_channels(const Manifest& manifest, con
         const auto frame = static_cast<std::size_t>(f);
         const std::string where =
             raw.locate ? raw.locate(frame, c.column[static_cast<std::size_t>(s.axis)]) : fmt::format("frame {}", frame);
-        return std::unexpected(EmaError{fmt::format("ema: {}: {}: frame {} channel {}: expected a finite number", name, where,
-                                                    frame, c.name)});
+        return std::unexpected(
+            EmaError{fmt::format("ema: {}: {}: frame {} channel {}: expected a finite number", name, where, frame, c.name)});
       }
     }
     return {};
@@ -118,8 +119,7 @@ std::expected<MappedFrames, EmaError> map_channels(const Manifest& manifest, con
     const std::string& channel = manifest.articulatory_channel[s];
     if (channel.empty()) continue;
     const RawChannel* c = raw.find(channel);
-    if (!c)
-      return fail(fmt::format("the manifest maps channel \"{}\" to {}, but the file has no such channel", channel, sensors[s].role));
+    if (!c) return fail(fmt::format("the manifest maps channel \"{}\" to {}, but the file has no such channel", channel, sensors[s].role));
     if (auto ok = check_finite(*c); !ok) return std::unexpected(ok.error());
     out.present[s] = true;
     for (std::size_t f = 0; f < frames; ++f)
@@ -131,8 +131,8 @@ std::expected<MappedFrames, EmaError> map_channels(const Manifest& manifest, con
     for (std::size_t r = 0; r < synth::kReferenceCount; ++r) {
       const RawChannel* c = raw.find(manifest.reference_channel[r]);
       if (!c)
-        return fail(fmt::format("the manifest maps channel \"{}\" to {}, but the file has no such channel",
-                                manifest.reference_channel[r], synth::reference_sensors()[r].role));
+        return fail(fmt::format("the manifest maps channel \"{}\" to {}, but the file has no such channel", manifest.reference_channel[r],
+                                synth::reference_sensors()[r].role));
       if (auto ok = check_finite(*c); !ok) return std::unexpected(ok.error());
       for (std::size_t f = 0; f < frames; ++f)
         out.references[f].row(static_cast<Eigen::Index>(r)) = convert(*c, static_cast<Eigen::Index>(f));
@@ -153,8 +153,8 @@ std::expected<MappedFrames, EmaError> map_channels(const Manifest& manifest, con
     for (std::size_t f = 0; f < frames; ++f) {
       const double expected = raw.time_s.front() + static_cast<double>(f) / rate;
       if (std::abs(raw.time_s[f] - expected) * rate > kMaxTimeJitter_frames)
-        return fail(fmt::format("line {}: frame time {} s, expected {} s at {} Hz (irregular sampling is not supported)",
-                                f + 1, raw.time_s[f], expected, rate));
+        return fail(fmt::format("line {}: frame time {} s, expected {} s at {} Hz (irregular sampling is not supported)", f + 1,
+                                raw.time_s[f], expected, rate));
     }
     out.time_s.assign(raw.time_s.begin(), raw.time_s.end());
     // The first time is exact; later ones are written rounded, so rebuild them from the rate.
@@ -169,7 +169,7 @@ std::expected<MappedFrames, EmaError> map_channels(const Manifest& manifest, con
 }
 
 std::expected<std::array<double, 2>, EmaError> find_static_interval(const Manifest& manifest, const std::vector<Segment>& phones,
-                                                                   double first_frame_s, std::string_view name) {
+                                                                    double first_frame_s, std::string_view name) {
   if (manifest.static_interval_s) return *manifest.static_interval_s;
   std::array<double, 2> best{0, 0};
   double previous_end = first_frame_s;
@@ -185,9 +185,10 @@ std::expected<std::array<double, 2>, EmaError> find_static_interval(const Manife
     previous_end = std::max(previous_end, s.end_s);
   }
   if (best[1] - best[0] <= 0)
-    return std::unexpected(EmaError{fmt::format("ema: {}: no silence before the first phone to take the static frame from "
-                                                "(expected a silence label, or static_interval_s in the manifest)",
-                                                name)});
+    return std::unexpected(
+        EmaError{fmt::format("ema: {}: no silence before the first phone to take the static frame from "
+                             "(expected a silence label, or static_interval_s in the manifest)",
+                             name)});
   return best;
 }
 
@@ -209,8 +210,8 @@ synth::Pose median_pose(const std::vector<synth::Pose>& frames, std::size_t begi
   return out;
 }
 
-std::size_t key_frame(const std::vector<synth::Pose>& frames, const SensorMask& present, const synth::Pose& static_mm,
-                      std::size_t begin, std::size_t end) {
+std::size_t key_frame(const std::vector<synth::Pose>& frames, const SensorMask& present, const synth::Pose& static_mm, std::size_t begin,
+                      std::size_t end) {
   std::size_t best = begin;
   double best_distance = -1;
   for (std::size_t f = begin; f < end; ++f) {
@@ -258,7 +259,8 @@ std::expected<Recording, EmaError> load_recording(const Manifest& manifest, cons
     rec.phones = std::move(*labels);
   }
   rec.position_mm = std::move(mapped->articulatory);
-  if (auto ok = check_labels_within_data(manifest, rec, manifest.embedded_labels ? name : file_name(label_path(path, manifest.label_suffix)));
+  if (auto ok =
+          check_labels_within_data(manifest, rec, manifest.embedded_labels ? name : file_name(label_path(path, manifest.label_suffix)));
       !ok)
     return std::unexpected(ok.error());
 
@@ -268,8 +270,8 @@ std::expected<Recording, EmaError> load_recording(const Manifest& manifest, cons
   const std::size_t s0 = frame_at(rec, (*interval)[0]);
   const std::size_t s1 = std::max(frame_at(rec, (*interval)[1]), std::min(s0 + 1, rec.frame_count()));
   if (s0 >= rec.frame_count())
-    return std::unexpected(EmaError{fmt::format("ema: {}: static interval [{}, {}] s lies after the last frame", name,
-                                                (*interval)[0], (*interval)[1])});
+    return std::unexpected(
+        EmaError{fmt::format("ema: {}: static interval [{}, {}] s lies after the last frame", name, (*interval)[0], (*interval)[1])});
   if (!manifest.head_corrected) {
     ReferencePose static_refs = ReferencePose::Zero();
     for (std::size_t f = s0; f < s1; ++f) static_refs += mapped->references[f];

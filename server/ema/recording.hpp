@@ -21,7 +21,7 @@ struct Recording {
   std::string name;    // utterance id: the file's stem ("fsew0_001")
   std::string source;  // file names as given
   double sample_rate_hz = 0;
-  double t0_s = 0;     // time of frame 0 on the labels' clock
+  double t0_s = 0;                       // time of frame 0 on the labels' clock
   std::vector<synth::Pose> position_mm;  // #frames; rows of absent sensors are 0
   SensorMask present{};
   std::vector<Segment> phones;  // every label of the file; speech segments carry key_s
@@ -54,14 +54,14 @@ std::expected<RawRecording, EmaError> read_raw(const Manifest& manifest, const s
 // The static interval: the manifest's, else the longest silence (labelled or an unlabelled gap) before the
 // first speech segment. Fails when there is none.
 std::expected<std::array<double, 2>, EmaError> find_static_interval(const Manifest& manifest, const std::vector<Segment>& phones,
-                                                                   double first_frame_s, std::string_view name);
+                                                                    double first_frame_s, std::string_view name);
 
 // The per-coordinate median over frames [begin, end).
 synth::Pose median_pose(const std::vector<synth::Pose>& frames, std::size_t begin, std::size_t end);
 
 // The frame in [begin, end) farthest (Euclidean, over the present sensors) from static_mm.
-std::size_t key_frame(const std::vector<synth::Pose>& frames, const SensorMask& present, const synth::Pose& static_mm,
-                      std::size_t begin, std::size_t end);
+std::size_t key_frame(const std::vector<synth::Pose>& frames, const SensorMask& present, const synth::Pose& static_mm, std::size_t begin,
+                      std::size_t end);
 
 // The first frame at or after t_s (clamped to [0, frame_count]).
 std::size_t frame_at(const Recording& r, double t_s);

@@ -12,19 +12,19 @@
 namespace fayin::http {
 
 struct ApiRequest {
-  std::string method;                          // "GET", "POST", ...
-  std::string path;                            // percent-decoded, without the query: "/api/v1/clips/ab12"
-  std::map<std::string, std::string> query;    // percent-decoded query parameters
-  std::map<std::string, std::string> params;   // route parameters: {"id": "ab12"}
-  std::string content_type;                    // the Content-Type header, as sent
+  std::string method;                         // "GET", "POST", ...
+  std::string path;                           // percent-decoded, without the query: "/api/v1/clips/ab12"
+  std::map<std::string, std::string> query;   // percent-decoded query parameters
+  std::map<std::string, std::string> params;  // route parameters: {"id": "ab12"}
+  std::string content_type;                   // the Content-Type header, as sent
   std::string body;
-  std::string request_id;                      // also sent back as X-Request-Id
+  std::string request_id;  // also sent back as X-Request-Id
   // For sign-in and its checks (server/api/auth_routes.cpp): the headers as sent, empty when absent.
-  std::string cookie;                          // Cookie
-  std::string origin;                          // Origin: browsers send it on every POST, PUT, PATCH, DELETE
-  std::string host;                            // Host
-  std::string remote_address;                  // the peer's IP address, "127.0.0.1"
-  bool tls = false;                            // the connection is HTTPS
+  std::string cookie;          // Cookie
+  std::string origin;          // Origin: browsers send it on every POST, PUT, PATCH, DELETE
+  std::string host;            // Host
+  std::string remote_address;  // the peer's IP address, "127.0.0.1"
+  bool tls = false;            // the connection is HTTPS
 };
 
 struct ApiResponse {

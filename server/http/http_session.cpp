@@ -73,8 +73,8 @@ void count_response(Metrics& metrics, int status, Clock::time_point started) {
 }
 
 ApiResponse method_not_allowed(std::string_view method, std::string_view path, std::string_view allow) {
-  ApiResponse response = error_response(405, "method_not_allowed",
-                                        fmt::format("{} is not allowed on {}; allowed: {}", method, path, allow));
+  ApiResponse response =
+      error_response(405, "method_not_allowed", fmt::format("{} is not allowed on {}; allowed: {}", method, path, allow));
   response.headers.emplace_back("Allow", allow);
   return response;
 }
@@ -151,8 +151,7 @@ class HttpSession final : public SessionBase {
 
   void do_handshake() {
     lowest().expires_after(limits().handshake_timeout);
-    stream_.async_handshake(net::ssl::stream_base::server,
-                            [self = self()](beast::error_code ec) { self->on_handshake(ec); });
+    stream_.async_handshake(net::ssl::stream_base::server, [self = self()](beast::error_code ec) { self->on_handshake(ec); });
   }
 
   void on_handshake(beast::error_code ec) {
@@ -189,9 +188,7 @@ class HttpSession final : public SessionBase {
     parser_.emplace();
     configure_request_parser(*parser_, limits());
     lowest().expires_after(limits().request_timeout);
-    bhttp::async_read_header(stream_, buffer_, *parser_, [self = self()](beast::error_code ec, std::size_t) {
-      self->on_read_header(ec);
-    });
+    bhttp::async_read_header(stream_, buffer_, *parser_, [self = self()](beast::error_code ec, std::size_t) { self->on_read_header(ec); });
   }
 
   void on_read_header(beast::error_code ec) {
@@ -199,12 +196,10 @@ class HttpSession final : public SessionBase {
     busy_ = true;
     method_ = std::string(to_std(parser_->get().method_string()));
     if (refuses_transfer_encoding(*parser_))
-      return reply_and_close(error_response(
-          411, "chunked_body_refused",
-          "request bodies must be sent with Content-Length; Transfer-Encoding is not accepted"));
+      return reply_and_close(error_response(411, "chunked_body_refused",
+                                            "request bodies must be sent with Content-Length; Transfer-Encoding is not accepted"));
     if (parser_->is_done()) return on_read(ec);
-    bhttp::async_read(stream_, buffer_, *parser_,
-                      [self = self()](beast::error_code read_ec, std::size_t) { self->on_read(read_ec); });
+    bhttp::async_read(stream_, buffer_, *parser_, [self = self()](beast::error_code read_ec, std::size_t) { self->on_read(read_ec); });
   }
 
   void on_read(beast::error_code ec) {
@@ -215,14 +210,12 @@ class HttpSession final : public SessionBase {
 
   void on_read_error(beast::error_code ec, std::string_view what) {
     if (ec == bhttp::error::header_limit)
-      return reply_and_close(error_response(
-          431, "header_too_large", fmt::format("the request header exceeds {} bytes", limits().header_bytes)));
-    if (ec == bhttp::error::body_limit)
-      return reply_and_close(error_response(
-          413, "body_too_large", fmt::format("the request body exceeds {} bytes", limits().body_bytes)));
-    if (is_parse_error(ec))
       return reply_and_close(
-          error_response(400, "bad_request", fmt::format("the request is not valid HTTP/1.1: {}", ec.message())));
+          error_response(431, "header_too_large", fmt::format("the request header exceeds {} bytes", limits().header_bytes)));
+    if (ec == bhttp::error::body_limit)
+      return reply_and_close(error_response(413, "body_too_large", fmt::format("the request body exceeds {} bytes", limits().body_bytes)));
+    if (is_parse_error(ec))
+      return reply_and_close(error_response(400, "bad_request", fmt::format("the request is not valid HTTP/1.1: {}", ec.message())));
     busy_ = false;
     fail(ec, what);
   }
@@ -244,7 +237,8 @@ class HttpSession final : public SessionBase {
 
     if (path == "/healthz" || path == "/metrics") {
       if (!get_or_head) return do_write(method_not_allowed(method_, path, "GET, HEAD"));
-      if (path == "/healthz") return do_write(ApiResponse{.status = 200, .content_type = "application/json", .body = R"({"status":"ok"})", .headers = {}});
+      if (path == "/healthz")
+        return do_write(ApiResponse{.status = 200, .content_type = "application/json", .body = R"({"status":"ok"})", .headers = {}});
       return do_write(ApiResponse{.status = 200,
                                   .content_type = "text/plain; version=0.0.4; charset=utf-8",
                                   .body = state_->metrics.prometheus_text(),
@@ -280,20 +274,17 @@ class HttpSession final : public SessionBase {
     }
     if (websocket) {
       if (!get_or_head) return do_write(method_not_allowed(method_, path, "GET"));
-      ApiResponse response =
-          error_response(426, "upgrade_required", fmt::format("{} is a WebSocket endpoint", path));
+      ApiResponse response = error_response(426, "upgrade_required", fmt::format("{} is a WebSocket endpoint", path));
       response.headers = {{"Upgrade", "websocket"}, {"Connection", "Upgrade"}};
       return do_write(std::move(response));
     }
 
     const RouteMatch match = state_->router.match(method_, path);
     if (match.route) return call_handler(*match.route, std::move(request), std::move(*target), match.params);
-    if (!match.allowed_methods.empty())
-      return do_write(method_not_allowed(method_, path, join_methods(match.allowed_methods)));
+    if (!match.allowed_methods.empty()) return do_write(method_not_allowed(method_, path, join_methods(match.allowed_methods)));
     if (get_or_head && !path.starts_with("/api/") && !state_->web_root.empty()) {
       const auto if_none_match = request[bhttp::field::if_none_match];
-      if (auto file = serve_static(state_->web_root, path, to_std(if_none_match)))
-        return do_write(std::move(*file));
+      if (auto file = serve_static(state_->web_root, path, to_std(if_none_match))) return do_write(std::move(*file));
     }
     do_write(error_response(404, "not_found", fmt::format("nothing at {}", path)));
   }
@@ -309,22 +300,17 @@ class HttpSession final : public SessionBase {
     void deliver(ApiResponse response) noexcept {
       if (done.exchange(true)) return;
       try {
-        net::post(executor, [live = std::move(session), generation = generation,
-                             response = std::move(response)]() mutable {
+        net::post(executor, [live = std::move(session), generation = generation, response = std::move(response)]() mutable {
           live->on_response(generation, std::move(response));
         });
-      } catch (const std::exception& e) {
-        http_log()->error("event=respond_failed error=\"{}\"", e.what());
-      }
+      } catch (const std::exception& e) { http_log()->error("event=respond_failed error=\"{}\"", e.what()); }
     }
     ~Responder() {
-      if (!done.load())
-        deliver(error_response(500, "no_response", "the handler returned without answering the request"));
+      if (!done.load()) deliver(error_response(500, "no_response", "the handler returned without answering the request"));
     }
   };
 
-  void call_handler(const Route& route, HttpRequest request, Target target,
-                    const std::map<std::string, std::string>& params) {
+  void call_handler(const Route& route, HttpRequest request, Target target, const std::map<std::string, std::string>& params) {
     route_ = route.pattern;  // the pattern, not the path: ids in paths stay out of the log
     const ApiRequest api{.method = method_,
                          .path = std::move(target.path),
@@ -345,12 +331,10 @@ class HttpSession final : public SessionBase {
       route.handler(api, [responder](ApiResponse response) { responder->deliver(std::move(response)); });
     } catch (const std::exception& e) {
       http_log()->error("request id={} event=handler_threw route={} error=\"{}\"", request_id_, route_, e.what());
-      responder->deliver(error_response(500, "internal_error",
-                                        fmt::format("the server failed on request {}", request_id_)));
+      responder->deliver(error_response(500, "internal_error", fmt::format("the server failed on request {}", request_id_)));
     } catch (...) {
       http_log()->error("request id={} event=handler_threw route={}", request_id_, route_);
-      responder->deliver(error_response(500, "internal_error",
-                                        fmt::format("the server failed on request {}", request_id_)));
+      responder->deliver(error_response(500, "internal_error", fmt::format("the server failed on request {}", request_id_)));
     }
   }
 
@@ -374,11 +358,15 @@ class HttpSession final : public SessionBase {
     log_request({request_id_, method_, route_, 101, elapsed_ms(), 0});
     try {
       if constexpr (kIsTls<Stream>) {
-        if (websocket.tls_admitted) websocket.tls_admitted(std::move(stream_), std::move(request), std::move(admitted));
-        else websocket.tls(std::move(stream_), std::move(request));
+        if (websocket.tls_admitted)
+          websocket.tls_admitted(std::move(stream_), std::move(request), std::move(admitted));
+        else
+          websocket.tls(std::move(stream_), std::move(request));
       } else {
-        if (websocket.plain_admitted) websocket.plain_admitted(std::move(stream_), std::move(request), std::move(admitted));
-        else websocket.plain(std::move(stream_), std::move(request));
+        if (websocket.plain_admitted)
+          websocket.plain_admitted(std::move(stream_), std::move(request), std::move(admitted));
+        else
+          websocket.plain(std::move(stream_), std::move(request));
       }
     } catch (const std::exception& e) {
       http_log()->error("request id={} event=websocket_handler_threw error=\"{}\"", request_id_, e.what());
@@ -406,9 +394,7 @@ class HttpSession final : public SessionBase {
       response_.prepare_payload();
     }
     lowest().expires_after(limits().write_timeout);
-    bhttp::async_write(stream_, response_, [self = self()](beast::error_code ec, std::size_t bytes) {
-      self->on_write(ec, bytes);
-    });
+    bhttp::async_write(stream_, response_, [self = self()](beast::error_code ec, std::size_t bytes) { self->on_write(ec, bytes); });
   }
 
   void on_write(beast::error_code ec, std::size_t bytes) {
@@ -502,12 +488,11 @@ struct RefusedConnection : std::enable_shared_from_this<RefusedConnection> {
   }
   void do_drain() {
     buffer.consume(buffer.size());
-    stream.async_read_some(buffer.prepare(kFirstReadBytes),
-                           [self = shared_from_this()](beast::error_code ec, std::size_t n) {
-                             if (ec) return;  // EOF or the deadline: close by going out of scope
-                             self->buffer.commit(n);
-                             self->do_drain();
-                           });
+    stream.async_read_some(buffer.prepare(kFirstReadBytes), [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+      if (ec) return;  // EOF or the deadline: close by going out of scope
+      self->buffer.commit(n);
+      self->do_drain();
+    });
   }
 };
 

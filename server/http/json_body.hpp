@@ -17,8 +17,7 @@ inline constexpr std::size_t kMaxJsonDepth = 32;
 
 // The parsed body, or the response to send instead: 415 when Content-Type is not application/json,
 // 400 "json_too_deep" naming the depth and byte offset, 400 "malformed_json" naming the byte position.
-std::expected<nlohmann::json, ApiResponse> parse_json_body(const ApiRequest& request,
-                                                           std::size_t max_depth = kMaxJsonDepth);
+std::expected<nlohmann::json, ApiResponse> parse_json_body(const ApiRequest& request, std::size_t max_depth = kMaxJsonDepth);
 
 // The byte offset (0-based) at which text first nests deeper than max_depth, or nullopt. Brackets inside
 // strings (with their escapes) do not count. Malformed text is left to the parser.

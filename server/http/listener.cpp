@@ -61,10 +61,9 @@ void Listener::close() {
 void Listener::do_accept() {
   if (!acceptor_.is_open()) return;
   // Each connection gets its own strand, so its handlers never run concurrently.
-  acceptor_.async_accept(net::make_strand(ioc_),
-                         [self = shared_from_this()](const boost::system::error_code& ec, tcp::socket socket) {
-                           self->on_accept(ec, std::move(socket));
-                         });
+  acceptor_.async_accept(net::make_strand(ioc_), [self = shared_from_this()](const boost::system::error_code& ec, tcp::socket socket) {
+    self->on_accept(ec, std::move(socket));
+  });
 }
 
 void Listener::on_accept(const boost::system::error_code& ec, tcp::socket socket) {
@@ -72,9 +71,7 @@ void Listener::on_accept(const boost::system::error_code& ec, tcp::socket socket
   if (ec) {
     fail(ec, "accept");
     retry_.expires_after(kAcceptRetryDelay);
-    retry_.async_wait([self = shared_from_this()](const boost::system::error_code& wait_ec) {
-      self->on_retry(wait_ec);
-    });
+    retry_.async_wait([self = shared_from_this()](const boost::system::error_code& wait_ec) { self->on_retry(wait_ec); });
     return;
   }
   if (state_->stopping) return;  // the socket closes here

@@ -1,11 +1,11 @@
 #include "http/log.hpp"
 
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
 #include <boost/asio/error.hpp>
 #include <boost/asio/ssl/error.hpp>
 #include <boost/beast/core/error.hpp>
 #include <boost/beast/http/error.hpp>
-#include <spdlog/sinks/stdout_sinks.h>
-#include <spdlog/spdlog.h>
 
 #include <string>
 
@@ -17,8 +17,7 @@ constexpr std::size_t kLoggedRouteChars = 200;
 
 std::string printable(std::string_view text) {
   std::string out;
-  for (const char c : text.substr(0, kLoggedRouteChars))
-    out += (static_cast<unsigned char>(c) < 0x21 || c == 0x7f) ? '_' : c;
+  for (const char c : text.substr(0, kLoggedRouteChars)) out += (static_cast<unsigned char>(c) < 0x21 || c == 0x7f) ? '_' : c;
   return out;
 }
 
@@ -49,8 +48,8 @@ void fail(const boost::system::error_code& ec, std::string_view what) {
 }
 
 void log_request(const RequestLog& entry) {
-  http_log()->info("request id={} method={} route={} status={} duration_ms={:.3f} bytes={}", entry.request_id,
-                   printable(entry.method), printable(entry.route), entry.status, entry.duration_ms, entry.bytes);
+  http_log()->info("request id={} method={} route={} status={} duration_ms={:.3f} bytes={}", entry.request_id, printable(entry.method),
+                   printable(entry.route), entry.status, entry.duration_ms, entry.bytes);
 }
 
 }  // namespace fayin::http

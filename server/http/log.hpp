@@ -4,8 +4,8 @@
 #include <memory>
 #include <string_view>
 
-#include <boost/system/error_code.hpp>
 #include <spdlog/logger.h>
+#include <boost/system/error_code.hpp>
 
 namespace fayin::http {
 
@@ -21,7 +21,7 @@ struct RequestLog {
   std::string_view route;  // the route's pattern, or the decoded path without the query
   int status = 0;
   double duration_ms = 0;
-  std::size_t bytes = 0;   // response bytes written
+  std::size_t bytes = 0;  // response bytes written
 };
 
 void log_request(const RequestLog& entry);

@@ -30,21 +30,20 @@ std::string Metrics::prometheus_text() const {
   metric("clips_synthesized_total", "counter", "Clips synthesized, deformed and encoded.", clips_synthesized);
   metric("clip_cache_hits_total", "counter", "Clip requests served from the cache.", clip_cache_hits);
   metric("clip_cache_misses_total", "counter", "Clip requests that had to be synthesized.", clip_cache_misses);
-  metric("clip_cache_evictions_total", "counter", "Clips evicted from the cache to stay within its memory bound.",
-         clip_cache_evictions);
+  metric("clip_cache_evictions_total", "counter", "Clips evicted from the cache to stay within its memory bound.", clip_cache_evictions);
   metric("clip_cache_bytes", "gauge", "Bytes held by cached clips.", clip_cache_bytes);
   metric("frames_sent_total", "counter", "Binary frame messages sent to viewers.", frames_sent);
   metric("bytes_sent_total", "counter", "Bytes of frame messages sent to viewers.", bytes_sent);
   metric("frames_dropped_total", "counter", "Frames not sent to a viewer that could not keep up.", frames_dropped);
-  metric("viewers_closed_lagging_total", "counter", "Viewers closed because they lagged too far behind.",
-         viewers_closed_lagging);
+  metric("viewers_closed_lagging_total", "counter", "Viewers closed because they lagged too far behind.", viewers_closed_lagging);
   metric("rooms_open", "gauge", "Tele-rehab rooms open now.", rooms_open);
   metric("room_members", "gauge", "Room members with a live channel open now.", room_members);
   metric("renders_total", "counter", "PNG images drawn on the server (frames and contact sheets).", renders);
   metric("render_queue_busy_total", "counter", "Render requests refused because the render queue was full.", render_queue_busy);
 
-  out += "# HELP fayin_request_duration_seconds HTTP request latency, first byte read to response written.\n"
-         "# TYPE fayin_request_duration_seconds histogram\n";
+  out +=
+      "# HELP fayin_request_duration_seconds HTTP request latency, first byte read to response written.\n"
+      "# TYPE fayin_request_duration_seconds histogram\n";
   std::uint64_t cumulative = 0;
   for (std::size_t i = 0; i < kLatencyBuckets.size(); ++i) {
     cumulative += latency_counts_[i].load(std::memory_order_relaxed);

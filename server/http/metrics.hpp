@@ -11,8 +11,7 @@ namespace fayin::http {
 class Metrics {
  public:
   // Upper bounds (seconds) of the request latency histogram's buckets; +Inf is implied.
-  static constexpr std::array<double, 12> kLatencyBuckets = {0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,
-                                                             0.1,   0.25,   0.5,   1.0,  2.5,   10.0};
+  static constexpr std::array<double, 12> kLatencyBuckets = {0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 10.0};
 
   std::atomic<std::int64_t> connections_open{0};      // HTTP and WebSocket connections now open (gauge)
   std::atomic<std::uint64_t> connections_total{0};    // accepted since start
@@ -25,15 +24,15 @@ class Metrics {
   std::atomic<std::uint64_t> clip_cache_hits{0};
   std::atomic<std::uint64_t> clip_cache_misses{0};
   std::atomic<std::uint64_t> clip_cache_evictions{0};
-  std::atomic<std::int64_t> clip_cache_bytes{0};      // gauge
+  std::atomic<std::int64_t> clip_cache_bytes{0};  // gauge
   std::atomic<std::uint64_t> frames_sent{0};
-  std::atomic<std::uint64_t> bytes_sent{0};           // WebSocket frame payload bytes
-  std::atomic<std::uint64_t> frames_dropped{0};       // frames a slow viewer did not get
+  std::atomic<std::uint64_t> bytes_sent{0};      // WebSocket frame payload bytes
+  std::atomic<std::uint64_t> frames_dropped{0};  // frames a slow viewer did not get
   std::atomic<std::uint64_t> viewers_closed_lagging{0};
-  std::atomic<std::int64_t> rooms_open{0};            // tele-rehab rooms open now (gauge)
-  std::atomic<std::int64_t> room_members{0};          // room members with a live channel now (gauge)
-  std::atomic<std::uint64_t> renders{0};              // PNGs drawn on the server (frames, contact sheets)
-  std::atomic<std::uint64_t> render_queue_busy{0};    // render requests refused because the queue was full
+  std::atomic<std::int64_t> rooms_open{0};          // tele-rehab rooms open now (gauge)
+  std::atomic<std::int64_t> room_members{0};        // room members with a live channel now (gauge)
+  std::atomic<std::uint64_t> renders{0};            // PNGs drawn on the server (frames, contact sheets)
+  std::atomic<std::uint64_t> render_queue_busy{0};  // render requests refused because the queue was full
 
   // Records one request's latency (from its first byte read to its response written).
   void observe_request_seconds(double seconds);

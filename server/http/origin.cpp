@@ -72,8 +72,8 @@ std::optional<std::string> origin_refusal(const OriginRequest& r) {
   }
   const auto authority = origin_authority(r.origin, r.tls);
   if (!authority || r.host.empty() || !iequals(*authority, r.host))
-    return fmt::format("Origin: '{}' is not this server ({}{}); {} must come from its own pages",
-                       r.origin.substr(0, 200), r.tls ? "https://" : "http://", r.host.substr(0, 200), what);
+    return fmt::format("Origin: '{}' is not this server ({}{}); {} must come from its own pages", r.origin.substr(0, 200),
+                       r.tls ? "https://" : "http://", r.host.substr(0, 200), what);
   return std::nullopt;
 }
 

@@ -29,10 +29,7 @@ Segment parse_segment(std::string_view text) {
   const auto open = text.find('{');
   const auto close = text.find('}', open);
   if (open == std::string_view::npos || close == std::string_view::npos) return {.literal = text, .name = {}, .prefix = {}, .suffix = {}};
-  return {.literal = {},
-          .name = text.substr(open + 1, close - open - 1),
-          .prefix = text.substr(0, open),
-          .suffix = text.substr(close + 1)};
+  return {.literal = {}, .name = text.substr(open + 1, close - open - 1), .prefix = text.substr(0, open), .suffix = text.substr(close + 1)};
 }
 
 // Literal segments matched, or nullopt when the pattern does not take the path; more literals = more specific.
@@ -49,8 +46,8 @@ std::optional<int> match_pattern(std::string_view pattern, const std::vector<std
       ++literals;
       continue;
     }
-    const bool fits = part.size() > segment.prefix.size() + segment.suffix.size() &&
-                      part.starts_with(segment.prefix) && part.ends_with(segment.suffix);
+    const bool fits =
+        part.size() > segment.prefix.size() + segment.suffix.size() && part.starts_with(segment.prefix) && part.ends_with(segment.suffix);
     if (!fits) return std::nullopt;
     params[std::string(segment.name)] =
         std::string(part.substr(segment.prefix.size(), part.size() - segment.prefix.size() - segment.suffix.size()));

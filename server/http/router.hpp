@@ -20,9 +20,9 @@ struct Route {
 };
 
 struct RouteMatch {
-  const Route* route = nullptr;                 // null: no route takes this path and method
+  const Route* route = nullptr;  // null: no route takes this path and method
   std::map<std::string, std::string> params;
-  std::vector<std::string> allowed_methods;     // the path matched under these methods (for 405 + Allow)
+  std::vector<std::string> allowed_methods;  // the path matched under these methods (for 405 + Allow)
 };
 
 class Router {

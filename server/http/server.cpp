@@ -51,20 +51,17 @@ std::expected<void, std::string> load_tls(net::ssl::context& context, const TlsF
     if (!fs::is_regular_file(path, ec) && !ec) ec = std::make_error_code(std::errc::no_such_file_or_directory);
     return ec;
   };
-  context.set_options(net::ssl::context::default_workarounds | net::ssl::context::no_sslv2 |
-                      net::ssl::context::no_sslv3 | net::ssl::context::no_tlsv1 | net::ssl::context::no_tlsv1_1 |
-                      net::ssl::context::single_dh_use);
+  context.set_options(net::ssl::context::default_workarounds | net::ssl::context::no_sslv2 | net::ssl::context::no_sslv3 |
+                      net::ssl::context::no_tlsv1 | net::ssl::context::no_tlsv1_1 | net::ssl::context::single_dh_use);
   if (const auto ec = readable(files.certificate_chain))
     return std::unexpected(fmt::format("tls certificate {}: {}", files.certificate_chain.string(), ec.message()));
   if (const auto ec = readable(files.private_key))
     return std::unexpected(fmt::format("tls key {}: {}", files.private_key.string(), ec.message()));
   boost::system::error_code ec;
   context.use_certificate_chain_file(files.certificate_chain.string(), ec);
-  if (ec)
-    return std::unexpected(fmt::format("tls certificate {}: {}", files.certificate_chain.string(), ec.message()));
+  if (ec) return std::unexpected(fmt::format("tls certificate {}: {}", files.certificate_chain.string(), ec.message()));
   context.use_private_key_file(files.private_key.string(), net::ssl::context::pem, ec);
-  if (ec)
-    return std::unexpected(fmt::format("tls key {}: {}", files.private_key.string(), ec.message()));
+  if (ec) return std::unexpected(fmt::format("tls key {}: {}", files.private_key.string(), ec.message()));
   return {};
 }
 
@@ -81,7 +78,7 @@ struct Server::Impl {
   std::shared_ptr<SharedState> state;
   net::io_context ioc;
   net::executor_work_guard<net::io_context::executor_type> work;  // run() lasts until stop() completes
-  net::strand<net::io_context::executor_type> stop_strand;       // the stop sequence and the signal set
+  net::strand<net::io_context::executor_type> stop_strand;        // the stop sequence and the signal set
   net::steady_timer stop_timer;
   std::optional<net::signal_set> signals;
   std::shared_ptr<Listener> listener;
@@ -98,9 +95,7 @@ struct Server::Impl {
       try {
         ioc.run();
         return;
-      } catch (const std::exception& e) {
-        http_log()->error("event=handler_exception error=\"{}\"", e.what());
-      }
+      } catch (const std::exception& e) { http_log()->error("event=handler_exception error=\"{}\"", e.what()); }
     }
   }
 
@@ -135,9 +130,7 @@ struct Server::Impl {
     for (auto& hook : to_call) {
       try {
         hook();
-      } catch (const std::exception& e) {
-        http_log()->error("event=shutdown_hook_threw error=\"{}\"", e.what());
-      }
+      } catch (const std::exception& e) { http_log()->error("event=shutdown_hook_threw error=\"{}\"", e.what()); }
     }
     for (const auto& session : state->sessions()) session->force_close();
     deadline = Clock::now() + kViewerDrain;
@@ -145,8 +138,8 @@ struct Server::Impl {
   }
 
   void poll_viewers() {
-    const bool drained = state->session_count() == 0 && state->metrics.viewers_open.load() <= 0 &&
-                         state->metrics.connections_open.load() <= 0;
+    const bool drained =
+        state->session_count() == 0 && state->metrics.viewers_open.load() <= 0 && state->metrics.connections_open.load() <= 0;
     if (drained || Clock::now() >= deadline) {
       http_log()->info("event=stopped");
       work.reset();

@@ -56,8 +56,8 @@ struct ServerOptions {
   int threads = 2;                // threads run() runs the io_context on
   std::filesystem::path web_dir;  // static files; empty or missing: API only
   Limits limits;
-  std::optional<TlsFiles> tls;    // set: HTTPS only (and wss:// for the stream)
-  bool handle_signals = false;    // SIGINT and SIGTERM call stop()
+  std::optional<TlsFiles> tls;  // set: HTTPS only (and wss:// for the stream)
+  bool handle_signals = false;  // SIGINT and SIGTERM call stop()
   // DNS names this server answers to besides IP addresses and localhost (http/origin.hpp, host_refusal).
   std::vector<std::string> public_hosts;
   // Reverse proxies believed about the client's address (http/forwarded.hpp), as canonical IP addresses; a

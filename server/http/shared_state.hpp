@@ -50,8 +50,8 @@ struct SharedState {
       if (endpoint.path == path) return &endpoint;
     return nullptr;
   }
-  std::filesystem::path web_root;                       // canonical web_dir; empty: API only
-  std::optional<boost::asio::ssl::context> tls;         // set by start() when options.tls
+  std::filesystem::path web_root;                // canonical web_dir; empty: API only
+  std::optional<boost::asio::ssl::context> tls;  // set by start() when options.tls
   std::atomic<bool> stopping{false};
 
   void add(const std::shared_ptr<SessionBase>& session) {

@@ -52,8 +52,7 @@ bool none_match_hits(std::string_view header, std::string_view etag) {
 
 }  // namespace
 
-std::optional<ApiResponse> serve_static(const fs::path& web_root, std::string_view path,
-                                        std::string_view if_none_match) {
+std::optional<ApiResponse> serve_static(const fs::path& web_root, std::string_view path, std::string_view if_none_match) {
   if (path == "/") path = "/index.html";
   if (!path.starts_with('/') || has_dot_segment(path)) return std::nullopt;
   std::error_code ec;

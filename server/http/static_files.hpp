@@ -17,7 +17,6 @@ inline constexpr std::uintmax_t kMaxStaticFileBytes = 32u * 1024 * 1024;
 // that resolves (through ".." or symlinks) outside web_root. web_root must be canonical.
 // A matching If-None-Match gives 304 without a body. HTML is "no-cache" (so a new release shows at once),
 // everything else "public, max-age=3600"; the ETag is strong, from the file's size and modification time.
-std::optional<ApiResponse> serve_static(const std::filesystem::path& web_root, std::string_view path,
-                                        std::string_view if_none_match);
+std::optional<ApiResponse> serve_static(const std::filesystem::path& web_root, std::string_view path, std::string_view if_none_match);
 
 }  // namespace fayin::http

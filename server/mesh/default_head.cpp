@@ -33,8 +33,8 @@ struct Mouth {
   double half_width = 25.0;  // corner to midline, mm
   double centre_y = 0.0;
   double corner_x = 0.0;
-  double line_z = -2.0;      // where the lips meet
-  Vector3d upper, lower;     // the lip sensors
+  double line_z = -2.0;   // where the lips meet
+  Vector3d upper, lower;  // the lip sensors
 };
 
 Mouth mouth_of(const synth::Pose& p) {
@@ -55,11 +55,11 @@ constexpr double kLipHalfGapMm = 0.4;
 // A lip: a loft from corner to corner around the teeth. Its cross-section (sagittal at the midline) is a
 // rounded box tapering to a point at each corner.
 struct LipShape {
-  double front_x = 12.0;    // anterior-most point at the midline
-  double half_thick = 4.8;  // x
-  double half_height = 8.0; // z
-  double edge_z = -1.6;     // the vermilion edge facing the other lip
-  double sign = 1.0;        // +1 upper lip (extends up from edge_z), -1 lower lip
+  double front_x = 12.0;     // anterior-most point at the midline
+  double half_thick = 4.8;   // x
+  double half_height = 8.0;  // z
+  double edge_z = -1.6;      // the vermilion edge facing the other lip
+  double sign = 1.0;         // +1 upper lip (extends up from edge_z), -1 lower lip
 };
 
 struct LipFrame {
@@ -131,12 +131,20 @@ struct ToothSize {
 };
 
 // Central incisor to second molar (adult, after Wheeler's dental anatomy tables, rounded).
-constexpr std::array<ToothSize, 7> kUpperTeeth = {{
-    {8.5, 7.0, 12.0, true}, {6.5, 6.0, 11.0, true}, {7.5, 8.0, 12.5, true}, {7.0, 9.0, 10.0, false},
-    {6.5, 9.0, 9.5, false}, {10.0, 11.0, 9.0, false}, {9.0, 10.5, 8.5, false}}};
-constexpr std::array<ToothSize, 7> kLowerTeeth = {{
-    {5.5, 5.5, 10.5, true}, {6.0, 6.0, 10.5, true}, {7.0, 7.5, 12.0, true}, {7.0, 7.5, 10.0, false},
-    {7.0, 8.0, 9.5, false}, {11.0, 10.5, 9.0, false}, {10.5, 10.0, 8.5, false}}};
+constexpr std::array<ToothSize, 7> kUpperTeeth = {{{8.5, 7.0, 12.0, true},
+                                                   {6.5, 6.0, 11.0, true},
+                                                   {7.5, 8.0, 12.5, true},
+                                                   {7.0, 9.0, 10.0, false},
+                                                   {6.5, 9.0, 9.5, false},
+                                                   {10.0, 11.0, 9.0, false},
+                                                   {9.0, 10.5, 8.5, false}}};
+constexpr std::array<ToothSize, 7> kLowerTeeth = {{{5.5, 5.5, 10.5, true},
+                                                   {6.0, 6.0, 10.5, true},
+                                                   {7.0, 7.5, 12.0, true},
+                                                   {7.0, 7.5, 10.0, false},
+                                                   {7.0, 8.0, 9.5, false},
+                                                   {11.0, 10.5, 9.0, false},
+                                                   {10.5, 10.0, 8.5, false}}};
 
 // A dental arch: the labial/buccal line x = x0 - depth (y / half_width)^2, incisal/occlusal edge rising
 // from edge_front_z to edge_back_z.
@@ -175,8 +183,7 @@ double arch_length(const Arch& a, double y_end) {
 
 // A superellipsoid tooth between edge (incisal/occlusal) and the gum, md = mesio-distal axis,
 // out = labial/buccal axis.
-PartMesh tooth(Part part, const Vector3d& centre, const Vector3d& md, const Vector3d& out, const ToothSize& t,
-               double vertical_sign) {
+PartMesh tooth(Part part, const Vector3d& centre, const Vector3d& md, const Vector3d& out, const ToothSize& t, double vertical_sign) {
   constexpr int kLat = 12, kLon = 16;
   std::vector<Ring> rings;
   for (int j = 1; j < kLat; ++j) {
@@ -187,8 +194,8 @@ PartMesh tooth(Part part, const Vector3d& centre, const Vector3d& md, const Vect
     Ring r;
     for (int i = 0; i < kLon; ++i) {
       const double lam = 2.0 * kPi * i / kLon;
-      r.push_back(centre + radial * (0.5 * t.width * super(std::cos(lam), 0.6) * md +
-                                     0.5 * t.thick * blade * super(std::sin(lam), 0.6) * out) +
+      r.push_back(centre +
+                  radial * (0.5 * t.width * super(std::cos(lam), 0.6) * md + 0.5 * t.thick * blade * super(std::sin(lam), 0.6) * out) +
                   vertical_sign * 0.5 * t.height * v * Vector3d::UnitZ());
     }
     rings.push_back(std::move(r));
@@ -256,33 +263,35 @@ PartMesh jaw() {
   m.part = Part::jaw;
   // Body: gonial angle to gonial angle through the chin, under the lower teeth.
   std::vector<Vector3d> body;
-  const std::array<std::array<double, 3>, 6> half = {{
-      {-71, 45, -31}, {-60, 34, -25}, {-44, 23.5, -21}, {-27, 19, -20}, {-12, 12, -22}, {-5.5, 0, -24}}};
+  const std::array<std::array<double, 3>, 6> half = {
+      {{-71, 45, -31}, {-60, 34, -25}, {-44, 23.5, -21}, {-27, 19, -20}, {-12, 12, -22}, {-5.5, 0, -24}}};
   for (const auto& p : half) body.emplace_back(p[0], -p[1], p[2]);
   for (int i = static_cast<int>(half.size()) - 2; i >= 0; --i)
     body.emplace_back(half[static_cast<std::size_t>(i)][0], half[static_cast<std::size_t>(i)][1], half[static_cast<std::size_t>(i)][2]);
   const Spline body_path(body);
-  append(m, loft(Part::jaw, body_path, 110, 32,
-                 [](double u, const Vector3d& t) {
-                   const double c = std::abs(2.0 * u - 1.0);  // 0 at the chin, 1 at the angles
-                   const Vector3d up = Vector3d::UnitZ();
-                   const Vector3d out = t.cross(up).normalized();
-                   const double h = 15.0 - 6.0 * c;  // tall symphysis, lower body towards the angle
-                   const double w = 6.5 - 1.5 * c;
-                   return std::tuple{out, w, up, h};
-                 },
-                 true));
+  append(m, loft(
+                Part::jaw, body_path, 110, 32,
+                [](double u, const Vector3d& t) {
+                  const double c = std::abs(2.0 * u - 1.0);  // 0 at the chin, 1 at the angles
+                  const Vector3d up = Vector3d::UnitZ();
+                  const Vector3d out = t.cross(up).normalized();
+                  const double h = 15.0 - 6.0 * c;  // tall symphysis, lower body towards the angle
+                  const double w = 6.5 - 1.5 * c;
+                  return std::tuple{out, w, up, h};
+                },
+                true));
   // Rami up to the condyles, and the condylar heads.
   for (double side : {-1.0, 1.0}) {
     const Spline ramus({Vector3d(-70, side * 44.5, -33), Vector3d(-71, side * 46.5, -12), Vector3d(-73, side * 48.5, 6),
                         Vector3d(kCondyleX, side * kCondyleY, kCondyleZ - 2.0)});
-    append(m, loft(Part::jaw, ramus, 40, 28,
-                   [](double u, const Vector3d& t) {
-                     const Vector3d a = (Vector3d::UnitX() - Vector3d::UnitX().dot(t) * t).normalized();
-                     const Vector3d b = t.cross(a).normalized();
-                     return std::tuple{a, 15.0 - 7.0 * u * u, b, 4.5 - 1.0 * u};
-                   },
-                   true));
+    append(m, loft(
+                  Part::jaw, ramus, 40, 28,
+                  [](double u, const Vector3d& t) {
+                    const Vector3d a = (Vector3d::UnitX() - Vector3d::UnitX().dot(t) * t).normalized();
+                    const Vector3d b = t.cross(a).normalized();
+                    return std::tuple{a, 15.0 - 7.0 * u * u, b, 4.5 - 1.0 * u};
+                  },
+                  true));
     std::vector<Ring> rings;
     constexpr int kLat = 12, kLon = 20;
     const Vector3d c(kCondyleX, side * kCondyleY, kCondyleZ);
@@ -341,18 +350,19 @@ PartMesh hard_palate() {
 PartMesh velum() {
   const Spline path({Vector3d(kPalateBackX + 0.5, 0, 17.5), Vector3d(-53, 0, 14.5), Vector3d(-59, 0, 9), Vector3d(-63, 0, 2.5),
                      Vector3d(-65, 0, -3.5), Vector3d(-65.5, 0, -8.5)});
-  return loft(Part::velum, path, 40, 24,
-              [](double u, const Vector3d& t) {
-                const Vector3d w = Vector3d::UnitY();
-                const Vector3d n = w.cross(t).normalized();
-                const double half_w = interpolate({0.0, 0.35, 0.6, 0.72, 0.85, 1.0}, {16.0, 13.5, 8.0, 4.5, 3.8, 3.0}, u);
-                const double half_t = interpolate({0.0, 0.5, 0.72, 1.0}, {4.5, 4.0, 3.6, 3.2}, u);
-                // The uvula ends in a round tip.
-                const double q = std::clamp((u - 0.88) / 0.12, 0.0, 1.0);
-                const double tip = std::sqrt(std::max(0.0, 1.0 - q * q));
-                return std::tuple{w, half_w * tip, n, half_t * tip};
-              },
-              true);
+  return loft(
+      Part::velum, path, 40, 24,
+      [](double u, const Vector3d& t) {
+        const Vector3d w = Vector3d::UnitY();
+        const Vector3d n = w.cross(t).normalized();
+        const double half_w = interpolate({0.0, 0.35, 0.6, 0.72, 0.85, 1.0}, {16.0, 13.5, 8.0, 4.5, 3.8, 3.0}, u);
+        const double half_t = interpolate({0.0, 0.5, 0.72, 1.0}, {4.5, 4.0, 3.6, 3.2}, u);
+        // The uvula ends in a round tip.
+        const double q = std::clamp((u - 0.88) / 0.12, 0.0, 1.0);
+        const double tip = std::sqrt(std::max(0.0, 1.0 - q * q));
+        return std::tuple{w, half_w * tip, n, half_t * tip};
+      },
+      true);
 }
 
 // --- tongue -------------------------------------------------------------------------------------------
@@ -398,10 +408,9 @@ PartMesh tongue(const synth::Pose& p, const LingualWall& wall) {
   const Vector3d t1 = rest(p, Sensor::tongue_tip), t2 = rest(p, Sensor::tongue_body), t3 = rest(p, Sensor::tongue_root);
   auto xz = [](double x, double z) { return Vector3d(x, 0.0, z); };
   const Spline outline(
-      {xz(t1.x() + 0.3, t1.z() - 2.2), xz(t1.x(), t1.z()), xz(0.5 * (t1.x() + t2.x()), std::max(t1.z(), t2.z()) + 0.3),
-       xz(t2.x(), t2.z()), xz(0.5 * (t2.x() + t3.x()), 0.5 * (t2.z() + t3.z()) + 2.5), xz(t3.x(), t3.z()),
-       xz(t3.x() - 6.0, t3.z() - 9.0), xz(t3.x() - 8.5, t3.z() - 19.0), xz(-54, -31), xz(-40, -32), xz(-24, -28),
-       xz(-15, -18), xz(-12, -9.5)},
+      {xz(t1.x() + 0.3, t1.z() - 2.2), xz(t1.x(), t1.z()), xz(0.5 * (t1.x() + t2.x()), std::max(t1.z(), t2.z()) + 0.3), xz(t2.x(), t2.z()),
+       xz(0.5 * (t2.x() + t3.x()), 0.5 * (t2.z() + t3.z()) + 2.5), xz(t3.x(), t3.z()), xz(t3.x() - 6.0, t3.z() - 9.0),
+       xz(t3.x() - 8.5, t3.z() - 19.0), xz(-54, -31), xz(-40, -32), xz(-24, -28), xz(-15, -18), xz(-12, -9.5)},
       true);
   constexpr int kAround = 72, kLateral = 31;  // odd: the midline is a ring
   const std::vector<Vector3d> o = outline.resample(kAround);
@@ -520,7 +529,8 @@ Head default_head(const synth::Pose& rest_mm) {
   h.parts.push_back(dentition(Part::upper_teeth, kUpperArch, kUpperTeeth));
   h.parts.push_back(dentition(Part::lower_teeth, kLowerArch, kLowerTeeth));
   h.parts.push_back(jaw());
-  h.parts.push_back(tongue(rest_mm, LingualWall{&h.parts[static_cast<std::size_t>(Part::lower_teeth)], &h.parts[static_cast<std::size_t>(Part::jaw)]}));
+  h.parts.push_back(
+      tongue(rest_mm, LingualWall{&h.parts[static_cast<std::size_t>(Part::lower_teeth)], &h.parts[static_cast<std::size_t>(Part::jaw)]}));
   h.parts.push_back(hard_palate());
   h.parts.push_back(velum());
   h.landmarks = place_landmarks(h, rest_mm, kLandmarkPinRadiusMm);

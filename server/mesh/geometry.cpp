@@ -81,7 +81,8 @@ std::vector<Triangles> components(const Triangles& t, Eigen::Index vertex_count)
   std::vector<int> parent(static_cast<std::size_t>(vertex_count));
   for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
   auto root = [&](int v) {
-    while (parent[static_cast<std::size_t>(v)] != v) v = parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
+    while (parent[static_cast<std::size_t>(v)] != v)
+      v = parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
     return v;
   };
   for (Eigen::Index f = 0; f < t.rows(); ++f)

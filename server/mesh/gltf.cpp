@@ -7,8 +7,8 @@
 #include <cstring>
 #include <limits>
 #include <new>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "mesh/geometry.hpp"
 #include "mesh/json_parse.hpp"
@@ -79,12 +79,8 @@ int add_indices(json& doc, std::string& bin, const Triangles& t) {
   doc["bufferViews"].push_back(
       {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bin.size() - offset}, {"target", kElementArrayBuffer}});
   const int view = static_cast<int>(doc["bufferViews"].size()) - 1;
-  doc["accessors"].push_back({{"bufferView", view},
-                              {"componentType", kUint32},
-                              {"count", 3 * t.rows()},
-                              {"type", "SCALAR"},
-                              {"min", {lo}},
-                              {"max", {hi}}});
+  doc["accessors"].push_back(
+      {{"bufferView", view}, {"componentType", kUint32}, {"count", 3 * t.rows()}, {"type", "SCALAR"}, {"min", {lo}}, {"max", {hi}}});
   return static_cast<int>(doc["accessors"].size()) - 1;
 }
 
@@ -126,7 +122,9 @@ void add_head(json& doc, std::string& bin, const Head& head, std::vector<int>& m
     const int idx = add_indices(doc, bin, m.triangles);
     json material = {{"name", info.name},
                      {"pbrMetallicRoughness",
-                      {{"baseColorFactor", {info.rgba[0], info.rgba[1], info.rgba[2], info.rgba[3]}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.7}}}};
+                      {{"baseColorFactor", {info.rgba[0], info.rgba[1], info.rgba[2], info.rgba[3]}},
+                       {"metallicFactor", 0.0},
+                       {"roughnessFactor", 0.7}}}};
     if (info.rgba[3] < 1.0f) {
       material["alphaMode"] = "BLEND";
       material["doubleSided"] = true;
@@ -135,13 +133,15 @@ void add_head(json& doc, std::string& bin, const Head& head, std::vector<int>& m
     const int mat = static_cast<int>(doc["materials"].size()) - 1;
     doc["meshes"].push_back(
         {{"name", info.name},
-         {"primitives", {{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}, {"indices", idx}, {"material", mat}, {"mode", kTriangles}}}}});
+         {"primitives",
+          {{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}, {"indices", idx}, {"material", mat}, {"mode", kTriangles}}}}});
     mesh_of.push_back(static_cast<int>(doc["meshes"].size()) - 1);
     doc["nodes"].push_back({{"name", info.name}, {"mesh", static_cast<int>(doc["meshes"].size()) - 1}});
     children.push_back(static_cast<int>(doc["nodes"].size()) - 1);
   }
   const Eigen::Quaterniond q = ema_to_gltf();
-  doc["nodes"].push_back({{"name", "head"}, {"children", children}, {"rotation", {q.x(), q.y(), q.z(), q.w()}}, {"scale", {0.001, 0.001, 0.001}}});
+  doc["nodes"].push_back(
+      {{"name", "head"}, {"children", children}, {"rotation", {q.x(), q.y(), q.z(), q.w()}}, {"scale", {0.001, 0.001, 0.001}}});
   json landmarks = json::array();
   for (const Landmark& l : head.landmarks)
     landmarks.push_back({{"sensor", synth::articulatory_sensors()[static_cast<std::size_t>(l.sensor)].role},
@@ -218,14 +218,16 @@ std::expected<std::string, MeshError> write_animated_glb(const Head& rest, const
   std::size_t bytes = rest.vertex_count() * 24 + frames * frames * 4;
   for (std::size_t f = 0; f < frames; ++f) {
     if (clip.positions[f].size() != rest.parts.size())
-      return fail("frame " + std::to_string(f) + " has " + std::to_string(clip.positions[f].size()) + " parts, the head " + std::to_string(rest.parts.size()));
+      return fail("frame " + std::to_string(f) + " has " + std::to_string(clip.positions[f].size()) + " parts, the head " +
+                  std::to_string(rest.parts.size()));
     for (std::size_t i = 0; i < rest.parts.size(); ++i) {
       const Vertices& p = clip.positions[f][i];
       const bool moves = std::find(moving.begin(), moving.end(), i) != moving.end();
       if (!moves && p.rows() == 0) continue;
       const std::string name(part_infos()[static_cast<std::size_t>(rest.parts[i].part)].name);
       if (!moves || p.rows() != rest.parts[i].vertices_mm.rows())
-        return fail("frame " + std::to_string(f) + ": " + name + " has " + std::to_string(p.rows()) + " vertices, frame 0 and the rest disagree");
+        return fail("frame " + std::to_string(f) + ": " + name + " has " + std::to_string(p.rows()) +
+                    " vertices, frame 0 and the rest disagree");
       if (!p.allFinite()) return fail("frame " + std::to_string(f) + ": " + name + " has a non-finite position");
       bytes += static_cast<std::size_t>(p.rows()) * 12;
     }
@@ -284,7 +286,8 @@ std::expected<Head, MeshError> read_glb(std::string_view bytes, std::string_view
   const json doc = std::move(*parsed);
   Head head;
   try {
-    auto accessor_bytes = [&](const json& ref, int& component, std::size_t& count, int& width) -> std::expected<std::string_view, MeshError> {
+    auto accessor_bytes = [&](const json& ref, int& component, std::size_t& count,
+                              int& width) -> std::expected<std::string_view, MeshError> {
       const auto found = json_index(ref, doc.at("accessors").size());
       if (!found) return fail("an accessor reference is not an index of an accessor");
       const std::size_t index = *found;
@@ -295,14 +298,16 @@ std::expected<Head, MeshError> read_glb(std::string_view bytes, std::string_view
       if (v.value("buffer", 0) != 0) return fail("only buffer 0 (the BIN chunk) is supported");
       component = a.at("componentType").get<int>();
       const auto n = json_index(a.at("count"), kMaxAccessorCount + 1);
-      if (!n) return fail("accessor " + std::to_string(index) + ": count is not an integer in [0, " + std::to_string(kMaxAccessorCount) + "]");
+      if (!n)
+        return fail("accessor " + std::to_string(index) + ": count is not an integer in [0, " + std::to_string(kMaxAccessorCount) + "]");
       count = *n;
       const std::string type = a.at("type").get<std::string>();
       width = type == "VEC3" ? 3 : type == "SCALAR" ? 1 : 0;
       const std::size_t size = component == kFloat || component == kUint32 ? 4 : component == kUint16 ? 2 : component == kUint8 ? 1 : 0;
       if (width == 0 || size == 0) return fail("accessor " + std::to_string(index) + ": unsupported type");
       const std::size_t stride = v.value("byteStride", size * static_cast<std::size_t>(width));
-      if (stride != size * static_cast<std::size_t>(width)) return fail("accessor " + std::to_string(index) + ": interleaved views are not supported");
+      if (stride != size * static_cast<std::size_t>(width))
+        return fail("accessor " + std::to_string(index) + ": interleaved views are not supported");
       // Each term is bounded by the buffer before it is added or multiplied, so nothing wraps.
       const auto view_offset = json_index(v.value("byteOffset", json(0)), bin.size() + 1);
       const auto view_length = json_index(v.at("byteLength"), bin.size() + 1);
@@ -356,7 +361,8 @@ std::expected<Head, MeshError> read_glb(std::string_view bytes, std::string_view
       if (prim.at("attributes").contains("NORMAL")) {
         auto nrm = accessor_bytes(prim.at("attributes").at("NORMAL"), comp, count, width);
         if (!nrm) return std::unexpected(nrm.error());
-        if (comp != kFloat || width != 3 || count != static_cast<std::size_t>(m.vertices_mm.rows())) return fail("NORMAL must be float32 VEC3, one per vertex");
+        if (comp != kFloat || width != 3 || count != static_cast<std::size_t>(m.vertices_mm.rows()))
+          return fail("NORMAL must be float32 VEC3, one per vertex");
         for (std::size_t i = 0; i < 3 * count; ++i) {
           float f = 0;
           std::memcpy(&f, nrm->data() + 4 * i, 4);
@@ -366,7 +372,8 @@ std::expected<Head, MeshError> read_glb(std::string_view bytes, std::string_view
       head.parts.push_back(std::move(m));
     }
     std::sort(head.parts.begin(), head.parts.end(), [](const PartMesh& a, const PartMesh& b) { return a.part < b.part; });
-    const json extras = doc.contains("scenes") && !doc["scenes"].empty() ? doc["scenes"][0].value("extras", json::object()) : json::object();
+    const json extras =
+        doc.contains("scenes") && !doc["scenes"].empty() ? doc["scenes"][0].value("extras", json::object()) : json::object();
     head.name = extras.value("fayin_head", std::string(source));
     if (extras.contains("jaw_hinge_mm")) {
       const auto h = extras["jaw_hinge_mm"].get<std::vector<double>>();
@@ -385,13 +392,9 @@ std::expected<Head, MeshError> read_glb(std::string_view bytes, std::string_view
       if (!v) return fail("landmark vertex is not an integer in range");
       head.landmarks.push_back({*sensor, *part, static_cast<int>(*v)});
     }
-  } catch (const json::exception& e) {
-    return fail(std::string("glTF structure: ") + e.what());
-  } catch (const std::bad_alloc&) {
+  } catch (const json::exception& e) { return fail(std::string("glTF structure: ") + e.what()); } catch (const std::bad_alloc&) {
     return fail("out of memory");
-  } catch (const std::exception& e) {
-    return fail(std::string("glTF structure: ") + e.what());
-  }
+  } catch (const std::exception& e) { return fail(std::string("glTF structure: ") + e.what()); }
   if (head.parts.empty()) return fail("no node is named as a head part");
   return head;
 }

@@ -20,9 +20,7 @@ std::expected<nlohmann::json, std::string> parse_json_bounded(std::string_view t
     return nlohmann::json::parse(text, bound);
   } catch (const TooDeep&) {
     return std::unexpected("nested deeper than " + std::to_string(max_depth) + " levels");
-  } catch (const nlohmann::json::exception& e) {
-    return std::unexpected(std::string(e.what()));
-  } catch (const std::bad_alloc&) {
+  } catch (const nlohmann::json::exception& e) { return std::unexpected(std::string(e.what())); } catch (const std::bad_alloc&) {
     return std::unexpected(std::string("out of memory"));
   }
 }

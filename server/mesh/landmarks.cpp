@@ -43,7 +43,8 @@ void pin_vertices(PartMesh& m, const std::vector<int>& vertices, const std::vect
   Eigen::MatrixXd k(n, n);
   Eigen::MatrixXd delta(n, 3);
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) k(i, j) = falloff((origin[static_cast<std::size_t>(i)] - origin[static_cast<std::size_t>(j)]).squaredNorm(), r2);
+    for (int j = 0; j < n; ++j)
+      k(i, j) = falloff((origin[static_cast<std::size_t>(i)] - origin[static_cast<std::size_t>(j)]).squaredNorm(), r2);
     delta.row(i) = (targets[static_cast<std::size_t>(i)] - origin[static_cast<std::size_t>(i)]).transpose();
   }
   const Eigen::MatrixXd c = k.fullPivLu().solve(delta);
@@ -54,7 +55,8 @@ void pin_vertices(PartMesh& m, const std::vector<int>& vertices, const std::vect
       if (w > 0.0) m.vertices_mm.row(v) += w * c.row(j);
     }
   }
-  for (int i = 0; i < n; ++i) m.vertices_mm.row(vertices[static_cast<std::size_t>(i)]) = targets[static_cast<std::size_t>(i)].transpose();  // exactly
+  for (int i = 0; i < n; ++i)
+    m.vertices_mm.row(vertices[static_cast<std::size_t>(i)]) = targets[static_cast<std::size_t>(i)].transpose();  // exactly
   update_normals(m);
 }
 

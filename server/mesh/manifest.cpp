@@ -35,8 +35,8 @@ bool spans_a_plane(const Eigen::Matrix3Xd& p) {
 
 }  // namespace
 
-std::expected<LoadedHead, MeshError> load_head_manifest(const std::filesystem::path& manifest_path,
-                                                        const std::filesystem::path& asset_dir, const synth::Pose& rest_mm) {
+std::expected<LoadedHead, MeshError> load_head_manifest(const std::filesystem::path& manifest_path, const std::filesystem::path& asset_dir,
+                                                        const synth::Pose& rest_mm) {
   const std::string src = manifest_path.string();
   std::error_code ec;
   const auto size = std::filesystem::file_size(manifest_path, ec);
@@ -197,9 +197,7 @@ std::expected<LoadedHead, MeshError> load_head_manifest_text(std::string_view te
       pin_vertices(m, vertices, targets, pin_radius);
     }
     head.landmarks = landmarks;
-  } catch (const json::exception& e) {
-    return fail(std::string("manifest structure: ") + e.what());
-  } catch (const std::exception& e) {
+  } catch (const json::exception& e) { return fail(std::string("manifest structure: ") + e.what()); } catch (const std::exception& e) {
     return fail(std::string("manifest: ") + e.what());
   }
   // The rest from the procedural head.

@@ -19,19 +19,19 @@ namespace fayin::mesh {
 
 struct LoadedHead {
   Head head;
-  double registration_scale = 1.0;         // mm per file unit
-  double registration_rms_mm = 0.0;        // RMS of the registered pairs' residuals
-  double registration_max_mm = 0.0;        // largest pair residual
+  double registration_scale = 1.0;   // mm per file unit
+  double registration_rms_mm = 0.0;  // RMS of the registered pairs' residuals
+  double registration_max_mm = 0.0;  // largest pair residual
   int registration_pairs = 0;
   // Per sensor: distance from its registered landmark vertex to its rest position, before pinning; -1 if none.
   std::array<double, synth::kSensorCount> landmark_error_mm{};
-  std::vector<Part> procedural_parts;      // filled in from the procedural head
+  std::vector<Part> procedural_parts;  // filled in from the procedural head
 };
 
 // Part files are resolved against asset_dir. rest_mm: the speaker's rest pose (registration targets of
 // the sensor pairs, pin positions, and the procedural parts).
-std::expected<LoadedHead, MeshError> load_head_manifest(const std::filesystem::path& manifest,
-                                                        const std::filesystem::path& asset_dir, const synth::Pose& rest_mm);
+std::expected<LoadedHead, MeshError> load_head_manifest(const std::filesystem::path& manifest, const std::filesystem::path& asset_dir,
+                                                        const synth::Pose& rest_mm);
 // The same from the manifest's text (e.g. one compiled into the binary); source names it in errors.
 std::expected<LoadedHead, MeshError> load_head_manifest_text(std::string_view text, std::string_view source,
                                                              const std::filesystem::path& asset_dir, const synth::Pose& rest_mm);

@@ -15,7 +15,7 @@
 namespace fayin::mesh {
 
 enum class Part : int {
-  face = 0,     // skin, drawn semi-transparent
+  face = 0,  // skin, drawn semi-transparent
   upper_lip,
   lower_lip,
   upper_teeth,
@@ -23,13 +23,13 @@ enum class Part : int {
   jaw,
   tongue,
   hard_palate,
-  velum,        // with the uvula
+  velum,  // with the uvula
 };
 inline constexpr int kPartCount = 9;
 
 struct PartInfo {
-  std::string_view name;       // "upper_lip"
-  std::array<float, 4> rgba;   // linear RGBA, 0..1; the face's alpha < 1
+  std::string_view name;      // "upper_lip"
+  std::array<float, 4> rgba;  // linear RGBA, 0..1; the face's alpha < 1
 };
 
 // The parts in enum order.
@@ -43,7 +43,7 @@ using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 struct PartMesh {
   Part part = Part::face;
   Vertices vertices_mm;
-  Vertices normals;     // same rows as vertices_mm
+  Vertices normals;  // same rows as vertices_mm
   Triangles triangles;
 };
 
@@ -55,9 +55,9 @@ struct Landmark {
 };
 
 struct Head {
-  std::string name;                 // "default", "makehuman"
-  std::vector<PartMesh> parts;      // at most one per Part, in Part order
-  std::vector<Landmark> landmarks;  // one per articulatory sensor
+  std::string name;                                        // "default", "makehuman"
+  std::vector<PartMesh> parts;                             // at most one per Part, in Part order
+  std::vector<Landmark> landmarks;                         // one per articulatory sensor
   Eigen::Vector3d jaw_hinge_mm = Eigen::Vector3d::Zero();  // rotation centre of jaw and lower teeth
   Eigen::Vector3d jaw_axis = Eigen::Vector3d::UnitY();     // rotation axis (lateral)
 

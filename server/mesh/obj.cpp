@@ -118,7 +118,8 @@ std::expected<ObjMesh, MeshError> read_obj(std::istream& in, std::string_view so
             if (!parse_int(corner.substr(s2 + 1), n) || n == 0) return fail("bad normal index in '" + std::string(corner) + "'");
             const long n_n = static_cast<long>(vn.size());
             const long rn = n > 0 ? n - 1 : n_n + n;
-            if (rn < 0 || rn >= n_n) return fail("normal index " + std::to_string(n) + " out of range (" + std::to_string(n_n) + " normals)");
+            if (rn < 0 || rn >= n_n)
+              return fail("normal index " + std::to_string(n) + " out of range (" + std::to_string(n_n) + " normals)");
             normal = static_cast<int>(rn);
             any_normal_ref = true;
           }
@@ -205,7 +206,9 @@ std::expected<PartMesh, MeshError> obj_part(const ObjMesh& obj, Part part, std::
     }
     tris.push_back(t);
   }
-  if (tris.empty()) return std::unexpected(MeshError{"mesh: " + std::string(source) + ": no faces" + (group.empty() ? "" : " in group '" + std::string(group) + "'")});
+  if (tris.empty())
+    return std::unexpected(
+        MeshError{"mesh: " + std::string(source) + ": no faces" + (group.empty() ? "" : " in group '" + std::string(group) + "'")});
   PartMesh m;
   m.part = part;
   m.vertices_mm.resize(static_cast<Eigen::Index>(used.size()), 3);

@@ -15,11 +15,11 @@
 namespace fayin::mesh {
 
 struct ObjMesh {
-  Vertices positions;                  // #V by 3, in the file's units
-  Vertices normals;                    // #V by 3 averaged from the vn the faces name, or 0 rows without vn
-  Triangles triangles;                 // #F by 3, 0-based
-  std::vector<int> triangle_group;     // #F: index into groups
-  std::vector<std::string> groups;     // "" for faces before any g/o line
+  Vertices positions;               // #V by 3, in the file's units
+  Vertices normals;                 // #V by 3 averaged from the vn the faces name, or 0 rows without vn
+  Triangles triangles;              // #F by 3, 0-based
+  std::vector<int> triangle_group;  // #F: index into groups
+  std::vector<std::string> groups;  // "" for faces before any g/o line
 };
 
 // Errors name source and the 1-based line: "mesh: tongue.obj:12: face index 40 out of range (30 vertices)".

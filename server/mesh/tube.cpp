@@ -48,17 +48,14 @@ PartMesh tube(Part part, const std::vector<Ring>& rings, const std::optional<Eig
     // Open: the summed area vectors should point away from the interior point.
     update_normals(m);
     double facing = 0.0;
-    for (Eigen::Index i = 0; i < m.vertices_mm.rows(); ++i)
-      facing += m.normals.row(i).dot(m.vertices_mm.row(i) - inside_mm.transpose());
+    for (Eigen::Index i = 0; i < m.vertices_mm.rows(); ++i) facing += m.normals.row(i).dot(m.vertices_mm.row(i) - inside_mm.transpose());
     if (facing < 0.0) flip_triangles(m.triangles);
   }
   update_normals(m);
   return m;
 }
 
-Spline::Spline(std::vector<Eigen::Vector3d> points, bool closed) : p_(std::move(points)), closed_(closed) {
-  assert(p_.size() >= 2);
-}
+Spline::Spline(std::vector<Eigen::Vector3d> points, bool closed) : p_(std::move(points)), closed_(closed) { assert(p_.size() >= 2); }
 
 Eigen::Vector3d Spline::at(double u) const {
   const int n = static_cast<int>(p_.size());
@@ -124,8 +121,7 @@ double interpolate(const std::vector<double>& xs, const std::vector<double>& ys,
   };
   const double h = xs[i + 1] - xs[i];
   const double t = (x - xs[i]) / h, t2 = t * t, t3 = t2 * t;
-  return (2 * t3 - 3 * t2 + 1) * ys[i] + (t3 - 2 * t2 + t) * h * slope(i) + (-2 * t3 + 3 * t2) * ys[i + 1] +
-         (t3 - t2) * h * slope(i + 1);
+  return (2 * t3 - 3 * t2 + 1) * ys[i] + (t3 - 2 * t2 + t) * h * slope(i) + (-2 * t3 + 3 * t2) * ys[i + 1] + (t3 - t2) * h * slope(i + 1);
 }
 
 }  // namespace fayin::mesh

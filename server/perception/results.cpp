@@ -17,8 +17,10 @@ struct Tally {
   void add(const Answer& a, TestKind kind) {
     ++answers;
     response_ms += a.response_ms;
-    if (kind == TestKind::discrimination) correct += a.correct ? 1 : 0;
-    else scores.push_back(a.score);
+    if (kind == TestKind::discrimination)
+      correct += a.correct ? 1 : 0;
+    else
+      scores.push_back(a.score);
   }
 
   Cell cell(TestKind kind) const {
@@ -26,8 +28,10 @@ struct Tally {
     c.answers = answers;
     if (answers == 0) return c;
     c.mean_response_ms = static_cast<double>(response_ms) / answers;
-    if (kind == TestKind::discrimination) c.rate = wilson_interval(correct, answers);
-    else c.ratings = summarize_ratings(scores);
+    if (kind == TestKind::discrimination)
+      c.rate = wilson_interval(correct, answers);
+    else
+      c.ratings = summarize_ratings(scores);
     return c;
   }
 };
@@ -77,7 +81,10 @@ void cell_fields(CsvWriter& w, TestKind kind, const Cell& c) {
     if (c.empty()) {
       for (int i = 0; i < kPairFigures; ++i) w.field("");
     } else {
-      w.field(static_cast<long long>(c.rate.successes)).field(fixed(c.rate.rate, 4)).field(fixed(c.rate.low, 4)).field(fixed(c.rate.high, 4));
+      w.field(static_cast<long long>(c.rate.successes))
+          .field(fixed(c.rate.rate, 4))
+          .field(fixed(c.rate.low, 4))
+          .field(fixed(c.rate.high, 4));
       w.field(fixed(c.mean_response_ms, 1));
     }
     w.end();
@@ -102,8 +109,10 @@ void item_fields(CsvWriter& w, TestKind kind, const Item* item) {
     return;
   }
   w.field(static_cast<long long>(item->position + 1)).field(item->a);
-  if (kind == TestKind::discrimination) w.field(item->b);
-  else w.field(reference_of(*item)).field(item->recording);
+  if (kind == TestKind::discrimination)
+    w.field(item->b);
+  else
+    w.field(reference_of(*item)).field(item->recording);
 }
 
 }  // namespace
@@ -165,8 +174,8 @@ std::string results_csv(const Test& test, const Results& results) {
   if (kind == TestKind::discrimination)
     w.row({"item", "a", "b", "view", "model", "trials", "correct", "rate", "low", "high", "mean_response_ms"});
   else
-    w.row({"item", "text", "reference", "recording", "view", "model", "count", "mean", "sd", "score_1", "score_2", "score_3",
-           "score_4", "score_5", "mean_response_ms"});
+    w.row({"item", "text", "reference", "recording", "view", "model", "count", "mean", "sd", "score_1", "score_2", "score_3", "score_4",
+           "score_5", "mean_response_ms"});
   const std::vector<Condition> conditions = test.conditions();
   for (std::size_t i = 0; i < test.items.size() && i < results.items.size(); ++i)
     for (std::size_t k = 0; k < conditions.size() && k < results.items[i].by_condition.size(); ++k) {
@@ -207,11 +216,15 @@ std::string answers_csv(const Test& test, const std::vector<Answer>& answers) {
     const Rater* rater = test.rater(a.rater_id);
     w.field(static_cast<long long>(a.id)).field(static_cast<long long>(a.rater_id)).field(rater ? std::string_view(rater->name) : "");
     w.field(static_cast<long long>(a.trial)).field(static_cast<long long>(item->second->position + 1)).field(item->second->a);
-    if (pairs) w.field(item->second->b);
-    else w.field(reference_of(*item->second));
+    if (pairs)
+      w.field(item->second->b);
+    else
+      w.field(reference_of(*item->second));
     w.field(static_cast<long long>(a.repetition + 1)).field(to_string(a.condition.view)).field(to_string(a.condition.model));
-    if (pairs) w.field(a.shown_first).field(a.first).field(a.correct ? "1" : "0");
-    else w.field(static_cast<long long>(a.score));
+    if (pairs)
+      w.field(a.shown_first).field(a.first).field(a.correct ? "1" : "0");
+    else
+      w.field(static_cast<long long>(a.score));
     w.field(static_cast<long long>(a.response_ms)).field(static_cast<long long>(a.answered_s)).end();
   }
   return w.take();

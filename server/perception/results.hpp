@@ -20,8 +20,8 @@ namespace fayin::perception {
 // cell's ratings are the scores' summary; answers 0 is a cell without data (every figure is absent, not 0).
 struct Cell {
   int answers = 0;
-  Proportion rate;          // discrimination
-  RatingSummary ratings;    // rating
+  Proportion rate;        // discrimination
+  RatingSummary ratings;  // rating
   double mean_response_ms = 0.0;
   bool empty() const { return answers == 0; }
 };
@@ -40,10 +40,10 @@ struct RaterResults {
 
 struct Results {
   int answered = 0;
-  int expected = 0;                 // raters x trials per rater
-  std::vector<ItemResults> items;   // follows Test::items
+  int expected = 0;                // raters x trials per rater
+  std::vector<ItemResults> items;  // follows Test::items
   Cell overall;
-  std::vector<Cell> by_condition;   // over every item
+  std::vector<Cell> by_condition;      // over every item
   std::vector<RaterResults> by_rater;  // follows Test::raters
   bool empty() const { return answered == 0; }
 };

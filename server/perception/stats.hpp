@@ -39,7 +39,7 @@ std::string_view score_name_en(int score);  // poor, fair, good, quite good, ver
 struct RatingSummary {
   int count = 0;
   double mean = 0.0;
-  double sd = 0.0;                       // sample standard deviation (n - 1); 0 for one score
+  double sd = 0.0;                         // sample standard deviation (n - 1); 0 for one score
   std::array<int, kMaxScore> histogram{};  // histogram[s - 1]: how many gave s
   bool empty = true;
 };

@@ -68,18 +68,19 @@ Result<void> check_name(std::string_view name) {
   for (const text::CodePoint& cp : *decoded)
     if (is_control(cp.value)) return std::unexpected(bad_input("name: control character at byte " + std::to_string(cp.byte_offset + 1)));
   const bool blank = std::all_of(decoded->begin(), decoded->end(), [](const text::CodePoint& cp) { return is_blank(cp.value); });
-  if (decoded->empty() || blank) return std::unexpected(bad_input("name: 1-" + std::to_string(kMaxNameLength) + " characters are required"));
+  if (decoded->empty() || blank)
+    return std::unexpected(bad_input("name: 1-" + std::to_string(kMaxNameLength) + " characters are required"));
   if (decoded->size() > kMaxNameLength)
-    return std::unexpected(bad_input("name: " + std::to_string(decoded->size()) + " characters, at most " +
-                                     std::to_string(kMaxNameLength) + " are allowed"));
+    return std::unexpected(
+        bad_input("name: " + std::to_string(decoded->size()) + " characters, at most " + std::to_string(kMaxNameLength) + " are allowed"));
   return {};
 }
 
 // A text through the front end, tone-numbered ("zhi1 shi4"), as records store theirs.
 Result<std::string> canonical(const std::string& field, std::string_view input) {
   if (input.size() > kMaxTextLength)
-    return std::unexpected(bad_input(field + ": " + std::to_string(input.size()) + " bytes, at most " +
-                                     std::to_string(kMaxTextLength) + " are allowed"));
+    return std::unexpected(
+        bad_input(field + ": " + std::to_string(input.size()) + " bytes, at most " + std::to_string(kMaxTextLength) + " are allowed"));
   auto syllables = text::parse_text(input);
   if (!syllables) return std::unexpected(bad_input(field + ": " + text::format_error(syllables.error())));
   if (syllables->empty()) return std::unexpected(bad_input(field + ": no syllables"));
@@ -94,10 +95,11 @@ template <typename T>
 Result<void> check_names(std::string_view field, const std::vector<T>& values) {
   if (values.empty()) return std::unexpected(bad_input(std::string(field) + ": at least one is required"));
   for (std::size_t i = 0; i < values.size(); ++i) {
-    if (to_string(values[i]).empty())
-      return std::unexpected(bad_input(std::string(field) + "[" + std::to_string(i) + "]: unknown value"));
-    if (std::find(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(i), values[i]) != values.begin() + static_cast<std::ptrdiff_t>(i))
-      return std::unexpected(bad_input(std::string(field) + "[" + std::to_string(i) + "]: '" + std::string(to_string(values[i])) + "' is given twice"));
+    if (to_string(values[i]).empty()) return std::unexpected(bad_input(std::string(field) + "[" + std::to_string(i) + "]: unknown value"));
+    if (std::find(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(i), values[i]) !=
+        values.begin() + static_cast<std::ptrdiff_t>(i))
+      return std::unexpected(
+          bad_input(std::string(field) + "[" + std::to_string(i) + "]: '" + std::string(to_string(values[i])) + "' is given twice"));
   }
   return {};
 }
@@ -159,8 +161,9 @@ constexpr std::string_view kTestSelect =
     " FROM perception_tests t ";
 
 Result<void> read_parts(store::Database& db, Test& t) {
-  auto items = prepare(db, "SELECT id, position, a, coalesce(b, ''), coalesce(recording, '') FROM perception_items"
-                           " WHERE test_id = ?1 ORDER BY position");
+  auto items = prepare(db,
+                       "SELECT id, position, a, coalesce(b, ''), coalesce(recording, '') FROM perception_items"
+                       " WHERE test_id = ?1 ORDER BY position");
   if (!items) return std::unexpected(items.error());
   items->bind(1, t.id);
   while (true) {
@@ -179,8 +182,8 @@ Result<void> read_parts(store::Database& db, Test& t) {
     auto row = step(*raters);
     if (!row) return std::unexpected(row.error());
     if (!*row) break;
-    t.raters.push_back(Rater{raters->integer(0), raters->text(1), static_cast<std::uint64_t>(raters->integer(2)),
-                             static_cast<int>(raters->integer(3))});
+    t.raters.push_back(
+        Rater{raters->integer(0), raters->text(1), static_cast<std::uint64_t>(raters->integer(2)), static_cast<int>(raters->integer(3))});
   }
   return {};
 }
@@ -216,7 +219,8 @@ Result<std::vector<Test>> query_tests(store::Database& db, std::string_view wher
 // The checked items of a new test, texts tone-numbered; each pair and each text at most once.
 Result<std::vector<NewItem>> checked_items(const NewTest& test) {
   if (test.items.empty() || test.items.size() > kMaxItems)
-    return std::unexpected(bad_input("items: 1-" + std::to_string(kMaxItems) + " items are required, not " + std::to_string(test.items.size())));
+    return std::unexpected(
+        bad_input("items: 1-" + std::to_string(kMaxItems) + " items are required, not " + std::to_string(test.items.size())));
   std::vector<NewItem> out;
   std::set<std::pair<std::string, std::string>> seen;
   for (std::size_t i = 0; i < test.items.size(); ++i) {
@@ -246,12 +250,14 @@ Result<std::vector<NewItem>> checked_items(const NewTest& test) {
 
 Result<void> check_raters(store::Database& db, const std::vector<std::int64_t>& raters) {
   if (raters.empty() || raters.size() > kMaxRaters)
-    return std::unexpected(bad_input("raters: 1-" + std::to_string(kMaxRaters) + " user ids are required, not " + std::to_string(raters.size())));
+    return std::unexpected(
+        bad_input("raters: 1-" + std::to_string(kMaxRaters) + " user ids are required, not " + std::to_string(raters.size())));
   auto user = prepare(db, "SELECT role IN ('rater', 'teacher', 'admin') AND disabled = 0 FROM users WHERE id = ?1");
   if (!user) return std::unexpected(user.error());
   for (std::size_t i = 0; i < raters.size(); ++i) {
     const std::string field = "raters[" + std::to_string(i) + "]";
-    if (std::find(raters.begin(), raters.begin() + static_cast<std::ptrdiff_t>(i), raters[i]) != raters.begin() + static_cast<std::ptrdiff_t>(i))
+    if (std::find(raters.begin(), raters.begin() + static_cast<std::ptrdiff_t>(i), raters[i]) !=
+        raters.begin() + static_cast<std::ptrdiff_t>(i))
       return std::unexpected(bad_input(field + ": " + std::to_string(raters[i]) + " is given twice"));
     user->reset();
     auto row = step(user->bind(1, raters[i]));
@@ -375,9 +381,7 @@ std::vector<Condition> Test::conditions() const {
   return out;
 }
 
-int Test::trials_per_rater() const {
-  return static_cast<int>(items.size() * views.size() * models.size()) * repetitions;
-}
+int Test::trials_per_rater() const { return static_cast<int>(items.size() * views.size() * models.size()) * repetitions; }
 
 const Rater* Test::rater(std::int64_t user_id) const {
   for (const Rater& r : raters)
@@ -415,7 +419,8 @@ Result<std::int64_t> PerceptionTests::add(const NewTest& test, std::int64_t acto
   if (!(test.speed >= kMinSpeed && test.speed <= kMaxSpeed))
     return std::unexpected(bad_input("speed: " + shortest(test.speed) + " is not " + shortest(kMinSpeed) + "-" + shortest(kMaxSpeed)));
   if (test.repetitions < 1 || test.repetitions > kMaxTestRepetitions)
-    return std::unexpected(bad_input("repetitions: " + std::to_string(test.repetitions) + " is not 1-" + std::to_string(kMaxTestRepetitions)));
+    return std::unexpected(
+        bad_input("repetitions: " + std::to_string(test.repetitions) + " is not 1-" + std::to_string(kMaxTestRepetitions)));
   const std::size_t trials = items->size() * test.views.size() * test.models.size() * static_cast<std::size_t>(test.repetitions);
   if (trials > static_cast<std::size_t>(kMaxTrialsPerRater))
     return std::unexpected(bad_input("repetitions: " + std::to_string(items->size()) + " items x " +
@@ -450,7 +455,8 @@ Result<std::int64_t> PerceptionTests::add(const NewTest& test, std::int64_t acto
     if (!row) return std::unexpected(row.error());
     id = insert->integer(0);
     if (auto ok = run(*insert); !ok) return ok;
-    auto item = prepare(db_, "INSERT INTO perception_items (test_id, position, a, b, reference, recording) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    auto item =
+        prepare(db_, "INSERT INTO perception_items (test_id, position, a, b, reference, recording) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
     if (!item) return std::unexpected(item.error());
     for (std::size_t i = 0; i < items->size(); ++i) {
       const NewItem& it = (*items)[i];
@@ -461,8 +467,10 @@ Result<std::int64_t> PerceptionTests::add(const NewTest& test, std::int64_t acto
       } else {
         const auto recording = recordings.find(it.a);
         item->bind_null(4).bind(5, std::string_view(recording != recordings.end() ? "recording" : "audio"));
-        if (recording != recordings.end()) item->bind(6, std::string_view(recording->second));
-        else item->bind_null(6);
+        if (recording != recordings.end())
+          item->bind(6, std::string_view(recording->second));
+        else
+          item->bind_null(6);
       }
       if (auto ok = run(*item); !ok) return ok;
     }
@@ -491,7 +499,8 @@ Result<std::vector<Test>> PerceptionTests::list(std::optional<std::int64_t> crea
 }
 
 Result<std::vector<Candidate>> PerceptionTests::candidates() {
-  auto stmt = prepare(db_, "SELECT id, name, role FROM users WHERE role IN ('rater', 'teacher', 'admin') AND disabled = 0 ORDER BY name, id");
+  auto stmt =
+      prepare(db_, "SELECT id, name, role FROM users WHERE role IN ('rater', 'teacher', 'admin') AND disabled = 0 ORDER BY name, id");
   if (!stmt) return std::unexpected(stmt.error());
   std::vector<Candidate> out;
   while (true) {
@@ -517,7 +526,8 @@ Result<void> PerceptionTests::remove(std::int64_t test_id) {
 Result<Progress> PerceptionTests::progress(const Test& test, std::int64_t rater_id) {
   const Rater* rater = test.rater(rater_id);
   if (!rater)
-    return std::unexpected(not_found("perception test " + std::to_string(test.id) + ": user " + std::to_string(rater_id) + " is not a rater"));
+    return std::unexpected(
+        not_found("perception test " + std::to_string(test.id) + ": user " + std::to_string(rater_id) + " is not a rater"));
   auto answered = answered_trials(db_, test.id, rater_id);
   if (!answered) return std::unexpected(answered.error());
   const std::vector<ScheduledTrial> sequence = trial_sequence(test, rater->seed);
@@ -532,11 +542,12 @@ Result<Progress> PerceptionTests::progress(const Test& test, std::int64_t rater_
 Result<Answer> PerceptionTests::answer(const Test& test, std::int64_t rater_id, const NewAnswer& given, std::int64_t now_s) {
   const Rater* rater = test.rater(rater_id);
   if (!rater)
-    return std::unexpected(not_found("perception test " + std::to_string(test.id) + ": user " + std::to_string(rater_id) + " is not a rater"));
+    return std::unexpected(
+        not_found("perception test " + std::to_string(test.id) + ": user " + std::to_string(rater_id) + " is not a rater"));
   const std::vector<ScheduledTrial> sequence = trial_sequence(test, rater->seed);
   if (given.trial < 0 || given.trial >= static_cast<int>(sequence.size()))
-    return std::unexpected(bad_input("trial: " + std::to_string(given.trial) + " is not 0-" + std::to_string(sequence.size() - 1) +
-                                     " (the rater's trials)"));
+    return std::unexpected(
+        bad_input("trial: " + std::to_string(given.trial) + " is not 0-" + std::to_string(sequence.size() - 1) + " (the rater's trials)"));
   const ScheduledTrial& trial = sequence[static_cast<std::size_t>(given.trial)];
   const Item& item = test.items[static_cast<std::size_t>(trial.item)];
   if (given.response_ms < 0 || given.response_ms > kMaxResponse_ms)
@@ -560,7 +571,8 @@ Result<Answer> PerceptionTests::answer(const Test& test, std::int64_t rater_id, 
     auto first = canonical("first", *given.first);
     const std::string named = first ? *first : *given.first;
     if (named != item.a && named != item.b)
-      return std::unexpected(bad_input("first: '" + given.first->substr(0, kMaxQuotedBytes) + "' is neither '" + item.a + "' nor '" + item.b + "'"));
+      return std::unexpected(
+          bad_input("first: '" + given.first->substr(0, kMaxQuotedBytes) + "' is neither '" + item.a + "' nor '" + item.b + "'"));
     a.shown_first = trial.swapped ? item.b : item.a;
     a.first = named;
     a.correct = a.first == a.shown_first;

@@ -81,8 +81,8 @@ struct Item {
 
 struct Rater {
   std::int64_t user_id = 0;
-  std::string name;         // the user's login name
-  std::uint64_t seed = 0;   // < 2^63
+  std::string name;        // the user's login name
+  std::uint64_t seed = 0;  // < 2^63
   int answered = 0;
 };
 
@@ -152,10 +152,10 @@ struct Answer {
   std::int64_t item_id = 0;
   int repetition = 0;
   Condition condition;
-  std::string shown_first;   // discrimination: the text that played first; rating: empty
-  std::string first;         // discrimination: the text the rater says came first
-  bool correct = false;      // discrimination: first == shown_first
-  int score = 0;             // rating: 1-5; discrimination: 0
+  std::string shown_first;  // discrimination: the text that played first; rating: empty
+  std::string first;        // discrimination: the text the rater says came first
+  bool correct = false;     // discrimination: first == shown_first
+  int score = 0;            // rating: 1-5; discrimination: 0
   int response_ms = 0;
   std::int64_t answered_s = 0;
 };
@@ -165,7 +165,7 @@ struct NewAnswer {
   std::optional<std::string> first;  // discrimination
   std::optional<int> score;          // rating
   int response_ms = 0;
-  std::optional<View> view;          // when given, must be the trial's
+  std::optional<View> view;  // when given, must be the trial's
 };
 
 // A rater's place in their sequence.

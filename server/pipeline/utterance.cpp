@@ -20,8 +20,8 @@ std::expected<void, PipelineError> check_rate(const UtteranceRequest& request) {
   const double low = espeak ? kMinEspeakRate : synth::kMinRate;
   const double high = espeak ? kMaxEspeakRate : synth::kMaxRate;
   if (request.rate >= low && request.rate <= high) return {};
-  return std::unexpected(bad_input(fmt::format("rate {:g} outside [{:.2f}, {:.2f}] for {} timing", request.rate, low,
-                                               high, to_string(request.timing))));
+  return std::unexpected(
+      bad_input(fmt::format("rate {:g} outside [{:.2f}, {:.2f}] for {} timing", request.rate, low, high, to_string(request.timing))));
 }
 
 // espeak starts speaking within ~10 ms and stops at its last phoneme; a clip starts and ends at rest, so
@@ -53,8 +53,8 @@ std::string espeak_input(const std::vector<text::Syllable>& syllables) {
 }
 
 // Appends one spoken chunk (its audio and aligned timeline) after what is already there.
-void append_chunk(speech::Audio& audio, synth::Timeline& timeline, const speech::Audio& chunk_audio,
-                  const synth::Timeline& chunk_timeline, int first_syllable) {
+void append_chunk(speech::Audio& audio, synth::Timeline& timeline, const speech::Audio& chunk_audio, const synth::Timeline& chunk_timeline,
+                  int first_syllable) {
   const double offset_s = speech::duration_s(audio);
   if (audio.samples.empty()) audio.sample_rate_hz = chunk_audio.sample_rate_hz;
   audio.samples.insert(audio.samples.end(), chunk_audio.samples.begin(), chunk_audio.samples.end());
@@ -69,8 +69,7 @@ void append_chunk(speech::Audio& audio, synth::Timeline& timeline, const speech:
 
 // espeak's audio and its events aligned to the syllables' phonemes, chunk by chunk. An alignment failure
 // is returned as a warning-worthy message in `unaligned` (the caller decides), an espeak failure as an error.
-std::expected<void, PipelineError> time_with_espeak(const UtteranceRequest& request, Utterance& u,
-                                                    std::string& unaligned) {
+std::expected<void, PipelineError> time_with_espeak(const UtteranceRequest& request, Utterance& u, std::string& unaligned) {
   speech::SpeakOptions options;
   options.rate_wpm = static_cast<int>(std::lround(speech::kDefaultRateWpm * request.rate));
   speech::Audio audio;
@@ -118,8 +117,7 @@ std::expected<Utterance, PipelineError> speak_utterance(const UtteranceRequest& 
   if (!u) return u;
   std::string unaligned;
   if (auto ok = time_with_espeak(espeak_request, *u, unaligned); !ok) return std::unexpected(ok.error());
-  if (!unaligned.empty())
-    return std::unexpected(PipelineError{false, "espeak-ng's phoneme events do not fit the text: " + unaligned});
+  if (!unaligned.empty()) return std::unexpected(PipelineError{false, "espeak-ng's phoneme events do not fit the text: " + unaligned});
   return u;
 }
 
@@ -143,8 +141,7 @@ std::expected<Utterance, PipelineError> synthesize_utterance(const UtteranceRequ
   return u;
 }
 
-std::expected<Utterance, PipelineError> synthesize_utterance(const UtteranceRequest& request,
-                                                             const synth::Speaker& speaker) {
+std::expected<Utterance, PipelineError> synthesize_utterance(const UtteranceRequest& request, const synth::Speaker& speaker) {
   auto parsed = parse_utterance(request);
   if (!parsed) return parsed;
   return synthesize_utterance(request, std::move(*parsed), speaker);

@@ -30,9 +30,9 @@ struct Utterance {
   std::vector<text::Syllable> syllables;
   synth::Timeline timeline;
   TimingSource timing = TimingSource::table;  // what actually timed it
-  std::optional<speech::Audio> audio;          // set when espeak timed it
+  std::optional<speech::Audio> audio;         // set when espeak timed it
   synth::Trajectories trajectories;
-  std::vector<std::string> warnings;           // e.g. espeak could not be aligned: default durations used
+  std::vector<std::string> warnings;  // e.g. espeak could not be aligned: default durations used
 };
 
 struct PipelineError {
@@ -57,8 +57,7 @@ std::expected<Utterance, PipelineError> parse_utterance(const UtteranceRequest& 
 std::expected<Utterance, PipelineError> synthesize_utterance(const UtteranceRequest& request, Utterance parsed,
                                                              const synth::Speaker& speaker);
 // parse_utterance, then the above.
-std::expected<Utterance, PipelineError> synthesize_utterance(const UtteranceRequest& request,
-                                                             const synth::Speaker& speaker);
+std::expected<Utterance, PipelineError> synthesize_utterance(const UtteranceRequest& request, const synth::Speaker& speaker);
 
 // Only the front end and espeak-ng: syllables, the aligned timeline and the audio.
 std::expected<Utterance, PipelineError> speak_utterance(const UtteranceRequest& request);

@@ -25,8 +25,8 @@ constexpr std::size_t kUnitCount = kInitialCount + kFinalCount + kToneCount;
 
 // Error kinds as bits, in the order ErrorRecord::kinds lists them.
 enum Kind : unsigned { kRetroflex = 1u, kInitial = 2u, kFinal = 4u, kTone = 8u };
-constexpr std::array<std::pair<Kind, std::string_view>, 4> kKindNames = {{
-    {kRetroflex, "retroflex"}, {kInitial, "initial"}, {kFinal, "final"}, {kTone, "tone"}}};
+constexpr std::array<std::pair<Kind, std::string_view>, 4> kKindNames = {
+    {{kRetroflex, "retroflex"}, {kInitial, "initial"}, {kFinal, "final"}, {kTone, "tone"}}};
 
 // A syllable as indices: initial into {zero, text::initials()...}, final into text::finals(), tone 0-4.
 struct Units {
@@ -51,9 +51,7 @@ std::size_t final_index(std::string_view name) {
   return static_cast<std::size_t>(std::ranges::find(all, name, &text::Final::name) - all.begin());
 }
 
-std::string_view initial_name(std::size_t index) {
-  return index == 0 ? kZeroInitial : text::initials()[index - 1];
-}
+std::string_view initial_name(std::size_t index) { return index == 0 ? kZeroInitial : text::initials()[index - 1]; }
 
 // "target: "zhx1" at column 1: not a Mandarin syllable": format_error's line with which text it was.
 std::string name_error(std::string_view which, const text::TextError& error) {
@@ -198,9 +196,8 @@ std::vector<UnitTrend> unit_trends(const std::map<std::string, WeekTally>& weeks
     }
     if (errors > 0) ranked.emplace_back(errors, std::move(trend));
   }
-  std::ranges::sort(ranked, [](const auto& a, const auto& b) {
-    return a.first != b.first ? a.first > b.first : a.second.unit < b.second.unit;
-  });
+  std::ranges::sort(ranked,
+                    [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second.unit < b.second.unit; });
   std::vector<UnitTrend> trends;
   for (auto& [_, trend] : ranked) trends.push_back(std::move(trend));
   return trends;

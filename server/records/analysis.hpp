@@ -37,7 +37,7 @@ struct Confusion {
 };
 
 struct TextRate {
-  std::string text;   // the target, "zhi1"
+  std::string text;  // the target, "zhi1"
   int attempts = 0;
   int errors = 0;     // attempts with produced != target
   double rate = 0.0;  // errors / attempts
@@ -69,10 +69,10 @@ struct Analysis {
   int attempts = 0;
   int errors = 0;
   Confusion initials, finals, tones;
-  std::vector<TextRate> fallible_texts;    // errors > 0 only; by rate desc, then errors desc, then text
-  std::vector<PairCount> confusable_pairs; // by count desc, then a, then b
-  std::vector<Week> weeks;                 // ascending
-  std::vector<UnitTrend> units;            // units with at least one error, by errors desc, then unit
+  std::vector<TextRate> fallible_texts;     // errors > 0 only; by rate desc, then errors desc, then text
+  std::vector<PairCount> confusable_pairs;  // by count desc, then a, then b
+  std::vector<Week> weeks;                  // ascending
+  std::vector<UnitTrend> units;             // units with at least one error, by errors desc, then unit
 };
 
 // Attempts that do not parse are skipped (records are checked when stored, so none should be).

@@ -11,8 +11,7 @@ using detail::not_found;
 
 constexpr detail::TextRule kDrillNameRule{1, kMaxDrillNameLength, false};
 
-constexpr std::string_view kDrillSelect =
-    "SELECT d.id, d.name, d.source, d.created_by, d.created_s, d.updated_s FROM drills d ";
+constexpr std::string_view kDrillSelect = "SELECT d.id, d.name, d.source, d.created_by, d.created_s, d.updated_s FROM drills d ";
 
 // Plays and distinct items played count only items the drill still has (replace_drill may shorten it).
 constexpr std::string_view kAssignmentSelect =
@@ -54,8 +53,7 @@ Result<NewDrill> checked(const NewDrill& drill) {
   const std::size_t n = drill.items.size();
   if (n == 0) return std::unexpected(bad_input("items: 1-" + std::to_string(kMaxDrillItems) + " are required"));
   if (n > kMaxDrillItems)
-    return std::unexpected(bad_input("items: " + std::to_string(n) + " given, at most " + std::to_string(kMaxDrillItems) +
-                                     " are allowed"));
+    return std::unexpected(bad_input("items: " + std::to_string(n) + " given, at most " + std::to_string(kMaxDrillItems) + " are allowed"));
   NewDrill out{drill.name, drill.source, {}};
   for (std::size_t i = 0; i < n; ++i) {
     const DrillItem& item = drill.items[i];
@@ -69,8 +67,8 @@ Result<NewDrill> checked(const NewDrill& drill) {
       pair = std::move(parsed->tone_numbered);
     }
     if (item.repetitions < 1 || item.repetitions > kMaxRepetitions)
-      return std::unexpected(bad_input(field + ".repetitions: " + std::to_string(item.repetitions) + " is not 1-" +
-                                       std::to_string(kMaxRepetitions)));
+      return std::unexpected(
+          bad_input(field + ".repetitions: " + std::to_string(item.repetitions) + " is not 1-" + std::to_string(kMaxRepetitions)));
     out.items.push_back(DrillItem{std::move(text->tone_numbered), std::move(pair), item.repetitions});
   }
   return out;
@@ -80,8 +78,8 @@ Result<void> store_items(store::Database& db, std::int64_t drill_id, const std::
   auto clear = detail::prepare(db, "DELETE FROM drill_items WHERE drill_id = ?1");
   if (!clear) return std::unexpected(clear.error());
   if (auto ok = detail::run(clear->bind(1, drill_id)); !ok) return ok;
-  auto insert = detail::prepare(
-      db, "INSERT INTO drill_items (drill_id, position, text, pair_with, repetitions) VALUES (?1, ?2, ?3, ?4, ?5)");
+  auto insert =
+      detail::prepare(db, "INSERT INTO drill_items (drill_id, position, text, pair_with, repetitions) VALUES (?1, ?2, ?3, ?4, ?5)");
   if (!insert) return std::unexpected(insert.error());
   for (std::size_t i = 0; i < items.size(); ++i) {
     insert->reset();
@@ -197,8 +195,8 @@ Result<void> Records::delete_drill(std::int64_t drill_id) {
   });
 }
 
-Result<Assignment> Records::assign(std::int64_t child_id, std::int64_t drill_id, std::string_view due_date,
-                                   std::int64_t actor_user_id, std::int64_t now_s) {
+Result<Assignment> Records::assign(std::int64_t child_id, std::int64_t drill_id, std::string_view due_date, std::int64_t actor_user_id,
+                                   std::int64_t now_s) {
   if (auto ok = detail::check_date("due_date", due_date, now_s, false); !ok) return std::unexpected(ok.error());
   if (actor_user_id < 0) return std::unexpected(bad_input("actor: " + std::to_string(actor_user_id) + " is not a user id"));
   if (auto found = child(child_id); !found) return std::unexpected(found.error());
@@ -230,8 +228,8 @@ Result<Assignment> Records::assignment(std::int64_t child_id, std::int64_t assig
   auto found = detail::rows<Assignment>(stmt->bind(1, assignment_id).bind(2, child_id), read_assignment);
   if (!found) return std::unexpected(found.error());
   if (found->empty())
-    return std::unexpected(not_found("assignment " + std::to_string(assignment_id) + " of child " +
-                                     std::to_string(child_id) + " not found"));
+    return std::unexpected(
+        not_found("assignment " + std::to_string(assignment_id) + " of child " + std::to_string(child_id) + " not found"));
   return std::move(found->front());
 }
 
@@ -242,20 +240,19 @@ Result<void> Records::delete_assignment(std::int64_t child_id, std::int64_t assi
   return detail::run(erase->bind(1, assignment_id).bind(2, child_id));
 }
 
-Result<Play> Records::log_play(std::int64_t child_id, std::int64_t assignment_id, PlayEvent event, int item,
-                               std::int64_t now_s) {
+Result<Play> Records::log_play(std::int64_t child_id, std::int64_t assignment_id, PlayEvent event, int item, std::int64_t now_s) {
   if (event != PlayEvent::play && event != PlayEvent::complete)
     return std::unexpected(bad_input("event: unknown value " + std::to_string(static_cast<int>(event))));
   auto found = assignment(child_id, assignment_id);
   if (!found) return std::unexpected(found.error());
-  if (event == PlayEvent::complete) item = -1;
+  if (event == PlayEvent::complete)
+    item = -1;
   else if (item < 0 || item >= found->item_count)
     return std::unexpected(bad_input("item: " + std::to_string(item) + " is not 0-" + std::to_string(found->item_count - 1) +
                                      " (the drill has " + std::to_string(found->item_count) + " items)"));
   Play play{0, assignment_id, item, event, now_s};
   auto done = detail::in_transaction(db_, [&]() -> Result<void> {
-    auto insert = detail::prepare(
-        db_, "INSERT INTO plays (assignment_id, item, event, at_s) VALUES (?1, ?2, ?3, ?4) RETURNING id");
+    auto insert = detail::prepare(db_, "INSERT INTO plays (assignment_id, item, event, at_s) VALUES (?1, ?2, ?3, ?4) RETURNING id");
     if (!insert) return std::unexpected(insert.error());
     auto row = detail::step(insert->bind(1, assignment_id).bind(2, item).bind(3, to_string(event)).bind(4, now_s));
     if (!row) return std::unexpected(row.error());

@@ -93,22 +93,20 @@ Result<ErrorRecord> record_of(store::Database& db, std::int64_t child_id, std::i
   auto found = detail::rows<ErrorRecord>(stmt->bind(1, record_id).bind(2, child_id), read_record);
   if (!found) return std::unexpected(found.error());
   if (found->empty())
-    return std::unexpected(
-        not_found("record " + std::to_string(record_id) + " of child " + std::to_string(child_id) + " not found"));
+    return std::unexpected(not_found("record " + std::to_string(record_id) + " of child " + std::to_string(child_id) + " not found"));
   return std::move(found->front());
 }
 
 }  // namespace
 
-Result<ErrorRecord> Records::add_record(std::int64_t child_id, const NewRecord& record, std::int64_t actor_user_id,
-                                        std::int64_t now_s) {
+Result<ErrorRecord> Records::add_record(std::int64_t child_id, const NewRecord& record, std::int64_t actor_user_id, std::int64_t now_s) {
   auto target = detail::parse_field("target", record.target);
   if (!target) return std::unexpected(target.error());
   auto produced = detail::parse_field("produced", record.produced);
   if (!produced) return std::unexpected(produced.error());
   if (produced->syllables != target->syllables)
-    return std::unexpected(bad_input("produced: " + std::to_string(produced->syllables) + " syllables, the target has " +
-                                     std::to_string(target->syllables)));
+    return std::unexpected(
+        bad_input("produced: " + std::to_string(produced->syllables) + " syllables, the target has " + std::to_string(target->syllables)));
   const std::string date = record.date.empty() ? detail::utc_date(now_s) : record.date;
   if (auto ok = detail::check_date("date", date, now_s, true); !ok) return std::unexpected(ok.error());
   if (auto ok = detail::check_text("note", record.note, kNoteRule); !ok) return std::unexpected(ok.error());
@@ -149,8 +147,7 @@ Result<void> Records::delete_record(std::int64_t child_id, std::int64_t record_i
 
 Result<void> Records::truncate_wal() { return detail::truncate_wal(db_); }
 
-Result<ErrorRecord> Records::set_audio(std::int64_t child_id, std::int64_t record_id, std::string_view wav,
-                                       std::int64_t now_s) {
+Result<ErrorRecord> Records::set_audio(std::int64_t child_id, std::int64_t record_id, std::string_view wav, std::int64_t now_s) {
   if (auto ok = check_wav(wav); !ok) return std::unexpected(ok.error());
   if (auto found = record_of(db_, child_id, record_id); !found) return std::unexpected(found.error());
   // Replacing audio frees the old one's pages: zeroed, not left readable.

@@ -48,8 +48,8 @@ Result<Child> read_child(const store::Statement& row) {
   const std::string hearing = row.text(4);
   const auto parsed = parse_hearing(hearing);
   if (!parsed)
-    return std::unexpected(RecordsError{RecordsError::Kind::failure, "store: child " + std::to_string(c.id) +
-                                                                         " has an unknown hearing '" + hearing + "'"});
+    return std::unexpected(
+        RecordsError{RecordsError::Kind::failure, "store: child " + std::to_string(c.id) + " has an unknown hearing '" + hearing + "'"});
   c.hearing = *parsed;
   c.notes = row.text(5);
   c.consent = Consent{row.text(6), row.text(7), row.integer(8), row.integer(9)};
@@ -68,8 +68,8 @@ Result<std::vector<Child>> query_children(store::Database& db, std::string_view 
 
 Result<void> check_birth_year(int year) {
   if (year >= kMinBirthYear && year <= kMaxBirthYear) return {};
-  return std::unexpected(bad_input("birth_year: " + std::to_string(year) + " is not " + std::to_string(kMinBirthYear) +
-                                   "-" + std::to_string(kMaxBirthYear)));
+  return std::unexpected(
+      bad_input("birth_year: " + std::to_string(year) + " is not " + std::to_string(kMinBirthYear) + "-" + std::to_string(kMaxBirthYear)));
 }
 
 Result<void> check_hearing(Hearing h) {
@@ -166,10 +166,9 @@ Result<Child> Records::add_child(const NewChild& child, std::int64_t actor_user_
     if (!user) return std::unexpected(user.error());
     const std::string name = "child-" + std::to_string(id);
     if (auto ok = detail::run(user->bind(1, id).bind(2, std::string_view(name)).bind(3, now_s)); !ok) return ok;
-    auto insert = detail::prepare(
-        db_,
-        "INSERT INTO children (user_id, pseudonym, birth_year, hearing, notes, consent_given_by, consent_date,"
-        " consent_recorded_by, consent_recorded_s, created_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?9)");
+    auto insert = detail::prepare(db_,
+                                  "INSERT INTO children (user_id, pseudonym, birth_year, hearing, notes, consent_given_by, consent_date,"
+                                  " consent_recorded_by, consent_recorded_s, created_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?9)");
     if (!insert) return std::unexpected(insert.error());
     insert->bind(1, id).bind(2, std::string_view(child.pseudonym)).bind(3, child.birth_year).bind(4, to_string(child.hearing));
     insert->bind(5, std::string_view(child.notes)).bind(6, std::string_view(child.consent_given_by));
@@ -225,8 +224,7 @@ Result<Child> Records::update_child(std::int64_t child_id, const ChildPatch& pat
       return detail::run(*stmt);
     };
     if (patch.pseudonym)
-      if (auto ok = set("pseudonym", [&](store::Statement& s) { s.bind(2, std::string_view(*patch.pseudonym)); }); !ok)
-        return ok;
+      if (auto ok = set("pseudonym", [&](store::Statement& s) { s.bind(2, std::string_view(*patch.pseudonym)); }); !ok) return ok;
     if (patch.birth_year)
       if (auto ok = set("birth_year", [&](store::Statement& s) { s.bind(2, *patch.birth_year); }); !ok) return ok;
     if (patch.hearing)
@@ -270,8 +268,7 @@ Result<ChildData> Records::child_data(std::int64_t child_id) {
     auto assignments = detail::query_assignments(db_, "WHERE a.child_id = ?1 ORDER BY a.id", child_id);
     if (!assignments) return std::unexpected(assignments.error());
     data.assignments = std::move(*assignments);
-    auto drills = detail::query_drills(
-        db_, "WHERE d.id IN (SELECT drill_id FROM assignments WHERE child_id = ?1) ORDER BY d.id", child_id);
+    auto drills = detail::query_drills(db_, "WHERE d.id IN (SELECT drill_id FROM assignments WHERE child_id = ?1) ORDER BY d.id", child_id);
     if (!drills) return std::unexpected(drills.error());
     data.drills = std::move(*drills);
     auto plays = detail::query_plays(db_, child_id);

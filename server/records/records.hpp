@@ -36,12 +36,12 @@ template <typename T>
 using Result = std::expected<T, RecordsError>;
 
 // Limits, also checked by the schema's CHECK constraints.
-inline constexpr std::size_t kMaxPseudonymLength = 64;    // code points
-inline constexpr std::size_t kMaxNotesLength = 4000;      // code points
-inline constexpr std::size_t kMaxTextLength = 200;        // bytes of a target or produced text, as given and
-                                                          // tone-numbered (a drill item's text too)
-inline constexpr std::size_t kMaxNoteLength = 500;        // code points of an error record's note
-inline constexpr std::size_t kMaxDrillNameLength = 100;   // code points
+inline constexpr std::size_t kMaxPseudonymLength = 64;   // code points
+inline constexpr std::size_t kMaxNotesLength = 4000;     // code points
+inline constexpr std::size_t kMaxTextLength = 200;       // bytes of a target or produced text, as given and
+                                                         // tone-numbered (a drill item's text too)
+inline constexpr std::size_t kMaxNoteLength = 500;       // code points of an error record's note
+inline constexpr std::size_t kMaxDrillNameLength = 100;  // code points
 inline constexpr std::size_t kMaxDrillItems = 100;
 inline constexpr int kMaxRepetitions = 20;
 inline constexpr std::size_t kMaxAudioBytes = 1'000'000;  // ~30 s of 16 kHz 16-bit mono, as the paper recorded
@@ -54,22 +54,22 @@ std::string_view to_string(Hearing h);
 std::optional<Hearing> parse_hearing(std::string_view s);
 
 struct Consent {
-  std::string given_by;           // "parent" or "guardian"
-  std::string date;               // "YYYY-MM-DD", when it was given
-  std::int64_t recorded_by = 0;   // the user who recorded it (0: the system)
+  std::string given_by;          // "parent" or "guardian"
+  std::string date;              // "YYYY-MM-DD", when it was given
+  std::int64_t recorded_by = 0;  // the user who recorded it (0: the system)
   std::int64_t recorded_s = 0;
 };
 
 struct Child {
-  std::int64_t id = 0;            // = the child's user id (auth::User, role child)
-  std::string login_name;         // the child user's name, "child-17" (generated)
-  std::string pseudonym;          // how the clinic calls the child, 1-64 code points, any script ("小明")
+  std::int64_t id = 0;     // = the child's user id (auth::User, role child)
+  std::string login_name;  // the child user's name, "child-17" (generated)
+  std::string pseudonym;   // how the clinic calls the child, 1-64 code points, any script ("小明")
   int birth_year = 0;
   Hearing hearing = Hearing::none;
-  std::string notes;              // free text, up to kMaxNotesLength code points
+  std::string notes;  // free text, up to kMaxNotesLength code points
   Consent consent;
   std::vector<std::int64_t> teacher_ids;  // users of role teacher, ascending
-  bool disabled = false;          // the child user is disabled (no sign-in)
+  bool disabled = false;                  // the child user is disabled (no sign-in)
   std::int64_t created_s = 0;
 };
 
@@ -78,8 +78,8 @@ struct NewChild {
   int birth_year = 0;
   Hearing hearing = Hearing::none;
   std::string notes;
-  std::string consent_given_by;   // "parent" | "guardian"
-  std::string consent_date;       // "YYYY-MM-DD", not after today
+  std::string consent_given_by;           // "parent" | "guardian"
+  std::string consent_date;               // "YYYY-MM-DD", not after today
   std::vector<std::int64_t> teacher_ids;  // each an enabled user of role teacher; may be empty
 };
 
@@ -108,8 +108,8 @@ struct ErrorRecord {
   std::string target;    // "zhi1"
   std::string produced;  // "zi1"
   std::vector<std::string> kinds;
-  std::string date;      // "YYYY-MM-DD" of the attempt
-  std::string note;      // up to 500 code points
+  std::string date;  // "YYYY-MM-DD" of the attempt
+  std::string note;  // up to 500 code points
   std::int64_t recorded_by = 0;
   std::int64_t created_s = 0;
   std::int64_t audio_bytes = 0;  // 0: no audio
@@ -134,15 +134,15 @@ Result<void> check_wav(std::string_view bytes);
 // Drills ----------------------------------------------------------------------------------------------------
 // An ordered list of items: a text to watch, or a pair of texts to compare side by side; each repeated.
 struct DrillItem {
-  std::string text;      // tone-numbered after parsing, like records
-  std::string pair_with; // empty: a single text; else the second text of a pair
-  int repetitions = 1;   // 1-kMaxRepetitions
+  std::string text;       // tone-numbered after parsing, like records
+  std::string pair_with;  // empty: a single text; else the second text of a pair
+  int repetitions = 1;    // 1-kMaxRepetitions
 };
 
 struct Drill {
   std::int64_t id = 0;
-  std::string name;      // 1-100 code points
-  std::string source;    // "hand", "library" or "proposed": how it was made
+  std::string name;    // 1-100 code points
+  std::string source;  // "hand", "library" or "proposed": how it was made
   std::int64_t created_by = 0;
   std::int64_t created_s = 0;
   std::int64_t updated_s = 0;
@@ -164,9 +164,9 @@ struct Assignment {
   std::string due_date;  // "YYYY-MM-DD"
   std::int64_t assigned_by = 0;
   std::int64_t assigned_s = 0;
-  std::int64_t completed_s = 0;   // 0: not completed
-  int plays = 0;                  // play events logged
-  int items_played = 0;           // distinct items with at least one play
+  std::int64_t completed_s = 0;  // 0: not completed
+  int plays = 0;                 // play events logged
+  int items_played = 0;          // distinct items with at least one play
   int item_count = 0;
 };
 
@@ -175,7 +175,7 @@ enum class PlayEvent { play, complete };  // complete: the child finished the wh
 struct Play {
   std::int64_t id = 0;
   std::int64_t assignment_id = 0;
-  int item = -1;          // 0-based item index for play, -1 for complete
+  int item = -1;  // 0-based item index for play, -1 for complete
   PlayEvent event = PlayEvent::play;
   std::int64_t at_s = 0;
 };
@@ -183,10 +183,10 @@ struct Play {
 // Everything stored about one child, for export and for analysis.
 struct ChildData {
   Child child;
-  std::vector<ErrorRecord> records;          // by date, then id
-  std::vector<Assignment> assignments;       // by id
-  std::vector<Drill> drills;                 // the drills its assignments name
-  std::vector<Play> plays;                   // by id
+  std::vector<ErrorRecord> records;     // by date, then id
+  std::vector<Assignment> assignments;  // by id
+  std::vector<Drill> drills;            // the drills its assignments name
+  std::vector<Play> plays;              // by id
 };
 
 class Records {
@@ -208,8 +208,7 @@ class Records {
   Result<ChildData> child_data(std::int64_t child_id);
 
   // Error records of one child: not_found when record_id is not child_id's.
-  Result<ErrorRecord> add_record(std::int64_t child_id, const NewRecord& record, std::int64_t actor_user_id,
-                                 std::int64_t now_s);
+  Result<ErrorRecord> add_record(std::int64_t child_id, const NewRecord& record, std::int64_t actor_user_id, std::int64_t now_s);
   Result<std::vector<ErrorRecord>> list_records(std::int64_t child_id);  // by date, then id
   Result<void> delete_record(std::int64_t child_id, std::int64_t record_id);
   // check_wav() first; replaces any earlier audio of the record.
@@ -232,8 +231,8 @@ class Records {
 
   // Assignments: due_date "YYYY-MM-DD" (may be today or later, not earlier). A drill_id naming no drill is
   // bad_input ("drill_id: no drill 5": it comes in the body), a child_id naming no child not_found.
-  Result<Assignment> assign(std::int64_t child_id, std::int64_t drill_id, std::string_view due_date,
-                            std::int64_t actor_user_id, std::int64_t now_s);
+  Result<Assignment> assign(std::int64_t child_id, std::int64_t drill_id, std::string_view due_date, std::int64_t actor_user_id,
+                            std::int64_t now_s);
   Result<std::vector<Assignment>> list_assignments(std::int64_t child_id);  // by due date, then id
   Result<Assignment> assignment(std::int64_t child_id, std::int64_t assignment_id);
   Result<void> delete_assignment(std::int64_t child_id, std::int64_t assignment_id);

@@ -52,8 +52,7 @@ Result<void> truncate_wal(store::Database& db) {
   if (!row) return std::unexpected(row.error());
   // One row: busy (1 when a reader or writer kept the checkpoint from completing), WAL frames, frames copied.
   if (*row && stmt->integer(0) != 0)
-    return std::unexpected(RecordsError{RecordsError::Kind::failure,
-                                        "store: " + db.name() + ": the WAL could not be checkpointed (busy)"});
+    return std::unexpected(RecordsError{RecordsError::Kind::failure, "store: " + db.name() + ": the WAL could not be checkpointed (busy)"});
   return {};
 }
 
@@ -72,8 +71,8 @@ Result<void> check_text(std::string_view field, std::string_view value, const Te
   if (n < rule.min_code_points)
     return std::unexpected(bad_input(name + ": " + std::to_string(n) + " characters, " + range + " are required"));
   if (n > rule.max_code_points)
-    return std::unexpected(bad_input(name + ": " + std::to_string(n) + " characters, at most " +
-                                     std::to_string(rule.max_code_points) + " are allowed"));
+    return std::unexpected(
+        bad_input(name + ": " + std::to_string(n) + " characters, at most " + std::to_string(rule.max_code_points) + " are allowed"));
   const bool blank = std::all_of(decoded->begin(), decoded->end(), [](const text::CodePoint& cp) {
     return cp.value == ' ' || cp.value == '\n' || cp.value == '\t' || cp.value == 0x3000;
   });
@@ -113,8 +112,7 @@ std::string utc_date(std::int64_t now_s) {
 
 Result<void> check_date(std::string_view field, std::string_view date, std::int64_t now_s, bool not_after_today) {
   const std::string name(field);
-  if (!is_calendar_date(date))
-    return std::unexpected(bad_input(name + ": " + quoted(date) + " is not a calendar date YYYY-MM-DD"));
+  if (!is_calendar_date(date)) return std::unexpected(bad_input(name + ": " + quoted(date) + " is not a calendar date YYYY-MM-DD"));
   const std::string today = utc_date(now_s);
   // Fixed-width dates compare as strings.
   if (not_after_today && date > std::string_view(today))
@@ -127,15 +125,15 @@ Result<void> check_date(std::string_view field, std::string_view date, std::int6
 Result<ParsedText> parse_field(std::string_view field, std::string_view input) {
   const std::string name(field);
   if (input.size() > kMaxTextLength)
-    return std::unexpected(bad_input(name + ": " + std::to_string(input.size()) + " bytes, at most " +
-                                     std::to_string(kMaxTextLength) + " are allowed"));
+    return std::unexpected(
+        bad_input(name + ": " + std::to_string(input.size()) + " bytes, at most " + std::to_string(kMaxTextLength) + " are allowed"));
   auto syllables = text::parse_text(input);
   if (!syllables) return std::unexpected(bad_input(name + ": " + text::format_error(syllables.error())));
   if (syllables->empty()) return std::unexpected(bad_input(name + ": no syllables"));
   ParsedText parsed{text::to_tone_numbered(*syllables), syllables->size()};
   if (parsed.tone_numbered.size() > kMaxTextLength)
-    return std::unexpected(bad_input(name + ": " + std::to_string(parsed.tone_numbered.size()) +
-                                     " bytes tone-numbered, at most " + std::to_string(kMaxTextLength) + " are allowed"));
+    return std::unexpected(bad_input(name + ": " + std::to_string(parsed.tone_numbered.size()) + " bytes tone-numbered, at most " +
+                                     std::to_string(kMaxTextLength) + " are allowed"));
   return parsed;
 }
 

@@ -83,8 +83,7 @@ Result<Format> check_fmt(std::string_view fmt) {
       return std::unexpected(wrong("extensible format with a subformat other than PCM; only PCM is supported"));
     const int valid_bits = u16(fmt, 18);
     if (valid_bits < 1 || valid_bits > f.bits)
-      return std::unexpected(wrong(std::to_string(valid_bits) + " valid bits in " + std::to_string(f.bits) +
-                                   "-bit samples"));
+      return std::unexpected(wrong(std::to_string(valid_bits) + " valid bits in " + std::to_string(f.bits) + "-bit samples"));
   } else if (tag == kFormatFloat) {
     return std::unexpected(wrong("format 3 (IEEE float); only PCM (1, or extensible PCM) is supported"));
   } else if (tag != kFormatPcm) {
@@ -97,11 +96,11 @@ Result<Format> check_fmt(std::string_view fmt) {
   if (f.bits != 8 && f.bits != 16 && f.bits != 24 && f.bits != 32)
     return std::unexpected(wrong(std::to_string(f.bits) + " bits per sample; 8, 16, 24 or 32 are supported"));
   if (f.block_align != f.channels * f.bits / 8)
-    return std::unexpected(wrong("block align " + std::to_string(f.block_align) + " does not match " +
-                                 std::to_string(f.channels) + " channels of " + std::to_string(f.bits) + " bits"));
+    return std::unexpected(wrong("block align " + std::to_string(f.block_align) + " does not match " + std::to_string(f.channels) +
+                                 " channels of " + std::to_string(f.bits) + " bits"));
   if (byte_rate != static_cast<std::uint32_t>(f.rate_Hz) * static_cast<std::uint32_t>(f.block_align))
-    return std::unexpected(wrong("byte rate " + std::to_string(byte_rate) + " does not match " +
-                                 std::to_string(f.rate_Hz) + " Hz of " + std::to_string(f.block_align) + "-byte frames"));
+    return std::unexpected(wrong("byte rate " + std::to_string(byte_rate) + " does not match " + std::to_string(f.rate_Hz) + " Hz of " +
+                                 std::to_string(f.block_align) + "-byte frames"));
   return f;
 }
 
@@ -109,27 +108,25 @@ Result<Format> check_fmt(std::string_view fmt) {
 
 Result<void> check_wav(std::string_view bytes) {
   if (bytes.size() > kMaxAudioBytes)
-    return std::unexpected(wrong(std::to_string(bytes.size()) + " bytes, at most " + std::to_string(kMaxAudioBytes) +
-                                 " are allowed"));
+    return std::unexpected(wrong(std::to_string(bytes.size()) + " bytes, at most " + std::to_string(kMaxAudioBytes) + " are allowed"));
   if (bytes.size() < kRiffHeaderBytes || bytes.substr(0, 4) != "RIFF" || bytes.substr(8, 4) != "WAVE")
     return std::unexpected(wrong("not a RIFF/WAVE file"));
   const std::uint64_t riff_end = std::uint64_t{u32(bytes, 4)} + 8;
   if (riff_end != bytes.size())
-    return std::unexpected(wrong("RIFF size " + std::to_string(u32(bytes, 4)) + " does not match the file's " +
-                                 std::to_string(bytes.size()) + " bytes"));
+    return std::unexpected(
+        wrong("RIFF size " + std::to_string(u32(bytes, 4)) + " does not match the file's " + std::to_string(bytes.size()) + " bytes"));
 
   std::optional<Format> format;
   bool has_data = false;
   std::size_t at = kRiffHeaderBytes;
   while (at < bytes.size()) {
-    if (bytes.size() - at < kChunkHeaderBytes)
-      return std::unexpected(wrong("truncated chunk header at byte " + std::to_string(at)));
+    if (bytes.size() - at < kChunkHeaderBytes) return std::unexpected(wrong("truncated chunk header at byte " + std::to_string(at)));
     const std::string_view id = bytes.substr(at, 4);
     const std::uint64_t size = u32(bytes, at + 4);
     const std::uint64_t body = at + kChunkHeaderBytes;
     if (size > bytes.size() - body)
-      return std::unexpected(wrong("chunk " + chunk_name(id) + " at byte " + std::to_string(at) + " claims " +
-                                   std::to_string(size) + " bytes, past the end of the file"));
+      return std::unexpected(wrong("chunk " + chunk_name(id) + " at byte " + std::to_string(at) + " claims " + std::to_string(size) +
+                                   " bytes, past the end of the file"));
     const std::string_view content = bytes.substr(body, size);
     if (id == "fmt ") {
       if (format) return std::unexpected(wrong("two fmt chunks"));

@@ -57,8 +57,7 @@ std::expected<std::unique_ptr<EglContext>, std::string> EglContext::create() {
   const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   if (client_extensions == nullptr || std::strstr(client_extensions, "EGL_MESA_platform_surfaceless") == nullptr)
     return std::unexpected(std::string("no EGL display (the EGL library has no EGL_MESA_platform_surfaceless)"));
-  auto get_platform_display =
-      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
   if (get_platform_display == nullptr) return std::unexpected(std::string("no EGL display (no eglGetPlatformDisplayEXT)"));
   EGLDisplay display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   if (display == EGL_NO_DISPLAY) return std::unexpected(failed("no EGL display"));
@@ -77,8 +76,18 @@ std::expected<std::unique_ptr<EglContext>, std::string> EglContext::create() {
   };
   if (!eglBindAPI(EGL_OPENGL_ES_API)) return fail("eglBindAPI(EGL_OPENGL_ES_API) failed");
   // The default EGL_SURFACE_TYPE (EGL_WINDOW_BIT) matches no config on the surfaceless platform.
-  const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_ES3_BIT,
-                                      EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
+  const EGLint config_attributes[] = {EGL_SURFACE_TYPE,
+                                      EGL_PBUFFER_BIT,
+                                      EGL_RENDERABLE_TYPE,
+                                      EGL_OPENGL_ES3_BIT,
+                                      EGL_RED_SIZE,
+                                      8,
+                                      EGL_GREEN_SIZE,
+                                      8,
+                                      EGL_BLUE_SIZE,
+                                      8,
+                                      EGL_ALPHA_SIZE,
+                                      8,
                                       EGL_NONE};
   EGLConfig config = nullptr;
   EGLint configs = 0;
@@ -89,8 +98,7 @@ std::expected<std::unique_ptr<EglContext>, std::string> EglContext::create() {
   if (context == EGL_NO_CONTEXT) return fail("no OpenGL ES 3 context: eglCreateContext failed");
   self->context_ = context;
   // No surface at all (EGL_KHR_surfaceless_context): the renderer draws into framebuffer objects.
-  if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context))
-    return fail("eglMakeCurrent without a surface failed");
+  if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) return fail("eglMakeCurrent without a surface failed");
   const auto gl_string = [](GLenum name) {
     const auto* s = reinterpret_cast<const char*>(glGetString(name));
     return std::string(s != nullptr ? s : "?");

@@ -11,7 +11,9 @@ struct Image {
   int height = 0;
   std::vector<std::uint8_t> rgba;  // width * height * 4 bytes
 
-  std::size_t offset(int x, int y) const { return (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4; }
+  std::size_t offset(int x, int y) const {
+    return (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4;
+  }
 };
 
 // Copies src into dst with src's top-left corner at (x, y); src must fit inside dst.

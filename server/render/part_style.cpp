@@ -24,9 +24,7 @@ PartStyle part_style(mesh::Part part, Camera camera) {
       style.translucent = true;
       style.render_order = kJawRenderOrder;
       break;
-    case mesh::Part::tongue:
-      style.rgb = kTongueRgb;
-      break;
+    case mesh::Part::tongue: style.rgb = kTongueRgb; break;
     case mesh::Part::upper_teeth:
     case mesh::Part::lower_teeth:
       if (camera == Camera::side) {
@@ -34,8 +32,7 @@ PartStyle part_style(mesh::Part part, Camera camera) {
         style.translucent = true;
       }
       break;
-    default:
-      break;
+    default: break;
   }
   return style;
 }

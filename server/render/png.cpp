@@ -2,9 +2,9 @@
 
 #include <png.h>
 
+#include <fmt/format.h>
 #include <cstdlib>
 #include <cstring>
-#include <fmt/format.h>
 
 namespace fayin::render {
 namespace {
@@ -36,8 +36,7 @@ std::expected<std::string, std::string> encode_png(const Image& image) {
 std::expected<Image, std::string> decode_png(std::string_view bytes) {
   png_image png{};
   png.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size()))
-    return std::unexpected(std::string("png: read: ") + png.message);
+  if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) return std::unexpected(std::string("png: read: ") + png.message);
   // Larger sides would overflow PNG_IMAGE_SIZE's 32-bit product; no render comes near it.
   if (png.width > kMaxDecodedSide || png.height > kMaxDecodedSide) {
     png_image_free(&png);

@@ -22,7 +22,10 @@ std::vector<float> to_floats(const mesh::Vertices& v) {
 // three.js BufferGeometry.computeVertexNormals: the sum of the (area-weighted) face normals around each vertex.
 std::vector<float> area_weighted_normals(const std::vector<float>& p, const mesh::Triangles& triangles) {
   std::vector<float> n(p.size(), 0.0f);
-  const auto at = [&](int v) { return Eigen::Vector3f(p[3 * static_cast<std::size_t>(v)], p[3 * static_cast<std::size_t>(v) + 1], p[3 * static_cast<std::size_t>(v) + 2]); };
+  const auto at = [&](int v) {
+    return Eigen::Vector3f(p[3 * static_cast<std::size_t>(v)], p[3 * static_cast<std::size_t>(v) + 1],
+                           p[3 * static_cast<std::size_t>(v) + 2]);
+  };
   for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
     const int a = triangles(t, 0), b = triangles(t, 1), c = triangles(t, 2);
     const Eigen::Vector3f face = (at(b) - at(a)).cross(at(c) - at(a));
@@ -57,8 +60,8 @@ std::expected<DecodedFrame, std::string> decode_frame(const stream::Clip& clip, 
     if (parsed->header.vertex_count != vertex_count)
       return std::unexpected(where + std::to_string(parsed->header.vertex_count) + " vertices, the layout has " +
                              std::to_string(vertex_count));
-    auto decoded = parsed->header.keyframe() ? stream::decode_keyframe(parsed->payload, out.codes)
-                                              : stream::apply_delta(parsed->payload, out.codes);
+    auto decoded =
+        parsed->header.keyframe() ? stream::decode_keyframe(parsed->payload, out.codes) : stream::apply_delta(parsed->payload, out.codes);
     if (!decoded) return std::unexpected(where + decoded.error());
     out.jaw_angle_rad = parsed->header.jaw_angle_rad;
     out.time_us = parsed->header.time_us;

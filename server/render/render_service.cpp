@@ -72,9 +72,7 @@ struct RenderService::State {
   static void answer(Job& job, RenderResult result) {
     try {
       job.done(std::move(result));
-    } catch (const std::exception& e) {
-      spdlog::error("event=render_callback_threw error=\"{}\"", e.what());
-    } catch (...) {
+    } catch (const std::exception& e) { spdlog::error("event=render_callback_threw error=\"{}\"", e.what()); } catch (...) {
       spdlog::error("event=render_callback_threw");
     }
   }
@@ -116,8 +114,8 @@ struct RenderService::State {
       }
     }
     if (is_stopping) return done(stopping_error());
-    done(std::unexpected(RenderError{RenderError::Kind::busy,
-                                     "render queue full (" + std::to_string(max_pending) + " waiting): try again later"}));
+    done(std::unexpected(
+        RenderError{RenderError::Kind::busy, "render queue full (" + std::to_string(max_pending) + " waiting): try again later"}));
   }
 };
 
@@ -160,9 +158,8 @@ void RenderService::frame_png(std::shared_ptr<const stream::Clip> clip, double t
     done(std::unexpected(std::move(*bad)));
     return;
   }
-  state_->submit([clip = std::move(clip), t_s, view, width, height](Renderer& r) {
-    return r.frame_png(*clip, t_s, view, width, height);
-  }, done);
+  state_->submit([clip = std::move(clip), t_s, view, width, height](Renderer& r) { return r.frame_png(*clip, t_s, view, width, height); },
+                 done);
 }
 
 void RenderService::sheet_png(std::shared_ptr<const stream::Clip> clip, std::function<void(RenderResult)> done) {

@@ -21,7 +21,7 @@ inline constexpr std::size_t kMaxPendingRenders = 16;
 class RenderService {
  public:
   struct Options {
-    bool enabled = true;                       // false: unavailable, no thread, no EGL
+    bool enabled = true;  // false: unavailable, no thread, no EGL
     std::size_t max_pending = kMaxPendingRenders;
   };
 

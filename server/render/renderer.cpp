@@ -2,11 +2,11 @@
 
 #include <GLES3/gl3.h>
 
+#include <fmt/format.h>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
 #include <vector>
 
 #include "render/camera.hpp"
@@ -116,7 +116,7 @@ struct GpuPart {
 
 struct Target {
   int width = 0, height = 0;
-  GLuint multisampled = 0, resolved = 0;  // framebuffers
+  GLuint multisampled = 0, resolved = 0;         // framebuffers
   GLuint color_ms = 0, depth_ms = 0, color = 0;  // renderbuffers
 };
 
@@ -140,8 +140,7 @@ std::expected<GLuint, std::string> compile(GLenum kind, const char* source) {
 struct Renderer::Gl {
   std::unique_ptr<EglContext> egl;
   GLuint program = 0;
-  GLint u_view_projection = -1, u_base_color = -1, u_eye = -1, u_light_direction = -1, u_headlight = -1, u_sky = -1,
-        u_ground = -1;
+  GLint u_view_projection = -1, u_base_color = -1, u_eye = -1, u_light_direction = -1, u_headlight = -1, u_sky = -1, u_ground = -1;
   GLint samples = 1;
   Target target;
   // The head whose triangles are in the index buffers: held, so that its address names it while it is cached.
@@ -279,9 +278,11 @@ struct Renderer::Gl {
   void upload(const std::vector<PosedPart>& posed) {
     for (std::size_t i = 0; i < parts.size(); ++i) {
       glBindBuffer(GL_ARRAY_BUFFER, parts[i].positions);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(posed[i].positions_mm.size() * sizeof(float)), posed[i].positions_mm.data(), GL_STREAM_DRAW);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(posed[i].positions_mm.size() * sizeof(float)), posed[i].positions_mm.data(),
+                   GL_STREAM_DRAW);
       glBindBuffer(GL_ARRAY_BUFFER, parts[i].normals);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(posed[i].normals.size() * sizeof(float)), posed[i].normals.data(), GL_STREAM_DRAW);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(posed[i].normals.size() * sizeof(float)), posed[i].normals.data(),
+                   GL_STREAM_DRAW);
     }
   }
 
@@ -382,12 +383,10 @@ std::expected<std::unique_ptr<Renderer>, std::string> Renderer::create() {
 
 const std::string& Renderer::description() const { return gl_->egl->description(); }
 
-std::expected<Image, RenderError> Renderer::render_frame(const stream::Clip& clip, double t_s, View view, int width,
-                                                         int height) {
+std::expected<Image, RenderError> Renderer::render_frame(const stream::Clip& clip, double t_s, View view, int width, int height) {
   if (auto bad = check_frame_request(clip, t_s, width, height)) return std::unexpected(*bad);
   if (auto posed = gl_->pose(clip, frame_at(clip, t_s)); !posed) return std::unexpected(posed.error());
-  if (auto target = gl_->use_target(width, height); !target)
-    return std::unexpected(RenderError{RenderError::Kind::failed, target.error()});
+  if (auto target = gl_->use_target(width, height); !target) return std::unexpected(RenderError{RenderError::Kind::failed, target.error()});
   if (view == View::both) {
     const int left = width / 2;
     gl_->draw(Camera::front, 0, 0, left, height);

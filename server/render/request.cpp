@@ -26,8 +26,7 @@ std::optional<RenderError> check_frame_request(const stream::Clip& clip, double 
   const double duration_s = clip.timeline.duration_s;
   // Written so that NaN fails too.
   if (!(t_s >= 0.0 && t_s <= duration_s))
-    return RenderError{RenderError::Kind::bad_request,
-                       fmt::format("t: {} s is outside clip {} (0 to {} s)", t_s, clip.id, duration_s)};
+    return RenderError{RenderError::Kind::bad_request, fmt::format("t: {} s is outside clip {} (0 to {} s)", t_s, clip.id, duration_s)};
   for (const auto& [field, side] : {std::pair{"width", width}, std::pair{"height", height}})
     if (side < kMinImageSide || side > kMaxImageSide)
       return RenderError{RenderError::Kind::bad_request,

@@ -1,7 +1,7 @@
 #include "render/sheet.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
 #include "render/posed_head.hpp"
 
@@ -27,8 +27,7 @@ std::optional<RenderError> check_sheet_request(const stream::Clip& clip) {
   if (segments == 0) return RenderError{RenderError::Kind::bad_request, "sheet: clip " + clip.id + " has no phoneme segments"};
   if (segments > kMaxSheetCells)
     return RenderError{RenderError::Kind::bad_request,
-                       fmt::format("sheet: clip {} has {} phoneme segments, a sheet shows at most {}", clip.id, segments,
-                                   kMaxSheetCells)};
+                       fmt::format("sheet: clip {} has {} phoneme segments, a sheet shows at most {}", clip.id, segments, kMaxSheetCells)};
   if (clip.frames.empty()) return RenderError{RenderError::Kind::bad_request, "clip " + clip.id + " has no frames"};
   return std::nullopt;
 }

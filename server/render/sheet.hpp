@@ -27,7 +27,7 @@ struct SheetCell {
   std::size_t segment = 0;  // index into the clip's timeline.phonemes
   std::size_t frame = 0;    // the clip frame nearest the segment's key time
   int column = 0;
-  int row = 0;              // of cell pairs: the front cell's top is row * pair height
+  int row = 0;  // of cell pairs: the front cell's top is row * pair height
 };
 
 struct SheetLayout {

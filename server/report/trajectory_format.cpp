@@ -1,9 +1,9 @@
 #include "report/trajectory_format.hpp"
 #include "report/svg.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "text/front_end.hpp"
@@ -67,9 +67,8 @@ void write_csv(std::ostream& out, const TrajectoryReport& r) {
   const synth::Trajectories& traj = u.trajectories;
   out << "# fayin synth: " << one_line(r.text) << " (" << pinyin_of(u) << ")\n";
   out << "# " << provenance_note(r.speaker) << "\n";
-  out << "# model " << synth::to_string(r.model) << ", " << traj.fps << " fps, timing "
-      << pipeline::to_string(u.timing) << ", duration " << fmt::format("{:.3f}", u.timeline.duration_s)
-      << " s; positions in mm, head frame (x anterior, y left, z up)\n";
+  out << "# model " << synth::to_string(r.model) << ", " << traj.fps << " fps, timing " << pipeline::to_string(u.timing) << ", duration "
+      << fmt::format("{:.3f}", u.timeline.duration_s) << " s; positions in mm, head frame (x anterior, y left, z up)\n";
   out << "# timeline: phoneme start_s end_s key_s syllable\n";
   for (const synth::TimedPhoneme& p : u.timeline.phonemes)
     out << fmt::format("# {}\t{:.3f}\t{:.3f}\t{:.3f}\t{}\n", p.phoneme, p.start_s, p.end_s, p.key_s, p.syllable);
@@ -107,13 +106,21 @@ void write_json(std::ostream& out, const TrajectoryReport& r) {
   doc["units"] = "mm, head frame: x anterior, y left, z up";
   json syllables = json::array();
   for (const text::Syllable& s : u.syllables)
-    syllables.push_back({{"source", s.source}, {"column", s.column}, {"pinyin", s.pinyin}, {"initial", s.initial},
-                         {"final", s.final_name}, {"tone", s.tone}, {"phonemes", s.phonemes}});
+    syllables.push_back({{"source", s.source},
+                         {"column", s.column},
+                         {"pinyin", s.pinyin},
+                         {"initial", s.initial},
+                         {"final", s.final_name},
+                         {"tone", s.tone},
+                         {"phonemes", s.phonemes}});
   doc["syllables"] = std::move(syllables);
   json timeline = json::array();
   for (const synth::TimedPhoneme& p : u.timeline.phonemes)
-    timeline.push_back({{"phoneme", p.phoneme}, {"start_s", thousandths(p.start_s)}, {"end_s", thousandths(p.end_s)},
-                        {"key_s", thousandths(p.key_s)}, {"syllable", p.syllable}});
+    timeline.push_back({{"phoneme", p.phoneme},
+                        {"start_s", thousandths(p.start_s)},
+                        {"end_s", thousandths(p.end_s)},
+                        {"key_s", thousandths(p.key_s)},
+                        {"syllable", p.syllable}});
   doc["timeline"] = std::move(timeline);
   json sensors = json::array();
   for (const synth::SensorInfo& s : synth::articulatory_sensors()) sensors.push_back({{"role", s.role}, {"label", s.label}});
@@ -126,8 +133,7 @@ void write_json(std::ostream& out, const TrajectoryReport& r) {
   const std::vector<std::string_view> labels = frame_labels(u.timeline, traj.time_s);
   for (std::size_t i = 0; i < traj.frame_count(); ++i) {
     const synth::Pose pos = traj.position_mm(i);
-    out << (i ? "," : "") << fmt::format(R"({{"t":{},"phoneme":{},"positions_mm":[)", thousandths(traj.time_s[i]),
-                                         json(labels[i]).dump());
+    out << (i ? "," : "") << fmt::format(R"({{"t":{},"phoneme":{},"positions_mm":[)", thousandths(traj.time_s[i]), json(labels[i]).dump());
     for (int s = 0; s < synth::kSensorCount; ++s)
       out << (s ? "," : "") << fmt::format("[{},{},{}]", thousandths(pos(s, 0)), thousandths(pos(s, 1)), thousandths(pos(s, 2)));
     out << "]}";
@@ -152,33 +158,24 @@ void write_svg(std::ostream& out, const TrajectoryReport& r) {
       << '\n';
   out << R"(<rect width="100%" height="100%" fill="white"/>)" << '\n';
   out << fmt::format(R"(<text x="{}" y="20" font-size="15">{} ({}) — model {}, timing {}</text>)", kMarginLeft,
-                     xml_escape(one_line(r.text)), xml_escape(pinyin_of(u)), synth::to_string(r.model),
-                     pipeline::to_string(u.timing))
+                     xml_escape(one_line(r.text)), xml_escape(pinyin_of(u)), synth::to_string(r.model), pipeline::to_string(u.timing))
       << '\n';
-  out << fmt::format(R"(<text x="{}" y="38" fill="#a00">{}</text>)", kMarginLeft, xml_escape(provenance_note(r.speaker)))
-      << '\n';
-  out << fmt::format(R"(<text x="{}" y="56">displacement from rest, mm (±{:.0f}); x blue, y green, z red</text>)",
-                     kMarginLeft, extent)
+  out << fmt::format(R"(<text x="{}" y="38" fill="#a00">{}</text>)", kMarginLeft, xml_escape(provenance_note(r.speaker))) << '\n';
+  out << fmt::format(R"(<text x="{}" y="56">displacement from rest, mm (±{:.0f}); x blue, y green, z red</text>)", kMarginLeft, extent)
       << '\n';
   const double bottom = kMarginTop + synth::kSensorCount * (kPanelHeight + kPanelGap) - kPanelGap;
   for (const synth::TimedPhoneme& p : u.timeline.phonemes) {
-    out << fmt::format(R"(<line x1="{0:.1f}" y1="{1}" x2="{0:.1f}" y2="{2}" stroke="#ccc"/>)", x_of(p.start_s),
-                       kMarginTop, bottom)
-        << '\n';
-    out << fmt::format(R"(<text x="{:.1f}" y="{}" text-anchor="middle">{}</text>)", x_of(p.key_s), kMarginTop - 4,
-                       xml_escape(p.phoneme))
+    out << fmt::format(R"(<line x1="{0:.1f}" y1="{1}" x2="{0:.1f}" y2="{2}" stroke="#ccc"/>)", x_of(p.start_s), kMarginTop, bottom) << '\n';
+    out << fmt::format(R"(<text x="{:.1f}" y="{}" text-anchor="middle">{}</text>)", x_of(p.key_s), kMarginTop - 4, xml_escape(p.phoneme))
         << '\n';
   }
   for (int s = 0; s < synth::kSensorCount; ++s) {
     const double top = kMarginTop + s * (kPanelHeight + kPanelGap);
     const double mid = top + kPanelHeight / 2;
     const synth::SensorInfo& info = synth::articulatory_sensors()[s];
-    out << fmt::format(R"(<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#888"/>)", kMarginLeft, top,
-                       plot_w, kPanelHeight)
+    out << fmt::format(R"(<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#888"/>)", kMarginLeft, top, plot_w, kPanelHeight)
         << '\n';
-    out << fmt::format(R"(<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="#eee"/>)", kMarginLeft, mid,
-                       kMarginLeft + plot_w, mid)
-        << '\n';
+    out << fmt::format(R"(<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="#eee"/>)", kMarginLeft, mid, kMarginLeft + plot_w, mid) << '\n';
     out << fmt::format(R"(<text x="8" y="{:.1f}">{} ({})</text>)", mid + 4, info.role, info.label) << '\n';
     for (int a = 0; a < synth::kAxisCount; ++a) {
       out << fmt::format(R"(<polyline fill="none" stroke="{}" stroke-width="1.5" points=")", kAxisColours[a]);
@@ -189,8 +186,8 @@ void write_svg(std::ostream& out, const TrajectoryReport& r) {
       out << "\"/>\n";
     }
   }
-  out << fmt::format(R"(<text x="{}" y="{:.0f}">0 s</text><text x="{}" y="{:.0f}" text-anchor="end">{:.3f} s</text>)",
-                     kMarginLeft, bottom + 18, kMarginLeft + plot_w, bottom + 18, duration)
+  out << fmt::format(R"(<text x="{}" y="{:.0f}">0 s</text><text x="{}" y="{:.0f}" text-anchor="end">{:.3f} s</text>)", kMarginLeft,
+                     bottom + 18, kMarginLeft + plot_w, bottom + 18, duration)
       << "\n</svg>\n";
 }
 

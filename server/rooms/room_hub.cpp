@@ -22,7 +22,8 @@ using ws::error_message;
 using ws::text_of;
 
 std::size_t code_points(std::string_view utf8) {
-  return static_cast<std::size_t>(std::count_if(utf8.begin(), utf8.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+  return static_cast<std::size_t>(
+      std::count_if(utf8.begin(), utf8.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
 }
 
 }  // namespace
@@ -60,9 +61,9 @@ struct RoomHub::Room {
   struct Member {
     int id = 0;
     std::string name;
-    std::string as;                  // teacher (the owner), admin, child, parent
+    std::string as;  // teacher (the owner), admin, child, parent
     std::int64_t user_id = 0;
-    std::int64_t invite_id = 0;      // 0: the owner or an admin
+    std::int64_t invite_id = 0;  // 0: the owner or an admin
     std::map<ConnectionId, std::weak_ptr<Connection>> connections;
     std::optional<std::int64_t> frame;  // the last reported
     std::deque<std::int64_t> chat_ms;   // when its last kChatPerSecond chat messages came
@@ -105,7 +106,10 @@ struct RoomHub::Room {
   json members_json() const {
     json out = json::array();
     for (const auto& [id, m] : members)
-      out.push_back({{"member", m.id}, {"name", m.name}, {"as", m.as}, {"connected", !m.connections.empty()},
+      out.push_back({{"member", m.id},
+                     {"name", m.name},
+                     {"as", m.as},
+                     {"connected", !m.connections.empty()},
                      {"frame", m.frame ? json(*m.frame) : json(nullptr)}});
     return out;
   }
@@ -154,8 +158,10 @@ void RoomHub::post_locked(Outbox& out) {
   for (Outbox::Item& item : out.items) {
     auto c = item.to.lock();
     if (!c) continue;
-    if (item.code) c->close(item.code, item.reason);
-    else c->send(std::move(item.text));
+    if (item.code)
+      c->close(item.code, item.reason);
+    else
+      c->send(std::move(item.text));
     out.keep.push_back(std::move(c));
   }
   out.items.clear();
@@ -187,7 +193,8 @@ std::expected<RoomInfo, RoomError> RoomHub::open(const Identity& owner, std::int
   std::lock_guard lock(mutex_);
   if (closing_) return std::unexpected(RoomError{RoomError::Kind::closing, "rooms: the server is shutting down"});
   if (rooms_.size() >= kMaxRooms)
-    return std::unexpected(RoomError{RoomError::Kind::full, fmt::format("rooms: {} rooms are open, the most this server holds", kMaxRooms)});
+    return std::unexpected(
+        RoomError{RoomError::Kind::full, fmt::format("rooms: {} rooms are open, the most this server holds", kMaxRooms)});
   const std::int64_t now = now_ms_();
   auto room = std::make_unique<Room>();
   room->info = RoomInfo{next_id_locked(), owner.user_id, owner.name, child_id, std::move(child_pseudonym), now / 1000, {}};
@@ -239,8 +246,8 @@ bool RoomHub::close(std::int64_t room_id, const Identity& who, CloseReason reaso
   return true;
 }
 
-void RoomHub::close_locked(std::map<std::int64_t, std::unique_ptr<Room>>::iterator it, CloseReason reason,
-                           std::int64_t actor, Outbox& out) {
+void RoomHub::close_locked(std::map<std::int64_t, std::unique_ptr<Room>>::iterator it, CloseReason reason, std::int64_t actor,
+                           Outbox& out) {
   Room& room = *it->second;
   out.to_room(room, text_of({{"type", "closed"}, {"reason", to_string(reason)}}));
   const std::uint16_t code = reason == CloseReason::shutdown ? kCloseGoingAway : kCloseNormal;
@@ -269,7 +276,8 @@ std::expected<NewInvite, RoomError> RoomHub::invite(std::int64_t room_id, const 
   if (as != "child" && as != "parent") return std::unexpected(RoomError{RoomError::Kind::bad_input, "as: 'child' or 'parent' is required"});
   Room& room = *it->second;
   if (room.invites.size() >= kMaxInvitesPerRoom)
-    return std::unexpected(RoomError{RoomError::Kind::full, fmt::format("invites: a room holds at most {}; revoke one first", kMaxInvitesPerRoom)});
+    return std::unexpected(
+        RoomError{RoomError::Kind::full, fmt::format("invites: a room holds at most {}; revoke one first", kMaxInvitesPerRoom)});
   NewInvite made;
   made.token = auth::new_token();
   made.invite = InviteInfo{next_id_locked(), std::string(as), now_ms_() / 1000, false};
@@ -328,9 +336,9 @@ std::expected<void, RoomError> RoomHub::attach_session(std::int64_t invite_id, c
   for (auto& [id, room] : rooms_)
     if (auto inv = room->invites.find(invite_id); inv != room->invites.end()) {
       if (inv->second.sessions.size() >= kMaxSessionsPerInvite)
-        return std::unexpected(RoomError{RoomError::Kind::full,
-                                         fmt::format("invite: {} devices have joined with this link, the most it admits; ask for a new one",
-                                                     kMaxSessionsPerInvite)});
+        return std::unexpected(RoomError{
+            RoomError::Kind::full,
+            fmt::format("invite: {} devices have joined with this link, the most it admits; ask for a new one", kMaxSessionsPerInvite)});
       inv->second.sessions.push_back(session);
       inv->second.info.joined = true;
       return {};
@@ -409,8 +417,10 @@ void RoomHub::receive(ConnectionId id, std::string_view text) {
     if (m.is_discarded() || !m.is_object() || !m.contains("type") || !m["type"].is_string()) {
       reply(error_message("bad_message", "a message is a JSON object with a string 'type', nested at most 4 deep"));
     } else if (const std::string type = m["type"]; type == "ping") {
-      if (!m.contains("t") || !m["t"].is_number()) reply(error_message("bad_message", "ping: 't' (the client's clock, ms) must be a number"));
-      else reply({{"type", "pong"}, {"t", m["t"]}, {"server_ms", now}});
+      if (!m.contains("t") || !m["t"].is_number())
+        reply(error_message("bad_message", "ping: 't' (the client's clock, ms) must be a number"));
+      else
+        reply({{"type", "pong"}, {"t", m["t"]}, {"server_ms", now}});
     } else if (type == "control") {
       if (!room.is_owner(member)) {
         reply(error_message("not_owner", "control: only the teacher who opened the room drives it"));
@@ -431,8 +441,10 @@ void RoomHub::receive(ConnectionId id, std::string_view text) {
         reply(error_message("rate_limited", fmt::format("chat: at most {} messages a second", kChatPerSecond)));
       } else {
         member.chat_ms.push_back(now);
-        const json said = {{"type", "chat"}, {"from", {{"member", member.id}, {"name", member.name}, {"as", member.as}}},
-                           {"text", m["text"]}, {"at_ms", now}};
+        const json said = {{"type", "chat"},
+                           {"from", {{"member", member.id}, {"name", member.name}, {"as", member.as}}},
+                           {"text", m["text"]},
+                           {"at_ms", now}};
         room.chat.push_back(said);
         if (room.chat.size() > kChatHistory) room.chat.pop_front();
         room.last_activity_ms = now;

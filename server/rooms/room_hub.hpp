@@ -33,25 +33,25 @@ class Metrics;
 namespace fayin::rooms {
 
 // Limits, named where they are enforced.
-inline constexpr std::size_t kChatHistory = 50;             // chat messages a welcome carries
+inline constexpr std::size_t kChatHistory = 50;  // chat messages a welcome carries
 inline constexpr std::size_t kMaxChatCodePoints = 500;
-inline constexpr std::int64_t kPresenceInterval_ms = 250;   // presence at most 4 times a second
+inline constexpr std::int64_t kPresenceInterval_ms = 250;  // presence at most 4 times a second
 inline constexpr std::int64_t kDefaultOwnerGrace_ms = 20'000;
 inline constexpr std::int64_t kDefaultIdle_ms = 30 * 60'000;
 inline constexpr std::size_t kMaxRooms = 1000;
 inline constexpr std::size_t kMaxInvitesPerRoom = 20;
-inline constexpr std::size_t kMaxConnectionsPerRoom = 64;   // the owner's are admitted beyond it
-inline constexpr std::size_t kMaxConnectionsPerMember = 4;  // of one invite or one admin; the owner: any number
-inline constexpr std::size_t kMaxSessionsPerInvite = 8;     // devices that joined with one link
-inline constexpr std::size_t kChatPerSecond = 5;            // a member's chat messages; beyond: rate_limited
+inline constexpr std::size_t kMaxConnectionsPerRoom = 64;        // the owner's are admitted beyond it
+inline constexpr std::size_t kMaxConnectionsPerMember = 4;       // of one invite or one admin; the owner: any number
+inline constexpr std::size_t kMaxSessionsPerInvite = 8;          // devices that joined with one link
+inline constexpr std::size_t kChatPerSecond = 5;                 // a member's chat messages; beyond: rate_limited
 inline constexpr std::int64_t kDefaultSessionCheck_ms = 30'000;  // live channels' sessions re-checked this often
-inline constexpr std::size_t kMaxMessageDepth = 4;         // JSON nesting of a client's message
+inline constexpr std::size_t kMaxMessageDepth = 4;               // JSON nesting of a client's message
 
 // WebSocket close codes of the live channel.
 inline constexpr std::uint16_t kCloseNormal = 1000;
-inline constexpr std::uint16_t kCloseGoingAway = 1001;     // shutdown
-inline constexpr std::uint16_t kCloseForbidden = 4403;     // the room does not admit this session, or it ended
-inline constexpr std::uint16_t kCloseNotFound = 4404;      // no such room (or closed)
+inline constexpr std::uint16_t kCloseGoingAway = 1001;  // shutdown
+inline constexpr std::uint16_t kCloseForbidden = 4403;  // the room does not admit this session, or it ended
+inline constexpr std::uint16_t kCloseNotFound = 4404;   // no such room (or closed)
 
 // Who a live session belongs to (resolved from the handshake's cookie by the server, never from the client).
 struct Identity {
@@ -76,9 +76,9 @@ std::string_view to_string(CloseReason reason);
 
 struct InviteInfo {
   std::int64_t id = 0;
-  std::string as;          // "child" or "parent"
+  std::string as;  // "child" or "parent"
   std::int64_t created_s = 0;
-  bool joined = false;     // a session has been opened with it
+  bool joined = false;  // a session has been opened with it
 };
 
 struct RoomInfo {
@@ -145,8 +145,8 @@ class Connection {
 using ConnectionId = std::uint64_t;
 
 struct HubOptions {
-  std::int64_t idle_ms = kDefaultIdle_ms;          // no control or chat for this long closes the room
-  std::int64_t owner_grace_ms = kDefaultOwnerGrace_ms;  // the owner without a connection this long closes it
+  std::int64_t idle_ms = kDefaultIdle_ms;                   // no control or chat for this long closes the room
+  std::int64_t owner_grace_ms = kDefaultOwnerGrace_ms;      // the owner without a connection this long closes it
   std::int64_t session_check_ms = kDefaultSessionCheck_ms;  // tick() re-checks the channels' sessions this often
 };
 
@@ -191,8 +191,7 @@ class RoomHub {
   // The live channel ----------------------------------------------------------------------------------------
   // Admits connection to the room: its id, with the welcome sent to it; or the close code to refuse it with
   // (kCloseNotFound, kCloseForbidden).
-  std::expected<ConnectionId, std::uint16_t> connect(std::int64_t room_id, const Identity& who,
-                                                     std::shared_ptr<Connection> connection);
+  std::expected<ConnectionId, std::uint16_t> connect(std::int64_t room_id, const Identity& who, std::shared_ptr<Connection> connection);
   // A text message of a connection (ping, control, chat, report, leave); answers go to its connections.
   void receive(ConnectionId id, std::string_view text);
   // The connection's socket closed.
@@ -213,8 +212,7 @@ class RoomHub {
   void finish(Outbox& out);
   void drop_connection_locked(Room& room, ConnectionId id, Outbox& out);
   void check_sessions();
-  void close_locked(std::map<std::int64_t, std::unique_ptr<Room>>::iterator it, CloseReason reason, std::int64_t actor,
-                    Outbox& out);
+  void close_locked(std::map<std::int64_t, std::unique_ptr<Room>>::iterator it, CloseReason reason, std::int64_t actor, Outbox& out);
   void presence_locked(Room& room, Outbox& out, bool force);
   void update_gauges_locked();
   std::int64_t next_id_locked();

@@ -3,13 +3,13 @@
 // runs on the connection's strand; the hub calls send() and close(), which post onto it.
 #include "rooms/room_session.hpp"
 
+#include <spdlog/spdlog.h>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
 #include <boost/beast/websocket/ssl.hpp>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include <any>
 #include <charconv>
@@ -46,7 +46,11 @@ template <class Stream>
 class RoomSession : public Connection, public std::enable_shared_from_this<RoomSession<Stream>> {
  public:
   RoomSession(std::shared_ptr<RoomHub> hub, http::Metrics& metrics, const ChannelLimits& limits, Identity who, Stream&& stream)
-      : hub_(std::move(hub)), metrics_(metrics), limits_(limits), who_(std::move(who)), ws_(std::move(stream)),
+      : hub_(std::move(hub)),
+        metrics_(metrics),
+        limits_(limits),
+        who_(std::move(who)),
+        ws_(std::move(stream)),
         timer_(ws_.get_executor()) {}
 
   ~RoomSession() override {
@@ -65,8 +69,7 @@ class RoomSession : public Connection, public std::enable_shared_from_this<RoomS
     ws_.read_message_max(limits_.message_bytes);
     beast::error_code ec;
     beast::get_lowest_layer(ws_).socket().set_option(net::ip::tcp::no_delay(true), ec);  // a state change waits for no ACK
-    ws_.set_option(websocket::stream_base::decorator(
-        [](websocket::response_type& res) { res.set(beast::http::field::server, "fayin"); }));
+    ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) { res.set(beast::http::field::server, "fayin"); }));
     ws_.async_accept(request, beast::bind_front_handler(&RoomSession::on_accept, this->shared_from_this()));
   }
 
@@ -92,7 +95,9 @@ class RoomSession : public Connection, public std::enable_shared_from_this<RoomS
     auto joined = hub_->connect(*room_id_, who_, this->shared_from_this());
     if (!joined) {
       const std::uint16_t code = joined.error();
-      return close_now(code, code == kCloseNotFound ? "no such room" : code == kCloseForbidden ? "this room does not admit you" : "server shutting down");
+      return close_now(code, code == kCloseNotFound    ? "no such room"
+                             : code == kCloseForbidden ? "this room does not admit you"
+                                                       : "server shutting down");
     }
     id_ = *joined;
     do_read();
@@ -189,8 +194,8 @@ class RoomSession : public Connection, public std::enable_shared_from_this<RoomS
 };
 
 template <class Stream>
-void start(std::shared_ptr<RoomHub> hub, http::Metrics& metrics, const ChannelLimits& limits, std::any admitted,
-           Stream&& stream, http::HttpRequest&& request) {
+void start(std::shared_ptr<RoomHub> hub, http::Metrics& metrics, const ChannelLimits& limits, std::any admitted, Stream&& stream,
+           http::HttpRequest&& request) {
   Identity who = std::any_cast<Identity>(std::move(admitted));  // admit_with's, always an Identity
   std::make_shared<RoomSession<Stream>>(std::move(hub), metrics, limits, std::move(who), std::move(stream))->run(std::move(request));
 }

@@ -15,8 +15,9 @@ using nlohmann::json;
 using Error = std::unexpected<std::string>;
 
 bool is_name(const std::string& s) {
-  return !s.empty() && s.size() <= kMaxNameBytes &&
-         std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; });
+  return !s.empty() && s.size() <= kMaxNameBytes && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
 }
 
 // A whole number >= 0 in a JSON number (a double such as 12.0 is accepted, 12.5 is not).
@@ -37,9 +38,11 @@ std::expected<ClipRef, std::string> clip_ref(const json& c, std::size_t i) {
   const std::string at = fmt::format("load: clips[{}]", i);
   if (!c.is_object()) return Error(at + ": an object {id, text, frames, fps} is required");
   for (const auto& [key, value] : c.items())
-    if (key != "id" && key != "text" && key != "frames" && key != "fps") return Error(fmt::format("{}: unknown field '{}'", at, key.substr(0, 32)));
+    if (key != "id" && key != "text" && key != "frames" && key != "fps")
+      return Error(fmt::format("{}: unknown field '{}'", at, key.substr(0, 32)));
   ClipRef r;
-  if (!c.contains("id") || !c["id"].is_string() || !is_name(c["id"].get<std::string>()) || c["id"].get<std::string>().size() > kMaxClipIdLength)
+  if (!c.contains("id") || !c["id"].is_string() || !is_name(c["id"].get<std::string>()) ||
+      c["id"].get<std::string>().size() > kMaxClipIdLength)
     return Error(at + ".id: a clip id (1-64 letters, digits, '_', '-', '.') is required");
   r.id = c["id"].get<std::string>();
   if (!c.contains("text") || !c["text"].is_string() || c["text"].get<std::string>().size() > kMaxClipTextBytes)
@@ -87,9 +90,18 @@ json state_json(const RoomState& s) {
   for (const ClipRef& c : s.clips) clips.push_back({{"id", c.id}, {"text", c.text}, {"frames", c.frames}, {"fps", c.fps}});
   json parts = json::object();
   for (const auto& [name, shown] : s.parts) parts[name] = shown;
-  return {{"seq", s.seq},       {"clips", std::move(clips)}, {"model", s.model},       {"speaker", s.speaker},
-          {"playing", s.playing}, {"frame", s.frame},        {"anchor_ms", s.anchor_ms}, {"speed", s.speed},
-          {"loop", s.loop},       {"view", s.view},          {"parts", std::move(parts)}, {"sound", s.sound}};
+  return {{"seq", s.seq},
+          {"clips", std::move(clips)},
+          {"model", s.model},
+          {"speaker", s.speaker},
+          {"playing", s.playing},
+          {"frame", s.frame},
+          {"anchor_ms", s.anchor_ms},
+          {"speed", s.speed},
+          {"loop", s.loop},
+          {"view", s.view},
+          {"parts", std::move(parts)},
+          {"sound", s.sound}};
 }
 
 std::expected<void, std::string> apply_control(RoomState& state, const json& m, std::int64_t now_ms) {

@@ -15,34 +15,34 @@ namespace fayin::rooms {
 // Limits of a control message, named where they are checked.
 inline constexpr double kMinSpeed = 0.05;
 inline constexpr double kMaxSpeed = 4.0;
-inline constexpr std::size_t kMaxClips = 2;             // one clip, or a pair
+inline constexpr std::size_t kMaxClips = 2;  // one clip, or a pair
 inline constexpr std::int64_t kMaxClipFrames = 1'000'000;
 inline constexpr double kMaxClipFps = 240.0;
 inline constexpr std::size_t kMaxClipIdLength = 64;
-inline constexpr std::size_t kMaxClipTextBytes = 200;   // records::kMaxTextLength
-inline constexpr std::size_t kMaxNameBytes = 64;        // model, speaker, a part's name
+inline constexpr std::size_t kMaxClipTextBytes = 200;  // records::kMaxTextLength
+inline constexpr std::size_t kMaxNameBytes = 64;       // model, speaker, a part's name
 inline constexpr std::size_t kMaxParts = 32;
 
 struct ClipRef {
-  std::string id;     // a clip of the cache (POST /api/v1/clips), "3f2a..."
-  std::string text;   // what it says, so a page whose cache lost it can make it again
+  std::string id;    // a clip of the cache (POST /api/v1/clips), "3f2a..."
+  std::string text;  // what it says, so a page whose cache lost it can make it again
   std::int64_t frames = 0;
   double fps = 0;
 };
 
 struct RoomState {
-  std::uint64_t seq = 0;           // increases with every change
-  std::vector<ClipRef> clips;      // empty until the first load
+  std::uint64_t seq = 0;       // increases with every change
+  std::vector<ClipRef> clips;  // empty until the first load
   std::string model = "cm";
   std::string speaker = "default";
   bool playing = false;
-  std::int64_t frame = 0;          // the first clip's frame shown at anchor_ms
-  std::int64_t anchor_ms = 0;      // server time, Unix ms
+  std::int64_t frame = 0;      // the first clip's frame shown at anchor_ms
+  std::int64_t anchor_ms = 0;  // server time, Unix ms
   double speed = 1.0;
   bool loop = false;
-  std::string view = "front";      // front, side, both
+  std::string view = "front";         // front, side, both
   std::map<std::string, bool> parts;  // head parts shown (true) or hidden; absent: the page's default
-  std::string sound = "both";      // left, right, both (pair mode)
+  std::string sound = "both";         // left, right, both (pair mode)
 };
 
 // The first clip's frame shown at server time t_ms: while playing frame + floor((t - anchor) x fps x speed /

@@ -143,8 +143,7 @@ std::vector<Op> cheapest_path(const std::vector<Phone>& phones, const std::vecto
         --i;
         ops.push_back({Step::skip, 0, i, 1});
         break;
-      case Step::none:
-        return {};  // unreachable: every cell is reachable by drops and skips
+      case Step::none: return {};  // unreachable: every cell is reachable by drops and skips
     }
   }
   std::reverse(ops.begin(), ops.end());
@@ -168,8 +167,8 @@ std::vector<double> weights(const std::vector<Phone>& phones, std::size_t first,
 
 // The path's steps as slots in phoneme order: a timed unit per matched or substituted event, an
 // untimed one per skipped phoneme. A dropped glide's time becomes the start of the next timed unit.
-std::vector<Unit> slots_of(const std::vector<Op>& ops, const std::vector<std::string_view>& names,
-                           const std::vector<std::size_t>& speech, const std::vector<double>& times, AlignReport& r) {
+std::vector<Unit> slots_of(const std::vector<Op>& ops, const std::vector<std::string_view>& names, const std::vector<std::size_t>& speech,
+                           const std::vector<double>& times, AlignReport& r) {
   std::vector<Unit> slots;
   std::optional<double> glide_start;
   for (const Op& op : ops) {
@@ -187,12 +186,10 @@ std::vector<Unit> slots_of(const std::vector<Op>& ops, const std::vector<std::st
       case Step::match:
       case Step::substitute:
         (op.step == Step::match ? r.exact : r.substituted) += static_cast<int>(op.covered);
-        slots.push_back(
-            {glide_start.value_or(times[speech[op.event]]), speech[op.event], op.phoneme, op.covered, true});
+        slots.push_back({glide_start.value_or(times[speech[op.event]]), speech[op.event], op.phoneme, op.covered, true});
         glide_start.reset();
         break;
-      case Step::none:
-        break;
+      case Step::none: break;
     }
   }
   return slots;
@@ -237,9 +234,8 @@ struct Segments {
 // Each unit runs from its start to the next unit's start, or to the first pause after its event that
 // comes before the next unit; the last to the first pause after it, else the end of the audio. The
 // interval is then shared among the unit's phonemes by weight().
-Segments split_units(const std::vector<Unit>& units, const std::vector<Phone>& phones,
-                     const std::vector<PhonemeEvent>& events, const std::vector<double>& times,
-                     double audio_duration_s) {
+Segments split_units(const std::vector<Unit>& units, const std::vector<Phone>& phones, const std::vector<PhonemeEvent>& events,
+                     const std::vector<double>& times, double audio_duration_s) {
   Segments out{std::vector<double>(phones.size()), std::vector<double>(phones.size())};
   for (std::size_t u = 0; u < units.size(); ++u) {
     const Unit& unit = units[u];
@@ -248,8 +244,7 @@ Segments split_units(const std::vector<Unit>& units, const std::vector<Phone>& p
     for (std::size_t e = unit.event + 1; e < (next ? next->event : events.size()) && !pause; ++e) {
       if (is_espeak_pause(events[e].name) && times[e] > unit.start_s) pause = times[e];
     }
-    const double unit_end =
-        next ? std::min(pause.value_or(next->start_s), next->start_s) : pause.value_or(audio_duration_s);
+    const double unit_end = next ? std::min(pause.value_or(next->start_s), next->start_s) : pause.value_or(audio_duration_s);
     const std::vector<double> w = weights(phones, unit.first, unit.count);
     double total = 0;
     for (double x : w) total += x;
@@ -290,15 +285,14 @@ std::string seconds(double s) {
 }  // namespace
 
 std::expected<synth::Timeline, std::string> align_events(const std::vector<text::Syllable>& syllables,
-                                                         const std::vector<PhonemeEvent>& events,
-                                                         double audio_duration_s) {
+                                                         const std::vector<PhonemeEvent>& events, double audio_duration_s) {
   AlignReport ignored;
   return align_events(syllables, events, audio_duration_s, ignored);
 }
 
 std::expected<synth::Timeline, std::string> align_events(const std::vector<text::Syllable>& syllables,
-                                                         const std::vector<PhonemeEvent>& events,
-                                                         double audio_duration_s, AlignReport& report) {
+                                                         const std::vector<PhonemeEvent>& events, double audio_duration_s,
+                                                         AlignReport& report) {
   const std::string prefix = "align: \"" + text::to_tone_numbered(syllables) + "\": ";
   auto fail = [&](const std::string& what) { return std::unexpected(prefix + what); };
   if (syllables.empty()) return std::unexpected(std::string("align: no syllables to time"));
@@ -326,8 +320,7 @@ std::expected<synth::Timeline, std::string> align_events(const std::vector<text:
   }
   if (speech.empty()) return fail("espeak reported no phoneme events");
   if ((phones.size() + 1) * (speech.size() + 1) > kMaxCells)
-    return fail(std::to_string(phones.size()) + " phonemes and " + std::to_string(speech.size()) +
-                " events are too many to align");
+    return fail(std::to_string(phones.size()) + " phonemes and " + std::to_string(speech.size()) + " events are too many to align");
   if (static_cast<double>(phones.size()) * kMinSegmentS > audio_duration_s)
     return fail(std::to_string(phones.size()) + " phonemes do not fit in " + seconds(audio_duration_s));
 
@@ -339,8 +332,7 @@ std::expected<synth::Timeline, std::string> align_events(const std::vector<text:
     return fail("syllable " + std::to_string(s + 1) + " (\"" + syllables[s].pinyin + "\") got no espeak phoneme event");
   }
   if (static_cast<double>(r.exact) < kMinExactFraction * static_cast<double>(phones.size()))
-    return fail("only " + std::to_string(r.exact) + " of " + std::to_string(phones.size()) +
-                " phonemes match espeak's events");
+    return fail("only " + std::to_string(r.exact) + " of " + std::to_string(phones.size()) + " phonemes match espeak's events");
 
   const Segments segments = fit_into(split_units(*units, phones, events, times, audio_duration_s), audio_duration_s);
   synth::Timeline timeline;

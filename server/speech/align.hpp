@@ -54,12 +54,11 @@ struct AlignReport {
 // than kMinExactFraction exact matches, or more phonemes than fit in the audio at kMinSegmentS each.
 // Then the caller should fall back to default durations.
 std::expected<synth::Timeline, std::string> align_events(const std::vector<text::Syllable>& syllables,
-                                                         const std::vector<PhonemeEvent>& events,
-                                                         double audio_duration_s);
+                                                         const std::vector<PhonemeEvent>& events, double audio_duration_s);
 
 // The same, also reporting how the events were used (report is filled on success).
 std::expected<synth::Timeline, std::string> align_events(const std::vector<text::Syllable>& syllables,
-                                                         const std::vector<PhonemeEvent>& events,
-                                                         double audio_duration_s, AlignReport& report);
+                                                         const std::vector<PhonemeEvent>& events, double audio_duration_s,
+                                                         AlignReport& report);
 
 }  // namespace fayin::speech

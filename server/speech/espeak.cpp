@@ -61,8 +61,8 @@ int on_synth(short* samples, int count, espeak_EVENT* events) {
 void initialize(Engine& e, const std::optional<std::string>& data_path) {
   const char* path = data_path ? data_path->c_str() : nullptr;
   // DONT_EXIT: a missing data directory must come back as an error, not end the server.
-  e.sample_rate_hz = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, kBufferMs, path,
-                                       espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
+  e.sample_rate_hz =
+      espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, kBufferMs, path, espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
   e.data_path = data_path;
   if (e.sample_rate_hz > 0) espeak_SetSynthCallback(on_synth);
 }
@@ -81,8 +81,8 @@ std::expected<Speech, std::string> speak(std::string_view text, const SpeakOptio
   if (text.find('\0') != std::string_view::npos)
     return std::unexpected("espeak: " + in_quotes(text.substr(0, text.find('\0'))) + ": text contains a NUL byte");
   if (options.rate_wpm < kMinRateWpm || options.rate_wpm > kMaxRateWpm)
-    return std::unexpected("espeak: rate " + std::to_string(options.rate_wpm) + " wpm is outside " +
-                           std::to_string(kMinRateWpm) + "-" + std::to_string(kMaxRateWpm));
+    return std::unexpected("espeak: rate " + std::to_string(options.rate_wpm) + " wpm is outside " + std::to_string(kMinRateWpm) + "-" +
+                           std::to_string(kMaxRateWpm));
   if (options.data_path) {
     std::error_code ec;
     if (!std::filesystem::is_directory(*options.data_path, ec))
@@ -97,8 +97,7 @@ std::expected<Speech, std::string> speak(std::string_view text, const SpeakOptio
     return std::unexpected("espeak: initialization failed" + where + " (is espeak-ng-data installed?)");
   }
   if (options.data_path && options.data_path != e.data_path)
-    return std::unexpected("espeak: data path " + in_quotes(*options.data_path) +
-                           " given after espeak was initialized with " +
+    return std::unexpected("espeak: data path " + in_quotes(*options.data_path) + " given after espeak was initialized with " +
                            (e.data_path ? in_quotes(*e.data_path) : std::string("its default path")));
 
   if (e.current_voice != options.voice) {
@@ -115,14 +114,13 @@ std::expected<Speech, std::string> speak(std::string_view text, const SpeakOptio
   Collector collector;
   collector.max_samples = static_cast<std::size_t>(kMaxSpeechSeconds * e.sample_rate_hz);
   const std::string terminated(text);  // espeak reads up to the NUL
-  const espeak_ERROR status = espeak_Synth(terminated.c_str(), terminated.size() + 1, 0, POS_CHARACTER, 0,
-                                           espeakCHARS_UTF8, nullptr, &collector);
+  const espeak_ERROR status =
+      espeak_Synth(terminated.c_str(), terminated.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8, nullptr, &collector);
   if (status != EE_OK)
-    return std::unexpected("espeak: " + in_quotes(text) + ": synthesis failed (espeak error " +
-                           std::to_string(static_cast<int>(status)) + ")");
+    return std::unexpected("espeak: " + in_quotes(text) + ": synthesis failed (espeak error " + std::to_string(static_cast<int>(status)) +
+                           ")");
   if (collector.overflowed)
-    return std::unexpected("espeak: " + in_quotes(text) + ": speech exceeds " +
-                           std::to_string(static_cast<int>(kMaxSpeechSeconds)) + " s");
+    return std::unexpected("espeak: " + in_quotes(text) + ": speech exceeds " + std::to_string(static_cast<int>(kMaxSpeechSeconds)) + " s");
   if (collector.samples.empty()) return std::unexpected("espeak: " + in_quotes(text) + ": no audio produced");
 
   Speech speech;

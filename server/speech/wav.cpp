@@ -57,19 +57,17 @@ std::string expected_found(std::string_view what, long long expected, long long 
 }
 
 // Checks the 16 (or 18) bytes of a fmt chunk whose body starts at `at`; returns the sample rate.
-std::expected<int, std::string> parse_fmt(std::string_view b, std::size_t at, std::uint32_t size,
-                                          std::string_view name) {
+std::expected<int, std::string> parse_fmt(std::string_view b, std::size_t at, std::uint32_t size, std::string_view name) {
   if (size != kPcmFmtBytes && size != kPcmFmtExtendedBytes)
     return fail(name, at - 4, expected_found("fmt chunk size 16 (PCM)", kPcmFmtBytes, size));
-  if (const auto format = get_u16(b, at); format != kPcmFormat)
-    return fail(name, at, expected_found("PCM format", kPcmFormat, format));
+  if (const auto format = get_u16(b, at); format != kPcmFormat) return fail(name, at, expected_found("PCM format", kPcmFormat, format));
   if (const auto channels = get_u16(b, at + 2); channels != kChannels)
     return fail(name, at + 2, expected_found("channel count", kChannels, channels));
   const std::uint32_t rate = get_u32(b, at + 4);
   if (rate < kMinWavSampleRateHz || rate > kMaxWavSampleRateHz)
     return fail(name, at + 4,
-                "expected a sample rate of " + std::to_string(kMinWavSampleRateHz) + " to " +
-                    std::to_string(kMaxWavSampleRateHz) + " Hz, found " + std::to_string(rate));
+                "expected a sample rate of " + std::to_string(kMinWavSampleRateHz) + " to " + std::to_string(kMaxWavSampleRateHz) +
+                    " Hz, found " + std::to_string(rate));
   if (const auto byte_rate = get_u32(b, at + 8); byte_rate != rate * kBlockAlignBytes)
     return fail(name, at + 8, expected_found("byte rate", rate * kBlockAlignBytes, byte_rate));
   if (const auto align = get_u16(b, at + 12); align != kBlockAlignBytes)
@@ -77,8 +75,7 @@ std::expected<int, std::string> parse_fmt(std::string_view b, std::size_t at, st
   if (const auto bits = get_u16(b, at + 14); bits != kBitsPerSample)
     return fail(name, at + 14, expected_found("bits per sample", kBitsPerSample, bits));
   if (size == kPcmFmtExtendedBytes) {
-    if (const auto extra = get_u16(b, at + 16); extra != 0)
-      return fail(name, at + 16, expected_found("extension size", 0, extra));
+    if (const auto extra = get_u16(b, at + 16); extra != 0) return fail(name, at + 16, expected_found("extension size", 0, extra));
   }
   return static_cast<int>(rate);
 }
@@ -116,8 +113,7 @@ std::string encode_wav(const Audio& audio) {
 
 std::expected<Audio, std::string> decode_wav(std::string_view b, std::string_view name) {
   if (b.size() > kMaxWavBytes)
-    return fail(name, 0,
-                "expected at most " + std::to_string(kMaxWavBytes) + " bytes, found " + std::to_string(b.size()));
+    return fail(name, 0, "expected at most " + std::to_string(kMaxWavBytes) + " bytes, found " + std::to_string(b.size()));
   if (b.size() < kRiffHeaderBytes) return fail(name, b.size(), "file ends inside the 12-byte RIFF header");
   if (b.substr(0, 4) != "RIFF") return fail(name, 0, "expected \"RIFF\", found " + quoted_id(b, 0));
   if (b.substr(8, 4) != "WAVE") return fail(name, 8, "expected \"WAVE\", found " + quoted_id(b, 8));
@@ -132,8 +128,7 @@ std::expected<Audio, std::string> decode_wav(std::string_view b, std::string_vie
     const std::size_t available = b.size() - body;
     if (size > available)
       return fail(name, body,
-                  quoted_id(b, at) + " chunk needs " + std::to_string(size) + " bytes, file ends after " +
-                      std::to_string(available));
+                  quoted_id(b, at) + " chunk needs " + std::to_string(size) + " bytes, file ends after " + std::to_string(available));
     const std::string_view id = b.substr(at, 4);
     if (id == "fmt ") {
       if (rate) return fail(name, at, "expected one fmt chunk, found a second");
@@ -148,13 +143,11 @@ std::expected<Audio, std::string> decode_wav(std::string_view b, std::string_vie
       // happened at a chunk boundary or junk was appended.
       const std::uint32_t riff_size = get_u32(b, 4);
       if (riff_size + std::size_t{8} != b.size())
-        return fail(name, 4,
-                    expected_found("RIFF size (file size - 8)", static_cast<long long>(b.size() - 8), riff_size));
+        return fail(name, 4, expected_found("RIFF size (file size - 8)", static_cast<long long>(b.size() - 8), riff_size));
       Audio audio;
       audio.sample_rate_hz = *rate;
       audio.samples.resize(size / kBlockAlignBytes);
-      for (std::size_t i = 0; i < audio.samples.size(); ++i)
-        audio.samples[i] = static_cast<std::int16_t>(get_u16(b, body + 2 * i));
+      for (std::size_t i = 0; i < audio.samples.size(); ++i) audio.samples[i] = static_cast<std::int16_t>(get_u16(b, body + 2 * i));
       return audio;
     }
     // Chunks are padded to an even length.
@@ -166,8 +159,7 @@ std::expected<Audio, std::string> decode_wav(std::string_view b, std::string_vie
 
 std::expected<void, std::string> write_wav(const std::string& path, const Audio& audio) {
   if (audio.sample_rate_hz < kMinWavSampleRateHz || audio.sample_rate_hz > kMaxWavSampleRateHz)
-    return std::unexpected("wav: " + path + ": cannot write a sample rate of " + std::to_string(audio.sample_rate_hz) +
-                           " Hz");
+    return std::unexpected("wav: " + path + ": cannot write a sample rate of " + std::to_string(audio.sample_rate_hz) + " Hz");
   if (kWavHeaderBytes + audio.samples.size() * kBlockAlignBytes > kMaxWavBytes)
     return std::unexpected("wav: " + path + ": " + std::to_string(audio.samples.size()) + " samples exceed the " +
                            std::to_string(kMaxWavBytes) + "-byte limit");

@@ -68,8 +68,7 @@ StoreError Database::error(std::string_view what) const {
 std::expected<Database, StoreError> Database::open(const std::filesystem::path& path) {
   sqlite3* raw = nullptr;
   const std::string name = path.string();
-  const int rc = sqlite3_open_v2(name.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
-                                 nullptr);
+  const int rc = sqlite3_open_v2(name.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
   Database db(raw, name);
   if (rc != SQLITE_OK) return std::unexpected(db.error("cannot open"));
   sqlite3_busy_timeout(raw, kBusyTimeout_ms);

@@ -33,8 +33,7 @@ bool same_model(const synth::Speaker& a, const synth::Speaker& b) {
   if (a.rest_mm != b.rest_mm || a.sources != b.sources || a.targets.size() != b.targets.size()) return false;
   for (const auto& [id, t] : a.targets) {
     auto it = b.targets.find(id);
-    if (it == b.targets.end() || it->second.displacement_mm != t.displacement_mm || it->second.dominance != t.dominance)
-      return false;
+    if (it == b.targets.end() || it->second.displacement_mm != t.displacement_mm || it->second.dominance != t.dominance) return false;
   }
   return true;
 }

@@ -35,8 +35,7 @@ std::expected<int, StoreError> migrate(Database& db, std::span<const EmbeddedFil
   int applied = 0;
   for (const EmbeddedFile& file : migrations) {
     const int number = migration_number(file.name);
-    if (number <= newest)
-      return std::unexpected(StoreError{"store: migration " + std::string(file.name) + " is out of order"});
+    if (number <= newest) return std::unexpected(StoreError{"store: migration " + std::string(file.name) + " is out of order"});
     newest = number;
     if (number <= *current) continue;
     bool ran = false;

@@ -5,10 +5,10 @@
 #include "text/hanzi.hpp"
 #include "text/utf8.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fmt/format.h>
 
 namespace fayin::store {
 namespace {
@@ -31,16 +31,22 @@ Result insert_recording(Database& db, const std::string& speaker_id, const ema::
       "INSERT INTO recordings (speaker_id, name, source, manifest, sample_rate_hz, t0_s, frame_count, static_start_s,"
       " static_end_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9) RETURNING id");
   if (!ins) return std::unexpected(ins.error());
-  ins->bind(1, speaker_id).bind(2, r.name).bind(3, r.source).bind(4, manifest).bind(5, r.sample_rate_hz).bind(6, r.t0_s)
-      .bind(7, static_cast<std::int64_t>(r.frame_count())).bind(8, r.static_interval_s[0]).bind(9, r.static_interval_s[1]);
+  ins->bind(1, speaker_id)
+      .bind(2, r.name)
+      .bind(3, r.source)
+      .bind(4, manifest)
+      .bind(5, r.sample_rate_hz)
+      .bind(6, r.t0_s)
+      .bind(7, static_cast<std::int64_t>(r.frame_count()))
+      .bind(8, r.static_interval_s[0])
+      .bind(9, r.static_interval_s[1]);
   auto row = ins->step();
   if (!row) return std::unexpected(row.error());
   const std::int64_t id = ins->integer(0);
   if (auto ok = ins->run(); !ok) return ok;
-  auto sensor = db.prepare(
-      "INSERT INTO recording_sensors (recording_id, sensor, static_x_mm, static_y_mm, static_z_mm) VALUES (?1, ?2, ?3, ?4, ?5)");
-  auto frame = db.prepare(
-      "INSERT INTO recording_frames (recording_id, frame, sensor, x_mm, y_mm, z_mm) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  auto sensor =
+      db.prepare("INSERT INTO recording_sensors (recording_id, sensor, static_x_mm, static_y_mm, static_z_mm) VALUES (?1, ?2, ?3, ?4, ?5)");
+  auto frame = db.prepare("INSERT INTO recording_frames (recording_id, frame, sensor, x_mm, y_mm, z_mm) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   auto label = db.prepare(
       "INSERT INTO recording_labels (recording_id, tier, ordinal, label, start_s, end_s, key_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
   if (!sensor) return std::unexpected(sensor.error());
@@ -93,7 +99,7 @@ std::expected<void, StoreError> save_imported_speaker(Database& db, const synth:
 // The speaker's recordings in name order, or only the one called *name when name is not null (a clip of one
 // recording need not read every recording's frames).
 static std::expected<std::vector<ema::Recording>, StoreError> load_matching(Database& db, std::string_view speaker_id,
-                                                                          const std::string_view* name) {
+                                                                            const std::string_view* name) {
   auto head = db.prepare(
       "SELECT id, name, source, sample_rate_hz, t0_s, frame_count, static_start_s, static_end_s FROM recordings"
       " WHERE speaker_id = ?1 AND (?2 IS NULL OR name = ?2) ORDER BY name");
@@ -102,17 +108,18 @@ static std::expected<std::vector<ema::Recording>, StoreError> load_matching(Data
   if (name) head->bind(2, *name);
   std::vector<std::int64_t> ids;
   std::vector<ema::Recording> out;
-  if (auto ok = each_row(*head, [&] {
-        ema::Recording r;
-        ids.push_back(head->integer(0));
-        r.name = head->text(1);
-        r.source = head->text(2);
-        r.sample_rate_hz = head->real(3);
-        r.t0_s = head->real(4);
-        r.position_mm.assign(static_cast<std::size_t>(head->integer(5)), synth::Pose::Zero());
-        r.static_interval_s = {head->real(6), head->real(7)};
-        out.push_back(std::move(r));
-      });
+  if (auto ok = each_row(*head,
+                         [&] {
+                           ema::Recording r;
+                           ids.push_back(head->integer(0));
+                           r.name = head->text(1);
+                           r.source = head->text(2);
+                           r.sample_rate_hz = head->real(3);
+                           r.t0_s = head->real(4);
+                           r.position_mm.assign(static_cast<std::size_t>(head->integer(5)), synth::Pose::Zero());
+                           r.static_interval_s = {head->real(6), head->real(7)};
+                           out.push_back(std::move(r));
+                         });
       !ok)
     return std::unexpected(ok.error());
   auto sensors = db.prepare(
@@ -130,42 +137,45 @@ static std::expected<std::vector<ema::Recording>, StoreError> load_matching(Data
     ema::Recording& r = out[i];
     sensors->reset();
     sensors->bind(1, ids[i]);
-    if (auto ok = each_row(*sensors, [&] {
-          const auto s = static_cast<int>(sensors->integer(0));
-          r.present[static_cast<std::size_t>(s)] = true;
-          for (int a = 0; a < synth::kAxisCount; ++a) r.static_mm(s, a) = sensors->real(1 + a);
-        });
+    if (auto ok = each_row(*sensors,
+                           [&] {
+                             const auto s = static_cast<int>(sensors->integer(0));
+                             r.present[static_cast<std::size_t>(s)] = true;
+                             for (int a = 0; a < synth::kAxisCount; ++a) r.static_mm(s, a) = sensors->real(1 + a);
+                           });
         !ok)
       return std::unexpected(ok.error());
     frames->reset();
     frames->bind(1, ids[i]);
     bool bad_frame = false;
     std::size_t rows = 0;
-    if (auto ok = each_row(*frames, [&] {
-          ++rows;
-          const auto s = static_cast<int>(frames->integer(0));
-          const auto f = static_cast<std::size_t>(frames->integer(1));
-          if (f >= r.position_mm.size()) {
-            bad_frame = true;
-            return;
-          }
-          for (int a = 0; a < synth::kAxisCount; ++a) r.position_mm[f](s, a) = frames->real(2 + a);
-        });
+    if (auto ok = each_row(*frames,
+                           [&] {
+                             ++rows;
+                             const auto s = static_cast<int>(frames->integer(0));
+                             const auto f = static_cast<std::size_t>(frames->integer(1));
+                             if (f >= r.position_mm.size()) {
+                               bad_frame = true;
+                               return;
+                             }
+                             for (int a = 0; a < synth::kAxisCount; ++a) r.position_mm[f](s, a) = frames->real(2 + a);
+                           });
         !ok)
       return std::unexpected(ok.error());
     if (bad_frame) return std::unexpected(StoreError{"store: recording " + r.name + ": frame index beyond frame_count"});
     // (frame, sensor) is the key, so a complete recording has exactly frame_count rows per recorded sensor.
     const auto present = static_cast<std::size_t>(std::ranges::count(r.present, true));
     if (rows != r.position_mm.size() * present)
-      return std::unexpected(StoreError{fmt::format("store: recording {}: {} frame rows, expected {} ({} frames x {} sensors)",
-                                                    r.name, rows, r.position_mm.size() * present, r.position_mm.size(), present)});
+      return std::unexpected(StoreError{fmt::format("store: recording {}: {} frame rows, expected {} ({} frames x {} sensors)", r.name,
+                                                    rows, r.position_mm.size() * present, r.position_mm.size(), present)});
     labels->reset();
     labels->bind(1, ids[i]);
-    if (auto ok = each_row(*labels, [&] {
-          ema::Segment s{labels->text(1), labels->real(2), labels->real(3)};
-          if (labels->integer(5) == 0) s.key_s = labels->real(4);
-          (labels->text(0) == "phones" ? r.phones : r.words).push_back(std::move(s));
-        });
+    if (auto ok = each_row(*labels,
+                           [&] {
+                             ema::Segment s{labels->text(1), labels->real(2), labels->real(3)};
+                             if (labels->integer(5) == 0) s.key_s = labels->real(4);
+                             (labels->text(0) == "phones" ? r.phones : r.words).push_back(std::move(s));
+                           });
         !ok)
       return std::unexpected(ok.error());
   }
@@ -190,8 +200,8 @@ std::expected<ema::Recording, StoreError> load_recording(Database& db, std::stri
   auto found = load_matching(db, speaker_id, &name);
   if (!found) return std::unexpected(found.error());
   if (found->empty())
-    return std::unexpected(StoreError{"recording '" + std::string(name.substr(0, 256)) + "' of speaker '" +
-                                          std::string(speaker_id.substr(0, 64)) + "' not found", true});
+    return std::unexpected(StoreError{
+        "recording '" + std::string(name.substr(0, 256)) + "' of speaker '" + std::string(speaker_id.substr(0, 64)) + "' not found", true});
   return std::move(found->front());
 }
 

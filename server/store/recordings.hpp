@@ -18,8 +18,7 @@ namespace fayin::store {
 // transaction: a failure leaves the store as it was, and importing the same files again gives the same
 // rows (idempotent).
 std::expected<void, StoreError> save_imported_speaker(Database& db, const synth::Speaker& speaker, std::string_view phone_set,
-                                                      const std::vector<ema::Recording>& recordings,
-                                                      std::string_view manifest_description);
+                                                      const std::vector<ema::Recording>& recordings, std::string_view manifest_description);
 
 // The speaker's recordings, in name order (empty when it has none).
 std::expected<std::vector<ema::Recording>, StoreError> load_recordings(Database& db, std::string_view speaker_id);

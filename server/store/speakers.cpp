@@ -12,23 +12,19 @@ bool valid_ordinal(std::int64_t ordinal) { return ordinal >= 0 && ordinal < synt
 
 // A store whose rows contradict the schema's invariants (edited by hand, or damaged).
 StoreError damaged(const Database& db, std::string_view speaker, std::string_view what) {
-  return StoreError{"store: " + db.name() + ": speaker " + std::string(speaker) + ": " + std::string(what) +
-                    " (damaged store?)"};
+  return StoreError{"store: " + db.name() + ": speaker " + std::string(speaker) + ": " + std::string(what) + " (damaged store?)"};
 }
 
 synth::Provenance provenance_from(std::string_view s) {
   return s == "recording" ? synth::Provenance::recording : synth::Provenance::estimate;
 }
 
-std::expected<void, StoreError> insert_sensors(Database& db, std::span<const synth::SensorInfo> sensors,
-                                               std::string_view kind) {
+std::expected<void, StoreError> insert_sensors(Database& db, std::span<const synth::SensorInfo> sensors, std::string_view kind) {
   auto stmt = db.prepare("INSERT OR IGNORE INTO sensors (role, label, kind, ordinal) VALUES (?1, ?2, ?3, ?4)");
   if (!stmt) return std::unexpected(stmt.error());
   for (std::size_t i = 0; i < sensors.size(); ++i) {
     stmt->reset();
-    if (auto ok = stmt->bind(1, sensors[i].role).bind(2, sensors[i].label).bind(3, kind).bind(4, static_cast<int>(i)).run();
-        !ok)
-      return ok;
+    if (auto ok = stmt->bind(1, sensors[i].role).bind(2, sensors[i].label).bind(3, kind).bind(4, static_cast<int>(i)).run(); !ok) return ok;
   }
   return {};
 }
@@ -75,8 +71,12 @@ std::expected<void, StoreError> seed_reference_data(Database& db) {
     for (std::size_t i = 0; i < inventory.size(); ++i) {
       const text::Phoneme& p = inventory[i];
       stmt->reset();
-      if (auto ok = stmt->bind(1, p.id).bind(2, p.ipa).bind(3, text::to_string(p.manner)).bind(4, p.aspirated ? 1 : 0)
-                        .bind(5, static_cast<int>(i)).run();
+      if (auto ok = stmt->bind(1, p.id)
+                        .bind(2, p.ipa)
+                        .bind(3, text::to_string(p.manner))
+                        .bind(4, p.aspirated ? 1 : 0)
+                        .bind(5, static_cast<int>(i))
+                        .run();
           !ok)
         return ok;
     }
@@ -84,15 +84,18 @@ std::expected<void, StoreError> seed_reference_data(Database& db) {
   });
 }
 
-std::expected<void, StoreError> replace_speaker_rows(Database& db, const synth::Speaker& speaker,
-                                                     std::string_view phone_set) {
+std::expected<void, StoreError> replace_speaker_rows(Database& db, const synth::Speaker& speaker, std::string_view phone_set) {
   auto del = db.prepare("DELETE FROM speakers WHERE id = ?1");  // cascades to targets, rest, recordings
   if (!del) return std::unexpected(del.error());
   if (auto ok = del->bind(1, speaker.id).run(); !ok) return ok;
   auto ins = db.prepare("INSERT INTO speakers (id, name, provenance, sources, phone_set) VALUES (?1, ?2, ?3, ?4, ?5)");
   if (!ins) return std::unexpected(ins.error());
-  if (auto ok = ins->bind(1, speaker.id).bind(2, speaker.name).bind(3, synth::to_string(speaker.provenance))
-                    .bind(4, speaker.sources).bind(5, phone_set).run();
+  if (auto ok = ins->bind(1, speaker.id)
+                    .bind(2, speaker.name)
+                    .bind(3, synth::to_string(speaker.provenance))
+                    .bind(4, speaker.sources)
+                    .bind(5, phone_set)
+                    .run();
       !ok)
     return ok;
   return insert_targets(db, speaker);

@@ -27,8 +27,7 @@ std::expected<void, StoreError> save_speaker(Database& db, const synth::Speaker&
 
 // The same rows without a transaction of its own, for a caller that holds one (an import that writes
 // the speaker and its recordings together). Replacing a speaker deletes its recordings too (cascade).
-std::expected<void, StoreError> replace_speaker_rows(Database& db, const synth::Speaker& speaker,
-                                                     std::string_view phone_set);
+std::expected<void, StoreError> replace_speaker_rows(Database& db, const synth::Speaker& speaker, std::string_view phone_set);
 
 // The speaker with this id; the error says "speaker 'x' not found" when there is none.
 std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string_view id);

@@ -24,8 +24,8 @@ struct ClipRequest {
   std::string recording;  // the name of one of the speaker's imported recordings ("fsew0_001")
   std::string speaker = "default";
   synth::Model model = synth::Model::cm;
-  double rate = 1.0;   // speaking-rate factor (pipeline::UtteranceRequest::rate)
-  double fps = 60.0;   // frames per second of the clip, [kMinClipFps, kMaxClipFps]
+  double rate = 1.0;  // speaking-rate factor (pipeline::UtteranceRequest::rate)
+  double fps = 60.0;  // frames per second of the clip, [kMinClipFps, kMaxClipFps]
   pipeline::TimingSource timing = pipeline::TimingSource::espeak;
 };
 
@@ -38,24 +38,24 @@ inline constexpr double kMaxClipFps = 120.0;
 inline constexpr double kKeyframeInterval_s = 0.5;
 
 struct Clip {
-  std::string id;             // 16 hex digits of the key's hash
+  std::string id;              // 16 hex digits of the key's hash
   std::uint64_t key_hash = 0;  // the same, as the frames' clip key
-  std::string key;            // the canonical description it was made from
+  std::string key;             // the canonical description it was made from
   ClipRequest request;
-  std::string text;           // what is said: the request's text, or the recording's word labels ("" without)
+  std::string text;  // what is said: the request's text, or the recording's word labels ("" without)
   synth::Provenance speaker_provenance = synth::Provenance::estimate;
-  std::string speaker_note;   // report::provenance_note
+  std::string speaker_note;  // report::provenance_note
   std::shared_ptr<const HeadModel> head;
   std::vector<text::Syllable> syllables;
   synth::Timeline timeline;
   pipeline::TimingSource timing = pipeline::TimingSource::espeak;  // what actually timed it
   std::vector<std::string> warnings;
   std::size_t frame_count = 0;
-  std::size_t keyframe_interval = 1;   // frames; frame i is a keyframe when i % keyframe_interval == 0
+  std::size_t keyframe_interval = 1;                       // frames; frame i is a keyframe when i % keyframe_interval == 0
   std::vector<std::shared_ptr<const std::string>> frames;  // wire messages, one per frame
-  std::string wav;                     // the audio when espeak timed it, else empty (always for a recording)
-  std::string trajectories_json;       // report::write_json
-  double make_ms = 0.0;                // synthesis + deformation + encoding, measured
+  std::string wav;                                         // the audio when espeak timed it, else empty (always for a recording)
+  std::string trajectories_json;                           // report::write_json
+  double make_ms = 0.0;                                    // synthesis + deformation + encoding, measured
 
   bool is_keyframe(std::size_t frame) const { return frame % keyframe_interval == 0; }
   // The keyframe at or before a frame.

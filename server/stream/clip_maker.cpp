@@ -129,7 +129,8 @@ synth::Pose head_rest_pose(const synth::Speaker& speaker) {
     for (S s : group)
       if (is_missing(s)) pose.row(row(s)) = fallback.row(row(s)) + offset;
   }
-  for (const auto& [corner, other] : {std::pair{S::right_lip_corner, S::left_lip_corner}, std::pair{S::left_lip_corner, S::right_lip_corner}}) {
+  for (const auto& [corner, other] :
+       {std::pair{S::right_lip_corner, S::left_lip_corner}, std::pair{S::left_lip_corner, S::right_lip_corner}}) {
     if (!is_missing(corner) || is_missing(other)) continue;
     const double mid_y = 0.5 * (pose(row(S::upper_lip), 1) + pose(row(S::lower_lip), 1));
     pose.row(row(corner)) = speaker.rest_mm.row(row(other));
@@ -166,8 +167,7 @@ ClipError from_pipeline(const pipeline::PipelineError& e) {
 
 }  // namespace
 
-std::expected<std::unique_ptr<ClipMaker>, std::string> ClipMaker::open(const std::filesystem::path& db_path,
-                                                                      BindProgress progress) {
+std::expected<std::unique_ptr<ClipMaker>, std::string> ClipMaker::open(const std::filesystem::path& db_path, BindProgress progress) {
   auto db = store::open_store(db_path);
   if (!db) return std::unexpected(db.error().message);
   return std::unique_ptr<ClipMaker>(new ClipMaker(std::move(*db), std::move(progress)));
@@ -191,23 +191,24 @@ std::expected<synth::Speaker, ClipError> ClipMaker::load_speaker(std::string_vie
   const std::int64_t version = refresh_locked();
   if (auto it = speakers_.find(id); it != speakers_.end() && version >= 0) return it->second;
   auto s = store::load_speaker(db_, id);
-  if (!s) return std::unexpected(ClipError{s.error().not_found ? ClipError::Kind::not_found : ClipError::Kind::failure,
-                                           s.error().not_found ? "speaker: '" + std::string(id) + "' not found" : s.error().message});
+  if (!s)
+    return std::unexpected(ClipError{s.error().not_found ? ClipError::Kind::not_found : ClipError::Kind::failure,
+                                     s.error().not_found ? "speaker: '" + std::string(id) + "' not found" : s.error().message});
   speakers_.emplace(std::string(id), *s);
   return *s;
 }
 
 std::expected<std::shared_ptr<const ClipMaker::StoredRecording>, ClipError> ClipMaker::load_recording(std::string_view speaker_id,
-                                                                                                    std::string_view name) {
+                                                                                                      std::string_view name) {
   std::lock_guard lock(db_mutex_);
   const std::int64_t version = refresh_locked();
   const std::string key = fmt::format("{}\x1f{}", speaker_id, name);
   if (auto it = recordings_.find(key); it != recordings_.end() && version >= 0) return it->second;
   auto r = store::load_recording(db_, speaker_id, name);
   if (!r && r.error().not_found)
-    return std::unexpected(ClipError{ClipError::Kind::not_found,
-                                     fmt::format("recording: '{}' is not a recording of speaker '{}' (fayin import stores them)",
-                                                 name.substr(0, 256), speaker_id.substr(0, 64))});
+    return std::unexpected(
+        ClipError{ClipError::Kind::not_found, fmt::format("recording: '{}' is not a recording of speaker '{}' (fayin import stores them)",
+                                                          name.substr(0, 256), speaker_id.substr(0, 64))});
   if (!r) return std::unexpected(ClipError{ClipError::Kind::failure, r.error().message});
   auto stored = std::make_shared<StoredRecording>();
   stored->hash = recording_hash(*r);
@@ -235,8 +236,8 @@ ClipMaker::Identity identity_of(const ClipRequest& r, const synth::Speaker& spea
 // and the fps. "recording" in the second field keeps it apart from every text's key.
 ClipMaker::Identity recording_identity(const ClipRequest& r, const synth::Speaker& speaker, std::uint64_t recording) {
   ClipMaker::Identity id;
-  id.key = fmt::format("v{}\x1frecording\x1f{}\x1f{}\x1f{:016x}\x1f{:016x}\x1f{:.17g}", kClipFormatVersion, r.recording,
-                       r.speaker, speaker_hash(speaker), recording, r.fps);
+  id.key = fmt::format("v{}\x1frecording\x1f{}\x1f{}\x1f{:016x}\x1f{:016x}\x1f{:.17g}", kClipFormatVersion, r.recording, r.speaker,
+                       speaker_hash(speaker), recording, r.fps);
   Fnv1a f;
   f.bytes(id.key.data(), id.key.size());
   id.hash = f.h;
@@ -248,8 +249,8 @@ std::expected<void, ClipError> check_recording(const ema::Recording& r) {
   if (!(r.sample_rate_hz > 0) || r.frame_count() == 0)
     return std::unexpected(ClipError{ClipError::Kind::failure, "recording '" + r.name + "': no frames or no sample rate in the store"});
   if (recording_duration_s(r) > synth::kMaxDuration_s)
-    return std::unexpected(bad(fmt::format("recording: '{}' lasts {:.1f} s, more than a clip's {} s", r.name,
-                                           recording_duration_s(r), synth::kMaxDuration_s)));
+    return std::unexpected(bad(
+        fmt::format("recording: '{}' lasts {:.1f} s, more than a clip's {} s", r.name, recording_duration_s(r), synth::kMaxDuration_s)));
   return {};
 }
 
@@ -345,13 +346,17 @@ std::string recorded_trajectories_json(const ema::Recording& r, const synth::Spe
                       {"static_interval_s", r.static_interval_s},
                       {"static_mm", pose(r.static_mm, true)},
                       {"recorded_sensors", std::move(recorded)},
-                      {"note", "positions_mm are rest_mm plus the recorded displacement from static_mm, linearly resampled to "
-                               "fps; sensors not recorded stay at rest"}};
+                      {"note",
+                       "positions_mm are rest_mm plus the recorded displacement from static_mm, linearly resampled to "
+                       "fps; sensors not recorded stay at rest"}};
   doc["rest_mm"] = pose(traj.rest_mm, false);
   json phones = json::array();
   for (const synth::TimedPhoneme& p : timeline.phonemes)
-    phones.push_back({{"phoneme", p.phoneme}, {"start_s", thousandths(p.start_s)}, {"end_s", thousandths(p.end_s)},
-                      {"key_s", thousandths(p.key_s)}, {"syllable", p.syllable}});
+    phones.push_back({{"phoneme", p.phoneme},
+                      {"start_s", thousandths(p.start_s)},
+                      {"end_s", thousandths(p.end_s)},
+                      {"key_s", thousandths(p.key_s)},
+                      {"syllable", p.syllable}});
   doc["timeline"] = std::move(phones);
   json roles = json::array();
   for (const synth::SensorInfo& s : sensors) roles.push_back({{"role", s.role}, {"label", s.label}});

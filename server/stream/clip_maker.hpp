@@ -30,8 +30,7 @@ using deform::BindProgress;  // binding a head's weights (the first request for 
 class ClipMaker {
  public:
   // Opens (creating and migrating) the store at db_path.
-  static std::expected<std::unique_ptr<ClipMaker>, std::string> open(const std::filesystem::path& db_path,
-                                                                   BindProgress progress = {});
+  static std::expected<std::unique_ptr<ClipMaker>, std::string> open(const std::filesystem::path& db_path, BindProgress progress = {});
 
   // The canonical key and id of the clip a request would make, after checking every field (limits, speaker
   // exists); the cache looks these up before making anything.
@@ -59,8 +58,7 @@ class ClipMaker {
   // PRAGMA data_version, or -1 when it could not be read (then nothing read is kept).
   std::int64_t refresh_locked();
   std::expected<synth::Speaker, ClipError> load_speaker(std::string_view id);
-  std::expected<std::shared_ptr<const StoredRecording>, ClipError> load_recording(std::string_view speaker_id,
-                                                                                 std::string_view name);
+  std::expected<std::shared_ptr<const StoredRecording>, ClipError> load_recording(std::string_view speaker_id, std::string_view name);
   std::expected<std::shared_ptr<const HeadModel>, ClipError> head_for(const synth::Speaker& speaker);
   std::expected<std::shared_ptr<const Clip>, ClipError> make_recorded(const ClipRequest& request);
 

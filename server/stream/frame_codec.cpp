@@ -12,8 +12,8 @@ std::string encode_vertices(std::span<const std::uint16_t> values) {
   assert(values.size() % kCodesPerVertex == 0);
   const std::size_t count = values.size() / kCodesPerVertex;
   std::string out(meshopt_encodeVertexBufferBound(count, kVertexStride), '\0');
-  const std::size_t size = meshopt_encodeVertexBuffer(reinterpret_cast<unsigned char*>(out.data()), out.size(),
-                                                      values.data(), count, kVertexStride);
+  const std::size_t size =
+      meshopt_encodeVertexBuffer(reinterpret_cast<unsigned char*>(out.data()), out.size(), values.data(), count, kVertexStride);
   out.resize(size);
   return out;
 }
@@ -21,10 +21,11 @@ std::string encode_vertices(std::span<const std::uint16_t> values) {
 std::expected<void, std::string> decode_vertices(std::string_view payload, std::span<std::uint16_t> out) {
   if (out.size() % kCodesPerVertex != 0) return std::unexpected("frame: buffer is not whole vertices");
   const std::size_t count = out.size() / kCodesPerVertex;
-  const int rc = meshopt_decodeVertexBuffer(out.data(), count, kVertexStride,
-                                            reinterpret_cast<const unsigned char*>(payload.data()), payload.size());
-  if (rc != 0) return std::unexpected("frame: payload is not a meshopt vertex buffer of " + std::to_string(count) +
-                                      " vertices (decoder error " + std::to_string(rc) + ")");
+  const int rc =
+      meshopt_decodeVertexBuffer(out.data(), count, kVertexStride, reinterpret_cast<const unsigned char*>(payload.data()), payload.size());
+  if (rc != 0)
+    return std::unexpected("frame: payload is not a meshopt vertex buffer of " + std::to_string(count) + " vertices (decoder error " +
+                           std::to_string(rc) + ")");
   return {};
 }
 

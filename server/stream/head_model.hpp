@@ -19,15 +19,15 @@ namespace fayin::stream {
 // rigid). The jaw and lower teeth are rigid: a frame carries their angle, not their vertices.
 struct StreamPart {
   mesh::Part part = mesh::Part::face;
-  std::size_t head_index = 0;     // index into Head::parts
+  std::size_t head_index = 0;      // index into Head::parts
   std::uint32_t first_vertex = 0;  // of the part's vertices in the frame's vertex order
   std::uint32_t vertex_count = 0;
 };
 
 struct StreamLayout {
-  std::vector<StreamPart> parts;       // in head part order
+  std::vector<StreamPart> parts;        // in head part order
   std::vector<mesh::Part> rigid_parts;  // turned by the frame's jaw angle about the head's hinge
-  std::uint32_t vertex_count = 0;      // of one frame
+  std::uint32_t vertex_count = 0;       // of one frame
   QuantizationBox box;
 };
 
@@ -37,7 +37,7 @@ StreamLayout stream_layout(const mesh::Head& head, const deform::HeadBinding& bi
 void quantize_frame(const deform::HeadFrame& frame, const StreamLayout& layout, std::vector<std::uint16_t>& codes);
 
 struct HeadModel {
-  std::string id;            // the speaker's id
+  std::string id;               // the speaker's id
   std::uint64_t rest_hash = 0;  // of the speaker's rest pose, which shapes the head
   mesh::Head head;
   deform::HeadBinding binding;

@@ -27,8 +27,6 @@ std::uint16_t quantize(double value_mm, const QuantizationBox& box, int axis) {
   return static_cast<std::uint16_t>(std::min(code, 65535.0));
 }
 
-double dequantize(std::uint16_t code, const QuantizationBox& box, int axis) {
-  return box.min_mm[axis] + box.step_mm[axis] * code;
-}
+double dequantize(std::uint16_t code, const QuantizationBox& box, int axis) { return box.min_mm[axis] + box.step_mm[axis] * code; }
 
 }  // namespace fayin::stream

@@ -39,8 +39,8 @@ std::string frame_message(const FrameHeader& h, std::string_view payload) {
 
 std::expected<ParsedFrame, std::string> parse_frame_message(std::string_view m) {
   if (m.size() < kFrameHeaderBytes)
-    return std::unexpected("frame: " + std::to_string(m.size()) + " bytes, shorter than its " +
-                           std::to_string(kFrameHeaderBytes) + "-byte header");
+    return std::unexpected("frame: " + std::to_string(m.size()) + " bytes, shorter than its " + std::to_string(kFrameHeaderBytes) +
+                           "-byte header");
   if (std::memcmp(m.data(), kFrameMagic, sizeof kFrameMagic) != 0) return std::unexpected("frame: bad magic");
   if (get<std::uint8_t>(m, 4) != kWireVersion)
     return std::unexpected("frame: version " + std::to_string(get<std::uint8_t>(m, 4)) + ", this reader knows " +

@@ -60,8 +60,7 @@ Timeline default_timeline(const std::vector<text::Syllable>& syllables, const Ti
       final_s -= initial_s;
       first_final = 1;
     }
-    const std::vector<std::string> fin(syl.phonemes.begin() + static_cast<std::ptrdiff_t>(first_final),
-                                       syl.phonemes.end());
+    const std::vector<std::string> fin(syl.phonemes.begin() + static_cast<std::ptrdiff_t>(first_final), syl.phonemes.end());
     const std::vector<double> weights = final_weights(fin);
     double total = 0;
     for (double w : weights) total += w;

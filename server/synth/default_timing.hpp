@@ -17,9 +17,9 @@ inline constexpr double kMinRate = 0.25;
 inline constexpr double kMaxRate = 4.0;
 
 struct TimingOptions {
-  double rate = 1.0;           // speaking-rate factor: 2.0 halves every duration; [kMinRate, kMaxRate]
-  double lead_silence_s = 0.2; // rest before the first segment
-  double tail_silence_s = 0.2; // rest after the last segment
+  double rate = 1.0;            // speaking-rate factor: 2.0 halves every duration; [kMinRate, kMaxRate]
+  double lead_silence_s = 0.2;  // rest before the first segment
+  double tail_silence_s = 0.2;  // rest after the last segment
 };
 
 // Syllable length before the tone factor, s.

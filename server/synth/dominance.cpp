@@ -17,8 +17,7 @@ double solve_theta(double alpha, double epsilon, double dt_s, double c) {
   return std::log(ratio) / width;
 }
 
-DominanceShape make_dominance(double alpha, double start_s, double key_s, double end_s,
-                              const CoarticulationParams& params) {
+DominanceShape make_dominance(double alpha, double start_s, double key_s, double end_s, const CoarticulationParams& params) {
   DominanceShape d;
   d.alpha = alpha;
   d.key_s = key_s;

@@ -16,16 +16,16 @@
 namespace fayin::synth {
 
 struct CoarticulationParams {
-  double c = 2.0;          // eq. 2's exponent; the paper uses 2
-  double epsilon = 0.22;   // eq. 3's overlap level at a segment's start and end; the paper uses 0.22
+  double c = 2.0;         // eq. 2's exponent; the paper uses 2
+  double epsilon = 0.22;  // eq. 3's overlap level at a segment's start and end; the paper uses 0.22
 };
 
 // One phoneme's dominance over time (eq. 2).
 struct DominanceShape {
-  double alpha = 1.0;        // amplitude: the dominance at the key time
-  double key_s = 0.0;        // t_pk
-  double theta_before = 0.0; // theta_g, used for t < t_pk (tau > 0)
-  double theta_after = 0.0;  // theta_d, used for t >= t_pk (tau <= 0)
+  double alpha = 1.0;         // amplitude: the dominance at the key time
+  double key_s = 0.0;         // t_pk
+  double theta_before = 0.0;  // theta_g, used for t < t_pk (tau > 0)
+  double theta_after = 0.0;   // theta_d, used for t >= t_pk (tau <= 0)
   double c = 2.0;
 };
 
@@ -34,8 +34,7 @@ struct DominanceShape {
 double solve_theta(double alpha, double epsilon, double dt_s, double c);
 
 // Eqs. 2–3: the dominance of a segment [start_s, end_s] peaking at key_s with amplitude alpha.
-DominanceShape make_dominance(double alpha, double start_s, double key_s, double end_s,
-                              const CoarticulationParams& params);
+DominanceShape make_dominance(double alpha, double start_s, double key_s, double end_s, const CoarticulationParams& params);
 
 // Eq. 2: D_p(tau), tau = t_pk - t.
 double dominance_at(const DominanceShape& d, double t_s);

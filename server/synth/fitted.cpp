@@ -21,8 +21,7 @@ double logit(double p) { return std::log(p / (1.0 - p)); }
 double logistic(double u) { return 1.0 / (1.0 + std::exp(-u)); }
 
 std::expected<std::vector<Gesture>, SynthesisError> gestures_of(const Timeline& timeline, const Speaker& speaker,
-                                                                const FittedDominance& fitted,
-                                                                const CoarticulationParams& params) {
+                                                                const FittedDominance& fitted, const CoarticulationParams& params) {
   std::vector<Gesture> out;
   auto rest = [&](double a, double b) {
     Gesture g;
@@ -63,8 +62,10 @@ Pose blend(const std::vector<Gesture>& gestures, double t_s) {
     }
   }
   for (int s = 0; s < kSensorCount; ++s) {
-    if (denominator(s) > kMinDominanceSum) numerator.row(s) /= denominator(s);  // eq. 4, normalized
-    else numerator.row(s).setZero();
+    if (denominator(s) > kMinDominanceSum)
+      numerator.row(s) /= denominator(s);  // eq. 4, normalized
+    else
+      numerator.row(s).setZero();
   }
   return numerator;
 }
@@ -90,8 +91,7 @@ FittedDominance unpack(const Layout& layout, const Eigen::VectorXd& p) {
 }  // namespace
 
 std::expected<std::vector<Pose>, SynthesisError> synthesize_fitted_at(const Timeline& timeline, const Speaker& speaker,
-                                                                      const FittedDominance& fitted,
-                                                                      const CoarticulationParams& params,
+                                                                      const FittedDominance& fitted, const CoarticulationParams& params,
                                                                       std::span<const double> times_s) {
   auto gestures = gestures_of(timeline, speaker, fitted, params);
   if (!gestures) return std::unexpected(gestures.error());

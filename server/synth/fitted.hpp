@@ -20,15 +20,14 @@
 namespace fayin::synth {
 
 struct FittedDominance {
-  PerSensor log_rate_before = PerSensor::Zero();  // ln k_before per sensor
-  PerSensor log_rate_after = PerSensor::Zero();   // ln k_after per sensor
+  PerSensor log_rate_before = PerSensor::Zero();        // ln k_before per sensor
+  PerSensor log_rate_after = PerSensor::Zero();         // ln k_after per sensor
   std::map<std::string, PerSensor, std::less<>> alpha;  // per phone; phones absent here use the speaker's dominance
 };
 
 // Displacements F(t) at the given times (seconds) under the fitted model.
 std::expected<std::vector<Pose>, SynthesisError> synthesize_fitted_at(const Timeline& timeline, const Speaker& speaker,
-                                                                      const FittedDominance& fitted,
-                                                                      const CoarticulationParams& params,
+                                                                      const FittedDominance& fitted, const CoarticulationParams& params,
                                                                       std::span<const double> times_s);
 
 // One recording to learn from: its timeline, the recorded displacement from rest at times_s, which frames

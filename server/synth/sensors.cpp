@@ -28,8 +28,7 @@ std::span<const SensorInfo> reference_sensors() { return kReference; }
 
 std::optional<Sensor> find_sensor(std::string_view role_or_label) {
   for (int i = 0; i < kSensorCount; ++i) {
-    if (kArticulatory[i].role == role_or_label || kArticulatory[i].label == role_or_label)
-      return static_cast<Sensor>(i);
+    if (kArticulatory[i].role == role_or_label || kArticulatory[i].label == role_or_label) return static_cast<Sensor>(i);
   }
   return std::nullopt;
 }

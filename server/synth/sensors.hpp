@@ -10,13 +10,13 @@ namespace fayin::synth {
 
 // The seven articulatory sensors, in the order of every pose matrix's rows.
 enum class Sensor : int {
-  tongue_tip = 0,     // T1
-  tongue_body,        // T2
-  tongue_root,        // T3
-  upper_lip,          // L2
-  lower_lip,          // L3
-  right_lip_corner,   // L1
-  left_lip_corner,    // L4
+  tongue_tip = 0,    // T1
+  tongue_body,       // T2
+  tongue_root,       // T3
+  upper_lip,         // L2
+  lower_lip,         // L3
+  right_lip_corner,  // L1
+  left_lip_corner,   // L4
 };
 inline constexpr int kSensorCount = 7;
 inline constexpr int kAxisCount = 3;

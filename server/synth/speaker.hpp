@@ -11,19 +11,19 @@ namespace fayin::synth {
 enum class Provenance { estimate, recording };
 
 struct PhonemeTarget {
-  Pose displacement_mm = Pose::Zero();  // R_p, #sensors by 3
+  Pose displacement_mm = Pose::Zero();      // R_p, #sensors by 3
   PerSensor dominance = PerSensor::Ones();  // cm amplitude per sensor, in (0, 1]
-  Pose spread_mm = Pose::Zero();        // per-axis standard deviation over tokens (0 for estimates)
-  int tokens = 0;                       // recorded tokens averaged (0 for estimates)
+  Pose spread_mm = Pose::Zero();            // per-axis standard deviation over tokens (0 for estimates)
+  int tokens = 0;                           // recorded tokens averaged (0 for estimates)
   Provenance provenance = Provenance::estimate;
 };
 
 struct Speaker {
   std::string id;
   std::string name;
-  Provenance provenance = Provenance::estimate;  // estimate: targets are not measurements
-  std::string sources;                           // where the targets come from, in prose
-  Pose rest_mm = Pose::Zero();                   // absolute static-frame positions, head frame
+  Provenance provenance = Provenance::estimate;               // estimate: targets are not measurements
+  std::string sources;                                        // where the targets come from, in prose
+  Pose rest_mm = Pose::Zero();                                // absolute static-frame positions, head frame
   std::map<std::string, PhonemeTarget, std::less<>> targets;  // by phoneme id
 };
 

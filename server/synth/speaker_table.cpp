@@ -50,8 +50,7 @@ std::expected<void, std::string> check_header(const std::vector<std::string_view
     return std::unexpected("header must be: phoneme ipa <sensor>.<axis> x 21 critical");
   for (int s = 0; s < kSensorCount; ++s) {
     for (int a = 0; a < kAxisCount; ++a) {
-      const std::string expected =
-          std::string(articulatory_sensors()[s].role) + "." + std::string(kAxisNames[a]);
+      const std::string expected = std::string(articulatory_sensors()[s].role) + "." + std::string(kAxisNames[a]);
       if (fields[2 + s * kAxisCount + a] != expected)
         return std::unexpected("header column " + std::to_string(3 + s * kAxisCount + a) + " must be " + expected);
     }
@@ -78,8 +77,7 @@ std::expected<Speaker, std::string> parse_speaker_table(std::string_view tsv, st
       continue;
     }
     if (fields.size() != kFieldCount)
-      return std::unexpected(where + "expected " + std::to_string(kFieldCount) + " fields, found " +
-                             std::to_string(fields.size()));
+      return std::unexpected(where + "expected " + std::to_string(kFieldCount) + " fields, found " + std::to_string(fields.size()));
     Pose values;
     for (int i = 0; i < kValueColumns; ++i) {
       auto v = parse_number(fields[2 + i]);

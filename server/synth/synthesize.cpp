@@ -32,20 +32,18 @@ std::expected<void, SynthesisError> check(const Timeline& timeline, const Synthe
   if (!(options.fps > 0.0) || options.fps > kMaxFps)
     return std::unexpected(SynthesisError{"fps " + number(options.fps) + " outside (0, " + number(kMaxFps) + "]"});
   if (!(options.params.epsilon >= kMinEpsilon && options.params.epsilon <= kMaxEpsilon))
-    return std::unexpected(SynthesisError{"epsilon " + number(options.params.epsilon) + " outside [" +
-                                          number(kMinEpsilon) + ", " + number(kMaxEpsilon) + "]"});
+    return std::unexpected(SynthesisError{"epsilon " + number(options.params.epsilon) + " outside [" + number(kMinEpsilon) + ", " +
+                                          number(kMaxEpsilon) + "]"});
   if (!(options.params.c >= kMinC && options.params.c <= kMaxC))
-    return std::unexpected(
-        SynthesisError{"c " + number(options.params.c) + " outside [" + number(kMinC) + ", " + number(kMaxC) + "]"});
+    return std::unexpected(SynthesisError{"c " + number(options.params.c) + " outside [" + number(kMinC) + ", " + number(kMaxC) + "]"});
   if (!(timeline.duration_s > 0.0) || timeline.duration_s > kMaxDuration_s)
-    return std::unexpected(SynthesisError{"clip of " + number(timeline.duration_s) + " s outside (0, " +
-                                          number(kMaxDuration_s) + "] s: shorten the text or speak it faster"});
+    return std::unexpected(SynthesisError{"clip of " + number(timeline.duration_s) + " s outside (0, " + number(kMaxDuration_s) +
+                                          "] s: shorten the text or speak it faster"});
   double previous_end = 0.0;
   for (const TimedPhoneme& p : timeline.phonemes) {
-    const bool ordered = p.start_s >= previous_end - 1e-9 && p.start_s < p.end_s && p.key_s >= p.start_s &&
-                         p.key_s <= p.end_s && p.end_s <= timeline.duration_s + 1e-9;
-    if (!ordered)
-      return std::unexpected(SynthesisError{"timeline segment '" + p.phoneme + "' is out of order or empty"});
+    const bool ordered = p.start_s >= previous_end - 1e-9 && p.start_s < p.end_s && p.key_s >= p.start_s && p.key_s <= p.end_s &&
+                         p.end_s <= timeline.duration_s + 1e-9;
+    if (!ordered) return std::unexpected(SynthesisError{"timeline segment '" + p.phoneme + "' is out of order or empty"});
     previous_end = p.end_s;
   }
   return {};
@@ -135,8 +133,10 @@ std::vector<Pose> blend(const std::vector<Gesture>& gestures, Model model, doubl
   if (model == Model::paper) return numerator;
   for (std::size_t i = 0; i < frames; ++i) {
     for (int s = 0; s < kSensorCount; ++s) {
-      if (denominator[i](s) > kMinDominanceSum) numerator[i].row(s) /= denominator[i](s);  // eq. 4, normalized
-      else numerator[i].row(s).setZero();
+      if (denominator[i](s) > kMinDominanceSum)
+        numerator[i].row(s) /= denominator[i](s);  // eq. 4, normalized
+      else
+        numerator[i].row(s).setZero();
     }
   }
   return numerator;
@@ -144,8 +144,7 @@ std::vector<Pose> blend(const std::vector<Gesture>& gestures, Model model, doubl
 
 }  // namespace
 
-std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline, const Speaker& speaker,
-                                                       const SynthesisOptions& options) {
+std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline, const Speaker& speaker, const SynthesisOptions& options) {
   if (auto ok = check(timeline, options); !ok) return std::unexpected(ok.error());
   if (options.model == Model::fitted)
     return std::unexpected(SynthesisError{"model fitted needs parameters learned from recordings (fayin eval --model fitted)"});
@@ -157,8 +156,8 @@ std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline,
     targets.push_back(&it->second);
   }
   const bool paper = options.model == Model::paper;
-  const std::vector<Gesture> gestures = paper ? paper_gestures(timeline, targets, options.params)
-                                              : cm_gestures(timeline, targets, options.params);
+  const std::vector<Gesture> gestures =
+      paper ? paper_gestures(timeline, targets, options.params) : cm_gestures(timeline, targets, options.params);
   Trajectories out;
   out.fps = options.fps;
   out.rest_mm = speaker.rest_mm;

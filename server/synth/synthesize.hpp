@@ -30,9 +30,9 @@ struct SynthesisOptions {
 
 struct Trajectories {
   double fps = 0;
-  std::vector<double> time_s;        // frame times, i / fps
-  std::vector<Pose> displacement_mm; // synthesized F(t) per frame, relative to rest
-  Pose rest_mm = Pose::Zero();       // the speaker's static frame
+  std::vector<double> time_s;         // frame times, i / fps
+  std::vector<Pose> displacement_mm;  // synthesized F(t) per frame, relative to rest
+  Pose rest_mm = Pose::Zero();        // the speaker's static frame
 
   std::size_t frame_count() const { return time_s.size(); }
   Pose position_mm(std::size_t frame) const { return rest_mm + displacement_mm[frame]; }
@@ -51,8 +51,7 @@ inline constexpr double kMaxEpsilon = 0.9;
 inline constexpr double kMinC = 0.5;
 inline constexpr double kMaxC = 8.0;
 
-std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline, const Speaker& speaker,
-                                                       const SynthesisOptions& options);
+std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline, const Speaker& speaker, const SynthesisOptions& options);
 
 // The model's name ("paper", "cm", "fitted") and back; nullopt-like failure as an empty expected.
 std::string_view to_string(Model m);

@@ -12,8 +12,8 @@ struct TimedPhoneme {
   std::string phoneme;  // phoneme id, as in text::phoneme_inventory()
   double start_s = 0;
   double end_s = 0;
-  double key_s = 0;     // the key (target) time t_pk, start_s <= key_s <= end_s
-  int syllable = 0;     // index of the syllable the segment belongs to
+  double key_s = 0;  // the key (target) time t_pk, start_s <= key_s <= end_s
+  int syllable = 0;  // index of the syllable the segment belongs to
 };
 
 struct Timeline {

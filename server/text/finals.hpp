@@ -41,9 +41,9 @@ std::span<const Final> finals();
 const Final* find_final(std::string_view name);
 
 struct Decomposition {
-  std::string_view initial;     // empty for a zero initial
+  std::string_view initial;  // empty for a zero initial
   const Final* final = nullptr;
-  std::string pinyin;           // canonical toneless ASCII: "zhi", "yue", "jue", "lve", "weng"
+  std::string pinyin;  // canonical toneless ASCII: "zhi", "yue", "jue", "lve", "weng"
 };
 
 // Decomposes a toneless syllable written in lower-case ASCII with v for ü and ê as itself (the form

@@ -60,21 +60,17 @@ TextError invalid_utf8(std::string_view utf8, std::size_t byte_offset) {
 }
 
 // Reads one tone-numbered or Unihan reading as the syllable of the character `hanzi` at `column`.
-std::expected<Syllable, TextError> read_character(std::string_view reading, const std::string& hanzi,
-                                                  std::size_t column) {
+std::expected<Syllable, TextError> read_character(std::string_view reading, const std::string& hanzi, std::size_t column) {
   auto syllable = parse_pinyin_syllable(reading, column);
-  if (!syllable) {
-    return std::unexpected(TextError{hanzi, column, "read \"" + std::string(reading) + "\": " +
-                                                        syllable.error().message});
-  }
+  if (!syllable) { return std::unexpected(TextError{hanzi, column, "read \"" + std::string(reading) + "\": " + syllable.error().message}); }
   syllable->source = hanzi;
   return syllable;
 }
 
 // Appends the syllables of the Hanzi run [begin, end): word-table words, longest first, else the first
 // Unihan reading of each character.
-std::expected<void, TextError> read_hanzi_run(const CodePoints& cps, std::size_t begin, std::size_t end,
-                                              const HanziDictionary& hanzi, std::vector<Syllable>& out) {
+std::expected<void, TextError> read_hanzi_run(const CodePoints& cps, std::size_t begin, std::size_t end, const HanziDictionary& hanzi,
+                                              std::vector<Syllable>& out) {
   std::u32string run;
   for (std::size_t k = begin; k < end; ++k) run.push_back(cps[k].value);
   std::size_t k = begin;
@@ -104,8 +100,7 @@ std::expected<void, TextError> read_hanzi_run(const CodePoints& cps, std::size_t
 
 }  // namespace
 
-std::expected<std::vector<Syllable>, TextError> parse_text(std::string_view utf8,
-                                                           const HanziDictionary* hanzi) {
+std::expected<std::vector<Syllable>, TextError> parse_text(std::string_view utf8, const HanziDictionary* hanzi) {
   const auto decoded = decode_utf8(utf8);
   if (!decoded) return std::unexpected(invalid_utf8(utf8, decoded.error()));
   const CodePoints& cps = *decoded;
@@ -143,8 +138,7 @@ std::expected<std::vector<Syllable>, TextError> parse_text(std::string_view utf8
   const auto dictionary = default_hanzi_dictionary();
   if (!dictionary) {
     const auto column = static_cast<std::size_t>(first_hanzi - decoded->begin()) + 1;
-    return std::unexpected(TextError{to_utf8(first_hanzi->value), column,
-                                     "cannot read Chinese characters: " + dictionary.error()});
+    return std::unexpected(TextError{to_utf8(first_hanzi->value), column, "cannot read Chinese characters: " + dictionary.error()});
   }
   return parse_text(utf8, *dictionary);
 }

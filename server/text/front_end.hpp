@@ -22,8 +22,7 @@ namespace fayin::text {
 // The syllables of `utf8` in order (none for empty or all-punctuation text). The first problem is the
 // error: invalid UTF-8 (by byte column), an unknown syllable, a character that is neither pinyin nor
 // Hanzi, a Hanzi with no Mandarin reading, or any Hanzi when `hanzi` is nullptr.
-std::expected<std::vector<Syllable>, TextError> parse_text(std::string_view utf8,
-                                                           const HanziDictionary* hanzi);
+std::expected<std::vector<Syllable>, TextError> parse_text(std::string_view utf8, const HanziDictionary* hanzi);
 
 // As above, with the default Unihan dictionary, which is loaded once (on the first text that contains
 // Hanzi) and kept; pinyin-only text never loads it.

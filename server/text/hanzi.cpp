@@ -19,43 +19,14 @@ namespace {
 // tone they are spoken with before a fourth tone (tone sandhi; the synthesizer applies no other sandhi).
 // Standalone 的 and 了 need no entry: Unihan already reads them de and le, the neutral tone.
 constexpr std::array<HanziDictionary::Word, 37> kWords = {{
-    {U"银行", "yin2 hang2"},
-    {U"行长", "hang2 zhang3"},
-    {U"长城", "chang2 cheng2"},
-    {U"长短", "chang2 duan3"},
-    {U"很长", "hen3 chang2"},
-    {U"长大", "zhang3 da4"},
-    {U"重要", "zhong4 yao4"},
-    {U"重新", "chong2 xin1"},
-    {U"音乐", "yin1 yue4"},
-    {U"快乐", "kuai4 le4"},
-    {U"了解", "liao3 jie3"},
-    {U"好了", "hao3 le5"},
-    {U"睡觉", "shui4 jiao4"},
-    {U"觉得", "jue2 de5"},
-    {U"地方", "di4 fang5"},
-    {U"地图", "di4 tu2"},
-    {U"土地", "tu3 di4"},
-    {U"目的", "mu4 di4"},
-    {U"的确", "di2 que4"},
-    {U"一个", "yi2 ge4"},
-    {U"一样", "yi2 yang4"},
-    {U"不是", "bu2 shi4"},
-    {U"不要", "bu2 yao4"},
-    {U"不对", "bu2 dui4"},
-    {U"还是", "hai2 shi4"},
-    {U"还有", "hai2 you3"},
-    {U"还给", "huan2 gei3"},
-    {U"头发", "tou2 fa5"},
-    {U"理发", "li3 fa4"},
-    {U"便宜", "pian2 yi5"},
-    {U"着急", "zhao2 ji2"},
-    {U"睡着", "shui4 zhao2"},
-    {U"差不多", "cha4 bu5 duo1"},
-    {U"出差", "chu1 chai1"},
-    {U"暖和", "nuan3 huo5"},
-    {U"大夫", "dai4 fu5"},
-    {U"谢谢", "xie4 xie5"},
+    {U"银行", "yin2 hang2"}, {U"行长", "hang2 zhang3"}, {U"长城", "chang2 cheng2"},   {U"长短", "chang2 duan3"}, {U"很长", "hen3 chang2"},
+    {U"长大", "zhang3 da4"}, {U"重要", "zhong4 yao4"},  {U"重新", "chong2 xin1"},     {U"音乐", "yin1 yue4"},    {U"快乐", "kuai4 le4"},
+    {U"了解", "liao3 jie3"}, {U"好了", "hao3 le5"},     {U"睡觉", "shui4 jiao4"},     {U"觉得", "jue2 de5"},     {U"地方", "di4 fang5"},
+    {U"地图", "di4 tu2"},    {U"土地", "tu3 di4"},      {U"目的", "mu4 di4"},         {U"的确", "di2 que4"},     {U"一个", "yi2 ge4"},
+    {U"一样", "yi2 yang4"},  {U"不是", "bu2 shi4"},     {U"不要", "bu2 yao4"},        {U"不对", "bu2 dui4"},     {U"还是", "hai2 shi4"},
+    {U"还有", "hai2 you3"},  {U"还给", "huan2 gei3"},   {U"头发", "tou2 fa5"},        {U"理发", "li3 fa4"},      {U"便宜", "pian2 yi5"},
+    {U"着急", "zhao2 ji2"},  {U"睡着", "shui4 zhao2"},  {U"差不多", "cha4 bu5 duo1"}, {U"出差", "chu1 chai1"},   {U"暖和", "nuan3 huo5"},
+    {U"大夫", "dai4 fu5"},   {U"谢谢", "xie4 xie5"},
 }};
 
 constexpr std::size_t kReadChunkBytes = 1 << 20;
@@ -140,9 +111,7 @@ std::optional<HanziDictionary::Entry> parse_mandarin_line(std::string_view line)
   const auto tab1 = line.find('\t');
   if (tab1 == std::string_view::npos) return std::nullopt;
   const auto tab2 = line.find('\t', tab1 + 1);
-  if (tab2 == std::string_view::npos || line.substr(tab1 + 1, tab2 - tab1 - 1) != kMandarinField) {
-    return std::nullopt;
-  }
+  if (tab2 == std::string_view::npos || line.substr(tab1 + 1, tab2 - tab1 - 1) != kMandarinField) { return std::nullopt; }
   std::uint32_t value = 0;
   const char* first = line.data() + 2;
   const char* last = line.data() + tab1;
@@ -156,11 +125,11 @@ std::optional<HanziDictionary::Entry> parse_mandarin_line(std::string_view line)
 }  // namespace
 
 bool is_hanzi(char32_t c) {
-  return c == 0x3007 ||                      // 〇
-         (c >= 0x3400 && c <= 0x4DBF) ||     // extension A
-         (c >= 0x4E00 && c <= 0x9FFF) ||     // unified ideographs
-         (c >= 0xF900 && c <= 0xFAFF) ||     // compatibility ideographs
-         (c >= 0x20000 && c <= 0x3FFFF);     // extensions B-H, compatibility supplement (planes 2-3)
+  return c == 0x3007 ||                   // 〇
+         (c >= 0x3400 && c <= 0x4DBF) ||  // extension A
+         (c >= 0x4E00 && c <= 0x9FFF) ||  // unified ideographs
+         (c >= 0xF900 && c <= 0xFAFF) ||  // compatibility ideographs
+         (c >= 0x20000 && c <= 0x3FFFF);  // extensions B-H, compatibility supplement (planes 2-3)
 }
 
 HanziDictionary::HanziDictionary(std::vector<Entry> entries) : entries_(std::move(entries)) {
@@ -170,9 +139,7 @@ HanziDictionary::HanziDictionary(std::vector<Entry> entries) : entries_(std::mov
 }
 
 std::expected<HanziDictionary, std::string> HanziDictionary::load_unihan(const std::filesystem::path& path) {
-  const auto fail = [&](const std::string& what) {
-    return std::unexpected("unihan: " + path.string() + ": " + what);
-  };
+  const auto fail = [&](const std::string& what) { return std::unexpected("unihan: " + path.string() + ": " + what); };
   const File file(std::fopen(path.c_str(), "rb"));
   if (!file) return fail(std::strerror(errno));
 
@@ -188,17 +155,12 @@ std::expected<HanziDictionary, std::string> HanziDictionary::load_unihan(const s
     more = reader.read(text, kReadChunkBytes);
     if (!reader.error().empty()) return fail(reader.error());
     const std::string_view view = text;
-    for (auto newline = view.find('\n'); newline != std::string_view::npos;
-         newline = view.find('\n', line_start)) {
-      if (auto entry = parse_mandarin_line(view.substr(line_start, newline - line_start))) {
-        entries.push_back(std::move(*entry));
-      }
+    for (auto newline = view.find('\n'); newline != std::string_view::npos; newline = view.find('\n', line_start)) {
+      if (auto entry = parse_mandarin_line(view.substr(line_start, newline - line_start))) { entries.push_back(std::move(*entry)); }
       line_start = newline + 1;
     }
   }
-  if (auto entry = parse_mandarin_line(std::string_view(text).substr(line_start))) {
-    entries.push_back(std::move(*entry));
-  }
+  if (auto entry = parse_mandarin_line(std::string_view(text).substr(line_start))) { entries.push_back(std::move(*entry)); }
   if (entries.empty()) return fail("no kMandarin readings");
   return HanziDictionary(std::move(entries));
 }

@@ -37,8 +37,7 @@ class HanziDictionary {
 
   // Reads every kMandarin line of a bzip2-compressed Unihan_Readings.txt (about 41,000 characters).
   // The error names the file and what failed: "unihan: /path: No such file or directory".
-  static std::expected<HanziDictionary, std::string> load_unihan(
-      const std::filesystem::path& path = kUnihanReadingsPath);
+  static std::expected<HanziDictionary, std::string> load_unihan(const std::filesystem::path& path = kUnihanReadingsPath);
 
   // The first (most common) reading of a character as Unihan writes it ("zhī"), or nullopt.
   std::optional<std::string_view> reading(char32_t code_point) const;

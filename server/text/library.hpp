@@ -29,9 +29,9 @@ struct TextGroup {
 // which of fallible_text_groups()' texts occur in it: a text of the finals group where a syllable has that
 // final (mā ma holds a), any other where a syllable has its initial and final (lǎo shī holds shī); tones aside.
 struct CommonWord {
-  std::string_view text;     // "lǎo shī"
-  std::string_view hanzi;    // "老师"
-  std::string_view english;  // "teacher"
+  std::string_view text;                       // "lǎo shī"
+  std::string_view hanzi;                      // "老师"
+  std::string_view english;                    // "teacher"
   std::span<const std::string_view> contains;  // {"shī"}
 };
 

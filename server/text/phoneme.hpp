@@ -14,7 +14,7 @@ struct Phoneme {
   std::string_view id;   // database id, e.g. "zh", "ii", "A"
   std::string_view ipa;  // broad IPA, e.g. "ʈʂ"
   Manner manner;
-  bool aspirated;        // p t k c ch q
+  bool aspirated;  // p t k c ch q
 };
 
 // All phonemes, consonants first, in a fixed order (the database seeds in this order).

@@ -16,30 +16,22 @@ struct Precomposed {
 };
 
 constexpr std::array<Precomposed, 64> kPrecomposed = {{
-    {U'ā', U'a', 1}, {U'á', U'a', 2}, {U'ǎ', U'a', 3}, {U'à', U'a', 4},
-    {U'ē', U'e', 1}, {U'é', U'e', 2}, {U'ě', U'e', 3}, {U'è', U'e', 4},
-    {U'ī', U'i', 1}, {U'í', U'i', 2}, {U'ǐ', U'i', 3}, {U'ì', U'i', 4},
-    {U'ō', U'o', 1}, {U'ó', U'o', 2}, {U'ǒ', U'o', 3}, {U'ò', U'o', 4},
-    {U'ū', U'u', 1}, {U'ú', U'u', 2}, {U'ǔ', U'u', 3}, {U'ù', U'u', 4},
-    {U'ǖ', U'ü', 1}, {U'ǘ', U'ü', 2}, {U'ǚ', U'ü', 3}, {U'ǜ', U'ü', 4}, {U'ü', U'ü', 0},
-    {U'ê', U'ê', 0}, {U'ế', U'ê', 2}, {U'ề', U'ê', 4},
-    {U'ḿ', U'm', 2}, {U'ń', U'n', 2}, {U'ň', U'n', 3}, {U'ǹ', U'n', 4},
-    {U'Ā', U'a', 1}, {U'Á', U'a', 2}, {U'Ǎ', U'a', 3}, {U'À', U'a', 4},
-    {U'Ē', U'e', 1}, {U'É', U'e', 2}, {U'Ě', U'e', 3}, {U'È', U'e', 4},
-    {U'Ī', U'i', 1}, {U'Í', U'i', 2}, {U'Ǐ', U'i', 3}, {U'Ì', U'i', 4},
-    {U'Ō', U'o', 1}, {U'Ó', U'o', 2}, {U'Ǒ', U'o', 3}, {U'Ò', U'o', 4},
-    {U'Ū', U'u', 1}, {U'Ú', U'u', 2}, {U'Ǔ', U'u', 3}, {U'Ù', U'u', 4},
-    {U'Ǖ', U'ü', 1}, {U'Ǘ', U'ü', 2}, {U'Ǚ', U'ü', 3}, {U'Ǜ', U'ü', 4}, {U'Ü', U'ü', 0},
-    {U'Ê', U'ê', 0}, {U'Ế', U'ê', 2}, {U'Ề', U'ê', 4},
-    {U'Ḿ', U'm', 2}, {U'Ń', U'n', 2}, {U'Ň', U'n', 3}, {U'Ǹ', U'n', 4},
+    {U'ā', U'a', 1}, {U'á', U'a', 2}, {U'ǎ', U'a', 3}, {U'à', U'a', 4}, {U'ē', U'e', 1}, {U'é', U'e', 2}, {U'ě', U'e', 3}, {U'è', U'e', 4},
+    {U'ī', U'i', 1}, {U'í', U'i', 2}, {U'ǐ', U'i', 3}, {U'ì', U'i', 4}, {U'ō', U'o', 1}, {U'ó', U'o', 2}, {U'ǒ', U'o', 3}, {U'ò', U'o', 4},
+    {U'ū', U'u', 1}, {U'ú', U'u', 2}, {U'ǔ', U'u', 3}, {U'ù', U'u', 4}, {U'ǖ', U'ü', 1}, {U'ǘ', U'ü', 2}, {U'ǚ', U'ü', 3}, {U'ǜ', U'ü', 4},
+    {U'ü', U'ü', 0}, {U'ê', U'ê', 0}, {U'ế', U'ê', 2}, {U'ề', U'ê', 4}, {U'ḿ', U'm', 2}, {U'ń', U'n', 2}, {U'ň', U'n', 3}, {U'ǹ', U'n', 4},
+    {U'Ā', U'a', 1}, {U'Á', U'a', 2}, {U'Ǎ', U'a', 3}, {U'À', U'a', 4}, {U'Ē', U'e', 1}, {U'É', U'e', 2}, {U'Ě', U'e', 3}, {U'È', U'e', 4},
+    {U'Ī', U'i', 1}, {U'Í', U'i', 2}, {U'Ǐ', U'i', 3}, {U'Ì', U'i', 4}, {U'Ō', U'o', 1}, {U'Ó', U'o', 2}, {U'Ǒ', U'o', 3}, {U'Ò', U'o', 4},
+    {U'Ū', U'u', 1}, {U'Ú', U'u', 2}, {U'Ǔ', U'u', 3}, {U'Ù', U'u', 4}, {U'Ǖ', U'ü', 1}, {U'Ǘ', U'ü', 2}, {U'Ǚ', U'ü', 3}, {U'Ǜ', U'ü', 4},
+    {U'Ü', U'ü', 0}, {U'Ê', U'ê', 0}, {U'Ế', U'ê', 2}, {U'Ề', U'ê', 4}, {U'Ḿ', U'm', 2}, {U'Ń', U'n', 2}, {U'Ň', U'n', 3}, {U'Ǹ', U'n', 4},
 }};
 
-constexpr char32_t kMacron = 0x0304;     // tone 1
-constexpr char32_t kAcute = 0x0301;      // tone 2
-constexpr char32_t kCaron = 0x030C;      // tone 3
-constexpr char32_t kGrave = 0x0300;      // tone 4
-constexpr char32_t kDiaeresis = 0x0308;  // u + U+0308 = ü
-constexpr char32_t kCircumflex = 0x0302; // e + U+0302 = ê
+constexpr char32_t kMacron = 0x0304;      // tone 1
+constexpr char32_t kAcute = 0x0301;       // tone 2
+constexpr char32_t kCaron = 0x030C;       // tone 3
+constexpr char32_t kGrave = 0x0300;       // tone 4
+constexpr char32_t kDiaeresis = 0x0308;   // u + U+0308 = ü
+constexpr char32_t kCircumflex = 0x0302;  // e + U+0302 = ê
 
 int combining_tone(char32_t c) {
   switch (c) {
@@ -61,9 +53,7 @@ bool is_ascii_letter(char32_t c) { return (c >= U'a' && c <= U'z') || (c >= U'A'
 bool is_digit(char32_t c) { return c >= U'0' && c <= U'9'; }
 
 // The letters that can carry a combining tone mark: the vowels (the interjections ḿ ň are not animated).
-bool can_carry_tone(char32_t base) {
-  return std::u32string_view(U"aeiouüê").find(base) != std::u32string_view::npos;
-}
+bool can_carry_tone(char32_t base) { return std::u32string_view(U"aeiouüê").find(base) != std::u32string_view::npos; }
 
 // Appends one base letter in the normalized spelling: v for ü, lower case.
 void append_letter(char32_t base, std::string& letters) {
@@ -78,14 +68,12 @@ void append_letter(char32_t base, std::string& letters) {
 }  // namespace
 
 bool is_pinyin_code_point(char32_t c) {
-  return is_ascii_letter(c) || is_digit(c) || find_precomposed(c) != nullptr || combining_tone(c) != 0 ||
-         c == kDiaeresis || c == kCircumflex;
+  return is_ascii_letter(c) || is_digit(c) || find_precomposed(c) != nullptr || combining_tone(c) != 0 || c == kDiaeresis ||
+         c == kCircumflex;
 }
 
 std::expected<SpelledSyllable, TextError> normalize_pinyin(std::string_view token, std::size_t column) {
-  const auto fail = [&](std::string message) {
-    return std::unexpected(TextError{std::string(token), column, std::move(message)});
-  };
+  const auto fail = [&](std::string message) { return std::unexpected(TextError{std::string(token), column, std::move(message)}); };
   const auto decoded = decode_utf8(token);
   if (!decoded) return fail("invalid UTF-8");
   const std::vector<CodePoint>& code_points = *decoded;

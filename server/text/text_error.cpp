@@ -9,9 +9,7 @@ namespace {
 
 // Characters that would change how a terminal or log shows the line: C0/C1 controls, DEL, and the
 // bidirectional overrides and isolates.
-bool is_unsafe(char32_t c) {
-  return c < 0x20 || (c >= 0x7f && c < 0xa0) || (c >= 0x202a && c <= 0x202e) || (c >= 0x2066 && c <= 0x2069);
-}
+bool is_unsafe(char32_t c) { return c < 0x20 || (c >= 0x7f && c < 0xa0) || (c >= 0x202a && c <= 0x202e) || (c >= 0x2066 && c <= 0x2069); }
 
 // The token as it can be printed on one line: unsafe characters as U+XXXX, invalid bytes as \xNN.
 std::string printable(std::string_view token) {

@@ -43,9 +43,7 @@ std::expected<std::vector<CodePoint>, std::size_t> decode_utf8(std::string_view 
       if (!is_continuation(byte)) return std::unexpected(i);
       value = (value << 6U) | (byte & 0x3FU);
     }
-    if (value < kMinimumForLength[length] || is_surrogate(value) || value > kMaxCodePoint) {
-      return std::unexpected(i);
-    }
+    if (value < kMinimumForLength[length] || is_surrogate(value) || value > kMaxCodePoint) { return std::unexpected(i); }
     out.push_back({value, i, length});
     i += length;
   }

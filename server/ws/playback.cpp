@@ -5,8 +5,7 @@
 
 namespace fayin::ws {
 
-void Playback::play(std::shared_ptr<const stream::Clip> clip, double speed, bool loop, std::size_t from,
-                    Clock::time_point now) {
+void Playback::play(std::shared_ptr<const stream::Clip> clip, double speed, bool loop, std::size_t from, Clock::time_point now) {
   clip_ = std::move(clip);
   speed_ = std::clamp(speed, kMinSpeed, kMaxSpeed);
   loop_ = loop;

@@ -65,9 +65,9 @@ class Playback {
   bool loop_ = false;
   bool paused_ = false;
   bool ended_ = false;
-  std::size_t anchor_frame_ = 0;   // frame shown at anchor_time_
+  std::size_t anchor_frame_ = 0;  // frame shown at anchor_time_
   Clock::time_point anchor_time_;
-  std::size_t next_ = 0;           // next frame to consider
+  std::size_t next_ = 0;                  // next frame to consider
   std::optional<std::size_t> last_sent_;  // the frame the viewer's decoder holds (for the chain rule)
   std::optional<std::size_t> flush_to_;   // paused and seeking: frames up to this one are due at once
   std::optional<std::size_t> burst_to_;   // the last seek's target: frames up to it ignore the queue's room

@@ -14,11 +14,11 @@
 namespace fayin::ws {
 
 struct ViewerLimits {
-  std::size_t message_bytes = 64 * 1024;       // largest control message a viewer may send
-  std::size_t max_queued_frames = 8;           // deltas waiting to be written; more are dropped
-  std::chrono::milliseconds max_lag{3000};     // a write pending this long closes the viewer
+  std::size_t message_bytes = 64 * 1024;    // largest control message a viewer may send
+  std::size_t max_queued_frames = 8;        // deltas waiting to be written; more are dropped
+  std::chrono::milliseconds max_lag{3000};  // a write pending this long closes the viewer
   std::chrono::seconds handshake_timeout{10};
-  std::chrono::seconds idle_timeout{60};       // no traffic at all (pings included)
+  std::chrono::seconds idle_timeout{60};  // no traffic at all (pings included)
 };
 
 // What the hub needs of a session.
@@ -31,8 +31,7 @@ class Viewer {
 
 class StreamHub {
  public:
-  StreamHub(stream::ClipCache& cache, http::Metrics& metrics, ViewerLimits limits)
-      : cache_(cache), metrics_(metrics), limits_(limits) {}
+  StreamHub(stream::ClipCache& cache, http::Metrics& metrics, ViewerLimits limits) : cache_(cache), metrics_(metrics), limits_(limits) {}
 
   stream::ClipCache& cache() { return cache_; }
   http::Metrics& metrics() { return metrics_; }

@@ -3,13 +3,13 @@
 // connection's strand; the hub only ever calls shut_down(), which posts onto it.
 #include "ws/viewer_session.hpp"
 
+#include <spdlog/spdlog.h>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
 #include <boost/beast/websocket/ssl.hpp>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <deque>
@@ -73,13 +73,13 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
     beast::error_code ec;
     socket.set_option(net::ip::tcp::no_delay(true), ec);  // a frame waits for no ACK (Nagle) before it leaves
     socket.set_option(net::socket_base::send_buffer_size(kViewerSendBufferBytes), ec);
-    ws_.set_option(websocket::stream_base::decorator(
-        [](websocket::response_type& res) { res.set(beast::http::field::server, "fayin"); }));
+    ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) { res.set(beast::http::field::server, "fayin"); }));
     ws_.async_accept(request, beast::bind_front_handler(&ViewerSession::on_accept, this->shared_from_this()));
   }
 
   void shut_down() override {
-    net::post(ws_.get_executor(), [self = this->shared_from_this()] { self->close(websocket::close_code::going_away, "server shutting down"); });
+    net::post(ws_.get_executor(),
+              [self = this->shared_from_this()] { self->close(websocket::close_code::going_away, "server shutting down"); });
   }
 
  private:
@@ -97,9 +97,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
     do_read();
   }
 
-  void do_read() {
-    ws_.async_read(buffer_, beast::bind_front_handler(&ViewerSession::on_read, this->shared_from_this()));
-  }
+  void do_read() { ws_.async_read(buffer_, beast::bind_front_handler(&ViewerSession::on_read, this->shared_from_this())); }
 
   void on_read(beast::error_code ec, std::size_t) {
     if (ec) {
@@ -110,8 +108,10 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
     buffer_.consume(buffer_.size());
     // Nothing escapes an Asio handler: a control message that throws is answered, not fatal.
     try {
-      if (!ws_.got_text()) enqueue_text(error_message("bad_message", "control messages are JSON text; binary messages are not accepted"));
-      else handle(text);
+      if (!ws_.got_text())
+        enqueue_text(error_message("bad_message", "control messages are JSON text; binary messages are not accepted"));
+      else
+        handle(text);
     } catch (const std::exception& e) {
       spdlog::error("event=viewer_message_failed error=\"{}\"", e.what());
       enqueue_text(error_message("internal_error", "the server failed on this control message"));
@@ -133,24 +133,34 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
       return m[key].get<double>();
     };
     if (type == "play") {
-      if (!m.contains("clip") || !m["clip"].is_string()) return enqueue_text(error_message("bad_message", "play: 'clip' (a clip id) is required"));
+      if (!m.contains("clip") || !m["clip"].is_string())
+        return enqueue_text(error_message("bad_message", "play: 'clip' (a clip id) is required"));
       const std::string id = m["clip"];
       auto clip = hub_->cache().find(id);
       if (clip && clip->frame_count == 0) return enqueue_text(error_message("empty_clip", "play: clip '" + id + "' has no frames"));
-      if (!clip) return enqueue_text(error_message("clip_not_found", "play: clip '" + id.substr(0, 64) + "' is not in the cache; POST /api/v1/clips first"));
+      if (!clip)
+        return enqueue_text(
+            error_message("clip_not_found", "play: clip '" + id.substr(0, 64) + "' is not in the cache; POST /api/v1/clips first"));
       const auto speed = number("speed", 1.0);
       const auto from = number("frame", 0.0);
       if (!speed || !(*speed >= kMinSpeed && *speed <= kMaxSpeed))
         return enqueue_text(error_message("bad_message", "play: 'speed' must be a number in [0.05, 4]"));
       if (!from || !(*from >= 0)) return enqueue_text(error_message("bad_message", "play: 'frame' must be a number >= 0"));
-      if (m.contains("loop") && !m["loop"].is_boolean()) return enqueue_text(error_message("bad_message", "play: 'loop' must be true or false"));
+      if (m.contains("loop") && !m["loop"].is_boolean())
+        return enqueue_text(error_message("bad_message", "play: 'loop' must be true or false"));
       drop_queued_frames();
       last_on_time_ = now;
       const std::size_t frame = frame_index(*from, clip->frame_count);
       playback_.play(clip, *speed, m.value("loop", false), frame, now);
-      enqueue_text({{"type", "playing"}, {"clip", clip->id}, {"frames", clip->frame_count}, {"fps", clip->request.fps},
-                    {"speed", playback_.speed()}, {"loop", playback_.loop()}, {"frame", frame},
-                    {"keyframe_interval", clip->keyframe_interval}, {"vertex_count", clip->head->layout.vertex_count},
+      enqueue_text({{"type", "playing"},
+                    {"clip", clip->id},
+                    {"frames", clip->frame_count},
+                    {"fps", clip->request.fps},
+                    {"speed", playback_.speed()},
+                    {"loop", playback_.loop()},
+                    {"frame", frame},
+                    {"keyframe_interval", clip->keyframe_interval},
+                    {"vertex_count", clip->head->layout.vertex_count},
                     {"duration_ms", clip->timeline.duration_s * 1000.0}});
     } else if (type == "pause") {
       playback_.pause(now);
@@ -214,8 +224,10 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
     Playback::Due due = playback_.advance(now, queued_frames_ < limit ? limit - queued_frames_ : 0);
     hub_->metrics().frames_dropped.fetch_add(due.dropped, std::memory_order_relaxed);
     // A viewer that has lost every delta for max_lag cannot keep up: close it rather than feed it keyframes.
-    if (due.dropped == 0) last_on_time_ = now;
-    else if (now - last_on_time_ > hub_->limits().max_lag) return drop_lagging();
+    if (due.dropped == 0)
+      last_on_time_ = now;
+    else if (now - last_on_time_ > hub_->limits().max_lag)
+      return drop_lagging();
     for (auto& f : due.frames) enqueue({std::move(f), true});
     if (due.ended) enqueue_text({{"type", "ended"}, {"clip", playback_.clip()->id}});
     schedule();

@@ -10,8 +10,7 @@
 namespace fayin::ws {
 
 void start_viewer(std::shared_ptr<StreamHub> hub, boost::beast::tcp_stream&& stream, http::HttpRequest&& request);
-void start_viewer(std::shared_ptr<StreamHub> hub, boost::beast::ssl_stream<boost::beast::tcp_stream>&& stream,
-                  http::HttpRequest&& request);
+void start_viewer(std::shared_ptr<StreamHub> hub, boost::beast::ssl_stream<boost::beast::tcp_stream>&& stream, http::HttpRequest&& request);
 
 // The handlers to give http::Server for the stream path.
 http::WebSocketHandlers websocket_handlers(std::shared_ptr<StreamHub> hub);

@@ -148,8 +148,7 @@ TEST_F(AuthTest, SetPasswordClearsMustChangeAndRevokesTheOtherSessions) {
   auto other = accounts().session(there->token, kT0 + 1);
   ASSERT_TRUE(other.has_value());
   EXPECT_FALSE(other->has_value()) << "every other session ends with the old password";
-  EXPECT_EQ(accounts().login("ms.li", created->second, "10.0.0.1", kT0 + 2).error().kind,
-            AuthError::Kind::bad_credentials);
+  EXPECT_EQ(accounts().login("ms.li", created->second, "10.0.0.1", kT0 + 2).error().kind, AuthError::Kind::bad_credentials);
   EXPECT_TRUE(accounts().login("ms.li", "a new and longer one", "10.0.0.1", kT0 + 3).has_value());
 
   auto too_short = accounts().set_password(created->first.id, "short");

@@ -50,8 +50,10 @@ TEST_F(AuthTest, AuditRowsCannotBeReplaced) {
   ASSERT_TRUE(audit().append({7, "delete", "child", 42, ""}, kT0).has_value());
   const std::int64_t id = count("SELECT id FROM audit_log");
   // REPLACE deletes the old row without the delete trigger: the insert trigger must catch it.
-  auto replaced = db().exec("INSERT OR REPLACE INTO audit_log (id, at_s, actor_user_id, action, object_kind, object_id)"
-                            " VALUES (" + std::to_string(id) + ", 0, 7, 'read', 'child', 42)");
+  auto replaced = db().exec(
+      "INSERT OR REPLACE INTO audit_log (id, at_s, actor_user_id, action, object_kind, object_id)"
+      " VALUES (" +
+      std::to_string(id) + ", 0, 7, 'read', 'child', 42)");
   ASSERT_FALSE(replaced.has_value()) << "the trigger must refuse a REPLACE";
   EXPECT_NE(replaced.error().message.find("append-only"), std::string::npos) << replaced.error().message;
   auto entries = audit().list(10);

@@ -45,8 +45,7 @@ TEST_F(AuthTest, WrongPasswordIsRefusedAndRecordedWithTheAddress) {
   ASSERT_FALSE(s.has_value());
   EXPECT_EQ(s.error().kind, AuthError::Kind::bad_credentials);
   EXPECT_EQ(s.error().message, "login: wrong user name or password");
-  EXPECT_EQ(count("SELECT count(*) FROM login_failures WHERE account = 'ms.li' AND address = '10.0.0.9' AND at_s = " +
-                  std::to_string(kT0)),
+  EXPECT_EQ(count("SELECT count(*) FROM login_failures WHERE account = 'ms.li' AND address = '10.0.0.9' AND at_s = " + std::to_string(kT0)),
             1);
   EXPECT_EQ(count("SELECT count(*) FROM sessions"), 0);
 }
@@ -113,8 +112,7 @@ TEST_F(AuthTest, FiveFailuresLockTheAccountEvenForTheRightPasswordUntilTheWindow
   EXPECT_EQ(count("SELECT count(*) FROM login_failures"), 5) << "a refused attempt is not counted";
   EXPECT_TRUE(accounts().login("mr.wang", kGoodPassword, "10.0.0.99", now).has_value()) << "other accounts are not locked";
 
-  EXPECT_EQ(accounts().login("ms.li", kGoodPassword, "10.0.0.99", kT0 + kFailureWindow_s - 1).error().kind,
-            AuthError::Kind::rate_limited);
+  EXPECT_EQ(accounts().login("ms.li", kGoodPassword, "10.0.0.99", kT0 + kFailureWindow_s - 1).error().kind, AuthError::Kind::rate_limited);
   auto open = accounts().login("ms.li", kGoodPassword, "10.0.0.99", kT0 + kFailureWindow_s);
   ASSERT_TRUE(open.has_value()) << open.error().message;
   EXPECT_EQ(count("SELECT count(*) FROM login_failures WHERE account = 'ms.li'"), 0) << "success clears the failures";
@@ -135,8 +133,7 @@ TEST_F(AuthTest, TwentyFailuresFromOneAddressLockTheAddress) {
   int made = 0;
   for (std::string_view name : {"ms.li", "mr.wang", "ms.zhao", "mr.chen", "ms.sun"})
     for (int i = 0; i < 4; ++i, ++made)
-      ASSERT_EQ(accounts().login(name, "not the password", "203.0.113.7", kT0 + made).error().kind,
-                AuthError::Kind::bad_credentials);
+      ASSERT_EQ(accounts().login(name, "not the password", "203.0.113.7", kT0 + made).error().kind, AuthError::Kind::bad_credentials);
   ASSERT_EQ(made, kMaxFailuresPerAddress);
   auto locked = accounts().login("mr.zhou", kGoodPassword, "203.0.113.7", kT0 + 30);
   ASSERT_FALSE(locked.has_value());

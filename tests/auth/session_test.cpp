@@ -115,8 +115,8 @@ TEST_F(SessionTest, TokensExistInTheStoreOnlyAsHashes) {
 }
 
 TEST_F(SessionTest, PurgeDeletesOnlyWhatHasExpired) {
-  const NewSession old_one = sign_in(kT0);            // idle end at 30 min
-  const NewSession fresh = sign_in(kT0 + 20 * 60);    // idle end at 50 min
+  const NewSession old_one = sign_in(kT0);          // idle end at 30 min
+  const NewSession fresh = sign_in(kT0 + 20 * 60);  // idle end at 50 min
   (void)accounts().login("mr.nobody", "not the password", "10.0.0.1", kT0 + 10 * 60);
   (void)accounts().login("mr.nobody", "not the password", "10.0.0.1", kT0 + 20 * 60);
   ASSERT_EQ(count("SELECT count(*) FROM login_failures"), 2);

@@ -9,9 +9,7 @@
 namespace fayin::auth {
 namespace {
 
-bool is_base64url(char c) {
-  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_';
-}
+bool is_base64url(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_'; }
 
 TEST(Token, IsFortyThreeBase64UrlCharactersWithoutPadding) {
   for (int i = 0; i < 100; ++i) {

@@ -1,8 +1,8 @@
 // `fayin user` as an operator runs it: real processes on a real store; exit 0, 2 for bad input, 1 for a
 // failure of the machine; errors are one line on stderr.
 #include <gtest/gtest.h>
-#include "support/paths.hpp"
 #include <unistd.h>
+#include "support/paths.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -22,8 +22,7 @@ class UserCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("fayin_user_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("fayin_user_cli_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
@@ -32,7 +31,8 @@ class UserCliTest : public ::testing::Test {
   CommandOutput fayin(std::vector<std::string> args) { return run_command(::fayin::testing::fayin_binary(), args, dir_.string()); }
   // Runs fayin with stdin_line on its standard input (through sh, since run_command gives /dev/null).
   CommandOutput fayin_with_stdin(const std::string& stdin_line, const std::string& args) {
-    return run_command("/bin/sh", {"-c", "printf '%s\\n' '" + stdin_line + "' | '" + std::string(::fayin::testing::fayin_binary()) + "' " + args},
+    return run_command("/bin/sh",
+                       {"-c", "printf '%s\\n' '" + stdin_line + "' | '" + std::string(::fayin::testing::fayin_binary()) + "' " + args},
                        dir_.string());
   }
   std::string db() const { return (dir_ / "test.db").string(); }
@@ -54,7 +54,8 @@ TEST_F(UserCliTest, AddPrintsAOneTimePasswordThatSignsInAndMustBeChanged) {
   const auto r = fayin({"user", "add", "--role", "teacher", "ms.li", "--db", db()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::smatch m;
-  ASSERT_TRUE(std::regex_match(r.out, m, std::regex("user ms\\.li \\(teacher\\) created; one-time password: ([2-9A-HJKMNP-Za-hjkmnp-z]{20})\n")))
+  ASSERT_TRUE(
+      std::regex_match(r.out, m, std::regex("user ms\\.li \\(teacher\\) created; one-time password: ([2-9A-HJKMNP-Za-hjkmnp-z]{20})\n")))
       << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err;
   auto store = store::open_store(db());
@@ -63,7 +64,8 @@ TEST_F(UserCliTest, AddPrintsAOneTimePasswordThatSignsInAndMustBeChanged) {
   auto s = accounts.login("ms.li", m[1].str(), "127.0.0.1", 1'709'251'200);
   ASSERT_TRUE(s.has_value()) << s.error().message;
   EXPECT_TRUE(s->session.user.must_change_password);
-  auto audited = store->prepare("SELECT count(*) FROM audit_log WHERE actor_user_id = 0 AND action = 'create' AND object_kind = 'user' AND object_id = ?1");
+  auto audited = store->prepare(
+      "SELECT count(*) FROM audit_log WHERE actor_user_id = 0 AND action = 'create' AND object_kind = 'user' AND object_id = ?1");
   ASSERT_TRUE(*audited->bind(1, s->session.user.id).step());
   EXPECT_EQ(audited->integer(0), 1);
 }
@@ -96,8 +98,8 @@ TEST_F(UserCliTest, BadRoleNameAndDuplicateAreBadInput) {
 }
 
 TEST_F(UserCliTest, UnopenableStoreIsAFailureOfTheMachine) {
-  expect_one_line_error(fayin({"user", "add", "--role", "teacher", "ms.li", "--db", (dir_ / "no/such/dir/x.db").string()}),
-                        1, "no/such/dir");
+  expect_one_line_error(fayin({"user", "add", "--role", "teacher", "ms.li", "--db", (dir_ / "no/such/dir/x.db").string()}), 1,
+                        "no/such/dir");
   expect_one_line_error(fayin({"user", "list", "--db", (dir_ / "no/such/dir/x.db").string()}), 1, "no/such/dir");
 }
 

@@ -20,8 +20,7 @@ class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("fayin_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("fayin_cli_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
@@ -47,18 +46,19 @@ struct CsvFrames {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> comments;
-  int column(const std::string& name) const {
-    return static_cast<int>(std::find(header.begin(), header.end(), name) - header.begin());
-  }
+  int column(const std::string& name) const { return static_cast<int>(std::find(header.begin(), header.end(), name) - header.begin()); }
 };
 
 CsvFrames parse_csv(const std::string& text) {
   CsvFrames csv;
   for (const std::string& line : split(text, '\n')) {
     if (line.empty()) continue;
-    if (line[0] == '#') csv.comments.push_back(line);
-    else if (csv.header.empty()) csv.header = split(line, ',');
-    else csv.rows.push_back(split(line, ','));
+    if (line[0] == '#')
+      csv.comments.push_back(line);
+    else if (csv.header.empty())
+      csv.header = split(line, ',');
+    else
+      csv.rows.push_back(split(line, ','));
   }
   return csv;
 }
@@ -101,8 +101,8 @@ TEST_F(CliTest, SynthZhiChiCsvShowsRaisedRetractedTongueTipAndSpreadLips) {
   EXPECT_LT(mean_while(csv, "iii", "left_lip_corner.x"), mean_while(csv, "zh", "left_lip_corner.x"));
   // The timeline is listed: zh iii ch iii.
   int timeline_rows = 0;
-  for (const std::string& c : csv.comments) timeline_rows += c.rfind("# zh\t", 0) == 0 || c.rfind("# ch\t", 0) == 0 ||
-                                                             c.rfind("# iii\t", 0) == 0;
+  for (const std::string& c : csv.comments)
+    timeline_rows += c.rfind("# zh\t", 0) == 0 || c.rfind("# ch\t", 0) == 0 || c.rfind("# iii\t", 0) == 0;
   EXPECT_EQ(timeline_rows, 4);
 }
 
@@ -236,7 +236,8 @@ TEST_F(CliTest, TooManySyllablesIsBadInputNamingTheLimit) {
 
 TEST_F(CliTest, OutputThatCannotBeWrittenIsAFailure) {
   if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "needs /dev/full";
-  const auto r = testing::run_command("/bin/sh", {"-c", std::string("exec '") + ::fayin::testing::fayin_binary() + "' parse zhi1 > /dev/full"});
+  const auto r =
+      testing::run_command("/bin/sh", {"-c", std::string("exec '") + ::fayin::testing::fayin_binary() + "' parse zhi1 > /dev/full"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("standard output"), std::string::npos) << r.err;
   const auto missing = fayin({"synth", "zhi1", "--out", (dir_ / "no" / "x.csv").string(), "--db", db()});
@@ -274,7 +275,8 @@ TEST_F(CliTest, SayWritesAudibleMandarinAndItsTimeline) {
 
 TEST_F(CliTest, EveryFinalOfTheInventoryIsSpokenAndAligned) {
   // One syllable per final, including ê and er, all spoken by espeak-ng and aligned phoneme by phoneme.
-  const auto r = fayin({"say", "a1 o1 e1 ê1 yi1 wu1 yu1 zi1 zhi1 er2 ai1 ei1 ao1 ou1 ya1 ye1 wa1 wo1 yue1 yao1 you1 wai1 "
+  const auto r = fayin({"say",
+                        "a1 o1 e1 ê1 yi1 wu1 yu1 zi1 zhi1 er2 ai1 ei1 ao1 ou1 ya1 ye1 wa1 wo1 yue1 yao1 you1 wai1 "
                         "wei1 an1 yan1 wan1 yuan1 en1 yin1 wen1 yun1 ang1 yang1 wang1 eng1 ying1 weng1 tong1 yong1",
                         "--out", (dir_ / "finals.wav").string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;

@@ -48,8 +48,8 @@ class Roof {
       const mesh::PartMesh* m = head.find(p);
       if (m == nullptr) continue;
       for (Eigen::Index t = 0; t < m->triangles.rows(); ++t) {
-        Tri tri{m->vertices_mm.row(m->triangles(t, 0)), m->vertices_mm.row(m->triangles(t, 1)),
-                m->vertices_mm.row(m->triangles(t, 2)), {}, {}};
+        Tri tri{
+            m->vertices_mm.row(m->triangles(t, 0)), m->vertices_mm.row(m->triangles(t, 1)), m->vertices_mm.row(m->triangles(t, 2)), {}, {}};
         tri.lo = tri.a.head<2>().cwiseMin(tri.b.head<2>()).cwiseMin(tri.c.head<2>());
         tri.hi = tri.a.head<2>().cwiseMax(tri.b.head<2>()).cwiseMax(tri.c.head<2>());
         lo = lo.cwiseMin(tri.lo);
@@ -210,8 +210,8 @@ TEST(Articulation, TheTongueEntersTheLowerTeethNoMoreThanAtRestInTable1Texts) {
         }
       }
     }
-    std::cout << "[ info ] " << h.name << ": tongue vertices inside the lower teeth at rest " << at_rest << ", at most "
-              << most << " over " << frames << " frames; " << lifted << " lifts\n";
+    std::cout << "[ info ] " << h.name << ": tongue vertices inside the lower teeth at rest " << at_rest << ", at most " << most << " over "
+              << frames << " frames; " << lifted << " lifts\n";
     EXPECT_GT(frames, 0u);
   }
 }
@@ -306,9 +306,9 @@ TEST(Articulation, ZiAndZhiSilhouettesDifferWhereThePaperSays) {
     ASSERT_GT(zi_side.count(), 1000) << h.name << ": the tongue is in view";
     const auto [zi_front_x, zi_top] = front_and_top(zi_side);
     const auto [zhi_front_x, zhi_top] = front_and_top(zhi_side);
-    std::cout << "[ info ] " << h.name << ": side silhouettes differ in " << differing_pixels(zi_side, zhi_side)
-              << " px, front in " << differing_pixels(zi_front, zhi_front) << " px; front column zi " << zi_front_x
-              << " zhi " << zhi_front_x << ", top row zi " << zi_top << " zhi " << zhi_top << "\n";
+    std::cout << "[ info ] " << h.name << ": side silhouettes differ in " << differing_pixels(zi_side, zhi_side) << " px, front in "
+              << differing_pixels(zi_front, zhi_front) << " px; front column zi " << zi_front_x << " zhi " << zhi_front_x << ", top row zi "
+              << zi_top << " zhi " << zhi_top << "\n";
     EXPECT_GE(differing_pixels(zi_side, zhi_side), 128) << h.name;
     EXPECT_LE(zhi_front_x, zi_front_x - 8) << h.name << ": zh's tip is retracted";
     EXPECT_LE(zhi_top, zi_top) << h.name << ": zh's tip is at least as high";
@@ -326,8 +326,8 @@ TEST(Articulation, ZhRaisesAndRetractsTheTongueTipAgainstZ) {
   for (const auto& h : bound_heads()) {
     const TipShape zi = tip_at_key_frame(h, "zī");
     const TipShape zhi = tip_at_key_frame(h, "zhī");
-    std::cout << "[ info ] " << h.name << ": tip front x zi " << zi.front_x << " zhi " << zhi.front_x << ", top z zi "
-              << zi.top_z << " zhi " << zhi.top_z << "\n";
+    std::cout << "[ info ] " << h.name << ": tip front x zi " << zi.front_x << " zhi " << zhi.front_x << ", top z zi " << zi.top_z
+              << " zhi " << zhi.top_z << "\n";
     EXPECT_LT(zhi.front_x, zi.front_x - kMinRetraction_mm) << h.name;
     EXPECT_GT(zhi.top_z, zi.top_z + kMinRaise_mm) << h.name;
   }

@@ -60,9 +60,8 @@ TEST(DeformProperties, EachLandmarkFollowsItsSensorExactly) {
   const synth::Pose d = random_pose(7, 6.0);
   for (const auto& h : bound_heads())
     for (const mesh::Landmark& l : h.head.landmarks) {
-      const auto index = static_cast<std::size_t>(std::find_if(h.head.parts.begin(), h.head.parts.end(),
-                                                              [&](const auto& p) { return p.part == l.part; }) -
-                                                 h.head.parts.begin());
+      const auto index = static_cast<std::size_t>(
+          std::find_if(h.head.parts.begin(), h.head.parts.end(), [&](const auto& p) { return p.part == l.part; }) - h.head.parts.begin());
       const PartBinding& pb = h.binding.parts[index];
       ASSERT_EQ(pb.motion, Motion::dffd);
       Points dp, out;
@@ -88,9 +87,7 @@ TEST(DeformProperties, TheDriveMatrixGivesTheSameFramesAsTheFullWeights) {
       apply_drive(pb.drive, h.head.parts[i].vertices_mm, dp, driven);
       EXPECT_TRUE(driven == full) << h.name << " " << part_name(pb.part);
       // The mouth ring keeps the face still away from the mouth: most face vertices never move.
-      if (pb.part == Part::face) {
-        EXPECT_LT(pb.drive.rows.size(), static_cast<std::size_t>(full.rows()) / 2) << h.name;
-      }
+      if (pb.part == Part::face) { EXPECT_LT(pb.drive.rows.size(), static_cast<std::size_t>(full.rows()) / 2) << h.name; }
     }
 }
 
@@ -148,9 +145,9 @@ TEST(DeformProperties, FramesAreFiniteAndFailedCoordinatesAreCounted) {
       if (pb.motion != Motion::dffd) continue;
       vertices += static_cast<std::size_t>(pb.weights.weights.rows());
       counted += pb.weights.sibson_count + pb.weights.barycentric_count + pb.weights.nearest_count;
-      std::cout << "[ info ] " << h.name << " " << part_name(pb.part) << ": " << pb.weights.weights.rows()
-                << " vertices, " << pb.controls.rest_mm.rows() << " controls, sibson " << pb.weights.sibson_count
-                << ", barycentric " << pb.weights.barycentric_count << ", nearest " << pb.weights.nearest_count << "\n";
+      std::cout << "[ info ] " << h.name << " " << part_name(pb.part) << ": " << pb.weights.weights.rows() << " vertices, "
+                << pb.controls.rest_mm.rows() << " controls, sibson " << pb.weights.sibson_count << ", barycentric "
+                << pb.weights.barycentric_count << ", nearest " << pb.weights.nearest_count << "\n";
     }
     EXPECT_EQ(counted, vertices) << h.name;
     HeadFrame frame;

@@ -7,8 +7,8 @@
 namespace fayin::deform::testing {
 namespace {
 
-using mesh::Part;
 using Eigen::Vector3d;
+using mesh::Part;
 
 void finish(mesh::PartMesh& m, const std::vector<Vector3d>& v, const std::vector<Eigen::Vector3i>& f) {
   m.vertices_mm.resize(static_cast<Eigen::Index>(v.size()), 3);

@@ -27,12 +27,13 @@ TEST(EmaCli, ImportAndEvalMocha) {
   const std::string db = scratch("mocha.db").string();
   std::filesystem::remove(db);
   const std::string file = (shared_ema() / "mocha-timit-fsew0" / "fsew0_001.ema").string();
-  auto imported = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "fsew0", "--manifest", manifest("mocha-fsew0.json"), file});
+  auto imported = run_command(::fayin::testing::fayin_binary(),
+                              {"import", "--db", db, "--speaker", "fsew0", "--manifest", manifest("mocha-fsew0.json"), file});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   EXPECT_NE(imported.err.find("import: [########################] 1/1 fsew0_001.ema: 966 frames"), std::string::npos) << imported.err;
-  EXPECT_NE(imported.out.find("not recorded (zero displacement, excluded from RMS): right_lip_corner, left_lip_corner"),
-            std::string::npos);
-  auto again = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "fsew0", "--manifest", manifest("mocha-fsew0.json"), file});
+  EXPECT_NE(imported.out.find("not recorded (zero displacement, excluded from RMS): right_lip_corner, left_lip_corner"), std::string::npos);
+  auto again = run_command(::fayin::testing::fayin_binary(),
+                           {"import", "--db", db, "--speaker", "fsew0", "--manifest", manifest("mocha-fsew0.json"), file});
   ASSERT_EQ(again.exit_code, 0) << again.err;
 
   const std::string plot = scratch("fig3.svg").string();
@@ -47,7 +48,8 @@ TEST(EmaCli, ImportAndEvalMocha) {
   EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
 
-  auto csv = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "fsew0", "--model", "paper", "--format", "csv"});
+  auto csv =
+      run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "fsew0", "--model", "paper", "--format", "csv"});
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
   EXPECT_EQ(csv.out.rfind("utterance,model,sensor,label,axis,rms_mm,frames\n", 0), 0u);
   EXPECT_NE(csv.out.find("fsew0_001,paper,tongue_tip,T1,x,"), std::string::npos);
@@ -64,7 +66,8 @@ TEST(EmaCli, BadInputsExitTwoWithOneLine) {
   auto bad = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "x", truncated});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_EQ(bad.err, "fayin: ema: cut.pos: byte 672: truncated frame 2 (expected 336 bytes of 12 channels x 7 float32, 328 left)\n");
-  auto missing = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "x", "--manifest", "/nonexistent.json", truncated});
+  auto missing =
+      run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "x", "--manifest", "/nonexistent.json", truncated});
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_EQ(missing.err, "fayin: --manifest: ema: /nonexistent.json: cannot open\n");
   auto def = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "default", truncated});
@@ -81,11 +84,13 @@ TEST(EmaCli, HaskinsFittedReportsItsSplit) {
   FAYIN_REQUIRE_SHARED_EMA();
   const std::string db = scratch("haskins.db").string();
   std::filesystem::remove(db);
-  auto imported = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"),
-                                             (shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat").string()});
+  auto imported =
+      run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"),
+                                                     (shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat").string()});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   EXPECT_NE(imported.out.find("phone targets (arpabet)"), std::string::npos);
-  auto eval = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--format", "json"});
+  auto eval =
+      run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--format", "json"});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_NE(eval.out.find("\"held_out\": \"2-fold over alternate label segments"), std::string::npos) << eval.out;
   EXPECT_NE(eval.out.find("dominance parameters held out; targets and key times from all segments"), std::string::npos);
@@ -96,8 +101,9 @@ TEST(EmaCli, EvalChecksThePlotPathBeforeEvaluatingAndNamesThePhoneSet) {
   FAYIN_REQUIRE_SHARED_EMA();
   const std::string db = scratch("plot.db").string();
   std::filesystem::remove(db);
-  auto imported = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "gr", "--manifest", manifest("ag501-greek.json"),
-                                             (shared_ema() / "ag501-greek" / "0021.pos").string()});
+  auto imported =
+      run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "gr", "--manifest", manifest("ag501-greek.json"),
+                                                     (shared_ema() / "ag501-greek" / "0021.pos").string()});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   auto png = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "gr", "--plot", scratch("fig.png").string()});
   EXPECT_EQ(png.exit_code, 2);
@@ -123,8 +129,8 @@ TEST(EmaCli, EvalTableWidensToTheLongestUtteranceName) {
   const std::string stem = "an_utterance_name_longer_than_sixteen";
   std::ofstream(dir / (stem + ".pos"), std::ios::binary) << slurp(shared_ema() / "ag501-greek" / "0021.pos");
   std::ofstream(dir / (stem + "-tags.txt"), std::ios::binary) << slurp(shared_ema() / "ag501-greek" / "0021-tags.txt");
-  auto imported = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "w", "--manifest", manifest("ag501-greek.json"),
-                                             (dir / (stem + ".pos")).string()});
+  auto imported = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "w", "--manifest",
+                                                                 manifest("ag501-greek.json"), (dir / (stem + ".pos")).string()});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   auto text = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "w"});
   ASSERT_EQ(text.exit_code, 0) << text.err;
@@ -148,11 +154,13 @@ TEST(EmaCli, FittedPlotShowsTheFoldThatPredictedTheRecording) {
   const std::string mat = slurp(shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat");
   std::ofstream(dir / "a.mat", std::ios::binary) << mat;
   std::ofstream(dir / "b.mat", std::ios::binary) << mat;
-  auto imported = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"),
-                                             (dir / "a.mat").string(), (dir / "b.mat").string()});
+  auto imported =
+      run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"),
+                                                     (dir / "a.mat").string(), (dir / "b.mat").string()});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   const std::string plot = (dir / "b.svg").string();
-  auto eval = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--utterance", "b", "--plot", plot});
+  auto eval = run_command(::fayin::testing::fayin_binary(),
+                          {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--utterance", "b", "--plot", plot});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_NE(eval.out.find("leave-one-recording-out"), std::string::npos) << eval.out;
   const std::string svg = slurp(plot);
@@ -188,15 +196,18 @@ TEST(EmaCli, RecordingCutAtLineBoundaryExitsTwoNamingTheLabelLine) {
   const std::string ema = (cut_dir / "fsew0_001.ema").string();
   std::ofstream(ema, std::ios::binary) << first_lines(slurp(dir / "fsew0_001.ema"), 400);  // `head -n 400`
   std::ofstream(cut_dir / "fsew0_001.lab", std::ios::binary) << slurp(dir / "fsew0_001.lab");
-  auto cut = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "cut", "--manifest", manifest("mocha-fsew0.json"), ema});
+  auto cut = run_command(::fayin::testing::fayin_binary(),
+                         {"import", "--db", db, "--speaker", "cut", "--manifest", manifest("mocha-fsew0.json"), ema});
   EXPECT_EQ(cut.exit_code, 2);
   // 400 frames at 500 Hz end at 0.798 s; line 10 "0.75 0.92 ii" is the first speech label past them.
-  EXPECT_EQ(cut.err, "fayin: ema: fsew0_001.lab: line 10: speech segment \"ii\" [0.75, 0.92] s runs past the data, which end at "
-                     "0.798 s (400 frames; the recording is cut short)\n");
+  EXPECT_EQ(cut.err,
+            "fayin: ema: fsew0_001.lab: line 10: speech segment \"ii\" [0.75, 0.92] s runs past the data, which end at "
+            "0.798 s (400 frames; the recording is cut short)\n");
   expect_nothing_imported(db, "cut");
   // The whole file (labels' trailing silence runs 0.27 s past the data) still imports.
   std::ofstream(ema, std::ios::binary) << slurp(dir / "fsew0_001.ema");
-  auto whole = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "cut", "--manifest", manifest("mocha-fsew0.json"), ema});
+  auto whole = run_command(::fayin::testing::fayin_binary(),
+                           {"import", "--db", db, "--speaker", "cut", "--manifest", manifest("mocha-fsew0.json"), ema});
   EXPECT_EQ(whole.exit_code, 0) << whole.err;
 }
 
@@ -217,8 +228,8 @@ TEST(EmaCli, NonFiniteCoordinateExitsTwoNamingLineOrByte) {
     text.replace(token, token_end - token, "nan");
     std::ofstream(nan_dir / "fsew0_001.ema", std::ios::binary) << text;
     std::ofstream(nan_dir / "fsew0_001.lab", std::ios::binary) << slurp(dir / "fsew0_001.lab");
-    auto r = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "nan", "--manifest", manifest("mocha-fsew0.json"),
-                                        (nan_dir / "fsew0_001.ema").string()});
+    auto r = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "nan", "--manifest",
+                                                            manifest("mocha-fsew0.json"), (nan_dir / "fsew0_001.ema").string()});
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_EQ(r.err, "fayin: ema: fsew0_001.ema: line 10: frame 9 channel tt: expected a finite number\n");
   }
@@ -231,8 +242,8 @@ TEST(EmaCli, NonFiniteCoordinateExitsTwoNamingLineOrByte) {
     std::memcpy(bytes.data() + 3650, &inf, 4);  // little-endian host, as the file
     std::ofstream(inf_dir / "0021.pos", std::ios::binary) << bytes;
     std::ofstream(inf_dir / "0021-tags.txt", std::ios::binary) << slurp(dir / "0021-tags.txt");
-    auto r = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "nan", "--manifest", manifest("ag501-greek.json"),
-                                        (inf_dir / "0021.pos").string()});
+    auto r = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "nan", "--manifest",
+                                                            manifest("ag501-greek.json"), (inf_dir / "0021.pos").string()});
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_EQ(r.err, "fayin: ema: 0021.pos: byte 3650: frame 7 channel 5: expected a finite number\n");
   }
@@ -248,7 +259,7 @@ TEST(EmaCli, DirectoryAsInputOrManifestExitsTwo) {
   EXPECT_EQ(as_file.exit_code, 2);
   EXPECT_EQ(as_file.err, "fayin: ema: " + dir + ": not a regular file (expected a file, got a directory or device)\n");
   auto as_manifest = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "x", "--manifest", dir,
-                                                (shared_ema() / "artk-format-fixtures" / "ag500.pos").string()});
+                                                                    (shared_ema() / "artk-format-fixtures" / "ag500.pos").string()});
   EXPECT_EQ(as_manifest.exit_code, 2);
   EXPECT_EQ(as_manifest.err, "fayin: --manifest: ema: " + dir + ": not a regular file (expected a file, got a directory or device)\n");
 }
@@ -261,11 +272,13 @@ TEST(EmaCli, TruncatedMatFileExitsTwoNamingTheElement) {
   ASSERT_EQ(whole.size(), 296445u);
   // One miCOMPRESSED element at byte 128 of 8 + 296309 bytes.
   const std::string cut = write_scratch("cut.mat", whole.substr(0, 200000));
-  auto r = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"), cut});
+  auto r = run_command(::fayin::testing::fayin_binary(),
+                       {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"), cut});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "fayin: ema: cut.mat: byte 128: truncated element (expected 296445 bytes, file has 200000)\n");
   const std::string header_only = write_scratch("header.mat", whole.substr(0, 100));
-  auto h = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"), header_only});
+  auto h = run_command(::fayin::testing::fayin_binary(),
+                       {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"), header_only});
   EXPECT_EQ(h.exit_code, 2);
   EXPECT_EQ(h.err, "fayin: ema: header.mat: byte 0: truncated header (expected 128 bytes, file has 100)\n");
   expect_nothing_imported(db, "f01");

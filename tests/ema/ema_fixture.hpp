@@ -23,8 +23,8 @@ inline std::string slurp(const std::filesystem::path& p) {
 
 }  // namespace fayin::testing
 
-#define FAYIN_REQUIRE_SHARED_EMA()                                                                    \
-  do {                                                                                                \
-    if (!::fayin::testing::have_shared_ema())                                                         \
+#define FAYIN_REQUIRE_SHARED_EMA()                                                                       \
+  do {                                                                                                   \
+    if (!::fayin::testing::have_shared_ema())                                                            \
       GTEST_SKIP() << "needs ../shared/ema (" << ::fayin::testing::shared_dir() << "), which is absent"; \
   } while (0)

@@ -29,9 +29,10 @@ TEST(Labels, HtkHundredNanosecondUnits) {
 }
 
 TEST(Labels, XlabelEndTimesAfterHashLine) {
-  expect_three(read_labels("signal a\ntype 0\ncolor 121\nfont -misc\nseparator ;\nnfields 1\n#\n 0.35 121 sil\n 0.42 121 dh\n"
-                           " 0.5 121 i\n",
-                           "a.xlab", LabelFormat::xlabel));
+  expect_three(
+      read_labels("signal a\ntype 0\ncolor 121\nfont -misc\nseparator ;\nnfields 1\n#\n 0.35 121 sil\n 0.42 121 dh\n"
+                  " 0.5 121 i\n",
+                  "a.xlab", LabelFormat::xlabel));
 }
 
 TEST(Labels, TextGridLongAndShortFormsAgree) {
@@ -75,8 +76,9 @@ item []:
             xmax = 0.5
             text = ""
 )";
-  const char* short_form = "\"ooTextFile\"\n\"TextGrid\"\n0\n0.5\n<exists>\n1\n\"IntervalTier\"\n\"phones\"\n0\n0.5\n3\n"
-                           "0\n0.35\n\"sil\"\n0.35\n0.42\n\"dh\"\n0.42\n0.5\n\"i\"\n";
+  const char* short_form =
+      "\"ooTextFile\"\n\"TextGrid\"\n0\n0.5\n<exists>\n1\n\"IntervalTier\"\n\"phones\"\n0\n0.5\n3\n"
+      "0\n0.35\n\"sil\"\n0.35\n0.42\n\"dh\"\n0.42\n0.5\n\"i\"\n";
   expect_three(read_labels(long_form, "long.TextGrid", LabelFormat::textgrid, "phones"));
   expect_three(read_labels(long_form, "long.TextGrid", LabelFormat::textgrid));  // first interval tier
   expect_three(read_labels(short_form, "short.TextGrid", LabelFormat::textgrid));
@@ -100,8 +102,8 @@ TEST(Labels, CarstensTagPairsBracketSegments) {
 
 TEST(Labels, RealMochaLabel) {
   FAYIN_REQUIRE_SHARED_EMA();
-  auto got = read_labels(testing::slurp(testing::shared_ema() / "mocha-timit-fsew0" / "fsew0_001.lab"), "fsew0_001.lab",
-                         LabelFormat::mocha_lab);
+  auto got =
+      read_labels(testing::slurp(testing::shared_ema() / "mocha-timit-fsew0" / "fsew0_001.lab"), "fsew0_001.lab", LabelFormat::mocha_lab);
   ASSERT_TRUE(got) << got.error().message;
   ASSERT_EQ(got->size(), 18u);
   EXPECT_EQ((*got)[3].label, "dh");

@@ -137,7 +137,7 @@ TEST(HeadCorrection, RejectsCollinearReferences) {
 TEST(KeyFrames, KeyFrameIsFarthestFromStaticOverPresentSensors) {
   std::vector<Pose> frames(5, Pose::Zero());
   frames[1](0, 0) = 2.0;
-  frames[3](0, 2) = -3.0;                       // farthest among present sensors
+  frames[3](0, 2) = -3.0;                                          // farthest among present sensors
   frames[2](static_cast<int>(Sensor::left_lip_corner), 0) = 50.0;  // absent sensor: ignored
   SensorMask present{};
   present[0] = true;

@@ -125,8 +125,9 @@ TEST(EstReader, TruncatedBinaryNamesByte) {
 // fuzz/corpus/est/regression-break-flag-2.6e20: a binary frame's break flag past int's range was converted to int
 // (undefined) when the track was printed as ascii; it is printed as read.
 TEST(EstReader, AsciiExportPrintsAnyBreakFlag) {
-  std::string s = "EST_File Track\nDataType binary\nByteOrder 01\nNumFrames 3\nNumChannels 1\nBreaksPresent true\n"
-                  "Channel_0 tt_x\nEST_Header_End\n";
+  std::string s =
+      "EST_File Track\nDataType binary\nByteOrder 01\nNumFrames 3\nNumChannels 1\nBreaksPresent true\n"
+      "Channel_0 tt_x\nEST_Header_End\n";
   for (float v : {0.0f, 1.0f, 1.5f, 0.01f, 2.6e20f, 2.0f, 0.02f, std::numeric_limits<float>::quiet_NaN(), 3.0f}) {
     char b[4];
     std::memcpy(b, &v, 4);

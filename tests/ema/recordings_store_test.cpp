@@ -2,8 +2,8 @@
 // nothing half-imported when a write fails.
 #include <gtest/gtest.h>
 
-#include "embedded.hpp"
 #include "ema/recording.hpp"
+#include "embedded.hpp"
 #include "store/default_speaker.hpp"
 #include "store/recordings.hpp"
 #include "store/speakers.hpp"
@@ -90,8 +90,7 @@ TEST(RecordingsStore, ReimportIsIdempotent) {
   ASSERT_TRUE(db);
   const std::vector<ema::Recording> recs = {small_recording("u1"), small_recording("u2")};
   ASSERT_TRUE(save_imported_speaker(*db, english_speaker(), "arpabet", recs, "test"));
-  const int frames = count(*db, "recording_frames"), labels = count(*db, "recording_labels"),
-            targets = count(*db, "phoneme_targets");
+  const int frames = count(*db, "recording_frames"), labels = count(*db, "recording_labels"), targets = count(*db, "phoneme_targets");
   EXPECT_EQ(frames, 2 * 20 * 6);
   ASSERT_TRUE(save_imported_speaker(*db, english_speaker(), "arpabet", recs, "test"));
   EXPECT_EQ(count(*db, "recording_frames"), frames);

@@ -29,8 +29,8 @@ TEST(Origin, ForeignOriginIsRefusedWithBothNamed) {
   ASSERT_TRUE(refusal);
   EXPECT_NE(refusal->find("'http://evil.example'"), std::string::npos) << *refusal;
   EXPECT_NE(refusal->find("127.0.0.1:8080"), std::string::npos) << *refusal;
-  EXPECT_TRUE(origin_refusal(post("http://127.0.0.1:8081")));   // another port is another origin
-  EXPECT_TRUE(origin_refusal(post("null")));                    // sandboxed frames, file: pages
+  EXPECT_TRUE(origin_refusal(post("http://127.0.0.1:8081")));    // another port is another origin
+  EXPECT_TRUE(origin_refusal(post("null")));                     // sandboxed frames, file: pages
   EXPECT_TRUE(origin_refusal(post("http://127.0.0.1:8080/x")));  // not an origin
   EXPECT_TRUE(origin_refusal(post("http://127.0.0.1:8080", "")));
 }

@@ -141,8 +141,8 @@ void TestServer::make_web_dir() {
   web_dir_ = root_ / "web";
   write_file(root_ / "CMakeLists.txt", "SECRET");
   write_file(web_dir_ / "index.html", "<!doctype html><title>fayin</title>");
-  for (const char* name : {"app.js", "mod.mjs", "style.css", "data.json", "a.wasm", "img.png", "photo.jpg",
-                           "logo.svg", "head.glb", "clip.wav", "app.js.map", "favicon.ico", "notes.txt"})
+  for (const char* name : {"app.js", "mod.mjs", "style.css", "data.json", "a.wasm", "img.png", "photo.jpg", "logo.svg", "head.glb",
+                           "clip.wav", "app.js.map", "favicon.ico", "notes.txt"})
     write_file(web_dir_ / name, fmt::format("contents of {}", name));
   write_file(web_dir_ / ".env", "SECRET");
   write_file(web_dir_ / "sub" / "inner.txt", "inner");
@@ -150,9 +150,7 @@ void TestServer::make_web_dir() {
 }
 
 void TestServer::add_routes() {
-  router_.add("GET", "/api/v1/hello", "greets", [](const ApiRequest&, Respond respond) {
-    respond(json_ok({{"hello", "world"}}));
-  });
+  router_.add("GET", "/api/v1/hello", "greets", [](const ApiRequest&, Respond respond) { respond(json_ok({{"hello", "world"}})); });
   router_.add("GET", "/api/v1/items/{id}", "an item", [](const ApiRequest& request, Respond respond) {
     const auto q = request.query.find("q");
     respond(json_ok({{"id", request.params.at("id")}, {"q", q == request.query.end() ? "" : q->second}}));
@@ -170,9 +168,8 @@ void TestServer::add_routes() {
       respond(json_ok({{"slow", true}}));
     });
   });
-  router_.add("GET", "/api/v1/throws", "fails", [](const ApiRequest&, Respond) -> void {
-    throw std::runtime_error("test handler failure");
-  });
+  router_.add("GET", "/api/v1/throws", "fails",
+              [](const ApiRequest&, Respond) -> void { throw std::runtime_error("test handler failure"); });
   router_.add("GET", "/api/v1/silent", "never answers", [](const ApiRequest&, Respond) {});
 }
 

@@ -37,9 +37,7 @@ bool eventually(Predicate predicate) {
   return predicate();
 }
 
-std::string get_request(std::string_view target) {
-  return fmt::format("GET {} HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", target);
-}
+std::string get_request(std::string_view target) { return fmt::format("GET {} HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", target); }
 
 TEST(HttpServer, RoundTripCarriesRequestIdAndServerHeader) {
   TestServer server;
@@ -103,8 +101,8 @@ TEST(HttpServer, MalformedRequestLineIs400) {
 TEST(HttpServer, OversizedHeaderIs431Json) {
   TestServer server;
   RawClient client(server.port());
-  ASSERT_TRUE(client.send(fmt::format("GET /api/v1/hello HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Pad: {}\r\n\r\n",
-                                      std::string(Limits{}.header_bytes + 1000, 'a'))));
+  ASSERT_TRUE(client.send(
+      fmt::format("GET /api/v1/hello HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Pad: {}\r\n\r\n", std::string(Limits{}.header_bytes + 1000, 'a'))));
   expect_json_error(client.read_response(), 431, "header_too_large");
 }
 
@@ -112,16 +110,15 @@ TEST(HttpServer, OversizedBodyIs413Json) {
   TestServer server;
   RawClient client(server.port());
   // The declared length is over the limit; the server answers without waiting for the body.
-  ASSERT_TRUE(client.send(fmt::format(
-      "POST /api/v1/echo HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n[1,",
-      Limits{}.body_bytes + 1)));
+  ASSERT_TRUE(client.send(
+      fmt::format("POST /api/v1/echo HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n[1,",
+                  Limits{}.body_bytes + 1)));
   expect_json_error(client.read_response(), 413, "body_too_large");
 }
 
 TEST(HttpServer, JsonBodyIsEchoed) {
   TestServer server;
-  const auto response =
-      request(server.port(), "POST", "/api/v1/echo", "Content-Type: application/json\r\n", R"({"a":[1,2]})");
+  const auto response = request(server.port(), "POST", "/api/v1/echo", "Content-Type: application/json\r\n", R"({"a":[1,2]})");
   ASSERT_TRUE(response.has_value());
   EXPECT_EQ(response->result_int(), 200u);
   EXPECT_EQ(json_of(*response), nlohmann::json::parse(R"({"a":[1,2]})"));
@@ -137,16 +134,14 @@ TEST(HttpServer, DeepJsonIs400NamingTheDepth) {
 
 TEST(HttpServer, MalformedJsonIs400NamingTheByte) {
   TestServer server;
-  const auto response =
-      request(server.port(), "POST", "/api/v1/echo", "Content-Type: application/json\r\n", R"({"a":})");
+  const auto response = request(server.port(), "POST", "/api/v1/echo", "Content-Type: application/json\r\n", R"({"a":})");
   expect_json_error(response, 400, "malformed_json");
   EXPECT_NE(json_of(*response).at("detail").get<std::string>().find("byte"), std::string::npos);
 }
 
 TEST(HttpServer, WrongContentTypeIs415) {
   TestServer server;
-  expect_json_error(request(server.port(), "POST", "/api/v1/echo", "Content-Type: text/plain\r\n", "{}"), 415,
-                    "unsupported_media_type");
+  expect_json_error(request(server.port(), "POST", "/api/v1/echo", "Content-Type: text/plain\r\n", "{}"), 415, "unsupported_media_type");
 }
 
 // DESIGN.md §6: Beast 1.74 asserts on a chunked body whose last chunk is split across reads. The server must
@@ -154,8 +149,9 @@ TEST(HttpServer, WrongContentTypeIs415) {
 TEST(HttpServer, ChunkedBodyWithSplitLastChunkIsRefusedAndServerStaysUp) {
   TestServer server;
   RawClient client(server.port());
-  ASSERT_TRUE(client.send("POST /api/v1/echo HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
-                          "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r"));
+  ASSERT_TRUE(
+      client.send("POST /api/v1/echo HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+                  "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r"));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   client.send("\n\r\n");  // may fail: the server can already have answered and closed
   expect_json_error(client.read_response(), 411, "chunked_body_refused");
@@ -268,8 +264,8 @@ TEST(HttpServer, MatchingEtagGives304) {
 
 TEST(HttpServer, TraversalOutOfTheWebDirIsRefused) {
   TestServer server;
-  for (const char* target : {"/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt", "/sub/..%2f..%2fCMakeLists.txt",
-                             "/%2E%2E%2FCMakeLists.txt", "/sub/../../CMakeLists.txt"}) {
+  for (const char* target : {"/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt", "/sub/..%2f..%2fCMakeLists.txt", "/%2E%2E%2FCMakeLists.txt",
+                             "/sub/../../CMakeLists.txt"}) {
     const auto response = request(server.port(), "GET", target);
     ASSERT_TRUE(response.has_value()) << target;
     EXPECT_TRUE(response->result_int() == 400u || response->result_int() == 404u) << target;
@@ -341,8 +337,7 @@ TEST(HttpServer, GracefulStopLetsTheSlowRequestFinish) {
   std::optional<Response> slow;
   std::thread client([&] { slow = request(server.port(), "GET", "/api/v1/slow"); });
   const auto wait_until = Clock::now() + std::chrono::seconds(5);
-  while (server.slow_started() == 0 && Clock::now() < wait_until)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  while (server.slow_started() == 0 && Clock::now() < wait_until) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_EQ(server.slow_started(), 1);
 
   std::thread stopper([&] { server.server().stop(); });  // from a thread that is not the server's
@@ -384,10 +379,9 @@ TEST(HttpServer, WebSocketUpgradeIsHandedOver) {
 TEST(HttpServer, WebSocketUpgradeToAnotherPathIs404) {
   TestServer server;
   EXPECT_FALSE(websocket_echo(server.port(), "/api/v1/other", "x", false).has_value());
-  const auto response =
-      request(server.port(), "GET", "/api/v1/other",
-              "Connection: Upgrade\r\nUpgrade: websocket\r\nSec-WebSocket-Version: 13\r\n"
-              "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n");
+  const auto response = request(server.port(), "GET", "/api/v1/other",
+                                "Connection: Upgrade\r\nUpgrade: websocket\r\nSec-WebSocket-Version: 13\r\n"
+                                "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n");
   expect_json_error(response, 404, "not_found");
 }
 

@@ -13,9 +13,8 @@ namespace fs = std::filesystem;
 class StaticFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("fayin_static_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    root_ = fs::temp_directory_path() / ("fayin_static_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root_);
     fs::create_directories(root_ / "web" / "sub");
     write("web/index.html", "<html></html>");

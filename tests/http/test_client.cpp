@@ -106,12 +106,11 @@ bool RawClient::closed_within(std::chrono::milliseconds timeout) {
   }
 }
 
-std::optional<Response> request(unsigned short port, std::string_view method, std::string_view target,
-                                std::string_view extra_headers, std::string_view body) {
+std::optional<Response> request(unsigned short port, std::string_view method, std::string_view target, std::string_view extra_headers,
+                                std::string_view body) {
   RawClient client(port);
   if (!client.connected()) return std::nullopt;
-  std::string text = fmt::format("{} {} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n{}", method, target,
-                                 extra_headers);
+  std::string text = fmt::format("{} {} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n{}", method, target, extra_headers);
   if (!body.empty() || method == "POST") text += fmt::format("Content-Length: {}\r\n", body.size());
   text += "\r\n";
   text += body;
@@ -130,19 +129,28 @@ std::optional<Response> https_get(unsigned short port, std::string_view target) 
   beast::get_lowest_layer(stream).expires_after(kClientTimeout);
 
   bool done = false;
-  stream.async_handshake(net::ssl::stream_base::client, [&](boost::system::error_code e) { ec = e; done = true; });
+  stream.async_handshake(net::ssl::stream_base::client, [&](boost::system::error_code e) {
+    ec = e;
+    done = true;
+  });
   if (!run_one(ioc, done) || ec) return std::nullopt;
 
   bhttp::request<bhttp::string_body> req{bhttp::verb::get, beast::string_view(target.data(), target.size()), 11};
   req.set(bhttp::field::host, "127.0.0.1");
   done = false;
-  bhttp::async_write(stream, req, [&](boost::system::error_code e, std::size_t) { ec = e; done = true; });
+  bhttp::async_write(stream, req, [&](boost::system::error_code e, std::size_t) {
+    ec = e;
+    done = true;
+  });
   if (!run_one(ioc, done) || ec) return std::nullopt;
 
   beast::flat_buffer buffer;
   Response response;
   done = false;
-  bhttp::async_read(stream, buffer, response, [&](boost::system::error_code e, std::size_t) { ec = e; done = true; });
+  bhttp::async_read(stream, buffer, response, [&](boost::system::error_code e, std::size_t) {
+    ec = e;
+    done = true;
+  });
   if (!run_one(ioc, done) || ec) return std::nullopt;
   return response;
 }
@@ -150,29 +158,34 @@ std::optional<Response> https_get(unsigned short port, std::string_view target) 
 namespace {
 
 template <class WebSocket>
-std::optional<std::string> echo_over(net::io_context& ioc, WebSocket& ws, std::string_view path,
-                                     std::string_view text) {
+std::optional<std::string> echo_over(net::io_context& ioc, WebSocket& ws, std::string_view path, std::string_view text) {
   boost::system::error_code ec;
   bool done = false;
-  ws.async_handshake("127.0.0.1", beast::string_view(path.data(), path.size()),
-                     [&](boost::system::error_code e) { ec = e; done = true; });
+  ws.async_handshake("127.0.0.1", beast::string_view(path.data(), path.size()), [&](boost::system::error_code e) {
+    ec = e;
+    done = true;
+  });
   if (!run_one(ioc, done) || ec) return std::nullopt;
   done = false;
   ws.text(true);
-  ws.async_write(net::buffer(text.data(), text.size()),
-                 [&](boost::system::error_code e, std::size_t) { ec = e; done = true; });
+  ws.async_write(net::buffer(text.data(), text.size()), [&](boost::system::error_code e, std::size_t) {
+    ec = e;
+    done = true;
+  });
   if (!run_one(ioc, done) || ec) return std::nullopt;
   beast::flat_buffer buffer;
   done = false;
-  ws.async_read(buffer, [&](boost::system::error_code e, std::size_t) { ec = e; done = true; });
+  ws.async_read(buffer, [&](boost::system::error_code e, std::size_t) {
+    ec = e;
+    done = true;
+  });
   if (!run_one(ioc, done) || ec) return std::nullopt;
   return beast::buffers_to_string(buffer.data());
 }
 
 }  // namespace
 
-std::optional<std::string> websocket_echo(unsigned short port, std::string_view path, std::string_view text,
-                                          bool tls) {
+std::optional<std::string> websocket_echo(unsigned short port, std::string_view path, std::string_view text, bool tls) {
   net::io_context ioc;
   boost::system::error_code ec;
   if (!tls) {
@@ -189,8 +202,10 @@ std::optional<std::string> websocket_echo(unsigned short port, std::string_view 
   if (ec) return std::nullopt;
   beast::get_lowest_layer(ws).expires_after(kClientTimeout);
   bool done = false;
-  ws.next_layer().async_handshake(net::ssl::stream_base::client,
-                                  [&](boost::system::error_code e) { ec = e; done = true; });
+  ws.next_layer().async_handshake(net::ssl::stream_base::client, [&](boost::system::error_code e) {
+    ec = e;
+    done = true;
+  });
   if (!run_one(ioc, done) || ec) return std::nullopt;
   return echo_over(ioc, ws, path, text);
 }

@@ -43,14 +43,13 @@ class RawClient {
 
 // One request on a new connection: "GET /x HTTP/1.1" with Host and Connection: close, plus extra header lines
 // ("If-None-Match: ...\r\n").
-std::optional<Response> request(unsigned short port, std::string_view method, std::string_view target,
-                                std::string_view extra_headers = "", std::string_view body = "");
+std::optional<Response> request(unsigned short port, std::string_view method, std::string_view target, std::string_view extra_headers = "",
+                                std::string_view body = "");
 
 // GET over TLS (the certificate is not verified: it is the test's own self-signed one).
 std::optional<Response> https_get(unsigned short port, std::string_view target);
 
 // Opens a WebSocket (ws:// or wss://), sends text, and returns the first message received back.
-std::optional<std::string> websocket_echo(unsigned short port, std::string_view path, std::string_view text,
-                                          bool tls);
+std::optional<std::string> websocket_echo(unsigned short port, std::string_view path, std::string_view text, bool tls);
 
 }  // namespace fayin::http::testing

@@ -1,8 +1,8 @@
 // The procedural default head: properties a talking head must have, each with its tolerance.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -138,9 +138,7 @@ TEST(DefaultHead, TongueLiesBelowThePalate) {
       }
     }
     EXPECT_GT(clearance, 0.0) << part_infos()[static_cast<std::size_t>(roof)].name;
-    if (roof == Part::hard_palate) {
-      EXPECT_LT(clearance, 25.0) << "the tongue fills the mouth";
-    }
+    if (roof == Part::hard_palate) { EXPECT_LT(clearance, 25.0) << "the tongue fills the mouth"; }
   }
 }
 

@@ -18,9 +18,12 @@ std::uint32_t u32(std::string_view s, std::size_t at) {
 
 std::size_t component_size(int type) {
   switch (type) {
-    case 5120: case 5121: return 1;
-    case 5122: case 5123: return 2;
-    case 5125: case 5126: return 4;
+    case 5120:
+    case 5121: return 1;
+    case 5122:
+    case 5123: return 2;
+    case 5125:
+    case 5126: return 4;
     default: return 0;
   }
 }
@@ -109,9 +112,7 @@ GlbReport validate_glb(std::string_view b) {
       if (type != 0x4E4F534A) problem("first chunk is not JSON");
       try {
         r.json = nlohmann::json::parse(data);
-      } catch (const std::exception& e) {
-        problem(std::string("JSON chunk does not parse: ") + e.what());
-      }
+      } catch (const std::exception& e) { problem(std::string("JSON chunk does not parse: ") + e.what()); }
     } else if (chunk == 1) {
       if (type != 0x004E4942) problem("second chunk is not BIN");
       r.bin = data;
@@ -154,8 +155,10 @@ GlbReport validate_glb(std::string_view b) {
         continue;
       }
       const auto& pos = accessors.at(attr["POSITION"].get<std::size_t>());
-      if (!pos.contains("min") || !pos.contains("max")) problem("POSITION accessor without min/max");
-      else check_bounds("POSITION accessor " + attr["POSITION"].dump(), pos, floats_of(pos, views, r.bin, 3), 3, problem);
+      if (!pos.contains("min") || !pos.contains("max"))
+        problem("POSITION accessor without min/max");
+      else
+        check_bounds("POSITION accessor " + attr["POSITION"].dump(), pos, floats_of(pos, views, r.bin, 3), 3, problem);
       const std::size_t vertices = pos.value("count", std::size_t{0});
       const auto targets = p.value("targets", nlohmann::json::array());
       for (std::size_t t = 0; t < targets.size(); ++t) {

@@ -132,7 +132,8 @@ TEST(AnimatedGlb, MorphTargetsPerFrameAndAStepWeightsChannel) {
   EXPECT_FALSE(face_mesh["primitives"][0].contains("targets"));
   auto back = read_glb(*bytes, "clip.glb");
   ASSERT_TRUE(back.has_value()) << back.error().message;
-  EXPECT_LT((back->parts[index_of(Part::tongue)].vertices_mm - head().parts[index_of(Part::tongue)].vertices_mm).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LT((back->parts[index_of(Part::tongue)].vertices_mm - head().parts[index_of(Part::tongue)].vertices_mm).cwiseAbs().maxCoeff(),
+            1e-4);
 }
 
 TEST(AnimatedGlb, RejectsInconsistentClips) {
@@ -226,7 +227,8 @@ TEST(Glb, ReaderRejectsDeepNestingWithoutRecursing) {
 TEST(Glb, ReaderRejectsAccessorsThatWouldOverflow) {
   // count * 12 wraps around 2^64 to a small number: must be refused before the multiplication.
   for (const std::string& count : {std::string("1537228672809129302"), std::string("16777217"), std::string("2"), std::string("-1")}) {
-    auto r = read_glb(glb_with_json(one_tongue(R"({"bufferView":0,"componentType":5126,"count":)" + count + R"(,"type":"VEC3"})")), "big.glb");
+    auto r =
+        read_glb(glb_with_json(one_tongue(R"({"bufferView":0,"componentType":5126,"count":)" + count + R"(,"type":"VEC3"})")), "big.glb");
     ASSERT_FALSE(r.has_value()) << count;
     EXPECT_NE(r.error().message.find("big.glb: "), std::string::npos) << r.error().message;
   }

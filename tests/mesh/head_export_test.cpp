@@ -27,18 +27,20 @@ TEST(HeadExport, WritesAValidGlbTwiceTheSame) {
   std::filesystem::create_directories(dir);
   const auto a = testing::run_command(::fayin::testing::fayin_binary(), {"head", "export", "--out", (dir / "a.glb").string()});
   ASSERT_EQ(a.exit_code, 0) << a.err;
-  const auto b = testing::run_command(::fayin::testing::fayin_binary(), {"head", "export", "--out", (dir / "b.glb").string(), "--head", "default"});
+  const auto b =
+      testing::run_command(::fayin::testing::fayin_binary(), {"head", "export", "--out", (dir / "b.glb").string(), "--head", "default"});
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const std::string bytes = slurp(dir / "a.glb");
   EXPECT_EQ(bytes, slurp(dir / "b.glb"));
   EXPECT_TRUE(testing::validate_glb(bytes).problems.empty());
-  const auto bad = testing::run_command(::fayin::testing::fayin_binary(), {"head", "export", "--out", (dir / "c.glb").string(), "--head", "nobody"});
+  const auto bad =
+      testing::run_command(::fayin::testing::fayin_binary(), {"head", "export", "--out", (dir / "c.glb").string(), "--head", "nobody"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--head"), std::string::npos);
   const std::filesystem::path assets = std::filesystem::path(::fayin::testing::shared_dir()) / "assets" / "makehuman";
   if (std::filesystem::exists(assets)) {
-    const auto mh = testing::run_command(::fayin::testing::fayin_binary(), {"head", "export", "--out", (dir / "mh.glb").string(), "--head", "makehuman",
-                                                        "--assets", assets.string()});
+    const auto mh = testing::run_command(::fayin::testing::fayin_binary(), {"head", "export", "--out", (dir / "mh.glb").string(), "--head",
+                                                                            "makehuman", "--assets", assets.string()});
     EXPECT_EQ(mh.exit_code, 0) << mh.err;
     EXPECT_NE(mh.out.find("residual"), std::string::npos);
     EXPECT_TRUE(testing::validate_glb(slurp(dir / "mh.glb")).problems.empty());

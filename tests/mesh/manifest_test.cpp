@@ -27,8 +27,8 @@ TEST(Manifest, MakeHumanLoadsAndRegisters) {
   ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
   const Head& h = loaded->head;
   std::cout << "makehuman: " << h.vertex_count() << " vertices; registration " << loaded->registration_pairs << " pairs, scale "
-            << loaded->registration_scale << " mm/unit, rms " << loaded->registration_rms_mm << " mm, max "
-            << loaded->registration_max_mm << " mm\n";
+            << loaded->registration_scale << " mm/unit, rms " << loaded->registration_rms_mm << " mm, max " << loaded->registration_max_mm
+            << " mm\n";
   for (int s = 0; s < synth::kSensorCount; ++s)
     std::cout << "  landmark " << synth::articulatory_sensors()[static_cast<std::size_t>(s)].role << " before pinning "
               << loaded->landmark_error_mm[static_cast<std::size_t>(s)] << " mm\n";
@@ -51,12 +51,16 @@ TEST(Manifest, MakeHumanLoadsAndRegisters) {
   // Landmarks pinned to the rest pose.
   ASSERT_EQ(h.landmarks.size(), static_cast<std::size_t>(synth::kSensorCount));
   for (const Landmark& l : h.landmarks)
-    EXPECT_LT((Eigen::Vector3d(h.find(l.part)->vertices_mm.row(l.vertex)) - Eigen::Vector3d(rest_pose().row(static_cast<int>(l.sensor)))).norm(), 1e-9);
+    EXPECT_LT(
+        (Eigen::Vector3d(h.find(l.part)->vertices_mm.row(l.vertex)) - Eigen::Vector3d(rest_pose().row(static_cast<int>(l.sensor)))).norm(),
+        1e-9);
   // It exports like any head.
   EXPECT_TRUE(testing::validate_glb(write_glb(h)).problems.empty());
   if (const char* dir = std::getenv("FAYIN_MESH_PREVIEW_DIR")) {
-    testing::write_png(testing::render(h, Eigen::Vector3d::UnitY(), Eigen::Vector3d(-40, 0, 50), 0.5, 480, 560), std::filesystem::path(dir) / "mh_side.png");
-    testing::write_png(testing::render(h, -Eigen::Vector3d::UnitX(), Eigen::Vector3d(-40, 0, 50), 0.5, 480, 560), std::filesystem::path(dir) / "mh_front.png");
+    testing::write_png(testing::render(h, Eigen::Vector3d::UnitY(), Eigen::Vector3d(-40, 0, 50), 0.5, 480, 560),
+                       std::filesystem::path(dir) / "mh_side.png");
+    testing::write_png(testing::render(h, -Eigen::Vector3d::UnitX(), Eigen::Vector3d(-40, 0, 50), 0.5, 480, 560),
+                       std::filesystem::path(dir) / "mh_front.png");
   }
 }
 
@@ -79,11 +83,14 @@ class ManifestFiles : public ::testing::Test {
 
 TEST_F(ManifestFiles, RecoversAKnownSimilarity) {
   // Pairs made with scale 100, y up -> z up, z forward -> x forward, translation (5, 0, -3): exact fit.
-  auto map = [](double x, double y, double z) { return "[" + std::to_string(100 * z + 5) + "," + std::to_string(100 * x) + "," + std::to_string(100 * y - 3) + "]"; };
+  auto map = [](double x, double y, double z) {
+    return "[" + std::to_string(100 * z + 5) + "," + std::to_string(100 * x) + "," + std::to_string(100 * y - 3) + "]";
+  };
   const std::string m = R"({"parts":[{"part":"tongue","file":"t.obj"}],"landmarks":[{"sensor":"tongue_tip","part":"tongue","vertex":3}],
-    "registration":{"pairs":[{"part":"tongue","vertex":0,"target_mm":)" + map(0, 0, 0) + R"(},{"part":"tongue","vertex":1,"target_mm":)" +
-                        map(0.1, 0, 0) + R"(},{"part":"tongue","vertex":2,"target_mm":)" + map(0, 0.1, 0) +
-                        R"(},{"part":"tongue","vertex":3,"target_mm":)" + map(0, 0, 0.1) + R"(}]},"pin_radius_mm":0})";
+    "registration":{"pairs":[{"part":"tongue","vertex":0,"target_mm":)" +
+                        map(0, 0, 0) + R"(},{"part":"tongue","vertex":1,"target_mm":)" + map(0.1, 0, 0) +
+                        R"(},{"part":"tongue","vertex":2,"target_mm":)" + map(0, 0.1, 0) + R"(},{"part":"tongue","vertex":3,"target_mm":)" +
+                        map(0, 0, 0.1) + R"(}]},"pin_radius_mm":0})";
   auto loaded = load_head_manifest(write(m), dir_, rest_pose());
   ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
   EXPECT_NEAR(loaded->registration_scale, 100.0, 1e-6);
@@ -94,14 +101,17 @@ TEST_F(ManifestFiles, RecoversAKnownSimilarity) {
 }
 
 TEST_F(ManifestFiles, ErrorsNameTheManifestAndTheProblem) {
-  auto r = load_head_manifest(write(R"({"parts":[{"part":"nose","file":"t.obj"}],"landmarks":[],"registration":{"pairs":[]}})"), dir_, rest_pose());
+  auto r = load_head_manifest(write(R"({"parts":[{"part":"nose","file":"t.obj"}],"landmarks":[],"registration":{"pairs":[]}})"), dir_,
+                              rest_pose());
   ASSERT_FALSE(r.has_value());
   EXPECT_NE(r.error().message.find("m.json"), std::string::npos);
   EXPECT_NE(r.error().message.find("unknown part 'nose'"), std::string::npos);
-  r = load_head_manifest(write(R"({"parts":[{"part":"tongue","file":"missing.obj"}],"landmarks":[],"registration":{"pairs":[]}})"), dir_, rest_pose());
+  r = load_head_manifest(write(R"({"parts":[{"part":"tongue","file":"missing.obj"}],"landmarks":[],"registration":{"pairs":[]}})"), dir_,
+                         rest_pose());
   ASSERT_FALSE(r.has_value());
   EXPECT_NE(r.error().message.find("missing.obj: cannot open"), std::string::npos);
-  r = load_head_manifest(write(R"({"parts":[{"part":"tongue","file":"t.obj"}],"landmarks":[],"registration":{"pairs":[]}})"), dir_, rest_pose());
+  r = load_head_manifest(write(R"({"parts":[{"part":"tongue","file":"t.obj"}],"landmarks":[],"registration":{"pairs":[]}})"), dir_,
+                         rest_pose());
   ASSERT_FALSE(r.has_value());
   EXPECT_NE(r.error().message.find("at least 4 pairs"), std::string::npos);
 }
@@ -109,7 +119,8 @@ TEST_F(ManifestFiles, ErrorsNameTheManifestAndTheProblem) {
 // A manifest over t.obj with the given registration pairs (JSON array text).
 std::string with_pairs(const std::string& pairs) {
   return R"({"parts":[{"part":"tongue","file":"t.obj"}],"landmarks":[{"sensor":"tongue_tip","part":"tongue","vertex":3}],
-    "registration":{"pairs":)" + pairs + R"(},"pin_radius_mm":0})";
+    "registration":{"pairs":)" +
+         pairs + R"(},"pin_radius_mm":0})";
 }
 
 std::string pair(int vertex, const std::string& target) {
@@ -122,11 +133,14 @@ TEST_F(ManifestFiles, RejectsDegenerateRegistrations) {
   };
   const std::vector<Case> cases = {
       // All targets at one point: the fitted scale is 0.
-      {"[" + pair(0, "[1,2,3]") + "," + pair(1, "[1,2,3]") + "," + pair(2, "[1,2,3]") + "," + pair(3, "[1,2,3]") + "]", "coincident or collinear"},
+      {"[" + pair(0, "[1,2,3]") + "," + pair(1, "[1,2,3]") + "," + pair(2, "[1,2,3]") + "," + pair(3, "[1,2,3]") + "]",
+       "coincident or collinear"},
       // Targets on a line: the rotation about it is undetermined.
-      {"[" + pair(0, "[0,0,0]") + "," + pair(1, "[10,0,0]") + "," + pair(2, "[20,0,0]") + "," + pair(3, "[30,0,0]") + "]", "coincident or collinear"},
+      {"[" + pair(0, "[0,0,0]") + "," + pair(1, "[10,0,0]") + "," + pair(2, "[20,0,0]") + "," + pair(3, "[30,0,0]") + "]",
+       "coincident or collinear"},
       // The same source vertex four times.
-      {"[" + pair(1, "[0,0,0]") + "," + pair(1, "[10,0,0]") + "," + pair(1, "[0,10,0]") + "," + pair(1, "[0,0,10]") + "]", "coincident or collinear"},
+      {"[" + pair(1, "[0,0,0]") + "," + pair(1, "[10,0,0]") + "," + pair(1, "[0,10,0]") + "," + pair(1, "[0,0,10]") + "]",
+       "coincident or collinear"},
   };
   for (const Case& c : cases) {
     auto r = load_head_manifest(write(with_pairs(c.pairs)), dir_, rest_pose());

@@ -14,8 +14,8 @@ std::array<std::uint8_t, 3> Image::at(int x, int y) const {
   return {rgb[i], rgb[i + 1], rgb[i + 2]};
 }
 
-Image render(const mesh::Head& head, const Eigen::Vector3d& view_dir, const Eigen::Vector3d& centre, double mm_per_px, int w,
-             int h, const std::vector<mesh::Part>& only) {
+Image render(const mesh::Head& head, const Eigen::Vector3d& view_dir, const Eigen::Vector3d& centre, double mm_per_px, int w, int h,
+             const std::vector<mesh::Part>& only) {
   const Eigen::Vector3d fwd = view_dir.normalized();
   // Looking along z (from above or below) anterior is up in the image.
   Eigen::Vector3d up = std::abs(fwd.z()) > 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
@@ -69,7 +69,8 @@ Image render(const mesh::Head& head, const Eigen::Vector3d& view_dir, const Eige
       const double a = mesh::part_infos()[0].rgba[3];
       c = (1.0 - a) * c + a * face_colour[i];
     }
-    for (int k = 0; k < 3; ++k) img.rgb[3 * i + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(std::clamp(c[k] * 255.0, 0.0, 255.0));
+    for (int k = 0; k < 3; ++k)
+      img.rgb[3 * i + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(std::clamp(c[k] * 255.0, 0.0, 255.0));
   }
   return img;
 }

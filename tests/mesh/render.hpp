@@ -18,8 +18,8 @@ struct Image {
 
 // view_dir: direction the camera looks along (e.g. -x looks at the face from the front); up: +z.
 // Parts not in `only` (when non-empty) are skipped. mm_per_pixel sets the scale; centre_mm the image centre.
-Image render(const mesh::Head& head, const Eigen::Vector3d& view_dir, const Eigen::Vector3d& centre_mm, double mm_per_pixel,
-             int width, int height, const std::vector<mesh::Part>& only = {});
+Image render(const mesh::Head& head, const Eigen::Vector3d& view_dir, const Eigen::Vector3d& centre_mm, double mm_per_pixel, int width,
+             int height, const std::vector<mesh::Part>& only = {});
 
 void write_png(const Image& image, const std::filesystem::path& path);
 

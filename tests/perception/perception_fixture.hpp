@@ -45,8 +45,7 @@ class PerceptionStoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("fayin_perception_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("fayin_perception_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     auto db = store::open_store(dir_ / "fayin.db");
@@ -63,8 +62,7 @@ class PerceptionStoreTest : public ::testing::Test {
   PerceptionTests& tests() { return *tests_; }
 
   std::int64_t staff(std::string_view name, std::string_view role = "rater", bool disabled = false) {
-    auto stmt = db().prepare(
-        "INSERT INTO users (name, role, password_hash, disabled, created_s) VALUES (?1, ?2, ?3, ?4, ?5) RETURNING id");
+    auto stmt = db().prepare("INSERT INTO users (name, role, password_hash, disabled, created_s) VALUES (?1, ?2, ?3, ?4, ?5) RETURNING id");
     EXPECT_TRUE(stmt.has_value());
     stmt->bind(1, name).bind(2, role).bind(3, std::string_view("$argon2id$not-a-real-hash")).bind(4, disabled ? 1 : 0);
     auto row = stmt->bind(5, kT0).step();

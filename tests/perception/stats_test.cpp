@@ -91,8 +91,8 @@ TEST(TrialOrder, EveryItemAndRepetitionOnceInAnOrderTheSeedFixes) {
   EXPECT_TRUE(trial_order(3, 0, 1).empty());
 }
 
-// The order of one seed, worked out by a separate implementation of the same algorithm: the shuffle is defined by the seed alone (splitmix64, Fisher-Yates), not by
-// the standard library, so a stored seed means the same order on every build.
+// The order of one seed, worked out by a separate implementation of the same algorithm: the shuffle is defined by the seed alone
+// (splitmix64, Fisher-Yates), not by the standard library, so a stored seed means the same order on every build.
 TEST(TrialOrder, OneSeedsOrderIsFixedForever) {
   const std::vector<Trial> t = trial_order(4, 1, 7);
   std::vector<int> items;

@@ -93,14 +93,23 @@ TEST_F(PerceptionStoreTest, EveryBadFieldIsRefusedNamingItAndNothingIsStored) {
       {[](NewTest& t) { t.name = "a\x01"; }, "name: control"},
       {[](NewTest& t) { t.name = "\xff"; }, "name: invalid UTF-8"},
       {[](NewTest& t) { t.items.clear(); }, "items: 1-50"},
-      {[](NewTest& t) { t.items.assign(51, {"zhi1", "zi1"}); }, "items: 1-50"},
+      {[](NewTest& t) {
+         t.items.assign(51, {"zhi1", "zi1"});
+       },
+       "items: 1-50"},
       {[](NewTest& t) { t.items[1].a = "zhx1"; }, "items[1].a:"},
       {[](NewTest& t) { t.items[2].b = ""; }, "items[2].b: no syllables"},
       {[](NewTest& t) { t.items[0].b = "zhī"; }, "items[0].b: the same text as a"},
-      {[](NewTest& t) { t.items[2] = {"zi1", "zhi1"}; }, "items[2]: the pair is given twice"},
+      {[](NewTest& t) {
+         t.items[2] = {"zi1", "zhi1"};
+       },
+       "items[2]: the pair is given twice"},
       {[](NewTest& t) { t.items[0].a = std::string(201, 'a'); }, "items[0].a: 201 bytes"},
       {[](NewTest& t) { t.views.clear(); }, "views:"},
-      {[](NewTest& t) { t.views = {View::side, View::side}; }, "views[1]: 'side' is given twice"},
+      {[](NewTest& t) {
+         t.views = {View::side, View::side};
+       },
+       "views[1]: 'side' is given twice"},
       {[](NewTest& t) { t.models.clear(); }, "models:"},
       {[](NewTest& t) { t.speed = 0.01; }, "speed:"},
       {[](NewTest& t) { t.speed = 4.5; }, "speed:"},
@@ -108,7 +117,9 @@ TEST_F(PerceptionStoreTest, EveryBadFieldIsRefusedNamingItAndNothingIsStored) {
       {[](NewTest& t) { t.repetitions = 11; }, "repetitions:"},
       {[](NewTest& t) {
          t.items.clear();
-         for (int i = 0; i < 50; ++i) t.items.push_back({"zhi" + std::to_string(i % 4 + 1), "zi" + std::to_string(i / 4 % 4 + 1) + " ma" + std::to_string(i / 16 + 1)});
+         for (int i = 0; i < 50; ++i)
+           t.items.push_back(
+               {"zhi" + std::to_string(i % 4 + 1), "zi" + std::to_string(i / 4 % 4 + 1) + " ma" + std::to_string(i / 16 + 1)});
          t.views = {View::front, View::side, View::both};
          t.models = {Model::paper, Model::cm};
          t.repetitions = 7;
@@ -116,8 +127,14 @@ TEST_F(PerceptionStoreTest, EveryBadFieldIsRefusedNamingItAndNothingIsStored) {
        "trials per rater, at most 2000"},
       {[](NewTest& t) { t.speaker = "nobody"; }, "speaker: no speaker 'nobody'"},
       {[](NewTest& t) { t.raters.clear(); }, "raters: 1-100"},
-      {[&](NewTest& t) { t.raters = {rater, rater}; }, "raters[1]:"},
-      {[&](NewTest& t) { t.raters = {rater, off}; }, "raters[1]: " + std::to_string(off) + " is not an enabled rater"},
+      {[&](NewTest& t) {
+         t.raters = {rater, rater};
+       },
+       "raters[1]:"},
+      {[&](NewTest& t) {
+         t.raters = {rater, off};
+       },
+       "raters[1]: " + std::to_string(off) + " is not an enabled rater"},
       {[&](NewTest& t) { t.raters = {kid}; }, "raters[0]:"},
       {[](NewTest& t) { t.raters = {99999}; }, "raters[0]:"},
   };
@@ -350,7 +367,8 @@ TEST_F(PerceptionStoreTest, RatingAnswersTakeAScoreOneToFive) {
     EXPECT_NE(r.error().message.find("score: " + std::to_string(bad) + " is not 1-5"), std::string::npos);
   }
   EXPECT_NE(tests().answer(*made, a, {0, "zhi1", 3, 100, std::nullopt}, kT0).error().message.find("first:"), std::string::npos);
-  EXPECT_NE(tests().answer(*made, a, {0, std::nullopt, std::nullopt, 100, std::nullopt}, kT0).error().message.find("score:"), std::string::npos);
+  EXPECT_NE(tests().answer(*made, a, {0, std::nullopt, std::nullopt, 100, std::nullopt}, kT0).error().message.find("score:"),
+            std::string::npos);
   auto ok = tests().answer(*made, a, {0, std::nullopt, 4, 100, std::nullopt}, kT0);
   ASSERT_TRUE(ok.has_value()) << ok.error().message;
   EXPECT_EQ(ok->score, 4);
@@ -390,19 +408,24 @@ TEST_F(PerceptionStoreTest, TheSchemaRefusesWhatTheCodeNeverWrites) {
       << "a rating item in a discrimination test";
   EXPECT_FALSE(db().exec("INSERT INTO perception_items (test_id, position, a, b) VALUES (" + id + ", 6, 'ma1', 'ma1')")) << "a = b";
   const std::string item = std::to_string(made->items[0].id);
-  const std::string row = "INSERT INTO perception_answers (test_id, rater_id, trial, item_id, repetition, view, model, shown_first, first,"
-                          " correct, score, response_ms, answered_s) VALUES (" + id + ", " + std::to_string(a) + ", 0, " + item + ", 0, 'front', 'cm', ";
+  const std::string row =
+      "INSERT INTO perception_answers (test_id, rater_id, trial, item_id, repetition, view, model, shown_first, first,"
+      " correct, score, response_ms, answered_s) VALUES (" +
+      id + ", " + std::to_string(a) + ", 0, " + item + ", 0, 'front', 'cm', ";
   EXPECT_FALSE(db().exec(row + "'zhi1', 'zhi1', 0, NULL, 1, 1)")) << "correct must say whether first is what played first";
   EXPECT_FALSE(db().exec(row + "'zhi1', 'zhi1', 1, 3, 1, 1)")) << "a pair's answer has no score";
-  EXPECT_FALSE(db().exec("INSERT INTO perception_answers (test_id, rater_id, trial, item_id, repetition, view, model, score, response_ms,"
-                         " answered_s) VALUES (" + id + ", " + std::to_string(staff("rater.b")) + ", 0, " + item + ", 0, 'front', 'cm', 3, 1, 1)"))
+  EXPECT_FALSE(
+      db().exec("INSERT INTO perception_answers (test_id, rater_id, trial, item_id, repetition, view, model, score, response_ms,"
+                " answered_s) VALUES (" +
+                id + ", " + std::to_string(staff("rater.b")) + ", 0, " + item + ", 0, 'front', 'cm', 3, 1, 1)"))
       << "only a rater of the test answers";
   auto other = tests().create(pairs_test({a}), 0, kT0);
   ASSERT_TRUE(other.has_value());
   const std::string other_item = std::to_string(other->items[0].id);
-  EXPECT_FALSE(db().exec("INSERT INTO perception_answers (test_id, rater_id, trial, item_id, repetition, view, model, shown_first, first,"
-                         " correct, response_ms, answered_s) VALUES (" + id + ", " + std::to_string(a) + ", 0, " + other_item +
-                         ", 0, 'front', 'cm', 'zhi1', 'zi1', 0, 1, 1)"))
+  EXPECT_FALSE(
+      db().exec("INSERT INTO perception_answers (test_id, rater_id, trial, item_id, repetition, view, model, shown_first, first,"
+                " correct, response_ms, answered_s) VALUES (" +
+                id + ", " + std::to_string(a) + ", 0, " + other_item + ", 0, 'front', 'cm', 'zhi1', 'zi1', 0, 1, 1)"))
       << "an answer names an item of its own test";
   EXPECT_TRUE(db().exec(row + "'zhi1', 'zi1', 0, NULL, 1, 1)")) << "the control: a well-formed row is taken";
 }

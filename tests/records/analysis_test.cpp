@@ -45,7 +45,7 @@ TEST(AnalysisKinds, RForLZOrZeroInitialIsRetroflex) {
   EXPECT_EQ(kinds_ok("ri4", "li4"), Kinds{"retroflex"});
   EXPECT_EQ(kinds_ok("li4", "ri4"), Kinds{"retroflex"});
   EXPECT_EQ(kinds_ok("ri4", "zi4"), Kinds{"retroflex"});
-  EXPECT_EQ(kinds_ok("ri4", "yi4"), Kinds{"retroflex"});  // y spells the zero initial
+  EXPECT_EQ(kinds_ok("ri4", "yi4"), Kinds{"retroflex"});               // y spells the zero initial
   EXPECT_EQ(kinds_ok("rou4", "you4"), (Kinds{"retroflex", "final"}));  // ou vs iou
 }
 
@@ -101,10 +101,9 @@ TEST(AnalysisKinds, UnparseableTextErrorNamesWhich) {
 
 TEST(AnalysisConfusion, HandMadeSetGivesExactLabelsAndCounts) {
   const std::vector<Attempt> attempts = {
-      attempt("zhi1", "zi1"), attempt("zhi1", "zhi1"), attempt("zi1", "zi1"),
-      attempt("a1", "o1"),    attempt("ma1", "ma3"),
-      attempt("zhx1", "zi1"),       // does not parse: skipped
-      attempt("zhi1 shi4", "zi1"),  // syllable counts differ: skipped
+      attempt("zhi1", "zi1"),      attempt("zhi1", "zhi1"), attempt("zi1", "zi1"),
+      attempt("a1", "o1"),         attempt("ma1", "ma3"),   attempt("zhx1", "zi1"),  // does not parse: skipped
+      attempt("zhi1 shi4", "zi1"),                                                   // syllable counts differ: skipped
   };
   const Analysis a = analyse(attempts);
   EXPECT_EQ(a.attempts, 5);
@@ -162,12 +161,12 @@ TEST(AnalysisConfusion, EmptyInputGivesEmptyAnalysis) {
 
 TEST(AnalysisFallible, RankedByRateThenErrorsThenText) {
   std::vector<Attempt> attempts = {
-      attempt("a1", "o1"),   attempt("a1", "e1"),                                                // 2/2
-      attempt("o1", "a1"),                                                                        // 1/1
-      attempt("e1", "i1"),                                                                        // 1/1
+      attempt("a1", "o1"),   attempt("a1", "e1"),                                                  // 2/2
+      attempt("o1", "a1"),                                                                         // 1/1
+      attempt("e1", "i1"),                                                                         // 1/1
       attempt("ma1", "ma3"), attempt("ma1", "ma2"), attempt("ma1", "ma1"), attempt("ma1", "ma1"),  // 2/4
-      attempt("ge1", "de1"), attempt("gē", "gē"),                                                 // 1/2
-      attempt("de1", "de1"), attempt("de1", "de1"),                                               // 0/2
+      attempt("ge1", "de1"), attempt("gē", "gē"),                                                  // 1/2
+      attempt("de1", "de1"), attempt("de1", "de1"),                                                // 0/2
   };
   const Analysis a = analyse(attempts);
   ASSERT_EQ(a.fallible_texts.size(), 5u);
@@ -227,9 +226,9 @@ TEST(AnalysisIsoWeek, YearBoundaries) {
 }
 
 TEST(AnalysisIsoWeek, RejectsMalformedAndImpossibleDates) {
-  for (std::string_view bad : {"", "2026-02-30", "2023-02-29", "2100-02-29", "2026-13-01", "2026-00-10",
-                               "2026-01-00", "2026-01-32", "2026-04-31", "2026-1-05", "2026/01/05", "20260105",
-                               "2026-01-05 ", " 2026-01-05", "2026-01-5x", "+026-01-05", "0000-01-01"}) {
+  for (std::string_view bad :
+       {"", "2026-02-30", "2023-02-29", "2100-02-29", "2026-13-01", "2026-00-10", "2026-01-00", "2026-01-32", "2026-04-31", "2026-1-05",
+        "2026/01/05", "20260105", "2026-01-05 ", " 2026-01-05", "2026-01-5x", "+026-01-05", "0000-01-01"}) {
     EXPECT_EQ(iso_week(bad), "") << bad;
   }
 }
@@ -251,9 +250,7 @@ TEST(AnalysisIsoWeek, AgreesWithStrftimeOverFortyYears) {
     std::strftime(expected, sizeof expected, "%G-W%V", &tm);
     const std::string week = iso_week(date);
     ASSERT_EQ(week, expected) << date;
-    if (!previous.empty()) {
-      ASSERT_EQ(week != previous, weekday{d} == Monday) << date;
-    }
+    if (!previous.empty()) { ASSERT_EQ(week != previous, weekday{d} == Monday) << date; }
     previous = week;
   }
 }
@@ -262,9 +259,9 @@ TEST(AnalysisIsoWeek, AgreesWithStrftimeOverFortyYears) {
 
 TEST(AnalysisWeeks, AscendingWithAttemptsErrorsAndKinds) {
   const std::vector<Attempt> attempts = {
-      attempt("zhi1", "zi3", "2027-01-04"),                                        // 2027-W01
-      attempt("zhi1", "zi1", "2026-12-31"),  attempt("ma1", "ma3", "2027-01-02"),  // 2026-W53
-      attempt("ge1", "ge1", "2026-12-28"),   attempt("ge1", "de1", "2026-12-29"),
+      attempt("zhi1", "zi3", "2027-01-04"),                                       // 2027-W01
+      attempt("zhi1", "zi1", "2026-12-31"), attempt("ma1", "ma3", "2027-01-02"),  // 2026-W53
+      attempt("ge1", "ge1", "2026-12-28"),  attempt("ge1", "de1", "2026-12-29"),
       attempt("a1", "o1", "not a date"),  // counted, but in no week
   };
   const Analysis a = analyse(attempts);
@@ -285,9 +282,9 @@ TEST(AnalysisWeeks, AscendingWithAttemptsErrorsAndKinds) {
 
 TEST(AnalysisUnits, TargetUnitsWithErrorsByErrorsThenName) {
   const std::vector<Attempt> attempts = {
-      attempt("zhi1", "zi1", "2026-03-02"),  attempt("zhi1", "zhi1", "2026-03-03"),  // 2026-W10
-      attempt("zhi1", "zi1", "2026-03-09"),  attempt("ma1", "ma3", "2026-03-10"),    // 2026-W11
-      attempt("zi1", "zi1", "2026-03-10"),   attempt("a1", "o1", "2026-03-11"),
+      attempt("zhi1", "zi1", "2026-03-02"), attempt("zhi1", "zhi1", "2026-03-03"),  // 2026-W10
+      attempt("zhi1", "zi1", "2026-03-09"), attempt("ma1", "ma3", "2026-03-10"),    // 2026-W11
+      attempt("zi1", "zi1", "2026-03-10"),  attempt("a1", "o1", "2026-03-11"),
   };
   const Analysis a = analyse(attempts);
   // zi1 heard for zhi1 is zh's error, not -i[ʅ]'s; "z" was only heard, never a target with an error.
@@ -354,7 +351,7 @@ TEST(AnalysisPaper, FlatRetroflexPairsOfTwentyChildrenRankFirst) {
   EXPECT_EQ(top, (std::set<std::pair<std::string, std::string>>{{"chi1", "ci1"}, {"shi1", "si1"}, {"zhi1", "zi1"}}));
   for (int i = 0; i < 3; ++i) {
     const PairCount& p = a.confusable_pairs[i];
-    EXPECT_EQ(p.a_heard_as_b, p.b_heard_as_a) << p.a;  // the children erred both ways alike
+    EXPECT_EQ(p.a_heard_as_b, p.b_heard_as_a) << p.a;                      // the children erred both ways alike
     EXPECT_EQ(p.count, 2 * (3 * (0 + 1 + 2 + 3 + 4 + 5) + 0 + 1)) << p.a;  // child % 6 over 20 children, twice
     EXPECT_GT(p.count, a.confusable_pairs[3].count) << p.a;
   }
@@ -374,8 +371,8 @@ TEST(AnalysisPaper, FlatRetroflexPairsOfTwentyChildrenRankFirst) {
       if (r != c && a.initials.counts[r][c] == max_off_diagonal) worst.insert({labels[r], labels[c]});
     }
   }
-  EXPECT_EQ(worst, (std::set<std::pair<std::string, std::string>>{
-                       {"zh", "z"}, {"z", "zh"}, {"ch", "c"}, {"c", "ch"}, {"sh", "s"}, {"s", "sh"}}));
+  EXPECT_EQ(worst,
+            (std::set<std::pair<std::string, std::string>>{{"zh", "z"}, {"z", "zh"}, {"ch", "c"}, {"c", "ch"}, {"sh", "s"}, {"s", "sh"}}));
 }
 
 }  // namespace

@@ -59,8 +59,8 @@ inline std::string fmt_body(const WavSpec& s) {
   put16(f, block);
   put16(f, s.bits);
   if (s.format == 0xFFFE) {
-    put16(f, 22);        // cbSize
-    put16(f, s.bits);    // valid bits
+    put16(f, 22);                           // cbSize
+    put16(f, s.bits);                       // valid bits
     put32(f, s.channels == 1 ? 0x4 : 0x3);  // channel mask: centre, or left and right
     put32(f, s.extensible_pcm ? 1 : 3);     // the GUID's first field: PCM or IEEE float
     f += std::string("\x00\x00\x10\x00\x80\x00\x00\xAA\x00\x38\x9B\x71", 12);
@@ -91,8 +91,7 @@ class RecordsTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("fayin_records_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("fayin_records_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     auto db = store::open_store(path());
@@ -114,8 +113,7 @@ class RecordsTest : public ::testing::Test {
 
   // A staff user with a stand-in password hash (the schema wants one; nobody signs in with it here).
   std::int64_t staff(std::string_view name, std::string_view role = "teacher", bool disabled = false) {
-    auto stmt = db().prepare(
-        "INSERT INTO users (name, role, password_hash, disabled, created_s) VALUES (?1, ?2, ?3, ?4, ?5) RETURNING id");
+    auto stmt = db().prepare("INSERT INTO users (name, role, password_hash, disabled, created_s) VALUES (?1, ?2, ?3, ?4, ?5) RETURNING id");
     EXPECT_TRUE(stmt.has_value());
     stmt->bind(1, name).bind(2, role).bind(3, std::string_view("$argon2id$not-a-real-hash")).bind(4, disabled ? 1 : 0);
     auto row = stmt->bind(5, kT0).step();
@@ -133,8 +131,7 @@ class RecordsTest : public ::testing::Test {
     EXPECT_TRUE(added.has_value()) << added.error().message;
     return added.value_or(Child{});
   }
-  ErrorRecord add_record(std::int64_t child_id, std::string target = "zhi1", std::string produced = "zi1",
-                         std::string date = "") {
+  ErrorRecord add_record(std::int64_t child_id, std::string target = "zhi1", std::string produced = "zi1", std::string date = "") {
     auto added = records().add_record(child_id, NewRecord{std::move(target), std::move(produced), std::move(date), ""}, 0, kT0);
     EXPECT_TRUE(added.has_value()) << added.error().message;
     return added.value_or(ErrorRecord{});

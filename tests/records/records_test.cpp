@@ -141,8 +141,7 @@ TEST_F(RecordsTest, AddChildRefusesEachBadFieldNamingItAndStoresNothing) {
   c.consent_date = "2024-03-02";
   EXPECT_EQ(refused(records().add_child(c, 0, kT0)).message, "consent.date: 2024-03-02 is after today (2024-03-01)");
   c = new_child({rater});
-  EXPECT_EQ(refused(records().add_child(c, 0, kT0)).message,
-            "teacher_ids: " + std::to_string(rater) + " is not an enabled teacher");
+  EXPECT_EQ(refused(records().add_child(c, 0, kT0)).message, "teacher_ids: " + std::to_string(rater) + " is not an enabled teacher");
   // Another child as a teacher: refused by role. A child made by hand is the user it needs.
   const Child kid = add_child();
   c = new_child({kid.id});
@@ -348,8 +347,7 @@ TEST_F(RecordsTest, RecordRefusesEachBadFieldAndStoresNothing) {
   expect_bad(add(repeat("ma1 ", 51), repeat("ma1 ", 51)), "target");  // 204 bytes as given
   expect_bad(add("zhi1", "zi\xff"), "produced");
   // 40 Hanzi are 120 bytes as given but more than 200 tone-numbered.
-  EXPECT_EQ(refused(add(repeat("装", 40), repeat("zang1 ", 40))).message,
-            "target: 319 bytes tone-numbered, at most 200 are allowed")
+  EXPECT_EQ(refused(add(repeat("装", 40), repeat("zang1 ", 40))).message, "target: 319 bytes tone-numbered, at most 200 are allowed")
       << "zhuang1 and a space for each";
   expect_kind(records().add_record(999, NewRecord{"zhi1", "zi1", "", ""}, 0, kT0), RecordsError::Kind::not_found);
   EXPECT_EQ(count("SELECT count(*) FROM error_records"), 0);
@@ -562,8 +560,7 @@ TEST_F(RecordsTest, AssignmentsNeedAChildADrillAndADueDateFromToday) {
   EXPECT_EQ(a->item_count, 3);
 
   expect_bad(records().assign(c.id, d.id, "2024-02-29", li, kT0), "due_date");
-  EXPECT_EQ(refused(records().assign(c.id, d.id, "2024-02-29", li, kT0)).message,
-            "due_date: 2024-02-29 is before today (2024-03-01)");
+  EXPECT_EQ(refused(records().assign(c.id, d.id, "2024-02-29", li, kT0)).message, "due_date: 2024-02-29 is before today (2024-03-01)");
   expect_bad(records().assign(c.id, d.id, "2024-04-31", li, kT0), "due_date");
   expect_bad(records().assign(c.id, d.id, "", li, kT0), "due_date");
   expect_bad(records().assign(c.id, 999, "2024-03-15", li, kT0), "drill_id");
@@ -599,8 +596,7 @@ TEST_F(RecordsTest, PlaysAreCountedAndTheFirstCompletionCounts) {
   ASSERT_TRUE(records().log_play(c.id, a.id, PlayEvent::play, 2, kT0 + 3).has_value());
 
   expect_bad(records().log_play(c.id, a.id, PlayEvent::play, 3, kT0), "item");
-  EXPECT_EQ(refused(records().log_play(c.id, a.id, PlayEvent::play, 3, kT0)).message,
-            "item: 3 is not 0-2 (the drill has 3 items)");
+  EXPECT_EQ(refused(records().log_play(c.id, a.id, PlayEvent::play, 3, kT0)).message, "item: 3 is not 0-2 (the drill has 3 items)");
   expect_bad(records().log_play(c.id, a.id, PlayEvent::play, -1, kT0), "item");
   expect_bad(records().log_play(c.id, a.id, static_cast<PlayEvent>(7), 0, kT0), "event");
   expect_kind(records().log_play(other.id, a.id, PlayEvent::play, 0, kT0), RecordsError::Kind::not_found);
@@ -699,19 +695,18 @@ TEST_F(RecordsTest, EraseChildLeavesNoRowOfItAndKeepsTheAuditLog) {
     const Assignment a = *records().assign(x.id, add_drill().id, kToday, li, kT0);
     ASSERT_TRUE(records().log_play(x.id, a.id, PlayEvent::play, 0, kT0).has_value());
     ASSERT_TRUE(db().exec("INSERT INTO child_codes (code_hash, child_user_id, issued_by_user_id, created_s, expires_s)"
-                          " VALUES ('" + std::string(63, 'a') + std::to_string(x.id % 10) + "', " + std::to_string(x.id) +
-                          ", " + std::to_string(li) + ", 1, 2)")
+                          " VALUES ('" +
+                          std::string(63, 'a') + std::to_string(x.id % 10) + "', " + std::to_string(x.id) + ", " + std::to_string(li) +
+                          ", 1, 2)")
                     .has_value());
     ASSERT_TRUE(db().exec("INSERT INTO sessions (token_hash, user_id, created_s, last_seen_s, idle_expires_s,"
-                          " absolute_expires_s) VALUES ('" + std::string(63, 'b') + std::to_string(x.id % 10) + "', " +
-                          std::to_string(x.id) + ", 1, 1, 2, 3)")
+                          " absolute_expires_s) VALUES ('" +
+                          std::string(63, 'b') + std::to_string(x.id % 10) + "', " + std::to_string(x.id) + ", 1, 1, 2, 3)")
                     .has_value());
     ASSERT_TRUE(audit().append({li, "create", "child", x.id, "10.0.0.1"}, kT0).has_value());
   }
   for (const std::string& sql : rows_of(c.id))
-    if (sql.find("NOT IN") == std::string::npos) {
-      EXPECT_GT(count(sql), 0) << "before: " << sql;
-    }
+    if (sql.find("NOT IN") == std::string::npos) { EXPECT_GT(count(sql), 0) << "before: " << sql; }
   const std::int64_t audit_rows = count("SELECT count(*) FROM audit_log");
   const std::int64_t drills = count("SELECT count(*) FROM drills");
 
@@ -724,9 +719,7 @@ TEST_F(RecordsTest, EraseChildLeavesNoRowOfItAndKeepsTheAuditLog) {
   EXPECT_EQ(count("SELECT count(*) FROM users WHERE id = " + std::to_string(li)), 1);
   // The other child is untouched.
   for (const std::string& sql : rows_of(kept.id))
-    if (sql.find("NOT IN") == std::string::npos) {
-      EXPECT_GT(count(sql), 0) << "kept: " << sql;
-    }
+    if (sql.find("NOT IN") == std::string::npos) { EXPECT_GT(count(sql), 0) << "kept: " << sql; }
 }
 
 // users has no AUTOINCREMENT: a staff user added after the erasure of the newest child must not get its id,
@@ -799,8 +792,8 @@ TEST_F(RecordsTest, SchemaRefusesRowsOutsideItsRules) {
   const std::string id = std::to_string(c.id);
   const std::string teacher = std::to_string(li);
   // A child row for a staff user, a teacher who is a child, impossible dates, kinds out of order.
-  EXPECT_FALSE(db().exec("INSERT INTO children VALUES (" + teacher + ", 'x', 2018, 'none', '', 'parent', '2024-01-01', 0, 0, 0)")
-                   .has_value());
+  EXPECT_FALSE(
+      db().exec("INSERT INTO children VALUES (" + teacher + ", 'x', 2018, 'none', '', 'parent', '2024-01-01', 0, 0, 0)").has_value());
   EXPECT_FALSE(db().exec("INSERT INTO child_teachers VALUES (" + id + ", " + id + ")").has_value());
   const std::string record = "INSERT INTO error_records (child_id, target, produced, kinds, date, recorded_by, created_s) VALUES (" + id;
   EXPECT_TRUE(db().exec(record + ", 'zhi1', 'zi1', 'retroflex', '2024-02-29', 0, 0)").has_value());
@@ -810,25 +803,20 @@ TEST_F(RecordsTest, SchemaRefusesRowsOutsideItsRules) {
   EXPECT_FALSE(db().exec(record + ", '', 'zi1', '', '2024-02-29', 0, 0)").has_value());
   const std::string last = "(SELECT max(id) FROM error_records)";
   EXPECT_FALSE(db().exec("INSERT INTO record_audio VALUES (" + last + ", X'00', 1, 0)").has_value()) << "not RIFF";
-  EXPECT_FALSE(db().exec("INSERT INTO record_audio VALUES (" + last + ", 'RIFF....WAVE', 12, 0)").has_value())
-      << "TEXT in a BLOB";
+  EXPECT_FALSE(db().exec("INSERT INTO record_audio VALUES (" + last + ", 'RIFF....WAVE', 12, 0)").has_value()) << "TEXT in a BLOB";
   EXPECT_FALSE(db().exec("INSERT INTO record_audio VALUES (" + last + ", CAST('RIFF....WAVE' AS BLOB), 11, 0)").has_value())
       << "bytes wrong";
   EXPECT_TRUE(db().exec("INSERT INTO record_audio VALUES (" + last + ", CAST('RIFF....WAVE' AS BLOB), 12, 0)").has_value());
-  EXPECT_FALSE(db().exec("INSERT INTO drills (name, source, created_by, created_s, updated_s) VALUES ('', 'hand', 0, 0, 0)")
-                   .has_value());
+  EXPECT_FALSE(db().exec("INSERT INTO drills (name, source, created_by, created_s, updated_s) VALUES ('', 'hand', 0, 0, 0)").has_value());
   const Drill d = add_drill();
   EXPECT_FALSE(db().exec("INSERT INTO drill_items VALUES (" + std::to_string(d.id) + ", 100, 'ma1', '', 1)").has_value());
   EXPECT_FALSE(db().exec("INSERT INTO drill_items VALUES (" + std::to_string(d.id) + ", 5, 'ma1', '', 21)").has_value());
   const Assignment a = *records().assign(c.id, d.id, kToday, 0, kT0);
-  EXPECT_FALSE(db().exec("INSERT INTO plays (assignment_id, item, event, at_s) VALUES (" + std::to_string(a.id) +
-                         ", 0, 'complete', 0)")
+  EXPECT_FALSE(db().exec("INSERT INTO plays (assignment_id, item, event, at_s) VALUES (" + std::to_string(a.id) + ", 0, 'complete', 0)")
                    .has_value());
-  EXPECT_FALSE(db().exec("INSERT INTO plays (assignment_id, item, event, at_s) VALUES (" + std::to_string(a.id) +
-                         ", -1, 'play', 0)")
-                   .has_value());
-  EXPECT_FALSE(db().exec("INSERT INTO plays (assignment_id, item, event, at_s) VALUES (999, 0, 'play', 0)").has_value())
-      << "foreign key";
+  EXPECT_FALSE(
+      db().exec("INSERT INTO plays (assignment_id, item, event, at_s) VALUES (" + std::to_string(a.id) + ", -1, 'play', 0)").has_value());
+  EXPECT_FALSE(db().exec("INSERT INTO plays (assignment_id, item, event, at_s) VALUES (999, 0, 'play', 0)").has_value()) << "foreign key";
   EXPECT_EQ(count("SELECT count(*) FROM plays"), 0);
 }
 
@@ -861,8 +849,8 @@ TEST_F(RecordsTest, StoreWithAccountsMigratesToRecordsKeepingItsUsers) {
   auto users = db->prepare("SELECT count(*) FROM users");
   ASSERT_TRUE(*users->step());
   EXPECT_EQ(users->integer(0), 3);
-  for (const char* table : {"children", "child_teachers", "error_records", "record_audio", "drills", "drill_items",
-                            "assignments", "plays"}) {
+  for (const char* table :
+       {"children", "child_teachers", "error_records", "record_audio", "drills", "drill_items", "assignments", "plays"}) {
     auto stmt = db->prepare(std::string("SELECT strict FROM pragma_table_list WHERE name = '") + table + "'");
     ASSERT_TRUE(stmt.has_value());
     ASSERT_TRUE(*stmt->step()) << table;

@@ -109,10 +109,8 @@ TEST(CheckWav, RefusesRatesChannelsAndDepthsOutOfRange) {
 
 TEST(CheckWav, RefusesFormatsOtherThanPcm) {
   EXPECT_EQ(refusal(make_wav(WavSpec{3, 1, 16000, 32})), "audio: format 3 (IEEE float); only PCM (1, or extensible PCM) is supported");
-  EXPECT_EQ(refusal(make_wav(WavSpec{6, 1, 8000, 8})), "audio: format 6; only PCM (1, or extensible PCM) is supported")
-      << "A-law";
-  EXPECT_EQ(refusal(make_wav(WavSpec{0x55, 1, 16000, 16})), "audio: format 85; only PCM (1, or extensible PCM) is supported")
-      << "MP3";
+  EXPECT_EQ(refusal(make_wav(WavSpec{6, 1, 8000, 8})), "audio: format 6; only PCM (1, or extensible PCM) is supported") << "A-law";
+  EXPECT_EQ(refusal(make_wav(WavSpec{0x55, 1, 16000, 16})), "audio: format 85; only PCM (1, or extensible PCM) is supported") << "MP3";
 }
 
 TEST(CheckWav, RefusesOversizeFiles) {
@@ -143,8 +141,7 @@ TEST(CheckWav, RefusesInconsistentFmtAndPartialFrames) {
             "audio: fmt chunk of 14 bytes, at least 16 are required");
   std::string fmt = fmt_body({});
   fmt[12] = 4;  // block align 4 for 1 channel of 16 bits
-  EXPECT_EQ(refusal(riff(chunk("fmt ", fmt) + chunk("data", samples({})))),
-            "audio: block align 4 does not match 1 channels of 16 bits");
+  EXPECT_EQ(refusal(riff(chunk("fmt ", fmt) + chunk("data", samples({})))), "audio: block align 4 does not match 1 channels of 16 bits");
   fmt = fmt_body({});
   fmt[8] = 1;  // byte rate 32000 -> 32001
   EXPECT_EQ(refusal(riff(chunk("fmt ", fmt) + chunk("data", samples({})))),

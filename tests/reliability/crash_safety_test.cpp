@@ -47,13 +47,13 @@ namespace {
 using nlohmann::json;
 
 constexpr int kDefaultRounds = 25;
-constexpr int kEraseEvery = 5;                   // every fifth round kills during an erase
+constexpr int kEraseEvery = 5;  // every fifth round kills during an erase
 constexpr int kMinKill_ms = 20, kMaxKill_ms = 400;
-constexpr int kEraseKillWindow_ms = 300;         // the kill falls 0-300 ms after the erase was sent
-constexpr int kEraseRecords = 12;                // the erased child's records, each with audio of
+constexpr int kEraseKillWindow_ms = 300;             // the kill falls 0-300 ms after the erase was sent
+constexpr int kEraseRecords = 12;                    // the erased child's records, each with audio of
 constexpr std::size_t kEraseAudioSamples = 200'000;  // 400 kB (16-bit mono): 4.8 MB erased
-constexpr int kAudioEvery = 4;                   // every fourth error record gets audio of
-constexpr std::size_t kAudioSamples = 4'000;     // 8 kB
+constexpr int kAudioEvery = 4;                       // every fourth error record gets audio of
+constexpr std::size_t kAudioSamples = 4'000;         // 8 kB
 
 int env_int(const char* name, int fallback) {
   const char* v = std::getenv(name);
@@ -99,13 +99,16 @@ constexpr std::array<std::pair<const char*, const char*>, 6> kAttempts = {
 
 // Error records for child as fast as the server answers, audio on every kAudioEvery-th, until the server is gone
 // (a request that gets no answer ends the loop).
-void write_records(unsigned short port, const std::string& cookie, std::int64_t child, int round, Acknowledged& acked, RoundCounts& counts) {
+void write_records(unsigned short port, const std::string& cookie, std::int64_t child, int round, Acknowledged& acked,
+                   RoundCounts& counts) {
   const Headers headers = session_headers(cookie);
   const std::string base = "/api/v1/children/" + std::to_string(child) + "/records";
   const std::string audio = pcm16_wav(kAudioSamples);
   for (int i = 0;; ++i) {
     const auto& [target, produced] = kAttempts[static_cast<std::size_t>(i) % kAttempts.size()];
-    const json body = {{"target", target}, {"produced", produced}, {"date", "2024-03-04"},
+    const json body = {{"target", target},
+                       {"produced", produced},
+                       {"date", "2024-03-04"},
                        {"note", "round " + std::to_string(round) + " attempt " + std::to_string(i)}};
     HttpResult r;
     try {
@@ -210,9 +213,17 @@ std::map<std::int64_t, json> stored_records(ReadOnlyStore& store) {
     std::stringstream ss(row[4]);
     for (std::string k; std::getline(ss, k, ',');) kinds.push_back(k);
     const std::int64_t audio = std::stoll(row[9]);
-    out[std::stoll(row[0])] = {{"id", std::stoll(row[0])}, {"child_id", std::stoll(row[1])}, {"target", row[2]}, {"produced", row[3]},
-                               {"kinds", kinds}, {"date", row[5]}, {"note", row[6]}, {"recorded_by", std::stoll(row[7])},
-                               {"created_s", std::stoll(row[8])}, {"has_audio", audio > 0}, {"audio_bytes", audio}};
+    out[std::stoll(row[0])] = {{"id", std::stoll(row[0])},
+                               {"child_id", std::stoll(row[1])},
+                               {"target", row[2]},
+                               {"produced", row[3]},
+                               {"kinds", kinds},
+                               {"date", row[5]},
+                               {"note", row[6]},
+                               {"recorded_by", std::stoll(row[7])},
+                               {"created_s", std::stoll(row[8])},
+                               {"has_audio", audio > 0},
+                               {"audio_bytes", audio}};
   }
   return out;
 }
@@ -230,27 +241,32 @@ bool same_record(json stored, json acknowledged, bool audio_in_doubt) {
 TEST(CrashSafetyTest, EveryAcknowledgedWriteSurvivesSigkillAndTheStoreStaysConsistent) {
   const int rounds = env_int("FAYIN_CRASH_ROUNDS", kDefaultRounds);
   const auto seed = static_cast<std::uint64_t>(std::getenv("FAYIN_CRASH_SEED") ? std::strtoull(std::getenv("FAYIN_CRASH_SEED"), nullptr, 10)
-                                                                                 : std::random_device{}());
+                                                                               : std::random_device{}());
   std::printf("crash safety: %d rounds, seed %llu (FAYIN_CRASH_SEED=%llu repeats the kill times)\n", rounds,
               static_cast<unsigned long long>(seed), static_cast<unsigned long long>(seed));
   std::mt19937_64 rng(seed);
 
   // The store outlives every server; each ServerProcess keeps only its log in a directory of its own.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("fayin_crash_" + std::to_string(seed) + "_" + std::to_string(getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("fayin_crash_" + std::to_string(seed) + "_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const std::filesystem::path db = dir / "fayin.db";
   auto server = std::make_unique<ServerProcess>(std::vector<std::string>{}, db);
   ASSERT_TRUE(server->started()) << server->output();
   const std::string teacher = sign_in_staff(*server, "teacher", "crash.teacher");
   ASSERT_FALSE(teacher.empty());
-  const json drill = must(*server, "POST", "/api/v1/drills", R"({"name":"zh and z","items":[{"text":"zhi1","pair_with":"zi1"},{"text":"shi4"}]})",
-                          teacher, 201);
+  const json drill = must(*server, "POST", "/api/v1/drills",
+                          R"({"name":"zh and z","items":[{"text":"zhi1","pair_with":"zi1"},{"text":"shi4"}]})", teacher, 201);
   ASSERT_TRUE(drill.contains("drill"));
   const std::int64_t drill_id = drill["drill"]["id"].get<std::int64_t>();
   const auto new_child = [&](const std::string& pseudonym) -> std::int64_t {
     const json made = must(*server, "POST", "/api/v1/children",
-                           json{{"pseudonym", pseudonym}, {"birth_year", 2018}, {"hearing", "cochlear_implant"},
-                                {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}}.dump(), teacher, 201);
+                           json{{"pseudonym", pseudonym},
+                                {"birth_year", 2018},
+                                {"hearing", "cochlear_implant"},
+                                {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}}
+                               .dump(),
+                           teacher, 201);
     return made.contains("child") ? made["child"]["id"].get<std::int64_t>() : 0;
   };
 
@@ -264,7 +280,8 @@ TEST(CrashSafetyTest, EveryAcknowledgedWriteSurvivesSigkillAndTheStoreStaysConsi
     const std::int64_t child = new_child("crash-" + std::to_string(round));
     ASSERT_NE(child, 0);
     const std::string base = "/api/v1/children/" + std::to_string(child);
-    const json assignment = must(*server, "POST", base + "/assignments", json{{"drill_id", drill_id}, {"due_date", "2099-12-31"}}.dump(), teacher, 201);
+    const json assignment =
+        must(*server, "POST", base + "/assignments", json{{"drill_id", drill_id}, {"due_date", "2099-12-31"}}.dump(), teacher, 201);
     const json code = must(*server, "POST", base + "/codes", "", teacher, 201);
     ASSERT_TRUE(assignment.contains("assignment") && code.contains("code"));
     const HttpResult in = http_request(server->port(), "POST", "/api/v1/session/child", json{{"code", code["code"]}}.dump());
@@ -282,7 +299,8 @@ TEST(CrashSafetyTest, EveryAcknowledgedWriteSurvivesSigkillAndTheStoreStaysConsi
         const json r = must(*server, "POST", "/api/v1/children/" + std::to_string(doomed) + "/records",
                             R"({"target":"zhi1","produced":"zi1","date":"2024-03-04"})", teacher, 201);
         ASSERT_TRUE(r.contains("record"));
-        must(*server, "PUT", "/api/v1/children/" + std::to_string(doomed) + "/records/" + std::to_string(r["record"]["id"].get<std::int64_t>()) + "/audio",
+        must(*server, "PUT",
+             "/api/v1/children/" + std::to_string(doomed) + "/records/" + std::to_string(r["record"]["id"].get<std::int64_t>()) + "/audio",
              big, teacher, 200, "audio/wav");
       }
     }
@@ -296,9 +314,10 @@ TEST(CrashSafetyTest, EveryAcknowledgedWriteSurvivesSigkillAndTheStoreStaysConsi
     if (erase_round)
       clients.emplace_back([&] {
         try {
-          erase_status = http_request(port, "DELETE", "/api/v1/children/" + std::to_string(doomed), "", "application/json", session_headers(teacher)).status;
-        } catch (const std::exception&) {
-        }
+          erase_status =
+              http_request(port, "DELETE", "/api/v1/children/" + std::to_string(doomed), "", "application/json", session_headers(teacher))
+                  .status;
+        } catch (const std::exception&) {}
       });
     const int kill_ms = erase_round ? std::uniform_int_distribution<int>(0, kEraseKillWindow_ms)(rng)
                                     : std::uniform_int_distribution<int>(kMinKill_ms, kMaxKill_ms)(rng);
@@ -336,18 +355,22 @@ TEST(CrashSafetyTest, EveryAcknowledgedWriteSurvivesSigkillAndTheStoreStaysConsi
     // In the store: integrity, foreign keys, and every write acknowledged in any round so far, with its audit entry.
     ReadOnlyStore store(db);
     const auto integrity = store.rows("PRAGMA integrity_check");
-    EXPECT_TRUE(integrity.size() == 1 && integrity[0][0] == "ok") << "round " << round << ": integrity_check: "
-                                                                  << (integrity.empty() ? "" : integrity[0][0]);
+    EXPECT_TRUE(integrity.size() == 1 && integrity[0][0] == "ok")
+        << "round " << round << ": integrity_check: " << (integrity.empty() ? "" : integrity[0][0]);
     const auto dangling = store.rows("PRAGMA foreign_key_check");
     EXPECT_TRUE(dangling.empty()) << "round " << round << ": foreign_key_check: " << dangling.size() << " rows, the first in "
                                   << (dangling.empty() ? "" : dangling[0][0]);
     const std::map<std::int64_t, json> stored = stored_records(store);
     std::set<std::int64_t> audited;
-    for (const auto& row : store.rows("SELECT object_id FROM audit_log WHERE action = 'create' AND object_kind = 'record'")) audited.insert(std::stoll(row[0]));
+    for (const auto& row : store.rows("SELECT object_id FROM audit_log WHERE action = 'create' AND object_kind = 'record'"))
+      audited.insert(std::stoll(row[0]));
     std::map<std::int64_t, json> stored_plays;
     for (const auto& row : store.rows("SELECT id, assignment_id, item, event, at_s FROM plays"))
-      stored_plays[std::stoll(row[0])] = {{"id", std::stoll(row[0])}, {"assignment_id", std::stoll(row[1])}, {"item", std::stoll(row[2])},
-                                          {"event", row[3]}, {"at_s", std::stoll(row[4])}};
+      stored_plays[std::stoll(row[0])] = {{"id", std::stoll(row[0])},
+                                          {"assignment_id", std::stoll(row[1])},
+                                          {"item", std::stoll(row[2])},
+                                          {"event", row[3]},
+                                          {"at_s", std::stoll(row[4])}};
     std::int64_t round_lost = 0, round_plays_present = 0;
     {
       std::lock_guard lock(acked.mutex);
@@ -358,7 +381,8 @@ TEST(CrashSafetyTest, EveryAcknowledgedWriteSurvivesSigkillAndTheStoreStaysConsi
           ADD_FAILURE() << "round " << round << ": acknowledged record " << id << " is not in the store: " << record.dump();
         } else if (!same_record(it->second, record, acked.audio_in_doubt.contains(id))) {
           ++changed;
-          ADD_FAILURE() << "round " << round << ": record " << id << " acknowledged as " << record.dump() << ", stored as " << it->second.dump();
+          ADD_FAILURE() << "round " << round << ": record " << id << " acknowledged as " << record.dump() << ", stored as "
+                        << it->second.dump();
         }
         if (!audited.contains(id)) {
           ++unaudited;
@@ -397,15 +421,17 @@ TEST(CrashSafetyTest, EveryAcknowledgedWriteSurvivesSigkillAndTheStoreStaysConsi
       const std::int64_t users = store.count("SELECT count(*) FROM users WHERE id = " + id);
       const std::int64_t children = store.count("SELECT count(*) FROM children WHERE user_id = " + id);
       const std::int64_t records = store.count("SELECT count(*) FROM error_records WHERE child_id = " + id);
-      const std::int64_t audio = store.count("SELECT count(*) FROM record_audio a JOIN error_records e ON e.id = a.record_id WHERE e.child_id = " + id);
+      const std::int64_t audio =
+          store.count("SELECT count(*) FROM record_audio a JOIN error_records e ON e.id = a.record_id WHERE e.child_id = " + id);
       const bool whole = users == 1 && children == 1 && records == kEraseRecords && audio == kEraseRecords;
       const bool gone = users == 0 && children == 0 && records == 0;
-      EXPECT_TRUE(whole || gone) << "round " << round << ": erased child " << doomed << " half there: users " << users << ", children " << children
-                                 << ", records " << records << ", audio " << audio;
+      EXPECT_TRUE(whole || gone) << "round " << round << ": erased child " << doomed << " half there: users " << users << ", children "
+                                 << children << ", records " << records << ", audio " << audio;
       const bool answered = erase_status.load() == 204;
       EXPECT_TRUE(erase_status.load() == 0 || answered) << "round " << round << ": erase answered " << erase_status.load();
       EXPECT_TRUE(gone || !answered) << "round " << round << ": the erase of child " << doomed << " was acknowledged but it is still there";
-      EXPECT_EQ(http_request(server->port(), "GET", "/api/v1/children/" + id, "", "application/json", session_headers(teacher)).status, gone ? 404 : 200)
+      EXPECT_EQ(http_request(server->port(), "GET", "/api/v1/children/" + id, "", "application/json", session_headers(teacher)).status,
+                gone ? 404 : 200)
           << "round " << round << ": the restarted server's answer for child " << id;
       erases_acked += answered ? 1 : 0;
       erases_landed += gone ? 1 : 0;
@@ -417,22 +443,25 @@ TEST(CrashSafetyTest, EveryAcknowledgedWriteSurvivesSigkillAndTheStoreStaysConsi
     total_plays += round_plays;
     total_landed_unacked += landed_unacked + std::max<std::int64_t>(0, plays_landed - round_plays);
     total_unanswered += counts.records_unanswered + counts.audio_unanswered + counts.plays_unanswered;
-    std::printf("round %2d: kill at %3d ms%s; records acked %d present %d, unanswered landed %d of %d (%d without audit entry); audio acked %d;"
-                " plays acked %d present %lld, unanswered landed %lld of %d; lost %lld%s; restart %lld ms\n",
-                round, kill_ms, erase_round ? " (erase)" : "", round_acked, round_present, landed_unacked, counts.records_unanswered.load(),
-                round_landed_unaudited, counts.audio_acked.load(), round_plays, static_cast<long long>(round_plays_present),
-                static_cast<long long>(plays_landed - round_plays), counts.plays_unanswered.load(), static_cast<long long>(round_lost), erase_note.c_str(),
-                static_cast<long long>(restart_ms));
+    std::printf(
+        "round %2d: kill at %3d ms%s; records acked %d present %d, unanswered landed %d of %d (%d without audit entry); audio acked %d;"
+        " plays acked %d present %lld, unanswered landed %lld of %d; lost %lld%s; restart %lld ms\n",
+        round, kill_ms, erase_round ? " (erase)" : "", round_acked, round_present, landed_unacked, counts.records_unanswered.load(),
+        round_landed_unaudited, counts.audio_acked.load(), round_plays, static_cast<long long>(round_plays_present),
+        static_cast<long long>(plays_landed - round_plays), counts.plays_unanswered.load(), static_cast<long long>(round_lost),
+        erase_note.c_str(), static_cast<long long>(restart_ms));
     std::fflush(stdout);
   }
-  std::printf("crash safety totals: %d rounds (seed %llu), acknowledged writes %lld (records %lld, audio %lld, plays %lld), lost %lld, changed %lld,"
-              " acknowledged without audit entry %lld; unanswered writes %lld, of which landed %lld (records landed without audit entry %lld);"
-              " erases %d (acknowledged %d, landed %d)\n",
-              rounds, static_cast<unsigned long long>(seed), static_cast<long long>(total_records + total_audio + total_plays),
-              static_cast<long long>(total_records), static_cast<long long>(total_audio), static_cast<long long>(total_plays),
-              static_cast<long long>(lost), static_cast<long long>(changed), static_cast<long long>(unaudited),
-              static_cast<long long>(total_unanswered), static_cast<long long>(total_landed_unacked), static_cast<long long>(landed_unaudited),
-              erases, erases_acked, erases_landed);
+  std::printf(
+      "crash safety totals: %d rounds (seed %llu), acknowledged writes %lld (records %lld, audio %lld, plays %lld), lost %lld, changed "
+      "%lld,"
+      " acknowledged without audit entry %lld; unanswered writes %lld, of which landed %lld (records landed without audit entry %lld);"
+      " erases %d (acknowledged %d, landed %d)\n",
+      rounds, static_cast<unsigned long long>(seed), static_cast<long long>(total_records + total_audio + total_plays),
+      static_cast<long long>(total_records), static_cast<long long>(total_audio), static_cast<long long>(total_plays),
+      static_cast<long long>(lost), static_cast<long long>(changed), static_cast<long long>(unaudited),
+      static_cast<long long>(total_unanswered), static_cast<long long>(total_landed_unacked), static_cast<long long>(landed_unaudited),
+      erases, erases_acked, erases_landed);
   EXPECT_EQ(lost, 0);
   EXPECT_EQ(changed, 0);
   EXPECT_EQ(server->stop(), 0);

@@ -50,7 +50,8 @@ class RenderCli : public ::testing::Test {
 TEST_F(RenderCli, WritesAPngOfTheAskedSize) {
   FAYIN_REQUIRE_EGL();
   const fs::path out = dir_ / "zi.png";
-  const CommandOutput r = fayin({"render", "zi1", "--t", "0.1", "--view", "side", "--width", "320", "--height", "240", "--out", out.string()});
+  const CommandOutput r =
+      fayin({"render", "zi1", "--t", "0.1", "--view", "side", "--width", "320", "--height", "240", "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("side view of 'zi1'"), std::string::npos) << r.out;
   auto image = decode_png(read_file(out));
@@ -113,7 +114,8 @@ TEST(RenderHelp, TheHelpNamesTheRenderCommandAndItsOptions) {
   EXPECT_NE(top.out.find("render"), std::string::npos);
   const CommandOutput help = run_command(::fayin::testing::fayin_binary(), {"render", "--help"});
   EXPECT_EQ(help.exit_code, 0);
-  for (const char* option : {"--t", "--view", "--out", "--width", "--height", "--sheet", "--speaker", "--model", "--db", "FAYIN_RENDER=off"})
+  for (const char* option :
+       {"--t", "--view", "--out", "--width", "--height", "--sheet", "--speaker", "--model", "--db", "FAYIN_RENDER=off"})
     EXPECT_NE(help.out.find(option), std::string::npos) << option;
 }
 

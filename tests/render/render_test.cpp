@@ -3,9 +3,9 @@
 // a cell pair per phoneme segment. Real EGL rendering (Mesa's llvmpipe here); nothing is mocked.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <limits>
 
 #include "render/camera.hpp"
@@ -158,8 +158,8 @@ TEST(Renderer, TheContactSheetHasAFrontAndASideCellPerPhonemeSegment) {
     EXPECT_GT(front, cell_area / 5) << "front cell of segment " << cell.segment;
     EXPECT_GT(side, cell_area / 5) << "side cell of segment " << cell.segment;
     // The cell is the frame's render at the cell size.
-    auto alone = renderer()->render_frame(*clip, clip->timeline.phonemes[cell.segment].key_s, View::side,
-                                          kSheetCellWidth, kSheetCellHeight);
+    auto alone =
+        renderer()->render_frame(*clip, clip->timeline.phonemes[cell.segment].key_s, View::side, kSheetCellWidth, kSheetCellHeight);
     ASSERT_TRUE(alone);
     EXPECT_EQ(count_foreground(*alone), side) << "segment " << cell.segment;
   }

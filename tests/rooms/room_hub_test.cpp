@@ -319,8 +319,9 @@ TEST_F(RoomHubTest, ShutdownClosesEveryRoomWith1001AndRefusesNewOnes) {
 TEST_F(RoomHubTest, BadMessagesAreAnsweredAndTheConnectionStays) {
   ConnectionId id = 0;
   auto c = join(kTeacher, &id);
-  for (const std::string text : {"not json", "[1]", R"({"type":3})", R"({"type":"dance"})", R"({"type":"report","frame":-2})",
-                                 R"({"type":"ping"})", R"({"type":"control","action":"play"})", R"({"a":[[[[[[1]]]]]],"type":"ping","t":1})"})
+  for (const std::string text :
+       {"not json", "[1]", R"({"type":3})", R"({"type":"dance"})", R"({"type":"report","frame":-2})", R"({"type":"ping"})",
+        R"({"type":"control","action":"play"})", R"({"a":[[[[[[1]]]]]],"type":"ping","t":1})"})
     hub.receive(id, text);
   const auto errors = c->of("error");
   ASSERT_EQ(errors.size(), 8u);
@@ -441,7 +442,7 @@ TEST_F(RoomHubTest, ChannelsWhoseSessionEndedAreClosedAtTheNextCheck) {
   auto teacher = join(kTeacher, &teacher_id);
   auto teacher_tab = join(kTeacher);
   auto child = join(invited("child", 500));
-  hub.tick();  // starts the interval
+  hub.tick();              // starts the interval
   say(teacher_id, kLoad);  // activity: the teacher's session is touched at the check
   now += 30'000;
   hub.tick();

@@ -15,7 +15,8 @@ constexpr std::int64_t kT0 = 1'700'000'000'000;
 
 RoomState loaded(std::int64_t frames = 120, double fps = 60) {
   RoomState s;
-  EXPECT_TRUE(apply_control(s, {{"action", "load"}, {"clips", {{{"id", "abc123"}, {"text", "zhi1"}, {"frames", frames}, {"fps", fps}}}}}, kT0));
+  EXPECT_TRUE(
+      apply_control(s, {{"action", "load"}, {"clips", {{{"id", "abc123"}, {"text", "zhi1"}, {"frames", frames}, {"fps", fps}}}}}, kT0));
   return s;
 }
 
@@ -24,8 +25,8 @@ TEST(RoomState, FrameAdvancesAtFpsTimesSpeedFromTheAnchor) {
   ASSERT_TRUE(apply_control(s, {{"action", "play"}, {"speed", 0.25}}, kT0));
   EXPECT_EQ(s.anchor_ms, kT0);
   EXPECT_EQ(frame_at(s, kT0), 0);
-  EXPECT_EQ(frame_at(s, kT0 + 1000), 15);   // 60 fps x 0.25
-  EXPECT_EQ(frame_at(s, kT0 + 1066), 15);   // floor: frame 16 starts at 1066.7 ms
+  EXPECT_EQ(frame_at(s, kT0 + 1000), 15);  // 60 fps x 0.25
+  EXPECT_EQ(frame_at(s, kT0 + 1066), 15);  // floor: frame 16 starts at 1066.7 ms
   EXPECT_EQ(frame_at(s, kT0 + 1067), 16);
   EXPECT_EQ(frame_at(s, kT0 + 100'000), 119);  // held at the last frame without loop
   EXPECT_EQ(frame_at(s, kT0 - 500), 0);        // before the anchor: the anchor's frame
@@ -77,9 +78,13 @@ TEST(RoomState, PlayAfterTheEndStartsAgainAndLoadResets) {
   // Mid-clip, playing: play keeps the current frame.
   ASSERT_TRUE(apply_control(s, {{"action", "play"}}, kT0 + 20'500));
   EXPECT_EQ(s.frame, 5);
-  ASSERT_TRUE(apply_control(s, {{"action", "load"}, {"model", "paper"}, {"clips", {{{"id", "a"}, {"text", "zi1"}, {"frames", 5}, {"fps", 30}},
-                                                                                 {{"id", "b"}, {"text", "zhi1"}, {"frames", 7}, {"fps", 30}}}}},
-                            kT0 + 7000));
+  ASSERT_TRUE(apply_control(
+      s,
+      {{"action", "load"},
+       {"model", "paper"},
+       {"clips",
+        {{{"id", "a"}, {"text", "zi1"}, {"frames", 5}, {"fps", 30}}, {{"id", "b"}, {"text", "zhi1"}, {"frames", 7}, {"fps", 30}}}}},
+      kT0 + 7000));
   EXPECT_FALSE(s.playing);
   EXPECT_EQ(s.frame, 0);
   EXPECT_EQ(s.clips.size(), 2u);

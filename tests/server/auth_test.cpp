@@ -136,10 +136,13 @@ TEST_F(AuthTest, RolesAreCheckedOnTheServerAndUsersGetOneTimePasswords) {
   // The new rater signs in with the one-time password and must change it; the change revokes its others.
   const std::string first = sign_in("rater.one", one_time);
   const std::string second = sign_in("rater.one", one_time);
-  EXPECT_EQ(call("PUT", "/api/v1/session/password", json{{"password", "wrong"}, {"new_password", "a long new password"}}.dump(), first).status, 403);
+  EXPECT_EQ(
+      call("PUT", "/api/v1/session/password", json{{"password", "wrong"}, {"new_password", "a long new password"}}.dump(), first).status,
+      403);
   EXPECT_EQ(call("PUT", "/api/v1/session/password", json{{"password", one_time}, {"new_password", one_time}}.dump(), first).status, 422);
   EXPECT_EQ(call("PUT", "/api/v1/session/password", json{{"password", one_time}, {"new_password", "short"}}.dump(), first).status, 422);
-  HttpResult changed = call("PUT", "/api/v1/session/password", json{{"password", one_time}, {"new_password", "a long new password"}}.dump(), first);
+  HttpResult changed =
+      call("PUT", "/api/v1/session/password", json{{"password", one_time}, {"new_password", "a long new password"}}.dump(), first);
   ASSERT_EQ(changed.status, 200) << changed.body;
   EXPECT_FALSE(json::parse(changed.body)["user"]["must_change_password"].get<bool>());
   EXPECT_EQ(call("GET", "/api/v1/session", "", first).status, 200);
@@ -187,7 +190,8 @@ TEST_F(AuthTest, BehindATrustedProxyTheForwardedAddressIsTheClients) {
   EXPECT_EQ(wrong_code(proxied.port(), "198.51.100.66").status, 429) << "the attacker's address is limited";
   EXPECT_EQ(wrong_code(proxied.port(), "10.1.1.1, 198.51.100.7").status, 401) << "another client is not";
 
-  CommandOutput added = run_command(::fayin::testing::fayin_binary(), {"user", "add", "--role", "admin", "proxied.admin", "--db", proxied.db().string()});
+  CommandOutput added =
+      run_command(::fayin::testing::fayin_binary(), {"user", "add", "--role", "admin", "proxied.admin", "--db", proxied.db().string()});
   ASSERT_EQ(added.exit_code, 0) << added.err;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(added.out, m, std::regex("one-time password: (\\S+)"))) << added.out;
@@ -197,8 +201,9 @@ TEST_F(AuthTest, BehindATrustedProxyTheForwardedAddressIsTheClients) {
   const std::string cookie = in.header("Set-Cookie").substr(0, in.header("Set-Cookie").find(';'));
   Headers forwarded = session_headers(cookie);
   forwarded.emplace_back("X-Forwarded-For", "198.51.100.8");
-  HttpResult changed = http_request(proxied.port(), "PUT", "/api/v1/session/password",
-                                    json{{"password", m[1].str()}, {"new_password", "correct horse battery staple"}}.dump(), "application/json", forwarded);
+  HttpResult changed =
+      http_request(proxied.port(), "PUT", "/api/v1/session/password",
+                   json{{"password", m[1].str()}, {"new_password", "correct horse battery staple"}}.dump(), "application/json", forwarded);
   ASSERT_EQ(changed.status, 200) << changed.body;
   HttpResult log = http_request(proxied.port(), "GET", "/api/v1/audit?limit=5", "", "application/json", session_headers(cookie));
   ASSERT_EQ(log.status, 200) << log.body;
@@ -212,17 +217,18 @@ TEST_F(AuthTest, BehindATrustedProxyTheForwardedAddressIsTheClients) {
   // server, whose later tests sign in from 127.0.0.1.)
   ServerProcess direct;
   ASSERT_TRUE(direct.started()) << direct.output();
-  for (int i = 0; i < auth::kMaxFailuresPerAddress; ++i) EXPECT_EQ(wrong_code(direct.port(), "198.51.100." + std::to_string(i)).status, 401);
+  for (int i = 0; i < auth::kMaxFailuresPerAddress; ++i)
+    EXPECT_EQ(wrong_code(direct.port(), "198.51.100." + std::to_string(i)).status, 401);
   EXPECT_EQ(wrong_code(direct.port(), "198.51.100.200").status, 429);
 }
 
 TEST_F(AuthTest, ASessionCookieFromAnotherSiteIsRefused) {
   const std::string admin = sign_in_ready("csrf.target", add_user("admin", "csrf.target"));
-  HttpResult r = http_request(server().port(), "POST", "/api/v1/users", R"({"name":"evil.one","role":"admin"})",
-                              "application/json", {{"Cookie", admin}, {"Origin", "http://evil.example"}});
+  HttpResult r = http_request(server().port(), "POST", "/api/v1/users", R"({"name":"evil.one","role":"admin"})", "application/json",
+                              {{"Cookie", admin}, {"Origin", "http://evil.example"}});
   EXPECT_EQ(r.status, 403) << r.body;
-  HttpResult none = http_request(server().port(), "POST", "/api/v1/users", R"({"name":"evil.two","role":"admin"})",
-                                 "application/json", {{"Cookie", admin}});
+  HttpResult none = http_request(server().port(), "POST", "/api/v1/users", R"({"name":"evil.two","role":"admin"})", "application/json",
+                                 {{"Cookie", admin}});
   EXPECT_EQ(none.status, 403) << none.body;
 }
 

@@ -108,8 +108,8 @@ const Clinic& clinic() {
     made.rater_b_id = user_id(made.rater_b);
     made.outsider_id = user_id(made.outsider);
     // A child of the teacher, signed in on its device with a code.
-    const json child = {{"pseudonym", "小红"}, {"birth_year", 2018}, {"hearing", "none"},
-                        {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}};
+    const json child = {
+        {"pseudonym", "小红"}, {"birth_year", 2018}, {"hearing", "none"}, {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}};
     const HttpResult added = call("POST", "/api/v1/children", child.dump(), made.teacher);
     EXPECT_EQ(added.status, 201) << added.body;
     const std::string base = "/api/v1/children/" + std::to_string(body_of(added)["child"]["id"].get<std::int64_t>());
@@ -132,9 +132,9 @@ json pair_test_body(std::vector<std::int64_t> raters) {
 }
 
 json rating_test_body(std::vector<std::int64_t> raters) {
-  return {{"name", "Table 3"},  {"kind", "rating"},         {"items", {{{"text", "知识"}}, {{"text", "ma1"}}}},
-          {"views", {"both"}},  {"models", {"paper"}},      {"speaker", "lab"},
-          {"speed", 0.25},      {"repetitions", 2},         {"raters", raters}};
+  return {{"name", "Table 3"}, {"kind", "rating"},    {"items", {{{"text", "知识"}}, {{"text", "ma1"}}}},
+          {"views", {"both"}}, {"models", {"paper"}}, {"speaker", "lab"},
+          {"speed", 0.25},     {"repetitions", 2},    {"raters", raters}};
 }
 
 std::int64_t create(const json& body, const std::string& cookie) {
@@ -283,7 +283,8 @@ TEST_F(PerceptionApiTest, TwoRatersTakeADiscriminationTestAndTheResultsAreTheHan
   // The raters see the test in their list.
   const json mine = body_of(call("GET", "/api/v1/me/perception-tests", "", c.rater_a));
   ASSERT_EQ(mine["tests"].size(), 1u);
-  EXPECT_EQ(mine["tests"][0], (json{{"id", id}, {"name", "zh/z and sh/s, front vs side"}, {"kind", "discrimination"}, {"answered", 0}, {"total", 4}}));
+  EXPECT_EQ(mine["tests"][0],
+            (json{{"id", id}, {"name", "zh/z and sh/s, front vs side"}, {"kind", "discrimination"}, {"answered", 0}, {"total", 4}}));
   EXPECT_EQ(body_of(call("GET", "/api/v1/me/perception-tests", "", c.outsider))["tests"].size(), 0u);
 
   // A's first trial, then the same after signing in again: the sequence comes from the stored seed.
@@ -311,7 +312,7 @@ TEST_F(PerceptionApiTest, TwoRatersTakeADiscriminationTestAndTheResultsAreTheHan
   EXPECT_EQ(resumed["trial"]["index"], 2);
   EXPECT_EQ(resumed, body_of(call("GET", base(id) + "/next", "", a_again))) << "asking again changes nothing";
   EXPECT_EQ(resumed, body_of(call("GET", base(id) + "/next", "", c.rater_a))) << "the same on the first session";
-  for (const Given& g : take(id, a_again, c.rater_a_id, 10, [](int n, const json& t) {
+  for (const Given& g : take(id, a_again, c.rater_a_id, 10, [](int n, const json&t) {
          return json{{"first", t["play"][n % 2 == 0 ? 1 : 0]}, {"response_ms", 500 + 250 * n}};
        }))
     given.push_back(g);
@@ -324,11 +325,12 @@ TEST_F(PerceptionApiTest, TwoRatersTakeADiscriminationTestAndTheResultsAreTheHan
   EXPECT_EQ(cells.size(), 4u);
 
   // A's answers cannot be changed: not by A again, and B's trial 0 is B's own.
-  const HttpResult again = call("POST", base(id) + "/answers", json{{"trial", 0}, {"first", given[0].shown_first}, {"response_ms", 1}}.dump(), c.rater_a);
+  const HttpResult again =
+      call("POST", base(id) + "/answers", json{{"trial", 0}, {"first", given[0].shown_first}, {"response_ms", 1}}.dump(), c.rater_a);
   EXPECT_EQ(again.status, 409) << again.body;
   const std::string answers_before = call("GET", base(id) + "/answers.csv", "", c.teacher).body;
   // B answers three of four trials, all right but the last.
-  for (const Given& g : take(id, c.rater_b, c.rater_b_id, 3, [](int n, const json& t) {
+  for (const Given& g : take(id, c.rater_b, c.rater_b_id, 3, [](int n, const json&t) {
          return json{{"first", t["play"][n < 2 ? 0 : 1]}, {"response_ms", 1200 + 30 * n}};
        }))
     given.push_back(g);
@@ -367,7 +369,8 @@ TEST_F(PerceptionApiTest, TwoRatersTakeADiscriminationTestAndTheResultsAreTheHan
     EXPECT_EQ(pair["a"], items.at(item).first);
     expect_pair_cell(pair["overall"], per_item[item], "item " + std::to_string(item));
     ASSERT_EQ(pair["by_condition"].size(), 2u);
-    for (std::size_t k = 0; k < 2; ++k) expect_pair_cell(pair["by_condition"][k], per_cell[{item, views[k]}], "item " + std::to_string(item) + " " + views[k]);
+    for (std::size_t k = 0; k < 2; ++k)
+      expect_pair_cell(pair["by_condition"][k], per_cell[{item, views[k]}], "item " + std::to_string(item) + " " + views[k]);
   }
   for (std::size_t k = 0; k < 2; ++k) expect_pair_cell(r["by_condition"][k], per_view[views[k]], views[k]);
   expect_pair_cell(r["overall"], overall, "overall");
@@ -406,7 +409,8 @@ TEST_F(PerceptionApiTest, TwoRatersTakeADiscriminationTestAndTheResultsAreTheHan
 
   // answers.csv: one row per answer given, by rater and trial.
   std::vector<Given> sorted = given;
-  std::sort(sorted.begin(), sorted.end(), [](const Given& x, const Given& y) { return std::tie(x.rater, x.trial) < std::tie(y.rater, y.trial); });
+  std::sort(sorted.begin(), sorted.end(),
+            [](const Given& x, const Given& y) { return std::tie(x.rater, x.trial) < std::tie(y.rater, y.trial); });
   std::vector<std::string> lines;
   for (std::size_t at = 0; at < answers_after.size();) {
     const std::size_t end = answers_after.find("\r\n", at);
@@ -526,7 +530,7 @@ TEST_F(PerceptionApiTest, ATestWithoutAnswersSaysEmptyNotZero) {
 // Every route x every caller ---------------------------------------------------------------------------------
 
 enum Caller { kAdmin, kCreator, kOtherTeacher, kRaterOn, kRaterOff, kChild, kSignedOut, kCallers };
-constexpr std::array<const char*, kCallers> kCallerNames = {"admin",        "creator teacher", "other teacher", "rater on the test",
+constexpr std::array<const char*, kCallers> kCallerNames = {"admin",           "creator teacher", "other teacher", "rater on the test",
                                                             "rater not on it", "child",           "signed out"};
 
 TEST_F(PerceptionApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
@@ -549,7 +553,11 @@ TEST_F(PerceptionApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
       {"GET", "/api/v1/me/perception-tests", "", {200, 200, 200, 200, 200, 403, 401}, false},
       {"GET", "/api/v1/perception-raters", "", {200, 200, 200, 403, 403, 403, 401}, false},
       {"GET", "/api/v1/perception-tests/{id}/next", "", kRater, false},
-      {"POST", "/api/v1/perception-tests/{id}/answers", R"({"trial":0,"first":"{first}","response_ms":700})", {404, 404, 404, 201, 404, 403, 401}, true},
+      {"POST",
+       "/api/v1/perception-tests/{id}/answers",
+       R"({"trial":0,"first":"{first}","response_ms":700})",
+       {404, 404, 404, 201, 404, 403, 401},
+       true},
       {"GET", "/api/v1/perception-tests/{id}/results", "", kConfig, false},
       {"GET", "/api/v1/perception-tests/{id}/results.csv", "", kConfig, false},
       {"GET", "/api/v1/perception-tests/{id}/answers.csv", "", kConfig, false},
@@ -568,7 +576,8 @@ TEST_F(PerceptionApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
       const HttpResult r = call(route.method, path, body, cookies[static_cast<std::size_t>(caller)]);
       EXPECT_EQ(r.status, route.expect[static_cast<std::size_t>(caller)])
           << route.method << " " << route.path << " by " << kCallerNames[static_cast<std::size_t>(caller)] << ": " << r.body.substr(0, 300);
-      EXPECT_EQ(r.header("Cache-Control"), "no-store") << route.method << " " << route.path << " by " << kCallerNames[static_cast<std::size_t>(caller)];
+      EXPECT_EQ(r.header("Cache-Control"), "no-store")
+          << route.method << " " << route.path << " by " << kCallerNames[static_cast<std::size_t>(caller)];
     }
   }
   // Every perception route of the OpenAPI document is in the table.
@@ -590,8 +599,7 @@ TEST_F(PerceptionApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
     EXPECT_EQ(call("GET", path, "", c.admin).status, 404) << path;
   // The teacher lists their own tests, the other teacher none of them.
   const json listed = body_of(call("GET", "/api/v1/perception-tests", "", c.other_teacher))["tests"];
-  for (const json& t : listed)
-    EXPECT_NE(t["created_by"], c.teacher_id);
+  for (const json& t : listed) EXPECT_NE(t["created_by"], c.teacher_id);
 }
 
 // Raters by name, and answers racing ---------------------------------------------------------------------------
@@ -656,14 +664,16 @@ TEST_F(PerceptionApiTest, BadBodiesAreRefusedNamingTheFieldAndStoreNothing) {
     int status;
     std::string names;
   };
-  const auto refused = [&](const std::string& path, const std::string& cookie, const std::vector<Bad>& cases, const std::function<std::string()>& state) {
+  const auto refused = [&](const std::string& path, const std::string& cookie, const std::vector<Bad>& cases,
+                           const std::function<std::string()>& state) {
     for (const Bad& b : cases) {
       const std::string before = state();
       const HttpResult r = call("POST", path, b.body, cookie);
       EXPECT_EQ(r.status, b.status) << b.body << " -> " << r.body;
       const json j = body_of(r);
       ASSERT_TRUE(j.is_object() && j.contains("detail")) << r.body;
-      EXPECT_NE(j["detail"].get<std::string>().find(b.names), std::string::npos) << b.body << ": the detail should name '" << b.names << "': " << r.body;
+      EXPECT_NE(j["detail"].get<std::string>().find(b.names), std::string::npos)
+          << b.body << ": the detail should name '" << b.names << "': " << r.body;
       EXPECT_EQ(state(), before) << b.body << " changed what is stored";
     }
   };
@@ -677,22 +687,37 @@ TEST_F(PerceptionApiTest, BadBodiesAreRefusedNamingTheFieldAndStoreNothing) {
            {with([](json& b) { b["kind"] = "ranking"; }), 422, "kind"},
            {with([](json& b) { b["items"] = json::array(); }), 422, "items"},
            {with([](json& b) { b["items"] = "zhi1"; }), 422, "items"},
-           {with([](json& b) { b["items"][1] = {{"a", "shi1"}}; }), 422, "items[1].b"},
-           {with([](json& b) { b["items"][1] = {{"text", "shi1"}}; }), 422, "items[1]: unknown field 'text'"},
+           {with([](json& b) {
+              b["items"][1] = {{"a", "shi1"}};
+            }),
+            422, "items[1].b"},
+           {with([](json& b) {
+              b["items"][1] = {{"text", "shi1"}};
+            }),
+            422, "items[1]: unknown field 'text'"},
            {with([](json& b) { b["items"][0]["a"] = "zhx1"; }), 422, "items[0].a"},
            {with([](json& b) { b["items"][0]["b"] = "zhi1"; }), 422, "items[0].b"},
            {with([](json& b) { b["views"] = json::array(); }), 422, "views"},
            {with([](json& b) { b["views"] = {"top"}; }), 422, "views[0]"},
-           {with([](json& b) { b["views"] = {"front", "front"}; }), 422, "views[1]"},
+           {with([](json& b) {
+              b["views"] = {"front", "front"};
+            }),
+            422, "views[1]"},
            {with([](json& b) { b["models"] = {"magic"}; }), 422, "models[0]"},
-           {with([](json& b) { b["models"] = {"cm", "fitted"}; }), 422, "models: 'fitted' clips cannot be made"},
+           {with([](json& b) {
+              b["models"] = {"cm", "fitted"};
+            }),
+            422, "models: 'fitted' clips cannot be made"},
            {with([](json& b) { b["speaker"] = "nobody"; }), 422, "speaker"},
            {with([](json& b) { b["speed"] = 9; }), 422, "speed"},
            {with([](json& b) { b["speed"] = "fast"; }), 422, "speed"},
            {with([](json& b) { b["repetitions"] = 0; }), 422, "repetitions"},
            {with([](json& b) { b["repetitions"] = 1.5; }), 422, "repetitions"},
            {with([](json& b) { b["raters"] = json::array(); }), 422, "raters"},
-           {with([&](json& b) { b["raters"] = {c.rater_a_id, c.rater_a_id}; }), 422, "raters[1]"},
+           {with([&](json& b) {
+              b["raters"] = {c.rater_a_id, c.rater_a_id};
+            }),
+            422, "raters[1]"},
            {with([](json& b) { b["raters"] = {"x"}; }), 422, "raters[0]"},
            {with([](json& b) { b["raters"] = {99999999}; }), 422, "raters[0]"}},
           tests);
@@ -725,8 +750,8 @@ TEST_F(PerceptionApiTest, CreationAnswersAndDeletionAreAuditedByIdOnly) {
   const Clinic& c = clinic();
   const std::int64_t id = create(pair_test_body({c.rater_a_id}), c.teacher);
   const json trial = body_of(call("GET", base(id) + "/next", "", c.rater_a))["trial"];
-  const HttpResult answered =
-      call("POST", base(id) + "/answers", json{{"trial", trial["index"]}, {"first", trial["play"][1]}, {"response_ms", 3}}.dump(), c.rater_a);
+  const HttpResult answered = call("POST", base(id) + "/answers",
+                                   json{{"trial", trial["index"]}, {"first", trial["play"][1]}, {"response_ms", 3}}.dump(), c.rater_a);
   ASSERT_EQ(answered.status, 201) << answered.body;
   const std::int64_t answer = body_of(answered)["answer"]["id"].get<std::int64_t>();
   ASSERT_EQ(call("DELETE", base(id), "", c.admin).status, 204);

@@ -46,7 +46,7 @@ std::string mocha_file() { return (shared_ema() / "mocha-timit-fsew0" / "fsew0_0
 // fayin import of fsew0_001 into the running server's store as speaker.
 void import_mocha(const std::string& speaker, const std::string& manifest = manifest_path()) {
   const CommandOutput out = run_command(::fayin::testing::fayin_binary(), {"import", "--db", server().db().string(), "--speaker", speaker,
-                                                       "--manifest", manifest, mocha_file()});
+                                                                           "--manifest", manifest, mocha_file()});
   ASSERT_EQ(out.exit_code, 0) << out.out << out.err;
 }
 
@@ -121,7 +121,8 @@ TEST(RecordingClip, StreamsTheRecordedTongueTipOnTheSpeakersHead) {
   HttpResult audio = api("GET", "/api/v1/clips/" + id + "/audio.wav");
   EXPECT_EQ(audio.status, 404);
   EXPECT_EQ(json::parse(audio.body)["error"], "no_audio");
-  EXPECT_NE(json::parse(audio.body)["detail"].get<std::string>().find("is a recording clip and has no audio"), std::string::npos) << audio.body;
+  EXPECT_NE(json::parse(audio.body)["detail"].get<std::string>().find("is a recording clip and has no audio"), std::string::npos)
+      << audio.body;
 
   // The trajectories link: the speaker's rest plus the recorded displacement from the recording's static frame;
   // the lip corners MOCHA lacks stay at rest.
@@ -200,9 +201,8 @@ TEST(RecordingClip, StreamsTheRecordedTongueTipOnTheSpeakersHead) {
   }
   const double r_tongue = correlation(vertex_x, recorded_x);
   const double r_jaw = correlation(jaw_rad, lower_lip_z);
-  std::cout << "tongue vertex x vs recorded tongue_tip x over " << frames.size() << " frames: r = " << r_tongue
-            << ", range " << range_of(vertex_x) << " mm vs " << range_of(recorded_x) << " mm; jaw angle vs lower_lip z: r = "
-            << r_jaw << "\n";
+  std::cout << "tongue vertex x vs recorded tongue_tip x over " << frames.size() << " frames: r = " << r_tongue << ", range "
+            << range_of(vertex_x) << " mm vs " << range_of(recorded_x) << " mm; jaw angle vs lower_lip z: r = " << r_jaw << "\n";
   EXPECT_GT(r_tongue, 0.9);
   EXPECT_GT(range_of(vertex_x), 0.5 * range_of(recorded_x));
   EXPECT_LT(range_of(vertex_x), 2.0 * range_of(recorded_x));

@@ -84,7 +84,10 @@ const Clinic& clinic() {
 }
 
 json new_child_body(const std::string& pseudonym = "小明") {
-  return {{"pseudonym", pseudonym}, {"birth_year", 2018}, {"hearing", "cochlear_implant"}, {"notes", "right ear CI since 2020"},
+  return {{"pseudonym", pseudonym},
+          {"birth_year", 2018},
+          {"hearing", "cochlear_implant"},
+          {"notes", "right ear CI since 2020"},
           {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}};
 }
 
@@ -102,8 +105,8 @@ World make_world(const std::string& teacher, const std::string& pseudonym = "小
   const std::string drill = R"({"name":"zh and z","items":[{"text":"zhi1","pair_with":"zi1","repetitions":3},{"text":"shi4"}]})";
   w.drill = id_of(call("POST", "/api/v1/drills", drill, teacher), "drill");
   w.free_drill = id_of(call("POST", "/api/v1/drills", drill, teacher), "drill");
-  w.assignment = id_of(call("POST", w.base() + "/assignments", json{{"drill_id", w.drill}, {"due_date", "2099-12-31"}}.dump(), teacher),
-                       "assignment");
+  w.assignment =
+      id_of(call("POST", w.base() + "/assignments", json{{"drill_id", w.drill}, {"due_date", "2099-12-31"}}.dump(), teacher), "assignment");
   return w;
 }
 
@@ -146,8 +149,8 @@ struct RouteCase {
 };
 
 std::string fill(std::string path, const World& w) {
-  const std::map<std::string, std::int64_t> values = {{"{child}", w.child},   {"{record}", w.record},         {"{drill}", w.drill},
-                                                      {"{free_drill}", w.free_drill}, {"{assignment}", w.assignment}};
+  const std::map<std::string, std::int64_t> values = {
+      {"{child}", w.child}, {"{record}", w.record}, {"{drill}", w.drill}, {"{free_drill}", w.free_drill}, {"{assignment}", w.assignment}};
   for (const auto& [key, value] : values)
     for (auto at = path.find(key); at != std::string::npos; at = path.find(key)) path.replace(at, key.size(), std::to_string(value));
   return path;
@@ -175,7 +178,12 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
       {"POST", "/api/v1/children/{child}/codes", "", json_type, {201, 201, 404, 403, 403, 401}, false},
       {"DELETE", "/api/v1/children/{child}/codes", "", json_type, kChildRead, true},
       {"GET", "/api/v1/children/{child}/records", "", json_type, kChildRead, false},
-      {"POST", "/api/v1/children/{child}/records", R"({"target":"chi1","produced":"ci1"})", json_type, {201, 201, 404, 403, 403, 401}, false},
+      {"POST",
+       "/api/v1/children/{child}/records",
+       R"({"target":"chi1","produced":"ci1"})",
+       json_type,
+       {201, 201, 404, 403, 403, 401},
+       false},
       {"DELETE", "/api/v1/children/{child}/records/{record}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
       {"PUT", "/api/v1/children/{child}/records/{record}/audio", pcm16_wav(400), "audio/wav", kChildRead, false},
       {"GET", "/api/v1/children/{child}/records/{record}/audio", "", json_type, kChildRead, false},
@@ -194,7 +202,12 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
       {"PUT", "/api/v1/drills/{drill}", drill, json_type, kChildRead, false},
       {"DELETE", "/api/v1/drills/{free_drill}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
       {"GET", "/api/v1/me/assignments", "", json_type, {403, 403, 403, 403, 200, 401}, false},
-      {"POST", "/api/v1/me/assignments/{assignment}/plays", R"({"event":"play","item":0})", json_type, {403, 403, 403, 403, 201, 401}, false},
+      {"POST",
+       "/api/v1/me/assignments/{assignment}/plays",
+       R"({"event":"play","item":0})",
+       json_type,
+       {403, 403, 403, 403, 201, 401},
+       false},
   };
   std::set<std::pair<std::string, std::string>> covered;
   for (const RouteCase& route : cases) {
@@ -202,22 +215,24 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
     for (int caller = 0; caller < kCallers; ++caller) {
       const World w = route.fresh ? make_world(c.teacher) : base;
       const HttpResult r = call(route.method, fill(route.path, w), fill(route.body, w), cookies[caller], route.content_type);
-      EXPECT_EQ(r.status, route.expect[caller]) << route.method << " " << route.path << " by " << kCallerNames[caller] << ": " << r.body.substr(0, 300);
+      EXPECT_EQ(r.status, route.expect[caller])
+          << route.method << " " << route.path << " by " << kCallerNames[caller] << ": " << r.body.substr(0, 300);
       EXPECT_EQ(r.header("Cache-Control"), "no-store") << route.method << " " << route.path << " by " << kCallerNames[caller];
     }
   }
   // Every records route of the OpenAPI document is in the table.
   const json doc = body_of(call("GET", "/api/v1/openapi.json"));
   for (const auto& [path, methods] : doc["paths"].items()) {
-    if (!path.starts_with("/api/v1/children") && !path.starts_with("/api/v1/drills") &&
-        !path.starts_with("/api/v1/me/assignments") && path != "/api/v1/analysis")
+    if (!path.starts_with("/api/v1/children") && !path.starts_with("/api/v1/drills") && !path.starts_with("/api/v1/me/assignments") &&
+        path != "/api/v1/analysis")
       continue;
     for (const auto& [method, op] : methods.items()) {
       std::string upper = method;
       for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
       std::string pattern = path;
-      for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-               {"{id}/records/{record}", "{child}/records/{record}"}, {"{id}/assignments/{assignment}", "{child}/assignments/{assignment}"}})
+      for (const auto& [from, to] :
+           std::vector<std::pair<std::string, std::string>>{{"{id}/records/{record}", "{child}/records/{record}"},
+                                                            {"{id}/assignments/{assignment}", "{child}/assignments/{assignment}"}})
         if (auto at = pattern.find(from); at != std::string::npos) pattern.replace(at, from.size(), to);
       if (pattern.starts_with("/api/v1/children/{id}")) pattern.replace(17, 4, "{child}");
       if (pattern == "/api/v1/drills/{id}") pattern = upper == "DELETE" ? "/api/v1/drills/{free_drill}" : "/api/v1/drills/{drill}";
@@ -231,7 +246,7 @@ TEST_F(RecordsApiTest, IdsThatAreNotIntegersOrNameNothingAnswer404) {
   const Clinic& c = clinic();
   const World w = make_world(c.teacher);
   for (const char* path : {"/api/v1/children/abc", "/api/v1/children/0", "/api/v1/children/-3", "/api/v1/children/99999999",
-                                  "/api/v1/children/1e3/records", "/api/v1/drills/x"})
+                           "/api/v1/children/1e3/records", "/api/v1/drills/x"})
     EXPECT_EQ(call("GET", path, "", c.admin).status, 404) << path;
   EXPECT_EQ(call("DELETE", w.base() + "/records/99999999", "", c.teacher).status, 404);
   EXPECT_EQ(call("GET", w.base() + "/records/nope/audio", "", c.teacher).status, 404);
@@ -402,34 +417,34 @@ TEST_F(RecordsApiTest, BadDrillAssignmentAndPlayBodiesAreRefusedAndStoreNothing)
   const auto item = [](const std::string& fields) { return R"({"name":"d","items":[{"text":"zhi1")" + fields + "}]}"; };
   json many = {{"name", "long"}, {"items", json::array()}};
   for (int i = 0; i < 101; ++i) many["items"].push_back({{"text", "zhi1"}});
-  const std::vector<BadBody> bad_drills = {
-      {"[]", 422, "body"},
-      {R"({"name":"d","items":[{"text":"zhi1"}])", 400, ""},
-      {R"({"name":"d","items":[{"text":"zhi1"}]})", 415, "application/json", "text/plain"},
-      {R"({"items":[{"text":"zhi1"}]})", 422, "name"},
-      {R"({"name":"","items":[{"text":"zhi1"}]})", 422, "name"},
-      {R"({"name":"d"})", 422, "items"},
-      {R"({"name":"d","items":[]})", 422, "items"},
-      {R"({"name":"d","items":{"text":"zhi1"}})", 422, "items"},
-      {R"({"name":"d","items":["zhi1"]})", 422, "items[0]"},
-      {many.dump(), 422, "items"},
-      {item(R"(,"repetitions":0)"), 422, "items[0].repetitions"},
-      {item(R"(,"repetitions":21)"), 422, "items[0].repetitions"},
-      {item(R"(,"repetitions":"3")"), 422, "items[0].repetitions"},
-      {item(R"(,"repetitions":2.5)"), 422, "items[0].repetitions"},
-      {item(R"(,"pair_with":5)"), 422, "items[0].pair_with"},
-      {item(R"(,"pair_with":"zzx9")"), 422, "items[0].pair_with"},
-      {item(R"(,"colour":"red")"), 422, "colour"},
-      {R"({"name":"d","items":[{"text":"zhx1"}]})", 422, "items[0].text"},
-      {R"({"name":"d","source":"magic","items":[{"text":"zhi1"}]})", 422, "source"},
-      {R"({"name":"d","owner":3,"items":[{"text":"zhi1"}]})", 422, "owner"}};
+  const std::vector<BadBody> bad_drills = {{"[]", 422, "body"},
+                                           {R"({"name":"d","items":[{"text":"zhi1"}])", 400, ""},
+                                           {R"({"name":"d","items":[{"text":"zhi1"}]})", 415, "application/json", "text/plain"},
+                                           {R"({"items":[{"text":"zhi1"}]})", 422, "name"},
+                                           {R"({"name":"","items":[{"text":"zhi1"}]})", 422, "name"},
+                                           {R"({"name":"d"})", 422, "items"},
+                                           {R"({"name":"d","items":[]})", 422, "items"},
+                                           {R"({"name":"d","items":{"text":"zhi1"}})", 422, "items"},
+                                           {R"({"name":"d","items":["zhi1"]})", 422, "items[0]"},
+                                           {many.dump(), 422, "items"},
+                                           {item(R"(,"repetitions":0)"), 422, "items[0].repetitions"},
+                                           {item(R"(,"repetitions":21)"), 422, "items[0].repetitions"},
+                                           {item(R"(,"repetitions":"3")"), 422, "items[0].repetitions"},
+                                           {item(R"(,"repetitions":2.5)"), 422, "items[0].repetitions"},
+                                           {item(R"(,"pair_with":5)"), 422, "items[0].pair_with"},
+                                           {item(R"(,"pair_with":"zzx9")"), 422, "items[0].pair_with"},
+                                           {item(R"(,"colour":"red")"), 422, "colour"},
+                                           {R"({"name":"d","items":[{"text":"zhx1"}]})", 422, "items[0].text"},
+                                           {R"({"name":"d","source":"magic","items":[{"text":"zhi1"}]})", 422, "source"},
+                                           {R"({"name":"d","owner":3,"items":[{"text":"zhi1"}]})", 422, "owner"}};
   expect_refused("POST", "/api/v1/drills", c.teacher, bad_drills, drills);
   expect_refused("PUT", "/api/v1/drills/" + std::to_string(w.drill), c.teacher, bad_drills, drills);
   // An assigned drill is not deleted.
   const HttpResult assigned = call("DELETE", "/api/v1/drills/" + std::to_string(w.drill), "", c.teacher);
   EXPECT_EQ(assigned.status, 409) << assigned.body;
 
-  const std::int64_t others = id_of(call("POST", "/api/v1/drills", R"({"name":"theirs","items":[{"text":"si4"}]})", c.other_teacher), "drill");
+  const std::int64_t others =
+      id_of(call("POST", "/api/v1/drills", R"({"name":"theirs","items":[{"text":"si4"}]})", c.other_teacher), "drill");
   const auto stored = [&] { return export_of(w); };
   const auto assignment = [](const json& drill_id, const json& due) { return json{{"drill_id", drill_id}, {"due_date", due}}.dump(); };
   expect_refused("POST", w.base() + "/assignments", c.teacher,
@@ -506,14 +521,27 @@ TEST_F(RecordsApiTest, ReadsAndChangesAreAuditedWithIdsNeverContent) {
   const std::int64_t t = c.teacher_id;
   const std::int64_t admin = user_id(c.admin);
   const std::vector<std::tuple<std::string, std::string, std::int64_t, std::int64_t>> expected = {
-      {"create", "child", w.child, t},          {"create", "record", w.record, t},        {"update", "audio", w.record, t},
-      {"create", "drill", w.drill, t},          {"create", "assignment", w.assignment, t}, {"read", "child", w.child, t},
-      {"update", "child", w.child, t},          {"read", "record", w.record, t},           {"read", "audio", w.record, t},
-      {"read", "analysis", w.child, t},         {"export", "child", w.child, admin},       {"read", "assignment", w.assignment, t},
-      {"issue_code", "child_code", w.child, t}, {"read", "assignment", w.assignment, w.child},
-      {"play", "assignment", w.assignment, w.child}, {"complete", "assignment", w.assignment, w.child},
-      {"delete", "record", w.record, t},        {"delete", "assignment", w.assignment, t}, {"delete", "drill", w.free_drill, t},
-      {"revoke_codes", "child_code", w.child, t}, {"erase", "child", w.child, t}};
+      {"create", "child", w.child, t},
+      {"create", "record", w.record, t},
+      {"update", "audio", w.record, t},
+      {"create", "drill", w.drill, t},
+      {"create", "assignment", w.assignment, t},
+      {"read", "child", w.child, t},
+      {"update", "child", w.child, t},
+      {"read", "record", w.record, t},
+      {"read", "audio", w.record, t},
+      {"read", "analysis", w.child, t},
+      {"export", "child", w.child, admin},
+      {"read", "assignment", w.assignment, t},
+      {"issue_code", "child_code", w.child, t},
+      {"read", "assignment", w.assignment, w.child},
+      {"play", "assignment", w.assignment, w.child},
+      {"complete", "assignment", w.assignment, w.child},
+      {"delete", "record", w.record, t},
+      {"delete", "assignment", w.assignment, t},
+      {"delete", "drill", w.free_drill, t},
+      {"revoke_codes", "child_code", w.child, t},
+      {"erase", "child", w.child, t}};
   for (const auto& e : expected)
     EXPECT_TRUE(seen.contains(e)) << "no audit entry (" << std::get<0>(e) << ", " << std::get<1>(e) << ", " << std::get<2>(e)
                                   << ") by user " << std::get<3>(e);
@@ -646,9 +674,15 @@ TEST_F(RecordsApiTest, AnalysisCountsHandMadeRecords) {
 TEST_F(RecordsApiTest, ProposedDrillTakesTheTopPairsThenTheTextsInNoPair) {
   const Clinic& c = clinic();
   const std::string d = "2024-03-04";
-  const std::int64_t child = child_with_records(c.teacher, {{"zhi1", "zi1", d}, {"zhi1", "zi1", d}, {"zhi1", "zi1", d},
-                                                            {"chi1", "ci1", d}, {"chi1", "ci1", d}, {"shi1", "si1", d},
-                                                            {"shi1", "si1", d}, {"ri4", "li4", d}, {"ma1", "ma3", d},
+  const std::int64_t child = child_with_records(c.teacher, {{"zhi1", "zi1", d},
+                                                            {"zhi1", "zi1", d},
+                                                            {"zhi1", "zi1", d},
+                                                            {"chi1", "ci1", d},
+                                                            {"chi1", "ci1", d},
+                                                            {"shi1", "si1", d},
+                                                            {"shi1", "si1", d},
+                                                            {"ri4", "li4", d},
+                                                            {"ma1", "ma3", d},
                                                             {"ba1", "pa1", d}});
   const HttpResult r = call("GET", "/api/v1/children/" + std::to_string(child) + "/proposed-drill", "", c.teacher);
   ASSERT_EQ(r.status, 200) << r.body;
@@ -679,8 +713,9 @@ TEST_F(RecordsApiTest, AChildPlaysItsAssignmentAndTheTeacherSeesTheProgress) {
   const Clinic& c = clinic();
   World w = make_world(c.teacher);
   // A second assignment, due later, which the child leaves alone.
-  const std::int64_t later = id_of(call("POST", w.base() + "/assignments", json{{"drill_id", w.free_drill}, {"due_date", "2099-12-31"}}.dump(), c.teacher),
-                                   "assignment");
+  const std::int64_t later =
+      id_of(call("POST", w.base() + "/assignments", json{{"drill_id", w.free_drill}, {"due_date", "2099-12-31"}}.dump(), c.teacher),
+            "assignment");
   const std::string child = child_signs_in(w, c.teacher);
   const HttpResult mine = call("GET", "/api/v1/me/assignments", "", child);
   ASSERT_EQ(mine.status, 200) << mine.body;
@@ -723,7 +758,9 @@ TEST_F(RecordsApiTest, AChildPlaysItsAssignmentAndTheTeacherSeesTheProgress) {
   EXPECT_TRUE(found) << progress.body;
   // The child sees only its own: another child's assignment is not found.
   const World other = make_world(c.teacher);
-  EXPECT_EQ(call("POST", "/api/v1/me/assignments/" + std::to_string(other.assignment) + "/plays", R"({"event":"play","item":0})", child).status, 404);
+  EXPECT_EQ(
+      call("POST", "/api/v1/me/assignments/" + std::to_string(other.assignment) + "/plays", R"({"event":"play","item":0})", child).status,
+      404);
 }
 
 // Retention --------------------------------------------------------------------------------------------------
@@ -784,7 +821,8 @@ TEST_F(RecordsApiTest, AChangeWhoseAuditEntryCannotBeWrittenIsNotStored) {
   const std::int64_t records_before = count("SELECT count(*) FROM error_records WHERE child_id = " + child);
   const std::int64_t entries_before = count("SELECT count(*) FROM audit_log");
 
-  ASSERT_TRUE(db->exec("CREATE TRIGGER test_refuse_audit BEFORE INSERT ON audit_log BEGIN SELECT RAISE(ABORT, 'refused by the test'); END"));
+  ASSERT_TRUE(
+      db->exec("CREATE TRIGGER test_refuse_audit BEFORE INSERT ON audit_log BEGIN SELECT RAISE(ABORT, 'refused by the test'); END"));
   const HttpResult made = call("POST", w.base() + "/records", R"({"target":"si4","produced":"shi4"})", c.teacher);
   EXPECT_EQ(made.status, 500) << made.body;
   EXPECT_EQ(body_of(made)["error"], "audit_failed") << made.body;
@@ -802,14 +840,16 @@ TEST_F(RecordsApiTest, AChangeWhoseAuditEntryCannotBeWrittenIsNotStored) {
   const HttpResult again = call("POST", w.base() + "/records", R"({"target":"si4","produced":"shi4"})", c.teacher);
   ASSERT_EQ(again.status, 201) << again.body;
   const std::int64_t id = body_of(again)["record"]["id"].get<std::int64_t>();
-  EXPECT_EQ(count("SELECT count(*) FROM audit_log WHERE action = 'create' AND object_kind = 'record' AND object_id = " + std::to_string(id)), 1);
+  EXPECT_EQ(
+      count("SELECT count(*) FROM audit_log WHERE action = 'create' AND object_kind = 'record' AND object_id = " + std::to_string(id)), 1);
   EXPECT_EQ(count("SELECT count(*) FROM error_records WHERE child_id = " + child), records_before + 1);
 }
 
 TEST_F(RecordsApiTest, RetentionDaysAreValidated) {
   for (const char* bad : {"-1", "36501", "abc", "1.5"}) {
-    const CommandOutput r = run_command(::fayin::testing::fayin_binary(), {"serve", "--listen", "127.0.0.1:0", "--db", (server().dir() / "unused.db").string(),
-                                                       "--audio-retention-days", bad});
+    const CommandOutput r =
+        run_command(::fayin::testing::fayin_binary(),
+                    {"serve", "--listen", "127.0.0.1:0", "--db", (server().dir() / "unused.db").string(), "--audio-retention-days", bad});
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
     EXPECT_NE(r.err.find("--audio-retention-days"), std::string::npos) << bad << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad << ": one line: " << r.err;

@@ -107,19 +107,24 @@ const World& world() {
     const json clip = body_of(call("POST", "/api/v1/clips", R"({"text":"zhi1 shi4"})", m.teacher));
     m.clip = clip.value("id", "");
     m.duration_s = clip.value("duration_ms", 0.0) / 1000.0;
-    const json child = {{"pseudonym", kPseudonym}, {"birth_year", 2019}, {"hearing", "cochlear_implant"},
-                        {"notes", "likes \"trains\" & <b>drums</b>"}, {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}};
+    const json child = {{"pseudonym", kPseudonym},
+                        {"birth_year", 2019},
+                        {"hearing", "cochlear_implant"},
+                        {"notes", "likes \"trains\" & <b>drums</b>"},
+                        {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}};
     m.child = body_of(call("POST", "/api/v1/children", child.dump(), m.teacher))["child"].value("id", std::int64_t{0});
     const std::string records = "/api/v1/children/" + std::to_string(m.child) + "/records";
-    for (const auto& [target, produced, date] : {std::tuple{"zhi1", "zi1", "2026-01-05"}, std::tuple{"zi1", "zhi1", "2026-01-06"},
-                                                 std::tuple{"shi4", "si4", "2026-01-13"}, std::tuple{"shi4", "shi4", "2026-01-20"},
-                                                 std::tuple{"ma3", "ma1", "2026-01-20"}})
+    for (const auto& [target, produced, date] :
+         {std::tuple{"zhi1", "zi1", "2026-01-05"}, std::tuple{"zi1", "zhi1", "2026-01-06"}, std::tuple{"shi4", "si4", "2026-01-13"},
+          std::tuple{"shi4", "shi4", "2026-01-20"}, std::tuple{"ma3", "ma1", "2026-01-20"}})
       EXPECT_EQ(call("POST", records, json({{"target", target}, {"produced", produced}, {"date", date}}).dump(), m.teacher).status, 201);
-    const json drill = {{"name", kDrillName}, {"items", {{{"text", "zhi1"}, {"pair_with", "zi1"}, {"repetitions", 3}}, {{"text", "shi4"}}}}};
+    const json drill = {{"name", kDrillName},
+                        {"items", {{{"text", "zhi1"}, {"pair_with", "zi1"}, {"repetitions", 3}}, {{"text", "shi4"}}}}};
     m.drill = body_of(call("POST", "/api/v1/drills", drill.dump(), m.teacher))["drill"].value("id", std::int64_t{0});
     const json assignment = {{"drill_id", m.drill}, {"due_date", "2030-01-01"}};
-    m.assignment = body_of(call("POST", "/api/v1/children/" + std::to_string(m.child) + "/assignments", assignment.dump(), m.teacher))["assignment"]
-                       .value("id", std::int64_t{0});
+    m.assignment =
+        body_of(call("POST", "/api/v1/children/" + std::to_string(m.child) + "/assignments", assignment.dump(), m.teacher))["assignment"]
+            .value("id", std::int64_t{0});
     return m;
   }();
   return w;
@@ -170,12 +175,11 @@ TEST(RenderApi, SheetIsAPng) {
 TEST(RenderApi, BadQueriesAreRefusedNamingTheParameter) {
   const World& w = world();
   const std::string after_end = "?t=" + std::to_string(w.duration_s + 5.0);
-  for (const auto& [query, name] : {std::pair{"", "t"}, std::pair{"?t=", "t"}, std::pair{"?t=abc", "t"}, std::pair{"?t=-1", "t"},
-                                    std::pair{"?t=nan", "t"}, std::pair{"?t=1e400", "t"}, std::pair{after_end.c_str(), "t"},
-                                    std::pair{"?t=0&view=top", "view"}, std::pair{"?t=0&view=", "view"}, std::pair{"?t=0&width=0", "width"},
-                                    std::pair{"?t=0&width=5000", "width"}, std::pair{"?t=0&width=12.5", "width"},
-                                    std::pair{"?t=0&height=abc", "height"}, std::pair{"?t=0&height=15", "height"},
-                                    std::pair{"?t=0&colour=red", "query"}}) {
+  for (const auto& [query, name] :
+       {std::pair{"", "t"}, std::pair{"?t=", "t"}, std::pair{"?t=abc", "t"}, std::pair{"?t=-1", "t"}, std::pair{"?t=nan", "t"},
+        std::pair{"?t=1e400", "t"}, std::pair{after_end.c_str(), "t"}, std::pair{"?t=0&view=top", "view"}, std::pair{"?t=0&view=", "view"},
+        std::pair{"?t=0&width=0", "width"}, std::pair{"?t=0&width=5000", "width"}, std::pair{"?t=0&width=12.5", "width"},
+        std::pair{"?t=0&height=abc", "height"}, std::pair{"?t=0&height=15", "height"}, std::pair{"?t=0&colour=red", "query"}}) {
     const HttpResult r = call("GET", frame(query), "", w.teacher);
     EXPECT_EQ(r.status, 400) << query << ": " << r.body;
     const json j = body_of(r);

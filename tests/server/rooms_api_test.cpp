@@ -54,8 +54,12 @@ const Staff& staff() {
 
 std::int64_t new_child(const std::string& teacher, const std::string& pseudonym = "小明") {
   const HttpResult r = call("POST", "/api/v1/children",
-                            json{{"pseudonym", pseudonym}, {"birth_year", 2018}, {"hearing", "cochlear_implant"},
-                                 {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}}.dump(), teacher);
+                            json{{"pseudonym", pseudonym},
+                                 {"birth_year", 2018},
+                                 {"hearing", "cochlear_implant"},
+                                 {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}}
+                                .dump(),
+                            teacher);
   EXPECT_EQ(r.status, 201) << r.body;
   return body_of(r)["child"]["id"].get<std::int64_t>();
 }
@@ -123,7 +127,8 @@ class Member {
 int handshake_status(unsigned short port, const std::string& cookie, const std::string& target) {
   std::string request = "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
                         "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
-                        "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nOrigin: http://127.0.0.1:" + std::to_string(port) + "\r\n";
+                        "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nOrigin: http://127.0.0.1:" +
+                        std::to_string(port) + "\r\n";
   if (!cookie.empty()) request += "Cookie: " + cookie + "\r\n";
   const std::string answer = raw_exchange(port, request + "\r\n", 2000);
   if (!answer.starts_with("HTTP/1.1 ") || answer.size() < 12) return 0;
@@ -220,7 +225,8 @@ TEST_F(RoomsApiTest, FollowersSeeTheTeachersStateChatAndPresence) {
   EXPECT_TRUE(kw["server_ms"].is_number_integer());
 
   // The teacher's control reaches both with the same seq and anchor.
-  teacher.send({{"type", "control"}, {"action", "load"}, {"clips", {{{"id", "00aa11bb22cc33dd"}, {"text", "zhi1"}, {"frames", 60}, {"fps", 60}}}}});
+  teacher.send(
+      {{"type", "control"}, {"action", "load"}, {"clips", {{{"id", "00aa11bb22cc33dd"}, {"text", "zhi1"}, {"frames", 60}, {"fps", 60}}}}});
   teacher.send({{"type", "control"}, {"action", "play"}, {"speed", 0.25}, {"loop", true}});
   teacher.send({{"type", "control"}, {"action", "view"}, {"view", "side"}});
   json ts, ks;
@@ -381,8 +387,10 @@ TEST(RoomsLifetime, IdleRoomsCloseFailedJoinsAreRateLimitedAndShutdownSays1001) 
   const auto post = [&](const std::string& target, const json& body, const std::string& cookie) {
     return http_request(s.port(), "POST", target, body.dump(), "application/json", cookie.empty() ? Headers{} : session_headers(cookie));
   };
-  const HttpResult child = post("/api/v1/children", {{"pseudonym", "x"}, {"birth_year", 2019}, {"hearing", "none"},
-                                                     {"consent", {{"given_by", "guardian"}, {"date", "2024-02-01"}}}}, teacher);
+  const HttpResult child =
+      post("/api/v1/children",
+           {{"pseudonym", "x"}, {"birth_year", 2019}, {"hearing", "none"}, {"consent", {{"given_by", "guardian"}, {"date", "2024-02-01"}}}},
+           teacher);
   ASSERT_EQ(child.status, 201) << child.body;
   const auto open = [&] {
     const HttpResult r = post("/api/v1/rooms", {{"child", body_of(child)["child"]["id"]}}, teacher);
@@ -420,8 +428,10 @@ TEST(RoomsLifetime, IdleRoomsCloseFailedJoinsAreRateLimitedAndShutdownSays1001) 
 }
 
 TEST(RoomsServeOptions, BadRoomTimesExitWithStatus2NamingTheOption) {
-  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
-           {"--room-idle-minutes", "0"}, {"--room-idle-minutes", "1441"}, {"--room-idle-seconds", "-1"}, {"--room-owner-grace-seconds", "0"}}) {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{{"--room-idle-minutes", "0"},
+                                                                                    {"--room-idle-minutes", "1441"},
+                                                                                    {"--room-idle-seconds", "-1"},
+                                                                                    {"--room-owner-grace-seconds", "0"}}) {
     std::vector<std::string> full = {"serve", "--db", "/nonexistent-dir/never.db"};
     full.insert(full.end(), args.begin(), args.end());
     const CommandOutput r = run_command(::fayin::testing::fayin_binary(), full);
@@ -473,9 +483,12 @@ TEST_F(RoomsApiTest, InviteSessionsAreRoomScoped) {
     EXPECT_EQ(call("GET", allowed, "", cookie).status, 200) << allowed;
   EXPECT_EQ(call("GET", room_path(room), "", cookie).status, 200);
   EXPECT_EQ(handshake_status(server().port(), cookie, "/api/v1/stream"), 101);
-  for (const auto& [method, target] : std::vector<std::pair<std::string, std::string>>{
-           {"GET", "/api/v1/me/assignments"}, {"POST", "/api/v1/me/assignments/1/plays"}, {"GET", "/api/v1/speakers"},
-           {"GET", "/api/v1/phonemes"}, {"POST", "/api/v1/texts"}, {"GET", "/api/v1/children"}}) {
+  for (const auto& [method, target] : std::vector<std::pair<std::string, std::string>>{{"GET", "/api/v1/me/assignments"},
+                                                                                       {"POST", "/api/v1/me/assignments/1/plays"},
+                                                                                       {"GET", "/api/v1/speakers"},
+                                                                                       {"GET", "/api/v1/phonemes"},
+                                                                                       {"POST", "/api/v1/texts"},
+                                                                                       {"GET", "/api/v1/children"}}) {
     const HttpResult r = call(method, target, method == "POST" ? R"({"text":"zhi1"})" : "", cookie);
     EXPECT_EQ(r.status, 403) << method << " " << target << ": " << r.body;
     EXPECT_EQ(body_of(r)["error"], "room_session_only") << method << " " << target << ": " << r.body;
@@ -512,8 +525,10 @@ TEST(RoomsLimits, RoomsInvitesAndDevicesBeyondTheirCapsAnswer409) {
   ServerProcess s;
   ASSERT_TRUE(s.started()) << s.output();
   const std::string teacher = sign_in_staff(s, "teacher", "caps.teacher");
-  const HttpResult child = call_on(s, "POST", "/api/v1/children", {{"pseudonym", "c"}, {"birth_year", 2019}, {"hearing", "none"},
-                                   {"consent", {{"given_by", "guardian"}, {"date", "2024-02-01"}}}}, teacher);
+  const HttpResult child = call_on(
+      s, "POST", "/api/v1/children",
+      {{"pseudonym", "c"}, {"birth_year", 2019}, {"hearing", "none"}, {"consent", {{"given_by", "guardian"}, {"date", "2024-02-01"}}}},
+      teacher);
   ASSERT_EQ(child.status, 201) << child.body;
   const json open = {{"child", body_of(child)["child"]["id"]}};
   std::int64_t first = 0;
@@ -548,8 +563,10 @@ TEST(RoomsSessions, ASignOutElsewhereClosesTheLiveChannelWith4403) {
   ServerProcess s({"--room-session-check-seconds", "1"});
   ASSERT_TRUE(s.started()) << s.output();
   const std::string teacher = sign_in_staff(s, "teacher", "check.teacher");
-  const HttpResult child = call_on(s, "POST", "/api/v1/children", {{"pseudonym", "c"}, {"birth_year", 2019}, {"hearing", "none"},
-                                   {"consent", {{"given_by", "guardian"}, {"date", "2024-02-01"}}}}, teacher);
+  const HttpResult child = call_on(
+      s, "POST", "/api/v1/children",
+      {{"pseudonym", "c"}, {"birth_year", 2019}, {"hearing", "none"}, {"consent", {{"given_by", "guardian"}, {"date", "2024-02-01"}}}},
+      teacher);
   ASSERT_EQ(child.status, 201) << child.body;
   const HttpResult opened = call_on(s, "POST", "/api/v1/rooms", {{"child", body_of(child)["child"]["id"]}}, teacher);
   ASSERT_EQ(opened.status, 201) << opened.body;

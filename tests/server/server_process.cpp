@@ -34,7 +34,13 @@ ServerProcess::ServerProcess(std::vector<std::string> extra_args, std::filesyste
   db_ = store.empty() ? dir_ / "fayin.db" : std::move(store);
   int pipe_fds[2];
   if (pipe(pipe_fds) != 0) throw std::runtime_error("pipe");
-  std::vector<std::string> args = {::fayin::testing::fayin_binary(), "serve", "--listen", "127.0.0.1:0", "--db", db_.string(), "--web",
+  std::vector<std::string> args = {::fayin::testing::fayin_binary(),
+                                   "serve",
+                                   "--listen",
+                                   "127.0.0.1:0",
+                                   "--db",
+                                   db_.string(),
+                                   "--web",
                                    std::string(::fayin::testing::source_dir()) + "/web"};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   pid_ = fork();
@@ -129,24 +135,24 @@ HttpResult http_request(unsigned short port, const std::string& method, const st
 Headers session_headers(const std::string& cookie) { return {{"Cookie", cookie}, {"Origin", "http://127.0.0.1"}}; }
 
 std::string sign_in_staff(const ServerProcess& server, const std::string& role, const std::string& name) {
-  const CommandOutput added = run_command(::fayin::testing::fayin_binary(), {"user", "add", "--role", role, name, "--db", server.db().string()});
+  const CommandOutput added =
+      run_command(::fayin::testing::fayin_binary(), {"user", "add", "--role", role, name, "--db", server.db().string()});
   std::smatch m;
   if (added.exit_code != 0 || !std::regex_search(added.out, m, std::regex("one-time password: (\\S+)"))) {
     ADD_FAILURE() << "fayin user add " << name << ": " << added.out << added.err;
     return "";
   }
-  const HttpResult in = http_request(server.port(), "POST", "/api/v1/session",
-                                     nlohmann::json{{"name", name}, {"password", m[1].str()}}.dump());
+  const HttpResult in =
+      http_request(server.port(), "POST", "/api/v1/session", nlohmann::json{{"name", name}, {"password", m[1].str()}}.dump());
   const std::string set = in.header("Set-Cookie");
   if (in.status != 201 || set.empty()) {
     ADD_FAILURE() << "sign-in of " << name << ": " << in.status << " " << in.body;
     return "";
   }
   const std::string cookie = set.substr(0, set.find(';'));
-  const HttpResult changed =
-      http_request(server.port(), "PUT", "/api/v1/session/password",
-                   nlohmann::json{{"password", m[1].str()}, {"new_password", kTestPassword}}.dump(), "application/json",
-                   session_headers(cookie));
+  const HttpResult changed = http_request(server.port(), "PUT", "/api/v1/session/password",
+                                          nlohmann::json{{"password", m[1].str()}, {"new_password", kTestPassword}}.dump(),
+                                          "application/json", session_headers(cookie));
   if (changed.status != 200) {
     ADD_FAILURE() << "password change of " << name << ": " << changed.status << " " << changed.body;
     return "";

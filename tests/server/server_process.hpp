@@ -50,9 +50,8 @@ using Headers = std::vector<std::pair<std::string, std::string>>;
 
 // One request on a new connection; body sent with Content-Type application/json when not empty; extra
 // headers (Cookie, Origin) as given.
-HttpResult http_request(unsigned short port, const std::string& method, const std::string& target,
-                        const std::string& body = "", const std::string& content_type = "application/json",
-                        const Headers& headers = {});
+HttpResult http_request(unsigned short port, const std::string& method, const std::string& target, const std::string& body = "",
+                        const std::string& content_type = "application/json", const Headers& headers = {});
 
 // A staff user of role added to the server's store with `fayin user add`, signed in, its one-time password
 // replaced (kTestPassword) as the first sign-in must: the "name=value" of its session cookie. Empty (and a

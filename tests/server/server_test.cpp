@@ -1,8 +1,8 @@
 // The therapy server as a browser meets it: a real `fayin serve` on 127.0.0.1, real HTTP and WebSocket
 // clients. Frames are decoded and compared with `fayin deform` output of the same text.
 #include <gtest/gtest.h>
-#include "support/paths.hpp"
 #include <sys/socket.h>
+#include "support/paths.hpp"
 
 #include <algorithm>
 #include <boost/asio/ip/tcp.hpp>
@@ -81,9 +81,11 @@ TEST_F(ServerTest, ForeignOriginsAreRefused) {
   const unsigned short port = server().port();
   const std::string body = R"({"text":"zhi1"})";
   const auto post = [&](const std::string& headers) {
-    return raw_exchange(port, "POST /api/v1/texts HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
-                                  "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
-                                  "\r\nConnection: close\r\n" + headers + "\r\n" + body, 5000);
+    return raw_exchange(port,
+                        "POST /api/v1/texts HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                            "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+                            "\r\nConnection: close\r\n" + headers + "\r\n" + body,
+                        5000);
   };
   const std::string foreign = post("Origin: http://evil.example\r\n");
   EXPECT_TRUE(foreign.starts_with("HTTP/1.1 403")) << foreign;
@@ -92,14 +94,18 @@ TEST_F(ServerTest, ForeignOriginsAreRefused) {
   // No Origin and no cookie passes the Origin rule; the route then asks for a session.
   EXPECT_TRUE(post("").starts_with("HTTP/1.1 401"));
   EXPECT_TRUE(post("Cookie: " + cookie() + "\r\n").starts_with("HTTP/1.1 403"));
-  const std::string ws = raw_exchange(port, "GET /api/v1/stream HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
-                                                "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
-                                                "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nOrigin: http://evil.example\r\n\r\n", 5000);
+  const std::string ws = raw_exchange(port,
+                                      "GET /api/v1/stream HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                                          "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
+                                          "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nOrigin: http://evil.example\r\n\r\n",
+                                      5000);
   EXPECT_TRUE(ws.starts_with("HTTP/1.1 403")) << ws;
   // DNS rebinding: the attacker's name with a matching Origin passes the Origin rule; the Host rule stops it.
-  const std::string rebound = raw_exchange(port, "POST /api/v1/texts HTTP/1.1\r\nHost: evil.example\r\nOrigin: http://evil.example\r\n"
-                                                 "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
-                                                 "\r\nConnection: close\r\n\r\n" + body, 5000);
+  const std::string rebound = raw_exchange(port,
+                                           "POST /api/v1/texts HTTP/1.1\r\nHost: evil.example\r\nOrigin: http://evil.example\r\n"
+                                           "Content-Type: application/json\r\nContent-Length: " +
+                                               std::to_string(body.size()) + "\r\nConnection: close\r\n\r\n" + body,
+                                           5000);
   EXPECT_TRUE(rebound.starts_with("HTTP/1.1 421")) << rebound;
   EXPECT_NE(rebound.find("misdirected_request"), std::string::npos) << rebound;
 }
@@ -108,9 +114,11 @@ TEST_F(ServerTest, ForeignOriginsAreRefused) {
 // for signed-in users; without a session the answer is 401 and nothing is synthesized or streamed.
 TEST_F(ServerTest, ResourcesAndTheStreamAskForASession) {
   const unsigned short port = server().port();
-  for (const auto& [method, target] : std::vector<std::pair<std::string, std::string>>{
-           {"GET", "/api/v1/speakers"}, {"GET", "/api/v1/library"}, {"GET", "/api/v1/heads/default.glb"},
-           {"POST", "/api/v1/clips"}, {"POST", "/api/v1/texts"}}) {
+  for (const auto& [method, target] : std::vector<std::pair<std::string, std::string>>{{"GET", "/api/v1/speakers"},
+                                                                                       {"GET", "/api/v1/library"},
+                                                                                       {"GET", "/api/v1/heads/default.glb"},
+                                                                                       {"POST", "/api/v1/clips"},
+                                                                                       {"POST", "/api/v1/texts"}}) {
     const HttpResult r = http_request(port, method, target, method == "POST" ? R"({"text":"zhi1"})" : "");
     EXPECT_EQ(r.status, 401) << method << " " << target << ": " << r.body;
     EXPECT_NE(r.body.find("not_signed_in"), std::string::npos) << r.body;
@@ -120,7 +128,8 @@ TEST_F(ServerTest, ResourcesAndTheStreamAskForASession) {
   EXPECT_EQ(http_request(port, "GET", "/api/v1/openapi.json").status, 200);
   const std::string handshake = "GET /api/v1/stream HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
                                 "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
-                                "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nOrigin: http://127.0.0.1:" + std::to_string(port) + "\r\n";
+                                "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nOrigin: http://127.0.0.1:" +
+                                std::to_string(port) + "\r\n";
   const std::string refused = raw_exchange(port, handshake + "\r\n", 5000);
   EXPECT_TRUE(refused.starts_with("HTTP/1.1 401")) << refused;
   const std::string admitted = raw_exchange(port, handshake + "Cookie: " + cookie() + "\r\n\r\n", 2000);
@@ -132,9 +141,9 @@ TEST_F(ServerTest, HealthAndMetricsAnswer) {
   EXPECT_EQ(h.status, 200);
   HttpResult m = api("GET", "/metrics");
   EXPECT_EQ(m.status, 200);
-  for (const char* name : {"fayin_connections_open", "fayin_clips_synthesized_total", "fayin_clip_cache_hits_total",
-                           "fayin_frames_sent_total", "fayin_bytes_sent_total", "fayin_frames_dropped_total",
-                           "fayin_request_duration_seconds_bucket"})
+  for (const char* name :
+       {"fayin_connections_open", "fayin_clips_synthesized_total", "fayin_clip_cache_hits_total", "fayin_frames_sent_total",
+        "fayin_bytes_sent_total", "fayin_frames_dropped_total", "fayin_request_duration_seconds_bucket"})
     EXPECT_NE(m.body.find(name), std::string::npos) << name;
 }
 
@@ -150,8 +159,9 @@ TEST_F(ServerTest, SpeakersPhonemesAndTexts) {
   EXPECT_GT(phonemes["phonemes"].size(), 30u);
   json library = json::parse(api("GET", "/api/v1/library").body);
   ASSERT_EQ(library["pairs"].size(), 10u);
-  EXPECT_EQ(library["pairs"][7], json({{"id", "zi-zhi"}, {"a", "zī"}, {"b", "zhī"}, {"contrast", "flat vs retroflex affricate"},
-                                       {"paper_discrimination", 1.0}}));
+  EXPECT_EQ(
+      library["pairs"][7],
+      json({{"id", "zi-zhi"}, {"a", "zī"}, {"b", "zhī"}, {"contrast", "flat vs retroflex affricate"}, {"paper_discrimination", 1.0}}));
   ASSERT_EQ(library["groups"].size(), 3u);
   EXPECT_EQ(library["groups"][2]["texts"], json({"zī", "cī", "sī", "rī", "zhī", "chī", "shī"}));
   HttpResult t = api("POST", "/api/v1/texts", R"({"text":"知 zi1"})");
@@ -232,7 +242,8 @@ TEST_F(ServerTest, OpenApiDocumentedRoutesAnswerAsDocumented) {
     for (const auto& [method, op] : methods.items()) {
       std::string target = path;
       const bool head_route = path.find("/heads/") != std::string::npos || path.find("/speakers/") != std::string::npos;
-      if (auto at = target.find("{id}"); at != std::string::npos) target.replace(at, 4, head_route ? "default" : clip["id"].get<std::string>());
+      if (auto at = target.find("{id}"); at != std::string::npos)
+        target.replace(at, 4, head_route ? "default" : clip["id"].get<std::string>());
       for (auto open = target.find('{'); open != std::string::npos; open = target.find('{'))
         target.replace(open, target.find('}', open) - open + 1, "1");
       std::string upper = method;
@@ -260,7 +271,8 @@ TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
   ASSERT_EQ(frames.size(), clip["frame_count"].get<std::size_t>());
 
   const std::filesystem::path out = server().dir() / "deform";
-  CommandOutput d = run_command(::fayin::testing::fayin_binary(), {"deform", text, "--out", out.string(), "--fps", "60", "--db", server().db().string()});
+  CommandOutput d =
+      run_command(::fayin::testing::fayin_binary(), {"deform", text, "--out", out.string(), "--fps", "60", "--db", server().db().string()});
   ASSERT_EQ(d.exit_code, 0) << d.err;
 
   const json& layout = clip["layout"];
@@ -357,7 +369,8 @@ TEST_F(ServerTest, ControlMessagesPauseSeekAndRejectNonsense) {
   }
   ASSERT_FALSE(indices.empty());
   EXPECT_EQ(indices.back(), 20u);
-  const auto from = std::find(indices.begin(), indices.end(), clip["keyframe_interval"].get<std::uint32_t>() * (20 / clip["keyframe_interval"].get<std::uint32_t>()));
+  const auto from = std::find(indices.begin(), indices.end(),
+                              clip["keyframe_interval"].get<std::uint32_t>() * (20 / clip["keyframe_interval"].get<std::uint32_t>()));
   ASSERT_NE(from, indices.end());
   for (auto it = from; it + 1 != indices.end(); ++it) EXPECT_EQ(*(it + 1), *it + 1);
 }
@@ -396,7 +409,11 @@ std::string after_handshake(unsigned short port, const std::string& frame) {
     char buf[256];
     std::size_t n = 0;
     bool done = false;
-    s.async_read_some(net::buffer(buf), [&](beast::error_code e, std::size_t k) { ec = e; n = k; done = true; });
+    s.async_read_some(net::buffer(buf), [&](beast::error_code e, std::size_t k) {
+      ec = e;
+      n = k;
+      done = true;
+    });
     io.restart();
     io.run_for(std::chrono::seconds(5));
     if (!done) {
@@ -411,10 +428,9 @@ std::string after_handshake(unsigned short port, const std::string& frame) {
 TEST_F(ServerTest, MalformedWebSocketFramesCloseTheViewerAndServerLives) {
   // An unmasked client frame and a reserved opcode (1002 protocol error), a 64-bit length far over the
   // message limit (1009 too big).
-  const std::vector<std::pair<std::string, int>> cases = {
-      {std::string("\x81\x05hello", 7), 1002},
-      {std::string("\x83\x80\0\0\0\0", 6), 1002},
-      {std::string("\x82\xff\x7f\xff\xff\xff\xff\xff\xff\xff\0\0\0\0", 14), 1009}};
+  const std::vector<std::pair<std::string, int>> cases = {{std::string("\x81\x05hello", 7), 1002},
+                                                          {std::string("\x83\x80\0\0\0\0", 6), 1002},
+                                                          {std::string("\x82\xff\x7f\xff\xff\xff\xff\xff\xff\xff\0\0\0\0", 14), 1009}};
   for (const auto& [frame, code] : cases) {
     const std::string got = after_handshake(server().port(), frame);
     ASSERT_GE(got.size(), 4u) << "no close frame";
@@ -425,11 +441,18 @@ TEST_F(ServerTest, MalformedWebSocketFramesCloseTheViewerAndServerLives) {
 }
 
 TEST(ServeCommand, BadArgumentsExitWithStatus2AndOneLineNamingTheOption) {
-  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
-           {"--listen", "nonsense"}, {"--listen", "127.0.0.1:99999"}, {"--threads", "0"}, {"--tls-cert", "/nonexistent.pem"},
-           {"--tls-cert", "/nonexistent.pem", "--tls-key", "/nonexistent.key"}, {"--request-timeout-ms", "-5"},
-           {"--clip-cache-mb", "0"}, {"--max-queued-frames", "0"}, {"--public-host", "evil example"},
-           {"--trusted-proxy", "nonsense"}, {"--trusted-proxy", "10.0.0.1:80"}}) {
+  for (const std::vector<std::string>& args :
+       std::vector<std::vector<std::string>>{{"--listen", "nonsense"},
+                                             {"--listen", "127.0.0.1:99999"},
+                                             {"--threads", "0"},
+                                             {"--tls-cert", "/nonexistent.pem"},
+                                             {"--tls-cert", "/nonexistent.pem", "--tls-key", "/nonexistent.key"},
+                                             {"--request-timeout-ms", "-5"},
+                                             {"--clip-cache-mb", "0"},
+                                             {"--max-queued-frames", "0"},
+                                             {"--public-host", "evil example"},
+                                             {"--trusted-proxy", "nonsense"},
+                                             {"--trusted-proxy", "10.0.0.1:80"}}) {
     std::vector<std::string> full = {"serve", "--db", "/nonexistent-dir/never.db"};
     full.insert(full.end(), args.begin(), args.end());
     const CommandOutput r = run_command(::fayin::testing::fayin_binary(), full);

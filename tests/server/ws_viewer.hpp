@@ -21,8 +21,7 @@ class Viewer {
  public:
   // The handshake carries session's Cookie and this server's Origin, as a signed-in browser's does; target is the
   // endpoint (a room's live channel: "/api/v1/rooms/live?room=ID"). A refused handshake throws.
-  explicit Viewer(unsigned short port, const std::string& session, int receive_buffer = 0,
-                  const std::string& target = "/api/v1/stream")
+  explicit Viewer(unsigned short port, const std::string& session, int receive_buffer = 0, const std::string& target = "/api/v1/stream")
       : ws_(io_) {
     boost::asio::ip::tcp::socket& s = ws_.next_layer();
     s.open(boost::asio::ip::tcp::v4());

@@ -63,15 +63,8 @@ synth::Timeline align_spoken(const std::vector<text::Syllable>& s, AlignReport& 
 }
 
 // the measured espeak-ng 1.51 events of "zhi1 chi1"
-const std::vector<PhonemeEvent> kZhiChi = events_ms({{"ts.", 11},
-                                                     {"i.", 125},
-                                                     {"_|", 269},
-                                                     {"ts.h", 281},
-                                                     {"i.", 404},
-                                                     {"_|", 579},
-                                                     {"_:", 579},
-                                                     {"_", 586},
-                                                     {kEnd.c_str(), 586}});
+const std::vector<PhonemeEvent> kZhiChi = events_ms(
+    {{"ts.", 11}, {"i.", 125}, {"_|", 269}, {"ts.h", 281}, {"i.", 404}, {"_|", 579}, {"_:", 579}, {"_", 586}, {kEnd.c_str(), 586}});
 
 TEST(Align, ZhiChiStartsAtEventsAndEndsWhereSpeechEnds) {
   const auto t = align_events(syllables("zhi1 chi1"), kZhiChi, 0.586);
@@ -103,8 +96,7 @@ TEST(Align, ZhiChiFromEspeakStartsNearTheMeasuredEvents) {
 
 TEST(Align, SplitsADiphthongByNucleusWeight) {
   // gui4: k 38 ms, uei 64, speech ends 203: uei's 139 ms go 1/4 u, 1/2 e (nucleus), 1/4 i
-  const auto t =
-      align_events(syllables("gui4"), events_ms({{"k", 38}, {"uei", 64}, {"_|", 203}, {"_:", 203}, {"_", 210}}), 0.210);
+  const auto t = align_events(syllables("gui4"), events_ms({{"k", 38}, {"uei", 64}, {"_|", 203}, {"_:", 203}, {"_", 210}}), 0.210);
   ASSERT_TRUE(t) << t.error();
   ASSERT_TRUE(is_valid_timeline(*t, syllables("gui4"), 0.210));
   const double uei = 0.203 - 0.064;
@@ -118,16 +110,15 @@ TEST(Align, SplitsADiphthongByNucleusWeight) {
   EXPECT_NEAR(d->phonemes[1].end_s - d->phonemes[1].start_s, (0.285 - 0.059) * 2 / 3, kExact);
 
   // jiong's "y" covers i u: with no lower vowel the last high vowel (u) is the nucleus
-  const auto j =
-      align_events(syllables("jiong3"), events_ms({{"tS;", 38}, {"y", 118}, {"N", 272}, {"_:", 365}}), 0.372);
+  const auto j = align_events(syllables("jiong3"), events_ms({{"tS;", 38}, {"y", 118}, {"N", 272}, {"_:", 365}}), 0.372);
   ASSERT_TRUE(j) << j.error();
   EXPECT_NEAR(j->phonemes[1].end_s - j->phonemes[1].start_s, (0.272 - 0.118) / 3, kExact);
   EXPECT_NEAR(j->phonemes[2].end_s - j->phonemes[2].start_s, (0.272 - 0.118) * 2 / 3, kExact);
 }
 
 TEST(Align, DiphthongSyllablesGiveEveryPhonemeASegment) {
-  for (const char* text : {"hao3", "xue2", "gui4", "ni3 hao3 ma5", "xue2 xiao4", "zhuang1 jiong3", "gui4 liu2 dun4",
-                           "lv4 nv3", "guai1 yuan2 wei4"}) {
+  for (const char* text :
+       {"hao3", "xue2", "gui4", "ni3 hao3 ma5", "xue2 xiao4", "zhuang1 jiong3", "gui4 liu2 dun4", "lv4 nv3", "guai1 yuan2 wei4"}) {
     AlignReport report;
     const auto s = syllables(text);
     align_spoken(s, report);
@@ -242,8 +233,7 @@ TEST(Align, FailsWithoutSpeechEvents) {
 
 TEST(Align, FailsWhenFewEventsMatch) {
   // what espeak says for "hello": an English switch and English phonemes
-  const auto events =
-      events_ms({{"(en)", 0}, {"h", 6}, {"@", 57}, {"l", 130}, {"oU", 208}, {"(cmn)", 326}, {"_:", 333}});
+  const auto events = events_ms({{"(en)", 0}, {"h", 6}, {"@", 57}, {"l", 130}, {"oU", 208}, {"(cmn)", 326}, {"_:", 333}});
   const auto t = align_events(syllables("zhi1 chi1"), events, 0.34);
   ASSERT_FALSE(t);
   EXPECT_EQ(t.error(), "align: \"zhi1 chi1\": only 0 of 4 phonemes match espeak's events");
@@ -264,8 +254,7 @@ TEST(Align, RejectsMalformedInput) {
   EXPECT_EQ(align_events(empty, kZhiChi, 0.586).error(), "align: \"zhi1\": syllable 1 (\"zhi1\") has no phonemes");
   auto nan_event = kZhiChi;
   nan_event[1].start_s = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(align_events(syllables("zhi1 chi1"), nan_event, 0.586).error(),
-            "align: \"zhi1 chi1\": event 2 (\"i.\") has no finite time");
+  EXPECT_EQ(align_events(syllables("zhi1 chi1"), nan_event, 0.586).error(), "align: \"zhi1 chi1\": event 2 (\"i.\") has no finite time");
 }
 
 TEST(Align, DegenerateEventTimesStillGiveAValidTimeline) {

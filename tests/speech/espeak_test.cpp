@@ -174,9 +174,7 @@ TEST(Speak, RepeatedCallsDoNotDriftOrLeak) {
   }
   // 100 leaked clips of 26 KB would be 2.6 MB. AddressSanitizer quarantines freed memory, so the
   // resident size means nothing there; its leak checker reports leaks at exit instead.
-  if (!kAddressSanitizer) {
-    EXPECT_LT(resident_bytes() - resident_before, 1L << 20);
-  }
+  if (!kAddressSanitizer) { EXPECT_LT(resident_bytes() - resident_before, 1L << 20); }
 }
 
 TEST(Speak, ConcurrentCallsAreSerializedAndCorrect) {

@@ -15,8 +15,7 @@
 namespace fayin::speech::testing {
 
 // A syllable as the front end would deliver it; the tone is the pinyin's trailing digit.
-inline text::Syllable make_syllable(std::string pinyin, std::string initial, std::string final_name,
-                                    std::vector<std::string> phonemes) {
+inline text::Syllable make_syllable(std::string pinyin, std::string initial, std::string final_name, std::vector<std::string> phonemes) {
   text::Syllable s;
   s.source = pinyin;
   s.tone = pinyin.back() - '0';
@@ -159,8 +158,8 @@ inline std::string pinyin_text(const std::vector<text::Syllable>& syllables) {
 
 // Every segment in order, at least kMinSegmentS long (within rounding), not overlapping, within
 // [0, duration_s], key inside the segment, and the phonemes exactly those of the syllables.
-inline ::testing::AssertionResult is_valid_timeline(const synth::Timeline& t,
-                                                    const std::vector<text::Syllable>& syllables, double duration_s) {
+inline ::testing::AssertionResult is_valid_timeline(const synth::Timeline& t, const std::vector<text::Syllable>& syllables,
+                                                    double duration_s) {
   constexpr double kRounding = 1e-9;
   if (std::abs(t.duration_s - duration_s) > kRounding)
     return ::testing::AssertionFailure() << "duration " << t.duration_s << " != " << duration_s;
@@ -170,15 +169,13 @@ inline ::testing::AssertionResult is_valid_timeline(const synth::Timeline& t,
       if (k >= t.phonemes.size()) return ::testing::AssertionFailure() << "missing phoneme " << id;
       const synth::TimedPhoneme& p = t.phonemes[k];
       if (p.phoneme != id || p.syllable != static_cast<int>(s))
-        return ::testing::AssertionFailure()
-               << "segment " << k << " is " << p.phoneme << "/" << p.syllable << ", expected " << id << "/" << s;
+        return ::testing::AssertionFailure() << "segment " << k << " is " << p.phoneme << "/" << p.syllable << ", expected " << id << "/"
+                                             << s;
       if (p.start_s < -kRounding || p.end_s > duration_s + kRounding)
         return ::testing::AssertionFailure() << "segment " << k << " outside [0, duration]";
       if (p.end_s - p.start_s < kMinSegmentS - kRounding)
-        return ::testing::AssertionFailure()
-               << "segment " << k << " (" << id << ") lasts " << p.end_s - p.start_s << " s";
-      if (p.key_s < p.start_s || p.key_s > p.end_s)
-        return ::testing::AssertionFailure() << "segment " << k << " key outside the segment";
+        return ::testing::AssertionFailure() << "segment " << k << " (" << id << ") lasts " << p.end_s - p.start_s << " s";
+      if (p.key_s < p.start_s || p.key_s > p.end_s) return ::testing::AssertionFailure() << "segment " << k << " key outside the segment";
       if (k > 0 && p.start_s < t.phonemes[k - 1].end_s - kRounding)
         return ::testing::AssertionFailure() << "segment " << k << " overlaps the one before";
       ++k;

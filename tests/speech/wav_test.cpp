@@ -23,18 +23,14 @@ Audio test_tone() {
   return a;
 }
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::path(::testing::TempDir()) / ("fayin_wav_" + name)).string();
-}
+std::string temp_path(const std::string& name) { return (std::filesystem::path(::testing::TempDir()) / ("fayin_wav_" + name)).string(); }
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-void spit(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-}
+void spit(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes; }
 
 std::uint32_t u32_at(const std::string& b, std::size_t at) {
   std::uint32_t v = 0;

@@ -5,9 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <sqlite3.h>
 #include <filesystem>
 #include <stdexcept>
-#include <sqlite3.h>
 
 #include "store/default_speaker.hpp"
 #include "store/migrations.hpp"
@@ -21,8 +21,7 @@ class StoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("fayin_store_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("fayin_store_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
@@ -162,7 +161,8 @@ TEST_F(StoreTest, DamagedSensorRowsAreAnErrorNotACrash) {
   EXPECT_NE(loaded.error().message.find("sensor ordinal 40"), std::string::npos) << loaded.error().message;
 
   ASSERT_TRUE(db->exec("UPDATE sensors SET ordinal = 3 WHERE role = 'upper_lip';"
-                       "DELETE FROM rest_positions WHERE sensor = 'tongue_tip'").has_value());
+                       "DELETE FROM rest_positions WHERE sensor = 'tongue_tip'")
+                  .has_value());
   auto incomplete = load_speaker(*db, kDefaultSpeakerId);
   ASSERT_FALSE(incomplete.has_value());
   EXPECT_NE(incomplete.error().message.find("rest positions incomplete"), std::string::npos);
@@ -206,12 +206,12 @@ TEST_F(StoreTest, NestedTransactionsAreSavepointsOfTheOuterOne) {
   EXPECT_EQ(scalar(*db, "SELECT count(*) FROM t"), 2) << "an inner part that succeeded goes with the outer rollback";
 
   EXPECT_THROW((void)db->transaction([&]() -> std::expected<void, StoreError> {
-                 if (auto ok = insert(5); !ok) return ok;
-                 return db->transaction([&]() -> std::expected<void, StoreError> {
-                   (void)insert(6);
-                   throw std::runtime_error("thrown inside");
-                 });
-               }),
+    if (auto ok = insert(5); !ok) return ok;
+    return db->transaction([&]() -> std::expected<void, StoreError> {
+      (void)insert(6);
+      throw std::runtime_error("thrown inside");
+    });
+  }),
                std::runtime_error);
   EXPECT_EQ(scalar(*db, "SELECT count(*) FROM t"), 2);
   EXPECT_EQ(sqlite3_get_autocommit(db->handle()), 1) << "no transaction is left open";

@@ -134,7 +134,7 @@ TEST(Playback, ASlowViewerLosesDeltasUntilTheNextKeyframeButNeverAKeyframe) {
   const Clock::time_point t0{};
   p.play(fake_clip(12, 4, 100.0), 1.0, false, 0, t0);
   EXPECT_EQ(names(p.advance(t0, 0)), std::vector<std::string>{"f0"});  // a keyframe goes even with no room
-  auto d = p.advance(t0 + milliseconds(10), 0);                         // f1 dropped: no room
+  auto d = p.advance(t0 + milliseconds(10), 0);                        // f1 dropped: no room
   EXPECT_TRUE(d.frames.empty());
   EXPECT_EQ(d.dropped, 1u);
   d = p.advance(t0 + milliseconds(30), 8);  // f2, f3 follow a lost delta: useless; dropped
@@ -242,8 +242,7 @@ TEST(ClipCache, ConcurrentRequestsForOneClipMakeItOnce) {
   };
   std::vector<std::thread> threads;
   std::atomic<int> hits{0};
-  for (int i = 0; i < 4; ++i)
-    threads.emplace_back([&] { hits += cache.get_or_make(ClipMaker::Identity{"x", "x", 0}, make).hit ? 1 : 0; });
+  for (int i = 0; i < 4; ++i) threads.emplace_back([&] { hits += cache.get_or_make(ClipMaker::Identity{"x", "x", 0}, make).hit ? 1 : 0; });
   for (auto& t : threads) t.join();
   EXPECT_EQ(made.load(), 1);
   EXPECT_EQ(hits.load(), 3);

@@ -21,8 +21,7 @@ std::string slurp(const std::filesystem::path& p) {
 
 }  // namespace
 
-CommandOutput run_command(const std::string& program, const std::vector<std::string>& args,
-                          const std::string& working_dir) {
+CommandOutput run_command(const std::string& program, const std::vector<std::string>& args, const std::string& working_dir) {
   char pattern[] = "/tmp/fayin_cmd_XXXXXX";
   const std::filesystem::path dir = ::mkdtemp(pattern);
   const auto out_path = dir / "out";

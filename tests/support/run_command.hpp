@@ -11,7 +11,6 @@ struct CommandOutput {
   std::string err;
 };
 
-CommandOutput run_command(const std::string& program, const std::vector<std::string>& args,
-                          const std::string& working_dir = "");
+CommandOutput run_command(const std::string& program, const std::vector<std::string>& args, const std::string& working_dir = "");
 
 }  // namespace fayin::testing

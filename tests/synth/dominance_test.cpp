@@ -17,8 +17,7 @@ TEST(Dominance, EqualsAlphaAtKeyAndEpsilonAtBoundaries) {
   std::uniform_real_distribution<double> alpha_dist(0.25, 1.0);
   std::uniform_real_distribution<double> len_dist(0.02, 0.5);
   std::uniform_real_distribution<double> frac_dist(0.1, 0.9);
-  for (const CoarticulationParams params : {CoarticulationParams{}, CoarticulationParams{1.0, 0.3},
-                                            CoarticulationParams{3.0, 0.1}}) {
+  for (const CoarticulationParams params : {CoarticulationParams{}, CoarticulationParams{1.0, 0.3}, CoarticulationParams{3.0, 0.1}}) {
     for (int i = 0; i < 200; ++i) {
       const double alpha = std::max(alpha_dist(rng), params.epsilon + 0.01);
       const double start = len_dist(rng);
@@ -78,7 +77,7 @@ TEST(PaperAmplitudes, MaximumGetsOneOthersTheirRelativeShortfall) {
   EXPECT_DOUBLE_EQ(alpha[0], 0.75);  // (8 - 2) / 8, eq. 1
   EXPECT_DOUBLE_EQ(alpha[1], 1.0);   // the maximum
   EXPECT_DOUBLE_EQ(alpha[2], 0.25);
-  EXPECT_DOUBLE_EQ(alpha[3], 1.0);   // zero displacement: (8 - 0) / 8
+  EXPECT_DOUBLE_EQ(alpha[3], 1.0);  // zero displacement: (8 - 0) / 8
 }
 
 TEST(PaperAmplitudes, AllZeroNormsGiveOne) {

@@ -28,8 +28,7 @@ Timeline timeline_of(std::string_view text) {
 const char* const kPaperTexts[] = {"gē", "nē", "lē", "rī", "dē", "qī", "zī", "zhī", "hē", "xī", "cī", "chī", "sī", "shī"};
 
 TEST(Synthesize, DefaultSpeakerHasATargetForEveryPhoneme) {
-  for (const text::Phoneme& p : text::phoneme_inventory())
-    EXPECT_TRUE(speaker().targets.contains(p.id)) << p.id;
+  for (const text::Phoneme& p : text::phoneme_inventory()) EXPECT_TRUE(speaker().targets.contains(p.id)) << p.id;
 }
 
 TEST(Synthesize, PaperTextsSynthesizeUnderBothModels) {
@@ -89,8 +88,7 @@ TEST(Synthesize, CmBlendIsNormalized) {
   t.duration_s = 0.5;
   auto traj = synthesize(t, speaker(), {Model::cm, 100.0, {}});
   ASSERT_TRUE(traj.has_value());
-  for (const Pose& p : traj->displacement_mm)
-    EXPECT_LT((p - speaker().targets.at("u").displacement_mm).cwiseAbs().maxCoeff(), 1e-9);
+  for (const Pose& p : traj->displacement_mm) EXPECT_LT((p - speaker().targets.at("u").displacement_mm).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 // Eq. 4 evaluated by hand from eqs. 2–3 for two phonemes between two silences, at a few times.
@@ -159,8 +157,8 @@ TEST(Synthesize, ZhiRaisesAndRetractsTheTongueTipThenSpreadsTheLips) {
   const auto corner = static_cast<int>(Sensor::left_lip_corner);
   const Pose zh = traj->displacement_mm[static_cast<std::size_t>(t.phonemes[0].key_s * 1000.0 + 0.5)];
   const Pose i = traj->displacement_mm[static_cast<std::size_t>(t.phonemes[1].key_s * 1000.0 + 0.5)];
-  EXPECT_GT(zh(tip, 2), 4.0);   // raised
-  EXPECT_LT(zh(tip, 0), 0.0);   // retracted
+  EXPECT_GT(zh(tip, 2), 4.0);              // raised
+  EXPECT_LT(zh(tip, 0), 0.0);              // retracted
   EXPECT_LT(i(corner, 0), zh(corner, 0));  // corners draw back from zh's protrusion for the vowel
   EXPECT_LT(i(corner, 0), -1.0);           // and spread: more than 1 mm back from rest
   EXPECT_GT(i(corner, 1), 0.8);            // and out (the left corner moves to +y)

@@ -95,14 +95,12 @@ TEST(Decompose, TakesTheLongestInitialFirst) {
 
 TEST(Decompose, YAndWSpellingsNameIUAndUmlautFinals) {
   const Expected cases[] = {
-      {"yi", "", "i", "yi"},       {"ya", "", "ia", "ya"},       {"ye", "", "ie", "ye"},
-      {"yao", "", "iao", "yao"},   {"you", "", "iou", "you"},    {"yan", "", "ian", "yan"},
-      {"yin", "", "in", "yin"},    {"yang", "", "iang", "yang"}, {"ying", "", "ing", "ying"},
-      {"yong", "", "iong", "yong"}, {"yu", "", "ü", "yu"},       {"yue", "", "üe", "yue"},
-      {"yuan", "", "üan", "yuan"}, {"yun", "", "ün", "yun"},     {"wu", "", "u", "wu"},
-      {"wa", "", "ua", "wa"},      {"wo", "", "uo", "wo"},       {"wai", "", "uai", "wai"},
-      {"wei", "", "uei", "wei"},   {"wan", "", "uan", "wan"},    {"wen", "", "uen", "wen"},
-      {"wang", "", "uang", "wang"}, {"weng", "", "ueng", "weng"},
+      {"yi", "", "i", "yi"},       {"ya", "", "ia", "ya"},       {"ye", "", "ie", "ye"},       {"yao", "", "iao", "yao"},
+      {"you", "", "iou", "you"},   {"yan", "", "ian", "yan"},    {"yin", "", "in", "yin"},     {"yang", "", "iang", "yang"},
+      {"ying", "", "ing", "ying"}, {"yong", "", "iong", "yong"}, {"yu", "", "ü", "yu"},        {"yue", "", "üe", "yue"},
+      {"yuan", "", "üan", "yuan"}, {"yun", "", "ün", "yun"},     {"wu", "", "u", "wu"},        {"wa", "", "ua", "wa"},
+      {"wo", "", "uo", "wo"},      {"wai", "", "uai", "wai"},    {"wei", "", "uei", "wei"},    {"wan", "", "uan", "wan"},
+      {"wen", "", "uen", "wen"},   {"wang", "", "uang", "wang"}, {"weng", "", "ueng", "weng"},
   };
   for (const Expected& e : cases) expect_decomposes(e);
 }
@@ -170,9 +168,7 @@ TEST(Decompose, InitialFinalPairsFollowTheSyllableTable) {
         ++syllables;
         continue;
       }
-      if (d) {
-        EXPECT_NE(d->final, &f) << letters << " is not in the table but decomposed into " << f.name;
-      }
+      if (d) { EXPECT_NE(d->final, &f) << letters << " is not in the table but decomposed into " << f.name; }
     }
   }
   EXPECT_GT(syllables, 350);
@@ -220,9 +216,8 @@ TEST(Decompose, InterjectionsAreRejectedWithAReason) {
 TEST(Decompose, WongIsReadAsWeng) { expect_decomposes({"wong", "", "ueng", "weng"}); }
 
 TEST(Decompose, SyllablesMandarinLacksAreRejected) {
-  for (std::string_view s : {"", "zhx", "nihao", "gi", "ki", "ja", "qu1", "zhia", "dv", "gv", "buo", "lvan",
-                             "zhong2", "yiu", "ui", "iu", "b", "zh", "x", "bua", "fi", "fong", "tiu", "shong",
-                             "jong", "ra", "ger", "zhê"}) {
+  for (std::string_view s : {"",   "zhx", "nihao", "gi", "ki", "ja",  "qu1", "zhia", "dv",  "gv",    "buo",  "lvan", "zhong2", "yiu",
+                             "ui", "iu",  "b",     "zh", "x",  "bua", "fi",  "fong", "tiu", "shong", "jong", "ra",   "ger",    "zhê"}) {
     const auto d = decompose(s);
     ASSERT_FALSE(d) << "\"" << s << "\" decomposed into " << d->pinyin;
     EXPECT_TRUE(d.error().starts_with("not a Mandarin syllable")) << s << ": " << d.error();

@@ -18,9 +18,7 @@ std::vector<Syllable> parse_ok(std::string_view text, const HanziDictionary* han
   return s ? *s : std::vector<Syllable>{};
 }
 
-std::string pinyin_of(std::string_view text, const HanziDictionary* hanzi = nullptr) {
-  return to_tone_numbered(parse_ok(text, hanzi));
-}
+std::string pinyin_of(std::string_view text, const HanziDictionary* hanzi = nullptr) { return to_tone_numbered(parse_ok(text, hanzi)); }
 
 TextError parse_error(std::string_view text, const HanziDictionary* hanzi = nullptr) {
   auto s = parse_text(text, hanzi);
@@ -44,10 +42,9 @@ void expect_phonemes(std::span<const TextPhonemes> table) {
 // The paper's Table 1: texts of the RMS evaluation.
 TEST(FrontEnd, PaperTable1TextsGiveTheirPhonemes) {
   const std::vector<TextPhonemes> table = {
-      {"gē", {"g", "e"}},    {"nē", {"n", "e"}},     {"lē", {"l", "e"}},   {"rī", {"r", "iii"}},
-      {"dē", {"d", "e"}},    {"qī", {"q", "i"}},     {"zī", {"z", "ii"}},  {"zhī", {"zh", "iii"}},
-      {"hē", {"h", "e"}},    {"xī", {"x", "i"}},     {"cī", {"c", "ii"}},  {"chī", {"ch", "iii"}},
-      {"sī", {"s", "ii"}},   {"shī", {"sh", "iii"}},
+      {"gē", {"g", "e"}},  {"nē", {"n", "e"}},     {"lē", {"l", "e"}},     {"rī", {"r", "iii"}},   {"dē", {"d", "e"}},
+      {"qī", {"q", "i"}},  {"zī", {"z", "ii"}},    {"zhī", {"zh", "iii"}}, {"hē", {"h", "e"}},     {"xī", {"x", "i"}},
+      {"cī", {"c", "ii"}}, {"chī", {"ch", "iii"}}, {"sī", {"s", "ii"}},    {"shī", {"sh", "iii"}},
   };
   expect_phonemes(table);
 }
@@ -55,11 +52,10 @@ TEST(FrontEnd, PaperTable1TextsGiveTheirPhonemes) {
 // The paper's Table 3: the perception test's texts.
 TEST(FrontEnd, PaperTable3TextsGiveTheirPhonemes) {
   const std::vector<TextPhonemes> table = {
-      {"a", {"a"}},          {"o", {"o"}},           {"e", {"e"}},         {"i", {"i"}},
-      {"u", {"u"}},          {"gē", {"g", "e"}},     {"dē", {"d", "e"}},   {"lē", {"l", "e"}},
-      {"nē", {"n", "e"}},    {"qī", {"q", "i"}},     {"xī", {"x", "i"}},   {"hē", {"h", "e"}},
-      {"zī", {"z", "ii"}},   {"cī", {"c", "ii"}},    {"sī", {"s", "ii"}},  {"rī", {"r", "iii"}},
-      {"zhī", {"zh", "iii"}}, {"chī", {"ch", "iii"}}, {"shī", {"sh", "iii"}},
+      {"a", {"a"}},         {"o", {"o"}},           {"e", {"e"}},           {"i", {"i"}},           {"u", {"u"}},
+      {"gē", {"g", "e"}},   {"dē", {"d", "e"}},     {"lē", {"l", "e"}},     {"nē", {"n", "e"}},     {"qī", {"q", "i"}},
+      {"xī", {"x", "i"}},   {"hē", {"h", "e"}},     {"zī", {"z", "ii"}},    {"cī", {"c", "ii"}},    {"sī", {"s", "ii"}},
+      {"rī", {"r", "iii"}}, {"zhī", {"zh", "iii"}}, {"chī", {"ch", "iii"}}, {"shī", {"sh", "iii"}},
   };
   expect_phonemes(table);
 }
@@ -127,8 +123,7 @@ TEST(FrontEnd, ApostrophesAndHyphensSeparateSyllables) {
 }
 
 TEST(FrontEnd, PunctuationSeparatesTokens) {
-  EXPECT_EQ(pinyin_of("zhī，chī。shī！sī？rì、zì,cí.sì!a?o;e:i"),
-            "zhi1 chi1 shi1 si1 ri4 zi4 ci2 si4 a5 o5 e5 yi5");
+  EXPECT_EQ(pinyin_of("zhī，chī。shī！sī？rì、zì,cí.sì!a?o;e:i"), "zhi1 chi1 shi1 si1 ri4 zi4 ci2 si4 a5 o5 e5 yi5");
   EXPECT_EQ(pinyin_of("  zhi1\tchi1\n（shi1）"), "zhi1 chi1 shi1");
 }
 
@@ -176,8 +171,14 @@ TEST(FrontEnd, InterjectionIsAnErrorThatSaysSo) {
 
 // A stand-in dictionary: the word table is tested without the Unihan file.
 const HanziDictionary kSmallDictionary({
-    {U'吃', "chī"}, {U'饭', "fàn"}, {U'银', "yín"}, {U'行', "xíng háng"},
-    {U'睡', "shuì"}, {U'觉', "jué jiào"}, {U'得', "dé de"}, {U'嗯', "ń"},
+    {U'吃', "chī"},
+    {U'饭', "fàn"},
+    {U'银', "yín"},
+    {U'行', "xíng háng"},
+    {U'睡', "shuì"},
+    {U'觉', "jué jiào"},
+    {U'得', "dé de"},
+    {U'嗯', "ń"},
 });
 
 TEST(FrontEnd, HanziRunGivesOneSyllablePerCharacter) {

@@ -22,8 +22,7 @@ std::string bzip2(std::string_view text) {
   std::string out(text.size() + text.size() / 100 + 600, '\0');
   auto length = static_cast<unsigned int>(out.size());
   std::string in(text);
-  const int status = BZ2_bzBuffToBuffCompress(out.data(), &length, in.data(),
-                                              static_cast<unsigned int>(in.size()), 9, 0, 0);
+  const int status = BZ2_bzBuffToBuffCompress(out.data(), &length, in.data(), static_cast<unsigned int>(in.size()), 9, 0, 0);
   EXPECT_EQ(status, BZ_OK);
   out.resize(length);
   return out;
@@ -58,8 +57,8 @@ TEST(HanziDictionary, FileThatIsNotBzip2IsAnError) {
 }
 
 TEST(HanziDictionary, ReadsConcatenatedStreamsCrlfAndALastLineWithoutNewline) {
-  const std::string bytes = bzip2("# comment\nU+77E5\tkMandarin\tzhī\nU+77E5\tkDefinition\tknow\n") +
-                            bzip2("U+5730\tkMandarin\tde dì\r\nU+5403\tkMandarin\tchī");
+  const std::string bytes =
+      bzip2("# comment\nU+77E5\tkMandarin\tzhī\nU+77E5\tkDefinition\tknow\n") + bzip2("U+5730\tkMandarin\tde dì\r\nU+5403\tkMandarin\tchī");
   const auto path = write_temp("fayin_two_streams", bytes);
   const auto loaded = HanziDictionary::load_unihan(path);
   std::filesystem::remove(path);
@@ -150,8 +149,7 @@ TEST_F(UnihanDictionary, EveryDistinctSyllableDecomposesExceptTheDocumentedInter
       }
     }
   }
-  std::printf("unihan: %zu distinct syllables, %zu decompose, %zu excluded\n", distinct.size(),
-              decomposed.size(), excluded.size());
+  std::printf("unihan: %zu distinct syllables, %zu decompose, %zu excluded\n", distinct.size(), decomposed.size(), excluded.size());
   EXPECT_EQ(distinct.size(), 416u);
   EXPECT_GE(decomposed.size(), 400u);
   std::set<std::string> excluded_names;

@@ -35,7 +35,7 @@ TextError parse_error(std::string_view token, std::size_t column) {
 
 TEST(Pinyin, ToneMarksAndToneNumbersGiveIdenticalSyllables) {
   const std::pair<std::string_view, std::string_view> pairs[] = {
-      {"zhī", "zhi1"}, {"chí", "chi2"}, {"lǚ", "lv3"},    {"nüè", "nve4"}, {"yuàn", "yuan4"},
+      {"zhī", "zhi1"}, {"chí", "chi2"},   {"lǚ", "lv3"},   {"nüè", "nve4"}, {"yuàn", "yuan4"},
       {"ér", "er2"},   {"xiǎo", "xiao3"}, {"guò", "guo4"}, {"mā", "ma1"},   {"ǖ", "v1"},
   };
   for (const auto& [marked, numbered] : pairs) expect_same_syllable(marked, numbered);
@@ -80,10 +80,9 @@ TEST(Pinyin, FiveZeroAndNoToneAreNeutral) {
 
 TEST(Pinyin, PinyinIsCanonicalToneNumberedAscii) {
   const std::pair<std::string_view, std::string_view> cases[] = {
-      {"yī", "yi1"},   {"wǔ", "wu3"},   {"yuè", "yue4"}, {"jué", "jue2"},  {"lǜ", "lv4"},
-      {"nǚ", "nv3"},   {"lüè", "lve4"}, {"lue4", "lve4"}, {"ér", "er2"},   {"ma", "ma5"},
-      {"xún", "xun2"}, {"wòng", "weng4"}, {"i1", "yi1"},  {"ü3", "yu3"},    {"ê", "eh5"},
-      {"ế", "eh2"},    {"yǘ", "yu2"},  {"shéi", "shei2"}, {"Ōu", "ou1"},   {"qu4", "qu4"},
+      {"yī", "yi1"},    {"wǔ", "wu3"}, {"yuè", "yue4"}, {"jué", "jue2"},   {"lǜ", "lv4"},     {"nǚ", "nv3"},  {"lüè", "lve4"},
+      {"lue4", "lve4"}, {"ér", "er2"}, {"ma", "ma5"},   {"xún", "xun2"},   {"wòng", "weng4"}, {"i1", "yi1"},  {"ü3", "yu3"},
+      {"ê", "eh5"},     {"ế", "eh2"},  {"yǘ", "yu2"},   {"shéi", "shei2"}, {"Ōu", "ou1"},     {"qu4", "qu4"},
   };
   for (const auto& [token, pinyin] : cases) EXPECT_EQ(parse_ok(token).pinyin, pinyin) << token;
 }
