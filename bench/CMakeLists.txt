@@ -35,14 +35,14 @@ if(FAYIN_BUILD_BENCH)
   add_executable(fayin_stream_bench stream_bench.cpp)
   target_link_libraries(fayin_stream_bench PRIVATE Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)
   target_compile_definitions(fayin_stream_bench PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>")
-  add_dependencies(fayin_stream_bench fayin)
+  set_property(TARGET fayin_stream_bench APPEND PROPERTY LINK_DEPENDS "$<TARGET_FILE:fayin>")  # runs fayin: linked after it
 
   # Tele-rehab rooms: spawns `fayin serve`, R rooms x V viewers that each hold the room's live channel and a frame
   # stream and follow the owner's state (sync spread, state propagation, frames/s, server CPU/RSS). Prints figures.
   add_executable(fayin_room_bench room_bench.cpp)
   target_link_libraries(fayin_room_bench PRIVATE fayin_rooms Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)
   target_compile_definitions(fayin_room_bench PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>")
-  add_dependencies(fayin_room_bench fayin)
+  set_property(TARGET fayin_room_bench APPEND PROPERTY LINK_DEPENDS "$<TARGET_FILE:fayin>")  # runs fayin: linked after it
 endif()
 
 # Soak (docs/reliability.md): spawns `fayin serve`, runs viewers, sign-ins and record writes together for --seconds,
@@ -52,7 +52,7 @@ add_executable(fayin_soak soak.cpp)
 target_link_libraries(fayin_soak PRIVATE Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(fayin_soak PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>")
 target_include_directories(fayin_soak PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # support/test_bytes.hpp
-add_dependencies(fayin_soak fayin)
+set_property(TARGET fayin_soak APPEND PROPERTY LINK_DEPENDS "$<TARGET_FILE:fayin>")  # runs fayin: linked after it
 # A 30 s run in ctest (label soak): judges only errors (0) and descriptor growth, never timing or RSS.
 if(FAYIN_BUILD_TESTS)
   add_test(NAME soak_short COMMAND fayin_soak --seconds 30 --viewers 10 --ignore-rss

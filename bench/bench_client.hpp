@@ -60,6 +60,16 @@ struct ProcSample {
   double shmem_mb = 0;  // RssShmem: shared memory (SQLite's -shm index of the WAL)
 };
 
+// The whole of s as a number (std::stod, nothing left over), or nothing: the option parsers' one reader.
+inline std::optional<double> whole_number(const std::string& s) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(s, &used);
+    if (used != s.size()) return std::nullopt;
+    return v;
+  } catch (const std::exception&) { return std::nullopt; }
+}
+
 inline ProcSample sample_process(pid_t pid) {
   ProcSample s;
   std::ifstream stat(fmt::format("/proc/{}/stat", pid));

@@ -95,12 +95,9 @@ struct Options {
 }
 
 double number(const std::string& s, const char* what) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(s, &used);
-    if (used != s.size()) throw std::invalid_argument(s);
-    return v;
-  } catch (const std::exception&) { usage(fmt::format("{}: '{}' is not a number", what, s)); }
+  const std::optional<double> v = whole_number(s);
+  if (!v) usage(fmt::format("{}: '{}' is not a number", what, s));
+  return *v;
 }
 
 Options parse_options(int argc, char** argv) {

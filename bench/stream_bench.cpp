@@ -102,21 +102,15 @@ struct Options {
 }
 
 long parse_long(const std::string& s, const char* what) {
-  try {
-    std::size_t used = 0;
-    const long v = std::stol(s, &used);
-    if (used != s.size()) throw std::invalid_argument(s);
-    return v;
-  } catch (const std::exception&) { usage(fmt::format("{}: '{}' is not an integer", what, s)); }
+  const std::optional<double> v = whole_number(s);
+  if (!v || *v != std::floor(*v) || std::abs(*v) > 1e9) usage(fmt::format("{}: '{}' is not an integer", what, s));
+  return static_cast<long>(*v);
 }
 
 double parse_double(const std::string& s, const char* what) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(s, &used);
-    if (used != s.size()) throw std::invalid_argument(s);
-    return v;
-  } catch (const std::exception&) { usage(fmt::format("{}: '{}' is not a number", what, s)); }
+  const std::optional<double> v = whole_number(s);
+  if (!v) usage(fmt::format("{}: '{}' is not a number", what, s));
+  return *v;
 }
 
 Options parse_options(int argc, char** argv) {

@@ -31,6 +31,8 @@ summary() {
   fi
 }
 trap summary EXIT
+# The statistics printed at the end are this run's.
+if command -v ccache >/dev/null; then CCACHE_DIR=${FAYIN_CCACHE_DIR:-$HOME/.cache/fayin-ccache} ccache --zero-stats >/dev/null 2>&1 || true; fi
 
 phase "install"
 bash "$root/deploy/install.sh"

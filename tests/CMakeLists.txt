@@ -19,7 +19,9 @@ function(fayin_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;ENVIRONMENT" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} fayin_test_support GTest::gtest_main GTest::gmock)
-  add_dependencies(${name} fayin)
+  # The test runs fayin, so fayin is linked first; a dependency of the link step only (not add_dependencies,
+  # which would hold every test's compiles back until the whole server is built).
+  set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS "$<TARGET_FILE:fayin>")
   if(T_ENVIRONMENT)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT "${T_ENVIRONMENT}")
   else()

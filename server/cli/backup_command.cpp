@@ -14,6 +14,7 @@
 
 #include "cli/command.hpp"
 #include "cli/store_file.hpp"
+#include "cli/subcommand.hpp"
 
 namespace fayin::cli {
 namespace {
@@ -83,12 +84,12 @@ CommandResult run_backup(const BackupArgs& a, std::ostream& out) {
 void add_backup_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<BackupArgs>();
   CLI::App* cmd = app.add_subcommand("backup", "Copy the store online (VACUUM INTO) into a new file, checked; a server may keep running");
-  cmd->add_option("--db", args->db, "SQLite store to copy (must exist)")->capture_default_str();
+  add_db_option(cmd, args->db, "SQLite store to copy (must exist)");
   cmd->add_option("--out", args->out, "The backup file to write; refused when it exists")->required();
   cmd->footer(
       "Prints the file's size, schema version, integrity_check and the row counts of the main tables.\n"
       "Exit 2: --out exists, --db missing or not a fayin store; 1: the copy could not be written or failed its check.");
-  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream&) { return run_backup(*args, out); }; });
+  set_action(cmd, action, args, [](const auto& a, std::ostream& out, std::ostream&) { return run_backup(a, out); });
 }
 
 }  // namespace fayin::cli

@@ -10,6 +10,7 @@
 
 #include "cli/bind_progress.hpp"
 #include "cli/command.hpp"
+#include "cli/subcommand.hpp"
 #include "cli/synthesized_text.hpp"
 #include "deform/head_binding.hpp"
 #include "deform/head_frame.hpp"
@@ -146,8 +147,8 @@ void add_deform_command(CLI::App& app, Action& action) {
   cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
   cmd->add_option("--model", args->model, "Coarticulation model: paper or cm")->capture_default_str();
   cmd->add_option("--timing", args->timing, "Phoneme times: espeak or table (default durations)")->capture_default_str();
-  cmd->add_option("--db", args->db, "SQLite store (speakers, cached head weights); created and migrated when new")->capture_default_str();
-  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_deform(*args, out, err); }; });
+  add_db_option(cmd, args->db, "SQLite store (speakers, cached head weights); created and migrated when new");
+  set_action(cmd, action, args, run_deform);
 }
 
 }  // namespace fayin::cli

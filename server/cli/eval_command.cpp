@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/subcommand.hpp"
 #include "ema/evaluate.hpp"
 #include "report/svg.hpp"
 #include "store/default_speaker.hpp"
@@ -310,8 +311,8 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--axis", args->axis, "Axis to plot: x, y or z")->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), (0, 1)")->capture_default_str();
   cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), > 0")->capture_default_str();
-  cmd->add_option("--db", args->db, "SQLite store; created and migrated when new")->capture_default_str();
-  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_eval(*args, out, err); }; });
+  add_db_option(cmd, args->db);
+  set_action(cmd, action, args, run_eval);
 }
 
 }  // namespace fayin::cli

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/command.hpp"
+#include "cli/subcommand.hpp"
 #include "ema/manifest.hpp"
 #include "ema/recording.hpp"
 #include "store/default_speaker.hpp"
@@ -86,8 +87,8 @@ void add_import_command(CLI::App& app, Action& action) {
   cmd->add_option("--manifest", args->manifest,
                   "Recording-session manifest (JSON, see docs/ema.md); default: the paper's 10-sensor AG500 layout");
   cmd->add_option("files", args->files, "Recording files (.pos, EST track, MOCHA .ema, MVIEW .mat)")->required();
-  cmd->add_option("--db", args->db, "SQLite store; created and migrated when new")->capture_default_str();
-  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_import(*args, out, err); }; });
+  add_db_option(cmd, args->db);
+  set_action(cmd, action, args, run_import);
 }
 
 }  // namespace fayin::cli

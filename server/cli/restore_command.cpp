@@ -16,6 +16,7 @@
 
 #include "cli/command.hpp"
 #include "cli/store_file.hpp"
+#include "cli/subcommand.hpp"
 #include "store/default_speaker.hpp"
 #include "store/migrations.hpp"
 
@@ -167,14 +168,14 @@ void add_restore_command(CLI::App& app, Action& action) {
   CLI::App* cmd =
       app.add_subcommand("restore", "Replace the store by a backup (checked), keeping the old store beside it; the server must be stopped");
   cmd->add_option("--from", args->from, "Backup file written by fayin backup (it is copied, never changed)")->required();
-  cmd->add_option("--db", args->db, "The store to replace (or create)")->capture_default_str();
+  add_db_option(cmd, args->db, "The store to replace (or create)");
   cmd->add_flag("--force", args->force,
                 "Replace a store SQLite cannot open (damaged) as it is; a store open in another process is refused even so");
   cmd->footer(
       "Refused (exit 2, nothing changed): --from missing, not SQLite, damaged (integrity_check), not a fayin store, or of a\n"
       "schema version newer than this fayin; --db open in another process (a running server). The replaced store is kept\n"
       "as PATH.before-restore-<UTC time>; the restored one is migrated forward to this fayin's schema.");
-  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream&) { return run_restore(*args, out); }; });
+  set_action(cmd, action, args, [](const auto& a, std::ostream& out, std::ostream&) { return run_restore(a, out); });
 }
 
 }  // namespace fayin::cli

@@ -17,6 +17,7 @@
 #include "api/work_queue.hpp"
 #include "cli/bind_progress.hpp"
 #include "cli/command.hpp"
+#include "cli/subcommand.hpp"
 #include "http/forwarded.hpp"
 #include "http/metrics.hpp"
 #include "http/router.hpp"
@@ -237,7 +238,7 @@ void add_serve_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<ServeArgs>();
   CLI::App* cmd = app.add_subcommand("serve", "Run the therapy server: JSON API under /api/v1, the web client, the frame stream");
   cmd->add_option("--listen", args->listen, "HOST:PORT to listen on (port 0: any free port, printed at start)")->capture_default_str();
-  cmd->add_option("--db", args->db, "SQLite store; created and migrated when new")->capture_default_str();
+  add_db_option(cmd, args->db);
   cmd->add_option("--web", args->web, "Directory of the web client's static files (missing: API only)")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Network threads")->capture_default_str();
   cmd->add_option("--workers", args->workers, "Threads that synthesize clips")->capture_default_str();
@@ -280,7 +281,7 @@ void add_serve_command(CLI::App& app, Action& action) {
   cmd->add_option("--room-idle-seconds", args->room_idle_seconds, "")->group("");
   cmd->add_option("--room-owner-grace-seconds", args->room_owner_grace_seconds, "")->group("");
   cmd->add_option("--room-session-check-seconds", args->room_session_check_seconds, "")->group("");
-  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_serve(*args, out, err); }; });
+  set_action(cmd, action, args, run_serve);
 }
 
 }  // namespace fayin::cli

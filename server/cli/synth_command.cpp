@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/command.hpp"
+#include "cli/subcommand.hpp"
 #include "cli/synthesized_text.hpp"
 #include "pipeline/utterance.hpp"
 #include "report/trajectory_format.hpp"
@@ -85,8 +86,8 @@ void add_synth_command(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), [0.01, 0.9]")->capture_default_str();
   cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), [0.5, 8]")->capture_default_str();
-  cmd->add_option("--db", args->db, "SQLite store; created and migrated when new")->capture_default_str();
-  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_synth(*args, out, err); }; });
+  add_db_option(cmd, args->db);
+  set_action(cmd, action, args, run_synth);
 }
 
 }  // namespace fayin::cli

@@ -12,6 +12,7 @@
 #include "auth/audit.hpp"
 #include "auth/password.hpp"
 #include "cli/command.hpp"
+#include "cli/subcommand.hpp"
 #include "store/default_speaker.hpp"
 
 namespace fayin::cli {
@@ -117,7 +118,7 @@ void add_user_command(CLI::App& app, Action& action) {
   CLI::App* add = user->add_subcommand("add", "Create an admin, teacher or rater (children get codes from a teacher)");
   add->add_option("--role", add_args->role, "admin, teacher or rater")->required();
   add->add_option("name", add_args->name, "User name: 1-64 characters a-z 0-9 . _ -")->required();
-  add->add_option("--db", add_args->db, "SQLite store; created and migrated when new")->capture_default_str();
+  add_db_option(add, add_args->db);
   add->add_flag("--password-stdin", add_args->password_stdin,
                 "Read the password (at least " + std::to_string(auth::kMinPasswordLength) +
                     " characters) as one line from standard input instead of printing a one-time password");
@@ -125,13 +126,13 @@ void add_user_command(CLI::App& app, Action& action) {
 
   auto list_args = std::make_shared<UserArgs>();
   CLI::App* list = user->add_subcommand("list", "Print every user: id, name, role, disabled (tab-separated)");
-  list->add_option("--db", list_args->db, "SQLite store; created and migrated when new")->capture_default_str();
+  add_db_option(list, list_args->db);
   list->callback([list_args, &action] { action = [list_args](std::ostream& out, std::ostream&) { return run_list(*list_args, out); }; });
 
   auto first_args = std::make_shared<UserArgs>();
   CLI::App* first =
       user->add_subcommand("first-admin", "Create the user 'admin' with a one-time password when no admin exists (else print nothing)");
-  first->add_option("--db", first_args->db, "SQLite store; created and migrated when new")->capture_default_str();
+  add_db_option(first, first_args->db);
   first->callback(
       [first_args, &action] { action = [first_args](std::ostream& out, std::ostream&) { return run_first_admin(*first_args, out); }; });
 }

@@ -17,10 +17,7 @@ namespace {
 
 using nlohmann::json;
 
-ServerProcess& server() {
-  static ServerProcess s;
-  return s;
-}
+ServerProcess& server() { return shared_server(); }
 
 // `fayin user add` on the server's store: the one-time password it prints.
 std::string add_user(const std::string& role, const std::string& name) {

@@ -26,10 +26,7 @@ namespace fayin::testing {
 namespace {
 using nlohmann::json;
 
-ServerProcess& server() {
-  static ServerProcess s;
-  return s;
-}
+ServerProcess& server() { return shared_server(); }
 
 const std::string& cookie() {
   static const std::string c = sign_in_staff(server(), "teacher", "ms.wang");

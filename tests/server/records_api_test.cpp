@@ -28,10 +28,7 @@ namespace {
 
 using nlohmann::json;
 
-ServerProcess& server() {
-  static ServerProcess s;
-  return s;
-}
+ServerProcess& server() { return shared_server(); }
 
 HttpResult call(const std::string& method, const std::string& target, const std::string& body = "", const std::string& cookie = "",
                 const std::string& content_type = "application/json") {

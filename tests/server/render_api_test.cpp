@@ -24,10 +24,7 @@ namespace {
 
 using nlohmann::json;
 
-ServerProcess& server() {
-  static ServerProcess s;
-  return s;
-}
+ServerProcess& server() { return shared_server(); }
 
 HttpResult call(unsigned short port, const std::string& method, const std::string& target, const std::string& body = "",
                 const std::string& cookie = "") {

@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,11 +28,59 @@ namespace beast = boost::beast;
 namespace net = boost::asio;
 using tcp = net::ip::tcp;
 
+namespace {
+
+// A store whose default head is already bound, its weights cached (`fayin deform` binds them as `fayin serve` does):
+// made once per fayin binary, beside it, by the first server a test run starts (under an flock, so test programs
+// running in parallel wait for it instead of binding too), and copied for every new server. Binding takes seconds
+// under the sanitizers, and every test program (under ctest, every test) starts a server. An empty path when it
+// cannot be made: the server then binds the head itself.
+std::filesystem::path bound_store() {
+  namespace fs = std::filesystem;
+  const fs::path binary = fayin_binary();
+  const fs::path store = binary.string() + ".test-store.db";
+  const int lock = open((binary.string() + ".test-store.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock < 0) return {};
+  flock(lock, LOCK_EX);
+  std::error_code ec;
+  const bool current = fs::exists(store, ec) && fs::last_write_time(store, ec) >= fs::last_write_time(binary, ec);
+  if (!current) {
+    std::random_device rd;
+    const fs::path dir = fs::temp_directory_path() / ("fayin_store_" + std::to_string(rd()));
+    fs::create_directories(dir, ec);
+    const fs::path db = dir / "fayin.db";
+    const CommandOutput made =
+        run_command(binary.string(), {"deform", "a1", "--fps", "10", "--out", (dir / "frames").string(), "--db", db.string()});
+    // A WAL left beside the file would hold part of it: use the store only when the close folded it in.
+    if (made.exit_code == 0 && !fs::exists(db.string() + "-wal", ec)) {
+      fs::copy_file(db, store.string() + ".partial", fs::copy_options::overwrite_existing, ec);
+      if (!ec) fs::rename(store.string() + ".partial", store, ec);
+    }
+    fs::remove_all(dir, ec);
+  }
+  const bool usable = fs::exists(store, ec) && fs::last_write_time(store, ec) >= fs::last_write_time(binary, ec);
+  flock(lock, LOCK_UN);
+  close(lock);
+  return usable ? store : fs::path{};
+}
+
+}  // namespace
+
+ServerProcess& shared_server() {
+  static ServerProcess s;
+  return s;
+}
+
 ServerProcess::ServerProcess(std::vector<std::string> extra_args, std::filesystem::path store) {
   std::random_device rd;
   dir_ = std::filesystem::temp_directory_path() / ("fayin_server_" + std::to_string(rd()));
   std::filesystem::create_directories(dir_);
-  db_ = store.empty() ? dir_ / "fayin.db" : std::move(store);
+  const bool own_store = store.empty();
+  db_ = own_store ? dir_ / "fayin.db" : std::move(store);
+  if (own_store) {
+    std::error_code ec;
+    if (const std::filesystem::path bound = bound_store(); !bound.empty()) std::filesystem::copy_file(bound, db_, ec);
+  }
   int pipe_fds[2];
   if (pipe(pipe_fds) != 0) throw std::runtime_error("pipe");
   std::vector<std::string> args = {::fayin::testing::fayin_binary(),

@@ -9,10 +9,15 @@
 
 namespace fayin::testing {
 
+class ServerProcess;
+// One server per test program, started at the first call, stopped at exit.
+ServerProcess& shared_server();
+
 class ServerProcess {
  public:
   // Starts fayin_binary() serve --listen 127.0.0.1:0 --db <tmp>/fayin.db plus extra_args and waits for its
-  // "listening on" line (the first start binds the head: a few seconds at most).
+  // "listening on" line. <tmp>/fayin.db starts as a copy of a store whose head is already bound (made once per
+  // binary, beside it), so the start does not bind the head again.
   // store: serve that store instead (another server's, say; SQLite in WAL mode takes both); it is not removed.
   explicit ServerProcess(std::vector<std::string> extra_args = {}, std::filesystem::path store = {});
   ~ServerProcess();  // SIGTERM, wait, remove the directory
