@@ -102,13 +102,13 @@ struct Options {
 }
 
 long parse_long(const std::string& s, const char* what) {
-  const std::optional<double> v = whole_number(s);
+  const std::optional<double> v = fayin::bench::whole_number(s);
   if (!v || *v != std::floor(*v) || std::abs(*v) > 1e9) usage(fmt::format("{}: '{}' is not an integer", what, s));
   return static_cast<long>(*v);
 }
 
 double parse_double(const std::string& s, const char* what) {
-  const std::optional<double> v = whole_number(s);
+  const std::optional<double> v = fayin::bench::whole_number(s);
   if (!v) usage(fmt::format("{}: '{}' is not a number", what, s));
   return *v;
 }
