@@ -29,8 +29,8 @@ RUN cmake --preset release -DFAYIN_BUILD_BENCH=OFF -DFAYIN_CCACHE=OFF \
 
 FROM debian:12-slim
 # The packages of the shared libraries fayin links (readelf NEEDED; apt brings what they need in turn), the
-# data it reads at run time (espeak-ng's voices, Unihan's readings) and the Mesa EGL driver it loads for
-# rendering (libegl-mesa0, software rasterizer in libgl1-mesa-dri).
+# data it reads at run time (espeak-ng's voices, Unihan's readings, the contact sheets' label font) and the Mesa
+# EGL driver it loads for rendering (libegl-mesa0, software rasterizer in libgl1-mesa-dri).
 RUN apt-get update -q \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
     libstdc++6 \
@@ -52,6 +52,8 @@ RUN apt-get update -q \
     libegl-mesa0 \
     libgl1-mesa-dri \
     libpng16-16 \
+    libfreetype6 \
+    fonts-wqy-microhei \
  && rm -rf /var/lib/apt/lists/*
 RUN useradd --system --uid 10001 --user-group --home-dir /var/lib/fayin --shell /usr/sbin/nologin fayin \
  && install -d -o fayin -g fayin -m 0700 /var/lib/fayin

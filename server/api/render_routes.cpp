@@ -62,7 +62,7 @@ std::expected<FrameQuery, ApiResponse> frame_query(const ApiRequest& req) {
     return std::unexpected(bad_query(fmt::format("t: '{}' is not a time in seconds (a number >= 0)", text.substr(0, 32))));
   if (const auto v = req.query.find("view"); v != req.query.end()) {
     const auto view = render::parse_view(v->second);
-    if (!view) return std::unexpected(bad_query(fmt::format("view: '{}' is not front, side or both", v->second.substr(0, 32))));
+    if (!view) return std::unexpected(bad_query(fmt::format("view: '{}' is not front, side, mid or both", v->second.substr(0, 32))));
     q.view = *view;
   }
   auto width = image_side(req, "width", kDefaultFrameWidth);
@@ -150,9 +150,9 @@ void add_render_routes(http::Router& router, RenderServices services) {
       ((*h).*fn)(r, std::move(answer));
     };
   };
-  router.add("GET", "/api/v1/clips/{id}/frame.png", "One frame of a cached clip as a PNG (front, side or both views)",
+  router.add("GET", "/api/v1/clips/{id}/frame.png", "One frame of a cached clip as a PNG (front, side, mid or both views)",
              signed_in(&RenderHandlers::frame));
-  router.add("GET", "/api/v1/clips/{id}/sheet.png", "A cached clip's contact sheet: each phoneme's key frame, front above side",
+  router.add("GET", "/api/v1/clips/{id}/sheet.png", "A cached clip's contact sheet: each phoneme's key frame in the mid view, labelled",
              signed_in(&RenderHandlers::sheet));
 }
 

@@ -1,6 +1,7 @@
-// fayin render TEXT --t SECONDS --view front|side|both --out F.png: one frame of a text's clip drawn as the
-// browser draws it, on this machine's headless EGL (docs/render.md); --sheet writes the clip's contact sheet
-// (every phoneme segment's key frame, front above side) instead. No EGL is a failure of the machine (exit 1).
+// fayin render TEXT --t SECONDS --view front|side|mid|both --out F.png: one frame of a text's clip drawn as the
+// browser draws it, or as the midsagittal cutaway, on this machine's headless EGL (docs/render.md); --sheet writes
+// the clip's contact sheet instead (every phoneme segment's key frame under its label, in the --sheet-views,
+// mid by default). No EGL is a failure of the machine (exit 1); no label font is a warning.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -12,6 +13,7 @@
 
 #include "cli/bind_progress.hpp"
 #include "cli/command.hpp"
+#include "cli/subcommand.hpp"
 #include "render/posed_head.hpp"
 #include "render/renderer.hpp"
 #include "render/sheet.hpp"
@@ -29,6 +31,7 @@ struct RenderArgs {
   int width = 640;
   int height = 480;
   bool sheet = false;
+  std::string sheet_views = "mid";
   std::string speaker = std::string(store::kDefaultSpeakerId);
   std::string model = "cm";
   std::string timing = "espeak";
@@ -50,7 +53,9 @@ std::optional<CommandError> check_out(const std::string& out) {
 
 CommandResult run_render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
   const std::optional<render::View> view = render::parse_view(a.view);
-  if (!view) return std::unexpected(bad("--view: '" + a.view + "' is not one of front, side, both"));
+  if (!view) return std::unexpected(bad("--view: '" + a.view + "' is not one of front, side, mid, both"));
+  auto sheet_views = render::parse_sheet_views(a.sheet_views);
+  if (!sheet_views) return std::unexpected(bad("--sheet-views: " + sheet_views.error()));
   auto model = synth::parse_model(a.model);
   if (!model) return std::unexpected(bad("--model: " + model.error()));
   if (a.timing != "espeak" && a.timing != "table") return std::unexpected(bad("--timing: '" + a.timing + "' is not one of espeak, table"));
@@ -81,7 +86,8 @@ CommandResult run_render(const RenderArgs& a, std::ostream& out, std::ostream& e
         CommandError{clip.error().kind == stream::ClipError::Kind::failure ? kExitFailure : kExitBadInput, clip.error().message});
   for (const std::string& warning : (*clip)->warnings) err << "fayin: warning: " << warning << '\n';
 
-  render::RenderResult png = a.sheet ? (*renderer)->sheet_png(**clip) : (*renderer)->frame_png(**clip, *a.t_s, *view, a.width, a.height);
+  render::RenderResult png =
+      a.sheet ? (*renderer)->sheet_png(**clip, *sheet_views) : (*renderer)->frame_png(**clip, *a.t_s, *view, a.width, a.height);
   if (!png) {
     const render::RenderError& e = png.error();
     // A t outside the clip is the caller's; anything else that fails on a fine request is the machine's.
@@ -101,9 +107,11 @@ CommandResult run_render(const RenderArgs& a, std::ostream& out, std::ostream& e
 
   const stream::Clip& c = **clip;
   if (a.sheet) {
-    const render::SheetLayout layout = render::sheet_layout(c);
-    out << fmt::format("{}: contact sheet of '{}', {} phoneme segments at their key times, {}x{} ({}x{} per view)\n", a.out, c.text,
-                       layout.cells.size(), layout.width, layout.height, render::kSheetCellWidth, render::kSheetCellHeight);
+    const render::SheetLayout layout = render::sheet_layout(c, *sheet_views);
+    out << fmt::format("{}: contact sheet of '{}', {} phoneme segments at their key times, {}x{} ({} {}x{} per segment)\n", a.out, c.text,
+                       layout.cells.size(), layout.width, layout.height, a.sheet_views, render::kSheetCellWidth, render::kSheetCellHeight);
+    if (!(*renderer)->labels_off_reason().empty())
+      err << "fayin: warning: sheet drawn without labels: " << (*renderer)->labels_off_reason() << '\n';
   } else {
     out << fmt::format("{}: {} view of '{}' at t = {} s (frame {} of {}), {}x{}\n", a.out, a.view, c.text, *a.t_s,
                        render::frame_at(c, *a.t_s), c.frame_count, a.width, a.height);
@@ -121,18 +129,23 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
   cmd->add_option("--out", args->out, "The PNG file to write")->required();
   cmd->add_option("--t", args->t_s, "Clip time in seconds, [0, the clip's duration]; the nearest frame is drawn (required unless --sheet)");
-  cmd->add_option("--view", args->view, "front, side, or both (side by side, front left)")->capture_default_str();
+  cmd->add_option("--view", args->view, "front, side, mid (the midsagittal cutaway), or both (front and side side by side, front left)")
+      ->capture_default_str();
   cmd->add_option("--width", args->width, "Image width in pixels, [16, 2048]")->capture_default_str();
   cmd->add_option("--height", args->height, "Image height in pixels, [16, 2048]")->capture_default_str();
   cmd->add_flag("--sheet", args->sheet,
-                "Write the contact sheet instead: a column per phoneme segment at its key time, front above side, "
-                "240x180 per view (--t, --view, --width, --height unused)");
+                "Write the contact sheet instead: a column per phoneme segment at its key time, its label above a "
+                "240x180 panel per --sheet-views view (--t, --view, --width, --height unused)");
+  cmd->add_option("--sheet-views", args->sheet_views, "The sheet's panels, top to bottom: one to three of front, side, mid, e.g. mid,front")
+      ->capture_default_str();
   cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
   cmd->add_option("--model", args->model, "Coarticulation model: paper or cm")->capture_default_str();
   cmd->add_option("--timing", args->timing, "Phoneme times: espeak or table (default durations)")->capture_default_str();
-  cmd->add_option("--db", args->db, "SQLite store (speakers, cached head weights); created and migrated when new")->capture_default_str();
-  cmd->footer("FAYIN_RENDER=off in the environment switches rendering off (exit 1, as on a machine without EGL).");
-  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_render(*args, out, err); }; });
+  add_db_option(cmd, args->db, "SQLite store (speakers, cached head weights); created and migrated when new");
+  cmd->footer(
+      "FAYIN_RENDER=off in the environment switches rendering off (exit 1, as on a machine without EGL). FAYIN_LABEL_FONT names the "
+      "sheet labels' font file (default /usr/share/fonts/truetype/wqy/wqy-microhei.ttc; without it the labels are left out).");
+  set_action(cmd, action, args, run_render);
 }
 
 }  // namespace fayin::cli

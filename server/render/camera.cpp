@@ -10,7 +10,16 @@ const CameraSpec& camera_spec(Camera camera) {
   // web/js/head_view.js kViewSpecs, unchanged: the server's renders frame the head as the player does.
   static const CameraSpec front{{340.0f, 0.0f, 5.0f}, {0.0f, 0.0f, 5.0f}, {0.0f, 0.0f, 1.0f}};
   static const CameraSpec side{{-28.0f, 290.0f, 2.0f}, {-28.0f, 0.0f, 2.0f}, {0.0f, 0.0f, 1.0f}};
-  return camera == Camera::front ? front : side;
+  // 187 mm from the cut plane, so that the 30° field spans 100 mm of it vertically: z from -52 (below the
+  // pharynx's end) to +48 (the nasal cavity's roof), and x from the nose (+34) to behind the pharynx wall (-79)
+  // at 4:3. The face looks left, as in the side view.
+  static const CameraSpec mid{{-27.0f, 187.0f, -2.0f}, {-27.0f, 0.0f, -2.0f}, {0.0f, 0.0f, 1.0f}};
+  switch (camera) {
+    case Camera::front: return front;
+    case Camera::side: return side;
+    case Camera::mid: return mid;
+  }
+  return front;
 }
 
 Eigen::Matrix4f view_projection(Camera camera, int width, int height) {

@@ -1,5 +1,8 @@
 #include "render/part_style.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace fayin::render {
 namespace {
 
@@ -9,11 +12,22 @@ constexpr int kFaceRenderOrder = 10;
 constexpr float kJawOpacity = 0.3f;
 constexpr float kSideTeethOpacityFactor = 0.35f;
 
+constexpr std::array<mesh::Part, mesh::kPartCount> kSectionOrder = {
+    mesh::Part::face,  mesh::Part::jaw,       mesh::Part::upper_teeth, mesh::Part::lower_teeth, mesh::Part::hard_palate,
+    mesh::Part::velum, mesh::Part::upper_lip, mesh::Part::lower_lip,   mesh::Part::tongue,
+};
+
 }  // namespace
 
 PartStyle part_style(mesh::Part part, Camera camera) {
   const mesh::PartInfo& info = mesh::part_infos()[static_cast<std::size_t>(part)];
   PartStyle style{{info.rgba[0], info.rgba[1], info.rgba[2]}, info.rgba[3], info.rgba[3] < 1.0f, 0};
+  if (camera == Camera::mid) {
+    style.opacity = 1.0f;
+    style.translucent = false;
+    if (part == mesh::Part::tongue) style.rgb = kTongueRgb;
+    return style;
+  }
   switch (part) {
     case mesh::Part::face:
       style.translucent = true;
@@ -36,5 +50,23 @@ PartStyle part_style(mesh::Part part, Camera camera) {
   }
   return style;
 }
+
+std::uint8_t srgb_byte(float linear) {
+  const float c = std::clamp(linear, 0.0f, 1.0f);
+  const float encoded = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+  return static_cast<std::uint8_t>(std::lround(encoded * 255.0f));
+}
+
+SectionStyle section_style(mesh::Part part) {
+  const PartStyle style = part_style(part, Camera::mid);
+  SectionStyle out{};
+  for (std::size_t c = 0; c < 3; ++c) {
+    out.cap_srgb[c] = srgb_byte(style.rgb[c]);
+    out.outline_srgb[c] = static_cast<std::uint8_t>(std::lround(kSectionOutlineShade * out.cap_srgb[c]));
+  }
+  return out;
+}
+
+std::span<const mesh::Part> section_order() { return kSectionOrder; }
 
 }  // namespace fayin::render

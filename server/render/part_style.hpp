@@ -4,7 +4,10 @@
 // the face's own alpha (0.30) and the jaw at 0.3 opacity, both see-through; in the side view the teeth at 0.35
 // of their opacity, since their crowns cover the height where the tongue tip tells zh from z. Translucent parts
 // write no depth and are drawn after the opaque ones in render order (jaw, then the face over everything).
+// In the midsagittal cutaway every part is opaque and its cut face flat (section_style).
 #include <array>
+#include <cstdint>
+#include <span>
 
 #include "mesh/mesh.hpp"
 #include "render/camera.hpp"
@@ -24,5 +27,25 @@ inline constexpr std::array<float, 3> kTongueRgb = {0.62f, 0.10f, 0.14f};
 inline constexpr std::array<unsigned char, 3> kBackgroundSrgb = {0xbf, 0xc9, 0xd4};
 
 PartStyle part_style(mesh::Part part, Camera camera);
+
+// A part's cut face in the midsagittal cutaway, as a textbook's section draws it: flat (unlit), opaque, in the
+// part's colour (part_style's, sRGB-encoded: the face's is the flesh of the head's cut), outlined in the same
+// colour darkened to kSectionOutlineShade.
+struct SectionStyle {
+  std::array<std::uint8_t, 3> cap_srgb;
+  std::array<std::uint8_t, 3> outline_srgb;
+};
+
+inline constexpr float kSectionOutlineShade = 0.45f;
+
+SectionStyle section_style(mesh::Part part);
+
+// The order the cutaway draws the cut faces in, each over the ones before: the face's flesh, then bone and
+// teeth, the palate and velum, the lips, and the tongue last, so that where the tongue touches (or, the
+// deformation being approximate, enters) the palate or the teeth it is the tongue that shows.
+std::span<const mesh::Part> section_order();
+
+// The 8-bit sRGB encoding of a linear colour channel in [0, 1].
+std::uint8_t srgb_byte(float linear);
 
 }  // namespace fayin::render

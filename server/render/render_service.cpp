@@ -46,6 +46,8 @@ struct RenderService::State {
       started.set_value(std::string("the renderer could not be created: ") + e.what());
       return;
     }
+    // Once per service: the sheets it draws have empty label strips (the constructor returns on set_value).
+    if (!renderer->labels_off_reason().empty()) spdlog::warn("event=sheet_labels_off reason=\"{}\"", renderer->labels_off_reason());
     started.set_value("");
     for (;;) {
       Job job;
@@ -163,15 +165,19 @@ void RenderService::frame_png(std::shared_ptr<const stream::Clip> clip, double t
 }
 
 void RenderService::sheet_png(std::shared_ptr<const stream::Clip> clip, std::function<void(RenderResult)> done) {
+  sheet_png(std::move(clip), std::vector<View>(kDefaultSheetViews.begin(), kDefaultSheetViews.end()), std::move(done));
+}
+
+void RenderService::sheet_png(std::shared_ptr<const stream::Clip> clip, std::vector<View> views, std::function<void(RenderResult)> done) {
   if (!clip) {
     done(std::unexpected(RenderError{RenderError::Kind::bad_request, "clip: none given"}));
     return;
   }
-  if (auto bad = check_sheet_request(*clip)) {
+  if (auto bad = check_sheet_request(*clip, views)) {
     done(std::unexpected(std::move(*bad)));
     return;
   }
-  state_->submit([clip = std::move(clip)](Renderer& r) { return r.sheet_png(*clip); }, done);
+  state_->submit([clip = std::move(clip), views = std::move(views)](Renderer& r) { return r.sheet_png(*clip, views); }, done);
 }
 
 }  // namespace fayin::render

@@ -1,6 +1,7 @@
 #pragma once
-// PNG snapshots of a clip on the server (docs/render.md): one frame in the front, side or both views, or the
-// clip's contact sheet (every phoneme segment's key frame, front above side). Rendering is headless EGL on
+// PNG snapshots of a clip on the server (docs/render.md): one frame in the front, side, mid (the midsagittal
+// cutaway) or both views, or the clip's contact sheet (every phoneme segment's key frame, labelled, by default
+// in the mid view). Rendering is headless EGL on
 // Mesa; the context belongs to one thread, so the service owns that thread and a bounded queue of jobs in
 // front of it. A full queue answers busy at once rather than letting requests wait without bound; a machine
 // without EGL answers unavailable, and everything else keeps working.
@@ -10,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "render/request.hpp"  // View, parse_view, view_name, RenderError, RenderResult, kMaxImageSide
 
@@ -48,8 +50,11 @@ class RenderService {
   // the two views side by side, each width / 2 wide.
   void frame_png(std::shared_ptr<const stream::Clip> clip, double t_s, View view, int width, int height,
                  std::function<void(RenderResult)> done);
-  // The contact sheet (sheet.hpp): one column per phoneme segment, its key frame's front view above its side view.
+  // The contact sheet (sheet.hpp): one column per phoneme segment, its label above its key frame's mid view
+  // (kDefaultSheetViews), or above a panel of each of views, top to bottom (a bad_request unless one to three of
+  // front, side and mid, each once).
   void sheet_png(std::shared_ptr<const stream::Clip> clip, std::function<void(RenderResult)> done);
+  void sheet_png(std::shared_ptr<const stream::Clip> clip, std::vector<View> views, std::function<void(RenderResult)> done);
 
  private:
   struct State;

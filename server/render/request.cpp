@@ -9,6 +9,7 @@ namespace fayin::render {
 std::optional<View> parse_view(std::string_view name) {
   if (name == "front") return View::front;
   if (name == "side") return View::side;
+  if (name == "mid") return View::mid;
   if (name == "both") return View::both;
   return std::nullopt;
 }
@@ -17,6 +18,7 @@ std::string_view view_name(View view) {
   switch (view) {
     case View::front: return "front";
     case View::side: return "side";
+    case View::mid: return "mid";
     case View::both: return "both";
   }
   return "both";

@@ -13,10 +13,12 @@ struct Clip;
 namespace fayin::render {
 
 // front: the face seen from in front; side: seen from the speaker's left, through the translucent cheek;
-// both: the two side by side (front left, side right), as the player shows them.
-enum class View { front, side, both };
+// mid: the midsagittal cutaway (the head cut at y = 0, its left half removed, the cut faces capped and outlined,
+// as a phonetics textbook draws the vocal tract; docs/render.md); both: front and side side by side (front
+// left, side right), as the player shows them.
+enum class View { front, side, mid, both };
 
-std::optional<View> parse_view(std::string_view name);  // "front" | "side" | "both"
+std::optional<View> parse_view(std::string_view name);  // "front" | "side" | "mid" | "both"
 std::string_view view_name(View view);
 
 struct RenderError {

@@ -5,8 +5,9 @@
    stage installs, or one those depend on (Depends/Pre-Depends, closed over the installed packages), or one of
    the slim image's own (the Essential packages and apt, with their dependencies). A library linked without
    its package added to the runtime stage fails here.
-2. The files fayin reads or loads at run time but ldd does not show (espeak-ng's voices, Unihan's readings, and
-   when it links EGL, Mesa's EGL vendor library and software rasterizer) are covered the same way.
+2. The files fayin reads or loads at run time but ldd does not show (espeak-ng's voices, Unihan's readings, the
+   sheet labels' font, and when it links EGL, Mesa's EGL vendor library and software rasterizer) are covered the
+   same way.
 3. Every name in the runtime list is a Debian 12 package (apt-cache show), and the build stage installs the build
    and run sections of deploy/debian-packages.txt (deploy/packages.sh), none of which is in its test section
    (which would install, say, Chromium into the image).
@@ -29,6 +30,7 @@ from fayin_process import Server, check, main
 RUNTIME_FILES = [
     ("espeak-ng's voices (cmn-latn-pinyin)", "/usr/lib/x86_64-linux-gnu/espeak-ng-data/cmn_dict"),
     ("Unihan readings (server/text/hanzi.hpp)", "/usr/share/unicode/Unihan_Readings.txt.bz2"),
+    ("the contact sheets' label font (server/render/label_font.hpp)", "/usr/share/fonts/truetype/wqy/wqy-microhei.ttc"),
 ]
 EGL_FILES = [
     ("Mesa's EGL vendor library, found by glvnd", "/usr/share/glvnd/egl_vendor.d/50_mesa.json"),

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 #include "support/paths.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "render/label_font.hpp"
 #include "render/png.hpp"
 #include "render/sheet.hpp"
 #include "render_fixture.hpp"
@@ -65,9 +67,52 @@ TEST_F(RenderCli, WritesAPngOfTheAskedSize) {
   ASSERT_EQ(s.exit_code, 0) << s.err;
   auto sheet_image = decode_png(read_file(sheet));
   ASSERT_TRUE(sheet_image) << sheet_image.error();
-  // zi: two segments (z, i), so two columns.
+  // zi: two segments (z, i), so two columns, each a label above the mid view.
   EXPECT_EQ(sheet_image->width, kSheetGutterPx + 2 * (kSheetCellWidth + kSheetGutterPx));
-  EXPECT_EQ(sheet_image->height, kSheetGutterPx + 2 * (kSheetCellHeight + kSheetGutterPx));
+  EXPECT_EQ(sheet_image->height, kSheetGutterPx + kSheetLabelHeight + kSheetCellHeight + kSheetGutterPx);
+}
+
+TEST_F(RenderCli, DrawsTheMidViewAndSheetsOfTheViewsAsked) {
+  FAYIN_REQUIRE_EGL();
+  const fs::path out = dir_ / "mid.png";
+  const CommandOutput r = fayin({"render", "zhi1", "--t", "0.1", "--view", "mid", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("mid view of 'zhi1'"), std::string::npos) << r.out;
+  auto image = decode_png(read_file(out));
+  ASSERT_TRUE(image) << image.error();
+  EXPECT_EQ(image->width, 640);
+  EXPECT_EQ(image->height, 480);
+  EXPECT_GT(render::testing::count_foreground(*image), 640 * 480 / 5);
+
+  const fs::path sheet = dir_ / "mid-front.png";
+  const CommandOutput s = fayin({"render", "zhi1", "--sheet", "--sheet-views", "mid,front", "--out", sheet.string()});
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_NE(s.out.find("mid,front"), std::string::npos) << s.out;
+  auto sheet_image = decode_png(read_file(sheet));
+  ASSERT_TRUE(sheet_image) << sheet_image.error();
+  EXPECT_EQ(sheet_image->height, kSheetGutterPx + kSheetLabelHeight + 2 * (kSheetCellHeight + kSheetGutterPx));
+}
+
+TEST_F(RenderCli, WithoutTheLabelFontTheSheetIsDrawnUnlabelledWithOneWarning) {
+  FAYIN_REQUIRE_EGL();
+  const fs::path out = dir_ / "unlabelled.png";
+  ::setenv(kLabelFontVariable, "/nonexistent/font.ttc", 1);
+  const CommandOutput r = fayin({"render", "zi1", "--sheet", "--out", out.string()});
+  ::unsetenv(kLabelFontVariable);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  int warnings = 0;
+  std::istringstream lines_of(r.err);
+  for (std::string line; std::getline(lines_of, line);) warnings += line.find("label") != std::string::npos ? 1 : 0;
+  EXPECT_EQ(warnings, 1) << r.err;
+  EXPECT_NE(r.err.find("fayin: warning: sheet drawn without labels: no label font: /nonexistent/font.ttc"), std::string::npos) << r.err;
+  auto image = decode_png(read_file(out));
+  ASSERT_TRUE(image) << image.error();
+  // The strips are there, empty.
+  int ink = 0;
+  for (int y = kSheetGutterPx; y < kSheetGutterPx + kSheetLabelHeight; ++y)
+    for (int x = kSheetGutterPx; x < kSheetGutterPx + kSheetCellWidth; ++x)
+      ink += std::equal(kSheetLabelRgba.begin(), kSheetLabelRgba.end(), image->rgba.begin() + long(image->offset(x, y))) ? 0 : 1;
+  EXPECT_EQ(ink, 0);
 }
 
 TEST_F(RenderCli, BadInputExitsTwoWithOneLineNamingIt) {
@@ -77,7 +122,11 @@ TEST_F(RenderCli, BadInputExitsTwoWithOneLineNamingIt) {
     std::string names;
   };
   std::vector<Case> cases = {
-      {{"render", "zi1", "--t", "0.1", "--view", "top", "--out", out}, "--view: 'top'"},
+      {{"render", "zi1", "--t", "0.1", "--view", "top", "--out", out}, "--view: 'top' is not one of front, side, mid, both"},
+      {{"render", "zi1", "--t", "0.1", "--view", "Mid", "--out", out}, "--view: 'Mid'"},
+      {{"render", "zi1", "--sheet", "--sheet-views", "top", "--out", out}, "--sheet-views: 'top' is not one of front, side, mid"},
+      {{"render", "zi1", "--sheet", "--sheet-views", "both", "--out", out}, "--sheet-views: 'both'"},
+      {{"render", "zi1", "--sheet", "--sheet-views", "mid,mid", "--out", out}, "--sheet-views: 'mid' is listed twice"},
       {{"render", "zi1", "--t", "0.1", "--width", "4000", "--out", out}, "--width: 4000"},
       {{"render", "zi1", "--out", out}, "--t: required"},
       {{"render", "zi1", "--t", "0.1", "--out", (dir_ / "no" / "such" / "x.png").string()}, "--out: "},
@@ -114,8 +163,8 @@ TEST(RenderHelp, TheHelpNamesTheRenderCommandAndItsOptions) {
   EXPECT_NE(top.out.find("render"), std::string::npos);
   const CommandOutput help = run_command(::fayin::testing::fayin_binary(), {"render", "--help"});
   EXPECT_EQ(help.exit_code, 0);
-  for (const char* option :
-       {"--t", "--view", "--out", "--width", "--height", "--sheet", "--speaker", "--model", "--db", "FAYIN_RENDER=off"})
+  for (const char* option : {"--t", "--view", "mid", "--out", "--width", "--height", "--sheet", "--sheet-views", "--speaker", "--model",
+                             "--db", "FAYIN_RENDER=off", "FAYIN_LABEL_FONT"})
     EXPECT_NE(help.out.find(option), std::string::npos) << option;
 }
 

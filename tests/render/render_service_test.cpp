@@ -14,6 +14,7 @@
 
 #include "render/png.hpp"
 #include "render/render_service.hpp"
+#include "render/sheet.hpp"
 #include "render_fixture.hpp"
 
 namespace fayin::render {
@@ -55,6 +56,21 @@ TEST(RenderService, RendersAFrameAndASheetOnItsThread) {
   auto sheet_png = sheet.future.get();
   ASSERT_TRUE(sheet_png) << sheet_png.error().message;
   EXPECT_TRUE(decode_png(*sheet_png));
+  // The mid view, and a sheet of other views than the default.
+  Answer mid, front_sheet;
+  service.frame_png(clip, 0.1, View::mid, 320, 240, mid.callback());
+  service.sheet_png(clip, {View::front, View::mid}, front_sheet.callback());
+  auto mid_png = mid.future.get();
+  ASSERT_TRUE(mid_png) << mid_png.error().message;
+  auto mid_image = decode_png(*mid_png);
+  ASSERT_TRUE(mid_image) << mid_image.error();
+  EXPECT_EQ(mid_image->width, 320);
+  auto two = front_sheet.future.get();
+  ASSERT_TRUE(two) << two.error().message;
+  auto two_image = decode_png(*two);
+  ASSERT_TRUE(two_image) << two_image.error();
+  auto one_image = decode_png(*sheet_png);
+  EXPECT_EQ(two_image->height - one_image->height, kSheetCellHeight + kSheetGutterPx) << "one more panel per column";
 }
 
 TEST(RenderService, AFullQueueAnswersBusyAtOnce) {
@@ -119,6 +135,11 @@ TEST(RenderService, BadRequestsAreAnsweredAtOnceNamingTheField) {
     EXPECT_EQ(r->error().kind, RenderError::Kind::bad_request);
     EXPECT_EQ(r->error().message.rfind(c.field, 0), 0u) << r->error().message;
   }
+  std::optional<RenderResult> bad_views;
+  service.sheet_png(clip, {View::both}, [&](RenderResult x) { bad_views = std::move(x); });
+  ASSERT_TRUE(bad_views.has_value() && !*bad_views) << "a sheet of bad views is answered at once";
+  EXPECT_EQ(bad_views->error().kind, RenderError::Kind::bad_request);
+  EXPECT_EQ(bad_views->error().message.rfind("sheet views: ", 0), 0u) << bad_views->error().message;
   std::optional<RenderResult> none;
   service.frame_png(nullptr, 0.0, View::front, 64, 64, [&](RenderResult x) { none = std::move(x); });
   ASSERT_TRUE(none.has_value() && !*none);

@@ -134,34 +134,35 @@ TEST(Renderer, ZiAndZhiDifferAroundTheTongueTipAndOneTextAlwaysRendersTheSame) {
   EXPECT_GT(inside, outside) << "inside " << inside << ", outside " << outside;
 }
 
-TEST(Renderer, TheContactSheetHasAFrontAndASideCellPerPhonemeSegment) {
+TEST(Renderer, TheContactSheetHasALabelledColumnPerPhonemeSegmentWithAPanelPerView) {
   FAYIN_REQUIRE_EGL();
   auto clip = make_clip("zhi1 zi1 a1");
   ASSERT_TRUE(clip);
   const std::size_t segments = clip->timeline.phonemes.size();
   ASSERT_GE(segments, 5u);  // zh, i, z, i, a
-  const SheetLayout layout = sheet_layout(*clip);
+  const std::vector<View> views = {View::front, View::side};
+  const SheetLayout layout = sheet_layout(*clip, views);
   ASSERT_EQ(layout.cells.size(), segments);
-  auto sheet = renderer()->render_sheet(*clip);
+  auto sheet = renderer()->render_sheet(*clip, views);
   ASSERT_TRUE(sheet) << sheet.error().message;
   EXPECT_EQ(sheet->width, layout.width);
   EXPECT_EQ(sheet->height, layout.height);
   EXPECT_EQ(layout.width, kSheetGutterPx + int(segments) * (kSheetCellWidth + kSheetGutterPx));
-  EXPECT_EQ(layout.height, kSheetGutterPx + 2 * (kSheetCellHeight + kSheetGutterPx));
+  EXPECT_EQ(layout.height, kSheetGutterPx + kSheetLabelHeight + 2 * (kSheetCellHeight + kSheetGutterPx));
   const int cell_area = kSheetCellWidth * kSheetCellHeight;
   for (const SheetCell& cell : layout.cells) {
     EXPECT_EQ(cell.frame, frame_at(*clip, clip->timeline.phonemes[cell.segment].key_s));
-    const int x = layout.cell_x(cell), y = layout.cell_y(cell);
-    const int front = count_foreground(*sheet, x, y, x + kSheetCellWidth, y + kSheetCellHeight);
-    const int y_side = y + kSheetCellHeight + kSheetGutterPx;
-    const int side = count_foreground(*sheet, x, y_side, x + kSheetCellWidth, y_side + kSheetCellHeight);
-    EXPECT_GT(front, cell_area / 5) << "front cell of segment " << cell.segment;
-    EXPECT_GT(side, cell_area / 5) << "side cell of segment " << cell.segment;
-    // The cell is the frame's render at the cell size.
-    auto alone =
-        renderer()->render_frame(*clip, clip->timeline.phonemes[cell.segment].key_s, View::side, kSheetCellWidth, kSheetCellHeight);
-    ASSERT_TRUE(alone);
-    EXPECT_EQ(count_foreground(*alone), side) << "segment " << cell.segment;
+    const int x = layout.cell_x(cell);
+    for (std::size_t k = 0; k < views.size(); ++k) {
+      const int y = layout.panel_y(cell, k);
+      const int panel = count_foreground(*sheet, x, y, x + kSheetCellWidth, y + kSheetCellHeight);
+      EXPECT_GT(panel, cell_area / 5) << view_name(views[k]) << " panel of segment " << cell.segment;
+      // The panel is the frame's render at the panel's size.
+      auto alone =
+          renderer()->render_frame(*clip, clip->timeline.phonemes[cell.segment].key_s, views[k], kSheetCellWidth, kSheetCellHeight);
+      ASSERT_TRUE(alone);
+      EXPECT_EQ(count_foreground(*alone), panel) << view_name(views[k]) << ", segment " << cell.segment;
+    }
   }
   // The gutter between the first two columns is the gutter colour from top to bottom.
   for (int y = 0; y < sheet->height; ++y) {
@@ -194,7 +195,8 @@ TEST(Renderer, RejectsTimesOutsideTheClipAndSizesOutsideTheLimits) {
 }
 
 TEST(RenderViews, ParseAndNameRoundTrip) {
-  for (View v : {View::front, View::side, View::both}) EXPECT_EQ(parse_view(view_name(v)), v);
+  for (View v : {View::front, View::side, View::mid, View::both}) EXPECT_EQ(parse_view(view_name(v)), v);
+  EXPECT_EQ(parse_view("mid"), View::mid);
   EXPECT_FALSE(parse_view("top"));
   EXPECT_FALSE(parse_view("Front"));
 }
