@@ -25,6 +25,7 @@ fayin_fuzz(obj fayin_mesh)
 fayin_fuzz(glb fayin_mesh)
 fayin_fuzz(head_manifest fayin_mesh fayin_store)
 fayin_fuzz(text fayin_text)
+fayin_fuzz(wav fayin_audio)
 fayin_fuzz(json_body fayin_http_core nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog SQLite::SQLite3)
 fayin_fuzz(http_request fayin_http Boost::headers)
 # The room state and the frame wire format are compiled in directly: their libraries (fayin_rooms, fayin_stream)
@@ -38,4 +39,4 @@ target_sources(frame_fuzz PRIVATE "${PROJECT_SOURCE_DIR}/server/stream/wire.cpp"
 add_executable(fuzz_make_seeds make_seeds.cpp "${PROJECT_SOURCE_DIR}/server/stream/wire.cpp"
   "${PROJECT_SOURCE_DIR}/server/stream/frame_codec.cpp")
 target_include_directories(fuzz_make_seeds PRIVATE "${PROJECT_SOURCE_DIR}/server")
-target_link_libraries(fuzz_make_seeds PRIVATE fayin_ema fayin_mesh meshoptimizer::meshoptimizer PkgConfig::MATIO)
+target_link_libraries(fuzz_make_seeds PRIVATE fayin_ema fayin_mesh fayin_audio meshoptimizer::meshoptimizer PkgConfig::MATIO)

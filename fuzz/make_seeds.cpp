@@ -8,12 +8,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <span>
 #include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "audio/wav.hpp"
 #include "ema/carstens_pos.hpp"
 #include "ema/est_track.hpp"
 #include "mesh/gltf.hpp"
@@ -129,6 +131,51 @@ void mview(const fs::path& file, matio_compression compression) {
   std::printf("%s: %ju bytes\n", file.c_str(), static_cast<std::uintmax_t>(fs::file_size(file)));
 }
 
+// A short mono 16-bit tone at rate_hz, as fayin writes its audio.
+std::string wav_tone(int rate_hz, int samples) {
+  fayin::audio::Audio a;
+  a.sample_rate_hz = rate_hz;
+  for (int i = 0; i < samples; ++i) a.samples.push_back(static_cast<std::int16_t>((i % 16) * 4096 - 32768));
+  return fayin::audio::encode_wav(a);
+}
+
+void put_u32_at(std::string& b, std::size_t at, std::uint32_t v) {
+  for (std::size_t i = 0; i < 4; ++i) b[at + i] = static_cast<char>((v >> (8 * i)) & 0xff);
+}
+
+// The writer's file with the chunks other writers add: an odd LIST (padded) before data, an id3 one after it.
+std::string wav_with_chunks() {
+  std::string b = wav_tone(16'000, 40);
+  b.insert(36, std::string("LIST\x05\0\0\0INFOa\0", 14));
+  b += std::string("id3 \x03\0\0\0ID3", 11);
+  put_u32_at(b, 4, static_cast<std::uint32_t>(b.size() - 8));
+  return b;
+}
+
+// The writer's header rewritten as WAVE_FORMAT_EXTENSIBLE, 2 channels of 24 bits at 48 kHz (what a phone may
+// upload); its 40-byte fmt chunk replaces the 16-byte one.
+std::string wav_extensible() {
+  std::string b = wav_tone(48'000, 60);  // 120 bytes of samples: 20 frames of 6 bytes
+  std::string fmt;
+  const auto u16 = [&](std::uint16_t v) { append<std::uint16_t>(fmt, v); };
+  const auto u32 = [&](std::uint32_t v) { append<std::uint32_t>(fmt, v); };
+  u16(fayin::audio::kWavFormatExtensible);
+  u16(2);
+  u32(48'000);
+  u32(48'000 * 6);
+  u16(6);
+  u16(24);
+  u16(22);                                                                   // cbSize
+  u16(24);                                                                   // valid bits
+  u32(0x3);                                                                  // left and right
+  fmt += std::string("\x01\0\0\0\0\0\x10\0\x80\0\0\xaa\0\x38\x9b\x71", 16);  // KSDATAFORMAT_SUBTYPE_PCM
+  std::string out = b.substr(0, 12) + "fmt ";
+  append<std::uint32_t>(out, static_cast<std::uint32_t>(fmt.size()));
+  out += fmt + b.substr(36);
+  put_u32_at(out, 4, static_cast<std::uint32_t>(out.size() - 8));
+  return out;
+}
+
 fayin::mesh::PartMesh tetrahedron(fayin::mesh::Part part, double x) {
   fayin::mesh::PartMesh m;
   m.part = part;
@@ -157,6 +204,19 @@ int main(int argc, char** argv) {
   put(corpus / "est" / "ascii", fayin::ema::est_ascii(est_track()));
   mview(corpus / "mview" / "mview-3records.mat", MAT_COMPRESSION_NONE);
   mview(corpus / "mview" / "mview-3records-zlib.mat", MAT_COMPRESSION_ZLIB);
+
+  put(corpus / "wav" / "mono16-8k", wav_tone(8'000, 64));
+  put(corpus / "wav" / "mono16-22k-written", wav_tone(22'050, 300));
+  put(corpus / "wav" / "list-and-id3-chunks", wav_with_chunks());
+  put(corpus / "wav" / "extensible-stereo24", wav_extensible());
+  for (const char* seed : {"mono16-8k", "mono16-22k-written", "list-and-id3-chunks", "extensible-stereo24"}) {
+    std::ifstream in(corpus / "wav" / seed, std::ios::binary);
+    const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (!fayin::audio::parse_wav(bytes)) {
+      std::fprintf(stderr, "fuzz_make_seeds: the seed wav %s does not parse\n", seed);
+      return 1;
+    }
+  }
 
   fayin::mesh::Head head;
   head.name = "fuzz";

@@ -17,10 +17,10 @@ cd "$root"
 # mview runs only when named: libmatio allocates and zero-fills whatever size a .mat declares before fayin sees the
 # variable, so within a minute the fuzzer makes a 2 KB file that takes seconds and gigabytes (fuzz/open/, and
 # docs/reliability.md, Fuzzing). It still finds real bugs in fayin's own MVIEW code when run by hand.
-all=(pos est labels ema_manifest obj glb head_manifest text json_body http_request room_message frame)
+all=(pos est labels ema_manifest obj glb head_manifest text json_body http_request room_message frame wav)
 harnesses=("${@:-${all[@]}}")
 declare -A dict=([pos]=pos [est]=est [labels]=labels [ema_manifest]=json [obj]=obj [glb]=glb [head_manifest]=json
-                 [text]=text [json_body]=json [http_request]=http [room_message]=json [frame]=frame)
+                 [text]=text [json_body]=json [http_request]=http [room_message]=json [frame]=frame [wav]=wav)
 
 [[ -f $build/build.ninja ]] || nice -n 5 cmake --preset fuzz >/dev/null
 nice -n 5 cmake --build --preset fuzz

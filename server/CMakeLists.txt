@@ -2,16 +2,18 @@
 #   text   (bzip2)                  pinyin + Hanzi front end, phoneme inventory
 #   synth  (text, Eigen)            sensors, dominance, blending, timing, trajectories
 #   ema    (synth, Eigen, matio, json)  EMA readers, manifests, head correction, key frames, RMS evaluation
-#   speech (synth, text, espeak)    espeak-ng audio + phoneme events, WAV io, event alignment
+#   audio  (the standard library)   the one WAV reader (uploads and files; fuzzed) and the writer of mono 16-bit audio
+#   speech (synth, text, audio, espeak)  espeak-ng audio + phoneme events, event alignment
 #   mesh   (synth, Eigen, json)     head parts, procedural default head, OBJ/glTF io, manifests
-#   store  (synth, text, ema, sqlite)  database, migrations, speakers, targets and recordings
+#   store  (synth, text, ema, sqlite)  database, migrations, speakers, targets, recordings, cached head weights
 #   auth   (store, text, sodium)    users, roles, argon2id passwords, sessions, child codes, rate limits, audit log
-#   records (store, auth, text)     children, error records, drills, assignments, plays; the §2 analysis
+#   records (store, auth, text, audio)  children, error records, drills, assignments, plays; the §2 analysis
 #   perception (store, text)        the §5 perception tests: statistics, seeded trial order, tests, answers, results
-#   deform (mesh, synth, store, sqlite; CGAL in one .cpp)  Sibson weights, DFFD frames, jaw, velum, weights cache
-#   pipeline (text, synth, speech)  text -> timeline -> trajectories, the one path every caller takes
+#   deform (mesh, synth, store; CGAL in one .cpp)  Sibson weights, DFFD frames, jaw, velum, weights cache (its SQL
+#                                   in store/head_weights.cpp: no SQLite here)
+#   pipeline (text, synth, speech, audio)  text -> timeline -> trajectories, the one path every caller takes
 #   report (pipeline, synth, json)  trajectories as CSV, JSON, SVG for the CLI and the API
-#   stream (mesh, deform, pipeline, store, report, meshoptimizer)  clips: synthesized, deformed, quantized, encoded
+#   stream (mesh, deform, pipeline, store, report, audio, meshoptimizer)  clips: synthesized, deformed, quantized, encoded
 #                                   once; their cache
 #   render (stream, mesh, EGL, GLESv2, PNG)  headless EGL snapshots and contact sheets of clips; the render thread
 #   http_core (json)                router, targets, JSON bodies, static files, MIME, origin rules (no Beast)
@@ -26,6 +28,7 @@ add_subdirectory(text)
 add_subdirectory(synth)
 add_subdirectory(ema)
 add_subdirectory(mesh)
+add_subdirectory(audio)
 add_subdirectory(speech)
 add_subdirectory(store)
 add_subdirectory(auth)

@@ -5,9 +5,9 @@
 #include <memory>
 #include <ostream>
 
+#include "audio/wav.hpp"
 #include "cli/command.hpp"
 #include "pipeline/utterance.hpp"
-#include "speech/wav.hpp"
 
 namespace fayin::cli {
 namespace {
@@ -25,10 +25,10 @@ CommandResult run_say(const SayArgs& a, std::ostream& out, std::ostream&) {
   auto utterance = pipeline::speak_utterance(request);
   if (!utterance)
     return std::unexpected(CommandError{utterance.error().bad_input ? kExitBadInput : kExitFailure, utterance.error().message});
-  if (auto ok = speech::write_wav(a.out_path, *utterance->audio); !ok)
+  if (auto ok = audio::write_wav(a.out_path, *utterance->audio); !ok)
     return std::unexpected(CommandError{kExitFailure, "--out: " + ok.error()});
   out << fmt::format("# {}: {:.3f} s, {} Hz; phoneme timeline (espeak-ng events): phoneme start_s end_s syllable pinyin\n", a.out_path,
-                     speech::duration_s(*utterance->audio), utterance->audio->sample_rate_hz);
+                     audio::duration_s(*utterance->audio), utterance->audio->sample_rate_hz);
   for (const synth::TimedPhoneme& p : utterance->timeline.phonemes)
     out << fmt::format("{}\t{:.3f}\t{:.3f}\t{}\t{}\n", p.phoneme, p.start_s, p.end_s, p.syllable,
                        utterance->syllables[static_cast<std::size_t>(p.syllable)].pinyin);

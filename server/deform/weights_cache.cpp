@@ -1,14 +1,13 @@
 #include "deform/weights_cache.hpp"
 
-#include <sqlite3.h>
-
 #include <fmt/format.h>
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <memory>
-#include <span>
+#include <utility>
 #include <vector>
+
+#include "store/head_weights.hpp"
 
 namespace fayin::deform {
 namespace {
@@ -33,22 +32,6 @@ struct Fnv1a {
   }
 };
 
-struct StmtCloser {
-  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
-};
-using Stmt = std::unique_ptr<sqlite3_stmt, StmtCloser>;
-
-store::StoreError sql_error(store::Database& db, std::string_view what) {
-  return store::StoreError{fmt::format("store: {}: {}: {}", db.name(), what, sqlite3_errmsg(db.handle()))};
-}
-
-std::expected<Stmt, store::StoreError> prepare(store::Database& db, std::string_view sql) {
-  sqlite3_stmt* raw = nullptr;
-  if (sqlite3_prepare_v2(db.handle(), sql.data(), static_cast<int>(sql.size()), &raw, nullptr) != SQLITE_OK)
-    return std::unexpected(sql_error(db, "head_weights"));
-  return Stmt(raw);
-}
-
 template <typename T>
 void append(std::vector<unsigned char>& out, const T* data, std::size_t n) {
   const auto* p = reinterpret_cast<const unsigned char*>(data);
@@ -69,17 +52,14 @@ std::string weights_key(const mesh::PartMesh& part, const PartControls& controls
 }
 
 std::expected<std::optional<SibsonWeights>, store::StoreError> WeightsCache::load(const std::string& key, int rows, int cols) {
-  auto stmt = prepare(*db_, "SELECT rows, cols, sibson, barycentric, nearest, weights FROM head_weights WHERE key = ?1");
-  if (!stmt) return std::unexpected(stmt.error());
-  sqlite3_stmt* s = stmt->get();
-  sqlite3_bind_text(s, 1, key.data(), static_cast<int>(key.size()), SQLITE_TRANSIENT);
-  const int rc = sqlite3_step(s);
-  if (rc == SQLITE_DONE) return std::nullopt;
-  if (rc != SQLITE_ROW) return std::unexpected(sql_error(*db_, "head_weights"));
-  if (sqlite3_column_int(s, 0) != rows || sqlite3_column_int(s, 1) != cols) return std::nullopt;  // a hash collision
+  auto row = store::load_head_weights(*db_, key);
+  if (!row) return std::unexpected(row.error());
+  if (!*row) return std::nullopt;
+  if ((*row)->rows != rows || (*row)->cols != cols) return std::nullopt;  // a hash collision
 
-  const auto* blob = static_cast<const unsigned char*>(sqlite3_column_blob(s, 5));
-  const auto size = static_cast<std::size_t>(sqlite3_column_bytes(s, 5));
+  const std::vector<unsigned char>& stored = (*row)->weights;
+  const unsigned char* blob = stored.data();
+  const std::size_t size = stored.size();
   std::int32_t header[3] = {};
   if (size < sizeof header || blob == nullptr) return std::nullopt;
   std::memcpy(header, blob, sizeof header);
@@ -114,9 +94,9 @@ std::expected<std::optional<SibsonWeights>, store::StoreError> WeightsCache::loa
     }
     if (!(std::abs(sum - 1.0) <= kRowSumTolerance)) return std::nullopt;
   }
-  w.sibson_count = static_cast<std::size_t>(sqlite3_column_int64(s, 2));
-  w.barycentric_count = static_cast<std::size_t>(sqlite3_column_int64(s, 3));
-  w.nearest_count = static_cast<std::size_t>(sqlite3_column_int64(s, 4));
+  w.sibson_count = static_cast<std::size_t>((*row)->sibson);
+  w.barycentric_count = static_cast<std::size_t>((*row)->barycentric);
+  w.nearest_count = static_cast<std::size_t>((*row)->nearest);
   return w;
 }
 
@@ -130,24 +110,14 @@ std::expected<void, store::StoreError> WeightsCache::save(const std::string& key
   append(blob, m.outerIndexPtr(), static_cast<std::size_t>(m.rows()) + 1);
   append(blob, m.innerIndexPtr(), static_cast<std::size_t>(m.nonZeros()));
   append(blob, m.valuePtr(), static_cast<std::size_t>(m.nonZeros()));
-  return db_->transaction([&]() -> std::expected<void, store::StoreError> {
-    auto stmt = prepare(*db_,
-                        "INSERT OR REPLACE INTO head_weights (key, part, rows, cols, sibson, barycentric, nearest, weights) "
-                        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
-    if (!stmt) return std::unexpected(stmt.error());
-    sqlite3_stmt* s = stmt->get();
-    const std::string_view name = part_name(part);
-    sqlite3_bind_text(s, 1, key.data(), static_cast<int>(key.size()), SQLITE_TRANSIENT);
-    sqlite3_bind_text(s, 2, name.data(), static_cast<int>(name.size()), SQLITE_STATIC);
-    sqlite3_bind_int64(s, 3, m.rows());
-    sqlite3_bind_int64(s, 4, m.cols());
-    sqlite3_bind_int64(s, 5, static_cast<sqlite3_int64>(w.sibson_count));
-    sqlite3_bind_int64(s, 6, static_cast<sqlite3_int64>(w.barycentric_count));
-    sqlite3_bind_int64(s, 7, static_cast<sqlite3_int64>(w.nearest_count));
-    sqlite3_bind_blob64(s, 8, blob.data(), blob.size(), SQLITE_STATIC);
-    if (sqlite3_step(s) != SQLITE_DONE) return std::unexpected(sql_error(*db_, "head_weights"));
-    return {};
-  });
+  store::HeadWeights row{std::string(part_name(part)),
+                         m.rows(),
+                         m.cols(),
+                         static_cast<std::int64_t>(w.sibson_count),
+                         static_cast<std::int64_t>(w.barycentric_count),
+                         static_cast<std::int64_t>(w.nearest_count),
+                         std::move(blob)};
+  return store::save_head_weights(*db_, key, row);
 }
 
 }  // namespace fayin::deform

@@ -1,6 +1,7 @@
 #pragma once
-// The cache of DFFD weights in the SQLite store (table head_weights, schema/003_head_weights.sql): binding a
-// 30k-vertex head takes seconds, so W is computed once per head and reused across restarts. Only whole-part
+// The cache of DFFD weights in the SQLite store (table head_weights, schema/003_head_weights.sql, kept by
+// store/head_weights.hpp; this file encodes W as its blob and checks what it loads): binding a 30k-vertex head
+// takes seconds, so W is computed once per head and reused across restarts. Only whole-part
 // weights of bind_head are cached; weights of other point sets (sibson_weights on arbitrary points, e.g. the
 // tests' probes) are not.
 #include <cstdint>

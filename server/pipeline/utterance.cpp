@@ -26,7 +26,7 @@ std::expected<void, PipelineError> check_rate(const UtteranceRequest& request) {
 
 // espeak starts speaking within ~10 ms and stops at its last phoneme; a clip starts and ends at rest, so
 // the audio gets the same silences the duration table uses and the timeline moves with it.
-void pad_with_silence(speech::Audio& audio, synth::Timeline& timeline) {
+void pad_with_silence(audio::Audio& audio, synth::Timeline& timeline) {
   const synth::TimingOptions silences;
   const auto lead = static_cast<std::size_t>(std::lround(silences.lead_silence_s * audio.sample_rate_hz));
   const auto tail = static_cast<std::size_t>(std::lround(silences.tail_silence_s * audio.sample_rate_hz));
@@ -38,7 +38,7 @@ void pad_with_silence(speech::Audio& audio, synth::Timeline& timeline) {
     p.end_s += shift_s;
     p.key_s += shift_s;
   }
-  timeline.duration_s = speech::duration_s(audio);
+  timeline.duration_s = audio::duration_s(audio);
 }
 
 // What espeak-ng's cmn-latn-pinyin voice reads: the tone-numbered pinyin, except that ê must be written
@@ -53,9 +53,9 @@ std::string espeak_input(const std::vector<text::Syllable>& syllables) {
 }
 
 // Appends one spoken chunk (its audio and aligned timeline) after what is already there.
-void append_chunk(speech::Audio& audio, synth::Timeline& timeline, const speech::Audio& chunk_audio, const synth::Timeline& chunk_timeline,
+void append_chunk(audio::Audio& audio, synth::Timeline& timeline, const audio::Audio& chunk_audio, const synth::Timeline& chunk_timeline,
                   int first_syllable) {
-  const double offset_s = speech::duration_s(audio);
+  const double offset_s = audio::duration_s(audio);
   if (audio.samples.empty()) audio.sample_rate_hz = chunk_audio.sample_rate_hz;
   audio.samples.insert(audio.samples.end(), chunk_audio.samples.begin(), chunk_audio.samples.end());
   for (synth::TimedPhoneme p : chunk_timeline.phonemes) {
@@ -72,7 +72,7 @@ void append_chunk(speech::Audio& audio, synth::Timeline& timeline, const speech:
 std::expected<void, PipelineError> time_with_espeak(const UtteranceRequest& request, Utterance& u, std::string& unaligned) {
   speech::SpeakOptions options;
   options.rate_wpm = static_cast<int>(std::lround(speech::kDefaultRateWpm * request.rate));
-  speech::Audio audio;
+  audio::Audio audio;
   synth::Timeline timeline;
   for (std::size_t first = 0; first < u.syllables.size(); first += kEspeakChunkSyllables) {
     const std::size_t last = std::min(u.syllables.size(), first + kEspeakChunkSyllables);
@@ -80,7 +80,7 @@ std::expected<void, PipelineError> time_with_espeak(const UtteranceRequest& requ
                                             u.syllables.begin() + static_cast<std::ptrdiff_t>(last));
     auto speech = speech::speak(espeak_input(chunk), options);
     if (!speech) return std::unexpected(PipelineError{false, speech.error()});
-    auto aligned = speech::align_events(chunk, speech->events, speech::duration_s(speech->audio));
+    auto aligned = speech::align_events(chunk, speech->events, audio::duration_s(speech->audio));
     if (!aligned) {
       unaligned = aligned.error();
       return {};

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "speech/wav.hpp"
+#include "audio/wav.hpp"
 #include "synth/speaker.hpp"
 #include "synth/synthesize.hpp"
 #include "synth/timeline.hpp"
@@ -30,7 +30,7 @@ struct Utterance {
   std::vector<text::Syllable> syllables;
   synth::Timeline timeline;
   TimingSource timing = TimingSource::table;  // what actually timed it
-  std::optional<speech::Audio> audio;         // set when espeak timed it
+  std::optional<audio::Audio> audio;          // set when espeak timed it
   synth::Trajectories trajectories;
   std::vector<std::string> warnings;  // e.g. espeak could not be aligned: default durations used
 };

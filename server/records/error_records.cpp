@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "audio/wav.hpp"
 #include "records/analysis.hpp"
 #include "records/records.hpp"
 #include "records/records_internal.hpp"
@@ -73,6 +74,11 @@ Result<RawStatement> prepare_raw(store::Database& db, std::string_view sql) {
 }
 
 }  // namespace
+
+Result<void> check_wav(std::string_view bytes) {
+  if (auto wav = audio::parse_wav(bytes, kMaxAudioBytes); !wav) return std::unexpected(bad_input("audio: " + wav.error()));
+  return {};
+}
 
 namespace detail {
 

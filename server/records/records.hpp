@@ -125,10 +125,9 @@ struct NewRecord {
 
 // Whether bytes are a WAV file the clinic can play back: RIFF/WAVE, a fmt chunk of PCM (format 1, or
 // WAVE_FORMAT_EXTENSIBLE with PCM) with 1-2 channels, 8-48 kHz, 8/16/24/32 bits, and a data chunk whose
-// size fits the file, at most kMaxAudioBytes in all. The message says what is wrong ("audio: not a RIFF/WAVE
-// file", "audio: 96000 Hz; 8000-48000 is supported"). Strict (wav.cpp): the RIFF size must equal the file's
-// size - 8; fmt comes before data, each once; odd chunks are padded (the last may lack its pad byte); data
-// holds a whole number of frames, at least one; other chunks are skipped.
+// size fits the file, at most kMaxAudioBytes in all: audio::parse_wav (audio/wav.hpp says how strict it is).
+// A bad_input error whose message says what is wrong ("audio: not a RIFF/WAVE file", "audio: 96000 Hz;
+// 8000-48000 is supported").
 Result<void> check_wav(std::string_view bytes);
 
 // Drills ----------------------------------------------------------------------------------------------------

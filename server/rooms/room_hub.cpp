@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <deque>
+#include <iterator>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
@@ -399,79 +401,105 @@ std::expected<ConnectionId, std::uint16_t> RoomHub::connect(std::int64_t room_id
   return id;
 }
 
+// A message's context for its handler: who sent it, over which connection, in which room, and when.
+struct RoomHub::Received {
+  std::map<std::int64_t, std::unique_ptr<Room>>::iterator room_it;
+  Room& room;
+  Room::Member& member;
+  Channel& channel;
+  ConnectionId id = 0;
+  std::weak_ptr<Connection> self;
+  std::int64_t now_ms = 0;
+  Outbox& out;
+
+  void reply(const json& j) { out.send(self, text_of(j)); }
+};
+
 void RoomHub::receive(ConnectionId id, std::string_view text) {
+  using Handler = void (RoomHub::*)(Received&, const json&);
+  static constexpr std::pair<std::string_view, Handler> kHandlers[] = {{"ping", &RoomHub::on_ping_locked},
+                                                                       {"control", &RoomHub::on_control_locked},
+                                                                       {"chat", &RoomHub::on_chat_locked},
+                                                                       {"report", &RoomHub::on_report_locked},
+                                                                       {"leave", &RoomHub::on_leave_locked}};
   Outbox out;
   {
     std::lock_guard lock(mutex_);
     const auto where = connections_.find(id);
     if (where == connections_.end()) return;  // closed meanwhile
     const auto it = rooms_.find(where->second.room_id);
-    Room& room = *it->second;
-    Room::Member& member = room.members.at(where->second.member);
-    const std::weak_ptr<Connection> self = member.connections.at(id);
-    const auto reply = [&](const json& j) { out.send(self, text_of(j)); };
-    const std::int64_t now = now_ms_();
+    Room::Member& member = it->second->members.at(where->second.member);
+    Received r{it, *it->second, member, where->second, id, member.connections.at(id), now_ms_(), out};
 
     json m;
     if (!http::find_nesting_over(text, kMaxMessageDepth)) m = json::parse(text, nullptr, false);
     if (m.is_discarded() || !m.is_object() || !m.contains("type") || !m["type"].is_string()) {
-      reply(error_message("bad_message", "a message is a JSON object with a string 'type', nested at most 4 deep"));
-    } else if (const std::string type = m["type"]; type == "ping") {
-      if (!m.contains("t") || !m["t"].is_number())
-        reply(error_message("bad_message", "ping: 't' (the client's clock, ms) must be a number"));
-      else
-        reply({{"type", "pong"}, {"t", m["t"]}, {"server_ms", now}});
-    } else if (type == "control") {
-      if (!room.is_owner(member)) {
-        reply(error_message("not_owner", "control: only the teacher who opened the room drives it"));
-      } else if (auto applied = apply_control(room.state, m, now); !applied) {
-        reply(error_message("bad_message", applied.error()));
-      } else {
-        room.last_activity_ms = now;
-        where->second.session.active = true;
-        out.to_room(room, text_of({{"type", "state"}, {"state", state_json(room.state)}, {"server_ms", now}}));
-      }
-    } else if (type == "chat") {
-      const std::size_t length = m.contains("text") && m["text"].is_string() ? code_points(m["text"].get_ref<const std::string&>()) : 0;
-      while (!member.chat_ms.empty() && now - member.chat_ms.front() >= 1000) member.chat_ms.pop_front();
-      if (length < 1 || length > kMaxChatCodePoints) {
-        reply(error_message("bad_message", fmt::format("chat: 'text' must be 1-{} characters", kMaxChatCodePoints)));
-      } else if (member.chat_ms.size() >= kChatPerSecond) {
-        // Not broadcast and not activity: a flood neither reaches the room nor keeps it from its idle close.
-        reply(error_message("rate_limited", fmt::format("chat: at most {} messages a second", kChatPerSecond)));
-      } else {
-        member.chat_ms.push_back(now);
-        const json said = {{"type", "chat"},
-                           {"from", {{"member", member.id}, {"name", member.name}, {"as", member.as}}},
-                           {"text", m["text"]},
-                           {"at_ms", now}};
-        room.chat.push_back(said);
-        if (room.chat.size() > kChatHistory) room.chat.pop_front();
-        room.last_activity_ms = now;
-        where->second.session.active = true;
-        out.to_room(room, text_of(said));
-      }
-    } else if (type == "report") {
-      const json* f = m.contains("frame") ? &m["frame"] : nullptr;
-      if (!f || !f->is_number_integer() || f->get<std::int64_t>() < 0) {
-        reply(error_message("bad_message", "report: 'frame' must be an integer >= 0"));
-      } else {
-        member.frame = f->get<std::int64_t>();
-        presence_locked(room, out, false);
-      }
-    } else if (type == "leave") {
-      if (room.is_owner(member)) {
-        close_locked(it, CloseReason::teacher_left, member.user_id, out);
-      } else {
-        out.close(self, kCloseNormal, "left");
-        drop_connection_locked(room, id, out);
-      }
+      r.reply(error_message("bad_message", "a message is a JSON object with a string 'type', nested at most 4 deep"));
     } else {
-      reply(error_message("bad_message", fmt::format("unknown message type '{}'", type.substr(0, 32))));
+      const std::string& type = m["type"].get_ref<const std::string&>();
+      const auto handler = std::find_if(std::begin(kHandlers), std::end(kHandlers), [&](const auto& h) { return h.first == type; });
+      if (handler == std::end(kHandlers))
+        r.reply(error_message("bad_message", fmt::format("unknown message type '{}'", type.substr(0, 32))));
+      else
+        (this->*handler->second)(r, m);
     }
     post_locked(out);
   }
   finish(out);
+}
+
+// {type: ping, t}: answered at once with the client's t and the server's clock, for the client's offset estimate.
+void RoomHub::on_ping_locked(Received& r, const json& m) {
+  if (!m.contains("t") || !m["t"].is_number())
+    return r.reply(error_message("bad_message", "ping: 't' (the client's clock, ms) must be a number"));
+  r.reply({{"type", "pong"}, {"t", m["t"]}, {"server_ms", r.now_ms}});
+}
+
+// {type: control, ...}: the owner's change of the shared state, broadcast to the room.
+void RoomHub::on_control_locked(Received& r, const json& m) {
+  if (!r.room.is_owner(r.member)) return r.reply(error_message("not_owner", "control: only the teacher who opened the room drives it"));
+  if (auto applied = apply_control(r.room.state, m, r.now_ms); !applied) return r.reply(error_message("bad_message", applied.error()));
+  r.room.last_activity_ms = r.now_ms;
+  r.channel.session.active = true;
+  r.out.to_room(r.room, text_of({{"type", "state"}, {"state", state_json(r.room.state)}, {"server_ms", r.now_ms}}));
+}
+
+// {type: chat, text}: any member's line, kept in the room's history and broadcast, at most kChatPerSecond a second.
+void RoomHub::on_chat_locked(Received& r, const json& m) {
+  Room::Member& member = r.member;
+  const std::size_t length = m.contains("text") && m["text"].is_string() ? code_points(m["text"].get_ref<const std::string&>()) : 0;
+  while (!member.chat_ms.empty() && r.now_ms - member.chat_ms.front() >= 1000) member.chat_ms.pop_front();
+  if (length < 1 || length > kMaxChatCodePoints)
+    return r.reply(error_message("bad_message", fmt::format("chat: 'text' must be 1-{} characters", kMaxChatCodePoints)));
+  // Not broadcast and not activity: a flood neither reaches the room nor keeps it from its idle close.
+  if (member.chat_ms.size() >= kChatPerSecond)
+    return r.reply(error_message("rate_limited", fmt::format("chat: at most {} messages a second", kChatPerSecond)));
+  member.chat_ms.push_back(r.now_ms);
+  const json said = {{"type", "chat"},
+                     {"from", {{"member", member.id}, {"name", member.name}, {"as", member.as}}},
+                     {"text", m["text"]},
+                     {"at_ms", r.now_ms}};
+  r.room.chat.push_back(said);
+  if (r.room.chat.size() > kChatHistory) r.room.chat.pop_front();
+  r.room.last_activity_ms = r.now_ms;
+  r.channel.session.active = true;
+  r.out.to_room(r.room, text_of(said));
+}
+
+// {type: report, frame}: the frame a member's player shows, passed on in presence.
+void RoomHub::on_report_locked(Received& r, const json& m) {
+  const json* f = m.contains("frame") ? &m["frame"] : nullptr;
+  if (!f || !f->is_number_integer() || f->get<std::int64_t>() < 0)
+    return r.reply(error_message("bad_message", "report: 'frame' must be an integer >= 0"));
+  r.member.frame = f->get<std::int64_t>();
+  presence_locked(r.room, r.out, false);
+}
+
+// {type: leave}: the owner's leave closes the room (teacher_left); anyone else's closes this connection alone.
+void RoomHub::on_leave_locked(Received& r, const json&) {
+  if (r.room.is_owner(r.member)) return close_locked(r.room_it, CloseReason::teacher_left, r.member.user_id, r.out);
+  r.out.close(r.self, kCloseNormal, "left");
+  drop_connection_locked(r.room, r.id, r.out);
 }
 
 // Forgets a connection (its close, if any, is the caller's): the owner's last one starts the grace.

@@ -208,6 +208,13 @@ class RoomHub {
  private:
   struct Room;
   struct Outbox;
+  struct Received;  // a message's room, member, connection and clock, for its handler
+  // The handlers of receive(), one per message type, called under the lock.
+  void on_ping_locked(Received& r, const nlohmann::json& message);
+  void on_control_locked(Received& r, const nlohmann::json& message);
+  void on_chat_locked(Received& r, const nlohmann::json& message);
+  void on_report_locked(Received& r, const nlohmann::json& message);
+  void on_leave_locked(Received& r, const nlohmann::json& message);
   void post_locked(Outbox& out);
   void finish(Outbox& out);
   void drop_connection_locked(Room& room, ConnectionId id, Outbox& out);

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "speech/wav.hpp"
+#include "audio/wav.hpp"
 
 namespace fayin::speech {
 
@@ -49,7 +49,7 @@ struct PhonemeEvent {
 };
 
 struct Speech {
-  Audio audio;                       // mono 16-bit at espeak's rate (22,050 Hz)
+  audio::Audio audio;                // mono 16-bit at espeak's rate (22,050 Hz)
   std::vector<PhonemeEvent> events;  // phoneme events and markers, as reported
 };
 

@@ -1,10 +1,12 @@
-# The SQLite store: connection, migrations (schema/*.sql compiled in), speakers and their targets.
+# The SQLite store: connection, migrations (schema/*.sql compiled in), speakers and their targets, recordings,
+# the cached head weights.
 add_library(fayin_store STATIC
   database.cpp
   migrations.cpp
   speakers.cpp
   default_speaker.cpp
-  recordings.cpp)
+  recordings.cpp
+  head_weights.cpp)
 target_include_directories(fayin_store PUBLIC "${PROJECT_SOURCE_DIR}/server")
 target_link_libraries(fayin_store PUBLIC fayin_synth fayin_text fayin_ema SQLite::SQLite3)
 file(GLOB FAYIN_MIGRATIONS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/schema/[0-9][0-9][0-9]_*.sql")

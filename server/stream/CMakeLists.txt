@@ -11,4 +11,4 @@ add_library(fayin_stream STATIC
   clip_cache.cpp)
 target_include_directories(fayin_stream PUBLIC "${PROJECT_SOURCE_DIR}/server")
 target_link_libraries(fayin_stream PUBLIC fayin_mesh fayin_deform fayin_pipeline fayin_store Eigen3::Eigen
-  PRIVATE fayin_report meshoptimizer::meshoptimizer fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE fayin_report fayin_audio meshoptimizer::meshoptimizer fmt::fmt nlohmann_json::nlohmann_json)

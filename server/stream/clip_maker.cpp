@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "audio/wav.hpp"
 #include "deform/weights_cache.hpp"
 #include "ema/evaluate.hpp"
 #include "mesh/default_head.hpp"
@@ -536,7 +537,7 @@ std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make(const Clip
   clip->timing = utterance->timing;
   clip->warnings = utterance->warnings;
   clip->keyframe_interval = keyframe_interval(r.fps);
-  if (utterance->audio) clip->wav = speech::encode_wav(*utterance->audio);
+  if (utterance->audio) clip->wav = audio::encode_wav(*utterance->audio);
   {
     std::ostringstream json;
     report::write_json(json, report::TrajectoryReport{*utterance, *speaker, r.text, r.model});

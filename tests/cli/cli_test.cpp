@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "speech/wav.hpp"
+#include "audio/wav.hpp"
 #include "support/run_command.hpp"
 #include "synth/sensors.hpp"
 
@@ -261,10 +261,10 @@ TEST_F(CliTest, SayWritesAudibleMandarinAndItsTimeline) {
   const auto wav = (dir_ / "zhichi.wav").string();
   const auto r = fayin({"say", "zhī chī", "--out", wav});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  auto audio = speech::read_wav(wav);
+  auto audio = audio::read_wav(wav);
   ASSERT_TRUE(audio.has_value()) << audio.error();
   EXPECT_EQ(audio->sample_rate_hz, 22050);
-  EXPECT_GT(speech::duration_s(*audio), 0.4);
+  EXPECT_GT(audio::duration_s(*audio), 0.4);
   double energy = 0;
   for (std::int16_t s : audio->samples) energy += static_cast<double>(s) * s;
   const double rms = std::sqrt(energy / static_cast<double>(audio->samples.size()));

@@ -45,6 +45,24 @@ TEST(CheckWav, AcceptsExtensiblePcmAndRefusesExtensibleFloat) {
   EXPECT_EQ(refusal(short_ext), "audio: extensible fmt chunk of 16 bytes, 40 are required");
 }
 
+TEST(CheckWav, RefusesFmtChunksOfAnotherSizeThanTheirFormatHas) {
+  // PCM: the 16 bytes of PCMWAVEFORMAT, or 18 with an empty cbSize.
+  const std::string pcm = fmt_body({});
+  EXPECT_TRUE(check_wav(riff(chunk("fmt ", pcm + std::string(2, '\0')) + chunk("data", samples({})))).has_value());
+  EXPECT_EQ(refusal(riff(chunk("fmt ", pcm + std::string("\x02\0xx", 4)) + chunk("data", samples({})))),
+            "audio: PCM fmt chunk of 20 bytes, 16 or 18 are required");
+  EXPECT_EQ(refusal(riff(chunk("fmt ", pcm + std::string("\x02\0", 2)) + chunk("data", samples({})))),
+            "audio: PCM fmt extension of 2 bytes, 0 are required");
+  // Extensible: 40 bytes, of which cbSize says 22.
+  const std::string ext = fmt_body(WavSpec{0xFFFE});
+  EXPECT_EQ(refusal(riff(chunk("fmt ", ext + "xx") + chunk("data", samples({})))),
+            "audio: extensible fmt chunk of 42 bytes, 40 are required");
+  std::string short_extra = ext;
+  short_extra[16] = 20;
+  EXPECT_EQ(refusal(riff(chunk("fmt ", short_extra) + chunk("data", samples({})))),
+            "audio: extensible fmt extension of 20 bytes, 22 are required");
+}
+
 TEST(CheckWav, SkipsOtherChunksAndPadsOddOnes) {
   // A LIST chunk of odd size (padded) before fmt, another after data: both skipped.
   const std::string list = chunk("LIST", "INFOabc");

@@ -1,3 +1,3 @@
 fayin_add_test(speech_tests
-  SOURCES align_test.cpp espeak_test.cpp wav_test.cpp
+  SOURCES align_test.cpp espeak_test.cpp
   LIBS fayin_speech)

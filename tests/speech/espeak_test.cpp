@@ -43,7 +43,7 @@ std::vector<std::string> names(const std::vector<PhonemeEvent>& events) {
   return out;
 }
 
-double rms(const Audio& a) {
+double rms(const audio::Audio& a) {
   double sum = 0;
   for (std::int16_t s : a.samples) sum += static_cast<double>(s) * s;
   return a.samples.empty() ? 0 : std::sqrt(sum / static_cast<double>(a.samples.size()));
