@@ -20,7 +20,7 @@ elseif(DEFINED ENV{XDG_CACHE_HOME})
 else()
   set(fayin_ccache_dir "$ENV{HOME}/.cache/fayin-ccache")
 endif()
-# 3 presets at about 1-2 GB each (compressed); ccache evicts the oldest past this.
+# The ci, asan and fuzz presets took 0.39 GB together (compressed, 2026-12-23); ccache evicts the oldest past this.
 set(fayin_ccache_max_size "12G")
 set(CMAKE_CXX_COMPILER_LAUNCHER
     "${CMAKE_COMMAND}" -E env "CCACHE_DIR=${fayin_ccache_dir}" "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}"

@@ -12,6 +12,8 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 
+# The cache cmake/ccache.cmake compiles into (the same rule), for this run's statistics.
+ccache_dir=${FAYIN_CCACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/fayin-ccache}
 phases=()
 phase_name="" phase_start=$SECONDS
 phase() {
@@ -25,14 +27,14 @@ summary() {
   echo "test.sh: phase times"
   printf '  %s\n' "${phases[@]}"
   printf '%8d s  in all, %s\n' "$SECONDS" "$([ "$status" -eq 0 ] && echo "all passed" || echo "FAILED (exit $status)")"
-  if command -v ccache >/dev/null && [ -d "${FAYIN_CCACHE_DIR:-$HOME/.cache/fayin-ccache}" ]; then
-    CCACHE_DIR=${FAYIN_CCACHE_DIR:-$HOME/.cache/fayin-ccache} ccache --show-stats 2>/dev/null |
+  if command -v ccache >/dev/null && [ -d "$ccache_dir" ]; then
+    CCACHE_DIR=$ccache_dir ccache --show-stats 2>/dev/null |
       grep -E '^\s*(Hits|Misses|Cache size)' | sed 's/^/  ccache: /' || true
   fi
 }
 trap summary EXIT
 # The statistics printed at the end are this run's.
-if command -v ccache >/dev/null; then CCACHE_DIR=${FAYIN_CCACHE_DIR:-$HOME/.cache/fayin-ccache} ccache --zero-stats >/dev/null 2>&1 || true; fi
+if command -v ccache >/dev/null; then CCACHE_DIR=$ccache_dir ccache --zero-stats >/dev/null 2>&1 || true; fi
 
 phase "install"
 bash "$root/deploy/install.sh"
