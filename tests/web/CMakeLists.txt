@@ -9,11 +9,18 @@ if(NOT FAYIN_NODE)
   return()
 endif()
 
-foreach(name player pair child accounts records room perception)
+foreach(name player pair child accounts records room perception pages)
   add_test(NAME browser_${name} COMMAND "${FAYIN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/${name}.test.mjs")
   set_tests_properties(browser_${name} PROPERTIES
     ENVIRONMENT "FAYIN_BINARY=$<TARGET_FILE:fayin>;FAYIN_SOURCE_DIR=${PROJECT_SOURCE_DIR};FAYIN_ARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}"
     SKIP_RETURN_CODE 77
     RUN_SERIAL TRUE
     TIMEOUT 300)
+endforeach()
+
+# The web client's source read by node alone, no browser and no server (string tables, the import map): quick, so
+# neither serial nor given the server's environment.
+foreach(name strings importmap)
+  add_test(NAME browser_${name} COMMAND "${FAYIN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/${name}.test.mjs")
+  set_tests_properties(browser_${name} PROPERTIES TIMEOUT 60)
 endforeach()

@@ -3,138 +3,20 @@
 // is signed in is told the page is for administrators; nobody signed in is sent to sign in. ?limit=N sets
 // the audit page size (default 100).
 
-import { t, registerStrings, applyI18n, wireLanguageToggle } from './ui/i18n.js';
+import './ui/header.js';
+import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest, describeError, goToSignIn, renderSessionBar, requireSession, roleName } from './ui/session.js';
+import { renderStaffNav } from './ui/staff.js';
+import * as strings from './strings/admin.js';
 
 const kAuditPage = 100;
 const kMaxAuditPage = 1000;  // the server's kMaxAuditPage
 
-registerStrings({
-  en: {
-    'admin.title': 'Administration',
-    'admin.language': 'Language',
-    'admin.player': 'Player',
-    'admin.children': 'Children',
-    'admin.loading': 'Loading…',
-    'admin.forbiddenTitle': 'Administrators only',
-    'admin.forbidden': 'This page is for administrators only. Sign in as an administrator to manage users and read the audit log.',
-    'admin.backToPlayer': 'Back to the player',
-    'admin.users': 'Users',
-    'admin.colName': 'Name',
-    'admin.colRole': 'Role',
-    'admin.colCreated': 'Created',
-    'admin.colStatus': 'Status',
-    'admin.colAction': 'Action',
-    'admin.enabled': 'active',
-    'admin.disabledState': 'disabled',
-    'admin.mustChange': 'one-time password not yet changed',
-    'admin.you': '(you)',
-    'admin.disable': 'Disable',
-    'admin.enable': 'Enable',
-    'admin.disableLabel': 'Disable {name}',
-    'admin.enableLabel': 'Enable {name}',
-    'admin.noUsers': 'No users.',
-    'admin.addTitle': 'Add a user',
-    'admin.newName': 'User name',
-    'admin.newRole': 'Role',
-    'admin.add': 'Add user',
-    'admin.adding': 'Adding…',
-    'admin.nameRule': 'A login, not a legal name: lower-case letters a–z, digits 0–9, “.”, “_” or “-” (for example ms.li).',
-    'admin.nameEmpty': 'Type a user name first.',
-    'admin.otpTitle': 'One-time password for {name}',
-    'admin.otpOnce': 'Give this one-time password to the user. It is shown only now and cannot be read again later. It must be changed at the first sign-in.',
-    'admin.copy': 'Copy',
-    'admin.copied': 'Copied.',
-    'admin.copyFailed': 'Copying is not allowed here; select the password and copy it by hand.',
-    'admin.otpDone': 'I have noted it down',
-    'admin.audit': 'Audit log',
-    'admin.auditNote': 'Newest first. Ids only: the log never holds names of children, texts or recordings.',
-    'admin.colTime': 'Time',
-    'admin.colActor': 'Who',
-    'admin.colActionDone': 'Action',
-    'admin.colObject': 'Object',
-    'admin.colAddress': 'Address',
-    'admin.system': 'system / command line',
-    'admin.unknownUser': 'user {id}',
-    'admin.refresh': 'Newest entries',
-    'admin.older': 'Older entries',
-    'admin.auditEnd': 'No older entries.',
-    'admin.auditEmpty': 'The log is empty.',
-  },
-  zh: {
-    'admin.title': '管理',
-    'admin.language': '语言',
-    'admin.player': '发音演示',
-    'admin.children': '儿童',
-    'admin.loading': '正在加载…',
-    'admin.forbiddenTitle': '仅限管理员',
-    'admin.forbidden': '此页面仅供管理员使用。请以管理员身份登录，以管理用户和查看审计日志。',
-    'admin.backToPlayer': '返回发音演示',
-    'admin.users': '用户',
-    'admin.colName': '用户名',
-    'admin.colRole': '角色',
-    'admin.colCreated': '创建时间',
-    'admin.colStatus': '状态',
-    'admin.colAction': '操作',
-    'admin.enabled': '启用',
-    'admin.disabledState': '已停用',
-    'admin.mustChange': '尚未更改一次性密码',
-    'admin.you': '（您）',
-    'admin.disable': '停用',
-    'admin.enable': '启用',
-    'admin.disableLabel': '停用 {name}',
-    'admin.enableLabel': '启用 {name}',
-    'admin.noUsers': '没有用户。',
-    'admin.addTitle': '添加用户',
-    'admin.newName': '用户名',
-    'admin.newRole': '角色',
-    'admin.add': '添加用户',
-    'admin.adding': '正在添加…',
-    'admin.nameRule': '登录名，而非真实姓名：小写字母 a–z、数字 0–9、“.”、“_” 或 “-”（例如 ms.li）。',
-    'admin.nameEmpty': '请先输入用户名。',
-    'admin.otpTitle': '{name} 的一次性密码',
-    'admin.otpOnce': '请把这个一次性密码交给该用户。它只在此刻显示，之后无法再次查看。首次登录时必须更改。',
-    'admin.copy': '复制',
-    'admin.copied': '已复制。',
-    'admin.copyFailed': '此处不允许复制，请手动选中密码并复制。',
-    'admin.otpDone': '我已记下',
-    'admin.audit': '审计日志',
-    'admin.auditNote': '最新的在前。只记录编号：日志中从不包含儿童姓名、文本或录音。',
-    'admin.colTime': '时间',
-    'admin.colActor': '操作者',
-    'admin.colActionDone': '操作',
-    'admin.colObject': '对象',
-    'admin.colAddress': '地址',
-    'admin.system': '系统 / 命令行',
-    'admin.unknownUser': '用户 {id}',
-    'admin.refresh': '最新记录',
-    'admin.older': '更早的记录',
-    'admin.auditEnd': '没有更早的记录。',
-    'admin.auditEmpty': '日志为空。',
-    // The audit log's words (docs/accounts.md); the English word stays beside the translation.
-    'audit.action.login': '登录',
-    'audit.action.logout': '退出登录',
-    'audit.action.login_failed': '登录失败',
-    'audit.action.create': '创建',
-    'audit.action.read': '读取',
-    'audit.action.update': '修改',
-    'audit.action.change_password': '更改密码',
-    'audit.action.disable': '停用',
-    'audit.action.enable': '启用',
-    'audit.action.delete': '删除',
-    'audit.action.export': '导出',
-    'audit.kind.user': '用户',
-    'audit.kind.session': '会话',
-    'audit.kind.child': '儿童',
-    'audit.kind.record': '记录',
-    'audit.kind.drill': '练习',
-    'audit.kind.child_code': '儿童登录码',
-  },
-});
+registerStrings(strings);
 
 const $ = (id) => document.getElementById(id);
 const ui = {
-  status: $('admin-status'), message: $('admin-message'), sessionBar: $('session-bar'),
+  status: $('admin-status'), message: $('admin-message'), sessionBar: $('session-bar'), nav: $('staff-nav'),
   forbidden: $('forbidden'), content: $('admin-content'),
   usersBody: document.querySelector('#users-table tbody'), usersMessage: $('users-message'),
   addForm: $('add-user-form'), newName: $('new-user-name'), newRole: $('new-user-role'), addSubmit: $('add-user-submit'),
@@ -412,7 +294,7 @@ function showForbidden() {
 }
 
 function wireLanguage() {
-  wireLanguageToggle(() => {
+  onLangChange(() => {
     for (const [el, render] of state.messages) el.textContent = render();
     if (state.session?.allowed) {
       renderUsers();
@@ -436,6 +318,7 @@ async function init() {
   if (!session) return;  // on the way to the sign-in page
   state.session = session;
   renderSessionBar(ui.sessionBar, session);
+  renderStaffNav(ui.nav, session, '/admin.html');
   ui.status.hidden = true;
   if (!session.allowed) return showForbidden();
 

@@ -3,137 +3,18 @@
 // compare two syllables side by side in pair mode. The components come from ./ui/; this file wires them to
 // the players and the page's controls.
 
+import './ui/header.js';
 import { Player } from './player.js';
 import { Pair, fillPairSelect } from './pair.js';
-import { t, registerStrings, applyI18n, onLangChange, wireLanguageToggle } from './ui/i18n.js';
+import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { renderDecomposition, toneMarked } from './ui/decomposition.js';
 import { createTimeline } from './ui/timeline.js';
 import { createTrajectoriesPanel } from './ui/trajectories.js';
 import { fetchLibrary } from './ui/library.js';
 import { renderSessionBar, requireSession } from './ui/session.js';
+import * as strings from './strings/app.js';
 
-registerStrings({
-  en: {
-    'app.tagline': 'See how Mandarin sounds are made',
-    'app.language': 'Language',
-    'app.childMode': 'Child mode',
-    'app.children': 'Children',
-    'app.textLabel': 'Pinyin (tone marks or numbers) or Hanzi',
-    'app.textPlaceholder': 'zhī, zhi1 or 知',
-    'app.show': 'Show',
-    'app.pair': 'Pair',
-    'app.pairPanel': 'Compare two syllables',
-    'app.pairChoose': 'Minimal pair',
-    'app.pairChooseOption': 'choose a pair…',
-    'app.pairLeft': 'Left',
-    'app.pairRight': 'Right',
-    'app.pairShow': 'Compare',
-    'app.sound': 'Sound from',
-    'app.soundLeft': 'left',
-    'app.soundRight': 'right',
-    'app.soundBoth': 'both',
-    'app.ghostLegend': 'blue: the other head’s tongue',
-    'app.stage': 'Talking head',
-    'app.transport': 'Playback',
-    'app.play': 'Play',
-    'app.pause': 'Pause',
-    'app.scrubber': 'Frame',
-    'app.speed': 'Speed',
-    'app.loop': 'Loop',
-    'app.estimated': 'estimated targets',
-    'app.estimatedNote': 'This speaker’s articulator targets are engineering estimates, not measurements.',
-    'app.parts': 'Parts',
-    'app.visible': 'show {part}',
-    'app.opacity': 'opacity of {part}',
-    'app.resetView': 'Reset view',
-    'app.keys': 'Keyboard',
-    'app.keyPlay': 'play / pause',
-    'app.keyStep': 'one frame back / forward',
-    'app.keySpeed': 'speed 0.25× / 0.5× / 1×',
-    'app.keyLoop': 'loop on / off',
-    'app.keyPair': 'pair mode',
-    'app.keyReset': 'reset view',
-    'app.trajectories': 'Sensor trajectories',
-    'app.frame': 'frame {index} / {last} · {ms} ms',
-    'app.loading': 'Loading…',
-    'app.emptyText': 'Type a syllable first, e.g. zhī.',
-    'app.pairEmpty': 'Type both texts of the pair.',
-    'app.libraryFailed': 'The pair list cannot be loaded: {detail}',
-    'app.noPair': 'There is no pair “{id}” in the library.',
-    'app.headFailed': 'The head cannot be shown: {detail}',
-    'app.viewFront': 'front',
-    'app.viewSide': 'side',
-    'part.face': 'face',
-    'part.upper_lip': 'upper lip',
-    'part.lower_lip': 'lower lip',
-    'part.upper_teeth': 'upper teeth',
-    'part.lower_teeth': 'lower teeth',
-    'part.jaw': 'jaw',
-    'part.tongue': 'tongue',
-    'part.hard_palate': 'hard palate',
-    'part.velum': 'velum (soft palate)',
-  },
-  zh: {
-    'app.tagline': '看清普通话的发音动作',
-    'app.language': '语言',
-    'app.childMode': '儿童模式',
-    'app.children': '儿童',
-    'app.textLabel': '拼音（声调符号或数字）或汉字',
-    'app.textPlaceholder': 'zhī、zhi1 或 知',
-    'app.show': '显示',
-    'app.pair': '对比',
-    'app.pairPanel': '对比两个音节',
-    'app.pairChoose': '最小对立对',
-    'app.pairChooseOption': '选择一对…',
-    'app.pairLeft': '左',
-    'app.pairRight': '右',
-    'app.pairShow': '对比',
-    'app.sound': '声音来自',
-    'app.soundLeft': '左边',
-    'app.soundRight': '右边',
-    'app.soundBoth': '两边',
-    'app.ghostLegend': '蓝色：另一个头像的舌头',
-    'app.stage': '发音头像',
-    'app.transport': '播放',
-    'app.play': '播放',
-    'app.pause': '暂停',
-    'app.scrubber': '帧',
-    'app.speed': '速度',
-    'app.loop': '循环',
-    'app.estimated': '估计的目标',
-    'app.estimatedNote': '此发音人的发音器官目标是工程估计值，不是测量值。',
-    'app.parts': '部位',
-    'app.visible': '显示{part}',
-    'app.opacity': '{part}的不透明度',
-    'app.resetView': '重置视角',
-    'app.keys': '键盘',
-    'app.keyPlay': '播放 / 暂停',
-    'app.keyStep': '后退 / 前进一帧',
-    'app.keySpeed': '速度 0.25× / 0.5× / 1×',
-    'app.keyLoop': '循环 开 / 关',
-    'app.keyPair': '对比模式',
-    'app.keyReset': '重置视角',
-    'app.trajectories': '传感器轨迹',
-    'app.frame': '第 {index} / {last} 帧 · {ms} 毫秒',
-    'app.loading': '加载中…',
-    'app.emptyText': '请先输入一个音节，例如 zhī。',
-    'app.pairEmpty': '请输入对比的两个音节。',
-    'app.libraryFailed': '无法加载对比列表：{detail}',
-    'app.noPair': '库中没有“{id}”这一对。',
-    'app.headFailed': '无法显示头像：{detail}',
-    'app.viewFront': '正面',
-    'app.viewSide': '侧面',
-    'part.face': '面部',
-    'part.upper_lip': '上唇',
-    'part.lower_lip': '下唇',
-    'part.upper_teeth': '上齿',
-    'part.lower_teeth': '下齿',
-    'part.jaw': '下颌',
-    'part.tongue': '舌头',
-    'part.hard_palate': '硬腭',
-    'part.velum': '软腭',
-  },
-});
+registerStrings(strings);
 
 const kSpeeds = [0.25, 0.5, 1];
 const kDefaultSpeed = 0.5; // slow enough to follow the tongue, still recognisable speech
@@ -207,9 +88,7 @@ async function openFromUrl() {
 // ---- language ----
 
 function wireLanguage() {
-  wireLanguageToggle(() => {
-    refreshDynamicText();
-  });
+  onLangChange(refreshDynamicText);
 }
 
 // Text this file writes itself (not through data-i18n) follows the language here.

@@ -4,7 +4,7 @@
 // Every frame must be decoded in order because deltas chain; converting codes to float positions costs more
 // than decoding, so it happens only for the frame that is actually drawn.
 
-import { MeshoptDecoder } from '/node_modules/meshoptimizer/meshopt_decoder.mjs';
+import { MeshoptDecoder } from 'meshoptimizer/decoder';
 
 const kMagic = 0x52465946; // "FYFR" read as a little-endian uint32
 const kVersion = 1;

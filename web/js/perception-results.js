@@ -6,108 +6,17 @@
 // raters' progress and the CSV downloads. A test without answers says so instead of showing zeros; a speaker
 // whose targets are estimates is said to be one.
 
-import { registerStrings, t, wireLanguageToggle } from './ui/i18n.js';
+import './ui/header.js';
+import { registerStrings, t, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest } from './ui/session.js';
 import { errorText, h, kStaffRoles, localDateTime, showMessage, startStaffPage } from './ui/staff.js';
 import {
   conditionName, intervalText, kindName, pairName, ratePercent, referenceName, scoreText, shownText, viewName, modelName,
 } from './perception-words.js';
 import { barChart, legend } from './perception-charts.js';
+import * as strings from './strings/perception-results.js';
 
-registerStrings({
-  en: {
-    'pr.title': 'Perception test results',
-    'pr.back': '← All perception tests',
-    'pr.notFound': 'There is no perception test {id} that you may read.',
-    'pr.noId': 'Open this page from the list of perception tests (perception-results.html?id=N).',
-    'pr.kind': 'Kind',
-    'pr.created': 'Created',
-    'pr.speaker': 'Speaker',
-    'pr.speed': 'Speed',
-    'pr.repetitions': 'Repetitions',
-    'pr.conditionsFact': 'Conditions',
-    'pr.answered': 'Answered',
-    'pr.answeredOf': '{answered} of {expected} trials',
-    'pr.estimated': 'The speaker “{speaker}” has estimated targets, not measured ones: these results rate the estimates.',
-    'pr.references': 'References: {recording} with the speaker’s recorded movement on the same head; {audio} with the text’s audio alone.',
-    'pr.referencesNone': 'none',
-    'pr.csvResults': 'Results as CSV',
-    'pr.csvAnswers': 'Every answer as CSV',
-    'pr.empty': 'No answers yet: the figures appear here once a rater has answered.',
-    'pr.table2': 'Discrimination rate per pair (as the paper’s Table 2)',
-    'pr.table3': 'Mean score per text (as the paper’s Table 3)',
-    'pr.table2Note': 'The share of trials in which the rater said rightly which text came first, over all raters, repetitions and conditions; the 95 % Wilson interval and the counts below each rate.',
-    'pr.table3Note': 'Scores 1 较差 (poor) to 5 很好 (very good), over all raters, repetitions and conditions; below each mean the sample sd, the number of scores and the reference the text was shown after.',
-    'pr.colPair': 'Pair',
-    'pr.colRate': 'Rate',
-    'pr.colText': 'Text',
-    'pr.colMean': 'Mean',
-    'pr.overall2': 'All pairs: {rate} ({interval}; {counts}); mean response time {ms} ms.',
-    'pr.overall3': 'Overall mean: {mean} (sd {sd}, {n} scores).',
-    'pr.chart2': 'Discrimination rate per pair with its 95 % interval',
-    'pr.chart3': 'Mean score per text ± sd',
-    'pr.chartByCondition2': 'Discrimination rate per pair and condition',
-    'pr.chartByCondition3': 'Mean score per text and condition',
-    'pr.conditions': 'Conditions compared',
-    'pr.conditionsNote': 'Every view × model of the test on the same raters.',
-    'pr.oneCondition': 'This test has one condition ({condition}); configure several views or models to compare them.',
-    'pr.colItem': 'Item',
-    'pr.allItems': 'All',
-    'pr.overallSeries': 'all conditions',
-    'pr.raters': 'Raters',
-    'pr.colRater': 'Rater',
-    'pr.colAnswered': 'Answered',
-    'pr.rateCell': '{rate} ({correct}/{trials})',
-    'pr.meanCell': '{mean} ± {sd} (n = {n})',
-    'pr.ms': '{ms} ms',
-  },
-  zh: {
-    'pr.title': '感知测试结果',
-    'pr.back': '← 全部感知测试',
-    'pr.notFound': '没有您可以查看的感知测试 {id}。',
-    'pr.noId': '请从感知测试列表打开此页面（perception-results.html?id=N）。',
-    'pr.kind': '类型',
-    'pr.created': '创建时间',
-    'pr.speaker': '发音人',
-    'pr.speed': '速度',
-    'pr.repetitions': '重复次数',
-    'pr.conditionsFact': '条件',
-    'pr.answered': '已回答',
-    'pr.answeredOf': '{expected} 次试验中 {answered} 次',
-    'pr.estimated': '发音人“{speaker}”的目标是估计值，不是测量值：这些结果评价的是估计的目标。',
-    'pr.references': '参照：{recording} 以该发音人录制的动作（同一头像）为参照；{audio} 只播放文本的音频。',
-    'pr.referencesNone': '无',
-    'pr.csvResults': '结果（CSV）',
-    'pr.csvAnswers': '全部回答（CSV）',
-    'pr.empty': '尚无回答：评分员回答之后，这里会显示结果。',
-    'pr.table2': '各文本对的辨别率（同论文表 2）',
-    'pr.table3': '各文本的平均分（同论文表 3）',
-    'pr.table2Note': '评分员正确说出哪个文本先播放的试验所占比例，合计所有评分员、重复和条件；每个辨别率下面是 95 % Wilson 置信区间和次数。',
-    'pr.table3Note': '分数 1 较差 到 5 很好，合计所有评分员、重复和条件；每个平均分下面是样本标准差、分数个数和该文本的参照。',
-    'pr.colPair': '发音文本对',
-    'pr.colRate': '辨别率',
-    'pr.colText': '发音文本',
-    'pr.colMean': '平均分值',
-    'pr.overall2': '全部文本对：{rate}（{interval}；{counts}）；平均反应时间 {ms} 毫秒。',
-    'pr.overall3': '总平均分：{mean}（标准差 {sd}，共 {n} 个分数）。',
-    'pr.chart2': '各文本对的辨别率及其 95 % 置信区间',
-    'pr.chart3': '各文本的平均分 ± 标准差',
-    'pr.chartByCondition2': '各文本对在各条件下的辨别率',
-    'pr.chartByCondition3': '各文本在各条件下的平均分',
-    'pr.conditions': '条件比较',
-    'pr.conditionsNote': '同一批评分员在本测试各视角 × 模型下的结果。',
-    'pr.oneCondition': '本测试只有一个条件（{condition}）；设置多个视角或模型即可比较。',
-    'pr.colItem': '项目',
-    'pr.allItems': '全部',
-    'pr.overallSeries': '全部条件',
-    'pr.raters': '评分员',
-    'pr.colRater': '评分员',
-    'pr.colAnswered': '已回答',
-    'pr.rateCell': '{rate}（{correct}/{trials}）',
-    'pr.meanCell': '{mean} ± {sd}（n = {n}）',
-    'pr.ms': '{ms} 毫秒',
-  },
-});
+registerStrings(strings);
 
 // The paper's layouts: Table 2 has three pairs to a row, Table 3 four texts.
 const kPairsPerRow = 3;
@@ -342,7 +251,7 @@ async function init() {
   const session = await startStaffPage(ui, { roles: kStaffRoles, current: '/perception.html' });
   if (!session) return;
   state.session = session;
-  wireLanguageToggle(render);
+  onLangChange(render);
   ui.status.hidden = true;
   if (!session.allowed) {
     ui.forbidden.hidden = false;

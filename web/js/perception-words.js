@@ -1,68 +1,13 @@
 // The words and numbers the three perception-test pages share (perception.html, perception-results.html,
 // rate.html; docs/perception.md): the kinds of test, the views and models of a condition, the paper's 1–5 scale
-// (较差 一般 良好 较好 很好), and how a rate, its interval and a mean are written.
+// (较差 一般 良好 较好 很好), and how a rate, its interval and a mean are written. The words themselves are in
+// strings/perception-words.js.
 
 import { t, registerStrings } from './ui/i18n.js';
 import { markedText } from './ui/analysis.js';
+import * as strings from './strings/perception-words.js';
 
-registerStrings({
-  en: {
-    'pw.kind.discrimination': 'discrimination (Table 2)',
-    'pw.kind.rating': 'rating (Table 3)',
-    'pw.view.front': 'front',
-    'pw.view.side': 'side',
-    'pw.view.both': 'front and side',
-    'pw.model.paper': 'paper (eq. 4 as printed)',
-    'pw.model.cm': 'cm (Cohen–Massaro)',
-    'pw.model.fitted': 'fitted',
-    'pw.modelShort.paper': 'paper',
-    'pw.modelShort.cm': 'cm',
-    'pw.modelShort.fitted': 'fitted',
-    'pw.condition': '{view} · {model}',
-    'pw.score.1': 'poor',
-    'pw.score.2': 'fair',
-    'pw.score.3': 'good',
-    'pw.score.4': 'quite good',
-    'pw.score.5': 'very good',
-    'pw.reference.recording': 'recorded movement',
-    'pw.reference.audio': 'audio only',
-    'pw.pair': '{a} vs. {b}',
-    'pw.progress': '{answered} / {total}',
-    'pw.interval': '95 % CI {low}–{high}',
-    'pw.correctOf': '{correct} of {trials}',
-    'pw.sd': 'sd {sd}',
-    'pw.count': 'n = {n}',
-    'pw.noAnswers': 'no answers yet',
-  },
-  zh: {
-    'pw.kind.discrimination': '辨别（表 2）',
-    'pw.kind.rating': '评分（表 3）',
-    'pw.view.front': '正面',
-    'pw.view.side': '侧面',
-    'pw.view.both': '正面和侧面',
-    'pw.model.paper': 'paper（论文式 4 原式）',
-    'pw.model.cm': 'cm（Cohen–Massaro）',
-    'pw.model.fitted': 'fitted（拟合）',
-    'pw.modelShort.paper': 'paper',
-    'pw.modelShort.cm': 'cm',
-    'pw.modelShort.fitted': 'fitted',
-    'pw.condition': '{view} · {model}',
-    'pw.score.1': '较差',
-    'pw.score.2': '一般',
-    'pw.score.3': '良好',
-    'pw.score.4': '较好',
-    'pw.score.5': '很好',
-    'pw.reference.recording': '真人录制的动作',
-    'pw.reference.audio': '仅音频',
-    'pw.pair': '{a} vs. {b}',
-    'pw.progress': '{answered} / {total}',
-    'pw.interval': '95 % 置信区间 {low}–{high}',
-    'pw.correctOf': '{trials} 次中 {correct} 次',
-    'pw.sd': '标准差 {sd}',
-    'pw.count': 'n = {n}',
-    'pw.noAnswers': '尚无回答',
-  },
-});
+registerStrings(strings);
 
 // The server's choices and limits (docs/perception.md); the forms offer these, the server decides.
 export const kKinds = ['discrimination', 'rating'];

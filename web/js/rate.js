@@ -15,108 +15,15 @@
 // For tests: body[data-phase] is loading, first, gap, second, answer, sending, done (or intro, list, error), and
 // window.fayin.rate holds {testId, phase, trial}.
 
+import './ui/header.js';
 import { Player } from './player.js';
-import { registerStrings, t, wireLanguageToggle } from './ui/i18n.js';
+import { registerStrings, t, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest } from './ui/session.js';
 import { clearMessage, errorText, h, kStaffRoles, renderStaffNav, showMessage, startStaffPage } from './ui/staff.js';
 import { kindName, kScores, scoreName, shownText } from './perception-words.js';
+import * as strings from './strings/rate.js';
 
-registerStrings({
-  en: {
-    'rate.title': 'Rate',
-    'rate.forbiddenTitle': 'For raters',
-    'rate.forbidden': 'Perception tests are rated by staff users. Sign in with a rater’s, teacher’s or administrator’s account.',
-    'rate.mine': 'My tests to rate',
-    'rate.listNote': 'Each test plays short animations of the talking head. Take your time: you can stop at any trial and go on later where you stopped.',
-    'rate.colName': 'Test',
-    'rate.colKind': 'Kind',
-    'rate.colProgress': 'Answered',
-    'rate.colAction': 'Action',
-    'rate.none': 'No tests to rate yet: a teacher or an administrator adds you as a rater of a test.',
-    'rate.start': 'Start',
-    'rate.goOn': 'Go on',
-    'rate.done': 'Done ✓',
-    'rate.startOf': 'Start {name}',
-    'rate.goOnOf': 'Go on with {name}',
-    'rate.back': '← My tests to rate',
-    'rate.count': '{answered} / {total} answered',
-    'rate.introDiscrimination': 'Each trial plays two animations of the talking head, one after the other, without sound. You are told which two texts they are; then say which one came first.',
-    'rate.introRating': 'Each trial first plays a reference (the speaker’s recorded movement on the same head, or the text’s audio alone), then the talking head’s synthesized movement of the text. Then score the synthesized movement from 1 较差 (poor) to 5 很好 (very good).',
-    'rate.startButton': 'Start',
-    'rate.goOnButton': 'Go on from trial {n}',
-    'rate.told': 'You will see: {a} and {b}',
-    'rate.toldText': 'Text: {text}',
-    'rate.phaseLoading': 'Getting the animations ready…',
-    'rate.phaseFirst': 'First animation',
-    'rate.phaseGap': 'The second animation follows…',
-    'rate.phaseSecond': 'Second animation',
-    'rate.phaseRefRecording': 'Reference: the speaker’s recorded movement, on the same head',
-    'rate.phaseRefAudio': 'Reference: the text’s audio alone (this speaker has no recording of it)',
-    'rate.audioOnly': '🔊 Listen: audio only',
-    'rate.phaseSynth': 'The synthesized movement',
-    'rate.playedPair': 'Both animations have played.',
-    'rate.playedRating': 'The reference and the synthesized movement have played.',
-    'rate.askFirst': 'Which came first?',
-    'rate.askScore': 'How good is the synthesized movement?',
-    'rate.cameFirst': '{text} came first',
-    'rate.score': '{n} · {word}',
-    'rate.sending': 'Saving your answer…',
-    'rate.doneTitle': 'Done: thank you!',
-    'rate.doneText': 'All {total} trials of “{name}” are answered. Your answers are saved.',
-    'rate.notRater': 'You are not a rater of test {id}.',
-    'rate.noTest': 'Open a test from the list (rate.html?test=N).',
-    'rate.headFailed': 'The talking head cannot be shown here:',
-    'rate.clipFailed': 'The animation cannot be played:',
-    'rate.retry': 'Try again',
-  },
-  zh: {
-    'rate.title': '评分',
-    'rate.forbiddenTitle': '仅供评分员',
-    'rate.forbidden': '感知测试由工作人员评分。请用评分员、教师或管理员的账户登录。',
-    'rate.mine': '我要评分的测试',
-    'rate.listNote': '每个测试播放说话头像的简短动画。不必着急：可以在任何一次试验停下，以后从停下的地方继续。',
-    'rate.colName': '测试',
-    'rate.colKind': '类型',
-    'rate.colProgress': '已回答',
-    'rate.colAction': '操作',
-    'rate.none': '还没有要评分的测试：教师或管理员把您加为某个测试的评分员后，这里会列出。',
-    'rate.start': '开始',
-    'rate.goOn': '继续',
-    'rate.done': '已完成 ✓',
-    'rate.startOf': '开始 {name}',
-    'rate.goOnOf': '继续 {name}',
-    'rate.back': '← 我要评分的测试',
-    'rate.count': '已回答 {answered} / {total}',
-    'rate.introDiscrimination': '每次试验先后播放说话头像的两个动画，没有声音。会告诉您这两个动画是哪两个文本；请说出哪一个先播放。',
-    'rate.introRating': '每次试验先播放参照（同一头像上该发音人录制的动作，或者只有文本的音频），再播放说话头像合成的该文本的动作。然后为合成的动作打分，从 1 较差 到 5 很好。',
-    'rate.startButton': '开始',
-    'rate.goOnButton': '从第 {n} 次试验继续',
-    'rate.told': '您将看到：{a} 和 {b}',
-    'rate.toldText': '文本：{text}',
-    'rate.phaseLoading': '正在准备动画…',
-    'rate.phaseFirst': '第一个动画',
-    'rate.phaseGap': '接下来是第二个动画…',
-    'rate.phaseSecond': '第二个动画',
-    'rate.phaseRefRecording': '参照：该发音人录制的动作（同一头像）',
-    'rate.phaseRefAudio': '参照：只有文本的音频（该发音人没有这个文本的录音）',
-    'rate.audioOnly': '🔊 请听：只有音频',
-    'rate.phaseSynth': '合成的动作',
-    'rate.playedPair': '两个动画都已播放。',
-    'rate.playedRating': '参照和合成的动作都已播放。',
-    'rate.askFirst': '哪一个先播放？',
-    'rate.askScore': '合成的动作怎么样？',
-    'rate.cameFirst': '{text} 先播放',
-    'rate.score': '{n} · {word}',
-    'rate.sending': '正在保存您的回答…',
-    'rate.doneTitle': '完成了，谢谢！',
-    'rate.doneText': '“{name}”的 {total} 次试验已全部回答，您的回答已保存。',
-    'rate.notRater': '您不是测试 {id} 的评分员。',
-    'rate.noTest': '请从列表中打开一个测试（rate.html?test=N）。',
-    'rate.headFailed': '这里无法显示说话的头像：',
-    'rate.clipFailed': '无法播放动画：',
-    'rate.retry': '重试',
-  },
-});
+registerStrings(strings);
 
 const kRaterRoles = ['admin', 'teacher', 'rater'];
 const kMaxResponseMs = 3_600_000;
@@ -497,7 +404,7 @@ async function init() {
   if (!session) return;
   state.session = session;
   renderNav(session);
-  wireLanguageToggle(() => {
+  onLangChange(() => {
     renderList();
     renderTake();
   });

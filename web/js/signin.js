@@ -4,84 +4,15 @@
 // password step (a page sent the user here because the one-time password is still to be changed);
 // ?reason=signed_out says so.
 
-import { t, registerStrings, applyI18n, wireLanguageToggle } from './ui/i18n.js';
+import './ui/header.js';
+import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest, currentSession, describeError, roleName, safeNext, signOut } from './ui/session.js';
+import * as strings from './strings/signin.js';
 
 // The server's rule (docs/accounts.md, kMinPasswordLength), shown while typing; the server decides.
 const kMinPasswordChars = 12;
 
-registerStrings({
-  en: {
-    'signin.language': 'Language',
-    'signin.player': 'Back to the player',
-    'signin.title': 'Sign in',
-    'signin.staffOnly': 'For teachers, raters and administrators.',
-    'signin.name': 'User name',
-    'signin.password': 'Password',
-    'signin.submit': 'Sign in',
-    'signin.busy': 'Signing in…',
-    'signin.empty': 'Type your user name and your password.',
-    'signin.wrong': 'Wrong user name or password.',
-    'signin.disabled': 'This account is disabled. Ask an administrator.',
-    'signin.rateLimited': 'Too many attempts. Try again {when}.',
-    'signin.inSeconds': 'in {n} seconds',
-    'signin.inMinutes': 'in {n} minutes (after {time})',
-    'signin.later': 'later',
-    'signin.signedOut': 'You are signed out.',
-    'signin.sessionEnded': 'Your session has ended; sign in again.',
-    'signin.passwordTitle': 'Choose your own password',
-    'signin.passwordWhy': 'The password you were given works only once. Choose a new one that only you know.',
-    'signin.currentPassword': 'Current (one-time) password',
-    'signin.newPassword': 'New password',
-    'signin.passwordRule': 'At least 12 characters. A few unrelated words make a good password.',
-    'signin.count': '{n} of at least 12 characters',
-    'signin.repeatPassword': 'New password again',
-    'signin.passwordSubmit': 'Save the new password',
-    'signin.passwordBusy': 'Saving…',
-    'signin.passwordEmpty': 'Type the current password and the new one twice.',
-    'signin.mismatch': 'The two new passwords are not the same.',
-    'signin.same': 'The new password must differ from the current one.',
-    'signin.wrongCurrent': 'The current password is wrong.',
-    'signin.alreadyTitle': 'You are signed in',
-    'signin.who': '{name} ({role})',
-    'signin.continue': 'Continue',
-  },
-  zh: {
-    'signin.language': '语言',
-    'signin.player': '返回发音演示',
-    'signin.title': '登录',
-    'signin.staffOnly': '供教师、评分员和管理员使用。',
-    'signin.name': '用户名',
-    'signin.password': '密码',
-    'signin.submit': '登录',
-    'signin.busy': '正在登录…',
-    'signin.empty': '请输入用户名和密码。',
-    'signin.wrong': '用户名或密码错误。',
-    'signin.disabled': '此账户已停用，请联系管理员。',
-    'signin.rateLimited': '尝试次数过多，请{when}再试。',
-    'signin.inSeconds': '{n} 秒后',
-    'signin.inMinutes': '{n} 分钟后（{time} 之后）',
-    'signin.later': '稍后',
-    'signin.signedOut': '已退出登录。',
-    'signin.sessionEnded': '登录已过期，请重新登录。',
-    'signin.passwordTitle': '设置您自己的密码',
-    'signin.passwordWhy': '您收到的密码只能使用一次。请设置一个只有您知道的新密码。',
-    'signin.currentPassword': '当前（一次性）密码',
-    'signin.newPassword': '新密码',
-    'signin.passwordRule': '至少 12 个字符。几个互不相关的词语组合就是好密码。',
-    'signin.count': '已输入 {n} 个字符，至少需要 12 个',
-    'signin.repeatPassword': '再次输入新密码',
-    'signin.passwordSubmit': '保存新密码',
-    'signin.passwordBusy': '正在保存…',
-    'signin.passwordEmpty': '请输入当前密码，并输入两次新密码。',
-    'signin.mismatch': '两次输入的新密码不一致。',
-    'signin.same': '新密码不能与当前密码相同。',
-    'signin.wrongCurrent': '当前密码错误。',
-    'signin.alreadyTitle': '您已登录',
-    'signin.who': '{name}（{role}）',
-    'signin.continue': '继续',
-  },
-});
+registerStrings(strings);
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -278,7 +209,7 @@ function busy(button, on, key) {
 // ---- language ----
 
 function wireLanguage() {
-  wireLanguageToggle(() => {
+  onLangChange(() => {
     for (const [el, render] of page.messages) el.replaceChildren(...render());
     if (page.status) setStatus(page.status);
     updateCount();

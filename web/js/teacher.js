@@ -3,83 +3,14 @@
 // analysis of the whole group. Not signed in: to sign-in and back; a rater or a child is told the page is not
 // for them.
 
-import { registerStrings, t, wireLanguageToggle } from './ui/i18n.js';
+import './ui/header.js';
+import { registerStrings, t, onLangChange } from './ui/i18n.js';
 import { apiRequest, describeError } from './ui/session.js';
 import { clearMessage, errorText, h, hearingName, kHearings, kStaffRoles, localDate, showMessage, startStaffPage } from './ui/staff.js';
 import { createAnalysisPanel } from './ui/analysis.js';
+import * as strings from './strings/teacher.js';
 
-registerStrings({
-  en: {
-    'teacher.title': 'Children',
-    'teacher.children': 'My children',
-    'teacher.allChildren': 'All children',
-    'teacher.colPseudonym': 'Pseudonym',
-    'teacher.colBirthYear': 'Born',
-    'teacher.colHearing': 'Hearing',
-    'teacher.colOpen': 'Open assignments',
-    'teacher.colLastRecord': 'Last record',
-    'teacher.childrenNote': 'Pseudonyms only: never a child’s legal name.',
-    'teacher.noChildren': 'No children yet: add one below.',
-    'teacher.noRecord': 'none yet',
-    'teacher.disabled': '(signed-in devices disabled)',
-    'teacher.addTitle': 'Add a child',
-    'teacher.pseudonym': 'Pseudonym (not the legal name)',
-    'teacher.pseudonymHint': '1–64 characters, any script, e.g. 小明 or Bear.',
-    'teacher.birthYear': 'Birth year',
-    'teacher.hearing': 'Hearing',
-    'teacher.notes': 'Notes (optional)',
-    'teacher.consent': 'Consent of a parent or guardian',
-    'teacher.required': 'required',
-    'teacher.consentWhy': 'These are health records of a minor: record who gave consent and when before adding the child.',
-    'teacher.consentBy': 'Consent given by',
-    'teacher.consentDate': 'Date consent was given',
-    'teacher.choose': 'choose…',
-    'teacher.teachers': 'Teachers (administrators only)',
-    'teacher.add': 'Add the child',
-    'teacher.adding': 'Adding…',
-    'teacher.missing': 'Fill in: {fields}.',
-    'teacher.added': '{name} was added.',
-    'teacher.open': 'Open {name}’s page',
-    'teacher.group': 'Analysis of all my children',
-    'teacher.groupAll': 'Analysis of all children',
-    'teacher.groupNote': 'All error records of the children above together: which sounds the group confuses, as in the paper’s §2.',
-  },
-  zh: {
-    'teacher.title': '儿童',
-    'teacher.children': '我的儿童',
-    'teacher.allChildren': '全部儿童',
-    'teacher.colPseudonym': '化名',
-    'teacher.colBirthYear': '出生年份',
-    'teacher.colHearing': '听力',
-    'teacher.colOpen': '未完成的练习',
-    'teacher.colLastRecord': '最近记录',
-    'teacher.childrenNote': '只用化名，切勿填写儿童的真实姓名。',
-    'teacher.noChildren': '还没有儿童，请在下面添加。',
-    'teacher.noRecord': '尚无',
-    'teacher.disabled': '（设备登录已停用）',
-    'teacher.addTitle': '添加儿童',
-    'teacher.pseudonym': '化名（不是真实姓名）',
-    'teacher.pseudonymHint': '1–64 个字符，任何文字，例如 小明 或 Bear。',
-    'teacher.birthYear': '出生年份',
-    'teacher.hearing': '听力',
-    'teacher.notes': '备注（可选）',
-    'teacher.consent': '父母或监护人的同意',
-    'teacher.required': '必填',
-    'teacher.consentWhy': '这些是未成年人的健康记录：添加儿童之前，请记录由谁、在哪一天表示同意。',
-    'teacher.consentBy': '同意人',
-    'teacher.consentDate': '同意日期',
-    'teacher.choose': '请选择…',
-    'teacher.teachers': '教师（仅管理员）',
-    'teacher.add': '添加儿童',
-    'teacher.adding': '正在添加…',
-    'teacher.missing': '请填写：{fields}。',
-    'teacher.added': '已添加 {name}。',
-    'teacher.open': '打开 {name} 的页面',
-    'teacher.group': '我的全部儿童的分析',
-    'teacher.groupAll': '全部儿童的分析',
-    'teacher.groupNote': '上面所有儿童的错误记录合在一起：这一组儿童混淆哪些音（论文第 2 节）。',
-  },
-});
+registerStrings(strings);
 
 // Per-child summaries are two requests each; a few at a time keep a big class from flooding the server.
 const kSummaryConcurrency = 4;
@@ -249,7 +180,7 @@ async function init() {
   const session = await startStaffPage(ui, { roles: kStaffRoles, current: '/teacher.html' });
   if (!session) return;
   state.session = session;
-  wireLanguageToggle(() => {
+  onLangChange(() => {
     renderChildren();
     fillHearing();
     ui.groupTitle.textContent = t(session.user.role === 'admin' ? 'teacher.groupAll' : 'teacher.group');

@@ -3,31 +3,9 @@
 // and not as z + i before showing it to a child.
 
 import { registerStrings, applyI18n } from './i18n.js';
+import * as strings from '../strings/decomposition.js';
 
-registerStrings({
-  en: {
-    'decomp.caption': 'Syllables',
-    'decomp.source': 'Typed',
-    'decomp.pinyin': 'Pinyin',
-    'decomp.initial': 'Initial',
-    'decomp.final': 'Final',
-    'decomp.tone': 'Tone',
-    'decomp.phonemes': 'Phonemes',
-    'decomp.noInitial': 'no initial',
-    'decomp.empty': 'No syllables.',
-  },
-  zh: {
-    'decomp.caption': '音节',
-    'decomp.source': '输入',
-    'decomp.pinyin': '拼音',
-    'decomp.initial': '声母',
-    'decomp.final': '韵母',
-    'decomp.tone': '声调',
-    'decomp.phonemes': '音素',
-    'decomp.noInitial': '零声母',
-    'decomp.empty': '没有音节。',
-  },
-});
+registerStrings(strings);
 
 // Both names are shown whatever the UI language: therapists use the Chinese terms, English readers need the gloss.
 const kTones = {

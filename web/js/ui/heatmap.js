@@ -5,25 +5,9 @@
 
 import { t, registerStrings } from './i18n.js';
 import { h } from './staff.js';
+import * as strings from '../strings/heatmap.js';
 
-registerStrings({
-  en: {
-    'heatmap.corner': 'target ↓ / heard →',
-    'heatmap.cell': '{target} heard as {produced}: {count}',
-    'heatmap.cellRight': '{target} heard right: {count}',
-    'heatmap.empty': 'No attempts yet.',
-    'heatmap.legendRight': 'heard right',
-    'heatmap.legendWrong': 'heard as another (darker: more often)',
-  },
-  zh: {
-    'heatmap.corner': '目标 ↓ / 听成 →',
-    'heatmap.cell': '{target} 被听成 {produced}：{count} 次',
-    'heatmap.cellRight': '{target} 正确：{count} 次',
-    'heatmap.empty': '还没有记录。',
-    'heatmap.legendRight': '正确',
-    'heatmap.legendWrong': '被听成别的（颜色越深次数越多）',
-  },
-});
+registerStrings(strings);
 
 // Orange to dark red: the confusion's share of the row, light (rare) to dark (always). Text switches to white
 // where the background is dark enough that black would fall under 4.5:1.

@@ -1,5 +1,6 @@
-// Chinese and English UI text. Each page or component registers its own keys with registerStrings(), so this
-// module knows no page; markup names its text with data-i18n* attributes and applyI18n() fills them in.
+// Chinese and English UI text. Each page or component registers its own keys with registerStrings(), from its
+// table in js/strings/, so this module knows no page; markup names its text with data-i18n* attributes and
+// applyI18n() fills them in.
 //
 // Language choice: a language saved by setLang() (localStorage 'fayin.lang') wins; otherwise English when the
 // browser's preferred language starts with "en", Chinese for every other browser. The children and therapists
@@ -80,15 +81,12 @@ function browserLang() {
   return preferred.toLowerCase().startsWith('en') ? 'en' : 'zh';
 }
 
-// Wires the page's language buttons (`.lang-toggle button[data-lang]`): a click switches the language, the
-// pressed state follows it, and onChange runs after every switch for text the page renders itself.
-export function wireLanguageToggle(onChange = () => {}, root = document) {
+// Wires the language buttons under root (`.lang-toggle button[data-lang]`, drawn by ui/header.js): a click switches
+// the language and the pressed state follows it. A page re-renders the text it writes itself in onLangChange().
+export function wireLanguageToggle(root = document) {
   const buttons = [...root.querySelectorAll('.lang-toggle button[data-lang]')];
   const mark = () => buttons.forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.lang === getLang())));
   for (const b of buttons) b.addEventListener('click', () => setLang(b.dataset.lang));
   mark();
-  onLangChange(() => {
-    mark();
-    onChange();
-  });
+  onLangChange(mark);
 }

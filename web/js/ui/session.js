@@ -4,33 +4,11 @@
 // the account pages share and the header widget with the user's name, role and a sign-out button.
 
 import { t, registerStrings, onLangChange } from './i18n.js';
+import * as strings from '../strings/session.js';
 
 export const kSignInPath = '/signin.html';
 
-registerStrings({
-  en: {
-    'session.signedInAs': 'Signed in as {name} ({role})',
-    'session.signOut': 'Sign out',
-    'session.bar': 'Account',
-    'role.admin': 'administrator',
-    'role.teacher': 'teacher',
-    'role.rater': 'rater',
-    'role.child': 'child',
-    'session.network': 'The server cannot be reached: {detail}',
-    'session.unexpected': 'The server answered {status}: {detail}',
-  },
-  zh: {
-    'session.signedInAs': '已登录：{name}（{role}）',
-    'session.signOut': '退出登录',
-    'session.bar': '账户',
-    'role.admin': '管理员',
-    'role.teacher': '教师',
-    'role.rater': '评分员',
-    'role.child': '儿童',
-    'session.network': '无法连接服务器：{detail}',
-    'session.unexpected': '服务器返回 {status}：{detail}',
-  },
-});
+registerStrings(strings);
 
 // A refusal from the API: the HTTP status, the body's `error` code and `detail` sentence, and for 429 the
 // seconds the Retry-After header asks for (null without one).

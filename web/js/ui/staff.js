@@ -1,96 +1,21 @@
-// What the teacher's pages (teacher.html, record.html, drills.html) share: a small element builder, message
+// What the teacher's pages (teacher.html, record.html, drills.html) share: the element builder (h.js), message
 // boxes whose text follows the language, the words of the records (hearing, consent, error kinds), dates in the
 // clinic's local calendar, the page header's links (Children, Drills, Perception tests, Rate, Administration
 // for admins), and how each staff page starts (startStaffPage).
 
 import { t, registerStrings, onLangChange, applyI18n } from './i18n.js';
 import { ApiError, describeError, renderSessionBar, requireSession } from './session.js';
+import { h } from './h.js';
+import * as strings from '../strings/staff.js';
 
-registerStrings({
-  en: {
-    'staff.language': 'Language',
-    'staff.player': 'Player',
-    'staff.children': 'Children',
-    'staff.drills': 'Drills',
-    'staff.admin': 'Administration',
-    'staff.perception': 'Perception tests',
-    'staff.rate': 'Rate',
-    'staff.childMode': 'Child mode',
-    'staff.loading': 'Loading…',
-    'staff.forbiddenTitle': 'For teachers and administrators',
-    'staff.forbidden': 'These pages are for teachers and administrators. Sign in with a teacher’s account.',
-    'staff.backToPlayer': 'Back to the player',
-    'staff.none': '–',
-    'staff.user': 'user {id}',
-    'staff.you': 'you',
-    'hearing.none': 'no hearing device',
-    'hearing.hearing_aid': 'hearing aid',
-    'hearing.cochlear_implant': 'cochlear implant',
-    'hearing.bimodal': 'bimodal (aid + implant)',
-    'consent.parent': 'parent',
-    'consent.guardian': 'guardian',
-    'kind.retroflex': 'retroflex',
-    'kind.initial': 'initial',
-    'kind.final': 'final',
-    'kind.tone': 'tone',
-    'source.hand': 'by hand',
-    'source.library': 'from the library',
-    'source.proposed': 'proposed',
-  },
-  zh: {
-    'staff.language': '语言',
-    'staff.player': '发音演示',
-    'staff.children': '儿童',
-    'staff.drills': '练习',
-    'staff.admin': '管理',
-    'staff.perception': '感知测试',
-    'staff.rate': '评分',
-    'staff.childMode': '儿童模式',
-    'staff.loading': '正在加载…',
-    'staff.forbiddenTitle': '仅供教师和管理员',
-    'staff.forbidden': '这些页面供教师和管理员使用。请用教师账户登录。',
-    'staff.backToPlayer': '返回发音演示',
-    'staff.none': '–',
-    'staff.user': '用户 {id}',
-    'staff.you': '您',
-    'hearing.none': '无助听设备',
-    'hearing.hearing_aid': '助听器',
-    'hearing.cochlear_implant': '人工耳蜗',
-    'hearing.bimodal': '双模式（助听器 + 人工耳蜗）',
-    'consent.parent': '父母',
-    'consent.guardian': '监护人',
-    'kind.retroflex': '翘舌',
-    'kind.initial': '声母',
-    'kind.final': '韵母',
-    'kind.tone': '声调',
-    'source.hand': '手动',
-    'source.library': '来自练习库',
-    'source.proposed': '系统建议',
-  },
-});
+export { h };
+
+registerStrings(strings);
 
 export const kHearings = ['none', 'hearing_aid', 'cochlear_implant', 'bimodal'];
 export const kConsentGivers = ['parent', 'guardian'];
 export const kKinds = ['retroflex', 'initial', 'final', 'tone'];
 export const kStaffRoles = ['admin', 'teacher'];
-
-// h('td', {className: 'x', dataset: {id: 1}}, 'text', childNode): an element with properties and children.
-// Properties that are not DOM properties (aria-*, for) go through setAttribute.
-export function h(tag, props = {}, ...children) {
-  const el = document.createElement(tag);
-  for (const [key, value] of Object.entries(props || {})) {
-    if (value === undefined || value === null || value === false) continue;
-    if (key === 'dataset') Object.assign(el.dataset, value);
-    else if (key === 'on') for (const [name, fn] of Object.entries(value)) el.addEventListener(name, fn);
-    else if (key.startsWith('aria-') || key === 'for' || key === 'role' || key === 'lang') el.setAttribute(key, value);
-    else el[key] = value;
-  }
-  for (const child of children.flat()) {
-    if (child === null || child === undefined || child === false) continue;
-    el.append(child instanceof Node ? child : String(child));
-  }
-  return el;
-}
 
 // A message box (role=alert or status) whose words are re-rendered when the language changes: show(el, fn)
 // with fn returning a string or nodes. The server's `detail` is shown as it came, in English.

@@ -3,19 +3,9 @@
 // the articulators reach the target), which is the frame a therapist wants to pause on.
 
 import { registerStrings, t, onLangChange } from './i18n.js';
+import * as strings from '../strings/timeline.js';
 
-registerStrings({
-  en: {
-    'timeline.label': 'Phoneme timeline',
-    'timeline.segment': '{phoneme}, {start}–{end} ms',
-    'timeline.silence': 'silence, {start}–{end} ms',
-  },
-  zh: {
-    'timeline.label': '音素时间轴',
-    'timeline.segment': '{phoneme}，{start}–{end} 毫秒',
-    'timeline.silence': '静音，{start}–{end} 毫秒',
-  },
-});
+registerStrings(strings);
 
 const kSilence = 'sil';
 const kMinGapMs = 1; // gaps shorter than this between phonemes are rounding, not silence

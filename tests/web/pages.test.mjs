@@ -1,0 +1,85 @@
+// Every page of web/ in Debian's headless Chromium against a real server, signed in as an administrator, under a
+// Content-Security-Policy that allows scripts from the server itself and the one inline script by its hash
+// (script-src 'self' 'wasm-unsafe-eval' 'sha256-…', the hash of web/js/importmap.js's map): each page loads with
+// no console error, page error, failed request or error status; holds exactly one import map, the text of
+// importmap.js, ahead of every module script; and, child mode aside, the shared header (ui/header.js): the title
+// and the two language buttons, the current language pressed. The same policy without the hash refuses the map,
+// which the test sees as an error on the page: the check can fail.
+import assert from 'node:assert/strict';
+import { createHash } from 'node:crypto';
+import { readdirSync, readFileSync } from 'node:fs';
+import { test } from 'node:test';
+
+import { openPage, serverAndBrowser } from './harness.mjs';
+
+const env = serverAndBrowser();
+const kTimeout = 30000;
+const kWeb = new URL('../../web/', import.meta.url);
+const kPages = readdirSync(kWeb).filter((name) => name.endsWith('.html')).sort();
+const kOwnBar = new Set(['child.html']);  // child mode's bar is its own, made for a child
+
+const kMapText = readFileSync(new URL('js/importmap.js', kWeb), 'utf8').match(/const kImportMap = '([^'\\]*)';/)[1];
+const kMapHash = `'sha256-${createHash('sha256').update(kMapText, 'utf8').digest('base64')}'`;
+// The meshopt decoder compiles WebAssembly, which script-src must allow by name.
+const kPolicy = "script-src 'self' 'wasm-unsafe-eval'";
+
+// The page's documents (not its scripts or API answers) are answered with policy as their CSP header.
+async function servePagesWith(context, policy) {
+  await context.route((url) => url.pathname === '/' || url.pathname.endsWith('.html'), async (route) => {
+    const response = await route.fetch();
+    await route.fulfill({ response, headers: { ...response.headers(), 'content-security-policy': policy } });
+  });
+}
+
+// Opens a signed-in tab on a page that is not one of web/'s, so that the policy is in place before the first.
+async function signedInTab(name) {
+  const opened = await openPage(env.browser, `${env.server.url}/api/v1/openapi.json`,
+                                { signIn: { server: env.server, role: 'admin', name } });
+  opened.page.setDefaultTimeout(kTimeout);
+  return opened;
+}
+
+function describe(page) {
+  return page.evaluate(() => {
+    const scripts = [...document.scripts];
+    const maps = scripts.filter((script) => script.type === 'importmap');
+    const firstModule = scripts.findIndex((script) => script.type === 'module');
+    return {
+      maps: maps.map((script) => script.textContent),
+      mapFirst: maps.length === 1 && firstModule >= 0 && scripts.indexOf(maps[0]) < firstModule,
+      title: document.querySelector('header[data-page-header] h1')?.textContent ?? null,
+      buttons: [...document.querySelectorAll('header[data-page-header] .lang-toggle button[data-lang]')]
+        .map((button) => `${button.dataset.lang}:${button.getAttribute('aria-pressed')}`),
+      lang: document.documentElement.lang,
+    };
+  });
+}
+
+test('every page loads under the policy with its one import map and the shared header, and logs no error', async () => {
+  assert.ok(kPages.length >= 11, kPages.join(', '));
+  const { page, context, problems } = await signedInTab('pages.admin');
+  await servePagesWith(context, `${kPolicy} ${kMapHash}`);
+  for (const name of kPages) {
+    problems.length = 0;
+    await page.goto(`${env.server.url}/${name}`, { waitUntil: 'networkidle', timeout: kTimeout });
+    const found = await describe(page);
+    assert.deepEqual(problems, [], `${name}:\n${problems.join('\n')}`);
+    assert.deepEqual(found.maps, [kMapText], `${name}: the import maps`);
+    assert.ok(found.mapFirst, `${name}: a module script comes before the import map`);
+    if (kOwnBar.has(name)) continue;
+    assert.match(found.title ?? '', /^fayin 发音/, `${name}: the header's title`);
+    const pressed = found.lang === 'en' ? ['zh:false', 'en:true'] : ['zh:true', 'en:false'];
+    assert.deepEqual(found.buttons, pressed, `${name}: the language buttons, the page's language ${found.lang}`);
+  }
+  await context.close();
+});
+
+test('without the hash the policy refuses the import map, and the page says so', async () => {
+  const { page, context, problems } = await signedInTab('pages.admin');
+  await servePagesWith(context, kPolicy);
+  problems.length = 0;
+  await page.goto(`${env.server.url}/index.html`, { waitUntil: 'networkidle', timeout: kTimeout });
+  assert.ok(problems.some((p) => /Content Security Policy/.test(p)), problems.join('\n'));
+  assert.deepEqual((await describe(page)).maps, [kMapText], 'the map is in the document, refused');
+  await context.close();
+});

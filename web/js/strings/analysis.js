@@ -1,0 +1,46 @@
+// The analysis panel's words (js/ui/analysis.js). Chinese and English, registered with ui/i18n.js
+// registerStrings(); both tables hold the same keys (tests/web/strings.test.mjs).
+
+export const en = {
+  'analysis.summary': '{attempts} attempts, {errors} with errors ({rate})',
+  'analysis.none': 'No attempts recorded yet: the analysis appears with the first error record.',
+  'analysis.tabs': 'Confusion matrix',
+  'analysis.initials': 'Initials',
+  'analysis.finals': 'Finals',
+  'analysis.tones': 'Tones',
+  'analysis.caption': 'Confusion of {what}: target against what was heard',
+  'analysis.fallible': 'Fallible texts',
+  'analysis.pairs': 'Confusable pairs',
+  'analysis.text': 'Text',
+  'analysis.attempts': 'Attempts',
+  'analysis.errors': 'Errors',
+  'analysis.rate': 'Error rate',
+  'analysis.pair': 'Pair',
+  'analysis.aAsB': 'a heard as b',
+  'analysis.bAsA': 'b heard as a',
+  'analysis.count': 'In all',
+  'analysis.noFallible': 'No text was heard wrong.',
+  'analysis.noPairs': 'No two texts were confused.',
+};
+
+export const zh = {
+  'analysis.summary': '共 {attempts} 次尝试，其中 {errors} 次有错误（{rate}）',
+  'analysis.none': '还没有记录：记录第一条错误后即显示分析。',
+  'analysis.tabs': '混淆矩阵',
+  'analysis.initials': '声母',
+  'analysis.finals': '韵母',
+  'analysis.tones': '声调',
+  'analysis.caption': '{what}混淆：目标与实际听到的',
+  'analysis.fallible': '易错音节',
+  'analysis.pairs': '易混淆的对',
+  'analysis.text': '文本',
+  'analysis.attempts': '尝试',
+  'analysis.errors': '错误',
+  'analysis.rate': '错误率',
+  'analysis.pair': '对',
+  'analysis.aAsB': 'a 听成 b',
+  'analysis.bAsA': 'b 听成 a',
+  'analysis.count': '合计',
+  'analysis.noFallible': '没有听错的文本。',
+  'analysis.noPairs': '没有互相混淆的文本。',
+};
