@@ -12,9 +12,6 @@
 namespace fayin::api {
 namespace {
 
-using http::ApiRequest;
-using http::ApiResponse;
-using http::Respond;
 using nlohmann::json;
 
 json user_json(const auth::User& u) {
@@ -86,7 +83,7 @@ class AuthHandlers {
         (void)accounts.revoke(token);
       }
     }
-    ApiResponse r{.status = 204, .content_type = "application/json", .body = "", .headers = {}};
+    ApiResponse r = no_content();
     r.headers.emplace_back("Set-Cookie", session_cookie("", 0));
     r.headers.emplace_back("Cache-Control", "no-store");
     respond(std::move(r));
@@ -148,8 +145,7 @@ class AuthHandlers {
       return respond(http::error_response(422, "invalid_request", "role: one of admin, teacher, rater is required"));
     std::lock_guard lock(s_.db_mutex);
     auto made = audited(
-        s_.db, {session->user.id, "create", "user", req.remote_address},
-        [](const auto& user_and_password) { return user_and_password.first.id; },
+        s_.db, audit_as(*session, req, "create", "user"), [](const auto& user_and_password) { return user_and_password.first.id; },
         [&] { return auth::Accounts(s_.db).add_user_with_one_time_password((*body)["name"].get<std::string>(), *role, now_s()); },
         auth_error);
     if (!made) return respond(made.error());
@@ -170,8 +166,8 @@ class AuthHandlers {
     auth::Accounts accounts(s_.db);
     const bool disabled = (*body)["disabled"].get<bool>();
     auto done = audited(
-        s_.db, {session->user.id, disabled ? "disable" : "enable", "user", req.remote_address}, *id,
-        [&] { return accounts.set_disabled(*id, disabled); }, auth_error);
+        s_.db, audit_as(*session, req, disabled ? "disable" : "enable", "user"), *id, [&] { return accounts.set_disabled(*id, disabled); },
+        auth_error);
     if (!done) return respond(done.error());
     auto updated = accounts.user(*id);
     if (!updated) return respond(auth_error(updated.error()));
@@ -275,20 +271,35 @@ std::expected<auth::Session, ApiResponse> authorize(const AuthServices& services
       http::error_response(403, "forbidden", fmt::format("{}s may not do this", auth::to_string((*session)->user.role))));
 }
 
+std::expected<auth::Session, ApiResponse> authorize_any(const AuthServices& services, const ApiRequest& request, RoomScope room) {
+  return authorize(services, request, {auth::Role::admin, auth::Role::teacher, auth::Role::rater, auth::Role::child},
+                   PendingPassword::refused, room);
+}
+
+std::expected<auth::Session, ApiResponse> authorize_staff(const AuthServices& services, const ApiRequest& request) {
+  return authorize(services, request, {auth::Role::admin, auth::Role::teacher});
+}
+
+std::expected<auth::Session, ApiResponse> authorize_rater(const AuthServices& services, const ApiRequest& request) {
+  return authorize(services, request, {auth::Role::admin, auth::Role::teacher, auth::Role::rater});
+}
+
+std::expected<auth::Session, ApiResponse> authorize_child(const AuthServices& services, const ApiRequest& request) {
+  return authorize(services, request, {auth::Role::child});
+}
+
 void add_auth_routes(http::Router& router, AuthServices services) {
-  auto h = std::make_shared<AuthHandlers>(services);
-  const auto bind = [h](void (AuthHandlers::*fn)(const ApiRequest&, Respond)) {
-    return [h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, std::move(respond)); };
-  };
-  router.add("POST", "/api/v1/session", "Sign in with name and password", bind(&AuthHandlers::login));
-  router.add("GET", "/api/v1/session", "The signed-in user and session", bind(&AuthHandlers::current));
-  router.add("DELETE", "/api/v1/session", "Sign out", bind(&AuthHandlers::logout));
-  router.add("POST", "/api/v1/session/child", "A child's device signs in with a code", bind(&AuthHandlers::child_login));
-  router.add("PUT", "/api/v1/session/password", "Change the signed-in user's password", bind(&AuthHandlers::change_password));
-  router.add("GET", "/api/v1/users", "List users (admin)", bind(&AuthHandlers::list_users));
-  router.add("POST", "/api/v1/users", "Add a staff user with a one-time password (admin)", bind(&AuthHandlers::add_user));
-  router.add("PATCH", "/api/v1/users/{id}", "Disable or enable a user (admin)", bind(&AuthHandlers::update_user));
-  router.add("GET", "/api/v1/audit", "The audit log, newest first (admin)", bind(&AuthHandlers::audit_log));
+  using H = AuthHandlers;
+  auto h = std::make_shared<H>(services);
+  router.add("POST", "/api/v1/session", "Sign in with name and password", bind_member(h, &H::login));
+  router.add("GET", "/api/v1/session", "The signed-in user and session", bind_member(h, &H::current));
+  router.add("DELETE", "/api/v1/session", "Sign out", bind_member(h, &H::logout));
+  router.add("POST", "/api/v1/session/child", "A child's device signs in with a code", bind_member(h, &H::child_login));
+  router.add("PUT", "/api/v1/session/password", "Change the signed-in user's password", bind_member(h, &H::change_password));
+  router.add("GET", "/api/v1/users", "List users (admin)", bind_member(h, &H::list_users));
+  router.add("POST", "/api/v1/users", "Add a staff user with a one-time password (admin)", bind_member(h, &H::add_user));
+  router.add("PATCH", "/api/v1/users/{id}", "Disable or enable a user (admin)", bind_member(h, &H::update_user));
+  router.add("GET", "/api/v1/audit", "The audit log, newest first (admin)", bind_member(h, &H::audit_log));
 }
 
 }  // namespace fayin::api

@@ -56,4 +56,15 @@ std::expected<auth::Session, http::ApiResponse> authorize(const AuthServices& se
                                                           PendingPassword pending = PendingPassword::refused,
                                                           RoomScope room = RoomScope::refused);
 
+// authorize() for a session of any role (a child's player synthesizes too, a room's page follows the room).
+std::expected<auth::Session, http::ApiResponse> authorize_any(const AuthServices& services, const http::ApiRequest& request,
+                                                              RoomScope room = RoomScope::refused);
+
+// authorize() for the roles of a route group, as session_route() (api/route_helpers.hpp) takes it: staff (admins
+// and teachers), raters (whoever may rate a perception test: every staff role) and a child's own session.
+using Authorizer = std::expected<auth::Session, http::ApiResponse> (*)(const AuthServices& services, const http::ApiRequest& request);
+std::expected<auth::Session, http::ApiResponse> authorize_staff(const AuthServices& services, const http::ApiRequest& request);
+std::expected<auth::Session, http::ApiResponse> authorize_rater(const AuthServices& services, const http::ApiRequest& request);
+std::expected<auth::Session, http::ApiResponse> authorize_child(const AuthServices& services, const http::ApiRequest& request);
+
 }  // namespace fayin::api

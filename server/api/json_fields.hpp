@@ -1,7 +1,8 @@
 #pragma once
-// What the routes that read JSON bodies and path ids share (records_routes.cpp, perception_routes.cpp): the
-// 422 of a bad field, the reading of an object's fields one by one with the first problem kept, the 404 of an
-// id that names nothing the caller may reach, and the path's {id}. No Beast.
+// What the routes that read JSON bodies and path ids share (the records route files, perception_routes.cpp): the
+// 422 of a bad field, the answer to a store's error, a body read whole, the reading of an object's fields one by
+// one with the first problem kept, the 404 of an id that names nothing the caller may reach, and the path's {id}.
+// No Beast.
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "api/route_helpers.hpp"
@@ -27,6 +29,29 @@ inline http::ApiResponse invalid(std::string_view detail) { return http::error_r
 // The same answer for an id that does not exist and for one the caller may not reach.
 inline http::ApiResponse no_such(std::string_view what, std::int64_t id) {
   return http::error_response(404, "not_found", fmt::format("{} {}: no such id", what, id));
+}
+
+// The answer to a store's error by its kind (records::RecordsError, perception::PerceptionError: bad_input,
+// not_found, conflict, failure): 422 with the store's message, 404, 409, else 500 store_failed.
+template <typename Error>
+http::ApiResponse error_answer(const Error& e) {
+  using Kind = typename Error::Kind;
+  switch (e.kind) {
+    case Kind::bad_input: return invalid(e.message);
+    case Kind::not_found: return http::error_response(404, "not_found", e.message);
+    case Kind::conflict: return http::error_response(409, "conflict", e.message);
+    case Kind::failure: break;
+  }
+  return http::error_response(500, "store_failed", e.message);
+}
+
+// The request's JSON body as read (json -> std::expected<T, ApiResponse>) makes it, or the answer that refuses it
+// (http/json_body.hpp's 400 or 415, or read's 422).
+template <typename Read>
+auto read_body(const http::ApiRequest& req, Read&& read) -> decltype(read(std::declval<const nlohmann::json&>())) {
+  auto body = http::parse_json_body(req);
+  if (!body) return std::unexpected(std::move(body.error()));
+  return read(*body);
 }
 
 // A not_found of a store (an error type with Kind::not_found) as the same 404 an unreachable id gets; other

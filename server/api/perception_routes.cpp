@@ -11,7 +11,6 @@
 
 #include "api/json_fields.hpp"
 #include "api/route_helpers.hpp"
-#include "http/json_body.hpp"
 #include "perception/results.hpp"
 #include "perception/tests.hpp"
 
@@ -20,9 +19,6 @@
 namespace fayin::api {
 namespace {
 
-using http::ApiRequest;
-using http::ApiResponse;
-using http::Respond;
 using nlohmann::json;
 namespace pt = perception;
 
@@ -30,16 +26,7 @@ namespace pt = perception;
 constexpr std::string_view kWhat = "perception test";
 
 // One place maps a perception failure to HTTP (perception/tests.hpp).
-ApiResponse perception_error(const pt::PerceptionError& e) {
-  using Kind = pt::PerceptionError::Kind;
-  switch (e.kind) {
-    case Kind::bad_input: return invalid(e.message);
-    case Kind::not_found: return http::error_response(404, "not_found", e.message);
-    case Kind::conflict: return http::error_response(409, "conflict", e.message);
-    case Kind::failure: break;
-  }
-  return http::error_response(500, "store_failed", e.message);
-}
+ApiResponse perception_error(const pt::PerceptionError& e) { return error_answer(e); }
 
 // JSON shapes (docs/perception.md) ---------------------------------------------------------------------------
 
@@ -66,24 +53,30 @@ json items_json(const pt::Test& t) {
   return out;
 }
 
-json test_json(const pt::Test& t) {
-  json raters = json::array();
-  for (const pt::Rater& r : t.raters)
-    raters.push_back({{"id", r.user_id}, {"name", r.name}, {"answered", r.answered}, {"total", t.trials_per_rater()}});
+// What a test's full form and its summary (a list's entry) both show.
+json test_head_json(const pt::Test& t) {
   return {{"id", t.id},
           {"name", t.name},
           {"kind", pt::to_string(t.kind)},
           {"created_by", t.created_by},
           {"created_s", t.created_s},
           {"speaker", t.speaker},
-          {"speaker_estimated", t.speaker_estimated},
-          {"speed", t.speed},
-          {"repetitions", t.repetitions},
           {"views", names(t.views)},
           {"models", names(t.models)},
-          {"items", items_json(t)},
-          {"raters", std::move(raters)},
           {"trials_per_rater", t.trials_per_rater()}};
+}
+
+json test_json(const pt::Test& t) {
+  json raters = json::array();
+  for (const pt::Rater& r : t.raters)
+    raters.push_back({{"id", r.user_id}, {"name", r.name}, {"answered", r.answered}, {"total", t.trials_per_rater()}});
+  json out = test_head_json(t);
+  out.update({{"speaker_estimated", t.speaker_estimated},
+              {"speed", t.speed},
+              {"repetitions", t.repetitions},
+              {"items", items_json(t)},
+              {"raters", std::move(raters)}});
+  return out;
 }
 
 int answered_of(const pt::Test& t) {
@@ -93,19 +86,12 @@ int answered_of(const pt::Test& t) {
 }
 
 json summary_json(const pt::Test& t) {
-  return {{"id", t.id},
-          {"name", t.name},
-          {"kind", pt::to_string(t.kind)},
-          {"created_by", t.created_by},
-          {"created_s", t.created_s},
-          {"speaker", t.speaker},
-          {"views", names(t.views)},
-          {"models", names(t.models)},
-          {"item_count", t.items.size()},
-          {"rater_count", t.raters.size()},
-          {"trials_per_rater", t.trials_per_rater()},
-          {"answered", answered_of(t)},
-          {"expected", static_cast<int>(t.raters.size()) * t.trials_per_rater()}};
+  json out = test_head_json(t);
+  out.update({{"item_count", t.items.size()},
+              {"rater_count", t.raters.size()},
+              {"answered", answered_of(t)},
+              {"expected", static_cast<int>(t.raters.size()) * t.trials_per_rater()}});
+  return out;
 }
 
 json trial_json(const pt::Test& t, const pt::ScheduledTrial& trial) {
@@ -302,159 +288,120 @@ class PerceptionHandlers {
   explicit PerceptionHandlers(PerceptionServices s) : s_(s) {}
 
   // GET /perception-tests: an admin's: all; a teacher's: their own.
-  void list_tests(const ApiRequest& req, Respond respond) {
-    auto session = staff(req);
-    if (!session) return respond(session.error());
+  ApiResponse list_tests(const auth::Session& session, const ApiRequest&) {
     std::lock_guard lock(mutex());
-    auto list = pt::PerceptionTests(db()).list(is_teacher(*session) ? std::optional(session->user.id) : std::nullopt);
-    if (!list) return respond(perception_error(list.error()));
+    auto list = pt::PerceptionTests(db()).list(is_teacher(session) ? std::optional(session.user.id) : std::nullopt);
+    if (!list) return perception_error(list.error());
     json out = json::array();
     for (const pt::Test& t : *list) out.push_back(summary_json(t));
-    respond(private_json(200, {{"tests", std::move(out)}}));
+    return private_json(200, {{"tests", std::move(out)}});
   }
 
-  void create_test(const ApiRequest& req, Respond respond) {
-    auto session = staff(req);
-    if (!session) return respond(session.error());
-    auto body = http::parse_json_body(req);
-    if (!body) return respond(body.error());
-    auto test = new_test(*body);
-    if (!test) return respond(test.error());
+  ApiResponse create_test(const auth::Session& session, const ApiRequest& req) {
+    auto test = read_body(req, new_test);
+    if (!test) return test.error();
     std::lock_guard lock(mutex());
     pt::PerceptionTests tests(db());
     auto id = audited(
-        db(), {session->user.id, "create", "perception_test", req.remote_address}, [](std::int64_t made) { return made; },
-        [&] { return tests.add(*test, session->user.id, now_s()); }, perception_error);
-    if (!id) return respond(id.error());
+        db(), audit_as(session, req, "create", "perception_test"), [](std::int64_t made) { return made; },
+        [&] { return tests.add(*test, session.user.id, now_s()); }, perception_error);
+    if (!id) return id.error();
     auto made = tests.test(*id);
-    if (!made) return respond(perception_error(made.error()));
-    ApiResponse r = private_json(201, {{"test", test_json(*made)}});
-    r.headers.emplace_back("Location", fmt::format("/api/v1/perception-tests/{}", made->id));
-    respond(std::move(r));
+    if (!made) return perception_error(made.error());
+    return created(fmt::format("/api/v1/perception-tests/{}", made->id), {{"test", test_json(*made)}});
   }
 
-  void test(const ApiRequest& req, Respond respond) {
-    auto session = staff(req);
-    if (!session) return respond(session.error());
-    std::lock_guard lock(mutex());
-    auto test = reachable_test(*session, req);
-    if (!test) return respond(test.error());
-    respond(private_json(200, {{"test", test_json(*test)}}));
+  ApiResponse test(const auth::Session& session, const ApiRequest& req) {
+    return with_test(session, req, [](const pt::Test& test) { return private_json(200, {{"test", test_json(test)}}); });
   }
 
-  void delete_test(const ApiRequest& req, Respond respond) {
-    auto session = staff(req);
-    if (!session) return respond(session.error());
-    std::lock_guard lock(mutex());
-    auto test = reachable_test(*session, req);
-    if (!test) return respond(test.error());
-    auto removed = audited(
-        db(), {session->user.id, "delete", "perception_test", req.remote_address}, test->id,
-        [&] { return pt::PerceptionTests(db()).remove(test->id); }, perception_error);
-    if (!removed) return respond(removed.error());
-    respond(ApiResponse{.status = 204, .content_type = "application/json", .body = "", .headers = {}});
+  ApiResponse delete_test(const auth::Session& session, const ApiRequest& req) {
+    return with_test(session, req, [&](const pt::Test& test) {
+      auto removed = audited(
+          db(), audit_as(session, req, "delete", "perception_test"), test.id, [&] { return pt::PerceptionTests(db()).remove(test.id); },
+          perception_error);
+      if (!removed) return removed.error();
+      return no_content();
+    });
   }
 
   // GET /perception-raters: whom a test may name as raters, so that a teacher (who cannot list users) picks
   // them by name.
-  void raters(const ApiRequest& req, Respond respond) {
-    auto session = staff(req);
-    if (!session) return respond(session.error());
+  ApiResponse raters(const auth::Session&, const ApiRequest&) {
     std::lock_guard lock(mutex());
     auto candidates = pt::PerceptionTests(db()).candidates();
-    if (!candidates) return respond(perception_error(candidates.error()));
+    if (!candidates) return perception_error(candidates.error());
     json out = json::array();
     for (const pt::Candidate& c : *candidates) out.push_back({{"id", c.id}, {"name", c.name}, {"role", c.role}});
-    respond(private_json(200, {{"raters", std::move(out)}}));
+    return private_json(200, {{"raters", std::move(out)}});
   }
 
   // GET /me/perception-tests: the tests the caller rates, with their progress.
-  void my_tests(const ApiRequest& req, Respond respond) {
-    auto session = rater(req);
-    if (!session) return respond(session.error());
+  ApiResponse my_tests(const auth::Session& session, const ApiRequest&) {
     std::lock_guard lock(mutex());
-    auto list = pt::PerceptionTests(db()).rated_by(session->user.id);
-    if (!list) return respond(perception_error(list.error()));
+    auto list = pt::PerceptionTests(db()).rated_by(session.user.id);
+    if (!list) return perception_error(list.error());
     json out = json::array();
     for (const pt::Test& t : *list) {
-      const pt::Rater* me = t.rater(session->user.id);
+      const pt::Rater* me = t.rater(session.user.id);
       out.push_back({{"id", t.id},
                      {"name", t.name},
                      {"kind", pt::to_string(t.kind)},
                      {"answered", me ? me->answered : 0},
                      {"total", t.trials_per_rater()}});
     }
-    respond(private_json(200, {{"tests", std::move(out)}}));
+    return private_json(200, {{"tests", std::move(out)}});
   }
 
   // GET /perception-tests/{id}/next: the caller's first unanswered trial (a rater resumes where they stopped).
-  void next(const ApiRequest& req, Respond respond) {
-    auto session = rater(req);
-    if (!session) return respond(session.error());
-    std::lock_guard lock(mutex());
-    auto test = rated_test(*session, req);
-    if (!test) return respond(test.error());
-    auto progress = pt::PerceptionTests(db()).progress(*test, session->user.id);
-    if (!progress) return respond(not_found_as(progress.error(), test->id));
-    json out = {{"done", !progress->next}, {"answered", progress->answered}, {"total", progress->total}};
-    if (progress->next) out["trial"] = trial_json(*test, *progress->next);
-    respond(private_json(200, out));
+  ApiResponse next(const auth::Session& session, const ApiRequest& req) {
+    return with_rated_test(session, req, [&](const pt::Test& test) {
+      auto progress = pt::PerceptionTests(db()).progress(test, session.user.id);
+      if (!progress) return not_found_as(progress.error(), test.id);
+      json out = {{"done", !progress->next}, {"answered", progress->answered}, {"total", progress->total}};
+      if (progress->next) out["trial"] = trial_json(test, *progress->next);
+      return private_json(200, out);
+    });
   }
 
   // POST /perception-tests/{id}/answers: the caller's answer to one of their unanswered trials.
-  void answer(const ApiRequest& req, Respond respond) {
-    auto session = rater(req);
-    if (!session) return respond(session.error());
-    auto body = http::parse_json_body(req);
-    if (!body) return respond(body.error());
-    auto given = new_answer(*body);
-    if (!given) return respond(given.error());
-    std::lock_guard lock(mutex());
-    auto test = rated_test(*session, req);
-    if (!test) return respond(test.error());
-    pt::PerceptionTests tests(db());
-    auto stored = audited(
-        db(), {session->user.id, "answer", "perception_answer", req.remote_address}, [](const pt::Answer& a) { return a.id; },
-        [&] { return tests.answer(*test, session->user.id, *given, now_s()); },
-        [&](const pt::PerceptionError& e) { return not_found_as(e, test->id); });
-    if (!stored) return respond(stored.error());
-    auto progress = tests.progress(*test, session->user.id);
-    if (!progress) return respond(perception_error(progress.error()));
-    respond(private_json(201, {{"answer", answer_json(*test, *stored)}, {"answered", progress->answered}, {"total", progress->total}}));
+  ApiResponse answer(const auth::Session& session, const ApiRequest& req) {
+    auto given = read_body(req, new_answer);
+    if (!given) return given.error();
+    return with_rated_test(session, req, [&](const pt::Test& test) {
+      pt::PerceptionTests tests(db());
+      auto stored = audited(
+          db(), audit_as(session, req, "answer", "perception_answer"), id_of,
+          [&] { return tests.answer(test, session.user.id, *given, now_s()); },
+          [&](const pt::PerceptionError& e) { return not_found_as(e, test.id); });
+      if (!stored) return stored.error();
+      auto progress = tests.progress(test, session.user.id);
+      if (!progress) return perception_error(progress.error());
+      return private_json(201, {{"answer", answer_json(test, *stored)}, {"answered", progress->answered}, {"total", progress->total}});
+    });
   }
 
-  void results(const ApiRequest& req, Respond respond) {
-    auto read = test_and_answers(req);
-    if (!read) return respond(read.error());
-    const auto& [test, answers] = *read;
-    respond(private_json(200, results_json(test, pt::results(test, answers))));
+  ApiResponse results(const auth::Session& session, const ApiRequest& req) {
+    return with_answers(session, req, [](const pt::Test& test, const std::vector<pt::Answer>& answers) {
+      return private_json(200, results_json(test, pt::results(test, answers)));
+    });
   }
 
-  void results_csv(const ApiRequest& req, Respond respond) {
-    auto read = test_and_answers(req);
-    if (!read) return respond(read.error());
-    const auto& [test, answers] = *read;
-    respond(csv(pt::results_csv(test, pt::results(test, answers)), fmt::format("perception-test-{}-results.csv", test.id)));
+  ApiResponse results_csv(const auth::Session& session, const ApiRequest& req) {
+    return with_answers(session, req, [](const pt::Test& test, const std::vector<pt::Answer>& answers) {
+      return csv(pt::results_csv(test, pt::results(test, answers)), fmt::format("perception-test-{}-results.csv", test.id));
+    });
   }
 
-  void answers_csv(const ApiRequest& req, Respond respond) {
-    auto read = test_and_answers(req);
-    if (!read) return respond(read.error());
-    const auto& [test, answers] = *read;
-    respond(csv(pt::answers_csv(test, answers), fmt::format("perception-test-{}-answers.csv", test.id)));
+  ApiResponse answers_csv(const auth::Session& session, const ApiRequest& req) {
+    return with_answers(session, req, [](const pt::Test& test, const std::vector<pt::Answer>& answers) {
+      return csv(pt::answers_csv(test, answers), fmt::format("perception-test-{}-answers.csv", test.id));
+    });
   }
 
  private:
   store::Database& db() { return s_.auth.db; }
   std::mutex& mutex() { return s_.auth.db_mutex; }
-
-  std::expected<auth::Session, ApiResponse> staff(const ApiRequest& req) {
-    return authorize(s_.auth, req, {auth::Role::admin, auth::Role::teacher});
-  }
-  // Whoever may be a rater: staff of every role (a child never is).
-  std::expected<auth::Session, ApiResponse> rater(const ApiRequest& req) {
-    return authorize(s_.auth, req, {auth::Role::admin, auth::Role::teacher, auth::Role::rater});
-  }
 
   static bool is_teacher(const auth::Session& s) { return s.user.role == auth::Role::teacher; }
 
@@ -463,40 +410,54 @@ class PerceptionHandlers {
     return api::not_found_as(e, kWhat, id, perception_error);
   }
 
-  static std::expected<std::int64_t, ApiResponse> path_id(const ApiRequest& req) { return api::path_id(req, "id", kWhat); }
+  // With the lock held: the test of the path's {id}, when may(test) says the session may reach it, else the
+  // same 404 as for an id that does not exist.
+  template <typename May>
+  std::expected<pt::Test, ApiResponse> path_test(const ApiRequest& req, May&& may) {
+    auto id = path_id(req, "id", kWhat);
+    if (!id) return std::unexpected(id.error());
+    auto test = pt::PerceptionTests(db()).test(*id);
+    if (!test) return std::unexpected(not_found_as(test.error(), *id));
+    if (!may(*test)) return std::unexpected(no_such(kWhat, *id));
+    return std::move(*test);
+  }
 
   // With the lock held: the test of the path when the session may configure it (an admin: any; a teacher: the
-  // tests they created), else the same 404 as for an id that does not exist.
-  std::expected<pt::Test, ApiResponse> reachable_test(const auth::Session& session, const ApiRequest& req) {
-    auto id = path_id(req);
-    if (!id) return std::unexpected(id.error());
-    auto test = pt::PerceptionTests(db()).test(*id);
-    if (!test) return std::unexpected(not_found_as(test.error(), *id));
-    if (is_teacher(session) && test->created_by != session.user.id) return std::unexpected(no_such(kWhat, *id));
-    return std::move(*test);
+  // tests they created), else its 404.
+  std::expected<pt::Test, ApiResponse> configured_test(const auth::Session& session, const ApiRequest& req) {
+    return path_test(req, [&](const pt::Test& t) { return !is_teacher(session) || t.created_by == session.user.id; });
   }
 
-  // With the lock held: the test of the path when the session's user is one of its raters, else 404 (whoever
-  // created it: configuring a test is not taking it).
-  std::expected<pt::Test, ApiResponse> rated_test(const auth::Session& session, const ApiRequest& req) {
-    auto id = path_id(req);
-    if (!id) return std::unexpected(id.error());
-    auto test = pt::PerceptionTests(db()).test(*id);
-    if (!test) return std::unexpected(not_found_as(test.error(), *id));
-    if (!test->rater(session.user.id)) return std::unexpected(no_such(kWhat, *id));
-    return std::move(*test);
+  // Under the lock: body(test) for the configured test of the path, else its 404.
+  template <typename Body>
+  ApiResponse with_test(const auth::Session& session, const ApiRequest& req, Body&& body) {
+    return with_found(
+        mutex(), [&] { return configured_test(session, req); }, std::forward<Body>(body));
   }
 
-  // The reachable test and its answers, read under the lock; the results are computed after it.
-  std::expected<std::pair<pt::Test, std::vector<pt::Answer>>, ApiResponse> test_and_answers(const ApiRequest& req) {
-    auto session = staff(req);
-    if (!session) return std::unexpected(session.error());
-    std::lock_guard lock(mutex());
-    auto test = reachable_test(*session, req);
-    if (!test) return std::unexpected(test.error());
-    auto answers = pt::PerceptionTests(db()).answers(test->id);
-    if (!answers) return std::unexpected(perception_error(answers.error()));
-    return std::pair{std::move(*test), std::move(*answers)};
+  // Under the lock: body(test) for the test of the path when the session's user is one of its raters, else 404
+  // (whoever created it: configuring a test is not taking it).
+  template <typename Body>
+  ApiResponse with_rated_test(const auth::Session& session, const ApiRequest& req, Body&& body) {
+    const auto may = [&](const pt::Test& t) { return t.rater(session.user.id) != nullptr; };
+    return with_found(
+        mutex(), [&] { return path_test(req, may); }, std::forward<Body>(body));
+  }
+
+  // body(test, answers) for the configured test and its answers, read under the lock; body (the results) runs
+  // after it.
+  template <typename Body>
+  ApiResponse with_answers(const auth::Session& session, const ApiRequest& req, Body&& body) {
+    using Read = std::expected<std::pair<pt::Test, std::vector<pt::Answer>>, ApiResponse>;
+    auto read = with_found(
+        mutex(), [&] { return configured_test(session, req); },
+        [&](const pt::Test& test) -> Read {
+          auto answers = pt::PerceptionTests(db()).answers(test.id);
+          if (!answers) return std::unexpected(perception_error(answers.error()));
+          return std::pair{test, std::move(*answers)};
+        });
+    if (!read) return read.error();
+    return body(read->first, read->second);
   }
 
   PerceptionServices s_;
@@ -505,24 +466,23 @@ class PerceptionHandlers {
 }  // namespace
 
 void add_perception_routes(http::Router& router, PerceptionServices services) {
-  auto h = std::make_shared<PerceptionHandlers>(services);
-  // Answers name raters and their answers: kept out of caches, errors included.
-  const auto bind = [h](void (PerceptionHandlers::*fn)(const ApiRequest&, Respond)) {
-    return [h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, no_store(std::move(respond))); };
-  };
   using H = PerceptionHandlers;
-  router.add("GET", "/api/v1/perception-tests", "List perception tests (an admin's: all; a teacher's: their own)", bind(&H::list_tests));
-  router.add("POST", "/api/v1/perception-tests", "Configure a perception test", bind(&H::create_test));
-  router.add("GET", "/api/v1/perception-tests/{id}", "One perception test with its raters' progress", bind(&H::test));
-  router.add("DELETE", "/api/v1/perception-tests/{id}", "Delete a perception test and every answer", bind(&H::delete_test));
-  router.add("GET", "/api/v1/perception-raters", "The users a perception test may name as raters", bind(&H::raters));
-  router.add("GET", "/api/v1/me/perception-tests", "The perception tests the signed-in user rates", bind(&H::my_tests));
-  router.add("GET", "/api/v1/perception-tests/{id}/next", "The caller's next unanswered trial", bind(&H::next));
-  router.add("POST", "/api/v1/perception-tests/{id}/answers", "Answer one of the caller's trials", bind(&H::answer));
-  router.add("GET", "/api/v1/perception-tests/{id}/results", "A perception test's results per item, condition and overall",
-             bind(&H::results));
-  router.add("GET", "/api/v1/perception-tests/{id}/results.csv", "A perception test's results as CSV", bind(&H::results_csv));
-  router.add("GET", "/api/v1/perception-tests/{id}/answers.csv", "A perception test's answers as CSV", bind(&H::answers_csv));
+  auto h = std::make_shared<H>(services);
+  // staff(method, pattern, summary, handler) adds a route for admins and teachers (who configure tests), rater(...)
+  // one for whoever rates; answers name raters and their answers, so none is cached.
+  const auto staff = private_session_routes(router, services.auth, h, authorize_staff);
+  const auto rater = private_session_routes(router, services.auth, h, authorize_rater);
+  staff("GET", "/api/v1/perception-tests", "List perception tests (an admin's: all; a teacher's: their own)", &H::list_tests);
+  staff("POST", "/api/v1/perception-tests", "Configure a perception test", &H::create_test);
+  staff("GET", "/api/v1/perception-tests/{id}", "One perception test with its raters' progress", &H::test);
+  staff("DELETE", "/api/v1/perception-tests/{id}", "Delete a perception test and every answer", &H::delete_test);
+  staff("GET", "/api/v1/perception-raters", "The users a perception test may name as raters", &H::raters);
+  rater("GET", "/api/v1/me/perception-tests", "The perception tests the signed-in user rates", &H::my_tests);
+  rater("GET", "/api/v1/perception-tests/{id}/next", "The caller's next unanswered trial", &H::next);
+  rater("POST", "/api/v1/perception-tests/{id}/answers", "Answer one of the caller's trials", &H::answer);
+  staff("GET", "/api/v1/perception-tests/{id}/results", "A perception test's results per item, condition and overall", &H::results);
+  staff("GET", "/api/v1/perception-tests/{id}/results.csv", "A perception test's results as CSV", &H::results_csv);
+  staff("GET", "/api/v1/perception-tests/{id}/answers.csv", "A perception test's answers as CSV", &H::answers_csv);
 }
 
 }  // namespace fayin::api

@@ -15,12 +15,6 @@
 namespace fayin::api {
 namespace {
 
-using http::ApiRequest;
-using http::ApiResponse;
-using http::Respond;
-
-constexpr std::initializer_list<auth::Role> kEveryRole = {auth::Role::admin, auth::Role::teacher, auth::Role::rater, auth::Role::child};
-
 ApiResponse bad_query(std::string_view detail) { return http::error_response(400, "bad_query", detail); }
 
 ApiResponse png_response(std::string png) {
@@ -143,17 +137,11 @@ void add_render_routes(http::Router& router, RenderServices services) {
   // Whoever may fetch a clip may see its pictures; a room's invite session may not (the room page shows the
   // live head, not pictures, and drawing costs the server's CPU). Only a PNG may be cached (for its clip id):
   // a 404, 503 or 400 must be asked again.
-  const auto signed_in = [auth = services.auth, h](void (RenderHandlers::*fn)(const ApiRequest&, Respond)) {
-    return [auth, h, fn](const ApiRequest& r, Respond respond) {
-      Respond answer = no_store(std::move(respond));
-      if (auto session = authorize(auth, r, kEveryRole); !session) return answer(std::move(session.error()));
-      ((*h).*fn)(r, std::move(answer));
-    };
-  };
+  const auto route = [&](auto fn) { return private_answers(signed_in(services.auth, bind_member(h, fn))); };
   router.add("GET", "/api/v1/clips/{id}/frame.png", "One frame of a cached clip as a PNG (front, side, mid or both views)",
-             signed_in(&RenderHandlers::frame));
+             route(&RenderHandlers::frame));
   router.add("GET", "/api/v1/clips/{id}/sheet.png", "A cached clip's contact sheet: each phoneme's key frame in the mid view, labelled",
-             signed_in(&RenderHandlers::sheet));
+             route(&RenderHandlers::sheet));
 }
 
 }  // namespace fayin::api

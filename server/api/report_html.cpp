@@ -167,6 +167,19 @@ std::string details_section(const records::ChildData& d, const std::string& prin
   return out + "</dl></section>";
 }
 
+// A titled table of the first kReportTableRows items, row(item) giving each <tr>; the note when there are none.
+template <typename T, typename Row>
+std::string capped_table(std::string_view css_class, const std::string& heading, const std::string& empty_note,
+                         const std::array<std::string, 4>& headers, const std::vector<T>& items, Row&& row) {
+  std::string out = fmt::format("<h3>{}</h3>", heading);
+  if (items.empty()) return out + fmt::format(R"(<p class="note">{}</p>)", empty_note);
+  out += fmt::format(R"(<table class="{}"><thead><tr>)", css_class);
+  for (const std::string& h : headers) out += fmt::format("<th>{}</th>", h);
+  out += "</tr></thead><tbody>";
+  for (std::size_t i = 0; i < items.size() && i < kReportTableRows; ++i) out += row(items[i]);
+  return out + "</tbody></table>";
+}
+
 std::string analysis_section(const records::Analysis& a) {
   std::string out = fmt::format(R"(<section class="analysis"><h2>{}</h2>)", bi("错误分析", "Analysis of the errors"));
   if (a.attempts == 0)
@@ -176,33 +189,19 @@ std::string analysis_section(const records::Analysis& a) {
   out += fmt::format(R"(<p class="summary">{}: {} · {}: {} ({})</p>)", bi("尝试", "Attempts"), a.attempts, bi("有错误", "with errors"),
                      a.errors, percent(static_cast<double>(a.errors) / a.attempts));
 
-  out += fmt::format("<h3>{}</h3>", bi("易混淆的对", "Confusable pairs"));
-  if (a.confusable_pairs.empty()) {
-    out += fmt::format(R"(<p class="note">{}</p>)", bi("没有互相混淆的音节。", "No two texts were confused with each other."));
-  } else {
-    out += fmt::format("<table class=\"pairs\"><thead><tr><th>{}</th><th>{}</th><th>{}</th><th>{}</th></tr></thead><tbody>",
-                       bi("对", "Pair"), bi("a 听成 b", "a heard as b"), bi("b 听成 a", "b heard as a"), bi("合计", "In all"));
-    for (std::size_t i = 0; i < a.confusable_pairs.size() && i < kReportTableRows; ++i) {
-      const records::PairCount& p = a.confusable_pairs[i];
-      out += fmt::format(R"(<tr><td>{} / {}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td></tr>)", pinyin(p.a),
-                         pinyin(p.b), p.a_heard_as_b, p.b_heard_as_a, p.count);
-    }
-    out += "</tbody></table>";
-  }
-
-  out += fmt::format("<h3>{}</h3>", bi("易错音节", "Fallible texts"));
-  if (a.fallible_texts.empty()) {
-    out += fmt::format(R"(<p class="note">{}</p>)", bi("没有听错的音节。", "No text was heard wrong."));
-  } else {
-    out += fmt::format("<table class=\"texts\"><thead><tr><th>{}</th><th>{}</th><th>{}</th><th>{}</th></tr></thead><tbody>",
-                       bi("音节", "Text"), bi("尝试", "Attempts"), bi("错误", "Errors"), bi("错误率", "Error rate"));
-    for (std::size_t i = 0; i < a.fallible_texts.size() && i < kReportTableRows; ++i) {
-      const records::TextRate& t = a.fallible_texts[i];
-      out += fmt::format(R"(<tr><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td></tr>)", pinyin(t.text),
-                         t.attempts, t.errors, percent(t.rate));
-    }
-    out += "</tbody></table>";
-  }
+  out +=
+      capped_table("pairs", bi("易混淆的对", "Confusable pairs"), bi("没有互相混淆的音节。", "No two texts were confused with each other."),
+                   {bi("对", "Pair"), bi("a 听成 b", "a heard as b"), bi("b 听成 a", "b heard as a"), bi("合计", "In all")},
+                   a.confusable_pairs, [](const records::PairCount& p) {
+                     return fmt::format(R"(<tr><td>{} / {}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td></tr>)",
+                                        pinyin(p.a), pinyin(p.b), p.a_heard_as_b, p.b_heard_as_a, p.count);
+                   });
+  out += capped_table("texts", bi("易错音节", "Fallible texts"), bi("没有听错的音节。", "No text was heard wrong."),
+                      {bi("音节", "Text"), bi("尝试", "Attempts"), bi("错误", "Errors"), bi("错误率", "Error rate")}, a.fallible_texts,
+                      [](const records::TextRate& t) {
+                        return fmt::format(R"(<tr><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td></tr>)",
+                                           pinyin(t.text), t.attempts, t.errors, percent(t.rate));
+                      });
 
   out += fmt::format(R"(<h3>{}</h3><div class="units">)",
                      bi("按声母、韵母、声调听错的音节", "Syllables heard wrong by initial, final and tone"));

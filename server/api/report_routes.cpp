@@ -21,10 +21,6 @@
 namespace fayin::api {
 namespace {
 
-using http::ApiRequest;
-using http::ApiResponse;
-using http::Respond;
-
 std::string today_utc() {
   const std::time_t t = static_cast<std::time_t>(now_s());
   std::tm tm{};
@@ -69,7 +65,7 @@ class ReportHandlers : public std::enable_shared_from_this<ReportHandlers> {
   explicit ReportHandlers(RenderServices s) : s_(s) {}
 
   void report(const ApiRequest& req, Respond respond) {
-    auto session = authorize(s_.auth, req, {auth::Role::admin, auth::Role::teacher});
+    auto session = authorize_staff(s_.auth, req);
     if (!session) return respond(session.error());
     auto id = path_id(req, "id", "child");
     if (!id) return respond(id.error());
@@ -171,7 +167,7 @@ class ReportHandlers : public std::enable_shared_from_this<ReportHandlers> {
 void add_report_routes(http::Router& router, RenderServices services) {
   auto h = std::make_shared<ReportHandlers>(services);
   router.add("GET", "/api/v1/children/{id}/report.html", "A child's printable progress report (HTML)",
-             [h](const ApiRequest& r, Respond respond) { h->report(r, no_store(std::move(respond))); });
+             private_answers(bind_member(h, &ReportHandlers::report)));
 }
 
 }  // namespace fayin::api

@@ -34,14 +34,16 @@ class RetentionTimer {
  private:
   void run();
 
-  store::Database& db_;
-  std::mutex& db_mutex_;
-  const int audio_retention_days_;
+  // The thread, and what stop() tells it.
   std::mutex mutex_;
   std::condition_variable wake_;
   bool stopping_ = false;
   std::once_flag joined_;
   std::thread thread_;
+  // What each pass purges.
+  store::Database& db_;
+  std::mutex& db_mutex_;
+  const int audio_retention_days_;
 };
 
 }  // namespace fayin::api

@@ -17,9 +17,6 @@
 namespace fayin::api {
 namespace {
 
-using http::ApiRequest;
-using http::ApiResponse;
-using http::Respond;
 using nlohmann::json;
 
 // The session's identity for the hub, with its token's hash: an invite's sessions are known by id and hash.
@@ -29,10 +26,6 @@ rooms::Identity identity_of(const auth::Session& s, const ApiRequest& req) {
 
 ApiResponse no_room(std::string_view id) {
   return http::error_response(404, "not_found", fmt::format("room '{}': no such room", id.substr(0, 32)));
-}
-
-ApiResponse no_content() {
-  return ApiResponse{.status = 204, .content_type = "application/json", .body = "", .headers = {{"Cache-Control", "no-store"}}};
 }
 
 ApiResponse room_error(const rooms::RoomError& e) {
@@ -89,15 +82,12 @@ class RoomHandlers {
     auto opened = s_.hub->open(identity_of(*session, req), child->id, child->pseudonym);  // opening never closes: no listener
     if (!opened) return respond(room_error(opened.error()));
     audit(s_.auth.db, session->user.id, "open", "room", opened->id, req.remote_address);
-    ApiResponse r = private_json(201, {{"room", rooms::room_json(*opened, true)}});
-    r.headers.emplace_back("Location", fmt::format("/api/v1/rooms/{}", opened->id));
-    respond(std::move(r));
+    respond(created(fmt::format("/api/v1/rooms/{}", opened->id), {{"room", rooms::room_json(*opened, true)}}));
   }
 
   // GET /rooms/{id}: for its owner, an admin or a session one of its invites opened.
   void room(const ApiRequest& req, Respond respond) {
-    auto session = authorize(s_.auth, req, {auth::Role::admin, auth::Role::teacher, auth::Role::rater, auth::Role::child},
-                             PendingPassword::refused, RoomScope::allowed);
+    auto session = authorize_any(s_.auth, req, RoomScope::allowed);
     if (!session) return respond(session.error());
     const auto id = room_id(req);
     if (!id) return respond(id.error());
@@ -197,9 +187,7 @@ class RoomHandlers {
   }
 
  private:
-  std::expected<auth::Session, ApiResponse> staff(const ApiRequest& req) {
-    return authorize(s_.auth, req, {auth::Role::admin, auth::Role::teacher});
-  }
+  std::expected<auth::Session, ApiResponse> staff(const ApiRequest& req) { return authorize_staff(s_.auth, req); }
   static std::expected<std::int64_t, ApiResponse> room_id(const ApiRequest& req) { return api::path_id(req, "id", "room"); }
 
   RoomServices s_;
@@ -208,29 +196,27 @@ class RoomHandlers {
 }  // namespace
 
 void add_room_routes(http::Router& router, RoomServices services) {
-  const bool enabled = services.hub != nullptr;
-  auto h = std::make_shared<RoomHandlers>(std::move(services));
-  const auto bind = [h, enabled](void (RoomHandlers::*fn)(const ApiRequest&, Respond)) {
-    return [h, fn, enabled](const ApiRequest& r, Respond respond) {
-      // Every answer, errors included, is no-store: a room's answers name its child and its links.
-      Respond private_respond = no_store(std::move(respond));
-      if (!enabled) return private_respond(http::error_response(503, "rooms_unavailable", "rooms: this server runs without a room hub"));
-      ((*h).*fn)(r, std::move(private_respond));
-    };
-  };
   using H = RoomHandlers;
-  router.add("GET", "/api/v1/rooms", "The caller's open rooms (an admin's: all)", bind(&H::list));
-  router.add("POST", "/api/v1/rooms", "Open a tele-rehab room for a child", bind(&H::open));
-  router.add("POST", "/api/v1/rooms/join", "Join a room with an invite link's token", bind(&H::join));
-  router.add("GET", "/api/v1/rooms/{id}", "One open room", bind(&H::room));
-  router.add("DELETE", "/api/v1/rooms/{id}", "Close a room", bind(&H::close));
-  router.add("POST", "/api/v1/rooms/{id}/invites", "Make an invite link for the child or a parent", bind(&H::invite));
-  router.add("DELETE", "/api/v1/rooms/{id}/invites/{invite}", "Revoke an invite link and sign its sessions out", bind(&H::revoke));
+  const bool enabled = services.hub != nullptr;
+  auto h = std::make_shared<H>(std::move(services));
+  // Every answer, errors included, is no-store: a room's answers name its child and its links.
+  const auto add = route_adder(router, [h, enabled](void (H::*fn)(const ApiRequest&, Respond)) {
+    return private_answers([enabled, handler = bind_member(h, fn)](const ApiRequest& r, Respond respond) {
+      if (!enabled) return respond(http::error_response(503, "rooms_unavailable", "rooms: this server runs without a room hub"));
+      handler(r, std::move(respond));
+    });
+  });
+  add("GET", "/api/v1/rooms", "The caller's open rooms (an admin's: all)", &H::list);
+  add("POST", "/api/v1/rooms", "Open a tele-rehab room for a child", &H::open);
+  add("POST", "/api/v1/rooms/join", "Join a room with an invite link's token", &H::join);
+  add("GET", "/api/v1/rooms/{id}", "One open room", &H::room);
+  add("DELETE", "/api/v1/rooms/{id}", "Close a room", &H::close);
+  add("POST", "/api/v1/rooms/{id}/invites", "Make an invite link for the child or a parent", &H::invite);
+  add("DELETE", "/api/v1/rooms/{id}/invites/{invite}", "Revoke an invite link and sign its sessions out", &H::revoke);
 }
 
 std::expected<rooms::Identity, ApiResponse> room_identity(const AuthServices& services, const ApiRequest& handshake) {
-  auto session = authorize(services, handshake, {auth::Role::admin, auth::Role::teacher, auth::Role::rater, auth::Role::child},
-                           PendingPassword::refused, RoomScope::allowed);
+  auto session = authorize_any(services, handshake, RoomScope::allowed);
   if (!session) return std::unexpected(std::move(session.error()));
   return identity_of(*session, handshake);
 }

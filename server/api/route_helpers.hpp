@@ -1,6 +1,7 @@
 #pragma once
-// What the protected routes share (auth_routes.cpp, records_routes.cpp): the clock, private answers, whole-
-// text integers, a body of string fields and the audit entry each change or read appends. No Beast.
+// What the route files share: the clock, private answers, a handler class's members bound as routes behind the
+// session check, the lock around what a route reaches, whole-text integers, a body of string fields and the audit
+// entry each change or read appends. No Beast.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
@@ -10,7 +11,10 @@
 #include <chrono>
 #include <cstdint>
 #include <expected>
+#include <functional>
 #include <initializer_list>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
@@ -18,14 +22,22 @@
 #include <type_traits>
 #include <utility>
 
+#include "api/auth_routes.hpp"
 #include "api/json_response.hpp"
+#include "auth/accounts.hpp"
 #include "auth/audit.hpp"
 #include "auth/auth_error.hpp"
 #include "http/api.hpp"
 #include "http/json_body.hpp"
+#include "http/router.hpp"
 #include "store/database.hpp"
 
 namespace fayin::api {
+
+// The request, its answer and the callback that sends it, as every route file names them.
+using http::ApiRequest;
+using http::ApiResponse;
+using http::Respond;
 
 inline std::int64_t now_s() {
   return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -38,6 +50,13 @@ inline http::ApiResponse private_json(int status, const nlohmann::json& body) {
   return r;
 }
 
+// 201 Created: the made object's JSON, private as private_json(), and where it now is ("/api/v1/drills/7").
+inline http::ApiResponse created(std::string location, const nlohmann::json& body) {
+  http::ApiResponse r = private_json(201, body);
+  r.headers.emplace_back("Location", std::move(location));
+  return r;
+}
+
 // respond, with Cache-Control: no-store added to every answer that does not set its own (errors included): for
 // route groups whose answers all name people (children, raters, rooms).
 inline http::Respond no_store(http::Respond respond) {
@@ -46,6 +65,79 @@ inline http::Respond no_store(http::Respond respond) {
     if (!has) answer.headers.emplace_back("Cache-Control", "no-store");
     respond(std::move(answer));
   };
+}
+
+// handler with every answer it gives, errors included, kept out of caches (no_store).
+template <typename Handler>
+auto private_answers(Handler handler) {
+  return [handler = std::move(handler)](const http::ApiRequest& req, http::Respond respond) { handler(req, no_store(std::move(respond))); };
+}
+
+// The member fn of a route group's handler class as a callable that keeps handlers alive: (*handlers.*fn)(args...).
+// A member taking (request, respond) is a route handler as it is; others go through a wrapper (session_route()).
+template <typename Handlers, typename Fn>
+auto bind_member(std::shared_ptr<Handlers> handlers, Fn Handlers::*fn) {
+  return [handlers = std::move(handlers), fn](auto&&... args) { return std::invoke(fn, *handlers, std::forward<decltype(args)>(args)...); };
+}
+
+// The route of answer(session, request) -> ApiResponse: it runs once who has found the request's session, else
+// who's 401/403 is the answer.
+template <typename Answer>
+http::Handler session_route(const AuthServices& services, Authorizer who, Answer answer) {
+  return [services, who, answer = std::move(answer)](const http::ApiRequest& request, http::Respond respond) {
+    auto session = who(services, request);
+    if (!session) return respond(std::move(session.error()));
+    respond(answer(*session, request));
+  };
+}
+
+// What adds routes to router: add(method, pattern, summary, member) adds the route handler make(member) makes of a
+// handler class's member, so that a route group's table is one line a route.
+template <typename Make>
+auto route_adder(http::Router& router, Make make) {
+  return [&router, make = std::move(make)](std::string method, std::string pattern, std::string summary, auto member) {
+    router.add(std::move(method), std::move(pattern), std::move(summary), make(member));
+  };
+}
+
+// What adds routes for whom who admits, the member answering (session, request) -> ApiResponse, every answer no-store
+// (they name people): route_adder() of session_route().
+template <typename Handlers>
+auto private_session_routes(http::Router& router, const AuthServices& services, std::shared_ptr<Handlers> handlers, Authorizer who) {
+  return route_adder(router, [services, handlers = std::move(handlers), who](auto member) {
+    return private_answers(session_route(services, who, bind_member(handlers, member)));
+  });
+}
+
+// handler (a route handler) behind authorize_any(): it runs once the request's session is found, else the 401/403 is
+// the answer. room: whether a room's invite session may use it (docs/rooms.md: only what the room page needs).
+template <typename Handler>
+http::Handler signed_in(const AuthServices& services, Handler handler, RoomScope room = RoomScope::refused) {
+  return [services, handler = std::move(handler), room](const http::ApiRequest& request, http::Respond respond) {
+    if (auto session = authorize_any(services, request, room); !session) return respond(std::move(session.error()));
+    handler(request, std::move(respond));
+  };
+}
+
+// 204 No Content, for a change that has nothing to show.
+inline http::ApiResponse no_content() {
+  return http::ApiResponse{.status = 204, .content_type = "application/json", .body = "", .headers = {}};
+}
+
+// Under mutex: body(what find() found) when find (-> std::expected<T, ApiResponse>) finds it, else find's answer (a
+// 404 for an id the caller may not reach), as what body returns: an ApiResponse or a std::expected<U, ApiResponse>.
+template <typename Find, typename Body>
+auto with_found(std::mutex& mutex, Find&& find, Body&& body) {
+  std::lock_guard lock(mutex);
+  auto found = find();
+  using Answer = decltype(body(*found));
+  if (!found) {
+    if constexpr (std::is_same_v<Answer, http::ApiResponse>)
+      return Answer(std::move(found.error()));
+    else
+      return Answer(std::unexpected(std::move(found.error())));
+  }
+  return Answer(body(*found));
 }
 
 // The whole of text as a decimal integer (std::from_chars: no spaces, no trailing characters).
@@ -114,6 +206,14 @@ struct AuditAs {
   std::string_view kind;
   std::string_view address;
 };
+
+// The session's user doing action to an object of kind, from the request's address.
+inline AuditAs audit_as(const auth::Session& session, const http::ApiRequest& req, std::string_view action, std::string_view kind) {
+  return {session.user.id, action, kind, req.remote_address};
+}
+
+// The id of what a change made, as audited() takes it for an object the change creates.
+inline constexpr auto id_of = [](const auto& made) { return made.id; };
 
 // Runs change (a store call returning std::expected<T, E>) and appends its audit entry in one transaction, so a
 // change is stored with its entry or not at all: with two commits, a kill between them kept records that had no

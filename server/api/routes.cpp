@@ -8,6 +8,7 @@
 #include "api/render_routes.hpp"
 #include "api/report_routes.hpp"
 #include "api/room_routes.hpp"
+#include "api/route_helpers.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -27,9 +28,6 @@
 namespace fayin::api {
 namespace {
 
-using http::ApiRequest;
-using http::ApiResponse;
-using http::Respond;
 using nlohmann::json;
 
 ApiResponse bytes_response(std::string content_type, std::string body, std::string cache_control) {
@@ -54,19 +52,6 @@ json pose_json(const synth::Pose& p) {
   for (int s = 0; s < synth::kSensorCount; ++s)
     sensors[std::string(synth::articulatory_sensors()[static_cast<std::size_t>(s)].role)] = {p(s, 0), p(s, 1), p(s, 2)};
   return sensors;
-}
-
-json syllables_json(const std::vector<text::Syllable>& syllables) {
-  json out = json::array();
-  for (const text::Syllable& s : syllables)
-    out.push_back({{"source", s.source},
-                   {"column", s.column},
-                   {"pinyin", s.pinyin},
-                   {"initial", s.initial},
-                   {"final", s.final_name},
-                   {"tone", s.tone},
-                   {"phonemes", s.phonemes}});
-  return out;
 }
 
 json layout_json(const stream::HeadModel& h) {
@@ -128,7 +113,7 @@ json clip_json(const stream::Clip& c) {
           {"keyframe_interval", c.keyframe_interval},
           {"frame_bytes", frame_bytes},
           {"has_audio", !c.wav.empty()},
-          {"syllables", syllables_json(c.syllables)},
+          {"syllables", report::syllables_json(c.syllables)},
           {"phonemes", std::move(phonemes)},
           {"head", c.head->id},
           {"layout", layout_json(*c.head)},
@@ -274,18 +259,14 @@ class Handlers {
     json pairs = json::array();
     for (const text::ConfusablePair& p : text::confusable_pairs())
       pairs.push_back({{"id", p.id}, {"a", p.a}, {"b", p.b}, {"contrast", p.contrast}, {"paper_discrimination", p.paper_discrimination}});
+    // The library's lists of texts, as JSON arrays of strings.
+    const auto strings = [](const auto& list) { return std::vector<std::string_view>(list.begin(), list.end()); };
     json groups = json::array();
     for (const text::TextGroup& g : text::fallible_text_groups())
-      groups.push_back({{"id", g.id},
-                        {"name_en", g.name_en},
-                        {"name_zh", g.name_zh},
-                        {"texts", std::vector<std::string_view>(g.texts.begin(), g.texts.end())}});
+      groups.push_back({{"id", g.id}, {"name_en", g.name_en}, {"name_zh", g.name_zh}, {"texts", strings(g.texts)}});
     json words = json::array();
     for (const text::CommonWord& w : text::common_words())
-      words.push_back({{"text", w.text},
-                       {"hanzi", w.hanzi},
-                       {"english", w.english},
-                       {"contains", std::vector<std::string_view>(w.contains.begin(), w.contains.end())}});
+      words.push_back({{"text", w.text}, {"hanzi", w.hanzi}, {"english", w.english}, {"contains", strings(w.contains)}});
     respond(json_response(200, {{"pairs", std::move(pairs)}, {"groups", std::move(groups)}, {"words", std::move(words)}}));
   }
 
@@ -300,7 +281,7 @@ class Handlers {
     if (!parsed) return respond(http::error_response(422, "invalid_text", parsed.error().message));
     std::vector<std::string> phonemes;
     for (const text::Syllable& s : parsed->syllables) phonemes.insert(phonemes.end(), s.phonemes.begin(), s.phonemes.end());
-    respond(json_response(200, {{"text", u.text}, {"syllables", syllables_json(parsed->syllables)}, {"phonemes", phonemes}}));
+    respond(json_response(200, {{"text", u.text}, {"syllables", report::syllables_json(parsed->syllables)}, {"phonemes", phonemes}}));
   }
 
   void create_clip(const ApiRequest& req, Respond respond) {
@@ -392,8 +373,6 @@ class Handlers {
 
 AuthServices auth_services(const Services& s) { return AuthServices{s.db, s.db_mutex, s.slow_db, s.slow_mutex, s.work}; }
 
-constexpr std::initializer_list<auth::Role> kEveryRole = {auth::Role::admin, auth::Role::teacher, auth::Role::rater, auth::Role::child};
-
 }  // namespace
 
 std::string_view openapi_document() {
@@ -412,43 +391,30 @@ void add_routes(http::Router& router, Services services) {
   add_render_routes(router, render);
   add_report_routes(router, render);
   auto h = std::make_shared<Handlers>(services);
-  // Every resource but the API document is for signed-in users of any role (a child's player synthesizes
-  // too); the handler runs only once authorize() has found the session.
-  // A room's invite session (docs/rooms.md) may use only what the room page needs: room_page routes.
-  const auto signed_in = [auth](auto handler, RoomScope scope = RoomScope::refused) {
-    return [auth, handler, scope](const ApiRequest& r, Respond respond) {
-      if (auto session = authorize(auth, r, kEveryRole, PendingPassword::refused, scope); !session)
-        return respond(std::move(session.error()));
-      handler(r, std::move(respond));
-    };
-  };
-  auto bind = [h, signed_in](void (Handlers::*fn)(const ApiRequest&, Respond)) {
-    return signed_in([h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, std::move(respond)); });
-  };
-  auto room_page = [h, signed_in](void (Handlers::*fn)(const ApiRequest&, Respond)) {
-    return signed_in([h, fn](const ApiRequest& r, Respond respond) { ((*h).*fn)(r, std::move(respond)); }, RoomScope::allowed);
-  };
-  router.add("GET", "/api/v1/openapi.json", "This document",
-             [h](const ApiRequest& r, Respond respond) { h->openapi(r, std::move(respond)); });
-  router.add("GET", "/api/v1/speakers", "List speakers", bind(&Handlers::speakers));
-  router.add("GET", "/api/v1/speakers/{id}", "One speaker: provenance and rest pose", bind(&Handlers::speaker_detail));
-  router.add("GET", "/api/v1/speakers/{id}/targets", "A speaker's phoneme targets", bind(&Handlers::speaker_targets));
-  router.add("GET", "/api/v1/phonemes", "The phoneme inventory and the sensors", bind(&Handlers::phonemes));
-  router.add("GET", "/api/v1/library", "The paper's fallible texts and confusable pairs", room_page(&Handlers::library));
-  router.add("POST", "/api/v1/texts", "Text to syllables and phonemes", bind(&Handlers::texts));
-  router.add("POST", "/api/v1/clips", "Synthesize a clip (or find it in the cache)", room_page(&Handlers::create_clip));
-  router.add("GET", "/api/v1/clips/{id}", "A cached clip's description", room_page(&Handlers::clip));
-  router.add("GET", "/api/v1/clips/{id}/audio.wav", "A clip's audio", room_page(&Handlers::clip_audio));
-  router.add("GET", "/api/v1/clips/{id}/trajectories", "A clip's sensor trajectories", room_page(&Handlers::clip_trajectories));
-  router.add("GET", "/api/v1/heads", "List heads", room_page(&Handlers::heads));
-  router.add("GET", "/api/v1/heads/{id}.glb", "A head's rest mesh as binary glTF",
-             signed_in([h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), true); }, RoomScope::allowed));
-  router.add("GET", "/api/v1/heads/{id}", "A head's parts and stream layout",
-             signed_in([h](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), false); }, RoomScope::allowed));
+  // Every resource but the API document is for signed-in users of any role (signed_in()); a room's invite
+  // session (docs/rooms.md) may use only what the room page needs: the room_page routes.
+  const auto any_role = route_adder(router, [auth, h](auto member) { return signed_in(auth, bind_member(h, member)); });
+  const auto room_page =
+      route_adder(router, [auth, h](auto member) { return signed_in(auth, bind_member(h, member), RoomScope::allowed); });
+  const auto head = [h](bool glb) { return [h, glb](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), glb); }; };
+  router.add("GET", "/api/v1/openapi.json", "This document", bind_member(h, &Handlers::openapi));
+  any_role("GET", "/api/v1/speakers", "List speakers", &Handlers::speakers);
+  any_role("GET", "/api/v1/speakers/{id}", "One speaker: provenance and rest pose", &Handlers::speaker_detail);
+  any_role("GET", "/api/v1/speakers/{id}/targets", "A speaker's phoneme targets", &Handlers::speaker_targets);
+  any_role("GET", "/api/v1/phonemes", "The phoneme inventory and the sensors", &Handlers::phonemes);
+  room_page("GET", "/api/v1/library", "The paper's fallible texts and confusable pairs", &Handlers::library);
+  any_role("POST", "/api/v1/texts", "Text to syllables and phonemes", &Handlers::texts);
+  room_page("POST", "/api/v1/clips", "Synthesize a clip (or find it in the cache)", &Handlers::create_clip);
+  room_page("GET", "/api/v1/clips/{id}", "A cached clip's description", &Handlers::clip);
+  room_page("GET", "/api/v1/clips/{id}/audio.wav", "A clip's audio", &Handlers::clip_audio);
+  room_page("GET", "/api/v1/clips/{id}/trajectories", "A clip's sensor trajectories", &Handlers::clip_trajectories);
+  room_page("GET", "/api/v1/heads", "List heads", &Handlers::heads);
+  router.add("GET", "/api/v1/heads/{id}.glb", "A head's rest mesh as binary glTF", signed_in(auth, head(true), RoomScope::allowed));
+  router.add("GET", "/api/v1/heads/{id}", "A head's parts and stream layout", signed_in(auth, head(false), RoomScope::allowed));
 }
 
 std::optional<http::ApiResponse> admit_viewer(const Services& services, const http::ApiRequest& handshake) {
-  auto session = authorize(auth_services(services), handshake, kEveryRole, PendingPassword::refused, RoomScope::allowed);
+  auto session = authorize_any(auth_services(services), handshake, RoomScope::allowed);
   if (!session) return std::move(session.error());
   return std::nullopt;
 }

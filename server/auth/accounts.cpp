@@ -76,7 +76,7 @@ std::expected<void, AuthError> check_user_name(std::string_view name) {
 std::expected<User, AuthError> Accounts::insert_user(std::string_view name, Role role, const std::string* password_hash,
                                                      bool must_change_password, std::int64_t now_s) {
   User user;
-  auto done = detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
+  auto done = store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
     auto existing = query_user(db_, "u.name = ?1", [&](store::Statement& s) { s.bind(1, name); });
     if (!existing) return std::unexpected(existing.error());
     if (*existing) return std::unexpected(AuthError{AuthError::Kind::conflict, "user " + quote_name(name) + " already exists"});
@@ -182,7 +182,7 @@ std::expected<void, AuthError> Accounts::set_password(std::int64_t user_id, std:
   if (auto ok = check_password(new_password); !ok) return std::unexpected(ok.error());
   auto hash = hash_password(new_password);
   if (!hash) return std::unexpected(hash.error());
-  return detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
+  return store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
     auto update = db_.prepare("UPDATE users SET password_hash = ?1, must_change_password = 0 WHERE id = ?2");
     if (!update) return std::unexpected(store_failure(update.error()));
     if (auto ok = update->bind(1, std::string_view(*hash)).bind(2, user_id).run(); !ok) return std::unexpected(store_failure(ok.error()));
@@ -196,7 +196,7 @@ std::expected<void, AuthError> Accounts::set_password(std::int64_t user_id, std:
 std::expected<void, AuthError> Accounts::set_disabled(std::int64_t user_id, bool disabled) {
   auto target = user(user_id);
   if (!target) return std::unexpected(target.error());
-  return detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
+  return store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
     if (disabled && target->role == Role::admin && !target->disabled) {
       auto others = db_.prepare("SELECT count(*) FROM users WHERE role = 'admin' AND disabled = 0 AND id != ?1");
       if (!others) return std::unexpected(store_failure(others.error()));

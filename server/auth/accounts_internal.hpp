@@ -1,10 +1,9 @@
 #pragma once
-// What accounts.cpp, login.cpp and sessions.cpp share: store errors as AuthError, reading a user row, and
-// a transaction whose body fails with an AuthError. Internal to fayin_auth.
-#include <optional>
-
+// What accounts.cpp, login.cpp and sessions.cpp share: store errors as AuthError (a transaction's too, with
+// store::in_transaction) and reading a user row. Internal to fayin_auth.
 #include "auth/accounts.hpp"
 #include "store/database.hpp"
+#include "store/transaction.hpp"
 
 namespace fayin::auth::detail {
 
@@ -28,20 +27,5 @@ std::string clip_address(std::string_view address);
 
 // name as it appears in a message: quote_name, cut after kMaxNameLength bytes.
 std::string quote_name(std::string_view name);
-
-// Runs body in BEGIN IMMEDIATE ... COMMIT; rolls back when body (or the store) fails.
-template <typename Body>
-std::expected<void, AuthError> in_transaction(store::Database& db, Body&& body) {
-  std::optional<AuthError> refused;
-  auto done = db.transaction([&]() -> std::expected<void, store::StoreError> {
-    std::expected<void, AuthError> result = body();
-    if (result) return {};
-    refused = std::move(result.error());
-    return std::unexpected(store::StoreError{"refused"});
-  });
-  if (refused) return std::unexpected(std::move(*refused));
-  if (!done) return std::unexpected(store_failure(done.error()));
-  return {};
-}
 
 }  // namespace fayin::auth::detail

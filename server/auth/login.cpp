@@ -84,7 +84,7 @@ std::expected<void, AuthError> Accounts::check_rate(std::string_view what, const
 
 std::expected<void, AuthError> Accounts::record_failure(std::string_view kind, const std::optional<std::string>& account,
                                                         std::string_view address, std::int64_t now_s) {
-  return detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
+  return store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
     // Rows that no longer count are dropped here, so the table stays small without a purge.
     auto old = db_.prepare("DELETE FROM login_failures WHERE at_s <= ?1");
     if (!old) return std::unexpected(store_failure(old.error()));
@@ -158,7 +158,7 @@ std::expected<NewSession, AuthError> Accounts::login(std::string_view name, std:
     if (fresh) rehashed = std::move(*fresh);  // a failed rehash keeps the old hash; the sign-in still succeeds
   }
   NewSession opened;
-  auto done = detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
+  auto done = store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
     auto clear = db_.prepare("DELETE FROM login_failures WHERE kind = 'password' AND account = ?1");
     if (!clear) return std::unexpected(store_failure(clear.error()));
     if (auto ok = clear->bind(1, std::string_view(*account)).run(); !ok) return std::unexpected(store_failure(ok.error()));

@@ -76,7 +76,7 @@ std::expected<int, AuthError> Accounts::revoke_all(std::int64_t user_id) {
 
 std::expected<int, AuthError> Accounts::revoke_sessions(const std::vector<std::string>& token_hashes) {
   int revoked = 0;
-  auto done = detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
+  auto done = store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
     for (const std::string& hash : token_hashes) {
       auto n = delete_where(db_, "DELETE FROM sessions WHERE token_hash = ?1", std::string_view(hash));
       if (!n) return std::unexpected(n.error());
@@ -90,7 +90,7 @@ std::expected<int, AuthError> Accounts::revoke_sessions(const std::vector<std::s
 
 std::expected<int, AuthError> Accounts::purge_expired(std::int64_t now_s) {
   int purged = 0;
-  auto done = detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
+  auto done = store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
     const std::pair<std::string_view, std::int64_t> steps[] = {
         {"DELETE FROM sessions WHERE idle_expires_s <= ?1 OR absolute_expires_s <= ?1", now_s},
         {"DELETE FROM child_codes WHERE expires_s <= ?1", now_s},
@@ -154,7 +154,7 @@ std::expected<int, AuthError> Accounts::revoke_child_codes(std::int64_t child_us
   if (child->role != Role::child)
     return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is not a child"});
   int codes = 0;
-  auto done = detail::in_transaction(db_, [&]() -> std::expected<void, AuthError> {
+  auto done = store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
     auto n = delete_where(db_, "DELETE FROM child_codes WHERE child_user_id = ?1", child_user_id);
     if (!n) return std::unexpected(n.error());
     codes = *n;

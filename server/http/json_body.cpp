@@ -7,9 +7,7 @@
 #include <nlohmann/json.hpp>
 
 namespace fayin::http {
-namespace {
 
-// The media type without parameters, lower-case: "Application/JSON; charset=utf-8" -> "application/json".
 std::string media_type(std::string_view content_type) {
   content_type = content_type.substr(0, content_type.find(';'));
   while (!content_type.empty() && std::isspace(static_cast<unsigned char>(content_type.back()))) content_type.remove_suffix(1);
@@ -18,6 +16,8 @@ std::string media_type(std::string_view content_type) {
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return lower;
 }
+
+namespace {
 
 // Quoted in an error detail: enough to recognise, never a whole header.
 constexpr std::size_t kQuotedChars = 64;

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <expected>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include <nlohmann/json_fwd.hpp>
@@ -18,6 +19,10 @@ inline constexpr std::size_t kMaxJsonDepth = 32;
 // The parsed body, or the response to send instead: 415 when Content-Type is not application/json,
 // 400 "json_too_deep" naming the depth and byte offset, 400 "malformed_json" naming the byte position.
 std::expected<nlohmann::json, ApiResponse> parse_json_body(const ApiRequest& request, std::size_t max_depth = kMaxJsonDepth);
+
+// The media type of a Content-Type without its parameters, lower-case: "Application/JSON; charset=utf-8" ->
+// "application/json" (the body of a PUT of attempt audio is checked likewise, api/error_record_routes.cpp).
+std::string media_type(std::string_view content_type);
 
 // The byte offset (0-based) at which text first nests deeper than max_depth, or nullopt. Brackets inside
 // strings (with their escapes) do not count. Malformed text is left to the parser.

@@ -13,6 +13,7 @@
 
 #include "store/database.hpp"
 #include "store/recordings.hpp"
+#include "store/transaction.hpp"
 #include "text/front_end.hpp"
 #include "text/utf8.hpp"
 
@@ -37,21 +38,6 @@ Result<bool> step(store::Statement& stmt) {
 
 Result<void> run(store::Statement& stmt) {
   auto done = stmt.run();
-  if (!done) return std::unexpected(failure(done.error()));
-  return {};
-}
-
-// Runs body in BEGIN IMMEDIATE ... COMMIT; a refusal of body rolls back and is returned as it is.
-template <typename Body>
-Result<void> in_transaction(store::Database& db, Body&& body) {
-  std::optional<PerceptionError> refused;
-  auto done = db.transaction([&]() -> std::expected<void, store::StoreError> {
-    Result<void> result = body();
-    if (result) return {};
-    refused = std::move(result.error());
-    return std::unexpected(store::StoreError{"refused"});
-  });
-  if (refused) return std::unexpected(std::move(*refused));
   if (!done) return std::unexpected(failure(done.error()));
   return {};
 }
@@ -433,7 +419,7 @@ Result<std::int64_t> PerceptionTests::add(const NewTest& test, std::int64_t acto
   if (!seeds) return std::unexpected(seeds.error());
 
   std::int64_t id = 0;
-  auto done = in_transaction(db_, [&]() -> Result<void> {
+  auto done = store::in_transaction(db_, failure, [&]() -> Result<void> {
     if (auto ok = check_speaker(db_, test.speaker); !ok) return ok;
     if (auto ok = check_raters(db_, test.raters); !ok) return ok;
     // What each of the speaker's recordings says, read once for every rating text.
@@ -586,7 +572,7 @@ Result<Answer> PerceptionTests::answer(const Test& test, std::int64_t rater_id, 
 
   // One statement decides: a trial answered already inserts nothing and returns no row (two answers to one
   // trial racing each other cannot both be taken, whatever the caller's locking).
-  auto done = in_transaction(db_, [&]() -> Result<void> {
+  auto done = store::in_transaction(db_, failure, [&]() -> Result<void> {
     auto insert = prepare(db_,
                           "INSERT INTO perception_answers (test_id, rater_id, trial, item_id, repetition, view, model, shown_first,"
                           " first, correct, score, response_ms, answered_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)"

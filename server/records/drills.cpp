@@ -137,7 +137,7 @@ Result<Drill> Records::add_drill(const NewDrill& drill, std::int64_t actor_user_
   if (!valid) return std::unexpected(valid.error());
   if (actor_user_id < 0) return std::unexpected(bad_input("actor: " + std::to_string(actor_user_id) + " is not a user id"));
   std::int64_t id = 0;
-  auto done = detail::in_transaction(db_, [&]() -> Result<void> {
+  auto done = store::in_transaction(db_, detail::store_failure, [&]() -> Result<void> {
     auto insert = detail::prepare(
         db_, "INSERT INTO drills (name, source, created_by, created_s, updated_s) VALUES (?1, ?2, ?3, ?4, ?4) RETURNING id");
     if (!insert) return std::unexpected(insert.error());
@@ -168,7 +168,7 @@ Result<Drill> Records::replace_drill(std::int64_t drill_id, const NewDrill& dril
   auto valid = checked(drill);
   if (!valid) return std::unexpected(valid.error());
   if (auto found = this->drill(drill_id); !found) return std::unexpected(found.error());
-  auto done = detail::in_transaction(db_, [&]() -> Result<void> {
+  auto done = store::in_transaction(db_, detail::store_failure, [&]() -> Result<void> {
     auto update = detail::prepare(db_, "UPDATE drills SET name = ?2, source = ?3, updated_s = ?4 WHERE id = ?1");
     if (!update) return std::unexpected(update.error());
     update->bind(1, drill_id).bind(2, std::string_view(valid->name)).bind(3, std::string_view(valid->source));
@@ -181,7 +181,7 @@ Result<Drill> Records::replace_drill(std::int64_t drill_id, const NewDrill& dril
 
 Result<void> Records::delete_drill(std::int64_t drill_id) {
   if (auto found = drill(drill_id); !found) return std::unexpected(found.error());
-  return detail::in_transaction(db_, [&]() -> Result<void> {
+  return store::in_transaction(db_, detail::store_failure, [&]() -> Result<void> {
     auto assigned = detail::prepare(db_, "SELECT count(*) FROM assignments WHERE drill_id = ?1");
     if (!assigned) return std::unexpected(assigned.error());
     auto row = detail::step(assigned->bind(1, drill_id));
@@ -251,7 +251,7 @@ Result<Play> Records::log_play(std::int64_t child_id, std::int64_t assignment_id
     return std::unexpected(bad_input("item: " + std::to_string(item) + " is not 0-" + std::to_string(found->item_count - 1) +
                                      " (the drill has " + std::to_string(found->item_count) + " items)"));
   Play play{0, assignment_id, item, event, now_s};
-  auto done = detail::in_transaction(db_, [&]() -> Result<void> {
+  auto done = store::in_transaction(db_, detail::store_failure, [&]() -> Result<void> {
     auto insert = detail::prepare(db_, "INSERT INTO plays (assignment_id, item, event, at_s) VALUES (?1, ?2, ?3, ?4) RETURNING id");
     if (!insert) return std::unexpected(insert.error());
     auto row = detail::step(insert->bind(1, assignment_id).bind(2, item).bind(3, to_string(event)).bind(4, now_s));

@@ -158,7 +158,7 @@ Result<Child> Records::add_child(const NewChild& child, std::int64_t actor_user_
   const std::vector<std::int64_t> teachers = normalized(child.teacher_ids);
 
   std::int64_t id = 0;
-  auto done = detail::in_transaction(db_, [&]() -> Result<void> {
+  auto done = store::in_transaction(db_, detail::store_failure, [&]() -> Result<void> {
     auto fresh = new_child_id(db_);
     if (!fresh) return std::unexpected(fresh.error());
     id = *fresh;
@@ -214,7 +214,7 @@ Result<Child> Records::update_child(std::int64_t child_id, const ChildPatch& pat
   // The old pseudonym and notes are overwritten, not left in the page's free space.
   if (auto ok = detail::secure_delete(db_); !ok) return std::unexpected(ok.error());
 
-  auto done = detail::in_transaction(db_, [&]() -> Result<void> {
+  auto done = store::in_transaction(db_, detail::store_failure, [&]() -> Result<void> {
     // Each present field its own statement: the column names are fixed here, the values bound.
     const auto set = [&](std::string_view column, auto bind) -> Result<void> {
       auto stmt = detail::prepare(db_, "UPDATE children SET " + std::string(column) + " = ?2 WHERE user_id = ?1");
@@ -241,7 +241,7 @@ Result<Child> Records::update_child(std::int64_t child_id, const ChildPatch& pat
 Result<void> Records::erase_child(std::int64_t child_id) {
   if (auto found = child(child_id); !found) return std::unexpected(found.error());
   if (auto ok = detail::secure_delete(db_); !ok) return ok;
-  auto done = detail::in_transaction(db_, [&]() -> Result<void> {
+  auto done = store::in_transaction(db_, detail::store_failure, [&]() -> Result<void> {
     // One row: ON DELETE CASCADE takes the child, its teachers, records, audio, assignments, plays, sessions
     // and codes with it (schema/004 and 005).
     auto erase = detail::prepare(db_, "DELETE FROM users WHERE id = ?1 AND role = 'child'");
@@ -258,7 +258,7 @@ Result<void> Records::erase_child(std::int64_t child_id) {
 Result<ChildData> Records::child_data(std::int64_t child_id) {
   ChildData data;
   // One transaction, so that the export is one consistent snapshot.
-  auto done = detail::in_transaction(db_, [&]() -> Result<void> {
+  auto done = store::in_transaction(db_, detail::store_failure, [&]() -> Result<void> {
     auto found = child(child_id);
     if (!found) return std::unexpected(found.error());
     data.child = std::move(*found);

@@ -1,8 +1,7 @@
 #pragma once
-// What records.cpp, error_records.cpp and drills.cpp share: errors as values, a transaction whose body fails
-// with a RecordsError, field checks (UTF-8 text, calendar dates, texts through the front end) and the
-// statement helpers. Internal to fayin_records.
-#include <optional>
+// What records.cpp, error_records.cpp and drills.cpp share: errors as values, field checks (UTF-8 text, calendar
+// dates, texts through the front end) and the statement helpers; a transaction is store::in_transaction with
+// store_failure. Internal to fayin_records.
 #include <string>
 #include <string_view>
 #include <utility>
@@ -10,6 +9,7 @@
 
 #include "records/records.hpp"
 #include "store/database.hpp"
+#include "store/transaction.hpp"
 
 namespace fayin::records::detail {
 
@@ -41,22 +41,6 @@ Result<std::vector<T>> rows(store::Statement& stmt, Read&& read) {
     if (!item) return std::unexpected(item.error());
     out.push_back(std::move(*item));
   }
-}
-
-// Runs body in BEGIN IMMEDIATE ... COMMIT; rolls back when body (or the store) fails, so a refused call
-// leaves nothing behind.
-template <typename Body>
-Result<void> in_transaction(store::Database& db, Body&& body) {
-  std::optional<RecordsError> refused;
-  auto done = db.transaction([&]() -> std::expected<void, store::StoreError> {
-    Result<void> result = body();
-    if (result) return {};
-    refused = std::move(result.error());
-    return std::unexpected(store::StoreError{"refused"});
-  });
-  if (refused) return std::unexpected(std::move(*refused));
-  if (!done) return std::unexpected(store_failure(done.error()));
-  return {};
 }
 
 // Turns on PRAGMA secure_delete for the connection (it stays on): content that is deleted or overwritten is

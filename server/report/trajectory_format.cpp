@@ -88,6 +88,19 @@ void write_csv(std::ostream& out, const TrajectoryReport& r) {
   }
 }
 
+nlohmann::json syllables_json(const std::vector<text::Syllable>& syllables) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const text::Syllable& s : syllables)
+    out.push_back({{"source", s.source},
+                   {"column", s.column},
+                   {"pinyin", s.pinyin},
+                   {"initial", s.initial},
+                   {"final", s.final_name},
+                   {"tone", s.tone},
+                   {"phonemes", s.phonemes}});
+  return out;
+}
+
 void write_json(std::ostream& out, const TrajectoryReport& r) {
   using nlohmann::json;
   const pipeline::Utterance& u = r.utterance;
@@ -104,16 +117,7 @@ void write_json(std::ostream& out, const TrajectoryReport& r) {
   doc["timing"] = pipeline::to_string(u.timing);
   doc["duration_s"] = thousandths(u.timeline.duration_s);
   doc["units"] = "mm, head frame: x anterior, y left, z up";
-  json syllables = json::array();
-  for (const text::Syllable& s : u.syllables)
-    syllables.push_back({{"source", s.source},
-                         {"column", s.column},
-                         {"pinyin", s.pinyin},
-                         {"initial", s.initial},
-                         {"final", s.final_name},
-                         {"tone", s.tone},
-                         {"phonemes", s.phonemes}});
-  doc["syllables"] = std::move(syllables);
+  doc["syllables"] = syllables_json(u.syllables);
   json timeline = json::array();
   for (const synth::TimedPhoneme& p : u.timeline.phonemes)
     timeline.push_back({{"phoneme", p.phoneme},

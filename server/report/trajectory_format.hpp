@@ -5,6 +5,9 @@
 #include <expected>
 #include <ostream>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "pipeline/utterance.hpp"
 #include "synth/speaker.hpp"
@@ -26,6 +29,10 @@ void write_csv(std::ostream& out, const TrajectoryReport& report);
 void write_json(std::ostream& out, const TrajectoryReport& report);
 // A plot: one panel per sensor, x/y/z displacement from rest over time, phoneme segments marked.
 void write_svg(std::ostream& out, const TrajectoryReport& report);
+
+// The syllables of a text as the JSON report shows them, and the API's texts and clips too: source, column,
+// pinyin, initial, final, tone and phonemes of each.
+nlohmann::json syllables_json(const std::vector<text::Syllable>& syllables);
 
 // The provenance line every report carries, e.g. "speaker default: targets are ENGINEERING ESTIMATES, not
 // measurements".
