@@ -296,6 +296,9 @@ std::expected<Head, MeshError> read_glb(std::string_view bytes, std::string_view
       if (!view) return fail("accessor " + std::to_string(index) + ": bufferView is not an index of a buffer view");
       const json& v = doc.at("bufferViews").at(*view);
       if (v.value("buffer", 0) != 0) return fail("only buffer 0 (the BIN chunk) is supported");
+      // Buffer 0 is as long as its byteLength says, which the BIN chunk may exceed (padding): views must lie within it.
+      const auto buffer_length = json_index(doc.at("buffers").at(0).at("byteLength"), bin.size() + 1);
+      if (!buffer_length) return fail("buffer 0: byteLength is not an integer within the BIN chunk");
       component = a.at("componentType").get<int>();
       const auto n = json_index(a.at("count"), kMaxAccessorCount + 1);
       if (!n)
@@ -309,10 +312,10 @@ std::expected<Head, MeshError> read_glb(std::string_view bytes, std::string_view
       if (stride != size * static_cast<std::size_t>(width))
         return fail("accessor " + std::to_string(index) + ": interleaved views are not supported");
       // Each term is bounded by the buffer before it is added or multiplied, so nothing wraps.
-      const auto view_offset = json_index(v.value("byteOffset", json(0)), bin.size() + 1);
-      const auto view_length = json_index(v.at("byteLength"), bin.size() + 1);
-      const auto own_offset = json_index(a.value("byteOffset", json(0)), bin.size() + 1);
-      if (!view_offset || !view_length || !own_offset || *view_offset + *view_length > bin.size() || *own_offset > *view_length ||
+      const auto view_offset = json_index(v.value("byteOffset", json(0)), *buffer_length + 1);
+      const auto view_length = json_index(v.at("byteLength"), *buffer_length + 1);
+      const auto own_offset = json_index(a.value("byteOffset", json(0)), *buffer_length + 1);
+      if (!view_offset || !view_length || !own_offset || *view_offset + *view_length > *buffer_length || *own_offset > *view_length ||
           count > (*view_length - *own_offset) / stride)
         return fail("accessor " + std::to_string(index) + " reaches past its buffer view or the buffer");
       const std::size_t start = *view_offset + *own_offset;

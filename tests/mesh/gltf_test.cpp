@@ -239,6 +239,28 @@ TEST(Glb, ReaderRejectsAccessorsThatWouldOverflow) {
   EXPECT_FALSE(r.has_value());
 }
 
+TEST(Glb, ReaderRejectsViewsPastTheDeclaredBuffer) {
+  // The BIN chunk holds 16 bytes and the view 16; buffer 0 declares its byteLength. With 16 the POSITION accessor
+  // (12 bytes) passes and the reader goes on to the indices; with less, or no integer within the chunk, it stops
+  // at the buffer (tinygltf refuses these too, docs/head.md "Kept libraries").
+  auto read_with = [](const std::string& declared) {
+    std::string text = one_tongue(R"({"bufferView":0,"componentType":5126,"count":1,"type":"VEC3"})");
+    text.replace(text.find(R"("buffers":[{"byteLength":16}])"), 29, R"("buffers":[{"byteLength":)" + declared + "}]");
+    return read_glb(glb_with_json(text), "buf.glb");
+  };
+  auto control = read_with("16");
+  ASSERT_FALSE(control.has_value());
+  EXPECT_NE(control.error().message.find("indices must be"), std::string::npos) << control.error().message;
+  for (const std::string& declared :
+       {std::string("0"), std::string("8"), std::string("20"), std::string("\"16\""), std::string("-1"), std::string("16.0")}) {
+    auto r = read_with(declared);
+    ASSERT_FALSE(r.has_value()) << declared;
+    EXPECT_NE(r.error().message.find("buf.glb: "), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("buffer"), std::string::npos) << declared << ": " << r.error().message;
+    EXPECT_EQ(r.error().message.find("indices must be"), std::string::npos) << declared << ": " << r.error().message;
+  }
+}
+
 TEST(Glb, ReaderRejectsNonIntegerIndices) {
   for (const std::string& ref : {std::string("0.5"), std::string("1e300"), std::string("\"0\""), std::string("-3")}) {
     std::string text = one_tongue(R"({"bufferView":0,"componentType":5126,"count":1,"type":"VEC3"})");
