@@ -7,6 +7,7 @@
 
 #include "audio/wav.hpp"
 #include "cli/command.hpp"
+#include "cli/subcommand.hpp"
 #include "pipeline/utterance.hpp"
 
 namespace fayin::cli {
@@ -44,7 +45,7 @@ void add_say_command(CLI::App& app, Action& action) {
   cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
   cmd->add_option("--out", args->out_path, "WAV file to write (16-bit mono)")->required();
   cmd->add_option("--rate", args->rate, "Speaking-rate factor, [0.46, 2.57]; 1 = 175 words per minute")->capture_default_str();
-  cmd->callback([args, &action] { action = [args](std::ostream& out, std::ostream& err) { return run_say(*args, out, err); }; });
+  set_action(cmd, action, args, run_say);
 }
 
 }  // namespace fayin::cli
