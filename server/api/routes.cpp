@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "deform/control_layout.hpp"
+#include "deform/palate_contact.hpp"
 #include "embedded.hpp"
 #include "http/json_body.hpp"
 #include "pipeline/utterance.hpp"
@@ -91,6 +92,7 @@ json clip_json(const stream::Clip& c) {
   const std::string base = "/api/v1/clips/" + c.id;
   json links = {{"self", base},
                 {"trajectories", base + "/trajectories"},
+                {"contacts", base + "/contacts"},
                 {"head", "/api/v1/heads/" + c.head->id + ".glb"},
                 {"stream", "/api/v1/stream"}};
   if (!c.wav.empty()) links["audio"] = base + "/audio.wav";
@@ -340,6 +342,29 @@ class Handlers {
     respond(bytes_response("application/json", (*c)->trajectories_json, "public, max-age=86400, immutable"));
   }
 
+  // Per frame, the EPG electrodes the tongue touches (deform/palate_contact.hpp): bit i of a frame's 16 hex digits
+  // is electrodes[i].
+  void clip_contacts(const ApiRequest& req, Respond respond) {
+    auto c = cached_clip(req);
+    if (!c) return respond(c.error());
+    const stream::Clip& clip = **c;
+    json electrodes = json::array();
+    for (const deform::Electrode& e : clip.head->binding.epg.electrodes)
+      electrodes.push_back(
+          {{"row", e.row}, {"column", e.column}, {"x_mm", e.position_mm.x()}, {"y_mm", e.position_mm.y()}, {"z_mm", e.position_mm.z()}});
+    json frames = json::array();
+    for (std::uint64_t on : clip.palate_contacts) frames.push_back(fmt::format("{:016x}", on));
+    respond(json_response(200, {{"clip", clip.id},
+                                {"fps", clip.request.fps},
+                                {"layout", "reading-62"},
+                                {"contact_distance_mm", deform::kContactDistance_mm},
+                                {"electrode_radius_mm", deform::kElectrodeRadius_mm},
+                                {"electrodes", std::move(electrodes)},
+                                {"frames", std::move(frames)},
+                                {"provenance", synth::to_string(clip.speaker_provenance)},
+                                {"estimated", clip.speaker_provenance == synth::Provenance::estimate}}));
+  }
+
   void heads(const ApiRequest&, Respond respond) {
     auto list = speaker_list();
     if (!list) return respond(list.error());
@@ -408,6 +433,7 @@ void add_routes(http::Router& router, Services services) {
   room_page("GET", "/api/v1/clips/{id}", "A cached clip's description", &Handlers::clip);
   room_page("GET", "/api/v1/clips/{id}/audio.wav", "A clip's audio", &Handlers::clip_audio);
   room_page("GET", "/api/v1/clips/{id}/trajectories", "A clip's sensor trajectories", &Handlers::clip_trajectories);
+  room_page("GET", "/api/v1/clips/{id}/contacts", "A clip's tongue-palate contacts per frame (62-electrode EPG)", &Handlers::clip_contacts);
   room_page("GET", "/api/v1/heads", "List heads", &Handlers::heads);
   router.add("GET", "/api/v1/heads/{id}.glb", "A head's rest mesh as binary glTF", signed_in(auth, head(true), RoomScope::allowed));
   router.add("GET", "/api/v1/heads/{id}", "A head's parts and stream layout", signed_in(auth, head(false), RoomScope::allowed));

@@ -11,6 +11,7 @@ add_library(fayin_cli STATIC
   serve_command.cpp
   user_command.cpp
   render_command.cpp
+  legibility_command.cpp
   backup_command.cpp
   restore_command.cpp
   store_file.cpp

@@ -24,6 +24,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   add_serve_command(app, action);
   add_user_command(app, action);
   add_render_command(app, action);
+  add_legibility_command(app, action);
   add_backup_command(app, action);
   add_restore_command(app, action);
   try {

@@ -36,6 +36,7 @@ void add_deform_command(CLI::App& app, Action& action);
 void add_serve_command(CLI::App& app, Action& action);
 void add_user_command(CLI::App& app, Action& action);
 void add_render_command(CLI::App& app, Action& action);
+void add_legibility_command(CLI::App& app, Action& action);
 void add_backup_command(CLI::App& app, Action& action);
 void add_restore_command(CLI::App& app, Action& action);
 

@@ -11,6 +11,7 @@ add_library(fayin_deform STATIC
   surface_field.cpp
   roof.cpp
   lower_teeth.cpp
+  palate_contact.cpp
   weights_cache.cpp
   head_binding.cpp
   head_frame.cpp)

@@ -25,6 +25,8 @@ constexpr std::array kFaceSensors = {Sensor::upper_lip, Sensor::lower_lip, Senso
 // ridge between anchored sides.
 constexpr double kTongueLateralFraction = 0.55;
 constexpr double kMinLateralOffset_mm = 2.0;
+// An apex closer than this to the tip sensor is the sensor's own vertex (no apex control).
+constexpr double kMinApexFromTip_mm = 1.5;
 
 // The ring of anchors on the face skin around the mouth that keeps the rest of the face still: an ellipse
 // around the lips' centre, this much wider than the corners and this far above and below the lips.
@@ -93,6 +95,19 @@ Eigen::Vector3d margin(const Eigen::Vector3d& extent, double fraction) {
 
 }  // namespace
 
+Eigen::Vector3d tongue_apex_displacement(const PartControls& controls, const Eigen::Vector3d& tip_mm, const Eigen::Vector3d& body_mm) {
+  const Eigen::Vector3d& rest = controls.blade_rest_mm;
+  const Eigen::Vector3d now = rest + tip_mm - body_mm;
+  double turn = std::atan2(now.z(), now.x()) - std::atan2(rest.z(), rest.x());
+  if (turn > std::numbers::pi) turn -= 2.0 * std::numbers::pi;
+  if (turn < -std::numbers::pi) turn += 2.0 * std::numbers::pi;
+  turn = std::clamp(kApexTurnGain * turn, -kApexMaxTurn_rad, kApexMaxTurn_rad);
+  const Eigen::Vector3d& d = controls.apex_from_tip_mm;
+  const double c = std::cos(turn), s = std::sin(turn);
+  const Eigen::Vector3d turned(c * d.x() - s * d.z(), d.y(), s * d.x() + c * d.z());
+  return tip_mm + turned - d;
+}
+
 std::string_view part_name(Part part) { return mesh::part_infos()[static_cast<std::size_t>(part)].name; }
 
 Motion part_motion(Part part) {
@@ -150,13 +165,25 @@ std::expected<PartControls, LayoutError> part_controls(const mesh::Head& head, c
     hi = hi.cwiseMax(*p);
   }
   if (part.part == Part::tongue) {
+    // The apex: the most anterior vertex, when it is clear of the sensors (a head whose tip sensor is on its
+    // apex has no separate apex to move).
+    Eigen::Index front = 0;
+    part.vertices_mm.col(0).maxCoeff(&front);
+    const Eigen::Vector3d apex = part.vertices_mm.row(front).transpose();
+    const Eigen::Vector3d tip = b.points[0], body = b.points[1];
+    if ((apex - tip).norm() >= kMinApexFromTip_mm && b.far_from_all(apex)) {
+      b.controls.apex_from_tip_mm = apex - tip;
+      b.controls.blade_rest_mm = tip - body;
+      b.add(apex, Rig::apex, -1);
+    }
     const double offset = kTongueLateralFraction * 0.5 * (hi.y() - lo.y());
     if (offset >= kMinLateralOffset_mm) {
       for (std::size_t i = 0, n = b.points.size(); i < n; ++i)
-        for (double side : {-1.0, 1.0}) {
-          const Eigen::Vector3d p = b.points[i] + Eigen::Vector3d(0, side * offset, 0);
-          if (b.far_from_all(p)) b.add(p, Rig::sensor, b.controls.sensor[i]);
-        }
+        if (b.controls.rig[i] == Rig::sensor)
+          for (double side : {-1.0, 1.0}) {
+            const Eigen::Vector3d p = b.points[i] + Eigen::Vector3d(0, side * offset, 0);
+            if (b.far_from_all(p)) b.add(p, Rig::sensor, b.controls.sensor[i]);
+          }
     }
   }
   b.controls.sensor_controls = b.points.size();

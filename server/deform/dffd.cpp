@@ -91,6 +91,12 @@ void control_displacements(const PartControls& controls, const synth::Pose& sens
       case Rig::sensor: out_mm.row(i) = sensor_displacement_mm.row(controls.sensor[k]); break;
       case Rig::fixed: break;
       case Rig::jaw: out_mm.row(i) = rotation_displacement(delta, hinge, controls.rest_mm.row(i)); break;
+      case Rig::apex:
+        out_mm.row(i) =
+            tongue_apex_displacement(controls, sensor_displacement_mm.row(static_cast<int>(synth::Sensor::tongue_tip)).transpose(),
+                                     sensor_displacement_mm.row(static_cast<int>(synth::Sensor::tongue_body)).transpose())
+                .transpose();
+        break;
     }
   }
 }

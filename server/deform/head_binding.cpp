@@ -24,6 +24,7 @@ std::expected<HeadBinding, BindError> bind_head(const mesh::Head& head, const Bi
   if (const mesh::PartMesh* velum = head.find(mesh::Part::velum)) binding.velum = velum_rig(*velum);
   binding.roof = roof_field(head);
   binding.lower_teeth = lower_teeth_floor(head);
+  binding.epg = epg_layout(head, binding.roof);
 
   for (const mesh::PartMesh& part : head.parts) {
     PartBinding pb;

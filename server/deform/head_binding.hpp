@@ -13,6 +13,7 @@
 #include "deform/dffd.hpp"
 #include "deform/jaw.hpp"
 #include "deform/lower_teeth.hpp"
+#include "deform/palate_contact.hpp"
 #include "deform/roof.hpp"
 #include "deform/sibson_weights.hpp"
 #include "deform/velum.hpp"
@@ -40,6 +41,7 @@ struct HeadBinding {
   VelumRig velum;
   RoofField roof;
   LowerTeethFloor lower_teeth;
+  EpgLayout epg;                                     // the electropalatograph's electrodes on the roof (palate_contact.hpp)
   std::vector<double> tongue_roof_rest_limit_mm;     // per tongue vertex (roof.hpp)
   std::vector<double> tongue_lower_teeth_cap_mm;     // per tongue vertex (lower_teeth.hpp)
   std::size_t tongue_rest_overlaps = 0;              // tongue vertices above the roof limit already at rest

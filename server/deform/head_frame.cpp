@@ -17,6 +17,7 @@ void deform_head(const mesh::Head& head, const HeadBinding& binding, const Frame
   const Eigen::Matrix3d jaw = axis_rotation(binding.jaw.axis, out.jaw_angle_rad);
   out.clamped_vertices = 0;
   out.lifted_vertices = 0;
+  out.palate_contacts = 0;
 
   thread_local Points control_dp;
   for (std::size_t i = 0; i < head.parts.size(); ++i) {
@@ -42,6 +43,7 @@ void deform_head(const mesh::Head& head, const HeadBinding& binding, const Frame
       out.lifted_vertices =
           lift_above_lower_teeth(binding.lower_teeth, binding.tongue_lower_teeth_cap_mm, pb.drive.rows, jaw, binding.jaw.hinge_mm, x);
       out.clamped_vertices = clamp_below_roof(binding.roof, binding.tongue_roof_rest_limit_mm, pb.drive.rows, x);
+      out.palate_contacts = palate_contacts(binding.epg, binding.roof, x);
     }
   }
 }

@@ -1,6 +1,7 @@
 #pragma once
 // One frame of the talking head: every part's vertices for one pose of the sensors and one velum elevation.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "deform/head_binding.hpp"
@@ -20,14 +21,15 @@ struct HeadFrame {
   double jaw_angle_rad = 0.0;
   const mesh::Head* head = nullptr;  // the head the buffers were sized for, and its vertex count
   std::size_t head_vertices = 0;
-  std::size_t clamped_vertices = 0;  // tongue vertices projected below the roof in this frame
-  std::size_t lifted_vertices = 0;   // tongue vertices lifted above the lower teeth in this frame
+  std::size_t clamped_vertices = 0;   // tongue vertices projected below the roof in this frame
+  std::size_t lifted_vertices = 0;    // tongue vertices lifted above the lower teeth in this frame
+  std::uint64_t palate_contacts = 0;  // the EPG electrodes the tongue touches (palate_contact.hpp)
 };
 
 // Writes the frame into out, reusing its buffers when out was last written for the same head (a first call
 // sizes them; fixed parts are copied then only). Order: jaw angle from the lower lip; DFFD parts X0 + W·ΔP;
 // jaw and lower teeth rotated; velum bent; tongue lifted above the lower teeth, then clamped below the roof
-// (the roof wins where the two disagree).
+// (the roof wins where the two disagree); then the palate contacts.
 void deform_head(const mesh::Head& head, const HeadBinding& binding, const FrameInput& input, HeadFrame& out);
 
 // The inputs of every frame of a clip: its trajectories' displacements and the velum rule over its timeline.

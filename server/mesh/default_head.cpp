@@ -311,13 +311,23 @@ PartMesh jaw() {
 
 // --- palate and velum ---------------------------------------------------------------------------------
 
-constexpr double kPalateFrontX = -7.0, kPalateBackX = -47.0;
+constexpr double kPalateFrontX = -6.5, kPalateBackX = -47.0;
 
 double palate_half_width(double x) {
   const double y_arch = kUpperArch.half_width * std::sqrt(std::max(0.0, (kUpperArch.x0 - x) / kUpperArch.depth));
   return 0.62 * y_arch + 1.0;
 }
-double palate_mid_z(double x) { return interpolate({-47, -30, -20, -12, -7}, {18.0, 19.5, 18.0, 14.0, 10.5}, x); }
+// The midline of the palate's oral surface, z above the incisal edge, from VocalTractLab's MRI-fitted speaker
+// JD3 (Birkholz 2013; ../shared/reference/vocaltractlab/JD3.speaker, read, not copied): its palate ribs sit at
+// x = 0.2 ... 4.7 cm with the incisors at 4.7, and rise palate_height = 1.3 ... 0 cm above the tooth line,
+// which lies 0.8 cm above the incisal edge; so at x = -45, -38, -29, -19, -12, -5.5 mm the midline is
+// 21, 19.5, 22.3, 24, 22, 15 mm up. fayin's incisors are 7 mm thick at the gum (JD3's 8.5 cm-wide ribs put
+// the tooth line at the labial face), so the front two ribs are moved 2 mm back to start at their lingual
+// gum line, and the dip at -38 (JD3's p1, 1.5 mm, a lateral rib) is smoothed out. The steep rise between
+// -7 and -14 is the alveolar ridge; the vault is highest 19 mm behind the incisors.
+double palate_mid_z(double x) {
+  return interpolate({-47, -45, -38, -29, -19, -14, -10.5, -7.5, -6.5}, {20.5, 21.0, 21.5, 23.0, 24.0, 22.5, 18.5, 14.0, 12.8}, x);
+}
 constexpr double kPalateEdgeZ = 9.5;
 
 PartMesh hard_palate() {
@@ -348,8 +358,9 @@ PartMesh hard_palate() {
 }
 
 PartMesh velum() {
-  const Spline path({Vector3d(kPalateBackX + 0.5, 0, 17.5), Vector3d(-53, 0, 14.5), Vector3d(-59, 0, 9), Vector3d(-63, 0, 2.5),
-                     Vector3d(-65, 0, -3.5), Vector3d(-65.5, 0, -8.5)});
+  // From the palate's back end (its midline 20.5 mm up, 4 mm thick) down and back to the uvula.
+  const Spline path({Vector3d(kPalateBackX + 0.5, 0, 22.0), Vector3d(-53, 0, 18.0), Vector3d(-59, 0, 11.0), Vector3d(-63, 0, 3.5),
+                     Vector3d(-65, 0, -3.0), Vector3d(-65.5, 0, -8.5)});
   return loft(
       Part::velum, path, 40, 24,
       [](double u, const Vector3d& t) {
@@ -402,22 +413,30 @@ class LingualWall {
 };
 
 // |y| = w below the wall, saturating smoothly (and monotonically in w) to the wall's limit.
+// Where the apex lies relative to the tip sensor at rest (mm): forward and down, behind the lower incisors.
+const Vector3d kRestApexFromTip(2.0, 0.0, -2.5);
+
 double within_wall(double w, double limit) { return limit >= 1e8 ? w : limit * std::tanh(w / limit); }
 
 PartMesh tongue(const synth::Pose& p, const LingualWall& wall) {
   const Vector3d t1 = rest(p, Sensor::tongue_tip), t2 = rest(p, Sensor::tongue_body), t3 = rest(p, Sensor::tongue_root);
   auto xz = [](double x, double z) { return Vector3d(x, 0.0, z); };
-  const Spline outline(
-      {xz(t1.x() + 0.3, t1.z() - 2.2), xz(t1.x(), t1.z()), xz(0.5 * (t1.x() + t2.x()), std::max(t1.z(), t2.z()) + 0.3), xz(t2.x(), t2.z()),
-       xz(0.5 * (t2.x() + t3.x()), 0.5 * (t2.z() + t3.z()) + 2.5), xz(t3.x(), t3.z()), xz(t3.x() - 6.0, t3.z() - 9.0),
-       xz(t3.x() - 8.5, t3.z() - 19.0), xz(-54, -31), xz(-40, -32), xz(-24, -28), xz(-15, -18), xz(-12, -9.5)},
-      true);
+  // The tip sensor sits on the blade a few mm behind the apex (data/default_speaker/SOURCES.md); at rest the
+  // apex lies low behind the lower incisors, kRestApexFromTip ahead of and below the sensor, and the tongue
+  // is thin there (5 mm 3 mm behind the apex, 8 mm under the sensor): a tip and a blade, not a rounded front.
+  const Vector3d apex = t1 + kRestApexFromTip;
+  const Spline outline({apex, xz(0.5 * (apex.x() + t1.x()) + 0.4, 0.5 * (apex.z() + t1.z()) + 0.3), xz(t1.x(), t1.z()),
+                        xz(0.5 * (t1.x() + t2.x()), std::max(t1.z(), t2.z()) + 0.3), xz(t2.x(), t2.z()),
+                        xz(0.5 * (t2.x() + t3.x()), 0.5 * (t2.z() + t3.z()) + 2.5), xz(t3.x(), t3.z()), xz(t3.x() - 6.0, t3.z() - 9.0),
+                        xz(t3.x() - 8.5, t3.z() - 19.0), xz(-54, -31), xz(-40, -32), xz(-24, -28), xz(-15, -18),
+                        xz(t1.x() - 1.5, t1.z() - 8.0), xz(apex.x() - 1.8, apex.z() - 2.4)},
+                       true);
   constexpr int kAround = 72, kLateral = 31;  // odd: the midline is a ring
   const std::vector<Vector3d> o = outline.resample(kAround);
   Vector3d c = Vector3d::Zero();
   for (const Vector3d& q : o) c += q;
   c /= static_cast<double>(o.size());
-  auto half_width = [](double x) { return interpolate({-60, -45, -30, -18, -10, -6}, {15.0, 17.5, 18.0, 15.0, 10.0, 7.0}, x); };
+  auto half_width = [](double x) { return interpolate({-60, -45, -30, -18, -11, -6}, {15.0, 17.5, 18.0, 15.0, 9.5, 6.0}, x); };
   std::vector<Ring> rings;
   for (int j = 0; j < kLateral; ++j) {
     const double phi = -kPi / 2 + kPi * (j + 1) / (kLateral + 1);

@@ -20,6 +20,7 @@ add_library(fayin_render STATIC
   label_font.cpp
   sheet_label.cpp
   sheet.cpp
+  legibility.cpp
   renderer.cpp
   render_service.cpp)
 target_include_directories(fayin_render PUBLIC "${PROJECT_SOURCE_DIR}/server")

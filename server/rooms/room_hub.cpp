@@ -118,7 +118,8 @@ struct RoomHub::Room {
 };
 
 // What a call found to say. Sends and closes are posted, in the order they were made, before the lock is
-// released (post_locked); the Ended entries go to the listener after it (finish).
+// released (post_locked); the Ended entries go to the listener after it (finish), and when there are any, the
+// sends and closes wait for the listener (finish) so that no member hears "closed" while its session lives.
 struct RoomHub::Outbox {
   struct Item {
     std::weak_ptr<Connection> to;
@@ -157,6 +158,16 @@ void RoomHub::on_session_check(std::function<bool(const LiveSession&)> alive) {
 }
 
 void RoomHub::post_locked(Outbox& out) {
+  // A call that ended rooms or invites ends their sessions first (finish, outside the lock) and only then tells
+  // the members, so that a member told "closed" already finds its session gone.
+  if (!out.ended.empty()) {
+    out.listener = listener_;
+    return;
+  }
+  send_items(out);
+}
+
+void RoomHub::send_items(Outbox& out) {
   for (Outbox::Item& item : out.items) {
     auto c = item.to.lock();
     if (!c) continue;
@@ -167,21 +178,22 @@ void RoomHub::post_locked(Outbox& out) {
     out.keep.push_back(std::move(c));
   }
   out.items.clear();
-  if (!out.ended.empty()) out.listener = listener_;
 }
 
 // Every Ended entry reaches the listener, even when one of them throws (its sessions would otherwise outlive
-// the room).
+// the room); then the sends and closes post_locked held back for it.
 void RoomHub::finish(Outbox& out) {
-  out.keep.clear();
-  if (!out.listener) return;
-  for (const Ended& e : out.ended) {
-    try {
-      out.listener(e);
-    } catch (const std::exception& ex) {
-      spdlog::error("event=room_ended_failed room={} invite={} error=\"{}\"", e.room_id, e.invite_id, ex.what());
+  if (out.listener) {
+    for (const Ended& e : out.ended) {
+      try {
+        out.listener(e);
+      } catch (const std::exception& ex) {
+        spdlog::error("event=room_ended_failed room={} invite={} error=\"{}\"", e.room_id, e.invite_id, ex.what());
+      }
     }
   }
+  send_items(out);
+  out.keep.clear();
 }
 
 // Ids count up from the clock's Unix ms at the first one, so that the audit log's ids of rooms and invites do

@@ -217,6 +217,7 @@ class RoomHub {
   void on_leave_locked(Received& r, const nlohmann::json& message);
   void post_locked(Outbox& out);
   void finish(Outbox& out);
+  static void send_items(Outbox& out);
   void drop_connection_locked(Room& room, ConnectionId id, Outbox& out);
   void check_sessions();
   void close_locked(std::map<std::int64_t, std::unique_ptr<Room>>::iterator it, CloseReason reason, std::int64_t actor, Outbox& out);

@@ -12,7 +12,7 @@ std::size_t Clip::bytes() const {
   std::size_t n = sizeof(Clip) + key.size() + text.size() + wav.size() + trajectories_json.size();
   for (const auto& f : frames) n += f->size() + sizeof(std::string) + 2 * sizeof(void*);
   for (const auto& s : syllables) n += sizeof s + s.source.size() + s.pinyin.size() + 16 * s.phonemes.size();
-  n += timeline.phonemes.size() * sizeof(synth::TimedPhoneme);
+  n += timeline.phonemes.size() * sizeof(synth::TimedPhoneme) + palate_contacts.size() * sizeof(std::uint64_t);
   return n;
 }
 

@@ -53,6 +53,7 @@ struct Clip {
   std::size_t frame_count = 0;
   std::size_t keyframe_interval = 1;                       // frames; frame i is a keyframe when i % keyframe_interval == 0
   std::vector<std::shared_ptr<const std::string>> frames;  // wire messages, one per frame
+  std::vector<std::uint64_t> palate_contacts;              // per frame, the EPG electrodes touched (deform/palate_contact.hpp)
   std::string wav;                                         // the audio when espeak timed it, else empty (always for a recording)
   std::string trajectories_json;                           // report::write_json
   double make_ms = 0.0;                                    // synthesis + deformation + encoding, measured

@@ -429,11 +429,13 @@ std::expected<std::shared_ptr<const HeadModel>, ClipError> ClipMaker::head_for(c
 
 namespace {
 
-// Deforms the head for every frame's input, quantizes and encodes the frames into clip.frames (clip.key_hash
+// Deforms the head for every frame's input, quantizes and encodes the frames into clip.frames, and keeps each
+// frame's palate contacts in clip.palate_contacts (clip.key_hash
 // and clip.keyframe_interval set): the one path of synthesized and recorded clips.
 void encode_frames(Clip& clip, const HeadModel& model, const std::vector<deform::FrameInput>& inputs) {
   clip.frame_count = inputs.size();
   clip.frames.resize(inputs.size());
+  clip.palate_contacts.assign(inputs.size(), 0);
   std::vector<float> jaw_angle_rad(inputs.size());  // from the deform pass to the encode pass
   // Two passes over the frames, each split across kMakeThreads threads (interleaved, so they stay balanced):
   // deform and quantize every frame, then encode each as a keyframe or as a delta from the codes before it.
@@ -456,6 +458,7 @@ void encode_frames(Clip& clip, const HeadModel& model, const std::vector<deform:
     deform::deform_head(model.head, model.binding, inputs[i], frame);
     quantize_frame(frame, model.layout, codes[i]);
     jaw_angle_rad[i] = static_cast<float>(frame.jaw_angle_rad);
+    clip.palate_contacts[i] = frame.palate_contacts;
   });
   in_parallel([&](std::size_t i, std::size_t) {
     FrameHeader header;

@@ -199,6 +199,32 @@ TEST_F(ServerTest, ClipRoundTripAndCache) {
   EXPECT_NE(metrics_text.get<std::string>().find("fayin_clip_cache_hits_total"), std::string::npos);
 }
 
+TEST_F(ServerTest, ContactsGiveTheElectrodesAndEveryFramesTouchedOnes) {
+  // zhī: the retroflex's apex on the roof behind the alveolar ridge lights electrodes there at some frames,
+  // the silence before it none; the masks are 16 hex digits, bit i is electrodes[i].
+  json clip = post_clip({{"text", "zhī"}, {"fps", 60}}, 201, 200);
+  EXPECT_EQ(clip["links"]["contacts"], "/api/v1/clips/" + clip["id"].get<std::string>() + "/contacts");
+  HttpResult r = api("GET", clip["links"]["contacts"].get<std::string>());
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json c = json::parse(r.body);
+  EXPECT_EQ(c["layout"], "reading-62");
+  ASSERT_EQ(c["electrodes"].size(), 62u);
+  EXPECT_EQ(c["electrodes"][0]["row"], 0);
+  EXPECT_EQ(c["electrodes"][61]["row"], 7);
+  EXPECT_GT(c["electrodes"][0]["x_mm"].get<double>(), c["electrodes"][61]["x_mm"].get<double>()) << "row 0 is in front";
+  ASSERT_EQ(c["frames"].size(), clip["frame_count"].get<std::size_t>());
+  EXPECT_TRUE(c["estimated"].get<bool>());
+  std::uint64_t any = 0;
+  for (const json& f : c["frames"]) {
+    ASSERT_EQ(f.get<std::string>().size(), 16u);
+    any |= std::stoull(f.get<std::string>(), nullptr, 16);
+  }
+  EXPECT_EQ(c["frames"][0], "0000000000000000") << "the silence before zh touches nothing";
+  ASSERT_NE(any, 0u) << "zh touches the palate";
+  EXPECT_EQ(any & 0x3fu, 0u) << "but not behind the incisors (the front row, bits 0-5)";
+  EXPECT_EQ(api("GET", "/api/v1/clips/0123456789abcdef/contacts").status, 404);
+}
+
 TEST_F(ServerTest, BadRequestsGetJsonErrorsNamingTheInput) {
   struct Case {
     std::string body;

@@ -1,0 +1,100 @@
+#include "deform/palate_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace fayin::deform {
+namespace {
+
+constexpr double kRowInset_mm = 1.5;      // the front and back rows this far inside the palate's ends
+constexpr double kColumnInset_mm = 1.5;   // the outer columns this far inside its edge
+constexpr double kFrontRowSpread = 0.75;  // the front row's six across this share of the width
+constexpr double kProfileStep_mm = 0.25;
+
+bool finite(double v) { return std::isfinite(v); }
+
+// The roof's height above (x, y), or, where nothing is above (past the palate's edge), above the nearest
+// point towards the midline that has a roof.
+std::optional<Eigen::Vector3d> on_roof(const RoofField& roof, double x, double y) {
+  for (double shrink = 0.0; shrink <= std::abs(y); shrink += kProfileStep_mm) {
+    const double yy = y - std::copysign(shrink, y);
+    const double z = roof.ceiling_at(x, yy);
+    if (finite(z)) return Eigen::Vector3d(x, yy, z);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+int epg_row_size(int row) { return row == 0 ? 6 : 8; }
+
+EpgLayout epg_layout(const mesh::Head& head, const RoofField& roof) {
+  EpgLayout layout;
+  const mesh::PartMesh* palate = head.find(mesh::Part::hard_palate);
+  if (palate == nullptr || palate->vertices_mm.rows() == 0 || roof.empty()) return layout;
+  const auto& v = palate->vertices_mm;
+  const double front = v.col(0).maxCoeff() - kRowInset_mm, back = v.col(0).minCoeff() + kRowInset_mm;
+
+  // The roof's midline from front to back, and its arc length.
+  std::vector<Eigen::Vector2d> profile;  // (x, z)
+  for (double x = front; x >= back; x -= kProfileStep_mm) {
+    const double z = roof.ceiling_at(x, 0.0);
+    if (finite(z)) profile.emplace_back(x, z);
+  }
+  if (profile.size() < 2) return layout;
+  std::vector<double> arc(profile.size(), 0.0);
+  for (std::size_t i = 1; i < profile.size(); ++i) arc[i] = arc[i - 1] + (profile[i] - profile[i - 1]).norm();
+
+  for (int row = 0; row < kEpgRows; ++row) {
+    const double s = arc.back() * row / (kEpgRows - 1);
+    const std::size_t i = static_cast<std::size_t>(std::lower_bound(arc.begin(), arc.end(), s) - arc.begin());
+    const double x = profile[std::min(i, profile.size() - 1)].x();
+    // The palate's half width at the row: its farthest vertex from the midline within 2 mm of x.
+    double half = 0.0;
+    for (Eigen::Index k = 0; k < v.rows(); ++k)
+      if (std::abs(v(k, 0) - x) < 2.0) half = std::max(half, std::abs(v(k, 1)));
+    half = std::max(0.0, half - kColumnInset_mm);
+    if (row == 0) half *= kFrontRowSpread;
+    const int n = epg_row_size(row);
+    for (int column = 0; column < n; ++column) {
+      const double y = -half + 2.0 * half * column / (n - 1);
+      const std::optional<Eigen::Vector3d> p = on_roof(roof, x, y);
+      if (!p) return EpgLayout{};
+      layout.electrodes.push_back(Electrode{row, column, *p});
+    }
+  }
+  return layout;
+}
+
+std::uint64_t palate_contacts(const EpgLayout& layout, const RoofField& roof, const Eigen::Ref<const Points>& tongue_mm) {
+  if (layout.empty()) return 0;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  for (const Electrode& e : layout.electrodes) {
+    lo = lo.cwiseMin(e.position_mm.head<2>());
+    hi = hi.cwiseMax(e.position_mm.head<2>());
+  }
+  lo.array() -= kElectrodeRadius_mm;
+  hi.array() += kElectrodeRadius_mm;
+  const double r2 = kElectrodeRadius_mm * kElectrodeRadius_mm;
+  std::uint64_t on = 0;
+  for (Eigen::Index k = 0; k < tongue_mm.rows(); ++k) {
+    const Eigen::Vector3d p = tongue_mm.row(k).transpose();
+    // A cheap rejection first: outside the electrodes' box.
+    if (p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y()) continue;
+    std::uint64_t near = 0;
+    for (std::size_t i = 0; i < layout.electrodes.size(); ++i) {
+      const Eigen::Vector3d& e = layout.electrodes[i].position_mm;
+      if ((p.head<2>() - e.head<2>()).squaredNorm() <= r2) near |= std::uint64_t{1} << i;
+    }
+    if ((near & ~on) == 0) continue;
+    // Touching: within the contact distance of the roof right above the vertex.
+    const double ceiling = roof.ceiling_at(p.x(), p.y());
+    if (finite(ceiling) && p.z() >= ceiling - kContactDistance_mm) on |= near;
+  }
+  return on;
+}
+
+}  // namespace fayin::deform

@@ -1,0 +1,56 @@
+#pragma once
+// How legible a confusable pair is (issue 19): both texts' clips at the key frame of the first phoneme in
+// which they differ, measured as a child would see them. Per pair: the distinguishing articulator (the one
+// whose point moves most between the two key frames: the tongue's apex for the tip, else a sensor's
+// landmark), its displacement in mm and in pixels at 640x480 in each view, the share of the mouth region's
+// pixels that differ between the two renders (any channel by more than kPixelTolerance), and the palate
+// contacts (deform/palate_contact.hpp) at both key frames and how many electrodes differ.
+#include <array>
+#include <cstdint>
+#include <expected>
+#include <string>
+#include <vector>
+
+#include "render/renderer.hpp"
+
+namespace fayin::stream {
+struct Clip;
+}
+
+namespace fayin::render {
+
+inline constexpr int kLegibilityWidth = 640;
+inline constexpr int kLegibilityHeight = 480;
+inline constexpr int kPixelTolerance = 8;
+
+struct TextPair {
+  std::string a, b;
+};
+
+// The paper's Table 2 (its ten pairs; "ē vs nē" read as lē vs nē) and nǐ / lǐ.
+const std::vector<TextPair>& legibility_pairs();
+
+// The views in the order the table prints them.
+inline constexpr std::array<View, 3> kLegibilityViews = {View::mid, View::side, View::front};
+
+struct ViewLegibility {
+  double articulator_px = 0.0;  // the articulator's displacement in the image
+  double changed_share = 0.0;   // of the mouth region's pixels, [0, 1]
+  int region_pixels = 0;
+};
+
+struct PairLegibility {
+  std::string a, b;
+  std::string phoneme_a, phoneme_b;  // the first phonemes that differ
+  double key_a_s = 0.0, key_b_s = 0.0;
+  std::string articulator;  // "tongue tip (apex)", "tongue body", "lower lip", ...
+  double articulator_mm = 0.0;
+  std::array<ViewLegibility, kLegibilityViews.size()> views;
+  std::uint64_t contacts_a = 0, contacts_b = 0;
+  int contacts_differing = 0;  // electrodes on in one and not the other
+};
+
+// Errors name the pair: "zī / zī: the texts' phonemes do not differ".
+std::expected<PairLegibility, std::string> measure_legibility(Renderer& renderer, const stream::Clip& a, const stream::Clip& b);
+
+}  // namespace fayin::render
