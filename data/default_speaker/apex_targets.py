@@ -13,17 +13,17 @@ import math
 
 REST_T1 = (-10.0, -1.0)
 REST_T2 = (-32.0, 2.0)
-APEX_FROM_TIP = (2.0, -2.5)  # server/mesh/default_head.cpp kRestApexFromTip (x, z)
+APEX_FROM_TIP = (1.0, -2.5)  # server/mesh/default_head.cpp kRestApexFromTip (x, z)
 GAIN = 2.0                   # server/deform/control_layout.hpp kApexTurnGain
 MAX_TURN = 2.0               # kApexMaxTurn_rad
 
 # phoneme: (apex x, apex z, T2 displacement x, z from targets.tsv)
 APEX = {
-    "z": (-6.0, 7.0, 2, 3), "c": (-6.0, 7.0, 2, 3), "s": (-6.5, 5.0, 2, 3),
+    "z": (-6.0, 7.0, 2, 3), "c": (-6.0, 7.0, 2, 3), "s": (-6.0, 6.0, 2, 3),
     "ii": (-6.5, 2.5, 1, 1),
-    "d": (-9.0, 19.0, 1, 3), "t": (-9.0, 19.0, 1, 3), "n": (-9.0, 19.0, 1, 3),
-    "l": (-10.5, 20.5, -1, 1),
-    "zh": (-16.2, 26.0, -2, 4), "ch": (-16.2, 26.0, -2, 4), "sh": (-16.2, 23.3, -2, 4),
+    "d": (-9.0, 20.0, 1, 3), "t": (-9.0, 20.0, 1, 3), "n": (-9.0, 20.0, 1, 3),
+    "l": (-10.5, 21.5, -1, 1),
+    "zh": (-16.2, 26.0, -2, 4), "ch": (-16.2, 26.0, -2, 4), "sh": (-16.2, 24.5, -2, 4),
     "r": (-16.2, 21.5, -2, 3), "iii": (-15.0, 19.0, -2, 2),
 }
 
@@ -32,7 +32,7 @@ def turned_offset(t1, t2):
     rest = (REST_T1[0] - REST_T2[0], REST_T1[1] - REST_T2[1])
     now = (t1[0] - t2[0], t1[1] - t2[1])
     turn = math.atan2(now[1], now[0]) - math.atan2(rest[1], rest[0])
-    turn = max(-MAX_TURN, min(MAX_TURN, GAIN * turn))
+    turn = max(0.0, min(MAX_TURN, GAIN * turn))
     c, s = math.cos(turn), math.sin(turn)
     d = APEX_FROM_TIP
     return (c * d[0] - s * d[1], s * d[0] + c * d[1]), turn

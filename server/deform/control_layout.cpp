@@ -101,7 +101,8 @@ Eigen::Vector3d tongue_apex_displacement(const PartControls& controls, const Eig
   double turn = std::atan2(now.z(), now.x()) - std::atan2(rest.z(), rest.x());
   if (turn > std::numbers::pi) turn -= 2.0 * std::numbers::pi;
   if (turn < -std::numbers::pi) turn += 2.0 * std::numbers::pi;
-  turn = std::clamp(kApexTurnGain * turn, -kApexMaxTurn_rad, kApexMaxTurn_rad);
+  // Never down past its rest direction: at rest the apex already lies against the lower incisors.
+  turn = std::clamp(kApexTurnGain * turn, 0.0, kApexMaxTurn_rad);
   const Eigen::Vector3d& d = controls.apex_from_tip_mm;
   const double c = std::cos(turn), s = std::sin(turn);
   const Eigen::Vector3d turned(c * d.x() - s * d.z(), d.y(), s * d.x() + c * d.z());

@@ -45,7 +45,9 @@ enum class Rig {
 // apex up at it while a blade level behind the incisors (z c s) keeps it pointing forward. No sensor measures
 // the apex; this is a rule, chosen by looking at the default head (docs/head.md "The tongue's tip").
 inline constexpr double kApexTurnGain = 2.0;
-// The turn is limited to this (rad) either way, so that no frame folds the tip back over the blade.
+// The turn is limited to this (rad), so that no frame folds the tip back over the blade; and it is never
+// negative: at rest the apex lies against the lower incisors, and a blade tilted down (j q x raise the body,
+// not the tip) leaves it there rather than turning it into the teeth.
 inline constexpr double kApexMaxTurn_rad = 2.0;
 
 struct PartControls {

@@ -414,7 +414,7 @@ class LingualWall {
 
 // |y| = w below the wall, saturating smoothly (and monotonically in w) to the wall's limit.
 // Where the apex lies relative to the tip sensor at rest (mm): forward and down, behind the lower incisors.
-const Vector3d kRestApexFromTip(2.0, 0.0, -2.5);
+const Vector3d kRestApexFromTip(1.0, 0.0, -2.5);
 
 double within_wall(double w, double limit) { return limit >= 1e8 ? w : limit * std::tanh(w / limit); }
 
@@ -423,7 +423,7 @@ PartMesh tongue(const synth::Pose& p, const LingualWall& wall) {
   auto xz = [](double x, double z) { return Vector3d(x, 0.0, z); };
   // The tip sensor sits on the blade a few mm behind the apex (data/default_speaker/SOURCES.md); at rest the
   // apex lies low behind the lower incisors, kRestApexFromTip ahead of and below the sensor, and the tongue
-  // is thin there (5 mm 3 mm behind the apex, 8 mm under the sensor): a tip and a blade, not a rounded front.
+  // is thin there: a tip and a blade, not a rounded front.
   const Vector3d apex = t1 + kRestApexFromTip;
   const Spline outline({apex, xz(0.5 * (apex.x() + t1.x()) + 0.4, 0.5 * (apex.z() + t1.z()) + 0.3), xz(t1.x(), t1.z()),
                         xz(0.5 * (t1.x() + t2.x()), std::max(t1.z(), t2.z()) + 0.3), xz(t2.x(), t2.z()),

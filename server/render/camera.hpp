@@ -2,8 +2,8 @@
 // The cameras of the front and side views, the same as the browser's (web/js/head_view.js kViewSpecs): a
 // 30° vertical field of view looking from an eye point at a target, in the EMA head frame in mm (x anterior,
 // y to the speaker's left, z up). The front view frames nose to chin; the side view looks through the
-// speaker's left cheek at the tongue, palate and velum. The midsagittal cutaway (the server's alone: the
-// browser has no such view yet) looks from the same side at the cut plane y = 0, closer, framing the vocal
+// speaker's left cheek at the tongue, palate and velum. The midsagittal cutaway (web/js/head_view.js has the
+// same camera) looks from the same side at the cut plane y = 0, closer, framing the vocal
 // tract from the nasal cavity to the pharynx and from the lips to the posterior pharyngeal wall.
 #include <Eigen/Core>
 

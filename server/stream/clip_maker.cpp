@@ -468,6 +468,7 @@ void encode_frames(Clip& clip, const HeadModel& model, const std::vector<deform:
     header.time_us = clip.time_us(i);
     header.jaw_angle_rad = jaw_angle_rad[i];
     header.vertex_count = model.layout.vertex_count;
+    header.palate_contacts = clip.palate_contacts[i];
     const std::string payload = clip.is_keyframe(i) ? encode_keyframe(codes[i]) : encode_delta(codes[i], codes[i - 1]);
     clip.frames[i] = std::make_shared<const std::string>(frame_message(header, payload));
   });

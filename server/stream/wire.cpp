@@ -33,20 +33,21 @@ std::string frame_message(const FrameHeader& h, std::string_view payload) {
   put<std::uint32_t>(out, 20, h.time_us);
   put<float>(out, 24, h.jaw_angle_rad);
   put<std::uint32_t>(out, 28, h.vertex_count);
+  put<std::uint64_t>(out, 32, h.palate_contacts);
   std::memcpy(out.data() + kFrameHeaderBytes, payload.data(), payload.size());
   return out;
 }
 
 std::expected<ParsedFrame, std::string> parse_frame_message(std::string_view m) {
-  if (m.size() < kFrameHeaderBytes)
-    return std::unexpected("frame: " + std::to_string(m.size()) + " bytes, shorter than its " + std::to_string(kFrameHeaderBytes) +
+  if (m.size() < kMinFrameHeaderBytes)
+    return std::unexpected("frame: " + std::to_string(m.size()) + " bytes, shorter than its " + std::to_string(kMinFrameHeaderBytes) +
                            "-byte header");
   if (std::memcmp(m.data(), kFrameMagic, sizeof kFrameMagic) != 0) return std::unexpected("frame: bad magic");
   if (get<std::uint8_t>(m, 4) != kWireVersion)
     return std::unexpected("frame: version " + std::to_string(get<std::uint8_t>(m, 4)) + ", this reader knows " +
                            std::to_string(kWireVersion));
   const std::size_t header_bytes = get<std::uint16_t>(m, 6);
-  if (header_bytes < kFrameHeaderBytes || header_bytes > m.size())
+  if (header_bytes < kMinFrameHeaderBytes || header_bytes > m.size())
     return std::unexpected("frame: header size " + std::to_string(header_bytes) + " out of range");
   ParsedFrame f;
   f.header.flags = get<std::uint8_t>(m, 5);
@@ -55,6 +56,7 @@ std::expected<ParsedFrame, std::string> parse_frame_message(std::string_view m) 
   f.header.time_us = get<std::uint32_t>(m, 20);
   f.header.jaw_angle_rad = get<float>(m, 24);
   f.header.vertex_count = get<std::uint32_t>(m, 28);
+  if (header_bytes >= 40) f.header.palate_contacts = get<std::uint64_t>(m, 32);
   f.payload = m.substr(header_bytes);
   return f;
 }

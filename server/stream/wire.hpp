@@ -12,7 +12,8 @@
 //   20     4     clip time of the frame in µs (index / fps); the audio position it belongs to
 //   24     4     jaw angle, radians (float32): the jaw and lower teeth turn about the hinge by it
 //   28     4     vertex count of the payload
-//   32     ...   payload: meshopt vertex buffer (codec version 0) of vertex count x 8 bytes (frame_codec.hpp)
+//   32     8     palate contacts: bit i set when the tongue touches EPG electrode i (deform/palate_contact.hpp)
+//   40     ...   payload: meshopt vertex buffer (codec version 0) of vertex count x 8 bytes (frame_codec.hpp)
 // All integers little-endian.
 #include <cstddef>
 #include <cstdint>
@@ -24,7 +25,9 @@ namespace fayin::stream {
 
 inline constexpr char kFrameMagic[4] = {'F', 'Y', 'F', 'R'};
 inline constexpr std::uint8_t kWireVersion = 1;
-inline constexpr std::size_t kFrameHeaderBytes = 32;
+inline constexpr std::size_t kFrameHeaderBytes = 40;
+// The header before the palate contacts were added: a reader takes a header this long (contacts 0).
+inline constexpr std::size_t kMinFrameHeaderBytes = 32;
 inline constexpr std::uint8_t kFlagKeyframe = 1;
 inline constexpr std::uint8_t kFlagLastFrame = 2;
 
@@ -35,6 +38,7 @@ struct FrameHeader {
   std::uint32_t time_us = 0;
   float jaw_angle_rad = 0.0f;
   std::uint32_t vertex_count = 0;
+  std::uint64_t palate_contacts = 0;
 
   bool keyframe() const { return (flags & kFlagKeyframe) != 0; }
 };

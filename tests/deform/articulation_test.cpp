@@ -317,19 +317,22 @@ TEST(Articulation, ZiAndZhiSilhouettesDifferWhereThePaperSays) {
 }
 
 TEST(Articulation, ZhRaisesAndRetractsTheTongueTipAgainstZ) {
-  // Paper §4 / Fig. 7: for zhi the tip curls up towards the hard palate behind the alveolar ridge (retroflex);
-  // for zi it stays forward behind the upper teeth. The default speaker's estimates put zh's tip 5 mm
-  // behind and 1 mm above z's: the side silhouette's tip must be at least 2 mm farther back and at least
-  // 0.5 mm higher (measured on the default head: 4.2 mm back, 1.0 mm up; tip z 6.60 vs 5.61 mm).
-  constexpr double kMinRetraction_mm = 2.0;
-  constexpr double kMinRaise_mm = 0.5;
+  // Paper §4 / Fig. 7: for zhi the tip rises towards the hard palate behind the alveolar ridge (apical
+  // post-alveolar); for zi it stays forward behind the upper teeth. The default speaker's targets put zh's apex
+  // 10.2 mm behind z's and on the roof (data/default_speaker/SOURCES.md): the tip region must be at least 5 mm
+  // farther back and, on the default head, 5 mm higher (measured: 8.2 mm back, 15.7 mm up; front x -6.7 vs
+  // -14.9, top z 7.9 vs 23.6). The ellipsoid test head's roof is 7.7 mm up, so both tips end on it there: zh's
+  // may not be lower.
+  constexpr double kMinRetraction_mm = 5.0;
+  constexpr double kMinRaise_mm = 5.0;
   for (const auto& h : bound_heads()) {
     const TipShape zi = tip_at_key_frame(h, "zī");
     const TipShape zhi = tip_at_key_frame(h, "zhī");
     std::cout << "[ info ] " << h.name << ": tip front x zi " << zi.front_x << " zhi " << zhi.front_x << ", top z zi " << zi.top_z
               << " zhi " << zhi.top_z << "\n";
     EXPECT_LT(zhi.front_x, zi.front_x - kMinRetraction_mm) << h.name;
-    EXPECT_GT(zhi.top_z, zi.top_z + kMinRaise_mm) << h.name;
+    EXPECT_GE(zhi.top_z, zi.top_z - 0.1) << h.name;
+    if (h.name == "default") { EXPECT_GT(zhi.top_z, zi.top_z + kMinRaise_mm) << h.name; }
   }
 }
 

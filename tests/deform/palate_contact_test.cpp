@@ -94,7 +94,7 @@ TEST(PalateContact, ZTouchesTheFrontRowsAndZhFartherBack) {
   EXPECT_GE(contact_count(zi.palate_contacts ^ zhi.palate_contacts), 4);
 }
 
-TEST(TongueApex, FollowsTheTipAndTurnsTwiceAsFarAsTheBlade) {
+TEST(TongueApex, FollowsTheTipAndTurnsUpTwiceAsFarAsTheBlade) {
   PartControls c;
   c.apex_from_tip_mm = Eigen::Vector3d(2.0, 0.0, -2.5);
   c.blade_rest_mm = Eigen::Vector3d(22.0, 0.0, 0.0);
@@ -106,6 +106,9 @@ TEST(TongueApex, FollowsTheTipAndTurnsTwiceAsFarAsTheBlade) {
   const Eigen::Vector3d moved = tongue_apex_displacement(c, tip, Eigen::Vector3d::Zero());
   const Eigen::Vector3d expected = tip + Eigen::Vector3d(2.5, 0.0, 2.0) - c.apex_from_tip_mm;  // (2, -2.5) turned 90°
   EXPECT_LT((moved - expected).norm(), 1e-9) << moved.transpose();
+  // A blade tilted down (the body raised, as for j q x) does not turn the apex down: it moves with the tip only.
+  const Eigen::Vector3d body_up(0.0, 0.0, 9.0);
+  EXPECT_LT((tongue_apex_displacement(c, Eigen::Vector3d::Zero(), body_up)).norm(), 1e-12);
   // Turned far back, the apex stops at kApexMaxTurn_rad.
   const Eigen::Vector3d folded = tongue_apex_displacement(c, Eigen::Vector3d(-40.0, 0.0, 10.0), Eigen::Vector3d::Zero());
   const Eigen::Vector3d offset = folded + c.apex_from_tip_mm - Eigen::Vector3d(-40.0, 0.0, 10.0);

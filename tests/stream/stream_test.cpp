@@ -68,8 +68,10 @@ TEST(Wire, HeaderRoundTripsAndMalformedMessagesAreRejected) {
   h.time_us = 700000;
   h.jaw_angle_rad = -0.125f;
   h.vertex_count = 11353;
+  h.palate_contacts = 0x2000000000000021ULL;  // electrodes 0, 5 and 61
   const std::string m = frame_message(h, "payload");
   ASSERT_EQ(m.size(), kFrameHeaderBytes + 7);
+  ASSERT_EQ(kFrameHeaderBytes, 40u);
   EXPECT_EQ(m.substr(0, 4), "FYFR");
   auto p = parse_frame_message(m);
   ASSERT_TRUE(p) << p.error();
@@ -78,8 +80,16 @@ TEST(Wire, HeaderRoundTripsAndMalformedMessagesAreRejected) {
   EXPECT_EQ(p->header.time_us, 700000u);
   EXPECT_EQ(p->header.jaw_angle_rad, -0.125f);
   EXPECT_EQ(p->header.vertex_count, 11353u);
+  EXPECT_EQ(p->header.palate_contacts, h.palate_contacts);
   EXPECT_TRUE(p->header.keyframe());
   EXPECT_EQ(p->payload, "payload");
+  // A 32-byte header (before the contacts) still reads, with no contacts.
+  std::string old = m.substr(0, 32) + "payload";
+  old[6] = 32;
+  auto q = parse_frame_message(old);
+  ASSERT_TRUE(q) << q.error();
+  EXPECT_EQ(q->header.palate_contacts, 0u);
+  EXPECT_EQ(q->payload, "payload");
   EXPECT_FALSE(parse_frame_message(m.substr(0, 31)));
   std::string bad = m;
   bad[0] = 'X';

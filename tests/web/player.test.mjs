@@ -93,11 +93,51 @@ test('at the key frame of zh the head shows in both views and the side view diff
   const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`, { signIn: teacher() });
   await firstPlayer(page);
   const shots = {};
+  const contacts = {};
   for (const [name, text] of [['zhi', 'zhī'], ['zi', 'zī']]) {
     const key = await showKeyFrame(page, text);
     console.log(`${text}: key frame ${key}`);
     shots[name] = await shootViews(page, `key_${name}`);
+    contacts[name] = await page.locator('#epg-a .epg').getAttribute('data-pattern');
+    saveArtifact(`key_${name}_epg.png`, await page.locator('#epg-a .epg').screenshot());
+    console.log(`${text}: palate contacts ${contacts[name]}`);
   }
+  // The midsagittal cutaway of zī (shown last): the tongue's section is capped in one flat colour, the air above it
+  // is the background, and drawing the same frame again gives the same pixels.
+  const mid = page.locator('canvas[data-view="mid"]').first();
+  const midPng = await mid.screenshot();
+  saveArtifact('key_zi_mid.png', midPng);
+  const midImage = await decodePng(env.browser, midPng);
+  const at = await page.evaluate(() => ({
+    tongue: window.fayin.players[0].projectMm('mid', [-38, 0, -15]),
+    air: window.fayin.players[0].projectMm('mid', [-30, 0, 15]),
+  }));
+  const patch = (image, { x, y }) => {
+    const colours = new Set();
+    for (let dy = -3; dy <= 3; dy++) {
+      for (let dx = -3; dx <= 3; dx++) {
+        const o = 4 * (Math.round(y + dy) * image.width + Math.round(x + dx));
+        colours.add(`${image.data[o]},${image.data[o + 1]},${image.data[o + 2]}`);
+      }
+    }
+    return [...colours];
+  };
+  const tongueColours = patch(midImage, at.tongue);
+  const airColours = patch(midImage, at.air);
+  console.log(`mid view: tongue section ${tongueColours.join(' ')}, air ${airColours.join(' ')}`);
+  assert.equal(tongueColours.length, 1, `the tongue's cut face is not one flat colour (capped): ${tongueColours.join(' ')}`);
+  const [r, g, b] = tongueColours[0].split(',').map(Number);
+  assert.ok(r > g + 60 && r > b + 60, `the tongue's cap is not red: ${tongueColours[0]}`);
+  assert.notEqual(airColours[0], tongueColours[0], 'the air above the tongue is not capped');
+  await page.evaluate(() => new Promise((resolve) => {
+    window.fayin.players[0].view.invalidateAll();
+    requestAnimationFrame(() => requestAnimationFrame(resolve));
+  }));
+  assert.ok(midPng.equals(await mid.screenshot()), 'the same frame drawn again differs (z-fighting or unstable caps)');
+  // The contact grid: z presses behind the teeth (the front rows), zh on the roof farther back.
+  const lit = (pattern, rows) => pattern.split('/').slice(...rows).join('').includes('#');
+  assert.ok(lit(contacts.zi, [0, 2]), `zī touches nothing in the front two rows: ${contacts.zi}`);
+  assert.ok(!lit(contacts.zhi, [0, 2]) && lit(contacts.zhi, [2, 8]), `zhī's contact is not behind the front rows: ${contacts.zhi}`);
   for (const view of ['front', 'side']) {
     const img = shots.zhi[view];
     const fraction = foregroundPixels(img) / (img.width * img.height);

@@ -5,6 +5,7 @@
 
 import './ui/header.js';
 import { Player } from './player.js';
+import { EpgGrid } from './ui/epg_grid.js';
 import { Pair, fillPairSelect } from './pair.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { renderDecomposition, toneMarked } from './ui/decomposition.js';
@@ -19,6 +20,8 @@ registerStrings(strings);
 const kSpeeds = [0.25, 0.5, 1];
 const kDefaultSpeed = 0.5; // slow enough to follow the tongue, still recognisable speech
 const kPairScrubSteps = 1000; // the pair scrubber is a fraction of each clip, in thousandths
+// The midsagittal cutaway first: it shows the tongue, the palate and where they touch; front and side beside it.
+const kHeadViews = ['mid', 'front', 'side'];
 const kIgnoredStreamErrors = new Set(['not_playing']); // a pause that crossed the clip's end: harmless
 
 const ui = {};
@@ -53,7 +56,8 @@ async function init() {
   renderSessionBar(document.getElementById('session-bar'), session);
   document.getElementById('children-link').hidden = !['admin', 'teacher'].includes(session.user.role);
   wireControls();
-  const left = await Player.create(document.getElementById('views-a'));
+  const left = await Player.create(document.getElementById('views-a'), { views: kHeadViews });
+  new EpgGrid(document.getElementById('epg-a')).follow(left);
   app.heads.push(headOf(left, 'a'));
   watchPlayer(0);
   buildPartsPanel(left.view.parts);
@@ -493,7 +497,8 @@ function ensureRightPlayer() {
 }
 
 async function makeRightPlayer() {
-  const right = await Player.create(document.getElementById('views-b'));
+  const right = await Player.create(document.getElementById('views-b'), { views: kHeadViews });
+  new EpgGrid(document.getElementById('epg-b')).follow(right);
   app.heads.push(headOf(right, 'b'));
   watchPlayer(1);
   applyPlaybackSettings(right);

@@ -10,6 +10,7 @@
 // of the drill too ({event: "complete"}); a teacher or anyone else signed in → free practice from the library.
 
 import { Player } from './player.js';
+import { EpgGrid } from './ui/epg_grid.js';
 import { fetchLibrary, pairLabel, groupName } from './ui/library.js';
 import { registerStrings, t, getLang, setLang, applyI18n, onLangChange } from './ui/i18n.js';
 import { toneMarked } from './ui/decomposition.js';
@@ -597,6 +598,7 @@ async function ensurePlayer() {
     setStatus('status', t('child.loading'));
     state.playerReady = Player.create($('views'), { speaker: 'default', views: ['front', 'side'] })
       .then((player) => {
+        new EpgGrid($('epg')).follow(player);
         player.addEventListener('error', (e) => setStatus('status', e.detail.detail || e.detail.error));
         setStatus('status', '');
         labelViews();

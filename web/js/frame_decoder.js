@@ -18,8 +18,8 @@ export function decoderReady() {
   return MeshoptDecoder.ready;
 }
 
-// Reads the 32-byte header of a frame message. Throws an Error naming the field when the message is not a
-// frame fayin version 1 writes.
+// Reads the header of a frame message (40 bytes; a 32-byte one, from before the palate contacts, reads with
+// none). Throws an Error naming the field when the message is not a frame fayin version 1 writes.
 export function parseFrameHeader(buffer) {
   if (buffer.byteLength < kMinHeaderBytes) throw new Error(`frame: ${buffer.byteLength} bytes, shorter than a header`);
   const view = new DataView(buffer);
@@ -39,6 +39,8 @@ export function parseFrameHeader(buffer) {
     timeUs: view.getUint32(20, true),
     jawRad: view.getFloat32(24, true),
     vertexCount: view.getUint32(28, true),
+    // Bit i: the tongue touches EPG electrode i (docs/streaming.md); as two 32-bit halves, low first.
+    contacts: headerBytes >= 40 ? [view.getUint32(32, true), view.getUint32(36, true)] : [0, 0],
     payload: new Uint8Array(buffer, headerBytes),
   };
 }
@@ -66,6 +68,7 @@ export class FrameDecoder {
     this.jawRad = 0;
     this.keyframe = false;
     this.last = false;
+    this.contacts = [0, 0];
   }
 
   // Applies one frame. Returns false for a delta that does not follow the frame decoded before (the chain rule:
@@ -84,6 +87,7 @@ export class FrameDecoder {
     this.jawRad = header.jawRad;
     this.keyframe = header.keyframe;
     this.last = header.last;
+    this.contacts = header.contacts;
     return true;
   }
 

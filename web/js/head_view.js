@@ -15,10 +15,22 @@ const kFovDeg = 30;
 const kBackground = 0xbfc9d4; // mid blue-grey: light enough for the 70 % see-through skin, dark enough to outline it
 // Where each view looks from and at, in EMA mm. The front view frames nose to chin; the side view looks
 // through the speaker's left cheek at the tongue, palate and velum (the face is translucent).
+// The midsagittal cutaway (mid) looks from the same side at the cut plane y = 0, closer (server/render/camera.cpp).
 const kViewSpecs = {
   front: { target: [0, 0, 5], eye: [340, 0, 5], up: [0, 0, 1] },
   side: { target: [-28, 0, 2], eye: [-28, 290, 2], up: [0, 0, 1] },
+  mid: { target: [-27, 0, -2], eye: [-27, 187, -2], up: [0, 0, 1] },
 };
+// The mid view cuts the head at the midsagittal plane and keeps the far half (y <= 0, the speaker's right);
+// each part's cut face is capped in a flat colour by the stencil method: the part's clipped back faces add 1
+// and its front faces subtract 1 where they lie behind a pixel, so the count is non-zero exactly inside the
+// part's section, where a plane at the cut then draws (and clears the count for the next part). The stencil
+// meshes and caps live on a layer only the mid camera sees. Parts are capped in this order, later over earlier.
+const kCapLayer = 1;
+const kCapOrder = ['jaw', 'lower_teeth', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
+const kCapRenderOrderBase = 100;
+const kCapOffsetMm = 0.05; // the cap plane this far behind the cut, inside the kept half
+const kCapDarken = 0.85; // caps a shade darker than the lit surfaces, as a cut face reads
 // Opacity factors a view applies on top of the parts panel's. Seen from the side the crowns cover exactly the
 // height where the tongue tip tells zh from z (a few mm above the incisal edge), so they are see-through there.
 const kViewOpacityFactor = {
@@ -99,9 +111,17 @@ export class HeadView {
     canvas.setAttribute('aria-label', `${name} view of the talking head`);
     canvas.tabIndex = 0; // focusable, so the orbit controls' keys work and the focus outline shows
     container.appendChild(canvas);
-    const renderer = new THREE.WebGLRenderer({ canvas, antialias: !softwareRendering() });
+    const mid = name === 'mid';
+    const renderer = new THREE.WebGLRenderer({ canvas, antialias: !softwareRendering(), stencil: mid });
     renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
     const camera = new THREE.PerspectiveCamera(kFovDeg, 1, 0.01, 5);
+    if (mid) {
+      // Keep y <= 0 (three.js cuts away the side the plane's normal points away from).
+      renderer.clippingPlanes = [new THREE.Plane().setFromNormalAndCoplanarPoint(
+        this.toWorldDirection([0, -1, 0]).normalize(), this.toWorld([0, 0, 0]))];
+      camera.layers.enable(kCapLayer);
+      this.addCaps();
+    }
     const controls = new OrbitControls(camera, canvas);
     controls.enableDamping = false; // damping needs a render loop running all the time
     const view = { name, spec, canvas, renderer, camera, controls, dirty: true };
@@ -111,6 +131,43 @@ export class HeadView {
     view.resizeObserver.observe(canvas);
     this.resize(view);
     return view;
+  }
+
+  // The stencil meshes and the cap of every capped part (kCapOrder), once: children of the part's mesh, so they
+  // share its streamed geometry, its rigid motion (the jaw turns about y, so its cap stays in the cut plane) and
+  // its visibility.
+  addCaps() {
+    if (this.capsAdded) return;
+    this.capsAdded = true;
+    kCapOrder.forEach((part, k) => {
+      const mesh = this.meshes.get(part);
+      if (!mesh) return;
+      const order = kCapRenderOrderBase + 3 * k;
+      for (const [side, op] of [[THREE.BackSide, THREE.IncrementWrapStencilOp], [THREE.FrontSide, THREE.DecrementWrapStencilOp]]) {
+        const m = new THREE.MeshBasicMaterial({
+          side, colorWrite: false, depthWrite: false, depthTest: false, stencilWrite: true,
+          stencilFunc: THREE.AlwaysStencilFunc, stencilFail: op, stencilZFail: op, stencilZPass: op,
+        });
+        const counter = new THREE.Mesh(mesh.geometry, m);
+        counter.name = `${part}_cap_stencil`;
+        counter.renderOrder = order + (side === THREE.BackSide ? 0 : 1);
+        counter.layers.set(kCapLayer);
+        counter.frustumCulled = false;
+        mesh.add(counter);
+      }
+      const color = mesh.material.color.clone().multiplyScalar(kCapDarken);
+      const cap = new THREE.Mesh(
+        new THREE.PlaneGeometry(400, 400).rotateX(Math.PI / 2).translate(-30, -kCapOffsetMm, 0),
+        new THREE.MeshBasicMaterial({
+          color, side: THREE.DoubleSide, stencilWrite: true, stencilRef: 0, stencilFunc: THREE.NotEqualStencilFunc,
+          stencilFail: THREE.ZeroStencilOp, stencilZFail: THREE.ZeroStencilOp, stencilZPass: THREE.ZeroStencilOp,
+        }));
+      cap.name = `${part}_cap`;
+      cap.renderOrder = order + 2;
+      cap.layers.set(kCapLayer);
+      cap.frustumCulled = false;
+      mesh.add(cap);
+    });
   }
 
   placeCamera(view) {

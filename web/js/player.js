@@ -349,7 +349,9 @@ export class Player extends EventTarget {
     this.stats.framesDrawn++;
     const timeMs = decoder.timeUs / 1000;
     if (this.state === 'playing' && this.wantSound) this.audio.frameDrawn(timeMs / 1000);
-    this.dispatchEvent(new CustomEvent('frame', { detail: { index: decoder.index, timeMs, keyframe: decoder.keyframe } }));
+    this.dispatchEvent(new CustomEvent('frame', {
+      detail: { index: decoder.index, timeMs, keyframe: decoder.keyframe, contacts: decoder.contacts },
+    }));
     if (this.endPending) this.finishEnded();
   }
 

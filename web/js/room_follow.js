@@ -13,6 +13,7 @@
 // catches what still drifts (a slow renderer that fell behind, a stall, a lost stream).
 
 import { Player } from './player.js';
+import { EpgGrid } from './ui/epg_grid.js';
 import { Pair } from './pair.js';
 
 // How many ping/pong samples the offset is chosen from (the one with the smallest round trip), and how often a
@@ -252,6 +253,10 @@ export class Follower extends EventTarget {
       // The room has no camera of its own: every screen looks from the same fixed places, so orbiting, which
       // only one screen would see, is off.
       for (const v of player.view.views) v.controls.enabled = false;
+      // One contact grid per head, kept when a new speaker's player replaces the old one.
+      this.grids ??= [];
+      this.grids[i] ??= new EpgGrid(this.containers[i]);
+      this.grids[i].follow(player);
       player.addEventListener('error', (e) => this.onPlayerError(e.detail));
       this.players.push(player);
     }
