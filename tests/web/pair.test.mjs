@@ -23,7 +23,7 @@ test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other 
   console.log(JSON.stringify(loaded));
   assert.deepEqual(loaded.texts, ['zī', 'zhī']);
   assert.equal(loaded.headB, true);
-  assert.equal(loaded.canvases, 4, 'front and side of each head');
+  assert.equal(loaded.canvases, 6, 'the cutaway, front and side of each head');
   assert.ok(loaded.options >= 10, 'the ten pairs of Table 2 to choose from');
 
   // At the key frame of each clip's consonant the tongues differ (at rest they coincide); without the ghost,

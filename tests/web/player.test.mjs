@@ -202,6 +202,23 @@ test('the controls: typed text shows its decomposition and timeline, speed, Spac
   const current = await page.evaluate(() => document.querySelector('#timeline-a [aria-current="true"]')?.textContent);
   assert.ok(current, 'a timeline segment is marked current');
 
+  // Key-frame stepping: '.' and the next-key button go to the following phoneme's key frame, ',' back.
+  const keys = await page.evaluate(() => {
+    const c = window.fayin.players[0].clip;
+    return [...new Set(c.phonemes.filter(p => p.phoneme !== 'sil').map(p => Math.min(c.frame_count - 1, Math.round(p.key_ms * c.fps / 1000))))];
+  });
+  assert.ok(keys.length >= 3, `key frames ${keys}`);
+  await page.evaluate(() => window.fayin.players[0].seek(0));
+  await page.waitForFunction(() => window.fayin.players[0].frameIndex === 0, null, { timeout: 30000 });
+  await page.locator('body').focus();
+  await page.keyboard.press('.');
+  await page.waitForFunction(k => window.fayin.players[0].frameIndex === k, keys[0], { timeout: 30000 });
+  await page.click('#key-next');
+  await page.waitForFunction(k => window.fayin.players[0].frameIndex === k, keys[1], { timeout: 30000 });
+  await page.keyboard.press(',');
+  await page.waitForFunction(k => window.fayin.players[0].frameIndex === k, keys[0], { timeout: 30000 });
+  assert.equal(await page.evaluate(() => window.fayin.players[0].state), 'paused', 'a key-frame step leaves the head paused');
+
   await page.click('[data-lang="en"]');
   assert.equal((await page.textContent('#show')).trim(), 'Show');
   await page.click('[data-lang="zh"]');

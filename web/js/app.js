@@ -44,7 +44,7 @@ init().catch((err) => showMessage(t('app.headFailed', { detail: err.message })))
 async function init() {
   for (const id of ['text-form', 'text-input', 'show', 'pair-toggle', 'pair-panel', 'pair-select', 'pair-text-a',
     'pair-text-b', 'pair-show', 'pair-sound', 'message', 'stage', 'head-b', 'play', 'scrubber', 'frame-readout',
-    'loop', 'estimated', 'parts', 'reset-view', 'trajectories']) {
+    'loop', 'estimated', 'parts', 'reset-view', 'trajectories', 'key-prev', 'key-next']) {
     ui[camel(id)] = document.getElementById(id);
   }
   applyI18n(document);
@@ -135,6 +135,8 @@ function wireControls() {
     b.addEventListener('click', () => setSpeed(Number(b.dataset.speed)));
   }
   ui.loop.addEventListener('change', () => setLoop(ui.loop.checked));
+  ui.keyPrev.addEventListener('click', () => stepKey(-1));
+  ui.keyNext.addEventListener('click', () => stepKey(1));
   ui.resetView.addEventListener('click', resetView);
   document.addEventListener('keydown', onKey);
 }
@@ -158,6 +160,8 @@ function keyAction(key, ownsArrows) {
     case ' ': return togglePlay;
     case 'ArrowLeft': return ownsArrows ? null : () => step(-1);
     case 'ArrowRight': return ownsArrows ? null : () => step(1);
+    case ',': return () => stepKey(-1);
+    case '.': return () => stepKey(1);
     case '1': case '2': case '3': return () => setSpeed(kSpeeds[Number(key) - 1]);
     case 'l': case 'L': return () => setLoop(!app.loop);
     case 'p': case 'P': return () => setPairMode(!app.pairMode);
@@ -335,6 +339,34 @@ function step(delta) {
   else player.seek(frame);
 }
 
+// The frames of a clip's phoneme key times (silence left out), in order.
+function keyFrames(clip) {
+  const frames = clip.phonemes.filter((p) => p.phoneme !== 'sil')
+    .map((p) => Math.min(clip.frame_count - 1, Math.round((p.key_ms * clip.fps) / 1000)));
+  return [...new Set(frames)];
+}
+
+// To the previous or next phoneme's key frame of the left head, paused there; in pair mode each head goes to its
+// own clip's key frame of the same phoneme index, so both stop on the sounds that differ together.
+function stepKey(delta) {
+  const left = app.heads[0]?.player;
+  if (!left?.clip) return;
+  pause();
+  const keys = keyFrames(left.clip);
+  if (keys.length === 0) return;
+  const now = left.frameIndex;
+  let k = delta > 0 ? keys.findIndex((f) => f > now) : keys.findLastIndex((f) => f < now);
+  if (k < 0) k = delta > 0 ? keys.length - 1 : 0;
+  if (pairReady()) {
+    for (const { player } of app.heads) {
+      const own = keyFrames(player.clip);
+      player.seek(own[Math.min(k, own.length - 1)]);
+    }
+    return;
+  }
+  left.seek(keys[k]);
+}
+
 function seekFromTimeline(i, frame) {
   pause();
   if (pairReady()) {
@@ -387,6 +419,7 @@ function updatePlayButton() {
   const left = app.heads[0]?.player;
   const playing = players().some((p) => p.state === 'playing');
   ui.play.disabled = !left?.clip;
+  ui.keyPrev.disabled = ui.keyNext.disabled = !left?.clip;
   ui.play.setAttribute('aria-label', t(playing ? 'app.pause' : 'app.play'));
   ui.play.querySelector('.play-icon').textContent = playing ? '❚❚' : '▶';
 }
