@@ -169,7 +169,8 @@ std::expected<void, std::string> apply_control(RoomState& state, const json& m, 
     next.loop = m["on"].get<bool>();
   } else if (action == "view") {
     const std::string v = has("view") && m["view"].is_string() ? m["view"].get<std::string>() : "";
-    if (v != "front" && v != "side" && v != "both") return Error("view: 'view' must be 'front', 'side' or 'both'");
+    if (v != "mid" && v != "front" && v != "side" && v != "both")
+      return Error("view: 'view' must be 'mid', 'front', 'side' or 'both'");
     next.view = v;
   } else if (action == "parts") {
     if (!has("parts") || !m["parts"].is_object()) return Error("parts: 'parts' must be an object {name: true|false}");

@@ -40,7 +40,7 @@ struct RoomState {
   std::int64_t anchor_ms = 0;  // server time, Unix ms
   double speed = 1.0;
   bool loop = false;
-  std::string view = "front";         // front, side, both
+  std::string view = "mid";           // mid (the midsagittal cutaway), front, side, both (front and side)
   std::map<std::string, bool> parts;  // head parts shown (true) or hidden; absent: the page's default
   std::string sound = "both";         // left, right, both (pair mode)
 };

@@ -52,6 +52,11 @@ TEST(RoomState, EveryChangeIncrementsSeqAndKeepsTheCurrentFrame) {
   EXPECT_DOUBLE_EQ(s.speed, 2);
   ASSERT_TRUE(apply_control(s, {{"action", "seek"}, {"frame", 5000}}, kT0 + 1300));
   EXPECT_EQ(s.frame, 119);  // clamped to the last frame
+  EXPECT_EQ(s.view, "mid") << "a room opens in the midsagittal cutaway";
+  ASSERT_TRUE(apply_control(s, {{"action", "view"}, {"view", "front"}}, kT0));
+  EXPECT_EQ(s.view, "front");
+  ASSERT_TRUE(apply_control(s, {{"action", "view"}, {"view", "mid"}}, kT0));
+  EXPECT_EQ(s.view, "mid");
   ASSERT_TRUE(apply_control(s, {{"action", "view"}, {"view", "side"}}, kT0));
   ASSERT_TRUE(apply_control(s, {{"action", "parts"}, {"parts", {{"tongue", false}}}}, kT0));
   ASSERT_TRUE(apply_control(s, {{"action", "parts"}, {"parts", {{"face", true}}}}, kT0));
@@ -59,7 +64,7 @@ TEST(RoomState, EveryChangeIncrementsSeqAndKeepsTheCurrentFrame) {
   EXPECT_EQ(s.view, "side");
   EXPECT_EQ(s.parts, (std::map<std::string, bool>{{"face", true}, {"tongue", false}}));  // merged
   EXPECT_EQ(s.sound, "left");
-  EXPECT_EQ(s.seq, seq + 10);
+  EXPECT_EQ(s.seq, seq + 12);
 }
 
 TEST(RoomState, PlayAfterTheEndStartsAgainAndLoadResets) {

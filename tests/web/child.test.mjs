@@ -76,12 +76,13 @@ test('a child taps through the retroflex drill: each item plays on the head, Nex
   console.log(`after Repeat: ${drawn3} frames drawn in all`);
 
   const canvases = await page.evaluate(() => [...document.querySelectorAll('#views canvas')].map(c => c.dataset.view));
-  assert.deepEqual(canvases, ['front', 'side']);
+  assert.deepEqual(canvases, ['mid', 'front'], 'the cutaway (inside the mouth) first, then the face');
   await expectTabletLayout(page);
   const png = await page.screenshot();
   saveArtifact('child_drill.png', png);
-  const side = await decodePng(env.browser, await page.locator('#views canvas[data-view="side"]').screenshot());
-  assert.ok(foregroundPixels(side) > 0.05 * side.width * side.height, 'the side view shows the head');
+  const mid = await decodePng(env.browser, await page.locator('#views canvas[data-view="mid"]').screenshot());
+  assert.ok(foregroundPixels(mid) > 0.05 * mid.width * mid.height, 'the cutaway shows the inside of the mouth');
+  assert.ok(await page.locator('#epg .epg').isVisible(), 'the palate-contact grid is shown');
   assert.deepEqual(problems, []);
   await context.close();
 });

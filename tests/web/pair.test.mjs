@@ -54,6 +54,13 @@ test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other 
   const side = () => page.locator('canvas[data-view="side"]').first();
   const ghosted = await side().screenshot();
   saveArtifact('pair_left_side_ghost.png', ghosted);
+  saveArtifact('pair_left_mid_ghost.png', await page.locator('canvas[data-view="mid"]').first().screenshot());
+  // The same frame drawn again gives the same pixels: the ghost does not z-fight with the tongue.
+  await page.evaluate(async () => {
+    window.fayin.players[0].view.invalidateAll();
+    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+  });
+  assert.ok(ghosted.equals(await side().screenshot()), 'a redraw of the ghosted frame differs');
   await page.evaluate(async () => {
     window.fayin.players[0].view.setGhost('tongue', null);
     await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));

@@ -228,6 +228,15 @@ test('the teacher makes a drill from the library with a pair, previews it on the
   await page.waitForSelector('#preview-stop:disabled', { timeout: kPlayTimeout });
   assert.equal(await page.textContent('#preview-label'), 'Played zī / zhī.');
   assert.equal(await page.evaluate(() => window.fayin.players[0].state), 'ended');
+  // Key-frame stepping on the preview's head (the last text shown, zhī): back from the end to its last key frame.
+  const keys = await page.evaluate(() => {
+    const c = window.fayin.players[0].clip;
+    return [...new Set(c.phonemes.filter(p => p.phoneme !== 'sil').map(p => Math.min(c.frame_count - 1, Math.round(p.key_ms * c.fps / 1000))))];
+  });
+  await page.click('#preview-key-prev');
+  await page.waitForFunction(k => window.fayin.players[0].frameIndex === k, keys[keys.length - 1], { timeout: kPlayTimeout });
+  await page.click('#preview-key-prev');
+  await page.waitForFunction(k => window.fayin.players[0].frameIndex === k, keys[keys.length - 2], { timeout: kPlayTimeout });
 
   await page.click('#drill-save');
   const assign = page.locator('#assign-link');

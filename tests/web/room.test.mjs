@@ -232,6 +232,10 @@ test('the teacher shows zhi1 at 0.25× and the child’s screen follows: clip, f
   console.log(`clock estimates (teacher, child): ${JSON.stringify(clocks)}; clip ${state.clips[0].frames} frames at ${state.clips[0].fps} fps`);
   assertInStep(await syncSpread([tp, cp], 'zhi1 playing'), 'the child follows the teacher');
 
+  // A room opens in the midsagittal cutaway, the one view that shows the tongue.
+  assert.equal((await tp.evaluate(() => window.fayin.room.state)).view, 'mid');
+  assert.equal(await cp.isVisible('#views-a canvas[data-view="mid"]'), true, "the child sees the room's cutaway");
+  assert.equal(await cp.isVisible('#views-a canvas[data-view="front"]'), false);
   // View and parts, then the cameras of the views shown compared number by number.
   const viewSeq = await teacherDoes((p) => p.click('button[data-view-mode="side"]'));
   const partsSeq = await teacherDoes((p) => p.uncheck('#part-jaw'));
@@ -248,6 +252,23 @@ test('the teacher shows zhi1 at 0.25× and the child’s screen follows: clip, f
   assert.equal(await cp.isVisible('#views-a canvas[data-view="front"]'), false);
   assert.equal(await cp.isVisible('#views-a canvas[data-view="side"]'), true);
   await teacherDoes((p) => p.click('button[data-view-mode="both"]'));
+  // Key-frame stepping: the teacher's next-key button stops every screen at a phoneme's key frame.
+  const keys = await tp.evaluate(() => {
+    const c = window.fayin.room.players[0].clip;
+    return [...new Set(c.phonemes.filter(p => p.phoneme !== 'sil').map(p => Math.min(c.frame_count - 1, Math.round(p.key_ms * c.fps / 1000))))];
+  });
+  await teacherDoes((p) => p.click('#key-next'));
+  for (const p of [tp, cp]) {
+    await p.waitForFunction((k) => !window.fayin.room.state.playing && k.includes(window.fayin.room.players[0].frameIndex), keys,
+                            { timeout: kPlayTimeout });
+  }
+  console.log(`key frames ${keys}; after next-key the child shows frame ${await cp.evaluate(() => window.fayin.room.players[0].frameIndex)}`);
+  // Playing again, as the tests after this one expect the room.
+  await teacherDoes((p) => p.click('#play'));
+  for (const p of [tp, cp]) {
+    await p.waitForFunction(() => window.fayin.room.state.playing && window.fayin.room.players[0].state === 'playing', null,
+                            { timeout: kPlayTimeout });
+  }
 });
 
 test('a parent joins late while it plays and catches up', async () => {

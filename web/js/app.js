@@ -4,7 +4,7 @@
 // the players and the page's controls.
 
 import './ui/header.js';
-import { Player } from './player.js';
+import { Player, keyFrameIndex, keyFrames } from './player.js';
 import { EpgGrid } from './ui/epg_grid.js';
 import { Pair, fillPairSelect } from './pair.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
@@ -339,24 +339,14 @@ function step(delta) {
   else player.seek(frame);
 }
 
-// The frames of a clip's phoneme key times (silence left out), in order.
-function keyFrames(clip) {
-  const frames = clip.phonemes.filter((p) => p.phoneme !== 'sil')
-    .map((p) => Math.min(clip.frame_count - 1, Math.round((p.key_ms * clip.fps) / 1000)));
-  return [...new Set(frames)];
-}
-
 // To the previous or next phoneme's key frame of the left head, paused there; in pair mode each head goes to its
 // own clip's key frame of the same phoneme index, so both stop on the sounds that differ together.
 function stepKey(delta) {
   const left = app.heads[0]?.player;
   if (!left?.clip) return;
   pause();
-  const keys = keyFrames(left.clip);
-  if (keys.length === 0) return;
-  const now = left.frameIndex;
-  let k = delta > 0 ? keys.findIndex((f) => f > now) : keys.findLastIndex((f) => f < now);
-  if (k < 0) k = delta > 0 ? keys.length - 1 : 0;
+  const k = keyFrameIndex(left.clip, left.frameIndex, delta);
+  if (k < 0) return;
   if (pairReady()) {
     for (const { player } of app.heads) {
       const own = keyFrames(player.clip);
@@ -364,7 +354,7 @@ function stepKey(delta) {
     }
     return;
   }
-  left.seek(keys[k]);
+  left.seek(keyFrames(left.clip)[k]);
 }
 
 function seekFromTimeline(i, frame) {

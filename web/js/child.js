@@ -596,7 +596,7 @@ function highlight(index) {
 async function ensurePlayer() {
   if (!state.playerReady) {
     setStatus('status', t('child.loading'));
-    state.playerReady = Player.create($('views'), { speaker: 'default', views: ['front', 'side'] })
+    state.playerReady = Player.create($('views'), { speaker: 'default', views: ['mid', 'front'] })
       .then((player) => {
         new EpgGrid($('epg')).follow(player);
         player.addEventListener('error', (e) => setStatus('status', e.detail.detail || e.detail.error));

@@ -10,7 +10,7 @@
 // for a child, a link assigns it to that child.
 
 import './ui/header.js';
-import { Player } from './player.js';
+import { Player, keyFrameIndex, keyFrames } from './player.js';
 import { fetchLibrary, groupName } from './ui/library.js';
 import { getLang, registerStrings, t, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest } from './ui/session.js';
@@ -37,7 +37,8 @@ const ui = {
   newDrill: $('new-drill'), editorTitle: $('editor-title'), origin: $('editor-origin'),
   form: $('drill-form'), name: $('drill-name'), items: $('drill-items'), addItem: $('add-item'), addPair: $('add-pair'),
   drillMessage: $('drill-message'), drillStatus: $('drill-status'), save: $('drill-save'), discard: $('drill-discard'),
-  previewLabel: $('preview-label'), previewViews: $('preview-views'), previewStop: $('preview-stop'),
+  previewLabel: $('preview-label'), previewViews: $('preview-views'), previewStop: $('preview-stop'), previewKeyPrev: $('preview-key-prev'),
+  previewKeyNext: $('preview-key-next'),
   previewMessage: $('preview-message'), libraryGroups: $('library-groups'), libraryMessage: $('library-message'),
 };
 
@@ -408,9 +409,10 @@ async function ensurePlayer() {
   const p = state.preview;
   if (!p.ready) {
     showPreviewLabel(() => t('drills.previewLoading'));
-    p.ready = Player.create(ui.previewViews, { speaker: 'default', views: ['front', 'side'] })
+    p.ready = Player.create(ui.previewViews, { speaker: 'default', views: ['mid', 'front'] })
       .then((player) => {
         p.player = player;
+        player.addEventListener('clip', () => { ui.previewKeyPrev.disabled = ui.previewKeyNext.disabled = false; });
         clearMessage(ui.previewMessage);
         return player;
       })
@@ -484,6 +486,17 @@ function endPreview(generation) {
   if (generation !== state.preview.generation) return;
   markPreviewing(-1);
   ui.previewStop.disabled = true;
+}
+
+// Stops the preview on the previous or next phoneme's key frame of the clip shown.
+function stepPreviewKey(delta) {
+  const player = state.preview.player;
+  if (!player?.clip) return;
+  const k = keyFrameIndex(player.clip, player.frameIndex, delta);
+  if (k < 0) return;
+  endPreview(cancelPreview());
+  player.pause();
+  player.seek(keyFrames(player.clip)[k]);
 }
 
 function stopPreview() {
@@ -598,6 +611,8 @@ async function init() {
     ui.name.focus();
   });
   ui.previewStop.addEventListener('click', stopPreview);
+  ui.previewKeyPrev.addEventListener('click', () => stepPreviewKey(-1));
+  ui.previewKeyNext.addEventListener('click', () => stepPreviewKey(1));
   ui.content.hidden = false;
   await Promise.all([loadDrills(), loadLibrary(), openStart()]);
   document.body.dataset.ready = 'true';

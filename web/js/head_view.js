@@ -30,6 +30,7 @@ const kCapLayer = 1;
 const kCapOrder = ['jaw', 'lower_teeth', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
 const kCapRenderOrderBase = 100;
 const kCapOffsetMm = 0.05; // the cap plane this far behind the cut, inside the kept half
+const kCapMarginMm = 25;
 const kCapDarken = 0.85; // caps a shade darker than the lit surfaces, as a cut face reads
 // Opacity factors a view applies on top of the parts panel's. Seen from the side the crowns cover exactly the
 // height where the tongue tip tells zh from z (a few mm above the incisal edge), so they are see-through there.
@@ -156,8 +157,13 @@ export class HeadView {
         mesh.add(counter);
       }
       const color = mesh.material.color.clone().multiplyScalar(kCapDarken);
+      // The cap covers the part's rest extent in x and z and kCapMarginMm around it (its frames move it less
+      // than that), not the whole view: a software rasterizer pays for every pixel a cap plane covers.
+      mesh.geometry.computeBoundingBox();
+      const { min, max } = mesh.geometry.boundingBox;
       const cap = new THREE.Mesh(
-        new THREE.PlaneGeometry(400, 400).rotateX(Math.PI / 2).translate(-30, -kCapOffsetMm, 0),
+        new THREE.PlaneGeometry(max.x - min.x + 2 * kCapMarginMm, max.z - min.z + 2 * kCapMarginMm).rotateX(Math.PI / 2)
+          .translate((min.x + max.x) / 2, -kCapOffsetMm, (min.z + max.z) / 2),
         new THREE.MeshBasicMaterial({
           color, side: THREE.DoubleSide, stencilWrite: true, stencilRef: 0, stencilFunc: THREE.NotEqualStencilFunc,
           stencilFail: THREE.ZeroStencilOp, stencilZFail: THREE.ZeroStencilOp, stencilZPass: THREE.ZeroStencilOp,
@@ -298,10 +304,13 @@ export class HeadView {
     const geometry = new THREE.BufferGeometry();
     geometry.setIndex(source.geometry.index);
     geometry.setAttribute('position', source.geometry.attributes.position.clone());
-    const material = new THREE.MeshStandardMaterial({
-      color: kGhostColor, transparent: true, opacity: kGhostOpacity, depthWrite: false, roughness: 0.6,
-      // Where the two tongues coincide (at rest) the ghost tints the tongue evenly instead of z-fighting with it.
-      polygonOffset: true, polygonOffsetFactor: -1, polygonOffsetUnits: -1,
+    // A flat silhouette over everything: unlit, its front faces only (a closed surface is crossed once), no depth
+    // test, so it never competes with the head's own surfaces for a pixel (no z-fighting where the two tongues
+    // coincide: the same frame draws the same pixels every time), and the other tongue shows even where this
+    // head's teeth or tongue would hide it.
+    const material = new THREE.MeshBasicMaterial({
+      color: kGhostColor, transparent: true, opacity: kGhostOpacity, depthWrite: false, depthTest: false,
+      side: THREE.FrontSide,
     });
     const ghost = new THREE.Mesh(geometry, material);
     ghost.name = `${part}_ghost`;
@@ -350,10 +359,12 @@ export class HeadView {
     });
   }
 
-  // Draws every view whose camera or content changed since it was last drawn.
+  // Draws every view whose camera or content changed since it was last drawn and that is on the page: a
+  // canvas hidden by CSS (a room's view mode shows one of three) stays dirty and is drawn once it shows (its
+  // ResizeObserver invalidates it then).
   render() {
     for (const view of this.views) {
-      if (!view.dirty) continue;
+      if (!view.dirty || view.canvas.offsetParent === null) continue;
       view.dirty = false;
       this.headlight.position.copy(view.camera.position);
       this.headlight.target.position.copy(view.controls.target);

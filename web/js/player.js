@@ -13,6 +13,22 @@ import { FrameDecoder, clipKeyOf, decoderReady, parseFrameHeader } from './frame
 import { AudioSync } from './audio_sync.js';
 
 const kStates = ['idle', 'loading', 'ready', 'playing', 'paused', 'ended'];
+
+// The frames of a clip's phoneme key times (silence left out), in order.
+export function keyFrames(clip) {
+  const frames = clip.phonemes.filter((p) => p.phoneme !== 'sil')
+    .map((p) => Math.min(clip.frame_count - 1, Math.round((p.key_ms * clip.fps) / 1000)));
+  return [...new Set(frames)];
+}
+
+// The index in keyFrames(clip) of the key frame after (delta > 0) or before (delta < 0) frame, held at the first
+// or last one; -1 when the clip has none.
+export function keyFrameIndex(clip, frame, delta) {
+  const keys = keyFrames(clip);
+  if (keys.length === 0) return -1;
+  const k = delta > 0 ? keys.findIndex((f) => f > frame) : keys.findLastIndex((f) => f < frame);
+  return k >= 0 ? k : delta > 0 ? keys.length - 1 : 0;
+}
 const kLiveStates = new Set(['playing', 'paused']);
 
 export class Player extends EventTarget {

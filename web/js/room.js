@@ -16,13 +16,14 @@ import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTim
 import { markedText } from './ui/analysis.js';
 import { fetchLibrary, pairLabel } from './ui/library.js';
 import { ClockSync, Follower, localNowMs, roomFrame } from './room_follow.js';
+import { keyFrameIndex, keyFrames } from './player.js';
 import { RoomChannel } from './room_channel.js';
 import * as strings from './strings/room.js';
 
 registerStrings(strings);
 
 const kSpeeds = [0.25, 0.5, 1];
-const kViewModes = ['front', 'side', 'both'];
+const kViewModes = ['mid', 'front', 'side', 'both'];
 const kSounds = ['left', 'right', 'both'];
 const kModels = [['cm', 'room.modelCm'], ['paper', 'room.modelPaper']];
 const kFps = 60;
@@ -62,7 +63,7 @@ async function init() {
     'staff-nav', 'session-bar', 'ended', 'ended-reason', 'ended-links', 'waiting', 'views-a', 'views-b', 'label-a',
     'label-b', 'head-b', 'follow-message', 'sound-on', 'controls', 'load-form', 'mode-text', 'mode-pair',
     'text-fields', 'pair-fields', 'load-text', 'load-pair', 'load-text-a', 'load-text-b', 'load-model',
-    'load-submit', 'load-status', 'control-message', 'play', 'scrubber', 'frame-readout', 'loop', 'sound-group',
+    'load-submit', 'load-status', 'control-message', 'play', 'scrubber', 'frame-readout', 'key-prev', 'key-next', 'loop', 'sound-group',
     'sound', 'parts', 'presence', 'chat-log', 'chat-form', 'chat-input', 'chat-send', 'chat-message',
     'invites-card', 'invite-child', 'invite-parent', 'invite-message', 'invites', 'mark-card', 'mark-form',
     'mark-target', 'mark-produced', 'mark-picks', 'mark-note', 'mark-submit', 'mark-status', 'mark-message',
@@ -469,6 +470,8 @@ function wireControls() {
     if (!state?.clips?.length) return;
     control(playingNow(state) ? 'pause' : 'play');
   });
+  ui.keyPrev.addEventListener('click', () => stepKey(-1));
+  ui.keyNext.addEventListener('click', () => stepKey(1));
   ui.scrubber.addEventListener('pointerdown', startScrub);
   // Only keys that move the slider scrub (Tab past it must not pause the room).
   ui.scrubber.addEventListener('keydown', (e) => { if (kScrubKeys.has(e.key)) startScrub(); });
@@ -541,6 +544,17 @@ async function loadClips(e) {
   }
 }
 
+// Everyone to the previous or next phoneme key frame of the first clip (the second of a pair follows at the same
+// share of its length, as the room does), paused there.
+function stepKey(delta) {
+  const player = room.follower?.players?.[0];
+  if (!player?.clip) return;
+  const k = keyFrameIndex(player.clip, player.frameIndex, delta);
+  if (k < 0) return;
+  if (room.follower.state?.playing) control('pause');
+  control('seek', { frame: keyFrames(player.clip)[k] });
+}
+
 function startScrub() {
   if (room.scrubbing) return;
   room.scrubbing = true;
@@ -587,6 +601,7 @@ function renderTransport() {
   const ended = room.channel?.status === 'ended';
   ui.play.disabled = !clip || ended;
   ui.scrubber.disabled = !clip || ended;
+  ui.keyPrev.disabled = ui.keyNext.disabled = !clip || ended;
   const playing = playingNow(state);
   ui.play.textContent = t(playing ? 'room.pause' : 'room.play');
   ui.play.setAttribute('aria-pressed', String(playing));
@@ -619,7 +634,7 @@ function renderReadout(frame) {
 
 function renderLook() {
   const state = room.follower?.state;
-  const view = state?.view ?? 'both';
+  const view = state?.view ?? 'mid';
   for (const b of document.querySelectorAll('[data-view-mode]')) {
     b.setAttribute('aria-pressed', String(b.dataset.viewMode === view));
     b.textContent = t(`room.view${b.dataset.viewMode[0].toUpperCase()}${b.dataset.viewMode.slice(1)}`);

@@ -30,8 +30,10 @@ export const kMaxDriftFrames = 1;
 const kDriftChecks = 2;
 // A clip that failed to load is tried again on the next check, but not more often than this.
 const kLoadRetryMs = 5000;
-const kViews = ['front', 'side'];
-const kViewModes = ['front', 'side', 'both'];
+// The midsagittal cutaway (the room's default view: it shows the tongue), front and side; the room's view mode
+// shows one of them or front and side ('both').
+const kViews = ['mid', 'front', 'side'];
+const kViewModes = ['mid', 'front', 'side', 'both'];
 
 // The local clock in ms on the Unix epoch, steady while the page lives (Date.now() can jump when the system
 // clock is set; performance.now() does not).
@@ -255,7 +257,8 @@ export class Follower extends EventTarget {
       for (const v of player.view.views) v.controls.enabled = false;
       // One contact grid per head, kept when a new speaker's player replaces the old one.
       this.grids ??= [];
-      this.grids[i] ??= new EpgGrid(this.containers[i]);
+      // Beside the views, not among them: the grid's text must not reflow the canvases.
+      this.grids[i] ??= new EpgGrid(this.containers[i].parentElement ?? this.containers[i]);
       this.grids[i].follow(player);
       player.addEventListener('error', (e) => this.onPlayerError(e.detail));
       this.players.push(player);
@@ -308,7 +311,7 @@ export class Follower extends EventTarget {
   }
 
   applyLook(state) {
-    const mode = kViewModes.includes(state.view) ? state.view : 'both';
+    const mode = kViewModes.includes(state.view) ? state.view : 'mid';
     for (const c of this.containers) if (c) c.dataset.view = mode;
     for (const p of this.players) {
       for (const [part, on] of Object.entries(state.parts || {})) {

@@ -53,13 +53,15 @@ export class EpgGrid {
     }
     this.el = h('figure', { className: 'epg', role: 'img' }, this.title, this.front, grid, this.back, this.count);
     container.append(this.el);
-    this.contacts = [0, 0];
+    this.contacts = null;
     this.unlisten = onLangChange(() => this.relabel());
     this.show([0, 0]);
   }
 
-  // Draws contacts ([low, high] 32-bit halves of the 62-bit mask).
+  // Draws contacts ([low, high] 32-bit halves of the 62-bit mask); nothing to do when they did not change (most
+  // frames), so following a player costs a comparison per frame.
   show(contacts) {
+    if (this.contacts && contacts[0] === this.contacts[0] && contacts[1] === this.contacts[1]) return;
     this.contacts = contacts;
     let on = 0;
     this.cells.forEach((cell, i) => {
