@@ -122,6 +122,41 @@ void BM_DeformFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_DeformFrame)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
+// The palate contacts alone (deform/palate_contact.hpp), on the tongue of every frame of the same text as
+// BM_DeformFrame (deformed once before timing): their share of a frame is this over BM_DeformFrame's time.
+void BM_PalateContacts(benchmark::State& state) {
+  const mesh::Head& head = default_head();
+  auto binding = deform::bind_head(head);
+  pipeline::UtteranceRequest request;
+  request.text = "zhī chī shī zī cī sī";
+  request.timing = pipeline::TimingSource::table;
+  request.synthesis.fps = 60;
+  auto u = pipeline::synthesize_utterance(request, speaker());
+  if (!binding || !u) {
+    state.SkipWithError("bind or synthesis failed");
+    return;
+  }
+  std::size_t tongue = 0;
+  while (tongue < head.parts.size() && head.parts[tongue].part != mesh::Part::tongue) ++tongue;
+  std::vector<deform::Points> tongues;
+  std::size_t touching = 0;
+  deform::HeadFrame frame;
+  for (const deform::FrameInput& in : deform::frame_inputs(u->trajectories, u->timeline)) {
+    deform::deform_head(head, *binding, in, frame);
+    tongues.push_back(frame.parts[tongue]);
+    touching += frame.palate_contacts != 0;
+  }
+  std::size_t f = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(deform::palate_contacts(binding->epg, binding->roof, tongues[f]));
+    f = (f + 1) % tongues.size();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  state.counters["frames_touching"] = static_cast<double>(touching);
+  state.counters["frames"] = static_cast<double>(tongues.size());
+}
+BENCHMARK(BM_PalateContacts)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
 // STREAM's triad a = b + s c: 24 bytes per element counted (write-allocate not counted, as STREAM does).
 void BM_Triad(benchmark::State& state) {
   std::vector<double> a(kTriadElements, 0.0), b(kTriadElements, 1.0), c(kTriadElements, 2.0);

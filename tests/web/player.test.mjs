@@ -99,6 +99,10 @@ test('at the key frame of zh the head shows in both views and the side view diff
     console.log(`${text}: key frame ${key}`);
     shots[name] = await shootViews(page, `key_${name}`);
     contacts[name] = await page.locator('#epg-a .epg').getAttribute('data-pattern');
+    // The mid view's patches on the palate light the same electrodes as the grid.
+    await page.waitForFunction(() => window.fayin.players[0].view.patches, null, { timeout: 30000 });
+    const patchesLit = await page.evaluate(() => window.fayin.players[0].view.contactsShown);
+    assert.equal(patchesLit, (contacts[name].match(/#/g) || []).length, `${text}: patches lit ${patchesLit}, grid ${contacts[name]}`);
     saveArtifact(`key_${name}_epg.png`, await page.locator('#epg-a .epg').screenshot());
     console.log(`${text}: palate contacts ${contacts[name]}`);
   }

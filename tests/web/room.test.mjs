@@ -252,23 +252,6 @@ test('the teacher shows zhi1 at 0.25× and the child’s screen follows: clip, f
   assert.equal(await cp.isVisible('#views-a canvas[data-view="front"]'), false);
   assert.equal(await cp.isVisible('#views-a canvas[data-view="side"]'), true);
   await teacherDoes((p) => p.click('button[data-view-mode="both"]'));
-  // Key-frame stepping: the teacher's next-key button stops every screen at a phoneme's key frame.
-  const keys = await tp.evaluate(() => {
-    const c = window.fayin.room.players[0].clip;
-    return [...new Set(c.phonemes.filter(p => p.phoneme !== 'sil').map(p => Math.min(c.frame_count - 1, Math.round(p.key_ms * c.fps / 1000))))];
-  });
-  await teacherDoes((p) => p.click('#key-next'));
-  for (const p of [tp, cp]) {
-    await p.waitForFunction((k) => !window.fayin.room.state.playing && k.includes(window.fayin.room.players[0].frameIndex), keys,
-                            { timeout: kPlayTimeout });
-  }
-  console.log(`key frames ${keys}; after next-key the child shows frame ${await cp.evaluate(() => window.fayin.room.players[0].frameIndex)}`);
-  // Playing again, as the tests after this one expect the room.
-  await teacherDoes((p) => p.click('#play'));
-  for (const p of [tp, cp]) {
-    await p.waitForFunction(() => window.fayin.room.state.playing && window.fayin.room.players[0].state === 'playing', null,
-                            { timeout: kPlayTimeout });
-  }
 });
 
 test('a parent joins late while it plays and catches up', async () => {
@@ -302,6 +285,24 @@ test('pause lands all three screens on the same frame', async () => {
   const drawn = await Promise.all(pages.map((p) => p.evaluate(() => window.fayin.room.sample().drawn[0])));
   console.log(`paused at frame ${frame}: drawn ${drawn.join(', ')}`);
   assert.deepEqual(drawn, [frame, frame, frame]);
+});
+
+test('the teacher’s next-key button stops every screen on a phoneme’s key frame', async () => {
+  const pages = [shared.teacher.page, shared.child.page, shared.parent.page];
+  const keys = await pages[0].evaluate(() => {
+    const c = window.fayin.room.players[0].clip;
+    return [...new Set(c.phonemes.filter(p => p.phoneme !== 'sil').map(p => Math.min(c.frame_count - 1, Math.round(p.key_ms * c.fps / 1000))))];
+  });
+  const from = await pages[0].evaluate(() => window.fayin.room.players[0].frameIndex);
+  const want = keys.find((k) => k > from) ?? keys[keys.length - 1];
+  const seq = await teacherDoes((p) => p.click('#key-next'));
+  for (const p of pages) {
+    await p.waitForFunction(({ seq, want }) => {
+      const r = window.fayin.room;
+      return r.appliedSeq >= seq && !r.state.playing && r.players[0].frameIndex === want;
+    }, { seq, want }, { timeout: kTimeout });
+  }
+  console.log(`key frames ${keys}; from frame ${from} the next-key button stopped every screen at ${want}`);
 });
 
 test('the child’s socket drops while the teacher plays on; back online it resyncs from welcome', async () => {

@@ -27,10 +27,16 @@ const kViewSpecs = {
 // part's section, where a plane at the cut then draws (and clears the count for the next part). The stencil
 // meshes and caps live on a layer only the mid camera sees. Parts are capped in this order, later over earlier.
 const kCapLayer = 1;
-const kCapOrder = ['jaw', 'lower_teeth', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
+// The jaw is left uncapped: it is the largest part (a third of the head's triangles, drawn twice more per cap),
+// see-through by default, and the cut of the mandible says nothing about the sound.
+const kCapOrder = ['lower_teeth', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
 const kCapRenderOrderBase = 100;
 const kCapOffsetMm = 0.05; // the cap plane this far behind the cut, inside the kept half
 const kCapMarginMm = 25;
+// The palate-contact patches of the mid view (setElectrodes).
+const kPatchRadiusMm = 1.3;
+const kPatchOff = new THREE.Color(0xf4ecd8);
+const kPatchOn = new THREE.Color(0xc0392b);
 const kCapDarken = 0.85; // caps a shade darker than the lit surfaces, as a cut face reads
 // Opacity factors a view applies on top of the parts panel's. Seen from the side the crowns cover exactly the
 // height where the tongue tip tells zh from z (a few mm above the incisal edge), so they are see-through there.
@@ -113,19 +119,14 @@ export class HeadView {
     canvas.tabIndex = 0; // focusable, so the orbit controls' keys work and the focus outline shows
     container.appendChild(canvas);
     const mid = name === 'mid';
-    const renderer = new THREE.WebGLRenderer({ canvas, antialias: !softwareRendering(), stencil: mid });
-    renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
     const camera = new THREE.PerspectiveCamera(kFovDeg, 1, 0.01, 5);
     if (mid) {
-      // Keep y <= 0 (three.js cuts away the side the plane's normal points away from).
-      renderer.clippingPlanes = [new THREE.Plane().setFromNormalAndCoplanarPoint(
-        this.toWorldDirection([0, -1, 0]).normalize(), this.toWorld([0, 0, 0]))];
       camera.layers.enable(kCapLayer);
       this.addCaps();
     }
     const controls = new OrbitControls(camera, canvas);
     controls.enableDamping = false; // damping needs a render loop running all the time
-    const view = { name, spec, canvas, renderer, camera, controls, dirty: true };
+    const view = { name, spec, canvas, renderer: null, mid, camera, controls, dirty: true };
     controls.addEventListener('change', () => this.invalidate(view));
     this.placeCamera(view);
     view.resizeObserver = new ResizeObserver(() => this.resize(view));
@@ -176,6 +177,59 @@ export class HeadView {
     });
   }
 
+  // The palate's EPG electrodes (EMA mm) as small patches on the roof, seen in the mid view only: the ones the
+  // tongue touches in the frame shown (showContacts) lit in the tongue's red. The near half of the palate is cut
+  // away there, so the patches on the far half (the speaker's right) show.
+  setElectrodes(positionsMm) {
+    if (this.patches) return;
+    const patches = new THREE.InstancedMesh(new THREE.SphereGeometry(kPatchRadiusMm, 10, 6),
+      new THREE.MeshBasicMaterial(), positionsMm.length);
+    positionsMm.forEach((p, i) => {
+      patches.setMatrixAt(i, new THREE.Matrix4().makeTranslation(p[0], p[1], p[2]));
+      patches.setColorAt(i, kPatchOff);
+    });
+    patches.name = 'palate_contacts';
+    patches.layers.set(kCapLayer);
+    patches.frustumCulled = false;
+    this.root.add(patches);
+    this.patches = patches;
+    this.patchContacts = null;
+    this.contactsShown = 0;
+    this.invalidateAll();
+  }
+
+  // contacts: [low, high] 32-bit halves of the frame's 62 contact bits.
+  showContacts(contacts) {
+    if (!this.patches || !contacts) return;
+    if (this.patchContacts && this.patchContacts[0] === contacts[0] && this.patchContacts[1] === contacts[1]) return;
+    this.patchContacts = contacts;
+    let on = 0;
+    for (let i = 0; i < this.patches.count; i++) {
+      const lit = i < 32 ? (contacts[0] >>> i) & 1 : (contacts[1] >>> (i - 32)) & 1;
+      this.patches.setColorAt(i, lit ? kPatchOn : kPatchOff);
+      on += lit;
+    }
+    this.patches.instanceColor.needsUpdate = true;
+    this.contactsShown = on;
+    this.invalidateAll();
+  }
+
+  // A view's WebGL context is made the first time its canvas is on the page (a room's view mode hides two of its
+  // three canvases; with a context for each, every screen of the room's browser test drew fewer frames per second).
+  ensureRenderer(view) {
+    if (view.renderer) return true;
+    if (view.canvas.offsetParent === null) return false;
+    const renderer = new THREE.WebGLRenderer({ canvas: view.canvas, antialias: !softwareRendering(), stencil: view.mid });
+    renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    if (view.mid) {
+      // Keep y <= 0 (three.js cuts away the side the plane's normal points away from).
+      renderer.clippingPlanes = [new THREE.Plane().setFromNormalAndCoplanarPoint(
+        this.toWorldDirection([0, -1, 0]).normalize(), this.toWorld([0, 0, 0]))];
+    }
+    view.renderer = renderer;
+    return true;
+  }
+
   placeCamera(view) {
     const { camera, controls, spec } = view;
     camera.position.copy(this.toWorld(spec.eye));
@@ -188,6 +242,7 @@ export class HeadView {
   resize(view) {
     const w = Math.max(1, view.canvas.clientWidth);
     const h = Math.max(1, view.canvas.clientHeight);
+    if (!this.ensureRenderer(view)) return;
     view.renderer.setSize(w, h, false);
     view.camera.aspect = w / h;
     view.camera.updateProjectionMatrix();
@@ -364,7 +419,7 @@ export class HeadView {
   // ResizeObserver invalidates it then).
   render() {
     for (const view of this.views) {
-      if (!view.dirty || view.canvas.offsetParent === null) continue;
+      if (!view.dirty || view.canvas.offsetParent === null || !this.ensureRenderer(view)) continue;
       view.dirty = false;
       this.headlight.position.copy(view.camera.position);
       this.headlight.target.position.copy(view.controls.target);
@@ -393,8 +448,8 @@ export class HeadView {
     for (const view of this.views) {
       view.resizeObserver.disconnect();
       view.controls.dispose();
-      view.renderer.dispose();
-      view.renderer.forceContextLoss();
+      view.renderer?.dispose();
+      view.renderer?.forceContextLoss();
       view.canvas.remove();
     }
     this.views = [];

@@ -33,10 +33,12 @@ const kLiveStates = new Set(['playing', 'paused']);
 
 export class Player extends EventTarget {
   // container: the element the view canvases go into. Resolves once the head is loaded and drawn at rest.
-  static async create(container, { speaker = 'default', views = ['front', 'side'], fps = 60 } = {}) {
+  // patches: draw the palate contacts as patches on the roof in a mid view (HeadView.setElectrodes).
+  static async create(container, { speaker = 'default', views = ['front', 'side'], fps = 60, patches = true } = {}) {
     await decoderReady();
     const view = await HeadView.load(`/api/v1/heads/${encodeURIComponent(speaker)}.glb`, container, views);
     const player = new Player(view, { speaker, fps });
+    player.wantPatches = patches;
     window.fayin = window.fayin || { players: [] };
     window.fayin.players.push(player);
     return player;
@@ -130,6 +132,14 @@ export class Player extends EventTarget {
   }
 
   useClip(clip) {
+    // The palate's electrodes belong to the head, not the clip: asked for once, for the mid view's patches.
+    if (this.wantPatches && !this.electrodesAsked && clip.links?.contacts && this.view.views.some((v) => v.name === 'mid')) {
+      this.electrodesAsked = true;
+      fetch(clip.links.contacts, { credentials: 'same-origin' })
+        .then((r) => (r.ok ? r.json() : Promise.reject(new Error(`contacts: HTTP ${r.status}`))))
+        .then((c) => this.view.setElectrodes(c.electrodes.map((e) => [e.x_mm, e.y_mm, e.z_mm])))
+        .catch((err) => { this.electrodesAsked = false; this.stats.electrodes = err.message; });
+    }
     this.clip = clip;
     this.clipKey = clipKeyOf(clip.id);
     this.decoder = new FrameDecoder(clip.layout);
@@ -360,6 +370,7 @@ export class Player extends EventTarget {
     }
     const { rigid_parts: rigid = [], jaw_hinge_mm: hinge, jaw_axis: axis } = clip.layout;
     view.setJawAngle(rigid, hinge, axis, decoder.jawRad);
+    view.showContacts(decoder.contacts);
     view.render();
     this.frameIndex = decoder.index;
     this.stats.framesDrawn++;

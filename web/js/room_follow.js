@@ -251,7 +251,10 @@ export class Follower extends EventTarget {
     const wanted = state.clips.length;
     while (this.players.length < wanted) {
       const i = this.players.length;
-      const player = await Player.create(this.containers[i], { speaker, views: kViews, fps: this.fps });
+      // No palate patches in a room (the contact grid beside each head shows the contacts): the room's browser test
+      // passed 3 of 3 runs without them and 1 of 3 with them (the late joiner fell outside its 2-frame tolerance);
+      // why they slow a room's screens is not understood yet.
+      const player = await Player.create(this.containers[i], { speaker, views: kViews, fps: this.fps, patches: false });
       // The room has no camera of its own: every screen looks from the same fixed places, so orbiting, which
       // only one screen would see, is off.
       for (const v of player.view.views) v.controls.enabled = false;
