@@ -82,8 +82,10 @@ std::uint64_t palate_contacts(const EpgLayout& layout, const RoofField& roof, co
   std::uint64_t on = 0;
   for (Eigen::Index k = 0; k < tongue_mm.rows(); ++k) {
     const Eigen::Vector3d p = tongue_mm.row(k).transpose();
-    // A cheap rejection first: outside the electrodes' box.
+    // Cheap rejections first: outside the electrodes' box, or farther below the roof than the contact distance
+    // (the cell's floor is a lower bound of the ceiling: most of the tongue, most frames).
     if (p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y()) continue;
+    if (p.z() < roof.cell_floor_at(p.x(), p.y()) - kContactDistance_mm) continue;
     std::uint64_t near = 0;
     for (std::size_t i = 0; i < layout.electrodes.size(); ++i) {
       const Eigen::Vector3d& e = layout.electrodes[i].position_mm;
