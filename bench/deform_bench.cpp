@@ -93,14 +93,19 @@ std::size_t frame_bytes(const mesh::Head& head, const deform::HeadBinding& b) {
   return bytes;
 }
 
-void BM_DeformFrame(benchmark::State& state) {
-  const mesh::Head& head = default_head();
-  auto binding = deform::bind_head(head);
+// The text whose frames BM_DeformFrame and BM_PalateContacts time: the Table 1 sibilants, table timing, 60 fps.
+std::expected<pipeline::Utterance, pipeline::PipelineError> frame_text() {
   pipeline::UtteranceRequest request;
   request.text = "zhī chī shī zī cī sī";
   request.timing = pipeline::TimingSource::table;
   request.synthesis.fps = 60;
-  auto u = pipeline::synthesize_utterance(request, speaker());
+  return pipeline::synthesize_utterance(request, speaker());
+}
+
+void BM_DeformFrame(benchmark::State& state) {
+  const mesh::Head& head = default_head();
+  auto binding = deform::bind_head(head);
+  auto u = frame_text();
   if (!binding || !u) {
     state.SkipWithError("bind or synthesis failed");
     return;
@@ -127,11 +132,7 @@ BENCHMARK(BM_DeformFrame)->Unit(benchmark::kMicrosecond)->UseRealTime();
 void BM_PalateContacts(benchmark::State& state) {
   const mesh::Head& head = default_head();
   auto binding = deform::bind_head(head);
-  pipeline::UtteranceRequest request;
-  request.text = "zhī chī shī zī cī sī";
-  request.timing = pipeline::TimingSource::table;
-  request.synthesis.fps = 60;
-  auto u = pipeline::synthesize_utterance(request, speaker());
+  auto u = frame_text();
   if (!binding || !u) {
     state.SkipWithError("bind or synthesis failed");
     return;

@@ -12,6 +12,7 @@
 #include "cli/command.hpp"
 #include "cli/subcommand.hpp"
 #include "cli/synthesized_text.hpp"
+#include "cli/timing_option.hpp"
 #include "deform/head_binding.hpp"
 #include "deform/head_frame.hpp"
 #include "deform/weights_cache.hpp"
@@ -61,12 +62,12 @@ CommandResult run_deform(const DeformArgs& a, std::ostream& out, std::ostream& e
     return std::unexpected(CommandError{kExitBadInput, "--format: '" + a.format + "' is not one of obj, glb"});
   if (!(a.fps > 0 && a.fps <= kMaxDeformFps))
     return std::unexpected(CommandError{kExitBadInput, fmt::format("--fps: {} is not in (0, {}]", a.fps, kMaxDeformFps)});
-  if (a.timing != "espeak" && a.timing != "table")
-    return std::unexpected(CommandError{kExitBadInput, "--timing: '" + a.timing + "' is not one of espeak, table"});
+  const auto timing = parse_timing(a.timing);
+  if (!timing) return std::unexpected(timing.error());
 
   pipeline::UtteranceRequest request;
   request.text = a.text;
-  request.timing = a.timing == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
+  request.timing = *timing;
   request.synthesis.model = *model;
   request.synthesis.fps = a.fps;
   // A --out that is a file fails before any store is opened or any weights are bound.

@@ -13,6 +13,7 @@
 #include "cli/bind_progress.hpp"
 #include "cli/command.hpp"
 #include "cli/subcommand.hpp"
+#include "cli/timing_option.hpp"
 #include "deform/palate_contact.hpp"
 #include "render/legibility.hpp"
 #include "store/default_speaker.hpp"
@@ -71,7 +72,8 @@ CommandResult write_file(const std::filesystem::path& path, const std::string& b
 CommandResult run_legibility(const LegibilityArgs& a, std::ostream& out, std::ostream& err) {
   auto pairs = pairs_of(a);
   if (!pairs) return std::unexpected(pairs.error());
-  if (a.timing != "espeak" && a.timing != "table") return std::unexpected(bad("--timing: '" + a.timing + "' is not one of espeak, table"));
+  const auto timing = parse_timing(a.timing);
+  if (!timing) return std::unexpected(timing.error());
   std::error_code ec;
   if (!a.out_dir.empty() && !std::filesystem::is_directory(a.out_dir, ec))
     return std::unexpected(bad("--out-dir: " + a.out_dir + " is not a directory"));
@@ -92,7 +94,7 @@ CommandResult run_legibility(const LegibilityArgs& a, std::ostream& out, std::os
       stream::ClipRequest request;
       request.text = k == 0 ? pair.a : pair.b;
       request.speaker = a.speaker;
-      request.timing = a.timing == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
+      request.timing = *timing;
       auto clip = (*maker)->make(request);
       if (!clip)
         return std::unexpected(CommandError{clip.error().kind == stream::ClipError::Kind::failure ? kExitFailure : kExitBadInput,

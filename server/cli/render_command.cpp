@@ -14,6 +14,7 @@
 #include "cli/bind_progress.hpp"
 #include "cli/command.hpp"
 #include "cli/subcommand.hpp"
+#include "cli/timing_option.hpp"
 #include "render/posed_head.hpp"
 #include "render/renderer.hpp"
 #include "render/sheet.hpp"
@@ -58,7 +59,8 @@ CommandResult run_render(const RenderArgs& a, std::ostream& out, std::ostream& e
   if (!sheet_views) return std::unexpected(bad("--sheet-views: " + sheet_views.error()));
   auto model = synth::parse_model(a.model);
   if (!model) return std::unexpected(bad("--model: " + model.error()));
-  if (a.timing != "espeak" && a.timing != "table") return std::unexpected(bad("--timing: '" + a.timing + "' is not one of espeak, table"));
+  const auto timing = parse_timing(a.timing);
+  if (!timing) return std::unexpected(timing.error());
   if (!a.sheet && !a.t_s) return std::unexpected(bad("--t: required (the clip time in seconds) unless --sheet"));
   // Checked before the clip is made; whether t is inside the clip is known only once it is.
   if (a.t_s && !(std::isfinite(*a.t_s) && *a.t_s >= 0.0))
@@ -79,7 +81,7 @@ CommandResult run_render(const RenderArgs& a, std::ostream& out, std::ostream& e
   request.text = a.text;
   request.speaker = a.speaker;
   request.model = *model;
-  request.timing = a.timing == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
+  request.timing = *timing;
   auto clip = (*maker)->make(request);
   if (!clip)
     return std::unexpected(

@@ -9,6 +9,7 @@
 #include "cli/command.hpp"
 #include "cli/subcommand.hpp"
 #include "cli/synthesized_text.hpp"
+#include "cli/timing_option.hpp"
 #include "pipeline/utterance.hpp"
 #include "report/trajectory_format.hpp"
 #include "store/default_speaker.hpp"
@@ -36,12 +37,12 @@ CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err
   if (!model) return std::unexpected(CommandError{kExitBadInput, "--model: " + model.error()});
   auto format = parse_trajectory_format(a.format);
   if (!format) return std::unexpected(CommandError{kExitBadInput, "--format: " + format.error()});
-  if (a.timing != "espeak" && a.timing != "table")
-    return std::unexpected(CommandError{kExitBadInput, "--timing: '" + a.timing + "' is not one of espeak, table"});
+  const auto timing = parse_timing(a.timing);
+  if (!timing) return std::unexpected(timing.error());
 
   pipeline::UtteranceRequest request;
   request.text = a.text;
-  request.timing = a.timing == "espeak" ? pipeline::TimingSource::espeak : pipeline::TimingSource::table;
+  request.timing = *timing;
   request.rate = a.rate;
   request.synthesis = {*model, a.fps, {a.c, a.epsilon}};
   auto synthesized = synthesize_text(request, a.db, a.speaker, err);

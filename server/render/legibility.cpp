@@ -17,14 +17,6 @@
 namespace fayin::render {
 namespace {
 
-Camera camera_of(View view) {
-  switch (view) {
-    case View::front: return Camera::front;
-    case View::side: return Camera::side;
-    default: return Camera::mid;
-  }
-}
-
 // The mouth region in the head frame (mm): lips to pharynx, nasal floor to below the tongue, seen from the
 // side at the midline; from the front, the lips and chin.
 struct Region {

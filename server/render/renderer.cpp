@@ -672,8 +672,6 @@ const std::string& Renderer::description() const { return gl_->egl->description(
 
 const std::string& Renderer::labels_off_reason() const { return gl_->labels_off_reason; }
 
-namespace {
-
 Camera camera_of(View view) {
   switch (view) {
     case View::front: return Camera::front;
@@ -683,8 +681,6 @@ Camera camera_of(View view) {
   }
   return Camera::front;
 }
-
-}  // namespace
 
 std::expected<Image, RenderError> Renderer::render_frame(const stream::Clip& clip, double t_s, View view, int width, int height) {
   if (auto bad = check_frame_request(clip, t_s, width, height)) return std::unexpected(*bad);

@@ -8,6 +8,7 @@
 #include <span>
 #include <string>
 
+#include "render/camera.hpp"
 #include "render/image.hpp"
 #include "render/request.hpp"
 #include "render/sheet.hpp"
@@ -17,6 +18,9 @@ struct Clip;
 }
 
 namespace fayin::render {
+
+// The camera that draws a single view (View::both draws two: front and side; front is returned for it).
+Camera camera_of(View view);
 
 class Renderer {
  public:

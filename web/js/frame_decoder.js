@@ -45,6 +45,11 @@ export function parseFrameHeader(buffer) {
   };
 }
 
+// Is EPG electrode i touched in contacts ([low 32 bits, high 32 bits] of a frame's contact mask)?
+export function contactOn(contacts, i) {
+  return i < 32 ? ((contacts[0] >>> i) & 1) === 1 : ((contacts[1] >>> (i - 32)) & 1) === 1;
+}
+
 // The clip id's 16 hex digits as the uint64 a frame header carries, so stale frames of another clip can be told
 // apart.
 export function clipKeyOf(clipId) {

@@ -10,6 +10,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { contactOn } from './frame_decoder.js';
 
 const kFovDeg = 30;
 const kBackground = 0xbfc9d4; // mid blue-grey: light enough for the 70 % see-through skin, dark enough to outline it
@@ -205,9 +206,9 @@ export class HeadView {
     this.patchContacts = contacts;
     let on = 0;
     for (let i = 0; i < this.patches.count; i++) {
-      const lit = i < 32 ? (contacts[0] >>> i) & 1 : (contacts[1] >>> (i - 32)) & 1;
+      const lit = contactOn(contacts, i);
       this.patches.setColorAt(i, lit ? kPatchOn : kPatchOff);
-      on += lit;
+      on += lit ? 1 : 0;
     }
     this.patches.instanceColor.needsUpdate = true;
     this.contactsShown = on;

@@ -10,16 +10,12 @@
 import { h } from './h.js';
 import { t, registerStrings, onLangChange } from './i18n.js';
 import * as strings from '../strings/epg.js';
+import { contactOn } from '../frame_decoder.js';
 
 registerStrings(strings);
 
 export const kEpgRows = 8;
 export const rowSize = (row) => (row === 0 ? 6 : 8);
-
-// Is electrode i on in contacts ([low 32 bits, high 32 bits])?
-export function contactOn(contacts, i) {
-  return i < 32 ? ((contacts[0] >>> i) & 1) === 1 : ((contacts[1] >>> (i - 32)) & 1) === 1;
-}
 
 export function contactPattern(contacts) {
   const rows = [];
