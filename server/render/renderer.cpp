@@ -23,6 +23,7 @@
 #include "render/posed_head.hpp"
 #include "render/sheet_label.hpp"
 #include "stream/clip.hpp"
+#include "stream/head_model.hpp"
 
 namespace fayin::render {
 namespace {
@@ -146,6 +147,29 @@ constexpr float kKeepEverything = 1.0e9f;
 constexpr float kCapQuadHalfMm = 2000.0f;
 // Half the width of the cut's outlines, in pixels of the view.
 constexpr float kOutlineHalfWidthPx = 0.8f;
+// Palate contact in the cutaway (deform/palate_contact.hpp), as the browser's mid view and contact grid show it:
+// a disc on the palate's cut at each row's two middle electrodes (the ones the cut passes between), the tongue's
+// red where either is touched, pale where neither is; on a contact sheet also the whole 62-electrode grid in the
+// panel's top right corner, rows from the teeth (top) to the soft palate, as web/js/ui/epg_grid.js draws it.
+constexpr float kContactMarkRadiusMm = 1.1f;
+constexpr std::array<std::uint8_t, 3> kContactOnSrgb = {0xc0, 0x39, 0x2b};
+constexpr std::array<std::uint8_t, 3> kContactOffSrgb = {0xf4, 0xec, 0xd8};
+constexpr std::array<std::uint8_t, 3> kContactRimSrgb = {0x5c, 0x4b, 0x40};
+constexpr int kDiscSegments = 16;
+constexpr int kGridPitchPx = 6;   // between electrode centres on a sheet panel's grid
+constexpr int kGridMarginPx = 4;  // from the panel's edges and around the electrodes
+constexpr float kGridDiscRadiusPx = 2.3f;
+constexpr std::array<std::uint8_t, 3> kGridBackgroundSrgb = {0xfb, 0xf8, 0xf2};
+
+// A disc of radius r about (x, z) on the plane y = 0, as kDiscSegments triangles appended to xyz.
+void disc_triangles(const Eigen::Vector2f& at, float r, std::vector<float>& xyz) {
+  for (int k = 0; k < kDiscSegments; ++k) {
+    const float a0 = 2.0f * std::numbers::pi_v<float> * static_cast<float>(k) / kDiscSegments;
+    const float a1 = 2.0f * std::numbers::pi_v<float> * static_cast<float>(k + 1) / kDiscSegments;
+    xyz.insert(xyz.end(), {at.x(), 0.0f, at.y(), at.x() + r * std::cos(a0), 0.0f, at.y() + r * std::sin(a0), at.x() + r * std::cos(a1),
+                           0.0f, at.y() + r * std::sin(a1)});
+  }
+}
 
 struct GpuPart {
   GLuint vao = 0;
@@ -247,6 +271,7 @@ struct Renderer::Gl {
   // The frame last posed, for the cutaway's contours and airway.
   std::vector<PosedPart> posed;
   float jaw_angle_rad = 0.0f;
+  std::uint64_t palate_contacts = 0;  // of the frame posed (bit i: head->binding.epg.electrodes[i])
   // The sheet's labels: null, and why, when the font cannot be opened.
   std::unique_ptr<LabelFont> font;
   std::string labels_off_reason;
@@ -448,8 +473,8 @@ struct Renderer::Gl {
   // Draws the uploaded head from a camera into the viewport (x, y from the bottom-left, GL's convention):
   // opaque parts first with depth writes, then the translucent ones in render order, blended without depth
   // writes, as three.js orders them. The mid camera draws the cutaway instead.
-  void draw(Camera camera, int x, int y, int width, int height) {
-    if (camera == Camera::mid) return draw_cutaway(camera, x, y, width, height);
+  void draw(Camera camera, int x, int y, int width, int height, bool epg_grid = false) {
+    if (camera == Camera::mid) return draw_cutaway(camera, x, y, width, height, epg_grid);
     glViewport(x, y, width, height);
     glUseProgram(program);
     const Eigen::Matrix4f vp = view_projection(camera, width, height);
@@ -495,7 +520,7 @@ struct Renderer::Gl {
   // the right central incisor, drawn shifted onto y = 0), the left half (y > 0) discarded, each cut face capped by
   // the stencil parity test, flat in the part's colour, in section_order(), then outlined. The face's cap is the
   // head's flesh less the airway (airway.hpp). Nothing behind the cut is drawn: the caps cover the whole head.
-  void draw_cutaway(Camera camera, int x, int y, int width, int height) {
+  void draw_cutaway(Camera camera, int x, int y, int width, int height, bool epg_grid) {
     glViewport(x, y, width, height);
     glEnable(GL_SCISSOR_TEST);
     glScissor(x, y, width, height);
@@ -568,11 +593,74 @@ struct Renderer::Gl {
       outline_quads(cut_segments(posed[*i].positions_mm, parts[*i].cut_triangles, parts[*i].cut_y_mm), half_mm, quads);
       draw_flat(quads, GL_TRIANGLES, section_style(part).outline_srgb);
     }
+    draw_palate_marks(half_mm);
+    if (epg_grid) draw_epg_grid(x, y, width, height);
     glStencilMask(0xff);
     glDisable(GL_SCISSOR_TEST);
     glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
     glEnable(GL_CULL_FACE);
+  }
+
+  // The middle electrodes of each EPG row as discs on the palate's cut, rimmed; the flat program and the cutaway's
+  // view-projection are in use.
+  void draw_palate_marks(float rim_mm) {
+    const std::vector<deform::Electrode>& electrodes = head->binding.epg.electrodes;
+    std::vector<float> rims, off, on;
+    for (std::size_t i = 0; i < electrodes.size(); ++i) {
+      const deform::Electrode& e = electrodes[i];
+      const int middle = deform::epg_row_size(e.row) / 2;
+      if (e.column != middle - 1 && e.column != middle) continue;
+      // The pair's second electrode draws the row's disc, midway between the two, lit if either is touched.
+      if (e.column != middle) continue;
+      const deform::Electrode& pair = electrodes[i - 1];
+      const Eigen::Vector2f at{static_cast<float>((e.position_mm.x() + pair.position_mm.x()) / 2),
+                               static_cast<float>((e.position_mm.z() + pair.position_mm.z()) / 2)};
+      const bool lit = ((palate_contacts >> i) & 1) != 0 || ((palate_contacts >> (i - 1)) & 1) != 0;
+      disc_triangles(at, kContactMarkRadiusMm + 2 * rim_mm, rims);
+      disc_triangles(at, kContactMarkRadiusMm, lit ? on : off);
+    }
+    draw_flat(rims, GL_TRIANGLES, kContactRimSrgb);
+    draw_flat(off, GL_TRIANGLES, kContactOffSrgb);
+    draw_flat(on, GL_TRIANGLES, kContactOnSrgb);
+  }
+
+  // The 62-electrode grid in the top right corner of the viewport (x, y from the bottom-left), in pixels.
+  void draw_epg_grid(int x, int y, int width, int height) {
+    const std::vector<deform::Electrode>& electrodes = head->binding.epg.electrodes;
+    if (electrodes.empty()) return;
+    constexpr int kColumns = 8;
+    const int w = 2 * kGridMarginPx + (kColumns - 1) * kGridPitchPx + 2 * static_cast<int>(std::ceil(kGridDiscRadiusPx));
+    const int h = 2 * kGridMarginPx + (deform::kEpgRows - 1) * kGridPitchPx + 2 * static_cast<int>(std::ceil(kGridDiscRadiusPx));
+    const int gx = x + width - w - kGridMarginPx, gy = y + height - h - kGridMarginPx;
+    glViewport(gx, gy, w, h);
+    glScissor(gx, gy, w, h);
+    // Pixels of the inset (x right, z up, on the plane y = 0) to clip space.
+    Eigen::Matrix4f to_clip = Eigen::Matrix4f::Zero();
+    to_clip(0, 0) = 2.0f / static_cast<float>(w);
+    to_clip(0, 3) = -1.0f;
+    to_clip(1, 2) = 2.0f / static_cast<float>(h);
+    to_clip(1, 3) = -1.0f;
+    to_clip(3, 3) = 1.0f;
+    glUniformMatrix4fv(u_flat_view_projection, 1, GL_FALSE, to_clip.data());
+    const float fw = static_cast<float>(w), fh = static_cast<float>(h);
+    draw_flat({0, 0, 0, fw, 0, 0, 0, 0, fh, fw, 0, fh}, GL_TRIANGLE_STRIP, kContactRimSrgb);
+    draw_flat({1, 0, 1, fw - 1, 0, 1, 1, 0, fh - 1, fw - 1, 0, fh - 1}, GL_TRIANGLE_STRIP, kGridBackgroundSrgb);
+    std::vector<float> rims, off, on;
+    const float first = static_cast<float>(kGridMarginPx) + std::ceil(kGridDiscRadiusPx);
+    for (std::size_t i = 0; i < electrodes.size(); ++i) {
+      const deform::Electrode& e = electrodes[i];
+      // Seen from below, as EPG is drawn: the speaker's right (column 0) on the viewer's left; short rows centred.
+      const float indent = static_cast<float>(kColumns - deform::epg_row_size(e.row)) / 2.0f;
+      const Eigen::Vector2f at{first + (indent + static_cast<float>(e.column)) * kGridPitchPx,
+                               fh - first - static_cast<float>(e.row * kGridPitchPx)};
+      const bool lit = ((palate_contacts >> i) & 1) != 0;
+      disc_triangles(at, kGridDiscRadiusPx, rims);
+      disc_triangles(at, kGridDiscRadiusPx - 0.8f, lit ? on : off);
+    }
+    draw_flat(rims, GL_TRIANGLES, kContactRimSrgb);
+    draw_flat(off, GL_TRIANGLES, kGridBackgroundSrgb);
+    draw_flat(on, GL_TRIANGLES, kContactOnSrgb);
   }
 
   // Sets stencil bit `bit` where the part's cut plane lies inside it: the part (holes closed) drawn with the half
@@ -642,6 +730,7 @@ struct Renderer::Gl {
     use_head(clip.head);
     posed = pose_head(*clip.head, *decoded);
     jaw_angle_rad = decoded->jaw_angle_rad;
+    palate_contacts = frame < clip.palate_contacts.size() ? clip.palate_contacts[frame] : 0;
     upload();
     return {};
   }
@@ -709,7 +798,7 @@ std::expected<Image, RenderError> Renderer::render_sheet(const stream::Clip& cli
     for (std::size_t k = 0; k < layout.views.size(); ++k) {
       if (auto target = gl_->use_target(kSheetCellWidth, kSheetCellHeight); !target)
         return std::unexpected(RenderError{RenderError::Kind::failed, target.error()});
-      gl_->draw(camera_of(layout.views[k]), 0, 0, kSheetCellWidth, kSheetCellHeight);
+      gl_->draw(camera_of(layout.views[k]), 0, 0, kSheetCellWidth, kSheetCellHeight, /*epg_grid=*/true);
       auto image = gl_->read();
       if (!image) return std::unexpected(RenderError{RenderError::Kind::failed, image.error()});
       blit(*image, sheet, layout.cell_x(cell), layout.panel_y(cell, k));

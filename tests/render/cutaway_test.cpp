@@ -7,11 +7,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "deform/palate_contact.hpp"
 #include "render/airway.hpp"
 #include "render/camera.hpp"
 #include "render/cut_contour.hpp"
 #include "render/part_style.hpp"
+#include "render/posed_head.hpp"
+#include "render/sheet.hpp"
 #include "render_fixture.hpp"
+#include "stream/head_model.hpp"
 
 namespace fayin::render {
 namespace {
@@ -281,6 +285,81 @@ TEST(RenderCutaway, ZiAndZhiDifferAroundTheTongueTipAndOneTextAlwaysDrawsTheSame
     }
   EXPECT_GT(at_front, 1000) << "pixels that differ between zi and zhi at the front of the mouth (measured 3,345)";
   EXPECT_GT(in_mouth, 4 * elsewhere) << "in the mouth " << in_mouth << ", elsewhere " << elsewhere;
+}
+
+bool near_colour(const Image& image, int x, int y, const std::array<int, 3>& srgb, int tol = 12) {
+  const std::size_t o = image.offset(x, y);
+  for (std::size_t c = 0; c < 3; ++c)
+    if (std::abs(int(image.rgba[o + c]) - srgb[c]) > tol) return false;
+  return true;
+}
+
+constexpr std::array<int, 3> kContactOn = {0xc0, 0x39, 0x2b};  // renderer.cpp kContactOnSrgb
+constexpr std::array<int, 3> kContactOff = {0xf4, 0xec, 0xd8};
+
+// The rows whose two middle electrodes have one touched, at a frame.
+std::vector<int> midline_rows_touched(const stream::Clip& clip, std::size_t frame) {
+  const auto& electrodes = clip.head->binding.epg.electrodes;
+  const std::uint64_t on = clip.palate_contacts.at(frame);
+  std::vector<int> rows;
+  for (std::size_t i = 0; i < electrodes.size(); ++i) {
+    const int middle = deform::epg_row_size(electrodes[i].row) / 2;
+    if (electrodes[i].column == middle && (((on >> i) & 1) != 0 || ((on >> (i - 1)) & 1) != 0)) rows.push_back(electrodes[i].row);
+  }
+  return rows;
+}
+
+TEST(RenderCutaway, ThePalatesCutShowsEachEpgRowsMiddleTouchedOrNotZAtTheFrontZhBehindIt) {
+  FAYIN_REQUIRE_EGL();
+  auto zi = make_clip("zī");
+  auto zhi = make_clip("zhī");
+  ASSERT_TRUE(zi && zhi);
+  constexpr int w = 640, h = 480;
+  std::vector<std::vector<int>> touched;
+  for (const auto& clip : {zi, zhi}) {
+    const std::size_t frame = frame_at(*clip, first_key_time(*clip));
+    auto mid = renderer()->render_frame(*clip, first_key_time(*clip), View::mid, w, h);
+    ASSERT_TRUE(mid) << mid.error().message;
+    const auto& electrodes = clip->head->binding.epg.electrodes;
+    ASSERT_EQ(electrodes.size(), std::size_t(deform::kEpgElectrodes));
+    touched.push_back(midline_rows_touched(*clip, frame));
+    // Each row's disc sits midway between its two middle electrodes, on the palate's (or the incisors') cut.
+    for (std::size_t i = 0; i < electrodes.size(); ++i) {
+      const int middle = deform::epg_row_size(electrodes[i].row) / 2;
+      if (electrodes[i].column != middle) continue;
+      const Eigen::Vector3d at = (electrodes[i].position_mm + electrodes[i - 1].position_mm) / 2;
+      const Eigen::Vector2f px = project(Camera::mid, w, h, {float(at.x()), 0, float(at.z())});
+      const bool lit = std::ranges::find(touched.back(), electrodes[i].row) != touched.back().end();
+      EXPECT_TRUE(near_colour(*mid, int(px.x()), int(px.y()), lit ? kContactOn : kContactOff))
+          << clip->text << " row " << electrodes[i].row << (lit ? " touched" : " untouched") << " at pixel " << px.transpose();
+    }
+  }
+  ASSERT_FALSE(touched[0].empty()) << "z touches the palate's midline";
+  ASSERT_FALSE(touched[1].empty()) << "zh touches the palate's midline";
+  EXPECT_LT(touched[0].back(), touched[1].front()) << "z's contact in front of zh's";
+}
+
+TEST(RenderSheet, EachMidPanelHasTheContactGridLitAsItsFramesContacts) {
+  FAYIN_REQUIRE_EGL();
+  auto clip = make_clip("zī zhī");
+  ASSERT_TRUE(clip);
+  auto sheet = renderer()->render_sheet(*clip);
+  ASSERT_TRUE(sheet) << sheet.error().message;
+  const SheetLayout layout = sheet_layout(*clip);
+  int lit_panels = 0;
+  for (const SheetCell& cell : layout.cells) {
+    // The grid: the panel's top right corner, some 56 x 56 pixels.
+    const int x0 = layout.cell_x(cell) + kSheetCellWidth - 64, y0 = layout.panel_y(cell, 0);
+    int red = 0;
+    for (int y = y0; y < y0 + 64; ++y)
+      for (int x = x0; x < x0 + 64; ++x) red += near_colour(*sheet, x, y, kContactOn, 24) ? 1 : 0;
+    const int on = deform::contact_count(clip->palate_contacts.at(cell.frame));
+    lit_panels += on > 0 ? 1 : 0;
+    // A lit electrode is a disc of radius 1.5 px inside its rim: about 7 pixels.
+    EXPECT_GE(red, 4 * on) << "segment " << cell.segment << ": " << on << " electrodes touched, " << red << " red pixels";
+    EXPECT_LE(red, 12 * on) << "segment " << cell.segment << ": " << on << " electrodes touched, " << red << " red pixels";
+  }
+  EXPECT_GE(lit_panels, 2) << "z's and zh's key frames both touch the palate";
 }
 
 }  // namespace

@@ -171,7 +171,13 @@ TEST(RenderSheet, ByDefaultEachColumnIsALabelAboveTheMidView) {
     const int py = layout.panel_y(cell, 0);
     auto alone = renderer()->render_frame(*clip, clip->timeline.phonemes[cell.segment].key_s, View::mid, kSheetCellWidth, kSheetCellHeight);
     ASSERT_TRUE(alone);
-    EXPECT_EQ(count_foreground(*sheet, x, py, x + kSheetCellWidth, py + kSheetCellHeight), count_foreground(*alone)) << cell.segment;
+    // The same pixels but for the sheet's contact grid in the panel's top right corner (cutaway_test.cpp).
+    constexpr int kGrid = 64;
+    const auto outside_grid = [](const Image& image, int x0, int y0) {
+      return count_foreground(image, x0, y0, x0 + kSheetCellWidth - kGrid, y0 + kSheetCellHeight) +
+             count_foreground(image, x0 + kSheetCellWidth - kGrid, y0 + kGrid, x0 + kSheetCellWidth, y0 + kSheetCellHeight);
+    };
+    EXPECT_EQ(outside_grid(*sheet, x, py), outside_grid(*alone, 0, 0)) << cell.segment;
   }
   // zi's and zhi's columns differ in their labels, not only in their pictures.
   const auto strip = [&](const SheetCell& c) {
