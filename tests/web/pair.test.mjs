@@ -55,12 +55,57 @@ test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other 
   const ghosted = await side().screenshot();
   saveArtifact('pair_left_side_ghost.png', ghosted);
   saveArtifact('pair_left_mid_ghost.png', await page.locator('canvas[data-view="mid"]').first().screenshot());
+  // Pair mode names the articulator that tells z from zh and draws it orange on both heads; the other head's is a
+  // blue outline, which shows in the cutaway too (its cut leaves the tongue open: a front-faces-only ghost drew
+  // nothing there).
+  const shown = await page.evaluate(() => ({
+    emphasized: window.fayin.players.slice(0, 2).map(p => p.view.emphasized),
+    articulator: window.fayin.pair.articulator,
+    legend: document.getElementById('pair-articulator').textContent,
+  }));
+  console.log(JSON.stringify(shown));
+  assert.deepEqual(shown.emphasized, [['tongue'], ['tongue']]);
+  assert.equal(shown.articulator.articulator, 'tip');
+  assert.deepEqual([shown.articulator.a, shown.articulator.b], ['z', 'zh']);
+  assert.match(shown.legend, /\bz\b.*\bzh\b/);
+  const mid = () => page.locator('canvas[data-view="mid"]').first();
+  const midGhosted = await mid().screenshot();
+  const blue = await countColour(env.browser, midGhosted, [0x2f, 0x7d, 0xe1]);
+  const orange = await countColour(env.browser, midGhosted, [0xff, 0x6a, 0x00], 60);
+  console.log(`mid view of the zī head: ${blue} pixels of the blue outline, ${orange} orange`);
+  assert.ok(blue > 150, `the outline of zhī's tongue covers only ${blue} pixels of the cutaway`);
+  assert.ok(orange > 2000, `the emphasized tongue covers only ${orange} pixels of the cutaway`);
+
+  // Exaggeration 2×: the two tongues differ twice as much, about the same midpoint; each head says so.
+  const apart = () => page.evaluate(() => {
+    const [a, b] = window.fayin.players.slice(0, 2).map(p => p.positionsOf('tongue'));
+    let sum = 0;
+    for (let i = 0; i < a.length; i += 3) sum += Math.hypot(a[i] - b[i], a[i + 1] - b[i + 1], a[i + 2] - b[i + 2]);
+    return sum / (a.length / 3);
+  });
+  const at1 = await apart();
+  await page.selectOption('#pair-exaggerate', '2');
+  const at2 = await apart();
+  const badges = await page.evaluate(() => ['a', 'b'].map(h => document.getElementById(`exaggerated-${h}`))
+    .map(b => ({ hidden: b.hidden, text: b.textContent })));
+  await page.evaluate(() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r))));
+  saveArtifact('pair_left_mid_2x.png', await mid().screenshot());
+  await page.selectOption('#pair-exaggerate', '1');
+  const back = await apart();
+  console.log(`tongues apart: ${at1.toFixed(3)} mm at 1x, ${at2.toFixed(3)} at 2x, ${back.toFixed(3)} back at 1x; ${JSON.stringify(badges)}`);
+  assert.ok(at1 > 1, `zī's and zhī's tongues are only ${at1} mm apart at their key frames`);
+  assert.ok(Math.abs(at2 / at1 - 2) < 1e-3, `2x exaggeration gave ${at2 / at1} times the difference`);
+  assert.ok(Math.abs(back - at1) < 1e-4, 'back at 1x the heads show the frames as synthesized');
+  assert.ok(badges.every(b => !b.hidden && /2/.test(b.text)), 'both heads say they are exaggerated');
+  assert.ok(await page.evaluate(() => ['a', 'b'].every(h => document.getElementById(`exaggerated-${h}`).hidden)));
+
   // The same frame drawn again gives the same pixels: the ghost does not z-fight with the tongue.
   await page.evaluate(async () => {
     window.fayin.players[0].view.invalidateAll();
     await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
   });
   assert.ok(ghosted.equals(await side().screenshot()), 'a redraw of the ghosted frame differs');
+  assert.ok(midGhosted.equals(await mid().screenshot()), 'a redraw of the ghosted cutaway differs');
   await page.evaluate(async () => {
     window.fayin.players[0].view.setGhost('tongue', null);
     await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
@@ -84,3 +129,14 @@ test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other 
   assert.deepEqual(problems, []);
   await context.close();
 });
+
+// Pixels of png within tolerance (per channel) of rgb.
+async function countColour(browser, png, rgb, tolerance = 24) {
+  const { data } = await decodePng(browser, png);
+  let n = 0;
+  for (let i = 0; i < data.length; i += 4) {
+    if (Math.abs(data[i] - rgb[0]) <= tolerance && Math.abs(data[i + 1] - rgb[1]) <= tolerance &&
+        Math.abs(data[i + 2] - rgb[2]) <= tolerance) n++;
+  }
+  return n;
+}

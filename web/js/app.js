@@ -7,6 +7,7 @@ import './ui/header.js';
 import { Player, keyFrameIndex, keyFrames } from './player.js';
 import { EpgGrid } from './ui/epg_grid.js';
 import { Pair, fillPairSelect } from './pair.js';
+import { distinguishingArticulator } from './articulator.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { renderDecomposition, toneMarked } from './ui/decomposition.js';
 import { createTimeline } from './ui/timeline.js';
@@ -43,11 +44,12 @@ init().catch((err) => showMessage(t('app.headFailed', { detail: err.message })))
 
 async function init() {
   for (const id of ['text-form', 'text-input', 'show', 'pair-toggle', 'pair-panel', 'pair-select', 'pair-text-a',
-    'pair-text-b', 'pair-show', 'pair-sound', 'message', 'stage', 'head-b', 'play', 'scrubber', 'frame-readout',
+    'pair-text-b', 'pair-show', 'pair-sound', 'pair-exaggerate', 'pair-articulator', 'message', 'stage', 'head-b', 'play', 'scrubber', 'frame-readout',
     'loop', 'estimated', 'parts', 'reset-view', 'trajectories', 'key-prev', 'key-next']) {
     ui[camel(id)] = document.getElementById(id);
   }
   applyI18n(document);
+  showArticulator();
   wireLanguage();
   // Synthesis and the frame stream are for signed-in users: without a session the browser goes to sign in
   // and comes back here.
@@ -100,6 +102,8 @@ function refreshDynamicText() {
   updatePlayButton();
   updateReadout();
   for (const head of app.heads) renderLabel(head);
+  showArticulator();
+  if (app.pair) setExaggeration(app.pair.exaggeration);
   if (app.library) fillPairSelect(ui.pairSelect, app.library, t('app.pairChooseOption'));
   if (app.library) ui.pairSelect.value = new URLSearchParams(location.search).get('pair') || '';
   document.querySelectorAll('[data-view]').forEach(labelCanvas);
@@ -126,6 +130,7 @@ function wireControls() {
   }
   ui.pairSelect.addEventListener('change', () => choosePair(ui.pairSelect.value));
   ui.pairSound.addEventListener('change', () => app.pair?.setSound(ui.pairSound.value));
+  ui.pairExaggerate.addEventListener('change', () => setExaggeration(Number(ui.pairExaggerate.value)));
   ui.play.addEventListener('click', togglePlay);
   ui.scrubber.addEventListener('pointerdown', () => { app.scrubbing = true; });
   ui.scrubber.addEventListener('input', () => scrubTo(Number(ui.scrubber.value)));
@@ -492,6 +497,7 @@ async function setPairMode(on, pairId = null) {
   ui.pairPanel.hidden = !on;
   ui.headB.hidden = !on;
   if (!on) {
+    if (app.pair) setExaggeration(1);
     app.pair?.stop();
     updateScrubber();
     updatePlayButton();
@@ -527,6 +533,7 @@ async function makeRightPlayer() {
   applyPlaybackSettings(right);
   for (const [part, setting] of app.partSettings) applyPart(right.view, part, setting);
   app.pair = new Pair(app.heads[0].player, right);
+  window.fayin.pair = app.pair; // for the browser tests, beside window.fayin.players
 }
 
 // The pair list comes from the server only: without GET /api/v1/library the selector stays empty and says why.
@@ -567,14 +574,36 @@ async function showPair() {
   if (!app.pair) return;
   setBusy(true);
   try {
-    await Promise.all([loadHead(0, a), loadHead(1, b)]);
+    const [clipA, clipB] = await Promise.all([loadHead(0, a), loadHead(1, b)]);
     ui.textInput.value = a;
+    app.pair.setArticulator(distinguishingArticulator(clipA.phonemes, clipB.phonemes));
+    showArticulator();
     app.pair.refreshGhosts();
   } catch {
     // Shown by the player's 'error' event.
   } finally {
     setBusy(false);
     updateScrubber();
+  }
+}
+
+// Names the pair's distinguishing articulator under the pair controls (its parts are orange on both heads).
+function showArticulator() {
+  const found = app.pair?.articulator;
+  ui.pairArticulator.textContent = found
+    ? t('app.lookAt', { articulator: t(`app.articulator.${found.articulator}`), a: found.a ?? '–', b: found.b ?? '–' })
+    : t('app.lookAtNone');
+}
+
+// 1× shows the synthesized movement; any other factor is said on both heads while it holds.
+function setExaggeration(factor) {
+  if (!app.pair) return;
+  app.pair.setExaggeration(factor);
+  ui.pairExaggerate.value = String(factor);
+  for (const h of ['a', 'b']) {
+    const badge = document.getElementById(`exaggerated-${h}`);
+    badge.hidden = factor === 1 || !app.pairMode;
+    badge.textContent = t('app.exaggerated', { factor });
   }
 }
 

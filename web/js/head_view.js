@@ -44,17 +44,24 @@ const kCapDarken = 0.85; // caps a shade darker than the lit surfaces, as a cut 
 const kViewOpacityFactor = {
   side: { upper_teeth: 0.35, lower_teeth: 0.35 },
 };
-// Translucent parts are drawn after the opaque ones, in this order: jaw, ghost, then the face over everything.
+// Translucent parts are drawn after the opaque ones, in this order: jaw, then the face over everything. The
+// pair ghost's outline is opaque and drawn last of the opaque ones, after the mid view's caps (it must not be
+// covered by this head's own tongue section, which is where the two tongues differ).
 const kJawRenderOrder = 7;
-const kGhostRenderOrder = 8;
 const kFaceRenderOrder = 10;
+const kGhostRenderOrder = 200;
 // The mandible hides the tongue from the side; see-through by default, opaque again from the parts panel.
 const kDefaultOpacity = { jaw: 0.3 };
 // The glb's tongue and palate pinks are too close to tell apart where they touch; the tongue, the part to
 // watch, is drawn a deeper red (linear RGB).
 const kColorOverrides = { tongue: [0.62, 0.1, 0.14] };
 const kGhostColor = 0x2f7de1; // blue: no part of the head is blue, so the other pronunciation stands out
-const kGhostOpacity = 0.45;
+// The ghost is an outline this wide around the other head's part as the view sees it (0.8 mm is 4 px in the mid
+// view at 640x480): its inside is left to this head's own part, so the two never mix into one colour.
+const kGhostOutlineMm = 0.8;
+// Pair mode's distinguishing articulator (setEmphasis): a saturated orange, the blue ghost's complement, that no
+// part of the head has.
+const kEmphasisColor = new THREE.Color(0xff6a00);
 
 export class HeadView {
   // Loads the head glb and builds one canvas per view name (see kViewSpecs) inside container.
@@ -220,7 +227,7 @@ export class HeadView {
   ensureRenderer(view) {
     if (view.renderer) return true;
     if (view.canvas.offsetParent === null) return false;
-    const renderer = new THREE.WebGLRenderer({ canvas: view.canvas, antialias: !softwareRendering(), stencil: view.mid });
+    const renderer = new THREE.WebGLRenderer({ canvas: view.canvas, antialias: !softwareRendering(), stencil: true });
     renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
     if (view.mid) {
       // Keep y <= 0 (three.js cuts away the side the plane's normal points away from).
@@ -335,46 +342,78 @@ export class HeadView {
     return this.mesh(part).material.opacity;
   }
 
-  // Draws a translucent blue copy of part with the given positions (#V by 3, mm), or removes it for null.
+  // Draws the outline of part at the given positions (#V by 3, mm) in blue over this head, or removes it for
+  // null: in pair mode, the other head's articulator where this head's own shows inside it.
   setGhost(part, positions) {
     let ghost = this.ghosts.get(part);
     if (positions === null || positions === undefined) {
-      if (ghost) ghost.visible = false;
+      if (ghost) ghost.mask.visible = ghost.outline.visible = false;
       this.invalidateAll();
       return;
     }
     if (!ghost) ghost = this.createGhost(part);
-    const attribute = ghost.geometry.attributes.position;
+    const inner = ghost.mask.geometry;
+    const attribute = inner.attributes.position;
     if (positions.length !== attribute.array.length) {
       throw new Error(`head: ghost of ${part} needs ${attribute.array.length / 3} vertices, got ${positions.length / 3}`);
     }
     attribute.array.set(positions);
     attribute.needsUpdate = true;
-    ghost.geometry.computeVertexNormals();
-    ghost.visible = true;
+    inner.computeVertexNormals();
+    // The outline's surface: each vertex kGhostOutlineMm out along its normal.
+    const n = inner.attributes.normal.array;
+    const out = ghost.outline.geometry.attributes.position;
+    for (let i = 0; i < positions.length; i++) out.array[i] = positions[i] + kGhostOutlineMm * n[i];
+    out.needsUpdate = true;
+    ghost.mask.visible = ghost.outline.visible = true;
     this.invalidateAll();
   }
 
+  // Two meshes drawn after everything opaque, without depth test (so nothing hides them and they compete with no
+  // surface for a pixel: the same frame draws the same pixels every time): the part as given marks its pixels in
+  // the stencil (both faces: the mid view's cut leaves it open); the part grown by kGhostOutlineMm then draws in
+  // blue where nothing is marked, which is a band around the part's silhouette. The mid view's caps leave the
+  // stencil clear before them.
   createGhost(part) {
     const source = this.mesh(part);
-    const geometry = new THREE.BufferGeometry();
-    geometry.setIndex(source.geometry.index);
-    geometry.setAttribute('position', source.geometry.attributes.position.clone());
-    // A flat silhouette over everything: unlit, its front faces only (a closed surface is crossed once), no depth
-    // test, so it never competes with the head's own surfaces for a pixel (no z-fighting where the two tongues
-    // coincide: the same frame draws the same pixels every time), and the other tongue shows even where this
-    // head's teeth or tongue would hide it.
-    const material = new THREE.MeshBasicMaterial({
-      color: kGhostColor, transparent: true, opacity: kGhostOpacity, depthWrite: false, depthTest: false,
-      side: THREE.FrontSide,
-    });
-    const ghost = new THREE.Mesh(geometry, material);
-    ghost.name = `${part}_ghost`;
-    ghost.renderOrder = kGhostRenderOrder;
-    ghost.frustumCulled = false;
-    source.parent.add(ghost);
+    const surface = () => {
+      const geometry = new THREE.BufferGeometry();
+      geometry.setIndex(source.geometry.index);
+      geometry.setAttribute('position', source.geometry.attributes.position.clone());
+      return geometry;
+    };
+    const flat = { depthWrite: false, depthTest: false, side: THREE.DoubleSide, stencilWrite: true };
+    const mask = new THREE.Mesh(surface(), new THREE.MeshBasicMaterial({
+      ...flat, colorWrite: false, stencilRef: 1, stencilFunc: THREE.AlwaysStencilFunc,
+      stencilFail: THREE.ReplaceStencilOp, stencilZFail: THREE.ReplaceStencilOp, stencilZPass: THREE.ReplaceStencilOp,
+    }));
+    const outline = new THREE.Mesh(surface(), new THREE.MeshBasicMaterial({
+      ...flat, color: kGhostColor, stencilRef: 1, stencilFunc: THREE.NotEqualStencilFunc,
+    }));
+    for (const [mesh, name, order] of [[mask, 'mask', 0], [outline, 'outline', 1]]) {
+      mesh.name = `${part}_ghost_${name}`;
+      mesh.renderOrder = kGhostRenderOrder + 2 * this.ghosts.size + order;
+      mesh.frustumCulled = false;
+      source.parent.add(mesh);
+    }
+    const ghost = { mask, outline };
     this.ghosts.set(part, ghost);
     return ghost;
+  }
+
+  // Draws parts (and their caps in the mid view) in the strong colour of pair mode's distinguishing articulator,
+  // and every other part in its own colour again; [] or null for none.
+  setEmphasis(parts) {
+    const strong = new Set(parts || []);
+    for (const [name, mesh] of this.meshes) {
+      mesh.userData.baseColor ??= mesh.material.color.clone();
+      const color = strong.has(name) ? kEmphasisColor : mesh.userData.baseColor;
+      mesh.material.color.copy(color);
+      const cap = mesh.getObjectByName(`${name}_cap`);
+      if (cap) cap.material.color.copy(color).multiplyScalar(kCapDarken);
+    }
+    this.emphasized = [...strong];
+    this.invalidateAll();
   }
 
   resetView() {

@@ -1,10 +1,18 @@
 // Pair mode: two players side by side for a minimal pair (zī / zhī), driven in lockstep. Each head shows the
-// other's tongue as a blue ghost, so the difference in tongue position is seen in one picture, not remembered
+// other's distinguishing articulator (articulator.js: the tongue for zh / z, the lips for b / p) as a blue
+// outline over its own, drawn in a strong colour, so the difference is seen in one picture, not remembered
 // between two. Commands go to both players in the same tick; the scrubber works in fractions of each clip's
 // duration because the two clips rarely have the same length.
+//
+// Exaggeration (1×–3×) moves each head's articulator away from the other's: with L and R the two heads'
+// positions of a vertex at the frames shown, each head is drawn at its own position plus (k − 1)/2 of the
+// difference, L + (k − 1)/2 (L − R) and R + (k − 1)/2 (R − L), so the two differ k times as much about the same
+// midpoint. Only the articulator's parts move; at 1× the heads show the frames as synthesized.
+
+import { kArticulatorParts } from './articulator.js';
 
 const kSoundSources = ['left', 'right', 'both'];
-const kGhostPart = 'tongue';
+export const kExaggerationRange = [1, 3];
 
 export class Pair {
   constructor(left, right) {
@@ -13,35 +21,116 @@ export class Pair {
     this.players = [left, right];
     this.sound = 'left';
     this.active = false;
-    this.onLeftFrame = () => this.right.view.setGhost(kGhostPart, this.left.positionsOf(kGhostPart));
-    this.onRightFrame = () => this.left.view.setGhost(kGhostPart, this.right.positionsOf(kGhostPart));
+    this.parts = kArticulatorParts.tip;
+    this.articulator = null;
+    this.exaggeration = 1;
+    // Each head's positions of the articulator's parts as decoded, before exaggeration: part → Float32Array.
+    this.raw = [new Map(), new Map()];
+    this.onFrame = this.players.map((_, i) => () => this.updateOther(i));
   }
 
-  // Starts drawing the ghosts and routing the sound; the left player stays usable alone after stop().
+  // Starts drawing the ghosts and the emphasis and routing the sound; the left player stays usable alone after
+  // stop().
   start() {
     if (this.active) return;
     this.active = true;
-    this.left.addEventListener('frame', this.onLeftFrame);
-    this.right.addEventListener('frame', this.onRightFrame);
+    this.players.forEach((p, i) => {
+      p.addEventListener('frame', this.onFrame[i]);
+      p.positionFilter = (part, positions) => this.filter(i, part, positions);
+      p.view.setEmphasis(this.parts);
+    });
     this.setSound(this.sound);
   }
 
   stop() {
     if (!this.active) return;
     this.active = false;
-    this.left.removeEventListener('frame', this.onLeftFrame);
-    this.right.removeEventListener('frame', this.onRightFrame);
-    for (const p of this.players) p.view.setGhost(kGhostPart, null);
+    this.players.forEach((p, i) => {
+      p.removeEventListener('frame', this.onFrame[i]);
+      p.positionFilter = null;
+      for (const part of this.parts) p.view.setGhost(part, null);
+      p.view.setEmphasis(null);
+    });
+    this.setExaggeration(1);
+    this.raw.forEach((r) => r.clear());
     if (this.right.clip) this.right.stop();
     this.left.muted = false;
   }
 
-  // Each ghost becomes the other's current tongue: after both loaded, the difference shows before anything
+  // found: distinguishingArticulator() of the two clips, or null (the tongue, as for the coronal pairs).
+  setArticulator(found) {
+    const parts = found ? found.parts : kArticulatorParts.tip;
+    this.articulator = found;
+    if (parts.join() === this.parts.join()) return;
+    const factor = this.exaggeration;
+    for (const p of this.players) for (const part of this.parts) p.view.setGhost(part, null);
+    this.setExaggeration(1); // the old parts drawn as decoded before they are left alone
+    this.parts = parts;
+    // The new parts are drawn as decoded (they were not exaggerated): those positions are their raw ones.
+    this.raw = this.players.map((p) => new Map(parts.map((part) => [part, p.view.positionsOf(part)])));
+    if (this.active) for (const p of this.players) p.view.setEmphasis(parts);
+    this.setExaggeration(factor);
+  }
+
+  // factor in kExaggerationRange; both heads are drawn again from their decoded positions.
+  setExaggeration(factor) {
+    const [lo, hi] = kExaggerationRange;
+    if (!(factor >= lo && factor <= hi)) throw new Error(`pair: exaggeration ${factor} is outside ${lo}–${hi}`);
+    this.exaggeration = factor;
+    this.players.forEach((p, i) => {
+      for (const part of this.parts) {
+        if (!this.raw[i].has(part)) continue;
+        this.exaggerate(i, part, p.view.positionArray(part));
+        p.view.partChanged(part);
+      }
+    });
+    this.refreshGhosts();
+  }
+
+  // The player's draw hook: keeps head i's decoded positions of an articulator part and draws them exaggerated.
+  filter(i, part, positions) {
+    if (!this.parts.includes(part)) return;
+    const raw = this.raw[i].get(part);
+    if (raw && raw.length === positions.length) raw.set(positions);
+    else this.raw[i].set(part, Float32Array.from(positions));
+    this.exaggerate(i, part, positions);
+  }
+
+  // out := head i's decoded positions of part plus (k − 1)/2 of their difference from the other head's.
+  exaggerate(i, part, out) {
+    const own = this.raw[i].get(part);
+    const other = this.raw[1 - i].get(part);
+    if (this.exaggeration === 1 || !other || other.length !== own.length) {
+      out.set(own);
+      return;
+    }
+    const h = (this.exaggeration - 1) / 2;
+    for (let j = 0; j < out.length; j++) out[j] = own[j] + h * (own[j] - other[j]);
+  }
+
+  // Head i drew a frame: the other head's exaggeration depends on it, and each head's ghost is the other's part.
+  updateOther(i) {
+    const other = 1 - i;
+    if (this.exaggeration !== 1) {
+      const view = this.players[other].view;
+      for (const part of this.parts) {
+        if (!this.raw[other].has(part)) continue;
+        this.exaggerate(other, part, view.positionArray(part));
+        view.partChanged(part);
+      }
+    }
+    this.refreshGhosts();
+  }
+
+  // Each ghost becomes the other's articulator as drawn: after both loaded, the difference shows before anything
   // plays.
   refreshGhosts() {
     if (!this.active) return;
-    this.onLeftFrame();
-    this.onRightFrame();
+    const [a, b] = this.players;
+    for (const part of this.parts) {
+      b.view.setGhost(part, a.positionsOf(part));
+      a.view.setGhost(part, b.positionsOf(part));
+    }
   }
 
   get loaded() {

@@ -69,6 +69,9 @@ export class Player extends EventTarget {
     // arriving before the answer was already on its way from what played before (perhaps the same clip).
     this.repliesAwaited = 0;
     this.drawPending = false;
+    // (part, positions) → void, called with each streamed part's decoded positions before they are drawn, to
+    // change them in place (pair mode's exaggeration); null for none.
+    this.positionFilter = null;
     this.audio = new AudioSync(this.stats);
     this.stream = new Stream(streamUrl());
     this.stream.addEventListener('message', (e) => this.onReply(e.detail));
@@ -365,7 +368,9 @@ export class Player extends EventTarget {
     this.drawPending = false;
     const { decoder, clip, view } = this;
     for (const { part, first_vertex: first, vertex_count: count } of clip.layout.parts) {
-      decoder.positionsInto(first, count, view.positionArray(part));
+      const positions = view.positionArray(part);
+      decoder.positionsInto(first, count, positions);
+      this.positionFilter?.(part, positions);
       view.partChanged(part);
     }
     const { rigid_parts: rigid = [], jaw_hinge_mm: hinge, jaw_axis: axis } = clip.layout;

@@ -15,6 +15,7 @@
 import { Player } from './player.js';
 import { EpgGrid } from './ui/epg_grid.js';
 import { Pair } from './pair.js';
+import { distinguishingArticulator } from './articulator.js';
 
 // How many ping/pong samples the offset is chosen from (the one with the smallest round trip), and how often a
 // ping goes: a few at once after connecting, then one every kPingIntervalMs.
@@ -301,6 +302,7 @@ export class Follower extends EventTarget {
         this.fail('clip_mismatch', `“${state.clips[mismatch].text}”: clip ${clips[mismatch].id} here, ${state.clips[mismatch].id} in the room`);
         return false;
       }
+      if (clips.length === 2) this.pair?.setArticulator(distinguishingArticulator(clips[0].phonemes, clips[1].phonemes));
       this.pair?.refreshGhosts();
       this.loadedKey = clipsKey(state);
       this.dispatchEvent(new CustomEvent('loaded', { detail: clips }));

@@ -1,0 +1,45 @@
+// Which articulator tells a minimal pair apart, from the two texts' phonemes (the inventory of
+// data/default_speaker/targets.tsv): the first phoneme, silence left out, in which the two differ decides.
+// Apical and laminal consonants are told by the tongue tip (zh / z, n / l, d / g: the tip moves most,
+// docs/legibility.md); labials and a rounding contrast (a / o) by the lips; the rest (g k h, j q x, the other
+// vowels) by the tongue body. The lips are named where either sound is labial, the tip where either is coronal.
+
+const kCoronal = new Set(['d', 't', 'n', 'l', 'z', 'c', 's', 'zh', 'ch', 'sh', 'r']);
+const kLabial = new Set(['b', 'p', 'm', 'f']);
+const kRounded = new Set(['o', 'u', 'v']);
+const kVowels = new Set(['a', 'A', 'E', 'o', 'e', '@', 'i', 'u', 'v', 'ii', 'iii', 'er']);
+
+// The head's parts each articulator is drawn with (docs/head.md).
+export const kArticulatorParts = {
+  tip: ['tongue'],
+  body: ['tongue'],
+  lips: ['upper_lip', 'lower_lip'],
+};
+
+// phonemesA, phonemesB: a clip's `phonemes` (objects with `phoneme`) or plain names. Returns
+// { articulator: 'tip' | 'body' | 'lips', parts, index, a, b } for the first pair of phonemes that differ
+// (index counts the phonemes without silence), or null when the two say the same phonemes.
+export function distinguishingArticulator(phonemesA, phonemesB) {
+  const a = spoken(phonemesA);
+  const b = spoken(phonemesB);
+  const n = Math.max(a.length, b.length);
+  for (let index = 0; index < n; index++) {
+    if (a[index] === b[index]) continue;
+    const pair = [a[index], b[index]].filter((p) => p !== undefined);
+    const articulator = articulatorOf(pair);
+    return { articulator, parts: kArticulatorParts[articulator], index, a: a[index] ?? null, b: b[index] ?? null };
+  }
+  return null;
+}
+
+function articulatorOf(pair) {
+  if (pair.some((p) => kLabial.has(p))) return 'lips';
+  if (pair.some((p) => kCoronal.has(p))) return 'tip';
+  const roundings = pair.filter((p) => kVowels.has(p)).map((p) => kRounded.has(p));
+  if (roundings.length === 2 && roundings[0] !== roundings[1]) return 'lips';
+  return 'body';
+}
+
+function spoken(phonemes) {
+  return phonemes.map((p) => (typeof p === 'string' ? p : p.phoneme)).filter((p) => p !== 'sil');
+}
