@@ -30,7 +30,7 @@ std::string rows_line(const StoreFacts& facts) {
   return line;
 }
 
-CommandResult run_backup(const BackupArgs& a, std::ostream& out) {
+CommandResult run_backup(const BackupArgs& a, std::ostream& out, std::ostream&) {
   namespace fs = std::filesystem;
   const fs::path db = a.db, target = a.out;
   std::error_code ec;
@@ -82,14 +82,13 @@ CommandResult run_backup(const BackupArgs& a, std::ostream& out) {
 }  // namespace
 
 void add_backup_command(CLI::App& app, Action& action) {
-  auto args = std::make_shared<BackupArgs>();
-  CLI::App* cmd = app.add_subcommand("backup", "Copy the store online (VACUUM INTO) into a new file, checked; a server may keep running");
+  auto [cmd, args] = add_subcommand<BackupArgs>(
+      app, action, "backup", "Copy the store online (VACUUM INTO) into a new file, checked; a server may keep running", run_backup);
   add_db_option(cmd, args->db, "SQLite store to copy (must exist)");
   cmd->add_option("--out", args->out, "The backup file to write; refused when it exists")->required();
   cmd->footer(
       "Prints the file's size, schema version, integrity_check and the row counts of the main tables.\n"
       "Exit 2: --out exists, --db missing or not a fayin store; 1: the copy could not be written or failed its check.");
-  set_action(cmd, action, args, [](const auto& a, std::ostream& out, std::ostream&) { return run_backup(a, out); });
 }
 
 }  // namespace fayin::cli

@@ -138,18 +138,17 @@ CommandResult run_deform(const DeformArgs& a, std::ostream& out, std::ostream& e
 }  // namespace
 
 void add_deform_command(CLI::App& app, Action& action) {
-  auto args = std::make_shared<DeformArgs>();
-  CLI::App* cmd = app.add_subcommand("deform", "Deform the talking head with a text's synthesized movements and write its frames");
-  cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
+  auto [cmd, args] = add_subcommand<DeformArgs>(
+      app, action, "deform", "Deform the talking head with a text's synthesized movements and write its frames", run_deform);
+  add_text_argument(cmd, args->text);
   cmd->add_option("--out", args->out_dir, "Directory for the frames (frame_00000.obj ... or clip.glb); created when absent")->required();
   cmd->add_option("--format", args->format, "obj (one file per frame, an object per part) or glb (one animated binary glTF, clip.glb)")
       ->capture_default_str();
   cmd->add_option("--fps", args->fps, "Frames per second, (0, 120]")->capture_default_str();
-  cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
-  cmd->add_option("--model", args->model, "Coarticulation model: paper or cm")->capture_default_str();
-  cmd->add_option("--timing", args->timing, "Phoneme times: espeak or table (default durations)")->capture_default_str();
-  add_db_option(cmd, args->db, "SQLite store (speakers, cached head weights); created and migrated when new");
-  set_action(cmd, action, args, run_deform);
+  add_speaker_option(cmd, args->speaker);
+  add_model_option(cmd, args->model);
+  add_timing_option(cmd, args->timing);
+  add_db_option(cmd, args->db, kHeadStoreHelp);
 }
 
 }  // namespace fayin::cli

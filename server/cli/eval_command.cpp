@@ -300,10 +300,10 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
 }  // namespace
 
 void add_eval_command(CLI::App& app, Action& action) {
-  auto args = std::make_shared<EvalArgs>();
-  CLI::App* cmd = app.add_subcommand("eval", "RMS (eq. 5) of synthesis against a speaker's imported recordings (Table 1 layout)");
+  auto [cmd, args] = add_subcommand<EvalArgs>(
+      app, action, "eval", "RMS (eq. 5) of synthesis against a speaker's imported recordings (Table 1 layout)", run_eval);
   cmd->add_option("--speaker", args->speaker, "Speaker id with imported recordings")->required();
-  cmd->add_option("--model", args->model, "paper, cm, or fitted (learned dominance, scored on held-out frames)")->capture_default_str();
+  add_model_option(cmd, args->model, "paper, cm, or fitted (learned dominance, scored on held-out frames)");
   cmd->add_option("--format", args->format, "Output: text, json or csv")->capture_default_str();
   cmd->add_option("--plot", args->plot, "Write the paper's Fig. 3 (dominance functions, synthetic vs recorded) as SVG");
   cmd->add_option("--utterance", args->utterance, "Recording to plot (default: the first)");
@@ -312,7 +312,6 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), (0, 1)")->capture_default_str();
   cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), > 0")->capture_default_str();
   add_db_option(cmd, args->db);
-  set_action(cmd, action, args, run_eval);
 }
 
 }  // namespace fayin::cli

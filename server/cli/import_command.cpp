@@ -80,15 +80,14 @@ CommandResult run_import(const ImportArgs& a, std::ostream& out, std::ostream& e
 }  // namespace
 
 void add_import_command(CLI::App& app, Action& action) {
-  auto args = std::make_shared<ImportArgs>();
-  CLI::App* cmd = app.add_subcommand("import", "Import EMA recordings as a speaker's rest pose, phoneme targets and recordings");
+  auto [cmd, args] = add_subcommand<ImportArgs>(
+      app, action, "import", "Import EMA recordings as a speaker's rest pose, phoneme targets and recordings", run_import);
   cmd->add_option("--speaker", args->speaker, "Speaker id to create or replace")->required();
   cmd->add_option("--name", args->name, "Speaker's display name (default: the id)");
   cmd->add_option("--manifest", args->manifest,
                   "Recording-session manifest (JSON, see docs/ema.md); default: the paper's 10-sensor AG500 layout");
   cmd->add_option("files", args->files, "Recording files (.pos, EST track, MOCHA .ema, MVIEW .mat)")->required();
   add_db_option(cmd, args->db);
-  set_action(cmd, action, args, run_import);
 }
 
 }  // namespace fayin::cli

@@ -128,16 +128,16 @@ CommandResult run_legibility(const LegibilityArgs& a, std::ostream& out, std::os
 }  // namespace
 
 void add_legibility_command(CLI::App& app, Action& action) {
-  auto args = std::make_shared<LegibilityArgs>();
-  CLI::App* cmd = app.add_subcommand("legibility",
+  auto [cmd, args] =
+      add_subcommand<LegibilityArgs>(app, action, "legibility",
                                      "Measure how visibly each confusable pair differs (Table 2's pairs and ni/li): articulator "
-                                     "displacement, changed pixels per view, palate contacts");
+                                     "displacement, changed pixels per view, palate contacts",
+                                     run_legibility);
   cmd->add_option("--pair", args->pairs, "A pair to measure instead of the built-in ones, e.g. --pair zī/zhī (repeatable)");
   cmd->add_option("--out-dir", args->out_dir, "Write each pair's two mid-view key frames (TEXT-mid.png) into this directory");
-  cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
-  cmd->add_option("--timing", args->timing, "Phoneme times: espeak or table (default durations)")->capture_default_str();
-  add_db_option(cmd, args->db, "SQLite store (speakers, cached head weights); created and migrated when new");
-  set_action(cmd, action, args, run_legibility);
+  add_speaker_option(cmd, args->speaker);
+  add_timing_option(cmd, args->timing);
+  add_db_option(cmd, args->db, kHeadStoreHelp);
 }
 
 }  // namespace fayin::cli

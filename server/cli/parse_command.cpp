@@ -5,13 +5,14 @@
 #include <ostream>
 
 #include "cli/command.hpp"
+#include "cli/subcommand.hpp"
 #include "text/front_end.hpp"
 #include "text/text_error.hpp"
 
 namespace fayin::cli {
 namespace {
 
-CommandResult run_parse(const std::string& input, std::ostream& out) {
+CommandResult run_parse(const std::string& input, std::ostream& out, std::ostream&) {
   auto syllables = text::parse_text(input);
   if (!syllables) return std::unexpected(CommandError{kExitBadInput, text::format_error(syllables.error())});
   out << "# source\tpinyin\tinitial\tfinal\ttone\tphonemes\n";
@@ -26,10 +27,9 @@ CommandResult run_parse(const std::string& input, std::ostream& out) {
 }  // namespace
 
 void add_parse_command(CLI::App& app, Action& action) {
-  auto input = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("parse", "Show how a text decomposes into syllables, initials, finals, tones and phonemes");
+  auto [cmd, input] = add_subcommand<std::string>(
+      app, action, "parse", "Show how a text decomposes into syllables, initials, finals, tones and phonemes", run_parse);
   cmd->add_option("text", *input, "The text, e.g. \"你好 ma5\"")->required();
-  cmd->callback([input, &action] { action = [input](std::ostream& out, std::ostream&) { return run_parse(*input, out); }; });
 }
 
 }  // namespace fayin::cli

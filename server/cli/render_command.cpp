@@ -126,9 +126,9 @@ CommandResult run_render(const RenderArgs& a, std::ostream& out, std::ostream& e
 }  // namespace
 
 void add_render_command(CLI::App& app, Action& action) {
-  auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand("render", "Draw a frame of a text's clip (or its contact sheet) as PNG, headless (EGL)");
-  cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
+  auto [cmd, args] = add_subcommand<RenderArgs>(app, action, "render",
+                                                "Draw a frame of a text's clip (or its contact sheet) as PNG, headless (EGL)", run_render);
+  add_text_argument(cmd, args->text);
   cmd->add_option("--out", args->out, "The PNG file to write")->required();
   cmd->add_option("--t", args->t_s, "Clip time in seconds, [0, the clip's duration]; the nearest frame is drawn (required unless --sheet)");
   cmd->add_option("--view", args->view, "front, side, mid (the midsagittal cutaway), or both (front and side side by side, front left)")
@@ -140,14 +140,13 @@ void add_render_command(CLI::App& app, Action& action) {
                 "240x180 panel per --sheet-views view (--t, --view, --width, --height unused)");
   cmd->add_option("--sheet-views", args->sheet_views, "The sheet's panels, top to bottom: one to three of front, side, mid, e.g. mid,front")
       ->capture_default_str();
-  cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
-  cmd->add_option("--model", args->model, "Coarticulation model: paper or cm")->capture_default_str();
-  cmd->add_option("--timing", args->timing, "Phoneme times: espeak or table (default durations)")->capture_default_str();
-  add_db_option(cmd, args->db, "SQLite store (speakers, cached head weights); created and migrated when new");
+  add_speaker_option(cmd, args->speaker);
+  add_model_option(cmd, args->model);
+  add_timing_option(cmd, args->timing);
+  add_db_option(cmd, args->db, kHeadStoreHelp);
   cmd->footer(
       "FAYIN_RENDER=off in the environment switches rendering off (exit 1, as on a machine without EGL). FAYIN_LABEL_FONT names the "
       "sheet labels' font file (default /usr/share/fonts/truetype/wqy/wqy-microhei.ttc; without it the labels are left out).");
-  set_action(cmd, action, args, run_render);
 }
 
 }  // namespace fayin::cli

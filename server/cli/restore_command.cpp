@@ -72,7 +72,7 @@ std::expected<fs::path, CommandError> move_aside(const fs::path& db, bool force,
   return aside;
 }
 
-CommandResult run_restore(const RestoreArgs& a, std::ostream& out) {
+CommandResult run_restore(const RestoreArgs& a, std::ostream& out, std::ostream&) {
   const fs::path from = a.from, db = a.db;
   std::error_code ec;
   if (!fs::is_regular_file(from, ec)) return std::unexpected(CommandError{kExitBadInput, "--from " + a.from + ": no such file"});
@@ -164,9 +164,9 @@ CommandResult run_restore(const RestoreArgs& a, std::ostream& out) {
 }  // namespace
 
 void add_restore_command(CLI::App& app, Action& action) {
-  auto args = std::make_shared<RestoreArgs>();
-  CLI::App* cmd =
-      app.add_subcommand("restore", "Replace the store by a backup (checked), keeping the old store beside it; the server must be stopped");
+  auto [cmd, args] = add_subcommand<RestoreArgs>(
+      app, action, "restore", "Replace the store by a backup (checked), keeping the old store beside it; the server must be stopped",
+      run_restore);
   cmd->add_option("--from", args->from, "Backup file written by fayin backup (it is copied, never changed)")->required();
   add_db_option(cmd, args->db, "The store to replace (or create)");
   cmd->add_flag("--force", args->force,
@@ -175,7 +175,6 @@ void add_restore_command(CLI::App& app, Action& action) {
       "Refused (exit 2, nothing changed): --from missing, not SQLite, damaged (integrity_check), not a fayin store, or of a\n"
       "schema version newer than this fayin; --db open in another process (a running server). The replaced store is kept\n"
       "as PATH.before-restore-<UTC time>; the restored one is migrated forward to this fayin's schema.");
-  set_action(cmd, action, args, [](const auto& a, std::ostream& out, std::ostream&) { return run_restore(a, out); });
 }
 
 }  // namespace fayin::cli

@@ -39,13 +39,11 @@ CommandResult run_say(const SayArgs& a, std::ostream& out, std::ostream&) {
 }  // namespace
 
 void add_say_command(CLI::App& app, Action& action) {
-  auto args = std::make_shared<SayArgs>();
-  CLI::App* cmd =
-      app.add_subcommand("say", "Speak a text with espeak-ng (voice cmn-latn-pinyin) into a WAV file and print its phoneme timeline");
-  cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
+  auto [cmd, args] = add_subcommand<SayArgs>(
+      app, action, "say", "Speak a text with espeak-ng (voice cmn-latn-pinyin) into a WAV file and print its phoneme timeline", run_say);
+  add_text_argument(cmd, args->text);
   cmd->add_option("--out", args->out_path, "WAV file to write (16-bit mono)")->required();
   cmd->add_option("--rate", args->rate, "Speaking-rate factor, [0.46, 2.57]; 1 = 175 words per minute")->capture_default_str();
-  set_action(cmd, action, args, run_say);
 }
 
 }  // namespace fayin::cli

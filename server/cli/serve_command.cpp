@@ -235,8 +235,8 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
 }  // namespace
 
 void add_serve_command(CLI::App& app, Action& action) {
-  auto args = std::make_shared<ServeArgs>();
-  CLI::App* cmd = app.add_subcommand("serve", "Run the therapy server: JSON API under /api/v1, the web client, the frame stream");
+  auto [cmd, args] = add_subcommand<ServeArgs>(
+      app, action, "serve", "Run the therapy server: JSON API under /api/v1, the web client, the frame stream", run_serve);
   cmd->add_option("--listen", args->listen, "HOST:PORT to listen on (port 0: any free port, printed at start)")->capture_default_str();
   add_db_option(cmd, args->db);
   cmd->add_option("--web", args->web, "Directory of the web client's static files (missing: API only)")->capture_default_str();
@@ -281,7 +281,6 @@ void add_serve_command(CLI::App& app, Action& action) {
   cmd->add_option("--room-idle-seconds", args->room_idle_seconds, "")->group("");
   cmd->add_option("--room-owner-grace-seconds", args->room_owner_grace_seconds, "")->group("");
   cmd->add_option("--room-session-check-seconds", args->room_session_check_seconds, "")->group("");
-  set_action(cmd, action, args, run_serve);
 }
 
 }  // namespace fayin::cli

@@ -1,15 +1,19 @@
 #pragma once
-// The two lines every subcommand's registration ends with: its --db option and the action that runs it.
+// What every subcommand's registration shares: the subcommand with its arguments and action, its --db option,
+// and the options of the commands that synthesize a text.
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <ostream>
 #include <string>
+#include <utility>
 
 #include "cli/command.hpp"
 
 namespace fayin::cli {
 
 inline constexpr const char* kStoreHelp = "SQLite store; created and migrated when new";
+inline constexpr const char* kHeadStoreHelp = "SQLite store (speakers, cached head weights); created and migrated when new";
+inline constexpr const char* kModelHelp = "Coarticulation model: paper or cm";
 
 // --db PATH (default fayin.db), with what the subcommand does with the store.
 inline CLI::Option* add_db_option(CLI::App* cmd, std::string& db, const std::string& help = kStoreHelp) {
@@ -20,6 +24,32 @@ inline CLI::Option* add_db_option(CLI::App* cmd, std::string& db, const std::str
 template <typename Args, typename Run>
 void set_action(CLI::App* cmd, Action& action, std::shared_ptr<Args> args, Run run) {
   cmd->callback([args, run, &action] { action = [args, run](std::ostream& out, std::ostream& err) { return run(*args, out, err); }; });
+}
+
+// The subcommand name of parent and the Args its options are to fill; when it is chosen, action becomes
+// run(args, out, err).
+template <typename Args, typename Run>
+std::pair<CLI::App*, std::shared_ptr<Args>> add_subcommand(CLI::App& parent, Action& action, const std::string& name,
+                                                           const std::string& description, Run run) {
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = parent.add_subcommand(name, description);
+  set_action(cmd, action, args, run);
+  return {cmd, args};
+}
+
+// The TEXT a subcommand synthesizes or speaks.
+inline CLI::Option* add_text_argument(CLI::App* cmd, std::string& text) {
+  return cmd->add_option("text", text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
+}
+
+// --speaker ID (default its Args' value), a speaker in the store.
+inline CLI::Option* add_speaker_option(CLI::App* cmd, std::string& speaker) {
+  return cmd->add_option("--speaker", speaker, "Speaker id in the store")->capture_default_str();
+}
+
+// --model NAME (default its Args' value).
+inline CLI::Option* add_model_option(CLI::App* cmd, std::string& model, const std::string& help = kModelHelp) {
+  return cmd->add_option("--model", model, help)->capture_default_str();
 }
 
 }  // namespace fayin::cli

@@ -70,25 +70,22 @@ CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err
 }  // namespace
 
 void add_synth_command(CLI::App& app, Action& action) {
-  auto args = std::make_shared<SynthArgs>();
-  CLI::App* cmd = app.add_subcommand("synth", "Synthesize the sensor trajectories of a text (pinyin with tone marks or numbers, or Hanzi)");
-  cmd->add_option("text", args->text, "The text, e.g. \"zhī chī\", \"zhi1 chi1\" or \"知吃\"")->required();
-  cmd->add_option("--speaker", args->speaker, "Speaker id in the store")->capture_default_str();
-  cmd->add_option("--model", args->model, "Coarticulation model: paper (eqs. 1-4 as printed) or cm (normalized, per-sensor dominance)")
-      ->capture_default_str();
+  auto [cmd, args] = add_subcommand<SynthArgs>(
+      app, action, "synth", "Synthesize the sensor trajectories of a text (pinyin with tone marks or numbers, or Hanzi)", run_synth);
+  add_text_argument(cmd, args->text);
+  add_speaker_option(cmd, args->speaker);
+  add_model_option(cmd, args->model, "Coarticulation model: paper (eqs. 1-4 as printed) or cm (normalized, per-sensor dominance)");
   cmd->add_option("--fps", args->fps, "Frames per second, (0, 1000]")->capture_default_str();
   cmd->add_option("--format", args->format, "Output: csv, json, or svg (a plot)")->capture_default_str();
   cmd->add_option("--out", args->out_path, "Write to this file instead of standard output");
-  cmd->add_option("--timing", args->timing,
-                  "Phoneme times: espeak (espeak-ng's phoneme events, as `fayin say` speaks them) or table (default durations)")
-      ->capture_default_str();
+  add_timing_option(cmd, args->timing,
+                    "Phoneme times: espeak (espeak-ng's phoneme events, as `fayin say` speaks them) or table (default durations)");
   cmd->add_option("--rate", args->rate,
                   "Speaking-rate factor, 1 = espeak's 175 words per minute: [0.46, 2.57] with espeak timing, [0.25, 4] with table")
       ->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), [0.01, 0.9]")->capture_default_str();
   cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), [0.5, 8]")->capture_default_str();
   add_db_option(cmd, args->db);
-  set_action(cmd, action, args, run_synth);
 }
 
 }  // namespace fayin::cli

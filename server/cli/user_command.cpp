@@ -46,7 +46,7 @@ CommandResult audit_creation(store::Database& db, std::int64_t user_id, std::int
   return {};
 }
 
-CommandResult run_add(const UserArgs& a, std::ostream& out) {
+CommandResult run_add(const UserArgs& a, std::ostream& out, std::ostream&) {
   const auto role = auth::parse_role(a.role);
   if (!role || *role == auth::Role::child)
     return std::unexpected(CommandError{kExitBadInput, "--role: '" + a.role + "' is not admin, teacher or rater"});
@@ -77,7 +77,7 @@ CommandResult run_add(const UserArgs& a, std::ostream& out) {
   return {};
 }
 
-CommandResult run_list(const UserArgs& a, std::ostream& out) {
+CommandResult run_list(const UserArgs& a, std::ostream& out, std::ostream&) {
   auto db = open(a.db);
   if (!db) return std::unexpected(db.error());
   auth::Accounts accounts(*db);
@@ -89,7 +89,7 @@ CommandResult run_list(const UserArgs& a, std::ostream& out) {
   return {};
 }
 
-CommandResult run_first_admin(const UserArgs& a, std::ostream& out) {
+CommandResult run_first_admin(const UserArgs& a, std::ostream& out, std::ostream&) {
   auto db = open(a.db);
   if (!db) return std::unexpected(db.error());
   auth::Accounts accounts(*db);
@@ -114,27 +114,23 @@ void add_user_command(CLI::App& app, Action& action) {
       "fayin user list [--db PATH]\n"
       "fayin user first-admin [--db PATH]: creates 'admin' when no admin exists and prints its one-time password");
 
-  auto add_args = std::make_shared<UserArgs>();
-  CLI::App* add = user->add_subcommand("add", "Create an admin, teacher or rater (children get codes from a teacher)");
+  auto [add, add_args] =
+      add_subcommand<UserArgs>(*user, action, "add", "Create an admin, teacher or rater (children get codes from a teacher)", run_add);
   add->add_option("--role", add_args->role, "admin, teacher or rater")->required();
   add->add_option("name", add_args->name, "User name: 1-64 characters a-z 0-9 . _ -")->required();
   add_db_option(add, add_args->db);
   add->add_flag("--password-stdin", add_args->password_stdin,
                 "Read the password (at least " + std::to_string(auth::kMinPasswordLength) +
                     " characters) as one line from standard input instead of printing a one-time password");
-  add->callback([add_args, &action] { action = [add_args](std::ostream& out, std::ostream&) { return run_add(*add_args, out); }; });
 
-  auto list_args = std::make_shared<UserArgs>();
-  CLI::App* list = user->add_subcommand("list", "Print every user: id, name, role, disabled (tab-separated)");
+  auto [list, list_args] =
+      add_subcommand<UserArgs>(*user, action, "list", "Print every user: id, name, role, disabled (tab-separated)", run_list);
   add_db_option(list, list_args->db);
-  list->callback([list_args, &action] { action = [list_args](std::ostream& out, std::ostream&) { return run_list(*list_args, out); }; });
 
-  auto first_args = std::make_shared<UserArgs>();
-  CLI::App* first =
-      user->add_subcommand("first-admin", "Create the user 'admin' with a one-time password when no admin exists (else print nothing)");
+  auto [first, first_args] = add_subcommand<UserArgs>(
+      *user, action, "first-admin", "Create the user 'admin' with a one-time password when no admin exists (else print nothing)",
+      run_first_admin);
   add_db_option(first, first_args->db);
-  first->callback(
-      [first_args, &action] { action = [first_args](std::ostream& out, std::ostream&) { return run_first_admin(*first_args, out); }; });
 }
 
 }  // namespace fayin::cli
