@@ -170,6 +170,10 @@ class Accounts {
   std::expected<std::optional<Session>, AuthError> session_by_hash(std::string_view token_hash, std::int64_t now_s, bool touch);
 
  private:
+  // The user child_user_id when it is a child: not_found when absent, bad_input naming it when not a child.
+  std::expected<User, AuthError> child_user(std::int64_t child_user_id);
+  // child_user(), and bad_input naming it when disabled.
+  std::expected<User, AuthError> enabled_child_user(std::int64_t child_user_id);
   std::expected<User, AuthError> insert_user(std::string_view name, Role role, const std::string* password_hash, bool must_change_password,
                                              std::int64_t now_s);
   // lifetime_s: both expiries that far from now_s instead of the role's.

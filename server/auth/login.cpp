@@ -212,11 +212,8 @@ std::expected<void, AuthError> Accounts::record_invite_failure(std::string_view 
 
 std::expected<NewSession, AuthError> Accounts::open_invited_session(std::int64_t child_user_id, std::string_view address,
                                                                     std::int64_t now_s) {
-  auto child = user(child_user_id);
+  auto child = enabled_child_user(child_user_id);
   if (!child) return std::unexpected(child.error());
-  if (child->role != Role::child)
-    return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is not a child"});
-  if (child->disabled) return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is disabled"});
   return open_session(*child, detail::clip_address(address), now_s, kInvitedSession_s, /*room_only=*/true);
 }
 
