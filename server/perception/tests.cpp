@@ -14,7 +14,7 @@
 #include "store/database.hpp"
 #include "store/recordings.hpp"
 #include "store/transaction.hpp"
-#include "text/front_end.hpp"
+#include "text/field_text.hpp"
 #include "text/utf8.hpp"
 
 namespace fayin::perception {
@@ -64,17 +64,9 @@ Result<void> check_name(std::string_view name) {
 
 // A text through the front end, tone-numbered ("zhi1 shi4"), as records store theirs.
 Result<std::string> canonical(const std::string& field, std::string_view input) {
-  if (input.size() > kMaxTextLength)
-    return std::unexpected(
-        bad_input(field + ": " + std::to_string(input.size()) + " bytes, at most " + std::to_string(kMaxTextLength) + " are allowed"));
-  auto syllables = text::parse_text(input);
-  if (!syllables) return std::unexpected(bad_input(field + ": " + text::format_error(syllables.error())));
-  if (syllables->empty()) return std::unexpected(bad_input(field + ": no syllables"));
-  std::string tone_numbered = text::to_tone_numbered(*syllables);
-  if (tone_numbered.size() > kMaxTextLength)
-    return std::unexpected(bad_input(field + ": " + std::to_string(tone_numbered.size()) + " bytes tone-numbered, at most " +
-                                     std::to_string(kMaxTextLength) + " are allowed"));
-  return tone_numbered;
+  auto parsed = text::tone_numbered_field(field, input, kMaxTextLength);
+  if (!parsed) return std::unexpected(bad_input(std::move(parsed.error())));
+  return std::move(parsed->tone_numbered);
 }
 
 template <typename T>

@@ -23,14 +23,8 @@ constexpr std::string_view kRecordSelect =
     " FROM error_records r LEFT JOIN record_audio a ON a.record_id = r.id ";
 
 std::vector<std::string> split_kinds(std::string_view list) {
-  std::vector<std::string> kinds;
-  while (!list.empty()) {
-    const std::size_t comma = list.find(',');
-    kinds.emplace_back(list.substr(0, comma));
-    if (comma == std::string_view::npos) break;
-    list.remove_prefix(comma + 1);
-  }
-  return kinds;
+  const std::vector<std::string_view> items = detail::split_list(list);
+  return {items.begin(), items.end()};
 }
 
 std::string join_kinds(const std::vector<std::string>& kinds) {

@@ -27,14 +27,10 @@ constexpr std::string_view kChildSelect =
 
 std::vector<std::int64_t> parse_ids(std::string_view list) {
   std::vector<std::int64_t> ids;
-  while (!list.empty()) {
-    const std::size_t comma = list.find(',');
-    const std::string_view part = list.substr(0, comma);
+  for (const std::string_view part : detail::split_list(list)) {
     std::int64_t id = 0;
     std::from_chars(part.data(), part.data() + part.size(), id);
     ids.push_back(id);
-    if (comma == std::string_view::npos) break;
-    list.remove_prefix(comma + 1);
   }
   return ids;
 }

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "text/front_end.hpp"
+#include "text/field_text.hpp"
 #include "text/utf8.hpp"
 
 namespace fayin::records::detail {
@@ -122,19 +122,21 @@ Result<void> check_date(std::string_view field, std::string_view date, std::int6
   return {};
 }
 
+std::vector<std::string_view> split_list(std::string_view list) {
+  std::vector<std::string_view> items;
+  while (!list.empty()) {
+    const std::size_t comma = list.find(',');
+    items.push_back(list.substr(0, comma));
+    if (comma == std::string_view::npos) break;
+    list.remove_prefix(comma + 1);
+  }
+  return items;
+}
+
 Result<ParsedText> parse_field(std::string_view field, std::string_view input) {
-  const std::string name(field);
-  if (input.size() > kMaxTextLength)
-    return std::unexpected(
-        bad_input(name + ": " + std::to_string(input.size()) + " bytes, at most " + std::to_string(kMaxTextLength) + " are allowed"));
-  auto syllables = text::parse_text(input);
-  if (!syllables) return std::unexpected(bad_input(name + ": " + text::format_error(syllables.error())));
-  if (syllables->empty()) return std::unexpected(bad_input(name + ": no syllables"));
-  ParsedText parsed{text::to_tone_numbered(*syllables), syllables->size()};
-  if (parsed.tone_numbered.size() > kMaxTextLength)
-    return std::unexpected(bad_input(name + ": " + std::to_string(parsed.tone_numbered.size()) + " bytes tone-numbered, at most " +
-                                     std::to_string(kMaxTextLength) + " are allowed"));
-  return parsed;
+  auto parsed = text::tone_numbered_field(field, input, kMaxTextLength);
+  if (!parsed) return std::unexpected(bad_input(std::move(parsed.error())));
+  return std::move(*parsed);
 }
 
 }  // namespace fayin::records::detail

@@ -10,6 +10,7 @@
 #include "records/records.hpp"
 #include "store/database.hpp"
 #include "store/transaction.hpp"
+#include "text/field_text.hpp"
 
 namespace fayin::records::detail {
 
@@ -65,16 +66,15 @@ Result<void> check_text(std::string_view field, std::string_view value, const Te
 bool is_calendar_date(std::string_view date);
 // The UTC calendar date of a Unix time.
 std::string utc_date(std::int64_t now_s);
+// The items of a comma-separated list ("3,5", as group_concat() writes it; "" has none), as views into list.
+std::vector<std::string_view> split_list(std::string_view list);
+
 // A calendar date no later than today (UTC of now_s) when not_after_today, no earlier otherwise.
 Result<void> check_date(std::string_view field, std::string_view date, std::int64_t now_s, bool not_after_today);
 
-// A text through the front end (pinyin with marks or numbers, or Hanzi), tone-numbered: "zhi1 shi4". At most
-// kMaxTextLength bytes as given and as tone-numbered, at least one syllable. The message names field and
-// carries the front end's ("target: text: \"zhx1\" at column 1: not a Mandarin syllable").
-struct ParsedText {
-  std::string tone_numbered;
-  std::size_t syllables = 0;
-};
+// A text through the front end (pinyin with marks or numbers, or Hanzi), tone-numbered: "zhi1 shi4", as
+// text::tone_numbered_field() reads it, at most kMaxTextLength bytes as given and as tone-numbered.
+using ParsedText = text::FieldText;
 Result<ParsedText> parse_field(std::string_view field, std::string_view text);
 
 // Readers shared by the files (error_records.cpp, drills.cpp) and child_data (records.cpp). where_order is the
