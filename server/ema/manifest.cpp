@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 namespace fayin::ema {
 namespace {
@@ -29,6 +31,26 @@ bool nesting_within(std::string_view text, int max_depth) {
     }
   }
   return true;
+}
+
+// A manifest field naming one of a few choices: each choice's name and what it stands for.
+template <typename T>
+using Choices = std::initializer_list<std::pair<std::string_view, T>>;
+
+// The value of field's choice name, else the message listing the choices ("units: expected mm, cm or 0.01mm,
+// got \"in\"").
+template <typename T>
+std::expected<T, std::string> choose(std::string_view field, const std::string& name, Choices<T> choices) {
+  for (const auto& [choice, value] : choices)
+    if (choice == name) return value;
+  std::string names;
+  std::size_t left = choices.size();
+  for (const auto& choice : choices) {
+    names += choice.first;
+    --left;
+    names += left > 1 ? ", " : left == 1 ? " or " : "";
+  }
+  return std::unexpected(fmt::format("{}: expected {}, got \"{}\"", field, names, name));
 }
 
 std::expected<AxisSource, std::string> parse_axis(std::string_view s) {
@@ -85,42 +107,26 @@ std::expected<Manifest, EmaError> parse_manifest(std::string_view text, std::str
   m.articulatory_channel = {};
   m.reference_channel = {};
   try {
-    const std::string format = doc.value("format", "ag500-pos");
-    if (format == "ag500-pos")
-      m.format = FileFormat::ag500_pos;
-    else if (format == "ag501-pos")
-      m.format = FileFormat::ag501_pos;
-    else if (format == "est")
-      m.format = FileFormat::est;
-    else if (format == "mocha-ascii")
-      m.format = FileFormat::mocha_ascii;
-    else if (format == "mview-mat")
-      m.format = FileFormat::mview_mat;
-    else
-      return fail("format: expected ag500-pos, ag501-pos, est, mocha-ascii or mview-mat, got \"" + format + "\"");
+    auto format = choose<FileFormat>("format", doc.value("format", "ag500-pos"),
+                                     {{"ag500-pos", FileFormat::ag500_pos},
+                                      {"ag501-pos", FileFormat::ag501_pos},
+                                      {"est", FileFormat::est},
+                                      {"mocha-ascii", FileFormat::mocha_ascii},
+                                      {"mview-mat", FileFormat::mview_mat}});
+    if (!format) return fail(format.error());
+    m.format = *format;
     m.description = doc.value("description", "");
     m.phone_set = doc.value("phone_set", "mandarin");
     if (m.phone_set.empty() || m.phone_set.size() > 64) return fail("phone_set: expected 1 to 64 characters");
     m.sample_rate_hz = doc.value("sample_rate_hz", m.format == FileFormat::ag500_pos ? 200.0 : 0.0);
     if (m.sample_rate_hz < 0) return fail("sample_rate_hz: expected a positive rate");
-    const std::string units = doc.value("units", "mm");
-    if (units == "mm")
-      m.scale_to_mm = 1.0;
-    else if (units == "cm")
-      m.scale_to_mm = 10.0;
-    else if (units == "0.01mm")
-      m.scale_to_mm = 0.01;
-    else
-      return fail("units: expected mm, cm or 0.01mm, got \"" + units + "\"");
-    const std::string frame_time = doc.value("frame_time", "start");
-    if (frame_time == "start")
-      m.frame_time = FrameTime::start;
-    else if (frame_time == "center")
-      m.frame_time = FrameTime::center;
-    else if (frame_time == "column")
-      m.frame_time = FrameTime::column;
-    else
-      return fail("frame_time: expected start, center or column, got \"" + frame_time + "\"");
+    auto scale_to_mm = choose<double>("units", doc.value("units", "mm"), {{"mm", 1.0}, {"cm", 10.0}, {"0.01mm", 0.01}});
+    if (!scale_to_mm) return fail(scale_to_mm.error());
+    m.scale_to_mm = *scale_to_mm;
+    auto frame_time = choose<FrameTime>("frame_time", doc.value("frame_time", "start"),
+                                        {{"start", FrameTime::start}, {"center", FrameTime::center}, {"column", FrameTime::column}});
+    if (!frame_time) return fail(frame_time.error());
+    m.frame_time = *frame_time;
     m.head_corrected = doc.value("head_corrected", false);
     if (doc.contains("axes")) {
       const auto axes = doc.at("axes").get<std::vector<std::string>>();
