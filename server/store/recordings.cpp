@@ -187,13 +187,9 @@ std::expected<std::vector<ema::Recording>, StoreError> load_recordings(Database&
 }
 
 std::expected<std::string, StoreError> speaker_phone_set(Database& db, std::string_view speaker_id) {
-  auto stmt = db.prepare("SELECT phone_set FROM speakers WHERE id = ?1");
-  if (!stmt) return std::unexpected(stmt.error());
-  stmt->bind(1, speaker_id);
-  auto row = stmt->step();
+  auto row = find_speaker(db, "phone_set", speaker_id);
   if (!row) return std::unexpected(row.error());
-  if (!*row) return std::unexpected(StoreError{"speaker '" + std::string(speaker_id) + "' not found"});
-  return stmt->text(0);
+  return row->text(0);
 }
 
 std::expected<ema::Recording, StoreError> load_recording(Database& db, std::string_view speaker_id, std::string_view name) {

@@ -105,13 +105,19 @@ std::expected<void, StoreError> save_speaker(Database& db, const synth::Speaker&
   return db.transaction([&] { return replace_speaker_rows(db, speaker, kMandarinPhoneSet); });
 }
 
-std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string_view id) {
-  auto head = db.prepare("SELECT id, name, provenance, sources FROM speakers WHERE id = ?1");
-  if (!head) return std::unexpected(head.error());
-  head->bind(1, id);
-  auto found = head->step();
+std::expected<Statement, StoreError> find_speaker(Database& db, std::string_view columns, std::string_view id) {
+  auto row = db.prepare("SELECT " + std::string(columns) + " FROM speakers WHERE id = ?1");
+  if (!row) return std::unexpected(row.error());
+  row->bind(1, id);
+  auto found = row->step();
   if (!found) return std::unexpected(found.error());
   if (!*found) return std::unexpected(StoreError{"speaker '" + std::string(id) + "' not found", true});
+  return row;
+}
+
+std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string_view id) {
+  auto head = find_speaker(db, "id, name, provenance, sources", id);
+  if (!head) return std::unexpected(head.error());
   synth::Speaker speaker;
   speaker.id = head->text(0);
   speaker.name = head->text(1);

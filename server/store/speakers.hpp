@@ -29,6 +29,10 @@ std::expected<void, StoreError> save_speaker(Database& db, const synth::Speaker&
 // the speaker and its recordings together). Replacing a speaker deletes its recordings too (cascade).
 std::expected<void, StoreError> replace_speaker_rows(Database& db, const synth::Speaker& speaker, std::string_view phone_set);
 
+// The speakers row of this id with the columns named ("phone_set"; "id, name"), stepped onto; not_found, saying
+// "speaker 'x' not found", when there is none.
+std::expected<Statement, StoreError> find_speaker(Database& db, std::string_view columns, std::string_view id);
+
 // The speaker with this id; the error says "speaker 'x' not found" when there is none.
 std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string_view id);
 
