@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <ctime>
 #include <numeric>
 #include <optional>
 #include <set>
@@ -29,15 +28,6 @@ std::string bi(std::string_view zh, std::string_view en) {
 std::string pinyin(std::string_view text) { return fmt::format(R"(<span lang="zh-Latn-pinyin">{}</span>)", esc(text)); }
 
 std::string percent(double fraction) { return fmt::format("{:.0f} %", fraction * 100.0); }
-
-std::string utc_date(std::int64_t unix_s) {
-  const std::time_t t = static_cast<std::time_t>(unix_s);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
-  return buf;
-}
 
 std::string hearing_label(records::Hearing h) {
   switch (h) {
@@ -243,7 +233,7 @@ std::string assignments_section(const records::ChildData& d) {
     out += fmt::format(
         R"(<tr><td>{}</td><td>{}</td><td class="num">{}</td><td><span class="bar" role="img" aria-label="{} / {}"><span style="width:{:.0f}%"></span></span> {} / {}</td><td>{}</td></tr>)",
         esc(a.drill_name), esc(a.due_date), a.plays, a.items_played, a.item_count, std::clamp(done, 0.0, 1.0) * 100.0, a.items_played,
-        a.item_count, a.completed_s > 0 ? utc_date(a.completed_s) : bi("未完成", "not yet"));
+        a.item_count, a.completed_s > 0 ? records::utc_date(a.completed_s) : bi("未完成", "not yet"));
   }
   return out + "</tbody></table></section>";
 }

@@ -21,15 +21,6 @@
 namespace fayin::api {
 namespace {
 
-std::string today_utc() {
-  const std::time_t t = static_cast<std::time_t>(now_s());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
-  return buf;
-}
-
 ApiResponse store_error(const records::RecordsError& e, std::int64_t child_id) {
   if (e.kind == records::RecordsError::Kind::not_found) return no_such("child", child_id);
   return http::error_response(500, "store_failed", e.message);
@@ -87,7 +78,7 @@ class ReportHandlers : public std::enable_shared_from_this<ReportHandlers> {
     std::vector<records::Attempt> attempts;
     for (const records::ErrorRecord& r : job->report.data.records) attempts.push_back({r.target, r.produced, r.date});
     job->report.analysis = records::analyse(attempts);
-    job->report.printed_date = today_utc();
+    job->report.printed_date = records::utc_date(now_s());
     if (job->report.data.drills.empty()) return job->finish();
     if (!rendering_on(s_)) {
       job->report.pictures_off = rendering_off_reason(s_);

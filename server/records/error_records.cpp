@@ -107,7 +107,7 @@ Result<ErrorRecord> Records::add_record(std::int64_t child_id, const NewRecord& 
   if (produced->syllables != target->syllables)
     return std::unexpected(
         bad_input("produced: " + std::to_string(produced->syllables) + " syllables, the target has " + std::to_string(target->syllables)));
-  const std::string date = record.date.empty() ? detail::utc_date(now_s) : record.date;
+  const std::string date = record.date.empty() ? utc_date(now_s) : record.date;
   if (auto ok = detail::check_date("date", date, now_s, true); !ok) return std::unexpected(ok.error());
   if (auto ok = detail::check_text("note", record.note, kNoteRule); !ok) return std::unexpected(ok.error());
   if (actor_user_id < 0) return std::unexpected(bad_input("actor: " + std::to_string(actor_user_id) + " is not a user id"));

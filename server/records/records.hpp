@@ -48,6 +48,9 @@ inline constexpr std::size_t kMaxAudioBytes = 1'000'000;  // ~30 s of 16 kHz 16-
 inline constexpr int kMinBirthYear = 2000;
 inline constexpr int kMaxBirthYear = 2100;
 
+// The UTC calendar date of a Unix time, "YYYY-MM-DD" as records hold dates.
+std::string utc_date(std::int64_t unix_s);
+
 // Children -------------------------------------------------------------------------------------------------
 enum class Hearing { none, hearing_aid, cochlear_implant, bimodal };  // bimodal: an aid and an implant
 std::string_view to_string(Hearing h);

@@ -64,8 +64,6 @@ Result<void> check_text(std::string_view field, std::string_view value, const Te
 
 // "YYYY-MM-DD" of a real day (2024-02-29 yes, 2023-02-29 no).
 bool is_calendar_date(std::string_view date);
-// The UTC calendar date of a Unix time.
-std::string utc_date(std::int64_t now_s);
 // The items of a comma-separated list ("3,5", as group_concat() writes it; "" has none), as views into list.
 std::vector<std::string_view> split_list(std::string_view list);
 
