@@ -161,6 +161,21 @@ std::expected<User, AuthError> Accounts::user(std::int64_t user_id) {
   return std::move(**found);
 }
 
+std::expected<User, AuthError> Accounts::child_user(std::int64_t child_user_id) {
+  auto child = user(child_user_id);
+  if (!child) return std::unexpected(child.error());
+  if (child->role != Role::child)
+    return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is not a child"});
+  return child;
+}
+
+std::expected<User, AuthError> Accounts::enabled_child_user(std::int64_t child_user_id) {
+  auto child = child_user(child_user_id);
+  if (!child) return std::unexpected(child.error());
+  if (child->disabled) return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is disabled"});
+  return child;
+}
+
 std::expected<std::vector<User>, AuthError> Accounts::list_users() {
   auto stmt = db_.prepare("SELECT " + std::string(detail::kUserColumns) + " FROM users u ORDER BY u.id");
   if (!stmt) return std::unexpected(store_failure(stmt.error()));

@@ -107,21 +107,6 @@ std::expected<int, AuthError> Accounts::purge_expired(std::int64_t now_s) {
   return purged;
 }
 
-std::expected<User, AuthError> Accounts::child_user(std::int64_t child_user_id) {
-  auto child = user(child_user_id);
-  if (!child) return std::unexpected(child.error());
-  if (child->role != Role::child)
-    return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is not a child"});
-  return child;
-}
-
-std::expected<User, AuthError> Accounts::enabled_child_user(std::int64_t child_user_id) {
-  auto child = child_user(child_user_id);
-  if (!child) return std::unexpected(child.error());
-  if (child->disabled) return std::unexpected(AuthError{AuthError::Kind::bad_input, "user " + quote_name(child->name) + " is disabled"});
-  return child;
-}
-
 std::expected<NewChildCode, AuthError> Accounts::issue_child_code(std::int64_t child_user_id, std::int64_t issued_by_user_id,
                                                                   std::int64_t now_s) {
   auto child = enabled_child_user(child_user_id);
