@@ -2,6 +2,7 @@
 #include "records/records_internal.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "text/field_text.hpp"
 #include "text/utf8.hpp"
@@ -122,3 +123,24 @@ Result<ParsedText> parse_field(std::string_view field, std::string_view input) {
 }
 
 }  // namespace fayin::records::detail
+
+namespace fayin::records {
+
+std::string utc_date(std::int64_t unix_s) {
+  // Howard Hinnant's civil_from_days (days since 1970-01-01 to proleptic Gregorian y-m-d).
+  std::int64_t z = (unix_s >= 0 ? unix_s : unix_s - 86399) / 86400 + 719468;
+  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
+  const std::int64_t doe = z - era * 146097;
+  const std::int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const std::int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const std::int64_t mp = (5 * doy + 2) / 153;
+  const std::int64_t day = doy - (153 * mp + 2) / 5 + 1;
+  const std::int64_t month = mp < 10 ? mp + 3 : mp - 9;
+  const std::int64_t year = yoe + era * 400 + (month <= 2 ? 1 : 0);
+  char buf[80];  // room for any year a 64-bit time gives
+  std::snprintf(buf, sizeof buf, "%04lld-%02lld-%02lld", static_cast<long long>(year), static_cast<long long>(month),
+                static_cast<long long>(day));
+  return buf;
+}
+
+}  // namespace fayin::records
