@@ -23,14 +23,8 @@ constexpr std::string_view kRecordSelect =
     " FROM error_records r LEFT JOIN record_audio a ON a.record_id = r.id ";
 
 std::vector<std::string> split_kinds(std::string_view list) {
-  std::vector<std::string> kinds;
-  while (!list.empty()) {
-    const std::size_t comma = list.find(',');
-    kinds.emplace_back(list.substr(0, comma));
-    if (comma == std::string_view::npos) break;
-    list.remove_prefix(comma + 1);
-  }
-  return kinds;
+  const std::vector<std::string_view> items = detail::split_list(list);
+  return {items.begin(), items.end()};
 }
 
 std::string join_kinds(const std::vector<std::string>& kinds) {
@@ -113,7 +107,7 @@ Result<ErrorRecord> Records::add_record(std::int64_t child_id, const NewRecord& 
   if (produced->syllables != target->syllables)
     return std::unexpected(
         bad_input("produced: " + std::to_string(produced->syllables) + " syllables, the target has " + std::to_string(target->syllables)));
-  const std::string date = record.date.empty() ? detail::utc_date(now_s) : record.date;
+  const std::string date = record.date.empty() ? utc_date(now_s) : record.date;
   if (auto ok = detail::check_date("date", date, now_s, true); !ok) return std::unexpected(ok.error());
   if (auto ok = detail::check_text("note", record.note, kNoteRule); !ok) return std::unexpected(ok.error());
   if (actor_user_id < 0) return std::unexpected(bad_input("actor: " + std::to_string(actor_user_id) + " is not a user id"));

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "text/front_end.hpp"
+#include "text/field_text.hpp"
 #include "text/utf8.hpp"
 
 namespace fayin::records::detail {
@@ -93,9 +93,42 @@ bool is_calendar_date(std::string_view date) {
   return year >= 1 && month >= 1 && month <= 12 && day >= 1 && day <= days_in_month(year, month);
 }
 
-std::string utc_date(std::int64_t now_s) {
+Result<void> check_date(std::string_view field, std::string_view date, std::int64_t now_s, bool not_after_today) {
+  const std::string name(field);
+  if (!is_calendar_date(date)) return std::unexpected(bad_input(name + ": " + quoted(date) + " is not a calendar date YYYY-MM-DD"));
+  const std::string today = utc_date(now_s);
+  // Fixed-width dates compare as strings.
+  if (not_after_today && date > std::string_view(today))
+    return std::unexpected(bad_input(name + ": " + std::string(date) + " is after today (" + today + ")"));
+  if (!not_after_today && date < std::string_view(today))
+    return std::unexpected(bad_input(name + ": " + std::string(date) + " is before today (" + today + ")"));
+  return {};
+}
+
+std::vector<std::string_view> split_list(std::string_view list) {
+  std::vector<std::string_view> items;
+  while (!list.empty()) {
+    const std::size_t comma = list.find(',');
+    items.push_back(list.substr(0, comma));
+    if (comma == std::string_view::npos) break;
+    list.remove_prefix(comma + 1);
+  }
+  return items;
+}
+
+Result<ParsedText> parse_field(std::string_view field, std::string_view input) {
+  auto parsed = text::tone_numbered_field(field, input, kMaxTextLength);
+  if (!parsed) return std::unexpected(bad_input(std::move(parsed.error())));
+  return std::move(*parsed);
+}
+
+}  // namespace fayin::records::detail
+
+namespace fayin::records {
+
+std::string utc_date(std::int64_t unix_s) {
   // Howard Hinnant's civil_from_days (days since 1970-01-01 to proleptic Gregorian y-m-d).
-  std::int64_t z = (now_s >= 0 ? now_s : now_s - 86399) / 86400 + 719468;
+  std::int64_t z = (unix_s >= 0 ? unix_s : unix_s - 86399) / 86400 + 719468;
   const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
   const std::int64_t doe = z - era * 146097;
   const std::int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
@@ -110,31 +143,4 @@ std::string utc_date(std::int64_t now_s) {
   return buf;
 }
 
-Result<void> check_date(std::string_view field, std::string_view date, std::int64_t now_s, bool not_after_today) {
-  const std::string name(field);
-  if (!is_calendar_date(date)) return std::unexpected(bad_input(name + ": " + quoted(date) + " is not a calendar date YYYY-MM-DD"));
-  const std::string today = utc_date(now_s);
-  // Fixed-width dates compare as strings.
-  if (not_after_today && date > std::string_view(today))
-    return std::unexpected(bad_input(name + ": " + std::string(date) + " is after today (" + today + ")"));
-  if (!not_after_today && date < std::string_view(today))
-    return std::unexpected(bad_input(name + ": " + std::string(date) + " is before today (" + today + ")"));
-  return {};
-}
-
-Result<ParsedText> parse_field(std::string_view field, std::string_view input) {
-  const std::string name(field);
-  if (input.size() > kMaxTextLength)
-    return std::unexpected(
-        bad_input(name + ": " + std::to_string(input.size()) + " bytes, at most " + std::to_string(kMaxTextLength) + " are allowed"));
-  auto syllables = text::parse_text(input);
-  if (!syllables) return std::unexpected(bad_input(name + ": " + text::format_error(syllables.error())));
-  if (syllables->empty()) return std::unexpected(bad_input(name + ": no syllables"));
-  ParsedText parsed{text::to_tone_numbered(*syllables), syllables->size()};
-  if (parsed.tone_numbered.size() > kMaxTextLength)
-    return std::unexpected(bad_input(name + ": " + std::to_string(parsed.tone_numbered.size()) + " bytes tone-numbered, at most " +
-                                     std::to_string(kMaxTextLength) + " are allowed"));
-  return parsed;
-}
-
-}  // namespace fayin::records::detail
+}  // namespace fayin::records
