@@ -4,6 +4,7 @@
 // the audit page size (default 100).
 
 import './ui/header.js';
+import './ui/markup.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest, describeError, goToSignIn, renderSessionBar, requireSession, roleName } from './ui/session.js';
 import { renderStaffNav } from './ui/staff.js';
@@ -16,7 +17,7 @@ registerStrings(strings);
 
 const $ = (id) => document.getElementById(id);
 const ui = {
-  status: $('admin-status'), message: $('admin-message'), sessionBar: $('session-bar'), nav: $('staff-nav'),
+  status: $('page-status'), message: $('page-message'), sessionBar: $('session-bar'), nav: $('staff-nav'),
   forbidden: $('forbidden'), content: $('admin-content'),
   usersBody: document.querySelector('#users-table tbody'), usersMessage: $('users-message'),
   addForm: $('add-user-form'), newName: $('new-user-name'), newRole: $('new-user-role'), addSubmit: $('add-user-submit'),

@@ -10,6 +10,7 @@
 // for a child, a link assigns it to that child.
 
 import './ui/header.js';
+import './ui/markup.js';
 import { Player, keyFrameIndex, keyFrames } from './player.js';
 import { fetchLibrary, groupName } from './ui/library.js';
 import { getLang, registerStrings, t, onLangChange } from './ui/i18n.js';

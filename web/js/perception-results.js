@@ -7,6 +7,7 @@
 // whose targets are estimates is said to be one.
 
 import './ui/header.js';
+import './ui/markup.js';
 import { registerStrings, t, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest } from './ui/session.js';
 import { errorText, h, kStaffRoles, localDateTime, showMessage, startStaffPage } from './ui/staff.js';

@@ -9,6 +9,7 @@
 // teacher, who cannot list users, never needs a user id; the server checks every id when the test is created.
 
 import './ui/header.js';
+import './ui/markup.js';
 import { fetchLibrary, groupName } from './ui/library.js';
 import { getLang, registerStrings, t, onLangChange } from './ui/i18n.js';
 import { apiRequest, describeError } from './ui/session.js';

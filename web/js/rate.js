@@ -16,6 +16,7 @@
 // window.fayin.rate holds {testId, phase, trial}.
 
 import './ui/header.js';
+import './ui/markup.js';
 import { Player } from './player.js';
 import { registerStrings, t, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest } from './ui/session.js';

@@ -5,6 +5,7 @@
 // something is shown as it came (its `detail`).
 
 import './ui/header.js';
+import './ui/markup.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest, describeError, renderSessionBar, requireSession } from './ui/session.js';
 import {

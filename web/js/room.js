@@ -10,6 +10,7 @@
 // rooms.
 
 import './ui/header.js';
+import './ui/markup.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest, currentSession, describeError, renderSessionBar, signInUrl } from './ui/session.js';
 import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, renderStaffNav, showMessage } from './ui/staff.js';

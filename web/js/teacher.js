@@ -4,6 +4,7 @@
 // for them.
 
 import './ui/header.js';
+import './ui/markup.js';
 import { registerStrings, t, onLangChange } from './ui/i18n.js';
 import { apiRequest, describeError } from './ui/session.js';
 import { clearMessage, errorText, h, hearingName, kHearings, kStaffRoles, localDate, showMessage, startStaffPage } from './ui/staff.js';

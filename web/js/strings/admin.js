@@ -3,10 +3,8 @@
 
 export const en = {
   'admin.title': 'Administration',
-  'admin.loading': 'Loading…',
   'admin.forbiddenTitle': 'Administrators only',
   'admin.forbidden': 'This page is for administrators only. Sign in as an administrator to manage users and read the audit log.',
-  'admin.backToPlayer': 'Back to the player',
   'admin.users': 'Users',
   'admin.colName': 'Name',
   'admin.colRole': 'Role',
@@ -70,10 +68,8 @@ export const en = {
 
 export const zh = {
   'admin.title': '管理',
-  'admin.loading': '正在加载…',
   'admin.forbiddenTitle': '仅限管理员',
   'admin.forbidden': '此页面仅供管理员使用。请以管理员身份登录，以管理用户和查看审计日志。',
-  'admin.backToPlayer': '返回发音演示',
   'admin.users': '用户',
   'admin.colName': '用户名',
   'admin.colRole': '角色',
