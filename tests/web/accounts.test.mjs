@@ -9,7 +9,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 
-import { addUser, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
+import { addUser, openPage, saveArtifact, serverAndBrowser, unexpected } from './harness.mjs';
 
 const env = serverAndBrowser();
 const kTimeout = 20000;
@@ -18,26 +18,6 @@ const kAdminPassword = 'correct horse battery';  // 21 characters
 const kTeacher = 'ms.li';
 const kTeacherPassword = '老师的新密码一二三四五六';  // 12 code points, 36 bytes
 const shared = { admin: null, teacherOtp: null };
-
-// The problems openPage collected, less the refusals a step provoked on purpose: each `[status, route]`
-// (route a path under /api/v1, method-blind) drops its "HTTP status: url" lines and as many of the console's
-// "Failed to load resource … status of N" lines, which Chromium logs for every 4xx a fetch receives.
-function unexpected(problems, allowed) {
-  const consoleAllowance = new Map();
-  const left = problems.filter((p) => {
-    const m = p.match(/^HTTP (\d+): https?:\/\/[^/]+(\/[^?]*)/);
-    if (!m) return true;
-    const ok = allowed.some(([status, route]) => String(status) === m[1] && route === m[2]);
-    if (ok) consoleAllowance.set(m[1], (consoleAllowance.get(m[1]) || 0) + 1);
-    return !ok;
-  });
-  return left.filter((p) => {
-    const m = p.match(/^console: Failed to load resource: the server responded with a status of (\d+)/);
-    if (!m || !consoleAllowance.get(m[1])) return true;
-    consoleAllowance.set(m[1], consoleAllowance.get(m[1]) - 1);
-    return false;
-  });
-}
 
 async function english(page) {
   await page.locator('.lang-toggle button[data-lang="en"]').click();

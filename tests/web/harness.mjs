@@ -121,6 +121,26 @@ export async function openPage(browser, url, { width = 1280, height = 900, touch
   return { page, context, problems };
 }
 
+// The problems openPage collected, less the refusals a step provoked on purpose: each `[status, route]` (route a
+// path under /api/v1 or a RegExp for one, method-blind) drops its "HTTP status: url" lines and as many of the
+// console's "Failed to load resource … status of N" lines, which Chromium logs for every 4xx a fetch receives.
+export function unexpected(problems, allowed) {
+  const consoleAllowance = new Map();
+  const left = problems.filter((p) => {
+    const m = p.match(/^HTTP (\d+): https?:\/\/[^/]+(\/[^?]*)/);
+    if (!m) return true;
+    const ok = allowed.some(([status, route]) => String(status) === m[1] && (route instanceof RegExp ? route.test(m[2]) : route === m[2]));
+    if (ok) consoleAllowance.set(m[1], (consoleAllowance.get(m[1]) || 0) + 1);
+    return !ok;
+  });
+  return left.filter((p) => {
+    const m = p.match(/^console: Failed to load resource: the server responded with a status of (\d+)/);
+    if (!m || !consoleAllowance.get(m[1])) return true;
+    consoleAllowance.set(m[1], consoleAllowance.get(m[1]) - 1);
+    return false;
+  });
+}
+
 // Saves a screenshot next to the test's build files, for people to look at.
 export function saveArtifact(name, png) {
   const dir = process.env.FAYIN_ARTIFACTS || tmpdir();

@@ -10,7 +10,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { test } from 'node:test';
 
-import { openPage, saveArtifact, serverAndBrowser, staffUser } from './harness.mjs';
+import { openPage, saveArtifact, serverAndBrowser, staffUser, unexpected } from './harness.mjs';
 
 const env = serverAndBrowser();
 const kTimeout = 30000;
@@ -18,25 +18,6 @@ const kPlayTimeout = 90000;   // a clip synthesized and streamed on a loaded two
 const kTeacher = 'ms.wang';
 const kChild = '小明';
 const shared = { teacher: null, childId: null, drillId: null, code: null };
-
-// The problems openPage collected, less the refusals a step provoked on purpose: each `[status, route]` drops its
-// "HTTP status: url" lines and as many of the console's "Failed to load resource … status of N" lines.
-function unexpected(problems, allowed) {
-  const consoleAllowance = new Map();
-  const left = problems.filter((p) => {
-    const m = p.match(/^HTTP (\d+): https?:\/\/[^/]+(\/[^?]*)/);
-    if (!m) return true;
-    const ok = allowed.some(([status, route]) => String(status) === m[1] && (route instanceof RegExp ? route.test(m[2]) : route === m[2]));
-    if (ok) consoleAllowance.set(m[1], (consoleAllowance.get(m[1]) || 0) + 1);
-    return !ok;
-  });
-  return left.filter((p) => {
-    const m = p.match(/^console: Failed to load resource: the server responded with a status of (\d+)/);
-    if (!m || !consoleAllowance.get(m[1])) return true;
-    consoleAllowance.set(m[1], consoleAllowance.get(m[1]) - 1);
-    return false;
-  });
-}
 
 // A 16 kHz mono 16-bit PCM WAV of a quiet 440 Hz tone.
 function wav(seconds = 0.25, rate = 16000) {
