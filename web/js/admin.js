@@ -7,7 +7,7 @@ import './ui/header.js';
 import './ui/markup.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest, describeError, goToSignIn, renderSessionBar, requireSession, roleName } from './ui/session.js';
-import { renderStaffNav } from './ui/staff.js';
+import { renderStaffNav, showEmptyRow } from './ui/staff.js';
 import * as strings from './strings/admin.js';
 
 const kAuditPage = 100;
@@ -120,15 +120,8 @@ async function loadUsers() {
 }
 
 function renderUsers() {
-  const rows = state.users.map(userRow);
-  if (!rows.length) {
-    const tr = document.createElement('tr');
-    const td = cell(t('admin.noUsers'), 'account-empty');
-    td.colSpan = 5;
-    tr.append(td);
-    rows.push(tr);
-  }
-  ui.usersBody.replaceChildren(...rows);
+  if (state.users.length) ui.usersBody.replaceChildren(...state.users.map(userRow));
+  else showEmptyRow(ui.usersBody, t('admin.noUsers'));
 }
 
 function userRow(user) {
@@ -257,15 +250,8 @@ async function loadAudit({ older = false } = {}) {
 }
 
 function renderAudit() {
-  const rows = state.entries.map(auditRow);
-  if (!rows.length) {
-    const tr = document.createElement('tr');
-    const td = cell(t('admin.auditEmpty'), 'account-empty');
-    td.colSpan = 5;
-    tr.append(td);
-    rows.push(tr);
-  }
-  ui.auditBody.replaceChildren(...rows);
+  if (state.entries.length) ui.auditBody.replaceChildren(...state.entries.map(auditRow));
+  else showEmptyRow(ui.auditBody, t('admin.auditEmpty'));
   ui.auditOlder.hidden = state.auditDone;
   ui.auditEnd.hidden = !state.auditDone || !state.entries.length;
 }

@@ -15,7 +15,7 @@ import { Player, keyFrameIndex, keyFrames } from './player.js';
 import { fetchLibrary, groupName } from './ui/library.js';
 import { getLang, registerStrings, t, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest } from './ui/session.js';
-import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, showMessage, startStaffPage } from './ui/staff.js';
+import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, showEmptyRow, showMessage, startStaffPage } from './ui/staff.js';
 import { markedText } from './ui/analysis.js';
 import * as strings from './strings/drills.js';
 
@@ -78,7 +78,7 @@ function renderDrills() {
   ui.drillsTitle.textContent = t(state.session.user.role === 'admin' ? 'drills.all' : 'drills.mine');
   sheetObserver.disconnect();  // the rows it watched are being replaced
   if (!state.drills.length) {
-    ui.drillsBody.replaceChildren(h('tr', {}, h('td', { colSpan: 5, className: 'account-empty' }, t('drills.none'))));
+    showEmptyRow(ui.drillsBody, t('drills.none'));
     return;
   }
   ui.drillsBody.replaceChildren(...state.drills.map((d) => {

@@ -13,7 +13,7 @@ import './ui/markup.js';
 import { fetchLibrary, groupName } from './ui/library.js';
 import { getLang, registerStrings, t, onLangChange } from './ui/i18n.js';
 import { apiRequest, describeError } from './ui/session.js';
-import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, showMessage, startStaffPage } from './ui/staff.js';
+import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, showEmptyRow, showMessage, startStaffPage } from './ui/staff.js';
 import {
   conditionName, kindName, kKinds, kMaxItems, kMaxRaters, kMaxTrialsPerRater, kModels, kRepetitionRange,
   kSpeedRange, kViews, modelName, viewName,
@@ -92,7 +92,7 @@ function progressOf(test) {
 function renderTests() {
   ui.testsTitle.textContent = t(isAdmin() ? 'pt.all' : 'pt.mine');
   if (!state.tests.length) {
-    ui.testsBody.replaceChildren(h('tr', {}, h('td', { colSpan: 8, className: 'account-empty' }, t('pt.none'))));
+    showEmptyRow(ui.testsBody, t('pt.none'));
     return;
   }
   ui.testsBody.replaceChildren(...state.tests.map((summary) => {

@@ -20,7 +20,7 @@ import './ui/markup.js';
 import { Player } from './player.js';
 import { registerStrings, t, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest } from './ui/session.js';
-import { clearMessage, errorText, h, kStaffRoles, renderStaffNav, showMessage, startStaffPage } from './ui/staff.js';
+import { clearMessage, errorText, h, kStaffRoles, renderStaffNav, showEmptyRow, showMessage, startStaffPage } from './ui/staff.js';
 import { kindName, kScores, scoreName, shownText } from './perception-words.js';
 import * as strings from './strings/rate.js';
 
@@ -83,7 +83,7 @@ async function showList() {
 
 function renderList() {
   if (!state.tests.length) {
-    ui.listBody.replaceChildren(h('tr', {}, h('td', { colSpan: 4, className: 'account-empty' }, t('rate.none'))));
+    showEmptyRow(ui.listBody, t('rate.none'));
     return;
   }
   ui.listBody.replaceChildren(...state.tests.map((test) => {

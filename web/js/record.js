@@ -10,7 +10,7 @@ import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest, describeError, renderSessionBar, requireSession } from './ui/session.js';
 import {
   clearMessage, confirmingButton, errorText, h, hearingName, kHearings, kStaffRoles, localDate, localDateTime,
-  renderStaffNav, showMessage, userName,
+  renderStaffNav, showEmptyRow, showMessage, userName,
 } from './ui/staff.js';
 import { createAnalysisPanel, markedText } from './ui/analysis.js';
 import { createTrendsPanel } from './ui/trends.js';
@@ -145,7 +145,7 @@ async function loadRecords() {
 
 function renderRecords() {
   if (!state.records.length) {
-    ui.recordsBody.replaceChildren(h('tr', {}, h('td', { colSpan: 7, className: 'account-empty' }, t('record.noRecords'))));
+    showEmptyRow(ui.recordsBody, t('record.noRecords'));
     return;
   }
   // Newest first: the one just recorded is at the top, next to the form.
@@ -350,7 +350,7 @@ async function loadAssignments() {
 
 function renderAssignments() {
   if (!state.assignments.length) {
-    ui.assignmentsBody.replaceChildren(h('tr', {}, h('td', { colSpan: 6, className: 'account-empty' }, t('record.noAssignments'))));
+    showEmptyRow(ui.assignmentsBody, t('record.noAssignments'));
     return;
   }
   const today = localDate();

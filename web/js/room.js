@@ -13,7 +13,7 @@ import './ui/header.js';
 import './ui/markup.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest, currentSession, describeError, renderSessionBar, signInUrl } from './ui/session.js';
-import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, renderStaffNav, showMessage } from './ui/staff.js';
+import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, renderStaffNav, showEmptyRow, showMessage } from './ui/staff.js';
 import { markedText } from './ui/analysis.js';
 import { fetchLibrary, pairLabel } from './ui/library.js';
 import { ClockSync, Follower, localNowMs, roomFrame } from './room_follow.js';
@@ -122,7 +122,7 @@ async function listRooms() {
   ui.roomsList.hidden = false;
   const render = () => {
     if (!rooms.length) {
-      ui.roomsBody.replaceChildren(h('tr', {}, h('td', { colSpan: 3, className: 'account-empty' }, t('room.noRooms'))));
+      showEmptyRow(ui.roomsBody, t('room.noRooms'));
       return;
     }
     ui.roomsBody.replaceChildren(...rooms.map((r) => h('tr', { dataset: { roomId: String(r.id) } },

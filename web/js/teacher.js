@@ -7,7 +7,7 @@ import './ui/header.js';
 import './ui/markup.js';
 import { registerStrings, t, onLangChange } from './ui/i18n.js';
 import { apiRequest, describeError } from './ui/session.js';
-import { clearMessage, errorText, h, hearingName, kHearings, kStaffRoles, localDate, showMessage, startStaffPage } from './ui/staff.js';
+import { clearMessage, errorText, h, hearingName, kHearings, kStaffRoles, localDate, showEmptyRow, showMessage, startStaffPage } from './ui/staff.js';
 import { createAnalysisPanel } from './ui/analysis.js';
 import * as strings from './strings/teacher.js';
 
@@ -75,7 +75,7 @@ async function loadSummaries() {
 function renderChildren() {
   ui.childrenTitle.textContent = t(state.session.user.role === 'admin' ? 'teacher.allChildren' : 'teacher.children');
   if (!state.children.length) {
-    ui.childrenBody.replaceChildren(h('tr', {}, h('td', { colSpan: 5, className: 'account-empty' }, t('teacher.noChildren'))));
+    showEmptyRow(ui.childrenBody, t('teacher.noChildren'));
     return;
   }
   ui.childrenBody.replaceChildren(...state.children.map((child) => {

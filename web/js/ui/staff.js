@@ -109,6 +109,12 @@ export async function startStaffPage(ui, { roles, current = null }) {
   return session;
 }
 
+// An empty table's one row, across all the columns of its head, saying so (text: a string or nodes).
+export function showEmptyRow(tbody, text) {
+  const columns = tbody.closest('table').tHead.rows[0].cells.length;
+  tbody.replaceChildren(h('tr', {}, h('td', { colSpan: columns, className: 'account-empty' }, text)));
+}
+
 // Formats a number as a percentage with no decimals ("33 %").
 export function percent(rate) {
   return `${Math.round(rate * 100)} %`;
