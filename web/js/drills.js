@@ -12,7 +12,8 @@
 import './ui/header.js';
 import './ui/markup.js';
 import { Player, keyFrameIndex, keyFrames } from './player.js';
-import { fetchLibrary, groupName } from './ui/library.js';
+import { groupName } from './ui/library.js';
+import { chipSection, loadLibraryFor, pairChip, textChip, wordChip } from './ui/library_chips.js';
 import { getLang, registerStrings, t, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest } from './ui/session.js';
 import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, showEmptyRow, showMessage, startStaffPage } from './ui/staff.js';
@@ -359,46 +360,26 @@ async function submit(e) {
 // ---- library ----
 
 async function loadLibrary() {
-  try {
-    state.library = await fetchLibrary();
-    clearMessage(ui.libraryMessage);
-  } catch (e) {
-    showMessage(ui.libraryMessage, () => [t('drills.libraryFailed'), ' ', h('span', { lang: 'en' }, e.message)]);
-    return;
-  }
+  state.library = await loadLibraryFor(ui.libraryMessage, 'drills.libraryFailed');
   renderLibrary();
 }
 
 function renderLibrary() {
   if (!state.library) return;
   const { groups, pairs } = state.library;
+  const words = state.library.words || [];
+  const add = (text) => ({ text, pair_with: '', pair: false, repetitions: 1, fromLibrary: true });
   const sections = groups.map((g) => {
     const name = groupName(g, getLang());
-    const add = (text) => ({ text, pair_with: '', pair: false, repetitions: 1, fromLibrary: true });
-    return h('section', { className: 'drill-group', dataset: { group: g.id } },
-      h('h4', {}, name, ' ',
-        h('button', { type: 'button', className: 'drill-add-all', 'aria-label': t('drills.addAllOf', { group: name }),
-                      on: { click: () => addItems(g.texts.map(add)) } }, t('drills.addAll'))),
-      h('div', { className: 'drill-chips' }, g.texts.map((text) => h('button', {
-        type: 'button', className: 'drill-chip', lang: 'zh-Latn-pinyin', 'aria-label': t('drills.addText', { text }),
-        dataset: { text }, on: { click: () => addItems([add(text)]) },
-      }, `+ ${text}`))));
+    return chipSection(g.id, name,
+      g.texts.map((text) => textChip(text, t('drills.addText', { text }), () => addItems([add(text)]))),
+      { label: t('drills.addAll'), ariaLabel: t('drills.addAllOf', { group: name }), onClick: () => addItems(g.texts.map(add)) });
   });
-  sections.push(h('section', { className: 'drill-group', dataset: { group: 'pairs' } }, h('h4', {}, t('drills.pairs')),
-    h('div', { className: 'drill-chips' }, pairs.map((p) => h('button', {
-      type: 'button', className: 'drill-chip', lang: 'zh-Latn-pinyin', dataset: { pair: p.id },
-      'aria-label': t('drills.addPairOf', { a: p.a, b: p.b }), title: p.contrast || '',
-      on: { click: () => addItems([{ text: p.a, pair_with: p.b, pair: true, repetitions: 1, fromLibrary: true }]) },
-    }, `+ ${p.a} / ${p.b}`)))));
-  // Common words (the pinyin is what is synthesized; the Hanzi is shown beside it).
-  const words = state.library.words || [];
+  sections.push(chipSection('pairs', t('drills.pairs'), pairs.map((p) => pairChip(p, t('drills.addPairOf', { a: p.a, b: p.b }),
+    () => addItems([{ text: p.a, pair_with: p.b, pair: true, repetitions: 1, fromLibrary: true }])))));
   if (words.length) {
-    sections.push(h('section', { className: 'drill-group', dataset: { group: 'words' } }, h('h4', {}, t('drills.words')),
-      h('div', { className: 'drill-chips' }, words.map((w) => h('button', {
-        type: 'button', className: 'drill-chip', dataset: { text: w.text }, title: `${w.english} (${w.contains.join(', ')})`,
-        'aria-label': t('drills.addText', { text: `${w.hanzi} ${w.text}` }),
-        on: { click: () => addItems([{ text: w.text, pair_with: '', pair: false, repetitions: 1, fromLibrary: true }]) },
-      }, '+ ', h('span', { lang: 'zh-CN' }, w.hanzi), ' ', h('span', { lang: 'zh-Latn-pinyin' }, w.text))))));
+    sections.push(chipSection('words', t('drills.words'), words.map((w) =>
+      wordChip(w, t('drills.addText', { text: `${w.hanzi} ${w.text}` }), () => addItems([add(w.text)])))));
   }
   ui.libraryGroups.replaceChildren(...sections);
 }

@@ -10,7 +10,8 @@
 
 import './ui/header.js';
 import './ui/markup.js';
-import { fetchLibrary, groupName } from './ui/library.js';
+import { groupName } from './ui/library.js';
+import { chipSection, loadLibraryFor, pairChip, textChip, wordChip } from './ui/library_chips.js';
 import { getLang, registerStrings, t, onLangChange } from './ui/i18n.js';
 import { apiRequest, describeError } from './ui/session.js';
 import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, showEmptyRow, showMessage, startStaffPage } from './ui/staff.js';
@@ -205,13 +206,7 @@ function removeItem(i) {
 // ---- the library ----
 
 async function loadLibrary() {
-  try {
-    state.library = await fetchLibrary();
-    clearMessage(ui.libraryMessage);
-  } catch (e) {
-    showMessage(ui.libraryMessage, () => [t('pt.libraryFailed'), ' ', h('span', { lang: 'en' }, e.message)]);
-    return;
-  }
+  state.library = await loadLibraryFor(ui.libraryMessage, 'pt.libraryFailed');
   renderLibrary();
 }
 
@@ -221,34 +216,20 @@ function renderLibrary() {
   const { groups, pairs, words = [] } = state.library;
   if (state.kind === 'discrimination') {
     const all = pairs.map((p) => ({ a: p.a, b: p.b }));
-    ui.libraryGroups.replaceChildren(h('section', { className: 'drill-group', dataset: { group: 'pairs' } },
-      h('h4', {}, t('pt.libraryPairs'), ' ',
-        h('button', { type: 'button', className: 'drill-add-all', on: { click: () => addItems(all.map((p) => ({ ...p }))) } },
-          t('pt.libraryAllPairs'))),
-      h('div', { className: 'drill-chips' }, pairs.map((p) => h('button', {
-        type: 'button', className: 'drill-chip', lang: 'zh-Latn-pinyin', dataset: { pair: p.id },
-        'aria-label': t('pt.addPairOf', { a: p.a, b: p.b }), title: p.contrast || '',
-        on: { click: () => addItems([{ a: p.a, b: p.b }]) },
-      }, `+ ${p.a} / ${p.b}`)))));
+    ui.libraryGroups.replaceChildren(chipSection('pairs', t('pt.libraryPairs'),
+      pairs.map((p) => pairChip(p, t('pt.addPairOf', { a: p.a, b: p.b }), () => addItems([{ a: p.a, b: p.b }]))),
+      { label: t('pt.libraryAllPairs'), onClick: () => addItems(all.map((p) => ({ ...p }))) }));
     return;
   }
   const sections = groups.map((g) => {
     const name = groupName(g, getLang());
-    return h('section', { className: 'drill-group', dataset: { group: g.id } },
-      h('h4', {}, name, ' ',
-        h('button', { type: 'button', className: 'drill-add-all', 'aria-label': t('pt.addAllOf', { group: name }),
-                      on: { click: () => addItems(g.texts.map((text) => ({ text }))) } }, t('pt.addAll'))),
-      h('div', { className: 'drill-chips' }, g.texts.map((text) => h('button', {
-        type: 'button', className: 'drill-chip', lang: 'zh-Latn-pinyin', 'aria-label': t('pt.addTextOf', { text }),
-        dataset: { text }, on: { click: () => addItems([{ text }]) },
-      }, `+ ${text}`))));
+    return chipSection(g.id, name,
+      g.texts.map((text) => textChip(text, t('pt.addTextOf', { text }), () => addItems([{ text }]))),
+      { label: t('pt.addAll'), ariaLabel: t('pt.addAllOf', { group: name }), onClick: () => addItems(g.texts.map((text) => ({ text }))) });
   });
   if (words.length) {
-    sections.push(h('section', { className: 'drill-group', dataset: { group: 'words' } }, h('h4', {}, t('pt.libraryWords')),
-      h('div', { className: 'drill-chips' }, words.map((w) => h('button', {
-        type: 'button', className: 'drill-chip', dataset: { text: w.text }, title: `${w.english} (${w.contains.join(', ')})`,
-        'aria-label': t('pt.addTextOf', { text: `${w.hanzi} ${w.text}` }), on: { click: () => addItems([{ text: w.text }]) },
-      }, '+ ', h('span', { lang: 'zh-CN' }, w.hanzi), ' ', h('span', { lang: 'zh-Latn-pinyin' }, w.text))))));
+    sections.push(chipSection('words', t('pt.libraryWords'), words.map((w) =>
+      wordChip(w, t('pt.addTextOf', { text: `${w.hanzi} ${w.text}` }), () => addItems([{ text: w.text }])))));
   }
   ui.libraryGroups.replaceChildren(...sections);
 }
