@@ -87,33 +87,31 @@ export function createAnalysisPanel(el) {
 }
 
 function fallible(texts) {
-  const section = h('section', { className: 'fy-analysis-list' }, h('h3', {}, t('analysis.fallible')));
-  if (!texts.length) {
-    section.append(h('p', { className: 'account-empty' }, t('analysis.noFallible')));
-    return section;
-  }
-  const rows = texts.map((x) => h('tr', { dataset: { text: x.text } },
-    h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin' }, markedText(x.text)),
-    h('td', {}, String(x.attempts)), h('td', {}, String(x.errors)), h('td', {}, percent(x.rate))));
-  section.append(h('div', { className: 'account-table-wrap' }, h('table', { className: 'account-table fy-fallible' },
-    h('thead', {}, h('tr', {}, ['analysis.text', 'analysis.attempts', 'analysis.errors', 'analysis.rate']
-      .map((k) => h('th', { scope: 'col' }, t(k))))),
-    h('tbody', {}, rows))));
-  return section;
+  return listSection('analysis.fallible', 'analysis.noFallible', 'fy-fallible',
+    ['analysis.text', 'analysis.attempts', 'analysis.errors', 'analysis.rate'],
+    texts.map((x) => h('tr', { dataset: { text: x.text } },
+      h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin' }, markedText(x.text)),
+      h('td', {}, String(x.attempts)), h('td', {}, String(x.errors)), h('td', {}, percent(x.rate)))));
 }
 
 function pairs(list) {
-  const section = h('section', { className: 'fy-analysis-list' }, h('h3', {}, t('analysis.pairs')));
-  if (!list.length) {
-    section.append(h('p', { className: 'account-empty' }, t('analysis.noPairs')));
+  return listSection('analysis.pairs', 'analysis.noPairs', 'fy-pairs',
+    ['analysis.pair', 'analysis.aAsB', 'analysis.bAsA', 'analysis.count'],
+    list.map((p) => h('tr', { dataset: { a: p.a, b: p.b } },
+      h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin' }, `${markedText(p.a)} / ${markedText(p.b)}`),
+      h('td', {}, String(p.a_heard_as_b)), h('td', {}, String(p.b_heard_as_a)), h('td', {}, String(p.count)))));
+}
+
+// One of the lists under the heatmap: its heading, then its table (a column per key, the rows) or, with no rows,
+// the note that says so.
+function listSection(titleKey, emptyKey, tableClass, columnKeys, rows) {
+  const section = h('section', { className: 'fy-analysis-list' }, h('h3', {}, t(titleKey)));
+  if (!rows.length) {
+    section.append(h('p', { className: 'account-empty' }, t(emptyKey)));
     return section;
   }
-  const rows = list.map((p) => h('tr', { dataset: { a: p.a, b: p.b } },
-    h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin' }, `${markedText(p.a)} / ${markedText(p.b)}`),
-    h('td', {}, String(p.a_heard_as_b)), h('td', {}, String(p.b_heard_as_a)), h('td', {}, String(p.count))));
-  section.append(h('div', { className: 'account-table-wrap' }, h('table', { className: 'account-table fy-pairs' },
-    h('thead', {}, h('tr', {}, ['analysis.pair', 'analysis.aAsB', 'analysis.bAsA', 'analysis.count']
-      .map((k) => h('th', { scope: 'col' }, t(k))))),
+  section.append(h('div', { className: 'account-table-wrap' }, h('table', { className: `account-table ${tableClass}` },
+    h('thead', {}, h('tr', {}, columnKeys.map((k) => h('th', { scope: 'col' }, t(k))))),
     h('tbody', {}, rows))));
   return section;
 }
