@@ -1,7 +1,6 @@
 // `fayin user` as an operator runs it: real processes on a real store; exit 0, 2 for bad input, 1 for a
 // failure of the machine; errors are one line on stderr.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include "support/paths.hpp"
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include "auth/accounts.hpp"
 #include "store/default_speaker.hpp"
 #include "support/run_command.hpp"
+#include "support/temp_dir.hpp"
 
 namespace fayin::auth {
 namespace {
@@ -18,16 +18,8 @@ namespace {
 using fayin::testing::CommandOutput;
 using fayin::testing::run_command;
 
-class UserCliTest : public ::testing::Test {
+class UserCliTest : public ::fayin::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("fayin_user_cli_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   CommandOutput fayin(std::vector<std::string> args) { return run_command(::fayin::testing::fayin_binary(), args, dir_.string()); }
   // Runs fayin with stdin_line on its standard input (through sh, since run_command gives /dev/null).
   CommandOutput fayin_with_stdin(const std::string& stdin_line, const std::string& args) {
@@ -36,8 +28,6 @@ class UserCliTest : public ::testing::Test {
                        dir_.string());
   }
   std::string db() const { return (dir_ / "test.db").string(); }
-
-  std::filesystem::path dir_;
 };
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }

@@ -9,6 +9,7 @@
 
 #include "audio/wav.hpp"
 #include "support/run_command.hpp"
+#include "support/temp_dir.hpp"
 #include "synth/sensors.hpp"
 
 namespace fayin {
@@ -16,20 +17,10 @@ namespace {
 
 using testing::run_command;
 
-class CliTest : public ::testing::Test {
+class CliTest : public ::fayin::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("fayin_cli_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   testing::CommandOutput fayin(std::vector<std::string> args) { return run_command(::fayin::testing::fayin_binary(), args, dir_.string()); }
   std::string db() const { return (dir_ / "test.db").string(); }
-
-  std::filesystem::path dir_;
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {

@@ -3,23 +3,21 @@
 // directly (argon2 is tested in tests/auth), and a speaker "lab" with imported recordings, saved the way the
 // importer saves them (store::save_imported_speaker).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdint>
-#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "ema/recording.hpp"
 #include "perception/tests.hpp"
-#include "store/database.hpp"
 #include "store/default_speaker.hpp"
 #include "store/recordings.hpp"
+#include "support/store_fixture.hpp"
 
 namespace fayin::perception {
 
-inline constexpr std::int64_t kT0 = 1'709'251'200;  // 2024-03-01T00:00:00Z
+using testing::kT0;
 
 // A recording of a few frames with the given word labels.
 inline ema::Recording recording(const std::string& name, const std::vector<std::string>& words) {
@@ -41,35 +39,21 @@ inline ema::Recording recording(const std::string& name, const std::vector<std::
   return r;
 }
 
-class PerceptionStoreTest : public ::testing::Test {
+class PerceptionStoreTest : public testing::StoreFixture {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("fayin_perception_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    auto db = store::open_store(dir_ / "fayin.db");
-    ASSERT_TRUE(db.has_value()) << db.error().message;
-    db_.emplace(std::move(*db));
-    tests_.emplace(*db_);
+    StoreFixture::SetUp();
+    if (HasFatalFailure()) return;
+    tests_.emplace(db());
   }
   void TearDown() override {
     tests_.reset();
-    db_.reset();
-    std::filesystem::remove_all(dir_);
+    StoreFixture::TearDown();
   }
-  store::Database& db() { return *db_; }
   PerceptionTests& tests() { return *tests_; }
 
   std::int64_t staff(std::string_view name, std::string_view role = "rater", bool disabled = false) {
-    auto stmt = db().prepare("INSERT INTO users (name, role, password_hash, disabled, created_s) VALUES (?1, ?2, ?3, ?4, ?5) RETURNING id");
-    EXPECT_TRUE(stmt.has_value());
-    stmt->bind(1, name).bind(2, role).bind(3, std::string_view("$argon2id$not-a-real-hash")).bind(4, disabled ? 1 : 0);
-    auto row = stmt->bind(5, kT0).step();
-    EXPECT_TRUE(row.has_value() && *row) << name;
-    const std::int64_t id = stmt->integer(0);
-    EXPECT_TRUE(stmt->run().has_value());
-    return id;
+    return insert_staff(name, role, disabled);
   }
 
   std::int64_t child(std::string_view name) {
@@ -93,17 +77,6 @@ class PerceptionStoreTest : public ::testing::Test {
     ASSERT_TRUE(saved.has_value()) << saved.error().message;
   }
 
-  std::int64_t count(const std::string& sql) {
-    auto stmt = db().prepare(sql);
-    EXPECT_TRUE(stmt.has_value()) << sql;
-    if (!stmt) return -1;
-    auto row = stmt->step();
-    EXPECT_TRUE(row.has_value() && *row) << sql;
-    return stmt->integer(0);
-  }
-
-  std::filesystem::path dir_;
-  std::optional<store::Database> db_;
   std::optional<PerceptionTests> tests_;
 };
 

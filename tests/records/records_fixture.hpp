@@ -3,23 +3,20 @@
 // staff users inserted directly (argon2 would cost 0.1 s and 64 MiB each and is tested in tests/auth), and a
 // WAV builder for audio.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdint>
-#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "auth/audit.hpp"
 #include "records/records.hpp"
-#include "store/database.hpp"
-#include "store/default_speaker.hpp"
+#include "support/store_fixture.hpp"
 
 namespace fayin::records {
 
 // 2024-03-01T00:00:00Z, a leap year's March: "today" for every test unless it says otherwise.
-inline constexpr std::int64_t kT0 = 1'709'251'200;
+using testing::kT0;
 inline constexpr std::string_view kToday = "2024-03-01";
 inline constexpr std::int64_t kDay_s = 24 * 60 * 60;
 
@@ -87,40 +84,24 @@ inline std::string riff(std::string_view chunks) {
 }
 inline std::string make_wav(const WavSpec& s = {}) { return riff(chunk("fmt ", fmt_body(s)) + chunk("data", samples(s))); }
 
-class RecordsTest : public ::testing::Test {
+class RecordsTest : public testing::StoreFixture {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("fayin_records_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    auto db = store::open_store(path());
-    ASSERT_TRUE(db.has_value()) << db.error().message;
-    db_.emplace(std::move(*db));
-    records_.emplace(*db_);
-    audit_.emplace(*db_);
+    StoreFixture::SetUp();
+    if (HasFatalFailure()) return;
+    records_.emplace(db());
+    audit_.emplace(db());
   }
   void TearDown() override {
     audit_.reset();
     records_.reset();
-    db_.reset();
-    std::filesystem::remove_all(dir_);
+    StoreFixture::TearDown();
   }
-  std::filesystem::path path() const { return dir_ / "fayin.db"; }
-  store::Database& db() { return *db_; }
   Records& records() { return *records_; }
   auth::AuditLog& audit() { return *audit_; }
 
-  // A staff user with a stand-in password hash (the schema wants one; nobody signs in with it here).
   std::int64_t staff(std::string_view name, std::string_view role = "teacher", bool disabled = false) {
-    auto stmt = db().prepare("INSERT INTO users (name, role, password_hash, disabled, created_s) VALUES (?1, ?2, ?3, ?4, ?5) RETURNING id");
-    EXPECT_TRUE(stmt.has_value());
-    stmt->bind(1, name).bind(2, role).bind(3, std::string_view("$argon2id$not-a-real-hash")).bind(4, disabled ? 1 : 0);
-    auto row = stmt->bind(5, kT0).step();
-    EXPECT_TRUE(row.has_value() && *row) << name;
-    const std::int64_t id = stmt->integer(0);
-    EXPECT_TRUE(stmt->run().has_value());
-    return id;
+    return insert_staff(name, role, disabled);
   }
 
   static NewChild new_child(std::vector<std::int64_t> teachers = {}) {
@@ -145,17 +126,6 @@ class RecordsTest : public ::testing::Test {
     return added.value_or(Drill{});
   }
 
-  std::int64_t count(const std::string& sql) {
-    auto stmt = db().prepare(sql);
-    EXPECT_TRUE(stmt.has_value()) << sql;
-    if (!stmt) return -1;
-    auto row = stmt->step();
-    EXPECT_TRUE(row.has_value() && *row) << sql;
-    return stmt->integer(0);
-  }
-
-  std::filesystem::path dir_;
-  std::optional<store::Database> db_;
   std::optional<Records> records_;
   std::optional<auth::AuditLog> audit_;
 };

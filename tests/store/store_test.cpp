@@ -12,23 +12,15 @@
 #include "store/default_speaker.hpp"
 #include "store/migrations.hpp"
 #include "store/speakers.hpp"
+#include "support/temp_dir.hpp"
 #include "text/phoneme.hpp"
 
 namespace fayin::store {
 namespace {
 
-class StoreTest : public ::testing::Test {
+class StoreTest : public ::fayin::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("fayin_store_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::filesystem::path path() const { return dir_ / "fayin.db"; }
-
-  std::filesystem::path dir_;
 };
 
 std::int64_t scalar(Database& db, const char* sql) {
