@@ -155,46 +155,6 @@ TEST(AnimatedGlb, RejectsInconsistentClips) {
   EXPECT_FALSE(write_animated_glb(head(), c).has_value());
 }
 
-TEST(AnimatedGlb, ValidatorCatchesBadMorphData) {
-  auto bytes = write_animated_glb(head(), small_clip());
-  ASSERT_TRUE(bytes.has_value());
-  testing::GlbReport r = testing::validate_glb(*bytes);
-  ASSERT_TRUE(r.problems.empty());
-  // Re-pack the JSON with one change and check the validator objects.
-  auto repack = [&](const nlohmann::json& doc) {
-    std::string text = doc.dump();
-    while (text.size() % 4 != 0) text.push_back(' ');
-    const std::string bin(r.bin);
-    std::string out;
-    auto u32 = [&](std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
-    u32(kGlbMagic);
-    u32(2);
-    u32(static_cast<std::uint32_t>(28 + text.size() + bin.size()));
-    u32(static_cast<std::uint32_t>(text.size()));
-    u32(kGlbChunkJson);
-    out += text;
-    u32(static_cast<std::uint32_t>(bin.size()));
-    u32(kGlbChunkBin);
-    out += bin;
-    return testing::validate_glb(out).problems;
-  };
-  EXPECT_TRUE(repack(r.json).empty());
-  nlohmann::json d = r.json;
-  const std::size_t tongue_mesh = d["nodes"][index_of(Part::tongue)]["mesh"].get<std::size_t>();
-  d["meshes"][tongue_mesh]["weights"].push_back(0.0);
-  EXPECT_FALSE(repack(d).empty()) << "weights length != targets";
-  d = r.json;
-  d["accessors"][d["animations"][0]["samplers"][0]["output"].get<std::size_t>()]["count"] = 6;
-  EXPECT_FALSE(repack(d).empty()) << "output count != input count x targets";
-  d = r.json;
-  const std::size_t t1 = d["meshes"][tongue_mesh]["primitives"][0]["targets"][1]["POSITION"].get<std::size_t>();
-  d["accessors"][t1]["max"][2] = 5.0;
-  EXPECT_FALSE(repack(d).empty()) << "target max != data";
-  d = r.json;
-  d["accessors"][0]["min"][0] = -1e9;
-  EXPECT_FALSE(repack(d).empty()) << "POSITION min != data";
-}
-
 // A glb around a given JSON text (and an optional BIN chunk).
 std::string glb_with_json(std::string text, const std::string& bin = std::string(16, '\0')) {
   while (text.size() % 4 != 0) text.push_back(' ');
@@ -210,6 +170,30 @@ std::string glb_with_json(std::string text, const std::string& bin = std::string
   u32(kGlbChunkBin);
   out += bin;
   return out;
+}
+
+TEST(AnimatedGlb, ValidatorCatchesBadMorphData) {
+  auto bytes = write_animated_glb(head(), small_clip());
+  ASSERT_TRUE(bytes.has_value());
+  testing::GlbReport r = testing::validate_glb(*bytes);
+  ASSERT_TRUE(r.problems.empty());
+  // Re-pack the JSON with one change and check the validator objects.
+  auto repack = [&](const nlohmann::json& doc) { return testing::validate_glb(glb_with_json(doc.dump(), std::string(r.bin))).problems; };
+  EXPECT_TRUE(repack(r.json).empty());
+  nlohmann::json d = r.json;
+  const std::size_t tongue_mesh = d["nodes"][index_of(Part::tongue)]["mesh"].get<std::size_t>();
+  d["meshes"][tongue_mesh]["weights"].push_back(0.0);
+  EXPECT_FALSE(repack(d).empty()) << "weights length != targets";
+  d = r.json;
+  d["accessors"][d["animations"][0]["samplers"][0]["output"].get<std::size_t>()]["count"] = 6;
+  EXPECT_FALSE(repack(d).empty()) << "output count != input count x targets";
+  d = r.json;
+  const std::size_t t1 = d["meshes"][tongue_mesh]["primitives"][0]["targets"][1]["POSITION"].get<std::size_t>();
+  d["accessors"][t1]["max"][2] = 5.0;
+  EXPECT_FALSE(repack(d).empty()) << "target max != data";
+  d = r.json;
+  d["accessors"][0]["min"][0] = -1e9;
+  EXPECT_FALSE(repack(d).empty()) << "POSITION min != data";
 }
 
 std::string one_tongue(const std::string& accessor, const std::string& view = R"({"buffer":0,"byteOffset":0,"byteLength":16})") {
