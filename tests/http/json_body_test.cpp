@@ -52,25 +52,21 @@ TEST(JsonBody, BracketsInsideStringsDoNotCount) {
   EXPECT_EQ(find_nesting_over(R"(["\\"],[[[)", 2), 9u);  // an escaped backslash does not escape the quote
 }
 
-TEST(JsonBody, MalformedJsonNamesTheBytePosition) {
-  const auto parsed = parse_json_body(json_request(R"({"a": tru})"));
-  ASSERT_FALSE(parsed.has_value());
+// A 400 "malformed_json" whose detail says detail_part.
+void expect_malformed(const std::string& request_body, const std::string& detail_part) {
+  const auto parsed = parse_json_body(json_request(request_body));
+  ASSERT_FALSE(parsed.has_value()) << request_body;
   EXPECT_EQ(parsed.error().status, 400);
   const auto body = nlohmann::json::parse(parsed.error().body);
   EXPECT_EQ(body.at("error"), "malformed_json");
-  EXPECT_NE(body.at("detail").get<std::string>().find("byte 10"), std::string::npos) << body.dump();
+  EXPECT_NE(body.at("detail").get<std::string>().find(detail_part), std::string::npos) << body.dump();
 }
+
+TEST(JsonBody, MalformedJsonNamesTheBytePosition) { expect_malformed(R"({"a": tru})", "byte 10"); }
 
 // Found by fuzz/json_body_fuzz.cpp: nlohmann reports "1e400" as out_of_range 406, which escaped parse_json_body
 // (it caught parse_error only) and became a 500.
-TEST(JsonBody, NumberBeyondDoubleIs400) {
-  const auto parsed = parse_json_body(json_request(R"({"speed": [1, -1e400]})"));
-  ASSERT_FALSE(parsed.has_value());
-  EXPECT_EQ(parsed.error().status, 400);
-  const auto body = nlohmann::json::parse(parsed.error().body);
-  EXPECT_EQ(body.at("error"), "malformed_json");
-  EXPECT_NE(body.at("detail").get<std::string>().find("outside the range of a double"), std::string::npos) << body.dump();
-}
+TEST(JsonBody, NumberBeyondDoubleIs400) { expect_malformed(R"({"speed": [1, -1e400]})", "outside the range of a double"); }
 
 }  // namespace
 }  // namespace fayin::http
