@@ -3,11 +3,11 @@
 set(FAYIN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder beside the project")
 
 # The support every test may use, compiled once: paths (the only source that knows the clone's folder, so
-# that the test objects are the same in every clone), run_command, a temporary directory per test (TempDirTest)
+# that the test objects are the same in every clone), run_command, read_file, a temporary directory per test (TempDirTest)
 # and a real `fayin serve` to talk to.
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
-add_library(fayin_test_support STATIC support/paths.cpp support/run_command.cpp support/temp_dir.cpp server/server_process.cpp)
+add_library(fayin_test_support STATIC support/paths.cpp support/read_file.cpp support/run_command.cpp support/temp_dir.cpp server/server_process.cpp)
 target_include_directories(fayin_test_support PUBLIC "${PROJECT_SOURCE_DIR}/tests")
 target_compile_definitions(fayin_test_support PRIVATE
   FAYIN_TEST_SHARED_DIR="${FAYIN_SHARED_DIR}"

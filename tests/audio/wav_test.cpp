@@ -3,6 +3,7 @@
 // messages, are pinned through records::check_wav in tests/records/wav_test.cpp); the writer writes only what the
 // reader reads.
 #include "audio/wav.hpp"
+#include "support/read_file.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -28,11 +29,6 @@ Audio test_tone() {
 }
 
 std::string temp_path(const std::string& name) { return (std::filesystem::path(::testing::TempDir()) / ("fayin_wav_" + name)).string(); }
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 void spit(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes; }
 
@@ -81,7 +77,7 @@ TEST(Wav, WriteThenReadRoundTripsByteExact) {
   const Audio audio = test_tone();
   const std::string path = temp_path("roundtrip.wav");
   ASSERT_TRUE(write_wav(path, audio));
-  const std::string bytes = slurp(path);
+  const std::string bytes = ::fayin::testing::read_file(path);
   EXPECT_EQ(bytes, encode_wav(audio));
 
   const auto back = read_wav(path);

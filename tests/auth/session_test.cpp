@@ -7,14 +7,10 @@
 
 #include "auth/token.hpp"
 #include "auth_fixture.hpp"
+#include "support/read_file.hpp"
 
 namespace fayin::auth {
 namespace {
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 class SessionTest : public AuthTest {
  protected:
@@ -109,7 +105,7 @@ TEST_F(SessionTest, TokensExistInTheStoreOnlyAsHashes) {
   for (const NewSession& s : sessions)
     EXPECT_EQ(count("SELECT count(*) FROM sessions WHERE token_hash = '" + token_hash(s.token) + "'"), 1);
   // Nor anywhere in the files: the database and its write-ahead log.
-  const std::string bytes = slurp(path()) + slurp(path().string() + "-wal");
+  const std::string bytes = ::fayin::testing::read_file(path()) + ::fayin::testing::read_file(path().string() + "-wal");
   ASSERT_NE(bytes.find(token_hash(sessions[0].token)), std::string::npos) << "the scan reads the stored rows";
   for (const NewSession& s : sessions) EXPECT_EQ(bytes.find(s.token), std::string::npos);
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "audio/wav.hpp"
+#include "support/read_file.hpp"
 #include "support/run_command.hpp"
 #include "support/temp_dir.hpp"
 #include "synth/sensors.hpp"
@@ -133,10 +134,7 @@ TEST_F(CliTest, SynthSvgIsAPlotNamingTheEstimate) {
   const auto out = (dir_ / "zhi.svg").string();
   const auto r = fayin({"synth", "zhī", "--format", "svg", "--out", out, "--db", db()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::ifstream in(out);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string svg = buffer.str();
+  const std::string svg = testing::read_file(out);
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("ENGINEERING ESTIMATES"), std::string::npos);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);

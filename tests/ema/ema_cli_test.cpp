@@ -43,7 +43,7 @@ TEST(EmaCli, ImportAndEvalMocha) {
   EXPECT_NE(eval.out.find("fsew0_001"), std::string::npos);
   EXPECT_NE(eval.out.find("T1.x"), std::string::npos);
   EXPECT_EQ(eval.out.find("L1.x"), std::string::npos);  // MOCHA has no lip corners
-  const std::string svg = slurp(plot);
+  const std::string svg = read_file(plot);
   EXPECT_EQ(svg.rfind("<svg xmlns=", 0), 0u);
   EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
@@ -60,7 +60,7 @@ TEST(EmaCli, BadInputsExitTwoWithOneLine) {
   const std::string db = scratch("bad.db").string();
   const std::string truncated = scratch("cut.pos").string();
   {
-    std::string bytes = slurp(shared_ema() / "artk-format-fixtures" / "ag500.pos");
+    std::string bytes = read_file(shared_ema() / "artk-format-fixtures" / "ag500.pos");
     std::ofstream(truncated, std::ios::binary) << bytes.substr(0, 1000);
   }
   auto bad = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "x", truncated});
@@ -127,8 +127,8 @@ TEST(EmaCli, EvalTableWidensToTheLongestUtteranceName) {
   const std::filesystem::path dir = scratch("wide");
   std::filesystem::create_directories(dir);
   const std::string stem = "an_utterance_name_longer_than_sixteen";
-  std::ofstream(dir / (stem + ".pos"), std::ios::binary) << slurp(shared_ema() / "ag501-greek" / "0021.pos");
-  std::ofstream(dir / (stem + "-tags.txt"), std::ios::binary) << slurp(shared_ema() / "ag501-greek" / "0021-tags.txt");
+  std::ofstream(dir / (stem + ".pos"), std::ios::binary) << read_file(shared_ema() / "ag501-greek" / "0021.pos");
+  std::ofstream(dir / (stem + "-tags.txt"), std::ios::binary) << read_file(shared_ema() / "ag501-greek" / "0021-tags.txt");
   auto imported = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "w", "--manifest",
                                                                  manifest("ag501-greek.json"), (dir / (stem + ".pos")).string()});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
@@ -151,7 +151,7 @@ TEST(EmaCli, FittedPlotShowsTheFoldThatPredictedTheRecording) {
   std::filesystem::remove(db);
   const std::filesystem::path dir = scratch("folds");
   std::filesystem::create_directories(dir);
-  const std::string mat = slurp(shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat");
+  const std::string mat = read_file(shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat");
   std::ofstream(dir / "a.mat", std::ios::binary) << mat;
   std::ofstream(dir / "b.mat", std::ios::binary) << mat;
   auto imported =
@@ -163,7 +163,7 @@ TEST(EmaCli, FittedPlotShowsTheFoldThatPredictedTheRecording) {
                           {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--utterance", "b", "--plot", plot});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_NE(eval.out.find("leave-one-recording-out"), std::string::npos) << eval.out;
-  const std::string svg = slurp(plot);
+  const std::string svg = read_file(plot);
   EXPECT_NE(svg.find("dominance of fold 2 shown"), std::string::npos);  // b is recording 2, predicted by fold 2
 }
 
@@ -194,8 +194,8 @@ TEST(EmaCli, RecordingCutAtLineBoundaryExitsTwoNamingTheLabelLine) {
   const std::filesystem::path cut_dir = scratch("cut_mocha");
   std::filesystem::create_directories(cut_dir);
   const std::string ema = (cut_dir / "fsew0_001.ema").string();
-  std::ofstream(ema, std::ios::binary) << first_lines(slurp(dir / "fsew0_001.ema"), 400);  // `head -n 400`
-  std::ofstream(cut_dir / "fsew0_001.lab", std::ios::binary) << slurp(dir / "fsew0_001.lab");
+  std::ofstream(ema, std::ios::binary) << first_lines(read_file(dir / "fsew0_001.ema"), 400);  // `head -n 400`
+  std::ofstream(cut_dir / "fsew0_001.lab", std::ios::binary) << read_file(dir / "fsew0_001.lab");
   auto cut = run_command(::fayin::testing::fayin_binary(),
                          {"import", "--db", db, "--speaker", "cut", "--manifest", manifest("mocha-fsew0.json"), ema});
   EXPECT_EQ(cut.exit_code, 2);
@@ -205,7 +205,7 @@ TEST(EmaCli, RecordingCutAtLineBoundaryExitsTwoNamingTheLabelLine) {
             "0.798 s (400 frames; the recording is cut short)\n");
   expect_nothing_imported(db, "cut");
   // The whole file (labels' trailing silence runs 0.27 s past the data) still imports.
-  std::ofstream(ema, std::ios::binary) << slurp(dir / "fsew0_001.ema");
+  std::ofstream(ema, std::ios::binary) << read_file(dir / "fsew0_001.ema");
   auto whole = run_command(::fayin::testing::fayin_binary(),
                            {"import", "--db", db, "--speaker", "cut", "--manifest", manifest("mocha-fsew0.json"), ema});
   EXPECT_EQ(whole.exit_code, 0) << whole.err;
@@ -219,7 +219,7 @@ TEST(EmaCli, NonFiniteCoordinateExitsTwoNamingLineOrByte) {
     const auto dir = shared_ema() / "mocha-timit-fsew0";
     const std::filesystem::path nan_dir = scratch("nan_mocha");
     std::filesystem::create_directories(nan_dir);
-    std::string text = slurp(dir / "fsew0_001.ema");
+    std::string text = read_file(dir / "fsew0_001.ema");
     std::size_t at = 0;
     for (int i = 0; i < 9; ++i) at = text.find('\n', at) + 1;
     std::size_t token = at;
@@ -227,7 +227,7 @@ TEST(EmaCli, NonFiniteCoordinateExitsTwoNamingLineOrByte) {
     const std::size_t token_end = text.find_first_of(" \t\n", token);
     text.replace(token, token_end - token, "nan");
     std::ofstream(nan_dir / "fsew0_001.ema", std::ios::binary) << text;
-    std::ofstream(nan_dir / "fsew0_001.lab", std::ios::binary) << slurp(dir / "fsew0_001.lab");
+    std::ofstream(nan_dir / "fsew0_001.lab", std::ios::binary) << read_file(dir / "fsew0_001.lab");
     auto r = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "nan", "--manifest",
                                                             manifest("mocha-fsew0.json"), (nan_dir / "fsew0_001.ema").string()});
     EXPECT_EQ(r.exit_code, 2);
@@ -237,11 +237,11 @@ TEST(EmaCli, NonFiniteCoordinateExitsTwoNamingLineOrByte) {
     const auto dir = shared_ema() / "ag501-greek";
     const std::filesystem::path inf_dir = scratch("inf_ag501");
     std::filesystem::create_directories(inf_dir);
-    std::string bytes = slurp(dir / "0021.pos");
+    std::string bytes = read_file(dir / "0021.pos");
     const auto inf = std::bit_cast<std::uint32_t>(std::numeric_limits<float>::infinity());
     std::memcpy(bytes.data() + 3650, &inf, 4);  // little-endian host, as the file
     std::ofstream(inf_dir / "0021.pos", std::ios::binary) << bytes;
-    std::ofstream(inf_dir / "0021-tags.txt", std::ios::binary) << slurp(dir / "0021-tags.txt");
+    std::ofstream(inf_dir / "0021-tags.txt", std::ios::binary) << read_file(dir / "0021-tags.txt");
     auto r = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "nan", "--manifest",
                                                             manifest("ag501-greek.json"), (inf_dir / "0021.pos").string()});
     EXPECT_EQ(r.exit_code, 2);
@@ -268,7 +268,7 @@ TEST(EmaCli, TruncatedMatFileExitsTwoNamingTheElement) {
   FAYIN_REQUIRE_SHARED_EMA();
   const std::string db = scratch("cut_mat.db").string();
   std::filesystem::remove(db);
-  const std::string whole = slurp(shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat");
+  const std::string whole = read_file(shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat");
   ASSERT_EQ(whole.size(), 296445u);
   // One miCOMPRESSED element at byte 128 of 8 + 296309 bytes.
   const std::string cut = write_scratch("cut.mat", whole.substr(0, 200000));

@@ -2,6 +2,7 @@
 // Paths into ../shared/ema and the skip every test that needs it takes when it is absent.
 #include <gtest/gtest.h>
 #include "support/paths.hpp"
+#include "support/read_file.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -13,13 +14,6 @@ namespace fayin::testing {
 inline std::filesystem::path shared_ema() { return std::filesystem::path(::fayin::testing::shared_dir()) / "ema"; }
 
 inline bool have_shared_ema() { return std::filesystem::exists(shared_ema() / "artk-format-fixtures" / "ag500.pos"); }
-
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 }  // namespace fayin::testing
 

@@ -89,7 +89,7 @@ item []:
 
 TEST(Labels, CarstensTagPairsBracketSegments) {
   FAYIN_REQUIRE_SHARED_EMA();
-  auto got = read_labels(testing::slurp(testing::shared_ema() / "ag501-greek" / "0021-tags.txt"), "0021-tags.txt",
+  auto got = read_labels(testing::read_file(testing::shared_ema() / "ag501-greek" / "0021-tags.txt"), "0021-tags.txt",
                          LabelFormat::carstens_tags, "", {"a", "b", "spala"});
   ASSERT_TRUE(got) << got.error().message;
   ASSERT_EQ(got->size(), 8u);
@@ -102,8 +102,8 @@ TEST(Labels, CarstensTagPairsBracketSegments) {
 
 TEST(Labels, RealMochaLabel) {
   FAYIN_REQUIRE_SHARED_EMA();
-  auto got =
-      read_labels(testing::slurp(testing::shared_ema() / "mocha-timit-fsew0" / "fsew0_001.lab"), "fsew0_001.lab", LabelFormat::mocha_lab);
+  auto got = read_labels(testing::read_file(testing::shared_ema() / "mocha-timit-fsew0" / "fsew0_001.lab"), "fsew0_001.lab",
+                         LabelFormat::mocha_lab);
   ASSERT_TRUE(got) << got.error().message;
   ASSERT_EQ(got->size(), 18u);
   EXPECT_EQ((*got)[3].label, "dh");

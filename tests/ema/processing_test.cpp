@@ -20,14 +20,14 @@ using synth::Sensor;
 std::string manifest_path(const std::string& name) { return std::string(::fayin::testing::source_dir()) + "/data/manifests/" + name; }
 
 Manifest project_manifest(const std::string& name) {
-  auto m = parse_manifest(testing::slurp(manifest_path(name)), name);
+  auto m = parse_manifest(testing::read_file(manifest_path(name)), name);
   EXPECT_TRUE(m) << (m ? "" : m.error().message);
   return m ? *m : Manifest{};
 }
 
 TEST(Manifest, ProjectManifestsParse) {
   for (const char* name : {"mocha-fsew0.json", "haskins-f01.json", "ag501-greek.json"}) {
-    auto m = parse_manifest(testing::slurp(manifest_path(name)), name);
+    auto m = parse_manifest(testing::read_file(manifest_path(name)), name);
     ASSERT_TRUE(m) << m.error().message;
     EXPECT_TRUE(m->head_corrected) << name;
   }

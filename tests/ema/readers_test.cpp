@@ -15,8 +15,8 @@
 namespace fayin::ema {
 namespace {
 
+using testing::read_file;
 using testing::shared_ema;
-using testing::slurp;
 
 std::vector<std::byte> bytes_of(const std::string& s) {
   std::vector<std::byte> b(s.size());
@@ -24,14 +24,14 @@ std::vector<std::byte> bytes_of(const std::string& s) {
   return b;
 }
 
-std::vector<std::byte> file(const std::string& dir, const std::string& name) { return bytes_of(slurp(shared_ema() / dir / name)); }
+std::vector<std::byte> file(const std::string& dir, const std::string& name) { return bytes_of(read_file(shared_ema() / dir / name)); }
 
 TEST(PosReader, Ag500ReproducesArtkExportByteExact) {
   FAYIN_REQUIRE_SHARED_EMA();
   auto pos = read_ag500_pos(file("artk-format-fixtures", "ag500.pos"), "ag500.pos");
   ASSERT_TRUE(pos) << pos.error().message;
   EXPECT_EQ(pos->frame_count(), 10u);
-  EXPECT_EQ(pos_text_export(*pos), slurp(shared_ema() / "artk-format-fixtures" / "ag500.txt"));
+  EXPECT_EQ(pos_text_export(*pos), read_file(shared_ema() / "artk-format-fixtures" / "ag500.txt"));
 }
 
 TEST(PosReader, Ag501ReproducesArtkExportByteExact) {
@@ -41,7 +41,7 @@ TEST(PosReader, Ag501ReproducesArtkExportByteExact) {
   EXPECT_EQ(pos->channels, 16);
   EXPECT_EQ(pos->sample_rate_hz, 250.0);
   EXPECT_EQ(pos->frame_count(), 10u);
-  EXPECT_EQ(pos_text_export(*pos), slurp(shared_ema() / "artk-format-fixtures" / "ag501.txt"));
+  EXPECT_EQ(pos_text_export(*pos), read_file(shared_ema() / "artk-format-fixtures" / "ag501.txt"));
 }
 
 TEST(PosReader, Ag501SweepSeeksToHeaderLength) {
@@ -83,7 +83,7 @@ TEST(EstReader, BinaryReproducesAsciiTwinByteExact) {
   FAYIN_REQUIRE_SHARED_EMA();
   auto bin = read_est_track(file("artk-format-fixtures", "esttrack.bin"), "esttrack.bin");
   ASSERT_TRUE(bin) << bin.error().message;
-  const std::string txt = slurp(shared_ema() / "artk-format-fixtures" / "esttrack.txt");
+  const std::string txt = read_file(shared_ema() / "artk-format-fixtures" / "esttrack.txt");
   auto ascii = read_est_track(bytes_of(txt), "esttrack.txt");
   ASSERT_TRUE(ascii) << ascii.error().message;
   EXPECT_EQ(bin->frame_count(), 10u);
@@ -98,7 +98,7 @@ TEST(EstReader, BinaryReproducesAsciiTwinByteExact) {
 
 TEST(EstReader, BigEndianEqualsLittleEndian) {
   FAYIN_REQUIRE_SHARED_EMA();
-  std::string s = slurp(shared_ema() / "artk-format-fixtures" / "esttrack.bin");
+  std::string s = read_file(shared_ema() / "artk-format-fixtures" / "esttrack.bin");
   const std::size_t order = s.find("ByteOrder 01");
   ASSERT_NE(order, std::string::npos);
   s.replace(order, 12, "ByteOrder 10");
@@ -153,7 +153,7 @@ TEST(MochaReader, ReadsTimeBreakAndTwentyChannels) {
   FAYIN_REQUIRE_SHARED_EMA();
   const std::vector<std::string> names = {"ui_x", "li_x", "ul_x", "ll_x", "tt_x", "ui_y", "li_y", "ul_y", "ll_y", "tt_y",
                                           "tb_x", "td_x", "v_x",  "****", "bn_x", "tb_y", "td_y", "v_y",  "****", "bn_y"};
-  auto t = read_est_columns(slurp(shared_ema() / "mocha-timit-fsew0" / "fsew0_001.ema"), "fsew0_001.ema", names);
+  auto t = read_est_columns(read_file(shared_ema() / "mocha-timit-fsew0" / "fsew0_001.ema"), "fsew0_001.ema", names);
   ASSERT_TRUE(t) << t.error().message;
   EXPECT_EQ(t->frame_count(), 966u);
   EXPECT_FLOAT_EQ(t->times_s.back(), 1.93f);

@@ -10,17 +10,11 @@
 #include <vector>
 
 #include "mesh/glb_validator.hpp"
+#include "support/read_file.hpp"
 #include "support/run_command.hpp"
 
 namespace fayin {
 namespace {
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 TEST(HeadExport, WritesAValidGlbTwiceTheSame) {
   const auto dir = std::filesystem::temp_directory_path() / ("fayin_head_export_" + std::to_string(::getpid()));
@@ -30,8 +24,8 @@ TEST(HeadExport, WritesAValidGlbTwiceTheSame) {
   const auto b =
       testing::run_command(::fayin::testing::fayin_binary(), {"head", "export", "--out", (dir / "b.glb").string(), "--head", "default"});
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  const std::string bytes = slurp(dir / "a.glb");
-  EXPECT_EQ(bytes, slurp(dir / "b.glb"));
+  const std::string bytes = testing::read_file(dir / "a.glb");
+  EXPECT_EQ(bytes, testing::read_file(dir / "b.glb"));
   EXPECT_TRUE(testing::validate_glb(bytes).problems.empty());
   const auto bad =
       testing::run_command(::fayin::testing::fayin_binary(), {"head", "export", "--out", (dir / "c.glb").string(), "--head", "nobody"});
@@ -43,7 +37,7 @@ TEST(HeadExport, WritesAValidGlbTwiceTheSame) {
                                                                             "makehuman", "--assets", assets.string()});
     EXPECT_EQ(mh.exit_code, 0) << mh.err;
     EXPECT_NE(mh.out.find("residual"), std::string::npos);
-    EXPECT_TRUE(testing::validate_glb(slurp(dir / "mh.glb")).problems.empty());
+    EXPECT_TRUE(testing::validate_glb(testing::read_file(dir / "mh.glb")).problems.empty());
   }
   std::filesystem::remove_all(dir);
 }

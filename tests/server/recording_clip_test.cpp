@@ -49,7 +49,7 @@ void import_mocha(const std::string& speaker, const std::string& manifest = mani
 
 // The recording as the importer reads it from the file (not from the server).
 ema::Recording read_mocha() {
-  auto manifest = ema::parse_manifest(slurp(manifest_path()), "mocha-fsew0.json");
+  auto manifest = ema::parse_manifest(read_file(manifest_path()), "mocha-fsew0.json");
   EXPECT_TRUE(manifest) << manifest.error().message;
   auto r = ema::load_recording(*manifest, mocha_file());
   EXPECT_TRUE(r) << r.error().message;
@@ -219,7 +219,7 @@ TEST(RecordingClip, ReimportingOtherDataChangesTheClipAndTheSameDataDoesNot) {
   EXPECT_EQ(json::parse(same.body)["id"], json::parse(a.body)["id"]);
 
   // Another static interval: another static frame, other displacements, another clip.
-  json manifest = json::parse(slurp(manifest_path()));
+  json manifest = json::parse(read_file(manifest_path()));
   manifest["static_interval_s"] = {0.0, 0.1};
   const std::filesystem::path other = server().dir() / "mocha-static-0.1.json";
   std::ofstream(other) << manifest.dump();

@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "server_process.hpp"
+#include "support/read_file.hpp"
 #include "support/test_bytes.hpp"
 
 namespace fayin::testing {
@@ -74,12 +75,7 @@ std::string lower(std::string s) {
   return s;
 }
 
-std::string server_log(const ServerProcess& s) {
-  std::ifstream in(s.dir() / "server.log");
-  std::stringstream text;
-  text << in.rdbuf();
-  return s.output() + text.str();
-}
+std::string server_log(const ServerProcess& s) { return s.output() + read_file(s.dir() / "server.log"); }
 
 // Staff, one clip, and a child of the teacher with records, a drill and an assignment; the names carry markup.
 struct World {

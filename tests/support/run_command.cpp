@@ -9,18 +9,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/read_file.hpp"
+
 namespace fayin::testing {
-namespace {
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
-
 CommandOutput run_command(const std::string& program, const std::vector<std::string>& args, const std::string& working_dir) {
   char pattern[] = "/tmp/fayin_cmd_XXXXXX";
   const std::filesystem::path dir = ::mkdtemp(pattern);
@@ -46,8 +37,8 @@ CommandOutput run_command(const std::string& program, const std::vector<std::str
   ::waitpid(pid, &status, 0);
   CommandOutput result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = slurp(out_path);
-  result.err = slurp(err_path);
+  result.out = read_file(out_path);
+  result.err = read_file(err_path);
   std::filesystem::remove_all(dir);
   return result;
 }

@@ -1,5 +1,6 @@
 #include "synth/speaker_table.hpp"
 #include "support/paths.hpp"
+#include "support/read_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,17 +10,10 @@
 namespace fayin::synth {
 namespace {
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 const std::string kTable = ::fayin::testing::source_dir() + "/data/default_speaker/targets.tsv";
 
 TEST(SpeakerTable, ProjectTableParsesWithRestAndDominance) {
-  auto speaker = parse_speaker_table(read(kTable), "targets.tsv");
+  auto speaker = parse_speaker_table(::fayin::testing::read_file(kTable), "targets.tsv");
   ASSERT_TRUE(speaker.has_value()) << speaker.error();
   EXPECT_EQ(speaker->targets.size(), 34u);
   EXPECT_DOUBLE_EQ(speaker->rest_mm(static_cast<int>(Sensor::upper_lip), 0), 12.0);
@@ -33,7 +27,7 @@ TEST(SpeakerTable, ProjectTableParsesWithRestAndDominance) {
 }
 
 TEST(SpeakerTable, RoundedVowelDrawsTheCornersTogetherSpreadVowelPullsThemApart) {
-  auto speaker = parse_speaker_table(read(kTable), "targets.tsv");
+  auto speaker = parse_speaker_table(::fayin::testing::read_file(kTable), "targets.tsv");
   ASSERT_TRUE(speaker.has_value());
   const auto r = static_cast<int>(Sensor::right_lip_corner);
   const auto l = static_cast<int>(Sensor::left_lip_corner);
@@ -46,12 +40,12 @@ TEST(SpeakerTable, RoundedVowelDrawsTheCornersTogetherSpreadVowelPullsThemApart)
 }
 
 TEST(SpeakerTable, ErrorsNameTheLineAndTheProblem) {
-  const std::string header = read(kTable).substr(0, read(kTable).find("\nrest"));
+  const std::string header = ::fayin::testing::read_file(kTable).substr(0, ::fayin::testing::read_file(kTable).find("\nrest"));
   auto short_row = parse_speaker_table(header + "\nrest\t-\t1\t2\n", "t.tsv");
   ASSERT_FALSE(short_row.has_value());
   EXPECT_NE(short_row.error().find("t.tsv: line 7: expected 24 fields, found 4"), std::string::npos) << short_row.error();
 
-  std::string bad = read(kTable);
+  std::string bad = ::fayin::testing::read_file(kTable);
   bad.replace(bad.find("\nb\tp\t0"), 6, "\nb\tp\tX");
   auto not_number = parse_speaker_table(bad, "t.tsv");
   ASSERT_FALSE(not_number.has_value());
