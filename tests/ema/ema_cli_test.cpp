@@ -22,18 +22,30 @@ std::filesystem::path scratch(const std::string& name) {
 
 std::string manifest(const std::string& name) { return std::string(::fayin::testing::source_dir()) + "/data/manifests/" + name; }
 
+// A store's path in the scratch directory, with no store there yet.
+std::string fresh_db(const std::string& name) {
+  const std::filesystem::path db = scratch(name);
+  std::filesystem::remove(db);
+  return db.string();
+}
+
+// `fayin import --db db --speaker speaker --manifest <the project's manifest_name> files...`.
+CommandOutput import_files(const std::string& db, const std::string& speaker, const std::string& manifest_name,
+                           const std::vector<std::string>& files) {
+  std::vector<std::string> args = {"import", "--db", db, "--speaker", speaker, "--manifest", manifest(manifest_name)};
+  args.insert(args.end(), files.begin(), files.end());
+  return run_command(::fayin::testing::fayin_binary(), args);
+}
+
 TEST(EmaCli, ImportAndEvalMocha) {
   FAYIN_REQUIRE_SHARED_EMA();
-  const std::string db = scratch("mocha.db").string();
-  std::filesystem::remove(db);
+  const std::string db = fresh_db("mocha.db");
   const std::string file = (shared_ema() / "mocha-timit-fsew0" / "fsew0_001.ema").string();
-  auto imported = run_command(::fayin::testing::fayin_binary(),
-                              {"import", "--db", db, "--speaker", "fsew0", "--manifest", manifest("mocha-fsew0.json"), file});
+  auto imported = import_files(db, "fsew0", "mocha-fsew0.json", {file});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   EXPECT_NE(imported.err.find("import: [########################] 1/1 fsew0_001.ema: 966 frames"), std::string::npos) << imported.err;
   EXPECT_NE(imported.out.find("not recorded (zero displacement, excluded from RMS): right_lip_corner, left_lip_corner"), std::string::npos);
-  auto again = run_command(::fayin::testing::fayin_binary(),
-                           {"import", "--db", db, "--speaker", "fsew0", "--manifest", manifest("mocha-fsew0.json"), file});
+  auto again = import_files(db, "fsew0", "mocha-fsew0.json", {file});
   ASSERT_EQ(again.exit_code, 0) << again.err;
 
   const std::string plot = scratch("fig3.svg").string();
@@ -82,11 +94,8 @@ TEST(EmaCli, BadInputsExitTwoWithOneLine) {
 
 TEST(EmaCli, HaskinsFittedReportsItsSplit) {
   FAYIN_REQUIRE_SHARED_EMA();
-  const std::string db = scratch("haskins.db").string();
-  std::filesystem::remove(db);
-  auto imported =
-      run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"),
-                                                     (shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat").string()});
+  const std::string db = fresh_db("haskins.db");
+  auto imported = import_files(db, "f01", "haskins-f01.json", {(shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat").string()});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   EXPECT_NE(imported.out.find("phone targets (arpabet)"), std::string::npos);
   auto eval =
@@ -99,11 +108,8 @@ TEST(EmaCli, HaskinsFittedReportsItsSplit) {
 
 TEST(EmaCli, EvalChecksThePlotPathBeforeEvaluatingAndNamesThePhoneSet) {
   FAYIN_REQUIRE_SHARED_EMA();
-  const std::string db = scratch("plot.db").string();
-  std::filesystem::remove(db);
-  auto imported =
-      run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "gr", "--manifest", manifest("ag501-greek.json"),
-                                                     (shared_ema() / "ag501-greek" / "0021.pos").string()});
+  const std::string db = fresh_db("plot.db");
+  auto imported = import_files(db, "gr", "ag501-greek.json", {(shared_ema() / "ag501-greek" / "0021.pos").string()});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   auto png = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "gr", "--plot", scratch("fig.png").string()});
   EXPECT_EQ(png.exit_code, 2);
@@ -122,15 +128,13 @@ TEST(EmaCli, EvalChecksThePlotPathBeforeEvaluatingAndNamesThePhoneSet) {
 
 TEST(EmaCli, EvalTableWidensToTheLongestUtteranceName) {
   FAYIN_REQUIRE_SHARED_EMA();
-  const std::string db = scratch("wide.db").string();
-  std::filesystem::remove(db);
+  const std::string db = fresh_db("wide.db");
   const std::filesystem::path dir = scratch("wide");
   std::filesystem::create_directories(dir);
   const std::string stem = "an_utterance_name_longer_than_sixteen";
   std::ofstream(dir / (stem + ".pos"), std::ios::binary) << read_file(shared_ema() / "ag501-greek" / "0021.pos");
   std::ofstream(dir / (stem + "-tags.txt"), std::ios::binary) << read_file(shared_ema() / "ag501-greek" / "0021-tags.txt");
-  auto imported = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "w", "--manifest",
-                                                                 manifest("ag501-greek.json"), (dir / (stem + ".pos")).string()});
+  auto imported = import_files(db, "w", "ag501-greek.json", {(dir / (stem + ".pos")).string()});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   auto text = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "w"});
   ASSERT_EQ(text.exit_code, 0) << text.err;
@@ -147,16 +151,13 @@ TEST(EmaCli, EvalTableWidensToTheLongestUtteranceName) {
 
 TEST(EmaCli, FittedPlotShowsTheFoldThatPredictedTheRecording) {
   FAYIN_REQUIRE_SHARED_EMA();
-  const std::string db = scratch("folds.db").string();
-  std::filesystem::remove(db);
+  const std::string db = fresh_db("folds.db");
   const std::filesystem::path dir = scratch("folds");
   std::filesystem::create_directories(dir);
   const std::string mat = read_file(shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat");
   std::ofstream(dir / "a.mat", std::ios::binary) << mat;
   std::ofstream(dir / "b.mat", std::ios::binary) << mat;
-  auto imported =
-      run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"),
-                                                     (dir / "a.mat").string(), (dir / "b.mat").string()});
+  auto imported = import_files(db, "f01", "haskins-f01.json", {(dir / "a.mat").string(), (dir / "b.mat").string()});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   const std::string plot = (dir / "b.svg").string();
   auto eval = run_command(::fayin::testing::fayin_binary(),
@@ -189,15 +190,13 @@ void expect_nothing_imported(const std::string& db, const std::string& speaker) 
 TEST(EmaCli, RecordingCutAtLineBoundaryExitsTwoNamingTheLabelLine) {
   FAYIN_REQUIRE_SHARED_EMA();
   const auto dir = shared_ema() / "mocha-timit-fsew0";
-  const std::string db = scratch("cut_mocha.db").string();
-  std::filesystem::remove(db);
+  const std::string db = fresh_db("cut_mocha.db");
   const std::filesystem::path cut_dir = scratch("cut_mocha");
   std::filesystem::create_directories(cut_dir);
   const std::string ema = (cut_dir / "fsew0_001.ema").string();
   std::ofstream(ema, std::ios::binary) << first_lines(read_file(dir / "fsew0_001.ema"), 400);  // `head -n 400`
   std::ofstream(cut_dir / "fsew0_001.lab", std::ios::binary) << read_file(dir / "fsew0_001.lab");
-  auto cut = run_command(::fayin::testing::fayin_binary(),
-                         {"import", "--db", db, "--speaker", "cut", "--manifest", manifest("mocha-fsew0.json"), ema});
+  auto cut = import_files(db, "cut", "mocha-fsew0.json", {ema});
   EXPECT_EQ(cut.exit_code, 2);
   // 400 frames at 500 Hz end at 0.798 s; line 10 "0.75 0.92 ii" is the first speech label past them.
   EXPECT_EQ(cut.err,
@@ -206,15 +205,13 @@ TEST(EmaCli, RecordingCutAtLineBoundaryExitsTwoNamingTheLabelLine) {
   expect_nothing_imported(db, "cut");
   // The whole file (labels' trailing silence runs 0.27 s past the data) still imports.
   std::ofstream(ema, std::ios::binary) << read_file(dir / "fsew0_001.ema");
-  auto whole = run_command(::fayin::testing::fayin_binary(),
-                           {"import", "--db", db, "--speaker", "cut", "--manifest", manifest("mocha-fsew0.json"), ema});
+  auto whole = import_files(db, "cut", "mocha-fsew0.json", {ema});
   EXPECT_EQ(whole.exit_code, 0) << whole.err;
 }
 
 TEST(EmaCli, NonFiniteCoordinateExitsTwoNamingLineOrByte) {
   FAYIN_REQUIRE_SHARED_EMA();
-  const std::string db = scratch("nan.db").string();
-  std::filesystem::remove(db);
+  const std::string db = fresh_db("nan.db");
   {  // MOCHA ascii: tt_x is column 5 of 20 (token 7 of the row); line 10 = frame 9.
     const auto dir = shared_ema() / "mocha-timit-fsew0";
     const std::filesystem::path nan_dir = scratch("nan_mocha");
@@ -228,8 +225,7 @@ TEST(EmaCli, NonFiniteCoordinateExitsTwoNamingLineOrByte) {
     text.replace(token, token_end - token, "nan");
     std::ofstream(nan_dir / "fsew0_001.ema", std::ios::binary) << text;
     std::ofstream(nan_dir / "fsew0_001.lab", std::ios::binary) << read_file(dir / "fsew0_001.lab");
-    auto r = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "nan", "--manifest",
-                                                            manifest("mocha-fsew0.json"), (nan_dir / "fsew0_001.ema").string()});
+    auto r = import_files(db, "nan", "mocha-fsew0.json", {(nan_dir / "fsew0_001.ema").string()});
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_EQ(r.err, "fayin: ema: fsew0_001.ema: line 10: frame 9 channel tt: expected a finite number\n");
   }
@@ -242,8 +238,7 @@ TEST(EmaCli, NonFiniteCoordinateExitsTwoNamingLineOrByte) {
     std::memcpy(bytes.data() + 3650, &inf, 4);  // little-endian host, as the file
     std::ofstream(inf_dir / "0021.pos", std::ios::binary) << bytes;
     std::ofstream(inf_dir / "0021-tags.txt", std::ios::binary) << read_file(dir / "0021-tags.txt");
-    auto r = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "nan", "--manifest",
-                                                            manifest("ag501-greek.json"), (inf_dir / "0021.pos").string()});
+    auto r = import_files(db, "nan", "ag501-greek.json", {(inf_dir / "0021.pos").string()});
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_EQ(r.err, "fayin: ema: 0021.pos: byte 3650: frame 7 channel 5: expected a finite number\n");
   }
@@ -266,19 +261,16 @@ TEST(EmaCli, DirectoryAsInputOrManifestExitsTwo) {
 
 TEST(EmaCli, TruncatedMatFileExitsTwoNamingTheElement) {
   FAYIN_REQUIRE_SHARED_EMA();
-  const std::string db = scratch("cut_mat.db").string();
-  std::filesystem::remove(db);
+  const std::string db = fresh_db("cut_mat.db");
   const std::string whole = read_file(shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat");
   ASSERT_EQ(whole.size(), 296445u);
   // One miCOMPRESSED element at byte 128 of 8 + 296309 bytes.
   const std::string cut = write_scratch("cut.mat", whole.substr(0, 200000));
-  auto r = run_command(::fayin::testing::fayin_binary(),
-                       {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"), cut});
+  auto r = import_files(db, "f01", "haskins-f01.json", {cut});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "fayin: ema: cut.mat: byte 128: truncated element (expected 296445 bytes, file has 200000)\n");
   const std::string header_only = write_scratch("header.mat", whole.substr(0, 100));
-  auto h = run_command(::fayin::testing::fayin_binary(),
-                       {"import", "--db", db, "--speaker", "f01", "--manifest", manifest("haskins-f01.json"), header_only});
+  auto h = import_files(db, "f01", "haskins-f01.json", {header_only});
   EXPECT_EQ(h.exit_code, 2);
   EXPECT_EQ(h.err, "fayin: ema: header.mat: byte 0: truncated header (expected 128 bytes, file has 100)\n");
   expect_nothing_imported(db, "f01");
