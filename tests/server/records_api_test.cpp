@@ -56,8 +56,8 @@ std::int64_t id_of(const HttpResult& r, const char* key) {
 }
 
 // The staff of the clinic and one child signed in on its device; made once for the process.
-struct Clinic {
-  std::string admin, teacher, other_teacher, rater;
+struct Clinic : StaffSessions {
+  explicit Clinic(StaffSessions staff) : StaffSessions(std::move(staff)) {}
   std::int64_t teacher_id = 0, other_teacher_id = 0, rater_id = 0;
 };
 
@@ -67,11 +67,7 @@ std::int64_t user_id(const std::string& cookie) {
 
 const Clinic& clinic() {
   static const Clinic c = [] {
-    Clinic made;
-    made.admin = sign_in_staff(server(), "admin", "rec.admin");
-    made.teacher = sign_in_staff(server(), "teacher", "rec.teacher");
-    made.other_teacher = sign_in_staff(server(), "teacher", "rec.other");
-    made.rater = sign_in_staff(server(), "rater", "rec.rater");
+    Clinic made(sign_in_staff_of(server(), "rec"));
     made.teacher_id = user_id(made.teacher);
     made.other_teacher_id = user_id(made.other_teacher);
     made.rater_id = user_id(made.rater);

@@ -78,8 +78,8 @@ std::string lower(std::string s) {
 std::string server_log(const ServerProcess& s) { return s.output() + read_file(s.dir() / "server.log"); }
 
 // Staff, one clip, and a child of the teacher with records, a drill and an assignment; the names carry markup.
-struct World {
-  std::string admin, teacher, other_teacher, rater;
+struct World : StaffSessions {
+  explicit World(StaffSessions staff) : StaffSessions(std::move(staff)) {}
   std::int64_t teacher_id = 0;
   std::string clip;
   double duration_s = 0;
@@ -91,11 +91,7 @@ constexpr const char* kDrillName = "zh & z <img src=x onerror=alert(1)>";
 
 const World& world() {
   static const World w = [] {
-    World m;
-    m.admin = sign_in_staff(server(), "admin", "render.admin");
-    m.teacher = sign_in_staff(server(), "teacher", "render.teacher");
-    m.other_teacher = sign_in_staff(server(), "teacher", "render.other");
-    m.rater = sign_in_staff(server(), "rater", "render.rater");
+    World m(sign_in_staff_of(server(), "render"));
     m.teacher_id = body_of(call("GET", "/api/v1/session", "", m.teacher))["user"]["id"].get<std::int64_t>();
     const json clip = body_of(call("POST", "/api/v1/clips", R"({"text":"zhi1 shi4"})", m.teacher));
     m.clip = clip.value("id", "");

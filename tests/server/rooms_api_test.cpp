@@ -36,19 +36,8 @@ HttpResult call(const std::string& method, const std::string& target, const std:
 
 json body_of(const HttpResult& r) { return json::parse(r.body, nullptr, false); }
 
-struct Staff {
-  std::string teacher, other_teacher, rater, admin;
-};
-
-const Staff& staff() {
-  static const Staff s = [] {
-    Staff made;
-    made.teacher = sign_in_staff(server(), "teacher", "room.teacher");
-    made.other_teacher = sign_in_staff(server(), "teacher", "room.other");
-    made.rater = sign_in_staff(server(), "rater", "room.rater");
-    made.admin = sign_in_staff(server(), "admin", "room.admin");
-    return made;
-  }();
+const StaffSessions& staff() {
+  static const StaffSessions s = sign_in_staff_of(server(), "room");
   return s;
 }
 
@@ -427,17 +416,12 @@ TEST(RoomsLifetime, IdleRoomsCloseFailedJoinsAreRateLimitedAndShutdownSays1001) 
   EXPECT_EQ(owner.ws().reason().code, websocket::close_code::going_away);
 }
 
-TEST(RoomsServeOptions, BadRoomTimesExitWithStatus2NamingTheOption) {
+TEST(RoomsServeOptions, BadRoomTimesExitWithStatus2AndOneLineNamingTheOption) {
   for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{{"--room-idle-minutes", "0"},
                                                                                     {"--room-idle-minutes", "1441"},
                                                                                     {"--room-idle-seconds", "-1"},
-                                                                                    {"--room-owner-grace-seconds", "0"}}) {
-    std::vector<std::string> full = {"serve", "--db", "/nonexistent-dir/never.db"};
-    full.insert(full.end(), args.begin(), args.end());
-    const CommandOutput r = run_command(::fayin::testing::fayin_binary(), full);
-    EXPECT_EQ(r.exit_code, 2) << args[0] << " " << r.err;
-    EXPECT_NE(r.err.find(args[0]), std::string::npos) << r.err;
-  }
+                                                                                    {"--room-owner-grace-seconds", "0"}})
+    expect_serve_refuses(args);
   const CommandOutput help = run_command(::fayin::testing::fayin_binary(), {"serve", "--help"});
   EXPECT_NE(help.out.find("--room-idle-minutes"), std::string::npos);
   EXPECT_EQ(help.out.find("--room-idle-seconds"), std::string::npos);  // a test's option

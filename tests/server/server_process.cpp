@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
@@ -207,6 +208,24 @@ std::string sign_in_staff(const ServerProcess& server, const std::string& role, 
     return "";
   }
   return cookie;
+}
+
+StaffSessions sign_in_staff_of(const ServerProcess& server, const std::string& prefix) {
+  StaffSessions made;
+  made.admin = sign_in_staff(server, "admin", prefix + ".admin");
+  made.teacher = sign_in_staff(server, "teacher", prefix + ".teacher");
+  made.other_teacher = sign_in_staff(server, "teacher", prefix + ".other");
+  made.rater = sign_in_staff(server, "rater", prefix + ".rater");
+  return made;
+}
+
+void expect_serve_refuses(const std::vector<std::string>& args) {
+  std::vector<std::string> full = {"serve", "--db", "/nonexistent-dir/never.db"};
+  full.insert(full.end(), args.begin(), args.end());
+  const CommandOutput r = run_command(::fayin::testing::fayin_binary(), full);
+  EXPECT_EQ(r.exit_code, 2) << args[0] << " " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(args[0]), std::string::npos) << r.err;
 }
 
 std::string raw_exchange(unsigned short port, const std::string& bytes, int timeout_ms) {

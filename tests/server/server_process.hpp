@@ -64,6 +64,17 @@ HttpResult http_request(unsigned short port, const std::string& method, const st
 inline constexpr const char* kTestPassword = "correct horse battery staple";
 std::string sign_in_staff(const ServerProcess& server, const std::string& role, const std::string& name);
 
+// The staff an API test signs in (as sign_in_staff does): an admin, two teachers and a rater, named
+// <prefix>.admin, <prefix>.teacher, <prefix>.other and <prefix>.rater; each the "name=value" of its session cookie.
+struct StaffSessions {
+  std::string admin, teacher, other_teacher, rater;
+};
+StaffSessions sign_in_staff_of(const ServerProcess& server, const std::string& prefix);
+
+// `fayin serve --db /nonexistent-dir/never.db` with args, which must be refused before the store is opened: exit
+// status 2 and one line on stderr naming the option, args[0].
+void expect_serve_refuses(const std::vector<std::string>& args);
+
 // The headers a browser on this server's page sends with the session: Cookie and Origin.
 Headers session_headers(const std::string& cookie);
 

@@ -478,14 +478,8 @@ TEST(ServeCommand, BadArgumentsExitWithStatus2AndOneLineNamingTheOption) {
                                              {"--max-queued-frames", "0"},
                                              {"--public-host", "evil example"},
                                              {"--trusted-proxy", "nonsense"},
-                                             {"--trusted-proxy", "10.0.0.1:80"}}) {
-    std::vector<std::string> full = {"serve", "--db", "/nonexistent-dir/never.db"};
-    full.insert(full.end(), args.begin(), args.end());
-    const CommandOutput r = run_command(::fayin::testing::fayin_binary(), full);
-    EXPECT_EQ(r.exit_code, 2) << args[0] << " " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(args[0]), std::string::npos) << r.err;
-  }
+                                             {"--trusted-proxy", "10.0.0.1:80"}})
+    expect_serve_refuses(args);
 }
 
 TEST(ServerShutdown, SigtermClosesViewersWithACloseFrameAndExitsCleanly) {
