@@ -1,8 +1,9 @@
 #pragma once
 // What the load programs (room_bench, soak) share: a `fayin serve` spawned on loopback with a fresh store, users
 // added with `fayin user add --password-stdin`, a blocking HTTP request, a WebSocket on its own strand, and the
-// server's CPU, RSS and open descriptors from /proc. stream_bench takes the /proc part (its server launcher and
-// its HTTP calls are asynchronous, for the first-frame timings, so they stay its own).
+// server's CPU, RSS and open descriptors from /proc, and the option parsers' number readers. stream_bench takes the
+// /proc part and the readers (its server launcher and its HTTP calls are asynchronous, for the first-frame timings,
+// so they stay its own).
 #include <fmt/format.h>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
@@ -24,6 +25,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <deque>
@@ -68,6 +70,21 @@ inline std::optional<double> whole_number(const std::string& s) {
     if (used != s.size()) return std::nullopt;
     return v;
   } catch (const std::exception&) { return std::nullopt; }
+}
+
+// The option parsers' readers of an option's value: a number, or a whole number in [lo, hi]. Anything else goes
+// to the program's usage() with a message naming the option; usage prints it and exits, so they return a value.
+using Usage = void (*)(const std::string& error);
+inline double number_option(const std::string& option, const std::string& value, Usage usage) {
+  const std::optional<double> v = whole_number(value);
+  if (!v) usage(fmt::format("{}: '{}' is not a number", option, value));
+  return v.value_or(0);
+}
+inline std::size_t whole_option(const std::string& option, const std::string& value, std::size_t lo, std::size_t hi, Usage usage) {
+  const double v = number_option(option, value, usage);
+  if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
+    usage(fmt::format("{}: must be {}-{}", option, lo, hi));
+  return static_cast<std::size_t>(v);
 }
 
 inline ProcSample sample_process(pid_t pid) {

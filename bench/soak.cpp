@@ -79,12 +79,6 @@ struct Options {
   std::exit(2);
 }
 
-double number(const std::string& s, const std::string& what) {
-  const std::optional<double> v = whole_number(s);
-  if (!v) usage(fmt::format("{}: '{}' is not a number", what, s));
-  return *v;
-}
-
 Options parse_options(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
@@ -96,16 +90,11 @@ Options parse_options(int argc, char** argv) {
     }
     if (i + 1 >= argc) usage(arg + " needs a value");
     const std::string value = argv[++i];
-    const auto whole = [&](std::size_t lo, std::size_t hi) {
-      const double v = number(value, arg);
-      if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
-        usage(fmt::format("{}: must be {}-{}", arg, lo, hi));
-      return static_cast<std::size_t>(v);
-    };
+    const auto whole = [&](std::size_t lo, std::size_t hi) { return whole_option(arg, value, lo, hi, usage); };
     if (arg == "--fayin")
       o.fayin = value;
     else if (arg == "--seconds") {
-      o.seconds = number(value, arg);
+      o.seconds = number_option(arg, value, usage);
       if (!(o.seconds >= 10 && o.seconds <= kMaxSeconds)) usage(fmt::format("--seconds must be in [10, {}]", kMaxSeconds));
     } else if (arg == "--viewers")
       o.viewers = whole(0, kMaxViewers);

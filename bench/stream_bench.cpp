@@ -107,12 +107,6 @@ long parse_long(const std::string& s, const char* what) {
   return static_cast<long>(*v);
 }
 
-double parse_double(const std::string& s, const char* what) {
-  const std::optional<double> v = fayin::bench::whole_number(s);
-  if (!v) usage(fmt::format("{}: '{}' is not a number", what, s));
-  return *v;
-}
-
 Options parse_options(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
@@ -141,12 +135,12 @@ Options parse_options(int argc, char** argv) {
       }
       if (o.viewers.empty()) usage("--viewers: empty list");
     } else if (arg == "--seconds") {
-      o.seconds = parse_double(value, "--seconds");
+      o.seconds = fayin::bench::number_option(arg, value, usage);
       if (!(o.seconds > 0 && o.seconds <= kMaxSeconds)) usage(fmt::format("--seconds must be in (0, {}]", kMaxSeconds));
     } else if (arg == "--text") {
       o.text = value;
     } else if (arg == "--fps") {
-      o.fps = parse_double(value, "--fps");
+      o.fps = fayin::bench::number_option(arg, value, usage);
       if (!(o.fps > 0 && o.fps <= 240)) usage("--fps must be in (0, 240]");
     } else if (arg == "--threads") {
       o.threads = static_cast<int>(parse_long(value, "--threads"));
