@@ -8,7 +8,9 @@
 #include <sstream>
 
 #include "audio/wav.hpp"
+#include "support/read_file.hpp"
 #include "support/run_command.hpp"
+#include "support/temp_dir.hpp"
 #include "synth/sensors.hpp"
 
 namespace fayin {
@@ -16,20 +18,10 @@ namespace {
 
 using testing::run_command;
 
-class CliTest : public ::testing::Test {
+class CliTest : public ::fayin::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("fayin_cli_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   testing::CommandOutput fayin(std::vector<std::string> args) { return run_command(::fayin::testing::fayin_binary(), args, dir_.string()); }
   std::string db() const { return (dir_ / "test.db").string(); }
-
-  std::filesystem::path dir_;
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -142,10 +134,7 @@ TEST_F(CliTest, SynthSvgIsAPlotNamingTheEstimate) {
   const auto out = (dir_ / "zhi.svg").string();
   const auto r = fayin({"synth", "zhī", "--format", "svg", "--out", out, "--db", db()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::ifstream in(out);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string svg = buffer.str();
+  const std::string svg = testing::read_file(out);
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("ENGINEERING ESTIMATES"), std::string::npos);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
