@@ -20,6 +20,8 @@
 namespace fayin::render {
 namespace {
 
+using testing::first_key_frame;
+using testing::first_key_time;
 using testing::is_background;
 using testing::make_clip;
 using testing::renderer;
@@ -179,15 +181,11 @@ int count_part(const Image& image, const Box& box, mesh::Part part) {
   return n;
 }
 
-double first_key_time(const stream::Clip& clip) { return clip.timeline.phonemes.front().key_s; }
-
 TEST(RenderCutaway, TheMidViewCapsTheTongueThePalateAndTheIncisorsInsideTheMouth) {
   FAYIN_REQUIRE_EGL();
-  auto clip = make_clip("zi1");
-  ASSERT_TRUE(clip);
   constexpr int w = 640, h = 480;
-  auto mid = renderer()->render_frame(*clip, first_key_time(*clip), View::mid, w, h);
-  ASSERT_TRUE(mid) << mid.error().message;
+  auto mid = first_key_frame("zi1", View::mid);
+  ASSERT_TRUE(mid);
   // The mouth: from the lips to the pharynx, from under the tongue to above the palate.
   const Box mouth = plane_box(w, h, -65, 15, -40, 25);
   ASSERT_GT((mouth.x1 - mouth.x0) * (mouth.y1 - mouth.y0), 50000);
@@ -211,11 +209,9 @@ TEST(RenderCutaway, TheMidViewCapsTheTongueThePalateAndTheIncisorsInsideTheMouth
 
 TEST(RenderCutaway, TheTonguesCutIsSolidFromItsFrontToItsBackEdge) {
   FAYIN_REQUIRE_EGL();
-  auto clip = make_clip("zi1");
-  ASSERT_TRUE(clip);
   constexpr int w = 640, h = 480;
-  auto mid = renderer()->render_frame(*clip, first_key_time(*clip), View::mid, w, h);
-  ASSERT_TRUE(mid) << mid.error().message;
+  auto mid = first_key_frame("zi1", View::mid);
+  ASSERT_TRUE(mid);
   // Rows through the tongue's body, well inside its rest outline (z -32 to +2).
   for (const float z_mm : {-20.0f, -12.0f, -5.0f}) {
     const int row = int(project(Camera::mid, w, h, {-30, 0, z_mm}).y());
@@ -240,11 +236,9 @@ TEST(RenderCutaway, TheTonguesCutIsSolidFromItsFrontToItsBackEdge) {
 
 TEST(RenderCutaway, TheVocalTractIsAirAndTheHeadAroundItFlesh) {
   FAYIN_REQUIRE_EGL();
-  auto clip = make_clip("zi1");
-  ASSERT_TRUE(clip);
   constexpr int w = 640, h = 480;
-  auto mid = renderer()->render_frame(*clip, first_key_time(*clip), View::mid, w, h);
-  ASSERT_TRUE(mid) << mid.error().message;
+  auto mid = first_key_frame("zi1", View::mid);
+  ASSERT_TRUE(mid);
   const auto pixel = [&](const Eigen::Vector2f& xz) { return project(Camera::mid, w, h, {xz.x(), 0, xz.y()}).cast<int>().eval(); };
   // Air (the background colour): above the tongue under the palate, in the nasal cavity, in the pharynx, and in
   // front of the face.
@@ -258,14 +252,10 @@ TEST(RenderCutaway, TheVocalTractIsAirAndTheHeadAroundItFlesh) {
 
 TEST(RenderCutaway, ZiAndZhiDifferAroundTheTongueTipAndOneTextAlwaysDrawsTheSame) {
   FAYIN_REQUIRE_EGL();
-  auto zi = make_clip("zī");
-  auto zhi = make_clip("zhī");
-  auto zi_again = make_clip("zī");
-  ASSERT_TRUE(zi && zhi && zi_again);
   constexpr int w = 640, h = 480;
-  auto a = renderer()->render_frame(*zi, first_key_time(*zi), View::mid, w, h);
-  auto b = renderer()->render_frame(*zhi, first_key_time(*zhi), View::mid, w, h);
-  auto a2 = renderer()->render_frame(*zi_again, first_key_time(*zi_again), View::mid, w, h);
+  auto a = first_key_frame("zī", View::mid);
+  auto b = first_key_frame("zhī", View::mid);
+  auto a2 = first_key_frame("zī", View::mid);
   ASSERT_TRUE(a && b && a2);
   EXPECT_EQ(a->rgba, a2->rgba) << "the same text drawn twice";
   // Where they differ: the whole tongue (its front most of all: the tip against the upper incisors for z, drawn back

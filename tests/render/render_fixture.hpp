@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "render/image.hpp"
@@ -80,5 +81,21 @@ inline int count_foreground(const Image& image, int x0, int y0, int x1, int y1) 
 }
 
 inline int count_foreground(const Image& image) { return count_foreground(image, 0, 0, image.width, image.height); }
+
+// The key time of a clip's first phoneme (its initial's: z, zh).
+inline double first_key_time(const stream::Clip& clip) { return clip.timeline.phonemes.front().key_s; }
+
+// text's clip (make_clip) drawn at its first phoneme's key frame in view, 640 x 480; nullopt, with the test
+// failed, when the clip or the drawing fails.
+inline std::optional<Image> first_key_frame(const std::string& text, View view) {
+  auto clip = make_clip(text);
+  if (!clip) return std::nullopt;
+  auto image = renderer()->render_frame(*clip, first_key_time(*clip), view, 640, 480);
+  if (!image) {
+    ADD_FAILURE() << text << ": " << image.error().message;
+    return std::nullopt;
+  }
+  return std::move(*image);
+}
 
 }  // namespace fayin::render::testing

@@ -18,6 +18,7 @@ namespace fayin::render {
 namespace {
 
 using testing::count_foreground;
+using testing::first_key_time;
 using testing::make_clip;
 using testing::renderer;
 
@@ -47,8 +48,6 @@ int count_tongue(const Image& image) {
     for (int x = 0; x < image.width; ++x) n += tongue_coloured(image, x, y) ? 1 : 0;
   return n;
 }
-
-double first_key_time(const stream::Clip& clip) { return clip.timeline.phonemes.front().key_s; }
 
 TEST(Renderer, EachViewDrawsTheHeadAndTheBothViewIsTheTwoSideBySide) {
   FAYIN_REQUIRE_EGL();
