@@ -23,6 +23,7 @@ const kDefaultSpeed = 0.5; // slow enough to follow the tongue, still recognisab
 const kPairScrubSteps = 1000; // the pair scrubber is a fraction of each clip, in thousandths
 // The midsagittal cutaway first: it shows the tongue, the palate and where they touch; front and side beside it.
 const kHeadViews = ['mid', 'front', 'side'];
+// Both heads have a stencil buffer in every view, so that pair mode's ghost is an outline in each (head_view.js).
 const kIgnoredStreamErrors = new Set(['not_playing']); // a pause that crossed the clip's end: harmless
 
 const ui = {};
@@ -58,7 +59,7 @@ async function init() {
   renderSessionBar(document.getElementById('session-bar'), session);
   document.getElementById('children-link').hidden = !['admin', 'teacher'].includes(session.user.role);
   wireControls();
-  const left = await Player.create(document.getElementById('views-a'), { views: kHeadViews });
+  const left = await Player.create(document.getElementById('views-a'), { views: kHeadViews, stencil: 'all' });
   new EpgGrid(document.getElementById('epg-a')).follow(left);
   app.heads.push(headOf(left, 'a'));
   watchPlayer(0);
@@ -526,7 +527,7 @@ function ensureRightPlayer() {
 }
 
 async function makeRightPlayer() {
-  const right = await Player.create(document.getElementById('views-b'), { views: kHeadViews });
+  const right = await Player.create(document.getElementById('views-b'), { views: kHeadViews, stencil: 'all' });
   new EpgGrid(document.getElementById('epg-b')).follow(right);
   app.heads.push(headOf(right, 'b'));
   watchPlayer(1);

@@ -28,6 +28,12 @@ const kViewSpecs = {
 // part's section, where a plane at the cut then draws (and clears the count for the next part). The stencil
 // meshes and caps live on a layer only the mid camera sees. Parts are capped in this order, later over earlier.
 const kCapLayer = 1;
+// The pair ghost (setGhost) is drawn as an outline through the stencil in the views that have a stencil buffer,
+// and as a flat see-through silhouette in the others: each view's camera sees one of these two layers. A stencil
+// buffer in every view costs frame rate in a software renderer (a room's three screens in the browser test drew
+// fewer frames and fell out of step), so only the mid view has one unless the page asks (HeadView.load).
+const kOutlineLayer = 2;
+const kSilhouetteLayer = 3;
 // The jaw is left uncapped: it is the largest part (a third of the head's triangles, drawn twice more per cap),
 // see-through by default, and the cut of the mandible says nothing about the sound.
 const kCapOrder = ['lower_teeth', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
@@ -56,6 +62,7 @@ const kDefaultOpacity = { jaw: 0.3 };
 // watch, is drawn a deeper red (linear RGB).
 const kColorOverrides = { tongue: [0.62, 0.1, 0.14] };
 const kGhostColor = 0x2f7de1; // blue: no part of the head is blue, so the other pronunciation stands out
+const kSilhouetteOpacity = 0.45;
 // The ghost is an outline this wide around the other head's part as the view sees it (0.8 mm is 4 px in the mid
 // view at 640x480): its inside is left to this head's own part, so the two never mix into one colour.
 const kGhostOutlineMm = 0.8;
@@ -64,13 +71,16 @@ const kGhostOutlineMm = 0.8;
 const kEmphasisColor = new THREE.Color(0xff6a00);
 
 export class HeadView {
-  // Loads the head glb and builds one canvas per view name (see kViewSpecs) inside container.
-  static async load(url, container, viewNames) {
+  // Loads the head glb and builds one canvas per view name (see kViewSpecs) inside container. stencil: 'mid'
+  // (a stencil buffer in the mid view only) or 'all' (every view: the pair ghost is an outline in each).
+  static async load(url, container, viewNames, { stencil = 'mid' } = {}) {
+    if (!['mid', 'all'].includes(stencil)) throw new Error(`head: stencil must be 'mid' or 'all', got '${stencil}'`);
     const gltf = await new GLTFLoader().loadAsync(url);
-    return new HeadView(gltf, container, viewNames);
+    return new HeadView(gltf, container, viewNames, stencil);
   }
 
-  constructor(gltf, container, viewNames) {
+  constructor(gltf, container, viewNames, stencil = 'mid') {
+    this.stencilAll = stencil === 'all';
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(kBackground);
     this.root = gltf.scene.getObjectByName('head');
@@ -127,14 +137,16 @@ export class HeadView {
     canvas.tabIndex = 0; // focusable, so the orbit controls' keys work and the focus outline shows
     container.appendChild(canvas);
     const mid = name === 'mid';
+    const stencil = mid || this.stencilAll;
     const camera = new THREE.PerspectiveCamera(kFovDeg, 1, 0.01, 5);
     if (mid) {
       camera.layers.enable(kCapLayer);
       this.addCaps();
     }
+    camera.layers.enable(stencil ? kOutlineLayer : kSilhouetteLayer);
     const controls = new OrbitControls(camera, canvas);
     controls.enableDamping = false; // damping needs a render loop running all the time
-    const view = { name, spec, canvas, renderer: null, mid, camera, controls, dirty: true };
+    const view = { name, spec, canvas, renderer: null, mid, stencil, camera, controls, dirty: true };
     controls.addEventListener('change', () => this.invalidate(view));
     this.placeCamera(view);
     view.resizeObserver = new ResizeObserver(() => this.resize(view));
@@ -227,7 +239,7 @@ export class HeadView {
   ensureRenderer(view) {
     if (view.renderer) return true;
     if (view.canvas.offsetParent === null) return false;
-    const renderer = new THREE.WebGLRenderer({ canvas: view.canvas, antialias: !softwareRendering(), stencil: true });
+    const renderer = new THREE.WebGLRenderer({ canvas: view.canvas, antialias: !softwareRendering(), stencil: view.stencil });
     renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
     if (view.mid) {
       // Keep y <= 0 (three.js cuts away the side the plane's normal points away from).
@@ -347,7 +359,7 @@ export class HeadView {
   setGhost(part, positions) {
     let ghost = this.ghosts.get(part);
     if (positions === null || positions === undefined) {
-      if (ghost) ghost.mask.visible = ghost.outline.visible = false;
+      if (ghost) for (const mesh of Object.values(ghost)) mesh.visible = false;
       this.invalidateAll();
       return;
     }
@@ -365,7 +377,7 @@ export class HeadView {
     const out = ghost.outline.geometry.attributes.position;
     for (let i = 0; i < positions.length; i++) out.array[i] = positions[i] + kGhostOutlineMm * n[i];
     out.needsUpdate = true;
-    ghost.mask.visible = ghost.outline.visible = true;
+    for (const mesh of Object.values(ghost)) mesh.visible = true;
     this.invalidateAll();
   }
 
@@ -373,7 +385,8 @@ export class HeadView {
   // surface for a pixel: the same frame draws the same pixels every time): the part as given marks its pixels in
   // the stencil (both faces: the mid view's cut leaves it open); the part grown by kGhostOutlineMm then draws in
   // blue where nothing is marked, which is a band around the part's silhouette. The mid view's caps leave the
-  // stencil clear before them.
+  // stencil clear before them. Views without a stencil buffer see a third: the part as a flat see-through blue
+  // silhouette, its front faces only.
   createGhost(part) {
     const source = this.mesh(part);
     const surface = () => {
@@ -390,13 +403,19 @@ export class HeadView {
     const outline = new THREE.Mesh(surface(), new THREE.MeshBasicMaterial({
       ...flat, color: kGhostColor, stencilRef: 1, stencilFunc: THREE.NotEqualStencilFunc,
     }));
-    for (const [mesh, name, order] of [[mask, 'mask', 0], [outline, 'outline', 1]]) {
+    const silhouette = new THREE.Mesh(mask.geometry, new THREE.MeshBasicMaterial({
+      color: kGhostColor, transparent: true, opacity: kSilhouetteOpacity, depthWrite: false, depthTest: false,
+      side: THREE.FrontSide,
+    }));
+    for (const [mesh, name, order, layer] of [[mask, 'mask', 0, kOutlineLayer], [outline, 'outline', 1, kOutlineLayer],
+      [silhouette, 'silhouette', 2, kSilhouetteLayer]]) {
       mesh.name = `${part}_ghost_${name}`;
-      mesh.renderOrder = kGhostRenderOrder + 2 * this.ghosts.size + order;
+      mesh.renderOrder = kGhostRenderOrder + 3 * this.ghosts.size + order;
+      mesh.layers.set(layer);
       mesh.frustumCulled = false;
       source.parent.add(mesh);
     }
-    const ghost = { mask, outline };
+    const ghost = { mask, outline, silhouette };
     this.ghosts.set(part, ghost);
     return ghost;
   }

@@ -34,9 +34,10 @@ const kLiveStates = new Set(['playing', 'paused']);
 export class Player extends EventTarget {
   // container: the element the view canvases go into. Resolves once the head is loaded and drawn at rest.
   // patches: draw the palate contacts as patches on the roof in a mid view (HeadView.setElectrodes).
-  static async create(container, { speaker = 'default', views = ['front', 'side'], fps = 60, patches = true } = {}) {
+  // stencil: HeadView.load's ('mid', or 'all' for a page whose pair ghost is an outline in every view).
+  static async create(container, { speaker = 'default', views = ['front', 'side'], fps = 60, patches = true, stencil = 'mid' } = {}) {
     await decoderReady();
-    const view = await HeadView.load(`/api/v1/heads/${encodeURIComponent(speaker)}.glb`, container, views);
+    const view = await HeadView.load(`/api/v1/heads/${encodeURIComponent(speaker)}.glb`, container, views, { stencil });
     const player = new Player(view, { speaker, fps });
     player.wantPatches = patches;
     window.fayin = window.fayin || { players: [] };
