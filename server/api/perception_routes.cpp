@@ -213,7 +213,7 @@ std::expected<pt::NewTest, ApiResponse> new_test(const json& body) {
   const auto kind = pt::parse_kind(*kind_name);
   if (!kind) return std::unexpected(invalid("kind: 'discrimination' or 'rating' is required"));
   const json* items = f.array("items");
-  const auto views = f.names<pt::View>("views", pt::parse_view, "front, side, both");
+  const auto views = f.names<pt::View>("views", pt::parse_view, "front, side, both, mid");
   const auto models = f.names<pt::Model>("models", pt::parse_model, "paper, cm, fitted");
   const auto speaker = f.text("speaker", false);
   const auto speed = f.number("speed", pt::kMinSpeed, pt::kMaxSpeed, false);
@@ -270,7 +270,7 @@ std::expected<pt::NewAnswer, ApiResponse> new_answer(const json& body) {
   a.response_ms = static_cast<int>(*response_ms);
   if (view_name) {
     a.view = pt::parse_view(*view_name);
-    if (!a.view) return std::unexpected(invalid("view: one of front, side, both is required"));
+    if (!a.view) return std::unexpected(invalid("view: one of front, side, both, mid is required"));
   }
   return a;
 }

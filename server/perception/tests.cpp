@@ -321,6 +321,7 @@ std::string_view to_string(View v) {
     case View::front: return "front";
     case View::side: return "side";
     case View::both: return "both";
+    case View::mid: return "mid";
   }
   return "";
 }
@@ -341,7 +342,7 @@ std::optional<TestKind> parse_kind(std::string_view s) {
 }
 
 std::optional<View> parse_view(std::string_view s) {
-  for (View v : {View::front, View::side, View::both})
+  for (View v : {View::front, View::side, View::both, View::mid})
     if (s == to_string(v)) return v;
   return std::nullopt;
 }
@@ -393,6 +394,8 @@ Result<std::int64_t> PerceptionTests::add(const NewTest& test, std::int64_t acto
   auto items = checked_items(test);
   if (!items) return std::unexpected(items.error());
   if (auto ok = check_names("views", test.views); !ok) return std::unexpected(ok.error());
+  if (test.views.size() > kMaxTestViews)
+    return std::unexpected(bad_input("views: " + std::to_string(test.views.size()) + " given, at most " + std::to_string(kMaxTestViews)));
   if (auto ok = check_names("models", test.models); !ok) return std::unexpected(ok.error());
   if (!(test.speed >= kMinSpeed && test.speed <= kMaxSpeed))
     return std::unexpected(bad_input("speed: " + shortest(test.speed) + " is not " + shortest(kMinSpeed) + "-" + shortest(kMaxSpeed)));

@@ -51,7 +51,10 @@ inline constexpr std::size_t kMaxSpeakerIdLength = 64;  // bytes, as schema/001_
 inline constexpr std::size_t kMaxQuotedBytes = 64;      // of a rejected input quoted back in a message
 
 enum class TestKind { discrimination, rating };
-enum class View { front, side, both };
+// The paper's three conditions (front, side, both side by side) and the midsagittal cutaway (docs/render.md), the
+// view where the tongue shows; a test shows at most kMaxTestViews of them (schema/006_perception.sql).
+enum class View { front, side, both, mid };
+inline constexpr std::size_t kMaxTestViews = 3;
 enum class Model { paper, cm, fitted };
 
 std::string_view to_string(TestKind k);

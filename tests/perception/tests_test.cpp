@@ -110,6 +110,10 @@ TEST_F(PerceptionStoreTest, EveryBadFieldIsRefusedNamingItAndNothingIsStored) {
          t.views = {View::side, View::side};
        },
        "views[1]: 'side' is given twice"},
+      {[](NewTest& t) {
+         t.views = {View::mid, View::front, View::side, View::both};
+       },
+       "views: 4 given, at most 3"},
       {[](NewTest& t) { t.models.clear(); }, "models:"},
       {[](NewTest& t) { t.speed = 0.01; }, "speed:"},
       {[](NewTest& t) { t.speed = 4.5; }, "speed:"},
@@ -266,6 +270,29 @@ TEST_F(PerceptionStoreTest, TwoViewsByTwoModelsAreFourConditionsViewsOuter) {
     cells.emplace(seq[i].item, static_cast<std::size_t>(order[i].item % 4));
   }
   EXPECT_EQ(cells.size(), 12u) << "every item under every condition once";
+}
+
+TEST_F(PerceptionStoreTest, TheCutawayIsAViewWhoseAnswersAreStoredAsMid) {
+  const std::int64_t rater = staff("rater.a");
+  NewTest t = pairs_test({rater});
+  t.views = {View::mid, View::front};
+  auto made = tests().create(t, 0, kT0);
+  ASSERT_TRUE(made.has_value()) << made.error().message;
+  EXPECT_EQ(made->views, (std::vector<View>{View::mid, View::front}));
+  EXPECT_EQ(tests().test(made->id)->views, made->views) << "read back from the store";
+  const std::vector<ScheduledTrial> seq = trial_sequence(*made, made->raters[0].seed);
+  const auto mid = std::ranges::find_if(seq, [](const ScheduledTrial& s) { return s.condition.view == View::mid; });
+  ASSERT_NE(mid, seq.end());
+  const int trial = static_cast<int>(mid - seq.begin());
+  const Item& item = made->items[static_cast<std::size_t>(mid->item)];
+  auto answer = tests().answer(*made, rater, {trial, item.a, std::nullopt, 900, View::mid}, kT0 + 5);
+  ASSERT_TRUE(answer.has_value()) << answer.error().message;
+  EXPECT_EQ(answer->condition.view, View::mid);
+  auto stored = tests().answers(made->id);
+  ASSERT_TRUE(stored.has_value() && stored->size() == 1u);
+  EXPECT_EQ(stored->front().condition.view, View::mid) << "the store's CHECK takes mid (schema/008)";
+  EXPECT_EQ(to_string(View::mid), "mid");
+  EXPECT_EQ(parse_view("mid"), View::mid);
 }
 
 TEST_F(PerceptionStoreTest, AnswersAreImmutableCheckedAgainstTheTrialAndResumeAtTheFirstGap) {

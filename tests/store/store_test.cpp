@@ -124,6 +124,49 @@ TEST_F(StoreTest, FailingMigrationRollsBackAndNewerSchemaIsRefused) {
   EXPECT_NE(refused.error().message.find("newer"), std::string::npos);
 }
 
+TEST_F(StoreTest, TheMidViewMigrationKeepsEveryAnswerAndItsKeys) {
+  auto db = Database::open(path());
+  ASSERT_TRUE(db.has_value());
+  const std::span<const EmbeddedFile> all = schema_migrations();
+  ASSERT_EQ(all[7].name, std::string_view("008_perception_mid_view.sql"));
+  ASSERT_TRUE(migrate(*db, all.first(7)).has_value());
+  // A store of version 7 with one answer of a front-view trial.
+  ASSERT_TRUE(db->exec("INSERT INTO users (id, name, role, password_hash, created_s) VALUES (5, 'rater.a', 'rater', "
+                       "'0123456789abcdef0123', 1);"
+                       "INSERT INTO perception_tests (id, name, kind, created_by, created_s, speaker_id, speed, repetitions,"
+                       " views, models) VALUES (3, 't', 'discrimination', 5, 1, 'default', 0.5, 1, '[\"front\"]', '[\"cm\"]');"
+                       "INSERT INTO perception_items (id, test_id, position, a, b) VALUES (11, 3, 0, 'zi1', 'zhi1');"
+                       "INSERT INTO perception_raters (test_id, user_id, seed) VALUES (3, 5, 7);"
+                       "INSERT INTO perception_answers (id, test_id, rater_id, trial, item_id, repetition, view, model,"
+                       " shown_first, first, correct, response_ms, answered_s)"
+                       " VALUES (21, 3, 5, 0, 11, 0, 'front', 'cm', 'zi1', 'zi1', 1, 800, 2);")
+                  .has_value());
+  EXPECT_FALSE(db->exec("INSERT INTO perception_answers (test_id, rater_id, trial, item_id, repetition, view, model,"
+                        " shown_first, first, correct, response_ms, answered_s)"
+                        " VALUES (3, 5, 1, 11, 0, 'mid', 'cm', 'zi1', 'zi1', 1, 800, 2);")
+                   .has_value())
+      << "version 7 refuses the mid view";
+  auto applied = migrate(*db, all);
+  ASSERT_TRUE(applied.has_value()) << applied.error().message;
+  EXPECT_EQ(*applied, static_cast<int>(all.size()) - 7);
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM perception_answers WHERE id = 21 AND view = 'front' AND item_id = 11"), 1);
+  EXPECT_TRUE(db->exec("INSERT INTO perception_answers (test_id, rater_id, trial, item_id, repetition, view, model,"
+                       " shown_first, first, correct, response_ms, answered_s)"
+                       " VALUES (3, 5, 1, 11, 0, 'mid', 'cm', 'zi1', 'zhi1', 0, 800, 2);")
+                  .has_value());
+  EXPECT_GT(scalar(*db, "SELECT max(id) FROM perception_answers"), 21) << "ids go on after the copied ones";
+  // The keys, the index and the no-update trigger came back with the table.
+  EXPECT_FALSE(db->exec("UPDATE perception_answers SET score = 3 WHERE id = 21;").has_value());
+  EXPECT_FALSE(db->exec("INSERT INTO perception_answers (test_id, rater_id, trial, item_id, repetition, view, model,"
+                        " shown_first, first, correct, response_ms, answered_s)"
+                        " VALUES (3, 5, 2, 99, 0, 'mid', 'cm', 'zi1', 'zi1', 1, 800, 2);")
+                   .has_value())
+      << "an item of no test";
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM sqlite_master WHERE name = 'perception_answers_by_item'"), 1);
+  EXPECT_EQ(scalar(*db, "DELETE FROM perception_tests WHERE id = 3 RETURNING 0"), 0);
+  EXPECT_EQ(scalar(*db, "SELECT count(*) FROM perception_answers"), 0) << "deleting the test cascades to its answers";
+}
+
 TEST_F(StoreTest, ConcurrentFirstOpensMigrateOnce) {
   // Several processes starting on a new store at once: each must see it migrated exactly once.
   std::vector<pid_t> children;

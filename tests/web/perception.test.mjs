@@ -124,7 +124,18 @@ test('a teacher configures a discrimination test, a rating test and one nobody a
   await page.click('#library-groups button[data-pair="zi-zhi"]');
   await page.click('#library-groups button[data-pair="ci-chi"]');
   assert.equal(await page.locator('#test-items li.drill-item').count(), 2);
+  // The cutaway is the view checked by default (the tongue shows in it); this test compares front and side.
+  assert.deepEqual(await page.$$eval('#test-views input:checked', (boxes) => boxes.map((b) => b.value)), ['mid']);
+  await page.uncheck('#test-views input[value="mid"]');
+  await page.check('#test-views input[value="front"]');
   await page.check('#test-views input[value="side"]');
+  // At most three views: a fourth is refused before anything is sent.
+  await page.check('#test-views input[value="mid"]');
+  await page.check('#test-views input[value="both"]');
+  await page.click('#test-submit');
+  await page.waitForFunction(() => /at most 3 views/.test(document.querySelector('#test-message').textContent));
+  await page.uncheck('#test-views input[value="mid"]');
+  await page.uncheck('#test-views input[value="both"]');
   await page.fill('#test-speed', '2');
   assert.match(await page.textContent('#test-size'), /2 × 2 condition\(s\) × 1 = 4 trials for each rater/);
   await page.click('#test-submit');

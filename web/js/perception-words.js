@@ -11,7 +11,8 @@ registerStrings(strings);
 
 // The server's choices and limits (docs/perception.md); the forms offer these, the server decides.
 export const kKinds = ['discrimination', 'rating'];
-export const kViews = ['front', 'side', 'both'];
+export const kViews = ['mid', 'front', 'side', 'both']; // mid: the midsagittal cutaway, the tongue seen
+export const kMaxViews = 3;
 export const kModels = ['paper', 'cm', 'fitted'];
 export const kScores = [1, 2, 3, 4, 5];
 export const kMaxItems = 50;

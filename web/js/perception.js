@@ -17,7 +17,7 @@ import { apiRequest, describeError } from './ui/session.js';
 import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, showEmptyRow, showMessage, startStaffPage } from './ui/staff.js';
 import {
   conditionName, kindName, kKinds, kMaxItems, kMaxRaters, kMaxTrialsPerRater, kModels, kRepetitionRange,
-  kSpeedRange, kViews, modelName, viewName,
+  kSpeedRange, kViews, kMaxViews, modelName, viewName,
 } from './perception-words.js';
 import * as strings from './strings/perception.js';
 
@@ -48,7 +48,7 @@ const state = {
   kind: 'discrimination',
   pairs: [],        // [{a, b}]
   texts: [],        // [{text}]
-  views: new Set(['front']),
+  views: new Set(['mid']), // the cutaway: where the tongue, which tells the confusable sounds apart, shows
   models: new Set(['cm']),
   candidates: [],         // GET /api/v1/perception-raters' [{id, name, role}], by name: the raters one may tick
   chosen: new Set(),      // user ids ticked
@@ -325,6 +325,7 @@ function problem() {
     if (state.kind === 'discrimination' && item.a.trim() === item.b.trim()) return [inputs[1], () => t('pt.samePair', { n: i + 1 })];
   }
   if (!state.views.size) return [ui.views.querySelector('input'), () => t('pt.needViews')];
+  if (state.views.size > kMaxViews) return [ui.views.querySelector('input'), () => t('pt.tooManyViews', { max: kMaxViews })];
   if (!state.models.size) return [ui.models.querySelector('input'), () => t('pt.needModels')];
   const { speed, repetitions } = numbers();
   if (!(speed >= kSpeedRange[0] && speed <= kSpeedRange[1])) return [ui.speed, () => t('pt.badSpeed')];

@@ -160,7 +160,7 @@ function showDone() {
 }
 
 async function ensurePlayer(speaker) {
-  state.playerReady ??= Player.create(ui.views, { speaker, views: ['front', 'side'] })
+  state.playerReady ??= Player.create(ui.views, { speaker, views: ['mid', 'front', 'side'] })
     .then((player) => { state.player = player; return player; })
     .catch((error) => {
       state.playerReady = null;
@@ -169,7 +169,7 @@ async function ensurePlayer(speaker) {
   return state.playerReady;
 }
 
-// Shows the canvases of a view: front, side, or both side by side.
+// Shows the canvases of a view: the cutaway (mid), front, side, or front and side side by side (both).
 function showView(view) {
   const shown = view === 'both' ? ['front', 'side'] : [view];
   for (const canvas of ui.views.querySelectorAll('canvas')) canvas.hidden = !shown.includes(canvas.dataset.view);

@@ -5,6 +5,7 @@
 export const en = {
   'pw.kind.discrimination': 'discrimination (Table 2)',
   'pw.kind.rating': 'rating (Table 3)',
+  'pw.view.mid': 'cutaway (inside the mouth)',
   'pw.view.front': 'front',
   'pw.view.side': 'side',
   'pw.view.both': 'front and side',
@@ -34,6 +35,7 @@ export const en = {
 export const zh = {
   'pw.kind.discrimination': '辨别（表 2）',
   'pw.kind.rating': '评分（表 3）',
+  'pw.view.mid': '剖面（口腔内部）',
   'pw.view.front': '正面',
   'pw.view.side': '侧面',
   'pw.view.both': '正面和侧面',
