@@ -609,10 +609,9 @@ struct Renderer::Gl {
     std::vector<float> rims, off, on;
     for (std::size_t i = 0; i < electrodes.size(); ++i) {
       const deform::Electrode& e = electrodes[i];
-      const int middle = deform::epg_row_size(e.row) / 2;
-      if (e.column != middle - 1 && e.column != middle) continue;
-      // The pair's second electrode draws the row's disc, midway between the two, lit if either is touched.
-      if (e.column != middle) continue;
+      // The row's second middle electrode draws the row's disc, midway between it and the one before it (bit
+      // order: across the row), lit if either is touched.
+      if (e.column != deform::epg_row_size(e.row) / 2) continue;
       const deform::Electrode& pair = electrodes[i - 1];
       const Eigen::Vector2f at{static_cast<float>((e.position_mm.x() + pair.position_mm.x()) / 2),
                                static_cast<float>((e.position_mm.z() + pair.position_mm.z()) / 2)};
