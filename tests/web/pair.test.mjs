@@ -125,6 +125,17 @@ test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other 
   assert.ok(played.every(s => s.framesReceived >= 2), 'both heads received frames');
   assert.ok(played.every((s, i) => s.framesDrawn >= before[i] + 2), 'both heads drew frames while playing');
   assert.deepEqual(played.map(s => s.muted), [false, true], 'sound from the left head by default');
+
+  // "Show the difference" stops both heads at the key frame of the phoneme that tells them apart (z, zh).
+  const differing = await page.evaluate(() => window.fayin.players.slice(0, 2).map(p => {
+    const z = p.clip.phonemes.filter(x => x.phoneme !== 'sil')[0];
+    return { phoneme: z.phoneme, frame: Math.round(z.key_ms * p.clip.fps / 1000) };
+  }));
+  assert.deepEqual(differing.map(d => d.phoneme), ['z', 'zh']);
+  await page.click('#pair-difference');
+  await page.waitForFunction(frames => window.fayin.players.slice(0, 2).every((p, i) => p.frameIndex === frames[i] &&
+                                                                             p.state !== 'playing'),
+                             differing.map(d => d.frame), { timeout: 60000 });
   saveArtifact('pair.png', await page.screenshot());
   assert.deepEqual(problems, []);
   await context.close();

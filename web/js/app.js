@@ -45,7 +45,7 @@ init().catch((err) => showMessage(t('app.headFailed', { detail: err.message })))
 
 async function init() {
   for (const id of ['text-form', 'text-input', 'show', 'pair-toggle', 'pair-panel', 'pair-select', 'pair-text-a',
-    'pair-text-b', 'pair-show', 'pair-sound', 'pair-exaggerate', 'pair-articulator', 'message', 'stage', 'head-b', 'play', 'scrubber', 'frame-readout',
+    'pair-text-b', 'pair-show', 'pair-sound', 'pair-exaggerate', 'pair-articulator', 'pair-difference', 'message', 'stage', 'head-b', 'play', 'scrubber', 'frame-readout',
     'loop', 'estimated', 'parts', 'reset-view', 'trajectories', 'key-prev', 'key-next']) {
     ui[camel(id)] = document.getElementById(id);
   }
@@ -132,6 +132,7 @@ function wireControls() {
   ui.pairSelect.addEventListener('change', () => choosePair(ui.pairSelect.value));
   ui.pairSound.addEventListener('change', () => app.pair?.setSound(ui.pairSound.value));
   ui.pairExaggerate.addEventListener('change', () => setExaggeration(Number(ui.pairExaggerate.value)));
+  ui.pairDifference.addEventListener('click', () => showDifference());
   ui.play.addEventListener('click', togglePlay);
   ui.scrubber.addEventListener('pointerdown', () => { app.scrubbing = true; });
   ui.scrubber.addEventListener('input', () => scrubTo(Number(ui.scrubber.value)));
@@ -171,6 +172,7 @@ function keyAction(key, ownsArrows) {
     case '1': case '2': case '3': return () => setSpeed(kSpeeds[Number(key) - 1]);
     case 'l': case 'L': return () => setLoop(!app.loop);
     case 'p': case 'P': return () => setPairMode(!app.pairMode);
+    case 'd': case 'D': return showDifference;
     case 'r': case 'R': return resetView;
     default: return null;
   }
@@ -579,6 +581,7 @@ async function showPair() {
     ui.textInput.value = a;
     app.pair.setArticulator(distinguishingArticulator(clipA.phonemes, clipB.phonemes));
     showArticulator();
+    ui.pairDifference.disabled = !app.pair.articulator;
     app.pair.refreshGhosts();
   } catch {
     // Shown by the player's 'error' event.
@@ -594,6 +597,18 @@ function showArticulator() {
   ui.pairArticulator.textContent = found
     ? t('app.lookAt', { articulator: t(`app.articulator.${found.articulator}`), a: found.a ?? '–', b: found.b ?? '–' })
     : t('app.lookAtNone');
+}
+
+// Both heads paused at the key frame of the phoneme that tells them apart (the articulator's index counts the
+// phonemes without silence), each in its own clip.
+function showDifference() {
+  const found = app.pair?.articulator;
+  if (!pairReady() || !found) return;
+  pause();
+  for (const { player } of app.heads.slice(0, 2)) {
+    const p = player.clip.phonemes.filter((x) => x.phoneme !== 'sil')[found.index];
+    if (p) player.seek(Math.min(player.clip.frame_count - 1, Math.round((p.key_ms * player.clip.fps) / 1000)));
+  }
 }
 
 // 1× shows the synthesized movement; any other factor is said on both heads while it holds.
