@@ -24,6 +24,7 @@ const kPairScrubSteps = 1000; // the pair scrubber is a fraction of each clip, i
 // The midsagittal cutaway first: it shows the tongue, the palate and where they touch; front and side beside it.
 const kHeadViews = ['mid', 'front', 'side'];
 // Both heads have a stencil buffer in every view, so that pair mode's ghost is an outline in each (head_view.js).
+const kHeadOptions = { views: kHeadViews, stencil: 'all' };
 const kIgnoredStreamErrors = new Set(['not_playing']); // a pause that crossed the clip's end: harmless
 
 const ui = {};
@@ -45,7 +46,8 @@ init().catch((err) => showMessage(t('app.headFailed', { detail: err.message })))
 
 async function init() {
   for (const id of ['text-form', 'text-input', 'show', 'pair-toggle', 'pair-panel', 'pair-select', 'pair-text-a',
-    'pair-text-b', 'pair-show', 'pair-sound', 'pair-exaggerate', 'pair-articulator', 'pair-difference', 'message', 'stage', 'head-b', 'play', 'scrubber', 'frame-readout',
+    'pair-text-b', 'pair-show', 'pair-sound', 'pair-exaggerate', 'pair-articulator', 'pair-difference', 'message',
+    'stage', 'head-b', 'play', 'scrubber', 'frame-readout',
     'loop', 'estimated', 'parts', 'reset-view', 'trajectories', 'key-prev', 'key-next']) {
     ui[camel(id)] = document.getElementById(id);
   }
@@ -59,7 +61,7 @@ async function init() {
   renderSessionBar(document.getElementById('session-bar'), session);
   document.getElementById('children-link').hidden = !['admin', 'teacher'].includes(session.user.role);
   wireControls();
-  const left = await Player.create(document.getElementById('views-a'), { views: kHeadViews, stencil: 'all' });
+  const left = await Player.create(document.getElementById('views-a'), kHeadOptions);
   new EpgGrid(document.getElementById('epg-a')).follow(left);
   app.heads.push(headOf(left, 'a'));
   watchPlayer(0);
@@ -104,7 +106,7 @@ function refreshDynamicText() {
   updateReadout();
   for (const head of app.heads) renderLabel(head);
   showArticulator();
-  if (app.pair) setExaggeration(app.pair.exaggeration);
+  showExaggeration();
   if (app.library) fillPairSelect(ui.pairSelect, app.library, t('app.pairChooseOption'));
   if (app.library) ui.pairSelect.value = new URLSearchParams(location.search).get('pair') || '';
   document.querySelectorAll('[data-view]').forEach(labelCanvas);
@@ -529,7 +531,7 @@ function ensureRightPlayer() {
 }
 
 async function makeRightPlayer() {
-  const right = await Player.create(document.getElementById('views-b'), { views: kHeadViews, stencil: 'all' });
+  const right = await Player.create(document.getElementById('views-b'), kHeadOptions);
   new EpgGrid(document.getElementById('epg-b')).follow(right);
   app.heads.push(headOf(right, 'b'));
   watchPlayer(1);
@@ -611,11 +613,16 @@ function showDifference() {
   }
 }
 
-// 1× shows the synthesized movement; any other factor is said on both heads while it holds.
 function setExaggeration(factor) {
   if (!app.pair) return;
   app.pair.setExaggeration(factor);
   ui.pairExaggerate.value = String(factor);
+  showExaggeration();
+}
+
+// 1× shows the synthesized movement; any other factor is said on both heads while it holds.
+function showExaggeration() {
+  const factor = app.pair?.exaggeration ?? 1;
   for (const h of ['a', 'b']) {
     const badge = document.getElementById(`exaggerated-${h}`);
     badge.hidden = factor === 1 || !app.pairMode;
