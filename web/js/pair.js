@@ -108,16 +108,19 @@ export class Pair {
     for (let j = 0; j < out.length; j++) out[j] = own[j] + h * (own[j] - other[j]);
   }
 
-  // Head i drew a frame: the other head's exaggeration depends on it, and each head's ghost is the other's part.
+  // Head i drew a frame: the other head's ghost is its part. Exaggerated, the other head's own part depends on it
+  // too, and with it this head's ghost.
   updateOther(i) {
     const other = 1 - i;
-    if (this.exaggeration !== 1) {
-      const view = this.players[other].view;
-      for (const part of this.parts) {
-        if (!this.raw[other].has(part)) continue;
-        this.exaggerate(other, part, view.positionArray(part));
-        view.partChanged(part);
-      }
+    if (this.exaggeration === 1) {
+      this.showGhost(other, i);
+      return;
+    }
+    const view = this.players[other].view;
+    for (const part of this.parts) {
+      if (!this.raw[other].has(part)) continue;
+      this.exaggerate(other, part, view.positionArray(part));
+      view.partChanged(part);
     }
     this.refreshGhosts();
   }
@@ -126,11 +129,13 @@ export class Pair {
   // plays.
   refreshGhosts() {
     if (!this.active) return;
-    const [a, b] = this.players;
-    for (const part of this.parts) {
-      b.view.setGhost(part, a.positionsOf(part));
-      a.view.setGhost(part, b.positionsOf(part));
-    }
+    this.showGhost(0, 1);
+    this.showGhost(1, 0);
+  }
+
+  // Head `on` shows head `of`'s articulator, as drawn, as its ghost.
+  showGhost(on, of) {
+    for (const part of this.parts) this.players[on].view.setGhost(part, this.players[of].positionsOf(part));
   }
 
   get loaded() {
