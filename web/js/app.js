@@ -4,7 +4,7 @@
 // the players and the page's controls.
 
 import './ui/header.js';
-import { Player, keyFrameIndex, keyFrames } from './player.js';
+import { Player, keyFrameIndex, keyFrameOf, keyFrames } from './player.js';
 import { EpgGrid } from './ui/epg_grid.js';
 import { Pair, fillPairSelect } from './pair.js';
 import { distinguishingArticulator } from './articulator.js';
@@ -609,7 +609,7 @@ function showDifference() {
   pause();
   for (const { player } of app.heads.slice(0, 2)) {
     const p = player.clip.phonemes.filter((x) => x.phoneme !== 'sil')[found.index];
-    if (p) player.seek(Math.min(player.clip.frame_count - 1, Math.round((p.key_ms * player.clip.fps) / 1000)));
+    if (p) player.seek(keyFrameOf(player.clip, p));
   }
 }
 

@@ -14,11 +14,14 @@ import { AudioSync } from './audio_sync.js';
 
 const kStates = ['idle', 'loading', 'ready', 'playing', 'paused', 'ended'];
 
+// The frame of one of clip.phonemes' key time.
+export function keyFrameOf(clip, phoneme) {
+  return Math.min(clip.frame_count - 1, Math.round((phoneme.key_ms * clip.fps) / 1000));
+}
+
 // The frames of a clip's phoneme key times (silence left out), in order.
 export function keyFrames(clip) {
-  const frames = clip.phonemes.filter((p) => p.phoneme !== 'sil')
-    .map((p) => Math.min(clip.frame_count - 1, Math.round((p.key_ms * clip.fps) / 1000)));
-  return [...new Set(frames)];
+  return [...new Set(clip.phonemes.filter((p) => p.phoneme !== 'sil').map((p) => keyFrameOf(clip, p)))];
 }
 
 // The index in keyFrames(clip) of the key frame after (delta > 0) or before (delta < 0) frame, held at the first
