@@ -4,8 +4,10 @@
 // Run: build/release/bench/fayin_deform_bench  (the MakeHuman set is read from FAYIN_SHARED_DIR, ../shared)
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "deform/head_binding.hpp"
@@ -127,36 +129,77 @@ void BM_DeformFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_DeformFrame)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
-// The palate contacts alone (deform/palate_contact.hpp), on the tongue of every frame of the same text as
-// BM_DeformFrame (deformed once before timing): their share of a frame is this over BM_DeformFrame's time.
-void BM_PalateContacts(benchmark::State& state) {
+// The default head bound, and its tongue in every frame of BM_DeformFrame's text (deformed once, before timing),
+// for the benchmarks of one step of a frame.
+struct TongueFrames {
+  std::optional<deform::HeadBinding> binding;
+  std::vector<deform::Points> tongues;
+  std::vector<double> bracing;  // each frame's tongue_bracing
+  std::size_t touching = 0;     // frames whose tongue touches the palate
+};
+
+// braced: the tongues as deform_head leaves them; otherwise as the DFFD does, before the sides' bracing.
+TongueFrames tongue_frames(bool braced) {
+  TongueFrames t;
   const mesh::Head& head = default_head();
   auto binding = deform::bind_head(head);
   auto u = frame_text();
-  if (!binding || !u) {
+  if (!binding || !u) return t;
+  t.binding = std::move(*binding);
+  std::size_t tongue = 0;
+  while (tongue < head.parts.size() && head.parts[tongue].part != mesh::Part::tongue) ++tongue;
+  deform::HeadFrame frame;
+  for (deform::FrameInput in : deform::frame_inputs(u->trajectories, u->timeline)) {
+    t.bracing.push_back(in.tongue_bracing);
+    if (!braced) in.tongue_bracing = 0.0;
+    deform::deform_head(head, *t.binding, in, frame);
+    t.tongues.push_back(frame.parts[tongue]);
+    t.touching += frame.palate_contacts != 0;
+  }
+  return t;
+}
+
+// The palate contacts alone (deform/palate_contact.hpp), on the tongue of every frame of the same text as
+// BM_DeformFrame: their share of a frame is this over BM_DeformFrame's time.
+void BM_PalateContacts(benchmark::State& state) {
+  const TongueFrames t = tongue_frames(true);
+  if (!t.binding) {
     state.SkipWithError("bind or synthesis failed");
     return;
   }
-  std::size_t tongue = 0;
-  while (tongue < head.parts.size() && head.parts[tongue].part != mesh::Part::tongue) ++tongue;
-  std::vector<deform::Points> tongues;
-  std::size_t touching = 0;
-  deform::HeadFrame frame;
-  for (const deform::FrameInput& in : deform::frame_inputs(u->trajectories, u->timeline)) {
-    deform::deform_head(head, *binding, in, frame);
-    tongues.push_back(frame.parts[tongue]);
-    touching += frame.palate_contacts != 0;
-  }
   std::size_t f = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(deform::palate_contacts(binding->epg, binding->roof, tongues[f]));
-    f = (f + 1) % tongues.size();
+    benchmark::DoNotOptimize(deform::palate_contacts(t.binding->epg, t.binding->roof, t.tongues[f]));
+    f = (f + 1) % t.tongues.size();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
-  state.counters["frames_touching"] = static_cast<double>(touching);
-  state.counters["frames"] = static_cast<double>(tongues.size());
+  state.counters["frames_touching"] = static_cast<double>(t.touching);
+  state.counters["frames"] = static_cast<double>(t.tongues.size());
 }
 BENCHMARK(BM_PalateContacts)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// The tongue sides' bracing alone (deform/tongue_sides.hpp) on the tongue of every frame of the same text as the
+// DFFD leaves it, at the frame's own bracing; each call starts from a copy of that tongue (2,234 vertices,
+// 54 KB), which is timed too.
+void BM_TongueSides(benchmark::State& state) {
+  const TongueFrames t = tongue_frames(false);
+  if (!t.binding) {
+    state.SkipWithError("bind or synthesis failed");
+    return;
+  }
+  deform::Points scratch;
+  std::size_t f = 0, moved = 0;
+  for (auto _ : state) {
+    scratch = t.tongues[f];
+    moved += deform::brace_sides(t.binding->tongue_sides, t.bracing[f], scratch);
+    benchmark::DoNotOptimize(scratch.data());
+    f = (f + 1) % t.tongues.size();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  state.counters["side_vertices"] = static_cast<double>(t.binding->tongue_sides.rows.size());
+  state.counters["moved_per_frame"] = static_cast<double>(moved) / static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
+}
+BENCHMARK(BM_TongueSides)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 // STREAM's triad a = b + s c: 24 bytes per element counted (write-allocate not counted, as STREAM does).
 void BM_Triad(benchmark::State& state) {

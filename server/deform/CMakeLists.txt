@@ -7,7 +7,9 @@ add_library(fayin_deform STATIC
   control_layout.cpp
   dffd.cpp
   jaw.cpp
+  phoneme_rule.cpp
   velum.cpp
+  tongue_sides.cpp
   surface_field.cpp
   roof.cpp
   lower_teeth.cpp

@@ -61,6 +61,7 @@ std::expected<HeadBinding, BindError> bind_head(const mesh::Head& head, const Bi
     }
     if (pb.motion == Motion::dffd) pb.drive = drive_weights(pb.weights.weights, pb.controls);
     if (part.part == mesh::Part::tongue) {
+      if (pb.motion == Motion::dffd) binding.tongue_sides = side_rig(head, binding.roof, binding.epg, pb.drive.rows);
       binding.tongue_roof_rest_limit_mm = roof_rest_limits(binding.roof, part.vertices_mm);
       for (double a : binding.tongue_roof_rest_limit_mm) binding.tongue_rest_overlaps += std::isfinite(a) ? 1 : 0;
       binding.tongue_lower_teeth_cap_mm = lower_teeth_lift_caps(binding.lower_teeth, part.vertices_mm);

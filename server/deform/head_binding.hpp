@@ -16,6 +16,7 @@
 #include "deform/palate_contact.hpp"
 #include "deform/roof.hpp"
 #include "deform/sibson_weights.hpp"
+#include "deform/tongue_sides.hpp"
 #include "deform/velum.hpp"
 #include "mesh/mesh.hpp"
 
@@ -41,6 +42,7 @@ struct HeadBinding {
   VelumRig velum;
   RoofField roof;
   LowerTeethFloor lower_teeth;
+  SideRig tongue_sides;                              // the tongue sides' bracing (tongue_sides.hpp)
   EpgLayout epg;                                     // the electropalatograph's electrodes on the roof (palate_contact.hpp)
   std::vector<double> tongue_roof_rest_limit_mm;     // per tongue vertex (roof.hpp)
   std::vector<double> tongue_lower_teeth_cap_mm;     // per tongue vertex (lower_teeth.hpp)

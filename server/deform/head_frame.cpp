@@ -17,6 +17,7 @@ void deform_head(const mesh::Head& head, const HeadBinding& binding, const Frame
   const Eigen::Matrix3d jaw = axis_rotation(binding.jaw.axis, out.jaw_angle_rad);
   out.clamped_vertices = 0;
   out.lifted_vertices = 0;
+  out.braced_vertices = 0;
   out.palate_contacts = 0;
 
   thread_local Points control_dp;
@@ -40,6 +41,7 @@ void deform_head(const mesh::Head& head, const HeadBinding& binding, const Frame
     }
     // Only moved vertices can enter the teeth or cross the roof (at rest none does beyond its rest overlap).
     if (part.part == mesh::Part::tongue && pb.motion == Motion::dffd) {
+      out.braced_vertices = brace_sides(binding.tongue_sides, input.tongue_bracing, x);
       out.lifted_vertices =
           lift_above_lower_teeth(binding.lower_teeth, binding.tongue_lower_teeth_cap_mm, pb.drive.rows, jaw, binding.jaw.hinge_mm, x);
       out.clamped_vertices = clamp_below_roof(binding.roof, binding.tongue_roof_rest_limit_mm, pb.drive.rows, x);
@@ -53,6 +55,7 @@ std::vector<FrameInput> frame_inputs(const synth::Trajectories& trajectories, co
   for (std::size_t f = 0; f < inputs.size(); ++f) {
     inputs[f].displacement_mm = trajectories.displacement_mm[f];
     inputs[f].velum_elevation = velum_elevation(timeline, trajectories.time_s[f]);
+    inputs[f].tongue_bracing = tongue_bracing(timeline, trajectories.time_s[f]);
   }
   return inputs;
 }

@@ -14,6 +14,7 @@ namespace fayin::deform {
 struct FrameInput {
   synth::Pose displacement_mm = synth::Pose::Zero();  // sensor displacements from rest (Trajectories)
   double velum_elevation = 0.0;                       // [0, 1] (velum.hpp)
+  double tongue_bracing = 0.0;                        // [-1, 1] (tongue_sides.hpp)
 };
 
 struct HeadFrame {
@@ -23,16 +24,18 @@ struct HeadFrame {
   std::size_t head_vertices = 0;
   std::size_t clamped_vertices = 0;   // tongue vertices projected below the roof in this frame
   std::size_t lifted_vertices = 0;    // tongue vertices lifted above the lower teeth in this frame
+  std::size_t braced_vertices = 0;    // tongue side vertices moved by the bracing rule in this frame
   std::uint64_t palate_contacts = 0;  // the EPG electrodes the tongue touches (palate_contact.hpp)
 };
 
 // Writes the frame into out, reusing its buffers when out was last written for the same head (a first call
 // sizes them; fixed parts are copied then only). Order: jaw angle from the lower lip; DFFD parts X0 + W·ΔP;
-// jaw and lower teeth rotated; velum bent; tongue lifted above the lower teeth, then clamped below the roof
+// jaw and lower teeth rotated; velum bent; tongue sides braced; tongue lifted above the lower teeth, then clamped below the roof
 // (the roof wins where the two disagree); then the palate contacts.
 void deform_head(const mesh::Head& head, const HeadBinding& binding, const FrameInput& input, HeadFrame& out);
 
-// The inputs of every frame of a clip: its trajectories' displacements and the velum rule over its timeline.
+// The inputs of every frame of a clip: its trajectories' displacements and the velum and bracing rules over its
+// timeline.
 std::vector<FrameInput> frame_inputs(const synth::Trajectories& trajectories, const synth::Timeline& timeline);
 
 }  // namespace fayin::deform

@@ -13,7 +13,28 @@ constexpr double kColumnInset_mm = 1.5;   // the outer columns this far inside i
 constexpr double kFrontRowSpread = 0.75;  // the front row's six across this share of the width
 constexpr double kProfileStep_mm = 0.25;
 
+constexpr double kTeethInset_mm = 1.0;  // and this far inside the upper teeth's lingual side
+constexpr double kNearRow_mm = 2.0;     // widths at a row: over the vertices within this of its x
+// Teeth below this height (above the incisal edge) are the crowns' lower parts; the lingual side is taken over
+// the upper part, where the crowns meet the gum and the palate.
+constexpr double kLingualFromZ_mm = 5.0;
+// The central incisors stand across the midline in front of the palate: teeth closer to the midline than
+// this are not the dental arch's side.
+constexpr double kArchSideFrom_mm = 3.0;
+
 bool finite(double v) { return std::isfinite(v); }
+
+// The smallest |y| of the upper teeth's upper parts near x, beyond the central incisors: where the arch's
+// lingual side is at x (+infinity where no tooth is near).
+double lingual_half_width(const mesh::PartMesh* teeth, double x) {
+  double half = std::numeric_limits<double>::infinity();
+  if (teeth == nullptr) return half;
+  const auto& t = teeth->vertices_mm;
+  for (Eigen::Index k = 0; k < t.rows(); ++k)
+    if (std::abs(t(k, 0) - x) < kNearRow_mm && t(k, 2) > kLingualFromZ_mm && std::abs(t(k, 1)) > kArchSideFrom_mm)
+      half = std::min(half, std::abs(t(k, 1)));
+  return half;
+}
 
 // The roof's height above (x, y), or, where nothing is above (past the palate's edge), above the nearest
 // point towards the midline that has a roof.
@@ -36,6 +57,7 @@ EpgLayout epg_layout(const mesh::Head& head, const RoofField& roof) {
   if (palate == nullptr || palate->vertices_mm.rows() == 0 || roof.empty()) return layout;
   const auto& v = palate->vertices_mm;
   const double front = v.col(0).maxCoeff() - kRowInset_mm, back = v.col(0).minCoeff() + kRowInset_mm;
+  const mesh::PartMesh* teeth = head.find(mesh::Part::upper_teeth);
 
   // The roof's midline from front to back, and its arc length.
   std::vector<Eigen::Vector2d> profile;  // (x, z)
@@ -51,11 +73,12 @@ EpgLayout epg_layout(const mesh::Head& head, const RoofField& roof) {
     const double s = arc.back() * row / (kEpgRows - 1);
     const std::size_t i = static_cast<std::size_t>(std::lower_bound(arc.begin(), arc.end(), s) - arc.begin());
     const double x = profile[std::min(i, profile.size() - 1)].x();
-    // The palate's half width at the row: its farthest vertex from the midline within 2 mm of x.
+    // The palate's half width at the row: its farthest vertex from the midline within 2 mm of x; and no
+    // farther than the upper teeth's lingual side (so that no electrode lies on a tooth's crown).
     double half = 0.0;
     for (Eigen::Index k = 0; k < v.rows(); ++k)
-      if (std::abs(v(k, 0) - x) < 2.0) half = std::max(half, std::abs(v(k, 1)));
-    half = std::max(0.0, half - kColumnInset_mm);
+      if (std::abs(v(k, 0) - x) < kNearRow_mm) half = std::max(half, std::abs(v(k, 1)));
+    half = std::max(0.0, std::min(half - kColumnInset_mm, lingual_half_width(teeth, x) - kTeethInset_mm));
     if (row == 0) half *= kFrontRowSpread;
     const int n = epg_row_size(row);
     for (int column = 0; column < n; ++column) {

@@ -5,7 +5,8 @@
 // 8 rows, 6 in the front row and 8 in each of the others, from just behind the upper incisors to the junction
 // of the hard and soft palate. fayin places them on a head's roof (the hard palate and upper teeth seen from
 // below, roof.hpp): rows evenly spaced along the roof's midline from the palate's front to its back end,
-// columns evenly across the palate's width at the row (the outer ones 1.5 mm inside its edge; the front row's
+// columns evenly across the palate's width at the row (the outer ones 1.5 mm inside its edge, or 1 mm inside the
+// upper teeth's lingual side where that is nearer, so that none lies on a tooth's crown; the front row's
 // six across the middle three quarters). An electrode is on in a frame when a tongue vertex within
 // kElectrodeRadius_mm of it (across the roof) comes within kContactDistance_mm of the roof above it.
 #include <Eigen/Core>

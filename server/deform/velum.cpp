@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "deform/phoneme_rule.hpp"
 #include "text/phoneme.hpp"
 
 namespace fayin::deform {
@@ -31,21 +32,9 @@ bool is_nasal(std::string_view phoneme) {
 }
 
 double velum_elevation(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params) {
-  double weighted = 0;
-  double total = 0;
-  auto add = [&](double target, double start_s, double key_s, double end_s) {
-    const double d = synth::dominance_at(synth::make_dominance(1.0, start_s, key_s, end_s, params), t_s);  // eqs. 2–3
-    weighted += target * d;
-    total += d;
-  };
-  const auto& segments = timeline.phonemes;
-  const double first = segments.empty() ? timeline.duration_s : segments.front().start_s;
-  const double last = segments.empty() ? timeline.duration_s : segments.back().end_s;
-  if (first > 0) add(0.0, 0.0, 0.5 * first, first);  // leading silence: breathing, lowered
-  for (const synth::TimedPhoneme& p : segments) add(is_nasal(p.phoneme) ? 0.0 : 1.0, p.start_s, p.key_s, p.end_s);
-  if (timeline.duration_s > last) add(0.0, last, 0.5 * (last + timeline.duration_s), timeline.duration_s);
-  if (!(total > 0)) return 0.0;
-  return std::clamp(weighted / total, 0.0, 1.0);
+  // Lowered (0) in silence: breathing.
+  const PhonemeTarget target = [](std::string_view phoneme) { return is_nasal(phoneme) ? 0.0 : 1.0; };
+  return std::clamp(blend_phoneme_rule(timeline, t_s, target, 0.0, params), 0.0, 1.0);
 }
 
 void bend_velum(const VelumRig& rig, const Eigen::Ref<const Points>& rest_mm, double elevation, Eigen::Ref<Points> out_mm) {

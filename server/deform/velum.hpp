@@ -4,12 +4,11 @@
 // is taken to be modelled lowered, in its breathing rest position.
 //
 // Elevation e(t) in [0, 1] is blended from the timeline with the same dominance machinery as the sensors
-// (eqs. 2–3, normalized as the cm model does): every segment, and the silences before the first and after
-// the last one, contributes its target (1 for oral phonemes, 0 for nasals and silence) with a dominance of
-// amplitude 1 that falls to epsilon at the segment's start and end. The velum then bends upward and back
-// about its attachment to the hard palate: a vertex turns by e · kVelumRaise_deg · min(1, d / L), d its
-// distance from the attachment and L the velum's length, so the attachment stays joined and the uvula turns
-// the most.
+// (eqs. 2–3, normalized as the cm model does; blend_phoneme_rule, phoneme_rule.hpp): every segment, and the silences before the first and
+// after the last one, contributes its target (1 for oral phonemes, 0 for nasals and silence) with a dominance of amplitude 1 that falls to
+// epsilon at the segment's start and end. The velum then bends upward and back about its attachment to the hard palate: a vertex turns by e
+// · kVelumRaise_deg · min(1, d / L), d its distance from the attachment and L the velum's length, so the attachment stays joined and the
+// uvula turns the most.
 #include <Eigen/Core>
 
 #include "deform/sibson_weights.hpp"

@@ -67,6 +67,15 @@ SectionStyle section_style(mesh::Part part) {
   return out;
 }
 
+std::array<std::uint8_t, 3> tongue_side_srgb() {
+  const std::array<std::uint8_t, 3> cap = section_style(mesh::Part::tongue).cap_srgb;
+  std::array<std::uint8_t, 3> out{};
+  for (std::size_t c = 0; c < 3; ++c)
+    out[c] = static_cast<std::uint8_t>(
+        std::lround(static_cast<float>(cap[c]) + kTongueSideTint * static_cast<float>(kBackgroundSrgb[c] - cap[c])));
+  return out;
+}
+
 std::span<const mesh::Part> section_order() { return kSectionOrder; }
 
 }  // namespace fayin::render

@@ -40,6 +40,12 @@ inline constexpr float kSectionOutlineShade = 0.45f;
 
 SectionStyle section_style(mesh::Part part);
 
+// The tongue's kept half seen through the cut, drawn before the caps (so every cap covers it): its section's
+// colour kTongueSideTint of the way to the background's, so that the braced sides (deform/tongue_sides.hpp)
+// show paler above the section, where they rise to the palate's margins.
+inline constexpr float kTongueSideTint = 0.45f;
+std::array<std::uint8_t, 3> tongue_side_srgb();
+
 // The order the cutaway draws the cut faces in, each over the ones before: the face's flesh, then bone and
 // teeth, the palate and velum, the lips, and the tongue last, so that where the tongue touches (or, the
 // deformation being approximate, enters) the palate or the teeth it is the tongue that shows.

@@ -576,6 +576,19 @@ struct Renderer::Gl {
       draw_flat(quads, GL_TRIANGLES, style.outline_srgb);
       glEnable(GL_STENCIL_TEST);
     }
+    // The tongue's kept half seen through the cut, paler than its section: where its sides rise above the
+    // midline (braced against the palate's margins, deform/tongue_sides.hpp) they show above the section, and
+    // where they drop (l) nothing does. Every cap drawn after it covers it.
+    if (const auto tongue = index_of(mesh::Part::tongue)) {
+      glDisable(GL_STENCIL_TEST);
+      glUniform1f(u_flat_keep_below_y, 0.0f);
+      const std::array<std::uint8_t, 3> tint = tongue_side_srgb();
+      glUniform4f(u_flat_color, tint[0] / 255.0f, tint[1] / 255.0f, tint[2] / 255.0f, 1.0f);
+      glBindVertexArray(parts[*tongue].stencil_vao);
+      glDrawElements(GL_TRIANGLES, parts[*tongue].stencil_index_count, GL_UNSIGNED_INT, nullptr);
+      glUniform1f(u_flat_keep_below_y, kKeepEverything);
+      glEnable(GL_STENCIL_TEST);
+    }
     for (const mesh::Part part : section_order()) {
       const auto i = index_of(part);
       if (part == mesh::Part::face || !i) continue;

@@ -239,7 +239,9 @@ HeadFrame key_frame(const testing::BoundHead& h, const char* text) {
   return frame;
 }
 
-// The tongue's tip region (vertices within 12 mm of the tip landmark at rest) at the key frame.
+// The tongue's tip region at the key frame: its vertices within 12 mm of the tip landmark and 0.25 mm of the
+// midline at rest (the sides are braced against the roof, deform/tongue_sides.hpp; the midline follows the
+// sensors).
 TipShape tip_at_key_frame(const testing::BoundHead& h, const char* text) {
   const HeadFrame frame = key_frame(h, text);
   const mesh::Landmark* tip = nullptr;
@@ -249,7 +251,7 @@ TipShape tip_at_key_frame(const testing::BoundHead& h, const char* text) {
   const Points& rest = h.head.parts[index].vertices_mm;
   TipShape s;
   for (Eigen::Index i = 0; i < rest.rows(); ++i) {
-    if ((rest.row(i) - rest.row(tip->vertex)).norm() > 12.0) continue;
+    if ((rest.row(i) - rest.row(tip->vertex)).norm() > 12.0 || std::abs(rest(i, 1)) > 0.25) continue;
     s.front_x = std::max(s.front_x, frame.parts[index](i, 0));
     s.top_z = std::max(s.top_z, frame.parts[index](i, 2));
   }

@@ -1,12 +1,16 @@
 // The electropalatograph's electrodes on the default head's roof, the contacts they report at rest and at the
-// key frames of zi and zhi, and the tongue apex's rule (deform/palate_contact.hpp, control_layout.hpp).
+// key frames of zi and zhi, n and l, the tongue sides' bracing and the tongue apex's rule
+// (deform/palate_contact.hpp, tongue_sides.hpp, control_layout.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "deform/head_fixture.hpp"
 #include "deform/head_frame.hpp"
+#include "deform/surface_field.hpp"
+#include "deform/tongue_sides.hpp"
 #include "pipeline/utterance.hpp"
 
 namespace fayin::deform {
@@ -19,28 +23,63 @@ const testing::BoundHead& default_bound_head() {
   return testing::bound_heads().front();
 }
 
-// The frame at the first phoneme's key time (table timing: deterministic).
-HeadFrame first_key_frame(const testing::BoundHead& h, const char* text) {
+std::optional<pipeline::Utterance> utterance(const char* text) {
   pipeline::UtteranceRequest request;
   request.text = text;
   request.timing = pipeline::TimingSource::table;
   request.synthesis.fps = 100.0;
   auto u = pipeline::synthesize_utterance(request, testing::test_speaker());
   EXPECT_TRUE(u) << text;
-  HeadFrame frame;
-  if (!u) return frame;
+  if (!u) return std::nullopt;
+  return std::move(*u);
+}
+
+// The input of the frame at the first phoneme's key time (table timing: deterministic).
+FrameInput first_key_input(const char* text) {
+  const auto u = utterance(text);
+  if (!u) return {};
   const double key = u->timeline.phonemes.front().key_s;
   std::size_t f = 0;
   while (f + 1 < u->trajectories.frame_count() && u->trajectories.time_s[f + 1] <= key) ++f;
-  deform_head(h.head, h.binding, frame_inputs(u->trajectories, u->timeline)[f], frame);
+  return frame_inputs(u->trajectories, u->timeline)[f];
+}
+
+HeadFrame first_key_frame(const testing::BoundHead& h, const char* text) {
+  HeadFrame frame;
+  deform_head(h.head, h.binding, first_key_input(text), frame);
   return frame;
 }
 
-// The lowest and highest row with an electrode on.
-std::pair<int, int> row_span(const EpgLayout& layout, std::uint64_t on) {
+// The electrodes on in the outer columns (each row's first and last), by side.
+struct OuterContacts {
+  int right = 0, left = 0;
+};
+OuterContacts outer_contacts(const EpgLayout& layout, std::uint64_t on) {
+  OuterContacts c;
+  for (std::size_t i = 0; i < layout.electrodes.size(); ++i) {
+    if (!((on >> i) & 1)) continue;
+    const Electrode& e = layout.electrodes[i];
+    c.right += e.column == 0 ? 1 : 0;
+    c.left += e.column == epg_row_size(e.row) - 1 ? 1 : 0;
+  }
+  return c;
+}
+
+std::size_t tongue_index(const testing::BoundHead& h) {
+  for (std::size_t i = 0; i < h.head.parts.size(); ++i)
+    if (h.head.parts[i].part == mesh::Part::tongue) return i;
+  ADD_FAILURE() << "no tongue";
+  return 0;
+}
+
+// The lowest and highest row with one of its two middle electrodes on (where the midline touches).
+std::pair<int, int> middle_row_span(const EpgLayout& layout, std::uint64_t on) {
   int lo = kEpgRows, hi = -1;
-  for (std::size_t i = 0; i < layout.electrodes.size(); ++i)
-    if ((on >> i) & 1) lo = std::min(lo, layout.electrodes[i].row), hi = std::max(hi, layout.electrodes[i].row);
+  for (std::size_t i = 0; i < layout.electrodes.size(); ++i) {
+    const Electrode& e = layout.electrodes[i];
+    const bool middle = e.column == epg_row_size(e.row) / 2 - 1 || e.column == epg_row_size(e.row) / 2;
+    if (middle && ((on >> i) & 1)) lo = std::min(lo, e.row), hi = std::max(hi, e.row);
+  }
   return {lo, hi};
 }
 
@@ -65,6 +104,16 @@ TEST(PalateContact, SixtyTwoElectrodesInEightRowsFromTheIncisorsBackOnTheRoof) {
     EXPECT_LT(x, previous_x) << "row " << row << " lies behind the one before";
     previous_x = x;
   }
+  // Behind the front two rows (on the ridge just behind the incisors, whose lingual faces are the roof there),
+  // every electrode lies on the palate, inside the upper teeth: none on a tooth's crown.
+  const mesh::PartMesh* teeth = h.head.find(mesh::Part::upper_teeth);
+  ASSERT_NE(teeth, nullptr);
+  const SurfaceField teeth_surface({teeth});
+  for (const Electrode& e : layout.electrodes)
+    if (e.row > 1) {
+      EXPECT_TRUE(teeth_surface.span_at(e.position_mm.x(), e.position_mm.y()).empty())
+          << "row " << e.row << " column " << e.column << " lies on a tooth at " << e.position_mm.transpose();
+    }
   // The front row just behind the incisors (their lingual face is 7 mm back), the back row at the palate's end.
   EXPECT_GT(layout.electrodes.front().position_mm.x(), -10.0);
   EXPECT_LT(layout.electrodes.back().position_mm.x(), -40.0);
@@ -79,19 +128,71 @@ TEST(PalateContact, TheRestingTongueTouchesNothing) {
 
 TEST(PalateContact, ZTouchesTheFrontRowsAndZhFartherBack) {
   // z's apex presses behind the upper incisors (dental), zh's on the roof behind the alveolar ridge
-  // (post-alveolar): their contacts must lie in different rows and differ in at least 4 electrodes.
+  // (post-alveolar): their midline contacts must lie in different rows, and the patterns (the braced sides'
+  // too) differ in at least 6 electrodes.
   const auto& h = default_bound_head();
   const HeadFrame zi = first_key_frame(h, "zī");
   const HeadFrame zhi = first_key_frame(h, "zhī");
   ASSERT_NE(zi.palate_contacts, 0u) << "z touches the palate";
   ASSERT_NE(zhi.palate_contacts, 0u) << "zh touches the palate";
-  const auto [zi_front, zi_back] = row_span(h.binding.epg, zi.palate_contacts);
-  const auto [zhi_front, zhi_back] = row_span(h.binding.epg, zhi.palate_contacts);
-  std::cout << "[ info ] contact rows: z " << zi_front << "-" << zi_back << " (" << contact_count(zi.palate_contacts) << " on), zh "
+  const auto [zi_front, zi_back] = middle_row_span(h.binding.epg, zi.palate_contacts);
+  const auto [zhi_front, zhi_back] = middle_row_span(h.binding.epg, zhi.palate_contacts);
+  std::cout << "[ info ] midline contact rows: z " << zi_front << "-" << zi_back << " (" << contact_count(zi.palate_contacts) << " on), zh "
             << zhi_front << "-" << zhi_back << " (" << contact_count(zhi.palate_contacts) << " on)\n";
-  EXPECT_LE(zi_back, 1) << "z's contacts are in the front two rows";
-  EXPECT_GE(zhi_front, 2) << "zh's contacts are behind them";
-  EXPECT_GE(contact_count(zi.palate_contacts ^ zhi.palate_contacts), 4);
+  EXPECT_LE(zi_back, 1) << "z's midline contacts are in the front two rows";
+  EXPECT_GE(zhi_front, 2) << "zh's are behind them";
+  EXPECT_GE(contact_count(zi.palate_contacts ^ zhi.palate_contacts), 6);
+}
+
+TEST(TongueSides, NSealsTheSidesAgainstThePalateAndLLowersThem) {
+  // Both are apical alveolars; on a palate n shows the horseshoe (the sides sealed along the margins) and l
+  // only the tip's contact, its sides lowered for the air (tongue_sides.hpp).
+  const auto& h = default_bound_head();
+  const HeadFrame n = first_key_frame(h, "nē");
+  const HeadFrame l = first_key_frame(h, "lē");
+  const OuterContacts n_outer = outer_contacts(h.binding.epg, n.palate_contacts);
+  const OuterContacts l_outer = outer_contacts(h.binding.epg, l.palate_contacts);
+  std::cout << "[ info ] outer electrodes on: n " << n_outer.right << " right, " << n_outer.left << " left; l " << l_outer.right << ", "
+            << l_outer.left << "; " << contact_count(n.palate_contacts ^ l.palate_contacts) << " electrodes differ\n";
+  EXPECT_GE(n_outer.right, 3);
+  EXPECT_GE(n_outer.left, 3);
+  EXPECT_EQ(l_outer.right + l_outer.left, 0);
+  EXPECT_GE(contact_count(n.palate_contacts ^ l.palate_contacts), 6);
+  EXPECT_GT(n.braced_vertices, 0u);
+}
+
+TEST(TongueSides, BracingFollowsTheTimeline) {
+  EXPECT_EQ(brace_target("s"), 1.0);
+  EXPECT_EQ(brace_target("n"), 1.0);
+  EXPECT_EQ(brace_target("l"), -1.0);
+  EXPECT_EQ(brace_target("a"), 0.0);
+  EXPECT_GT(first_key_input("nē").tongue_bracing, 0.5);
+  EXPECT_LT(first_key_input("lē").tongue_bracing, -0.5);
+  const auto u = utterance("nē");
+  ASSERT_TRUE(u);
+  ASSERT_GT(u->timeline.phonemes.front().start_s, 0.0) << "the table's timing starts with silence";
+  EXPECT_LT(std::abs(tongue_bracing(u->timeline, 0.0)), 0.25) << "the tongue is relaxed before speech";
+}
+
+TEST(TongueSides, NoBracingLeavesTheTongueBitForBitAndTheMidlineNeverMoves) {
+  const auto& h = default_bound_head();
+  const Points& rest = h.head.parts[tongue_index(h)].vertices_mm;
+  const SideRig& rig = h.binding.tongue_sides;
+  ASSERT_FALSE(rig.empty());
+  for (const int i : rig.rows) EXPECT_NE(rest(i, 1), 0.0) << "vertex " << i << " is on the midline";
+  Points x = rest;
+  EXPECT_EQ(brace_sides(rig, 0.0, x), 0u);
+  EXPECT_EQ(x, rest);
+  for (const double b : {1.0, -1.0}) {
+    x = rest;
+    EXPECT_GT(brace_sides(rig, b, x), 0u);
+    std::size_t moved = 0;
+    for (Eigen::Index i = 0; i < rest.rows(); ++i) {
+      if (rest(i, 1) == 0.0) { EXPECT_EQ(x.row(i), rest.row(i)) << "midline vertex " << i << " at bracing " << b; }
+      moved += x.row(i) != rest.row(i) ? 1 : 0;
+    }
+    EXPECT_GT(moved, 100u) << "bracing " << b;
+  }
 }
 
 TEST(TongueApex, FollowsTheTipAndTurnsUpTwiceAsFarAsTheBlade) {

@@ -240,14 +240,49 @@ TEST(RenderCutaway, TheVocalTractIsAirAndTheHeadAroundItFlesh) {
   auto mid = first_key_frame("zi1", View::mid);
   ASSERT_TRUE(mid);
   const auto pixel = [&](const Eigen::Vector2f& xz) { return project(Camera::mid, w, h, {xz.x(), 0, xz.y()}).cast<int>().eval(); };
-  // Air (the background colour): above the tongue under the palate, in the nasal cavity, in the pharynx, and in
-  // front of the face.
-  const std::vector<Eigen::Vector2f> air = {{-25, 14}, {-30, 28}, {-72, -30}, {30, -5}};
+  // Air (the background colour): above the tongue under the palate (in l, whose sides drop: zi's are braced
+  // against the palate's margins and show there, below), in the nasal cavity, in the pharynx, and in front of the
+  // face.
+  const std::vector<Eigen::Vector2f> air = {{-30, 28}, {-72, -30}, {30, -5}};
+  auto l = first_key_frame("le1", View::mid);
+  ASSERT_TRUE(l);
+  EXPECT_TRUE(is_background(*l, pixel({-25, 14}).x(), pixel({-25, 14}).y()));
   for (const Eigen::Vector2f& p : air) EXPECT_TRUE(is_background(*mid, pixel(p).x(), pixel(p).y())) << p.transpose() << " mm";
   // Flesh (the face's cap): the chin in front of the jaw, above the nasal cavity, behind the pharynx wall.
   const std::vector<Eigen::Vector2f> flesh = {{6, -32}, {-30, 44}, {-88, 10}};
   for (const Eigen::Vector2f& p : flesh)
     EXPECT_TRUE(cap_coloured(*mid, pixel(p).x(), pixel(p).y(), mesh::Part::face)) << p.transpose() << " mm";
+}
+
+// A pixel of the tongue's sides seen through the cut.
+bool side_coloured(const Image& image, int x, int y, int tol = 3) {
+  const std::array<std::uint8_t, 3> c = tongue_side_srgb();
+  const std::size_t o = image.offset(x, y);
+  for (std::size_t k = 0; k < 3; ++k)
+    if (std::abs(int(image.rgba[o + k]) - int(c[k])) > tol) return false;
+  return true;
+}
+
+TEST(RenderCutaway, NsSidesShowAboveTheSectionAndLsDoNot) {
+  // n seals the tongue's sides against the palate's margins, l lowers them (deform/tongue_sides.hpp): above the
+  // tongue's section, in the air under the palate, n's sides show in their pale tint and l's do not.
+  FAYIN_REQUIRE_EGL();
+  constexpr int w = 640, h = 480;
+  auto n = first_key_frame("nē", View::mid);
+  auto l = first_key_frame("lē", View::mid);
+  ASSERT_TRUE(n && l);
+  const Box above = plane_box(w, h, -35, -15, 10, 18);
+  int n_side = 0, l_side = 0, pixels = 0;
+  for (int y = above.y0; y < above.y1; ++y)
+    for (int x = above.x0; x < above.x1; ++x) {
+      n_side += side_coloured(*n, x, y) ? 1 : 0;
+      l_side += side_coloured(*l, x, y) ? 1 : 0;
+      ++pixels;
+    }
+  std::cout << "[ info ] side-tinted pixels between x -35 and -15 mm, z 10 and 18 mm: n " << n_side << ", l " << l_side << " of " << pixels
+            << "\n";
+  EXPECT_GT(n_side, pixels / 2);
+  EXPECT_EQ(l_side, 0);
 }
 
 TEST(RenderCutaway, ZiAndZhiDifferAroundTheTongueTipAndOneTextAlwaysDrawsTheSame) {
