@@ -18,9 +18,9 @@ foreach(name player pair child accounts records room perception pages)
     TIMEOUT 300)
 endforeach()
 
-# The web client's source read by node alone, no browser and no server (string tables, the import map): quick, so
+# The web client's source read by node alone, no browser and no server (string tables, the shared head): quick, so
 # neither serial nor given the server's environment.
-foreach(name strings importmap articulator)
+foreach(name strings page_head articulator)
   add_test(NAME browser_${name} COMMAND "${FAYIN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/${name}.test.mjs")
   set_tests_properties(browser_${name} PROPERTIES TIMEOUT 60)
 endforeach()

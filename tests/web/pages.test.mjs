@@ -1,10 +1,11 @@
 // Every page of web/ in Debian's headless Chromium against a real server, signed in as an administrator, under a
 // Content-Security-Policy that allows scripts from the server itself and the one inline script by its hash
-// (script-src 'self' 'wasm-unsafe-eval' 'sha256-…', the hash of web/js/importmap.js's map): each page loads with
+// (script-src 'self' 'wasm-unsafe-eval' 'sha256-…', the hash of web/js/page_head.js's map): each page loads with
 // no console error, page error, failed request or error status; holds exactly one import map, the text of
-// importmap.js, ahead of every module script; and, child mode aside, the shared header (ui/header.js): the title
+// page_head.js, ahead of every module script; and, child mode aside, the shared header (ui/header.js): the title
 // and the two language buttons, the current language pressed. The same policy without the hash refuses the map,
-// which the test sees as an error on the page: the check can fail.
+// which the test sees as an error on the page: the check can fail. The stylesheets page_head.js writes hold back
+// the first paint and the modules as the page's own <link>s would: a late one is loaded before either.
 import assert from 'node:assert/strict';
 import { createHash } from 'node:crypto';
 import { readdirSync, readFileSync } from 'node:fs';
@@ -18,7 +19,7 @@ const kWeb = new URL('../../web/', import.meta.url);
 const kPages = readdirSync(kWeb).filter((name) => name.endsWith('.html')).sort();
 const kOwnBar = new Set(['child.html']);  // child mode's bar is its own, made for a child
 
-const kMapText = readFileSync(new URL('js/importmap.js', kWeb), 'utf8').match(/const kImportMap = '([^'\\]*)';/)[1];
+const kMapText = readFileSync(new URL('js/page_head.js', kWeb), 'utf8').match(/const kImportMap = '([^'\\]*)';/)[1];
 const kMapHash = `'sha256-${createHash('sha256').update(kMapText, 'utf8').digest('base64')}'`;
 // The meshopt decoder compiles WebAssembly, which script-src must allow by name.
 const kPolicy = "script-src 'self' 'wasm-unsafe-eval'";
@@ -81,5 +82,37 @@ test('without the hash the policy refuses the import map, and the page says so',
   await page.goto(`${env.server.url}/index.html`, { waitUntil: 'networkidle', timeout: kTimeout });
   assert.ok(problems.some((p) => /Content Security Policy/.test(p)), problems.join('\n'));
   assert.deepEqual((await describe(page)).maps, [kMapText], 'the map is in the document, refused');
+  await context.close();
+});
+
+test('a stylesheet page_head.js writes holds back the first paint and the modules until it has loaded', async () => {
+  const kLateMs = 800;  // account.css is answered this late: long enough to be seen, far below kTimeout
+  const { page, context, problems } = await signedInTab('pages.late');
+  await context.route((url) => url.pathname === '/css/account.css', async (route) => {
+    await new Promise((resolve) => setTimeout(resolve, kLateMs));
+    await route.continue();
+  });
+  // The header module draws the title on import: which of the page's stylesheets had loaded by then.
+  await page.addInitScript(() => {
+    new MutationObserver((records, observer) => {
+      if (!document.querySelector('header[data-page-header] h1')) return;
+      observer.disconnect();
+      window.sheetsAtFirstModule = [...document.querySelectorAll('link[rel="stylesheet"]')]
+        .map((link) => `${new URL(link.href).pathname}:${link.sheet ? 'loaded' : 'pending'}`);
+    }).observe(document, { childList: true, subtree: true });
+  });
+  problems.length = 0;
+  await page.goto(`${env.server.url}/teacher.html`, { waitUntil: 'networkidle', timeout: kTimeout });
+  const found = await page.evaluate(() => ({
+    sheets: window.sheetsAtFirstModule,
+    sheetEndMs: performance.getEntriesByType('resource').find((entry) => entry.name.endsWith('/css/account.css'))
+      ?.responseEnd,
+    paintMs: performance.getEntriesByName('first-contentful-paint')[0]?.startTime,
+  }));
+  assert.deepEqual(problems, [], problems.join('\n'));
+  assert.deepEqual(found.sheets, ['/css/ui.css:loaded', '/css/account.css:loaded', '/css/records.css:loaded'],
+                   'the stylesheets when the first module ran');
+  assert.ok(found.sheetEndMs > kLateMs, `account.css answered at ${found.sheetEndMs} ms, not late`);
+  assert.ok(found.paintMs > found.sheetEndMs, `first paint at ${found.paintMs} ms, account.css at ${found.sheetEndMs} ms`);
   await context.close();
 });
