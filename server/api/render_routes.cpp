@@ -29,8 +29,8 @@ ApiResponse png_response(std::string png) {
 struct FrameQuery {
   double t_s = 0.0;
   render::View view = render::View::front;
-  int width = kDefaultFrameWidth;
-  int height = kDefaultFrameHeight;
+  int width = render::kDefaultImageWidth;
+  int height = render::kDefaultImageHeight;
 };
 
 std::expected<int, ApiResponse> image_side(const ApiRequest& req, const char* key, int fallback) {
@@ -59,9 +59,9 @@ std::expected<FrameQuery, ApiResponse> frame_query(const ApiRequest& req) {
     if (!view) return std::unexpected(bad_query(fmt::format("view: '{}' is not front, side, mid or both", v->second.substr(0, 32))));
     q.view = *view;
   }
-  auto width = image_side(req, "width", kDefaultFrameWidth);
+  auto width = image_side(req, "width", render::kDefaultImageWidth);
   if (!width) return std::unexpected(width.error());
-  auto height = image_side(req, "height", kDefaultFrameHeight);
+  auto height = image_side(req, "height", render::kDefaultImageHeight);
   if (!height) return std::unexpected(height.error());
   q.width = *width;
   q.height = *height;

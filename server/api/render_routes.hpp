@@ -9,6 +9,7 @@
 #include "api/auth_routes.hpp"
 #include "http/metrics.hpp"
 #include "http/router.hpp"
+#include "render/request.hpp"
 #include "stream/clip_cache.hpp"
 #include "stream/clip_maker.hpp"
 
@@ -18,8 +19,6 @@ class RenderService;
 
 namespace fayin::api {
 
-inline constexpr int kDefaultFrameWidth = 640;
-inline constexpr int kDefaultFrameHeight = 480;
 // How long a client waits before asking a full render queue again (Retry-After, seconds).
 inline constexpr int kRenderRetryAfter_s = 1;
 // A clip's PNGs do not change for its id while the renderer stays the same; a day bounds how long an upgraded

@@ -29,8 +29,8 @@ struct RenderArgs {
   std::optional<double> t_s;
   std::string view = "both";
   std::string out;
-  int width = 640;
-  int height = 480;
+  int width = render::kDefaultImageWidth;
+  int height = render::kDefaultImageHeight;
   bool sheet = false;
   std::string sheet_views = "mid";
   std::string speaker = std::string(store::kDefaultSpeakerId);

@@ -19,8 +19,8 @@ struct Clip;
 
 namespace fayin::render {
 
-inline constexpr int kLegibilityWidth = 640;
-inline constexpr int kLegibilityHeight = 480;
+inline constexpr int kLegibilityWidth = kDefaultImageWidth;
+inline constexpr int kLegibilityHeight = kDefaultImageHeight;
 inline constexpr int kPixelTolerance = 8;
 
 struct TextPair {

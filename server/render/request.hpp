@@ -37,6 +37,10 @@ using RenderResult = std::expected<std::string, RenderError>;  // PNG bytes
 // the resolved image and its copies 48 MB more, held while one render runs; below 16 nothing is recognisable.
 inline constexpr int kMinImageSide = 16;
 inline constexpr int kMaxImageSide = 2048;
+// The image a request gets when it names no size (GET …/frame.png, fayin render), and the one fayin legibility
+// measures in.
+inline constexpr int kDefaultImageWidth = 640;
+inline constexpr int kDefaultImageHeight = 480;
 
 // FAYIN_RENDER=off switches rendering off in every renderer of the process (tests use it for the no-EGL path;
 // an operator can use it on a machine whose GL driver misbehaves).
