@@ -467,11 +467,9 @@ class PerceptionHandlers {
 
 void add_perception_routes(http::Router& router, PerceptionServices services) {
   using H = PerceptionHandlers;
-  auto h = std::make_shared<H>(services);
   // staff(method, pattern, summary, handler) adds a route for admins and teachers (who configure tests), rater(...)
   // one for whoever rates; answers name raters and their answers, so none is cached.
-  const auto staff = private_session_routes(router, services.auth, h, authorize_staff);
-  const auto rater = private_session_routes(router, services.auth, h, authorize_rater);
+  const auto [staff, rater] = private_route_group<H>(router, services, authorize_staff, authorize_rater);
   staff("GET", "/api/v1/perception-tests", "List perception tests (an admin's: all; a teacher's: their own)", &H::list_tests);
   staff("POST", "/api/v1/perception-tests", "Configure a perception test", &H::create_test);
   staff("GET", "/api/v1/perception-tests/{id}", "One perception test with its raters' progress", &H::test);

@@ -1,7 +1,5 @@
 #include "api/records_routes.hpp"
 
-#include <memory>
-
 #include "api/records_handlers.hpp"
 
 // Audit entries (docs/records.md "Audit"): one per object read or changed, with the object's own id: a list of
@@ -13,11 +11,9 @@ namespace fayin::api {
 
 void add_records_routes(http::Router& router, RecordsServices services) {
   using H = RecordsHandlers;
-  auto h = std::make_shared<H>(services);
   // staff(method, pattern, summary, handler) adds a route for admins and teachers, own(...) one for the signed-in
   // child's own assignments; their answers name children, so none is cached.
-  const auto staff = private_session_routes(router, services.auth, h, authorize_staff);
-  const auto own = private_session_routes(router, services.auth, h, authorize_child);
+  const auto [staff, own] = private_route_group<H>(router, services, authorize_staff, authorize_child);
   staff("GET", "/api/v1/children", "List the caller's children", &H::list_children);
   staff("POST", "/api/v1/children", "Add a child (with consent)", &H::create_child);
   staff("GET", "/api/v1/children/{id}", "One child", &H::child);

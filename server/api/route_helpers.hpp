@@ -19,6 +19,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -107,6 +108,15 @@ auto private_session_routes(http::Router& router, const AuthServices& services, 
   return route_adder(router, [services, handlers = std::move(handlers), who](auto member) {
     return private_answers(session_route(services, who, bind_member(handlers, member)));
   });
+}
+
+// A route group's one Handlers, made from services and shared by its routes, and per authorizer what adds its routes
+// for whom that one admits (private_session_routes): `const auto [staff, own] = private_route_group<H>(router,
+// services, authorize_staff, authorize_child);`.
+template <typename Handlers, typename Services, typename... Authorizers>
+auto private_route_group(http::Router& router, const Services& services, Authorizers... who) {
+  auto handlers = std::make_shared<Handlers>(services);
+  return std::tuple{private_session_routes(router, services.auth, handlers, who)...};
 }
 
 // handler (a route handler) behind authorize_any(): it runs once the request's session is found, else the 401/403 is
