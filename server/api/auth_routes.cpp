@@ -6,25 +6,27 @@
 #include <memory>
 
 #include "api/route_helpers.hpp"
+#include "api/to_json.hpp"
 #include "auth/audit.hpp"
 #include "http/json_body.hpp"
+
+// What the API shows of users and audit entries: their fields as they are, a role by its name.
+namespace fayin::auth {
+
+inline void to_json(nlohmann::json& j, Role role) { j = to_string(role); }
+
+FAYIN_TO_JSON(User, id, name, role, disabled, created_s, must_change_password)
+FAYIN_TO_JSON(AuditEntry, id, at_s, actor_user_id, action, object_kind, object_id, address)
+
+}  // namespace fayin::auth
 
 namespace fayin::api {
 namespace {
 
 using nlohmann::json;
 
-json user_json(const auth::User& u) {
-  return {{"id", u.id},
-          {"name", u.name},
-          {"role", auth::to_string(u.role)},
-          {"disabled", u.disabled},
-          {"created_s", u.created_s},
-          {"must_change_password", u.must_change_password}};
-}
-
 json session_json(const auth::Session& s) {
-  return {{"user", user_json(s.user)},
+  return {{"user", s.user},
           {"session", {{"created_s", s.created_s}, {"idle_expires_s", s.idle_expires_s}, {"absolute_expires_s", s.absolute_expires_s}}}};
 }
 
@@ -119,7 +121,7 @@ class AuthHandlers {
                if (!updated) return auth_error(updated.error());
                std::lock_guard db_lock(s_.db_mutex);
                audit(s_.db, user.id, "change_password", "user", user.id, address);
-               return private_json(200, {{"user", user_json(*updated)}});
+               return private_json(200, {{"user", *updated}});
              });
   }
 
@@ -129,9 +131,7 @@ class AuthHandlers {
     std::lock_guard lock(s_.db_mutex);
     auto users = auth::Accounts(s_.db).list_users();
     if (!users) return respond(auth_error(users.error()));
-    json out = json::array();
-    for (const auth::User& u : *users) out.push_back(user_json(u));
-    respond(private_json(200, {{"users", std::move(out)}}));
+    respond(private_json(200, {{"users", *users}}));
   }
 
   // POST /users {name, role}: a staff user with a one-time password, shown in this answer only.
@@ -149,7 +149,7 @@ class AuthHandlers {
         [&] { return auth::Accounts(s_.db).add_user_with_one_time_password((*body)["name"].get<std::string>(), *role, now_s()); },
         auth_error);
     if (!made) return respond(made.error());
-    respond(private_json(201, {{"user", user_json(made->first)}, {"one_time_password", made->second}}));
+    respond(private_json(201, {{"user", made->first}, {"one_time_password", made->second}}));
   }
 
   // PATCH /users/{id} {disabled}: disabling signs the user out everywhere.
@@ -171,7 +171,7 @@ class AuthHandlers {
     if (!done) return respond(done.error());
     auto updated = accounts.user(*id);
     if (!updated) return respond(auth_error(updated.error()));
-    respond(private_json(200, {{"user", user_json(*updated)}}));
+    respond(private_json(200, {{"user", *updated}}));
   }
 
   // GET /audit?limit=&before=: newest first, ids only.
@@ -191,16 +191,7 @@ class AuthHandlers {
     std::lock_guard lock(s_.db_mutex);
     auto entries = auth::AuditLog(s_.db).list(limit, before);
     if (!entries) return respond(auth_error(entries.error()));
-    json out = json::array();
-    for (const auth::AuditEntry& e : *entries)
-      out.push_back({{"id", e.id},
-                     {"at_s", e.at_s},
-                     {"actor_user_id", e.actor_user_id},
-                     {"action", e.action},
-                     {"object_kind", e.object_kind},
-                     {"object_id", e.object_id},
-                     {"address", e.address}});
-    respond(private_json(200, {{"entries", std::move(out)}}));
+    respond(private_json(200, {{"entries", *entries}}));
   }
 
  private:
