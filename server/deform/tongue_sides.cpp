@@ -117,6 +117,7 @@ SideRig side_rig(const mesh::Head& head, const RoofField& roof, const EpgLayout&
   rig.origin_mm = Eigen::Vector2d(std::floor(back) - kCell_mm, -std::ceil(max_edge));
   rig.nx = static_cast<int>(std::ceil(front + kCell_mm - rig.origin_mm.x())) + 1;
   rig.ny = static_cast<int>(-2 * rig.origin_mm.y()) + 1;
+  if (rig.nx < 2 || rig.ny < 2) return SideRig{};  // a palate too small to brace against
   rig.edge_mm.resize(static_cast<std::size_t>(rig.nx));
   rig.ceiling_mm.assign(static_cast<std::size_t>(rig.nx * rig.ny), kInf);
   for (int ix = 0; ix < rig.nx; ++ix) {
