@@ -238,6 +238,26 @@ std::string assignments_section(const records::ChildData& d) {
   return out + "</tbody></table></section>";
 }
 
+// A drill's contact sheets in the order of drill_sheet_texts, each captioned with its texts, or saying which texts
+// have no picture and why. Of several, each caption and note is numbered ("2 / 3").
+std::string drill_sheets(const ProgressReport& r, const records::Drill& drill) {
+  const std::vector<std::string> groups = drill_sheet_texts(drill);
+  std::string out;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const std::string number = groups.size() > 1 ? fmt::format("{} / {} · ", g + 1, groups.size()) : "";
+    const auto it = r.sheets.find({drill.id, g});
+    if (it != r.sheets.end() && !it->second.png.empty()) {
+      out += fmt::format(R"(<figure><img class="sheet" src="data:image/png;base64,{}" alt="{}"><figcaption>{}{}</figcaption></figure>)",
+                         base64(it->second.png), esc(groups[g]), number, pinyin(groups[g]));
+      continue;
+    }
+    const std::string which = groups.size() > 1 ? " " + number + pinyin(groups[g]) : "";
+    out += fmt::format(R"(<p class="note picture-missing">{}{} ({})</p>)", bi("没有图片", "No picture"), which,
+                       esc(it == r.sheets.end() ? std::string("not drawn") : it->second.missing));
+  }
+  return out;
+}
+
 std::string drills_section(const ProgressReport& r) {
   const records::ChildData& d = r.data;
   std::string out = fmt::format(R"(<section class="drills"><h2>{}</h2>)", bi("练习", "Drills"));
@@ -249,30 +269,23 @@ std::string drills_section(const ProgressReport& r) {
     out += fmt::format(R"(<p class="note">{}</p>)", bi("每张图：每个音素的关键帧，上为正面、下为侧面。",
                                                        "Each picture: the key frame of every phoneme, front view above side view."));
   for (const records::Drill& drill : d.drills) {
-    out += fmt::format(R"(<article class="drill"><h3>{}</h3><p class="note">{} · {} {}</p><ol class="items">)", esc(drill.name),
-                       source_label(drill.source), drill.items.size(), bi("项", "items"));
+    out += fmt::format(R"(<article class="{}"><h3>{}</h3><p class="note">{} · {} {}</p><ol class="items">)",
+                       drill_sheet_texts(drill).size() > 1 ? "drill sheets" : "drill", esc(drill.name), source_label(drill.source),
+                       drill.items.size(), bi("项", "items"));
     for (const records::DrillItem& item : drill.items) {
       out += "<li>" + pinyin(item.text);
       if (!item.pair_with.empty()) out += " / " + pinyin(item.pair_with);
       out += fmt::format(" × {}</li>", item.repetitions);
     }
     out += "</ol>";
-    if (r.pictures_off.empty()) {
-      const auto it = r.sheets.find(drill.id);
-      if (it != r.sheets.end() && !it->second.png.empty())
-        out += fmt::format(R"(<figure><img class="sheet" src="data:image/png;base64,{}" alt="{}"><figcaption>{}</figcaption></figure>)",
-                           base64(it->second.png), esc(drill_sheet_text(drill)), pinyin(drill_sheet_text(drill)));
-      else
-        out += fmt::format(R"(<p class="note picture-missing">{} ({})</p>)", bi("没有图片", "No picture"),
-                           esc(it == r.sheets.end() ? std::string("not drawn") : it->second.missing));
-    }
+    if (r.pictures_off.empty()) out += drill_sheets(r, drill);
     out += "</article>";
   }
   return out + "</section>";
 }
 
-// A4 portrait with 15 mm margins; sections do not split where avoidable, the drills start a new page; colours
-// of the plot and the bars are printed as they are.
+// A4 portrait with 15 mm margins; sections do not split where avoidable, the drills start a new page; a drill of
+// several sheets may split between them, never inside one; colours of the plot and the bars are printed as they are.
 constexpr std::string_view kStyle = R"(
 @page { size: A4; margin: 15mm; }
 * { box-sizing: border-box; }
@@ -303,8 +316,10 @@ td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: now
 .bar span { display: block; height: 100%; background: #1f4e79; }
 section.drills { break-before: page; }
 article.drill { break-inside: avoid; margin-bottom: 5mm; }
+article.drill.sheets { break-inside: auto; }
 ol.items { margin: 0 0 2mm; padding-left: 6mm; columns: 2; }
-figure { margin: 0; }
+figure { margin: 0; break-inside: avoid; }
+article.drill.sheets figure + figure { margin-top: 2mm; }
 img.sheet { max-width: 100%; height: auto; border: 0.2mm solid #bbb; }
 figcaption { font-size: 9pt; color: #444; }
 @media print { .print-hint { display: none; } body { padding: 0; max-width: none; } }
@@ -312,18 +327,37 @@ figcaption { font-size: 9pt; color: #444; }
 
 }  // namespace
 
-std::string drill_sheet_text(const records::Drill& drill) {
+std::vector<std::string> drill_sheet_texts(const records::Drill& drill) {
   std::vector<std::string> texts;
   const auto take = [&texts](const std::string& t) {
-    if (!t.empty() && texts.size() < kSheetTexts && std::find(texts.begin(), texts.end(), t) == texts.end()) texts.push_back(t);
+    if (!t.empty() && std::find(texts.begin(), texts.end(), t) == texts.end()) texts.push_back(t);
   };
   for (const records::DrillItem& item : drill.items) {
     take(item.text);
     take(item.pair_with);
   }
-  std::string out;
-  for (const std::string& t : texts) out += (out.empty() ? "" : " ") + t;
-  return out;
+  std::vector<std::string> groups;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    if (i % kSheetTexts == 0)
+      groups.push_back(texts[i]);
+    else
+      groups.back() += " " + texts[i];
+  }
+  return groups;
+}
+
+std::vector<SheetChoice> report_sheet_choices(const std::vector<std::vector<std::string>>& sheet_texts) {
+  std::vector<SheetChoice> chosen;
+  for (std::size_t group = 0; chosen.size() < kMaxReportSheets; ++group) {
+    bool more = false;
+    for (std::size_t d = 0; d < sheet_texts.size() && chosen.size() < kMaxReportSheets; ++d) {
+      if (group >= sheet_texts[d].size()) continue;
+      more = true;
+      chosen.push_back({d, group});
+    }
+    if (!more) break;
+  }
+  return chosen;
 }
 
 std::string weekly_trend_svg(const std::vector<records::Week>& weeks) {

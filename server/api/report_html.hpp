@@ -3,43 +3,62 @@
 // page that stands alone on paper (A4, print CSS, page breaks; no script, no request of its own): the child's
 // details, the period of its records, the paper's §2 analysis (confusable pairs, fallible texts, syllables heard
 // wrong by initial, final and tone), the weekly error rate as an inline SVG plot, the assignments with their
-// plays, and each assigned drill with its texts' contact sheet embedded as a data: URI. Labels in Chinese and
-// English, as the pages show them. Everything from the store is escaped. Pure: no store, no rendering.
+// plays, and each assigned drill with its texts' contact sheets (kSheetTexts texts each) embedded as data: URIs.
+// Labels in Chinese and English, as the pages show them. Everything from the store is escaped. Pure: no store,
+// no rendering.
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "records/analysis.hpp"
 #include "records/records.hpp"
 
 namespace fayin::api {
 
-// Texts of a drill drawn in its contact sheet: more would make a sheet too wide to print.
+// Texts of a drill drawn in one contact sheet: more would make a sheet too wide to print.
 inline constexpr std::size_t kSheetTexts = 4;
-// Drills of one report that get a contact sheet (the report asks the renderer for all of them at once, and its
-// queue holds render::kMaxPendingRenders).
+// Contact sheets of one report (the report asks the renderer for all of them at once, and its queue holds
+// render::kMaxPendingRenders for every user of the server).
 inline constexpr std::size_t kMaxReportSheets = 8;
 // Rows of the pairs, texts and per-unit tables.
 inline constexpr std::size_t kReportTableRows = 10;
 
-// What a drill's contact sheet shows: its first kSheetTexts distinct texts (an item's text, then the text it is
-// paired with) in order, joined by spaces, the text of one clip. web/js/drills.js makes its thumbnails the same
-// way, so that both find the same clip in the cache.
-std::string drill_sheet_text(const records::Drill& drill);
+// What a drill's contact sheets show: its distinct texts (an item's text, then the text it is paired with) in
+// order, in consecutive groups of kSheetTexts, each group joined by spaces, the text of one clip and one sheet;
+// none for a drill without texts. web/js/drills.js makes its thumbnails the same way, so that both find the same
+// clips in the cache.
+std::vector<std::string> drill_sheet_texts(const records::Drill& drill);
 
-// A drill's picture: PNG bytes, or why there is none ("rendering off: ...", "the renderer is busy").
+// A sheet of a report: the drill (its index in ChildData::drills) and the group of drill_sheet_texts(drill).
+struct SheetChoice {
+  std::size_t drill = 0;
+  std::size_t group = 0;
+  bool operator==(const SheetChoice&) const = default;
+};
+
+// The sheets a report draws, at most kMaxReportSheets: every drill's first, then every drill's second, and so
+// on, so that each drill has a picture before any has two. sheet_texts[i] is drill_sheet_texts of drill i.
+std::vector<SheetChoice> report_sheet_choices(const std::vector<std::vector<std::string>>& sheet_texts);
+
+// A sheet's picture: PNG bytes, or why there is none ("rendering off: ...", "the renderer is busy").
 struct SheetPicture {
   std::string png;
   std::string missing;
 };
 
+// Where a report's pictures are kept: (drill id, group of drill_sheet_texts(drill)).
+using SheetKey = std::pair<std::int64_t, std::size_t>;
+
 struct ProgressReport {
-  records::ChildData data;                      // the child, its records, assignments and their drills
-  records::Analysis analysis;                   // of data.records
-  std::map<std::int64_t, SheetPicture> sheets;  // by drill id; a drill without an entry has no picture
-  std::string pictures_off;                     // "" when pictures were drawn; else why none were (all drills)
-  std::string printed_date;                     // "YYYY-MM-DD", the day it was made (UTC)
+  records::ChildData data;                  // the child, its records, assignments and their drills
+  records::Analysis analysis;               // of data.records
+  std::map<SheetKey, SheetPicture> sheets;  // a sheet without an entry has no picture
+  std::string pictures_off;                 // "" when pictures were drawn; else why none were (all drills)
+  std::string printed_date;                 // "YYYY-MM-DD", the day it was made (UTC)
 };
 
 // The whole page, UTF-8.

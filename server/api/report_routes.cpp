@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <mutex>
@@ -20,6 +21,15 @@
 
 namespace fayin::api {
 namespace {
+
+// The report's sheets are asked for at once: they must leave room in the render queue for everyone else's pictures.
+static_assert(kMaxReportSheets <= render::kMaxPendingRenders / 2);
+
+// Why a report_sheet_choices left a drill's sheet g out: every drill's first comes before any drill's second.
+std::string left_out(std::size_t g) {
+  if (g == 0) return fmt::format("only the first {} drills of a report get a picture", kMaxReportSheets);
+  return fmt::format("a report draws at most {} pictures, every drill's first before any drill's second", kMaxReportSheets);
+}
 
 ApiResponse store_error(const records::RecordsError& e, std::int64_t child_id) {
   if (e.kind == records::RecordsError::Kind::not_found) return no_such("child", child_id);
@@ -45,9 +55,9 @@ struct ReportJob {
     respond(std::move(r));
   }
 
-  void picture(std::int64_t drill_id, SheetPicture p) {
+  void picture(const SheetKey& key, SheetPicture p) {
     std::lock_guard lock(mutex);
-    report.sheets[drill_id] = std::move(p);
+    report.sheets[key] = std::move(p);
   }
 };
 
@@ -109,42 +119,46 @@ class ReportHandlers : public std::enable_shared_from_this<ReportHandlers> {
     return done.has_value();
   }
 
-  // On the work queue: each drill's clip (made, or found in the cache), then all its contact sheets asked for at
-  // once; the last one in sends the page.
+  // On the work queue: the clip of each sheet the report draws (made, or found in the cache), then all their
+  // pictures asked for at once; the last one in sends the page. The sheets left out say why.
   void draw_sheets(const std::shared_ptr<ReportJob>& job) {
-    std::vector<std::pair<std::int64_t, std::shared_ptr<const stream::Clip>>> clips;
     const std::vector<records::Drill>& drills = job->report.data.drills;
-    for (std::size_t i = 0; i < drills.size(); ++i) {
-      const records::Drill& drill = drills[i];
-      if (i >= kMaxReportSheets) {
-        job->picture(drill.id, {"", fmt::format("only the first {} drills of a report get a picture", kMaxReportSheets)});
-        continue;
+    std::vector<std::vector<std::string>> texts;
+    for (const records::Drill& drill : drills) texts.push_back(drill_sheet_texts(drill));
+    const std::vector<SheetChoice> chosen = report_sheet_choices(texts);
+    for (std::size_t d = 0; d < drills.size(); ++d)
+      for (std::size_t g = 0; g < texts[d].size(); ++g) {
+        if (std::find(chosen.begin(), chosen.end(), SheetChoice{d, g}) != chosen.end()) continue;
+        job->picture({drills[d].id, g}, {"", left_out(g)});
       }
+    std::vector<std::pair<SheetKey, std::shared_ptr<const stream::Clip>>> clips;
+    for (const SheetChoice& c : chosen) {
+      const SheetKey key{drills[c.drill].id, c.group};
       stream::ClipRequest request;
-      request.text = drill_sheet_text(drill);
+      request.text = texts[c.drill][c.group];
       auto identity = s_.maker.identify(request);
       if (!identity) {
-        job->picture(drill.id, {"", identity.error().message});
+        job->picture(key, {"", identity.error().message});
         continue;
       }
       stream::ClipCache::Lookup found = s_.cache.get_or_make(*identity, [this, &request] { return s_.maker.make(request); });
       if (!found.clip) {
-        job->picture(drill.id, {"", found.clip.error().message});
+        job->picture(key, {"", found.clip.error().message});
         continue;
       }
       count_clip_lookup(s_.metrics, s_.cache, found.hit);
-      clips.emplace_back(drill.id, std::move(*found.clip));
+      clips.emplace_back(key, std::move(*found.clip));
     }
     if (clips.empty()) return job->finish();
     job->waiting.store(clips.size());
-    for (auto& [drill_id, clip] : clips)
-      s_.render->sheet_png(std::move(clip), [job, drill_id, metrics = &s_.metrics](render::RenderResult result) {
+    for (auto& [key, clip] : clips)
+      s_.render->sheet_png(std::move(clip), [job, key, metrics = &s_.metrics](render::RenderResult result) {
         if (result) {
           metrics->renders.fetch_add(1, std::memory_order_relaxed);
-          job->picture(drill_id, {std::move(*result), ""});
+          job->picture(key, {std::move(*result), ""});
         } else {
           if (result.error().kind == render::RenderError::Kind::busy) metrics->render_queue_busy.fetch_add(1, std::memory_order_relaxed);
-          job->picture(drill_id, {"", result.error().message});
+          job->picture(key, {"", result.error().message});
         }
         if (job->waiting.fetch_sub(1) == 1) job->finish();
       });

@@ -1,10 +1,11 @@
 // Server-side pictures and the printable report on a real `fayin serve` (api/render_routes.cpp,
 // api/report_routes.cpp): frame.png in each view and sheet.png are PNGs of the asked size, every bad query is
 // a 400 naming its parameter, a clip not cached is 404, signed out is 401; the report of a child is its own
-// teacher's (another teacher gets 404), escapes what the store holds, embeds its drills' contact sheets and is
-// audited; servers with rendering switched off (FAYIN_RENDER=off, --no-render) say so in their log, answer 503
-// rendering_unavailable for pictures and still serve the report, without pictures and saying so; a server whose
-// render queue holds nothing (--render-queue 0) answers 503 render_busy with Retry-After.
+// teacher's (another teacher gets 404), escapes what the store holds, embeds its drills' contact sheets (one per
+// four texts of a drill) and is audited; servers with rendering switched off (FAYIN_RENDER=off, --no-render) say
+// so in their log, answer 503 rendering_unavailable for pictures and still serve the report, without pictures and
+// saying so; a server whose render queue holds nothing (--render-queue 0) answers 503 render_busy with
+// Retry-After.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -248,6 +249,42 @@ TEST(RenderApi, ReportIsTheOwnTeachersEscapedWithPicturesAndAudited) {
   EXPECT_EQ(call("GET", report_of(999999), "", w.admin).status, 404);
   EXPECT_EQ(call("GET", "/api/v1/children/abc/report.html", "", w.admin).status, 404);
   EXPECT_EQ(call("GET", report_of(w.child), "", w.admin).status, 200);
+}
+
+TEST(RenderApi, AReportDrawsEveryGroupOfFourTextsOfADrill) {
+  const World& w = world();
+  // A child of its own, so that the world's report keeps its one sheet; a drill of ten distinct texts among
+  // pairs and repeats: ba1 pa1 ma1 fa1 | da1 ta1 na1 la1 | ga1 ka1.
+  const json child = {{"pseudonym", "sheets"},
+                      {"birth_year", 2019},
+                      {"hearing", "hearing_aid"},
+                      {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}};
+  const auto child_id = body_of(call("POST", "/api/v1/children", child.dump(), w.teacher))["child"].value("id", std::int64_t{0});
+  ASSERT_GT(child_id, 0);
+  json items = json::array();
+  for (const auto& [text, pair] :
+       {std::pair{"ba1", "pa1"}, std::pair{"ma1", ""}, std::pair{"ba1", ""}, std::pair{"fa1", "da1"}, std::pair{"ta1", ""},
+        std::pair{"na1", "la1"}, std::pair{"pa1", "ma1"}, std::pair{"ga1", ""}, std::pair{"ka1", "ba1"}})
+    items.push_back({{"text", text}, {"pair_with", pair}});
+  const auto drill =
+      body_of(call("POST", "/api/v1/drills", json({{"name", "ten texts"}, {"items", items}}).dump(), w.teacher))["drill"].value(
+          "id", std::int64_t{0});
+  ASSERT_GT(drill, 0);
+  ASSERT_EQ(call("POST", "/api/v1/children/" + std::to_string(child_id) + "/assignments",
+                 json({{"drill_id", drill}, {"due_date", "2030-01-01"}}).dump(), w.teacher)
+                .status,
+            201);
+
+  const HttpResult r = call("GET", report_of(child_id), "", w.teacher);
+  ASSERT_EQ(r.status, 200) << r.body.substr(0, 300);
+  const std::vector<std::string> pngs = embedded_pngs(r.body);
+  ASSERT_EQ(pngs.size(), 3u) << "ceil(10 / 4) sheets";
+  for (const std::string& png : pngs) EXPECT_TRUE(read_png(png).valid);
+  EXPECT_EQ(r.body.find("picture-missing"), std::string::npos);
+  for (const char* caption :
+       {"1 / 3 · <span lang=\"zh-Latn-pinyin\">ba1 pa1 ma1 fa1</span>", "2 / 3 · <span lang=\"zh-Latn-pinyin\">da1 ta1 na1 la1</span>",
+        "3 / 3 · <span lang=\"zh-Latn-pinyin\">ga1 ka1</span>"})
+    EXPECT_NE(r.body.find(std::string("<figcaption>") + caption + "</figcaption>"), std::string::npos) << caption;
 }
 
 TEST(RenderApi, RenderingOffAnswers503AndTheReportSaysSo) {

@@ -1,0 +1,141 @@
+// A drill's contact sheets in the printable report (api/report_html.cpp): drill_sheet_texts splits the drill's
+// distinct texts (an item's, then its pair's) into consecutive groups of kSheetTexts; report_sheet_choices draws
+// every drill's first sheet before any drill's second, at most kMaxReportSheets; the page shows every group, each
+// captioned with its texts, or names the texts without a picture and why; a drill of at most kSheetTexts texts
+// reads as it did when a drill had one sheet.
+#include "api/report_html.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fayin::api {
+namespace {
+
+records::Drill drill_of(std::int64_t id, std::vector<records::DrillItem> items) {
+  records::Drill d;
+  d.id = id;
+  d.name = "drill " + std::to_string(id);
+  d.source = "hand";
+  d.items = std::move(items);
+  return d;
+}
+
+// Every occurrence of needle in haystack.
+std::size_t count(const std::string& haystack, const std::string& needle) {
+  std::size_t n = 0;
+  for (auto at = haystack.find(needle); at != std::string::npos; at = haystack.find(needle, at + needle.size())) ++n;
+  return n;
+}
+
+// The pinyin of every <figcaption> of the page, in order, split at its spaces.
+std::vector<std::vector<std::string>> caption_texts(const std::string& html) {
+  static const std::string kOpen = R"(<figcaption>)", kPinyin = R"(<span lang="zh-Latn-pinyin">)";
+  std::vector<std::vector<std::string>> out;
+  for (auto at = html.find(kOpen); at != std::string::npos; at = html.find(kOpen, at + 1)) {
+    const auto start = html.find(kPinyin, at) + kPinyin.size();
+    std::istringstream words(html.substr(start, html.find("</span>", start) - start));
+    out.emplace_back();
+    for (std::string w; words >> w;) out.back().push_back(w);
+  }
+  return out;
+}
+
+// A drill of ten distinct texts among pairs and repeats: ba1 pa1 ma1 fa1 | da1 ta1 na1 la1 | ga1 ka1.
+const std::vector<records::DrillItem> kTenTexts = {{"ba1", "pa1", 2}, {"ma1", "", 1},    {"ba1", "", 1}, {"fa1", "da1", 1}, {"ta1", "", 1},
+                                                   {"na1", "la1", 1}, {"pa1", "ma1", 1}, {"ga1", "", 1}, {"ka1", "ba1", 1}};
+const std::vector<std::string> kTen = {"ba1", "pa1", "ma1", "fa1", "da1", "ta1", "na1", "la1", "ga1", "ka1"};
+
+ProgressReport report_of(std::vector<records::Drill> drills) {
+  ProgressReport r;
+  r.data.child.pseudonym = "x";
+  r.data.drills = std::move(drills);
+  r.printed_date = "2026-01-01";
+  return r;
+}
+
+TEST(DrillSheetTexts, GroupsTheDistinctTextsInOrderByFour) {
+  const std::vector<std::string> groups = drill_sheet_texts(drill_of(1, kTenTexts));
+  EXPECT_EQ(groups, (std::vector<std::string>{"ba1 pa1 ma1 fa1", "da1 ta1 na1 la1", "ga1 ka1"}));
+  ASSERT_EQ(groups.size(), (kTen.size() + kSheetTexts - 1) / kSheetTexts);
+}
+
+TEST(DrillSheetTexts, RepeatsPairsAndEmptyDrills) {
+  EXPECT_TRUE(drill_sheet_texts(drill_of(1, {})).empty());
+  // A text repeated, alone or as a pair's second, counts once, where it first appears.
+  EXPECT_EQ(drill_sheet_texts(drill_of(1, {{"zhi1", "zi1", 1}, {"zi1", "zhi1", 1}, {"zhi1", "", 3}})),
+            std::vector<std::string>{"zhi1 zi1"});
+  // Exactly kSheetTexts: one group; one more: a second group of one.
+  EXPECT_EQ(drill_sheet_texts(drill_of(1, {{"a1", "b1", 1}, {"c1", "d1", 1}})), std::vector<std::string>{"a1 b1 c1 d1"});
+  EXPECT_EQ(drill_sheet_texts(drill_of(1, {{"a1", "b1", 1}, {"c1", "d1", 1}, {"e1", "a1", 1}})),
+            (std::vector<std::string>{"a1 b1 c1 d1", "e1"}));
+  // A hundred items of one text each, all distinct: 25 groups, every text in one.
+  std::vector<records::DrillItem> hundred;
+  for (int i = 0; i < 100; ++i) hundred.push_back({"t" + std::to_string(i), "", 1});
+  const std::vector<std::string> groups = drill_sheet_texts(drill_of(1, hundred));
+  ASSERT_EQ(groups.size(), 25u);
+  EXPECT_EQ(groups[24], "t96 t97 t98 t99");
+}
+
+TEST(ReportSheetChoices, EveryDrillsFirstBeforeAnyDrillsSecondAtMostTheLimit) {
+  EXPECT_TRUE(report_sheet_choices({}).empty());
+  EXPECT_EQ(report_sheet_choices({{"a"}, {}, {"b", "c", "d"}}), (std::vector<SheetChoice>{{0, 0}, {2, 0}, {2, 1}, {2, 2}}));
+  // Three drills of five sheets: the first three are drills' first, and no more than kMaxReportSheets in all.
+  const std::vector<std::string> five(5, "x");
+  const std::vector<SheetChoice> chosen = report_sheet_choices({five, five, five});
+  ASSERT_EQ(chosen.size(), kMaxReportSheets);
+  for (std::size_t i = 0; i < chosen.size(); ++i) EXPECT_EQ(chosen[i], (SheetChoice{i % 3, i / 3})) << i;
+  // Ten drills of one sheet: the first kMaxReportSheets, as when a report drew one sheet per drill.
+  const std::vector<SheetChoice> ten = report_sheet_choices(std::vector<std::vector<std::string>>(10, {"x"}));
+  ASSERT_EQ(ten.size(), kMaxReportSheets);
+  EXPECT_EQ(ten.back(), (SheetChoice{kMaxReportSheets - 1, 0}));
+}
+
+TEST(ReportHtml, ADrillOfTenTextsHasThreeCaptionedSheetsCoveringEveryText) {
+  ProgressReport r = report_of({drill_of(7, kTenTexts)});
+  for (std::size_t g = 0; g < 3; ++g) r.sheets[{7, g}] = {"png" + std::to_string(g), ""};
+  const std::string html = progress_report_html(r);
+  EXPECT_EQ(count(html, "<img class=\"sheet\""), 3u);
+  const std::vector<std::vector<std::string>> caps = caption_texts(html);
+  ASSERT_EQ(caps.size(), 3u);
+  std::vector<std::string> shown;
+  for (const std::vector<std::string>& c : caps) shown.insert(shown.end(), c.begin(), c.end());
+  EXPECT_EQ(shown, kTen) << "every text in one caption, in the drill's order";
+  EXPECT_NE(html.find("<figcaption>1 / 3 · <span"), std::string::npos);
+  EXPECT_NE(html.find(R"(<figcaption>3 / 3 · <span lang="zh-Latn-pinyin">ga1 ka1</span></figcaption>)"), std::string::npos);
+  EXPECT_NE(html.find(R"(<article class="drill sheets">)"), std::string::npos);
+  // Several sheets may split across pages, but never inside one.
+  EXPECT_NE(html.find("article.drill.sheets { break-inside: auto; }"), std::string::npos);
+  EXPECT_NE(html.find("figure { margin: 0; break-inside: avoid; }"), std::string::npos);
+  EXPECT_EQ(html.find("picture-missing"), std::string::npos);
+}
+
+TEST(ReportHtml, ASheetWithoutPictureNamesItsTextsAndWhy) {
+  ProgressReport r = report_of({drill_of(7, kTenTexts)});
+  r.sheets[{7, 0}] = {"png", ""};
+  r.sheets[{7, 1}] = {"", "render queue full"};
+  const std::string html = progress_report_html(r);
+  EXPECT_EQ(count(html, "<img class=\"sheet\""), 1u);
+  EXPECT_NE(html.find(R"(No picture</span> 2 / 3 · <span lang="zh-Latn-pinyin">da1 ta1 na1 la1</span> (render queue full)</p>)"),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find(R"(No picture</span> 3 / 3 · <span lang="zh-Latn-pinyin">ga1 ka1</span> (not drawn)</p>)"), std::string::npos);
+}
+
+TEST(ReportHtml, ADrillOfFourTextsReadsAsOneSheetDid) {
+  ProgressReport r = report_of({drill_of(3, {{"zhi1", "zi1", 3}, {"shi4", "", 1}}), drill_of(4, {{"ma1", "", 1}})});
+  r.sheets[{3, 0}] = {"png", ""};
+  r.sheets[{4, 0}] = {"", "only the first 8 drills of a report get a picture"};
+  const std::string html = progress_report_html(r);
+  EXPECT_NE(html.find(R"(<article class="drill"><h3>drill 3</h3>)"), std::string::npos);
+  EXPECT_NE(html.find(R"(alt="zhi1 zi1 shi4"><figcaption><span lang="zh-Latn-pinyin">zhi1 zi1 shi4</span></figcaption></figure>)"),
+            std::string::npos);
+  EXPECT_NE(html.find(R"(No picture</span> (only the first 8 drills of a report get a picture)</p>)"), std::string::npos);
+  EXPECT_EQ(html.find(" / 1 · "), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fayin::api
