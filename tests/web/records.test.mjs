@@ -4,7 +4,8 @@
 // cell zh → z filled; makes a drill from the library with a pair, previews it on the head, assigns it with a due
 // date and issues a child code. A separate context (a child's tablet, 768×1024, touch) types the code, sees the
 // assignment, plays it through to the done screen; the teacher reloads the child's page and finds it completed
-// with its plays counted, cannot delete the drill while it is assigned, exports the child and erases it.
+// with its plays counted, finds a drill of ten texts shown in three thumbnails (one per four texts), cannot delete
+// the drill while it is assigned, exports the child and erases it.
 // Every wait is on a state (DOM text, player.state, a response) with a bound, never on a frame being drawn.
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
@@ -351,9 +352,31 @@ test('the teacher sees the assignment completed with its plays, cannot delete th
   const exported = JSON.parse(readFileSync(await download.path(), 'utf8'));
   assert.match(JSON.stringify(exported), /zhi1/);
 
+  // A drill of ten distinct texts among pairs and repeats has a thumbnail per four of them, in the drill's order,
+  // all loaded: together they cover every text (the printed report draws the same groups).
+  const tenItems = [['ba1', 'pa1'], ['ma1', ''], ['ba1', ''], ['fa1', 'da1'], ['ta1', ''], ['na1', 'la1'], ['pa1', 'ma1'],
+                    ['ga1', ''], ['ka1', 'ba1']].map(([text, pair_with]) => ({ text, pair_with }));
+  const tenId = await page.evaluate(async (items) => {
+    const r = await fetch('/api/v1/drills', { method: 'POST', headers: { 'Content-Type': 'application/json' },
+                                              body: JSON.stringify({ name: 'ten texts', items }) });
+    return (await r.json()).drill.id;
+  }, tenItems);
+
   // The drill is still assigned: the server's 409 is said plainly.
   await page.goto(`${env.server.url}/drills.html`);
   await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForFunction((id) => {
+    const imgs = [...document.querySelectorAll(`#drills-table tr[data-drill-id="${id}"] img.drill-sheet`)];
+    return imgs.length === 3 && imgs.every((img) => img.classList.contains('is-loaded') && img.naturalWidth > 0);
+  }, tenId, { timeout: kPlayTimeout });
+  const groups = await page.locator(`#drills-table tr[data-drill-id="${tenId}"] img.drill-sheet`)
+    .evaluateAll((imgs) => imgs.map((img) => img.dataset.text));
+  assert.deepEqual(groups, ['ba1 pa1 ma1 fa1', 'da1 ta1 na1 la1', 'ga1 ka1']);
+  assert.deepEqual(groups.join(' ').split(' ').sort(), [...new Set(tenItems.flatMap((x) => [x.text, x.pair_with]).filter(Boolean))].sort(),
+                   'every text of the drill in a thumbnail');
+  assert.equal(await page.locator(`#drills-table tr[data-drill-id="${shared.drillId}"] img.drill-sheet`).count(), 1,
+               'a drill of at most four texts has one thumbnail');
+  assert.equal(await page.evaluate(async (id) => (await fetch(`/api/v1/drills/${id}`, { method: 'DELETE' })).status, tenId), 204);
   const remove = page.locator(`#drills-table tr[data-drill-id="${shared.drillId}"] button.rec-delete`);
   await remove.click();
   await remove.click();

@@ -29,7 +29,8 @@ const kDraftKey = 'fayin.drillDraft';
 const kPreviewSpeed = 0.5;
 const kPairGapMs = 700;      // as child mode: the two texts of a pair read as two, not one word
 const kEndSlackMs = 4000;    // stop waiting for 'ended' after the clip's duration + this (a lost connection)
-const kSheetTexts = 4;       // texts in a drill's thumbnail, as the printed report (server/api/report_html.hpp)
+const kSheetTexts = 4;       // texts in one thumbnail, as in one sheet of the printed report (server/api/report_html.hpp)
+const kSheetsAtOnce = 2;     // thumbnails asked for at a time: the server's render queue (16) serves every user
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -88,7 +89,7 @@ function renderDrills() {
     const remove = h('button', { type: 'button', className: 'rec-delete' });
     confirmingButton(remove, { key: 'drills.delete', armedKey: 'drills.deleteArmed', action: () => deleteDrill(d) });
     const row = h('tr', { dataset: { drillId: String(d.id) }, className: d.id === state.draft.id ? 'is-current' : '' },
-      h('td', { className: 'account-name' }, d.name, sheetThumbnail(d)), h('td', {}, String(d.items.length)),
+      h('td', { className: 'account-name' }, d.name, sheetThumbnails(d)), h('td', {}, String(d.items.length)),
       h('td', {}, t(`source.${d.source}`)), h('td', { className: 'account-time' }, localDateTime(d.updated_s)),
       h('td', { className: 'rec-row-actions' }, edit, ' ', remove));
     // The cell is watched, not the image: a hidden image has no box to come into view.
@@ -99,49 +100,83 @@ function renderDrills() {
 
 // ---- thumbnails: each drill's contact sheet (GET /api/v1/clips/{id}/sheet.png), drawn on the server ----
 
-// The drill's first kSheetTexts distinct texts (an item's text, then its pair's), as server/api/report_html.cpp's
-// drill_sheet_text joins them, so that this list and the printed report share one clip in the server's cache.
-function sheetText(d) {
+// The drill's distinct texts (an item's text, then its pair's) in consecutive groups of kSheetTexts, each group
+// joined by spaces, as server/api/report_html.cpp's drill_sheet_texts makes them, so that this list and the printed
+// report share the clips in the server's cache.
+function sheetTexts(d) {
   const texts = [];
   for (const item of d.items)
     for (const text of [item.text, item.pair_with])
-      if (text && texts.length < kSheetTexts && !texts.includes(text)) texts.push(text);
-  return texts.join(' ');
+      if (text && !texts.includes(text)) texts.push(text);
+  const groups = [];
+  for (let i = 0; i < texts.length; i += kSheetTexts) groups.push(texts.slice(i, i + kSheetTexts).join(' '));
+  return groups;
 }
 
 // Clip ids by text, kept across re-renders of the list so that each text is POSTed once per page.
 const sheetClips = new Map();
-// The clip is made only when its row comes into view; the image is shown once it has loaded, and goes when the
-// server cannot draw (503) or the clip cannot be made.
+// The clips are made only when their row comes into view; each image is shown once it has loaded, and goes when
+// the server cannot draw (503) or the clip cannot be made.
 const sheetObserver = new IntersectionObserver((entries) => {
   for (const entry of entries) {
     if (!entry.isIntersecting) continue;
     sheetObserver.unobserve(entry.target);
-    loadSheet(entry.target);
+    for (const img of entry.target.querySelectorAll('img.drill-sheet')) queueSheet(img);
   }
 });
 
-function sheetThumbnail(d) {
-  const text = sheetText(d);
-  if (!text) return null;
-  // Invisible until loaded (records.css), not hidden: a lazy image without a box would never load.
-  const img = h('img', { className: 'drill-sheet', alt: '', loading: 'lazy', decoding: 'async', dataset: { text } });
-  img.addEventListener('load', () => img.classList.add('is-loaded'));
-  img.addEventListener('error', () => img.remove());
-  return img;
+// One thumbnail per group of sheetTexts, in its order, in a strip below the drill's name.
+function sheetThumbnails(d) {
+  const groups = sheetTexts(d);
+  if (!groups.length) return null;
+  return h('span', { className: 'drill-sheets' }, ...groups.map((text) => {
+    // Invisible until loaded (records.css), not hidden, so that the strip keeps its place while they load.
+    const img = h('img', { className: 'drill-sheet', alt: '', title: markedText(text), decoding: 'async', dataset: { text } });
+    img.addEventListener('load', () => img.classList.add('is-loaded'));
+    img.addEventListener('error', () => img.remove());
+    return img;
+  }));
 }
 
-async function loadSheet(cell) {
-  const img = cell.querySelector('img.drill-sheet');
-  if (!img) return;
+// Thumbnails waiting for their turn, kSheetsAtOnce loading at a time in the order they came into view: a drill
+// of many texts has many sheets, and a burst of them would fill the render queue and be refused.
+const sheetsWaiting = [];
+let sheetsLoading = 0;
+
+function queueSheet(img) {
+  sheetsWaiting.push(img);
+  nextSheets();
+}
+
+function nextSheets() {
+  while (sheetsLoading < kSheetsAtOnce && sheetsWaiting.length) {
+    const img = sheetsWaiting.shift();
+    if (!img.isConnected) continue;  // its row was rendered again, and the new one asks for itself
+    sheetsLoading++;
+    loadSheet(img).finally(() => {
+      sheetsLoading--;
+      nextSheets();
+    });
+  }
+}
+
+// Resolves when the image has loaded or failed (and gone).
+async function loadSheet(img) {
   const text = img.dataset.text;
   if (!sheetClips.has(text)) sheetClips.set(text, apiRequest('/api/v1/clips', { method: 'POST', body: { text } }).then((c) => c.id));
+  let id;
   try {
-    img.src = `/api/v1/clips/${encodeURIComponent(await sheetClips.get(text))}/sheet.png`;
+    id = await sheetClips.get(text);
   } catch {
     sheetClips.delete(text);
     img.remove();
+    return;
   }
+  await new Promise((resolve) => {
+    img.addEventListener('load', resolve, { once: true });
+    img.addEventListener('error', resolve, { once: true });
+    img.src = `/api/v1/clips/${encodeURIComponent(id)}/sheet.png`;
+  });
 }
 
 async function deleteDrill(d) {
