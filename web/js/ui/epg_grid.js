@@ -52,30 +52,39 @@ export class EpgGrid {
     this.contacts = null;
     this.unlisten = onLangChange(() => this.relabel());
     this.show([0, 0]);
+    this.relabel();
   }
 
-  // Draws contacts ([low, high] 32-bit halves of the 62-bit mask); nothing to do when they did not change (most
-  // frames), so following a player costs a comparison per frame.
+  // Draws contacts ([low, high] 32-bit halves of the 62-bit mask); nothing to do when they did not change. With
+  // the tongue's sides braced most frames touch the palate and many change the pattern: only the cells that
+  // change are touched, and the count's label only when the count does (every text set costs a layout, and three
+  // pages of a room in one software-rendered browser fall behind when each frame relabels).
   show(contacts) {
-    if (this.contacts && contacts[0] === this.contacts[0] && contacts[1] === this.contacts[1]) return;
+    const before = this.contacts;
+    if (before && contacts[0] === before[0] && contacts[1] === before[1]) return;
     this.contacts = contacts;
     let on = 0;
     this.cells.forEach((cell, i) => {
       const lit = contactOn(contacts, i);
-      cell.classList.toggle('on', lit);
+      if (!before || lit !== contactOn(before, i)) cell.classList.toggle('on', lit);
       on += lit ? 1 : 0;
     });
-    this.on = on;
     this.el.dataset.pattern = contactPattern(contacts);
-    this.relabel();
+    if (on === this.on) return;
+    this.on = on;
+    this.relabelCount();
+  }
+
+  relabelCount() {
+    this.count.textContent = t('epg.count', { on: this.on });
+    this.el.setAttribute('aria-label', `${t('epg.title')}: ${t('epg.count', { on: this.on })}`);
   }
 
   relabel() {
     this.title.textContent = t('epg.title');
     this.front.textContent = t('epg.front');
     this.back.textContent = t('epg.back');
-    this.count.textContent = t('epg.count', { on: this.on });
-    this.el.setAttribute('aria-label', `${t('epg.title')}: ${t('epg.count', { on: this.on })}`);
+    this.relabelCount();
   }
 
   // Shows every frame the player draws; a new clip starts from no contact.
