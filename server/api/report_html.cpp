@@ -266,8 +266,10 @@ std::string drills_section(const ProgressReport& r) {
     out += fmt::format(R"(<p class="note pictures-off">{} ({})</p>)",
                        bi("图片不可用：服务器不能绘图。", "Pictures unavailable: this server cannot draw them."), esc(r.pictures_off));
   else
-    out += fmt::format(R"(<p class="note">{}</p>)", bi("每张图：每个音素的关键帧，上为正面、下为侧面。",
-                                                       "Each picture: the key frame of every phoneme, front view above side view."));
+    out += fmt::format(R"(<p class="note">{}</p>)", bi("每张图：每个音素的关键帧，头部正中剖面，右上角为舌腭接触。",
+                                                       "Each picture: the key frame of every phoneme in the midsagittal cutaway "
+                                                       "(the head cut down the middle), the tongue's contact with the palate "
+                                                       "in its corner."));
   for (const records::Drill& drill : d.drills) {
     out += fmt::format(R"(<article class="{}"><h3>{}</h3><p class="note">{} · {} {}</p><ol class="items">)",
                        drill_sheet_texts(drill).size() > 1 ? "drill sheets" : "drill", esc(drill.name), source_label(drill.source),
