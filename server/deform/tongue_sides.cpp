@@ -14,7 +14,10 @@ constexpr double kCell_mm = 1.0;
 constexpr double kNear_mm = 2.0;  // the half width and the palate's edge at x: over vertices within this in x
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// 0 at a, 1 at b (a > b runs the other way, as the front ramp does, backwards in x). Where the two coincide (two
+// EPG rows at one x on a steep ridge) a step, 1 at and behind them: the front ramp's sense.
 double smoothstep(double a, double b, double x) {
+  if (a == b) return x <= a ? 1.0 : 0.0;
   const double t = std::clamp((x - a) / (b - a), 0.0, 1.0);
   return t * t * (3.0 - 2.0 * t);
 }
