@@ -238,10 +238,9 @@ std::string assignments_section(const records::ChildData& d) {
   return out + "</tbody></table></section>";
 }
 
-// A drill's contact sheets in the order of drill_sheet_texts, each captioned with its texts, or saying which texts
+// A drill's contact sheets, groups = drill_sheet_texts(drill), in that order, each captioned with its texts, or saying which texts
 // have no picture and why. Of several, each caption and note is numbered ("2 / 3").
-std::string drill_sheets(const ProgressReport& r, const records::Drill& drill) {
-  const std::vector<std::string> groups = drill_sheet_texts(drill);
+std::string drill_sheets(const ProgressReport& r, const records::Drill& drill, const std::vector<std::string>& groups) {
   std::string out;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const std::string number = groups.size() > 1 ? fmt::format("{} / {} · ", g + 1, groups.size()) : "";
@@ -271,16 +270,17 @@ std::string drills_section(const ProgressReport& r) {
                                                        "(the head cut down the middle), the tongue's contact with the palate "
                                                        "in its corner."));
   for (const records::Drill& drill : d.drills) {
+    const std::vector<std::string> groups = drill_sheet_texts(drill);
     out += fmt::format(R"(<article class="{}"><h3>{}</h3><p class="note">{} · {} {}</p><ol class="items">)",
-                       drill_sheet_texts(drill).size() > 1 ? "drill sheets" : "drill", esc(drill.name), source_label(drill.source),
-                       drill.items.size(), bi("项", "items"));
+                       groups.size() > 1 ? "drill sheets" : "drill", esc(drill.name), source_label(drill.source), drill.items.size(),
+                       bi("项", "items"));
     for (const records::DrillItem& item : drill.items) {
       out += "<li>" + pinyin(item.text);
       if (!item.pair_with.empty()) out += " / " + pinyin(item.pair_with);
       out += fmt::format(" × {}</li>", item.repetitions);
     }
     out += "</ol>";
-    if (r.pictures_off.empty()) out += drill_sheets(r, drill);
+    if (r.pictures_off.empty()) out += drill_sheets(r, drill, groups);
     out += "</article>";
   }
   return out + "</section>";

@@ -22,31 +22,21 @@ double smoothstep(double a, double b, double x) {
   return t * t * (3.0 - 2.0 * t);
 }
 
-// Per 1 mm column from x0, the largest |y| of the vertices within kNear_mm of it.
-std::vector<double> half_widths(const Points& v, double x0, int n) {
-  std::vector<double> w(static_cast<std::size_t>(n), 0.0);
-  for (Eigen::Index i = 0; i < v.rows(); ++i) {
-    const int lo = static_cast<int>(std::ceil((v(i, 0) - kNear_mm - x0) / kCell_mm));
-    const int hi = static_cast<int>(std::floor((v(i, 0) + kNear_mm - x0) / kCell_mm));
-    for (int c = std::max(0, lo); c <= std::min(n - 1, hi); ++c)
-      w[static_cast<std::size_t>(c)] = std::max(w[static_cast<std::size_t>(c)], std::abs(v(i, 1)));
-  }
-  return w;
-}
-
-// Per 1 mm column of the tongue: its half width and its lowest and highest z.
+// Per 1 mm column of the tongue from x0, over its vertices within kNear_mm of the column: the largest |y| (its
+// half width) and the lowest and highest z.
 struct Columns {
   std::vector<double> half_width, bottom, top;
 };
 
 Columns tongue_columns(const Points& v, double x0, int n) {
-  Columns c{half_widths(v, x0, n), std::vector<double>(static_cast<std::size_t>(n), kInf),
-            std::vector<double>(static_cast<std::size_t>(n), -kInf)};
+  const auto size = static_cast<std::size_t>(n);
+  Columns c{std::vector<double>(size, 0.0), std::vector<double>(size, kInf), std::vector<double>(size, -kInf)};
   for (Eigen::Index i = 0; i < v.rows(); ++i) {
     const int lo = static_cast<int>(std::ceil((v(i, 0) - kNear_mm - x0) / kCell_mm));
     const int hi = static_cast<int>(std::floor((v(i, 0) + kNear_mm - x0) / kCell_mm));
     for (int k = std::max(0, lo); k <= std::min(n - 1, hi); ++k) {
       const auto u = static_cast<std::size_t>(k);
+      c.half_width[u] = std::max(c.half_width[u], std::abs(v(i, 1)));
       c.bottom[u] = std::min(c.bottom[u], v(i, 2));
       c.top[u] = std::max(c.top[u], v(i, 2));
     }
