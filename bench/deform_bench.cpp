@@ -135,6 +135,7 @@ struct TongueFrames {
   std::optional<deform::HeadBinding> binding;
   std::vector<deform::Points> tongues;
   std::vector<double> bracing;  // each frame's tongue_bracing
+  std::vector<double> seal;     // and tongue_seal
   std::size_t touching = 0;     // frames whose tongue touches the palate
 };
 
@@ -151,6 +152,7 @@ TongueFrames tongue_frames(bool braced) {
   deform::HeadFrame frame;
   for (deform::FrameInput in : deform::frame_inputs(u->trajectories, u->timeline)) {
     t.bracing.push_back(in.tongue_bracing);
+    t.seal.push_back(in.tongue_seal);
     if (!braced) in.tongue_bracing = 0.0;
     deform::deform_head(head, *t.binding, in, frame);
     t.tongues.push_back(frame.parts[tongue]);
@@ -191,7 +193,7 @@ void BM_TongueSides(benchmark::State& state) {
   std::size_t f = 0, moved = 0;
   for (auto _ : state) {
     scratch = t.tongues[f];
-    moved += deform::brace_sides(t.binding->tongue_sides, t.bracing[f], scratch);
+    moved += deform::brace_sides(t.binding->tongue_sides, t.bracing[f], t.seal[f], scratch);
     benchmark::DoNotOptimize(scratch.data());
     f = (f + 1) % t.tongues.size();
   }

@@ -1,5 +1,5 @@
 // fayin legibility: the legibility benchmark of issue 19 (render/legibility.hpp). For each of the paper's
-// Table 2 pairs and nǐ / lǐ (or the --pair ones), both texts' clips at the key frame of the phoneme that
+// Table 2 pairs, nǐ / lǐ and rī / lī (or the --pair ones), both texts' clips at the key frame of the phoneme that
 // tells them apart, drawn in the mid, side and front views at 640x480; prints a Markdown table of the
 // distinguishing articulator's displacement (mm, pixels), the mouth region's changed pixels and the palate
 // contacts. --out-dir writes each pair's two mid-view frames there.
@@ -130,7 +130,7 @@ CommandResult run_legibility(const LegibilityArgs& a, std::ostream& out, std::os
 void add_legibility_command(CLI::App& app, Action& action) {
   auto [cmd, args] =
       add_subcommand<LegibilityArgs>(app, action, "legibility",
-                                     "Measure how visibly each confusable pair differs (Table 2's pairs and ni/li): articulator "
+                                     "Measure how visibly each confusable pair differs (Table 2's pairs, ni/li and ri/li): articulator "
                                      "displacement, changed pixels per view, palate contacts",
                                      run_legibility);
   cmd->add_option("--pair", args->pairs, "A pair to measure instead of the built-in ones, e.g. --pair zī/zhī (repeatable)");

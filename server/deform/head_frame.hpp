@@ -15,6 +15,7 @@ struct FrameInput {
   synth::Pose displacement_mm = synth::Pose::Zero();  // sensor displacements from rest (Trajectories)
   double velum_elevation = 0.0;                       // [0, 1] (velum.hpp)
   double tongue_bracing = 0.0;                        // [-1, 1] (tongue_sides.hpp)
+  double tongue_seal = 0.0;                           // [0, 1] (tongue_sides.hpp)
 };
 
 struct HeadFrame {

@@ -6,6 +6,7 @@
 
 #include "deform/phoneme_rule.hpp"
 #include "mesh/geometry.hpp"
+#include "text/phoneme.hpp"
 
 namespace fayin::deform {
 namespace {
@@ -74,6 +75,18 @@ double tongue_bracing(const synth::Timeline& timeline, double t_s, const synth::
   return std::clamp(blend_phoneme_rule(timeline, t_s, brace_target, 0.0, params), -1.0, 1.0);
 }
 
+double seal_target(std::string_view phoneme) {
+  const text::Phoneme* p = text::find_phoneme(phoneme);
+  if (p == nullptr) return 0.0;
+  const bool closure = p->manner == text::Manner::stop || p->manner == text::Manner::affricate || p->manner == text::Manner::nasal;
+  const bool coronal = !(phoneme == "b" || phoneme == "p" || phoneme == "m" || phoneme == "g" || phoneme == "k" || phoneme == "ng");
+  return closure && coronal ? 1.0 : 0.0;
+}
+
+double tongue_seal(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params) {
+  return std::clamp(blend_phoneme_rule(timeline, t_s, seal_target, 0.0, params), 0.0, 1.0);
+}
+
 double SideRig::ceiling_at(double x_mm, double y_mm) const {
   const double fx = (x_mm - origin_mm.x()) / kCell_mm, fy = (y_mm - origin_mm.y()) / kCell_mm;
   if (!(fx >= 0 && fy >= 0 && fx <= nx - 1 && fy <= ny - 1)) return kInf;
@@ -94,7 +107,7 @@ SideRig side_rig(const mesh::Head& head, const RoofField& roof, const EpgLayout&
       row_x.push_back(e.position_mm.x());
       row_edge.push_back(std::abs(e.position_mm.y()));
     }
-  if (row_x.size() <= kFrontRampTo) return rig;
+  if (row_x.size() <= std::max(kFrontRampTo, kSealRampTo)) return rig;
   const double front = row_x.front(), back = row_x.back();
   const auto edge_at = [&](double x) {
     if (x >= front) return row_edge.front();
@@ -131,33 +144,42 @@ SideRig side_rig(const mesh::Head& head, const RoofField& roof, const EpgLayout&
   const auto column_of = [&](int i) {
     return static_cast<std::size_t>(std::clamp(static_cast<int>(std::lround((tv(i, 0) - tx0) / kCell_mm)), 0, tn - 1));
   };
-  std::vector<double> weight(static_cast<std::size_t>(tv.rows()), 0.0);
+  // Upper part and back ramp, then each front ramp; each smoothed.
+  std::vector<double> open(static_cast<std::size_t>(tv.rows()), 0.0), sealed(open.size(), 0.0);
   for (const int i : moving_rows) {
     const std::size_t c = column_of(i);
-    const double w = columns.half_width[c], height = columns.top[c] - columns.bottom[c];
-    if (!(w > 0 && height > 0)) continue;
-    weight[static_cast<std::size_t>(i)] = smoothstep(kUpperFrom, kUpperTo, (tv(i, 2) - columns.bottom[c]) / height) *
-                                          smoothstep(back - kCell_mm, back + kPalateBackRamp_mm, tv(i, 0)) *
-                                          smoothstep(row_x[kFrontRampFrom], row_x[kFrontRampTo], tv(i, 0));
+    const double height = columns.top[c] - columns.bottom[c];
+    if (!(columns.half_width[c] > 0 && height > 0)) continue;
+    const auto u = static_cast<std::size_t>(i);
+    const double x = tv(i, 0);
+    const double base = smoothstep(kUpperFrom, kUpperTo, (tv(i, 2) - columns.bottom[c]) / height) *
+                        smoothstep(back - kCell_mm, back + kPalateBackRamp_mm, x);
+    open[u] = base * smoothstep(row_x[kFrontRampFrom], row_x[kFrontRampTo], x);
+    sealed[u] = base * smoothstep(row_x[kSealRampFrom], row_x[kSealRampTo], x);
   }
-  smooth_over_mesh(tongue->triangles, kSmoothingPasses, weight);
+  smooth_over_mesh(tongue->triangles, kSmoothingPasses, open);
+  smooth_over_mesh(tongue->triangles, kSmoothingPasses, sealed);
   for (const int i : moving_rows) {
     const double w = columns.half_width[column_of(i)];
-    const double s = w > 0 ? weight[static_cast<std::size_t>(i)] * smoothstep(kSideFrom, kSideTo, std::abs(tv(i, 1)) / w) : 0.0;
-    if (s > 1e-3) {
+    const double lateral = w > 0 ? smoothstep(kSideFrom, kSideTo, std::abs(tv(i, 1)) / w) : 0.0;
+    const auto u = static_cast<std::size_t>(i);
+    const double s = open[u] * lateral, s_seal = sealed[u] * lateral;
+    if (std::max(s, s_seal) > 1e-3) {
       rig.rows.push_back(i);
       rig.weight.push_back(s);
+      rig.seal_weight.push_back(s_seal);
     }
   }
   return rig;
 }
 
-std::size_t brace_sides(const SideRig& rig, double bracing, Eigen::Ref<Points> tongue_mm) {
+std::size_t brace_sides(const SideRig& rig, double bracing, double seal, Eigen::Ref<Points> tongue_mm) {
   if (bracing == 0.0 || rig.empty()) return 0;
   std::size_t moved = 0;
   for (std::size_t k = 0; k < rig.rows.size(); ++k) {
     const Eigen::Index i = rig.rows[k];
-    const double bs = bracing * rig.weight[k];
+    const double bs = bracing * (rig.weight[k] + seal * (rig.seal_weight[k] - rig.weight[k]));
+    if (bs == 0.0) continue;
     if (bracing < 0) {
       tongue_mm(i, 2) += bs * kLateralDrop_mm;
       ++moved;

@@ -26,6 +26,15 @@
 // upper part only; X rises from 0 at the back row of electrodes to 1 kPalateBackRamp_mm in front of it, so
 // that the braced sides end smoothly where the roof ends, and from 0 at row kFrontRampFrom to 1 at row
 // kFrontRampTo.
+//
+// A closure seals the tract. A coronal stop, affricate or nasal (d t n, z c, zh ch, j q) stops the air at the
+// front only if the sides are held on the roof all the way to the closure, or the air would escape round them;
+// electropalatography shows it as the horseshoe closed in front (Hardcastle, Gibbon & Jones 1991; Gibbon &
+// Nicolaidis 1999, "Palatography", in Hardcastle & Hewlett, "Coarticulation", ch. 11). Fricatives (s sh x),
+// the approximant r and the vowels keep the open front. The seal sigma(t) in [0, 1] is blended like the
+// bracing (target 1 for those closures, 0 for every other phoneme and in silence), and moves the front ramp
+// forward: a vertex's side weight is s + sigma · (s_seal - s), s_seal the same weight with the front ramp from
+// row kSealRampFrom to kSealRampTo.
 #include <Eigen/Core>
 #include <string_view>
 #include <vector>
@@ -50,6 +59,7 @@ inline constexpr int kSmoothingPasses = 4;
 // the sides are braced from EPG row kFrontRampTo back, not at all at row kFrontRampFrom and in front of it, so
 // that the tip's contacts there are the sensors' alone.
 inline constexpr std::size_t kFrontRampFrom = 2, kFrontRampTo = 3;
+inline constexpr std::size_t kSealRampFrom = 0, kSealRampTo = 1;
 inline constexpr double kPalateBackRamp_mm = 8.0;
 
 // The bracing target of a phoneme: 1, or -1 for l, 0 for a.
@@ -58,9 +68,16 @@ double brace_target(std::string_view phoneme);
 // The tongue's bracing at t_s, in [-1, 1].
 double tongue_bracing(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params = {});
 
+// The seal target of a phoneme: 1 for a coronal stop, affricate or nasal, 0 otherwise.
+double seal_target(std::string_view phoneme);
+
+// The tongue's seal at t_s, in [0, 1].
+double tongue_seal(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params = {});
+
 struct SideRig {
   std::vector<int> rows;                                // the tongue vertices with a side weight > 0
-  std::vector<double> weight;                           // their side weight s, in (0, 1]
+  std::vector<double> weight;                           // their side weight s, in [0, 1]
+  std::vector<double> seal_weight;                      // their side weight under a full seal, s_seal, in [0, 1]
   Eigen::Vector2d origin_mm = Eigen::Vector2d::Zero();  // the smooth ceiling's grid: (x, y) of node (0, 0)
   int nx = 0, ny = 0;
   std::vector<double> edge_mm;     // nx: per grid column, |y| of the outer electrodes' line
@@ -74,7 +91,8 @@ struct SideRig {
 // tongue or no electrodes (no hard palate).
 SideRig side_rig(const mesh::Head& head, const RoofField& roof, const EpgLayout& epg, const std::vector<int>& moving_rows);
 
-// Moves the tongue's sides (#V by 3, mm, as deformed) by bracing b; returns how many vertices moved.
-std::size_t brace_sides(const SideRig& rig, double bracing, Eigen::Ref<Points> tongue_mm);
+// Moves the tongue's sides (#V by 3, mm, as deformed) by bracing b and seal sigma; returns how many vertices
+// moved.
+std::size_t brace_sides(const SideRig& rig, double bracing, double seal, Eigen::Ref<Points> tongue_mm);
 
 }  // namespace fayin::deform

@@ -103,7 +103,7 @@ double changed_share(const Image& a, const Image& b, const PixelBox& box, int& p
 const std::vector<TextPair>& legibility_pairs() {
   static const std::vector<TextPair> pairs = {
       {"u", "ü"},    {"a", "o"},    {"e", "i"},    {"gē", "dē"},  {"lē", "nē"}, {"xī", "qī"},
-      {"rī", "chī"}, {"zī", "zhī"}, {"cī", "chī"}, {"sī", "shī"}, {"nǐ", "lǐ"},
+      {"rī", "chī"}, {"zī", "zhī"}, {"cī", "chī"}, {"sī", "shī"}, {"nǐ", "lǐ"}, {"rī", "lī"},
   };
   return pairs;
 }

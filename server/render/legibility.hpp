@@ -27,7 +27,8 @@ struct TextPair {
   std::string a, b;
 };
 
-// The paper's Table 2 (its ten pairs; "ē vs nē" read as lē vs nē) and nǐ / lǐ.
+// The paper's Table 2 (its ten pairs; "ē vs nē" read as lē vs nē), nǐ / lǐ, and rī / lī (issue 19's aims name
+// r / l among the coronal pairs; Table 2 pairs r with ch).
 const std::vector<TextPair>& legibility_pairs();
 
 // The views in the order the table prints them.

@@ -161,6 +161,51 @@ TEST(TongueSides, NSealsTheSidesAgainstThePalateAndLLowersThem) {
   EXPECT_GT(n.braced_vertices, 0u);
 }
 
+// The rows in which every electrode is on: a closure across the palate.
+std::vector<int> closed_rows(const EpgLayout& layout, std::uint64_t on) {
+  std::vector<int> rows;
+  for (int row = 0; row < kEpgRows; ++row) {
+    bool all = true, any = false;
+    for (std::size_t k = 0; k < layout.electrodes.size(); ++k)
+      if (layout.electrodes[k].row == row) {
+        any = true;
+        all = all && ((on >> k) & 1u) != 0;
+      }
+    if (any && all) rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(TongueSides, AClosureSealsTheSidesUpToItAndAnApproximantOrFricativeDoesNot) {
+  // ch (an affricate) stops the air at the post-alveolar roof, which takes the sides held on the roof up to its
+  // closure: a row of the palate closed from edge to edge. r (an approximant) and sh (a fricative) at the same
+  // place leave the middle open; l, its sides lowered, closes nothing. n's seal lights more of the front rows
+  // than the same frame unsealed.
+  EXPECT_EQ(seal_target("ch"), 1.0);
+  EXPECT_EQ(seal_target("n"), 1.0);
+  EXPECT_EQ(seal_target("q"), 1.0);
+  for (const char* open : {"r", "sh", "s", "l", "x", "g", "b", "i", "a"}) EXPECT_EQ(seal_target(open), 0.0) << open;
+  const auto& h = default_bound_head();
+  EXPECT_GT(first_key_input("chī").tongue_seal, 0.5);
+  EXPECT_FALSE(closed_rows(h.binding.epg, first_key_frame(h, "chī").palate_contacts).empty()) << "ch closes a row";
+  for (const char* text : {"rī", "shī", "lē"}) {
+    EXPECT_LT(first_key_input(text).tongue_seal, 0.5) << text;
+    EXPECT_TRUE(closed_rows(h.binding.epg, first_key_frame(h, text).palate_contacts).empty()) << text << " closes no row";
+  }
+  EXPECT_GE(contact_count(first_key_frame(h, "rī").palate_contacts ^ first_key_frame(h, "chī").palate_contacts), 6);
+
+  FrameInput n = first_key_input("nē");
+  EXPECT_GT(n.tongue_seal, 0.5);
+  HeadFrame sealed, unsealed;
+  deform_head(h.head, h.binding, n, sealed);
+  n.tongue_seal = 0.0;
+  deform_head(h.head, h.binding, n, unsealed);
+  const std::uint64_t front_rows = (std::uint64_t{1} << 30) - 1;  // rows 0-3: 6 + 3 · 8 electrodes
+  std::cout << "[ info ] n's front four rows: " << contact_count(sealed.palate_contacts & front_rows) << " electrodes on sealed, "
+            << contact_count(unsealed.palate_contacts & front_rows) << " unsealed\n";
+  EXPECT_GE(contact_count(sealed.palate_contacts & front_rows), contact_count(unsealed.palate_contacts & front_rows) + 2);
+}
+
 TEST(TongueSides, BracingFollowsTheTimeline) {
   EXPECT_EQ(brace_target("s"), 1.0);
   EXPECT_EQ(brace_target("n"), 1.0);
@@ -181,11 +226,11 @@ TEST(TongueSides, NoBracingLeavesTheTongueBitForBitAndTheMidlineNeverMoves) {
   ASSERT_FALSE(rig.empty());
   for (const int i : rig.rows) EXPECT_NE(rest(i, 1), 0.0) << "vertex " << i << " is on the midline";
   Points x = rest;
-  EXPECT_EQ(brace_sides(rig, 0.0, x), 0u);
+  EXPECT_EQ(brace_sides(rig, 0.0, 1.0, x), 0u);
   EXPECT_EQ(x, rest);
   for (const double b : {1.0, -1.0}) {
     x = rest;
-    EXPECT_GT(brace_sides(rig, b, x), 0u);
+    EXPECT_GT(brace_sides(rig, b, b > 0 ? 1.0 : 0.0, x), 0u);
     std::size_t moved = 0;
     for (Eigen::Index i = 0; i < rest.rows(); ++i) {
       if (rest(i, 1) == 0.0) { EXPECT_EQ(x.row(i), rest.row(i)) << "midline vertex " << i << " at bracing " << b; }
