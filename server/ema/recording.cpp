@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <filesystem>
+#include <optional>
 
 #include "ema/head_correction.hpp"
 #include "ema/mview.hpp"
@@ -50,13 +52,41 @@ std::expected<void, EmaError> check_labels_within_data(const Manifest& manifest,
   return {};
 }
 
+// What a file's first bytes say it is, where they say it: a MAT file's text header (MAT 5 and 7.3 both begin
+// "MATLAB"), an AG501 header line, an EST header. A headerless AG500 .pos and MOCHA's ASCII columns have none.
+struct Recognised {
+  FileFormat format;
+  std::string_view what, manifest;  // the kind of file, and a manifest of the project's for it
+};
+
+std::optional<Recognised> recognise(const std::vector<std::byte>& bytes) {
+  const std::string_view head(reinterpret_cast<const char*>(bytes.data()), std::min<std::size_t>(bytes.size(), 32));
+  if (head.starts_with("MATLAB")) return Recognised{FileFormat::mview_mat, "a MATLAB MAT file", "data/manifests/haskins-f01.json"};
+  if (head.starts_with("AG50xDATA_V")) return Recognised{FileFormat::ag501_pos, "an AG501 .pos file", "data/manifests/ag501-greek.json"};
+  if (head.starts_with("EST_File Track")) return Recognised{FileFormat::est, "an EST track", ""};
+  return std::nullopt;
+}
+
+// A file that says what it is, read with a manifest for another format: which format to ask for instead.
+std::expected<void, EmaError> check_recognised(const Manifest& manifest, const std::vector<std::byte>& bytes, const std::string& name) {
+  const std::optional<Recognised> r = recognise(bytes);
+  if (!r || r->format == manifest.format) return {};
+  if (r->format == FileFormat::est && manifest.format == FileFormat::mocha_ascii) return {};  // ASCII columns may carry the header
+  const std::string example = r->manifest.empty() ? "" : fmt::format(", e.g. --manifest {}", r->manifest);
+  return std::unexpected(
+      EmaError{fmt::format("ema: {}: byte 0: this is {} (format \"{}\"), not {}: pass a manifest with \"format\": "
+                           "\"{}\"{}",
+                           name, r->what, to_string(r->format), to_string(manifest.format), to_string(r->format), example)});
+}
+
 }  // namespace
 
 std::expected<RawRecording, EmaError> read_raw(const Manifest& manifest, const std::string& path) {
   const std::string name = file_name(path);
-  if (manifest.format == FileFormat::mview_mat) return read_mview(path);
   auto bytes = read_file_bytes(path);
   if (!bytes) return std::unexpected(bytes.error());
+  if (auto ok = check_recognised(manifest, *bytes, name); !ok) return std::unexpected(ok.error());
+  if (manifest.format == FileFormat::mview_mat) return read_mview(path);
   switch (manifest.format) {
     case FileFormat::ag500_pos: {
       auto pos = read_ag500_pos(*bytes, name);

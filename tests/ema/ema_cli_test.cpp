@@ -259,6 +259,31 @@ TEST(EmaCli, DirectoryAsInputOrManifestExitsTwo) {
   EXPECT_EQ(as_manifest.err, "fayin: --manifest: ema: " + dir + ": not a regular file (expected a file, got a directory or device)\n");
 }
 
+TEST(EmaCli, AFileThatSaysWhatItIsReadAsAnotherFormatNamesTheManifestToPass) {
+  FAYIN_REQUIRE_SHARED_EMA();
+  const std::string db = fresh_db("recognise.db");
+  const std::string mat = (shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat").string();
+  auto no_manifest = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "f01", mat});
+  EXPECT_EQ(no_manifest.exit_code, 2);
+  EXPECT_EQ(no_manifest.err,
+            "fayin: ema: F01_B01_S01_R01_N.mat: byte 0: this is a MATLAB MAT file (format \"mview-mat\"), not ag500-pos: pass a "
+            "manifest with \"format\": \"mview-mat\", e.g. --manifest data/manifests/haskins-f01.json\n");
+  const std::string ag501 = (shared_ema() / "ag501-greek" / "0021.pos").string();
+  auto as_mocha = import_files(db, "g", "mocha-fsew0.json", {ag501});
+  EXPECT_EQ(as_mocha.exit_code, 2);
+  EXPECT_EQ(as_mocha.err,
+            "fayin: ema: 0021.pos: byte 0: this is an AG501 .pos file (format \"ag501-pos\"), not mocha-ascii: pass a manifest "
+            "with \"format\": \"ag501-pos\", e.g. --manifest data/manifests/ag501-greek.json\n");
+  const std::string est = (shared_ema() / "artk-format-fixtures" / "esttrack.bin").string();
+  auto est_as_mat = import_files(db, "e", "haskins-f01.json", {est});
+  EXPECT_EQ(est_as_mat.exit_code, 2);
+  EXPECT_EQ(est_as_mat.err,
+            "fayin: ema: esttrack.bin: byte 0: this is an EST track (format \"est\"), not mview-mat: pass a manifest with "
+            "\"format\": \"est\"\n");
+  expect_nothing_imported(db, "f01");
+  expect_nothing_imported(db, "g");
+}
+
 TEST(EmaCli, TruncatedMatFileExitsTwoNamingTheElement) {
   FAYIN_REQUIRE_SHARED_EMA();
   const std::string db = fresh_db("cut_mat.db");
