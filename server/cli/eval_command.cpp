@@ -32,16 +32,18 @@ struct EvalArgs {
   std::string axis = "z";
   double epsilon = 0.22;
   double c = 2.0;
+  std::string eq1_axes = "xz";
   std::string db = kDefaultDbPath;
 };
 
 constexpr std::string_view kComparability =
     "these recordings are not Mandarin (phone set {}); the figures are not comparable with the paper's Mandarin Table 1 "
-    "(0.27-2.70 mm, mean 1.25 mm)";
+    "(0.27-2.70 mm, mean 1.12 mm over the table; its text says 1.25)";
 constexpr std::size_t kMinUtteranceColumn = 16;  // "utterance" plus room; widened to the longest name
 
 std::string comparability(const std::string& phone_set) {
-  if (phone_set == "mandarin") return "Mandarin recordings; the paper's Table 1 reports 0.27-2.70 mm, mean 1.25 mm";
+  if (phone_set == "mandarin")
+    return "Mandarin recordings; the paper's Table 1 reports 0.27-2.70 mm, mean 1.12 mm over the table (its text says 1.25)";
   return fmt::format(fmt::runtime(kComparability), phone_set);
 }
 
@@ -235,6 +237,8 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
     return std::unexpected(CommandError{kExitBadInput, "--axis: '" + a.axis + "' is not one of x, y, z"});
   if (!(a.epsilon > 0 && a.epsilon < 1)) return std::unexpected(CommandError{kExitBadInput, "--epsilon: expected a value in (0, 1)"});
   if (!(a.c > 0)) return std::unexpected(CommandError{kExitBadInput, "--c: expected a positive exponent"});
+  const auto eq1_axes = parse_eq1_axes(a.eq1_axes);
+  if (!eq1_axes) return std::unexpected(eq1_axes.error());
   if (!a.plot.empty()) {
     if (auto ok = check_plot_path(a.plot); !ok) return std::unexpected(ok.error());
   }
@@ -249,7 +253,7 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
   auto phone_set = store::speaker_phone_set(*db, a.speaker);
   if (!phone_set) return std::unexpected(CommandError{kExitFailure, phone_set.error().message});
   if (*model == synth::Model::fitted) err << "eval: fitting dominance parameters by least squares ...\n";
-  const synth::CoarticulationParams params{a.c, a.epsilon};
+  const synth::CoarticulationParams params{a.c, a.epsilon, *eq1_axes};
   auto ev = ema::evaluate(*recordings, *speaker, *model, params);
   if (!ev) return std::unexpected(CommandError{kExitBadInput, "speaker " + a.speaker + ": " + ev.error().message});
 
@@ -310,6 +314,7 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--sensor", args->sensor, "Sensor to plot, role or label (default: lower_lip, as in the paper)");
   cmd->add_option("--axis", args->axis, "Axis to plot: x, y or z")->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), (0, 1)")->capture_default_str();
+  add_eq1_axes_option(cmd, args->eq1_axes);
   cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), > 0")->capture_default_str();
   add_db_option(cmd, args->db);
 }

@@ -2,12 +2,14 @@
 // What every subcommand's registration shares: the subcommand with its arguments and action, its --db option,
 // and the options of the commands that synthesize a text.
 #include <CLI/CLI.hpp>
+#include <expected>
 #include <memory>
 #include <ostream>
 #include <string>
 #include <utility>
 
 #include "cli/command.hpp"
+#include "synth/dominance.hpp"
 
 namespace fayin::cli {
 
@@ -50,6 +52,20 @@ inline CLI::Option* add_speaker_option(CLI::App* cmd, std::string& speaker) {
 // --model NAME (default its Args' value).
 inline CLI::Option* add_model_option(CLI::App* cmd, std::string& model, const std::string& help = kModelHelp) {
   return cmd->add_option("--model", model, help)->capture_default_str();
+}
+
+// --eq1-axes xz|xyz (default its Args' value): the axes of eq. 1's |R_p| (synth/dominance.hpp NormAxes).
+inline CLI::Option* add_eq1_axes_option(CLI::App* cmd, std::string& axes) {
+  return cmd
+      ->add_option("--eq1-axes", axes,
+                   "Axes of eq. 1's displacement norm |R_p| (the paper model's amplitudes): xz, as the paper synthesizes, or xyz")
+      ->capture_default_str();
+}
+
+// The parsed --eq1-axes, or the one-line error naming it.
+inline std::expected<synth::NormAxes, CommandError> parse_eq1_axes(const std::string& axes) {
+  if (auto a = synth::parse_norm_axes(axes)) return *a;
+  return std::unexpected(CommandError{kExitBadInput, "--eq1-axes: '" + axes + "' is not one of xz, xyz"});
 }
 
 }  // namespace fayin::cli

@@ -29,6 +29,7 @@ struct SynthArgs {
   double rate = 1.0;
   double epsilon = 0.22;
   double c = 2.0;
+  std::string eq1_axes = "xz";
   std::string db = kDefaultDbPath;
 };
 
@@ -44,7 +45,9 @@ CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err
   request.text = a.text;
   request.timing = *timing;
   request.rate = a.rate;
-  request.synthesis = {*model, a.fps, {a.c, a.epsilon}};
+  const auto eq1_axes = parse_eq1_axes(a.eq1_axes);
+  if (!eq1_axes) return std::unexpected(eq1_axes.error());
+  request.synthesis = {*model, a.fps, {a.c, a.epsilon, *eq1_axes}};
   auto synthesized = synthesize_text(request, a.db, a.speaker, err);
   if (!synthesized) return std::unexpected(synthesized.error());
 
@@ -84,6 +87,7 @@ void add_synth_command(CLI::App& app, Action& action) {
                   "Speaking-rate factor, 1 = espeak's 175 words per minute: [0.46, 2.57] with espeak timing, [0.25, 4] with table")
       ->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), [0.01, 0.9]")->capture_default_str();
+  add_eq1_axes_option(cmd, args->eq1_axes);
   cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), [0.5, 8]")->capture_default_str();
   add_db_option(cmd, args->db);
 }

@@ -10,14 +10,21 @@
 // - when alpha <= epsilon eq. 3 has no non-negative solution; theta is then clamped to the rate a unit
 //   amplitude would have (ln(1/epsilon)/|dt|^c), so the dominance still decays and is alpha*epsilon at
 //   the segment's boundary.
+#include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace fayin::synth {
 
+// Which axes eq. 1's |R_p| is taken over: the paper synthesizes x and z (its §4: "the up-down (Z) and
+// front-back (X) movement"), so xz by default; xyz, fayin's first reading, counts the lateral axis too.
+enum class NormAxes { xz, xyz };
+
 struct CoarticulationParams {
   double c = 2.0;         // eq. 2's exponent; the paper uses 2
   double epsilon = 0.22;  // eq. 3's overlap level at a segment's start and end; the paper uses 0.22
+  NormAxes eq1_axes = NormAxes::xz;
 };
 
 // One phoneme's dominance over time (eq. 2).
@@ -38,6 +45,14 @@ DominanceShape make_dominance(double alpha, double start_s, double key_s, double
 
 // Eq. 2: D_p(tau), tau = t_pk - t.
 double dominance_at(const DominanceShape& d, double t_s);
+
+// Eq. 1's |R_p| of a displacement, #sensors by 3 (x, y, z) in row-major order: the root of the sum of squares over
+// the axes `axes` names.
+double eq1_norm(std::span<const double> displacement_xyz, NormAxes axes);
+
+// The name ("xz", "xyz") and back.
+std::string_view to_string(NormAxes axes);
+std::optional<NormAxes> parse_norm_axes(std::string_view name);
 
 // Eq. 1: the paper's amplitudes from the displacement norms |R_p| of a text's phonemes:
 // (max|R| - |R_p|) / max|R|, and 1.0 for the phoneme(s) whose norm is the maximum (and for all when every

@@ -52,7 +52,7 @@ std::expected<void, SynthesisError> check(const Timeline& timeline, const Synthe
 std::vector<Gesture> paper_gestures(const Timeline& timeline, const std::vector<const PhonemeTarget*>& targets,
                                     const CoarticulationParams& params) {
   std::vector<double> norms;
-  for (const PhonemeTarget* t : targets) norms.push_back(t->displacement_mm.norm());
+  for (const PhonemeTarget* t : targets) norms.push_back(eq1_norm(pose_values(t->displacement_mm), params.eq1_axes));
   const std::vector<double> alpha = paper_amplitudes(norms);  // eq. 1
   std::vector<Gesture> gestures;
   for (std::size_t p = 0; p < targets.size(); ++p) {

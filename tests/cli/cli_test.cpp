@@ -201,6 +201,14 @@ TEST_F(CliTest, OutOfRangeConstantsAreBadInputNeverNaN) {
   }
 }
 
+TEST_F(CliTest, EqOneAxesAreXzOrXyz) {
+  for (const char* axes : {"xz", "xyz"})
+    EXPECT_EQ(fayin({"synth", "zhi1", "--model", "paper", "--eq1-axes", axes, "--db", db()}).exit_code, 0) << axes;
+  const auto r = fayin({"synth", "zhi1", "--model", "paper", "--eq1-axes", "xy", "--db", db()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "fayin: --eq1-axes: 'xy' is not one of xz, xyz\n");
+}
+
 TEST_F(CliTest, LongTextIsSpokenWhole) {
   // espeak-ng drops the end of a clause after ~130 syllables; fayin speaks in chunks.
   std::string text;

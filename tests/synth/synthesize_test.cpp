@@ -105,7 +105,8 @@ TEST(Synthesize, TwoPhonemeBlendsMatchTheEquationsEvaluatedByHand) {
   auto cm = synthesize(t, speaker(), {Model::cm, 100.0, params});
   auto paper = synthesize(t, speaker(), {Model::paper, 100.0, params});
   ASSERT_TRUE(cm.has_value() && paper.has_value());
-  const std::vector<double> alpha = paper_amplitudes(std::vector<double>{b.displacement_mm.norm(), a.displacement_mm.norm()});
+  const std::vector<double> alpha = paper_amplitudes(
+      std::vector<double>{eq1_norm(pose_values(b.displacement_mm), NormAxes::xz), eq1_norm(pose_values(a.displacement_mm), NormAxes::xz)});
   for (std::size_t frame : {22u, 30u, 38u, 52u}) {
     const double time = static_cast<double>(frame) / 100.0;
     for (int s : {tip, lip}) {
@@ -121,6 +122,35 @@ TEST(Synthesize, TwoPhonemeBlendsMatchTheEquationsEvaluatedByHand) {
           << "paper frame " << frame << " sensor " << s;
     }
   }
+}
+
+TEST(Synthesize, EqOneTakesItsNormOverXAndZUnlessAskedForXyz) {
+  Pose lateral = Pose::Zero();
+  lateral(0, 1) = 3.0;
+  lateral(1, 0) = 4.0;
+  EXPECT_DOUBLE_EQ(eq1_norm(pose_values(lateral), NormAxes::xz), 4.0);
+  EXPECT_DOUBLE_EQ(eq1_norm(pose_values(lateral), NormAxes::xyz), 5.0);
+  EXPECT_EQ(parse_norm_axes("xz"), NormAxes::xz);
+  EXPECT_EQ(parse_norm_axes("xyz"), NormAxes::xyz);
+  EXPECT_FALSE(parse_norm_axes("xy").has_value());
+
+  // A speaker whose b moves the lip corners 30 mm sideways: with xyz b has the largest |R| (amplitude 1, a's
+  // shrinks), with xz a has (the lateral move does not count), so a's key frame moves the tongue differently.
+  Speaker wide = speaker();
+  wide.targets.at("b").displacement_mm(static_cast<int>(Sensor::left_lip_corner), 1) = 30.0;
+  Timeline t;
+  t.phonemes.push_back({"b", 0.2, 0.3, 0.25, 0});
+  t.phonemes.push_back({"a", 0.3, 0.6, 0.45, 0});
+  t.duration_s = 0.8;
+  CoarticulationParams xz, xyz;
+  xyz.eq1_axes = NormAxes::xyz;
+  auto by_xz = synthesize(t, wide, {Model::paper, 100.0, xz});
+  auto by_xyz = synthesize(t, wide, {Model::paper, 100.0, xyz});
+  auto plain = synthesize(t, speaker(), {Model::paper, 100.0, xz});
+  ASSERT_TRUE(by_xz && by_xyz && plain);
+  const auto tip = static_cast<int>(Sensor::tongue_tip);
+  EXPECT_NEAR(by_xz->displacement_mm[45](tip, 2), plain->displacement_mm[45](tip, 2), 1e-9) << "xz ignores the lateral move";
+  EXPECT_GT(std::abs(by_xyz->displacement_mm[45](tip, 2) - by_xz->displacement_mm[45](tip, 2)), 0.1);
 }
 
 TEST(Synthesize, PaperModelReachesTheLargestTargetAtItsKeyTime) {
