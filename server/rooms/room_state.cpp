@@ -101,7 +101,8 @@ json state_json(const RoomState& s) {
           {"loop", s.loop},
           {"view", s.view},
           {"parts", std::move(parts)},
-          {"sound", s.sound}};
+          {"sound", s.sound},
+          {"exaggeration", s.exaggeration}};
 }
 
 std::expected<void, std::string> apply_control(RoomState& state, const json& m, std::int64_t now_ms) {
@@ -184,6 +185,11 @@ std::expected<void, std::string> apply_control(RoomState& state, const json& m, 
     const std::string v = has("sound") && m["sound"].is_string() ? m["sound"].get<std::string>() : "";
     if (v != "left" && v != "right" && v != "both") return Error("sound: 'sound' must be 'left', 'right' or 'both'");
     next.sound = v;
+  } else if (action == "exaggerate") {
+    const double k = has("factor") && m["factor"].is_number() ? m["factor"].get<double>() : 0;
+    if (!(k >= kMinExaggeration && k <= kMaxExaggeration))
+      return Error(fmt::format("exaggerate: 'factor' must be a number in [{}, {}]", kMinExaggeration, kMaxExaggeration));
+    next.exaggeration = k;
   } else {
     return Error(fmt::format("control: unknown action '{}'", action.substr(0, 32)));
   }

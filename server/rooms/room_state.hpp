@@ -1,6 +1,6 @@
 #pragma once
 // What everyone in a tele-rehab room sees (docs/rooms.md, STATE): the clip or pair, the playback position as a
-// frame at a server time, speed, loop, view, parts and sound; and the teacher's control actions that change
+// frame at a server time, speed, loop, view, parts, sound and exaggeration; and the teacher's control actions that change
 // it. Plain values and JSON; no Beast, no clock of its own (times are Unix ms passed in).
 #include <cstdint>
 #include <expected>
@@ -22,6 +22,10 @@ inline constexpr std::size_t kMaxClipIdLength = 64;
 inline constexpr std::size_t kMaxClipTextBytes = 200;  // records::kMaxTextLength
 inline constexpr std::size_t kMaxNameBytes = 64;       // model, speaker, a part's name
 inline constexpr std::size_t kMaxParts = 32;
+// Pair mode's exaggeration factor (web/js/pair.js kExaggerationRange): each head's articulator drawn this many
+// times as far from the other's.
+inline constexpr double kMinExaggeration = 1.0;
+inline constexpr double kMaxExaggeration = 3.0;
 
 struct ClipRef {
   std::string id;    // a clip of the cache (POST /api/v1/clips), "3f2a..."
@@ -43,6 +47,7 @@ struct RoomState {
   std::string view = "mid";           // mid (the midsagittal cutaway), front, side, both (front and side)
   std::map<std::string, bool> parts;  // head parts shown (true) or hidden; absent: the page's default
   std::string sound = "both";         // left, right, both (pair mode)
+  double exaggeration = 1.0;          // pair mode: 1 (the movement as synthesized) to 3
 };
 
 // The first clip's frame shown at server time t_ms: while playing frame + floor((t - anchor) x fps x speed /

@@ -61,10 +61,15 @@ TEST(RoomState, EveryChangeIncrementsSeqAndKeepsTheCurrentFrame) {
   ASSERT_TRUE(apply_control(s, {{"action", "parts"}, {"parts", {{"tongue", false}}}}, kT0));
   ASSERT_TRUE(apply_control(s, {{"action", "parts"}, {"parts", {{"face", true}}}}, kT0));
   ASSERT_TRUE(apply_control(s, {{"action", "sound"}, {"sound", "left"}}, kT0));
+  EXPECT_DOUBLE_EQ(s.exaggeration, 1) << "a room shows the movement as synthesized until the teacher exaggerates";
+  ASSERT_TRUE(apply_control(s, {{"action", "exaggerate"}, {"factor", 1.5}}, kT0 + 1400));
+  EXPECT_DOUBLE_EQ(s.exaggeration, 1.5);
+  EXPECT_EQ(s.frame, 119) << "the exaggeration changes the look, not the timing";
+  EXPECT_EQ(s.anchor_ms, kT0 + 1300);
   EXPECT_EQ(s.view, "side");
   EXPECT_EQ(s.parts, (std::map<std::string, bool>{{"face", true}, {"tongue", false}}));  // merged
   EXPECT_EQ(s.sound, "left");
-  EXPECT_EQ(s.seq, seq + 12);
+  EXPECT_EQ(s.seq, seq + 13);
 }
 
 TEST(RoomState, PlayAfterTheEndStartsAgainAndLoadResets) {
@@ -95,7 +100,7 @@ TEST(RoomState, PlayAfterTheEndStartsAgainAndLoadResets) {
   EXPECT_EQ(s.clips.size(), 2u);
   EXPECT_EQ(s.model, "paper");
   const json j = state_json(s);
-  for (const char* key : {"seq", "clips", "model", "speaker", "playing", "frame", "anchor_ms", "speed", "loop", "view", "parts", "sound"})
+  for (const char* key : {"seq", "clips", "model", "speaker", "playing", "frame", "anchor_ms", "speed", "loop", "view", "parts", "sound", "exaggeration"})
     EXPECT_TRUE(j.contains(key)) << key;
 }
 
@@ -113,6 +118,10 @@ TEST(RoomState, BadControlsNameTheFieldAndChangeNothing) {
       {{{"action", "view"}, {"view", "top"}}, "view"},
       {{{"action", "parts"}, {"parts", {{"tongue", 1}}}}, "parts.tongue"},
       {{{"action", "sound"}, {"sound", "mono"}}, "sound"},
+      {{{"action", "exaggerate"}}, "factor"},
+      {{{"action", "exaggerate"}, {"factor", 0.5}}, "factor"},
+      {{{"action", "exaggerate"}, {"factor", 3.5}}, "factor"},
+      {{{"action", "exaggerate"}, {"factor", "2"}}, "factor"},
       {{{"action", "load"}, {"clips", json::array()}}, "clips"},
       {{{"action", "load"}, {"clips", {{{"id", "a"}, {"text", "x"}, {"frames", 0}, {"fps", 30}}}}}, "clips[0].frames"},
       {{{"action", "load"}, {"clips", {{{"id", "a b"}, {"text", "x"}, {"frames", 3}, {"fps", 30}}}}}, "clips[0].id"},
