@@ -112,10 +112,20 @@ test('at the key frame of zh the head shows in both views and the side view diff
   const midPng = await mid.screenshot();
   saveArtifact('key_zi_mid.png', midPng);
   const midImage = await decodePng(env.browser, midPng);
-  const at = await page.evaluate(() => ({
-    tongue: window.fayin.players[0].projectMm('mid', [-38, 0, -15]),
-    air: window.fayin.players[0].projectMm('mid', [-30, 0, 15]),
-  }));
+  const at = await page.evaluate(() => {
+    const p = window.fayin.players[0];
+    // The middle of the jaw's section at rest (the symphysis, x -12 to 0.9 mm at z = -24 mm, below the lower
+    // incisor), turned with the jaw as drawn (its mesh's matrix: the frame's angle about the hinge).
+    const e = p.view.mesh('jaw').matrix.elements;
+    const [x, z] = [-5.5, -24];
+    const jaw = [e[0] * x + e[8] * z + e[12], 0, e[2] * x + e[10] * z + e[14]];
+    return {
+      tongue: p.projectMm('mid', [-38, 0, -15]),
+      air: p.projectMm('mid', [-30, 0, 15]),
+      jaw: p.projectMm('mid', jaw),
+      jawCap: p.view.mesh('jaw').getObjectByName('jaw_cap')?.material.color.getHex() ?? null,
+    };
+  });
   const patch = (image, { x, y }) => {
     const colours = new Set();
     for (let dy = -3; dy <= 3; dy++) {
@@ -133,6 +143,15 @@ test('at the key frame of zh the head shows in both views and the side view diff
   const [r, g, b] = tongueColours[0].split(',').map(Number);
   assert.ok(r > g + 60 && r > b + 60, `the tongue's cap is not red: ${tongueColours[0]}`);
   assert.notEqual(airColours[0], tongueColours[0], 'the air above the tongue is not capped');
+  // The jaw's cut is filled too, in the jaw cap's flat colour (the see-through jaw alone shows the background
+  // through it, blended: not one colour, and not the cap's).
+  const jawColours = patch(midImage, at.jaw);
+  const cap = at.jawCap === null ? null : [at.jawCap >> 16, (at.jawCap >> 8) & 0xff, at.jawCap & 0xff];
+  console.log(`mid view: jaw section ${jawColours.join(' ')} (its cap ${cap})`);
+  assert.ok(cap, 'the jaw has a cap in the mid view');
+  assert.equal(jawColours.length, 1, `the jaw's cut face is not one flat colour (capped): ${jawColours.join(' ')}`);
+  const jawRgb = jawColours[0].split(',').map(Number);
+  assert.ok(jawRgb.every((c, i) => Math.abs(c - cap[i]) <= 2), `the jaw's section is ${jawColours[0]}, its cap ${cap}`);
   await page.evaluate(() => new Promise((resolve) => {
     window.fayin.players[0].view.invalidateAll();
     requestAnimationFrame(() => requestAnimationFrame(resolve));

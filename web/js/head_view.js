@@ -11,6 +11,7 @@ import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { contactOn } from './frame_decoder.js';
+import { midsagittalSection } from './mesh_section.js';
 
 const kFovDeg = 30;
 const kBackground = 0xbfc9d4; // mid blue-grey: light enough for the 70 % see-through skin, dark enough to outline it
@@ -26,7 +27,8 @@ const kViewSpecs = {
 // each part's cut face is capped in a flat colour by the stencil method: the part's clipped back faces add 1
 // and its front faces subtract 1 where they lie behind a pixel, so the count is non-zero exactly inside the
 // part's section, where a plane at the cut then draws (and clears the count for the next part). The stencil
-// meshes and caps live on a layer only the mid camera sees. Parts are capped in this order, later over earlier.
+// meshes and caps live on a layer only the mid camera sees. Parts are capped in this order, later over earlier
+// (the jaw by its section instead: kSectionCapped).
 const kCapLayer = 1;
 // The pair ghost (setGhost) is drawn as an outline through the stencil in the views that have a stencil buffer,
 // and as a flat see-through silhouette in the others: each view's camera sees one of these two layers. A stencil
@@ -34,12 +36,17 @@ const kCapLayer = 1;
 // fewer frames and fell out of step), so only the mid view has one unless the page asks (HeadView.load).
 const kOutlineLayer = 2;
 const kSilhouetteLayer = 3;
-// The jaw is left uncapped: it is the largest part (a third of the head's triangles, drawn twice more per cap),
-// see-through by default, and the cut of the mandible says nothing about the sound.
-const kCapOrder = ['lower_teeth', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
+const kCapOrder = ['jaw', 'lower_teeth', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
 const kCapRenderOrderBase = 100;
 const kCapOffsetMm = 0.05; // the cap plane this far behind the cut, inside the kept half
 const kCapMarginMm = 25;
+// The jaw is capped by its section, computed once from its rest pose (mesh_section.js), not by the stencil: it is
+// the largest part (a quarter of the head's triangles), and its two stencil passes on every frame would cost a
+// room's software-rendered screens the frame rate they keep in step with (docs/rooms.md). It is rigid and turns
+// about a lateral axis through its hinge (layout.jaw_axis), so its rest section, turned with it, is its section in
+// every frame. The section lies a little behind the stencil caps, which cover it where they overlap.
+const kSectionCapped = new Set(['jaw']);
+const kSectionCapOffsetMm = 2 * kCapOffsetMm;
 // The palate-contact patches of the mid view (setElectrodes).
 const kPatchRadiusMm = 1.3;
 const kPatchOff = new THREE.Color(0xf4ecd8);
@@ -155,9 +162,8 @@ export class HeadView {
     return view;
   }
 
-  // The stencil meshes and the cap of every capped part (kCapOrder), once: children of the part's mesh, so they
-  // share its streamed geometry, its rigid motion (the jaw turns about y, so its cap stays in the cut plane) and
-  // its visibility.
+  // The cap of every capped part (kCapOrder), once: children of the part's mesh, so they share its streamed
+  // geometry, its rigid motion (the jaw turns about y, so its cap stays in the cut plane) and its visibility.
   addCaps() {
     if (this.capsAdded) return;
     this.capsAdded = true;
@@ -165,30 +171,8 @@ export class HeadView {
       const mesh = this.meshes.get(part);
       if (!mesh) return;
       const order = kCapRenderOrderBase + 3 * k;
-      for (const [side, op] of [[THREE.BackSide, THREE.IncrementWrapStencilOp], [THREE.FrontSide, THREE.DecrementWrapStencilOp]]) {
-        const m = new THREE.MeshBasicMaterial({
-          side, colorWrite: false, depthWrite: false, depthTest: false, stencilWrite: true,
-          stencilFunc: THREE.AlwaysStencilFunc, stencilFail: op, stencilZFail: op, stencilZPass: op,
-        });
-        const counter = new THREE.Mesh(mesh.geometry, m);
-        counter.name = `${part}_cap_stencil`;
-        counter.renderOrder = order + (side === THREE.BackSide ? 0 : 1);
-        counter.layers.set(kCapLayer);
-        counter.frustumCulled = false;
-        mesh.add(counter);
-      }
       const color = mesh.material.color.clone().multiplyScalar(kCapDarken);
-      // The cap covers the part's rest extent in x and z and kCapMarginMm around it (its frames move it less
-      // than that), not the whole view: a software rasterizer pays for every pixel a cap plane covers.
-      mesh.geometry.computeBoundingBox();
-      const { min, max } = mesh.geometry.boundingBox;
-      const cap = new THREE.Mesh(
-        new THREE.PlaneGeometry(max.x - min.x + 2 * kCapMarginMm, max.z - min.z + 2 * kCapMarginMm).rotateX(Math.PI / 2)
-          .translate((min.x + max.x) / 2, -kCapOffsetMm, (min.z + max.z) / 2),
-        new THREE.MeshBasicMaterial({
-          color, side: THREE.DoubleSide, stencilWrite: true, stencilRef: 0, stencilFunc: THREE.NotEqualStencilFunc,
-          stencilFail: THREE.ZeroStencilOp, stencilZFail: THREE.ZeroStencilOp, stencilZPass: THREE.ZeroStencilOp,
-        }));
+      const cap = (kSectionCapped.has(part) && sectionCap(mesh, color)) || stencilCap(part, mesh, color, order);
       cap.name = `${part}_cap`;
       cap.renderOrder = order + 2;
       cap.layers.set(kCapLayer);
@@ -517,6 +501,54 @@ export class HeadView {
       if (o.material) o.material.dispose();
     });
   }
+}
+
+// The stencil meshes of a part (added to its mesh) and the cap that draws where they leave the count non-zero.
+function stencilCap(part, mesh, color, order) {
+  for (const [side, op] of [[THREE.BackSide, THREE.IncrementWrapStencilOp], [THREE.FrontSide, THREE.DecrementWrapStencilOp]]) {
+    const m = new THREE.MeshBasicMaterial({
+      side, colorWrite: false, depthWrite: false, depthTest: false, stencilWrite: true,
+      stencilFunc: THREE.AlwaysStencilFunc, stencilFail: op, stencilZFail: op, stencilZPass: op,
+    });
+    const counter = new THREE.Mesh(mesh.geometry, m);
+    counter.name = `${part}_cap_stencil`;
+    counter.renderOrder = order + (side === THREE.BackSide ? 0 : 1);
+    counter.layers.set(kCapLayer);
+    counter.frustumCulled = false;
+    mesh.add(counter);
+  }
+  // The cap covers the part's rest extent in x and z and kCapMarginMm around it (its frames move it less
+  // than that), not the whole view: a software rasterizer pays for every pixel a cap plane covers.
+  mesh.geometry.computeBoundingBox();
+  const { min, max } = mesh.geometry.boundingBox;
+  return new THREE.Mesh(
+    new THREE.PlaneGeometry(max.x - min.x + 2 * kCapMarginMm, max.z - min.z + 2 * kCapMarginMm).rotateX(Math.PI / 2)
+      .translate((min.x + max.x) / 2, -kCapOffsetMm, (min.z + max.z) / 2),
+    new THREE.MeshBasicMaterial({
+      color, side: THREE.DoubleSide, stencilWrite: true, stencilRef: 0, stencilFunc: THREE.NotEqualStencilFunc,
+      stencilFail: THREE.ZeroStencilOp, stencilZFail: THREE.ZeroStencilOp, stencilZPass: THREE.ZeroStencilOp,
+    }));
+}
+
+// A rigid part's section at rest as a flat mesh in the cut plane (kSectionCapped), or null when the part does not
+// reach the plane or is open where it cuts it (the stencil then caps it as any other part).
+function sectionCap(mesh, color) {
+  let regions;
+  try {
+    regions = midsagittalSection(mesh.geometry.attributes.position.array, mesh.geometry.index.array);
+  } catch {
+    return null;
+  }
+  if (!regions.length) return null;
+  const path = (loop) => loop.map(([x, z]) => new THREE.Vector2(x, z));
+  const shapes = regions.map(({ outer, holes }) => {
+    const shape = new THREE.Shape(path(outer));
+    shape.holes = holes.map((hole) => new THREE.Path(path(hole)));
+    return shape;
+  });
+  // The shapes are drawn in x and y; turned about x, their y becomes z and they lie in the plane y = 0.
+  const geometry = new THREE.ShapeGeometry(shapes).rotateX(Math.PI / 2).translate(0, -kSectionCapOffsetMm, 0);
+  return new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({ color, side: THREE.DoubleSide }));
 }
 
 // True when WebGL runs on a CPU rasterizer (SwiftShader, llvmpipe: headless browsers, machines without a GPU
