@@ -182,6 +182,17 @@ function backgroundColour({ data }) {
   return [best >> 16, (best >> 8) & 255, best & 255];
 }
 
+// Pixels of a PNG (a screenshot's buffer) within tolerance (per channel) of rgb.
+export async function countColour(browser, png, rgb, tolerance = 24) {
+  const { data } = await decodePng(browser, png);
+  let n = 0;
+  for (let i = 0; i < data.length; i += 4) {
+    if (Math.abs(data[i] - rgb[0]) <= tolerance && Math.abs(data[i + 1] - rgb[1]) <= tolerance &&
+        Math.abs(data[i + 2] - rgb[2]) <= tolerance) n++;
+  }
+  return n;
+}
+
 // Pixels that differ from the background colour by more than `tolerance` in any channel.
 export function foregroundPixels(image, tolerance = 24) {
   const { data } = image;

@@ -3,7 +3,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 
-import { decodePng, differingPixels, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
+import { countColour, decodePng, differingPixels, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
 
 const env = serverAndBrowser();
 // The player asks for a session (docs/accounts.md): a teacher's.
@@ -140,14 +140,3 @@ test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other 
   assert.deepEqual(problems, []);
   await context.close();
 });
-
-// Pixels of png within tolerance (per channel) of rgb.
-async function countColour(browser, png, rgb, tolerance = 24) {
-  const { data } = await decodePng(browser, png);
-  let n = 0;
-  for (let i = 0; i < data.length; i += 4) {
-    if (Math.abs(data[i] - rgb[0]) <= tolerance && Math.abs(data[i + 1] - rgb[1]) <= tolerance &&
-        Math.abs(data[i + 2] - rgb[2]) <= tolerance) n++;
-  }
-  return n;
-}

@@ -3,10 +3,12 @@
 // tablet joins with it and waits for the teacher; the teacher shows zhi1 and plays it at 0.25×, loop on, and the
 // child's screen shows the same clip at the same frame, the same view and camera and the same parts after the
 // teacher changes them; a parent joins late while it plays and catches up; pause lands all three on one frame;
-// the child's socket is cut while the teacher changes the state and the child resyncs from `welcome` when it is
-// back; chat and presence; revoking the parent's link ends the parent's page ("revoked"); the pair zī / zhī plays
-// in step on both screens with the sound source the teacher picks; an attempt is marked as an error record;
-// closing the room ends the child's page ("closed").
+// at zh's key frame the cutaway of every screen lights the palate-contact patches the grid lights; the child's
+// socket is cut while the teacher changes the state and the child resyncs from `welcome` when it is back; chat and
+// presence; revoking the parent's link ends the parent's page ("revoked"); the pair zī / zhī plays in step on both
+// screens with the sound source the teacher picks, and exaggerated 2× by the teacher the child's two tongues are
+// twice as far apart and both heads say so; an attempt is marked as an error record; closing the room ends the
+// child's page ("closed").
 //
 // Frames are read through window.fayin.room.sample() on several pages at once; each reading carries the server
 // time it was taken at, so the difference between two screens is corrected for the moment between the two
@@ -15,7 +17,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 
-import { openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
+import { countColour, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
 
 const env = serverAndBrowser();
 const kTimeout = 30000;
@@ -94,6 +96,20 @@ function frameDifference(a, b, frames, loop) {
   if (!loop) return d;
   const m = ((d % frames) + frames) % frames;
   return m > frames / 2 ? m - frames : m;
+}
+
+// Waits until every head of the page's room holds the room's frame, paused, and has drawn nothing for 300 ms (a
+// seek from rest is a play and a pause: frames of the play may still come).
+async function waitStill(page) {
+  await page.waitForFunction(() => {
+    const r = window.fayin.room;
+    const players = r.players;
+    const expected = r.follower.expectedFrames();
+    const drawn = players.map((p) => p.stats.framesDrawn).join();
+    const still = window.__roomDrawn === drawn && performance.now() - window.__roomSince > 300;
+    if (window.__roomDrawn !== drawn) [window.__roomDrawn, window.__roomSince] = [drawn, performance.now()];
+    return still && !r.state.playing && players.every((p, i) => p.state === 'paused' && p.frameIndex === expected[i]);
+  }, null, { timeout: kPlayTimeout, polling: 50 });
 }
 
 // A reading of the page's room when its last head next draws a frame (both heads of a pair draw in one
@@ -328,6 +344,48 @@ test('the teacher’s next-key button stops every screen on a phoneme’s key fr
   console.log(`key frames ${keys}; from frame ${from} the next-key button stopped every screen at ${want}`);
 });
 
+test('at the key frame of zh the cutaway of every screen lights the palate contacts on the roof, as the grid does', async () => {
+  const tp = shared.teacher.page;
+  const cp = shared.child.page;
+  // Held at zh's key frame (the step before): back to the cutaway, with the jaw (hidden since the parts step).
+  await teacherDoes((p) => p.click('button[data-view-mode="mid"]'));
+  const seq = await teacherDoes((p) => p.check('#part-jaw'));
+  const shown = [];
+  for (const p of [tp, cp]) {
+    await p.waitForFunction((seq) => window.fayin.room.appliedSeq >= seq, seq);
+    await waitStill(p);
+    // The patches come with the head's electrodes (GET /clips/{id}/contacts, once a player).
+    await p.waitForFunction(() => window.fayin.room.players[0].view.patches, null, { timeout: kTimeout });
+    shown.push(await p.evaluate(() => ({
+      patches: window.fayin.room.players[0].view.contactsShown,
+      grid: document.querySelector('#head-a .epg').dataset.pattern,
+    })));
+  }
+  console.log(`patches lit (teacher, child): ${shown.map((s) => `${s.patches} for ${s.grid}`).join('; ')}`);
+  for (const { patches, grid } of shown) {
+    assert.ok(patches > 0, `zh touches the palate, but no patch is lit (grid ${grid})`);
+    assert.equal(patches, (grid.match(/#/g) || []).length, 'the patches light as many electrodes as the grid');
+  }
+  // On the child's cutaway the lit patches are seen: pixels of their red (head_view.js kPatchOn, #c0392b) that go
+  // when the patches are hidden.
+  const mid = cp.locator('#views-a canvas[data-view="mid"]');
+  const redraw = (visible) => cp.evaluate(async (visible) => {
+    const view = window.fayin.room.players[0].view;
+    view.patches.visible = visible;
+    view.invalidateAll();
+    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+  }, visible);
+  const withPatches = await mid.screenshot();
+  saveArtifact('room_child_mid_zh.png', withPatches);
+  await redraw(false);
+  const without = await mid.screenshot();
+  await redraw(true);
+  const kRed = [0xc0, 0x39, 0x2b];
+  const [lit, unlit] = [await countColour(env.browser, withPatches, kRed, 20), await countColour(env.browser, without, kRed, 20)];
+  console.log(`child's cutaway at zh: ${lit} pixels of the patches' red, ${unlit} with the patches hidden`);
+  assert.ok(lit - unlit >= 10 * shown[1].patches, `the lit patches show in only ${lit - unlit} pixels of the child's cutaway`);
+});
+
 test('the child’s socket drops while the teacher plays on; back online it resyncs from welcome', async () => {
   const tp = shared.teacher.page;
   const { page: cp, context } = shared.child;
@@ -403,6 +461,38 @@ test('the pair zī / zhī: both clips, the second at the same fraction, the soun
   await teacherDoes((p) => p.selectOption('#sound', 'right'));
   await cp.waitForFunction(() => JSON.stringify(window.fayin.room.sample().muted) === '[true,false]');
   await teacherDoes((p) => p.click('#play')); // pause, for a still picture
+});
+
+test('the teacher exaggerates the pair 2×: the child’s heads differ twice as much, and both say so', async () => {
+  const tp = shared.teacher.page;
+  const cp = shared.child.page;
+  // The mean distance between the two heads' tongues (the articulator that tells z from zh), in mm, as drawn.
+  const apart = () => cp.evaluate(() => {
+    const [a, b] = window.fayin.room.players.map((p) => p.positionsOf('tongue'));
+    let sum = 0;
+    for (let i = 0; i < a.length; i += 3) sum += Math.hypot(a[i] - b[i], a[i + 1] - b[i + 1], a[i + 2] - b[i + 2]);
+    return sum / (a.length / 3);
+  });
+  const badges = () => cp.evaluate(() => ['a', 'b'].map((h) => document.getElementById(`exaggerated-${h}`))
+    .map((b) => ({ visible: b.checkVisibility(), text: b.textContent })));
+  await waitStill(cp);
+  const at1 = await apart();
+  assert.ok((await badges()).every((b) => !b.visible), 'no badge at 1×');
+  assert.equal(await tp.isVisible('#exaggerate'), true, 'the teacher has the exaggeration control in pair mode');
+  const seq = await teacherDoes((p) => p.selectOption('#exaggerate', '2'));
+  await cp.waitForFunction((seq) => window.fayin.room.appliedSeq >= seq, seq);
+  const at2 = await apart();
+  const shown = await badges();
+  const factors = await Promise.all([tp, cp].map((p) => p.evaluate(() => [window.fayin.room.state.exaggeration, window.fayin.room.pair.exaggeration])));
+  console.log(`child's tongues apart: ${at1.toFixed(3)} mm at 1×, ${at2.toFixed(3)} at 2×; badges ${JSON.stringify(shown)}; ` +
+              `state and pair (teacher, child) ${JSON.stringify(factors)}`);
+  assert.deepEqual(factors, [[2, 2], [2, 2]]);
+  assert.ok(at1 > 1, `zī's and zhī's tongues are only ${at1} mm apart`);
+  assert.ok(Math.abs(at2 / at1 - 2) < 1e-3, `2× gave ${at2 / at1} times the difference on the child's screen`);
+  assert.ok(shown.every((b) => b.visible && /×2/.test(b.text)), 'both of the child’s heads say they are exaggerated');
+  assert.equal(await cp.isVisible('#exaggerate'), false, 'the child has no control');
+  // The still picture of the screenshots below: the cutaway, exaggerated.
+  await teacherDoes((p) => p.click('button[data-view-mode="mid"]'));
 });
 
 test('the teacher marks the attempt: an error record of the room’s child', async () => {

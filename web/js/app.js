@@ -13,6 +13,7 @@ import { renderDecomposition, toneMarked } from './ui/decomposition.js';
 import { createTimeline } from './ui/timeline.js';
 import { createTrajectoriesPanel } from './ui/trajectories.js';
 import { fetchLibrary } from './ui/library.js';
+import { fillExaggerationSelect, showExaggerationBadge } from './ui/exaggeration.js';
 import { renderSessionBar, requireSession } from './ui/session.js';
 import * as strings from './strings/app.js';
 
@@ -133,6 +134,7 @@ function wireControls() {
   }
   ui.pairSelect.addEventListener('change', () => choosePair(ui.pairSelect.value));
   ui.pairSound.addEventListener('change', () => app.pair?.setSound(ui.pairSound.value));
+  fillExaggerationSelect(ui.pairExaggerate);
   ui.pairExaggerate.addEventListener('change', () => setExaggeration(Number(ui.pairExaggerate.value)));
   ui.pairDifference.addEventListener('click', () => showDifference());
   ui.play.addEventListener('click', togglePlay);
@@ -623,11 +625,7 @@ function setExaggeration(factor) {
 // 1× shows the synthesized movement; any other factor is said on both heads while it holds.
 function showExaggeration() {
   const factor = app.pair?.exaggeration ?? 1;
-  for (const h of ['a', 'b']) {
-    const badge = document.getElementById(`exaggerated-${h}`);
-    badge.hidden = factor === 1 || !app.pairMode;
-    badge.textContent = t('app.exaggerated', { factor });
-  }
+  for (const h of ['a', 'b']) showExaggerationBadge(document.getElementById(`exaggerated-${h}`), factor, app.pairMode);
 }
 
 function camel(id) {

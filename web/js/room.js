@@ -19,6 +19,7 @@ import { fetchLibrary, pairLabel } from './ui/library.js';
 import { ClockSync, Follower, localNowMs, roomFrame } from './room_follow.js';
 import { keyFrameIndex, keyFrames } from './player.js';
 import { RoomChannel } from './room_channel.js';
+import { fillExaggerationSelect, showExaggerationBadge } from './ui/exaggeration.js';
 import * as strings from './strings/room.js';
 
 registerStrings(strings);
@@ -62,10 +63,10 @@ init().catch((e) => fatal(() => describeError(e)));
 async function init() {
   for (const id of ['page-status', 'page-message', 'rooms-list', 'rooms-body', 'room', 'page-title', 'connection',
     'staff-nav', 'session-bar', 'ended', 'ended-reason', 'ended-links', 'waiting', 'views-a', 'views-b', 'label-a',
-    'label-b', 'head-b', 'follow-message', 'sound-on', 'controls', 'load-form', 'mode-text', 'mode-pair',
+    'label-b', 'head-b', 'exaggerated-a', 'exaggerated-b', 'follow-message', 'sound-on', 'controls', 'load-form', 'mode-text', 'mode-pair',
     'text-fields', 'pair-fields', 'load-text', 'load-pair', 'load-text-a', 'load-text-b', 'load-model',
     'load-submit', 'load-status', 'control-message', 'play', 'scrubber', 'frame-readout', 'key-prev', 'key-next', 'loop', 'sound-group',
-    'sound', 'parts', 'presence', 'chat-log', 'chat-form', 'chat-input', 'chat-send', 'chat-message',
+    'sound', 'exaggerate-group', 'exaggerate', 'parts', 'presence', 'chat-log', 'chat-form', 'chat-input', 'chat-send', 'chat-message',
     'invites-card', 'invite-child', 'invite-parent', 'invite-message', 'invites', 'mark-card', 'mark-form',
     'mark-target', 'mark-produced', 'mark-picks', 'mark-note', 'mark-submit', 'mark-status', 'mark-message',
     'close-card', 'close-room']) {
@@ -487,6 +488,8 @@ function wireControls() {
     b.addEventListener('click', () => control('view', { view: b.dataset.viewMode }));
   }
   ui.sound.addEventListener('change', () => control('sound', { sound: ui.sound.value }));
+  fillExaggerationSelect(ui.exaggerate);
+  ui.exaggerate.addEventListener('change', () => control('exaggerate', { factor: Number(ui.exaggerate.value) }));
   ui.inviteChild.addEventListener('click', () => invite('child'));
   ui.inviteParent.addEventListener('click', () => invite('parent'));
   ui.markForm.addEventListener('submit', markAttempt);
@@ -643,6 +646,11 @@ function renderLook() {
   const pair = state?.clips?.length === 2;
   if (ui.soundGroup) ui.soundGroup.hidden = !pair;
   if (ui.sound && state?.sound) ui.sound.value = state.sound;
+  // The exaggeration applies to a pair only (room_follow.js): every screen's heads say it while it is not 1×.
+  const factor = state?.exaggeration ?? 1;
+  ui.exaggerateGroup.hidden = !pair;
+  ui.exaggerate.value = String(factor);
+  for (const badge of [ui.exaggeratedA, ui.exaggeratedB]) showExaggerationBadge(badge, factor, pair);
   renderParts();
 }
 

@@ -252,10 +252,8 @@ export class Follower extends EventTarget {
     const wanted = state.clips.length;
     while (this.players.length < wanted) {
       const i = this.players.length;
-      // No palate patches in a room (the contact grid beside each head shows the contacts): the room's browser test
-      // passed 3 of 3 runs without them and 1 of 3 with them (the late joiner fell outside its 2-frame tolerance);
-      // why they slow a room's screens is not understood yet.
-      const player = await Player.create(this.containers[i], { speaker, views: kViews, fps: this.fps, patches: false });
+      // The mid view has the palate-contact patches, lit from each frame's contacts as on the main page.
+      const player = await Player.create(this.containers[i], { speaker, views: kViews, fps: this.fps });
       // The room has no camera of its own: every screen looks from the same fixed places, so orbiting, which
       // only one screen would see, is off.
       for (const v of player.view.views) v.controls.enabled = false;
@@ -326,6 +324,9 @@ export class Follower extends EventTarget {
     if (this.pair && state.clips.length === 2 && ['left', 'right', 'both'].includes(state.sound)) {
       this.pair.setSound(state.sound);
     }
+    // Only a change redraws the pair's articulators (and their normals): most states leave the factor alone.
+    const factor = state.exaggeration ?? 1;
+    if (this.pair && state.clips.length === 2 && this.pair.exaggeration !== factor) this.pair.setExaggeration(factor);
   }
 
   // The frame player i should show when the first clip is at frame f.
