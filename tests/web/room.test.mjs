@@ -98,6 +98,30 @@ function frameDifference(a, b, frames, loop) {
   return m > frames / 2 ? m - frames : m;
 }
 
+// The phoneme key frames of the first clip the page's room shows (silence left out), in order.
+function keyFramesOf(page) {
+  return page.evaluate(() => {
+    const c = window.fayin.room.players[0].clip;
+    return [...new Set(c.phonemes.filter(p => p.phoneme !== 'sil').map(p => Math.min(c.frame_count - 1, Math.round(p.key_ms * c.fps / 1000))))];
+  });
+}
+
+// The teacher takes every screen to the first clip's k-th key frame with the key-frame buttons (which pause the
+// room there): from wherever a pause landed, the frame that shows the difference to look at.
+async function teacherToKey(k) {
+  const tp = shared.teacher.page;
+  const keys = await keyFramesOf(tp);
+  for (let step = 0; step <= keys.length; step++) {
+    // The buttons step from the frame drawn: each press waits until the room's frame is drawn.
+    await tp.waitForFunction(() => !window.fayin.room.state.playing &&
+                                   window.fayin.room.players[0].frameIndex === window.fayin.room.state.frame, null, { timeout: kTimeout });
+    const frame = await tp.evaluate(() => window.fayin.room.state.frame);
+    if (frame === keys[k]) return frame;
+    await teacherDoes((p) => p.click(frame > keys[k] ? '#key-prev' : '#key-next'));
+  }
+  throw new Error(`the key-frame buttons did not reach key frame ${keys[k]} (keys ${keys})`);
+}
+
 // Waits until every head of the page's room holds the room's frame, paused, and has drawn nothing for 300 ms (a
 // seek from rest is a play and a pause: frames of the play may still come).
 async function waitStill(page) {
@@ -328,10 +352,7 @@ test('pause lands all three screens on the same frame', async () => {
 
 test('the teacher’s next-key button stops every screen on a phoneme’s key frame', async () => {
   const pages = [shared.teacher.page, shared.child.page, shared.parent.page];
-  const keys = await pages[0].evaluate(() => {
-    const c = window.fayin.room.players[0].clip;
-    return [...new Set(c.phonemes.filter(p => p.phoneme !== 'sil').map(p => Math.min(c.frame_count - 1, Math.round(p.key_ms * c.fps / 1000))))];
-  });
+  const keys = await keyFramesOf(pages[0]);
   const from = await pages[0].evaluate(() => window.fayin.room.players[0].frameIndex);
   const want = keys.find((k) => k > from) ?? keys[keys.length - 1];
   const seq = await teacherDoes((p) => p.click('#key-next'));
@@ -347,7 +368,8 @@ test('the teacher’s next-key button stops every screen on a phoneme’s key fr
 test('at the key frame of zh the cutaway of every screen lights the palate contacts on the roof, as the grid does', async () => {
   const tp = shared.teacher.page;
   const cp = shared.child.page;
-  // Held at zh's key frame (the step before): back to the cutaway, with the jaw (hidden since the parts step).
+  // At zh's key frame, in the cutaway, with the jaw (hidden since the parts step).
+  const key = await teacherToKey(0);
   await teacherDoes((p) => p.click('button[data-view-mode="mid"]'));
   const seq = await teacherDoes((p) => p.check('#part-jaw'));
   const shown = [];
@@ -361,7 +383,7 @@ test('at the key frame of zh the cutaway of every screen lights the palate conta
       grid: document.querySelector('#head-a .epg').dataset.pattern,
     })));
   }
-  console.log(`patches lit (teacher, child): ${shown.map((s) => `${s.patches} for ${s.grid}`).join('; ')}`);
+  console.log(`frame ${key}: patches lit (teacher, child): ${shown.map((s) => `${s.patches} for ${s.grid}`).join('; ')}`);
   for (const { patches, grid } of shown) {
     assert.ok(patches > 0, `zh touches the palate, but no patch is lit (grid ${grid})`);
     assert.equal(patches, (grid.match(/#/g) || []).length, 'the patches light as many electrodes as the grid');
@@ -475,6 +497,8 @@ test('the teacher exaggerates the pair 2×: the child’s heads differ twice as 
   });
   const badges = () => cp.evaluate(() => ['a', 'b'].map((h) => document.getElementById(`exaggerated-${h}`))
     .map((b) => ({ visible: b.checkVisibility(), text: b.textContent })));
+  // At the key frame of the consonant (z, and zh at the same fraction), where the two tongues differ.
+  await teacherToKey(0);
   await waitStill(cp);
   const at1 = await apart();
   assert.ok((await badges()).every((b) => !b.visible), 'no badge at 1×');

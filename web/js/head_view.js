@@ -42,7 +42,8 @@ const kCapOffsetMm = 0.05; // the cap plane this far behind the cut, inside the 
 const kCapMarginMm = 25;
 // The jaw is capped by its section, computed once from its rest pose (mesh_section.js), not by the stencil: it is
 // the largest part (a quarter of the head's triangles), and its two stencil passes on every frame would cost a
-// room's software-rendered screens the frame rate they keep in step with (docs/rooms.md). It is rigid and turns
+// room's software-rendered screens the frame rate they keep in step with (docs/rooms.md: in SwiftShader a 768 × 432
+// mid view took about 270 ms a render capped so, about 225 ms with the section or uncapped). It is rigid and turns
 // about a lateral axis through its hinge (layout.jaw_axis), so its rest section, turned with it, is its section in
 // every frame. The section lies a little behind the stencil caps, which cover it where they overlap.
 const kSectionCapped = new Set(['jaw']);

@@ -252,7 +252,9 @@ export class Follower extends EventTarget {
     const wanted = state.clips.length;
     while (this.players.length < wanted) {
       const i = this.players.length;
-      // The mid view has the palate-contact patches, lit from each frame's contacts as on the main page.
+      // The mid view has the palate-contact patches, lit from each frame's contacts as on the main page (they were
+      // left out once when the room's browser test failed with them; they cost no measurable time a render:
+      // docs/rooms.md).
       const player = await Player.create(this.containers[i], { speaker, views: kViews, fps: this.fps });
       // The room has no camera of its own: every screen looks from the same fixed places, so orbiting, which
       // only one screen would see, is off.
