@@ -389,7 +389,8 @@ test('at the key frame of zh the cutaway of every screen lights the palate conta
     assert.equal(patches, (grid.match(/#/g) || []).length, 'the patches light as many electrodes as the grid');
   }
   // On the child's cutaway the lit patches are seen: pixels of their red (head_view.js kPatchOn, #c0392b) that go
-  // when the patches are hidden.
+  // when the patches are hidden. At least 5 a lit patch: a whole one is some 90 pixels here, but the middle of a
+  // row the tongue seals lies behind the tongue's section (238 pixels for 14 lit, 250 for 18 with the seal of zh).
   const mid = cp.locator('#views-a canvas[data-view="mid"]');
   const redraw = (visible) => cp.evaluate(async (visible) => {
     const view = window.fayin.room.players[0].view;
@@ -405,7 +406,7 @@ test('at the key frame of zh the cutaway of every screen lights the palate conta
   const kRed = [0xc0, 0x39, 0x2b];
   const [lit, unlit] = [await countColour(env.browser, withPatches, kRed, 20), await countColour(env.browser, without, kRed, 20)];
   console.log(`child's cutaway at zh: ${lit} pixels of the patches' red, ${unlit} with the patches hidden`);
-  assert.ok(lit - unlit >= 10 * shown[1].patches, `the lit patches show in only ${lit - unlit} pixels of the child's cutaway`);
+  assert.ok(lit - unlit >= 5 * shown[1].patches, `the lit patches show in only ${lit - unlit} pixels of the child's cutaway`);
 });
 
 test('the child’s socket drops while the teacher plays on; back online it resyncs from welcome', async () => {
