@@ -458,8 +458,12 @@ T load_le(const unsigned char* p) {
   return v;
 }
 
+// The frame version the server writes (stream/wire.hpp kWireVersion, docs/streaming.md). Version 1 is read too, so
+// that a server from before it can be measured with --fayin: the header fields read here are the same in both.
+constexpr unsigned char kWireVersion = 2;
+
 std::optional<FrameInfo> parse_frame(const unsigned char* p, std::size_t n) {
-  if (n < 32 || std::memcmp(p, "FYFR", 4) != 0 || p[4] != 1) return std::nullopt;
+  if (n < 32 || std::memcmp(p, "FYFR", 4) != 0 || (p[4] != 1 && p[4] != kWireVersion)) return std::nullopt;
   const auto header = load_le<std::uint16_t>(p + 6);
   if (header < 32 || header > n) return std::nullopt;
   FrameInfo f;
@@ -493,8 +497,9 @@ struct Step {
 };
 
 struct ViewerStats {
-  std::uint64_t frames = 0;  // in the window
-  std::uint64_t bytes = 0;   // in the window (WebSocket message payload bytes)
+  std::uint64_t frames = 0;                         // in the window
+  std::uint64_t bytes = 0;                          // in the window (WebSocket message payload bytes)
+  std::uint64_t keyframes = 0, keyframe_bytes = 0;  // of those, the keyframes'
   std::uint64_t frames_total = 0;
   std::uint64_t index_gaps = 0;    // frames missing between consecutive received indices (drops seen here)
   std::vector<float> lateness_ms;  // in the window
@@ -691,6 +696,10 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
     const auto expected = t_playing_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(position / rate_));
     ++stats_.frames;
     stats_.bytes += bytes;
+    if ((f.flags & 1) != 0) {  // a keyframe
+      ++stats_.keyframes;
+      stats_.keyframe_bytes += bytes;
+    }
     stats_.lateness_ms.push_back(static_cast<float>(ms_between(expected, arrival)));
   }
 
@@ -888,6 +897,7 @@ struct StepResult {
   Summary lateness;
   Summary jitter;  // lateness minus the viewer's own least lateness: free of its t_playing offset
   double bytes_per_frame = 0;
+  double bytes_per_keyframe = 0, bytes_per_delta = 0;
   double bytes_per_s_per_viewer = 0;
   double server_cpu_pct = 0;
   double client_cpu_pct = 0;
@@ -976,11 +986,13 @@ StepResult load_step(net::io_context& ioc, tcp::endpoint ep, const Options& o, c
   std::vector<float> lateness, jitter;
   lateness.reserve(samples * res.connected);
   jitter.reserve(samples * res.connected);
-  std::uint64_t frames = 0, bytes = 0;
+  std::uint64_t frames = 0, bytes = 0, keyframes = 0, keyframe_bytes = 0;
   for (auto& v : viewers) {
     ViewerStats s = v->take_stats();
     frames += s.frames;
     bytes += s.bytes;
+    keyframes += s.keyframes;
+    keyframe_bytes += s.keyframe_bytes;
     res.gaps += s.index_gaps;
     lateness.insert(lateness.end(), s.lateness_ms.begin(), s.lateness_ms.end());
     if (!s.lateness_ms.empty()) {
@@ -995,6 +1007,8 @@ StepResult load_step(net::io_context& ioc, tcp::endpoint ep, const Options& o, c
   res.lateness = summarize(lateness);
   res.jitter = summarize(jitter);
   res.bytes_per_frame = frames ? static_cast<double>(bytes) / static_cast<double>(frames) : 0;
+  res.bytes_per_keyframe = keyframes ? static_cast<double>(keyframe_bytes) / static_cast<double>(keyframes) : 0;
+  res.bytes_per_delta = frames > keyframes ? static_cast<double>(bytes - keyframe_bytes) / static_cast<double>(frames - keyframes) : 0;
   res.bytes_per_s_per_viewer = res.connected ? static_cast<double>(bytes) / res.window_s / static_cast<double>(res.connected) : 0;
   res.server_cpu_pct = 100.0 * (p1.cpu_s - p0.cpu_s) / res.window_s;
   res.client_cpu_pct = 100.0 * (c1 - c0) / res.window_s;
@@ -1021,7 +1035,8 @@ void print_step(const StepResult& r, const Options& o) {
              r.lateness.count ? 100.0 * static_cast<double>(r.lateness.over_20ms) / static_cast<double>(r.lateness.count) : 0.0);
   fmt::print("  jitter ms p50 / p99 / max     {:.2f} / {:.2f} / {:.2f}   (lateness minus each viewer's least)\n", r.jitter.p50,
              r.jitter.p99, r.jitter.max);
-  fmt::print("  bytes per frame (mean)        {:.0f}\n", r.bytes_per_frame);
+  fmt::print("  bytes per frame (mean)        {:.0f}   (keyframes {:.0f}, deltas {:.0f})\n", r.bytes_per_frame, r.bytes_per_keyframe,
+             r.bytes_per_delta);
   fmt::print("  bytes /s per viewer           {:.0f}   ({:.2f} MB/s total)\n", r.bytes_per_s_per_viewer,
              r.bytes_per_s_per_viewer * static_cast<double>(r.connected) / 1e6);
   fmt::print("  server CPU (% of one core)    {:.1f}   (bench client: {:.1f})\n", r.server_cpu_pct, r.client_cpu_pct);

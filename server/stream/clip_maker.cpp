@@ -28,7 +28,7 @@ namespace fayin::stream {
 namespace {
 
 // Bumped whenever what a clip's bytes are made of changes (head, layout, codec), so old ids are not reused.
-constexpr int kClipFormatVersion = 1;
+constexpr int kClipFormatVersion = 2;
 // Threads that deform and encode one clip's frames; this machine has 2 cores.
 constexpr std::size_t kMakeThreads = 2;
 // Recordings kept read between a request's identify() and make() (and for the next requests of the same one).

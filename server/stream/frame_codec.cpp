@@ -36,7 +36,7 @@ std::string encode_keyframe(std::span<const std::uint16_t> codes) { return encod
 std::string encode_delta(std::span<const std::uint16_t> codes, std::span<const std::uint16_t> previous) {
   assert(codes.size() == previous.size());
   std::vector<std::uint16_t> delta(codes.size());
-  for (std::size_t i = 0; i < codes.size(); ++i) delta[i] = static_cast<std::uint16_t>(codes[i] - previous[i]);
+  for (std::size_t i = 0; i < codes.size(); ++i) delta[i] = static_cast<std::uint16_t>(codes[i] - previous[i] + kDeltaBias);
   return encode_vertices(delta);
 }
 
@@ -47,7 +47,7 @@ std::expected<void, std::string> decode_keyframe(std::string_view payload, std::
 std::expected<void, std::string> apply_delta(std::string_view payload, std::span<std::uint16_t> codes) {
   std::vector<std::uint16_t> delta(codes.size());
   if (auto ok = decode_vertices(payload, delta); !ok) return ok;
-  for (std::size_t i = 0; i < codes.size(); ++i) codes[i] = static_cast<std::uint16_t>(codes[i] + delta[i]);
+  for (std::size_t i = 0; i < codes.size(); ++i) codes[i] = static_cast<std::uint16_t>(codes[i] + delta[i] - kDeltaBias);
   return {};
 }
 

@@ -17,7 +17,7 @@ QuantizationBox quantization_box(const mesh::Head& head) {
   if (!(lo.array() <= hi.array()).all()) return box;
   const Eigen::Vector3d size = (hi - lo).cwiseMax(1.0);
   box.min_mm = lo - kBoxMargin * size;
-  box.step_mm = size * (1.0 + 2.0 * kBoxMargin) / 65535.0;
+  box.step_mm = (size * (1.0 + 2.0 * kBoxMargin) / 65535.0).cwiseMax(kViewerStep_mm);
   return box;
 }
 

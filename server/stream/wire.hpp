@@ -4,7 +4,7 @@
 //
 //   offset size  field
 //   0      4     magic "FYFR"
-//   4      1     version (kWireVersion)
+//   4      1     version (kWireVersion): 2 since the 0.02 mm grid (quantize.hpp) and biased deltas (frame_codec.hpp)
 //   5      1     flags: bit 0 keyframe, bit 1 last frame of the clip
 //   6      2     header size in bytes (kFrameHeaderBytes); a reader skips to it
 //   8      8     clip key: the clip id's 16 hex digits as a number
@@ -24,7 +24,7 @@
 namespace fayin::stream {
 
 inline constexpr char kFrameMagic[4] = {'F', 'Y', 'F', 'R'};
-inline constexpr std::uint8_t kWireVersion = 1;
+inline constexpr std::uint8_t kWireVersion = 2;  // a reader refuses any other: version 1's deltas were unbiased
 inline constexpr std::size_t kFrameHeaderBytes = 40;
 // The header before the palate contacts were added: a reader takes a header this long (contacts 0).
 inline constexpr std::size_t kMinFrameHeaderBytes = 32;

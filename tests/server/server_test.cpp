@@ -18,6 +18,7 @@
 
 #include "server_process.hpp"
 #include "stream/frame_codec.hpp"
+#include "stream/quantize.hpp"
 #include "stream/wire.hpp"
 #include "support/run_command.hpp"
 #include "ws_viewer.hpp"
@@ -308,6 +309,7 @@ TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
     lo[a] = layout["box"]["min_mm"][a];
     step[a] = layout["box"]["step_mm"][a];
   }
+  for (int a = 0; a < 3; ++a) ASSERT_EQ(step[a], stream::kViewerStep_mm) << "axis " << a;
   std::vector<std::uint16_t> codes(n * 4);
   double worst = 0.0;
   for (std::size_t f = 0; f < frames.size(); ++f) {
@@ -328,14 +330,14 @@ TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
         for (int a = 0; a < 3; ++a) {
           const std::size_t k = (part["first_vertex"].get<std::size_t>() + i) * 4 + static_cast<std::size_t>(a);
           const double got = lo[a] + step[a] * codes[k];
-          // Within one quantization step (rounding to the grid is half a step; the OBJ's 4 decimals add 0.05 µm).
+          // Within half a step, 0.01 mm (the grid's rounding, stream/quantize.hpp), plus the OBJ's 4 decimals' 0.05 µm.
           const double error = std::abs(got - expected[i][static_cast<std::size_t>(a)]);
-          worst = std::max(worst, error / step[a]);
-          ASSERT_LE(error, step[a]) << "frame " << f << " part " << part["part"] << " vertex " << i;
+          worst = std::max(worst, error);
+          ASSERT_LE(error, 0.5 * step[a] + 0.5e-4) << "frame " << f << " part " << part["part"] << " vertex " << i;
         }
     }
   }
-  std::cout << "worst error over " << frames.size() << " frames: " << worst << " quantization steps\n";
+  std::cout << "worst error over " << frames.size() << " frames: " << worst << " mm (step " << step[0] << " mm)\n";
 }
 
 TEST_F(ServerTest, TwoViewersGetIdenticalFrames) {

@@ -2,8 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <iostream>
+#include <numbers>
 #include <random>
 #include <thread>
+
+#include "mesh/default_head.hpp"
+#include "store/default_speaker.hpp"
 
 #include "stream/clip_cache.hpp"
 #include "stream/frame_codec.hpp"
@@ -29,6 +35,43 @@ TEST(Quantize, RoundTripsWithinHalfAStepAndClampsOutsideTheBox) {
   EXPECT_EQ(quantize(std::nan(""), box, 2), 0);
 }
 
+// The step's justification (quantize.hpp, docs/streaming.md): the closest thing any view draws is the mid view's
+// cut plane, 187 mm from its eye (web/js/head_view.js kViewSpecs), with a 30° vertical field of view, in an image
+// at most 2048 pixels high (render::kMaxImageSide). Rounding to the grid must move a coordinate by at most a
+// quarter of a pixel there.
+TEST(Quantize, HalfAStepIsUnderAQuarterPixelAtTheClosestViewAtTheLargestImage) {
+  constexpr double kMidDistance_mm = 187.0, kFieldOfView_deg = 30.0, kLargestImage_px = 2048.0;
+  const double pixel_mm = 2.0 * kMidDistance_mm * std::tan(kFieldOfView_deg / 2.0 * std::numbers::pi / 180.0) / kLargestImage_px;
+  EXPECT_NEAR(pixel_mm, 0.0489, 0.0001);
+  EXPECT_LE(0.5 * kViewerStep_mm, 0.25 * pixel_mm);
+}
+
+TEST(Quantize, TheDefaultHeadsBoxHasTheViewerStepOnEveryAxisAndHoldsTheGrownBox) {
+  auto speaker = store::default_speaker();
+  ASSERT_TRUE(speaker) << speaker.error().message;
+  const mesh::Head head = mesh::default_head(speaker->rest_mm);
+  const QuantizationBox box = quantization_box(head);
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_EQ(box.step_mm[axis], kViewerStep_mm) << "axis " << axis;
+    double lo = INFINITY, hi = -INFINITY;
+    for (const mesh::PartMesh& p : head.parts) {
+      lo = std::min(lo, p.vertices_mm.col(axis).minCoeff());
+      hi = std::max(hi, p.vertices_mm.col(axis).maxCoeff());
+    }
+    // Every position of the rest box grown by kBoxMargin on each side has a code, not clamped.
+    EXPECT_LT(quantize(hi + kBoxMargin * (hi - lo), box, axis), 65535) << "axis " << axis;
+    EXPECT_NEAR(dequantize(quantize(lo, box, axis), box, axis), lo, 0.5 * kViewerStep_mm + 1e-12);
+  }
+  // A box too long for 65,535 viewer steps gets the step that spans it.
+  mesh::Head huge;
+  huge.parts.resize(1);
+  huge.parts[0].vertices_mm = mesh::Vertices(2, 3);
+  huge.parts[0].vertices_mm << 0, 0, 0, 5000, 1, 1;
+  const QuantizationBox big = quantization_box(huge);
+  EXPECT_NEAR(big.step_mm[0], 5000 * (1 + 2 * kBoxMargin) / 65535.0, 1e-9);
+  EXPECT_EQ(big.step_mm[1], kViewerStep_mm);
+}
+
 std::vector<std::uint16_t> random_codes(std::size_t vertices, unsigned seed) {
   std::mt19937 rng(seed);
   std::vector<std::uint16_t> c(vertices * kCodesPerVertex);
@@ -50,6 +93,23 @@ TEST(FrameCodec, KeyframeAndDeltaChainReproduceEveryFrameExactly) {
     ASSERT_TRUE(apply_delta(encode_delta(frames[f], frames[f - 1]), decoded));
     EXPECT_EQ(decoded, frames[f]) << "frame " << f;
   }
+}
+
+// Still vertices give zero deltas: a delta of a frame that did not move holds kDeltaBias in every value (its codes
+// minus the previous ones are zero) and compresses to almost nothing; applied, it leaves the codes as they were.
+TEST(FrameCodec, ADeltaOfAStillFrameIsZeroAndAlmostFree) {
+  const std::vector<std::uint16_t> codes = random_codes(12353, 5);
+  const std::string delta = encode_delta(codes, codes);
+  std::vector<std::uint16_t> raw(codes.size());
+  ASSERT_TRUE(decode_keyframe(delta, raw));  // the payload's values, before the bias is taken off
+  EXPECT_EQ(raw, std::vector<std::uint16_t>(codes.size(), kDeltaBias));
+  std::vector<std::uint16_t> decoded = codes;
+  ASSERT_TRUE(apply_delta(delta, decoded));
+  EXPECT_EQ(decoded, codes);
+  // meshopt's codec: a 2-bit header per 16 values of each of the 8 byte lanes, and a few bytes per block.
+  EXPECT_LT(delta.size(), 12353u / 8 * 2) << "a still frame's delta: " << delta.size() << " bytes";
+  std::cout << "a still frame of 12353 vertices: delta " << delta.size() << " bytes, keyframe " << encode_keyframe(codes).size()
+            << " bytes (random codes)\n";
 }
 
 TEST(FrameCodec, DecodeRejectsMalformedPayload) {
@@ -94,9 +154,15 @@ TEST(Wire, HeaderRoundTripsAndMalformedMessagesAreRejected) {
   std::string bad = m;
   bad[0] = 'X';
   EXPECT_FALSE(parse_frame_message(bad));
+  EXPECT_EQ(static_cast<std::uint8_t>(m[4]), kWireVersion);
   bad = m;
   bad[4] = 9;
   EXPECT_FALSE(parse_frame_message(bad));
+  // Version 1 (16-bit box steps, unbiased deltas) is refused, not decoded as this version: its deltas would be off.
+  bad[4] = 1;
+  auto v1 = parse_frame_message(bad);
+  ASSERT_FALSE(v1);
+  EXPECT_EQ(v1.error(), "frame: version 1, this reader knows 2");
   bad = m;
   bad[6] = 100;  // header size beyond the message
   EXPECT_FALSE(parse_frame_message(bad));

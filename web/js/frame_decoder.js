@@ -7,11 +7,14 @@
 import { MeshoptDecoder } from 'meshoptimizer/decoder';
 
 const kMagic = 0x52465946; // "FYFR" read as a little-endian uint32
-const kVersion = 1;
+// Version 2: codes on the viewer-precision grid (layout.box.step_mm, 0.02 mm) and deltas biased by kDeltaBias.
+// A frame of another version is refused: its codes or deltas would decode to a wrong head.
+const kVersion = 2;
 const kMinHeaderBytes = 32;
 const kFlagKeyframe = 1;
 const kFlagLast = 2;
 const kBytesPerVertex = 8; // uint16 x, y, z, 0
+const kDeltaBias = 128; // added to every value of a delta by the server (stream/frame_codec.hpp)
 
 // Resolves once the meshopt WebAssembly module is compiled; decodeVertexBuffer is unusable before.
 export function decoderReady() {
@@ -19,13 +22,15 @@ export function decoderReady() {
 }
 
 // Reads the header of a frame message (40 bytes; a 32-byte one, from before the palate contacts, reads with
-// none). Throws an Error naming the field when the message is not a frame fayin version 1 writes.
+// none). Throws an Error naming the field when the message is not a frame fayin writes in version 2.
 export function parseFrameHeader(buffer) {
   if (buffer.byteLength < kMinHeaderBytes) throw new Error(`frame: ${buffer.byteLength} bytes, shorter than a header`);
   const view = new DataView(buffer);
   if (view.getUint32(0, true) !== kMagic) throw new Error('frame: bad magic (expected FYFR)');
   const version = view.getUint8(4);
-  if (version !== kVersion) throw new Error(`frame: version ${version}, this viewer reads ${kVersion}`);
+  if (version !== kVersion) {
+    throw new Error(`frame: version ${version}, this viewer reads ${kVersion} (reload the page if the server was updated)`);
+  }
   const headerBytes = view.getUint16(6, true);
   if (headerBytes < kMinHeaderBytes || headerBytes > buffer.byteLength) {
     throw new Error(`frame: header size ${headerBytes} out of range`);
@@ -86,7 +91,7 @@ export class FrameDecoder {
     const target = header.keyframe ? this.codes : this.scratch;
     const bytes = new Uint8Array(target.buffer, target.byteOffset, target.byteLength);
     MeshoptDecoder.decodeVertexBuffer(bytes, this.vertexCount, kBytesPerVertex, header.payload);
-    if (!header.keyframe) addModulo16(this.codes, this.scratch);
+    if (!header.keyframe) addDelta(this.codes, this.scratch);
     this.index = header.index;
     this.timeUs = header.timeUs;
     this.jawRad = header.jawRad;
@@ -109,7 +114,7 @@ export class FrameDecoder {
   }
 }
 
-// codes += delta, element-wise modulo 2^16 (Uint16Array stores wrap by themselves).
-function addModulo16(codes, delta) {
-  for (let i = 0; i < codes.length; i++) codes[i] += delta[i];
+// codes += delta − kDeltaBias, element-wise modulo 2^16 (Uint16Array stores wrap by themselves).
+function addDelta(codes, delta) {
+  for (let i = 0; i < codes.length; i++) codes[i] += delta[i] - kDeltaBias;
 }
