@@ -40,8 +40,6 @@ double eq1_norm(std::span<const double> displacement_xyz, NormAxes axes) {
   return std::sqrt(sum);
 }
 
-std::string_view to_string(NormAxes axes) { return axes == NormAxes::xz ? "xz" : "xyz"; }
-
 std::optional<NormAxes> parse_norm_axes(std::string_view name) {
   if (name == "xz") return NormAxes::xz;
   if (name == "xyz") return NormAxes::xyz;

@@ -50,8 +50,7 @@ double dominance_at(const DominanceShape& d, double t_s);
 // the axes `axes` names.
 double eq1_norm(std::span<const double> displacement_xyz, NormAxes axes);
 
-// The name ("xz", "xyz") and back.
-std::string_view to_string(NormAxes axes);
+// The axes named "xz" or "xyz".
 std::optional<NormAxes> parse_norm_axes(std::string_view name);
 
 // Eq. 1: the paper's amplitudes from the displacement norms |R_p| of a text's phonemes:
