@@ -34,6 +34,7 @@ if(FAYIN_BUILD_BENCH)
   # viewers of one cached clip (frames/s, lateness, bytes, server CPU/RSS, drops). Standalone; prints figures.
   add_executable(fayin_stream_bench stream_bench.cpp)
   target_link_libraries(fayin_stream_bench PRIVATE Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)
+  target_include_directories(fayin_stream_bench PRIVATE ${PROJECT_SOURCE_DIR}/server)  # stream/wire.hpp's constants only
   target_compile_definitions(fayin_stream_bench PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>")
   set_property(TARGET fayin_stream_bench APPEND PROPERTY LINK_DEPENDS "$<TARGET_FILE:fayin>")  # runs fayin: linked after it
 

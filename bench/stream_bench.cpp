@@ -53,6 +53,7 @@
 #include <vector>
 
 #include "bench_client.hpp"
+#include "stream/wire.hpp"
 
 namespace {
 
@@ -458,12 +459,10 @@ T load_le(const unsigned char* p) {
   return v;
 }
 
-// The frame version the server writes (stream/wire.hpp kWireVersion, docs/streaming.md). Version 1 is read too, so
-// that a server from before it can be measured with --fayin: the header fields read here are the same in both.
-constexpr unsigned char kWireVersion = 2;
-
+// The frame version the server writes (stream::kWireVersion, docs/streaming.md) is read, and version 1 too, so that a
+// server from before it can be measured with --fayin: the header fields read here are the same in both.
 std::optional<FrameInfo> parse_frame(const unsigned char* p, std::size_t n) {
-  if (n < 32 || std::memcmp(p, "FYFR", 4) != 0 || (p[4] != 1 && p[4] != kWireVersion)) return std::nullopt;
+  if (n < 32 || std::memcmp(p, "FYFR", 4) != 0 || (p[4] != 1 && p[4] != fayin::stream::kWireVersion)) return std::nullopt;
   const auto header = load_le<std::uint16_t>(p + 6);
   if (header < 32 || header > n) return std::nullopt;
   FrameInfo f;
