@@ -134,7 +134,11 @@ std::expected<void, EmaError> check_mat_elements(std::span<const std::byte> byte
 std::expected<RawRecording, EmaError> read_mview(const std::string& path) {
   auto bytes = read_file_bytes(path);
   if (!bytes) return std::unexpected(bytes.error());
-  if (auto ok = check_mat_elements(*bytes, path); !ok) return std::unexpected(ok.error());
+  return read_mview(path, *bytes);
+}
+
+std::expected<RawRecording, EmaError> read_mview(const std::string& path, std::span<const std::byte> bytes) {
+  if (auto ok = check_mat_elements(bytes, path); !ok) return std::unexpected(ok.error());
   std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) return std::unexpected(EmaError{fail(path, "byte 0: expected a MATLAB 5 / 7.3 MAT-file")});
   std::unique_ptr<matvar_t, VarFreer> records(Mat_VarReadNext(mat.get()));

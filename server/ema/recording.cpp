@@ -86,7 +86,7 @@ std::expected<RawRecording, EmaError> read_raw(const Manifest& manifest, const s
   auto bytes = read_file_bytes(path);
   if (!bytes) return std::unexpected(bytes.error());
   if (auto ok = check_recognised(manifest, *bytes, name); !ok) return std::unexpected(ok.error());
-  if (manifest.format == FileFormat::mview_mat) return read_mview(path);
+  if (manifest.format == FileFormat::mview_mat) return read_mview(path, *bytes);
   switch (manifest.format) {
     case FileFormat::ag500_pos: {
       auto pos = read_ag500_pos(*bytes, name);
