@@ -33,13 +33,6 @@ double dominance_at(const DominanceShape& d, double t_s) {
   return d.alpha * std::exp(-theta * std::pow(std::abs(tau), d.c));
 }
 
-double eq1_norm(std::span<const double> displacement_xyz, NormAxes axes) {
-  double sum = 0.0;
-  for (std::size_t i = 0; i < displacement_xyz.size(); ++i)
-    if (axes == NormAxes::xyz || i % 3 != 1) sum += displacement_xyz[i] * displacement_xyz[i];
-  return std::sqrt(sum);
-}
-
 std::optional<NormAxes> parse_norm_axes(std::string_view name) {
   if (name == "xz") return NormAxes::xz;
   if (name == "xyz") return NormAxes::xyz;

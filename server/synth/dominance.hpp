@@ -46,10 +46,6 @@ DominanceShape make_dominance(double alpha, double start_s, double key_s, double
 // Eq. 2: D_p(tau), tau = t_pk - t.
 double dominance_at(const DominanceShape& d, double t_s);
 
-// Eq. 1's |R_p| of a displacement, #sensors by 3 (x, y, z) in row-major order: the root of the sum of squares over
-// the axes `axes` names.
-double eq1_norm(std::span<const double> displacement_xyz, NormAxes axes);
-
 // The axes named "xz" or "xyz".
 std::optional<NormAxes> parse_norm_axes(std::string_view name);
 

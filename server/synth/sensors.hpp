@@ -41,9 +41,6 @@ inline constexpr std::string_view kAxisNames[kAxisCount] = {"x", "y", "z"};
 
 // Positions or displacements of all articulatory sensors: #sensors by 3 (x, y, z), in mm.
 using Pose = Eigen::Matrix<double, kSensorCount, kAxisCount, Eigen::RowMajor>;
-
-// A pose's values, sensor by sensor, x y z each.
-inline std::span<const double> pose_values(const Pose& p) { return {p.data(), static_cast<std::size_t>(p.size())}; }
 // Per-sensor scalars (for instance one dominance per sensor).
 using PerSensor = Eigen::Matrix<double, kSensorCount, 1>;
 

@@ -52,7 +52,7 @@ std::expected<void, SynthesisError> check(const Timeline& timeline, const Synthe
 std::vector<Gesture> paper_gestures(const Timeline& timeline, const std::vector<const PhonemeTarget*>& targets,
                                     const CoarticulationParams& params) {
   std::vector<double> norms;
-  for (const PhonemeTarget* t : targets) norms.push_back(eq1_norm(pose_values(t->displacement_mm), params.eq1_axes));
+  for (const PhonemeTarget* t : targets) norms.push_back(eq1_norm(t->displacement_mm, params.eq1_axes));
   const std::vector<double> alpha = paper_amplitudes(norms);  // eq. 1
   std::vector<Gesture> gestures;
   for (std::size_t p = 0; p < targets.size(); ++p) {
@@ -170,6 +170,11 @@ std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline,
       return std::unexpected(SynthesisError{"synthesis produced a non-finite position at " + number(out.time_s[i]) + " s"});
   }
   return out;
+}
+
+double eq1_norm(const Pose& displacement_mm, NormAxes axes) {
+  if (axes == NormAxes::xyz) return displacement_mm.norm();
+  return std::sqrt(displacement_mm.col(0).squaredNorm() + displacement_mm.col(2).squaredNorm());
 }
 
 std::string_view to_string(Model m) {

@@ -53,6 +53,9 @@ inline constexpr double kMaxC = 8.0;
 
 std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline, const Speaker& speaker, const SynthesisOptions& options);
 
+// Eq. 1's |R_p| of a displacement: its Euclidean norm over the x and z columns of every sensor, or all three.
+double eq1_norm(const Pose& displacement_mm, NormAxes axes);
+
 // The model's name ("paper", "cm", "fitted") and back; nullopt-like failure as an empty expected.
 std::string_view to_string(Model m);
 std::expected<Model, std::string> parse_model(std::string_view name);

@@ -105,8 +105,8 @@ TEST(Synthesize, TwoPhonemeBlendsMatchTheEquationsEvaluatedByHand) {
   auto cm = synthesize(t, speaker(), {Model::cm, 100.0, params});
   auto paper = synthesize(t, speaker(), {Model::paper, 100.0, params});
   ASSERT_TRUE(cm.has_value() && paper.has_value());
-  const std::vector<double> alpha = paper_amplitudes(
-      std::vector<double>{eq1_norm(pose_values(b.displacement_mm), NormAxes::xz), eq1_norm(pose_values(a.displacement_mm), NormAxes::xz)});
+  const std::vector<double> alpha =
+      paper_amplitudes(std::vector<double>{eq1_norm(b.displacement_mm, NormAxes::xz), eq1_norm(a.displacement_mm, NormAxes::xz)});
   for (std::size_t frame : {22u, 30u, 38u, 52u}) {
     const double time = static_cast<double>(frame) / 100.0;
     for (int s : {tip, lip}) {
@@ -128,8 +128,8 @@ TEST(Synthesize, EqOneTakesItsNormOverXAndZUnlessAskedForXyz) {
   Pose lateral = Pose::Zero();
   lateral(0, 1) = 3.0;
   lateral(1, 0) = 4.0;
-  EXPECT_DOUBLE_EQ(eq1_norm(pose_values(lateral), NormAxes::xz), 4.0);
-  EXPECT_DOUBLE_EQ(eq1_norm(pose_values(lateral), NormAxes::xyz), 5.0);
+  EXPECT_DOUBLE_EQ(eq1_norm(lateral, NormAxes::xz), 4.0);
+  EXPECT_DOUBLE_EQ(eq1_norm(lateral, NormAxes::xyz), 5.0);
   EXPECT_EQ(parse_norm_axes("xz"), NormAxes::xz);
   EXPECT_EQ(parse_norm_axes("xyz"), NormAxes::xyz);
   EXPECT_FALSE(parse_norm_axes("xy").has_value());
