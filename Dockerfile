@@ -29,7 +29,7 @@ RUN cmake --preset release -DFAYIN_BUILD_BENCH=OFF -DFAYIN_CCACHE=OFF \
 
 FROM debian:12-slim
 # The packages of the shared libraries fayin links (readelf NEEDED; apt brings what they need in turn), the
-# data it reads at run time (espeak-ng's voices, Unihan's readings, the contact sheets' label font) and the Mesa
+# data it reads at run time (espeak-ng's voices, Unihan's and terra_pinyin's readings, the contact sheets' label font) and the Mesa
 # EGL driver it loads for rendering (libegl-mesa0, software rasterizer in libgl1-mesa-dri).
 RUN apt-get update -q \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
@@ -39,6 +39,7 @@ RUN apt-get update -q \
     libespeak-ng1 \
     espeak-ng-data \
     unicode-data \
+    rime-data-terra-pinyin \
     libbz2-1.0 \
     libmatio11 \
     libsodium23 \

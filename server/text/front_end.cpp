@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include "text/pinyin.hpp"
 #include "text/utf8.hpp"
@@ -67,21 +68,33 @@ std::expected<Syllable, TextError> read_character(std::string_view reading, cons
   return syllable;
 }
 
-// Appends the syllables of the Hanzi run [begin, end): word-table words, longest first, else the first
-// Unihan reading of each character.
+// The tone 一 and 不 are spoken with when read as characters, not within a dictionary word: 不 before a fourth
+// tone is bú; 一 before a fourth tone is yí, before a first, second or third yì, and keeps yī last in the run,
+// after 第 (an ordinal) or before a neutral syllable. (A dictionary word carries its own: 一个 yí gè.)
+std::optional<std::string_view> sandhi(char32_t character, char32_t before, int next_tone) {
+  if (character == U'不') return next_tone == 4 ? std::optional<std::string_view>("bu2") : std::nullopt;
+  if (character != U'一' || before == U'第' || next_tone == 5) return std::nullopt;
+  return next_tone == 4 ? "yi2" : "yi4";
+}
+
+// Appends the syllables of the Hanzi run [begin, end): dictionary words, longest first, else each character's
+// own reading, with the tone sandhi of 一 and 不.
 std::expected<void, TextError> read_hanzi_run(const CodePoints& cps, std::size_t begin, std::size_t end, const HanziDictionary& hanzi,
                                               std::vector<Syllable>& out) {
   std::u32string run;
   for (std::size_t k = begin; k < end; ++k) run.push_back(cps[k].value);
+  const std::size_t first = out.size();
+  std::vector<bool> in_word;
   std::size_t k = begin;
   while (k < end) {
-    if (const auto* word = HanziDictionary::longest_word(std::u32string_view(run).substr(k - begin))) {
+    if (const auto* word = hanzi.longest_word(std::u32string_view(run).substr(k - begin))) {
       std::string_view rest = word->pinyin;
       for (const char32_t character : word->hanzi) {
         const auto space = rest.find(' ');
         auto syllable = read_character(rest.substr(0, space), to_utf8(character), k + 1);
         if (!syllable) return std::unexpected(syllable.error());
         out.push_back(std::move(*syllable));
+        in_word.push_back(true);
         rest = space == std::string_view::npos ? std::string_view{} : rest.substr(space + 1);
         ++k;
       }
@@ -93,7 +106,17 @@ std::expected<void, TextError> read_hanzi_run(const CodePoints& cps, std::size_t
     auto syllable = read_character(*reading, character, k + 1);
     if (!syllable) return std::unexpected(syllable.error());
     out.push_back(std::move(*syllable));
+    in_word.push_back(false);
     ++k;
+  }
+  for (std::size_t i = 0; i + 1 < in_word.size(); ++i) {
+    if (in_word[i]) continue;
+    const char32_t before = i == 0 ? U'\0' : run[i - 1];
+    if (const auto tone = sandhi(run[i], before, out[first + i + 1].tone)) {
+      auto syllable = read_character(*tone, out[first + i].source, out[first + i].column);
+      if (!syllable) return std::unexpected(syllable.error());
+      out[first + i] = std::move(*syllable);
+    }
   }
   return {};
 }

@@ -6,7 +6,8 @@
 // apostrophes and hyphens separate syllables (xi'an, Xī-ān), and so does a tone number (ni3hao3).
 // Toneless syllables are neutral (tone 5). Concatenated toneless syllables ("nihao") are not segmented:
 // they are reported as not a syllable. A run of Hanzi gives one syllable per character, each read from
-// the word table where a word matches (longest first) and otherwise by its first Unihan reading.
+// the dictionary's words where a word matches (longest first) and otherwise by the character's own reading,
+// with the tone sandhi of 一 and 不 (text/hanzi.hpp, docs/readings.md).
 #include <expected>
 #include <span>
 #include <string>
@@ -24,7 +25,7 @@ namespace fayin::text {
 // Hanzi, a Hanzi with no Mandarin reading, or any Hanzi when `hanzi` is nullptr.
 std::expected<std::vector<Syllable>, TextError> parse_text(std::string_view utf8, const HanziDictionary* hanzi);
 
-// As above, with the default Unihan dictionary, which is loaded once (on the first text that contains
+// As above, with the default dictionary (Unihan and terra_pinyin), which is loaded once (on the first text that contains
 // Hanzi) and kept; pinyin-only text never loads it.
 std::expected<std::vector<Syllable>, TextError> parse_text(std::string_view utf8);
 

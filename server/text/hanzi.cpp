@@ -9,28 +9,26 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <memory>
+#include <unordered_map>
+
+#include "text/pinyin.hpp"
+#include "text/utf8.hpp"
 
 namespace fayin::text {
 namespace {
 
-// Words whose reading differs from the first Unihan reading of their characters: polyphones (行 xíng /
-// háng, 长 zhǎng / cháng, 觉 jué / jiào ...), the neutral tone of a second syllable, and 一 and 不 with the
-// tone they are spoken with before a fourth tone (tone sandhi; the synthesizer applies no other sandhi).
-// Standalone 的 and 了 need no entry: Unihan already reads them de and le, the neutral tone.
-constexpr std::array<HanziDictionary::Word, 37> kWords = {{
-    {U"银行", "yin2 hang2"}, {U"行长", "hang2 zhang3"}, {U"长城", "chang2 cheng2"},   {U"长短", "chang2 duan3"}, {U"很长", "hen3 chang2"},
-    {U"长大", "zhang3 da4"}, {U"重要", "zhong4 yao4"},  {U"重新", "chong2 xin1"},     {U"音乐", "yin1 yue4"},    {U"快乐", "kuai4 le4"},
-    {U"了解", "liao3 jie3"}, {U"好了", "hao3 le5"},     {U"睡觉", "shui4 jiao4"},     {U"觉得", "jue2 de5"},     {U"地方", "di4 fang5"},
-    {U"地图", "di4 tu2"},    {U"土地", "tu3 di4"},      {U"目的", "mu4 di4"},         {U"的确", "di2 que4"},     {U"一个", "yi2 ge4"},
-    {U"一样", "yi2 yang4"},  {U"不是", "bu2 shi4"},     {U"不要", "bu2 yao4"},        {U"不对", "bu2 dui4"},     {U"还是", "hai2 shi4"},
-    {U"还有", "hai2 you3"},  {U"还给", "huan2 gei3"},   {U"头发", "tou2 fa5"},        {U"理发", "li3 fa4"},      {U"便宜", "pian2 yi5"},
-    {U"着急", "zhao2 ji2"},  {U"睡着", "shui4 zhao2"},  {U"差不多", "cha4 bu5 duo1"}, {U"出差", "chu1 chai1"},   {U"暖和", "nuan3 huo5"},
-    {U"大夫", "dai4 fu5"},   {U"谢谢", "xie4 xie5"},
-}};
-
 constexpr std::size_t kReadChunkBytes = 1 << 20;
 constexpr std::string_view kMandarinField = "kMandarin";
+constexpr std::string_view kStandard2013Field = "kTGHZ2013";
+constexpr std::string_view kStandard1983Field = "kXHC1983";
+constexpr std::string_view kSpokenField = "kHanyuPinlu";
+constexpr std::string_view kSimplifiedField = "kSimplifiedVariant";
+constexpr std::string_view kSemanticField = "kSemanticVariant";
+// terra_pinyin writes 儿 in an r-coloured word (这儿 zhèr) as the syllable r; it is animated as the syllable er.
+constexpr std::string_view kErhuaSyllable = "r5";
+constexpr std::string_view kErSyllable = "er5";
 
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
@@ -105,46 +103,43 @@ class Bz2Reader {
   bool done_ = false;
 };
 
-// "U+77E5\tkMandarin\tzhī" -> entry; other lines -> nullopt.
-std::optional<HanziDictionary::Entry> parse_mandarin_line(std::string_view line) {
+// "U+77E5" -> U+77E5; anything else -> nullopt.
+std::optional<char32_t> parse_code_point(std::string_view text) {
+  if (!text.starts_with("U+")) return std::nullopt;
+  std::uint32_t value = 0;
+  const char* first = text.data() + 2;
+  const char* last = text.data() + text.size();
+  const auto [end, ec] = std::from_chars(first, last, value, 16);
+  if (ec != std::errc() || end != last) return std::nullopt;
+  return static_cast<char32_t>(value);
+}
+
+struct UnihanLine {
+  char32_t code_point = 0;
+  std::string_view field;
+  std::string_view value;
+};
+
+// "U+77E5\tkMandarin\tzhī" -> {U+77E5, kMandarin, zhī}; other lines -> nullopt.
+std::optional<UnihanLine> parse_unihan_line(std::string_view line) {
   if (!line.starts_with("U+")) return std::nullopt;
   const auto tab1 = line.find('\t');
   if (tab1 == std::string_view::npos) return std::nullopt;
   const auto tab2 = line.find('\t', tab1 + 1);
-  if (tab2 == std::string_view::npos || line.substr(tab1 + 1, tab2 - tab1 - 1) != kMandarinField) { return std::nullopt; }
-  std::uint32_t value = 0;
-  const char* first = line.data() + 2;
-  const char* last = line.data() + tab1;
-  const auto [end, ec] = std::from_chars(first, last, value, 16);
-  if (ec != std::errc() || end != last) return std::nullopt;
-  std::string_view readings = line.substr(tab2 + 1);
-  if (readings.ends_with('\r')) readings.remove_suffix(1);
-  return HanziDictionary::Entry{static_cast<char32_t>(value), std::string(readings)};
+  if (tab2 == std::string_view::npos) return std::nullopt;
+  const auto code_point = parse_code_point(line.substr(0, tab1));
+  if (!code_point) return std::nullopt;
+  std::string_view value = line.substr(tab2 + 1);
+  if (value.ends_with('\r')) value.remove_suffix(1);
+  return UnihanLine{*code_point, line.substr(tab1 + 1, tab2 - tab1 - 1), value};
 }
 
-}  // namespace
-
-bool is_hanzi(char32_t c) {
-  return c == 0x3007 ||                   // 〇
-         (c >= 0x3400 && c <= 0x4DBF) ||  // extension A
-         (c >= 0x4E00 && c <= 0x9FFF) ||  // unified ideographs
-         (c >= 0xF900 && c <= 0xFAFF) ||  // compatibility ideographs
-         (c >= 0x20000 && c <= 0x3FFFF);  // extensions B-H, compatibility supplement (planes 2-3)
-}
-
-HanziDictionary::HanziDictionary(std::vector<Entry> entries) : entries_(std::move(entries)) {
-  std::ranges::stable_sort(entries_, {}, &Entry::code_point);
-  const auto duplicates = std::ranges::unique(entries_, {}, &Entry::code_point);
-  entries_.erase(duplicates.begin(), duplicates.end());
-}
-
-std::expected<HanziDictionary, std::string> HanziDictionary::load_unihan(const std::filesystem::path& path) {
+// Calls `line` with every line of a bzip2-compressed file (a last line without a newline too).
+template <typename OnLine>
+std::expected<void, std::string> for_each_bz2_line(const std::filesystem::path& path, OnLine line) {
   const auto fail = [&](const std::string& what) { return std::unexpected("unihan: " + path.string() + ": " + what); };
   const File file(std::fopen(path.c_str(), "rb"));
   if (!file) return fail(std::strerror(errno));
-
-  std::vector<Entry> entries;
-  entries.reserve(45'000);
   Bz2Reader reader(file.get());
   std::string text;
   std::size_t line_start = 0;
@@ -156,13 +151,282 @@ std::expected<HanziDictionary, std::string> HanziDictionary::load_unihan(const s
     if (!reader.error().empty()) return fail(reader.error());
     const std::string_view view = text;
     for (auto newline = view.find('\n'); newline != std::string_view::npos; newline = view.find('\n', line_start)) {
-      if (auto entry = parse_mandarin_line(view.substr(line_start, newline - line_start))) { entries.push_back(std::move(*entry)); }
+      line(view.substr(line_start, newline - line_start));
       line_start = newline + 1;
     }
   }
-  if (auto entry = parse_mandarin_line(std::string_view(text).substr(line_start))) { entries.push_back(std::move(*entry)); }
-  if (entries.empty()) return fail("no kMandarin readings");
+  line(std::string_view(text).substr(line_start));
+  return {};
+}
+
+// "0121.040:cháng 1456.020:zhǎng" (kXHC1983) or "486.030,486.040:zhù" (kTGHZ2013) -> "cháng zhǎng", each once.
+std::string standard_readings_of(std::string_view value) {
+  std::vector<std::string_view> readings;
+  std::size_t begin = 0;
+  while (begin < value.size()) {
+    const auto end = std::min(value.find(' ', begin), value.size());
+    const std::string_view token = value.substr(begin, end - begin);
+    const auto colon = token.rfind(':');
+    const std::string_view reading = colon == std::string_view::npos ? token : token.substr(colon + 1);
+    if (!reading.empty() && std::ranges::find(readings, reading) == readings.end()) readings.push_back(reading);
+    begin = end + 1;
+  }
+  std::string out;
+  for (const std::string_view reading : readings) {
+    if (!out.empty()) out.push_back(' ');
+    out += reading;
+  }
+  return out;
+}
+
+// Splits on single spaces.
+std::vector<std::string_view> split_words(std::string_view text) {
+  std::vector<std::string_view> out;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const auto end = std::min(text.find(' ', begin), text.size());
+    if (end > begin) out.push_back(text.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return out;
+}
+
+// A reading as tone-numbered letters ("zhǎng", "zhang3" -> "zhang3"), or nullopt when it is not pinyin.
+std::optional<std::string> numbered(std::string_view reading) {
+  const auto spelled = normalize_pinyin(reading, 1);
+  if (!spelled) return std::nullopt;
+  return spelled->letters + std::to_string(spelled->tone);
+}
+
+bool same_letters(std::string_view a, std::string_view b) { return a.substr(0, a.size() - 1) == b.substr(0, b.size() - 1); }
+
+// The share of a character's spoken occurrences (its kHanyuPinlu value "huan(252) huān(248)") that have this
+// reading; for 一 and 不, whose tone in a word is their tone sandhi's, that have its letters with any full tone.
+// 0 when unknown.
+double spoken_share(char32_t character, std::string_view spoken, std::string_view syllable) {
+  const bool sandhi = (character == U'一' || character == U'不') && syllable.back() != '5';
+  double total = 0;
+  double count = 0;
+  for (const std::string_view token : split_words(spoken)) {
+    const auto open = token.find('(');
+    if (open == std::string_view::npos) continue;
+    double n = 0;
+    const std::string_view digits = token.substr(open + 1, token.size() - open - 2);
+    if (std::from_chars(digits.data(), digits.data() + digits.size(), n).ec != std::errc()) continue;
+    total += n;
+    const auto reading = numbered(token.substr(0, open));
+    if (!reading) continue;
+    if (sandhi ? same_letters(*reading, syllable) && reading->back() != '5' : *reading == syllable) count += n;
+  }
+  return total > 0 ? count / total : 0;
+}
+
+// The terra_pinyin words as the mainland standard reads them: grouped by their simplified spelling, each
+// syllable checked against the standard, and of a word's several readings the one most of whose syllables
+// the standard lists; of those, the letters listed first (睡覺 shuì jiào before shuì jué: a character's spoken
+// shares say nothing of which word it is in), and of those tones the ones spoken most often for their
+// characters (喜歡 xǐ huan before xǐ huān), then the one closest to its characters' own readings, then a
+// neutral one, then the first.
+class WordReader {
+ public:
+  WordReader(const HanziDictionary& characters, const std::unordered_map<char32_t, char32_t>& simplified)
+      : characters_(characters), simplified_(simplified) {}
+
+  // One "長度<TAB>chang2 du4[<TAB>weight]" line; a line that is not such a word of two or more characters is skipped.
+  void add(std::string_view line) {
+    const auto tab = line.find('\t');
+    if (tab == std::string_view::npos || line.starts_with('#')) return;
+    const auto decoded = decode_utf8(line.substr(0, tab));
+    if (!decoded || decoded->size() < 2) return;
+    std::string_view rest = line.substr(tab + 1);
+    rest = rest.substr(0, rest.find('\t'));
+    if (rest.ends_with('\r')) rest.remove_suffix(1);
+    const auto syllables = split_words(rest);
+    if (syllables.size() != decoded->size()) return;
+    std::u32string written;
+    std::u32string hanzi;
+    for (const CodePoint& c : *decoded) {
+      if (!is_hanzi(c.value)) return;
+      written.push_back(c.value);
+      const auto found = simplified_.find(c.value);
+      hanzi.push_back(found == simplified_.end() ? c.value : found->second);
+    }
+    Reading reading{std::move(written), {}};
+    for (const std::string_view syllable : syllables) {
+      auto spelled = numbered(syllable == kErhuaSyllable ? kErSyllable : syllable);
+      if (!spelled) return;
+      reading.syllables.push_back(std::move(*spelled));
+    }
+    auto [group, inserted] = index_.try_emplace(hanzi, groups_.size());
+    if (inserted) groups_.push_back({std::move(hanzi), {}});
+    groups_[group->second].readings.push_back(std::move(reading));
+  }
+
+  std::vector<HanziDictionary::Word> words() const {
+    std::vector<HanziDictionary::Word> out;
+    out.reserve(groups_.size());
+    for (const Group& group : groups_) {
+      std::vector<std::pair<Score, std::string>> checked_readings;
+      std::vector<std::string> spellings;  // each reading's syllables without their tones, in the file's order
+      for (const Reading& reading : group.readings) {
+        Score score{0, 0, 0, 0, 0};
+        std::string pinyin;
+        std::string letters;
+        for (std::size_t k = 0; k < reading.syllables.size(); ++k) {
+          const auto [syllable, standard] = checked(reading.written[k], group.hanzi[k], reading.syllables[k]);
+          score.standard += standard ? 1 : 0;
+          score.spoken += spoken_share(group.hanzi[k], characters_.spoken(group.hanzi[k]), syllable);
+          score.own += syllable == first_of(group.hanzi[k]) ? 1 : 0;
+          score.neutral += syllable.back() == '5' ? 1 : 0;
+          if (!pinyin.empty()) pinyin.push_back(' ');
+          pinyin += syllable;
+          letters += syllable.substr(0, syllable.size() - 1) + ' ';
+        }
+        const auto first_spelled = std::ranges::find(spellings, letters);
+        score.listed = -static_cast<int>(first_spelled - spellings.begin());
+        if (first_spelled == spellings.end()) spellings.push_back(letters);
+        checked_readings.emplace_back(score, std::move(pinyin));
+      }
+      const auto best = std::ranges::max_element(checked_readings, {}, &std::pair<Score, std::string>::first);
+      out.push_back({group.hanzi, best->second});
+    }
+    return out;
+  }
+
+ private:
+  struct Score {
+    int standard;   // syllables the standard lists as written
+    int listed;     // minus the place in the file of the first reading spelled with the same letters
+    double spoken;  // the sum of the syllables' spoken shares
+    int own;        // syllables that are their character's own reading
+    int neutral;    // neutral syllables
+    auto operator<=>(const Score&) const = default;
+  };
+  struct Reading {
+    std::u32string written;              // the characters as terra_pinyin writes them
+    std::vector<std::string> syllables;  // tone-numbered
+  };
+  struct Group {
+    std::u32string hanzi;  // simplified
+    std::vector<Reading> readings;
+  };
+
+  // The standard's readings of a character, tone-numbered (its kMandarin readings when it lists none).
+  std::vector<std::string> standard_of(char32_t c) const {
+    std::vector<std::string> out;
+    const auto readings = characters_.standard_readings(c);
+    for (const std::string_view reading : split_words(readings ? *readings : characters_.readings(c).value_or(""))) {
+      if (auto n = numbered(reading)) out.push_back(std::move(*n));
+    }
+    return out;
+  }
+
+  std::string first_of(char32_t c) const { return numbered(characters_.reading(c).value_or("")).value_or(""); }
+
+  // The syllable as the standard reads the character, and whether the standard lists it as written: a neutral
+  // tone and the tone sandhi of 一 and 不 are kept; another reading the standard does not list becomes the
+  // standard's reading of the same letters (研究 jiu4 -> jiu1), else the character's own first reading.
+  std::pair<std::string, bool> checked(char32_t written, char32_t hanzi, const std::string& syllable) const {
+    if (syllable.back() == '5') return {syllable, true};
+    if ((hanzi == U'一' && same_letters(syllable, "yi1")) || (hanzi == U'不' && same_letters(syllable, "bu4"))) return {syllable, true};
+    std::vector<std::string> standard = standard_of(written);
+    if (written != hanzi) std::ranges::move(standard_of(hanzi), std::back_inserter(standard));
+    if (standard.empty() || std::ranges::find(standard, syllable) != standard.end()) return {syllable, true};
+    const auto same = std::ranges::find_if(standard, [&](const std::string& s) { return same_letters(s, syllable); });
+    if (same != standard.end()) return {*same, false};
+    const std::string first = first_of(hanzi);
+    return {first.empty() ? syllable : first, false};
+  }
+
+  const HanziDictionary& characters_;
+  const std::unordered_map<char32_t, char32_t>& simplified_;
+  std::unordered_map<std::u32string, std::size_t> index_;
+  std::vector<Group> groups_;
+};
+
+}  // namespace
+
+bool is_hanzi(char32_t c) {
+  return c == 0x3007 ||                   // 〇
+         (c >= 0x3400 && c <= 0x4DBF) ||  // extension A
+         (c >= 0x4E00 && c <= 0x9FFF) ||  // unified ideographs
+         (c >= 0xF900 && c <= 0xFAFF) ||  // compatibility ideographs
+         (c >= 0x20000 && c <= 0x3FFFF);  // extensions B-H, compatibility supplement (planes 2-3)
+}
+
+HanziDictionary::HanziDictionary(std::vector<Entry> entries, std::vector<Word> words)
+    : entries_(std::move(entries)), words_(std::move(words)) {
+  std::ranges::stable_sort(entries_, {}, &Entry::code_point);
+  const auto duplicates = std::ranges::unique(entries_, {}, &Entry::code_point);
+  entries_.erase(duplicates.begin(), duplicates.end());
+  std::ranges::stable_sort(words_, {}, &Word::hanzi);
+  const auto duplicate_words = std::ranges::unique(words_, {}, &Word::hanzi);
+  words_.erase(duplicate_words.begin(), duplicate_words.end());
+  for (const Word& word : words_) longest_word_ = std::max(longest_word_, word.hanzi.size());
+}
+
+std::expected<HanziDictionary, std::string> HanziDictionary::load_unihan(const std::filesystem::path& path) {
+  std::vector<Entry> entries;
+  entries.reserve(45'000);
+  std::unordered_map<char32_t, std::string> standard_2013;
+  std::unordered_map<char32_t, std::string> standard_1983;
+  std::unordered_map<char32_t, std::string> spoken;
+  const auto read = for_each_bz2_line(path, [&](std::string_view text) {
+    const auto line = parse_unihan_line(text);
+    if (!line) return;
+    if (line->field == kMandarinField) entries.push_back({line->code_point, std::string(line->value), {}, {}});
+    if (line->field == kStandard2013Field) standard_2013[line->code_point] = standard_readings_of(line->value);
+    if (line->field == kStandard1983Field) standard_1983[line->code_point] = standard_readings_of(line->value);
+    if (line->field == kSpokenField) spoken[line->code_point] = std::string(line->value);
+  });
+  if (!read) return std::unexpected(read.error());
+  if (entries.empty()) return std::unexpected("unihan: " + path.string() + ": no kMandarin readings");
+  for (Entry& entry : entries) {
+    if (auto found = standard_2013.find(entry.code_point); found != standard_2013.end()) {
+      entry.standard = std::move(found->second);
+    } else if (auto older = standard_1983.find(entry.code_point); older != standard_1983.end()) {
+      entry.standard = std::move(older->second);
+    }
+    if (auto found = spoken.find(entry.code_point); found != spoken.end()) entry.spoken = std::move(found->second);
+  }
   return HanziDictionary(std::move(entries));
+}
+
+std::expected<HanziDictionary, std::string> HanziDictionary::load(const Sources& sources) {
+  auto characters = load_unihan(sources.readings);
+  if (!characters) return characters;
+  // A traditional character's simplified one: its kSimplifiedVariant, else its kSemanticVariant's (爲, a variant
+  // of 為, has none of its own: 成爲 is 成为).
+  std::unordered_map<char32_t, char32_t> simplified;
+  std::unordered_map<char32_t, char32_t> semantic;
+  const auto variants = for_each_bz2_line(sources.variants, [&](std::string_view text) {
+    const auto line = parse_unihan_line(text);
+    if (!line || (line->field != kSimplifiedField && line->field != kSemanticField)) return;
+    const auto first = parse_code_point(line->value.substr(0, line->value.find_first_of(" <")));
+    if (!first || *first == line->code_point) return;
+    (line->field == kSimplifiedField ? simplified : semantic).emplace(line->code_point, *first);
+  });
+  if (!variants) return std::unexpected(variants.error());
+  for (const auto& [character, variant] : semantic) {
+    const auto found = simplified.find(variant);
+    if (found != simplified.end()) simplified.emplace(character, found->second);
+  }
+
+  std::ifstream in(sources.words, std::ios::binary);
+  if (!in) return std::unexpected("words: " + sources.words.string() + ": " + std::strerror(errno));
+  WordReader reader(*characters, simplified);
+  bool body = false;  // past the YAML header's "..." line
+  for (std::string line; std::getline(in, line);) {
+    if (!body) {
+      body = line == "..." || line == "...\r";
+      continue;
+    }
+    reader.add(line);
+  }
+  auto words = reader.words();
+  if (words.empty()) return std::unexpected("words: " + sources.words.string() + ": no words after the header's \"...\" line");
+  std::vector<Entry> entries(characters->entries().begin(), characters->entries().end());
+  return HanziDictionary(std::move(entries), std::move(words));
 }
 
 const HanziDictionary::Entry* HanziDictionary::find(char32_t code_point) const {
@@ -172,9 +436,17 @@ const HanziDictionary::Entry* HanziDictionary::find(char32_t code_point) const {
 }
 
 std::optional<std::string_view> HanziDictionary::reading(char32_t code_point) const {
-  const auto all = readings(code_point);
-  if (!all) return std::nullopt;
-  return all->substr(0, all->find(' '));
+  const Entry* entry = find(code_point);
+  if (entry == nullptr) return std::nullopt;
+  const std::string_view all = entry->readings;
+  const std::string_view first = all.substr(0, all.find(' '));
+  if (entry->standard.empty()) return first;
+  const auto standard = split_words(entry->standard);
+  const auto first_numbered = numbered(first);
+  for (const std::string_view reading : standard) {
+    if (numbered(reading) == first_numbered) return first;
+  }
+  return standard.front();
 }
 
 std::optional<std::string_view> HanziDictionary::readings(char32_t code_point) const {
@@ -183,19 +455,28 @@ std::optional<std::string_view> HanziDictionary::readings(char32_t code_point) c
   return std::string_view(entry->readings);
 }
 
-const HanziDictionary::Word* HanziDictionary::longest_word(std::u32string_view text) {
-  const Word* best = nullptr;
-  for (const Word& word : kWords) {
-    if (!text.starts_with(word.hanzi)) continue;
-    if (best == nullptr || word.hanzi.size() > best->hanzi.size()) best = &word;
-  }
-  return best;
+std::string_view HanziDictionary::spoken(char32_t code_point) const {
+  const Entry* entry = find(code_point);
+  return entry == nullptr ? std::string_view{} : std::string_view(entry->spoken);
 }
 
-std::span<const HanziDictionary::Word> HanziDictionary::words() { return kWords; }
+std::optional<std::string_view> HanziDictionary::standard_readings(char32_t code_point) const {
+  const Entry* entry = find(code_point);
+  if (entry == nullptr || entry->standard.empty()) return std::nullopt;
+  return std::string_view(entry->standard);
+}
+
+const HanziDictionary::Word* HanziDictionary::longest_word(std::u32string_view text) const {
+  for (std::size_t length = std::min(longest_word_, text.size()); length >= 2; --length) {
+    const std::u32string_view prefix = text.substr(0, length);
+    const auto found = std::ranges::lower_bound(words_, prefix, {}, [](const Word& w) { return std::u32string_view(w.hanzi); });
+    if (found != words_.end() && found->hanzi == prefix) return &*found;
+  }
+  return nullptr;
+}
 
 std::expected<const HanziDictionary*, std::string> default_hanzi_dictionary() {
-  static const std::expected<HanziDictionary, std::string> loaded = HanziDictionary::load_unihan();
+  static const std::expected<HanziDictionary, std::string> loaded = HanziDictionary::load({});
   if (!loaded) return std::unexpected(loaded.error());
   return &*loaded;
 }

@@ -1,7 +1,16 @@
 #pragma once
-// Hanzi to pinyin: each character's kMandarin readings from Unihan (Debian's unicode-data package,
-// Unihan_Readings.txt.bz2, lines "U+77E5<TAB>kMandarin<TAB>zhī"), and a small table of common words whose
-// characters are read differently from their first reading (银行 yín háng, 觉得 jué de).
+// Hanzi to pinyin, from two kept dictionaries (docs/readings.md):
+// - each character's readings from Unihan (Debian's unicode-data package, Unihan_Readings.txt.bz2, lines
+//   "U+77E5<TAB>kMandarin<TAB>zhī"): kMandarin, and the mainland standard's full list of its readings,
+//   kTGHZ2013 (通用规范汉字字典, 2013), else kXHC1983 (现代汉语词典, 1983);
+// - the words whose reading is not their characters' first readings (长度 cháng dù, 弟弟 dì di, 银行 yín háng),
+//   from the Rime project's terra_pinyin dictionary (Debian's rime-data-terra-pinyin), which is written in
+//   traditional characters: its words are mapped to simplified ones by Unihan's kSimplifiedVariant
+//   (Unihan_Variants.txt.bz2), and a reading of its that the mainland standard does not list for a character
+//   (terra_pinyin follows Taiwan's tones in places: 研究 yán jiù) is replaced by the standard's reading of the
+//   same syllable, else by the character's first reading. Of a word's several readings, the syllables listed
+//   first are kept (睡覺 shuì jiào, not shuì jué), with the tones spoken most often for their characters
+//   (kHanyuPinlu: 喜歡 xǐ huan, not xǐ huān).
 #include <cstddef>
 #include <expected>
 #include <filesystem>
@@ -14,6 +23,8 @@
 namespace fayin::text {
 
 inline constexpr std::string_view kUnihanReadingsPath = "/usr/share/unicode/Unihan_Readings.txt.bz2";
+inline constexpr std::string_view kUnihanVariantsPath = "/usr/share/unicode/Unihan_Variants.txt.bz2";
+inline constexpr std::string_view kWordReadingsPath = "/usr/share/rime-data/terra_pinyin.dict.yaml";
 
 // True for the CJK ideograph blocks (URO, extensions A-H, compatibility ideographs) and 〇.
 bool is_hanzi(char32_t c);
@@ -22,42 +33,63 @@ class HanziDictionary {
  public:
   struct Entry {
     char32_t code_point = 0;
-    std::string readings;  // every kMandarin reading as Unihan writes it, space separated: "de dì"
+    std::string readings;       // every kMandarin reading as Unihan writes it, space separated: "de dì"
+    std::string standard = {};  // the mainland standard's readings (kTGHZ2013, else kXHC1983), or empty: "cháng zhǎng"
+    std::string spoken = {};  // how often each reading is spoken (kHanyuPinlu, 现代汉语频率词典), or empty: "huan(252) huān(248)"
   };
 
-  // A word whose characters the table reads, one tone-numbered syllable per character.
+  // A word the word table reads, one tone-numbered syllable per character.
   struct Word {
-    std::u32string_view hanzi;  // U"银行"
-    std::string_view pinyin;    // "yin2 hang2"
+    std::u32string hanzi;  // U"银行"
+    std::string pinyin;    // "yin2 hang2"
+  };
+
+  struct Sources {
+    std::filesystem::path readings = kUnihanReadingsPath;
+    std::filesystem::path variants = kUnihanVariantsPath;
+    std::filesystem::path words = kWordReadingsPath;
   };
 
   HanziDictionary() = default;
-  // A dictionary of these entries (any order; a code point listed twice keeps its first entry).
-  explicit HanziDictionary(std::vector<Entry> entries);
+  // A dictionary of these entries and words (any order; a code point or word listed twice keeps its first).
+  explicit HanziDictionary(std::vector<Entry> entries, std::vector<Word> words = {});
 
-  // Reads every kMandarin line of a bzip2-compressed Unihan_Readings.txt (about 41,000 characters).
-  // The error names the file and what failed: "unihan: /path: No such file or directory".
+  // Reads every kMandarin, kTGHZ2013, kXHC1983 and kHanyuPinlu line of a bzip2-compressed Unihan_Readings.txt (about
+  // 41,000 characters), without words. The error names the file and what failed:
+  // "unihan: /path: No such file or directory".
   static std::expected<HanziDictionary, std::string> load_unihan(const std::filesystem::path& path = kUnihanReadingsPath);
+  // The characters of load_unihan and the words of the terra_pinyin dictionary, mapped to simplified
+  // characters and checked against the standard as the header says (about 50,000 words of two or more characters). The error names
+  // the file and what failed.
+  static std::expected<HanziDictionary, std::string> load(const Sources& sources);
 
-  // The first (most common) reading of a character as Unihan writes it ("zhī"), or nullopt.
+  // The reading of a character on its own as Unihan writes it ("zhī"): its first kMandarin reading when the
+  // standard lists it (or lists nothing), else the standard's first (Unihan's kMandarin reads 罗 luō, which
+  // the standard lists only in 罗唆; 罗 alone is luó). nullopt for a character without a reading.
   std::optional<std::string_view> reading(char32_t code_point) const;
-  // All readings of a character, space separated ("de dì"), or nullopt.
+  // All kMandarin readings of a character, space separated ("de dì"), or nullopt.
   std::optional<std::string_view> readings(char32_t code_point) const;
+  // The standard's readings of a character, space separated, or nullopt when it lists none.
+  std::optional<std::string_view> standard_readings(char32_t code_point) const;
+  // How often each reading of a character is spoken ("huan(252) huān(248)"), empty when unknown.
+  std::string_view spoken(char32_t code_point) const;
   // All entries, sorted by code point.
   std::span<const Entry> entries() const { return entries_; }
 
-  // The longest word of the word table that `text` begins with, or nullptr.
-  static const Word* longest_word(std::u32string_view text);
-  // The word table (about 35 entries).
-  static std::span<const Word> words();
+  // The longest word of the word table that `text` begins with (two characters or more), or nullptr.
+  const Word* longest_word(std::u32string_view text) const;
+  // The word table, sorted by hanzi.
+  std::span<const Word> words() const { return words_; }
 
  private:
   const Entry* find(char32_t code_point) const;
 
   std::vector<Entry> entries_;  // sorted by code point, unique
+  std::vector<Word> words_;     // sorted by hanzi, unique
+  std::size_t longest_word_ = 0;
 };
 
-// The dictionary at kUnihanReadingsPath, loaded on the first call only (thread-safe); later calls return
+// The dictionary of the default Sources, loaded on the first call only (thread-safe); later calls return
 // the same dictionary or the same error.
 std::expected<const HanziDictionary*, std::string> default_hanzi_dictionary();
 

@@ -449,7 +449,7 @@ TEST_F(PerceptionApiTest, ARatingTestUsesTheSpeakersRecordingAsReferenceAndSumma
   EXPECT_EQ(test["items"][0]["reference"], (json{{"kind", "recording"}, {"recording", "lab_001"}}));
   EXPECT_EQ(test["items"][1]["reference"], (json{{"kind", "audio"}}));
   const std::string text0 = test["items"][0]["text"].get<std::string>();
-  EXPECT_EQ(text0, "zhi1 shi2") << "知识 as the front end reads it";
+  EXPECT_EQ(text0, "zhi1 shi5") << "知识 as the front end reads it, with its neutral tone";
   EXPECT_EQ(test["trials_per_rater"], 4);
   // Scores: A gives 5, 4, 3, 2 in sequence order, B 1, 5, 5, 4.
   const std::array<int, 4> a_scores = {5, 4, 3, 2}, b_scores = {1, 5, 5, 4};

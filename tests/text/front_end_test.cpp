@@ -170,16 +170,18 @@ TEST(FrontEnd, InterjectionIsAnErrorThatSaysSo) {
 }
 
 // A stand-in dictionary: the word table is tested without the Unihan file.
-const HanziDictionary kSmallDictionary({
-    {U'吃', "chī"},
-    {U'饭', "fàn"},
-    {U'银', "yín"},
-    {U'行', "xíng háng"},
-    {U'睡', "shuì"},
-    {U'觉', "jué jiào"},
-    {U'得', "dé de"},
-    {U'嗯', "ń"},
-});
+const HanziDictionary kSmallDictionary(
+    {
+        {U'吃', "chī"},
+        {U'饭', "fàn"},
+        {U'银', "yín"},
+        {U'行', "xíng háng"},
+        {U'睡', "shuì"},
+        {U'觉', "jué jiào"},
+        {U'得', "dé de"},
+        {U'嗯', "ń"},
+    },
+    {{U"银行", "yin2 hang2"}, {U"睡觉", "shui4 jiao4"}, {U"觉得", "jue2 de5"}});
 
 TEST(FrontEnd, HanziRunGivesOneSyllablePerCharacter) {
   const auto syllables = parse_ok("吃饭", &kSmallDictionary);
@@ -242,6 +244,27 @@ TEST_F(FrontEndWithUnihan, PolyphoneWordsComeFromTheWordTable) {
   EXPECT_EQ(pinyin_of("睡觉", unihan_), "shui4 jiao4");
   EXPECT_EQ(pinyin_of("我觉得", unihan_), "wo3 jue2 de5");
   EXPECT_EQ(pinyin_of("差不多", unihan_), "cha4 bu5 duo1");
+}
+
+// The readings issue 20 found wrong, and the neutral tones of common words (docs/readings.md).
+TEST_F(FrontEndWithUnihan, WordsAreReadByTheDictionaryWithTheirNeutralTones) {
+  EXPECT_EQ(pinyin_of("长度", unihan_), "chang2 du4");
+  EXPECT_EQ(pinyin_of("重复", unihan_), "chong2 fu4");
+  EXPECT_EQ(pinyin_of("首都", unihan_), "shou3 du1");
+  EXPECT_EQ(pinyin_of("扫地", unihan_), "sao3 di4");
+  EXPECT_EQ(pinyin_of("弟弟 哥哥 姐姐 妹妹", unihan_), "di4 di5 ge1 ge5 jie3 jie5 mei4 mei5");
+  EXPECT_EQ(pinyin_of("认识 喜欢 知识", unihan_), "ren4 shi5 xi3 huan5 zhi1 shi5");
+  EXPECT_EQ(pinyin_of("研究", unihan_), "yan2 jiu1") << "the mainland's tone, not terra_pinyin's jiù";
+}
+
+TEST_F(FrontEndWithUnihan, YiAndBuTakeTheirToneSandhiOutsideDictionaryWords) {
+  EXPECT_EQ(pinyin_of("一些", unihan_), "yi4 xie1");
+  EXPECT_EQ(pinyin_of("一次", unihan_), "yi2 ci4");
+  EXPECT_EQ(pinyin_of("不会", unihan_), "bu2 hui4");
+  EXPECT_EQ(pinyin_of("不吃", unihan_), "bu4 chi1");
+  EXPECT_EQ(pinyin_of("第一", unihan_), "di4 yi1");
+  EXPECT_EQ(pinyin_of("一", unihan_), "yi1");
+  EXPECT_EQ(pinyin_of("yi1 ci4"), "yi1 ci4") << "typed pinyin is read as typed";
 }
 
 TEST_F(FrontEndWithUnihan, StandaloneDeAndLeAreNeutral) {

@@ -91,30 +91,39 @@ TEST(HanziDictionary, IsHanziCoversTheIdeographBlocksOnly) {
   for (char32_t c : {U'a', U'あ', U'，', U'ü', U'한'}) EXPECT_FALSE(is_hanzi(c)) << std::hex << +c;
 }
 
-TEST(HanziDictionary, WordTableIsSmallAndReadsOneSyllablePerCharacter) {
-  const auto words = HanziDictionary::words();
-  EXPECT_GE(words.size(), 20u);
-  EXPECT_LE(words.size(), 40u);
-  std::set<std::u32string_view> seen;
-  for (const auto& word : words) {
-    EXPECT_TRUE(seen.insert(word.hanzi).second) << word.pinyin << " is listed twice";
-    const auto syllables = split_spaces(word.pinyin);
-    EXPECT_EQ(syllables.size(), word.hanzi.size()) << word.pinyin;
-    for (char32_t c : word.hanzi) EXPECT_TRUE(is_hanzi(c)) << word.pinyin;
-    for (const std::string& s : syllables) {
-      const auto parsed = parse_pinyin_syllable(s, 1);
-      ASSERT_TRUE(parsed) << format_error(parsed.error());
-      EXPECT_EQ(parsed->pinyin, s) << "the table is written in canonical pinyin";
-    }
-  }
-}
-
-TEST(HanziDictionary, LongestWordWins) {
-  const auto* word = HanziDictionary::longest_word(U"差不多了");
+TEST(HanziDictionary, LongestWordWinsAndAWordListedTwiceKeepsItsFirstReading) {
+  const HanziDictionary d({{U'差', "chà"}}, {{U"差不多", "cha4 bu5 duo1"}, {U"差不", "cha1 bu4"}, {U"差不多", "cha1 bu4 duo1"}});
+  ASSERT_EQ(d.words().size(), 2u);
+  const auto* word = d.longest_word(U"差不多了");
   ASSERT_NE(word, nullptr);
   EXPECT_EQ(word->pinyin, "cha4 bu5 duo1");
-  EXPECT_EQ(HanziDictionary::longest_word(U"差"), nullptr);
-  EXPECT_EQ(HanziDictionary::longest_word(U""), nullptr);
+  EXPECT_EQ(d.longest_word(U"差不")->pinyin, "cha1 bu4");
+  EXPECT_EQ(d.longest_word(U"差"), nullptr);
+  EXPECT_EQ(d.longest_word(U""), nullptr);
+}
+
+TEST(HanziDictionary, MissingWordFileIsAnErrorNamingIt) {
+  const auto loaded = HanziDictionary::load({.words = "/nonexistent/terra_pinyin.dict.yaml"});
+  ASSERT_FALSE(loaded);
+  EXPECT_EQ(loaded.error(), "words: /nonexistent/terra_pinyin.dict.yaml: No such file or directory");
+}
+
+// A word file in terra_pinyin's format: traditional characters mapped to simplified, Taiwan's tones to the
+// standard's, 儿 of an r-coloured word read er, lines that are not words skipped.
+TEST(HanziDictionary, WordsAreSimplifiedAndReadAsTheStandardListsThem) {
+  ASSERT_TRUE(std::filesystem::exists(kUnihanVariantsPath)) << "needs " << kUnihanVariantsPath << " (Debian package unicode-data)";
+  const auto path =
+      write_temp("fayin_words.dict.yaml",
+                 "---\nname: test\n...\n\n長度\tchang2 du4\n研究\tyan2 jiu4\n這兒\tzhe4 r5\n喜歡\txi3 huan1\n喜歡\txi3 huan5\n"
+                 "知\tzhi1\n# a comment\t\n三個字\tsan1 ge4\nabc\tsan1 ge4\n");
+  const auto loaded = HanziDictionary::load({.words = path});
+  std::filesystem::remove(path);
+  ASSERT_TRUE(loaded) << loaded.error();
+  ASSERT_EQ(loaded->words().size(), 4u);
+  EXPECT_EQ(loaded->longest_word(U"长度")->pinyin, "chang2 du4");
+  EXPECT_EQ(loaded->longest_word(U"研究")->pinyin, "yan2 jiu1") << "the standard lists 究 jiū only";
+  EXPECT_EQ(loaded->longest_word(U"这儿")->pinyin, "zhe4 er5");
+  EXPECT_EQ(loaded->longest_word(U"喜欢")->pinyin, "xi3 huan5") << "欢 is spoken huan 252 times, huān 248";
 }
 
 using UnihanDictionary = WithUnihan;
@@ -127,6 +136,10 @@ TEST_F(UnihanDictionary, HoldsEveryKMandarinCharacter) {
   EXPECT_EQ(unihan_->readings(U'地'), "de dì");
   EXPECT_EQ(unihan_->reading(U'地'), "de");
   EXPECT_EQ(unihan_->reading(U'㐂'), std::nullopt);
+  EXPECT_EQ(unihan_->standard_readings(U'长'), "cháng zhǎng");
+  EXPECT_EQ(unihan_->readings(U'罗'), "luō");
+  EXPECT_EQ(unihan_->reading(U'罗'), "luó") << "the standard reads 罗 luó; kMandarin's luō is only 罗唆";
+  EXPECT_GE(unihan_->words().size(), 45'000u);
 }
 
 // Target: "well under a second". Bound: 2 s, for a shared two-core build machine.

@@ -1,6 +1,6 @@
 #pragma once
-// Tests that read Debian's Unihan file derive their fixture from WithUnihan. The file comes with
-// unicode-data, which deploy/install.sh installs, so its absence is a broken install: they fail, saying why.
+// Tests that read Debian's Unihan and terra_pinyin files derive their fixture from WithUnihan. They come with
+// unicode-data and rime-data-terra-pinyin, which deploy/install.sh installs, so its absence is a broken install: they fail, saying why.
 // The dictionary is the front end's default one, loaded once per test binary.
 #include <gtest/gtest.h>
 
@@ -15,6 +15,8 @@ class WithUnihan : public ::testing::Test {
   void SetUp() override {
     ASSERT_TRUE(std::filesystem::exists(kUnihanReadingsPath))
         << "needs " << kUnihanReadingsPath << " (Debian package unicode-data; run deploy/install.sh)";
+    ASSERT_TRUE(std::filesystem::exists(kWordReadingsPath))
+        << "needs " << kWordReadingsPath << " (Debian package rime-data-terra-pinyin; run deploy/install.sh)";
     const auto loaded = default_hanzi_dictionary();
     ASSERT_TRUE(loaded) << loaded.error();
     unihan_ = *loaded;

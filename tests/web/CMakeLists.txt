@@ -25,3 +25,11 @@ foreach(name strings page_head articulator mesh_section frame_decoder)
   add_test(NAME browser_${name} COMMAND "${FAYIN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/${name}.test.mjs")
   set_tests_properties(browser_${name} PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
 endforeach()
+
+# How fayin reads 3,000 common words against npm pinyin-pro (docs/readings.md): node and the fayin binary, no
+# browser; skips without python3-jieba's word list or tests/web/node_modules.
+add_test(NAME readings_agreement COMMAND "${FAYIN_NODE}" "${PROJECT_SOURCE_DIR}/tests/text/readings.test.mjs")
+set_tests_properties(readings_agreement PROPERTIES
+  ENVIRONMENT "FAYIN_BINARY=$<TARGET_FILE:fayin>;FAYIN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 120)
