@@ -25,6 +25,7 @@ namespace {
 struct EvalArgs {
   std::string speaker;
   std::string model = "cm";
+  std::string protocol = "held-out";
   std::string format = "text";
   std::string plot;
   std::string utterance;
@@ -71,9 +72,14 @@ std::string column_name(std::pair<int, int> c) {
 }
 
 void write_text(std::ostream& out, const ema::Evaluation& ev, const synth::Speaker& speaker, const std::string& phone_set) {
-  out << fmt::format("fayin eval: speaker {} ({}), model {}, RMS (eq. 5) in mm over every frame of each recording\n", speaker.id,
-                     synth::to_string(speaker.provenance), synth::to_string(ev.model));
-  out << "held out: " << ev.split << '\n';
+  out << fmt::format("fayin eval: speaker {} ({}), model {}, {}, RMS (eq. 5) in mm over the scored frames of each recording\n", speaker.id,
+                     synth::to_string(speaker.provenance), synth::to_string(ev.model), ema::to_string(ev.protocol));
+  out << "split: " << ev.split << '\n';
+  if (!ev.unscored.empty()) {
+    std::string phones;
+    for (const std::string& u : ev.unscored) phones += (phones.empty() ? "" : ", ") + u;
+    out << fmt::format("not scored ({} frames): held-out segments of phones with no training token: {}\n", ev.unscored_frames, phones);
+  }
   out << "note: " << comparability(phone_set) << '\n';
   const auto cols = columns_of(ev);
   std::string missing;
@@ -101,14 +107,15 @@ void write_text(std::ostream& out, const ema::Evaluation& ev, const synth::Speak
 }
 
 void write_csv(std::ostream& out, const ema::Evaluation& ev) {
-  out << "utterance,model,sensor,label,axis,rms_mm,frames\n";
+  out << "utterance,model,protocol,sensor,label,axis,rms_mm,frames\n";
+  const std::string_view protocol = ema::to_string(ev.protocol);
   for (const ema::UtteranceRms& u : ev.utterances) {
     for (auto c : columns_of(ev)) {
       const synth::SensorInfo& info = synth::articulatory_sensors()[static_cast<std::size_t>(c.first)];
-      out << fmt::format("{},{},{},{},{},{:.4f},{}\n", u.name, synth::to_string(ev.model), info.role, info.label,
+      out << fmt::format("{},{},{},{},{},{},{:.4f},{}\n", u.name, synth::to_string(ev.model), protocol, info.role, info.label,
                          synth::kAxisNames[c.second], u.rms_mm(c.first, c.second), u.frames);
     }
-    out << fmt::format("{},{},all,all,xz,{:.4f},{}\n", u.name, synth::to_string(ev.model), u.pooled_mm, u.frames);
+    out << fmt::format("{},{},{},all,all,xz,{:.4f},{}\n", u.name, synth::to_string(ev.model), protocol, u.pooled_mm, u.frames);
   }
 }
 
@@ -117,7 +124,10 @@ void write_json(std::ostream& out, const ema::Evaluation& ev, const synth::Speak
   doc["speaker"] = speaker.id;
   doc["phone_set"] = phone_set;
   doc["model"] = synth::to_string(ev.model);
-  doc["held_out"] = ev.split;
+  doc["protocol"] = ema::to_string(ev.protocol);
+  doc["split"] = ev.split;
+  doc["unscored"] = ev.unscored;
+  doc["unscored_frames"] = ev.unscored_frames;
   doc["note"] = comparability(phone_set);
   doc["units"] = "mm";
   nlohmann::json rows = nlohmann::json::array();
@@ -144,11 +154,10 @@ constexpr double kGap = 40;
 
 // The paper's Fig. 3: the dominance functions of the utterance's segments for one sensor (top), and the
 // synthetic (dashed) against the recorded (solid) trajectory of one axis (bottom).
-void write_plot(std::ostream& out, const ema::Recording& r, const std::vector<synth::Pose>& predicted,
+void write_plot(std::ostream& out, const ema::Recording& r, const synth::Timeline& timeline, const std::vector<synth::Pose>& predicted,
                 const std::vector<std::vector<double>>& dominance, int sensor, int axis, const ema::Evaluation& ev,
                 const std::string& note) {
   const std::vector<synth::Pose> recorded = ema::recorded_displacement(r);
-  const synth::Timeline timeline = ema::timeline_of(r);
   const double t0 = r.time_s(0), t1 = r.time_s(r.frame_count() - 1);
   const double plot_w = kPlotWidth - kMarginLeft - kMarginRight;
   auto x_of = [&](double t) { return kMarginLeft + plot_w * (t - t0) / std::max(t1 - t0, 1e-3); };
@@ -231,6 +240,11 @@ CommandResult check_plot_path(const std::string& plot) {
 CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) {
   auto model = synth::parse_model(a.model);
   if (!model) return std::unexpected(CommandError{kExitBadInput, "--model: " + model.error()});
+  if (a.protocol != "held-out" && a.protocol != "in-sample")
+    return std::unexpected(CommandError{kExitBadInput, "--protocol: '" + a.protocol + "' is not one of held-out, in-sample"});
+  const ema::Protocol protocol = a.protocol == "held-out" ? ema::Protocol::held_out : ema::Protocol::in_sample;
+  if (*model == synth::Model::fitted && protocol == ema::Protocol::in_sample)
+    return std::unexpected(CommandError{kExitBadInput, "--protocol: fitted is scored held-out only (its parameters are learned)"});
   if (a.format != "text" && a.format != "json" && a.format != "csv")
     return std::unexpected(CommandError{kExitBadInput, "--format: '" + a.format + "' is not one of text, json, csv"});
   if (a.axis != "x" && a.axis != "y" && a.axis != "z")
@@ -254,7 +268,7 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
   if (!phone_set) return std::unexpected(CommandError{kExitFailure, phone_set.error().message});
   if (*model == synth::Model::fitted) err << "eval: fitting dominance parameters by least squares ...\n";
   const synth::CoarticulationParams params{a.c, a.epsilon, *eq1_axes};
-  auto ev = ema::evaluate(*recordings, *speaker, *model, params);
+  auto ev = ema::evaluate(*recordings, *speaker, *model, params, protocol);
   if (!ev) return std::unexpected(CommandError{kExitBadInput, "speaker " + a.speaker + ": " + ev.error().message});
 
   if (a.format == "text")
@@ -286,16 +300,18 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
     while (sensor < synth::kSensorCount - 1 && !r.present[static_cast<std::size_t>(sensor)]) ++sensor;
   }
   const int axis = a.axis[0] - 'x';
-  // Leave-one-recording-out fits one fold per recording: show the fold that predicted this one. The
+  // Leave-one-recording-out builds one fold per recording: show the fold that predicted this one. The
   // 2-fold segment split predicts every recording from both folds; fold 1 is shown.
-  const bool fold_per_recording = ev->fitted.size() == recordings->size() && recordings->size() > 1;
+  const bool fold_per_recording = ev->folds.size() == recordings->size() && recordings->size() > 1;
   const std::size_t shown_fold = fold_per_recording ? index : 0;
-  const synth::FittedDominance* fitted = ev->fitted.empty() ? nullptr : &ev->fitted[shown_fold];
-  const auto dominance = ema::dominance_curves(r, *speaker, *model, fitted, params, sensor);
+  const ema::Fold* fold = ev->folds.empty() ? nullptr : &ev->folds[shown_fold];
+  const synth::FittedDominance* fitted = fold != nullptr && *model == synth::Model::fitted ? &fold->fitted : nullptr;
+  const auto dominance =
+      ema::dominance_curves(r, ev->timelines[index], fold != nullptr ? fold->speaker : *speaker, *model, fitted, params, sensor);
   std::ofstream file(a.plot, std::ios::binary | std::ios::trunc);
   if (!file) return std::unexpected(CommandError{kExitFailure, "--plot: " + a.plot + ": cannot write"});
-  write_plot(file, r, ev->predicted_mm[index], dominance, sensor, axis, *ev,
-             comparability(*phone_set) + (fitted ? fmt::format("; dominance of fold {} shown", shown_fold + 1) : ""));
+  write_plot(file, r, ev->timelines[index], ev->predicted_mm[index], dominance, sensor, axis, *ev,
+             comparability(*phone_set) + (fold != nullptr ? fmt::format("; dominance of fold {} shown", shown_fold + 1) : ""));
   file.flush();
   if (!file) return std::unexpected(CommandError{kExitFailure, "--plot: " + a.plot + ": write failed"});
   return {};
@@ -307,7 +323,11 @@ void add_eval_command(CLI::App& app, Action& action) {
   auto [cmd, args] = add_subcommand<EvalArgs>(
       app, action, "eval", "RMS (eq. 5) of synthesis against a speaker's imported recordings (Table 1 layout)", run_eval);
   cmd->add_option("--speaker", args->speaker, "Speaker id with imported recordings")->required();
-  add_model_option(cmd, args->model, "paper, cm, or fitted (learned dominance, scored on held-out frames)");
+  add_model_option(cmd, args->model, "paper, cm, or fitted (learned dominance)");
+  cmd->add_option("--protocol", args->protocol,
+                  "held-out (per fold: targets, key fractions and fitted's dominance from the training segments only) or "
+                  "in-sample (the paper's: targets and key times from every segment; not for fitted)")
+      ->capture_default_str();
   cmd->add_option("--format", args->format, "Output: text, json or csv")->capture_default_str();
   cmd->add_option("--plot", args->plot, "Write the paper's Fig. 3 (dominance functions, synthetic vs recorded) as SVG");
   cmd->add_option("--utterance", args->utterance, "Recording to plot (default: the first)");

@@ -45,19 +45,21 @@ std::vector<int> segment_folds(const Recording& r, const synth::Timeline& timeli
   return fold;
 }
 
-UtteranceRms score(const Recording& r, const std::vector<synth::Pose>& predicted, const std::vector<synth::Pose>& recorded) {
+// eq. 5 over the frames `scored` marks.
+UtteranceRms score(const Recording& r, const std::vector<synth::Pose>& predicted, const std::vector<synth::Pose>& recorded,
+                   const std::vector<bool>& scored) {
   UtteranceRms u;
   u.name = r.name;
   u.present = r.present;
-  u.frames = r.frame_count();
+  u.frames = static_cast<std::size_t>(std::ranges::count(scored, true));
   synth::Pose sum = synth::Pose::Zero();
   for (std::size_t f = 0; f < r.frame_count(); ++f) {
-    sum += (predicted[f] - recorded[f]).cwiseAbs2();  // eq. 5
+    if (scored[f]) sum += (predicted[f] - recorded[f]).cwiseAbs2();  // eq. 5
     for (int s = 0; s < synth::kSensorCount; ++s)
       for (int a = 0; a < synth::kAxisCount; ++a)
         if (r.present[static_cast<std::size_t>(s)] && r.position_mm[f](s, a) != 0.0) u.axis_present[static_cast<std::size_t>(a)] = true;
   }
-  u.rms_mm = (sum / static_cast<double>(std::max<std::size_t>(1, r.frame_count()))).cwiseSqrt();
+  u.rms_mm = (sum / static_cast<double>(std::max<std::size_t>(1, u.frames))).cwiseSqrt();
   double pooled = 0;
   int cells = 0;
   for (int s = 0; s < synth::kSensorCount; ++s) {
@@ -72,7 +74,110 @@ UtteranceRms score(const Recording& r, const std::vector<synth::Pose>& predicted
   return u;
 }
 
+// The median of the values (which it reorders); 0.5 for none.
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.5;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::ranges::nth_element(values, middle);
+  if (values.size() % 2 == 1) return *middle;
+  return 0.5 * (*middle + *std::ranges::max_element(values.begin(), middle));
+}
+
+// Which fold each frame and each speech segment of every recording belongs to.
+struct Split {
+  int fold_count = 0;
+  bool by_recording = false;
+  std::vector<std::vector<int>> frame_fold;    // per recording, per frame
+  std::vector<std::vector<int>> segment_fold;  // per recording, per timeline segment
+};
+
+Split split_of(const std::vector<Recording>& recordings, const std::vector<synth::Timeline>& timelines) {
+  Split split;
+  split.by_recording = recordings.size() >= 2;
+  split.fold_count = split.by_recording ? static_cast<int>(recordings.size()) : 2;
+  for (std::size_t i = 0; i < recordings.size(); ++i) {
+    const int own = static_cast<int>(i);
+    split.frame_fold.push_back(split.by_recording ? std::vector<int>(recordings[i].frame_count(), own)
+                                                  : segment_folds(recordings[i], timelines[i]));
+    std::vector<int> segments;
+    for (std::size_t p = 0; p < timelines[i].phonemes.size(); ++p) segments.push_back(split.by_recording ? own : static_cast<int>(p % 2));
+    split.segment_fold.push_back(std::move(segments));
+  }
+  return split;
+}
+
+// Fold k's speaker and key fractions, from the segments (and, recordings held out, the static frames) of the
+// other folds only.
+Fold build_fold(const std::vector<Recording>& recordings, const std::vector<synth::Timeline>& timelines, const Split& split, int k,
+                const synth::Speaker& speaker) {
+  Fold fold;
+  fold.speaker = speaker;
+  fold.speaker.targets.clear();
+  std::map<std::string, std::vector<synth::Pose>, std::less<>> tokens;
+  std::map<std::string, std::vector<double>, std::less<>> fractions;
+  synth::Pose rest = synth::Pose::Zero();
+  std::array<int, synth::kSensorCount> rest_count{};
+  for (std::size_t i = 0; i < recordings.size(); ++i) {
+    const Recording& r = recordings[i];
+    if (split.by_recording && static_cast<int>(i) == k) continue;
+    for (int s = 0; s < synth::kSensorCount; ++s) {
+      if (!r.present[static_cast<std::size_t>(s)]) continue;
+      rest.row(s) += r.static_mm.row(s);
+      ++rest_count[static_cast<std::size_t>(s)];
+    }
+    for (std::size_t p = 0; p < timelines[i].phonemes.size(); ++p) {
+      if (split.segment_fold[i][p] == k) continue;
+      const synth::TimedPhoneme& seg = timelines[i].phonemes[p];
+      synth::Pose d = r.position_mm[frame_at(r, seg.key_s)] - r.static_mm;  // R_p = key - static
+      for (int s = 0; s < synth::kSensorCount; ++s)
+        if (!r.present[static_cast<std::size_t>(s)]) d.row(s).setZero();
+      tokens[seg.phoneme].push_back(d);
+      fractions[seg.phoneme].push_back((seg.key_s - seg.start_s) / (seg.end_s - seg.start_s));
+    }
+  }
+  if (split.by_recording) {
+    for (int s = 0; s < synth::kSensorCount; ++s)
+      if (rest_count[static_cast<std::size_t>(s)] > 0) fold.speaker.rest_mm.row(s) = rest.row(s) / rest_count[static_cast<std::size_t>(s)];
+  }
+  for (const auto& [phone, list] : tokens) {
+    const auto known = speaker.targets.find(phone);
+    synth::PhonemeTarget t = known == speaker.targets.end() ? synth::PhonemeTarget{} : known->second;
+    t.tokens = static_cast<int>(list.size());
+    t.displacement_mm.setZero();
+    t.spread_mm.setZero();
+    for (const synth::Pose& d : list) t.displacement_mm += d;
+    t.displacement_mm /= static_cast<double>(list.size());
+    for (const synth::Pose& d : list) t.spread_mm += (d - t.displacement_mm).cwiseAbs2();
+    t.spread_mm = (t.spread_mm / static_cast<double>(list.size())).cwiseSqrt();
+    fold.speaker.targets.emplace(phone, t);
+  }
+  for (auto& [phone, list] : fractions) fold.key_fraction.emplace(phone, median(std::move(list)));
+  return fold;
+}
+
+// Recording i's timeline as fold k predicts it: its held-out segments' key times from the fold's key fractions.
+synth::Timeline fold_timeline(const synth::Timeline& timeline, const std::vector<int>& segment_fold, int k, const Fold& fold) {
+  synth::Timeline out = timeline;
+  for (std::size_t p = 0; p < out.phonemes.size(); ++p) {
+    if (segment_fold[p] != k) continue;
+    synth::TimedPhoneme& seg = out.phonemes[p];
+    const auto found = fold.key_fraction.find(seg.phoneme);
+    const double fraction = found == fold.key_fraction.end() ? 0.5 : found->second;
+    seg.key_s = seg.start_s + fraction * (seg.end_s - seg.start_s);
+  }
+  return out;
+}
+
+// The frames of recording i that belong to segment p: from its start to the next segment's start.
+bool in_segment(const Recording& r, const synth::Timeline& timeline, std::size_t p, std::size_t f) {
+  const double t = r.time_s(f);
+  const double next = p + 1 < timeline.phonemes.size() ? timeline.phonemes[p + 1].start_s : INFINITY;
+  return t >= timeline.phonemes[p].start_s && t < std::max(next, timeline.phonemes[p].end_s);
+}
+
 }  // namespace
+
+std::string_view to_string(Protocol p) { return p == Protocol::in_sample ? "in-sample" : "held-out"; }
 
 synth::Timeline timeline_of(const Recording& r) {
   synth::Timeline t;
@@ -104,63 +209,101 @@ std::vector<synth::Pose> recorded_displacement(const Recording& r) {
 }
 
 std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Recording>& recordings, const synth::Speaker& speaker,
-                                                          synth::Model model, const synth::CoarticulationParams& params) {
+                                                          synth::Model model, const synth::CoarticulationParams& params,
+                                                          Protocol protocol) {
+  if (model == synth::Model::fitted && protocol == Protocol::in_sample)
+    return std::unexpected(synth::SynthesisError{"fitted is scored held out only: its parameters are learned from the recordings"});
   Evaluation ev;
   ev.model = model;
+  ev.protocol = protocol;
   std::vector<synth::Timeline> timelines;
   std::vector<std::vector<synth::Pose>> recorded;
+  std::vector<std::vector<bool>> scored;
   for (const Recording& r : recordings) {
     timelines.push_back(timeline_of(r));
     recorded.push_back(recorded_displacement(r));
+    scored.emplace_back(r.frame_count(), true);
+    ev.predicted_mm.emplace_back(r.frame_count(), synth::Pose::Zero());
   }
-  if (model != synth::Model::fitted) {
-    ev.split = "none: paper and cm have no learned parameters (targets come from the same recordings, as in the paper)";
+  if (protocol == Protocol::in_sample) {
+    ev.split = "none: targets from every segment and each segment's recorded key time (as the paper)";
+    ev.timelines = timelines;
     for (std::size_t i = 0; i < recordings.size(); ++i) {
       auto pred = predict_closed_form(recordings[i], timelines[i], speaker, model, params);
       if (!pred) return std::unexpected(synth::SynthesisError{recordings[i].name + ": " + pred.error().message});
-      ev.predicted_mm.push_back(std::move(*pred));
+      ev.predicted_mm[i] = std::move(*pred);
     }
   } else {
-    const bool by_recording = recordings.size() >= 2;
-    // Only the dominance parameters are fitted per fold; the targets R_p and the key times were taken at
-    // import from every segment, the held-out ones included, and the split says so.
-    ev.split =
-        std::string(by_recording ? "leave-one-recording-out (dominance fitted on the other recordings)"
-                                 : "2-fold over alternate label segments (fitted on even-numbered segments, scored on odd, and back)") +
-        "; dominance parameters held out; targets and key times from all segments";
-    std::vector<std::vector<int>> folds;
-    for (std::size_t i = 0; i < recordings.size(); ++i)
-      folds.push_back(by_recording ? std::vector<int>(recordings[i].frame_count(), static_cast<int>(i))
-                                   : segment_folds(recordings[i], timelines[i]));
-    const int fold_count = by_recording ? static_cast<int>(recordings.size()) : 2;
-    for (std::size_t i = 0; i < recordings.size(); ++i) ev.predicted_mm.emplace_back(recordings[i].frame_count(), synth::Pose::Zero());
-    for (int k = 0; k < fold_count; ++k) {
-      std::vector<synth::FitExample> examples;
+    const Split split = split_of(recordings, timelines);
+    ev.split = std::string(split.by_recording ? "leave-one-recording-out"
+                                              : "2-fold over alternate speech segments (even-numbered, then odd-numbered, held out)") +
+               "; per fold targets" + (split.by_recording ? ", rest frame" : "") +
+               " and key fractions from the training segments only; held-out key times from the phone's key fraction" +
+               (model == synth::Model::fitted ? "; dominance fitted on the training frames only" : "");
+    ev.timelines = timelines;
+    std::map<std::string, int, std::less<>> unscored_segments;
+    for (int k = 0; k < split.fold_count; ++k) {
+      Fold fold = build_fold(recordings, timelines, split, k, speaker);
+      std::vector<synth::Timeline> fold_timelines;
       for (std::size_t i = 0; i < recordings.size(); ++i) {
-        synth::FitExample ex;
-        ex.timeline = timelines[i];
-        ex.time_s = frame_times(recordings[i]);
-        ex.displacement_mm = recorded[i];
-        ex.present = recordings[i].present;
-        for (int fold : folds[i]) ex.weight.push_back(fold == k ? 0.0 : 1.0);
-        examples.push_back(std::move(ex));
+        fold_timelines.push_back(fold_timeline(timelines[i], split.segment_fold[i], k, fold));
+        for (std::size_t p = 0; p < timelines[i].phonemes.size(); ++p) {
+          if (split.segment_fold[i][p] != k) continue;
+          ev.timelines[i].phonemes[p].key_s = fold_timelines[i].phonemes[p].key_s;
+          const std::string& phone = timelines[i].phonemes[p].phoneme;
+          if (fold.speaker.targets.contains(phone)) continue;
+          ++unscored_segments[phone];
+          for (std::size_t f = 0; f < recordings[i].frame_count(); ++f)
+            if (in_segment(recordings[i], timelines[i], p, f)) scored[i][f] = false;
+        }
       }
-      auto fit = synth::fit_dominance(examples, speaker, params);
-      if (!fit) return std::unexpected(fit.error());
-      ev.fitted.push_back(fit->fitted);
+      // A held-out phone without a training token: synthesized towards rest (and not scored).
+      for (const auto& [phone, count] : unscored_segments) fold.speaker.targets.try_emplace(phone);
+      if (model == synth::Model::fitted) {
+        std::vector<synth::FitExample> examples;
+        for (std::size_t i = 0; i < recordings.size(); ++i) {
+          synth::FitExample ex;
+          ex.timeline = fold_timelines[i];
+          ex.time_s = frame_times(recordings[i]);
+          ex.displacement_mm = recorded[i];
+          ex.present = recordings[i].present;
+          for (int f : split.frame_fold[i]) ex.weight.push_back(f == k ? 0.0 : 1.0);
+          examples.push_back(std::move(ex));
+        }
+        auto fit = synth::fit_dominance(examples, fold.speaker, params);
+        if (!fit) return std::unexpected(fit.error());
+        fold.fitted = fit->fitted;
+      }
       for (std::size_t i = 0; i < recordings.size(); ++i) {
-        auto pred = synth::synthesize_fitted_at(timelines[i], speaker, fit->fitted, params, examples[i].time_s);
-        if (!pred) return std::unexpected(pred.error());
-        for (std::size_t f = 0; f < recordings[i].frame_count(); ++f)
-          if (folds[i][f] == k) ev.predicted_mm[i][f] = (*pred)[f];  // held-out frames only
+        if (split.by_recording && static_cast<int>(i) != k) continue;
+        auto pred = model == synth::Model::fitted
+                        ? synth::synthesize_fitted_at(fold_timelines[i], fold.speaker, fold.fitted, params, frame_times(recordings[i]))
+                        : predict_closed_form(recordings[i], fold_timelines[i], fold.speaker, model, params);
+        if (!pred) return std::unexpected(synth::SynthesisError{recordings[i].name + ": " + pred.error().message});
+        for (std::size_t f = 0; f < recordings[i].frame_count(); ++f) {
+          if (split.frame_fold[i][f] != k) continue;  // held-out frames only
+          ev.predicted_mm[i][f] = (*pred)[f];
+          // With the recording held out, its displacement is measured from the fold's rest frame.
+          if (split.by_recording) recorded[i][f] = recordings[i].position_mm[f] - fold.speaker.rest_mm;
+        }
+      }
+      ev.folds.push_back(std::move(fold));
+    }
+    for (std::size_t i = 0; i < recordings.size(); ++i) {
+      for (std::size_t f = 0; f < recordings[i].frame_count(); ++f) {
+        for (int s = 0; s < synth::kSensorCount; ++s)
+          if (!recordings[i].present[static_cast<std::size_t>(s)]) recorded[i][f].row(s).setZero();
+        if (!scored[i][f]) ++ev.unscored_frames;
       }
     }
+    for (const auto& [phone, count] : unscored_segments)
+      ev.unscored.push_back(phone + " (" + std::to_string(count) + (count == 1 ? " segment)" : " segments)"));
   }
   ev.cell_min_mm = INFINITY;
   ev.cell_max_mm = 0;
   ev.min_mm = INFINITY;
   for (std::size_t i = 0; i < recordings.size(); ++i) {
-    UtteranceRms u = score(recordings[i], ev.predicted_mm[i], recorded[i]);
+    UtteranceRms u = score(recordings[i], ev.predicted_mm[i], recorded[i], scored[i]);
     ev.mean_mm += u.pooled_mm / static_cast<double>(recordings.size());
     ev.min_mm = std::min(ev.min_mm, u.pooled_mm);
     ev.max_mm = std::max(ev.max_mm, u.pooled_mm);
@@ -178,10 +321,9 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
   return ev;
 }
 
-std::vector<std::vector<double>> dominance_curves(const Recording& r, const synth::Speaker& speaker, synth::Model model,
-                                                  const synth::FittedDominance* fitted, const synth::CoarticulationParams& params,
-                                                  int sensor) {
-  const synth::Timeline timeline = timeline_of(r);
+std::vector<std::vector<double>> dominance_curves(const Recording& r, const synth::Timeline& timeline, const synth::Speaker& speaker,
+                                                  synth::Model model, const synth::FittedDominance* fitted,
+                                                  const synth::CoarticulationParams& params, int sensor) {
   std::vector<double> norms;
   for (const synth::TimedPhoneme& p : timeline.phonemes) {
     auto it = speaker.targets.find(p.phoneme);

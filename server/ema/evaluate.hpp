@@ -4,10 +4,19 @@
 // and compare with the recorded displacement from that recording's static frame, per sensor and axis, in
 // mm, over every frame of the recording. Sensors the recording lacks are excluded.
 //
-// The fitted model is always scored on frames it was not fitted on: with two or more recordings,
-// leave-one-recording-out; with one, 2-fold cross-validation over alternate label segments (the frames of
-// even-numbered speech segments, and the silence after them, are one fold; odd-numbered the other).
+// Two protocols (docs/ema.md "Evaluation"):
+// - in sample, as the paper: the speaker's targets (from every segment) and each segment's recorded key time;
+//   paper and cm only.
+// - held out: folds (with two or more recordings, leave-one-recording-out; with one, 2-fold over alternate
+//   speech segments: the frames of even-numbered segments and the silence after them are one fold, odd the
+//   other). Per fold the speaker is rebuilt from the training segments alone (R_p = mean over their tokens of
+//   key - static; with recordings held out, the rest frame is the training recordings' mean static frame), a
+//   held-out segment's key time is start + f_p (end - start) with f_p the phone's median key fraction over its
+//   training tokens (0.5 for a phone with none), and fitted learns its dominance on the training frames only.
+//   A held-out segment whose phone has no training token is synthesized towards rest and its frames are not
+//   scored: Evaluation::unscored lists them.
 #include <expected>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -29,26 +38,41 @@ struct UtteranceRms {
   std::size_t frames = 0;
 };
 
+enum class Protocol { in_sample, held_out };
+std::string_view to_string(Protocol p);  // "in-sample", "held-out"
+
+// What one fold learned from its training segments.
+struct Fold {
+  synth::Speaker speaker;                                   // targets (and, recordings held out, rest) from training only
+  std::map<std::string, double, std::less<>> key_fraction;  // per phone: median (key - start) / (end - start)
+  synth::FittedDominance fitted;                            // fitted only
+};
+
 struct Evaluation {
   synth::Model model = synth::Model::cm;
-  std::string split;  // how fitted was held out; "none (targets and times from the same recordings)" otherwise
+  Protocol protocol = Protocol::in_sample;
+  std::string split;  // how the data were split, in prose
   std::vector<UtteranceRms> utterances;
   std::vector<std::vector<synth::Pose>> predicted_mm;  // per recording, per frame (displacement)
-  std::vector<synth::FittedDominance> fitted;          // per fold (fitted only)
-  double mean_mm = 0, min_mm = 0, max_mm = 0;          // over utterances' pooled RMS
-  double cell_min_mm = 0, cell_max_mm = 0;             // over every sensor x axis cell
+  std::vector<synth::Timeline> timelines;              // per recording, with the key times it was predicted with
+  std::vector<Fold> folds;                             // held out only
+  std::vector<std::string> unscored;                   // held-out phones with no training token: "zh (2 segments)"
+  std::size_t unscored_frames = 0;
+  double mean_mm = 0, min_mm = 0, max_mm = 0;  // over utterances' pooled RMS
+  double cell_min_mm = 0, cell_max_mm = 0;     // over every sensor x axis cell
 };
 
 // Recorded displacement (position - static) per frame.
 std::vector<synth::Pose> recorded_displacement(const Recording& r);
 
+// fitted is scored held out only (in sample is refused).
 std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Recording>& recordings, const synth::Speaker& speaker,
-                                                          synth::Model model, const synth::CoarticulationParams& params);
+                                                          synth::Model model, const synth::CoarticulationParams& params, Protocol protocol);
 
 // Dominance functions of every speech segment of r for one sensor at the recording's frame times (for the
-// paper's Fig. 3): one vector per segment, under the given model.
-std::vector<std::vector<double>> dominance_curves(const Recording& r, const synth::Speaker& speaker, synth::Model model,
-                                                  const synth::FittedDominance* fitted, const synth::CoarticulationParams& params,
-                                                  int sensor);
+// paper's Fig. 3): one vector per segment of `timeline` (Evaluation::timelines), under the given model.
+std::vector<std::vector<double>> dominance_curves(const Recording& r, const synth::Timeline& timeline, const synth::Speaker& speaker,
+                                                  synth::Model model, const synth::FittedDominance* fitted,
+                                                  const synth::CoarticulationParams& params, int sensor);
 
 }  // namespace fayin::ema

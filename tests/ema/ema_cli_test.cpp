@@ -63,8 +63,12 @@ TEST(EmaCli, ImportAndEvalMocha) {
   auto csv =
       run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "fsew0", "--model", "paper", "--format", "csv"});
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
-  EXPECT_EQ(csv.out.rfind("utterance,model,sensor,label,axis,rms_mm,frames\n", 0), 0u);
-  EXPECT_NE(csv.out.find("fsew0_001,paper,tongue_tip,T1,x,"), std::string::npos);
+  EXPECT_EQ(csv.out.rfind("utterance,model,protocol,sensor,label,axis,rms_mm,frames\n", 0), 0u);
+  EXPECT_NE(csv.out.find("fsew0_001,paper,held-out,tongue_tip,T1,x,"), std::string::npos);
+  auto in_sample = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "fsew0", "--model", "paper",
+                                                                  "--protocol", "in-sample", "--format", "csv"});
+  ASSERT_EQ(in_sample.exit_code, 0) << in_sample.err;
+  EXPECT_NE(in_sample.out.find("fsew0_001,paper,in-sample,tongue_tip,T1,x,"), std::string::npos);
 }
 
 TEST(EmaCli, BadInputsExitTwoWithOneLine) {
@@ -101,8 +105,14 @@ TEST(EmaCli, HaskinsFittedReportsItsSplit) {
   auto eval =
       run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--format", "json"});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
-  EXPECT_NE(eval.out.find("\"held_out\": \"2-fold over alternate label segments"), std::string::npos) << eval.out;
-  EXPECT_NE(eval.out.find("dominance parameters held out; targets and key times from all segments"), std::string::npos);
+  EXPECT_NE(eval.out.find("\"protocol\": \"held-out\""), std::string::npos) << eval.out;
+  EXPECT_NE(eval.out.find("\"split\": \"2-fold over alternate speech segments"), std::string::npos) << eval.out;
+  EXPECT_NE(eval.out.find("dominance fitted on the training frames only"), std::string::npos);
+  EXPECT_NE(eval.out.find("\"unscored\": ["), std::string::npos);
+  auto refused = run_command(::fayin::testing::fayin_binary(),
+                             {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--protocol", "in-sample"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_EQ(refused.err, "fayin: --protocol: fitted is scored held-out only (its parameters are learned)\n");
   EXPECT_NE(eval.out.find("\"L4.x\""), std::string::npos);  // Haskins ML = left corner
 }
 

@@ -208,57 +208,132 @@ TEST(Evaluate, RecordingThatIsItsOwnSynthesisHasZeroRms) {
   ASSERT_TRUE(r) << r.error().message;
   const synth::Speaker speaker = build_speaker("f01", "f01", {*r}, m, "");
   for (synth::Model model : {synth::Model::paper, synth::Model::cm}) {
-    auto ev = evaluate({*r}, speaker, model, {});
+    auto ev = evaluate({*r}, speaker, model, {}, Protocol::in_sample);
     ASSERT_TRUE(ev) << ev.error().message;
     EXPECT_GT(ev->mean_mm, 0.3);  // real movement is not the model
     Recording synthetic = *r;
     for (std::size_t f = 0; f < synthetic.frame_count(); ++f) synthetic.position_mm[f] = r->static_mm + ev->predicted_mm[0][f];
-    auto self = evaluate({synthetic}, speaker, model, {});
+    auto self = evaluate({synthetic}, speaker, model, {}, Protocol::in_sample);
     ASSERT_TRUE(self);
     EXPECT_LT(self->mean_mm, 1e-9);
     EXPECT_LT(self->cell_max_mm, 1e-9);
   }
 }
 
-TEST(Evaluate, FittedIsScoredOnHeldOutSegmentsAndSaysSo) {
-  FAYIN_REQUIRE_SHARED_EMA();
+// Haskins F01 and the speaker built from it alone.
+struct F01 {
+  Recording recording;
+  synth::Speaker speaker;
+};
+
+std::optional<F01> load_f01() {
   const Manifest m = project_manifest("haskins-f01.json");
   auto r = load_recording(m, (testing::shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat").string());
-  ASSERT_TRUE(r);
-  const synth::Speaker speaker = build_speaker("f01", "f01", {*r}, m, "");
-  auto ev = evaluate({*r}, speaker, synth::Model::fitted, {});
-  ASSERT_TRUE(ev) << ev.error().message;
-  EXPECT_NE(ev->split.find("2-fold over alternate label segments"), std::string::npos);
-  EXPECT_EQ(ev->fitted.size(), 2u);  // one parameter set per fold
-  EXPECT_GT(ev->mean_mm, 0.0);
-  EXPECT_LT(ev->mean_mm, 10.0);
+  if (!r) return std::nullopt;
+  return F01{*r, build_speaker("f01", "f01", {*r}, m, "")};
 }
 
-TEST(Evaluate, FittedFoldIgnoresTheRecordedDataOfItsHeldOutFrames) {
-  FAYIN_REQUIRE_SHARED_EMA();
-  const Manifest m = project_manifest("haskins-f01.json");
-  auto r = load_recording(m, (testing::shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat").string());
-  ASSERT_TRUE(r);
-  const synth::Speaker speaker = build_speaker("f01", "f01", {*r}, m, "");
+class EvaluateF01 : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    FAYIN_REQUIRE_SHARED_EMA();
+    auto loaded = load_f01();
+    ASSERT_TRUE(loaded);
+    f01_ = std::move(*loaded);
+  }
+
+  F01 f01_;
+};
+
+TEST_F(EvaluateF01, FittedIsScoredOnHeldOutSegmentsOnlyAndSaysSo) {
+  const Recording* r = &f01_.recording;
+  const synth::Speaker& speaker = f01_.speaker;
+  auto ev = evaluate({*r}, speaker, synth::Model::fitted, {}, Protocol::held_out);
+  ASSERT_TRUE(ev) << ev.error().message;
+  EXPECT_NE(ev->split.find("2-fold over alternate speech segments"), std::string::npos);
+  EXPECT_NE(ev->split.find("targets and key fractions from the training segments only"), std::string::npos);
+  EXPECT_EQ(ev->folds.size(), 2u);  // one speaker and parameter set per fold
+  EXPECT_GT(ev->mean_mm, 0.0);
+  EXPECT_LT(ev->mean_mm, 10.0);
+  // Phones met only in held-out segments are listed and their frames left out.
+  EXPECT_FALSE(ev->unscored.empty());
+  EXPECT_GT(ev->unscored_frames, 0u);
+  EXPECT_LT(ev->utterances[0].frames, r->frame_count());
+  EXPECT_FALSE(evaluate({*r}, speaker, synth::Model::fitted, {}, Protocol::in_sample)) << "fitted in sample is refused";
+}
+
+// Perturbing what a fold holds out must not change anything that fold learned: its targets, its rest frame, its key
+// fractions, its fitted dominance. The other fold trains on the perturbed data, so it must change (the test could fail).
+void expect_fold_unchanged(const Fold& a, const Fold& b) {
+  ASSERT_EQ(a.speaker.targets.size(), b.speaker.targets.size());
+  for (const auto& [phone, t] : a.speaker.targets) {
+    ASSERT_TRUE(b.speaker.targets.contains(phone)) << phone;
+    EXPECT_TRUE(t.displacement_mm.isApprox(b.speaker.targets.at(phone).displacement_mm, 1e-12)) << phone;
+  }
+  EXPECT_TRUE(a.speaker.rest_mm.isApprox(b.speaker.rest_mm, 1e-12));
+  EXPECT_EQ(a.key_fraction, b.key_fraction);
+  EXPECT_TRUE(a.fitted.log_rate_before.isApprox(b.fitted.log_rate_before, 1e-12));
+  EXPECT_TRUE(a.fitted.log_rate_after.isApprox(b.fitted.log_rate_after, 1e-12));
+  ASSERT_EQ(a.fitted.alpha.size(), b.fitted.alpha.size());
+  for (const auto& [phone, alpha] : a.fitted.alpha) EXPECT_TRUE(alpha.isApprox(b.fitted.alpha.at(phone), 1e-12)) << phone;
+}
+
+bool targets_equal(const Fold& a, const Fold& b) {
+  for (const auto& [phone, t] : a.speaker.targets)
+    if (!b.speaker.targets.contains(phone) || !t.displacement_mm.isApprox(b.speaker.targets.at(phone).displacement_mm, 1e-12)) return false;
+  return true;
+}
+
+TEST_F(EvaluateF01, AFoldLearnsNothingFromTheRecordingItHoldsOut) {
+  const Recording* r = &f01_.recording;
+  const synth::Speaker& speaker = f01_.speaker;
   Recording other = *r;
   other.name = "copy";
   // Two recordings: leave-one-recording-out; fold 0 holds out recording 0 entirely.
-  auto ev = evaluate({*r, other}, speaker, synth::Model::fitted, {});
+  auto ev = evaluate({*r, other}, speaker, synth::Model::fitted, {}, Protocol::held_out);
   ASSERT_TRUE(ev) << ev.error().message;
   Recording perturbed = *r;
   for (Pose& p : perturbed.position_mm) p.array() += 7.5;  // every frame of fold 0, mm
-  auto moved = evaluate({perturbed, other}, speaker, synth::Model::fitted, {});
+  perturbed.static_mm.array() += 7.5;
+  auto moved = evaluate({perturbed, other}, speaker, synth::Model::fitted, {}, Protocol::held_out);
   ASSERT_TRUE(moved) << moved.error().message;
-  ASSERT_EQ(ev->fitted.size(), 2u);
-  ASSERT_EQ(moved->fitted.size(), 2u);
-  EXPECT_TRUE(ev->fitted[0].log_rate_before.isApprox(moved->fitted[0].log_rate_before, 1e-12));
-  EXPECT_TRUE(ev->fitted[0].log_rate_after.isApprox(moved->fitted[0].log_rate_after, 1e-12));
-  ASSERT_EQ(ev->fitted[0].alpha.size(), moved->fitted[0].alpha.size());
-  for (const auto& [phone, alpha] : ev->fitted[0].alpha) EXPECT_TRUE(alpha.isApprox(moved->fitted[0].alpha.at(phone), 1e-12)) << phone;
-  // Fold 1 trains on recording 0, so it sees the perturbation (the test could fail).
-  EXPECT_FALSE(ev->fitted[1].log_rate_before.isApprox(moved->fitted[1].log_rate_before, 1e-12) &&
-               ev->fitted[1].log_rate_after.isApprox(moved->fitted[1].log_rate_after, 1e-12));
-  EXPECT_NE(ev->split.find("dominance parameters held out; targets and key times from all segments"), std::string::npos);
+  ASSERT_EQ(ev->folds.size(), 2u);
+  ASSERT_EQ(moved->folds.size(), 2u);
+  expect_fold_unchanged(ev->folds[0], moved->folds[0]);
+  EXPECT_FALSE(ev->folds[1].speaker.rest_mm.isApprox(moved->folds[1].speaker.rest_mm, 1e-12));
+  EXPECT_NE(ev->split.find("leave-one-recording-out; per fold targets, rest frame and key fractions"), std::string::npos);
+}
+
+TEST_F(EvaluateF01, AFoldLearnsNothingFromTheSegmentsItHoldsOut) {
+  const Recording* r = &f01_.recording;
+  const synth::Speaker& speaker = f01_.speaker;
+  auto ev = evaluate({*r}, speaker, synth::Model::fitted, {}, Protocol::held_out);
+  ASSERT_TRUE(ev) << ev.error().message;
+  // Move every frame of the odd-numbered speech segments (fold 1's held-out frames) and their key times.
+  const synth::Timeline timeline = timeline_of(*r);
+  Recording perturbed = *r;
+  std::size_t moved_frames = 0;
+  for (std::size_t f = 0; f < r->frame_count(); ++f) {
+    int segment = 0;
+    for (std::size_t p = 0; p < timeline.phonemes.size(); ++p)
+      if (timeline.phonemes[p].start_s <= r->time_s(f)) segment = static_cast<int>(p);
+    if (segment % 2 == 1 && r->time_s(f) >= timeline.phonemes.front().start_s) {
+      perturbed.position_mm[f].array() += 7.5;
+      ++moved_frames;
+    }
+  }
+  int speech = 0;
+  for (Segment& s : perturbed.phones) {
+    if (std::isnan(s.key_s) || !(s.end_s > s.start_s)) continue;
+    if (speech++ % 2 == 1) s.key_s = s.start_s + 0.9 * (s.end_s - s.start_s);
+  }
+  ASSERT_GT(moved_frames, 50u);
+  auto moved = evaluate({perturbed}, speaker, synth::Model::fitted, {}, Protocol::held_out);
+  ASSERT_TRUE(moved) << moved.error().message;
+  ASSERT_EQ(moved->folds.size(), 2u);
+  expect_fold_unchanged(ev->folds[1], moved->folds[1]);
+  EXPECT_FALSE(targets_equal(ev->folds[0], moved->folds[0])) << "fold 0 trains on the odd segments";
+  EXPECT_NE(ev->folds[0].key_fraction, moved->folds[0].key_fraction);
 }
 
 TEST(Import, Ag501TongueCoilsMappedFrontToBack) {
