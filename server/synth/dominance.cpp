@@ -13,7 +13,7 @@ constexpr double kMinHalfWidth_s = 1e-4;
 
 double solve_theta(double alpha, double epsilon, double dt_s, double c) {
   const double width = std::pow(std::max(std::abs(dt_s), kMinHalfWidth_s), c);
-  const double ratio = alpha > epsilon ? alpha / epsilon : 1.0 / epsilon;  // eq. 3, clamped
+  const double ratio = std::max(alpha / epsilon, kMinRateRatio);  // eq. 3, floored (continuous in alpha)
   return std::log(ratio) / width;
 }
 

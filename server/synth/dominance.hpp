@@ -7,9 +7,11 @@
 // - eq. 3 is printed without the exponent c and with theta_d on both lines; fayin solves
 //   alpha * exp(-theta * |dt|^c) = epsilon with the same c as eq. 2 (so that the dominance really is
 //   epsilon at the segment's start and end), theta_d from the end t_pe and theta_g from the start t_ps.
-// - when alpha <= epsilon eq. 3 has no non-negative solution; theta is then clamped to the rate a unit
-//   amplitude would have (ln(1/epsilon)/|dt|^c), so the dominance still decays and is alpha*epsilon at
-//   the segment's boundary.
+// - when alpha <= epsilon eq. 3 has no non-negative solution, and just above epsilon its theta is near 0 (a
+//   flat dominance). theta is floored at ln(kMinRateRatio)/|dt|^c: eq. 3 holds exactly for
+//   alpha >= kMinRateRatio * epsilon, and below that the dominance falls to alpha / kMinRateRatio at the
+//   segment's boundary. The floor is continuous in alpha (the earlier clamp jumped from a flat to a sharp
+//   dominance at alpha = epsilon).
 #include <optional>
 #include <span>
 #include <string_view>
@@ -36,7 +38,11 @@ struct DominanceShape {
   double c = 2.0;
 };
 
-// Eq. 3: the rate theta for which alpha * exp(-theta * |dt_s|^c) = epsilon, clamped as described above.
+// The least alpha / D(boundary) eq. 3 is solved for (see the header comment): 1.5 leaves the cm model's
+// non-critical amplitude 0.35 > 1.5 * 0.22 on eq. 3 itself.
+inline constexpr double kMinRateRatio = 1.5;
+
+// Eq. 3: the rate theta for which alpha * exp(-theta * |dt_s|^c) = epsilon, floored as described above.
 // A zero-length dt_s gives an infinitely sharp (but finite) rate.
 double solve_theta(double alpha, double epsilon, double dt_s, double c);
 

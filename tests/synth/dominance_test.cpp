@@ -12,6 +12,7 @@ namespace {
 
 constexpr double kTol = 1e-12;
 
+// Above the floor (alpha >= 1.5 epsilon), eq. 3 itself.
 TEST(Dominance, EqualsAlphaAtKeyAndEpsilonAtBoundaries) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> alpha_dist(0.25, 1.0);
@@ -19,7 +20,7 @@ TEST(Dominance, EqualsAlphaAtKeyAndEpsilonAtBoundaries) {
   std::uniform_real_distribution<double> frac_dist(0.1, 0.9);
   for (const CoarticulationParams params : {CoarticulationParams{}, CoarticulationParams{1.0, 0.3}, CoarticulationParams{3.0, 0.1}}) {
     for (int i = 0; i < 200; ++i) {
-      const double alpha = std::max(alpha_dist(rng), params.epsilon + 0.01);
+      const double alpha = std::max(alpha_dist(rng), kMinRateRatio * params.epsilon + 0.01);
       const double start = len_dist(rng);
       const double end = start + len_dist(rng);
       const double key = start + frac_dist(rng) * (end - start);
@@ -55,12 +56,25 @@ TEST(Dominance, AsymmetricSegmentUsesThetaGBeforeAndThetaDAfterKey) {
   EXPECT_NEAR(d.theta_after, std::log(1.0 / 0.22) / std::pow(0.18, 2), 1e-6);
 }
 
-TEST(Dominance, AmplitudeBelowEpsilonIsClampedToDecayByEpsilon) {
+TEST(Dominance, AmplitudeBelowTheFloorFallsToItsShareOfTheFloorAtTheBoundary) {
   const CoarticulationParams params;
   const DominanceShape d = make_dominance(0.1, 0.0, 0.1, 0.2, params);
   EXPECT_NEAR(dominance_at(d, 0.1), 0.1, kTol);
-  EXPECT_NEAR(dominance_at(d, 0.0), 0.1 * params.epsilon, 1e-12);
-  EXPECT_NEAR(dominance_at(d, 0.2), 0.1 * params.epsilon, 1e-12);
+  EXPECT_NEAR(dominance_at(d, 0.0), 0.1 / kMinRateRatio, 1e-12);
+  EXPECT_NEAR(dominance_at(d, 0.2), 0.1 / kMinRateRatio, 1e-12);
+}
+
+// The first reading clamped theta at alpha <= epsilon only: 0.221 gave a flat dominance, 0.219 a sharp one.
+TEST(Dominance, Eq3IsContinuousInAlpha) {
+  const CoarticulationParams params;
+  for (const double at : {params.epsilon, kMinRateRatio * params.epsilon}) {
+    const double below = solve_theta(at - 1e-6, params.epsilon, 0.1, params.c);
+    const double above = solve_theta(at + 1e-6, params.epsilon, 0.1, params.c);
+    EXPECT_NEAR(below, above, 1e-3 * std::max(1.0, above)) << "alpha " << at;
+  }
+  // Above the floor eq. 3 holds: D = epsilon at the boundary.
+  const DominanceShape d = make_dominance(0.35, 0.0, 0.1, 0.2, params);
+  EXPECT_NEAR(dominance_at(d, 0.0), params.epsilon, 1e-12);
 }
 
 TEST(Dominance, ZeroLengthSideStaysFinite) {
