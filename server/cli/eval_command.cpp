@@ -34,6 +34,7 @@ struct EvalArgs {
   double epsilon = 0.22;
   double c = 2.0;
   std::string eq1_axes = "xz";
+  std::string eq1_scope = "phoneme";
   std::string db = kDefaultDbPath;
 };
 
@@ -253,6 +254,8 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
   if (!(a.c > 0)) return std::unexpected(CommandError{kExitBadInput, "--c: expected a positive exponent"});
   const auto eq1_axes = parse_eq1_axes(a.eq1_axes);
   if (!eq1_axes) return std::unexpected(eq1_axes.error());
+  const auto eq1_scope = parse_eq1_scope(a.eq1_scope);
+  if (!eq1_scope) return std::unexpected(eq1_scope.error());
   if (!a.plot.empty()) {
     if (auto ok = check_plot_path(a.plot); !ok) return std::unexpected(ok.error());
   }
@@ -267,7 +270,7 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
   auto phone_set = store::speaker_phone_set(*db, a.speaker);
   if (!phone_set) return std::unexpected(CommandError{kExitFailure, phone_set.error().message});
   if (*model == synth::Model::fitted) err << "eval: fitting dominance parameters by least squares ...\n";
-  const synth::CoarticulationParams params{a.c, a.epsilon, *eq1_axes};
+  const synth::CoarticulationParams params{a.c, a.epsilon, *eq1_axes, *eq1_scope};
   auto ev = ema::evaluate(*recordings, *speaker, *model, params, protocol);
   if (!ev) return std::unexpected(CommandError{kExitBadInput, "speaker " + a.speaker + ": " + ev.error().message});
 
@@ -335,6 +338,7 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--axis", args->axis, "Axis to plot: x, y or z")->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), (0, 1)")->capture_default_str();
   add_eq1_axes_option(cmd, args->eq1_axes);
+  add_eq1_scope_option(cmd, args->eq1_scope);
   cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), > 0")->capture_default_str();
   add_db_option(cmd, args->db);
 }

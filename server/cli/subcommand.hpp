@@ -62,6 +62,21 @@ inline CLI::Option* add_eq1_axes_option(CLI::App* cmd, std::string& axes) {
       ->capture_default_str();
 }
 
+// --eq1-scope phoneme|sensor (default its Args' value): one eq. 1 amplitude per phoneme, or per phoneme and sensor.
+inline CLI::Option* add_eq1_scope_option(CLI::App* cmd, std::string& scope) {
+  return cmd
+      ->add_option("--eq1-scope", scope,
+                   "The paper model's eq. 1 amplitude per phoneme (one for every sensor, as printed) or per phoneme and sensor "
+                   "(from that sensor's displacement, as the paper's Fig. 3 plots one sensor's dominance)")
+      ->capture_default_str();
+}
+
+// The parsed --eq1-scope, or the one-line error naming it.
+inline std::expected<synth::Eq1Scope, CommandError> parse_eq1_scope(const std::string& scope) {
+  if (auto s = synth::parse_eq1_scope(scope)) return *s;
+  return std::unexpected(CommandError{kExitBadInput, "--eq1-scope: '" + scope + "' is not one of phoneme, sensor"});
+}
+
 // The parsed --eq1-axes, or the one-line error naming it.
 inline std::expected<synth::NormAxes, CommandError> parse_eq1_axes(const std::string& axes) {
   if (auto a = synth::parse_norm_axes(axes)) return *a;

@@ -30,6 +30,7 @@ struct SynthArgs {
   double epsilon = 0.22;
   double c = 2.0;
   std::string eq1_axes = "xz";
+  std::string eq1_scope = "phoneme";
   std::string db = kDefaultDbPath;
 };
 
@@ -47,7 +48,9 @@ CommandResult run_synth(const SynthArgs& a, std::ostream& out, std::ostream& err
   request.rate = a.rate;
   const auto eq1_axes = parse_eq1_axes(a.eq1_axes);
   if (!eq1_axes) return std::unexpected(eq1_axes.error());
-  request.synthesis = {*model, a.fps, {a.c, a.epsilon, *eq1_axes}};
+  const auto eq1_scope = parse_eq1_scope(a.eq1_scope);
+  if (!eq1_scope) return std::unexpected(eq1_scope.error());
+  request.synthesis = {*model, a.fps, {a.c, a.epsilon, *eq1_axes, *eq1_scope}};
   auto synthesized = synthesize_text(request, a.db, a.speaker, err);
   if (!synthesized) return std::unexpected(synthesized.error());
 
@@ -88,6 +91,7 @@ void add_synth_command(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "Dominance at a segment's start and end (eq. 3), [0.01, 0.9]")->capture_default_str();
   add_eq1_axes_option(cmd, args->eq1_axes);
+  add_eq1_scope_option(cmd, args->eq1_scope);
   cmd->add_option("--c", args->c, "Dominance exponent (eq. 2), [0.5, 8]")->capture_default_str();
   add_db_option(cmd, args->db);
 }

@@ -327,7 +327,10 @@ std::vector<std::vector<double>> dominance_curves(const Recording& r, const synt
   std::vector<double> norms;
   for (const synth::TimedPhoneme& p : timeline.phonemes) {
     auto it = speaker.targets.find(p.phoneme);
-    norms.push_back(it == speaker.targets.end() ? 0.0 : synth::eq1_norm(it->second.displacement_mm, params.eq1_axes));
+    const bool per_sensor = params.eq1_scope == synth::Eq1Scope::sensor;
+    norms.push_back(it == speaker.targets.end() ? 0.0
+                    : per_sensor                ? synth::eq1_sensor_norm(it->second.displacement_mm, sensor, params.eq1_axes)
+                                                : synth::eq1_norm(it->second.displacement_mm, params.eq1_axes));
   }
   const std::vector<double> paper_alpha = synth::paper_amplitudes(norms);  // eq. 1
   std::vector<std::vector<double>> out;

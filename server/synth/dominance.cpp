@@ -33,6 +33,12 @@ double dominance_at(const DominanceShape& d, double t_s) {
   return d.alpha * std::exp(-theta * std::pow(std::abs(tau), d.c));
 }
 
+std::optional<Eq1Scope> parse_eq1_scope(std::string_view name) {
+  if (name == "phoneme") return Eq1Scope::phoneme;
+  if (name == "sensor") return Eq1Scope::sensor;
+  return std::nullopt;
+}
+
 std::optional<NormAxes> parse_norm_axes(std::string_view name) {
   if (name == "xz") return NormAxes::xz;
   if (name == "xyz") return NormAxes::xyz;

@@ -23,10 +23,16 @@ namespace fayin::synth {
 // front-back (X) movement"), so xz by default; xyz, fayin's first reading, counts the lateral axis too.
 enum class NormAxes { xz, xyz };
 
+// What the paper model's eq. 1 amplitude is taken per: one amplitude per phoneme for every sensor (as the
+// paper's eq. 1 prints it), or one per phoneme and sensor from that sensor's displacement alone (the paper's
+// Fig. 3 plots "lower-lip Z dominance", a per-sensor curve).
+enum class Eq1Scope { phoneme, sensor };
+
 struct CoarticulationParams {
   double c = 2.0;         // eq. 2's exponent; the paper uses 2
   double epsilon = 0.22;  // eq. 3's overlap level at a segment's start and end; the paper uses 0.22
   NormAxes eq1_axes = NormAxes::xz;
+  Eq1Scope eq1_scope = Eq1Scope::phoneme;
 };
 
 // One phoneme's dominance over time (eq. 2).
@@ -54,6 +60,8 @@ double dominance_at(const DominanceShape& d, double t_s);
 
 // The axes named "xz" or "xyz".
 std::optional<NormAxes> parse_norm_axes(std::string_view name);
+// The scope named "phoneme" or "sensor".
+std::optional<Eq1Scope> parse_eq1_scope(std::string_view name);
 
 // Eq. 1: the paper's amplitudes from the displacement norms |R_p| of a text's phonemes:
 // (max|R| - |R_p|) / max|R|, and 1.0 for the phoneme(s) whose norm is the maximum (and for all when every

@@ -51,15 +51,26 @@ std::expected<void, SynthesisError> check(const Timeline& timeline, const Synthe
 
 std::vector<Gesture> paper_gestures(const Timeline& timeline, const std::vector<const PhonemeTarget*>& targets,
                                     const CoarticulationParams& params) {
-  std::vector<double> norms;
-  for (const PhonemeTarget* t : targets) norms.push_back(eq1_norm(t->displacement_mm, params.eq1_axes));
-  const std::vector<double> alpha = paper_amplitudes(norms);  // eq. 1
+  // Eq. 1's amplitudes: per sensor s, alpha[s][p]; with one scope per phoneme every sensor shares them.
+  std::array<std::vector<double>, kSensorCount> alpha;
+  for (int s = 0; s < kSensorCount; ++s) {
+    if (params.eq1_scope == Eq1Scope::phoneme && s > 0) {
+      alpha[static_cast<std::size_t>(s)] = alpha[0];
+      continue;
+    }
+    std::vector<double> norms;
+    for (const PhonemeTarget* t : targets)
+      norms.push_back(params.eq1_scope == Eq1Scope::phoneme ? eq1_norm(t->displacement_mm, params.eq1_axes)
+                                                            : eq1_sensor_norm(t->displacement_mm, s, params.eq1_axes));
+    alpha[static_cast<std::size_t>(s)] = paper_amplitudes(norms);  // eq. 1
+  }
   std::vector<Gesture> gestures;
   for (std::size_t p = 0; p < targets.size(); ++p) {
     const TimedPhoneme& seg = timeline.phonemes[p];
     Gesture g;
     g.target_mm = targets[p]->displacement_mm;
-    g.dominance.fill(make_dominance(alpha[p], seg.start_s, seg.key_s, seg.end_s, params));  // eqs. 2–3
+    for (int s = 0; s < kSensorCount; ++s)
+      g.dominance[s] = make_dominance(alpha[static_cast<std::size_t>(s)][p], seg.start_s, seg.key_s, seg.end_s, params);  // eqs. 2–3
     gestures.push_back(g);
   }
   return gestures;
@@ -175,6 +186,11 @@ std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline,
 double eq1_norm(const Pose& displacement_mm, NormAxes axes) {
   if (axes == NormAxes::xyz) return displacement_mm.norm();
   return std::sqrt(displacement_mm.col(0).squaredNorm() + displacement_mm.col(2).squaredNorm());
+}
+
+double eq1_sensor_norm(const Pose& displacement_mm, int sensor, NormAxes axes) {
+  if (axes == NormAxes::xyz) return displacement_mm.row(sensor).norm();
+  return std::hypot(displacement_mm(sensor, 0), displacement_mm(sensor, 2));
 }
 
 std::string_view to_string(Model m) {

@@ -55,6 +55,8 @@ std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline,
 
 // Eq. 1's |R_p| of a displacement: its Euclidean norm over the x and z columns of every sensor, or all three.
 double eq1_norm(const Pose& displacement_mm, NormAxes axes);
+// The same over one sensor's row (Eq1Scope::sensor).
+double eq1_sensor_norm(const Pose& displacement_mm, int sensor, NormAxes axes);
 
 // The model's name ("paper", "cm", "fitted") and back; nullopt-like failure as an empty expected.
 std::string_view to_string(Model m);

@@ -94,6 +94,12 @@ TEST(EmaCli, BadInputsExitTwoWithOneLine) {
   auto model = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--model", "lstm"});
   EXPECT_EQ(model.exit_code, 2);
   EXPECT_EQ(model.err, "fayin: --model: model 'lstm' is not one of paper, cm, fitted\n");
+  auto scope = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--eq1-scope", "axis"});
+  EXPECT_EQ(scope.exit_code, 2);
+  EXPECT_EQ(scope.err, "fayin: --eq1-scope: 'axis' is not one of phoneme, sensor\n");
+  auto protocol = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--protocol", "all"});
+  EXPECT_EQ(protocol.exit_code, 2);
+  EXPECT_EQ(protocol.err, "fayin: --protocol: 'all' is not one of held-out, in-sample\n");
 }
 
 TEST(EmaCli, HaskinsFittedReportsItsSplit) {

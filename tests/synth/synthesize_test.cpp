@@ -41,6 +41,35 @@ TEST(Synthesize, PaperTextsSynthesizeUnderBothModels) {
   }
 }
 
+// Eq. 1 per sensor: a sensor's amplitudes come from its own displacements. With targets that move one sensor
+// only, that sensor's trajectory is the same in both scopes (its norms are the phonemes' norms); with two
+// sensors moving in different proportions, the scopes differ.
+TEST(Synthesize, Eq1PerSensorTakesEachSensorsAmplitudesFromItsOwnDisplacement) {
+  Speaker s;
+  const int tip = static_cast<int>(Sensor::tongue_tip);
+  const int lip = static_cast<int>(Sensor::lower_lip);
+  s.targets["a"].displacement_mm(tip, 2) = 8.0;
+  s.targets["b"].displacement_mm(tip, 2) = 2.0;
+  Timeline t;
+  t.phonemes = {{"a", 0.1, 0.3, 0.2, 0}, {"b", 0.3, 0.5, 0.4, 1}, {"a", 0.5, 0.7, 0.6, 2}};
+  t.duration_s = 0.8;
+  CoarticulationParams per_sensor;
+  per_sensor.eq1_scope = Eq1Scope::sensor;
+  auto one = synthesize(t, s, {Model::paper, 100.0, {}});
+  auto each = synthesize(t, s, {Model::paper, 100.0, per_sensor});
+  ASSERT_TRUE(one && each);
+  for (std::size_t f = 0; f < one->frame_count(); ++f)
+    EXPECT_NEAR(one->displacement_mm[f](tip, 2), each->displacement_mm[f](tip, 2), 1e-12);
+  s.targets["b"].displacement_mm(lip, 2) = -6.0;  // b now moves the lip most, the tip least
+  auto one_lip = synthesize(t, s, {Model::paper, 100.0, {}});
+  auto each_lip = synthesize(t, s, {Model::paper, 100.0, per_sensor});
+  ASSERT_TRUE(one_lip && each_lip);
+  double differ = 0;
+  for (std::size_t f = 0; f < one_lip->frame_count(); ++f)
+    differ = std::max(differ, std::abs(one_lip->displacement_mm[f](tip, 2) - each_lip->displacement_mm[f](tip, 2)));
+  EXPECT_GT(differ, 0.1) << "b's tip amplitude is 0.75 per sensor, 0.21 per phoneme";
+}
+
 // Largest frame-to-frame change of any coordinate, mm.
 double max_step(const Trajectories& traj) {
   double step = 0;
