@@ -9,7 +9,8 @@ import { EpgGrid } from './ui/epg_grid.js';
 import { Pair, fillPairSelect } from './pair.js';
 import { distinguishingArticulator } from './articulator.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
-import { renderDecomposition, toneMarked } from './ui/decomposition.js';
+import { readingSummary, renderDecomposition, toneMarked } from './ui/decomposition.js';
+import { keepHeadsFitted } from './ui/fit_heads.js';
 import { createTimeline } from './ui/timeline.js';
 import { createTrajectoriesPanel } from './ui/trajectories.js';
 import { fetchLibrary } from './ui/library.js';
@@ -41,6 +42,7 @@ const app = {
   library: null,
   partSettings: new Map(), // part → {visible, opacity}, applied to every player
   rightReady: null, // the promise of the pair's right-hand player, made once
+  refit: () => {}, // sizes the heads to the viewport again (ui/fit_heads.js), once the stage exists
 };
 
 init().catch((err) => showMessage(t('app.headFailed', { detail: err.message })));
@@ -62,6 +64,8 @@ async function init() {
   renderSessionBar(document.getElementById('session-bar'), session);
   document.getElementById('children-link').hidden = !['admin', 'teacher'].includes(session.user.role);
   wireControls();
+  app.refit = keepHeadsFitted(ui.stage, document.querySelector('.transport'),
+                              [ui.textForm, ui.pairPanel, ui.message, ...document.querySelectorAll('.head-top')]);
   const left = await Player.create(document.getElementById('views-a'), kHeadOptions);
   new EpgGrid(document.getElementById('epg-a')).follow(left);
   app.heads.push(headOf(left, 'a'));
@@ -76,6 +80,7 @@ function headOf(player, suffix) {
     player,
     label: document.getElementById(`label-${suffix}`),
     decomposition: document.getElementById(`decomposition-${suffix}`),
+    reading: document.getElementById(`reading-summary-${suffix}`),
     timelineEl: document.getElementById(`timeline-${suffix}`),
     timeline: null,
     texts: null,
@@ -212,6 +217,7 @@ async function loadHead(i, text) {
   head.text = text;
   head.texts = texts;
   renderDecomposition(head.decomposition, texts || { syllables: clip.syllables });
+  head.reading.textContent = readingSummary(texts || { syllables: clip.syllables });
   renderLabel(head);
   head.timeline?.dispose();
   head.timeline = createTimeline(head.timelineEl, clip, (frame) => seekFromTimeline(i, frame));
@@ -221,6 +227,7 @@ async function loadHead(i, text) {
   }
   updateScrubber();
   updatePlayButton();
+  app.refit();
   return clip;
 }
 
@@ -503,6 +510,7 @@ async function setPairMode(on, pairId = null) {
   ui.pairToggle.setAttribute('aria-pressed', String(on));
   ui.pairPanel.hidden = !on;
   ui.headB.hidden = !on;
+  app.refit();
   if (!on) {
     if (app.pair) setExaggeration(1);
     app.pair?.stop();

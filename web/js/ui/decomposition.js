@@ -4,6 +4,7 @@
 
 import { registerStrings, applyI18n } from './i18n.js';
 import * as strings from '../strings/decomposition.js';
+import { phonemeLabel } from './phoneme_label.js';
 
 registerStrings(strings);
 
@@ -52,7 +53,7 @@ const kRows = [
   { key: 'decomp.initial', cell: initialCell },
   { key: 'decomp.final', cell: (s) => s.final },
   { key: 'decomp.tone', cell: toneCell },
-  { key: 'decomp.phonemes', cell: (s) => s.phonemes.join(' ') },
+  { key: 'decomp.phonemes', cell: (s) => s.phonemes.map(phonemeLabel).join(' ') },
 ];
 
 // Replaces el's content with the table. textsJson is {syllables:[{source, pinyin, initial, final, tone,
@@ -73,6 +74,13 @@ export function renderDecomposition(el, textsJson) {
   table.append(body);
   el.append(table);
   applyI18n(el);
+}
+
+// The reading in one line, for a summary the table opens from: 'zh + -i[ʅ] 1 · d + ao 4' (a dash for no initial).
+export function readingSummary(textsJson) {
+  return (textsJson?.syllables || [])
+    .map((s) => `${s.initial || '—'} + ${s.final} ${s.tone}`)
+    .join(' · ');
 }
 
 // The typed text heads each column: it is what the reader recognises the syllable by.

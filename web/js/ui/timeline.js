@@ -4,6 +4,7 @@
 
 import { registerStrings, t, onLangChange } from './i18n.js';
 import * as strings from '../strings/timeline.js';
+import { phonemeLabel } from './phoneme_label.js';
 
 registerStrings(strings);
 
@@ -95,14 +96,16 @@ function segmentButton(segment, index, clip) {
   }
   const text = document.createElement('span');
   text.className = 'fy-timeline-seg-text';
-  text.textContent = segment.phoneme;
+  text.textContent = phonemeLabel(segment.phoneme);
   button.append(text);
-  button.title = `${segment.phoneme} ${Math.round(segment.start_ms)}–${Math.round(segment.end_ms)} ms`;
+  // The internal id in the tooltip only, where it differs from what is shown.
+  const id = phonemeLabel(segment.phoneme) === segment.phoneme ? '' : ` (${segment.phoneme})`;
+  button.title = `${phonemeLabel(segment.phoneme)}${id} ${Math.round(segment.start_ms)}–${Math.round(segment.end_ms)} ms`;
   return button;
 }
 
 function segmentLabel(segment) {
-  const vars = { phoneme: segment.phoneme, start: Math.round(segment.start_ms), end: Math.round(segment.end_ms) };
+  const vars = { phoneme: phonemeLabel(segment.phoneme), start: Math.round(segment.start_ms), end: Math.round(segment.end_ms) };
   return t(segment.phoneme === kSilence ? 'timeline.silence' : 'timeline.segment', vars);
 }
 
