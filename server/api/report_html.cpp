@@ -13,6 +13,7 @@
 
 #include "api/base64.hpp"
 #include "report/svg.hpp"
+#include "text/tone_marks.hpp"
 
 namespace fayin::api {
 namespace {
@@ -25,7 +26,10 @@ std::string bi(std::string_view zh, std::string_view en) {
 }
 
 // Tone-numbered pinyin from the store, marked as such for screen readers and fonts.
-std::string pinyin(std::string_view text) { return fmt::format(R"(<span lang="zh-Latn-pinyin">{}</span>)", esc(text)); }
+// A stored tone-numbered text as a person reads it: tone marks, a library word's Hanzi first (text/tone_marks.hpp).
+std::string pinyin(std::string_view text) {
+  return fmt::format(R"(<span lang="zh-Latn-pinyin">{}</span>)", esc(text::readable_text(text)));
+}
 
 std::string percent(double fraction) { return fmt::format("{:.0f} %", fraction * 100.0); }
 
@@ -149,7 +153,6 @@ std::string details_section(const records::ChildData& d, const std::string& prin
   out += fmt::format("<dt>{}</dt><dd class=\"pseudonym\">{}</dd>", bi("化名", "Pseudonym"), esc(c.pseudonym));
   out += fmt::format("<dt>{}</dt><dd>{}</dd>", bi("出生年份", "Birth year"), c.birth_year);
   out += fmt::format("<dt>{}</dt><dd>{}</dd>", bi("听力", "Hearing"), hearing_label(c.hearing));
-  out += fmt::format("<dt>{}</dt><dd>{}</dd>", bi("设备登录名", "Device sign-in name"), esc(c.login_name));
   out += fmt::format("<dt>{}</dt><dd>{}, {}</dd>", bi("同意", "Consent"), consent_label(c.consent.given_by), esc(c.consent.date));
   out += fmt::format("<dt>{}</dt><dd class=\"notes\">{}</dd>", bi("备注", "Notes"), c.notes.empty() ? "–" : esc(c.notes));
   out += fmt::format("<dt>{}</dt><dd>{}</dd>", bi("时期", "Period"), period);
@@ -247,7 +250,7 @@ std::string drill_sheets(const ProgressReport& r, const records::Drill& drill, c
     const auto it = r.sheets.find({drill.id, g});
     if (it != r.sheets.end() && !it->second.png.empty()) {
       out += fmt::format(R"(<figure><img class="sheet" src="data:image/png;base64,{}" alt="{}"><figcaption>{}{}</figcaption></figure>)",
-                         base64(it->second.png), esc(groups[g]), number, pinyin(groups[g]));
+                         base64(it->second.png), esc(text::tone_marked_text(groups[g])), number, pinyin(groups[g]));
       continue;
     }
     const std::string which = groups.size() > 1 ? " " + number + pinyin(groups[g]) : "";

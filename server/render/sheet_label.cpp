@@ -1,46 +1,13 @@
 #include "render/sheet_label.hpp"
 
 #include <fmt/format.h>
-#include <array>
-#include <optional>
 
 #include "text/pinyin.hpp"
+#include "text/tone_marks.hpp"
 #include "text/utf8.hpp"
 
 namespace fayin::render {
 namespace {
-
-constexpr char32_t kUmlautU = U'ü';
-
-// The vowel with tones 1-4, or nothing for a letter that takes no precomposed mark.
-std::optional<char32_t> marked(char32_t vowel, int tone) {
-  static constexpr std::array<std::pair<char32_t, std::array<char32_t, 4>>, 6> kMarks = {{
-      {U'a', {U'ā', U'á', U'ǎ', U'à'}},
-      {U'e', {U'ē', U'é', U'ě', U'è'}},
-      {U'i', {U'ī', U'í', U'ǐ', U'ì'}},
-      {U'o', {U'ō', U'ó', U'ǒ', U'ò'}},
-      {U'u', {U'ū', U'ú', U'ǔ', U'ù'}},
-      {kUmlautU, {U'ǖ', U'ǘ', U'ǚ', U'ǜ'}},
-  }};
-  for (const auto& [base, tones] : kMarks)
-    if (base == vowel) return tones[static_cast<std::size_t>(tone - 1)];
-  return std::nullopt;
-}
-
-bool is_vowel(char32_t c) { return c == U'a' || c == U'e' || c == U'i' || c == U'o' || c == U'u' || c == kUmlautU || c == U'ê'; }
-
-// The index of the vowel that carries the tone mark, or -1.
-int mark_position(const std::u32string& s) {
-  for (char32_t first : {U'a', U'e', U'ê'})
-    if (const auto at = s.find(first); at != std::u32string::npos) return static_cast<int>(at);
-  if (const auto at = s.find(U"ou"); at != std::u32string::npos) return static_cast<int>(at);
-  for (int i = static_cast<int>(s.size()) - 1; i >= 0; --i)
-    if (is_vowel(s[static_cast<std::size_t>(i)])) return i;
-  return -1;
-}
-
-// Combining marks for ê, which has no precomposed tone-marked forms but ế and ề.
-constexpr std::array<char32_t, 4> kCombiningTones = {U'\u0304', U'\u0301', U'\u030C', U'\u0300'};
 
 bool written_in_hanzi(std::string_view source) {
   const auto code_points = text::decode_utf8(source);
@@ -52,40 +19,12 @@ bool written_in_hanzi(std::string_view source) {
 
 }  // namespace
 
-std::string tone_marked_pinyin(std::string_view numbered) {
-  int tone = 5;
-  if (!numbered.empty() && numbered.back() >= '0' && numbered.back() <= '5') {
-    tone = numbered.back() == '0' ? 5 : numbered.back() - '0';
-    numbered.remove_suffix(1);
-  }
-  const auto code_points = text::decode_utf8(numbered);
-  if (!code_points) return std::string(numbered);
-  std::u32string letters;
-  for (const text::CodePoint& c : *code_points) letters.push_back(c.value == U'v' ? kUmlautU : c.value);
-  const int at = tone == 5 ? -1 : mark_position(letters);
-  std::string out;
-  for (std::size_t i = 0; i < letters.size(); ++i) {
-    const char32_t c = letters[i];
-    if (static_cast<int>(i) != at) {
-      text::append_utf8(c, out);
-      continue;
-    }
-    if (const auto m = marked(c, tone)) {
-      text::append_utf8(*m, out);
-      continue;
-    }
-    text::append_utf8(c, out);
-    text::append_utf8(kCombiningTones[static_cast<std::size_t>(tone - 1)], out);
-  }
-  return out;
-}
-
 std::string sheet_label(const stream::Clip& clip, std::size_t segment) {
   const synth::TimedPhoneme& p = clip.timeline.phonemes.at(segment);
   std::string syllable;
   if (p.syllable >= 0 && static_cast<std::size_t>(p.syllable) < clip.syllables.size()) {
     const text::Syllable& s = clip.syllables[static_cast<std::size_t>(p.syllable)];
-    syllable = tone_marked_pinyin(s.pinyin);
+    syllable = text::tone_marked_pinyin(s.pinyin);
     if (written_in_hanzi(s.source)) syllable = s.source + " " + syllable;
   }
   if (syllable.empty()) return fmt::format("{} · {:.2f} s", p.phoneme, p.key_s);

@@ -13,9 +13,4 @@ namespace fayin::render {
 // (a recording's segment) the phoneme and the time: "zh · 0.15 s".
 std::string sheet_label(const stream::Clip& clip, std::size_t segment);
 
-// Tone-numbered pinyin as fayin normalizes it (text::Syllable::pinyin: "zhi1", "lv4", "ma5") with its tone
-// mark where pinyin puts it (on a or e, else on the o of ou, else on the last vowel) and v written ü: "zhī", "lǜ",
-// "ma", "xiū", "guì". Text without a tone digit is tone 5 (no mark).
-std::string tone_marked_pinyin(std::string_view numbered);
-
 }  // namespace fayin::render

@@ -47,7 +47,8 @@ std::vector<std::vector<std::string>> caption_texts(const std::string& html) {
 // A drill of ten distinct texts among pairs and repeats: ba1 pa1 ma1 fa1 | da1 ta1 na1 la1 | ga1 ka1.
 const std::vector<records::DrillItem> kTenTexts = {{"ba1", "pa1", 2}, {"ma1", "", 1},    {"ba1", "", 1}, {"fa1", "da1", 1}, {"ta1", "", 1},
                                                    {"na1", "la1", 1}, {"pa1", "ma1", 1}, {"ga1", "", 1}, {"ka1", "ba1", 1}};
-const std::vector<std::string> kTen = {"ba1", "pa1", "ma1", "fa1", "da1", "ta1", "na1", "la1", "ga1", "ka1"};
+// As the report writes them: tone-marked.
+const std::vector<std::string> kTen = {"bā", "pā", "mā", "fā", "dā", "tā", "nā", "lā", "gā", "kā"};
 
 ProgressReport report_of(std::vector<records::Drill> drills) {
   ProgressReport r;
@@ -105,7 +106,7 @@ TEST(ReportHtml, ADrillOfTenTextsHasThreeCaptionedSheetsCoveringEveryText) {
   for (const std::vector<std::string>& c : caps) shown.insert(shown.end(), c.begin(), c.end());
   EXPECT_EQ(shown, kTen) << "every text in one caption, in the drill's order";
   EXPECT_NE(html.find("<figcaption>1 / 3 · <span"), std::string::npos);
-  EXPECT_NE(html.find(R"(<figcaption>3 / 3 · <span lang="zh-Latn-pinyin">ga1 ka1</span></figcaption>)"), std::string::npos);
+  EXPECT_NE(html.find(R"(<figcaption>3 / 3 · <span lang="zh-Latn-pinyin">gā kā</span></figcaption>)"), std::string::npos);
   EXPECT_NE(html.find(R"(<article class="drill sheets">)"), std::string::npos);
   // Several sheets may split across pages, but never inside one.
   EXPECT_NE(html.find("article.drill.sheets { break-inside: auto; }"), std::string::npos);
@@ -119,10 +120,10 @@ TEST(ReportHtml, ASheetWithoutPictureNamesItsTextsAndWhy) {
   r.sheets[{7, 1}] = {"", "render queue full"};
   const std::string html = progress_report_html(r);
   EXPECT_EQ(count(html, "<img class=\"sheet\""), 1u);
-  EXPECT_NE(html.find(R"(No picture</span> 2 / 3 · <span lang="zh-Latn-pinyin">da1 ta1 na1 la1</span> (render queue full)</p>)"),
+  EXPECT_NE(html.find(R"(No picture</span> 2 / 3 · <span lang="zh-Latn-pinyin">dā tā nā lā</span> (render queue full)</p>)"),
             std::string::npos)
       << html;
-  EXPECT_NE(html.find(R"(No picture</span> 3 / 3 · <span lang="zh-Latn-pinyin">ga1 ka1</span> (not drawn)</p>)"), std::string::npos);
+  EXPECT_NE(html.find(R"(No picture</span> 3 / 3 · <span lang="zh-Latn-pinyin">gā kā</span> (not drawn)</p>)"), std::string::npos);
 }
 
 TEST(ReportHtml, ADrillOfFourTextsReadsAsOneSheetDid) {
@@ -131,10 +132,20 @@ TEST(ReportHtml, ADrillOfFourTextsReadsAsOneSheetDid) {
   r.sheets[{4, 0}] = {"", "only the first 8 drills of a report get a picture"};
   const std::string html = progress_report_html(r);
   EXPECT_NE(html.find(R"(<article class="drill"><h3>drill 3</h3>)"), std::string::npos);
-  EXPECT_NE(html.find(R"(alt="zhi1 zi1 shi4"><figcaption><span lang="zh-Latn-pinyin">zhi1 zi1 shi4</span></figcaption></figure>)"),
+  EXPECT_NE(html.find(R"(alt="zhī zī shì"><figcaption><span lang="zh-Latn-pinyin">zhī zī shì</span></figcaption></figure>)"),
             std::string::npos);
   EXPECT_NE(html.find(R"(No picture</span> (only the first 8 drills of a report get a picture)</p>)"), std::string::npos);
   EXPECT_EQ(html.find(" / 1 · "), std::string::npos);
+}
+
+TEST(ReportHtml, TextsReadWithToneMarksAndALibraryWordsHanziAndNoDeviceSignIn) {
+  ProgressReport r = report_of({drill_of(5, {{"lao3 shi1", "", 1}, {"zhi1", "zi1", 1}})});
+  r.data.child.login_name = "tablet-7";
+  const std::string html = progress_report_html(r);
+  EXPECT_NE(html.find(R"(<li><span lang="zh-Latn-pinyin">老师 lǎo shī</span>)"), std::string::npos) << html;
+  EXPECT_NE(html.find(R"(<span lang="zh-Latn-pinyin">zhī</span> / <span lang="zh-Latn-pinyin">zī</span>)"), std::string::npos);
+  EXPECT_EQ(html.find("zhi1"), std::string::npos);
+  EXPECT_EQ(html.find("tablet-7"), std::string::npos) << "the report is printed: no sign-in name on paper";
 }
 
 }  // namespace

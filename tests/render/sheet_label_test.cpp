@@ -1,6 +1,6 @@
-// The contact sheet's labels: the text of each column (tone-marked pinyin, the phoneme, the key time), the font
-// that draws it (FreeType, WenQuanYi Micro Hei), the sheet's label strip and its panels (mid by default), and the
-// list of panel views a sheet takes. A machine without the font draws the sheet without labels.
+// The contact sheet's labels: the text of each column (tone-marked pinyin, tests/text/tone_marks_test.cpp; the phoneme, the key time), the
+// font that draws it (FreeType, WenQuanYi Micro Hei), the sheet's label strip and its panels (mid by default), and the list of panel views
+// a sheet takes. A machine without the font draws the sheet without labels.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
@@ -21,15 +21,6 @@ namespace {
 using testing::count_foreground;
 using testing::make_clip;
 using testing::renderer;
-
-TEST(RenderSheetLabel, ToneMarksGoWherePinyinPutsThem) {
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {"zhi1", "zhī"}, {"zi1", "zī"},   {"shi4", "shì"},   {"lv4", "lǜ"},   {"nve4", "nüè"},
-      {"xiu1", "xiū"}, {"gui4", "guì"}, {"zhou1", "zhōu"}, {"hao3", "hǎo"}, {"xue2", "xué"},
-      {"er2", "ér"},   {"ma5", "ma"},   {"ma0", "ma"},     {"lv", "lü"},    {"a1", "ā"},
-  };
-  for (const auto& [numbered, marked] : cases) EXPECT_EQ(tone_marked_pinyin(numbered), marked) << numbered;
-}
 
 TEST(RenderSheetLabel, NamesTheSyllableThePhonemeAndTheKeyTime) {
   auto pinyin = make_clip("zhī");

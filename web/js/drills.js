@@ -59,10 +59,11 @@ function emptyDraft() {
   return { id: null, name: '', source: 'hand', items: [] };
 }
 
-// A drill item as the editor holds it: `pair` says whether it has a second text (which may still be empty).
+// A drill item as the editor holds it: `pair` says whether it has a second text (which may still be empty). The
+// server keeps texts tone-numbered ("zhi1"); the editor shows them with tone marks, which the server reads alike.
 function editable(item, fromLibrary) {
-  return { text: item.text, pair_with: item.pair_with || '', pair: Boolean(item.pair_with), repetitions: item.repetitions || 1,
-           fromLibrary };
+  return { text: markedText(item.text), pair_with: item.pair_with ? markedText(item.pair_with) : '', pair: Boolean(item.pair_with),
+           repetitions: item.repetitions || 1, fromLibrary };
 }
 
 // ---- list ----

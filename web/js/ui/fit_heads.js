@@ -2,8 +2,9 @@
 // 1366×768, a tablet at 768×1024, one head or a pair). app.css lays a head out from one number, --view-h (the
 // midsagittal view's height), in one of three arrangements: "beside" (front over side to the right of the
 // midsagittal view), "below" (front and side under it), with the palate grid at the right of either, or "stacked"
-// (as below, the palate grid in a row above the views). This picks the arrangement that gives the larger views and the largest --view-h that fits both the
-// head's width and the height left between the top of the page and the viewport's bottom.
+// (as below, the palate grid in a row above the views). This picks the arrangement that gives the larger views
+// and the largest --view-h that fits both the head's width and the height left between the top of the page and
+// the viewport's bottom.
 
 const kMinViewPx = 180; // smaller than this a view teaches nothing: the page scrolls instead
 const kMaxViewPx = 900;

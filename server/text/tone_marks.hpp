@@ -1,0 +1,22 @@
+#pragma once
+// Tone-numbered pinyin, as the store keeps it ("zhi1 dao4"), written as a person reads it: with tone marks, and
+// with the Hanzi of a common word of the library (text/library.hpp) when the text is one ("老师 lǎo shī").
+// Machine formats (CSV, JSON) keep the numbers; pages, reports and contact sheets show these.
+#include <string>
+#include <string_view>
+
+namespace fayin::text {
+
+// One syllable as fayin normalizes it (text::Syllable::pinyin: "zhi1", "lv4", "ma5") with its tone mark where
+// pinyin puts it (on a or e, else on the o of ou, else on the last vowel) and v written ü: "zhī", "lǜ", "ma",
+// "xiū", "guì". Text without a tone digit is tone 5 (no mark).
+std::string tone_marked_pinyin(std::string_view numbered);
+
+// Every space-separated syllable of a stored text tone-marked: "zhi1 dao4" → "zhī dào".
+std::string tone_marked_text(std::string_view numbered);
+
+// tone_marked_text, after the Hanzi of the library's common word whose pinyin it is: "lao3 shi1" → "老师 lǎo
+// shī"; "zhi1" → "zhī".
+std::string readable_text(std::string_view numbered);
+
+}  // namespace fayin::text

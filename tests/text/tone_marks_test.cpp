@@ -1,0 +1,43 @@
+// Stored tone-numbered texts as people read them: marks where pinyin puts them, the Hanzi of a library word.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "text/front_end.hpp"
+#include "text/library.hpp"
+#include "text/tone_marks.hpp"
+
+namespace fayin::text {
+namespace {
+
+TEST(ToneMarks, ToneMarksGoWherePinyinPutsThem) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"zhi1", "zhī"}, {"zi1", "zī"},   {"shi4", "shì"},   {"lv4", "lǜ"},   {"nve4", "nüè"},
+      {"xiu1", "xiū"}, {"gui4", "guì"}, {"zhou1", "zhōu"}, {"hao3", "hǎo"}, {"xue2", "xué"},
+      {"er2", "ér"},   {"ma5", "ma"},   {"ma0", "ma"},     {"lv", "lü"},    {"a1", "ā"},
+  };
+  for (const auto& [numbered, marked] : cases) EXPECT_EQ(tone_marked_pinyin(numbered), marked) << numbered;
+}
+
+TEST(ToneMarks, MarksEverySyllableOfAText) {
+  EXPECT_EQ(tone_marked_text("zhi1 dao4"), "zhī dào");
+  EXPECT_EQ(tone_marked_text("zi1"), "zī");
+  EXPECT_EQ(tone_marked_text(""), "");
+}
+
+TEST(ToneMarks, ReadableTextPutsTheHanziOfEveryLibraryWordFirst) {
+  ASSERT_FALSE(common_words().empty());
+  for (const CommonWord& w : common_words()) {
+    // The library writes its words with marks; the store keeps them numbered, and the marks come back.
+    const auto syllables = parse_text(w.text);
+    ASSERT_TRUE(syllables) << w.text;
+    EXPECT_EQ(readable_text(to_tone_numbered(*syllables)), std::string(w.hanzi) + " " + std::string(w.text)) << w.text;
+  }
+  EXPECT_EQ(readable_text("lao3 shi1"), "老师 lǎo shī");
+  EXPECT_EQ(readable_text("zhi1"), "zhī");
+}
+
+}  // namespace
+}  // namespace fayin::text
