@@ -184,12 +184,16 @@ class AuthHandlers {
       const auto it = req.query.find(key);
       return it == req.query.end() || parse_integer(it->second, value);
     };
-    if (!integer("limit", limit) || !integer("before", before))
-      return respond(http::error_response(400, "bad_query", "limit and before: integers are expected"));
-    if (limit < 1 || limit > auth::kMaxAuditPage || before < 0)
-      return respond(http::error_response(400, "bad_query", fmt::format("limit: 1-{}; before: an entry id >= 0", auth::kMaxAuditPage)));
+    auth::AuditFilter filter;
+    if (!integer("limit", limit) || !integer("before", before) || !integer("actor", filter.actor_user_id) ||
+        !integer("from", filter.from_s) || !integer("to", filter.to_s))
+      return respond(http::error_response(400, "bad_query", "limit, before, actor, from and to: integers are expected"));
+    if (limit < 1 || limit > auth::kMaxAuditPage || before < 0 || filter.actor_user_id < -1 || filter.from_s < 0 || filter.to_s < 0)
+      return respond(http::error_response(
+          400, "bad_query", fmt::format("limit: 1-{}; before, actor, from, to: >= 0 (actor -1: anyone)", auth::kMaxAuditPage)));
+    if (const auto it = req.query.find("action"); it != req.query.end()) filter.action = it->second;
     std::lock_guard lock(s_.db_mutex);
-    auto entries = auth::AuditLog(s_.db).list(limit, before);
+    auto entries = auth::AuditLog(s_.db).list(limit, before, filter);
     if (!entries) return respond(auth_error(entries.error()));
     respond(private_json(200, {{"entries", *entries}}));
   }

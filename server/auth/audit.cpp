@@ -38,15 +38,22 @@ std::expected<std::int64_t, AuthError> AuditLog::append(const AuditEvent& event,
   return id;
 }
 
-std::expected<std::vector<AuditEntry>, AuthError> AuditLog::list(int limit, std::int64_t before_id) {
+std::expected<std::vector<AuditEntry>, AuthError> AuditLog::list(int limit, std::int64_t before_id, const AuditFilter& filter) {
   if (limit < 1 || limit > kMaxAuditPage)
     return std::unexpected(
         AuthError{AuthError::Kind::bad_input, "audit: limit " + std::to_string(limit) + ": must be 1-" + std::to_string(kMaxAuditPage)});
   auto stmt = db_.prepare(
       "SELECT id, at_s, actor_user_id, action, object_kind, object_id, address FROM audit_log"
-      " WHERE id < ?1 ORDER BY id DESC LIMIT ?2");
+      " WHERE id < ?1 AND (?3 < 0 OR actor_user_id = ?3) AND (?4 = '' OR action = ?4) AND at_s >= ?5 AND at_s < ?6"
+      " ORDER BY id DESC LIMIT ?2");
   if (!stmt) return std::unexpected(detail::store_failure(stmt.error()));
-  stmt->bind(1, before_id > 0 ? before_id : std::numeric_limits<std::int64_t>::max()).bind(2, limit);
+  constexpr std::int64_t kNoEnd = std::numeric_limits<std::int64_t>::max();
+  stmt->bind(1, before_id > 0 ? before_id : kNoEnd)
+      .bind(2, limit)
+      .bind(3, filter.actor_user_id)
+      .bind(4, filter.action)
+      .bind(5, filter.from_s)
+      .bind(6, filter.to_s > 0 ? filter.to_s : kNoEnd);
   std::vector<AuditEntry> entries;
   while (true) {
     auto row = stmt->step();

@@ -42,6 +42,14 @@ struct AuditEntry {
   std::string address;
 };
 
+// Which entries list() returns; every field's default lets every entry through.
+struct AuditFilter {
+  std::int64_t actor_user_id = -1;  // -1: anyone; 0: the system
+  std::string action;               // "": any action
+  std::int64_t from_s = 0;          // at_s >= from_s
+  std::int64_t to_s = 0;            // at_s < to_s; 0: no end
+};
+
 class AuditLog {
  public:
   explicit AuditLog(store::Database& db) : db_(db) {}
@@ -49,9 +57,9 @@ class AuditLog {
   // Appends event at now_s; its id. bad_input for an action or object kind outside the vocabulary's syntax.
   std::expected<std::int64_t, AuthError> append(const AuditEvent& event, std::int64_t now_s);
 
-  // Up to limit (1-kMaxAuditPage) entries with id < before_id (0: from the newest), newest first; pass the
-  // last entry's id as before_id for the next page.
-  std::expected<std::vector<AuditEntry>, AuthError> list(int limit, std::int64_t before_id = 0);
+  // Up to limit (1-kMaxAuditPage) entries with id < before_id (0: from the newest) that pass filter, newest
+  // first; pass the last entry's id as before_id for the next page.
+  std::expected<std::vector<AuditEntry>, AuthError> list(int limit, std::int64_t before_id = 0, const AuditFilter& filter = {});
 
  private:
   store::Database& db_;

@@ -30,6 +30,26 @@ TEST_F(AuthTest, AuditEntriesAreListedNewestFirstInPages) {
   EXPECT_EQ(audit().list(kMaxAuditPage + 1).error().kind, AuthError::Kind::bad_input);
 }
 
+TEST_F(AuthTest, AuditEntriesAreFilteredByActorActionAndTime) {
+  ASSERT_TRUE(audit().append({7, "read", "child", 1, ""}, kT0).has_value());
+  ASSERT_TRUE(audit().append({8, "read", "child", 2, ""}, kT0 + 10).has_value());
+  ASSERT_TRUE(audit().append({7, "login", "session", 3, ""}, kT0 + 20).has_value());
+  ASSERT_TRUE(audit().append({0, "login_failed", "session", 0, ""}, kT0 + 30).has_value());
+  const auto ids = [&](const AuditFilter& f) {
+    std::vector<std::int64_t> out;
+    const auto entries = audit().list(10, 0, f);
+    for (const AuditEntry& e : entries.value()) out.push_back(e.object_id);
+    return out;
+  };
+  using Ids = std::vector<std::int64_t>;
+  EXPECT_EQ(ids({}), (Ids{0, 3, 2, 1}));
+  EXPECT_EQ(ids({7, "", 0, 0}), (Ids{3, 1}));
+  EXPECT_EQ(ids({0, "", 0, 0}), (Ids{0}));
+  EXPECT_EQ(ids({-1, "read", 0, 0}), (Ids{2, 1}));
+  EXPECT_EQ(ids({7, "read", 0, 0}), (Ids{1}));
+  EXPECT_EQ(ids({-1, "", kT0 + 10, kT0 + 30}), (Ids{3, 2})) << "from inclusive, to exclusive";
+}
+
 TEST_F(AuthTest, AuditRowsCannotBeUpdated) {
   ASSERT_TRUE(audit().append({7, "update", "record", 42, ""}, kT0).has_value());
   auto changed = db().exec("UPDATE audit_log SET actor_user_id = 8");

@@ -221,7 +221,7 @@ TEST(RenderApi, ReportIsTheOwnTeachersEscapedWithPicturesAndAudited) {
   // Period, analysis, trend, assignment and print CSS.
   EXPECT_NE(html.find("2026-01-05 – 2026-01-20"), std::string::npos);
   EXPECT_NE(html.find("Confusable pairs"), std::string::npos);
-  EXPECT_NE(html.find(">zhi1</span> / <span lang=\"zh-Latn-pinyin\">zi1<"), std::string::npos) << "the pair zhi1 / zi1";
+  EXPECT_NE(html.find(">zhī</span> / <span lang=\"zh-Latn-pinyin\">zī<"), std::string::npos) << "the pair zhi1 / zi1, tone-marked";
   EXPECT_NE(html.find("Syllables heard wrong by initial, final and tone"), std::string::npos);
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_NE(html.find("<polyline class=\"series\" data-kind=\"all\""), std::string::npos);

@@ -57,6 +57,9 @@ test('an administrator from the command line signs in, replaces the one-time pas
   assert.equal(await page.getAttribute('#name', 'autocomplete'), 'username');
   assert.equal(await page.getAttribute('#password', 'autocomplete'), 'current-password');
   saveArtifact('accounts_signin_1280.png', await page.screenshot());
+  // Before a session the player would send the user back here: the header offers child mode, not the player.
+  assert.ok(await page.locator('.account-nav a[href="/child.html"]').isVisible());
+  assert.ok(await page.locator('#player-link').isHidden());
 
   await signIn(page, kAdmin, otp);
   await page.locator('#password-step').waitFor({ state: 'visible', timeout: kTimeout });
@@ -136,14 +139,8 @@ test('the admin adds a teacher, sees its one-time password once, disables and en
   assert.equal(await page.evaluate(() => document.activeElement.closest('tr')?.dataset.userName), kTeacher,
                'the focus stays on the row');
 
-  // The last enabled administrator cannot be disabled: the server's 409 detail is shown.
-  const before = await row(page, kAdmin).elementHandle();
-  await row(page, kAdmin).getByRole('button', { name: 'Disable boss' }).click();
-  // Once the table is redrawn (the old row gone, the focus on the new row's button), the refusal is on screen.
-  await page.waitForFunction((old) => !old.isConnected, before);
-  await page.waitForFunction(() => document.activeElement.closest('tr')?.dataset.userName === 'boss');
-  assert.match(await page.textContent('#users-message'), /user 'boss' is the last enabled admin/);
-  assert.ok(await page.locator('#users-message').isVisible());
+  // An administrator's own row offers no Disable (the server would refuse the last one with 409 anyway).
+  assert.equal(await row(page, kAdmin).getByRole('button').count(), 0, 'no button on the own row');
   assert.equal(await row(page, kAdmin).locator('[data-state]').getAttribute('data-state'), 'enabled');
   saveArtifact('accounts_admin_disabled_1280.png', await page.screenshot({ fullPage: true }));
 
@@ -177,6 +174,31 @@ test('the audit log lists the sign-in and the creations with names, newest first
   for (const action of ['change_password', 'disable', 'enable'])
     assert.ok(entries.some((e) => e.action === action && e.kind === 'user'), `${action} is audited`);
   assert.ok(await page.locator('#audit-older').isHidden(), 'everything fits on one page of 100');
+  // Actions read as words, the server's word in the tooltip.
+  assert.equal(login.cells[2], 'signed in');
+  assert.equal(await page.locator(`#audit-table tr[data-entry-id="${login.id}"] td:nth-child(3)`).getAttribute('title'), 'login');
+  // The filter asks the server (actor, action, from, to): the administrator's creations of today, then nothing
+  // before a day in the past.
+  const filtered = async () => {
+    await page.click('#audit-apply');
+    await page.waitForFunction(() => document.querySelector('#audit').getAttribute('aria-busy') === 'false');
+    return page.$$eval('#audit-table tbody tr[data-entry-id]', (rows) => rows.map((r) => r.dataset.action));
+  };
+  const adminId = await page.evaluate(() => window.fetch('/api/v1/session').then((r) => r.json()).then((j) => j.user.id));
+  await page.selectOption('#audit-actor', String(adminId));
+  await page.selectOption('#audit-action', 'create');
+  const today = await page.evaluate(() => { const d = new Date(); return `${d.getFullYear()}-${String(d.getMonth() + 1).padStart(2, '0')}-${String(d.getDate()).padStart(2, '0')}`; });
+  await page.fill('#audit-from', today);
+  await page.fill('#audit-to', today);
+  assert.deepEqual(await filtered(), ['create'], 'the admin created one user today');
+  await page.fill('#audit-from', '2001-01-01');
+  await page.fill('#audit-to', '2001-01-02');
+  assert.deepEqual(await filtered(), [], 'nothing in 2001');
+  await page.selectOption('#audit-actor', '');
+  await page.selectOption('#audit-action', '');
+  await page.fill('#audit-from', '');
+  await page.fill('#audit-to', '');
+  await filtered();
 
   // Pages of two: "older" appends the next page until the log ends; the union is the whole log.
   const small = await context.newPage();
@@ -205,7 +227,7 @@ test('the admin page reads at 768×1024 and in Chinese', async () => {
   await page.locator('.lang-toggle button[data-lang="zh"]').click();
   assert.equal(await page.textContent('#users-title'), '用户');
   assert.match(await page.textContent('#session-bar'), /已登录：boss（管理员）/);
-  assert.match(await page.textContent('#audit-table tbody'), /登录 login/);
+  assert.match(await page.textContent('#audit-table tbody'), /登录/);
   saveArtifact('accounts_admin_768_zh.png', await page.screenshot({ fullPage: true }));
   await english(page);
   await page.setViewportSize({ width: 1280, height: 800 });

@@ -65,3 +65,14 @@ for (const screen of kScreens) {
     });
   }
 }
+
+test("an administrator's player header links to every staff page, Administration among them", async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/`,
+                                                     { width: 1366, height: 768, signIn: { server: env.server, role: 'admin', name: 'boss' } });
+  await page.waitForSelector('#staff-nav a[href="/admin.html"]', { timeout: 30000 });
+  const links = await page.$$eval('#staff-nav a', (as) => as.map((a) => a.getAttribute('href')));
+  assert.ok(links.includes('/teacher.html') && links.includes('/child.html'), links.join(' '));
+  assert.equal(await page.getAttribute('#staff-nav a[href="/"]', 'aria-current'), 'page');
+  assert.deepEqual(problems, []);
+  await context.close();
+});

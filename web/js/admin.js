@@ -8,6 +8,7 @@ import './ui/markup.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest, describeError, goToSignIn, renderSessionBar, requireSession, roleName } from './ui/session.js';
 import { renderStaffNav, showEmptyRow } from './ui/staff.js';
+import { h } from './ui/h.js';
 import * as strings from './strings/admin.js';
 
 const kAuditPage = 100;
@@ -26,7 +27,13 @@ const ui = {
   otpCopied: $('otp-copied'), otpDone: $('otp-done'),
   audit: $('audit'), auditBody: document.querySelector('#audit-table tbody'), auditMessage: $('audit-message'),
   auditRefresh: $('audit-refresh'), auditOlder: $('audit-older'), auditEnd: $('audit-end'),
+  auditFilter: $('audit-filter'), auditActor: $('audit-actor'), auditAction: $('audit-action'), auditFrom: $('audit-from'),
+  auditTo: $('audit-to'),
 };
+
+// The actions the server writes (docs/accounts.md), in the order the filter offers them.
+const kAuditActions = ['login', 'logout', 'login_failed', 'create', 'read', 'update', 'change_password', 'disable', 'enable',
+  'delete', 'export', 'open', 'close', 'invite', 'revoke', 'join'];
 
 const state = {
   session: null,
@@ -59,11 +66,11 @@ function userName(id) {
   return state.users.find((u) => u.id === id)?.name ?? t('admin.unknownUser', { id });
 }
 
-// "创建 create" in Chinese, "create" in English: the server's word stays searchable.
+// "signed in" for login, "登录" in Chinese; a word the page does not know stays the server's.
 function word(group, value) {
   const key = `audit.${group}.${value}`;
   const text = t(key);
-  return text === key || text === value ? value : `${text} ${value}`;
+  return text === key ? value : text;
 }
 
 function cell(text, className) {
@@ -120,6 +127,7 @@ async function loadUsers() {
 }
 
 function renderUsers() {
+  renderAuditFilter();
   if (state.users.length) ui.usersBody.replaceChildren(...state.users.map(userRow));
   else showEmptyRow(ui.usersBody, t('admin.noUsers'));
 }
@@ -136,6 +144,11 @@ function userRow(user) {
   if (user.must_change_password && !user.disabled)
     status.append(Object.assign(document.createElement('span'), { className: 'account-hint account-block', textContent: t('admin.mustChange') }));
   const action = document.createElement('td');
+  // Administrators do not disable themselves (the server refuses the last one anyway): their own row has no button.
+  if (user.id === state.session.user.id) {
+    tr.append(name, cell(roleName(user.role)), cell(localDateTime(user.created_s), 'account-time'), status, action);
+    return tr;
+  }
   const button = document.createElement('button');
   button.type = 'button';
   button.className = 'account-toggle';
@@ -228,8 +241,32 @@ async function copyOtp() {
 
 // ---- audit log ----
 
+// The filter's query parameters (GET /api/v1/audit: actor, action, from, to); dates are local days, "to" inclusive.
+function auditFilterQuery(query) {
+  if (ui.auditActor.value !== '') query.set('actor', ui.auditActor.value);
+  if (ui.auditAction.value) query.set('action', ui.auditAction.value);
+  const day = (value, after) => {
+    const [y, m, d] = value.split('-').map(Number);
+    return String(Math.floor(new Date(y, m - 1, d + (after ? 1 : 0)).getTime() / 1000));
+  };
+  if (ui.auditFrom.value) query.set('from', day(ui.auditFrom.value, false));
+  if (ui.auditTo.value) query.set('to', day(ui.auditTo.value, true));
+}
+
+function renderAuditFilter() {
+  const option = (value, text) => h('option', { value }, text);
+  const actor = ui.auditActor.value;
+  ui.auditActor.replaceChildren(option('', t('admin.filterAnyone')), option('0', t('admin.system')),
+    ...state.users.map((u) => option(String(u.id), u.name)));
+  ui.auditActor.value = actor;
+  const action = ui.auditAction.value;
+  ui.auditAction.replaceChildren(option('', t('admin.filterAnyAction')), ...kAuditActions.map((a) => option(a, word('action', a))));
+  ui.auditAction.value = action;
+}
+
 async function loadAudit({ older = false } = {}) {
   const query = new URLSearchParams({ limit: String(state.pageSize) });
+  auditFilterQuery(query);
   if (older && state.entries.length) query.set('before', String(state.entries.at(-1).id));
   state.auditPending++;
   ui.audit.setAttribute('aria-busy', 'true');
@@ -268,7 +305,9 @@ function auditRow(entry) {
     const known = state.users.find((u) => u.id === entry.object_id);
     if (known) object += ` (${known.name})`;
   }
-  tr.append(cell(localDateTime(entry.at_s), 'account-time'), actor, cell(word('action', entry.action)), cell(object),
+  const action = cell(word('action', entry.action));
+  action.title = entry.action;
+  tr.append(cell(localDateTime(entry.at_s), 'account-time'), actor, action, cell(object),
             cell(entry.address || '–', 'account-address'));
   return tr;
 }
@@ -285,6 +324,7 @@ function wireLanguage() {
     for (const [el, render] of state.messages) el.textContent = render();
     if (state.session?.allowed) {
       renderUsers();
+      renderAuditFilter();
       if (state.auditLoaded) renderAudit();
     }
     if (state.otpFor) ui.otpTitle.textContent = t('admin.otpTitle', { name: state.otpFor });
@@ -317,6 +357,10 @@ async function init() {
   });
   ui.auditOlder.addEventListener('click', () => loadAudit({ older: true }));
   ui.auditRefresh.addEventListener('click', () => loadAudit());
+  ui.auditFilter.addEventListener('submit', (e) => {
+    e.preventDefault();
+    loadAudit();
+  });
   ui.content.hidden = false;
   await loadUsers();
   await loadAudit();

@@ -16,6 +16,7 @@ import { createTrajectoriesPanel } from './ui/trajectories.js';
 import { fetchLibrary } from './ui/library.js';
 import { fillExaggerationSelect, showExaggerationBadge } from './ui/exaggeration.js';
 import { renderSessionBar, requireSession } from './ui/session.js';
+import { kStaffRoles, renderStaffNav } from './ui/staff.js';
 import * as strings from './strings/app.js';
 
 registerStrings(strings);
@@ -62,7 +63,11 @@ async function init() {
   const session = await requireSession();
   if (!session) return;
   renderSessionBar(document.getElementById('session-bar'), session);
-  document.getElementById('children-link').hidden = !['admin', 'teacher'].includes(session.user.role);
+  // Staff get every staff page's link, as on those pages (Administration for an administrator).
+  if (kStaffRoles.includes(session.user.role)) {
+    renderStaffNav(document.getElementById('staff-nav'), session, '/');
+    document.querySelector('.app-nav .child-link').hidden = true; // the staff links hold child mode too
+  }
   wireControls();
   app.refit = keepHeadsFitted(ui.stage, document.querySelector('.transport'),
                               [ui.textForm, ui.pairPanel, ui.message, ...document.querySelectorAll('.head-top')]);

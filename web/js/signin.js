@@ -24,6 +24,7 @@ const ui = {
   passwordSubmit: $('password-submit'), passwordMessage: $('password-message'),
   signedInStep: $('signed-in-step'), signedInWho: $('signed-in-who'), continueLink: $('continue'),
   signedInSignOut: $('signed-in-signout'),
+  playerLink: $('player-link'),
 };
 
 const query = new URLSearchParams(location.search);
@@ -117,6 +118,7 @@ function showPasswordStep(user, currentPassword = '') {
 
 function showSignedIn(user) {
   page.user = user;
+  ui.playerLink.hidden = false;
   renderSignedIn();
   show(ui.signedInStep);
   ui.continueLink.focus();

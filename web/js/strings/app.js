@@ -4,7 +4,6 @@
 export const en = {
   'app.tagline': 'See how Mandarin sounds are made',
   'app.childMode': 'Child mode',
-  'app.children': 'Children',
   'app.textLabel': 'Pinyin (tone marks or numbers) or Hanzi',
   'app.textPlaceholder': 'zhī, zhi1 or 知',
   'app.show': 'Show',
@@ -74,7 +73,6 @@ export const en = {
 export const zh = {
   'app.tagline': '看清普通话的发音动作',
   'app.childMode': '儿童模式',
-  'app.children': '儿童',
   'app.textLabel': '拼音（声调符号或数字）或汉字',
   'app.textPlaceholder': 'zhī、zhi1 或 知',
   'app.show': '显示',

@@ -3,6 +3,7 @@
 
 export const en = {
   'signin.player': 'Back to the player',
+  'signin.childMode': 'Child mode',
   'signin.title': 'Sign in',
   'signin.staffOnly': 'For teachers, raters and administrators.',
   'signin.name': 'User name',
@@ -38,6 +39,7 @@ export const en = {
 
 export const zh = {
   'signin.player': '返回发音演示',
+  'signin.childMode': '儿童模式',
   'signin.title': '登录',
   'signin.staffOnly': '供教师、评分员和管理员使用。',
   'signin.name': '用户名',
