@@ -88,6 +88,10 @@ test('a teacher configures a discrimination test, a rating test and one nobody a
   assert.match(await page.textContent('#tests-table tbody'), /No perception tests yet/);
   assert.match(await page.textContent('#raters-hint'), /Enabled raters, teachers and administrators/);
   assert.equal(await page.locator('#staff-nav a[aria-current="page"]').getAttribute('href'), '/perception.html');
+  // Only the models the server accepts (fitted is refused with 422), and the speaker says "estimated" once.
+  assert.deepEqual(await page.locator('#test-models input').evaluateAll((boxes) => boxes.map((b) => b.value)), ['paper', 'cm']);
+  const speakerText = await page.locator('#test-speaker option[value="default"]').textContent();
+  assert.equal(speakerText.match(/estimated/g)?.length, 1, speakerText);
   // A teacher, who may not list users, is offered the raters and teachers by name, grouped by role, themselves
   // among them, and no field for a user id.
   const offeredTo = async (p, role) => p.locator(`#test-raters [data-role="${role}"] input[name="rater"]`)
@@ -290,6 +294,13 @@ test('two raters take the rating test: the audio reference alone, then the synth
       assert.deepEqual(await page.locator('#answer-buttons button').allTextContents(),
                        ['1 · poor', '2 · fair', '3 · good', '4 · quite good', '5 · very good']);
       assert.match(await page.textContent('#answers-label'), /How good is the synthesized movement/);
+      // The audio-only reference's loudspeaker is drawn (no emoji font needed); Play again plays the trial again.
+      assert.equal(await page.locator('#audio-only svg').count(), 1);
+      assert.ok(await page.locator('#replay').isVisible());
+      await page.click('#replay');
+      await page.waitForFunction(() => document.body.dataset.phase !== 'answer', null, { timeout: kTimeout });
+      await page.waitForFunction(() => document.body.dataset.phase === 'answer', null, { timeout: kTrialTimeout });
+      assert.deepEqual((await page.evaluate(() => window.fayin.rate.steps)).map((x) => x.shown), ['audio', 'animation']);
       await page.locator('.lang-toggle button[data-lang="zh"]').click();
       assert.deepEqual(await page.locator('#answer-buttons button').allTextContents(),
                        ['1 · 较差', '2 · 一般', '3 · 良好', '4 · 较好', '5 · 很好']);

@@ -14,6 +14,9 @@ export const kKinds = ['discrimination', 'rating'];
 export const kViews = ['mid', 'front', 'side', 'both']; // mid: the midsagittal cutaway, the tongue seen
 export const kMaxViews = 3;
 export const kModels = ['paper', 'cm', 'fitted'];
+// The models a new test may use: the server refuses 'fitted' (422), whose clips it cannot make (its dominance is
+// learned offline); results of older tests may still name it.
+export const kOfferedModels = ['paper', 'cm'];
 export const kScores = [1, 2, 3, 4, 5];
 export const kMaxItems = 50;
 export const kMaxRaters = 100;

@@ -16,7 +16,7 @@ import { getLang, registerStrings, t, onLangChange } from './ui/i18n.js';
 import { apiRequest, describeError } from './ui/session.js';
 import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, showEmptyRow, showMessage, startStaffPage } from './ui/staff.js';
 import {
-  conditionName, kindName, kKinds, kMaxItems, kMaxRaters, kMaxTrialsPerRater, kModels, kRepetitionRange,
+  conditionName, kindName, kKinds, kMaxItems, kMaxRaters, kMaxTrialsPerRater, kOfferedModels, kRepetitionRange,
   kSpeedRange, kViews, kMaxViews, modelName, viewName,
 } from './perception-words.js';
 import * as strings from './strings/perception.js';
@@ -234,6 +234,13 @@ function renderLibrary() {
   ui.libraryGroups.replaceChildren(...sections);
 }
 
+// A speaker's name, saying when its targets are estimates, once: the default speaker's name says so itself.
+function speakerLabel(sp) {
+  const name = sp.name || sp.id;
+  if (!sp.estimated || /estimated/i.test(name)) return name;
+  return t('pt.speakerEstimated', { name });
+}
+
 // ---- the form: conditions, speaker, raters ----
 
 function renderConditions() {
@@ -242,7 +249,7 @@ function renderConditions() {
                  on: { change: (e) => { if (e.target.checked) chosen.add(name); else chosen.delete(name); renderSize(); } } }),
     ' ', label(name))));
   boxes(ui.views, kViews, state.views, viewName);
-  boxes(ui.models, kModels, state.models, modelName);
+  boxes(ui.models, kOfferedModels, state.models, modelName);
 }
 
 async function loadSpeakers() {
@@ -258,7 +265,7 @@ async function loadSpeakers() {
 function renderSpeakers() {
   const value = ui.speaker.value || 'default';
   ui.speaker.replaceChildren(...state.speakers.map((sp) => new Option(
-    sp.estimated ? t('pt.speakerEstimated', { name: sp.name || sp.id }) : (sp.name || sp.id), sp.id, false, sp.id === value)));
+    speakerLabel(sp), sp.id, false, sp.id === value)));
 }
 
 async function loadCandidates() {
@@ -355,7 +362,7 @@ async function submit(e) {
       : state.texts.map((x) => ({ text: x.text.trim() })),
     // The order configured is the order of the results' conditions: keep the page's order.
     views: kViews.filter((v) => state.views.has(v)),
-    models: kModels.filter((m) => state.models.has(m)),
+    models: kOfferedModels.filter((m) => state.models.has(m)),
     speaker: ui.speaker.value || 'default',
     speed,
     repetitions,

@@ -39,7 +39,7 @@ const ui = {
   list: $('list'), listBody: document.querySelector('#list-table tbody'), listMessage: $('list-message'),
   take: $('take'), takeName: $('take-name'), progress: $('take-progress'), count: $('take-count'),
   intro: $('intro'), introText: $('intro-text'), start: $('start'),
-  trial: $('trial'), told: $('told'), phase: $('phase'), views: $('views'), audioOnly: $('audio-only'),
+  trial: $('trial'), told: $('told'), phase: $('phase'), views: $('views'), audioOnly: $('audio-only'), audioOnlyText: $('audio-only-text'), replay: $('replay'),
   answersLabel: $('answers-label'), answerButtons: $('answer-buttons'), trialMessage: $('trial-message'),
   done: $('done'), doneText: $('done-text'),
 };
@@ -121,7 +121,7 @@ function renderTake() {
   if (state.labels.phase) ui.phase.textContent = state.labels.phase();
   if (state.labels.told) ui.told.textContent = state.labels.told();
   if (state.labels.ask) ui.answersLabel.textContent = state.labels.ask();
-  if (state.labels.audio) ui.audioOnly.textContent = state.labels.audio();
+  if (state.labels.audio) ui.audioOnlyText.textContent = state.labels.audio();
   if (state.labels.answers) state.labels.answers();
   if (state.next?.done) ui.doneText.textContent = t('rate.doneText', { total: state.next.total, name: state.test.name });
 }
@@ -259,6 +259,7 @@ async function runTrial() {
   ui.intro.hidden = true;
   ui.trial.hidden = false;
   clearMessage(ui.trialMessage);
+  ui.replay.hidden = true;
   renderAnswers(trial, false);
   renderProgress();
   state.labels.told = trial.kind === 'discrimination'
@@ -290,7 +291,7 @@ async function runTrial() {
       if (step.audioOnly) {
         ui.views.style.visibility = 'hidden';
         state.labels.audio = () => t('rate.audioOnly');
-        ui.audioOnly.textContent = state.labels.audio();
+        ui.audioOnlyText.textContent = state.labels.audio();
         ui.audioOnly.hidden = false;
         try {
           const end = await playAudioAlone(clips[i], trial.speed);
@@ -312,7 +313,9 @@ async function runTrial() {
   } catch (error) {
     return trialFailed(error);
   }
+  // The response time counts from the end of the last playing, a replay's included.
   state.endedAt = performance.now();
+  ui.replay.hidden = false;
   renderAnswers(trial, true);
   setPhase('answer', () => t(trial.kind === 'discrimination' ? 'rate.playedPair' : 'rate.playedRating'));
   ui.answerButtons.querySelector('button')?.focus();
@@ -415,6 +418,10 @@ async function init() {
     document.body.dataset.ready = 'true';
     return;
   }
+  // A replay plays the trial's stimuli again, as the first time; the answer buttons wait until it has ended.
+  ui.replay.addEventListener('click', () => {
+    if (document.body.dataset.phase === 'answer') runTrial();
+  });
   ui.start.addEventListener('click', () => {
     ui.start.disabled = true;
     runTrial().finally(() => { ui.start.disabled = false; });
