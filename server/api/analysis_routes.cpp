@@ -13,6 +13,7 @@
 #include "api/json_fields.hpp"
 #include "api/records_handlers.hpp"
 #include "api/records_json.hpp"
+#include "text/tone_marks.hpp"
 
 namespace fayin::api {
 namespace {
@@ -20,10 +21,10 @@ namespace {
 using nlohmann::json;
 
 // The paper's §5 practice from a child's own errors: the pairs it confuses most, compared side by side, then
-// the texts it gets wrong most that no chosen pair already shows.
-records::NewDrill proposed_drill(const records::Analysis& a, std::string_view child_name) {
+// the texts it gets wrong most that no chosen pair already shows. Named for the child (its pseudonym, what the
+// teacher knows it by) and its first item, tone-marked: "小明: zī / zhī".
+records::NewDrill proposed_drill(const records::Analysis& a, std::string_view pseudonym) {
   records::NewDrill d;
-  d.name = fmt::format("Proposed from {}'s errors", child_name);
   d.source = "proposed";
   std::set<std::string> paired;
   for (const records::PairCount& p : a.confusable_pairs) {
@@ -39,6 +40,12 @@ records::NewDrill proposed_drill(const records::Analysis& a, std::string_view ch
     d.items.push_back({t.text, "", kProposedTextRepetitions});
     ++singles;
   }
+  std::string first;
+  if (!d.items.empty()) {
+    first = text::tone_marked_text(d.items.front().text);
+    if (!d.items.front().pair_with.empty()) first += " / " + text::tone_marked_text(d.items.front().pair_with);
+  }
+  d.name = first.empty() ? std::string(pseudonym) : fmt::format("{}: {}", pseudonym, first);
   return d;
 }
 
@@ -93,7 +100,7 @@ ApiResponse RecordsHandlers::proposed(const auth::Session& session, const ApiReq
     return http::error_response(
         422, "no_errors",
         fmt::format("child {}: no error recorded in {} attempts; nothing to propose", attempts->first.id, analysis.attempts));
-  return private_json(200, {{"drill", new_drill_json(proposed_drill(analysis, attempts->first.login_name))}});
+  return private_json(200, {{"drill", new_drill_json(proposed_drill(analysis, attempts->first.pseudonym))}});
 }
 
 // Under the lock: the ids of the group (those wanted, each reachable, or all the caller's children) and their

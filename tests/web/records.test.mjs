@@ -153,6 +153,16 @@ test('the teacher records zhi1 heard as zi1 with a WAV: the record, its audio an
   assert.match(await page.getAttribute(cell, 'title'), /zh heard as z: 1/);
   const background = await page.$eval(cell, (td) => getComputedStyle(td).backgroundColor);
   assert.notEqual(background, 'rgba(0, 0, 0, 0)', 'the confusion is coloured');
+  // Same count, same shade: every confusion cell has its legend step's colour (colours by count, not by share).
+  const shades = await page.evaluate(() => {
+    const bg = (el) => getComputedStyle(el).backgroundColor;
+    return [...document.querySelectorAll('#child-analysis td.fy-heat-wrong')].map((td) => {
+      const swatch = td.closest('#child-analysis').querySelector(`.fy-heat-legend .fy-heat-swatch[data-level="${td.dataset.level}"]`);
+      return { count: td.dataset.count, cell: bg(td), legend: swatch && bg(swatch) };
+    });
+  });
+  assert.ok(shades.length > 0);
+  for (const s of shades) assert.equal(s.cell, s.legend, JSON.stringify(shades));
   assert.match(await page.textContent('#child-analysis .fy-analysis-summary'), /2 attempts, 1 with errors \(50 %\)/);
   assert.match(await page.textContent('#child-analysis .fy-fallible'), /zhī\s*1\s*1\s*100 %/);
   assert.match(await page.textContent('#child-analysis .fy-pairs'), /zhī \/ zī|zī \/ zhī/);
@@ -240,6 +250,9 @@ test('the teacher makes a drill from the library with a pair, previews it on the
   await page.click('#assign-submit');
   const assignment = page.locator('#assignments-table tbody tr[data-assignment-id]');
   await assignment.first().waitFor();
+  // The assignment is confirmed in words where the form is.
+  assert.ok(await page.locator('#assign-message').isVisible(), 'a confirmation is shown');
+  assert.match(await page.textContent('#assign-message'), /zh or z/);
   assert.match(await assignment.first().textContent(), new RegExp(`zh or z\\s*${localDate(3)}\\s*0\\s*0 / 2\\s*not yet`));
   // The printable report opens in a tab of its own: the child's pseudonym and the drill's contact sheet.
   const [report] = await Promise.all([page.context().waitForEvent('page'), page.click('#report-link')]);
@@ -374,6 +387,21 @@ test('the teacher sees the assignment completed with its plays, cannot delete th
   assert.deepEqual(groups, ['ba1 pa1 ma1 fa1', 'da1 ta1 na1 la1', 'ga1 ka1']);
   assert.deepEqual(groups.join(' ').split(' ').sort(), [...new Set(tenItems.flatMap((x) => [x.text, x.pair_with]).filter(Boolean))].sort(),
                    'every text of the drill in a thumbnail');
+  // Each thumbnail opens its sheet at full size; the sheets' clips together hold one syllable per distinct text of
+  // the drill (the sheet draws a labelled panel per phoneme of its clip: tests/render/sheet_label_test.cpp).
+  const sheets = await page.locator(`#drills-table tr[data-drill-id="${tenId}"] a.drill-sheet-link`).evaluateAll((as) => as.map((a) => a.href));
+  assert.equal(sheets.length, 3);
+  const covered = await page.evaluate(async (urls) => {
+    let syllables = 0;
+    for (const url of urls) {
+      const png = await fetch(url);
+      if (png.headers.get('Content-Type') !== 'image/png') return -1;
+      const clip = await (await fetch(url.replace(/\/sheet\.png$/, ''))).json();
+      syllables += clip.syllables.length;
+    }
+    return syllables;
+  }, sheets);
+  assert.equal(covered, 10, 'the sheets cover the ten texts');
   assert.equal(await page.locator(`#drills-table tr[data-drill-id="${shared.drillId}"] img.drill-sheet`).count(), 1,
                'a drill of at most four texts has one thumbnail');
   assert.equal(await page.evaluate(async (id) => (await fetch(`/api/v1/drills/${id}`, { method: 'DELETE' })).status, tenId), 204);
@@ -392,7 +420,8 @@ test('the teacher sees the assignment completed with its plays, cannot delete th
   const proposed = page.locator('#drill-items li.drill-item').first();
   assert.equal(await proposed.getAttribute('data-kind'), 'pair');
   const texts = await proposed.locator('input.drill-text').evaluateAll((inputs) => inputs.map((x) => x.value).sort());
-  assert.deepEqual(texts, ['zhi1', 'zi1']);
+  assert.deepEqual(texts, ['zhī', 'zī'], 'the texts tone-marked, as the teacher reads them');
+  assert.match(await page.inputValue('#drill-name'), /^小明: (zhī \/ zī|zī \/ zhī)$/, 'named for the child and its pair');
   assert.equal(await page.locator('#drills-table tbody tr[data-drill-id]').count(), 1, 'a proposal is not stored');
 
   // Erasing needs the pseudonym typed; then the child is gone.

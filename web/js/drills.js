@@ -126,16 +126,19 @@ const sheetObserver = new IntersectionObserver((entries) => {
   }
 });
 
-// One thumbnail per group of sheetTexts, in its order, in a strip below the drill's name.
+// One thumbnail per group of sheetTexts, in its order, in a strip below the drill's name; each links to its sheet
+// at full size (a tab of its own), where every panel reads at print size.
 function sheetThumbnails(d) {
   const groups = sheetTexts(d);
   if (!groups.length) return null;
   return h('span', { className: 'drill-sheets' }, ...groups.map((text) => {
     // Invisible until loaded (records.css), not hidden, so that the strip keeps its place while they load.
-    const img = h('img', { className: 'drill-sheet', alt: '', title: markedText(text), decoding: 'async', dataset: { text } });
+    const img = h('img', { className: 'drill-sheet', alt: t('drills.sheetAlt', { text: markedText(text) }), title: markedText(text),
+                           decoding: 'async', dataset: { text } });
+    const link = h('a', { className: 'drill-sheet-link', target: '_blank', rel: 'noopener' }, img);
     img.addEventListener('load', () => img.classList.add('is-loaded'));
-    img.addEventListener('error', () => img.remove());
-    return img;
+    img.addEventListener('error', () => link.remove());
+    return link;
   }));
 }
 
@@ -170,13 +173,14 @@ async function loadSheet(img) {
     id = await sheetClips.get(text);
   } catch {
     sheetClips.delete(text);
-    img.remove();
+    img.closest('a')?.remove();
     return;
   }
   await new Promise((resolve) => {
     img.addEventListener('load', resolve, { once: true });
     img.addEventListener('error', resolve, { once: true });
     img.src = `/api/v1/clips/${encodeURIComponent(id)}/sheet.png`;
+    img.closest('a').href = img.src;
   });
 }
 

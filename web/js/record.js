@@ -338,11 +338,13 @@ function renderDrillChoices() {
     new Option(`${d.name} (${d.items.length})`, String(d.id), false, String(d.id) === wanted)));
 }
 
-async function loadAssignments() {
+// keepMessage: the confirmation of an assignment just made stays (the list reloading used to clear it at once).
+async function loadAssignments({ keepMessage = false } = {}) {
   try {
     state.assignments = (await apiRequest(`${base}/assignments`)).assignments;
-    clearMessage(ui.assignMessage);
+    if (!keepMessage) clearMessage(ui.assignMessage);
   } catch (e) {
+    ui.assignMessage.classList.replace('account-status', 'account-message');
     showMessage(ui.assignMessage, () => errorText(e));
   }
   renderAssignments();
@@ -387,7 +389,7 @@ async function assign(e) {
     });
     showMessage(ui.assignMessage, () => t('record.assigned', { drill: assignment.drill_name, date: assignment.due_date }));
     ui.assignMessage.classList.replace('account-message', 'account-status');
-    await loadAssignments();
+    await loadAssignments({ keepMessage: true });
   } catch (err) {
     ui.assignMessage.classList.replace('account-status', 'account-message');
     showMessage(ui.assignMessage, () => errorText(err));

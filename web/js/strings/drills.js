@@ -2,6 +2,7 @@
 // registerStrings(); both tables hold the same keys (tests/web/strings.test.mjs).
 
 export const en = {
+  'drills.sheetAlt': 'Contact sheet of {text} (opens at full size)',
   'drills.title': 'Drills',
   'drills.mine': 'My drills',
   'drills.all': 'All drills',
@@ -74,6 +75,7 @@ export const en = {
 };
 
 export const zh = {
+  'drills.sheetAlt': '{text} 的接触印样（点击查看原尺寸）',
   'drills.title': '练习',
   'drills.mine': '我的练习',
   'drills.all': '全部练习',

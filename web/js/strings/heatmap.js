@@ -7,7 +7,7 @@ export const en = {
   'heatmap.cellRight': '{target} heard right: {count}',
   'heatmap.empty': 'No attempts yet.',
   'heatmap.legendRight': 'heard right',
-  'heatmap.legendWrong': 'heard as another (darker: more often)',
+  'heatmap.legendWrong': 'heard as another, times:',
 };
 
 export const zh = {
@@ -16,5 +16,5 @@ export const zh = {
   'heatmap.cellRight': '{target} 正确：{count} 次',
   'heatmap.empty': '还没有记录。',
   'heatmap.legendRight': '正确',
-  'heatmap.legendWrong': '被听成别的（颜色越深次数越多）',
+  'heatmap.legendWrong': '被听成别的，次数：',
 };

@@ -1,6 +1,7 @@
 // A confusion matrix as a coloured table (rows: the target unit, columns: what was heard), so that it has real
 // labels, reads with a screen reader, and a test can read each cell. The diagonal (heard right) is shaded grey,
-// the confusions in orange to red by their share of the row's attempts; every non-zero cell prints its count.
+// the confusions in orange to red by their count, on a scale the legend shows step by step (the same count is the
+// same shade in every row and in the legend); every non-zero cell prints its count.
 // Cells carry data-target, data-produced and data-count.
 
 import { t, registerStrings } from './i18n.js';
@@ -9,10 +10,16 @@ import * as strings from '../strings/heatmap.js';
 
 registerStrings(strings);
 
-// Orange to dark red: the confusion's share of the row, light (rare) to dark (always). Text switches to white
-// where the background is dark enough that black would fall under 4.5:1.
-const kWrongScale = ['#ffe3c2', '#ffc285', '#ff9a4d', '#e8632b', '#c23b16', '#8f1d0a'];
-const kWhiteTextFrom = 3;
+// Orange to dark red by count, in doubling steps: 1, 2, 3–4, 5–8, 9–16, 17 and more (records.css .fy-heat-l0 to
+// .fy-heat-l5, whose text turns white from l3 on, where black would fall under 4.5:1).
+const kLevels = 6;
+const levelOf = (count) => Math.min(kLevels - 1, Math.ceil(Math.log2(count)));
+const levelRange = (level) => {
+  if (level === 0) return '1';
+  if (level === 1) return '2';
+  const low = 2 ** (level - 1) + 1;
+  return level === kLevels - 1 ? `≥${low}` : `${low}–${2 ** level}`;
+};
 let heatmapCount = 0;
 
 // Replaces el's content with the table of confusion {labels, counts}; caption names the matrix.
@@ -26,18 +33,19 @@ export function renderHeatmap(el, confusion, caption) {
                  labels.map((label) => h('th', { scope: 'col', lang: 'zh-Latn-pinyin' }, label)));
   const rows = labels.map((target, r) => {
     const row = counts[r] || [];
-    const total = row.reduce((a, b) => a + b, 0);
     return h('tr', {}, h('th', { scope: 'row', lang: 'zh-Latn-pinyin' }, target),
-             labels.map((produced, c) => cell(target, produced, row[c] || 0, total, r === c)));
+             labels.map((produced, c) => cell(target, produced, row[c] || 0, r === c)));
   });
   // The caption is a paragraph above the table, not a <caption>: a caption is only as wide as the table and
   // would wrap word by word above a matrix of two columns.
   const id = `fy-heat-${++heatmapCount}`;
   const table = h('table', { className: 'fy-heat', 'aria-labelledby': id }, h('thead', {}, head), h('tbody', {}, rows));
-  el.replaceChildren(h('p', { className: 'fy-heat-caption', id }, caption), h('div', { className: 'fy-heat-wrap' }, table), legend());
+  const wrong = counts.flatMap((row, r) => (row || []).filter((n, c) => n > 0 && r !== c));
+  const top = wrong.length ? levelOf(Math.max(...wrong)) : -1;
+  el.replaceChildren(h('p', { className: 'fy-heat-caption', id }, caption), h('div', { className: 'fy-heat-wrap' }, table), legend(top));
 }
 
-function cell(target, produced, count, rowTotal, diagonal) {
+function cell(target, produced, count, diagonal) {
   const td = h('td', { dataset: { target, produced, count: String(count) } }, count ? String(count) : '');
   if (!count) {
     td.className = 'fy-heat-zero';
@@ -50,17 +58,20 @@ function cell(target, produced, count, rowTotal, diagonal) {
     td.className = 'fy-heat-right';
     return td;
   }
-  const share = count / Math.max(1, rowTotal);
-  const level = Math.min(kWrongScale.length - 1, Math.floor(share * kWrongScale.length));
-  td.className = 'fy-heat-wrong';
-  td.style.background = kWrongScale[level];
-  if (level >= kWhiteTextFrom) td.style.color = '#fff';
+  const level = levelOf(count);
+  td.className = `fy-heat-wrong fy-heat-l${level}`;
+  td.dataset.level = String(level);
   return td;
 }
 
-function legend() {
+// The diagonal's grey, then every step of the scale up to the highest the table uses, each with its counts.
+function legend(top) {
+  const steps = [];
+  for (let level = 0; level <= top; level++) {
+    steps.push(' ', h('span', { className: `fy-heat-swatch fy-heat-l${level}`, dataset: { level: String(level) }, 'aria-hidden': 'true' }),
+               ' ', h('span', { className: 'fy-heat-step' }, levelRange(level)));
+  }
   return h('p', { className: 'fy-heat-legend' },
-           h('span', { className: 'fy-heat-swatch fy-heat-right', 'aria-hidden': 'true' }), ' ', t('heatmap.legendRight'), ' ',
-           h('span', { className: 'fy-heat-swatch', style: `background:${kWrongScale[3]}`, 'aria-hidden': 'true' }), ' ',
-           t('heatmap.legendWrong'));
+           h('span', { className: 'fy-heat-swatch fy-heat-right', 'aria-hidden': 'true' }), ' ', t('heatmap.legendRight'), ' · ',
+           t('heatmap.legendWrong'), steps);
 }

@@ -80,6 +80,19 @@ export function createTrendsPanel(el) {
   };
 }
 
+// Series that agree in a week put their dots on one spot: each series' dot is a ring smaller than the one before
+// (the last one filled), so that coinciding dots show as concentric rings, and each line has its own dash.
+const kDashes = [[], [8, 4], [2, 3], [10, 3, 2, 3]];
+const kLargestDotPx = 15;
+const kDotStepPx = 4;
+const kSmallestDotPx = 6;
+
+function pointsOf(s, i, count) {
+  const last = i === count - 1;
+  return { show: true, size: Math.max(kSmallestDotPx, kLargestDotPx - kDotStepPx * i), width: 2, stroke: s.stroke,
+           fill: last ? s.stroke : 'rgba(255, 255, 255, 0)' };
+}
+
 // series: [{key, label, stroke, weeks: [{week, attempts, errors}]}] → a figure with the chart and its table.
 function chart(root, titleKey, series) {
   const weekNames = [...new Set(series.flatMap((s) => s.weeks.map((w) => w.week)))].sort();
@@ -115,8 +128,8 @@ function chart(root, titleKey, series) {
     ],
     series: [
       { label: t('trends.week') },
-      ...series.map((s) => ({ label: s.label, stroke: s.stroke, width: 2, spanGaps: true,
-                              points: { show: true, size: 7, fill: s.stroke } })),
+      ...series.map((s, i) => ({ label: s.label, stroke: s.stroke, width: 2, spanGaps: true, dash: kDashes[i % kDashes.length],
+                                 points: pointsOf(s, i, series.length) })),
     ],
   }, [xs, ...rates], plot);
 }
