@@ -271,6 +271,11 @@ test('the teacher issues a child code, shown once in two groups', async () => {
   assert.match(code, /^[2-9A-HJKMNP-Z]{4}-[2-9A-HJKMNP-Z]{4}$/);
   assert.match(await page.textContent('#code-expires'), /Valid until \d{4}-\d\d-\d\d/);
   shared.code = code;
+  // Beside it the link that signs a tablet in, and its QR code (drawn by npm uqr: an SVG of dark modules).
+  shared.codeLink = await page.getAttribute('#code-link', 'href');
+  assert.equal(shared.codeLink, `${env.server.url}/child.html#code=${code}`);
+  const qr = await page.locator('#code-qr svg').evaluate((svg) => ({ box: svg.getBoundingClientRect().width, path: svg.querySelector('path')?.getAttribute('d')?.length }));
+  assert.ok(qr.box >= 150 && qr.path > 1000, JSON.stringify(qr));
   saveArtifact('records_code_1280.png', await page.locator('#codes').screenshot());
   await page.click('#code-done');
   assert.equal(await page.textContent('#code-value'), '', 'the page forgets the code');
@@ -306,7 +311,9 @@ test('on the child’s tablet the code signs in, the assignment plays through to
   const card = page.locator('#mine-list button[data-assignment-id]');
   await card.first().waitFor({ state: 'visible' });
   assert.equal(await card.count(), 1);
-  assert.match(await card.first().textContent(), /zh or z.*zī \/ zhī · zhī/);
+  // A title for the child, not the teacher's drill name; nothing meant for staff (no "estimated targets").
+  assert.match(await card.first().textContent(), /^Practice 1.*zī \/ zhī · zhī/);
+  assert.doesNotMatch(await page.textContent('body'), /zh or z|estimated/);
   assert.equal(await card.first().locator('[data-progress]').getAttribute('aria-label'), '0 of 2 played');
   const layout = await page.evaluate(() => ({
     overflow: document.scrollingElement.scrollWidth - window.innerWidth,
@@ -344,6 +351,15 @@ test('on the child’s tablet the code signs in, the assignment plays through to
   await page.locator('#done-mine').tap();
   await page.waitForSelector('#mine-list button[data-assignment-id][data-completed="true"]');
   assert.match(await page.textContent('#mine-list'), /★ done/);
+  assert.deepEqual(unexpected(problems, [[401, '/api/v1/session']]), [], problems.join('\n'));
+  await context.close();
+});
+
+test('the QR code’s link signs a second tablet in with the same code, and leaves no code in the address', async () => {
+  const { page, context, problems } = await openPage(env.browser, shared.codeLink, { width: 768, height: 1024, touch: true });
+  await page.locator('#mine-list button[data-assignment-id]').first().waitFor({ state: 'visible', timeout: kTimeout });
+  assert.equal(new URL(page.url()).hash, '', 'the code is out of the address bar');
+  // The page asks for a session first and hears 401 before it signs in with the code.
   assert.deepEqual(unexpected(problems, [[401, '/api/v1/session']]), [], problems.join('\n'));
   await context.close();
 });

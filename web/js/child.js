@@ -19,6 +19,24 @@ import * as strings from './strings/child.js';
 
 registerStrings(strings);
 
+// The library's common words in Hanzi by their tone-marked pinyin ("lǎo shī" → 老师), once fetched: an assignment's
+// word items are shown in characters as the library's are.
+const wordHanzi = new Map();
+
+function hanziOf(text) {
+  return kHanzi[text] ?? wordHanzi.get(text);
+}
+
+async function ensureWords() {
+  if (wordHanzi.size) return;
+  try {
+    state.library ??= await fetchLibrary();
+  } catch {
+    return;  // pinyin alone, as before; the drill still plays
+  }
+  for (const w of state.library.words || []) wordHanzi.set(w.text, w.hanzi);
+}
+
 // Common characters a young child may know for the library's syllables, with the same tone. Syllables with no
 // such character (rī, dē, lē, nē, cī, the bare finals) are shown in pinyin only rather than with a rare one.
 const kHanzi = {
@@ -66,9 +84,25 @@ async function init() {
     return;
   }
   setStatus('boot-status', '');
+  const linked = codeFromLink();
+  if (linked && (!state.session || state.session.user.role === 'child')) {
+    // A teacher's QR code opens child.html#code=…: sign in with it as if typed (a new code replaces an old session).
+    showCodeEntry();
+    $('code-input').value = linked;
+    return $('code-form').requestSubmit();
+  }
   if (!state.session) return showCodeEntry();
   if (state.session.user.role === 'child') return loadAssignments();
   loadLibrary();
+}
+
+// The code of a link child.html#code=XXXX-XXXX (the QR code on the teacher's page), taken out of the address so that
+// it stays in neither the address bar nor a bookmark; null without one. A fragment never reaches the server.
+function codeFromLink() {
+  const match = /^#code=([0-9A-Za-z-]{1,20})$/.exec(location.hash);
+  if (!match) return null;
+  history.replaceState(null, '', location.pathname + location.search);
+  return match[1];
 }
 
 // ---- the child code ----
@@ -147,13 +181,14 @@ function showMine() {
 // Not completed first (the server's order); a completed one keeps its star and can be played again.
 function renderAssignments() {
   if (!state.assignments) return;
-  const cards = state.assignments.map((a) => {
+  const cards = state.assignments.map((a, index) => {
     const button = document.createElement('button');
     button.type = 'button';
     button.className = 'child-btn child-choice child-assignment';
     button.dataset.assignmentId = String(a.id);
     button.dataset.completed = String(Boolean(a.completed_s));
-    button.append(span('child-choice-name', a.drill_name, 'zh-CN'));
+    // A title for the child, not the teacher's name for the drill (which may say what the child gets wrong).
+    button.append(span('child-choice-name', t('child.assignmentTitle', { n: index + 1 }), getLang() === 'zh' ? 'zh-CN' : 'en'));
     const preview = (a.drill?.items || []).slice(0, 4).map((x) => (x.pair_with ? `${marked(x.text)} / ${marked(x.pair_with)}` : marked(x.text)));
     button.append(span('child-choice-texts', preview.join(' · '), 'zh-Latn-pinyin'));
     const lang = getLang() === 'zh' ? 'zh-CN' : 'en';
@@ -209,7 +244,8 @@ function assignmentDrill(assignment) {
   return { id: null, items };
 }
 
-function startAssignment(assignment) {
+async function startAssignment(assignment) {
+  await ensureWords();
   const drill = assignmentDrill(assignment);
   if (!drill.items.length) return;
   state.assignment = assignment;
@@ -304,6 +340,7 @@ async function loadLibrary() {
   setStatus('start-status', t('child.loadingLibrary'));
   try {
     state.library = await fetchLibrary();
+    for (const w of state.library.words || []) wordHanzi.set(w.text, w.hanzi);
   } catch (error) {
     showLibraryError(error);
     return;
@@ -441,7 +478,7 @@ function wordCard(text, pairIndex) {
   const card = document.createElement(pairIndex >= 0 ? 'button' : 'div');
   card.className = 'child-text';
   card.dataset.text = text;
-  const hanzi = kHanzi[text];
+  const hanzi = hanziOf(text);
   if (hanzi) card.append(span('child-hanzi', hanzi, 'zh-CN'));
   card.append(span(hanzi ? 'child-pinyin' : 'child-pinyin child-pinyin--alone', text, 'zh-Latn-pinyin'));
   if (pairIndex >= 0) {
@@ -532,7 +569,6 @@ async function playText(player, text, index, generation) {
   }
   if (generation !== state.generation) return false;
   setStatus('status', '');
-  $('estimated').hidden = !(clip.estimated ?? clip.speaker?.estimated);
   player.play({ speed: state.speed, loop: false, frame: 0 });
   return waitEnded(player, clip, generation);
 }

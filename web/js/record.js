@@ -15,6 +15,8 @@ import {
 import { createAnalysisPanel, markedText } from './ui/analysis.js';
 import { createTrendsPanel } from './ui/trends.js';
 import * as strings from './strings/record.js';
+// By path, not by a name in the import map: the map's text is fixed by its CSP hash (js/page_head.js).
+import { renderSVG } from '/node_modules/uqr/dist/index.mjs';
 
 registerStrings(strings);
 
@@ -39,7 +41,7 @@ const ui = {
   assignMessage: $('assign-message'), assignmentsBody: document.querySelector('#assignments-table tbody'),
   propose: $('propose'), newDrill: $('new-drill'),
   codesMessage: $('codes-message'), codesStatus: $('codes-status'), issue: $('issue-code'), revoke: $('revoke-codes'),
-  codePanel: $('code-panel'), codeValue: $('code-value'), codeExpires: $('code-expires'), codeDone: $('code-done'),
+  codePanel: $('code-panel'), codeValue: $('code-value'), codeQr: $('code-qr'), codeLink: $('code-link'), codeExpires: $('code-expires'), codeDone: $('code-done'),
   exportButton: $('export'), exportMessage: $('export-message'), reportLink: $('report-link'),
   eraseForm: $('erase-form'), eraseLabel: $('erase-label'), eraseConfirm: $('erase-confirm'),
   eraseMessage: $('erase-message'), eraseSubmit: $('erase-submit'),
@@ -442,12 +444,21 @@ function renderCode() {
                                second ? h('span', {}, second) : null);
   ui.codeValue.setAttribute('aria-label', [...state.code.code.replace('-', '')].join(' '));
   ui.codeExpires.textContent = t('record.codeExpires', { at: localDateTime(state.code.expires) });
+  // The link's code is in the fragment, which the browser never sends to a server (child.js codeFromLink).
+  const link = `${location.origin}/child.html#code=${state.code.code}`;
+  ui.codeLink.href = link;
+  ui.codeLink.textContent = link;
+  const svg = new DOMParser().parseFromString(renderSVG(link, { border: 2 }), 'image/svg+xml').documentElement;
+  ui.codeQr.replaceChildren(document.importNode(svg, true));
 }
 
 // The page keeps no copy once the teacher is done.
 function hideCode() {
   state.code = null;
   ui.codeValue.replaceChildren();
+  ui.codeQr.replaceChildren();
+  ui.codeLink.removeAttribute('href');
+  ui.codeLink.textContent = '';
   ui.codePanel.hidden = true;
   ui.issue.focus();
 }
