@@ -7,7 +7,7 @@
 // the <body> or fetches the first module.
 //
 // - The one import map, inserted right after this script, so that every module imports three, three's addons,
-//   uPlot and meshoptimizer's decoder by their bare names. Versions are pinned in package.json; the files come
+//   uPlot, meshoptimizer's decoder and uqr (QR codes) by their bare names. Versions are pinned in package.json; the files come
 //   from web/node_modules (npm ci), which `fayin serve --web` serves at /node_modules/. The map is one constant
 //   string, so a Content-Security-Policy can allow this one inline script by its hash (web/README.md gives it;
 //   tests/web/page_head.test.mjs checks that it is still the hash of this text). Change the text and the hash
@@ -17,7 +17,7 @@
 //   from the page's own markup: such a stylesheet holds back the first paint (no flash of unstyled content) and
 //   the module scripts until it has loaded, which a <link> made by createElement would not.
 (function writePageHead() {
-  const kImportMap = '{"imports":{"three":"/node_modules/three/build/three.module.js","three/addons/":"/node_modules/three/examples/jsm/","uplot":"/node_modules/uplot/dist/uPlot.esm.js","meshoptimizer/decoder":"/node_modules/meshoptimizer/meshopt_decoder.mjs"}}';
+  const kImportMap = '{"imports":{"three":"/node_modules/three/build/three.module.js","three/addons/":"/node_modules/three/examples/jsm/","uplot":"/node_modules/uplot/dist/uPlot.esm.js","meshoptimizer/decoder":"/node_modules/meshoptimizer/meshopt_decoder.mjs","uqr":"/node_modules/uqr/dist/index.mjs"}}';
   const kStylesheets = { uplot: '/node_modules/uplot/dist/uPlot.min.css' };
   const kName = /^[a-z][a-z0-9_-]*$/;  // the names are written into markup: nothing that could end an attribute
 

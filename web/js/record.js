@@ -15,8 +15,7 @@ import {
 import { createAnalysisPanel, markedText } from './ui/analysis.js';
 import { createTrendsPanel } from './ui/trends.js';
 import * as strings from './strings/record.js';
-// By path, not by a name in the import map: the map's text is fixed by its CSP hash (js/page_head.js).
-import { renderSVG } from '/node_modules/uqr/dist/index.mjs';
+import { renderSVG } from 'uqr';
 
 registerStrings(strings);
 
