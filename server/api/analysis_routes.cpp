@@ -21,9 +21,10 @@ namespace {
 using nlohmann::json;
 
 // The paper's §5 practice from a child's own errors: the pairs it confuses most, compared side by side, then
-// the texts it gets wrong most that no chosen pair already shows. Named for the child (its pseudonym, what the
-// teacher knows it by) and its first item, tone-marked: "小明: zī / zhī".
-records::NewDrill proposed_drill(const records::Analysis& a, std::string_view pseudonym) {
+// the texts it gets wrong most that no chosen pair already shows. Named for its first item, tone-marked
+// ("Proposed: zī / zhī"), and for no child: a saved drill outlives an erased child (docs/records.md), and the report
+// that lists it names no device sign-in.
+records::NewDrill proposed_drill(const records::Analysis& a) {
   records::NewDrill d;
   d.source = "proposed";
   std::set<std::string> paired;
@@ -45,7 +46,7 @@ records::NewDrill proposed_drill(const records::Analysis& a, std::string_view ps
     first = text::tone_marked_text(d.items.front().text);
     if (!d.items.front().pair_with.empty()) first += " / " + text::tone_marked_text(d.items.front().pair_with);
   }
-  d.name = first.empty() ? std::string(pseudonym) : fmt::format("{}: {}", pseudonym, first);
+  d.name = first.empty() ? std::string("Proposed") : fmt::format("Proposed: {}", first);
   return d;
 }
 
@@ -100,7 +101,7 @@ ApiResponse RecordsHandlers::proposed(const auth::Session& session, const ApiReq
     return http::error_response(
         422, "no_errors",
         fmt::format("child {}: no error recorded in {} attempts; nothing to propose", attempts->first.id, analysis.attempts));
-  return private_json(200, {{"drill", new_drill_json(proposed_drill(analysis, attempts->first.pseudonym))}});
+  return private_json(200, {{"drill", new_drill_json(proposed_drill(analysis))}});
 }
 
 // Under the lock: the ids of the group (those wanted, each reachable, or all the caller's children) and their

@@ -437,7 +437,8 @@ test('the teacher sees the assignment completed with its plays, cannot delete th
   assert.equal(await proposed.getAttribute('data-kind'), 'pair');
   const texts = await proposed.locator('input.drill-text').evaluateAll((inputs) => inputs.map((x) => x.value).sort());
   assert.deepEqual(texts, ['zhī', 'zī'], 'the texts tone-marked, as the teacher reads them');
-  assert.match(await page.inputValue('#drill-name'), /^小明: (zhī \/ zī|zī \/ zhī)$/, 'named for the child and its pair');
+  assert.match(await page.inputValue('#drill-name'), /^Proposed: (zhī \/ zī|zī \/ zhī)$/,
+               'named for its first item, and for no child (a saved drill outlives an erased child)');
   assert.equal(await page.locator('#drills-table tbody tr[data-drill-id]').count(), 1, 'a proposal is not stored');
 
   // Erasing needs the pseudonym typed; then the child is gone.
