@@ -112,8 +112,11 @@ test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other 
   });
   const plain = await decodePng(env.browser, await side().screenshot());
   const differ = differingPixels(plain, await decodePng(env.browser, ghosted), { x: 0, y: 0, width: plain.width, height: plain.height });
-  console.log(`ghost of zhī's tongue on the zī head: ${differ} pixels differ`);
-  assert.ok(differ > 100, `the ghost changed only ${differ} pixels`);
+  // At least 0.05 % of the view: 100 pixels of the 513×385 side view the page had before its views were fitted to
+  // the viewport (tests/web/layout.test.mjs); the views are smaller now (a pair at 1280×900 has ~140 px side views).
+  const minDiffer = Math.ceil(plain.width * plain.height * 5e-4);
+  console.log(`ghost of zhī's tongue on the zī head: ${differ} pixels differ of ${plain.width}×${plain.height} (at least ${minDiffer})`);
+  assert.ok(differ > minDiffer, `the ghost changed only ${differ} pixels`);
 
   const before = await page.evaluate(() => window.fayin.players.slice(0, 2).map(p => p.stats.framesDrawn));
   await page.click('#play');

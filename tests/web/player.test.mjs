@@ -194,6 +194,9 @@ test('the controls: typed text shows its decomposition and timeline, speed, Spac
                                    document.querySelector('#decomposition-a table') &&
                                    document.querySelector('#timeline-a button') &&
                                    document.querySelector('#trajectories .uplot'), null, { timeout: 30000 });
+  // The reading in one line beside the text; the table opens from it.
+  assert.match(await page.textContent('#reading-summary-a'), /^zh \+ -i\[ʅ\] 1 · zh \+ -i\[ʅ\] 1$/);
+  await page.click('#reading-summary-a');
   const shown = await page.evaluate(() => ({
     decomposition: document.getElementById('decomposition-a').innerText,
     segments: document.querySelectorAll('#timeline-a button').length,
