@@ -221,7 +221,7 @@ TEST(RenderApi, ReportIsTheOwnTeachersEscapedWithPicturesAndAudited) {
   // Period, analysis, trend, assignment and print CSS.
   EXPECT_NE(html.find("2026-01-05 – 2026-01-20"), std::string::npos);
   EXPECT_NE(html.find("Confusable pairs"), std::string::npos);
-  EXPECT_NE(html.find(">zhi1</span> / <span lang=\"zh-Latn-pinyin\">zi1<"), std::string::npos) << "the pair zhi1 / zi1";
+  EXPECT_NE(html.find(">zhī</span> / <span lang=\"zh-Latn-pinyin\">zī<"), std::string::npos) << "the pair zhi1 / zi1, tone-marked";
   EXPECT_NE(html.find("Syllables heard wrong by initial, final and tone"), std::string::npos);
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_NE(html.find("<polyline class=\"series\" data-kind=\"all\""), std::string::npos);
@@ -282,8 +282,8 @@ TEST(RenderApi, AReportDrawsEveryGroupOfFourTextsOfADrill) {
   for (const std::string& png : pngs) EXPECT_TRUE(read_png(png).valid);
   EXPECT_EQ(r.body.find("picture-missing"), std::string::npos);
   for (const char* caption :
-       {"1 / 3 · <span lang=\"zh-Latn-pinyin\">ba1 pa1 ma1 fa1</span>", "2 / 3 · <span lang=\"zh-Latn-pinyin\">da1 ta1 na1 la1</span>",
-        "3 / 3 · <span lang=\"zh-Latn-pinyin\">ga1 ka1</span>"})
+       {"1 / 3 · <span lang=\"zh-Latn-pinyin\">bā pā mā fā</span>", "2 / 3 · <span lang=\"zh-Latn-pinyin\">dā tā nā lā</span>",
+        "3 / 3 · <span lang=\"zh-Latn-pinyin\">gā kā</span>"})
     EXPECT_NE(r.body.find(std::string("<figcaption>") + caption + "</figcaption>"), std::string::npos) << caption;
 }
 

@@ -153,6 +153,16 @@ test('the teacher records zhi1 heard as zi1 with a WAV: the record, its audio an
   assert.match(await page.getAttribute(cell, 'title'), /zh heard as z: 1/);
   const background = await page.$eval(cell, (td) => getComputedStyle(td).backgroundColor);
   assert.notEqual(background, 'rgba(0, 0, 0, 0)', 'the confusion is coloured');
+  // Same count, same shade: every confusion cell has its legend step's colour (colours by count, not by share).
+  const shades = await page.evaluate(() => {
+    const bg = (el) => getComputedStyle(el).backgroundColor;
+    return [...document.querySelectorAll('#child-analysis td.fy-heat-wrong')].map((td) => {
+      const swatch = td.closest('#child-analysis').querySelector(`.fy-heat-legend .fy-heat-swatch[data-level="${td.dataset.level}"]`);
+      return { count: td.dataset.count, cell: bg(td), legend: swatch && bg(swatch) };
+    });
+  });
+  assert.ok(shades.length > 0);
+  for (const s of shades) assert.equal(s.cell, s.legend, JSON.stringify(shades));
   assert.match(await page.textContent('#child-analysis .fy-analysis-summary'), /2 attempts, 1 with errors \(50 %\)/);
   assert.match(await page.textContent('#child-analysis .fy-fallible'), /zhī\s*1\s*1\s*100 %/);
   assert.match(await page.textContent('#child-analysis .fy-pairs'), /zhī \/ zī|zī \/ zhī/);
@@ -240,6 +250,9 @@ test('the teacher makes a drill from the library with a pair, previews it on the
   await page.click('#assign-submit');
   const assignment = page.locator('#assignments-table tbody tr[data-assignment-id]');
   await assignment.first().waitFor();
+  // The assignment is confirmed in words where the form is.
+  assert.ok(await page.locator('#assign-message').isVisible(), 'a confirmation is shown');
+  assert.match(await page.textContent('#assign-message'), /zh or z/);
   assert.match(await assignment.first().textContent(), new RegExp(`zh or z\\s*${localDate(3)}\\s*0\\s*0 / 2\\s*not yet`));
   // The printable report opens in a tab of its own: the child's pseudonym and the drill's contact sheet.
   const [report] = await Promise.all([page.context().waitForEvent('page'), page.click('#report-link')]);
@@ -258,6 +271,11 @@ test('the teacher issues a child code, shown once in two groups', async () => {
   assert.match(code, /^[2-9A-HJKMNP-Z]{4}-[2-9A-HJKMNP-Z]{4}$/);
   assert.match(await page.textContent('#code-expires'), /Valid until \d{4}-\d\d-\d\d/);
   shared.code = code;
+  // Beside it the link that signs a tablet in, and its QR code (drawn by npm uqr: an SVG of dark modules).
+  shared.codeLink = await page.getAttribute('#code-link', 'href');
+  assert.equal(shared.codeLink, `${env.server.url}/child.html#code=${code}`);
+  const qr = await page.locator('#code-qr svg').evaluate((svg) => ({ box: svg.getBoundingClientRect().width, path: svg.querySelector('path')?.getAttribute('d')?.length }));
+  assert.ok(qr.box >= 150 && qr.path > 1000, JSON.stringify(qr));
   saveArtifact('records_code_1280.png', await page.locator('#codes').screenshot());
   await page.click('#code-done');
   assert.equal(await page.textContent('#code-value'), '', 'the page forgets the code');
@@ -293,7 +311,9 @@ test('on the child’s tablet the code signs in, the assignment plays through to
   const card = page.locator('#mine-list button[data-assignment-id]');
   await card.first().waitFor({ state: 'visible' });
   assert.equal(await card.count(), 1);
-  assert.match(await card.first().textContent(), /zh or z.*zī \/ zhī · zhī/);
+  // A title for the child, not the teacher's drill name; nothing meant for staff (no "estimated targets").
+  assert.match(await card.first().textContent(), /^Practice 1.*zī \/ zhī · zhī/);
+  assert.doesNotMatch(await page.textContent('body'), /zh or z|estimated/);
   assert.equal(await card.first().locator('[data-progress]').getAttribute('aria-label'), '0 of 2 played');
   const layout = await page.evaluate(() => ({
     overflow: document.scrollingElement.scrollWidth - window.innerWidth,
@@ -331,6 +351,15 @@ test('on the child’s tablet the code signs in, the assignment plays through to
   await page.locator('#done-mine').tap();
   await page.waitForSelector('#mine-list button[data-assignment-id][data-completed="true"]');
   assert.match(await page.textContent('#mine-list'), /★ done/);
+  assert.deepEqual(unexpected(problems, [[401, '/api/v1/session']]), [], problems.join('\n'));
+  await context.close();
+});
+
+test('the QR code’s link signs a second tablet in with the same code, and leaves no code in the address', async () => {
+  const { page, context, problems } = await openPage(env.browser, shared.codeLink, { width: 768, height: 1024, touch: true });
+  await page.locator('#mine-list button[data-assignment-id]').first().waitFor({ state: 'visible', timeout: kTimeout });
+  assert.equal(new URL(page.url()).hash, '', 'the code is out of the address bar');
+  // The page asks for a session first and hears 401 before it signs in with the code.
   assert.deepEqual(unexpected(problems, [[401, '/api/v1/session']]), [], problems.join('\n'));
   await context.close();
 });
@@ -374,6 +403,21 @@ test('the teacher sees the assignment completed with its plays, cannot delete th
   assert.deepEqual(groups, ['ba1 pa1 ma1 fa1', 'da1 ta1 na1 la1', 'ga1 ka1']);
   assert.deepEqual(groups.join(' ').split(' ').sort(), [...new Set(tenItems.flatMap((x) => [x.text, x.pair_with]).filter(Boolean))].sort(),
                    'every text of the drill in a thumbnail');
+  // Each thumbnail opens its sheet at full size; the sheets' clips together hold one syllable per distinct text of
+  // the drill (the sheet draws a labelled panel per phoneme of its clip: tests/render/sheet_label_test.cpp).
+  const sheets = await page.locator(`#drills-table tr[data-drill-id="${tenId}"] a.drill-sheet-link`).evaluateAll((as) => as.map((a) => a.href));
+  assert.equal(sheets.length, 3);
+  const covered = await page.evaluate(async (urls) => {
+    let syllables = 0;
+    for (const url of urls) {
+      const png = await fetch(url);
+      if (png.headers.get('Content-Type') !== 'image/png') return -1;
+      const clip = await (await fetch(url.replace(/\/sheet\.png$/, ''))).json();
+      syllables += clip.syllables.length;
+    }
+    return syllables;
+  }, sheets);
+  assert.equal(covered, 10, 'the sheets cover the ten texts');
   assert.equal(await page.locator(`#drills-table tr[data-drill-id="${shared.drillId}"] img.drill-sheet`).count(), 1,
                'a drill of at most four texts has one thumbnail');
   assert.equal(await page.evaluate(async (id) => (await fetch(`/api/v1/drills/${id}`, { method: 'DELETE' })).status, tenId), 204);
@@ -392,7 +436,9 @@ test('the teacher sees the assignment completed with its plays, cannot delete th
   const proposed = page.locator('#drill-items li.drill-item').first();
   assert.equal(await proposed.getAttribute('data-kind'), 'pair');
   const texts = await proposed.locator('input.drill-text').evaluateAll((inputs) => inputs.map((x) => x.value).sort());
-  assert.deepEqual(texts, ['zhi1', 'zi1']);
+  assert.deepEqual(texts, ['zhī', 'zī'], 'the texts tone-marked, as the teacher reads them');
+  assert.match(await page.inputValue('#drill-name'), /^Proposed: (zhī \/ zī|zī \/ zhī)$/,
+               'named for its first item, and for no child (a saved drill outlives an erased child)');
   assert.equal(await page.locator('#drills-table tbody tr[data-drill-id]').count(), 1, 'a proposal is not stored');
 
   // Erasing needs the pseudonym typed; then the child is gone.

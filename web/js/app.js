@@ -9,12 +9,14 @@ import { EpgGrid } from './ui/epg_grid.js';
 import { Pair, fillPairSelect } from './pair.js';
 import { distinguishingArticulator } from './articulator.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
-import { renderDecomposition, toneMarked } from './ui/decomposition.js';
+import { readingSummary, renderDecomposition, toneMarked } from './ui/decomposition.js';
+import { keepHeadsFitted } from './ui/fit_heads.js';
 import { createTimeline } from './ui/timeline.js';
 import { createTrajectoriesPanel } from './ui/trajectories.js';
 import { fetchLibrary } from './ui/library.js';
 import { fillExaggerationSelect, showExaggerationBadge } from './ui/exaggeration.js';
 import { renderSessionBar, requireSession } from './ui/session.js';
+import { kStaffRoles, renderStaffNav } from './ui/staff.js';
 import * as strings from './strings/app.js';
 
 registerStrings(strings);
@@ -41,6 +43,7 @@ const app = {
   library: null,
   partSettings: new Map(), // part → {visible, opacity}, applied to every player
   rightReady: null, // the promise of the pair's right-hand player, made once
+  refit: () => {}, // sizes the heads to the viewport again (ui/fit_heads.js), once the stage exists
 };
 
 init().catch((err) => showMessage(t('app.headFailed', { detail: err.message })));
@@ -60,8 +63,14 @@ async function init() {
   const session = await requireSession();
   if (!session) return;
   renderSessionBar(document.getElementById('session-bar'), session);
-  document.getElementById('children-link').hidden = !['admin', 'teacher'].includes(session.user.role);
+  // Staff get every staff page's link, as on those pages (Administration for an administrator).
+  if (kStaffRoles.includes(session.user.role)) {
+    renderStaffNav(document.getElementById('staff-nav'), session, '/');
+    document.querySelector('.app-nav .child-link').hidden = true; // the staff links hold child mode too
+  }
   wireControls();
+  app.refit = keepHeadsFitted(ui.stage, document.querySelector('.transport'),
+                              [ui.textForm, ui.pairPanel, ui.message, ...document.querySelectorAll('.head-top')]);
   const left = await Player.create(document.getElementById('views-a'), kHeadOptions);
   new EpgGrid(document.getElementById('epg-a')).follow(left);
   app.heads.push(headOf(left, 'a'));
@@ -76,6 +85,7 @@ function headOf(player, suffix) {
     player,
     label: document.getElementById(`label-${suffix}`),
     decomposition: document.getElementById(`decomposition-${suffix}`),
+    reading: document.getElementById(`reading-summary-${suffix}`),
     timelineEl: document.getElementById(`timeline-${suffix}`),
     timeline: null,
     texts: null,
@@ -212,6 +222,7 @@ async function loadHead(i, text) {
   head.text = text;
   head.texts = texts;
   renderDecomposition(head.decomposition, texts || { syllables: clip.syllables });
+  head.reading.textContent = readingSummary(texts || { syllables: clip.syllables });
   renderLabel(head);
   head.timeline?.dispose();
   head.timeline = createTimeline(head.timelineEl, clip, (frame) => seekFromTimeline(i, frame));
@@ -221,6 +232,7 @@ async function loadHead(i, text) {
   }
   updateScrubber();
   updatePlayButton();
+  app.refit();
   return clip;
 }
 
@@ -503,6 +515,7 @@ async function setPairMode(on, pairId = null) {
   ui.pairToggle.setAttribute('aria-pressed', String(on));
   ui.pairPanel.hidden = !on;
   ui.headB.hidden = !on;
+  app.refit();
   if (!on) {
     if (app.pair) setExaggeration(1);
     app.pair?.stop();

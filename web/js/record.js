@@ -15,6 +15,7 @@ import {
 import { createAnalysisPanel, markedText } from './ui/analysis.js';
 import { createTrendsPanel } from './ui/trends.js';
 import * as strings from './strings/record.js';
+import { renderSVG } from 'uqr';
 
 registerStrings(strings);
 
@@ -39,7 +40,7 @@ const ui = {
   assignMessage: $('assign-message'), assignmentsBody: document.querySelector('#assignments-table tbody'),
   propose: $('propose'), newDrill: $('new-drill'),
   codesMessage: $('codes-message'), codesStatus: $('codes-status'), issue: $('issue-code'), revoke: $('revoke-codes'),
-  codePanel: $('code-panel'), codeValue: $('code-value'), codeExpires: $('code-expires'), codeDone: $('code-done'),
+  codePanel: $('code-panel'), codeValue: $('code-value'), codeQr: $('code-qr'), codeLink: $('code-link'), codeExpires: $('code-expires'), codeDone: $('code-done'),
   exportButton: $('export'), exportMessage: $('export-message'), reportLink: $('report-link'),
   eraseForm: $('erase-form'), eraseLabel: $('erase-label'), eraseConfirm: $('erase-confirm'),
   eraseMessage: $('erase-message'), eraseSubmit: $('erase-submit'),
@@ -338,11 +339,13 @@ function renderDrillChoices() {
     new Option(`${d.name} (${d.items.length})`, String(d.id), false, String(d.id) === wanted)));
 }
 
-async function loadAssignments() {
+// keepMessage: the confirmation of an assignment just made stays (the list reloading used to clear it at once).
+async function loadAssignments({ keepMessage = false } = {}) {
   try {
     state.assignments = (await apiRequest(`${base}/assignments`)).assignments;
-    clearMessage(ui.assignMessage);
+    if (!keepMessage) clearMessage(ui.assignMessage);
   } catch (e) {
+    ui.assignMessage.classList.replace('account-status', 'account-message');
     showMessage(ui.assignMessage, () => errorText(e));
   }
   renderAssignments();
@@ -387,7 +390,7 @@ async function assign(e) {
     });
     showMessage(ui.assignMessage, () => t('record.assigned', { drill: assignment.drill_name, date: assignment.due_date }));
     ui.assignMessage.classList.replace('account-message', 'account-status');
-    await loadAssignments();
+    await loadAssignments({ keepMessage: true });
   } catch (err) {
     ui.assignMessage.classList.replace('account-status', 'account-message');
     showMessage(ui.assignMessage, () => errorText(err));
@@ -440,12 +443,21 @@ function renderCode() {
                                second ? h('span', {}, second) : null);
   ui.codeValue.setAttribute('aria-label', [...state.code.code.replace('-', '')].join(' '));
   ui.codeExpires.textContent = t('record.codeExpires', { at: localDateTime(state.code.expires) });
+  // The link's code is in the fragment, which the browser never sends to a server (child.js codeFromLink).
+  const link = `${location.origin}/child.html#code=${state.code.code}`;
+  ui.codeLink.href = link;
+  ui.codeLink.textContent = link;
+  const svg = new DOMParser().parseFromString(renderSVG(link, { border: 2 }), 'image/svg+xml').documentElement;
+  ui.codeQr.replaceChildren(document.importNode(svg, true));
 }
 
 // The page keeps no copy once the teacher is done.
 function hideCode() {
   state.code = null;
   ui.codeValue.replaceChildren();
+  ui.codeQr.replaceChildren();
+  ui.codeLink.removeAttribute('href');
+  ui.codeLink.textContent = '';
   ui.codePanel.hidden = true;
   ui.issue.focus();
 }
