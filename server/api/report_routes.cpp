@@ -15,6 +15,7 @@
 #include "api/json_fields.hpp"
 #include "api/report_html.hpp"
 #include "api/route_helpers.hpp"
+#include "http/security_headers.hpp"
 #include "records/analysis.hpp"
 #include "records/records.hpp"
 #include "render/render_service.hpp"
@@ -52,6 +53,7 @@ struct ReportJob {
       r.body = progress_report_html(report);
     }
     r.headers.emplace_back("Cache-Control", "no-store");
+    r.headers.emplace_back("Content-Security-Policy", std::string(http::kNoScriptPolicy));
     respond(std::move(r));
   }
 

@@ -29,6 +29,10 @@
 namespace fayin::api {
 namespace {
 
+// A clip's audio and trajectories are served only to a session (cached_clip checks it): a shared cache must not
+// keep them for the next person behind the same proxy, the browser may.
+constexpr const char* kSessionAssetCache = "private, max-age=86400, immutable";
+
 using nlohmann::json;
 
 ApiResponse bytes_response(std::string content_type, std::string body, std::string cache_control) {
@@ -333,13 +337,13 @@ class Handlers {
     if ((*c)->wav.empty())
       return respond(http::error_response(
           404, "no_audio", "clip '" + (*c)->id + "' was timed by the duration table and has no audio (timing 'espeak' has)"));
-    respond(bytes_response("audio/wav", (*c)->wav, "public, max-age=86400, immutable"));
+    respond(bytes_response("audio/wav", (*c)->wav, kSessionAssetCache));
   }
 
   void clip_trajectories(const ApiRequest& req, Respond respond) {
     auto c = cached_clip(req);
     if (!c) return respond(c.error());
-    respond(bytes_response("application/json", (*c)->trajectories_json, "public, max-age=86400, immutable"));
+    respond(bytes_response("application/json", (*c)->trajectories_json, kSessionAssetCache));
   }
 
   // Per frame, the EPG electrodes the tongue touches (deform/palate_contact.hpp): bit i of a frame's 16 hex digits

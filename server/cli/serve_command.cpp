@@ -4,8 +4,10 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -37,6 +39,24 @@ namespace {
 // --render-queue: a few hundred waiting pictures are minutes of drawing (docs/render.md), longer than any client waits.
 constexpr std::size_t kMaxRenderQueue = 256;
 
+// --metrics-token-file: a token short enough to guess is no better than none.
+constexpr std::size_t kMinMetricsTokenChars = 16;
+constexpr std::size_t kMaxMetricsTokenChars = 256;
+
+std::expected<std::string, CommandError> read_metrics_token(const std::string& path) {
+  std::ifstream in(path);
+  std::string token;
+  if (!in || !std::getline(in, token))
+    return std::unexpected(CommandError{kExitBadInput, "--metrics-token-file " + path + ": cannot be read"});
+  const bool printable =
+      std::ranges::all_of(token, [](char c) { return static_cast<unsigned char>(c) > 0x20 && static_cast<unsigned char>(c) < 0x7f; });
+  if (token.size() < kMinMetricsTokenChars || token.size() > kMaxMetricsTokenChars || !printable)
+    return std::unexpected(
+        CommandError{kExitBadInput, fmt::format("--metrics-token-file {}: the first line must be {}-{} printable characters without spaces",
+                                                path, kMinMetricsTokenChars, kMaxMetricsTokenChars)});
+  return token;
+}
+
 struct ServeArgs {
   std::string listen = "127.0.0.1:8080";
   std::string db = kDefaultDbPath;
@@ -46,6 +66,7 @@ struct ServeArgs {
   std::string tls_cert, tls_key;
   std::vector<std::string> public_hosts;
   std::vector<std::string> trusted_proxies;
+  std::string metrics_token_file;
   std::size_t clip_cache_mb = stream::kDefaultClipCacheBytes >> 20;
   int audio_retention_days = api::kDefaultAudioRetentionDays;
   bool no_render = false;  // pictures off without trying EGL (docs/render.md; FAYIN_RENDER=off does the same)
@@ -100,6 +121,12 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
     if (!address)
       return std::unexpected(CommandError{kExitBadInput, "--trusted-proxy: '" + proxy.substr(0, 64) + "' is not an IPv4 or IPv6 address"});
     trusted_proxies.push_back(std::move(*address));
+  }
+  std::string metrics_token;
+  if (!a.metrics_token_file.empty()) {
+    auto token = read_metrics_token(a.metrics_token_file);
+    if (!token) return std::unexpected(token.error());
+    metrics_token = std::move(*token);
   }
   if (a.audio_retention_days < 0 || a.audio_retention_days > api::kMaxAudioRetentionDays)
     return std::unexpected(CommandError{
@@ -188,6 +215,7 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   options.handle_signals = true;
   options.public_hosts = a.public_hosts;
   options.trusted_proxies = std::move(trusted_proxies);
+  options.metrics_token = std::move(metrics_token);
   http::WebSocketHandlers websocket = ws::websocket_handlers(hub);
   // The frame stream is for signed-in users, like the clips it plays: the handshake's cookie is checked.
   websocket.admit = [services](const http::HttpRequest& handshake) {
@@ -250,6 +278,9 @@ void add_serve_command(CLI::App& app, Action& action) {
   cmd->add_option("--trusted-proxy", args->trusted_proxies,
                   "IP address of a reverse proxy in front (repeatable): a request from it is from the last address of its "
                   "X-Forwarded-For (sign-in limits, audit log); other peers' X-Forwarded-For is ignored");
+  cmd->add_option("--metrics-token-file", args->metrics_token_file,
+                  "File whose first line is a token (16-256 printable characters): GET /metrics also answers "
+                  "Authorization: Bearer TOKEN; without it /metrics answers loopback peers only");
   cmd->add_option("--clip-cache-mb", args->clip_cache_mb, "Memory bound of the clip cache, MiB")->capture_default_str();
   cmd->add_option("--audio-retention-days", args->audio_retention_days,
                   "Attempt audio stored longer ago is deleted, at start and hourly (records stay); 0-36500, 0 keeps it forever")

@@ -7,7 +7,7 @@ find_package(OpenSSL REQUIRED GLOBAL)
 find_package(Threads REQUIRED GLOBAL)
 find_package(spdlog REQUIRED GLOBAL)
 
-add_library(fayin_http_core STATIC api.cpp router.cpp json_body.cpp metrics.cpp origin.cpp forwarded.cpp)
+add_library(fayin_http_core STATIC api.cpp router.cpp json_body.cpp metrics.cpp origin.cpp forwarded.cpp security_headers.cpp)
 target_include_directories(fayin_http_core PUBLIC "${PROJECT_SOURCE_DIR}/server")
 target_link_libraries(fayin_http_core PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
 
@@ -17,6 +17,7 @@ add_library(fayin_http STATIC
   http_session.cpp
   target.cpp
   static_files.cpp
+  web_files.cpp
   mime.cpp
   log.cpp)
 target_include_directories(fayin_http PUBLIC "${PROJECT_SOURCE_DIR}/server")

@@ -22,6 +22,7 @@
 #include "http/log.hpp"
 #include "http/origin.hpp"
 #include "http/request_parser.hpp"
+#include "http/security_headers.hpp"
 #include "http/session.hpp"
 #include "http/shared_state.hpp"
 #include "http/static_files.hpp"
@@ -239,6 +240,7 @@ class HttpSession final : public SessionBase {
       if (!get_or_head) return do_write(method_not_allowed(method_, path, "GET, HEAD"));
       if (path == "/healthz")
         return do_write(ApiResponse{.status = 200, .content_type = "application/json", .body = R"({"status":"ok"})", .headers = {}});
+      if (auto refusal = metrics_refusal(request)) return do_write(std::move(*refusal));
       return do_write(ApiResponse{.status = 200,
                                   .content_type = "text/plain; version=0.0.4; charset=utf-8",
                                   .body = state_->metrics.prometheus_text(),
@@ -282,7 +284,7 @@ class HttpSession final : public SessionBase {
     const RouteMatch match = state_->router.match(method_, path);
     if (match.route) return call_handler(*match.route, std::move(request), std::move(*target), match.params);
     if (!match.allowed_methods.empty()) return do_write(method_not_allowed(method_, path, join_methods(match.allowed_methods)));
-    if (get_or_head && !path.starts_with("/api/") && !state_->web_root.empty()) {
+    if (get_or_head && !path.starts_with("/api/") && !state_->web_root.empty() && state_->web_files.serves(path)) {
       const auto if_none_match = request[bhttp::field::if_none_match];
       if (auto file = serve_static(state_->web_root, path, to_std(if_none_match))) return do_write(std::move(*file));
     }
@@ -350,6 +352,23 @@ class HttpSession final : public SessionBase {
     return client_address(address.to_string(), to_std(request["X-Forwarded-For"]), state_->options.trusted_proxies);
   }
 
+  // /metrics is for the machine's own scraper: a loopback peer that forwards no one else's request, or a
+  // request bearing the configured token (ServerOptions::metrics_token).
+  std::optional<ApiResponse> metrics_refusal(const HttpRequest& request) {
+    const std::string& token = state_->options.metrics_token;
+    const std::string_view authorization = to_std(request[bhttp::field::authorization]);
+    if (!token.empty() && authorization == "Bearer " + token) return std::nullopt;
+    boost::system::error_code ec;
+    const auto peer = lowest().socket().remote_endpoint(ec);
+    const bool loopback =
+        !ec && (peer.address().is_loopback() || (peer.address().is_v6() && peer.address().to_v6().is_v4_mapped() &&
+                                                 net::ip::make_address_v4(net::ip::v4_mapped, peer.address().to_v6()).is_loopback()));
+    if (loopback && request.count("X-Forwarded-For") == 0) return std::nullopt;
+    return error_response(403, "metrics_forbidden",
+                          token.empty() ? "/metrics is served to loopback peers only"
+                                        : "/metrics is served to loopback peers or with Authorization: Bearer and the metrics token");
+  }
+
   void hand_over(HttpRequest request, const WebSocketHandlers& websocket, std::any admitted) {
     lowest().expires_never();
     handed_over_ = true;
@@ -375,6 +394,7 @@ class HttpSession final : public SessionBase {
 
   void do_write(ApiResponse response) {
     status_ = response.status;
+    add_security_headers(response, state_->page_csp, kIsTls<Stream>);
     const bool keep_alive = keep_alive_ && !closing_ && !state_->stopping;
     response_ = {};
     response_.version(11);
@@ -475,6 +495,8 @@ struct RefusedConnection : std::enable_shared_from_this<RefusedConnection> {
     response.set("X-Request-Id", next_request_id());
     response.set(bhttp::field::content_type, to_beast(body.content_type));
     response.set(bhttp::field::retry_after, "1");
+    response.set("X-Content-Type-Options", "nosniff");
+    response.set("Referrer-Policy", "same-origin");
     response.keep_alive(false);
     response.body() = body.body;
     response.prepare_payload();

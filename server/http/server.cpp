@@ -18,6 +18,7 @@
 
 #include "http/listener.hpp"
 #include "http/log.hpp"
+#include "http/security_headers.hpp"
 #include "http/shared_state.hpp"
 
 namespace fayin::http {
@@ -179,6 +180,12 @@ std::expected<void, std::string> Server::start() {
       state.web_root.clear();
     }
   }
+  if (!state.web_root.empty()) {
+    state.web_files = read_web_files(state.web_root);
+    if (state.web_files.import_map_hash.empty())
+      http_log()->warn("event=no_import_map file=\"{}\" csp=without_inline_scripts", (state.web_root / "js/page_head.js").string());
+  }
+  state.page_csp = page_policy(state.web_files.import_map_hash);
   if (options.tls) {
     auto& context = state.tls.emplace(net::ssl::context::tls_server);
     if (auto loaded = load_tls(context, *options.tls); !loaded) {

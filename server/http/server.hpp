@@ -63,6 +63,9 @@ struct ServerOptions {
   // Reverse proxies believed about the client's address (http/forwarded.hpp), as canonical IP addresses; a
   // request from one of them is from the last address of its X-Forwarded-For.
   std::vector<std::string> trusted_proxies;
+  // Besides loopback peers, GET /metrics is answered to "Authorization: Bearer TOKEN" with this token; empty:
+  // loopback only. A request forwarded by a proxy (X-Forwarded-For) is never a loopback scrape.
+  std::string metrics_token;
 };
 
 // Dispatch, in order: GET/HEAD /healthz ({"status":"ok"}) and /metrics (Prometheus text) are answered by the

@@ -17,6 +17,7 @@
 #include "http/router.hpp"
 #include "http/server.hpp"
 #include "http/upgrade.hpp"
+#include "http/web_files.hpp"
 
 namespace fayin::http {
 
@@ -51,6 +52,8 @@ struct SharedState {
     return nullptr;
   }
   std::filesystem::path web_root;                // canonical web_dir; empty: API only
+  WebFiles web_files;                            // what of web_root is served, read by start()
+  std::string page_csp;                          // the pages' Content-Security-Policy, set by start()
   std::optional<boost::asio::ssl::context> tls;  // set by start() when options.tls
   std::atomic<bool> stopping{false};
 

@@ -141,8 +141,16 @@ void TestServer::make_web_dir() {
   web_dir_ = root_ / "web";
   write_file(root_ / "CMakeLists.txt", "SECRET");
   write_file(web_dir_ / "index.html", "<!doctype html><title>fayin</title>");
-  for (const char* name : {"app.js", "mod.mjs", "style.css", "data.json", "a.wasm", "img.png", "photo.jpg", "logo.svg", "head.glb",
-                           "clip.wav", "app.js.map", "favicon.ico", "notes.txt"})
+  write_file(web_dir_ / "js" / "page_head.js", std::string("const kImportMap = '") + kTestImportMap + "';\n");
+  write_file(web_dir_ / "js" / "app.js", "import { lib } from 'lib';\nimport { part } from 'lib/addons/part.js';\n");
+  write_file(web_dir_ / "css" / "style.css", "body {}");
+  write_file(web_dir_ / "node_modules" / "lib" / "main.js", "export * from './dep.js';\n");
+  write_file(web_dir_ / "node_modules" / "lib" / "dep.js", "export const dep = 1;\n");
+  write_file(web_dir_ / "node_modules" / "lib" / "addons" / "part.js", "import { x } from '../util/x.js';\n");
+  write_file(web_dir_ / "node_modules" / "lib" / "addons" / "unused.js", "export {};\n");
+  write_file(web_dir_ / "node_modules" / "lib" / "util" / "x.js", "export const x = 1;\n");
+  write_file(web_dir_ / "node_modules" / "lib" / "package.json", "{}");
+  for (const char* name : {"README.md", "package.json", "package-lock.json", "data.json", "a.wasm", "img.png", "notes.txt"})
     write_file(web_dir_ / name, fmt::format("contents of {}", name));
   write_file(web_dir_ / ".env", "SECRET");
   write_file(web_dir_ / "sub" / "inner.txt", "inner");

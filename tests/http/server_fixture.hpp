@@ -6,8 +6,9 @@
 //   GET  /api/v1/slow          answered from another thread after kSlowResponse
 //   GET  /api/v1/throws        throws std::runtime_error
 //   GET  /api/v1/silent        drops its Respond without calling it
-// a web dir (web/ with one file per MIME type, a dotfile and a subdirectory; root/CMakeLists.txt beside it
-// holds "SECRET" for traversal tests) and a WebSocket echo at /api/v1/stream (plain and TLS).
+// a web dir (web/ with a page, js/page_head.js with kTestImportMap, js/, css/, a node_modules package with files
+// the map reaches and files it does not, files the pages do not use, a dotfile and a subdirectory;
+// root/CMakeLists.txt beside it holds "SECRET" for traversal tests) and a WebSocket echo at /api/v1/stream (plain and TLS).
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -25,6 +26,9 @@
 namespace fayin::http::testing {
 
 inline constexpr auto kSlowResponse = std::chrono::milliseconds(200);
+// The web dir's import map (web/js/page_head.js's kImportMap): an exact name and a prefix.
+inline constexpr const char* kTestImportMap =
+    R"({"imports":{"lib":"/node_modules/lib/main.js","lib/addons/":"/node_modules/lib/addons/"}})";
 
 // Limits short enough for timeout tests, long enough that a loaded CI machine does not trip them elsewhere.
 Limits short_limits();

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "http/upgrade.hpp"
+#include "http/web_files.hpp"
 #include "server_fixture.hpp"
 #include "test_client.hpp"
 
@@ -221,19 +222,10 @@ TEST(HttpServer, StaticFilesCarryMimeTypeAndCacheControl) {
   const std::vector<std::pair<std::string, std::string>> expected = {
       {"/", "text/html; charset=utf-8"},
       {"/index.html", "text/html; charset=utf-8"},
-      {"/app.js", "text/javascript; charset=utf-8"},
-      {"/mod.mjs", "text/javascript; charset=utf-8"},
-      {"/style.css", "text/css; charset=utf-8"},
-      {"/data.json", "application/json"},
-      {"/a.wasm", "application/wasm"},
-      {"/img.png", "image/png"},
-      {"/photo.jpg", "image/jpeg"},
-      {"/logo.svg", "image/svg+xml"},
-      {"/head.glb", "model/gltf-binary"},
-      {"/clip.wav", "audio/wav"},
-      {"/app.js.map", "application/json"},
-      {"/favicon.ico", "image/x-icon"},
-      {"/notes.txt", "text/plain; charset=utf-8"},
+      {"/js/app.js", "text/javascript; charset=utf-8"},
+      {"/js/page_head.js", "text/javascript; charset=utf-8"},
+      {"/css/style.css", "text/css; charset=utf-8"},
+      {"/node_modules/lib/main.js", "text/javascript; charset=utf-8"},
   };
   for (const auto& [path, type] : expected) {
     const auto response = request(server.port(), "GET", path);
@@ -246,18 +238,54 @@ TEST(HttpServer, StaticFilesCarryMimeTypeAndCacheControl) {
   }
 }
 
+TEST(HttpServer, OnlyTheFilesThePagesUseAreServed) {
+  TestServer server;
+  // What the import map reaches: its file, what that imports, the prefix's file a module imports and its import.
+  for (const char* path :
+       {"/node_modules/lib/main.js", "/node_modules/lib/dep.js", "/node_modules/lib/addons/part.js", "/node_modules/lib/util/x.js"}) {
+    const auto response = request(server.port(), "GET", path);
+    ASSERT_TRUE(response.has_value()) << path;
+    EXPECT_EQ(response->result_int(), 200u) << path;
+  }
+  for (const char* path : {"/README.md", "/package.json", "/package-lock.json", "/data.json", "/a.wasm", "/img.png", "/notes.txt",
+                           "/node_modules/lib/package.json", "/node_modules/lib/addons/unused.js", "/sub/inner.txt"})
+    expect_json_error(request(server.port(), "GET", path), 404, "not_found");
+}
+
+TEST(HttpServer, EveryResponseCarriesTheSecurityHeadersAndPagesThePolicy) {
+  TestServer server;
+  const std::string policy = header(*request(server.port(), "GET", "/index.html"), "Content-Security-Policy");
+  EXPECT_NE(policy.find("default-src 'self'"), std::string::npos) << policy;
+  EXPECT_NE(policy.find("script-src 'self' 'wasm-unsafe-eval' " + csp_sha256(kTestImportMap)), std::string::npos) << policy;
+  for (const char* directive : {"frame-ancestors 'none'", "object-src 'none'", "base-uri 'none'"})
+    EXPECT_NE(policy.find(directive), std::string::npos) << directive << " in " << policy;
+  for (const char* path : {"/", "/js/app.js", "/api/v1/hello", "/api/v1/nothing", "/healthz"}) {
+    const auto response = request(server.port(), "GET", path);
+    ASSERT_TRUE(response.has_value()) << path;
+    EXPECT_EQ(header(*response, "X-Content-Type-Options"), "nosniff") << path;
+    EXPECT_EQ(header(*response, "Referrer-Policy"), "same-origin") << path;
+    EXPECT_EQ(header(*response, "Strict-Transport-Security"), "") << path << ": plain HTTP sends no HSTS";
+  }
+  EXPECT_EQ(header(*request(server.port(), "GET", "/api/v1/hello"), "Content-Security-Policy"), "");
+}
+
+TEST(HttpServer, MetricsRefuseAForwardedRequest) {
+  TestServer server;
+  expect_json_error(request(server.port(), "GET", "/metrics", "X-Forwarded-For: 203.0.113.9\r\n"), 403, "metrics_forbidden");
+}
+
 TEST(HttpServer, MatchingEtagGives304) {
   TestServer server;
-  const auto first = request(server.port(), "GET", "/app.js");
+  const auto first = request(server.port(), "GET", "/js/app.js");
   ASSERT_TRUE(first.has_value());
-  EXPECT_EQ(first->body(), "contents of app.js");
+  EXPECT_EQ(first->body(), "import { lib } from 'lib';\nimport { part } from 'lib/addons/part.js';\n");
   const std::string etag = header(*first, "ETag");
-  const auto second = request(server.port(), "GET", "/app.js", "If-None-Match: " + etag + "\r\n");
+  const auto second = request(server.port(), "GET", "/js/app.js", "If-None-Match: " + etag + "\r\n");
   ASSERT_TRUE(second.has_value());
   EXPECT_EQ(second->result_int(), 304u);
   EXPECT_TRUE(second->body().empty());
   EXPECT_EQ(header(*second, "ETag"), etag);
-  const auto other = request(server.port(), "GET", "/app.js", "If-None-Match: \"nope\"\r\n");
+  const auto other = request(server.port(), "GET", "/js/app.js", "If-None-Match: \"nope\"\r\n");
   ASSERT_TRUE(other.has_value());
   EXPECT_EQ(other->result_int(), 200u);
 }
@@ -279,9 +307,6 @@ TEST(HttpServer, DotfilesDirectoriesAndApiPathsAreNotServedAsFiles) {
   expect_json_error(request(server.port(), "GET", "/sub"), 404, "not_found");
   expect_json_error(request(server.port(), "GET", "/sub/"), 404, "not_found");
   expect_json_error(request(server.port(), "GET", "/api/v1/file.txt"), 404, "not_found");
-  const auto inner = request(server.port(), "GET", "/sub/inner.txt");
-  ASSERT_TRUE(inner.has_value());
-  EXPECT_EQ(inner->body(), "inner");
 }
 
 TEST(HttpServer, HealthzIsOk) {
@@ -401,6 +426,7 @@ TEST(HttpServer, TlsGetOfHealthz) {
   EXPECT_EQ(response->result_int(), 200u);
   EXPECT_EQ(nlohmann::json::parse(response->body()), nlohmann::json({{"status", "ok"}}));
   EXPECT_FALSE(header(*response, "X-Request-Id").empty());
+  EXPECT_EQ(header(*response, "Strict-Transport-Security"), "max-age=31536000; includeSubDomains") << "fayin terminates TLS here";
 }
 
 TEST(HttpServer, TlsWebSocketUpgradeIsHandedOver) {

@@ -210,6 +210,10 @@ TEST(RenderApi, ReportIsTheOwnTeachersEscapedWithPicturesAndAudited) {
   ASSERT_EQ(r.status, 200) << r.body.substr(0, 300);
   EXPECT_EQ(r.content_type.rfind("text/html", 0), 0u) << r.content_type;
   EXPECT_EQ(r.header("Cache-Control"), "no-store");
+  // The report runs nothing: its policy allows no script at all, its own inline styles and data: pictures only.
+  EXPECT_EQ(r.header("Content-Security-Policy"),
+            "default-src 'none'; style-src 'unsafe-inline'; img-src data:; frame-ancestors 'none'; base-uri 'none'; form-action 'none'");
+  EXPECT_EQ(r.header("X-Content-Type-Options"), "nosniff");
   const std::string& html = r.body;
   // What the store holds is text, never markup: the page has no script at all, and no element the names made.
   EXPECT_EQ(lower(html).find("<script"), std::string::npos);

@@ -2,6 +2,7 @@
 // clients. Frames are decoded and compared with `fayin deform` output of the same text.
 #include <gtest/gtest.h>
 #include <sys/socket.h>
+#include <unistd.h>
 #include "support/paths.hpp"
 
 #include <algorithm>
@@ -188,8 +189,10 @@ TEST_F(ServerTest, ClipRoundTripAndCache) {
   EXPECT_EQ(wav.status, 200);
   EXPECT_EQ(wav.content_type, "audio/wav");
   EXPECT_EQ(wav.body.substr(0, 4), "RIFF");
+  EXPECT_EQ(wav.header("Cache-Control"), "private, max-age=86400, immutable") << "served behind a session";
   HttpResult traj = api("GET", "/api/v1/clips/" + id + "/trajectories");
   ASSERT_EQ(traj.status, 200);
+  EXPECT_EQ(traj.header("Cache-Control"), "private, max-age=86400, immutable");
   EXPECT_EQ(json::parse(traj.body)["frames"].size(), first["frame_count"].get<std::size_t>());
   HttpResult glb = api("GET", "/api/v1/heads/default.glb");
   EXPECT_EQ(glb.status, 200);
@@ -480,8 +483,36 @@ TEST(ServeCommand, BadArgumentsExitWithStatus2AndOneLineNamingTheOption) {
                                              {"--max-queued-frames", "0"},
                                              {"--public-host", "evil example"},
                                              {"--trusted-proxy", "nonsense"},
-                                             {"--trusted-proxy", "10.0.0.1:80"}})
+                                             {"--trusted-proxy", "10.0.0.1:80"},
+                                             {"--metrics-token-file", "/nonexistent-token"}})
     expect_serve_refuses(args);
+}
+
+// /metrics for a scraper that is not on the machine: a forwarded request is refused without the token and
+// answered with it; a token too short to be a secret is refused at start.
+TEST(ServeCommand, MetricsAnswerAForwardedRequestOnlyWithTheToken) {
+  const auto dir = std::filesystem::temp_directory_path() / ("fayin_metrics_token_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string token = "0123456789abcdef-metrics";
+  std::ofstream(dir / "token") << token << "\n";
+  std::ofstream(dir / "short") << "short\n";
+  {
+    ServerProcess s({"--metrics-token-file", (dir / "token").string()});
+    ASSERT_TRUE(s.started()) << s.output();
+    const Headers forwarded = {{"X-Forwarded-For", "203.0.113.7"}};
+    const HttpResult refused = http_request(s.port(), "GET", "/metrics", "", "application/json", forwarded);
+    EXPECT_EQ(refused.status, 403);
+    EXPECT_NE(refused.body.find("metrics_forbidden"), std::string::npos) << refused.body;
+    Headers with_token = forwarded;
+    with_token.emplace_back("Authorization", "Bearer " + token);
+    const HttpResult answered = http_request(s.port(), "GET", "/metrics", "", "application/json", with_token);
+    EXPECT_EQ(answered.status, 200);
+    EXPECT_NE(answered.body.find("fayin_requests_total"), std::string::npos);
+    with_token.back().second = "Bearer " + token + "x";
+    EXPECT_EQ(http_request(s.port(), "GET", "/metrics", "", "application/json", with_token).status, 403);
+  }
+  expect_serve_refuses({"--metrics-token-file", (dir / "short").string()});
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ServerShutdown, SigtermClosesViewersWithACloseFrameAndExitsCleanly) {

@@ -1,11 +1,12 @@
-// Every page of web/ in Debian's headless Chromium against a real server, signed in as an administrator, under a
-// Content-Security-Policy that allows scripts from the server itself and the one inline script by its hash
-// (script-src 'self' 'wasm-unsafe-eval' 'sha256-…', the hash of web/js/page_head.js's map): each page loads with
-// no console error, page error, failed request or error status; holds exactly one import map, the text of
-// page_head.js, ahead of every module script; and, child mode aside, the shared header (ui/header.js): the title
-// and the two language buttons, the current language pressed. The same policy without the hash refuses the map,
-// which the test sees as an error on the page: the check can fail. The stylesheets page_head.js writes hold back
-// the first paint and the modules as the page's own <link>s would: a late one is loaded before either.
+// Every page of web/ in Debian's headless Chromium against a real server, signed in as an administrator, under the
+// Content-Security-Policy the server itself sends with every page (script-src 'self' 'wasm-unsafe-eval' 'sha256-…',
+// the hash of web/js/page_head.js's map, computed by the server at start; default-src 'self', object-src,
+// base-uri and frame-ancestors 'none'): each page loads with no securitypolicyviolation event, console error, page
+// error, failed request or error status; holds exactly one import map, the text of page_head.js, ahead of every
+// module script; and, child mode aside, the shared header (ui/header.js): the title and the two language buttons,
+// the current language pressed. The same policy without the hash refuses the map, which the test sees as a
+// violation and an error on the page: the check can fail. The stylesheets page_head.js writes hold back the first
+// paint and the modules as the page's own <link>s would: a late one is loaded before either.
 import assert from 'node:assert/strict';
 import { createHash } from 'node:crypto';
 import { readdirSync, readFileSync } from 'node:fs';
@@ -23,6 +24,20 @@ const kMapText = readFileSync(new URL('js/page_head.js', kWeb), 'utf8').match(/c
 const kMapHash = `'sha256-${createHash('sha256').update(kMapText, 'utf8').digest('base64')}'`;
 // The meshopt decoder compiles WebAssembly, which script-src must allow by name.
 const kPolicy = "script-src 'self' 'wasm-unsafe-eval'";
+const kServerPolicy = `default-src 'self'; ${kPolicy} ${kMapHash}; img-src 'self' data: blob:; media-src 'self' blob:; ` +
+  "object-src 'none'; base-uri 'none'; frame-ancestors 'none'; form-action 'self'";
+
+// Every securitypolicyviolation event of every document the tab loads, as "page: directive blocked-uri".
+async function collectViolations(page) {
+  const violations = [];
+  await page.exposeFunction('reportPolicyViolation', (text) => violations.push(text));
+  await page.addInitScript(() => {
+    document.addEventListener('securitypolicyviolation', (e) => {
+      window.reportPolicyViolation(`${location.pathname}: ${e.effectiveDirective} ${e.blockedURI || 'inline'}`);
+    });
+  });
+  return violations;
+}
 
 // The page's documents (not its scripts or API answers) are answered with policy as their CSP header.
 async function servePagesWith(context, policy) {
@@ -56,14 +71,19 @@ function describe(page) {
   });
 }
 
-test('every page loads under the policy with its one import map and the shared header, and logs no error', async () => {
+test('every page loads under the policy the server sends with its one import map and the shared header, and logs no error', async () => {
   assert.ok(kPages.length >= 11, kPages.join(', '));
   const { page, context, problems } = await signedInTab('pages.admin');
-  await servePagesWith(context, `${kPolicy} ${kMapHash}`);
+  const violations = await collectViolations(page);
   for (const name of kPages) {
     problems.length = 0;
-    await page.goto(`${env.server.url}/${name}`, { waitUntil: 'networkidle', timeout: kTimeout });
+    const response = await page.goto(`${env.server.url}/${name}`, { waitUntil: 'networkidle', timeout: kTimeout });
+    const headers = response.headers();
+    assert.equal(headers['content-security-policy'], kServerPolicy, `${name}: the policy the server sent`);
+    assert.equal(headers['x-content-type-options'], 'nosniff', name);
+    assert.equal(headers['referrer-policy'], 'same-origin', name);
     const found = await describe(page);
+    assert.deepEqual(violations, [], `${name}: policy violations`);
     assert.deepEqual(problems, [], `${name}:\n${problems.join('\n')}`);
     assert.deepEqual(found.maps, [kMapText], `${name}: the import maps`);
     assert.ok(found.mapFirst, `${name}: a module script comes before the import map`);
@@ -77,10 +97,12 @@ test('every page loads under the policy with its one import map and the shared h
 
 test('without the hash the policy refuses the import map, and the page says so', async () => {
   const { page, context, problems } = await signedInTab('pages.admin');
+  const violations = await collectViolations(page);
   await servePagesWith(context, kPolicy);
   problems.length = 0;
   await page.goto(`${env.server.url}/index.html`, { waitUntil: 'networkidle', timeout: kTimeout });
   assert.ok(problems.some((p) => /Content Security Policy/.test(p)), problems.join('\n'));
+  assert.ok(violations.some((v) => /^\/index\.html: script-src-elem inline$/.test(v)), violations.join('\n'));
   assert.deepEqual((await describe(page)).maps, [kMapText], 'the map is in the document, refused');
   await context.close();
 });

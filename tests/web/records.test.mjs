@@ -242,10 +242,18 @@ test('the teacher makes a drill from the library with a pair, previews it on the
   await assignment.first().waitFor();
   assert.match(await assignment.first().textContent(), new RegExp(`zh or z\\s*${localDate(3)}\\s*0\\s*0 / 2\\s*not yet`));
   // The printable report opens in a tab of its own: the child's pseudonym and the drill's contact sheet.
+  // It is served under a policy that allows no script (http/security_headers.hpp): nothing on it may be refused.
+  await page.context().addInitScript(() => {
+    window.policyViolations = [];
+    document.addEventListener('securitypolicyviolation', (e) => window.policyViolations.push(`${e.effectiveDirective} ${e.blockedURI}`));
+  });
   const [report] = await Promise.all([page.context().waitForEvent('page'), page.click('#report-link')]);
   await report.waitForLoadState();
   assert.match(await report.textContent('h1'), /Progress report · 小明/);
   await report.waitForFunction(() => document.querySelector('img.sheet')?.naturalWidth > 0, null, { timeout: kPlayTimeout });
+  const reportPolicy = (await report.context().request.get(report.url())).headers()['content-security-policy'];
+  assert.match(reportPolicy ?? '', /^default-src 'none';/, 'the report\'s policy');
+  assert.deepEqual(await report.evaluate(() => window.policyViolations), [], 'the report broke its policy');
   saveArtifact('records_report_1280.png', await report.screenshot({ fullPage: true }));
   await report.close();
 });
