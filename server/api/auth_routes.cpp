@@ -47,12 +47,12 @@ class AuthHandlers {
     auto body = string_fields(req, {"name", "password"});
     if (!body) return respond(body.error());
     run_slow(std::move(respond), [this, name = (*body)["name"].get<std::string>(), password = (*body)["password"].get<std::string>(),
-                                  address = req.remote_address]() {
+                                  address = req.remote_address, previous = session_token(req)]() {
       std::expected<auth::NewSession, auth::AuthError> opened = [&] {
         std::lock_guard lock(s_.slow_mutex);
         return auth::Accounts(s_.slow_db).login(name, password, address, now_s());
       }();
-      return signed_in(std::move(opened), address);
+      return signed_in(std::move(opened), address, previous);
     });
   }
 
@@ -64,7 +64,7 @@ class AuthHandlers {
       std::lock_guard lock(s_.db_mutex);
       return auth::Accounts(s_.db).redeem_child_code((*body)["code"].get<std::string>(), req.remote_address, now_s());
     }();
-    respond(signed_in(std::move(opened), req.remote_address));
+    respond(signed_in(std::move(opened), req.remote_address, session_token(req)));
   }
 
   void current(const ApiRequest& req, Respond respond) {
@@ -195,14 +195,23 @@ class AuthHandlers {
   }
 
  private:
-  // A sign-in's answer: the user and the cookie, or the refusal; both audited (ids only).
-  ApiResponse signed_in(std::expected<auth::NewSession, auth::AuthError> opened, const std::string& address) {
+  // A sign-in's answer: the user and the cookie, or the refusal; both audited (ids only). A session the browser
+  // still held (previous, its cookie's token) is revoked once the new one is open: the cookie is replaced, and a
+  // session nobody holds any more must not keep a stream or a room channel open.
+  ApiResponse signed_in(std::expected<auth::NewSession, auth::AuthError> opened, const std::string& address, const std::string& previous) {
     std::lock_guard lock(s_.db_mutex);
     if (!opened) {
       if (opened.error().kind == auth::AuthError::Kind::bad_credentials) audit(s_.db, 0, "login_failed", "session", 0, address);
       return auth_error(opened.error());
     }
     const auth::Session& session = opened->session;
+    if (!previous.empty()) {
+      auth::Accounts accounts(s_.db);
+      if (auto old = accounts.session(previous, now_s()); old && *old) {
+        audit(s_.db, (*old)->user.id, "logout", "session", (*old)->id, address);
+        (void)accounts.revoke(previous);
+      }
+    }
     audit(s_.db, session.user.id, "login", "session", session.id, address);
     ApiResponse r = private_json(201, session_json(session));
     r.headers.emplace_back("Set-Cookie", session_cookie(opened->token, session.absolute_expires_s - now_s()));

@@ -231,6 +231,16 @@ bool room_session_alive(const AuthServices& services, const rooms::LiveSession& 
   return *session && (*session)->id == live.session_id;
 }
 
+bool room_may_continue(const AuthServices& services, const rooms::RoomInfo& room) {
+  std::lock_guard lock(services.db_mutex);
+  auto owner = auth::Accounts(services.db).user(room.owner_id);
+  if (!owner) return owner.error().kind != auth::AuthError::Kind::not_found;
+  if (owner->disabled) return false;
+  auto child = records::Records(services.db).child(room.child_id);
+  if (!child) return child.error().kind != records::RecordsError::Kind::not_found;
+  return true;
+}
+
 void end_room_sessions(const AuthServices& services, const rooms::Ended& ended) {
   std::lock_guard lock(services.db_mutex);
   std::vector<std::string> hashes;

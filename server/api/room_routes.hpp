@@ -28,6 +28,9 @@ std::expected<rooms::Identity, http::ApiResponse> room_identity(const AuthServic
 // Whether a live channel's session still lives (the hub's periodic check), touched when it was active; a store
 // failure answers true (no channel is closed for it).
 bool room_session_alive(const AuthServices& services, const rooms::LiveSession& live);
+// Whether the room may stay open: its child is still in the store (not erased) and its owner is still enabled.
+// A store that fails to answer keeps it open.
+bool room_may_continue(const AuthServices& services, const rooms::RoomInfo& room);
 
 // The hub's listener: revokes the sessions of a closed room's (or a revoked invite's) invites and audits a close
 // the server or the owner's leave made (a DELETE is audited by its route, with the caller's address).

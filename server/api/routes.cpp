@@ -443,10 +443,4 @@ void add_routes(http::Router& router, Services services) {
   router.add("GET", "/api/v1/heads/{id}", "A head's parts and stream layout", signed_in(auth, head(false), RoomScope::allowed));
 }
 
-std::optional<http::ApiResponse> admit_viewer(const Services& services, const http::ApiRequest& handshake) {
-  auto session = authorize_any(auth_services(services), handshake, RoomScope::allowed);
-  if (!session) return std::move(session.error());
-  return std::nullopt;
-}
-
 }  // namespace fayin::api

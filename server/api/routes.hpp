@@ -38,11 +38,6 @@ struct Services {
 
 void add_routes(http::Router& router, Services services);
 
-// Whether the WebSocket handshake request (its Cookie) belongs to a live session of any role, as every
-// route but the API document requires: nullopt admits the viewer, else the 401/403 to answer
-// (http/upgrade.hpp, WebSocketHandlers::admit).
-std::optional<http::ApiResponse> admit_viewer(const Services& services, const http::ApiRequest& handshake);
-
 // The OpenAPI 3 document served at /api/v1/openapi.json.
 std::string_view openapi_document();
 

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <any>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -180,6 +181,8 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   room_hub->on_ended([room_auth](const rooms::Ended& ended) { api::end_room_sessions(room_auth, ended); });
   // A channel outlives no session: one signed out (or expired) elsewhere closes with 4403 within the check.
   room_hub->on_session_check([room_auth](const rooms::LiveSession& live) { return api::room_session_alive(room_auth, live); });
+  // Nor its child or its teacher: a room whose child was erased or whose owner was disabled closes at the check.
+  room_hub->on_room_check([room_auth](const rooms::RoomInfo& room) { return api::room_may_continue(room_auth, room); });
   rooms::RoomTicker room_ticker(*room_hub);
   // Server-side pictures (docs/render.md) on a thread and EGL context of their own. A machine without EGL
   // still serves everything else: the picture routes answer 503 and reports say their pictures are off.
@@ -217,12 +220,24 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   options.trusted_proxies = std::move(trusted_proxies);
   options.metrics_token = std::move(metrics_token);
   http::WebSocketHandlers websocket = ws::websocket_handlers(hub);
-  // The frame stream is for signed-in users, like the clips it plays: the handshake's cookie is checked.
-  websocket.admit = [services](const http::HttpRequest& handshake) {
+  // The frame stream is for signed-in users, like the clips it plays: the handshake's cookie is checked, and the
+  // session it found is checked again as the rooms' channels are (below).
+  websocket.admit_with = [room_auth](const http::HttpRequest& handshake) -> std::expected<std::any, http::ApiResponse> {
     http::ApiRequest request;
     request.cookie = std::string(handshake[boost::beast::http::field::cookie]);
-    return api::admit_viewer(services, request);
+    auto who = api::room_identity(room_auth, request);
+    if (!who) return std::unexpected(std::move(who.error()));
+    return std::any(ws::AdmittedSession{who->session_id, who->session_hash});
   };
+  // A stream outlives no session: one signed out, revoked, expired or of a disabled user closes with 4403 within
+  // the rooms' check interval, by the rooms' check.
+  rooms::RoomTicker stream_sessions(
+      [hub, room_auth] {
+        hub->check_sessions([&room_auth](const ws::AdmittedSession& s) {
+          return api::room_session_alive(room_auth, rooms::LiveSession{s.session_id, s.session_hash, false});
+        });
+      },
+      std::chrono::milliseconds(room_options.session_check_ms));
   rooms::ChannelLimits channel;
   channel.idle_timeout = a.viewer.idle_timeout;
   channel.handshake_timeout = a.viewer.handshake_timeout;
@@ -237,7 +252,8 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   endpoints.push_back(std::move(websocket));
   endpoints.push_back(std::move(room_channel));
   http::Server server(options, router, metrics, std::move(endpoints));
-  server.on_shutdown([hub, queue = work.get()] {
+  server.on_shutdown([hub, queue = work.get(), &stream_sessions] {
+    stream_sessions.stop();
     queue->drop_pending();
     hub->close_all();
   });

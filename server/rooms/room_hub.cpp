@@ -157,6 +157,11 @@ void RoomHub::on_session_check(std::function<bool(const LiveSession&)> alive) {
   session_alive_ = std::move(alive);
 }
 
+void RoomHub::on_room_check(std::function<bool(const RoomInfo&)> may_continue) {
+  std::lock_guard lock(mutex_);
+  room_may_continue_ = std::move(may_continue);
+}
+
 void RoomHub::post_locked(Outbox& out) {
   // A call that ended rooms or invites ends their sessions first (finish, outside the lock) and only then tells
   // the members, so that a member told "closed" already finds its session gone.
@@ -567,14 +572,45 @@ void RoomHub::tick() {
       it = next;
     }
     if (last_session_check_ms_ < 0) last_session_check_ms_ = now;
-    if (session_alive_ && now - last_session_check_ms_ >= options_.session_check_ms) {
+    if ((session_alive_ || room_may_continue_) && now - last_session_check_ms_ >= options_.session_check_ms) {
       last_session_check_ms_ = now;
       check = true;
     }
     post_locked(out);
   }
   finish(out);
-  if (check) check_sessions();
+  if (!check) return;
+  check_sessions();
+  check_rooms();
+}
+
+// As check_sessions: the store is asked outside the lock, and a room closed meanwhile is skipped.
+void RoomHub::check_rooms() {
+  std::function<bool(const RoomInfo&)> may_continue;
+  std::vector<RoomInfo> open;
+  {
+    std::lock_guard lock(mutex_);
+    may_continue = room_may_continue_;
+    for (const auto& [id, room] : rooms_) open.push_back(room->info);
+  }
+  if (!may_continue) return;
+  std::vector<std::int64_t> ended;
+  for (const RoomInfo& info : open) {
+    try {
+      if (!may_continue(info)) ended.push_back(info.id);
+    } catch (const std::exception& e) {  // a store that cannot answer closes no room
+      spdlog::error("event=room_check_failed room={} error=\"{}\"", info.id, e.what());
+    }
+  }
+  if (ended.empty()) return;
+  Outbox out;
+  {
+    std::lock_guard lock(mutex_);
+    for (std::int64_t id : ended)
+      if (const auto it = rooms_.find(id); it != rooms_.end()) close_locked(it, CloseReason::closed, 0, out);
+    post_locked(out);
+  }
+  finish(out);
 }
 
 // The store is asked outside the lock (the check takes db_mutex, which routes hold while calling the hub); a
@@ -585,6 +621,7 @@ void RoomHub::check_sessions() {
   {
     std::lock_guard lock(mutex_);
     alive = session_alive_;
+    if (!alive) return;
     for (auto& [id, channel] : connections_) {
       live.emplace_back(id, channel.session);
       channel.session.active = false;

@@ -40,12 +40,12 @@ inline constexpr std::int64_t kDefaultOwnerGrace_ms = 20'000;
 inline constexpr std::int64_t kDefaultIdle_ms = 30 * 60'000;
 inline constexpr std::size_t kMaxRooms = 1000;
 inline constexpr std::size_t kMaxInvitesPerRoom = 20;
-inline constexpr std::size_t kMaxConnectionsPerRoom = 64;        // the owner's are admitted beyond it
-inline constexpr std::size_t kMaxConnectionsPerMember = 4;       // of one invite or one admin; the owner: any number
-inline constexpr std::size_t kMaxSessionsPerInvite = 8;          // devices that joined with one link
-inline constexpr std::size_t kChatPerSecond = 5;                 // a member's chat messages; beyond: rate_limited
-inline constexpr std::int64_t kDefaultSessionCheck_ms = 30'000;  // live channels' sessions re-checked this often
-inline constexpr std::size_t kMaxMessageDepth = 4;               // JSON nesting of a client's message
+inline constexpr std::size_t kMaxConnectionsPerRoom = 64;       // the owner's are admitted beyond it
+inline constexpr std::size_t kMaxConnectionsPerMember = 4;      // of one invite or one admin; the owner: any number
+inline constexpr std::size_t kMaxSessionsPerInvite = 8;         // devices that joined with one link
+inline constexpr std::size_t kChatPerSecond = 5;                // a member's chat messages; beyond: rate_limited
+inline constexpr std::int64_t kDefaultSessionCheck_ms = 2'000;  // live channels' sessions re-checked this often
+inline constexpr std::size_t kMaxMessageDepth = 4;              // JSON nesting of a client's message
 
 // WebSocket close codes of the live channel.
 inline constexpr std::uint16_t kCloseNormal = 1000;
@@ -164,6 +164,9 @@ class RoomHub {
   // Asked by tick() every session_check_ms, outside the lock, whether each live channel's session still lives
   // (and to touch it when active); the channels of a dead one are closed with 4403. Unset: no check.
   void on_session_check(std::function<bool(const LiveSession&)> alive);
+  // Asked at the same checks, outside the lock, whether each open room may go on: its child still exists and its
+  // owner is still enabled. A room that may not is closed (reason closed, actor 0). Unset: no check.
+  void on_room_check(std::function<bool(const RoomInfo&)> may_continue);
 
   // Over HTTP -------------------------------------------------------------------------------------------------
   // A room of owner for the child (who may reach the child is the caller's rule). full over kMaxRooms; closing
@@ -220,6 +223,7 @@ class RoomHub {
   static void send_items(Outbox& out);
   void drop_connection_locked(Room& room, ConnectionId id, Outbox& out);
   void check_sessions();
+  void check_rooms();
   void close_locked(std::map<std::int64_t, std::unique_ptr<Room>>::iterator it, CloseReason reason, std::int64_t actor, Outbox& out);
   void presence_locked(Room& room, Outbox& out, bool force);
   void update_gauges_locked();
@@ -230,6 +234,7 @@ class RoomHub {
   http::Metrics* const metrics_;
   std::function<void(const Ended&)> listener_;
   std::function<bool(const LiveSession&)> session_alive_;
+  std::function<bool(const RoomInfo&)> room_may_continue_;
 
   mutable std::mutex mutex_;
   std::map<std::int64_t, std::unique_ptr<Room>> rooms_;

@@ -4,13 +4,15 @@
 
 namespace fayin::rooms {
 
-RoomTicker::RoomTicker(RoomHub& hub, std::chrono::milliseconds interval) : hub_(hub), interval_(interval) {
+RoomTicker::RoomTicker(RoomHub& hub, std::chrono::milliseconds interval) : RoomTicker([&hub] { hub.tick(); }, interval) {}
+
+RoomTicker::RoomTicker(std::function<void()> tick, std::chrono::milliseconds interval) : tick_(std::move(tick)), interval_(interval) {
   thread_ = std::thread([this] {
     std::unique_lock lock(mutex_);
     while (!wake_.wait_for(lock, interval_, [this] { return stopping_; })) {
       lock.unlock();
       try {
-        hub_.tick();
+        tick_();
       } catch (const std::exception& e) {  // a listener's failure must not end the timers of every room
         spdlog::error("event=room_tick_failed error=\"{}\"", e.what());
       }

@@ -3,6 +3,7 @@
 // owner-gone closes, presence held back by its 4/s limit. No Beast.
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -16,6 +17,8 @@ inline constexpr std::chrono::milliseconds kTickInterval{50};
 class RoomTicker {
  public:
   explicit RoomTicker(RoomHub& hub, std::chrono::milliseconds interval = kTickInterval);
+  // Calls tick every interval instead (the frame stream's session check, serve_command.cpp).
+  RoomTicker(std::function<void()> tick, std::chrono::milliseconds interval);
   ~RoomTicker();  // stop()
   RoomTicker(const RoomTicker&) = delete;
   RoomTicker& operator=(const RoomTicker&) = delete;
@@ -24,7 +27,7 @@ class RoomTicker {
   void stop();
 
  private:
-  RoomHub& hub_;
+  const std::function<void()> tick_;
   const std::chrono::milliseconds interval_;
   std::mutex mutex_;
   std::condition_variable wake_;

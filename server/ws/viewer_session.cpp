@@ -48,8 +48,8 @@ std::size_t frame_index(double value, std::size_t frame_count) {
 template <class Stream>
 class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerSession<Stream>> {
  public:
-  ViewerSession(std::shared_ptr<StreamHub> hub, Stream&& stream)
-      : hub_(std::move(hub)), ws_(std::move(stream)), timer_(ws_.get_executor()) {}
+  ViewerSession(std::shared_ptr<StreamHub> hub, Stream&& stream, AdmittedSession session)
+      : hub_(std::move(hub)), ws_(std::move(stream)), timer_(ws_.get_executor()), session_(std::move(session)) {}
 
   ~ViewerSession() override {
     hub_->leave(this);
@@ -82,6 +82,12 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
               [self = this->shared_from_this()] { self->close(websocket::close_code::going_away, "server shutting down"); });
   }
 
+  void end_session() override {
+    net::post(ws_.get_executor(), [self = this->shared_from_this()] {
+      self->close(static_cast<websocket::close_code>(kCloseSessionEnded), "the session has ended; sign in again");
+    });
+  }
+
  private:
   void fail(beast::error_code ec, const char* what) {
     if (ec == net::error::operation_aborted || ec == websocket::error::closed) return;
@@ -90,7 +96,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
 
   void on_accept(beast::error_code ec) {
     if (ec) return fail(ec, "accept");
-    if (!hub_->join(this, this->weak_from_this())) return close(websocket::close_code::going_away, "server shutting down");
+    if (!hub_->join(this, this->weak_from_this(), session_)) return close(websocket::close_code::going_away, "server shutting down");
     hub_->metrics().viewers_open.fetch_add(1, std::memory_order_relaxed);
     hub_->metrics().connections_open.fetch_add(1, std::memory_order_relaxed);
     joined_ = true;
@@ -319,22 +325,41 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
   bool close_sent_ = false;
   bool joined_ = false;
   websocket::close_reason close_reason_;
+  const AdmittedSession session_;  // the sign-in session it was admitted with
 };
 
 }  // namespace
 
-void start_viewer(std::shared_ptr<StreamHub> hub, beast::tcp_stream&& stream, http::HttpRequest&& request) {
-  std::make_shared<ViewerSession<beast::tcp_stream>>(std::move(hub), std::move(stream))->run(std::move(request));
+void start_viewer(std::shared_ptr<StreamHub> hub, beast::tcp_stream&& stream, http::HttpRequest&& request, AdmittedSession session) {
+  std::make_shared<ViewerSession<beast::tcp_stream>>(std::move(hub), std::move(stream), std::move(session))->run(std::move(request));
 }
 
-void start_viewer(std::shared_ptr<StreamHub> hub, beast::ssl_stream<beast::tcp_stream>&& stream, http::HttpRequest&& request) {
-  std::make_shared<ViewerSession<beast::ssl_stream<beast::tcp_stream>>>(std::move(hub), std::move(stream))->run(std::move(request));
+void start_viewer(std::shared_ptr<StreamHub> hub, beast::ssl_stream<beast::tcp_stream>&& stream, http::HttpRequest&& request,
+                  AdmittedSession session) {
+  std::make_shared<ViewerSession<beast::ssl_stream<beast::tcp_stream>>>(std::move(hub), std::move(stream), std::move(session))
+      ->run(std::move(request));
 }
+
+namespace {
+
+// What admit_with found, when it found a session (a std::any of another type, or none: no session to check).
+AdmittedSession admitted_session(const std::any& admitted) {
+  if (const auto* session = std::any_cast<AdmittedSession>(&admitted)) return *session;
+  return {};
+}
+
+}  // namespace
 
 http::WebSocketHandlers websocket_handlers(std::shared_ptr<StreamHub> hub) {
   http::WebSocketHandlers h;
   h.plain = [hub](beast::tcp_stream&& s, http::HttpRequest&& r) { start_viewer(hub, std::move(s), std::move(r)); };
   h.tls = [hub](beast::ssl_stream<beast::tcp_stream>&& s, http::HttpRequest&& r) { start_viewer(hub, std::move(s), std::move(r)); };
+  h.plain_admitted = [hub](beast::tcp_stream&& s, http::HttpRequest&& r, std::any admitted) {
+    start_viewer(hub, std::move(s), std::move(r), admitted_session(admitted));
+  };
+  h.tls_admitted = [hub](beast::ssl_stream<beast::tcp_stream>&& s, http::HttpRequest&& r, std::any admitted) {
+    start_viewer(hub, std::move(s), std::move(r), admitted_session(admitted));
+  };
   return h;
 }
 

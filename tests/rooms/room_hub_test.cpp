@@ -77,7 +77,7 @@ class RoomHubTest : public ::testing::Test {
   void say(ConnectionId id, const json& m) { hub.receive(id, m.dump()); }
 
   std::int64_t now = 1'700'000'000'000;
-  RoomHub hub{HubOptions{.idle_ms = 60'000, .owner_grace_ms = 20'000}, [this] { return now; }};
+  RoomHub hub{HubOptions{.idle_ms = 60'000, .owner_grace_ms = 20'000, .session_check_ms = 30'000}, [this] { return now; }};
   std::vector<Ended> ended;
   std::int64_t room = 0;
   std::string last_token;
@@ -460,6 +460,33 @@ TEST_F(RoomHubTest, ChannelsWhoseSessionEndedAreClosedAtTheNextCheck) {
   EXPECT_EQ(teacher_tab->closed_code, kCloseForbidden);
   EXPECT_FALSE(child->closed_code);
   EXPECT_EQ(hub.room_count(), 1u);  // the owner's grace starts now
+}
+
+TEST_F(RoomHubTest, ARoomThatMayNotContinueClosesAtTheNextCheck) {
+  std::vector<std::int64_t> asked;
+  bool child_erased = false;
+  hub.on_room_check([&](const RoomInfo& info) {
+    asked.push_back(info.child_id);
+    return !child_erased;
+  });
+  ConnectionId teacher_id = 0;
+  auto teacher = join(kTeacher, &teacher_id);
+  hub.tick();  // starts the interval
+  now += 30'000;
+  hub.tick();
+  EXPECT_EQ(asked, std::vector<std::int64_t>{kChild});
+  EXPECT_EQ(hub.room_count(), 1u);
+  say(teacher_id, {{"type", "chat"}, {"text", "keeps the room from its idle close"}});
+  child_erased = true;
+  now += 29'999;
+  hub.tick();
+  EXPECT_EQ(hub.room_count(), 1u) << "not before the next check";
+  now += 1;
+  hub.tick();
+  EXPECT_EQ(hub.room_count(), 0u);
+  EXPECT_EQ(teacher->closed_code, kCloseNormal);
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_EQ(ended[0].reason, CloseReason::closed);
 }
 
 TEST_F(RoomHubTest, AListenerThatThrowsDoesNotLoseTheOtherRoomsSessions) {

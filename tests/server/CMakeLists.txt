@@ -14,3 +14,5 @@ fayin_add_test(perception_api_test SOURCES perception_api_test.cpp
   LIBS fayin_store Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 fayin_add_test(render_api_test SOURCES render_api_test.cpp
   LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+fayin_add_test(session_end_test SOURCES session_end_test.cpp
+  LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
