@@ -6,6 +6,7 @@ add_library(fayin_auth STATIC
   random.cpp
   password.cpp
   token.cpp
+  token_key.cpp
   child_code.cpp
   accounts.cpp
   login.cpp

@@ -1,7 +1,12 @@
 // Accounts: users and their passwords. Sign-in is in login.cpp, sessions and child codes in sessions.cpp.
 #include "auth/accounts.hpp"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+
 #include <algorithm>
+#include <array>
+#include <cstring>
 
 #include "auth/accounts_internal.hpp"
 #include "auth/password.hpp"
@@ -28,6 +33,17 @@ std::expected<User, AuthError> read_user(const store::Statement& row, int first)
 }
 
 std::string clip_address(std::string_view address) { return std::string(address.substr(0, std::min(address.size(), kMaxAddressLength))); }
+
+std::string rate_address(std::string_view address) {
+  const std::string text(address);
+  in6_addr v6{};
+  if (text.find(':') == std::string::npos || ::inet_pton(AF_INET6, text.c_str(), &v6) != 1) return text;
+  if (IN6_IS_ADDR_V4MAPPED(&v6)) return text;
+  std::memset(v6.s6_addr + 8, 0, 8);
+  std::array<char, INET6_ADDRSTRLEN> prefix{};
+  if (!::inet_ntop(AF_INET6, &v6, prefix.data(), prefix.size())) return text;
+  return std::string(prefix.data()) + "/64";
+}
 
 std::string quote_name(std::string_view name) {
   if (name.size() <= kMaxNameLength) return "'" + std::string(name) + "'";

@@ -38,6 +38,11 @@ inline constexpr std::string_view kFirstAdminName = "admin";
 inline constexpr int kMaxFailuresPerAccount = 5;
 inline constexpr int kMaxFailuresPerAddress = 20;
 inline constexpr std::int64_t kFailureWindow_s = 15 * 60;
+// Failed child codes (and room joins) from all addresses together within kFailureWindow_s; beyond, every code is
+// refused (rate_limited) until the oldest leaves the window. A botnet with many addresses then makes at most
+// 19,200 guesses a day at the 31^8 codes: with 100 live codes, one hit in about 440,000 days. The price: such
+// a flood also keeps children from redeeming new codes meanwhile (signed-in devices are not affected).
+inline constexpr int kMaxChildCodeFailuresGlobal = 200;
 
 // Session lifetimes. Staff sessions expire after kStaffIdle_s without a request and kStaffAbsolute_s after
 // sign-in at the latest; a child's device stays signed in longer, because a child cannot type a password.
@@ -157,7 +162,8 @@ class Accounts {
   // A session of child_user_id (role child, enabled) for a valid invite, kInvitedSession_s long. Which invite
   // is valid is the rooms' knowledge (in memory), not the store's: the caller checks it first.
   std::expected<NewSession, AuthError> open_invited_session(std::int64_t child_user_id, std::string_view address, std::int64_t now_s);
-  // rate_limited when address is over its limit of failed sign-ins (passwords, codes and invites together).
+  // rate_limited when address is over its limit of failed sign-ins (passwords, codes and invites together), or all
+  // addresses together over kMaxChildCodeFailuresGlobal.
   std::expected<void, AuthError> check_invite_rate(std::string_view address, std::int64_t now_s);
   // Records a join with an unknown, revoked or closed invite against address, as a wrong child code is (kind
   // child_code: an invite is a child's way in, like a code).
@@ -165,6 +171,9 @@ class Accounts {
   // Deletes the sessions with these token hashes (those an invite opened: a hash, unlike an id, is never
   // reused by a later session); how many there were.
   std::expected<int, AuthError> revoke_sessions(const std::vector<std::string>& token_hashes);
+  // Deletes every session and child code: what a new token key (auth/token_key.hpp) makes unverifiable, since
+  // their hashes were made without it (or with another) and the tokens themselves are not stored. How many.
+  std::expected<int, AuthError> forget_hashed_secrets();
   // The live session whose token has this hash (session() without the token: a live channel's periodic check).
   // touch: refresh its idle expiry as a request would (at most once a minute).
   std::expected<std::optional<Session>, AuthError> session_by_hash(std::string_view token_hash, std::int64_t now_s, bool touch);
@@ -179,11 +188,13 @@ class Accounts {
   // lifetime_s: both expiries that far from now_s instead of the role's.
   std::expected<NewSession, AuthError> open_session(const User& user, std::string_view address, std::int64_t now_s,
                                                     std::optional<std::int64_t> lifetime_s = std::nullopt, bool room_only = false);
-  // rate_limited (the message starting with what) when account or address is over its limit.
+  // rate_limited (the message starting with what) when account or address (an IPv6 one by its /64) is over its limit.
   std::expected<void, AuthError> check_rate(std::string_view what, const std::optional<std::string>& account, std::string_view address,
                                             std::int64_t now_s);
   std::expected<void, AuthError> record_failure(std::string_view kind, const std::optional<std::string>& account, std::string_view address,
                                                 std::int64_t now_s);
+  // rate_limited once kMaxChildCodeFailuresGlobal child-code failures of all addresses are in the window.
+  std::expected<void, AuthError> check_child_code_budget(std::string_view what, std::int64_t now_s);
 
   store::Database& db_;
 };

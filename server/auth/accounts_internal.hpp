@@ -25,6 +25,10 @@ std::expected<User, AuthError> read_user(const store::Statement& row, int first)
 // address cut to kMaxAddressLength bytes.
 std::string clip_address(std::string_view address);
 
+// The key an address's failures are counted under: an IPv6 address by its /64 ("2001:db8:1:2::/64"), since one
+// subscriber usually holds a whole /64 and could otherwise take a fresh address per guess; anything else as it is.
+std::string rate_address(std::string_view address);
+
 // name as it appears in a message: quote_name, cut after kMaxNameLength bytes.
 std::string quote_name(std::string_view name);
 

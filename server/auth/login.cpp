@@ -70,7 +70,8 @@ AuthError rate_limited(std::string_view what, std::string_view from, std::int64_
 }  // namespace
 
 std::expected<void, AuthError> Accounts::check_rate(std::string_view what, const std::optional<std::string>& account,
-                                                    std::string_view address, std::int64_t now_s) {
+                                                    std::string_view client, std::int64_t now_s) {
+  const std::string address = detail::rate_address(client);
   if (account) {
     auto wait = retry_after(db_, "account", *account, kMaxFailuresPerAccount, now_s);
     if (!wait) return std::unexpected(wait.error());
@@ -82,8 +83,16 @@ std::expected<void, AuthError> Accounts::check_rate(std::string_view what, const
   return {};
 }
 
+std::expected<void, AuthError> Accounts::check_child_code_budget(std::string_view what, std::int64_t now_s) {
+  auto wait = retry_after(db_, "kind", "child_code", kMaxChildCodeFailuresGlobal, now_s);
+  if (!wait) return std::unexpected(wait.error());
+  if (*wait > 0) return std::unexpected(rate_limited(what, "on this server", *wait));
+  return {};
+}
+
 std::expected<void, AuthError> Accounts::record_failure(std::string_view kind, const std::optional<std::string>& account,
-                                                        std::string_view address, std::int64_t now_s) {
+                                                        std::string_view client, std::int64_t now_s) {
+  const std::string address = detail::rate_address(client);
   return store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
     // Rows that no longer count are dropped here, so the table stays small without a purge.
     auto old = db_.prepare("DELETE FROM login_failures WHERE at_s <= ?1");
@@ -93,7 +102,7 @@ std::expected<void, AuthError> Accounts::record_failure(std::string_view kind, c
     if (!insert) return std::unexpected(store_failure(insert.error()));
     insert->bind(1, kind);
     bind_optional(*insert, 2, account);
-    return detail::as_auth(insert->bind(3, address).bind(4, now_s).run());
+    return detail::as_auth(insert->bind(3, std::string_view(address)).bind(4, now_s).run());
   });
 }
 
@@ -180,6 +189,7 @@ std::expected<NewSession, AuthError> Accounts::login(std::string_view name, std:
 std::expected<NewSession, AuthError> Accounts::redeem_child_code(std::string_view code, std::string_view address, std::int64_t now_s) {
   const std::string from = detail::clip_address(address);
   if (auto ok = check_rate("child code", std::nullopt, from, now_s); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_child_code_budget("child code", now_s); !ok) return std::unexpected(ok.error());
   const std::optional<std::string> normalized = normalize_child_code(code);
   std::optional<User> child;
   if (normalized) {
@@ -203,7 +213,8 @@ std::expected<NewSession, AuthError> Accounts::redeem_child_code(std::string_vie
 }
 
 std::expected<void, AuthError> Accounts::check_invite_rate(std::string_view address, std::int64_t now_s) {
-  return check_rate("room invite", std::nullopt, detail::clip_address(address), now_s);
+  if (auto ok = check_rate("room invite", std::nullopt, detail::clip_address(address), now_s); !ok) return ok;
+  return check_child_code_budget("room invite", now_s);  // a failed join is recorded as a failed code: the same budget
 }
 
 std::expected<void, AuthError> Accounts::record_invite_failure(std::string_view address, std::int64_t now_s) {

@@ -107,6 +107,21 @@ std::expected<int, AuthError> Accounts::purge_expired(std::int64_t now_s) {
   return purged;
 }
 
+std::expected<int, AuthError> Accounts::forget_hashed_secrets() {
+  int forgotten = 0;
+  auto done = store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
+    // Every row of both: "WHERE 1 = ?1" keeps delete_where's one bound value.
+    for (std::string_view sql : {"DELETE FROM sessions WHERE 1 = ?1", "DELETE FROM child_codes WHERE 1 = ?1"}) {
+      auto n = delete_where(db_, sql, std::int64_t{1});
+      if (!n) return std::unexpected(n.error());
+      forgotten += *n;
+    }
+    return {};
+  });
+  if (!done) return std::unexpected(done.error());
+  return forgotten;
+}
+
 std::expected<NewChildCode, AuthError> Accounts::issue_child_code(std::int64_t child_user_id, std::int64_t issued_by_user_id,
                                                                   std::int64_t now_s) {
   auto child = enabled_child_user(child_user_id);

@@ -3,6 +3,8 @@
 #include <sodium.h>
 
 #include <array>
+#include <mutex>
+#include <optional>
 
 #include "auth/random.hpp"
 
@@ -19,10 +21,34 @@ std::string new_token() {
   return std::string(text.data());
 }
 
+namespace {
+
+std::mutex key_mutex;
+std::optional<TokenKey> token_key;  // guarded by key_mutex
+
+}  // namespace
+
+void set_token_key(const TokenKey& key) {
+  static_assert(kTokenKeyBytes >= crypto_generichash_KEYBYTES_MIN && kTokenKeyBytes <= crypto_generichash_KEYBYTES_MAX);
+  const std::lock_guard lock(key_mutex);
+  token_key = key;
+}
+
 std::string token_hash(std::string_view token) {
   ensure_sodium();
+  TokenKey key{};
+  bool keyed = false;
+  {
+    const std::lock_guard lock(key_mutex);
+    if (token_key) {
+      key = *token_key;
+      keyed = true;
+    }
+  }
   std::array<unsigned char, 32> digest{};
-  crypto_generichash(digest.data(), digest.size(), reinterpret_cast<const unsigned char*>(token.data()), token.size(), nullptr, 0);
+  crypto_generichash(digest.data(), digest.size(), reinterpret_cast<const unsigned char*>(token.data()), token.size(),
+                     keyed ? key.data() : nullptr, keyed ? key.size() : 0);
+  sodium_memzero(key.data(), key.size());
   std::array<char, kTokenHashLength + 1> hex{};
   sodium_bin2hex(hex.data(), hex.size(), digest.data(), digest.size());
   return std::string(hex.data());

@@ -18,6 +18,8 @@
 #include "api/room_routes.hpp"
 #include "api/routes.hpp"
 #include "api/work_queue.hpp"
+#include "auth/accounts.hpp"
+#include "auth/token_key.hpp"
 #include "cli/bind_progress.hpp"
 #include "cli/command.hpp"
 #include "cli/subcommand.hpp"
@@ -161,6 +163,16 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
   auto slow_db = store::open_store(a.db);  // sign-in's argon2 work, so it never holds db_mutex
   if (!slow_db) return std::unexpected(CommandError{kExitFailure, slow_db.error().message});
+  // Sessions, child codes and invites are stored as hashes keyed with a file beside the store. A new key makes the
+  // hashes stored before it (unkeyed, before this key existed, or of a lost key) unverifiable: they are deleted,
+  // so every device signs in again and every child code is issued again.
+  auto key = auth::load_token_key(a.db);
+  if (!key) return std::unexpected(CommandError{kExitFailure, key.error()});
+  if (key->created) {
+    auto forgotten = auth::Accounts(*db).forget_hashed_secrets();
+    if (!forgotten) return std::unexpected(CommandError{kExitFailure, forgotten.error().message});
+    spdlog::warn("event=token_key_created file=\"{}\" sessions_and_codes_deleted={}", key->path.string(), *forgotten);
+  }
 
   http::Metrics metrics;
   stream::ClipCache cache(a.clip_cache_mb << 20);

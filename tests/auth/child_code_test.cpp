@@ -124,6 +124,37 @@ TEST_F(ChildCodeTest, WrongCodesAreRateLimitedPerAddressEvenBeforeARightOne) {
   EXPECT_EQ(count("SELECT count(*) FROM login_failures WHERE kind = 'child_code' AND account IS NULL"), kMaxFailuresPerAddress);
 }
 
+TEST_F(ChildCodeTest, AnIpv6ClientIsCountedByItsSlash64) {
+  const NewChildCode code = issue();
+  // A fresh address of the same /64 for every guess: they count together.
+  for (int i = 0; i < kMaxFailuresPerAddress; ++i) {
+    auto wrong = accounts().redeem_child_code(new_child_code(), "2001:db8:1:2::" + std::to_string(i + 1), kT0 + i);
+    ASSERT_EQ(wrong.error().kind, AuthError::Kind::bad_credentials) << "attempt " << i;
+  }
+  auto locked = accounts().redeem_child_code(code.code, "2001:db8:1:2:ffff:ffff:ffff:ffff", kT0 + 60);
+  ASSERT_FALSE(locked.has_value());
+  EXPECT_EQ(locked.error().kind, AuthError::Kind::rate_limited);
+  EXPECT_EQ(count("SELECT count(*) FROM login_failures WHERE address = '2001:db8:1:2::/64'"), kMaxFailuresPerAddress);
+  EXPECT_TRUE(accounts().redeem_child_code(code.code, "2001:db8:1:3::1", kT0 + 60).has_value()) << "another /64";
+}
+
+TEST_F(ChildCodeTest, AGlobalBudgetOfFailuresStopsGuessesFromManyAddresses) {
+  const NewChildCode code = issue();
+  // One failure from each of kMaxChildCodeFailuresGlobal addresses: none is over its own limit.
+  for (int i = 0; i < kMaxChildCodeFailuresGlobal; ++i) {
+    const std::string address = "198.18." + std::to_string(i / 250) + "." + std::to_string(i % 250 + 1);
+    auto wrong = accounts().redeem_child_code(new_child_code(), address, kT0 + i);
+    ASSERT_EQ(wrong.error().kind, AuthError::Kind::bad_credentials) << "attempt " << i;
+  }
+  auto locked = accounts().redeem_child_code(code.code, "192.0.2.99", kT0 + kMaxChildCodeFailuresGlobal);
+  ASSERT_FALSE(locked.has_value());
+  EXPECT_EQ(locked.error().kind, AuthError::Kind::rate_limited);
+  EXPECT_TRUE(locked.error().message.starts_with("child code: too many failed sign-ins on this server")) << locked.error().message;
+  EXPECT_EQ(locked.error().retry_after_s, kFailureWindow_s - kMaxChildCodeFailuresGlobal);
+  // Once the oldest failure leaves the window, a code works again.
+  EXPECT_TRUE(accounts().redeem_child_code(code.code, "192.0.2.99", kT0 + kFailureWindow_s).has_value());
+}
+
 TEST_F(ChildCodeTest, OnlyAnEnabledChildGetsCodesFromAStaffUser) {
   auto for_teacher = accounts().issue_child_code(teacher_.id, teacher_.id, kT0);
   ASSERT_FALSE(for_teacher.has_value());

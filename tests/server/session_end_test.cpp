@@ -3,9 +3,11 @@
 // (signed out, the user disabled, a new sign-in over it in the same browser); a room closes when its child is
 // erased or its teacher disabled. The checks run every 2 s by default (--room-session-check-seconds).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -147,6 +149,36 @@ TEST_F(SessionEnd, ARoomClosesWhenItsTeacherIsDisabled) {
   ASSERT_EQ(watcher.read_text()["type"], "welcome");
   ASSERT_EQ(call("PATCH", "/api/v1/users/" + std::to_string(user_id_of(teacher)), {{"disabled", true}}, admin).status, 200);
   expect_room_closed(watcher);
+}
+
+// Sessions and child codes are stored as hashes keyed with <db>.key (mode 0600, made at the first start): a
+// restart with the same key keeps a session; a store started with a new key (the file lost, or a store from before
+// keyed hashes) has every session and code deleted, since their hashes can no longer be verified.
+TEST(TokenKey, TheServerKeysItsHashesWithAFileBesideTheStoreAndANewKeyEndsOldSessions) {
+  ServerProcess first;
+  ASSERT_TRUE(first.started()) << first.output();
+  std::filesystem::path key = first.db();
+  key += ".key";
+  struct stat st {};
+  ASSERT_EQ(::stat(key.c_str(), &st), 0) << key;
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  const std::string teacher = sign_in_staff(first, "teacher", "key.teacher");
+  const auto signed_in = [&teacher](const ServerProcess& s) {
+    return http_request(s.port(), "GET", "/api/v1/session", "", "application/json", session_headers(teacher)).status;
+  };
+  ASSERT_EQ(signed_in(first), 200);
+  first.stop();
+  {
+    ServerProcess same({}, first.db());
+    ASSERT_TRUE(same.started()) << same.output();
+    EXPECT_EQ(signed_in(same), 200) << "the same key verifies the stored hash";
+  }
+  std::filesystem::remove(key);
+  ServerProcess fresh({}, first.db());
+  ASSERT_TRUE(fresh.started()) << fresh.output();
+  EXPECT_EQ(signed_in(fresh), 401) << "a hash of another key must not be trusted";
+  EXPECT_NE(fresh.output().find("event=token_key_created"), std::string::npos) << fresh.output();
+  EXPECT_TRUE(std::filesystem::exists(key));
 }
 
 }  // namespace
