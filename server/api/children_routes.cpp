@@ -14,6 +14,7 @@
 #include "api/records_handlers.hpp"
 #include "api/records_json.hpp"
 #include "auth/accounts.hpp"
+#include "auth/audit.hpp"
 #include "http/json_body.hpp"
 
 namespace fayin::api {
@@ -83,6 +84,8 @@ struct ChildExport {
   records::ChildData data;
   std::map<std::int64_t, std::string> wavs;  // record id -> WAV
   std::vector<auth::ChildCode> codes;
+  std::vector<auth::AuditEntry> audit;        // entries whose actor is the child
+  std::vector<auth::SessionRecord> sessions;  // the child's devices' sessions
 };
 
 json export_json(const ChildExport& e) {
@@ -103,8 +106,26 @@ json export_json(const ChildExport& e) {
   json codes = json::array();
   for (const auth::ChildCode& c : e.codes)
     codes.push_back({{"id", c.id}, {"issued_by", c.issued_by_user_id}, {"created_s", c.created_s}, {"expires_s", c.expires_s}});
-  return {{"child", child_json(e.data.child)}, {"records", std::move(list)}, {"assignments", std::move(assignments)},
-          {"drills", std::move(drills)},       {"plays", std::move(plays)},  {"child_codes", std::move(codes)}};
+  json own_entries = json::array();
+  for (const auth::AuditEntry& a : e.audit)
+    own_entries.push_back({{"id", a.id},
+                           {"at_s", a.at_s},
+                           {"action", a.action},
+                           {"object_kind", a.object_kind},
+                           {"object_id", a.object_id},
+                           {"address", a.address}});
+  json sessions = json::array();
+  for (const auth::SessionRecord& s : e.sessions)
+    sessions.push_back({{"id", s.id},
+                        {"created_s", s.created_s},
+                        {"last_seen_s", s.last_seen_s},
+                        {"idle_expires_s", s.idle_expires_s},
+                        {"absolute_expires_s", s.absolute_expires_s},
+                        {"address", s.address},
+                        {"room_only", s.room_only}});
+  return {{"child", child_json(e.data.child)}, {"records", std::move(list)},     {"assignments", std::move(assignments)},
+          {"drills", std::move(drills)},       {"plays", std::move(plays)},      {"child_codes", std::move(codes)},
+          {"audit", std::move(own_entries)},   {"sessions", std::move(sessions)}};
 }
 
 // With the lock held: the child's data, the WAVs of its records and its codes, the export audited.
@@ -113,7 +134,7 @@ std::expected<ChildExport, ApiResponse> read_export(store::Database& db, const a
   records::Records store(db);
   auto data = store.child_data(child.id);
   if (!data) return std::unexpected(records_error(data.error()));
-  ChildExport out{std::move(*data), {}, {}};
+  ChildExport out{std::move(*data), {}, {}, {}, {}};
   for (const records::ErrorRecord& r : out.data.records) {
     if (r.audio_bytes == 0) continue;
     auto wav = store.audio(child.id, r.id);
@@ -123,6 +144,13 @@ std::expected<ChildExport, ApiResponse> read_export(store::Database& db, const a
   auto codes = auth::Accounts(db).list_child_codes(child.id);
   if (!codes) return std::unexpected(auth_error(codes.error()));
   out.codes = std::move(*codes);
+  // The child's own entries are read before this export's own is appended (its actor is the caller, not the child).
+  auto own = auth::AuditLog(db).by_actor(child.id);
+  if (!own) return std::unexpected(auth_error(own.error()));
+  out.audit = std::move(*own);
+  auto sessions = auth::Accounts(db).list_sessions(child.id);
+  if (!sessions) return std::unexpected(auth_error(sessions.error()));
+  out.sessions = std::move(*sessions);
   if (!audit(db, session.user.id, "export", "child", child.id, req.remote_address)) return std::unexpected(audit_refused());
   return out;
 }

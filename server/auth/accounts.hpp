@@ -92,6 +92,17 @@ struct ChildCode {
   std::int64_t expires_s = 0;
 };
 
+// A session as a child's export shows it: when, until when and from where, never its token or hash.
+struct SessionRecord {
+  std::int64_t id = 0;
+  std::int64_t created_s = 0;
+  std::int64_t last_seen_s = 0;
+  std::int64_t idle_expires_s = 0;
+  std::int64_t absolute_expires_s = 0;
+  std::string address;
+  bool room_only = false;
+};
+
 struct NewChildCode {
   std::string code;  // display form "K7QM-X2PD": shown to the teacher once, never stored
   ChildCode info;
@@ -157,6 +168,8 @@ class Accounts {
   std::expected<int, AuthError> revoke_child_codes(std::int64_t child_user_id);
   // The child's stored codes, newest first (never the codes themselves).
   std::expected<std::vector<ChildCode>, AuthError> list_child_codes(std::int64_t child_user_id);
+  // The user's sessions (live or not yet purged), oldest first.
+  std::expected<std::vector<SessionRecord>, AuthError> list_sessions(std::int64_t user_id);
 
   // Room invites (docs/rooms.md) ---------------------------------------------------------------------------
   // A session of child_user_id (role child, enabled) for a valid invite, kInvitedSession_s long. Which invite

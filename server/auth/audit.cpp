@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "auth/accounts_internal.hpp"
+#include "store/database.hpp"
 
 namespace fayin::auth {
 namespace {
@@ -14,6 +15,19 @@ bool is_word(std::string_view s) {
   return !s.empty() && s.size() <= kMaxWordLength &&
          std::all_of(s.begin(), s.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '_'; });
 }
+
+std::expected<std::vector<AuditEntry>, AuthError> read_entries(store::Statement& stmt) {
+  std::vector<AuditEntry> entries;
+  while (true) {
+    auto row = stmt.step();
+    if (!row) return std::unexpected(detail::store_failure(row.error()));
+    if (!*row) return entries;
+    entries.push_back(
+        AuditEntry{stmt.integer(0), stmt.integer(1), stmt.integer(2), stmt.text(3), stmt.text(4), stmt.integer(5), stmt.text(6)});
+  }
+}
+
+constexpr std::string_view kEntryColumns = "SELECT id, at_s, actor_user_id, action, object_kind, object_id, address FROM audit_log";
 
 }  // namespace
 
@@ -42,19 +56,17 @@ std::expected<std::vector<AuditEntry>, AuthError> AuditLog::list(int limit, std:
   if (limit < 1 || limit > kMaxAuditPage)
     return std::unexpected(
         AuthError{AuthError::Kind::bad_input, "audit: limit " + std::to_string(limit) + ": must be 1-" + std::to_string(kMaxAuditPage)});
-  auto stmt = db_.prepare(
-      "SELECT id, at_s, actor_user_id, action, object_kind, object_id, address FROM audit_log"
-      " WHERE id < ?1 ORDER BY id DESC LIMIT ?2");
+  auto stmt = db_.prepare(std::string(kEntryColumns) + " WHERE id < ?1 ORDER BY id DESC LIMIT ?2");
   if (!stmt) return std::unexpected(detail::store_failure(stmt.error()));
   stmt->bind(1, before_id > 0 ? before_id : std::numeric_limits<std::int64_t>::max()).bind(2, limit);
-  std::vector<AuditEntry> entries;
-  while (true) {
-    auto row = stmt->step();
-    if (!row) return std::unexpected(detail::store_failure(row.error()));
-    if (!*row) return entries;
-    entries.push_back(
-        AuditEntry{stmt->integer(0), stmt->integer(1), stmt->integer(2), stmt->text(3), stmt->text(4), stmt->integer(5), stmt->text(6)});
-  }
+  return read_entries(*stmt);
+}
+
+std::expected<std::vector<AuditEntry>, AuthError> AuditLog::by_actor(std::int64_t actor_user_id) {
+  auto stmt = db_.prepare(std::string(kEntryColumns) + " WHERE actor_user_id = ?1 ORDER BY id");
+  if (!stmt) return std::unexpected(detail::store_failure(stmt.error()));
+  stmt->bind(1, actor_user_id);
+  return read_entries(*stmt);
 }
 
 }  // namespace fayin::auth

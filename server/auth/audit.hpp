@@ -1,7 +1,8 @@
 #pragma once
 // The append-only audit log of DESIGN.md §5: who did what to which object, when and from where. Ids only,
 // never content (no child's pseudonym, no text, no audio), so the log can be shown to admins and kept
-// after a child is erased. The table's triggers refuse UPDATE and DELETE (schema/004_accounts.sql).
+// after a child is erased. The table's triggers refuse DELETE and every UPDATE but blanking an address, which
+// erasing a child does to the entries it was the actor of (schema/004_accounts.sql, 009_audit_address_erasure.sql).
 //
 // Like Accounts, not thread-safe: the caller serializes calls on one Database with its own mutex.
 #include <cstdint>
@@ -52,6 +53,8 @@ class AuditLog {
   // Up to limit (1-kMaxAuditPage) entries with id < before_id (0: from the newest), newest first; pass the
   // last entry's id as before_id for the next page.
   std::expected<std::vector<AuditEntry>, AuthError> list(int limit, std::int64_t before_id = 0);
+  // Every entry whose actor is the user (a child's own sign-ins and plays, for its export), oldest first.
+  std::expected<std::vector<AuditEntry>, AuthError> by_actor(std::int64_t actor_user_id);
 
  private:
   store::Database& db_;

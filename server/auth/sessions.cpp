@@ -192,4 +192,20 @@ std::expected<std::vector<ChildCode>, AuthError> Accounts::list_child_codes(std:
   }
 }
 
+std::expected<std::vector<SessionRecord>, AuthError> Accounts::list_sessions(std::int64_t user_id) {
+  auto stmt = db_.prepare(
+      "SELECT id, created_s, last_seen_s, idle_expires_s, absolute_expires_s, address, room_only FROM sessions"
+      " WHERE user_id = ?1 ORDER BY id");
+  if (!stmt) return std::unexpected(store_failure(stmt.error()));
+  stmt->bind(1, user_id);
+  std::vector<SessionRecord> sessions;
+  while (true) {
+    auto row = stmt->step();
+    if (!row) return std::unexpected(store_failure(row.error()));
+    if (!*row) return sessions;
+    sessions.push_back(SessionRecord{stmt->integer(0), stmt->integer(1), stmt->integer(2), stmt->integer(3), stmt->integer(4),
+                                     stmt->text(5), stmt->integer(6) != 0});
+  }
+}
+
 }  // namespace fayin::auth

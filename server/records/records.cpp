@@ -238,6 +238,11 @@ Result<void> Records::erase_child(std::int64_t child_id) {
   if (auto found = child(child_id); !found) return std::unexpected(found.error());
   if (auto ok = detail::secure_delete(db_); !ok) return ok;
   auto done = store::in_transaction(db_, detail::store_failure, [&]() -> Result<void> {
+    // The audit log keeps its entries (ids only), but not the addresses of the child's devices: the entries it
+    // was the actor of lose theirs (the one update its trigger allows, schema/009).
+    auto blank = detail::prepare(db_, "UPDATE audit_log SET address = '' WHERE actor_user_id = ?1 AND address <> ''");
+    if (!blank) return std::unexpected(blank.error());
+    if (auto ok = detail::run(blank->bind(1, child_id)); !ok) return ok;
     // One row: ON DELETE CASCADE takes the child, its teachers, records, audio, assignments, plays, sessions
     // and codes with it (schema/004 and 005).
     auto erase = detail::prepare(db_, "DELETE FROM users WHERE id = ?1 AND role = 'child'");

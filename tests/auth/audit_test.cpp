@@ -38,6 +38,15 @@ TEST_F(AuthTest, AuditRowsCannotBeUpdated) {
   EXPECT_EQ(count("SELECT actor_user_id FROM audit_log"), 7);
 }
 
+// Erasing a child blanks the addresses of its entries (schema/009): that, and only that, is allowed.
+TEST_F(AuthTest, AnAuditRowsAddressMayOnlyBeBlanked) {
+  ASSERT_TRUE(audit().append({7, "login", "session", 3, "203.0.113.5"}, kT0).has_value());
+  EXPECT_FALSE(db().exec("UPDATE audit_log SET address = '198.51.100.1'").has_value()) << "another address";
+  EXPECT_FALSE(db().exec("UPDATE audit_log SET address = '', action = 'logout'").has_value()) << "blanked with another change";
+  ASSERT_TRUE(db().exec("UPDATE audit_log SET address = ''").has_value());
+  EXPECT_EQ(count("SELECT count(*) FROM audit_log WHERE address = '' AND action = 'login' AND actor_user_id = 7"), 1);
+}
+
 TEST_F(AuthTest, AuditRowsCannotBeDeleted) {
   ASSERT_TRUE(audit().append({7, "delete", "record", 42, ""}, kT0).has_value());
   auto deleted = db().exec("DELETE FROM audit_log");

@@ -704,6 +704,7 @@ TEST_F(RecordsTest, EraseChildLeavesNoRowOfItAndKeepsTheAuditLog) {
                           std::string(63, 'b') + std::to_string(x.id % 10) + "', " + std::to_string(x.id) + ", 1, 1, 2, 3)")
                     .has_value());
     ASSERT_TRUE(audit().append({li, "create", "child", x.id, "10.0.0.1"}, kT0).has_value());
+    ASSERT_TRUE(audit().append({x.id, "login", "session", 1, "10.0.0.9"}, kT0).has_value());  // the child's own device
   }
   for (const std::string& sql : rows_of(c.id))
     if (sql.find("NOT IN") == std::string::npos) { EXPECT_GT(count(sql), 0) << "before: " << sql; }
@@ -715,6 +716,10 @@ TEST_F(RecordsTest, EraseChildLeavesNoRowOfItAndKeepsTheAuditLog) {
   expect_kind(records().child(c.id), RecordsError::Kind::not_found);
   EXPECT_EQ(count("SELECT count(*) FROM audit_log"), audit_rows) << "the audit log keeps its ids";
   EXPECT_EQ(count("SELECT count(*) FROM audit_log WHERE object_id = " + std::to_string(c.id)), 1);
+  // The entries the child was the actor of stay, without its device's address; the other child's keep theirs.
+  EXPECT_EQ(count("SELECT count(*) FROM audit_log WHERE actor_user_id = " + std::to_string(c.id) + " AND address = ''"), 1);
+  EXPECT_EQ(count("SELECT count(*) FROM audit_log WHERE actor_user_id = " + std::to_string(kept.id) + " AND address = '10.0.0.9'"), 1);
+  EXPECT_EQ(count("SELECT count(*) FROM audit_log WHERE address = '10.0.0.1'"), 2) << "the teacher's addresses stay";
   EXPECT_EQ(count("SELECT count(*) FROM drills"), drills) << "drills are the teacher's, not the child's";
   EXPECT_EQ(count("SELECT count(*) FROM users WHERE id = " + std::to_string(li)), 1);
   // The other child is untouched.

@@ -558,8 +558,32 @@ TEST_F(RecordsApiTest, EraseRemovesEverythingAndTheCodeNoLongerSignsIn) {
   EXPECT_EQ(before["drills"].size(), 1u);
   EXPECT_EQ(before["child_codes"].size(), 1u);
   EXPECT_EQ(before["child"]["pseudonym"], "小明");
+  // The export holds the child's own audit entries (its device's sign-in, with the device's address) and sessions.
+  ASSERT_FALSE(before["audit"].empty()) << before.dump().substr(0, 400);
+  EXPECT_EQ(before["audit"][0]["action"], "login");
+  EXPECT_EQ(before["audit"][0]["address"], "127.0.0.1");
+  ASSERT_EQ(before["sessions"].size(), 1u);
+  EXPECT_EQ(before["sessions"][0]["address"], "127.0.0.1");
+  EXPECT_FALSE(before["sessions"][0].contains("token_hash"));
+  // The addresses of those entries as the admin's audit log shows them, each fetched by its id.
+  const auto own_addresses = [&] {
+    std::vector<std::string> out;
+    for (const json& own : before["audit"]) {
+      const std::string page = "/api/v1/audit?limit=1&before=" + std::to_string(own["id"].get<std::int64_t>() + 1);
+      const json entries = body_of(call("GET", page, "", c.admin))["entries"];
+      if (entries.size() == 1 && entries[0]["id"] == own["id"] && entries[0]["actor_user_id"] == w.child)
+        out.push_back(entries[0]["address"]);
+    }
+    return out;
+  };
+  ASSERT_EQ(own_addresses().size(), before["audit"].size());
+  EXPECT_EQ(own_addresses().front(), "127.0.0.1");
 
   ASSERT_EQ(call("DELETE", w.base(), "", c.teacher).status, 204);
+  // Its entries stay (ids only), their device addresses go.
+  const std::vector<std::string> after = own_addresses();
+  EXPECT_EQ(after.size(), before["audit"].size());
+  for (const std::string& address : after) EXPECT_EQ(address, "") << "an erased child's device address is still in the audit log";
   // The erase's pages left the WAL too, after the commit (no copy of the audio stays in it).
   EXPECT_EQ(std::filesystem::file_size(server().db().string() + "-wal"), 0u) << "the WAL was truncated after the erase";
   EXPECT_EQ(call("GET", w.base() + "/export", "", c.admin).status, 404);
