@@ -107,6 +107,21 @@ std::expected<int, AuthError> Accounts::purge_expired(std::int64_t now_s) {
   return purged;
 }
 
+std::expected<int, AuthError> Accounts::forget_hashed_secrets() {
+  int forgotten = 0;
+  auto done = store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
+    // Every row of both: "WHERE 1 = ?1" keeps delete_where's one bound value.
+    for (std::string_view sql : {"DELETE FROM sessions WHERE 1 = ?1", "DELETE FROM child_codes WHERE 1 = ?1"}) {
+      auto n = delete_where(db_, sql, std::int64_t{1});
+      if (!n) return std::unexpected(n.error());
+      forgotten += *n;
+    }
+    return {};
+  });
+  if (!done) return std::unexpected(done.error());
+  return forgotten;
+}
+
 std::expected<NewChildCode, AuthError> Accounts::issue_child_code(std::int64_t child_user_id, std::int64_t issued_by_user_id,
                                                                   std::int64_t now_s) {
   auto child = enabled_child_user(child_user_id);
@@ -174,6 +189,22 @@ std::expected<std::vector<ChildCode>, AuthError> Accounts::list_child_codes(std:
     if (!row) return std::unexpected(store_failure(row.error()));
     if (!*row) return codes;
     codes.push_back(ChildCode{stmt->integer(0), stmt->integer(1), stmt->integer(2), stmt->integer(3), stmt->integer(4)});
+  }
+}
+
+std::expected<std::vector<SessionRecord>, AuthError> Accounts::list_sessions(std::int64_t user_id) {
+  auto stmt = db_.prepare(
+      "SELECT id, created_s, last_seen_s, idle_expires_s, absolute_expires_s, address, room_only FROM sessions"
+      " WHERE user_id = ?1 ORDER BY id");
+  if (!stmt) return std::unexpected(store_failure(stmt.error()));
+  stmt->bind(1, user_id);
+  std::vector<SessionRecord> sessions;
+  while (true) {
+    auto row = stmt->step();
+    if (!row) return std::unexpected(store_failure(row.error()));
+    if (!*row) return sessions;
+    sessions.push_back(SessionRecord{stmt->integer(0), stmt->integer(1), stmt->integer(2), stmt->integer(3), stmt->integer(4),
+                                     stmt->text(5), stmt->integer(6) != 0});
   }
 }
 

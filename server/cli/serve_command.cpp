@@ -4,8 +4,11 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <any>
 #include <charconv>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -15,6 +18,8 @@
 #include "api/room_routes.hpp"
 #include "api/routes.hpp"
 #include "api/work_queue.hpp"
+#include "auth/accounts.hpp"
+#include "auth/token_key.hpp"
 #include "cli/bind_progress.hpp"
 #include "cli/command.hpp"
 #include "cli/subcommand.hpp"
@@ -37,6 +42,24 @@ namespace {
 // --render-queue: a few hundred waiting pictures are minutes of drawing (docs/render.md), longer than any client waits.
 constexpr std::size_t kMaxRenderQueue = 256;
 
+// --metrics-token-file: a token short enough to guess is no better than none.
+constexpr std::size_t kMinMetricsTokenChars = 16;
+constexpr std::size_t kMaxMetricsTokenChars = 256;
+
+std::expected<std::string, CommandError> read_metrics_token(const std::string& path) {
+  std::ifstream in(path);
+  std::string token;
+  if (!in || !std::getline(in, token))
+    return std::unexpected(CommandError{kExitBadInput, "--metrics-token-file " + path + ": cannot be read"});
+  const bool printable =
+      std::ranges::all_of(token, [](char c) { return static_cast<unsigned char>(c) > 0x20 && static_cast<unsigned char>(c) < 0x7f; });
+  if (token.size() < kMinMetricsTokenChars || token.size() > kMaxMetricsTokenChars || !printable)
+    return std::unexpected(
+        CommandError{kExitBadInput, fmt::format("--metrics-token-file {}: the first line must be {}-{} printable characters without spaces",
+                                                path, kMinMetricsTokenChars, kMaxMetricsTokenChars)});
+  return token;
+}
+
 struct ServeArgs {
   std::string listen = "127.0.0.1:8080";
   std::string db = kDefaultDbPath;
@@ -46,6 +69,7 @@ struct ServeArgs {
   std::string tls_cert, tls_key;
   std::vector<std::string> public_hosts;
   std::vector<std::string> trusted_proxies;
+  std::string metrics_token_file;
   std::size_t clip_cache_mb = stream::kDefaultClipCacheBytes >> 20;
   int audio_retention_days = api::kDefaultAudioRetentionDays;
   bool no_render = false;  // pictures off without trying EGL (docs/render.md; FAYIN_RENDER=off does the same)
@@ -101,6 +125,12 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
       return std::unexpected(CommandError{kExitBadInput, "--trusted-proxy: '" + proxy.substr(0, 64) + "' is not an IPv4 or IPv6 address"});
     trusted_proxies.push_back(std::move(*address));
   }
+  std::string metrics_token;
+  if (!a.metrics_token_file.empty()) {
+    auto token = read_metrics_token(a.metrics_token_file);
+    if (!token) return std::unexpected(token.error());
+    metrics_token = std::move(*token);
+  }
   if (a.audio_retention_days < 0 || a.audio_retention_days > api::kMaxAudioRetentionDays)
     return std::unexpected(CommandError{
         kExitBadInput, fmt::format("--audio-retention-days: must be 0-{} (0 keeps audio forever)", api::kMaxAudioRetentionDays)});
@@ -133,6 +163,16 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   if (!db) return std::unexpected(CommandError{kExitFailure, db.error().message});
   auto slow_db = store::open_store(a.db);  // sign-in's argon2 work, so it never holds db_mutex
   if (!slow_db) return std::unexpected(CommandError{kExitFailure, slow_db.error().message});
+  // Sessions, child codes and invites are stored as hashes keyed with a file beside the store. A new key makes the
+  // hashes stored before it (unkeyed, before this key existed, or of a lost key) unverifiable: they are deleted,
+  // so every device signs in again and every child code is issued again.
+  auto key = auth::load_token_key(a.db);
+  if (!key) return std::unexpected(CommandError{kExitFailure, key.error()});
+  if (key->created) {
+    auto forgotten = auth::Accounts(*db).forget_hashed_secrets();
+    if (!forgotten) return std::unexpected(CommandError{kExitFailure, forgotten.error().message});
+    spdlog::warn("event=token_key_created file=\"{}\" sessions_and_codes_deleted={}", key->path.string(), *forgotten);
+  }
 
   http::Metrics metrics;
   stream::ClipCache cache(a.clip_cache_mb << 20);
@@ -153,6 +193,8 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   room_hub->on_ended([room_auth](const rooms::Ended& ended) { api::end_room_sessions(room_auth, ended); });
   // A channel outlives no session: one signed out (or expired) elsewhere closes with 4403 within the check.
   room_hub->on_session_check([room_auth](const rooms::LiveSession& live) { return api::room_session_alive(room_auth, live); });
+  // Nor its child or its teacher: a room whose child was erased or whose owner was disabled closes at the check.
+  room_hub->on_room_check([room_auth](const rooms::RoomInfo& room) { return api::room_may_continue(room_auth, room); });
   rooms::RoomTicker room_ticker(*room_hub);
   // Server-side pictures (docs/render.md) on a thread and EGL context of their own. A machine without EGL
   // still serves everything else: the picture routes answer 503 and reports say their pictures are off.
@@ -188,13 +230,26 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   options.handle_signals = true;
   options.public_hosts = a.public_hosts;
   options.trusted_proxies = std::move(trusted_proxies);
+  options.metrics_token = std::move(metrics_token);
   http::WebSocketHandlers websocket = ws::websocket_handlers(hub);
-  // The frame stream is for signed-in users, like the clips it plays: the handshake's cookie is checked.
-  websocket.admit = [services](const http::HttpRequest& handshake) {
+  // The frame stream is for signed-in users, like the clips it plays: the handshake's cookie is checked, and the
+  // session it found is checked again as the rooms' channels are (below).
+  websocket.admit_with = [room_auth](const http::HttpRequest& handshake) -> std::expected<std::any, http::ApiResponse> {
     http::ApiRequest request;
     request.cookie = std::string(handshake[boost::beast::http::field::cookie]);
-    return api::admit_viewer(services, request);
+    auto who = api::room_identity(room_auth, request);
+    if (!who) return std::unexpected(std::move(who.error()));
+    return std::any(ws::AdmittedSession{who->session_id, who->session_hash});
   };
+  // A stream outlives no session: one signed out, revoked, expired or of a disabled user closes with 4403 within
+  // the rooms' check interval, by the rooms' check.
+  rooms::RoomTicker stream_sessions(
+      [hub, room_auth] {
+        hub->check_sessions([&room_auth](const ws::AdmittedSession& s) {
+          return api::room_session_alive(room_auth, rooms::LiveSession{s.session_id, s.session_hash, false});
+        });
+      },
+      std::chrono::milliseconds(room_options.session_check_ms));
   rooms::ChannelLimits channel;
   channel.idle_timeout = a.viewer.idle_timeout;
   channel.handshake_timeout = a.viewer.handshake_timeout;
@@ -209,7 +264,8 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   endpoints.push_back(std::move(websocket));
   endpoints.push_back(std::move(room_channel));
   http::Server server(options, router, metrics, std::move(endpoints));
-  server.on_shutdown([hub, queue = work.get()] {
+  server.on_shutdown([hub, queue = work.get(), &stream_sessions] {
+    stream_sessions.stop();
     queue->drop_pending();
     hub->close_all();
   });
@@ -250,6 +306,9 @@ void add_serve_command(CLI::App& app, Action& action) {
   cmd->add_option("--trusted-proxy", args->trusted_proxies,
                   "IP address of a reverse proxy in front (repeatable): a request from it is from the last address of its "
                   "X-Forwarded-For (sign-in limits, audit log); other peers' X-Forwarded-For is ignored");
+  cmd->add_option("--metrics-token-file", args->metrics_token_file,
+                  "File whose first line is a token (16-256 printable characters): GET /metrics also answers "
+                  "Authorization: Bearer TOKEN; without it /metrics answers loopback peers only");
   cmd->add_option("--clip-cache-mb", args->clip_cache_mb, "Memory bound of the clip cache, MiB")->capture_default_str();
   cmd->add_option("--audio-retention-days", args->audio_retention_days,
                   "Attempt audio stored longer ago is deleted, at start and hourly (records stay); 0-36500, 0 keeps it forever")
