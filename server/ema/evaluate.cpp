@@ -74,15 +74,6 @@ UtteranceRms score(const Recording& r, const std::vector<synth::Pose>& predicted
   return u;
 }
 
-// The median of the values (which it reorders); 0.5 for none.
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.5;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::ranges::nth_element(values, middle);
-  if (values.size() % 2 == 1) return *middle;
-  return 0.5 * (*middle + *std::ranges::max_element(values.begin(), middle));
-}
-
 // Which fold each frame and each speech segment of every recording belongs to.
 struct Split {
   int fold_count = 0;
@@ -151,7 +142,7 @@ Fold build_fold(const std::vector<Recording>& recordings, const std::vector<synt
     t.spread_mm = (t.spread_mm / static_cast<double>(list.size())).cwiseSqrt();
     fold.speaker.targets.emplace(phone, t);
   }
-  for (auto& [phone, list] : fractions) fold.key_fraction.emplace(phone, median(std::move(list)));
+  for (auto& [phone, list] : fractions) fold.key_fraction.emplace(phone, median_key_fraction(std::move(list)));
   return fold;
 }
 

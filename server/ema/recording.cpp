@@ -321,6 +321,14 @@ std::expected<Recording, EmaError> load_recording(const Manifest& manifest, cons
   return rec;
 }
 
+double median_key_fraction(std::vector<double> fractions) {
+  if (fractions.empty()) return 0.5;
+  const auto middle = fractions.begin() + static_cast<std::ptrdiff_t>(fractions.size() / 2);
+  std::ranges::nth_element(fractions, middle);
+  if (fractions.size() % 2 == 1) return *middle;
+  return 0.5 * (*middle + *std::ranges::max_element(fractions.begin(), middle));
+}
+
 synth::Speaker build_speaker(const std::string& id, const std::string& name, const std::vector<Recording>& recordings,
                              const Manifest& manifest, const std::string& sources) {
   synth::Speaker speaker;
@@ -330,6 +338,7 @@ synth::Speaker build_speaker(const std::string& id, const std::string& name, con
   speaker.sources = sources;
   std::array<int, synth::kSensorCount> rest_count{};
   std::map<std::string, std::vector<synth::Pose>, std::less<>> tokens;
+  std::map<std::string, std::vector<double>, std::less<>> fractions;  // (key - start) / (end - start) per token
   for (const Recording& r : recordings) {
     for (std::size_t s = 0; s < synth::kSensorCount; ++s) {
       if (!r.present[s]) continue;
@@ -342,6 +351,8 @@ synth::Speaker build_speaker(const std::string& id, const std::string& name, con
       for (std::size_t s = 0; s < synth::kSensorCount; ++s)
         if (!r.present[s]) d.row(static_cast<Eigen::Index>(s)).setZero();
       tokens[seg.label].push_back(d);
+      if (seg.end_s > seg.start_s)
+        fractions[seg.label].push_back(std::clamp((seg.key_s - seg.start_s) / (seg.end_s - seg.start_s), 0.0, 1.0));
     }
   }
   for (std::size_t s = 0; s < synth::kSensorCount; ++s)
@@ -354,6 +365,7 @@ synth::Speaker build_speaker(const std::string& id, const std::string& name, con
     t.displacement_mm /= static_cast<double>(list.size());
     for (const synth::Pose& d : list) t.spread_mm += (d - t.displacement_mm).cwiseAbs2();
     t.spread_mm = (t.spread_mm / static_cast<double>(list.size())).cwiseSqrt();
+    if (auto f = fractions.find(phone); f != fractions.end()) t.key_fraction = median_key_fraction(f->second);
     speaker.targets.emplace(phone, t);
   }
   return speaker;

@@ -66,9 +66,13 @@ std::size_t key_frame(const std::vector<synth::Pose>& frames, const SensorMask& 
 // The first frame at or after t_s (clamped to [0, frame_count]).
 std::size_t frame_at(const Recording& r, double t_s);
 
+// The median of key fractions (key - start) / (end - start) (which it reorders); 0.5, the midpoint, for none.
+double median_key_fraction(std::vector<double> fractions);
+
 // A speaker from recordings: rest = mean static frame; R_p = mean over tokens of key - static; spread = the
-// tokens' population standard deviation per axis; sensors absent from every recording get 0. Every target
-// gets dominance 1 on every sensor (the cm model's neutral choice for measured targets).
+// tokens' population standard deviation per axis; key fraction = the tokens' median (key - start) / (end -
+// start); sensors absent from every recording get 0. Every target gets dominance 1 on every sensor (the cm
+// model's neutral choice for measured targets).
 synth::Speaker build_speaker(const std::string& id, const std::string& name, const std::vector<Recording>& recordings,
                              const Manifest& manifest, const std::string& sources);
 

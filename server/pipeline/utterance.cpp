@@ -135,6 +135,7 @@ std::expected<Utterance, PipelineError> synthesize_utterance(const UtteranceRequ
     timing.rate = request.rate;
     u.timeline = synth::default_timeline(u.syllables, timing);
   }
+  synth::place_key_times(u.timeline, speaker);
   auto trajectories = synth::synthesize(u.timeline, speaker, request.synthesis);
   if (!trajectories) return std::unexpected(bad_input(trajectories.error().message));
   u.trajectories = std::move(*trajectories);

@@ -41,7 +41,7 @@ std::expected<void, StoreError> insert_targets(Database& db, const synth::Speake
   }
   auto target = db.prepare(
       "INSERT INTO phoneme_targets (speaker_id, phoneme, sensor, dx_mm, dy_mm, dz_mm, dominance,"
-      " sx_mm, sy_mm, sz_mm, tokens, provenance) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+      " sx_mm, sy_mm, sz_mm, tokens, provenance, key_fraction) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
   if (!target) return std::unexpected(target.error());
   for (const auto& [phoneme, t] : speaker.targets) {
     for (int s = 0; s < synth::kSensorCount; ++s) {
@@ -51,7 +51,7 @@ std::expected<void, StoreError> insert_targets(Database& db, const synth::Speake
         target->bind(4 + a, t.displacement_mm(s, a));
         target->bind(8 + a, t.spread_mm(s, a));
       }
-      target->bind(7, t.dominance(s)).bind(11, t.tokens).bind(12, synth::to_string(t.provenance));
+      target->bind(7, t.dominance(s)).bind(11, t.tokens).bind(12, synth::to_string(t.provenance)).bind(13, t.key_fraction);
       if (auto ok = target->run(); !ok)
         return std::unexpected(StoreError{ok.error().message + " (speaker " + speaker.id + ", phoneme " + phoneme + ")"});
     }
@@ -143,7 +143,7 @@ std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string
 
   auto targets = db.prepare(
       "SELECT t.phoneme, s.ordinal, t.dx_mm, t.dy_mm, t.dz_mm, t.dominance, t.sx_mm, t.sy_mm, t.sz_mm, t.tokens,"
-      " t.provenance FROM phoneme_targets t JOIN sensors s ON s.role = t.sensor WHERE t.speaker_id = ?1"
+      " t.provenance, t.key_fraction FROM phoneme_targets t JOIN sensors s ON s.role = t.sensor WHERE t.speaker_id = ?1"
       " AND s.kind = 'articulatory'");
   if (!targets) return std::unexpected(targets.error());
   targets->bind(1, id);
@@ -166,6 +166,7 @@ std::expected<synth::Speaker, StoreError> load_speaker(Database& db, std::string
     t.dominance(s) = targets->real(5);
     t.tokens = static_cast<int>(targets->integer(9));
     t.provenance = provenance_from(targets->text(10));
+    t.key_fraction = targets->real(11);
   }
   for (const auto& [phoneme, seen] : target_seen) {
     if (!seen.all()) return std::unexpected(damaged(db, speaker.id, "phoneme " + phoneme + ": sensors missing"));

@@ -15,6 +15,7 @@ struct PhonemeTarget {
   PerSensor dominance = PerSensor::Ones();  // cm amplitude per sensor, in (0, 1]
   Pose spread_mm = Pose::Zero();            // per-axis standard deviation over tokens (0 for estimates)
   int tokens = 0;                           // recorded tokens averaged (0 for estimates)
+  double key_fraction = 0.5;                // t_pk = start + key_fraction * (end - start) for new text
   Provenance provenance = Provenance::estimate;
 };
 

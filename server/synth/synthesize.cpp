@@ -188,6 +188,14 @@ double eq1_norm(const Pose& displacement_mm, NormAxes axes) {
   return std::sqrt(displacement_mm.col(0).squaredNorm() + displacement_mm.col(2).squaredNorm());
 }
 
+void place_key_times(Timeline& timeline, const Speaker& speaker) {
+  for (TimedPhoneme& p : timeline.phonemes) {
+    const auto target = speaker.targets.find(p.phoneme);
+    const double fraction = target == speaker.targets.end() ? 0.5 : std::clamp(target->second.key_fraction, 0.0, 1.0);
+    p.key_s = p.start_s + fraction * (p.end_s - p.start_s);
+  }
+}
+
 double eq1_sensor_norm(const Pose& displacement_mm, int sensor, NormAxes axes) {
   if (axes == NormAxes::xyz) return displacement_mm.row(sensor).norm();
   return std::hypot(displacement_mm(sensor, 0), displacement_mm(sensor, 2));

@@ -53,6 +53,11 @@ inline constexpr double kMaxC = 8.0;
 
 std::expected<Trajectories, SynthesisError> synthesize(const Timeline& timeline, const Speaker& speaker, const SynthesisOptions& options);
 
+// New text's key times: each segment's t_pk = start + f (end - start) with f its phoneme's key fraction in the
+// speaker's targets (0.5, the midpoint, for a phoneme without a target). A recording's own key times are not
+// placed: they were measured.
+void place_key_times(Timeline& timeline, const Speaker& speaker);
+
 // Eq. 1's |R_p| of a displacement: its Euclidean norm over the x and z columns of every sensor, or all three.
 double eq1_norm(const Pose& displacement_mm, NormAxes axes);
 // The same over one sensor's row (Eq1Scope::sensor).

@@ -165,6 +165,9 @@ TEST(KeyFrames, TokensAveragedWithSpread) {
   EXPECT_DOUBLE_EQ(s.targets.at("a").spread_mm(0, 0), 1.0);
   EXPECT_EQ(s.targets.at("b").tokens, 1);
   EXPECT_EQ(s.targets.count("sil"), 0u);
+  // Key fractions: a's tokens key at (0.05 - 0.03) / 0.07 and (0.15 - 0.12) / 0.08; b's at the midpoint.
+  EXPECT_NEAR(s.targets.at("a").key_fraction, 0.5 * (0.02 / 0.07 + 0.03 / 0.08), 1e-12);
+  EXPECT_NEAR(s.targets.at("b").key_fraction, 0.5, 1e-12);
 }
 
 TEST(Import, MochaRecordingInHeadFrame) {

@@ -90,6 +90,27 @@ TEST_F(StoreTest, DefaultSpeakerRoundTripsExactly) {
   EXPECT_EQ((*listed)[0].phoneme_count, 34);
 }
 
+// A recorded speaker's key fractions (where new text's key times fall) are stored and read back; the default
+// speaker's are the midpoint.
+TEST_F(StoreTest, KeyFractionsRoundTrip) {
+  auto db = open_store(path());
+  ASSERT_TRUE(db.has_value());
+  synth::Speaker s = *default_speaker();
+  s.id = "lab";
+  s.name = "lab";
+  s.targets["zh"].key_fraction = 0.3;
+  s.targets["a"].key_fraction = 0.72;
+  ASSERT_TRUE(save_speaker(*db, s).has_value());
+  auto loaded = load_speaker(*db, "lab");
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  EXPECT_EQ(loaded->targets.at("zh").key_fraction, 0.3);
+  EXPECT_EQ(loaded->targets.at("a").key_fraction, 0.72);
+  EXPECT_EQ(loaded->targets.at("i").key_fraction, 0.5);
+  s.targets["i"].key_fraction = 1.5;
+  s.id = "lab2";
+  EXPECT_FALSE(save_speaker(*db, s).has_value()) << "the schema keeps a fraction within [0, 1]";
+}
+
 TEST_F(StoreTest, UnknownSpeakerIsAnErrorNamingIt) {
   auto db = open_store(path());
   auto missing = load_speaker(*db, "clinic-7");

@@ -70,6 +70,16 @@ TEST(Synthesize, Eq1PerSensorTakesEachSensorsAmplitudesFromItsOwnDisplacement) {
   EXPECT_GT(differ, 0.1) << "b's tip amplitude is 0.75 per sensor, 0.21 per phoneme";
 }
 
+TEST(Synthesize, NewTextKeysEachSegmentAtItsPhonemesKeyFraction) {
+  Speaker s = speaker();
+  s.targets.at("zh").key_fraction = 0.25;
+  Timeline t = timeline_of("zhī");
+  place_key_times(t, s);
+  ASSERT_EQ(t.phonemes.size(), 2u);
+  EXPECT_NEAR(t.phonemes[0].key_s, t.phonemes[0].start_s + 0.25 * (t.phonemes[0].end_s - t.phonemes[0].start_s), 1e-12);
+  EXPECT_NEAR(t.phonemes[1].key_s, 0.5 * (t.phonemes[1].start_s + t.phonemes[1].end_s), 1e-12) << "the default speaker's midpoint";
+}
+
 // Largest frame-to-frame change of any coordinate, mm.
 double max_step(const Trajectories& traj) {
   double step = 0;
