@@ -287,7 +287,7 @@ bool targets_equal(const Fold& a, const Fold& b) {
   return true;
 }
 
-TEST_F(EvaluateF01, AFoldLearnsNothingFromTheRecordingItHoldsOut) {
+TEST_F(EvaluateF01, AFittedFoldLearnsNothingFromTheRecordingItHoldsOut) {
   const Recording* r = &f01_.recording;
   const synth::Speaker& speaker = f01_.speaker;
   Recording other = *r;
@@ -307,7 +307,7 @@ TEST_F(EvaluateF01, AFoldLearnsNothingFromTheRecordingItHoldsOut) {
   EXPECT_NE(ev->split.find("leave-one-recording-out; per fold targets, rest frame and key fractions"), std::string::npos);
 }
 
-TEST_F(EvaluateF01, AFoldLearnsNothingFromTheSegmentsItHoldsOut) {
+TEST_F(EvaluateF01, AFittedFoldLearnsNothingFromTheSegmentsItHoldsOut) {
   const Recording* r = &f01_.recording;
   const synth::Speaker& speaker = f01_.speaker;
   auto ev = evaluate({*r}, speaker, synth::Model::fitted, {}, Protocol::held_out);
