@@ -200,25 +200,44 @@ std::optional<std::string> numbered(std::string_view reading) {
 
 bool same_letters(std::string_view a, std::string_view b) { return a.substr(0, a.size() - 1) == b.substr(0, b.size() - 1); }
 
-// The share of a character's spoken occurrences (its kHanyuPinlu value "huan(252) huān(248)") that have this
-// reading; for 一 and 不, whose tone in a word is their tone sandhi's, that have its letters with any full tone.
-// 0 when unknown.
-double spoken_share(char32_t character, std::string_view spoken, std::string_view syllable) {
-  const bool sandhi = (character == U'一' || character == U'不') && syllable.back() != '5';
-  double total = 0;
-  double count = 0;
-  for (const std::string_view token : split_words(spoken)) {
+// A character's readings as the word reader compares them, tone-numbered once: the words name each character
+// many times.
+struct NumberedReadings {
+  std::vector<std::string> standard;                   // the standard's (kMandarin's when it lists none)
+  std::string own;                                     // HanziDictionary::reading, or empty
+  std::vector<std::pair<std::string, double>> spoken;  // kHanyuPinlu "huan(252)": reading (empty if not pinyin), count
+  double spoken_total = 0;
+};
+
+NumberedReadings numbered_readings(const HanziDictionary& characters, char32_t c) {
+  NumberedReadings out;
+  const auto standard = characters.standard_readings(c);
+  for (const std::string_view reading : split_words(standard ? *standard : characters.readings(c).value_or(""))) {
+    if (auto n = numbered(reading)) out.standard.push_back(std::move(*n));
+  }
+  out.own = numbered(characters.reading(c).value_or("")).value_or("");
+  for (const std::string_view token : split_words(characters.spoken(c))) {
     const auto open = token.find('(');
     if (open == std::string_view::npos) continue;
     double n = 0;
     const std::string_view digits = token.substr(open + 1, token.size() - open - 2);
     if (std::from_chars(digits.data(), digits.data() + digits.size(), n).ec != std::errc()) continue;
-    total += n;
-    const auto reading = numbered(token.substr(0, open));
-    if (!reading) continue;
-    if (sandhi ? same_letters(*reading, syllable) && reading->back() != '5' : *reading == syllable) count += n;
+    out.spoken_total += n;
+    out.spoken.emplace_back(numbered(token.substr(0, open)).value_or(""), n);
   }
-  return total > 0 ? count / total : 0;
+  return out;
+}
+
+// The share of a character's spoken occurrences that have this reading; for 一 and 不, whose tone in a word is
+// their tone sandhi's, that have its letters with any full tone. 0 when unknown.
+double spoken_share(char32_t character, const NumberedReadings& readings, std::string_view syllable) {
+  const bool sandhi = (character == U'一' || character == U'不') && syllable.back() != '5';
+  double count = 0;
+  for (const auto& [reading, n] : readings.spoken) {
+    if (reading.empty()) continue;
+    if (sandhi ? same_letters(reading, syllable) && reading.back() != '5' : reading == syllable) count += n;
+  }
+  return readings.spoken_total > 0 ? count / readings.spoken_total : 0;
 }
 
 // The terra_pinyin words as the mainland standard reads them: grouped by their simplified spelling, each
@@ -275,8 +294,9 @@ class WordReader {
         for (std::size_t k = 0; k < reading.syllables.size(); ++k) {
           const auto [syllable, standard] = checked(reading.written[k], group.hanzi[k], reading.syllables[k]);
           score.standard += standard ? 1 : 0;
-          score.spoken += spoken_share(group.hanzi[k], characters_.spoken(group.hanzi[k]), syllable);
-          score.own += syllable == first_of(group.hanzi[k]) ? 1 : 0;
+          const NumberedReadings& readings = numbered_of(group.hanzi[k]);
+          score.spoken += spoken_share(group.hanzi[k], readings, syllable);
+          score.own += syllable == readings.own ? 1 : 0;
           score.neutral += syllable.back() == '5' ? 1 : 0;
           if (!pinyin.empty()) pinyin.push_back(' ');
           pinyin += syllable;
@@ -311,17 +331,11 @@ class WordReader {
     std::vector<Reading> readings;
   };
 
-  // The standard's readings of a character, tone-numbered (its kMandarin readings when it lists none).
-  std::vector<std::string> standard_of(char32_t c) const {
-    std::vector<std::string> out;
-    const auto readings = characters_.standard_readings(c);
-    for (const std::string_view reading : split_words(readings ? *readings : characters_.readings(c).value_or(""))) {
-      if (auto n = numbered(reading)) out.push_back(std::move(*n));
-    }
-    return out;
+  const NumberedReadings& numbered_of(char32_t c) const {
+    auto found = numbered_.find(c);
+    if (found == numbered_.end()) found = numbered_.emplace(c, numbered_readings(characters_, c)).first;
+    return found->second;
   }
-
-  std::string first_of(char32_t c) const { return numbered(characters_.reading(c).value_or("")).value_or(""); }
 
   // The syllable as the standard reads the character, and whether the standard lists it as written: a neutral
   // tone and the tone sandhi of 一 and 不 are kept; another reading the standard does not list becomes the
@@ -329,19 +343,20 @@ class WordReader {
   std::pair<std::string, bool> checked(char32_t written, char32_t hanzi, const std::string& syllable) const {
     if (syllable.back() == '5') return {syllable, true};
     if ((hanzi == U'一' && same_letters(syllable, "yi1")) || (hanzi == U'不' && same_letters(syllable, "bu4"))) return {syllable, true};
-    std::vector<std::string> standard = standard_of(written);
-    if (written != hanzi) std::ranges::move(standard_of(hanzi), std::back_inserter(standard));
+    std::vector<std::string> standard = numbered_of(written).standard;
+    if (written != hanzi) std::ranges::copy(numbered_of(hanzi).standard, std::back_inserter(standard));
     if (standard.empty() || std::ranges::find(standard, syllable) != standard.end()) return {syllable, true};
     const auto same = std::ranges::find_if(standard, [&](const std::string& s) { return same_letters(s, syllable); });
     if (same != standard.end()) return {*same, false};
-    const std::string first = first_of(hanzi);
-    return {first.empty() ? syllable : first, false};
+    const std::string& own = numbered_of(hanzi).own;
+    return {own.empty() ? syllable : own, false};
   }
 
   const HanziDictionary& characters_;
   const std::unordered_map<char32_t, char32_t>& simplified_;
   std::unordered_map<std::u32string, std::size_t> index_;
   std::vector<Group> groups_;
+  mutable std::unordered_map<char32_t, NumberedReadings> numbered_;  // filled as words() meets each character
 };
 
 }  // namespace
