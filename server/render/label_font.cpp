@@ -9,6 +9,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "text/pinyin.hpp"
 #include "text/utf8.hpp"
 
 namespace fayin::render {
@@ -78,17 +79,9 @@ struct ToneComposition {
 };
 
 std::optional<ToneComposition> tone_composition(char32_t c) {
-  static constexpr std::array<std::pair<char32_t, std::array<char32_t, 4>>, 6> kMarked = {{
-      {U'a', {U'ā', U'á', U'ǎ', U'à'}},
-      {U'e', {U'ē', U'é', U'ě', U'è'}},
-      {U'ı', {U'ī', U'í', U'ǐ', U'ì'}},
-      {U'o', {U'ō', U'ó', U'ǒ', U'ò'}},
-      {U'u', {U'ū', U'ú', U'ǔ', U'ù'}},
-      {U'ü', {U'ǖ', U'ǘ', U'ǚ', U'ǜ'}},
-  }};
-  for (const auto& [base, marked] : kMarked)
-    for (std::size_t t = 0; t < marked.size(); ++t)
-      if (marked[t] == c) return ToneComposition{base, static_cast<int>(t) + 1};
+  for (const char32_t base : std::u32string_view(U"aeiouü"))
+    for (int tone = 1; tone <= 4; ++tone)
+      if (text::tone_marked_vowel(base, tone) == c) return ToneComposition{base == U'i' ? U'ı' : base, tone};
   return std::nullopt;
 }
 

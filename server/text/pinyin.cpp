@@ -48,6 +48,17 @@ const Precomposed* find_precomposed(char32_t c) {
   return found == kPrecomposed.end() ? nullptr : &*found;
 }
 
+}  // namespace
+
+std::optional<char32_t> tone_marked_vowel(char32_t vowel, int tone) {
+  if (std::u32string_view(U"aeiouü").find(vowel) == std::u32string_view::npos || tone < 1 || tone > 4) return std::nullopt;
+  // Lower case comes first in the table.
+  const auto found = std::ranges::find_if(kPrecomposed, [&](const Precomposed& p) { return p.base == vowel && p.tone == tone; });
+  return found == kPrecomposed.end() ? std::nullopt : std::optional<char32_t>(found->composed);
+}
+
+namespace {
+
 bool is_ascii_letter(char32_t c) { return (c >= U'a' && c <= U'z') || (c >= U'A' && c <= U'Z'); }
 
 bool is_digit(char32_t c) { return c >= U'0' && c <= U'9'; }

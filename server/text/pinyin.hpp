@@ -9,6 +9,7 @@
 // after u makes ü and U+0302 after e makes ê.
 #include <cstddef>
 #include <expected>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -31,6 +32,10 @@ std::expected<SpelledSyllable, TextError> normalize_pinyin(std::string_view toke
 // the canonical tone-numbered pinyin ("zhi1", "lv4", "yue4", "ma5"). `column` is the token's 1-based
 // code point column in the text it came from; Syllable::source is the token.
 std::expected<Syllable, TextError> parse_pinyin_syllable(std::string_view token, std::size_t column);
+
+// The precomposed lower-case vowel a e i o u ü with tone 1-4 (ā ... ǜ), or nullopt for another letter (ê too)
+// or tone.
+std::optional<char32_t> tone_marked_vowel(char32_t vowel, int tone);
 
 // True for the code points a pinyin token is made of: ASCII letters and digits, the tone-marked and
 // umlauted vowels above, and the combining marks. (':' belongs to a token only right after u.)

@@ -5,27 +5,13 @@
 #include <utility>
 
 #include "text/library.hpp"
+#include "text/pinyin.hpp"
 #include "text/utf8.hpp"
 
 namespace fayin::text {
 namespace {
 
 constexpr char32_t kUmlautU = U'ü';
-
-// The vowel with tones 1-4, or nothing for a letter that takes no precomposed mark.
-std::optional<char32_t> marked(char32_t vowel, int tone) {
-  static constexpr std::array<std::pair<char32_t, std::array<char32_t, 4>>, 6> kMarks = {{
-      {U'a', {U'ā', U'á', U'ǎ', U'à'}},
-      {U'e', {U'ē', U'é', U'ě', U'è'}},
-      {U'i', {U'ī', U'í', U'ǐ', U'ì'}},
-      {U'o', {U'ō', U'ó', U'ǒ', U'ò'}},
-      {U'u', {U'ū', U'ú', U'ǔ', U'ù'}},
-      {kUmlautU, {U'ǖ', U'ǘ', U'ǚ', U'ǜ'}},
-  }};
-  for (const auto& [base, tones] : kMarks)
-    if (base == vowel) return tones[static_cast<std::size_t>(tone - 1)];
-  return std::nullopt;
-}
 
 bool is_vowel(char32_t c) { return c == U'a' || c == U'e' || c == U'i' || c == U'o' || c == U'u' || c == kUmlautU || c == U'ê'; }
 
@@ -62,7 +48,7 @@ std::string tone_marked_pinyin(std::string_view numbered) {
       text::append_utf8(c, out);
       continue;
     }
-    if (const auto m = marked(c, tone)) {
+    if (const auto m = tone_marked_vowel(c, tone)) {
       text::append_utf8(*m, out);
       continue;
     }
