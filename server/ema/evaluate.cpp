@@ -119,10 +119,7 @@ Fold build_fold(const std::vector<Recording>& recordings, const std::vector<synt
     for (std::size_t p = 0; p < timelines[i].phonemes.size(); ++p) {
       if (split.segment_fold[i][p] == k) continue;
       const synth::TimedPhoneme& seg = timelines[i].phonemes[p];
-      synth::Pose d = r.position_mm[frame_at(r, seg.key_s)] - r.static_mm;  // R_p = key - static
-      for (int s = 0; s < synth::kSensorCount; ++s)
-        if (!r.present[static_cast<std::size_t>(s)]) d.row(s).setZero();
-      tokens[seg.phoneme].push_back(d);
+      tokens[seg.phoneme].push_back(key_displacement(r, seg.key_s));
       fractions[seg.phoneme].push_back((seg.key_s - seg.start_s) / (seg.end_s - seg.start_s));
     }
   }
@@ -133,13 +130,7 @@ Fold build_fold(const std::vector<Recording>& recordings, const std::vector<synt
   for (const auto& [phone, list] : tokens) {
     const auto known = speaker.targets.find(phone);
     synth::PhonemeTarget t = known == speaker.targets.end() ? synth::PhonemeTarget{} : known->second;
-    t.tokens = static_cast<int>(list.size());
-    t.displacement_mm.setZero();
-    t.spread_mm.setZero();
-    for (const synth::Pose& d : list) t.displacement_mm += d;
-    t.displacement_mm /= static_cast<double>(list.size());
-    for (const synth::Pose& d : list) t.spread_mm += (d - t.displacement_mm).cwiseAbs2();
-    t.spread_mm = (t.spread_mm / static_cast<double>(list.size())).cwiseSqrt();
+    average_tokens(list, t);
     fold.speaker.targets.emplace(phone, t);
   }
   for (auto& [phone, list] : fractions) fold.key_fraction.emplace(phone, median_key_fraction(std::move(list)));

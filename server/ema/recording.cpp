@@ -321,6 +321,23 @@ std::expected<Recording, EmaError> load_recording(const Manifest& manifest, cons
   return rec;
 }
 
+synth::Pose key_displacement(const Recording& r, double key_s) {
+  synth::Pose d = r.position_mm[frame_at(r, key_s)] - r.static_mm;  // R_p = key - static
+  for (std::size_t s = 0; s < synth::kSensorCount; ++s)
+    if (!r.present[s]) d.row(static_cast<Eigen::Index>(s)).setZero();
+  return d;
+}
+
+void average_tokens(const std::vector<synth::Pose>& tokens, synth::PhonemeTarget& t) {
+  t.tokens = static_cast<int>(tokens.size());
+  t.displacement_mm.setZero();
+  t.spread_mm.setZero();
+  for (const synth::Pose& d : tokens) t.displacement_mm += d;
+  t.displacement_mm /= static_cast<double>(tokens.size());
+  for (const synth::Pose& d : tokens) t.spread_mm += (d - t.displacement_mm).cwiseAbs2();
+  t.spread_mm = (t.spread_mm / static_cast<double>(tokens.size())).cwiseSqrt();
+}
+
 double median_key_fraction(std::vector<double> fractions) {
   if (fractions.empty()) return 0.5;
   const auto middle = fractions.begin() + static_cast<std::ptrdiff_t>(fractions.size() / 2);
@@ -347,10 +364,7 @@ synth::Speaker build_speaker(const std::string& id, const std::string& name, con
     }
     for (const Segment& seg : r.phones) {
       if (manifest.is_silence(seg.label) || std::isnan(seg.key_s)) continue;
-      synth::Pose d = r.position_mm[frame_at(r, seg.key_s)] - r.static_mm;  // R_p = key - static
-      for (std::size_t s = 0; s < synth::kSensorCount; ++s)
-        if (!r.present[s]) d.row(static_cast<Eigen::Index>(s)).setZero();
-      tokens[seg.label].push_back(d);
+      tokens[seg.label].push_back(key_displacement(r, seg.key_s));
       if (seg.end_s > seg.start_s)
         fractions[seg.label].push_back(std::clamp((seg.key_s - seg.start_s) / (seg.end_s - seg.start_s), 0.0, 1.0));
     }
@@ -360,11 +374,7 @@ synth::Speaker build_speaker(const std::string& id, const std::string& name, con
   for (const auto& [phone, list] : tokens) {
     synth::PhonemeTarget t;
     t.provenance = synth::Provenance::recording;
-    t.tokens = static_cast<int>(list.size());
-    for (const synth::Pose& d : list) t.displacement_mm += d;
-    t.displacement_mm /= static_cast<double>(list.size());
-    for (const synth::Pose& d : list) t.spread_mm += (d - t.displacement_mm).cwiseAbs2();
-    t.spread_mm = (t.spread_mm / static_cast<double>(list.size())).cwiseSqrt();
+    average_tokens(list, t);
     if (auto f = fractions.find(phone); f != fractions.end()) t.key_fraction = median_key_fraction(f->second);
     speaker.targets.emplace(phone, t);
   }

@@ -66,6 +66,13 @@ std::size_t key_frame(const std::vector<synth::Pose>& frames, const SensorMask& 
 // The first frame at or after t_s (clamped to [0, frame_count]).
 std::size_t frame_at(const Recording& r, double t_s);
 
+// A token of a phone: the displacement at its key time, key - static (R_p's summand), with the sensors the
+// recording lacks set to 0.
+synth::Pose key_displacement(const Recording& r, double key_s);
+
+// Sets t's R_p, spread and token count from a phone's tokens: their mean and population standard deviation per axis.
+void average_tokens(const std::vector<synth::Pose>& tokens, synth::PhonemeTarget& t);
+
 // The median of key fractions (key - start) / (end - start) (which it reorders); 0.5, the midpoint, for none.
 double median_key_fraction(std::vector<double> fractions);
 
