@@ -14,10 +14,13 @@
 #include "render/part_style.hpp"
 #include "render/renderer.hpp"
 #include "stream/clip_maker.hpp"
+#include "support/paths.hpp"
 
 namespace fayin::render::testing {
 
-inline std::string test_db_path() { return (std::filesystem::path(::testing::TempDir()) / "fayin_render_test.db").string(); }
+inline std::string test_db_path() {
+  return (std::filesystem::path(::fayin::testing::build_scratch_dir()) / "fayin_render_test.db").string();
+}
 
 inline stream::ClipMaker& clip_maker() {
   static std::unique_ptr<stream::ClipMaker> maker = [] {

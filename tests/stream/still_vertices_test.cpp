@@ -1,6 +1,7 @@
 // A clip's frames, decoded as a viewer decodes them, against the deformation they were made from: every code is
 // the deformed position's on the viewer-precision grid (so a decoded vertex is within half a step of it), and a
 // vertex that did not move since the frame before is sent a zero delta.
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "stream/frame_codec.hpp"
 #include "stream/quantize.hpp"
 #include "stream/wire.hpp"
+#include "support/paths.hpp"
 
 namespace fayin::stream {
 namespace {
@@ -38,7 +40,7 @@ bool same_position(const std::vector<double>& a, const std::vector<double>& b, s
 }
 
 TEST(StreamedClip, EveryCodeIsTheDeformedPositionsAndAStillVertexGetsAZeroDelta) {
-  auto maker = ClipMaker::open(std::filesystem::path(::testing::TempDir()) / "fayin_still_vertices_test.db");
+  auto maker = ClipMaker::open(std::filesystem::path(::fayin::testing::build_scratch_dir()) / "fayin_still_vertices_test.db");
   ASSERT_TRUE(maker) << maker.error();
   ClipRequest request;
   request.text = "zhi1 shi4";

@@ -1,5 +1,7 @@
 #include "support/paths.hpp"
 
+#include <filesystem>
+
 namespace fayin::testing {
 
 const std::string& source_dir() {
@@ -16,5 +18,7 @@ const std::string& fayin_binary() {
   static const std::string path = FAYIN_TEST_BINARY;
   return path;
 }
+
+std::string build_scratch_dir() { return std::filesystem::path(fayin_binary()).parent_path().string(); }
 
 }  // namespace fayin::testing

@@ -9,5 +9,8 @@ namespace fayin::testing {
 const std::string& source_dir();    // the project root
 const std::string& shared_dir();    // ../shared beside it (may be absent)
 const std::string& fayin_binary();  // build/<preset>/fayin
+// A folder of this build (the fayin binary's) for files its tests share, such as a store of cached head weights:
+// unlike ::testing::TempDir(), not shared with the tests of another clone or worktree on the same machine.
+std::string build_scratch_dir();
 
 }  // namespace fayin::testing
