@@ -93,7 +93,7 @@ TEST(Renderer, TheTongueShowsThroughTheFaceFromTheSideAndTheImageIsOpaque) {
   EXPECT_EQ(not_opaque, 0);
 }
 
-TEST(Renderer, ZiAndZhiDifferAroundTheTongueTipAndOneTextAlwaysRendersTheSame) {
+TEST(Renderer, ZiAndZhiDifferInTheMouthAndOneTextAlwaysRendersTheSame) {
   FAYIN_REQUIRE_EGL();
   auto zi = make_clip("zi1");
   auto zhi = make_clip("zhi1");
@@ -107,7 +107,8 @@ TEST(Renderer, ZiAndZhiDifferAroundTheTongueTipAndOneTextAlwaysRendersTheSame) {
   ASSERT_TRUE(a && b && a2);
   EXPECT_EQ(a->rgba, a2->rgba) << "the same text rendered twice";
 
-  // A box 40 mm wide and 30 mm high around the rest tongue tip, projected into the side view.
+  // The mouth: a box from 20 mm behind the rest tongue tip to 40 mm in front of it (the lips, which zh protrudes
+  // more than z), 30 mm high, projected into the side view.
   const mesh::Head& head = zi->head->head;
   const auto tip = std::ranges::find(head.landmarks, synth::Sensor::tongue_tip, &mesh::Landmark::sensor);
   ASSERT_NE(tip, head.landmarks.end());
@@ -115,7 +116,7 @@ TEST(Renderer, ZiAndZhiDifferAroundTheTongueTipAndOneTextAlwaysRendersTheSame) {
   ASSERT_NE(tongue, nullptr);
   const Eigen::Vector3f p = tongue->vertices_mm.row(tip->vertex).transpose().cast<float>();
   const Eigen::Vector2f lo = project(Camera::side, w, h, p + Eigen::Vector3f(-20, 0, 15));
-  const Eigen::Vector2f hi = project(Camera::side, w, h, p + Eigen::Vector3f(20, 0, -15));
+  const Eigen::Vector2f hi = project(Camera::side, w, h, p + Eigen::Vector3f(40, 0, -15));
   const int x0 = std::clamp(int(std::min(lo.x(), hi.x())), 0, w), x1 = std::clamp(int(std::max(lo.x(), hi.x())), 0, w);
   const int y0 = std::clamp(int(std::min(lo.y(), hi.y())), 0, h), y1 = std::clamp(int(std::max(lo.y(), hi.y())), 0, h);
   ASSERT_GT((x1 - x0) * (y1 - y0), 1000) << "the mouth box is on screen";
@@ -128,8 +129,8 @@ TEST(Renderer, ZiAndZhiDifferAroundTheTongueTipAndOneTextAlwaysRendersTheSame) {
       if (!differs) continue;
       (x >= x0 && x < x1 && y >= y0 && y < y1 ? inside : outside) += 1;
     }
-  EXPECT_GT(inside, 300) << "pixels that differ between zi and zhi around the tongue tip";
-  // Most of what differs is there: the rest of the head barely moves between the two.
+  EXPECT_GT(inside, 300) << "pixels that differ between zi and zhi in the mouth";
+  // Most of what differs is there: the rest of the head (the jaw's skin, the cheeks) moves less between the two.
   EXPECT_GT(inside, outside) << "inside " << inside << ", outside " << outside;
 }
 

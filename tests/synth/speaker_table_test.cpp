@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -43,10 +44,13 @@ TEST(SpeakerTable, ErrorsNameTheLineAndTheProblem) {
   const std::string header = ::fayin::testing::read_file(kTable).substr(0, ::fayin::testing::read_file(kTable).find("\nrest"));
   auto short_row = parse_speaker_table(header + "\nrest\t-\t1\t2\n", "t.tsv");
   ASSERT_FALSE(short_row.has_value());
-  EXPECT_NE(short_row.error().find("t.tsv: line 7: expected 24 fields, found 4"), std::string::npos) << short_row.error();
+  const auto rest_line = std::count(header.begin(), header.end(), '\n') + 2;
+  EXPECT_NE(short_row.error().find("t.tsv: line " + std::to_string(rest_line) + ": expected 24 fields, found 4"), std::string::npos)
+      << short_row.error();
 
   std::string bad = ::fayin::testing::read_file(kTable);
-  bad.replace(bad.find("\nb\tp\t0"), 6, "\nb\tp\tX");
+  const auto b_tip_x = bad.find("\nb\tp\t") + 5;
+  bad.replace(b_tip_x, bad.find('\t', b_tip_x) - b_tip_x, "X");
   auto not_number = parse_speaker_table(bad, "t.tsv");
   ASSERT_FALSE(not_number.has_value());
   EXPECT_NE(not_number.error().find("'X' is not a number"), std::string::npos) << not_number.error();

@@ -212,8 +212,11 @@ TEST(Synthesize, BilabialKeepsTheLipsWhileTheTongueAnticipatesTheVowel) {
   };
   const Pose bi = at_b_key("bi1");
   const Pose ba = at_b_key("ba1");
-  // Tongue body: high for i (+7 mm), low for a (-10 mm); during b it must already differ by > 3 mm.
-  EXPECT_GT(bi(body_z, 2) - ba(body_z, 2), 3.0);
+  // Tongue body: high for i, low for a (targets.tsv: +9.2 and -2.6 mm); during b it must already differ by more
+  // than a fifth of that.
+  const double vowels_apart = speaker().targets.at("i").displacement_mm(body_z, 2) - speaker().targets.at("a").displacement_mm(body_z, 2);
+  ASSERT_GT(vowels_apart, 5.0);
+  EXPECT_GT(bi(body_z, 2) - ba(body_z, 2), 0.2 * vowels_apart);
   // Lower lip: b's closure (+2 mm) dominates both; the vowels differ by 9 mm but b keeps them within 2.5 mm.
   EXPECT_LT(std::abs(bi(lower_lip_z, 2) - ba(lower_lip_z, 2)), 2.5);
 }
