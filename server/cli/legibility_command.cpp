@@ -82,9 +82,9 @@ CommandResult run_legibility(const LegibilityArgs& a, std::ostream& out, std::os
   auto maker = stream::ClipMaker::open(a.db, bind_progress(err));
   if (!maker) return std::unexpected(CommandError{kExitFailure, "--db: " + a.db + ": " + maker.error()});
 
-  out << "| pair | phonemes | articulator | mm | px mid | px side | px front | changed mid | changed side | changed front | "
-         "EPG a | EPG b | electrodes differing |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  out << "| pair | phonemes | articulator | mm | px mid | px side | px front | apex mm | apex px mid | changed mid | changed side | "
+         "changed front | EPG a | EPG b | electrodes differing |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   bool estimated = false;
   for (std::size_t i = 0; i < pairs->size(); ++i) {
     const render::TextPair& pair = (*pairs)[i];
@@ -105,10 +105,11 @@ CommandResult run_legibility(const LegibilityArgs& a, std::ostream& out, std::os
     auto m = render::measure_legibility(**renderer, *clips[0], *clips[1]);
     if (!m) return std::unexpected(bad("--pair: " + m.error()));
     out << fmt::format(
-        "| {} / {} | {} / {} | {} | {:.1f} | {:.0f} | {:.0f} | {:.0f} | {:.1f} % | {:.1f} % | {:.1f} % | `{}` | `{}` | {} |\n", m->a, m->b,
-        m->phoneme_a, m->phoneme_b, m->articulator, m->articulator_mm, m->views[0].articulator_px, m->views[1].articulator_px,
-        m->views[2].articulator_px, 100.0 * m->views[0].changed_share, 100.0 * m->views[1].changed_share, 100.0 * m->views[2].changed_share,
-        contacts_text(m->contacts_a), contacts_text(m->contacts_b), m->contacts_differing);
+        "| {} / {} | {} / {} | {} | {:.1f} | {:.0f} | {:.0f} | {:.0f} | {:.1f} | {:.0f} | {:.1f} % | {:.1f} % | {:.1f} % | `{}` | `{}` | "
+        "{} |\n",
+        m->a, m->b, m->phoneme_a, m->phoneme_b, m->articulator, m->articulator_mm, m->views[0].articulator_px, m->views[1].articulator_px,
+        m->views[2].articulator_px, m->apex_mm, m->apex_px_mid, 100.0 * m->views[0].changed_share, 100.0 * m->views[1].changed_share,
+        100.0 * m->views[2].changed_share, contacts_text(m->contacts_a), contacts_text(m->contacts_b), m->contacts_differing);
     if (!a.out_dir.empty())
       for (int k = 0; k < 2; ++k) {
         const double t = k == 0 ? m->key_a_s : m->key_b_s;
@@ -119,6 +120,7 @@ CommandResult run_legibility(const LegibilityArgs& a, std::ostream& out, std::os
       }
   }
   out << "\nmm: the articulator's displacement between the two key frames; px: the same in a 640x480 render of each view; "
+         "apex: the tongue tip's (the aims' articulator for the coronal pairs); "
          "changed: share of the mouth region's pixels that differ (any channel by more than "
       << render::kPixelTolerance << "); EPG: rows front to back separated by /, # an electrode the tongue touches.\n";
   if (estimated) out << "note: speaker '" << a.speaker << "' has estimated targets, not measurements\n";

@@ -136,6 +136,14 @@ std::expected<PairLegibility, std::string> measure_legibility(Renderer& renderer
   }
   if (at_a->empty() || at_b->empty()) return std::unexpected(a.text + ": the head has no landmarks");
   out.articulator = (*at_a)[best].name;
+  const Camera mid = camera_of(View::mid);
+  for (std::size_t k = 0; k < at_a->size() && k < at_b->size(); ++k)
+    if ((*at_a)[k].name == sensor_name(synth::Sensor::tongue_tip)) {
+      out.apex_mm = ((*at_a)[k].position_mm - (*at_b)[k].position_mm).norm();
+      out.apex_px_mid = (project(mid, kLegibilityWidth, kLegibilityHeight, (*at_a)[k].position_mm) -
+                         project(mid, kLegibilityWidth, kLegibilityHeight, (*at_b)[k].position_mm))
+                            .norm();
+    }
 
   for (std::size_t v = 0; v < kLegibilityViews.size(); ++v) {
     const View view = kLegibilityViews[v];

@@ -46,6 +46,9 @@ struct PairLegibility {
   double key_a_s = 0.0, key_b_s = 0.0;
   std::string articulator;  // "tongue tip (apex)", "tongue body", "lower lip", ...
   double articulator_mm = 0.0;
+  // The apex's own displacement, in the head and in the mid view's image (the aims are the tip's, whichever
+  // point moves most).
+  double apex_mm = 0.0, apex_px_mid = 0.0;
   std::array<ViewLegibility, kLegibilityViews.size()> views;
   std::uint64_t contacts_a = 0, contacts_b = 0;
   int contacts_differing = 0;  // electrodes on in one and not the other

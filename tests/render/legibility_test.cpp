@@ -48,14 +48,16 @@ TEST(Legibility, ZiAndZhiDifferByTheIssuesMeasuresInTheMidView) {
   std::cout << r.out;
   EXPECT_NE(r.err.find("legibility: 2/2 nǐ / lǐ"), std::string::npos) << "progress on stderr: " << r.err;
   const std::vector<std::string> zi = row_of(r.out, "zī / zhī");
-  ASSERT_EQ(zi.size(), 13u) << r.out;
+  ASSERT_EQ(zi.size(), 15u) << r.out;
   EXPECT_EQ(zi[1], "z / zh");
   EXPECT_EQ(zi[2], "tongue tip (apex)");
   EXPECT_GE(std::stod(zi[3]), 10.0) << "mm";
   EXPECT_GE(std::stod(zi[4]), 15.0) << "px in the mid view";
-  EXPECT_GE(std::stod(zi[12]), 6.0) << "electrodes differing";
-  EXPECT_NE(zi[10], zi[11]) << "the EPG patterns";
-  EXPECT_EQ(row_of(r.out, "nǐ / lǐ").size(), 13u) << r.out;
+  EXPECT_EQ(zi[7], zi[3]) << "the apex is the articulator: its mm";
+  EXPECT_GE(std::stod(zi[8]), 15.0) << "the apex's px in the mid view";
+  EXPECT_GE(std::stod(zi[14]), 6.0) << "electrodes differing";
+  EXPECT_NE(zi[12], zi[13]) << "the EPG patterns";
+  EXPECT_EQ(row_of(r.out, "nǐ / lǐ").size(), 15u) << r.out;
   EXPECT_NE(r.out.find("estimated targets"), std::string::npos);
 }
 
