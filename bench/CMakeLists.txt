@@ -35,7 +35,8 @@ if(FAYIN_BUILD_BENCH)
   add_executable(fayin_stream_bench stream_bench.cpp)
   target_link_libraries(fayin_stream_bench PRIVATE Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)
   target_include_directories(fayin_stream_bench PRIVATE ${PROJECT_SOURCE_DIR}/server)  # stream/wire.hpp's constants only
-  target_compile_definitions(fayin_stream_bench PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>")
+  target_compile_definitions(fayin_stream_bench PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>"
+                             FAYIN_PEER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/peer/peer_server.mjs")
   set_property(TARGET fayin_stream_bench APPEND PROPERTY LINK_DEPENDS "$<TARGET_FILE:fayin>")  # runs fayin: linked after it
 
   # Tele-rehab rooms: spawns `fayin serve`, R rooms x V viewers that each hold the room's live channel and a frame

@@ -5,7 +5,11 @@
 // the client's own CPU (printed) is part of what is measured.
 //
 //   fayin_stream_bench [--fayin PATH] [--viewers 100,1000] [--seconds 10] [--text "zhi1 shi4"] [--fps 60]
-//                      [--threads 2] [--server-threads 2]
+//                      [--threads 2] [--server-threads 2] [--peer] [--node PATH] [--first-frames 5]
+//
+// --peer: the same client also measures a minimal Node `ws` server (bench/peer/peer_server.mjs, its `ws` installed
+// by deploy/install.sh) that serves the frames fayin sent for the clip, recorded here, to every viewer from one
+// shared timer; each viewer count runs against fayin, then against the peer, and a table sets them side by side.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <boost/asio/connect.hpp>
@@ -73,6 +77,9 @@ using json = nlohmann::json;
 #ifndef FAYIN_BINARY
 #define FAYIN_BINARY "fayin"
 #endif
+#ifndef FAYIN_PEER_SCRIPT
+#define FAYIN_PEER_SCRIPT "bench/peer/peer_server.mjs"
+#endif
 
 constexpr std::size_t kMaxViewers = 2000;
 constexpr double kMaxSeconds = 60.0;
@@ -90,13 +97,17 @@ struct Options {
   double fps = 60.0;
   int threads = 2;
   int server_threads = 2;
+  bool peer = false;
+  std::string node = "node";
+  std::size_t first_frames = 5;  // uncached one-syllable clips whose first frame is timed
 };
 
 [[noreturn]] void usage(const std::string& error) {
   fmt::print(stderr,
              "fayin_stream_bench: {}\n"
              "usage: fayin_stream_bench [--fayin PATH] [--viewers N[,N...]] [--seconds T] [--text TEXT] [--fps F]\n"
-             "                          [--threads N] [--server-threads N]\n"
+             "                          [--threads N] [--server-threads N] [--peer] [--node PATH]\n"
+             "                          [--first-frames N]\n"
              "  N <= {} viewers, T <= {} s; the server listens on 127.0.0.1 only.\n",
              error, kMaxViewers, kMaxSeconds);
   std::exit(2);
@@ -115,11 +126,17 @@ Options parse_options(int argc, char** argv) {
     if (arg == "-h" || arg == "--help") {
       fmt::print(
           "usage: fayin_stream_bench [--fayin PATH] [--viewers N[,N...]] [--seconds T] [--text TEXT] [--fps F]\n"
-          "                          [--threads N] [--server-threads N]\n"
+          "                          [--threads N] [--server-threads N] [--peer] [--node PATH]\n"
+          "                          [--first-frames N]\n"
           "defaults: --fayin {} --viewers 100,1000 --seconds 10 --text \"zhi1 shi4\" --fps 60 --threads 2 "
-          "--server-threads 2\n",
-          FAYIN_BINARY);
+          "--server-threads 2 --node node --first-frames 5 (of 40 one-syllable texts)\n"
+          "--peer: also measure the Node ws peer ({}) on the same recorded frames, side by side\n",
+          FAYIN_BINARY, FAYIN_PEER_SCRIPT);
       std::exit(0);
+    }
+    if (arg == "--peer") {
+      o.peer = true;
+      continue;
     }
     if (i + 1 >= argc) usage(arg + " needs a value");
     const std::string value = argv[++i];
@@ -138,6 +155,12 @@ Options parse_options(int argc, char** argv) {
     } else if (arg == "--seconds") {
       o.seconds = fayin::bench::number_option(arg, value, usage);
       if (!(o.seconds > 0 && o.seconds <= kMaxSeconds)) usage(fmt::format("--seconds must be in (0, {}]", kMaxSeconds));
+    } else if (arg == "--first-frames") {
+      const long n = parse_long(value, "--first-frames");
+      if (n < 1 || n > 40) usage("--first-frames must be in 1..40");
+      o.first_frames = static_cast<std::size_t>(n);
+    } else if (arg == "--node") {
+      o.node = value;
     } else if (arg == "--text") {
       o.text = value;
     } else if (arg == "--fps") {
@@ -177,14 +200,18 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// A server the bench spawns (fayin serve, or the Node peer): stdout is read for its "listening on" line.
 class ServerProcess {
  public:
-  ServerProcess(const Options& o, const std::filesystem::path& dir) : log_path_(dir / "server.log"), db_((dir / "bench.db").string()) {
+  ServerProcess(const Options& o, const std::filesystem::path& dir)
+      : ServerProcess({o.fayin, "serve", "--listen", "127.0.0.1:0", "--db", (dir / "bench.db").string(), "--threads",
+                       std::to_string(o.server_threads)},
+                      dir / "server.log") {
+    db_ = (dir / "bench.db").string();
+  }
+  ServerProcess(std::vector<std::string> args, std::filesystem::path log_path) : log_path_(std::move(log_path)) {
     int fds[2];
     if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(fmt::format("pipe: {}", std::strerror(errno)));
-    const std::string& db = db_;
-    const std::string threads = std::to_string(o.server_threads);
-    std::vector<std::string> args = {o.fayin, "serve", "--listen", "127.0.0.1:0", "--db", db, "--threads", threads};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -194,12 +221,12 @@ class ServerProcess {
     posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
     posix_spawn_file_actions_addopen(&actions, 2, log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int rc = posix_spawn(&pid_, o.fayin.c_str(), &actions, nullptr, argv.data(), environ);
+    const int rc = posix_spawnp(&pid_, args[0].c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     close(fds[1]);
     if (rc != 0) {
       close(fds[0]);
-      throw std::runtime_error(fmt::format("spawning {}: {}", o.fayin, std::strerror(rc)));
+      throw std::runtime_error(fmt::format("spawning {}: {}", args[0], std::strerror(rc)));
     }
     read_fd_ = fds[0];
     reader_ = std::thread([this] { read_stdout(); });
@@ -271,7 +298,7 @@ class ServerProcess {
 
  private:
   void read_stdout() {
-    std::ofstream out(log_path_.parent_path() / "server.stdout");
+    std::ofstream out(std::filesystem::path(log_path_).replace_extension(".stdout"));
     std::string pending;
     bool found = false;
     char buf[4096];
@@ -801,7 +828,12 @@ std::string describe(const HttpResult& r) {
 
 // First-frame latency of uncached clips over one already-open WebSocket.
 bool latency_phase(net::io_context& ioc, tcp::endpoint ep, const Options& o) {
-  const std::vector<std::string> texts = {"ba1", "pa2", "ma3", "fa4", "da1"};
+  // Uncached one-syllable clips: the first --first-frames of these (the first five were the only ones until issue 21).
+  static const std::vector<std::string> kTexts = {"ba1", "pa2",  "ma3",  "fa4",  "da1",  "ta2", "na3", "la4", "ga1", "ka2",
+                                                  "ha3", "zha4", "cha1", "sha2", "ra4",  "za1", "ca2", "sa3", "bo1", "po2",
+                                                  "mo3", "fo2",  "de2",  "te4",  "ne4",  "le4", "ge1", "ke3", "he2", "ji1",
+                                                  "qi2", "xi3",  "zhi1", "chi2", "shi4", "ri4", "zi3", "ci2", "si1", "yi1"};
+  const std::vector<std::string> texts(kTexts.begin(), kTexts.begin() + static_cast<std::ptrdiff_t>(o.first_frames));
   Step step;
   auto viewer = std::make_shared<Viewer>(ioc, step, ep, 0);
 
@@ -874,7 +906,8 @@ bool latency_phase(net::io_context& ioc, tcp::endpoint ep, const Options& o) {
   if (!total_ms.empty()) {
     fmt::print("  POST latency      p50 {:8.1f} ms   max {:8.1f} ms\n", median_of(post_ms), max_of(post_ms));
     fmt::print("  play->first frame p50 {:8.2f} ms   max {:8.2f} ms\n", median_of(play_ms), max_of(play_ms));
-    fmt::print("  POST->first frame p50 {:8.1f} ms   max {:8.1f} ms   (n={})\n", median_of(total_ms), max_of(total_ms), total_ms.size());
+    fmt::print("  POST->first frame p50 {:8.1f} ms   max {:8.1f} ms   (n={}; the max is the p99 for n <= 100)\n", median_of(total_ms),
+               max_of(total_ms), total_ms.size());
   }
   fmt::print("\n");
   std::fflush(stdout);
@@ -886,7 +919,52 @@ bool latency_phase(net::io_context& ioc, tcp::endpoint ep, const Options& o) {
   return ok;
 }
 
+// The frame messages fayin sends for one play of the clip from frame 0 (no loop), as they arrived: what the Node
+// peer serves. Blocking, on a connection of its own.
+std::expected<std::vector<std::string>, std::string> record_frames(tcp::endpoint ep, const Clip& clip) {
+  try {
+    net::io_context ioc;
+    websocket::stream<tcp::socket> ws(ioc);
+    ws.next_layer().connect(ep);
+    ws.set_option(websocket::stream_base::decorator([port = ep.port()](websocket::request_type& req) { add_session(req, port); }));
+    ws.handshake(fmt::format("127.0.0.1:{}", ep.port()), "/api/v1/stream");
+    ws.text(true);
+    ws.write(net::buffer(json{{"type", "play"}, {"clip", clip.id}, {"speed", 4}, {"loop", false}}.dump()));
+    std::vector<std::string> frames;
+    for (;;) {
+      beast::flat_buffer buffer;
+      ws.read(buffer);
+      std::string message = beast::buffers_to_string(buffer.data());
+      if (!ws.got_text()) {
+        frames.push_back(std::move(message));
+        continue;
+      }
+      const json m = json::parse(message, nullptr, false);
+      if (m.is_object() && m.value("type", "") == "ended") break;
+      if (m.is_object() && m.value("type", "") == "error") return std::unexpected("recording the frames: " + message);
+    }
+    ws.close(websocket::close_code::normal);
+    if (frames.size() != clip.frames)
+      return std::unexpected(fmt::format("recording the frames: {} frames arrived of {}", frames.size(), clip.frames));
+    return frames;
+  } catch (const std::exception& e) { return std::unexpected(fmt::format("recording the frames: {}", e.what())); }
+}
+
+// Writes the frames for peer_server.mjs: each as a uint32 little-endian length and its bytes.
+void write_frames(const std::filesystem::path& path, const std::vector<std::string>& frames) {
+  std::ofstream out(path, std::ios::binary);
+  for (const std::string& f : frames) {
+    const auto n = static_cast<std::uint32_t>(f.size());
+    const unsigned char length[4] = {static_cast<unsigned char>(n), static_cast<unsigned char>(n >> 8), static_cast<unsigned char>(n >> 16),
+                                     static_cast<unsigned char>(n >> 24)};
+    out.write(reinterpret_cast<const char*>(length), 4);
+    out.write(f.data(), static_cast<std::streamsize>(f.size()));
+  }
+  if (!out) throw std::runtime_error(fmt::format("writing {}", path.string()));
+}
+
 struct StepResult {
+  std::string server = "fayin";
   std::size_t viewers = 0;
   std::size_t connected = 0;
   std::size_t failed = 0;
@@ -899,6 +977,7 @@ struct StepResult {
   double bytes_per_keyframe = 0, bytes_per_delta = 0;
   double bytes_per_s_per_viewer = 0;
   double server_cpu_pct = 0;
+  double server_cpu_s = 0;  // over the window
   double client_cpu_pct = 0;
   double rss_mb = 0, hwm_mb = 0;
   double dropped = -1;
@@ -1009,7 +1088,8 @@ StepResult load_step(net::io_context& ioc, tcp::endpoint ep, const Options& o, c
   res.bytes_per_keyframe = keyframes ? static_cast<double>(keyframe_bytes) / static_cast<double>(keyframes) : 0;
   res.bytes_per_delta = frames > keyframes ? static_cast<double>(bytes - keyframe_bytes) / static_cast<double>(frames - keyframes) : 0;
   res.bytes_per_s_per_viewer = res.connected ? static_cast<double>(bytes) / res.window_s / static_cast<double>(res.connected) : 0;
-  res.server_cpu_pct = 100.0 * (p1.cpu_s - p0.cpu_s) / res.window_s;
+  res.server_cpu_s = p1.cpu_s - p0.cpu_s;
+  res.server_cpu_pct = 100.0 * res.server_cpu_s / res.window_s;
   res.client_cpu_pct = 100.0 * (c1 - c0) / res.window_s;
   res.rss_mb = p1.rss_mb;
   res.hwm_mb = p1.hwm_mb;
@@ -1023,7 +1103,7 @@ StepResult load_step(net::io_context& ioc, tcp::endpoint ep, const Options& o, c
 
 void print_step(const StepResult& r, const Options& o) {
   auto metric = [](double v) { return v < 0 ? std::string("n/a") : fmt::format("{:.0f}", v); };
-  fmt::print("N = {} viewers, {:.2f} s window, clip at {} fps, speed 1, loop\n", r.viewers, r.window_s, o.fps);
+  fmt::print("{}: N = {} viewers, {:.2f} s window, clip at {} fps, speed 1, loop\n", r.server, r.viewers, r.window_s, o.fps);
   fmt::print("  viewers connected (playing)   {} of {}{}\n", r.connected, r.viewers,
              r.failed ? fmt::format("  ({} failed; first: {})", r.failed, r.first_error) : std::string{});
   fmt::print("  frames delivered /s (total)   {:.1f}\n", r.frames_per_s);
@@ -1049,13 +1129,36 @@ void print_step(const StepResult& r, const Options& o) {
 }
 
 void print_table(const std::vector<StepResult>& results) {
-  fmt::print("{:>6} {:>6} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>10} {:>7} {:>7} {:>7} {:>8} {:>7}\n", "N", "conn", "frames/s",
-             "expected", "p50 ms", "p99 ms", "max ms", "B/frame", "B/s/viewer", "srvCPU%", "RSS MB", "cliCPU%", "dropped", "closed");
+  fmt::print("{:>6} {:>6} {:>6} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>10} {:>7} {:>7} {:>7} {:>8} {:>7}\n", "server", "N", "conn",
+             "frames/s", "expected", "p50 ms", "p99 ms", "max ms", "B/frame", "B/s/viewer", "srvCPU%", "RSS MB", "cliCPU%", "dropped",
+             "closed");
   for (const auto& r : results)
-    fmt::print("{:>6} {:>6} {:>10.1f} {:>10.1f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.0f} {:>10.0f} {:>7.1f} {:>7.1f} {:>7.1f} {:>8} {:>7}\n",
-               r.viewers, r.connected, r.frames_per_s, r.expected_per_s, r.lateness.p50, r.lateness.p99, r.lateness.max, r.bytes_per_frame,
-               r.bytes_per_s_per_viewer, r.server_cpu_pct, r.rss_mb, r.client_cpu_pct,
-               r.dropped < 0 ? std::string("n/a") : fmt::format("{:.0f}", r.dropped), r.closed_by_server);
+    fmt::print(
+        "{:>6} {:>6} {:>6} {:>10.1f} {:>10.1f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.0f} {:>10.0f} {:>7.1f} {:>7.1f} {:>7.1f} {:>8} {:>7}\n",
+        r.server, r.viewers, r.connected, r.frames_per_s, r.expected_per_s, r.lateness.p50, r.lateness.p99, r.lateness.max,
+        r.bytes_per_frame, r.bytes_per_s_per_viewer, r.server_cpu_pct, r.rss_mb, r.client_cpu_pct,
+        r.dropped < 0 ? std::string("n/a") : fmt::format("{:.0f}", r.dropped), r.closed_by_server);
+}
+
+// fayin and the peer side by side: server CPU per delivered frame is the figure issue 21 compares.
+void print_comparison(const std::vector<StepResult>& results) {
+  fmt::print("\nside by side (same client, same recorded frames; CPU over the window):\n");
+  fmt::print("{:>6} {:>6} {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8} {:>12}\n", "N", "server", "frames/s", "expected", "p50 ms", "p99 ms",
+             "max ms", "window s", "CPU s", "CPU us/frame");
+  for (const auto& r : results) {
+    const double delivered = r.frames_per_s * r.window_s;
+    fmt::print("{:>6} {:>6} {:>10.1f} {:>10.1f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f} {:>8.2f} {:>12.2f}\n", r.viewers, r.server,
+               r.frames_per_s, r.expected_per_s, r.lateness.p50, r.lateness.p99, r.lateness.max, r.window_s, r.server_cpu_s,
+               delivered > 0 ? 1e6 * r.server_cpu_s / delivered : 0.0);
+  }
+  for (std::size_t i = 0; i + 1 < results.size(); i += 2) {
+    const StepResult& f = results[i];
+    const StepResult& p = results[i + 1];
+    const double fd = f.frames_per_s * f.window_s, pd = p.frames_per_s * p.window_s;
+    if (fd > 0 && pd > 0 && p.server_cpu_s > 0)
+      fmt::print("N = {}: fayin's CPU per delivered frame is {:.2f} of the peer's\n", f.viewers,
+                 (f.server_cpu_s / fd) / (p.server_cpu_s / pd));
+  }
 }
 
 void raise_nofile(std::size_t need) {
@@ -1140,17 +1243,41 @@ int run(const Options& o) {
                  clip->id, clip->frames, clip->duration_ms, clip->keyframe_interval, clip->vertex_count, r.status,
                  ms_between(t0, Clock::now()));
       std::fflush(stdout);
+      std::optional<ServerProcess> peer;
+      std::optional<tcp::endpoint> peer_ep;
+      if (o.peer) {
+        const auto frames = record_frames(ep, *clip);
+        if (!frames) throw std::runtime_error(frames.error());
+        write_frames(dir.path() / "frames.bin", *frames);
+        peer.emplace(std::vector<std::string>{o.node, FAYIN_PEER_SCRIPT, (dir.path() / "frames.bin").string(), fmt::format("{}", o.fps),
+                                              clip->id, std::to_string(clip->keyframe_interval), std::to_string(clip->vertex_count)},
+                     dir.path() / "peer.log");
+        const auto peer_port = peer->wait_listening(std::chrono::seconds(30));
+        if (!peer_port)
+          throw std::runtime_error(
+              fmt::format("the Node peer did not listen ({}): {}", FAYIN_PEER_SCRIPT, tail_of_file(peer->log_path(), 2000)));
+        peer_ep = tcp::endpoint(net::ip::make_address_v4("127.0.0.1"), *peer_port);
+        fmt::print("peer: node {} pid {} on 127.0.0.1:{}, serving the {} recorded frames\n\n", FAYIN_PEER_SCRIPT, peer->pid(), *peer_port,
+                   frames->size());
+        std::fflush(stdout);
+      }
       std::vector<StepResult> results;
       for (const std::size_t n : o.viewers) {
-        if (server.exited()) {
-          fmt::print("the server exited; stopping\n");
+        if (server.exited() || (peer && peer->exited())) {
+          fmt::print("a server exited; stopping\n");
           rc = 1;
           break;
         }
         results.push_back(load_step(ioc, ep, o, *clip, server.pid(), n));
         print_step(results.back(), o);
+        if (!peer) continue;
+        results.push_back(load_step(ioc, *peer_ep, o, *clip, peer->pid(), n));
+        results.back().server = "peer";
+        print_step(results.back(), o);
       }
       if (!results.empty()) print_table(results);
+      if (peer && !results.empty()) print_comparison(results);
+      if (peer) fmt::print("\npeer {}\n", peer->stop());
     }
   } catch (const std::exception& e) {
     fmt::print("error: {}\n", e.what());
