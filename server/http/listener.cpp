@@ -19,8 +19,13 @@ namespace {
 constexpr auto kAcceptRetryDelay = std::chrono::milliseconds(50);
 }  // namespace
 
-Listener::Listener(net::io_context& ioc, std::shared_ptr<SharedState> state)
-    : ioc_(ioc), state_(std::move(state)), strand_(net::make_strand(ioc)), acceptor_(strand_), retry_(strand_) {}
+Listener::Listener(net::io_context& ioc, std::vector<net::io_context*> threads, std::shared_ptr<SharedState> state)
+    : ioc_(ioc),
+      threads_(std::move(threads)),
+      state_(std::move(state)),
+      strand_(net::make_strand(ioc)),
+      acceptor_(strand_),
+      retry_(strand_) {}
 
 std::expected<unsigned short, std::string> Listener::open(const std::string& host, unsigned short port) {
   const auto error = [&](const boost::system::error_code& ec) {
@@ -60,8 +65,10 @@ void Listener::close() {
 
 void Listener::do_accept() {
   if (!acceptor_.is_open()) return;
-  // Each connection gets its own strand, so its handlers never run concurrently.
-  acceptor_.async_accept(net::make_strand(ioc_), [self = shared_from_this()](const boost::system::error_code& ec, tcp::socket socket) {
+  // Each connection gets its own strand, so its handlers never run concurrently, on the next thread's io_context:
+  // its frames are then paced and written on that thread alone (ws/frame_clock.hpp).
+  net::io_context& owner = threads_.empty() ? ioc_ : *threads_[next_thread_++ % threads_.size()];
+  acceptor_.async_accept(net::make_strand(owner), [self = shared_from_this()](const boost::system::error_code& ec, tcp::socket socket) {
     self->on_accept(ec, std::move(socket));
   });
 }

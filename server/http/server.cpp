@@ -71,15 +71,25 @@ std::expected<void, std::string> load_tls(net::ssl::context& context, const TlsF
 struct Server::Impl {
   Impl(ServerOptions options, const Router& router, Metrics& metrics, std::vector<WebSocketHandlers> websockets)
       : state(std::make_shared<SharedState>(std::move(options), router, metrics, std::move(websockets))),
-        ioc(std::max(1, state->options.threads)),
+        ioc(1),
         work(net::make_work_guard(ioc)),
         stop_strand(net::make_strand(ioc)),
-        stop_timer(stop_strand) {}
+        stop_timer(stop_strand) {
+    for (int i = 1; i < std::max(1, state->options.threads); ++i) {
+      more.push_back(std::make_unique<net::io_context>(1));
+      more_work.push_back(net::make_work_guard(*more.back()));
+    }
+  }
 
+  // One io_context per network thread, each run by that thread alone (a concurrency hint of 1): a connection's
+  // handlers and its frames' ticks then run on one thread, with no wake-ups of another (issue 21). ioc is the
+  // first; it also runs the listener, the stop sequence and the work of other layers.
   std::shared_ptr<SharedState> state;
   net::io_context ioc;
   net::executor_work_guard<net::io_context::executor_type> work;  // run() lasts until stop() completes
-  net::strand<net::io_context::executor_type> stop_strand;        // the stop sequence and the signal set
+  std::vector<std::unique_ptr<net::io_context>> more;             // the other threads' io_contexts
+  std::vector<net::executor_work_guard<net::io_context::executor_type>> more_work;
+  net::strand<net::io_context::executor_type> stop_strand;  // the stop sequence and the signal set
   net::steady_timer stop_timer;
   std::optional<net::signal_set> signals;
   std::shared_ptr<Listener> listener;
@@ -90,7 +100,18 @@ struct Server::Impl {
   std::mutex hooks_mutex;
   std::vector<std::function<void()>> hooks;
 
-  void run_loop() {
+  std::vector<net::io_context*> threads() {
+    std::vector<net::io_context*> all = {&ioc};
+    for (auto& c : more) all.push_back(c.get());
+    return all;
+  }
+
+  void stop_all() {
+    ioc.stop();
+    for (auto& c : more) c->stop();
+  }
+
+  static void run_loop(net::io_context& ioc) {
     // Handlers catch what they invite; this is the last line so one stray exception does not end a thread.
     for (;;) {
       try {
@@ -144,7 +165,8 @@ struct Server::Impl {
     if (drained || Clock::now() >= deadline) {
       http_log()->info("event=stopped");
       work.reset();
-      ioc.stop();
+      for (auto& w : more_work) w.reset();
+      stop_all();
       return;
     }
     stop_timer.expires_after(kShutdownPoll);
@@ -160,7 +182,7 @@ Server::Server(ServerOptions options, const Router& router, Metrics& metrics, We
 Server::Server(ServerOptions options, const Router& router, Metrics& metrics, std::vector<WebSocketHandlers> websockets)
     : impl_(std::make_unique<Impl>(std::move(options), router, metrics, std::move(websockets))) {}
 
-Server::~Server() { impl_->ioc.stop(); }
+Server::~Server() { impl_->stop_all(); }
 
 const ServerOptions& Server::options() const { return impl_->state->options; }
 unsigned short Server::port() const { return impl_->port; }
@@ -194,7 +216,7 @@ std::expected<void, std::string> Server::start() {
     }
   }
 
-  impl_->listener = std::make_shared<Listener>(impl_->ioc, impl_->state);
+  impl_->listener = std::make_shared<Listener>(impl_->ioc, impl_->threads(), impl_->state);
   const auto port = impl_->listener->open(options.host, options.port);
   if (!port) return std::unexpected(port.error());
   impl_->port = *port;
@@ -213,11 +235,10 @@ std::expected<void, std::string> Server::start() {
 }
 
 void Server::run() {
-  const int extra = std::max(1, impl_->state->options.threads) - 1;
   std::vector<std::thread> threads;
-  threads.reserve(static_cast<std::size_t>(extra));
-  for (int i = 0; i < extra; ++i) threads.emplace_back([this] { impl_->run_loop(); });
-  impl_->run_loop();
+  threads.reserve(impl_->more.size());
+  for (auto& c : impl_->more) threads.emplace_back([&ioc = *c] { Impl::run_loop(ioc); });
+  Impl::run_loop(impl_->ioc);
   for (auto& thread : threads) thread.join();
 }
 

@@ -53,7 +53,7 @@ struct TlsFiles {
 struct ServerOptions {
   std::string host = "127.0.0.1";
   unsigned short port = 8080;     // 0: any free port; port() tells which
-  int threads = 2;                // threads run() runs the io_context on
+  int threads = 2;                // network threads, one io_context each
   std::filesystem::path web_dir;  // static files; empty or missing: API only
   Limits limits;
   std::optional<TlsFiles> tls;  // set: HTTPS only (and wss:// for the stream)
@@ -97,7 +97,8 @@ class Server {
   unsigned short port() const;
   const ServerOptions& options() const;
 
-  // Runs the io_context on options.threads threads (this one included); returns once stop() completed.
+  // Runs options.threads threads (this one included), each with an io_context of its own that the listener hands
+  // connections to in turn; returns once stop() completed.
   void run();
   // Graceful stop, from any thread (or SIGINT/SIGTERM with handle_signals); returns at once, run() returns
   // when it is done. Stops accepting and closes idle connections; lets in-flight requests finish for up to
@@ -109,7 +110,7 @@ class Server {
   // registers one that sends its viewers a close frame. Register before run().
   void on_shutdown(std::function<void()> hook);
 
-  // The io_context the server runs on: for timers and work of other layers (see http/executor.hpp).
+  // The first thread's io_context (the listener's): for timers and work of other layers (see http/executor.hpp).
   boost::asio::io_context& io_context();
 
  private:
