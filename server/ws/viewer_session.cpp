@@ -1,10 +1,13 @@
 // One WebSocket viewer (Beast's chat-multi websocket_session): a read loop for control messages, a write
-// queue of shared frame messages, and a timer that asks the Playback what is due. Everything runs on the
-// connection's strand; the hub only ever calls shut_down(), which posts onto it.
+// queue of shared frame messages, and a seat on its thread's clock of its rate (ws/frame_clock.hpp), whose ticks
+// ask the Playback what is due. Everything runs on the connection's thread (its strand, and the clock's ticks on
+// the same single-threaded io_context); the hub only ever calls shut_down() and end_session(), which post onto it.
 #include "ws/viewer_session.hpp"
 
 #include <spdlog/spdlog.h>
+#include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
@@ -16,6 +19,7 @@
 #include <string>
 
 #include "http/json_body.hpp"
+#include "ws/frame_clock.hpp"
 #include "ws/messages.hpp"
 #include "ws/playback.hpp"
 
@@ -45,11 +49,22 @@ std::size_t frame_index(double value, std::size_t frame_count) {
   return static_cast<std::size_t>(std::clamp(value, 0.0, static_cast<double>(frame_count - 1)));
 }
 
+// The io_context a connection's executor runs on (http::Server gives each connection a strand of one).
+net::io_context& io_context_of(const net::any_io_executor& executor) {
+  if (const auto* strand = executor.target<net::strand<net::io_context::executor_type>>()) return strand->get_inner_executor().context();
+  if (const auto* plain = executor.target<net::io_context::executor_type>()) return plain->context();
+  throw std::logic_error("viewer: the connection's executor is not an io_context's");
+}
+
 template <class Stream>
-class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerSession<Stream>> {
+class ViewerSession : public Viewer, public FrameTicked, public std::enable_shared_from_this<ViewerSession<Stream>> {
  public:
   ViewerSession(std::shared_ptr<StreamHub> hub, Stream&& stream, AdmittedSession session)
-      : hub_(std::move(hub)), ws_(std::move(stream)), timer_(ws_.get_executor()), session_(std::move(session)) {}
+      : hub_(std::move(hub)),
+        ws_(std::move(stream)),
+        timer_(ws_.get_executor()),
+        clocks_(FrameClocks::of(io_context_of(ws_.get_executor()))),
+        session_(std::move(session)) {}
 
   ~ViewerSession() override {
     hub_->leave(this);
@@ -107,6 +122,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
 
   void on_read(beast::error_code ec, std::size_t) {
     if (ec) {
+      FrameClocks::leave(*this);
       timer_.cancel();
       return fail(ec, "read");
     }
@@ -157,7 +173,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
       drop_queued_frames();
       last_on_time_ = now;
       const std::size_t frame = frame_index(*from, clip->frame_count);
-      playback_.play(clip, *speed, m.value("loop", false), frame, now);
+      playback_.play(clip, *speed, m.value("loop", false), frame, on_clock(clip->request.fps * *speed, now));
       enqueue_text({{"type", "playing"},
                     {"clip", clip->id},
                     {"frames", clip->frame_count},
@@ -173,7 +189,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
       enqueue_text({{"type", "paused"}, {"frame", playback_.next_frame()}});
     } else if (type == "resume") {
       last_on_time_ = now;
-      playback_.resume(now);
+      playback_.resume(playback_.paused() ? on_clock(rate(), now) : now);
       enqueue_text({{"type", "resumed"}, {"frame", playback_.next_frame()}});
     } else if (type == "seek") {
       const auto frame = number("frame", -1.0);
@@ -182,13 +198,13 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
       drop_queued_frames();
       last_on_time_ = now;
       const std::size_t target = frame_index(*frame, playback_.clip()->frame_count);
-      playback_.seek(target, now);
+      playback_.seek(target, on_clock(rate(), now));
       enqueue_text({{"type", "seeked"}, {"frame", target}});
     } else if (type == "speed") {
       const auto speed = number("speed", -1.0);
       if (!speed || !(*speed >= kMinSpeed && *speed <= kMaxSpeed))
         return enqueue_text(error_message("bad_message", "speed: 'speed' must be a number in [0.05, 4]"));
-      playback_.set_speed(*speed, now);
+      playback_.set_speed(*speed, playback_.clip() ? on_clock(playback_.clip()->request.fps * *speed, now) : now);
       enqueue_text({{"type", "speed"}, {"speed", playback_.speed()}});
     } else if (type == "loop") {
       if (!m.contains("on") || !m["on"].is_boolean()) return enqueue_text(error_message("bad_message", "loop: 'on' must be true or false"));
@@ -201,7 +217,16 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
     } else {
       return enqueue_text(error_message("bad_message", "unknown control message type '" + type.substr(0, 32) + "'"));
     }
-    schedule();
+    schedule(now);
+  }
+
+  // The frames per second the playing clip's frames are due at.
+  double rate() const { return playback_.clip()->request.fps * playback_.speed(); }
+
+  // Seats the viewer on its thread's clock of rate_hz (a seated viewer keeps its seat) and gives the time to
+  // anchor its frames at: the clock's last tick, so that its frames fall on the clock's ticks.
+  Playback::Clock::time_point on_clock(double rate_hz, Playback::Clock::time_point now) {
+    return clocks_.join(this->shared_from_this(), rate_hz, now);
   }
 
   // Frames not yet written belong to what played before this command; the viewer no longer wants them.
@@ -213,22 +238,28 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
     for (const Outgoing& o : queue_) queued_frames_ += o.binary ? 1 : 0;
   }
 
-  void schedule() {
-    timer_.cancel();
+  // After a command: what is due now (a play's or seek's frames up to its target) goes at once; a playing
+  // viewer keeps its seat on its rate's clock for the rest, any other leaves it.
+  void schedule(Playback::Clock::time_point now) {
     const auto next = playback_.next_time();
-    if (!next) return;
-    timer_.expires_at(*next);
-    timer_.async_wait(beast::bind_front_handler(&ViewerSession::on_timer, this->shared_from_this()));
+    if (next && *next <= now) send_due(now, now);
+    if (closing_ || !playback_.playing()) return FrameClocks::leave(*this);
+    on_clock(rate(), now);
   }
 
-  void on_timer(beast::error_code ec) {
-    if (ec) return fail(ec, "timer");
-    if (closing_) return;  // the close-wait timer has its own handler
-    const auto now = Playback::Clock::now();
+  // A tick of the clock the viewer sits on (on this connection's thread).
+  void on_tick(Playback::Clock::time_point due, Playback::Clock::time_point now) override {
+    if (!closing_) send_due(due, now);
+    if (closing_ || !playback_.playing()) FrameClocks::leave(*this);
+  }
+
+  // Queues the frames due by `due`; now: the time, for the lag rules.
+  void send_due(Playback::Clock::time_point due_by, Playback::Clock::time_point now) {
     if (writing_ && now - write_started_ > hub_->limits().max_lag) return drop_lagging();
     const std::size_t limit = hub_->limits().max_queued_frames;
-    Playback::Due due = playback_.advance(now, queued_frames_ < limit ? limit - queued_frames_ : 0);
-    hub_->metrics().frames_dropped.fetch_add(due.dropped, std::memory_order_relaxed);
+    Playback::Due due = playback_.advance(due_by, queued_frames_ < limit ? limit - queued_frames_ : 0);
+    // Counted only when there is something to count: both network threads share the counter's cache line.
+    if (due.dropped > 0) hub_->metrics().frames_dropped.fetch_add(due.dropped, std::memory_order_relaxed);
     // A viewer that has lost every delta for max_lag cannot keep up: close it rather than feed it keyframes.
     if (due.dropped == 0)
       last_on_time_ = now;
@@ -236,7 +267,6 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
       return drop_lagging();
     for (auto& f : due.frames) enqueue({std::move(f), true});
     if (due.ended) enqueue_text({{"type", "ended"}, {"clip", playback_.clip()->id}});
-    schedule();
   }
 
   // A viewer whose write has been pending for max_lag cannot take even a close frame: cut the connection.
@@ -244,6 +274,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
     hub_->metrics().viewers_closed_lagging.fetch_add(1, std::memory_order_relaxed);
     spdlog::info("event=viewer_closed reason=lagging max_lag_ms={}", hub_->limits().max_lag.count());
     closing_ = true;
+    FrameClocks::leave(*this);
     timer_.cancel();
     beast::get_lowest_layer(ws_).socket().close();
   }
@@ -277,6 +308,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
   void on_write(beast::error_code ec, std::size_t bytes) {
     writing_ = false;
     if (ec) {
+      FrameClocks::leave(*this);
       timer_.cancel();
       return fail(ec, "write");
     }
@@ -294,6 +326,7 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
     if (closing_) return;
     closing_ = true;
     close_reason_ = websocket::close_reason(code, reason);
+    FrameClocks::leave(*this);
     timer_.cancel();
     if (!writing_) return do_close();
     // The pending write may never finish (a viewer that stopped reading): give it a moment, then cut.
@@ -313,7 +346,8 @@ class ViewerSession : public Viewer, public std::enable_shared_from_this<ViewerS
 
   std::shared_ptr<StreamHub> hub_;
   websocket::stream<Stream> ws_;
-  net::steady_timer timer_;
+  net::steady_timer timer_;  // the close wait only: frames are paced by clocks_
+  FrameClocks& clocks_;      // this thread's clocks
   beast::flat_buffer buffer_;
   Playback playback_;
   std::deque<Outgoing> queue_;
