@@ -830,7 +830,7 @@ std::string describe(const HttpResult& r) {
 bool latency_phase(net::io_context& ioc, tcp::endpoint ep, const Options& o) {
   // Uncached one-syllable clips: the first --first-frames of these (the first five were the only ones until issue 21).
   static const std::vector<std::string> kTexts = {"ba1", "pa2",  "ma3",  "fa4",  "da1",  "ta2", "na3", "la4", "ga1", "ka2",
-                                                  "ha3", "zha4", "cha1", "sha2", "ra4",  "za1", "ca2", "sa3", "bo1", "po2",
+                                                  "ha3", "zha4", "cha1", "sha2", "re4",  "za1", "ca2", "sa3", "bo1", "po2",
                                                   "mo3", "fo2",  "de2",  "te4",  "ne4",  "le4", "ge1", "ke3", "he2", "ji1",
                                                   "qi2", "xi3",  "zhi1", "chi2", "shi4", "ri4", "zi3", "ci2", "si1", "yi1"};
   const std::vector<std::string> texts(kTexts.begin(), kTexts.begin() + static_cast<std::ptrdiff_t>(o.first_frames));
