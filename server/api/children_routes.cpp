@@ -82,7 +82,8 @@ ApiResponse teachers_are_admins() { return http::error_response(403, "forbidden"
 // What GET /children/{id}/export shows, read under the lock and encoded after it.
 struct ChildExport {
   records::ChildData data;
-  std::map<std::int64_t, std::string> wavs;  // record id -> WAV
+  std::map<std::int64_t, std::string> wavs;          // record id -> WAV
+  std::map<std::int64_t, std::string> attempt_wavs;  // attempt id -> WAV
   std::vector<auth::ChildCode> codes;
   std::vector<auth::AuditEntry> audit;        // entries whose actor is the child
   std::vector<auth::SessionRecord> sessions;  // the child's devices' sessions
@@ -96,6 +97,12 @@ json export_json(const ChildExport& e) {
     const auto wav = e.wavs.find(r.id);
     j["audio"] = wav == e.wavs.end() ? json(nullptr) : json(base64(wav->second));
     list.push_back(std::move(j));
+  }
+  json attempts = json::array();
+  for (const records::SpokenAttempt& a : e.data.attempts) {
+    json j = attempt_json(a);
+    j["audio"] = base64(e.attempt_wavs.at(a.id));
+    attempts.push_back(std::move(j));
   }
   json assignments = json::array();
   for (const records::Assignment& a : e.data.assignments) assignments.push_back(assignment_json(a));
@@ -123,23 +130,28 @@ json export_json(const ChildExport& e) {
                         {"absolute_expires_s", s.absolute_expires_s},
                         {"address", s.address},
                         {"room_only", s.room_only}});
-  return {{"child", child_json(e.data.child)}, {"records", std::move(list)},     {"assignments", std::move(assignments)},
-          {"drills", std::move(drills)},       {"plays", std::move(plays)},      {"child_codes", std::move(codes)},
-          {"audit", std::move(own_entries)},   {"sessions", std::move(sessions)}};
+  return {{"child", child_json(e.data.child)},     {"records", std::move(list)},      {"attempts", std::move(attempts)},
+          {"assignments", std::move(assignments)}, {"drills", std::move(drills)},     {"plays", std::move(plays)},
+          {"child_codes", std::move(codes)},       {"audit", std::move(own_entries)}, {"sessions", std::move(sessions)}};
 }
 
-// With the lock held: the child's data, the WAVs of its records and its codes, the export audited.
+// With the lock held: the child's data, the WAVs of its records and spoken attempts and its codes, the export audited.
 std::expected<ChildExport, ApiResponse> read_export(store::Database& db, const auth::Session& session, const ApiRequest& req,
                                                     const records::Child& child) {
   records::Records store(db);
   auto data = store.child_data(child.id);
   if (!data) return std::unexpected(records_error(data.error()));
-  ChildExport out{std::move(*data), {}, {}, {}, {}};
+  ChildExport out{std::move(*data), {}, {}, {}, {}, {}};
   for (const records::ErrorRecord& r : out.data.records) {
     if (r.audio_bytes == 0) continue;
     auto wav = store.audio(child.id, r.id);
     if (!wav) return std::unexpected(records_error(wav.error()));
     out.wavs.emplace(r.id, std::move(*wav));
+  }
+  for (const records::SpokenAttempt& a : out.data.attempts) {
+    auto wav = store.attempt_audio(child.id, a.id);
+    if (!wav) return std::unexpected(records_error(wav.error()));
+    out.attempt_wavs.emplace(a.id, std::move(*wav));
   }
   auto codes = auth::Accounts(db).list_child_codes(child.id);
   if (!codes) return std::unexpected(auth_error(codes.error()));

@@ -16,11 +16,6 @@ namespace {
 
 using nlohmann::json;
 
-bool is_wav_type(std::string_view content_type) {
-  const std::string type = http::media_type(content_type);
-  return type == "audio/wav" || type == "audio/x-wav" || type == "audio/wave";
-}
-
 std::expected<records::NewRecord, ApiResponse> new_record(const json& body) {
   JsonFields f(body, "", {"target", "produced", "date", "note"});
   const auto target = f.text("target");
@@ -31,31 +26,7 @@ std::expected<records::NewRecord, ApiResponse> new_record(const json& body) {
   return records::NewRecord{.target = *target, .produced = *produced, .date = date.value_or(""), .note = note.value_or("")};
 }
 
-// What PUT .../audio refuses before it looks for the record: 415 for another type than a WAV, 413 over the limit,
-// 422 for bytes that are not a WAV the clinic can play.
-std::optional<ApiResponse> refused_audio(const ApiRequest& req) {
-  if (!is_wav_type(req.content_type))
-    return http::error_response(
-        415, "unsupported_media_type",
-        fmt::format("audio: send the WAV as Content-Type audio/wav, not '{}'", std::string_view(req.content_type).substr(0, 64)));
-  if (req.body.size() > records::kMaxAudioBytes)
-    return http::error_response(413, "audio_too_large",
-                                fmt::format("audio: {} bytes; at most {} are kept", req.body.size(), records::kMaxAudioBytes));
-  if (auto wav = records::check_wav(req.body); !wav) return records_error(wav.error());
-  return std::nullopt;
-}
-
 }  // namespace
-
-// Under the lock: body(child, record id) for the reachable child of the path and its {record}, else the 404.
-template <typename Body>
-ApiResponse RecordsHandlers::with_record(const auth::Session& session, const ApiRequest& req, Body&& body) {
-  return with_child(session, req, [&](const records::Child& child) {
-    auto id = path_id(req, "record", "record");
-    if (!id) return id.error();
-    return body(child, *id);
-  });
-}
 
 ApiResponse RecordsHandlers::list_records(const auth::Session& session, const ApiRequest& req) {
   return with_child(session, req, [&](const records::Child& child) {
@@ -80,7 +51,7 @@ ApiResponse RecordsHandlers::add_record(const auth::Session& session, const ApiR
 }
 
 ApiResponse RecordsHandlers::delete_record(const auth::Session& session, const ApiRequest& req) {
-  return with_record(session, req, [&](const records::Child& child, std::int64_t id) {
+  return with_child_item(session, req, "record", [&](const records::Child& child, std::int64_t id) {
     auto done = audited(
         audit_as(session, req, "delete", "record"), id, [&] { return store().delete_record(child.id, id); },
         [&](const records::RecordsError& e) { return not_found_as(e, "record", id); });
@@ -90,11 +61,11 @@ ApiResponse RecordsHandlers::delete_record(const auth::Session& session, const A
   });
 }
 
-// PUT .../audio: the attempt's WAV as the body (not JSON), refused_audio() first, then 404 for a record that is
+// PUT .../audio: the attempt's WAV as the body (not JSON), refused_wav() first, then 404 for a record that is
 // not the child's.
 ApiResponse RecordsHandlers::put_audio(const auth::Session& session, const ApiRequest& req) {
-  return with_record(session, req, [&](const records::Child& child, std::int64_t id) {
-    if (auto refused = refused_audio(req)) return std::move(*refused);
+  return with_child_item(session, req, "record", [&](const records::Child& child, std::int64_t id) {
+    if (auto refused = refused_wav(req, WavUse::record)) return std::move(*refused);
     auto updated = audited(
         audit_as(session, req, "update", "audio"), id, [&] { return store().set_audio(child.id, id, req.body, now_s()); },
         [&](const records::RecordsError& e) { return not_found_as(e, "record", id); });
@@ -104,7 +75,7 @@ ApiResponse RecordsHandlers::put_audio(const auth::Session& session, const ApiRe
 }
 
 ApiResponse RecordsHandlers::get_audio(const auth::Session& session, const ApiRequest& req) {
-  return with_record(session, req, [&](const records::Child& child, std::int64_t id) {
+  return with_child_item(session, req, "record", [&](const records::Child& child, std::int64_t id) {
     auto wav = store().audio(child.id, id);
     if (!wav) return not_found_as(wav.error(), "audio of record", id);
     if (!audit(db(), session.user.id, "read", "audio", id, req.remote_address)) return audit_refused();

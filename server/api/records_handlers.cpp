@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "api/json_fields.hpp"
+#include "http/json_body.hpp"
 
 namespace fayin::api {
 
@@ -12,6 +13,31 @@ ApiResponse records_error(const records::RecordsError& e) { return error_answer(
 
 ApiResponse not_found_as(const records::RecordsError& e, std::string_view what, std::int64_t id) {
   return not_found_as(e, what, id, records_error);
+}
+
+namespace {
+
+bool is_wav_type(std::string_view content_type) {
+  const std::string type = http::media_type(content_type);
+  return type == "audio/wav" || type == "audio/x-wav" || type == "audio/wave";
+}
+
+}  // namespace
+
+std::optional<ApiResponse> refused_wav(const ApiRequest& req, WavUse use) {
+  if (!is_wav_type(req.content_type))
+    return http::error_response(
+        415, "unsupported_media_type",
+        fmt::format("audio: send the WAV as Content-Type audio/wav, not '{}'", std::string_view(req.content_type).substr(0, 64)));
+  if (req.body.size() > records::kMaxAudioBytes)
+    return http::error_response(413, "audio_too_large",
+                                fmt::format("audio: {} bytes; at most {} are kept", req.body.size(), records::kMaxAudioBytes));
+  if (use == WavUse::record) {
+    if (auto wav = records::check_wav(req.body); !wav) return records_error(wav.error());
+  } else if (auto wav = records::check_attempt_wav(req.body); !wav) {
+    return records_error(wav.error());
+  }
+  return std::nullopt;
 }
 
 std::vector<records::Attempt> attempts_of(const std::vector<records::ErrorRecord>& list) {

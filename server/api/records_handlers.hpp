@@ -2,10 +2,9 @@
 // The handlers of the records routes (api/records_routes.hpp), one class split by resource as server/records/
 // splits Records: records_handlers.cpp (who may reach which child and drill: an admin any, a teacher their own, any
 // other id answers the 404 of one that does not exist; the audit of reads), children_routes.cpp (children, their
-// export and codes), error_record_routes.cpp (error records and attempt audio), analysis_routes.cpp (the analysis
-// and the proposed drill), assignment_routes.cpp (assignments, progress and a child's plays) and drill_routes.cpp.
-// Each handler answers (session, request) once the session is found (session_route()); records_routes.cpp adds
-// them. No Beast.
+// export and codes), error_record_routes.cpp (error records and attempt audio), attempt_routes.cpp (spoken attempts), analysis_routes.cpp
+// (the analysis and the proposed drill), assignment_routes.cpp (assignments, progress and a child's plays) and drill_routes.cpp. Each
+// handler answers (session, request) once the session is found (session_route()); records_routes.cpp adds them. No Beast.
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "api/auth_routes.hpp"
+#include "api/json_fields.hpp"
 #include "api/records_routes.hpp"
 #include "api/route_helpers.hpp"
 #include "records/analysis.hpp"
@@ -30,6 +30,12 @@ http::ApiResponse records_error(const records::RecordsError& e);
 // A not_found of the store as the same 404 an unreachable id gets ("record 7: no such id"); other failures as
 // records_error() maps them.
 http::ApiResponse not_found_as(const records::RecordsError& e, std::string_view what, std::int64_t id);
+
+// What an upload of a WAV (the body, not JSON) is refused for before its record or attempt is looked for, in this
+// order: 415 for another type than audio/wav (audio/x-wav, audio/wave), 413 over records::kMaxAudioBytes, 422 for
+// bytes that records::check_wav (a record's audio) or check_attempt_wav (a spoken attempt: its duration too) refuses.
+enum class WavUse { record, attempt };
+std::optional<http::ApiResponse> refused_wav(const http::ApiRequest& req, WavUse use);
 
 inline bool is_teacher(const auth::Session& s) { return s.user.role == auth::Role::teacher; }
 
@@ -66,6 +72,13 @@ class RecordsHandlers {
   http::ApiResponse delete_record(const auth::Session& session, const http::ApiRequest& req);
   http::ApiResponse put_audio(const auth::Session& session, const http::ApiRequest& req);
   http::ApiResponse get_audio(const auth::Session& session, const http::ApiRequest& req);
+  // attempt_routes.cpp
+  http::ApiResponse add_attempt(const auth::Session& session, const http::ApiRequest& req);
+  http::ApiResponse my_attempt_audio(const auth::Session& session, const http::ApiRequest& req);
+  http::ApiResponse list_attempts(const auth::Session& session, const http::ApiRequest& req);
+  http::ApiResponse attempt_audio(const auth::Session& session, const http::ApiRequest& req);
+  http::ApiResponse delete_attempt(const auth::Session& session, const http::ApiRequest& req);
+  http::ApiResponse record_attempt(const auth::Session& session, const http::ApiRequest& req);
   // analysis_routes.cpp
   http::ApiResponse child_analysis(const auth::Session& session, const http::ApiRequest& req);
   http::ApiResponse group_analysis(const auth::Session& session, const http::ApiRequest& req);
@@ -118,9 +131,16 @@ class RecordsHandlers {
         mutex(), [&] { return reachable_drill(session, req); }, std::forward<Body>(body));
   }
 
-  // Under the lock: body(child, record id) for the reachable child of the path and its {record} (error_record_routes.cpp).
+  // Under the lock: body(child, id) for the reachable child of the path and the id in its {key} ("record" in
+  // .../records/{record}, "attempt"), else the 404 of either. Whether the id is the child's, body's store call says.
   template <typename Body>
-  http::ApiResponse with_record(const auth::Session& session, const http::ApiRequest& req, Body&& body);
+  http::ApiResponse with_child_item(const auth::Session& session, const http::ApiRequest& req, const char* key, Body&& body) {
+    return with_child(session, req, [&](const records::Child& child) {
+      auto id = path_id(req, key, key);
+      if (!id) return id.error();
+      return body(child, *id);
+    });
+  }
 
   // The reachable child of the path and its attempts, the analysis read audited; the lock is released on return,
   // so that the analysis runs without it.

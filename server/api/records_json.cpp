@@ -46,6 +46,19 @@ json assignment_json(const records::Assignment& a) { return a; }
 
 json play_json(const records::Play& p) { return p; }
 
+json attempt_json(const records::SpokenAttempt& a) {
+  const auto id_or_null = [](std::int64_t id) { return id == 0 ? json(nullptr) : json(id); };
+  return {{"id", a.id},
+          {"child_id", a.child_id},
+          {"assignment_id", id_or_null(a.assignment_id)},
+          {"item", a.item},
+          {"text", a.text},
+          {"bytes", a.bytes},
+          {"duration_ms", a.duration_ms},
+          {"created_s", a.created_s},
+          {"record_id", id_or_null(a.record_id)}};
+}
+
 json weeks_json(const std::vector<records::Week>& weeks) { return weeks; }
 
 json units_json(const std::vector<records::UnitTrend>& units) { return units; }

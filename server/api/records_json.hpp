@@ -17,6 +17,8 @@ nlohmann::json drill_json(const records::Drill& d);
 nlohmann::json new_drill_json(const records::NewDrill& d);
 nlohmann::json assignment_json(const records::Assignment& a);
 nlohmann::json play_json(const records::Play& p);
+// A spoken attempt; assignment_id and record_id null when there is none.
+nlohmann::json attempt_json(const records::SpokenAttempt& a);
 // {week, attempts, errors, by_kind} a week, oldest first.
 nlohmann::json weeks_json(const std::vector<records::Week>& weeks);
 // {unit, weeks} a unit of the paper's §2 (an initial, a final, a tone).

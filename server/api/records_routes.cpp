@@ -27,6 +27,11 @@ void add_records_routes(http::Router& router, RecordsServices services) {
   staff("DELETE", "/api/v1/children/{id}/records/{record}", "Delete an error record", &H::delete_record);
   staff("PUT", "/api/v1/children/{id}/records/{record}/audio", "Store an attempt's audio (WAV)", &H::put_audio);
   staff("GET", "/api/v1/children/{id}/records/{record}/audio", "An attempt's audio (WAV)", &H::get_audio);
+  staff("GET", "/api/v1/children/{id}/attempts", "A child's spoken attempts (record and compare)", &H::list_attempts);
+  staff("GET", "/api/v1/children/{id}/attempts/{attempt}/audio", "A spoken attempt's audio (WAV)", &H::attempt_audio);
+  staff("DELETE", "/api/v1/children/{id}/attempts/{attempt}", "Delete a spoken attempt", &H::delete_attempt);
+  staff("POST", "/api/v1/children/{id}/attempts/{attempt}/record", "Make an error record of a spoken attempt, with its audio",
+        &H::record_attempt);
   staff("GET", "/api/v1/children/{id}/analysis", "The analysis of a child's error records", &H::child_analysis);
   staff("GET", "/api/v1/analysis", "The analysis of a group of the caller's children", &H::group_analysis);
   staff("GET", "/api/v1/children/{id}/proposed-drill", "A drill proposed from a child's confusable pairs and fallible texts", &H::proposed);
@@ -41,6 +46,9 @@ void add_records_routes(http::Router& router, RecordsServices services) {
   staff("DELETE", "/api/v1/drills/{id}", "Delete a drill that is not assigned", &H::delete_drill);
   own("GET", "/api/v1/me/assignments", "The signed-in child's assignments with their drills", &H::my_assignments);
   own("POST", "/api/v1/me/assignments/{id}/plays", "The signed-in child's player logs a play or the completion", &H::play);
+  own("POST", "/api/v1/me/assignments/{id}/attempts", "The signed-in child's recording of itself saying a drill item (WAV)",
+      &H::add_attempt);
+  own("GET", "/api/v1/me/attempts/{id}/audio", "The signed-in child's own spoken attempt (WAV)", &H::my_attempt_audio);
 }
 
 }  // namespace fayin::api

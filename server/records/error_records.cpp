@@ -14,6 +14,8 @@ namespace {
 
 using detail::bad_input;
 using detail::not_found;
+using detail::prepare_raw;
+using detail::sqlite_failure;
 
 constexpr detail::TextRule kNoteRule{0, kMaxNoteLength, true};
 
@@ -47,24 +49,6 @@ Result<ErrorRecord> read_record(const store::Statement& row) {
   r.audio_bytes = row.integer(9);
   r.audio_s = row.integer(10);
   return r;
-}
-
-// store::Statement binds and reads text only; audio is a BLOB (a STRICT BLOB column refuses TEXT), so its two
-// statements use SQLite directly.
-struct Finalizer {
-  void operator()(sqlite3_stmt* stmt) const { sqlite3_finalize(stmt); }
-};
-using RawStatement = std::unique_ptr<sqlite3_stmt, Finalizer>;
-
-RecordsError sqlite_failure(store::Database& db) {
-  return RecordsError{RecordsError::Kind::failure, "store: " + db.name() + ": " + sqlite3_errmsg(db.handle())};
-}
-
-Result<RawStatement> prepare_raw(store::Database& db, std::string_view sql) {
-  sqlite3_stmt* stmt = nullptr;
-  if (sqlite3_prepare_v2(db.handle(), sql.data(), static_cast<int>(sql.size()), &stmt, nullptr) != SQLITE_OK)
-    return std::unexpected(sqlite_failure(db));
-  return RawStatement(stmt);
 }
 
 }  // namespace
@@ -173,9 +157,7 @@ Result<std::string> Records::audio(std::int64_t child_id, std::int64_t record_id
   const int rc = sqlite3_step(stmt->get());
   if (rc == SQLITE_DONE) return std::unexpected(not_found("record " + std::to_string(record_id) + " has no audio"));
   if (rc != SQLITE_ROW) return std::unexpected(sqlite_failure(db_));
-  const auto* data = static_cast<const char*>(sqlite3_column_blob(stmt->get(), 0));
-  const int size = sqlite3_column_bytes(stmt->get(), 0);
-  return std::string(data ? data : "", static_cast<std::size_t>(size));
+  return detail::blob_column(stmt->get(), 0);
 }
 
 Result<int> Records::purge_audio_before(std::int64_t cutoff_s) {
@@ -183,7 +165,12 @@ Result<int> Records::purge_audio_before(std::int64_t cutoff_s) {
   auto purge = detail::prepare(db_, "DELETE FROM record_audio WHERE stored_s < ?1");
   if (!purge) return std::unexpected(purge.error());
   if (auto ok = detail::run(purge->bind(1, cutoff_s)); !ok) return std::unexpected(ok.error());
-  const int purged = static_cast<int>(db_.changes());
+  int purged = static_cast<int>(db_.changes());
+  // A spoken attempt is its audio: it goes whole (an error record made of it keeps its own copy until then).
+  auto attempts = detail::prepare(db_, "DELETE FROM attempts WHERE created_s < ?1");
+  if (!attempts) return std::unexpected(attempts.error());
+  if (auto ok = detail::run(attempts->bind(1, cutoff_s)); !ok) return std::unexpected(ok.error());
+  purged += static_cast<int>(db_.changes());
   // The WAL still holds the audio's pages as they were before: empty it once something went (best effort, as in
   // erase_child: the deletion stands either way).
   if (purged > 0) (void)detail::truncate_wal(db_);

@@ -243,7 +243,7 @@ Result<void> Records::erase_child(std::int64_t child_id) {
     auto blank = detail::prepare(db_, "UPDATE audit_log SET address = '' WHERE actor_user_id = ?1 AND address <> ''");
     if (!blank) return std::unexpected(blank.error());
     if (auto ok = detail::run(blank->bind(1, child_id)); !ok) return ok;
-    // One row: ON DELETE CASCADE takes the child, its teachers, records, audio, assignments, plays, sessions
+    // One row: ON DELETE CASCADE takes the child, its teachers, records, audio, spoken attempts, assignments, plays, sessions
     // and codes with it (schema/004 and 005).
     auto erase = detail::prepare(db_, "DELETE FROM users WHERE id = ?1 AND role = 'child'");
     if (!erase) return std::unexpected(erase.error());
@@ -275,6 +275,9 @@ Result<ChildData> Records::child_data(std::int64_t child_id) {
     auto plays = detail::query_plays(db_, child_id);
     if (!plays) return std::unexpected(plays.error());
     data.plays = std::move(*plays);
+    auto attempts = detail::query_child_attempts(db_, child_id);
+    if (!attempts) return std::unexpected(attempts.error());
+    data.attempts = std::move(*attempts);
     return {};
   });
   if (!done) return std::unexpected(done.error());

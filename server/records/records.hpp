@@ -133,6 +133,28 @@ struct NewRecord {
 // 8000-48000 is supported").
 Result<void> check_wav(std::string_view bytes);
 
+// Spoken attempts (record and compare) -------------------------------------------------------------------
+// After watching a drill item, the child's device records the child saying it and stores the WAV as an attempt
+// at that item of that assignment. A teacher plays it back and may make an error record of it.
+inline constexpr int kMinAttemptDuration_ms = 200;     // shorter is a tap on the button, not a syllable said
+inline constexpr int kMaxAttemptDuration_ms = 10'000;  // a drill item is a syllable, a word or a pair of them
+
+struct SpokenAttempt {
+  std::int64_t id = 0;
+  std::int64_t child_id = 0;
+  std::int64_t assignment_id = 0;  // 0: the assignment has been withdrawn since
+  int item = 0;                    // 0-based item of the assignment's drill
+  std::string text;                // what the child was to say, tone-numbered ("zhi1"): the item's text or its pair's
+  std::int64_t bytes = 0;          // of the WAV
+  int duration_ms = 0;
+  std::int64_t created_s = 0;
+  std::int64_t record_id = 0;  // the error record made of it, 0 for none
+};
+
+// check_wav(), then the length of the audio, which must be kMinAttemptDuration_ms-kMaxAttemptDuration_ms: the
+// length in ms, or a bad_input naming it ("audio: 12.40 s long; an attempt is 0.20-10.00 s").
+Result<int> check_attempt_wav(std::string_view bytes);
+
 // Drills ----------------------------------------------------------------------------------------------------
 // An ordered list of items: a text to watch, or a pair of texts to compare side by side; each repeated.
 struct DrillItem {
@@ -189,6 +211,7 @@ struct ChildData {
   std::vector<Assignment> assignments;  // by id
   std::vector<Drill> drills;            // the drills its assignments name
   std::vector<Play> plays;              // by id
+  std::vector<SpokenAttempt> attempts;  // by id (their audio: Records::attempt_audio)
 };
 
 class Records {
@@ -216,12 +239,27 @@ class Records {
   // check_wav() first; replaces any earlier audio of the record.
   Result<ErrorRecord> set_audio(std::int64_t child_id, std::int64_t record_id, std::string_view wav, std::int64_t now_s);
   Result<std::string> audio(std::int64_t child_id, std::int64_t record_id);  // not_found without audio
-  // Deletes attempt audio stored before cutoff_s (secure_delete on); how many.
+  // Deletes attempt audio stored before cutoff_s, records' audio and spoken attempts (secure_delete on); how many.
   Result<int> purge_audio_before(std::int64_t cutoff_s);
   // PRAGMA wal_checkpoint(TRUNCATE): empties the WAL, so that no copy of a deleted page stays in it. Erasing,
   // deleting a record and purging do it themselves, best effort; failure when a reader kept it from completing
   // for the busy timeout (the server retries hourly).
   Result<void> truncate_wal();
+
+  // Spoken attempts (attempts.cpp). An attempt at item (0-based) of the child's assignment, of the item's text
+  // (which 0) or of the text it is paired with (which 1, a pair item only), after check_attempt_wav(); an
+  // assignment that is not the child's is not_found, a bad item or which bad_input.
+  Result<SpokenAttempt> add_attempt(std::int64_t child_id, std::int64_t assignment_id, int item, int which, std::string_view wav,
+                                    std::int64_t now_s);
+  Result<std::vector<SpokenAttempt>> list_attempts(std::int64_t child_id);  // newest first
+  Result<SpokenAttempt> attempt(std::int64_t child_id, std::int64_t attempt_id);
+  Result<std::string> attempt_audio(std::int64_t child_id, std::int64_t attempt_id);
+  Result<void> delete_attempt(std::int64_t child_id, std::int64_t attempt_id);
+  // The error record of an attempt, in one step: target the attempt's text, produced as heard, dated the (UTC) day
+  // of the attempt, its audio a copy of the attempt's; the attempt then names it. conflict when a record was made
+  // of it already (and still exists). The caller runs it in a transaction (both rows or neither).
+  Result<ErrorRecord> record_attempt(std::int64_t child_id, std::int64_t attempt_id, std::string_view produced, std::string_view note,
+                                     std::int64_t actor_user_id, std::int64_t now_s);
 
   // Drills: created_by's own (list_drills(0): all).
   Result<Drill> add_drill(const NewDrill& drill, std::int64_t actor_user_id, std::int64_t now_s);

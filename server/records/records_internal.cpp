@@ -29,6 +29,23 @@ std::string quoted(std::string_view date) {
 
 }  // namespace
 
+RecordsError sqlite_failure(store::Database& db) {
+  return RecordsError{RecordsError::Kind::failure, "store: " + db.name() + ": " + sqlite3_errmsg(db.handle())};
+}
+
+Result<RawStatement> prepare_raw(store::Database& db, std::string_view sql) {
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(db.handle(), sql.data(), static_cast<int>(sql.size()), &stmt, nullptr) != SQLITE_OK)
+    return std::unexpected(sqlite_failure(db));
+  return RawStatement(stmt);
+}
+
+std::string blob_column(sqlite3_stmt* stmt, int column) {
+  const auto* data = static_cast<const char*>(sqlite3_column_blob(stmt, column));
+  const int size = sqlite3_column_bytes(stmt, column);
+  return std::string(data ? data : "", static_cast<std::size_t>(size));
+}
+
 Result<store::Statement> prepare(store::Database& db, std::string_view sql) {
   auto stmt = db.prepare(sql);
   if (!stmt) return std::unexpected(store_failure(stmt.error()));

@@ -2,6 +2,9 @@
 // What records.cpp, error_records.cpp and drills.cpp share: errors as values, field checks (UTF-8 text, calendar
 // dates, texts through the front end) and the statement helpers; a transaction is store::in_transaction with
 // store_failure. Internal to fayin_records.
+#include <sqlite3.h>
+
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -44,6 +47,19 @@ Result<std::vector<T>> rows(store::Statement& stmt, Read&& read) {
   }
 }
 
+// store::Statement binds and reads text only; audio is a BLOB (a STRICT BLOB column refuses TEXT), so the
+// statements that store or read a WAV (error_records.cpp, attempts.cpp) use SQLite directly.
+struct Finalizer {
+  void operator()(sqlite3_stmt* stmt) const { sqlite3_finalize(stmt); }
+};
+using RawStatement = std::unique_ptr<sqlite3_stmt, Finalizer>;
+
+// The connection's last SQLite error as a failure naming the store.
+RecordsError sqlite_failure(store::Database& db);
+Result<RawStatement> prepare_raw(store::Database& db, std::string_view sql);
+// The BLOB of column of the row stmt stands on ("" for NULL).
+std::string blob_column(sqlite3_stmt* stmt, int column);
+
 // Turns on PRAGMA secure_delete for the connection (it stays on): content that is deleted or overwritten is
 // zeroed in its page instead of lingering in free space, so an erased child's bytes leave the file.
 Result<void> secure_delete(store::Database& db);
@@ -82,5 +98,7 @@ Result<std::vector<Assignment>> query_assignments(store::Database& db, std::stri
 Result<std::vector<Drill>> query_drills(store::Database& db, std::string_view where_order, std::int64_t id);
 // The plays of every assignment of the child, by id.
 Result<std::vector<Play>> query_plays(store::Database& db, std::int64_t child_id);
+// The spoken attempts of the child, by id (attempts.cpp).
+Result<std::vector<SpokenAttempt>> query_child_attempts(store::Database& db, std::int64_t child_id);
 
 }  // namespace fayin::records::detail

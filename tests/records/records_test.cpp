@@ -680,6 +680,7 @@ std::vector<std::string> rows_of(std::int64_t id) {
       "SELECT count(*) FROM record_audio a JOIN error_records r ON r.id = a.record_id WHERE r.child_id = " + c,
       "SELECT count(*) FROM assignments WHERE child_id = " + c,
       "SELECT count(*) FROM plays WHERE assignment_id NOT IN (SELECT id FROM assignments)",
+      "SELECT count(*) FROM attempts WHERE child_id = " + c,
       "SELECT count(*) FROM sessions WHERE user_id = " + c,
       "SELECT count(*) FROM child_codes WHERE child_user_id = " + c,
   };
@@ -694,6 +695,7 @@ TEST_F(RecordsTest, EraseChildLeavesNoRowOfItAndKeepsTheAuditLog) {
     ASSERT_TRUE(records().set_audio(x.id, r.id, make_wav(), kT0).has_value());
     const Assignment a = *records().assign(x.id, add_drill().id, kToday, li, kT0);
     ASSERT_TRUE(records().log_play(x.id, a.id, PlayEvent::play, 0, kT0).has_value());
+    ASSERT_TRUE(records().add_attempt(x.id, a.id, 0, 0, make_wav(WavSpec{.frames = 8000}), kT0).has_value());  // 0.5 s said
     ASSERT_TRUE(db().exec("INSERT INTO child_codes (code_hash, child_user_id, issued_by_user_id, created_s, expires_s)"
                           " VALUES ('" +
                           std::string(63, 'a') + std::to_string(x.id % 10) + "', " + std::to_string(x.id) + ", " + std::to_string(li) +

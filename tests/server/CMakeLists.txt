@@ -6,6 +6,8 @@ fayin_add_test(auth_server_test SOURCES auth_test.cpp
   LIBS fayin_auth Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 fayin_add_test(records_api_test SOURCES records_api_test.cpp
   LIBS fayin_store Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+fayin_add_test(attempts_api_test SOURCES attempts_api_test.cpp
+  LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 fayin_add_test(recording_clip_test SOURCES recording_clip_test.cpp
   LIBS fayin_stream fayin_ema Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 fayin_add_test(rooms_api_test SOURCES rooms_api_test.cpp

@@ -86,7 +86,7 @@ json new_child_body(const std::string& pseudonym = "小明") {
 
 // One child of a teacher with a record (and its audio), an assigned drill and a drill not assigned.
 struct World {
-  std::int64_t child = 0, record = 0, drill = 0, free_drill = 0, assignment = 0;
+  std::int64_t child = 0, record = 0, drill = 0, free_drill = 0, assignment = 0, attempt = 0;
   std::string base() const { return "/api/v1/children/" + std::to_string(child); }
 };
 
@@ -111,6 +111,14 @@ std::string child_signs_in(const World& w, const std::string& teacher) {
   EXPECT_EQ(in.status, 201) << in.body;
   const std::string set = in.header("Set-Cookie");
   return set.substr(0, set.find(';'));
+}
+
+// The world with a spoken attempt of its child at the assignment's first item, uploaded from the child's device.
+World with_attempt(World w, const std::string& teacher) {
+  const HttpResult r = call("POST", "/api/v1/me/assignments/" + std::to_string(w.assignment) + "/attempts?item=0", pcm16_wav(8000),
+                            child_signs_in(w, teacher), "audio/wav");
+  w.attempt = id_of(r, "attempt");
+  return w;
 }
 
 std::string export_of(const World& w) {
@@ -142,8 +150,9 @@ struct RouteCase {
 };
 
 std::string fill(std::string path, const World& w) {
-  const std::map<std::string, std::int64_t> values = {
-      {"{child}", w.child}, {"{record}", w.record}, {"{drill}", w.drill}, {"{free_drill}", w.free_drill}, {"{assignment}", w.assignment}};
+  const std::map<std::string, std::int64_t> values = {{"{child}", w.child},           {"{record}", w.record},
+                                                      {"{drill}", w.drill},           {"{free_drill}", w.free_drill},
+                                                      {"{assignment}", w.assignment}, {"{attempt}", w.attempt}};
   for (const auto& [key, value] : values)
     for (auto at = path.find(key); at != std::string::npos; at = path.find(key)) path.replace(at, key.size(), std::to_string(value));
   return path;
@@ -151,7 +160,7 @@ std::string fill(std::string path, const World& w) {
 
 TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
   const Clinic& c = clinic();
-  const World base = make_world(c.teacher);
+  const World base = with_attempt(make_world(c.teacher), c.teacher);
   const std::string child = child_signs_in(base, c.teacher);
   ASSERT_FALSE(child.empty());
   const std::array<std::string, kCallers> cookies = {c.admin, c.teacher, c.other_teacher, c.rater, child, ""};
@@ -180,6 +189,15 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
       {"DELETE", "/api/v1/children/{child}/records/{record}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
       {"PUT", "/api/v1/children/{child}/records/{record}/audio", pcm16_wav(400), "audio/wav", kChildRead, false},
       {"GET", "/api/v1/children/{child}/records/{record}/audio", "", json_type, kChildRead, false},
+      {"GET", "/api/v1/children/{child}/attempts", "", json_type, kChildRead, false},
+      {"GET", "/api/v1/children/{child}/attempts/{attempt}/audio", "", json_type, kChildRead, false},
+      {"DELETE", "/api/v1/children/{child}/attempts/{attempt}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
+      {"POST",
+       "/api/v1/children/{child}/attempts/{attempt}/record",
+       R"({"produced":"zi1"})",
+       json_type,
+       {201, 201, 404, 403, 403, 401},
+       true},
       {"GET", "/api/v1/children/{child}/analysis", "", json_type, kChildRead, false},
       {"GET", "/api/v1/analysis", "", json_type, {200, 200, 200, 403, 403, 401}, false},
       {"GET", "/api/v1/analysis?children={child}", "", json_type, kChildRead, false},
@@ -201,12 +219,15 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
        json_type,
        {403, 403, 403, 403, 201, 401},
        false},
+      {"POST", "/api/v1/me/assignments/{assignment}/attempts?item=0", pcm16_wav(4000), "audio/wav", {403, 403, 403, 403, 201, 401}, false},
+      {"GET", "/api/v1/me/attempts/{attempt}/audio", "", json_type, {403, 403, 403, 403, 200, 401}, false},
   };
   std::set<std::pair<std::string, std::string>> covered;
   for (const RouteCase& route : cases) {
     covered.emplace(route.method, route.path.substr(0, route.path.find('?')));
     for (int caller = 0; caller < kCallers; ++caller) {
-      const World w = route.fresh ? make_world(c.teacher) : base;
+      const bool spoken = route.path.find("{attempt}") != std::string::npos;
+      const World w = !route.fresh ? base : spoken ? with_attempt(make_world(c.teacher), c.teacher) : make_world(c.teacher);
       const HttpResult r = call(route.method, fill(route.path, w), fill(route.body, w), cookies[caller], route.content_type);
       EXPECT_EQ(r.status, route.expect[caller])
           << route.method << " " << route.path << " by " << kCallerNames[caller] << ": " << r.body.substr(0, 300);
@@ -217,7 +238,7 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
   const json doc = body_of(call("GET", "/api/v1/openapi.json"));
   for (const auto& [path, methods] : doc["paths"].items()) {
     if (!path.starts_with("/api/v1/children") && !path.starts_with("/api/v1/drills") && !path.starts_with("/api/v1/me/assignments") &&
-        path != "/api/v1/analysis")
+        !path.starts_with("/api/v1/me/attempts") && path != "/api/v1/analysis")
       continue;
     for (const auto& [method, op] : methods.items()) {
       std::string upper = method;
@@ -225,11 +246,14 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
       std::string pattern = path;
       for (const auto& [from, to] :
            std::vector<std::pair<std::string, std::string>>{{"{id}/records/{record}", "{child}/records/{record}"},
-                                                            {"{id}/assignments/{assignment}", "{child}/assignments/{assignment}"}})
+                                                            {"{id}/assignments/{assignment}", "{child}/assignments/{assignment}"},
+                                                            {"{id}/attempts/{attempt}", "{child}/attempts/{attempt}"}})
         if (auto at = pattern.find(from); at != std::string::npos) pattern.replace(at, from.size(), to);
       if (pattern.starts_with("/api/v1/children/{id}")) pattern.replace(17, 4, "{child}");
       if (pattern == "/api/v1/drills/{id}") pattern = upper == "DELETE" ? "/api/v1/drills/{free_drill}" : "/api/v1/drills/{drill}";
       if (pattern == "/api/v1/me/assignments/{id}/plays") pattern = "/api/v1/me/assignments/{assignment}/plays";
+      if (pattern == "/api/v1/me/assignments/{id}/attempts") pattern = "/api/v1/me/assignments/{assignment}/attempts";
+      if (pattern == "/api/v1/me/attempts/{id}/audio") pattern = "/api/v1/me/attempts/{attempt}/audio";
       EXPECT_TRUE(covered.contains({upper, pattern})) << upper << " " << path << " is documented but not in the table";
     }
   }

@@ -469,6 +469,8 @@ TEST_F(RoomsApiTest, InviteSessionsAreRoomScoped) {
   EXPECT_EQ(handshake_status(server().port(), cookie, "/api/v1/stream"), 101);
   for (const auto& [method, target] : std::vector<std::pair<std::string, std::string>>{{"GET", "/api/v1/me/assignments"},
                                                                                        {"POST", "/api/v1/me/assignments/1/plays"},
+                                                                                       {"POST", "/api/v1/me/assignments/1/attempts"},
+                                                                                       {"GET", "/api/v1/me/attempts/1/audio"},
                                                                                        {"GET", "/api/v1/speakers"},
                                                                                        {"GET", "/api/v1/phonemes"},
                                                                                        {"POST", "/api/v1/texts"},
