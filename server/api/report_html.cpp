@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "api/report_heatmap.hpp"
+
 #include "api/base64.hpp"
 #include "report/svg.hpp"
 #include "text/tone_marks.hpp"
@@ -181,6 +183,13 @@ std::string analysis_section(const records::Analysis& a) {
                                 "No attempts recorded yet: the analysis appears with the first error record."));
   out += fmt::format(R"(<p class="summary">{}: {} · {}: {} ({})</p>)", bi("尝试", "Attempts"), a.attempts, bi("有错误", "with errors"),
                      a.errors, percent(static_cast<double>(a.errors) / a.attempts));
+  // The records page's heatmaps (web/js/ui/heatmap.js), on paper: target against heard, by initial, final and tone.
+  out += fmt::format(R"(<h3>{}</h3><div class="heatmaps">)",
+                     bi("混淆矩阵（行：目标，列：听到的）", "Confusion (rows: target, columns: heard)"));
+  out += heatmap_html(a.initials, bi("声母", "Initials"));
+  out += heatmap_html(a.finals, bi("韵母", "Finals"));
+  out += heatmap_html(a.tones, bi("声调", "Tones"));
+  out += "</div>";
 
   out +=
       capped_table("pairs", bi("易混淆的对", "Confusable pairs"), bi("没有互相混淆的音节。", "No two texts were confused with each other."),
@@ -439,7 +448,7 @@ std::string progress_report_html(const ProgressReport& r) {
   std::string out = "<!doctype html>\n<html lang=\"zh-CN\">\n<head>\n<meta charset=\"utf-8\">\n";
   out += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   out += fmt::format("<title>进步报告 Progress report · {}</title>\n", esc(c.pseudonym));
-  out += "<link rel=\"icon\" href=\"data:,\">\n<style>" + std::string(kStyle) + "</style>\n</head>\n<body>\n";
+  out += "<link rel=\"icon\" href=\"data:,\">\n<style>" + std::string(kStyle) + std::string(kHeatmapStyle) + "</style>\n</head>\n<body>\n";
   out += fmt::format("<h1>{} · <span class=\"pseudonym\">{}</span></h1>\n", bi("进步报告", "Progress report"), esc(c.pseudonym));
   out += fmt::format(R"(<p class="print-hint">{}</p>)", bi("用浏览器的打印功能（Ctrl+P）打印本页或存为 PDF。",
                                                            "Print this page, or save it as PDF, with the browser's Print (Ctrl+P)."));

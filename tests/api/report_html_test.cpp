@@ -5,6 +5,8 @@
 // reads as it did when a drill had one sheet.
 #include "api/report_html.hpp"
 
+#include "api/report_heatmap.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstddef>
@@ -146,6 +148,33 @@ TEST(ReportHtml, TextsReadWithToneMarksAndALibraryWordsHanziAndNoDeviceSignIn) {
   EXPECT_NE(html.find(R"(<span lang="zh-Latn-pinyin">zhī</span> / <span lang="zh-Latn-pinyin">zī</span>)"), std::string::npos);
   EXPECT_EQ(html.find("zhi1"), std::string::npos);
   EXPECT_EQ(html.find("tablet-7"), std::string::npos) << "the report is printed: no sign-in name on paper";
+}
+
+// The report's heatmaps (api/report_heatmap.cpp): the records page's matrices on paper, shaded by count on the page's
+// doubling scale, the diagonal grey, each cell its count, and a legend up to the highest step used.
+TEST(ReportHeatmap, StepsDoubleAsThePagesDo) {
+  const std::vector<std::pair<int, int>> steps = {{1, 0}, {2, 1}, {3, 2}, {4, 2}, {5, 3}, {8, 3}, {9, 4}, {16, 4}, {17, 5}, {1000, 5}};
+  for (const auto& [count, level] : steps) EXPECT_EQ(heat_level(count), level) << count;
+}
+
+TEST(ReportHtml, TheAnalysisHasTheHeatmapsOfInitialsFinalsAndTones) {
+  ProgressReport r = report_of({});
+  const std::vector<records::Attempt> attempts = {{"zhi1", "zi1", "2024-03-04"},
+                                                  {"zhi1", "zi1", "2024-03-04"},
+                                                  {"zhi1", "zhi1", "2024-03-05"},
+                                                  {"shi4", "si4", "2024-03-05"},
+                                                  {"ma1", "ma3", "2024-03-05"}};
+  r.analysis = records::analyse(attempts);
+  const std::string html = progress_report_html(r);
+  EXPECT_EQ(count(html, R"(<figure class="heatmap">)"), 3u) << "initials, finals and tones";
+  EXPECT_NE(html.find(R"(<td class="heat-l1" data-target="zh" data-produced="z" data-count="2">2</td>)"), std::string::npos) << html;
+  EXPECT_NE(html.find(R"(<td class="heat-l0" data-target="sh" data-produced="s" data-count="1">1</td>)"), std::string::npos);
+  EXPECT_NE(html.find(R"(<td class="heat-right" data-target="zh" data-produced="zh" data-count="1">1</td>)"), std::string::npos);
+  EXPECT_NE(html.find(R"(data-target="zh" data-produced="s" data-count="0"></td>)"), std::string::npos) << "zero cells are blank";
+  // The legend shows the steps up to the highest used (2: level 1), not beyond.
+  EXPECT_NE(html.find(R"(<span class="heat-swatch heat-l1"></span> 2)"), std::string::npos);
+  EXPECT_EQ(html.find(R"(<span class="heat-swatch heat-l2"></span>)"), std::string::npos);
+  EXPECT_NE(html.find(".heat-l5 { background: #8f1d0a"), std::string::npos) << "the page's colours, in the report's style";
 }
 
 }  // namespace
