@@ -55,6 +55,7 @@ RUN apt-get update -q \
     libpng16-16 \
     libfreetype6 \
     fonts-wqy-microhei \
+    fonts-dejavu-core \
  && rm -rf /var/lib/apt/lists/*
 RUN useradd --system --uid 10001 --user-group --home-dir /var/lib/fayin --shell /usr/sbin/nologin fayin \
  && install -d -o fayin -g fayin -m 0700 /var/lib/fayin

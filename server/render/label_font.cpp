@@ -43,8 +43,11 @@ std::string label_font_path() {
 struct LabelFont::Face {
   FT_Library library = nullptr;
   FT_Face face = nullptr;
+  FT_Face fallback = nullptr;                 // null without one
+  FT_Face loaded = nullptr;                   // the face whose slot holds the glyph last loaded
   std::unordered_map<char32_t, bool> broken;  // tone-marked vowels checked so far: is the font's glyph broken?
   ~Face() {
+    if (fallback != nullptr) FT_Done_Face(fallback);
     if (face != nullptr) FT_Done_Face(face);
     if (library != nullptr) FT_Done_FreeType(library);
   }
@@ -53,7 +56,8 @@ struct LabelFont::Face {
 LabelFont::LabelFont(std::unique_ptr<Face> face) : face_(std::move(face)) {}
 LabelFont::~LabelFont() = default;
 
-std::expected<std::unique_ptr<LabelFont>, std::string> LabelFont::open(const std::string& path, int pixel_height) {
+std::expected<std::unique_ptr<LabelFont>, std::string> LabelFont::open(const std::string& path, int pixel_height,
+                                                                       const std::string& fallback_path) {
   auto f = std::make_unique<Face>();
   if (FT_Error e = FT_Init_FreeType(&f->library); e != 0) return std::unexpected("FreeType: " + ft_error(e));
   if (FT_Error e = FT_New_Face(f->library, path.c_str(), 0, &f->face); e != 0) {
@@ -62,6 +66,12 @@ std::expected<std::unique_ptr<LabelFont>, std::string> LabelFont::open(const std
   }
   if (FT_Error e = FT_Set_Pixel_Sizes(f->face, 0, static_cast<FT_UInt>(pixel_height)); e != 0)
     return std::unexpected(fmt::format("{}: no {} pixel size: {}", path, pixel_height, ft_error(e)));
+  f->loaded = f->face;
+  if (!fallback_path.empty() && FT_New_Face(f->library, fallback_path.c_str(), 0, &f->fallback) != 0) f->fallback = nullptr;
+  if (f->fallback != nullptr && FT_Set_Pixel_Sizes(f->fallback, 0, static_cast<FT_UInt>(pixel_height)) != 0) {
+    FT_Done_Face(f->fallback);
+    f->fallback = nullptr;
+  }
   return std::unique_ptr<LabelFont>(new LabelFont(std::move(f)));
 }
 
@@ -113,16 +123,24 @@ std::optional<char32_t> LabelFont::composed_base(char32_t c) {
   if (known != face_->broken.end()) return known->second ? std::optional(composition->base) : std::nullopt;
   // A glyph with less ink than its letter without the mark has lost the letter.
   long marked = -1, plain = -1;
-  if (load(c, true)) marked = ink(face_->face->glyph);
-  if (load(composition->base, true)) plain = ink(face_->face->glyph);
+  if (load(c, true)) marked = ink(slot());
+  if (load(composition->base, true)) plain = ink(slot());
   const bool broken = plain > 0 && marked < plain;
   face_->broken.emplace(c, broken);
   return broken ? std::optional(composition->base) : std::nullopt;
 }
 
+bool LabelFont::has_glyph(char32_t c) const {
+  return FT_Get_Char_Index(face_->face, c) != 0 || (face_->fallback != nullptr && FT_Get_Char_Index(face_->fallback, c) != 0);
+}
+
+FT_GlyphSlot LabelFont::slot() const { return face_->loaded->glyph; }
+
 bool LabelFont::load(char32_t c, bool render) {
-  if (FT_Load_Char(face_->face, c, FT_LOAD_NO_BITMAP) != 0) return false;
-  return !render || FT_Render_Glyph(face_->face->glyph, FT_RENDER_MODE_NORMAL) == 0;
+  const bool fallback = FT_Get_Char_Index(face_->face, c) == 0 && face_->fallback != nullptr && FT_Get_Char_Index(face_->fallback, c) != 0;
+  face_->loaded = fallback ? face_->fallback : face_->face;
+  if (FT_Load_Char(face_->loaded, c, FT_LOAD_NO_BITMAP) != 0) return false;
+  return !render || FT_Render_Glyph(slot(), FT_RENDER_MODE_NORMAL) == 0;
 }
 
 int LabelFont::width(std::string_view utf8) {
@@ -130,12 +148,12 @@ int LabelFont::width(std::string_view utf8) {
   if (!code_points) return 0;
   long advance = 0;
   for (const text::CodePoint& c : *code_points)
-    if (load(composed_base(c.value).value_or(c.value), false)) advance += face_->face->glyph->advance.x;
+    if (load(composed_base(c.value).value_or(c.value), false)) advance += slot()->advance.x;
   return static_cast<int>(advance >> 6);
 }
 
 void LabelFont::blend(Image& image, int left, int top, const std::array<std::uint8_t, 3>& rgb, const PixelBox& clip) const {
-  const FT_Bitmap& b = face_->face->glyph->bitmap;
+  const FT_Bitmap& b = slot()->bitmap;
   if (b.pixel_mode != FT_PIXEL_MODE_GRAY) return;
   const int x0 = std::max(clip.x0, 0), y0 = std::max(clip.y0, 0);
   const int x1 = std::min(clip.x1, image.width), y1 = std::min(clip.y1, image.height);
@@ -161,7 +179,7 @@ void LabelFont::draw(Image& image, std::string_view utf8, int x, int baseline_y,
   for (const text::CodePoint& c : *code_points) {
     const std::optional<char32_t> base = composed_base(c.value);
     if (!load(base.value_or(c.value), true)) continue;
-    const FT_GlyphSlot g = face_->face->glyph;
+    const FT_GlyphSlot g = slot();
     const int left = static_cast<int>(pen_26_6 >> 6) + g->bitmap_left, top = baseline_y - g->bitmap_top;
     const int base_width = static_cast<int>(g->bitmap.width);
     const long advance = g->advance.x;
@@ -169,8 +187,8 @@ void LabelFont::draw(Image& image, std::string_view utf8, int x, int baseline_y,
     if (base)
       // The mark centred over the base letter, one pixel above it.
       for (const char32_t mark : kToneMarks[static_cast<std::size_t>(tone_composition(c.value)->tone - 1)]) {
-        if (!load(mark, true) || face_->face->glyph->bitmap.rows == 0) continue;
-        const FT_Bitmap& m = face_->face->glyph->bitmap;
+        if (!load(mark, true) || slot()->bitmap.rows == 0) continue;
+        const FT_Bitmap& m = slot()->bitmap;
         blend(image, left + (base_width - static_cast<int>(m.width)) / 2, top - 1 - static_cast<int>(m.rows), rgb, clip);
         break;
       }

@@ -2,7 +2,9 @@
 // Text drawn into rendered images (the contact sheet's labels), with FreeType from one font file: by default
 // WenQuanYi Micro Hei (Debian fonts-wqy-microhei), which has the Hanzi, the middle dot and most tone-marked pinyin
 // vowels (its broken ǎ ǐ ǒ ǔ ǖ ǘ ǚ ǜ are composed from a base letter and a mark, see draw()). FAYIN_LABEL_FONT names
-// another file. No FreeType header here.
+// another file. It lacks the IPA of the apical vowels (-i [ɿ] U+027F, -i [ʅ] U+0285: fc-query's charset has nothing
+// in 0250-02AF), so a second font, DejaVu Sans (Debian fonts-dejavu-core), draws what the first has no glyph for.
+// No FreeType header here.
 #include <array>
 #include <cstdint>
 #include <expected>
@@ -13,10 +15,14 @@
 
 #include "render/image.hpp"
 
+struct FT_GlyphSlotRec_;  // FreeType's glyph slot (FT_GlyphSlot), declared here so that no FreeType header is needed
+
 namespace fayin::render {
 
 inline constexpr const char* kLabelFontPath = "/usr/share/fonts/truetype/wqy/wqy-microhei.ttc";
 inline constexpr const char* kLabelFontVariable = "FAYIN_LABEL_FONT";
+// Drawn from for code points the label font has no glyph for; optional (without it they draw the missing-glyph box).
+inline constexpr const char* kLabelFallbackFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
 // FAYIN_LABEL_FONT when it is set, else kLabelFontPath.
 std::string label_font_path();
@@ -28,9 +34,13 @@ struct PixelBox {
 
 class LabelFont {
  public:
-  // Opens face 0 of the file (a TrueType collection's first font) at pixel_height pixels per em. Errors name
-  // the file and FreeType's error: "/x.ttf: cannot open resource (FreeType error 0x01)".
-  static std::expected<std::unique_ptr<LabelFont>, std::string> open(const std::string& path, int pixel_height);
+  // Opens face 0 of the file (a TrueType collection's first font) at pixel_height pixels per em, and face 0 of
+  // fallback_path when that opens (it is optional). Errors name the file and FreeType's error: "/x.ttf: cannot open
+  // resource (FreeType error 0x01)".
+  static std::expected<std::unique_ptr<LabelFont>, std::string> open(const std::string& path, int pixel_height,
+                                                                     const std::string& fallback_path = kLabelFallbackFontPath);
+  // Whether a code point is drawn with a glyph of the font or the fallback (not the missing-glyph box).
+  bool has_glyph(char32_t c) const;
   ~LabelFont();
 
   LabelFont(const LabelFont&) = delete;
@@ -51,8 +61,10 @@ class LabelFont {
  private:
   struct Face;
   explicit LabelFont(std::unique_ptr<Face> face);
-  // Loads a code point's glyph into the face's slot (rendered to a grey bitmap when render); false on an error.
+  // Loads a code point's glyph into the slot of the font, or of the fallback when only it has one (rendered to a grey
+  // bitmap when render); false on an error. slot() is where it went.
   bool load(char32_t c, bool render);
+  ::FT_GlyphSlotRec_* slot() const;
   // For a tone-marked vowel whose glyph in this font has less ink than its letter without the mark (a broken
   // glyph), the letter to compose it from; else nothing.
   std::optional<char32_t> composed_base(char32_t c);

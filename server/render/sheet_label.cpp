@@ -19,6 +19,13 @@ bool written_in_hanzi(std::string_view source) {
 
 }  // namespace
 
+std::string_view phoneme_label(std::string_view id) {
+  if (id == "iii") return "-i [ʅ]";
+  if (id == "ii") return "-i [ɿ]";
+  if (id == "v") return "ü";
+  return id;
+}
+
 std::string sheet_label(const stream::Clip& clip, std::size_t segment) {
   const synth::TimedPhoneme& p = clip.timeline.phonemes.at(segment);
   std::string syllable;
@@ -27,8 +34,8 @@ std::string sheet_label(const stream::Clip& clip, std::size_t segment) {
     syllable = text::tone_marked_pinyin(s.pinyin);
     if (written_in_hanzi(s.source)) syllable = s.source + " " + syllable;
   }
-  if (syllable.empty()) return fmt::format("{} · {:.2f} s", p.phoneme, p.key_s);
-  return fmt::format("{} · {} · {:.2f} s", syllable, p.phoneme, p.key_s);
+  if (syllable.empty()) return fmt::format("{} · {:.2f} s", phoneme_label(p.phoneme), p.key_s);
+  return fmt::format("{} · {} · {:.2f} s", syllable, phoneme_label(p.phoneme), p.key_s);
 }
 
 }  // namespace fayin::render

@@ -31,7 +31,12 @@ TEST(RenderSheetLabel, NamesTheSyllableThePhonemeAndTheKeyTime) {
   EXPECT_EQ(zh.phoneme, "zh");
   EXPECT_EQ(sheet_label(*pinyin, 0), fmt::format("zhī · zh · {:.2f} s", zh.key_s));
   const synth::TimedPhoneme& i = pinyin->timeline.phonemes[1];
-  EXPECT_EQ(sheet_label(*pinyin, 1), fmt::format("zhī · {} · {:.2f} s", i.phoneme, i.key_s));
+  EXPECT_EQ(i.phoneme, "iii");
+  EXPECT_EQ(sheet_label(*pinyin, 1), fmt::format("zhī · -i [ʅ] · {:.2f} s", i.key_s)) << "what a teacher reads, not the id";
+  auto zi = make_clip("zī");
+  ASSERT_TRUE(zi);
+  ASSERT_GE(zi->timeline.phonemes.size(), 2u);
+  EXPECT_EQ(sheet_label(*zi, 1), fmt::format("zī · -i [ɿ] · {:.2f} s", zi->timeline.phonemes[1].key_s));
   // Written in Hanzi: the character, then its reading.
   EXPECT_EQ(sheet_label(*hanzi, 0).rfind("知 zhī · zh · ", 0), 0u) << sheet_label(*hanzi, 0);
 }
@@ -114,6 +119,26 @@ Ink ink_of(LabelFont& font, const std::string& text) {
         ink.bottom = std::max(ink.bottom, y);
       }
   return ink;
+}
+
+// -i [ʅ] and -i [ɿ]: the label font has no ʅ ɿ; the fallback (DejaVu Sans) draws them, each its own picture, with as
+// much ink as a letter, not the missing-glyph box (drawn the same for both).
+TEST(RenderLabelFont, TheApicalVowelsIpaIsDrawnFromTheFallbackFont) {
+  auto font = default_font();
+  if (!font) GTEST_SKIP() << kLabelFontPath << " is not installed (Debian fonts-wqy-microhei)";
+  if (!std::filesystem::exists(kLabelFallbackFontPath)) GTEST_SKIP() << kLabelFallbackFontPath << " is not installed (fonts-dejavu-core)";
+  auto alone = LabelFont::open(kLabelFontPath, kSheetLabelPixelHeight, "");
+  ASSERT_TRUE(alone) << alone.error();
+  EXPECT_FALSE((*alone)->has_glyph(U'\u0285')) << "the premise: WenQuanYi Micro Hei has no ʅ";
+  EXPECT_FALSE((*alone)->has_glyph(U'\u027F')) << "nor ɿ";
+  EXPECT_TRUE(font->has_glyph(U'\u0285'));
+  EXPECT_TRUE(font->has_glyph(U'\u027F'));
+  const Ink retroflex = ink_of(*font, "ʅ"), apical = ink_of(*font, "ɿ"), box = ink_of(**alone, "ʅ");
+  EXPECT_GT(retroflex.pixels, 5);
+  EXPECT_GT(apical.pixels, 5);
+  EXPECT_NE(retroflex.pixels * 100 + retroflex.bottom, apical.pixels * 100 + apical.bottom) << "ʅ and ɿ look alike";
+  EXPECT_NE(retroflex.pixels, box.pixels) << "ʅ is drawn as the missing-glyph box";
+  EXPECT_GT(font->width("-i [ʅ]"), font->width("-i []"));
 }
 
 TEST(RenderLabelFont, EveryToneMarkedVowelHasItsLetterAndAMarkAboveIt) {
