@@ -78,6 +78,14 @@ test('a child taps through the retroflex drill: each item plays on the head, Nex
   const canvases = await page.evaluate(() => [...document.querySelectorAll('#views canvas')].map(c => c.dataset.view));
   assert.deepEqual(canvases, ['mid', 'front'], 'the cutaway (inside the mouth) first, then the face');
   await expectTabletLayout(page);
+  // Nothing of the drill is cut at the bottom: the speeds and Again / Next end inside the 1024 px screen.
+  const bottoms = await page.evaluate(() => ({
+    innerHeight: window.innerHeight,
+    speeds: document.querySelector('.child-speeds').getBoundingClientRect().bottom,
+    actions: document.querySelector('.child-actions').getBoundingClientRect().bottom,
+  }));
+  console.log(JSON.stringify(bottoms));
+  assert.ok(bottoms.speeds <= bottoms.innerHeight && bottoms.actions <= bottoms.innerHeight, JSON.stringify(bottoms));
   const png = await page.screenshot();
   saveArtifact('child_drill.png', png);
   const mid = await decodePng(env.browser, await page.locator('#views canvas[data-view="mid"]').screenshot());

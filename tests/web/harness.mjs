@@ -74,17 +74,21 @@ export async function startServer() {
   return { url, db, stop, log: () => log };
 }
 
-export async function launchBrowser() {
-  return chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS });
+// Chromium's own stand-ins for a microphone and a camera (a beep and a test pattern), allowed without a prompt: for
+// the record-and-compare test (getUserMedia).
+export const FAKE_MEDIA_ARGS = ['--use-fake-device-for-media-stream', '--use-fake-ui-for-media-stream'];
+
+export async function launchBrowser(extraArgs = []) {
+  return chromium.launch({ executablePath: CHROMIUM, args: [...CHROMIUM_ARGS, ...extraArgs] });
 }
 
 // One server and one browser for a test file: started before its first test, stopped after its last. The
-// returned object's `server` and `browser` are set once the tests run.
-export function serverAndBrowser() {
+// returned object's `server` and `browser` are set once the tests run. extraArgs: more Chromium flags.
+export function serverAndBrowser(extraArgs = []) {
   const env = { server: null, browser: null };
   before(async () => {
     env.server = await startServer();
-    env.browser = await launchBrowser();
+    env.browser = await launchBrowser(extraArgs);
   });
   after(async () => {
     await env.browser?.close();

@@ -8,6 +8,11 @@
 // assigned (GET /api/v1/me/assignments, not completed first), each played item by item × its repetitions, every
 // item that played to its end logged (POST /api/v1/me/assignments/{id}/plays {event: "play", item}) and the end
 // of the drill too ({event: "complete"}); a teacher or anyone else signed in → free practice from the library.
+//
+// Record and compare (an assigned drill only): after watching, the child taps Say it and says the item; the
+// recording (16 kHz 16-bit WAV, ui/recorder.js) is stored as an attempt (POST /api/v1/me/assignments/{id}/attempts
+// ?item=N&which=0|1) and the child hears the model, at 1×, then itself (GET /api/v1/me/attempts/{id}/audio); Listen
+// plays both again. The teacher hears every attempt on the child's page.
 
 import { Player } from './player.js';
 import { EpgGrid } from './ui/epg_grid.js';
@@ -15,6 +20,7 @@ import { fetchLibrary, pairLabel, groupName } from './ui/library.js';
 import { registerStrings, t, getLang, setLang, applyI18n, onLangChange } from './ui/i18n.js';
 import { toneMarked } from './ui/decomposition.js';
 import { ApiError, apiRequest, currentSession } from './ui/session.js';
+import { Recorder, kMaxRecordMs, kMinRecordMs } from './ui/recorder.js';
 import * as strings from './strings/child.js';
 
 registerStrings(strings);
@@ -53,6 +59,7 @@ const kPairsId = 'pairs';
 // The code alphabet (docs/accounts.md): no 0 O 1 I L; typing ignores case, spaces and dashes.
 const kCodeAlphabet = /^[2-9A-HJKMNP-Z]{8}$/;
 const kCodeLength = 8;
+const kCompareGapMs = 600; // between the model and the child's own attempt
 
 const $ = (id) => document.getElementById(id);
 
@@ -68,6 +75,10 @@ const state = {
   session: null, // GET /api/v1/session's answer, null when nobody is signed in
   assignments: null, // the child's, from /me/assignments
   assignment: null, // the one being played; null in free practice
+  recorder: null, // ui/recorder.js's Recorder, made on the first Say it; the microphone is let go off the drill screen
+  recording: null, // {timer} while the microphone records
+  which: 0, // the text of a pair item the child says: 0 the first, 1 the one it is paired with (the card tapped last)
+  attempt: null, // the last attempt stored for this item: {id, text}
 };
 
 init();
@@ -279,6 +290,8 @@ function wireControls() {
   $('done-mine').addEventListener('click', showMine);
   $('code-form').addEventListener('submit', submitCode);
   $('code-input').addEventListener('input', () => showCodeMessage(''));
+  $('record').addEventListener('click', toggleRecording);
+  $('compare').addEventListener('click', () => compare());
   for (const button of document.querySelectorAll('.child-speed')) {
     button.addEventListener('click', () => chooseSpeed(Number(button.dataset.speed)));
   }
@@ -330,6 +343,7 @@ function renderLanguage() {
   if (state.assignments && !$('mine').hidden) renderAssignments();
   if (state.drill) renderProgress();
   if (state.drill && !$('drill').hidden) renderWordLabels();
+  if (state.drill && !$('drill').hidden) renderSay();
 }
 
 // ---- start screen ----
@@ -452,10 +466,14 @@ function next() {
 }
 
 function showItem(at) {
+  if (state.recording) stopRecording({ keep: false });
   state.at = at;
+  state.which = 0;
+  state.attempt = null;
   if ($('drill').hidden) showScreen('drill');
   renderProgress();
   renderWord(state.drill.items[at]);
+  renderSay();
   playItem();
 }
 
@@ -484,7 +502,11 @@ function wordCard(text, pairIndex) {
   if (pairIndex >= 0) {
     card.type = 'button';
     card.classList.add('child-btn');
-    card.addEventListener('click', () => playItem([pairIndex]));
+    card.addEventListener('click', () => {
+      state.which = pairIndex; // Say it records the text the child looked at last
+      renderSay();
+      playItem([pairIndex]);
+    });
   }
   return card;
 }
@@ -555,7 +577,7 @@ async function playItem(which) {
 }
 
 // Resolves 'ended' when text played to its end, 'timeout' when the end never came, false when cancelled or failed.
-async function playText(player, text, index, generation) {
+async function playText(player, text, index, generation, speed = state.speed) {
   highlight(index);
   let clip;
   try {
@@ -569,8 +591,8 @@ async function playText(player, text, index, generation) {
   }
   if (generation !== state.generation) return false;
   setStatus('status', '');
-  player.play({ speed: state.speed, loop: false, frame: 0 });
-  return waitEnded(player, clip, generation);
+  player.play({ speed, loop: false, frame: 0 });
+  return waitEnded(player, clip, generation, speed);
 }
 
 // Loads one after another: two loads in flight could finish out of order and leave the player holding the
@@ -581,8 +603,8 @@ function loadInOrder(player, text) {
   return load;
 }
 
-function waitEnded(player, clip, generation) {
-  const limitMs = clip.duration_ms / state.speed + kEndSlackMs;
+function waitEnded(player, clip, generation, speed) {
+  const limitMs = clip.duration_ms / speed + kEndSlackMs;
   return new Promise((resolve) => {
     const finish = (how) => {
       player.removeEventListener('ended', onEnded);
@@ -613,6 +635,8 @@ function wait(ms, generation) {
 // Stops waiting on the sequence playing now; returns the generation of the sequence about to start.
 function cancelPlaying() {
   state.generation++;
+  state.recorder?.stopPlaying();
+  if (!$('compare-steps').hidden) setSteps('');
   state.cancelWait?.();
   state.cancelWait = null;
   highlight(-1);
@@ -660,6 +684,8 @@ function showScreen(name) {
   $('done-mine').hidden = !state.assignment;
   $('choose').hidden = Boolean(state.assignment);
   $('progress').hidden = name !== 'drill';
+  $('say').hidden = !state.assignment;
+  if (name !== 'drill') releaseMicrophone();
   renderSpeed();
 }
 
@@ -675,4 +701,132 @@ function setUrl(drillId) {
 
 function setStatus(id, text) {
   $(id).textContent = text;
+}
+
+// ---- record and compare ----
+
+// The text a Say it records: the item's, or for a pair the card tapped last.
+function sayText() {
+  const item = state.drill.items[state.at];
+  return item.kind === 'pair' ? [item.a, item.b][state.which] : item.text;
+}
+
+function renderSay() {
+  if (!state.drill || !state.assignment) return;
+  const recording = Boolean(state.recording);
+  const button = $('record');
+  button.setAttribute('aria-pressed', String(recording));
+  button.classList.toggle('is-recording', recording);
+  $('record-label').textContent = t(recording ? 'child.recordStop' : 'child.record');
+  button.setAttribute('aria-label', recording ? t('child.recordStopLabel') : t('child.recordLabel', { text: sayText() }));
+  const compare = $('compare');
+  compare.disabled = recording || !state.attempt;
+  compare.setAttribute('aria-label', t('child.compareLabel', { text: state.attempt?.shown || sayText() }));
+}
+
+function toggleRecording() {
+  if (state.recording) return stopRecording({ keep: true });
+  return startRecording();
+}
+
+async function startRecording() {
+  cancelPlaying();
+  // The head's sound stops: the microphone should hear the child only.
+  if (state.playerReady) (await state.playerReady)?.pause();
+  setSteps('');
+  state.recorder ??= new Recorder();
+  try {
+    await state.recorder.start();
+  } catch (error) {
+    const denied = error?.name === 'NotAllowedError' || error?.name === 'SecurityError';
+    setStatus('status', denied ? t('child.micDenied') : t('child.micFailed', { detail: error.message || error.name }));
+    return;
+  }
+  state.recording = { timer: setTimeout(() => stopRecording({ keep: true }), kMaxRecordMs) };
+  setStatus('status', t('child.recording'));
+  renderSay();
+}
+
+// Stops the microphone's recording; keep: store it (Stop, or the time is up) rather than drop it (Next, Back).
+async function stopRecording({ keep }) {
+  if (!state.recording) return;
+  clearTimeout(state.recording.timer);
+  state.recording = null;
+  const { wav, duration_ms } = state.recorder.stop();
+  renderSay();
+  if (!keep) return setStatus('status', '');
+  if (duration_ms < kMinRecordMs) return setStatus('status', t('child.tooShort'));
+  const at = state.at;
+  const text = sayText();
+  setStatus('status', t('child.saving'));
+  let attempt;
+  try {
+    attempt = await uploadAttempt(state.assignment, state.drill.items[at].item, state.which, wav);
+  } catch (error) {
+    if (error instanceof ApiError && error.status === 401) {
+      state.session = null;
+      return showCodeEntry('child.signedOut');
+    }
+    return setStatus('status', t('child.saveFailed', { detail: error.detail || error.message }));
+  }
+  if (at !== state.at || $('drill').hidden) return; // the child moved on while it was saved
+  state.attempt = { id: attempt.id, shown: text };
+  setStatus('status', t('child.saved'));
+  renderSay();
+  compare();
+}
+
+// The WAV as the body (not JSON): resolves with the stored attempt, rejects with the server's ApiError.
+async function uploadAttempt(assignment, item, which, wav) {
+  const response = await fetch(`/api/v1/me/assignments/${assignment.id}/attempts?item=${item}&which=${which}`, {
+    method: 'POST', credentials: 'same-origin', cache: 'no-store', body: wav,
+    headers: { 'Content-Type': 'audio/wav', Accept: 'application/json' },
+  });
+  const data = await response.json().catch(() => null);
+  if (!response.ok) throw new ApiError(response.status, data?.error, data?.detail);
+  return data.attempt;
+}
+
+// The model (the head saying the text, at 1× so that it sounds as spoken), then the child's own attempt.
+async function compare() {
+  const attempt = state.attempt;
+  if (!attempt) return;
+  const generation = cancelPlaying();
+  const player = await ensurePlayer();
+  if (!player || generation !== state.generation) return;
+  setSteps('model');
+  const index = state.drill.items[state.at].kind === 'pair' ? state.which : 0;
+  const end = await playText(player, attempt.shown, index, generation, 1);
+  highlight(-1);
+  if (!end || !(await wait(kCompareGapMs, generation))) return setSteps('');
+  setSteps('mine');
+  try {
+    const response = await fetch(`/api/v1/me/attempts/${attempt.id}/audio`, { credentials: 'same-origin', cache: 'no-store' });
+    if (!response.ok) throw new Error(`HTTP ${response.status}`);
+    const bytes = await response.arrayBuffer();
+    if (generation !== state.generation) return;
+    state.recorder ??= new Recorder();
+    await state.recorder.play(bytes);
+  } catch (error) {
+    setSteps('');
+    return setStatus('status', t('child.micFailed', { detail: error.message }));
+  }
+  if (generation === state.generation) setSteps('done');
+}
+
+// Which of the two is playing ('model', 'mine'), 'done' after both, '' hides the line.
+function setSteps(step) {
+  const steps = $('compare-steps');
+  steps.hidden = !step;
+  steps.dataset.step = step;
+  $('compare-model').classList.toggle('is-playing', step === 'model');
+  $('compare-mine').classList.toggle('is-playing', step === 'mine');
+}
+
+function releaseMicrophone() {
+  if (state.recording) {
+    clearTimeout(state.recording.timer);
+    state.recording = null;
+  }
+  state.recorder?.close();
 }

@@ -1,5 +1,6 @@
 // One child's page (record.html?child=ID): details (editable) and consent; the error records with a form to
-// record an attempt (and its WAV), delete one, play its recording; the analysis (heatmap, fallible texts,
+// record an attempt (and its WAV), delete one, play its recording; the child's spoken attempts from its tablet, each
+// played and made into an error record (with its recording) in one step; the analysis (heatmap, fallible texts,
 // confusable pairs) and the weekly trends; assignments with their progress, a drill proposed from the errors;
 // child codes; export as JSON and erasure after typing the pseudonym. Every answer of the server that refuses
 // something is shown as it came (its `detail`).
@@ -35,6 +36,7 @@ const ui = {
   note: $('record-note'), audio: $('record-audio'), audioCheck: $('record-audio-check'),
   recordMessage: $('record-message'), recordStatus: $('record-status'), recordSubmit: $('record-submit'),
   recordsMessage: $('records-message'), recordsBody: document.querySelector('#records-table tbody'),
+  attemptsMessage: $('attempts-message'), attemptsStatus: $('attempts-status'), attemptsBody: document.querySelector('#attempts-table tbody'),
   analysisMessage: $('analysis-message'), trendsMessage: $('trends-message'),
   assignForm: $('assign-form'), assignDrill: $('assign-drill'), assignDue: $('assign-due'),
   assignMessage: $('assign-message'), assignmentsBody: document.querySelector('#assignments-table tbody'),
@@ -51,7 +53,7 @@ const query = new URLSearchParams(location.search);
 const childId = /^\d+$/.test(query.get('child') || '') ? Number(query.get('child')) : null;
 const base = `/api/v1/children/${childId}`;
 const state = {
-  session: null, child: null, records: [], assignments: [], drills: [], names: null,
+  session: null, child: null, records: [], attempts: [], assignments: [], drills: [], names: null,
   code: null, analysis: null, trends: null, rooms: [],
 };
 
@@ -175,12 +177,100 @@ function recordRow(r) {
     h('td', { className: 'rec-kinds' }, kinds), h('td', { className: 'rec-notes' }, r.note), audioCell, h('td', {}, remove));
 }
 
+// ---- spoken attempts ----
+
+async function loadAttempts() {
+  try {
+    state.attempts = (await apiRequest(`${base}/attempts`)).attempts;
+    clearMessage(ui.attemptsMessage);
+  } catch (e) {
+    showMessage(ui.attemptsMessage, () => errorText(e));
+  }
+  renderAttempts();
+}
+
+function renderAttempts() {
+  if (!state.attempts.length) {
+    showEmptyRow(ui.attemptsBody, t('record.noAttempts'));
+    return;
+  }
+  ui.attemptsBody.replaceChildren(...state.attempts.map(attemptRow));
+}
+
+// One attempt: when, what the child was to say, its length, a Play button (an <audio> with controls once pressed), and
+// what was heard (filled with the target, so a correct attempt is one press) with the button that makes the record.
+function attemptRow(a) {
+  const when = localDateTime(a.created_s);
+  const target = markedText(a.text);
+  const audioCell = h('td', { className: 'rec-audio-cell' });
+  const play = h('button', { type: 'button', className: 'rec-play', 'aria-label': t('record.playAttemptLabel', { when, target }) }, t('record.play'));
+  play.addEventListener('click', () => playInRow(`${base}/attempts/${a.id}/audio`, audioCell, t('record.playAttemptLabel', { when, target })));
+  audioCell.append(play);
+  const heardCell = h('td', {});
+  const action = h('td', {});
+  if (a.record_id) {
+    const made = state.records.find((r) => r.id === a.record_id);
+    heardCell.append(made ? h('span', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin', title: made.produced }, markedText(made.produced)) : '–');
+    action.append(h('span', { className: 'rec-attempt-done' }, t('record.recordMade')));
+  } else {
+    const heard = h('input', { type: 'text', className: 'rec-heard', value: target, autocomplete: 'off', lang: 'zh-Latn-pinyin',
+                               'aria-label': t('record.heardLabel', { when, target }) });
+    heard.spellcheck = false;
+    const make = h('button', { type: 'button', className: 'account-primary rec-make-record' }, t('record.makeRecord'));
+    make.addEventListener('click', () => recordAttempt(a, heard, make));
+    heard.addEventListener('keydown', (e) => {
+      if (e.key === 'Enter') make.click();
+    });
+    heardCell.append(heard);
+    action.append(make);
+  }
+  return h('tr', { dataset: { attemptId: String(a.id) } },
+    h('td', { className: 'account-time' }, when),
+    h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin', title: a.text }, target),
+    h('td', {}, t('record.attemptSeconds', { s: (a.duration_ms / 1000).toFixed(1) })),
+    audioCell, heardCell, action);
+}
+
+// POST .../attempts/{id}/record: the error record of the attempt with its recording, in one step.
+async function recordAttempt(a, input, button) {
+  const produced = input.value.trim();
+  if (!produced) {
+    showMessage(ui.attemptsMessage, () => t('record.missing'));
+    input.focus();
+    return;
+  }
+  button.disabled = true;
+  clearMessage(ui.attemptsStatus);
+  let made;
+  try {
+    made = await apiRequest(`${base}/attempts/${a.id}/record`, { method: 'POST', body: { produced } });
+  } catch (e) {
+    button.disabled = false;
+    showMessage(ui.attemptsMessage, () => errorText(e));
+    input.focus();
+    return;
+  }
+  clearMessage(ui.attemptsMessage);
+  state.attempts = state.attempts.map((x) => (x.id === a.id ? made.attempt : x));
+  state.records.push(made.record);
+  const r = made.record;
+  showMessage(ui.attemptsStatus, () => (r.kinds.length
+    ? t('record.attemptSaved', { target: markedText(r.target), produced: markedText(r.produced) })
+    : t('record.attemptSavedCorrect', { target: markedText(r.target) })));
+  renderAttempts();
+  renderRecords();
+  await loadAnalysis();
+}
+
 // The recording plays in an <audio> with controls in the row (the browser sends the session cookie with it).
 function playAudio(r, cell) {
+  playInRow(`${base}/records/${r.id}/audio`, cell, t('record.playLabel', { date: r.date, target: markedText(r.target) }));
+}
+
+function playInRow(src, cell, label) {
   let audio = cell.querySelector('audio');
   if (!audio) {
-    audio = h('audio', { controls: true, preload: 'auto', src: `${base}/records/${r.id}/audio`,
-                         'aria-label': t('record.playLabel', { date: r.date, target: markedText(r.target) }) });
+    audio = h('audio', { controls: true, preload: 'auto', src, 'aria-label': label });
     cell.replaceChildren(audio);
   }
   audio.play().catch(() => {
@@ -592,6 +682,7 @@ async function init() {
   onLangChange(() => {
     renderDetails();
     renderRecords();
+    renderAttempts();
     renderAssignments();
     renderDrillChoices();
     renderCode();
@@ -614,7 +705,7 @@ async function init() {
   renderDetails();
   ui.status.hidden = true;
   ui.content.hidden = false;
-  await Promise.all([loadRecords(), loadDrills(), loadAnalysis(), loadRooms()]);
+  await Promise.all([loadRecords().then(loadAttempts), loadDrills(), loadAnalysis(), loadRooms()]);  // attempts name their records
   document.body.dataset.ready = 'true';
   if (location.hash) document.querySelector(location.hash)?.scrollIntoView();
 }
