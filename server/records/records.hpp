@@ -226,7 +226,7 @@ class Records {
   Result<std::vector<Child>> list_children(std::int64_t teacher_id = 0);
   Result<bool> is_teacher_of(std::int64_t teacher_id, std::int64_t child_id);
   Result<Child> update_child(std::int64_t child_id, const ChildPatch& patch);
-  // Deletes the child's user and with it (ON DELETE CASCADE) its sessions, codes, teachers, records, audio,
+  // Deletes the child's user and with it (ON DELETE CASCADE) its sessions, codes, teachers, records, audio, spoken attempts,
   // assignments and plays, with PRAGMA secure_delete on so the freed pages are zeroed; then checkpoints the
   // WAL (TRUNCATE) so no copy of the pages stays in it. The audit log keeps only ids.
   Result<void> erase_child(std::int64_t child_id);
