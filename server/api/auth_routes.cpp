@@ -16,7 +16,7 @@ namespace fayin::auth {
 inline void to_json(nlohmann::json& j, Role role) { j = to_string(role); }
 
 FAYIN_TO_JSON(User, id, name, role, disabled, created_s, must_change_password)
-FAYIN_TO_JSON(AuditEntry, id, at_s, actor_user_id, action, object_kind, object_id, address)
+FAYIN_TO_JSON(AuditEntry, id, at_s, actor_user_id, action, object_kind, object_id, address, count)
 
 }  // namespace fayin::auth
 
@@ -50,7 +50,7 @@ class AuthHandlers {
                                   address = req.remote_address, previous = session_token(req)]() {
       std::expected<auth::NewSession, auth::AuthError> opened = [&] {
         std::lock_guard lock(s_.slow_mutex);
-        return auth::Accounts(s_.slow_db).login(name, password, address, now_s());
+        return auth::Accounts(s_.slow_db, &s_.failures).login(name, password, address, now_s());
       }();
       return signed_in(std::move(opened), address, previous);
     });
@@ -62,7 +62,7 @@ class AuthHandlers {
     if (!body) return respond(body.error());
     std::expected<auth::NewSession, auth::AuthError> opened = [&] {
       std::lock_guard lock(s_.db_mutex);
-      return auth::Accounts(s_.db).redeem_child_code((*body)["code"].get<std::string>(), req.remote_address, now_s());
+      return auth::Accounts(s_.db, &s_.failures).redeem_child_code((*body)["code"].get<std::string>(), req.remote_address, now_s());
     }();
     respond(signed_in(std::move(opened), req.remote_address, session_token(req)));
   }
@@ -102,7 +102,7 @@ class AuthHandlers {
              [this, user = session->user, keep = session->id, address = req.remote_address,
               password = (*body)["password"].get<std::string>(), fresh = (*body)["new_password"].get<std::string>()]() -> ApiResponse {
                std::lock_guard lock(s_.slow_mutex);
-               auth::Accounts accounts(s_.slow_db);
+               auth::Accounts accounts(s_.slow_db, &s_.failures);
                // A one-time password (or any) replaced by itself would stay known to whoever saw it.
                if (fresh == password)
                  return http::error_response(422, "invalid_request", "new_password: must differ from the current password");
@@ -193,21 +193,24 @@ class AuthHandlers {
           400, "bad_query", fmt::format("limit: 1-{}; before, actor, from, to: >= 0 (actor -1: anyone)", auth::kMaxAuditPage)));
     if (const auto it = req.query.find("action"); it != req.query.end()) filter.action = it->second;
     std::lock_guard lock(s_.db_mutex);
+    // The log an admin reads holds every failed sign-in until now: the windows still open are audited first
+    // (with their counts so far; a later failure from the same address opens a new window).
+    append_failure_reports(s_.db, s_.failures, now_s(), /*all=*/true);
     auto entries = auth::AuditLog(s_.db).list(limit, before, filter);
     if (!entries) return respond(auth_error(entries.error()));
     respond(private_json(200, {{"entries", *entries}}));
   }
 
  private:
-  // A sign-in's answer: the user and the cookie, or the refusal; both audited (ids only). A session the browser
+  // A sign-in's answer: the user and the cookie, or the refusal; a success audited at once, failures by window. A session the browser
   // still held (previous, its cookie's token) is revoked once the new one is open: the cookie is replaced, and a
   // session nobody holds any more must not keep a stream or a room channel open.
   ApiResponse signed_in(std::expected<auth::NewSession, auth::AuthError> opened, const std::string& address, const std::string& previous) {
     std::lock_guard lock(s_.db_mutex);
-    if (!opened) {
-      if (opened.error().kind == auth::AuthError::Kind::bad_credentials) audit(s_.db, 0, "login_failed", "session", 0, address);
-      return auth_error(opened.error());
-    }
+    // A failure is not audited one by one (anyone could make the server write as fast as it answers): the
+    // limiter counts it, and its address's window is audited once, with the count, when the window has ended.
+    append_failure_reports(s_.db, s_.failures, now_s());
+    if (!opened) return auth_error(opened.error());
     const auth::Session& session = opened->session;
     if (!previous.empty()) {
       auth::Accounts accounts(s_.db);
@@ -290,6 +293,20 @@ std::expected<auth::Session, ApiResponse> authorize_rater(const AuthServices& se
 
 std::expected<auth::Session, ApiResponse> authorize_child(const AuthServices& services, const ApiRequest& request) {
   return authorize(services, request, {auth::Role::child});
+}
+
+void append_failure_reports(store::Database& db, auth::FailureLimiter& failures, std::int64_t now_s, bool all) {
+  for (const auth::FailureReport& r : failures.take_reports(now_s, all)) {
+    auto appended = auth::AuditLog(db).append({.actor_user_id = 0,
+                                               .action = "login_failed",
+                                               .object_kind = auth::failure_kind_name(r.kind),
+                                               .address = r.address,
+                                               .count = r.count},
+                                              r.first_s);
+    if (!appended)
+      spdlog::error("event=audit_failed action=login_failed object_kind={} count={} error=\"{}\"", auth::failure_kind_name(r.kind), r.count,
+                    appended.error().message);
+  }
 }
 
 void add_auth_routes(http::Router& router, AuthServices services) {

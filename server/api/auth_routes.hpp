@@ -29,9 +29,16 @@ struct AuthServices {
   store::Database& slow_db;
   std::mutex& slow_mutex;
   WorkQueue& work;
+  // Failed sign-ins, codes and room joins, counted in memory (auth/failure_limiter.hpp): one for the server.
+  auth::FailureLimiter& failures;
 };
 
 void add_auth_routes(http::Router& router, AuthServices services);
+
+// Appends the failure limiter's reports whose window has ended by now_s (all: every open one, at shutdown) to
+// the audit log, one entry per address, kind and window: (actor 0, login_failed, password | child_code |
+// room_invite, 0, address, count), at the window's first attempt. Called with db_mutex held.
+void append_failure_reports(store::Database& db, auth::FailureLimiter& failures, std::int64_t now_s, bool all = false);
 
 // The session token of the request's cookie, empty when there is none.
 std::string session_token(const http::ApiRequest& request);

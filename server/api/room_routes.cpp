@@ -153,7 +153,9 @@ class RoomHandlers {
     const std::string token = (*body)["token"].get<std::string>();
     const std::int64_t now = now_s();
     std::lock_guard lock(s_.auth.db_mutex);
-    auth::Accounts accounts(s_.auth.db);
+    auth::Accounts accounts(s_.auth.db, &s_.auth.failures);
+    // Failed and refused joins are audited by window, with their count, not one by one (api/auth_routes.hpp).
+    append_failure_reports(s_.auth.db, s_.auth.failures, now);
     if (auto ok = accounts.check_invite_rate(req.remote_address, now); !ok) return respond(auth_error(ok.error()));
     const auto target = s_.hub->find_invite(token);
     std::optional<auth::NewSession> opened;
@@ -177,7 +179,6 @@ class RoomHandlers {
       // by the devices an invite admits, and counting them would lock a clinic's shared address out of child
       // sign-in after a few rooms.
       if (auto recorded = accounts.record_invite_failure(req.remote_address, now); !recorded) return respond(auth_error(recorded.error()));
-      audit(s_.auth.db, 0, "login_failed", "room", target ? target->room_id : 0, req.remote_address);
       return respond(http::error_response(404, "invite_not_found", "invite: unknown, revoked, or its room has closed"));
     }
     audit(s_.auth.db, target->child_id, "join", "room", target->room_id, req.remote_address);

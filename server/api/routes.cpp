@@ -400,7 +400,7 @@ class Handlers {
   Services s_;
 };
 
-AuthServices auth_services(const Services& s) { return AuthServices{s.db, s.db_mutex, s.slow_db, s.slow_mutex, s.work}; }
+AuthServices auth_services(const Services& s) { return AuthServices{s.db, s.db_mutex, s.slow_db, s.slow_mutex, s.work, s.failures}; }
 
 }  // namespace
 

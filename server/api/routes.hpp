@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "api/work_queue.hpp"
+#include "auth/failure_limiter.hpp"
 #include "http/api.hpp"
 #include "http/metrics.hpp"
 #include "http/router.hpp"
@@ -31,6 +32,7 @@ struct Services {
   std::mutex& db_mutex;
   store::Database& slow_db;  // sign-in's argon2 work (api/auth_routes.hpp); guarded by slow_mutex
   std::mutex& slow_mutex;
+  auth::FailureLimiter& failures;                   // failed sign-ins, counted in memory (auth/failure_limiter.hpp)
   std::shared_ptr<rooms::RoomHub> rooms = nullptr;  // tele-rehab rooms (api/room_routes.hpp); null: they answer 503
   // PNGs of clips and the reports' contact sheets (api/render_routes.hpp); null: 503 rendering_unavailable
   render::RenderService* render = nullptr;

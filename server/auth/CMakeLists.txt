@@ -11,6 +11,7 @@ add_library(fayin_auth STATIC
   accounts.cpp
   login.cpp
   sessions.cpp
-  audit.cpp)
+  audit.cpp
+  failure_limiter.cpp)
 target_include_directories(fayin_auth PUBLIC "${PROJECT_SOURCE_DIR}/server")
 target_link_libraries(fayin_auth PUBLIC fayin_store PRIVATE fayin_text PkgConfig::SODIUM)

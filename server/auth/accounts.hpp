@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "auth/auth_error.hpp"
+#include "auth/failure_limiter.hpp"
 #include "auth/role.hpp"
 
 namespace fayin::store {
@@ -113,7 +114,9 @@ std::expected<void, AuthError> check_user_name(std::string_view name);
 
 class Accounts {
  public:
-  explicit Accounts(store::Database& db) : db_(db) {}
+  // failures: where sign-in failures are counted (auth/failure_limiter.hpp), one for the whole server. Without
+  // one, login(), redeem_child_code() and the invite checks refuse with a failure, never without limits.
+  explicit Accounts(store::Database& db, FailureLimiter* failures = nullptr) : db_(db), failures_(failures) {}
 
   // Users --------------------------------------------------------------------------------------------------
   // A staff user (admin, teacher, rater) with a password that passes check_password(). bad_input for a bad
@@ -156,6 +159,12 @@ class Accounts {
   std::expected<int, AuthError> revoke_all(std::int64_t user_id);
   // Deletes expired sessions and child codes and failures older than the window; how many rows in all.
   std::expected<int, AuthError> purge_expired(std::int64_t now_s);
+
+  // The failure limiter's counts across a restart (login_failures holds them only in between): at a clean
+  // shutdown save_failures() replaces the table's rows with the limiter's snapshot; at start load_failures()
+  // restores those still in the window into it and empties the table. How many rows.
+  std::expected<int, AuthError> save_failures(const FailureLimiter& failures, std::int64_t now_s);
+  std::expected<int, AuthError> load_failures(FailureLimiter& failures, std::int64_t now_s);
 
   // Child codes --------------------------------------------------------------------------------------------
   // A code for child_user_id (role child, enabled), valid kChildCodeLifetime_s; issued_by_user_id 0 is the
@@ -201,15 +210,16 @@ class Accounts {
   // lifetime_s: both expiries that far from now_s instead of the role's.
   std::expected<NewSession, AuthError> open_session(const User& user, std::string_view address, std::int64_t now_s,
                                                     std::optional<std::int64_t> lifetime_s = std::nullopt, bool room_only = false);
-  // rate_limited (the message starting with what) when account or address (an IPv6 one by its /64) is over its limit.
-  std::expected<void, AuthError> check_rate(std::string_view what, const std::optional<std::string>& account, std::string_view address,
-                                            std::int64_t now_s);
-  std::expected<void, AuthError> record_failure(std::string_view kind, const std::optional<std::string>& account, std::string_view address,
+  // rate_limited (the message starting with what) when account or address (an IPv6 one by its /64) is over its
+  // limit, or, for child codes and invites, all addresses together over kMaxChildCodeFailuresGlobal; a refusal
+  // is reported (FailureLimiter::refused).
+  std::expected<void, AuthError> check_rate(std::string_view what, FailureKind kind, const std::optional<std::string>& account,
+                                            std::string_view address, std::int64_t now_s);
+  std::expected<void, AuthError> record_failure(FailureKind kind, const std::optional<std::string>& account, std::string_view address,
                                                 std::int64_t now_s);
-  // rate_limited once kMaxChildCodeFailuresGlobal child-code failures of all addresses are in the window.
-  std::expected<void, AuthError> check_child_code_budget(std::string_view what, std::int64_t now_s);
 
   store::Database& db_;
+  FailureLimiter* failures_;
 };
 
 }  // namespace fayin::auth

@@ -22,12 +22,12 @@ std::expected<std::vector<AuditEntry>, AuthError> read_entries(store::Statement&
     auto row = stmt.step();
     if (!row) return std::unexpected(detail::store_failure(row.error()));
     if (!*row) return entries;
-    entries.push_back(
-        AuditEntry{stmt.integer(0), stmt.integer(1), stmt.integer(2), stmt.text(3), stmt.text(4), stmt.integer(5), stmt.text(6)});
+    entries.push_back(AuditEntry{stmt.integer(0), stmt.integer(1), stmt.integer(2), stmt.text(3), stmt.text(4), stmt.integer(5),
+                                 stmt.text(6), stmt.integer(7)});
   }
 }
 
-constexpr std::string_view kEntryColumns = "SELECT id, at_s, actor_user_id, action, object_kind, object_id, address FROM audit_log";
+constexpr std::string_view kEntryColumns = "SELECT id, at_s, actor_user_id, action, object_kind, object_id, address, count FROM audit_log";
 
 }  // namespace
 
@@ -36,15 +36,17 @@ std::expected<std::int64_t, AuthError> AuditLog::append(const AuditEvent& event,
     if (!is_word(value))
       return std::unexpected(AuthError{AuthError::Kind::bad_input, std::string("audit: ") + field + " " + detail::quote_name(value) +
                                                                        ": use 1-32 characters a-z and '_'"});
+  if (event.count < 1)
+    return std::unexpected(AuthError{AuthError::Kind::bad_input, "audit: count " + std::to_string(event.count) + ": must be at least 1"});
   if (event.actor_user_id < 0)
     return std::unexpected(
         AuthError{AuthError::Kind::bad_input, "audit: actor " + std::to_string(event.actor_user_id) + ": must be 0 or a user id"});
   auto insert = db_.prepare(
-      "INSERT INTO audit_log (at_s, actor_user_id, action, object_kind, object_id, address)"
-      " VALUES (?1, ?2, ?3, ?4, ?5, ?6) RETURNING id");
+      "INSERT INTO audit_log (at_s, actor_user_id, action, object_kind, object_id, address, count)"
+      " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) RETURNING id");
   if (!insert) return std::unexpected(detail::store_failure(insert.error()));
   insert->bind(1, now_s).bind(2, event.actor_user_id).bind(3, event.action).bind(4, event.object_kind);
-  insert->bind(5, event.object_id).bind(6, detail::clip_address(event.address));
+  insert->bind(5, event.object_id).bind(6, detail::clip_address(event.address)).bind(7, event.count);
   auto row = insert->step();
   if (!row) return std::unexpected(detail::store_failure(row.error()));
   const std::int64_t id = insert->integer(0);

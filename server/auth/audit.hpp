@@ -31,6 +31,7 @@ struct AuditEvent {
   std::string_view object_kind;
   std::int64_t object_id = 0;
   std::string_view address;  // the client's address; cut to kMaxAddressLength bytes
+  std::int64_t count = 1;    // how many like events one entry stands for (failed sign-ins of a window: >= 1)
 };
 
 struct AuditEntry {
@@ -41,6 +42,7 @@ struct AuditEntry {
   std::string object_kind;
   std::int64_t object_id = 0;
   std::string address;
+  std::int64_t count = 1;
 };
 
 // Which entries list() returns; every field's default lets every entry through.

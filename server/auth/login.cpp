@@ -1,4 +1,4 @@
-// Sign-in: passwords and child codes, the rate limits over login_failures, and opening a session.
+// Sign-in: passwords and child codes, their rate limits (auth/failure_limiter.hpp), and opening a session.
 #include <algorithm>
 #include <mutex>
 
@@ -39,27 +39,6 @@ std::optional<std::string> account_name(std::string_view typed) {
   return name;
 }
 
-void bind_optional(store::Statement& stmt, int index, const std::optional<std::string>& value) {
-  if (value)
-    stmt.bind(index, std::string_view(*value));
-  else
-    stmt.bind_null(index);
-}
-
-// Seconds until fewer than limit failures of the query's key remain in the window; 0 when already fewer.
-std::expected<std::int64_t, AuthError> retry_after(store::Database& db, std::string_view column, std::string_view key, int limit,
-                                                   std::int64_t now_s) {
-  // The limit-th most recent failure in the window: once it leaves the window, one more attempt is allowed.
-  auto stmt = db.prepare("SELECT at_s FROM login_failures WHERE " + std::string(column) +
-                         " = ?1 AND at_s > ?2 ORDER BY at_s DESC LIMIT 1 OFFSET ?3");
-  if (!stmt) return std::unexpected(store_failure(stmt.error()));
-  stmt->bind(1, key).bind(2, now_s - kFailureWindow_s).bind(3, limit - 1);
-  auto row = stmt->step();
-  if (!row) return std::unexpected(store_failure(row.error()));
-  if (!*row) return 0;
-  return std::max<std::int64_t>(1, stmt->integer(0) + kFailureWindow_s - now_s);
-}
-
 AuthError rate_limited(std::string_view what, std::string_view from, std::int64_t retry_s) {
   return AuthError{
       AuthError::Kind::rate_limited,
@@ -69,41 +48,75 @@ AuthError rate_limited(std::string_view what, std::string_view from, std::int64_
 
 }  // namespace
 
-std::expected<void, AuthError> Accounts::check_rate(std::string_view what, const std::optional<std::string>& account,
+std::expected<void, AuthError> Accounts::check_rate(std::string_view what, FailureKind kind, const std::optional<std::string>& account,
                                                     std::string_view client, std::int64_t now_s) {
+  if (!failures_) return std::unexpected(AuthError{AuthError::Kind::failure, std::string(what) + ": no failure limiter"});
   const std::string address = detail::rate_address(client);
-  if (account) {
-    auto wait = retry_after(db_, "account", *account, kMaxFailuresPerAccount, now_s);
-    if (!wait) return std::unexpected(wait.error());
-    if (*wait > 0) return std::unexpected(rate_limited(what, "for user " + quote_name(*account), *wait));
-  }
-  auto wait = retry_after(db_, "address", address, kMaxFailuresPerAddress, now_s);
-  if (!wait) return std::unexpected(wait.error());
-  if (*wait > 0) return std::unexpected(rate_limited(what, "from this address", *wait));
+  const auto refuse = [&](std::string_view from, std::int64_t wait) {
+    failures_->refused(kind, address, now_s);
+    return std::unexpected(rate_limited(what, from, wait));
+  };
+  if (account)
+    if (const std::int64_t wait = failures_->account_wait(*account, now_s); wait > 0)
+      return refuse("for user " + quote_name(*account), wait);
+  if (const std::int64_t wait = failures_->address_wait(address, now_s); wait > 0) return refuse("from this address", wait);
+  if (kind != FailureKind::password)
+    if (const std::int64_t wait = failures_->global_wait(now_s); wait > 0) return refuse("on this server", wait);
   return {};
 }
 
-std::expected<void, AuthError> Accounts::check_child_code_budget(std::string_view what, std::int64_t now_s) {
-  auto wait = retry_after(db_, "kind", "child_code", kMaxChildCodeFailuresGlobal, now_s);
-  if (!wait) return std::unexpected(wait.error());
-  if (*wait > 0) return std::unexpected(rate_limited(what, "on this server", *wait));
-  return {};
-}
-
-std::expected<void, AuthError> Accounts::record_failure(std::string_view kind, const std::optional<std::string>& account,
+std::expected<void, AuthError> Accounts::record_failure(FailureKind kind, const std::optional<std::string>& account,
                                                         std::string_view client, std::int64_t now_s) {
-  const std::string address = detail::rate_address(client);
-  return store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
-    // Rows that no longer count are dropped here, so the table stays small without a purge.
-    auto old = db_.prepare("DELETE FROM login_failures WHERE at_s <= ?1");
-    if (!old) return std::unexpected(store_failure(old.error()));
-    if (auto ok = old->bind(1, now_s - kFailureWindow_s).run(); !ok) return std::unexpected(store_failure(ok.error()));
+  if (!failures_) return std::unexpected(AuthError{AuthError::Kind::failure, "sign-in: no failure limiter"});
+  failures_->record(kind, account, detail::rate_address(client), now_s);
+  return {};
+}
+
+std::expected<int, AuthError> Accounts::save_failures(const FailureLimiter& failures, std::int64_t now_s) {
+  const std::vector<StoredFailure> rows = failures.snapshot(now_s);
+  auto done = store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
+    if (auto ok = db_.exec("DELETE FROM login_failures"); !ok) return std::unexpected(store_failure(ok.error()));
     auto insert = db_.prepare("INSERT INTO login_failures (kind, account, address, at_s) VALUES (?1, ?2, ?3, ?4)");
     if (!insert) return std::unexpected(store_failure(insert.error()));
-    insert->bind(1, kind);
-    bind_optional(*insert, 2, account);
-    return detail::as_auth(insert->bind(3, std::string_view(address)).bind(4, now_s).run());
+    for (const StoredFailure& f : rows) {
+      insert->reset();
+      // kind only tells the global budget's rows (neither account nor address) from the others.
+      insert->bind(1, std::string_view(f.account || !f.address.empty() ? "password" : "child_code"));
+      if (f.account)
+        insert->bind(2, std::string_view(*f.account));
+      else
+        insert->bind_null(2);
+      if (auto ok = insert->bind(3, std::string_view(f.address)).bind(4, f.at_s).run(); !ok)
+        return std::unexpected(store_failure(ok.error()));
+    }
+    return {};
   });
+  if (!done) return std::unexpected(done.error());
+  return static_cast<int>(rows.size());
+}
+
+std::expected<int, AuthError> Accounts::load_failures(FailureLimiter& failures, std::int64_t now_s) {
+  std::vector<StoredFailure> rows;
+  auto done = store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
+    auto stmt = db_.prepare("SELECT account, address, at_s FROM login_failures WHERE at_s > ?1 ORDER BY at_s");
+    if (!stmt) return std::unexpected(store_failure(stmt.error()));
+    stmt->bind(1, now_s - kFailureWindow_s);
+    while (true) {
+      auto row = stmt->step();
+      if (!row) return std::unexpected(store_failure(row.error()));
+      if (!*row) break;
+      const std::int64_t at_s = stmt->integer(2);
+      std::string address = stmt->text(1);
+      // A row written per failure before the limiter (both columns) counts for both, as it did then.
+      if (!stmt->is_null(0)) rows.push_back(StoredFailure{stmt->text(0), "", at_s});
+      if (!address.empty() || stmt->is_null(0)) rows.push_back(StoredFailure{std::nullopt, std::move(address), at_s});
+    }
+    if (auto ok = db_.exec("DELETE FROM login_failures"); !ok) return std::unexpected(store_failure(ok.error()));
+    return {};
+  });
+  if (!done) return std::unexpected(done.error());
+  failures.restore(rows, now_s);
+  return static_cast<int>(rows.size());
 }
 
 std::expected<NewSession, AuthError> Accounts::open_session(const User& user, std::string_view address, std::int64_t now_s,
@@ -136,7 +149,7 @@ std::expected<NewSession, AuthError> Accounts::login(std::string_view name, std:
   const std::string from = detail::clip_address(address);
   const std::optional<std::string> account = account_name(name);
   // The refusal comes before any argon2, so that an attacker over the limit costs the server nothing.
-  if (auto ok = check_rate("login", account, from, now_s); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_rate("login", FailureKind::password, account, from, now_s); !ok) return std::unexpected(ok.error());
 
   std::optional<User> found;
   std::string hash;
@@ -155,7 +168,7 @@ std::expected<NewSession, AuthError> Accounts::login(std::string_view name, std:
   // Unknown names and children (no password) pay the same argon2 as a wrong password: names cannot be probed.
   const bool matches = password.size() <= kMaxPasswordBytes && verify_password(found ? hash : dummy_hash(), password);
   if (!found || !matches) {
-    if (auto ok = record_failure("password", account, from, now_s); !ok) return std::unexpected(ok.error());
+    if (auto ok = record_failure(FailureKind::password, account, from, now_s); !ok) return std::unexpected(ok.error());
     return std::unexpected(AuthError{AuthError::Kind::bad_credentials, std::string(kWrongPassword)});
   }
   if (found->disabled)
@@ -167,10 +180,8 @@ std::expected<NewSession, AuthError> Accounts::login(std::string_view name, std:
     if (fresh) rehashed = std::move(*fresh);  // a failed rehash keeps the old hash; the sign-in still succeeds
   }
   NewSession opened;
+  failures_->clear_account(*account);
   auto done = store::in_transaction(db_, store_failure, [&]() -> std::expected<void, AuthError> {
-    auto clear = db_.prepare("DELETE FROM login_failures WHERE kind = 'password' AND account = ?1");
-    if (!clear) return std::unexpected(store_failure(clear.error()));
-    if (auto ok = clear->bind(1, std::string_view(*account)).run(); !ok) return std::unexpected(store_failure(ok.error()));
     if (rehashed) {
       auto update = db_.prepare("UPDATE users SET password_hash = ?1 WHERE id = ?2");
       if (!update) return std::unexpected(store_failure(update.error()));
@@ -188,8 +199,7 @@ std::expected<NewSession, AuthError> Accounts::login(std::string_view name, std:
 
 std::expected<NewSession, AuthError> Accounts::redeem_child_code(std::string_view code, std::string_view address, std::int64_t now_s) {
   const std::string from = detail::clip_address(address);
-  if (auto ok = check_rate("child code", std::nullopt, from, now_s); !ok) return std::unexpected(ok.error());
-  if (auto ok = check_child_code_budget("child code", now_s); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_rate("child code", FailureKind::child_code, std::nullopt, from, now_s); !ok) return std::unexpected(ok.error());
   const std::optional<std::string> normalized = normalize_child_code(code);
   std::optional<User> child;
   if (normalized) {
@@ -206,19 +216,19 @@ std::expected<NewSession, AuthError> Accounts::redeem_child_code(std::string_vie
     }
   }
   if (!child) {
-    if (auto ok = record_failure("child_code", std::nullopt, from, now_s); !ok) return std::unexpected(ok.error());
+    if (auto ok = record_failure(FailureKind::child_code, std::nullopt, from, now_s); !ok) return std::unexpected(ok.error());
     return std::unexpected(AuthError{AuthError::Kind::bad_credentials, std::string(kWrongChildCode)});
   }
   return open_session(*child, from, now_s);
 }
 
 std::expected<void, AuthError> Accounts::check_invite_rate(std::string_view address, std::int64_t now_s) {
-  if (auto ok = check_rate("room invite", std::nullopt, detail::clip_address(address), now_s); !ok) return ok;
-  return check_child_code_budget("room invite", now_s);  // a failed join is recorded as a failed code: the same budget
+  // A failed join counts against the address and the global budget as a failed code does.
+  return check_rate("room invite", FailureKind::room_invite, std::nullopt, detail::clip_address(address), now_s);
 }
 
 std::expected<void, AuthError> Accounts::record_invite_failure(std::string_view address, std::int64_t now_s) {
-  return record_failure("child_code", std::nullopt, detail::clip_address(address), now_s);
+  return record_failure(FailureKind::room_invite, std::nullopt, detail::clip_address(address), now_s);
 }
 
 std::expected<NewSession, AuthError> Accounts::open_invited_session(std::int64_t child_user_id, std::string_view address,

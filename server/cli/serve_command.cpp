@@ -14,8 +14,10 @@
 #include <mutex>
 #include <thread>
 
+#include "api/auth_routes.hpp"
 #include "api/retention.hpp"
 #include "api/room_routes.hpp"
+#include "api/route_helpers.hpp"
 #include "api/routes.hpp"
 #include "api/work_queue.hpp"
 #include "auth/accounts.hpp"
@@ -41,6 +43,8 @@ namespace {
 
 // --render-queue: a few hundred waiting pictures are minutes of drawing (docs/render.md), longer than any client waits.
 constexpr std::size_t kMaxRenderQueue = 256;
+// How often ended windows of failed sign-ins are looked for and audited (api::append_failure_reports).
+constexpr std::chrono::milliseconds kFailureReportInterval{60'000};
 
 // --metrics-token-file: a token short enough to guess is no better than none.
 constexpr std::size_t kMinMetricsTokenChars = 16;
@@ -180,6 +184,13 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   auto work = std::make_unique<api::WorkQueue>(static_cast<std::size_t>(a.workers));
   std::mutex db_mutex;
   std::mutex slow_mutex;
+  // Failed sign-ins are counted here, not in the store; the counts of the last window come back from the store,
+  // where the last clean shutdown left them (a crash loses them: docs/accounts.md).
+  auth::FailureLimiter failures;
+  if (auto loaded = auth::Accounts(*db).load_failures(failures, api::now_s()); !loaded)
+    return std::unexpected(CommandError{kExitFailure, loaded.error().message});
+  else if (*loaded > 0)
+    spdlog::info("event=sign_in_failures_restored rows={}", *loaded);
   http::Router router;
   // Rooms live in memory, on the server's clock (Unix ms: the anchor of every room's state).
   const rooms::HubOptions room_options{.idle_ms = (a.room_idle_seconds > 0 ? a.room_idle_seconds : a.room_idle_minutes * 60) * 1000,
@@ -189,7 +200,7 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
       room_options,
       [] { return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count(); },
       &metrics);
-  const api::AuthServices room_auth{*db, db_mutex, *slow_db, slow_mutex, *work};
+  const api::AuthServices room_auth{*db, db_mutex, *slow_db, slow_mutex, *work, failures};
   room_hub->on_ended([room_auth](const rooms::Ended& ended) { api::end_room_sessions(room_auth, ended); });
   // A channel outlives no session: one signed out (or expired) elsewhere closes with 4403 within the check.
   room_hub->on_session_check([room_auth](const rooms::LiveSession& live) { return api::room_session_alive(room_auth, live); });
@@ -206,7 +217,7 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
     renderer = std::make_unique<render::RenderService>(render::RenderService::Options{.max_pending = a.render_queue});
     if (!renderer->available()) spdlog::warn("{}", renderer->unavailable_reason());
   }
-  const api::Services services{**maker, cache, metrics, *work, *db, db_mutex, *slow_db, slow_mutex, room_hub, renderer.get()};
+  const api::Services services{**maker, cache, metrics, *work, *db, db_mutex, *slow_db, slow_mutex, failures, room_hub, renderer.get()};
   api::add_routes(router, services);
   // Purges old audio and expired sign-ins now, before the first request, then hourly until shutdown.
   api::RetentionTimer retention(*db, db_mutex, a.audio_retention_days);
@@ -275,6 +286,14 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
     room_hub->close_all();
   });
   server.on_shutdown([&retention] { retention.stop(); });
+  // A window of failed sign-ins that has ended is audited within a minute, even when no sign-in comes after it.
+  rooms::RoomTicker failure_reports(
+      [&] {
+        std::lock_guard lock(db_mutex);
+        api::append_failure_reports(*db, failures, api::now_s());
+      },
+      kFailureReportInterval);
+  server.on_shutdown([&failure_reports] { failure_reports.stop(); });
   // Renders still queued at shutdown are answered unavailable rather than drawn for connections that are closing.
   if (renderer) server.on_shutdown([service = renderer.get()] { service->stop(); });
   if (auto ok = server.start(); !ok) return std::unexpected(CommandError{kExitFailure, ok.error()});
@@ -282,6 +301,14 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   out << fmt::format("fayin: listening on {}://{}:{}", options.tls ? "https" : "http", host, server.port()) << std::endl;
   server.run();
   work.reset();
+  // The windows still open are audited with what they counted so far, and the failures still in the window are
+  // kept for the next start.
+  {
+    std::lock_guard lock(db_mutex);
+    api::append_failure_reports(*db, failures, api::now_s(), /*all=*/true);
+    if (auto saved = auth::Accounts(*db).save_failures(failures, api::now_s()); !saved)
+      spdlog::error("event=sign_in_failures_not_saved error=\"{}\"", saved.error().message);
+  }
   // After the work queue (its jobs ask for pictures); its queued jobs are answered unavailable.
   renderer.reset();
   out << "fayin: stopped" << std::endl;

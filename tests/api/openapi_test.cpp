@@ -21,8 +21,9 @@ TEST(OpenApi, DocumentAndRouterNameTheSameRoutes) {
   ASSERT_TRUE(slow_db) << slow_db.error().message;
   WorkQueue work(1);
   std::mutex db_mutex, slow_mutex;
+  auth::FailureLimiter failures;
   http::Router router;
-  add_routes(router, Services{**maker, cache, metrics, work, *db, db_mutex, *slow_db, slow_mutex});
+  add_routes(router, Services{**maker, cache, metrics, work, *db, db_mutex, *slow_db, slow_mutex, failures});
 
   std::set<std::pair<std::string, std::string>> routed, documented;
   for (const http::Route& r : router.routes()) routed.emplace(r.method, r.pattern);

@@ -20,7 +20,7 @@ class AuthTest : public testing::StoreFixture {
   void SetUp() override {
     StoreFixture::SetUp();
     if (HasFatalFailure()) return;
-    accounts_.emplace(db());
+    accounts_.emplace(db(), &failures_);
     audit_.emplace(db());
   }
   void TearDown() override {
@@ -29,6 +29,18 @@ class AuthTest : public testing::StoreFixture {
     StoreFixture::TearDown();
   }
   Accounts& accounts() { return *accounts_; }
+  FailureLimiter& failures() { return failures_; }
+  // How many failures the limiter holds at now_s for a name, or for an address (their most recent, up to the limit).
+  int account_failures(std::string_view account, std::int64_t now_s) const {
+    int n = 0;
+    for (const StoredFailure& f : failures_.snapshot(now_s)) n += f.account && *f.account == account ? 1 : 0;
+    return n;
+  }
+  int address_failures(std::string_view address, std::int64_t now_s) const {
+    int n = 0;
+    for (const StoredFailure& f : failures_.snapshot(now_s)) n += !f.account && f.address == address ? 1 : 0;
+    return n;
+  }
   AuditLog& audit() { return *audit_; }
 
   User teacher(std::string_view name = "ms.li") {
@@ -42,6 +54,7 @@ class AuthTest : public testing::StoreFixture {
     return u.value_or(User{});
   }
 
+  FailureLimiter failures_;
   std::optional<Accounts> accounts_;
   std::optional<AuditLog> audit_;
 };

@@ -121,7 +121,8 @@ TEST_F(ChildCodeTest, WrongCodesAreRateLimitedPerAddressEvenBeforeARightOne) {
   EXPECT_EQ(locked.error().retry_after_s, kFailureWindow_s - 60);
   EXPECT_TRUE(locked.error().message.starts_with("child code: too many failed sign-ins")) << locked.error().message;
   EXPECT_TRUE(accounts().redeem_child_code(code.code, "198.51.100.1", kT0 + 60).has_value());
-  EXPECT_EQ(count("SELECT count(*) FROM login_failures WHERE kind = 'child_code' AND account IS NULL"), kMaxFailuresPerAddress);
+  EXPECT_EQ(address_failures("203.0.113.7", kT0 + 60), kMaxFailuresPerAddress);
+  EXPECT_EQ(count("SELECT count(*) FROM login_failures"), 0) << "counted in memory, not written";
 }
 
 TEST_F(ChildCodeTest, AnIpv6ClientIsCountedByItsSlash64) {
@@ -134,7 +135,7 @@ TEST_F(ChildCodeTest, AnIpv6ClientIsCountedByItsSlash64) {
   auto locked = accounts().redeem_child_code(code.code, "2001:db8:1:2:ffff:ffff:ffff:ffff", kT0 + 60);
   ASSERT_FALSE(locked.has_value());
   EXPECT_EQ(locked.error().kind, AuthError::Kind::rate_limited);
-  EXPECT_EQ(count("SELECT count(*) FROM login_failures WHERE address = '2001:db8:1:2::/64'"), kMaxFailuresPerAddress);
+  EXPECT_EQ(address_failures("2001:db8:1:2::/64", kT0 + 60), kMaxFailuresPerAddress);
   EXPECT_TRUE(accounts().redeem_child_code(code.code, "2001:db8:1:3::1", kT0 + 60).has_value()) << "another /64";
 }
 
@@ -153,6 +154,75 @@ TEST_F(ChildCodeTest, AGlobalBudgetOfFailuresStopsGuessesFromManyAddresses) {
   EXPECT_EQ(locked.error().retry_after_s, kFailureWindow_s - kMaxChildCodeFailuresGlobal);
   // Once the oldest failure leaves the window, a code works again.
   EXPECT_TRUE(accounts().redeem_child_code(code.code, "192.0.2.99", kT0 + kFailureWindow_s).has_value());
+}
+
+// Issue 23: a flood from one address is counted in memory: no row per attempt, one report (an audit entry, written
+// by the server) per address and window with every wrong and refused attempt counted, and the lockout as before.
+TEST_F(ChildCodeTest, FiveHundredWrongCodesFromOneAddressMakeOneReportAndNoRows) {
+  const NewChildCode code = issue();
+  for (int i = 0; i < 500; ++i) {
+    auto wrong = accounts().redeem_child_code(new_child_code(), "203.0.113.7", kT0 + i);
+    ASSERT_FALSE(wrong.has_value());
+    ASSERT_EQ(wrong.error().kind, i < kMaxFailuresPerAddress ? AuthError::Kind::bad_credentials : AuthError::Kind::rate_limited) << i;
+  }
+  EXPECT_EQ(count("SELECT count(*) FROM login_failures"), 0);
+  EXPECT_TRUE(failures().take_reports(kT0 + kFailureWindow_s - 1).empty()) << "the window is still open";
+  // The first counted failure (at kT0) leaves the window at kT0 + kFailureWindow_s: until then the address is locked.
+  EXPECT_EQ(accounts().redeem_child_code(code.code, "203.0.113.7", kT0 + kFailureWindow_s - 1).error().kind, AuthError::Kind::rate_limited);
+  const std::vector<FailureReport> reports = failures().take_reports(kT0 + kFailureWindow_s);
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_EQ(reports[0].address, "203.0.113.7");
+  EXPECT_EQ(reports[0].kind, FailureKind::child_code);
+  EXPECT_EQ(reports[0].first_s, kT0);
+  EXPECT_EQ(reports[0].count, 501) << "500 attempts and the refused right code";
+  EXPECT_TRUE(failures().take_reports(kT0 + 10 * kFailureWindow_s).empty()) << "taken once";
+  EXPECT_TRUE(accounts().redeem_child_code(code.code, "203.0.113.7", kT0 + kFailureWindow_s + kMaxFailuresPerAddress).has_value());
+}
+
+TEST_F(ChildCodeTest, SavedFailuresKeepTheLockoutAcrossARestart) {
+  const NewChildCode code = issue();
+  for (int i = 0; i < kMaxFailuresPerAddress; ++i) (void)accounts().redeem_child_code(new_child_code(), "203.0.113.7", kT0 + i);
+  for (int i = 0; i < kMaxFailuresPerAccount; ++i) (void)accounts().login("ms.li", "not the password", "10.0.0.1", kT0 + i);
+  auto saved = accounts().save_failures(failures(), kT0 + 60);
+  ASSERT_TRUE(saved.has_value()) << saved.error().message;
+  EXPECT_EQ(count("SELECT count(*) FROM login_failures"), *saved);
+
+  FailureLimiter restarted;  // the next process's
+  Accounts after(db(), &restarted);
+  auto loaded = after.load_failures(restarted, kT0 + 120);
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  EXPECT_EQ(*loaded, *saved);
+  EXPECT_EQ(count("SELECT count(*) FROM login_failures"), 0);
+  EXPECT_EQ(after.redeem_child_code(code.code, "203.0.113.7", kT0 + 120).error().kind, AuthError::Kind::rate_limited);
+  EXPECT_EQ(after.login("ms.li", kGoodPassword, "10.0.0.2", kT0 + 120).error().kind, AuthError::Kind::rate_limited);
+  EXPECT_TRUE(after.redeem_child_code(code.code, "198.51.100.1", kT0 + 120).has_value()) << "another address";
+  EXPECT_TRUE(after.redeem_child_code(code.code, "203.0.113.7", kT0 + kFailureWindow_s + kMaxFailuresPerAddress).has_value());
+}
+
+TEST_F(ChildCodeTest, FailedRoomJoinsSpendTheGlobalBudgetOfCodes) {
+  const NewChildCode code = issue();
+  for (int i = 0; i < kMaxChildCodeFailuresGlobal; ++i) {
+    const std::string address = "198.18." + std::to_string(i / 250) + "." + std::to_string(i % 250 + 1);
+    ASSERT_TRUE(accounts().check_invite_rate(address, kT0 + i).has_value()) << i;
+    ASSERT_TRUE(accounts().record_invite_failure(address, kT0 + i).has_value()) << i;
+  }
+  auto join = accounts().check_invite_rate("192.0.2.99", kT0 + kMaxChildCodeFailuresGlobal);
+  ASSERT_FALSE(join.has_value());
+  EXPECT_EQ(join.error().kind, AuthError::Kind::rate_limited);
+  EXPECT_TRUE(join.error().message.starts_with("room invite: too many failed sign-ins on this server")) << join.error().message;
+  auto redeemed = accounts().redeem_child_code(code.code, "192.0.2.100", kT0 + kMaxChildCodeFailuresGlobal);
+  ASSERT_FALSE(redeemed.has_value());
+  EXPECT_EQ(redeemed.error().kind, AuthError::Kind::rate_limited);
+  EXPECT_TRUE(accounts().redeem_child_code(code.code, "192.0.2.100", kT0 + kFailureWindow_s).has_value());
+}
+
+TEST_F(ChildCodeTest, WithoutALimiterSignInsAreRefusedNotUnlimited) {
+  const NewChildCode code = issue();
+  Accounts bare(db());
+  auto redeemed = bare.redeem_child_code(code.code, "10.0.0.5", kT0);
+  ASSERT_FALSE(redeemed.has_value());
+  EXPECT_EQ(redeemed.error().kind, AuthError::Kind::failure);
+  EXPECT_EQ(bare.login("ms.li", kGoodPassword, "10.0.0.5", kT0).error().kind, AuthError::Kind::failure);
 }
 
 TEST_F(ChildCodeTest, OnlyAnEnabledChildGetsCodesFromAStaffUser) {

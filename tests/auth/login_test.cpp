@@ -45,8 +45,9 @@ TEST_F(AuthTest, WrongPasswordIsRefusedAndRecordedWithTheAddress) {
   ASSERT_FALSE(s.has_value());
   EXPECT_EQ(s.error().kind, AuthError::Kind::bad_credentials);
   EXPECT_EQ(s.error().message, "login: wrong user name or password");
-  EXPECT_EQ(count("SELECT count(*) FROM login_failures WHERE account = 'ms.li' AND address = '10.0.0.9' AND at_s = " + std::to_string(kT0)),
-            1);
+  EXPECT_EQ(account_failures("ms.li", kT0), 1);
+  EXPECT_EQ(address_failures("10.0.0.9", kT0), 1);
+  EXPECT_EQ(count("SELECT count(*) FROM login_failures"), 0) << "counted in memory, not written";
   EXPECT_EQ(count("SELECT count(*) FROM sessions"), 0);
 }
 
@@ -58,7 +59,7 @@ TEST_F(AuthTest, UnknownUserGetsTheSameAnswerAndIsCountedToo) {
   ASSERT_FALSE(wrong.has_value());
   EXPECT_EQ(unknown.error().kind, wrong.error().kind);
   EXPECT_EQ(unknown.error().message, wrong.error().message);
-  EXPECT_EQ(count("SELECT count(*) FROM login_failures WHERE account = 'mr.wang'"), 1);
+  EXPECT_EQ(account_failures("mr.wang", kT0), 1);
   auto impossible = accounts().login("no such name!", kGoodPassword, "10.0.0.9", kT0);
   ASSERT_FALSE(impossible.has_value());
   EXPECT_EQ(impossible.error().message, wrong.error().message);
@@ -109,13 +110,13 @@ TEST_F(AuthTest, FiveFailuresLockTheAccountEvenForTheRightPasswordUntilTheWindow
   // The first failure (at kT0) leaves the window at kT0 + 15 min.
   EXPECT_EQ(locked.error().retry_after_s, kT0 + kFailureWindow_s - now);
   EXPECT_EQ(locked.error().message, "login: too many failed sign-ins for user 'ms.li'; try again in 600 s");
-  EXPECT_EQ(count("SELECT count(*) FROM login_failures"), 5) << "a refused attempt is not counted";
+  EXPECT_EQ(account_failures("ms.li", now), 5) << "a refused attempt is not counted";
   EXPECT_TRUE(accounts().login("mr.wang", kGoodPassword, "10.0.0.99", now).has_value()) << "other accounts are not locked";
 
   EXPECT_EQ(accounts().login("ms.li", kGoodPassword, "10.0.0.99", kT0 + kFailureWindow_s - 1).error().kind, AuthError::Kind::rate_limited);
   auto open = accounts().login("ms.li", kGoodPassword, "10.0.0.99", kT0 + kFailureWindow_s);
   ASSERT_TRUE(open.has_value()) << open.error().message;
-  EXPECT_EQ(count("SELECT count(*) FROM login_failures WHERE account = 'ms.li'"), 0) << "success clears the failures";
+  EXPECT_EQ(account_failures("ms.li", kT0 + kFailureWindow_s), 0) << "success clears the failures";
 }
 
 TEST_F(AuthTest, SuccessClearsTheAccountsFailures) {

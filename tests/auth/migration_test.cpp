@@ -23,7 +23,8 @@ TEST_F(AuthTest, StoreAtVersionThreeMigratesToFourKeepingItsData) {
   }
   auto db = store::open_store(file);
   ASSERT_TRUE(db.has_value()) << db.error().message;
-  EXPECT_EQ(*store::schema_version(*db), static_cast<int>(schema_migrations().size()));
+  // The newest migration's number: the numbers may have gaps (012 was written before 011).
+  EXPECT_EQ(*store::schema_version(*db), std::stoi(std::string(schema_migrations().back().name.substr(0, 3))));
   auto kept = db->prepare("SELECT name FROM speakers WHERE id = 'fsew0'");
   ASSERT_TRUE(*kept->step());
   EXPECT_EQ(kept->text(0), "MOCHA fsew0");
@@ -33,7 +34,8 @@ TEST_F(AuthTest, StoreAtVersionThreeMigratesToFourKeepingItsData) {
     ASSERT_TRUE(*stmt->step()) << table;
     EXPECT_EQ(stmt->integer(0), 1) << table << " is STRICT";
   }
-  Accounts accounts(*db);
+  FailureLimiter failures;
+  Accounts accounts(*db, &failures);
   EXPECT_TRUE(accounts.add_user("ms.li", Role::teacher, kGoodPassword, kT0).has_value());
   EXPECT_TRUE(accounts.login("ms.li", kGoodPassword, "10.0.0.1", kT0).has_value());
 }

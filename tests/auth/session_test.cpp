@@ -113,8 +113,11 @@ TEST_F(SessionTest, TokensExistInTheStoreOnlyAsHashes) {
 TEST_F(SessionTest, PurgeDeletesOnlyWhatHasExpired) {
   const NewSession old_one = sign_in(kT0);          // idle end at 30 min
   const NewSession fresh = sign_in(kT0 + 20 * 60);  // idle end at 50 min
-  (void)accounts().login("mr.nobody", "not the password", "10.0.0.1", kT0 + 10 * 60);
-  (void)accounts().login("mr.nobody", "not the password", "10.0.0.1", kT0 + 20 * 60);
+  // Failures a shutdown left for the next start (Accounts::save_failures), one of them already out of the window.
+  for (const std::int64_t at_s : {kT0 + 10 * 60, kT0 + 20 * 60})
+    ASSERT_TRUE(db().exec("INSERT INTO login_failures (kind, account, address, at_s) VALUES ('password', 'mr.nobody', '', " +
+                          std::to_string(at_s) + ")")
+                    .has_value());
   ASSERT_EQ(count("SELECT count(*) FROM login_failures"), 2);
   const std::int64_t now = kT0 + 30 * 60;  // the old session's idle end; the 10-min failure left the window
   auto purged = accounts().purge_expired(now);

@@ -50,7 +50,8 @@ TEST_F(UserCliTest, AddPrintsAOneTimePasswordThatSignsInAndMustBeChanged) {
   EXPECT_TRUE(r.err.empty()) << r.err;
   auto store = store::open_store(db());
   ASSERT_TRUE(store.has_value());
-  Accounts accounts(*store);
+  FailureLimiter failures;
+  Accounts accounts(*store, &failures);
   auto s = accounts.login("ms.li", m[1].str(), "127.0.0.1", 1'709'251'200);
   ASSERT_TRUE(s.has_value()) << s.error().message;
   EXPECT_TRUE(s->session.user.must_change_password);
@@ -65,7 +66,8 @@ TEST_F(UserCliTest, PasswordFromStandardInput) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "user mr.wang (rater) created\n");
   auto store = store::open_store(db());
-  Accounts accounts(*store);
+  FailureLimiter failures;
+  Accounts accounts(*store, &failures);
   auto s = accounts.login("mr.wang", "a long enough secret", "127.0.0.1", 1'709'251'200);
   ASSERT_TRUE(s.has_value()) << s.error().message;
   EXPECT_FALSE(s->session.user.must_change_password);

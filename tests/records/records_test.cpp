@@ -850,7 +850,8 @@ TEST_F(RecordsTest, StoreWithAccountsMigratesToRecordsKeepingItsUsers) {
   }
   auto db = store::open_store(file);
   ASSERT_TRUE(db.has_value()) << db.error().message;
-  EXPECT_EQ(*store::schema_version(*db), static_cast<int>(schema_migrations().size()));
+  // The newest migration's number: the numbers may have gaps (012 was written before 011).
+  EXPECT_EQ(*store::schema_version(*db), std::stoi(std::string(schema_migrations().back().name.substr(0, 3))));
   auto users = db->prepare("SELECT count(*) FROM users");
   ASSERT_TRUE(*users->step());
   EXPECT_EQ(users->integer(0), 3);

@@ -5,12 +5,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <map>
 #include <regex>
 
 #include "../support/run_command.hpp"
 #include "auth/accounts.hpp"
 #include "server_process.hpp"
+#include "store/database.hpp"
+#include "store/default_speaker.hpp"
 
 namespace fayin::testing {
 namespace {
@@ -217,6 +220,79 @@ TEST_F(AuthTest, BehindATrustedProxyTheForwardedAddressIsTheClients) {
   for (int i = 0; i < auth::kMaxFailuresPerAddress; ++i)
     EXPECT_EQ(wrong_code(direct.port(), "198.51.100." + std::to_string(i)).status, 401);
   EXPECT_EQ(wrong_code(direct.port(), "198.51.100.200").status, 429);
+}
+
+// The number in the first column of the first row of sql, on the store of a server (running or stopped).
+std::int64_t store_count(const std::filesystem::path& db, const std::string& sql) {
+  auto store = store::open_store(db);
+  EXPECT_TRUE(store.has_value()) << store.error().message;
+  if (!store) return -1;
+  auto stmt = store->prepare(sql);
+  EXPECT_TRUE(stmt.has_value()) << sql << ": " << stmt.error().message;
+  if (!stmt) return -1;
+  auto row = stmt->step();
+  EXPECT_TRUE(row.has_value() && *row) << sql;
+  return row.has_value() && *row ? stmt->integer(0) : -1;
+}
+
+// Issue 23: a wrong code used to write a login_failures row and an audit entry, each with fsyncs, under the store's
+// lock. Now 500 of them from one address write nothing while the window is open and one audit entry, with the
+// count, when it is closed (here by the shutdown); the lockout holds across a clean restart.
+TEST_F(AuthTest, AFloodOfWrongCodesIsAuditedOnceAndStaysLockedAcrossARestart) {
+  constexpr int kAttempts = 500;
+  ServerProcess first;
+  ASSERT_TRUE(first.started()) << first.output();
+  const std::int64_t entries_before = store_count(first.db(), "SELECT count(*) FROM audit_log");
+  int wrong = 0, limited = 0;
+  for (int i = 0; i < kAttempts; ++i) {
+    const int status = http_request(first.port(), "POST", "/api/v1/session/child", R"({"code":"NOTACODE1"})").status;
+    wrong += status == 401 ? 1 : 0;
+    limited += status == 429 ? 1 : 0;
+  }
+  EXPECT_EQ(wrong, auth::kMaxFailuresPerAddress);
+  EXPECT_EQ(limited, kAttempts - auth::kMaxFailuresPerAddress);
+  EXPECT_EQ(store_count(first.db(), "SELECT count(*) FROM audit_log"), entries_before) << "nothing is written while the window is open";
+  EXPECT_EQ(store_count(first.db(), "SELECT count(*) FROM login_failures"), 0);
+
+  ASSERT_EQ(first.stop(), 0) << first.output();
+  EXPECT_EQ(store_count(first.db(), "SELECT count(*) FROM audit_log"), entries_before + 1);
+  EXPECT_EQ(store_count(first.db(),
+                        "SELECT count FROM audit_log WHERE action = 'login_failed' AND object_kind = 'child_code' AND actor_user_id = 0"
+                        " AND address = '127.0.0.1'"),
+            kAttempts)
+      << "one entry stands for every wrong and refused attempt";
+  // Kept for the next start: the address's 20, and the same 20 as the global budget's.
+  EXPECT_EQ(store_count(first.db(), "SELECT count(*) FROM login_failures WHERE address = '127.0.0.1'"), auth::kMaxFailuresPerAddress);
+  EXPECT_EQ(store_count(first.db(), "SELECT count(*) FROM login_failures"), 2 * auth::kMaxFailuresPerAddress);
+
+  ServerProcess second({}, first.db());
+  ASSERT_TRUE(second.started()) << second.output();
+  EXPECT_EQ(store_count(first.db(), "SELECT count(*) FROM login_failures"), 0) << "taken back into memory";
+  EXPECT_EQ(http_request(second.port(), "POST", "/api/v1/session/child", R"({"code":"NOTACODE1"})").status, 429)
+      << "the lockout outlives a clean restart";
+}
+
+// The global budget counts failed room joins with failed codes (kind room_invite in the same budget): failed joins
+// from kMaxChildCodeFailuresGlobal addresses, none over its own limit, stop joins and codes from any other address.
+TEST_F(AuthTest, FailedRoomJoinsFromManyAddressesSpendTheGlobalCodeBudget) {
+  ServerProcess proxied({"--trusted-proxy", "127.0.0.1"});
+  ASSERT_TRUE(proxied.started()) << proxied.output();
+  const auto from = [](int i) { return "198.18." + std::to_string(i / 250) + "." + std::to_string(i % 250 + 1); };
+  const auto join = [&](const std::string& address) {
+    return http_request(proxied.port(), "POST", "/api/v1/rooms/join", R"({"token":"not-an-invite"})", "application/json",
+                        {{"X-Forwarded-For", address}});
+  };
+  for (int i = 0; i < auth::kMaxChildCodeFailuresGlobal; ++i) ASSERT_EQ(join(from(i)).status, 404) << "join " << i;
+  const HttpResult refused = join("192.0.2.99");
+  EXPECT_EQ(refused.status, 429) << refused.body;
+  EXPECT_NE(refused.body.find("on this server"), std::string::npos) << refused.body;
+  const HttpResult code = http_request(proxied.port(), "POST", "/api/v1/session/child", R"({"code":"NOTACODE1"})", "application/json",
+                                       {{"X-Forwarded-For", "192.0.2.100"}});
+  EXPECT_EQ(code.status, 429) << "codes share the budget: " << code.body;
+  // A password sign-in is not a child's way in: the budget does not stop it.
+  const HttpResult password = http_request(proxied.port(), "POST", "/api/v1/session", R"({"name":"nobody","password":"not the password"})",
+                                           "application/json", {{"X-Forwarded-For", "192.0.2.101"}});
+  EXPECT_EQ(password.status, 401) << password.body;
 }
 
 TEST_F(AuthTest, ASessionCookieFromAnotherSiteIsRefused) {

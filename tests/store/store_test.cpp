@@ -40,7 +40,8 @@ TEST_F(StoreTest, NewStoreIsMigratedAndSeededWithTheEstimatedDefaultSpeaker) {
   auto db = open_store(path());
   ASSERT_TRUE(db.has_value()) << db.error().message;
   EXPECT_TRUE(std::filesystem::exists(path()));
-  EXPECT_EQ(*schema_version(*db), static_cast<int>(schema_migrations().size()));
+  // The newest migration's number: the numbers may have gaps (012 was written before 011).
+  EXPECT_EQ(*schema_version(*db), std::stoi(std::string(schema_migrations().back().name.substr(0, 3))));
   EXPECT_EQ(scalar(*db, "SELECT count(*) FROM sensors"), 10);
   EXPECT_EQ(scalar(*db, "SELECT count(*) FROM sensors WHERE label = 'T1' AND role = 'tongue_tip'"), 1);
   EXPECT_EQ(scalar(*db, "SELECT count(*) FROM phonemes"), static_cast<std::int64_t>(text::phoneme_inventory().size()));
