@@ -3,7 +3,7 @@
 #   1. preset ci (GCC -O3, warnings are errors): the server, and the tests the sanitizer run leaves out: the
 #      browser tests, the deploy tests, the soak's short run and the fitted-model evaluations;
 #   2. preset asan (GCC -Og, ASan + UBSan + LSan, warnings are errors): every other test, built and run once;
-#   3. preset fuzz (clang-16): every libFuzzer harness but mview for FAYIN_FUZZ_SECONDS (default 15) over its
+#   3. preset fuzz (clang-16): every libFuzzer harness for FAYIN_FUZZ_SECONDS (default 15) over its
 #      committed seeds, two at a time (fuzz/run.sh).
 # Compiles go through ccache when it is installed (cmake/ccache.cmake; cache in ~/.cache/fayin-ccache). Each
 # phase prints its start; the end (pass or fail) prints every phase's seconds. Idempotent: a second run rebuilds
@@ -51,5 +51,5 @@ cmake --build --preset asan
 phase "test, preset asan (every other test)"
 ctest --preset asan
 
-phase "fuzz every harness but mview for ${FAYIN_FUZZ_SECONDS:-15} s, preset fuzz"
+phase "fuzz every harness for ${FAYIN_FUZZ_SECONDS:-15} s, preset fuzz"
 bash "$root/fuzz/run.sh" "${FAYIN_FUZZ_SECONDS:-15}"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the fuzz preset (clang, libFuzzer, ASan + UBSan) when needed and runs every harness for a bounded time
 # over a copy of its seed corpus (fuzz/corpus/<name>; the committed corpus never grows here):
-#   fuzz/run.sh [SECONDS_PER_HARNESS [HARNESS...]]      (default 20 s, every harness but mview)
+#   fuzz/run.sh [SECONDS_PER_HARNESS [HARNESS...]]      (default 20 s, every harness)
 # FAYIN_FUZZ_JOBS harnesses run at once (default: one per core).
 # Prints per harness the executions, exec/s, coverage (cov: edges, ft: features) and the result; exits non-zero
 # when any harness found a crash, leak, timeout or out-of-memory, whose input is left in
@@ -14,10 +14,9 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=$root/build/fuzz
 cd "$root"
 
-# mview runs only when named: libmatio allocates and zero-fills whatever size a .mat declares before fayin sees the
-# variable, so within a minute the fuzzer makes a 2 KB file that takes seconds and gigabytes (fuzz/open/, and
-# docs/reliability.md, Fuzzing). It still finds real bugs in fayin's own MVIEW code when run by hand.
-all=(pos est labels ema_manifest obj glb head_manifest text json_body http_request room_message frame wav)
+# mview is fuzzed with the others since the MAT walk before libmatio (server/ema/mat_check.hpp) bounds what
+# libmatio allocates by the bytes a file really holds (docs/reliability.md, Fuzzing).
+all=(pos est mview labels ema_manifest obj glb head_manifest text json_body http_request room_message frame wav)
 harnesses=("${@:-${all[@]}}")
 declare -A dict=([pos]=pos [est]=est [labels]=labels [ema_manifest]=json [obj]=obj [glb]=glb [head_manifest]=json
                  [text]=text [json_body]=json [http_request]=http [room_message]=json [frame]=frame [wav]=wav)
@@ -47,8 +46,6 @@ run_one() {
   local options=(-max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10
                  -print_final_stats=1 -artifact_prefix="$crashes/")
   if [[ -n ${dict[$name]:-} ]]; then options+=(-dict="fuzz/dict/${dict[$name]}.dict"); fi
-  # libmatio allocates what a .mat declares before reading it (see above): allow the allocation, keep the RSS limit.
-  if [[ $name == mview ]]; then options+=(-malloc_limit_mb=16384); fi
   local status=0
   nice -n 5 "$bin" "${options[@]}" "$work/corpus" >"$work/log" 2>&1 || status=$?
   local execs rate cov ft result

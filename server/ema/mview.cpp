@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "ema/carstens_pos.hpp"
+#include "ema/mat_check.hpp"
 
 namespace fayin::ema {
 namespace {
@@ -86,49 +87,6 @@ std::expected<std::vector<Segment>, EmaError> read_segments(matvar_t* records, c
   return out;
 }
 
-// MAT v5 layout (MathWorks, "MAT-File Format", ch. 1): a 128-byte header, then data elements, each an
-// 8-byte tag (uint32 type, uint32 byte count) and a payload padded to 8 bytes, except miCOMPRESSED (15),
-// which is not padded. v7.3 files are HDF5 and are left to matio.
-constexpr std::size_t kMatHeaderBytes = 128;
-constexpr std::size_t kMatTagBytes = 8;
-constexpr std::uint32_t kMiCompressed = 15;
-constexpr std::uint16_t kMatV5 = 0x0100;
-
-std::uint32_t u32_at(const std::byte* p, bool swap) {
-  std::uint32_t u = 0;
-  std::memcpy(&u, p, 4);
-  return swap ? std::byteswap(u) : u;
-}
-
-// Checks that every top-level element of a v5 file fits inside the file; matio reads truncated
-// variables without complaint.
-std::expected<void, EmaError> check_mat_elements(std::span<const std::byte> bytes, const std::string& path) {
-  if (bytes.size() < kMatHeaderBytes)
-    return std::unexpected(
-        EmaError{fail(path, fmt::format("byte 0: truncated header (expected {} bytes, file has {})", kMatHeaderBytes, bytes.size()))});
-  const char endian[2] = {static_cast<char>(bytes[126]), static_cast<char>(bytes[127])};
-  const bool swap = (endian[0] == 'M' && endian[1] == 'I') == (std::endian::native == std::endian::little);
-  std::uint16_t version = 0;
-  std::memcpy(&version, bytes.data() + 124, 2);
-  if (swap) version = std::byteswap(version);
-  if (version != kMatV5) return {};
-  std::size_t at = kMatHeaderBytes;
-  while (at < bytes.size()) {
-    if (bytes.size() - at < kMatTagBytes)
-      return std::unexpected(EmaError{
-          fail(path, fmt::format("byte {}: truncated element (expected {} bytes, file has {})", at, at + kMatTagBytes, bytes.size()))});
-    const std::uint32_t type = u32_at(bytes.data() + at, swap);
-    const std::uint64_t count = u32_at(bytes.data() + at + 4, swap);
-    const std::uint64_t end = at + kMatTagBytes + count;
-    if (end > bytes.size())
-      return std::unexpected(
-          EmaError{fail(path, fmt::format("byte {}: truncated element (expected {} bytes, file has {})", at, end, bytes.size()))});
-    const std::uint64_t padded = type == kMiCompressed ? end : (end + 7) / 8 * 8;
-    at = static_cast<std::size_t>(std::min<std::uint64_t>(padded, bytes.size()));
-  }
-  return {};
-}
-
 }  // namespace
 
 std::expected<RawRecording, EmaError> read_mview(const std::string& path) {
@@ -138,7 +96,8 @@ std::expected<RawRecording, EmaError> read_mview(const std::string& path) {
 }
 
 std::expected<RawRecording, EmaError> read_mview(const std::string& path, std::span<const std::byte> bytes) {
-  if (auto ok = check_mat_elements(bytes, path); !ok) return std::unexpected(ok.error());
+  // libmatio allocates what a header declares before it reads the data: nothing reaches it unwalked.
+  if (auto ok = check_mat_file(bytes, path); !ok) return std::unexpected(ok.error());
   std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) return std::unexpected(EmaError{fail(path, "byte 0: expected a MATLAB 5 / 7.3 MAT-file")});
   std::unique_ptr<matvar_t, VarFreer> records(Mat_VarReadNext(mat.get()));

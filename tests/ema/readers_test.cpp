@@ -184,14 +184,14 @@ TEST(MviewReader, ReadsHaskinsSensorsAndLabels) {
 }
 
 // tests/ema/data/mview-char-overflow.mat (fuzz/corpus/mview/regression-char-array-overflow.mat, found by
-// fuzz/mview_fuzz.cpp): a PHONES label whose char array's dims promise more characters than matio read. The label
-// was copied for the dims, past the end of the data (a heap overflow); it is cut to the data read.
+// fuzz/mview_fuzz.cpp): a PHONES label whose char array's dims promise more characters than its data hold. The label
+// was copied for the dims, past the end of what matio read (a heap overflow); then cut to what matio read; now the
+// walk before libmatio (ema/mat_check.hpp) refuses the file.
 TEST(MviewReader, CharArrayShorterThanItsDims) {
   auto raw = read_mview(::fayin::testing::source_dir() + "/tests/ema/data/mview-char-overflow.mat");
-  ASSERT_TRUE(raw) << raw.error().message;
-  ASSERT_EQ(raw->phones.size(), 2u);
-  EXPECT_EQ(raw->phones[0].label.size(), 3u);  // the 3 bytes matio read, not the dims' count
-  EXPECT_EQ(raw->phones[1].label, "a");
+  ASSERT_FALSE(raw);
+  EXPECT_TRUE(raw.error().message.starts_with("ema: mview-char-overflow.mat: byte ")) << raw.error().message;
+  EXPECT_NE(raw.error().message.find("promise"), std::string::npos) << raw.error().message;
 }
 
 TEST(MviewReader, RejectsNonMatFile) {
