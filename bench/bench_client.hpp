@@ -38,6 +38,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 extern char** environ;
@@ -175,6 +176,14 @@ class Server {
         break;
       }
     }
+    // The rest of its stdout is read until it closes, into <tmp>/server.stdout: a pipe nobody reads fills at 64 kB
+    // and then blocks the server's next write, holding its logger's lock, and with it every thread that logs (a soak
+    // froze so after 29 minutes of stdout lines).
+    drain_ = std::thread([fd = out_, path = (dir_ / "server.stdout").string()] {
+      std::ofstream copy(path);
+      char chunk[4096];
+      for (ssize_t n; (n = read(fd, chunk, sizeof chunk)) > 0;) copy.write(chunk, n);
+    });
   }
   ~Server() {
     stop();
@@ -191,7 +200,7 @@ class Server {
     int status = 0;
     waitpid(pid_, &status, 0);
     pid_ = -1;
-    close(out_);
+    end_drain();
     status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return status_;
   }
@@ -201,7 +210,7 @@ class Server {
     int status = 0;
     if (waitpid(pid_, &status, WNOHANG) != pid_) return false;
     pid_ = -1;
-    close(out_);
+    end_drain();
     status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return true;
   }
@@ -211,10 +220,18 @@ class Server {
   std::filesystem::path log_path() const { return dir_ / "server.log"; }
 
  private:
+  // The server has exited, so its stdout is closed: the drain reads to the end and stops.
+  void end_drain() {
+    if (drain_.joinable()) drain_.join();
+    if (out_ >= 0) close(out_);
+    out_ = -1;
+  }
+
   std::filesystem::path dir_;
   std::string db_;
   pid_t pid_ = -1;
   int out_ = -1;
+  std::thread drain_;
   unsigned short port_ = 0;
   int status_ = -1;
 };

@@ -1,9 +1,9 @@
 // Soak (issue 9, docs/reliability.md): spawns `fayin serve` on loopback with a fresh store and, for a bounded time,
 // runs at once V WebSocket viewers looping clips (each hangs up after 5-30 s and comes back, so sessions open and
 // close all along), L staff signing in and out, and W teachers writing error records (audio on every fifth,
-// deleting one of every ten again, listing the child's records every 25th). Every second it samples the server's
-// RSS (VmRSS, and its parts RssAnon, RssFile, RssShmem), open descriptors (/proc/PID/fd) and CPU; every 10 s it
-// prints a row; at the end a verdict:
+// deleting one of every ten again and the oldest beyond --records-kept, listing the child's records every 25th). Every second it samples
+// the server's RSS (VmRSS, and its parts RssAnon, RssFile, RssShmem), open descriptors (/proc/PID/fd) and CPU; every 10 s it prints a row;
+// at the end a verdict:
 //
 //   - growth after warm-up: the first third of the run is warm-up; the median of the last third against the
 //     median of the second third, within kRssGrowthTolerance (RSS) and kFdGrowthTolerance (descriptors). Medians,
@@ -15,8 +15,12 @@
 // Writes a CSV of the samples and an SVG plot of RSS and descriptors over time. Exit status 0 when the verdict
 // passes. Client and server share the machine. Timing is printed, never judged.
 //
-//   fayin_soak [--fayin PATH] [--seconds 300] [--viewers 50] [--logins 2] [--writers 2] [--threads 2]
-//              [--server-threads 2] [--csv fayin_soak.csv] [--svg fayin_soak.svg] [--ignore-rss]
+//   fayin_soak [--fayin PATH] [--seconds 300] [--viewers 50] [--logins 2] [--writers 2] [--records-kept 200]
+//              [--threads 2] [--server-threads 2] [--csv fayin_soak.csv] [--svg fayin_soak.svg] [--ignore-rss]
+//
+// --records-kept bounds each child's records, so the run is a steady state: a child's list is read whole (and each
+// record read audited), so with no bound every list read costs more memory than the last and RSS rises with the
+// list, not with time (docs/reliability.md, Soak). 0 keeps them all, as the soak did before.
 #include <fmt/format.h>
 #include <boost/asio/executor_work_guard.hpp>
 
@@ -51,6 +55,7 @@ using Clock = std::chrono::steady_clock;
 constexpr double kMaxSeconds = 24 * 3600;
 constexpr std::size_t kMaxViewers = 1000;
 constexpr std::size_t kMaxWorkers = 32;
+constexpr std::size_t kMaxRecordsKept = 1'000'000;
 constexpr double kRssGrowthTolerance = 0.10;    // the last third's median RSS at most 10 % over the second third's
 constexpr double kFdGrowthTolerance = 5;        // and its median descriptor count at most 5 over it
 constexpr int kHoldMin_s = 5, kHoldMax_s = 30;  // a viewer's connection, before it hangs up and comes back
@@ -65,17 +70,19 @@ struct Options {
   std::string fayin = FAYIN_BINARY;
   double seconds = 300;
   std::size_t viewers = 50, logins = 2, writers = 2;
+  std::size_t records_kept = 200;  // per child; 0: no bound
   int threads = 2, server_threads = 2;
   std::string csv = "fayin_soak.csv", svg = "fayin_soak.svg";
   bool judge_rss = true;  // --ignore-rss: a short run, whose RSS is still warming up, judges descriptors and errors only
 };
 
 [[noreturn]] void usage(const std::string& error) {
-  fmt::print(stderr,
-             "fayin_soak: {}\nusage: fayin_soak [--fayin PATH] [--seconds 300] [--viewers 50] [--logins 2] [--writers 2] [--threads 2]\n"
-             "                  [--server-threads 2] [--csv fayin_soak.csv] [--svg fayin_soak.svg] [--ignore-rss]\n"
-             "  10 <= seconds <= {}, viewers <= {}, logins and writers <= {}\n",
-             error, kMaxSeconds, kMaxViewers, kMaxWorkers);
+  fmt::print(
+      stderr,
+      "fayin_soak: {}\nusage: fayin_soak [--fayin PATH] [--seconds 300] [--viewers 50] [--logins 2] [--writers 2] [--records-kept 200]\n"
+      "                  [--threads 2] [--server-threads 2] [--csv fayin_soak.csv] [--svg fayin_soak.svg] [--ignore-rss]\n"
+      "  10 <= seconds <= {}, viewers <= {}, logins and writers <= {}, records kept <= {} (0: all)\n",
+      error, kMaxSeconds, kMaxViewers, kMaxWorkers, kMaxRecordsKept);
   std::exit(2);
 }
 
@@ -102,6 +109,8 @@ Options parse_options(int argc, char** argv) {
       o.logins = whole(0, kMaxWorkers);
     else if (arg == "--writers")
       o.writers = whole(0, kMaxWorkers);
+    else if (arg == "--records-kept")
+      o.records_kept = whole(0, kMaxRecordsKept);
     else if (arg == "--threads")
       o.threads = static_cast<int>(whole(1, 64));
     else if (arg == "--server-threads")
@@ -152,8 +161,9 @@ std::optional<Answer> call(Counters& c, unsigned short port, bhttp::verb verb, c
 
 // ---------------------------------------------------------------------------------------------- the workers
 
-// A teacher writing one child's records until stop.
-void writer(unsigned short port, const std::string& cookie, std::int64_t child, const std::atomic<bool>& stop, Counters& c) {
+// A teacher writing one child's records until stop; beyond kept (0: no bound), the oldest is deleted.
+void writer(unsigned short port, const std::string& cookie, std::int64_t child, std::size_t kept, const std::atomic<bool>& stop,
+            Counters& c) {
   const std::string base = fmt::format("/api/v1/children/{}/records", child);
   const std::string audio = fayin::testing::pcm16_wav(4000);  // 8 kB
   std::vector<std::int64_t> made;
@@ -170,6 +180,11 @@ void writer(unsigned short port, const std::string& cookie, std::int64_t child, 
     if (i % 10 == 9 && made.size() > 10 &&
         call(c, port, bhttp::verb::delete_, fmt::format("{}/{}", base, made[made.size() - 10]), nullptr, cookie, 204)) {
       made.erase(made.end() - 10);
+      c.writes.fetch_add(1);
+    }
+    if (kept > 0 && made.size() > kept &&
+        call(c, port, bhttp::verb::delete_, fmt::format("{}/{}", base, made.front()), nullptr, cookie, 204)) {
+      made.erase(made.begin());
       c.writes.fetch_add(1);
     }
     if (i % 25 == 24) call(c, port, bhttp::verb::get, base, nullptr, cookie, 200);
@@ -304,7 +319,13 @@ void write_csv(const std::string& path, const std::vector<Sample>& samples) {
                        s.shmem_mb, s.fds, s.threads, s.cpu_pct, s.viewers_open, s.frames, s.writes, s.logins, s.errors);
 }
 
-// Two panels, RSS (MB) above descriptors, against time; the thirds of the run marked.
+// Two panels, RSS (MB) and its parts above descriptors, against time; the thirds of the run marked.
+struct Series {
+  const char* label;
+  const char* colour;
+  double (*value)(const Sample&);
+};
+
 void write_svg(const std::string& path, const std::vector<Sample>& samples, const std::string& title) {
   constexpr double kW = 900, kPanelH = 220, kLeft = 70, kRight = 20, kTop = 40, kGap = 50;
   std::ofstream out(path);
@@ -313,12 +334,13 @@ void write_svg(const std::string& path, const std::vector<Sample>& samples, cons
       R"(<svg xmlns="http://www.w3.org/2000/svg" width="{0}" height="{1}" viewBox="0 0 {0} {1}" font-family="sans-serif" font-size="12">)"
       "\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{2}\" y=\"22\" font-size=\"14\">{3}</text>\n",
       kW, kTop + 2 * kPanelH + kGap + 40, kLeft, title);
-  const auto panel = [&](double top, const char* label, const char* colour, auto value) {
+  const auto panel = [&](double top, const std::vector<Series>& series) {
     double lo = 1e300, hi = -1e300;
-    for (const Sample& s : samples) {
-      lo = std::min(lo, value(s));
-      hi = std::max(hi, value(s));
-    }
+    for (const Series& line : series)
+      for (const Sample& s : samples) {
+        lo = std::min(lo, line.value(s));
+        hi = std::max(hi, line.value(s));
+      }
     if (samples.empty()) lo = 0, hi = 1;
     const double pad = std::max(1.0, (hi - lo) * 0.1);
     lo = std::max(0.0, lo - pad);
@@ -334,16 +356,24 @@ void write_svg(const std::string& path, const std::vector<Sample>& samples, cons
     for (int k = 1; k <= 2; ++k)
       out << fmt::format("<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#ccc\" stroke-dasharray=\"4 4\"/>\n",
                          x(t_max * k / 3), top, top + kPanelH);
-    out << fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"", kLeft + 6,
-                       top + 16, label, colour);
-    for (const Sample& s : samples) out << fmt::format("{:.1f},{:.1f} ", x(s.t_s), y(value(s)));
-    out << "\"/>\n";
+    double label_x = kLeft + 6;
+    for (const Series& line : series) {
+      out << fmt::format(
+          "<text x=\"{:.0f}\" y=\"{}\" fill=\"{}\">{}</text>\n<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.2\" points=\"",
+          label_x, top + 16, line.colour, line.label, line.colour);
+      label_x += 9.0 * static_cast<double>(std::string_view(line.label).size()) + 16;
+      for (const Sample& s : samples) out << fmt::format("{:.1f},{:.1f} ", x(s.t_s), y(line.value(s)));
+      out << "\"/>\n";
+    }
     for (int k = 0; k <= 5; ++k)
       out << fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:.0f} s</text>\n", x(t_max * k / 5), top + kPanelH + 16,
                          t_max * k / 5);
   };
-  panel(kTop, "server RSS (MB)", "#c0392b", [](const Sample& s) { return s.rss_mb; });
-  panel(kTop + kPanelH + kGap, "server open file descriptors", "#2471a3", [](const Sample& s) { return static_cast<double>(s.fds); });
+  panel(kTop, {{"server RSS (MB)", "#c0392b", [](const Sample& s) { return s.rss_mb; }},
+               {"RssAnon", "#e67e22", [](const Sample& s) { return s.anon_mb; }},
+               {"RssFile", "#27ae60", [](const Sample& s) { return s.file_mb; }},
+               {"RssShmem", "#8e44ad", [](const Sample& s) { return s.shmem_mb; }}});
+  panel(kTop + kPanelH + kGap, {{"server open file descriptors", "#2471a3", [](const Sample& s) { return static_cast<double>(s.fds); }}});
   out << "</svg>\n";
 }
 
@@ -353,9 +383,10 @@ int run(const Options& o) {
   std::signal(SIGPIPE, SIG_IGN);
   raise_nofile();
   fmt::print(
-      "fayin_soak: {} s; {} viewers (each hangs up after {}-{} s and comes back), {} sign-in loops, {} record writers; "
-      "client threads {}, server threads {}; {} cores\n",
-      o.seconds, o.viewers, kHoldMin_s, kHoldMax_s, o.logins, o.writers, o.threads, o.server_threads, sysconf(_SC_NPROCESSORS_ONLN));
+      "fayin_soak: {} s; {} viewers (each hangs up after {}-{} s and comes back), {} sign-in loops, {} record writers "
+      "(keeping {} records each); client threads {}, server threads {}; {} cores\n",
+      o.seconds, o.viewers, kHoldMin_s, kHoldMax_s, o.logins, o.writers,
+      o.records_kept ? std::to_string(o.records_kept) : std::string("all"), o.threads, o.server_threads, sysconf(_SC_NPROCESSORS_ONLN));
   std::fflush(stdout);
   Server server(o.fayin, "fayin_soak", {"--threads", std::to_string(o.server_threads)});
   const unsigned short port = server.port();
@@ -392,7 +423,8 @@ int run(const Options& o) {
   std::vector<std::thread> io_threads;
   for (int i = 0; i < o.threads; ++i) io_threads.emplace_back([&ioc] { ioc.run(); });
   std::vector<std::thread> workers;
-  for (std::size_t i = 0; i < o.writers; ++i) workers.emplace_back(writer, port, teacher, children[i], std::cref(stop), std::ref(counters));
+  for (std::size_t i = 0; i < o.writers; ++i)
+    workers.emplace_back(writer, port, teacher, children[i], o.records_kept, std::cref(stop), std::ref(counters));
   for (std::size_t i = 0; i < o.logins; ++i)
     workers.emplace_back(login_loop, port, fmt::format("soak.login{}", i), std::string(kPassword), std::cref(stop), std::ref(counters));
   std::vector<std::unique_ptr<Viewer>> viewers;
