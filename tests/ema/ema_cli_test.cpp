@@ -309,7 +309,7 @@ TEST(EmaCli, TruncatedMatFileExitsTwoNamingTheElement) {
   const std::string cut = write_scratch("cut.mat", whole.substr(0, 200000));
   auto r = import_files(db, "f01", "haskins-f01.json", {cut});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "fayin: ema: cut.mat: byte 128: truncated element (expected 296445 bytes, file has 200000)\n");
+  EXPECT_EQ(r.err, "fayin: ema: cut.mat: byte 128: truncated element of type 15 (expected 296309 bytes, 199864 left)\n");
   const std::string header_only = write_scratch("header.mat", whole.substr(0, 100));
   auto h = import_files(db, "f01", "haskins-f01.json", {header_only});
   EXPECT_EQ(h.exit_code, 2);
