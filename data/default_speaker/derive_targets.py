@@ -28,10 +28,9 @@ SOURCES = os.path.join(HERE, "sources.tsv")
 
 SENSORS = ["tongue_tip", "tongue_body", "tongue_root", "upper_lip", "lower_lip", "right_lip_corner", "left_lip_corner"]
 
-# JD3's frame (cm): x forward, y up; the upper teeth hang from the palate ribs' line (y = 0) by their height, so
-# the upper incisal edge lies at x = 4.7 + 0.85 - 0.1 (the incisor's rib, its top width, half its bottom width),
-# y = -0.8. The jaw turns about its fulcrum; its incisors' gum line is at jaw rest (4.55 + 0.9, -1.2).
-JD3_INCISAL_EDGE = (5.45, -0.8)
+# JD3's frame (cm): x forward, y up, the upper jaw fixed; fayin's x and z. Targets are displacements, so where the
+# origin lies does not enter (SOURCES.md puts JD3's upper incisal edge, at (5.45, -0.8), on fayin's origin). The
+# jaw turns about its fulcrum; its incisors' gum line is at jaw rest (4.55 + 0.9, -1.2).
 JD3_JAW_FULCRUM = (-6.5, 2.0)
 JD3_LOWER_GUM = (5.45, -1.2)
 
