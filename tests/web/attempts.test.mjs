@@ -124,10 +124,15 @@ test('the teacher sees the attempt, plays it and makes an error record of it in 
   assert.match(await row.textContent(), /zhī/);
   // Play: the browser fetches the WAV with the session cookie and plays it through.
   await row.locator('.rec-play').click();
+  // It may have started, or even ended (1.6 s), before this runs: either counts as played; say why if neither comes.
   const played = await row.locator('audio').evaluate((audio) => new Promise((resolve) => {
-    if (!audio.paused && audio.currentTime > 0) return resolve({ duration: audio.duration, error: null });
-    audio.addEventListener('playing', () => resolve({ duration: audio.duration, error: null }), { once: true });
+    const done = () => resolve({ duration: audio.duration, error: null });
+    if (audio.ended || (!audio.paused && audio.currentTime > 0)) return done();
+    audio.addEventListener('playing', done, { once: true });
+    audio.addEventListener('ended', done, { once: true });
     audio.addEventListener('error', () => resolve({ duration: 0, error: audio.error?.code }), { once: true });
+    setTimeout(() => resolve({ duration: audio.duration, error: `neither playing nor ended in 30 s: paused ${audio.paused}, ` +
+      `at ${audio.currentTime} s, readyState ${audio.readyState}` }), 30000);
   }));
   console.log(`teacher played: ${JSON.stringify(played)}`);
   assert.equal(played.error, null);
