@@ -85,11 +85,14 @@ struct Server::Impl {
   // handlers and its frames' ticks then run on one thread, with no wake-ups of another (issue 21). ioc is the
   // first; it also runs the listener, the stop sequence and the work of other layers.
   std::shared_ptr<SharedState> state;
+  // The other threads' io_contexts, declared before ioc so that they outlive it: a pending accept on ioc holds
+  // the socket it will hand to one of them, and ioc's destruction destroys that socket (ASan saw it freed after
+  // its io_context). Nothing of theirs refers to ioc.
+  std::vector<std::unique_ptr<net::io_context>> more;
+  std::vector<net::executor_work_guard<net::io_context::executor_type>> more_work;
   net::io_context ioc;
   net::executor_work_guard<net::io_context::executor_type> work;  // run() lasts until stop() completes
-  std::vector<std::unique_ptr<net::io_context>> more;             // the other threads' io_contexts
-  std::vector<net::executor_work_guard<net::io_context::executor_type>> more_work;
-  net::strand<net::io_context::executor_type> stop_strand;  // the stop sequence and the signal set
+  net::strand<net::io_context::executor_type> stop_strand;        // the stop sequence and the signal set
   net::steady_timer stop_timer;
   std::optional<net::signal_set> signals;
   std::shared_ptr<Listener> listener;
