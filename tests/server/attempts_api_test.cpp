@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "server_process.hpp"
+#include "shared_server_calls.hpp"
 #include "support/test_bytes.hpp"
 
 namespace fayin::testing {
@@ -18,13 +19,6 @@ namespace {
 using nlohmann::json;
 
 ServerProcess& server() { return shared_server(); }
-
-HttpResult call(const std::string& method, const std::string& target, const std::string& body = "", const std::string& cookie = "",
-                const std::string& content_type = "application/json") {
-  return http_request(server().port(), method, target, body, content_type, cookie.empty() ? Headers{} : session_headers(cookie));
-}
-
-json body_of(const HttpResult& r) { return json::parse(r.body, nullptr, false); }
 
 std::int64_t id_in(const HttpResult& r, const char* key) {
   const json j = body_of(r);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "server_process.hpp"
+#include "shared_server_calls.hpp"
 #include "store/database.hpp"
 #include "support/run_command.hpp"
 #include "support/test_bytes.hpp"
@@ -29,13 +30,6 @@ namespace {
 using nlohmann::json;
 
 ServerProcess& server() { return shared_server(); }
-
-HttpResult call(const std::string& method, const std::string& target, const std::string& body = "", const std::string& cookie = "",
-                const std::string& content_type = "application/json") {
-  return http_request(server().port(), method, target, body, content_type, cookie.empty() ? Headers{} : session_headers(cookie));
-}
-
-json body_of(const HttpResult& r) { return json::parse(r.body, nullptr, false); }
 
 std::string today_utc(int offset_days = 0) {
   const std::time_t t = std::time(nullptr) + offset_days * 86400;
