@@ -184,11 +184,12 @@ def derive(shapes, mapping):
     for phoneme, (tongue_names, lip_names) in mapping.items():
         tongue = tongue_points(mean_params(shapes, tongue_names))
         d = [(10 * (q[0] - r[0]), 10 * (q[1] - r[1])) for q, r in zip(tongue, rest_tongue)]
-        lips = lip_points(mean_params(shapes, lip_names))
+        lip_params = mean_params(shapes, lip_names)
+        lips = lip_points(lip_params)
         ul = (10 * (lips[0][0] - rest_lips[0][0]), 10 * (lips[0][1] - rest_lips[0][1]))
         ll = (10 * (lips[1][0] - rest_lips[1][0]), 10 * (lips[1][1] - rest_lips[1][1]))
         corner_z = 10 * (lips[2] - rest_lips[2])
-        if mean_params(shapes, lip_names)["LD"] < 0:  # a closure: the lips aim past the contact, each half of it
+        if lip_params["LD"] < 0:  # a closure: the lips aim past the contact, each half of it
             gap = ul[1] - ll[1]
             push = 0.5 * (LIP_CLOSURE_OVERLAP_MM + gap)
             ul, ll = (ul[0], ul[1] - push), (ll[0], ll[1] + push)
