@@ -14,7 +14,10 @@ constexpr double kFrontRowSpread = 0.75;  // the front row's six across this sha
 constexpr double kProfileStep_mm = 0.25;
 
 constexpr double kTeethInset_mm = 1.0;  // and this far inside the upper teeth's lingual side
-constexpr double kNearRow_mm = 2.0;     // widths at a row: over the vertices within this of its x
+// The front row this far behind the central incisors' lingual face where that is nearer than the palate's front:
+// on the lingual gum line, as far forward as the palate goes (an EPG plate's front row lies behind the incisors).
+constexpr double kBehindIncisors_mm = 0.7;
+constexpr double kNearRow_mm = 2.0;  // widths at a row: over the vertices within this of its x
 // Teeth below this height (above the incisal edge) are the crowns' lower parts; the lingual side is taken over
 // the upper part, where the crowns meet the gum and the palate.
 constexpr double kLingualFromZ_mm = 5.0;
@@ -47,6 +50,18 @@ std::optional<Eigen::Vector3d> on_roof(const RoofField& roof, double x, double y
   return std::nullopt;
 }
 
+// The lingual face of the central incisors' upper parts (the smallest x of the upper teeth within
+// kArchSideFrom_mm of the midline, above kLingualFromZ_mm): the palate's front for the electrodes, which a gum
+// over the incisors (part of the palate's mesh on the default head) reaches past. +infinity without teeth.
+double incisors_lingual_x(const mesh::PartMesh* teeth) {
+  double x = std::numeric_limits<double>::infinity();
+  if (teeth == nullptr) return x;
+  const auto& t = teeth->vertices_mm;
+  for (Eigen::Index k = 0; k < t.rows(); ++k)
+    if (std::abs(t(k, 1)) < kArchSideFrom_mm && t(k, 2) > kLingualFromZ_mm) x = std::min(x, t(k, 0));
+  return x;
+}
+
 }  // namespace
 
 int epg_row_size(int row) { return row == 0 ? 6 : 8; }
@@ -56,8 +71,9 @@ EpgLayout epg_layout(const mesh::Head& head, const RoofField& roof) {
   const mesh::PartMesh* palate = head.find(mesh::Part::hard_palate);
   if (palate == nullptr || palate->vertices_mm.rows() == 0 || roof.empty()) return layout;
   const auto& v = palate->vertices_mm;
-  const double front = v.col(0).maxCoeff() - kRowInset_mm, back = v.col(0).minCoeff() + kRowInset_mm;
   const mesh::PartMesh* teeth = head.find(mesh::Part::upper_teeth);
+  const double front = std::min(v.col(0).maxCoeff() - kRowInset_mm, incisors_lingual_x(teeth) - kBehindIncisors_mm);
+  const double back = v.col(0).minCoeff() + kRowInset_mm;
 
   // The roof's midline from front to back, and its arc length.
   std::vector<Eigen::Vector2d> profile;  // (x, z)

@@ -4,7 +4,8 @@
 // electropalatography in the assessment and remediation of speech disorders", Br. J. Disord. Commun. 26) in
 // 8 rows, 6 in the front row and 8 in each of the others, from just behind the upper incisors to the junction
 // of the hard and soft palate. fayin places them on a head's roof (the hard palate and upper teeth seen from
-// below, roof.hpp): rows evenly spaced along the roof's midline from the palate's front to its back end,
+// below, roof.hpp): rows evenly spaced along the roof's midline from the palate's front (or the central incisors' lingual face,
+// where the palate's mesh reaches past it, as the default head's gum does) to its back end,
 // columns evenly across the palate's width at the row (the outer ones 1.5 mm inside its edge, or 1 mm inside the
 // upper teeth's lingual side where that is nearer, so that none lies on a tooth's crown; the front row's
 // six across the middle three quarters). An electrode is on in a frame when a tongue vertex within

@@ -309,52 +309,130 @@ PartMesh jaw() {
   return m;
 }
 
+Vector3d centroid(const Ring& r) {
+  Vector3d c = Vector3d::Zero();
+  for (const Vector3d& p : r) c += p;
+  return c / static_cast<double>(r.size());
+}
+
 // --- palate and velum ---------------------------------------------------------------------------------
 
-constexpr double kPalateFrontX = -6.5, kPalateBackX = -47.0;
+constexpr double kPalateFrontX = -7.5, kPalateBackX = -47.0;
 
 double palate_half_width(double x) {
   const double y_arch = kUpperArch.half_width * std::sqrt(std::max(0.0, (kUpperArch.x0 - x) / kUpperArch.depth));
   return 0.62 * y_arch + 1.0;
 }
 // The midline of the palate's oral surface, z above the incisal edge, from VocalTractLab's MRI-fitted speaker
-// JD3 (Birkholz 2013; ../shared/reference/vocaltractlab/JD3.speaker, read, not copied): its palate ribs sit at
-// x = 0.2 ... 4.7 cm with the incisors at 4.7, and rise palate_height = 1.3 ... 0 cm above the tooth line,
-// which lies 0.8 cm above the incisal edge; so at x = -45, -38, -29, -19, -12, -5.5 mm the midline is
-// 21, 19.5, 22.3, 24, 22, 15 mm up. fayin's incisors are 7 mm thick at the gum (JD3's 8.5 cm-wide ribs put
-// the tooth line at the labial face), so the front two ribs are moved 2 mm back to start at their lingual
-// gum line, and the dip at -38 (JD3's p1, 1.5 mm, a lateral rib) is smoothed out. The steep rise between
-// -7 and -14 is the alveolar ridge; the vault is highest 19 mm behind the incisors.
+// JD3 (Birkholz 2013; ../shared/reference/vocaltractlab/JD3.speaker, read, not copied). Its upper jaw is nine
+// ribs at x = 0.2 ... 4.7 cm, each rising palate_height = 1.3 ... 0 cm above the tooth line; the front rib (4.7)
+// is the incisors' lingual gum line, 0.8 cm above the incisal edge, which lies 0.75 cm in front of it (the
+// rib plus the incisor's top width 0.85 less its edge width 0.2, halved between the rib's two readings; the
+// same mapping as data/default_speaker/derive_targets.py). So at x = -7.5, -9, -13, -19.5, -26.5, -36.5,
+// -45.5 mm the midline is 8, 9.5, 15, 22, 24, 22.3, 19.5 mm up. The dip at -45.5 (JD3's p1, a lateral rib,
+// 1.5 mm) is smoothed out, and the back end keeps the velum's attachment (20.5 at -47). The rise from -7.5 to
+// -19.5 is the alveolar ridge; the vault is highest 26.5 mm behind the incisors.
 double palate_mid_z(double x) {
-  return interpolate({-47, -45, -38, -29, -19, -14, -10.5, -7.5, -6.5}, {20.5, 21.0, 21.5, 23.0, 24.0, 22.5, 18.5, 14.0, 12.8}, x);
+  return interpolate({-47, -45.5, -36.5, -26.5, -19.5, -13, -9, -7.5}, {20.5, 21.0, 22.3, 24.0, 22.0, 15.0, 9.5, 8.0}, x);
 }
-constexpr double kPalateEdgeZ = 9.5;
+// The nasal floor above the palate's midline: nearly level (the maxilla's, from the anterior nasal spine back),
+// so the palate is thin under the vault (4 mm) and thick behind the incisors, where the alveolar process holds
+// their roots (11 mm). The front is 19 mm up: above the incisors' crowns and the gum over them.
+double nasal_floor_z(double x) { return interpolate({-47, -36.5, -26.5, -19.5, -13, -7.5}, {24.5, 26.3, 28.0, 26.0, 21.0, 19.0}, x); }
+// The palate's edges, on the upper teeth's lingual gum line: 7.5 mm above the incisal edge behind the
+// incisors (JD3's front rib is 8 at the midline), 9.5 at the molars, whose crowns stand on the rising
+// occlusal plane.
+double palate_edge_z(double x) { return interpolate({-47, -20, -7.5}, {9.5, 9.0, 7.5}, x); }
 
 PartMesh hard_palate() {
   constexpr int kStations = 44, kAcross = 24;
   std::vector<Ring> rings;
   for (int k = 0; k < kStations; ++k) {
     const double x = kPalateFrontX + (kPalateBackX - kPalateFrontX) * k / (kStations - 1);
-    const double half = palate_half_width(x), mid = palate_mid_z(x);
+    const double half = palate_half_width(x), mid = palate_mid_z(x), edge = palate_edge_z(x);
+    const double thick = std::max(4.0, nasal_floor_z(x) - mid);
     Ring r;
     for (int j = 0; j <= kAcross; ++j) {  // oral surface, right to left
       const double y = -half * std::cos(kPi * j / kAcross);
       const double q = std::max(0.0, 1.0 - (y / half) * (y / half));
-      r.emplace_back(x, y, kPalateEdgeZ + (mid - kPalateEdgeZ) * std::pow(q, 0.7));
+      r.emplace_back(x, y, edge + (mid - edge) * std::pow(q, 0.7));
     }
     for (int j = kAcross; j >= 0; --j) {  // nasal surface, left to right
       const double y = -half * std::cos(kPi * j / kAcross);
       const double q = std::max(0.0, 1.0 - (y / half) * (y / half));
-      r.emplace_back(x, y, kPalateEdgeZ + (mid - kPalateEdgeZ) * std::pow(q, 0.7) + 1.0 + 3.0 * std::sqrt(q));
+      r.emplace_back(x, y, edge + (mid - edge) * std::pow(q, 0.7) + 1.0 + (thick - 1.0) * std::sqrt(q));
     }
     rings.push_back(std::move(r));
   }
-  auto centroid = [](const Ring& r) {
-    Vector3d c = Vector3d::Zero();
-    for (const Vector3d& p : r) c += p;
-    return Vector3d(c / static_cast<double>(r.size()));
-  };
-  return tube(Part::hard_palate, rings, centroid(rings.front()) + Vector3d(1.5, 0, 0), centroid(rings.back()) - Vector3d(1.5, 0, 0));
+  // The front end is flat (it faces the gum, upper_gum()); the back end is rounded.
+  return tube(Part::hard_palate, rings, centroid(rings.front()), centroid(rings.back()) - Vector3d(1.5, 0, 0));
+}
+
+// The upper gum: a band along the upper arch over the teeth's necks and roots, from the gum line up to the
+// maxilla. Its section (across the arch) runs from the labial gum line on the tooth, 1.2 mm proud of the tooth
+// labially, over the top, down the lingual side 0.4 mm proud, to the lingual gum line 2 mm lower (JD3's palate
+// meets its incisors 8 mm above their edge; a central incisor's labial crown is 10 mm), and back through the
+// tooth, which the gum covers above its gum line. At the midline its lingual face stops 0.1 mm ahead of the
+// palate's flat front, so that the two are separate shells in the midsagittal section. Part of the hard palate,
+// whose tissue it is (mucosa over bone). Labial gum line: the crown's height above its edge (Wheeler's tables,
+// rounded: 10 mm at the central incisors, 7 at the molars); the band's top is 8 mm above it (18 mm over the
+// incisors, below the nasal floor's 19).
+PartMesh upper_gum() {
+  constexpr int kStations = 72, kAround = 24;
+  constexpr double kLabialProud = 1.2, kLingualProud = 0.4, kLingualLower = 2.0, kTopAbove = 8.0;
+  constexpr std::array<double, 7> kCrown = {10.0, 9.0, 10.0, 8.0, 7.5, 7.0, 7.0};
+  const Arch& a = kUpperArch;
+  double total = 0.0;
+  for (const ToothSize& t : kUpperTeeth) total += t.width;
+  const double length = arch_length(a, a.half_width);
+  // The teeth's thickness and crown height by arc length from the midline (mm), at each tooth's centre.
+  std::vector<double> at{0.0}, thick{kUpperTeeth[0].thick}, crown{kCrown[0]};
+  double s = 0.0;
+  for (std::size_t i = 0; i < kUpperTeeth.size(); ++i) {
+    const double w = kUpperTeeth[i].width * length / total;
+    at.push_back(s + 0.5 * w);
+    thick.push_back(kUpperTeeth[i].thick);
+    crown.push_back(kCrown[i]);
+    s += w;
+  }
+  std::vector<Ring> rings;
+  for (int k = 0; k < kStations; ++k) {
+    const double arc = length * (2.0 * k / (kStations - 1) - 1.0);  // right end to left end
+    const double side = arc < 0.0 ? -1.0 : 1.0, sa = std::abs(arc);
+    const double y = arch_y_at_length(a, sa);
+    const double dxdy = -2.0 * a.depth * y / (a.half_width * a.half_width);
+    Vector3d out(1.0, -dxdy * side, 0.0);
+    out.normalize();
+    const double edge_z = a.edge_front_z + (a.edge_back_z - a.edge_front_z) * std::pow(sa / length, 1.5);
+    const double t = interpolate(at, thick, sa), labial_line = edge_z + interpolate(at, crown, sa);
+    const double lingual_line = labial_line - kLingualLower, top = labial_line + kTopAbove;
+    // The section in (along out from the labial face, z), counter-clockwise seen along the arch.
+    const std::array<Eigen::Vector2d, 6> corners = {{{0.0, labial_line},
+                                                     {kLabialProud, labial_line + 2.0},
+                                                     {kLabialProud, top},
+                                                     {-t - kLingualProud, top},
+                                                     {-t - kLingualProud, lingual_line + 1.5},
+                                                     {-t, lingual_line}}};
+    double perimeter = 0.0;
+    for (std::size_t i = 0; i < corners.size(); ++i) perimeter += (corners[(i + 1) % corners.size()] - corners[i]).norm();
+    const Vector3d labial(arch_x(a, y), side * y, 0.0);
+    Ring r;
+    std::size_t edge = 0;
+    double walked = 0.0;
+    for (int i = 0; i < kAround; ++i) {
+      const double at_length = perimeter * i / kAround;
+      while ((corners[(edge + 1) % corners.size()] - corners[edge]).norm() + walked < at_length) {
+        walked += (corners[(edge + 1) % corners.size()] - corners[edge]).norm();
+        ++edge;
+      }
+      const Eigen::Vector2d& p = corners[edge];
+      const Eigen::Vector2d d = corners[(edge + 1) % corners.size()] - p;
+      const Eigen::Vector2d q = p + d * ((at_length - walked) / d.norm());
+      r.push_back(labial + q.x() * out + q.y() * Vector3d::UnitZ());
+    }
+    rings.push_back(std::move(r));
+  }
+  return tube(Part::hard_palate, rings, centroid(rings.front()), centroid(rings.back()));
 }
 
 PartMesh velum() {
@@ -551,6 +629,7 @@ Head default_head(const synth::Pose& rest_mm) {
   h.parts.push_back(
       tongue(rest_mm, LingualWall{&h.parts[static_cast<std::size_t>(Part::lower_teeth)], &h.parts[static_cast<std::size_t>(Part::jaw)]}));
   h.parts.push_back(hard_palate());
+  append(h.parts.back(), upper_gum());
   h.parts.push_back(velum());
   h.landmarks = place_landmarks(h, rest_mm, kLandmarkPinRadiusMm);
   h.jaw_hinge_mm = Vector3d(kCondyleX, 0.0, kCondyleZ);

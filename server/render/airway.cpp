@@ -12,31 +12,30 @@ struct AirwayPoint {
 };
 
 // Measured against the default head's rest pose: the lips' sections (upper x 2.4–12, z −1.6–10.6; lower x 1–11,
-// z −13.6 to −2.4), the hard palate's oral surface at the midline (JD3's, mesh/default_head.cpp: z 12.8 at x = −6.5,
-// 18.5 at −10.5, 24 at −19, 20.5 at −47; 4 mm thick), the velum hanging from x = −47 to its tip at (−65.5, −8.5), the tongue's rest outline
-// (x −58 to −8, z −32 to +2), the jaw's symphysis (x −12 to 1, z −39 to −9). A point inside a part is covered by its cap.
+// z −13.6 to −2.4), the hard palate's oral surface at the midline (JD3's, mesh/default_head.cpp: z 8 at x = −7.5,
+// 15 at −13, 24 at −26.5, 20.5 at −47; 11 mm thick behind the incisors, 4 mm under the vault), the velum hanging from x = −47 to its tip at
+// (−65.5, −8.5), the tongue's rest outline (x −58 to −8, z −32 to +2), the jaw's symphysis (x −12 to 1, z −39 to −9). A point inside a part
+// is covered by its cap.
 constexpr AirwayPoint kAirway[] = {
     // Between the lips (the lip gap) and inside the upper lip, the upper vestibule in front of the incisor.
     {8.0f, -1.2f, false},
     {6.0f, 6.0f, false},
     {1.5f, 12.5f, false},
     // The oral roof, 1.3 mm inside the hard palate, to its back end.
-    {-6.5f, 14.1f, false},
-    {-7.5f, 15.3f, false},
-    {-10.5f, 19.8f, false},
-    {-14.0f, 23.8f, false},
-    {-19.0f, 25.3f, false},
-    {-29.0f, 24.3f, false},
-    {-38.0f, 22.8f, false},
+    {-7.5f, 9.3f, false},
+    {-9.0f, 10.8f, false},
+    {-13.0f, 16.3f, false},
+    {-19.5f, 23.3f, false},
+    {-26.5f, 25.3f, false},
+    {-36.5f, 23.6f, false},
     {-45.5f, 22.2f, false},
     // Around the palate's back end (where the velum hangs) to the nasal floor, 1.3 mm inside it, forward.
-    {-45.5f, 23.4f, false},
-    {-38.0f, 24.2f, false},
-    {-29.0f, 25.7f, false},
-    {-19.0f, 26.7f, false},
-    {-14.0f, 25.2f, false},
-    {-10.5f, 21.2f, false},
-    {-7.5f, 16.7f, false},
+    {-45.5f, 23.6f, false},
+    {-36.5f, 25.0f, false},
+    {-26.5f, 26.7f, false},
+    {-19.5f, 24.7f, false},
+    {-13.0f, 19.7f, false},
+    {-7.5f, 17.7f, false},
     // The nasal floor ahead of the palate, above the incisors' roots, and the nasal cavity inside the nose.
     {-2.0f, 19.0f, false},
     {6.0f, 21.0f, false},

@@ -142,6 +142,38 @@ TEST(DefaultHead, TongueLiesBelowThePalate) {
   }
 }
 
+// The palate's oral surface at the midline is VocalTractLab JD3's (docs/head.md, "The palate and the gum"): its
+// ribs' heights above the incisal edge at their distance behind it, the front rib on the incisors' lingual gum line.
+TEST(DefaultHead, PalateMidlineIsJD3s) {
+  const PartMesh& p = *head().find(Part::hard_palate);
+  const std::map<double, double> jd3 = {{-9.0, 9.5}, {-13.0, 15.0}, {-19.5, 22.0}, {-26.5, 24.0}, {-36.5, 22.3}};
+  for (const auto& [x, z] : jd3) {
+    double lowest = 1e9;
+    for (Eigen::Index i = 0; i < p.vertices_mm.rows(); ++i)
+      if (std::abs(p.vertices_mm(i, 1)) < 0.6 && std::abs(p.vertices_mm(i, 0) - x) < 0.5 && p.normals(i, 2) < -0.3)
+        lowest = std::min(lowest, p.vertices_mm(i, 2));
+    EXPECT_NEAR(lowest, z, 0.8) << "the palate's midline " << -x << " mm behind the incisal edge";
+  }
+}
+
+// The upper gum covers the upper incisor's neck in front and behind, leaves its crown below the gum line bare, and
+// in the midsagittal plane (where the mid view caps the cut by parity) no point lies inside both the gum and the
+// palate's plate.
+TEST(DefaultHead, UpperGumCoversTheIncisorsNeckAndNeverOverlapsThePalateAtTheMidline) {
+  const PartMesh& p = *head().find(Part::hard_palate);
+  auto inside = [&](double x, double z) { return winding_number(p.vertices_mm, p.triangles, Eigen::Vector3d(x, 0.0, z)); };
+  EXPECT_NEAR(inside(0.6, 13.0), 1.0, 0.05) << "the labial gum, in front of the incisor";
+  EXPECT_NEAR(inside(-7.2, 12.0), 1.0, 0.05) << "the lingual gum, behind it";
+  EXPECT_NEAR(inside(-3.5, 15.0), 1.0, 0.05) << "over the incisor's root";
+  EXPECT_NEAR(inside(-3.5, 5.0), 0.0, 0.05) << "the crown below the gum line is bare";
+  EXPECT_NEAR(inside(-12.0, 16.0), 1.0, 0.05) << "the palate's plate behind the ridge";
+  double most = 0.0, most_x = 0.0, most_z = 0.0;
+  for (double x = -48.05; x <= 2.0; x += 0.5)
+    for (double z = 5.05; z <= 30.0; z += 0.5)
+      if (const double w = inside(x, z); w > most) most = w, most_x = x, most_z = z;
+  EXPECT_LT(most, 1.5) << "a midline point inside two of the palate's shells: (" << most_x << ", 0, " << most_z << ")";
+}
+
 TEST(DefaultHead, LipsNearlyTouchButDoNotIntersect) {
   const PartMesh& upper = *head().find(Part::upper_lip);
   const PartMesh& lower = *head().find(Part::lower_lip);
