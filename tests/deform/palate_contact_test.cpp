@@ -104,18 +104,24 @@ TEST(PalateContact, SixtyTwoElectrodesInEightRowsFromTheIncisorsBackOnTheRoof) {
     EXPECT_LT(x, previous_x) << "row " << row << " lies behind the one before";
     previous_x = x;
   }
-  // Behind the front two rows (on the ridge just behind the incisors, whose lingual faces are the roof there),
-  // every electrode lies on the palate, inside the upper teeth: none on a tooth's crown.
+  // Every electrode lies on the palate, inside the upper teeth: none on a tooth's crown.
   const mesh::PartMesh* teeth = h.head.find(mesh::Part::upper_teeth);
   ASSERT_NE(teeth, nullptr);
   const SurfaceField teeth_surface({teeth});
   for (const Electrode& e : layout.electrodes)
-    if (e.row > 1) {
-      EXPECT_TRUE(teeth_surface.span_at(e.position_mm.x(), e.position_mm.y()).empty())
-          << "row " << e.row << " column " << e.column << " lies on a tooth at " << e.position_mm.transpose();
-    }
-  // The front row just behind the incisors (their lingual face is 7 mm back), the back row at the palate's end.
-  EXPECT_GT(layout.electrodes.front().position_mm.x(), -10.0);
+    EXPECT_TRUE(teeth_surface.span_at(e.position_mm.x(), e.position_mm.y()).empty())
+        << "row " << e.row << " column " << e.column << " lies on a tooth at " << e.position_mm.transpose();
+  // The front row 0.7 mm behind the central incisors' lingual face (7 mm back; the gum in front of the palate does
+  // not pull it forward), on their lingual gum line; the back row at the palate's end.
+  double incisors_lingual = 0.0;
+  for (Eigen::Index k = 0; k < teeth->vertices_mm.rows(); ++k)
+    if (std::abs(teeth->vertices_mm(k, 1)) < 3.0 && teeth->vertices_mm(k, 2) > 5.0)
+      incisors_lingual = std::min(incisors_lingual, teeth->vertices_mm(k, 0));
+  EXPECT_NEAR(layout.electrodes.front().position_mm.x(), incisors_lingual - 0.7, 1e-9);
+  for (int column = 0; column < epg_row_size(0); ++column)
+    EXPECT_NEAR(layout.electrodes[static_cast<std::size_t>(column)].position_mm.z(), 8.75, 1.25)
+        << "column " << column << " of the front row: on the lingual gum line (JD3's 8 mm at the midline, the gum's margin "
+        << "beside it)";
   EXPECT_LT(layout.electrodes.back().position_mm.x(), -40.0);
 }
 
