@@ -26,6 +26,7 @@
 #include "cli/command.hpp"
 #include "cli/subcommand.hpp"
 #include "http/forwarded.hpp"
+#include "http/log.hpp"
 #include "http/metrics.hpp"
 #include "http/router.hpp"
 #include "http/server.hpp"
@@ -155,6 +156,10 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
         kExitBadInput,
         "--max-connections must be at least 1; --max-header-bytes, --max-body-bytes and --ws-max-message-bytes at least 1024"});
 
+  // Every event of the server (the stream's, the rooms', retention's) goes where the request lines go: stderr, as
+  // key=value lines. spdlog's own default writes to stdout, which a supervisor or a test may stop reading once it
+  // has the "listening" line; a full pipe then blocks the writing thread, and through the logger every other one.
+  spdlog::set_default_logger(http::http_log());
   auto maker = stream::ClipMaker::open(a.db, bind_progress(err));
   if (!maker) return std::unexpected(CommandError{kExitFailure, maker.error()});
   // The default speaker's head is bound before the first viewer arrives, so no request waits for it.

@@ -818,8 +818,9 @@ TEST_F(RecordsApiTest, RetentionPurgesOldAudioAtStartAndKeepsTheRecords) {
   // A second `fayin serve` on the store of the first.
   ServerProcess purger({"--audio-retention-days", "1"}, server().db());
   ASSERT_TRUE(purger.started()) << purger.output();
-  EXPECT_NE(purger.output().find("event=retention_purge what=audio deleted=1 retention_days=1"), std::string::npos) << purger.output();
-  EXPECT_NE(purger.output().find("event=retention_purge what=sessions_codes_failures deleted="), std::string::npos) << purger.output();
+  // Logged as the request lines are (stderr, key=value), not on stdout (http/log.hpp).
+  EXPECT_NE(purger.log().find("level=info event=retention_purge what=audio deleted=1 retention_days=1"), std::string::npos) << purger.log();
+  EXPECT_NE(purger.log().find("level=info event=retention_purge what=sessions_codes_failures deleted="), std::string::npos) << purger.log();
   EXPECT_EQ(purger.stop(), 0) << "SIGTERM stops the server and its retention thread promptly";
 
   const std::string audio = w.base() + "/records/" + std::to_string(w.record) + "/audio";

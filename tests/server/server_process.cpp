@@ -17,6 +17,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <chrono>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <regex>
@@ -120,6 +121,11 @@ ServerProcess::ServerProcess(std::vector<std::string> extra_args, std::filesyste
     if (at != std::string::npos && output_.find('\n', at) != std::string::npos)
       port_ = static_cast<unsigned short>(std::stoi(output_.substr(at + 30)));
   }
+}
+
+std::string ServerProcess::log() const {
+  std::ifstream in(dir_ / "server.log", std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 int ServerProcess::stop() { return end_with(SIGTERM); }

@@ -31,7 +31,10 @@ class ServerProcess {
   // SIGKILL and wait, as a power cut or the OOM killer ends it (no shutdown, no checkpoint): the exit status
   // (128 + 9) and what it printed.
   int crash();
+  // What it printed on stdout (read until "listening", the rest at stop() or crash()).
   const std::string& output() const { return output_; }
+  // What it has written to stderr so far (<dir>/server.log): its structured log, one key=value line an event.
+  std::string log() const;
 
  private:
   int end_with(int signal);

@@ -370,6 +370,33 @@ TEST_F(ServerTest, AStalledViewerIsCutOffAndDoesNotSlowAnother) {
   EXPECT_GT(value("fayin_frames_dropped_total") + value("fayin_viewers_closed_lagging_total"), 0.0) << metrics;
 }
 
+// The lagging viewer's close is logged where every event of the server is, as the request lines are (stderr,
+// key=value), and never on stdout: stdout is a pipe this test (like a supervisor, or the soak) stops reading after
+// the "listening" line, and a server that wrote its events there froze once 64 kB of them filled it.
+TEST_F(ServerTest, AViewerClosedForLaggingIsLoggedOnStderrNotStdout) {
+  ServerProcess own({"--max-lag-ms", "300"});
+  ASSERT_TRUE(own.started()) << own.output();
+  const std::string session = sign_in_staff(own, "teacher", "ms.lag");
+  const HttpResult made =
+      http_request(own.port(), "POST", "/api/v1/clips", json{{"text", "zhi1 chi1 shi1 ri4 zi1 ci1 si1"}, {"fps", 120}}.dump(),
+                   "application/json", session_headers(session));
+  ASSERT_TRUE(made.status == 201 || made.status == 200) << made.body;
+  Viewer stalled(own.port(), session, 4096);
+  stalled.send({{"type", "play"}, {"clip", json::parse(made.body)["id"]}, {"speed", 4.0}, {"loop", true}});
+  // It never reads again; its writes stay pending past --max-lag-ms and the server closes it (within 20 s here).
+  const auto closed = [&] {
+    const std::string metrics = http_request(own.port(), "GET", "/metrics").body;
+    const auto at = metrics.find("\nfayin_viewers_closed_lagging_total ");
+    return at != std::string::npos && std::stod(metrics.substr(at + 36)) > 0;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!closed() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(closed()) << "the stalled viewer was not closed for lagging";
+  EXPECT_EQ(own.stop(), 0);
+  EXPECT_NE(own.log().find("level=info event=viewer_closed reason=lagging max_lag_ms=300"), std::string::npos) << own.log();
+  EXPECT_EQ(own.output().find("event="), std::string::npos) << "stdout holds only the listening line: " << own.output();
+}
+
 TEST_F(ServerTest, ControlMessagesPauseSeekAndRejectNonsense) {
   json clip = post_clip({{"text", "ma1 ma1"}, {"fps", 30}});
   Viewer v(server().port(), cookie());

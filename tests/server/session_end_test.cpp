@@ -177,7 +177,7 @@ TEST(TokenKey, TheServerKeysItsHashesWithAFileBesideTheStoreAndANewKeyEndsOldSes
   ServerProcess fresh({}, first.db());
   ASSERT_TRUE(fresh.started()) << fresh.output();
   EXPECT_EQ(signed_in(fresh), 401) << "a hash of another key must not be trusted";
-  EXPECT_NE(fresh.output().find("event=token_key_created"), std::string::npos) << fresh.output();
+  EXPECT_NE(fresh.log().find("level=warning event=token_key_created"), std::string::npos) << fresh.log();
   EXPECT_TRUE(std::filesystem::exists(key));
 }
 
