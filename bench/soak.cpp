@@ -18,9 +18,10 @@
 //   fayin_soak [--fayin PATH] [--seconds 300] [--viewers 50] [--logins 2] [--writers 2] [--records-kept 200]
 //              [--threads 2] [--server-threads 2] [--csv fayin_soak.csv] [--svg fayin_soak.svg] [--ignore-rss]
 //
-// --records-kept bounds each child's records, so the run is a steady state: a child's list is read whole (and each
-// record read audited), so with no bound every list read costs more memory than the last and RSS rises with the
-// list, not with time (docs/reliability.md, Soak). 0 keeps them all, as the soak did before.
+// --records-kept bounds each child's records, so the run is a steady state: a child's list was read whole (and each
+// record read audited), so with no bound every list read cost more memory than the last and RSS rose with the
+// list, not with time (docs/reliability.md, Soak). The list is paged now (its first 50 read), but the store still
+// grows with every record kept. 0 keeps them all, as the soak did before.
 #include <fmt/format.h>
 #include <boost/asio/executor_work_guard.hpp>
 

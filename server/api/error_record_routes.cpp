@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "api/json_fields.hpp"
@@ -26,16 +27,48 @@ std::expected<records::NewRecord, ApiResponse> new_record(const json& body) {
   return records::NewRecord{.target = *target, .produced = *produced, .date = date.value_or(""), .note = note.value_or("")};
 }
 
+ApiResponse bad_query(std::string_view detail) { return http::error_response(400, "bad_query", detail); }
+
+// The page a list asks for: ?limit=1-kMaxRecordPage (kDefaultRecordPage when absent) and ?before=<the `next` of the
+// page before>. Any other parameter is refused, so that a misspelt one does not silently answer the first page.
+struct PageQuery {
+  std::size_t limit = records::kDefaultRecordPage;
+  std::optional<records::RecordCursor> before;
+};
+
+std::expected<PageQuery, ApiResponse> page_query(const ApiRequest& req) {
+  PageQuery page;
+  for (const auto& [key, value] : req.query) {
+    if (key == "limit") {
+      if (!parse_integer(value, page.limit) || page.limit < 1 || page.limit > records::kMaxRecordPage)
+        return std::unexpected(bad_query(fmt::format("limit: '{}' is not an integer 1-{}", value.substr(0, 16), records::kMaxRecordPage)));
+    } else if (key == "before") {
+      auto cursor = records::parse_record_cursor(value);
+      if (!cursor) return std::unexpected(bad_query(cursor.error().message));
+      page.before = std::move(*cursor);
+    } else {
+      return std::unexpected(bad_query(fmt::format("{}: unknown query parameter (limit and before are known)", key.substr(0, 32))));
+    }
+  }
+  return page;
+}
+
 }  // namespace
 
+// GET .../records[?limit=N][&before=CURSOR]: a page, newest first, with whether older records follow and the cursor
+// that reads them; only the records answered are audited, one entry each.
 ApiResponse RecordsHandlers::list_records(const auth::Session& session, const ApiRequest& req) {
+  auto wanted = page_query(req);
+  if (!wanted) return wanted.error();
   return with_child(session, req, [&](const records::Child& child) {
-    auto list = store().list_records(child.id);
-    if (!list) return records_error(list.error());
-    auto [out, ids] = listed(*list, record_json);
-    // An empty list is a look at the child too.
+    auto page = store().record_page(child.id, wanted->limit, wanted->before);
+    if (!page) return records_error(page.error());
+    auto [out, ids] = listed(page->records, record_json);
+    // An empty page is a look at the child too.
     if (!audit_reads(session, req, "record", ids, child.id)) return audit_refused();
-    return private_json(200, {{"records", std::move(out)}});
+    json next = nullptr;
+    if (page->more) next = records::record_cursor(page->records.back());
+    return private_json(200, {{"records", std::move(out)}, {"more", page->more}, {"next", std::move(next)}});
   });
 }
 

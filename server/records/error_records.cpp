@@ -2,6 +2,7 @@
 // error_kinds) and the attempt's audio: stored after check_wav, read back, purged by retention.
 #include <sqlite3.h>
 
+#include <charconv>
 #include <memory>
 
 #include "audio/wav.hpp"
@@ -117,6 +118,43 @@ Result<ErrorRecord> Records::add_record(std::int64_t child_id, const NewRecord& 
 Result<std::vector<ErrorRecord>> Records::list_records(std::int64_t child_id) {
   if (auto found = child(child_id); !found) return std::unexpected(found.error());
   return detail::query_records(db_, "WHERE r.child_id = ?1 ORDER BY r.date, r.id", child_id);
+}
+
+std::string record_cursor(const ErrorRecord& r) { return r.date + "." + std::to_string(r.id); }
+
+Result<RecordCursor> parse_record_cursor(std::string_view text) {
+  const auto refused = [&] {
+    return std::unexpected(bad_input("before: '" + std::string(text.substr(0, 32)) +
+                                     "' is not a cursor of this list (the `next` of a page: a date, a dot and a record id)"));
+  };
+  const std::size_t dot = text.find('.');
+  if (dot == std::string_view::npos) return refused();
+  RecordCursor cursor{std::string(text.substr(0, dot)), 0};
+  const std::string_view id = text.substr(dot + 1);
+  const auto [end, ec] = std::from_chars(id.data(), id.data() + id.size(), cursor.id);
+  if (!detail::is_calendar_date(cursor.date) || ec != std::errc() || end != id.data() + id.size() || cursor.id < 1) return refused();
+  return cursor;
+}
+
+Result<RecordPage> Records::record_page(std::int64_t child_id, std::size_t limit, const std::optional<RecordCursor>& before) {
+  if (limit < 1 || limit > kMaxRecordPage)
+    return std::unexpected(bad_input("limit: " + std::to_string(limit) + " is not 1-" + std::to_string(kMaxRecordPage)));
+  if (auto found = child(child_id); !found) return std::unexpected(found.error());
+  // A row-value comparison, so that SQLite starts the scan of error_records_by_child at the cursor rather than
+  // skipping the newer records of every page before it; one more than asked says whether more follow.
+  const std::string where = before ? "WHERE r.child_id = ?1 AND (r.date, r.id) < (?2, ?3) " : "WHERE r.child_id = ?1 ";
+  auto stmt = detail::prepare(db_, std::string(kRecordSelect) + where + "ORDER BY r.date DESC, r.id DESC LIMIT ?4");
+  if (!stmt) return std::unexpected(stmt.error());
+  stmt->bind(1, child_id).bind(4, static_cast<std::int64_t>(limit) + 1);
+  if (before) stmt->bind(2, std::string_view(before->date)).bind(3, before->id);
+  auto rows = detail::rows<ErrorRecord>(*stmt, read_record);
+  if (!rows) return std::unexpected(rows.error());
+  RecordPage page{std::move(*rows), false};
+  if (page.records.size() > limit) {
+    page.records.resize(limit);
+    page.more = true;
+  }
+  return page;
 }
 
 Result<void> Records::delete_record(std::int64_t child_id, std::int64_t record_id) {

@@ -119,6 +119,28 @@ struct ErrorRecord {
   std::int64_t audio_s = 0;      // when the audio was stored (for retention), 0 without audio
 };
 
+// A page of a child's error records, newest first (by date, then id, both descending: the order a teacher reads
+// them in). A list of thousands is read a page at a time, so that one child's history does not hold the store's
+// lock (and every other route) for seconds, nor write an audit entry per record of it at once.
+inline constexpr std::size_t kDefaultRecordPage = 50;
+inline constexpr std::size_t kMaxRecordPage = 200;
+
+// Where a page starts: after the record of this date and id (the last of the page before), in the page order.
+struct RecordCursor {
+  std::string date;  // "YYYY-MM-DD"
+  std::int64_t id = 0;
+};
+
+struct RecordPage {
+  std::vector<ErrorRecord> records;  // at most the limit asked for
+  bool more = false;                 // whether older records follow the last of these
+};
+
+// The cursor that continues after record r, as text: "2024-03-04.17" (its date, a dot, its id).
+std::string record_cursor(const ErrorRecord& r);
+// The cursor record_cursor() wrote; bad_input naming `before` for anything else.
+Result<RecordCursor> parse_record_cursor(std::string_view text);
+
 struct NewRecord {
   std::string target;
   std::string produced;
@@ -235,6 +257,8 @@ class Records {
   // Error records of one child: not_found when record_id is not child_id's.
   Result<ErrorRecord> add_record(std::int64_t child_id, const NewRecord& record, std::int64_t actor_user_id, std::int64_t now_s);
   Result<std::vector<ErrorRecord>> list_records(std::int64_t child_id);  // by date, then id
+  // One page of them (RecordPage): limit 1-kMaxRecordPage records after `before`, or the newest without it.
+  Result<RecordPage> record_page(std::int64_t child_id, std::size_t limit, const std::optional<RecordCursor>& before);
   Result<void> delete_record(std::int64_t child_id, std::int64_t record_id);
   // check_wav() first; replaces any earlier audio of the record.
   Result<ErrorRecord> set_audio(std::int64_t child_id, std::int64_t record_id, std::string_view wav, std::int64_t now_s);

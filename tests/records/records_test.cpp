@@ -5,6 +5,8 @@
 
 #include <fstream>
 #include <iterator>
+#include <optional>
+#include <vector>
 
 #include "auth/accounts.hpp"
 #include "records/records.hpp"
@@ -376,6 +378,53 @@ TEST_F(RecordsTest, RecordsListByDateThenIdAndDeleteOnlyTheChildsOwn) {
   EXPECT_EQ(records().list_records(other.id)->size(), 1u);
   EXPECT_EQ(count("SELECT count(*) FROM record_audio"), 0) << "the audio went with its record";
   expect_kind(records().delete_record(c.id, late.id), RecordsError::Kind::not_found);
+}
+
+// Pages of a child's records, followed by their cursors, are the whole list newest first, each record once, and
+// only the last says no more follow; a cursor after a deleted record still continues where it was.
+TEST_F(RecordsTest, RecordPagesFollowedByTheirCursorsAreTheWholeListNewestFirst) {
+  const Child c = add_child();
+  const Child other = add_child();
+  for (int i = 0; i < 23; ++i) add_record(c.id, "zhi1", "zi1", "2024-01-0" + std::to_string(1 + i % 7));  // several a day
+  add_record(other.id);
+  auto all = records().list_records(c.id);
+  ASSERT_TRUE(all.has_value());
+  std::vector<std::int64_t> expected;
+  for (auto it = all->rbegin(); it != all->rend(); ++it) expected.push_back(it->id);
+
+  for (const std::size_t limit : {std::size_t{1}, std::size_t{5}, std::size_t{23}, kMaxRecordPage}) {
+    std::vector<std::int64_t> paged;
+    std::optional<RecordCursor> before;
+    for (int pages = 0; pages < 30; ++pages) {
+      auto page = records().record_page(c.id, limit, before);
+      ASSERT_TRUE(page.has_value()) << page.error().message;
+      EXPECT_LE(page->records.size(), limit);
+      for (const ErrorRecord& r : page->records) paged.push_back(r.id);
+      if (!page->more) break;
+      ASSERT_FALSE(page->records.empty());
+      auto cursor = parse_record_cursor(record_cursor(page->records.back()));
+      ASSERT_TRUE(cursor.has_value()) << cursor.error().message;
+      before = *cursor;
+    }
+    EXPECT_EQ(paged, expected) << "limit " << limit;
+  }
+  auto first = records().record_page(c.id, 5, std::nullopt);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_TRUE(first->more);
+  ASSERT_TRUE(records().delete_record(c.id, first->records.back().id).has_value());
+  auto next = records().record_page(c.id, 5, RecordCursor{first->records.back().date, first->records.back().id});
+  ASSERT_TRUE(next.has_value());
+  EXPECT_EQ(next->records.front().id, expected[5]) << "the cursor needs no record to exist";
+  EXPECT_TRUE(records().record_page(add_child().id, kDefaultRecordPage, std::nullopt)->records.empty());
+  EXPECT_FALSE(records().record_page(add_child().id, kDefaultRecordPage, std::nullopt)->more);
+
+  expect_bad(records().record_page(c.id, 0, std::nullopt), "limit");
+  expect_bad(records().record_page(c.id, kMaxRecordPage + 1, std::nullopt), "limit");
+  expect_kind(records().record_page(999, 5, std::nullopt), RecordsError::Kind::not_found);
+  EXPECT_EQ(record_cursor(first->records.front()), first->records.front().date + "." + std::to_string(first->records.front().id));
+  for (const char* bad : {"", "x", "2024-01-01", "2024-01-01.", "2024-02-30.3", "2024-01-01.0", "2024-01-01.-4", "2024-01-01.+4",
+                          "2024-01-01.4x", "2024-01-01.99999999999999999999", " 2024-01-01.4", "2024-1-01.4"})
+    expect_bad(parse_record_cursor(bad), "before");
 }
 
 TEST_F(RecordsTest, AudioIsCheckedStoredReplacedAndReadBack) {

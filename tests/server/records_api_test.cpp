@@ -637,6 +637,16 @@ int cell(const json& confusion, const std::string& row, const std::string& colum
   return confusion["counts"][r - labels.begin()][c - labels.begin()];
 }
 
+// The integer a query of the store answers (a count), -1 with a failure when it answers none.
+std::int64_t count_in(store::Database& db, const std::string& sql) {
+  auto stmt = db.prepare(sql);
+  EXPECT_TRUE(stmt) << sql;
+  if (!stmt) return -1;
+  auto row = stmt->step();
+  EXPECT_TRUE(row && *row) << sql;
+  return stmt->integer(0);
+}
+
 std::int64_t child_with_records(const std::string& teacher, const std::vector<std::array<std::string, 3>>& records) {
   const std::int64_t child = id_of(call("POST", "/api/v1/children", new_child_body().dump(), teacher), "child");
   for (const auto& [target, produced, date] : records) {
@@ -645,6 +655,78 @@ std::int64_t child_with_records(const std::string& teacher, const std::vector<st
     EXPECT_EQ(r.status, 201) << target << " " << produced << ": " << r.body;
   }
   return child;
+}
+
+// A child with more records than a page: the default page is the newest 50 with `more` and `next`; following
+// `next` reads every record once, newest first (by date, then id), and the last page says none follow. Only the
+// records answered are audited. Bad paging parameters answer 400 naming the parameter and change nothing.
+TEST_F(RecordsApiTest, RecordsArePagedNewestFirstAndEachPageAuditsItsOwn) {
+  const Clinic& c = clinic();
+  std::vector<std::array<std::string, 3>> made;
+  for (int i = 0; i < 121; ++i)
+    made.push_back({"zhi1", i % 3 ? "zi1" : "zhi1", "2024-03-" + std::string(i % 28 < 9 ? "0" : "") + std::to_string(1 + i % 28)});
+  const std::int64_t child = child_with_records(c.teacher, made);
+  const std::string base = "/api/v1/children/" + std::to_string(child) + "/records";
+  auto db = store::Database::open(server().db());
+  ASSERT_TRUE(db) << db.error().message;
+  const auto count = [&](const std::string& sql) { return count_in(*db, sql); };
+  const std::string audited_reads =
+      "SELECT count(*) FROM audit_log WHERE action = 'read' AND object_kind = 'record' AND object_id IN"
+      " (SELECT id FROM error_records WHERE child_id = " +
+      std::to_string(child) + ")";
+  ASSERT_EQ(count(audited_reads), 0);
+
+  const HttpResult first = call("GET", base, "", c.teacher);
+  ASSERT_EQ(first.status, 200) << first.body;
+  const json page = body_of(first);
+  ASSERT_EQ(page["records"].size(), 50u) << "the default page";
+  EXPECT_EQ(page["more"], true);
+  ASSERT_TRUE(page["next"].is_string()) << page.dump().substr(0, 200);
+  EXPECT_EQ(count(audited_reads), 50) << "one entry per record answered, not per record of the child";
+
+  std::vector<std::pair<std::string, std::int64_t>> seen;
+  std::string next = "";
+  std::vector<std::size_t> sizes;
+  for (int pages = 0; pages < 10; ++pages) {
+    const HttpResult r = call("GET", base + "?limit=40" + (next.empty() ? "" : "&before=" + next), "", c.teacher);
+    ASSERT_EQ(r.status, 200) << r.body;
+    const json p = body_of(r);
+    sizes.push_back(p["records"].size());
+    for (const json& rec : p["records"]) seen.emplace_back(rec["date"].get<std::string>(), rec["id"].get<std::int64_t>());
+    if (!p["more"].get<bool>()) {
+      EXPECT_TRUE(p["next"].is_null());
+      break;
+    }
+    next = p["next"].get<std::string>();
+  }
+  EXPECT_EQ(sizes, (std::vector<std::size_t>{40, 40, 40, 1}));
+  ASSERT_EQ(seen.size(), made.size());
+  EXPECT_TRUE(std::is_sorted(seen.rbegin(), seen.rend())) << "newest first, by date then id";
+  EXPECT_EQ(std::set(seen.begin(), seen.end()).size(), made.size()) << "each record once";
+  EXPECT_EQ(body_of(call("GET", base + "?limit=200", "", c.teacher))["records"].size(), made.size());
+  EXPECT_EQ(body_of(call("GET", base + "?limit=1", "", c.teacher))["records"][0]["id"], seen.front().second);
+
+  const std::int64_t entries = count("SELECT count(*) FROM audit_log");
+  for (const auto& [query, parameter] : std::vector<std::pair<std::string, std::string>>{{"?limit=0", "limit"},
+                                                                                         {"?limit=201", "limit"},
+                                                                                         {"?limit=ten", "limit"},
+                                                                                         {"?limit=", "limit"},
+                                                                                         {"?limit=-5", "limit"},
+                                                                                         {"?limit=5&before=yesterday", "before"},
+                                                                                         {"?before=2024-02-30.7", "before"},
+                                                                                         {"?before=2024-03-01.x", "before"},
+                                                                                         {"?before=", "before"},
+                                                                                         {"?page=2", "page"},
+                                                                                         {"?offset=50", "offset"}}) {
+    const HttpResult r = call("GET", base + query, "", c.teacher);
+    EXPECT_EQ(r.status, 400) << query << " -> " << r.body;
+    const json j = body_of(r);
+    EXPECT_EQ(j.value("error", ""), "bad_query") << query << " -> " << r.body;
+    EXPECT_TRUE(j.value("detail", "").starts_with(parameter + ":")) << query << " should name " << parameter << ": " << r.body;
+  }
+  EXPECT_EQ(count("SELECT count(*) FROM audit_log"), entries) << "a refused query reads nothing";
+  EXPECT_EQ(count("SELECT count(*) FROM error_records WHERE child_id = " + std::to_string(child)), 121);
+  EXPECT_EQ(call("GET", base + "?limit=5", "", c.other_teacher).status, 404) << "another teacher's child, paged or not";
 }
 
 TEST_F(RecordsApiTest, AnalysisCountsHandMadeRecords) {
@@ -658,10 +740,10 @@ TEST_F(RecordsApiTest, AnalysisCountsHandMadeRecords) {
                                                             {"ma1", "ma3", "2024-03-11"}});
   const std::string base = "/api/v1/children/" + std::to_string(child);
   const json records = body_of(call("GET", base + "/records", "", c.teacher))["records"];
-  ASSERT_EQ(records.size(), 6u);
-  EXPECT_EQ(records[0]["kinds"], json({"retroflex"}));
-  EXPECT_EQ(records[2]["kinds"], json::array()) << "a correct attempt has no kinds";
-  EXPECT_EQ(records[5]["kinds"], json({"tone"}));
+  ASSERT_EQ(records.size(), 6u);  // newest first
+  EXPECT_EQ(records[0]["kinds"], json({"tone"}));
+  EXPECT_EQ(records[1]["kinds"], json::array()) << "a correct attempt has no kinds";
+  EXPECT_EQ(records[5]["kinds"], json({"retroflex"}));
 
   const HttpResult r = call("GET", base + "/analysis", "", c.teacher);
   ASSERT_EQ(r.status, 200) << r.body;
@@ -845,14 +927,7 @@ TEST_F(RecordsApiTest, AChangeWhoseAuditEntryCannotBeWrittenIsNotStored) {
   const World w = make_world(c.teacher, "小审");
   auto db = store::Database::open(server().db());
   ASSERT_TRUE(db) << db.error().message;
-  const auto count = [&](const std::string& sql) {
-    auto stmt = db->prepare(sql);
-    EXPECT_TRUE(stmt) << sql;
-    if (!stmt) return std::int64_t{-1};
-    auto row = stmt->step();
-    EXPECT_TRUE(row && *row) << sql;
-    return stmt->integer(0);
-  };
+  const auto count = [&](const std::string& sql) { return count_in(*db, sql); };
   const std::string child = std::to_string(w.child);
   const std::int64_t records_before = count("SELECT count(*) FROM error_records WHERE child_id = " + child);
   const std::int64_t entries_before = count("SELECT count(*) FROM audit_log");

@@ -372,6 +372,41 @@ test('the QR code’s link signs a second tablet in with the same code, and leav
   await context.close();
 });
 
+test('a child with more records than a page: the newest 50 first, older ones on request, the last date on the list', async () => {
+  const { page, problems } = shared.teacher;
+  const dates = Array.from({ length: 61 }, (_, i) => `2024-0${1 + (i % 3)}-${String(1 + (i % 28)).padStart(2, '0')}`);
+  const childId = await page.evaluate(async (days) => {
+    const post = async (url, body) => (await fetch(url, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+                                                          body: JSON.stringify(body) })).json();
+    const { child } = await post('/api/v1/children', { pseudonym: '多记', birth_year: 2019, hearing: 'none',
+                                                       consent: { given_by: 'parent', date: '2024-01-01' } });
+    for (const date of days) await post(`/api/v1/children/${child.id}/records`, { target: 'zhi1', produced: 'zi1', date });
+    return child.id;
+  }, dates);
+  const newest = [...dates].sort().at(-1);
+  await page.goto(`${env.server.url}/teacher.html`);
+  await page.waitForSelector('#children-table[data-summaries="loaded"]', { timeout: kTimeout });
+  assert.match(await page.textContent(`#children-table tr[data-child-id="${childId}"]`), new RegExp(newest),
+               'the list shows the last record\'s date from a page of one');
+
+  await page.goto(`${env.server.url}/record.html?child=${childId}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await english(page);
+  const rows = page.locator('#records-table tbody tr[data-record-id]');
+  assert.equal(await rows.count(), 50, 'one page');
+  assert.equal(await rows.first().locator('td').first().textContent(), newest, 'newest first');
+  assert.ok(await page.locator('#records-more').isVisible());
+  assert.match(await page.textContent('#records-shown'), /50 records shown/);
+  await page.click('#records-more');
+  await page.waitForFunction(() => document.querySelectorAll('#records-table tbody tr[data-record-id]').length === 61, null, { timeout: kTimeout });
+  assert.ok(await page.locator('#records-more-row').isHidden(), 'no older records left');
+  const shown = await rows.evaluateAll((trs) => trs.map((tr) => tr.querySelector('td').textContent));
+  assert.deepEqual(shown, [...dates].sort().reverse(), 'every record once, newest first');
+  saveArtifact('records_paged.png', await page.locator('#records').screenshot());
+  assert.equal(await page.evaluate(async (id) => (await fetch(`/api/v1/children/${id}`, { method: 'DELETE' })).status, childId), 204);
+  assert.deepEqual(unexpected(problems, [[401, '/api/v1/session'], [409, /^\/api\/v1\/drills\/\d+$/]]), [], problems.join('\n'));
+});
+
 test('the teacher sees the assignment completed with its plays, cannot delete the assigned drill, exports and erases', async () => {
   const { page, problems, context } = shared.teacher;
   await page.goto(`${env.server.url}/record.html?child=${shared.childId}`);

@@ -24,6 +24,8 @@ registerStrings(strings);
 const kMaxAudioBytes = 1_000_000;
 const kWavTypes = new Set(['audio/wav', 'audio/x-wav', 'audio/wave', 'audio/vnd.wave']);
 const kDefaultDueDays = 7;
+// Records are read a page at a time, newest first (docs/records.md, "Paging"); older pages on request.
+const kRecordsPage = 50;
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -36,6 +38,7 @@ const ui = {
   note: $('record-note'), audio: $('record-audio'), audioCheck: $('record-audio-check'),
   recordMessage: $('record-message'), recordStatus: $('record-status'), recordSubmit: $('record-submit'),
   recordsMessage: $('records-message'), recordsBody: document.querySelector('#records-table tbody'),
+  recordsMoreRow: $('records-more-row'), recordsShown: $('records-shown'), recordsMore: $('records-more'),
   attemptsMessage: $('attempts-message'), attemptsStatus: $('attempts-status'), attemptsBody: document.querySelector('#attempts-table tbody'),
   analysisMessage: $('analysis-message'), trendsMessage: $('trends-message'),
   assignForm: $('assign-form'), assignDrill: $('assign-drill'), assignDue: $('assign-due'),
@@ -53,7 +56,7 @@ const query = new URLSearchParams(location.search);
 const childId = /^\d+$/.test(query.get('child') || '') ? Number(query.get('child')) : null;
 const base = `/api/v1/children/${childId}`;
 const state = {
-  session: null, child: null, records: [], attempts: [], assignments: [], drills: [], names: null,
+  session: null, child: null, records: [], recordsNext: null, attempts: [], assignments: [], drills: [], names: null,
   code: null, analysis: null, trends: null, rooms: [],
 };
 
@@ -136,9 +139,12 @@ async function loadNames() {
 
 // ---- error records ----
 
+// The newest page; state.recordsNext is the cursor of the older ones (null when there are none).
 async function loadRecords() {
   try {
-    state.records = (await apiRequest(`${base}/records`)).records;
+    const page = await apiRequest(`${base}/records?limit=${kRecordsPage}`);
+    state.records = page.records;
+    state.recordsNext = page.more ? page.next : null;
     clearMessage(ui.recordsMessage);
   } catch (e) {
     showMessage(ui.recordsMessage, () => errorText(e));
@@ -146,12 +152,33 @@ async function loadRecords() {
   renderRecords();
 }
 
+async function loadOlderRecords() {
+  if (!state.recordsNext) return;
+  ui.recordsMore.disabled = true;
+  try {
+    const page = await apiRequest(`${base}/records?limit=${kRecordsPage}&before=${encodeURIComponent(state.recordsNext)}`);
+    // A record made since with an old date may be on this page and already shown.
+    const shown = new Set(state.records.map((r) => r.id));
+    state.records.push(...page.records.filter((r) => !shown.has(r.id)));
+    state.recordsNext = page.more ? page.next : null;
+    clearMessage(ui.recordsMessage);
+  } catch (e) {
+    showMessage(ui.recordsMessage, () => errorText(e));
+  } finally {
+    ui.recordsMore.disabled = false;
+  }
+  renderRecords();
+  renderAttempts();  // an attempt may name a record only now shown
+}
+
 function renderRecords() {
+  ui.recordsMoreRow.hidden = !state.recordsNext;
+  ui.recordsShown.textContent = t('record.recordsShown', { n: state.records.length });
   if (!state.records.length) {
     showEmptyRow(ui.recordsBody, t('record.noRecords'));
     return;
   }
-  // Newest first: the one just recorded is at the top, next to the form.
+  // Newest first, as the server pages them: the one just recorded is at the top, next to the form.
   const records = [...state.records].sort((a, b) => (b.date.localeCompare(a.date)) || b.id - a.id);
   ui.recordsBody.replaceChildren(...records.map(recordRow));
 }
@@ -650,6 +677,7 @@ function wire() {
   ui.detailsForm.addEventListener('submit', saveDetails);
   ui.recordForm.addEventListener('submit', submitRecord);
   ui.audio.addEventListener('change', onAudioChosen);
+  ui.recordsMore.addEventListener('click', loadOlderRecords);
   ui.assignForm.addEventListener('submit', assign);
   ui.issue.addEventListener('click', issueCode);
   ui.codeDone.addEventListener('click', hideCode);

@@ -56,11 +56,11 @@ async function loadSummaries() {
       try {
         const [{ assignments }, { records }] = await Promise.all([
           apiRequest(`/api/v1/children/${child.id}/assignments`),
-          apiRequest(`/api/v1/children/${child.id}/records`),
+          apiRequest(`/api/v1/children/${child.id}/records?limit=1`),  // newest first: the last record's date
         ]);
         state.summaries.set(child.id, {
           open: assignments.filter((a) => !a.completed_s).length,
-          last: records.reduce((last, r) => (r.date > last ? r.date : last), ''),
+          last: records[0]?.date ?? '',
         });
       } catch (e) {
         state.summaries.set(child.id, { error: describeError(e) });
