@@ -250,6 +250,33 @@ std::string assignments_section(const records::ChildData& d) {
   return out + "</tbody></table></section>";
 }
 
+// The child's spoken attempts: how many, how many an error record was made of, and the newest kReportAttemptRows
+// with their text, length and what the teacher heard (the record made of it), or that nobody has listened yet.
+std::string attempts_section(const records::ChildData& d) {
+  std::string out = fmt::format(R"(<section class="attempts"><h2>{}</h2>)", bi("孩子的录音", "Spoken attempts"));
+  if (d.attempts.empty())
+    return out + fmt::format(R"(<p class="note">{}</p></section>)",
+                             bi("孩子还没有在练习中录音。", "The child has not recorded itself in a drill yet."));
+  const auto reviewed =
+      std::count_if(d.attempts.begin(), d.attempts.end(), [](const records::SpokenAttempt& a) { return a.record_id != 0; });
+  out += fmt::format(R"(<p class="attempt-count">{} {}, {} {}</p>)", d.attempts.size(), bi("条录音", "spoken attempts"), reviewed,
+                     bi("条已成为错误记录", "made into error records"));
+  const std::vector<records::SpokenAttempt> shown = report_attempts(d.attempts);
+  out += fmt::format("<table><thead><tr><th>{}</th><th>{}</th><th>{}</th><th>{}</th></tr></thead><tbody>", bi("日期", "Date"),
+                     bi("目标", "Target"), bi("时长", "Length"), bi("听到的", "Heard as"));
+  for (const records::SpokenAttempt& a : shown) {
+    const auto made = std::find_if(d.records.begin(), d.records.end(), [&](const records::ErrorRecord& r) { return r.id == a.record_id; });
+    const std::string heard = made == d.records.end() ? bi("未听", "not reviewed yet") : pinyin(made->produced);
+    out += fmt::format(R"(<tr><td>{}</td><td>{}</td><td class="num">{:.1f} s</td><td>{}</td></tr>)", records::utc_date(a.created_s),
+                       pinyin(a.text), a.duration_ms / 1000.0, heard);
+  }
+  out += "</tbody></table>";
+  if (shown.size() < d.attempts.size())
+    out += fmt::format(R"(<p class="note">{}</p>)",
+                       bi(fmt::format("只列出最新的 {} 条。", shown.size()), fmt::format("Only the newest {} are listed.", shown.size())));
+  return out + "</section>";
+}
+
 // A drill's contact sheets, groups = drill_sheet_texts(drill), in that order, each captioned with its texts, or saying which texts
 // have no picture and why. Of several, each caption and note is numbered ("2 / 3").
 std::string drill_sheets(const ProgressReport& r, const records::Drill& drill, const std::vector<std::string>& groups) {
@@ -360,6 +387,14 @@ std::vector<std::string> drill_sheet_texts(const records::Drill& drill) {
   return groups;
 }
 
+std::vector<records::SpokenAttempt> report_attempts(std::vector<records::SpokenAttempt> attempts) {
+  std::sort(attempts.begin(), attempts.end(), [](const records::SpokenAttempt& a, const records::SpokenAttempt& b) {
+    return std::pair{a.created_s, a.id} > std::pair{b.created_s, b.id};
+  });
+  if (attempts.size() > kReportAttemptRows) attempts.resize(kReportAttemptRows);
+  return attempts;
+}
+
 std::vector<SheetChoice> report_sheet_choices(const std::vector<std::vector<std::string>>& sheet_texts) {
   std::vector<SheetChoice> chosen;
   for (std::size_t group = 0; chosen.size() < kMaxReportSheets; ++group) {
@@ -453,7 +488,7 @@ std::string progress_report_html(const ProgressReport& r) {
   out += fmt::format(R"(<p class="print-hint">{}</p>)", bi("用浏览器的打印功能（Ctrl+P）打印本页或存为 PDF。",
                                                            "Print this page, or save it as PDF, with the browser's Print (Ctrl+P)."));
   out += "\n" + details_section(r.data, r.printed_date) + "\n" + analysis_section(r.analysis) + "\n" + trend_section(r.analysis) + "\n" +
-         assignments_section(r.data) + "\n" + drills_section(r) + "\n</body>\n</html>\n";
+         assignments_section(r.data) + "\n" + attempts_section(r.data) + "\n" + drills_section(r) + "\n</body>\n</html>\n";
   return out;
 }
 

@@ -3,9 +3,9 @@
 // page that stands alone on paper (A4, print CSS, page breaks; no script, no request of its own): the child's
 // details, the period of its records, the paper's §2 analysis (confusable pairs, fallible texts, syllables heard
 // wrong by initial, final and tone), the weekly error rate as an inline SVG plot, the assignments with their
-// plays, and each assigned drill with its texts' contact sheets (kSheetTexts texts each) embedded as data: URIs.
-// Labels in Chinese and English, as the pages show them. Everything from the store is escaped. Pure: no store,
-// no rendering.
+// plays, the child's spoken attempts (record and compare: how many, the newest listed with what was heard), and each assigned drill with
+// its texts' contact sheets (kSheetTexts texts each) embedded as data: URIs. Labels in Chinese and English, as the pages show them.
+// Everything from the store is escaped. Pure: no store, no rendering.
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -26,6 +26,11 @@ inline constexpr std::size_t kSheetTexts = 4;
 inline constexpr std::size_t kMaxReportSheets = 8;
 // Rows of the pairs, texts and per-unit tables.
 inline constexpr std::size_t kReportTableRows = 10;
+// Spoken attempts listed (the newest; the rest are counted): a page's worth, since paper cannot play them.
+inline constexpr std::size_t kReportAttemptRows = 20;
+
+// The attempts a report lists, newest first: the first kReportAttemptRows of attempts by created_s, then id.
+std::vector<records::SpokenAttempt> report_attempts(std::vector<records::SpokenAttempt> attempts);
 
 // What a drill's contact sheets show: its distinct texts (an item's text, then the text it is paired with) in
 // order, in consecutive groups of kSheetTexts, each group joined by spaces, the text of one clip and one sheet;

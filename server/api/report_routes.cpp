@@ -113,6 +113,8 @@ class ReportHandlers : public std::enable_shared_from_this<ReportHandlers> {
       all = audit(s_.auth.db, session.user.id, "read", "analysis", data.child.id, req.remote_address) && all;
       for (const records::Assignment& a : data.assignments)
         all = audit(s_.auth.db, session.user.id, "read", "assignment", a.id, req.remote_address) && all;
+      for (const records::SpokenAttempt& a : report_attempts(data.attempts))
+        all = audit(s_.auth.db, session.user.id, "read", "attempt", a.id, req.remote_address) && all;
       if (!all) return std::unexpected(store::StoreError{"an audit entry could not be written"});
       return {};
     });

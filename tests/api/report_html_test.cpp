@@ -177,5 +177,53 @@ TEST(ReportHtml, TheAnalysisHasTheHeatmapsOfInitialsFinalsAndTones) {
   EXPECT_NE(html.find(".heat-l5 { background: #8f1d0a"), std::string::npos) << "the page's colours, in the report's style";
 }
 
+// The report's spoken attempts (record and compare): how many and how many became error records; the newest
+// kReportAttemptRows listed newest first, each with what the teacher heard (the record made of it) or that nobody
+// has yet; the rest counted, not listed. Paper plays nothing: no audio element, no link.
+TEST(ReportHtml, ListsTheNewestSpokenAttemptsWithWhatWasHeard) {
+  ProgressReport r = report_of({});
+  EXPECT_NE(progress_report_html(r).find("The child has not recorded itself in a drill yet."), std::string::npos);
+  records::ErrorRecord heard;
+  heard.id = 90;
+  heard.target = "zhi1";
+  heard.produced = "zi1";
+  r.data.records.push_back(heard);
+  const std::int64_t day_s = 86400, first_s = 1'710'000'000;  // 2024-03-09 16:00 UTC
+  for (int i = 0; i < 25; ++i) {
+    records::SpokenAttempt a;
+    a.id = 100 + i;
+    a.text = i % 2 ? "shi4" : "zhi1";
+    a.duration_ms = 1200 + i;
+    a.created_s = first_s + i * day_s;
+    a.record_id = i == 24 ? 90 : 0;  // the newest was made into the record zhi1 heard as zi1
+    r.data.attempts.push_back(a);
+  }
+  std::swap(r.data.attempts[3], r.data.attempts[20]);  // the store's order is not the report's
+  const std::string html = progress_report_html(r);
+  const auto section = html.substr(html.find(R"(<section class="attempts">)"));
+  const std::string attempts = section.substr(0, section.find("</section>"));
+  EXPECT_NE(attempts.find(R"(<p class="attempt-count">25 <span lang="zh-CN">条录音</span>)"), std::string::npos) << attempts;
+  EXPECT_NE(attempts.find(R"(1 <span lang="zh-CN">条已成为错误记录</span>)"), std::string::npos) << attempts;
+  EXPECT_EQ(count(attempts, "<tr><td>"), kReportAttemptRows);
+  const auto newest = attempts.find("<tr><td>2024-04-02</td>");
+  ASSERT_NE(newest, std::string::npos) << "the newest, 24 days after the first: " << attempts;
+  EXPECT_LT(newest, attempts.find("<tr><td>2024-04-01</td>")) << "newest first";
+  EXPECT_EQ(attempts.find("<tr><td>2024-03-09</td>"), std::string::npos) << "the oldest five are counted, not listed";
+  EXPECT_NE(
+      attempts.find(
+          R"(<td><span lang="zh-Latn-pinyin">zhī</span></td><td class="num">1.2 s</td><td><span lang="zh-Latn-pinyin">zī</span></td>)"),
+      std::string::npos)
+      << attempts;
+  EXPECT_EQ(count(attempts, "not reviewed yet"), kReportAttemptRows - 1);
+  EXPECT_NE(attempts.find("Only the newest 20 are listed."), std::string::npos);
+  EXPECT_EQ(html.find("<audio"), std::string::npos);
+  EXPECT_LT(html.find(R"(<section class="assignments">)"), html.find(R"(<section class="attempts">)"));
+  EXPECT_LT(html.find(R"(<section class="attempts">)"), html.find(R"(<section class="drills">)"));
+  const std::vector<records::SpokenAttempt> listed = report_attempts(r.data.attempts);
+  ASSERT_EQ(listed.size(), kReportAttemptRows);
+  EXPECT_EQ(listed.front().id, 124);
+  EXPECT_EQ(listed.back().id, 105);
+}
+
 }  // namespace
 }  // namespace fayin::api

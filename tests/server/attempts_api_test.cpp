@@ -4,6 +4,7 @@
 // own, its teachers and admin, nobody else); the error record made of one with its audio; the export and erasure.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -214,6 +215,19 @@ TEST_F(AttemptsApiTest, TheTeacherMakesAnErrorRecordOfAnAttemptInOneStep) {
       call("GET", c.base() + "/records/" + std::to_string(r["id"].get<std::int64_t>()) + "/audio", "", staff().teacher);
   EXPECT_EQ(audio.body, wav) << "the record's audio is the attempt's";
   EXPECT_EQ(call("POST", record, R"({"produced":"zi1"})", staff().teacher).status, 409) << "one record per attempt";
+
+  // The printable report lists it with what was heard, and audits the attempt it shows.
+  const HttpResult report = call("GET", c.base() + "/report.html", "", staff().teacher);
+  ASSERT_EQ(report.status, 200) << report.body.substr(0, 300);
+  const std::string listed = report.body.substr(report.body.find(R"(<section class="attempts">)"));
+  EXPECT_NE(
+      listed.find(
+          R"(<td><span lang="zh-Latn-pinyin">zī</span></td><td class="num">0.9 s</td><td><span lang="zh-Latn-pinyin">zhī</span></td>)"),
+      std::string::npos)
+      << listed.substr(0, 800);
+  const json reads = body_of(call("GET", "/api/v1/audit?action=read&limit=20", "", staff().admin))["entries"];
+  EXPECT_TRUE(std::any_of(reads.begin(), reads.end(), [&](const json& e) { return e["object_kind"] == "attempt" && e["object_id"] == id; }))
+      << reads.dump().substr(0, 600);
 
   // The export holds the attempt with its audio; erasing the child takes it.
   const HttpResult exported = call("GET", c.base() + "/export", "", staff().admin);
