@@ -85,6 +85,26 @@ ApiResponse RecordsHandlers::my_attempt_audio(const auth::Session& session, cons
   return wav_answer(std::move(*wav));
 }
 
+// DELETE /me/attempts/{id}: the child takes back its own attempt (a cough, a second try) until its teacher has made
+// an error record of it: then 409, since the teacher's verdict was given on that recording.
+ApiResponse RecordsHandlers::delete_my_attempt(const auth::Session& session, const ApiRequest& req) {
+  std::lock_guard lock(mutex());
+  auto id = path_id(req, "id", "attempt");
+  if (!id) return id.error();
+  const std::int64_t child_id = session.user.id;
+  auto said = store().attempt(child_id, *id);
+  if (!said) return not_found_as(said.error(), "attempt", *id);
+  if (said->record_id != 0)
+    return http::error_response(409, "attempt_reviewed",
+                                fmt::format("attempt {}: an error record was made of it; it stays with the record", *id));
+  auto done = audited(
+      audit_as(session, req, "delete", "attempt"), *id, [&] { return store().delete_attempt(child_id, *id); },
+      [&](const records::RecordsError& e) { return not_found_as(e, "attempt", *id); });
+  if (!done) return done.error();
+  (void)store().truncate_wal();  // after the commit, as the teacher's delete does
+  return no_content();
+}
+
 ApiResponse RecordsHandlers::list_attempts(const auth::Session& session, const ApiRequest& req) {
   return with_child(session, req, [&](const records::Child& child) {
     auto list = store().list_attempts(child.id);

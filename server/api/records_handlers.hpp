@@ -75,6 +75,7 @@ class RecordsHandlers {
   // attempt_routes.cpp
   http::ApiResponse add_attempt(const auth::Session& session, const http::ApiRequest& req);
   http::ApiResponse my_attempt_audio(const auth::Session& session, const http::ApiRequest& req);
+  http::ApiResponse delete_my_attempt(const auth::Session& session, const http::ApiRequest& req);
   http::ApiResponse list_attempts(const auth::Session& session, const http::ApiRequest& req);
   http::ApiResponse attempt_audio(const auth::Session& session, const http::ApiRequest& req);
   http::ApiResponse delete_attempt(const auth::Session& session, const http::ApiRequest& req);

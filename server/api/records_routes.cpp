@@ -49,6 +49,7 @@ void add_records_routes(http::Router& router, RecordsServices services) {
   own("POST", "/api/v1/me/assignments/{id}/attempts", "The signed-in child's recording of itself saying a drill item (WAV)",
       &H::add_attempt);
   own("GET", "/api/v1/me/attempts/{id}/audio", "The signed-in child's own spoken attempt (WAV)", &H::my_attempt_audio);
+  own("DELETE", "/api/v1/me/attempts/{id}", "The signed-in child takes back its own spoken attempt", &H::delete_my_attempt);
 }
 
 }  // namespace fayin::api

@@ -193,6 +193,40 @@ TEST_F(AttemptsApiTest, OnlyTheChildsOwnDeviceAndItsTeachersReachItsAttempts) {
   EXPECT_EQ(attempts_of(c), 1u);
 }
 
+// The child takes back its own attempt (DELETE /me/attempts/{id}): gone with its audio, audited as the child's
+// delete; another child's device gets 404 and staff 403 there; once an error record was made of an attempt it stays
+// (409 attempt_reviewed, with a JSON body) and so does the record.
+TEST_F(AttemptsApiTest, TheChildTakesBackItsOwnAttemptUntilARecordIsMadeOfIt) {
+  const Child c = new_child(staff().teacher);
+  const Child other = new_child(staff().teacher);
+  const std::int64_t first = id_in(call("POST", c.upload(), wav_ms(500), c.device, "audio/wav"), "attempt");
+  const std::string mine = "/api/v1/me/attempts/" + std::to_string(first);
+  EXPECT_EQ(call("DELETE", mine, "", other.device).status, 404) << "another child's attempt is not there for it";
+  EXPECT_EQ(call("DELETE", mine, "", staff().teacher).status, 403) << "staff delete on the child's page";
+  EXPECT_EQ(call("DELETE", mine).status, 401);
+  EXPECT_EQ(call("DELETE", "/api/v1/me/attempts/x", "", c.device).status, 404);
+  EXPECT_EQ(attempts_of(c), 1u) << "refusals delete nothing";
+  EXPECT_EQ(call("DELETE", mine, "", c.device).status, 204);
+  EXPECT_EQ(attempts_of(c), 0u);
+  EXPECT_EQ(call("GET", mine + "/audio", "", c.device).status, 404);
+  EXPECT_EQ(call("DELETE", mine, "", c.device).status, 404) << "once";
+  const json log = body_of(call("GET", "/api/v1/audit?action=delete&limit=50", "", staff().admin))["entries"];
+  const bool audited = std::any_of(log.begin(), log.end(), [&](const json& e) {
+    return e["object_kind"] == "attempt" && e["object_id"] == first && e["actor_user_id"] == c.id;
+  });
+  EXPECT_TRUE(audited) << log.dump().substr(0, 600);
+
+  const std::int64_t second = id_in(call("POST", c.upload(), wav_ms(500), c.device, "audio/wav"), "attempt");
+  const HttpResult made =
+      call("POST", c.base() + "/attempts/" + std::to_string(second) + "/record", R"({"produced":"zi1"})", staff().teacher);
+  ASSERT_EQ(made.status, 201) << made.body;
+  const HttpResult kept = call("DELETE", "/api/v1/me/attempts/" + std::to_string(second), "", c.device);
+  EXPECT_EQ(kept.status, 409) << kept.body;
+  EXPECT_EQ(body_of(kept)["error"], "attempt_reviewed") << kept.body;
+  EXPECT_EQ(attempts_of(c), 1u);
+  EXPECT_EQ(body_of(call("GET", c.base() + "/records", "", staff().teacher))["records"].size(), 1u);
+}
+
 TEST_F(AttemptsApiTest, TheTeacherMakesAnErrorRecordOfAnAttemptInOneStep) {
   const Child c = new_child(staff().teacher);
   const std::string wav = wav_ms(900);

@@ -215,6 +215,8 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
        false},
       {"POST", "/api/v1/me/assignments/{assignment}/attempts?item=0", pcm16_wav(4000), "audio/wav", {403, 403, 403, 403, 201, 401}, false},
       {"GET", "/api/v1/me/attempts/{attempt}/audio", "", json_type, {403, 403, 403, 403, 200, 401}, false},
+      // Last: the child's own device takes the shared world's attempt back (the routes above have used it).
+      {"DELETE", "/api/v1/me/attempts/{attempt}", "", json_type, {403, 403, 403, 403, 204, 401}, false},
   };
   std::set<std::pair<std::string, std::string>> covered;
   for (const RouteCase& route : cases) {
@@ -248,6 +250,7 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
       if (pattern == "/api/v1/me/assignments/{id}/plays") pattern = "/api/v1/me/assignments/{assignment}/plays";
       if (pattern == "/api/v1/me/assignments/{id}/attempts") pattern = "/api/v1/me/assignments/{assignment}/attempts";
       if (pattern == "/api/v1/me/attempts/{id}/audio") pattern = "/api/v1/me/attempts/{attempt}/audio";
+      if (pattern == "/api/v1/me/attempts/{id}") pattern = "/api/v1/me/attempts/{attempt}";
       EXPECT_TRUE(covered.contains({upper, pattern})) << upper << " " << path << " is documented but not in the table";
     }
   }

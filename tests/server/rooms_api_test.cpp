@@ -471,6 +471,7 @@ TEST_F(RoomsApiTest, InviteSessionsAreRoomScoped) {
                                                                                        {"POST", "/api/v1/me/assignments/1/plays"},
                                                                                        {"POST", "/api/v1/me/assignments/1/attempts"},
                                                                                        {"GET", "/api/v1/me/attempts/1/audio"},
+                                                                                       {"DELETE", "/api/v1/me/attempts/1"},
                                                                                        {"GET", "/api/v1/speakers"},
                                                                                        {"GET", "/api/v1/phonemes"},
                                                                                        {"POST", "/api/v1/texts"},

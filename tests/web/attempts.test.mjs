@@ -10,7 +10,7 @@ import { FAKE_MEDIA_ARGS, openPage, saveArtifact, serverAndBrowser, unexpected }
 
 const env = serverAndBrowser(FAKE_MEDIA_ARGS);
 const kTimeout = 60000;
-const shared = { teacher: null, childId: null, attempt: null };
+const shared = { teacher: null, childId: null, attempt: null, second: null };
 
 // The teacher's page (signed in) makes what the child needs through the API, as the pages do: a child, a drill of
 // zhī (a pair with zī) and shì, its assignment, and a code; resolves with the child's id and the code.
@@ -37,7 +37,7 @@ async function prepare(page) {
 async function expectOnScreen(page) {
   const layout = await page.evaluate(() => {
     const box = (el) => el.getBoundingClientRect();
-    const wanted = ['#word', '#views', '.child-speeds', '#repeat', '#next', '#record', '#compare'];
+    const wanted = ['#word', '#views', '.child-speeds', '#repeat', '#next', '#record', '#compare', '#discard'];
     return {
       innerHeight: window.innerHeight, innerWidth: window.innerWidth, scrollWidth: document.scrollingElement.scrollWidth,
       scrollHeight: document.scrollingElement.scrollHeight,
@@ -108,6 +108,42 @@ test('on the tablet the child records itself saying zhī and hears the model, th
   await page.waitForFunction(() => document.getElementById('compare-steps').dataset.step === 'model', null, { timeout: kTimeout });
   assert.equal((await again).status(), 200);
   await page.waitForFunction(() => document.getElementById('compare-steps').dataset.step === 'done', null, { timeout: kTimeout });
+
+  // A pair: the card Say it records is marked, the first until the child taps the other; then Say it records that one.
+  const cards = page.locator('#word button.child-text');
+  const chosen = () => cards.evaluateAll((cs) => cs.map((c) => `${c.dataset.text}:${c.classList.contains('is-chosen')}:${c.getAttribute('aria-pressed')}`));
+  assert.deepEqual(await chosen(), ['zhī:true:true', 'zī:false:false'], 'Say it records the first card, and it is marked');
+  await cards.nth(1).tap();
+  assert.deepEqual(await chosen(), ['zhī:false:false', 'zī:true:true'], 'the tapped card is the one marked now');
+  const record = async (which) => {
+    await page.locator('#record').tap();
+    await page.waitForFunction(() => document.getElementById('record').getAttribute('aria-pressed') === 'true', null, { timeout: kTimeout });
+    await page.waitForTimeout(1000);
+    const sent = page.waitForResponse((r) => new RegExp(`/attempts\\?item=0&which=${which}$`).test(r.url()), { timeout: kTimeout });
+    await page.locator('#record').tap();
+    const answer = await sent;
+    assert.equal(answer.status(), 201, await answer.text());
+    return (await answer.json()).attempt;
+  };
+  const discarded = await record(1);
+  assert.equal(discarded.text, 'zi1', 'the marked card\'s text');
+  await page.waitForFunction(() => !document.getElementById('discard').disabled, null, { timeout: kTimeout });
+  // The child takes it back: deleted on the server, nothing left to compare, Say it again.
+  const deleted = page.waitForResponse((r) => r.url().endsWith(`/api/v1/me/attempts/${discarded.id}`) && r.request().method() === 'DELETE',
+                                       { timeout: kTimeout });
+  await page.locator('#discard').tap();
+  assert.equal((await deleted).status(), 204);
+  await page.waitForFunction(() => document.getElementById('compare').disabled && document.getElementById('discard').disabled, null,
+                             { timeout: kTimeout });
+  assert.match(await page.textContent('#status'), /删掉了|Deleted/);
+  shared.second = await record(1);
+  await page.waitForFunction(() => document.getElementById('compare-steps').dataset.step === 'done', null, { timeout: kTimeout });
+  await expectOnScreen(page);
+  saveArtifact('attempts_child_pair.png', await page.screenshot());
+  // The tablet turned: in landscape the right column holds the same buttons, all on the screen.
+  await page.setViewportSize({ width: 1024, height: 768 });
+  await expectOnScreen(page);
+  saveArtifact('attempts_child_landscape.png', await page.screenshot());
   // The page asks for a session first and hears 401 before it signs in with the code.
   assert.deepEqual(unexpected(problems, [[401, '/api/v1/session']]), [], problems.join('\n'));
   await context.close();
@@ -120,7 +156,7 @@ test('the teacher sees the attempt, plays it and makes an error record of it in 
   await page.locator('.lang-toggle button[data-lang="en"]').click();
   const row = page.locator(`#attempts-table tr[data-attempt-id="${shared.attempt.id}"]`);
   await row.waitFor({ state: 'visible' });
-  assert.equal(await page.locator('#attempts-table tbody tr').count(), 1);
+  assert.equal(await page.locator('#attempts-table tbody tr').count(), 2, 'the first and the kept second; not the one taken back');
   assert.match(await row.textContent(), /zhī/);
   // Play: the browser fetches the WAV with the session cookie and plays it through.
   await row.locator('.rec-play').click();
@@ -161,6 +197,19 @@ test('the teacher sees the attempt, plays it and makes an error record of it in 
   await page.waitForFunction(() => [...document.querySelectorAll('#child-analysis td[data-target="zh"][data-produced="z"]')]
     .some((cell) => cell.textContent.trim() === '1'), null, { timeout: kTimeout });
   saveArtifact('attempts_teacher_done.png', await page.locator('#attempts').screenshot());
+
+  // The teacher deletes the second attempt (press, then press again to confirm): gone from the page and the server.
+  const second = page.locator(`#attempts-table tr[data-attempt-id="${shared.second.id}"]`);
+  assert.match(await second.textContent(), /zī/);
+  const removed = page.waitForResponse((r) => r.url().endsWith(`/attempts/${shared.second.id}`) && r.request().method() === 'DELETE',
+                                       { timeout: kTimeout });
+  await second.locator('.rec-delete-attempt').click();
+  await second.locator('.rec-delete-attempt').click();
+  assert.equal((await removed).status(), 204);
+  await second.waitFor({ state: 'detached', timeout: kTimeout });
+  const left = await page.evaluate(async (id) => (await (await fetch(`/api/v1/children/${id}/attempts`)).json()).attempts.map((a) => a.id),
+                                   shared.childId);
+  assert.deepEqual(left, [shared.attempt.id]);
   assert.deepEqual(problems, []);
   await context.close();
 });

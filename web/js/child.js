@@ -292,6 +292,7 @@ function wireControls() {
   $('code-input').addEventListener('input', () => showCodeMessage(''));
   $('record').addEventListener('click', toggleRecording);
   $('compare').addEventListener('click', () => compare());
+  $('discard').addEventListener('click', discardAttempt);
   for (const button of document.querySelectorAll('.child-speed')) {
     button.addEventListener('click', () => chooseSpeed(Number(button.dataset.speed)));
   }
@@ -722,6 +723,41 @@ function renderSay() {
   const compare = $('compare');
   compare.disabled = recording || !state.attempt;
   compare.setAttribute('aria-label', t('child.compareLabel', { text: state.attempt?.shown || sayText() }));
+  $('discard').disabled = recording || !state.attempt;
+  // A pair's card that Say it records is marked (a red frame and a microphone), so the child sees which one it says.
+  const item = state.drill.items[state.at];
+  $('word').querySelectorAll('button.child-text').forEach((card, i) => {
+    const chosen = item.kind === 'pair' && i === state.which;
+    card.classList.toggle('is-chosen', chosen);
+    card.setAttribute('aria-pressed', String(chosen));
+    card.title = chosen ? t('child.sayThis') : '';
+  });
+}
+
+// Takes the last recording back: deleted on the server (the teacher never sees it), nothing left to compare.
+async function discardAttempt() {
+  const attempt = state.attempt;
+  if (!attempt || state.recording) return;
+  cancelPlaying();
+  $('discard').disabled = true;
+  try {
+    const response = await fetch(`/api/v1/me/attempts/${attempt.id}`, { method: 'DELETE', credentials: 'same-origin', cache: 'no-store' });
+    if (!response.ok && response.status !== 404) {
+      const data = await response.json().catch(() => null);
+      throw new ApiError(response.status, data?.error, data?.detail);
+    }
+  } catch (error) {
+    if (error instanceof ApiError && error.status === 401) {
+      state.session = null;
+      return showCodeEntry('child.signedOut');
+    }
+    renderSay();
+    return setStatus('status', t('child.discardFailed', { detail: error.detail || error.message }));
+  }
+  if (state.attempt?.id === attempt.id) state.attempt = null;
+  setSteps('');
+  setStatus('status', t('child.discarded'));
+  renderSay();
 }
 
 function toggleRecording() {

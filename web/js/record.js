@@ -251,11 +251,27 @@ function attemptRow(a) {
     heardCell.append(heard);
     action.append(make);
   }
+  const remove = h('button', { type: 'button', className: 'rec-delete rec-delete-attempt' });
+  confirmingButton(remove, { key: 'record.delete', armedKey: 'record.deleteArmed', action: () => deleteAttempt(a) });
+  action.append(' ', remove);
   return h('tr', { dataset: { attemptId: String(a.id) } },
     h('td', { className: 'account-time' }, when),
     h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin', title: a.text }, target),
     h('td', {}, t('record.attemptSeconds', { s: (a.duration_ms / 1000).toFixed(1) })),
     audioCell, heardCell, action);
+}
+
+// DELETE .../attempts/{id}: the attempt and its recording go; an error record made of it stays, with its own copy.
+async function deleteAttempt(a) {
+  try {
+    await apiRequest(`${base}/attempts/${a.id}`, { method: 'DELETE' });
+    state.attempts = state.attempts.filter((x) => x.id !== a.id);
+    clearMessage(ui.attemptsMessage);
+    clearMessage(ui.attemptsStatus);
+    renderAttempts();
+  } catch (e) {
+    showMessage(ui.attemptsMessage, () => errorText(e));
+  }
 }
 
 // POST .../attempts/{id}/record: the error record of the attempt with its recording, in one step.
