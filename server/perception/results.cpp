@@ -1,6 +1,8 @@
 // A test's results per item, condition and overall, and the CSV exports of results and answers.
 #include "perception/results.hpp"
 
+#include "text/tone_marks.hpp"
+
 #include <cstdio>
 #include <map>
 
@@ -74,8 +76,15 @@ std::string_view reference_of(const Item& item) { return item.recording.empty() 
 constexpr int kPairFigures = 5;
 constexpr int kRatingFigures = 3 + kMaxScore;
 
-// The figures of a cell after its labels.
-void cell_fields(CsvWriter& w, TestKind kind, const Cell& c) {
+// The row's texts as a person reads them (text/tone_marks.hpp), last, so that the tone-numbered columns before them
+// stay where programs find them: a_read, b_read | text_read; empty for the rows of every item.
+void read_fields(CsvWriter& w, TestKind kind, const Item* item) {
+  w.field(item ? text::readable_text(item->a) : "");
+  if (kind == TestKind::discrimination) w.field(item ? text::readable_text(item->b) : "");
+}
+
+// The figures of a cell after its labels, then the row's readable texts.
+void cell_fields(CsvWriter& w, TestKind kind, const Cell& c, const Item* item) {
   if (kind == TestKind::discrimination) {
     w.field(static_cast<long long>(c.answers));
     if (c.empty()) {
@@ -87,6 +96,7 @@ void cell_fields(CsvWriter& w, TestKind kind, const Cell& c) {
           .field(fixed(c.rate.high, 4));
       w.field(fixed(c.mean_response_ms, 1));
     }
+    read_fields(w, kind, item);
     w.end();
     return;
   }
@@ -98,6 +108,7 @@ void cell_fields(CsvWriter& w, TestKind kind, const Cell& c) {
     for (int n : c.ratings.histogram) w.field(static_cast<long long>(n));
     w.field(fixed(c.mean_response_ms, 1));
   }
+  read_fields(w, kind, item);
   w.end();
 }
 
@@ -172,30 +183,30 @@ std::string results_csv(const Test& test, const Results& results) {
   CsvWriter w;
   const TestKind kind = test.kind;
   if (kind == TestKind::discrimination)
-    w.row({"item", "a", "b", "view", "model", "trials", "correct", "rate", "low", "high", "mean_response_ms"});
+    w.row({"item", "a", "b", "view", "model", "trials", "correct", "rate", "low", "high", "mean_response_ms", "a_read", "b_read"});
   else
     w.row({"item", "text", "reference", "recording", "view", "model", "count", "mean", "sd", "score_1", "score_2", "score_3", "score_4",
-           "score_5", "mean_response_ms"});
+           "score_5", "mean_response_ms", "text_read"});
   const std::vector<Condition> conditions = test.conditions();
   for (std::size_t i = 0; i < test.items.size() && i < results.items.size(); ++i)
     for (std::size_t k = 0; k < conditions.size() && k < results.items[i].by_condition.size(); ++k) {
       item_fields(w, kind, &test.items[i]);
       w.field(to_string(conditions[k].view)).field(to_string(conditions[k].model));
-      cell_fields(w, kind, results.items[i].by_condition[k]);
+      cell_fields(w, kind, results.items[i].by_condition[k], &test.items[i]);
     }
   for (std::size_t i = 0; i < test.items.size() && i < results.items.size(); ++i) {
     item_fields(w, kind, &test.items[i]);
     w.field("all").field("");
-    cell_fields(w, kind, results.items[i].overall);
+    cell_fields(w, kind, results.items[i].overall, &test.items[i]);
   }
   for (std::size_t k = 0; k < conditions.size() && k < results.by_condition.size(); ++k) {
     item_fields(w, kind, nullptr);
     w.field(to_string(conditions[k].view)).field(to_string(conditions[k].model));
-    cell_fields(w, kind, results.by_condition[k]);
+    cell_fields(w, kind, results.by_condition[k], nullptr);
   }
   item_fields(w, kind, nullptr);
   w.field("all").field("all");
-  cell_fields(w, kind, results.overall);
+  cell_fields(w, kind, results.overall, nullptr);
   return w.take();
 }
 
@@ -204,10 +215,10 @@ std::string answers_csv(const Test& test, const std::vector<Answer>& answers) {
   const bool pairs = test.kind == TestKind::discrimination;
   if (pairs)
     w.row({"answer", "rater", "rater_name", "trial", "item", "a", "b", "repetition", "view", "model", "shown_first", "first", "correct",
-           "response_ms", "answered_s"});
+           "response_ms", "answered_s", "a_read", "b_read"});
   else
     w.row({"answer", "rater", "rater_name", "trial", "item", "text", "reference", "repetition", "view", "model", "score", "response_ms",
-           "answered_s"});
+           "answered_s", "text_read"});
   std::map<std::int64_t, const Item*> items;
   for (const Item& i : test.items) items[i.id] = &i;
   for (const Answer& a : answers) {
@@ -225,7 +236,9 @@ std::string answers_csv(const Test& test, const std::vector<Answer>& answers) {
       w.field(a.shown_first).field(a.first).field(a.correct ? "1" : "0");
     else
       w.field(static_cast<long long>(a.score));
-    w.field(static_cast<long long>(a.response_ms)).field(static_cast<long long>(a.answered_s)).end();
+    w.field(static_cast<long long>(a.response_ms)).field(static_cast<long long>(a.answered_s));
+    read_fields(w, test.kind, item->second);
+    w.end();
   }
   return w.take();
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Tone-numbered pinyin, as the store keeps it ("zhi1 dao4"), written as a person reads it: with tone marks, and
 // with the Hanzi of a common word of the library (text/library.hpp) when the text is one ("老师 lǎo shī").
-// Machine formats (CSV, JSON) keep the numbers; pages, reports and contact sheets show these.
+// Machine formats (JSON, the CSVs' text columns) keep the numbers; pages, reports, contact sheets and the CSVs'
+// `_read` columns show these.
 #include <string>
 #include <string_view>
 

@@ -394,17 +394,20 @@ TEST_F(PerceptionApiTest, TwoRatersTakeADiscriminationTestAndTheResultsAreTheHan
   EXPECT_EQ(csv.content_type, "text/csv; charset=utf-8");
   EXPECT_EQ(csv.header("Content-Disposition"), "attachment; filename=\"perception-test-" + std::to_string(id) + "-results.csv\"");
   EXPECT_EQ(csv.header("Cache-Control"), "no-store");
-  std::string expected = "item,a,b,view,model,trials,correct,rate,low,high,mean_response_ms\r\n";
+  std::string expected = "item,a,b,view,model,trials,correct,rate,low,high,mean_response_ms,a_read,b_read\r\n";
   const std::vector<std::int64_t> order = {test["items"][0]["id"].get<std::int64_t>(), test["items"][1]["id"].get<std::int64_t>()};
+  // Last on each row, the texts as a person reads them (tone marks), after the tone-numbered ones programs read.
+  const std::map<std::string, std::string> read = {{"zhi1", "zhī"}, {"zi1", "zī"}, {"shi1", "shī"}, {"si1", "sī"}};
+  const auto read_of = [&](std::int64_t item) { return "," + read.at(items.at(item).first) + "," + read.at(items.at(item).second); };
   for (std::size_t i = 0; i < 2; ++i)
     for (const std::string& v : views)
       expected += std::to_string(i + 1) + "," + items.at(order[i]).first + "," + items.at(order[i]).second + "," + v + ",cm," +
-                  pair_csv_figures(per_cell[{order[i], v}]) + "\r\n";
+                  pair_csv_figures(per_cell[{order[i], v}]) + read_of(order[i]) + "\r\n";
   for (std::size_t i = 0; i < 2; ++i)
     expected += std::to_string(i + 1) + "," + items.at(order[i]).first + "," + items.at(order[i]).second + ",all,," +
-                pair_csv_figures(per_item[order[i]]) + "\r\n";
-  for (const std::string& v : views) expected += "all,,," + v + ",cm," + pair_csv_figures(per_view[v]) + "\r\n";
-  expected += "all,,,all,all," + pair_csv_figures(overall) + "\r\n";
+                pair_csv_figures(per_item[order[i]]) + read_of(order[i]) + "\r\n";
+  for (const std::string& v : views) expected += "all,,," + v + ",cm," + pair_csv_figures(per_view[v]) + ",,\r\n";
+  expected += "all,,,all,all," + pair_csv_figures(overall) + ",,\r\n";
   EXPECT_EQ(csv.body, expected);
 
   // answers.csv: one row per answer given, by rater and trial.
@@ -418,7 +421,8 @@ TEST_F(PerceptionApiTest, TwoRatersTakeADiscriminationTestAndTheResultsAreTheHan
     at = end + 2;
   }
   ASSERT_EQ(lines.size(), 1 + sorted.size());
-  EXPECT_EQ(lines[0], "answer,rater,rater_name,trial,item,a,b,repetition,view,model,shown_first,first,correct,response_ms,answered_s");
+  EXPECT_EQ(lines[0],
+            "answer,rater,rater_name,trial,item,a,b,repetition,view,model,shown_first,first,correct,response_ms,answered_s,a_read,b_read");
   for (std::size_t i = 0; i < sorted.size(); ++i) {
     const Given& g = sorted[i];
     const std::size_t position = g.item == order[0] ? 1 : 2;
@@ -427,6 +431,7 @@ TEST_F(PerceptionApiTest, TwoRatersTakeADiscriminationTestAndTheResultsAreTheHan
                              items.at(g.item).first + "," + items.at(g.item).second + ",1," + g.view + ",cm," + g.shown_first + "," +
                              g.first + "," + (g.correct ? "1" : "0") + "," + std::to_string(g.response_ms) + ",";
     EXPECT_NE(lines[i + 1].find("," + tail), std::string::npos) << lines[i + 1] << " should hold " << tail;
+    EXPECT_TRUE(lines[i + 1].ends_with(read_of(g.item))) << lines[i + 1];
   }
 
   // The admin sees it too; the other teacher does not, and deleting it takes every answer.
@@ -519,9 +524,10 @@ TEST_F(PerceptionApiTest, ATestWithoutAnswersSaysEmptyNotZero) {
   }
   const std::string csv = call("GET", base(id) + "/results.csv", "", c.teacher).body;
   EXPECT_EQ(csv.find("0.0000"), std::string::npos) << "no zeros for no data: " << csv;
-  EXPECT_NE(csv.find("all,,,all,all,0,,,,,\r\n"), std::string::npos) << csv;
-  EXPECT_EQ(call("GET", base(id) + "/answers.csv", "", c.teacher).body,
-            "answer,rater,rater_name,trial,item,a,b,repetition,view,model,shown_first,first,correct,response_ms,answered_s\r\n");
+  EXPECT_NE(csv.find("all,,,all,all,0,,,,,,,\r\n"), std::string::npos) << csv;
+  EXPECT_EQ(
+      call("GET", base(id) + "/answers.csv", "", c.teacher).body,
+      "answer,rater,rater_name,trial,item,a,b,repetition,view,model,shown_first,first,correct,response_ms,answered_s,a_read,b_read\r\n");
   const json rating = body_of(call("GET", base(create(rating_test_body({c.rater_a_id}), c.teacher)) + "/results", "", c.teacher));
   EXPECT_EQ(rating["empty"], true);
   EXPECT_EQ(rating["overall"], (json{{"count", 0}, {"empty", true}}));
