@@ -198,6 +198,17 @@ test('the teacher sees the attempt, plays it and makes an error record of it in 
     .some((cell) => cell.textContent.trim() === '1'), null, { timeout: kTimeout });
   saveArtifact('attempts_teacher_done.png', await page.locator('#attempts').screenshot());
 
+  // The printable report lists both attempts, the one made into a record with what was heard.
+  const report = await context.newPage();
+  await report.goto(`${env.server.url}/api/v1/children/${shared.childId}/report.html`, { timeout: 2 * kTimeout });
+  const listed = report.locator('section.attempts');
+  assert.match(await listed.locator('.attempt-count').textContent(), /^2 条录音 spoken attempts, 1 条已成为错误记录 made into error records$/);
+  assert.deepEqual(await listed.locator('tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].slice(1).map((td) => td.textContent))),
+                   [['zī', `${(shared.second.duration_ms / 1000).toFixed(1)} s`, '未听 not reviewed yet'],
+                    ['zhī', `${(shared.attempt.duration_ms / 1000).toFixed(1)} s`, 'zī']]);
+  saveArtifact('attempts_report.png', await listed.screenshot());
+  await report.close();
+
   // The teacher deletes the second attempt (press, then press again to confirm): gone from the page and the server.
   const second = page.locator(`#attempts-table tr[data-attempt-id="${shared.second.id}"]`);
   assert.match(await second.textContent(), /zī/);

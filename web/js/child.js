@@ -12,7 +12,8 @@
 // Record and compare (an assigned drill only): after watching, the child taps Say it and says the item; the
 // recording (16 kHz 16-bit WAV, ui/recorder.js) is stored as an attempt (POST /api/v1/me/assignments/{id}/attempts
 // ?item=N&which=0|1) and the child hears the model, at 1×, then itself (GET /api/v1/me/attempts/{id}/audio); Listen
-// plays both again. The teacher hears every attempt on the child's page.
+// plays both again; the bin takes the last one back (DELETE /api/v1/me/attempts/{id}). Of a pair, Say it records the
+// marked card (the first, or the one tapped last). The teacher hears every attempt on the child's page.
 
 import { Player } from './player.js';
 import { EpgGrid } from './ui/epg_grid.js';
