@@ -166,9 +166,15 @@ def test(fayin, source):
         servers.append(second)
         reader = Client(second.port)
         reader.sign_in("ms.li", PASSWORD)
-        status, body, _ = reader.call("GET", f"/api/v1/children/{child}/records")
-        check(status == 200, f"GET records from the restored store: {status} {body}")
-        served = {r["id"] for r in body["records"]}
+        # Every page of the list (newest first, 200 at a time, docs/records.md "Paging the records list").
+        served, before = set(), ""
+        while True:
+            status, body, _ = reader.call("GET", f"/api/v1/children/{child}/records?limit=200{before}")
+            check(status == 200, f"GET records from the restored store: {status} {body}")
+            served |= {r["id"] for r in body["records"]}
+            if not body["more"]:
+                break
+            before = "&before=" + body["next"]
         missing = acked_before - served
         check(not missing, f"{len(missing)} records acknowledged before the backup began are missing: {sorted(missing)[:10]}")
         print(f"restored store serves {len(served)} records; all {len(acked_before)} acknowledged before the backup began")

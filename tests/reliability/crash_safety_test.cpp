@@ -332,10 +332,15 @@ TEST(CrashSafetyTest, EveryAcknowledgedWriteSurvivesSigkillAndTheStoreStaysConsi
     ASSERT_TRUE(server->started()) << "round " << round << ": the server did not start again on the killed store: " << server->output();
 
     // Through the API: this round's child's records as the restarted server lists them.
-    const json listed = must(*server, "GET", base + "/records", "", teacher, 200);
-    ASSERT_TRUE(listed.contains("records"));
+    // Every page of the list, following `next` (docs/records.md, "Paging the records list").
     std::map<std::int64_t, json> listed_by_id;
-    for (const json& r : listed["records"]) listed_by_id[r["id"].get<std::int64_t>()] = r;
+    for (std::string before;;) {
+      const json listed = must(*server, "GET", base + "/records?limit=200" + before, "", teacher, 200);
+      ASSERT_TRUE(listed.contains("records") && listed.contains("more")) << listed.dump().substr(0, 300);
+      for (const json& r : listed["records"]) listed_by_id[r["id"].get<std::int64_t>()] = r;
+      if (!listed["more"].get<bool>()) break;
+      before = "&before=" + listed["next"].get<std::string>();
+    }
     int round_acked = 0, round_present = 0;
     {
       std::lock_guard lock(acked.mutex);
