@@ -4,6 +4,7 @@
 // own, its teachers and admin, nobody else); the error record made of one with its audio; the export and erasure.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -192,6 +193,40 @@ TEST_F(AttemptsApiTest, OnlyTheChildsOwnDeviceAndItsTeachersReachItsAttempts) {
   EXPECT_EQ(attempts_of(c), 1u);
 }
 
+// The child takes back its own attempt (DELETE /me/attempts/{id}): gone with its audio, audited as the child's
+// delete; another child's device gets 404 and staff 403 there; once an error record was made of an attempt it stays
+// (409 attempt_reviewed, with a JSON body) and so does the record.
+TEST_F(AttemptsApiTest, TheChildTakesBackItsOwnAttemptUntilARecordIsMadeOfIt) {
+  const Child c = new_child(staff().teacher);
+  const Child other = new_child(staff().teacher);
+  const std::int64_t first = id_in(call("POST", c.upload(), wav_ms(500), c.device, "audio/wav"), "attempt");
+  const std::string mine = "/api/v1/me/attempts/" + std::to_string(first);
+  EXPECT_EQ(call("DELETE", mine, "", other.device).status, 404) << "another child's attempt is not there for it";
+  EXPECT_EQ(call("DELETE", mine, "", staff().teacher).status, 403) << "staff delete on the child's page";
+  EXPECT_EQ(call("DELETE", mine).status, 401);
+  EXPECT_EQ(call("DELETE", "/api/v1/me/attempts/x", "", c.device).status, 404);
+  EXPECT_EQ(attempts_of(c), 1u) << "refusals delete nothing";
+  EXPECT_EQ(call("DELETE", mine, "", c.device).status, 204);
+  EXPECT_EQ(attempts_of(c), 0u);
+  EXPECT_EQ(call("GET", mine + "/audio", "", c.device).status, 404);
+  EXPECT_EQ(call("DELETE", mine, "", c.device).status, 404) << "once";
+  const json log = body_of(call("GET", "/api/v1/audit?action=delete&limit=50", "", staff().admin))["entries"];
+  const bool audited = std::any_of(log.begin(), log.end(), [&](const json& e) {
+    return e["object_kind"] == "attempt" && e["object_id"] == first && e["actor_user_id"] == c.id;
+  });
+  EXPECT_TRUE(audited) << log.dump().substr(0, 600);
+
+  const std::int64_t second = id_in(call("POST", c.upload(), wav_ms(500), c.device, "audio/wav"), "attempt");
+  const HttpResult made =
+      call("POST", c.base() + "/attempts/" + std::to_string(second) + "/record", R"({"produced":"zi1"})", staff().teacher);
+  ASSERT_EQ(made.status, 201) << made.body;
+  const HttpResult kept = call("DELETE", "/api/v1/me/attempts/" + std::to_string(second), "", c.device);
+  EXPECT_EQ(kept.status, 409) << kept.body;
+  EXPECT_EQ(body_of(kept)["error"], "attempt_reviewed") << kept.body;
+  EXPECT_EQ(attempts_of(c), 1u);
+  EXPECT_EQ(body_of(call("GET", c.base() + "/records", "", staff().teacher))["records"].size(), 1u);
+}
+
 TEST_F(AttemptsApiTest, TheTeacherMakesAnErrorRecordOfAnAttemptInOneStep) {
   const Child c = new_child(staff().teacher);
   const std::string wav = wav_ms(900);
@@ -214,6 +249,19 @@ TEST_F(AttemptsApiTest, TheTeacherMakesAnErrorRecordOfAnAttemptInOneStep) {
       call("GET", c.base() + "/records/" + std::to_string(r["id"].get<std::int64_t>()) + "/audio", "", staff().teacher);
   EXPECT_EQ(audio.body, wav) << "the record's audio is the attempt's";
   EXPECT_EQ(call("POST", record, R"({"produced":"zi1"})", staff().teacher).status, 409) << "one record per attempt";
+
+  // The printable report lists it with what was heard, and audits the attempt it shows.
+  const HttpResult report = call("GET", c.base() + "/report.html", "", staff().teacher);
+  ASSERT_EQ(report.status, 200) << report.body.substr(0, 300);
+  const std::string listed = report.body.substr(report.body.find(R"(<section class="attempts">)"));
+  EXPECT_NE(
+      listed.find(
+          R"(<td><span lang="zh-Latn-pinyin">zī</span></td><td class="num">0.9 s</td><td><span lang="zh-Latn-pinyin">zhī</span></td>)"),
+      std::string::npos)
+      << listed.substr(0, 800);
+  const json reads = body_of(call("GET", "/api/v1/audit?action=read&limit=20", "", staff().admin))["entries"];
+  EXPECT_TRUE(std::any_of(reads.begin(), reads.end(), [&](const json& e) { return e["object_kind"] == "attempt" && e["object_id"] == id; }))
+      << reads.dump().substr(0, 600);
 
   // The export holds the attempt with its audio; erasing the child takes it.
   const HttpResult exported = call("GET", c.base() + "/export", "", staff().admin);
