@@ -486,10 +486,10 @@ T load_le(const unsigned char* p) {
   return v;
 }
 
-// The frame version the server writes (stream::kWireVersion, docs/streaming.md) is read, and version 1 too, so that a
-// server from before it can be measured with --fayin: the header fields read here are the same in both.
+// The frame version the server writes (stream::kWireVersion, docs/streaming.md) is read, and the versions before it
+// too, so that a server from before it can be measured with --fayin: the header fields read here are the same in all.
 std::optional<FrameInfo> parse_frame(const unsigned char* p, std::size_t n) {
-  if (n < 32 || std::memcmp(p, "FYFR", 4) != 0 || (p[4] != 1 && p[4] != fayin::stream::kWireVersion)) return std::nullopt;
+  if (n < 32 || std::memcmp(p, "FYFR", 4) != 0 || p[4] < 1 || p[4] > fayin::stream::kWireVersion) return std::nullopt;
   const auto header = load_le<std::uint16_t>(p + 6);
   if (header < 32 || header > n) return std::nullopt;
   FrameInfo f;

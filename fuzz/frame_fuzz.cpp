@@ -1,10 +1,12 @@
-// The binary frame message of the stream (stream/wire.hpp) and its meshopt payload (stream/frame_codec.hpp), as
-// a viewer (or a test client) reads them: the header, then the payload decoded as a keyframe and applied as a delta
-// for the header's vertex count. A payload that decodes is encoded again and must decode to the same codes.
+// The binary frame message of the stream (stream/wire.hpp) and its payload (stream/frame_codec.hpp), as a viewer
+// (or a test client) reads them: the header, then the payload decoded as a keyframe and applied as a delta on a
+// layout of the header's vertex count in one part. A payload that decodes as a keyframe is encoded again and must
+// decode to the same residuals and drivers.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,7 +16,7 @@
 
 namespace {
 
-// More vertices than any head streams (25,749 in the default head); bounds what one input allocates.
+// More vertices than any head streams (12,353 in the default head); bounds what one input allocates.
 constexpr std::uint32_t kMaxFuzzVertices = 1 << 16;
 
 }  // namespace
@@ -24,14 +26,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view message(reinterpret_cast<const char*>(data), size);
   auto frame = st::parse_frame_message(message);
   if (!frame || frame->header.vertex_count > kMaxFuzzVertices) return 0;
-  std::vector<std::uint16_t> codes(std::size_t{frame->header.vertex_count} * st::kCodesPerVertex);
-  if (st::decode_keyframe(frame->payload, codes)) {
-    std::vector<std::uint16_t> again(codes.size());
-    if (!st::decode_keyframe(st::encode_keyframe(codes), again) || again != codes) {
+  st::StreamLayout layout;
+  layout.vertex_count = frame->header.vertex_count;
+  layout.parts.push_back({fayin::mesh::Part::face, 0, 0, layout.vertex_count});
+  std::vector<std::uint16_t> residual(std::size_t{layout.vertex_count} * st::kCodesPerVertex);
+  st::Drivers drivers{};
+  if (st::decode_payload(frame->payload, true, layout, residual, drivers)) {
+    std::vector<std::uint16_t> again(residual.size());
+    st::Drivers drivers_again{};
+    if (!st::decode_payload(st::encode_payload(layout, drivers, residual, {}), true, layout, again, drivers_again) || again != residual ||
+        std::memcmp(drivers.data(), drivers_again.data(), sizeof drivers) != 0) {
       std::fprintf(stderr, "frame_fuzz: a decoded keyframe does not survive encode + decode\n");
       std::abort();
     }
   }
-  (void)st::apply_delta(frame->payload, codes);
+  (void)st::decode_payload(frame->payload, false, layout, residual, drivers);
   return 0;
 }

@@ -80,6 +80,7 @@ json head_json(const stream::HeadModel& h) {
           {"name", h.head.name},
           {"vertices", h.head.vertex_count()},
           {"glb", "/api/v1/heads/" + h.id + ".glb"},
+          {"basis", "/api/v1/heads/" + h.id + "/basis.bin"},
           {"stream_layout", layout_json(h)}};
 }
 
@@ -98,6 +99,7 @@ json clip_json(const stream::Clip& c) {
                 {"trajectories", base + "/trajectories"},
                 {"contacts", base + "/contacts"},
                 {"head", "/api/v1/heads/" + c.head->id + ".glb"},
+                {"basis", "/api/v1/heads/" + c.head->id + "/basis.bin"},
                 {"stream", "/api/v1/stream"}};
   if (!c.wav.empty()) links["audio"] = base + "/audio.wav";
   // A recording's clip was not synthesized: no model, rate or timing made it (its labels time it).
@@ -380,13 +382,15 @@ class Handlers {
   }
 
   // Binding a speaker's head the first time takes a while (weights): off the network threads.
-  void head(const ApiRequest& req, Respond respond, bool glb) {
-    const bool taken = s_.work.post([this, id = req.params.at("id"), respond, glb] {
+  enum class HeadAs { description, glb, basis };
+  void head(const ApiRequest& req, Respond respond, HeadAs as) {
+    const bool taken = s_.work.post([this, id = req.params.at("id"), respond, as] {
       auto h = s_.maker.head(id);
       if (!h && h.error().kind == stream::ClipError::Kind::not_found)
         return respond(http::error_response(404, "not_found", h.error().message));
       if (!h) return respond(http::error_response(500, "head_failed", h.error().message));
-      if (glb) return respond(bytes_response("model/gltf-binary", *(*h)->glb, "public, max-age=3600"));
+      if (as == HeadAs::glb) return respond(bytes_response("model/gltf-binary", *(*h)->glb, "public, max-age=3600"));
+      if (as == HeadAs::basis) return respond(bytes_response("application/octet-stream", *(*h)->basis_bin, "public, max-age=3600"));
       respond(json_response(200, head_json(**h)));
     });
     if (!taken) respond(http::error_response(503, "busy", "heads: the work queue is full; try again shortly"));
@@ -425,7 +429,9 @@ void add_routes(http::Router& router, Services services) {
   const auto any_role = route_adder(router, [auth, h](auto member) { return signed_in(auth, bind_member(h, member)); });
   const auto room_page =
       route_adder(router, [auth, h](auto member) { return signed_in(auth, bind_member(h, member), RoomScope::allowed); });
-  const auto head = [h](bool glb) { return [h, glb](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), glb); }; };
+  const auto head = [h](Handlers::HeadAs as) {
+    return [h, as](const ApiRequest& r, Respond respond) { h->head(r, std::move(respond), as); };
+  };
   router.add("GET", "/api/v1/openapi.json", "This document", bind_member(h, &Handlers::openapi));
   any_role("GET", "/api/v1/speakers", "List speakers", &Handlers::speakers);
   any_role("GET", "/api/v1/speakers/{id}", "One speaker: provenance and rest pose", &Handlers::speaker_detail);
@@ -439,8 +445,12 @@ void add_routes(http::Router& router, Services services) {
   room_page("GET", "/api/v1/clips/{id}/trajectories", "A clip's sensor trajectories", &Handlers::clip_trajectories);
   room_page("GET", "/api/v1/clips/{id}/contacts", "A clip's tongue-palate contacts per frame (62-electrode EPG)", &Handlers::clip_contacts);
   room_page("GET", "/api/v1/heads", "List heads", &Handlers::heads);
-  router.add("GET", "/api/v1/heads/{id}.glb", "A head's rest mesh as binary glTF", signed_in(auth, head(true), RoomScope::allowed));
-  router.add("GET", "/api/v1/heads/{id}", "A head's parts and stream layout", signed_in(auth, head(false), RoomScope::allowed));
+  router.add("GET", "/api/v1/heads/{id}.glb", "A head's rest mesh as binary glTF",
+             signed_in(auth, head(Handlers::HeadAs::glb), RoomScope::allowed));
+  router.add("GET", "/api/v1/heads/{id}/basis.bin", "The deformation basis a viewer rebuilds a head's frames in",
+             signed_in(auth, head(Handlers::HeadAs::basis), RoomScope::allowed));
+  router.add("GET", "/api/v1/heads/{id}", "A head's parts and stream layout",
+             signed_in(auth, head(Handlers::HeadAs::description), RoomScope::allowed));
 }
 
 }  // namespace fayin::api

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "mesh/geometry.hpp"
+#include "stream/basis.hpp"
 #include "stream/frame_codec.hpp"
 #include "stream/wire.hpp"
 
@@ -51,7 +52,8 @@ std::expected<DecodedFrame, std::string> decode_frame(const stream::Clip& clip, 
     return std::unexpected("frame " + std::to_string(frame) + ": the clip has " + std::to_string(clip.frames.size()) + " frames");
   const std::uint32_t vertex_count = clip.head->layout.vertex_count;
   DecodedFrame out;
-  out.codes.assign(std::size_t{vertex_count} * stream::kCodesPerVertex, 0);
+  std::vector<std::uint16_t> residual(std::size_t{vertex_count} * stream::kCodesPerVertex, 0);
+  stream::Drivers drivers{};
   // Deltas chain: decode from the keyframe at or before the frame, as a viewer that seeks does.
   for (std::size_t f = clip.keyframe_before(frame); f <= frame; ++f) {
     const std::string where = "frame " + std::to_string(f) + ": ";
@@ -60,12 +62,12 @@ std::expected<DecodedFrame, std::string> decode_frame(const stream::Clip& clip, 
     if (parsed->header.vertex_count != vertex_count)
       return std::unexpected(where + std::to_string(parsed->header.vertex_count) + " vertices, the layout has " +
                              std::to_string(vertex_count));
-    auto decoded =
-        parsed->header.keyframe() ? stream::decode_keyframe(parsed->payload, out.codes) : stream::apply_delta(parsed->payload, out.codes);
+    auto decoded = stream::decode_payload(parsed->payload, parsed->header.keyframe(), clip.head->layout, residual, drivers);
     if (!decoded) return std::unexpected(where + decoded.error());
     out.jaw_angle_rad = parsed->header.jaw_angle_rad;
     out.time_us = parsed->header.time_us;
   }
+  stream::frame_positions(*clip.head->basis, clip.head->layout, residual, drivers, out.jaw_angle_rad, out.positions_mm);
   return out;
 }
 
@@ -83,12 +85,8 @@ std::vector<PosedPart> pose_head(const stream::HeadModel& model, const DecodedFr
   for (const stream::StreamPart& s : layout.parts) {
     PosedPart& p = out[s.head_index];
     p.positions_mm.resize(std::size_t{s.vertex_count} * 3);
-    for (std::uint32_t v = 0; v < s.vertex_count; ++v) {
-      const std::size_t c = std::size_t{s.first_vertex + v} * stream::kCodesPerVertex;
-      for (int axis = 0; axis < 3; ++axis)
-        p.positions_mm[std::size_t{v} * 3 + static_cast<std::size_t>(axis)] =
-            static_cast<float>(stream::dequantize(frame.codes[c + static_cast<std::size_t>(axis)], layout.box, axis));
-    }
+    for (std::size_t k = 0; k < p.positions_mm.size(); ++k)
+      p.positions_mm[k] = static_cast<float>(frame.positions_mm[std::size_t{s.first_vertex} * 3 + k]);
     p.normals = area_weighted_normals(p.positions_mm, head.parts[s.head_index].triangles);
     streamed[s.head_index] = true;
   }

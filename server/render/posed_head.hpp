@@ -1,7 +1,7 @@
 #pragma once
 // A clip's frame as the browser draws it: the frame's wire message decoded (the keyframe at or before it and
-// every delta up to it, stream/frame_codec.hpp), its codes dequantized in the layout's box into the streamed
-// parts' positions, the jaw and lower teeth turned by the frame's jaw angle about the hinge, every other part
+// every delta up to it, stream/frame_codec.hpp), its drivers and residuals made into the streamed parts'
+// positions (stream/basis.hpp frame_positions), the jaw and lower teeth turned by the frame's jaw angle about the hinge, every other part
 // at rest; normals as three.js computes them (area-weighted from the triangles) for the parts that moved.
 #include <cstddef>
 #include <cstdint>
@@ -14,7 +14,7 @@
 namespace fayin::render {
 
 struct DecodedFrame {
-  std::vector<std::uint16_t> codes;  // layout.vertex_count x 4 (x, y, z, 0)
+  std::vector<double> positions_mm;  // layout.vertex_count x 3, the streamed vertices in layout order
   float jaw_angle_rad = 0.0f;
   std::uint32_t time_us = 0;
 };

@@ -3,6 +3,7 @@
 find_package(meshoptimizer REQUIRED)
 add_library(fayin_stream STATIC
   quantize.cpp
+  basis.cpp
   frame_codec.cpp
   wire.cpp
   head_model.cpp

@@ -21,6 +21,7 @@
 #include "store/default_speaker.hpp"
 #include "store/recordings.hpp"
 #include "store/speakers.hpp"
+#include "stream/basis.hpp"
 #include "stream/frame_codec.hpp"
 #include "stream/wire.hpp"
 
@@ -28,7 +29,7 @@ namespace fayin::stream {
 namespace {
 
 // Bumped whenever what a clip's bytes are made of changes (head, layout, codec), so old ids are not reused.
-constexpr int kClipFormatVersion = 2;
+constexpr int kClipFormatVersion = 3;
 // Threads that deform and encode one clip's frames; this machine has 2 cores.
 constexpr std::size_t kMakeThreads = 2;
 // Recordings kept read between a request's identify() and make() (and for the next requests of the same one).
@@ -423,6 +424,9 @@ std::expected<std::shared_ptr<const HeadModel>, ClipError> ClipMaker::head_for(c
   model->binding = std::move(*binding);
   model->layout = stream_layout(model->head, model->binding);
   model->glb = std::make_shared<const std::string>(mesh::write_glb(model->head));
+  auto basis = std::make_shared<const StreamBasis>(stream_basis(model->head, model->binding, model->layout));
+  model->basis_bin = std::make_shared<const std::string>(basis_bytes(*basis));
+  model->basis = std::move(basis);
   heads_[speaker.id] = model;
   return std::shared_ptr<const HeadModel>(model);
 }
@@ -437,10 +441,12 @@ void encode_frames(Clip& clip, const HeadModel& model, const std::vector<deform:
   clip.frames.resize(inputs.size());
   clip.palate_contacts.assign(inputs.size(), 0);
   std::vector<float> jaw_angle_rad(inputs.size());  // from the deform pass to the encode pass
+  std::vector<Drivers> drivers(inputs.size());
   // Two passes over the frames, each split across kMakeThreads threads (interleaved, so they stay balanced):
-  // deform and quantize every frame, then encode each as a keyframe or as a delta from the codes before it.
+  // deform every frame and take its residuals from what its drivers predict, then encode each as a keyframe or
+  // as a delta from the residuals before it.
   const std::size_t count = inputs.size();
-  std::vector<std::vector<std::uint16_t>> codes(count);
+  std::vector<std::vector<std::uint16_t>> residuals(count);
   // step(frame, thread): thread indexes per-thread scratch.
   auto in_parallel = [count](const std::function<void(std::size_t, std::size_t)>& step) {
     const std::size_t threads = std::min<std::size_t>(kMakeThreads, std::max<std::size_t>(count, 1));
@@ -456,8 +462,9 @@ void encode_frames(Clip& clip, const HeadModel& model, const std::vector<deform:
   in_parallel([&](std::size_t i, std::size_t thread) {
     deform::HeadFrame& frame = scratch[thread];
     deform::deform_head(model.head, model.binding, inputs[i], frame);
-    quantize_frame(frame, model.layout, codes[i]);
     jaw_angle_rad[i] = static_cast<float>(frame.jaw_angle_rad);
+    drivers[i] = frame_drivers(model.binding, inputs[i]);
+    residuals_of(*model.basis, model.layout, frame, drivers[i], jaw_angle_rad[i], residuals[i]);
     clip.palate_contacts[i] = frame.palate_contacts;
   });
   in_parallel([&](std::size_t i, std::size_t) {
@@ -469,7 +476,8 @@ void encode_frames(Clip& clip, const HeadModel& model, const std::vector<deform:
     header.jaw_angle_rad = jaw_angle_rad[i];
     header.vertex_count = model.layout.vertex_count;
     header.palate_contacts = clip.palate_contacts[i];
-    const std::string payload = clip.is_keyframe(i) ? encode_keyframe(codes[i]) : encode_delta(codes[i], codes[i - 1]);
+    const std::string payload =
+        encode_payload(model.layout, drivers[i], residuals[i], clip.is_keyframe(i) ? std::span<const std::uint16_t>{} : residuals[i - 1]);
     clip.frames[i] = std::make_shared<const std::string>(frame_message(header, payload));
   });
 }

@@ -36,13 +36,17 @@ StreamLayout stream_layout(const mesh::Head& head, const deform::HeadBinding& bi
 // The frame's streamed vertices as 16-bit codes, 4 per vertex (x, y, z, 0), in layout order.
 void quantize_frame(const deform::HeadFrame& frame, const StreamLayout& layout, std::vector<std::uint16_t>& codes);
 
+struct StreamBasis;  // basis.hpp
+
 struct HeadModel {
   std::string id;               // the speaker's id
   std::uint64_t rest_hash = 0;  // of the speaker's rest pose, which shapes the head
   mesh::Head head;
   deform::HeadBinding binding;
   StreamLayout layout;
-  std::shared_ptr<const std::string> glb;  // mesh::write_glb(head)
+  std::shared_ptr<const std::string> glb;        // mesh::write_glb(head)
+  std::shared_ptr<const StreamBasis> basis;      // what frames are rebuilt in (basis.hpp)
+  std::shared_ptr<const std::string> basis_bin;  // basis_bytes(*basis), GET /api/v1/heads/{id}/basis.bin
 };
 
 }  // namespace fayin::stream

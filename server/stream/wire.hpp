@@ -4,7 +4,7 @@
 //
 //   offset size  field
 //   0      4     magic "FYFR"
-//   4      1     version (kWireVersion): 2 since the 0.02 mm grid (quantize.hpp) and biased deltas (frame_codec.hpp)
+//   4      1     version (kWireVersion): 3 since the payload carries drivers and residuals (basis.hpp, frame_codec.hpp)
 //   5      1     flags: bit 0 keyframe, bit 1 last frame of the clip
 //   6      2     header size in bytes (kFrameHeaderBytes); a reader skips to it
 //   8      8     clip key: the clip id's 16 hex digits as a number
@@ -13,7 +13,7 @@
 //   24     4     jaw angle, radians (float32): the jaw and lower teeth turn about the hinge by it
 //   28     4     vertex count of the payload
 //   32     8     palate contacts: bit i set when the tongue touches EPG electrode i (deform/palate_contact.hpp)
-//   40     ...   payload: meshopt vertex buffer (codec version 0) of vertex count x 8 bytes (frame_codec.hpp)
+//   40     ...   payload: part mask, drivers, residual blocks (frame_codec.hpp)
 // All integers little-endian.
 #include <cstddef>
 #include <cstdint>
@@ -24,7 +24,8 @@
 namespace fayin::stream {
 
 inline constexpr char kFrameMagic[4] = {'F', 'Y', 'F', 'R'};
-inline constexpr std::uint8_t kWireVersion = 2;  // a reader refuses any other: version 1's deltas were unbiased
+// A reader refuses any other: version 2's payload was every streamed vertex's codes on the grid, not residuals.
+inline constexpr std::uint8_t kWireVersion = 3;
 inline constexpr std::size_t kFrameHeaderBytes = 40;
 // The header before the palate contacts were added: a reader takes a header this long (contacts 0).
 inline constexpr std::size_t kMinFrameHeaderBytes = 32;

@@ -20,6 +20,7 @@
 #include "stream/frame_codec.hpp"
 #include "stream/wire.hpp"
 #include "support/run_command.hpp"
+#include "viewer_decode.hpp"
 #include "ws_viewer.hpp"
 
 namespace fayin::testing {
@@ -157,12 +158,10 @@ TEST(RecordingClip, StreamsTheRecordedTongueTipOnTheSpeakersHead) {
   ASSERT_TRUE(tongue.is_object()) << layout.dump();
   const auto first = tongue["first_vertex"].get<std::size_t>();
   const auto count = tongue["vertex_count"].get<std::size_t>();
-  std::array<double, 3> lo{}, step{};
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = layout["box"]["min_mm"][a];
-    step[a] = layout["box"]["step_mm"][a];
-  }
-  std::vector<std::uint16_t> codes(layout["vertex_count"].get<std::size_t>() * 4);
+  const HttpResult basis = api("GET", clip["links"]["basis"].get<std::string>());
+  ASSERT_EQ(basis.status, 200) << basis.body;
+  const std::vector<std::vector<double>> positions = decoded_positions(layout, basis.body, frames);
+  ASSERT_EQ(positions.size(), frames.size());
   std::vector<std::vector<double>> tongue_x(frames.size());  // per frame, per tongue vertex
   std::vector<double> jaw_rad;
   std::size_t landmark = 0;
@@ -170,10 +169,8 @@ TEST(RecordingClip, StreamsTheRecordedTongueTipOnTheSpeakersHead) {
     auto parsed = stream::parse_frame_message(frames[f]);
     ASSERT_TRUE(parsed) << parsed.error();
     ASSERT_EQ(parsed->header.frame_index, f);
-    auto ok = parsed->header.keyframe() ? stream::decode_keyframe(parsed->payload, codes) : stream::apply_delta(parsed->payload, codes);
-    ASSERT_TRUE(ok) << ok.error();
     jaw_rad.push_back(parsed->header.jaw_angle_rad);
-    auto position = [&](std::size_t vertex, int a) { return lo[a] + step[a] * codes[(first + vertex) * 4 + static_cast<std::size_t>(a)]; };
+    auto position = [&](std::size_t vertex, int a) { return positions[f][(first + vertex) * 3 + static_cast<std::size_t>(a)]; };
     if (f == 0) {
       double best = 1e300;
       for (std::size_t i = 0; i < count; ++i) {

@@ -22,6 +22,7 @@
 #include "stream/quantize.hpp"
 #include "stream/wire.hpp"
 #include "support/run_command.hpp"
+#include "viewer_decode.hpp"
 #include "ws_viewer.hpp"
 
 namespace fayin::testing {
@@ -307,13 +308,13 @@ TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
 
   const json& layout = clip["layout"];
   const std::uint32_t n = layout["vertex_count"];
-  std::array<double, 3> lo{}, step{};
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = layout["box"]["min_mm"][a];
-    step[a] = layout["box"]["step_mm"][a];
-  }
+  std::array<double, 3> step{};
+  for (int a = 0; a < 3; ++a) step[a] = layout["box"]["step_mm"][a];
   for (int a = 0; a < 3; ++a) ASSERT_EQ(step[a], stream::kViewerStep_mm) << "axis " << a;
-  std::vector<std::uint16_t> codes(n * 4);
+  const HttpResult basis = api("GET", clip["links"]["basis"].get<std::string>());
+  ASSERT_EQ(basis.status, 200) << basis.body;
+  const std::vector<std::vector<double>> positions = decoded_positions(layout, basis.body, frames);
+  ASSERT_EQ(positions.size(), frames.size());
   double worst = 0.0;
   for (std::size_t f = 0; f < frames.size(); ++f) {
     auto parsed = stream::parse_frame_message(frames[f]);
@@ -321,8 +322,6 @@ TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
     ASSERT_EQ(parsed->header.frame_index, f);
     ASSERT_EQ(parsed->header.vertex_count, n);
     EXPECT_EQ(parsed->header.keyframe(), f % clip["keyframe_interval"].get<std::size_t>() == 0);
-    auto ok = parsed->header.keyframe() ? stream::decode_keyframe(parsed->payload, codes) : stream::apply_delta(parsed->payload, codes);
-    ASSERT_TRUE(ok) << ok.error();
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05zu.obj", f);
     const auto obj = read_obj(out / name);
@@ -331,10 +330,9 @@ TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
       ASSERT_EQ(expected.size(), part["vertex_count"].get<std::size_t>());
       for (std::size_t i = 0; i < expected.size(); ++i)
         for (int a = 0; a < 3; ++a) {
-          const std::size_t k = (part["first_vertex"].get<std::size_t>() + i) * 4 + static_cast<std::size_t>(a);
-          const double got = lo[a] + step[a] * codes[k];
-          // Within half a step, 0.01 mm (the grid's rounding, stream/quantize.hpp), plus the OBJ's 4 decimals' 0.05 µm.
-          const double error = std::abs(got - expected[i][static_cast<std::size_t>(a)]);
+          const std::size_t k = (part["first_vertex"].get<std::size_t>() + i) * 3 + static_cast<std::size_t>(a);
+          // Within half a step, 0.01 mm (the residuals' rounding, stream/basis.hpp), plus the OBJ's 4 decimals' 0.05 µm.
+          const double error = std::abs(positions[f][k] - expected[i][static_cast<std::size_t>(a)]);
           worst = std::max(worst, error);
           ASSERT_LE(error, 0.5 * step[a] + 0.5e-4) << "frame " << f << " part " << part["part"] << " vertex " << i;
         }

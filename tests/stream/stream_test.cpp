@@ -72,52 +72,101 @@ TEST(Quantize, TheDefaultHeadsBoxHasTheViewerStepOnEveryAxisAndHoldsTheGrownBox)
   EXPECT_EQ(big.step_mm[1], kViewerStep_mm);
 }
 
-std::vector<std::uint16_t> random_codes(std::size_t vertices, unsigned seed) {
+std::vector<std::uint16_t> random_residuals(std::size_t vertices, unsigned seed) {
   std::mt19937 rng(seed);
   std::vector<std::uint16_t> c(vertices * kCodesPerVertex);
   for (std::size_t i = 0; i < c.size(); ++i) c[i] = i % 4 == 3 ? 0 : static_cast<std::uint16_t>(rng());
   return c;
 }
 
-TEST(FrameCodec, KeyframeAndDeltaChainReproduceEveryFrameExactly) {
-  std::vector<std::vector<std::uint16_t>> frames = {random_codes(1000, 1)};
+// Three streamed parts of 400, 350 and 250 vertices.
+StreamLayout three_parts() {
+  StreamLayout layout;
+  for (std::uint32_t n : {400u, 350u, 250u}) {
+    layout.parts.push_back({mesh::Part::face, layout.parts.size(), layout.vertex_count, n});
+    layout.vertex_count += n;
+  }
+  return layout;
+}
+
+Drivers some_drivers(float scale) {
+  Drivers d{};
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = scale * static_cast<float>(i) - 3.25f;
+  return d;
+}
+
+std::uint8_t part_mask(const std::string& payload) { return static_cast<std::uint8_t>(payload.at(0)); }
+
+TEST(FrameCodec, KeyframeAndDeltaChainReproduceEveryFramesResidualsAndDrivers) {
+  const StreamLayout layout = three_parts();
+  std::vector<std::vector<std::uint16_t>> frames = {random_residuals(layout.vertex_count, 1)};
   for (unsigned f = 1; f < 5; ++f) {  // small moves plus wrap-around at 0 and 65535
     auto next = frames.back();
     for (std::size_t i = 0; i < next.size(); i += 4) next[i] = static_cast<std::uint16_t>(next[i] + (i % 7) - 3);
     frames.push_back(next);
   }
-  std::vector<std::uint16_t> decoded(frames[0].size());
-  ASSERT_TRUE(decode_keyframe(encode_keyframe(frames[0]), decoded));
+  std::vector<std::uint16_t> decoded(frames[0].size(), 7);
+  Drivers drivers{};
+  ASSERT_TRUE(decode_payload(encode_payload(layout, some_drivers(1.0f), frames[0], {}), true, layout, decoded, drivers));
   EXPECT_EQ(decoded, frames[0]);
+  EXPECT_EQ(drivers, some_drivers(1.0f));
   for (std::size_t f = 1; f < frames.size(); ++f) {
-    ASSERT_TRUE(apply_delta(encode_delta(frames[f], frames[f - 1]), decoded));
+    const Drivers sent = some_drivers(static_cast<float>(f));
+    ASSERT_TRUE(decode_payload(encode_payload(layout, sent, frames[f], frames[f - 1]), false, layout, decoded, drivers));
     EXPECT_EQ(decoded, frames[f]) << "frame " << f;
+    EXPECT_EQ(drivers, sent) << "frame " << f;
   }
 }
 
-// Still vertices give zero deltas: a delta of a frame that did not move holds kDeltaBias in every value (its codes
-// minus the previous ones are zero) and compresses to almost nothing; applied, it leaves the codes as they were.
-TEST(FrameCodec, ADeltaOfAStillFrameIsZeroAndAlmostFree) {
-  const std::vector<std::uint16_t> codes = random_codes(12353, 5);
-  const std::string delta = encode_delta(codes, codes);
-  std::vector<std::uint16_t> raw(codes.size());
-  ASSERT_TRUE(decode_keyframe(delta, raw));  // the payload's values, before the bias is taken off
-  EXPECT_EQ(raw, std::vector<std::uint16_t>(codes.size(), kDeltaBias));
-  std::vector<std::uint16_t> decoded = codes;
-  ASSERT_TRUE(apply_delta(delta, decoded));
-  EXPECT_EQ(decoded, codes);
-  // meshopt's codec: a 2-bit header per 16 values of each of the 8 byte lanes, and a few bytes per block.
-  EXPECT_LT(delta.size(), 12353u / 8 * 2) << "a still frame's delta: " << delta.size() << " bytes";
-  std::cout << "a still frame of 12353 vertices: delta " << delta.size() << " bytes, keyframe " << encode_keyframe(codes).size()
-            << " bytes (random codes)\n";
+// A part whose residuals are zero (a keyframe) or did not change (a delta) sends no block: a frame the drivers
+// predict exactly is its 100 bytes of part mask and drivers, and a delta carries only the parts that changed;
+// decoded, the parts without a block are zero (keyframe) or keep their residuals (delta).
+TEST(FrameCodec, OnlyThePartsWhoseResidualsChangedSendABlock) {
+  const StreamLayout layout = three_parts();
+  const std::vector<std::uint16_t> zero(std::size_t{layout.vertex_count} * kCodesPerVertex, 0);
+  const std::string still_key = encode_payload(layout, some_drivers(2.0f), zero, {});
+  EXPECT_EQ(part_mask(still_key), 0);
+  EXPECT_EQ(still_key.size(), 4 + 12 * kDriverCount);
+  std::vector<std::uint16_t> decoded(zero.size(), 9);
+  Drivers drivers{};
+  ASSERT_TRUE(decode_payload(still_key, true, layout, decoded, drivers));
+  EXPECT_EQ(decoded, zero);
+
+  std::vector<std::uint16_t> moved = zero;
+  moved[(std::size_t{layout.parts[1].first_vertex} + 17) * kCodesPerVertex + 2] = static_cast<std::uint16_t>(-3);  // part 1 only
+  const std::string key = encode_payload(layout, some_drivers(2.0f), moved, {});
+  EXPECT_EQ(part_mask(key), 0b010);
+  ASSERT_TRUE(decode_payload(key, true, layout, decoded, drivers));
+  EXPECT_EQ(decoded, moved);
+  EXPECT_EQ(encode_payload(layout, some_drivers(3.0f), moved, moved).size(), 4 + 12 * kDriverCount) << "a still delta";
+  std::vector<std::uint16_t> next = moved;
+  next[5 * kCodesPerVertex] = 1;  // part 0
+  const std::string delta = encode_payload(layout, some_drivers(3.0f), next, moved);
+  EXPECT_EQ(part_mask(delta), 0b001);
+  ASSERT_TRUE(decode_payload(delta, false, layout, decoded, drivers));
+  EXPECT_EQ(decoded, next) << "part 1 keeps its residuals, part 0 moved";
 }
 
 TEST(FrameCodec, DecodeRejectsMalformedPayload) {
-  std::vector<std::uint16_t> codes(400);
-  EXPECT_FALSE(decode_keyframe("", codes));
-  EXPECT_FALSE(decode_keyframe(std::string(40, '\x7f'), codes));
-  const std::string other = encode_keyframe(random_codes(50, 3));
-  EXPECT_FALSE(decode_keyframe(other, codes)) << "a payload of 50 vertices is not one of 100";
+  const StreamLayout layout = three_parts();
+  std::vector<std::uint16_t> residual(std::size_t{layout.vertex_count} * kCodesPerVertex);
+  Drivers drivers{};
+  const std::string good = encode_payload(layout, some_drivers(1.0f), random_residuals(layout.vertex_count, 3), {});
+  ASSERT_TRUE(decode_payload(good, true, layout, residual, drivers));
+  EXPECT_FALSE(decode_payload("", true, layout, residual, drivers));
+  EXPECT_FALSE(decode_payload(good.substr(0, 99), true, layout, residual, drivers)) << "cut inside the drivers";
+  EXPECT_FALSE(decode_payload(good.substr(0, good.size() - 1), true, layout, residual, drivers)) << "cut inside the last block";
+  EXPECT_FALSE(decode_payload(good + "x", true, layout, residual, drivers)) << "a byte after the last block";
+  std::string other_drivers = good;
+  other_drivers[1] = 9;
+  EXPECT_FALSE(decode_payload(other_drivers, true, layout, residual, drivers));
+  std::string fourth_part = good;
+  fourth_part[0] = static_cast<char>(0b1111);
+  EXPECT_FALSE(decode_payload(fourth_part, true, layout, residual, drivers)) << "the layout has three parts";
+  std::string long_block = good;
+  long_block[100] = '\x7f';
+  long_block[103] = '\x7f';
+  EXPECT_FALSE(decode_payload(long_block, true, layout, residual, drivers)) << "a block longer than the payload";
 }
 
 TEST(Wire, HeaderRoundTripsAndMalformedMessagesAreRejected) {
@@ -158,11 +207,11 @@ TEST(Wire, HeaderRoundTripsAndMalformedMessagesAreRejected) {
   bad = m;
   bad[4] = 9;
   EXPECT_FALSE(parse_frame_message(bad));
-  // Version 1 (16-bit box steps, unbiased deltas) is refused, not decoded as this version: its deltas would be off.
-  bad[4] = 1;
-  auto v1 = parse_frame_message(bad);
-  ASSERT_FALSE(v1);
-  EXPECT_EQ(v1.error(), "frame: version 1, this reader knows 2");
+  // Version 2 (every vertex's grid codes) is refused, not decoded as this version: its payload is not residuals.
+  bad[4] = 2;
+  auto v2 = parse_frame_message(bad);
+  ASSERT_FALSE(v2);
+  EXPECT_EQ(v2.error(), "frame: version 2, this reader knows 3");
   bad = m;
   bad[6] = 100;  // header size beyond the message
   EXPECT_FALSE(parse_frame_message(bad));

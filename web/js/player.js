@@ -9,7 +9,7 @@
 
 import { HeadView } from './head_view.js';
 import { Stream, streamUrl } from './stream.js';
-import { FrameDecoder, clipKeyOf, decoderReady, parseFrameHeader } from './frame_decoder.js';
+import { FrameDecoder, clipKeyOf, decoderReady, parseBasis, parseFrameHeader } from './frame_decoder.js';
 import { AudioSync } from './audio_sync.js';
 
 const kStates = ['idle', 'loading', 'ready', 'playing', 'paused', 'ended'];
@@ -123,7 +123,17 @@ export class Player extends EventTarget {
       throw err;
     }
     if (token !== this.loadToken) throw superseded();
-    this.useClip(clip);
+    let basis;
+    try {
+      basis = await this.basisOf(clip);
+    } catch (err) {
+      if (token !== this.loadToken) throw superseded();
+      this.setState(before);
+      this.fail('basis_failed', err.message);
+      throw err;
+    }
+    if (token !== this.loadToken) throw superseded();
+    this.useClip(clip, basis);
     try {
       if (clip.links.audio) await this.audio.load(clip.links.audio);
       else this.audio.clear();
@@ -138,7 +148,21 @@ export class Player extends EventTarget {
     return clip;
   }
 
-  useClip(clip) {
+  // The head's basis the clip's frames are rebuilt in (docs/streaming.md "The basis"), fetched once per head.
+  basisOf(clip) {
+    this.bases ??= new Map();
+    const url = clip.links.basis;
+    if (!this.bases.has(url)) {
+      const fetched = fetch(url, { credentials: 'same-origin' })
+        .then((r) => (r.ok ? r.arrayBuffer() : Promise.reject(new Error(`basis: HTTP ${r.status}`))))
+        .then(parseBasis);
+      fetched.catch(() => this.bases.delete(url)); // asked again by the next load
+      this.bases.set(url, fetched);
+    }
+    return this.bases.get(url);
+  }
+
+  useClip(clip, basis) {
     // The palate's electrodes belong to the head, not the clip: asked for once, for the mid view's patches.
     if (this.wantPatches && !this.electrodesAsked && clip.links?.contacts && this.view.views.some((v) => v.name === 'mid')) {
       this.electrodesAsked = true;
@@ -149,7 +173,7 @@ export class Player extends EventTarget {
     }
     this.clip = clip;
     this.clipKey = clipKeyOf(clip.id);
-    this.decoder = new FrameDecoder(clip.layout);
+    this.decoder = new FrameDecoder(clip.layout, basis);
     this.frameIndex = -1;
     this.endPending = false;
     this.wantSound = false;
