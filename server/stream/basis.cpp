@@ -66,6 +66,7 @@ StreamBasis stream_basis(const mesh::Head& head, const deform::HeadBinding& bind
     for (Eigen::Index r = 0; r < mesh_part.vertices_mm.rows(); ++r)
       for (int a = 0; a < 3; ++a) part.rest_mm.push_back(f32(mesh_part.vertices_mm(r, a)));
     part.dffd = pb.motion == deform::Motion::dffd;
+    part.predicted_exactly = part.dffd && s.part != mesh::Part::tongue;
     part.row_start.push_back(0);
     if (!part.dffd) continue;
     const deform::DriveWeights& drive = pb.drive;
@@ -247,6 +248,9 @@ void residuals_of(const StreamBasis& basis, const StreamLayout& layout, const de
   std::vector<double> predicted;
   for (std::size_t k = 0; k < layout.parts.size(); ++k) {
     const StreamPart& s = layout.parts[k];
+    // Its prediction differs from the deformation only by the float32 rounding of what the viewer is sent (well under
+    // a micrometre), so every residual would round to zero; tests/stream checks every decoded vertex of the parts.
+    if (basis.parts[k].predicted_exactly) continue;
     predict_part(basis.parts[k], basis, drivers, jaw_angle_rad, predicted);
     const deform::Points& x = frame.parts[s.head_index];
     for (std::size_t v = 0; v < s.vertex_count; ++v)

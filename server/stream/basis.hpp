@@ -27,7 +27,10 @@ enum class BasisRig : std::uint8_t { sensor = 0, apex = 1, jaw = 2 };
 
 // One streamed part, in layout order.
 struct BasisPart {
-  bool dffd = false;                     // else the prediction is the rest pose (the velum)
+  bool dffd = false;  // else the prediction is the rest pose (the velum)
+  // The server's alone (not in basis_bytes): the part's deformation is its prediction, X0 + W·ΔP and nothing
+  // after it (deform_head: every DFFD part but the tongue), so its residuals are zero and residuals_of skips it.
+  bool predicted_exactly = false;
   std::vector<double> rest_mm;           // #V x 3, float32 values
   std::vector<BasisRig> rig;             // per drive control
   std::vector<std::uint8_t> sensor;      // per drive control: the synth::Sensor index for BasisRig::sensor, else 0

@@ -67,6 +67,7 @@ TEST(StreamedClip, EveryDecodedVertexIsWithinHalfAStepOfTheDeformedOneAndTheFace
   std::vector<double> decoded, previous;
   deform::HeadFrame frame;
   double worst_mm = 0.0;
+  std::map<mesh::Part, double> worst_of;  // per part
   std::size_t keyframe_bytes = 0, delta_bytes = 0, deltas = 0;
   std::map<mesh::Part, std::size_t> blocks;  // frames that sent a block of the part
   for (std::size_t f = 0; f < clip.frame_count; ++f) {
@@ -95,22 +96,29 @@ TEST(StreamedClip, EveryDecodedVertexIsWithinHalfAStepOfTheDeformedOneAndTheFace
     ASSERT_TRUE(ok) << ok.error();
     frame_positions(*basis, layout, residual, drivers, parsed->header.jaw_angle_rad, decoded);
     ASSERT_EQ(decoded.size(), position.size());
-    for (std::size_t i = 0; i < decoded.size(); ++i) {
-      const double error = std::abs(decoded[i] - position[i]);
-      worst_mm = std::max(worst_mm, error);
-      ASSERT_LE(error, 0.5 * kViewerStep_mm + 1e-9) << "frame " << f << " vertex " << i / 3 << " axis " << i % 3;
-    }
+    for (const StreamPart& p : layout.parts)
+      for (std::size_t i = 3 * std::size_t{p.first_vertex}; i < 3 * std::size_t{p.first_vertex + p.vertex_count}; ++i) {
+        const double error = std::abs(decoded[i] - position[i]);
+        worst_mm = std::max(worst_mm, error);
+        worst_of[p.part] = std::max(worst_of[p.part], error);
+        ASSERT_LE(error, 0.5 * kViewerStep_mm + 1e-9) << "frame " << f << " vertex " << i / 3 << " axis " << i % 3;
+      }
     previous = position;
   }
   // X0 + W·ΔP is the whole deformation of the face and the lips: their residuals are zero in every frame.
   for (mesh::Part p : {mesh::Part::face, mesh::Part::upper_lip, mesh::Part::lower_lip})
     EXPECT_EQ(blocks[p], 0u) << deform::part_name(p) << " sent residuals";
   EXPECT_GT(blocks[mesh::Part::tongue], 0u) << "the tongue's bracing and clamping are beyond W·ΔP";
+  // Without residuals they are off only by the float32 rounding of the basis and the drivers: under 0.1 µm.
+  for (mesh::Part p : {mesh::Part::face, mesh::Part::upper_lip, mesh::Part::lower_lip})
+    EXPECT_LT(worst_of[p], 1e-4) << deform::part_name(p) << " is not its prediction";
   const std::size_t keyframes = clip.frame_count - deltas;
   std::cout << clip.frame_count << " frames, worst decoded-vs-deformed error " << worst_mm << " mm (half a step: " << 0.5 * kViewerStep_mm
             << "); bytes per frame " << (keyframe_bytes + delta_bytes) / clip.frame_count << " (keyframes " << keyframe_bytes / keyframes
             << ", deltas " << delta_bytes / deltas << "); basis " << model.basis_bin->size() << " bytes; frames with a block:";
   for (const auto& [part, n] : blocks) std::cout << " " << deform::part_name(part) << " " << n;
+  std::cout << "; worst error per part (mm):";
+  for (const auto& [part, e] : worst_of) std::cout << " " << deform::part_name(part) << " " << e;
   std::cout << "\n";
 }
 
