@@ -244,10 +244,19 @@ int main(int argc, char** argv) {
                                .time_us = 0,
                                .jaw_angle_rad = 0.01f,
                                .vertex_count = 6};
-  put(corpus / "frame" / "keyframe", fayin::stream::frame_message(h, fayin::stream::encode_keyframe(codes)));
+  // One streamed part of 6 vertices, as frame_fuzz decodes them; the residuals here are small values of either sign.
+  fayin::stream::StreamLayout layout;
+  layout.vertex_count = 6;
+  layout.parts.push_back({fayin::mesh::Part::face, 0, 0, 6});
+  for (std::uint16_t& c : codes) c = static_cast<std::uint16_t>(c % 50);
+  for (std::uint16_t& c : moved) c = static_cast<std::uint16_t>(c % 50);
+  moved[5] = static_cast<std::uint16_t>(-2);
+  fayin::stream::Drivers drivers{};
+  drivers[3] = 1.5f;
+  put(corpus / "frame" / "keyframe", fayin::stream::frame_message(h, fayin::stream::encode_payload(layout, drivers, codes, {})));
   h.flags = fayin::stream::kFlagLastFrame;
   h.frame_index = 1;
   h.time_us = 16667;
-  put(corpus / "frame" / "delta-last", fayin::stream::frame_message(h, fayin::stream::encode_delta(moved, codes)));
+  put(corpus / "frame" / "delta-last", fayin::stream::frame_message(h, fayin::stream::encode_payload(layout, drivers, moved, codes)));
   return 0;
 }
