@@ -32,7 +32,8 @@ fayin_fuzz(http_request fayin_http Boost::headers)
 # bring the store, auth, deformation (CGAL) and speech, none of which these parsers touch.
 fayin_fuzz(room_message fayin_http_core nlohmann_json::nlohmann_json fmt::fmt)
 target_sources(room_message_fuzz PRIVATE "${PROJECT_SOURCE_DIR}/server/rooms/room_state.cpp")
-fayin_fuzz(frame meshoptimizer::meshoptimizer)
+# frame_codec.hpp reads the stream layout (head_model.hpp: Eigen and the deformation's headers, no library code).
+fayin_fuzz(frame meshoptimizer::meshoptimizer Eigen3::Eigen)
 target_sources(frame_fuzz PRIVATE "${PROJECT_SOURCE_DIR}/server/stream/wire.cpp" "${PROJECT_SOURCE_DIR}/server/stream/frame_codec.cpp")
 
 # Seed inputs written by the project's own writers (fuzz/make_seeds.cpp): run it to refresh fuzz/corpus.
