@@ -80,7 +80,7 @@ json head_json(const stream::HeadModel& h) {
           {"name", h.head.name},
           {"vertices", h.head.vertex_count()},
           {"glb", "/api/v1/heads/" + h.id + ".glb"},
-          {"basis", "/api/v1/heads/" + h.id + "/basis.bin"},
+          {"basis", "/api/v1/heads/" + h.id + "/basis.bin?v=" + h.basis_version},
           {"stream_layout", layout_json(h)}};
 }
 
@@ -99,7 +99,7 @@ json clip_json(const stream::Clip& c) {
                 {"trajectories", base + "/trajectories"},
                 {"contacts", base + "/contacts"},
                 {"head", "/api/v1/heads/" + c.head->id + ".glb"},
-                {"basis", "/api/v1/heads/" + c.head->id + "/basis.bin"},
+                {"basis", "/api/v1/heads/" + c.head->id + "/basis.bin?v=" + c.head->basis_version},
                 {"stream", "/api/v1/stream"}};
   if (!c.wav.empty()) links["audio"] = base + "/audio.wav";
   // A recording's clip was not synthesized: no model, rate or timing made it (its labels time it).

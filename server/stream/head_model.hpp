@@ -47,6 +47,9 @@ struct HeadModel {
   std::shared_ptr<const std::string> glb;        // mesh::write_glb(head)
   std::shared_ptr<const StreamBasis> basis;      // what frames are rebuilt in (basis.hpp)
   std::shared_ptr<const std::string> basis_bin;  // basis_bytes(*basis), GET /api/v1/heads/{id}/basis.bin
+  // 16 hex digits of a 64-bit FNV-1a hash of basis_bin: the basis link's ?v=, so that a browser's cached basis
+  // (Cache-Control: max-age) of an older server's head is never combined with this server's frames.
+  std::string basis_version;
 };
 
 }  // namespace fayin::stream

@@ -311,7 +311,10 @@ TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
   std::array<double, 3> step{};
   for (int a = 0; a < 3; ++a) step[a] = layout["box"]["step_mm"][a];
   for (int a = 0; a < 3; ++a) ASSERT_EQ(step[a], stream::kViewerStep_mm) << "axis " << a;
-  const HttpResult basis = api("GET", clip["links"]["basis"].get<std::string>());
+  // The link names the basis's version (a hash of its bytes), so that a cached basis of another head is not used.
+  const std::string basis_link = clip["links"]["basis"];
+  ASSERT_TRUE(basis_link.starts_with("/api/v1/heads/default/basis.bin?v=") && basis_link.size() == 34 + 16) << basis_link;
+  const HttpResult basis = api("GET", basis_link);
   ASSERT_EQ(basis.status, 200) << basis.body;
   const std::vector<std::vector<double>> positions = decoded_positions(layout, basis.body, frames);
   ASSERT_EQ(positions.size(), frames.size());
