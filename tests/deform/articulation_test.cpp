@@ -8,6 +8,8 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "deform/head_fixture.hpp"
 #include "deform/head_frame.hpp"
@@ -100,36 +102,62 @@ class Roof {
   std::vector<std::vector<std::size_t>> buckets_;
 };
 
-// The closed shells of a part (one per tooth, or the palate's one), each with its bounding box: whether a
-// point is inside one is decided by its generalised winding number (> 0.5, mesh/geometry.hpp), computed only
-// for the shells whose box holds the point. Open components (a test head's sheet palate) have no inside and
-// are left to the height check.
+// The closed shells of a part (one per tooth; the palate's plate and the gum), each with its bounding box and a
+// grid of 2 mm columns over it holding the lowest and highest z of the triangles whose box overlaps the column:
+// whether a point is inside one is decided by its generalised winding number (> 0.5, mesh/geometry.hpp), computed
+// only where the point's column has triangles both above and below it. That skip is exact: from a point inside a
+// closed shell the vertical rays up and down both leave it through a triangle over the point, whose box overlaps
+// the point's column. Open components (a test head's sheet palate) have no inside and are left to the height
+// check.
 class Shells {
  public:
   Shells(const Points& vertices_mm, const mesh::Triangles& triangles) : vertices_(vertices_mm) {
     for (mesh::Triangles& t : mesh::components(triangles, vertices_mm.rows())) {
       if (mesh::boundary_edge_count(t) != 0) continue;
-      Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
-      for (Eigen::Index f = 0; f < t.rows(); ++f)
+      Shell s{std::move(t), Eigen::Vector3d::Constant(1e9), Eigen::Vector3d::Constant(-1e9), 0, 0, {}};
+      for (Eigen::Index f = 0; f < s.triangles.rows(); ++f)
         for (int k = 0; k < 3; ++k) {
-          lo = lo.cwiseMin(vertices_mm.row(t(f, k)).transpose());
-          hi = hi.cwiseMax(vertices_mm.row(t(f, k)).transpose());
+          s.lo = s.lo.cwiseMin(vertices_mm.row(s.triangles(f, k)).transpose());
+          s.hi = s.hi.cwiseMax(vertices_mm.row(s.triangles(f, k)).transpose());
         }
-      shells_.push_back({std::move(t), lo, hi});
+      s.nx = static_cast<int>(std::floor((s.hi.x() - s.lo.x()) / kColumn_mm)) + 1;
+      s.ny = static_cast<int>(std::floor((s.hi.y() - s.lo.y()) / kColumn_mm)) + 1;
+      s.columns.assign(static_cast<std::size_t>(s.nx * s.ny),
+                       {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()});
+      for (Eigen::Index f = 0; f < s.triangles.rows(); ++f) {
+        Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
+        for (int k = 0; k < 3; ++k) {
+          lo = lo.cwiseMin(vertices_mm.row(s.triangles(f, k)).transpose());
+          hi = hi.cwiseMax(vertices_mm.row(s.triangles(f, k)).transpose());
+        }
+        for (int ix = s.column_x(lo.x()); ix <= s.column_x(hi.x()); ++ix)
+          for (int iy = s.column_y(lo.y()); iy <= s.column_y(hi.y()); ++iy) {
+            auto& [bottom, top] = s.columns[static_cast<std::size_t>(ix * s.ny + iy)];
+            bottom = std::min(bottom, lo.z());
+            top = std::max(top, hi.z());
+          }
+      }
+      shells_.push_back(std::move(s));
     }
   }
   bool inside(const Eigen::Vector3d& p) const {
     return std::ranges::any_of(shells_, [&](const Shell& s) {
-      return (p.array() >= s.lo.array()).all() && (p.array() <= s.hi.array()).all() &&
-             mesh::winding_number(vertices_, s.triangles, p) > kInsideWinding;
+      if (!(p.array() >= s.lo.array()).all() || !(p.array() <= s.hi.array()).all()) return false;
+      const auto& [bottom, top] = s.columns[static_cast<std::size_t>(s.column_x(p.x()) * s.ny + s.column_y(p.y()))];
+      return p.z() >= bottom && p.z() <= top && mesh::winding_number(vertices_, s.triangles, p) > kInsideWinding;
     });
   }
 
  private:
   static constexpr double kInsideWinding = 0.5;
+  static constexpr double kColumn_mm = 2.0;
   struct Shell {
     mesh::Triangles triangles;
     Eigen::Vector3d lo, hi;
+    int nx, ny;
+    std::vector<std::pair<double, double>> columns;  // nx * ny, (lowest, highest) z
+    int column_x(double x) const { return std::clamp(static_cast<int>(std::floor((x - lo.x()) / kColumn_mm)), 0, nx - 1); }
+    int column_y(double y) const { return std::clamp(static_cast<int>(std::floor((y - lo.y()) / kColumn_mm)), 0, ny - 1); }
   };
   const Points& vertices_;
   std::vector<Shell> shells_;
