@@ -326,9 +326,9 @@ double palate_half_width(double x) {
 // The midline of the palate's oral surface, z above the incisal edge, from VocalTractLab's MRI-fitted speaker
 // JD3 (Birkholz 2013; ../shared/reference/vocaltractlab/JD3.speaker, read, not copied). Its upper jaw is nine
 // ribs at x = 0.2 ... 4.7 cm, each rising palate_height = 1.3 ... 0 cm above the tooth line; the front rib (4.7)
-// is the incisors' lingual gum line, 0.8 cm above the incisal edge, which lies 0.75 cm in front of it (the
-// rib plus the incisor's top width 0.85 less its edge width 0.2, halved between the rib's two readings; the
-// same mapping as data/default_speaker/derive_targets.py). So at x = -7.5, -9, -13, -19.5, -26.5, -36.5,
+// is the incisors' lingual gum line, 0.8 cm above the incisal edge, which by VocalTractLab's construction of the
+// teeth lies 6.5-8.5 mm in front of it (docs/head.md); fayin takes 7.5, as data/default_speaker/derive_targets.py
+// does. So at x = -7.5, -9, -13, -19.5, -26.5, -36.5,
 // -45.5 mm the midline is 8, 9.5, 15, 22, 24, 22.3, 19.5 mm up. The dip at -45.5 (JD3's p1, a lateral rib,
 // 1.5 mm) is smoothed out, and the back end keeps the velum's attachment (20.5 at -47). The rise from -7.5 to
 // -19.5 is the alveolar ridge; the vault is highest 26.5 mm behind the incisors.
