@@ -28,13 +28,6 @@
 namespace fayin::stream {
 namespace {
 
-// 16 lowercase hex digits of the 64-bit FNV-1a hash of bytes.
-std::string fnv1a_hex(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
-  return fmt::format("{:016x}", h);
-}
-
 // Bumped whenever what a clip's bytes are made of changes (head, layout, codec), so old ids are not reused.
 constexpr int kClipFormatVersion = 3;
 // Threads that deform and encode one clip's frames; this machine has 2 cores.
@@ -433,7 +426,9 @@ std::expected<std::shared_ptr<const HeadModel>, ClipError> ClipMaker::head_for(c
   model->glb = std::make_shared<const std::string>(mesh::write_glb(model->head));
   auto basis = std::make_shared<const StreamBasis>(stream_basis(model->head, model->binding, model->layout));
   model->basis_bin = std::make_shared<const std::string>(basis_bytes(*basis));
-  model->basis_version = fnv1a_hex(*model->basis_bin);
+  Fnv1a basis_hash;
+  basis_hash.bytes(model->basis_bin->data(), model->basis_bin->size());
+  model->basis_version = fmt::format("{:016x}", basis_hash.h);
   model->basis = std::move(basis);
   heads_[speaker.id] = model;
   return std::shared_ptr<const HeadModel>(model);
