@@ -10,7 +10,7 @@ const clip = (...names) => ['sil', ...names, 'sil'].map((phoneme) => ({ phoneme 
 test('the coronal pairs are told by the tongue tip, at the consonant', () => {
   for (const [a, b] of [['z', 'zh'], ['c', 'ch'], ['s', 'sh'], ['l', 'n'], ['r', 'ch'], ['g', 'd']]) {
     const found = distinguishingArticulator(clip(a, 'ii'), clip(b, 'iii'));
-    assert.deepEqual(found, { articulator: 'tip', parts: ['tongue'], index: 0, a, b }, `${a} / ${b}`);
+    assert.deepEqual(found, { articulator: 'tip', parts: ['tongue'], around: 'apex', index: 0, a, b }, `${a} / ${b}`);
   }
 });
 

@@ -74,7 +74,33 @@ test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other 
   const orange = await countColour(env.browser, midGhosted, [0xff, 0x6a, 0x00], 60);
   console.log(`mid view of the zī head: ${blue} pixels of the blue outline, ${orange} orange`);
   assert.ok(blue > 150, `the outline of zhī's tongue covers only ${blue} pixels of the cutaway`);
-  assert.ok(orange > 2000, `the emphasized tongue covers only ${orange} pixels of the cutaway`);
+  assert.ok(orange > 600, `the emphasized tongue tip covers only ${orange} pixels of the cutaway`);
+  // Only the tongue's front is orange, where its tip is in this frame: a point 4 mm from the apex towards the
+  // tongue's centre is orange, the centre (30 mm and more behind the tip) the tongue's own red.
+  const probes = await page.evaluate(() => {
+    const view = window.fayin.players[0].view;
+    const p = view.positionsOf('tongue');
+    const centre = [0, 0, 0];
+    for (let i = 0; i < p.length; i += 3) for (let k = 0; k < 3; k++) centre[k] += p[i + k] / (p.length / 3);
+    centre[1] = 0;
+    const apex = view.apexTint.value.toArray();
+    const dist = Math.hypot(apex[0] - centre[0], apex[2] - centre[2]);
+    const near = [0, 1, 2].map(k => apex[k] + (4 * (centre[k] - apex[k])) / dist);
+    near[1] = 0;
+    return { around: view.emphasisAround, dist, near: view.project('mid', near), centre: view.project('mid', centre) };
+  });
+  const midImage = await decodePng(env.browser, midGhosted);
+  const rgbAt = ({ x, y }) => {
+    const i = (Math.round(y) * midImage.width + Math.round(x)) * 4;
+    return [...midImage.data.slice(i, i + 3)];
+  };
+  const isOrange = ([r, g, b]) => r > 180 && g > 50 && g < 150 && b < 60;
+  console.log(`tip-only emphasis: apex ${probes.dist.toFixed(1)} mm from the tongue's centre; ` +
+              `near the tip ${rgbAt(probes.near)}, at the centre ${rgbAt(probes.centre)}`);
+  assert.equal(probes.around, 'apex');
+  assert.ok(probes.dist > 25, `the apex is only ${probes.dist} mm from the tongue's centre`);
+  assert.ok(isOrange(rgbAt(probes.near)), `near the tongue tip the cutaway is ${rgbAt(probes.near)}, not orange`);
+  assert.ok(!isOrange(rgbAt(probes.centre)), `the tongue's centre is orange too (${rgbAt(probes.centre)})`);
 
   // Exaggeration 2×: the two tongues differ twice as much, about the same midpoint; each head says so.
   const apart = () => page.evaluate(() => {

@@ -16,6 +16,10 @@ export const kArticulatorParts = {
   lips: ['upper_lip', 'lower_lip'],
 };
 
+// Where on its parts an articulator is drawn (HeadView.setEmphasis): the tip only near the tongue's apex; the
+// body and the lips over their whole parts.
+export const kArticulatorAround = { tip: 'apex', body: null, lips: null };
+
 // phonemesA, phonemesB: a clip's `phonemes` (objects with `phoneme`) or plain names. Returns
 // { articulator: 'tip' | 'body' | 'lips', parts, index, a, b } for the first pair of phonemes that differ
 // (index counts the phonemes without silence), or null when the two say the same phonemes.
@@ -27,7 +31,10 @@ export function distinguishingArticulator(phonemesA, phonemesB) {
     if (a[index] === b[index]) continue;
     const pair = [a[index], b[index]].filter((p) => p !== undefined);
     const articulator = articulatorOf(pair);
-    return { articulator, parts: kArticulatorParts[articulator], index, a: a[index] ?? null, b: b[index] ?? null };
+    return {
+      articulator, parts: kArticulatorParts[articulator], around: kArticulatorAround[articulator], index,
+      a: a[index] ?? null, b: b[index] ?? null,
+    };
   }
   return null;
 }

@@ -77,6 +77,11 @@ const kGhostOutlineMm = 0.8;
 // Pair mode's distinguishing articulator (setEmphasis): a saturated orange, the blue ghost's complement, that no
 // part of the head has.
 const kEmphasisColor = new THREE.Color(0xff6a00);
+// When the tongue tip tells a pair apart (zh / z, n / l: articulator.js), only the tongue's front is drawn in
+// that colour, so the eye goes to the tip and blade and not to the whole tongue: fully within the first radius
+// (mm) of the apex as it moves, fading to the tongue's own colour at the second. The tip sensor sits about 10 mm
+// behind the tip (data/default_speaker/SOURCES.md), the blade about 10 mm more.
+const kTipEmphasisMm = [10, 18];
 
 export class HeadView {
   // Loads the head glb and builds one canvas per view name (see kViewSpecs) inside container. stencil: 'mid'
@@ -89,6 +94,7 @@ export class HeadView {
 
   constructor(gltf, container, viewNames, stencil = 'mid') {
     this.stencilAll = stencil === 'all';
+    this.apexTint = { value: new THREE.Vector3() }; // the tip-only emphasis's centre (setEmphasis), EMA mm
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(kBackground);
     this.root = gltf.scene.getObjectByName('head');
@@ -122,6 +128,10 @@ export class HeadView {
       if (name === 'jaw') mesh.renderOrder = kJawRenderOrder;
       if (kColorOverrides[name]) m.color.setRGB(...kColorOverrides[name]);
     }
+    // The tongue's apex, its most anterior vertex at rest (the glb holds the rest pose), which setEmphasis's
+    // tip-only colour follows frame by frame.
+    const tongue = this.meshes.get('tongue');
+    if (tongue) this.apexVertex = mostAnteriorVertex(tongue.geometry.attributes.position.array);
     for (const [part, alpha] of Object.entries(kDefaultOpacity)) {
       if (this.meshes.has(part)) this.setPartOpacity(part, alpha);
     }
@@ -281,6 +291,7 @@ export class HeadView {
   }
 
   partChanged(part) {
+    if (part === 'tongue' && this.emphasisAround === 'apex') this.followApex();
     const geometry = this.mesh(part).geometry;
     geometry.attributes.position.needsUpdate = true;
     // Area-weighted vertex normals from the shared index: a few ms for all streamed parts, once per drawn frame.
@@ -406,18 +417,36 @@ export class HeadView {
   }
 
   // Draws parts (and their caps in the mid view) in the strong colour of pair mode's distinguishing articulator,
-  // and every other part in its own colour again; [] or null for none.
-  setEmphasis(parts) {
+  // and every other part in its own colour again; [] or null for none. around 'apex': the tongue, if named, only
+  // near its apex (kTipEmphasisMm), the rest of it in its own colour.
+  setEmphasis(parts, around = null) {
     const strong = new Set(parts || []);
+    const tipOnly = around === 'apex' && strong.has('tongue') && this.apexVertex !== undefined;
     for (const [name, mesh] of this.meshes) {
       mesh.userData.baseColor ??= mesh.material.color.clone();
-      const color = strong.has(name) ? kEmphasisColor : mesh.userData.baseColor;
+      const local = tipOnly && name === 'tongue';
+      const color = strong.has(name) && !local ? kEmphasisColor : mesh.userData.baseColor;
       mesh.material.color.copy(color);
       const cap = mesh.getObjectByName(`${name}_cap`);
       if (cap) cap.material.color.copy(color).multiplyScalar(kCapDarken);
+      if (local || mesh.userData.tint) {
+        for (const [m, darken] of [[mesh.material, 1], [cap?.material, kCapDarken]]) {
+          if (m) tintNear(m, this.apexTint, kEmphasisColor.clone().multiplyScalar(darken), local);
+        }
+        mesh.userData.tint = local;
+      }
     }
     this.emphasized = [...strong];
+    this.emphasisAround = tipOnly ? 'apex' : null;
+    if (tipOnly) this.followApex();
     this.invalidateAll();
+  }
+
+  // Moves the tip-only emphasis to where the tongue's apex is in the frame drawn.
+  followApex() {
+    const p = this.positionArray('tongue');
+    const i = 3 * this.apexVertex;
+    this.apexTint.value.set(p[i], p[i + 1], p[i + 2]);
   }
 
   resetView() {
@@ -567,6 +596,42 @@ function softwareRendering() {
 
 function restoreMaterials(saved) {
   for (const { m, opacity, transparent, depthWrite } of saved) Object.assign(m, { opacity, transparent, depthWrite });
+}
+
+// The index of the vertex with the largest x (the EMA frame's anterior) among positions (#V by 3).
+function mostAnteriorVertex(positions) {
+  let best = 0;
+  for (let i = 3; i < positions.length; i += 3) if (positions[i] > positions[3 * best]) best = i / 3;
+  return best;
+}
+
+// Colours the fragments of material within kTipEmphasisMm of centre.value (node-local mm: a part's own frame,
+// which its cap shares) in color, fading to the material's own colour, while on; off, the material draws as
+// before. The shader is patched once; on and off only set a uniform.
+function tintNear(material, centre, color, on) {
+  if (!material.userData.tint) {
+    const uniforms = {
+      tintCentre: centre,
+      tintColor: { value: new THREE.Color() },
+      tintRadii: { value: new THREE.Vector2(...kTipEmphasisMm) },
+      tintOn: { value: 0 },
+    };
+    material.onBeforeCompile = (shader) => {
+      Object.assign(shader.uniforms, uniforms);
+      shader.vertexShader = `varying vec3 vTintPosition;\n${shader.vertexShader}`.replace('#include <begin_vertex>',
+        '#include <begin_vertex>\n  vTintPosition = transformed;');
+      shader.fragmentShader = ['uniform vec3 tintCentre;', 'uniform vec3 tintColor;', 'uniform vec2 tintRadii;',
+        'uniform float tintOn;', 'varying vec3 vTintPosition;', shader.fragmentShader].join('\n')
+        .replace('#include <color_fragment>', `#include <color_fragment>
+  diffuseColor.rgb = mix(diffuseColor.rgb, tintColor,
+                         tintOn * (1.0 - smoothstep(tintRadii.x, tintRadii.y, distance(vTintPosition, tintCentre))));`);
+    };
+    material.customProgramCacheKey = () => 'tint-near';
+    material.needsUpdate = true;
+    material.userData.tint = uniforms;
+  }
+  material.userData.tint.tintColor.value.copy(color);
+  material.userData.tint.tintOn.value = on ? 1 : 0;
 }
 
 // The part meshes under the root node, by name. The glTF nodes each hold one single-primitive mesh, which

@@ -9,7 +9,7 @@
 // difference, L + (k − 1)/2 (L − R) and R + (k − 1)/2 (R − L), so the two differ k times as much about the same
 // midpoint. Only the articulator's parts move; at 1× the heads show the frames as synthesized.
 
-import { kArticulatorParts } from './articulator.js';
+import { kArticulatorAround, kArticulatorParts } from './articulator.js';
 
 const kSoundSources = ['left', 'right', 'both'];
 export const kExaggerationRange = [1, 3];
@@ -22,6 +22,7 @@ export class Pair {
     this.sound = 'left';
     this.active = false;
     this.parts = kArticulatorParts.tip;
+    this.around = kArticulatorAround.tip;
     this.articulator = null;
     this.exaggeration = 1;
     // Each head's positions of the articulator's parts as decoded, before exaggeration: part → Float32Array.
@@ -37,7 +38,7 @@ export class Pair {
     this.players.forEach((p, i) => {
       p.addEventListener('frame', this.onFrame[i]);
       p.positionFilter = (part, positions) => this.filter(i, part, positions);
-      p.view.setEmphasis(this.parts);
+      p.view.setEmphasis(this.parts, this.around);
     });
     this.setSound(this.sound);
   }
@@ -61,6 +62,8 @@ export class Pair {
   setArticulator(found) {
     const parts = found ? found.parts : kArticulatorParts.tip;
     this.articulator = found;
+    this.around = found ? found.around : kArticulatorAround.tip;
+    if (this.active) for (const p of this.players) p.view.setEmphasis(this.parts, this.around);
     if (parts.join() === this.parts.join()) return;
     const factor = this.exaggeration;
     for (const p of this.players) for (const part of this.parts) p.view.setGhost(part, null);
@@ -68,7 +71,7 @@ export class Pair {
     this.parts = parts;
     // The new parts are drawn as decoded (they were not exaggerated): those positions are their raw ones.
     this.raw = this.players.map((p) => new Map(parts.map((part) => [part, p.view.positionsOf(part)])));
-    if (this.active) for (const p of this.players) p.view.setEmphasis(parts);
+    if (this.active) for (const p of this.players) p.view.setEmphasis(parts, this.around);
     this.setExaggeration(factor);
   }
 
