@@ -45,7 +45,9 @@ PixelBox region_box(View view, int width, int height) {
   return {clamp(x0, width), clamp(y0, height), clamp(x1, width), clamp(y1, height)};
 }
 
-// The articulator points of one frame: each landmark's vertex, the tongue tip's replaced by the apex.
+// The articulator points of one frame: each landmark's vertex, the tongue tip's replaced by the apex, and the
+// velum's lowest vertex at rest (the uvula's tip), which no sensor carries but which tells a nasal from an oral
+// consonant at the same place (n / l: pair mode draws it then, web/js/articulator.js).
 struct Articulator {
   std::string name;
   Eigen::Vector3f position_mm;
@@ -78,6 +80,11 @@ std::expected<std::vector<Articulator>, std::string> articulators_at(const strea
     Eigen::Index v = l.vertex;
     if (l.sensor == synth::Sensor::tongue_tip) head.parts[*part].vertices_mm.col(0).maxCoeff(&v);  // the apex
     out.push_back({sensor_name(l.sensor), vertex(*part, v)});
+  }
+  if (const std::optional<std::size_t> velum = part_index(mesh::Part::velum)) {
+    Eigen::Index v = 0;
+    head.parts[*velum].vertices_mm.col(2).minCoeff(&v);
+    out.push_back({"velum (uvula)", vertex(*velum, v)});
   }
   return out;
 }

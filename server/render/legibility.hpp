@@ -44,7 +44,7 @@ struct PairLegibility {
   std::string a, b;
   std::string phoneme_a, phoneme_b;  // the first phonemes that differ
   double key_a_s = 0.0, key_b_s = 0.0;
-  std::string articulator;  // "tongue tip (apex)", "tongue body", "lower lip", ...
+  std::string articulator;  // "tongue tip (apex)", "tongue body", "lower lip", "velum (uvula)", ...
   double articulator_mm = 0.0;
   // The apex's own displacement, in the head and in the mid view's image (the aims are the tip's, whichever
   // point moves most).

@@ -1,5 +1,5 @@
 // fayin legibility (render/legibility.hpp): the zī / zhī row of its table shows the tongue's apex moving and the
-// palate contacts differing by the issue's measures; a malformed --pair exits 2 with one line.
+// palate contacts differing by the issue's measures, the nǐ / lǐ row the velum moving; a malformed --pair exits 2 with one line.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -57,7 +57,11 @@ TEST(Legibility, ZiAndZhiDifferByTheIssuesMeasuresInTheMidView) {
   EXPECT_GE(std::stod(zi[8]), 15.0) << "the apex's px in the mid view";
   EXPECT_GE(std::stod(zi[14]), 6.0) << "electrodes differing";
   EXPECT_NE(zi[12], zi[13]) << "the EPG patterns";
-  EXPECT_EQ(row_of(r.out, "nǐ / lǐ").size(), 15u) << r.out;
+  // n and l put the apex at one place on the ridge; the velum, lowered for n only, is what moves most.
+  const std::vector<std::string> ni = row_of(r.out, "nǐ / lǐ");
+  ASSERT_EQ(ni.size(), 15u) << r.out;
+  EXPECT_EQ(ni[2], "velum (uvula)");
+  EXPECT_GE(std::stod(ni[4]), 15.0) << "the uvula's px in the mid view";
   EXPECT_NE(r.out.find("estimated targets"), std::string::npos);
 }
 

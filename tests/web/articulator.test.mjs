@@ -8,10 +8,20 @@ import { distinguishingArticulator } from '../../web/js/articulator.js';
 const clip = (...names) => ['sil', ...names, 'sil'].map((phoneme) => ({ phoneme }));
 
 test('the coronal pairs are told by the tongue tip, at the consonant', () => {
-  for (const [a, b] of [['z', 'zh'], ['c', 'ch'], ['s', 'sh'], ['l', 'n'], ['r', 'ch'], ['g', 'd']]) {
+  for (const [a, b] of [['z', 'zh'], ['c', 'ch'], ['s', 'sh'], ['r', 'l'], ['r', 'ch'], ['g', 'd']]) {
     const found = distinguishingArticulator(clip(a, 'ii'), clip(b, 'iii'));
     assert.deepEqual(found, { articulator: 'tip', parts: ['tongue'], around: 'apex', index: 0, a, b }, `${a} / ${b}`);
   }
+});
+
+test('a nasal against an oral consonant at its place is told by the velum: n / l, n / d, m / b', () => {
+  for (const [a, b] of [['l', 'n'], ['n', 'l'], ['n', 'd'], ['t', 'n'], ['m', 'b'], ['p', 'm']]) {
+    const found = distinguishingArticulator(clip(a, 'i'), clip(b, 'i'));
+    assert.deepEqual(found, { articulator: 'velum', parts: ['velum'], around: null, index: 0, a, b }, `${a} / ${b}`);
+  }
+  // At different places the place tells them: m / n by the lips, n / g by the tongue tip.
+  assert.equal(distinguishingArticulator(clip('m', 'a'), clip('n', 'a')).articulator, 'lips');
+  assert.equal(distinguishingArticulator(clip('n', 'e'), clip('g', 'e')).articulator, 'tip');
 });
 
 test('a rounding contrast and the labials are told by the lips, the other vowels by the tongue body', () => {

@@ -169,3 +169,46 @@ test('?pair=zi-zhi plays zī and zhī side by side, each head showing the other 
   assert.deepEqual(problems, []);
   await context.close();
 });
+
+test('?pair=le-ne draws the velum, which tells l from n, orange with the other head\'s velum as the outline', async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/?pair=le-ne`, { signIn: teacher() });
+  await page.waitForFunction(() => window.fayin?.pair?.articulator &&
+                                   window.fayin.players.slice(0, 2).every(p => p.clip && p.state === 'ready'), null,
+                             { timeout: 60000 });
+  const keys = await page.evaluate(() => window.fayin.players.slice(0, 2).map(p => {
+    const consonant = p.clip.phonemes.filter(x => x.phoneme !== 'sil')[0];
+    return Math.round(consonant.key_ms * p.clip.fps / 1000);
+  }));
+  await page.click('#pair-difference');
+  await page.waitForFunction(k => window.fayin.players.slice(0, 2).every((p, i) => p.frameIndex === k[i] && p.state !== 'playing'),
+                             keys, { timeout: 60000 });
+  await page.evaluate(() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const shown = await page.evaluate(() => ({
+    articulator: window.fayin.pair.articulator,
+    emphasized: window.fayin.players.slice(0, 2).map(p => p.view.emphasized),
+    ghosts: window.fayin.players.slice(0, 2).map(p => Object.fromEntries([...p.view.ghosts].map(([part, g]) => [part, g.outline.visible]))),
+    legend: document.getElementById('pair-articulator').textContent,
+    // The nasal's velum hangs lower: its lowest point against the lateral's (mm, z up).
+    lowest: window.fayin.players.slice(0, 2).map(p => {
+      const v = p.view.positionsOf('velum');
+      let low = Infinity;
+      for (let i = 2; i < v.length; i += 3) low = Math.min(low, v[i]);
+      return low;
+    }),
+  }));
+  console.log(JSON.stringify({ ...shown, articulator: undefined }));
+  assert.equal(shown.articulator.articulator, 'velum');
+  assert.deepEqual([shown.articulator.a, shown.articulator.b], ['l', 'n']);
+  assert.deepEqual(shown.emphasized, [['velum'], ['velum']]);
+  assert.ok(shown.ghosts.every(g => g.velum === true && g.tongue !== true), `ghosts shown: ${JSON.stringify(shown.ghosts)}`);
+  assert.match(shown.legend, /velum/);
+  assert.ok(shown.lowest[1] < shown.lowest[0] - 2, `nē's velum reaches ${shown.lowest[1]} mm, lē's ${shown.lowest[0]}`);
+  const mid = await page.locator('canvas[data-view="mid"]').nth(1).screenshot();
+  saveArtifact('pair_right_mid_le_ne.png', mid);
+  const orange = await countColour(env.browser, mid, [0xff, 0x6a, 0x00], 60);
+  const blue = await countColour(env.browser, mid, [0x2f, 0x7d, 0xe1]);
+  console.log(`mid view of the nē head: ${orange} orange pixels (its velum), ${blue} of lē's velum's outline`);
+  assert.ok(orange > 300 && blue > 100, `the velum draws ${orange} orange and ${blue} blue pixels`);
+  assert.deepEqual(problems, []);
+  await context.close();
+});

@@ -66,8 +66,9 @@ export class Pair {
     if (this.active) for (const p of this.players) p.view.setEmphasis(this.parts, this.around);
     if (parts.join() === this.parts.join()) return;
     const factor = this.exaggeration;
-    for (const p of this.players) for (const part of this.parts) p.view.setGhost(part, null);
     this.setExaggeration(1); // the old parts drawn as decoded before they are left alone
+    // Then their ghosts hidden (setExaggeration shows the ghosts of the parts it redraws).
+    for (const p of this.players) for (const part of this.parts) p.view.setGhost(part, null);
     this.parts = parts;
     // The new parts are drawn as decoded (they were not exaggerated): those positions are their raw ones.
     this.raw = this.players.map((p) => new Map(parts.map((part) => [part, p.view.positionsOf(part)])));
