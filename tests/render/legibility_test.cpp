@@ -1,5 +1,6 @@
 // fayin legibility (render/legibility.hpp): the zī / zhī row of its table shows the tongue's apex moving and the
-// palate contacts differing by the measures, the nǐ / lǐ row the velum moving; a malformed --pair exits 2 with one line.
+// palate contacts differing by the measures, the nǐ / lǐ row the velum moving; a malformed --pair exits 2
+// with one line.
 #include <gtest/gtest.h>
 
 #include <algorithm>
