@@ -3,7 +3,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 
-import { decodePng, foregroundPixels, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
+import { countColour, decodePng, foregroundPixels, openPage, saveArtifact, serverAndBrowser } from './harness.mjs';
 
 const env = serverAndBrowser();
 // Free practice is for a signed-in device; a teacher's here (a child's device signs in with a code: records.test.mjs).
@@ -91,6 +91,36 @@ test('a child taps through the retroflex drill: each item plays on the head, Nex
   const mid = await decodePng(env.browser, await page.locator('#views canvas[data-view="mid"]').screenshot());
   assert.ok(foregroundPixels(mid) > 0.05 * mid.width * mid.height, 'the cutaway shows the inside of the mouth');
   assert.ok(await page.locator('#epg .epg').isVisible(), 'the palate-contact grid is shown');
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('a pair item draws the part that tells its two texts apart orange: the tongue tip for zī / zhī, the velum for lē / nē', async () => {
+  const { page, context, problems } = await openPage(env.browser, `${env.server.url}/child.html?pair=zi-zhi`,
+                                                     { width: 768, height: 1024, touch: true, signIn: teacher() });
+  const emphasis = (text) => page.waitForFunction((text) => {
+    const p = window.fayin?.players?.[0];
+    return p?.clip?.text === text && p.view.emphasized?.length
+      ? { parts: p.view.emphasized, around: p.view.emphasisAround, word: document.getElementById('word').textContent }
+      : false;
+  }, text, { timeout: 60000 }).then(h => h.jsonValue());
+  const zi = await emphasis('zī');
+  console.log(`zī / zhī: ${JSON.stringify(zi)}`);
+  assert.match(zi.word, /zī.*zhī/s);
+  assert.deepEqual(zi.parts, ['tongue']);
+  assert.equal(zi.around, 'apex', 'only the tongue tip, not the whole tongue');
+  await framesDrawnBeyond(page, await page.evaluate(() => window.fayin.players[0].stats.framesDrawn));
+  const mid = await page.locator('#views canvas[data-view="mid"]').screenshot();
+  saveArtifact('child_pair_zi_zhi.png', await page.screenshot());
+  const orange = await countColour(env.browser, mid, [0xff, 0x6a, 0x00], 60);
+  console.log(`child's cutaway: ${orange} orange pixels`);
+  assert.ok(orange > 200, `the tongue tip is orange in only ${orange} pixels of the child's cutaway`);
+
+  await page.goto(`${env.server.url}/child.html?pair=le-ne`);
+  const le = await emphasis('lē');
+  console.log(`lē / nē: ${JSON.stringify(le)}`);
+  assert.deepEqual(le.parts, ['velum']);
+  assert.equal(le.around, null);
   assert.deepEqual(problems, []);
   await context.close();
 });

@@ -1,7 +1,9 @@
 // Child mode: a hearing-impaired child (or a teacher beside them) watches one drill item at a time on the
 // talking head, slowed down, front and side by side. Nothing to type: pick a drill, then Repeat and Next.
 // A pair item plays both texts one after the other, the one playing highlighted, so the child sees the
-// difference between zī and zhī on the same face.
+// difference between zī and zhī on the same face; the part that tells the two apart (articulator.js: the tongue
+// tip for zī / zhī, the velum for nǐ / lǐ) is drawn orange while the item shows, as in pair mode, so the eye goes
+// there without being told (the phonemes from POST /api/v1/texts).
 //
 // Who is at the device decides the first screen: nobody signed in → the child code an adult types once
 // (POST /api/v1/session/child; the device then stays signed in for days); a child → the drills its teacher
@@ -15,6 +17,7 @@
 // plays both again; the bin takes the last one back (DELETE /api/v1/me/attempts/{id}). Of a pair, Say it records the
 // marked card (the first, or the one tapped last). The teacher hears every attempt on the child's page.
 
+import { distinguishingArticulator } from './articulator.js';
 import { Player } from './player.js';
 import { EpgGrid } from './ui/epg_grid.js';
 import { fetchLibrary, pairLabel, groupName } from './ui/library.js';
@@ -80,6 +83,7 @@ const state = {
   recording: null, // {timer} while the microphone records
   which: 0, // the text of a pair item the child says: 0 the first, 1 the one it is paired with (the card tapped last)
   attempt: null, // the last attempt stored for this item: {id, text}
+  phonemes: new Map(), // text → its phonemes (POST /api/v1/texts), for a pair's distinguishing articulator
 };
 
 init();
@@ -565,6 +569,8 @@ async function playItem(which) {
   const generation = cancelPlaying();
   const player = await ensurePlayer();
   if (!player || generation !== state.generation) return;
+  await emphasize(player, item);
+  if (generation !== state.generation) return;
   let allEnded = true;
   for (const [step, i] of order.entries()) {
     if (step > 0 && !(await wait(kPairGapMs, generation))) return;
@@ -576,6 +582,28 @@ async function playItem(which) {
   // A play counts for the teacher when every text of the item played to its end (a tap on one card of a pair
   // replays that card only and does not count).
   if (state.assignment && allEnded && order.length === texts.length) logPlay({ event: 'play', item: item.item });
+}
+
+// Draws a pair item's distinguishing articulator orange on the head (nothing for a single text, or when a
+// text's phonemes cannot be had: the item still plays).
+async function emphasize(player, item) {
+  let found = null;
+  if (item.kind === 'pair') {
+    const [a, b] = await Promise.all([phonemesOf(item.a), phonemesOf(item.b)]);
+    if (a && b) found = distinguishingArticulator(a, b);
+  }
+  player.view.setEmphasis(found?.parts ?? null, found?.around ?? null);
+}
+
+async function phonemesOf(text) {
+  if (!state.phonemes.has(text)) {
+    const answer = apiRequest('/api/v1/texts', { method: 'POST', body: { text } }).then((r) => r.phonemes, () => {
+      state.phonemes.delete(text); // asked again next time
+      return null;
+    });
+    state.phonemes.set(text, answer);
+  }
+  return state.phonemes.get(text);
 }
 
 // Resolves 'ended' when text played to its end, 'timeout' when the end never came, false when cancelled or failed.
