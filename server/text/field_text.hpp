@@ -1,6 +1,7 @@
 #pragma once
 // A text that a request names (a record's target, a drill item, a perception test's item): pinyin with marks or
-// numbers, or Hanzi, read by the front end and stored tone-numbered ("zhi1 shi4").
+// numbers, or Hanzi, read by the front end and stored tone-numbered ("zhi1 shi4"), and, when it was written in
+// Hanzi, as it was written ("知道"), since the pinyin alone does not say which characters were meant.
 #include <cstddef>
 #include <expected>
 #include <string>
@@ -11,6 +12,7 @@ namespace fayin::text {
 struct FieldText {
   std::string tone_numbered;
   std::size_t syllables = 0;
+  std::string hanzi;  // the input without its surrounding white space when a syllable of it is a Hanzi, else ""
 };
 
 // input through the front end, tone-numbered: at most max_bytes as given and as tone-numbered, at least one

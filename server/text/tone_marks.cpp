@@ -79,4 +79,9 @@ std::string readable_text(std::string_view numbered) {
   return marked;
 }
 
+std::string readable_text(std::string_view numbered, std::string_view hanzi) {
+  if (hanzi.empty()) return readable_text(numbered);
+  return std::string(hanzi) + " " + tone_marked_text(numbered);
+}
+
 }  // namespace fayin::text

@@ -20,4 +20,8 @@ std::string tone_marked_text(std::string_view numbered);
 // shī"; "zhi1" → "zhī".
 std::string readable_text(std::string_view numbered);
 
+// tone_marked_text after the text as it was typed when that had Hanzi (records keep it beside the numbers:
+// "zhi1 dao4" typed as 知道 → "知道 zhī dào"); without it (hanzi ""), readable_text(numbered).
+std::string readable_text(std::string_view numbered, std::string_view hanzi);
+
 }  // namespace fayin::text

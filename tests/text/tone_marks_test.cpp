@@ -39,5 +39,13 @@ TEST(ToneMarks, ReadableTextPutsTheHanziOfEveryLibraryWordFirst) {
   EXPECT_EQ(readable_text("zhi1"), "zhī");
 }
 
+TEST(ToneMarks, ReadableTextPutsTheTypedHanziFirstElseTheLibrarysWord) {
+  EXPECT_EQ(readable_text("zhi1 dao4", "知道"), "知道 zhī dào");
+  EXPECT_EQ(readable_text("shi4", "事"), "事 shì") << "the characters typed, whichever of 是 事 市 they were";
+  EXPECT_EQ(readable_text("lao3 shi1", "老师"), "老师 lǎo shī") << "once, not twice";
+  EXPECT_EQ(readable_text("lao3 shi1", ""), "老师 lǎo shī") << "without typed Hanzi, the library's word";
+  EXPECT_EQ(readable_text("zi1", ""), "zī");
+}
+
 }  // namespace
 }  // namespace fayin::text
