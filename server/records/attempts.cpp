@@ -15,7 +15,7 @@ using detail::bad_input;
 using detail::not_found;
 
 constexpr std::string_view kAttemptSelect =
-    "SELECT id, child_id, coalesce(assignment_id, 0), item, text, bytes, duration_ms, created_s, coalesce(record_id, 0)"
+    "SELECT id, child_id, coalesce(assignment_id, 0), item, text, bytes, duration_ms, created_s, coalesce(record_id, 0), hanzi"
     " FROM attempts ";
 
 Result<SpokenAttempt> read_attempt(const store::Statement& row) {
@@ -29,6 +29,7 @@ Result<SpokenAttempt> read_attempt(const store::Statement& row) {
   a.duration_ms = static_cast<int>(row.integer(6));
   a.created_s = row.integer(7);
   a.record_id = row.integer(8);
+  a.hanzi = row.text(9);
   return a;
 }
 
@@ -39,15 +40,20 @@ Result<std::vector<SpokenAttempt>> query_attempts(store::Database& db, std::stri
   return detail::rows<SpokenAttempt>(*stmt, read_attempt);
 }
 
-// The text the child was to say: the item's, or the one it is paired with.
-Result<std::string> item_text(const Drill& drill, int item, int which) {
+// What the child was to say: the item's text, or the one it is paired with.
+struct ItemText {
+  std::string text;   // tone-numbered
+  std::string hanzi;  // as typed, when it had Hanzi
+};
+
+Result<ItemText> item_text(const Drill& drill, int item, int which) {
   if (item < 0 || static_cast<std::size_t>(item) >= drill.items.size())
     return std::unexpected(bad_input(fmt::format("item: {} is not 0-{} (the drill's items)", item, drill.items.size() - 1)));
   const DrillItem& it = drill.items[static_cast<std::size_t>(item)];
-  if (which == 0) return it.text;
+  if (which == 0) return ItemText{it.text, it.hanzi};
   if (which != 1) return std::unexpected(bad_input(fmt::format("which: {} is not 0 (the item's text) or 1 (its pair's)", which)));
   if (it.pair_with.empty()) return std::unexpected(bad_input(fmt::format("which: item {} is a single text, not a pair", item)));
-  return it.pair_with;
+  return ItemText{it.pair_with, it.pair_hanzi};
 }
 
 }  // namespace
@@ -77,18 +83,19 @@ Result<SpokenAttempt> Records::add_attempt(std::int64_t child_id, std::int64_t a
   if (!text) return std::unexpected(text.error());
 
   auto insert = detail::prepare_raw(db_,
-                                    "INSERT INTO attempts (child_id, assignment_id, item, text, wav, bytes, duration_ms, created_s)"
-                                    " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8) RETURNING id");
+                                    "INSERT INTO attempts (child_id, assignment_id, item, text, wav, bytes, duration_ms, created_s, hanzi)"
+                                    " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9) RETURNING id");
   if (!insert) return std::unexpected(insert.error());
   sqlite3_stmt* s = insert->get();
   sqlite3_bind_int64(s, 1, child_id);
   sqlite3_bind_int64(s, 2, assignment_id);
   sqlite3_bind_int(s, 3, item);
-  sqlite3_bind_text(s, 4, text->data(), static_cast<int>(text->size()), SQLITE_STATIC);
+  sqlite3_bind_text(s, 4, text->text.data(), static_cast<int>(text->text.size()), SQLITE_STATIC);
   sqlite3_bind_blob64(s, 5, wav.data(), wav.size(), SQLITE_STATIC);
   sqlite3_bind_int64(s, 6, static_cast<sqlite3_int64>(wav.size()));
   sqlite3_bind_int(s, 7, *duration_ms);
   sqlite3_bind_int64(s, 8, now_s);
+  sqlite3_bind_text(s, 9, text->hanzi.data(), static_cast<int>(text->hanzi.size()), SQLITE_STATIC);
   if (sqlite3_step(s) != SQLITE_ROW) return std::unexpected(detail::sqlite_failure(db_));
   const std::int64_t id = sqlite3_column_int64(s, 0);
   if (sqlite3_step(s) != SQLITE_DONE) return std::unexpected(detail::sqlite_failure(db_));
@@ -137,6 +144,11 @@ Result<ErrorRecord> Records::record_attempt(std::int64_t child_id, std::int64_t 
   const NewRecord wanted{said->text, std::string(produced), utc_date(said->created_s), std::string(note)};
   auto made = add_record(child_id, wanted, actor_user_id, now_s);
   if (!made) return std::unexpected(made.error());
+  // The target is the attempt's text, so its Hanzi are the attempt's: the numbers are read again, the characters not.
+  auto typed = detail::prepare(db_, "UPDATE error_records SET target_hanzi = ?1 WHERE id = ?2 AND child_id = ?3");
+  if (!typed) return std::unexpected(typed.error());
+  if (auto ok = detail::run(typed->bind(1, std::string_view(said->hanzi)).bind(2, made->id).bind(3, child_id)); !ok)
+    return std::unexpected(ok.error());
   auto with_audio = set_audio(child_id, made->id, *wav, now_s);
   if (!with_audio) return std::unexpected(with_audio.error());
   auto link = detail::prepare(db_, "UPDATE attempts SET record_id = ?1 WHERE id = ?2 AND child_id = ?3");

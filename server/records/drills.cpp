@@ -60,16 +60,17 @@ Result<NewDrill> checked(const NewDrill& drill) {
     const std::string field = "items[" + std::to_string(i) + "]";
     auto text = detail::parse_field(field + ".text", item.text);
     if (!text) return std::unexpected(text.error());
-    std::string pair;
+    detail::ParsedText pair;
     if (!item.pair_with.empty()) {
       auto parsed = detail::parse_field(field + ".pair_with", item.pair_with);
       if (!parsed) return std::unexpected(parsed.error());
-      pair = std::move(parsed->tone_numbered);
+      pair = std::move(*parsed);
     }
     if (item.repetitions < 1 || item.repetitions > kMaxRepetitions)
       return std::unexpected(
           bad_input(field + ".repetitions: " + std::to_string(item.repetitions) + " is not 1-" + std::to_string(kMaxRepetitions)));
-    out.items.push_back(DrillItem{std::move(text->tone_numbered), std::move(pair), item.repetitions});
+    out.items.push_back(DrillItem{std::move(text->tone_numbered), std::move(pair.tone_numbered), item.repetitions, std::move(text->hanzi),
+                                  std::move(pair.hanzi)});
   }
   return out;
 }
@@ -78,13 +79,15 @@ Result<void> store_items(store::Database& db, std::int64_t drill_id, const std::
   auto clear = detail::prepare(db, "DELETE FROM drill_items WHERE drill_id = ?1");
   if (!clear) return std::unexpected(clear.error());
   if (auto ok = detail::run(clear->bind(1, drill_id)); !ok) return ok;
-  auto insert =
-      detail::prepare(db, "INSERT INTO drill_items (drill_id, position, text, pair_with, repetitions) VALUES (?1, ?2, ?3, ?4, ?5)");
+  auto insert = detail::prepare(db,
+                                "INSERT INTO drill_items (drill_id, position, text, pair_with, repetitions, hanzi, pair_hanzi)"
+                                " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
   if (!insert) return std::unexpected(insert.error());
   for (std::size_t i = 0; i < items.size(); ++i) {
     insert->reset();
     insert->bind(1, drill_id).bind(2, static_cast<std::int64_t>(i)).bind(3, std::string_view(items[i].text));
     insert->bind(4, std::string_view(items[i].pair_with)).bind(5, items[i].repetitions);
+    insert->bind(6, std::string_view(items[i].hanzi)).bind(7, std::string_view(items[i].pair_hanzi));
     if (auto ok = detail::run(*insert); !ok) return ok;
   }
   return {};
@@ -102,12 +105,12 @@ Result<std::vector<Drill>> query_drills(store::Database& db, std::string_view wh
     return Drill{row.integer(0), row.text(1), row.text(2), row.integer(3), row.integer(4), row.integer(5), {}};
   });
   if (!drills) return std::unexpected(drills.error());
-  auto items = prepare(db, "SELECT text, pair_with, repetitions FROM drill_items WHERE drill_id = ?1 ORDER BY position");
+  auto items = prepare(db, "SELECT text, pair_with, repetitions, hanzi, pair_hanzi FROM drill_items WHERE drill_id = ?1 ORDER BY position");
   if (!items) return std::unexpected(items.error());
   for (Drill& d : *drills) {
     items->reset();
     auto read = rows<DrillItem>(items->bind(1, d.id), [](const store::Statement& row) -> Result<DrillItem> {
-      return DrillItem{row.text(0), row.text(1), static_cast<int>(row.integer(2))};
+      return DrillItem{row.text(0), row.text(1), static_cast<int>(row.integer(2)), row.text(3), row.text(4)};
     });
     if (!read) return std::unexpected(read.error());
     d.items = std::move(*read);

@@ -22,7 +22,7 @@ constexpr detail::TextRule kNoteRule{0, kMaxNoteLength, true};
 
 constexpr std::string_view kRecordSelect =
     "SELECT r.id, r.child_id, r.target, r.produced, r.kinds, r.date, r.note, r.recorded_by, r.created_s,"
-    " coalesce(a.bytes, 0), coalesce(a.stored_s, 0)"
+    " coalesce(a.bytes, 0), coalesce(a.stored_s, 0), r.target_hanzi, r.produced_hanzi"
     " FROM error_records r LEFT JOIN record_audio a ON a.record_id = r.id ";
 
 std::vector<std::string> split_kinds(std::string_view list) {
@@ -49,6 +49,8 @@ Result<ErrorRecord> read_record(const store::Statement& row) {
   r.created_s = row.integer(8);
   r.audio_bytes = row.integer(9);
   r.audio_s = row.integer(10);
+  r.target_hanzi = row.text(11);
+  r.produced_hanzi = row.text(12);
   return r;
 }
 
@@ -102,18 +104,22 @@ Result<ErrorRecord> Records::add_record(std::int64_t child_id, const NewRecord& 
 
   auto insert = detail::prepare(db_,
                                 "INSERT INTO error_records (child_id, target, produced, kinds, date, note, recorded_by,"
-                                " created_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8) RETURNING id");
+                                " created_s, target_hanzi, produced_hanzi) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)"
+                                " RETURNING id");
   if (!insert) return std::unexpected(insert.error());
   const std::string kind_list = join_kinds(*kinds);
   insert->bind(1, child_id).bind(2, std::string_view(target->tone_numbered)).bind(3, std::string_view(produced->tone_numbered));
   insert->bind(4, std::string_view(kind_list)).bind(5, std::string_view(date)).bind(6, std::string_view(record.note));
   insert->bind(7, actor_user_id).bind(8, now_s);
+  insert->bind(9, std::string_view(target->hanzi)).bind(10, std::string_view(produced->hanzi));
   auto row = detail::step(*insert);
   if (!row) return std::unexpected(row.error());
   const std::int64_t id = insert->integer(0);
   if (auto ok = detail::run(*insert); !ok) return std::unexpected(ok.error());
   return record_of(db_, child_id, id);
 }
+
+Result<ErrorRecord> Records::record(std::int64_t child_id, std::int64_t record_id) { return record_of(db_, child_id, record_id); }
 
 Result<std::vector<ErrorRecord>> Records::list_records(std::int64_t child_id) {
   if (auto found = child(child_id); !found) return std::unexpected(found.error());

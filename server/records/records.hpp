@@ -104,7 +104,8 @@ struct ChildPatch {
 //   "initial"    the initials differ otherwise
 //   "final"      the finals differ
 //   "tone"       the tones differ
-// in this order, each at most once.
+// in this order, each at most once. A text typed with Hanzi keeps them too (target_hanzi, produced_hanzi: the
+// text as typed, "知道"; "" for one typed in pinyin), so that it reads as it was written (text::readable_text).
 struct ErrorRecord {
   std::int64_t id = 0;
   std::int64_t child_id = 0;
@@ -115,8 +116,10 @@ struct ErrorRecord {
   std::string note;  // up to 500 code points
   std::int64_t recorded_by = 0;
   std::int64_t created_s = 0;
-  std::int64_t audio_bytes = 0;  // 0: no audio
-  std::int64_t audio_s = 0;      // when the audio was stored (for retention), 0 without audio
+  std::int64_t audio_bytes = 0;     // 0: no audio
+  std::int64_t audio_s = 0;         // when the audio was stored (for retention), 0 without audio
+  std::string target_hanzi = {};    // the target as typed when it had Hanzi ("知道"), else ""
+  std::string produced_hanzi = {};  // likewise what was heard
 };
 
 // A page of a child's error records, newest first (by date, then id, both descending: the order a teacher reads
@@ -171,6 +174,7 @@ struct SpokenAttempt {
   int duration_ms = 0;
   std::int64_t created_s = 0;
   std::int64_t record_id = 0;  // the error record made of it, 0 for none
+  std::string hanzi = {};      // the text as the teacher typed it when it had Hanzi (the item's hanzi or pair_hanzi), else ""
 };
 
 // check_wav(), then the length of the audio, which must be kMinAttemptDuration_ms-kMaxAttemptDuration_ms: the
@@ -183,6 +187,10 @@ struct DrillItem {
   std::string text;       // tone-numbered after parsing, like records
   std::string pair_with;  // empty: a single text; else the second text of a pair
   int repetitions = 1;    // 1-kMaxRepetitions
+  // Stored: the text and pair_with as typed when they had Hanzi ("知道"), else "" (derived from text and pair_with
+  // when a drill is stored; what a NewDrill gives here is not read).
+  std::string hanzi = {};
+  std::string pair_hanzi = {};
 };
 
 struct Drill {
@@ -257,6 +265,7 @@ class Records {
   // Error records of one child: not_found when record_id is not child_id's.
   Result<ErrorRecord> add_record(std::int64_t child_id, const NewRecord& record, std::int64_t actor_user_id, std::int64_t now_s);
   Result<std::vector<ErrorRecord>> list_records(std::int64_t child_id);  // by date, then id
+  Result<ErrorRecord> record(std::int64_t child_id, std::int64_t record_id);
   // One page of them (RecordPage): limit 1-kMaxRecordPage records after `before`, or the newest without it.
   Result<RecordPage> record_page(std::int64_t child_id, std::size_t limit, const std::optional<RecordCursor>& before);
   Result<void> delete_record(std::int64_t child_id, std::int64_t record_id);
@@ -281,7 +290,8 @@ class Records {
   Result<void> delete_attempt(std::int64_t child_id, std::int64_t attempt_id);
   // The error record of an attempt, in one step: target the attempt's text, produced as heard, dated the (UTC) day
   // of the attempt, its audio a copy of the attempt's; the attempt then names it. conflict when a record was made
-  // of it already (and still exists). The caller runs it in a transaction (both rows or neither).
+  // of it already (and still exists). The caller runs it in a transaction (both rows or neither). The record's
+  // target_hanzi is the attempt's hanzi.
   Result<ErrorRecord> record_attempt(std::int64_t child_id, std::int64_t attempt_id, std::string_view produced, std::string_view note,
                                      std::int64_t actor_user_id, std::int64_t now_s);
 
