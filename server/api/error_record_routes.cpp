@@ -83,6 +83,17 @@ ApiResponse RecordsHandlers::add_record(const auth::Session& session, const ApiR
   });
 }
 
+// GET .../records/{record}: one record, as the list shows it (the child's page reads the record an attempt was made
+// into when no loaded page holds it), audited as a listed one is.
+ApiResponse RecordsHandlers::get_record(const auth::Session& session, const ApiRequest& req) {
+  return with_child_item(session, req, "record", [&](const records::Child& child, std::int64_t id) {
+    auto found = store().record(child.id, id);
+    if (!found) return not_found_as(found.error(), "record", id);
+    if (!audit(db(), session.user.id, "read", "record", id, req.remote_address)) return audit_refused();
+    return private_json(200, {{"record", record_json(*found)}});
+  });
+}
+
 ApiResponse RecordsHandlers::delete_record(const auth::Session& session, const ApiRequest& req) {
   return with_child_item(session, req, "record", [&](const records::Child& child, std::int64_t id) {
     auto done = audited(

@@ -69,6 +69,7 @@ class RecordsHandlers {
   // error_record_routes.cpp
   http::ApiResponse list_records(const auth::Session& session, const http::ApiRequest& req);
   http::ApiResponse add_record(const auth::Session& session, const http::ApiRequest& req);
+  http::ApiResponse get_record(const auth::Session& session, const http::ApiRequest& req);
   http::ApiResponse delete_record(const auth::Session& session, const http::ApiRequest& req);
   http::ApiResponse put_audio(const auth::Session& session, const http::ApiRequest& req);
   http::ApiResponse get_audio(const auth::Session& session, const http::ApiRequest& req);

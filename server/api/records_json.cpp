@@ -11,10 +11,10 @@ inline void to_json(nlohmann::json& j, PlayEvent e) { j = e == PlayEvent::play ?
 
 FAYIN_TO_JSON(Consent, given_by, date, recorded_by, recorded_s)
 FAYIN_TO_JSON(Child, id, login_name, pseudonym, birth_year, hearing, notes, consent, teacher_ids, disabled, created_s)
-FAYIN_TO_JSON(ErrorRecord, id, child_id, target, produced, kinds, date, note, recorded_by, created_s, audio_bytes)
-FAYIN_TO_JSON(DrillItem, text, pair_with, repetitions)
+FAYIN_TO_JSON(ErrorRecord, id, child_id, target, produced, target_hanzi, produced_hanzi, kinds, date, note, recorded_by, created_s,
+              audio_bytes)
+FAYIN_TO_JSON(DrillItem, text, pair_with, repetitions, hanzi, pair_hanzi)
 FAYIN_TO_JSON(Drill, id, name, source, created_by, created_s, updated_s, items)
-FAYIN_TO_JSON(NewDrill, name, source, items)
 FAYIN_TO_JSON(Assignment, id, child_id, drill_id, drill_name, due_date, assigned_by, assigned_s, completed_s, plays, items_played,
               item_count)
 FAYIN_TO_JSON(Play, id, assignment_id, item, event, at_s)
@@ -40,7 +40,12 @@ json record_json(const records::ErrorRecord& r) {
 
 json drill_json(const records::Drill& d) { return d; }
 
-json new_drill_json(const records::NewDrill& d) { return d; }
+json new_drill_json(const records::NewDrill& d) {
+  json items = json::array();
+  for (const records::DrillItem& i : d.items)
+    items.push_back({{"text", i.text}, {"pair_with", i.pair_with}, {"repetitions", i.repetitions}});
+  return {{"name", d.name}, {"source", d.source}, {"items", std::move(items)}};
+}
 
 json assignment_json(const records::Assignment& a) { return a; }
 
@@ -53,6 +58,7 @@ json attempt_json(const records::SpokenAttempt& a) {
           {"assignment_id", id_or_null(a.assignment_id)},
           {"item", a.item},
           {"text", a.text},
+          {"hanzi", a.hanzi},
           {"bytes", a.bytes},
           {"duration_ms", a.duration_ms},
           {"created_s", a.created_s},

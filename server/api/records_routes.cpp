@@ -24,6 +24,7 @@ void add_records_routes(http::Router& router, RecordsServices services) {
   staff("DELETE", "/api/v1/children/{id}/codes", "Revoke a child's codes and sign its devices out", &H::revoke_codes);
   staff("GET", "/api/v1/children/{id}/records", "A child's error records", &H::list_records);
   staff("POST", "/api/v1/children/{id}/records", "Record an attempt of a child", &H::add_record);
+  staff("GET", "/api/v1/children/{id}/records/{record}", "One error record of a child", &H::get_record);
   staff("DELETE", "/api/v1/children/{id}/records/{record}", "Delete an error record", &H::delete_record);
   staff("PUT", "/api/v1/children/{id}/records/{record}/audio", "Store an attempt's audio (WAV)", &H::put_audio);
   staff("GET", "/api/v1/children/{id}/records/{record}/audio", "An attempt's audio (WAV)", &H::get_audio);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <set>
@@ -27,10 +28,43 @@ std::string bi(std::string_view zh, std::string_view en) {
   return fmt::format(R"(<span lang="zh-CN">{}</span> <span lang="en" class="en">{}</span>)", zh, en);
 }
 
-// Tone-numbered pinyin from the store, marked as such for screen readers and fonts.
-// A stored tone-numbered text as a person reads it: tone marks, a library word's Hanzi first (text/tone_marks.hpp).
-std::string pinyin(std::string_view text) {
-  return fmt::format(R"(<span lang="zh-Latn-pinyin">{}</span>)", esc(text::readable_text(text)));
+// A stored tone-numbered text as a person reads it, marked as such for screen readers and fonts: tone marks, after
+// the text as typed when it had Hanzi, else after a library word's Hanzi (text/tone_marks.hpp).
+std::string pinyin(std::string_view text, std::string_view hanzi = "") {
+  return fmt::format(R"(<span lang="zh-Latn-pinyin">{}</span>)", esc(text::readable_text(text, hanzi)));
+}
+
+// The Hanzi the child's texts were typed with, by their tone-numbered text, for the analysis's tables, which count
+// texts by their numbers: a text typed with one spelling only ("zhi1 dao4" always as 知道). One typed two ways
+// (shi4 as 是 and as 事) has none: which one a row of the table means is not known.
+using TypedHanzi = std::map<std::string, std::string, std::less<>>;
+
+TypedHanzi typed_hanzi(const records::ChildData& d) {
+  TypedHanzi known;
+  std::set<std::string, std::less<>> ambiguous;
+  const auto add = [&](const std::string& text, const std::string& hanzi) {
+    if (hanzi.empty() || ambiguous.contains(text)) return;
+    const auto [at, added] = known.emplace(text, hanzi);
+    if (added || at->second == hanzi) return;
+    known.erase(at);
+    ambiguous.insert(text);
+  };
+  for (const records::ErrorRecord& r : d.records) {
+    add(r.target, r.target_hanzi);
+    add(r.produced, r.produced_hanzi);
+  }
+  for (const records::Drill& drill : d.drills)
+    for (const records::DrillItem& item : drill.items) {
+      add(item.text, item.hanzi);
+      add(item.pair_with, item.pair_hanzi);
+    }
+  for (const records::SpokenAttempt& a : d.attempts) add(a.text, a.hanzi);
+  return known;
+}
+
+std::string pinyin(std::string_view text, const TypedHanzi& typed) {
+  const auto it = typed.find(text);
+  return pinyin(text, it == typed.end() ? std::string_view() : std::string_view(it->second));
 }
 
 std::string percent(double fraction) { return fmt::format("{:.0f} %", fraction * 100.0); }
@@ -175,7 +209,7 @@ std::string capped_table(std::string_view css_class, const std::string& heading,
   return out + "</tbody></table>";
 }
 
-std::string analysis_section(const records::Analysis& a) {
+std::string analysis_section(const records::Analysis& a, const TypedHanzi& typed) {
   std::string out = fmt::format(R"(<section class="analysis"><h2>{}</h2>)", bi("错误分析", "Analysis of the errors"));
   if (a.attempts == 0)
     return out + fmt::format(R"(<p class="note">{}</p></section>)",
@@ -194,15 +228,15 @@ std::string analysis_section(const records::Analysis& a) {
   out +=
       capped_table("pairs", bi("易混淆的对", "Confusable pairs"), bi("没有互相混淆的音节。", "No two texts were confused with each other."),
                    {bi("对", "Pair"), bi("a 听成 b", "a heard as b"), bi("b 听成 a", "b heard as a"), bi("合计", "In all")},
-                   a.confusable_pairs, [](const records::PairCount& p) {
+                   a.confusable_pairs, [&](const records::PairCount& p) {
                      return fmt::format(R"(<tr><td>{} / {}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td></tr>)",
-                                        pinyin(p.a), pinyin(p.b), p.a_heard_as_b, p.b_heard_as_a, p.count);
+                                        pinyin(p.a, typed), pinyin(p.b, typed), p.a_heard_as_b, p.b_heard_as_a, p.count);
                    });
   out += capped_table("texts", bi("易错音节", "Fallible texts"), bi("没有听错的音节。", "No text was heard wrong."),
                       {bi("音节", "Text"), bi("尝试", "Attempts"), bi("错误", "Errors"), bi("错误率", "Error rate")}, a.fallible_texts,
-                      [](const records::TextRate& t) {
+                      [&](const records::TextRate& t) {
                         return fmt::format(R"(<tr><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td></tr>)",
-                                           pinyin(t.text), t.attempts, t.errors, percent(t.rate));
+                                           pinyin(t.text, typed), t.attempts, t.errors, percent(t.rate));
                       });
 
   out += fmt::format(R"(<h3>{}</h3><div class="units">)",
@@ -266,9 +300,9 @@ std::string attempts_section(const records::ChildData& d) {
                      bi("目标", "Target"), bi("时长", "Length"), bi("听到的", "Heard as"));
   for (const records::SpokenAttempt& a : shown) {
     const auto made = std::find_if(d.records.begin(), d.records.end(), [&](const records::ErrorRecord& r) { return r.id == a.record_id; });
-    const std::string heard = made == d.records.end() ? bi("未听", "not reviewed yet") : pinyin(made->produced);
+    const std::string heard = made == d.records.end() ? bi("未听", "not reviewed yet") : pinyin(made->produced, made->produced_hanzi);
     out += fmt::format(R"(<tr><td>{}</td><td>{}</td><td class="num">{:.1f} s</td><td>{}</td></tr>)", records::utc_date(a.created_s),
-                       pinyin(a.text), a.duration_ms / 1000.0, heard);
+                       pinyin(a.text, a.hanzi), a.duration_ms / 1000.0, heard);
   }
   out += "</tbody></table>";
   if (shown.size() < d.attempts.size())
@@ -314,8 +348,8 @@ std::string drills_section(const ProgressReport& r) {
                        groups.size() > 1 ? "drill sheets" : "drill", esc(drill.name), source_label(drill.source), drill.items.size(),
                        bi("项", "items"));
     for (const records::DrillItem& item : drill.items) {
-      out += "<li>" + pinyin(item.text);
-      if (!item.pair_with.empty()) out += " / " + pinyin(item.pair_with);
+      out += "<li>" + pinyin(item.text, item.hanzi);
+      if (!item.pair_with.empty()) out += " / " + pinyin(item.pair_with, item.pair_hanzi);
       out += fmt::format(" × {}</li>", item.repetitions);
     }
     out += "</ol>";
@@ -487,8 +521,9 @@ std::string progress_report_html(const ProgressReport& r) {
   out += fmt::format("<h1>{} · <span class=\"pseudonym\">{}</span></h1>\n", bi("进步报告", "Progress report"), esc(c.pseudonym));
   out += fmt::format(R"(<p class="print-hint">{}</p>)", bi("用浏览器的打印功能（Ctrl+P）打印本页或存为 PDF。",
                                                            "Print this page, or save it as PDF, with the browser's Print (Ctrl+P)."));
-  out += "\n" + details_section(r.data, r.printed_date) + "\n" + analysis_section(r.analysis) + "\n" + trend_section(r.analysis) + "\n" +
-         assignments_section(r.data) + "\n" + attempts_section(r.data) + "\n" + drills_section(r) + "\n</body>\n</html>\n";
+  out += "\n" + details_section(r.data, r.printed_date) + "\n" + analysis_section(r.analysis, typed_hanzi(r.data)) + "\n" +
+         trend_section(r.analysis) + "\n" + assignments_section(r.data) + "\n" + attempts_section(r.data) + "\n" + drills_section(r) +
+         "\n</body>\n</html>\n";
   return out;
 }
 

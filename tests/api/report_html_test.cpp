@@ -150,6 +150,37 @@ TEST(ReportHtml, TextsReadWithToneMarksAndALibraryWordsHanziAndNoDeviceSignIn) {
   EXPECT_EQ(html.find("tablet-7"), std::string::npos) << "the report is printed: no sign-in name on paper";
 }
 
+// Texts typed in Hanzi read as typed, then tone-marked: a drill's items, and the analysis's rows of a text the child's
+// records typed one way only; a text typed two ways (shi4 as 是 and 事) reads in pinyin, since which one a row means
+// is not known.
+TEST(ReportHtml, TextsTypedInHanziReadAsTypedWhereTheyAreKnownOneWay) {
+  records::DrillItem words{"zhi1 dao4", "zi1 dao4", 2};
+  words.hanzi = "知道";
+  ProgressReport r = report_of({drill_of(5, {words})});
+  const auto record = [&](std::string target, std::string target_hanzi, std::string produced) {
+    records::ErrorRecord e;
+    e.id = static_cast<std::int64_t>(r.data.records.size()) + 1;
+    e.target = std::move(target);
+    e.target_hanzi = std::move(target_hanzi);
+    e.produced = std::move(produced);
+    r.data.records.push_back(e);
+  };
+  record("zhi1 dao4", "知道", "zi1 dao4");
+  record("shi4", "是", "si4");
+  record("shi4", "事", "si4");
+  std::vector<records::Attempt> attempts;
+  for (const records::ErrorRecord& e : r.data.records) attempts.push_back({e.target, e.produced, "2024-03-04"});
+  r.analysis = records::analyse(attempts);
+  const std::string html = progress_report_html(r);
+  EXPECT_NE(html.find(R"(<li><span lang="zh-Latn-pinyin">知道 zhī dào</span> / <span lang="zh-Latn-pinyin">zī dào</span> × 2</li>)"),
+            std::string::npos)
+      << html;
+  const std::string texts = html.substr(html.find(R"(class="texts")"));
+  EXPECT_NE(texts.find(R"(<td><span lang="zh-Latn-pinyin">知道 zhī dào</span></td>)"), std::string::npos) << texts.substr(0, 1500);
+  EXPECT_NE(texts.find(R"(<td><span lang="zh-Latn-pinyin">shì</span></td>)"), std::string::npos) << "typed two ways";
+  EXPECT_EQ(html.find("是"), std::string::npos);
+}
+
 // The report's heatmaps (api/report_heatmap.cpp): the records page's matrices on paper, shaded by count on the page's
 // doubling scale, the diagonal grey, each cell its count, and a legend up to the highest step used.
 TEST(ReportHeatmap, StepsDoubleAsThePagesDo) {

@@ -18,3 +18,5 @@ fayin_add_test(render_api_test SOURCES render_api_test.cpp
   LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 fayin_add_test(session_end_test SOURCES session_end_test.cpp
   LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+fayin_add_test(typed_hanzi_api_test SOURCES typed_hanzi_api_test.cpp
+  LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)

@@ -180,6 +180,7 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
        json_type,
        {201, 201, 404, 403, 403, 401},
        false},
+      {"GET", "/api/v1/children/{child}/records/{record}", "", json_type, kChildRead, false},
       {"DELETE", "/api/v1/children/{child}/records/{record}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
       {"PUT", "/api/v1/children/{child}/records/{record}/audio", pcm16_wav(400), "audio/wav", kChildRead, false},
       {"GET", "/api/v1/children/{child}/records/{record}/audio", "", json_type, kChildRead, false},
@@ -819,7 +820,10 @@ TEST_F(RecordsApiTest, ProposedDrillTakesTheTopPairsThenTheTextsInNoPair) {
   // It is not stored, and it can be: POST it as it came.
   const HttpResult saved = call("POST", "/api/v1/drills", drill.dump(), c.teacher);
   ASSERT_EQ(saved.status, 201) << saved.body;
-  EXPECT_EQ(body_of(saved)["drill"]["items"], expected);
+  // Stored, its items answer the Hanzi they were typed in too: none, for pinyin.
+  json stored = expected;
+  for (json& item : stored) item.update({{"hanzi", ""}, {"pair_hanzi", ""}});
+  EXPECT_EQ(body_of(saved)["drill"]["items"], stored);
 
   const std::int64_t correct = child_with_records(c.teacher, {{"zhi1", "zhi1", d}});
   const HttpResult none = call("GET", "/api/v1/children/" + std::to_string(correct) + "/proposed-drill", "", c.teacher);
