@@ -43,7 +43,7 @@ std::optional<ApiResponse> refused_wav(const ApiRequest& req, WavUse use) {
 std::vector<records::Attempt> attempts_of(const std::vector<records::ErrorRecord>& list) {
   std::vector<records::Attempt> out;
   out.reserve(list.size());
-  for (const records::ErrorRecord& r : list) out.push_back({r.target, r.produced, r.date});
+  for (const records::ErrorRecord& r : list) out.push_back({r.target, r.produced, r.date, r.target_hanzi, r.produced_hanzi});
   return out;
 }
 

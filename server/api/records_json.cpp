@@ -19,8 +19,8 @@ FAYIN_TO_JSON(Assignment, id, child_id, drill_id, drill_name, due_date, assigned
               item_count)
 FAYIN_TO_JSON(Play, id, assignment_id, item, event, at_s)
 FAYIN_TO_JSON(Confusion, labels, counts)
-FAYIN_TO_JSON(TextRate, text, attempts, errors, rate)
-FAYIN_TO_JSON(PairCount, a, b, a_heard_as_b, b_heard_as_a, count)
+FAYIN_TO_JSON(TextRate, text, hanzi, attempts, errors, rate)
+FAYIN_TO_JSON(PairCount, a, b, a_hanzi, b_hanzi, a_heard_as_b, b_heard_as_a, count)
 FAYIN_TO_JSON(Week, week, attempts, errors, by_kind)
 FAYIN_TO_JSON(UnitTrend, unit, weeks)
 

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <map>
 #include <numeric>
 #include <optional>
 #include <set>
@@ -32,39 +31,6 @@ std::string bi(std::string_view zh, std::string_view en) {
 // the text as typed when it had Hanzi, else after a library word's Hanzi (text/tone_marks.hpp).
 std::string pinyin(std::string_view text, std::string_view hanzi = "") {
   return fmt::format(R"(<span lang="zh-Latn-pinyin">{}</span>)", esc(text::readable_text(text, hanzi)));
-}
-
-// The Hanzi the child's texts were typed with, by their tone-numbered text, for the analysis's tables, which count
-// texts by their numbers: a text typed with one spelling only ("zhi1 dao4" always as 知道). One typed two ways
-// (shi4 as 是 and as 事) has none: which one a row of the table means is not known.
-using TypedHanzi = std::map<std::string, std::string, std::less<>>;
-
-TypedHanzi typed_hanzi(const records::ChildData& d) {
-  TypedHanzi known;
-  std::set<std::string, std::less<>> ambiguous;
-  const auto add = [&](const std::string& text, const std::string& hanzi) {
-    if (hanzi.empty() || ambiguous.contains(text)) return;
-    const auto [at, added] = known.emplace(text, hanzi);
-    if (added || at->second == hanzi) return;
-    known.erase(at);
-    ambiguous.insert(text);
-  };
-  for (const records::ErrorRecord& r : d.records) {
-    add(r.target, r.target_hanzi);
-    add(r.produced, r.produced_hanzi);
-  }
-  for (const records::Drill& drill : d.drills)
-    for (const records::DrillItem& item : drill.items) {
-      add(item.text, item.hanzi);
-      add(item.pair_with, item.pair_hanzi);
-    }
-  for (const records::SpokenAttempt& a : d.attempts) add(a.text, a.hanzi);
-  return known;
-}
-
-std::string pinyin(std::string_view text, const TypedHanzi& typed) {
-  const auto it = typed.find(text);
-  return pinyin(text, it == typed.end() ? std::string_view() : std::string_view(it->second));
 }
 
 std::string percent(double fraction) { return fmt::format("{:.0f} %", fraction * 100.0); }
@@ -209,7 +175,7 @@ std::string capped_table(std::string_view css_class, const std::string& heading,
   return out + "</tbody></table>";
 }
 
-std::string analysis_section(const records::Analysis& a, const TypedHanzi& typed) {
+std::string analysis_section(const records::Analysis& a) {
   std::string out = fmt::format(R"(<section class="analysis"><h2>{}</h2>)", bi("错误分析", "Analysis of the errors"));
   if (a.attempts == 0)
     return out + fmt::format(R"(<p class="note">{}</p></section>)",
@@ -228,15 +194,15 @@ std::string analysis_section(const records::Analysis& a, const TypedHanzi& typed
   out +=
       capped_table("pairs", bi("易混淆的对", "Confusable pairs"), bi("没有互相混淆的音节。", "No two texts were confused with each other."),
                    {bi("对", "Pair"), bi("a 听成 b", "a heard as b"), bi("b 听成 a", "b heard as a"), bi("合计", "In all")},
-                   a.confusable_pairs, [&](const records::PairCount& p) {
+                   a.confusable_pairs, [](const records::PairCount& p) {
                      return fmt::format(R"(<tr><td>{} / {}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td></tr>)",
-                                        pinyin(p.a, typed), pinyin(p.b, typed), p.a_heard_as_b, p.b_heard_as_a, p.count);
+                                        pinyin(p.a, p.a_hanzi), pinyin(p.b, p.b_hanzi), p.a_heard_as_b, p.b_heard_as_a, p.count);
                    });
   out += capped_table("texts", bi("易错音节", "Fallible texts"), bi("没有听错的音节。", "No text was heard wrong."),
                       {bi("音节", "Text"), bi("尝试", "Attempts"), bi("错误", "Errors"), bi("错误率", "Error rate")}, a.fallible_texts,
-                      [&](const records::TextRate& t) {
+                      [](const records::TextRate& t) {
                         return fmt::format(R"(<tr><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td></tr>)",
-                                           pinyin(t.text, typed), t.attempts, t.errors, percent(t.rate));
+                                           pinyin(t.text, t.hanzi), t.attempts, t.errors, percent(t.rate));
                       });
 
   out += fmt::format(R"(<h3>{}</h3><div class="units">)",
@@ -521,9 +487,8 @@ std::string progress_report_html(const ProgressReport& r) {
   out += fmt::format("<h1>{} · <span class=\"pseudonym\">{}</span></h1>\n", bi("进步报告", "Progress report"), esc(c.pseudonym));
   out += fmt::format(R"(<p class="print-hint">{}</p>)", bi("用浏览器的打印功能（Ctrl+P）打印本页或存为 PDF。",
                                                            "Print this page, or save it as PDF, with the browser's Print (Ctrl+P)."));
-  out += "\n" + details_section(r.data, r.printed_date) + "\n" + analysis_section(r.analysis, typed_hanzi(r.data)) + "\n" +
-         trend_section(r.analysis) + "\n" + assignments_section(r.data) + "\n" + attempts_section(r.data) + "\n" + drills_section(r) +
-         "\n</body>\n</html>\n";
+  out += "\n" + details_section(r.data, r.printed_date) + "\n" + analysis_section(r.analysis) + "\n" + trend_section(r.analysis) + "\n" +
+         assignments_section(r.data) + "\n" + attempts_section(r.data) + "\n" + drills_section(r) + "\n</body>\n</html>\n";
   return out;
 }
 

@@ -13,6 +13,7 @@
 
 #include "api/clip_lookup.hpp"
 #include "api/json_fields.hpp"
+#include "api/records_handlers.hpp"
 #include "api/report_html.hpp"
 #include "api/route_helpers.hpp"
 #include "http/security_headers.hpp"
@@ -87,9 +88,7 @@ class ReportHandlers : public std::enable_shared_from_this<ReportHandlers> {
       if (!audit_report(*session, req, *data)) return job->respond(audit_refused());
       job->report.data = std::move(*data);
     }
-    std::vector<records::Attempt> attempts;
-    for (const records::ErrorRecord& r : job->report.data.records) attempts.push_back({r.target, r.produced, r.date});
-    job->report.analysis = records::analyse(attempts);
+    job->report.analysis = records::analyse(attempts_of(job->report.data.records));
     job->report.printed_date = records::utc_date(now_s());
     if (job->report.data.drills.empty()) return job->finish();
     if (!rendering_on(s_)) {

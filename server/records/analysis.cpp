@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 #include "text/finals.hpp"
@@ -223,8 +224,33 @@ std::expected<std::vector<std::string>, std::string> error_kinds(std::string_vie
   return kind_names(kinds_of(*t, *p));
 }
 
+namespace {
+
+// The Hanzi each tone-numbered text was typed in, where it was typed one way only.
+class TypedHanzi {
+ public:
+  void add(const std::string& text, const std::string& hanzi) {
+    if (hanzi.empty() || ambiguous_.contains(text)) return;
+    const auto [at, added] = known_.emplace(text, hanzi);
+    if (added || at->second == hanzi) return;
+    known_.erase(at);
+    ambiguous_.insert(text);
+  }
+  std::string of(const std::string& text) const {
+    const auto at = known_.find(text);
+    return at == known_.end() ? std::string() : at->second;
+  }
+
+ private:
+  std::unordered_map<std::string, std::string> known_;
+  std::unordered_set<std::string> ambiguous_;
+};
+
+}  // namespace
+
 Analysis analyse(std::span<const Attempt> attempts) {
   Analysis result;
+  TypedHanzi typed;
   Cache cache;
   Counts<kInitialCount> initials{};
   Counts<kFinalCount> finals{};
@@ -241,6 +267,8 @@ Analysis analyse(std::span<const Attempt> attempts) {
     const unsigned kinds = wrong ? kinds_of(*target, *produced) : 0u;
     ++result.attempts;
     result.errors += wrong ? 1 : 0;
+    typed.add(target->pinyin, attempt.target_hanzi);
+    typed.add(produced->pinyin, attempt.produced_hanzi);
 
     for (std::size_t i = 0; i < target->syllables.size(); ++i) {
       const Units& t = target->syllables[i];
@@ -286,6 +314,7 @@ Analysis analyse(std::span<const Attempt> attempts) {
   for (auto& [text, rate] : texts) {
     if (rate.errors == 0) continue;
     rate.text = text;
+    rate.hanzi = typed.of(text);
     rate.rate = static_cast<double>(rate.errors) / rate.attempts;
     result.fallible_texts.push_back(std::move(rate));
   }
@@ -295,7 +324,11 @@ Analysis analyse(std::span<const Attempt> attempts) {
     return a.text < b.text;
   });
 
-  for (auto& [_, pair] : pairs) result.confusable_pairs.push_back(std::move(pair));
+  for (auto& [_, pair] : pairs) {
+    pair.a_hanzi = typed.of(pair.a);
+    pair.b_hanzi = typed.of(pair.b);
+    result.confusable_pairs.push_back(std::move(pair));
+  }
   // The map gave a, then b; a stable sort by count keeps that order among equal counts.
   std::ranges::stable_sort(result.confusable_pairs, std::ranges::greater{}, &PairCount::count);
 

@@ -13,11 +13,14 @@
 
 namespace fayin::records {
 
-// One attempt: tone-numbered texts as records store them ("zhi1", "zi1"), the same number of syllables.
+// One attempt: tone-numbered texts as records store them ("zhi1", "zi1"), the same number of syllables, and each as
+// typed when it had Hanzi ("知道"; "" otherwise, ErrorRecord::target_hanzi).
 struct Attempt {
   std::string target;
   std::string produced;
   std::string date;  // "YYYY-MM-DD"
+  std::string target_hanzi = {};
+  std::string produced_hanzi = {};
 };
 
 // The error kinds of one attempt, as ErrorRecord::kinds documents them (records.hpp), in that order:
@@ -36,11 +39,15 @@ struct Confusion {
   std::vector<std::vector<int>> counts;
 };
 
+// The texts of the analysis are counted by their tone-numbered pinyin; each also carries the Hanzi the attempts typed it
+// in when they typed it one way only (zhi1 dao4 always as 知道), and "" when none did or they typed it two ways (shi4
+// as 是 and as 事: which one a row stands for is not known).
 struct TextRate {
   std::string text;  // the target, "zhi1"
   int attempts = 0;
   int errors = 0;     // attempts with produced != target
   double rate = 0.0;  // errors / attempts
+  std::string hanzi = {};
 };
 
 // Two texts confused, in either direction: a < b (byte order).
@@ -49,6 +56,8 @@ struct PairCount {
   int a_heard_as_b = 0;
   int b_heard_as_a = 0;
   int count = 0;  // the sum
+  std::string a_hanzi = {};
+  std::string b_hanzi = {};
 };
 
 // One ISO week ("2026-W50") of attempts, by the attempts' dates.

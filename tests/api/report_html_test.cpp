@@ -151,8 +151,7 @@ TEST(ReportHtml, TextsReadWithToneMarksAndALibraryWordsHanziAndNoDeviceSignIn) {
 }
 
 // Texts typed in Hanzi read as typed, then tone-marked: a drill's items, and the analysis's rows of a text the child's
-// records typed one way only; a text typed two ways (shi4 as 是 and 事) reads in pinyin, since which one a row means
-// is not known.
+// records typed one way only (records::analyse); a text typed two ways (shi4 as 是 and 事) reads in pinyin.
 TEST(ReportHtml, TextsTypedInHanziReadAsTypedWhereTheyAreKnownOneWay) {
   records::DrillItem words{"zhi1 dao4", "zi1 dao4", 2};
   words.hanzi = "知道";
@@ -169,7 +168,8 @@ TEST(ReportHtml, TextsTypedInHanziReadAsTypedWhereTheyAreKnownOneWay) {
   record("shi4", "是", "si4");
   record("shi4", "事", "si4");
   std::vector<records::Attempt> attempts;
-  for (const records::ErrorRecord& e : r.data.records) attempts.push_back({e.target, e.produced, "2024-03-04"});
+  for (const records::ErrorRecord& e : r.data.records)
+    attempts.push_back({e.target, e.produced, "2024-03-04", e.target_hanzi, e.produced_hanzi});
   r.analysis = records::analyse(attempts);
   const std::string html = progress_report_html(r);
   EXPECT_NE(html.find(R"(<li><span lang="zh-Latn-pinyin">知道 zhī dào</span> / <span lang="zh-Latn-pinyin">zī dào</span> × 2</li>)"),

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -32,6 +33,30 @@ Attempt attempt(std::string target, std::string produced, std::string date = "20
 }
 
 // Error kinds -----------------------------------------------------------------------------------------------
+
+// The fallible texts and confusable pairs carry the Hanzi their records typed them in, where they typed them one way
+// only; a text typed two ways, or in pinyin only, carries none.
+TEST(AnalysisTexts, CarryTheHanziTypedOneWayOnly) {
+  const std::vector<Attempt> attempts = {{"zhi1 dao4", "zi1 dao4", "2024-03-04", "知道", ""},
+                                         {"zhi1 dao4", "zi1 dao4", "2024-03-05", "知道", "资道"},
+                                         {"shi4", "si4", "2024-03-05", "是", ""},
+                                         {"shi4", "si4", "2024-03-05", "事", ""},
+                                         {"chi1", "ci1", "2024-03-05"}};
+  const Analysis a = analyse(attempts);
+  std::map<std::string, std::string> texts;
+  for (const TextRate& t : a.fallible_texts) texts[t.text] = t.hanzi;
+  EXPECT_EQ(texts, (std::map<std::string, std::string>{{"zhi1 dao4", "知道"}, {"shi4", ""}, {"chi1", ""}}));
+  ASSERT_EQ(a.confusable_pairs.size(), 3u);
+  for (const PairCount& p : a.confusable_pairs) {
+    if (p.a != "zhi1 dao4") {
+      EXPECT_EQ(p.a_hanzi + p.b_hanzi, "") << p.a << " / " << p.b;
+      continue;
+    }
+    EXPECT_EQ(p.b, "zi1 dao4");
+    EXPECT_EQ(p.a_hanzi, "知道");
+    EXPECT_EQ(p.b_hanzi, "资道") << "heard as, typed once in Hanzi";
+  }
+}
 
 TEST(AnalysisKinds, FlatForRetroflexIsRetroflex) {
   EXPECT_EQ(kinds_ok("zhi1", "zi1"), Kinds{"retroflex"});  // the apical vowel follows the initial: no final error

@@ -763,8 +763,12 @@ TEST_F(RecordsApiTest, AnalysisCountsHandMadeRecords) {
   EXPECT_EQ(a["fallible_texts"][2]["errors"], 2);
   EXPECT_NEAR(a["fallible_texts"][2]["rate"].get<double>(), 2.0 / 3.0, 1e-9);
   ASSERT_EQ(a["confusable_pairs"].size(), 2u) << a["confusable_pairs"];
-  EXPECT_EQ(a["confusable_pairs"][0], json({{"a", "zhi1"}, {"b", "zi1"}, {"a_heard_as_b", 2}, {"b_heard_as_a", 1}, {"count", 3}}));
-  EXPECT_EQ(a["confusable_pairs"][1], json({{"a", "ma1"}, {"b", "ma3"}, {"a_heard_as_b", 1}, {"b_heard_as_a", 0}, {"count", 1}}));
+  // Typed in pinyin: no Hanzi beside them.
+  EXPECT_EQ(a["confusable_pairs"][0],
+            json({{"a", "zhi1"}, {"b", "zi1"}, {"a_heard_as_b", 2}, {"b_heard_as_a", 1}, {"count", 3}, {"a_hanzi", ""}, {"b_hanzi", ""}}));
+  EXPECT_EQ(a["confusable_pairs"][1],
+            json({{"a", "ma1"}, {"b", "ma3"}, {"a_heard_as_b", 1}, {"b_heard_as_a", 0}, {"count", 1}, {"a_hanzi", ""}, {"b_hanzi", ""}}));
+  EXPECT_EQ(a["fallible_texts"][0]["hanzi"], "");
   // Syllables: target zh heard as z twice, z as zh once; tone 1 as tone 3 once.
   EXPECT_EQ(cell(a["confusion"]["initials"], "zh", "z"), 2);
   EXPECT_EQ(cell(a["confusion"]["initials"], "z", "zh"), 1);

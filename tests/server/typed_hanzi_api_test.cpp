@@ -106,6 +106,15 @@ TEST_F(TypedHanziApiTest, ADrillTypedInHanziKeepsThemThroughItsAttemptsRecordsRe
     return e["object_kind"] == "record" && e["object_id"] == made_id;
   })) << reads.dump().substr(0, 600);
 
+  // The analysis's texts carry them where the records typed them one way only.
+  const json analysed = answer(call("GET", base + "/analysis", "", teacher), 200);
+  const json& texts = analysed["fallible_texts"];
+  EXPECT_TRUE(std::any_of(texts.begin(), texts.end(), [](const json& t) { return t["text"] == "zi1 dao4" && t["hanzi"] == "资道"; }))
+      << texts.dump();
+  EXPECT_TRUE(std::any_of(texts.begin(), texts.end(), [](const json& t) { return t["text"] == "zhi1" && t["hanzi"] == ""; }))
+      << texts.dump();
+  ASSERT_FALSE(analysed["confusable_pairs"].empty());
+
   // The report reads them as written, then with tone marks.
   const HttpResult report = call("GET", base + "/report.html", "", teacher);
   ASSERT_EQ(report.status, 200) << report.body.substr(0, 300);
