@@ -9,7 +9,7 @@ if(NOT FAYIN_NODE)
   return()
 endif()
 
-foreach(name player pair layout child accounts records attempts room perception pages)
+foreach(name player pair layout child accounts records attempts hanzi room perception pages)
   add_test(NAME browser_${name} COMMAND "${FAYIN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/${name}.test.mjs")
   set_tests_properties(browser_${name} PROPERTIES
     ENVIRONMENT "FAYIN_BINARY=$<TARGET_FILE:fayin>;FAYIN_SOURCE_DIR=${PROJECT_SOURCE_DIR};FAYIN_ARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}"

@@ -145,6 +145,27 @@ export function unexpected(problems, allowed) {
   });
 }
 
+// A 16 kHz mono 16-bit PCM WAV of a quiet 440 Hz tone, as a Buffer (what a teacher uploads or a tablet records).
+export function toneWav(seconds = 0.25, rate = 16000) {
+  const n = Math.round(seconds * rate);
+  const b = Buffer.alloc(44 + 2 * n);
+  b.write('RIFF', 0, 'ascii');
+  b.writeUInt32LE(36 + 2 * n, 4);
+  b.write('WAVE', 8, 'ascii');
+  b.write('fmt ', 12, 'ascii');
+  b.writeUInt32LE(16, 16);
+  b.writeUInt16LE(1, 20);
+  b.writeUInt16LE(1, 22);
+  b.writeUInt32LE(rate, 24);
+  b.writeUInt32LE(2 * rate, 28);
+  b.writeUInt16LE(2, 32);
+  b.writeUInt16LE(16, 34);
+  b.write('data', 36, 'ascii');
+  b.writeUInt32LE(2 * n, 40);
+  for (let i = 0; i < n; i++) b.writeInt16LE(Math.round(4000 * Math.sin((2 * Math.PI * 440 * i) / rate)), 44 + 2 * i);
+  return b;
+}
+
 // Saves a screenshot next to the test's build files, for people to look at.
 export function saveArtifact(name, png) {
   const dir = process.env.FAYIN_ARTIFACTS || tmpdir();

@@ -11,7 +11,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { test } from 'node:test';
 
-import { openPage, saveArtifact, serverAndBrowser, staffUser, unexpected } from './harness.mjs';
+import { openPage, saveArtifact, serverAndBrowser, staffUser, toneWav, unexpected } from './harness.mjs';
 
 const env = serverAndBrowser();
 const kTimeout = 30000;
@@ -19,27 +19,6 @@ const kPlayTimeout = 90000;   // a clip synthesized and streamed on a loaded two
 const kTeacher = 'ms.wang';
 const kChild = '小明';
 const shared = { teacher: null, childId: null, drillId: null, code: null };
-
-// A 16 kHz mono 16-bit PCM WAV of a quiet 440 Hz tone.
-function wav(seconds = 0.25, rate = 16000) {
-  const n = Math.round(seconds * rate);
-  const b = Buffer.alloc(44 + 2 * n);
-  b.write('RIFF', 0, 'ascii');
-  b.writeUInt32LE(36 + 2 * n, 4);
-  b.write('WAVE', 8, 'ascii');
-  b.write('fmt ', 12, 'ascii');
-  b.writeUInt32LE(16, 16);
-  b.writeUInt16LE(1, 20);
-  b.writeUInt16LE(1, 22);
-  b.writeUInt32LE(rate, 24);
-  b.writeUInt32LE(2 * rate, 28);
-  b.writeUInt16LE(2, 32);
-  b.writeUInt16LE(16, 34);
-  b.write('data', 36, 'ascii');
-  b.writeUInt32LE(2 * n, 40);
-  for (let i = 0; i < n; i++) b.writeInt16LE(Math.round(4000 * Math.sin((2 * Math.PI * 440 * i) / rate)), 44 + 2 * i);
-  return b;
-}
 
 function localDate(days = 0) {
   const d = new Date();
@@ -114,10 +93,10 @@ test('the teacher records zhi1 heard as zi1 with a WAV: the record, its audio an
   // Refused before any upload: not a WAV, and a WAV over 1,000,000 bytes.
   await page.setInputFiles('#record-audio', { name: 'attempt.mp3', mimeType: 'audio/mpeg', buffer: Buffer.from('ID3 not a wav') });
   await page.waitForFunction(() => /attempt\.mp3 is not a WAV file/.test(document.querySelector('#record-message').textContent));
-  await page.setInputFiles('#record-audio', { name: 'long.wav', mimeType: 'audio/wav', buffer: wav(32) });
+  await page.setInputFiles('#record-audio', { name: 'long.wav', mimeType: 'audio/wav', buffer: toneWav(32) });
   await page.waitForFunction(() => /long\.wav is 1,024,044 bytes: at most 1,000,000/.test(document.querySelector('#record-message').textContent));
 
-  const audio = wav(0.25);
+  const audio = toneWav(0.25);
   await page.setInputFiles('#record-audio', { name: 'attempt.wav', mimeType: 'audio/wav', buffer: audio });
   await page.waitForFunction(() => /attempt\.wav: 8,044 bytes, WAV/.test(document.querySelector('#record-audio-check').textContent));
   await page.fill('#record-target', 'zhi1');
@@ -236,7 +215,8 @@ test('the teacher makes a drill from the library with a pair, previews it on the
   const drillRow = page.locator('#drills-table tbody tr[data-drill-id]');
   await drillRow.first().waitFor();
   shared.drillId = Number(await drillRow.first().getAttribute('data-drill-id'));
-  assert.match(await drillRow.first().textContent(), /zh or z\s*2\s*from the library/);
+  // Its name, then its items as a person reads them (tone marks), then how many and where from.
+  assert.match(await drillRow.first().textContent(), /zh or z\s*zī \/ zhī · zhī\s*2\s*from the library/);
   // The drill's contact sheet, drawn on the server, shows under its name once it has loaded.
   const thumb = drillRow.first().locator('img.drill-sheet');
   await thumb.waitFor({ state: 'visible', timeout: kPlayTimeout });

@@ -201,8 +201,9 @@ function renderAssignments() {
     button.dataset.completed = String(Boolean(a.completed_s));
     // A title for the child, not the teacher's name for the drill (which may say what the child gets wrong).
     button.append(span('child-choice-name', t('child.assignmentTitle', { n: index + 1 }), getLang() === 'zh' ? 'zh-CN' : 'en'));
-    const preview = (a.drill?.items || []).slice(0, 4).map((x) => (x.pair_with ? `${marked(x.text)} / ${marked(x.pair_with)}` : marked(x.text)));
-    button.append(span('child-choice-texts', preview.join(' · '), 'zh-Latn-pinyin'));
+    const preview = (a.drill?.items || []).slice(0, 4).map((x) => (x.pair_with
+      ? `${readable(x.text, x.hanzi)} / ${readable(x.pair_with, x.pair_hanzi)}` : readable(x.text, x.hanzi)));
+    button.append(span('child-choice-texts', preview.join(' · '), 'zh'));
     const lang = getLang() === 'zh' ? 'zh-CN' : 'en';
     if (a.completed_s) {
       button.append(span('child-choice-hint child-assignment-done', `★ ${t('child.assignmentDone')}`, lang));
@@ -243,14 +244,20 @@ function marked(text) {
   return String(text).split(/\s+/).map(toneMarked).join(' ');
 }
 
+// A drill text with the Hanzi the teacher typed it in, when there were any: "知道 zhī dào".
+function readable(text, hanzi) {
+  return hanzi ? `${hanzi} ${marked(text)}` : marked(text);
+}
+
 // An assignment's drill as the steps the child goes through: every item as often as its repetitions, in order.
 function assignmentDrill(assignment) {
   const items = [];
   (assignment.drill?.items || []).forEach((item, index) => {
     for (let r = 0; r < Math.max(1, item.repetitions || 1); r++) {
       items.push(item.pair_with
-        ? { kind: 'pair', a: marked(item.text), b: marked(item.pair_with), id: `item-${index}`, item: index }
-        : { kind: 'single', text: marked(item.text), item: index });
+        ? { kind: 'pair', a: marked(item.text), b: marked(item.pair_with), id: `item-${index}`, item: index,
+            hanziA: item.hanzi || '', hanziB: item.pair_hanzi || '' }
+        : { kind: 'single', text: marked(item.text), item: index, hanzi: item.hanzi || '' });
     }
   });
   return { id: null, items };
@@ -488,17 +495,19 @@ function renderProgress() {
 // One card per text of the item; a pair's cards are buttons that play that text alone, for a second look.
 function renderWord(item) {
   const texts = item.kind === 'pair' ? [item.a, item.b] : [item.text];
-  const cards = texts.map((text, i) => wordCard(text, item.kind === 'pair' ? i : -1));
+  // The Hanzi the teacher typed the text in, else the library's for the word or the syllable (hanziOf).
+  const typed = item.kind === 'pair' ? [item.hanziA, item.hanziB] : [item.hanzi];
+  const cards = texts.map((text, i) => wordCard(text, item.kind === 'pair' ? i : -1, typed[i]));
   $('word').replaceChildren(...cards);
   $('word').classList.toggle('is-pair', item.kind === 'pair');
   renderWordLabels();
 }
 
-function wordCard(text, pairIndex) {
+function wordCard(text, pairIndex, typedHanzi = '') {
   const card = document.createElement(pairIndex >= 0 ? 'button' : 'div');
   card.className = 'child-text';
   card.dataset.text = text;
-  const hanzi = hanziOf(text);
+  const hanzi = typedHanzi || hanziOf(text);
   if (hanzi) card.append(span('child-hanzi', hanzi, 'zh-CN'));
   card.append(span(hanzi ? 'child-pinyin' : 'child-pinyin child-pinyin--alone', text, 'zh-Latn-pinyin'));
   if (pairIndex >= 0) {

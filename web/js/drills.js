@@ -17,7 +17,7 @@ import { chipSection, loadLibraryFor, pairChip, textChip, wordChip } from './ui/
 import { getLang, registerStrings, t, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest } from './ui/session.js';
 import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, showEmptyRow, showMessage, startStaffPage } from './ui/staff.js';
-import { markedText } from './ui/analysis.js';
+import { markedText, readableText } from './ui/analysis.js';
 import * as strings from './strings/drills.js';
 
 registerStrings(strings);
@@ -60,11 +60,23 @@ function emptyDraft() {
 }
 
 // A drill item as the editor holds it: `pair` says whether it has a second text (which may still be empty). The
-// server keeps texts tone-numbered ("zhi1"); the editor shows them with tone marks, which the server reads alike.
+// server keeps texts tone-numbered ("zhi1"), and as typed when they had Hanzi (`hanzi`, `pair_hanzi`); the editor
+// shows a text typed in Hanzi as typed (saving it again keeps the characters), else with tone marks, which the server
+// reads alike. `reading`/`pair_reading`: the tone-marked pinyin the server read a Hanzi text as, shown beside it until
+// it is changed.
 function editable(item, fromLibrary) {
-  return { text: markedText(item.text), pair_with: item.pair_with ? markedText(item.pair_with) : '', pair: Boolean(item.pair_with),
+  const pair = item.pair_with ? (item.pair_hanzi || markedText(item.pair_with)) : '';
+  return { text: item.hanzi || markedText(item.text), pair_with: pair, pair: Boolean(item.pair_with),
+           reading: item.hanzi ? markedText(item.text) : '', pair_reading: item.pair_hanzi ? markedText(item.pair_with) : '',
            repetitions: item.repetitions || 1, fromLibrary };
 }
+
+// An item's texts as the list reads them: "知道 zhī dào / 资道 zī dào".
+function itemLabel(item) {
+  const text = readableText(item.text, item.hanzi);
+  return item.pair_with ? `${text} / ${readableText(item.pair_with, item.pair_hanzi)}` : text;
+}
+const kListedItems = 4;  // items named under a drill's name in the list; "…" after them
 
 // ---- list ----
 
@@ -90,7 +102,7 @@ function renderDrills() {
     const remove = h('button', { type: 'button', className: 'rec-delete' });
     confirmingButton(remove, { key: 'drills.delete', armedKey: 'drills.deleteArmed', action: () => deleteDrill(d) });
     const row = h('tr', { dataset: { drillId: String(d.id) }, className: d.id === state.draft.id ? 'is-current' : '' },
-      h('td', { className: 'account-name' }, d.name, sheetThumbnails(d)), h('td', {}, String(d.items.length)),
+      h('td', { className: 'account-name' }, d.name, listedTexts(d), sheetThumbnails(d)), h('td', {}, String(d.items.length)),
       h('td', {}, t(`source.${d.source}`)), h('td', { className: 'account-time' }, localDateTime(d.updated_s)),
       h('td', { className: 'rec-row-actions' }, edit, ' ', remove));
     // The cell is watched, not the image: a hidden image has no box to come into view.
@@ -99,18 +111,36 @@ function renderDrills() {
   }));
 }
 
+// The first kListedItems items under the drill's name, as a person reads them.
+function listedTexts(d) {
+  if (!d.items.length) return null;
+  const shown = d.items.slice(0, kListedItems).map(itemLabel).join(' · ');
+  return h('span', { className: 'drill-list-texts', lang: 'zh' }, d.items.length > kListedItems ? `${shown} · …` : shown);
+}
+
 // ---- thumbnails: each drill's contact sheet (GET /api/v1/clips/{id}/sheet.png), drawn on the server ----
 
 // The drill's distinct texts (an item's text, then its pair's) in consecutive groups of kSheetTexts, each group
 // joined by spaces, as server/api/report_html.cpp's drill_sheet_texts makes them, so that this list and the printed
 // report share the clips in the server's cache.
 function sheetTexts(d) {
+  return sheetGroups(d).map((g) => g.text);
+}
+
+// The same groups with the words a person reads them by (the Hanzi of texts typed in Hanzi, the tone marks):
+// [{text: "zhi1 dao4 zi1 dao4", label: "知道 zhī dào 资道 zī dào"}].
+function sheetGroups(d) {
   const texts = [];
+  const labels = [];
   for (const item of d.items)
-    for (const text of [item.text, item.pair_with])
-      if (text && !texts.includes(text)) texts.push(text);
+    for (const [text, hanzi] of [[item.text, item.hanzi], [item.pair_with, item.pair_hanzi]])
+      if (text && !texts.includes(text)) {
+        texts.push(text);
+        labels.push(readableText(text, hanzi));
+      }
   const groups = [];
-  for (let i = 0; i < texts.length; i += kSheetTexts) groups.push(texts.slice(i, i + kSheetTexts).join(' '));
+  for (let i = 0; i < texts.length; i += kSheetTexts)
+    groups.push({ text: texts.slice(i, i + kSheetTexts).join(' '), label: labels.slice(i, i + kSheetTexts).join(' · ') });
   return groups;
 }
 
@@ -129,11 +159,11 @@ const sheetObserver = new IntersectionObserver((entries) => {
 // One thumbnail per group of sheetTexts, in its order, in a strip below the drill's name; each links to its sheet
 // at full size (a tab of its own), where every panel reads at print size.
 function sheetThumbnails(d) {
-  const groups = sheetTexts(d);
+  const groups = sheetGroups(d);
   if (!groups.length) return null;
-  return h('span', { className: 'drill-sheets' }, ...groups.map((text) => {
+  return h('span', { className: 'drill-sheets' }, ...groups.map(({ text, label }) => {
     // Invisible until loaded (records.css), not hidden, so that the strip keeps its place while they load.
-    const img = h('img', { className: 'drill-sheet', alt: t('drills.sheetAlt', { text: markedText(text) }), title: markedText(text),
+    const img = h('img', { className: 'drill-sheet', alt: t('drills.sheetAlt', { text: label }), title: label,
                            decoding: 'async', dataset: { text } });
     const link = h('a', { className: 'drill-sheet-link', target: '_blank', rel: 'noopener' }, img);
     img.addEventListener('load', () => img.classList.add('is-loaded'));
@@ -239,19 +269,28 @@ function renderItems() {
   ui.addPair.disabled = full;
 }
 
+// The pinyin the server read a saved Hanzi text as ("zhī dào" beside 知道), or null.
+function readingHint(reading) {
+  return reading ? h('span', { className: 'drill-reading', lang: 'zh-Latn-pinyin' }, reading) : null;
+}
+
 function itemRow(item, i) {
   const n = i + 1;
   const id = `item-${i}`;
   const text = h('input', { type: 'text', id: `${id}-text`, value: item.text, autocomplete: 'off', spellcheck: false,
-                            className: 'drill-text', 'aria-label': t('drills.textN', { n }), lang: 'zh-Latn-pinyin' });
-  text.addEventListener('input', () => { item.text = text.value; item.fromLibrary = false; saveDraft(); });
+                            className: 'drill-text', 'aria-label': t('drills.textN', { n }), lang: 'zh' });
+  const reading = readingHint(item.reading);
+  text.addEventListener('input', () => { item.text = text.value; item.fromLibrary = false; item.reading = ''; reading?.remove(); saveDraft(); });
   const row = h('li', { className: 'drill-item', dataset: { index: String(i), kind: item.pair ? 'pair' : 'text' } },
-                h('span', { className: 'drill-n', 'aria-hidden': 'true' }, `${n}.`), text);
+                h('span', { className: 'drill-n', 'aria-hidden': 'true' }, `${n}.`), text, reading);
   if (item.pair) {
     const other = h('input', { type: 'text', id: `${id}-pair`, value: item.pair_with, autocomplete: 'off', spellcheck: false,
-                               className: 'drill-text', 'aria-label': t('drills.pairWithN', { n }), lang: 'zh-Latn-pinyin' });
-    other.addEventListener('input', () => { item.pair_with = other.value; item.fromLibrary = false; saveDraft(); });
-    row.append(h('span', { className: 'drill-vs' }, t('drills.pairWith')), other);
+                               className: 'drill-text', 'aria-label': t('drills.pairWithN', { n }), lang: 'zh' });
+    const pairReading = readingHint(item.pair_reading);
+    other.addEventListener('input', () => {
+      item.pair_with = other.value; item.fromLibrary = false; item.pair_reading = ''; pairReading?.remove(); saveDraft();
+    });
+    row.append(h('span', { className: 'drill-vs' }, t('drills.pairWith')), other, pairReading);
   }
   const reps = h('input', { type: 'number', min: 1, max: kMaxRepetitions, value: String(item.repetitions), inputMode: 'numeric',
                             className: 'drill-reps', 'aria-label': t('drills.repsN', { n }) });

@@ -13,7 +13,7 @@ import {
   clearMessage, confirmingButton, errorText, h, hearingName, kHearings, kStaffRoles, localDate, localDateTime,
   renderStaffNav, showEmptyRow, showMessage, userName,
 } from './ui/staff.js';
-import { createAnalysisPanel, markedText } from './ui/analysis.js';
+import { createAnalysisPanel, markedText, readableNodes, readableText } from './ui/analysis.js';
 import { createTrendsPanel } from './ui/trends.js';
 import * as strings from './strings/record.js';
 import { renderSVG } from 'uqr';
@@ -57,6 +57,9 @@ const childId = /^\d+$/.test(query.get('child') || '') ? Number(query.get('child
 const base = `/api/v1/children/${childId}`;
 const state = {
   session: null, child: null, records: [], recordsNext: null, attempts: [], assignments: [], drills: [], names: null,
+  // Records that attempts were made into, read one by one (GET .../records/{id}) when no loaded page holds them: id →
+  // the record, or null while it is being read or when it could not be.
+  madeRecords: new Map(),
   code: null, analysis: null, trends: null, rooms: [],
 };
 
@@ -188,7 +191,7 @@ function recordRow(r) {
   const audioCell = h('td', { className: 'rec-audio-cell' });
   if (r.has_audio) {
     const play = h('button', { type: 'button', className: 'rec-play',
-                               'aria-label': t('record.playLabel', { date: r.date, target: markedText(r.target) }) },
+                               'aria-label': t('record.playLabel', { date: r.date, target: readableText(r.target, r.target_hanzi) }) },
                    t('record.play'));
     play.addEventListener('click', () => playAudio(r, audioCell));
     audioCell.append(play, h('span', { className: 'account-hint' }, ' ', t('record.bytes', { n: r.audio_bytes })));
@@ -199,8 +202,8 @@ function recordRow(r) {
   confirmingButton(remove, { key: 'record.delete', armedKey: 'record.deleteArmed', action: () => deleteRecord(r) });
   return h('tr', { dataset: { recordId: String(r.id), kinds: r.kinds.join(' ') }, className: r.kinds.length ? '' : 'is-correct' },
     h('td', { className: 'account-time' }, r.date),
-    h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin', title: r.target }, markedText(r.target)),
-    h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin', title: r.produced }, markedText(r.produced)),
+    h('td', { title: r.target }, ...readableNodes(r.target, r.target_hanzi)),
+    h('td', { title: r.produced }, ...readableNodes(r.produced, r.produced_hanzi)),
     h('td', { className: 'rec-kinds' }, kinds), h('td', { className: 'rec-notes' }, r.note), audioCell, h('td', {}, remove));
 }
 
@@ -228,7 +231,7 @@ function renderAttempts() {
 // what was heard (filled with the target, so a correct attempt is one press) with the button that makes the record.
 function attemptRow(a) {
   const when = localDateTime(a.created_s);
-  const target = markedText(a.text);
+  const target = readableText(a.text, a.hanzi);
   const audioCell = h('td', { className: 'rec-audio-cell' });
   const play = h('button', { type: 'button', className: 'rec-play', 'aria-label': t('record.playAttemptLabel', { when, target }) }, t('record.play'));
   play.addEventListener('click', () => playInRow(`${base}/attempts/${a.id}/audio`, audioCell, t('record.playAttemptLabel', { when, target })));
@@ -236,11 +239,12 @@ function attemptRow(a) {
   const heardCell = h('td', {});
   const action = h('td', {});
   if (a.record_id) {
-    const made = state.records.find((r) => r.id === a.record_id);
-    heardCell.append(made ? h('span', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin', title: made.produced }, markedText(made.produced)) : '–');
+    heardCell.append(...heardNodes(a.record_id));
     action.append(h('span', { className: 'rec-attempt-done' }, t('record.recordMade')));
   } else {
-    const heard = h('input', { type: 'text', className: 'rec-heard', value: target, autocomplete: 'off', lang: 'zh-Latn-pinyin',
+    // What was heard starts as the target as it was typed (its Hanzi, when it had them), so a correct attempt is one
+    // press and its record keeps the characters.
+    const heard = h('input', { type: 'text', className: 'rec-heard', value: a.hanzi || markedText(a.text), autocomplete: 'off', lang: 'zh',
                                'aria-label': t('record.heardLabel', { when, target }) });
     heard.spellcheck = false;
     const make = h('button', { type: 'button', className: 'account-primary rec-make-record' }, t('record.makeRecord'));
@@ -256,9 +260,29 @@ function attemptRow(a) {
   action.append(' ', remove);
   return h('tr', { dataset: { attemptId: String(a.id) } },
     h('td', { className: 'account-time' }, when),
-    h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin', title: a.text }, target),
+    h('td', { title: a.text }, ...readableNodes(a.text, a.hanzi)),
     h('td', {}, t('record.attemptSeconds', { s: (a.duration_ms / 1000).toFixed(1) })),
     audioCell, heardCell, action);
+}
+
+// What was heard in the record made of an attempt: from the records shown, else read by its id (the list is paged,
+// and the record of an old attempt may be on a page not loaded yet), the row drawn again when it comes.
+function heardNodes(recordId) {
+  const made = state.records.find((r) => r.id === recordId) ?? state.madeRecords.get(recordId);
+  if (made) return [h('span', { className: 'rec-heard-made', title: `${made.date} · ${made.produced}` }, ...readableNodes(made.produced, made.produced_hanzi))];
+  if (!state.madeRecords.has(recordId)) loadMadeRecord(recordId);
+  return [h('span', { className: 'account-hint rec-heard-loading' }, t('record.heardLoading'))];
+}
+
+async function loadMadeRecord(recordId) {
+  state.madeRecords.set(recordId, null);
+  try {
+    state.madeRecords.set(recordId, (await apiRequest(`${base}/records/${recordId}`)).record);
+  } catch (e) {
+    showMessage(ui.attemptsMessage, () => errorText(e));
+    return;
+  }
+  renderAttempts();
 }
 
 // DELETE .../attempts/{id}: the attempt and its recording go; an error record made of it stays, with its own copy.
@@ -298,8 +322,8 @@ async function recordAttempt(a, input, button) {
   state.records.push(made.record);
   const r = made.record;
   showMessage(ui.attemptsStatus, () => (r.kinds.length
-    ? t('record.attemptSaved', { target: markedText(r.target), produced: markedText(r.produced) })
-    : t('record.attemptSavedCorrect', { target: markedText(r.target) })));
+    ? t('record.attemptSaved', { target: readableText(r.target, r.target_hanzi), produced: readableText(r.produced, r.produced_hanzi) })
+    : t('record.attemptSavedCorrect', { target: readableText(r.target, r.target_hanzi) })));
   renderAttempts();
   renderRecords();
   await loadAnalysis();
@@ -307,7 +331,7 @@ async function recordAttempt(a, input, button) {
 
 // The recording plays in an <audio> with controls in the row (the browser sends the session cookie with it).
 function playAudio(r, cell) {
-  playInRow(`${base}/records/${r.id}/audio`, cell, t('record.playLabel', { date: r.date, target: markedText(r.target) }));
+  playInRow(`${base}/records/${r.id}/audio`, cell, t('record.playLabel', { date: r.date, target: readableText(r.target, r.target_hanzi) }));
 }
 
 function playInRow(src, cell, label) {
@@ -416,8 +440,8 @@ async function submitRecord(e) {
   }
   const saved = record;
   showMessage(ui.recordStatus, () => (saved.kinds.length
-    ? t('record.saved', { target: markedText(saved.target), produced: markedText(saved.produced) })
-    : t('record.savedCorrect', { target: markedText(saved.target) })));
+    ? t('record.saved', { target: readableText(saved.target, saved.target_hanzi), produced: readableText(saved.produced, saved.produced_hanzi) })
+    : t('record.savedCorrect', { target: readableText(saved.target, saved.target_hanzi) })));
   ui.target.value = '';
   ui.produced.value = '';
   ui.note.value = '';

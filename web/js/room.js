@@ -14,7 +14,7 @@ import './ui/markup.js';
 import { t, registerStrings, applyI18n, onLangChange } from './ui/i18n.js';
 import { ApiError, apiRequest, currentSession, describeError, renderSessionBar, signInUrl } from './ui/session.js';
 import { clearMessage, confirmingButton, errorText, h, kStaffRoles, localDateTime, renderStaffNav, showEmptyRow, showMessage } from './ui/staff.js';
-import { markedText } from './ui/analysis.js';
+import { markedText, readableText } from './ui/analysis.js';
 import { fetchLibrary, pairLabel } from './ui/library.js';
 import { ClockSync, Follower, localNowMs, roomFrame } from './room_follow.js';
 import { keyFrameIndex, keyFrames } from './player.js';
@@ -806,8 +806,8 @@ async function markAttempt(e) {
     clearMessage(ui.markMessage);
     ui.markStatus.dataset.recordId = String(record.id);
     showMessage(ui.markStatus, () => (record.kinds?.length
-      ? t('room.markSaved', { target: markedText(record.target), produced: markedText(record.produced) })
-      : t('room.markSavedRight', { target: markedText(record.target) })));
+      ? t('room.markSaved', { target: readableText(record.target, record.target_hanzi), produced: readableText(record.produced, record.produced_hanzi) })
+      : t('room.markSavedRight', { target: readableText(record.target, record.target_hanzi) })));
     ui.markProduced.value = '';
     ui.markNote.value = '';
   } catch (err) {

@@ -18,6 +18,20 @@ export function markedText(text) {
   return String(text).split(/\s+/).map(toneMarked).join(' ');
 }
 
+// A stored text as a person reads it: the text as typed when it had Hanzi (the server keeps it beside the numbers,
+// docs/records.md), then the tone marks: "zhi1 dao4" typed 知道 → "知道 zhī dào"; without Hanzi, "zhī dào".
+export function readableText(text, hanzi = '') {
+  const marked = markedText(text);
+  return hanzi ? `${hanzi} ${marked}` : marked;
+}
+
+// The same as nodes for a cell: the Hanzi (lang zh-CN, class fy-hanzi) and the pinyin (lang zh-Latn-pinyin), so that
+// each is read and drawn in its own script.
+export function readableNodes(text, hanzi = '') {
+  const pinyin = h('span', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin' }, markedText(text));
+  return hanzi ? [h('span', { lang: 'zh-CN', className: 'fy-hanzi' }, hanzi), ' ', pinyin] : [pinyin];
+}
+
 // Builds the panel into el; returns {update(analysis)}. The tab chosen stays across updates and languages.
 export function createAnalysisPanel(el) {
   const id = `fy-analysis-${++panelCount}`;
@@ -90,7 +104,7 @@ function fallible(texts) {
   return listSection('analysis.fallible', 'analysis.noFallible', 'fy-fallible',
     ['analysis.text', 'analysis.attempts', 'analysis.errors', 'analysis.rate'],
     texts.map((x) => h('tr', { dataset: { text: x.text } },
-      h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin' }, markedText(x.text)),
+      h('td', {}, ...readableNodes(x.text, x.hanzi)),
       h('td', {}, String(x.attempts)), h('td', {}, String(x.errors)), h('td', {}, percent(x.rate)))));
 }
 
@@ -98,7 +112,7 @@ function pairs(list) {
   return listSection('analysis.pairs', 'analysis.noPairs', 'fy-pairs',
     ['analysis.pair', 'analysis.aAsB', 'analysis.bAsA', 'analysis.count'],
     list.map((p) => h('tr', { dataset: { a: p.a, b: p.b } },
-      h('td', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin' }, `${markedText(p.a)} / ${markedText(p.b)}`),
+      h('td', {}, ...readableNodes(p.a, p.a_hanzi), ' / ', ...readableNodes(p.b, p.b_hanzi)),
       h('td', {}, String(p.a_heard_as_b)), h('td', {}, String(p.b_heard_as_a)), h('td', {}, String(p.count)))));
 }
 
