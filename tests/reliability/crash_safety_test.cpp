@@ -208,7 +208,8 @@ class ReadOnlyStore {
 std::map<std::int64_t, json> stored_records(ReadOnlyStore& store) {
   std::map<std::int64_t, json> out;
   for (const auto& row : store.rows("SELECT e.id, e.child_id, e.target, e.produced, e.kinds, e.date, e.note, e.recorded_by, e.created_s, "
-                                    "coalesce(a.bytes, 0) FROM error_records e LEFT JOIN record_audio a ON a.record_id = e.id")) {
+                                    "coalesce(a.bytes, 0), e.target_hanzi, e.produced_hanzi FROM error_records e"
+                                    " LEFT JOIN record_audio a ON a.record_id = e.id")) {
     json kinds = json::array();
     std::stringstream ss(row[4]);
     for (std::string k; std::getline(ss, k, ',');) kinds.push_back(k);
@@ -217,6 +218,8 @@ std::map<std::int64_t, json> stored_records(ReadOnlyStore& store) {
                                {"child_id", std::stoll(row[1])},
                                {"target", row[2]},
                                {"produced", row[3]},
+                               {"target_hanzi", row[10]},
+                               {"produced_hanzi", row[11]},
                                {"kinds", kinds},
                                {"date", row[5]},
                                {"note", row[6]},
