@@ -165,11 +165,22 @@ test('the child’s page reads records and attempts in Hanzi, and an attempt’s
   saveArtifact('hanzi_analysis.png', await page.locator('#analysis').screenshot());
   saveArtifact('hanzi_attempts.png', await page.locator('#attempts').screenshot());
 
+  // Its record deleted (from the older page), the attempt is free again: what was heard starts as its target as typed.
+  await page.click('#records-more');
+  const madeRow = page.locator(`#records-table tbody tr[data-record-id="${made.record.id}"]`);
+  await madeRow.waitFor({ timeout: kTimeout });
+  await madeRow.locator('button.rec-delete').click();
+  await madeRow.locator('button.rec-delete').click();  // the second press deletes
+  await madeRow.waitFor({ state: 'detached', timeout: kTimeout });
+  assert.equal(await attemptRow.locator('input.rec-heard').inputValue(), '资道');
+  assert.equal((await api(page, 'GET', `${base}/attempts`)).attempts[0].record_id, null, 'as the server has it');
+  await page.waitForFunction(() => document.querySelector('#analysis .fy-fallible') !== null, null, { timeout: kTimeout });
+
   // The printable report reads them as typed too.
   const report = await page.evaluate(async (url) => (await fetch(url)).text(), `${base}/report.html`);
   assert.match(report, /知道 zhī dào/);
   assert.match(report, /<li><span lang="zh-Latn-pinyin">知道 zhī dào<\/span> \/ <span lang="zh-Latn-pinyin">资道 zī dào<\/span> × 1<\/li>/);
-  assert.match(report, /<td><span lang="zh-Latn-pinyin">资道 zī dào<\/span><\/td><td class="num">0\.7 s<\/td><td><span lang="zh-Latn-pinyin">知道 zhī dào<\/span><\/td>/);
+  assert.match(report, /<td><span lang="zh-Latn-pinyin">资道 zī dào<\/span><\/td><td class="num">0\.7 s<\/td><td>.*not reviewed yet/);
   const reportPage = await page.context().newPage();
   await reportPage.goto(`${env.server.url}${base}/report.html`);
   saveArtifact('hanzi_report.png', await reportPage.screenshot({ fullPage: true }));

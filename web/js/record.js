@@ -58,7 +58,7 @@ const base = `/api/v1/children/${childId}`;
 const state = {
   session: null, child: null, records: [], recordsNext: null, attempts: [], assignments: [], drills: [], names: null,
   // Records that attempts were made into, read one by one (GET .../records/{id}) when no loaded page holds them: id →
-  // the record, or null while it is being read or when it could not be.
+  // the record, null while it is being read, false when it could not be.
   madeRecords: new Map(),
   code: null, analysis: null, trends: null, rooms: [],
 };
@@ -269,6 +269,7 @@ function attemptRow(a) {
 // and the record of an old attempt may be on a page not loaded yet), the row drawn again when it comes.
 function heardNodes(recordId) {
   const made = state.records.find((r) => r.id === recordId) ?? state.madeRecords.get(recordId);
+  if (made === false) return ['–'];
   if (made) return [h('span', { className: 'rec-heard-made', title: `${made.date} · ${made.produced}` }, ...readableNodes(made.produced, made.produced_hanzi))];
   if (!state.madeRecords.has(recordId)) loadMadeRecord(recordId);
   return [h('span', { className: 'account-hint rec-heard-loading' }, t('record.heardLoading'))];
@@ -279,8 +280,9 @@ async function loadMadeRecord(recordId) {
   try {
     state.madeRecords.set(recordId, (await apiRequest(`${base}/records/${recordId}`)).record);
   } catch (e) {
-    showMessage(ui.attemptsMessage, () => errorText(e));
-    return;
+    state.madeRecords.set(recordId, false);
+    // Gone since the attempts were read (deleted elsewhere): nothing to say; anything else is said.
+    if (!(e instanceof ApiError && e.status === 404)) showMessage(ui.attemptsMessage, () => errorText(e));
   }
   renderAttempts();
 }
@@ -350,8 +352,12 @@ async function deleteRecord(r) {
   try {
     await apiRequest(`${base}/records/${r.id}`, { method: 'DELETE' });
     state.records = state.records.filter((x) => x.id !== r.id);
+    state.madeRecords.delete(r.id);
+    // The server frees an attempt made into it (record_id null): it may be made into a record again.
+    state.attempts = state.attempts.map((a) => (a.record_id === r.id ? { ...a, record_id: null } : a));
     clearMessage(ui.recordsMessage);
     renderRecords();
+    renderAttempts();
     ui.target.focus();
     loadAnalysis();
   } catch (e) {
