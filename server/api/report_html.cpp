@@ -27,10 +27,10 @@ std::string bi(std::string_view zh, std::string_view en) {
   return fmt::format(R"(<span lang="zh-CN">{}</span> <span lang="en" class="en">{}</span>)", zh, en);
 }
 
-// Tone-numbered pinyin from the store, marked as such for screen readers and fonts.
-// A stored tone-numbered text as a person reads it: tone marks, a library word's Hanzi first (text/tone_marks.hpp).
-std::string pinyin(std::string_view text) {
-  return fmt::format(R"(<span lang="zh-Latn-pinyin">{}</span>)", esc(text::readable_text(text)));
+// A stored tone-numbered text as a person reads it, marked as such for screen readers and fonts: tone marks, after
+// the text as typed when it had Hanzi, else after a library word's Hanzi (text/tone_marks.hpp).
+std::string pinyin(std::string_view text, std::string_view hanzi = "") {
+  return fmt::format(R"(<span lang="zh-Latn-pinyin">{}</span>)", esc(text::readable_text(text, hanzi)));
 }
 
 std::string percent(double fraction) { return fmt::format("{:.0f} %", fraction * 100.0); }
@@ -196,13 +196,13 @@ std::string analysis_section(const records::Analysis& a) {
                    {bi("对", "Pair"), bi("a 听成 b", "a heard as b"), bi("b 听成 a", "b heard as a"), bi("合计", "In all")},
                    a.confusable_pairs, [](const records::PairCount& p) {
                      return fmt::format(R"(<tr><td>{} / {}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td></tr>)",
-                                        pinyin(p.a), pinyin(p.b), p.a_heard_as_b, p.b_heard_as_a, p.count);
+                                        pinyin(p.a, p.a_hanzi), pinyin(p.b, p.b_hanzi), p.a_heard_as_b, p.b_heard_as_a, p.count);
                    });
   out += capped_table("texts", bi("易错音节", "Fallible texts"), bi("没有听错的音节。", "No text was heard wrong."),
                       {bi("音节", "Text"), bi("尝试", "Attempts"), bi("错误", "Errors"), bi("错误率", "Error rate")}, a.fallible_texts,
                       [](const records::TextRate& t) {
                         return fmt::format(R"(<tr><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td></tr>)",
-                                           pinyin(t.text), t.attempts, t.errors, percent(t.rate));
+                                           pinyin(t.text, t.hanzi), t.attempts, t.errors, percent(t.rate));
                       });
 
   out += fmt::format(R"(<h3>{}</h3><div class="units">)",
@@ -266,9 +266,9 @@ std::string attempts_section(const records::ChildData& d) {
                      bi("目标", "Target"), bi("时长", "Length"), bi("听到的", "Heard as"));
   for (const records::SpokenAttempt& a : shown) {
     const auto made = std::find_if(d.records.begin(), d.records.end(), [&](const records::ErrorRecord& r) { return r.id == a.record_id; });
-    const std::string heard = made == d.records.end() ? bi("未听", "not reviewed yet") : pinyin(made->produced);
+    const std::string heard = made == d.records.end() ? bi("未听", "not reviewed yet") : pinyin(made->produced, made->produced_hanzi);
     out += fmt::format(R"(<tr><td>{}</td><td>{}</td><td class="num">{:.1f} s</td><td>{}</td></tr>)", records::utc_date(a.created_s),
-                       pinyin(a.text), a.duration_ms / 1000.0, heard);
+                       pinyin(a.text, a.hanzi), a.duration_ms / 1000.0, heard);
   }
   out += "</tbody></table>";
   if (shown.size() < d.attempts.size())
@@ -314,8 +314,8 @@ std::string drills_section(const ProgressReport& r) {
                        groups.size() > 1 ? "drill sheets" : "drill", esc(drill.name), source_label(drill.source), drill.items.size(),
                        bi("项", "items"));
     for (const records::DrillItem& item : drill.items) {
-      out += "<li>" + pinyin(item.text);
-      if (!item.pair_with.empty()) out += " / " + pinyin(item.pair_with);
+      out += "<li>" + pinyin(item.text, item.hanzi);
+      if (!item.pair_with.empty()) out += " / " + pinyin(item.pair_with, item.pair_hanzi);
       out += fmt::format(" × {}</li>", item.repetitions);
     }
     out += "</ol>";

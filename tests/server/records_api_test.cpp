@@ -180,6 +180,7 @@ TEST_F(RecordsApiTest, EveryRouteAnswersEveryCallerAsTheTableSays) {
        json_type,
        {201, 201, 404, 403, 403, 401},
        false},
+      {"GET", "/api/v1/children/{child}/records/{record}", "", json_type, kChildRead, false},
       {"DELETE", "/api/v1/children/{child}/records/{record}", "", json_type, {204, 204, 404, 403, 403, 401}, true},
       {"PUT", "/api/v1/children/{child}/records/{record}/audio", pcm16_wav(400), "audio/wav", kChildRead, false},
       {"GET", "/api/v1/children/{child}/records/{record}/audio", "", json_type, kChildRead, false},
@@ -762,8 +763,12 @@ TEST_F(RecordsApiTest, AnalysisCountsHandMadeRecords) {
   EXPECT_EQ(a["fallible_texts"][2]["errors"], 2);
   EXPECT_NEAR(a["fallible_texts"][2]["rate"].get<double>(), 2.0 / 3.0, 1e-9);
   ASSERT_EQ(a["confusable_pairs"].size(), 2u) << a["confusable_pairs"];
-  EXPECT_EQ(a["confusable_pairs"][0], json({{"a", "zhi1"}, {"b", "zi1"}, {"a_heard_as_b", 2}, {"b_heard_as_a", 1}, {"count", 3}}));
-  EXPECT_EQ(a["confusable_pairs"][1], json({{"a", "ma1"}, {"b", "ma3"}, {"a_heard_as_b", 1}, {"b_heard_as_a", 0}, {"count", 1}}));
+  // Typed in pinyin: no Hanzi beside them.
+  EXPECT_EQ(a["confusable_pairs"][0],
+            json({{"a", "zhi1"}, {"b", "zi1"}, {"a_heard_as_b", 2}, {"b_heard_as_a", 1}, {"count", 3}, {"a_hanzi", ""}, {"b_hanzi", ""}}));
+  EXPECT_EQ(a["confusable_pairs"][1],
+            json({{"a", "ma1"}, {"b", "ma3"}, {"a_heard_as_b", 1}, {"b_heard_as_a", 0}, {"count", 1}, {"a_hanzi", ""}, {"b_hanzi", ""}}));
+  EXPECT_EQ(a["fallible_texts"][0]["hanzi"], "");
   // Syllables: target zh heard as z twice, z as zh once; tone 1 as tone 3 once.
   EXPECT_EQ(cell(a["confusion"]["initials"], "zh", "z"), 2);
   EXPECT_EQ(cell(a["confusion"]["initials"], "z", "zh"), 1);
@@ -819,7 +824,10 @@ TEST_F(RecordsApiTest, ProposedDrillTakesTheTopPairsThenTheTextsInNoPair) {
   // It is not stored, and it can be: POST it as it came.
   const HttpResult saved = call("POST", "/api/v1/drills", drill.dump(), c.teacher);
   ASSERT_EQ(saved.status, 201) << saved.body;
-  EXPECT_EQ(body_of(saved)["drill"]["items"], expected);
+  // Stored, its items answer the Hanzi they were typed in too: none, for pinyin.
+  json stored = expected;
+  for (json& item : stored) item.update({{"hanzi", ""}, {"pair_hanzi", ""}});
+  EXPECT_EQ(body_of(saved)["drill"]["items"], stored);
 
   const std::int64_t correct = child_with_records(c.teacher, {{"zhi1", "zhi1", d}});
   const HttpResult none = call("GET", "/api/v1/children/" + std::to_string(correct) + "/proposed-drill", "", c.teacher);
