@@ -92,8 +92,13 @@ json clip_json(const stream::Clip& c) {
                         {"start_ms", p.start_s * 1000.0},
                         {"end_ms", p.end_s * 1000.0},
                         {"key_ms", p.key_s * 1000.0}});
-  std::size_t frame_bytes = 0;
-  for (const auto& f : c.frames) frame_bytes += f->size();
+  // Of a clip whose last frames are still being made (an uncached clip's POST answer), not known yet: null.
+  json frame_bytes = nullptr;
+  if (c.complete()) {
+    std::size_t sum = 0;
+    for (const auto& f : c.frames) sum += f->size();
+    frame_bytes = sum;
+  }
   const std::string base = "/api/v1/clips/" + c.id;
   json links = {{"self", base},
                 {"trajectories", base + "/trajectories"},
@@ -119,7 +124,8 @@ json clip_json(const stream::Clip& c) {
           {"duration_ms", c.timeline.duration_s * 1000.0},
           {"frame_count", c.frame_count},
           {"keyframe_interval", c.keyframe_interval},
-          {"frame_bytes", frame_bytes},
+          {"frame_bytes", std::move(frame_bytes)},
+          {"frames_made", c.frames_made()},
           {"has_audio", !c.wav.empty()},
           {"syllables", report::syllables_json(c.syllables)},
           {"phonemes", std::move(phonemes)},
@@ -302,7 +308,7 @@ class Handlers {
     const bool taken = s_.work.post([this, r = *request, respond] {
       auto identity = s_.maker.identify(r);
       if (!identity) return respond(clip_error(identity.error()));
-      stream::ClipCache::Lookup found = s_.cache.get_or_make(*identity, [this, &r] { return s_.maker.make(r); });
+      stream::ClipCache::Lookup found = s_.cache.get_or_make(*identity, [this, &r] { return start_clip(r); });
       if (!found.clip) return respond(clip_error(found.clip.error()));
       // Only a cached clip can be played or fetched again: one larger than the whole cache is refused.
       if ((*found.clip)->bytes() > s_.cache.max_bytes())
@@ -314,6 +320,34 @@ class Handlers {
       ApiResponse res = json_response(found.hit ? 200 : 201, clip_json(**found.clip));
       res.headers.emplace_back("Location", "/api/v1/clips/" + (*found.clip)->id);
       respond(std::move(res));
+    });
+    if (!taken)
+      respond(http::error_response(503, "busy", fmt::format("clips: {} requests are already waiting; try again shortly", kMaxPendingJobs)));
+  }
+
+  // Makes a clip's first frames and hands the rest to the frames thread, before the clip can be found in the cache:
+  // a job posted there for a clip found (when_complete) then runs after its last frame is made. Without that thread
+  // (or when its queue is full) every frame is made here.
+  stream::ClipCache::Made start_clip(const stream::ClipRequest& r) {
+    auto started = s_.maker.start(r);
+    if (!started) return std::unexpected(started.error());
+    if (!started->finish) return std::move(started->clip);
+    const bool posted = s_.frames != nullptr && s_.frames->post([finish = started->finish, clip = started->clip, cache = &s_.cache] {
+      finish();
+      cache->remeasure(clip);
+    });
+    if (!posted) started->finish();
+    return std::move(started->clip);
+  }
+
+  // Runs job once every frame of the clip is made: now when they are, else on the frames thread after the making of
+  // the rest (start_clip posted it there first). 503 when that queue is full.
+  void when_complete(std::shared_ptr<const stream::Clip> clip, Respond respond, std::function<void(const stream::Clip&, Respond)> job) {
+    if (clip->complete()) return job(*clip, std::move(respond));
+    const bool taken = s_.frames != nullptr && s_.frames->post([clip, respond, job] {
+      if (!clip->wait_complete())
+        return respond(http::error_response(500, "clip_failed", "clip '" + clip->id + "': making its frames failed"));
+      job(*clip, respond);
     });
     if (!taken)
       respond(http::error_response(503, "busy", fmt::format("clips: {} requests are already waiting; try again shortly", kMaxPendingJobs)));
@@ -353,7 +387,11 @@ class Handlers {
   void clip_contacts(const ApiRequest& req, Respond respond) {
     auto c = cached_clip(req);
     if (!c) return respond(c.error());
-    const stream::Clip& clip = **c;
+    when_complete(std::move(*c), std::move(respond), contacts);
+  }
+
+  // The answer of clip_contacts, of a clip whose frames are all made.
+  static void contacts(const stream::Clip& clip, Respond respond) {
     json electrodes = json::array();
     for (const deform::Electrode& e : clip.head->binding.epg.electrodes)
       electrodes.push_back(

@@ -36,6 +36,10 @@ struct Services {
   std::shared_ptr<rooms::RoomHub> rooms = nullptr;  // tele-rehab rooms (api/room_routes.hpp); null: they answer 503
   // PNGs of clips and the reports' contact sheets (api/render_routes.hpp); null: 503 rendering_unavailable
   render::RenderService* render = nullptr;
+  // Makes the frames of a clip after its first (stream::ClipMaker::start), once POST /api/v1/clips has its answer:
+  // one thread, so that a request that needs all of a clip's frames, posted after it, runs once they are made.
+  // Null: every frame is made before the answer.
+  WorkQueue* frames = nullptr;
 };
 
 void add_routes(http::Router& router, Services services);

@@ -187,6 +187,9 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   stream::ClipCache cache(a.clip_cache_mb << 20);
   // Destroyed (its jobs finished) before the server: a job's response then goes to a stopped io_context.
   auto work = std::make_unique<api::WorkQueue>(static_cast<std::size_t>(a.workers));
+  // The frames of clips after their first, made after their POST is answered (api::Services::frames); one thread, and
+  // destroyed (its jobs finished) before the cache and after the work queue, which posts to it.
+  auto frames = std::make_unique<api::WorkQueue>(1);
   std::mutex db_mutex;
   std::mutex slow_mutex;
   // Failed sign-ins are counted here, not in the store; the counts of the last window come back from the store,
@@ -222,7 +225,8 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
     renderer = std::make_unique<render::RenderService>(render::RenderService::Options{.max_pending = a.render_queue});
     if (!renderer->available()) spdlog::warn("{}", renderer->unavailable_reason());
   }
-  const api::Services services{**maker, cache, metrics, *work, *db, db_mutex, *slow_db, slow_mutex, failures, room_hub, renderer.get()};
+  const api::Services services{**maker,    cache,    metrics,  *work,          *db,         db_mutex, *slow_db,
+                               slow_mutex, failures, room_hub, renderer.get(), frames.get()};
   api::add_routes(router, services);
   // Purges old audio and expired sign-ins now, before the first request, then hourly until shutdown.
   api::RetentionTimer retention(*db, db_mutex, a.audio_retention_days);
@@ -306,6 +310,7 @@ CommandResult run_serve(ServeArgs a, std::ostream& out, std::ostream& err) {
   out << fmt::format("fayin: listening on {}://{}:{}", options.tls ? "https" : "http", host, server.port()) << std::endl;
   server.run();
   work.reset();
+  frames.reset();
   // The windows still open are audited with what they counted so far, and the failures still in the window are
   // kept for the next start.
   {

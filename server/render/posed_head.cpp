@@ -50,6 +50,7 @@ bool is_rigid(const stream::StreamLayout& layout, mesh::Part part) {
 std::expected<DecodedFrame, std::string> decode_frame(const stream::Clip& clip, std::size_t frame) {
   if (frame >= clip.frames.size())
     return std::unexpected("frame " + std::to_string(frame) + ": the clip has " + std::to_string(clip.frames.size()) + " frames");
+  if (frame >= clip.frames_made()) return std::unexpected("frame " + std::to_string(frame) + ": not made yet (Clip::wait_complete)");
   const std::uint32_t vertex_count = clip.head->layout.vertex_count;
   DecodedFrame out;
   std::vector<std::uint16_t> residual(std::size_t{vertex_count} * stream::kCodesPerVertex, 0);

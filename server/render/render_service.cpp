@@ -13,6 +13,14 @@
 #include "stream/clip.hpp"
 
 namespace fayin::render {
+namespace {
+
+// A clip is shared before its last frame is made (stream::ClipMaker::start); a picture waits for them all.
+RenderError frames_not_made(const stream::Clip& clip) {
+  return RenderError{RenderError::Kind::failed, "clip " + clip.id + ": making its frames failed"};
+}
+
+}  // namespace
 
 struct RenderService::State {
   struct Job {
@@ -160,8 +168,12 @@ void RenderService::frame_png(std::shared_ptr<const stream::Clip> clip, double t
     done(std::unexpected(std::move(*bad)));
     return;
   }
-  state_->submit([clip = std::move(clip), t_s, view, width, height](Renderer& r) { return r.frame_png(*clip, t_s, view, width, height); },
-                 done);
+  state_->submit(
+      [clip = std::move(clip), t_s, view, width, height](Renderer& r) -> RenderResult {
+        if (!clip->wait_complete()) return std::unexpected(frames_not_made(*clip));
+        return r.frame_png(*clip, t_s, view, width, height);
+      },
+      done);
 }
 
 void RenderService::sheet_png(std::shared_ptr<const stream::Clip> clip, std::function<void(RenderResult)> done) {
@@ -177,7 +189,12 @@ void RenderService::sheet_png(std::shared_ptr<const stream::Clip> clip, std::vec
     done(std::unexpected(std::move(*bad)));
     return;
   }
-  state_->submit([clip = std::move(clip), views = std::move(views)](Renderer& r) { return r.sheet_png(*clip, views); }, done);
+  state_->submit(
+      [clip = std::move(clip), views = std::move(views)](Renderer& r) -> RenderResult {
+        if (!clip->wait_complete()) return std::unexpected(frames_not_made(*clip));
+        return r.sheet_png(*clip, views);
+      },
+      done);
 }
 
 }  // namespace fayin::render

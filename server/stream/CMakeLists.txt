@@ -8,6 +8,7 @@ add_library(fayin_stream STATIC
   wire.cpp
   head_model.cpp
   clip.cpp
+  frame_maker.cpp
   clip_maker.cpp
   clip_cache.cpp)
 target_include_directories(fayin_stream PUBLIC "${PROJECT_SOURCE_DIR}/server")

@@ -47,15 +47,40 @@ void ClipCache::insert_locked(const std::shared_ptr<const Clip>& clip) {
     lru_.erase(it->second.lru);
     entries_.erase(it);
   }
-  while (bytes_ + size > max_bytes_ && !lru_.empty()) {
+  evict_locked(size);
+  lru_.push_front(clip->id);
+  entries_.emplace(clip->id, Entry{clip, size, lru_.begin()});
+  bytes_ += size;
+}
+
+void ClipCache::evict_locked(std::size_t room) {
+  while (bytes_ + room > max_bytes_ && !lru_.empty()) {
     auto victim = entries_.find(lru_.back());
     bytes_ -= victim->second.bytes;
     entries_.erase(victim);
     lru_.pop_back();
     ++evictions_;
   }
+}
+
+void ClipCache::remeasure(const std::shared_ptr<const Clip>& clip) {
+  const std::size_t size = clip->bytes();
+  std::lock_guard lock(mutex_);
+  auto it = entries_.find(clip->id);
+  if (it == entries_.end() || it->second.clip != clip) return;
+  // Out of the count while the others make room, so that it is not its own victim.
+  bytes_ -= it->second.bytes;
+  it->second.bytes = 0;
+  lru_.splice(lru_.end(), lru_, it->second.lru);
+  lru_.pop_back();
+  if (size > max_bytes_) {  // as insert: a clip over the whole bound is not kept
+    entries_.erase(it);
+    return;
+  }
+  evict_locked(size);
   lru_.push_front(clip->id);
-  entries_.emplace(clip->id, Entry{clip, size, lru_.begin()});
+  it->second.lru = lru_.begin();
+  it->second.bytes = size;
   bytes_ += size;
 }
 

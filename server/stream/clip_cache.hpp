@@ -35,6 +35,9 @@ class ClipCache {
   std::shared_ptr<const Clip> find(const std::string& id);
   // The clip of identity, made by make() when absent. A clip over the whole bound is returned but not kept.
   Lookup get_or_make(const ClipMaker::Identity& identity, const std::function<Made()>& make);
+  // Counts a clip again, once its last frame is made (it was kept at an estimate of its size while its frames
+  // were being made, Clip::bytes), evicting others when it grew; nothing when the clip is no longer kept.
+  void remeasure(const std::shared_ptr<const Clip>& clip);
 
   struct Stats {
     std::size_t clips = 0;
@@ -51,6 +54,7 @@ class ClipCache {
     std::list<std::string>::iterator lru;  // position in lru_ (front = most recent)
   };
   void insert_locked(const std::shared_ptr<const Clip>& clip);
+  void evict_locked(std::size_t room);  // until room more bytes fit, least recently used first
 
   const std::size_t max_bytes_;
   mutable std::mutex mutex_;

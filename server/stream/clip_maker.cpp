@@ -10,7 +10,6 @@
 #include <cstring>
 #include <functional>
 #include <sstream>
-#include <thread>
 
 #include "audio/wav.hpp"
 #include "deform/weights_cache.hpp"
@@ -22,16 +21,16 @@
 #include "store/recordings.hpp"
 #include "store/speakers.hpp"
 #include "stream/basis.hpp"
-#include "stream/frame_codec.hpp"
-#include "stream/wire.hpp"
+#include "stream/frame_maker.hpp"
 
 namespace fayin::stream {
 namespace {
 
 // Bumped whenever what a clip's bytes are made of changes (head, layout, codec), so old ids are not reused.
 constexpr int kClipFormatVersion = 3;
-// Threads that deform and encode one clip's frames; this machine has 2 cores.
-constexpr std::size_t kMakeThreads = 2;
+// Frames made before a clip is shared (start): the first frame is all a viewer is sent at once when it plays
+// from the start, and the rest are made (about 0.25 ms each) far faster than they are due (16.7 ms apart at 60 fps).
+constexpr std::size_t kFramesBeforeShared = 1;
 // Recordings kept read between a request's identify() and make() (and for the next requests of the same one).
 constexpr std::size_t kCachedRecordings = 8;
 
@@ -436,62 +435,24 @@ std::expected<std::shared_ptr<const HeadModel>, ClipError> ClipMaker::head_for(c
 
 namespace {
 
-// Deforms the head for every frame's input, quantizes and encodes the frames into clip.frames, and keeps each
-// frame's palate contacts in clip.palate_contacts (clip.key_hash
-// and clip.keyframe_interval set): the one path of synthesized and recorded clips.
-void encode_frames(Clip& clip, const HeadModel& model, const std::vector<deform::FrameInput>& inputs) {
-  clip.frame_count = inputs.size();
-  clip.frames.resize(inputs.size());
-  clip.palate_contacts.assign(inputs.size(), 0);
-  std::vector<float> jaw_angle_rad(inputs.size());  // from the deform pass to the encode pass
-  std::vector<Drivers> drivers(inputs.size());
-  // Two passes over the frames, each split across kMakeThreads threads (interleaved, so they stay balanced):
-  // deform every frame and take its residuals from what its drivers predict, then encode each as a keyframe or
-  // as a delta from the residuals before it.
-  const std::size_t count = inputs.size();
-  std::vector<std::vector<std::uint16_t>> residuals(count);
-  // step(frame, thread): thread indexes per-thread scratch.
-  auto in_parallel = [count](const std::function<void(std::size_t, std::size_t)>& step) {
-    const std::size_t threads = std::min<std::size_t>(kMakeThreads, std::max<std::size_t>(count, 1));
-    auto run = [&step, count, threads](std::size_t first) {
-      for (std::size_t i = first; i < count; i += threads) step(i, first);
-    };
-    std::vector<std::thread> helpers;
-    for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(run, t);
-    run(0);
-    for (std::thread& h : helpers) h.join();
-  };
-  std::vector<deform::HeadFrame> scratch(kMakeThreads);
-  in_parallel([&](std::size_t i, std::size_t thread) {
-    deform::HeadFrame& frame = scratch[thread];
-    deform::deform_head(model.head, model.binding, inputs[i], frame);
-    jaw_angle_rad[i] = static_cast<float>(frame.jaw_angle_rad);
-    drivers[i] = frame_drivers(model.binding, inputs[i]);
-    residuals_of(*model.basis, model.layout, frame, drivers[i], jaw_angle_rad[i], residuals[i]);
-    clip.palate_contacts[i] = frame.palate_contacts;
-  });
-  in_parallel([&](std::size_t i, std::size_t) {
-    FrameHeader header;
-    header.flags = static_cast<std::uint8_t>((clip.is_keyframe(i) ? kFlagKeyframe : 0) | (i + 1 == count ? kFlagLastFrame : 0));
-    header.clip_key = clip.key_hash;
-    header.frame_index = static_cast<std::uint32_t>(i);
-    header.time_us = clip.time_us(i);
-    header.jaw_angle_rad = jaw_angle_rad[i];
-    header.vertex_count = model.layout.vertex_count;
-    header.palate_contacts = clip.palate_contacts[i];
-    const std::string payload =
-        encode_payload(model.layout, drivers[i], residuals[i], clip.is_keyframe(i) ? std::span<const std::uint16_t>{} : residuals[i - 1]);
-    clip.frames[i] = std::make_shared<const std::string>(frame_message(header, payload));
-  });
-}
-
 std::size_t keyframe_interval(double fps) {
   return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(kKeyframeInterval_s * fps)));
 }
 
+// Makes the clip's first frames now and gives the making of the rest, which ends when the last frame is published.
+ClipMaker::Started first_frames(std::shared_ptr<Clip> clip, std::vector<deform::FrameInput> inputs,
+                                std::chrono::steady_clock::time_point start) {
+  auto maker = std::make_shared<FrameMaker>(clip, std::move(inputs));
+  maker->make_until(kFramesBeforeShared);
+  clip->make_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ClipMaker::Started started{std::move(clip), {}};
+  if (maker->made() < maker->frame_count()) started.finish = [maker] { maker->make_all(); };
+  return started;
+}
+
 }  // namespace
 
-std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make_recorded(const ClipRequest& r) {
+std::expected<ClipMaker::Started, ClipError> ClipMaker::start_recorded(const ClipRequest& r) {
   const auto start = std::chrono::steady_clock::now();
   auto speaker = load_speaker(r.speaker);
   if (!speaker) return std::unexpected(speaker.error());
@@ -518,15 +479,13 @@ std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make_recorded(c
   clip->keyframe_interval = keyframe_interval(r.fps);
   clip->trajectories_json = recorded_trajectories_json(recording, *speaker, trajectories, timeline, clip->text);
   // The velum has no sensor: it follows the recording's labels by the rule synthesized clips use.
-  encode_frames(*clip, **head, deform::frame_inputs(trajectories, timeline));
-  clip->make_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return std::shared_ptr<const Clip>(std::move(clip));
+  return first_frames(std::move(clip), deform::frame_inputs(trajectories, timeline), start);
 }
 
-std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make(const ClipRequest& r) {
+std::expected<ClipMaker::Started, ClipError> ClipMaker::start(const ClipRequest& r) {
   const auto start = std::chrono::steady_clock::now();
   if (auto ok = check(r); !ok) return std::unexpected(ok.error());
-  if (!r.recording.empty()) return make_recorded(r);
+  if (!r.recording.empty()) return start_recorded(r);
   auto speaker = load_speaker(r.speaker);
   if (!speaker) return std::unexpected(speaker.error());
   const Identity identity = identity_of(r, *speaker);
@@ -559,9 +518,14 @@ std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make(const Clip
     clip->trajectories_json = std::move(json).str();
   }
 
-  encode_frames(*clip, **head, deform::frame_inputs(utterance->trajectories, utterance->timeline));
-  clip->make_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return std::shared_ptr<const Clip>(std::move(clip));
+  return first_frames(std::move(clip), deform::frame_inputs(utterance->trajectories, utterance->timeline), start);
+}
+
+std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make(const ClipRequest& r) {
+  auto started = start(r);
+  if (!started) return std::unexpected(started.error());
+  if (started->finish) started->finish();
+  return std::move(started->clip);
 }
 
 }  // namespace fayin::stream

@@ -1,12 +1,13 @@
 #pragma once
 // Makes clips: text -> syllables -> timing -> trajectories (pipeline), or an imported recording's sensor
 // positions resampled to the clip's fps -> a deformed head per frame (deform) -> quantized, meshopt-encoded
-// wire messages (this library). Holds its own connection to the store for the speakers, their recordings and
-// the cached head weights, and one bound HeadModel per speaker. Thread-safe: make() may run on
-// several threads at once (espeak-ng itself is serialized by the speech library).
+// wire messages (this library, frame_maker.hpp), the first frames before the clip is shared and the rest after. Holds its own connection to
+// the store for the speakers, their recordings and the cached head weights, and one bound HeadModel per speaker. Thread-safe: make() may
+// run on several threads at once (espeak-ng itself is serialized by the speech library).
 #include <cstdint>
 #include <expected>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -41,6 +42,15 @@ class ClipMaker {
   };
   std::expected<Identity, ClipError> identify(const ClipRequest& request);
 
+  // A clip whose first frames are made (frames_made() > 0) and the making of the rest (clip.hpp,
+  // FrameProgress): finish makes them in order, publishing each, and may run on any one thread; it is empty when
+  // every frame is made. Everything else of the clip (timeline, audio, trajectories, frame count) is set.
+  struct Started {
+    std::shared_ptr<const Clip> clip;
+    std::function<void()> finish;
+  };
+  std::expected<Started, ClipError> start(const ClipRequest& request);
+  // start, then finish on this thread: every frame made.
   std::expected<std::shared_ptr<const Clip>, ClipError> make(const ClipRequest& request);
 
   // The head of a speaker, bound on first use.
@@ -60,7 +70,7 @@ class ClipMaker {
   std::expected<synth::Speaker, ClipError> load_speaker(std::string_view id);
   std::expected<std::shared_ptr<const StoredRecording>, ClipError> load_recording(std::string_view speaker_id, std::string_view name);
   std::expected<std::shared_ptr<const HeadModel>, ClipError> head_for(const synth::Speaker& speaker);
-  std::expected<std::shared_ptr<const Clip>, ClipError> make_recorded(const ClipRequest& request);
+  std::expected<Started, ClipError> start_recorded(const ClipRequest& request);
 
   std::mutex db_mutex_;  // one connection; speaker and recording loads are short
   store::Database db_;

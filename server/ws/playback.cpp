@@ -91,8 +91,14 @@ void Playback::offer(std::size_t frame, std::size_t& room, Due& due) {
 
 Playback::Due Playback::advance(Clock::time_point now, std::size_t room) {
   Due due;
-  if (clip_ && paused_ && flush_to_) {
-    for (; next_ <= *flush_to_ && next_ < clip_->frame_count; ++next_) offer(next_, room, due);
+  // A clip may still be being made (stream::ClipMaker::start): a frame not made yet is never sent; it goes on a
+  // later call, when it is made.
+  const std::size_t made = clip_ ? clip_->frames_made() : 0;
+  if (flushing()) {
+    for (; next_ <= *flush_to_ && next_ < clip_->frame_count; ++next_) {
+      if (next_ >= made) return due;
+      offer(next_, room, due);
+    }
     flush_to_.reset();
     return due;
   }
@@ -118,7 +124,12 @@ Playback::Due Playback::advance(Clock::time_point now, std::size_t room) {
     burst_to_.reset();
     anchor(next_, now);
   }
-  while (next_ < n && time_of(next_) <= now) {
+  // A clip whose making failed (clip.hpp FrameProgress) ends at the last frame made.
+  if (next_ >= made && clip_->progress && clip_->progress->failed()) {
+    ended_ = due.ended = true;
+    return due;
+  }
+  while (next_ < n && next_ < made && time_of(next_) <= now) {
     offer(next_, room, due);
     ++next_;
     if (next_ < n) continue;
@@ -138,7 +149,7 @@ Playback::Due Playback::advance(Clock::time_point now, std::size_t room) {
 }
 
 std::optional<Playback::Clock::time_point> Playback::next_time() const {
-  if (clip_ && paused_ && flush_to_) return anchor_time_;
+  if (flushing()) return anchor_time_;
   if (!playing()) return std::nullopt;
   return time_of(next_);
 }

@@ -7,6 +7,9 @@
 // that got the frame before it, so the chain rule: after a frame is dropped, deltas are dropped too until the
 // next keyframe, and keyframes are never dropped. Seeking sends the keyframe at or before the target and the
 // deltas up to it at once, so the viewer lands exactly on the frame asked for.
+//
+// A clip is shared once its first frames are made (stream::ClipMaker::start) and the rest follow in order: a frame
+// not made yet is never sent, not even dropped; it is due again at every later advance until it is made.
 #include <chrono>
 #include <cstddef>
 #include <memory>
@@ -49,6 +52,8 @@ class Playback {
   std::optional<Clock::time_point> next_time() const;
 
   bool playing() const { return clip_ && !paused_ && !ended_; }
+  // Paused, with a seek's frames still to send (they may wait for the clip's frames to be made).
+  bool flushing() const { return clip_ && paused_ && flush_to_; }
   bool paused() const { return paused_; }
   bool loop() const { return loop_; }
   double speed() const { return speed_; }

@@ -239,18 +239,21 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
   }
 
   // After a command: what is due now (a play's or seek's frames up to its target) goes at once; a playing
-  // viewer keeps its seat on its rate's clock for the rest, any other leaves it.
+  // viewer keeps its seat on its rate's clock for the rest, and so does a paused one whose seek's frames are not
+  // all made yet (a clip still being made); any other leaves it.
   void schedule(Playback::Clock::time_point now) {
     const auto next = playback_.next_time();
     if (next && *next <= now) send_due(now, now);
-    if (closing_ || !playback_.playing()) return FrameClocks::leave(*this);
+    if (!on_the_clock()) return FrameClocks::leave(*this);
     on_clock(rate(), now);
   }
+
+  bool on_the_clock() const { return !closing_ && (playback_.playing() || playback_.flushing()); }
 
   // A tick of the clock the viewer sits on (on this connection's thread).
   void on_tick(Playback::Clock::time_point due, Playback::Clock::time_point now) override {
     if (!closing_) send_due(due, now);
-    if (closing_ || !playback_.playing()) FrameClocks::leave(*this);
+    if (!on_the_clock()) FrameClocks::leave(*this);
   }
 
   // Queues the frames due by `due`; now: the time, for the lag rules.

@@ -344,6 +344,38 @@ TEST_F(ServerTest, StreamedFramesMatchFayinDeformWithinTheQuantizationStep) {
   std::cout << "worst error over " << frames.size() << " frames: " << worst << " mm (step " << step[0] << " mm)\n";
 }
 
+TEST_F(ServerTest, AnUncachedClipPlaysFromItsFirstFrameAndEveryFrameComesInOrderWithTheContactsOfTheRoute) {
+  // The answer comes once the first frame is made (docs/streaming.md, "The first frame first"); played at once, and
+  // its contacts asked for at once, the clip still gives every frame, in order, and the contacts route every frame's.
+  json clip = post_clip({{"text", "zhu1 chu1 shu1 ru4 zu1 cu1 su1"}, {"fps", 60}}, 201, 201);
+  const std::size_t count = clip["frame_count"];
+  const std::size_t made = clip["frames_made"];
+  EXPECT_GE(made, 1u);
+  EXPECT_LE(made, count);
+  EXPECT_EQ(clip["frame_bytes"].is_null(), made < count) << clip["frame_bytes"];
+  Viewer v(server().port(), cookie());
+  std::vector<std::string> frames;
+  std::thread viewer([&] { frames = play_all(v, clip["id"], 4.0); });  // read as they come: none is dropped
+  HttpResult contacts = api("GET", clip["links"]["contacts"].get<std::string>());
+  viewer.join();
+  ASSERT_EQ(contacts.status, 200) << contacts.body;
+  const json frames_contacts = json::parse(contacts.body)["frames"];
+  ASSERT_EQ(frames_contacts.size(), count);
+  ASSERT_EQ(frames.size(), count);
+  std::size_t bytes = 0;
+  for (std::size_t f = 0; f < count; ++f) {
+    auto parsed = stream::parse_frame_message(frames[f]);
+    ASSERT_TRUE(parsed) << parsed.error();
+    EXPECT_EQ(parsed->header.frame_index, f);
+    EXPECT_EQ(parsed->header.palate_contacts, std::stoull(frames_contacts[f].get<std::string>(), nullptr, 16)) << "frame " << f;
+    bytes += frames[f].size();
+  }
+  // Made (the contacts waited for it), the clip's answer gives its bytes.
+  const json again = json::parse(api("GET", "/api/v1/clips/" + clip["id"].get<std::string>()).body);
+  EXPECT_EQ(again["frames_made"], count);
+  EXPECT_EQ(again["frame_bytes"], bytes);
+}
+
 TEST_F(ServerTest, TwoViewersGetIdenticalFrames) {
   json clip = post_clip({{"text", "a1 o1"}, {"fps", 30}});
   Viewer a(server().port(), cookie()), b(server().port(), cookie());

@@ -229,6 +229,16 @@ std::shared_ptr<const Clip> fake_clip(std::size_t n, std::size_t keyframe_interv
   return c;
 }
 
+// The same clip as if it were still being made (stream::ClipMaker::start): only its first `made` frames are.
+std::shared_ptr<const Clip> clip_being_made(std::size_t n, std::size_t keyframe_interval, double fps, std::size_t made,
+                                            std::shared_ptr<FrameProgress>& progress) {
+  auto c = std::const_pointer_cast<Clip>(fake_clip(n, keyframe_interval, fps));
+  progress = std::make_shared<FrameProgress>();
+  progress->publish(made);
+  c->progress = progress;
+  return c;
+}
+
 std::vector<std::string> names(const ws::Playback::Due& d) {
   std::vector<std::string> out;
   for (const auto& f : d.frames) out.push_back(*f);
@@ -343,6 +353,82 @@ TEST(Playback, ATimerFarTooLateSkipsAheadInsteadOfBursting) {
   EXPECT_LE(d.frames.size(), 2u);
 }
 
+TEST(Playback, AFrameNotMadeYetIsNeitherSentNorDroppedAndGoesOnceItIsMade) {
+  ws::Playback p;
+  const Clock::time_point t0{};
+  std::shared_ptr<FrameProgress> progress;
+  p.play(clip_being_made(20, 5, 10.0, 1, progress), 1.0, false, 0, t0);
+  EXPECT_EQ(names(p.advance(t0, 8)), std::vector<std::string>{"f0"});
+  // f1 to f3 are due at 350 ms, but not made: nothing goes, nothing is lost, and they stay due.
+  auto d = p.advance(t0 + milliseconds(350), 8);
+  EXPECT_TRUE(d.frames.empty());
+  EXPECT_EQ(d.dropped, 0u);
+  EXPECT_FALSE(d.ended);
+  EXPECT_EQ(p.next_frame(), 1u);
+  EXPECT_EQ(*p.next_time(), t0 + milliseconds(100));
+  progress->publish(3);
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(360), 8)), (std::vector<std::string>{"f1", "f2"}));
+  progress->publish(20);
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(360), 8)), std::vector<std::string>{"f3"});
+  EXPECT_TRUE(p.advance(t0 + milliseconds(2000), 8).ended);
+}
+
+TEST(Playback, AClipWhoseMakingFailedEndsAtTheLastFrameMade) {
+  ws::Playback p;
+  const Clock::time_point t0{};
+  std::shared_ptr<FrameProgress> progress;
+  p.play(clip_being_made(20, 5, 10.0, 3, progress), 1.0, false, 0, t0);
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(500), 8)), (std::vector<std::string>{"f0", "f1", "f2"}));
+  EXPECT_FALSE(p.advance(t0 + milliseconds(600), 8).ended);
+  progress->fail();
+  const auto d = p.advance(t0 + milliseconds(700), 8);
+  EXPECT_TRUE(d.frames.empty());
+  EXPECT_TRUE(d.ended);
+  EXPECT_FALSE(p.next_time());
+}
+
+TEST(Playback, APausedSeekPastTheFramesMadeWaitsForThemAndThenShowsItsTarget) {
+  ws::Playback p;
+  const Clock::time_point t0{};
+  std::shared_ptr<FrameProgress> progress;
+  p.play(clip_being_made(20, 5, 10.0, 6, progress), 1.0, false, 0, t0);
+  (void)p.advance(t0, 8);
+  p.pause(t0);
+  p.seek(8, t0 + milliseconds(10));
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(10), 8)), std::vector<std::string>{"f5"});
+  EXPECT_TRUE(p.flushing());
+  EXPECT_EQ(p.next_time(), t0 + milliseconds(10));  // still due: the session keeps its seat on the clock
+  progress->publish(20);
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(20), 8)), (std::vector<std::string>{"f6", "f7", "f8"}));
+  EXPECT_FALSE(p.flushing());
+  EXPECT_FALSE(p.next_time());
+}
+
+TEST(Clip, AClipBeingMadeCountsOnlyItsMadeFramesAndWaitsForTheRest) {
+  std::shared_ptr<FrameProgress> progress;
+  auto c = clip_being_made(10, 5, 60.0, 4, progress);
+  EXPECT_EQ(c->frames_made(), 4u);
+  EXPECT_FALSE(c->complete());
+  // Its frames not made are counted at the mean size of those made: here all frames are the same size.
+  EXPECT_EQ(c->bytes(), fake_clip(10, 5, 60.0)->bytes());
+  std::thread maker([&] {
+    std::this_thread::sleep_for(milliseconds(20));
+    progress->publish(10);
+  });
+  EXPECT_TRUE(c->wait_complete());
+  maker.join();
+  EXPECT_TRUE(c->complete());
+  std::shared_ptr<FrameProgress> failing;
+  auto f = clip_being_made(10, 5, 60.0, 2, failing);
+  std::thread fails([&] {
+    std::this_thread::sleep_for(milliseconds(20));
+    failing->fail();
+  });
+  EXPECT_FALSE(f->wait_complete());
+  fails.join();
+  EXPECT_EQ(f->frames_made(), 2u);
+}
+
 TEST(ClipCache, EvictsLeastRecentlyUsedWithinItsByteBound) {
   const std::size_t one = fake_clip(100, 10, 60, "a")->bytes();
   ClipCache cache(2 * one + one / 2);
@@ -355,6 +441,30 @@ TEST(ClipCache, EvictsLeastRecentlyUsedWithinItsByteBound) {
   EXPECT_TRUE(cache.find("c"));
   EXPECT_LE(cache.stats().bytes, cache.max_bytes());
   EXPECT_EQ(cache.stats().evictions, 1u);
+}
+
+TEST(ClipCache, RemeasuringAClipThatGrewEvictsTheLeastRecentlyUsedOthers) {
+  const std::size_t one = fake_clip(100, 10, 60, "a")->bytes();
+  ClipCache cache(3 * one + one / 2);
+  auto id = [](std::string s) { return ClipMaker::Identity{s, s, 0}; };
+  for (std::string name : {"a", "b"}) cache.get_or_make(id(name), [&] { return ClipCache::Made(fake_clip(100, 10, 60, name)); });
+  // c is kept while its first frame alone is made, at an estimate of about one clip; its other frames are longer,
+  // and made it is about two: three clips' worth with a and b's two would pass the bound, so a, the least recently
+  // used, goes.
+  std::shared_ptr<FrameProgress> progress;
+  auto c = std::const_pointer_cast<Clip>(clip_being_made(100, 10, 60, 1, progress));
+  for (std::size_t i = 1; i < c->frames.size(); ++i) c->frames[i] = std::make_shared<const std::string>(std::string(one / 100, 'x'));
+  cache.get_or_make(id("c"), [&] { return ClipCache::Made(c); });
+  EXPECT_EQ(cache.stats().clips, 3u);
+  EXPECT_EQ(cache.stats().evictions, 0u);
+  progress->publish(100);
+  cache.remeasure(c);
+  EXPECT_FALSE(cache.find("a"));
+  ASSERT_TRUE(cache.find("b"));
+  EXPECT_TRUE(cache.find("c"));
+  EXPECT_EQ(cache.stats().evictions, 1u);
+  EXPECT_EQ(cache.stats().bytes, cache.find("b")->bytes() + c->bytes());
+  EXPECT_LE(cache.stats().bytes, cache.max_bytes());
 }
 
 TEST(ClipCache, ConcurrentRequestsForOneClipMakeItOnce) {

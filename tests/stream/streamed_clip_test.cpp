@@ -10,9 +10,9 @@
 #include <memory>
 #include <vector>
 
+#include "clip_inputs.hpp"
 #include "deform/head_frame.hpp"
 #include "pipeline/utterance.hpp"
-#include "store/default_speaker.hpp"
 #include "stream/basis.hpp"
 #include "stream/clip_maker.hpp"
 #include "stream/frame_codec.hpp"
@@ -50,15 +50,7 @@ TEST(StreamedClip, EveryDecodedVertexIsWithinHalfAStepOfTheDeformedOneAndTheFace
   ASSERT_TRUE(basis) << basis.error();
 
   // The clip's deformation again, as ClipMaker makes it (pipeline, then deform_head per frame).
-  auto speaker = store::default_speaker();
-  ASSERT_TRUE(speaker) << speaker.error().message;
-  pipeline::UtteranceRequest u;
-  u.text = request.text;
-  u.timing = request.timing;
-  u.synthesis.fps = request.fps;
-  auto utterance = pipeline::synthesize_utterance(u, *speaker);
-  ASSERT_TRUE(utterance) << utterance.error().message;
-  const std::vector<deform::FrameInput> inputs = deform::frame_inputs(utterance->trajectories, utterance->timeline);
+  const std::vector<deform::FrameInput> inputs = clip_inputs(request);
   ASSERT_EQ(inputs.size(), clip.frame_count);
 
   const StreamLayout& layout = model.layout;
