@@ -24,6 +24,7 @@ void Playback::seek(std::size_t frame, Clock::time_point now) {
   // The viewer needs the keyframe at or before the target and every delta after it: all due now.
   next_ = clip_->keyframe_before(frame);
   last_sent_.reset();
+  waiting_ = false;
   anchor(frame, now);
   // The frames up to the target go at once, whatever room the queue has (at most a keyframe interval).
   burst_to_ = frame;
@@ -52,6 +53,7 @@ void Playback::pause(Clock::time_point) {
 void Playback::resume(Clock::time_point now) {
   if (!clip_ || !paused_) return;
   paused_ = false;
+  waiting_ = false;
   flush_to_.reset();
   if (next_ >= clip_->frame_count) {  // paused on the last frame (a seek there): the clip has ended
     ended_ = !loop_;
@@ -68,6 +70,7 @@ void Playback::set_speed(double speed, Clock::time_point now) {
 
 void Playback::stop() {
   clip_.reset();
+  waiting_ = false;
   flush_to_.reset();
   burst_to_.reset();
   paused_ = false;
@@ -108,6 +111,19 @@ Playback::Due Playback::advance(Clock::time_point now, std::size_t room) {
     ended_ = due.ended = true;
     return due;
   }
+  // A clip whose making failed (clip.hpp FrameProgress) ends at the last frame made.
+  if (next_ >= made && clip_->progress && clip_->progress->failed()) {
+    ended_ = due.ended = true;
+    return due;
+  }
+  // Waiting for a frame still being made: nothing is due until it is, and then playback goes on from it at this
+  // call's time, as after a pause, rather than sending every frame that fell due meanwhile at once (more than the
+  // queue's room: the deltas past it would be dropped).
+  if (waiting_) {
+    if (next_ >= made) return due;
+    anchor(std::max(next_, anchor_frame_), now);
+    waiting_ = false;
+  }
   // A viewer whose timer fired far too late (a stalled machine) skips to now rather than bursting.
   const double behind_s = std::chrono::duration<double>(now - time_of(next_)).count();
   if (behind_s > kMaxCatchUp_s) {
@@ -124,12 +140,11 @@ Playback::Due Playback::advance(Clock::time_point now, std::size_t room) {
     burst_to_.reset();
     anchor(next_, now);
   }
-  // A clip whose making failed (clip.hpp FrameProgress) ends at the last frame made.
-  if (next_ >= made && clip_->progress && clip_->progress->failed()) {
-    ended_ = due.ended = true;
-    return due;
-  }
-  while (next_ < n && next_ < made && time_of(next_) <= now) {
+  while (next_ < n && time_of(next_) <= now) {
+    if (next_ >= made) {
+      waiting_ = true;
+      break;
+    }
     offer(next_, room, due);
     ++next_;
     if (next_ < n) continue;

@@ -9,7 +9,8 @@
 // deltas up to it at once, so the viewer lands exactly on the frame asked for.
 //
 // A clip is shared once its first frames are made (stream::ClipMaker::start) and the rest follow in order: a frame
-// not made yet is never sent, not even dropped; it is due again at every later advance until it is made.
+// not made yet is never sent, not even dropped; playback waits for it, and goes on from it once it is made, paced
+// from then, as after a pause (a burst of the frames that fell due meanwhile would pass the queue's room).
 #include <chrono>
 #include <cstddef>
 #include <memory>
@@ -76,6 +77,7 @@ class Playback {
   std::optional<std::size_t> last_sent_;  // the frame the viewer's decoder holds (for the chain rule)
   std::optional<std::size_t> flush_to_;   // paused and seeking: frames up to this one are due at once
   std::optional<std::size_t> burst_to_;   // the last seek's target: frames up to it ignore the queue's room
+  bool waiting_ = false;                  // frame next_ fell due before it was made (a clip still being made)
 };
 
 }  // namespace fayin::ws

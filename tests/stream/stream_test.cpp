@@ -366,11 +366,25 @@ TEST(Playback, AFrameNotMadeYetIsNeitherSentNorDroppedAndGoesOnceItIsMade) {
   EXPECT_FALSE(d.ended);
   EXPECT_EQ(p.next_frame(), 1u);
   EXPECT_EQ(*p.next_time(), t0 + milliseconds(100));
+  // Made, f1 goes on from then, paced as after a pause: not with the frames that fell due meanwhile in a burst
+  // (with room for one frame in the queue, every delta of that burst but the first would have been dropped).
   progress->publish(3);
-  EXPECT_EQ(names(p.advance(t0 + milliseconds(360), 8)), (std::vector<std::string>{"f1", "f2"}));
+  d = p.advance(t0 + milliseconds(360), 1);
+  EXPECT_EQ(names(d), std::vector<std::string>{"f1"});
+  EXPECT_EQ(d.dropped, 0u);
+  EXPECT_EQ(*p.next_time(), t0 + milliseconds(460));
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(460), 8)), std::vector<std::string>{"f2"});
+  EXPECT_TRUE(p.advance(t0 + milliseconds(900), 8).frames.empty());  // f3 not made
   progress->publish(20);
-  EXPECT_EQ(names(p.advance(t0 + milliseconds(360), 8)), std::vector<std::string>{"f3"});
-  EXPECT_TRUE(p.advance(t0 + milliseconds(2000), 8).ended);
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(910), 8)), std::vector<std::string>{"f3"});
+  d = p.advance(t0 + milliseconds(1900), 100);  // f4 to f12, due from 1,010 ms on
+  EXPECT_EQ(d.frames.size(), 9u);
+  EXPECT_EQ(d.dropped, 0u);
+  d = p.advance(t0 + milliseconds(2600), 100);
+  EXPECT_EQ(names(d).back(), "f19");
+  EXPECT_EQ(d.frames.size(), 7u);
+  EXPECT_EQ(d.dropped, 0u);
+  EXPECT_TRUE(d.ended);
 }
 
 TEST(Playback, AClipWhoseMakingFailedEndsAtTheLastFrameMade) {
