@@ -326,13 +326,15 @@ class Handlers {
   }
 
   // Makes a clip's first frames and hands the rest to the frames thread, before the clip can be found in the cache:
-  // a job posted there for a clip found (when_complete) then runs after its last frame is made. Without that thread
-  // (or when its queue is full) every frame is made here.
+  // a job posted there for a clip found (when_complete, at the back) then runs after its last frame is made. The
+  // rest goes ahead of the rests still waiting: the newest clip is the one about to be played, and a burst of clips
+  // asked for (the bench's 20) would otherwise hold its viewers up for all of theirs. Without that thread (or when
+  // its queue is full) every frame is made here.
   stream::ClipCache::Made start_clip(const stream::ClipRequest& r) {
     auto started = s_.maker.start(r);
     if (!started) return std::unexpected(started.error());
     if (!started->finish) return std::move(started->clip);
-    const bool posted = s_.frames != nullptr && s_.frames->post([finish = started->finish, clip = started->clip, cache = &s_.cache] {
+    const bool posted = s_.frames != nullptr && s_.frames->post_first([finish = started->finish, clip = started->clip, cache = &s_.cache] {
       finish();
       cache->remeasure(clip);
     });

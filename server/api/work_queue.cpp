@@ -19,11 +19,18 @@ WorkQueue::~WorkQueue() {
   for (std::thread& t : threads_) t.join();
 }
 
-bool WorkQueue::post(std::function<void()> job) {
+bool WorkQueue::post(std::function<void()> job) { return push(std::move(job), false); }
+
+bool WorkQueue::post_first(std::function<void()> job) { return push(std::move(job), true); }
+
+bool WorkQueue::push(std::function<void()> job, bool first) {
   {
     std::lock_guard lock(mutex_);
     if (stopping_ || jobs_.size() >= max_pending_) return false;
-    jobs_.push_back(std::move(job));
+    if (first)
+      jobs_.push_front(std::move(job));
+    else
+      jobs_.push_back(std::move(job));
   }
   ready_.notify_one();
   return true;

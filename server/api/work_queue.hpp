@@ -23,12 +23,15 @@ class WorkQueue {
 
   // False when the queue is full or shutting down: the job was not taken.
   bool post(std::function<void()> job);
+  // The same, ahead of every job waiting (taken next): last posted, first run.
+  bool post_first(std::function<void()> job);
   // Discards the jobs not yet started and takes no more (the server is stopping; their requests are
   // answered 500 by the HTTP layer when their Respond is dropped). Running jobs finish.
   void drop_pending();
 
  private:
   void work();
+  bool push(std::function<void()> job, bool first);
 
   const std::size_t max_pending_;
   std::mutex mutex_;
