@@ -7,6 +7,10 @@
 // that got the frame before it, so the chain rule: after a frame is dropped, deltas are dropped too until the
 // next keyframe, and keyframes are never dropped. Seeking sends the keyframe at or before the target and the
 // deltas up to it at once, so the viewer lands exactly on the frame asked for.
+//
+// A clip is shared once its first frames are made (stream::ClipMaker::start) and the rest follow in order: a frame
+// not made yet is never sent, not even dropped; playback waits for it, and goes on from it once it is made, paced
+// from then, as after a pause (a burst of the frames that fell due meanwhile would pass the queue's room).
 #include <chrono>
 #include <cstddef>
 #include <memory>
@@ -49,6 +53,8 @@ class Playback {
   std::optional<Clock::time_point> next_time() const;
 
   bool playing() const { return clip_ && !paused_ && !ended_; }
+  // Paused, with a seek's frames still to send (they may wait for the clip's frames to be made).
+  bool flushing() const { return clip_ && paused_ && flush_to_; }
   bool paused() const { return paused_; }
   bool loop() const { return loop_; }
   double speed() const { return speed_; }
@@ -71,6 +77,7 @@ class Playback {
   std::optional<std::size_t> last_sent_;  // the frame the viewer's decoder holds (for the chain rule)
   std::optional<std::size_t> flush_to_;   // paused and seeking: frames up to this one are due at once
   std::optional<std::size_t> burst_to_;   // the last seek's target: frames up to it ignore the queue's room
+  bool waiting_ = false;                  // frame next_ fell due before it was made (a clip still being made)
 };
 
 }  // namespace fayin::ws
