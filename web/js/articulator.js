@@ -27,8 +27,8 @@ export const kArticulatorParts = {
 export const kArticulatorAround = { tip: 'apex', body: null, lips: null, velum: null };
 
 // phonemesA, phonemesB: a clip's `phonemes` (objects with `phoneme`) or plain names. Returns
-// { articulator: 'tip' | 'body' | 'lips' | 'velum', parts, around, index, a, b } for the first pair of phonemes that differ
-// (index counts the phonemes without silence), or null when the two say the same phonemes.
+// { articulator: 'tip' | 'body' | 'lips' | 'velum', parts, around, index, a, b } for the first pair of phonemes
+// that differ (index counts the phonemes without silence), or null when the two say the same phonemes.
 export function distinguishingArticulator(phonemesA, phonemesB) {
   const a = spoken(phonemesA);
   const b = spoken(phonemesB);

@@ -77,7 +77,7 @@ const kGhostOutlineMm = 0.8;
 // Pair mode's distinguishing articulator (setEmphasis): a saturated orange, the blue ghost's complement, that no
 // part of the head has.
 const kEmphasisColor = new THREE.Color(0xff6a00);
-// When the tongue tip tells a pair apart (zh / z, n / l: articulator.js), only the tongue's front is drawn in
+// When the tongue tip tells a pair apart (zh / z, sh / s, d / g: articulator.js), only the tongue's front is drawn in
 // that colour, so the eye goes to the tip and blade and not to the whole tongue: fully within the first radius
 // (mm) of the apex as it moves, fading to the tongue's own colour at the second. The tip sensor sits about 10 mm
 // behind the tip (data/default_speaker/SOURCES.md), the blade about 10 mm more.
