@@ -33,15 +33,11 @@ std::string egl_error_name(EGLint code) {
 
 std::string failed(std::string_view step) { return std::string(step) + " (" + egl_error_name(eglGetError()) + ")"; }
 
-// Every EglContext of the process shares the one surfaceless display, and eglTerminate ends every context on
-// it: the display is initialized by the first context and terminated when the last one goes.
+// Every EglContext of the process shares the one surfaceless display. It is initialized by the first context and
+// never terminated: eglTerminate unloads Mesa's driver library, and with it the static data that points at what
+// the driver allocated, which LeakSanitizer then reports as leaked from an unknown module (128 bytes, on Debian 12's
+// Mesa 22.3.6; docs/reliability.md, "Sanitizers"). The display ends with the process; a later context reuses it.
 std::mutex display_mutex;
-int display_users = 0;
-
-void release_display(EGLDisplay display) {
-  const std::lock_guard lock(display_mutex);
-  if (--display_users == 0) eglTerminate(display);
-}
 
 }  // namespace
 
@@ -65,13 +61,12 @@ std::expected<std::unique_ptr<EglContext>, std::string> EglContext::create() {
     const std::lock_guard lock(display_mutex);
     EGLint major = 0, minor = 0;
     if (!eglInitialize(display, &major, &minor)) return std::unexpected(failed("no EGL display: eglInitialize failed"));
-    ++display_users;
   }
   std::unique_ptr<EglContext> self(new EglContext());
   self->display_ = display;
   auto fail = [&](std::string_view step) {
     std::string message = failed(step);
-    self.reset();  // releases the display
+    self.reset();
     return std::unexpected(std::move(message));
   };
   if (!eglBindAPI(EGL_OPENGL_ES_API)) return fail("eglBindAPI(EGL_OPENGL_ES_API) failed");
@@ -114,7 +109,6 @@ EglContext::~EglContext() {
     if (eglGetCurrentContext() == context_) eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(display_, context_);
   }
-  release_display(display_);
   // The thread's EGL state (its bound API, its last error) goes with its last context, not at thread exit.
   if (eglGetCurrentContext() == EGL_NO_CONTEXT) eglReleaseThread();
 }
