@@ -15,7 +15,7 @@ import { createTimeline } from './ui/timeline.js';
 import { createTrajectoriesPanel } from './ui/trajectories.js';
 import { fetchLibrary } from './ui/library.js';
 import { fillExaggerationSelect, showExaggerationBadge } from './ui/exaggeration.js';
-import { renderSessionBar, requireSession } from './ui/session.js';
+import { readText, renderSessionBar, requireSession } from './ui/session.js';
 import { kStaffRoles, renderStaffNav } from './ui/staff.js';
 import * as strings from './strings/app.js';
 
@@ -218,7 +218,7 @@ async function showText() {
 async function loadHead(i, text) {
   const head = app.heads[i];
   showMessage(null);
-  const [texts, clip] = await Promise.all([postTexts(text), head.player.load(text)]);
+  const [texts, clip] = await Promise.all([readText(text), head.player.load(text)]);
   head.text = text;
   head.texts = texts;
   renderDecomposition(head.decomposition, texts || { syllables: clip.syllables });
@@ -234,20 +234,6 @@ async function loadHead(i, text) {
   updatePlayButton();
   app.refit();
   return clip;
-}
-
-// The reading of a text; null when it fails (the clip request reports the same failure with its detail).
-async function postTexts(text) {
-  try {
-    const response = await fetch('/api/v1/texts', {
-      method: 'POST',
-      headers: { 'Content-Type': 'application/json' },
-      body: JSON.stringify({ text }),
-    });
-    return response.ok ? await response.json() : null;
-  } catch {
-    return null;
-  }
 }
 
 async function loadTrajectories(clip) {

@@ -23,7 +23,7 @@ import { EpgGrid } from './ui/epg_grid.js';
 import { fetchLibrary, pairLabel, groupName } from './ui/library.js';
 import { registerStrings, t, getLang, setLang, applyI18n, onLangChange } from './ui/i18n.js';
 import { toneMarked } from './ui/decomposition.js';
-import { ApiError, apiRequest, currentSession } from './ui/session.js';
+import { ApiError, apiRequest, currentSession, readText } from './ui/session.js';
 import { Recorder, kMaxRecordMs, kMinRecordMs } from './ui/recorder.js';
 import * as strings from './strings/child.js';
 
@@ -606,9 +606,9 @@ async function emphasize(player, item) {
 
 async function phonemesOf(text) {
   if (!state.phonemes.has(text)) {
-    const answer = apiRequest('/api/v1/texts', { method: 'POST', body: { text } }).then((r) => r.phonemes, () => {
-      state.phonemes.delete(text); // asked again next time
-      return null;
+    const answer = readText(text).then((reading) => {
+      if (!reading) state.phonemes.delete(text); // asked again next time
+      return reading?.phonemes ?? null;
     });
     state.phonemes.set(text, answer);
   }

@@ -49,6 +49,16 @@ export async function apiRequest(path, { method = 'GET', body } = {}) {
   throw new ApiError(response.status, data?.error, data?.detail, Number.isFinite(retry) ? retry : null);
 }
 
+// The reading of a text (POST /api/v1/texts: its syllables and phonemes); null when it fails (a clip request for
+// the same text reports the failure with its detail).
+export async function readText(text) {
+  try {
+    return await apiRequest('/api/v1/texts', { method: 'POST', body: { text } });
+  } catch {
+    return null;
+  }
+}
+
 // A sentence for an error that a page has no more specific words for.
 export function describeError(e) {
   if (e instanceof ApiError) return e.detail || t('session.unexpected', { status: e.status, detail: e.error });
