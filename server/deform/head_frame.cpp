@@ -44,7 +44,7 @@ void deform_head(const mesh::Head& head, const HeadBinding& binding, const Frame
       out.braced_vertices = brace_sides(binding.tongue_sides, input.tongue_bracing, input.tongue_seal, x);
       out.lifted_vertices =
           lift_above_lower_teeth(binding.lower_teeth, binding.tongue_lower_teeth_cap_mm, pb.drive.rows, jaw, binding.jaw.hinge_mm, x);
-      out.clamped_vertices = clamp_below_roof(binding.roof, binding.tongue_roof_rest_limit_mm, pb.drive.rows, x);
+      out.clamped_vertices = clamp_below_roof(binding.roof, binding.tongue_roof_rest_limit_mm, pb.drive.rows, x, input.tongue_groove);
       out.palate_contacts = palate_contacts(binding.epg, binding.roof, x);
     }
   }
@@ -57,6 +57,7 @@ std::vector<FrameInput> frame_inputs(const synth::Trajectories& trajectories, co
     inputs[f].velum_elevation = velum_elevation(timeline, trajectories.time_s[f]);
     inputs[f].tongue_bracing = tongue_bracing(timeline, trajectories.time_s[f]);
     inputs[f].tongue_seal = tongue_seal(timeline, trajectories.time_s[f]);
+    inputs[f].tongue_groove = tongue_groove(timeline, trajectories.time_s[f]);
   }
   return inputs;
 }

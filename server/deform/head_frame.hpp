@@ -16,6 +16,7 @@ struct FrameInput {
   double velum_elevation = 0.0;                       // [0, 1] (velum.hpp)
   double tongue_bracing = 0.0;                        // [-1, 1] (tongue_sides.hpp)
   double tongue_seal = 0.0;                           // [0, 1] (tongue_sides.hpp)
+  double tongue_groove = 0.0;                         // [0, 1] (tongue_sides.hpp)
 };
 
 struct HeadFrame {

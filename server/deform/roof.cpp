@@ -11,6 +11,12 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
+double roof_clearance_mm(double groove, double abs_y_mm) {
+  if (groove <= 0.0 || abs_y_mm >= kGrooveEdge_mm) return kTongueClearance_mm;
+  const double t = std::clamp((abs_y_mm - kGrooveFull_mm) / (kGrooveEdge_mm - kGrooveFull_mm), 0.0, 1.0);
+  return kTongueClearance_mm + std::min(groove, 1.0) * (kGrooveDepth_mm - kTongueClearance_mm) * (1.0 - t * t * (3.0 - 2.0 * t));
+}
+
 double RoofField::ceiling_at(double x_mm, double y_mm) const { return surface.span_at(x_mm, y_mm).lowest_mm; }
 
 double RoofField::cell_floor_at(double x_mm, double y_mm) const {
@@ -72,12 +78,14 @@ std::vector<double> roof_rest_limits(const RoofField& roof, const Eigen::Ref<con
 
 namespace {
 
-bool clamp_row(const RoofField& roof, const std::vector<double>& rest_limit_mm, Eigen::Index i, Eigen::Ref<Points>& inout_mm) {
+bool clamp_row(const RoofField& roof, const std::vector<double>& rest_limit_mm, Eigen::Index i, Eigen::Ref<Points>& inout_mm,
+               double groove) {
   const double x = inout_mm(i, 0), y = inout_mm(i, 1), z = inout_mm(i, 2);
   const double rest_limit = rest_limit_mm[static_cast<std::size_t>(i)];
+  const double clearance = roof_clearance_mm(groove, std::abs(y));
   // The grid's lower bound decides most vertices without touching a triangle.
-  if (!(z > roof.cell_floor_at(x, y) - kTongueClearance_mm) || !(z > rest_limit)) return false;
-  const double limit = std::max(rest_limit, roof.ceiling_at(x, y) - kTongueClearance_mm);
+  if (!(z > roof.cell_floor_at(x, y) - clearance) || !(z > rest_limit)) return false;
+  const double limit = std::max(rest_limit, roof.ceiling_at(x, y) - clearance);
   if (!(z > limit)) return false;
   inout_mm(i, 2) = limit;
   return true;
@@ -88,15 +96,15 @@ bool clamp_row(const RoofField& roof, const std::vector<double>& rest_limit_mm, 
 std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& rest_limit_mm, Eigen::Ref<Points> inout_mm) {
   if (roof.empty()) return 0;
   std::size_t moved = 0;
-  for (Eigen::Index i = 0; i < inout_mm.rows(); ++i) moved += clamp_row(roof, rest_limit_mm, i, inout_mm) ? 1 : 0;
+  for (Eigen::Index i = 0; i < inout_mm.rows(); ++i) moved += clamp_row(roof, rest_limit_mm, i, inout_mm, 0.0) ? 1 : 0;
   return moved;
 }
 
 std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& rest_limit_mm, const std::vector<int>& rows,
-                             Eigen::Ref<Points> inout_mm) {
+                             Eigen::Ref<Points> inout_mm, double groove) {
   if (roof.empty()) return 0;
   std::size_t moved = 0;
-  for (int i : rows) moved += clamp_row(roof, rest_limit_mm, i, inout_mm) ? 1 : 0;
+  for (int i : rows) moved += clamp_row(roof, rest_limit_mm, i, inout_mm, groove) ? 1 : 0;
   return moved;
 }
 

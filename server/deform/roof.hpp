@@ -7,6 +7,10 @@
 // A tongue vertex that is already above the limit in the rest pose (a true overlap of the head's model) may
 // stay at its rest height but no higher: its limit is max(rest z, ceiling - clearance) wherever it moves,
 // so that a zero displacement still leaves every vertex where it was and no frame lifts it further in.
+//
+// A sibilant fricative's groove (tongue_sides.hpp, "The groove") deepens the clearance along the midline: by
+// groove g in [0, 1], a vertex at |y| keeps kTongueClearance_mm + g · (kGrooveDepth_mm - kTongueClearance_mm) ·
+// (1 - smoothstep(kGrooveFull_mm, kGrooveEdge_mm, |y|)) below the roof.
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
@@ -19,6 +23,14 @@ namespace fayin::deform {
 
 inline constexpr double kRoofCell_mm = 1.0;
 inline constexpr double kTongueClearance_mm = 0.3;
+// The groove: deeper than EPG's contact distance (1 mm, palate_contact.hpp) over the middle, so that the middle
+// electrodes stay off; as wide as their 2 mm contact radius needs to open the two middle columns of a row
+// (3.3-3.9 mm apart on the default head) and not the next.
+inline constexpr double kGrooveDepth_mm = 1.5;
+inline constexpr double kGrooveFull_mm = 3.5, kGrooveEdge_mm = 5.0;
+
+// The clearance below the roof of a tongue vertex at |y| = abs_y_mm under groove g in [0, 1].
+double roof_clearance_mm(double groove, double abs_y_mm);
 // The field's size is bounded: a head spans ~250 mm, so 1 mm cells need at most 256 x 256.
 inline constexpr int kMaxRoofCells = 1024;
 
@@ -46,8 +58,8 @@ std::vector<double> roof_rest_limits(const RoofField& roof, const Eigen::Ref<con
 // Projects every row of inout_mm that lies above max(rest limit, ceiling - clearance) at its current (x, y)
 // down onto it; returns how many were moved.
 std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& rest_limit_mm, Eigen::Ref<Points> inout_mm);
-// The same for the listed rows only (the ones a frame moved).
+// The same for the listed rows only (the ones a frame moved), under groove g in [0, 1].
 std::size_t clamp_below_roof(const RoofField& roof, const std::vector<double>& rest_limit_mm, const std::vector<int>& rows,
-                             Eigen::Ref<Points> inout_mm);
+                             Eigen::Ref<Points> inout_mm, double groove = 0.0);
 
 }  // namespace fayin::deform

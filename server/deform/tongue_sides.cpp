@@ -80,11 +80,17 @@ double seal_target(std::string_view phoneme) {
   if (p == nullptr) return 0.0;
   const bool closure = p->manner == text::Manner::stop || p->manner == text::Manner::affricate || p->manner == text::Manner::nasal;
   const bool coronal = !(phoneme == "b" || phoneme == "p" || phoneme == "m" || phoneme == "g" || phoneme == "k" || phoneme == "ng");
-  return closure && coronal ? 1.0 : 0.0;
+  return (closure && coronal) || phoneme == "s" ? 1.0 : 0.0;
 }
 
 double tongue_seal(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params) {
   return std::clamp(blend_phoneme_rule(timeline, t_s, seal_target, 0.0, params), 0.0, 1.0);
+}
+
+double groove_target(std::string_view phoneme) { return phoneme == "s" || phoneme == "sh" || phoneme == "x" ? 1.0 : 0.0; }
+
+double tongue_groove(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params) {
+  return std::clamp(blend_phoneme_rule(timeline, t_s, groove_target, 0.0, params), 0.0, 1.0);
 }
 
 double SideRig::ceiling_at(double x_mm, double y_mm) const {

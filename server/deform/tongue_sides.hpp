@@ -35,6 +35,16 @@
 // bracing (target 1 for those closures, 0 for every other phoneme and in silence), and moves the front ramp
 // forward: a vertex's side weight is s + sigma · (s_seal - s), s_seal the same weight with the front ramp from
 // row kSealRampFrom to kSealRampTo.
+//
+// The groove. A sibilant fricative (s sh x) lets the air through a narrow channel down the middle of the tongue,
+// its sides on the roof: electropalatography shows /s/ as the horseshoe with a central gap in the front rows
+// (Hardcastle, Gibbon & Jones 1991), and MRI shows the grooved tongue of /s/ and /ʃ/ in cross-section
+// (Narayanan, Alwan & Haker 1995, "An articulatory study of fricative consonants using magnetic resonance
+// imaging", JASA 98(3)). The sensors are on the midline and cannot show it; without it the tip pressed to the
+// roof closes the middle as a stop does. The groove gamma(t) in [0, 1] is blended like the seal (target 1 for
+// s sh x, 0 for every other phoneme and in silence) and deepens the roof's clearance along the midline
+// (roof.hpp, kGrooveDepth_mm): the tip of s stays 1.5 mm short of the teeth in the mid view, an open channel,
+// where z's closes.
 #include <Eigen/Core>
 #include <string_view>
 #include <vector>
@@ -73,6 +83,12 @@ double seal_target(std::string_view phoneme);
 
 // The tongue's seal at t_s, in [0, 1].
 double tongue_seal(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params = {});
+
+// The groove target of a phoneme: 1 for a sibilant fricative (s sh x), 0 otherwise.
+double groove_target(std::string_view phoneme);
+
+// The tongue's groove at t_s, in [0, 1].
+double tongue_groove(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params = {});
 
 struct SideRig {
   std::vector<int> rows;                                // the tongue vertices with a side weight > 0

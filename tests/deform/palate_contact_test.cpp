@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -186,11 +187,12 @@ TEST(TongueSides, AClosureSealsTheSidesUpToItAndAnApproximantOrFricativeDoesNot)
   // ch (an affricate) stops the air at the post-alveolar roof, which takes the sides held on the roof up to its
   // closure: a row of the palate closed from edge to edge. r (an approximant) and sh (a fricative) at the same
   // place leave the middle open; l, its sides lowered, closes nothing. n's seal lights more of the front rows
-  // than the same frame unsealed.
+  // than the same frame unsealed. s seals its sides too, and its groove keeps the middle open (below).
   EXPECT_EQ(seal_target("ch"), 1.0);
   EXPECT_EQ(seal_target("n"), 1.0);
   EXPECT_EQ(seal_target("q"), 1.0);
-  for (const char* open : {"r", "sh", "s", "l", "x", "g", "b", "i", "a"}) EXPECT_EQ(seal_target(open), 0.0) << open;
+  EXPECT_EQ(seal_target("s"), 1.0);
+  for (const char* open : {"r", "sh", "l", "x", "g", "b", "i", "a"}) EXPECT_EQ(seal_target(open), 0.0) << open;
   const auto& h = default_bound_head();
   EXPECT_GT(first_key_input("chī").tongue_seal, 0.5);
   EXPECT_FALSE(closed_rows(h.binding.epg, first_key_frame(h, "chī").palate_contacts).empty()) << "ch closes a row";
@@ -210,6 +212,45 @@ TEST(TongueSides, AClosureSealsTheSidesUpToItAndAnApproximantOrFricativeDoesNot)
   std::cout << "[ info ] n's front four rows: " << contact_count(sealed.palate_contacts & front_rows) << " electrodes on sealed, "
             << contact_count(unsealed.palate_contacts & front_rows) << " unsealed\n";
   EXPECT_GE(contact_count(sealed.palate_contacts & front_rows), contact_count(unsealed.palate_contacts & front_rows) + 2);
+}
+
+// The midline's nearest approach to the roof: the least gap, over the tongue's vertices within 1 mm of the
+// midline, between a vertex and the roof above it.
+double midline_gap_mm(const testing::BoundHead& h, const HeadFrame& frame) {
+  const Points& t = frame.parts[tongue_index(h)];
+  double gap = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < t.rows(); ++i)
+    if (std::abs(t(i, 1)) < 1.0) gap = std::min(gap, h.binding.roof.ceiling_at(t(i, 0), t(i, 1)) - t(i, 2));
+  return gap;
+}
+
+TEST(TongueSides, ASibilantFricativeKeepsAGrooveDownTheMiddle) {
+  // s, sh and x let the air through a channel down the middle: at their key frames no middle electrode is on
+  // and the midline stays farther than EPG's contact distance from the roof, with the sides on it; z, the
+  // affricate at s's place, closes the middle of the front row.
+  for (const char* grooved : {"s", "sh", "x"}) EXPECT_EQ(groove_target(grooved), 1.0) << grooved;
+  for (const char* plain : {"z", "c", "zh", "ch", "j", "q", "d", "n", "l", "r", "i", "a"}) EXPECT_EQ(groove_target(plain), 0.0) << plain;
+  const auto& h = default_bound_head();
+  EXPECT_GT(first_key_input("sī").tongue_groove, 0.5);
+  EXPECT_LT(first_key_input("zī").tongue_groove, 0.5);
+  const HeadFrame si = first_key_frame(h, "sī"), shi = first_key_frame(h, "shī"), zi = first_key_frame(h, "zī");
+  std::cout << "[ info ] midline gap to the roof: s " << midline_gap_mm(h, si) << " mm, sh " << midline_gap_mm(h, shi) << " mm, z "
+            << midline_gap_mm(h, zi) << " mm\n";
+  for (const auto& [text, frame] : {std::pair{"sī", &si}, std::pair{"shī", &shi}}) {
+    EXPECT_EQ(middle_row_span(h.binding.epg, frame->palate_contacts).second, -1) << text << ": no middle electrode on";
+    EXPECT_GT(midline_gap_mm(h, *frame), kContactDistance_mm) << text;
+    const OuterContacts sides = outer_contacts(h.binding.epg, frame->palate_contacts);
+    EXPECT_GE(std::min(sides.right, sides.left), 2) << text << ": the sides are on the roof";
+  }
+  EXPECT_EQ(middle_row_span(h.binding.epg, zi.palate_contacts).first, 0) << "z closes the front row's middle";
+  EXPECT_LE(midline_gap_mm(h, zi), kContactDistance_mm);
+  // s's sides are sealed forward of sh's: s's first lateral contact is rows ahead of sh's.
+  const auto first_row = [&](std::uint64_t on) {
+    for (std::size_t i = 0; i < h.binding.epg.electrodes.size(); ++i)
+      if ((on >> i) & 1) return h.binding.epg.electrodes[i].row;
+    return kEpgRows;
+  };
+  EXPECT_LT(first_row(si.palate_contacts), first_row(shi.palate_contacts));
 }
 
 TEST(TongueSides, BracingFollowsTheTimeline) {
