@@ -1,9 +1,9 @@
 // Records the child from the browser's microphone (getUserMedia + Web Audio) and makes a 16 kHz mono 16-bit PCM WAV
 // of it, what the server keeps as a spoken attempt (docs/records.md: 0.2-10 s, at most 1,000,000 bytes). The
 // audio thread copies the microphone's samples (capture_worklet.js); this side keeps them, resamples them to
-// 16 kHz by averaging (a box filter: the speech band stays, aliasing above 8 kHz is folded away) and writes the
-// canonical 44-byte header. The same AudioContext, made on the tap that started it, plays the attempt back, so a
-// tablet that allows sound only after a tap plays it too.
+// 16 kHz through a windowed-sinc low-pass (resampled, below: what lies above 7.2 kHz is removed before it could
+// fold into the speech band) and writes the canonical 44-byte header. The same AudioContext, made on the tap that
+// started it, plays the attempt back, so a tablet that allows sound only after a tap plays it too.
 
 export const kWavRateHz = 16000;
 export const kMaxRecordMs = 5000; // a drill item is a syllable or two; the server takes up to 10 s
@@ -102,17 +102,49 @@ function joined(blocks) {
   return out;
 }
 
-// Each output sample is the mean of the input samples its period covers.
+// Band-limited resampling: each output sample is the input low-passed at kCutoffShare of the lower rate's
+// Nyquist band (7.2 kHz at 16 kHz), by a sinc kernel of kKernelZeros zero crossings a side under a Blackman window
+// (stop band below -70 dB), evaluated at the output sample's exact input position (44.1 or 48 kHz to 16 kHz are not
+// whole ratios), its weights normalised so that a constant stays constant, at the ends too. A box filter (the
+// mean of the input samples an output period covers) let a 10 kHz tone fold to 6 kHz at -6 dB
+// (tests/web/recorder.test.mjs prints both).
+const kCutoffShare = 0.9;
+const kKernelZeros = 16;
+const kTableSteps = 512; // the kernel tabulated per 1/512 of an input sample, linear between
+
+// The windowed sinc at u input samples from its centre, u in [-half, half], tabulated from 0 to half.
+function kernelTable(cutoff, half) {
+  const table = new Float64Array(half * kTableSteps + 2);
+  for (let k = 0; k < table.length; k++) {
+    const u = Math.min(k / kTableSteps, half);
+    const x = 2 * cutoff * u;
+    const sinc = x === 0 ? 1 : Math.sin(Math.PI * x) / (Math.PI * x);
+    table[k] = sinc * (0.42 + 0.5 * Math.cos((Math.PI * u) / half) + 0.08 * Math.cos((2 * Math.PI * u) / half));
+  }
+  return table;
+}
+
 export function resampled(samples, fromHz, toHz) {
   if (fromHz === toHz) return samples;
   const ratio = fromHz / toHz;
+  const cutoff = (kCutoffShare * Math.min(fromHz, toHz)) / 2 / fromHz; // cycles per input sample
+  const half = Math.ceil(kKernelZeros / (2 * cutoff)); // input samples a side
+  const table = kernelTable(cutoff, half);
   const out = new Float32Array(Math.floor(samples.length / ratio));
   for (let i = 0; i < out.length; i++) {
-    const from = Math.floor(i * ratio);
-    const to = Math.max(from + 1, Math.floor((i + 1) * ratio));
+    const at = i * ratio;
+    const from = Math.max(0, Math.ceil(at - half));
+    const to = Math.min(samples.length - 1, Math.floor(at + half));
     let sum = 0;
-    for (let j = from; j < to; j++) sum += samples[j];
-    out[i] = sum / (to - from);
+    let weights = 0;
+    for (let j = from; j <= to; j++) {
+      const t = Math.abs(j - at) * kTableSteps;
+      const k = Math.floor(t);
+      const w = table[k] + (t - k) * (table[k + 1] - table[k]);
+      sum += samples[j] * w;
+      weights += w;
+    }
+    out[i] = weights !== 0 ? sum / weights : 0;
   }
   return out;
 }
