@@ -269,7 +269,7 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
     return std::unexpected(CommandError{kExitBadInput, "--speaker: speaker '" + a.speaker + "' has no recordings (fayin import first)"});
   auto phone_set = store::speaker_phone_set(*db, a.speaker);
   if (!phone_set) return std::unexpected(CommandError{kExitFailure, phone_set.error().message});
-  if (*model == synth::Model::fitted) err << "eval: fitting dominance parameters by least squares ...\n";
+  if (*model == synth::Model::fitted) err << "eval: fitting dominance parameters and targets by least squares ...\n";
   const synth::CoarticulationParams params{a.c, a.epsilon, *eq1_axes, *eq1_scope};
   auto ev = ema::evaluate(*recordings, *speaker, *model, params, protocol);
   if (!ev) return std::unexpected(CommandError{kExitBadInput, "speaker " + a.speaker + ": " + ev.error().message});

@@ -221,7 +221,7 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
                                               : "2-fold over alternate speech segments (even-numbered, then odd-numbered, held out)") +
                "; per fold targets" + (split.by_recording ? ", rest frame" : "") +
                " and key fractions from the training segments only; held-out key times from the phone's key fraction" +
-               (model == synth::Model::fitted ? "; dominance fitted on the training frames only" : "");
+               (model == synth::Model::fitted ? "; dominance and targets fitted on the training frames only" : "");
     ev.timelines = timelines;
     std::map<std::string, int, std::less<>> unscored_segments;
     for (int k = 0; k < split.fold_count; ++k) {

@@ -13,6 +13,7 @@ constexpr double kMinDominanceSum = 1e-12;
 constexpr double kJacobianStep = 1e-4;
 
 struct Gesture {
+  const std::string* phone = nullptr;  // null for rest
   Pose target_mm = Pose::Zero();
   std::array<DominanceShape, kSensorCount> dominance{};
 };
@@ -36,8 +37,10 @@ std::expected<std::vector<Gesture>, SynthesisError> gestures_of(const Timeline& 
     if (it == speaker.targets.end())
       return std::unexpected(SynthesisError{"speaker " + speaker.id + " has no target for '" + seg.phoneme + "'"});
     auto a = fitted.alpha.find(seg.phoneme);
+    auto t = fitted.target_mm.find(seg.phoneme);
     Gesture g;
-    g.target_mm = it->second.displacement_mm;
+    g.phone = &seg.phoneme;
+    g.target_mm = t != fitted.target_mm.end() ? t->second : it->second.displacement_mm;
     for (int s = 0; s < kSensorCount; ++s) {
       const double alpha = a != fitted.alpha.end() ? a->second(s) : it->second.dominance(s);
       DominanceShape d = make_dominance(alpha, seg.start_s, seg.key_s, seg.end_s, params);  // eqs. 2–3
@@ -88,6 +91,61 @@ FittedDominance unpack(const Layout& layout, const Eigen::VectorXd& p) {
   return f;
 }
 
+// The targets of the given phones that minimise the training frames' squared error under f's dominance, pulled
+// towards the speaker's R_p (kTargetRidge): per sensor the normal equations over the phones' blend weights
+// w_p(t) = sum of D over p's gestures / sum of every D (rest gestures hold 0), one right-hand side per axis.
+std::expected<std::map<std::string, Pose, std::less<>>, SynthesisError> solve_targets(std::span<const FitExample> examples,
+                                                                                      const Speaker& speaker, const FittedDominance& f,
+                                                                                      const CoarticulationParams& params,
+                                                                                      const std::vector<std::string>& phones) {
+  const auto count = static_cast<Eigen::Index>(phones.size());
+  std::map<std::string_view, Eigen::Index> index;
+  for (Eigen::Index p = 0; p < count; ++p) index[phones[static_cast<std::size_t>(p)]] = p;
+  std::vector<Eigen::MatrixXd> normal(kSensorCount, Eigen::MatrixXd::Zero(count, count));
+  std::vector<Eigen::MatrixXd> rhs(kSensorCount, Eigen::MatrixXd::Zero(count, kAxisCount));
+  Eigen::VectorXd w(count);
+  for (const FitExample& ex : examples) {
+    auto gestures = gestures_of(ex.timeline, speaker, f, params);
+    if (!gestures) return std::unexpected(gestures.error());
+    for (std::size_t i = 0; i < ex.time_s.size(); ++i) {
+      if (ex.weight[i] <= 0) continue;
+      for (int s = 0; s < kSensorCount; ++s) {
+        if (!ex.present[static_cast<std::size_t>(s)]) continue;
+        w.setZero();
+        double total = 0.0;
+        for (const Gesture& g : *gestures) {
+          const double d = dominance_at(g.dominance[static_cast<std::size_t>(s)], ex.time_s[i]);
+          total += d;
+          if (g.phone == nullptr) continue;
+          if (auto it = index.find(*g.phone); it != index.end()) w(it->second) += d;
+        }
+        if (total <= kMinDominanceSum) continue;
+        w /= total;
+        normal[static_cast<std::size_t>(s)] += w * w.transpose();
+        rhs[static_cast<std::size_t>(s)] += w * ex.displacement_mm[i].row(s);
+      }
+    }
+  }
+  std::map<std::string, Pose, std::less<>> out;
+  std::vector<Eigen::MatrixXd> solved(kSensorCount);
+  for (int s = 0; s < kSensorCount; ++s) {
+    Eigen::MatrixXd a = normal[static_cast<std::size_t>(s)];
+    Eigen::MatrixXd b = rhs[static_cast<std::size_t>(s)];
+    for (Eigen::Index p = 0; p < count; ++p) {
+      const double pull = kTargetRidge * a(p, p) + 1e-9;  // a phone this sensor never sees keeps R_p
+      a(p, p) += pull;
+      b.row(p) += pull * speaker.targets.at(phones[static_cast<std::size_t>(p)]).displacement_mm.row(s);
+    }
+    solved[static_cast<std::size_t>(s)] = a.ldlt().solve(b);
+  }
+  for (Eigen::Index p = 0; p < count; ++p) {
+    Pose t = speaker.targets.at(phones[static_cast<std::size_t>(p)]).displacement_mm;
+    for (int s = 0; s < kSensorCount; ++s) t.row(s) = solved[static_cast<std::size_t>(s)].row(p);
+    out[phones[static_cast<std::size_t>(p)]] = t;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::expected<std::vector<Pose>, SynthesisError> synthesize_fitted_at(const Timeline& timeline, const Speaker& speaker,
@@ -121,9 +179,12 @@ std::expected<FitSummary, SynthesisError> fit_dominance(std::span<const FitExamp
   Eigen::VectorXd p0 = Eigen::VectorXd::Zero(n);
   p0.tail(n - 2 * kSensorCount).setConstant(logit(kDefaultAlpha));
 
+  std::map<std::string, Pose, std::less<>> targets;  // the residuals' targets: none (the speaker's R_p) at first
+
   // Training residuals (mm) followed by the ridge terms.
   auto residuals = [&](const Eigen::VectorXd& p) -> std::expected<Eigen::VectorXd, SynthesisError> {
-    const FittedDominance f = unpack(layout, p);
+    FittedDominance f = unpack(layout, p);
+    f.target_mm = targets;
     std::vector<double> r;
     for (const FitExample& ex : examples) {
       auto pred = synthesize_fitted_at(ex.timeline, speaker, f, params, ex.time_s);
@@ -153,6 +214,14 @@ std::expected<FitSummary, SynthesisError> fit_dominance(std::span<const FitExamp
   summary.parameters = n;
   summary.training_rms_before_mm = rms_of(*r);
   if (r->size() == n) return std::unexpected(SynthesisError{"fit: no training frames"});
+  // The targets under the fit's starting dominance, held while the dominance is fitted.
+  {
+    auto solved = solve_targets(examples, speaker, unpack(layout, p0), params, layout.phones);
+    if (!solved) return std::unexpected(solved.error());
+    targets = std::move(*solved);
+  }
+  r = residuals(p);
+  if (!r) return std::unexpected(r.error());
   double cost = r->squaredNorm();
   double mu = 1e-2;
   Eigen::MatrixXd jacobian(r->size(), n);
@@ -191,6 +260,11 @@ std::expected<FitSummary, SynthesisError> fit_dominance(std::span<const FitExamp
     if (!improved) break;
   }
   summary.fitted = unpack(layout, p);
+  auto solved = solve_targets(examples, speaker, summary.fitted, params, layout.phones);
+  if (!solved) return std::unexpected(solved.error());
+  summary.fitted.target_mm = targets = std::move(*solved);
+  r = residuals(p);
+  if (!r) return std::unexpected(r.error());
   summary.training_rms_after_mm = rms_of(*r);
   return summary;
 }

@@ -113,7 +113,7 @@ TEST(EmaCli, HaskinsFittedReportsItsSplit) {
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_NE(eval.out.find("\"protocol\": \"held-out\""), std::string::npos) << eval.out;
   EXPECT_NE(eval.out.find("\"split\": \"2-fold over alternate speech segments"), std::string::npos) << eval.out;
-  EXPECT_NE(eval.out.find("dominance fitted on the training frames only"), std::string::npos);
+  EXPECT_NE(eval.out.find("dominance and targets fitted on the training frames only"), std::string::npos);
   EXPECT_NE(eval.out.find("\"unscored\": ["), std::string::npos);
   auto refused = run_command(::fayin::testing::fayin_binary(),
                              {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--protocol", "in-sample"});

@@ -266,7 +266,8 @@ TEST_F(EvaluateF01, FittedIsScoredOnHeldOutSegmentsOnlyAndSaysSo) {
 }
 
 // Perturbing what a fold holds out must not change anything that fold learned: its targets, its rest frame, its key
-// fractions, its fitted dominance. The other fold trains on the perturbed data, so it must change (the test could fail).
+// fractions, its fitted dominance and fitted targets. The other fold trains on the perturbed data, so it must change
+// (the test could fail).
 void expect_fold_unchanged(const Fold& a, const Fold& b) {
   ASSERT_EQ(a.speaker.targets.size(), b.speaker.targets.size());
   for (const auto& [phone, t] : a.speaker.targets) {
@@ -279,6 +280,8 @@ void expect_fold_unchanged(const Fold& a, const Fold& b) {
   EXPECT_TRUE(a.fitted.log_rate_after.isApprox(b.fitted.log_rate_after, 1e-12));
   ASSERT_EQ(a.fitted.alpha.size(), b.fitted.alpha.size());
   for (const auto& [phone, alpha] : a.fitted.alpha) EXPECT_TRUE(alpha.isApprox(b.fitted.alpha.at(phone), 1e-12)) << phone;
+  ASSERT_EQ(a.fitted.target_mm.size(), b.fitted.target_mm.size());
+  for (const auto& [phone, t] : a.fitted.target_mm) EXPECT_TRUE(t.isApprox(b.fitted.target_mm.at(phone), 1e-12)) << phone;
 }
 
 bool targets_equal(const Fold& a, const Fold& b) {

@@ -1,5 +1,5 @@
 fayin_add_test(synth_tests
-  SOURCES dominance_test.cpp synthesize_test.cpp default_timing_test.cpp speaker_table_test.cpp
+  SOURCES dominance_test.cpp synthesize_test.cpp default_timing_test.cpp speaker_table_test.cpp fitted_test.cpp
   LIBS fayin_synth fayin_store fayin_text)
 
 # The default speaker's targets are derived from VocalTractLab's JD3 speaker in ../shared/reference
