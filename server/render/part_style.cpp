@@ -37,6 +37,7 @@ PartStyle part_style(mesh::Part part, Camera camera) {
       style.opacity = kJawOpacity;
       style.translucent = true;
       style.render_order = kJawRenderOrder;
+      style.occludes = camera == Camera::front;
       break;
     case mesh::Part::tongue: style.rgb = kTongueRgb; break;
     case mesh::Part::upper_teeth:

@@ -4,6 +4,9 @@
 // the face's own alpha (0.30) and the jaw at 0.3 opacity, both see-through; in the side view the teeth at 0.35
 // of their opacity, since their crowns cover the height where the tongue tip tells zh from z. Translucent parts
 // write no depth and are drawn after the opaque ones in render order (jaw, then the face over everything).
+// From the front the jaw hides what lies behind it, see-through as it is drawn: it is drawn into the depth buffer
+// first (occludes), as the mandible hides the tongue's underside, which otherwise showed through the chin as a
+// peg below the lips; the tongue shows where it does in a face, through the mouth's opening.
 // In the midsagittal cutaway every part is opaque and its cut face flat (section_style).
 #include <array>
 #include <cstdint>
@@ -19,6 +22,7 @@ struct PartStyle {
   float opacity = 1.0f;
   bool translucent = false;  // blended, no depth writes
   int render_order = 0;      // among translucent parts: lower first (three.js Object3D.renderOrder)
+  bool occludes = false;     // drawn into depth (no colour) before every opaque part
 };
 
 // head_view.js kColorOverrides.tongue.

@@ -470,9 +470,9 @@ struct Renderer::Gl {
     }
   }
 
-  // Draws the uploaded head from a camera into the viewport (x, y from the bottom-left, GL's convention):
-  // opaque parts first with depth writes, then the translucent ones in render order, blended without depth
-  // writes, as three.js orders them. The mid camera draws the cutaway instead.
+  // Draws the uploaded head from a camera into the viewport (x, y from the bottom-left, GL's convention): the
+  // occluding parts into depth only, then the opaque parts with depth writes, then the translucent ones in render
+  // order, blended without depth writes, as three.js orders them. The mid camera draws the cutaway instead.
   void draw(Camera camera, int x, int y, int width, int height, bool epg_grid = false) {
     if (camera == Camera::mid) return draw_cutaway(camera, x, y, width, height, epg_grid);
     glViewport(x, y, width, height);
@@ -497,6 +497,10 @@ struct Renderer::Gl {
     std::vector<std::pair<const GpuPart*, PartStyle>> translucent;
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    for (const GpuPart& p : parts)
+      if (const PartStyle style = part_style(p.part, camera); style.occludes) draw_part(p, style);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     for (const GpuPart& p : parts) {
       const PartStyle style = part_style(p.part, camera);
       if (style.translucent) {

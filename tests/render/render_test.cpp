@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cstdlib>
+#include <iostream>
 #include <limits>
 
 #include "render/camera.hpp"
@@ -91,6 +92,34 @@ TEST(Renderer, TheTongueShowsThroughTheFaceFromTheSideAndTheImageIsOpaque) {
   int not_opaque = 0;
   for (std::size_t i = 3; i < side->rgba.size(); i += 4) not_opaque += side->rgba[i] == 255 ? 0 : 1;
   EXPECT_EQ(not_opaque, 0);
+}
+
+// From the front the tongue shows through the mouth's opening, not through the chin: the jaw hides the tongue's
+// underside (part_style.hpp, occludes). At rest, below the closed lips (z -18 ... -45 mm, |y| <= 20 mm: the chin,
+// in front of the jaw's symphysis) no pixel is the tongue's red (before the jaw occluded, 1,145 such pixels: the tongue's
+// front as a peg through the chin); at /a/ the open mouth shows more of the tongue than at rest.
+TEST(Renderer, FromTheFrontTheTongueShowsThroughTheMouthNotThroughTheChin) {
+  FAYIN_REQUIRE_EGL();
+  auto clip = make_clip("ba1");
+  ASSERT_TRUE(clip);
+  const auto at = [](float y, float z) { return project(Camera::front, 640, 480, Eigen::Vector3f(0.0f, y, z)); };
+  const Eigen::Vector2f top_left = at(-20.0f, -18.0f), bottom_right = at(20.0f, -45.0f);
+  const int x0 = static_cast<int>(std::min(top_left.x(), bottom_right.x())),
+            x1 = static_cast<int>(std::max(top_left.x(), bottom_right.x()));
+  const int y0 = static_cast<int>(std::min(top_left.y(), bottom_right.y())),
+            y1 = static_cast<int>(std::max(top_left.y(), bottom_right.y()));
+  ASSERT_LT(x0, x1);
+  ASSERT_LT(y0, y1);
+  auto rest = renderer()->render_frame(*clip, 0.0, View::front, 640, 480);
+  auto open = renderer()->render_frame(*clip, clip->timeline.phonemes.at(1).key_s, View::front, 640, 480);
+  ASSERT_TRUE(rest && open) << (rest ? open.error().message : rest.error().message);
+  int chin = 0;
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) chin += tongue_coloured(*rest, x, y) ? 1 : 0;
+  std::cout << "[ info ] at rest " << chin << " tongue-coloured pixels below the lips, " << count_tongue(*rest) << " in the view; at /a/ "
+            << count_tongue(*open) << "\n";
+  EXPECT_EQ(chin, 0);
+  EXPECT_GT(count_tongue(*open), count_tongue(*rest) + 50) << "the open mouth shows the tongue";
 }
 
 TEST(Renderer, ZiAndZhiDifferInTheMouthAndOneTextAlwaysRendersTheSame) {

@@ -167,6 +167,28 @@ test('at the key frame of zh the head shows in both views and the side view diff
     console.log(`zhī ${view}: ${img.width}x${img.height}, ${(100 * fraction).toFixed(1)} % non-background`);
     assert.ok(fraction > 0.05, `${view} view: only ${(100 * fraction).toFixed(2)} % of the pixels show the head`);
   }
+  // From the front the jaw hides the tongue's underside (head_view.js, kOccluderLayer): below the lips, over the
+  // chin (|y| <= 15 mm, z -20 ... -40 mm), no pixel is the tongue's red, which showed there as a peg before.
+  const chin = await page.evaluate(() => {
+    const p = window.fayin.players[0];
+    const pts = [];
+    for (const y of [-15, 15]) for (const z of [-20, -40]) pts.push(p.projectMm('front', [10, y, z]));
+    const xs = pts.map(q => q.x), ys = pts.map(q => q.y);
+    return { x: Math.min(...xs), y: Math.min(...ys), width: Math.max(...xs) - Math.min(...xs), height: Math.max(...ys) - Math.min(...ys) };
+  });
+  for (const name of ['zhi', 'zi']) {
+    const img = shots[name].front;
+    let red = 0;
+    for (let y = Math.ceil(chin.y); y < chin.y + chin.height; y++) {
+      for (let x = Math.ceil(chin.x); x < chin.x + chin.width; x++) {
+        const o = 4 * (y * img.width + x);
+        if (img.data[o] - img.data[o + 1] > 40 && img.data[o] - img.data[o + 2] > 40) red++;
+      }
+    }
+    console.log(`${name} front view, the chin ${JSON.stringify(chin)}: ${red} tongue-red pixels`);
+    assert.ok(chin.width > 10 && chin.height > 10, `chin region too small: ${JSON.stringify(chin)}`);
+    assert.equal(red, 0, `${name}: the tongue shows through the chin in the front view`);
+  }
   // The mouth region of the side view: the box from behind the tongue's body to in front of the lips, from below
   // the chin's inside to above the palate (EMA mm, origin at the upper incisor edge), projected by the page.
   const rect = await page.evaluate(() => {

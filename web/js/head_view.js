@@ -36,6 +36,12 @@ const kCapLayer = 1;
 // fewer frames and fell out of step), so only the mid view has one unless the page asks (HeadView.load).
 const kOutlineLayer = 2;
 const kSilhouetteLayer = 3;
+// From the front the jaw hides what lies behind it, see-through as it is drawn: a copy of it that writes depth
+// only, drawn before every opaque part on a layer only the front camera sees, so that the tongue's underside does
+// not show through the chin as a peg below the lips (the mandible hides it); the tongue shows through the mouth's
+// opening. The same as the server's renderer (server/render/part_style.hpp, occludes).
+const kOccluderLayer = 4;
+const kOccluderRenderOrder = -1;
 const kCapOrder = ['jaw', 'lower_teeth', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
 const kCapRenderOrderBase = 100;
 const kCapOffsetMm = 0.05; // the cap plane this far behind the cut, inside the kept half
@@ -125,7 +131,16 @@ export class HeadView {
         m.side = THREE.FrontSide;
         mesh.renderOrder = kFaceRenderOrder;
       }
-      if (name === 'jaw') mesh.renderOrder = kJawRenderOrder;
+      if (name === 'jaw') {
+        mesh.renderOrder = kJawRenderOrder;
+        // A child, so that it shares the jaw's geometry, its turn (setJawAngle) and its visibility.
+        const occluder = new THREE.Mesh(mesh.geometry, new THREE.MeshBasicMaterial({ colorWrite: false }));
+        occluder.name = 'jaw_occluder';
+        occluder.renderOrder = kOccluderRenderOrder;
+        occluder.frustumCulled = false;
+        occluder.layers.set(kOccluderLayer);
+        mesh.add(occluder);
+      }
       if (kColorOverrides[name]) m.color.setRGB(...kColorOverrides[name]);
     }
     // The tongue's apex, its most anterior vertex at rest (the glb holds the rest pose), which setEmphasis's
@@ -162,6 +177,7 @@ export class HeadView {
       this.addCaps();
     }
     camera.layers.enable(stencil ? kOutlineLayer : kSilhouetteLayer);
+    if (name === 'front') camera.layers.enable(kOccluderLayer);
     const controls = new OrbitControls(camera, canvas);
     controls.enableDamping = false; // damping needs a render loop running all the time
     const view = { name, spec, canvas, renderer: null, mid, stencil, camera, controls, dirty: true };
