@@ -3,6 +3,7 @@
 // on a line of its own (what the readings test compares with an independent reader, docs/readings.md).
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <ostream>
@@ -10,7 +11,9 @@
 #include "cli/command.hpp"
 #include "cli/subcommand.hpp"
 #include "text/front_end.hpp"
+#include "text/hanzi.hpp"
 #include "text/text_error.hpp"
+#include "text/utf8.hpp"
 
 namespace fayin::cli {
 namespace {
@@ -29,8 +32,20 @@ void write_table(const std::vector<text::Syllable>& syllables, std::ostream& out
   }
 }
 
+bool has_hanzi(std::string_view input) {
+  const auto decoded = text::decode_utf8(input);
+  return decoded && std::ranges::any_of(*decoded, [](const text::CodePoint& c) { return text::is_hanzi(c.value); });
+}
+
+// One line on stderr when the words were read without CC-CEDICT (docs/readings.md): the readings differ.
+void note_words_source(std::ostream& err) {
+  const auto dictionary = text::default_hanzi_dictionary();
+  if (dictionary && !(*dictionary)->words_note().empty()) err << "fayin parse: note: " << (*dictionary)->words_note() << '\n';
+}
+
 // One text; `where` prefixes an error ("line 3: ") when the text came from standard input.
-CommandResult parse_one(const std::string& input, const std::string& where, const ParseArgs& args, std::ostream& out) {
+CommandResult parse_one(const std::string& input, const std::string& where, const ParseArgs& args, std::ostream& out, bool& hanzi) {
+  hanzi = hanzi || has_hanzi(input);
   auto syllables = text::parse_text(input);
   if (!syllables) return std::unexpected(CommandError{kExitBadInput, where + text::format_error(syllables.error())});
   if (args.pinyin_only) {
@@ -41,13 +56,19 @@ CommandResult parse_one(const std::string& input, const std::string& where, cons
   return {};
 }
 
-CommandResult run_parse(const ParseArgs& args, std::ostream& out, std::ostream&) {
-  if (args.text != "-") return parse_one(args.text, "", args, out);
+CommandResult run_parse(const ParseArgs& args, std::ostream& out, std::ostream& err) {
+  bool hanzi = false;
+  if (args.text != "-") {
+    auto parsed = parse_one(args.text, "", args, out, hanzi);
+    if (parsed && hanzi) note_words_source(err);
+    return parsed;
+  }
   std::size_t number = 0;
   for (std::string line; std::getline(std::cin, line);) {
     ++number;
-    if (auto parsed = parse_one(line, fmt::format("standard input, line {}: ", number), args, out); !parsed) return parsed;
+    if (auto parsed = parse_one(line, fmt::format("standard input, line {}: ", number), args, out, hanzi); !parsed) return parsed;
   }
+  if (hanzi) note_words_source(err);
   return {};
 }
 
@@ -58,6 +79,12 @@ void add_parse_command(CLI::App& app, Action& action) {
       app, action, "parse", "Show how a text decomposes into syllables, initials, finals, tones and phonemes", run_parse);
   cmd->add_option("text", args->text, "The text, e.g. \"你好 ma5\"; - reads one text per line of standard input")->required();
   cmd->add_flag("--pinyin", args->pinyin_only, "Print only the tone-numbered pinyin, one line per text");
+  cmd->footer(
+      "Hanzi are read by word from terra_pinyin and CC-CEDICT, checked against Unihan's mainland standard (docs/readings.md). "
+      "FAYIN_CEDICT names CC-CEDICT's file (default " +
+      text::built_in_cedict_path().string() +
+      ", which deploy/install.sh installs; without it the words are terra_pinyin's alone, with a note on stderr); "
+      "FAYIN_CEDICT=off reads them by terra_pinyin alone. Every subcommand that reads a text reads it so.");
 }
 
 }  // namespace fayin::cli

@@ -6,6 +6,7 @@ add_library(fayin_text STATIC
   pinyin.cpp
   hanzi.cpp
   cedict.cpp
+  tone_sandhi.cpp
   front_end.cpp
   library.cpp
   field_text.cpp

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "text/pinyin.hpp"
+#include "text/tone_sandhi.hpp"
 #include "text/utf8.hpp"
 
 namespace fayin::text {
@@ -68,17 +69,8 @@ std::expected<Syllable, TextError> read_character(std::string_view reading, cons
   return syllable;
 }
 
-// The tone 一 and 不 are spoken with when read as characters, not within a dictionary word: 不 before a fourth
-// tone is bú; 一 before a fourth tone is yí, before a first, second or third yì, and keeps yī last in the run,
-// after 第 (an ordinal) or before a neutral syllable. (A dictionary word carries its own: 一个 yí gè.)
-std::optional<std::string_view> sandhi(char32_t character, char32_t before, int next_tone) {
-  if (character == U'不') return next_tone == 4 ? std::optional<std::string_view>("bu2") : std::nullopt;
-  if (character != U'一' || before == U'第' || next_tone == 5) return std::nullopt;
-  return next_tone == 4 ? "yi2" : "yi4";
-}
-
 // Appends the syllables of the Hanzi run [begin, end): dictionary words, longest first, else each character's
-// own reading, with the tone sandhi of 一 and 不.
+// own reading, with the tone sandhi of 一 and 不 read as characters (a dictionary word carries its own: 一个 yí gè).
 std::expected<void, TextError> read_hanzi_run(const CodePoints& cps, std::size_t begin, std::size_t end, const HanziDictionary& hanzi,
                                               std::vector<Syllable>& out) {
   std::u32string run;
@@ -112,7 +104,7 @@ std::expected<void, TextError> read_hanzi_run(const CodePoints& cps, std::size_t
   for (std::size_t i = 0; i + 1 < in_word.size(); ++i) {
     if (in_word[i]) continue;
     const char32_t before = i == 0 ? U'\0' : run[i - 1];
-    if (const auto tone = sandhi(run[i], before, out[first + i + 1].tone)) {
+    if (const auto tone = yi_bu_sandhi(run[i], before, out[first + i + 1].tone)) {
       auto syllable = read_character(*tone, out[first + i].source, out[first + i].column);
       if (!syllable) return std::unexpected(syllable.error());
       out[first + i] = std::move(*syllable);

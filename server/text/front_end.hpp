@@ -25,8 +25,8 @@ namespace fayin::text {
 // Hanzi, a Hanzi with no Mandarin reading, or any Hanzi when `hanzi` is nullptr.
 std::expected<std::vector<Syllable>, TextError> parse_text(std::string_view utf8, const HanziDictionary* hanzi);
 
-// As above, with the default dictionary (Unihan and terra_pinyin), which is loaded once (on the first text that contains
-// Hanzi) and kept; pinyin-only text never loads it.
+// As above, with the default dictionary (Unihan, terra_pinyin and CC-CEDICT: default_hanzi_dictionary), which is loaded once (on the first
+// text that contains Hanzi) and kept; pinyin-only text never loads it.
 std::expected<std::vector<Syllable>, TextError> parse_text(std::string_view utf8);
 
 // The syllables' pinyin joined by single spaces: "ni3 hao3 ma5" (the input espeak-ng's

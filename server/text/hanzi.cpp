@@ -8,13 +8,20 @@
 #include <charconv>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <unordered_map>
 
 #include "text/pinyin.hpp"
+#include "text/tone_sandhi.hpp"
 #include "text/utf8.hpp"
+
+#ifndef FAYIN_CEDICT_PATH
+#error "FAYIN_CEDICT_PATH is set by server/text/CMakeLists.txt"
+#endif
 
 namespace fayin::text {
 namespace {
@@ -240,12 +247,23 @@ double spoken_share(char32_t character, const NumberedReadings& readings, std::s
   return readings.spoken_total > 0 ? count / readings.spoken_total : 0;
 }
 
+bool neutral(std::string_view syllable) { return syllable.back() == '5'; }
+
+std::string joined(const std::vector<std::string>& syllables) {
+  std::string out;
+  for (const std::string& s : syllables) {
+    if (!out.empty()) out.push_back(' ');
+    out += s;
+  }
+  return out;
+}
+
 // The terra_pinyin words as the mainland standard reads them: grouped by their simplified spelling, each
 // syllable checked against the standard, and of a word's several readings the one most of whose syllables
 // the standard lists; of those, the letters listed first (睡覺 shuì jiào before shuì jué: a character's spoken
 // shares say nothing of which word it is in), and of those tones the ones spoken most often for their
 // characters (喜歡 xǐ huan before xǐ huān), then the one closest to its characters' own readings, then a
-// neutral one, then the first.
+// neutral one, then the first. CC-CEDICT's words then correct them (merged) or add to them (cedict_only).
 class WordReader {
  public:
   WordReader(const HanziDictionary& characters, const std::unordered_map<char32_t, char32_t>& simplified)
@@ -276,39 +294,48 @@ class WordReader {
       if (!spelled) return;
       reading.syllables.push_back(std::move(*spelled));
     }
-    auto [group, inserted] = index_.try_emplace(hanzi, groups_.size());
-    if (inserted) groups_.push_back({std::move(hanzi), {}});
-    groups_[group->second].readings.push_back(std::move(reading));
+    group_of(hanzi).readings.push_back(std::move(reading));
+  }
+
+  // The readings CC-CEDICT gives a simplified word, tone-numbered in lower case (a name's too: 明朝 Míng cháo is
+  // a reading of 明朝), each once; one with a syllable that is not Mandarin (xx5) or of another length is skipped.
+  void add(const CedictWord& word) {
+    std::vector<std::vector<std::string>> readings;
+    for (const std::string& written : word.readings) {
+      const auto syllables = split_words(written);
+      if (syllables.size() != word.hanzi.size()) continue;
+      std::vector<std::string> reading;
+      for (const std::string_view syllable : syllables) {
+        const auto& spelled = cedict_syllable(syllable);
+        if (!spelled) break;
+        reading.push_back(*spelled);
+      }
+      if (reading.size() != syllables.size() || std::ranges::find(readings, reading) != readings.end()) continue;
+      readings.push_back(std::move(reading));
+    }
+    if (readings.empty()) return;
+    ++cedict_words_;
+    group_of(word.hanzi).cedict = std::move(readings);
+  }
+
+  std::size_t cedict_words() const { return cedict_words_; }
+  std::size_t groups() const { return groups_.size(); }
+  void reserve(std::size_t groups) {
+    index_.reserve(groups);
+    groups_.reserve(groups);
   }
 
   std::vector<HanziDictionary::Word> words() const {
     std::vector<HanziDictionary::Word> out;
     out.reserve(groups_.size());
     for (const Group& group : groups_) {
-      std::vector<std::pair<Score, std::string>> checked_readings;
-      std::vector<std::string> spellings;  // each reading's syllables without their tones, in the file's order
-      for (const Reading& reading : group.readings) {
-        Score score{0, 0, 0, 0, 0};
-        std::string pinyin;
-        std::string letters;
-        for (std::size_t k = 0; k < reading.syllables.size(); ++k) {
-          const auto [syllable, standard] = checked(reading.written[k], group.hanzi[k], reading.syllables[k]);
-          score.standard += standard ? 1 : 0;
-          const NumberedReadings& readings = numbered_of(group.hanzi[k]);
-          score.spoken += spoken_share(group.hanzi[k], readings, syllable);
-          score.own += syllable == readings.own ? 1 : 0;
-          score.neutral += syllable.back() == '5' ? 1 : 0;
-          if (!pinyin.empty()) pinyin.push_back(' ');
-          pinyin += syllable;
-          letters += syllable.substr(0, syllable.size() - 1) + ' ';
-        }
-        const auto first_spelled = std::ranges::find(spellings, letters);
-        score.listed = -static_cast<int>(first_spelled - spellings.begin());
-        if (first_spelled == spellings.end()) spellings.push_back(letters);
-        checked_readings.emplace_back(score, std::move(pinyin));
+      if (group.readings.empty()) {
+        out.push_back({group.hanzi, joined(cedict_only(group))});
+        continue;
       }
-      const auto best = std::ranges::max_element(checked_readings, {}, &std::pair<Score, std::string>::first);
-      out.push_back({group.hanzi, best->second});
+      auto terra = best_terra(group);
+      if (!group.cedict.empty()) terra = merged(group.hanzi, terra, closest(group.hanzi, terra, group.cedict));
+      out.push_back({group.hanzi, joined(terra)});
     }
     return out;
   }
@@ -327,9 +354,132 @@ class WordReader {
     std::vector<std::string> syllables;  // tone-numbered
   };
   struct Group {
-    std::u32string hanzi;  // simplified
-    std::vector<Reading> readings;
+    std::u32string hanzi;                            // simplified
+    std::vector<Reading> readings;                   // terra_pinyin's
+    std::vector<std::vector<std::string>> cedict{};  // CC-CEDICT's, tone-numbered, in its order
   };
+
+  // A syllable as CC-CEDICT writes it ("Da4", "lu:4", "r5") tone-numbered ("da4", "lv4", "er5"), or nullopt when it
+  // is not a Mandarin syllable; each of the few thousand spellings is read once.
+  const std::optional<std::string>& cedict_syllable(std::string_view written) {
+    const auto found = cedict_syllables_.find(written);
+    if (found != cedict_syllables_.end()) return found->second;
+    auto spelled = numbered(written == kErhuaSyllable || written == "R5" ? kErSyllable : written);
+    if (spelled && !parse_pinyin_syllable(*spelled, 1)) spelled.reset();
+    return cedict_syllables_.emplace(std::string(written), std::move(spelled)).first->second;
+  }
+
+  Group& group_of(const std::u32string& hanzi) {
+    auto [group, inserted] = index_.try_emplace(hanzi, groups_.size());
+    if (inserted) groups_.push_back({hanzi, {}, {}});
+    return groups_[group->second];
+  }
+
+  // A reading's syllables checked against the standard, and its score.
+  std::pair<Score, std::vector<std::string>> scored(const std::u32string& written, const std::u32string& hanzi,
+                                                    const std::vector<std::string>& syllables) const {
+    Score score{0, 0, 0, 0, 0};
+    std::vector<std::string> out;
+    for (std::size_t k = 0; k < syllables.size(); ++k) {
+      auto [syllable, standard] = checked(written[k], hanzi[k], syllables[k]);
+      score.standard += standard ? 1 : 0;
+      const NumberedReadings& readings = numbered_of(hanzi[k]);
+      score.spoken += spoken_share(hanzi[k], readings, syllable);
+      score.own += syllable == readings.own ? 1 : 0;
+      score.neutral += neutral(syllable) ? 1 : 0;
+      out.push_back(std::move(syllable));
+    }
+    return {score, std::move(out)};
+  }
+
+  std::vector<std::string> best_terra(const Group& group) const {
+    std::vector<std::pair<Score, std::vector<std::string>>> checked_readings;
+    std::vector<std::string> spellings;  // each reading's syllables without their tones, in the file's order
+    for (const Reading& reading : group.readings) {
+      auto checked_reading = scored(reading.written, group.hanzi, reading.syllables);
+      std::string letters;
+      for (const std::string& syllable : checked_reading.second) letters += syllable.substr(0, syllable.size() - 1) + ' ';
+      const auto first_spelled = std::ranges::find(spellings, letters);
+      checked_reading.first.listed = -static_cast<int>(first_spelled - spellings.begin());
+      if (first_spelled == spellings.end()) spellings.push_back(letters);
+      checked_readings.push_back(std::move(checked_reading));
+    }
+    return std::ranges::max_element(checked_readings, {}, &std::pair<Score, std::vector<std::string>>::first)->second;
+  }
+
+  // A word only CC-CEDICT lists: of its readings (in CC-CEDICT's alphabetical order, which says nothing of which is
+  // spoken more) the best as terra_pinyin's are chosen but for their order, with 一 and 不 given their tone sandhi
+  // within the word as the front end gives it outside words (CC-CEDICT writes 一 yī and 不 bù throughout).
+  std::vector<std::string> cedict_only(const Group& group) const {
+    std::vector<std::pair<Score, std::vector<std::string>>> checked_readings;
+    for (const auto& reading : group.cedict) checked_readings.push_back(scored(group.hanzi, group.hanzi, reading));
+    auto out = std::ranges::max_element(checked_readings, {}, &std::pair<Score, std::vector<std::string>>::first)->second;
+    for (std::size_t k = 0; k + 1 < out.size(); ++k) {
+      if (out[k] != "yi1" && out[k] != "bu4") continue;
+      const char32_t before = k == 0 ? U'\0' : group.hanzi[k - 1];
+      const int next_tone = out[k + 1].back() - '0';
+      if (const auto tone = yi_bu_sandhi(group.hanzi[k], before, next_tone)) out[k] = *tone;
+    }
+    return out;
+  }
+
+  // Of CC-CEDICT's readings of a word, the one closest to terra_pinyin's: fewest syllables of other letters, then
+  // fewest other full tones (a neutral tone is decided apart), then most syllables the same, then most the standard
+  // lists, then the first. CC-CEDICT corrects terra_pinyin's reading of the word; it does not pick another word
+  // (便宜 biàn yí stays, though CC-CEDICT also lists pián yi).
+  const std::vector<std::string>& closest(const std::u32string& hanzi, const std::vector<std::string>& terra,
+                                          const std::vector<std::vector<std::string>>& cedict) const {
+    const auto score = [&](const std::vector<std::string>& reading) {
+      std::array<int, 4> s{0, 0, 0, 0};
+      for (std::size_t k = 0; k < reading.size(); ++k) {
+        const bool letters = same_letters(reading[k], terra[k]);
+        s[0] -= letters ? 0 : 1;
+        s[1] -= letters && reading[k] != terra[k] && !neutral(reading[k]) && !neutral(terra[k]) ? 1 : 0;
+        s[2] += reading[k] == terra[k] ? 1 : 0;
+        s[3] += lists(numbered_of(hanzi[k]).standard, reading[k]) ? 1 : 0;
+      }
+      return s;
+    };
+    return *std::ranges::max_element(cedict, {}, score);
+  }
+
+  // terra_pinyin's checked reading of a word corrected by CC-CEDICT's, syllable by syllable (docs/readings.md, step 3):
+  // - 一 and 不 keep terra_pinyin's syllable (its tone sandhi; CC-CEDICT writes none);
+  // - other letters: CC-CEDICT's when the standard lists them for the character (似乎 sì, 血液 xuè, 角色 jué), with
+  //   CC-CEDICT's tone, or with the standard's first tone of those letters when only CC-CEDICT makes it neutral;
+  // - the same letters, both full tones: CC-CEDICT's tone when the standard lists it (成绩 jì, 应用 yìng);
+  // - neutral in one dictionary only: the full tone, from whichever has it (checked against the standard).
+  std::vector<std::string> merged(const std::u32string& hanzi, std::vector<std::string> terra,
+                                  const std::vector<std::string>& cedict) const {
+    for (std::size_t k = 0; k < terra.size(); ++k) {
+      const char32_t c = hanzi[k];
+      std::string& t = terra[k];
+      const std::string& e = cedict[k];
+      if (c == U'一' || c == U'不' || t == e) continue;
+      const std::vector<std::string>& standard = numbered_of(c).standard;
+      if (!same_letters(t, e)) {
+        if (!lists(standard, e)) continue;
+        if (!neutral(e) || neutral(t)) {
+          t = e;
+          continue;
+        }
+        t = *std::ranges::find_if(standard, [&](const std::string& s) { return same_letters(s, e); });
+        continue;
+      }
+      if (neutral(t) != neutral(e)) {
+        if (neutral(t)) t = checked(c, c, e).first;
+        continue;
+      }
+      if (std::ranges::find(standard, e) != standard.end()) t = e;
+    }
+    return terra;
+  }
+
+  // Whether the standard lists the syllable for a character: as written, or for a neutral one its letters with a tone.
+  static bool lists(const std::vector<std::string>& standard, std::string_view syllable) {
+    if (!neutral(syllable)) return std::ranges::find(standard, syllable) != standard.end();
+    return std::ranges::any_of(standard, [&](const std::string& s) { return same_letters(s, syllable); });
+  }
 
   const NumberedReadings& numbered_of(char32_t c) const {
     auto found = numbered_.find(c);
@@ -356,6 +506,8 @@ class WordReader {
   const std::unordered_map<char32_t, char32_t>& simplified_;
   std::unordered_map<std::u32string, std::size_t> index_;
   std::vector<Group> groups_;
+  std::size_t cedict_words_ = 0;
+  std::map<std::string, std::optional<std::string>, std::less<>> cedict_syllables_;
   mutable std::unordered_map<char32_t, NumberedReadings> numbered_;  // filled as words() meets each character
 };
 
@@ -438,10 +590,18 @@ std::expected<HanziDictionary, std::string> HanziDictionary::load(const Sources&
     }
     reader.add(line);
   }
-  auto words = reader.words();
-  if (words.empty()) return std::unexpected("words: " + sources.words.string() + ": no words after the header's \"...\" line");
+  if (reader.groups() == 0) return std::unexpected("words: " + sources.words.string() + ": no words after the header's \"...\" line");
+  if (!sources.cedict.empty()) {
+    const auto cedict = read_cedict(sources.cedict);
+    if (!cedict) return std::unexpected(cedict.error());
+    reader.reserve(reader.groups() + cedict->size());
+    for (const CedictWord& word : *cedict) reader.add(word);
+    if (reader.cedict_words() == 0) return std::unexpected("cedict: " + sources.cedict.string() + ": no words of two or more Hanzi");
+  }
   std::vector<Entry> entries(characters->entries().begin(), characters->entries().end());
-  return HanziDictionary(std::move(entries), std::move(words));
+  HanziDictionary out(std::move(entries), reader.words());
+  out.cedict_words_ = reader.cedict_words();
+  return out;
 }
 
 const HanziDictionary::Entry* HanziDictionary::find(char32_t code_point) const {
@@ -490,8 +650,30 @@ const HanziDictionary::Word* HanziDictionary::longest_word(std::u32string_view t
   return nullptr;
 }
 
+std::filesystem::path built_in_cedict_path() { return FAYIN_CEDICT_PATH; }
+
+// The default sources, CC-CEDICT as default_hanzi_dictionary says, and why it is left out when it is.
+std::expected<HanziDictionary, std::string> HanziDictionary::load_default() {
+  HanziDictionary::Sources sources;
+  std::string note;
+  const char* set = std::getenv(std::string(kCedictVariable).c_str());
+  if (set != nullptr && set == kCedictOff) {
+    note = std::string(kCedictVariable) + "=off: words read by terra_pinyin alone";
+  } else if (set != nullptr) {
+    sources.cedict = set;
+  } else if (std::error_code ec; std::filesystem::exists(built_in_cedict_path(), ec)) {
+    sources.cedict = built_in_cedict_path();
+  } else {
+    note = "CC-CEDICT not found at " + built_in_cedict_path().string() + " (deploy/install.sh installs it; " +
+           std::string(kCedictVariable) + "=PATH names another): words read by terra_pinyin alone";
+  }
+  auto loaded = HanziDictionary::load(sources);
+  if (loaded) loaded->words_note_ = std::move(note);
+  return loaded;
+}
+
 std::expected<const HanziDictionary*, std::string> default_hanzi_dictionary() {
-  static const std::expected<HanziDictionary, std::string> loaded = HanziDictionary::load({});
+  static const std::expected<HanziDictionary, std::string> loaded = HanziDictionary::load_default();
   if (!loaded) return std::unexpected(loaded.error());
   return &*loaded;
 }

@@ -257,6 +257,31 @@ TEST_F(FrontEndWithUnihan, WordsAreReadByTheDictionaryWithTheirNeutralTones) {
   EXPECT_EQ(pinyin_of("研究", unihan_), "yan2 jiu1") << "the mainland's tone, not terra_pinyin's jiù";
 }
 
+using FrontEndWithCedict = WithCedict;
+
+// The readings docs/readings.md names wrong for the mainland standard that CC-CEDICT corrects, and terra_pinyin's
+// readings it keeps (issue 20).
+TEST_F(FrontEndWithCedict, CedictCorrectsTerraPinyinsColloquialAndTaiwanReadings) {
+  EXPECT_EQ(pinyin_of("似乎", unihan_), "si4 hu1") << "s, not sh: the pair the therapy is about";
+  EXPECT_EQ(pinyin_of("类似", unihan_), "lei4 si4");
+  EXPECT_EQ(pinyin_of("行业", unihan_), "hang2 ye4") << "a word terra_pinyin does not have";
+  EXPECT_EQ(pinyin_of("血液 鲜血", unihan_), "xue4 ye4 xian1 xue4");
+  EXPECT_EQ(pinyin_of("角色", unihan_), "jue2 se4");
+  EXPECT_EQ(pinyin_of("建筑 应用 成绩 干净", unihan_), "jian4 zhu4 ying4 yong4 cheng2 ji4 gan1 jing4");
+  EXPECT_EQ(pinyin_of("长度 银行 一个 差不多", unihan_), "chang2 du4 yin2 hang2 yi2 ge4 cha4 bu5 duo1");
+  EXPECT_EQ(pinyin_of("便宜", unihan_), "bian4 yi2") << "terra_pinyin's word, which CC-CEDICT lists too (docs/readings.md)";
+}
+
+// The words terra_pinyin reads when CC-CEDICT is left out (its file absent: default_hanzi_dictionary's fallback).
+TEST(FrontEndWithoutCedict, TerraPinyinAloneKeepsItsReadings) {
+  const auto alone = HanziDictionary::load({});
+  ASSERT_TRUE(alone) << alone.error();
+  EXPECT_EQ(alone->cedict_words(), 0u);
+  EXPECT_EQ(pinyin_of("似乎", &*alone), "shi4 hu1");
+  EXPECT_EQ(pinyin_of("行业", &*alone), "xing2 ye4") << "not a terra_pinyin word: each character's own reading";
+  EXPECT_EQ(pinyin_of("长度", &*alone), "chang2 du4");
+}
+
 TEST_F(FrontEndWithUnihan, YiAndBuTakeTheirToneSandhiOutsideDictionaryWords) {
   EXPECT_EQ(pinyin_of("一些", unihan_), "yi4 xie1");
   EXPECT_EQ(pinyin_of("一次", unihan_), "yi2 ci4");

@@ -126,6 +126,64 @@ TEST(HanziDictionary, WordsAreSimplifiedAndReadAsTheStandardListsThem) {
   EXPECT_EQ(loaded->longest_word(U"喜欢")->pinyin, "xi3 huan5") << "欢 is spoken huan 252 times, huān 248";
 }
 
+// CC-CEDICT corrects terra_pinyin's words as hanzi.hpp says, against the real Unihan standard (docs/readings.md, step 3).
+TEST(HanziDictionary, CedictCorrectsTerraPinyinsWordsWhereTheStandardListsItsReading) {
+  ASSERT_TRUE(std::filesystem::exists(kUnihanReadingsPath)) << "needs " << kUnihanReadingsPath << " (Debian package unicode-data)";
+  const auto terra = write_temp("fayin_words.dict.yaml",
+                                "---\nname: test\n...\n"
+                                "似乎\tshi4 hu1\n我們\two3 men5\n成績\tcheng2 ji1\n研究\tyan2 jiu4\n關係\tguan1 xi4\n"
+                                "時候\tshi2 hou5\n消息\txiao1 xi5\n角色\tjiao3 se4\n便宜\tbian4 yi2\n一個\tyi2 ge4\n明朝\tming2 chao2\n");
+  const auto cedict = write_temp("fayin_cedict.js",
+                                 "export default {\"似乎\":{\"si4 hu1\":[[1],[]]},\"我们\":{\"wo3 man5\":[[2],[]]},"
+                                 "\"成绩\":{\"cheng2 ji4\":[[3],[]]},\"研究\":{\"yan2 jiu4\":[[4],[]]},\"关系\":{\"guan1 xi5\":[[5],[]]},"
+                                 "\"时候\":{\"shi2 hou5\":[[6],[]]},\"消息\":{\"xiao1 xi1\":[[7],[]]},\"角色\":{\"jue5 se4\":[[8],[]]},"
+                                 "\"便宜\":{\"bian4 yi2\":[[9],[]],\"pian2 yi5\":[[10],[]]},\"一个\":{\"yi1 ge5\":[[11],[]]},"
+                                 "\"明朝\":{\"Ming2 chao2\":[[12],[]],\"ming2 zhao1\":[[13],[]]},"
+                                 "\"行业\":{\"hang2 ye4\":[[14],[]]},\"一样\":{\"yi1 yang4\":[[15],[]]},\"不要\":{\"bu4 yao4\":[[16],[]]},"
+                                 "\"不吃\":{\"bu4 chi1\":[[17],[]]},\"令狐\":{\"Ling2 hu2\":[[18],[]]},\"哈哈\":{\"xx5 xx5\":[[19],[]]}}");
+  const auto loaded = HanziDictionary::load({.words = terra, .cedict = cedict});
+  const auto alone = HanziDictionary::load({.words = terra});
+  std::filesystem::remove(terra);
+  std::filesystem::remove(cedict);
+  ASSERT_TRUE(loaded) << loaded.error();
+  ASSERT_TRUE(alone) << alone.error();
+  EXPECT_EQ(loaded->cedict_words(), 16u) << "哈哈's xx5 is not a syllable";
+  EXPECT_EQ(alone->cedict_words(), 0u);
+  const auto pinyin = [&](std::u32string_view word) {
+    const auto* found = loaded->longest_word(word);
+    return found != nullptr && found->hanzi == word ? found->pinyin : std::string("(no word)");
+  };
+  EXPECT_EQ(alone->longest_word(U"似乎")->pinyin, "shi4 hu1") << "terra_pinyin's reading without CC-CEDICT";
+  EXPECT_EQ(pinyin(U"似乎"), "si4 hu1") << "other letters the standard lists for 似";
+  EXPECT_EQ(pinyin(U"我们"), "wo3 men5") << "the standard lists no man for 们";
+  EXPECT_EQ(pinyin(U"成绩"), "cheng2 ji4") << "a full tone the standard lists in place of another";
+  EXPECT_EQ(pinyin(U"研究"), "yan2 jiu1") << "jiù is not the standard's, from either dictionary";
+  EXPECT_EQ(pinyin(U"关系"), "guan1 xi4") << "neutral in CC-CEDICT only: the full tone";
+  EXPECT_EQ(pinyin(U"时候"), "shi2 hou5") << "neutral in both";
+  EXPECT_EQ(pinyin(U"消息"), "xiao1 xi1") << "neutral in terra_pinyin only: CC-CEDICT's full tone";
+  EXPECT_EQ(pinyin(U"角色"), "jue2 se4") << "CC-CEDICT's letters, neutral in it only: the standard's tone of jue";
+  EXPECT_EQ(pinyin(U"便宜"), "bian4 yi2") << "CC-CEDICT's reading closest to terra_pinyin's";
+  EXPECT_EQ(pinyin(U"一个"), "yi2 ge4") << "一 keeps terra_pinyin's tone sandhi";
+  EXPECT_EQ(pinyin(U"明朝"), "ming2 chao2") << "a name's reading is a reading";
+  EXPECT_EQ(pinyin(U"行业"), "hang2 ye4") << "a word only CC-CEDICT lists";
+  EXPECT_EQ(pinyin(U"一样"), "yi2 yang4") << "the tone sandhi of 一 inside a word only CC-CEDICT lists";
+  EXPECT_EQ(pinyin(U"不要"), "bu2 yao4");
+  EXPECT_EQ(pinyin(U"不吃"), "bu4 chi1");
+  EXPECT_EQ(pinyin(U"令狐"), "ling2 hu2");
+  EXPECT_EQ(pinyin(U"哈哈"), "(no word)");
+}
+
+TEST(HanziDictionary, UnreadableCedictIsAnErrorNamingIt) {
+  const auto missing = HanziDictionary::load({.cedict = "/nonexistent/simplified.js"});
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error(), "cedict: /nonexistent/simplified.js: No such file or directory");
+  const auto path = write_temp("fayin_cedict.js", "export default {\"长\":{\"chang2\":[[1],[]]}}");
+  const auto empty = HanziDictionary::load({.cedict = path});
+  std::filesystem::remove(path);
+  ASSERT_FALSE(empty);
+  EXPECT_EQ(empty.error(), "cedict: " + path.string() + ": no words of two or more Hanzi");
+}
+
 using UnihanDictionary = WithUnihan;
 
 TEST_F(UnihanDictionary, HoldsEveryKMandarinCharacter) {
