@@ -69,8 +69,19 @@ std::expected<Syllable, TextError> read_character(std::string_view reading, cons
   return syllable;
 }
 
+// The numerals a measure word follows.
+constexpr std::u32string_view kNumerals = U"一二两三四五六七八九十百千万几半";
+
+// The reading of a character outside dictionary words that the character before it decides, or nullopt: 只 after a
+// numeral is the measure word zhī (一只鸟, 两只手), one of the two readings the standard lists for it; alone it is
+// zhǐ, "only" (只是, 只要 and 只得 are dictionary words).
+std::optional<std::string_view> reading_after(char32_t character, char32_t before) {
+  if (character == U'只' && kNumerals.find(before) != std::u32string_view::npos) return "zhi1";
+  return std::nullopt;
+}
+
 // Appends the syllables of the Hanzi run [begin, end): dictionary words, longest first, else each character's
-// own reading, with the tone sandhi of 一 and 不 read as characters (a dictionary word carries its own: 一个 yí gè).
+// own reading (or reading_after's), with the tone sandhi of 一 and 不 read as characters (a dictionary word carries its own: 一个 yí gè).
 std::expected<void, TextError> read_hanzi_run(const CodePoints& cps, std::size_t begin, std::size_t end, const HanziDictionary& hanzi,
                                               std::vector<Syllable>& out) {
   std::u32string run;
@@ -93,7 +104,8 @@ std::expected<void, TextError> read_hanzi_run(const CodePoints& cps, std::size_t
       continue;
     }
     const std::string character = to_utf8(cps[k].value);
-    const auto reading = hanzi.reading(cps[k].value);
+    const auto after = k == begin ? std::nullopt : reading_after(cps[k].value, cps[k - 1].value);
+    const auto reading = after ? after : hanzi.reading(cps[k].value);
     if (!reading) return std::unexpected(TextError{character, k + 1, "no Mandarin reading in Unihan"});
     auto syllable = read_character(*reading, character, k + 1);
     if (!syllable) return std::unexpected(syllable.error());

@@ -292,6 +292,14 @@ TEST_F(FrontEndWithUnihan, YiAndBuTakeTheirToneSandhiOutsideDictionaryWords) {
   EXPECT_EQ(pinyin_of("yi1 ci4"), "yi1 ci4") << "typed pinyin is read as typed";
 }
 
+TEST_F(FrontEndWithUnihan, ZhiAfterANumeralIsTheMeasureWord) {
+  EXPECT_EQ(pinyin_of("一只", unihan_), "yi4 zhi1") << "一 before a first tone is yì";
+  EXPECT_EQ(pinyin_of("两只手 三只猫 几只", unihan_), "liang3 zhi1 shou3 san1 zhi1 mao1 ji3 zhi1");
+  EXPECT_EQ(pinyin_of("只", unihan_), "zhi3");
+  EXPECT_EQ(pinyin_of("我只", unihan_), "wo3 zhi3");
+  EXPECT_EQ(pinyin_of("一只要", unihan_), "yi4 zhi3 yao4") << "只要 is a dictionary word";
+}
+
 TEST_F(FrontEndWithUnihan, StandaloneDeAndLeAreNeutral) {
   EXPECT_EQ(pinyin_of("我的", unihan_), "wo3 de5");
   EXPECT_EQ(pinyin_of("吃了", unihan_), "chi1 le5");
