@@ -58,8 +58,11 @@ function assertInStep(worst, what) {
             `${worst.decoded.toFixed(2)}, drawn ${worst.atDraw.toFixed(2)}, ${worst.over.toFixed(2)} over)`);
 }
 
-async function english(page) {
-  await page.locator('.lang-toggle button[data-lang="en"]').click();
+// timeout: a page that joins while the others play shares two cores with three software-rendered heads, and a
+// click waits for the button to be stable over animation frames, which come slowly then (a late parent's click once
+// took over 30 s at load average 7).
+async function english(page, timeout = kTimeout) {
+  await page.locator('.lang-toggle button[data-lang="en"]').click({ timeout });
 }
 
 async function waitRoomOpen(page, timeout = kTimeout) {
@@ -327,7 +330,7 @@ test('a parent joins late while it plays and catches up', async () => {
   const pp = shared.parent.page;
   pp.setDefaultTimeout(kTimeout);
   await waitRoomOpen(pp);
-  await english(pp);
+  await english(pp, kPlayTimeout);
   const seq = await roomSeq(tp);
   await pp.waitForFunction((seq) => window.fayin.room.appliedSeq >= seq && window.fayin.room.players[0]?.state === 'playing',
                            seq, { timeout: kPlayTimeout });
