@@ -15,6 +15,8 @@ constexpr char32_t kUmlautU = U'ü';
 
 bool is_vowel(char32_t c) { return c == U'a' || c == U'e' || c == U'i' || c == U'o' || c == U'u' || c == kUmlautU || c == U'ê'; }
 
+bool is_blank(char32_t c) { return c == U' ' || c == U'\t' || c == U'\n' || c == U'\r' || c == U'\u3000'; }
+
 // The index of the vowel that carries the tone mark, or -1.
 int mark_position(const std::u32string& s) {
   for (char32_t first : {U'a', U'e', U'ê'})
@@ -79,9 +81,27 @@ std::string readable_text(std::string_view numbered) {
   return marked;
 }
 
+std::string typed_hanzi(std::string_view typed) {
+  const auto code_points = text::decode_utf8(typed);
+  if (!code_points) return std::string(typed);
+  std::string out;
+  bool gap = false;  // a blank or a pinyin syllable since the last character kept
+  for (const text::CodePoint& c : *code_points) {
+    if (is_pinyin_code_point(c.value) || is_blank(c.value) || c.value == U'\'' || c.value == U'’' || c.value == U':') {
+      gap = true;
+      continue;
+    }
+    if (gap && !out.empty()) out += ' ';
+    gap = false;
+    out += typed.substr(c.byte_offset, c.byte_length);
+  }
+  return out;
+}
+
 std::string readable_text(std::string_view numbered, std::string_view hanzi) {
-  if (hanzi.empty()) return readable_text(numbered);
-  return std::string(hanzi) + " " + tone_marked_text(numbered);
+  const std::string characters = typed_hanzi(hanzi);
+  if (characters.empty()) return readable_text(numbered);
+  return characters + " " + tone_marked_text(numbered);
 }
 
 }  // namespace fayin::text

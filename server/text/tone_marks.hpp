@@ -20,8 +20,15 @@ std::string tone_marked_text(std::string_view numbered);
 // shī"; "zhi1" → "zhī".
 std::string readable_text(std::string_view numbered);
 
-// tone_marked_text after the text as it was typed when that had Hanzi (records keep it beside the numbers:
-// "zhi1 dao4" typed as 知道 → "知道 zhī dào"); without it (hanzi ""), readable_text(numbered).
+// The characters of a text as typed, without the pinyin typed among them (docs/records.md, "Texts typed in Hanzi"):
+// each run of pinyin (letters, digits, tone marks, ' and :) and white space between two characters becomes one
+// space, and is dropped at either end: "你好 ma5" → "你好", "我 ai4 你" → "我 你", "知道" → "知道"; "" for pinyin.
+std::string typed_hanzi(std::string_view typed);
+
+// tone_marked_text after the characters of the text as it was typed when that had Hanzi (typed_hanzi; records keep
+// the text as typed beside the numbers): "zhi1 dao4" typed as 知道 → "知道 zhī dào", "ni3 hao3 ma5" typed as 你好 ma5
+// → "你好 nǐ hǎo ma" (the whole reading once, the typed pinyin not twice); without it (hanzi ""),
+// readable_text(numbered).
 std::string readable_text(std::string_view numbered, std::string_view hanzi);
 
 }  // namespace fayin::text

@@ -47,5 +47,22 @@ TEST(ToneMarks, ReadableTextPutsTheTypedHanziFirstElseTheLibrarysWord) {
   EXPECT_EQ(readable_text("zi1", ""), "zī");
 }
 
+TEST(ToneMarks, AMixedTextReadsAsItsCharactersThenTheWholeReadingOnce) {
+  EXPECT_EQ(typed_hanzi("你好 ma5"), "你好");
+  EXPECT_EQ(typed_hanzi("你好ma5"), "你好");
+  EXPECT_EQ(typed_hanzi("ma5 你好"), "你好");
+  EXPECT_EQ(typed_hanzi("我 ài 你"), "我 你") << "a syllable typed between two characters leaves a space";
+  EXPECT_EQ(typed_hanzi("我\u3000xi'an\u3000你"), "我 你");
+  EXPECT_EQ(typed_hanzi("知道"), "知道");
+  EXPECT_EQ(typed_hanzi("你好，世界"), "你好，世界") << "punctuation typed with the characters stays";
+  EXPECT_EQ(typed_hanzi("zhi1 dao4"), "");
+  EXPECT_EQ(typed_hanzi(""), "");
+  EXPECT_EQ(typed_hanzi("  知道\u3000"), "知道");
+  EXPECT_EQ(typed_hanzi("nǚ 儿"), "儿");
+  EXPECT_EQ(readable_text("ni3 hao3 ma5", "你好 ma5"), "你好 nǐ hǎo ma") << "not 你好 ma5 nǐ hǎo ma";
+  EXPECT_EQ(readable_text("wo3 ai4 ni3", "我 ai4 你"), "我 你 wǒ ài nǐ");
+  EXPECT_EQ(readable_text("lao3 shi1", "lao3 shi1"), "老师 lǎo shī") << "typed pinyin alone reads as pinyin";
+}
+
 }  // namespace
 }  // namespace fayin::text

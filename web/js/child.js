@@ -23,6 +23,7 @@ import { EpgGrid } from './ui/epg_grid.js';
 import { fetchLibrary, pairLabel, groupName } from './ui/library.js';
 import { registerStrings, t, getLang, setLang, applyI18n, onLangChange } from './ui/i18n.js';
 import { toneMarked } from './ui/decomposition.js';
+import { typedHanzi } from './ui/typed_hanzi.js';
 import { ApiError, apiRequest, currentSession, readText } from './ui/session.js';
 import { Recorder, kMaxRecordMs, kMinRecordMs } from './ui/recorder.js';
 import * as strings from './strings/child.js';
@@ -248,9 +249,11 @@ function marked(text) {
   return String(text).split(/\s+/).map(toneMarked).join(' ');
 }
 
-// A drill text with the Hanzi the teacher typed it in, when there were any: "知道 zhī dào".
+// A drill text with the Hanzi the teacher typed it in, when there were any: "知道 zhī dào", and a mixed text with its
+// characters and the whole reading once: "你好 nǐ hǎo ma" (typedHanzi).
 function readable(text, hanzi) {
-  return hanzi ? `${hanzi} ${marked(text)}` : marked(text);
+  const characters = typedHanzi(hanzi);
+  return characters ? `${characters} ${marked(text)}` : marked(text);
 }
 
 // An assignment's drill as the steps the child goes through: every item as often as its repetitions, in order.
@@ -260,8 +263,8 @@ function assignmentDrill(assignment) {
     for (let r = 0; r < Math.max(1, item.repetitions || 1); r++) {
       items.push(item.pair_with
         ? { kind: 'pair', a: marked(item.text), b: marked(item.pair_with), id: `item-${index}`, item: index,
-            hanziA: item.hanzi || '', hanziB: item.pair_hanzi || '' }
-        : { kind: 'single', text: marked(item.text), item: index, hanzi: item.hanzi || '' });
+            hanziA: typedHanzi(item.hanzi), hanziB: typedHanzi(item.pair_hanzi) }
+        : { kind: 'single', text: marked(item.text), item: index, hanzi: typedHanzi(item.hanzi) });
     }
   });
   return { id: null, items };

@@ -4,6 +4,7 @@
 
 import { t, registerStrings, onLangChange } from './i18n.js';
 import { toneMarked } from './decomposition.js';
+import { typedHanzi } from './typed_hanzi.js';
 import { renderHeatmap } from './heatmap.js';
 import { h, percent } from './staff.js';
 import * as strings from '../strings/analysis.js';
@@ -18,18 +19,21 @@ export function markedText(text) {
   return String(text).split(/\s+/).map(toneMarked).join(' ');
 }
 
-// A stored text as a person reads it: the text as typed when it had Hanzi (the server keeps it beside the numbers,
-// docs/records.md), then the tone marks: "zhi1 dao4" typed 知道 → "知道 zhī dào"; without Hanzi, "zhī dào".
+// A stored text as a person reads it: the characters of the text as typed when it had Hanzi (the server keeps it
+// beside the numbers, docs/records.md; typedHanzi leaves out pinyin typed among them), then the tone marks: "zhi1
+// dao4" typed 知道 → "知道 zhī dào", "ni3 hao3 ma5" typed 你好 ma5 → "你好 nǐ hǎo ma"; without Hanzi, "zhī dào".
 export function readableText(text, hanzi = '') {
   const marked = markedText(text);
-  return hanzi ? `${hanzi} ${marked}` : marked;
+  const characters = typedHanzi(hanzi);
+  return characters ? `${characters} ${marked}` : marked;
 }
 
 // The same as nodes for a cell: the Hanzi (lang zh-CN, class fy-hanzi) and the pinyin (lang zh-Latn-pinyin), so that
 // each is read and drawn in its own script.
 export function readableNodes(text, hanzi = '') {
   const pinyin = h('span', { lang: 'zh-Latn-pinyin', className: 'fy-pinyin' }, markedText(text));
-  return hanzi ? [h('span', { lang: 'zh-CN', className: 'fy-hanzi' }, hanzi), ' ', pinyin] : [pinyin];
+  const characters = typedHanzi(hanzi);
+  return characters ? [h('span', { lang: 'zh-CN', className: 'fy-hanzi' }, characters), ' ', pinyin] : [pinyin];
 }
 
 // Builds the panel into el; returns {update(analysis)}. The tab chosen stays across updates and languages.
