@@ -21,7 +21,8 @@ namespace {
 using nlohmann::json;
 
 // The paper's §5 practice from a child's own errors: the pairs it confuses most, compared side by side, then
-// the texts it gets wrong most that no chosen pair already shows. Named for its first item, tone-marked
+// the texts it gets wrong most that no chosen pair already shows, each with the Hanzi its records typed it in (when
+// they typed it one way only, records::analyse), so that the drill saved from it keeps them. Named for its first item, tone-marked
 // ("Proposed: zī / zhī"), and for no child: a saved drill outlives an erased child (docs/records.md), and the report
 // that lists it names no device sign-in.
 records::NewDrill proposed_drill(const records::Analysis& a) {
@@ -30,7 +31,7 @@ records::NewDrill proposed_drill(const records::Analysis& a) {
   std::set<std::string> paired;
   for (const records::PairCount& p : a.confusable_pairs) {
     if (d.items.size() == static_cast<std::size_t>(kProposedPairs)) break;
-    d.items.push_back({p.a, p.b, kProposedPairRepetitions});
+    d.items.push_back({p.a, p.b, kProposedPairRepetitions, p.a_hanzi, p.b_hanzi});
     paired.insert(p.a);
     paired.insert(p.b);
   }
@@ -38,7 +39,7 @@ records::NewDrill proposed_drill(const records::Analysis& a) {
   for (const records::TextRate& t : a.fallible_texts) {
     if (singles == kProposedTexts) break;
     if (paired.contains(t.text)) continue;
-    d.items.push_back({t.text, "", kProposedTextRepetitions});
+    d.items.push_back({t.text, "", kProposedTextRepetitions, t.hanzi, ""});
     ++singles;
   }
   std::string first;

@@ -29,12 +29,16 @@ std::expected<records::NewDrill, ApiResponse> new_drill(const json& body) {
   d.name = *name;
   d.source = source.value_or("hand");
   for (std::size_t i = 0; i < items->size(); ++i) {
-    JsonFields item((*items)[i], fmt::format("items[{}]", i), {"text", "pair_with", "repetitions"});
+    JsonFields item((*items)[i], fmt::format("items[{}]", i), {"text", "pair_with", "repetitions", "hanzi", "pair_hanzi"});
     const auto text = item.text("text");
     const auto pair_with = item.text("pair_with", false);
     const auto repetitions = item.integer("repetitions", 1, records::kMaxRepetitions, false);
+    // As a drill answers them (a proposed drill's, from its records): checked to read as text and pair_with.
+    const auto hanzi = item.text("hanzi", false);
+    const auto pair_hanzi = item.text("pair_hanzi", false);
     if (!item.ok()) return std::unexpected(item.error());
-    d.items.push_back({*text, pair_with.value_or(""), static_cast<int>(repetitions.value_or(1))});
+    d.items.push_back(
+        {*text, pair_with.value_or(""), static_cast<int>(repetitions.value_or(1)), hanzi.value_or(""), pair_hanzi.value_or("")});
   }
   return d;
 }

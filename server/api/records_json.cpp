@@ -43,7 +43,8 @@ json drill_json(const records::Drill& d) { return d; }
 json new_drill_json(const records::NewDrill& d) {
   json items = json::array();
   for (const records::DrillItem& i : d.items)
-    items.push_back({{"text", i.text}, {"pair_with", i.pair_with}, {"repetitions", i.repetitions}});
+    items.push_back(
+        {{"text", i.text}, {"pair_with", i.pair_with}, {"repetitions", i.repetitions}, {"hanzi", i.hanzi}, {"pair_hanzi", i.pair_hanzi}});
   return {{"name", d.name}, {"source", d.source}, {"items", std::move(items)}};
 }
 

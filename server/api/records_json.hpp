@@ -13,8 +13,8 @@ namespace fayin::api {
 nlohmann::json child_json(const records::Child& c);
 nlohmann::json record_json(const records::ErrorRecord& r);
 nlohmann::json drill_json(const records::Drill& d);
-// A drill not stored (a proposed one): its name, source and items, each {text, pair_with, repetitions}: a body POST
-// /drills takes as it is (the Hanzi of stored items are derived from what is typed, never given).
+// A drill not stored (a proposed one): its name, source and items, each {text, pair_with, repetitions, hanzi,
+// pair_hanzi}: a body POST /drills takes as it is (given Hanzi are checked to read as their texts, then kept).
 nlohmann::json new_drill_json(const records::NewDrill& d);
 nlohmann::json assignment_json(const records::Assignment& a);
 nlohmann::json play_json(const records::Play& p);

@@ -45,6 +45,19 @@ Result<Play> read_play(const store::Statement& row) {
 
 std::string_view to_string(PlayEvent e) { return e == PlayEvent::complete ? "complete" : "play"; }
 
+// The Hanzi an item gives for one of its texts (DrillItem::hanzi, pair_hanzi) when it gives them, checked: typed in
+// Hanzi (a syllable read from one) and read as the text it is given for; else the Hanzi the text was typed in.
+Result<std::string> given_hanzi(const std::string& field, std::string_view given, detail::ParsedText& text) {
+  if (given.empty()) return std::move(text.hanzi);
+  auto parsed = detail::parse_field(field, given);
+  if (!parsed) return std::unexpected(parsed.error());
+  if (parsed->hanzi.empty()) return std::unexpected(bad_input(field + ": '" + std::string(given) + "' has no Hanzi"));
+  if (parsed->tone_numbered != text.tone_numbered)
+    return std::unexpected(
+        bad_input(field + ": '" + parsed->hanzi + "' reads as '" + parsed->tone_numbered + "', not as '" + text.tone_numbered + "'"));
+  return std::move(parsed->hanzi);
+}
+
 // The drill as it will be stored: every text tone-numbered, or the first field that is wrong.
 Result<NewDrill> checked(const NewDrill& drill) {
   if (auto ok = detail::check_text("name", drill.name, kDrillNameRule); !ok) return std::unexpected(ok.error());
@@ -69,8 +82,14 @@ Result<NewDrill> checked(const NewDrill& drill) {
     if (item.repetitions < 1 || item.repetitions > kMaxRepetitions)
       return std::unexpected(
           bad_input(field + ".repetitions: " + std::to_string(item.repetitions) + " is not 1-" + std::to_string(kMaxRepetitions)));
-    out.items.push_back(DrillItem{std::move(text->tone_numbered), std::move(pair.tone_numbered), item.repetitions, std::move(text->hanzi),
-                                  std::move(pair.hanzi)});
+    auto hanzi = given_hanzi(field + ".hanzi", item.hanzi, *text);
+    if (!hanzi) return std::unexpected(hanzi.error());
+    if (item.pair_with.empty() && !item.pair_hanzi.empty())
+      return std::unexpected(bad_input(field + ".pair_hanzi: the item is a single text, with no pair_with"));
+    auto pair_hanzi = given_hanzi(field + ".pair_hanzi", item.pair_hanzi, pair);
+    if (!pair_hanzi) return std::unexpected(pair_hanzi.error());
+    out.items.push_back(DrillItem{std::move(text->tone_numbered), std::move(pair.tone_numbered), item.repetitions, std::move(*hanzi),
+                                  std::move(*pair_hanzi)});
   }
   return out;
 }

@@ -187,8 +187,9 @@ struct DrillItem {
   std::string text;       // tone-numbered after parsing, like records
   std::string pair_with;  // empty: a single text; else the second text of a pair
   int repetitions = 1;    // 1-kMaxRepetitions
-  // Stored: the text and pair_with as typed when they had Hanzi ("知道"), else "" (derived from text and pair_with
-  // when a drill is stored; what a NewDrill gives here is not read).
+  // Stored: the text and pair_with as typed when they had Hanzi ("知道"), else "". Derived from text and pair_with
+  // when a drill is stored, unless a NewDrill gives them: then each must be typed in Hanzi and read as its text
+  // ("知道" for "zhi1 dao4"; a proposed drill carries its records' so), and is stored in its place.
   std::string hanzi = {};
   std::string pair_hanzi = {};
 };

@@ -814,20 +814,19 @@ TEST_F(RecordsApiTest, ProposedDrillTakesTheTopPairsThenTheTextsInNoPair) {
   const json drill = body_of(r)["drill"];
   EXPECT_EQ(drill["source"], "proposed");
   // Pairs by count, then a, then b: the sixth (ma1/ma3) is left out, so its text ma1 comes as a single.
-  const json expected = json::array({{{"text", "zhi1"}, {"pair_with", "zi1"}, {"repetitions", 3}},
-                                     {{"text", "chi1"}, {"pair_with", "ci1"}, {"repetitions", 3}},
-                                     {{"text", "shi1"}, {"pair_with", "si1"}, {"repetitions", 3}},
-                                     {{"text", "ba1"}, {"pair_with", "pa1"}, {"repetitions", 3}},
-                                     {{"text", "li4"}, {"pair_with", "ri4"}, {"repetitions", 3}},
-                                     {{"text", "ma1"}, {"pair_with", ""}, {"repetitions", 2}}});
+  // Each with the Hanzi its records typed it in: none, for pinyin.
+  json expected = json::array({{{"text", "zhi1"}, {"pair_with", "zi1"}, {"repetitions", 3}},
+                               {{"text", "chi1"}, {"pair_with", "ci1"}, {"repetitions", 3}},
+                               {{"text", "shi1"}, {"pair_with", "si1"}, {"repetitions", 3}},
+                               {{"text", "ba1"}, {"pair_with", "pa1"}, {"repetitions", 3}},
+                               {{"text", "li4"}, {"pair_with", "ri4"}, {"repetitions", 3}},
+                               {{"text", "ma1"}, {"pair_with", ""}, {"repetitions", 2}}});
+  for (json& item : expected) item.update({{"hanzi", ""}, {"pair_hanzi", ""}});
   EXPECT_EQ(drill["items"], expected);
-  // It is not stored, and it can be: POST it as it came.
+  // It is not stored, and it can be: POST it as it came; stored, its items answer the same.
   const HttpResult saved = call("POST", "/api/v1/drills", drill.dump(), c.teacher);
   ASSERT_EQ(saved.status, 201) << saved.body;
-  // Stored, its items answer the Hanzi they were typed in too: none, for pinyin.
-  json stored = expected;
-  for (json& item : stored) item.update({{"hanzi", ""}, {"pair_hanzi", ""}});
-  EXPECT_EQ(body_of(saved)["drill"]["items"], stored);
+  EXPECT_EQ(body_of(saved)["drill"]["items"], expected);
 
   const std::int64_t correct = child_with_records(c.teacher, {{"zhi1", "zhi1", d}});
   const HttpResult none = call("GET", "/api/v1/children/" + std::to_string(correct) + "/proposed-drill", "", c.teacher);

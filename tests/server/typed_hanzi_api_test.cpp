@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "server_process.hpp"
 #include "shared_server_calls.hpp"
@@ -31,6 +33,15 @@ json answer(const HttpResult& r, int status) {
   return body_of(r);
 }
 
+// A new child of teacher's, with consent; its id.
+std::int64_t new_child(const std::string& teacher, const std::string& pseudonym) {
+  const json child = {{"pseudonym", pseudonym},
+                      {"birth_year", 2019},
+                      {"hearing", "hearing_aid"},
+                      {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}};
+  return answer(call("POST", "/api/v1/children", child.dump(), teacher), 201)["child"]["id"];
+}
+
 class TypedHanziApiTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -41,11 +52,7 @@ class TypedHanziApiTest : public ::testing::Test {
 
 TEST_F(TypedHanziApiTest, ADrillTypedInHanziKeepsThemThroughItsAttemptsRecordsReportAndExport) {
   const std::string& teacher = staff().teacher;
-  const json child = {{"pseudonym", "小华"},
-                      {"birth_year", 2019},
-                      {"hearing", "hearing_aid"},
-                      {"consent", {{"given_by", "parent"}, {"date", "2024-01-15"}}}};
-  const std::int64_t id = answer(call("POST", "/api/v1/children", child.dump(), teacher), 201)["child"]["id"];
+  const std::int64_t id = new_child(teacher, "小华");
   const std::string base = "/api/v1/children/" + std::to_string(id);
 
   const std::string drill_body = R"({"name":"words","items":[{"text":"知道","pair_with":"资道","repetitions":2},{"text":"zhī"}]})";
@@ -137,6 +144,60 @@ TEST_F(TypedHanziApiTest, ADrillTypedInHanziKeepsThemThroughItsAttemptsRecordsRe
   EXPECT_EQ(exported["drills"][0]["items"][0]["hanzi"], "知道");
   const json& records = exported["records"];
   EXPECT_TRUE(std::any_of(records.begin(), records.end(), [](const json& r) { return r["target_hanzi"] == "资道"; })) << records.dump();
+}
+
+// The drill proposed from a child's records typed in Hanzi carries them (hanzi, pair_hanzi), a body POST /drills takes
+// as it came and keeps; Hanzi given for an item must read as its text, else 422 naming the field and nothing stored.
+TEST_F(TypedHanziApiTest, AProposedDrillCarriesTheHanziItsRecordsWereTypedIn) {
+  const std::string& teacher = staff().teacher;
+  const std::int64_t id = new_child(teacher, "小明");
+  const std::string base = "/api/v1/children/" + std::to_string(id);
+  for (const char* body :
+       {R"({"target":"知道","produced":"资道","date":"2024-03-01"})", R"({"target":"知道","produced":"资道","date":"2024-03-02"})",
+        R"({"target":"老师","produced":"lao3 si1","date":"2024-03-02"})", R"({"target":"是","produced":"si4","date":"2024-03-03"})",
+        R"({"target":"事","produced":"si4","date":"2024-03-03"})"})
+    answer(call("POST", base + "/records", body, teacher), 201);
+
+  const json drill = answer(call("GET", base + "/proposed-drill", "", teacher), 200)["drill"];
+  const json& items = drill["items"];
+  const auto item = [&](const std::string& text, const std::string& pair_with) {
+    for (const json& i : items)
+      if (i["text"] == text && i["pair_with"] == pair_with) return i;
+    ADD_FAILURE() << text << " / " << pair_with << " not proposed: " << items.dump();
+    return json::object();
+  };
+  const json pair = item("zhi1 dao4", "zi1 dao4");
+  EXPECT_EQ(pair["hanzi"], "知道");
+  EXPECT_EQ(pair["pair_hanzi"], "资道");
+  EXPECT_EQ(item("lao3 shi1", "lao3 si1")["hanzi"], "老师");
+  EXPECT_EQ(item("lao3 shi1", "lao3 si1")["pair_hanzi"], "") << "heard, and typed, in pinyin";
+  EXPECT_EQ(item("shi4", "si4")["hanzi"], "") << "typed as 是 and as 事: which was meant is not known";
+
+  // Saved as it came, the drill keeps them, and its items read as typed on every page after.
+  const json saved = answer(call("POST", "/api/v1/drills", drill.dump(), teacher), 201)["drill"];
+  EXPECT_EQ(saved["items"], items);
+  EXPECT_EQ(saved["source"], "proposed");
+
+  // Given Hanzi must be typed in Hanzi and read as the text they are given for; each refusal stores nothing.
+  const std::size_t before = answer(call("GET", "/api/v1/drills", "", teacher), 200)["drills"].size();
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {R"({"name":"x","items":[{"text":"zhi1 dao4","hanzi":"资道"}]})", "items[0].hanzi: '资道' reads as 'zi1 dao4', not as 'zhi1 dao4'"},
+      {R"({"name":"x","items":[{"text":"zhi1 dao4","hanzi":"zhi1 dao4"}]})", "items[0].hanzi: 'zhi1 dao4' has no Hanzi"},
+      {R"({"name":"x","items":[{"text":"zhi1","pair_with":"zi1","pair_hanzi":"知"}]})",
+       "items[0].pair_hanzi: '知' reads as 'zhi1', not as 'zi1'"},
+      {R"({"name":"x","items":[{"text":"zhi1","pair_hanzi":"资"}]})", "items[0].pair_hanzi: the item is a single text, with no pair_with"},
+      {R"({"name":"x","items":[{"text":"zhi1","hanzi":"知x"}]})", "items[0].hanzi: "},
+      {R"({"name":"x","items":[{"text":"zhi1","hanzi":7}]})", "items[0].hanzi: a string is required"},
+  };
+  for (const auto& [body, detail] : refused) {
+    const json error = answer(call("POST", "/api/v1/drills", body, teacher), 422);
+    EXPECT_EQ(error["error"], "invalid_request") << body;
+    EXPECT_EQ(error["detail"].get<std::string>().substr(0, detail.size()), detail) << body << ": " << error.dump();
+  }
+  EXPECT_EQ(answer(call("GET", "/api/v1/drills", "", teacher), 200)["drills"].size(), before);
+  // The same text typed in Hanzi, given with its Hanzi: kept once.
+  const json both = answer(call("POST", "/api/v1/drills", R"({"name":"y","items":[{"text":"知道","hanzi":" 知道 "}]})", teacher), 201);
+  EXPECT_EQ(both["drill"]["items"][0]["hanzi"], "知道");
 }
 
 }  // namespace
