@@ -46,9 +46,9 @@ json items_json(const pt::Test& t) {
   json out = json::array();
   for (const pt::Item& i : t.items) {
     if (t.kind == pt::TestKind::discrimination)
-      out.push_back({{"id", i.id}, {"a", i.a}, {"b", i.b}});
+      out.push_back({{"id", i.id}, {"a", i.a}, {"b", i.b}, {"a_hanzi", i.a_hanzi}, {"b_hanzi", i.b_hanzi}});
     else
-      out.push_back({{"id", i.id}, {"text", i.text()}, {"reference", reference_json(i)}});
+      out.push_back({{"id", i.id}, {"text", i.text()}, {"hanzi", i.hanzi()}, {"reference", reference_json(i)}});
   }
   return out;
 }
@@ -106,9 +106,11 @@ json trial_json(const pt::Test& t, const pt::ScheduledTrial& trial) {
             {"kind", pt::to_string(t.kind)}};
   if (t.kind == pt::TestKind::discrimination) {
     j["texts"] = {item.a, item.b};
+    j["texts_hanzi"] = {item.a_hanzi, item.b_hanzi};  // as typed when in Hanzi, else "": what the rater is told
     j["play"] = trial.swapped ? json{item.b, item.a} : json{item.a, item.b};
   } else {
     j["text"] = item.text();
+    j["hanzi"] = item.hanzi();
     j["reference"] = reference_json(item);
   }
   return j;
@@ -165,8 +167,11 @@ json results_json(const pt::Test& t, const pt::Results& r) {
     if (t.kind == pt::TestKind::discrimination) {
       j["a"] = item.a;
       j["b"] = item.b;
+      j["a_hanzi"] = item.a_hanzi;
+      j["b_hanzi"] = item.b_hanzi;
     } else {
       j["text"] = item.text();
+      j["hanzi"] = item.hanzi();
       j["reference"] = reference_json(item);
     }
     j["overall"] = cell_json(t.kind, r.items[i].overall);

@@ -76,11 +76,15 @@ std::string_view reference_of(const Item& item) { return item.recording.empty() 
 constexpr int kPairFigures = 5;
 constexpr int kRatingFigures = 3 + kMaxScore;
 
-// The row's texts as a person reads them (text/tone_marks.hpp), last, so that the tone-numbered columns before them
-// stay where programs find them: a_read, b_read | text_read; empty for the rows of every item.
+// The row's texts as a person reads them (text/tone_marks.hpp: "知道 zhī dào" for a text typed in Hanzi), then as
+// they were typed when in Hanzi (else ""), last, so that the tone-numbered columns before them stay where programs
+// find them: a_read, b_read, a_hanzi, b_hanzi | text_read, text_hanzi; empty for the rows of every item.
 void read_fields(CsvWriter& w, TestKind kind, const Item* item) {
-  w.field(item ? text::readable_text(item->a) : "");
-  if (kind == TestKind::discrimination) w.field(item ? text::readable_text(item->b) : "");
+  const bool pairs = kind == TestKind::discrimination;
+  w.field(item ? text::readable_text(item->a, item->a_hanzi) : "");
+  if (pairs) w.field(item ? text::readable_text(item->b, item->b_hanzi) : "");
+  w.field(item ? std::string_view(item->a_hanzi) : "");
+  if (pairs) w.field(item ? std::string_view(item->b_hanzi) : "");
 }
 
 // The figures of a cell after its labels, then the row's readable texts.
@@ -183,10 +187,11 @@ std::string results_csv(const Test& test, const Results& results) {
   CsvWriter w;
   const TestKind kind = test.kind;
   if (kind == TestKind::discrimination)
-    w.row({"item", "a", "b", "view", "model", "trials", "correct", "rate", "low", "high", "mean_response_ms", "a_read", "b_read"});
+    w.row({"item", "a", "b", "view", "model", "trials", "correct", "rate", "low", "high", "mean_response_ms", "a_read", "b_read", "a_hanzi",
+           "b_hanzi"});
   else
     w.row({"item", "text", "reference", "recording", "view", "model", "count", "mean", "sd", "score_1", "score_2", "score_3", "score_4",
-           "score_5", "mean_response_ms", "text_read"});
+           "score_5", "mean_response_ms", "text_read", "text_hanzi"});
   const std::vector<Condition> conditions = test.conditions();
   for (std::size_t i = 0; i < test.items.size() && i < results.items.size(); ++i)
     for (std::size_t k = 0; k < conditions.size() && k < results.items[i].by_condition.size(); ++k) {
@@ -215,10 +220,10 @@ std::string answers_csv(const Test& test, const std::vector<Answer>& answers) {
   const bool pairs = test.kind == TestKind::discrimination;
   if (pairs)
     w.row({"answer", "rater", "rater_name", "trial", "item", "a", "b", "repetition", "view", "model", "shown_first", "first", "correct",
-           "response_ms", "answered_s", "a_read", "b_read"});
+           "response_ms", "answered_s", "a_read", "b_read", "a_hanzi", "b_hanzi"});
   else
     w.row({"answer", "rater", "rater_name", "trial", "item", "text", "reference", "repetition", "view", "model", "score", "response_ms",
-           "answered_s", "text_read"});
+           "answered_s", "text_read", "text_hanzi"});
   std::map<std::int64_t, const Item*> items;
   for (const Item& i : test.items) items[i.id] = &i;
   for (const Answer& a : answers) {

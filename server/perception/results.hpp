@@ -53,15 +53,17 @@ Results results(const Test& test, const std::vector<Answer>& answers);
 
 // One row per item x condition, then per item over every condition (view "all", model empty), then per condition
 // over every item (item "all"), then the overall row. Discrimination columns: item,a,b,view,model,trials,
-// correct,rate,low,high,mean_response_ms; rating: item,text,reference,recording,view,model,count,mean,sd,
-// score_1..score_5,mean_response_ms. item is the item's position + 1 (the paper's numbering). The figures of an
+// correct,rate,low,high,mean_response_ms,a_read,b_read,a_hanzi,b_hanzi; rating: item,text,reference,recording,view,
+// model,count,mean,sd,score_1..score_5,mean_response_ms,text_read,text_hanzi (_read: as a person reads the text;
+// _hanzi: as typed when in Hanzi, else empty). item is the item's position + 1 (the paper's numbering). The figures of an
 // empty cell are blank fields (trials or count 0); sd is blank below two scores. rate, low and high have 4
 // decimals, mean and sd 3, mean_response_ms 1.
 std::string results_csv(const Test& test, const Results& results);
 
 // One row per answer, by rater and trial. Discrimination columns: answer,rater,rater_name,trial,item,a,b,
-// repetition,view,model,shown_first,first,correct,response_ms,answered_s; rating: answer,rater,rater_name,trial,
-// item,text,reference,repetition,view,model,score,response_ms,answered_s. repetition is 1-based like item.
+// repetition,view,model,shown_first,first,correct,response_ms,answered_s,a_read,b_read,a_hanzi,b_hanzi; rating:
+// answer,rater,rater_name,trial,item,text,reference,repetition,view,model,score,response_ms,answered_s,text_read,
+// text_hanzi. repetition is 1-based like item.
 std::string answers_csv(const Test& test, const std::vector<Answer>& answers);
 
 // The characters a spreadsheet reads a field that starts with as a formula (or, TAB and CR, strips before one).

@@ -62,11 +62,11 @@ Result<void> check_name(std::string_view name) {
   return {};
 }
 
-// A text through the front end, tone-numbered ("zhi1 shi4"), as records store theirs.
-Result<std::string> canonical(const std::string& field, std::string_view input) {
+// A text through the front end, tone-numbered ("zhi1 shi4"), and as typed when it had Hanzi, as records store theirs.
+Result<text::FieldText> canonical(const std::string& field, std::string_view input) {
   auto parsed = text::tone_numbered_field(field, input, kMaxTextLength);
   if (!parsed) return std::unexpected(bad_input(std::move(parsed.error())));
-  return std::move(parsed->tone_numbered);
+  return std::move(*parsed);
 }
 
 template <typename T>
@@ -140,7 +140,7 @@ constexpr std::string_view kTestSelect =
 
 Result<void> read_parts(store::Database& db, Test& t) {
   auto items = prepare(db,
-                       "SELECT id, position, a, coalesce(b, ''), coalesce(recording, '') FROM perception_items"
+                       "SELECT id, position, a, coalesce(b, ''), coalesce(recording, ''), a_hanzi, b_hanzi FROM perception_items"
                        " WHERE test_id = ?1 ORDER BY position");
   if (!items) return std::unexpected(items.error());
   items->bind(1, t.id);
@@ -148,7 +148,8 @@ Result<void> read_parts(store::Database& db, Test& t) {
     auto row = step(*items);
     if (!row) return std::unexpected(row.error());
     if (!*row) break;
-    t.items.push_back(Item{items->integer(0), static_cast<int>(items->integer(1)), items->text(2), items->text(3), items->text(4)});
+    t.items.push_back(Item{items->integer(0), static_cast<int>(items->integer(1)), items->text(2), items->text(3), items->text(4),
+                           items->text(5), items->text(6)});
   }
   auto raters = prepare(db,
                         "SELECT r.user_id, coalesce(u.name, ''), r.seed,"
@@ -194,32 +195,41 @@ Result<std::vector<Test>> query_tests(store::Database& db, std::string_view wher
   return out;
 }
 
-// The checked items of a new test, texts tone-numbered; each pair and each text at most once.
-Result<std::vector<NewItem>> checked_items(const NewTest& test) {
+// The checked items of a new test at their positions, texts tone-numbered and as typed when in Hanzi; each pair and
+// each text at most once (by its pinyin: 是 and 事 are one text).
+Result<std::vector<Item>> checked_items(const NewTest& test) {
   if (test.items.empty() || test.items.size() > kMaxItems)
     return std::unexpected(
         bad_input("items: 1-" + std::to_string(kMaxItems) + " items are required, not " + std::to_string(test.items.size())));
-  std::vector<NewItem> out;
+  std::vector<Item> out;
   std::set<std::pair<std::string, std::string>> seen;
   for (std::size_t i = 0; i < test.items.size(); ++i) {
     const std::string field = "items[" + std::to_string(i) + "]";
     const NewItem& given = test.items[i];
-    NewItem item;
+    Item item;
+    item.position = static_cast<int>(i);
     if (test.kind == TestKind::discrimination) {
       auto a = canonical(field + ".a", given.a);
       if (!a) return std::unexpected(a.error());
       auto b = canonical(field + ".b", given.b);
       if (!b) return std::unexpected(b.error());
-      if (*a == *b) return std::unexpected(bad_input(field + ".b: the same text as a ('" + *a + "')"));
+      if (a->tone_numbered == b->tone_numbered)
+        return std::unexpected(bad_input(field + ".b: the same text as a ('" + a->tone_numbered + "')"));
       // {a, b} and {b, a} are the same pair: trials play both orders anyway.
-      if (!seen.insert(std::minmax(*a, *b)).second) return std::unexpected(bad_input(field + ": the pair is given twice"));
-      item = {std::move(*a), std::move(*b)};
+      if (!seen.insert(std::minmax(a->tone_numbered, b->tone_numbered)).second)
+        return std::unexpected(bad_input(field + ": the pair is given twice"));
+      item.a = std::move(a->tone_numbered);
+      item.b = std::move(b->tone_numbered);
+      item.a_hanzi = std::move(a->hanzi);
+      item.b_hanzi = std::move(b->hanzi);
     } else {
       if (!given.b.empty()) return std::unexpected(bad_input(field + ".b: a rating test's items are single texts"));
       auto text = canonical(field + ".text", given.a);
       if (!text) return std::unexpected(text.error());
-      if (!seen.insert({*text, ""}).second) return std::unexpected(bad_input(field + ".text: '" + *text + "' is given twice"));
-      item = {std::move(*text), ""};
+      if (!seen.insert({text->tone_numbered, ""}).second)
+        return std::unexpected(bad_input(field + ".text: '" + text->tone_numbered + "' is given twice"));
+      item.a = std::move(text->tone_numbered);
+      item.a_hanzi = std::move(text->hanzi);
     }
     out.push_back(std::move(item));
   }
@@ -436,13 +446,15 @@ Result<std::int64_t> PerceptionTests::add(const NewTest& test, std::int64_t acto
     if (!row) return std::unexpected(row.error());
     id = insert->integer(0);
     if (auto ok = run(*insert); !ok) return ok;
-    auto item =
-        prepare(db_, "INSERT INTO perception_items (test_id, position, a, b, reference, recording) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    auto item = prepare(db_,
+                        "INSERT INTO perception_items (test_id, position, a, b, reference, recording, a_hanzi, b_hanzi)"
+                        " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
     if (!item) return std::unexpected(item.error());
     for (std::size_t i = 0; i < items->size(); ++i) {
-      const NewItem& it = (*items)[i];
+      const Item& it = (*items)[i];
       item->reset();
       item->bind(1, id).bind(2, static_cast<std::int64_t>(i)).bind(3, std::string_view(it.a));
+      item->bind(7, std::string_view(it.a_hanzi)).bind(8, std::string_view(it.b_hanzi));
       if (test.kind == TestKind::discrimination) {
         item->bind(4, std::string_view(it.b)).bind_null(5).bind_null(6);
       } else {
@@ -550,7 +562,7 @@ Result<Answer> PerceptionTests::answer(const Test& test, std::int64_t rater_id, 
     if (!given.first) return std::unexpected(bad_input("first: the text that played first is required"));
     // The rater may name either text as given or in any spelling the front end reads ("zhī" for "zhi1").
     auto first = canonical("first", *given.first);
-    const std::string named = first ? *first : *given.first;
+    const std::string named = first ? first->tone_numbered : *given.first;
     if (named != item.a && named != item.b)
       return std::unexpected(
           bad_input("first: '" + given.first->substr(0, kMaxQuotedBytes) + "' is neither '" + item.a + "' nor '" + item.b + "'"));

@@ -72,14 +72,19 @@ struct Condition {
 };
 
 // A discrimination pair (a, b) or a rating text (a; b empty) with its reference: the name of the speaker's
-// imported recording of the text (the rater sees that movement first), or empty for audio only.
+// imported recording of the text (the rater sees that movement first), or empty for audio only. a and b are
+// tone-numbered; a_hanzi and b_hanzi the same texts as typed when they had Hanzi ("知道"), else "" (and "" for every
+// item stored before schema/014_perception_hanzi.sql).
 struct Item {
   std::int64_t id = 0;
   int position = 0;  // 0-based, the index trial_order draws
   std::string a;
   std::string b;
   std::string recording;
+  std::string a_hanzi = {};
+  std::string b_hanzi = {};
   const std::string& text() const { return a; }
+  const std::string& hanzi() const { return a_hanzi; }
 };
 
 struct Rater {

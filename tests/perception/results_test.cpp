@@ -18,7 +18,8 @@ Test pair_test() {
   t.kind = TestKind::discrimination;
   t.views = {View::front, View::side};
   t.models = {Model::cm};
-  t.items = {Item{11, 0, "zhi1", "zi1", ""}, Item{12, 1, "shi1", "si1", ""}};
+  // The first pair typed in Hanzi (知 / 资), the second in pinyin.
+  t.items = {Item{11, 0, "zhi1", "zi1", "", "知", "资"}, Item{12, 1, "shi1", "si1", ""}};
   t.raters = {Rater{3, "rater.a", 1, 0}, Rater{4, "rater.b", 2, 0}};
   return t;
 }
@@ -103,29 +104,29 @@ TEST(Results, ResultsCsvIsTheHandComputationRowByRow) {
   const perception::Test t = pair_test();
   const std::string csv = results_csv(t, results(t, pair_answers()));
   EXPECT_EQ(csv,
-            "item,a,b,view,model,trials,correct,rate,low,high,mean_response_ms,a_read,b_read\r\n"
-            "1,zhi1,zi1,front,cm,2,2,1.0000,0.3424,1.0000,700.0,zhī,zī\r\n"
-            "1,zhi1,zi1,side,cm,2,1,0.5000,0.0945,0.9055,1750.0,zhī,zī\r\n"
-            "2,shi1,si1,front,cm,1,0,0.0000,0.0000,0.7935,600.0,shī,sī\r\n"
-            "2,shi1,si1,side,cm,0,,,,,,shī,sī\r\n"
-            "1,zhi1,zi1,all,,4,3,0.7500,0.3006,0.9544,1225.0,zhī,zī\r\n"
-            "2,shi1,si1,all,,1,0,0.0000,0.0000,0.7935,600.0,shī,sī\r\n"
-            "all,,,front,cm,3,2,0.6667,0.2077,0.9385,666.7,,\r\n"
-            "all,,,side,cm,2,1,0.5000,0.0945,0.9055,1750.0,,\r\n"
-            "all,,,all,all,5,3,0.6000,0.2307,0.8824,1100.0,,\r\n");
+            "item,a,b,view,model,trials,correct,rate,low,high,mean_response_ms,a_read,b_read,a_hanzi,b_hanzi\r\n"
+            "1,zhi1,zi1,front,cm,2,2,1.0000,0.3424,1.0000,700.0,知 zhī,资 zī,知,资\r\n"
+            "1,zhi1,zi1,side,cm,2,1,0.5000,0.0945,0.9055,1750.0,知 zhī,资 zī,知,资\r\n"
+            "2,shi1,si1,front,cm,1,0,0.0000,0.0000,0.7935,600.0,shī,sī,,\r\n"
+            "2,shi1,si1,side,cm,0,,,,,,shī,sī,,\r\n"
+            "1,zhi1,zi1,all,,4,3,0.7500,0.3006,0.9544,1225.0,知 zhī,资 zī,知,资\r\n"
+            "2,shi1,si1,all,,1,0,0.0000,0.0000,0.7935,600.0,shī,sī,,\r\n"
+            "all,,,front,cm,3,2,0.6667,0.2077,0.9385,666.7,,,,\r\n"
+            "all,,,side,cm,2,1,0.5000,0.0945,0.9055,1750.0,,,,\r\n"
+            "all,,,all,all,5,3,0.6000,0.2307,0.8824,1100.0,,,,\r\n");
 }
 
 TEST(Results, AnswersCsvHasOneRowPerAnswer) {
   const perception::Test t = pair_test();
   const std::string csv = answers_csv(t, pair_answers());
-  EXPECT_EQ(
-      csv,
-      "answer,rater,rater_name,trial,item,a,b,repetition,view,model,shown_first,first,correct,response_ms,answered_s,a_read,b_read\r\n"
-      "1,3,rater.a,0,1,zhi1,zi1,1,front,cm,zhi1,zhi1,1,1000,1001,zhī,zī\r\n"
-      "2,3,rater.a,1,1,zhi1,zi1,1,side,cm,zi1,zi1,1,2000,1002,zhī,zī\r\n"
-      "3,3,rater.a,2,2,shi1,si1,1,front,cm,si1,shi1,0,600,1003,shī,sī\r\n"
-      "4,4,rater.b,0,1,zhi1,zi1,1,front,cm,zi1,zi1,1,400,1004,zhī,zī\r\n"
-      "5,4,rater.b,3,1,zhi1,zi1,1,side,cm,zhi1,zi1,0,1500,1005,zhī,zī\r\n");
+  EXPECT_EQ(csv,
+            "answer,rater,rater_name,trial,item,a,b,repetition,view,model,shown_first,first,correct,response_ms,answered_s,a_read,b_read,a_"
+            "hanzi,b_hanzi\r\n"
+            "1,3,rater.a,0,1,zhi1,zi1,1,front,cm,zhi1,zhi1,1,1000,1001,知 zhī,资 zī,知,资\r\n"
+            "2,3,rater.a,1,1,zhi1,zi1,1,side,cm,zi1,zi1,1,2000,1002,知 zhī,资 zī,知,资\r\n"
+            "3,3,rater.a,2,2,shi1,si1,1,front,cm,si1,shi1,0,600,1003,shī,sī,,\r\n"
+            "4,4,rater.b,0,1,zhi1,zi1,1,front,cm,zi1,zi1,1,400,1004,知 zhī,资 zī,知,资\r\n"
+            "5,4,rater.b,3,1,zhi1,zi1,1,side,cm,zhi1,zi1,0,1500,1005,知 zhī,资 zī,知,资\r\n");
 }
 
 // Three texts, one condition; scores 5, 4, 3 for the first (mean 4, sd 1), 2 for the second, none for the third.
@@ -135,7 +136,9 @@ TEST(Results, RatingCellsAreMeanSpreadAndHistogram) {
   t.kind = TestKind::rating;
   t.views = {View::both};
   t.models = {Model::fitted};
-  t.items = {Item{21, 0, "zhi1 shi4", "", "lab_001"}, Item{22, 1, "ma1", "", ""}, Item{23, 2, "ni3, \"hao3\"", "", ""}};
+  // Typed in Hanzi, mixed (its _read column has the characters, then the whole reading once), in pinyin.
+  t.items = {Item{21, 0, "zhi1 shi4", "", "lab_001", "知识"}, Item{22, 1, "ni3 hao3 ma5", "", "", "你好 ma5"},
+             Item{23, 2, "ni3, \"hao3\"", "", ""}};
   t.raters = {Rater{3, "rater.a", 1, 0}};
   t.repetitions = 3;
   std::vector<Answer> answers;
@@ -168,15 +171,16 @@ TEST(Results, RatingCellsAreMeanSpreadAndHistogram) {
   // (5-3.5)^2 + (4-3.5)^2 + (3-3.5)^2 + (2-3.5)^2 = 5, over n - 1 = 3.
   EXPECT_NEAR(r.overall.ratings.sd, std::sqrt(5.0 / 3.0), 1e-12);
   EXPECT_EQ(results_csv(t, r),
-            "item,text,reference,recording,view,model,count,mean,sd,score_1,score_2,score_3,score_4,score_5,mean_response_ms,text_read\r\n"
-            "1,zhi1 shi4,recording,lab_001,both,fitted,3,4.000,1.000,0,0,1,1,1,300.0,zhī shì\r\n"
-            "2,ma1,audio,,both,fitted,1,2.000,,0,1,0,0,0,50.0,mā\r\n"
-            "3,\"ni3, \"\"hao3\"\"\",audio,,both,fitted,0,,,,,,,,,\"ni3, \"\"hao3\"\"\"\r\n"
-            "1,zhi1 shi4,recording,lab_001,all,,3,4.000,1.000,0,0,1,1,1,300.0,zhī shì\r\n"
-            "2,ma1,audio,,all,,1,2.000,,0,1,0,0,0,50.0,mā\r\n"
-            "3,\"ni3, \"\"hao3\"\"\",audio,,all,,0,,,,,,,,,\"ni3, \"\"hao3\"\"\"\r\n"
-            "all,,,,both,fitted,4,3.500,1.291,0,1,1,1,1,237.5,\r\n"
-            "all,,,,all,all,4,3.500,1.291,0,1,1,1,1,237.5,\r\n");
+            "item,text,reference,recording,view,model,count,mean,sd,score_1,score_2,score_3,score_4,score_5,mean_response_ms,text_read,"
+            "text_hanzi\r\n"
+            "1,zhi1 shi4,recording,lab_001,both,fitted,3,4.000,1.000,0,0,1,1,1,300.0,知识 zhī shì,知识\r\n"
+            "2,ni3 hao3 ma5,audio,,both,fitted,1,2.000,,0,1,0,0,0,50.0,你好 nǐ hǎo ma,你好 ma5\r\n"
+            "3,\"ni3, \"\"hao3\"\"\",audio,,both,fitted,0,,,,,,,,,\"ni3, \"\"hao3\"\"\",\r\n"
+            "1,zhi1 shi4,recording,lab_001,all,,3,4.000,1.000,0,0,1,1,1,300.0,知识 zhī shì,知识\r\n"
+            "2,ni3 hao3 ma5,audio,,all,,1,2.000,,0,1,0,0,0,50.0,你好 nǐ hǎo ma,你好 ma5\r\n"
+            "3,\"ni3, \"\"hao3\"\"\",audio,,all,,0,,,,,,,,,\"ni3, \"\"hao3\"\"\",\r\n"
+            "all,,,,both,fitted,4,3.500,1.291,0,1,1,1,1,237.5,,\r\n"
+            "all,,,,all,all,4,3.500,1.291,0,1,1,1,1,237.5,,\r\n");
 }
 
 // The CSV's count is the summary's count, as in the JSON: a score off the scale (which the store never takes) is
@@ -202,7 +206,7 @@ TEST(Results, RatingCsvCountIsTheScoresCounted) {
   const Results r = results(t, answers);
   EXPECT_EQ(r.overall.ratings.count, 1);
   const std::string csv = results_csv(t, r);
-  EXPECT_NE(csv.find("\r\nall,,,,all,all,1,4.000,,0,0,0,1,0,10.0,\r\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\r\nall,,,,all,all,1,4.000,,0,0,0,1,0,10.0,,\r\n"), std::string::npos) << csv;
 }
 
 TEST(Results, CsvFieldsAreQuotedAsRfc4180Says) {

@@ -90,11 +90,12 @@ TEST_F(RecordsTest, ADrillItemsHanziGoToItsAttemptsAndTheirRecords) {
 TEST_F(RecordsTest, AStoreOfVersion12WithRowsMigratesKeepingThemWithoutHanzi) {
   const auto file = dir_ / "v12.db";
   const auto all = schema_migrations();
-  ASSERT_EQ(all.back().name, std::string_view("013_typed_hanzi.sql"));
+  ASSERT_GE(all.size(), 13u);
+  ASSERT_EQ(all[12].name, std::string_view("013_typed_hanzi.sql"));
   {
     auto old = store::Database::open(file);
     ASSERT_TRUE(old.has_value());
-    ASSERT_TRUE(store::migrate(*old, all.first(all.size() - 1)).has_value());
+    ASSERT_TRUE(store::migrate(*old, all.first(12)).has_value());
     EXPECT_EQ(*store::schema_version(*old), 12);
     ASSERT_TRUE(
         old->exec(
@@ -113,7 +114,7 @@ TEST_F(RecordsTest, AStoreOfVersion12WithRowsMigratesKeepingThemWithoutHanzi) {
   }
   auto db = store::open_store(file);
   ASSERT_TRUE(db.has_value()) << db.error().message;
-  EXPECT_EQ(*store::schema_version(*db), 13);
+  EXPECT_EQ(*store::schema_version(*db), static_cast<int>(all.size()));
   Records records(*db);
   auto data = records.child_data(3);
   ASSERT_TRUE(data.has_value()) << data.error().message;

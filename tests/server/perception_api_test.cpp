@@ -394,11 +394,12 @@ TEST_F(PerceptionApiTest, TwoRatersTakeADiscriminationTestAndTheResultsAreTheHan
   EXPECT_EQ(csv.content_type, "text/csv; charset=utf-8");
   EXPECT_EQ(csv.header("Content-Disposition"), "attachment; filename=\"perception-test-" + std::to_string(id) + "-results.csv\"");
   EXPECT_EQ(csv.header("Cache-Control"), "no-store");
-  std::string expected = "item,a,b,view,model,trials,correct,rate,low,high,mean_response_ms,a_read,b_read\r\n";
+  std::string expected = "item,a,b,view,model,trials,correct,rate,low,high,mean_response_ms,a_read,b_read,a_hanzi,b_hanzi\r\n";
   const std::vector<std::int64_t> order = {test["items"][0]["id"].get<std::int64_t>(), test["items"][1]["id"].get<std::int64_t>()};
-  // Last on each row, the texts as a person reads them (tone marks), after the tone-numbered ones programs read.
+  // Last on each row, the texts as a person reads them (tone marks), after the tone-numbered ones programs read, then
+  // as typed in Hanzi: none here, typed in pinyin.
   const std::map<std::string, std::string> read = {{"zhi1", "zhī"}, {"zi1", "zī"}, {"shi1", "shī"}, {"si1", "sī"}};
-  const auto read_of = [&](std::int64_t item) { return "," + read.at(items.at(item).first) + "," + read.at(items.at(item).second); };
+  const auto read_of = [&](std::int64_t item) { return "," + read.at(items.at(item).first) + "," + read.at(items.at(item).second) + ",,"; };
   for (std::size_t i = 0; i < 2; ++i)
     for (const std::string& v : views)
       expected += std::to_string(i + 1) + "," + items.at(order[i]).first + "," + items.at(order[i]).second + "," + v + ",cm," +
@@ -406,8 +407,8 @@ TEST_F(PerceptionApiTest, TwoRatersTakeADiscriminationTestAndTheResultsAreTheHan
   for (std::size_t i = 0; i < 2; ++i)
     expected += std::to_string(i + 1) + "," + items.at(order[i]).first + "," + items.at(order[i]).second + ",all,," +
                 pair_csv_figures(per_item[order[i]]) + read_of(order[i]) + "\r\n";
-  for (const std::string& v : views) expected += "all,,," + v + ",cm," + pair_csv_figures(per_view[v]) + ",,\r\n";
-  expected += "all,,,all,all," + pair_csv_figures(overall) + ",,\r\n";
+  for (const std::string& v : views) expected += "all,,," + v + ",cm," + pair_csv_figures(per_view[v]) + ",,,,\r\n";
+  expected += "all,,,all,all," + pair_csv_figures(overall) + ",,,,\r\n";
   EXPECT_EQ(csv.body, expected);
 
   // answers.csv: one row per answer given, by rater and trial.
@@ -422,7 +423,8 @@ TEST_F(PerceptionApiTest, TwoRatersTakeADiscriminationTestAndTheResultsAreTheHan
   }
   ASSERT_EQ(lines.size(), 1 + sorted.size());
   EXPECT_EQ(lines[0],
-            "answer,rater,rater_name,trial,item,a,b,repetition,view,model,shown_first,first,correct,response_ms,answered_s,a_read,b_read");
+            "answer,rater,rater_name,trial,item,a,b,repetition,view,model,shown_first,first,correct,response_ms,answered_s,a_read,b_read,"
+            "a_hanzi,b_hanzi");
   for (std::size_t i = 0; i < sorted.size(); ++i) {
     const Given& g = sorted[i];
     const std::size_t position = g.item == order[0] ? 1 : 2;
@@ -509,6 +511,69 @@ TEST_F(PerceptionApiTest, ARatingTestUsesTheSpeakersRecordingAsReferenceAndSumma
   }
 }
 
+// Texts typed in Hanzi (docs/perception.md): a pair typed 知道 / 资道 keeps them beside its tone-numbered texts, in the
+// test, the rater's trials (what they are told) and the results; the CSVs read "知道 zhī dào" and carry the Hanzi in
+// columns of their own, after the tone-numbered ones; a pair typed in pinyin, and a rating text, answer "".
+TEST_F(PerceptionApiTest, TextsTypedInHanziAreKeptToldToTheRaterAndExported) {
+  const Clinic& c = clinic();
+  json body = pair_test_body({c.rater_a_id});
+  body["items"] = {{{"a", "知道"}, {"b", " 资道 "}}, {{"a", "shi1"}, {"b", "sī"}}};
+  body["views"] = {"front"};
+  body["repetitions"] = 2;
+  const std::int64_t id = create(body, c.teacher);
+  ASSERT_NE(id, 0);
+  const json test = body_of(call("GET", base(id), "", c.teacher))["test"];
+  ASSERT_EQ(test["items"].size(), 2u);
+  EXPECT_EQ(test["items"][0]["a"], "zhi1 dao4");
+  EXPECT_EQ(test["items"][0]["b"], "zi1 dao4");
+  EXPECT_EQ(test["items"][0]["a_hanzi"], "知道");
+  EXPECT_EQ(test["items"][0]["b_hanzi"], "资道") << "as typed, without the blanks around it";
+  EXPECT_EQ(test["items"][1]["a_hanzi"], "");
+  EXPECT_EQ(test["items"][1]["b_hanzi"], "");
+  // The same pair by its pinyin is the same pair.
+  json twice = body;
+  twice["items"] = {{{"a", "知道"}, {"b", "资道"}}, {{"a", "zi1 dao4"}, {"b", "zhi1 dao4"}}};
+  const HttpResult refused = call("POST", "/api/v1/perception-tests", twice.dump(), c.teacher);
+  EXPECT_EQ(refused.status, 422) << refused.body;
+  EXPECT_EQ(body_of(refused)["detail"], "items[1]: the pair is given twice");
+
+  // Each trial tells the rater the texts' Hanzi beside them, in the same order; the answer is by the pinyin.
+  const std::vector<Given> given = take(id, c.rater_a, c.rater_a_id, 4, [](int, const json& trial) {
+    const json typed = trial["texts"][0] == "zhi1 dao4" ? json::array({"知道", "资道"}) : json::array({"", ""});
+    EXPECT_EQ(trial["texts_hanzi"], typed) << trial;
+    return json{{"first", trial["play"][0]}, {"response_ms", 300}};
+  });
+  ASSERT_EQ(given.size(), 4u);
+  const json results = body_of(call("GET", base(id) + "/results", "", c.teacher));
+  ASSERT_EQ(results["pairs"].size(), 2u);
+  EXPECT_EQ(results["pairs"][0]["a_hanzi"], "知道");
+  EXPECT_EQ(results["pairs"][0]["b_hanzi"], "资道");
+
+  const std::string csv = call("GET", base(id) + "/results.csv", "", c.teacher).body;
+  EXPECT_EQ(csv.substr(0, csv.find("\r\n")),
+            "item,a,b,view,model,trials,correct,rate,low,high,mean_response_ms,a_read,b_read,a_hanzi,b_hanzi");
+  EXPECT_NE(csv.find("\r\n1,zhi1 dao4,zi1 dao4,front,cm,2,2,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",300.0,知道 zhī dào,资道 zī dào,知道,资道\r\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",300.0,shī,sī,,\r\n"), std::string::npos) << csv;
+  const std::string answers = call("GET", base(id) + "/answers.csv", "", c.teacher).body;
+  std::size_t typed_rows = 0;
+  for (std::size_t at = answers.find("知道 zhī dào,资道 zī dào,知道,资道\r\n"); at != std::string::npos;
+       at = answers.find("知道 zhī dào,资道 zī dào,知道,资道\r\n", at + 1))
+    ++typed_rows;
+  EXPECT_EQ(typed_rows, 2u) << "one per answer to the pair typed in Hanzi: " << answers;
+
+  // A rating text typed in Hanzi likewise: hanzi in the test and the trial, text_hanzi last in the CSVs.
+  const std::int64_t rating = create(rating_test_body({c.rater_a_id}), c.teacher);
+  const json rated = body_of(call("GET", base(rating), "", c.teacher))["test"];
+  EXPECT_EQ(rated["items"][0]["hanzi"], "知识");
+  EXPECT_EQ(rated["items"][1]["hanzi"], "");
+  const json next = body_of(call("GET", base(rating) + "/next", "", c.rater_a))["trial"];
+  EXPECT_EQ(next["hanzi"], next["text"] == "zhi1 shi5" ? "知识" : "") << next;
+  const std::string rating_csv = call("GET", base(rating) + "/results.csv", "", c.teacher).body;
+  EXPECT_NE(rating_csv.find(",知识 zhī shi,知识\r\n"), std::string::npos) << rating_csv;
+  EXPECT_NE(rating_csv.find(",text_read,text_hanzi\r\n"), std::string::npos) << rating_csv;
+}
+
 TEST_F(PerceptionApiTest, ATestWithoutAnswersSaysEmptyNotZero) {
   const Clinic& c = clinic();
   const std::int64_t id = create(pair_test_body({c.rater_a_id}), c.teacher);
@@ -524,10 +589,10 @@ TEST_F(PerceptionApiTest, ATestWithoutAnswersSaysEmptyNotZero) {
   }
   const std::string csv = call("GET", base(id) + "/results.csv", "", c.teacher).body;
   EXPECT_EQ(csv.find("0.0000"), std::string::npos) << "no zeros for no data: " << csv;
-  EXPECT_NE(csv.find("all,,,all,all,0,,,,,,,\r\n"), std::string::npos) << csv;
-  EXPECT_EQ(
-      call("GET", base(id) + "/answers.csv", "", c.teacher).body,
-      "answer,rater,rater_name,trial,item,a,b,repetition,view,model,shown_first,first,correct,response_ms,answered_s,a_read,b_read\r\n");
+  EXPECT_NE(csv.find("all,,,all,all,0,,,,,,,,,\r\n"), std::string::npos) << csv;
+  EXPECT_EQ(call("GET", base(id) + "/answers.csv", "", c.teacher).body,
+            "answer,rater,rater_name,trial,item,a,b,repetition,view,model,shown_first,first,correct,response_ms,answered_s,a_read,b_read,"
+            "a_hanzi,b_hanzi\r\n");
   const json rating = body_of(call("GET", base(create(rating_test_body({c.rater_a_id}), c.teacher)) + "/results", "", c.teacher));
   EXPECT_EQ(rating["empty"], true);
   EXPECT_EQ(rating["overall"], (json{{"count", 0}, {"empty", true}}));

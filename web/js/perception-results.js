@@ -44,12 +44,13 @@ const itemsOf = (results) => results.pairs || results.texts || [];
 const cellEmpty = (cell) => !cell || cell.empty || !(cell.trials ?? cell.count);
 
 function itemName(item) {
-  return isDiscrimination() ? pairName(item.a, item.b) : shownText(item.text);
+  return isDiscrimination() ? pairName(item.a, item.b, item.a_hanzi, item.b_hanzi) : shownText(item.text, item.hanzi);
 }
 
 // Chart labels: a pair on two lines ("zī" / "vs. zhī"), a text on one.
 function itemLabel(item) {
-  return isDiscrimination() ? [shownText(item.a), `vs. ${shownText(item.b)}`] : [shownText(item.text)];
+  return isDiscrimination() ? [shownText(item.a, item.a_hanzi), `vs. ${shownText(item.b, item.b_hanzi)}`]
+    : [shownText(item.text, item.hanzi)];
 }
 
 // ---- summary ----
@@ -71,7 +72,7 @@ function renderSummary() {
   ui.estimated.hidden = !estimated;
   ui.estimated.textContent = estimated ? t('pr.estimated', { speaker: test.speaker }) : '';
   if (!isDiscrimination()) {
-    const by = (kind) => itemsOf(state.results).filter((x) => (x.reference?.kind || 'audio') === kind).map((x) => shownText(x.text));
+    const by = (kind) => itemsOf(state.results).filter((x) => (x.reference?.kind || 'audio') === kind).map((x) => shownText(x.text, x.hanzi));
     const list = (texts) => (texts.length ? texts.join(', ') : t('pr.referencesNone'));
     ui.references.hidden = false;
     ui.references.textContent = t('pr.references', { recording: list(by('recording')), audio: list(by('audio')) });

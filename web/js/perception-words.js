@@ -4,7 +4,7 @@
 // strings/perception-words.js.
 
 import { t, registerStrings } from './ui/i18n.js';
-import { markedText } from './ui/analysis.js';
+import { readableText } from './ui/analysis.js';
 import * as strings from './strings/perception-words.js';
 
 registerStrings(strings);
@@ -34,13 +34,14 @@ export function conditionName({ view, model }) {
   return t('pw.condition', { view: viewName(view), model: t(`pw.modelShort.${model}`) });
 }
 
-// A stored (tone-numbered) text as a reader expects it: "zhi1" → "zhī".
-export function shownText(text) {
-  return markedText(text);
+// A stored (tone-numbered) text as a reader expects it: "zhi1" → "zhī"; with the Hanzi it was typed in, when it was
+// (the items' a_hanzi, b_hanzi, hanzi; docs/perception.md): "zhi1 dao4", "知道" → "知道 zhī dào".
+export function shownText(text, hanzi = '') {
+  return readableText(text, hanzi);
 }
 
-export function pairName(a, b) {
-  return t('pw.pair', { a: shownText(a), b: shownText(b) });
+export function pairName(a, b, aHanzi = '', bHanzi = '') {
+  return t('pw.pair', { a: shownText(a, aHanzi), b: shownText(b, bHanzi) });
 }
 
 // 0.85 → "85 %": Table 2 prints whole percents.

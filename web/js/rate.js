@@ -263,8 +263,8 @@ async function runTrial() {
   renderAnswers(trial, false);
   renderProgress();
   state.labels.told = trial.kind === 'discrimination'
-    ? () => t('rate.told', { a: shownText(trial.texts[0]), b: shownText(trial.texts[1]) })
-    : () => t('rate.toldText', { text: shownText(trial.text) });
+    ? () => t('rate.told', { a: shownText(trial.texts[0], trial.texts_hanzi?.[0]), b: shownText(trial.texts[1], trial.texts_hanzi?.[1]) })
+    : () => t('rate.toldText', { text: shownText(trial.text, trial.hanzi) });
   ui.told.textContent = state.labels.told();
   setPhase('loading', () => t('rate.phaseLoading'));
   let player;
@@ -334,9 +334,9 @@ function renderAnswers(trial, enabled) {
     ui.answersLabel.textContent = state.labels.ask();
     const buttons = trial.kind === 'discrimination'
       ? trial.texts.map((text, i) => h('button', {
-        type: 'button', className: 'pt-answer', lang: 'zh-Latn-pinyin', disabled: !on,
+        type: 'button', className: 'pt-answer', lang: trial.texts_hanzi?.[i] ? 'zh' : 'zh-Latn-pinyin', disabled: !on,
         dataset: { first: text, key: String(i + 1) }, on: { click: () => answer(trial, { first: text }) },
-      }, t('rate.cameFirst', { text: shownText(text) })))
+      }, t('rate.cameFirst', { text: shownText(text, trial.texts_hanzi?.[i]) })))
       : kScores.map((score) => h('button', {
         type: 'button', className: 'pt-answer pt-score', disabled: !on, dataset: { score: String(score), key: String(score) },
         on: { click: () => answer(trial, { score }) },
