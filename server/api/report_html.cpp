@@ -15,7 +15,9 @@
 
 #include "api/base64.hpp"
 #include "report/svg.hpp"
+#include "text/hanzi.hpp"
 #include "text/tone_marks.hpp"
+#include "text/utf8.hpp"
 
 namespace fayin::api {
 namespace {
@@ -280,16 +282,23 @@ std::string attempts_section(const records::ChildData& d) {
 // A drill's contact sheets, groups = drill_sheet_texts(drill), in that order, each captioned with its texts, or saying which texts
 // have no picture and why. Of several, each caption and note is numbered ("2 / 3").
 std::string drill_sheets(const ProgressReport& r, const records::Drill& drill, const std::vector<std::string>& groups) {
+  const std::vector<std::string> captions = drill_sheet_captions(drill);
+  // In pinyin alone, or with characters (typed, or a library word's).
+  const auto caption = [](const std::string& c) {
+    const auto code_points = text::decode_utf8(c);
+    const bool hanzi = code_points && std::ranges::any_of(*code_points, text::is_hanzi, &text::CodePoint::value);
+    return fmt::format(R"(<span lang="{}">{}</span>)", hanzi ? "zh" : "zh-Latn-pinyin", esc(c));
+  };
   std::string out;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const std::string number = groups.size() > 1 ? fmt::format("{} / {} · ", g + 1, groups.size()) : "";
     const auto it = r.sheets.find({drill.id, g});
     if (it != r.sheets.end() && !it->second.png.empty()) {
       out += fmt::format(R"(<figure><img class="sheet" src="data:image/png;base64,{}" alt="{}"><figcaption>{}{}</figcaption></figure>)",
-                         base64(it->second.png), esc(text::tone_marked_text(groups[g])), number, pinyin(groups[g]));
+                         base64(it->second.png), esc(captions[g]), number, caption(captions[g]));
       continue;
     }
-    const std::string which = groups.size() > 1 ? " " + number + pinyin(groups[g]) : "";
+    const std::string which = groups.size() > 1 ? " " + number + caption(captions[g]) : "";
     out += fmt::format(R"(<p class="note picture-missing">{}{} ({})</p>)", bi("没有图片", "No picture"), which,
                        esc(it == r.sheets.end() ? std::string("not drawn") : it->second.missing));
   }
@@ -366,26 +375,35 @@ figcaption { font-size: 9pt; color: #444; }
 @media print { .print-hint { display: none; } body { padding: 0; max-width: none; } }
 )";
 
-}  // namespace
-
-std::vector<std::string> drill_sheet_texts(const records::Drill& drill) {
-  std::vector<std::string> texts;
-  const auto take = [&texts](const std::string& t) {
-    if (!t.empty() && std::find(texts.begin(), texts.end(), t) == texts.end()) texts.push_back(t);
+// The drill's distinct texts (by their pinyin, each with the Hanzi it was first typed in) in groups of kSheetTexts:
+// as a clip's text (the Hanzi as typed, else the pinyin; parted by spaces), or as captions (readable, by middle dots).
+std::vector<std::string> sheet_groups(const records::Drill& drill, bool captions) {
+  std::vector<std::pair<std::string, std::string>> texts;  // (tone-numbered, as typed in Hanzi or "")
+  const auto take = [&texts](const std::string& t, const std::string& hanzi) {
+    if (t.empty() || std::any_of(texts.begin(), texts.end(), [&t](const auto& x) { return x.first == t; })) return;
+    texts.emplace_back(t, hanzi);
   };
   for (const records::DrillItem& item : drill.items) {
-    take(item.text);
-    take(item.pair_with);
+    take(item.text, item.hanzi);
+    take(item.pair_with, item.pair_hanzi);
   }
   std::vector<std::string> groups;
   for (std::size_t i = 0; i < texts.size(); ++i) {
+    const auto& [numbered, hanzi] = texts[i];
+    const std::string shown = captions ? text::readable_text(numbered, hanzi) : hanzi.empty() ? numbered : hanzi;
     if (i % kSheetTexts == 0)
-      groups.push_back(texts[i]);
+      groups.push_back(shown);
     else
-      groups.back() += " " + texts[i];
+      groups.back() += (captions ? " · " : " ") + shown;
   }
   return groups;
 }
+
+}  // namespace
+
+std::vector<std::string> drill_sheet_texts(const records::Drill& drill) { return sheet_groups(drill, false); }
+
+std::vector<std::string> drill_sheet_captions(const records::Drill& drill) { return sheet_groups(drill, true); }
 
 std::vector<records::SpokenAttempt> report_attempts(std::vector<records::SpokenAttempt> attempts) {
   std::sort(attempts.begin(), attempts.end(), [](const records::SpokenAttempt& a, const records::SpokenAttempt& b) {

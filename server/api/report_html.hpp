@@ -32,11 +32,17 @@ inline constexpr std::size_t kReportAttemptRows = 20;
 // The attempts a report lists, newest first: the first kReportAttemptRows of attempts by created_s, then id.
 std::vector<records::SpokenAttempt> report_attempts(std::vector<records::SpokenAttempt> attempts);
 
-// What a drill's contact sheets show: its distinct texts (an item's text, then the text it is paired with) in
-// order, in consecutive groups of kSheetTexts, each group joined by spaces, the text of one clip and one sheet;
-// none for a drill without texts. web/js/drills.js makes its thumbnails the same way, so that both find the same
-// clips in the cache.
+// What a drill's contact sheets show: its distinct texts (an item's text, then the text it is paired with; distinct by
+// their pinyin) in order, in consecutive groups of kSheetTexts, each group joined by spaces, the text of one clip and
+// one sheet; none for a drill without texts. A text typed in Hanzi is given as typed ("知道 资道 zhi1"), so that the
+// clip's syllables keep their characters and the sheet's labels read "知 zhī · zh · 0.27 s"
+// (render/sheet_label.hpp); the front end reads them as it did when the item was saved. web/js/drills.js makes its
+// thumbnails the same way, so that both find the same clips in the cache.
 std::vector<std::string> drill_sheet_texts(const records::Drill& drill);
+
+// The captions of drill_sheet_texts(drill), group by group: each text as a person reads it, parted by middle dots
+// ("知道 zhī dào · 资道 zī dào · zhī"), as the drills page titles its thumbnails.
+std::vector<std::string> drill_sheet_captions(const records::Drill& drill);
 
 // A sheet of a report: the drill (its index in ChildData::drills) and the group of drill_sheet_texts(drill).
 struct SheetChoice {

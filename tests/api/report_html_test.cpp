@@ -6,6 +6,7 @@
 #include "api/report_html.hpp"
 
 #include "api/report_heatmap.hpp"
+#include "text/front_end.hpp"
 
 #include <gtest/gtest.h>
 
@@ -41,7 +42,8 @@ std::vector<std::vector<std::string>> caption_texts(const std::string& html) {
     const auto start = html.find(kPinyin, at) + kPinyin.size();
     std::istringstream words(html.substr(start, html.find("</span>", start) - start));
     out.emplace_back();
-    for (std::string w; words >> w;) out.back().push_back(w);
+    for (std::string w; words >> w;)
+      if (w != "·") out.back().push_back(w);
   }
   return out;
 }
@@ -83,6 +85,49 @@ TEST(DrillSheetTexts, RepeatsPairsAndEmptyDrills) {
   EXPECT_EQ(groups[24], "t96 t97 t98 t99");
 }
 
+// Texts typed in Hanzi go to the clip as typed, so that its sheet's labels read "知 zhī", and are captioned "知道 zhī
+// dào"; a text is one text by its pinyin, with the Hanzi it was first typed in.
+TEST(DrillSheetTexts, TextsTypedInHanziAreGivenAsTypedAndCaptionedAsRead) {
+  const records::Drill d = drill_of(1, {{"zhi1 dao4", "zi1 dao4", 2, "知道", "资道"},
+                                        {"zhi1", "", 1},
+                                        {"zi1 dao4", "zhi1 dao4", 1},
+                                        {"ni3 hao3 ma5", "", 1, "你好 ma5"},
+                                        {"shi4", "", 1, "是"}});
+  EXPECT_EQ(drill_sheet_texts(d), (std::vector<std::string>{"知道 资道 zhi1 你好 ma5", "是"}));
+  EXPECT_EQ(drill_sheet_captions(d), (std::vector<std::string>{"知道 zhī dào · 资道 zī dào · zhī · 你好 nǐ hǎo ma", "是 shì"}));
+  EXPECT_EQ(drill_sheet_captions(drill_of(2, kTenTexts)).back(), "gā · kā");
+  ProgressReport r = report_of({d});
+  r.sheets[{1, 0}] = {"png", ""};
+  const std::string html = progress_report_html(r);
+  EXPECT_NE(
+      html.find(
+          R"(alt="知道 zhī dào · 资道 zī dào · zhī · 你好 nǐ hǎo ma"><figcaption>1 / 2 · <span lang="zh">知道 zhī dào · 资道 zī dào)"),
+      std::string::npos)
+      << html;
+  EXPECT_NE(html.find(R"(No picture</span> 2 / 2 · <span lang="zh">是 shì</span> (not drawn)</p>)"), std::string::npos);
+}
+
+// Each sheet's text, read by the text front end as a clip's text is, says what the drill's texts say, syllable by
+// syllable: the characters are read as they were when the items were saved, also beside each other.
+TEST(DrillSheetTexts, ASheetsTextReadsAsTheDrillsTexts) {
+  const auto dictionary = text::default_hanzi_dictionary();
+  if (!dictionary) GTEST_SKIP() << "no Hanzi dictionary: " << dictionary.error();
+  const records::Drill d = drill_of(1, {{"zhi1 dao4", "zi1 dao4", 2, "知道", "资道"},
+                                        {"yin2 hang2", "", 1, "银行"},
+                                        {"bu2 shi4", "bu4 si4", 1, "不是", ""},
+                                        {"ni3 hao3 ma5", "", 1, "你好 ma5"},
+                                        {"yi1", "", 1, "一"},
+                                        {"lao3 shi1", "lao3 si1", 1}});
+  const std::vector<std::string> numbered = {"zhi1 dao4 zi1 dao4 yin2 hang2 bu2 shi4", "bu4 si4 ni3 hao3 ma5 yi1 lao3 shi1", "lao3 si1"};
+  const std::vector<std::string> groups = drill_sheet_texts(d);
+  ASSERT_EQ(groups.size(), numbered.size());
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const auto syllables = text::parse_text(groups[g], *dictionary);
+    ASSERT_TRUE(syllables.has_value()) << groups[g];
+    EXPECT_EQ(text::to_tone_numbered(*syllables), numbered[g]) << groups[g];
+  }
+}
+
 TEST(ReportSheetChoices, EveryDrillsFirstBeforeAnyDrillsSecondAtMostTheLimit) {
   EXPECT_TRUE(report_sheet_choices({}).empty());
   EXPECT_EQ(report_sheet_choices({{"a"}, {}, {"b", "c", "d"}}), (std::vector<SheetChoice>{{0, 0}, {2, 0}, {2, 1}, {2, 2}}));
@@ -108,7 +153,7 @@ TEST(ReportHtml, ADrillOfTenTextsHasThreeCaptionedSheetsCoveringEveryText) {
   for (const std::vector<std::string>& c : caps) shown.insert(shown.end(), c.begin(), c.end());
   EXPECT_EQ(shown, kTen) << "every text in one caption, in the drill's order";
   EXPECT_NE(html.find("<figcaption>1 / 3 · <span"), std::string::npos);
-  EXPECT_NE(html.find(R"(<figcaption>3 / 3 · <span lang="zh-Latn-pinyin">gā kā</span></figcaption>)"), std::string::npos);
+  EXPECT_NE(html.find(R"(<figcaption>3 / 3 · <span lang="zh-Latn-pinyin">gā · kā</span></figcaption>)"), std::string::npos);
   EXPECT_NE(html.find(R"(<article class="drill sheets">)"), std::string::npos);
   // Several sheets may split across pages, but never inside one.
   EXPECT_NE(html.find("article.drill.sheets { break-inside: auto; }"), std::string::npos);
@@ -122,10 +167,10 @@ TEST(ReportHtml, ASheetWithoutPictureNamesItsTextsAndWhy) {
   r.sheets[{7, 1}] = {"", "render queue full"};
   const std::string html = progress_report_html(r);
   EXPECT_EQ(count(html, "<img class=\"sheet\""), 1u);
-  EXPECT_NE(html.find(R"(No picture</span> 2 / 3 · <span lang="zh-Latn-pinyin">dā tā nā lā</span> (render queue full)</p>)"),
+  EXPECT_NE(html.find(R"(No picture</span> 2 / 3 · <span lang="zh-Latn-pinyin">dā · tā · nā · lā</span> (render queue full)</p>)"),
             std::string::npos)
       << html;
-  EXPECT_NE(html.find(R"(No picture</span> 3 / 3 · <span lang="zh-Latn-pinyin">gā kā</span> (not drawn)</p>)"), std::string::npos);
+  EXPECT_NE(html.find(R"(No picture</span> 3 / 3 · <span lang="zh-Latn-pinyin">gā · kā</span> (not drawn)</p>)"), std::string::npos);
 }
 
 TEST(ReportHtml, ADrillOfFourTextsReadsAsOneSheetDid) {
@@ -134,7 +179,7 @@ TEST(ReportHtml, ADrillOfFourTextsReadsAsOneSheetDid) {
   r.sheets[{4, 0}] = {"", "only the first 8 drills of a report get a picture"};
   const std::string html = progress_report_html(r);
   EXPECT_NE(html.find(R"(<article class="drill"><h3>drill 3</h3>)"), std::string::npos);
-  EXPECT_NE(html.find(R"(alt="zhī zī shì"><figcaption><span lang="zh-Latn-pinyin">zhī zī shì</span></figcaption></figure>)"),
+  EXPECT_NE(html.find(R"(alt="zhī · zī · shì"><figcaption><span lang="zh-Latn-pinyin">zhī · zī · shì</span></figcaption></figure>)"),
             std::string::npos);
   EXPECT_NE(html.find(R"(No picture</span> (only the first 8 drills of a report get a picture)</p>)"), std::string::npos);
   EXPECT_EQ(html.find(" / 1 · "), std::string::npos);

@@ -4,7 +4,9 @@
 // characters with the pinyin they were read as; an error record typed 知道 reads "知道 zhī dào" in the records table;
 // the child's tablet shows 知道 big on its card and in the assignment's preview; the child's attempt at 资道 and the
 // record made of it read in Hanzi on the child's page, also when that record is pages back (read by its id, not
-// "–"); the printable report reads them too. Screenshots: hanzi_*.png.
+// "–"); the printable report reads them too; the drill sheet is made of the characters as typed; a mixed text
+// (你好 ma5) reads "你好 nǐ hǎo ma"; the proposed drill opens with the characters; a perception test's rater is told
+// them. Screenshots: hanzi_*.png.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 
@@ -64,8 +66,23 @@ test('the teacher types a drill in Hanzi: the list and the editor read it as typ
   const row = page.locator(`#drills-table tbody tr[data-drill-id="${drill.id}"]`);
   await row.waitFor();
   assert.equal(await row.locator('.drill-list-texts').textContent(), '知道 zhī dào / 资道 zī dào · zhī');
-  // Its contact sheet's thumbnail is titled so too.
-  assert.equal(await row.locator('img.drill-sheet').getAttribute('title'), '知道 zhī dào · 资道 zī dào · zhī');
+  // Its contact sheet's thumbnail is titled so too, and its clip is made of the characters as typed, so that the
+  // sheet the server draws labels its columns 知 zhī, 道 dào, 资 zī (docs/records.md).
+  const thumbnail = row.locator('img.drill-sheet');
+  assert.equal(await thumbnail.getAttribute('title'), '知道 zhī dào · 资道 zī dào · zhī');
+  assert.equal(await thumbnail.getAttribute('data-text'), '知道 资道 zhi1');
+  await page.waitForFunction((id) => document.querySelector(`#drills-table tr[data-drill-id="${id}"] img.drill-sheet`)?.classList.contains('is-loaded'),
+                             drill.id, { timeout: kTimeout });
+  const sheet = await page.evaluate(async (src) => {
+    const r = await fetch(src);
+    return { status: r.status, type: r.headers.get('Content-Type'), bytes: [...new Uint8Array(await r.arrayBuffer())] };
+  }, await thumbnail.getAttribute('src'));
+  assert.equal(sheet.status, 200);
+  assert.equal(sheet.type, 'image/png');
+  saveArtifact('hanzi_drill_sheet.png', Buffer.from(sheet.bytes));
+  const clip = await api(page, 'POST', '/api/v1/clips', { text: '知道 资道 zhi1' });
+  assert.deepEqual(clip.syllables.map((x) => x.pinyin), ['zhi1', 'dao4', 'zi1', 'dao4', 'zhi1'], 'read as the items were saved');
+  assert.deepEqual(clip.syllables.map((x) => x.source), ['知', '道', '资', '道', 'zhi1']);
   // The editor holds the saved drill: the characters as typed (saving again keeps them), the reading beside them.
   const inputs = page.locator('#drill-items li.drill-item').first().locator('input.drill-text');
   assert.deepEqual(await inputs.evaluateAll((xs) => xs.map((x) => x.value)), ['知道', '资道']);
@@ -185,5 +202,52 @@ test('the child’s page reads records and attempts in Hanzi, and an attempt’s
   await reportPage.goto(`${env.server.url}${base}/report.html`);
   saveArtifact('hanzi_report.png', await reportPage.screenshot({ fullPage: true }));
   await reportPage.close();
+  assert.deepEqual(unexpected(withoutLeftPictures(problems), [[401, '/api/v1/session']]), [], problems.join('\n'));
+});
+
+test('a mixed text reads once; the proposed drill and a perception test’s rater see the characters', async () => {
+  const { page, problems } = shared.teacher;
+  // 你好 ma5 reads "你好 nǐ hǎo ma": its characters, then the whole reading once (not 你好 ma5 nǐ hǎo ma).
+  const { drill } = await api(page, 'POST', '/api/v1/drills', { name: 'mixed', items: [{ text: '你好 ma5' }] });
+  assert.equal(drill.items[0].hanzi, '你好 ma5', 'stored as typed');
+  await page.goto(`${env.server.url}/drills.html`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await english(page);
+  const row = page.locator(`#drills-table tbody tr[data-drill-id="${drill.id}"]`);
+  await row.waitFor();
+  assert.equal(await row.locator('.drill-list-texts').textContent(), '你好 nǐ hǎo ma');
+  assert.equal(await row.locator('img.drill-sheet').getAttribute('title'), '你好 nǐ hǎo ma');
+  assert.equal(await row.locator('img.drill-sheet').getAttribute('data-text'), '你好 ma5');
+
+  // The drill proposed from the child's records: the pair its record typed 知道 opens in the editor as typed.
+  const proposed = await api(page, 'GET', `/api/v1/children/${shared.childId}/proposed-drill`);
+  const typed = proposed.drill.items.find((x) => x.text === 'zhi1 dao4');
+  assert.ok(typed, JSON.stringify(proposed.drill.items));
+  assert.equal(typed.hanzi, '知道');
+  await page.goto(`${env.server.url}/drills.html?proposed=${shared.childId}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForFunction(() => [...document.querySelectorAll('#drill-items input.drill-text')].some((x) => x.value === '知道'), null,
+                             { timeout: kTimeout });
+
+  // A perception test typed in Hanzi: its rater (the teacher here) is told the characters beside the pinyin.
+  const { user } = await api(page, 'GET', '/api/v1/session');
+  const { test: made } = await api(page, 'POST', '/api/v1/perception-tests', {
+    name: '知道 or 资道', kind: 'discrimination', items: [{ a: '知道', b: '资道' }], views: ['mid'], models: ['cm'], speed: 4,
+    raters: [user.id],
+  });
+  assert.deepEqual([made.items[0].a_hanzi, made.items[0].b_hanzi], ['知道', '资道']);
+  await page.goto(`${env.server.url}/rate.html?test=${made.id}`);
+  await page.waitForSelector('body[data-phase="intro"]', { timeout: kTimeout });
+  await english(page);
+  await page.click('#start');
+  await page.waitForFunction(() => document.body.dataset.phase === 'answer', null, { timeout: 120000 });
+  assert.equal(await page.textContent('#told'), 'You will see: 知道 zhī dào and 资道 zī dào');
+  assert.deepEqual(await page.locator('#answer-buttons button').allTextContents(), ['知道 zhī dào came first', '资道 zī dào came first']);
+  assert.equal(await page.locator('#answer-buttons button').first().getAttribute('lang'), 'zh');
+  saveArtifact('hanzi_rate.png', await page.screenshot({ fullPage: true }));
+  const sent = page.waitForResponse((r) => r.url().endsWith(`/api/v1/perception-tests/${made.id}/answers`) && r.request().method() === 'POST');
+  await page.locator('#answer-buttons button').first().click();
+  assert.equal((await sent).status(), 201);
+  assert.equal((await sent).request().postDataJSON().first, 'zhi1 dao4', 'answered by the pinyin');
   assert.deepEqual(unexpected(withoutLeftPictures(problems), [[401, '/api/v1/session']]), [], problems.join('\n'));
 });

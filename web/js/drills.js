@@ -120,22 +120,25 @@ function listedTexts(d) {
 
 // ---- thumbnails: each drill's contact sheet (GET /api/v1/clips/{id}/sheet.png), drawn on the server ----
 
-// The drill's distinct texts (an item's text, then its pair's) in consecutive groups of kSheetTexts, each group
-// joined by spaces, as server/api/report_html.cpp's drill_sheet_texts makes them, so that this list and the printed
-// report share the clips in the server's cache.
+// The drill's distinct texts (an item's text, then its pair's; distinct by their pinyin) in consecutive groups of
+// kSheetTexts, each group joined by spaces, as server/api/report_html.cpp's drill_sheet_texts makes them, so that this
+// list and the printed report share the clips in the server's cache. A text typed in Hanzi is given as typed, so that
+// the sheet's labels read "知 zhī · zh · 0.27 s".
 function sheetTexts(d) {
   return sheetGroups(d).map((g) => g.text);
 }
 
-// The same groups with the words a person reads them by (the Hanzi of texts typed in Hanzi, the tone marks):
-// [{text: "zhi1 dao4 zi1 dao4", label: "知道 zhī dào 资道 zī dào"}].
+// The same groups with the words a person reads them by (the Hanzi of texts typed in Hanzi, the tone marks), as
+// drill_sheet_captions: [{text: "知道 资道", label: "知道 zhī dào · 资道 zī dào"}].
 function sheetGroups(d) {
+  const seen = [];
   const texts = [];
   const labels = [];
   for (const item of d.items)
     for (const [text, hanzi] of [[item.text, item.hanzi], [item.pair_with, item.pair_hanzi]])
-      if (text && !texts.includes(text)) {
-        texts.push(text);
+      if (text && !seen.includes(text)) {
+        seen.push(text);
+        texts.push(hanzi || text);
         labels.push(readableText(text, hanzi));
       }
   const groups = [];
