@@ -141,6 +141,28 @@ TEST(RenderLabelFont, TheApicalVowelsIpaIsDrawnFromTheFallbackFont) {
   EXPECT_GT(font->width("-i [ʅ]"), font->width("-i []"));
 }
 
+// The characters of texts typed in Hanzi, which drill sheets are now made of (docs/records.md): each has a glyph in the
+// label font, drawn with more ink than a letter and as its own picture, none of them the missing-glyph box.
+TEST(RenderLabelFont, TheCharactersOfTextsTypedInHanziAreDrawnNotBoxes) {
+  auto font = default_font();
+  if (!font) GTEST_SKIP() << kLabelFontPath << " is not installed (Debian fonts-wqy-microhei)";
+  auto alone = LabelFont::open(kLabelFontPath, kSheetLabelPixelHeight, "");
+  ASSERT_TRUE(alone) << alone.error();
+  const Ink box = ink_of(**alone, "ʅ"), letter = ink_of(*font, "a");
+  std::set<int> distinct;
+  const std::vector<std::pair<char32_t, std::string>> characters = {{U'知', "知"}, {U'道', "道"}, {U'资', "资"},
+                                                                    {U'你', "你"}, {U'好', "好"}, {U'是', "是"}};
+  for (const auto& [code_point, utf8] : characters) {
+    EXPECT_TRUE(font->has_glyph(code_point)) << utf8;
+    const Ink ink = ink_of(*font, utf8);
+    EXPECT_GT(ink.pixels, letter.pixels) << utf8;
+    EXPECT_NE(ink.pixels * 100 + ink.top, box.pixels * 100 + box.top) << utf8 << " is drawn as the missing-glyph box";
+    distinct.insert(ink.pixels * 100 + ink.top);
+  }
+  EXPECT_EQ(distinct.size(), characters.size()) << "each character its own picture";
+  EXPECT_GT(font->width("知 zhī"), font->width("zhī"));
+}
+
 TEST(RenderLabelFont, EveryToneMarkedVowelHasItsLetterAndAMarkAboveIt) {
   auto font = default_font();
   if (!font) GTEST_SKIP() << kLabelFontPath << " is not installed (Debian fonts-wqy-microhei)";
