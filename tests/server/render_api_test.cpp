@@ -286,8 +286,8 @@ TEST(RenderApi, AReportDrawsEveryGroupOfFourTextsOfADrill) {
   for (const std::string& png : pngs) EXPECT_TRUE(read_png(png).valid);
   EXPECT_EQ(r.body.find("picture-missing"), std::string::npos);
   for (const char* caption :
-       {"1 / 3 · <span lang=\"zh-Latn-pinyin\">bā pā mā fā</span>", "2 / 3 · <span lang=\"zh-Latn-pinyin\">dā tā nā lā</span>",
-        "3 / 3 · <span lang=\"zh-Latn-pinyin\">gā kā</span>"})
+       {"1 / 3 · <span lang=\"zh-Latn-pinyin\">bā · pā · mā · fā</span>", "2 / 3 · <span lang=\"zh-Latn-pinyin\">dā · tā · nā · lā</span>",
+        "3 / 3 · <span lang=\"zh-Latn-pinyin\">gā · kā</span>"})
     EXPECT_NE(r.body.find(std::string("<figcaption>") + caption + "</figcaption>"), std::string::npos) << caption;
 }
 
