@@ -22,7 +22,8 @@ async function english(page) {
 
 // The problems of a page less the thumbnails it was still drawing when the test went on to the next page.
 function withoutLeftPictures(problems) {
-  return problems.filter((p) => !/^request failed: .*\/api\/v1\/clips\/[0-9a-f]+\/sheet\.png net::ERR_ABORTED$/.test(p));
+  // (their clip, POSTed first, or the sheet's picture).
+  return problems.filter((p) => !/^request failed: .*\/api\/v1\/clips(\/[0-9a-f]+\/sheet\.png)? net::ERR_ABORTED$/.test(p));
 }
 
 // A call of the signed-in page's session; throws on a refusal.
