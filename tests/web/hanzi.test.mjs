@@ -250,5 +250,12 @@ test('a mixed text reads once; the proposed drill and a perception test’s rate
   await page.locator('#answer-buttons button').first().click();
   assert.equal((await sent).status(), 201);
   assert.equal((await sent).request().postDataJSON().first, 'zhi1 dao4', 'answered by the pinyin');
+  // The results name the pair so too.
+  await page.goto(`${env.server.url}/perception-results.html?id=${made.id}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await english(page);
+  const name = page.locator('#paper-table th.pt-item').first();
+  assert.equal(await name.textContent(), '知道 zhī dào vs. 资道 zī dào');
+  assert.equal(await name.getAttribute('lang'), 'zh');
   assert.deepEqual(unexpected(withoutLeftPictures(problems), [[401, '/api/v1/session']]), [], problems.join('\n'));
 });

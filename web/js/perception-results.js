@@ -47,6 +47,11 @@ function itemName(item) {
   return isDiscrimination() ? pairName(item.a, item.b, item.a_hanzi, item.b_hanzi) : shownText(item.text, item.hanzi);
 }
 
+// The language of an item's name: Chinese when a text of it was typed in Hanzi, else pinyin.
+function itemLang(item) {
+  return item.a_hanzi || item.b_hanzi || item.hanzi ? 'zh' : 'zh-Latn-pinyin';
+}
+
 // Chart labels: a pair on two lines ("zī" / "vs. zhī"), a text on one.
 function itemLabel(item) {
   return isDiscrimination() ? [shownText(item.a, item.a_hanzi), `vs. ${shownText(item.b, item.b_hanzi)}`]
@@ -135,7 +140,7 @@ function renderPaperTable() {
   for (let i = 0; i < items.length; i += perRow) {
     const cells = items.slice(i, i + perRow).flatMap((item) => {
       const { nodes, data } = cellContent(item.overall);
-      const name = h('th', { scope: 'row', className: 'pt-item', lang: 'zh-Latn-pinyin' }, itemName(item));
+      const name = h('th', { scope: 'row', className: 'pt-item', lang: itemLang(item) }, itemName(item));
       if (!discrimination) name.append(h('span', { className: 'pt-sub pt-reference', dataset: { reference: item.reference?.kind || 'audio' } },
                                           referenceName(item.reference)));
       return [name, h('td', { className: 'pt-cell', dataset: { item: String(item.item), ...data } }, nodes)];
@@ -216,7 +221,7 @@ function renderConditions() {
     return h('td', { className: 'pt-cell', dataset: { condition: String(k), ...data } }, nodes);
   }));
   const rows = items.map((item) => row({ item: String(item.item) },
-    h('th', { scope: 'row', lang: 'zh-Latn-pinyin' }, itemName(item)), item.by_condition));
+    h('th', { scope: 'row', lang: itemLang(item) }, itemName(item)), item.by_condition));
   // Every item together, condition by condition: front vs side, paper vs cm at a glance.
   rows.push(row({ item: 'all' }, h('th', { scope: 'row' }, t('pr.allItems')), state.results.by_condition));
   ui.conditionTable.replaceChildren(h('thead', {}, head), h('tbody', {}, rows));
