@@ -16,15 +16,14 @@ bool read_from_hanzi(const Syllable& s) {
   return code_points && !code_points->empty() && is_hanzi(code_points->front().value);
 }
 
-bool is_blank(char32_t c) { return c == U' ' || c == U'\t' || c == U'\n' || c == U'\r' || c == U'\u3000'; }
-
 // input without the white space (ASCII, and the ideographic space of a Chinese keyboard) around it.
 std::string trimmed(std::string_view input) {
   const auto code_points = decode_utf8(input);
   if (!code_points) return std::string(input);
-  const auto first = std::find_if_not(code_points->begin(), code_points->end(), [](const CodePoint& c) { return is_blank(c.value); });
+  const auto first = std::find_if_not(code_points->begin(), code_points->end(), [](const CodePoint& c) { return is_field_blank(c.value); });
   if (first == code_points->end()) return "";
-  const auto last = std::find_if_not(code_points->rbegin(), code_points->rend(), [](const CodePoint& c) { return is_blank(c.value); });
+  const auto last =
+      std::find_if_not(code_points->rbegin(), code_points->rend(), [](const CodePoint& c) { return is_field_blank(c.value); });
   const std::size_t end = last->byte_offset + last->byte_length;
   return std::string(input.substr(first->byte_offset, end - first->byte_offset));
 }

@@ -15,8 +15,6 @@ constexpr char32_t kUmlautU = U'ü';
 
 bool is_vowel(char32_t c) { return c == U'a' || c == U'e' || c == U'i' || c == U'o' || c == U'u' || c == kUmlautU || c == U'ê'; }
 
-bool is_blank(char32_t c) { return c == U' ' || c == U'\t' || c == U'\n' || c == U'\r' || c == U'\u3000'; }
-
 // The index of the vowel that carries the tone mark, or -1.
 int mark_position(const std::u32string& s) {
   for (char32_t first : {U'a', U'e', U'ê'})
@@ -87,7 +85,7 @@ std::string typed_hanzi(std::string_view typed) {
   std::string out;
   bool gap = false;  // a blank or a pinyin syllable since the last character kept
   for (const text::CodePoint& c : *code_points) {
-    if (is_pinyin_code_point(c.value) || is_blank(c.value) || c.value == U'\'' || c.value == U'’' || c.value == U':') {
+    if (is_pinyin_code_point(c.value) || is_field_blank(c.value) || c.value == U'\'' || c.value == U'’' || c.value == U':') {
       gap = true;
       continue;
     }

@@ -24,4 +24,7 @@ void append_utf8(char32_t code_point, std::string& out);
 
 std::string to_utf8(char32_t code_point);
 
+// White space around and between a field's texts: ASCII blanks and the ideographic space of a Chinese keyboard.
+inline bool is_field_blank(char32_t c) { return c == U' ' || c == U'\t' || c == U'\n' || c == U'\r' || c == U'\u3000'; }
+
 }  // namespace fayin::text
