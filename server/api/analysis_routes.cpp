@@ -22,9 +22,10 @@ using nlohmann::json;
 
 // The paper's §5 practice from a child's own errors: the pairs it confuses most, compared side by side, then
 // the texts it gets wrong most that no chosen pair already shows, each with the Hanzi its records typed it in (when
-// they typed it one way only, records::analyse), so that the drill saved from it keeps them. Named for its first item, tone-marked
-// ("Proposed: zī / zhī"), and for no child: a saved drill outlives an erased child (docs/records.md), and the report
-// that lists it names no device sign-in.
+// they typed it one way only, records::analyse), so that the drill saved from it keeps them. Named for its first item,
+// tone-marked after its Hanzi ("Proposed: 知 zhī / 资 zī"; tone marks only where that would pass the name's 100
+// code points, cut with an ellipsis where even those would), and for no child: a saved drill outlives an erased child (docs/records.md),
+// and the report that lists it names no device sign-in.
 records::NewDrill proposed_drill(const records::Analysis& a) {
   records::NewDrill d;
   d.source = "proposed";
@@ -42,12 +43,28 @@ records::NewDrill proposed_drill(const records::Analysis& a) {
     d.items.push_back({t.text, "", kProposedTextRepetitions, t.hanzi, ""});
     ++singles;
   }
-  std::string first;
-  if (!d.items.empty()) {
-    first = text::tone_marked_text(d.items.front().text);
-    if (!d.items.front().pair_with.empty()) first += " / " + text::tone_marked_text(d.items.front().pair_with);
+  if (d.items.empty()) {
+    d.name = "Proposed";
+    return d;
   }
-  d.name = first.empty() ? std::string("Proposed") : fmt::format("Proposed: {}", first);
+  const records::DrillItem& item = d.items.front();
+  const auto named = [&item](auto readable) {
+    std::string first = readable(item.text, item.hanzi);
+    if (!item.pair_with.empty()) first += " / " + readable(item.pair_with, item.pair_hanzi);
+    return fmt::format("Proposed: {}", first);
+  };
+  const auto lead_byte = [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; };
+  const auto code_points = [&](std::string_view s) { return static_cast<std::size_t>(std::count_if(s.begin(), s.end(), lead_byte)); };
+  // With the Hanzi ("Proposed: 知道 zhī dào / 资道 zī dào") where it fits the name's limit, else tone marks only.
+  d.name = named([](const std::string& t, const std::string& hanzi) { return text::readable_text(t, hanzi); });
+  if (code_points(d.name) > records::kMaxDrillNameLength)
+    d.name = named([](const std::string& t, const std::string&) { return text::tone_marked_text(t); });
+  if (code_points(d.name) > records::kMaxDrillNameLength) {  // the first kMaxDrillNameLength - 1, then an ellipsis
+    std::size_t kept = 0, end = 0;
+    while (end < d.name.size() && !(lead_byte(d.name[end]) && ++kept == records::kMaxDrillNameLength)) ++end;
+    d.name.resize(end);
+    d.name += "…";
+  }
   return d;
 }
 

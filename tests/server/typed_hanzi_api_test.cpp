@@ -148,6 +148,30 @@ TEST_F(TypedHanziApiTest, ADrillTypedInHanziKeepsThemThroughItsAttemptsRecordsRe
 
 // The drill proposed from a child's records typed in Hanzi carries them (hanzi, pair_hanzi), a body POST /drills takes
 // as it came and keeps; Hanzi given for an item must read as its text, else 422 naming the field and nothing stored.
+// A proposed drill is named for its first item as typed: "Proposed: 知道 zhī dào / 资道 zī dào". Its name stays
+// within the 100 code points a drill's name may have: tone marks only when the Hanzi would pass it, cut with an
+// ellipsis when even those would; the drill saves as it came.
+TEST_F(TypedHanziApiTest, AProposedDrillIsNamedForItsFirstItemAsTypedWithinTheNamesLimit) {
+  const std::string& teacher = staff().teacher;
+  const auto proposed_name = [&](const char* child, const std::string& target, const std::string& produced) {
+    const std::string base = "/api/v1/children/" + std::to_string(new_child(teacher, child));
+    const json body = {{"target", target}, {"produced", produced}, {"date", "2024-03-01"}};
+    answer(call("POST", base + "/records", body.dump(), teacher), 201);
+    const json drill = answer(call("GET", base + "/proposed-drill", "", teacher), 200)["drill"];
+    answer(call("POST", "/api/v1/drills", drill.dump(), teacher), 201);
+    return drill["name"].get<std::string>();
+  };
+  EXPECT_EQ(proposed_name("小明", "知道", "资道"), "Proposed: 知道 zhī dào / 资道 zī dào");
+  std::string target, produced;
+  for (int i = 0; i < 30; ++i) target += "是", produced += i ? " si4" : "si4";
+  const std::string name = proposed_name("小红", target, produced);
+  std::size_t code_points = 0;
+  for (const char c : name) code_points += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  EXPECT_EQ(code_points, 100u) << name;
+  EXPECT_EQ(name.rfind("Proposed: shì shì sh", 0), 0u) << "tone marks only, the Hanzi would not fit: " << name;
+  EXPECT_EQ(name.substr(name.size() - 3), "…") << name;
+}
+
 TEST_F(TypedHanziApiTest, AProposedDrillCarriesTheHanziItsRecordsWereTypedIn) {
   const std::string& teacher = staff().teacher;
   const std::int64_t id = new_child(teacher, "小明");

@@ -427,20 +427,39 @@ test('the teacher sees the assignment completed with its plays, cannot delete th
   assert.deepEqual(groups.join(' ').split(' ').sort(), [...new Set(tenItems.flatMap((x) => [x.text, x.pair_with]).filter(Boolean))].sort(),
                    'every text of the drill in a thumbnail');
   // Each thumbnail opens its sheet at full size; the sheets' clips together hold one syllable per distinct text of
-  // the drill (the sheet draws a labelled panel per phoneme of its clip: tests/render/sheet_label_test.cpp).
+  // the drill, and the sheets draw a labelled panel per phoneme of those clips: the label strips counted in the
+  // PNGs (server/render/sheet.hpp: 8 columns of 240 px and 2 px gutters, a 22 px strip above each 180 px panel,
+  // the strips' colour f2f4f7) are the clips' phonemes, 20 for the ten texts (an initial and a final each).
   const sheets = await page.locator(`#drills-table tr[data-drill-id="${tenId}"] a.drill-sheet-link`).evaluateAll((as) => as.map((a) => a.href));
   assert.equal(sheets.length, 3);
   const covered = await page.evaluate(async (urls) => {
     let syllables = 0;
+    let phonemes = 0;
+    let panels = 0;
     for (const url of urls) {
       const png = await fetch(url);
-      if (png.headers.get('Content-Type') !== 'image/png') return -1;
+      if (png.headers.get('Content-Type') !== 'image/png') return { syllables: -1 };
+      const image = await createImageBitmap(await png.blob());
+      const canvas = new OffscreenCanvas(image.width, image.height);
+      const g = canvas.getContext('2d');
+      g.drawImage(image, 0, 0);
+      const rowHeight = 22 + 180 + 2;
+      for (let y = 2 + 1; y < image.height; y += rowHeight) {
+        for (let x = 2 + 1; x < image.width; x += 240 + 2) {
+          const [r, gr, b] = g.getImageData(x, y, 1, 1).data;
+          if (r === 0xf2 && gr === 0xf4 && b === 0xf7) panels++;
+        }
+      }
       const clip = await (await fetch(url.replace(/\/sheet\.png$/, ''))).json();
       syllables += clip.syllables.length;
+      phonemes += clip.phonemes.filter((p) => p.phoneme !== 'sil').length;
     }
-    return syllables;
+    return { syllables, phonemes, panels };
   }, sheets);
-  assert.equal(covered, 10, 'the sheets cover the ten texts');
+  console.log(`drill sheets: ${JSON.stringify(covered)}`);
+  assert.equal(covered.syllables, 10, 'the sheets cover the ten texts');
+  assert.equal(covered.phonemes, 20, 'two phonemes in each of the ten texts');
+  assert.equal(covered.panels, covered.phonemes, 'a labelled panel per phoneme of the ten texts');
   assert.equal(await page.locator(`#drills-table tr[data-drill-id="${shared.drillId}"] img.drill-sheet`).count(), 1,
                'a drill of at most four texts has one thumbnail');
   assert.equal(await page.evaluate(async (id) => (await fetch(`/api/v1/drills/${id}`, { method: 'DELETE' })).status, tenId), 204);
