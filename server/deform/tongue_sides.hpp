@@ -30,9 +30,10 @@
 // A closure seals the tract. A coronal stop, affricate or nasal (d t n, z c, zh ch, j q) stops the air at the
 // front only if the sides are held on the roof all the way to the closure, or the air would escape round them;
 // electropalatography shows it as the horseshoe closed in front (Hardcastle, Gibbon & Jones 1991; Gibbon &
-// Nicolaidis 1999, "Palatography", in Hardcastle & Hewlett, "Coarticulation", ch. 11). Fricatives (s sh x),
-// the approximant r and the vowels keep the open front. The seal sigma(t) in [0, 1] is blended like the
-// bracing (target 1 for those closures, 0 for every other phoneme and in silence), and moves the front ramp
+// Nicolaidis 1999, "Palatography", in Hardcastle & Hewlett, "Coarticulation", ch. 11). The dental fricative s
+// seals its sides too, its air leaving through the groove alone (below); sh, x, the approximant r and the vowels
+// keep the open front. The seal sigma(t) in [0, 1] is blended like the bracing (target 1 for those closures and
+// s, 0 for every other phoneme and in silence), and moves the front ramp
 // forward: a vertex's side weight is s + sigma · (s_seal - s), s_seal the same weight with the front ramp from
 // row kSealRampFrom to kSealRampTo.
 //
@@ -78,7 +79,7 @@ double brace_target(std::string_view phoneme);
 // The tongue's bracing at t_s, in [-1, 1].
 double tongue_bracing(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params = {});
 
-// The seal target of a phoneme: 1 for a coronal stop, affricate or nasal, 0 otherwise.
+// The seal target of a phoneme: 1 for a coronal stop, affricate or nasal and for s, 0 otherwise.
 double seal_target(std::string_view phoneme);
 
 // The tongue's seal at t_s, in [0, 1].
