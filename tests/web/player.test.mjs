@@ -176,8 +176,7 @@ test('at the key frame of zh the head shows in both views and the side view diff
     const xs = pts.map(q => q.x), ys = pts.map(q => q.y);
     return { x: Math.min(...xs), y: Math.min(...ys), width: Math.max(...xs) - Math.min(...xs), height: Math.max(...ys) - Math.min(...ys) };
   });
-  for (const name of ['zhi', 'zi']) {
-    const img = shots[name].front;
+  const redOnChin = (img) => {
     let red = 0;
     for (let y = Math.ceil(chin.y); y < chin.y + chin.height; y++) {
       for (let x = Math.ceil(chin.x); x < chin.x + chin.width; x++) {
@@ -185,10 +184,27 @@ test('at the key frame of zh the head shows in both views and the side view diff
         if (img.data[o] - img.data[o + 1] > 40 && img.data[o] - img.data[o + 2] > 40) red++;
       }
     }
+    return red;
+  };
+  assert.ok(chin.width > 10 && chin.height > 10, `chin region too small: ${JSON.stringify(chin)}`);
+  for (const name of ['zhi', 'zi']) {
+    const red = redOnChin(shots[name].front);
     console.log(`${name} front view, the chin ${JSON.stringify(chin)}: ${red} tongue-red pixels`);
-    assert.ok(chin.width > 10 && chin.height > 10, `chin region too small: ${JSON.stringify(chin)}`);
     assert.equal(red, 0, `${name}: the tongue shows through the chin in the front view`);
   }
+  // The jaw made fainter than its default from the parts panel is looked through: the tongue shows there again.
+  const redFaint = async (alpha) => {
+    await page.evaluate((a) => new Promise((resolve) => {
+      window.fayin.players[0].view.setPartOpacity('jaw', a);
+      requestAnimationFrame(() => requestAnimationFrame(resolve));
+    }), alpha);
+    return redOnChin(await decodePng(env.browser, await page.locator('canvas[data-view="front"]').first().screenshot()));
+  };
+  const faint = await redFaint(0.1);
+  const back = await redFaint(0.3);
+  console.log(`zi front view, the chin: ${faint} tongue-red pixels with the jaw at 0.1, ${back} at 0.3`);
+  assert.ok(faint > 0, 'the jaw at 0.1 still hides the tongue');
+  assert.equal(back, 0, 'the jaw back at its default hides it again');
   // The mouth region of the side view: the box from behind the tongue's body to in front of the lips, from below
   // the chin's inside to above the palate (EMA mm, origin at the upper incisor edge), projected by the page.
   const rect = await page.evaluate(() => {

@@ -39,7 +39,8 @@ const kSilhouetteLayer = 3;
 // From the front the jaw hides what lies behind it, see-through as it is drawn: a copy of it that writes depth
 // only, drawn before every opaque part on a layer only the front camera sees, so that the tongue's underside does
 // not show through the chin as a peg below the lips (the mandible hides it); the tongue shows through the mouth's
-// opening. The same as the server's renderer (server/render/part_style.hpp, occludes).
+// opening. The same as the server's renderer (server/render/part_style.hpp, occludes). The parts panel's jaw made
+// fainter than its default opacity (kDefaultOpacity) switches it off (setPartOpacity).
 const kOccluderLayer = 4;
 const kOccluderRenderOrder = -1;
 const kCapOrder = ['jaw', 'lower_teeth', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
@@ -359,6 +360,9 @@ export class HeadView {
     m.opacity = a;
     // An opaque part writes depth; a see-through one must not, or it hides what it should let show through.
     m.depthWrite = !transparent;
+    // Made fainter than its default, the jaw is asked to be looked through: its front-view occluder stops hiding.
+    const occluder = mesh.getObjectByName('jaw_occluder');
+    if (occluder) occluder.visible = a >= kDefaultOpacity.jaw;
     this.invalidateAll();
   }
 
