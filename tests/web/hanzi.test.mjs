@@ -250,6 +250,8 @@ test('a mixed text reads once; the proposed drill and a perception test’s rate
   await page.locator('#answer-buttons button').first().click();
   assert.equal((await sent).status(), 201);
   assert.equal((await sent).request().postDataJSON().first, 'zhi1 dao4', 'answered by the pinyin');
+  // The page then asks for the next trial (GET …/next); leaving before its answer aborts it (it failed a CI run so).
+  await page.waitForSelector('body[data-phase="done"]', { timeout: kTimeout });
   // The results name the pair so too.
   await page.goto(`${env.server.url}/perception-results.html?id=${made.id}`);
   await page.waitForSelector('body[data-ready="true"]');
