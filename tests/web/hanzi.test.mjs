@@ -20,10 +20,11 @@ async function english(page) {
   await page.locator('.lang-toggle button[data-lang="en"]').click();
 }
 
-// The problems of a page less the thumbnails it was still drawing when the test went on to the next page.
+// The problems of a page less the requests the browser cancelled when the test went on to the next page
+// (net::ERR_ABORTED: a thumbnail's clip or picture, the child page's assignments, the rater's next trial; fresh-clone
+// CI runs failed on each). A request the server failed shows otherwise: its status, or a reset connection.
 function withoutLeftPictures(problems) {
-  // (their clip, POSTed first, or the sheet's picture).
-  return problems.filter((p) => !/^request failed: .*\/api\/v1\/clips(\/[0-9a-f]+\/sheet\.png)? net::ERR_ABORTED$/.test(p));
+  return problems.filter((p) => !/^request failed: .* net::ERR_ABORTED$/.test(p));
 }
 
 // A call of the signed-in page's session; throws on a refusal.
