@@ -14,6 +14,7 @@
 #include "api/records_handlers.hpp"
 #include "api/records_json.hpp"
 #include "text/tone_marks.hpp"
+#include "text/utf8.hpp"
 
 namespace fayin::api {
 namespace {
@@ -53,15 +54,13 @@ records::NewDrill proposed_drill(const records::Analysis& a) {
     if (!item.pair_with.empty()) first += " / " + readable(item.pair_with, item.pair_hanzi);
     return fmt::format("Proposed: {}", first);
   };
-  const auto lead_byte = [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; };
-  const auto code_points = [&](std::string_view s) { return static_cast<std::size_t>(std::count_if(s.begin(), s.end(), lead_byte)); };
   // With the Hanzi ("Proposed: 知道 zhī dào / 资道 zī dào") where it fits the name's limit, else tone marks only.
   d.name = named([](const std::string& t, const std::string& hanzi) { return text::readable_text(t, hanzi); });
-  if (code_points(d.name) > records::kMaxDrillNameLength)
+  if (text::utf8_code_points(d.name) > records::kMaxDrillNameLength)
     d.name = named([](const std::string& t, const std::string&) { return text::tone_marked_text(t); });
-  if (code_points(d.name) > records::kMaxDrillNameLength) {  // the first kMaxDrillNameLength - 1, then an ellipsis
+  if (text::utf8_code_points(d.name) > records::kMaxDrillNameLength) {  // the first kMaxDrillNameLength - 1, then an ellipsis
     std::size_t kept = 0, end = 0;
-    while (end < d.name.size() && !(lead_byte(d.name[end]) && ++kept == records::kMaxDrillNameLength)) ++end;
+    while (end < d.name.size() && !(text::is_utf8_lead(d.name[end]) && ++kept == records::kMaxDrillNameLength)) ++end;
     d.name.resize(end);
     d.name += "…";
   }

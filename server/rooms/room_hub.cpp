@@ -13,6 +13,7 @@
 #include "auth/token.hpp"
 #include "http/json_body.hpp"
 #include "http/metrics.hpp"
+#include "text/utf8.hpp"
 #include "ws/messages.hpp"
 
 namespace fayin::rooms {
@@ -22,11 +23,6 @@ using nlohmann::json;
 using Text = std::shared_ptr<const std::string>;
 using ws::error_message;
 using ws::text_of;
-
-std::size_t code_points(std::string_view utf8) {
-  return static_cast<std::size_t>(
-      std::count_if(utf8.begin(), utf8.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
-}
 
 }  // namespace
 
@@ -484,7 +480,8 @@ void RoomHub::on_control_locked(Received& r, const json& m) {
 // {type: chat, text}: any member's line, kept in the room's history and broadcast, at most kChatPerSecond a second.
 void RoomHub::on_chat_locked(Received& r, const json& m) {
   Room::Member& member = r.member;
-  const std::size_t length = m.contains("text") && m["text"].is_string() ? code_points(m["text"].get_ref<const std::string&>()) : 0;
+  const std::size_t length =
+      m.contains("text") && m["text"].is_string() ? text::utf8_code_points(m["text"].get_ref<const std::string&>()) : 0;
   while (!member.chat_ms.empty() && r.now_ms - member.chat_ms.front() >= 1000) member.chat_ms.pop_front();
   if (length < 1 || length > kMaxChatCodePoints)
     return r.reply(error_message("bad_message", fmt::format("chat: 'text' must be 1-{} characters", kMaxChatCodePoints)));
