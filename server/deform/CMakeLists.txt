@@ -9,6 +9,7 @@ add_library(fayin_deform STATIC
   jaw.cpp
   phoneme_rule.cpp
   velum.cpp
+  lips.cpp
   tongue_sides.cpp
   surface_field.cpp
   roof.cpp

@@ -40,6 +40,8 @@ constexpr double kMouthRingBelow_mm = 20.0;
 constexpr double kStillFaceRadius_mm = 45.0;
 constexpr double kStillFaceSpacing_mm = 12.0;
 constexpr double kChinDepth_mm = 50.0;
+constexpr double kLipEdgeBand_mm = 2.0;
+constexpr double kLipEdgeCornerShare = 0.5;
 
 struct Builder {
   PartControls controls;
@@ -185,6 +187,27 @@ std::expected<PartControls, LayoutError> part_controls(const mesh::Head& head, c
             const Eigen::Vector3d p = b.points[i] + Eigen::Vector3d(0, side * offset, 0);
             if (b.far_from_all(p)) b.add(p, Rig::sensor, b.controls.sensor[i]);
           }
+    }
+  }
+  if (part.part == Part::upper_lip || part.part == Part::lower_lip) {
+    // The lip's edge, where it meets the other lip, moves with the lip's sensor: at the midline and halfway to
+    // each corner, the edge's lowest (upper lip) or highest (lower lip) vertex within kLipEdgeBand_mm of that
+    // line. The sensor sits on the vermilion, millimetres from the edge; without these the box anchors between
+    // them, fixed or riding on the jaw, held the edge back: the lips parted by 7.4 mm for /a/ where their sensors
+    // parted by 9.8, and a labial closure left them 2 mm apart. Halfway to the corners the edge moves as the
+    // midline does (an elliptic opening would move it 0.87 as far), the corners by their own sensors.
+    const Eigen::Vector3d mid = b.points[0], right = b.points[1], left = b.points[2];
+    const double sign = part.part == Part::upper_lip ? -1.0 : 1.0;  // towards the other lip
+    for (const double y :
+         {mid.y(), mid.y() + kLipEdgeCornerShare * (right.y() - mid.y()), mid.y() + kLipEdgeCornerShare * (left.y() - mid.y())}) {
+      Eigen::Index edge = -1;
+      for (Eigen::Index v = 0; v < part.vertices_mm.rows(); ++v) {
+        if (std::abs(part.vertices_mm(v, 1) - y) > kLipEdgeBand_mm) continue;
+        if (edge < 0 || sign * part.vertices_mm(v, 2) > sign * part.vertices_mm(edge, 2)) edge = v;
+      }
+      if (edge < 0) continue;
+      const Eigen::Vector3d p = part.vertices_mm.row(edge).transpose();
+      if (b.far_from_all(p)) b.add(p, Rig::sensor, b.controls.sensor[0]);
     }
   }
   b.controls.sensor_controls = b.points.size();

@@ -1,6 +1,7 @@
 #include "deform/head_frame.hpp"
 
 #include "deform/dffd.hpp"
+#include "deform/lips.hpp"
 
 namespace fayin::deform {
 
@@ -54,6 +55,7 @@ std::vector<FrameInput> frame_inputs(const synth::Trajectories& trajectories, co
   std::vector<FrameInput> inputs(trajectories.frame_count());
   for (std::size_t f = 0; f < inputs.size(); ++f) {
     inputs[f].displacement_mm = trajectories.displacement_mm[f];
+    close_lips(inputs[f].displacement_mm, lip_closure(timeline, trajectories.time_s[f]));
     inputs[f].velum_elevation = velum_elevation(timeline, trajectories.time_s[f]);
     inputs[f].tongue_bracing = tongue_bracing(timeline, trajectories.time_s[f]);
     inputs[f].tongue_seal = tongue_seal(timeline, trajectories.time_s[f]);

@@ -36,8 +36,8 @@ struct HeadFrame {
 // (the roof wins where the two disagree); then the palate contacts.
 void deform_head(const mesh::Head& head, const HeadBinding& binding, const FrameInput& input, HeadFrame& out);
 
-// The inputs of every frame of a clip: its trajectories' displacements and the velum and bracing rules over its
-// timeline.
+// The inputs of every frame of a clip: its trajectories' displacements (the lip sensors' closed for b p m by
+// close_lips, lips.hpp) and the velum and tongue rules over its timeline.
 std::vector<FrameInput> frame_inputs(const synth::Trajectories& trajectories, const synth::Timeline& timeline);
 
 }  // namespace fayin::deform

@@ -13,6 +13,7 @@
 
 #include "deform/head_fixture.hpp"
 #include "deform/head_frame.hpp"
+#include "deform/lips.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/render.hpp"
 #include "pipeline/utterance.hpp"
@@ -364,6 +365,86 @@ TEST(Articulation, ZhRaisesAndRetractsTheTongueTipAgainstZ) {
     EXPECT_GE(zhi.top_z, zi.top_z - 0.1) << h.name;
     if (h.name == "default") { EXPECT_GT(zhi.top_z, zi.top_z + kMinRaise_mm) << h.name; }
   }
+}
+
+// The vertical gap between the lips (mm; negative where they press into each other) within 2 mm of the lateral
+// position y: the upper lip's lowest vertex there less the lower lip's highest.
+double lip_gap_mm(const testing::BoundHead& h, const HeadFrame& frame, double y) {
+  double upper = std::numeric_limits<double>::infinity(), lower = -std::numeric_limits<double>::infinity();
+  for (Part p : {Part::upper_lip, Part::lower_lip}) {
+    const Points& x = frame.parts[part_index(h.head, p)];
+    for (Eigen::Index v = 0; v < x.rows(); ++v) {
+      if (std::abs(x(v, 1) - y) > 2.0) continue;
+      if (p == Part::upper_lip)
+        upper = std::min(upper, x(v, 2));
+      else
+        lower = std::max(lower, x(v, 2));
+    }
+  }
+  return upper - lower;
+}
+
+TEST(Articulation, TheLipClosureRuleDrawsTheLipSensorsToContactForBPM) {
+  const auto upper = static_cast<Eigen::Index>(synth::Sensor::upper_lip), lower = static_cast<Eigen::Index>(synth::Sensor::lower_lip);
+  synth::Pose open = synth::Pose::Random();
+  open(upper, 2) = 1.5;
+  open(lower, 2) = -0.5;  // 2 mm apart beyond rest
+  synth::Pose same = open;
+  close_lips(same, 0.0);
+  EXPECT_EQ(same, open) << "no closure leaves the pose bit for bit";
+  synth::Pose closed = open;
+  close_lips(closed, 1.0);
+  EXPECT_DOUBLE_EQ(closed(upper, 2) - closed(lower, 2), -kLipPress_mm);
+  EXPECT_DOUBLE_EQ(closed(upper, 2) + closed(lower, 2), open(upper, 2) + open(lower, 2)) << "each lip moves half the way";
+  synth::Pose others = closed;
+  others(upper, 2) = open(upper, 2);
+  others(lower, 2) = open(lower, 2);
+  EXPECT_EQ(others, open) << "only the lips' z moves";
+  synth::Pose pressed = open;
+  pressed(upper, 2) = -2.0;
+  pressed(lower, 2) = 1.0;
+  synth::Pose kept = pressed;
+  close_lips(kept, 1.0);
+  EXPECT_EQ(kept, pressed) << "lips already past contact are left";
+
+  const pipeline::Utterance u = utter("bā", synth::Model::cm, 100.0);
+  ASSERT_GE(u.timeline.phonemes.size(), 2u);
+  EXPECT_GT(lip_closure(u.timeline, u.timeline.phonemes[0].key_s), 0.8) << "b";
+  EXPECT_LT(lip_closure(u.timeline, u.timeline.phonemes[1].key_s), 0.2) << "a";
+  EXPECT_EQ(lip_closure_target("m"), 1.0);
+  EXPECT_EQ(lip_closure_target("f"), 0.0);
+}
+
+TEST(Articulation, TheLipsCloseForALabialAndPartAsFarAsTheirSensorsForA) {
+  // The lips' edges move with their sensors (the lips' DFFD controls, docs/deform.md) and the closure rule draws
+  // the sensors to contact for b p m: at b's key frame in bā the lips meet along their width (with the edge
+  // controls but not the closure rule they stayed 0.94 and 0.64 mm apart halfway to the corners and at the
+  // midline), and at ā's the midline gap grows by at least 0.85 of what the sensors part (before the edge
+  // controls: 6.6 mm of 9.8).
+  const testing::BoundHead& h = bound_heads().front();
+  ASSERT_EQ(h.name, "default");
+  const auto upper = static_cast<Eigen::Index>(synth::Sensor::upper_lip), lower = static_cast<Eigen::Index>(synth::Sensor::lower_lip);
+  const double rest_mid_y = h.head.parts[part_index(h.head, Part::upper_lip)].vertices_mm.col(1).mean();
+  const Points& corners = h.binding.parts[part_index(h.head, Part::upper_lip)].controls.rest_mm;  // rows 1, 2: the corners
+  const double half_width = 0.5 * std::abs(corners(2, 1) - corners(1, 1));
+  HeadFrame rest;
+  deform_head(h.head, h.binding, FrameInput{}, rest);
+  const HeadFrame b = key_frame(h, "bā");
+  for (double y : {rest_mid_y - 0.5 * half_width, rest_mid_y, rest_mid_y + 0.5 * half_width}) {
+    std::cout << "[ info ] lip gap at y " << y << ": rest " << lip_gap_mm(h, rest, y) << " mm, b " << lip_gap_mm(h, b, y) << " mm\n";
+    EXPECT_LE(lip_gap_mm(h, b, y), 0.3) << "b's lips meet at y = " << y;
+  }
+  const pipeline::Utterance u = utter("ā", synth::Model::cm, 100.0);
+  std::size_t key = 0;
+  for (std::size_t f = 0; f < u.trajectories.frame_count(); ++f)
+    if (u.trajectories.displacement_mm[f](lower, 2) < u.trajectories.displacement_mm[key](lower, 2)) key = f;
+  const synth::Pose& d = u.trajectories.displacement_mm[key];
+  HeadFrame a;
+  deform_head(h.head, h.binding, frame_inputs(u.trajectories, u.timeline)[key], a);
+  const double sensors = d(upper, 2) - d(lower, 2), opened = lip_gap_mm(h, a, rest_mid_y) - lip_gap_mm(h, rest, rest_mid_y);
+  std::cout << "[ info ] a: the lip sensors part by " << sensors << " mm, the lips' midline by " << opened << " mm\n";
+  EXPECT_GT(sensors, 8.0) << "the default speaker's /a/ (JD3's LD 9.9 mm)";
+  EXPECT_GE(opened, 0.85 * sensors);
 }
 
 TEST(Articulation, JawTurnsSoTheIncisorMovesByItsShareOfTheLowerLip) {
