@@ -205,6 +205,38 @@ test('at the key frame of zh the head shows in both views and the side view diff
   console.log(`zi front view, the chin: ${faint} tongue-red pixels with the jaw at 0.1, ${back} at 0.3`);
   assert.ok(faint > 0, 'the jaw at 0.1 still hides the tongue');
   assert.equal(back, 0, 'the jaw back at its default hides it again');
+  // Orbited round to the side, the front camera leaves the occluder out (head_view.js, aimOccluder): the tongue the
+  // user turned to look at shows, where the jaw drawn to depth first would hide its lower part; turned back to the
+  // front, the occluder is drawn again.
+  const turned = async (occluder) => {
+    const on = await page.evaluate((forced) => new Promise((resolve) => {
+      const head = window.fayin.players[0].view;
+      const v = head.views.find((w) => w.name === 'front');
+      v.camera.position.copy(head.toWorld([-28, 290, 2]));
+      v.controls.target.copy(head.toWorld([-28, 0, 2]));
+      v.controls.update();
+      if (forced) v.camera.layers.enable(4);
+      head.invalidateAll();
+      requestAnimationFrame(() => requestAnimationFrame(() => resolve(v.camera.layers.isEnabled(4))));
+    }), occluder);
+    const img = await decodePng(env.browser, await page.locator('canvas[data-view="front"]').first().screenshot());
+    let red = 0;
+    for (let o = 0; o < img.data.length; o += 4) if (img.data[o] - img.data[o + 1] > 40 && img.data[o] - img.data[o + 2] > 40) red++;
+    return { on, red };
+  };
+  const aside = await turned(false);
+  const asideOccluded = await turned(true);
+  const reset = await page.evaluate(() => {
+    const head = window.fayin.players[0].view;
+    const v = head.views.find((w) => w.name === 'front');
+    head.placeCamera(v);
+    head.invalidateAll();
+    return v.camera.layers.isEnabled(4);
+  });
+  console.log(`front camera turned to the side: occluder ${aside.on}, ${aside.red} tongue-red pixels (${asideOccluded.red} with it forced on); reset: occluder ${reset}`);
+  assert.equal(aside.on, false, 'turned to the side, the front camera still draws the occluder');
+  assert.ok(aside.red > asideOccluded.red, 'the occluder hides none of the tongue from the side, so the test shows nothing');
+  assert.equal(reset, true, 'back at the front, the occluder is not drawn');
   // The mouth region of the side view: the box from behind the tongue's body to in front of the lips, from below
   // the chin's inside to above the palate (EMA mm, origin at the upper incisor edge), projected by the page.
   const rect = await page.evaluate(() => {

@@ -42,6 +42,9 @@ const kSilhouetteLayer = 3;
 // opening. The same as the server's renderer (server/render/part_style.hpp, occludes). The parts panel's jaw made
 // fainter than its default opacity (kDefaultOpacity) switches it off (setPartOpacity).
 const kOccluderLayer = 4;
+// The front camera draws the occluder only while it looks at the face from within this angle of the front:
+// orbited round to the side, the jaw drawn to depth first would hide the tongue the user turned to look at.
+const kOccluderMaxTurnDeg = 30;
 const kOccluderRenderOrder = -1;
 const kCapOrder = ['jaw', 'lower_teeth', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
 const kCapRenderOrderBase = 100;
@@ -178,11 +181,13 @@ export class HeadView {
       this.addCaps();
     }
     camera.layers.enable(stencil ? kOutlineLayer : kSilhouetteLayer);
-    if (name === 'front') camera.layers.enable(kOccluderLayer);
     const controls = new OrbitControls(camera, canvas);
     controls.enableDamping = false; // damping needs a render loop running all the time
     const view = { name, spec, canvas, renderer: null, mid, stencil, camera, controls, dirty: true };
-    controls.addEventListener('change', () => this.invalidate(view));
+    controls.addEventListener('change', () => {
+      this.aimOccluder(view);
+      this.invalidate(view);
+    });
     this.placeCamera(view);
     view.resizeObserver = new ResizeObserver(() => this.resize(view));
     view.resizeObserver.observe(canvas);
@@ -269,6 +274,17 @@ export class HeadView {
     controls.target.copy(this.toWorld(spec.target));
     camera.lookAt(controls.target);
     controls.update();
+    this.aimOccluder(view);
+  }
+
+  // The front view's camera sees the jaw's occluder (kOccluderLayer) while it looks within kOccluderMaxTurnDeg
+  // of the front; the other views never do.
+  aimOccluder(view) {
+    if (view.name !== 'front') return;
+    const front = this.toWorldDirection([1, 0, 0]).normalize();
+    const looking = view.camera.position.clone().sub(view.controls.target).normalize();
+    if (looking.dot(front) >= Math.cos(kOccluderMaxTurnDeg * Math.PI / 180)) view.camera.layers.enable(kOccluderLayer);
+    else view.camera.layers.disable(kOccluderLayer);
   }
 
   resize(view) {
