@@ -2,6 +2,9 @@
 
 #include <sqlite3.h>
 
+#include <chrono>
+#include <thread>
+
 namespace fayin::store {
 
 Statement::Statement(Statement&& other) noexcept : db_(other.db_), stmt_(other.stmt_) { other.stmt_ = nullptr; }
@@ -74,7 +77,16 @@ std::expected<Database, StoreError> Database::open(const std::filesystem::path& 
   sqlite3_busy_timeout(raw, kBusyTimeout_ms);
   sqlite3_extended_result_codes(raw, 1);
   // Therapy records must survive a power cut: WAL with synchronous=FULL, and referential integrity.
-  if (auto ok = db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON; PRAGMA secure_delete=ON;"); !ok)
+  // Switching a new file to WAL takes an exclusive lock, and SQLite answers SQLITE_BUSY at once, without the busy
+  // handler, to a connection that would deadlock waiting for it (two processes opening a new store together: 1 run
+  // in about 100 of StoreTest.ConcurrentFirstOpensMigrateOnce under load failed so, "database is locked"). So the
+  // switch is retried every kWalRetry_ms until the busy timeout.
+  for (int waited_ms = 0;; waited_ms += kWalRetry_ms) {
+    if (sqlite3_exec(raw, "PRAGMA journal_mode=WAL", nullptr, nullptr, nullptr) == SQLITE_OK) break;
+    if ((sqlite3_errcode(raw) & 0xff) != SQLITE_BUSY || waited_ms >= kBusyTimeout_ms) return std::unexpected(db.error("journal_mode=WAL"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(kWalRetry_ms));
+  }
+  if (auto ok = db.exec("PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON; PRAGMA secure_delete=ON;"); !ok)
     return std::unexpected(ok.error());
   return db;
 }

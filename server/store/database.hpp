@@ -22,6 +22,7 @@ struct StoreError {
 
 // How long a connection waits for another writer before failing.
 inline constexpr int kBusyTimeout_ms = 5000;
+inline constexpr int kWalRetry_ms = 10;  // the WAL switch's retry period on a new store (Database::open)
 
 class Statement {
  public:

@@ -2,6 +2,8 @@
 // exactly, connections are configured as DESIGN.md §5 says, and failures lose nothing already stored.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -194,7 +196,11 @@ TEST_F(StoreTest, ConcurrentFirstOpensMigrateOnce) {
   std::vector<pid_t> children;
   for (int i = 0; i < 6; ++i) {
     const pid_t pid = ::fork();
-    if (pid == 0) ::_exit(open_store(path()).has_value() ? 0 : 1);
+    if (pid == 0) {
+      auto opened = open_store(path());
+      if (!opened) std::fprintf(stderr, "child %d: %s\n", i, opened.error().message.c_str());
+      ::_exit(opened ? 0 : 1);
+    }
     children.push_back(pid);
   }
   for (pid_t pid : children) {
