@@ -250,10 +250,21 @@ test('signing out sends /admin.html to sign-in again, and a wrong password is re
   assert.match(page.url(), /\/signin\.html/);
   assert.equal(await page.evaluate(() => document.activeElement.id), 'password', 'the password is ready to retype');
   saveArtifact('accounts_signin_wrong_1280.png', await page.screenshot());
+  // A second wrong password from the same address: the two are audited as one entry with count 2 (shown below).
+  assert.equal(await page.evaluate(async (name) => (await fetch('/api/v1/session', {
+    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ name, password: 'still not it' }),
+  })).status, kAdmin), 401);
 
   // Signing in again (capitals folded, as a tablet's keyboard types them) goes straight to next.
   await signIn(page, 'Boss', kAdminPassword);
   await adminReady(page);
+  // The admin's GET /api/v1/audit closes the address's window: one login_failed entry, count 2, "(2 times)".
+  await page.click('#audit-refresh');
+  const refused = page.locator('#audit-table tbody tr[data-action="login_failed"]');
+  await refused.first().waitFor({ timeout: kTimeout });
+  assert.equal(await refused.count(), 1, 'one entry for the address and window');
+  assert.equal(await refused.getAttribute('data-count'), '2');
+  assert.match(await refused.locator('td:nth-child(3)').textContent(), /sign-in refused \(2 times\)/);
 
   const left = unexpected(problems, [
     [401, '/api/v1/session'],           // GET: nobody signed in (three times); POST: the wrong password

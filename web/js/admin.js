@@ -307,6 +307,11 @@ function auditRow(entry) {
   }
   const action = cell(word('action', entry.action));
   action.title = entry.action;
+  // The refused sign-ins from one address in one window are one entry with their count (docs/accounts.md).
+  tr.dataset.count = String(entry.count ?? 1);
+  if (entry.count > 1) {
+    action.append(' ', Object.assign(document.createElement('span'), { className: 'account-hint', textContent: t('admin.times', { n: entry.count }) }));
+  }
   tr.append(cell(localDateTime(entry.at_s), 'account-time'), actor, action, cell(object),
             cell(entry.address || '–', 'account-address'));
   return tr;

@@ -46,6 +46,8 @@ export const en = {
   'admin.older': 'Older entries',
   'admin.auditEnd': 'No older entries.',
   'admin.auditEmpty': 'The log is empty.',
+  // An entry that stands for several events (the sign-ins refused from one address in one window: its count).
+  'admin.times': '({n} times)',
   // The audit log's words (docs/accounts.md), as a person reads them; the server's word is the cell's tooltip.
   'admin.filterActor': 'User',
   'admin.filterAnyone': 'anyone',
@@ -129,6 +131,7 @@ export const zh = {
   'admin.older': '更早的记录',
   'admin.auditEnd': '没有更早的记录。',
   'admin.auditEmpty': '日志为空。',
+  'admin.times': '（{n} 次）',
   // The audit log's words (docs/accounts.md), as a person reads them; the server's word is the cell's tooltip.
   'admin.filterActor': '用户',
   'admin.filterAnyone': '任何人',
