@@ -1,7 +1,7 @@
 #pragma once
 // The lips' closure for the labial stops and nasal (b p m). The lips meet for them, every time: that contact is
 // what a child sees of p and m. The cm blend, which lets the neighbours' dominance reach into the closure,
-// stopped short of it: in bā the lip sensors came 0.2 mm closer at b's key frame where its targets press them
+// stopped short of it: in bā (table timing) the lip sensors came 0.2 mm closer at b's key frame where its targets press them
 // 3 mm past contact, and the lips stayed 0.6 mm apart. So a rule closes them, as the roof clamp stops the tongue:
 //
 //   the closure c(t) in [0, 1] is blended from the timeline (blend_phoneme_rule, phoneme_rule.hpp: target 1 for
