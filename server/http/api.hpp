@@ -38,7 +38,7 @@ struct ApiResponse {
 // detail a sentence naming the input and what is wrong.
 ApiResponse error_response(int status, std::string_view error, std::string_view detail);
 
-// Completes a request. Call it exactly once, from any thread: the session posts the response to its strand.
+// Completes a request. Call it exactly once, from any thread: the session posts the response to its thread.
 using Respond = std::function<void(ApiResponse)>;
 using Handler = std::function<void(const ApiRequest&, Respond)>;
 

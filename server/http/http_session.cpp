@@ -101,7 +101,7 @@ class HttpSession final : public SessionBase {
 
   void run() {
     state_->add(shared_from_this());
-    // The accept handler ran on the listener's strand; continue on this connection's own.
+    // The accept handler ran on the listener's strand; continue on this connection's thread.
     net::dispatch(stream_.get_executor(), [self = self()] { self->start(); });
   }
 
@@ -466,7 +466,7 @@ class HttpSession final : public SessionBase {
   std::optional<RequestParser> parser_;
   bhttp::response<bhttp::string_body> response_;
 
-  // The request in progress; touched only on the strand.
+  // The request in progress; touched only on the connection's thread.
   std::string request_id_ = "-";
   std::string method_ = "-";
   std::string route_ = "-";

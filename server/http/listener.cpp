@@ -65,10 +65,12 @@ void Listener::close() {
 
 void Listener::do_accept() {
   if (!acceptor_.is_open()) return;
-  // Each connection gets its own strand, so its handlers never run concurrently, on the next thread's io_context:
-  // its frames are then paced and written on that thread alone (ws/frame_clock.hpp).
+  // Each connection goes to the next thread's io_context, which that thread alone runs (server.cpp): its handlers
+  // never run concurrently without a strand, and its frames are paced and written on that thread
+  // (ws/frame_clock.hpp). A strand per connection cost a lock, a shared_ptr copy and an allocation of its
+  // type-erased executor per write (issue 21's profile).
   net::io_context& owner = threads_.empty() ? ioc_ : *threads_[next_thread_++ % threads_.size()];
-  acceptor_.async_accept(net::make_strand(owner), [self = shared_from_this()](const boost::system::error_code& ec, tcp::socket socket) {
+  acceptor_.async_accept(owner.get_executor(), [self = shared_from_this()](const boost::system::error_code& ec, tcp::socket socket) {
     self->on_accept(ec, std::move(socket));
   });
 }

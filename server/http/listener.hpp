@@ -1,6 +1,7 @@
 #pragma once
-// Accepts connections and starts a session on each, on its own strand (chat-multi's listener), handing them to
-// the network threads' io_contexts in turn: a connection lives on one thread from accept to close. Internal.
+// Accepts connections and starts a session on each (chat-multi's listener), handing them to the network threads'
+// io_contexts in turn: a connection lives on one thread from accept to close, and that thread alone runs its
+// io_context, so a connection needs no strand. Internal.
 #include <expected>
 #include <memory>
 #include <string>

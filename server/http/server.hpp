@@ -75,7 +75,7 @@ struct ServerOptions {
 // other methods 405 with Allow); then, for GET/HEAD outside /api/, a static file; else 404. Every error is
 // JSON {"error","detail"}; every response carries Server: fayin and X-Request-Id.
 //
-// A handler runs on its connection's strand and may answer later from any thread: Respond may be called
+// A handler runs on its connection's thread and may answer later from any thread: Respond may be called
 // once (later calls are ignored); if every copy is dropped uncalled the client gets 500 "no_response"; an
 // answer for a connection closed meanwhile is dropped. A handler that throws gives 500 "internal_error"
 // (logged with the request id). The connection waits for the answer without a timeout of its own.

@@ -8,7 +8,7 @@ namespace fayin::http {
 
 struct SharedState;
 
-// Runs an HTTP session (TLS when state->tls is set) on the socket's strand until the connection closes
+// Runs an HTTP session (TLS when state->tls is set) on the socket's thread (its io_context, run by that thread alone) until the connection closes
 // or is handed to the WebSocket layer.
 void run_session(boost::asio::ip::tcp::socket socket, const std::shared_ptr<SharedState>& state);
 

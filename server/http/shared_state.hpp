@@ -21,7 +21,7 @@
 
 namespace fayin::http {
 
-// The part of a session that stop() needs; every call is thread-safe (it posts to the session's strand).
+// The part of a session that stop() needs; every call is thread-safe (it posts to the session's thread).
 class SessionBase : public std::enable_shared_from_this<SessionBase> {
  public:
   virtual ~SessionBase() = default;

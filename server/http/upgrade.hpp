@@ -5,7 +5,7 @@
 // The server takes a list of endpoints, matched by exact path (/api/v1/stream, /api/v1/rooms/live). When a GET
 // to an endpoint's `path` is a WebSocket upgrade, the session stops its timers and calls `plain` (http://) or
 // `tls` (https://, the TLS handshake already done) with the connection's stream (bound to the connection's
-// strand) and the whole request; the WebSocket layer then accepts the handshake (websocket::stream::
+// thread's io_context) and the whole request; the WebSocket layer then accepts the handshake (websocket::stream::
 // async_accept(request)), sets its own timeouts and its message limit (Limits::ws_message_bytes), and owns
 // the connection from then on. An empty handler answers 404, as does an upgrade to any other path; a GET to
 // an endpoint's `path` without an upgrade is 426.
@@ -38,7 +38,7 @@ struct WebSocketHandlers {
   std::function<void(boost::beast::ssl_stream<boost::beast::tcp_stream>&&, HttpRequest&&)> tls;
   // Asked before the hand-over, after the Origin check: nullopt admits the viewer, a response refuses it
   // (written as a plain HTTP answer, e.g. 401 without a live session). Empty: every viewer is admitted.
-  // Runs on the connection's strand; it must be quick.
+  // Runs on the connection's thread; it must be quick.
   std::function<std::optional<ApiResponse>(const HttpRequest&)> admit;
   // Instead of admit and plain/tls, for a handler that needs what the check found (the room channel: the
   // handshake's identity, so that its session is looked up once): a response refuses the upgrade as admit's

@@ -5,7 +5,7 @@
 // tests drive it with a fake clock and fake connections.
 //
 // Thread-safety: every public call takes the hub's mutex. Messages are built and handed to their connections
-// under the lock, in the order they were made (Connection::send/close only post onto the connection's strand,
+// under the lock, in the order they were made (Connection::send/close only post onto the connection's thread,
 // so a welcome and the states after it reach a member in seq order); the Ended listener and the session check
 // run after the lock is released, so they may call back into the hub. The listener runs on the thread of the
 // call that closed the room; a caller holding a lock the listener takes (the server's db_mutex) must not call
@@ -133,7 +133,7 @@ struct LiveSession {
 };
 
 // One live channel, as the hub sees it. Both calls come from any thread and must not block: the session
-// queues and writes on its own strand.
+// queues and writes on its own thread.
 class Connection {
  public:
   virtual ~Connection() = default;

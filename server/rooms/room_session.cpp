@@ -1,6 +1,6 @@
 // One member's live channel (Beast's chat-multi websocket_session, as ws/viewer_session.cpp): a read loop that
 // hands each text message to the hub and a bounded queue of shared messages written one at a time. Everything
-// runs on the connection's strand; the hub calls send() and close(), which post onto it.
+// runs on the connection's thread; the hub calls send() and close(), which post onto it.
 #include "rooms/room_session.hpp"
 
 #include <spdlog/spdlog.h>
