@@ -257,6 +257,15 @@ int main(int argc, char** argv) {
   h.flags = fayin::stream::kFlagLastFrame;
   h.frame_index = 1;
   h.time_us = 16667;
-  put(corpus / "frame" / "delta-last", fayin::stream::frame_message(h, fayin::stream::encode_payload(layout, drivers, moved, codes)));
+  const std::string delta = fayin::stream::frame_message(h, fayin::stream::encode_payload(layout, drivers, moved, codes));
+  put(corpus / "frame" / "delta-last", delta);
+  // Both as one bundle (a viewer's frames ahead), the delta due a frame interval after the keyframe.
+  h.flags = fayin::stream::kFlagKeyframe;
+  h.frame_index = 0;
+  h.time_us = 0;
+  const std::string key = fayin::stream::frame_message(h, fayin::stream::encode_payload(layout, drivers, codes, {}));
+  const std::vector<fayin::stream::BundleEntry> entries = {{static_cast<std::uint32_t>(key.size()), 0},
+                                                           {static_cast<std::uint32_t>(delta.size()), 16'667}};
+  put(corpus / "frame" / "bundle", fayin::stream::bundle_header(entries) + key + delta);
   return 0;
 }

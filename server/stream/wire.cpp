@@ -3,6 +3,7 @@
 #include "stream/little_endian.hpp"
 
 #include <cstring>
+#include <stdexcept>
 
 namespace fayin::stream {
 
@@ -43,6 +44,49 @@ std::expected<ParsedFrame, std::string> parse_frame_message(std::string_view m) 
   if (header_bytes >= 40) f.header.palate_contacts = get_at<std::uint64_t>(m, 32);
   f.payload = m.substr(header_bytes);
   return f;
+}
+
+std::string bundle_header(std::span<const BundleEntry> entries) {
+  if (entries.size() < 2 || entries.size() > kMaxBundleFrames)
+    throw std::invalid_argument("bundle_header: " + std::to_string(entries.size()) + " frames (a bundle holds 2 to 65,535)");
+  std::string out(kBundleHeaderBytes + kBundleEntryBytes * entries.size(), '\0');
+  std::memcpy(out.data(), kBundleMagic, sizeof kBundleMagic);
+  put_at<std::uint8_t>(out, 4, kBundleVersion);
+  put_at<std::uint16_t>(out, 6, static_cast<std::uint16_t>(entries.size()));
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    put_at<std::uint32_t>(out, kBundleHeaderBytes + kBundleEntryBytes * i, entries[i].bytes);
+    put_at<std::uint32_t>(out, kBundleHeaderBytes + kBundleEntryBytes * i + 4, entries[i].wait_us);
+  }
+  return out;
+}
+
+bool is_bundle(std::string_view m) {
+  return m.size() >= sizeof kBundleMagic && std::memcmp(m.data(), kBundleMagic, sizeof kBundleMagic) == 0;
+}
+
+std::expected<std::vector<BundledFrame>, std::string> parse_bundle(std::string_view m) {
+  if (m.size() < kBundleHeaderBytes)
+    return std::unexpected("bundle: " + std::to_string(m.size()) + " bytes, shorter than its " + std::to_string(kBundleHeaderBytes) +
+                           "-byte header");
+  if (!is_bundle(m)) return std::unexpected("bundle: bad magic");
+  if (get_at<std::uint8_t>(m, 4) != kBundleVersion)
+    return std::unexpected("bundle: version " + std::to_string(get_at<std::uint8_t>(m, 4)) + ", this reader knows " +
+                           std::to_string(kBundleVersion));
+  const std::size_t n = get_at<std::uint16_t>(m, 6);
+  if (n < 2) return std::unexpected("bundle: " + std::to_string(n) + " frames (at least 2)");
+  std::size_t at = kBundleHeaderBytes + kBundleEntryBytes * n;
+  if (at > m.size())
+    return std::unexpected("bundle: " + std::to_string(n) + " frames, but " + std::to_string(m.size()) + " bytes end inside their lengths");
+  std::vector<BundledFrame> frames(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t bytes = get_at<std::uint32_t>(m, kBundleHeaderBytes + kBundleEntryBytes * i);
+    if (bytes > m.size() - at)
+      return std::unexpected("bundle: frame " + std::to_string(i) + " of " + std::to_string(n) + " runs past the message");
+    frames[i] = {m.substr(at, bytes), get_at<std::uint32_t>(m, kBundleHeaderBytes + kBundleEntryBytes * i + 4)};
+    at += bytes;
+  }
+  if (at != m.size()) return std::unexpected("bundle: " + std::to_string(m.size() - at) + " bytes after the last frame");
+  return frames;
 }
 
 }  // namespace fayin::stream

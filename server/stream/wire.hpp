@@ -18,8 +18,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <expected>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace fayin::stream {
 
@@ -54,5 +56,40 @@ struct ParsedFrame {
 
 // Errors name what is wrong: "frame: 12 bytes, shorter than its 32-byte header", "frame: bad magic", ...
 std::expected<ParsedFrame, std::string> parse_frame_message(std::string_view message);
+
+// Several frame messages in one binary WebSocket message, for a viewer that takes frames ahead of their time
+// (play's `ahead_ms`, docs/streaming.md "Frames ahead"): one write, one system call, for several frames.
+//   offset size  field
+//   0      4     magic "FYFB"
+//   4      1     bundle version (kBundleVersion), 1
+//   5      1     0
+//   6      2     frame count n, at least 2
+//   8      8 n   for each frame, in order: uint32 its byte length, uint32 how many µs after the message arrives
+//                it is due (0: at once)
+//   8 + 8 n ...  the n frame messages, back to back
+// A frame message alone is sent as it is, never as a bundle of one.
+inline constexpr char kBundleMagic[4] = {'F', 'Y', 'F', 'B'};
+inline constexpr std::uint8_t kBundleVersion = 1;
+inline constexpr std::size_t kBundleHeaderBytes = 8;
+inline constexpr std::size_t kBundleEntryBytes = 8;
+inline constexpr std::size_t kMaxBundleFrames = 0xFFFF;
+
+struct BundleEntry {
+  std::uint32_t bytes = 0;    // the frame message's length
+  std::uint32_t wait_us = 0;  // due this long after the bundle arrives
+};
+
+// The bundle's header and entries (the frames follow it in the message). entries: 2 … kMaxBundleFrames.
+std::string bundle_header(std::span<const BundleEntry> entries);
+
+struct BundledFrame {
+  std::string_view message;  // a frame message, into the bundle
+  std::uint32_t wait_us = 0;
+};
+
+// True when the binary message is a bundle (its magic), whatever its version.
+bool is_bundle(std::string_view message);
+// Errors name what is wrong: "bundle: 3 frames, but 10 bytes end inside their lengths", ...
+std::expected<std::vector<BundledFrame>, std::string> parse_bundle(std::string_view message);
 
 }  // namespace fayin::stream

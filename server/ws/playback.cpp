@@ -84,6 +84,7 @@ void Playback::offer(std::size_t frame, std::size_t& room, Due& due) {
   const bool burst = burst_to_ && frame <= *burst_to_;
   if (key || (chained && (room > 0 || burst))) {
     due.frames.push_back(clip_->frames[frame]);
+    due.times.push_back(time_of(frame));
     if (burst && frame == *burst_to_) burst_to_.reset();
     if (room > 0) --room;
     last_sent_ = frame;
@@ -92,7 +93,7 @@ void Playback::offer(std::size_t frame, std::size_t& room, Due& due) {
   ++due.dropped;
 }
 
-Playback::Due Playback::advance(Clock::time_point now, std::size_t room) {
+Playback::Due Playback::advance(Clock::time_point now, std::size_t room, std::optional<Clock::time_point> restart) {
   Due due;
   // A clip may still be being made (stream::ClipMaker::start): a frame not made yet is never sent; it goes on a
   // later call, when it is made.
@@ -121,7 +122,7 @@ Playback::Due Playback::advance(Clock::time_point now, std::size_t room) {
   // queue's room: the deltas past it would be dropped).
   if (waiting_) {
     if (next_ >= made) return due;
-    anchor(std::max(next_, anchor_frame_), now);
+    anchor(std::max(next_, anchor_frame_), restart.value_or(now));
     waiting_ = false;
   }
   // A viewer whose timer fired far too late (a stalled machine) skips to now rather than bursting.

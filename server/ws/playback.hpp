@@ -33,6 +33,7 @@ class Playback {
 
   struct Due {
     std::vector<std::shared_ptr<const std::string>> frames;  // to send, in order
+    std::vector<Clock::time_point> times;                    // when each of them is due (a seek's: at once)
     std::size_t dropped = 0;                                 // frames skipped for lack of room (or a broken chain)
     bool ended = false;                                      // the last frame was reached and loop is off
     bool looped = false;                                     // playback wrapped to frame 0
@@ -48,7 +49,10 @@ class Playback {
   void stop();
 
   // The frames due by now. room: how many more deltas the viewer's queue takes now; keyframes are always taken.
-  Due advance(Clock::time_point now, std::size_t room);
+  // restart: where a playback that waited for a frame still being made goes on from (the frame is due then and
+  // the next ones paced from it); by default now. A viewer sent frames ahead passes the tick its window starts
+  // at, so that its frames stay on the clock's slots.
+  Due advance(Clock::time_point now, std::size_t room, std::optional<Clock::time_point> restart = std::nullopt);
   // When the next frame is due; nullopt when nothing plays (stopped, paused, ended).
   std::optional<Clock::time_point> next_time() const;
 

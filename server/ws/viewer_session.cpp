@@ -1,6 +1,6 @@
 // One WebSocket viewer (Beast's chat-multi websocket_session): a read loop for control messages, a write
 // queue of shared frame messages, and a seat on its thread's clock of its rate (ws/frame_clock.hpp), whose ticks
-// ask the Playback what is due. Everything runs on the connection's thread (its strand, and the clock's ticks on
+// ask the Playback what is due. Everything runs on the connection's thread (its handlers and the clock's ticks on
 // the same single-threaded io_context); the hub only ever calls shut_down() and end_session(), which post onto it.
 #include "ws/viewer_session.hpp"
 
@@ -15,10 +15,12 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <string>
 
 #include "http/json_body.hpp"
+#include "stream/wire.hpp"
 #include "ws/frame_clock.hpp"
 #include "ws/messages.hpp"
 #include "ws/playback.hpp"
@@ -43,18 +45,79 @@ constexpr int kViewerSendBufferBytes = 128 * 1024;
 constexpr std::size_t kMaxQueuedReplies = 64;
 // A close that waits this long for a pending write (a viewer that stopped reading) cuts the connection.
 constexpr auto kCloseWait = std::chrono::milliseconds(500);
+// play's ahead_ms: how early a frame may come, bundled with others (docs/streaming.md, "Frames ahead").
+constexpr double kMaxAhead_ms = 100.0;
 
 // A client's number as a frame index, clamped before the cast (a double beyond size_t is undefined).
 std::size_t frame_index(double value, std::size_t frame_count) {
   return static_cast<std::size_t>(std::clamp(value, 0.0, static_cast<double>(frame_count - 1)));
 }
 
-// The io_context a connection's executor runs on (http::Server gives each connection a strand of one).
+// The io_context a connection's executor runs on (http::Server gives each connection its thread's io_context's
+// executor; a strand of one is taken too).
 net::io_context& io_context_of(const net::any_io_executor& executor) {
   if (const auto* strand = executor.target<net::strand<net::io_context::executor_type>>()) return strand->get_inner_executor().context();
   if (const auto* plain = executor.target<net::io_context::executor_type>()) return plain->context();
   throw std::logic_error("viewer: the connection's executor is not an io_context's");
 }
+
+// The memory of a viewer's write in flight (Asio's "allocation" example). The operation of one WebSocket write on a
+// beast::tcp_stream is bigger than the blocks Asio recycles itself (1,020 bytes), so without this every write cost
+// a malloc and a free of it (at 800 viewers, malloc_consolidate under transfer_op took 4.3 % of the server's
+// samples; its CPU went 26.2 → 21.5 % of a core with this, docs/server.md). One write is in flight at a time;
+// anything else allocated meanwhile goes to operator new.
+class WriteMemory {
+ public:
+  void* allocate(std::size_t size) {
+    if (in_use_ || size > sizeof storage_) return ::operator new(size);
+    in_use_ = true;
+    return storage_;
+  }
+  void deallocate(void* p) {
+    if (p == storage_)
+      in_use_ = false;
+    else
+      ::operator delete(p);
+  }
+
+ private:
+  alignas(std::max_align_t) unsigned char storage_[2048];
+  bool in_use_ = false;
+};
+
+template <class T>
+class WriteAllocator {
+ public:
+  using value_type = T;
+  explicit WriteAllocator(WriteMemory* memory) noexcept : memory_(memory) {}
+  template <class U>
+  WriteAllocator(const WriteAllocator<U>& other) noexcept : memory_(other.memory_) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(memory_->allocate(sizeof(T) * n)); }
+  void deallocate(T* p, std::size_t) { memory_->deallocate(p); }
+  template <class U>
+  bool operator==(const WriteAllocator<U>& other) const noexcept {
+    return memory_ == other.memory_;
+  }
+
+ private:
+  template <class>
+  friend class WriteAllocator;
+  WriteMemory* memory_;
+};
+
+// A write's completion handler whose operations allocate from the viewer's WriteMemory (Asio's associated
+// allocator: allocator_type and get_allocator()).
+template <class Handler>
+struct WithWriteMemory {
+  using allocator_type = WriteAllocator<void>;
+  allocator_type get_allocator() const noexcept { return allocator_type(memory); }
+  template <class... Args>
+  void operator()(Args&&... args) {
+    handler(std::forward<Args>(args)...);
+  }
+  Handler handler;
+  WriteMemory* memory;
+};
 
 template <class Stream>
 class ViewerSession : public Viewer, public FrameTicked, public std::enable_shared_from_this<ViewerSession<Stream>> {
@@ -170,6 +233,10 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
       if (!from || !(*from >= 0)) return enqueue_text(error_message("bad_message", "play: 'frame' must be a number >= 0"));
       if (m.contains("loop") && !m["loop"].is_boolean())
         return enqueue_text(error_message("bad_message", "play: 'loop' must be true or false"));
+      const auto ahead_ms = number("ahead_ms", 0.0);
+      if (!ahead_ms || !(*ahead_ms >= 0 && *ahead_ms <= kMaxAhead_ms))
+        return enqueue_text(error_message("bad_message", "play: 'ahead_ms' must be a number in [0, 100]"));
+      ahead_s_ = *ahead_ms / 1000.0;
       drop_queued_frames();
       last_on_time_ = now;
       const std::size_t frame = frame_index(*from, clip->frame_count);
@@ -180,6 +247,7 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
                     {"fps", clip->request.fps},
                     {"speed", playback_.speed()},
                     {"loop", playback_.loop()},
+                    {"ahead_ms", ahead_s_ * 1000.0},
                     {"frame", frame},
                     {"keyframe_interval", clip->keyframe_interval},
                     {"vertex_count", clip->head->layout.vertex_count},
@@ -223,10 +291,46 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
   // The frames per second the playing clip's frames are due at.
   double rate() const { return playback_.clip()->request.fps * playback_.speed(); }
 
-  // Seats the viewer on its thread's clock of rate_hz (a seated viewer keeps its seat) and gives the time to
-  // anchor its frames at: the clock's last tick, so that its frames fall on the clock's ticks.
+  // Seats the viewer on its thread's clock (a seated viewer keeps its seat) and gives the time to anchor its frames
+  // at: the last frame slot (1 / rate_hz apart from the clock's ticks) at or before now, so that every frame falls
+  // on a slot and the first is due at most one frame interval before now. Without frames ahead the clock ticks at
+  // rate_hz and each tick writes the frame of its slot. With them (lead_: ahead_ms holds two frame intervals or
+  // more) it ticks at rate_hz / bundle_ and each tick T writes the frames of the bundle_ slots after it,
+  // (T, T + bundle_ / rate_hz], in one message: every frame comes at least one interval and at most ahead_ms early
+  // (docs/streaming.md, "Frames ahead").
   Playback::Clock::time_point on_clock(double rate_hz, Playback::Clock::time_point now) {
-    return clocks_.join(this->shared_from_this(), rate_hz, now);
+    bundle_ = frames_per_write(rate_hz);
+    lead_ = bundle_ >= 2;
+    const auto tick = clocks_.join(this->shared_from_this(), rate_hz / static_cast<double>(bundle_), now);
+    next_tick_ = tick + duration_of(static_cast<double>(bundle_) / rate_hz);
+    const double slot = std::min(std::floor(std::chrono::duration<double>(now - tick).count() * rate_hz), static_cast<double>(bundle_ - 1));
+    return tick + duration_of(slot / rate_hz);
+  }
+
+  static Playback::Clock::duration duration_of(double seconds) {
+    return std::chrono::duration_cast<Playback::Clock::duration>(std::chrono::duration<double>(seconds));
+  }
+
+  // The frames a write carries at rate_hz: as many frame intervals as ahead_ms holds (the last comes at most
+  // ahead_ms early), 1 below two, and at most half the queue's room, so that a bundle being written and the next
+  // queued do not drop deltas.
+  std::size_t frames_per_write(double rate_hz) const {
+    const auto fit = static_cast<std::size_t>(std::floor(ahead_s_ * rate_hz + 1e-9));
+    if (fit < 2) return 1;
+    return std::min<std::size_t>(fit, std::max<std::size_t>(1, hub_->limits().max_queued_frames / 2));
+  }
+
+  // Half the interval of the clock the viewer sits on (bundle_ frame intervals): a tick's due time less this is the
+  // tick.
+  Playback::Clock::duration tick_half() const {
+    return playback_.clip() ? duration_of(0.5 * static_cast<double>(bundle_) / rate()) : Playback::Clock::duration{};
+  }
+
+  // How far past its tick a write reaches in due time: its own slot, or with frames ahead the bundle_ slots after it;
+  // half a slot more, so that rounding never misses one.
+  Playback::Clock::duration write_reach() const {
+    if (!playback_.clip()) return {};
+    return duration_of((lead_ ? static_cast<double>(bundle_) + 0.5 : 0.5) / rate());
   }
 
   // Frames not yet written belong to what played before this command; the viewer no longer wants them.
@@ -235,7 +339,7 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
     const auto first = queue_.begin() + (writing_ && !queue_.empty() ? 1 : 0);
     queue_.erase(std::remove_if(first, queue_.end(), [](const Outgoing& o) { return o.binary; }), queue_.end());
     queued_frames_ = 0;
-    for (const Outgoing& o : queue_) queued_frames_ += o.binary ? 1 : 0;
+    for (const Outgoing& o : queue_) queued_frames_ += o.frame_count();
   }
 
   // After a command: what is due now (a play's or seek's frames up to its target) goes at once; a playing
@@ -243,24 +347,29 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
   // all made yet (a clip still being made); any other leaves it.
   void schedule(Playback::Clock::time_point now) {
     const auto next = playback_.next_time();
-    if (next && *next <= now) send_due(now, now);
+    // With frames ahead, what is due up to the clock's next tick goes now: that tick's write starts after it.
+    const auto reach = lead_ && playback_.clip() && next_tick_ > now ? next_tick_ + duration_of(0.5 / rate()) : now;
+    if (next && *next <= reach) send_due(reach, now);
     if (!on_the_clock()) return FrameClocks::leave(*this);
     on_clock(rate(), now);
   }
 
   bool on_the_clock() const { return !closing_ && (playback_.playing() || playback_.flushing()); }
 
-  // A tick of the clock the viewer sits on (on this connection's thread).
+  // A tick of the clock the viewer sits on (on this connection's thread); due is the tick plus half the clock's
+  // interval (FrameClocks).
   void on_tick(Playback::Clock::time_point due, Playback::Clock::time_point now) override {
-    if (!closing_) send_due(due, now);
+    const auto tick = due - tick_half();
+    if (!closing_) send_due(tick + write_reach(), now, tick);
     if (!on_the_clock()) FrameClocks::leave(*this);
   }
 
-  // Queues the frames due by `due`; now: the time, for the lag rules.
-  void send_due(Playback::Clock::time_point due_by, Playback::Clock::time_point now) {
+  // Queues the frames due by `due_by`; now: the time, for the lag rules; tick: the tick the write belongs to, where
+  // a playback that waited for a frame being made goes on from (Playback::advance).
+  void send_due(Playback::Clock::time_point due_by, Playback::Clock::time_point now, std::optional<Playback::Clock::time_point> tick = {}) {
     if (writing_ && now - write_started_ > hub_->limits().max_lag) return drop_lagging();
     const std::size_t limit = hub_->limits().max_queued_frames;
-    Playback::Due due = playback_.advance(due_by, queued_frames_ < limit ? limit - queued_frames_ : 0);
+    Playback::Due due = playback_.advance(due_by, queued_frames_ < limit ? limit - queued_frames_ : 0, tick);
     // Counted only when there is something to count: both network threads share the counter's cache line.
     if (due.dropped > 0) hub_->metrics().frames_dropped.fetch_add(due.dropped, std::memory_order_relaxed);
     // A viewer that has lost every delta for max_lag cannot keep up: close it rather than feed it keyframes.
@@ -268,7 +377,10 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
       last_on_time_ = now;
     else if (now - last_on_time_ > hub_->limits().max_lag)
       return drop_lagging();
-    for (auto& f : due.frames) enqueue({std::move(f), true});
+    if (lead_ && due.frames.size() >= 2)
+      enqueue_bundle(due, now);
+    else
+      for (auto& f : due.frames) enqueue({std::move(f), true, {}});
     if (due.ended) enqueue_text({{"type", "ended"}, {"clip", playback_.clip()->id}});
   }
 
@@ -282,30 +394,50 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
     beast::get_lowest_layer(ws_).socket().close();
   }
 
+  // A message to write: a text reply, a frame, or a bundle (its header in message, its frames after it).
   struct Outgoing {
     std::shared_ptr<const std::string> message;
     bool binary = false;
+    std::vector<std::shared_ptr<const std::string>> bundled;  // a bundle's frames
+
+    std::size_t frame_count() const { return !binary ? 0 : bundled.empty() ? 1 : bundled.size(); }
   };
 
-  void enqueue_text(const json& j) { enqueue({ws::text_of(j), false}); }
+  void enqueue_text(const json& j) { enqueue({ws::text_of(j), false, {}}); }
+
+  // The due frames as one message (stream/wire.hpp's bundle), each with how long after it leaves it is due.
+  void enqueue_bundle(Playback::Due& due, Playback::Clock::time_point now) {
+    std::vector<stream::BundleEntry> entries(due.frames.size());
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const auto wait = std::chrono::duration_cast<std::chrono::microseconds>(due.times[i] - now).count();
+      entries[i] = {static_cast<std::uint32_t>(due.frames[i]->size()), static_cast<std::uint32_t>(std::max<std::int64_t>(wait, 0))};
+    }
+    enqueue({std::make_shared<const std::string>(stream::bundle_header(entries)), true, std::move(due.frames)});
+  }
 
   void enqueue(Outgoing o) {
     if (closing_) return;
-    if (!o.binary && queue_.size() - queued_frames_ >= kMaxQueuedReplies) {
+    if (!o.binary && std::count_if(queue_.begin(), queue_.end(), [](const Outgoing& q) { return !q.binary; }) >=
+                         static_cast<std::ptrdiff_t>(kMaxQueuedReplies)) {
       hub_->metrics().viewers_closed_lagging.fetch_add(1, std::memory_order_relaxed);
       return close(websocket::close_code::policy_error, "too many unread messages");
     }
-    queued_frames_ += o.binary ? 1 : 0;
+    queued_frames_ += o.frame_count();
     queue_.push_back(std::move(o));
     if (!writing_) do_write();
   }
 
+  // One WebSocket message, one write: a bundle's header and frames go as one buffer sequence, never copied.
   void do_write() {
     writing_ = true;
     write_started_ = Playback::Clock::now();
     const Outgoing& o = queue_.front();
     ws_.binary(o.binary);
-    ws_.async_write(net::buffer(*o.message), beast::bind_front_handler(&ViewerSession::on_write, this->shared_from_this()));
+    buffers_.clear();
+    buffers_.push_back(net::buffer(*o.message));
+    for (const auto& f : o.bundled) buffers_.push_back(net::buffer(*f));
+    ws_.async_write(buffers_,
+                    WithWriteMemory{beast::bind_front_handler(&ViewerSession::on_write, this->shared_from_this()), &write_memory_});
   }
 
   void on_write(beast::error_code ec, std::size_t bytes) {
@@ -315,9 +447,9 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
       timer_.cancel();
       return fail(ec, "write");
     }
-    if (queue_.front().binary) {
-      --queued_frames_;
-      hub_->metrics().frames_sent.fetch_add(1, std::memory_order_relaxed);
+    if (const std::size_t frames = queue_.front().frame_count(); frames > 0) {
+      queued_frames_ -= frames;
+      hub_->metrics().frames_sent.fetch_add(frames, std::memory_order_relaxed);
       hub_->metrics().bytes_sent.fetch_add(bytes, std::memory_order_relaxed);
     }
     queue_.pop_front();
@@ -354,7 +486,13 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
   beast::flat_buffer buffer_;
   Playback playback_;
   std::deque<Outgoing> queue_;
+  std::vector<net::const_buffer> buffers_;  // the front message's, while it is written
+  WriteMemory write_memory_;                // the write's operations
   std::size_t queued_frames_ = 0;
+  double ahead_s_ = 0.0;                   // the last play's ahead_ms
+  std::size_t bundle_ = 1;                 // frames per write at the rate of the clock it sits on
+  bool lead_ = false;                      // its ticks write the bundle_ slots after them (frames ahead)
+  Playback::Clock::time_point next_tick_;  // the clock's next tick after the last on_clock
   bool writing_ = false;
   Playback::Clock::time_point write_started_;
   Playback::Clock::time_point last_on_time_;  // the last tick at which nothing was dropped

@@ -376,6 +376,86 @@ TEST_F(ServerTest, AnUncachedClipPlaysFromItsFirstFrameAndEveryFrameComesInOrder
   EXPECT_EQ(again["frame_bytes"], bytes);
 }
 
+TEST_F(ServerTest, AViewerThatTakesFramesAheadGetsThemBundledAtTheirTimesEveryFrameInOrder) {
+  // play's ahead_ms (docs/streaming.md, "Frames ahead"): at 60 fps and 70 ms, the frames come 4 to a message, each
+  // with how long after the message it is due: every one after the play's first message at least one interval
+  // early (a tick writes the 4 slots after it), and none more than 70 ms early.
+  json clip = post_clip({{"text", "zhi1 shi4"}, {"fps", 60}});
+  const std::size_t count = clip["frame_count"];
+  // Made whole first (the contacts route waits for it): a frame the play waited for goes on at a tick, not ahead.
+  ASSERT_EQ(api("GET", clip["links"]["contacts"].get<std::string>()).status, 200);
+  Viewer v(server().port(), cookie());
+  v.send({{"type", "play"}, {"clip", clip["id"]}, {"speed", 1.0}, {"ahead_ms", 70}});
+  std::vector<std::uint32_t> indices;
+  std::size_t bundles = 0, singles = 0, largest = 0;
+  for (;;) {
+    bool binary = false;
+    beast::error_code ec;
+    const std::string m = v.read(binary, ec);
+    ASSERT_FALSE(ec) << ec.message();
+    if (!binary) {
+      const json j = json::parse(m);
+      ASSERT_NE(j["type"], "error") << m;
+      if (j["type"] == "playing") { EXPECT_EQ(j["ahead_ms"], 70.0); }
+      if (j["type"] == "ended") break;
+      continue;
+    }
+    if (!stream::is_bundle(m)) {
+      ++singles;
+      indices.push_back(stream::parse_frame_message(m)->header.frame_index);
+      continue;
+    }
+    const auto frames = stream::parse_bundle(m);
+    ASSERT_TRUE(frames) << frames.error();
+    ++bundles;
+    largest = std::max(largest, frames->size());
+    // The play's first message begins with the frame due at once; a tick's, a frame interval ahead (less how late
+    // the tick ran: 5 ms allowed, on a loaded machine).
+    if (bundles > 1) {
+      EXPECT_GT((*frames)[0].wait_us, 1e6 / 60.0 - 5000) << "bundle " << bundles;
+    }
+    for (std::size_t i = 0; i < frames->size(); ++i) {
+      const auto f = stream::parse_frame_message((*frames)[i].message);
+      ASSERT_TRUE(f) << f.error();
+      indices.push_back(f->header.frame_index);
+      const std::uint32_t wait = (*frames)[i].wait_us;
+      EXPECT_LE(wait, 70'000u) << "frame " << f->header.frame_index;
+      // The waits are the schedule's, a frame interval apart (the first may be clamped at 0: its tick ran late).
+      if (i > 0 && (*frames)[i - 1].wait_us > 0) {
+        EXPECT_NEAR(static_cast<double>(wait - (*frames)[i - 1].wait_us), 1e6 / 60.0, 2.0) << "frame " << f->header.frame_index;
+      }
+    }
+  }
+  ASSERT_EQ(indices.size(), count);
+  for (std::size_t i = 0; i < count; ++i) ASSERT_EQ(indices[i], i);
+  // Bundles of 4 but for the clip's last frames and the play's first (the frames up to the clock's next tick: 2 to 5).
+  EXPECT_GE(largest, 4u);
+  EXPECT_LE(largest, 5u);
+  EXPECT_LE(bundles + singles, count / 4 + 3) << bundles << " bundles, " << singles << " single frames";
+
+  // When ahead_ms holds less than two frame intervals (18 frames a second: 1.26), each frame goes alone; ahead_ms
+  // out of range is refused, naming it.
+  v.send({{"type", "play"}, {"clip", clip["id"]}, {"speed", 0.3}, {"ahead_ms", 70}});
+  EXPECT_EQ(v.read_text()["type"], "playing");
+  for (int n = 0; n < 3; ++n) {
+    bool binary = false;
+    beast::error_code ec;
+    const std::string m = v.read(binary, ec);
+    ASSERT_FALSE(ec) << ec.message();
+    ASSERT_TRUE(binary);
+    EXPECT_FALSE(stream::is_bundle(m));
+    EXPECT_TRUE(stream::parse_frame_message(m)) << "message " << n;
+  }
+  v.send({{"type", "stop"}});
+  EXPECT_EQ(v.read_text()["type"], "stopped");
+  for (const json& bad : {json(101), json(-1), json("50")}) {
+    v.send({{"type", "play"}, {"clip", clip["id"]}, {"ahead_ms", bad}});
+    const json reply = v.read_text();
+    EXPECT_EQ(reply["error"], "bad_message") << reply;
+    EXPECT_NE(reply["detail"].get<std::string>().find("'ahead_ms'"), std::string::npos) << reply;
+  }
+}
+
 TEST_F(ServerTest, TwoViewersGetIdenticalFrames) {
   json clip = post_clip({{"text", "a1 o1"}, {"fps", 30}});
   Viewer a(server().port(), cookie()), b(server().port(), cookie());

@@ -248,6 +248,38 @@ std::vector<std::string> names(const ws::Playback::Due& d) {
 using Clock = ws::Playback::Clock;
 using std::chrono::milliseconds;
 
+TEST(Wire, ABundleRoundTripsItsFramesAndWaitsAndMalformedBundlesAreRejected) {
+  const std::vector<std::string> frames = {std::string(40, 'a'), std::string(7, 'b'), std::string(0, 'c')};
+  const std::vector<stream::BundleEntry> entries = {{40, 0}, {7, 16'667}, {0, 33'333}};
+  const std::string m = stream::bundle_header(entries) + frames[0] + frames[1] + frames[2];
+  ASSERT_EQ(m.size(), 8u + 3 * 8 + 47);
+  EXPECT_EQ(m.substr(0, 5), std::string("FYFB\x01"));
+  EXPECT_TRUE(stream::is_bundle(m));
+  EXPECT_FALSE(stream::is_bundle(std::string("FYFR") + std::string(36, '\0')));
+  const auto parsed = stream::parse_bundle(m);
+  ASSERT_TRUE(parsed) << parsed.error();
+  ASSERT_EQ(parsed->size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ((*parsed)[i].message, frames[i]);
+    EXPECT_EQ((*parsed)[i].wait_us, entries[i].wait_us);
+  }
+  EXPECT_THROW(stream::bundle_header(std::vector<stream::BundleEntry>{{1, 0}}), std::invalid_argument);
+  auto error_of = [](const std::string& bad) {
+    const auto r = stream::parse_bundle(bad);
+    return r ? std::string("accepted") : r.error();
+  };
+  EXPECT_NE(error_of(m.substr(0, 6)).find("shorter than its 8-byte header"), std::string::npos);
+  EXPECT_NE(error_of(m.substr(0, m.size() - 1)).find("frame 1 of 3 runs past the message"), std::string::npos);
+  EXPECT_NE(error_of(m + "x").find("1 bytes after the last frame"), std::string::npos);
+  EXPECT_NE(error_of(m.substr(0, 20)).find("end inside their lengths"), std::string::npos);
+  std::string v2 = m;
+  v2[4] = 2;
+  EXPECT_NE(error_of(v2).find("version 2"), std::string::npos);
+  std::string one = m;
+  one[6] = 1;
+  EXPECT_NE(error_of(one).find("1 frames (at least 2)"), std::string::npos);
+}
+
 TEST(Playback, PacesFramesAtTheClipRateTimesTheSpeed) {
   ws::Playback p;
   const Clock::time_point t0{};
@@ -385,6 +417,25 @@ TEST(Playback, AFrameNotMadeYetIsNeitherSentNorDroppedAndGoesOnceItIsMade) {
   EXPECT_EQ(d.frames.size(), 7u);
   EXPECT_EQ(d.dropped, 0u);
   EXPECT_TRUE(d.ended);
+}
+
+TEST(Playback, AFrameMadeLateGoesOnFromTheRestartGivenSoBundledFramesStayOnTheirSlots) {
+  // A viewer sent 4 frames a write (docs/streaming.md, "Frames ahead") asks at a tick T for what is due by
+  // T + 3.5 intervals; a playback that waited goes on from T, not from the window's end, so its frames fall on
+  // T, T + 1, T + 2, T + 3 intervals and none comes more than 3 intervals early.
+  ws::Playback p;
+  const Clock::time_point t0{};
+  std::shared_ptr<FrameProgress> progress;
+  p.play(clip_being_made(20, 10, 10.0, 1, progress), 1.0, false, 0, t0);
+  EXPECT_EQ(names(p.advance(t0 + milliseconds(350), 8)), std::vector<std::string>{"f0"});
+  EXPECT_TRUE(p.advance(t0 + milliseconds(750), 8).frames.empty());  // f1 not made
+  progress->publish(20);
+  const Clock::time_point tick = t0 + milliseconds(800);
+  const auto d = p.advance(tick + milliseconds(350), 8, tick);
+  EXPECT_EQ(names(d), (std::vector<std::string>{"f1", "f2", "f3", "f4"}));
+  ASSERT_EQ(d.times.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(d.times[i], tick + milliseconds(100 * i)) << "f" << i + 1;
+  EXPECT_EQ(*p.next_time(), tick + milliseconds(400));
 }
 
 TEST(Playback, AClipWhoseMakingFailedEndsAtTheLastFrameMade) {
