@@ -21,7 +21,7 @@ endforeach()
 # The web client's source read by node alone, no browser and no server (string tables, the shared head, the mesh
 # section, the frame decoder, which needs web/node_modules or skips): quick, so neither serial nor given the
 # server's environment.
-foreach(name strings page_head articulator mesh_section frame_decoder recorder typed_hanzi)
+foreach(name strings page_head articulator mesh_section frame_decoder recorder typed_hanzi stream)
   add_test(NAME browser_${name} COMMAND "${FAYIN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/${name}.test.mjs")
   set_tests_properties(browser_${name} PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
 endforeach()

@@ -60,11 +60,16 @@ test('the page loads without errors and a clip of zhī plays: frames decoded and
     });
     let framesDuringPlay = 0;
     p.addEventListener('frame', () => framesDuringPlay++);
+    // When the stream hands each frame to the player: held frames of a bundle at their times, not together.
+    const handed = [];
+    p.stream.addEventListener('frame', () => handed.push(performance.now()));
     p.play({ speed: 0.5 });
     await ended;
+    const gaps = handed.slice(1).map((t, i) => t - handed[i]);
     return {
       frames: clip.frame_count, duration: clip.duration_ms / 1000, estimated: clip.speaker.estimated, state: p.state,
       stats: { ...p.stats }, frameIndex: p.frameIndex, framesDuringPlay,
+      bundles: p.stream.bundles, gaps: gaps.length, together: gaps.filter(g => g < 5).length,
       audio: audio && { src: audio.currentSrc, readyState: audio.readyState, duration: audio.duration,
                         preservesPitch: audio.preservesPitch, playbackRate: audio.playbackRate },
     };
@@ -78,6 +83,10 @@ test('the page loads without errors and a clip of zhī plays: frames decoded and
   assert.equal(result.stats.framesDecoded, result.stats.framesReceived);
   assert.ok(result.stats.framesDrawn >= 2 && result.framesDuringPlay >= 2, JSON.stringify(result.stats));
   assert.ok(result.frameIndex > 0);
+  // At 0.5x (30 frames/s) the play's ahead_ms of 70 brings the frames two to a message; the stream hands them on
+  // a frame interval apart. Handed on arrival, every other gap would be 0.
+  assert.ok(result.bundles > 0, `bundles received: ${result.bundles}`);
+  assert.ok(result.together < 0.25 * result.gaps, `${result.together} of ${result.gaps} frames handed within 5 ms of the one before`);
   assert.ok(result.audio, 'an audio element carries the clip audio');
   assert.match(result.audio.src, /^blob:/, 'the clip audio, fetched into a blob');
   assert.ok(result.audio.readyState >= 1, `audio readyState ${result.audio.readyState}`);

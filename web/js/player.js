@@ -2,8 +2,8 @@
 // step. The main page, the child page and the browser tests all drive it through this class (its contract is
 // written out in web/README.md).
 //
-// Frames are decoded as they arrive, in order (deltas chain); on each animation frame only the newest decoded
-// frame is turned into positions and drawn. The server's replies, not our requests, move `state`, so the state
+// Frames are decoded as they come from the stream (at their time: it holds frames sent ahead), in order (deltas
+// chain); on each animation frame only the newest decoded frame is turned into positions and drawn. The server's replies, not our requests, move `state`, so the state
 // always says what the stream is doing; the sound follows what we asked for at once (a pause silences now,
 // even while frames already sent are still arriving).
 
@@ -13,6 +13,11 @@ import { FrameDecoder, clipKeyOf, decoderReady, parseBasis, parseFrameHeader } f
 import { AudioSync } from './audio_sync.js';
 
 const kStates = ['idle', 'loading', 'ready', 'playing', 'paused', 'ended'];
+// Frames may come this early, several to a message (docs/streaming.md, "Frames ahead"): at 60 fps the server
+// writes 4 frames every 66.7 ms instead of one every 16.7 ms, a quarter of the writes, each at least one frame
+// interval before its time, and the stream holds them until then (stream.js). Below 28.6 frames per second (less
+// than two intervals in 70 ms) every frame comes alone at its time, as without it.
+const kAheadMs = 70;
 
 // The frame of one of clip.phonemes' key time.
 export function keyFrameOf(clip, phoneme) {
@@ -189,8 +194,9 @@ export class Player extends EventTarget {
     this.wantSound = true;
     this.holding = false;
     this.endPending = false;
+    this.stream.releaseHeld(); // frames held from before go to the old chain, not the reset decoder
     this.decoder.reset();
-    this.send({ type: 'play', clip: this.clip.id, speed, loop, frame: this.clampFrame(frame) });
+    this.send({ type: 'play', clip: this.clip.id, speed, loop, frame: this.clampFrame(frame), ahead_ms: kAheadMs });
     this.repliesAwaited++;
     this.liveGeneration = this.stream.generation;
     this.playRequested = true;
@@ -237,8 +243,9 @@ export class Player extends EventTarget {
     // No play to move (ready, ended, or a new connection): play from the frame and hold it at once.
     this.wantSound = false;
     this.holding = true;
+    this.stream.releaseHeld();
     this.decoder.reset();
-    this.send({ type: 'play', clip: this.clip.id, speed: this.speed, loop: this.loop, frame: target });
+    this.send({ type: 'play', clip: this.clip.id, speed: this.speed, loop: this.loop, frame: target, ahead_ms: kAheadMs });
     this.repliesAwaited++;
     this.send({ type: 'pause' });
     this.liveGeneration = this.stream.generation;
