@@ -33,10 +33,10 @@ if(FAYIN_BUILD_BENCH)
   # Streaming load: spawns `fayin serve` on loopback, first-frame latency of uncached clips, then N WebSocket
   # viewers of one cached clip (frames/s, lateness, bytes, server CPU/RSS, drops). Standalone; prints figures.
   add_executable(fayin_stream_bench stream_bench.cpp)
-  target_link_libraries(fayin_stream_bench PRIVATE Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)
-  target_include_directories(fayin_stream_bench PRIVATE ${PROJECT_SOURCE_DIR}/server)  # stream/wire.hpp's constants only
+  target_link_libraries(fayin_stream_bench PRIVATE fayin_stream Boost::headers Threads::Threads fmt::fmt nlohmann_json::nlohmann_json)  # stream/wire.hpp: frames, bundles
   target_compile_definitions(fayin_stream_bench PRIVATE FAYIN_BINARY="$<TARGET_FILE:fayin>"
-                             FAYIN_PEER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/peer/peer_server.mjs")
+                             FAYIN_PEER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/peer/peer_server.mjs"
+                             FAYIN_NODE_CLIENT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/peer/viewer_client.mjs")
   set_property(TARGET fayin_stream_bench APPEND PROPERTY LINK_DEPENDS "$<TARGET_FILE:fayin>")  # runs fayin: linked after it
 
   # Tele-rehab rooms: spawns `fayin serve`, R rooms x V viewers that each hold the room's live channel and a frame

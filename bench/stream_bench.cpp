@@ -5,8 +5,12 @@
 // the client's own CPU (printed) is part of what is measured.
 //
 //   fayin_stream_bench [--fayin PATH] [--viewers 100,1000] [--seconds 10] [--text "zhi1 shi4"] [--fps 60]
-//                      [--threads 2] [--server-threads 2] [--peer] [--node PATH] [--first-frames 5]
+//                      [--threads 2] [--server-threads 2] [--peer] [--node PATH] [--first-frames 5] [--ahead-ms 70]
 //
+// --node-client: the viewers are one Node process of `ws` clients (bench/peer/viewer_client.mjs) instead of this
+// program's, for both servers: a client of another make, the same for both.
+// --ahead-ms A[,A...]: each viewer's play asks for frames up to A ms ahead of their time, bundled several to a
+// message (docs/streaming.md, "Frames ahead"; the browser asks for 70); each value is a run of fayin per N.
 // --peer: the same client also measures a minimal Node `ws` server (bench/peer/peer_server.mjs, its `ws` installed
 // by deploy/install.sh) that serves the frames fayin sent for the clip, recorded here, to every viewer from one
 // shared timer; each viewer count runs against fayin, then against the peer, and a table sets them side by side.
@@ -98,8 +102,10 @@ struct Options {
   int threads = 2;
   int server_threads = 2;
   bool peer = false;
+  bool node_client = false;  // the viewers are bench/peer/viewer_client.mjs, not this program's
   std::string node = "node";
-  std::size_t first_frames = 5;  // uncached one-syllable clips whose first frame is timed
+  std::size_t first_frames = 5;           // uncached one-syllable clips whose first frame is timed
+  std::vector<double> ahead_ms = {70.0};  // play's ahead_ms, a fayin run per value (the browser's is 70)
 };
 
 [[noreturn]] void usage(const std::string& error) {
@@ -107,7 +113,7 @@ struct Options {
              "fayin_stream_bench: {}\n"
              "usage: fayin_stream_bench [--fayin PATH] [--viewers N[,N...]] [--seconds T] [--text TEXT] [--fps F]\n"
              "                          [--threads N] [--server-threads N] [--peer] [--node PATH]\n"
-             "                          [--first-frames N]\n"
+             "                          [--first-frames N] [--ahead-ms A[,A...]] [--node-client]\n"
              "  N <= {} viewers, T <= {} s; the server listens on 127.0.0.1 only.\n",
              error, kMaxViewers, kMaxSeconds);
   std::exit(2);
@@ -127,15 +133,22 @@ Options parse_options(int argc, char** argv) {
       fmt::print(
           "usage: fayin_stream_bench [--fayin PATH] [--viewers N[,N...]] [--seconds T] [--text TEXT] [--fps F]\n"
           "                          [--threads N] [--server-threads N] [--peer] [--node PATH]\n"
-          "                          [--first-frames N]\n"
+          "                          [--first-frames N] [--ahead-ms A[,A...]] [--node-client]\n"
           "defaults: --fayin {} --viewers 100,1000 --seconds 10 --text \"zhi1 shi4\" --fps 60 --threads 2 "
-          "--server-threads 2 --node node --first-frames 5 (of 40 one-syllable texts)\n"
-          "--peer: also measure the Node ws peer ({}) on the same recorded frames, side by side\n",
-          FAYIN_BINARY, FAYIN_PEER_SCRIPT);
+          "--server-threads 2 --node node --first-frames 5 (of 40 one-syllable texts) --ahead-ms 70\n"
+          "--peer: also measure the Node ws peer ({}) on the same recorded frames, side by side\n"
+          "--ahead-ms: frames may come up to A ms early, several to a message, as the browser asks (0: one frame a\n"
+          "  message); a list runs fayin once per value for each N\n"
+          "--node-client: the viewers are one node process ({}), for fayin and the peer alike\n",
+          FAYIN_BINARY, FAYIN_PEER_SCRIPT, FAYIN_NODE_CLIENT_SCRIPT);
       std::exit(0);
     }
     if (arg == "--peer") {
       o.peer = true;
+      continue;
+    }
+    if (arg == "--node-client") {
+      o.node_client = true;
       continue;
     }
     if (i + 1 >= argc) usage(arg + " needs a value");
@@ -155,6 +168,16 @@ Options parse_options(int argc, char** argv) {
     } else if (arg == "--seconds") {
       o.seconds = fayin::bench::number_option(arg, value, usage);
       if (!(o.seconds > 0 && o.seconds <= kMaxSeconds)) usage(fmt::format("--seconds must be in (0, {}]", kMaxSeconds));
+    } else if (arg == "--ahead-ms") {
+      o.ahead_ms.clear();
+      std::stringstream ss(value);
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        const double a = fayin::bench::number_option(arg, item, usage);
+        if (!(a >= 0 && a <= 100)) usage(fmt::format("--ahead-ms: {} is outside 0..100", item));
+        o.ahead_ms.push_back(a);
+      }
+      if (o.ahead_ms.empty()) usage("--ahead-ms: empty list");
     } else if (arg == "--first-frames") {
       const long n = parse_long(value, "--first-frames");
       if (n < 1 || n > 40) usage("--first-frames must be in 1..40");
@@ -667,6 +690,15 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
     const auto* p = static_cast<const unsigned char*>(data.data());
     if (ws_.got_text()) {
       on_text(std::string_view(reinterpret_cast<const char*>(p), data.size()), arrival);
+    } else if (const std::string_view message(reinterpret_cast<const char*>(p), data.size()); fayin::stream::is_bundle(message)) {
+      // Every frame of a bundle arrives with it; the bundle's header is shared out among its frames' bytes.
+      if (const auto frames = fayin::stream::parse_bundle(message)) {
+        std::size_t framed = 0;
+        for (const auto& b : *frames) framed += b.message.size();
+        for (const auto& b : *frames)
+          if (auto f = parse_frame(reinterpret_cast<const unsigned char*>(b.message.data()), b.message.size()))
+            on_frame(*f, b.message.size() + (bytes - framed) / frames->size(), arrival);
+      }
     } else if (auto f = parse_frame(p, data.size())) {
       on_frame(*f, bytes, arrival);
     }
@@ -885,7 +917,7 @@ bool latency_phase(net::io_context& ioc, tcp::endpoint ep, const Options& o) {
       promise.emplace();
       first = promise->get_future();
     }
-    viewer->send(json{{"type", "play"}, {"clip", clip->id}, {"speed", 1}, {"loop", false}}.dump());
+    viewer->send(json{{"type", "play"}, {"clip", clip->id}, {"speed", 1}, {"loop", false}, {"ahead_ms", o.ahead_ms.front()}}.dump());
     if (first.wait_for(std::chrono::seconds(30)) != std::future_status::ready) {
       fmt::print("  {:<6} no frame within 30 s of play ({})\n", text, viewer->take_stats().error);
       std::lock_guard lock(m);
@@ -965,6 +997,7 @@ void write_frames(const std::filesystem::path& path, const std::vector<std::stri
 
 struct StepResult {
   std::string server = "fayin";
+  double ahead_ms = 0;  // fayin's play ahead_ms (the peer ignores it)
   std::size_t viewers = 0;
   std::size_t connected = 0;
   std::size_t failed = 0;
@@ -989,11 +1022,13 @@ struct StepResult {
   std::string first_error;
 };
 
-StepResult load_step(net::io_context& ioc, tcp::endpoint ep, const Options& o, const Clip& clip, pid_t server, std::size_t n) {
+StepResult load_step(net::io_context& ioc, tcp::endpoint ep, const Options& o, const Clip& clip, pid_t server, std::size_t n,
+                     double ahead_ms) {
   StepResult res;
   res.viewers = n;
+  res.ahead_ms = ahead_ms;
   Step step;
-  const std::string play = json{{"type", "play"}, {"clip", clip.id}, {"speed", 1}, {"loop", true}}.dump();
+  const std::string play = json{{"type", "play"}, {"clip", clip.id}, {"speed", 1}, {"loop", true}, {"ahead_ms", ahead_ms}}.dump();
   const auto samples = static_cast<std::size_t>(o.fps * o.seconds * 1.1) + 16;
   std::vector<std::shared_ptr<Viewer>> viewers;
   viewers.reserve(n);
@@ -1101,9 +1136,46 @@ StepResult load_step(net::io_context& ioc, tcp::endpoint ep, const Options& o, c
   return res;
 }
 
+// One load step with the Node client (bench/peer/viewer_client.mjs) as the viewers: it prints one line of JSON
+// with its window's frames, lateness and the server's CPU seconds.
+StepResult node_step(const Options& o, unsigned short port, const Clip& clip, pid_t server, std::size_t n, double ahead_ms) {
+  StepResult res;
+  res.viewers = n;
+  res.ahead_ms = ahead_ms;
+  const std::string command = fmt::format("'{}' '{}' {} '{}' {} {} {} {} {}", o.node, FAYIN_NODE_CLIENT_SCRIPT, port, session_cookie(),
+                                          clip.id, n, o.seconds, ahead_ms, server);
+  fmt::print(stderr, "node client: {} viewers for {} s...\n", n, o.seconds);
+  FILE* p = popen(command.c_str(), "r");
+  if (!p) throw std::runtime_error(fmt::format("node client: {}", std::strerror(errno)));
+  std::string out;
+  char buf[4096];
+  while (const std::size_t got = std::fread(buf, 1, sizeof buf, p)) out.append(buf, got);
+  const int status = pclose(p);
+  const json r = json::parse(out.substr(out.rfind('{') == std::string::npos ? 0 : out.rfind('{')), nullptr, false);
+  if (status != 0 || r.is_discarded() || !r.is_object())
+    throw std::runtime_error(
+        fmt::format("node client ({}) exited with status {}: {}", FAYIN_NODE_CLIENT_SCRIPT, status, out.substr(0, 400)));
+  res.connected = r.value("playing", std::size_t{0});
+  res.failed = n - res.connected;
+  res.window_s = r.value("window_s", 0.0);
+  res.frames_per_s = r.value("frames_per_s", 0.0);
+  res.expected_per_s = static_cast<double>(res.connected) * o.fps;
+  res.lateness.count = r.value("frames", std::size_t{0});
+  res.lateness.p50 = r.value("p50_ms", 0.0);
+  res.lateness.p99 = r.value("p99_ms", 0.0);
+  res.lateness.max = r.value("max_ms", 0.0);
+  res.server_cpu_s = r.value("server_cpu_s", 0.0);
+  res.server_cpu_pct = res.window_s > 0 ? 100.0 * res.server_cpu_s / res.window_s : 0.0;
+  return res;
+}
+
+// The ahead column: fayin's ahead_ms, "-" for the peer (which sends every frame alone).
+std::string ahead_label(const StepResult& r) { return r.server == "fayin" ? fmt::format("{}", r.ahead_ms) : std::string("-"); }
+
 void print_step(const StepResult& r, const Options& o) {
   auto metric = [](double v) { return v < 0 ? std::string("n/a") : fmt::format("{:.0f}", v); };
-  fmt::print("{}: N = {} viewers, {:.2f} s window, clip at {} fps, speed 1, loop\n", r.server, r.viewers, r.window_s, o.fps);
+  fmt::print("{}: N = {} viewers, {:.2f} s window, clip at {} fps, speed 1, loop{}\n", r.server, r.viewers, r.window_s, o.fps,
+             r.server == "fayin" ? fmt::format(", ahead_ms {}", r.ahead_ms) : std::string{});
   fmt::print("  viewers connected (playing)   {} of {}{}\n", r.connected, r.viewers,
              r.failed ? fmt::format("  ({} failed; first: {})", r.failed, r.first_error) : std::string{});
   fmt::print("  frames delivered /s (total)   {:.1f}\n", r.frames_per_s);
@@ -1129,13 +1201,14 @@ void print_step(const StepResult& r, const Options& o) {
 }
 
 void print_table(const std::vector<StepResult>& results) {
-  fmt::print("{:>6} {:>6} {:>6} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>10} {:>7} {:>7} {:>7} {:>8} {:>7}\n", "server", "N", "conn",
-             "frames/s", "expected", "p50 ms", "p99 ms", "max ms", "B/frame", "B/s/viewer", "srvCPU%", "RSS MB", "cliCPU%", "dropped",
-             "closed");
+  fmt::print("{:>6} {:>5} {:>6} {:>6} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>10} {:>7} {:>7} {:>7} {:>8} {:>7}\n", "server", "ahead", "N",
+             "conn", "frames/s", "expected", "p50 ms", "p99 ms", "max ms", "B/frame", "B/s/viewer", "srvCPU%", "RSS MB", "cliCPU%",
+             "dropped", "closed");
   for (const auto& r : results)
     fmt::print(
-        "{:>6} {:>6} {:>6} {:>10.1f} {:>10.1f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.0f} {:>10.0f} {:>7.1f} {:>7.1f} {:>7.1f} {:>8} {:>7}\n",
-        r.server, r.viewers, r.connected, r.frames_per_s, r.expected_per_s, r.lateness.p50, r.lateness.p99, r.lateness.max,
+        "{:>6} {:>5} {:>6} {:>6} {:>10.1f} {:>10.1f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.0f} {:>10.0f} {:>7.1f} {:>7.1f} {:>7.1f} {:>8} "
+        "{:>7}\n",
+        r.server, ahead_label(r), r.viewers, r.connected, r.frames_per_s, r.expected_per_s, r.lateness.p50, r.lateness.p99, r.lateness.max,
         r.bytes_per_frame, r.bytes_per_s_per_viewer, r.server_cpu_pct, r.rss_mb, r.client_cpu_pct,
         r.dropped < 0 ? std::string("n/a") : fmt::format("{:.0f}", r.dropped), r.closed_by_server);
 }
@@ -1143,21 +1216,23 @@ void print_table(const std::vector<StepResult>& results) {
 // fayin and the peer side by side: server CPU per delivered frame is the figure issue 21 compares.
 void print_comparison(const std::vector<StepResult>& results) {
   fmt::print("\nside by side (same client, same recorded frames; CPU over the window):\n");
-  fmt::print("{:>6} {:>6} {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8} {:>12}\n", "N", "server", "frames/s", "expected", "p50 ms", "p99 ms",
-             "max ms", "window s", "CPU s", "CPU us/frame");
-  for (const auto& r : results) {
+  fmt::print("{:>6} {:>6} {:>5} {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8} {:>12}\n", "N", "server", "ahead", "frames/s", "expected",
+             "p50 ms", "p99 ms", "max ms", "window s", "CPU s", "CPU us/frame");
+  auto per_frame_us = [](const StepResult& r) {
     const double delivered = r.frames_per_s * r.window_s;
-    fmt::print("{:>6} {:>6} {:>10.1f} {:>10.1f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f} {:>8.2f} {:>12.2f}\n", r.viewers, r.server,
-               r.frames_per_s, r.expected_per_s, r.lateness.p50, r.lateness.p99, r.lateness.max, r.window_s, r.server_cpu_s,
-               delivered > 0 ? 1e6 * r.server_cpu_s / delivered : 0.0);
-  }
-  for (std::size_t i = 0; i + 1 < results.size(); i += 2) {
-    const StepResult& f = results[i];
-    const StepResult& p = results[i + 1];
-    const double fd = f.frames_per_s * f.window_s, pd = p.frames_per_s * p.window_s;
-    if (fd > 0 && pd > 0 && p.server_cpu_s > 0)
-      fmt::print("N = {}: fayin's CPU per delivered frame is {:.2f} of the peer's\n", f.viewers,
-                 (f.server_cpu_s / fd) / (p.server_cpu_s / pd));
+    return delivered > 0 ? 1e6 * r.server_cpu_s / delivered : 0.0;
+  };
+  for (const auto& r : results)
+    fmt::print("{:>6} {:>6} {:>5} {:>10.1f} {:>10.1f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f} {:>8.2f} {:>12.2f}\n", r.viewers, r.server,
+               ahead_label(r), r.frames_per_s, r.expected_per_s, r.lateness.p50, r.lateness.p99, r.lateness.max, r.window_s, r.server_cpu_s,
+               per_frame_us(r));
+  for (const StepResult& f : results) {
+    if (f.server != "fayin") continue;
+    const auto p =
+        std::find_if(results.begin(), results.end(), [&](const StepResult& r) { return r.server == "peer" && r.viewers == f.viewers; });
+    if (p != results.end() && per_frame_us(f) > 0 && per_frame_us(*p) > 0)
+      fmt::print("N = {}, ahead_ms {}: fayin's CPU per delivered frame is {:.2f} of the peer's\n", f.viewers, f.ahead_ms,
+                 per_frame_us(f) / per_frame_us(*p));
   }
 }
 
@@ -1268,10 +1343,14 @@ int run(const Options& o) {
           rc = 1;
           break;
         }
-        results.push_back(load_step(ioc, ep, o, *clip, server.pid(), n));
-        print_step(results.back(), o);
+        for (const double ahead : o.ahead_ms) {
+          results.push_back(o.node_client ? node_step(o, *port, *clip, server.pid(), n, ahead)
+                                          : load_step(ioc, ep, o, *clip, server.pid(), n, ahead));
+          print_step(results.back(), o);
+        }
         if (!peer) continue;
-        results.push_back(load_step(ioc, *peer_ep, o, *clip, peer->pid(), n));
+        results.push_back(o.node_client ? node_step(o, peer_ep->port(), *clip, peer->pid(), n, 0.0)
+                                        : load_step(ioc, *peer_ep, o, *clip, peer->pid(), n, 0.0));
         results.back().server = "peer";
         print_step(results.back(), o);
       }
