@@ -7,8 +7,8 @@
 // 'close' (detail: {code, reason, opened}) when a connection ends or fails to open, unless close() ended it.
 //
 // Frames ahead (docs/streaming.md): a play asking for ahead_ms gets several frames in one binary message, a
-// bundle, each due some µs after the bundle arrives. The first is dispatched at once and the rest are held and
-// dispatched at their times; what arrives meanwhile (frames, replies such as 'ended') waits behind them, so
+// bundle, each due some µs after the bundle arrives. Each is held and dispatched at its time (one due at once,
+// at once); what arrives meanwhile (frames, replies such as 'ended') waits behind them, so
 // events keep the order the server sent them in. Sending a message first releases everything held: a command
 // applies after every frame that came before it, as it would have without bundles.
 
