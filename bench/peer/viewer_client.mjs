@@ -10,6 +10,7 @@ import WebSocket from 'ws';
 
 globalThis.WebSocket ??= WebSocket;
 const { splitBundle } = await import('../../web/js/stream.js');
+const { parseFrameHeader } = await import('../../web/js/frame_decoder.js'); // its meshopt from web/node_modules
 
 const [port, cookie, clip, viewersText, secondsText, aheadText, pidText] = process.argv.slice(2);
 const viewers = Number(viewersText);
@@ -38,7 +39,7 @@ function viewer() {
     let loops = 0;
     let last = -1;
     const onFrame = (frame, arrival) => {
-      const index = new DataView(frame).getUint32(16, true);
+      const { index } = parseFrameHeader(frame);
       if (index < last) loops++;
       last = index;
       if (!measuring || schedule === null) return;

@@ -294,13 +294,12 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
   // Seats the viewer on its thread's clock (a seated viewer keeps its seat) and gives the time to anchor its frames
   // at: the last frame slot (1 / rate_hz apart from the clock's ticks) at or before now, so that every frame falls
   // on a slot and the first is due at most one frame interval before now. Without frames ahead the clock ticks at
-  // rate_hz and each tick writes the frame of its slot. With them (lead_: ahead_ms holds two frame intervals or
+  // rate_hz and each tick writes the frame of its slot. With them (ahead(): ahead_ms holds two frame intervals or
   // more) it ticks at rate_hz / bundle_ and each tick T writes the frames of the bundle_ slots after it,
   // (T, T + bundle_ / rate_hz], in one message: every frame comes at least one interval and at most ahead_ms early
   // (docs/streaming.md, "Frames ahead").
   Playback::Clock::time_point on_clock(double rate_hz, Playback::Clock::time_point now) {
     bundle_ = frames_per_write(rate_hz);
-    lead_ = bundle_ >= 2;
     const auto tick = clocks_.join(this->shared_from_this(), rate_hz / static_cast<double>(bundle_), now);
     next_tick_ = tick + duration_of(static_cast<double>(bundle_) / rate_hz);
     const double slot = std::min(std::floor(std::chrono::duration<double>(now - tick).count() * rate_hz), static_cast<double>(bundle_ - 1));
@@ -310,6 +309,9 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
   static Playback::Clock::duration duration_of(double seconds) {
     return std::chrono::duration_cast<Playback::Clock::duration>(std::chrono::duration<double>(seconds));
   }
+
+  // Frames ahead: its ticks write the bundle_ slots after them (frames_per_write gives 1 without).
+  bool ahead() const { return bundle_ >= 2; }
 
   // The frames a write carries at rate_hz: as many frame intervals as ahead_ms holds (the last comes at most
   // ahead_ms early), 1 below two, and at most half the queue's room, so that a bundle being written and the next
@@ -330,7 +332,7 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
   // half a slot more, so that rounding never misses one.
   Playback::Clock::duration write_reach() const {
     if (!playback_.clip()) return {};
-    return duration_of((lead_ ? static_cast<double>(bundle_) + 0.5 : 0.5) / rate());
+    return duration_of((ahead() ? static_cast<double>(bundle_) + 0.5 : 0.5) / rate());
   }
 
   // Frames not yet written belong to what played before this command; the viewer no longer wants them.
@@ -348,7 +350,7 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
   void schedule(Playback::Clock::time_point now) {
     const auto next = playback_.next_time();
     // With frames ahead, what is due up to the clock's next tick goes now: that tick's write starts after it.
-    const auto reach = lead_ && playback_.clip() && next_tick_ > now ? next_tick_ + duration_of(0.5 / rate()) : now;
+    const auto reach = ahead() && playback_.clip() && next_tick_ > now ? next_tick_ + duration_of(0.5 / rate()) : now;
     if (next && *next <= reach) send_due(reach, now);
     if (!on_the_clock()) return FrameClocks::leave(*this);
     on_clock(rate(), now);
@@ -377,7 +379,7 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
       last_on_time_ = now;
     else if (now - last_on_time_ > hub_->limits().max_lag)
       return drop_lagging();
-    if (lead_ && due.frames.size() >= 2)
+    if (ahead() && due.frames.size() >= 2)
       enqueue_bundle(due, now);
     else
       for (auto& f : due.frames) enqueue({std::move(f), true, {}});
@@ -491,7 +493,6 @@ class ViewerSession : public Viewer, public FrameTicked, public std::enable_shar
   std::size_t queued_frames_ = 0;
   double ahead_s_ = 0.0;                   // the last play's ahead_ms
   std::size_t bundle_ = 1;                 // frames per write at the rate of the clock it sits on
-  bool lead_ = false;                      // its ticks write the bundle_ slots after them (frames ahead)
   Playback::Clock::time_point next_tick_;  // the clock's next tick after the last on_clock
   bool writing_ = false;
   Playback::Clock::time_point write_started_;

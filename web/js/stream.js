@@ -144,10 +144,7 @@ export class Stream extends EventTarget {
 
   // Dispatches the held events whose time has come, in order, and sets a timer for the next.
   releaseDue() {
-    if (this.heldTimer !== null) {
-      clearTimeout(this.heldTimer);
-      this.heldTimer = null;
-    }
+    this.cancelHeldTimer();
     const now = performance.now();
     while (this.held.length > 0 && this.held[0].due <= now + kDueSlackMs) this.dispatchHeld(this.held.shift());
     if (this.held.length > 0) this.heldTimer = setTimeout(() => this.releaseDue(), this.held[0].due - now);
@@ -155,11 +152,13 @@ export class Stream extends EventTarget {
 
   // Dispatches everything held now (before a command is sent, or when the connection ends).
   releaseHeld() {
-    if (this.heldTimer !== null) {
-      clearTimeout(this.heldTimer);
-      this.heldTimer = null;
-    }
+    this.cancelHeldTimer();
     while (this.held.length > 0) this.dispatchHeld(this.held.shift());
+  }
+
+  cancelHeldTimer() {
+    if (this.heldTimer !== null) clearTimeout(this.heldTimer);
+    this.heldTimer = null;
   }
 
   dispatchHeld({ type, detail }) {
@@ -181,8 +180,7 @@ export class Stream extends EventTarget {
     this.closedByUs = true;
     this.pending = [];
     this.held = [];
-    if (this.heldTimer !== null) clearTimeout(this.heldTimer);
-    this.heldTimer = null;
+    this.cancelHeldTimer();
     if (this.socket) this.socket.close(1000);
     this.socket = null;
   }
