@@ -112,7 +112,7 @@ void BM_DeformFrame(benchmark::State& state) {
     state.SkipWithError("bind or synthesis failed");
     return;
   }
-  const std::vector<deform::FrameInput> inputs = deform::frame_inputs(u->trajectories, u->timeline);
+  const std::vector<deform::FrameInput> inputs = deform::frame_inputs(u->trajectories, u->timeline, deform::JawFloor::vowels);
   deform::HeadFrame frame;
   std::size_t f = 0;
   for (auto _ : state) {
@@ -150,7 +150,7 @@ TongueFrames tongue_frames(bool braced) {
   std::size_t tongue = 0;
   while (tongue < head.parts.size() && head.parts[tongue].part != mesh::Part::tongue) ++tongue;
   deform::HeadFrame frame;
-  for (deform::FrameInput in : deform::frame_inputs(u->trajectories, u->timeline)) {
+  for (deform::FrameInput in : deform::frame_inputs(u->trajectories, u->timeline, deform::JawFloor::vowels)) {
     t.bracing.push_back(in.tongue_bracing);
     t.seal.push_back(in.tongue_seal);
     if (!braced) in.tongue_bracing = 0.0;

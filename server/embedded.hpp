@@ -12,8 +12,8 @@ struct EmbeddedFile {
 
 // Each returns its files sorted by the order given to fayin_embed().
 std::span<const EmbeddedFile> schema_migrations();
-std::span<const EmbeddedFile> default_speaker_files();
-std::span<const EmbeddedFile> head_manifests();  // data/heads/*.json
-std::span<const EmbeddedFile> api_documents();   // server/api/openapi.json
+std::span<const EmbeddedFile> default_speaker_files();  // targets.tsv, SOURCES.md, jaw.tsv
+std::span<const EmbeddedFile> head_manifests();         // data/heads/*.json
+std::span<const EmbeddedFile> api_documents();          // server/api/openapi.json
 
 }  // namespace fayin

@@ -10,8 +10,11 @@ the rules in SOURCES.md ("Derivation from JD3"). The coronal consonants' tongue-
 their apex must be on the default head (SOURCES.md, "Coronal places"), through the deformation's apex rule.
 
     python3 data/default_speaker/derive_targets.py            # print the derived table and each pair's separation
-    python3 data/default_speaker/derive_targets.py --write    # rewrite targets.tsv's phoneme rows
-    python3 data/default_speaker/derive_targets.py --check    # exit 1 if targets.tsv differs from the derivation
+    python3 data/default_speaker/derive_targets.py --write    # rewrite targets.tsv's phoneme rows and jaw.tsv
+    python3 data/default_speaker/derive_targets.py --check    # exit 1 if targets.tsv or jaw.tsv differs from the derivation
+
+jaw.tsv holds each vowel's jaw opening, JD3's: the drop of the lower incisors' gum line from the closed jaw (JA 0),
+which the deformation's jaw rule opens the jaw to at least (server/deform/jaw.hpp, SOURCES.md "The jaw of the vowels").
 
 --jd3 PATH reads another copy of JD3.speaker. Without the file, --check exits 77 (the test is skipped).
 """
@@ -24,6 +27,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_JD3 = os.path.normpath(os.path.join(HERE, "..", "..", "..", "shared", "reference", "vocaltractlab", "JD3.speaker"))
 TARGETS = os.path.join(HERE, "targets.tsv")
+JAW = os.path.join(HERE, "jaw.tsv")
 SOURCES = os.path.join(HERE, "sources.tsv")
 
 SENSORS = ["tongue_tip", "tongue_body", "tongue_root", "upper_lip", "lower_lip", "right_lip_corner", "left_lip_corner"]
@@ -90,6 +94,10 @@ CRITICAL = {
     "v": "tongue_body,upper_lip,lower_lip,lip_corners", "ii": "tongue_tip,lip_corners",
     "iii": "tongue_tip,lip_corners", "er": "tongue_tip,tongue_body", "ng": "tongue_root",
 }
+
+# The vowels whose jaw opening jaw.tsv gives (SOURCES.md, "The jaw of the vowels"); a consonant's jaw stays the
+# lower lip's rule, since JD3's consonant shapes open the jaw more for its dentals than for its post-alveolars.
+VOWELS = ["a", "A", "E", "o", "e", "@", "i", "u", "v", "ii", "iii", "er"]
 
 # The confusable pairs whose separation the table reports (the paper's Table 2, and n / l).
 PAIRS = [("z", "zh"), ("c", "ch"), ("s", "sh"), ("r", "ch"), ("n", "l"), ("x", "q"), ("g", "d"), ("i", "v"),
@@ -213,6 +221,28 @@ def derive(shapes, mapping):
     return rows
 
 
+def jaw_rows(shapes, mapping):
+    """Each vowel's jaw drop at the lower incisors (mm, > 0 open) from the closed rest jaw, from its lips' shapes."""
+    rest = jaw_drop_cm(REST_JAW["JA"], REST_JAW["JX"])[1]
+    rows = {}
+    for phoneme in VOWELS:
+        p = mean_params(shapes, mapping[phoneme][1])
+        rows[phoneme] = round(10 * (rest - jaw_drop_cm(p["JA"], p["JX"])[1]), 1) + 0.0
+    return rows
+
+
+JAW_HEADER = [
+    "# fayin default head: ENGINEERING ESTIMATES. Each vowel's jaw opening, mm: how far the lower incisors drop from the",
+    "# closed jaw, VocalTractLab JD3's (MRI-fitted) for the vowel's lip and jaw shapes of sources.tsv. Written by",
+    "# derive_targets.py --write; the jaw rule opens the jaw at least this far (server/deform/jaw.hpp).",
+    "phoneme\tjaw_drop_mm",
+]
+
+
+def jaw_lines(rows):
+    return JAW_HEADER + [f"{p}\t{format_number(rows[p])}" for p in VOWELS]
+
+
 def format_number(v):
     text = f"{v:.1f}".rstrip("0").rstrip(".")
     return "0" if text in ("-0", "") else text
@@ -256,7 +286,13 @@ def main():
         print(f"derive_targets: phonemes not in both targets.tsv and sources.tsv: {' '.join(missing)}", file=sys.stderr)
         return 1
     lines = [target_row(p, existing[p][1], rows[p]) for p in order]
+    jaw = jaw_lines(jaw_rows(shapes, mapping))
     if args.check:
+        stored_jaw = open(JAW, encoding="utf-8").read().splitlines() if os.path.exists(JAW) else []
+        if stored_jaw != jaw:
+            print(f"derive_targets: jaw.tsv is\n  " + "\n  ".join(stored_jaw) + "\nbut the derivation gives\n  "
+                  + "\n  ".join(jaw), file=sys.stderr)
+            return 1
         wanted = {line.split("\t")[0]: line for line in lines}
         bad = [p for p in order if "\t".join(existing[p]) != wanted[p]]
         for p in bad:
@@ -264,14 +300,18 @@ def main():
                   f"  {wanted[p]}", file=sys.stderr)
         if bad:
             return 1
-        print(f"derive_targets: targets.tsv's {len(order)} phoneme rows match the derivation from {args.jd3}")
+        print(f"derive_targets: targets.tsv's {len(order)} phoneme rows and jaw.tsv's {len(VOWELS)} vowels match the "
+              f"derivation from {args.jd3}")
         return 0
     if args.write:
         with open(TARGETS, "w", encoding="utf-8") as out:
             out.write("\n".join(header + lines) + "\n")
-        print(f"derive_targets: wrote {len(lines)} rows to {TARGETS}")
+        with open(JAW, "w", encoding="utf-8") as out:
+            out.write("\n".join(jaw) + "\n")
+        print(f"derive_targets: wrote {len(lines)} rows to {TARGETS} and {len(VOWELS)} to {JAW}")
         return 0
     print("\n".join(lines))
+    print("\n" + "\n".join(jaw))
     print("\nseparations (mm, the critical sensor's displacement between the two targets):")
     for a, b in PAIRS:
         for s in SENSORS[:5]:

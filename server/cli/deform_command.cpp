@@ -89,7 +89,8 @@ CommandResult run_deform(const DeformArgs& a, std::ostream& out, std::ostream& e
   auto binding = deform::bind_head(head, options);
   if (!binding) return std::unexpected(CommandError{kExitFailure, binding.error().message});
 
-  const std::vector<deform::FrameInput> inputs = deform::frame_inputs(utterance.trajectories, utterance.timeline);
+  const std::vector<deform::FrameInput> inputs =
+      deform::frame_inputs(utterance.trajectories, utterance.timeline, deform::jaw_floor_for(speaker.provenance));
   deform::HeadFrame frame;
   std::size_t clamped_frames = 0;
   if (a.format == "glb") {

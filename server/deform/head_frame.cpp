@@ -14,7 +14,7 @@ void deform_head(const mesh::Head& head, const HeadBinding& binding, const Frame
     out.head_vertices = head.vertex_count();
   }
   const auto lower_lip = static_cast<Eigen::Index>(synth::Sensor::lower_lip);
-  out.jaw_angle_rad = jaw_angle_rad(binding.jaw, input.displacement_mm(lower_lip, 2));
+  out.jaw_angle_rad = jaw_angle_rad(binding.jaw, input.displacement_mm(lower_lip, 2), input.jaw_floor_mm);
   const Eigen::Matrix3d jaw = axis_rotation(binding.jaw.axis, out.jaw_angle_rad);
   out.clamped_vertices = 0;
   out.lifted_vertices = 0;
@@ -51,12 +51,13 @@ void deform_head(const mesh::Head& head, const HeadBinding& binding, const Frame
   }
 }
 
-std::vector<FrameInput> frame_inputs(const synth::Trajectories& trajectories, const synth::Timeline& timeline) {
+std::vector<FrameInput> frame_inputs(const synth::Trajectories& trajectories, const synth::Timeline& timeline, JawFloor jaw_floor) {
   std::vector<FrameInput> inputs(trajectories.frame_count());
   for (std::size_t f = 0; f < inputs.size(); ++f) {
     inputs[f].displacement_mm = trajectories.displacement_mm[f];
     close_lips(inputs[f].displacement_mm, lip_closure(timeline, trajectories.time_s[f]));
     inputs[f].velum_elevation = velum_elevation(timeline, trajectories.time_s[f]);
+    if (jaw_floor == JawFloor::vowels) inputs[f].jaw_floor_mm = jaw_floor_mm(timeline, trajectories.time_s[f]);
     inputs[f].tongue_bracing = tongue_bracing(timeline, trajectories.time_s[f]);
     inputs[f].tongue_seal = tongue_seal(timeline, trajectories.time_s[f]);
     inputs[f].tongue_groove = tongue_groove(timeline, trajectories.time_s[f]);

@@ -2,10 +2,16 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <map>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "deform/control_layout.hpp"
+#include "deform/phoneme_rule.hpp"
+#include "embedded.hpp"
 
 namespace fayin::deform {
 
@@ -25,8 +31,46 @@ JawRig jaw_rig(const mesh::Head& head) {
   return rig;
 }
 
-double jaw_angle_rad(const JawRig& rig, double lower_lip_dz_mm) {
-  const double d = std::clamp(kJawShare * lower_lip_dz_mm, -kMaxJawDrop_mm, kMaxJawRise_mm);
+namespace {
+
+// jaw.tsv's rows: "#" comments, a "phoneme\tjaw_drop_mm" header, then one vowel per line. The file is compiled in
+// and checked by derive_targets.py --check, so a malformed row is a build's fault: it throws.
+std::map<std::string, double, std::less<>> read_jaw_table() {
+  std::string_view text;
+  for (const EmbeddedFile& f : default_speaker_files())
+    if (f.name == "jaw.tsv") text = f.bytes;
+  std::map<std::string, double, std::less<>> rows;
+  while (!text.empty()) {
+    const std::size_t end = std::min(text.find('\n'), text.size());
+    const std::string_view line = text.substr(0, end);
+    text.remove_prefix(std::min(end + 1, text.size()));
+    if (line.empty() || line.front() == '#' || line.starts_with("phoneme\t")) continue;
+    const std::size_t tab = line.find('\t');
+    double drop = 0;
+    const std::string_view number = tab == std::string_view::npos ? std::string_view{} : line.substr(tab + 1);
+    const auto [ptr, ec] = std::from_chars(number.data(), number.data() + number.size(), drop);
+    if (number.empty() || ec != std::errc{} || ptr != number.data() + number.size() || !(drop >= 0))
+      throw std::logic_error("jaw.tsv: bad row \"" + std::string(line) + "\"");
+    rows.emplace(std::string(line.substr(0, tab)), drop);
+  }
+  return rows;
+}
+
+}  // namespace
+
+double vowel_jaw_drop_mm(std::string_view phoneme) {
+  static const std::map<std::string, double, std::less<>> table = read_jaw_table();
+  const auto it = table.find(phoneme);
+  return it == table.end() ? 0.0 : it->second;
+}
+
+double jaw_floor_mm(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params) {
+  return std::max(0.0, blend_phoneme_rule(timeline, t_s, vowel_jaw_drop_mm, 0.0, params));
+}
+
+double jaw_angle_rad(const JawRig& rig, double lower_lip_dz_mm, double floor_mm) {
+  const double lip = kJawShare * lower_lip_dz_mm;
+  const double d = std::clamp(floor_mm > 0.0 ? std::min(lip, -floor_mm) : lip, -kMaxJawDrop_mm, kMaxJawRise_mm);
   if (d == 0.0) return 0.0;
   // Rodrigues: the incisor's vertical displacement is A (cos t - 1) + B sin t, with r = incisor - hinge.
   const Eigen::Vector3d r = rig.incisor_mm - rig.hinge_mm;

@@ -8,10 +8,20 @@
 // kJawShare = 0.6: in Mandarin vowels and labials most of the lower lip's vertical travel is the jaw's, the
 // rest the lip's own (the lower lip's DFFD adds that rest, its anchors riding on the jaw). The jaw closes by
 // at most 1 mm at the incisors beyond the rest posture, whose teeth are apart.
+//
+// A vowel opens the jaw at least as far as VocalTractLab's MRI-fitted speaker JD3 opens it for that vowel
+// (data/default_speaker/jaw.tsv, derived by derive_targets.py): the floor f(t) is blended from the timeline
+// (blend_phoneme_rule, phoneme_rule.hpp; a vowel's target its jaw.tsv drop, a consonant's and silence's 0), and
+// the incisor drops by max(kJawShare of the lower lip's drop, f(t)). The lower lip's share alone opened /a/ 5.6 mm
+// where JD3 opens it 8.6. Consonants keep the lip's share: JD3's consonant shapes open the jaw 7.0 mm for its
+// dentals and 4.2 for its post-alveolars, against the literature's highest jaw for the dental sibilants.
 #include <Eigen/Core>
+#include <string_view>
 
 #include "deform/sibson_weights.hpp"
 #include "mesh/mesh.hpp"
+#include "synth/dominance.hpp"
+#include "synth/timeline.hpp"
 
 namespace fayin::deform {
 
@@ -29,8 +39,15 @@ struct JawRig {
 // jaw's when there are no lower teeth, the lower lip's landmark when there is neither).
 JawRig jaw_rig(const mesh::Head& head);
 
-// The jaw angle (radians, about rig.axis, right-handed) for a lower lip vertical displacement. Exactly 0 for 0.
-double jaw_angle_rad(const JawRig& rig, double lower_lip_dz_mm);
+// The jaw angle (radians, about rig.axis, right-handed) for a lower lip vertical displacement and the vowels'
+// floor (mm of incisor drop, >= 0). Exactly 0 for 0 and 0.
+double jaw_angle_rad(const JawRig& rig, double lower_lip_dz_mm, double floor_mm = 0.0);
+
+// A vowel's jaw opening from jaw.tsv (mm, > 0), 0 for a consonant or an id it does not list.
+double vowel_jaw_drop_mm(std::string_view phoneme);
+
+// The vowels' floor f(t) at t_s (mm, >= 0).
+double jaw_floor_mm(const synth::Timeline& timeline, double t_s, const synth::CoarticulationParams& params = {});
 
 // The rotation by angle_rad about the unit axis.
 Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& axis, double angle_rad);

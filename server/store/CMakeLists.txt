@@ -14,4 +14,5 @@ list(SORT FAYIN_MIGRATIONS)
 fayin_embed(fayin_store schema_migrations FILES ${FAYIN_MIGRATIONS})
 fayin_embed(fayin_store default_speaker_files FILES
   "${PROJECT_SOURCE_DIR}/data/default_speaker/targets.tsv"
-  "${PROJECT_SOURCE_DIR}/data/default_speaker/SOURCES.md")
+  "${PROJECT_SOURCE_DIR}/data/default_speaker/SOURCES.md"
+  "${PROJECT_SOURCE_DIR}/data/default_speaker/jaw.tsv")

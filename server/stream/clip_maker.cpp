@@ -478,8 +478,9 @@ std::expected<ClipMaker::Started, ClipError> ClipMaker::start_recorded(const Cli
   clip->timeline = timeline;
   clip->keyframe_interval = keyframe_interval(r.fps);
   clip->trajectories_json = recorded_trajectories_json(recording, *speaker, trajectories, timeline, clip->text);
-  // The velum has no sensor: it follows the recording's labels by the rule synthesized clips use.
-  return first_frames(std::move(clip), deform::frame_inputs(trajectories, timeline), start);
+  // The velum has no sensor: it follows the recording's labels by the rule synthesized clips use. The jaw follows
+  // the recorded lower lip alone.
+  return first_frames(std::move(clip), deform::frame_inputs(trajectories, timeline, deform::JawFloor::off), start);
 }
 
 std::expected<ClipMaker::Started, ClipError> ClipMaker::start(const ClipRequest& r) {
@@ -518,7 +519,9 @@ std::expected<ClipMaker::Started, ClipError> ClipMaker::start(const ClipRequest&
     clip->trajectories_json = std::move(json).str();
   }
 
-  return first_frames(std::move(clip), deform::frame_inputs(utterance->trajectories, utterance->timeline), start);
+  return first_frames(std::move(clip),
+                      deform::frame_inputs(utterance->trajectories, utterance->timeline, deform::jaw_floor_for(speaker->provenance)),
+                      start);
 }
 
 std::expected<std::shared_ptr<const Clip>, ClipError> ClipMaker::make(const ClipRequest& r) {

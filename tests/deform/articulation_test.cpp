@@ -8,15 +8,20 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <sstream>
+#include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "deform/head_fixture.hpp"
 #include "deform/head_frame.hpp"
 #include "deform/lips.hpp"
+#include "embedded.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/render.hpp"
 #include "pipeline/utterance.hpp"
+#include "text/phoneme.hpp"
 
 namespace fayin::deform {
 namespace {
@@ -193,7 +198,7 @@ TEST(Articulation, TheTongueNeverCrossesThePalateOrUpperTeethInTable1Texts) {
       for (const char* text : kTable1) {
         const pipeline::Utterance u = utter(text, model, 25.0);
         HeadFrame frame;
-        for (const FrameInput& in : frame_inputs(u.trajectories, u.timeline)) {
+        for (const FrameInput& in : frame_inputs(u.trajectories, u.timeline, JawFloor::vowels)) {
           deform_head(h.head, h.binding, in, frame);
           clamped += frame.clamped_vertices;
           const Points& x = frame.parts[tongue];
@@ -229,7 +234,7 @@ TEST(Articulation, TheTongueEntersTheLowerTeethNoMoreThanAtRestInTable1Texts) {
       for (const char* text : kTable1) {
         const pipeline::Utterance u = utter(text, model, 25.0);
         HeadFrame frame;
-        for (const FrameInput& in : frame_inputs(u.trajectories, u.timeline)) {
+        for (const FrameInput& in : frame_inputs(u.trajectories, u.timeline, JawFloor::vowels)) {
           deform_head(h.head, h.binding, in, frame);
           ++frames;
           lifted += frame.lifted_vertices;
@@ -264,7 +269,7 @@ HeadFrame key_frame(const testing::BoundHead& h, const char* text) {
     if (d > farthest) farthest = d, key = f;
   }
   HeadFrame frame;
-  deform_head(h.head, h.binding, frame_inputs(u.trajectories, u.timeline)[key], frame);
+  deform_head(h.head, h.binding, frame_inputs(u.trajectories, u.timeline, JawFloor::vowels)[key], frame);
   return frame;
 }
 
@@ -440,7 +445,7 @@ TEST(Articulation, TheLipsCloseForALabialAndPartAsFarAsTheirSensorsForA) {
     if (u.trajectories.displacement_mm[f](lower, 2) < u.trajectories.displacement_mm[key](lower, 2)) key = f;
   const synth::Pose& d = u.trajectories.displacement_mm[key];
   HeadFrame a;
-  deform_head(h.head, h.binding, frame_inputs(u.trajectories, u.timeline)[key], a);
+  deform_head(h.head, h.binding, frame_inputs(u.trajectories, u.timeline, JawFloor::vowels)[key], a);
   const double sensors = d(upper, 2) - d(lower, 2), opened = lip_gap_mm(h, a, rest_mid_y) - lip_gap_mm(h, rest, rest_mid_y);
   std::cout << "[ info ] a: the lip sensors part by " << sensors << " mm, the lips' midline by " << opened << " mm\n";
   EXPECT_GT(sensors, 8.0) << "the default speaker's /a/ (JD3's LD 9.9 mm)";
@@ -460,7 +465,67 @@ TEST(Articulation, JawTurnsSoTheIncisorMovesByItsShareOfTheLowerLip) {
     const double closed = jaw_angle_rad(rig, 10.0);
     const Eigen::Vector3d moved = rig.hinge_mm + axis_rotation(rig.axis, closed) * (rig.incisor_mm - rig.hinge_mm);
     EXPECT_NEAR(moved.z() - rig.incisor_mm.z(), kMaxJawRise_mm, 1e-9);
+    // The vowels' floor opens it further, never less than the lip's share.
+    for (auto [dz, floor, drop] : {std::tuple{-3.0, 8.0, -8.0}, std::tuple{-20.0, 2.0, -12.0}, std::tuple{1.0, 4.0, -4.0}}) {
+      const double angle = jaw_angle_rad(rig, dz, floor);
+      const Eigen::Vector3d at = rig.hinge_mm + axis_rotation(rig.axis, angle) * (rig.incisor_mm - rig.hinge_mm);
+      EXPECT_NEAR(at.z() - rig.incisor_mm.z(), drop, 1e-9) << h.name << " dz " << dz << " floor " << floor;
+    }
   }
+}
+
+TEST(Articulation, AVowelOpensTheJawAsFarAsJd3sAndARecordingKeepsItsLowerLipsJaw) {
+  EXPECT_DOUBLE_EQ(vowel_jaw_drop_mm("a"), 8.6);
+  EXPECT_DOUBLE_EQ(vowel_jaw_drop_mm("i"), 4.3);
+  EXPECT_EQ(vowel_jaw_drop_mm("z"), 0.0);
+  EXPECT_EQ(vowel_jaw_drop_mm("no such phoneme"), 0.0);
+  const pipeline::Utterance u = utter("bā", synth::Model::cm, 100.0);
+  ASSERT_EQ(u.timeline.phonemes.size(), 2u);
+  const double a_key = u.timeline.phonemes[1].key_s;
+  const double floor = jaw_floor_mm(u.timeline, a_key);
+  std::cout << "[ info ] bā: the jaw's floor at a's key frame " << floor << " mm, at b's "
+            << jaw_floor_mm(u.timeline, u.timeline.phonemes[0].key_s) << " mm\n";
+  EXPECT_GT(floor, 0.8 * 8.6);
+  EXPECT_LE(floor, 8.6);
+  std::size_t key = 0;
+  while (key + 1 < u.trajectories.frame_count() && u.trajectories.time_s[key + 1] <= a_key) ++key;
+  const auto on = frame_inputs(u.trajectories, u.timeline, JawFloor::vowels), off = frame_inputs(u.trajectories, u.timeline, JawFloor::off);
+  EXPECT_NEAR(on[key].jaw_floor_mm, jaw_floor_mm(u.timeline, u.trajectories.time_s[key]), 1e-12);
+  for (const FrameInput& in : off) EXPECT_EQ(in.jaw_floor_mm, 0.0);
+  for (const auto& h : bound_heads()) {
+    HeadFrame opened, lip_only;
+    deform_head(h.head, h.binding, on[key], opened);
+    deform_head(h.head, h.binding, off[key], lip_only);
+    const double lip_share = -kJawShare * u.trajectories.displacement_mm[key](static_cast<Eigen::Index>(synth::Sensor::lower_lip), 2);
+    const auto drop = [&](double angle) {
+      const JawRig& rig = h.binding.jaw;
+      return rig.incisor_mm.z() - (rig.hinge_mm + axis_rotation(rig.axis, angle) * (rig.incisor_mm - rig.hinge_mm)).z();
+    };
+    std::cout << "[ info ] " << h.name << " bā at a's key frame: the incisors drop " << drop(opened.jaw_angle_rad)
+              << " mm (the lower lip's share " << drop(lip_only.jaw_angle_rad) << ")\n";
+    EXPECT_NEAR(drop(lip_only.jaw_angle_rad), lip_share, 1e-9);
+    EXPECT_NEAR(drop(opened.jaw_angle_rad), std::max(lip_share, on[key].jaw_floor_mm), 1e-9);
+    EXPECT_GT(drop(opened.jaw_angle_rad), drop(lip_only.jaw_angle_rad) + 1.0);
+  }
+}
+
+TEST(Articulation, EveryRowOfTheJawTableIsAVowelThatOpensIt) {
+  for (const EmbeddedFile& f : default_speaker_files()) {
+    if (f.name != "jaw.tsv") continue;
+    std::istringstream in{std::string(f.bytes)};
+    std::string line;
+    int rows = 0;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line.starts_with("phoneme\t")) continue;
+      const std::string id = line.substr(0, line.find('\t'));
+      EXPECT_TRUE(text::is_vowel(id)) << id;
+      EXPECT_GT(vowel_jaw_drop_mm(id), 0.0) << id;
+      ++rows;
+    }
+    EXPECT_EQ(rows, 12);
+    return;
+  }
+  ADD_FAILURE() << "jaw.tsv is not embedded";
 }
 
 TEST(Articulation, VelumLowersForNasalsAndRisesForOralPhonemes) {

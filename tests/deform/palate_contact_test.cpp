@@ -42,7 +42,7 @@ FrameInput first_key_input(const char* text) {
   const double key = u->timeline.phonemes.front().key_s;
   std::size_t f = 0;
   while (f + 1 < u->trajectories.frame_count() && u->trajectories.time_s[f + 1] <= key) ++f;
-  return frame_inputs(u->trajectories, u->timeline)[f];
+  return frame_inputs(u->trajectories, u->timeline, JawFloor::vowels)[f];
 }
 
 HeadFrame first_key_frame(const testing::BoundHead& h, const char* text) {

@@ -23,7 +23,8 @@ inline std::vector<deform::FrameInput> clip_inputs(const ClipRequest& request) {
   u.synthesis.fps = request.fps;
   auto utterance = pipeline::synthesize_utterance(u, *speaker);
   EXPECT_TRUE(utterance) << utterance.error().message;
-  return utterance ? deform::frame_inputs(utterance->trajectories, utterance->timeline) : std::vector<deform::FrameInput>{};
+  return utterance ? deform::frame_inputs(utterance->trajectories, utterance->timeline, deform::JawFloor::vowels)
+                   : std::vector<deform::FrameInput>{};
 }
 
 }  // namespace fayin::stream
