@@ -122,6 +122,7 @@ Motion part_motion(Part part) {
     case Part::upper_teeth:
     case Part::hard_palate: return Motion::fixed;
     case Part::lower_teeth:
+    case Part::lower_gum:
     case Part::jaw: return Motion::jaw;
     case Part::velum: return Motion::velum;
   }

@@ -368,31 +368,37 @@ PartMesh hard_palate() {
   return tube(Part::hard_palate, rings, centroid(rings.front()), centroid(rings.back()) - Vector3d(1.5, 0, 0));
 }
 
-// The upper gum: a band along the upper arch over the teeth's necks and roots, from the gum line up to the
-// maxilla. Its section (across the arch) runs from the labial gum line on the tooth, 1.2 mm proud of the tooth
-// labially, over the top, down the lingual side 0.4 mm proud, to the lingual gum line 2 mm lower (JD3's palate
-// meets its incisors 8 mm above their edge; a central incisor's labial crown is 10 mm), and back through the
-// tooth, which the gum covers above its gum line. At the midline its lingual face stops 0.1 mm ahead of the
-// palate's flat front, so that the two are separate shells in the midsagittal section. Part of the hard palate,
-// whose tissue it is (mucosa over bone). Labial gum line: the crown's height above its edge (Wheeler's tables,
-// rounded: 10 mm at the central incisors, 7 at the molars); the band's top is 8 mm above it (18 mm over the
-// incisors, below the nasal floor's 19).
-PartMesh upper_gum() {
+// A gum: a band along a dental arch over the teeth's necks and roots, from the gum line away from the edge (up
+// for the upper teeth, down for the lower). Its section (across the arch) runs from the labial gum line on the
+// tooth, 1.2 mm proud of the tooth labially 2 mm beyond the line, on to labial_far proud at the band's far end,
+// over it, back along the lingual side 0.4 mm proud, to the lingual gum line lingual_nearer closer to the edge than
+// the labial one, and back through the tooth, which the gum covers beyond its gum line. Labial gum line: the
+// crown's height from its edge (Wheeler's tables, rounded).
+struct GumShape {
+  Part part;
+  const Arch& arch;
+  const std::array<ToothSize, 7>& teeth;
+  std::array<double, 7> crown;  // central incisor to second molar, mm
+  double lingual_nearer;        // the lingual gum line this much closer to the edge than the labial one, mm
+  double depth;                 // the band's extent from the labial gum line, mm
+  double labial_far;            // how far proud of the tooth the labial face is at the band's far end, mm
+};
+
+PartMesh gum(const GumShape& g) {
   constexpr int kStations = 72, kAround = 24;
-  constexpr double kLabialProud = 1.2, kLingualProud = 0.4, kLingualLower = 2.0, kTopAbove = 8.0;
-  constexpr std::array<double, 7> kCrown = {10.0, 9.0, 10.0, 8.0, 7.5, 7.0, 7.0};
-  const Arch& a = kUpperArch;
+  constexpr double kLabialProud = 1.2, kLingualProud = 0.4;
+  const Arch& a = g.arch;
   double total = 0.0;
-  for (const ToothSize& t : kUpperTeeth) total += t.width;
+  for (const ToothSize& t : g.teeth) total += t.width;
   const double length = arch_length(a, a.half_width);
   // The teeth's thickness and crown height by arc length from the midline (mm), at each tooth's centre.
-  std::vector<double> at{0.0}, thick{kUpperTeeth[0].thick}, crown{kCrown[0]};
+  std::vector<double> at{0.0}, thick{g.teeth[0].thick}, crown{g.crown[0]};
   double s = 0.0;
-  for (std::size_t i = 0; i < kUpperTeeth.size(); ++i) {
-    const double w = kUpperTeeth[i].width * length / total;
+  for (std::size_t i = 0; i < g.teeth.size(); ++i) {
+    const double w = g.teeth[i].width * length / total;
     at.push_back(s + 0.5 * w);
-    thick.push_back(kUpperTeeth[i].thick);
-    crown.push_back(kCrown[i]);
+    thick.push_back(g.teeth[i].thick);
+    crown.push_back(g.crown[i]);
     s += w;
   }
   std::vector<Ring> rings;
@@ -404,15 +410,19 @@ PartMesh upper_gum() {
     Vector3d out(1.0, -dxdy * side, 0.0);
     out.normalize();
     const double edge_z = a.edge_front_z + (a.edge_back_z - a.edge_front_z) * std::pow(sa / length, 1.5);
-    const double t = interpolate(at, thick, sa), labial_line = edge_z + interpolate(at, crown, sa);
-    const double lingual_line = labial_line - kLingualLower, top = labial_line + kTopAbove;
-    // The section in (along out from the labial face, z), counter-clockwise seen along the arch.
-    const std::array<Eigen::Vector2d, 6> corners = {{{0.0, labial_line},
-                                                     {kLabialProud, labial_line + 2.0},
-                                                     {kLabialProud, top},
-                                                     {-t - kLingualProud, top},
-                                                     {-t - kLingualProud, lingual_line + 1.5},
-                                                     {-t, lingual_line}}};
+    // Heights along the teeth from their edge (a.sign: up for the upper teeth, down for the lower).
+    const double t = interpolate(at, thick, sa), labial_line = interpolate(at, crown, sa);
+    const double lingual_line = labial_line - g.lingual_nearer, far = labial_line + g.depth;
+    // The section in (along out from the labial face, height), counter-clockwise seen along the arch for the
+    // upper gum; the lower one's, mirrored in height, is walked backwards to keep its faces outward.
+    std::array<Eigen::Vector2d, 6> corners = {{{0.0, labial_line},
+                                               {kLabialProud, labial_line + 2.0},
+                                               {g.labial_far, far},
+                                               {-t - kLingualProud, far},
+                                               {-t - kLingualProud, lingual_line + 1.5},
+                                               {-t, lingual_line}}};
+    for (Eigen::Vector2d& c : corners) c.y() = edge_z + a.sign * c.y();
+    if (a.sign < 0) std::reverse(corners.begin() + 1, corners.end());
     double perimeter = 0.0;
     for (std::size_t i = 0; i < corners.size(); ++i) perimeter += (corners[(i + 1) % corners.size()] - corners[i]).norm();
     const Vector3d labial(arch_x(a, y), side * y, 0.0);
@@ -432,8 +442,22 @@ PartMesh upper_gum() {
     }
     rings.push_back(std::move(r));
   }
-  return tube(Part::hard_palate, rings, centroid(rings.front()), centroid(rings.back()));
+  return tube(g.part, rings, centroid(rings.front()), centroid(rings.back()));
 }
+
+// The upper gum: its lingual gum line 2 mm closer to the edge (JD3's palate meets its incisors 8 mm above their
+// edge; a central incisor's labial crown is 10 mm), its band 8 mm beyond the labial line (18 mm over the incisors,
+// below the nasal floor's 19). At the midline its lingual face stops 0.1 mm ahead of the palate's flat front, so
+// that the two are separate shells in the midsagittal section. Part of the hard palate, whose tissue it is
+// (mucosa over bone). Labial crowns 10 mm at the central incisors, 7 at the molars.
+PartMesh upper_gum() { return gum({Part::hard_palate, kUpperArch, kUpperTeeth, {10.0, 9.0, 10.0, 8.0, 7.5, 7.0, 7.0}, 2.0, 8.0, 1.2}); }
+
+// The lower gum (its own part, turning with the jaw): labial crowns 9 mm at the central incisors, 11 at the
+// canines, 7 at the second molars (Wheeler's mandibular tables, rounded); the lingual gum line 1 mm closer to the
+// edge, the band 6 mm beyond the labial line, its labial face 3 mm proud of the tooth there so that it covers the
+// mandible's top, which stands up to 4.5 mm in front of the incisors' roots (jaw()). These two are engineering
+// choices, set to the default head's jaw, not measured.
+PartMesh lower_gum() { return gum({Part::lower_gum, kLowerArch, kLowerTeeth, {9.0, 9.5, 11.0, 8.5, 8.0, 7.5, 7.0}, 1.0, 6.0, 3.0}); }
 
 PartMesh velum() {
   // From the palate's back end (its midline 20.5 mm up, 4 mm thick) down and back to the uvula.
@@ -631,6 +655,7 @@ Head default_head(const synth::Pose& rest_mm) {
   h.parts.push_back(hard_palate());
   append(h.parts.back(), upper_gum());
   h.parts.push_back(velum());
+  h.parts.push_back(lower_gum());
   h.landmarks = place_landmarks(h, rest_mm, kLandmarkPinRadiusMm);
   h.jaw_hinge_mm = Vector3d(kCondyleX, 0.0, kCondyleZ);
   h.jaw_axis = Vector3d::UnitY();

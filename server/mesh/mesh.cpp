@@ -16,6 +16,7 @@ constexpr std::array<PartInfo, kPartCount> kPartInfos = {{
     {"tongue", {0.86f, 0.42f, 0.45f, 1.0f}},
     {"hard_palate", {0.90f, 0.60f, 0.60f, 1.0f}},
     {"velum", {0.84f, 0.50f, 0.52f, 1.0f}},
+    {"lower_gum", {0.90f, 0.60f, 0.60f, 1.0f}},  // the upper gum's, the hard palate's
 }};
 
 }  // namespace

@@ -23,9 +23,10 @@ enum class Part : int {
   jaw,
   tongue,
   hard_palate,
-  velum,  // with the uvula
+  velum,      // with the uvula
+  lower_gum,  // turns with the jaw
 };
-inline constexpr int kPartCount = 9;
+inline constexpr int kPartCount = 10;
 
 struct PartInfo {
   std::string_view name;      // "upper_lip"

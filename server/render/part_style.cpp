@@ -13,8 +13,8 @@ constexpr float kJawOpacity = 0.3f;
 constexpr float kSideTeethOpacityFactor = 0.35f;
 
 constexpr std::array<mesh::Part, mesh::kPartCount> kSectionOrder = {
-    mesh::Part::face,  mesh::Part::jaw,       mesh::Part::upper_teeth, mesh::Part::lower_teeth, mesh::Part::hard_palate,
-    mesh::Part::velum, mesh::Part::upper_lip, mesh::Part::lower_lip,   mesh::Part::tongue,
+    mesh::Part::face,        mesh::Part::jaw,   mesh::Part::upper_teeth, mesh::Part::lower_teeth, mesh::Part::lower_gum,
+    mesh::Part::hard_palate, mesh::Part::velum, mesh::Part::upper_lip,   mesh::Part::lower_lip,   mesh::Part::tongue,
 };
 
 }  // namespace

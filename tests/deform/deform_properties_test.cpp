@@ -112,9 +112,9 @@ std::set<Part> driven_by(Sensor s) {
   for (int p = 0; p < mesh::kPartCount; ++p)
     for (Sensor d : driving_sensors(static_cast<Part>(p)))
       if (d == s) parts.insert(static_cast<Part>(p));
-  // The lower lip turns the jaw, which carries the lower teeth, the lower lip's anchors, the chin and the
+  // The lower lip turns the jaw, which carries the lower teeth and gum, the lower lip's anchors, the chin and the
   // tongue's floor anchors.
-  if (s == Sensor::lower_lip) parts.insert({Part::jaw, Part::lower_teeth, Part::lower_lip, Part::face, Part::tongue});
+  if (s == Sensor::lower_lip) parts.insert({Part::jaw, Part::lower_teeth, Part::lower_gum, Part::lower_lip, Part::face, Part::tongue});
   return parts;
 }
 

@@ -174,6 +174,22 @@ TEST(DefaultHead, UpperGumCoversTheIncisorsNeckAndNeverOverlapsThePalateAtTheMid
   EXPECT_LT(most, 1.5) << "a midline point inside two of the palate's shells: (" << most_x << ", 0, " << most_z << ")";
 }
 
+// The lower gum, its own part, covers the lower incisor's neck in front and behind (its gum line 9 mm below the
+// edge at z = -1) and the mandible's top in front of the root, and leaves the crown bare.
+TEST(DefaultHead, LowerGumCoversTheLowerIncisorsNeckAndTheMandiblesTop) {
+  const PartMesh& g = *head().find(Part::lower_gum);
+  const PartMesh& jaw = *head().find(Part::jaw);
+  auto inside = [](const PartMesh& p, double x, double z) {
+    return winding_number(p.vertices_mm, p.triangles, Eigen::Vector3d(x, 0.0, z));
+  };
+  EXPECT_NEAR(inside(g, -2.9, -12.5), 1.0, 0.05) << "the labial gum, in front of the incisor";
+  EXPECT_NEAR(inside(g, -9.2, -12.0), 1.0, 0.05) << "the lingual gum, behind it";
+  EXPECT_NEAR(inside(g, -6.0, -13.0), 1.0, 0.05) << "over the incisor's root";
+  EXPECT_NEAR(inside(g, -6.0, -5.0), 0.0, 0.05) << "the crown above the gum line is bare";
+  EXPECT_NEAR(inside(jaw, -1.5, -15.5), 1.0, 0.05) << "the mandible stands in front of the root there";
+  EXPECT_NEAR(inside(g, -1.5, -15.5), 1.0, 0.05) << "and the gum covers it";
+}
+
 TEST(DefaultHead, LipsNearlyTouchButDoNotIntersect) {
   const PartMesh& upper = *head().find(Part::upper_lip);
   const PartMesh& lower = *head().find(Part::lower_lip);

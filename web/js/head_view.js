@@ -46,7 +46,7 @@ const kOccluderLayer = 4;
 // orbited round to the side, the jaw drawn to depth first would hide the tongue the user turned to look at.
 const kOccluderMaxTurnDeg = 30;
 const kOccluderRenderOrder = -1;
-const kCapOrder = ['jaw', 'lower_teeth', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
+const kCapOrder = ['jaw', 'lower_teeth', 'lower_gum', 'upper_teeth', 'hard_palate', 'velum', 'upper_lip', 'lower_lip', 'tongue'];
 const kCapRenderOrderBase = 100;
 const kCapOffsetMm = 0.05; // the cap plane this far behind the cut, inside the kept half
 const kCapMarginMm = 25;
