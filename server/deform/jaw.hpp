@@ -14,7 +14,8 @@
 // (blend_phoneme_rule, phoneme_rule.hpp; a vowel's target its jaw.tsv drop, a consonant's and silence's 0), and
 // the incisor drops by max(kJawShare of the lower lip's drop, f(t)). The lower lip's share alone opened /a/ 5.6 mm
 // where JD3 opens it 8.6. Consonants keep the lip's share: JD3's consonant shapes open the jaw 7.0 mm for its
-// dentals and 4.2 for its post-alveolars, against the literature's highest jaw for the dental sibilants.
+// dental fricative, more than for its /i/ (4.3), where the literature has the jaw of the sibilants highest
+// (data/default_speaker/SOURCES.md, "The jaw of the vowels").
 #include <Eigen/Core>
 #include <string_view>
 

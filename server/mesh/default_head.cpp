@@ -455,8 +455,8 @@ PartMesh upper_gum() { return gum({Part::hard_palate, kUpperArch, kUpperTeeth, {
 // The lower gum (its own part, turning with the jaw): labial crowns 9 mm at the central incisors, 11 at the
 // canines, 7 at the second molars (Wheeler's mandibular tables, rounded); the lingual gum line 1 mm closer to the
 // edge, the band 6 mm beyond the labial line, its labial face 3 mm proud of the tooth there so that it covers the
-// mandible's top, which stands up to 4.5 mm in front of the incisors' roots (jaw()). These two are engineering
-// choices, set to the default head's jaw, not measured.
+// mandible's top, which stands up to 4.5 mm in front of the incisors' roots (jaw()). The 1, 6 and 3 mm are
+// engineering choices, set to the default head's jaw, not measured.
 PartMesh lower_gum() { return gum({Part::lower_gum, kLowerArch, kLowerTeeth, {9.0, 9.5, 11.0, 8.5, 8.0, 7.5, 7.0}, 1.0, 6.0, 3.0}); }
 
 PartMesh velum() {
