@@ -11,16 +11,18 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <unordered_map>
 
 #include "text/pinyin.hpp"
+#include "text/pinyin_phrases.hpp"
 #include "text/tone_sandhi.hpp"
 #include "text/utf8.hpp"
 
-#ifndef FAYIN_CEDICT_PATH
-#error "FAYIN_CEDICT_PATH is set by server/text/CMakeLists.txt"
+#if !defined(FAYIN_CEDICT_PATH) || !defined(FAYIN_PHRASES_PATH)
+#error "FAYIN_CEDICT_PATH and FAYIN_PHRASES_PATH are set by server/text/CMakeLists.txt"
 #endif
 
 namespace fayin::text {
@@ -263,7 +265,8 @@ std::string joined(const std::vector<std::string>& syllables) {
 // the standard lists; of those, the letters listed first (睡覺 shuì jiào before shuì jué: a character's spoken
 // shares say nothing of which word it is in), and of those tones the ones spoken most often for their
 // characters (喜歡 xǐ huan before xǐ huān), then the one closest to its characters' own readings, then a
-// neutral one, then the first. CC-CEDICT's words then correct them (merged) or add to them (cedict_only).
+// neutral one, then the first. CC-CEDICT's words then correct them (merged) or add to them (cedict_only); npm pinyin's
+// phrases decide between a word's readings (Score::phrase), vote for neutral tones (merged) and add words (phrase_only).
 class WordReader {
  public:
   WordReader(const HanziDictionary& characters, const std::unordered_map<char32_t, char32_t>& simplified)
@@ -318,7 +321,23 @@ class WordReader {
     group_of(word.hanzi).cedict = std::move(readings);
   }
 
+  // The reading npm pinyin's phrase dictionary gives a word, tone-numbered; one with a syllable that is not
+  // Mandarin or of another length is skipped.
+  void add(const PinyinPhrase& phrase) {
+    const auto syllables = split_words(phrase.reading);
+    if (syllables.size() != phrase.hanzi.size()) return;
+    std::vector<std::string> reading;
+    for (const std::string_view syllable : syllables) {
+      const auto& spelled = cedict_syllable(syllable);
+      if (!spelled) return;
+      reading.push_back(*spelled);
+    }
+    ++phrases_words_;
+    group_of(phrase.hanzi).phrase = std::move(reading);
+  }
+
   std::size_t cedict_words() const { return cedict_words_; }
+  std::size_t phrases_words() const { return phrases_words_; }
   std::size_t groups() const { return groups_.size(); }
   void reserve(std::size_t groups) {
     index_.reserve(groups);
@@ -329,12 +348,16 @@ class WordReader {
     std::vector<HanziDictionary::Word> out;
     out.reserve(groups_.size());
     for (const Group& group : groups_) {
+      if (group.readings.empty() && group.cedict.empty()) {
+        out.push_back({group.hanzi, joined(phrase_only(group))});
+        continue;
+      }
       if (group.readings.empty()) {
         out.push_back({group.hanzi, joined(cedict_only(group))});
         continue;
       }
       auto terra = best_terra(group);
-      if (!group.cedict.empty()) terra = merged(group.hanzi, terra, closest(group.hanzi, terra, group.cedict));
+      if (!group.cedict.empty()) terra = merged(group.hanzi, terra, closest(group.hanzi, terra, group.cedict), group.phrase);
       out.push_back({group.hanzi, joined(terra)});
     }
     return out;
@@ -343,6 +366,7 @@ class WordReader {
  private:
   struct Score {
     int standard;   // syllables the standard lists as written
+    int phrase;     // 1 when npm pinyin's phrase dictionary gives the same letters
     int listed;     // minus the place in the file of the first reading spelled with the same letters
     double spoken;  // the sum of the syllables' spoken shares
     int own;        // syllables that are their character's own reading
@@ -357,7 +381,28 @@ class WordReader {
     std::u32string hanzi;                            // simplified
     std::vector<Reading> readings;                   // terra_pinyin's
     std::vector<std::vector<std::string>> cedict{};  // CC-CEDICT's, tone-numbered, in its order
+    std::vector<std::string> phrase{};               // npm pinyin's, tone-numbered, or empty
   };
+
+  // Whether two readings have the same letters syllable by syllable.
+  static bool same_spelling(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      if (!same_letters(a[k], b[k])) return false;
+    }
+    return true;
+  }
+
+  // 一 and 不 given their tone sandhi within the word, as the front end gives it outside words.
+  static std::vector<std::string> with_sandhi(const std::u32string& hanzi, std::vector<std::string> out) {
+    for (std::size_t k = 0; k + 1 < out.size(); ++k) {
+      if (out[k] != "yi1" && out[k] != "bu4") continue;
+      const char32_t before = k == 0 ? U'\0' : hanzi[k - 1];
+      const int next_tone = out[k + 1].back() - '0';
+      if (const auto tone = yi_bu_sandhi(hanzi[k], before, next_tone)) out[k] = *tone;
+    }
+    return out;
+  }
 
   // A syllable as CC-CEDICT writes it ("Da4", "lu:4", "r5") tone-numbered ("da4", "lv4", "er5"), or nullopt when it
   // is not a Mandarin syllable; each of the few thousand spellings is read once.
@@ -371,14 +416,15 @@ class WordReader {
 
   Group& group_of(const std::u32string& hanzi) {
     auto [group, inserted] = index_.try_emplace(hanzi, groups_.size());
-    if (inserted) groups_.push_back({hanzi, {}, {}});
+    if (inserted) groups_.push_back({hanzi, {}, {}, {}});
     return groups_[group->second];
   }
 
   // A reading's syllables checked against the standard, and its score.
   std::pair<Score, std::vector<std::string>> scored(const std::u32string& written, const std::u32string& hanzi,
-                                                    const std::vector<std::string>& syllables) const {
-    Score score{0, 0, 0, 0, 0};
+                                                    const std::vector<std::string>& syllables,
+                                                    const std::vector<std::string>& phrase) const {
+    Score score{0, 0, 0, 0, 0, 0};
     std::vector<std::string> out;
     for (std::size_t k = 0; k < syllables.size(); ++k) {
       auto [syllable, standard] = checked(written[k], hanzi[k], syllables[k]);
@@ -389,6 +435,7 @@ class WordReader {
       score.neutral += neutral(syllable) ? 1 : 0;
       out.push_back(std::move(syllable));
     }
+    score.phrase = same_spelling(out, phrase) ? 1 : 0;
     return {score, std::move(out)};
   }
 
@@ -396,7 +443,7 @@ class WordReader {
     std::vector<std::pair<Score, std::vector<std::string>>> checked_readings;
     std::vector<std::string> spellings;  // each reading's syllables without their tones, in the file's order
     for (const Reading& reading : group.readings) {
-      auto checked_reading = scored(reading.written, group.hanzi, reading.syllables);
+      auto checked_reading = scored(reading.written, group.hanzi, reading.syllables, group.phrase);
       std::string letters;
       for (const std::string& syllable : checked_reading.second) letters += syllable.substr(0, syllable.size() - 1) + ' ';
       const auto first_spelled = std::ranges::find(spellings, letters);
@@ -410,17 +457,18 @@ class WordReader {
   // A word only CC-CEDICT lists: of its readings (in CC-CEDICT's alphabetical order, which says nothing of which is
   // spoken more) the best as terra_pinyin's are chosen but for their order, with 一 and 不 given their tone sandhi
   // within the word as the front end gives it outside words (CC-CEDICT writes 一 yī and 不 bù throughout).
+  // Of several, the one npm pinyin's phrase dictionary gives the letters of (便宜 pián yi).
   std::vector<std::string> cedict_only(const Group& group) const {
     std::vector<std::pair<Score, std::vector<std::string>>> checked_readings;
-    for (const auto& reading : group.cedict) checked_readings.push_back(scored(group.hanzi, group.hanzi, reading));
-    auto out = std::ranges::max_element(checked_readings, {}, &std::pair<Score, std::vector<std::string>>::first)->second;
-    for (std::size_t k = 0; k + 1 < out.size(); ++k) {
-      if (out[k] != "yi1" && out[k] != "bu4") continue;
-      const char32_t before = k == 0 ? U'\0' : group.hanzi[k - 1];
-      const int next_tone = out[k + 1].back() - '0';
-      if (const auto tone = yi_bu_sandhi(group.hanzi[k], before, next_tone)) out[k] = *tone;
-    }
-    return out;
+    for (const auto& reading : group.cedict) checked_readings.push_back(scored(group.hanzi, group.hanzi, reading, group.phrase));
+    return with_sandhi(group.hanzi,
+                       std::ranges::max_element(checked_readings, {}, &std::pair<Score, std::vector<std::string>>::first)->second);
+  }
+
+  // A word only npm pinyin's phrase dictionary lists (长剑 cháng jiàn): its one reading, each syllable checked against
+  // the standard, with 一 and 不 given their tone sandhi (it writes yī and bù throughout).
+  std::vector<std::string> phrase_only(const Group& group) const {
+    return with_sandhi(group.hanzi, scored(group.hanzi, group.hanzi, group.phrase, group.phrase).second);
   }
 
   // Of CC-CEDICT's readings of a word, the one closest to terra_pinyin's: fewest syllables of other letters, then
@@ -448,18 +496,21 @@ class WordReader {
   // - other letters: CC-CEDICT's when the standard lists them for the character (似乎 sì, 血液 xuè, 角色 jué), with
   //   CC-CEDICT's tone, or with the standard's first tone of those letters when only CC-CEDICT makes it neutral;
   // - the same letters, both full tones: CC-CEDICT's tone when the standard lists it (成绩 jì, 应用 yìng);
-  // - neutral in one dictionary only: the full tone, from whichever has it (checked against the standard).
-  std::vector<std::string> merged(const std::u32string& hanzi, std::vector<std::string> terra,
-                                  const std::vector<std::string>& cedict) const {
+  // - neutral in one dictionary only: the full tone, from whichever has it (checked against the standard), unless
+  //   npm pinyin's phrase dictionary (`phrase`, or empty) makes it neutral too: then two of the three word lists do.
+  //   Its full tone is no vote: it leaves full most of the neutral tones CC-CEDICT gives (衣服 yī fú, 丈夫 zhàng fū).
+  std::vector<std::string> merged(const std::u32string& hanzi, std::vector<std::string> terra, const std::vector<std::string>& cedict,
+                                  const std::vector<std::string>& phrase) const {
     for (std::size_t k = 0; k < terra.size(); ++k) {
       const char32_t c = hanzi[k];
       std::string& t = terra[k];
       const std::string& e = cedict[k];
       if (c == U'一' || c == U'不' || t == e) continue;
+      const bool phrase_neutral = !phrase.empty() && neutral(phrase[k]);
       const std::vector<std::string>& standard = numbered_of(c).standard;
       if (!same_letters(t, e)) {
         if (!lists(standard, e)) continue;
-        if (!neutral(e) || neutral(t)) {
+        if (!neutral(e) || neutral(t) || (phrase_neutral && same_letters(phrase[k], e))) {
           t = e;
           continue;
         }
@@ -467,7 +518,10 @@ class WordReader {
         continue;
       }
       if (neutral(t) != neutral(e)) {
-        if (neutral(t)) t = checked(c, c, e).first;
+        if (phrase_neutral && same_letters(phrase[k], e))
+          t = neutral(t) ? t : e;
+        else if (neutral(t))
+          t = checked(c, c, e).first;
         continue;
       }
       if (std::ranges::find(standard, e) != standard.end()) t = e;
@@ -507,6 +561,7 @@ class WordReader {
   std::unordered_map<std::u32string, std::size_t> index_;
   std::vector<Group> groups_;
   std::size_t cedict_words_ = 0;
+  std::size_t phrases_words_ = 0;
   std::map<std::string, std::optional<std::string>, std::less<>> cedict_syllables_;
   mutable std::unordered_map<char32_t, NumberedReadings> numbered_;  // filled as words() meets each character
 };
@@ -519,6 +574,25 @@ bool is_hanzi(char32_t c) {
          (c >= 0x4E00 && c <= 0x9FFF) ||  // unified ideographs
          (c >= 0xF900 && c <= 0xFAFF) ||  // compatibility ideographs
          (c >= 0x20000 && c <= 0x3FFFF);  // extensions B-H, compatibility supplement (planes 2-3)
+}
+
+std::optional<std::u32string> hanzi_word(std::string_view utf8) {
+  const auto decoded = decode_utf8(utf8);
+  if (!decoded || decoded->size() < 2) return std::nullopt;
+  std::u32string out;
+  for (const CodePoint& c : *decoded) {
+    if (!is_hanzi(c.value)) return std::nullopt;
+    out.push_back(c.value);
+  }
+  return out;
+}
+
+std::expected<std::string, std::string> read_word_list(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return std::unexpected(std::strerror(errno));
+  std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  if (file.bad()) return std::unexpected("read failed");
+  return text;
 }
 
 HanziDictionary::HanziDictionary(std::vector<Entry> entries, std::vector<Word> words)
@@ -598,9 +672,16 @@ std::expected<HanziDictionary, std::string> HanziDictionary::load(const Sources&
     for (const CedictWord& word : *cedict) reader.add(word);
     if (reader.cedict_words() == 0) return std::unexpected("cedict: " + sources.cedict.string() + ": no words of two or more Hanzi");
   }
+  if (!sources.phrases.empty()) {
+    const auto phrases = read_pinyin_phrases(sources.phrases);
+    if (!phrases) return std::unexpected(phrases.error());
+    for (const PinyinPhrase& phrase : *phrases) reader.add(phrase);
+    if (reader.phrases_words() == 0) return std::unexpected("phrases: " + sources.phrases.string() + ": no words of two or more Hanzi");
+  }
   std::vector<Entry> entries(characters->entries().begin(), characters->entries().end());
   HanziDictionary out(std::move(entries), reader.words());
   out.cedict_words_ = reader.cedict_words();
+  out.phrases_words_ = reader.phrases_words();
   return out;
 }
 
@@ -652,21 +733,34 @@ const HanziDictionary::Word* HanziDictionary::longest_word(std::u32string_view t
 
 std::filesystem::path built_in_cedict_path() { return FAYIN_CEDICT_PATH; }
 
-// The default sources, CC-CEDICT as default_hanzi_dictionary says, and why it is left out when it is.
+namespace {
+
+// The file of an npm word list: the one $variable names, none when it is "off", else the built-in path when it
+// exists. Why it is left out is appended to `note`.
+std::filesystem::path npm_word_list(std::string_view variable, const std::filesystem::path& built_in, std::string_view name,
+                                    std::string& note) {
+  const auto left_out = [&](const std::string& why) {
+    note += (note.empty() ? "" : "; ") + why + ": words read without " + std::string(name);
+    return std::filesystem::path();
+  };
+  const char* set = std::getenv(std::string(variable).c_str());
+  if (set != nullptr && set == kWordListOff) return left_out(std::string(variable) + "=off");
+  if (set != nullptr) return set;
+  if (std::error_code ec; std::filesystem::exists(built_in, ec)) return built_in;
+  return left_out(std::string(name) + " not found at " + built_in.string() + " (deploy/install.sh installs it; " + std::string(variable) +
+                  "=PATH names another)");
+}
+
+}  // namespace
+
+std::filesystem::path built_in_phrases_path() { return FAYIN_PHRASES_PATH; }
+
+// The default sources, CC-CEDICT and npm pinyin's phrases as default_hanzi_dictionary says, and why either is left out.
 std::expected<HanziDictionary, std::string> HanziDictionary::load_default() {
   HanziDictionary::Sources sources;
   std::string note;
-  const char* set = std::getenv(std::string(kCedictVariable).c_str());
-  if (set != nullptr && set == kCedictOff) {
-    note = std::string(kCedictVariable) + "=off: words read by terra_pinyin alone";
-  } else if (set != nullptr) {
-    sources.cedict = set;
-  } else if (std::error_code ec; std::filesystem::exists(built_in_cedict_path(), ec)) {
-    sources.cedict = built_in_cedict_path();
-  } else {
-    note = "CC-CEDICT not found at " + built_in_cedict_path().string() + " (deploy/install.sh installs it; " +
-           std::string(kCedictVariable) + "=PATH names another): words read by terra_pinyin alone";
-  }
+  sources.cedict = npm_word_list(kCedictVariable, built_in_cedict_path(), "CC-CEDICT", note);
+  sources.phrases = npm_word_list(kPhrasesVariable, built_in_phrases_path(), "npm pinyin's phrases", note);
   auto loaded = HanziDictionary::load(sources);
   if (loaded) loaded->words_note_ = std::move(note);
   return loaded;

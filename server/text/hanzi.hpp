@@ -1,5 +1,5 @@
 #pragma once
-// Hanzi to pinyin, from two kept dictionaries (docs/readings.md):
+// Hanzi to pinyin, from kept dictionaries (docs/readings.md):
 // - each character's readings from Unihan (Debian's unicode-data package, Unihan_Readings.txt.bz2, lines
 //   "U+77E5<TAB>kMandarin<TAB>zhī"): kMandarin, and the mainland standard's full list of its readings,
 //   kTGHZ2013 (通用规范汉字字典, 2013), else kXHC1983 (现代汉语词典, 1983);
@@ -16,7 +16,11 @@
 //   other letters that the standard lists for the character (似乎 sì hū, not terra's shì hū), a full tone the
 //   standard lists in place of another full tone (成绩 jì), and a neutral tone only where both dictionaries make
 //   it neutral (else the full tone, the citation form); a word only CC-CEDICT lists is read from it (行业 háng yè),
-//   with the tone sandhi of 一 and 不 inside it.
+//   with the tone sandhi of 一 and 不 inside it;
+// - npm pinyin's phrase dictionary (its lib/cjs/pinyin.js; pinyin_phrases.hpp), one reading a word, as a third voter:
+//   of the readings a dictionary lists for a word, the one whose letters it gives (便宜 pián yi, not biàn yí); a neutral
+//   tone one of the other two gives, when it makes the syllable neutral too (its full tones are no vote: it marks
+//   few neutral tones); and a word neither lists is read from it (长剑 cháng jiàn).
 #include <cstddef>
 #include <expected>
 #include <filesystem>
@@ -33,16 +37,25 @@ namespace fayin::text {
 inline constexpr std::string_view kUnihanReadingsPath = "/usr/share/unicode/Unihan_Readings.txt.bz2";
 inline constexpr std::string_view kUnihanVariantsPath = "/usr/share/unicode/Unihan_Variants.txt.bz2";
 inline constexpr std::string_view kWordReadingsPath = "/usr/share/rime-data/terra_pinyin.dict.yaml";
-// Names CC-CEDICT's file in place of the built-in path; "off" reads the words by terra_pinyin alone.
+// Name CC-CEDICT's file and npm pinyin's in place of the built-in paths; kWordListOff reads the words without it.
 inline constexpr std::string_view kCedictVariable = "FAYIN_CEDICT";
-inline constexpr std::string_view kCedictOff = "off";
+inline constexpr std::string_view kPhrasesVariable = "FAYIN_PHRASES";
+inline constexpr std::string_view kWordListOff = "off";
 
 // Where deploy/install.sh puts CC-CEDICT (npm ci in data/cedict of the source tree the binary was built from;
 // CMake's FAYIN_CEDICT_PATH sets another).
 std::filesystem::path built_in_cedict_path();
+// Where deploy/install.sh puts npm pinyin's lib/cjs/pinyin.js (npm ci in data/pinyin; CMake's FAYIN_PHRASES_PATH).
+std::filesystem::path built_in_phrases_path();
 
 // True for the CJK ideograph blocks (URO, extensions A-H, compatibility ideographs) and 〇.
 bool is_hanzi(char32_t c);
+
+// A word list's headword as two or more Hanzi ("行业" -> U"行业"), or nullopt for anything else ("长", "3D打印").
+std::optional<std::u32string> hanzi_word(std::string_view utf8);
+
+// The whole of a word list's file, or why it cannot be read ("No such file or directory").
+std::expected<std::string, std::string> read_word_list(const std::filesystem::path& path);
 
 class HanziDictionary {
  public:
@@ -63,7 +76,8 @@ class HanziDictionary {
     std::filesystem::path readings = kUnihanReadingsPath;
     std::filesystem::path variants = kUnihanVariantsPath;
     std::filesystem::path words = kWordReadingsPath;
-    std::filesystem::path cedict = {};  // CC-CEDICT's data/simplified.js, or empty for terra_pinyin's words alone
+    std::filesystem::path cedict = {};   // CC-CEDICT's data/simplified.js, or empty for terra_pinyin's words alone
+    std::filesystem::path phrases = {};  // npm pinyin's lib/cjs/pinyin.js, or empty
   };
 
   HanziDictionary() = default;
@@ -98,6 +112,8 @@ class HanziDictionary {
   std::span<const Word> words() const { return words_; }
   // How many of CC-CEDICT's words load read (0 without it).
   std::size_t cedict_words() const { return cedict_words_; }
+  // How many of npm pinyin's phrases load read (0 without them).
+  std::size_t phrases_words() const { return phrases_words_; }
   // Why the default dictionary reads its words by terra_pinyin alone ("CC-CEDICT not found at PATH ..."), or empty.
   const std::string& words_note() const { return words_note_; }
 
@@ -108,6 +124,7 @@ class HanziDictionary {
   std::vector<Word> words_;     // sorted by hanzi, unique
   std::size_t longest_word_ = 0;
   std::size_t cedict_words_ = 0;
+  std::size_t phrases_words_ = 0;
   std::string words_note_;
 
   // The dictionary default_hanzi_dictionary keeps.

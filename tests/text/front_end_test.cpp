@@ -269,7 +269,17 @@ TEST_F(FrontEndWithCedict, CedictCorrectsTerraPinyinsColloquialAndTaiwanReadings
   EXPECT_EQ(pinyin_of("角色", unihan_), "jue2 se4");
   EXPECT_EQ(pinyin_of("建筑 应用 成绩 干净", unihan_), "jian4 zhu4 ying4 yong4 cheng2 ji4 gan1 jing4");
   EXPECT_EQ(pinyin_of("长度 银行 一个 差不多", unihan_), "chang2 du4 yin2 hang2 yi2 ge4 cha4 bu5 duo1");
-  EXPECT_EQ(pinyin_of("便宜", unihan_), "bian4 yi2") << "terra_pinyin's word, which CC-CEDICT lists too (docs/readings.md)";
+}
+
+using FrontEndWithPhrases = WithPhrases;
+
+// The readings docs/readings.md named wrong that npm pinyin's phrases correct (issue 20): of two words both
+// dictionaries list, the one the third list gives; a word only it lists.
+TEST_F(FrontEndWithPhrases, PhrasesPickTheWordAndAddWords) {
+  EXPECT_EQ(pinyin_of("便宜 大夫", unihan_), "pian2 yi5 dai4 fu5") << "not biàn yí, dà fū";
+  EXPECT_EQ(pinyin_of("长剑", unihan_), "chang2 jian4") << "not 长 alone, zhǎng";
+  EXPECT_EQ(pinyin_of("馒头", unihan_), "man2 tou5") << "neutral in two of the three word lists";
+  EXPECT_EQ(pinyin_of("丈夫 衣服", unihan_), "zhang4 fu5 yi1 fu5") << "the phrases' full tones are no vote";
 }
 
 // The words terra_pinyin reads when CC-CEDICT is left out (its file absent: default_hanzi_dictionary's fallback).

@@ -173,6 +173,64 @@ TEST(HanziDictionary, CedictCorrectsTerraPinyinsWordsWhereTheStandardListsItsRea
   EXPECT_EQ(pinyin(U"哈哈"), "(no word)");
 }
 
+// npm pinyin's phrase dictionary as the third word list (docs/readings.md, step 4a): it decides between two readings
+// a dictionary lists, makes a neutral tone one of the other two gives two votes of three, and adds its own words.
+TEST(HanziDictionary, PhrasesDecideBetweenReadingsVoteForNeutralTonesAndAddWords) {
+  ASSERT_TRUE(std::filesystem::exists(kUnihanReadingsPath)) << "needs " << kUnihanReadingsPath << " (Debian package unicode-data)";
+  const auto terra = write_temp("fayin_words.dict.yaml",
+                                "---\nname: test\n...\n"
+                                "便宜\tbian4 yi2\n便宜\tpian2 yi5\n饅頭\tman2 tou5\n丈夫\tzhang4 fu5\n關係\tguan1 xi4\n");
+  const auto cedict = write_temp("fayin_cedict.js",
+                                 "export default {\"便宜\":{\"bian4 yi2\":[[1],[]],\"pian2 yi5\":[[2],[]]},"
+                                 "\"馒头\":{\"man2 tou2\":[[3],[]]},\"丈夫\":{\"zhang4 fu5\":[[4],[]]},\"关系\":{\"guan1 xi5\":[[5],[]]},"
+                                 "\"大夫\":{\"da4 fu1\":[[6],[]],\"dai4 fu5\":[[7],[]]}}");
+  const auto phrases = write_temp("fayin_pinyin.js",
+                                  "const phrases_dict = {\n"
+                                  "    \"便宜\": [[\"pián\"], [\"yí\"]],\n"
+                                  "    \"馒头\": [[\"mán\"], [\"tou\"]],\n"
+                                  "    \"丈夫\": [[\"zhàng\"], [\"fū\"]],\n"
+                                  "    \"关系\": [[\"guān\"], [\"xì\"]],\n"
+                                  "    \"大夫\": [[\"dài\"], [\"fū\"]],\n"
+                                  "    \"长剑\": [[\"cháng\"], [\"jiàn\"]],\n"
+                                  "    \"一样\": [[\"yī\"], [\"yàng\"]],\n"
+                                  "    \"研究\": [[\"yán\"], [\"jiù\"]],\n"
+                                  "};\n");
+  const auto loaded = HanziDictionary::load({.words = terra, .cedict = cedict, .phrases = phrases});
+  const auto without = HanziDictionary::load({.words = terra, .cedict = cedict});
+  std::filesystem::remove(terra);
+  std::filesystem::remove(cedict);
+  std::filesystem::remove(phrases);
+  ASSERT_TRUE(loaded) << loaded.error();
+  ASSERT_TRUE(without) << without.error();
+  const auto pinyin = [](const HanziDictionary& d, std::u32string_view word) {
+    const auto* found = d.longest_word(word);
+    return found != nullptr && found->hanzi == word ? found->pinyin : std::string("(no word)");
+  };
+  EXPECT_EQ(pinyin(*without, U"便宜"), "bian4 yi2") << "terra_pinyin's first reading";
+  EXPECT_EQ(pinyin(*loaded, U"便宜"), "pian2 yi5") << "the letters the phrases give; yi neutral in terra_pinyin and CC-CEDICT";
+  EXPECT_EQ(pinyin(*without, U"大夫"), "da4 fu1");
+  EXPECT_EQ(pinyin(*loaded, U"大夫"), "dai4 fu5") << "the same, in a word only CC-CEDICT has";
+  EXPECT_EQ(pinyin(*without, U"馒头"), "man2 tou2") << "neutral in terra_pinyin only: the full tone";
+  EXPECT_EQ(pinyin(*loaded, U"馒头"), "man2 tou5") << "neutral in terra_pinyin and the phrases: two of three";
+  EXPECT_EQ(pinyin(*loaded, U"丈夫"), "zhang4 fu5") << "the phrases' full tone is no vote against a neutral one";
+  EXPECT_EQ(pinyin(*loaded, U"关系"), "guan1 xi4") << "neutral in CC-CEDICT only: still the full tone";
+  EXPECT_EQ(pinyin(*without, U"长剑"), "(no word)");
+  EXPECT_EQ(pinyin(*loaded, U"长剑"), "chang2 jian4") << "a word only the phrases list";
+  EXPECT_EQ(pinyin(*loaded, U"一样"), "yi2 yang4") << "with the tone sandhi of 一";
+  EXPECT_EQ(pinyin(*loaded, U"研究"), "yan2 jiu1") << "checked against the standard, which lists 究 jiū only";
+}
+
+TEST(HanziDictionary, UnreadablePhrasesAreAnErrorNamingThem) {
+  const auto missing = HanziDictionary::load({.phrases = "/nonexistent/pinyin.js"});
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error(), "phrases: /nonexistent/pinyin.js: No such file or directory");
+  const auto path = write_temp("fayin_pinyin.js", "const phrases_dict = {\n    \"长\": [[\"cháng\"]],\n};\n");
+  const auto empty = HanziDictionary::load({.phrases = path});
+  std::filesystem::remove(path);
+  ASSERT_FALSE(empty);
+  EXPECT_EQ(empty.error(), "phrases: " + path.string() + ": no words of two or more Hanzi");
+}
+
 TEST(HanziDictionary, UnreadableCedictIsAnErrorNamingIt) {
   const auto missing = HanziDictionary::load({.cedict = "/nonexistent/simplified.js"});
   ASSERT_FALSE(missing);

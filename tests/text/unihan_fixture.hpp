@@ -37,4 +37,15 @@ class WithCedict : public WithUnihan {
   }
 };
 
+// The default dictionary with npm pinyin's phrases too (the third word list).
+class WithPhrases : public WithCedict {
+ protected:
+  void SetUp() override {
+    WithCedict::SetUp();
+    ASSERT_TRUE(std::filesystem::exists(built_in_phrases_path()))
+        << "needs " << built_in_phrases_path() << " (npm pinyin in data/pinyin; run deploy/install.sh)";
+    ASSERT_GT(unihan_->phrases_words(), 40'000u) << unihan_->words_note();
+  }
+};
+
 }  // namespace fayin::text
