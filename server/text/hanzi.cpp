@@ -506,11 +506,12 @@ class WordReader {
       std::string& t = terra[k];
       const std::string& e = cedict[k];
       if (c == U'一' || c == U'不' || t == e) continue;
-      const bool phrase_neutral = !phrase.empty() && neutral(phrase[k]);
+      // npm pinyin makes CC-CEDICT's neutral syllable neutral too.
+      const bool phrase_neutral = !phrase.empty() && neutral(phrase[k]) && same_letters(phrase[k], e);
       const std::vector<std::string>& standard = numbered_of(c).standard;
       if (!same_letters(t, e)) {
         if (!lists(standard, e)) continue;
-        if (!neutral(e) || neutral(t) || (phrase_neutral && same_letters(phrase[k], e))) {
+        if (!neutral(e) || neutral(t) || phrase_neutral) {
           t = e;
           continue;
         }
@@ -518,10 +519,8 @@ class WordReader {
         continue;
       }
       if (neutral(t) != neutral(e)) {
-        if (phrase_neutral && same_letters(phrase[k], e))
-          t = neutral(t) ? t : e;
-        else if (neutral(t))
-          t = checked(c, c, e).first;
+        if (phrase_neutral && !neutral(t)) t = e;
+        if (!phrase_neutral && neutral(t)) t = checked(c, c, e).first;
         continue;
       }
       if (std::ranges::find(standard, e) != standard.end()) t = e;
