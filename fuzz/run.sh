@@ -16,10 +16,10 @@ cd "$root"
 
 # mview is fuzzed with the others since the MAT walk before libmatio (server/ema/mat_check.hpp) bounds what
 # libmatio allocates by the bytes a file really holds (docs/reliability.md, Fuzzing).
-all=(pos est mview labels ema_manifest obj glb head_manifest text cedict json_body http_request room_message frame wav)
+all=(pos est mview labels ema_manifest obj glb head_manifest text cedict phrases json_body http_request room_message frame wav)
 harnesses=("${@:-${all[@]}}")
 declare -A dict=([pos]=pos [est]=est [labels]=labels [ema_manifest]=json [obj]=obj [glb]=glb [head_manifest]=json
-                 [text]=text [cedict]=json [json_body]=json [http_request]=http [room_message]=json [frame]=frame [wav]=wav)
+                 [text]=text [cedict]=json [phrases]=json [json_body]=json [http_request]=http [room_message]=json [frame]=frame [wav]=wav)
 
 [[ -f $build/build.ninja ]] || nice -n 5 cmake --preset fuzz >/dev/null
 nice -n 5 cmake --build --preset fuzz

@@ -80,11 +80,11 @@ void add_parse_command(CLI::App& app, Action& action) {
   cmd->add_option("text", args->text, "The text, e.g. \"你好 ma5\"; - reads one text per line of standard input")->required();
   cmd->add_flag("--pinyin", args->pinyin_only, "Print only the tone-numbered pinyin, one line per text");
   cmd->footer(
-      "Hanzi are read by word from terra_pinyin and CC-CEDICT, checked against Unihan's mainland standard (docs/readings.md). "
-      "FAYIN_CEDICT names CC-CEDICT's file (default " +
-      text::built_in_cedict_path().string() +
-      ", which deploy/install.sh installs; without it the words are terra_pinyin's alone, with a note on stderr); "
-      "FAYIN_CEDICT=off reads them by terra_pinyin alone. Every subcommand that reads a text reads it so.");
+      "Hanzi are read by word from terra_pinyin, CC-CEDICT and npm pinyin's phrases, checked against Unihan's mainland standard "
+      "(docs/readings.md). FAYIN_CEDICT names CC-CEDICT's file (default " +
+      text::built_in_cedict_path().string() + ") and FAYIN_PHRASES npm pinyin's (default " + text::built_in_phrases_path().string() +
+      "), both of which deploy/install.sh installs; without one the words are read without it, with a note on stderr; "
+      "=off leaves it out. Every subcommand that reads a text reads it so.");
 }
 
 }  // namespace fayin::cli

@@ -1,0 +1,2 @@
+const phrases_dict = {
+};
