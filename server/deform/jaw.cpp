@@ -2,16 +2,17 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "deform/control_layout.hpp"
 #include "deform/phoneme_rule.hpp"
 #include "embedded.hpp"
+#include "synth/speaker_table.hpp"
 
 namespace fayin::deform {
 
@@ -33,25 +34,22 @@ JawRig jaw_rig(const mesh::Head& head) {
 
 namespace {
 
-// jaw.tsv's rows: "#" comments, a "phoneme\tjaw_drop_mm" header, then one vowel per line. The file is compiled in
-// and checked by derive_targets.py --check, so a malformed row is a build's fault: it throws.
+// jaw.tsv's rows: "#" comments, a "phoneme\tjaw_drop_mm" header, then one vowel per line, read as targets.tsv is
+// (synth/speaker_table.hpp). The file is compiled in and checked by derive_targets.py --check, so a malformed row
+// is a build's fault: it throws.
 std::map<std::string, double, std::less<>> read_jaw_table() {
   std::string_view text;
   for (const EmbeddedFile& f : default_speaker_files())
     if (f.name == "jaw.tsv") text = f.bytes;
   std::map<std::string, double, std::less<>> rows;
-  while (!text.empty()) {
-    const std::size_t end = std::min(text.find('\n'), text.size());
-    const std::string_view line = text.substr(0, end);
-    text.remove_prefix(std::min(end + 1, text.size()));
+  for (const std::string_view line : synth::split_table_fields(text, '\n')) {
     if (line.empty() || line.front() == '#' || line.starts_with("phoneme\t")) continue;
-    const std::size_t tab = line.find('\t');
-    double drop = 0;
-    const std::string_view number = tab == std::string_view::npos ? std::string_view{} : line.substr(tab + 1);
-    const auto [ptr, ec] = std::from_chars(number.data(), number.data() + number.size(), drop);
-    if (number.empty() || ec != std::errc{} || ptr != number.data() + number.size() || !(drop >= 0))
-      throw std::logic_error("jaw.tsv: bad row \"" + std::string(line) + "\"");
-    rows.emplace(std::string(line.substr(0, tab)), drop);
+    const auto bad_row = [&] { return std::logic_error("jaw.tsv: bad row \"" + std::string(line) + "\""); };
+    const std::vector<std::string_view> fields = synth::split_table_fields(line, '\t');
+    if (fields.size() != 2) throw bad_row();
+    const auto drop = synth::parse_table_number(fields[1]);
+    if (!drop || !(*drop >= 0)) throw bad_row();
+    rows.emplace(std::string(fields[0]), *drop);
   }
   return rows;
 }

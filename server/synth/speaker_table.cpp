@@ -10,29 +10,10 @@ namespace {
 constexpr int kValueColumns = kSensorCount * kAxisCount;
 constexpr int kFieldCount = 2 + kValueColumns + 1;  // phoneme, ipa, values, critical
 
-std::vector<std::string_view> split(std::string_view line, char sep) {
-  std::vector<std::string_view> out;
-  std::size_t begin = 0;
-  while (true) {
-    const std::size_t end = line.find(sep, begin);
-    out.push_back(line.substr(begin, end - begin));
-    if (end == std::string_view::npos) return out;
-    begin = end + 1;
-  }
-}
-
-std::expected<double, std::string> parse_number(std::string_view field) {
-  double value = 0;
-  const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
-  if (ec != std::errc() || ptr != field.data() + field.size() || !std::isfinite(value))
-    return std::unexpected("'" + std::string(field) + "' is not a number");
-  return value;
-}
-
 // The sensors a `critical` entry names; "lip_corners" names both corners.
 std::expected<PerSensor, std::string> parse_critical(std::string_view field) {
   PerSensor dominance = PerSensor::Constant(kNonCriticalDominance);
-  for (std::string_view name : split(field, ',')) {
+  for (std::string_view name : split_table_fields(field, ',')) {
     if (name == "lip_corners") {
       dominance(static_cast<int>(Sensor::right_lip_corner)) = 1.0;
       dominance(static_cast<int>(Sensor::left_lip_corner)) = 1.0;
@@ -60,17 +41,36 @@ std::expected<void, std::string> check_header(const std::vector<std::string_view
 
 }  // namespace
 
+std::vector<std::string_view> split_table_fields(std::string_view line, char sep) {
+  std::vector<std::string_view> out;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t end = line.find(sep, begin);
+    out.push_back(line.substr(begin, end - begin));
+    if (end == std::string_view::npos) return out;
+    begin = end + 1;
+  }
+}
+
+std::expected<double, std::string> parse_table_number(std::string_view field) {
+  double value = 0;
+  const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
+  if (ec != std::errc() || ptr != field.data() + field.size() || !std::isfinite(value))
+    return std::unexpected("'" + std::string(field) + "' is not a number");
+  return value;
+}
+
 std::expected<Speaker, std::string> parse_speaker_table(std::string_view tsv, std::string_view file_name) {
   Speaker speaker;
   bool header_seen = false;
   bool rest_seen = false;
   int line_number = 0;
-  for (std::string_view line : split(tsv, '\n')) {
+  for (std::string_view line : split_table_fields(tsv, '\n')) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (line.empty() || line.front() == '#') continue;
     const auto where = std::string(file_name) + ": line " + std::to_string(line_number) + ": ";
-    const std::vector<std::string_view> fields = split(line, '\t');
+    const std::vector<std::string_view> fields = split_table_fields(line, '\t');
     if (!header_seen) {
       if (auto ok = check_header(fields); !ok) return std::unexpected(where + ok.error());
       header_seen = true;
@@ -80,7 +80,7 @@ std::expected<Speaker, std::string> parse_speaker_table(std::string_view tsv, st
       return std::unexpected(where + "expected " + std::to_string(kFieldCount) + " fields, found " + std::to_string(fields.size()));
     Pose values;
     for (int i = 0; i < kValueColumns; ++i) {
-      auto v = parse_number(fields[2 + i]);
+      auto v = parse_table_number(fields[2 + i]);
       if (!v) return std::unexpected(where + v.error());
       values(i / kAxisCount, i % kAxisCount) = *v;
     }

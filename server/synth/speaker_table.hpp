@@ -5,6 +5,7 @@
 #include <expected>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "synth/speaker.hpp"
 
@@ -16,5 +17,12 @@ inline constexpr double kNonCriticalDominance = 0.35;
 // Parses the table into speaker.rest_mm and speaker.targets (provenance estimate). Errors name the line and
 // what was expected: "targets.tsv: line 12: expected 24 fields, found 23".
 std::expected<Speaker, std::string> parse_speaker_table(std::string_view tsv, std::string_view file_name);
+
+// The fields of a table's line (or the lines of a table): split at every sep, so that two seps in a row give an
+// empty field and a line without one is one field. The other tables of data/default_speaker (jaw.tsv) read so too.
+std::vector<std::string_view> split_table_fields(std::string_view line, char sep);
+
+// A table's number: the whole field, finite; else "'x' is not a number".
+std::expected<double, std::string> parse_table_number(std::string_view field);
 
 }  // namespace fayin::synth

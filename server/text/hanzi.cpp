@@ -305,16 +305,9 @@ class WordReader {
   void add(const CedictWord& word) {
     std::vector<std::vector<std::string>> readings;
     for (const std::string& written : word.readings) {
-      const auto syllables = split_words(written);
-      if (syllables.size() != word.hanzi.size()) continue;
-      std::vector<std::string> reading;
-      for (const std::string_view syllable : syllables) {
-        const auto& spelled = cedict_syllable(syllable);
-        if (!spelled) break;
-        reading.push_back(*spelled);
-      }
-      if (reading.size() != syllables.size() || std::ranges::find(readings, reading) != readings.end()) continue;
-      readings.push_back(std::move(reading));
+      auto reading = spelled(written, word.hanzi.size());
+      if (!reading || std::ranges::find(readings, *reading) != readings.end()) continue;
+      readings.push_back(std::move(*reading));
     }
     if (readings.empty()) return;
     ++cedict_words_;
@@ -324,16 +317,10 @@ class WordReader {
   // The reading npm pinyin's phrase dictionary gives a word, tone-numbered; one with a syllable that is not
   // Mandarin or of another length is skipped.
   void add(const PinyinPhrase& phrase) {
-    const auto syllables = split_words(phrase.reading);
-    if (syllables.size() != phrase.hanzi.size()) return;
-    std::vector<std::string> reading;
-    for (const std::string_view syllable : syllables) {
-      const auto& spelled = cedict_syllable(syllable);
-      if (!spelled) return;
-      reading.push_back(*spelled);
-    }
+    auto reading = spelled(phrase.reading, phrase.hanzi.size());
+    if (!reading) return;
     ++phrases_words_;
-    group_of(phrase.hanzi).phrase = std::move(reading);
+    group_of(phrase.hanzi).phrase = std::move(*reading);
   }
 
   std::size_t cedict_words() const { return cedict_words_; }
@@ -402,6 +389,20 @@ class WordReader {
       if (const auto tone = yi_bu_sandhi(hanzi[k], before, next_tone)) out[k] = *tone;
     }
     return out;
+  }
+
+  // A word list's reading of a word of `length` characters, its syllables space separated as cedict_syllable reads
+  // them, tone-numbered; nullopt when a syllable is not Mandarin or their count is not the word's.
+  std::optional<std::vector<std::string>> spelled(std::string_view written, std::size_t length) {
+    const auto syllables = split_words(written);
+    if (syllables.size() != length) return std::nullopt;
+    std::vector<std::string> reading;
+    for (const std::string_view syllable : syllables) {
+      const auto& one = cedict_syllable(syllable);
+      if (!one) return std::nullopt;
+      reading.push_back(*one);
+    }
+    return reading;
   }
 
   // A syllable as CC-CEDICT writes it ("Da4", "lu:4", "r5") tone-numbered ("da4", "lv4", "er5"), or nullopt when it

@@ -452,24 +452,23 @@ TEST(Articulation, TheLipsCloseForALabialAndPartAsFarAsTheirSensorsForA) {
   EXPECT_GE(opened, 0.85 * sensors);
 }
 
+// How far the rig's incisor point moves vertically (mm, up > 0) when the jaw turns by angle_rad.
+double incisor_dz_mm(const JawRig& rig, double angle_rad) {
+  return (rig.hinge_mm + axis_rotation(rig.axis, angle_rad) * (rig.incisor_mm - rig.hinge_mm)).z() - rig.incisor_mm.z();
+}
+
 TEST(Articulation, JawTurnsSoTheIncisorMovesByItsShareOfTheLowerLip) {
   for (const auto& h : bound_heads()) {
     const JawRig& rig = h.binding.jaw;
     EXPECT_EQ(jaw_angle_rad(rig, 0.0), 0.0);
     for (double dz : {-8.0, -3.0, 1.0}) {
-      const double angle = jaw_angle_rad(rig, dz);
-      const Eigen::Vector3d moved = rig.hinge_mm + axis_rotation(rig.axis, angle) * (rig.incisor_mm - rig.hinge_mm);
-      EXPECT_NEAR(moved.z() - rig.incisor_mm.z(), kJawShare * dz, 1e-9) << h.name << " dz " << dz;
+      EXPECT_NEAR(incisor_dz_mm(rig, jaw_angle_rad(rig, dz)), kJawShare * dz, 1e-9) << h.name << " dz " << dz;
     }
     // Closing is limited to kMaxJawRise_mm at the incisor.
-    const double closed = jaw_angle_rad(rig, 10.0);
-    const Eigen::Vector3d moved = rig.hinge_mm + axis_rotation(rig.axis, closed) * (rig.incisor_mm - rig.hinge_mm);
-    EXPECT_NEAR(moved.z() - rig.incisor_mm.z(), kMaxJawRise_mm, 1e-9);
+    EXPECT_NEAR(incisor_dz_mm(rig, jaw_angle_rad(rig, 10.0)), kMaxJawRise_mm, 1e-9);
     // The vowels' floor opens it further, never less than the lip's share.
     for (auto [dz, floor, drop] : {std::tuple{-3.0, 8.0, -8.0}, std::tuple{-20.0, 2.0, -12.0}, std::tuple{1.0, 4.0, -4.0}}) {
-      const double angle = jaw_angle_rad(rig, dz, floor);
-      const Eigen::Vector3d at = rig.hinge_mm + axis_rotation(rig.axis, angle) * (rig.incisor_mm - rig.hinge_mm);
-      EXPECT_NEAR(at.z() - rig.incisor_mm.z(), drop, 1e-9) << h.name << " dz " << dz << " floor " << floor;
+      EXPECT_NEAR(incisor_dz_mm(rig, jaw_angle_rad(rig, dz, floor)), drop, 1e-9) << h.name << " dz " << dz << " floor " << floor;
     }
   }
 }
@@ -497,10 +496,7 @@ TEST(Articulation, AVowelOpensTheJawAsFarAsJd3sAndARecordingKeepsItsLowerLipsJaw
     deform_head(h.head, h.binding, on[key], opened);
     deform_head(h.head, h.binding, off[key], lip_only);
     const double lip_share = -kJawShare * u.trajectories.displacement_mm[key](static_cast<Eigen::Index>(synth::Sensor::lower_lip), 2);
-    const auto drop = [&](double angle) {
-      const JawRig& rig = h.binding.jaw;
-      return rig.incisor_mm.z() - (rig.hinge_mm + axis_rotation(rig.axis, angle) * (rig.incisor_mm - rig.hinge_mm)).z();
-    };
+    const auto drop = [&](double angle) { return -incisor_dz_mm(h.binding.jaw, angle); };
     std::cout << "[ info ] " << h.name << " bā at a's key frame: the incisors drop " << drop(opened.jaw_angle_rad)
               << " mm (the lower lip's share " << drop(lip_only.jaw_angle_rad) << ")\n";
     EXPECT_NEAR(drop(lip_only.jaw_angle_rad), lip_share, 1e-9);
