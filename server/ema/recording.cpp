@@ -52,8 +52,25 @@ std::expected<void, EmaError> check_labels_within_data(const Manifest& manifest,
   return {};
 }
 
+// Whether the file's first line (within 4 KiB) is numbers and whitespace only.
+bool numeric_first_line(const std::vector<std::byte>& bytes) {
+  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), std::min<std::size_t>(bytes.size(), 4096));
+  const std::size_t end = text.find('\n');
+  if (end == std::string_view::npos || end == 0) return false;
+  bool digit = false;
+  for (char c : text.substr(0, end)) {
+    if (c >= '0' && c <= '9')
+      digit = true;
+    else if (std::string_view(" \t\r.+-eE").find(c) == std::string_view::npos)
+      return false;
+  }
+  return digit;
+}
+
 // What a file's first bytes say it is, where they say it: a MAT file's text header (MAT 5 and 7.3 both begin
-// "MATLAB"), an AG501 header line, an EST header. A headerless AG500 .pos and MOCHA's ASCII columns have none.
+// "MATLAB"), an AG501 header line, an EST header; else MOCHA's headerless ASCII columns, whose first line is
+// numbers and whitespace only (a float32 .pos frame is almost never printable text). A headerless AG500 .pos
+// has no mark.
 struct Recognised {
   FileFormat format;
   std::string_view what, manifest;  // the kind of file, and a manifest of the project's for it
@@ -64,6 +81,8 @@ std::optional<Recognised> recognise(const std::vector<std::byte>& bytes) {
   if (head.starts_with("MATLAB")) return Recognised{FileFormat::mview_mat, "a MATLAB MAT file", "data/manifests/haskins-f01.json"};
   if (head.starts_with("AG50xDATA_V")) return Recognised{FileFormat::ag501_pos, "an AG501 .pos file", "data/manifests/ag501-greek.json"};
   if (head.starts_with("EST_File Track")) return Recognised{FileFormat::est, "an EST track", ""};
+  if (numeric_first_line(bytes))
+    return Recognised{FileFormat::mocha_ascii, "text in columns of numbers (MOCHA's ASCII EMA)", "data/manifests/mocha-fsew0.json"};
   return std::nullopt;
 }
 

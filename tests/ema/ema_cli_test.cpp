@@ -284,6 +284,12 @@ TEST(EmaCli, AFileThatSaysWhatItIsReadAsAnotherFormatNamesTheManifestToPass) {
   EXPECT_EQ(no_manifest.err,
             "fayin: ema: F01_B01_S01_R01_N.mat: byte 0: this is a MATLAB MAT file (format \"mview-mat\"), not ag500-pos: pass a "
             "manifest with \"format\": \"mview-mat\", e.g. --manifest data/manifests/haskins-f01.json\n");
+  const std::string mocha = (shared_ema() / "mocha-timit-fsew0" / "fsew0_001.ema").string();
+  auto mocha_no_manifest = run_command(::fayin::testing::fayin_binary(), {"import", "--db", db, "--speaker", "fsew0", mocha});
+  EXPECT_EQ(mocha_no_manifest.exit_code, 2);
+  EXPECT_EQ(mocha_no_manifest.err,
+            "fayin: ema: fsew0_001.ema: byte 0: this is text in columns of numbers (MOCHA's ASCII EMA) (format \"mocha-ascii\"), "
+            "not ag500-pos: pass a manifest with \"format\": \"mocha-ascii\", e.g. --manifest data/manifests/mocha-fsew0.json\n");
   const std::string ag501 = (shared_ema() / "ag501-greek" / "0021.pos").string();
   auto as_mocha = import_files(db, "g", "mocha-fsew0.json", {ag501});
   EXPECT_EQ(as_mocha.exit_code, 2);
@@ -297,6 +303,7 @@ TEST(EmaCli, AFileThatSaysWhatItIsReadAsAnotherFormatNamesTheManifestToPass) {
             "fayin: ema: esttrack.bin: byte 0: this is an EST track (format \"est\"), not mview-mat: pass a manifest with "
             "\"format\": \"est\"\n");
   expect_nothing_imported(db, "f01");
+  expect_nothing_imported(db, "fsew0");
   expect_nothing_imported(db, "g");
 }
 
