@@ -26,6 +26,7 @@ struct EvalArgs {
   std::string speaker;
   std::string model = "cm";
   std::string protocol = "held-out";
+  std::string reference = "none";
   std::string format = "text";
   std::string plot;
   std::string utterance;
@@ -72,9 +73,16 @@ std::string column_name(std::pair<int, int> c) {
   return fmt::format("{}.{}", info.label, synth::kAxisNames[c.second]);
 }
 
+// The model, or the reference that replaced its forecast: "cm", "rest", "cm with own key poses".
+std::string model_name(const ema::Evaluation& ev) {
+  if (ev.reference == ema::Reference::rest) return "rest (reference)";
+  if (ev.reference == ema::Reference::own_key_poses) return std::string(synth::to_string(ev.model)) + " with own key poses (reference)";
+  return std::string(synth::to_string(ev.model));
+}
+
 void write_text(std::ostream& out, const ema::Evaluation& ev, const synth::Speaker& speaker, const std::string& phone_set) {
   out << fmt::format("fayin eval: speaker {} ({}), model {}, {}, RMS (eq. 5) in mm over the scored frames of each recording\n", speaker.id,
-                     synth::to_string(speaker.provenance), synth::to_string(ev.model), ema::to_string(ev.protocol));
+                     synth::to_string(speaker.provenance), model_name(ev), ema::to_string(ev.protocol));
   out << "split: " << ev.split << '\n';
   if (!ev.unscored.empty()) {
     std::string phones;
@@ -113,10 +121,10 @@ void write_csv(std::ostream& out, const ema::Evaluation& ev) {
   for (const ema::UtteranceRms& u : ev.utterances) {
     for (auto c : columns_of(ev)) {
       const synth::SensorInfo& info = synth::articulatory_sensors()[static_cast<std::size_t>(c.first)];
-      out << fmt::format("{},{},{},{},{},{},{:.4f},{}\n", u.name, synth::to_string(ev.model), protocol, info.role, info.label,
+      out << fmt::format("{},{},{},{},{},{},{:.4f},{}\n", u.name, model_name(ev), protocol, info.role, info.label,
                          synth::kAxisNames[c.second], u.rms_mm(c.first, c.second), u.frames);
     }
-    out << fmt::format("{},{},{},all,all,xz,{:.4f},{}\n", u.name, synth::to_string(ev.model), protocol, u.pooled_mm, u.frames);
+    out << fmt::format("{},{},{},all,all,xz,{:.4f},{}\n", u.name, model_name(ev), protocol, u.pooled_mm, u.frames);
   }
 }
 
@@ -126,6 +134,7 @@ void write_json(std::ostream& out, const ema::Evaluation& ev, const synth::Speak
   doc["phone_set"] = phone_set;
   doc["model"] = synth::to_string(ev.model);
   doc["protocol"] = ema::to_string(ev.protocol);
+  doc["reference"] = ema::to_string(ev.reference);
   doc["split"] = ev.split;
   doc["unscored"] = ev.unscored;
   doc["unscored_frames"] = ev.unscored_frames;
@@ -185,7 +194,7 @@ void write_plot(std::ostream& out, const ema::Recording& r, const synth::Timelin
       << '\n';
   out << R"(<rect width="100%" height="100%" fill="white"/>)" << '\n';
   out << fmt::format(R"(<text x="{}" y="20" font-size="15">{} — {} ({}) {} axis, model {}: RMS {:.2f} mm</text>)", kMarginLeft,
-                     xml_escape(r.name), info.role, info.label, synth::kAxisNames[axis], synth::to_string(ev.model), rms)
+                     xml_escape(r.name), info.role, info.label, synth::kAxisNames[axis], model_name(ev), rms)
       << '\n';
   out << fmt::format(R"(<text x="{}" y="38" fill="#a00">{}</text>)", kMarginLeft, xml_escape(note)) << '\n';
   out << fmt::format(
@@ -246,6 +255,15 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
   const ema::Protocol protocol = a.protocol == "held-out" ? ema::Protocol::held_out : ema::Protocol::in_sample;
   if (*model == synth::Model::fitted && protocol == ema::Protocol::in_sample)
     return std::unexpected(CommandError{kExitBadInput, "--protocol: fitted is scored held-out only (its parameters are learned)"});
+  if (a.reference != "none" && a.reference != "rest" && a.reference != "own-key-poses")
+    return std::unexpected(CommandError{kExitBadInput, "--reference: '" + a.reference + "' is not one of none, rest, own-key-poses"});
+  const ema::Reference reference = a.reference == "rest"            ? ema::Reference::rest
+                                   : a.reference == "own-key-poses" ? ema::Reference::own_key_poses
+                                                                    : ema::Reference::none;
+  if (reference != ema::Reference::none && protocol == ema::Protocol::in_sample)
+    return std::unexpected(CommandError{kExitBadInput, "--reference: a reference is scored held-out only"});
+  if (reference == ema::Reference::own_key_poses && *model == synth::Model::fitted)
+    return std::unexpected(CommandError{kExitBadInput, "--reference: own-key-poses is for paper and cm (fitted solves its own targets)"});
   if (a.format != "text" && a.format != "json" && a.format != "csv")
     return std::unexpected(CommandError{kExitBadInput, "--format: '" + a.format + "' is not one of text, json, csv"});
   if (a.axis != "x" && a.axis != "y" && a.axis != "z")
@@ -269,9 +287,10 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
     return std::unexpected(CommandError{kExitBadInput, "--speaker: speaker '" + a.speaker + "' has no recordings (fayin import first)"});
   auto phone_set = store::speaker_phone_set(*db, a.speaker);
   if (!phone_set) return std::unexpected(CommandError{kExitFailure, phone_set.error().message});
-  if (*model == synth::Model::fitted) err << "eval: fitting dominance parameters and targets by least squares ...\n";
+  if (*model == synth::Model::fitted && reference == ema::Reference::none)
+    err << "eval: fitting dominance parameters and targets by least squares ...\n";
   const synth::CoarticulationParams params{a.c, a.epsilon, *eq1_axes, *eq1_scope};
-  auto ev = ema::evaluate(*recordings, *speaker, *model, params, protocol);
+  auto ev = ema::evaluate(*recordings, *speaker, *model, params, protocol, reference);
   if (!ev) return std::unexpected(CommandError{kExitBadInput, "speaker " + a.speaker + ": " + ev.error().message});
 
   if (a.format == "text")
@@ -330,6 +349,11 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--protocol", args->protocol,
                   "held-out (per fold: targets, key fractions and fitted's dominance from the training segments only) or "
                   "in-sample (the paper's: targets and key times from every segment; not for fitted)")
+      ->capture_default_str();
+  cmd->add_option("--reference", args->reference,
+                  "Held out, score a reference in place of the model's forecast, on the same folds and frames: rest (no movement, "
+                  "what any model has to beat) or own-key-poses (paper or cm with every segment's own recorded key pose and "
+                  "key time as its target: reads the held-out data on purpose, so that the error left is the blend's)")
       ->capture_default_str();
   cmd->add_option("--format", args->format, "Output: text, json or csv")->capture_default_str();
   cmd->add_option("--plot", args->plot, "Write the paper's Fig. 3 (dominance functions, synthetic vs recorded) as SVG");

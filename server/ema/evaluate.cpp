@@ -157,9 +157,36 @@ bool in_segment(const Recording& r, const synth::Timeline& timeline, std::size_t
   return t >= timeline.phonemes[p].start_s && t < std::max(next, timeline.phonemes[p].end_s);
 }
 
+// Fold k's timeline and speaker given every segment's own recorded key pose and key time
+// (Reference::own_key_poses): each segment is renamed "phone#index" so that its target is its own.
+void use_own_key_poses(const Recording& r, const synth::Timeline& recorded, bool by_recording, synth::Timeline& timeline, Fold& fold) {
+  for (std::size_t p = 0; p < timeline.phonemes.size(); ++p) {
+    synth::TimedPhoneme& seg = timeline.phonemes[p];
+    const auto known = fold.speaker.targets.find(seg.phoneme);
+    synth::PhonemeTarget t = known == fold.speaker.targets.end() ? synth::PhonemeTarget{} : known->second;
+    seg.key_s = recorded.phonemes[p].key_s;
+    t.displacement_mm = key_displacement(r, seg.key_s);
+    if (by_recording) t.displacement_mm += r.static_mm - fold.speaker.rest_mm;  // measured from the fold's rest frame
+    for (int s = 0; s < synth::kSensorCount; ++s)
+      if (!r.present[static_cast<std::size_t>(s)]) t.displacement_mm.row(s).setZero();
+    t.tokens = 1;
+    seg.phoneme += "#" + std::to_string(p);
+    fold.speaker.targets.insert_or_assign(seg.phoneme, t);
+  }
+}
+
 }  // namespace
 
 std::string_view to_string(Protocol p) { return p == Protocol::in_sample ? "in-sample" : "held-out"; }
+
+std::string_view to_string(Reference r) {
+  switch (r) {
+    case Reference::rest: return "rest";
+    case Reference::own_key_poses: return "own-key-poses";
+    case Reference::none: break;
+  }
+  return "none";
+}
 
 synth::Timeline timeline_of(const Recording& r) {
   synth::Timeline t;
@@ -191,13 +218,18 @@ std::vector<synth::Pose> recorded_displacement(const Recording& r) {
 }
 
 std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Recording>& recordings, const synth::Speaker& speaker,
-                                                          synth::Model model, const synth::CoarticulationParams& params,
-                                                          Protocol protocol) {
+                                                          synth::Model model, const synth::CoarticulationParams& params, Protocol protocol,
+                                                          Reference reference) {
   if (model == synth::Model::fitted && protocol == Protocol::in_sample)
     return std::unexpected(synth::SynthesisError{"fitted is scored held out only: its parameters are learned from the recordings"});
+  if (reference != Reference::none && protocol == Protocol::in_sample)
+    return std::unexpected(synth::SynthesisError{"a reference is scored held out only, on the held-out folds' frames"});
+  if (reference == Reference::own_key_poses && model == synth::Model::fitted)
+    return std::unexpected(synth::SynthesisError{"own-key-poses is a reference for paper and cm: fitted solves its own targets"});
   Evaluation ev;
   ev.model = model;
   ev.protocol = protocol;
+  ev.reference = reference;
   std::vector<synth::Timeline> timelines;
   std::vector<std::vector<synth::Pose>> recorded;
   std::vector<std::vector<bool>> scored;
@@ -221,7 +253,13 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
                                               : "2-fold over alternate speech segments (even-numbered, then odd-numbered, held out)") +
                "; per fold targets" + (split.by_recording ? ", rest frame" : "") +
                " and key fractions from the training segments only; held-out key times from the phone's key fraction" +
-               (model == synth::Model::fitted ? "; dominance and targets fitted on the training frames only" : "");
+               (model == synth::Model::fitted && reference == Reference::none ? "; dominance and targets fitted on the training frames only"
+                                                                              : "") +
+               (reference == Reference::rest ? "; reference rest: every held-out frame predicted at rest (no movement)" : "") +
+               (reference == Reference::own_key_poses
+                    ? "; reference own-key-poses: in place of these, every segment's target is its own recorded key pose at its own "
+                      "recorded key time (reads the held-out data on purpose)"
+                    : "");
     ev.timelines = timelines;
     std::map<std::string, int, std::less<>> unscored_segments;
     for (int k = 0; k < split.fold_count; ++k) {
@@ -241,7 +279,13 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
       }
       // A held-out phone without a training token: synthesized towards rest (and not scored).
       for (const auto& [phone, count] : unscored_segments) fold.speaker.targets.try_emplace(phone);
-      if (model == synth::Model::fitted) {
+      if (reference == Reference::own_key_poses) {
+        for (std::size_t i = 0; i < recordings.size(); ++i)
+          if (!split.by_recording || static_cast<int>(i) == k)
+            use_own_key_poses(recordings[i], timelines[i], split.by_recording, fold_timelines[i], fold);
+        ev.timelines = timelines;
+      }
+      if (model == synth::Model::fitted && reference != Reference::rest) {
         std::vector<synth::FitExample> examples;
         for (std::size_t i = 0; i < recordings.size(); ++i) {
           synth::FitExample ex;
@@ -258,9 +302,12 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
       }
       for (std::size_t i = 0; i < recordings.size(); ++i) {
         if (split.by_recording && static_cast<int>(i) != k) continue;
-        auto pred = model == synth::Model::fitted
-                        ? synth::synthesize_fitted_at(fold_timelines[i], fold.speaker, fold.fitted, params, frame_times(recordings[i]))
-                        : predict_closed_form(recordings[i], fold_timelines[i], fold.speaker, model, params);
+        std::expected<std::vector<synth::Pose>, synth::SynthesisError> pred =
+            std::vector<synth::Pose>(recordings[i].frame_count(), synth::Pose::Zero());  // Reference::rest: the rest frame
+        if (reference != Reference::rest)
+          pred = model == synth::Model::fitted
+                     ? synth::synthesize_fitted_at(fold_timelines[i], fold.speaker, fold.fitted, params, frame_times(recordings[i]))
+                     : predict_closed_form(recordings[i], fold_timelines[i], fold.speaker, model, params);
         if (!pred) return std::unexpected(synth::SynthesisError{recordings[i].name + ": " + pred.error().message});
         for (std::size_t f = 0; f < recordings[i].frame_count(); ++f) {
           if (split.frame_fold[i][f] != k) continue;  // held-out frames only

@@ -41,6 +41,15 @@ struct UtteranceRms {
 enum class Protocol { in_sample, held_out };
 std::string_view to_string(Protocol p);  // "in-sample", "held-out"
 
+// What a held-out evaluation predicts in place of the model's forecast, to put its figures in context
+// (docs/ema.md "Bounds"); the same folds and scored frames either way:
+// - rest: no movement (every held-out frame at the fold's rest frame), what any model has to beat;
+// - own_key_poses: paper or cm with every segment's target its own recorded key pose (key - static) and its key
+//   time its own recorded key frame. It reads the held-out data on purpose: the error left is the blend's, not
+//   the targets'.
+enum class Reference { none, rest, own_key_poses };
+std::string_view to_string(Reference r);  // "none", "rest", "own-key-poses"
+
 // What one fold learned from its training segments.
 struct Fold {
   synth::Speaker speaker;                                   // targets (and, recordings held out, rest) from training only
@@ -51,6 +60,7 @@ struct Fold {
 struct Evaluation {
   synth::Model model = synth::Model::cm;
   Protocol protocol = Protocol::in_sample;
+  Reference reference = Reference::none;
   std::string split;  // how the data were split, in prose
   std::vector<UtteranceRms> utterances;
   std::vector<std::vector<synth::Pose>> predicted_mm;  // per recording, per frame (displacement)
@@ -65,9 +75,10 @@ struct Evaluation {
 // Recorded displacement (position - static) per frame.
 std::vector<synth::Pose> recorded_displacement(const Recording& r);
 
-// fitted is scored held out only (in sample is refused).
+// fitted is scored held out only (in sample is refused); a reference only held out, own_key_poses not with fitted.
 std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Recording>& recordings, const synth::Speaker& speaker,
-                                                          synth::Model model, const synth::CoarticulationParams& params, Protocol protocol);
+                                                          synth::Model model, const synth::CoarticulationParams& params, Protocol protocol,
+                                                          Reference reference = Reference::none);
 
 // Dominance functions of every speech segment of r for one sensor at the recording's frame times (for the
 // paper's Fig. 3): one vector per segment of `timeline` (Evaluation::timelines), under the given model.

@@ -100,6 +100,9 @@ TEST(EmaCli, BadInputsExitTwoWithOneLine) {
   auto protocol = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--protocol", "all"});
   EXPECT_EQ(protocol.exit_code, 2);
   EXPECT_EQ(protocol.err, "fayin: --protocol: 'all' is not one of held-out, in-sample\n");
+  auto reference = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--reference", "oracle"});
+  EXPECT_EQ(reference.exit_code, 2);
+  EXPECT_EQ(reference.err, "fayin: --reference: 'oracle' is not one of none, rest, own-key-poses\n");
 }
 
 TEST(EmaCli, HaskinsFittedReportsItsSplit) {
@@ -120,6 +123,18 @@ TEST(EmaCli, HaskinsFittedReportsItsSplit) {
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_EQ(refused.err, "fayin: --protocol: fitted is scored held-out only (its parameters are learned)\n");
   EXPECT_NE(eval.out.find("\"L4.x\""), std::string::npos);  // Haskins ML = left corner
+  auto rest =
+      run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "f01", "--reference", "rest", "--format", "csv"});
+  ASSERT_EQ(rest.exit_code, 0) << rest.err;
+  EXPECT_NE(rest.out.find("F01_B01_S01_R01_N,rest (reference),held-out,all,all,xz,"), std::string::npos) << rest.out;
+  auto own_fitted = run_command(::fayin::testing::fayin_binary(),
+                                {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--reference", "own-key-poses"});
+  EXPECT_EQ(own_fitted.exit_code, 2);
+  EXPECT_EQ(own_fitted.err, "fayin: --reference: own-key-poses is for paper and cm (fitted solves its own targets)\n");
+  auto own_in_sample = run_command(::fayin::testing::fayin_binary(),
+                                   {"eval", "--db", db, "--speaker", "f01", "--reference", "own-key-poses", "--protocol", "in-sample"});
+  EXPECT_EQ(own_in_sample.exit_code, 2);
+  EXPECT_EQ(own_in_sample.err, "fayin: --reference: a reference is scored held-out only\n");
 }
 
 TEST(EmaCli, EvalChecksThePlotPathBeforeEvaluatingAndNamesThePhoneSet) {

@@ -342,6 +342,30 @@ TEST_F(EvaluateF01, AFittedFoldLearnsNothingFromTheSegmentsItHoldsOut) {
   EXPECT_NE(ev->folds[0].key_fraction, moved->folds[0].key_fraction);
 }
 
+// The references are scored on the model's folds and frames: rest predicts no movement, own-key-poses gives cm every
+// segment's own recorded key pose and key time. They bracket cm on F01: rest worst, own key poses best.
+TEST_F(EvaluateF01, ReferencesAreScoredOnTheModelsFramesAndBracketIt) {
+  const Recording& r = f01_.recording;
+  const synth::Speaker& speaker = f01_.speaker;
+  auto cm = evaluate({r}, speaker, synth::Model::cm, {}, Protocol::held_out);
+  auto rest = evaluate({r}, speaker, synth::Model::cm, {}, Protocol::held_out, Reference::rest);
+  auto own = evaluate({r}, speaker, synth::Model::cm, {}, Protocol::held_out, Reference::own_key_poses);
+  ASSERT_TRUE(cm && rest && own);
+  EXPECT_EQ(rest->utterances[0].frames, cm->utterances[0].frames);
+  EXPECT_EQ(own->utterances[0].frames, cm->utterances[0].frames);
+  EXPECT_EQ(own->unscored, cm->unscored);
+  for (const synth::Pose& p : rest->predicted_mm[0]) EXPECT_EQ(p, synth::Pose::Zero());
+  const synth::Timeline recorded = timeline_of(r);
+  for (std::size_t p = 0; p < recorded.phonemes.size(); ++p)
+    EXPECT_EQ(own->timelines[0].phonemes[p].key_s, recorded.phonemes[p].key_s) << "segment " << p;
+  EXPECT_NE(own->split.find("reference own-key-poses"), std::string::npos);
+  EXPECT_GT(rest->mean_mm, cm->mean_mm);
+  EXPECT_LT(own->mean_mm, cm->mean_mm);
+  EXPECT_FALSE(evaluate({r}, speaker, synth::Model::cm, {}, Protocol::in_sample, Reference::rest)) << "a reference in sample is refused";
+  EXPECT_FALSE(evaluate({r}, speaker, synth::Model::fitted, {}, Protocol::held_out, Reference::own_key_poses))
+      << "fitted solves its own targets";
+}
+
 TEST(Import, Ag501TongueCoilsMappedFrontToBack) {
   FAYIN_REQUIRE_SHARED_EMA();
   const Manifest m = project_manifest("ag501-greek.json");
