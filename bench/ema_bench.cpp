@@ -2,12 +2,16 @@
 // channels): the .pos reader alone; loading one file (read, map, labels, static and key frames, no store);
 // the whole import path of `fayin import` (load, build the speaker, the SQLite transaction into an
 // in-memory store); and head correction of every frame with three references.
+// BM_Evaluate/<data set>/<model>: `fayin eval`'s held-out evaluation of each shared data set (0 MOCHA fsew0_001, 1
+// Haskins F01, 2 the two AG501 sweeps) by each model (0 paper, 1 cm, 2 fitted), loaded once outside the timing;
+// s/recording is the time per recording.
 // Run: build/release/bench/fayin_ema_bench
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 
 #include "ema/carstens_pos.hpp"
+#include "ema/evaluate.hpp"
 #include "ema/head_correction.hpp"
 #include "ema/manifest.hpp"
 #include "ema/recording.hpp"
@@ -27,10 +31,12 @@ bool have_sweep(benchmark::State& state) {
   return false;
 }
 
-ema::Manifest manifest() {
-  auto bytes = ema::read_file_bytes(kManifest);
-  return *ema::parse_manifest(std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()), "ag501-greek.json");
+ema::Manifest manifest_at(const std::string& path) {
+  auto bytes = ema::read_file_bytes(path);
+  return *ema::parse_manifest(std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()), path);
 }
+
+ema::Manifest manifest() { return manifest_at(kManifest); }
 
 void BM_ReadAg501(benchmark::State& state) {
   if (!have_sweep(state)) return;
@@ -112,6 +118,49 @@ void BM_HeadCorrectAg501(benchmark::State& state) {
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(refs.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_HeadCorrectAg501)->Unit(benchmark::kMillisecond);
+
+struct DataSet {
+  const char* manifest;
+  std::vector<const char*> files;  // under ../shared/ema
+};
+
+const DataSet kDataSets[] = {
+    {"mocha-fsew0.json", {"mocha-timit-fsew0/fsew0_001.ema"}},
+    {"haskins-f01.json", {"haskins-ieee/F01_B01_S01_R01_N.mat"}},
+    {"ag501-greek.json", {"ag501-greek/0021.pos", "ag501-greek/0022.pos"}},
+};
+
+void BM_Evaluate(benchmark::State& state) {
+  const DataSet& set = kDataSets[state.range(0)];
+  const ema::Manifest m = manifest_at(std::string(FAYIN_SOURCE_DIR) + "/data/manifests/" + set.manifest);
+  std::vector<ema::Recording> recordings;
+  for (const char* file : set.files) {
+    const std::string path = std::string(FAYIN_SHARED_DIR) + "/ema/" + file;
+    auto rec = ema::load_recording(m, path);
+    if (!rec) {
+      state.SkipWithError(("needs " + path + ": " + rec.error().message).c_str());
+      return;
+    }
+    recordings.push_back(std::move(*rec));
+  }
+  const synth::Speaker speaker = ema::build_speaker("bench", "bench", recordings, m, "bench");
+  constexpr synth::Model kModels[] = {synth::Model::paper, synth::Model::cm, synth::Model::fitted};
+  const synth::Model model = kModels[state.range(1)];
+  state.SetLabel(std::string(set.manifest) + " " + std::string(synth::to_string(model)));
+  double rms = 0;
+  for (auto _ : state) {
+    auto ev = ema::evaluate(recordings, speaker, model, {}, ema::Protocol::held_out);
+    if (!ev) {
+      state.SkipWithError(ev.error().message.c_str());
+      break;
+    }
+    rms = ev->mean_mm;
+  }
+  state.counters["rms_mm"] = rms;
+  state.counters["s/recording"] = benchmark::Counter(static_cast<double>(recordings.size()),
+                                                     benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Evaluate)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

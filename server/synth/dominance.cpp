@@ -8,6 +8,10 @@ namespace {
 
 // A segment shorter than this is treated as this long when solving eq. 3, so theta stays finite.
 constexpr double kMinHalfWidth_s = 1e-4;
+// Past this exponent exp(-x) is below 1e-299: returned as 0 without calling exp, whose underflow path is slow
+// (10 % of `fayin eval --model fitted` in perf). Every blend treats a dominance sum below 1e-12 as none, and a term
+// below 1e-299 changes no sum above it.
+constexpr double kUnderflowExponent = 690.0;
 
 }  // namespace
 
@@ -30,7 +34,10 @@ DominanceShape make_dominance(double alpha, double start_s, double key_s, double
 double dominance_at(const DominanceShape& d, double t_s) {
   const double tau = d.key_s - t_s;                                  // eq. 2
   const double theta = tau <= 0.0 ? d.theta_after : d.theta_before;  // theta_d after, theta_g before
-  return d.alpha * std::exp(-theta * std::pow(std::abs(tau), d.c));
+  const double a = std::abs(tau);
+  const double exponent = theta * (d.c == 2.0 ? a * a : std::pow(a, d.c));  // the paper's c = 2 without pow
+  if (exponent > kUnderflowExponent) return 0.0;
+  return d.alpha * std::exp(-exponent);
 }
 
 std::optional<Eq1Scope> parse_eq1_scope(std::string_view name) {
