@@ -27,6 +27,7 @@ struct EvalArgs {
   std::string model = "cm";
   std::string protocol = "held-out";
   std::string reference = "none";
+  std::string split = "by-phone";
   std::string format = "text";
   std::string plot;
   std::string utterance;
@@ -101,11 +102,11 @@ void write_text(std::ostream& out, const ema::Evaluation& ev, const synth::Speak
   out << "sensors: T1 tongue tip, T2 tongue body, T3 tongue root, L2 upper lip, L3 lower lip, L1 right corner, L4 left corner\n";
   std::size_t name_width = kMinUtteranceColumn;
   for (const ema::UtteranceRms& u : ev.utterances) name_width = std::max(name_width, u.name.size() + 2);
-  out << fmt::format("{:<{}}{:>8}", "utterance", name_width, "RMS");
+  out << fmt::format("{:<{}}{:>8}{:>8}", "utterance", name_width, "RMS", "speech");
   for (auto c : cols) out << fmt::format("{:>8}", column_name(c));
   out << '\n';
   for (const ema::UtteranceRms& u : ev.utterances) {
-    out << fmt::format("{:<{}}{:>8.2f}", u.name, name_width, u.pooled_mm);
+    out << fmt::format("{:<{}}{:>8.2f}{:>8.2f}", u.name, name_width, u.pooled_mm, u.speech_pooled_mm);
     for (auto c : cols) out << fmt::format("{:>8.2f}", u.rms_mm(c.first, c.second));
     out << '\n';
   }
@@ -113,6 +114,13 @@ void write_text(std::ostream& out, const ema::Evaluation& ev, const synth::Speak
       "mean {:.2f} mm, range {:.2f}-{:.2f} mm over utterances (RMS pooled over x and z of the recorded sensors);"
       " cells range {:.2f}-{:.2f} mm\n",
       ev.mean_mm, ev.min_mm, ev.max_mm, ev.cell_min_mm, ev.cell_max_mm);
+  std::size_t frames = 0, speech = 0;
+  for (const ema::UtteranceRms& u : ev.utterances) {
+    frames += u.frames;
+    speech += u.speech_frames;
+  }
+  out << fmt::format("scored frames: {}, {} of them in speech segments (mean {:.2f} mm, the speech column) and {} in silence\n", frames,
+                     speech, ev.speech_mean_mm, frames - speech);
 }
 
 void write_csv(std::ostream& out, const ema::Evaluation& ev) {
@@ -135,6 +143,7 @@ void write_json(std::ostream& out, const ema::Evaluation& ev, const synth::Speak
   doc["model"] = synth::to_string(ev.model);
   doc["protocol"] = ema::to_string(ev.protocol);
   doc["reference"] = ema::to_string(ev.reference);
+  doc["segment_split"] = ema::to_string(ev.segment_split);
   doc["split"] = ev.split;
   doc["unscored"] = ev.unscored;
   doc["unscored_frames"] = ev.unscored_frames;
@@ -144,10 +153,16 @@ void write_json(std::ostream& out, const ema::Evaluation& ev, const synth::Speak
   for (const ema::UtteranceRms& u : ev.utterances) {
     nlohmann::json cells = nlohmann::json::object();
     for (auto c : columns_of(ev)) cells[column_name(c)] = std::round(u.rms_mm(c.first, c.second) * 1e4) / 1e4;
-    rows.push_back({{"utterance", u.name}, {"frames", u.frames}, {"rms_mm", std::round(u.pooled_mm * 1e4) / 1e4}, {"cells", cells}});
+    rows.push_back({{"utterance", u.name},
+                    {"frames", u.frames},
+                    {"rms_mm", std::round(u.pooled_mm * 1e4) / 1e4},
+                    {"speech_frames", u.speech_frames},
+                    {"speech_rms_mm", std::round(u.speech_pooled_mm * 1e4) / 1e4},
+                    {"cells", cells}});
   }
   doc["utterances"] = rows;
   doc["mean_mm"] = ev.mean_mm;
+  doc["speech_mean_mm"] = ev.speech_mean_mm;
   doc["range_mm"] = {ev.min_mm, ev.max_mm};
   doc["cell_range_mm"] = {ev.cell_min_mm, ev.cell_max_mm};
   out << doc.dump(2) << '\n';
@@ -264,6 +279,9 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
     return std::unexpected(CommandError{kExitBadInput, "--reference: a reference is scored held-out only"});
   if (reference == ema::Reference::own_key_poses && *model == synth::Model::fitted)
     return std::unexpected(CommandError{kExitBadInput, "--reference: own-key-poses is for paper and cm (fitted solves its own targets)"});
+  if (a.split != "by-phone" && a.split != "alternate")
+    return std::unexpected(CommandError{kExitBadInput, "--split: '" + a.split + "' is not one of by-phone, alternate"});
+  const ema::SegmentSplit segment_split = a.split == "alternate" ? ema::SegmentSplit::alternate : ema::SegmentSplit::by_phone;
   if (a.format != "text" && a.format != "json" && a.format != "csv")
     return std::unexpected(CommandError{kExitBadInput, "--format: '" + a.format + "' is not one of text, json, csv"});
   if (a.axis != "x" && a.axis != "y" && a.axis != "z")
@@ -290,7 +308,7 @@ CommandResult run_eval(const EvalArgs& a, std::ostream& out, std::ostream& err) 
   if (*model == synth::Model::fitted && reference == ema::Reference::none)
     err << "eval: fitting dominance parameters and targets by least squares ...\n";
   const synth::CoarticulationParams params{a.c, a.epsilon, *eq1_axes, *eq1_scope};
-  auto ev = ema::evaluate(*recordings, *speaker, *model, params, protocol, reference);
+  auto ev = ema::evaluate(*recordings, *speaker, *model, params, protocol, reference, segment_split);
   if (!ev) return std::unexpected(CommandError{kExitBadInput, "speaker " + a.speaker + ": " + ev.error().message});
 
   if (a.format == "text")
@@ -354,6 +372,10 @@ void add_eval_command(CLI::App& app, Action& action) {
                   "Held out, score a reference in place of the model's forecast, on the same folds and frames: rest (no movement, "
                   "what any model has to beat) or own-key-poses (paper or cm with every segment's own recorded key pose and "
                   "key time as its target: reads the held-out data on purpose, so that the error left is the blend's)")
+      ->capture_default_str();
+  cmd->add_option("--split", args->split,
+                  "Held out with one recording, how its speech segments are dealt to the two folds: by-phone (each phone's tokens "
+                  "alternate between the folds, so every phone met twice is scored) or alternate (even- and odd-numbered segments)")
       ->capture_default_str();
   cmd->add_option("--format", args->format, "Output: text, json or csv")->capture_default_str();
   cmd->add_option("--plot", args->plot, "Write the paper's Fig. 3 (dominance functions, synthetic vs recorded) as SVG");

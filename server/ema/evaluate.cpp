@@ -33,44 +33,81 @@ std::expected<std::vector<synth::Pose>, synth::SynthesisError> predict_closed_fo
   return out;
 }
 
-// The fold of each frame for one recording split into alternate label segments.
-std::vector<int> segment_folds(const Recording& r, const synth::Timeline& timeline) {
-  std::vector<int> fold(r.frame_count(), 0);
-  for (std::size_t f = 0; f < fold.size(); ++f) {
-    int k = 0;
-    for (std::size_t p = 0; p < timeline.phonemes.size(); ++p)
-      if (timeline.phonemes[p].start_s <= r.time_s(f)) k = static_cast<int>(p);
-    fold[f] = k % 2;
+// The fold of each speech segment of one recording (SegmentSplit).
+std::vector<int> segment_folds(const synth::Timeline& timeline, SegmentSplit how) {
+  std::vector<int> fold;
+  std::map<std::string_view, int> first_fold, tokens;
+  for (std::size_t p = 0; p < timeline.phonemes.size(); ++p) {
+    if (how == SegmentSplit::alternate) {
+      fold.push_back(static_cast<int>(p % 2));
+      continue;
+    }
+    const std::string_view phone = timeline.phonemes[p].phoneme;
+    const int first = first_fold.try_emplace(phone, static_cast<int>(first_fold.size() % 2)).first->second;
+    fold.push_back((first + tokens[phone]++) % 2);
   }
   return fold;
 }
 
-// eq. 5 over the frames `scored` marks.
-UtteranceRms score(const Recording& r, const std::vector<synth::Pose>& predicted, const std::vector<synth::Pose>& recorded,
-                   const std::vector<bool>& scored) {
+// The fold of each frame: that of the segment it is in or, in a silence, the segment before it (the first
+// segment's before any).
+std::vector<int> frame_folds(const Recording& r, const synth::Timeline& timeline, const std::vector<int>& segment_fold) {
+  std::vector<int> fold(r.frame_count(), 0);
+  for (std::size_t f = 0; f < fold.size(); ++f) {
+    std::size_t k = 0;
+    for (std::size_t p = 0; p < timeline.phonemes.size(); ++p)
+      if (timeline.phonemes[p].start_s <= r.time_s(f)) k = p;
+    if (!segment_fold.empty()) fold[f] = segment_fold[k];
+  }
+  return fold;
+}
+
+// Whether frame f is inside one of the timeline's speech segments.
+bool in_speech(const Recording& r, const synth::Timeline& timeline, std::size_t f) {
+  const double t = r.time_s(f);
+  return std::ranges::any_of(timeline.phonemes, [t](const synth::TimedPhoneme& p) { return t >= p.start_s && t < p.end_s; });
+}
+
+// The RMS over the present sensors' x and z cells of rms (the paper's axes).
+double pooled_rms(const synth::Pose& rms, const UtteranceRms& u) {
+  double pooled = 0;
+  int cells = 0;
+  for (int s = 0; s < synth::kSensorCount; ++s) {
+    if (!u.present[static_cast<std::size_t>(s)]) continue;
+    for (int a : {0, 2}) {
+      if (!u.axis_present[static_cast<std::size_t>(a)]) continue;
+      pooled += rms(s, a) * rms(s, a);
+      ++cells;
+    }
+  }
+  return cells ? std::sqrt(pooled / cells) : 0.0;
+}
+
+// eq. 5 over the frames `scored` marks, and over those of them inside a speech segment.
+UtteranceRms score(const Recording& r, const synth::Timeline& timeline, const std::vector<synth::Pose>& predicted,
+                   const std::vector<synth::Pose>& recorded, const std::vector<bool>& scored) {
   UtteranceRms u;
   u.name = r.name;
   u.present = r.present;
   u.frames = static_cast<std::size_t>(std::ranges::count(scored, true));
   synth::Pose sum = synth::Pose::Zero();
+  synth::Pose speech_sum = synth::Pose::Zero();
   for (std::size_t f = 0; f < r.frame_count(); ++f) {
-    if (scored[f]) sum += (predicted[f] - recorded[f]).cwiseAbs2();  // eq. 5
+    if (scored[f]) {
+      const synth::Pose e = (predicted[f] - recorded[f]).cwiseAbs2();  // eq. 5
+      sum += e;
+      if (in_speech(r, timeline, f)) {
+        speech_sum += e;
+        ++u.speech_frames;
+      }
+    }
     for (int s = 0; s < synth::kSensorCount; ++s)
       for (int a = 0; a < synth::kAxisCount; ++a)
         if (r.present[static_cast<std::size_t>(s)] && r.position_mm[f](s, a) != 0.0) u.axis_present[static_cast<std::size_t>(a)] = true;
   }
   u.rms_mm = (sum / static_cast<double>(std::max<std::size_t>(1, u.frames))).cwiseSqrt();
-  double pooled = 0;
-  int cells = 0;
-  for (int s = 0; s < synth::kSensorCount; ++s) {
-    if (!r.present[static_cast<std::size_t>(s)]) continue;
-    for (int a : {0, 2}) {
-      if (!u.axis_present[static_cast<std::size_t>(a)]) continue;
-      pooled += u.rms_mm(s, a) * u.rms_mm(s, a);
-      ++cells;
-    }
-  }
-  u.pooled_mm = cells ? std::sqrt(pooled / cells) : 0.0;
+  u.pooled_mm = pooled_rms(u.rms_mm, u);
+  u.speech_pooled_mm = pooled_rms((speech_sum / static_cast<double>(std::max<std::size_t>(1, u.speech_frames))).cwiseSqrt(), u);
   return u;
 }
 
@@ -82,17 +119,19 @@ struct Split {
   std::vector<std::vector<int>> segment_fold;  // per recording, per timeline segment
 };
 
-Split split_of(const std::vector<Recording>& recordings, const std::vector<synth::Timeline>& timelines) {
+Split split_of(const std::vector<Recording>& recordings, const std::vector<synth::Timeline>& timelines, SegmentSplit how) {
   Split split;
   split.by_recording = recordings.size() >= 2;
   split.fold_count = split.by_recording ? static_cast<int>(recordings.size()) : 2;
   for (std::size_t i = 0; i < recordings.size(); ++i) {
     const int own = static_cast<int>(i);
-    split.frame_fold.push_back(split.by_recording ? std::vector<int>(recordings[i].frame_count(), own)
-                                                  : segment_folds(recordings[i], timelines[i]));
-    std::vector<int> segments;
-    for (std::size_t p = 0; p < timelines[i].phonemes.size(); ++p) segments.push_back(split.by_recording ? own : static_cast<int>(p % 2));
-    split.segment_fold.push_back(std::move(segments));
+    if (split.by_recording) {
+      split.frame_fold.emplace_back(recordings[i].frame_count(), own);
+      split.segment_fold.emplace_back(timelines[i].phonemes.size(), own);
+    } else {
+      split.segment_fold.push_back(segment_folds(timelines[i], how));
+      split.frame_fold.push_back(frame_folds(recordings[i], timelines[i], split.segment_fold.back()));
+    }
   }
   return split;
 }
@@ -179,6 +218,8 @@ void use_own_key_poses(const Recording& r, const synth::Timeline& recorded, bool
 
 std::string_view to_string(Protocol p) { return p == Protocol::in_sample ? "in-sample" : "held-out"; }
 
+std::string_view to_string(SegmentSplit s) { return s == SegmentSplit::by_phone ? "by-phone" : "alternate"; }
+
 std::string_view to_string(Reference r) {
   switch (r) {
     case Reference::rest: return "rest";
@@ -219,7 +260,7 @@ std::vector<synth::Pose> recorded_displacement(const Recording& r) {
 
 std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Recording>& recordings, const synth::Speaker& speaker,
                                                           synth::Model model, const synth::CoarticulationParams& params, Protocol protocol,
-                                                          Reference reference) {
+                                                          Reference reference, SegmentSplit segment_split) {
   if (model == synth::Model::fitted && protocol == Protocol::in_sample)
     return std::unexpected(synth::SynthesisError{"fitted is scored held out only: its parameters are learned from the recordings"});
   if (reference != Reference::none && protocol == Protocol::in_sample)
@@ -230,6 +271,7 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
   ev.model = model;
   ev.protocol = protocol;
   ev.reference = reference;
+  ev.segment_split = segment_split;
   std::vector<synth::Timeline> timelines;
   std::vector<std::vector<synth::Pose>> recorded;
   std::vector<std::vector<bool>> scored;
@@ -248,18 +290,22 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
       ev.predicted_mm[i] = std::move(*pred);
     }
   } else {
-    const Split split = split_of(recordings, timelines);
-    ev.split = std::string(split.by_recording ? "leave-one-recording-out"
-                                              : "2-fold over alternate speech segments (even-numbered, then odd-numbered, held out)") +
-               "; per fold targets" + (split.by_recording ? ", rest frame" : "") +
-               " and key fractions from the training segments only; held-out key times from the phone's key fraction" +
-               (model == synth::Model::fitted && reference == Reference::none ? "; dominance and targets fitted on the training frames only"
-                                                                              : "") +
-               (reference == Reference::rest ? "; reference rest: every held-out frame predicted at rest (no movement)" : "") +
-               (reference == Reference::own_key_poses
-                    ? "; reference own-key-poses: in place of these, every segment's target is its own recorded key pose at its own "
-                      "recorded key time (reads the held-out data on purpose)"
-                    : "");
+    const Split split = split_of(recordings, timelines, segment_split);
+    ev.segment_fold = split.segment_fold;
+    ev.split =
+        std::string(split.by_recording                         ? "leave-one-recording-out"
+                    : segment_split == SegmentSplit::alternate ? "2-fold over alternate speech segments (even-numbered, then "
+                                                                 "odd-numbered, held out)"
+                                                               : "2-fold by phone (each phone's tokens alternate between the folds)") +
+        "; per fold targets" + (split.by_recording ? ", rest frame" : "") +
+        " and key fractions from the training segments only; held-out key times from the phone's key fraction" +
+        (model == synth::Model::fitted && reference == Reference::none ? "; dominance and targets fitted on the training frames only"
+                                                                       : "") +
+        (reference == Reference::rest ? "; reference rest: every held-out frame predicted at rest (no movement)" : "") +
+        (reference == Reference::own_key_poses
+             ? "; reference own-key-poses: in place of these, every segment's target is its own recorded key pose at its own "
+               "recorded key time (reads the held-out data on purpose)"
+             : "");
     ev.timelines = timelines;
     std::map<std::string, int, std::less<>> unscored_segments;
     for (int k = 0; k < split.fold_count; ++k) {
@@ -332,8 +378,9 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
   ev.cell_max_mm = 0;
   ev.min_mm = INFINITY;
   for (std::size_t i = 0; i < recordings.size(); ++i) {
-    UtteranceRms u = score(recordings[i], ev.predicted_mm[i], recorded[i], scored[i]);
+    UtteranceRms u = score(recordings[i], timelines[i], ev.predicted_mm[i], recorded[i], scored[i]);
     ev.mean_mm += u.pooled_mm / static_cast<double>(recordings.size());
+    ev.speech_mean_mm += u.speech_pooled_mm / static_cast<double>(recordings.size());
     ev.min_mm = std::min(ev.min_mm, u.pooled_mm);
     ev.max_mm = std::max(ev.max_mm, u.pooled_mm);
     for (int s = 0; s < synth::kSensorCount; ++s) {

@@ -103,6 +103,9 @@ TEST(EmaCli, BadInputsExitTwoWithOneLine) {
   auto reference = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--reference", "oracle"});
   EXPECT_EQ(reference.exit_code, 2);
   EXPECT_EQ(reference.err, "fayin: --reference: 'oracle' is not one of none, rest, own-key-poses\n");
+  auto split = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--split", "random"});
+  EXPECT_EQ(split.exit_code, 2);
+  EXPECT_EQ(split.err, "fayin: --split: 'random' is not one of by-phone, alternate\n");
 }
 
 TEST(EmaCli, HaskinsFittedReportsItsSplit) {
@@ -115,7 +118,9 @@ TEST(EmaCli, HaskinsFittedReportsItsSplit) {
       run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--format", "json"});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_NE(eval.out.find("\"protocol\": \"held-out\""), std::string::npos) << eval.out;
-  EXPECT_NE(eval.out.find("\"split\": \"2-fold over alternate speech segments"), std::string::npos) << eval.out;
+  EXPECT_NE(eval.out.find("\"split\": \"2-fold by phone"), std::string::npos) << eval.out;
+  EXPECT_NE(eval.out.find("\"segment_split\": \"by-phone\""), std::string::npos) << eval.out;
+  EXPECT_NE(eval.out.find("\"speech_rms_mm\": "), std::string::npos) << eval.out;
   EXPECT_NE(eval.out.find("dominance and targets fitted on the training frames only"), std::string::npos);
   EXPECT_NE(eval.out.find("\"unscored\": ["), std::string::npos);
   auto refused = run_command(::fayin::testing::fayin_binary(),

@@ -253,7 +253,7 @@ TEST_F(EvaluateF01, FittedIsScoredOnHeldOutSegmentsOnlyAndSaysSo) {
   const synth::Speaker& speaker = f01_.speaker;
   auto ev = evaluate({*r}, speaker, synth::Model::fitted, {}, Protocol::held_out);
   ASSERT_TRUE(ev) << ev.error().message;
-  EXPECT_NE(ev->split.find("2-fold over alternate speech segments"), std::string::npos);
+  EXPECT_NE(ev->split.find("2-fold by phone"), std::string::npos);
   EXPECT_NE(ev->split.find("targets and key fractions from the training segments only"), std::string::npos);
   EXPECT_EQ(ev->folds.size(), 2u);  // one speaker and parameter set per fold
   EXPECT_GT(ev->mean_mm, 0.0);
@@ -313,33 +313,60 @@ TEST_F(EvaluateF01, AFittedFoldLearnsNothingFromTheRecordingItHoldsOut) {
 TEST_F(EvaluateF01, AFittedFoldLearnsNothingFromTheSegmentsItHoldsOut) {
   const Recording* r = &f01_.recording;
   const synth::Speaker& speaker = f01_.speaker;
-  auto ev = evaluate({*r}, speaker, synth::Model::fitted, {}, Protocol::held_out);
-  ASSERT_TRUE(ev) << ev.error().message;
-  // Move every frame of the odd-numbered speech segments (fold 1's held-out frames) and their key times.
-  const synth::Timeline timeline = timeline_of(*r);
-  Recording perturbed = *r;
-  std::size_t moved_frames = 0;
-  for (std::size_t f = 0; f < r->frame_count(); ++f) {
-    int segment = 0;
-    for (std::size_t p = 0; p < timeline.phonemes.size(); ++p)
-      if (timeline.phonemes[p].start_s <= r->time_s(f)) segment = static_cast<int>(p);
-    if (segment % 2 == 1 && r->time_s(f) >= timeline.phonemes.front().start_s) {
-      perturbed.position_mm[f].array() += 7.5;
-      ++moved_frames;
+  for (const SegmentSplit how : {SegmentSplit::by_phone, SegmentSplit::alternate}) {
+    SCOPED_TRACE(std::string(to_string(how)));
+    auto ev = evaluate({*r}, speaker, synth::Model::fitted, {}, Protocol::held_out, Reference::none, how);
+    ASSERT_TRUE(ev) << ev.error().message;
+    ASSERT_EQ(ev->segment_fold.size(), 1u);
+    const std::vector<int>& fold_of = ev->segment_fold[0];
+    // Move every frame fold 1 holds out (its segments and the silence after them) and its segments' key times.
+    const synth::Timeline timeline = timeline_of(*r);
+    ASSERT_EQ(fold_of.size(), timeline.phonemes.size());
+    Recording perturbed = *r;
+    std::size_t moved_frames = 0;
+    for (std::size_t f = 0; f < r->frame_count(); ++f) {
+      std::size_t segment = 0;
+      for (std::size_t p = 0; p < timeline.phonemes.size(); ++p)
+        if (timeline.phonemes[p].start_s <= r->time_s(f)) segment = p;
+      if (fold_of[segment] == 1) {
+        perturbed.position_mm[f].array() += 7.5;
+        ++moved_frames;
+      }
     }
+    std::size_t speech = 0;
+    for (Segment& s : perturbed.phones) {
+      if (std::isnan(s.key_s) || !(s.end_s > s.start_s)) continue;
+      if (fold_of[speech++] == 1) s.key_s = s.start_s + 0.9 * (s.end_s - s.start_s);
+    }
+    ASSERT_GT(moved_frames, 50u);
+    auto moved = evaluate({perturbed}, speaker, synth::Model::fitted, {}, Protocol::held_out, Reference::none, how);
+    ASSERT_TRUE(moved) << moved.error().message;
+    ASSERT_EQ(moved->folds.size(), 2u);
+    expect_fold_unchanged(ev->folds[1], moved->folds[1]);
+    EXPECT_FALSE(targets_equal(ev->folds[0], moved->folds[0])) << "fold 0 trains on fold 1's segments";
+    EXPECT_NE(ev->folds[0].key_fraction, moved->folds[0].key_fraction);
   }
-  int speech = 0;
-  for (Segment& s : perturbed.phones) {
-    if (std::isnan(s.key_s) || !(s.end_s > s.start_s)) continue;
-    if (speech++ % 2 == 1) s.key_s = s.start_s + 0.9 * (s.end_s - s.start_s);
+}
+
+// By phone, every phone met twice or more has a token in each fold, so none of them goes unscored; the alternate split
+// leaves F01's K and L (both tokens even-numbered) unscored.
+TEST_F(EvaluateF01, TheByPhoneSplitScoresEveryPhoneMetTwice) {
+  const Recording& r = f01_.recording;
+  auto by_phone = evaluate({r}, f01_.speaker, synth::Model::cm, {}, Protocol::held_out);
+  auto alternate = evaluate({r}, f01_.speaker, synth::Model::cm, {}, Protocol::held_out, Reference::none, SegmentSplit::alternate);
+  ASSERT_TRUE(by_phone && alternate);
+  std::map<std::string, int> tokens;
+  for (const synth::TimedPhoneme& p : timeline_of(r).phonemes) ++tokens[p.phoneme];
+  for (const std::string& u : by_phone->unscored) {
+    const std::string phone = u.substr(0, u.find(' '));
+    EXPECT_EQ(tokens.at(phone), 1) << u;
   }
-  ASSERT_GT(moved_frames, 50u);
-  auto moved = evaluate({perturbed}, speaker, synth::Model::fitted, {}, Protocol::held_out);
-  ASSERT_TRUE(moved) << moved.error().message;
-  ASSERT_EQ(moved->folds.size(), 2u);
-  expect_fold_unchanged(ev->folds[1], moved->folds[1]);
-  EXPECT_FALSE(targets_equal(ev->folds[0], moved->folds[0])) << "fold 0 trains on the odd segments";
-  EXPECT_NE(ev->folds[0].key_fraction, moved->folds[0].key_fraction);
+  EXPECT_NE(std::ranges::find(alternate->unscored, "K (2 segments)"), alternate->unscored.end());
+  EXPECT_GT(by_phone->utterances[0].frames, alternate->utterances[0].frames);
+  EXPECT_GT(by_phone->utterances[0].speech_frames, alternate->utterances[0].speech_frames);
+  EXPECT_LT(by_phone->utterances[0].speech_frames, by_phone->utterances[0].frames);
+  EXPECT_NE(by_phone->split.find("2-fold by phone"), std::string::npos);
+  EXPECT_NE(alternate->split.find("2-fold over alternate speech segments"), std::string::npos);
 }
 
 // The references are scored on the model's folds and frames: rest predicts no movement, own-key-poses gives cm every
