@@ -1,5 +1,5 @@
 #pragma once
-// Files compiled into the binary by cmake/embed.cmake (schema migrations, the default speaker's table).
+// Files compiled into the binary by cmake/embed.cmake (schema migrations, the default speaker's table, ...).
 #include <span>
 #include <string_view>
 
@@ -15,5 +15,6 @@ std::span<const EmbeddedFile> schema_migrations();
 std::span<const EmbeddedFile> default_speaker_files();  // targets.tsv, SOURCES.md, jaw.tsv
 std::span<const EmbeddedFile> head_manifests();         // data/heads/*.json
 std::span<const EmbeddedFile> api_documents();          // server/api/openapi.json
+std::span<const EmbeddedFile> phone_set_files();        // data/phone_sets/*.tsv
 
 }  // namespace fayin

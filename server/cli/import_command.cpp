@@ -8,6 +8,7 @@
 
 #include "cli/command.hpp"
 #include "cli/subcommand.hpp"
+#include "ema/critical_sensors.hpp"
 #include "ema/manifest.hpp"
 #include "ema/recording.hpp"
 #include "store/default_speaker.hpp"
@@ -30,6 +31,23 @@ void progress(std::ostream& err, std::size_t done, std::size_t total, std::strin
   const auto filled = static_cast<int>(kProgressWidth * done / std::max<std::size_t>(1, total));
   err << fmt::format("import: [{}{}] {}/{} {}\n", std::string(static_cast<std::size_t>(filled), '#'),
                      std::string(static_cast<std::size_t>(kProgressWidth - filled), '.'), done, total, what);
+}
+
+// Which phones got critical sensors from data/phone_sets/<phone set>.tsv.
+std::string critical_summary(const synth::Speaker& speaker, const std::string& phone_set) {
+  const ema::CriticalTable* table = ema::critical_table(phone_set);
+  if (table == nullptr)
+    return fmt::format("critical sensors: no table for phone set {} (data/phone_sets/): dominance 1 on every sensor", phone_set);
+  std::string without;
+  int covered = 0;
+  for (const auto& [phone, target] : speaker.targets) {
+    if (ema::critical_dominance(*table, phone))
+      ++covered;
+    else
+      without += (without.empty() ? "" : ", ") + phone;
+  }
+  return fmt::format("critical sensors: {} of {} phones from data/phone_sets/{}.tsv{}", covered, speaker.targets.size(), phone_set,
+                     without.empty() ? "" : "; no row, so dominance 1 on every sensor: " + without);
 }
 
 CommandResult run_import(const ImportArgs& a, std::ostream& out, std::ostream& err) {
@@ -74,6 +92,7 @@ CommandResult run_import(const ImportArgs& a, std::ostream& out, std::ostream& e
   out << fmt::format("imported speaker {}: {} recordings, {} phone targets ({}), into {}\n", speaker.id, recordings.size(),
                      speaker.targets.size(), manifest.phone_set, a.db);
   if (!missing.empty()) out << "not recorded (zero displacement, excluded from RMS): " << missing << '\n';
+  out << critical_summary(speaker, manifest.phone_set) << '\n';
   return {};
 }
 

@@ -13,6 +13,10 @@ add_library(fayin_ema STATIC
   manifest.cpp
   head_correction.cpp
   recording.cpp
+  critical_sensors.cpp
   evaluate.cpp)
 target_include_directories(fayin_ema PUBLIC "${PROJECT_SOURCE_DIR}/server")
 target_link_libraries(fayin_ema PUBLIC fayin_synth Eigen3::Eigen PRIVATE PkgConfig::MATIO ZLIB::ZLIB nlohmann_json::nlohmann_json fmt::fmt)
+fayin_embed(fayin_ema phone_set_files FILES
+  "${PROJECT_SOURCE_DIR}/data/phone_sets/arpabet.tsv"
+  "${PROJECT_SOURCE_DIR}/data/phone_sets/mocha.tsv")

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "ema/critical_sensors.hpp"
 #include "ema/head_correction.hpp"
 #include "ema/mview.hpp"
 
@@ -390,10 +391,13 @@ synth::Speaker build_speaker(const std::string& id, const std::string& name, con
   }
   for (std::size_t s = 0; s < synth::kSensorCount; ++s)
     if (rest_count[s] > 0) speaker.rest_mm.row(static_cast<Eigen::Index>(s)) /= rest_count[s];
+  const CriticalTable* critical = critical_table(manifest.phone_set);
   for (const auto& [phone, list] : tokens) {
     synth::PhonemeTarget t;
     t.provenance = synth::Provenance::recording;
     average_tokens(list, t);
+    if (critical != nullptr)
+      if (auto dominance = critical_dominance(*critical, phone)) t.dominance = *dominance;  // else 1 on every sensor
     if (auto f = fractions.find(phone); f != fractions.end()) t.key_fraction = median_key_fraction(f->second);
     speaker.targets.emplace(phone, t);
   }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -177,7 +178,11 @@ std::expected<FitSummary, SynthesisError> fit_dominance(std::span<const FitExamp
   layout.phones.assign(phones.begin(), phones.end());
   const int n = layout.size();
   Eigen::VectorXd p0 = Eigen::VectorXd::Zero(n);
-  p0.tail(n - 2 * kSensorCount).setConstant(logit(kDefaultAlpha));
+  // The amplitudes start from (and are pulled towards) the speaker's cm dominance, capped at kDefaultAlpha.
+  for (std::size_t i = 0; i < layout.phones.size(); ++i)
+    for (int s = 0; s < kSensorCount; ++s)
+      p0(2 * kSensorCount + kSensorCount * static_cast<int>(i) + s) =
+          logit(std::clamp(speaker.targets.at(layout.phones[i]).dominance(s), 1.0 - kDefaultAlpha, kDefaultAlpha));
 
   std::map<std::string, Pose, std::less<>> targets;  // the residuals' targets: none (the speaker's R_p) at first
 

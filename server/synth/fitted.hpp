@@ -13,8 +13,8 @@
 //   and Beskow's, 2004, "Trainable articulatory control models for visual speech synthesis", Int. J. Speech
 //   Technol. 7).
 // Fitting is Levenberg–Marquardt on the squared position error of the training frames, with a numeric
-// Jacobian and a small ridge pull towards the cm defaults (k = 1, alpha = 0.95) so that parameters the
-// training frames do not constrain stay at the defaults; the targets are solved before it (under the
+// Jacobian and a small ridge pull towards the cm defaults (k = 1, alpha = the speaker's cm dominance capped to
+// [0.05, 0.95]) so that parameters the training frames do not constrain stay at the defaults; the targets are solved before it (under the
 // defaults) and again after it (under the fitted dominance).
 // It must only be scored on frames it was not fitted on: callers split recordings or time spans.
 #include <expected>

@@ -10,9 +10,11 @@ namespace {
 constexpr int kValueColumns = kSensorCount * kAxisCount;
 constexpr int kFieldCount = 2 + kValueColumns + 1;  // phoneme, ipa, values, critical
 
-// The sensors a `critical` entry names; "lip_corners" names both corners.
+}  // namespace
+
 std::expected<PerSensor, std::string> parse_critical(std::string_view field) {
   PerSensor dominance = PerSensor::Constant(kNonCriticalDominance);
+  if (field == "-") return dominance;
   for (std::string_view name : split_table_fields(field, ',')) {
     if (name == "lip_corners") {
       dominance(static_cast<int>(Sensor::right_lip_corner)) = 1.0;
@@ -25,6 +27,8 @@ std::expected<PerSensor, std::string> parse_critical(std::string_view field) {
   }
   return dominance;
 }
+
+namespace {
 
 std::expected<void, std::string> check_header(const std::vector<std::string_view>& fields) {
   if (fields.size() != kFieldCount || fields[0] != "phoneme" || fields.back() != "critical")

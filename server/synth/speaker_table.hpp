@@ -22,6 +22,10 @@ std::expected<Speaker, std::string> parse_speaker_table(std::string_view tsv, st
 // empty field and a line without one is one field. The other tables of data/default_speaker (jaw.tsv) read so too.
 std::vector<std::string_view> split_table_fields(std::string_view line, char sep);
 
+// A `critical` field's cm dominance: 1 for the sensors it names (roles or labels, comma-separated; "lip_corners"
+// names both corners), kNonCriticalDominance for the others; "-" names none. Else "critical sensor 'x' is unknown".
+std::expected<PerSensor, std::string> parse_critical(std::string_view field);
+
 // A table's number: the whole field, finite; else "'x' is not a number".
 std::expected<double, std::string> parse_table_number(std::string_view field);
 

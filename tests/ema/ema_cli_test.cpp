@@ -114,6 +114,7 @@ TEST(EmaCli, HaskinsFittedReportsItsSplit) {
   auto imported = import_files(db, "f01", "haskins-f01.json", {(shared_ema() / "haskins-ieee" / "F01_B01_S01_R01_N.mat").string()});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   EXPECT_NE(imported.out.find("phone targets (arpabet)"), std::string::npos);
+  EXPECT_NE(imported.out.find("critical sensors: 17 of 17 phones from data/phone_sets/arpabet.tsv\n"), std::string::npos) << imported.out;
   auto eval =
       run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "f01", "--model", "fitted", "--format", "json"});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
@@ -147,6 +148,9 @@ TEST(EmaCli, EvalChecksThePlotPathBeforeEvaluatingAndNamesThePhoneSet) {
   const std::string db = fresh_db("plot.db");
   auto imported = import_files(db, "gr", "ag501-greek.json", {(shared_ema() / "ag501-greek" / "0021.pos").string()});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
+  EXPECT_NE(imported.out.find("critical sensors: no table for phone set greek-words (data/phone_sets/): dominance 1 on every sensor\n"),
+            std::string::npos)
+      << imported.out;
   auto png = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "gr", "--plot", scratch("fig.png").string()});
   EXPECT_EQ(png.exit_code, 2);
   EXPECT_EQ(png.err, "fayin: --plot: only .svg is written (got '" + scratch("fig.png").string() + "')\n");

@@ -10,6 +10,7 @@
 #include "ema/manifest.hpp"
 #include "ema/recording.hpp"
 #include "ema_fixture.hpp"
+#include "synth/speaker_table.hpp"
 
 namespace fayin::ema {
 namespace {
@@ -346,6 +347,23 @@ TEST_F(EvaluateF01, AFittedFoldLearnsNothingFromTheSegmentsItHoldsOut) {
     EXPECT_FALSE(targets_equal(ev->folds[0], moved->folds[0])) << "fold 0 trains on fold 1's segments";
     EXPECT_NE(ev->folds[0].key_fraction, moved->folds[0].key_fraction);
   }
+}
+
+// Import gives each ARPAbet phone its place's critical sensors (data/phone_sets/arpabet.tsv); cm held out scores
+// better with them than with dominance 1 on every sensor, the imported speakers' dominance before.
+TEST_F(EvaluateF01, ImportedPhonesHoldTheirPlacesCriticalSensors) {
+  const synth::Speaker& speaker = f01_.speaker;
+  const synth::PerSensor b = speaker.targets.at("B").dominance;
+  EXPECT_EQ(b(static_cast<int>(Sensor::lower_lip)), 1.0);
+  EXPECT_EQ(b(static_cast<int>(Sensor::tongue_tip)), synth::kNonCriticalDominance);
+  EXPECT_EQ(speaker.targets.at("S").dominance(static_cast<int>(Sensor::tongue_tip)), 1.0);
+  EXPECT_EQ(speaker.targets.at("UW1").dominance(static_cast<int>(Sensor::upper_lip)), 1.0);
+  synth::Speaker all_critical = speaker;
+  for (auto& [phone, t] : all_critical.targets) t.dominance.setOnes();
+  auto with = evaluate({f01_.recording}, speaker, synth::Model::cm, {}, Protocol::held_out);
+  auto without = evaluate({f01_.recording}, all_critical, synth::Model::cm, {}, Protocol::held_out);
+  ASSERT_TRUE(with && without);
+  EXPECT_LT(with->mean_mm, without->mean_mm - 0.1);
 }
 
 // By phone, every phone met twice or more has a token in each fold, so none of them goes unscored; the alternate split
