@@ -198,11 +198,13 @@ bool in_segment(const Recording& r, const synth::Timeline& timeline, std::size_t
 
 // Fold k's timeline and speaker given every segment's own recorded key pose and key time
 // (Reference::own_key_poses): each segment is renamed "phone#index" so that its target is its own.
-void use_own_key_poses(const Recording& r, const synth::Timeline& recorded, bool by_recording, synth::Timeline& timeline, Fold& fold) {
+// The dominance is the speaker's (its phone set's critical sensors), also for a phone the fold has no token of.
+void use_own_key_poses(const Recording& r, const synth::Timeline& recorded, bool by_recording, const synth::Speaker& speaker,
+                       synth::Timeline& timeline, Fold& fold) {
   for (std::size_t p = 0; p < timeline.phonemes.size(); ++p) {
     synth::TimedPhoneme& seg = timeline.phonemes[p];
-    const auto known = fold.speaker.targets.find(seg.phoneme);
-    synth::PhonemeTarget t = known == fold.speaker.targets.end() ? synth::PhonemeTarget{} : known->second;
+    const auto known = speaker.targets.find(seg.phoneme);
+    synth::PhonemeTarget t = known == speaker.targets.end() ? synth::PhonemeTarget{} : known->second;
     seg.key_s = recorded.phonemes[p].key_s;
     t.displacement_mm = key_displacement(r, seg.key_s);
     if (by_recording) t.displacement_mm += r.static_mm - fold.speaker.rest_mm;  // measured from the fold's rest frame
@@ -323,12 +325,16 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
             if (in_segment(recordings[i], timelines[i], p, f)) scored[i][f] = false;
         }
       }
-      // A held-out phone without a training token: synthesized towards rest (and not scored).
-      for (const auto& [phone, count] : unscored_segments) fold.speaker.targets.try_emplace(phone);
+      // A held-out phone without a training token has no target: it is left out of the blend (dominance 0, so that
+      // its segment follows its neighbours and its neighbours are not pulled towards a made-up target) and not scored.
+      for (const auto& [phone, count] : unscored_segments) {
+        auto [it, added] = fold.speaker.targets.try_emplace(phone);
+        if (added) it->second.dominance.setZero();
+      }
       if (reference == Reference::own_key_poses) {
         for (std::size_t i = 0; i < recordings.size(); ++i)
           if (!split.by_recording || static_cast<int>(i) == k)
-            use_own_key_poses(recordings[i], timelines[i], split.by_recording, fold_timelines[i], fold);
+            use_own_key_poses(recordings[i], timelines[i], split.by_recording, speaker, fold_timelines[i], fold);
         ev.timelines = timelines;
       }
       if (model == synth::Model::fitted && reference != Reference::rest) {

@@ -12,7 +12,8 @@
 //   segments alone (R_p = mean over their tokens of key - static; with recordings held out, the rest frame is the training recordings' mean
 //   static frame), a held-out segment's key time is start + f_p (end - start) with f_p the phone's median key fraction over its training
 //   tokens (0.5 for a phone with none), and fitted learns its dominance on the training frames only. A held-out segment whose phone has no
-//   training token is synthesized towards rest and its frames are not scored: Evaluation::unscored lists them.
+//   training token is left out of the blend (dominance 0: its segment follows its neighbours) and its frames are not
+//   scored: Evaluation::unscored lists them.
 #include <expected>
 #include <map>
 #include <string>

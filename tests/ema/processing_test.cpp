@@ -366,6 +366,25 @@ TEST_F(EvaluateF01, ImportedPhonesHoldTheirPlacesCriticalSensors) {
   EXPECT_LT(with->mean_mm, without->mean_mm - 0.1);
 }
 
+// A held-out phone with no training token has no target: it is left out of the blend in the fold that holds it out
+// (dominance 0), and keeps its critical sensors in the fold that trains on it.
+TEST_F(EvaluateF01, APhoneWithNoTrainingTokenIsLeftOutOfTheBlend) {
+  auto ev = evaluate({f01_.recording}, f01_.speaker, synth::Model::cm, {}, Protocol::held_out);
+  ASSERT_TRUE(ev);
+  ASSERT_EQ(ev->folds.size(), 2u);
+  int left_out = 0;
+  for (const Fold& fold : ev->folds) {
+    const synth::PerSensor& b = fold.speaker.targets.at("B").dominance;
+    if (b.isZero()) {
+      ++left_out;
+      EXPECT_TRUE(fold.speaker.targets.at("B").displacement_mm.isZero());
+    } else {
+      EXPECT_EQ(b, f01_.speaker.targets.at("B").dominance);
+    }
+  }
+  EXPECT_EQ(left_out, 1);
+}
+
 // By phone, every phone met twice or more has a token in each fold, so none of them goes unscored; the alternate split
 // leaves F01's K and L (both tokens even-numbered) unscored.
 TEST_F(EvaluateF01, TheByPhoneSplitScoresEveryPhoneMetTwice) {
