@@ -172,7 +172,7 @@ void write_json(std::ostream& out, const ema::Evaluation& ev, const synth::Speak
 constexpr double kPlotWidth = 960;
 constexpr double kMarginLeft = 80;
 constexpr double kMarginRight = 20;
-constexpr double kTop = 70;
+constexpr double kTop = 84;  // below the title, the note's two lines, the legend and the segment labels
 constexpr double kDominanceHeight = 180;
 constexpr double kTrajectoryHeight = 260;
 constexpr double kGap = 40;
@@ -211,9 +211,21 @@ void write_plot(std::ostream& out, const ema::Recording& r, const synth::Timelin
   out << fmt::format(R"(<text x="{}" y="20" font-size="15">{} — {} ({}) {} axis, model {}: RMS {:.2f} mm</text>)", kMarginLeft,
                      xml_escape(r.name), info.role, info.label, synth::kAxisNames[axis], model_name(ev), rms)
       << '\n';
-  out << fmt::format(R"(<text x="{}" y="38" fill="#a00">{}</text>)", kMarginLeft, xml_escape(note)) << '\n';
+  // The note in up to two lines, broken after the last "; " that leaves the first within the width.
+  constexpr std::size_t kNoteLineChars = 150;
+  std::string first = note, second;
+  if (note.size() > kNoteLineChars) {
+    const std::size_t cut = note.rfind("; ", kNoteLineChars);
+    if (cut != std::string::npos) {
+      first = note.substr(0, cut + 1);
+      second = note.substr(cut + 2);
+    }
+  }
+  out << fmt::format(R"(<text x="{}" y="33" font-size="10" fill="#a00">{}</text>)", kMarginLeft, xml_escape(first)) << '\n';
+  if (!second.empty())
+    out << fmt::format(R"(<text x="{}" y="45" font-size="10" fill="#a00">{}</text>)", kMarginLeft, xml_escape(second)) << '\n';
   out << fmt::format(
-             R"(<text x="{}" y="56">top: dominance D_p(t) of each segment for {} (eq. 2); bottom: displacement from the static frame, mm — recorded solid, synthetic dashed</text>)",
+             R"(<text x="{}" y="59">top: dominance D_p(t) of each segment for {} (eq. 2); bottom: displacement from the static frame, mm — recorded solid, synthetic dashed</text>)",
              kMarginLeft, info.label)
       << '\n';
   for (double top : {dtop, ttop}) {
