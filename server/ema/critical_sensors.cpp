@@ -10,27 +10,20 @@ namespace fayin::ema {
 
 std::expected<CriticalTable, std::string> parse_critical_table(std::string_view tsv, std::string_view file_name) {
   CriticalTable table;
-  bool header_seen = false;
-  int line_number = 0;
-  for (std::string_view line : synth::split_table_fields(tsv, '\n')) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.empty() || line.front() == '#') continue;
-    const std::string where = std::string(file_name) + ": line " + std::to_string(line_number) + ": ";
-    const std::vector<std::string_view> fields = synth::split_table_fields(line, '\t');
-    if (!header_seen) {
-      if (fields != std::vector<std::string_view>{"phone", "ipa", "place", "critical"})
-        return std::unexpected(where + "header must be: phone ipa place critical");
-      header_seen = true;
-      continue;
-    }
+  auto header = [](const std::vector<std::string_view>& fields, const std::string& where) -> std::expected<void, std::string> {
+    if (fields != std::vector<std::string_view>{"phone", "ipa", "place", "critical"})
+      return std::unexpected(where + "header must be: phone ipa place critical");
+    return {};
+  };
+  auto row = [&](const std::vector<std::string_view>& fields, const std::string& where) -> std::expected<void, std::string> {
     if (fields.size() != 4) return std::unexpected(where + "expected 4 fields, found " + std::to_string(fields.size()));
     auto dominance = synth::parse_critical(fields[3]);
     if (!dominance) return std::unexpected(where + dominance.error());
     if (!table.emplace(std::string(fields[0]), *dominance).second)
       return std::unexpected(where + "phone '" + std::string(fields[0]) + "' appears twice");
-  }
-  if (!header_seen) return std::unexpected(std::string(file_name) + ": no header row");
+    return {};
+  };
+  if (auto ok = synth::for_each_table_line(tsv, file_name, header, row); !ok) return std::unexpected(ok.error());
   return table;
 }
 

@@ -78,6 +78,7 @@ Pose blend(const std::vector<Gesture>& gestures, double t_s) {
 struct Layout {
   std::vector<std::string> phones;
   int size() const { return 2 * kSensorCount + kSensorCount * static_cast<int>(phones.size()); }
+  int alpha_index(std::size_t phone, int sensor) const { return 2 * kSensorCount + kSensorCount * static_cast<int>(phone) + sensor; }
 };
 
 FittedDominance unpack(const Layout& layout, const Eigen::VectorXd& p) {
@@ -86,7 +87,7 @@ FittedDominance unpack(const Layout& layout, const Eigen::VectorXd& p) {
   f.log_rate_after = p.segment<kSensorCount>(kSensorCount);
   for (std::size_t i = 0; i < layout.phones.size(); ++i) {
     PerSensor a;
-    for (int s = 0; s < kSensorCount; ++s) a(s) = logistic(p(2 * kSensorCount + kSensorCount * static_cast<int>(i) + s));
+    for (int s = 0; s < kSensorCount; ++s) a(s) = logistic(p(layout.alpha_index(i, s)));
     f.alpha[layout.phones[i]] = a;
   }
   return f;
@@ -181,7 +182,7 @@ std::expected<FitSummary, SynthesisError> fit_dominance(std::span<const FitExamp
   // The amplitudes start from (and are pulled towards) the speaker's cm dominance, capped at kDefaultAlpha.
   for (std::size_t i = 0; i < layout.phones.size(); ++i)
     for (int s = 0; s < kSensorCount; ++s)
-      p0(2 * kSensorCount + kSensorCount * static_cast<int>(i) + s) =
+      p0(layout.alpha_index(i, s)) =
           logit(std::clamp(speaker.targets.at(layout.phones[i]).dominance(s), 1.0 - kDefaultAlpha, kDefaultAlpha));
 
   std::map<std::string, Pose, std::less<>> targets;  // the residuals' targets: none (the speaker's R_p) at first

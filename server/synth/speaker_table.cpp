@@ -66,20 +66,12 @@ std::expected<double, std::string> parse_table_number(std::string_view field) {
 
 std::expected<Speaker, std::string> parse_speaker_table(std::string_view tsv, std::string_view file_name) {
   Speaker speaker;
-  bool header_seen = false;
   bool rest_seen = false;
-  int line_number = 0;
-  for (std::string_view line : split_table_fields(tsv, '\n')) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.empty() || line.front() == '#') continue;
-    const auto where = std::string(file_name) + ": line " + std::to_string(line_number) + ": ";
-    const std::vector<std::string_view> fields = split_table_fields(line, '\t');
-    if (!header_seen) {
-      if (auto ok = check_header(fields); !ok) return std::unexpected(where + ok.error());
-      header_seen = true;
-      continue;
-    }
+  auto header = [](const std::vector<std::string_view>& fields, const std::string& where) -> std::expected<void, std::string> {
+    if (auto ok = check_header(fields); !ok) return std::unexpected(where + ok.error());
+    return {};
+  };
+  auto row = [&](const std::vector<std::string_view>& fields, const std::string& where) -> std::expected<void, std::string> {
     if (fields.size() != kFieldCount)
       return std::unexpected(where + "expected " + std::to_string(kFieldCount) + " fields, found " + std::to_string(fields.size()));
     Pose values;
@@ -91,7 +83,7 @@ std::expected<Speaker, std::string> parse_speaker_table(std::string_view tsv, st
     if (fields[0] == "rest") {
       speaker.rest_mm = values;
       rest_seen = true;
-      continue;
+      return {};
     }
     auto dominance = parse_critical(fields.back());
     if (!dominance) return std::unexpected(where + dominance.error());
@@ -100,8 +92,9 @@ std::expected<Speaker, std::string> parse_speaker_table(std::string_view tsv, st
     target.dominance = *dominance;
     if (!speaker.targets.emplace(std::string(fields[0]), target).second)
       return std::unexpected(where + "phoneme '" + std::string(fields[0]) + "' appears twice");
-  }
-  if (!header_seen) return std::unexpected(std::string(file_name) + ": no header row");
+    return {};
+  };
+  if (auto ok = for_each_table_line(tsv, file_name, header, row); !ok) return std::unexpected(ok.error());
   if (!rest_seen) return std::unexpected(std::string(file_name) + ": no rest row");
   return speaker;
 }
