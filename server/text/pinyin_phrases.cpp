@@ -12,6 +12,8 @@ constexpr std::string_view kObjectStart = "const phrases_dict = {";
 constexpr std::string_view kObjectEnd = "};";
 // pinyin 4.0.0's lib/cjs/pinyin.js holds 41,140 phrases in its 7,446,419 bytes, with the code and its other data.
 constexpr std::size_t kPhrasesReserved = 42'000;
+// The shortest word it can keep, `"便宜":[["a"],["b"]]`, is 21 bytes: a shorter text is not given the whole reserve.
+constexpr std::size_t kShortestMemberBytes = 21;
 
 // One member line, `"便宜": [["pián"], ["yí"]],`, read left to right.
 class Line {
@@ -46,8 +48,12 @@ class Line {
 struct Member {
   std::string_view word;
   std::string reading;        // "pián yí"
+  std::size_t syllables = 0;  // 2
   bool alternatives = false;  // a syllable is given two readings (朝阳 [["zhāo","cháo"], ["yáng"]])
 };
+
+// A syllable as the dictionary writes one: not empty, no space (the reading joins syllables with spaces).
+bool one_syllable(std::string_view syllable) { return !syllable.empty() && syllable.find(' ') == std::string_view::npos; }
 
 // `"便宜": [["pián"], ["yí"]],` -> {便宜, "pián yí"}; the error says what was expected.
 std::expected<Member, std::string> member(std::string_view text) {
@@ -56,18 +62,22 @@ std::expected<Member, std::string> member(std::string_view text) {
   if (!word) return std::unexpected("expected a quoted word");
   if (!in.take(":") || !in.take("[")) return std::unexpected("expected ': ['");
   Member out{*word, {}};
-  for (bool first = true; !in.take("]"); first = false) {
+  for (bool first = true; first || !in.take("]"); first = false) {
     if (!first && !in.take(",")) return std::unexpected("expected ',' or ']'");
     if (!in.take("[")) return std::unexpected("expected '['");
     const auto syllable = in.string();
     if (!syllable) return std::unexpected("expected a quoted syllable");
+    if (!one_syllable(*syllable)) return std::unexpected("expected one syllable, not \"" + std::string(*syllable) + "\"");
     while (in.take(",")) {
-      if (!in.string()) return std::unexpected("expected a quoted syllable");
+      const auto alternative = in.string();
+      if (!alternative) return std::unexpected("expected a quoted syllable");
+      if (!one_syllable(*alternative)) return std::unexpected("expected one syllable, not \"" + std::string(*alternative) + "\"");
       out.alternatives = true;
     }
     if (!in.take("]")) return std::unexpected("expected ']'");
     if (!out.reading.empty()) out.reading.push_back(' ');
     out.reading += *syllable;
+    ++out.syllables;
   }
   in.take(",");
   if (!in.at_end()) return std::unexpected("expected the end of the line");
@@ -78,7 +88,7 @@ std::expected<Member, std::string> member(std::string_view text) {
 
 std::expected<std::vector<PinyinPhrase>, std::string> parse_pinyin_phrases(std::string_view text) {
   std::vector<PinyinPhrase> out;
-  out.reserve(kPhrasesReserved);
+  out.reserve(std::min(kPhrasesReserved, text.size() / kShortestMemberBytes));
   bool inside = false;
   std::size_t number = 0;
   for (std::size_t begin = 0; begin < text.size();) {
@@ -95,7 +105,7 @@ std::expected<std::vector<PinyinPhrase>, std::string> parse_pinyin_phrases(std::
     const auto parsed = member(line);
     if (!parsed) return std::unexpected("line " + std::to_string(number) + ": " + parsed.error());
     auto hanzi = hanzi_word(parsed->word);
-    if (hanzi && !parsed->alternatives) out.push_back({std::move(*hanzi), parsed->reading});
+    if (hanzi && !parsed->alternatives && parsed->syllables == hanzi->size()) out.push_back({std::move(*hanzi), parsed->reading});
   }
   if (!inside) return std::unexpected("no line \"" + std::string(kObjectStart) + "\"");
   return std::unexpected("no line \"" + std::string(kObjectEnd) + "\" after \"" + std::string(kObjectStart) + "\"");

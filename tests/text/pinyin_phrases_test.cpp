@@ -46,6 +46,22 @@ TEST(PinyinPhrases, MalformedObjectIsAnErrorSayingWhere) {
   EXPECT_EQ(parse_pinyin_phrases("const phrases_dict = {\n    \"便宜\": [[pián]],\n};\n").error(), "line 2: expected a quoted syllable");
   EXPECT_EQ(parse_pinyin_phrases("const phrases_dict = {\n    \"便宜\": [[\"pián\"]], x\n};\n").error(),
             "line 2: expected the end of the line");
+  EXPECT_EQ(parse_pinyin_phrases("const phrases_dict = {\n    \"便宜\": [],\n};\n").error(), "line 2: expected '['")
+      << "a word without syllables";
+  EXPECT_EQ(parse_pinyin_phrases("const phrases_dict = {\n    \"便宜\": [[\"\"], [\"yí\"]],\n};\n").error(),
+            "line 2: expected one syllable, not \"\"");
+  EXPECT_EQ(parse_pinyin_phrases("const phrases_dict = {\n    \"便宜\": [[\"pián yí\"]],\n};\n").error(),
+            "line 2: expected one syllable, not \"pián yí\"");
+  EXPECT_EQ(parse_pinyin_phrases("const phrases_dict = {\n    \"朝阳\": [[\"zhāo\", \"\"], [\"yáng\"]],\n};\n").error(),
+            "line 2: expected one syllable, not \"\"");
+}
+
+TEST(PinyinPhrases, AWordWithMoreOrFewerSyllablesThanCharactersIsSkipped) {
+  const auto phrases = parsed_ok(
+      "const phrases_dict = {\n    \"便宜\": [[\"pián\"]],\n    \"东西\": [[\"dōng\"], [\"xi\"], [\"xi\"]],\n"
+      "    \"长城\": [[\"cháng\"], [\"chéng\"]],\n};\n");
+  ASSERT_EQ(phrases.size(), 1u);
+  EXPECT_EQ(phrases[0].hanzi, U"长城");
 }
 
 TEST(PinyinPhrases, MissingFileIsAnErrorNamingIt) {
