@@ -1,0 +1,3 @@
+const phrases_dict = {
+    "东西": [[""], ["xi"]],
+};
