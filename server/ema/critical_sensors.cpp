@@ -17,7 +17,7 @@ std::expected<CriticalTable, std::string> parse_critical_table(std::string_view 
   };
   auto row = [&](const std::vector<std::string_view>& fields, const std::string& where) -> std::expected<void, std::string> {
     if (fields.size() != 4) return std::unexpected(where + "expected 4 fields, found " + std::to_string(fields.size()));
-    auto dominance = synth::parse_critical(fields[3]);
+    auto dominance = synth::parse_critical(fields[3], kImportedNonCriticalDominance);
     if (!dominance) return std::unexpected(where + dominance.error());
     if (!table.emplace(std::string(fields[0]), *dominance).second)
       return std::unexpected(where + "phone '" + std::string(fields[0]) + "' appears twice");

@@ -12,8 +12,8 @@ constexpr int kFieldCount = 2 + kValueColumns + 1;  // phoneme, ipa, values, cri
 
 }  // namespace
 
-std::expected<PerSensor, std::string> parse_critical(std::string_view field) {
-  PerSensor dominance = PerSensor::Constant(kNonCriticalDominance);
+std::expected<PerSensor, std::string> parse_critical(std::string_view field, double non_critical) {
+  PerSensor dominance = PerSensor::Constant(non_critical);
   if (field == "-") return dominance;
   for (std::string_view name : split_table_fields(field, ',')) {
     if (name == "lip_corners") {

@@ -44,8 +44,8 @@ std::expected<void, std::string> for_each_table_line(std::string_view tsv, std::
 }
 
 // A `critical` field's cm dominance: 1 for the sensors it names (roles or labels, comma-separated; "lip_corners"
-// names both corners), kNonCriticalDominance for the others; "-" names none. Else "critical sensor 'x' is unknown".
-std::expected<PerSensor, std::string> parse_critical(std::string_view field);
+// names both corners), `non_critical` for the others; "-" names none. Else "critical sensor 'x' is unknown".
+std::expected<PerSensor, std::string> parse_critical(std::string_view field, double non_critical = kNonCriticalDominance);
 
 // A table's number: the whole field, finite; else "'x' is not a number".
 std::expected<double, std::string> parse_table_number(std::string_view field);

@@ -8,7 +8,6 @@
 namespace fayin::ema {
 namespace {
 
-using synth::kNonCriticalDominance;
 using synth::Sensor;
 
 double at(const synth::PerSensor& d, Sensor s) { return d(static_cast<int>(s)); }
@@ -32,24 +31,24 @@ TEST(CriticalSensors, EachPlaceHoldsItsArticulator) {
   EXPECT_EQ(at(b, Sensor::upper_lip), 1.0);
   EXPECT_EQ(at(b, Sensor::lower_lip), 1.0);
   EXPECT_EQ(at(b, Sensor::left_lip_corner), 1.0);
-  EXPECT_EQ(at(b, Sensor::tongue_tip), kNonCriticalDominance);
+  EXPECT_EQ(at(b, Sensor::tongue_tip), kImportedNonCriticalDominance);
   const auto s = *critical_dominance(arpabet, "S");
   EXPECT_EQ(at(s, Sensor::tongue_tip), 1.0);
-  EXPECT_EQ(at(s, Sensor::tongue_body), kNonCriticalDominance);
-  EXPECT_EQ(at(s, Sensor::lower_lip), kNonCriticalDominance);
+  EXPECT_EQ(at(s, Sensor::tongue_body), kImportedNonCriticalDominance);
+  EXPECT_EQ(at(s, Sensor::lower_lip), kImportedNonCriticalDominance);
   const auto k = *critical_dominance(arpabet, "K");
   EXPECT_EQ(at(k, Sensor::tongue_body), 1.0);
   EXPECT_EQ(at(k, Sensor::tongue_root), 1.0);
-  EXPECT_EQ(at(k, Sensor::tongue_tip), kNonCriticalDominance);
+  EXPECT_EQ(at(k, Sensor::tongue_tip), kImportedNonCriticalDominance);
   // A stress digit is ignored; a rounded vowel holds the lips too, an unrounded one does not.
   const auto uw = *critical_dominance(arpabet, "UW1");
   EXPECT_EQ(at(uw, Sensor::lower_lip), 1.0);
-  EXPECT_EQ(at(*critical_dominance(arpabet, "AH0"), Sensor::lower_lip), kNonCriticalDominance);
-  EXPECT_EQ(*critical_dominance(arpabet, "HH"), synth::PerSensor::Constant(kNonCriticalDominance));
+  EXPECT_EQ(at(*critical_dominance(arpabet, "AH0"), Sensor::lower_lip), kImportedNonCriticalDominance);
+  EXPECT_EQ(*critical_dominance(arpabet, "HH"), synth::PerSensor::Constant(kImportedNonCriticalDominance));
   EXPECT_FALSE(critical_dominance(arpabet, "XX"));
   const CriticalTable& mocha = *critical_table("mocha");
   EXPECT_EQ(at(*critical_dominance(mocha, "f"), Sensor::lower_lip), 1.0);
-  EXPECT_EQ(at(*critical_dominance(mocha, "f"), Sensor::upper_lip), kNonCriticalDominance);
+  EXPECT_EQ(at(*critical_dominance(mocha, "f"), Sensor::upper_lip), kImportedNonCriticalDominance);
   EXPECT_EQ(at(*critical_dominance(mocha, "@"), Sensor::tongue_body), 1.0);
 }
 

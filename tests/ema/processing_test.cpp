@@ -3,8 +3,10 @@
 #include "support/paths.hpp"
 
 #include <Eigen/Geometry>
+#include <cstdio>
 #include <random>
 
+#include "ema/critical_sensors.hpp"
 #include "ema/evaluate.hpp"
 #include "ema/head_correction.hpp"
 #include "ema/manifest.hpp"
@@ -355,7 +357,7 @@ TEST_F(EvaluateF01, ImportedPhonesHoldTheirPlacesCriticalSensors) {
   const synth::Speaker& speaker = f01_.speaker;
   const synth::PerSensor b = speaker.targets.at("B").dominance;
   EXPECT_EQ(b(static_cast<int>(Sensor::lower_lip)), 1.0);
-  EXPECT_EQ(b(static_cast<int>(Sensor::tongue_tip)), synth::kNonCriticalDominance);
+  EXPECT_EQ(b(static_cast<int>(Sensor::tongue_tip)), kImportedNonCriticalDominance);
   EXPECT_EQ(speaker.targets.at("S").dominance(static_cast<int>(Sensor::tongue_tip)), 1.0);
   EXPECT_EQ(speaker.targets.at("UW1").dominance(static_cast<int>(Sensor::upper_lip)), 1.0);
   synth::Speaker all_critical = speaker;
@@ -364,6 +366,22 @@ TEST_F(EvaluateF01, ImportedPhonesHoldTheirPlacesCriticalSensors) {
   auto without = evaluate({f01_.recording}, all_critical, synth::Model::cm, {}, Protocol::held_out);
   ASSERT_TRUE(with && without);
   EXPECT_LT(with->mean_mm, without->mean_mm - 0.1);
+}
+
+// kImportedNonCriticalDominance was chosen leave one speaker out: F01's fitted held out scores lower with it than with
+// the default speaker's 0.35 (and so did fsew0's, docs/ema.md). Were the choice reversed, this fails.
+TEST_F(EvaluateF01, FittedScoresLowerWithTheImportedNonCriticalDominanceThanTheDefaultSpeakers) {
+  const synth::Speaker& speaker = f01_.speaker;
+  synth::Speaker default_value = speaker;
+  for (auto& [phone, t] : default_value.targets)
+    for (int s = 0; s < synth::kSensorCount; ++s)
+      if (t.dominance(s) == kImportedNonCriticalDominance) t.dominance(s) = synth::kNonCriticalDominance;
+  auto imported = evaluate({f01_.recording}, speaker, synth::Model::fitted, {}, Protocol::held_out);
+  auto with_default = evaluate({f01_.recording}, default_value, synth::Model::fitted, {}, Protocol::held_out);
+  ASSERT_TRUE(imported && with_default);
+  std::printf("F01 fitted held out by phone: %.3f mm (non-critical %.2f), %.3f mm (%.2f)\n", imported->mean_mm,
+              kImportedNonCriticalDominance, with_default->mean_mm, synth::kNonCriticalDominance);
+  EXPECT_LT(imported->mean_mm, with_default->mean_mm);
 }
 
 // A held-out phone with no training token has no target: it is left out of the blend in the fold that holds it out
