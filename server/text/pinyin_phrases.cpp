@@ -12,8 +12,8 @@ constexpr std::string_view kObjectStart = "const phrases_dict = {";
 constexpr std::string_view kObjectEnd = "};";
 // pinyin 4.0.0's lib/cjs/pinyin.js holds 41,140 phrases in its 7,446,419 bytes, with the code and its other data.
 constexpr std::size_t kPhrasesReserved = 42'000;
-// The shortest word it can keep, `"便宜":[["a"],["b"]]`, is 21 bytes: a shorter text is not given the whole reserve.
-constexpr std::size_t kShortestMemberBytes = 21;
+// The shortest word it can keep, `"便宜":[["a"],["b"]]`, is 22 bytes: a shorter text is not given the whole reserve.
+constexpr std::size_t kShortestMemberBytes = 22;
 
 // One member line, `"便宜": [["pián"], ["yí"]],`, read left to right.
 class Line {
