@@ -52,8 +52,14 @@ struct Member {
   bool alternatives = false;  // a syllable is given two readings (朝阳 [["zhāo","cháo"], ["yáng"]])
 };
 
-// A syllable as the dictionary writes one: not empty, no space (the reading joins syllables with spaces).
-bool one_syllable(std::string_view syllable) { return !syllable.empty() && syllable.find(' ') == std::string_view::npos; }
+// The next quoted syllable of `in`: not empty and without a space (the reading joins syllables with spaces).
+std::expected<std::string_view, std::string> syllable(Line& in) {
+  const auto quoted = in.string();
+  if (!quoted) return std::unexpected("expected a quoted syllable");
+  if (quoted->empty() || quoted->find(' ') != std::string_view::npos)
+    return std::unexpected("expected one syllable, not \"" + std::string(*quoted) + "\"");
+  return *quoted;
+}
 
 // `"便宜": [["pián"], ["yí"]],` -> {便宜, "pián yí"}; the error says what was expected.
 std::expected<Member, std::string> member(std::string_view text) {
@@ -65,18 +71,15 @@ std::expected<Member, std::string> member(std::string_view text) {
   for (bool first = true; first || !in.take("]"); first = false) {
     if (!first && !in.take(",")) return std::unexpected("expected ',' or ']'");
     if (!in.take("[")) return std::unexpected("expected '['");
-    const auto syllable = in.string();
-    if (!syllable) return std::unexpected("expected a quoted syllable");
-    if (!one_syllable(*syllable)) return std::unexpected("expected one syllable, not \"" + std::string(*syllable) + "\"");
+    const auto first_reading = syllable(in);
+    if (!first_reading) return std::unexpected(first_reading.error());
     while (in.take(",")) {
-      const auto alternative = in.string();
-      if (!alternative) return std::unexpected("expected a quoted syllable");
-      if (!one_syllable(*alternative)) return std::unexpected("expected one syllable, not \"" + std::string(*alternative) + "\"");
+      if (auto alternative = syllable(in); !alternative) return std::unexpected(alternative.error());
       out.alternatives = true;
     }
     if (!in.take("]")) return std::unexpected("expected ']'");
     if (!out.reading.empty()) out.reading.push_back(' ');
-    out.reading += *syllable;
+    out.reading += *first_reading;
     ++out.syllables;
   }
   in.take(",");
