@@ -317,7 +317,8 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
         fold_timelines.push_back(fold_timeline(timelines[i], split.segment_fold[i], k, fold));
         for (std::size_t p = 0; p < timelines[i].phonemes.size(); ++p) {
           if (split.segment_fold[i][p] != k) continue;
-          ev.timelines[i].phonemes[p].key_s = fold_timelines[i].phonemes[p].key_s;
+          // Own key poses keep each segment's recorded key time, the one timelines holds.
+          if (reference != Reference::own_key_poses) ev.timelines[i].phonemes[p].key_s = fold_timelines[i].phonemes[p].key_s;
           const std::string& phone = timelines[i].phonemes[p].phoneme;
           if (fold.speaker.targets.contains(phone)) continue;
           ++unscored_segments[phone];
@@ -335,7 +336,6 @@ std::expected<Evaluation, synth::SynthesisError> evaluate(const std::vector<Reco
         for (std::size_t i = 0; i < recordings.size(); ++i)
           if (!split.by_recording || static_cast<int>(i) == k)
             use_own_key_poses(recordings[i], timelines[i], split.by_recording, speaker, fold_timelines[i], fold);
-        ev.timelines = timelines;
       }
       if (model == synth::Model::fitted && reference != Reference::rest) {
         std::vector<synth::FitExample> examples;
