@@ -91,21 +91,22 @@ TEST(EmaCli, BadInputsExitTwoWithOneLine) {
   auto none = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default"});
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_EQ(none.err, "fayin: --speaker: speaker 'default' has no recordings (fayin import first)\n");
-  auto model = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--model", "lstm"});
-  EXPECT_EQ(model.exit_code, 2);
-  EXPECT_EQ(model.err, "fayin: --model: model 'lstm' is not one of paper, cm, fitted\n");
-  auto scope = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--eq1-scope", "axis"});
-  EXPECT_EQ(scope.exit_code, 2);
-  EXPECT_EQ(scope.err, "fayin: --eq1-scope: 'axis' is not one of phoneme, sensor\n");
-  auto protocol = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--protocol", "all"});
-  EXPECT_EQ(protocol.exit_code, 2);
-  EXPECT_EQ(protocol.err, "fayin: --protocol: 'all' is not one of held-out, in-sample\n");
-  auto reference = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--reference", "oracle"});
-  EXPECT_EQ(reference.exit_code, 2);
-  EXPECT_EQ(reference.err, "fayin: --reference: 'oracle' is not one of none, rest, own-key-poses\n");
-  auto split = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", "--split", "random"});
-  EXPECT_EQ(split.exit_code, 2);
-  EXPECT_EQ(split.err, "fayin: --split: 'random' is not one of by-phone, alternate\n");
+  // One bad value per eval option: exit status 2 and the line naming the option and its choices.
+  const struct {
+    std::string option, value, err;
+  } bad_options[] = {
+      {"--model", "lstm", "fayin: --model: model 'lstm' is not one of paper, cm, fitted\n"},
+      {"--eq1-scope", "axis", "fayin: --eq1-scope: 'axis' is not one of phoneme, sensor\n"},
+      {"--protocol", "all", "fayin: --protocol: 'all' is not one of held-out, in-sample\n"},
+      {"--reference", "oracle", "fayin: --reference: 'oracle' is not one of none, rest, own-key-poses\n"},
+      {"--split", "random", "fayin: --split: 'random' is not one of by-phone, alternate\n"},
+  };
+  for (const auto& o : bad_options) {
+    SCOPED_TRACE(o.option);
+    auto r = run_command(::fayin::testing::fayin_binary(), {"eval", "--db", db, "--speaker", "default", o.option, o.value});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, o.err);
+  }
 }
 
 TEST(EmaCli, HaskinsFittedReportsItsSplit) {
