@@ -2,6 +2,7 @@
 
 #include <bzlib.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -29,8 +30,11 @@ std::string bzip2(std::string_view text) {
 }
 
 std::filesystem::path write_temp(std::string_view name, std::string_view bytes) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    (std::string(name) + "." + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  // The test's name and the process id, as support/temp_dir's: ctest runs tests in parallel processes, and gtest's
+  // random seed, which named it before, is the same for two tests started in the same millisecond.
+  const auto path =
+      std::filesystem::temp_directory_path() /
+      (std::string(name) + "." + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "." + std::to_string(::getpid()));
   std::ofstream(path, std::ios::binary) << bytes;
   return path;
 }
